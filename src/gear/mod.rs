@@ -1,0 +1,5 @@
+//! Gear geometry (MODEL.md section 1).
+
+mod geometry;
+
+pub use geometry::{Gear, MeshGeometry, undercut_limit};

@@ -1,0 +1,21 @@
+//! gearphase: dynamics and phase configuration of multi-stage spur gear trains.
+//!
+//! Data flows one way: [`params`] -> [`gear`], [`phase`], [`stiffness`] -> [`model`] ->
+//! [`solve`] -> [`measure`] -> [`sweep`]; the command line and the dashboard are views on top.
+//! The physics is specified in MODEL.md (kept beside the project) and cited in each module.
+
+pub mod error;
+pub mod gear;
+pub mod measure;
+pub mod model;
+pub mod params;
+pub mod phase;
+pub mod report;
+pub mod solve;
+pub mod stiffness;
+pub mod sweep;
+
+pub use error::{Error, Result};
+pub use model::Model;
+pub use params::GearTrainParams;
+pub use solve::{OperatingPoint, SolveSettings, steady_state};

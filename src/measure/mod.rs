@@ -1,0 +1,20 @@
+//! Measurements on the steady-state response (MODEL.md section 5): RMS, impact regime,
+//! periodicity, spectrum and the optimal-phase rule.
+
+mod optimal;
+mod record;
+mod spectrum;
+
+pub use optimal::{OptimalPhase, PhaseVerdict, find_optimal_phases};
+pub use record::{Impact, Recorder, Sample, SteadyState, TimeSeries};
+pub use spectrum::{Spectrum, SpectrumAnalyzer, mesh_harmonics};
+
+/// Root mean square about the mean, `sqrt(mean((x - mean x)^2))`.
+pub fn rms_about_mean(x: &[f64]) -> f64 {
+    if x.is_empty() {
+        return 0.0;
+    }
+    let n = x.len() as f64;
+    let mean = x.iter().sum::<f64>() / n;
+    (x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n).sqrt()
+}

@@ -1,0 +1,147 @@
+//! The optimal-phase rule (MODEL.md section 5) on a periodic RMS-versus-phase curve.
+
+use serde::Serialize;
+
+/// A refined optimal phase.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct OptimalPhase {
+    /// Phase of the minimum, refined by a parabola through the grid minimum and its neighbours.
+    pub phase: f64,
+    /// Parabola estimate of the RMS there.
+    pub rms: f64,
+    /// The smaller of the rises to the neighbouring maxima.
+    pub depth: f64,
+    /// Index of the grid minimum.
+    pub index: usize,
+}
+
+/// What a phase sweep says about the phase.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PhaseVerdict {
+    /// True when `max - min` over phi is below the tolerance: the phase has no effect.
+    pub no_effect: bool,
+    pub optimal: Vec<OptimalPhase>,
+    pub mean: f64,
+    pub min: f64,
+    pub max: f64,
+    /// Absolute tolerance `tolerance_fraction * mean`.
+    pub tolerance: f64,
+}
+
+/// Optimal phases of the periodic curve `rms[i]` at `phase[i] = i range / n`.
+///
+/// Minima are circular local minima whose depth (the smaller of the rises to the nearest local
+/// maximum on each side, going round the circle) exceeds `tolerance_fraction * mean(rms)`.
+/// Wiggles smaller than the tolerance are first merged away (a minimum-maximum pair whose
+/// difference is below the tolerance is removed, smallest first), so a numerical bump beside
+/// a deep minimum cannot hide it; without such wiggles this is exactly the rule of MODEL.md.
+/// If `max - min < tolerance` the phase has no effect and there is no optimal phase.
+pub fn find_optimal_phases(rms: &[f64], range: f64, tolerance_fraction: f64) -> PhaseVerdict {
+    let n = rms.len();
+    let mean = if n == 0 {
+        0.0
+    } else {
+        rms.iter().sum::<f64>() / n as f64
+    };
+    let min = rms.iter().copied().fold(f64::INFINITY, f64::min);
+    let max = rms.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let tolerance = tolerance_fraction * mean;
+    let mut verdict = PhaseVerdict {
+        no_effect: true,
+        optimal: Vec::new(),
+        mean,
+        min,
+        max,
+        tolerance,
+    };
+    if n < 3 || !(max - min >= tolerance) || max == min {
+        return verdict;
+    }
+    verdict.no_effect = false;
+
+    let mut ext = circular_extrema(rms);
+    // merge sub-tolerance minimum/maximum pairs, smallest difference first
+    while ext.len() > 2 {
+        let m = ext.len();
+        let (k, diff) = (0..m)
+            .map(|k| (k, (rms[ext[k].0] - rms[ext[(k + 1) % m].0]).abs()))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .expect("non-empty");
+        if diff >= tolerance {
+            break;
+        }
+        let k1 = (k + 1) % m;
+        // remove the pair (k, k1), keeping alternation of minima and maxima
+        let (hi, lo) = if k1 > k { (k1, k) } else { (k, k1) };
+        ext.remove(hi);
+        ext.remove(lo);
+    }
+    let m = ext.len();
+    for k in 0..m {
+        let (i, is_min) = ext[k];
+        if !is_min {
+            continue;
+        }
+        let left = rms[ext[(k + m - 1) % m].0] - rms[i];
+        let right = rms[ext[(k + 1) % m].0] - rms[i];
+        let depth = left.min(right);
+        if depth > tolerance {
+            let (ym, y0, yp) = (rms[(i + n - 1) % n], rms[i], rms[(i + 1) % n]);
+            let denom = ym - 2.0 * y0 + yp;
+            let delta = if denom > 0.0 {
+                (0.5 * (ym - yp) / denom).clamp(-0.5, 0.5)
+            } else {
+                0.0
+            };
+            let step = range / n as f64;
+            let phase = (i as f64 + delta) * step;
+            verdict.optimal.push(OptimalPhase {
+                phase: phase.rem_euclid(range),
+                rms: y0 - 0.25 * (ym - yp) * delta,
+                depth,
+                index: i,
+            });
+        }
+    }
+    verdict.optimal.sort_by(|a, b| a.phase.total_cmp(&b.phase));
+    verdict
+}
+
+/// Alternating circular extrema `(index, is_minimum)` of a periodic sequence, plateaus collapsed
+/// to their first index. Empty for a constant sequence.
+fn circular_extrema(y: &[f64]) -> Vec<(usize, bool)> {
+    let n = y.len();
+    // start right after a strict change so plateaus are not split across the wrap
+    let Some(start) = (0..n).find(|&i| y[i] != y[(i + n - 1) % n]) else {
+        return Vec::new();
+    };
+    let mut ext: Vec<(usize, bool)> = Vec::new();
+    let mut prev_dir = 0i8; // direction arriving at the current run
+    let mut run_start = start;
+    let mut prev_val = y[(start + n - 1) % n];
+    if y[start] > prev_val {
+        prev_dir = 1;
+    } else if y[start] < prev_val {
+        prev_dir = -1;
+    }
+    prev_val = y[start];
+    for off in 1..=n {
+        let i = (start + off) % n;
+        let v = y[i];
+        if v == prev_val {
+            continue;
+        }
+        let dir = if v > prev_val { 1 } else { -1 };
+        if dir != prev_dir {
+            // the run that began at run_start is an extremum
+            ext.push((run_start, prev_dir == -1 && dir == 1));
+        }
+        prev_dir = dir;
+        run_start = i;
+        prev_val = v;
+    }
+    // rotate so that output is in index order
+    ext.sort_by_key(|e| e.0);
+    ext.dedup_by_key(|e| e.0);
+    ext
+}

@@ -1,0 +1,263 @@
+//! The recorder: samples the steady-state window uniformly and accumulates what is measured.
+
+use serde::{Deserialize, Serialize};
+
+use crate::model::{Contact, Model};
+use crate::solve::{Observer, OperatingPoint, Segment, SimState, SolveSettings};
+
+/// Impact regime of one stage over the record (MODEL.md section 5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Impact {
+    /// Always in drive-side contact.
+    #[serde(rename = "none")]
+    None,
+    /// Contact lost (`|x - e| <= b` reached), never back-side.
+    #[serde(rename = "single-sided")]
+    SingleSided,
+    /// Back-side contact (`x - e < -b`) reached.
+    #[serde(rename = "double-sided")]
+    DoubleSided,
+}
+
+impl Impact {
+    pub fn name(self) -> &'static str {
+        match self {
+            Impact::None => "none",
+            Impact::SingleSided => "single-sided",
+            Impact::DoubleSided => "double-sided",
+        }
+    }
+
+    /// Human wording: "no impact", "single-sided impact", "double-sided impact".
+    pub fn describe(self) -> &'static str {
+        match self {
+            Impact::None => "no impact",
+            Impact::SingleSided => "single-sided impact",
+            Impact::DoubleSided => "double-sided impact",
+        }
+    }
+}
+
+impl std::fmt::Display for Impact {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// One uniform sample of the steady state.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Sample {
+    /// Stage-I mesh cycles from the start of the run.
+    pub cycles: f64,
+    /// Dimensionless time `tau = wn t`.
+    pub tau: f64,
+    /// `[u1, u2, u3, u1', u2', u3']`.
+    pub y: [f64; 6],
+    /// `k_j / kbar_j`.
+    pub kappa: [f64; 2],
+}
+
+/// The sampled steady-state window.
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+pub struct TimeSeries {
+    pub samples_per_cycle: u32,
+    pub samples: Vec<Sample>,
+}
+
+impl TimeSeries {
+    /// Column `i` of the state (`0..6`) as a vector.
+    pub fn column(&self, i: usize) -> Vec<f64> {
+        self.samples.iter().map(|s| s.y[i]).collect()
+    }
+}
+
+/// Running sums for an RMS about the mean.
+#[derive(Debug, Clone, Copy, Default)]
+struct Moments {
+    n: f64,
+    sum: f64,
+    sumsq: f64,
+}
+
+impl Moments {
+    fn add(&mut self, x: f64) {
+        self.n += 1.0;
+        self.sum += x;
+        self.sumsq += x * x;
+    }
+    fn rms(self) -> f64 {
+        if self.n == 0.0 {
+            return 0.0;
+        }
+        let mean = self.sum / self.n;
+        (self.sumsq / self.n - mean * mean).max(0.0).sqrt()
+    }
+}
+
+/// Relative difference of the two halves' RMS above which the response is not periodic.
+pub const PERIODICITY_TOLERANCE: f64 = 1e-3;
+
+/// Everything measured on one steady-state window.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SteadyState {
+    pub omega: f64,
+    /// The phase asked for and its canonical value in `[0, g/z2)`.
+    pub phase: f64,
+    pub phase_canonical: f64,
+    /// RMS about the mean of `u1'` and `u3'` over the record.
+    pub rms: [f64; 2],
+    /// RMS of the first and last halves (whole system periods each): `[half][stage]`.
+    pub rms_halves: [[f64; 2]; 2],
+    /// Largest relative difference between the halves.
+    pub halves_difference: f64,
+    /// True when the halves agree within [`PERIODICITY_TOLERANCE`].
+    pub periodic: bool,
+    pub impact: [Impact; 2],
+    /// Transient and record lengths in stage-I cycles; system period.
+    pub transient_cycles: u64,
+    pub record_cycles: u64,
+    pub system_period_cycles: u32,
+    /// State at the start of each system period of the record (Poincare section).
+    pub poincare: Vec<[f64; 6]>,
+    pub final_state: [f64; 6],
+    #[serde(skip)]
+    pub series: Option<TimeSeries>,
+}
+
+/// Samples the record window uniformly (`samples_per_cycle` from the window start) with the
+/// engine's dense output, and tracks the contact regions visited.
+pub struct Recorder {
+    start: f64,
+    spc: u32,
+    total: u64,
+    per_period: u64,
+    periods: u64,
+    next: u64,
+    dtau_dc: f64,
+    halves: [[Moments; 2]; 2],
+    all: [Moments; 2],
+    visited: [[bool; 3]; 2],
+    poincare: Vec<[f64; 6]>,
+    series: Option<TimeSeries>,
+    omega: f64,
+    phase: f64,
+    phase_canonical: f64,
+    period: u32,
+}
+
+impl Recorder {
+    /// A recorder of `record` cycles from `start`, system period `period` cycles.
+    pub fn new(
+        model: &Model,
+        op: OperatingPoint,
+        start: f64,
+        record: u64,
+        period: u32,
+        settings: &SolveSettings,
+    ) -> Self {
+        let spc = settings.samples_per_cycle;
+        let total = record * spc as u64;
+        Recorder {
+            start,
+            spc,
+            total,
+            per_period: period as u64 * spc as u64,
+            periods: record / period.max(1) as u64,
+            next: 0,
+            dtau_dc: 2.0 * std::f64::consts::PI / op.omega,
+            halves: Default::default(),
+            all: Default::default(),
+            visited: [[false; 3]; 2],
+            poincare: Vec::new(),
+            series: settings.keep_series.then(|| TimeSeries {
+                samples_per_cycle: spc,
+                samples: Vec::with_capacity(total as usize),
+            }),
+            omega: op.omega,
+            phase: op.phase,
+            phase_canonical: model.phasing.canonical(op.phase),
+            period,
+        }
+    }
+
+    fn sample_time(&self, k: u64) -> f64 {
+        self.start + k as f64 / self.spc as f64
+    }
+
+    /// Close the record: RMS, halves test, impact regime.
+    pub fn finish(self, last: SimState, transient: u64) -> SteadyState {
+        let rms = [self.all[0].rms(), self.all[1].rms()];
+        let h = [
+            [self.halves[0][0].rms(), self.halves[0][1].rms()],
+            [self.halves[1][0].rms(), self.halves[1][1].rms()],
+        ];
+        let diff = (0..2)
+            .map(|j| (h[0][j] - h[1][j]).abs() / h[0][j].max(h[1][j]).max(1e-12))
+            .fold(0.0, f64::max);
+        let impact = self.visited.map(|v| {
+            if v[Contact::Back.index()] {
+                Impact::DoubleSided
+            } else if v[Contact::Separated.index()] {
+                Impact::SingleSided
+            } else {
+                Impact::None
+            }
+        });
+        SteadyState {
+            omega: self.omega,
+            phase: self.phase,
+            phase_canonical: self.phase_canonical,
+            rms,
+            rms_halves: h,
+            halves_difference: diff,
+            periodic: diff <= PERIODICITY_TOLERANCE,
+            impact,
+            transient_cycles: transient,
+            record_cycles: self.total / self.spc as u64,
+            system_period_cycles: self.period,
+            poincare: self.poincare,
+            final_state: last.y,
+            series: self.series,
+        }
+    }
+}
+
+impl Observer for Recorder {
+    fn segment(&mut self, seg: &dyn Segment) {
+        let contact = seg.contact();
+        for j in 0..2 {
+            self.visited[j][contact[j].index()] = true;
+        }
+        let end = seg.end();
+        let half = self.periods / 2;
+        while self.next < self.total {
+            let c = self.sample_time(self.next);
+            if c >= end {
+                break;
+            }
+            let y = seg.state_at(c);
+            let k = self.next;
+            let period_index = k / self.per_period;
+            if k % self.per_period == 0 {
+                self.poincare.push(y);
+            }
+            for (j, v) in [y[3], y[5]].into_iter().enumerate() {
+                self.all[j].add(v);
+                if period_index < half {
+                    self.halves[0][j].add(v);
+                } else if period_index >= self.periods - half {
+                    self.halves[1][j].add(v);
+                }
+            }
+            if let Some(s) = self.series.as_mut() {
+                s.samples.push(Sample {
+                    cycles: c,
+                    tau: c * self.dtau_dc,
+                    y,
+                    kappa: seg.kappa(),
+                });
+            }
+            self.next += 1;
+        }
+    }
+}

@@ -1,0 +1,383 @@
+//! The dimensionless 3-DOF backlash model (MODEL.md section 4).
+//!
+//! Coordinates `x1 = rb1 th1 - rb2 th2`, `x2 = th2 - th3`, `x3 = rb3 th3 - rb4 th4`;
+//! `x'' = -G [F1, Ts, F2]^T + g` with `G` the inverse mass matrix in these coordinates.
+//! Scaled by `tau = wn t`, `u1 = x1/b1`, `u2 = rb2 x2/b1`, `u3 = x3/b1`, this becomes
+//! `u'' = p - K diag(kappa1, 1, kappa2) n(u) - C u'` with `kappa_j = k_j(t)/kbar_j` and
+//! `n = [f(u1 - e1; 1), u2, f(u3 - e2; beta2)]`, `f` the backlash function.
+
+mod modes;
+
+pub use modes::{LinearModes, Resonance};
+
+use std::f64::consts::PI;
+
+use crate::error::{Error, Result};
+use crate::gear::{Gear, MeshGeometry, undercut_limit};
+use crate::params::{ContactRatioMode, GearTrainParams};
+use crate::phase::TwoStagePhasing;
+use crate::stiffness::RectangularWave;
+
+/// Contact state of one mesh: where `d = u - e` sits relative to the half clearance `beta`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Contact {
+    /// `d > beta`: drive-side contact, force `k (d - beta)`.
+    Drive,
+    /// `|d| <= beta`: teeth separated, no elastic force.
+    Separated,
+    /// `d < -beta`: back-side contact, force `k (d + beta)`.
+    Back,
+}
+
+impl Contact {
+    pub const ALL: [Contact; 3] = [Contact::Drive, Contact::Separated, Contact::Back];
+
+    /// Region of `d` for half clearance `beta`.
+    pub fn of(d: f64, beta: f64) -> Contact {
+        if d > beta {
+            Contact::Drive
+        } else if d < -beta {
+            Contact::Back
+        } else {
+            Contact::Separated
+        }
+    }
+
+    /// The backlash function `f(d; beta)` restricted to this region (linear in `d`).
+    pub fn force_arg(self, d: f64, beta: f64) -> f64 {
+        match self {
+            Contact::Drive => d - beta,
+            Contact::Separated => 0.0,
+            Contact::Back => d + beta,
+        }
+    }
+
+    /// Index 0..3 for tables.
+    pub fn index(self) -> usize {
+        match self {
+            Contact::Drive => 0,
+            Contact::Separated => 1,
+            Contact::Back => 2,
+        }
+    }
+}
+
+/// A warning about the gear set that does not stop the simulation.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct GeometryWarning {
+    /// `"undercut"` or `"interference"`.
+    pub kind: String,
+    pub stage: usize,
+    /// Gear index 1..4 concerned.
+    pub gear: usize,
+    /// Interference overshoot along the line of action [mm] (interference only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub overshoot_mm: Option<f64>,
+    /// Contact ratio with contact capped at the interference point (interference only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub capped_contact_ratio: Option<f64>,
+    pub message: String,
+}
+
+/// The model built from physical parameters: SI quantities and the dimensionless system.
+#[derive(Debug, Clone)]
+pub struct Model {
+    pub params: GearTrainParams,
+    pub teeth: [u32; 4],
+    pub gears: [Gear; 4],
+    pub meshes: [MeshGeometry; 2],
+    /// Contact ratios by the paper's formula and capped at interference, per stage.
+    pub contact_ratio_paper: [f64; 2],
+    pub contact_ratio_capped: [f64; 2],
+    /// The stiffness waves actually used (contact ratio per `params.contact_ratio`).
+    pub waves: [RectangularWave; 2],
+    /// Gear inertias [kg m^2].
+    pub inertia: [f64; 4],
+    /// Shaft torsional stiffness [N m/rad] and damping [N m s/rad].
+    pub ks: f64,
+    pub cs: f64,
+    /// Mesh damping per stage [N s/m].
+    pub c_mesh: [f64; 2],
+    /// Equivalent mass of each stage `m_e = 1/(rb_a^2/I_a + rb_b^2/I_b)` [kg].
+    pub m_e: [f64; 2],
+    /// Input torque [N m] from static balance `Tin = Tout z1 z3 / (z2 z4)`.
+    pub torque_in: f64,
+    /// Reference frequency `wn = sqrt(kbar_1 / m_e1)` [rad/s].
+    pub wn: f64,
+    /// Inverse mass matrix `G` in `(x1, x2, x3)` coordinates.
+    pub g: [[f64; 3]; 3],
+    /// Dimensionless system: stiffness matrix `K` (columns for n1, u2, n3), damping `C`, force `p`.
+    pub k: [[f64; 3]; 3],
+    pub c: [[f64; 3]; 3],
+    pub p: [f64; 3],
+    /// Dimensionless half clearances `[1, b2/b1]`.
+    pub beta: [f64; 2],
+    /// Dimensionless transmission-error amplitudes `e_aj / b1`.
+    pub te: [f64; 2],
+    pub phasing: TwoStagePhasing,
+    pub warnings: Vec<GeometryWarning>,
+}
+
+impl Model {
+    /// Build and check the model. Rejects invalid parameters and stages with contact ratio <= 1.
+    pub fn new(params: &GearTrainParams) -> Result<Self> {
+        params.validate()?;
+        let teeth = params.teeth4();
+        let m = params.module_mm * 1e-3;
+        let alpha0 = params.pressure_angle_deg.to_radians();
+        let (ha, cc) = (params.addendum_coeff, params.clearance_coeff);
+        let gears = teeth.map(|z| Gear::new(z, m, alpha0, ha, cc));
+        for (i, gear) in gears.iter().enumerate() {
+            if gear.root_radius <= 0.0 {
+                return Err(Error::invalid(
+                    &format!("teeth z{}", i + 1),
+                    gear.teeth,
+                    "too few teeth for the addendum and clearance: the root radius would be <= 0",
+                ));
+            }
+        }
+        let meshes = [
+            MeshGeometry::new(gears[0], gears[1], m, alpha0),
+            MeshGeometry::new(gears[2], gears[3], m, alpha0),
+        ];
+        let contact_ratio_paper = meshes.map(|mg| mg.contact_ratio());
+        let contact_ratio_capped = meshes.map(|mg| mg.capped_contact_ratio());
+        let eps = match params.contact_ratio {
+            ContactRatioMode::Paper => contact_ratio_paper,
+            ContactRatioMode::Capped => contact_ratio_capped,
+        };
+        for j in 0..2 {
+            if !(eps[j] > 1.0) {
+                return Err(Error::ContactRatio {
+                    stage: j + 1,
+                    za: teeth[2 * j],
+                    zb: teeth[2 * j + 1],
+                    eps: eps[j],
+                });
+            }
+        }
+        let warnings = geometry_warnings(&teeth, &meshes, alpha0, ha);
+
+        let b = params.face_width_mm * 1e-3;
+        let kt = match params.kt {
+            Some(kt) => kt,
+            None => [0, 1].map(|j| {
+                params
+                    .stiffness
+                    .single_pair_stiffness(teeth[2 * j], teeth[2 * j + 1], b, alpha0)
+            }),
+        };
+        let waves = [
+            RectangularWave::new(eps[0], kt[0]),
+            RectangularWave::new(eps[1], kt[1]),
+        ];
+        let kbar = waves.map(|w| w.mean());
+        let inertia = params
+            .inertia
+            .unwrap_or_else(|| gears.map(|g| g.disc_inertia(params.density, b)));
+        let rb = gears.map(|g| g.base_radius);
+
+        let ks = params.shaft_stiffness.unwrap_or_else(|| {
+            let g_mod = params.youngs_modulus_pa / (2.0 * (1.0 + params.poisson));
+            let d = params.shaft_diameter_mm * 1e-3;
+            g_mod * PI * d.powi(4) / (32.0 * params.shaft_length_mm * 1e-3)
+        });
+        let m_e = [
+            1.0 / (rb[0].powi(2) / inertia[0] + rb[1].powi(2) / inertia[1]),
+            1.0 / (rb[2].powi(2) / inertia[2] + rb[3].powi(2) / inertia[3]),
+        ];
+        let c_mesh = [0, 1].map(|j| 2.0 * params.zeta_m * (kbar[j] * m_e[j]).sqrt());
+        let cs =
+            2.0 * params.zeta_s * (ks * inertia[1] * inertia[2] / (inertia[1] + inertia[2])).sqrt();
+        let torque_out = params.torque_out_nm;
+        let torque_in = torque_out * (teeth[0] * teeth[2]) as f64 / (teeth[1] * teeth[3]) as f64;
+
+        let g = [
+            [
+                rb[0].powi(2) / inertia[0] + rb[1].powi(2) / inertia[1],
+                -rb[1] / inertia[1],
+                0.0,
+            ],
+            [
+                -rb[1] / inertia[1],
+                1.0 / inertia[1] + 1.0 / inertia[2],
+                -rb[2] / inertia[2],
+            ],
+            [
+                0.0,
+                -rb[2] / inertia[2],
+                rb[2].powi(2) / inertia[2] + rb[3].powi(2) / inertia[3],
+            ],
+        ];
+        let wn = (kbar[0] / m_e[0]).sqrt();
+        let b1 = params.backlash_mm[0] * 1e-3;
+        let b2 = params.backlash_mm[1] * 1e-3;
+        // u = S^-1 x with S = b1 diag(1, 1/rb2, 1); generalised forces [F1, Ts, F2] = b1 (Kx n + Cx u')
+        // with Kx = diag(kbar1, ks/rb2, kbar2) and Cx = wn diag(c1, cs/rb2, c2); R = b1 S^-1.
+        let r = [1.0, rb[1], 1.0];
+        let kx = [kbar[0], ks / rb[1], kbar[1]];
+        let cx = [c_mesh[0], cs / rb[1], c_mesh[1]];
+        let mut k = [[0.0; 3]; 3];
+        let mut c = [[0.0; 3]; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                k[i][j] = r[i] * g[i][j] * kx[j] / (wn * wn);
+                c[i][j] = r[i] * g[i][j] * cx[j] / wn;
+            }
+        }
+        let p = [
+            rb[0] * torque_in / (inertia[0] * b1 * wn * wn),
+            0.0,
+            rb[3] * torque_out / (inertia[3] * b1 * wn * wn),
+        ];
+        let te = [
+            params.te_amplitude_mm[0] * 1e-3 / b1,
+            params.te_amplitude_mm[1] * 1e-3 / b1,
+        ];
+
+        Ok(Model {
+            params: params.clone(),
+            teeth,
+            gears,
+            meshes,
+            contact_ratio_paper,
+            contact_ratio_capped,
+            waves,
+            inertia,
+            ks,
+            cs,
+            c_mesh,
+            m_e,
+            torque_in,
+            wn,
+            g,
+            k,
+            c,
+            p,
+            beta: [1.0, b2 / b1],
+            te,
+            phasing: TwoStagePhasing::new(teeth),
+            warnings,
+        })
+    }
+
+    /// Mean mesh stiffness `kbar_j = eps_j k_t` [N/m] per stage.
+    pub fn mean_stiffness(&self) -> [f64; 2] {
+        self.waves.map(|w| w.mean())
+    }
+
+    /// `f_m2 / f_m1 = z3 / z2`.
+    pub fn mesh_ratio(&self) -> f64 {
+        self.phasing.mesh_ratio()
+    }
+
+    /// Dimensionless static transmission errors `e_j / b1` at mesh states `s`.
+    #[inline]
+    pub fn transmission_error(&self, s: [f64; 2]) -> [f64; 2] {
+        [
+            self.te[0] * (2.0 * PI * s[0]).sin(),
+            self.te[1] * (2.0 * PI * s[1]).sin(),
+        ]
+    }
+
+    /// Acceleration `u''` for displacements `u`, velocities `v`, relative stiffnesses `kappa`,
+    /// contact regions (frozen over a step) and transmission errors `e`.
+    #[inline]
+    pub fn acceleration(
+        &self,
+        u: [f64; 3],
+        v: [f64; 3],
+        kappa: [f64; 2],
+        contact: [Contact; 2],
+        e: [f64; 2],
+    ) -> [f64; 3] {
+        let n = [
+            kappa[0] * contact[0].force_arg(u[0] - e[0], self.beta[0]),
+            u[1],
+            kappa[1] * contact[1].force_arg(u[2] - e[1], self.beta[1]),
+        ];
+        let mut a = [0.0; 3];
+        for i in 0..3 {
+            a[i] = self.p[i]
+                - (self.k[i][0] * n[0] + self.k[i][1] * n[1] + self.k[i][2] * n[2])
+                - (self.c[i][0] * v[0] + self.c[i][1] * v[1] + self.c[i][2] * v[2]);
+        }
+        a
+    }
+
+    /// Static equilibrium with the mean stiffnesses, drive-side contact, zero velocity:
+    /// solves `K [u1 - 1, u2, u3 - beta2] = p`. State order `[u1, u2, u3, u1', u2', u3']`.
+    pub fn static_state(&self) -> [f64; 6] {
+        let km = nalgebra::Matrix3::from_fn(|i, j| self.k[i][j]);
+        let w = km
+            .lu()
+            .solve(&nalgebra::Vector3::new(self.p[0], self.p[1], self.p[2]))
+            .expect("the stiffness matrix G diag(kbar1, ks, kbar2) is positive definite");
+        [
+            w[0] + self.beta[0],
+            w[1],
+            w[2] + self.beta[1],
+            0.0,
+            0.0,
+            0.0,
+        ]
+    }
+
+    /// Dimensionless mesh frequency `Omega = 2 pi f_m1 / wn` of an input speed [rpm].
+    pub fn omega_of_input_rpm(&self, rpm: f64) -> f64 {
+        2.0 * PI * rpm / 60.0 * self.teeth[0] as f64 / self.wn
+    }
+
+    /// Linearised modes and resonance predictions.
+    pub fn linear_modes(&self) -> LinearModes {
+        LinearModes::new(self)
+    }
+}
+
+fn geometry_warnings(
+    teeth: &[u32; 4],
+    meshes: &[MeshGeometry; 2],
+    alpha0: f64,
+    ha: f64,
+) -> Vec<GeometryWarning> {
+    let mut warnings = Vec::new();
+    let zmin = undercut_limit(alpha0, ha);
+    for (i, &z) in teeth.iter().enumerate() {
+        if z < zmin {
+            warnings.push(GeometryWarning {
+                kind: "undercut".into(),
+                stage: i / 2 + 1,
+                gear: i + 1,
+                overshoot_mm: None,
+                capped_contact_ratio: None,
+                message: format!(
+                    "gear {} has {z} teeth < {zmin}: undercut when generated by a standard rack (no profile shift)",
+                    i + 1
+                ),
+            });
+        }
+    }
+    for (j, mesh) in meshes.iter().enumerate() {
+        for (side, over) in mesh.interference_overshoot().iter().enumerate() {
+            if *over > 0.0 {
+                let gear = 2 * j + side + 1;
+                let capped = mesh.capped_contact_ratio();
+                warnings.push(GeometryWarning {
+                    kind: "interference".into(),
+                    stage: j + 1,
+                    gear,
+                    overshoot_mm: Some(over * 1e3),
+                    capped_contact_ratio: Some(capped),
+                    message: format!(
+                        "stage {}: contact starts {:.3} mm before the interference point of gear {gear} \
+                         (its mate's tip cuts the non-involute flank); contact ratio capped there = {capped:.4} \
+                         (use --contact-ratio capped to simulate with it)",
+                        j + 1,
+                        over * 1e3
+                    ),
+                });
+            }
+        }
+    }
+    warnings
+}

@@ -1,0 +1,312 @@
+//! The reference engine: classical 4th-order Runge-Kutta with a fixed number of steps per stage-I
+//! mesh cycle, step edges on every stiffness switching instant, and backlash boundary crossings
+//! located inside the step (the step is integrated with the contact region frozen, and the
+//! crossing instant is found by the Illinois method on the RK4 step length).
+
+use super::observer::{Observer, Segment};
+use super::schedule::MeshSchedule;
+use super::{Propagator, SimState, check_finite};
+use crate::error::Result;
+use crate::model::{Contact, Model};
+
+/// Crossings located in one step before the step is accepted as it is (grazing guard).
+const MAX_EVENTS_PER_STEP: usize = 16;
+
+pub struct RkEngine<'m> {
+    model: &'m Model,
+    sched: MeshSchedule,
+    /// `d tau / d c = 2 pi / Omega`.
+    dtau_dc: f64,
+    steps_per_cycle: f64,
+}
+
+struct RkSegment<'a> {
+    c0: f64,
+    c1: f64,
+    y0: [f64; 6],
+    y1: [f64; 6],
+    f0: [f64; 6],
+    f1: [f64; 6],
+    dtau_dc: f64,
+    contact: [Contact; 2],
+    kappa: [f64; 2],
+    _m: std::marker::PhantomData<&'a ()>,
+}
+
+impl Segment for RkSegment<'_> {
+    fn start(&self) -> f64 {
+        self.c0
+    }
+    fn end(&self) -> f64 {
+        self.c1
+    }
+    fn contact(&self) -> [Contact; 2] {
+        self.contact
+    }
+    fn kappa(&self) -> [f64; 2] {
+        self.kappa
+    }
+    /// Cubic Hermite interpolation from the end values and slopes (4th-order accurate).
+    fn state_at(&self, c: f64) -> [f64; 6] {
+        let h = self.c1 - self.c0;
+        if h <= 0.0 {
+            return self.y1;
+        }
+        let t = ((c - self.c0) / h).clamp(0.0, 1.0);
+        let ht = h * self.dtau_dc;
+        let (t2, t3) = (t * t, t * t * t);
+        let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
+        let h10 = t3 - 2.0 * t2 + t;
+        let h01 = -2.0 * t3 + 3.0 * t2;
+        let h11 = t3 - t2;
+        std::array::from_fn(|i| {
+            h00 * self.y0[i] + h10 * ht * self.f0[i] + h01 * self.y1[i] + h11 * ht * self.f1[i]
+        })
+    }
+}
+
+impl<'m> RkEngine<'m> {
+    pub fn new(model: &'m Model, omega: f64, phase: f64, steps_per_cycle: u32) -> Self {
+        RkEngine {
+            model,
+            sched: MeshSchedule::new(model, phase),
+            dtau_dc: 2.0 * std::f64::consts::PI / omega,
+            steps_per_cycle: steps_per_cycle as f64,
+        }
+    }
+
+    /// `dy/dtau` with frozen contact and stiffness.
+    #[inline]
+    fn deriv(&self, y: &[f64; 6], c: f64, kappa: [f64; 2], contact: [Contact; 2]) -> [f64; 6] {
+        let e = self.te_at(c);
+        let a = self
+            .model
+            .acceleration([y[0], y[1], y[2]], [y[3], y[4], y[5]], kappa, contact, e);
+        [y[3], y[4], y[5], a[0], a[1], a[2]]
+    }
+
+    #[inline]
+    fn te_at(&self, c: f64) -> [f64; 2] {
+        if self.model.te == [0.0, 0.0] {
+            [0.0, 0.0]
+        } else {
+            self.model.transmission_error(self.sched.mesh_states(c))
+        }
+    }
+
+    /// One RK4 step of `h` cycles from `(c, y)`, with `k1 = f(c, y)` given.
+    #[inline]
+    fn rk4(
+        &self,
+        y: &[f64; 6],
+        k1: &[f64; 6],
+        c: f64,
+        h: f64,
+        kappa: [f64; 2],
+        contact: [Contact; 2],
+    ) -> [f64; 6] {
+        let ht = h * self.dtau_dc;
+        let add = |a: &[f64; 6], k: &[f64; 6], s: f64| -> [f64; 6] {
+            std::array::from_fn(|i| a[i] + s * k[i])
+        };
+        let k2 = self.deriv(&add(y, k1, 0.5 * ht), c + 0.5 * h, kappa, contact);
+        let k3 = self.deriv(&add(y, &k2, 0.5 * ht), c + 0.5 * h, kappa, contact);
+        let k4 = self.deriv(&add(y, &k3, ht), c + h, kappa, contact);
+        std::array::from_fn(|i| y[i] + ht / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
+    }
+
+    /// Signed distance of stage `j` from boundary `edge` (+beta or -beta) at `(c, y)`.
+    #[inline]
+    fn gap(&self, j: usize, y: &[f64; 6], c: f64, edge: f64) -> f64 {
+        y[2 * j] - self.te_at(c)[j] - edge
+    }
+
+    /// Regions of both stages at `(c, y)`.
+    #[inline]
+    fn regions(&self, y: &[f64; 6], c: f64) -> [Contact; 2] {
+        let e = self.te_at(c);
+        [
+            Contact::of(y[0] - e[0], self.model.beta[0]),
+            Contact::of(y[2] - e[1], self.model.beta[1]),
+        ]
+    }
+
+    /// Advance `state` to `c_end` (inside one piece, constant `kappa`), locating crossings.
+    fn step_to(
+        &self,
+        state: &mut SimState,
+        c_end: f64,
+        kappa: [f64; 2],
+        obs: &mut Option<&mut dyn Observer>,
+    ) -> Result<()> {
+        let mut events = 0;
+        loop {
+            let h = c_end - state.c;
+            if h <= 0.0 {
+                return Ok(());
+            }
+            let k1 = self.deriv(&state.y, state.c, kappa, state.contact);
+            let y1 = self.rk4(&state.y, &k1, state.c, h, kappa, state.contact);
+            check_finite(&y1, state.c + h, self.dtau_dc)?;
+            let end = self.regions(&y1, c_end);
+            if end == state.contact || events >= MAX_EVENTS_PER_STEP {
+                self.emit(obs, state, &k1, c_end, y1, kappa);
+                state.y = y1;
+                state.c = c_end;
+                state.contact = end;
+                return Ok(());
+            }
+            // earliest boundary crossing among the stages whose region changed
+            let mut best: Option<(f64, usize, Contact)> = None;
+            for j in 0..2 {
+                if end[j] == state.contact[j] {
+                    continue;
+                }
+                let beta = self.model.beta[j];
+                let (edge, next) = match (state.contact[j], end[j]) {
+                    (Contact::Drive, _) => (beta, Contact::Separated),
+                    (Contact::Back, _) => (-beta, Contact::Separated),
+                    (Contact::Separated, Contact::Drive) => (beta, Contact::Drive),
+                    (Contact::Separated, _) => (-beta, Contact::Back),
+                };
+                let g = |hh: f64| {
+                    let y = self.rk4(&state.y, &k1, state.c, hh, kappa, state.contact);
+                    self.gap(j, &y, state.c + hh, edge)
+                };
+                let hstar = illinois(g, self.gap(j, &state.y, state.c, edge), 0.0, h);
+                if best.is_none_or(|(hb, _, _)| hstar < hb) {
+                    best = Some((hstar, j, next));
+                }
+            }
+            let (hstar, j, next) = best.expect("a changed region has a crossing");
+            let c_star = state.c + hstar;
+            let y_star = self.rk4(&state.y, &k1, state.c, hstar, kappa, state.contact);
+            self.emit(obs, state, &k1, c_star, y_star, kappa);
+            state.y = y_star;
+            state.c = c_star;
+            state.contact[j] = next;
+            events += 1;
+        }
+    }
+
+    fn emit(
+        &self,
+        obs: &mut Option<&mut dyn Observer>,
+        state: &SimState,
+        k1: &[f64; 6],
+        c1: f64,
+        y1: [f64; 6],
+        kappa: [f64; 2],
+    ) {
+        if let Some(o) = obs.as_deref_mut() {
+            let seg = RkSegment {
+                c0: state.c,
+                c1,
+                y0: state.y,
+                y1,
+                f0: *k1,
+                f1: self.deriv(&y1, c1, kappa, state.contact),
+                dtau_dc: self.dtau_dc,
+                contact: state.contact,
+                kappa,
+                _m: std::marker::PhantomData,
+            };
+            o.segment(&seg);
+        }
+    }
+}
+
+impl Propagator for RkEngine<'_> {
+    fn schedule(&self) -> &MeshSchedule {
+        &self.sched
+    }
+
+    fn run(
+        &mut self,
+        state: &mut SimState,
+        c_end: f64,
+        mut obs: Option<&mut dyn Observer>,
+    ) -> Result<()> {
+        if state.c >= c_end {
+            return Ok(());
+        }
+        let period = self.sched.period;
+        let mut p = (state.c / period).floor();
+        let mut i = self.sched.piece_index(state.c - p * period);
+        loop {
+            let piece = self.sched.pieces[i];
+            let piece_end = p * period + piece.end;
+            let seg_end = if piece_end >= c_end - 1e-12 {
+                c_end
+            } else {
+                piece_end
+            };
+            let len = seg_end - state.c;
+            if len > 0.0 {
+                let n = (len * self.steps_per_cycle - 1e-9).ceil().max(1.0) as usize;
+                let c0 = state.c;
+                for k in 1..=n {
+                    let target = if k == n {
+                        seg_end
+                    } else {
+                        c0 + len * k as f64 / n as f64
+                    };
+                    self.step_to(state, target, piece.kappa, &mut obs)?;
+                }
+            }
+            if seg_end == c_end {
+                return Ok(());
+            }
+            i += 1;
+            if i == self.sched.pieces.len() {
+                i = 0;
+                p += 1.0;
+            }
+        }
+    }
+}
+
+/// Root of `g` on `[lo, hi]` with `g(lo) = g_lo` and a sign change; returns a point at or just
+/// past the crossing (on the far side), to about 1e-14 relative in the bracket.
+fn illinois(g: impl Fn(f64) -> f64, g_lo: f64, lo: f64, hi: f64) -> f64 {
+    let (mut a, mut b) = (lo, hi);
+    let (mut fa, mut fb) = (g_lo, g(hi));
+    if fa == 0.0 {
+        return a;
+    }
+    if fa.signum() == fb.signum() {
+        return b;
+    }
+    let mut side = 0;
+    for _ in 0..100 {
+        if (b - a).abs() <= 1e-14 * hi.abs().max(1e-300) {
+            break;
+        }
+        let c = (a * fb - b * fa) / (fb - fa);
+        let c = if c.is_finite() && c > a && c < b {
+            c
+        } else {
+            0.5 * (a + b)
+        };
+        let fc = g(c);
+        if fc == 0.0 {
+            return c;
+        }
+        if fc.signum() == fb.signum() {
+            b = c;
+            fb = fc;
+            if side == -1 {
+                fa *= 0.5;
+            }
+            side = -1;
+        } else {
+            a = c;
+            fa = fc;
+            if side == 1 {
+                fb *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    b
+}

@@ -1,0 +1,103 @@
+//! The mesh-stiffness schedule over one system period: the switching instants of both stages,
+//! known in advance, and the stiffness levels between them.
+
+use crate::model::Model;
+use crate::phase::wrap;
+
+/// A piece of the system period with constant pair counts in both stages.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Piece {
+    /// Start and end in stage-I mesh cycles from the period start.
+    pub start: f64,
+    pub end: f64,
+    pub pairs: [u32; 2],
+    /// `k_j / kbar_j` on this piece.
+    pub kappa: [f64; 2],
+}
+
+/// Switching instants of both rectangular waves over one system period `N = z2/g` stage-I
+/// cycles. Stage I switches at `c in Z + {0, eps1 - n1}`; stage II where
+/// `(z3/z2) c + phi in Z + {0, eps2 - n2}`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeshSchedule {
+    /// System period in stage-I mesh cycles.
+    pub period: f64,
+    /// Canonical phase used (stage-II mesh cycles).
+    pub phase: f64,
+    pub ratio: f64,
+    pub pieces: Vec<Piece>,
+}
+
+/// Breakpoints closer than this (in stage-I cycles) are merged.
+const MERGE_TOL: f64 = 1e-10;
+
+impl MeshSchedule {
+    /// Schedule of `model` at phase `phase` (reduced to its canonical value).
+    pub fn new(model: &Model, phase: f64) -> Self {
+        let phasing = model.phasing;
+        let phase = phasing.canonical(phase);
+        let n = phasing.system_period_cycles() as i64;
+        let m2 = phasing.system_period_stage2_cycles() as i64;
+        let ratio = phasing.mesh_ratio();
+        let sp = model.waves.map(|w| w.switch_point());
+        let mut cuts: Vec<f64> = Vec::with_capacity((2 * (n + m2) + 4) as usize);
+        for k in 0..n {
+            cuts.push(k as f64);
+            if sp[0] > 0.0 {
+                cuts.push(k as f64 + sp[0]);
+            }
+        }
+        for m in -1..=m2 {
+            for off in [0.0, sp[1]] {
+                if off == 0.0 && sp[1] == 0.0 && m > m2 {
+                    continue;
+                }
+                let c = (m as f64 + off - phase) / ratio;
+                if c > 0.0 && c < n as f64 {
+                    cuts.push(c);
+                }
+            }
+        }
+        cuts.push(n as f64);
+        cuts.sort_by(f64::total_cmp);
+        cuts.dedup_by(|b, a| (*b - *a).abs() < MERGE_TOL);
+        if let Some(last) = cuts.last_mut() {
+            *last = n as f64;
+        }
+        let pieces = cuts
+            .windows(2)
+            .map(|w| {
+                let mid = 0.5 * (w[0] + w[1]);
+                let s = [wrap(mid, 1.0), wrap(ratio * mid + phase, 1.0)];
+                let pairs = [model.waves[0].pairs(s[0]), model.waves[1].pairs(s[1])];
+                Piece {
+                    start: w[0],
+                    end: w[1],
+                    pairs,
+                    kappa: [
+                        model.waves[0].relative(pairs[0]),
+                        model.waves[1].relative(pairs[1]),
+                    ],
+                }
+            })
+            .collect();
+        MeshSchedule {
+            period: n as f64,
+            phase,
+            ratio,
+            pieces,
+        }
+    }
+
+    /// Mesh states `[s1, s2]` at absolute time `c` (stage-I cycles).
+    #[inline]
+    pub fn mesh_states(&self, c: f64) -> [f64; 2] {
+        [wrap(c, 1.0), wrap(self.ratio * c + self.phase, 1.0)]
+    }
+
+    /// Index of the piece containing local time `local` in `[0, period)`.
+    pub fn piece_index(&self, local: f64) -> usize {
+        let i = self.pieces.partition_point(|p| p.end <= local);
+        i.min(self.pieces.len() - 1)
+    }
+}

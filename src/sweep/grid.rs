@@ -1,0 +1,82 @@
+//! The grid runner: independent steady states over a list of operating points, in parallel,
+//! with a cancellation flag and a progress callback (shared by the CLI, sweeps and dashboard).
+
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::error::{Error, Result};
+use crate::measure::{Impact, SteadyState};
+use crate::model::Model;
+use crate::solve::{OperatingPoint, SolveSettings, steady_state};
+
+/// The result at one grid point (without the time series).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GridCell {
+    /// Row-major index in the grid as given.
+    pub index: usize,
+    pub omega: f64,
+    pub phase: f64,
+    pub rms: [f64; 2],
+    pub impact: [Impact; 2],
+    pub periodic: bool,
+}
+
+impl GridCell {
+    fn from_state(index: usize, s: &SteadyState) -> Self {
+        GridCell {
+            index,
+            omega: s.omega,
+            phase: s.phase,
+            rms: s.rms,
+            impact: s.impact,
+            periodic: s.periodic,
+        }
+    }
+}
+
+/// Watches a grid run: called from worker threads with each finished cell.
+pub trait Progress: Sync {
+    fn cell_done(&self, cell: &GridCell, done: usize, total: usize);
+}
+
+impl<F: Fn(&GridCell, usize, usize) + Sync> Progress for F {
+    fn cell_done(&self, cell: &GridCell, done: usize, total: usize) {
+        self(cell, done, total)
+    }
+}
+
+/// Steady states at every point of `points`, in parallel. Returns the cells in input order, or
+/// [`Error::Cancelled`] as soon as `cancel` is set (cells still running finish; no new ones start),
+/// or the first simulation error.
+pub fn run_grid(
+    model: &Model,
+    points: &[OperatingPoint],
+    settings: &SolveSettings,
+    cancel: &AtomicBool,
+    progress: &dyn Progress,
+) -> Result<Vec<GridCell>> {
+    for p in points {
+        p.validate()?;
+    }
+    settings.validate()?;
+    let mut settings = settings.clone();
+    settings.keep_series = false;
+    let done = AtomicUsize::new(0);
+    let total = points.len();
+    points
+        .par_iter()
+        .enumerate()
+        .map(|(i, op)| {
+            if cancel.load(Ordering::Relaxed) {
+                return Err(Error::Cancelled);
+            }
+            let s = steady_state(model, *op, &settings)?;
+            let cell = GridCell::from_state(i, &s);
+            let d = done.fetch_add(1, Ordering::Relaxed) + 1;
+            progress.cell_done(&cell, d, total);
+            Ok(cell)
+        })
+        .collect()
+}

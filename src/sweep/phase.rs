@@ -1,0 +1,90 @@
+//! RMS versus phase at one Omega over the complete phasing range, and its optimal phases.
+
+use std::sync::atomic::AtomicBool;
+
+use serde::Serialize;
+
+use super::grid::{GridCell, Progress, run_grid};
+use crate::error::Result;
+use crate::measure::{PhaseVerdict, find_optimal_phases};
+use crate::model::Model;
+use crate::solve::{OperatingPoint, SolveSettings};
+
+/// A phase sweep: `points` phases `i g/z2 / points` (periodic, endpoint excluded).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PhaseSweep {
+    pub omega: f64,
+    pub phase_range: f64,
+    pub phase: Vec<f64>,
+    pub rms_u1_dot: Vec<f64>,
+    pub rms_u3_dot: Vec<f64>,
+    pub periodic: Vec<bool>,
+    pub cells: Vec<GridCell>,
+    /// Verdicts on `u1'` and `u3'`.
+    pub verdict_u1: PhaseVerdict,
+    pub verdict_u3: PhaseVerdict,
+}
+
+/// Sweep `points` phases at `omega`; `tolerance_fraction` of the mean RMS is the depth an
+/// optimal phase must exceed (MODEL.md section 5, default 0.01).
+pub fn phase_sweep(
+    model: &Model,
+    omega: f64,
+    points: usize,
+    tolerance_fraction: f64,
+    settings: &SolveSettings,
+    cancel: &AtomicBool,
+    progress: &dyn Progress,
+) -> Result<PhaseSweep> {
+    if points < 3 {
+        return Err(crate::error::Error::invalid(
+            "points",
+            points,
+            "a phase sweep needs at least 3 points",
+        ));
+    }
+    if !(tolerance_fraction.is_finite() && tolerance_fraction >= 0.0) {
+        return Err(crate::error::Error::invalid(
+            "tolerance",
+            tolerance_fraction,
+            "must be a finite fraction >= 0",
+        ));
+    }
+    let phases = model.phasing.grid(points);
+    let ops: Vec<OperatingPoint> = phases
+        .iter()
+        .map(|&p| OperatingPoint::new(omega, p))
+        .collect();
+    let cells = run_grid(model, &ops, settings, cancel, progress)?;
+    Ok(sweep_from_cells(
+        model,
+        omega,
+        phases,
+        cells,
+        tolerance_fraction,
+    ))
+}
+
+/// Assemble a [`PhaseSweep`] from finished cells (in phase order).
+pub fn sweep_from_cells(
+    model: &Model,
+    omega: f64,
+    phase: Vec<f64>,
+    cells: Vec<GridCell>,
+    tol: f64,
+) -> PhaseSweep {
+    let range = model.phasing.phase_range();
+    let rms_u1_dot: Vec<f64> = cells.iter().map(|c| c.rms[0]).collect();
+    let rms_u3_dot: Vec<f64> = cells.iter().map(|c| c.rms[1]).collect();
+    PhaseSweep {
+        omega,
+        phase_range: range,
+        periodic: cells.iter().map(|c| c.periodic).collect(),
+        verdict_u1: find_optimal_phases(&rms_u1_dot, range, tol),
+        verdict_u3: find_optimal_phases(&rms_u3_dot, range, tol),
+        phase,
+        rms_u1_dot,
+        rms_u3_dot,
+        cells,
+    }
+}
