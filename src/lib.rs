@@ -6,6 +6,7 @@
 
 pub mod error;
 pub mod gear;
+pub mod io;
 pub mod measure;
 pub mod model;
 pub mod params;

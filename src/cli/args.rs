@@ -1,0 +1,219 @@
+//! Command-line arguments shared by the subcommands: gear-set parameters and solver settings.
+
+use clap::Args;
+
+use gearphase::params::{ContactRatioMode, GearTrainParams};
+use gearphase::solve::{Engine, SolveSettings};
+use gearphase::stiffness::StiffnessMethod;
+
+/// Parse `Z1,Z2,Z3,Z4` as whole tooth counts.
+fn parse_teeth(s: &str) -> Result<Vec<u32>, String> {
+    let teeth: Result<Vec<u32>, String> = s
+        .split(',')
+        .map(|t| {
+            let t = t.trim();
+            t.parse::<u32>()
+                .map_err(|_| format!("'{t}' is not a whole number of teeth (allowed: whole numbers >= 5, as Z1,Z2,Z3,Z4)"))
+        })
+        .collect();
+    let teeth = teeth?;
+    if teeth.len() != 4 {
+        return Err(format!(
+            "need four tooth counts Z1,Z2,Z3,Z4, got {}",
+            teeth.len()
+        ));
+    }
+    if let Some(z) = teeth.iter().find(|&&z| z < 5) {
+        return Err(format!(
+            "{z} teeth is too few (allowed: whole numbers >= 5)"
+        ));
+    }
+    Ok(teeth)
+}
+
+/// Parse a comma-separated list of numbers.
+fn parse_list(s: &str) -> Result<Vec<f64>, String> {
+    s.split(',')
+        .map(|t| {
+            t.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("'{}' is not a number", t.trim()))
+        })
+        .collect()
+}
+
+/// One value for both stages, or one per stage.
+fn per_stage(name: &str, v: &[f64]) -> anyhow::Result<[f64; 2]> {
+    match v {
+        [a] => Ok([*a, *a]),
+        [a, b] => Ok([*a, *b]),
+        _ => anyhow::bail!(
+            "invalid --{name}: give one value for both stages or two values (stage I,stage II)"
+        ),
+    }
+}
+
+/// The gear set: a preset (by name or TOML path) and overrides.
+#[derive(Args, Debug, Clone, Default)]
+#[command(next_help_heading = "Gear set")]
+pub struct ParamArgs {
+    /// Preset name (ratio1, ratio2, ratio3, defaults) or path to a TOML file
+    #[arg(long, value_name = "NAME|PATH", default_value = "ratio1")]
+    pub preset: String,
+    /// Teeth of gears 1-4 (gears 2 and 3 share the intermediate shaft)
+    #[arg(long, value_name = "Z1,Z2,Z3,Z4", value_parser = parse_teeth)]
+    pub teeth: Option<Vec<u32>>,
+    /// Module [mm]
+    #[arg(long, value_name = "MM")]
+    pub module_mm: Option<f64>,
+    /// Face width [mm]
+    #[arg(long, value_name = "MM")]
+    pub face_width_mm: Option<f64>,
+    /// Pressure angle [deg]
+    #[arg(long, value_name = "DEG")]
+    pub pressure_angle_deg: Option<f64>,
+    /// Load torque on gear 4 [N m] (the input torque follows from static balance)
+    #[arg(long, value_name = "NM")]
+    pub torque: Option<f64>,
+    /// Half backlash b [mm], one value for both stages or B1,B2
+    #[arg(long, value_name = "MM[,MM]", value_parser = parse_list)]
+    pub backlash_mm: Option<Vec<f64>>,
+    /// Mesh damping ratio
+    #[arg(long, value_name = "RATIO")]
+    pub zeta_m: Option<f64>,
+    /// Shaft damping ratio
+    #[arg(long, value_name = "RATIO")]
+    pub zeta_s: Option<f64>,
+    /// Intermediate shaft diameter [mm]
+    #[arg(long, value_name = "MM")]
+    pub shaft_diameter_mm: Option<f64>,
+    /// Intermediate shaft length [mm]
+    #[arg(long, value_name = "MM")]
+    pub shaft_length_mm: Option<f64>,
+    /// Shaft torsional stiffness [N m/rad] (overrides diameter and length)
+    #[arg(long, value_name = "NM_PER_RAD")]
+    pub ks: Option<f64>,
+    /// Single-pair mesh stiffness [N/m], one value or KT1,KT2 (overrides --stiffness)
+    #[arg(long, value_name = "N_PER_M[,N_PER_M]", value_parser = parse_list)]
+    pub kt: Option<Vec<f64>>,
+    /// Single-pair stiffness method
+    #[arg(long, value_name = "METHOD")]
+    pub stiffness: Option<StiffnessMethod>,
+    /// Gear inertias [kg m^2] (default: solid discs at the pitch radius)
+    #[arg(long, value_name = "I1,I2,I3,I4", value_parser = parse_list)]
+    pub inertia: Option<Vec<f64>>,
+    /// Static transmission error amplitude e_a sin(2 pi s) [mm], one value or E1,E2
+    #[arg(long, value_name = "MM[,MM]", value_parser = parse_list)]
+    pub te_amplitude_mm: Option<Vec<f64>>,
+    /// Contact ratio used for the stiffness wave: the paper's formula or capped at interference
+    #[arg(long, value_name = "paper|capped")]
+    pub contact_ratio: Option<ContactRatioMode>,
+    /// Young's modulus [Pa]
+    #[arg(long, value_name = "PA")]
+    pub youngs_modulus_pa: Option<f64>,
+    /// Poisson's ratio
+    #[arg(long)]
+    pub poisson: Option<f64>,
+    /// Density [kg/m^3]
+    #[arg(long, value_name = "KG_PER_M3")]
+    pub density: Option<f64>,
+}
+
+impl ParamArgs {
+    /// The preset with every given flag applied, validated.
+    pub fn params(&self) -> anyhow::Result<GearTrainParams> {
+        let mut p = GearTrainParams::load(&self.preset)?;
+        if let Some(t) = &self.teeth {
+            p.teeth = t.clone();
+            p.name = "custom".into();
+        }
+        macro_rules! set {
+            ($field:ident, $target:ident) => {
+                if let Some(v) = self.$field {
+                    p.$target = v;
+                }
+            };
+        }
+        set!(module_mm, module_mm);
+        set!(face_width_mm, face_width_mm);
+        set!(pressure_angle_deg, pressure_angle_deg);
+        set!(torque, torque_out_nm);
+        set!(zeta_m, zeta_m);
+        set!(zeta_s, zeta_s);
+        set!(shaft_diameter_mm, shaft_diameter_mm);
+        set!(shaft_length_mm, shaft_length_mm);
+        set!(stiffness, stiffness);
+        set!(contact_ratio, contact_ratio);
+        set!(youngs_modulus_pa, youngs_modulus_pa);
+        set!(poisson, poisson);
+        set!(density, density);
+        if let Some(ks) = self.ks {
+            p.shaft_stiffness = Some(ks);
+        }
+        if let Some(b) = &self.backlash_mm {
+            p.backlash_mm = per_stage("backlash-mm", b)?;
+        }
+        if let Some(kt) = &self.kt {
+            p.kt = Some(per_stage("kt", kt)?);
+        }
+        if let Some(e) = &self.te_amplitude_mm {
+            p.te_amplitude_mm = per_stage("te-amplitude-mm", e)?;
+        }
+        if let Some(i) = &self.inertia {
+            let arr: [f64; 4] = i.as_slice().try_into().map_err(|_| {
+                anyhow::anyhow!("invalid --inertia: give four values I1,I2,I3,I4 [kg m^2]")
+            })?;
+            p.inertia = Some(arr);
+        }
+        p.validate()?;
+        Ok(p)
+    }
+}
+
+/// Steady-state settings.
+#[derive(Args, Debug, Clone)]
+#[command(next_help_heading = "Solver")]
+pub struct SolveArgs {
+    /// Integration engine
+    #[arg(long, value_name = "ENGINE", default_value = "rk")]
+    pub engine: Engine,
+    /// Transient discarded, at least this many stage-I mesh cycles (rounded up to whole system periods)
+    #[arg(long, value_name = "CYCLES", default_value_t = 300)]
+    pub transient_cycles: u32,
+    /// Recorded window, at least this many stage-I mesh cycles (rounded up to whole system periods, at least 2)
+    #[arg(long, value_name = "CYCLES", default_value_t = 200)]
+    pub record_cycles: u32,
+    /// Uniform samples per stage-I mesh cycle for RMS, time series and spectra
+    #[arg(long, value_name = "N", default_value_t = 512)]
+    pub samples_per_cycle: u32,
+    /// Runge-Kutta steps per stage-I mesh cycle (steps are also split at every stiffness switch)
+    #[arg(long, value_name = "N", default_value_t = 512)]
+    pub steps_per_cycle: u32,
+    /// Initial state u1,u2,u3,u1',u2',u3' (default: static equilibrium with mean stiffness)
+    #[arg(long, value_name = "Y1,..,Y6", value_parser = parse_list)]
+    pub initial_state: Option<Vec<f64>>,
+}
+
+impl SolveArgs {
+    pub fn settings(&self) -> anyhow::Result<SolveSettings> {
+        let initial = match &self.initial_state {
+            None => None,
+            Some(v) => Some(<[f64; 6]>::try_from(v.as_slice()).map_err(|_| {
+                anyhow::anyhow!(
+                    "invalid --initial-state: give six values u1,u2,u3,u1',u2',u3' (dimensionless)"
+                )
+            })?),
+        };
+        let s = SolveSettings {
+            engine: self.engine,
+            transient_cycles: self.transient_cycles,
+            record_cycles: self.record_cycles,
+            samples_per_cycle: self.samples_per_cycle,
+            steps_per_cycle: self.steps_per_cycle,
+            keep_series: false,
+            initial,
+        };
+        s.validate()?;
+        Ok(s)
+    }
+}

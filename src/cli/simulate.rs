@@ -1,0 +1,153 @@
+//! `gearphase simulate`: the steady-state response at one operating point.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use serde::Serialize;
+
+use gearphase::measure::{Impact, SpectrumAnalyzer};
+use gearphase::{Model, OperatingPoint, steady_state};
+
+use super::{ParamArgs, SolveArgs, print_json, print_warnings};
+
+#[derive(Args, Debug)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub params: ParamArgs,
+    #[command(flatten)]
+    pub solve: SolveArgs,
+    /// Dimensionless mesh frequency Omega = 2 pi f_m1 / omega_n
+    #[arg(long, default_value_t = 0.8)]
+    pub omega: f64,
+    /// Phase phi of stage II against stage I [stage-II mesh cycles]; reduced to [0, g/z2)
+    #[arg(long, default_value_t = 0.0)]
+    pub phase: f64,
+    /// Print JSON instead of the readable summary
+    #[arg(long)]
+    pub json: bool,
+    /// Write the steady-state time series (tau, u1, u1', u2, u2', u3, u3', k1, k2) to this CSV file
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+}
+
+impl SimulateArgs {
+    /// `gearphase` with no subcommand: the ratio1 summary at the defaults.
+    pub fn default_summary() -> Self {
+        use clap::Parser;
+        #[derive(Parser)]
+        struct Wrap {
+            #[command(flatten)]
+            a: SimulateArgs,
+        }
+        Wrap::parse_from(["gearphase"]).a
+    }
+}
+
+#[derive(Serialize)]
+struct SimulateOutput {
+    teeth: [u32; 4],
+    omega: f64,
+    phase: f64,
+    phase_canonical: f64,
+    phase_reduced: bool,
+    phase_range: f64,
+    rms_u1_dot: f64,
+    rms_u3_dot: f64,
+    impact: [Impact; 2],
+    periodic: bool,
+    halves_difference: f64,
+    transient_cycles: u64,
+    record_cycles: u64,
+    system_period_mesh_cycles: u32,
+    dominant_order_u1_dot: Option<f64>,
+    engine: String,
+    warnings: Vec<String>,
+}
+
+pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
+    let model = Model::new(&a.params.params()?)?;
+    let mut settings = a.solve.settings()?;
+    settings.keep_series = true;
+    let op = OperatingPoint::new(a.omega, a.phase);
+    let s = steady_state(&model, op, &settings)?;
+    let series = s.series.as_ref().expect("series kept");
+    if let Some(path) = &a.csv {
+        gearphase::io::write_series_csv(path, series)?;
+        eprintln!(
+            "wrote {} samples to {}",
+            series.samples.len(),
+            path.display()
+        );
+    }
+    let u1dot = series.column(3);
+    let spectrum =
+        SpectrumAnalyzer::new(u1dot.len()).analyze(&u1dot, settings.samples_per_cycle as f64);
+    let out = SimulateOutput {
+        teeth: model.teeth,
+        omega: s.omega,
+        phase: s.phase,
+        phase_canonical: s.phase_canonical,
+        phase_reduced: (s.phase - s.phase_canonical).abs() > 1e-12,
+        phase_range: model.phasing.phase_range(),
+        rms_u1_dot: s.rms[0],
+        rms_u3_dot: s.rms[1],
+        impact: s.impact,
+        periodic: s.periodic,
+        halves_difference: s.halves_difference,
+        transient_cycles: s.transient_cycles,
+        record_cycles: s.record_cycles,
+        system_period_mesh_cycles: s.system_period_cycles,
+        dominant_order_u1_dot: spectrum.peak().map(|p| p.0),
+        engine: format!("{:?}", settings.engine).to_lowercase(),
+        warnings: model.warnings.iter().map(|w| w.message.clone()).collect(),
+    };
+    if a.json {
+        return print_json(&out);
+    }
+    print_warnings(&model.warnings);
+    let z = out.teeth;
+    println!(
+        "gear set {} : z = {}/{}/{}/{}   engine {}",
+        model.params.name, z[0], z[1], z[2], z[3], out.engine
+    );
+    println!(
+        "operating point   Omega = {}   phi = {:.6}",
+        out.omega, out.phase_canonical
+    );
+    if out.phase_reduced {
+        println!(
+            "                  (phi = {} reduced to its canonical value in [0, {:.6}): the same system)",
+            out.phase, out.phase_range
+        );
+    }
+    println!(
+        "window            transient {} + record {} stage-I mesh cycles (system period {})",
+        out.transient_cycles, out.record_cycles, out.system_period_mesh_cycles
+    );
+    println!(
+        "RMS u1' (stage I)  {:.6}   impact: {}",
+        out.rms_u1_dot,
+        out.impact[0].describe()
+    );
+    println!(
+        "RMS u3' (stage II) {:.6}   impact: {}",
+        out.rms_u3_dot,
+        out.impact[1].describe()
+    );
+    if out.periodic {
+        println!(
+            "steady state      periodic (halves differ by {:.1e})",
+            out.halves_difference
+        );
+    } else {
+        println!(
+            "steady state      NOT periodic: the two halves of the record differ by {:.2e} (> 1e-3); the response is \
+             quasi-periodic or chaotic, or needs a longer --transient-cycles; RMS values are window averages",
+            out.halves_difference
+        );
+    }
+    if let Some(o) = out.dominant_order_u1_dot {
+        println!("spectrum of u1'   dominant order {o:.3} of the stage-I mesh frequency");
+    }
+    Ok(())
+}

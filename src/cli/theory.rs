@@ -1,0 +1,117 @@
+//! `gearphase theory`: the theory read-out of a gear set.
+
+use clap::Args;
+
+use gearphase::Model;
+use gearphase::report::Theory;
+
+use super::{ParamArgs, print_json, print_warnings};
+
+#[derive(Args, Debug)]
+pub struct TheoryArgs {
+    #[command(flatten)]
+    pub params: ParamArgs,
+    /// Print JSON instead of the readable summary
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(a: TheoryArgs) -> anyhow::Result<()> {
+    let model = Model::new(&a.params.params()?)?;
+    let t = Theory::new(&model);
+    if a.json {
+        return print_json(&t);
+    }
+    print_warnings(&t.warnings);
+    print!("{}", render(&t));
+    Ok(())
+}
+
+/// The readable summary.
+pub fn render(t: &Theory) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let z = t.teeth;
+    let _ = writeln!(
+        s,
+        "gear set {} : z = {}/{}/{}/{}",
+        t.name, z[0], z[1], z[2], z[3]
+    );
+    let _ = writeln!(s, "\nphase configuration");
+    let _ = writeln!(
+        s,
+        "  gcd(z2, z3)            {}  ({})",
+        t.gcd,
+        if t.coprime {
+            "coprime: phase matters little"
+        } else {
+            "not coprime: phase matters"
+        }
+    );
+    let _ = writeln!(
+        s,
+        "  mesh frequency ratio   f_m2/f_m1 = z3/z2 = {:.6}",
+        t.mesh_ratio
+    );
+    let _ = writeln!(
+        s,
+        "  phasing range g/z2     {:.6} stage-II mesh cycles ({:.4} deg of gear 3 against gear 2)",
+        t.phase_range, t.phase_range_shaft_deg
+    );
+    let _ = writeln!(
+        s,
+        "  system period          {} stage-I = {} stage-II mesh cycles",
+        t.system_period_mesh_cycles, t.system_period_stage2_cycles
+    );
+    let _ = writeln!(s, "\nmesh stiffness ({})", t.stiffness_method);
+    for j in 0..2 {
+        let _ = writeln!(
+            s,
+            "  stage {}   contact ratio {:.4} (paper) {:.4} (capped)   k_t {:.4e} N/m   k_mean {:.4e} N/m",
+            ["I ", "II"][j],
+            t.contact_ratio_paper[j],
+            t.contact_ratio_capped[j],
+            t.k_t[j],
+            t.k_mean[j]
+        );
+    }
+    let _ = writeln!(
+        s,
+        "  shaft     k_s {:.4e} N m/rad (coupling ratio {:.3})",
+        t.k_shaft, t.shaft_coupling_ratio
+    );
+    let _ = writeln!(s, "\nloads and inertias");
+    let _ = writeln!(
+        s,
+        "  T_in {:.3} N m, T_out {:.3} N m",
+        t.torque_in_nm, t.torque_out_nm
+    );
+    let _ = writeln!(
+        s,
+        "  I = {:.4e}, {:.4e}, {:.4e}, {:.4e} kg m^2",
+        t.inertia[0], t.inertia[1], t.inertia[2], t.inertia[3]
+    );
+    let _ = writeln!(s, "\nlinear modes (contact closed, mean stiffness)");
+    let _ = writeln!(s, "  omega_n = sqrt(kbar1/m_e1) = {:.1} rad/s", t.omega_n);
+    let nf: Vec<String> = t
+        .natural_frequencies
+        .iter()
+        .map(|w| format!("{w:.4}"))
+        .collect();
+    let _ = writeln!(s, "  natural frequencies w_k/omega_n: {}", nf.join(", "));
+    let _ = writeln!(
+        s,
+        "  expected resonances in Omega (linear prediction; contact loss bends peaks lower):"
+    );
+    for r in t.resonances.iter().filter(|r| r.omega <= 3.0) {
+        let _ = writeln!(
+            s,
+            "    Omega {:7.4}  mode {} by stage {} harmonic {}",
+            r.omega,
+            r.mode,
+            ["I", "II"][r.stage - 1],
+            r.harmonic
+        );
+    }
+    s
+}
