@@ -111,7 +111,7 @@ impl Ratio {
     }
 
     /// Product of two ratios, reduced.
-    pub fn mul(self, other: Ratio) -> Ratio {
+    pub fn times(self, other: Ratio) -> Ratio {
         Ratio::new(self.num * other.num, self.den * other.den)
     }
 
@@ -138,7 +138,7 @@ impl MultiStagePhasing {
         let mut r = Ratio::new(1, 1);
         let mut k = 1;
         while k + 1 < teeth.len() {
-            r = r.mul(Ratio::new(teeth[k + 1] as u64, teeth[k] as u64));
+            r = r.times(Ratio::new(teeth[k + 1] as u64, teeth[k] as u64));
             ratios.push(r);
             k += 2;
         }

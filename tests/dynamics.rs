@@ -10,12 +10,18 @@ use nalgebra::{Complex, Matrix3, Vector3};
 /// always two pairs, `k/kbar = 1`).
 fn constant_stiffness(mut m: Model) -> Model {
     let kbar = m.mean_stiffness();
-    m.waves = [RectangularWave::new(2.0, kbar[0] / 2.0), RectangularWave::new(2.0, kbar[1] / 2.0)];
+    m.waves = [
+        RectangularWave::new(2.0, kbar[0] / 2.0),
+        RectangularWave::new(2.0, kbar[1] / 2.0),
+    ];
     m
 }
 
 fn settings(spc: u32) -> SolveSettings {
-    SolveSettings { steps_per_cycle: spc, ..SolveSettings::default() }
+    SolveSettings {
+        steps_per_cycle: spc,
+        ..SolveSettings::default()
+    }
 }
 
 /// Records which contact regions were visited.
@@ -30,39 +36,70 @@ impl Observer for Regions {
 #[test]
 fn constant_stiffness_te_response_matches_closed_form() {
     // SI equations: x'' + G Cx x' + G Kx x = G Kx e + const, e = [a1 sin(w1 t), 0, a2 sin(w2 t + 2 pi phi)]
-    let params = GearTrainParams { teeth: vec![17, 41, 19, 37], te_amplitude_mm: [0.001, 0.0007], ..Default::default() };
+    let params = GearTrainParams {
+        teeth: vec![17, 41, 19, 37],
+        te_amplitude_mm: [0.001, 0.0007],
+        ..Default::default()
+    };
     let model = constant_stiffness(Model::new(&params).unwrap());
     let (omega, phi) = (0.6, 0.01);
-    let s = steady_state(&model, OperatingPoint::new(omega, phi), &SolveSettings::default()).unwrap();
-    assert_eq!(s.impact, [gearphase::measure::Impact::None; 2], "the closed form needs contact kept");
+    let s = steady_state(
+        &model,
+        OperatingPoint::new(omega, phi),
+        &SolveSettings::default(),
+    )
+    .unwrap();
+    assert_eq!(
+        s.impact,
+        [gearphase::measure::Impact::None; 2],
+        "the closed form needs contact kept"
+    );
 
     let kbar = model.mean_stiffness();
     let g = Matrix3::from_fn(|i, j| Complex::new(model.g[i][j], 0.0));
-    let kx = Matrix3::from_diagonal(&Vector3::new(kbar[0], model.ks, kbar[1]).map(|v| Complex::new(v, 0.0)));
-    let cx = Matrix3::from_diagonal(&Vector3::new(model.c_mesh[0], model.cs, model.c_mesh[1]).map(|v| Complex::new(v, 0.0)));
+    let kx = Matrix3::from_diagonal(
+        &Vector3::new(kbar[0], model.ks, kbar[1]).map(|v| Complex::new(v, 0.0)),
+    );
+    let cx = Matrix3::from_diagonal(
+        &Vector3::new(model.c_mesh[0], model.cs, model.c_mesh[1]).map(|v| Complex::new(v, 0.0)),
+    );
     let w1 = omega * model.wn;
     let r = 19.0 / 41.0;
     let b1 = 0.05e-3;
     let mut var = [0.0f64; 2];
-    for (w, e) in [(w1, Vector3::new(1e-6, 0.0, 0.0)), (r * w1, Vector3::new(0.0, 0.0, 0.7e-6))] {
+    for (w, e) in [
+        (w1, Vector3::new(1e-6, 0.0, 0.0)),
+        (r * w1, Vector3::new(0.0, 0.0, 0.7e-6)),
+    ] {
         let iw = Complex::new(0.0, w);
-        let a = Matrix3::identity().map(|v: f64| Complex::new(-w * w * v, 0.0)) + g * cx * iw + g * kx;
+        let a =
+            Matrix3::identity().map(|v: f64| Complex::new(-w * w * v, 0.0)) + g * cx * iw + g * kx;
         let rhs = g * kx * e.map(|v| Complex::new(v, 0.0));
         let x = a.lu().solve(&rhs).unwrap();
         // dimensionless velocity amplitude |i w X| / (b1 wn); a sinusoid's RMS is amplitude / sqrt 2
         var[0] += (x[0] * iw).norm_sqr() / (b1 * model.wn).powi(2) / 2.0;
         var[1] += (x[2] * iw).norm_sqr() / (b1 * model.wn).powi(2) / 2.0;
     }
-    for j in 0..2 {
-        let exact = var[j].sqrt();
+    for (j, v) in var.iter().enumerate() {
+        let exact = v.sqrt();
         let rel = (s.rms[j] - exact).abs() / exact;
-        assert!(rel < 5e-3, "stage {}: {} vs closed form {exact} ({rel:.2e})", j + 1, s.rms[j]);
+        assert!(
+            rel < 5e-3,
+            "stage {}: {} vs closed form {exact} ({rel:.2e})",
+            j + 1,
+            s.rms[j]
+        );
         // it actually converges much tighter than the 0.5 % the issue asks for
         assert!(rel < 1e-4, "stage {}: {rel:.2e}", j + 1);
     }
 }
 
-fn final_state(model: &Model, op: OperatingPoint, spc: u32, cycles: f64) -> ([f64; 6], Vec<[Contact; 2]>) {
+fn final_state(
+    model: &Model,
+    op: OperatingPoint,
+    spc: u32,
+    cycles: f64,
+) -> ([f64; 6], Vec<[Contact; 2]>) {
     let mut sim = Simulation::new(model, op, &settings(spc)).unwrap();
     let mut regions = Regions::default();
     sim.advance_to(cycles, Some(&mut regions)).unwrap();
@@ -70,21 +107,37 @@ fn final_state(model: &Model, op: OperatingPoint, spc: u32, cycles: f64) -> ([f6
 }
 
 fn distance(a: &[f64; 6], b: &[f64; 6]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>().sqrt()
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt()
 }
 
 #[test]
 fn rk_error_falls_sixteenfold_when_the_step_halves() {
     // smooth case: rectangular waves (step edges on every switch) at an Omega where contact is never lost
-    let params = GearTrainParams { teeth: vec![17, 41, 19, 37], ..Default::default() };
+    let params = GearTrainParams {
+        teeth: vec![17, 41, 19, 37],
+        ..Default::default()
+    };
     let model = Model::new(&params).unwrap();
     let op = OperatingPoint::new(1.5, 0.005);
     let (reference, regions) = final_state(&model, op, 2048, 10.0);
-    assert!(regions.iter().all(|r| *r == [Contact::Drive; 2]), "the smooth case must keep contact");
-    let errors: Vec<f64> = [8, 16, 32].iter().map(|&n| distance(&final_state(&model, op, n, 10.0).0, &reference)).collect();
+    assert!(
+        regions.iter().all(|r| *r == [Contact::Drive; 2]),
+        "the smooth case must keep contact"
+    );
+    let errors: Vec<f64> = [8, 16, 32]
+        .iter()
+        .map(|&n| distance(&final_state(&model, op, n, 10.0).0, &reference))
+        .collect();
     for w in errors.windows(2) {
         let ratio = w[0] / w[1];
-        assert!((12.0..21.0).contains(&ratio), "error ratio {ratio} (errors {errors:?})");
+        assert!(
+            (12.0..21.0).contains(&ratio),
+            "error ratio {ratio} (errors {errors:?})"
+        );
     }
 }
 
@@ -94,7 +147,11 @@ fn halving_the_step_on_a_backlash_case_changes_rms_little() {
     let op = OperatingPoint::new(0.8, 0.1);
     let a = steady_state(&model, op, &settings(128)).unwrap();
     let b = steady_state(&model, op, &settings(256)).unwrap();
-    assert_ne!(a.impact[0], gearphase::measure::Impact::None, "a backlash case loses contact");
+    assert_ne!(
+        a.impact[0],
+        gearphase::measure::Impact::None,
+        "a backlash case loses contact"
+    );
     for j in 0..2 {
         let rel = (a.rms[j] - b.rms[j]).abs() / b.rms[j];
         assert!(rel < 5e-3, "stage {}: {rel:.2e}", j + 1);
@@ -103,18 +160,27 @@ fn halving_the_step_on_a_backlash_case_changes_rms_little() {
 
 #[test]
 fn static_state_stays_static_under_constant_stiffness() {
-    let model = constant_stiffness(Model::new(&GearTrainParams::preset("ratio2").unwrap()).unwrap());
+    let model =
+        constant_stiffness(Model::new(&GearTrainParams::preset("ratio2").unwrap()).unwrap());
     let y0 = model.static_state();
     let (y, regions) = final_state(&model, OperatingPoint::new(0.9, 0.01), 64, 50.0);
     assert!(regions.iter().all(|r| *r == [Contact::Drive; 2]));
-    assert!(distance(&y, &y0) < 1e-10 * distance(&y0, &[0.0; 6]), "drift {}", distance(&y, &y0));
+    assert!(
+        distance(&y, &y0) < 1e-10 * distance(&y0, &[0.0; 6]),
+        "drift {}",
+        distance(&y, &y0)
+    );
 }
 
 #[test]
 fn undamped_unforced_linear_system_keeps_its_energy() {
     // zero damping, constant stiffness; deviations from the static state obey the unforced
     // linear equations, whose energy 1/2 x'^T G^-1 x' + 1/2 sum k_i (x_i - xs_i)^2 is conserved.
-    let params = GearTrainParams { zeta_m: 0.0, zeta_s: 0.0, ..GearTrainParams::preset("ratio1").unwrap() };
+    let params = GearTrainParams {
+        zeta_m: 0.0,
+        zeta_s: 0.0,
+        ..GearTrainParams::preset("ratio1").unwrap()
+    };
     let model = constant_stiffness(Model::new(&params).unwrap());
     let ys = model.static_state();
     let mut y0 = ys;
@@ -131,26 +197,44 @@ fn undamped_unforced_linear_system_keeps_its_energy() {
     };
     let kbar = model.mean_stiffness();
     let kx = Matrix3::from_diagonal(&Vector3::new(kbar[0], model.ks, kbar[1]));
-    let ginv = Matrix3::from_fn(|i, j| model.g[i][j]).try_inverse().unwrap();
+    let ginv = Matrix3::from_fn(|i, j| model.g[i][j])
+        .try_inverse()
+        .unwrap();
     let energy = |y: &[f64; 6]| {
         let (x, v) = to_x(y);
         0.5 * (v.transpose() * ginv * v)[0] + 0.5 * (x.transpose() * kx * x)[0]
     };
-    let s = SolveSettings { initial: Some(y0), steps_per_cycle: 256, ..SolveSettings::default() };
+    let s = SolveSettings {
+        initial: Some(y0),
+        steps_per_cycle: 256,
+        ..SolveSettings::default()
+    };
     let mut sim = Simulation::new(&model, OperatingPoint::new(1.3, 0.0), &s).unwrap();
     let mut regions = Regions::default();
     sim.advance_to(100.0, Some(&mut regions)).unwrap();
-    assert!(regions.0.iter().all(|r| *r == [Contact::Drive; 2]), "the linear case keeps contact");
+    assert!(
+        regions.0.iter().all(|r| *r == [Contact::Drive; 2]),
+        "the linear case keeps contact"
+    );
     let (e0, e1) = (energy(&y0), energy(&sim.state.y));
     assert!(e0 > 0.0);
-    assert!((e1 - e0).abs() / e0 < 1e-7, "energy drift {:.2e}", (e1 - e0).abs() / e0);
+    assert!(
+        (e1 - e0).abs() / e0 < 1e-7,
+        "energy drift {:.2e}",
+        (e1 - e0).abs() / e0
+    );
 }
 
 #[test]
 fn a_blow_up_is_reported_with_its_place_not_printed() {
     let mut model = Model::new(&GearTrainParams::preset("ratio1").unwrap()).unwrap();
     model.k[0][0] = -3.0; // an unstable system: exponential growth
-    let e = steady_state(&model, OperatingPoint::new(0.8, 0.0), &SolveSettings::default()).unwrap_err();
+    let e = steady_state(
+        &model,
+        OperatingPoint::new(0.8, 0.0),
+        &SolveSettings::default(),
+    )
+    .unwrap_err();
     match &e {
         Error::Diverged { tau, place, .. } => {
             assert!(tau.is_finite() && *tau > 0.0);
@@ -164,8 +248,18 @@ fn a_blow_up_is_reported_with_its_place_not_printed() {
 #[test]
 fn phases_a_range_apart_give_the_same_steady_state() {
     let model = Model::new(&GearTrainParams::preset("ratio1").unwrap()).unwrap();
-    let a = steady_state(&model, OperatingPoint::new(1.2, 0.1), &SolveSettings::default()).unwrap();
-    let b = steady_state(&model, OperatingPoint::new(1.2, 0.6), &SolveSettings::default()).unwrap();
+    let a = steady_state(
+        &model,
+        OperatingPoint::new(1.2, 0.1),
+        &SolveSettings::default(),
+    )
+    .unwrap();
+    let b = steady_state(
+        &model,
+        OperatingPoint::new(1.2, 0.6),
+        &SolveSettings::default(),
+    )
+    .unwrap();
     assert_eq!(a.rms, b.rms);
     assert!((b.phase_canonical - 0.1).abs() < 1e-12);
 }
@@ -173,7 +267,10 @@ fn phases_a_range_apart_give_the_same_steady_state() {
 #[test]
 fn sampled_series_is_consistent_with_rms() {
     let model = Model::new(&GearTrainParams::preset("ratio3").unwrap()).unwrap();
-    let s = SolveSettings { keep_series: true, ..SolveSettings::default() };
+    let s = SolveSettings {
+        keep_series: true,
+        ..SolveSettings::default()
+    };
     let r = steady_state(&model, OperatingPoint::new(0.5, 0.0), &s).unwrap();
     let series = r.series.as_ref().unwrap();
     assert_eq!(series.samples.len() as u64, r.record_cycles * 512);
@@ -181,5 +278,8 @@ fn sampled_series_is_consistent_with_rms() {
     assert!((rms - r.rms[0]).abs() < 1e-12 * rms.max(1.0));
     // samples are uniform from the window start
     assert_eq!(series.samples[0].cycles, r.transient_cycles as f64);
-    assert_eq!(r.poincare.len() as u64, r.record_cycles / r.system_period_cycles as u64);
+    assert_eq!(
+        r.poincare.len() as u64,
+        r.record_cycles / r.system_period_cycles as u64
+    );
 }

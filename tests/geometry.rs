@@ -22,15 +22,19 @@ fn eps_by_hand(za: f64, zb: f64) -> f64 {
 #[test]
 fn contact_ratios_reproduce_the_papers_tables_2_and_3() {
     // Table 2: ratio1 1.5111, 1.5111; ratio2 1.5160, 1.5222. Table 3: ratio3 1.4990, 1.5060.
-    for (preset, expected) in [("ratio1", [1.5111, 1.5111]), ("ratio2", [1.5160, 1.5222]), ("ratio3", [1.4990, 1.5060])] {
+    for (preset, expected) in [
+        ("ratio1", [1.5111, 1.5111]),
+        ("ratio2", [1.5160, 1.5222]),
+        ("ratio3", [1.4990, 1.5060]),
+    ] {
         let m = model(preset);
-        for j in 0..2 {
+        for (j, e) in expected.iter().enumerate() {
             assert!(
-                (m.contact_ratio_paper[j] - expected[j]).abs() < 6e-5,
+                (m.contact_ratio_paper[j] - e).abs() < 6e-5,
                 "{preset} stage {}: {} vs paper {}",
                 j + 1,
                 m.contact_ratio_paper[j],
-                expected[j]
+                e
             );
         }
     }
@@ -41,13 +45,27 @@ fn contact_ratio_matches_hand_calculation_for_standard_pairs() {
     let m = 3e-3;
     let a0 = 20f64.to_radians();
     for (za, zb) in [(12, 24), (17, 41), (20, 20), (25, 60), (30, 90), (18, 35)] {
-        let mesh = MeshGeometry::new(Gear::new(za, m, a0, 1.0, 0.25), Gear::new(zb, m, a0, 1.0, 0.25), m, a0);
+        let mesh = MeshGeometry::new(
+            Gear::new(za, m, a0, 1.0, 0.25),
+            Gear::new(zb, m, a0, 1.0, 0.25),
+            m,
+            a0,
+        );
         let hand = eps_by_hand(za as f64, zb as f64);
         assert!((mesh.contact_ratio() - hand).abs() < 1e-12, "{za}/{zb}");
     }
     // Calculator value for 20/20 at 20 deg, full depth: eps = 1.55684 (textbooks quote 1.557)
-    let mesh = MeshGeometry::new(Gear::new(20, m, a0, 1.0, 0.25), Gear::new(20, m, a0, 1.0, 0.25), m, a0);
-    assert!((mesh.contact_ratio() - 1.55684).abs() < 1e-5, "{}", mesh.contact_ratio());
+    let mesh = MeshGeometry::new(
+        Gear::new(20, m, a0, 1.0, 0.25),
+        Gear::new(20, m, a0, 1.0, 0.25),
+        m,
+        a0,
+    );
+    assert!(
+        (mesh.contact_ratio() - 1.55684).abs() < 1e-5,
+        "{}",
+        mesh.contact_ratio()
+    );
 }
 
 #[test]
@@ -73,13 +91,24 @@ fn interference_overshoot_by_hand_for_12_24() {
     let a0 = 20f64.to_radians();
     let hand = (39f64.powi(2) - (36.0 * a0.cos()).powi(2)).sqrt() - 54.0 * a0.sin();
     let m = model("ratio1");
-    let w = m.warnings.iter().find(|w| w.kind == "interference" && w.stage == 1).unwrap();
-    assert!((w.overshoot_mm.unwrap() - hand).abs() < 1e-9, "{:?} vs {hand}", w.overshoot_mm);
+    let w = m
+        .warnings
+        .iter()
+        .find(|w| w.kind == "interference" && w.stage == 1)
+        .unwrap();
+    assert!(
+        (w.overshoot_mm.unwrap() - hand).abs() < 1e-9,
+        "{:?} vs {hand}",
+        w.overshoot_mm
+    );
 }
 
 #[test]
 fn no_interference_or_undercut_warning_for_large_gears() {
-    let p = GearTrainParams { teeth: vec![30, 60, 30, 60], ..GearTrainParams::default() };
+    let p = GearTrainParams {
+        teeth: vec![30, 60, 30, 60],
+        ..GearTrainParams::default()
+    };
     let m = Model::new(&p).unwrap();
     assert!(m.warnings.is_empty(), "{:?}", m.warnings);
 }
@@ -121,21 +150,31 @@ fn natural_frequencies_are_eigenvalues_of_g_times_stiffness() {
     // det(G K - w^2 wn^2 I) = 0 for each natural frequency
     for w in &modes.natural_frequencies {
         let lam = w * w * m.wn * m.wn;
-        let a = nalgebra::Matrix3::from_fn(|i, j| m.g[i][j] * kd[j] - if i == j { lam } else { 0.0 });
-        let scale = nalgebra::Matrix3::from_fn(|i, j| m.g[i][j] * kd[j]).determinant().abs();
+        let a =
+            nalgebra::Matrix3::from_fn(|i, j| m.g[i][j] * kd[j] - if i == j { lam } else { 0.0 });
+        let scale = nalgebra::Matrix3::from_fn(|i, j| m.g[i][j] * kd[j])
+            .determinant()
+            .abs();
         assert!(a.determinant().abs() / scale < 1e-9, "w = {w}");
     }
     assert!(modes.natural_frequencies.windows(2).all(|p| p[0] <= p[1]));
     // resonance positions follow Omega = w / (h r_j)
     let r2 = 13.0 / 25.0;
-    let res = modes.resonances.iter().find(|r| r.mode == 2 && r.stage == 2 && r.harmonic == 3).unwrap();
+    let res = modes
+        .resonances
+        .iter()
+        .find(|r| r.mode == 2 && r.stage == 2 && r.harmonic == 3)
+        .unwrap();
     assert!((res.omega - modes.natural_frequencies[1] / (3.0 * r2)).abs() < 1e-12);
 }
 
 #[test]
 fn rejects_a_pair_with_contact_ratio_at_most_one() {
     // a tiny addendum makes the contact ratio fall below one
-    let p = GearTrainParams { addendum_coeff: 0.3, ..GearTrainParams::default() };
+    let p = GearTrainParams {
+        addendum_coeff: 0.3,
+        ..GearTrainParams::default()
+    };
     let e = Model::new(&p).unwrap_err().to_string();
     assert!(e.contains("contact ratio") && e.contains("<= 1"), "{e}");
 }

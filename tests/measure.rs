@@ -10,14 +10,19 @@ fn spectrum_of_a_sinusoid_has_its_order_and_amplitude() {
     let signal: Vec<f64> = (0..n)
         .map(|i| {
             let c = i as f64 / spc;
-            0.3 + 1.7 * (2.0 * std::f64::consts::PI * 3.0 * c + 0.4).sin() + 0.25 * (2.0 * std::f64::consts::PI * 0.5 * c).cos()
+            0.3 + 1.7 * (2.0 * std::f64::consts::PI * 3.0 * c + 0.4).sin()
+                + 0.25 * (2.0 * std::f64::consts::PI * 0.5 * c).cos()
         })
         .collect();
     let s = SpectrumAnalyzer::new(n).analyze(&signal, spc);
     let (order, amp) = s.peak().unwrap();
     assert!((order - 3.0).abs() < 1e-12, "peak at order {order}");
     assert!((amp - 1.7).abs() < 1e-9, "amplitude {amp}");
-    let half = s.order.iter().position(|o| (*o - 0.5).abs() < 1e-12).unwrap();
+    let half = s
+        .order
+        .iter()
+        .position(|o| (*o - 0.5).abs() < 1e-12)
+        .unwrap();
     assert!((s.amplitude[half] - 0.25).abs() < 1e-9);
     // the mean is removed: nothing at DC
     assert!(s.amplitude[0] < 1e-9);
@@ -39,7 +44,10 @@ fn single_minimum_is_found_and_refined_between_grid_points() {
     assert!(!v.no_effect);
     assert_eq!(v.optimal.len(), 1);
     let p = v.optimal[0].phase;
-    assert!((p - 0.3 * range).abs() < 0.1 * range / 41.0, "refined phase {p}");
+    assert!(
+        (p - 0.3 * range).abs() < 0.1 * range / 41.0,
+        "refined phase {p}"
+    );
     assert!((v.optimal[0].rms - 0.8).abs() < 1e-3);
 }
 
@@ -72,13 +80,20 @@ fn minimum_at_the_wrap_around_is_found() {
     let y = curve(40, |x| 1.0 - 0.3 * (TAU * (x - 0.99)).cos());
     let v = find_optimal_phases(&y, 0.25, 0.01);
     assert_eq!(v.optimal.len(), 1);
-    assert!((v.optimal[0].phase - 0.99 * 0.25).abs() < 0.25 / 400.0, "{}", v.optimal[0].phase);
+    assert!(
+        (v.optimal[0].phase - 0.99 * 0.25).abs() < 0.25 / 400.0,
+        "{}",
+        v.optimal[0].phase
+    );
 }
 
 #[test]
 fn shallow_minimum_below_tolerance_is_not_optimal() {
     // deep minimum at 0.25, a 0.2 % dip at 0.75 on a curve of mean ~1
-    let y = curve(80, |x| 1.0 - 0.2 * (-((x - 0.25) / 0.05).powi(2)).exp() - 0.002 * (-((x - 0.75) / 0.02).powi(2)).exp());
+    let y = curve(80, |x| {
+        1.0 - 0.2 * (-((x - 0.25) / 0.05).powi(2)).exp()
+            - 0.002 * (-((x - 0.75) / 0.02).powi(2)).exp()
+    });
     let v = find_optimal_phases(&y, 1.0, 0.01);
     assert_eq!(v.optimal.len(), 1, "{:?}", v.optimal);
     assert!((v.optimal[0].phase - 0.25).abs() < 0.01);
@@ -88,7 +103,9 @@ fn shallow_minimum_below_tolerance_is_not_optimal() {
 fn a_small_wiggle_beside_a_deep_minimum_does_not_hide_it() {
     // a 0.3 % bump near the deep minimum: the spec's nearest-maximum depth would be tiny, but
     // sub-tolerance wiggles are merged first
-    let y = curve(100, |x| 1.0 - 0.3 * (TAU * (x - 0.5)).cos() + 0.003 * (-((x - 0.44) / 0.01).powi(2)).exp());
+    let y = curve(100, |x| {
+        1.0 - 0.3 * (TAU * (x - 0.5)).cos() + 0.003 * (-((x - 0.44) / 0.01).powi(2)).exp()
+    });
     let v = find_optimal_phases(&y, 1.0, 0.01);
     assert_eq!(v.optimal.len(), 1, "{:?}", v.optimal);
     assert!((v.optimal[0].phase - 0.5).abs() < 0.02);

@@ -23,7 +23,10 @@ fn phasing_range_and_period_by_hand() {
         assert_eq!(p.system_period_cycles(), period, "{t:?}");
         assert_eq!(p.coprime(), g == 1);
         // shaft angle 2 pi / lcm(z2, z3) is the same range expressed in gear-3 rotation
-        assert!((p.phase_of_shaft_angle(p.shaft_angle_range()) - range).abs() < 1e-12, "{t:?}");
+        assert!(
+            (p.phase_of_shaft_angle(p.shaft_angle_range()) - range).abs() < 1e-12,
+            "{t:?}"
+        );
     }
 }
 
@@ -38,12 +41,23 @@ fn canonical_phase_reduces_into_the_range() {
 /// Pair counts of both stages at stage-I time `c` straight from MODEL.md:
 /// `s1 = frac(c)`, `s2 = frac((z3/z2) c + phi)`.
 fn pairs(waves: &[RectangularWave; 2], z2: u32, z3: u32, phi: f64, c: f64) -> [u32; 2] {
-    [waves[0].pairs(c), waves[1].pairs(z3 as f64 / z2 as f64 * c + phi)]
+    [
+        waves[0].pairs(c),
+        waves[1].pairs(z3 as f64 / z2 as f64 * c + phi),
+    ]
 }
 
 /// Does the schedule at `phi + delta` equal the one at `phi` shifted by `k` stage-I cycles, at the
 /// sample times (chosen off the switching instants)?
-fn same_schedule(waves: &[RectangularWave; 2], z2: u32, z3: u32, phi: f64, delta: f64, k: u32, period: u32) -> bool {
+fn same_schedule(
+    waves: &[RectangularWave; 2],
+    z2: u32,
+    z3: u32,
+    phi: f64,
+    delta: f64,
+    k: u32,
+    period: u32,
+) -> bool {
     let n = 997 * period; // a prime count of samples per period avoids landing on switches
     (0..n).all(|i| {
         let c = (i as f64 + 0.37) / 997.0;
@@ -107,7 +121,12 @@ proptest! {
 
 #[test]
 fn two_stage_is_the_n_stage_special_case() {
-    for t in [[12u32, 24, 12, 24], [12, 25, 13, 24], [17, 41, 19, 37], [14, 28, 21, 42]] {
+    for t in [
+        [12u32, 24, 12, 24],
+        [12, 25, 13, 24],
+        [17, 41, 19, 37],
+        [14, 28, 21, 42],
+    ] {
         let two = TwoStagePhasing::new(t);
         let n = MultiStagePhasing::new(&t);
         assert_eq!(n.group_order(), two.system_period_cycles() as u64);
@@ -128,11 +147,19 @@ fn mesh_schedule_agrees_with_the_rectangular_waves() {
         for p in &s.pieces {
             assert!(p.end > p.start);
             let c = 0.5 * (p.start + p.end);
-            assert_eq!(p.pairs, pairs(&model.waves, z[1], z[2], phi, c), "{preset} at c = {c}");
+            assert_eq!(
+                p.pairs,
+                pairs(&model.waves, z[1], z[2], phi, c),
+                "{preset} at c = {c}"
+            );
         }
         // every switch of either wave is a piece edge: pairs differ across each edge
         for w in s.pieces.windows(2) {
-            assert_ne!(w[0].pairs, w[1].pairs, "{preset}: spurious edge at {}", w[0].end);
+            assert_ne!(
+                w[0].pairs, w[1].pairs,
+                "{preset}: spurious edge at {}",
+                w[0].end
+            );
         }
     }
 }

@@ -6,8 +6,16 @@ use gearphase::params::{ContactRatioMode, GearTrainParams};
 use gearphase::solve::{Engine, SolveSettings};
 use gearphase::stiffness::StiffnessMethod;
 
+/// Tooth counts as given on the command line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Teeth(pub Vec<u32>);
+
+/// A comma-separated list of numbers as given on the command line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct List(pub Vec<f64>);
+
 /// Parse `Z1,Z2,Z3,Z4` as whole tooth counts.
-fn parse_teeth(s: &str) -> Result<Vec<u32>, String> {
+pub fn parse_teeth(s: &str) -> Result<Teeth, String> {
     let teeth: Result<Vec<u32>, String> = s
         .split(',')
         .map(|t| {
@@ -28,18 +36,19 @@ fn parse_teeth(s: &str) -> Result<Vec<u32>, String> {
             "{z} teeth is too few (allowed: whole numbers >= 5)"
         ));
     }
-    Ok(teeth)
+    Ok(Teeth(teeth))
 }
 
 /// Parse a comma-separated list of numbers.
-fn parse_list(s: &str) -> Result<Vec<f64>, String> {
+pub fn parse_list(s: &str) -> Result<List, String> {
     s.split(',')
         .map(|t| {
             t.trim()
                 .parse::<f64>()
                 .map_err(|_| format!("'{}' is not a number", t.trim()))
         })
-        .collect()
+        .collect::<Result<Vec<f64>, String>>()
+        .map(List)
 }
 
 /// One value for both stages, or one per stage.
@@ -62,7 +71,7 @@ pub struct ParamArgs {
     pub preset: String,
     /// Teeth of gears 1-4 (gears 2 and 3 share the intermediate shaft)
     #[arg(long, value_name = "Z1,Z2,Z3,Z4", value_parser = parse_teeth)]
-    pub teeth: Option<Vec<u32>>,
+    pub teeth: Option<Teeth>,
     /// Module [mm]
     #[arg(long, value_name = "MM")]
     pub module_mm: Option<f64>,
@@ -72,12 +81,18 @@ pub struct ParamArgs {
     /// Pressure angle [deg]
     #[arg(long, value_name = "DEG")]
     pub pressure_angle_deg: Option<f64>,
+    /// Addendum coefficient ha*
+    #[arg(long, value_name = "COEFF")]
+    pub addendum_coeff: Option<f64>,
+    /// Clearance coefficient c*
+    #[arg(long, value_name = "COEFF")]
+    pub clearance_coeff: Option<f64>,
     /// Load torque on gear 4 [N m] (the input torque follows from static balance)
     #[arg(long, value_name = "NM")]
     pub torque: Option<f64>,
     /// Half backlash b [mm], one value for both stages or B1,B2
     #[arg(long, value_name = "MM[,MM]", value_parser = parse_list)]
-    pub backlash_mm: Option<Vec<f64>>,
+    pub backlash_mm: Option<List>,
     /// Mesh damping ratio
     #[arg(long, value_name = "RATIO")]
     pub zeta_m: Option<f64>,
@@ -95,16 +110,16 @@ pub struct ParamArgs {
     pub ks: Option<f64>,
     /// Single-pair mesh stiffness [N/m], one value or KT1,KT2 (overrides --stiffness)
     #[arg(long, value_name = "N_PER_M[,N_PER_M]", value_parser = parse_list)]
-    pub kt: Option<Vec<f64>>,
+    pub kt: Option<List>,
     /// Single-pair stiffness method
     #[arg(long, value_name = "METHOD")]
     pub stiffness: Option<StiffnessMethod>,
     /// Gear inertias [kg m^2] (default: solid discs at the pitch radius)
     #[arg(long, value_name = "I1,I2,I3,I4", value_parser = parse_list)]
-    pub inertia: Option<Vec<f64>>,
+    pub inertia: Option<List>,
     /// Static transmission error amplitude e_a sin(2 pi s) [mm], one value or E1,E2
     #[arg(long, value_name = "MM[,MM]", value_parser = parse_list)]
-    pub te_amplitude_mm: Option<Vec<f64>>,
+    pub te_amplitude_mm: Option<List>,
     /// Contact ratio used for the stiffness wave: the paper's formula or capped at interference
     #[arg(long, value_name = "paper|capped")]
     pub contact_ratio: Option<ContactRatioMode>,
@@ -124,7 +139,7 @@ impl ParamArgs {
     pub fn params(&self) -> anyhow::Result<GearTrainParams> {
         let mut p = GearTrainParams::load(&self.preset)?;
         if let Some(t) = &self.teeth {
-            p.teeth = t.clone();
+            p.teeth = t.0.clone();
             p.name = "custom".into();
         }
         macro_rules! set {
@@ -138,6 +153,8 @@ impl ParamArgs {
         set!(face_width_mm, face_width_mm);
         set!(pressure_angle_deg, pressure_angle_deg);
         set!(torque, torque_out_nm);
+        set!(addendum_coeff, addendum_coeff);
+        set!(clearance_coeff, clearance_coeff);
         set!(zeta_m, zeta_m);
         set!(zeta_s, zeta_s);
         set!(shaft_diameter_mm, shaft_diameter_mm);
@@ -151,16 +168,16 @@ impl ParamArgs {
             p.shaft_stiffness = Some(ks);
         }
         if let Some(b) = &self.backlash_mm {
-            p.backlash_mm = per_stage("backlash-mm", b)?;
+            p.backlash_mm = per_stage("backlash-mm", &b.0)?;
         }
         if let Some(kt) = &self.kt {
-            p.kt = Some(per_stage("kt", kt)?);
+            p.kt = Some(per_stage("kt", &kt.0)?);
         }
         if let Some(e) = &self.te_amplitude_mm {
-            p.te_amplitude_mm = per_stage("te-amplitude-mm", e)?;
+            p.te_amplitude_mm = per_stage("te-amplitude-mm", &e.0)?;
         }
         if let Some(i) = &self.inertia {
-            let arr: [f64; 4] = i.as_slice().try_into().map_err(|_| {
+            let arr: [f64; 4] = i.0.as_slice().try_into().map_err(|_| {
                 anyhow::anyhow!("invalid --inertia: give four values I1,I2,I3,I4 [kg m^2]")
             })?;
             p.inertia = Some(arr);
@@ -191,14 +208,14 @@ pub struct SolveArgs {
     pub steps_per_cycle: u32,
     /// Initial state u1,u2,u3,u1',u2',u3' (default: static equilibrium with mean stiffness)
     #[arg(long, value_name = "Y1,..,Y6", value_parser = parse_list)]
-    pub initial_state: Option<Vec<f64>>,
+    pub initial_state: Option<List>,
 }
 
 impl SolveArgs {
     pub fn settings(&self) -> anyhow::Result<SolveSettings> {
         let initial = match &self.initial_state {
             None => None,
-            Some(v) => Some(<[f64; 6]>::try_from(v.as_slice()).map_err(|_| {
+            Some(v) => Some(<[f64; 6]>::try_from(v.0.as_slice()).map_err(|_| {
                 anyhow::anyhow!(
                     "invalid --initial-state: give six values u1,u2,u3,u1',u2',u3' (dimensionless)"
                 )

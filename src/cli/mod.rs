@@ -20,10 +20,13 @@ pub struct Cli {
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Phase-configuration theory, geometry, stiffness and linear modes of a gear set
+    #[command(allow_negative_numbers = true)]
     Theory(theory::TheoryArgs),
     /// Steady-state response at one operating point (Omega, phi)
+    #[command(allow_negative_numbers = true)]
     Simulate(simulate::SimulateArgs),
     /// RMS versus phase at one Omega over the complete phasing range, with the optimal phases
+    #[command(allow_negative_numbers = true)]
     PhaseSweep(phase_sweep::PhaseSweepArgs),
 }
 

@@ -54,7 +54,8 @@ pub fn find_optimal_phases(rms: &[f64], range: f64, tolerance_fraction: f64) -> 
         max,
         tolerance,
     };
-    if n < 3 || !(max - min >= tolerance) || max == min {
+    let spread = max - min;
+    if n < 3 || spread.is_nan() || spread < tolerance || max == min {
         return verdict;
     }
     verdict.no_effect = false;

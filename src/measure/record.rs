@@ -225,8 +225,8 @@ impl Recorder {
 impl Observer for Recorder {
     fn segment(&mut self, seg: &dyn Segment) {
         let contact = seg.contact();
-        for j in 0..2 {
-            self.visited[j][contact[j].index()] = true;
+        for (visited, c) in self.visited.iter_mut().zip(contact) {
+            visited[c.index()] = true;
         }
         let end = seg.end();
         let half = self.periods / 2;

@@ -147,7 +147,7 @@ impl Model {
             ContactRatioMode::Capped => contact_ratio_capped,
         };
         for j in 0..2 {
-            if !(eps[j] > 1.0) {
+            if eps[j].is_nan() || eps[j] <= 1.0 {
                 return Err(Error::ContactRatio {
                     stage: j + 1,
                     za: teeth[2 * j],
@@ -296,13 +296,11 @@ impl Model {
             u[1],
             kappa[1] * contact[1].force_arg(u[2] - e[1], self.beta[1]),
         ];
-        let mut a = [0.0; 3];
-        for i in 0..3 {
-            a[i] = self.p[i]
+        std::array::from_fn(|i| {
+            self.p[i]
                 - (self.k[i][0] * n[0] + self.k[i][1] * n[1] + self.k[i][2] * n[2])
-                - (self.c[i][0] * v[0] + self.c[i][1] * v[1] + self.c[i][2] * v[2]);
-        }
-        a
+                - (self.c[i][0] * v[0] + self.c[i][1] * v[1] + self.c[i][2] * v[2])
+        })
     }
 
     /// Static equilibrium with the mean stiffnesses, drive-side contact, zero velocity:
@@ -370,10 +368,14 @@ fn geometry_warnings(
                     capped_contact_ratio: Some(capped),
                     message: format!(
                         "stage {}: contact starts {:.3} mm before the interference point of gear {gear} \
-                         (its mate's tip cuts the non-involute flank); contact ratio capped there = {capped:.4} \
-                         (use --contact-ratio capped to simulate with it)",
+                         (its mate's tip cuts the non-involute flank); contact ratio capped there = {capped:.4}{}",
                         j + 1,
-                        over * 1e3
+                        over * 1e3,
+                        if capped > 1.0 {
+                            " (use --contact-ratio capped to simulate with it)"
+                        } else {
+                            ": without the non-involute flank the pair cannot mesh continuously"
+                        }
                     ),
                 });
             }

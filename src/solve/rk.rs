@@ -158,12 +158,12 @@ impl<'m> RkEngine<'m> {
             }
             // earliest boundary crossing among the stages whose region changed
             let mut best: Option<(f64, usize, Contact)> = None;
-            for j in 0..2 {
-                if end[j] == state.contact[j] {
+            for (j, (&to, &from)) in end.iter().zip(&state.contact).enumerate() {
+                if to == from {
                     continue;
                 }
                 let beta = self.model.beta[j];
-                let (edge, next) = match (state.contact[j], end[j]) {
+                let (edge, next) = match (from, to) {
                     (Contact::Drive, _) => (beta, Contact::Separated),
                     (Contact::Back, _) => (-beta, Contact::Separated),
                     (Contact::Separated, Contact::Drive) => (beta, Contact::Drive),
