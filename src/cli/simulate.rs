@@ -5,7 +5,10 @@ use std::path::PathBuf;
 use clap::Args;
 use serde::Serialize;
 
-use gearphase::measure::{Impact, SpectrumAnalyzer};
+use gearphase::measure::{Impact, SpectrumAnalyzer, poincare_period};
+
+/// Relative tolerance for repeated points of the Poincare section.
+const POINCARE_TOLERANCE: f64 = 1e-5;
 use gearphase::{Model, OperatingPoint, steady_state};
 
 use super::{ParamArgs, SolveArgs, print_json, print_warnings};
@@ -60,6 +63,10 @@ struct SimulateOutput {
     record_cycles: u64,
     system_period_mesh_cycles: u32,
     dominant_order_u1_dot: Option<f64>,
+    /// Period of the Poincare section in system periods (1 = periodic with the system period),
+    /// null when none fits (quasi-periodic, chaotic or not settled).
+    poincare_period: Option<usize>,
+    poincare_points: usize,
     engine: String,
     warnings: Vec<String>,
 }
@@ -98,6 +105,8 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         record_cycles: s.record_cycles,
         system_period_mesh_cycles: s.system_period_cycles,
         dominant_order_u1_dot: spectrum.peak().map(|p| p.0),
+        poincare_period: poincare_period(&s.poincare, POINCARE_TOLERANCE),
+        poincare_points: s.poincare.len(),
         engine: format!("{:?}", settings.engine).to_lowercase(),
         warnings: model.warnings.iter().map(|w| w.message.clone()).collect(),
     };
@@ -145,6 +154,20 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
              quasi-periodic or chaotic, or needs a longer --transient-cycles; RMS values are window averages",
             out.halves_difference
         );
+    }
+    match out.poincare_period {
+        Some(1) => println!(
+            "Poincare section  {} points, one fixed point: period = system period",
+            out.poincare_points
+        ),
+        Some(p) => println!(
+            "Poincare section  {} points repeating every {p} system periods (subharmonic)",
+            out.poincare_points
+        ),
+        None => println!(
+            "Poincare section  {} points, no repetition: quasi-periodic, chaotic or not settled",
+            out.poincare_points
+        ),
     }
     if let Some(o) = out.dominant_order_u1_dot {
         println!("spectrum of u1'   dominant order {o:.3} of the stage-I mesh frequency");

@@ -2,10 +2,12 @@
 //! periodicity, spectrum and the optimal-phase rule.
 
 mod optimal;
+mod poincare;
 mod record;
 mod spectrum;
 
 pub use optimal::{OptimalPhase, PhaseVerdict, find_optimal_phases};
+pub use poincare::poincare_period;
 pub use record::{Impact, Recorder, Sample, SteadyState, TimeSeries};
 pub use spectrum::{Spectrum, SpectrumAnalyzer, mesh_harmonics};
 

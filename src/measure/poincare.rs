@@ -1,0 +1,49 @@
+//! The Poincare section (the state once per system period) as a periodicity diagnostic.
+
+/// Smallest `p >= 1` such that the section repeats with period `p` (every point within `tol`
+/// of the point `p` periods later, in the max norm relative to the section's spread), or `None`
+/// when no period up to half the section length fits: quasi-periodic or chaotic, or not settled.
+/// `Some(1)` is a response with the system period, `Some(2)` a period-doubled one, and so on.
+pub fn poincare_period(points: &[[f64; 6]], tol: f64) -> Option<usize> {
+    if points.len() < 2 {
+        return None;
+    }
+    let scale = (0..6)
+        .map(|k| {
+            let (lo, hi) = points
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                    (lo.min(p[k]), hi.max(p[k]))
+                });
+            (hi - lo).max(points.iter().map(|p| p[k].abs()).fold(0.0, f64::max))
+        })
+        .fold(0.0, f64::max)
+        .max(f64::MIN_POSITIVE);
+    let close =
+        |a: &[f64; 6], b: &[f64; 6]| a.iter().zip(b).all(|(x, y)| (x - y).abs() <= tol * scale);
+    (1..=points.len() / 2)
+        .find(|&p| (0..points.len() - p).all(|i| close(&points[i], &points[i + p])))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pt(x: f64) -> [f64; 6] {
+        [x, 0.0, 1.0, 0.0, 0.0, 0.0]
+    }
+
+    #[test]
+    fn detects_period_one_two_and_none() {
+        assert_eq!(poincare_period(&[pt(1.0); 6], 1e-6), Some(1));
+        let two: Vec<_> = (0..8)
+            .map(|i| pt(if i % 2 == 0 { 1.0 } else { 2.0 }))
+            .collect();
+        assert_eq!(poincare_period(&two, 1e-6), Some(2));
+        // an irrational rotation never repeats
+        let quasi: Vec<_> = (0..20)
+            .map(|i| pt((i as f64 * 2f64.sqrt()).fract()))
+            .collect();
+        assert_eq!(poincare_period(&quasi, 1e-6), None);
+    }
+}
