@@ -11,6 +11,8 @@ pub mod measure;
 pub mod model;
 pub mod params;
 pub mod phase;
+#[cfg(feature = "plot")]
+pub mod plot;
 pub mod report;
 pub mod solve;
 pub mod stiffness;

@@ -7,7 +7,7 @@ use gearphase::solve::{Engine, SolveSettings};
 use gearphase::stiffness::StiffnessMethod;
 
 /// Parse `Z1,Z2,Z3,Z4` as whole tooth counts.
-fn parse_teeth(s: &str) -> Result<Vec<u32>, String> {
+pub fn parse_teeth(s: &str) -> Result<Vec<u32>, String> {
     let teeth: Result<Vec<u32>, String> = s
         .split(',')
         .map(|t| {

@@ -1,8 +1,13 @@
 //! The command line: subcommands named for what they do, data to stdout, messages to stderr.
 
 mod args;
+mod compare;
+mod grid;
+mod optimal;
 mod phase_sweep;
+mod response;
 mod simulate;
+mod sweep;
 mod theory;
 
 pub use args::{ParamArgs, SolveArgs};
@@ -25,6 +30,16 @@ pub enum Command {
     Simulate(simulate::SimulateArgs),
     /// RMS versus phase at one Omega over the complete phasing range, with the optimal phases
     PhaseSweep(phase_sweep::PhaseSweepArgs),
+    /// RMS over an (Omega, phi) grid: independent, by continuation up/down, or from several starts
+    Sweep(sweep::SweepArgs),
+    /// Optimal-phase distribution over Omega, the critical Omega, and max/min RMS over phi
+    Optimal(optimal::OptimalArgs),
+    /// Compare gear sets: phase-parameter table, RMS maps, optimal phases, plots and report.md
+    Compare(compare::CompareArgs),
+    /// Hann-windowed FFT of the steady state at one Omega and one or more phases (CSV, plots)
+    Spectrum(response::SpectrumArgs),
+    /// Time response of the steady state at one Omega and one or more phases (CSV, plots)
+    Response(response::ResponseArgs),
 }
 
 /// Run the parsed command line.
@@ -33,6 +48,11 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Theory(a)) => theory::run(a),
         Some(Command::Simulate(a)) => simulate::run(a),
         Some(Command::PhaseSweep(a)) => phase_sweep::run(a),
+        Some(Command::Sweep(a)) => sweep::run(a),
+        Some(Command::Optimal(a)) => optimal::run(a),
+        Some(Command::Compare(a)) => compare::run(a),
+        Some(Command::Spectrum(a)) => response::run_spectrum(a),
+        Some(Command::Response(a)) => response::run_response(a),
         None => {
             let a = simulate::SimulateArgs::default_summary();
             simulate::run(a)

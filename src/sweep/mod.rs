@@ -1,7 +1,27 @@
-//! Sweeps over operating points on `rayon`: the (Omega, phi) grid runner and the phase sweep.
+//! Sweeps over operating points on `rayon`: the (Omega, phi) grid runner, the phase sweep,
+//! frequency sweeps (independent, continuation, several starts), their maps and output tables.
 
+mod budget;
 mod grid;
+mod maps;
+mod multistart;
 mod phase;
+mod plan;
+mod range;
+mod run;
+mod table;
 
+pub use budget::{Budget, human_duration};
 pub use grid::{GridCell, Progress, run_grid};
+pub use maps::{
+    BranchDifference, OptimalDistribution, PhaseStats, branch_differences, optimal_distribution,
+    periodic_phase_grid, resonance_peaks,
+};
+pub use multistart::{
+    distinct_states, poincare_distance, same_steady_state, spread_initial_states,
+};
 pub use phase::{PhaseSweep, phase_sweep};
+pub use plan::{Continuation, Direction, Distinctness, Mode, SweepPlan, SweepRow};
+pub use range::{Axis, parse_axis};
+pub use run::{RowSink, run_sweep};
+pub use table::{SWEEP_HEADER, fingerprint, parse_csv, read_journal, write_csv, write_journal};

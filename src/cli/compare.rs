@@ -1,0 +1,705 @@
+//! `gearphase compare`: the paper's study for several gear sets side by side: the phase-parameter
+//! table (Tables 2-3), RMS maps (Figs. 6, 9, 10), optimal-phase distributions (Fig. 12), max/min
+//! RMS over phi (Figs. 13-14), plots and a report whose numbers are the CSV's.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use clap::{ArgAction, Args};
+
+use gearphase::Model;
+use gearphase::sweep::{
+    Direction, Mode, OptimalDistribution, SweepPlan, SweepRow, optimal_distribution,
+    periodic_phase_grid, resonance_peaks, write_csv,
+};
+
+use super::grid::{
+    GridArgs, Unfinished, check_budget, check_writable_dir, interrupt_flag, run_with_progress,
+};
+use super::optimal::write_distribution;
+use super::{ParamArgs, SolveArgs, print_warnings};
+
+#[derive(Args, Debug)]
+pub struct CompareArgs {
+    /// A gear set by preset name or TOML path (repeatable; sets appear in the order given)
+    #[arg(long = "preset", value_name = "NAME|PATH", action = ArgAction::Append, help_heading = "Gear sets")]
+    pub presets: Vec<String>,
+    /// A gear set by teeth Z1,Z2,Z3,Z4 (repeatable), other parameters from --base
+    #[arg(long = "teeth", value_name = "Z1,Z2,Z3,Z4", action = ArgAction::Append, help_heading = "Gear sets")]
+    pub teeth: Vec<String>,
+    /// Preset or TOML file whose parameters the --teeth sets use
+    #[arg(
+        long,
+        value_name = "NAME|PATH",
+        default_value = "defaults",
+        help_heading = "Gear sets"
+    )]
+    pub base: String,
+    #[command(flatten)]
+    pub solve: SolveArgs,
+    #[command(flatten)]
+    pub grid: GridArgs,
+    /// Depth an optimal phase must exceed, as a fraction of the mean RMS over phi ("calculation error")
+    #[arg(long, default_value_t = 0.01, help_heading = "Optimal phase")]
+    pub tolerance: f64,
+    /// Output directory (created if needed)
+    #[arg(long, value_name = "DIR", help_heading = "Output")]
+    pub out: PathBuf,
+}
+
+/// Smallest prominence of a resonance peak of the max-over-phi curve, as a fraction of the peak.
+const PEAK_PROMINENCE: f64 = 0.1;
+
+/// One gear set of the comparison.
+struct GearSet {
+    name: String,
+    model: Model,
+}
+
+/// Its results.
+struct SetResult {
+    plan: SweepPlan,
+    rows: Vec<SweepRow>,
+    dist: OptimalDistribution,
+}
+
+/// File-safe name: letters, digits, '-' and '_'.
+fn file_name(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+/// Build the gear sets through the same path as every other command ([`ParamArgs::params`]).
+fn gear_sets(a: &CompareArgs) -> anyhow::Result<Vec<GearSet>> {
+    let mut sets = Vec::new();
+    for p in &a.presets {
+        let params = ParamArgs {
+            preset: p.clone(),
+            ..Default::default()
+        }
+        .params()?;
+        let name = if params.name == "custom" || params.name.is_empty() {
+            Path::new(p)
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| p.clone())
+        } else {
+            params.name.clone()
+        };
+        sets.push((name, params));
+    }
+    for t in &a.teeth {
+        let teeth =
+            super::args::parse_teeth(t).map_err(|e| anyhow::anyhow!("invalid --teeth {t}: {e}"))?;
+        let params = ParamArgs {
+            preset: a.base.clone(),
+            teeth: Some(teeth.clone()),
+            ..Default::default()
+        }
+        .params()?;
+        let name = format!(
+            "z{}",
+            teeth
+                .iter()
+                .map(|z| z.to_string())
+                .collect::<Vec<_>>()
+                .join("-")
+        );
+        sets.push((name, params));
+    }
+    if sets.is_empty() {
+        anyhow::bail!("no gear set: give at least one --preset NAME|PATH or --teeth Z1,Z2,Z3,Z4");
+    }
+    let mut out: Vec<GearSet> = Vec::new();
+    for (name, mut params) in sets
+        .into_iter()
+        .map(|(n, p): (String, gearphase::GearTrainParams)| (n, p))
+    {
+        let name = file_name(&name);
+        if out.iter().any(|s| s.name == name) {
+            anyhow::bail!(
+                "gear set '{name}' is given twice (each --preset/--teeth must be distinct)"
+            );
+        }
+        params.name = name.clone();
+        let model = Model::new(&params).map_err(|e| anyhow::anyhow!("gear set {name}: {e}"))?;
+        out.push(GearSet { name, model });
+    }
+    Ok(out)
+}
+
+pub fn run(a: CompareArgs) -> anyhow::Result<()> {
+    if !(a.tolerance.is_finite() && a.tolerance >= 0.0) {
+        anyhow::bail!(
+            "invalid --tolerance {}: must be a finite fraction >= 0",
+            a.tolerance
+        );
+    }
+    let sets = gear_sets(&a)?;
+    let settings = a.solve.settings()?;
+    let mut plans = Vec::new();
+    for s in &sets {
+        let plan = a.grid.plan(&s.model, Mode::Independent)?;
+        periodic_phase_grid(&plan.phases, s.model.phasing.phase_range())
+            .map_err(|e| anyhow::anyhow!("gear set {}: {e}", s.name))?;
+        plans.push(plan);
+    }
+    let pairs: Vec<(&Model, &SweepPlan)> = sets.iter().map(|s| &s.model).zip(&plans).collect();
+    let budget = check_budget(&pairs, &settings, a.grid.force)?;
+    check_writable_dir(&a.out)?;
+    eprintln!(
+        "compare: {} gear sets, {} steady states (estimated {} on an idle machine)",
+        sets.len(),
+        budget.solves,
+        gearphase::sweep::human_duration(budget.wall_seconds)
+    );
+    let cancel = interrupt_flag()?;
+    let started = std::time::Instant::now();
+    let mut results = Vec::new();
+    let mut files: Vec<PathBuf> = Vec::new();
+    for (s, plan) in sets.iter().zip(plans) {
+        print_warnings(&s.model.warnings);
+        let rows = run_with_progress(&s.model, &plan, &settings, Vec::new(), &cancel, &s.name)
+            .map_err(|Unfinished { error, .. }| match error {
+                gearphase::Error::Cancelled => anyhow::anyhow!(
+                    "interrupted: the files already in {} are complete; nothing is half-written",
+                    a.out.display()
+                ),
+                e => e.into(),
+            })?;
+        let dist = optimal_distribution(
+            &rows,
+            &plan.omegas,
+            &plan.phases,
+            s.model.phasing.phase_range(),
+            Direction::Independent,
+            0,
+            a.tolerance,
+        )?;
+        let map = a.out.join(format!("map_{}.csv", s.name));
+        gearphase::io::write_atomic(&map, |w| write_csv(w, &rows))?;
+        let opt = a.out.join(format!("optimal_{}.csv", s.name));
+        gearphase::io::write_atomic(&opt, |w| write_distribution(w, &dist))?;
+        files.extend([map, opt]);
+        results.push(SetResult { plan, rows, dist });
+    }
+    let elapsed = started.elapsed().as_secs_f64();
+    files.extend(write_tables(&a.out, &sets, &results)?);
+    #[cfg(feature = "plot")]
+    files.extend(plots::write_all(&a.out, &sets, &results)?);
+    let report = a.out.join("report.md");
+    let text = report_md(&sets, &results, &settings, elapsed, a.tolerance);
+    gearphase::io::write_atomic(&report, |w| w.write_all(text.as_bytes()))?;
+    files.push(report);
+    for f in &files {
+        println!("{}", f.display());
+    }
+    Ok(())
+}
+
+/// The numbers the report states, formatted once so the report and the CSV say the same.
+struct Findings {
+    critical: String,
+    mean_reduction: String,
+    max_reduction: String,
+    max_reduction_omega: String,
+    mean_rms_max: String,
+    mean_rms_min: String,
+    mean_count: String,
+    peaks: Vec<[String; 6]>,
+}
+
+fn findings(s: &GearSet, r: &SetResult) -> Findings {
+    let st = &r.dist.per_omega;
+    let n = st.len() as f64;
+    let mean = |f: &dyn Fn(&gearphase::sweep::PhaseStats) -> f64| st.iter().map(f).sum::<f64>() / n;
+    let best = st
+        .iter()
+        .max_by(|a, b| a.reduction.total_cmp(&b.reduction))
+        .expect("at least one Omega");
+    let resonances = s.model.linear_modes().resonances;
+    let peaks = resonance_peaks(st, PEAK_PROMINENCE)
+        .into_iter()
+        .map(|i| {
+            let p = &st[i];
+            let near = resonances
+                .iter()
+                .min_by(|a, b| {
+                    (a.omega - p.omega)
+                        .abs()
+                        .total_cmp(&(b.omega - p.omega).abs())
+                })
+                .map(|res| {
+                    format!(
+                        "mode {} by stage {} harmonic {} (linear {:.4})",
+                        res.mode,
+                        ["I", "II"][res.stage - 1],
+                        res.harmonic,
+                        res.omega
+                    )
+                })
+                .unwrap_or_default();
+            [
+                format!("{:.4}", p.omega),
+                format!("{:.5}", p.max),
+                format!("{:.5}", p.min),
+                format!("{:.1}", 100.0 * p.reduction),
+                format!("{:.5}", p.best_phase),
+                near,
+            ]
+        })
+        .collect();
+    Findings {
+        critical: r
+            .dist
+            .critical_omega
+            .map(|w| format!("{w:.4}"))
+            .unwrap_or_else(|| "not reached".into()),
+        mean_reduction: format!("{:.1}", 100.0 * mean(&|p| p.reduction)),
+        max_reduction: format!("{:.1}", 100.0 * best.reduction),
+        max_reduction_omega: format!("{:.4}", best.omega),
+        mean_rms_max: format!("{:.5}", mean(&|p| p.max)),
+        mean_rms_min: format!("{:.5}", mean(&|p| p.min)),
+        mean_count: format!("{:.2}", mean(&|p| p.count as f64)),
+        peaks,
+    }
+}
+
+/// Phase-parameter table (Markdown and CSV), max/min curves, resonances and summary CSVs.
+fn write_tables(
+    out: &Path,
+    sets: &[GearSet],
+    results: &[SetResult],
+) -> anyhow::Result<Vec<PathBuf>> {
+    let mut files = Vec::new();
+    // phase-parameter table (the paper's Tables 2-3)
+    let csv = out.join("phase_table.csv");
+    gearphase::io::write_atomic(&csv, |w| {
+        writeln!(
+            w,
+            "gear_set,z1,z2,z3,z4,gcd_z2_z3,coprime,phase_range_cycles,shaft_angle_range_deg,system_period_stage1_cycles,system_period_stage2_cycles,contact_ratio_stage1,contact_ratio_stage2"
+        )?;
+        for s in sets {
+            let (z, ph) = (s.model.teeth, s.model.phasing);
+            writeln!(
+                w,
+                "{},{},{},{},{},{},{},{},{:.6},{},{},{:.4},{:.4}",
+                s.name,
+                z[0],
+                z[1],
+                z[2],
+                z[3],
+                ph.gcd(),
+                ph.coprime(),
+                ph.phase_range(),
+                ph.shaft_angle_range().to_degrees(),
+                ph.system_period_cycles(),
+                ph.system_period_stage2_cycles(),
+                s.model.contact_ratio_paper[0],
+                s.model.contact_ratio_paper[1]
+            )?;
+        }
+        Ok(())
+    })?;
+    files.push(csv);
+    let md = out.join("phase_table.md");
+    let text = phase_table_md(sets);
+    gearphase::io::write_atomic(&md, |w| w.write_all(text.as_bytes()))?;
+    files.push(md);
+    // max/min RMS over phi (Figs. 13-14)
+    let mm = out.join("maxmin.csv");
+    gearphase::io::write_atomic(&mm, |w| {
+        writeln!(
+            w,
+            "gear_set,omega_nd,rms_max_nd,rms_min_nd,rms_mean_nd,reduction_percent,optimal_count,no_effect"
+        )?;
+        for (s, r) in sets.iter().zip(results) {
+            for p in &r.dist.per_omega {
+                writeln!(
+                    w,
+                    "{},{},{},{},{},{},{},{}",
+                    s.name,
+                    p.omega,
+                    p.max,
+                    p.min,
+                    p.mean,
+                    100.0 * p.reduction,
+                    p.count,
+                    p.no_effect
+                )?;
+            }
+        }
+        Ok(())
+    })?;
+    files.push(mm);
+    let res = out.join("resonances.csv");
+    let sum = out.join("summary.csv");
+    let all: Vec<Findings> = sets
+        .iter()
+        .zip(results)
+        .map(|(s, r)| findings(s, r))
+        .collect();
+    gearphase::io::write_atomic(&res, |w| {
+        writeln!(
+            w,
+            "gear_set,omega_nd,rms_max_nd,rms_min_nd,reduction_percent,best_phase_cycles,nearest_linear_resonance"
+        )?;
+        for (s, f) in sets.iter().zip(&all) {
+            for p in &f.peaks {
+                writeln!(
+                    w,
+                    "{},{},{},{},{},{},{}",
+                    s.name, p[0], p[1], p[2], p[3], p[4], p[5]
+                )?;
+            }
+        }
+        Ok(())
+    })?;
+    gearphase::io::write_atomic(&sum, |w| {
+        writeln!(
+            w,
+            "gear_set,phase_range_cycles,system_period_stage1_cycles,critical_omega_nd,mean_reduction_percent,max_reduction_percent,omega_of_max_reduction_nd,mean_rms_max_nd,mean_rms_min_nd,mean_optimal_count"
+        )?;
+        for (s, f) in sets.iter().zip(&all) {
+            writeln!(
+                w,
+                "{},{},{},{},{},{},{},{},{},{}",
+                s.name,
+                s.model.phasing.phase_range(),
+                s.model.phasing.system_period_cycles(),
+                f.critical,
+                f.mean_reduction,
+                f.max_reduction,
+                f.max_reduction_omega,
+                f.mean_rms_max,
+                f.mean_rms_min,
+                f.mean_count
+            )?;
+        }
+        Ok(())
+    })?;
+    files.extend([res, sum]);
+    Ok(files)
+}
+
+fn phase_table_md(sets: &[GearSet]) -> String {
+    let mut t = String::new();
+    let _ = write!(t, "| parameter |");
+    for s in sets {
+        let _ = write!(t, " {} |", s.name);
+    }
+    let _ = write!(t, "\n|---|");
+    for _ in sets {
+        let _ = write!(t, "---|");
+    }
+    let row = |t: &mut String, label: &str, f: &dyn Fn(&GearSet) -> String| {
+        let _ = write!(t, "\n| {label} |");
+        for s in sets {
+            let _ = write!(t, " {} |", f(s));
+        }
+    };
+    row(&mut t, "teeth z1; z2; z3; z4", &|s| {
+        let z = s.model.teeth;
+        format!("{}; {}; {}; {}", z[0], z[1], z[2], z[3])
+    });
+    row(&mut t, "gcd(z2, z3)", &|s| {
+        s.model.phasing.gcd().to_string()
+    });
+    row(&mut t, "dimensionless phase range g/z2", &|s| {
+        format!("{}", s.model.phasing.phase_range())
+    });
+    row(&mut t, "shaft angle range [deg]", &|s| {
+        format!("{:.4}", s.model.phasing.shaft_angle_range().to_degrees())
+    });
+    row(&mut t, "system period", &|s| {
+        let p = s.model.phasing;
+        format!(
+            "{} T1 = {} T2",
+            p.system_period_cycles(),
+            p.system_period_stage2_cycles()
+        )
+    });
+    row(&mut t, "contact ratio eps1, eps2", &|s| {
+        format!(
+            "{:.4}, {:.4}",
+            s.model.contact_ratio_paper[0], s.model.contact_ratio_paper[1]
+        )
+    });
+    t.push('\n');
+    t
+}
+
+fn report_md(
+    sets: &[GearSet],
+    results: &[SetResult],
+    settings: &gearphase::SolveSettings,
+    elapsed: f64,
+    tol: f64,
+) -> String {
+    let mut r = String::new();
+    let names: Vec<&str> = sets.iter().map(|s| s.name.as_str()).collect();
+    let _ = writeln!(r, "# Gear-set comparison: {}\n", names.join(", "));
+    let p0 = &results[0].plan;
+    let _ = writeln!(
+        r,
+        "Grid: {} values of Omega from {} to {}, {} phases over each set's complete phasing range; \
+         engine {:?}, transient {} + record {} stage-I mesh cycles (at least; whole system periods); \
+         optimal phases are minima deeper than {} of the mean RMS over phi. Computed in {}. \
+         All values dimensionless (MODEL.md); phases in stage-II mesh cycles.\n",
+        p0.omegas.len(),
+        p0.omegas[0],
+        p0.omegas[p0.omegas.len() - 1],
+        results[0].dist.phase_points,
+        settings.engine,
+        settings.transient_cycles,
+        settings.record_cycles,
+        tol,
+        gearphase::sweep::human_duration(elapsed)
+    );
+    let _ = writeln!(r, "## Phase parameters (the paper's Tables 2-3)\n");
+    let _ = writeln!(r, "{}", phase_table_md(sets));
+    let _ = writeln!(
+        r,
+        "Files: [phase_table.md](phase_table.md), [phase_table.csv](phase_table.csv).\n"
+    );
+    let _ = writeln!(r, "## Findings\n");
+    let _ = writeln!(
+        r,
+        "Reduction = (max - min)/max of RMS u1' over phi at one Omega: how much the best phase lowers the RMS against the worst one. \
+         Numbers from [summary.csv](summary.csv) and [resonances.csv](resonances.csv).\n"
+    );
+    let _ = writeln!(
+        r,
+        "| gear set | phase range | critical Omega | mean reduction [%] | max reduction [%] | at Omega | mean max RMS | mean min RMS | mean optimal count |"
+    );
+    let _ = writeln!(r, "|---|---|---|---|---|---|---|---|---|");
+    let all: Vec<Findings> = sets
+        .iter()
+        .zip(results)
+        .map(|(s, r)| findings(s, r))
+        .collect();
+    for (s, f) in sets.iter().zip(&all) {
+        let _ = writeln!(
+            r,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            s.name,
+            s.model.phasing.phase_range(),
+            f.critical,
+            f.mean_reduction,
+            f.max_reduction,
+            f.max_reduction_omega,
+            f.mean_rms_max,
+            f.mean_rms_min,
+            f.mean_count
+        );
+    }
+    let _ = writeln!(r);
+    for (s, f) in sets.iter().zip(&all) {
+        let _ = writeln!(r, "### {}\n", s.name);
+        let crit = if f.critical == "not reached" {
+            "the phase still has an effect at the top of the band".to_string()
+        } else {
+            format!(
+                "above Omega = {} the phase has no effect (max - min below the tolerance)",
+                f.critical
+            )
+        };
+        let _ = writeln!(
+            r,
+            "The best phase lowers RMS u1' by {} % on average over the band and by up to {} % (at Omega = {}); {}.\n",
+            f.mean_reduction, f.max_reduction, f.max_reduction_omega, crit
+        );
+        if f.peaks.is_empty() {
+            let _ = writeln!(
+                r,
+                "No resonance peak (prominence >= {} of the peak) in the band.\n",
+                PEAK_PROMINENCE
+            );
+        } else {
+            let _ = writeln!(
+                r,
+                "Resonance peaks of the max-over-phi curve and what the best phase does there:\n"
+            );
+            let _ = writeln!(
+                r,
+                "| Omega | max RMS u1' | min RMS u1' | reduction [%] | best phase | nearest linear resonance |"
+            );
+            let _ = writeln!(r, "|---|---|---|---|---|---|");
+            for p in &f.peaks {
+                let _ = writeln!(
+                    r,
+                    "| {} | {} | {} | {} | {} | {} |",
+                    p[0], p[1], p[2], p[3], p[4], p[5]
+                );
+            }
+            let _ = writeln!(r);
+        }
+        let n = &s.name;
+        let _ = writeln!(
+            r,
+            "Data: [map_{n}.csv](map_{n}.csv) (every grid point), [optimal_{n}.csv](optimal_{n}.csv) (optimal phases per Omega).{}\n",
+            if cfg!(feature = "plot") {
+                format!(" RMS map: ![map {n}](map_{n}.png) ([SVG](map_{n}.svg))")
+            } else {
+                String::new()
+            }
+        );
+        let np = results
+            .iter()
+            .zip(sets)
+            .find(|(_, x)| x.name == *n)
+            .map(|(res, _)| res.rows.iter().filter(|row| !row.periodic).count())
+            .unwrap_or(0);
+        if np > 0 {
+            let _ = writeln!(
+                r,
+                "{np} grid points are not periodic (quasi-periodic or chaotic, or not yet settled): their RMS is a window average.\n"
+            );
+        }
+    }
+    let _ = writeln!(r, "## Curves\n");
+    let _ = writeln!(
+        r,
+        "Max/min RMS over phi versus Omega: [maxmin.csv](maxmin.csv).\n"
+    );
+    if cfg!(feature = "plot") {
+        for (stem, what) in [
+            ("rms_max", "Maximum RMS u1' over phi (Fig. 13)"),
+            ("rms_min", "Minimum RMS u1' over phi (Fig. 14)"),
+            (
+                "optimal_distribution",
+                "Optimal phases over Omega, as a fraction of each set's phasing range (Fig. 12)",
+            ),
+            ("optimal_count", "Number of optimal phases over Omega"),
+        ] {
+            let _ = writeln!(r, "{what}: ![{stem}]({stem}.png) ([SVG]({stem}.svg))\n");
+        }
+    }
+    r
+}
+
+#[cfg(feature = "plot")]
+mod plots {
+    //! The comparison's figures.
+
+    use std::path::{Path, PathBuf};
+
+    use gearphase::plot::{HeatMap, LinePlot, Series, SeriesStyle, save};
+
+    use super::{GearSet, SetResult};
+
+    pub fn write_all(
+        out: &Path,
+        sets: &[GearSet],
+        results: &[SetResult],
+    ) -> anyhow::Result<Vec<PathBuf>> {
+        let mut files = Vec::new();
+        for (s, r) in sets.iter().zip(results) {
+            let (no, np) = (r.plan.omegas.len(), r.plan.phases.len());
+            let mut z = vec![f64::NAN; no * np];
+            for row in r.rows.iter().filter(|x| x.start == 0) {
+                z[row.i_omega * np + row.i_phi] = row.rms_u1_dot;
+            }
+            let zt = s.model.teeth;
+            files.extend(save(
+                &out.join(format!("map_{}", s.name)),
+                &HeatMap {
+                    title: format!(
+                        "RMS of u1' - {} (z = {}/{}/{}/{})",
+                        s.name, zt[0], zt[1], zt[2], zt[3]
+                    ),
+                    x_label: "dimensionless mesh frequency Omega".into(),
+                    y_label: "phase phi [stage-II mesh cycles]".into(),
+                    z_label: "RMS u1'".into(),
+                    x: &r.plan.omegas,
+                    y: &r.plan.phases,
+                    z: &z,
+                },
+            )?);
+        }
+        let curve = |f: &dyn Fn(&gearphase::sweep::PhaseStats) -> f64, style| -> Vec<Series> {
+            sets.iter()
+                .zip(results)
+                .enumerate()
+                .map(|(k, (s, r))| Series {
+                    name: s.name.clone(),
+                    points: r.dist.per_omega.iter().map(|p| (p.omega, f(p))).collect(),
+                    style,
+                    colour: k,
+                })
+                .collect()
+        };
+        let omega = "dimensionless mesh frequency Omega".to_string();
+        for (stem, title, f) in [
+            (
+                "rms_max",
+                "Maximum RMS of u1' over phi",
+                (|p: &gearphase::sweep::PhaseStats| p.max)
+                    as fn(&gearphase::sweep::PhaseStats) -> f64,
+            ),
+            ("rms_min", "Minimum RMS of u1' over phi", |p| p.min),
+        ] {
+            files.extend(save(
+                &out.join(stem),
+                &LinePlot {
+                    title: title.into(),
+                    x_label: omega.clone(),
+                    y_label: "RMS u1'".into(),
+                    series: curve(&f, SeriesStyle::Line),
+                    markers: vec![],
+                    y_range: None,
+                },
+            )?);
+        }
+        files.extend(save(
+            &out.join("optimal_count"),
+            &LinePlot {
+                title: "Number of optimal phases".into(),
+                x_label: omega.clone(),
+                y_label: "optimal phases".into(),
+                series: curve(&|p| p.count as f64, SeriesStyle::Line),
+                markers: vec![],
+                y_range: None,
+            },
+        )?);
+        let scatter: Vec<Series> = sets
+            .iter()
+            .zip(results)
+            .enumerate()
+            .map(|(k, (s, r))| Series {
+                name: s.name.clone(),
+                points: r
+                    .dist
+                    .per_omega
+                    .iter()
+                    .flat_map(|p| {
+                        p.optimal
+                            .iter()
+                            .map(move |o| (p.omega, o.phase / r.dist.phase_range))
+                    })
+                    .collect(),
+                style: SeriesStyle::Points,
+                colour: k,
+            })
+            .collect();
+        files.extend(save(
+            &out.join("optimal_distribution"),
+            &LinePlot {
+                title: "Distribution of optimal phases".into(),
+                x_label: omega,
+                y_label: "optimal phase / phasing range g/z2".into(),
+                series: scatter,
+                markers: vec![],
+                y_range: Some((0.0, 1.0)),
+            },
+        )?);
+        Ok(files)
+    }
+}

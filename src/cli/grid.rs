@@ -1,0 +1,197 @@
+//! What the grid commands (`sweep`, `optimal`, `compare`) share: the `--omega`/`--phase` axes, the
+//! size check, output-location checks, Ctrl-C handling and the progress bar.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::Mutex;
+use std::sync::atomic::AtomicBool;
+use std::time::Instant;
+
+use anyhow::Context;
+use clap::Args;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use gearphase::sweep::{Axis, Budget, Mode, SweepPlan, SweepRow, human_duration, run_sweep};
+use gearphase::{Model, SolveSettings};
+
+/// The (Omega, phi) grid.
+#[derive(Args, Debug, Clone)]
+#[command(next_help_heading = "Grid")]
+pub struct GridArgs {
+    /// Omega axis: START:END:N (N values, both ends included) or one value
+    #[arg(long, value_name = "START:END:N", default_value = "0.1:2.5:121")]
+    pub omega: String,
+    /// Phase axis [stage-II mesh cycles]: full:N (N phases over [0, g/z2)), START:END:N, or one value
+    #[arg(long, value_name = "full:N|START:END:N", default_value = "full:25")]
+    pub phase: String,
+    /// Run even when the estimated time or memory exceeds the limits (12 h, 2 GiB)
+    #[arg(long)]
+    pub force: bool,
+}
+
+impl GridArgs {
+    /// Parse both axes (errors name the option and the allowed forms).
+    pub fn axes(&self) -> anyhow::Result<(Axis, Axis)> {
+        Ok((
+            Axis::parse_omega(&self.omega)?,
+            Axis::parse_phase(&self.phase)?,
+        ))
+    }
+
+    /// The plan for `model` (phases `full:N` span its phasing range).
+    pub fn plan(&self, model: &Model, mode: Mode) -> anyhow::Result<SweepPlan> {
+        let (om, ph) = self.axes()?;
+        let plan = SweepPlan {
+            omegas: om.values(0.0),
+            phases: ph.values(model.phasing.phase_range()),
+            mode,
+        };
+        plan.validate()?;
+        Ok(plan)
+    }
+}
+
+/// Refuse plans whose estimated cost is above the limits (unless `force`); returns the estimate.
+pub fn check_budget(
+    plans: &[(&Model, &SweepPlan)],
+    settings: &SolveSettings,
+    force: bool,
+) -> anyhow::Result<Budget> {
+    let threads = rayon::current_num_threads();
+    let mut total: Option<Budget> = None;
+    for (model, plan) in plans {
+        let b = Budget::estimate(
+            plan,
+            settings,
+            model.phasing.system_period_cycles(),
+            threads,
+        );
+        total = Some(match total {
+            None => b,
+            Some(t) => Budget {
+                solves: t.solves + b.solves,
+                cycles_per_solve: t.cycles_per_solve.max(b.cycles_per_solve),
+                cpu_seconds: t.cpu_seconds + b.cpu_seconds,
+                wall_seconds: t.wall_seconds + b.wall_seconds,
+                memory_bytes: t.memory_bytes.saturating_add(b.memory_bytes),
+            },
+        });
+    }
+    let total = total.expect("at least one plan");
+    total.check(force)?;
+    Ok(total)
+}
+
+/// Check that files can be created in `dir` (creating it if needed), before any work starts.
+pub fn check_writable_dir(dir: &Path) -> anyhow::Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| {
+        format!(
+            "output directory {} cannot be created (allowed: a writable directory)",
+            dir.display()
+        )
+    })?;
+    let probe = dir.join(format!(".gearphase-probe-{}", std::process::id()));
+    std::fs::write(&probe, b"").with_context(|| {
+        format!(
+            "output directory {} is not writable (allowed: a writable directory)",
+            dir.display()
+        )
+    })?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
+}
+
+/// Check that `file` can be written (its directory exists and is writable).
+pub fn check_writable_file(file: &Path) -> anyhow::Result<()> {
+    let dir = match file.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    if !dir.is_dir() {
+        anyhow::bail!(
+            "cannot write {}: directory {} does not exist",
+            file.display(),
+            dir.display()
+        );
+    }
+    if file.is_dir() {
+        anyhow::bail!("cannot write {}: it is a directory", file.display());
+    }
+    check_writable_dir(&dir).with_context(|| format!("cannot write {}", file.display()))
+}
+
+/// Ctrl-C (SIGINT) and SIGTERM set the returned flag; a second one ends the process at once.
+pub fn interrupt_flag() -> anyhow::Result<Arc<AtomicBool>> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let flag = Arc::new(AtomicBool::new(false));
+    for sig in [SIGINT, SIGTERM] {
+        // order matters: the conditional shutdown sees the flag before this signal sets it
+        signal_hook::flag::register_conditional_shutdown(sig, 130, Arc::clone(&flag))?;
+        signal_hook::flag::register(sig, Arc::clone(&flag))?;
+    }
+    Ok(flag)
+}
+
+/// A progress bar with ETA on stderr, hidden when stderr is not a terminal.
+pub fn progress_bar(total: u64, label: &str) -> ProgressBar {
+    let bar = ProgressBar::with_draw_target(
+        Some(total),
+        if std::io::stderr().is_terminal() {
+            ProgressDrawTarget::stderr()
+        } else {
+            ProgressDrawTarget::hidden()
+        },
+    );
+    if let Ok(style) =
+        ProgressStyle::with_template("{msg} {bar:30} {pos}/{len} steady states [{elapsed} < {eta}]")
+    {
+        bar.set_style(style);
+    }
+    bar.set_message(label.to_string());
+    bar
+}
+
+/// A sweep that ended early: the error and every row finished (resumed ones included).
+pub struct Unfinished {
+    pub error: gearphase::Error,
+    pub rows: Vec<SweepRow>,
+}
+
+/// Run `plan` with a progress bar and the interrupt flag; on failure keep the finished rows.
+pub fn run_with_progress(
+    model: &Model,
+    plan: &SweepPlan,
+    settings: &SolveSettings,
+    resume: Vec<SweepRow>,
+    cancel: &AtomicBool,
+    label: &str,
+) -> Result<Vec<SweepRow>, Unfinished> {
+    let bar = progress_bar(plan.solves(), label);
+    let start = Instant::now();
+    let finished = Mutex::new(resume.clone());
+    let sink = |rows: &[SweepRow], done: u64, _total: u64| {
+        finished
+            .lock()
+            .expect("no panics while holding the row lock")
+            .extend_from_slice(rows);
+        bar.set_position(done);
+    };
+    let result = run_sweep(model, plan, settings, resume, cancel, &sink);
+    bar.finish_and_clear();
+    match result {
+        Ok(rows) => {
+            eprintln!(
+                "{label}: {} steady states in {}",
+                plan.solves(),
+                human_duration(start.elapsed().as_secs_f64())
+            );
+            Ok(rows)
+        }
+        Err(error) => {
+            let mut rows = finished.into_inner().unwrap_or_default();
+            rows.sort_by_key(SweepRow::sort_key);
+            Err(Unfinished { error, rows })
+        }
+    }
+}

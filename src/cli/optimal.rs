@@ -1,0 +1,164 @@
+//! `gearphase optimal`: the optimal-phase distribution over Omega (count and positions), the
+//! critical Omega, and max/min RMS over phi versus Omega (the paper's Figs. 12-14).
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use clap::Args;
+use serde::Serialize;
+
+use gearphase::Model;
+use gearphase::sweep::{Direction, Mode, OptimalDistribution, optimal_distribution};
+
+use super::grid::{
+    GridArgs, Unfinished, check_budget, check_writable_file, interrupt_flag, run_with_progress,
+};
+use super::{ParamArgs, SolveArgs, print_json, print_warnings};
+
+#[derive(Args, Debug)]
+pub struct OptimalArgs {
+    #[command(flatten)]
+    pub params: ParamArgs,
+    #[command(flatten)]
+    pub solve: SolveArgs,
+    #[command(flatten)]
+    pub grid: GridArgs,
+    /// Depth an optimal phase must exceed, as a fraction of the mean RMS over phi ("calculation error")
+    #[arg(long, default_value_t = 0.01, help_heading = "Optimal phase")]
+    pub tolerance: f64,
+    /// Stage whose RMS is judged: 1 (u1', the paper's choice) or 2 (u3')
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(1..=2), help_heading = "Optimal phase")]
+    pub stage: u8,
+    /// Write the distribution (one row per Omega) to this CSV file
+    #[arg(long, value_name = "FILE", help_heading = "Output")]
+    pub csv: Option<PathBuf>,
+    /// Print JSON instead of the readable table
+    #[arg(long, help_heading = "Output")]
+    pub json: bool,
+}
+
+/// Header of the distribution CSV.
+pub const OPTIMAL_HEADER: &str = "omega_nd,optimal_count,optimal_phases_cycles,no_effect,rms_max_nd,rms_min_nd,rms_mean_nd,best_phase_cycles,worst_phase_cycles,reduction_percent";
+
+/// Write a distribution as CSV (optimal phases `;`-separated in one column).
+pub fn write_distribution(w: &mut dyn Write, d: &OptimalDistribution) -> std::io::Result<()> {
+    writeln!(w, "{OPTIMAL_HEADER}")?;
+    for s in &d.per_omega {
+        let phases: Vec<String> = s.optimal.iter().map(|o| o.phase.to_string()).collect();
+        writeln!(
+            w,
+            "{},{},{},{},{},{},{},{},{},{}",
+            s.omega,
+            s.count,
+            phases.join(";"),
+            s.no_effect,
+            s.max,
+            s.min,
+            s.mean,
+            s.best_phase,
+            s.worst_phase,
+            100.0 * s.reduction
+        )?;
+    }
+    Ok(())
+}
+
+#[derive(Serialize)]
+struct Output<'a> {
+    gear_set: &'a str,
+    teeth: [u32; 4],
+    #[serde(flatten)]
+    distribution: &'a OptimalDistribution,
+}
+
+pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
+    if !(a.tolerance.is_finite() && a.tolerance >= 0.0) {
+        anyhow::bail!(
+            "invalid --tolerance {}: must be a finite fraction >= 0",
+            a.tolerance
+        );
+    }
+    let params = a.params.params()?;
+    let model = Model::new(&params)?;
+    let settings = a.solve.settings()?;
+    let plan = a.grid.plan(&model, Mode::Independent)?;
+    let range = model.phasing.phase_range();
+    gearphase::sweep::periodic_phase_grid(&plan.phases, range)?;
+    check_budget(&[(&model, &plan)], &settings, a.grid.force)?;
+    if let Some(csv) = &a.csv {
+        check_writable_file(csv)?;
+    }
+    print_warnings(&model.warnings);
+    let cancel = interrupt_flag()?;
+    let rows = run_with_progress(
+        &model,
+        &plan,
+        &settings,
+        Vec::new(),
+        &cancel,
+        &format!("optimal {}", params.name),
+    )
+    .map_err(|Unfinished { error, .. }| match error {
+        gearphase::Error::Cancelled => anyhow::anyhow!("interrupted (nothing written)"),
+        e => e.into(),
+    })?;
+    let d = optimal_distribution(
+        &rows,
+        &plan.omegas,
+        &plan.phases,
+        range,
+        Direction::Independent,
+        a.stage as usize - 1,
+        a.tolerance,
+    )?;
+    if let Some(csv) = &a.csv {
+        gearphase::io::write_atomic(csv, |w| write_distribution(w, &d))?;
+        eprintln!("wrote {}", csv.display());
+    }
+    if a.json {
+        return print_json(&Output {
+            gear_set: &params.name,
+            teeth: model.teeth,
+            distribution: &d,
+        });
+    }
+    let z = model.teeth;
+    let sig = ["u1'", "u3'"][d.stage];
+    println!(
+        "optimal phases of RMS {sig}  z = {}/{}/{}/{}  {} phases over [0, {range:.6})  tolerance {} of the mean",
+        z[0], z[1], z[2], z[3], d.phase_points, a.tolerance
+    );
+    println!(
+        "{:>8} {:>5} {:>10} {:>10} {:>9}  optimal phases",
+        "Omega", "count", "max RMS", "min RMS", "reduction"
+    );
+    for s in &d.per_omega {
+        let list = if s.no_effect {
+            "(phase has no effect)".to_string()
+        } else {
+            s.optimal
+                .iter()
+                .map(|o| format!("{:.4}", o.phase))
+                .collect::<Vec<_>>()
+                .join(" ")
+        };
+        println!(
+            "{:>8.4} {:>5} {:>10.5} {:>10.5} {:>8.1}%  {list}",
+            s.omega,
+            s.count,
+            s.max,
+            s.min,
+            100.0 * s.reduction
+        );
+    }
+    match d.critical_omega {
+        Some(w) => {
+            println!("critical Omega: above {w} the phase has no effect (up to the band's top)")
+        }
+        None => println!(
+            "critical Omega: not reached (the phase still has an effect at Omega {})",
+            plan.omegas[plan.omegas.len() - 1]
+        ),
+    }
+    Ok(())
+}

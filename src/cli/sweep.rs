@@ -1,0 +1,199 @@
+//! `gearphase sweep`: RMS over an (Omega, phi) grid, independent, by continuation or from
+//! several initial states; tidy CSV or JSON; interruptible and resumable.
+
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+use serde::Serialize;
+
+use gearphase::Model;
+use gearphase::sweep::{
+    Continuation, Distinctness, Mode, SweepPlan, SweepRow, fingerprint, read_journal, write_csv,
+    write_journal,
+};
+
+use super::grid::{
+    GridArgs, Unfinished, check_budget, check_writable_file, interrupt_flag, run_with_progress,
+};
+use super::{ParamArgs, SolveArgs, print_json, print_warnings};
+
+#[derive(Args, Debug)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    pub params: ParamArgs,
+    #[command(flatten)]
+    pub solve: SolveArgs,
+    #[command(flatten)]
+    pub grid: GridArgs,
+    /// Carry the final state from one Omega to the next: up, down or both (exposes jumps)
+    #[arg(long, value_name = "up|down|both", help_heading = "Sweep")]
+    pub continuation: Option<Continuation>,
+    /// Start every point from K spread initial states and report every distinct steady state
+    #[arg(long, value_name = "K", help_heading = "Sweep")]
+    pub initial_states: Option<usize>,
+    /// Two steady states are distinct when an RMS differs by more than this fraction ...
+    #[arg(long, value_name = "FRACTION", default_value_t = Distinctness::default().rms_relative, help_heading = "Sweep")]
+    pub distinct_rms: f64,
+    /// ... or their Poincare points differ by more than this (dimensionless state, max-norm)
+    #[arg(long, value_name = "DIST", default_value_t = Distinctness::default().poincare, help_heading = "Sweep")]
+    pub distinct_poincare: f64,
+    /// Write the tidy CSV here (atomically); an interrupted run keeps its rows in FILE.partial
+    #[arg(long, value_name = "FILE", help_heading = "Output")]
+    pub csv: Option<PathBuf>,
+    /// Print JSON ({"points": [...]}) to stdout instead of CSV
+    #[arg(long, help_heading = "Output")]
+    pub json: bool,
+    /// Complete an interrupted run from FILE.partial (same options as the interrupted run)
+    #[arg(long, requires = "csv", help_heading = "Output")]
+    pub resume: bool,
+}
+
+#[derive(Serialize)]
+struct Output<'a> {
+    gear_set: &'a str,
+    teeth: [u32; 4],
+    phase_range: f64,
+    mode: &'a Mode,
+    engine: String,
+    points: &'a [SweepRow],
+}
+
+/// Everything that identifies a run, for the journal's fingerprint.
+#[derive(Serialize)]
+struct RunIdentity<'a> {
+    params: &'a gearphase::GearTrainParams,
+    settings: &'a gearphase::SolveSettings,
+    plan: &'a SweepPlan,
+}
+
+/// The journal beside the output file.
+pub fn journal_path(csv: &Path) -> PathBuf {
+    let mut name = csv.file_name().unwrap_or_default().to_os_string();
+    name.push(".partial");
+    csv.with_file_name(name)
+}
+
+pub fn run(a: SweepArgs) -> anyhow::Result<()> {
+    let params = a.params.params()?;
+    let model = Model::new(&params)?;
+    let settings = a.solve.settings()?;
+    let mode = match (a.continuation, a.initial_states) {
+        (Some(_), Some(_)) => anyhow::bail!(
+            "invalid options: --continuation and --initial-states cannot be combined (allowed: one of them)"
+        ),
+        (Some(c), None) => Mode::Continuation(c),
+        (None, Some(k)) => Mode::MultiStart {
+            starts: k,
+            distinct: Distinctness {
+                rms_relative: a.distinct_rms,
+                poincare: a.distinct_poincare,
+            },
+        },
+        (None, None) => Mode::Independent,
+    };
+    let plan = a.grid.plan(&model, mode)?;
+    check_budget(&[(&model, &plan)], &settings, a.grid.force)?;
+    let id = fingerprint(&RunIdentity {
+        params: &params,
+        settings: &settings,
+        plan: &plan,
+    });
+    let journal = a.csv.as_deref().map(journal_path);
+    let mut resume = Vec::new();
+    if let (Some(csv), Some(journal)) = (a.csv.as_deref(), journal.as_deref()) {
+        check_writable_file(csv)?;
+        if a.resume {
+            if !journal.exists() {
+                anyhow::bail!(
+                    "nothing to resume: {} does not exist (run without --resume to start afresh)",
+                    journal.display()
+                );
+            }
+            resume = read_journal(journal, &id)?;
+            eprintln!("resuming: {} rows from {}", resume.len(), journal.display());
+        } else if journal.exists() {
+            anyhow::bail!(
+                "{} holds the rows of an interrupted run: add --resume to complete it, or delete it to start afresh",
+                journal.display()
+            );
+        }
+    }
+    print_warnings(&model.warnings);
+    let cancel = interrupt_flag()?;
+    let label = format!("sweep {}", params.name);
+    let rows = match run_with_progress(&model, &plan, &settings, resume, &cancel, &label) {
+        Ok(rows) => rows,
+        Err(Unfinished { error, rows }) => {
+            let total = plan.solves();
+            match journal.as_deref() {
+                Some(j) if !rows.is_empty() => {
+                    gearphase::io::write_atomic(j, |w| write_journal(w, &id, &rows))?;
+                    eprintln!(
+                        "kept {} finished rows in {}; rerun the same command with --resume to complete the {total} steady states",
+                        rows.len(),
+                        j.display()
+                    );
+                }
+                Some(_) => {}
+                None => eprintln!("no --csv FILE given: the finished rows are not kept"),
+            }
+            return Err(match error {
+                gearphase::Error::Cancelled => anyhow::anyhow!("interrupted"),
+                e => e.into(),
+            });
+        }
+    };
+    if let Some(csv) = &a.csv {
+        gearphase::io::write_atomic(csv, |w| write_csv(w, &rows))?;
+        if let Some(j) = &journal
+            && j.exists()
+        {
+            std::fs::remove_file(j)?;
+        }
+        eprintln!("wrote {} rows to {}", rows.len(), csv.display());
+    }
+    summarize(&plan, &rows);
+    if a.json {
+        return print_json(&Output {
+            gear_set: &params.name,
+            teeth: model.teeth,
+            phase_range: model.phasing.phase_range(),
+            mode: &plan.mode,
+            engine: format!("{:?}", settings.engine).to_lowercase(),
+            points: &rows,
+        });
+    }
+    if a.csv.is_none() {
+        let mut out = std::io::stdout().lock();
+        write_csv(&mut out, &rows)?;
+    }
+    Ok(())
+}
+
+/// Findings on stderr: non-periodic points, branches that differ, several states per point.
+fn summarize(plan: &SweepPlan, rows: &[SweepRow]) {
+    let np = rows.iter().filter(|r| !r.periodic).count();
+    if np > 0 {
+        eprintln!(
+            "note: {np} of {} rows are not periodic (record halves differ by > 1e-3)",
+            rows.len()
+        );
+    }
+    if let Mode::Continuation(Continuation::Both) = plan.mode {
+        let diffs = gearphase::sweep::branch_differences(rows, 0.01);
+        if diffs.is_empty() {
+            eprintln!("up and down continuation agree within 1% at every point");
+        } else {
+            let lo = diffs.iter().map(|d| d.omega).fold(f64::INFINITY, f64::min);
+            let hi = diffs.iter().map(|d| d.omega).fold(0.0, f64::max);
+            eprintln!(
+                "up and down continuation differ by > 1% at {} points, Omega {lo} to {hi} (jumps / coexisting solutions)",
+                diffs.len()
+            );
+        }
+    }
+    if let Mode::MultiStart { starts, .. } = plan.mode {
+        let multi = rows.iter().filter(|r| r.start > 0).count();
+        eprintln!("{starts} initial states per point: {multi} extra distinct steady states found");
+    }
+}

@@ -1,0 +1,248 @@
+//! Maps over (Omega, phi) reduced along phi (MODEL.md section 5, the paper's Figs. 12-14): the
+//! optimal-phase distribution over Omega, the critical Omega above which the phase has no
+//! effect, max/min RMS over phi versus Omega, and the resonance peaks of the max curve.
+
+use serde::Serialize;
+
+use super::plan::{Direction, SweepRow};
+use crate::error::{Error, Result};
+use crate::measure::{OptimalPhase, find_optimal_phases};
+
+/// RMS versus phi at one Omega, reduced: the optimal phases and the spread over phi.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PhaseStats {
+    pub omega: f64,
+    /// Number of optimal phases (0 when the phase has no effect).
+    pub count: usize,
+    pub optimal: Vec<OptimalPhase>,
+    /// `max - min` over phi below the tolerance.
+    pub no_effect: bool,
+    pub max: f64,
+    pub min: f64,
+    pub mean: f64,
+    /// Grid phases of the largest and smallest RMS.
+    pub worst_phase: f64,
+    pub best_phase: f64,
+    /// `(max - min) / max`: the share of the RMS the best phase removes against the worst.
+    pub reduction: f64,
+}
+
+/// The optimal-phase distribution of one stage over Omega.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OptimalDistribution {
+    /// 0 for `u1'` (stage I), 1 for `u3'` (stage II).
+    pub stage: usize,
+    pub phase_range: f64,
+    /// Phases per curve (the periodic grid `i range / n`).
+    pub phase_points: usize,
+    pub tolerance_fraction: f64,
+    pub per_omega: Vec<PhaseStats>,
+    /// Lowest Omega of the band from which on, up to the band's top, the phase has no effect
+    /// (`None` when it has an effect at the top of the band).
+    pub critical_omega: Option<f64>,
+}
+
+/// Indices into `phases` of a periodic grid `i range / n` (`i = 0..n`), dropping a last point at
+/// `range` (the same system as 0). Errors unless the phases cover the complete range evenly.
+pub fn periodic_phase_grid(phases: &[f64], range: f64) -> Result<Vec<usize>> {
+    let mut n = phases.len();
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * range.max(1e-300);
+    if n >= 2 && close(phases[n - 1], range) && close(phases[0], 0.0) {
+        n -= 1;
+    }
+    let even = n >= 3 && (0..n).all(|i| close(phases[i], range * i as f64 / n as f64));
+    if !even {
+        return Err(Error::invalid(
+            "phase",
+            format!(
+                "{} values from {} to {}",
+                phases.len(),
+                phases[0],
+                phases[phases.len() - 1]
+            ),
+            &format!(
+                "optimal phases need at least 3 evenly spaced phases over the complete phasing range [0, {range}); use --phase full:N"
+            ),
+        ));
+    }
+    Ok((0..n).collect())
+}
+
+/// The optimal-phase distribution of `stage` from the rows of one `direction` (the default start
+/// when several were used), on the periodic phase grid. `tolerance_fraction` is MODEL.md's
+/// "calculation error" (default 0.01 of the mean RMS over phi).
+pub fn optimal_distribution(
+    rows: &[SweepRow],
+    omegas: &[f64],
+    phases: &[f64],
+    phase_range: f64,
+    direction: Direction,
+    stage: usize,
+    tolerance_fraction: f64,
+) -> Result<OptimalDistribution> {
+    let grid = periodic_phase_grid(phases, phase_range)?;
+    let np = phases.len();
+    let mut curve = vec![f64::NAN; omegas.len() * np];
+    for r in rows
+        .iter()
+        .filter(|r| r.direction == direction && r.start == 0)
+    {
+        curve[r.i_omega * np + r.i_phi] = r.rms()[stage];
+    }
+    let mut per_omega = Vec::with_capacity(omegas.len());
+    for (io, &omega) in omegas.iter().enumerate() {
+        let y: Vec<f64> = grid.iter().map(|&ip| curve[io * np + ip]).collect();
+        if y.iter().any(|v| v.is_nan()) {
+            return Err(Error::invalid(
+                "sweep rows",
+                format!("Omega {omega}"),
+                "every grid point needs a result before the distribution is taken",
+            ));
+        }
+        let v = find_optimal_phases(&y, phase_range, tolerance_fraction);
+        let argext = |better: fn(f64, f64) -> bool| {
+            let mut k = 0;
+            for i in 1..y.len() {
+                if better(y[i], y[k]) {
+                    k = i;
+                }
+            }
+            phases[grid[k]]
+        };
+        per_omega.push(PhaseStats {
+            omega,
+            count: v.optimal.len(),
+            no_effect: v.no_effect,
+            max: v.max,
+            min: v.min,
+            mean: v.mean,
+            worst_phase: argext(|a, b| a > b),
+            best_phase: argext(|a, b| a < b),
+            reduction: if v.max > 0.0 {
+                (v.max - v.min) / v.max
+            } else {
+                0.0
+            },
+            optimal: v.optimal,
+        });
+    }
+    let critical_omega = {
+        let mut k = per_omega.len();
+        while k > 0 && per_omega[k - 1].no_effect {
+            k -= 1;
+        }
+        (k < per_omega.len()).then(|| per_omega[k].omega)
+    };
+    Ok(OptimalDistribution {
+        stage,
+        phase_range,
+        phase_points: grid.len(),
+        tolerance_fraction,
+        per_omega,
+        critical_omega,
+    })
+}
+
+/// Resonance peaks of the max-over-phi curve: interior local maxima whose prominence (the drop
+/// to the lowest point on each side before a higher value, the smaller side) is at least
+/// `min_prominence` of the peak value. Indices into `stats`, ascending in Omega.
+pub fn resonance_peaks(stats: &[PhaseStats], min_prominence: f64) -> Vec<usize> {
+    let y: Vec<f64> = stats.iter().map(|s| s.max).collect();
+    let n = y.len();
+    let mut peaks = Vec::new();
+    for i in 1..n.saturating_sub(1) {
+        if !(y[i] > y[i - 1] && y[i] >= y[i + 1]) {
+            continue;
+        }
+        let side = |range: &mut dyn Iterator<Item = usize>| {
+            let mut low = y[i];
+            for k in range {
+                if y[k] > y[i] {
+                    break;
+                }
+                low = low.min(y[k]);
+            }
+            y[i] - low
+        };
+        let left = side(&mut (0..i).rev());
+        let right = side(&mut (i + 1..n));
+        if left.min(right) >= min_prominence * y[i] {
+            peaks.push(i);
+        }
+    }
+    peaks
+}
+
+/// A point where the up and down continuation branches disagree.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct BranchDifference {
+    pub omega: f64,
+    pub phi: f64,
+    /// RMS of `u1'` on the up and down branch.
+    pub up: f64,
+    pub down: f64,
+}
+
+/// Points where the up and down branches' RMS (either stage) differ by more than `relative`.
+pub fn branch_differences(rows: &[SweepRow], relative: f64) -> Vec<BranchDifference> {
+    use std::collections::HashMap;
+    let down: HashMap<(usize, usize), &SweepRow> = rows
+        .iter()
+        .filter(|r| r.direction == Direction::Down)
+        .map(|r| ((r.i_omega, r.i_phi), r))
+        .collect();
+    rows.iter()
+        .filter(|r| r.direction == Direction::Up)
+        .filter_map(|u| {
+            let d = down.get(&(u.i_omega, u.i_phi))?;
+            let differs = (0..2).any(|j| {
+                let (a, b) = (u.rms()[j], d.rms()[j]);
+                (a - b).abs() > relative * a.abs().max(b.abs())
+            });
+            differs.then_some(BranchDifference {
+                omega: u.omega,
+                phi: u.phi,
+                up: u.rms_u1_dot,
+                down: d.rms_u1_dot,
+            })
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn periodic_grid_accepts_full_and_closed_ranges() {
+        let full: Vec<f64> = (0..5).map(|i| 0.5 * i as f64 / 5.0).collect();
+        assert_eq!(periodic_phase_grid(&full, 0.5).unwrap().len(), 5);
+        let closed: Vec<f64> = (0..6).map(|i| 0.1 * i as f64).collect();
+        assert_eq!(periodic_phase_grid(&closed, 0.5).unwrap().len(), 5);
+        assert!(periodic_phase_grid(&[0.0, 0.1, 0.2], 0.5).is_err());
+    }
+
+    fn stats(max: &[f64]) -> Vec<PhaseStats> {
+        max.iter()
+            .enumerate()
+            .map(|(i, &m)| PhaseStats {
+                omega: i as f64,
+                count: 0,
+                optimal: vec![],
+                no_effect: true,
+                max: m,
+                min: m,
+                mean: m,
+                worst_phase: 0.0,
+                best_phase: 0.0,
+                reduction: 0.0,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn peaks_are_prominent_local_maxima() {
+        let s = stats(&[1.0, 3.0, 1.0, 1.05, 1.0, 2.0, 0.5]);
+        assert_eq!(resonance_peaks(&s, 0.2), vec![1, 5]);
+    }
+}

@@ -1,0 +1,227 @@
+//! What a frequency sweep computes: the grid, how each point is started, and one result row.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::measure::Impact;
+
+/// How a row's steady state was started (MODEL.md section 5, "frequency sweeps").
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, Default,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum Direction {
+    /// From the static equilibrium (or the given initial state) at every point.
+    #[default]
+    Independent,
+    /// From the final state of the next lower Omega.
+    Up,
+    /// From the final state of the next higher Omega.
+    Down,
+}
+
+impl Direction {
+    pub fn name(self) -> &'static str {
+        match self {
+            Direction::Independent => "independent",
+            Direction::Up => "up",
+            Direction::Down => "down",
+        }
+    }
+}
+
+impl std::str::FromStr for Direction {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Self, Self::Err> {
+        match s {
+            "independent" => Ok(Direction::Independent),
+            "up" => Ok(Direction::Up),
+            "down" => Ok(Direction::Down),
+            _ => Err(format!(
+                "unknown direction '{s}' (allowed: independent, up, down)"
+            )),
+        }
+    }
+}
+
+/// Continuation along Omega: which passes to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Continuation {
+    Up,
+    Down,
+    Both,
+}
+
+impl Continuation {
+    pub fn directions(self) -> &'static [Direction] {
+        match self {
+            Continuation::Up => &[Direction::Up],
+            Continuation::Down => &[Direction::Down],
+            Continuation::Both => &[Direction::Up, Direction::Down],
+        }
+    }
+}
+
+impl std::str::FromStr for Continuation {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Self, Self::Err> {
+        match s {
+            "up" => Ok(Continuation::Up),
+            "down" => Ok(Continuation::Down),
+            "both" => Ok(Continuation::Both),
+            _ => Err(format!(
+                "unknown continuation '{s}' (allowed: up, down, both)"
+            )),
+        }
+    }
+}
+
+/// When two steady states at the same point count as distinct (for `--initial-states`).
+///
+/// Two states are the same when their RMS (both stages) agree within `rms_relative` and, if both
+/// are periodic, the last Poincare point of one lies within `poincare` (max-norm, dimensionless
+/// state units: backlash `b1` for displacements, `b1` per unit `tau` for velocities) of some
+/// Poincare point of the other (so a subharmonic orbit seen one system period later is the same
+/// orbit). Non-periodic states are compared by RMS only, with the tolerance widened to twice
+/// their halves difference when that is larger.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Distinctness {
+    pub rms_relative: f64,
+    pub poincare: f64,
+}
+
+impl Default for Distinctness {
+    fn default() -> Self {
+        Distinctness {
+            rms_relative: 1e-2,
+            poincare: 5e-2,
+        }
+    }
+}
+
+/// How the points of the grid are started.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Mode {
+    /// Every point from the same initial state (the static equilibrium unless given).
+    Independent,
+    /// Sequential along Omega per phase, carrying the final state to the next Omega.
+    Continuation(Continuation),
+    /// `starts` spread initial states at every point; every distinct steady state is reported.
+    MultiStart {
+        starts: usize,
+        distinct: Distinctness,
+    },
+}
+
+/// A sweep grid: every Omega against every phase, started as `mode` says.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepPlan {
+    pub omegas: Vec<f64>,
+    pub phases: Vec<f64>,
+    pub mode: Mode,
+}
+
+impl SweepPlan {
+    /// Check the grid: non-empty, finite, Omega > 0 and strictly increasing, phases distinct.
+    pub fn validate(&self) -> Result<()> {
+        if self.omegas.is_empty() {
+            return Err(Error::invalid("omega", "[]", "need at least one Omega"));
+        }
+        if self.phases.is_empty() {
+            return Err(Error::invalid("phase", "[]", "need at least one phase"));
+        }
+        if let Some(w) = self.omegas.iter().find(|w| !(w.is_finite() && **w > 0.0)) {
+            return Err(Error::invalid("omega", w, "must be a finite number > 0"));
+        }
+        if self.omegas.windows(2).any(|w| !(w[1] > w[0])) {
+            return Err(Error::invalid(
+                "omega",
+                format!("{:?}", self.omegas),
+                "values must be strictly increasing",
+            ));
+        }
+        if let Some(p) = self.phases.iter().find(|p| !p.is_finite()) {
+            return Err(Error::invalid("phase", p, "must be finite"));
+        }
+        match self.mode {
+            Mode::MultiStart { starts, distinct } => {
+                if !(1..=10_000).contains(&starts) {
+                    return Err(Error::invalid(
+                        "initial-states",
+                        starts,
+                        "must lie in 1..=10000",
+                    ));
+                }
+                for (name, v) in [
+                    ("distinct RMS tolerance", distinct.rms_relative),
+                    ("distinct Poincare tolerance", distinct.poincare),
+                ] {
+                    if !(v.is_finite() && v >= 0.0) {
+                        return Err(Error::invalid(name, v, "must be a finite number >= 0"));
+                    }
+                }
+            }
+            Mode::Continuation(_) | Mode::Independent => {}
+        }
+        Ok(())
+    }
+
+    /// Grid points (Omega, phase) times continuation directions.
+    pub fn points(&self) -> usize {
+        self.omegas.len() * self.phases.len() * self.directions().len()
+    }
+
+    /// Steady-state solves the sweep needs.
+    pub fn solves(&self) -> u64 {
+        let starts = match self.mode {
+            Mode::MultiStart { starts, .. } => starts as u64,
+            _ => 1,
+        };
+        self.points() as u64 * starts
+    }
+
+    /// Directions the rows will carry.
+    pub fn directions(&self) -> &'static [Direction] {
+        match self.mode {
+            Mode::Continuation(c) => c.directions(),
+            _ => &[Direction::Independent],
+        }
+    }
+}
+
+/// One result of a sweep: the steady state at (Omega, phi) reached by one start.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepRow {
+    pub omega: f64,
+    /// Phase as given (stage-II mesh cycles).
+    pub phi: f64,
+    pub rms_u1_dot: f64,
+    pub rms_u3_dot: f64,
+    /// Impact regime of stage I and stage II.
+    pub impact: [Impact; 2],
+    pub direction: Direction,
+    /// Index of the first initial state that reached this steady state (0 = the default start).
+    pub start: usize,
+    /// How many of the initial states reached it.
+    pub found_by: usize,
+    pub periodic: bool,
+    /// State at the end of the record, for continuation and resuming (not part of the output).
+    #[serde(skip)]
+    pub final_state: Option<[f64; 6]>,
+    #[serde(skip)]
+    pub i_omega: usize,
+    #[serde(skip)]
+    pub i_phi: usize,
+}
+
+impl SweepRow {
+    pub fn rms(&self) -> [f64; 2] {
+        [self.rms_u1_dot, self.rms_u3_dot]
+    }
+
+    /// Canonical output order: direction, Omega, phase, start.
+    pub fn sort_key(&self) -> (Direction, usize, usize, usize) {
+        (self.direction, self.i_omega, self.i_phi, self.start)
+    }
+}

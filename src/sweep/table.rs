@@ -1,0 +1,187 @@
+//! The sweep's tidy CSV (one row per steady state) and the journal an interrupted sweep leaves
+//! for `--resume` (the same rows plus final states, under a fingerprint of the run).
+//!
+//! Units: `_nd` columns are dimensionless as in MODEL.md (Omega = 2 pi f_m1 / wn, velocities
+//! du/dtau in backlash units); `phi_cycles` is in stage-II mesh cycles.
+
+use std::io::Write;
+use std::path::Path;
+
+use serde::Serialize;
+
+use super::plan::{Direction, SweepRow};
+use crate::error::{Error, Result};
+use crate::measure::Impact;
+
+/// Header of the sweep CSV.
+pub const SWEEP_HEADER: &str = "omega_nd,phi_cycles,rms_u1_dot_nd,rms_u3_dot_nd,impact_stage1,impact_stage2,direction,start,found_by,periodic";
+
+/// Extra journal columns: the final state `[u1, u2, u3, u1', u2', u3']`.
+const JOURNAL_EXTRA: &str =
+    "final_u1_nd,final_u2_nd,final_u3_nd,final_u1_dot_nd,final_u2_dot_nd,final_u3_dot_nd";
+
+/// First line of a journal; the fingerprint follows.
+const JOURNAL_MAGIC: &str = "# gearphase sweep journal v1 fingerprint=";
+
+/// Write one row (f64 in shortest round-trip form, so reading back gives the same bits).
+fn write_row(w: &mut dyn Write, r: &SweepRow, journal: bool) -> std::io::Result<()> {
+    write!(
+        w,
+        "{},{},{},{},{},{},{},{},{},{}",
+        r.omega,
+        r.phi,
+        r.rms_u1_dot,
+        r.rms_u3_dot,
+        r.impact[0],
+        r.impact[1],
+        r.direction.name(),
+        r.start,
+        r.found_by,
+        r.periodic
+    )?;
+    if journal {
+        match r.final_state {
+            Some(y) => write!(w, ",{},{},{},{},{},{}", y[0], y[1], y[2], y[3], y[4], y[5])?,
+            None => write!(w, ",,,,,,")?,
+        }
+    }
+    writeln!(w)
+}
+
+/// Write `rows` as the sweep CSV.
+pub fn write_csv(w: &mut dyn Write, rows: &[SweepRow]) -> std::io::Result<()> {
+    writeln!(w, "{SWEEP_HEADER}")?;
+    for r in rows {
+        write_row(w, r, false)?;
+    }
+    Ok(())
+}
+
+/// Write the journal of an interrupted run.
+pub fn write_journal(
+    w: &mut dyn Write,
+    fingerprint: &str,
+    rows: &[SweepRow],
+) -> std::io::Result<()> {
+    writeln!(w, "{JOURNAL_MAGIC}{fingerprint}")?;
+    writeln!(w, "{SWEEP_HEADER},{JOURNAL_EXTRA}")?;
+    for r in rows {
+        write_row(w, r, true)?;
+    }
+    Ok(())
+}
+
+fn parse_impact(s: &str) -> Option<Impact> {
+    match s {
+        "none" => Some(Impact::None),
+        "single-sided" => Some(Impact::SingleSided),
+        "double-sided" => Some(Impact::DoubleSided),
+        _ => None,
+    }
+}
+
+/// Parse sweep CSV text (the output, or a journal's body) back into rows.
+pub fn parse_csv(text: &str, source: &Path) -> Result<Vec<SweepRow>> {
+    let bad = |line: usize, why: String| Error::Config {
+        path: source.into(),
+        message: format!("line {line}: {why}"),
+    };
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.starts_with('#') && !l.trim().is_empty());
+    let Some((hl, header)) = lines.next() else {
+        return Err(bad(1, "empty file, expected the sweep header".into()));
+    };
+    let journal = header == format!("{SWEEP_HEADER},{JOURNAL_EXTRA}");
+    if !journal && header != SWEEP_HEADER {
+        return Err(bad(
+            hl + 1,
+            format!("unexpected header, expected '{SWEEP_HEADER}'"),
+        ));
+    }
+    let mut rows = Vec::new();
+    for (i, line) in lines {
+        let f: Vec<&str> = line.split(',').collect();
+        let want = if journal { 16 } else { 10 };
+        if f.len() != want {
+            return Err(bad(i + 1, format!("{} fields, expected {want}", f.len())));
+        }
+        let num = |k: usize| -> Result<f64> {
+            f[k].parse::<f64>()
+                .map_err(|_| bad(i + 1, format!("'{}' is not a number", f[k])))
+        };
+        let int = |k: usize| -> Result<usize> {
+            f[k].parse::<usize>()
+                .map_err(|_| bad(i + 1, format!("'{}' is not a whole number", f[k])))
+        };
+        let impact = |k: usize| {
+            parse_impact(f[k]).ok_or_else(|| bad(i + 1, format!("unknown impact '{}'", f[k])))
+        };
+        let direction: Direction = f[6].parse().map_err(|e: String| bad(i + 1, e))?;
+        let final_state = if journal && !f[10].is_empty() {
+            let mut y = [0.0; 6];
+            for (k, v) in y.iter_mut().enumerate() {
+                *v = num(10 + k)?;
+            }
+            Some(y)
+        } else {
+            None
+        };
+        rows.push(SweepRow {
+            omega: num(0)?,
+            phi: num(1)?,
+            rms_u1_dot: num(2)?,
+            rms_u3_dot: num(3)?,
+            impact: [impact(4)?, impact(5)?],
+            direction,
+            start: int(7)?,
+            found_by: int(8)?,
+            periodic: match f[9] {
+                "true" => true,
+                "false" => false,
+                v => return Err(bad(i + 1, format!("'{v}' is not true/false"))),
+            },
+            final_state,
+            i_omega: 0,
+            i_phi: 0,
+        });
+    }
+    Ok(rows)
+}
+
+/// Read a journal, refusing one written by a different run (fingerprint mismatch).
+pub fn read_journal(path: &Path, fingerprint: &str) -> Result<Vec<SweepRow>> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.into(),
+        source,
+    })?;
+    let first = text.lines().next().unwrap_or("");
+    let Some(found) = first.strip_prefix(JOURNAL_MAGIC) else {
+        return Err(Error::Config {
+            path: path.into(),
+            message: "not a gearphase sweep journal".into(),
+        });
+    };
+    if found != fingerprint {
+        return Err(Error::Config {
+            path: path.into(),
+            message:
+                "this journal was written by a sweep with other parameters, settings or grid; \
+                      rerun with the same options, or delete it to start afresh"
+                    .into(),
+        });
+    }
+    parse_csv(&text, path)
+}
+
+/// A short stable fingerprint (64-bit FNV-1a, hex) of the JSON form of `value`.
+pub fn fingerprint(value: &impl Serialize) -> String {
+    let json = serde_json::to_string(value).unwrap_or_default();
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in json.bytes() {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
