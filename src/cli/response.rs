@@ -1,12 +1,269 @@
-//! stub
-use clap::Args;
+//! `gearphase spectrum` and `gearphase response`: the steady state at one Omega for one or more
+//! phases, as a Hann-windowed FFT (the paper's Fig. 8) or a time response (Figs. 5 and 7), in
+//! CSV and plots.
+
+use std::path::{Path, PathBuf};
+
+use clap::{ArgAction, Args};
+use rayon::prelude::*;
+
+use gearphase::measure::{Spectrum, SpectrumAnalyzer, SteadyState, mesh_harmonics};
+use gearphase::{Model, OperatingPoint, steady_state};
+
+use super::grid::check_writable_dir;
+use super::{ParamArgs, SolveArgs, print_warnings};
+
+/// The operating point(s) and where to write.
+#[derive(Args, Debug, Clone)]
+#[command(next_help_heading = "Operating point")]
+pub struct PointArgs {
+    /// Dimensionless mesh frequency Omega
+    #[arg(long, default_value_t = 0.8)]
+    pub omega: f64,
+    /// Phase phi [stage-II mesh cycles]; repeat to overlay several phases
+    #[arg(long, action = ArgAction::Append, default_values_t = [0.0], allow_hyphen_values = true)]
+    pub phase: Vec<f64>,
+    /// Output directory (created if needed)
+    #[arg(long, value_name = "DIR", help_heading = "Output")]
+    pub out: PathBuf,
+}
+
 #[derive(Args, Debug)]
-pub struct SpectrumArgs {}
+pub struct SpectrumArgs {
+    #[command(flatten)]
+    pub params: ParamArgs,
+    #[command(flatten)]
+    pub solve: SolveArgs,
+    #[command(flatten)]
+    pub point: PointArgs,
+    /// Highest order of the stage-I mesh frequency shown in the plot
+    #[arg(long, default_value_t = 4.0, help_heading = "Output")]
+    pub max_order: f64,
+}
+
 #[derive(Args, Debug)]
-pub struct ResponseArgs {}
-pub fn run_spectrum(_a: SpectrumArgs) -> anyhow::Result<()> {
+pub struct ResponseArgs {
+    #[command(flatten)]
+    pub params: ParamArgs,
+    #[command(flatten)]
+    pub solve: SolveArgs,
+    #[command(flatten)]
+    pub point: PointArgs,
+    /// Stage-I mesh cycles of the steady state to write and plot (the last ones of the record)
+    #[arg(long, default_value_t = 10, help_heading = "Output")]
+    pub cycles: u32,
+}
+
+/// Steady states with their time series at every phase, in parallel.
+fn solve_all(
+    params: &ParamArgs,
+    solve: &SolveArgs,
+    point: &PointArgs,
+) -> anyhow::Result<(Model, u32, Vec<SteadyState>)> {
+    let model = Model::new(&params.params()?)?;
+    let mut settings = solve.settings()?;
+    settings.keep_series = true;
+    for &p in &point.phase {
+        OperatingPoint::new(point.omega, p).validate()?;
+    }
+    check_writable_dir(&point.out)?;
+    print_warnings(&model.warnings);
+    let states = point
+        .phase
+        .par_iter()
+        .map(|&p| steady_state(&model, OperatingPoint::new(point.omega, p), &settings))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok((model, settings.samples_per_cycle, states))
+}
+
+pub fn run_spectrum(a: SpectrumArgs) -> anyhow::Result<()> {
+    if !(a.max_order.is_finite() && a.max_order > 0.0) {
+        anyhow::bail!("invalid --max-order {}: must be a number > 0", a.max_order);
+    }
+    let (model, spc, states) = solve_all(&a.params, &a.solve, &a.point)?;
+    let spectra: Vec<[Spectrum; 2]> = states
+        .iter()
+        .map(|s| {
+            let series = s.series.as_ref().expect("series kept");
+            let mut an = SpectrumAnalyzer::new(series.samples.len());
+            [
+                an.analyze(&series.column(3), spc as f64),
+                an.analyze(&series.column(5), spc as f64),
+            ]
+        })
+        .collect();
+    let csv = a.point.out.join("spectrum.csv");
+    gearphase::io::write_atomic(&csv, |w| {
+        writeln!(w, "phi_cycles,order_stage1_mesh,amplitude_u1_dot_nd,amplitude_u3_dot_nd")?;
+        for (s, sp) in states.iter().zip(&spectra) {
+            for k in 0..sp[0].order.len() {
+                writeln!(
+                    w,
+                    "{},{},{},{}",
+                    s.phase, sp[0].order[k], sp[0].amplitude[k], sp[1].amplitude[k]
+                )?;
+            }
+        }
+        Ok(())
+    })?;
+    let mut files = vec![csv];
+    println!(
+        "spectrum at Omega = {}  (orders of the stage-I mesh frequency; stage II meshes at order {:.4})",
+        a.point.omega,
+        model.mesh_ratio()
+    );
+    for (s, sp) in states.iter().zip(&spectra) {
+        let top = top_peaks(&sp[0], 4);
+        let list: Vec<String> = top
+            .iter()
+            .map(|(o, amp)| format!("{o:.3} ({amp:.4})"))
+            .collect();
+        println!(
+            "phi = {:<8} RMS u1' {:.5}  largest lines of u1': {}",
+            s.phase,
+            s.rms[0],
+            list.join(", ")
+        );
+    }
+    #[cfg(feature = "plot")]
+    {
+        use gearphase::plot::{LinePlot, Series, SeriesStyle, save};
+        let [h1, h2] = mesh_harmonics(model.mesh_ratio(), a.max_order.ceil() as u32 + 1);
+        let markers: Vec<(f64, String)> = h1
+            .iter()
+            .map(|&o| (o, "I".to_string()))
+            .chain(h2.iter().map(|&o| (o, "II".to_string())))
+            .collect();
+        for (j, sig) in [(0usize, "u1"), (1, "u3")] {
+            let series = states
+                .iter()
+                .zip(&spectra)
+                .enumerate()
+                .map(|(k, (s, sp))| Series {
+                    name: format!("phi = {}", s.phase),
+                    points: sp[j]
+                        .order
+                        .iter()
+                        .zip(&sp[j].amplitude)
+                        .skip(1)
+                        .filter(|(o, _)| **o <= a.max_order)
+                        .map(|(o, v)| (*o, *v))
+                        .collect(),
+                    style: SeriesStyle::Line,
+                    colour: k,
+                })
+                .collect();
+            files.extend(save(
+                &a.point.out.join(format!("spectrum_{sig}_dot")),
+                &LinePlot {
+                    title: format!(
+                        "Hann-windowed spectrum of {sig}' at Omega = {} (grey: mesh harmonics of stages I and II)",
+                        a.point.omega
+                    ),
+                    x_label: "order of the stage-I mesh frequency".into(),
+                    y_label: format!("amplitude of {sig}'"),
+                    series,
+                    markers: markers.clone(),
+                    y_range: None,
+                },
+            )?);
+        }
+    }
+    #[cfg(not(feature = "plot"))]
+    let _ = mesh_harmonics;
+    report_files(&files);
     Ok(())
 }
-pub fn run_response(_a: ResponseArgs) -> anyhow::Result<()> {
+
+/// The `n` largest local maxima above DC: `(order, amplitude)`, largest first.
+fn top_peaks(s: &Spectrum, n: usize) -> Vec<(f64, f64)> {
+    let a = &s.amplitude;
+    let mut peaks: Vec<(f64, f64)> = (1..a.len().saturating_sub(1))
+        .filter(|&k| a[k] > a[k - 1] && a[k] >= a[k + 1])
+        .map(|k| (s.order[k], a[k]))
+        .collect();
+    peaks.sort_by(|x, y| y.1.total_cmp(&x.1));
+    peaks.truncate(n);
+    peaks
+}
+
+pub fn run_response(a: ResponseArgs) -> anyhow::Result<()> {
+    if a.cycles == 0 {
+        anyhow::bail!("invalid --cycles 0: must be at least 1 stage-I mesh cycle");
+    }
+    if a.cycles > a.solve.record_cycles {
+        anyhow::bail!(
+            "invalid --cycles {}: at most the recorded window (--record-cycles {})",
+            a.cycles,
+            a.solve.record_cycles
+        );
+    }
+    let (_model, spc, states) = solve_all(&a.params, &a.solve, &a.point)?;
+    let keep = (a.cycles * spc) as usize;
+    let tail = |s: &SteadyState| {
+        let v = &s.series.as_ref().expect("series kept").samples;
+        v[v.len().saturating_sub(keep)..].to_vec()
+    };
+    let csv = a.point.out.join("response.csv");
+    gearphase::io::write_atomic(&csv, |w| {
+        writeln!(w, "phi_cycles,mesh_cycles,tau,u1_nd,u1_dot_nd,u3_nd,u3_dot_nd")?;
+        for s in &states {
+            for x in tail(s) {
+                writeln!(
+                    w,
+                    "{},{},{},{},{},{},{}",
+                    s.phase, x.cycles, x.tau, x.y[0], x.y[3], x.y[2], x.y[5]
+                )?;
+            }
+        }
+        Ok(())
+    })?;
+    let mut files = vec![csv];
+    println!("time response at Omega = {}", a.point.omega);
+    for s in &states {
+        println!(
+            "phi = {:<8} RMS u1' {:.5}  RMS u3' {:.5}  impact {} / {}{}",
+            s.phase,
+            s.rms[0],
+            s.rms[1],
+            s.impact[0],
+            s.impact[1],
+            if s.periodic { "" } else { "  (not periodic)" }
+        );
+    }
+    #[cfg(feature = "plot")]
+    {
+        use gearphase::plot::{LinePlot, Series, SeriesStyle, save};
+        for (col, sig) in [(3usize, "u1"), (5, "u3")] {
+            let series = states
+                .iter()
+                .enumerate()
+                .map(|(k, s)| Series {
+                    name: format!("phi = {}", s.phase),
+                    points: tail(s).iter().map(|x| (x.cycles, x.y[col])).collect(),
+                    style: SeriesStyle::Line,
+                    colour: k,
+                })
+                .collect();
+            files.extend(save(
+                &a.point.out.join(format!("response_{sig}_dot")),
+                &LinePlot {
+                    title: format!("Steady-state {sig}' at Omega = {}", a.point.omega),
+                    x_label: "stage-I mesh cycles".into(),
+                    y_label: format!("{sig}' (dimensionless velocity)"),
+                    series,
+                    markers: vec![],
+                    y_range: None,
+                },
+            )?);
+        }
+    }
+    report_files(&files);
     Ok(())
+}
+
+fn report_files(files: &[PathBuf]) {
+    for f in files {
+        eprintln!("wrote {}", Path::new(f).display());
+    }
 }
