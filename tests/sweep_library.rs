@@ -41,8 +41,10 @@ fn independent_rows_equal_single_steady_state_calls_and_cover_the_grid_once() {
     assert_eq!(rows.len(), 9);
     for w in &plan.omegas {
         for p in &plan.phases {
-            let hits: Vec<&SweepRow> =
-                rows.iter().filter(|r| r.omega == *w && r.phi == *p).collect();
+            let hits: Vec<&SweepRow> = rows
+                .iter()
+                .filter(|r| r.omega == *w && r.phi == *p)
+                .collect();
             assert_eq!(hits.len(), 1, "point ({w}, {p}) must appear once");
             let single = steady_state(&m, OperatingPoint::new(*w, *p), &s).unwrap();
             assert_eq!(hits[0].rms_u1_dot.to_bits(), single.rms[0].to_bits());
@@ -61,7 +63,10 @@ fn independent_rows_equal_single_steady_state_calls_and_cover_the_grid_once() {
         assert_eq!(a.phi.to_bits(), b.phi.to_bits());
         assert_eq!(a.rms_u1_dot.to_bits(), b.rms_u1_dot.to_bits());
         assert_eq!(a.rms_u3_dot.to_bits(), b.rms_u3_dot.to_bits());
-        assert_eq!((a.impact, a.direction, a.periodic), (b.impact, b.direction, b.periodic));
+        assert_eq!(
+            (a.impact, a.direction, a.periodic),
+            (b.impact, b.direction, b.periodic)
+        );
     }
 }
 
@@ -81,7 +86,10 @@ fn continuation_starts_each_omega_from_the_previous_final_state() {
         let st = steady_state(
             &m,
             OperatingPoint::new(w, 0.05),
-            &SolveSettings { initial, ..s.clone() },
+            &SolveSettings {
+                initial,
+                ..s.clone()
+            },
         )
         .unwrap();
         let row = rows.iter().find(|r| r.omega == w).unwrap();
@@ -118,7 +126,10 @@ fn up_and_down_branches_agree_off_the_jump_differ_on_it_and_several_starts_find_
     // at 0.70 the up branch stays on the impacting large-amplitude orbit, the down branch on
     // the small contact-keeping one
     let (u, d) = (at(Direction::Up, 0.7), at(Direction::Down, 0.7));
-    assert!(u > 2.0 * d, "Omega 0.70: up {u} down {d} should be far apart");
+    assert!(
+        u > 2.0 * d,
+        "Omega 0.70: up {u} down {d} should be far apart"
+    );
 
     let multi = SweepPlan {
         omegas: vec![0.7],
@@ -129,7 +140,10 @@ fn up_and_down_branches_agree_off_the_jump_differ_on_it_and_several_starts_find_
         },
     };
     let found = run(&m, &multi, &s);
-    assert!(found.len() >= 2, "expected coexisting states, got {found:?}");
+    assert!(
+        found.len() >= 2,
+        "expected coexisting states, got {found:?}"
+    );
     for branch in [u, d] {
         assert!(
             found

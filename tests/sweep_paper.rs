@@ -2,9 +2,7 @@
 
 use std::sync::atomic::AtomicBool;
 
-use gearphase::sweep::{
-    Direction, Mode, SweepPlan, SweepRow, optimal_distribution, run_sweep,
-};
+use gearphase::sweep::{Direction, Mode, SweepPlan, SweepRow, optimal_distribution, run_sweep};
 use gearphase::{GearTrainParams, Model, SolveSettings};
 
 fn model(name: &str) -> Model {
@@ -50,12 +48,20 @@ fn phase_effect(name: &str) -> f64 {
         0.01,
     )
     .unwrap();
-    d.per_omega.iter().map(|p| (p.max - p.min) / p.mean).sum::<f64>() / d.per_omega.len() as f64
+    d.per_omega
+        .iter()
+        .map(|p| (p.max - p.min) / p.mean)
+        .sum::<f64>()
+        / d.per_omega.len() as f64
 }
 
 #[test]
 fn phase_changes_rms_far_less_for_coprime_ratio2_than_for_ratio1_and_ratio3() {
-    let (e1, e2, e3) = (phase_effect("ratio1"), phase_effect("ratio2"), phase_effect("ratio3"));
+    let (e1, e2, e3) = (
+        phase_effect("ratio1"),
+        phase_effect("ratio2"),
+        phase_effect("ratio3"),
+    );
     assert!(e2 < 0.5 * e1, "ratio2 {e2} vs ratio1 {e1}");
     assert!(e2 < 0.5 * e3, "ratio2 {e2} vs ratio3 {e3}");
 }

@@ -94,7 +94,10 @@ pub fn run_spectrum(a: SpectrumArgs) -> anyhow::Result<()> {
         .collect();
     let csv = a.point.out.join("spectrum.csv");
     gearphase::io::write_atomic(&csv, |w| {
-        writeln!(w, "phi_cycles,order_stage1_mesh,amplitude_u1_dot_nd,amplitude_u3_dot_nd")?;
+        writeln!(
+            w,
+            "phi_cycles,order_stage1_mesh,amplitude_u1_dot_nd,amplitude_u3_dot_nd"
+        )?;
         for (s, sp) in states.iter().zip(&spectra) {
             for k in 0..sp[0].order.len() {
                 writeln!(
@@ -206,7 +209,10 @@ pub fn run_response(a: ResponseArgs) -> anyhow::Result<()> {
     };
     let csv = a.point.out.join("response.csv");
     gearphase::io::write_atomic(&csv, |w| {
-        writeln!(w, "phi_cycles,mesh_cycles,tau,u1_nd,u1_dot_nd,u3_nd,u3_dot_nd")?;
+        writeln!(
+            w,
+            "phi_cycles,mesh_cycles,tau,u1_nd,u1_dot_nd,u3_nd,u3_dot_nd"
+        )?;
         for s in &states {
             for x in tail(s) {
                 writeln!(

@@ -1,0 +1,372 @@
+//! The grid commands as a user runs them: output files, bad input, interrupts and resuming.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::time::Duration;
+
+const BIN: &str = env!("CARGO_BIN_EXE_gearphase");
+const SHORT: [&str; 8] = [
+    "--transient-cycles",
+    "40",
+    "--record-cycles",
+    "20",
+    "--steps-per-cycle",
+    "128",
+    "--samples-per-cycle",
+    "64",
+];
+
+fn dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("gearphase-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn gearphase(args: &[&str]) -> Output {
+    Command::new(BIN).args(args).output().unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Exactly one `error:` line, non-zero exit, no panic.
+fn assert_one_error(o: &Output, needle: &str) {
+    let e = stderr(o);
+    assert!(!o.status.success(), "expected failure, stderr: {e}");
+    assert!(!e.contains("panicked"), "{e}");
+    let errors: Vec<&str> = e.lines().filter(|l| l.starts_with("error")).collect();
+    assert_eq!(errors.len(), 1, "{e}");
+    assert!(errors[0].contains(needle), "'{needle}' not in: {e}");
+}
+
+#[test]
+fn malformed_ranges_are_refused_with_one_message() {
+    for (flag, value, needle) in [
+        ("--omega", "0.5:0.1:10", "invalid omega"),
+        ("--omega", "0.1:0.5:0", "at least 1"),
+        ("--omega", "a:1:3", "not a number"),
+        ("--omega", "0:1:3", "> 0"),
+        ("--phase", "full:0", "invalid phase"),
+        ("--phase", "0:x:3", "not a number"),
+    ] {
+        let o = gearphase(&["sweep", flag, value]);
+        assert_one_error(&o, needle);
+    }
+}
+
+#[test]
+fn huge_grids_are_refused_before_work_unless_forced() {
+    let o = gearphase(&["sweep", "--omega", "0.1:2.5:100000", "--phase", "full:1000"]);
+    assert_one_error(&o, "too large");
+    assert!(stderr(&o).contains("--force"));
+    let o = gearphase(&[
+        "compare",
+        "--preset",
+        "ratio1",
+        "--omega",
+        "0.1:2.5:100000",
+        "--phase",
+        "full:1000",
+        "--out",
+        "/tmp",
+    ]);
+    assert_one_error(&o, "too large");
+}
+
+#[test]
+fn unwritable_outputs_are_refused_before_work() {
+    let d = dir("unwritable");
+    let file = d.join("a-file");
+    std::fs::write(&file, "x").unwrap();
+    let below = file.join("sub");
+    let o = gearphase(&[
+        "compare",
+        "--preset",
+        "ratio1",
+        "--out",
+        below.to_str().unwrap(),
+    ]);
+    assert_one_error(&o, "cannot be created");
+    let csv = d.join("missing-dir").join("x.csv");
+    let o = gearphase(&[
+        "sweep",
+        "--omega",
+        "0.8",
+        "--phase",
+        "0",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert_one_error(&o, "does not exist");
+    let o = gearphase(&["spectrum", "--out", below.to_str().unwrap()]);
+    assert_one_error(&o, "cannot be created");
+}
+
+fn rows(path: &Path) -> Vec<Vec<String>> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect()
+}
+
+#[test]
+fn sweep_csv_and_json_hold_every_point_once_and_match_simulate() {
+    let d = dir("csv");
+    let csv = d.join("s.csv");
+    let mut args = vec![
+        "sweep",
+        "--omega",
+        "0.6:1.0:3",
+        "--phase",
+        "full:3",
+        "--json",
+        "--csv",
+        csv.to_str().unwrap(),
+    ];
+    args.extend(SHORT);
+    let o = gearphase(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let header = std::fs::read_to_string(&csv)
+        .unwrap()
+        .lines()
+        .next()
+        .unwrap()
+        .to_string();
+    assert_eq!(header, gearphase::sweep::SWEEP_HEADER);
+    let table = rows(&csv);
+    assert_eq!(table.len(), 9);
+    let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let points = json["points"].as_array().unwrap();
+    assert_eq!(points.len(), 9);
+    let mut seen = std::collections::HashSet::new();
+    for (row, p) in table.iter().zip(points) {
+        assert!(
+            seen.insert((row[0].clone(), row[1].clone())),
+            "duplicate point {row:?}"
+        );
+        // serde_json's float parser is not correctly rounded (1 ulp); the library test checks bits
+        let same = |a: f64, b: &str| {
+            let b: f64 = b.parse().unwrap();
+            assert!((a - b).abs() <= 4.0 * f64::EPSILON * b.abs(), "{a} vs {b}");
+        };
+        same(p["omega"].as_f64().unwrap(), &row[0]);
+        assert_eq!(p["direction"], "independent");
+        assert_eq!(p["impact"][0], row[4].as_str());
+        // the same point through `simulate`
+        let mut sim = vec!["simulate", "--json", "--omega", &row[0], "--phase", &row[1]];
+        sim.extend(SHORT);
+        let s: serde_json::Value = serde_json::from_slice(&gearphase(&sim).stdout).unwrap();
+        same(s["rms_u1_dot"].as_f64().unwrap(), &row[2]);
+        same(s["rms_u3_dot"].as_f64().unwrap(), &row[3]);
+        assert_eq!(s["impact"], p["impact"]);
+    }
+}
+
+fn no_temporaries(d: &Path) {
+    for e in std::fs::read_dir(d).unwrap() {
+        let n = e.unwrap().file_name().to_string_lossy().into_owned();
+        assert!(!n.contains(".tmp"), "temporary file left: {n}");
+    }
+}
+
+#[test]
+fn interrupted_sweep_leaves_no_partial_output_and_resume_completes_it_identically() {
+    let d = dir("resume");
+    let (full, cut) = (d.join("full.csv"), d.join("cut.csv"));
+    let grid = [
+        "sweep",
+        "--omega",
+        "0.8:1.6:40",
+        "--phase",
+        "0:0.2:3",
+        "--continuation",
+        "up",
+    ];
+    let with = |out: &Path, extra: &[&str]| {
+        let mut a: Vec<String> = grid.iter().map(|s| s.to_string()).collect();
+        a.extend(["--csv".to_string(), out.to_str().unwrap().to_string()]);
+        a.extend(extra.iter().map(|s| s.to_string()));
+        a
+    };
+    // interrupted run
+    let child = Command::new(BIN)
+        .args(with(&cut, &[]))
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(900));
+    let _ = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status();
+    let out = child.wait_with_output().unwrap();
+    let e = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(
+        !out.status.success(),
+        "the run finished before the interrupt: {e}"
+    );
+    assert!(e.contains("interrupted"), "{e}");
+    assert!(
+        !cut.exists(),
+        "an interrupted run must not write its output"
+    );
+    let journal = d.join("cut.csv.partial");
+    assert!(journal.exists(), "finished rows not kept: {e}");
+    no_temporaries(&d);
+    let kept = std::fs::read_to_string(&journal).unwrap().lines().count() - 2;
+    assert!(kept > 0 && kept < 120, "kept {kept} rows");
+    // without --resume the journal is not silently overwritten
+    let o = Command::new(BIN).args(with(&cut, &[])).output().unwrap();
+    assert_one_error(&o, "--resume");
+    // resume, and compare with an uninterrupted run
+    let o = Command::new(BIN)
+        .args(with(&cut, &["--resume"]))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!journal.exists());
+    let o = Command::new(BIN).args(with(&full, &[])).output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(&cut).unwrap(),
+        std::fs::read_to_string(&full).unwrap()
+    );
+    no_temporaries(&d);
+}
+
+#[test]
+fn compare_writes_tables_plots_and_a_report_whose_numbers_are_the_csvs() {
+    let d = dir("compare");
+    let mut args = vec![
+        "compare",
+        "--preset",
+        "ratio1",
+        "--teeth",
+        "12,25,13,24",
+        "--omega",
+        "0.6:0.8:3",
+        "--phase",
+        "full:4",
+        "--out",
+        d.to_str().unwrap(),
+    ];
+    args.extend(SHORT);
+    let o = gearphase(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in [
+        "phase_table.md",
+        "phase_table.csv",
+        "map_ratio1.csv",
+        "map_z12-25-13-24.csv",
+        "optimal_ratio1.csv",
+        "maxmin.csv",
+        "resonances.csv",
+        "summary.csv",
+        "report.md",
+    ] {
+        assert!(d.join(f).exists(), "{f} missing");
+    }
+    if cfg!(feature = "plot") {
+        for f in [
+            "map_ratio1",
+            "rms_max",
+            "rms_min",
+            "optimal_distribution",
+            "optimal_count",
+        ] {
+            for ext in ["png", "svg"] {
+                let p = d.join(format!("{f}.{ext}"));
+                assert!(
+                    std::fs::metadata(&p)
+                        .map(|m| m.len() > 1000)
+                        .unwrap_or(false),
+                    "{p:?}"
+                );
+            }
+        }
+    }
+    no_temporaries(&d);
+    let table = std::fs::read_to_string(d.join("phase_table.csv")).unwrap();
+    assert!(table.contains("ratio1,12,24,12,24,12,false,0.5,"));
+    assert!(table.contains("z12-25-13-24,12,25,13,24,1,true,0.04,"));
+    let report = std::fs::read_to_string(d.join("report.md")).unwrap();
+    // every summary row appears verbatim as a row of the report's findings table
+    for r in rows(&d.join("summary.csv")) {
+        let md = format!(
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            r[0], r[1], r[3], r[4], r[5], r[6], r[7], r[8], r[9]
+        );
+        assert!(report.contains(&md), "{md} not in report");
+    }
+    for r in rows(&d.join("resonances.csv")) {
+        assert!(report.contains(&format!(
+            "| {} | {} | {} | {} | {} |",
+            r[1], r[2], r[3], r[4], r[5]
+        )));
+    }
+    // and the summary is the max/min CSV reduced: max reduction and mean max RMS per set
+    let mm = rows(&d.join("maxmin.csv"));
+    for r in rows(&d.join("summary.csv")) {
+        let set: Vec<&Vec<String>> = mm.iter().filter(|m| m[0] == r[0]).collect();
+        let red = set
+            .iter()
+            .map(|m| m[5].parse::<f64>().unwrap())
+            .fold(0.0, f64::max);
+        assert_eq!(format!("{red:.1}"), r[5]);
+        let mean_max = set
+            .iter()
+            .map(|m| m[2].parse::<f64>().unwrap())
+            .sum::<f64>()
+            / set.len() as f64;
+        assert_eq!(format!("{mean_max:.5}"), r[7]);
+    }
+}
+
+#[test]
+fn spectrum_and_response_write_csv_and_plots() {
+    let d = dir("spectrum");
+    let mut args = vec![
+        "spectrum",
+        "--omega",
+        "0.8",
+        "--phase",
+        "0",
+        "--phase",
+        "0.25",
+        "--out",
+        d.to_str().unwrap(),
+    ];
+    args.extend(SHORT);
+    let o = gearphase(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(d.join("spectrum.csv")).unwrap();
+    assert!(text.starts_with("phi_cycles,order_stage1_mesh,"));
+    assert!(text.lines().count() > 100);
+    let mut args = vec![
+        "response",
+        "--omega",
+        "0.8",
+        "--cycles",
+        "5",
+        "--out",
+        d.to_str().unwrap(),
+    ];
+    args.extend(SHORT);
+    let o = gearphase(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(d.join("response.csv")).unwrap();
+    assert_eq!(text.lines().count(), 1 + 5 * 64);
+    if cfg!(feature = "plot") {
+        for f in [
+            "spectrum_u1_dot.png",
+            "spectrum_u3_dot.svg",
+            "response_u1_dot.png",
+            "response_u3_dot.svg",
+        ] {
+            assert!(d.join(f).exists(), "{f} missing");
+        }
+    }
+}
