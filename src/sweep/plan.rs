@@ -134,7 +134,7 @@ impl SweepPlan {
         if let Some(w) = self.omegas.iter().find(|w| !(w.is_finite() && **w > 0.0)) {
             return Err(Error::invalid("omega", w, "must be a finite number > 0"));
         }
-        if self.omegas.windows(2).any(|w| !(w[1] > w[0])) {
+        if self.omegas.windows(2).any(|w| w[1] <= w[0]) {
             return Err(Error::invalid(
                 "omega",
                 format!("{:?}", self.omegas),

@@ -142,7 +142,7 @@ pub fn parse_axis(name: &str, text: &str, allow_full: bool) -> Result<Axis> {
                     "one point needs START == END (or write a single value)",
                 ));
             }
-            if points > 1 && !(end > start) {
+            if points > 1 && end <= start {
                 return Err(bad(&format!(
                     "the end {end} must be greater than the start {start} (the sweep direction is chosen with --continuation, not by the range)"
                 )));
