@@ -173,3 +173,51 @@ fn distinct_states_need_a_difference_beyond_the_tolerance() {
         assert!(!gearphase::sweep::same_steady_state(&moved, &st, &tol));
     }
 }
+
+/// Cancel each kind of sweep after a few rows, keep what the sink saw, resume: same result.
+#[test]
+fn cancelled_sweeps_resume_to_the_uninterrupted_result() {
+    use std::sync::Mutex;
+    use std::sync::atomic::Ordering;
+    let m = model("ratio1");
+    let s = short();
+    for mode in [
+        Mode::Independent,
+        Mode::Continuation(Continuation::Both),
+        Mode::MultiStart {
+            starts: 3,
+            distinct: Distinctness::default(),
+        },
+    ] {
+        let plan = SweepPlan {
+            omegas: vec![0.6, 0.7, 0.8, 0.9],
+            phases: vec![0.0, 0.2],
+            mode,
+        };
+        let full = run(&m, &plan, &s);
+        let cancel = AtomicBool::new(false);
+        let kept = Mutex::new(Vec::new());
+        let sink = |rows: &[SweepRow], _: u64, _: u64| {
+            let mut k = kept.lock().unwrap();
+            k.extend_from_slice(rows);
+            if k.len() >= 3 {
+                cancel.store(true, Ordering::Relaxed);
+            }
+        };
+        let err = run_sweep(&m, &plan, &s, Vec::new(), &cancel, &sink).unwrap_err();
+        assert!(matches!(err, gearphase::Error::Cancelled), "{mode:?}: {err}");
+        let kept = kept.into_inner().unwrap();
+        assert!(!kept.is_empty() && kept.len() < full.len(), "{mode:?}");
+        let none = |_: &[SweepRow], _: u64, _: u64| {};
+        let resumed = run_sweep(&m, &plan, &s, kept, &AtomicBool::new(false), &none).unwrap();
+        assert_eq!(resumed.len(), full.len(), "{mode:?}");
+        for (a, b) in resumed.iter().zip(&full) {
+            assert_eq!(
+                (a.omega, a.phi, a.direction, a.start, a.found_by),
+                (b.omega, b.phi, b.direction, b.start, b.found_by)
+            );
+            assert_eq!(a.rms_u1_dot.to_bits(), b.rms_u1_dot.to_bits(), "{mode:?}");
+            assert_eq!(a.rms_u3_dot.to_bits(), b.rms_u3_dot.to_bits(), "{mode:?}");
+        }
+    }
+}
