@@ -205,7 +205,10 @@ fn cancelled_sweeps_resume_to_the_uninterrupted_result() {
             }
         };
         let err = run_sweep(&m, &plan, &s, Vec::new(), &cancel, &sink).unwrap_err();
-        assert!(matches!(err, gearphase::Error::Cancelled), "{mode:?}: {err}");
+        assert!(
+            matches!(err, gearphase::Error::Cancelled),
+            "{mode:?}: {err}"
+        );
         let kept = kept.into_inner().unwrap();
         assert!(!kept.is_empty() && kept.len() < full.len(), "{mode:?}");
         let none = |_: &[SweepRow], _: u64, _: u64| {};

@@ -109,6 +109,7 @@ pub fn run_spectrum(a: SpectrumArgs) -> anyhow::Result<()> {
         }
         Ok(())
     })?;
+    #[cfg_attr(not(feature = "plot"), allow(unused_mut))]
     let mut files = vec![csv];
     println!(
         "spectrum at Omega = {}  (orders of the stage-I mesh frequency; stage II meshes at order {:.4})",
@@ -224,6 +225,7 @@ pub fn run_response(a: ResponseArgs) -> anyhow::Result<()> {
         }
         Ok(())
     })?;
+    #[cfg_attr(not(feature = "plot"), allow(unused_mut))]
     let mut files = vec![csv];
     println!("time response at Omega = {}", a.point.omega);
     for s in &states {
