@@ -370,3 +370,41 @@ fn spectrum_and_response_write_csv_and_plots() {
         }
     }
 }
+
+#[test]
+fn interrupted_compare_leaves_only_complete_files() {
+    let d = dir("compare-int");
+    let child = Command::new(BIN)
+        .args([
+            "compare",
+            "--preset",
+            "ratio1",
+            "--preset",
+            "ratio3",
+            "--omega",
+            "0.3:1.5:40",
+            "--phase",
+            "full:8",
+        ])
+        .args(["--out", d.to_str().unwrap()])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(1200));
+    let _ = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status();
+    let out = child.wait_with_output().unwrap();
+    let e = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(!out.status.success(), "finished before the interrupt: {e}");
+    assert!(e.contains("interrupted"), "{e}");
+    assert!(!d.join("report.md").exists());
+    no_temporaries(&d);
+    // whatever was written is whole: every map CSV has all 40 x 8 rows
+    for entry in std::fs::read_dir(&d).unwrap() {
+        let p = entry.unwrap().path();
+        if p.file_name().unwrap().to_string_lossy().starts_with("map_") {
+            assert_eq!(rows(&p).len(), 320, "{p:?}");
+        }
+    }
+}

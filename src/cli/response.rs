@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use gearphase::measure::{Spectrum, SpectrumAnalyzer, SteadyState, mesh_harmonics};
 use gearphase::{Model, OperatingPoint, steady_state};
 
-use super::grid::check_writable_dir;
+use super::grid::{check_writable_dir, interrupt_flag};
 use super::{ParamArgs, SolveArgs, print_warnings};
 
 /// The operating point(s) and where to write.
@@ -68,11 +68,17 @@ fn solve_all(
     }
     check_writable_dir(&point.out)?;
     print_warnings(&model.warnings);
+    // Ctrl-C while solving ends the command before anything is written; while writing, the
+    // files are completed first (a second Ctrl-C exits at once)
+    let cancel = interrupt_flag()?;
     let states = point
         .phase
         .par_iter()
         .map(|&p| steady_state(&model, OperatingPoint::new(point.omega, p), &settings))
         .collect::<Result<Vec<_>, _>>()?;
+    if cancel.load(std::sync::atomic::Ordering::Relaxed) {
+        anyhow::bail!("interrupted (nothing written)");
+    }
     Ok((model, settings.samples_per_cycle, states))
 }
 
