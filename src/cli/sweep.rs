@@ -92,7 +92,7 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         (None, None) => Mode::Independent,
     };
     let plan = a.grid.plan(&model, mode)?;
-    check_budget(&[(&model, &plan)], &settings, a.grid.force)?;
+    let budget = check_budget(&[(&model, &plan)], &settings, a.grid.force)?;
     let id = fingerprint(&RunIdentity {
         params: &params,
         settings: &settings,
@@ -119,6 +119,11 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         }
     }
     print_warnings(&model.warnings);
+    eprintln!(
+        "sweep: {} steady states (estimated {} on an idle machine)",
+        budget.solves,
+        gearphase::sweep::human_duration(budget.wall_seconds)
+    );
     let cancel = interrupt_flag()?;
     let label = format!("sweep {}", params.name);
     let rows = match run_with_progress(&model, &plan, &settings, resume, &cancel, &label) {
