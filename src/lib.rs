@@ -15,6 +15,8 @@ pub mod report;
 pub mod solve;
 pub mod stiffness;
 pub mod sweep;
+#[cfg(feature = "tui")]
+pub mod tui;
 
 pub use error::{Error, Result};
 pub use model::Model;

@@ -4,6 +4,8 @@ mod args;
 mod phase_sweep;
 mod simulate;
 mod theory;
+#[cfg(feature = "tui")]
+mod tui;
 
 pub use args::{ParamArgs, SolveArgs};
 
@@ -25,6 +27,9 @@ pub enum Command {
     Simulate(simulate::SimulateArgs),
     /// RMS versus phase at one Omega over the complete phasing range, with the optimal phases
     PhaseSweep(phase_sweep::PhaseSweepArgs),
+    /// The interactive dashboard (the default when no subcommand is given)
+    #[cfg(feature = "tui")]
+    Tui(tui::TuiArgs),
 }
 
 /// Run the parsed command line.
@@ -33,10 +38,12 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Theory(a)) => theory::run(a),
         Some(Command::Simulate(a)) => simulate::run(a),
         Some(Command::PhaseSweep(a)) => phase_sweep::run(a),
-        None => {
-            let a = simulate::SimulateArgs::default_summary();
-            simulate::run(a)
-        }
+        #[cfg(feature = "tui")]
+        Some(Command::Tui(a)) => tui::run(a),
+        #[cfg(feature = "tui")]
+        None => tui::run(tui::TuiArgs::default_start()),
+        #[cfg(not(feature = "tui"))]
+        None => simulate::run(simulate::SimulateArgs::default_summary()),
     }
 }
 

@@ -31,7 +31,8 @@ pub struct SimulateArgs {
 }
 
 impl SimulateArgs {
-    /// `gearphase` with no subcommand: the ratio1 summary at the defaults.
+    /// `gearphase` with no subcommand: the ratio1 summary at the defaults (without the dashboard).
+    #[cfg_attr(feature = "tui", allow(dead_code))]
     pub fn default_summary() -> Self {
         use clap::Parser;
         #[derive(Parser)]

@@ -3,10 +3,12 @@
 mod observer;
 mod rk;
 mod schedule;
+mod stiffness_trace;
 
 pub use observer::{Observer, Segment};
 pub use rk::RkEngine;
 pub use schedule::{MeshSchedule, Piece};
+pub use stiffness_trace::StiffnessSample;
 
 use serde::{Deserialize, Serialize};
 

@@ -1,0 +1,533 @@
+//! The dashboard's state: the gear set and operating point being explored, what the workers
+//! have sent for them, and what the user is doing (selection, focus, typing, help).
+//!
+//! The state is pure: keys and worker messages change it, and it records what the runtime
+//! must ask of the workers in [`Requests`]. Each input of a worker has a generation counter;
+//! a change bumps it and clears the old results, and a message of another generation is
+//! dropped, so results for old parameters are never shown as current.
+
+use std::sync::Arc;
+
+use crate::params::GearTrainParams;
+use crate::report::Theory;
+use crate::sweep::{GridCell, PhaseSweep};
+use crate::{Model, OperatingPoint, SolveSettings};
+use ratatui::layout::Rect;
+
+use super::fields::{Edit, FIELDS, Field};
+use super::theme::{ColorMode, Theme};
+use super::worker::Cancel;
+use super::worker::map::{MapJob, MapMsg};
+use super::worker::sim::{LiveFrame, SimJob};
+use super::worker::sweep::{SweepJob, SweepMsg};
+
+/// Presets on keys 1, 2, 3.
+pub const PRESET_KEYS: [&str; 3] = ["ratio1", "ratio2", "ratio3"];
+/// Points of the phase sweep's passes: a quick coarse curve, then the full one.
+pub const SWEEP_PASSES: [usize; 2] = [12, 48];
+/// Optimal-phase depth tolerance, fraction of the mean RMS (MODEL.md default).
+pub const SWEEP_TOLERANCE: f64 = 0.01;
+/// The map's grid: Omega from `MAP_OMEGA.0` to `MAP_OMEGA.1` in `MAP_OMEGA.2` points, and
+/// `MAP_PHASES` phases over the complete range.
+pub const MAP_OMEGA: (f64, f64, usize) = (0.3, 1.8, 48);
+pub const MAP_PHASES: usize = 16;
+
+/// The panes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Pane {
+    Params,
+    Theory,
+    Time,
+    Phasing,
+    Spectrum,
+    Rms,
+    Map,
+}
+
+impl Pane {
+    /// Focus order (Tab).
+    pub const ORDER: [Pane; 7] = [
+        Pane::Params,
+        Pane::Theory,
+        Pane::Time,
+        Pane::Phasing,
+        Pane::Spectrum,
+        Pane::Rms,
+        Pane::Map,
+    ];
+    /// The views that share one area in the compact layout.
+    pub const VIEWS: [Pane; 5] = [Pane::Time, Pane::Phasing, Pane::Spectrum, Pane::Rms, Pane::Map];
+
+    pub fn title(self) -> &'static str {
+        match self {
+            Pane::Params => "Parameters",
+            Pane::Theory => "Theory",
+            Pane::Time => "Time response",
+            Pane::Phasing => "Phasing diagram",
+            Pane::Spectrum => "Spectrum",
+            Pane::Rms => "RMS vs phase",
+            Pane::Map => "Map",
+        }
+    }
+}
+
+/// A line shown to the user: an outcome or a refusal.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Message {
+    pub text: String,
+    pub error: bool,
+}
+
+/// What the runtime must send to the workers after an event.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Requests {
+    pub sim: bool,
+    pub sweep: bool,
+    pub map: bool,
+    pub pause: Option<bool>,
+    pub reset: bool,
+    pub export: bool,
+    pub quit: bool,
+}
+
+/// The phase sweep at the current Omega as it fills in.
+#[derive(Debug, Clone, Default)]
+pub struct SweepView {
+    /// Cells of the pass in progress.
+    pub partial: Vec<GridCell>,
+    /// Pass in progress and its points.
+    pub pass: usize,
+    pub points: usize,
+    /// The last finished pass.
+    pub result: Option<Arc<PhaseSweep>>,
+    pub complete: bool,
+    pub error: Option<String>,
+}
+
+/// The (Omega, phi) map as it fills in.
+#[derive(Debug, Clone, Default)]
+pub struct MapView {
+    pub omegas: Vec<f64>,
+    pub phases: Vec<f64>,
+    /// RMS of `u1'` and `u3'` per cell, Omega-major.
+    pub cells: Vec<Option<[f64; 2]>>,
+    pub done: usize,
+    pub started: bool,
+    pub complete: bool,
+    pub error: Option<String>,
+}
+
+/// Where things were drawn (for the mouse).
+#[derive(Debug, Clone, Default)]
+pub struct HitAreas {
+    pub panes: Vec<(Pane, Rect)>,
+    /// Plot areas: phi across the RMS curve; Omega across and phi up the map.
+    pub rms_plot: Option<Rect>,
+    pub map_plot: Option<Rect>,
+    pub tabs: Vec<(Pane, Rect)>,
+}
+
+/// Generation counters of the workers' inputs.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Generations {
+    pub sim: u64,
+    pub sweep: u64,
+    pub map: u64,
+}
+
+pub struct App {
+    pub params: GearTrainParams,
+    pub model: Arc<Model>,
+    pub theory: Theory,
+    /// Current operating point, phase in its canonical range.
+    pub op: OperatingPoint,
+    pub settings: SolveSettings,
+    pub selected: usize,
+    pub focus: Pane,
+    /// The view shown in the compact layout.
+    pub view: Pane,
+    /// Text being typed for the selected parameter.
+    pub input: Option<String>,
+    pub message: Option<Message>,
+    pub paused: bool,
+    pub help: bool,
+    pub quit: bool,
+    /// Show displacements u1, u3 beside the velocities.
+    pub show_displacement: bool,
+    /// Stage-I cycles shown in the time response.
+    pub window_cycles: u32,
+    pub generation: Generations,
+    pub live: Option<LiveFrame>,
+    pub sweep: SweepView,
+    pub map: MapView,
+    pub hits: HitAreas,
+    pub theme: Theme,
+    requests: Requests,
+}
+
+impl App {
+    /// Start on `params` at `op`; asks the workers for everything.
+    pub fn new(
+        params: GearTrainParams,
+        op: OperatingPoint,
+        settings: SolveSettings,
+    ) -> crate::Result<Self> {
+        let model = Model::new(&params)?;
+        op.validate()?;
+        settings.validate()?;
+        let op = OperatingPoint::new(op.omega, model.phasing.canonical(op.phase));
+        let theory = Theory::new(&model);
+        let mut app = App {
+            params,
+            model: Arc::new(model),
+            theory,
+            op,
+            settings,
+            selected: 0,
+            focus: Pane::Params,
+            view: Pane::Time,
+            input: None,
+            message: None,
+            paused: false,
+            help: false,
+            quit: false,
+            show_displacement: false,
+            window_cycles: 8,
+            generation: Generations::default(),
+            live: None,
+            sweep: SweepView::default(),
+            map: MapView::default(),
+            hits: HitAreas::default(),
+            theme: Theme::new(ColorMode::detect()),
+            requests: Requests::default(),
+        };
+        app.reset_map_view();
+        // the map starts when the first phase sweep is complete (the sweep has priority)
+        app.requests = Requests {
+            sim: true,
+            sweep: true,
+            ..Requests::default()
+        };
+        Ok(app)
+    }
+
+    pub fn field(&self) -> Field {
+        FIELDS[self.selected]
+    }
+
+    /// What the runtime must do now (cleared).
+    pub fn take_requests(&mut self) -> Requests {
+        std::mem::take(&mut self.requests)
+    }
+
+    /// Pending requests (for tests).
+    pub fn requests(&self) -> Requests {
+        self.requests
+    }
+
+    pub fn info(&mut self, text: impl Into<String>) {
+        self.message = Some(Message {
+            text: text.into(),
+            error: false,
+        });
+    }
+
+    pub fn refuse(&mut self, text: impl Into<String>) {
+        self.message = Some(Message {
+            text: text.into(),
+            error: true,
+        });
+    }
+
+    /// Apply a validated edit.
+    pub fn apply(&mut self, edit: Edit) {
+        match edit {
+            Edit::Params(p) => self.set_params(p),
+            Edit::Operating(op) => self.set_operating_point(op),
+        }
+    }
+
+    /// A new gear set (validated by `Model::new` before): everything restarts.
+    pub fn set_params(&mut self, params: GearTrainParams) {
+        let model = match Model::new(&params) {
+            Ok(m) => m,
+            Err(e) => return self.refuse(e.to_string()),
+        };
+        self.theory = Theory::new(&model);
+        self.op.phase = model.phasing.canonical(self.op.phase);
+        self.model = Arc::new(model);
+        self.params = params;
+        self.generation.sim += 1;
+        self.generation.sweep += 1;
+        self.generation.map += 1;
+        self.live = None;
+        self.sweep = SweepView::default();
+        self.reset_map_view();
+        self.requests.sim = true;
+        self.requests.sweep = true;
+    }
+
+    /// A new operating point: the live simulation restarts; a new Omega also restarts the
+    /// phase sweep (the map does not depend on the operating point).
+    pub fn set_operating_point(&mut self, op: OperatingPoint) {
+        if op.validate().is_err() {
+            return;
+        }
+        let op = OperatingPoint::new(op.omega, self.model.phasing.canonical(op.phase));
+        if op == self.op {
+            return;
+        }
+        if op.omega != self.op.omega {
+            self.generation.sweep += 1;
+            self.sweep = SweepView::default();
+            self.requests.sweep = true;
+        }
+        self.op = op;
+        self.generation.sim += 1;
+        self.live = None;
+        self.requests.sim = true;
+    }
+
+    /// Load a shipped preset, keeping Omega and phi (reduced to the new range).
+    pub fn load_preset(&mut self, name: &str) {
+        match GearTrainParams::preset(name) {
+            Ok(p) => {
+                self.set_params(p);
+                self.info(format!("preset {name} loaded"));
+            }
+            Err(e) => self.refuse(e.to_string()),
+        }
+    }
+
+    fn reset_map_view(&mut self) {
+        let (lo, hi, n) = MAP_OMEGA;
+        let omegas: Vec<f64> = (0..n)
+            .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+            .collect();
+        let phases = self.model.phasing.grid(MAP_PHASES);
+        self.map = MapView {
+            cells: vec![None; omegas.len() * phases.len()],
+            omegas,
+            phases,
+            ..MapView::default()
+        };
+    }
+
+    /// Step the selected parameter.
+    pub fn nudge(&mut self, dir: i32, coarse: bool) {
+        let range = self.model.phasing.phase_range();
+        match self.field().nudge(&self.params, self.op, range, dir, coarse) {
+            Ok(edit) => {
+                self.message = None;
+                self.apply(edit);
+            }
+            Err(e) => self.refuse(e),
+        }
+    }
+
+    /// Apply the typed text to the selected parameter; on refusal the text stays for fixing.
+    pub fn commit_input(&mut self) {
+        let Some(text) = self.input.clone() else {
+            return;
+        };
+        match self.field().set_text(&self.params, self.op, &text) {
+            Ok(edit) => {
+                self.input = None;
+                self.message = None;
+                self.apply(edit);
+            }
+            Err(e) => self.refuse(e),
+        }
+    }
+
+    pub fn select(&mut self, delta: i32) {
+        let n = FIELDS.len() as i32;
+        self.selected = (self.selected as i32 + delta).rem_euclid(n) as usize;
+    }
+
+    pub fn cycle_focus(&mut self, delta: i32) {
+        let order = Pane::ORDER;
+        let i = order.iter().position(|p| *p == self.focus).unwrap_or(0) as i32;
+        self.focus = order[(i + delta).rem_euclid(order.len() as i32) as usize];
+        if Pane::VIEWS.contains(&self.focus) {
+            self.view = self.focus;
+        }
+    }
+
+    pub fn focus_pane(&mut self, pane: Pane) {
+        self.focus = pane;
+        if Pane::VIEWS.contains(&pane) {
+            self.view = pane;
+        }
+    }
+
+    pub fn toggle_pause(&mut self) {
+        self.paused = !self.paused;
+        self.requests.pause = Some(self.paused);
+    }
+
+    pub fn reset(&mut self) {
+        self.generation.sim += 1;
+        self.live = None;
+        self.requests.sim = true;
+    }
+
+    pub fn request_export(&mut self) {
+        self.requests.export = true;
+    }
+
+    pub fn request_quit(&mut self) {
+        self.quit = true;
+        self.requests.quit = true;
+    }
+
+    /// Jump to the next optimal phase of the current sweep (stage I), if any.
+    pub fn next_optimal(&mut self) {
+        let Some(sweep) = &self.sweep.result else {
+            return self.refuse("no phase sweep yet at this Omega");
+        };
+        let v = &sweep.verdict_u1;
+        if v.no_effect || v.optimal.is_empty() {
+            return self.info("phase has no effect at this Omega: no optimal phase");
+        }
+        let next = v
+            .optimal
+            .iter()
+            .find(|o| o.phase > self.op.phase + 1e-9)
+            .unwrap_or(&v.optimal[0])
+            .phase;
+        self.set_operating_point(OperatingPoint::new(self.op.omega, next));
+    }
+
+    pub fn set_window(&mut self, longer: bool) {
+        let max = super::worker::sim::HISTORY_CYCLES;
+        self.window_cycles = if longer {
+            (self.window_cycles * 2).min(max)
+        } else {
+            (self.window_cycles / 2).max(2)
+        };
+    }
+
+    /// A frame from the simulation worker; false if it belongs to an older generation.
+    pub fn on_frame(&mut self, frame: LiveFrame) -> bool {
+        if frame.generation != self.generation.sim {
+            return false;
+        }
+        self.live = Some(frame);
+        true
+    }
+
+    pub fn on_sweep(&mut self, msg: SweepMsg) -> bool {
+        match msg {
+            SweepMsg::Cell {
+                generation,
+                pass,
+                points,
+                cell,
+            } => {
+                if generation != self.generation.sweep {
+                    return false;
+                }
+                if pass != self.sweep.pass || points != self.sweep.points {
+                    self.sweep.pass = pass;
+                    self.sweep.points = points;
+                    self.sweep.partial.clear();
+                }
+                self.sweep.partial.push(cell);
+            }
+            SweepMsg::Done {
+                generation,
+                last,
+                sweep,
+                pass,
+            } => {
+                if generation != self.generation.sweep {
+                    return false;
+                }
+                self.sweep.result = Some(sweep);
+                self.sweep.partial.clear();
+                self.sweep.pass = pass + 1;
+                self.sweep.complete = last;
+                if last && !self.map.started {
+                    self.requests.map = true;
+                }
+            }
+            SweepMsg::Failed { generation, error } => {
+                if generation != self.generation.sweep {
+                    return false;
+                }
+                self.sweep.error = Some(error);
+                self.sweep.complete = true;
+                if !self.map.started {
+                    self.requests.map = true;
+                }
+            }
+        }
+        true
+    }
+
+    pub fn on_map(&mut self, msg: MapMsg) -> bool {
+        match msg {
+            MapMsg::Cell { generation, cell } => {
+                if generation != self.generation.map {
+                    return false;
+                }
+                if let Some(slot) = self.map.cells.get_mut(cell.index)
+                    && slot.is_none()
+                {
+                    *slot = Some(cell.rms);
+                    self.map.done += 1;
+                }
+            }
+            MapMsg::Done { generation } => {
+                if generation != self.generation.map {
+                    return false;
+                }
+                self.map.complete = true;
+            }
+            MapMsg::Failed { generation, error } => {
+                if generation != self.generation.map {
+                    return false;
+                }
+                self.map.error = Some(error);
+                self.map.complete = true;
+            }
+        }
+        true
+    }
+
+    /// The live simulation job for the current state.
+    pub fn sim_job(&self) -> SimJob {
+        SimJob {
+            generation: self.generation.sim,
+            model: self.model.clone(),
+            op: self.op,
+            settings: self.settings.clone(),
+        }
+    }
+
+    pub fn sweep_job(&self, cancel: Cancel) -> SweepJob {
+        SweepJob {
+            generation: self.generation.sweep,
+            model: self.model.clone(),
+            omega: self.op.omega,
+            settings: self.settings.clone(),
+            tolerance: SWEEP_TOLERANCE,
+            passes: SWEEP_PASSES.to_vec(),
+            cancel,
+        }
+    }
+
+    /// The map job; marks the map as started.
+    pub fn map_job(&mut self, cancel: Cancel) -> MapJob {
+        self.map.started = true;
+        MapJob {
+            generation: self.generation.map,
+            model: self.model.clone(),
+            omegas: self.map.omegas.clone(),
+            phases: self.map.phases.clone(),
+            settings: self.settings.clone(),
+            cancel,
+        }
+    }
+}

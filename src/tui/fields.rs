@@ -1,0 +1,231 @@
+//! The editable parameters of the Parameters pane: how each is shown, stepped and typed.
+//!
+//! Every change goes through the library's own validation ([`Model::new`] for the gear set,
+//! [`OperatingPoint::validate`] for Omega and phi): a refused value leaves the last valid one
+//! running and the library's message is shown in place.
+
+use crate::params::GearTrainParams;
+use crate::stiffness::StiffnessMethod;
+use crate::{Model, OperatingPoint};
+
+/// One row of the Parameters pane.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Field {
+    /// Teeth of gear 1..4 (index 0..3).
+    Teeth(usize),
+    Phase,
+    Omega,
+    ZetaMesh,
+    ZetaShaft,
+    /// Half backlash of both stages [mm].
+    Backlash,
+    /// Load torque on gear 4 [N m].
+    Torque,
+    Stiffness,
+}
+
+/// The rows in display order.
+pub const FIELDS: [Field; 11] = [
+    Field::Teeth(0),
+    Field::Teeth(1),
+    Field::Teeth(2),
+    Field::Teeth(3),
+    Field::Phase,
+    Field::Omega,
+    Field::ZetaMesh,
+    Field::ZetaShaft,
+    Field::Backlash,
+    Field::Torque,
+    Field::Stiffness,
+];
+
+/// What a valid edit changes.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Edit {
+    /// A new gear set (already checked by `Model::new`).
+    Params(GearTrainParams),
+    /// A new operating point (already validated).
+    Operating(OperatingPoint),
+}
+
+impl Field {
+    pub fn label(self) -> &'static str {
+        match self {
+            Field::Teeth(0) => "z1",
+            Field::Teeth(1) => "z2",
+            Field::Teeth(2) => "z3",
+            Field::Teeth(_) => "z4",
+            Field::Phase => "phase phi",
+            Field::Omega => "Omega",
+            Field::ZetaMesh => "zeta mesh",
+            Field::ZetaShaft => "zeta shaft",
+            Field::Backlash => "backlash b",
+            Field::Torque => "load Tout",
+            Field::Stiffness => "stiffness",
+        }
+    }
+
+    pub fn unit(self) -> &'static str {
+        match self {
+            Field::Phase => "cyc",
+            Field::Backlash => "mm",
+            Field::Torque => "N m",
+            _ => "",
+        }
+    }
+
+    /// The value as shown.
+    pub fn show(self, p: &GearTrainParams, op: OperatingPoint) -> String {
+        match self {
+            Field::Teeth(i) => p.teeth[i].to_string(),
+            Field::Phase => format!("{:.4}", op.phase),
+            Field::Omega => format!("{:.3}", op.omega),
+            Field::ZetaMesh => format!("{:.3}", p.zeta_m),
+            Field::ZetaShaft => format!("{:.3}", p.zeta_s),
+            Field::Backlash => format!("{:.3}", p.backlash_mm[0]),
+            Field::Torque => format!("{:.0}", p.torque_out_nm),
+            Field::Stiffness => {
+                if p.kt.is_some() {
+                    "direct k_t".into()
+                } else {
+                    p.stiffness.name().into()
+                }
+            }
+        }
+    }
+
+    /// Fine step (coarse is ten times, five teeth for tooth counts).
+    fn step(self, phase_range: f64) -> f64 {
+        match self {
+            Field::Teeth(_) => 1.0,
+            Field::Phase => phase_range / 40.0,
+            Field::Omega => 0.01,
+            Field::ZetaMesh | Field::ZetaShaft => 0.005,
+            Field::Backlash => 0.005,
+            Field::Torque => 10.0,
+            Field::Stiffness => 1.0,
+        }
+    }
+
+    /// Step the value by `dir` (+1 or -1) fine steps, or coarse steps.
+    pub fn nudge(
+        self,
+        p: &GearTrainParams,
+        op: OperatingPoint,
+        phase_range: f64,
+        dir: i32,
+        coarse: bool,
+    ) -> Result<Edit, String> {
+        let scale = match (self, coarse) {
+            (_, false) => 1.0,
+            (Field::Teeth(_), true) => 5.0,
+            (_, true) => 10.0,
+        };
+        let delta = dir as f64 * scale * self.step(phase_range);
+        match self {
+            Field::Teeth(i) => {
+                let z = p.teeth[i] as i64 + delta as i64;
+                let z = u32::try_from(z).map_err(|_| {
+                    format!("invalid teeth z{} = {z}: must be a whole number from 5 to 10000", i + 1)
+                })?;
+                self.set_number(p, op, z as f64)
+            }
+            Field::Stiffness => {
+                let all = StiffnessMethod::ALL;
+                let k = all.iter().position(|m| *m == p.stiffness).unwrap_or(0) as i64;
+                let next = all[(k + dir as i64).rem_euclid(all.len() as i64) as usize];
+                let mut q = p.clone();
+                q.stiffness = next;
+                q.kt = None;
+                check_params(q)
+            }
+            Field::Phase => self.set_number(p, op, op.phase + delta),
+            Field::Omega => {
+                // round to the step grid so repeated steps stay readable
+                let v = ((op.omega + delta) / 0.001).round() * 0.001;
+                self.set_number(p, op, v)
+            }
+            _ => {
+                let current = self.number(p, op);
+                let v = current + delta;
+                let v = (v / (self.step(phase_range) * 1e-3)).round() * self.step(phase_range) * 1e-3;
+                self.set_number(p, op, v)
+            }
+        }
+    }
+
+    fn number(self, p: &GearTrainParams, op: OperatingPoint) -> f64 {
+        match self {
+            Field::Teeth(i) => p.teeth[i] as f64,
+            Field::Phase => op.phase,
+            Field::Omega => op.omega,
+            Field::ZetaMesh => p.zeta_m,
+            Field::ZetaShaft => p.zeta_s,
+            Field::Backlash => p.backlash_mm[0],
+            Field::Torque => p.torque_out_nm,
+            Field::Stiffness => 0.0,
+        }
+    }
+
+    /// Parse typed text and apply it.
+    pub fn set_text(self, p: &GearTrainParams, op: OperatingPoint, text: &str) -> Result<Edit, String> {
+        let t = text.trim();
+        match self {
+            Field::Stiffness => {
+                let m: StiffnessMethod = t.parse()?;
+                let mut q = p.clone();
+                q.stiffness = m;
+                q.kt = None;
+                check_params(q)
+            }
+            Field::Teeth(i) => {
+                let z: u32 = t.parse().map_err(|_| {
+                    format!(
+                        "'{t}' is not a whole number of teeth for z{} (allowed: whole numbers from 5 to 10000)",
+                        i + 1
+                    )
+                })?;
+                self.set_number(p, op, z as f64)
+            }
+            _ => {
+                let v: f64 = t
+                    .parse()
+                    .map_err(|_| format!("'{t}' is not a number for {}", self.label()))?;
+                self.set_number(p, op, v)
+            }
+        }
+    }
+
+    /// Apply a numeric value, validated by the library.
+    fn set_number(self, p: &GearTrainParams, op: OperatingPoint, v: f64) -> Result<Edit, String> {
+        let mut q = p.clone();
+        match self {
+            Field::Teeth(i) => {
+                q.teeth[i] = v as u32;
+                q.name = "custom".into();
+            }
+            Field::Phase | Field::Omega => {
+                let mut o = op;
+                if self == Field::Phase {
+                    o.phase = v;
+                } else {
+                    o.omega = v;
+                }
+                o.validate().map_err(|e| e.to_string())?;
+                return Ok(Edit::Operating(o));
+            }
+            Field::ZetaMesh => q.zeta_m = v,
+            Field::ZetaShaft => q.zeta_s = v,
+            Field::Backlash => q.backlash_mm = [v, v],
+            Field::Torque => q.torque_out_nm = v,
+            Field::Stiffness => {}
+        }
+        check_params(q)
+    }
+}
+
+/// Accept a gear set only if the library builds a model from it.
+fn check_params(q: GearTrainParams) -> Result<Edit, String> {
+    Model::new(&q).map_err(|e| e.to_string())?;
+    Ok(Edit::Params(q))
+}

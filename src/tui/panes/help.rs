@@ -1,0 +1,43 @@
+//! The `?` help overlay: every key, in a popup clamped to the frame.
+
+use ratatui::Frame;
+use ratatui::layout::Rect;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Clear, Paragraph, Wrap};
+
+use super::pane_block;
+use crate::tui::app::App;
+use crate::tui::keys::KEY_HELP;
+
+pub fn render(f: &mut Frame, app: &App) {
+    let th = &app.theme;
+    let area = f.area();
+    let w = 78.min(area.width);
+    let h = (KEY_HELP.len() as u16 + 4).min(area.height);
+    let popup = Rect {
+        x: area.x + (area.width - w) / 2,
+        y: area.y + (area.height - h) / 2,
+        width: w,
+        height: h,
+    };
+    let mut lines: Vec<Line> = KEY_HELP
+        .iter()
+        .map(|(k, what)| {
+            Line::from(vec![
+                Span::styled(format!(" {k:<22}"), th.marker()),
+                Span::raw(*what),
+            ])
+        })
+        .collect();
+    lines.push(Line::from(Span::styled(
+        " any key closes this help",
+        th.dim(),
+    )));
+    f.render_widget(Clear, popup);
+    f.render_widget(
+        Paragraph::new(lines)
+            .wrap(Wrap { trim: false })
+            .block(pane_block("Help: keys", true, th)),
+        popup,
+    );
+}

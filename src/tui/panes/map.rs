@@ -1,0 +1,165 @@
+//! The (Omega, phi) map of RMS `u1'`: half-block heat map (two cells per character), legend,
+//! the optimal-phase ridge of every finished Omega column (the library's optimal-phase rule),
+//! the current operating point as a cursor and the linear resonances marked on the Omega axis.
+
+use ratatui::Frame;
+use ratatui::layout::Rect;
+use ratatui::style::{Color, Style};
+use ratatui::text::{Line, Span};
+
+use crate::measure::find_optimal_phases;
+
+use super::{fmt_axis, inner, pane_block};
+use crate::tui::app::{App, MAP_OMEGA, SWEEP_TOLERANCE};
+use crate::tui::theme::Theme;
+
+/// Columns left of the heat map for the phi labels.
+const LABEL_WIDTH: u16 = 5;
+
+pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
+    let th = app.theme;
+    let map = &app.map;
+    let total = map.cells.len();
+    let state = if let Some(e) = &map.error {
+        format!("failed: {e}")
+    } else if map.complete {
+        format!("{total} cells")
+    } else if !map.started {
+        "waits for the phase sweep".to_string()
+    } else {
+        format!("{}/{} cells", map.done, total)
+    };
+    let title = Line::from(vec![
+        Span::raw("Map RMS "),
+        Span::styled("u1'", th.stage1()),
+        Span::raw(" over (Omega, phi)"),
+        Span::styled(format!(" · {state}"), th.dim()),
+    ]);
+    f.render_widget(pane_block(title, focused, &th), area);
+    let body = inner(area);
+    if body.width <= LABEL_WIDTH + 4 || body.height < 5 {
+        app.hits.map_plot = None;
+        return;
+    }
+    let heat = Rect {
+        x: body.x + LABEL_WIDTH,
+        y: body.y,
+        width: body.width - LABEL_WIDTH,
+        height: body.height - 3,
+    };
+    let (no, np) = (map.omegas.len(), map.phases.len());
+    let range = app.model.phasing.phase_range();
+    let done: Vec<f64> = map.cells.iter().flatten().map(|c| c[0]).collect();
+    let lo = done.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = done.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let norm = |v: f64| if hi > lo { (v - lo) / (hi - lo) } else { 0.5 };
+    // ridge: optimal phases of every complete Omega column
+    let mut ridge = vec![false; no * np];
+    for io in 0..no {
+        let col: Option<Vec<f64>> = (0..np).map(|ip| map.cells[io * np + ip].map(|c| c[0])).collect();
+        if let Some(col) = col {
+            for o in find_optimal_phases(&col, range, SWEEP_TOLERANCE).optimal {
+                ridge[io * np + o.index] = true;
+            }
+        }
+    }
+    let (olo, ohi, _) = MAP_OMEGA;
+    let col_of = |omega: f64| -> Option<u16> {
+        let t = (omega - olo) / (ohi - olo);
+        (0.0..=1.0).contains(&t).then(|| ((t * (heat.width - 1) as f64).round()) as u16)
+    };
+    let pixel_rows = heat.height as usize * 2;
+    let cell_at = |x: u16, py: usize| -> usize {
+        let io = (x as usize * no / heat.width as usize).min(no - 1);
+        // pixel row 0 is the top: the largest phase
+        let ip = np - 1 - (py * np / pixel_rows).min(np - 1);
+        io * np + ip
+    };
+    let cursor = (
+        col_of(app.op.omega),
+        ((1.0 - app.op.phase / range) * heat.height as f64).floor().min((heat.height - 1) as f64) as u16,
+    );
+    let buf = f.buffer_mut();
+    for row in 0..heat.height {
+        for x in 0..heat.width {
+            let (a, b) = (cell_at(x, 2 * row as usize), cell_at(x, 2 * row as usize + 1));
+            let (va, vb) = (map.cells[a].map(|c| norm(c[0])), map.cells[b].map(|c| norm(c[0])));
+            let pos = (heat.x + x, heat.y + row);
+            let cell = &mut buf[pos];
+            match (th.heat(va.unwrap_or(0.0)), th.heat(vb.unwrap_or(0.0))) {
+                (Some(ca), Some(cb)) => {
+                    let fg = if va.is_some() { ca } else { Color::Reset };
+                    let bg = if vb.is_some() { cb } else { Color::Reset };
+                    let sym = if va.is_none() && vb.is_none() { "·" } else { "▀" };
+                    cell.set_symbol(sym).set_style(Style::new().fg(fg).bg(bg));
+                    if va.is_none() && vb.is_none() {
+                        cell.set_style(th.dim());
+                    }
+                }
+                _ => {
+                    let ch = match (va, vb) {
+                        (None, None) => ' ',
+                        (Some(v), None) | (None, Some(v)) => Theme::heat_char(v),
+                        (Some(v), Some(w)) => Theme::heat_char(0.5 * (v + w)),
+                    };
+                    cell.set_char(ch);
+                }
+            }
+            if ridge[a] || ridge[b] {
+                let cell = &mut buf[pos];
+                cell.set_char('•');
+                if th.colored() {
+                    cell.set_fg(Color::White);
+                }
+            }
+        }
+    }
+    if let (Some(cx), cy) = cursor {
+        let cell = &mut buf[(heat.x + cx, heat.y + cy)];
+        cell.set_char('+');
+        if th.colored() {
+            cell.set_fg(Color::White).set_bg(Color::Black);
+        }
+    }
+    // phi labels
+    buf.set_string(body.x, heat.y, fmt_axis(range), th.dim());
+    buf.set_string(body.x, heat.y + heat.height / 2, "phi", th.dim());
+    buf.set_string(body.x, heat.y + heat.height - 1, "0", th.dim());
+    // resonance marks (linear, primary) and the cursor column on the Omega axis
+    let axis_y = heat.y + heat.height;
+    buf.set_string(body.x, axis_y, "res", th.dim());
+    for r in app.theory.resonances.iter().filter(|r| r.harmonic == 1) {
+        if let Some(cx) = col_of(r.omega) {
+            buf.set_string(heat.x + cx, axis_y, "^", th.marker());
+        }
+    }
+    let labels_y = axis_y + 1;
+    buf.set_string(body.x, labels_y, "Omega", th.dim());
+    buf.set_string(heat.x, labels_y, fmt_axis(olo), th.dim());
+    let mid = fmt_axis(0.5 * (olo + ohi));
+    buf.set_string(heat.x + heat.width / 2 - mid.len() as u16 / 2, labels_y, &mid, th.dim());
+    let hi_label = fmt_axis(ohi);
+    buf.set_string(heat.x + heat.width - hi_label.len() as u16, labels_y, &hi_label, th.dim());
+    // legend
+    let legend_y = labels_y + 1;
+    let mut spans = vec![Span::styled(
+        if lo.is_finite() { fmt_axis(lo) } else { "-".into() },
+        th.dim(),
+    )];
+    spans.push(Span::raw(" "));
+    for i in 0..10 {
+        let t = i as f64 / 9.0;
+        match th.heat(t) {
+            Some(c) => spans.push(Span::styled("█", Style::new().fg(c))),
+            None => spans.push(Span::raw(Theme::heat_char(t).to_string())),
+        }
+    }
+    spans.push(Span::raw(" "));
+    spans.push(Span::styled(
+        if hi.is_finite() { fmt_axis(hi) } else { "-".into() },
+        th.dim(),
+    ));
+    spans.push(Span::styled("  • optimal  + you  ^ resonance", th.dim()));
+    buf.set_line(body.x, legend_y, &Line::from(spans), body.width);
+    app.hits.map_plot = Some(heat);
+}

@@ -1,0 +1,128 @@
+//! The live spectrum: Hann-windowed amplitude of the steady-state velocities, log scale, in
+//! stage-I mesh orders, with the mesh harmonics of both stages marked.
+
+use ratatui::Frame;
+use ratatui::layout::Rect;
+use ratatui::symbols::Marker;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Axis, Chart, Dataset, GraphType};
+
+use crate::measure::mesh_harmonics;
+
+use super::{inner, note, pane_block};
+use crate::tui::app::App;
+
+/// Highest order shown.
+pub const MAX_ORDER: f64 = 4.0;
+/// Decades of amplitude shown below the peak.
+const DECADES: f64 = 4.0;
+
+pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
+    let th = &app.theme;
+    let title = Line::from(vec![
+        Span::raw("Spectrum "),
+        Span::styled("u1'", th.stage1()),
+        Span::raw(" "),
+        Span::styled("u3'", th.stage2()),
+        Span::styled(" · marks: ", th.dim()),
+        Span::styled("| stage I", th.marker()),
+        Span::raw(" "),
+        Span::styled(": stage II", th.dim()),
+    ]);
+    let block = pane_block(title, focused, th);
+    let measured = app.live.as_ref().and_then(|l| l.measured.clone());
+    let Some(m) = measured else {
+        f.render_widget(block, area);
+        let text = match &app.live {
+            Some(l) if l.error.is_none() => format!(
+                "settling: {:.0} of {} cycles (transient {} + record {}), then the steady-state spectrum",
+                l.cycles,
+                l.transient + l.record,
+                l.transient,
+                l.record
+            ),
+            _ => "waiting for the simulation...".to_string(),
+        };
+        f.render_widget(note(text, th), inner(area));
+        return;
+    };
+    let curves: Vec<Vec<(f64, f64)>> = m
+        .spectrum
+        .iter()
+        .map(|s| {
+            s.order
+                .iter()
+                .zip(&s.amplitude)
+                .skip(1)
+                .take_while(|(o, _)| **o <= MAX_ORDER)
+                .map(|(o, a)| (*o, a.max(1e-300).log10()))
+                .collect()
+        })
+        .collect();
+    let top = curves
+        .iter()
+        .flatten()
+        .map(|p| p.1)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let top = if top.is_finite() { top.ceil() } else { 0.0 };
+    let bottom = top - DECADES;
+    let clamp = |v: Vec<(f64, f64)>| -> Vec<(f64, f64)> {
+        v.into_iter().map(|(x, y)| (x, y.max(bottom))).collect()
+    };
+    let curves: Vec<_> = curves.into_iter().map(clamp).collect();
+    let [h1, h2] = mesh_harmonics(app.model.mesh_ratio(), 9);
+    let marks = |orders: &[f64]| -> Vec<Vec<(f64, f64)>> {
+        orders
+            .iter()
+            .filter(|o| **o <= MAX_ORDER)
+            .map(|&o| vec![(o, bottom), (o, top)])
+            .collect()
+    };
+    let m1 = marks(&h1);
+    let m2 = marks(&h2);
+    let mut datasets: Vec<Dataset> = Vec::new();
+    for line in &m2 {
+        datasets.push(
+            Dataset::default()
+                .marker(Marker::Dot)
+                .graph_type(GraphType::Line)
+                .style(th.dim())
+                .data(line),
+        );
+    }
+    for line in &m1 {
+        datasets.push(
+            Dataset::default()
+                .marker(Marker::Braille)
+                .graph_type(GraphType::Line)
+                .style(th.marker())
+                .data(line),
+        );
+    }
+    for (curve, style) in curves.iter().zip([th.stage1(), th.stage2()]) {
+        datasets.push(
+            Dataset::default()
+                .marker(Marker::Braille)
+                .graph_type(GraphType::Line)
+                .style(style)
+                .data(curve),
+        );
+    }
+    let x_axis = Axis::default()
+        .title("order of stage-I mesh frequency")
+        .style(th.dim())
+        .bounds([0.0, MAX_ORDER])
+        .labels(["0", "1", "2", "3", "4"].map(String::from).to_vec());
+    let y_axis = Axis::default()
+        .style(th.dim())
+        .bounds([bottom, top])
+        .labels([format!("1e{bottom:.0}"), format!("1e{top:.0}")]);
+    f.render_widget(
+        Chart::new(datasets)
+            .block(block)
+            .x_axis(x_axis)
+            .y_axis(y_axis)
+            .legend_position(None),
+        area,
+    );
+}

@@ -1,0 +1,67 @@
+//! The theory read-out: contact ratios, gcd, phasing range, system period, natural frequencies.
+
+use ratatui::Frame;
+use ratatui::layout::Rect;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::Paragraph;
+
+use super::pane_block;
+use crate::tui::app::App;
+
+pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
+    let th = &app.theme;
+    let t = &app.theory;
+    let z = t.teeth;
+    let row = |k: &str, v: String| Line::from(vec![Span::styled(format!("{k:<15}"), th.dim()), Span::raw(v)]);
+    let join = |v: &[f64]| v.iter().map(|x| format!("{x:.3}")).collect::<Vec<_>>().join(" ");
+    let primary: Vec<f64> = t
+        .resonances
+        .iter()
+        .filter(|r| r.harmonic == 1)
+        .map(|r| r.omega)
+        .collect();
+    let mut lines = vec![
+        row("teeth", format!("{}/{}/{}/{}", z[0], z[1], z[2], z[3])),
+        row(
+            "contact ratio",
+            format!("I {:.3}  II {:.3}", t.contact_ratio[0], t.contact_ratio[1]),
+        ),
+        row(
+            "gcd(z2, z3)",
+            format!(
+                "{}  {}",
+                t.gcd,
+                if t.coprime { "coprime" } else { "not coprime" }
+            ),
+        ),
+        row("phasing range", format!("g/z2 = {:.4}", t.phase_range)),
+        row("", format!("= {:.3} deg of gear 3", t.phase_range_shaft_deg)),
+        row(
+            "system period",
+            format!(
+                "{} stage-I = {} stage-II cyc",
+                t.system_period_mesh_cycles, t.system_period_stage2_cycles
+            ),
+        ),
+        row("mesh ratio", format!("z3/z2 = {:.4}", t.mesh_ratio)),
+        row("nat. freq.", format!("{} w/wn", join(&t.natural_frequencies))),
+        row("resonances", join(&primary)),
+        Line::from(Span::styled("  (linear, primary, in Omega)", th.dim())),
+    ];
+    let verdict = if t.coprime {
+        "coprime: phase matters little"
+    } else {
+        "phase matters"
+    };
+    lines.push(Line::from(Span::styled(verdict.to_string(), th.good())));
+    if !t.warnings.is_empty() {
+        lines.push(Line::from(Span::styled(
+            format!("{} warnings: gearphase theory", t.warnings.len()),
+            th.dim(),
+        )));
+    }
+    f.render_widget(
+        Paragraph::new(lines).block(pane_block("Theory", focused, th)),
+        area,
+    );
+}

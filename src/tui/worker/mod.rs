@@ -1,0 +1,61 @@
+//! Background workers: the live simulation, the phase sweep and the (Omega, phi) map.
+//!
+//! Each runs on its own thread, takes jobs over a bounded `crossbeam-channel` and answers over
+//! another bounded channel. Every job carries the generation it was made for; the UI drops any
+//! answer whose generation is not current, and a new job cancels the running one through an
+//! [`AtomicBool`] so stale work stops at once (the grid runner checks it before every cell).
+
+pub mod map;
+pub mod sim;
+pub mod sweep;
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
+
+use crossbeam_channel::{Receiver, SendTimeoutError, Sender};
+
+/// A cancellation flag shared between the UI and one job.
+#[derive(Debug, Clone, Default)]
+pub struct Cancel(Arc<AtomicBool>);
+
+impl Cancel {
+    pub fn new() -> Self {
+        Self::default()
+    }
+    pub fn cancel(&self) {
+        self.0.store(true, Ordering::Relaxed);
+    }
+    pub fn is_cancelled(&self) -> bool {
+        self.0.load(Ordering::Relaxed)
+    }
+    pub fn flag(&self) -> &AtomicBool {
+        &self.0
+    }
+}
+
+/// Send a message that must not be lost (a result) without blocking forever: retry while the
+/// UI is busy, give up when the job is cancelled or the UI has gone.
+pub(crate) fn deliver<T>(tx: &Sender<T>, mut msg: T, cancel: &Cancel) -> bool {
+    loop {
+        match tx.send_timeout(msg, Duration::from_millis(50)) {
+            Ok(()) => return true,
+            Err(SendTimeoutError::Disconnected(_)) => return false,
+            Err(SendTimeoutError::Timeout(m)) => {
+                if cancel.is_cancelled() {
+                    return false;
+                }
+                msg = m;
+            }
+        }
+    }
+}
+
+/// The newest job waiting in `rx`, if any (older ones are stale and skipped).
+pub(crate) fn latest<T>(rx: &Receiver<T>, first: T) -> T {
+    let mut job = first;
+    while let Ok(next) = rx.try_recv() {
+        job = next;
+    }
+    job
+}

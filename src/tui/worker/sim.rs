@@ -1,0 +1,390 @@
+//! The live simulation worker: streams the time response of the current operating point and
+//! measures its steady state with the library's own recorder and spectrum analyser.
+//!
+//! A job starts from the static equilibrium (as `steady_state` does). The transient and the
+//! first record window (`SolveSettings::window`, whole system periods) run at full speed in
+//! chunks of whole mesh cycles, so the first measurement is the one `gearphase simulate` prints
+//! for the same settings. After that the response is played back at [`PLAYBACK_RATE`] cycles
+//! per second (the steady state repeats, so there is nothing new to compute fast), re-measured
+//! each record window, and a paused worker blocks on its command channel (no CPU).
+
+use std::collections::VecDeque;
+use std::sync::Arc;
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+use crossbeam_channel::{Receiver, RecvTimeoutError, Sender, TrySendError};
+
+use crate::measure::{Recorder, Spectrum, SpectrumAnalyzer, SteadyState, TimeSeries};
+use crate::solve::{Observer, Segment, Simulation};
+use crate::{Model, OperatingPoint, SolveSettings};
+
+/// Samples per stage-I cycle kept for the time-response view.
+pub const LIVE_SAMPLES_PER_CYCLE: u32 = 64;
+/// Cycles of history kept for the time-response view (the view shows up to this many).
+pub const HISTORY_CYCLES: u32 = 64;
+/// Stage-I mesh cycles per second once the steady state is reached.
+pub const PLAYBACK_RATE: f64 = 10.0;
+/// Minimum time between frames (about 30 per second).
+pub const FRAME_INTERVAL: Duration = Duration::from_millis(33);
+/// Whole cycles advanced per step while running at full speed.
+const CHUNK_CYCLES: f64 = 4.0;
+
+/// What the UI asks of the simulation worker.
+#[derive(Debug, Clone)]
+pub enum SimCommand {
+    /// Simulate this operating point from the static equilibrium (replaces any running job).
+    Start(SimJob),
+    Pause,
+    Resume,
+    /// Restart the current job from the static equilibrium.
+    Reset,
+    Quit,
+}
+
+/// One live simulation.
+#[derive(Debug, Clone)]
+pub struct SimJob {
+    pub generation: u64,
+    pub model: Arc<Model>,
+    pub op: OperatingPoint,
+    pub settings: SolveSettings,
+}
+
+/// One sample of the streamed response.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LiveSample {
+    /// Stage-I mesh cycles since the start.
+    pub cycles: f64,
+    /// `[u1, u3, u1', u3']`.
+    pub u: [f64; 4],
+}
+
+/// The steady state measured over one record window.
+#[derive(Debug, Clone)]
+pub struct Measured {
+    pub state: SteadyState,
+    /// Spectra of `u1'` and `u3'`.
+    pub spectrum: [Spectrum; 2],
+    /// The sampled record (for export).
+    pub series: TimeSeries,
+    /// Start of the window [stage-I cycles].
+    pub window_start: u64,
+}
+
+/// A frame streamed to the UI.
+#[derive(Debug, Clone)]
+pub struct LiveFrame {
+    pub generation: u64,
+    /// Stage-I cycles simulated so far.
+    pub cycles: f64,
+    pub transient: u64,
+    pub record: u64,
+    /// The last [`HISTORY_CYCLES`] cycles at [`LIVE_SAMPLES_PER_CYCLE`].
+    pub history: Arc<Vec<LiveSample>>,
+    /// The latest complete measurement, if the first record window has finished.
+    pub measured: Option<Arc<Measured>>,
+    /// Engine speed: simulated stage-I cycles per second of computing.
+    pub cycles_per_second: f64,
+    /// Running at full speed (transient or first record) rather than playing back.
+    pub computing: bool,
+    pub error: Option<String>,
+}
+
+/// Start the worker thread.
+pub fn spawn(cmds: Receiver<SimCommand>, frames: Sender<LiveFrame>) -> JoinHandle<()> {
+    std::thread::Builder::new()
+        .name("gearphase-sim".into())
+        .spawn(move || worker(cmds, frames))
+        .expect("spawn the simulation thread")
+}
+
+enum Next {
+    Job(SimJob),
+    Quit,
+}
+
+fn worker(cmds: Receiver<SimCommand>, frames: Sender<LiveFrame>) {
+    let mut paused = false;
+    let mut job: Option<SimJob> = None;
+    loop {
+        let current = match job.take() {
+            Some(j) => j,
+            None => match cmds.recv() {
+                Ok(SimCommand::Start(j)) => j,
+                Ok(SimCommand::Pause) => {
+                    paused = true;
+                    continue;
+                }
+                Ok(SimCommand::Resume) => {
+                    paused = false;
+                    continue;
+                }
+                Ok(SimCommand::Reset) => continue,
+                Ok(SimCommand::Quit) | Err(_) => return,
+            },
+        };
+        match run(&current, &cmds, &frames, &mut paused) {
+            Next::Job(j) => job = Some(j),
+            Next::Quit => return,
+        }
+    }
+}
+
+/// Keeps the last [`HISTORY_CYCLES`] cycles, sampled uniformly through the segments' dense output.
+struct LiveSampler {
+    next: u64,
+    history: VecDeque<LiveSample>,
+}
+
+impl LiveSampler {
+    fn new() -> Self {
+        LiveSampler {
+            next: 0,
+            history: VecDeque::with_capacity(
+                (HISTORY_CYCLES * LIVE_SAMPLES_PER_CYCLE) as usize + 1,
+            ),
+        }
+    }
+}
+
+impl Observer for LiveSampler {
+    fn segment(&mut self, seg: &dyn Segment) {
+        let spc = LIVE_SAMPLES_PER_CYCLE as f64;
+        let cap = (HISTORY_CYCLES * LIVE_SAMPLES_PER_CYCLE) as usize;
+        loop {
+            let c = self.next as f64 / spc;
+            if c >= seg.end() {
+                break;
+            }
+            if c >= seg.start() {
+                let y = seg.state_at(c);
+                if self.history.len() == cap {
+                    self.history.pop_front();
+                }
+                self.history.push_back(LiveSample {
+                    cycles: c,
+                    u: [y[0], y[2], y[3], y[5]],
+                });
+            }
+            self.next += 1;
+        }
+    }
+}
+
+/// Hands every segment to two observers.
+struct Tee<'a>(&'a mut dyn Observer, &'a mut dyn Observer);
+
+impl Observer for Tee<'_> {
+    fn segment(&mut self, seg: &dyn Segment) {
+        self.0.segment(seg);
+        self.1.segment(seg);
+    }
+}
+
+/// Handle a command; `Some` ends the job.
+fn on_command(cmd: SimCommand, cmds: &Receiver<SimCommand>, paused: &mut bool) -> Option<Next> {
+    match cmd {
+        SimCommand::Start(j) => {
+            // skip to the newest start if several are queued
+            let mut newest = j;
+            while let Ok(c) = cmds.try_recv() {
+                match c {
+                    SimCommand::Start(j) => newest = j,
+                    SimCommand::Pause => *paused = true,
+                    SimCommand::Resume => *paused = false,
+                    SimCommand::Reset => {}
+                    SimCommand::Quit => return Some(Next::Quit),
+                }
+            }
+            Some(Next::Job(newest))
+        }
+        SimCommand::Pause => {
+            *paused = true;
+            None
+        }
+        SimCommand::Resume => {
+            *paused = false;
+            None
+        }
+        SimCommand::Reset => None,
+        SimCommand::Quit => Some(Next::Quit),
+    }
+}
+
+fn run(job: &SimJob, cmds: &Receiver<SimCommand>, frames: &Sender<LiveFrame>, paused: &mut bool) -> Next {
+    let model: &Model = &job.model;
+    let mut frame = LiveFrame {
+        generation: job.generation,
+        cycles: 0.0,
+        transient: 0,
+        record: 0,
+        history: Arc::new(Vec::new()),
+        measured: None,
+        cycles_per_second: 0.0,
+        computing: true,
+        error: None,
+    };
+    let mut sim = match Simulation::new(model, job.op, &job.settings) {
+        Ok(s) => s,
+        Err(e) => return fail(frame, e.to_string(), cmds, frames, paused, job),
+    };
+    let period = sim.period();
+    let (transient, record) = job.settings.window(period);
+    frame.transient = transient;
+    frame.record = record;
+    let mut rec_settings = job.settings.clone();
+    rec_settings.keep_series = true;
+    let mut sampler = LiveSampler::new();
+    let mut recorder: Option<(u64, Recorder)> = None;
+    let mut analyzer: Option<SpectrumAnalyzer> = None;
+    let (mut busy, mut simulated) = (Duration::ZERO, 0.0);
+    let mut last_frame: Option<Instant> = None;
+    loop {
+        // commands first: a new job or reset ends this one at once
+        while let Ok(cmd) = cmds.try_recv() {
+            if matches!(cmd, SimCommand::Reset) {
+                return Next::Job(job.clone());
+            }
+            if let Some(next) = on_command(cmd, cmds, paused) {
+                return next;
+            }
+        }
+        if *paused {
+            match cmds.recv() {
+                Ok(SimCommand::Reset) => return Next::Job(job.clone()),
+                Ok(cmd) => {
+                    if let Some(next) = on_command(cmd, cmds, paused) {
+                        return next;
+                    }
+                    continue;
+                }
+                Err(_) => return Next::Quit,
+            }
+        }
+        let c = sim.state.c;
+        let computing = frame.measured.is_none();
+        let target = if computing {
+            // whole cycles, stopping on the record boundaries
+            let next_boundary = if c < transient as f64 {
+                transient as f64
+            } else {
+                (transient + record) as f64
+            };
+            (c.floor() + CHUNK_CYCLES).min(next_boundary)
+        } else {
+            // playback: wait one frame interval (still answering commands), then advance
+            match cmds.recv_timeout(FRAME_INTERVAL) {
+                Ok(SimCommand::Reset) => return Next::Job(job.clone()),
+                Ok(cmd) => {
+                    if let Some(next) = on_command(cmd, cmds, paused) {
+                        return next;
+                    }
+                    continue;
+                }
+                Err(RecvTimeoutError::Disconnected) => return Next::Quit,
+                Err(RecvTimeoutError::Timeout) => {}
+            }
+            c + PLAYBACK_RATE * FRAME_INTERVAL.as_secs_f64()
+        };
+        // a record window runs from every boundary transient + k record
+        if recorder.is_none() && c >= transient as f64 {
+            let k = (c as u64 - transient) / record;
+            let start = transient + k * record;
+            if (start as f64 - c).abs() < 1e-9 {
+                recorder = Some((
+                    start,
+                    Recorder::new(model, job.op, start as f64, record, period, &rec_settings),
+                ));
+            }
+        }
+        let target = match &recorder {
+            Some((start, _)) => target.min((start + record) as f64),
+            None if c < transient as f64 => target,
+            // between windows (only in playback): stop on the next boundary
+            None => {
+                let k = (c as u64 - transient) / record + 1;
+                target.min((transient + k * record) as f64)
+            }
+        };
+        let t0 = Instant::now();
+        let result = match recorder.as_mut() {
+            Some((_, rec)) => sim.advance_to(target, Some(&mut Tee(&mut sampler, rec))),
+            None => sim.advance_to(target, Some(&mut sampler)),
+        };
+        busy += t0.elapsed();
+        simulated += target - c;
+        if let Err(e) = result {
+            frame.cycles = sim.state.c;
+            frame.history = Arc::new(sampler.history.iter().copied().collect());
+            return fail(frame, e.to_string(), cmds, frames, paused, job);
+        }
+        if let Some((start, _)) = &recorder
+            && sim.state.c >= (start + record) as f64 - 1e-9
+        {
+            let (start, rec) = recorder.take().expect("recorder present");
+            let mut state = rec.finish(sim.state, start);
+            let series = state.series.take().unwrap_or_default();
+            let spectrum = spectra(&series, &mut analyzer);
+            frame.measured = Some(Arc::new(Measured {
+                state,
+                spectrum,
+                series,
+                window_start: start,
+            }));
+        }
+        frame.cycles = sim.state.c;
+        frame.computing = frame.measured.is_none();
+        frame.cycles_per_second = if busy.is_zero() {
+            0.0
+        } else {
+            simulated / busy.as_secs_f64()
+        };
+        let due = last_frame.is_none_or(|t| t.elapsed() >= FRAME_INTERVAL);
+        if due || !computing || frame.computing != computing {
+            frame.history = Arc::new(sampler.history.iter().copied().collect());
+            match frames.try_send(frame.clone()) {
+                // a full channel means the UI is behind: drop this frame, a newer one follows
+                Ok(()) | Err(TrySendError::Full(_)) => {}
+                Err(TrySendError::Disconnected(_)) => return Next::Quit,
+            }
+            last_frame = Some(Instant::now());
+        }
+    }
+}
+
+/// Spectra of `u1'` and `u3'` over the record; the plan is made once per record length.
+fn spectra(series: &TimeSeries, analyzer: &mut Option<SpectrumAnalyzer>) -> [Spectrum; 2] {
+    let len = series.samples.len();
+    if analyzer.as_ref().is_none_or(|a| a.len() != len) {
+        *analyzer = Some(SpectrumAnalyzer::new(len));
+    }
+    let a = analyzer.as_mut().expect("analyzer planned");
+    let spc = series.samples_per_cycle as f64;
+    [3, 5].map(|i| a.analyze(&series.column(i), spc))
+}
+
+/// Report an error (e.g. the simulation diverged) and wait for the next job.
+fn fail(
+    mut frame: LiveFrame,
+    message: String,
+    cmds: &Receiver<SimCommand>,
+    frames: &Sender<LiveFrame>,
+    paused: &mut bool,
+    job: &SimJob,
+) -> Next {
+    frame.error = Some(message);
+    frame.computing = false;
+    let _ = frames.send_timeout(frame, Duration::from_millis(200));
+    loop {
+        match cmds.recv() {
+            Ok(SimCommand::Reset) => return Next::Job(job.clone()),
+            Ok(cmd) => {
+                if let Some(next) = on_command(cmd, cmds, paused) {
+                    return next;
+                }
+            }
+            Err(_) => return Next::Quit,
+        }
+    }
+}
