@@ -56,7 +56,10 @@ mod tests {
                 let double = s.iter().filter(|x| x.pairs[j] == 2).count() as f64 / n as f64;
                 let tol = switches[j] / n as f64;
                 assert!((mean - 1.0).abs() < tol, "{preset} stage {j}: mean {mean}");
-                assert!((double - (eps - 1.0)).abs() < tol, "{preset} stage {j}: {double}");
+                assert!(
+                    (double - (eps - 1.0)).abs() < tol,
+                    "{preset} stage {j}: {double}"
+                );
             }
         }
     }

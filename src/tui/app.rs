@@ -56,7 +56,13 @@ impl Pane {
         Pane::Map,
     ];
     /// The views that share one area in the compact layout.
-    pub const VIEWS: [Pane; 5] = [Pane::Time, Pane::Phasing, Pane::Spectrum, Pane::Rms, Pane::Map];
+    pub const VIEWS: [Pane; 5] = [
+        Pane::Time,
+        Pane::Phasing,
+        Pane::Spectrum,
+        Pane::Rms,
+        Pane::Map,
+    ];
 
     pub fn title(self) -> &'static str {
         match self {
@@ -316,7 +322,10 @@ impl App {
     /// Step the selected parameter.
     pub fn nudge(&mut self, dir: i32, coarse: bool) {
         let range = self.model.phasing.phase_range();
-        match self.field().nudge(&self.params, self.op, range, dir, coarse) {
+        match self
+            .field()
+            .nudge(&self.params, self.op, range, dir, coarse)
+        {
             Ok(edit) => {
                 self.message = None;
                 self.apply(edit);

@@ -126,7 +126,10 @@ impl Field {
             Field::Teeth(i) => {
                 let z = p.teeth[i] as i64 + delta as i64;
                 let z = u32::try_from(z).map_err(|_| {
-                    format!("invalid teeth z{} = {z}: must be a whole number from 5 to 10000", i + 1)
+                    format!(
+                        "invalid teeth z{} = {z}: must be a whole number from 5 to 10000",
+                        i + 1
+                    )
                 })?;
                 self.set_number(p, op, z as f64)
             }
@@ -148,7 +151,8 @@ impl Field {
             _ => {
                 let current = self.number(p, op);
                 let v = current + delta;
-                let v = (v / (self.step(phase_range) * 1e-3)).round() * self.step(phase_range) * 1e-3;
+                let v =
+                    (v / (self.step(phase_range) * 1e-3)).round() * self.step(phase_range) * 1e-3;
                 self.set_number(p, op, v)
             }
         }
@@ -168,7 +172,12 @@ impl Field {
     }
 
     /// Parse typed text and apply it.
-    pub fn set_text(self, p: &GearTrainParams, op: OperatingPoint, text: &str) -> Result<Edit, String> {
+    pub fn set_text(
+        self,
+        p: &GearTrainParams,
+        op: OperatingPoint,
+        text: &str,
+    ) -> Result<Edit, String> {
         let t = text.trim();
         match self {
             Field::Stiffness => {

@@ -12,13 +12,28 @@ use super::app::{App, MAP_OMEGA, PRESET_KEYS, Pane};
 /// Every key, as listed in the help overlay and the docs: (keys, what they do).
 pub const KEY_HELP: [(&str, &str); 19] = [
     ("Up/Down, k/j", "select a parameter"),
-    ("Left/Right, h/l", "adjust the selected parameter (fine step)"),
-    ("Shift+Left/Right, H/L", "adjust by a coarse step (x10; 5 teeth)"),
-    ("Enter", "type a value for the selected parameter (Enter applies, Esc cancels)"),
+    (
+        "Left/Right, h/l",
+        "adjust the selected parameter (fine step)",
+    ),
+    (
+        "Shift+Left/Right, H/L",
+        "adjust by a coarse step (x10; 5 teeth)",
+    ),
+    (
+        "Enter",
+        "type a value for the selected parameter (Enter applies, Esc cancels)",
+    ),
     ("1 / 2 / 3", "load preset ratio1 / ratio2 / ratio3"),
     ("o", "jump to the next optimal phase at this Omega"),
-    ("Tab / Shift+Tab", "focus the next / previous pane (the view in the compact layout)"),
-    ("[ / ]", "show fewer / more mesh cycles in the time response"),
+    (
+        "Tab / Shift+Tab",
+        "focus the next / previous pane (the view in the compact layout)",
+    ),
+    (
+        "[ / ]",
+        "show fewer / more mesh cycles in the time response",
+    ),
     ("u", "also plot the displacements u1, u3"),
     ("p", "pause / resume the live simulation"),
     ("r", "restart the live simulation from static equilibrium"),

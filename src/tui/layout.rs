@@ -41,8 +41,8 @@ pub fn screen(area: Rect) -> Screen {
         ])
         .areas(body);
         let [params, theory, phasing] = Layout::horizontal([
-            Constraint::Length(32),
-            Constraint::Length(38),
+            Constraint::Length(31),
+            Constraint::Length(39),
             Constraint::Fill(1),
         ])
         .areas(top);
@@ -65,9 +65,11 @@ pub fn screen(area: Rect) -> Screen {
     }
     let [left, right] =
         Layout::horizontal([Constraint::Length(34), Constraint::Fill(1)]).areas(body);
-    let [params, theory] =
-        Layout::vertical([Constraint::Length(15.min(left.height.saturating_sub(3))), Constraint::Fill(1)])
-            .areas(left);
+    let [params, theory] = Layout::vertical([
+        Constraint::Length(15.min(left.height.saturating_sub(3))),
+        Constraint::Fill(1),
+    ])
+    .areas(left);
     let [tabs, view] = Layout::vertical([Constraint::Length(1), Constraint::Fill(1)]).areas(right);
     Screen::Compact {
         panes: vec![(Pane::Params, params), (Pane::Theory, theory)],

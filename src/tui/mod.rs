@@ -104,7 +104,9 @@ pub fn run(mut app: App, options: Options) -> io::Result<()> {
             }
             dirty = true;
         }
-        let wait = last_draw.map_or(Duration::ZERO, |t| FRAME_INTERVAL.saturating_sub(t.elapsed()));
+        let wait = last_draw.map_or(Duration::ZERO, |t| {
+            FRAME_INTERVAL.saturating_sub(t.elapsed())
+        });
         if dirty && wait.is_zero() {
             if let Err(e) = draw(&mut guard, &mut app) {
                 break Err(e);

@@ -122,7 +122,11 @@ impl Theme {
 
     /// Heat-map colour of `t` in `[0, 1]` (`None` without colour: use [`Theme::heat_char`]).
     pub fn heat(&self, t: f64) -> Option<Color> {
-        let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+        let t = if t.is_finite() {
+            t.clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
         match self.mode {
             ColorMode::Mono => None,
             ColorMode::Ansi16 => {
@@ -143,7 +147,11 @@ impl Theme {
 
     /// ASCII ramp character of `t` in `[0, 1]`.
     pub fn heat_char(t: f64) -> char {
-        let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+        let t = if t.is_finite() {
+            t.clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
         let n = RAMP_ASCII.len();
         RAMP_ASCII[((t * n as f64) as usize).min(n - 1)]
     }
@@ -165,9 +173,18 @@ mod tests {
 
     #[test]
     fn no_color_wins_over_everything() {
-        assert_eq!(ColorMode::from_env("1", "truecolor", "xterm-256color"), ColorMode::Mono);
-        assert_eq!(ColorMode::from_env("", "truecolor", "xterm"), ColorMode::TrueColor);
-        assert_eq!(ColorMode::from_env("", "", "tmux-256color"), ColorMode::Indexed256);
+        assert_eq!(
+            ColorMode::from_env("1", "truecolor", "xterm-256color"),
+            ColorMode::Mono
+        );
+        assert_eq!(
+            ColorMode::from_env("", "truecolor", "xterm"),
+            ColorMode::TrueColor
+        );
+        assert_eq!(
+            ColorMode::from_env("", "", "tmux-256color"),
+            ColorMode::Indexed256
+        );
         assert_eq!(ColorMode::from_env("", "", "linux"), ColorMode::Ansi16);
     }
 

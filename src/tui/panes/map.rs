@@ -56,7 +56,9 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
     // ridge: optimal phases of every complete Omega column
     let mut ridge = vec![false; no * np];
     for io in 0..no {
-        let col: Option<Vec<f64>> = (0..np).map(|ip| map.cells[io * np + ip].map(|c| c[0])).collect();
+        let col: Option<Vec<f64>> = (0..np)
+            .map(|ip| map.cells[io * np + ip].map(|c| c[0]))
+            .collect();
         if let Some(col) = col {
             for o in find_optimal_phases(&col, range, SWEEP_TOLERANCE).optimal {
                 ridge[io * np + o.index] = true;
@@ -66,7 +68,9 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
     let (olo, ohi, _) = MAP_OMEGA;
     let col_of = |omega: f64| -> Option<u16> {
         let t = (omega - olo) / (ohi - olo);
-        (0.0..=1.0).contains(&t).then(|| ((t * (heat.width - 1) as f64).round()) as u16)
+        (0.0..=1.0)
+            .contains(&t)
+            .then(|| ((t * (heat.width - 1) as f64).round()) as u16)
     };
     let pixel_rows = heat.height as usize * 2;
     let cell_at = |x: u16, py: usize| -> usize {
@@ -77,20 +81,32 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
     };
     let cursor = (
         col_of(app.op.omega),
-        ((1.0 - app.op.phase / range) * heat.height as f64).floor().min((heat.height - 1) as f64) as u16,
+        ((1.0 - app.op.phase / range) * heat.height as f64)
+            .floor()
+            .min((heat.height - 1) as f64) as u16,
     );
     let buf = f.buffer_mut();
     for row in 0..heat.height {
         for x in 0..heat.width {
-            let (a, b) = (cell_at(x, 2 * row as usize), cell_at(x, 2 * row as usize + 1));
-            let (va, vb) = (map.cells[a].map(|c| norm(c[0])), map.cells[b].map(|c| norm(c[0])));
+            let (a, b) = (
+                cell_at(x, 2 * row as usize),
+                cell_at(x, 2 * row as usize + 1),
+            );
+            let (va, vb) = (
+                map.cells[a].map(|c| norm(c[0])),
+                map.cells[b].map(|c| norm(c[0])),
+            );
             let pos = (heat.x + x, heat.y + row);
             let cell = &mut buf[pos];
             match (th.heat(va.unwrap_or(0.0)), th.heat(vb.unwrap_or(0.0))) {
                 (Some(ca), Some(cb)) => {
                     let fg = if va.is_some() { ca } else { Color::Reset };
                     let bg = if vb.is_some() { cb } else { Color::Reset };
-                    let sym = if va.is_none() && vb.is_none() { "·" } else { "▀" };
+                    let sym = if va.is_none() && vb.is_none() {
+                        "·"
+                    } else {
+                        "▀"
+                    };
                     cell.set_symbol(sym).set_style(Style::new().fg(fg).bg(bg));
                     if va.is_none() && vb.is_none() {
                         cell.set_style(th.dim());
@@ -137,13 +153,27 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
     buf.set_string(body.x, labels_y, "Omega", th.dim());
     buf.set_string(heat.x, labels_y, fmt_axis(olo), th.dim());
     let mid = fmt_axis(0.5 * (olo + ohi));
-    buf.set_string(heat.x + heat.width / 2 - mid.len() as u16 / 2, labels_y, &mid, th.dim());
+    buf.set_string(
+        heat.x + heat.width / 2 - mid.len() as u16 / 2,
+        labels_y,
+        &mid,
+        th.dim(),
+    );
     let hi_label = fmt_axis(ohi);
-    buf.set_string(heat.x + heat.width - hi_label.len() as u16, labels_y, &hi_label, th.dim());
+    buf.set_string(
+        heat.x + heat.width - hi_label.len() as u16,
+        labels_y,
+        &hi_label,
+        th.dim(),
+    );
     // legend
     let legend_y = labels_y + 1;
     let mut spans = vec![Span::styled(
-        if lo.is_finite() { fmt_axis(lo) } else { "-".into() },
+        if lo.is_finite() {
+            fmt_axis(lo)
+        } else {
+            "-".into()
+        },
         th.dim(),
     )];
     spans.push(Span::raw(" "));
@@ -156,7 +186,11 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
     }
     spans.push(Span::raw(" "));
     spans.push(Span::styled(
-        if hi.is_finite() { fmt_axis(hi) } else { "-".into() },
+        if hi.is_finite() {
+            fmt_axis(hi)
+        } else {
+            "-".into()
+        },
         th.dim(),
     ));
     spans.push(Span::styled("  • optimal  + you  ^ resonance", th.dim()));

@@ -29,9 +29,15 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
     if let Some(m) = &app.message {
         let style = if m.error { th.error() } else { th.good() };
         let prefix = if m.error { "refused: " } else { "" };
-        lines.push(Line::from(Span::styled(format!("{prefix}{}", m.text), style)));
+        lines.push(Line::from(Span::styled(
+            format!("{prefix}{}", m.text),
+            style,
+        )));
     } else if app.input.is_some() {
-        lines.push(Line::from(Span::styled("Enter applies, Esc cancels", th.dim())));
+        lines.push(Line::from(Span::styled(
+            "Enter applies, Esc cancels",
+            th.dim(),
+        )));
     }
     let title = format!("Parameters · {}", app.params.name);
     f.render_widget(

@@ -87,13 +87,19 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
     let x_axis = Axis::default()
         .style(th.dim())
         .bounds([0.0, period])
-        .labels(["0".to_string(), format!("{} stage-I cycles", fmt_axis(period))]);
+        .labels([
+            "0".to_string(),
+            format!("{} stage-I cycles", fmt_axis(period)),
+        ]);
     let y_axis = Axis::default()
         .style(th.dim())
         .bounds([0.0, 3.4])
         .labels(["k2", "", "k1"].map(String::from).to_vec());
     f.render_widget(
-        Chart::new(datasets).x_axis(x_axis).y_axis(y_axis).legend_position(None),
+        Chart::new(datasets)
+            .x_axis(x_axis)
+            .y_axis(y_axis)
+            .legend_position(None),
         chart_area,
     );
     // the coupled state strip, aligned with the plot area
@@ -107,18 +113,21 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
         spans.push(Span::styled(ch.to_string(), style));
     }
     f.render_widget(Paragraph::new(Line::from(spans)), strip_area);
-    let mut legend = vec![Span::styled("pairs: ", th.dim())];
+    let mut legend = vec![Span::styled("pairs I+II: ", th.dim())];
     for (double, text) in [
-        ([true, true], "both double "),
-        ([true, false], "I double "),
-        ([false, true], "II double "),
-        ([false, false], "both single"),
+        ([true, true], "2+2"),
+        ([true, false], "2+1"),
+        ([false, true], "1+2"),
+        ([false, false], "1+1"),
     ] {
         let (ch, style) = state_style(app, double);
         let ch = if th.colored() { '█' } else { ch };
         legend.push(Span::styled(ch.to_string(), style));
         legend.push(Span::raw(format!(" {text} ")));
     }
-    legend.push(Span::styled(format!("· repeats every {range:.4}"), th.dim()));
+    legend.push(Span::styled(
+        format!("· repeats every {range:.4}"),
+        th.dim(),
+    ));
     f.render_widget(Paragraph::new(Line::from(legend)), legend_area);
 }

@@ -23,7 +23,12 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
     } else if sw.complete {
         format!("{} points", sw.result.as_ref().map_or(0, |r| r.phase.len()))
     } else {
-        format!("pass {} · {}/{}", sw.pass + 1, sw.partial.len(), sw.points.max(1))
+        format!(
+            "pass {} · {}/{}",
+            sw.pass + 1,
+            sw.partial.len(),
+            sw.points.max(1)
+        )
     };
     let title = Line::from(vec![
         Span::raw(format!("RMS vs phase at Omega {:.3} ", app.op.omega)),
@@ -36,7 +41,12 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
     let body = inner(area);
     f.render_widget(block, area);
     if let Some(e) = &sw.error {
-        f.render_widget(Paragraph::new(e.clone()).style(th.error()).wrap(Wrap { trim: true }), body);
+        f.render_widget(
+            Paragraph::new(e.clone())
+                .style(th.error())
+                .wrap(Wrap { trim: true }),
+            body,
+        );
         return;
     }
     let range = app.model.phasing.phase_range();
@@ -97,7 +107,13 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
         } else {
             Marker::Braille
         };
-        datasets.push(Dataset::default().marker(marker).graph_type(*kind).style(*style).data(p));
+        datasets.push(
+            Dataset::default()
+                .marker(marker)
+                .graph_type(*kind)
+                .style(*style)
+                .data(p),
+        );
     }
     datasets.push(
         Dataset::default()
@@ -115,7 +131,10 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
         .bounds(y)
         .labels([fmt_axis(y[0]), fmt_axis(y[1])]);
     f.render_widget(
-        Chart::new(datasets).x_axis(x_axis).y_axis(y_axis).legend_position(None),
+        Chart::new(datasets)
+            .x_axis(x_axis)
+            .y_axis(y_axis)
+            .legend_position(None),
         plot,
     );
     app.hits.rms_plot = Some(Rect {
@@ -125,7 +144,10 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
         height: plot.height.saturating_sub(2),
     });
     let lines = match &sw.result {
-        None => vec![Line::from(Span::styled("optimal phases after the first pass", th.dim()))],
+        None => vec![Line::from(Span::styled(
+            "optimal phases after the first pass",
+            th.dim(),
+        ))],
         Some(r) => vec![
             verdict_line("u1'", &r.verdict_u1, th.stage1(), &th),
             verdict_line("u3'", &r.verdict_u3, th.stage2(), &th),
@@ -153,7 +175,11 @@ fn verdict_line<'a>(
         .map(|o| format!("{:.4}", o.phase))
         .collect::<Vec<_>>()
         .join(" ");
-    let list = if list.is_empty() { "none".to_string() } else { list };
+    let list = if list.is_empty() {
+        "none".to_string()
+    } else {
+        list
+    };
     Line::from(vec![
         Span::styled("optimal ", th.marker()),
         Span::styled(name, style),

@@ -8,8 +8,7 @@ use ratatui::widgets::Paragraph;
 
 use crate::tui::app::App;
 
-pub const KEY_HINTS: &str =
-    "? help  q quit  p pause  e export  1/2/3 presets  ↑↓ select  ←→ adjust (H/L coarse)  Enter type  Tab pane  o optimal";
+pub const KEY_HINTS: &str = "? help  q quit  p pause  e export  1/2/3 presets  ↑↓ select  ←→ adjust (H/L coarse)  Enter type  Tab pane  o optimal";
 
 pub fn render(f: &mut Frame, area: Rect, app: &App) {
     let th = &app.theme;
@@ -21,27 +20,34 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
     }
     match &app.live {
         None => spans.push(Span::raw(" sim: starting")),
-        Some(l) if l.error.is_some() => spans.push(Span::styled(" sim: stopped (see Time response)", th.error())),
+        Some(l) if l.error.is_some() => spans.push(Span::styled(
+            " sim: stopped (see Time response)",
+            th.error(),
+        )),
         Some(l) => {
             let what = if l.cycles < l.transient as f64 {
                 format!(" sim: transient {:.0}/{}", l.cycles, l.transient)
             } else if l.measured.is_none() {
-                format!(" sim: recording {:.0}/{}", l.cycles - l.transient as f64, l.record)
+                format!(
+                    " sim: recording {:.0}/{}",
+                    l.cycles - l.transient as f64,
+                    l.record
+                )
             } else {
                 " sim: steady".to_string()
             };
             spans.push(Span::raw(what));
             spans.push(Span::styled(
-                format!(" · {:.0} cycles/s", l.cycles_per_second),
+                format!(" · {:.0} cyc/s", l.cycles_per_second),
                 th.dim(),
             ));
             if let Some(m) = &l.measured {
                 let s = &m.state;
                 spans.push(Span::raw(" · impact "));
                 spans.push(Span::styled("I ", th.stage1()));
-                spans.push(Span::raw(s.impact[0].describe()));
+                spans.push(Span::raw(s.impact[0].name()));
                 spans.push(Span::styled(" II ", th.stage2()));
-                spans.push(Span::raw(s.impact[1].describe()));
+                spans.push(Span::raw(s.impact[1].name()));
                 spans.push(Span::raw(format!(" · RMS {:.4}/{:.4}", s.rms[0], s.rms[1])));
                 if !s.periodic {
                     spans.push(Span::styled(" NOT periodic", th.error()));

@@ -12,8 +12,18 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
     let th = &app.theme;
     let t = &app.theory;
     let z = t.teeth;
-    let row = |k: &str, v: String| Line::from(vec![Span::styled(format!("{k:<15}"), th.dim()), Span::raw(v)]);
-    let join = |v: &[f64]| v.iter().map(|x| format!("{x:.3}")).collect::<Vec<_>>().join(" ");
+    let row = |k: &str, v: String| {
+        Line::from(vec![
+            Span::styled(format!("{k:<14}"), th.dim()),
+            Span::raw(v),
+        ])
+    };
+    let join = |v: &[f64]| {
+        v.iter()
+            .map(|x| format!("{x:.3}"))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
     let primary: Vec<f64> = t
         .resonances
         .iter()
@@ -35,18 +45,18 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
             ),
         ),
         row("phasing range", format!("g/z2 = {:.4}", t.phase_range)),
-        row("", format!("= {:.3} deg of gear 3", t.phase_range_shaft_deg)),
+        row(
+            "",
+            format!("{:.3} deg gear 3 vs 2", t.phase_range_shaft_deg),
+        ),
         row(
             "system period",
-            format!(
-                "{} stage-I = {} stage-II cyc",
-                t.system_period_mesh_cycles, t.system_period_stage2_cycles
-            ),
+            format!("{} stage-I cycles", t.system_period_mesh_cycles),
         ),
         row("mesh ratio", format!("z3/z2 = {:.4}", t.mesh_ratio)),
-        row("nat. freq.", format!("{} w/wn", join(&t.natural_frequencies))),
+        row("w_k / w_n", join(&t.natural_frequencies)),
         row("resonances", join(&primary)),
-        Line::from(Span::styled("  (linear, primary, in Omega)", th.dim())),
+        Line::from(Span::styled("  (in Omega: linear, primary)", th.dim())),
     ];
     let verdict = if t.coprime {
         "coprime: phase matters little"

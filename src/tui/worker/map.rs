@@ -56,7 +56,13 @@ fn run(job: &MapJob, out: &Sender<MapMsg>) {
         };
         deliver(out, msg, &job.cancel);
     };
-    let result = run_grid(&job.model, &points, &job.settings, job.cancel.flag(), &progress);
+    let result = run_grid(
+        &job.model,
+        &points,
+        &job.settings,
+        job.cancel.flag(),
+        &progress,
+    );
     if job.cancel.is_cancelled() {
         return;
     }

@@ -212,7 +212,12 @@ fn on_command(cmd: SimCommand, cmds: &Receiver<SimCommand>, paused: &mut bool) -
     }
 }
 
-fn run(job: &SimJob, cmds: &Receiver<SimCommand>, frames: &Sender<LiveFrame>, paused: &mut bool) -> Next {
+fn run(
+    job: &SimJob,
+    cmds: &Receiver<SimCommand>,
+    frames: &Sender<LiveFrame>,
+    paused: &mut bool,
+) -> Next {
     let model: &Model = &job.model;
     let mut frame = LiveFrame {
         generation: job.generation,

@@ -1,0 +1,632 @@
+//! The dashboard without a terminal: app-state tests (keys, refusals, presets, generations),
+//! the workers against the library functions they wrap, rendering on ratatui's `TestBackend`
+//! at 120x40, 80x24 and 40x12 (asserting what a person reads), and a property test of random
+//! keys, clicks and resizes.
+#![cfg(feature = "tui")]
+
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+use std::time::Duration;
+
+use gearphase::params::GearTrainParams;
+use gearphase::sweep::{GridCell, phase_sweep};
+use gearphase::tui::App;
+use gearphase::tui::app::{Pane, SWEEP_TOLERANCE};
+use gearphase::tui::keys::{KEY_HELP, on_key, on_mouse};
+use gearphase::tui::theme::{ColorMode, Theme};
+use gearphase::tui::worker::Cancel;
+use gearphase::tui::worker::map::MapMsg;
+use gearphase::tui::worker::sim::{self, LiveFrame, SimCommand};
+use gearphase::tui::worker::sweep::{self, SweepMsg};
+use gearphase::{Model, OperatingPoint, SolveSettings, steady_state};
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use ratatui::crossterm::event::{
+    KeyCode, KeyEvent, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
+};
+
+/// Short windows so the workers finish quickly at opt-level 2.
+fn quick() -> SolveSettings {
+    SolveSettings {
+        transient_cycles: 40,
+        record_cycles: 8,
+        samples_per_cycle: 64,
+        steps_per_cycle: 128,
+        ..SolveSettings::default()
+    }
+}
+
+fn app(preset: &str) -> App {
+    let mut a = App::new(
+        GearTrainParams::preset(preset).unwrap(),
+        OperatingPoint::new(0.8, 0.0),
+        quick(),
+    )
+    .unwrap();
+    a.theme = Theme::new(ColorMode::Mono);
+    a.take_requests();
+    a
+}
+
+fn press(a: &mut App, code: KeyCode) {
+    on_key(a, KeyEvent::new(code, KeyModifiers::NONE));
+}
+
+fn press_shift(a: &mut App, code: KeyCode) {
+    on_key(a, KeyEvent::new(code, KeyModifiers::SHIFT));
+}
+
+fn type_value(a: &mut App, text: &str) {
+    press(a, KeyCode::Enter);
+    for c in text.chars() {
+        press(a, KeyCode::Char(c));
+    }
+    press(a, KeyCode::Enter);
+}
+
+/// Select the parameter row with this label.
+fn select(a: &mut App, label: &str) {
+    for _ in 0..gearphase::tui::fields::FIELDS.len() {
+        if a.field().label() == label {
+            return;
+        }
+        press(a, KeyCode::Down);
+    }
+    panic!("no parameter {label}");
+}
+
+fn screen(a: &mut App, w: u16, h: u16) -> String {
+    let mut term = Terminal::new(TestBackend::new(w, h)).unwrap();
+    term.draw(|f| gearphase::tui::ui::draw(f, a)).unwrap();
+    let buf = term.backend().buffer().clone();
+    (0..h)
+        .map(|y| (0..w).map(|x| buf[(x, y)].symbol()).collect::<String>())
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+fn frame(generation: u64) -> LiveFrame {
+    LiveFrame {
+        generation,
+        cycles: 1.0,
+        transient: 40,
+        record: 8,
+        history: Arc::new(Vec::new()),
+        measured: None,
+        cycles_per_second: 1.0,
+        computing: true,
+        error: None,
+    }
+}
+
+fn cell(index: usize) -> GridCell {
+    GridCell {
+        index,
+        omega: 0.8,
+        phase: 0.0,
+        rms: [0.5, 0.3],
+        impact: [gearphase::measure::Impact::None; 2],
+        periodic: true,
+    }
+}
+
+// ---------------------------------------------------------------- app state
+
+#[test]
+fn arrows_and_hl_adjust_omega_by_fine_and_coarse_steps() {
+    let mut a = app("ratio1");
+    select(&mut a, "Omega");
+    press(&mut a, KeyCode::Right);
+    assert!((a.op.omega - 0.81).abs() < 1e-12, "{}", a.op.omega);
+    press_shift(&mut a, KeyCode::Right);
+    assert!((a.op.omega - 0.91).abs() < 1e-12);
+    press(&mut a, KeyCode::Char('H'));
+    press(&mut a, KeyCode::Char('h'));
+    assert!((a.op.omega - 0.80).abs() < 1e-12);
+    // the teeth and the rest of the gear set are untouched
+    assert_eq!(a.params, GearTrainParams::preset("ratio1").unwrap());
+}
+
+#[test]
+fn j_k_select_rows_and_wrap_around() {
+    let mut a = app("ratio1");
+    assert_eq!(a.field().label(), "z1");
+    press(&mut a, KeyCode::Char('k'));
+    assert_eq!(a.field().label(), "stiffness");
+    press(&mut a, KeyCode::Char('j'));
+    press(&mut a, KeyCode::Char('j'));
+    assert_eq!(a.field().label(), "z2");
+    press(&mut a, KeyCode::Right);
+    assert_eq!(a.params.teeth, vec![12, 25, 12, 24]);
+    // 12/25 are coprime: the phasing range becomes g/z2 = 1/25
+    assert!((a.theory.phase_range - 0.04).abs() < 1e-15);
+}
+
+#[test]
+fn a_teeth_change_restarts_every_worker_and_discards_old_results() {
+    let mut a = app("ratio1");
+    let g0 = a.generation;
+    assert!(a.on_frame(frame(g0.sim)));
+    select(&mut a, "z3");
+    press(&mut a, KeyCode::Right);
+    let g1 = a.generation;
+    assert!(g1.sim > g0.sim && g1.sweep > g0.sweep && g1.map > g0.map);
+    assert!(a.live.is_none(), "old frame cleared");
+    let r = a.take_requests();
+    assert!(r.sim && r.sweep, "{r:?}");
+    assert!(!r.map, "the map waits for the phase sweep");
+    // stale messages of every worker are refused
+    assert!(!a.on_frame(frame(g0.sim)));
+    assert!(a.live.is_none());
+    assert!(!a.on_sweep(SweepMsg::Cell {
+        generation: g0.sweep,
+        pass: 0,
+        points: 12,
+        cell: cell(0)
+    }));
+    assert!(a.sweep.partial.is_empty());
+    assert!(!a.on_map(MapMsg::Cell {
+        generation: g0.map,
+        cell: cell(3)
+    }));
+    assert_eq!(a.map.done, 0);
+    // current ones are accepted
+    assert!(a.on_frame(frame(g1.sim)));
+    assert!(a.on_map(MapMsg::Cell {
+        generation: g1.map,
+        cell: cell(3)
+    }));
+    assert_eq!(a.map.done, 1);
+}
+
+#[test]
+fn an_omega_change_restarts_the_sweep_but_keeps_the_map() {
+    let mut a = app("ratio1");
+    assert!(a.on_map(MapMsg::Cell {
+        generation: a.generation.map,
+        cell: cell(0)
+    }));
+    let g0 = a.generation;
+    select(&mut a, "Omega");
+    press(&mut a, KeyCode::Left);
+    assert_eq!(a.generation.map, g0.map);
+    assert!(a.generation.sweep > g0.sweep && a.generation.sim > g0.sim);
+    assert_eq!(a.map.done, 1, "the map does not depend on Omega");
+    // a phase change restarts only the live simulation
+    let g1 = a.generation;
+    select(&mut a, "phase phi");
+    press(&mut a, KeyCode::Right);
+    assert_eq!((a.generation.sweep, a.generation.map), (g1.sweep, g1.map));
+    assert!(a.generation.sim > g1.sim);
+    let r = a.take_requests();
+    assert!(r.sim && r.sweep && !r.map);
+}
+
+#[test]
+fn typed_values_apply_and_phase_is_reduced_to_its_canonical_range() {
+    let mut a = app("ratio1");
+    select(&mut a, "Omega");
+    type_value(&mut a, "1.25");
+    assert_eq!(a.op.omega, 1.25);
+    select(&mut a, "phase phi");
+    type_value(&mut a, "0.6");
+    // g/z2 = 0.5 for 12/24/12/24: 0.6 is the same system as 0.1
+    assert!((a.op.phase - 0.1).abs() < 1e-12, "{}", a.op.phase);
+    select(&mut a, "load Tout");
+    type_value(&mut a, "250");
+    assert_eq!(a.params.torque_out_nm, 250.0);
+}
+
+#[test]
+fn invalid_values_are_refused_in_place_with_the_library_message() {
+    let mut a = app("ratio1");
+    let before = (a.params.clone(), a.op, a.generation);
+    select(&mut a, "z1");
+    type_value(&mut a, "3");
+    let m = a.message.clone().expect("a refusal");
+    assert!(m.error);
+    assert!(
+        m.text.contains("teeth z1") && m.text.contains("from 5 to 10000"),
+        "{}",
+        m.text
+    );
+    assert!(a.input.is_some(), "the typed text stays for fixing");
+    press(&mut a, KeyCode::Esc);
+    assert!(a.input.is_none());
+    select(&mut a, "Omega");
+    type_value(&mut a, "-1");
+    assert!(
+        a.message
+            .as_ref()
+            .unwrap()
+            .text
+            .contains("invalid omega = -1")
+    );
+    press(&mut a, KeyCode::Esc);
+    type_value(&mut a, "fast");
+    assert!(
+        a.message
+            .as_ref()
+            .unwrap()
+            .text
+            .contains("'fast' is not a number")
+    );
+    press(&mut a, KeyCode::Esc);
+    select(&mut a, "zeta mesh");
+    for _ in 0..3 {
+        press(&mut a, KeyCode::Char('H'));
+    }
+    assert!(a.message.as_ref().unwrap().text.contains("invalid zeta_m"));
+    assert_eq!(a.params.zeta_m, 0.0, "stopped at the last valid value");
+    a.params.zeta_m = before.0.zeta_m;
+    assert_eq!(a.op, before.1);
+}
+
+#[test]
+fn presets_load_on_keys_1_2_3() {
+    let mut a = app("ratio1");
+    press(&mut a, KeyCode::Char('2'));
+    assert_eq!(a.params.teeth, vec![12, 25, 13, 24]);
+    assert_eq!(a.theory.gcd, 1);
+    assert!(a.take_requests().sim);
+    press(&mut a, KeyCode::Char('3'));
+    assert_eq!(a.params.teeth, vec![11, 24, 12, 23]);
+    press(&mut a, KeyCode::Char('1'));
+    assert_eq!(a.params.teeth, vec![12, 24, 12, 24]);
+    assert!(a.message.as_ref().unwrap().text.contains("ratio1"));
+}
+
+#[test]
+fn pause_help_quit_and_export_are_requests() {
+    let mut a = app("ratio1");
+    press(&mut a, KeyCode::Char('p'));
+    assert!(a.paused);
+    assert_eq!(a.take_requests().pause, Some(true));
+    press(&mut a, KeyCode::Char('?'));
+    assert!(a.help);
+    press(&mut a, KeyCode::Char('x'));
+    assert!(!a.help, "any key closes the help");
+    press(&mut a, KeyCode::Char('e'));
+    assert!(a.take_requests().export);
+    press(&mut a, KeyCode::Tab);
+    assert_eq!(a.focus, Pane::Theory);
+    press(&mut a, KeyCode::Esc);
+    assert!(a.quit && a.take_requests().quit);
+}
+
+// ---------------------------------------------------------------- workers
+
+fn recv_measured(frames: &crossbeam_channel::Receiver<LiveFrame>) -> LiveFrame {
+    loop {
+        let f = frames
+            .recv_timeout(Duration::from_secs(60))
+            .expect("the simulation worker answers");
+        if f.measured.is_some() || f.error.is_some() {
+            return f;
+        }
+    }
+}
+
+/// The live view measures with the library's recorder from the same start: its first record
+/// window is exactly what `steady_state` returns for the same settings.
+#[test]
+fn live_worker_first_measurement_is_the_libraries_steady_state() {
+    let a = app("ratio1");
+    let (tx, rx) = crossbeam_channel::bounded(16);
+    let (ftx, frx) = crossbeam_channel::bounded(2);
+    let handle = sim::spawn(rx, ftx);
+    tx.send(SimCommand::Start(a.sim_job())).unwrap();
+    let f = recv_measured(&frx);
+    let m = f.measured.expect("measured");
+    let reference = steady_state(&a.model, a.op, &a.settings).unwrap();
+    assert_eq!(m.state.rms, reference.rms);
+    assert_eq!(m.state.impact, reference.impact);
+    assert_eq!(m.window_start, reference.transient_cycles);
+    assert!(!f.history.is_empty());
+    // paused: no more frames
+    tx.send(SimCommand::Pause).unwrap();
+    while frx.recv_timeout(Duration::from_millis(200)).is_ok() {}
+    assert!(
+        frx.recv_timeout(Duration::from_millis(400)).is_err(),
+        "a paused worker is silent"
+    );
+    tx.send(SimCommand::Quit).unwrap();
+    handle.join().unwrap();
+}
+
+/// The phase-sweep worker reports exactly what `phase_sweep` computes, coarse pass first.
+#[test]
+fn sweep_worker_reports_the_library_phase_sweep_pass_by_pass() {
+    let a = app("ratio1");
+    let (tx, rx) = crossbeam_channel::bounded(4);
+    let (otx, orx) = crossbeam_channel::bounded(64);
+    sweep::spawn(rx, otx);
+    let mut job = a.sweep_job(Cancel::new());
+    job.passes = vec![4, 8];
+    tx.send(job).unwrap();
+    let mut done = Vec::new();
+    let mut cells = 0;
+    while done.len() < 2 {
+        match orx.recv_timeout(Duration::from_secs(60)).unwrap() {
+            SweepMsg::Cell { .. } => cells += 1,
+            SweepMsg::Done { sweep, last, .. } => done.push((sweep, last)),
+            SweepMsg::Failed { error, .. } => panic!("{error}"),
+        }
+    }
+    assert_eq!(cells, 12);
+    assert_eq!(done[0].0.phase.len(), 4);
+    assert!(!done[0].1 && done[1].1);
+    let reference = phase_sweep(
+        &a.model,
+        0.8,
+        8,
+        SWEEP_TOLERANCE,
+        &a.settings,
+        &AtomicBool::new(false),
+        &|_: &GridCell, _: usize, _: usize| {},
+    )
+    .unwrap();
+    assert_eq!(done[1].0.rms_u1_dot, reference.rms_u1_dot);
+    assert_eq!(done[1].0.verdict_u1, reference.verdict_u1);
+}
+
+// ---------------------------------------------------------------- rendering
+
+#[test]
+fn full_layout_at_120x40_shows_every_pane_and_the_ratio1_theory() {
+    let mut a = app("ratio1");
+    let s = screen(&mut a, 120, 40);
+    for title in [
+        "Parameters",
+        "Theory",
+        "Time response",
+        "Phasing diagram",
+        "Spectrum",
+        "RMS vs phase",
+        "Map",
+    ] {
+        assert!(s.contains(title), "missing {title}:\n{s}");
+    }
+    assert!(s.contains("g/z2 = 0.5000"), "{s}");
+    assert!(s.contains("12  not coprime"), "{s}");
+    assert!(s.contains("I 1.511  II 1.511"), "{s}");
+    assert!(s.contains("12/24/12/24"));
+    assert!(s.contains("2 stage-I cycles"), "system period: {s}");
+    assert!(s.contains("Omega           0.800"), "{s}");
+    assert!(s.contains("? help"), "key hints: {s}");
+}
+
+#[test]
+fn the_rms_pane_lists_the_optimal_phases_of_the_sweep() {
+    let mut a = app("ratio1");
+    let settings = SolveSettings {
+        transient_cycles: 60,
+        record_cycles: 4,
+        ..quick()
+    };
+    let sweep = phase_sweep(
+        &a.model,
+        0.8,
+        12,
+        SWEEP_TOLERANCE,
+        &settings,
+        &AtomicBool::new(false),
+        &|_: &GridCell, _: usize, _: usize| {},
+    )
+    .unwrap();
+    let expected: Vec<String> = sweep
+        .verdict_u1
+        .optimal
+        .iter()
+        .map(|o| format!("{:.4}", o.phase))
+        .collect();
+    let expected3: Vec<String> = sweep
+        .verdict_u3
+        .optimal
+        .iter()
+        .map(|o| format!("{:.4}", o.phase))
+        .collect();
+    assert!(!expected.is_empty() || sweep.verdict_u1.no_effect);
+    let g = a.generation.sweep;
+    a.on_sweep(SweepMsg::Done {
+        generation: g,
+        pass: 1,
+        last: true,
+        sweep: Arc::new(sweep),
+    });
+    let s = screen(&mut a, 120, 40);
+    let line = s
+        .lines()
+        .find(|l| l.contains("optimal u1'"))
+        .unwrap_or_else(|| panic!("{s}"));
+    assert!(line.contains(&expected.join(" ")), "{line} vs {expected:?}");
+    let line3 = s.lines().find(|l| l.contains("optimal u3'")).unwrap();
+    assert!(
+        line3.contains(&expected3.join(" ")),
+        "{line3} vs {expected3:?}"
+    );
+    assert!(s.contains("12 points"));
+}
+
+#[test]
+fn compact_layout_at_80x24_uses_tabs_and_never_garbles() {
+    let mut a = app("ratio1");
+    let s = screen(&mut a, 80, 24);
+    assert!(s.contains("Parameters") && s.contains("Theory"), "{s}");
+    for tab in ["Time", "Phasing", "Spectrum", "RMS/phase", "Map"] {
+        assert!(s.contains(tab), "tab {tab}:\n{s}");
+    }
+    assert!(s.contains("Time response"));
+    assert!(s.contains("g/z2 = 0.5000"));
+    // Tab moves the focus through the views; the compact layout shows the focused one
+    for _ in 0..5 {
+        press(&mut a, KeyCode::Tab);
+    }
+    assert_eq!(a.focus, Pane::Rms);
+    let s = screen(&mut a, 80, 24);
+    assert!(s.contains("RMS vs phase"), "{s}");
+    assert!(!s.contains("Time response"));
+    // a click on a tab shows that view
+    let (_, r) = *a.hits.tabs.iter().find(|(p, _)| *p == Pane::Map).unwrap();
+    on_mouse(
+        &mut a,
+        MouseEvent {
+            kind: MouseEventKind::Down(MouseButton::Left),
+            column: r.x + 1,
+            row: r.y,
+            modifiers: KeyModifiers::NONE,
+        },
+    );
+    let s = screen(&mut a, 80, 24);
+    assert!(s.contains("Map RMS"), "{s}");
+}
+
+#[test]
+fn tiny_terminal_says_it_is_too_small() {
+    let mut a = app("ratio1");
+    let s = screen(&mut a, 40, 12);
+    assert!(s.contains("terminal too small"), "{s}");
+    assert!(s.contains("40x12"));
+    press(&mut a, KeyCode::Char('?'));
+    let _ = screen(&mut a, 40, 12);
+    let _ = screen(&mut a, 1, 1);
+}
+
+#[test]
+fn help_overlay_lists_every_key() {
+    let mut a = app("ratio1");
+    press(&mut a, KeyCode::Char('?'));
+    let s = screen(&mut a, 120, 40);
+    assert!(s.contains("Help: keys"));
+    for (keys, _) in KEY_HELP {
+        assert!(s.contains(keys), "help lacks {keys}:\n{s}");
+    }
+}
+
+#[test]
+fn refusal_is_shown_in_the_parameters_pane_and_the_status_bar() {
+    let mut a = app("ratio1");
+    select(&mut a, "Omega");
+    type_value(&mut a, "0");
+    let s = screen(&mut a, 120, 40);
+    assert!(s.contains("refused: invalid omega = 0"), "{s}");
+    assert!(s.contains("> 0_"), "the typed text stays: {s}");
+}
+
+#[test]
+fn clicks_on_the_rms_curve_and_the_map_move_the_operating_point() {
+    let mut a = app("ratio1");
+    let g = a.generation.sweep;
+    let sweep = phase_sweep(
+        &a.model,
+        0.8,
+        4,
+        SWEEP_TOLERANCE,
+        &quick(),
+        &AtomicBool::new(false),
+        &|_: &GridCell, _: usize, _: usize| {},
+    )
+    .unwrap();
+    a.on_sweep(SweepMsg::Done {
+        generation: g,
+        pass: 1,
+        last: true,
+        sweep: Arc::new(sweep),
+    });
+    let _ = screen(&mut a, 120, 40);
+    let r = a.hits.rms_plot.expect("rms plot drawn");
+    let click = |x, y| MouseEvent {
+        kind: MouseEventKind::Down(MouseButton::Left),
+        column: x,
+        row: y,
+        modifiers: KeyModifiers::NONE,
+    };
+    on_mouse(&mut a, click(r.x + r.width / 2, r.y + 1));
+    assert!(
+        (a.op.phase - 0.25).abs() < 0.5 / r.width as f64,
+        "{}",
+        a.op.phase
+    );
+    assert_eq!(a.focus, Pane::Rms);
+    let m = a.hits.map_plot.expect("map drawn");
+    on_mouse(&mut a, click(m.x, m.y + m.height - 1));
+    assert!(
+        (a.op.omega - 0.3).abs() < 1.5 / m.width as f64 * 1.5,
+        "{}",
+        a.op.omega
+    );
+    assert!(a.op.phase < 0.5 / m.height as f64, "{}", a.op.phase);
+    assert_eq!(a.focus, Pane::Map);
+}
+
+// ---------------------------------------------------------------- property test
+
+mod fuzz {
+    use super::*;
+    use proptest::prelude::*;
+
+    #[derive(Debug, Clone)]
+    enum Ev {
+        Key(KeyCode, bool),
+        Resize(u16, u16),
+        Click(u16, u16),
+    }
+
+    fn key() -> impl Strategy<Value = KeyCode> {
+        prop_oneof![
+            Just(KeyCode::Up),
+            Just(KeyCode::Down),
+            Just(KeyCode::Left),
+            Just(KeyCode::Right),
+            Just(KeyCode::Enter),
+            Just(KeyCode::Esc),
+            Just(KeyCode::Backspace),
+            Just(KeyCode::Tab),
+            Just(KeyCode::BackTab),
+            prop::sample::select(
+                "hjklHL123?pouer[]-.0123456789e+x q"
+                    .chars()
+                    .collect::<Vec<_>>()
+            )
+            .prop_map(KeyCode::Char),
+        ]
+    }
+
+    fn ev() -> impl Strategy<Value = Ev> {
+        prop_oneof![
+            6 => (key(), any::<bool>()).prop_map(|(k, s)| Ev::Key(k, s)),
+            1 => (1u16..200, 1u16..60).prop_map(|(w, h)| Ev::Resize(w, h)),
+            1 => (0u16..200, 0u16..60).prop_map(|(x, y)| Ev::Click(x, y)),
+        ]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+        #[test]
+        fn random_keys_clicks_and_resizes_never_panic_or_leave_invalid_parameters(
+            evs in prop::collection::vec(ev(), 1..60)
+        ) {
+            let mut a = app("ratio1");
+            let (mut w, mut h) = (120u16, 40u16);
+            for e in evs {
+                match e {
+                    Ev::Key(k, shift) => {
+                        let m = if shift { KeyModifiers::SHIFT } else { KeyModifiers::NONE };
+                        on_key(&mut a, KeyEvent::new(k, m));
+                    }
+                    Ev::Resize(nw, nh) => { w = nw; h = nh; }
+                    Ev::Click(x, y) => on_mouse(&mut a, MouseEvent {
+                        kind: MouseEventKind::Down(MouseButton::Left), column: x, row: y, modifiers: KeyModifiers::NONE,
+                    }),
+                }
+                a.quit = false;
+                let _ = screen(&mut a, w, h);
+                prop_assert!(Model::new(&a.params).is_ok());
+                prop_assert!(a.op.validate().is_ok());
+                let range = a.model.phasing.phase_range();
+                prop_assert!(a.op.phase >= 0.0 && a.op.phase < range);
+                prop_assert_eq!(a.model.teeth.to_vec(), a.params.teeth.clone());
+            }
+        }
+    }
+}
