@@ -337,7 +337,7 @@ fn live_worker_first_measurement_is_the_libraries_steady_state() {
 /// The phase-sweep worker reports exactly what `phase_sweep` computes, coarse pass first.
 #[test]
 fn sweep_worker_reports_the_library_phase_sweep_pass_by_pass() {
-    let a = app("ratio1");
+    let mut a = app("ratio1");
     let (tx, rx) = crossbeam_channel::bounded(4);
     let (otx, orx) = crossbeam_channel::bounded(64);
     sweep::spawn(rx, otx);

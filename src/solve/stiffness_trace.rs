@@ -50,11 +50,11 @@ mod tests {
             let n = 4000;
             let s = sched.sample_waves(n);
             let switches = [2.0 * sched.period, 2.0 * sched.period * sched.ratio];
-            for j in 0..2 {
+            for (j, &switch_count) in switches.iter().enumerate() {
                 let mean = s.iter().map(|x| x.kappa[j]).sum::<f64>() / n as f64;
                 let eps = model.waves[j].contact_ratio;
                 let double = s.iter().filter(|x| x.pairs[j] == 2).count() as f64 / n as f64;
-                let tol = switches[j] / n as f64;
+                let tol = switch_count / n as f64;
                 assert!((mean - 1.0).abs() < tol, "{preset} stage {j}: mean {mean}");
                 assert!(
                     (double - (eps - 1.0)).abs() < tol,

@@ -7,6 +7,7 @@
 //! dropped, so results for old parameters are never shown as current.
 
 use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 use crate::params::GearTrainParams;
 use crate::report::Theory;
@@ -168,6 +169,9 @@ pub struct App {
     pub map: MapView,
     pub hits: HitAreas,
     pub theme: Theme,
+    /// When the current phase sweep was asked for, and how long it took to complete.
+    pub sweep_started: Option<Instant>,
+    pub sweep_took: Option<Duration>,
     requests: Requests,
 }
 
@@ -205,6 +209,8 @@ impl App {
             map: MapView::default(),
             hits: HitAreas::default(),
             theme: Theme::new(ColorMode::detect()),
+            sweep_started: None,
+            sweep_took: None,
             requests: Requests::default(),
         };
         app.reset_map_view();
@@ -248,7 +254,7 @@ impl App {
     /// Apply a validated edit.
     pub fn apply(&mut self, edit: Edit) {
         match edit {
-            Edit::Params(p) => self.set_params(p),
+            Edit::Params(p) => self.set_params(*p),
             Edit::Operating(op) => self.set_operating_point(op),
         }
     }
@@ -457,6 +463,9 @@ impl App {
                 self.sweep.partial.clear();
                 self.sweep.pass = pass + 1;
                 self.sweep.complete = last;
+                if last {
+                    self.sweep_took = self.sweep_started.map(|t| t.elapsed());
+                }
                 if last && !self.map.started {
                     self.requests.map = true;
                 }
@@ -515,7 +524,10 @@ impl App {
         }
     }
 
-    pub fn sweep_job(&self, cancel: Cancel) -> SweepJob {
+    /// The phase-sweep job; starts the completion clock.
+    pub fn sweep_job(&mut self, cancel: Cancel) -> SweepJob {
+        self.sweep_started = Some(Instant::now());
+        self.sweep_took = None;
         SweepJob {
             generation: self.generation.sweep,
             model: self.model.clone(),

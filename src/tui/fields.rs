@@ -43,7 +43,7 @@ pub const FIELDS: [Field; 11] = [
 #[derive(Debug, Clone, PartialEq)]
 pub enum Edit {
     /// A new gear set (already checked by `Model::new`).
-    Params(GearTrainParams),
+    Params(Box<GearTrainParams>),
     /// A new operating point (already validated).
     Operating(OperatingPoint),
 }
@@ -236,5 +236,5 @@ impl Field {
 /// Accept a gear set only if the library builds a model from it.
 fn check_params(q: GearTrainParams) -> Result<Edit, String> {
     Model::new(&q).map_err(|e| e.to_string())?;
-    Ok(Edit::Params(q))
+    Ok(Edit::Params(Box::new(q)))
 }

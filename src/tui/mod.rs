@@ -71,6 +71,8 @@ pub fn run(mut app: App, options: Options) -> io::Result<()> {
 
     let mut dirty = true;
     let mut last_draw: Option<Instant> = None;
+    let started = Instant::now();
+    let mut frames_drawn: u64 = 0;
     let result = loop {
         let reqs = app.take_requests();
         if reqs.quit {
@@ -112,6 +114,7 @@ pub fn run(mut app: App, options: Options) -> io::Result<()> {
                 break Err(e);
             }
             dirty = false;
+            frames_drawn += 1;
             last_draw = Some(Instant::now());
         }
         let tick = if dirty {
@@ -140,6 +143,11 @@ pub fn run(mut app: App, options: Options) -> io::Result<()> {
     drop(sim_tx);
     let _ = sim_thread.join();
     drop(guard);
+    let secs = started.elapsed().as_secs_f64();
+    eprintln!(
+        "dashboard: {frames_drawn} frames drawn in {secs:.1} s ({:.1} per second on average)",
+        frames_drawn as f64 / secs.max(1e-9)
+    );
     result
 }
 

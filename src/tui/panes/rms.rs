@@ -12,6 +12,9 @@ use crate::measure::PhaseVerdict;
 use super::{fmt_axis, inner, note, padded_range, pane_block};
 use crate::tui::app::App;
 
+/// Points, style and kind of one plotted curve.
+type Curve = (Vec<(f64, f64)>, ratatui::style::Style, GraphType);
+
 /// Width reserved left of the plot for the y labels (matches [`fmt_axis`] output).
 const Y_LABEL_WIDTH: u16 = 5;
 
@@ -53,7 +56,7 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
     let list_height = if body.height > 6 { 2 } else { 1 };
     let [plot, list] =
         Layout::vertical([Constraint::Fill(1), Constraint::Length(list_height)]).areas(body);
-    let mut curves: Vec<(Vec<(f64, f64)>, ratatui::style::Style, GraphType)> = Vec::new();
+    let mut curves: Vec<Curve> = Vec::new();
     if let Some(r) = &sw.result {
         // periodic: close the curve at phi = range
         let close = |v: &[f64]| -> Vec<(f64, f64)> {

@@ -57,7 +57,10 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
     }
     let sw = &app.sweep;
     let sweep = if sw.complete {
-        " · sweep done".to_string()
+        match app.sweep_took {
+            Some(t) => format!(" · sweep done {:.1}s", t.as_secs_f64()),
+            None => " · sweep done".to_string(),
+        }
     } else {
         format!(" · sweep {}/{}", sw.partial.len(), sw.points.max(1))
     };

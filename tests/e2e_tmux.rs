@@ -1,0 +1,62 @@
+//! The real binary end to end: the dashboard in a detached tmux session (tests/e2e_tmux.sh),
+//! and the refusal to draw without a terminal.
+#![cfg(feature = "tui")]
+
+use std::process::{Command, Stdio};
+
+const BIN: &str = env!("CARGO_BIN_EXE_gearphase");
+
+#[test]
+fn dashboard_in_tmux_presets_omega_help_export_quit_and_sigterm() {
+    if Command::new("tmux").arg("-V").output().is_err() {
+        eprintln!(
+            "SKIPPED: tmux is not installed (apt-get install tmux); the end-to-end dashboard test did not run"
+        );
+        return;
+    }
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/e2e_tmux.sh");
+    let out = Command::new("bash")
+        .arg(script)
+        .arg(BIN)
+        .output()
+        .expect("run bash");
+    let text = format!(
+        "{}\n{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.status.success(), "e2e_tmux.sh failed:\n{text}");
+    assert!(
+        text.contains("run 1 (keys, help, export, quit): ok"),
+        "{text}"
+    );
+    assert!(text.contains("run 2 (SIGTERM): ok"), "{text}");
+}
+
+#[test]
+fn without_a_terminal_it_says_so_and_exits_non_zero() {
+    for args in [&[][..], &["tui", "--preset", "ratio2"][..]] {
+        let out = Command::new(BIN)
+            .args(args)
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .output()
+            .expect("run gearphase");
+        assert!(!out.status.success(), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("needs a terminal"), "{args:?}: {err}");
+        assert!(out.stdout.is_empty(), "nothing drawn on stdout");
+    }
+}
+
+#[test]
+fn bad_start_values_are_refused_before_drawing() {
+    let out = Command::new(BIN)
+        .args(["tui", "--zeta-m", "1.5"])
+        .stdin(Stdio::null())
+        .output()
+        .expect("run gearphase");
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("zeta_m"));
+}

@@ -1,0 +1,129 @@
+#!/usr/bin/env bash
+# End-to-end run of the real dashboard in a detached tmux session at 120x40: preset 2, change
+# Omega, help, export, quit; then a second run ended by SIGTERM. Checks what is on the screen
+# and that the terminal was restored (raw mode off, alternate screen left, mouse off).
+# Usage: tests/e2e_tmux.sh PATH/TO/gearphase   (tests/e2e_tmux.rs runs it)
+set -euo pipefail
+
+BIN=${1:?usage: e2e_tmux.sh PATH/TO/gearphase}
+SOCK="gearphase-e2e-$$"
+WORK=$(mktemp -d)
+T() { tmux -L "$SOCK" "$@"; }
+cleanup() { T kill-server 2>/dev/null || true; rm -rf "$WORK"; }
+trap cleanup EXIT
+
+screen() { T capture-pane -p -t e2e; }
+fail() {
+    echo "FAIL: $*" >&2
+    echo "----- screen -----" >&2
+    screen >&2 || true
+    exit 1
+}
+# wait_for TEXT [SECONDS]: poll the screen until TEXT appears
+wait_for() {
+    local text=$1 limit=${2:-30} i
+    for ((i = 0; i < limit * 10; i++)); do
+        if screen | grep -qF -- "$text"; then return 0; fi
+        sleep 0.1
+    done
+    fail "did not see '$text' within ${limit}s"
+}
+wait_gone() {
+    local text=$1 i
+    for ((i = 0; i < 100; i++)); do
+        if ! screen | grep -qF -- "$text"; then return 0; fi
+        sleep 0.1
+    done
+    fail "'$text' still on screen"
+}
+keys() { T send-keys -t e2e "$@"; }
+# after the program: its exit code and the terminal modes as the shell sees them
+AFTER='echo GEARPHASE_EXIT=$?; echo MODES $(stty -a | tr " ;" "\n\n" | grep -E "^-?(icanon|echo)$" | tr "\n" " "); sleep 120'
+
+# start [ARGS]: no arguments runs plain `gearphase` (the default dashboard, exports to the
+# working directory $WORK); arguments go to `gearphase tui`
+start() {
+    local cmd="'$BIN'"
+    [ $# -gt 0 ] && cmd="'$BIN' tui $*"
+    T kill-session -t e2e 2>/dev/null || true
+    T new-session -d -s e2e -x 120 -y 40 -c "$WORK" "cd '$WORK' && TERM=xterm-256color $cmd; $AFTER"
+    wait_for "Parameters" 30
+}
+
+check_restored() {
+    wait_for "GEARPHASE_EXIT=$1" 15
+    screen | grep -qE "MODES .*(^| )icanon( |$)" || screen | grep -q "MODES icanon" ||
+        fail "raw mode still on (icanon off)"
+    screen | grep -q "MODES.* echo" || fail "echo still off"
+    [ "$(T display -p -t e2e '#{alternate_on}')" = 0 ] || fail "alternate screen not left"
+    [ "$(T display -p -t e2e '#{mouse_any_flag}')" = 0 ] || fail "mouse capture not released"
+    [ "$(T display -p -t e2e '#{cursor_flag}')" = 1 ] || fail "cursor still hidden"
+    screen | grep -qF "Parameters" && fail "dashboard text left on the normal screen"
+    return 0
+}
+
+# ---- run 1: keys
+start
+wait_for "Theory"
+wait_for "g/z2 = 0.5000"
+wait_for "12  not coprime"
+wait_for "I 1.511  II 1.511"
+for pane in "Time response" "Phasing diagram" "Spectrum" "RMS vs phase" "Map RMS"; do
+    wait_for "$pane"
+done
+[ "$(T display -p -t e2e '#{alternate_on}')" = 1 ] || fail "not on the alternate screen"
+
+keys 2
+wait_for "12/25/13/24"
+wait_for "g/z2 = 0.0400"
+wait_for "1  coprime"
+wait_for "preset ratio2 loaded"
+
+# select Omega (6th row) and step it, then type a value
+keys Down Down Down Down Down
+keys Right
+wait_for "Omega           0.810"
+wait_for "RMS vs phase at Omega 0.810"
+keys Enter 1 . 1 Enter
+wait_for "Omega           1.100"
+wait_for "RMS vs phase at Omega 1.100"
+# an invalid value is refused in place
+keys Enter 0 Enter
+wait_for "refused: invalid omega = 0"
+keys Escape
+wait_for "Omega           1.100"
+
+keys '?'
+wait_for "Help: keys"
+wait_for "pause / resume the live simulation"
+keys x
+wait_gone "Help: keys"
+
+# the steady state, the phase sweep (optimal phases or no effect) and the status bar
+wait_for "sim: steady" 60
+wait_for "sweep done" 120
+screen | grep -qE "optimal u1'|u1': phase has no effect" || fail "no optimal-phase verdict"
+keys e
+wait_for "exported"
+for f in gearphase-series.csv gearphase-spectrum.csv gearphase-rms-vs-phase.csv; do
+    [ -s "$WORK/$f" ] || fail "export did not write $f"
+done
+head -1 "$WORK/gearphase-rms-vs-phase.csv" | grep -q "^phase,rms_u1_dot,rms_u3_dot" || fail "bad RMS CSV header"
+
+screen > "$WORK/screen.txt"
+keys q
+check_restored 0
+echo "run 1 (keys, help, export, quit): ok"
+
+# ---- run 2: SIGTERM restores the terminal too
+start --preset ratio3 --omega 0.9
+wait_for "11/24/12/23"
+shell_pid=$(T display -p -t e2e '#{pane_pid}')
+app_pid=$(pgrep -P "$shell_pid" -x gearphase || true)
+[ -n "$app_pid" ] || fail "cannot find the gearphase process"
+kill -TERM "$app_pid"
+check_restored 0
+echo "run 2 (SIGTERM): ok"
+
+echo "----- screen at quit (run 1) -----"
+cat "$WORK/screen.txt"
