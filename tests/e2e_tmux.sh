@@ -100,7 +100,7 @@ keys x
 wait_gone "Help: keys"
 
 # the steady state, the phase sweep (optimal phases or no effect) and the status bar
-wait_for "sim: steady" 60
+wait_for "sim steady" 60
 wait_for "sweep done" 120
 screen | grep -qE "optimal u1'|u1': phase has no effect" || fail "no optimal-phase verdict"
 keys e

@@ -340,7 +340,7 @@ fn sweep_worker_reports_the_library_phase_sweep_pass_by_pass() {
     let mut a = app("ratio1");
     let (tx, rx) = crossbeam_channel::bounded(4);
     let (otx, orx) = crossbeam_channel::bounded(64);
-    sweep::spawn(rx, otx);
+    sweep::spawn(rx, otx, Default::default());
     let mut job = a.sweep_job(Cancel::new());
     job.passes = vec![4, 8];
     tx.send(job).unwrap();

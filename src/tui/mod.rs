@@ -64,8 +64,9 @@ pub fn run(mut app: App, options: Options) -> io::Result<()> {
     let (map_job_tx, map_job_rx) = bounded(4);
     let (map_tx, map_rx) = bounded(256);
     let sim_thread = worker::sim::spawn(sim_rx, frame_tx);
-    worker::sweep::spawn(sweep_job_rx, sweep_tx);
-    worker::map::spawn(map_job_rx, map_tx);
+    let busy = worker::SweepBusy::default();
+    worker::sweep::spawn(sweep_job_rx, sweep_tx, busy.clone());
+    worker::map::spawn(map_job_rx, map_tx, busy);
     let mut sweep_cancel = Cancel::new();
     let mut map_cancel = Cancel::new();
 

@@ -125,9 +125,6 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
         legend.push(Span::styled(ch.to_string(), style));
         legend.push(Span::raw(format!(" {text} ")));
     }
-    legend.push(Span::styled(
-        format!("· repeats every {range:.4}"),
-        th.dim(),
-    ));
+    legend.push(Span::styled("· repeats every g/z2", th.dim()));
     f.render_widget(Paragraph::new(Line::from(legend)), legend_area);
 }

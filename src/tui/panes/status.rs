@@ -14,46 +14,9 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
     let th = &app.theme;
     let mut spans: Vec<Span> = Vec::new();
     if app.paused {
-        spans.push(Span::styled(" PAUSED ", th.error()));
+        spans.push(Span::styled(" PAUSED", th.error()));
     } else {
-        spans.push(Span::styled(" live ", th.good()));
-    }
-    match &app.live {
-        None => spans.push(Span::raw(" sim: starting")),
-        Some(l) if l.error.is_some() => spans.push(Span::styled(
-            " sim: stopped (see Time response)",
-            th.error(),
-        )),
-        Some(l) => {
-            let what = if l.cycles < l.transient as f64 {
-                format!(" sim: transient {:.0}/{}", l.cycles, l.transient)
-            } else if l.measured.is_none() {
-                format!(
-                    " sim: recording {:.0}/{}",
-                    l.cycles - l.transient as f64,
-                    l.record
-                )
-            } else {
-                " sim: steady".to_string()
-            };
-            spans.push(Span::raw(what));
-            spans.push(Span::styled(
-                format!(" · {:.0} cyc/s", l.cycles_per_second),
-                th.dim(),
-            ));
-            if let Some(m) = &l.measured {
-                let s = &m.state;
-                spans.push(Span::raw(" · impact "));
-                spans.push(Span::styled("I ", th.stage1()));
-                spans.push(Span::raw(s.impact[0].name()));
-                spans.push(Span::styled(" II ", th.stage2()));
-                spans.push(Span::raw(s.impact[1].name()));
-                spans.push(Span::raw(format!(" · RMS {:.4}/{:.4}", s.rms[0], s.rms[1])));
-                if !s.periodic {
-                    spans.push(Span::styled(" NOT periodic", th.error()));
-                }
-            }
-        }
+        spans.push(Span::styled(" live", th.good()));
     }
     let sw = &app.sweep;
     let sweep = if sw.complete {
@@ -71,6 +34,43 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
         format!(" · map {}/{}", app.map.done, app.map.cells.len())
     };
     spans.push(Span::styled(map, th.dim()));
+    match &app.live {
+        None => spans.push(Span::raw(" · sim starting")),
+        Some(l) if l.error.is_some() => spans.push(Span::styled(
+            " · sim stopped (see Time response)",
+            th.error(),
+        )),
+        Some(l) => {
+            let what = if l.cycles < l.transient as f64 {
+                format!(" · sim transient {:.0}/{}", l.cycles, l.transient)
+            } else if l.measured.is_none() {
+                format!(
+                    " sim: recording {:.0}/{}",
+                    l.cycles - l.transient as f64,
+                    l.record
+                )
+            } else {
+                " · sim steady".to_string()
+            };
+            spans.push(Span::raw(what));
+            spans.push(Span::styled(
+                format!(" · {:.0} cyc/s", l.cycles_per_second),
+                th.dim(),
+            ));
+            if let Some(m) = &l.measured {
+                let s = &m.state;
+                spans.push(Span::raw(" · impact "));
+                spans.push(Span::styled("I ", th.stage1()));
+                spans.push(Span::raw(s.impact[0].name()));
+                spans.push(Span::styled(" II ", th.stage2()));
+                spans.push(Span::raw(s.impact[1].name()));
+                spans.push(Span::raw(format!(" · RMS {:.3}/{:.3}", s.rms[0], s.rms[1])));
+                if !s.periodic {
+                    spans.push(Span::styled(" NOT periodic", th.error()));
+                }
+            }
+        }
+    }
     let second = match &app.message {
         Some(m) if m.error => Line::from(Span::styled(format!(" refused: {}", m.text), th.error())),
         Some(m) => Line::from(Span::styled(format!(" {}", m.text), th.good())),

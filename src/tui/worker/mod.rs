@@ -34,6 +34,20 @@ impl Cancel {
     }
 }
 
+/// Set while a phase sweep runs: the map worker waits between cells so the sweep (what the
+/// user is watching) gets the cores.
+#[derive(Debug, Clone, Default)]
+pub struct SweepBusy(Arc<AtomicBool>);
+
+impl SweepBusy {
+    pub fn set(&self, busy: bool) {
+        self.0.store(busy, Ordering::Relaxed);
+    }
+    pub fn get(&self) -> bool {
+        self.0.load(Ordering::Relaxed)
+    }
+}
+
 /// Send a message that must not be lost (a result) without blocking forever: retry while the
 /// UI is busy, give up when the job is cancelled or the UI has gone.
 pub(crate) fn deliver<T>(tx: &Sender<T>, mut msg: T, cancel: &Cancel) -> bool {

@@ -2,6 +2,7 @@
 //! optimal phases, by the library's `sweep::phase_sweep`. A coarse pass comes first so the curve
 //! appears quickly, then the full-resolution pass; every finished cell is streamed to the UI.
 
+use std::ops::Not;
 use std::sync::Arc;
 use std::thread::JoinHandle;
 
@@ -10,7 +11,7 @@ use crossbeam_channel::{Receiver, Sender};
 use crate::sweep::{GridCell, PhaseSweep, phase_sweep};
 use crate::{Model, SolveSettings};
 
-use super::{Cancel, deliver, latest};
+use super::{Cancel, SweepBusy, deliver, latest};
 
 /// One phase sweep.
 #[derive(Debug, Clone)]
@@ -47,16 +48,19 @@ pub enum SweepMsg {
     },
 }
 
-pub fn spawn(jobs: Receiver<SweepJob>, out: Sender<SweepMsg>) -> JoinHandle<()> {
+pub fn spawn(jobs: Receiver<SweepJob>, out: Sender<SweepMsg>, busy: SweepBusy) -> JoinHandle<()> {
     std::thread::Builder::new()
         .name("gearphase-sweep".into())
         .spawn(move || {
             while let Ok(job) = jobs.recv() {
                 let job = latest(&jobs, job);
                 if !job.cancel.is_cancelled() {
+                    busy.set(true);
                     run(&job, &out);
+                    busy.set(jobs.is_empty().not());
                 }
             }
+            busy.set(false);
         })
         .expect("spawn the phase-sweep thread")
 }
