@@ -30,7 +30,7 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
     let range = ph.phase_range();
     let shift = app.op.phase / ph.mesh_ratio();
     let title = format!(
-        "Phasing diagram · phi {:.4} of g/z2 {:.4} · II shifted {:+.3} cyc",
+        "Phasing diagram phi {:.4}/{:.4} II{:+.3} cyc",
         app.op.phase, range, shift
     );
     f.render_widget(pane_block(title, focused, th), area);
@@ -113,7 +113,7 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
         spans.push(Span::styled(ch.to_string(), style));
     }
     f.render_widget(Paragraph::new(Line::from(spans)), strip_area);
-    let mut legend = vec![Span::styled("pairs: ", th.dim())];
+    let mut legend = vec![Span::styled("pairs I+II: ", th.dim())];
     for (double, text) in [
         ([true, true], "2+2"),
         ([true, false], "2+1"),
@@ -125,6 +125,5 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
         legend.push(Span::styled(ch.to_string(), style));
         legend.push(Span::raw(format!(" {text} ")));
     }
-    legend.push(Span::styled("· repeats every g/z2", th.dim()));
     f.render_widget(Paragraph::new(Line::from(legend)), legend_area);
 }
