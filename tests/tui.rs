@@ -504,6 +504,20 @@ fn help_overlay_lists_every_key() {
 }
 
 #[test]
+fn docs_list_every_key_of_the_help_overlay() {
+    let docs =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/dashboard.md")).unwrap();
+    for (keys, what) in KEY_HELP {
+        let row = format!("| {keys} | ");
+        assert!(
+            docs.contains(&row),
+            "docs/dashboard.md lacks the key row {row}"
+        );
+        let _ = what;
+    }
+}
+
+#[test]
 fn refusal_is_shown_in_the_parameters_pane_and_the_status_bar() {
     let mut a = app("ratio1");
     select(&mut a, "Omega");

@@ -61,9 +61,9 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
                 let s = &m.state;
                 spans.push(Span::raw(" · impact "));
                 spans.push(Span::styled("I ", th.stage1()));
-                spans.push(Span::raw(s.impact[0].name()));
+                spans.push(Span::raw(impact_word(s.impact[0])));
                 spans.push(Span::styled(" II ", th.stage2()));
-                spans.push(Span::raw(s.impact[1].name()));
+                spans.push(Span::raw(impact_word(s.impact[1])));
                 spans.push(Span::raw(format!(" · RMS {:.3}/{:.3}", s.rms[0], s.rms[1])));
                 if !s.periodic {
                     spans.push(Span::styled(" NOT periodic", th.error()));
@@ -77,4 +77,12 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
         None => Line::from(Span::styled(format!(" {KEY_HINTS}"), th.dim())),
     };
     f.render_widget(Paragraph::new(vec![Line::from(spans), second]), area);
+}
+
+/// "no impact", "single-sided", "double-sided" (short enough for the status bar).
+fn impact_word(i: crate::measure::Impact) -> &'static str {
+    match i {
+        crate::measure::Impact::None => "no impact",
+        other => other.name(),
+    }
 }
