@@ -131,9 +131,19 @@ pub fn run(mut app: App, options: Options) -> io::Result<()> {
                 Ok(_) => {}
                 Err(_) => break Err(io::Error::other("the terminal input closed")),
             },
-            recv(frame_rx) -> f => if let Ok(f) = f { dirty |= app.on_frame(f); },
-            recv(sweep_rx) -> m => if let Ok(m) = m { dirty |= app.on_sweep(m); },
-            recv(map_rx) -> m => if let Ok(m) = m { dirty |= app.on_map(m); },
+            // a worker's channel closes only if the worker died (it panicked): stop cleanly
+            recv(frame_rx) -> f => match f {
+                Ok(f) => dirty |= app.on_frame(f),
+                Err(_) => break Err(worker_died("simulation")),
+            },
+            recv(sweep_rx) -> m => match m {
+                Ok(m) => dirty |= app.on_sweep(m),
+                Err(_) => break Err(worker_died("phase-sweep")),
+            },
+            recv(map_rx) -> m => match m {
+                Ok(m) => dirty |= app.on_map(m),
+                Err(_) => break Err(worker_died("map")),
+            },
             recv(signals) -> _ => app.request_quit(),
             recv(tick) -> _ => {},
         }
@@ -150,6 +160,12 @@ pub fn run(mut app: App, options: Options) -> io::Result<()> {
         frames_drawn as f64 / secs.max(1e-9)
     );
     result
+}
+
+fn worker_died(name: &str) -> io::Error {
+    io::Error::other(format!(
+        "the {name} worker stopped unexpectedly (see the message above)"
+    ))
 }
 
 fn draw(guard: &mut terminal::TerminalGuard, app: &mut App) -> io::Result<()> {

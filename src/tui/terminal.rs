@@ -4,6 +4,7 @@
 
 use std::io::{self, Stdout, stdout};
 use std::sync::Once;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use crossbeam_channel::Receiver;
 use ratatui::Terminal;
@@ -17,6 +18,10 @@ use ratatui::crossterm::terminal::{
 
 pub type Term = Terminal<CrosstermBackend<Stdout>>;
 
+/// True while the terminal is in the dashboard's modes (so it is restored exactly once: leaving
+/// the alternate screen twice would move the cursor back over what was printed in between).
+static ACTIVE: AtomicBool = AtomicBool::new(false);
+
 /// Owns the terminal while the dashboard runs.
 pub struct TerminalGuard {
     pub terminal: Term,
@@ -26,6 +31,7 @@ impl TerminalGuard {
     pub fn enter() -> io::Result<Self> {
         install_panic_hook();
         enable_raw_mode()?;
+        ACTIVE.store(true, Ordering::SeqCst);
         let entered = execute!(stdout(), EnterAlternateScreen, EnableMouseCapture, Hide)
             .and_then(|_| Terminal::new(CrosstermBackend::new(stdout())));
         match entered {
@@ -44,8 +50,11 @@ impl Drop for TerminalGuard {
     }
 }
 
-/// Undo everything [`TerminalGuard::enter`] did (safe to call more than once).
+/// Undo everything [`TerminalGuard::enter`] did; only the first call after entering acts.
 pub fn restore() {
+    if !ACTIVE.swap(false, Ordering::SeqCst) {
+        return;
+    }
     let _ = disable_raw_mode();
     let _ = execute!(stdout(), DisableMouseCapture, LeaveAlternateScreen, Show);
 }
