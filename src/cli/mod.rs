@@ -9,6 +9,8 @@ mod response;
 mod simulate;
 mod sweep;
 mod theory;
+#[cfg(feature = "tui")]
+mod tui;
 
 pub use args::{ParamArgs, SolveArgs};
 
@@ -34,15 +36,24 @@ pub enum Command {
     #[command(allow_negative_numbers = true)]
     PhaseSweep(phase_sweep::PhaseSweepArgs),
     /// RMS over an (Omega, phi) grid: independent, by continuation up/down, or from several starts
+    #[command(allow_negative_numbers = true)]
     Sweep(sweep::SweepArgs),
     /// Optimal-phase distribution over Omega, the critical Omega, and max/min RMS over phi
+    #[command(allow_negative_numbers = true)]
     Optimal(optimal::OptimalArgs),
     /// Compare gear sets: phase-parameter table, RMS maps, optimal phases, plots and report.md
+    #[command(allow_negative_numbers = true)]
     Compare(compare::CompareArgs),
     /// Hann-windowed FFT of the steady state at one Omega and one or more phases (CSV, plots)
+    #[command(allow_negative_numbers = true)]
     Spectrum(response::SpectrumArgs),
     /// Time response of the steady state at one Omega and one or more phases (CSV, plots)
+    #[command(allow_negative_numbers = true)]
     Response(response::ResponseArgs),
+    /// The interactive dashboard (the default when no subcommand is given)
+    #[cfg(feature = "tui")]
+    #[command(allow_negative_numbers = true)]
+    Tui(tui::TuiArgs),
 }
 
 /// Run the parsed command line.
@@ -56,10 +67,12 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Compare(a)) => compare::run(a),
         Some(Command::Spectrum(a)) => response::run_spectrum(a),
         Some(Command::Response(a)) => response::run_response(a),
-        None => {
-            let a = simulate::SimulateArgs::default_summary();
-            simulate::run(a)
-        }
+        #[cfg(feature = "tui")]
+        Some(Command::Tui(a)) => tui::run(a),
+        #[cfg(feature = "tui")]
+        None => tui::run(tui::TuiArgs::default_start()),
+        #[cfg(not(feature = "tui"))]
+        None => simulate::run(simulate::SimulateArgs::default_summary()),
     }
 }
 
