@@ -504,14 +504,14 @@ fn help_overlay_lists_every_key() {
 }
 
 #[test]
-fn docs_list_every_key_of_the_help_overlay() {
+fn readme_lists_every_key_of_the_help_overlay() {
     let docs =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/dashboard.md")).unwrap();
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
     for (keys, what) in KEY_HELP {
         let row = format!("| {keys} | ");
         assert!(
             docs.contains(&row),
-            "docs/dashboard.md lacks the key row {row}"
+            "README.md lacks the key row {row}"
         );
         let _ = what;
     }
