@@ -3,7 +3,7 @@
 use clap::Args;
 
 use gearphase::params::{ContactRatioMode, GearTrainParams};
-use gearphase::solve::{Engine, SolveSettings};
+use gearphase::solve::{Engine, RmsMethod, SolveSettings};
 use gearphase::stiffness::StiffnessMethod;
 
 /// Parse `Z1,Z2,Z3,Z4` as whole tooth counts.
@@ -174,9 +174,12 @@ impl ParamArgs {
 #[derive(Args, Debug, Clone)]
 #[command(next_help_heading = "Solver")]
 pub struct SolveArgs {
-    /// Integration engine
-    #[arg(long, value_name = "ENGINE", default_value = "rk")]
+    /// Integration engine: exact (matrix exponentials, fast) or rk (Runge-Kutta reference)
+    #[arg(long, value_name = "exact|rk", default_value = "exact")]
     pub engine: Engine,
+    /// RMS measurement: sampled (uniform samples) or exact (integrated per segment; exact engine)
+    #[arg(long, value_name = "sampled|exact", default_value = "sampled")]
+    pub rms: RmsMethod,
     /// Transient discarded, at least this many stage-I mesh cycles (rounded up to whole system periods)
     #[arg(long, value_name = "CYCLES", default_value_t = 300)]
     pub transient_cycles: u32,
@@ -212,6 +215,7 @@ impl SolveArgs {
             steps_per_cycle: self.steps_per_cycle,
             keep_series: false,
             initial,
+            rms: self.rms,
         };
         s.validate()?;
         Ok(s)

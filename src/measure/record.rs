@@ -85,6 +85,12 @@ impl Moments {
         self.sum += x;
         self.sumsq += x * x;
     }
+    /// Add a continuous stretch: its length, `int x` and `int x^2` over it.
+    fn add_integral(&mut self, len: f64, sum: f64, sumsq: f64) {
+        self.n += len;
+        self.sum += sum;
+        self.sumsq += sumsq;
+    }
     fn rms(self) -> f64 {
         if self.n == 0.0 {
             return 0.0;
@@ -125,9 +131,12 @@ pub struct SteadyState {
 }
 
 /// Samples the record window uniformly (`samples_per_cycle` from the window start) with the
-/// engine's dense output, and tracks the contact regions visited.
+/// engine's dense output, and tracks the contact regions visited. With `RmsMethod::Exact` and
+/// an engine that integrates its segments, the RMS comes from the exact integrals and the
+/// dense output is only evaluated where needed (Poincare section, kept series).
 pub struct Recorder {
     start: f64,
+    exact_rms: bool,
     spc: u32,
     total: u64,
     per_period: u64,
@@ -159,6 +168,7 @@ impl Recorder {
         let total = record * spc as u64;
         Recorder {
             start,
+            exact_rms: settings.rms == crate::solve::RmsMethod::Exact,
             spc,
             total,
             per_period: period as u64 * spc as u64,
@@ -230,23 +240,51 @@ impl Observer for Recorder {
         }
         let end = seg.end();
         let half = self.periods / 2;
+        let integrals = if self.exact_rms {
+            seg.integrals()
+        } else {
+            None
+        };
+        if let Some(ints) = integrals {
+            // segments never straddle a period boundary (the schedule restarts there)
+            let mid = 0.5 * (seg.start() + end) - self.start;
+            let period_index = (mid / self.period.max(1) as f64).floor().max(0.0) as u64;
+            if period_index < self.periods {
+                for j in 0..2 {
+                    let (len, s, ss) = (ints.duration, ints.sum[j], ints.sumsq[j]);
+                    self.all[j].add_integral(len, s, ss);
+                    if period_index < half {
+                        self.halves[0][j].add_integral(len, s, ss);
+                    } else if period_index >= self.periods - half {
+                        self.halves[1][j].add_integral(len, s, ss);
+                    }
+                }
+            }
+        }
         while self.next < self.total {
-            let c = self.sample_time(self.next);
+            let k = self.next;
+            if integrals.is_some() && self.series.is_none() && k % self.per_period != 0 {
+                // only the Poincare samples are needed: skip to the next period start
+                self.next = (k / self.per_period + 1) * self.per_period;
+                continue;
+            }
+            let c = self.sample_time(k);
             if c >= end {
                 break;
             }
             let y = seg.state_at(c);
-            let k = self.next;
             let period_index = k / self.per_period;
             if k % self.per_period == 0 {
                 self.poincare.push(y);
             }
-            for (j, v) in [y[3], y[5]].into_iter().enumerate() {
-                self.all[j].add(v);
-                if period_index < half {
-                    self.halves[0][j].add(v);
-                } else if period_index >= self.periods - half {
-                    self.halves[1][j].add(v);
+            if integrals.is_none() {
+                for (j, v) in [y[3], y[5]].into_iter().enumerate() {
+                    self.all[j].add(v);
+                    if period_index < half {
+                        self.halves[0][j].add(v);
+                    } else if period_index >= self.periods - half {
+                        self.halves[1][j].add(v);
+                    }
                 }
             }
             if let Some(s) = self.series.as_mut() {

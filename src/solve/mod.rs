@@ -1,10 +1,12 @@
 //! Solving the model: engines, the steady-state driver and its settings (MODEL.md section 5).
 
+pub mod exact;
 mod observer;
 mod rk;
 mod schedule;
 
-pub use observer::{Observer, Segment};
+pub use exact::{ExactEngine, exact_engine};
+pub use observer::{Observer, Segment, SegmentIntegrals};
 pub use rk::RkEngine;
 pub use schedule::{MeshSchedule, Piece};
 
@@ -18,17 +20,44 @@ use crate::model::{Contact, Model};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum Engine {
-    /// Classical Runge-Kutta, the reference.
+    /// Exact piecewise-linear propagation (matrix exponentials), the fast default.
     #[default]
+    Exact,
+    /// Classical Runge-Kutta, the reference.
     Rk,
+}
+
+/// How the RMS over the record is measured (MODEL.md section 5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum RmsMethod {
+    /// Uniform samples (`samples_per_cycle` per stage-I cycle from the window start).
+    #[default]
+    Sampled,
+    /// Integrated exactly per segment (exact engine only; the RK engine samples).
+    Exact,
+}
+
+impl std::str::FromStr for RmsMethod {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Self, Self::Err> {
+        match s {
+            "sampled" => Ok(RmsMethod::Sampled),
+            "exact" => Ok(RmsMethod::Exact),
+            _ => Err(format!(
+                "unknown RMS method '{s}' (allowed: sampled, exact)"
+            )),
+        }
+    }
 }
 
 impl std::str::FromStr for Engine {
     type Err = String;
     fn from_str(s: &str) -> std::result::Result<Self, Self::Err> {
         match s {
+            "exact" => Ok(Engine::Exact),
             "rk" => Ok(Engine::Rk),
-            _ => Err(format!("unknown engine '{s}' (allowed: rk)")),
+            _ => Err(format!("unknown engine '{s}' (allowed: exact, rk)")),
         }
     }
 }
@@ -89,18 +118,22 @@ pub struct SolveSettings {
     pub keep_series: bool,
     /// Initial state `[u1, u2, u3, u1', u2', u3']`; static equilibrium when absent.
     pub initial: Option<[f64; 6]>,
+    /// RMS sampled uniformly or integrated exactly.
+    #[serde(default)]
+    pub rms: RmsMethod,
 }
 
 impl Default for SolveSettings {
     fn default() -> Self {
         SolveSettings {
-            engine: Engine::Rk,
+            engine: Engine::Exact,
             transient_cycles: 300,
             record_cycles: 200,
             samples_per_cycle: 512,
             steps_per_cycle: 512,
             keep_series: false,
             initial: None,
+            rms: RmsMethod::Sampled,
         }
     }
 }
@@ -189,6 +222,7 @@ pub fn engine<'m>(
             op.phase,
             settings.steps_per_cycle,
         )),
+        Engine::Exact => exact_engine(model, op.omega, op.phase, settings),
     }
 }
 

@@ -2,6 +2,15 @@
 
 use crate::model::Contact;
 
+/// Exact integrals over one segment, in stage-I mesh cycles `c`: its length and, for `u1'` and
+/// `u3'`, `int v dc` and `int v^2 dc` (the exact engine's closed-form RMS).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SegmentIntegrals {
+    pub duration: f64,
+    pub sum: [f64; 2],
+    pub sumsq: [f64; 2],
+}
+
 /// A stretch of the solution on which contact regions and stiffness are constant, with dense
 /// output. Times in absolute stage-I mesh cycles.
 pub trait Segment {
@@ -11,6 +20,11 @@ pub trait Segment {
     fn kappa(&self) -> [f64; 2];
     /// State `[u1, u2, u3, u1', u2', u3']` at `c` in `[start, end]`.
     fn state_at(&self, c: f64) -> [f64; 6];
+    /// Exact integrals over the segment, when the engine provides them (asked for with
+    /// `SolveSettings::rms = Exact`).
+    fn integrals(&self) -> Option<SegmentIntegrals> {
+        None
+    }
 }
 
 /// Receives the solution segment by segment.

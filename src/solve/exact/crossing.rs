@@ -1,0 +1,316 @@
+//! Backlash boundary crossings located on the exact solution of one step.
+//!
+//! Per boundary of the current contact region, `h(t) = sign (d_j(t) - edge)` is positive inside.
+//! Steps are short (`||A|| h <= 1`, under one radian of the fastest mode), so the endpoint values
+//! and slopes (a Hermite cubic) tell whether the step can leave the region: by a sign change, or
+//! by a dip between two inside endpoints (a graze). Only then is the exact power series of `h`
+//! formed (`Series::project`); its first root is bracketed and refined by safeguarded Newton
+//! iteration to machine precision.
+//!
+//! Grazing without chattering: a state that has just crossed sits on the boundary (`|h| <=
+//! ON_BOUNDARY`, round-off). From there the exit is the first root after the trajectory has
+//! entered (`h > GRAZE` at the interior maximum); excursions smaller than `GRAZE` (in units of
+//! the half backlash b1) across the boundary are ignored, since the backlash force is continuous
+//! there and such a sliver changes nothing but the event count. A step also accepts at most
+//! `MAX_EVENTS_PER_STEP` events.
+
+use super::expm::Poly;
+use crate::model::Contact;
+
+/// `|h|` below which a state is on the boundary (round-off of a located crossing).
+pub const ON_BOUNDARY: f64 = 1e-11;
+/// Excursions across a boundary smaller than this are grazes, not crossings.
+pub const GRAZE: f64 = 1e-10;
+/// Crossings located in one step before the rest of it is accepted as it is.
+pub const MAX_EVENTS_PER_STEP: u32 = 16;
+
+/// A boundary of the current region of one stage.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Boundary {
+    pub edge: f64,
+    pub sign: f64,
+    /// Region entered when leaving through it.
+    pub next: Contact,
+}
+
+/// The boundaries of `region` for half clearance `beta` (one or two).
+pub fn boundaries(region: Contact, beta: f64) -> ([Boundary; 2], usize) {
+    let drive = Boundary {
+        edge: beta,
+        sign: -1.0,
+        next: Contact::Drive,
+    };
+    let back = Boundary {
+        edge: -beta,
+        sign: 1.0,
+        next: Contact::Back,
+    };
+    match region {
+        Contact::Drive => (
+            [
+                Boundary {
+                    edge: beta,
+                    sign: 1.0,
+                    next: Contact::Separated,
+                },
+                drive,
+            ],
+            1,
+        ),
+        Contact::Back => (
+            [
+                Boundary {
+                    edge: -beta,
+                    sign: -1.0,
+                    next: Contact::Separated,
+                },
+                back,
+            ],
+            1,
+        ),
+        Contact::Separated => ([drive, back], 2),
+    }
+}
+
+/// Endpoint data of `h` over a step of length `len`: values and slopes.
+#[derive(Debug, Clone, Copy)]
+pub struct Ends {
+    pub ha: f64,
+    pub dha: f64,
+    pub hb: f64,
+    pub dhb: f64,
+    pub len: f64,
+}
+
+impl Ends {
+    /// Hermite cubic `a s^3 + b s^2 + c s + d` on `s = t / len in [0, 1]`.
+    fn cubic(&self) -> [f64; 4] {
+        let (h0, h1, d0, d1) = (self.ha, self.hb, self.dha * self.len, self.dhb * self.len);
+        [
+            2.0 * (h0 - h1) + d0 + d1,
+            3.0 * (h1 - h0) - 2.0 * d0 - d1,
+            d0,
+            h0,
+        ]
+    }
+
+    /// Interior extremum of the cubic (`want_min`: a minimum, else a maximum) as `(t, value)`.
+    fn cubic_extremum(&self, want_min: bool) -> Option<(f64, f64)> {
+        let [a, b, c, d] = self.cubic();
+        let val = |s: f64| ((a * s + b) * s + c) * s + d;
+        let curv = |s: f64| 6.0 * a * s + 2.0 * b;
+        let ok = |s: f64| s > 0.0 && s < 1.0 && ((curv(s) > 0.0) == want_min);
+        let (qa, qb, qc) = (3.0 * a, 2.0 * b, c);
+        let mut best: Option<f64> = None;
+        if qa.abs() < 1e-300 {
+            if qb != 0.0 {
+                let s = -qc / qb;
+                if ok(s) {
+                    best = Some(s);
+                }
+            }
+        } else {
+            let disc = qb * qb - 4.0 * qa * qc;
+            if disc >= 0.0 {
+                let sq = disc.sqrt();
+                for s in [(-qb - sq) / (2.0 * qa), (-qb + sq) / (2.0 * qa)] {
+                    if ok(s) && best.is_none_or(|b0| s < b0) {
+                        best = Some(s);
+                    }
+                }
+            }
+        }
+        best.map(|s| (s * self.len, val(s)))
+    }
+
+    /// Whether the step may leave the region: cheap test on the endpoint data.
+    pub fn suspect(&self) -> bool {
+        if self.hb < 0.0 || (self.ha <= ON_BOUNDARY && self.dha < 0.0) {
+            return true;
+        }
+        let margin =
+            0.02 * (self.ha.abs() + self.hb.abs() + self.len * (self.dha.abs() + self.dhb.abs()));
+        self.cubic_extremum(true).is_some_and(|(_, v)| v < margin)
+    }
+}
+
+/// `h(t) = p(t)` exactly: the first exit time in `[0, len]`, if any.
+pub fn first_exit(p: &Poly, e: &Ends) -> Option<f64> {
+    let on = e.ha <= ON_BOUNDARY;
+    if e.hb < 0.0 {
+        if !on {
+            return Some(root(p, 0.0, e.len));
+        }
+        // starts on the boundary: exit after the excursion inside, or at once if it never enters
+        return match extremum(p, e, false) {
+            Some((tm, hm)) if hm > GRAZE => Some(root(p, tm, e.len)),
+            _ => Some(0.0),
+        };
+    }
+    // ends inside: a dip outside in between?
+    let (tm, hm) = extremum(p, e, true)?;
+    if on {
+        if hm >= -GRAZE {
+            return None;
+        }
+        if e.dha <= 0.0 {
+            return Some(0.0);
+        }
+        let (tx, hx) = extremum_between(p, 0.0, tm, false)?;
+        return if hx > GRAZE {
+            Some(root(p, tx, tm))
+        } else {
+            Some(0.0)
+        };
+    }
+    (hm < 0.0).then(|| root(p, 0.0, tm))
+}
+
+/// The exact interior extremum near the cubic's one, by Newton on `p'`.
+fn extremum(p: &Poly, e: &Ends, want_min: bool) -> Option<(f64, f64)> {
+    let (t0, _) = e.cubic_extremum(want_min)?;
+    let t = newton_stationary(p, t0, 0.0, e.len);
+    let (v, _, dd) = p.eval(t);
+    ((dd > 0.0) == want_min || dd == 0.0).then_some((t, v))
+}
+
+/// An extremum of `p` inside `(lo, hi)` from the midpoint.
+fn extremum_between(p: &Poly, lo: f64, hi: f64, want_min: bool) -> Option<(f64, f64)> {
+    let t = newton_stationary(p, 0.5 * (lo + hi), lo, hi);
+    let (v, _, dd) = p.eval(t);
+    ((dd > 0.0) == want_min).then_some((t, v))
+}
+
+fn newton_stationary(p: &Poly, mut t: f64, lo: f64, hi: f64) -> f64 {
+    for _ in 0..12 {
+        let (_, d, dd) = p.eval(t);
+        if dd == 0.0 {
+            break;
+        }
+        let tn = (t - d / dd).clamp(lo, hi);
+        if (tn - t).abs() <= 1e-15 * hi.abs().max(1e-300) {
+            t = tn;
+            break;
+        }
+        t = tn;
+    }
+    t
+}
+
+/// Root of `p` in `[lo, hi]` with `p(lo) > 0 >= p(hi)` (assumed), by Newton safeguarded with
+/// bisection, to machine precision. Returns a point with `p <= 0` (on the far side).
+pub fn root(p: &Poly, lo: f64, hi: f64) -> f64 {
+    let (mut a, mut b) = (lo, hi);
+    let (fa, _, _) = p.eval(a);
+    let (fb, _, _) = p.eval(b);
+    if fb > 0.0 {
+        return b;
+    }
+    if fa <= 0.0 {
+        return a;
+    }
+    let scale = hi.abs().max(1e-300);
+    let mut t = a + (b - a) * fa / (fa - fb);
+    for _ in 0..100 {
+        if b - a <= 4.0 * f64::EPSILON * scale {
+            break;
+        }
+        if !(t > a && t < b) {
+            t = 0.5 * (a + b);
+        }
+        let (f, d, _) = p.eval(t);
+        if f > 0.0 {
+            a = t;
+        } else {
+            b = t;
+            if f == 0.0 {
+                break;
+            }
+        }
+        let tn = if d != 0.0 { t - f / d } else { 0.5 * (a + b) };
+        if (tn - t).abs() <= 2.0 * f64::EPSILON * scale {
+            // converged: close the bracket from the side Newton did not reach
+            let probe = if f > 0.0 {
+                t + 2.0 * f64::EPSILON * scale
+            } else {
+                t - 2.0 * f64::EPSILON * scale
+            };
+            if probe > a && probe < b && p.eval(probe).0 <= 0.0 {
+                b = probe;
+            }
+            break;
+        }
+        t = tn;
+    }
+    b
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solve::exact::expm::SERIES_TERMS;
+
+    fn poly(c: &[f64]) -> Poly {
+        let mut q = [0.0; SERIES_TERMS];
+        q[..c.len()].copy_from_slice(c);
+        Poly(q)
+    }
+
+    fn ends(p: &Poly, len: f64) -> Ends {
+        let (ha, dha, _) = p.eval(0.0);
+        let (hb, dhb, _) = p.eval(len);
+        Ends {
+            ha,
+            dha,
+            hb,
+            dhb,
+            len,
+        }
+    }
+
+    #[test]
+    fn root_of_a_quadratic_to_machine_precision() {
+        // (t - 0.3)(t + 2) = t^2 + 1.7 t - 0.6, negated so it is positive before the root
+        let p = poly(&[0.6, -1.7, -1.0]);
+        let t = root(&p, 0.0, 1.0);
+        assert!((t - 0.3).abs() <= 4.0 * f64::EPSILON, "{t}");
+        assert!(p.eval(t).0 <= 0.0);
+    }
+
+    #[test]
+    fn dip_between_inside_endpoints_is_found() {
+        // h = (t - 0.5)^2 - 0.01: inside at both ends, outside on (0.4, 0.6)
+        let p = poly(&[0.24, -1.0, 1.0]);
+        let e = ends(&p, 1.0);
+        assert!(e.suspect());
+        let t = first_exit(&p, &e).unwrap();
+        assert!((t - 0.4).abs() < 1e-15, "{t}");
+    }
+
+    #[test]
+    fn tangent_touch_is_a_graze_not_a_crossing() {
+        // h = (t - 0.5)^2 - 1e-13 just after a crossing... and a pure tangency
+        for depth in [0.0, 1e-13] {
+            let p = poly(&[0.25 - depth, -1.0, 1.0]);
+            let e = ends(&p, 1.0);
+            let hit = first_exit(&p, &e);
+            assert!(hit.is_some_and(|t| (t - 0.5).abs() < 1e-6) || hit.is_none());
+        }
+        // starting on the boundary, moving in, coming back tangentially: no event
+        let p = poly(&[0.0, 1.0, -1.0, 0.0]);
+        let e = ends(&p, 0.9);
+        assert_eq!(first_exit(&p, &e), None);
+    }
+
+    #[test]
+    fn starting_on_the_boundary_finds_the_later_exit() {
+        // h = t (0.7 - t): on the boundary at 0, inside until 0.7
+        let p = poly(&[0.0, 0.7, -1.0]);
+        let e = ends(&p, 1.0);
+        let t = first_exit(&p, &e).unwrap();
+        assert!((t - 0.7).abs() < 1e-15, "{t}");
+        // heading out from the boundary: exit at once
+        let p = poly(&[0.0, -0.7, -1.0]);
+        assert_eq!(first_exit(&p, &ends(&p, 1.0)), Some(0.0));
+    }
+}

@@ -1,0 +1,275 @@
+//! Matrix exponentials of the augmented LTI system and their integrals, on the stack (no heap).
+//!
+//! `exp(A t)` by scaling and squaring with a Taylor core (Moler & Van Loan, "Nineteen dubious
+//! ways to compute the exponential of a matrix, twenty-five years later", SIAM Review 45, 2003,
+//! method 3): scale so `||A t 2^-s||_1 <= 1/4`, Taylor of degree 12 (truncation `< 3e-18`),
+//! square `s` times. The step integrals are the blocks of Van Loan's block exponential
+//! (C. Van Loan, "Computing integrals involving the matrix exponential", IEEE TAC 23, 1978):
+//! `exp([[-A^T, Q], [0, A]] h) = [[F11, F12], [0, F22]]`, `F22 = e^{Ah}`,
+//! `int_0^h e^{A^T t} Q e^{A t} dt = F22^T F12`. Squaring the block matrix is the doubling rule
+//! `M(2d) = M(d) + E(d)^T M(d) E(d)`, so we form `M` on the scaled step by its Taylor series and
+//! double it along with `E`, never building the 2N x 2N matrix.
+
+use nalgebra::{SMatrix, SVector};
+
+pub type Mat<const N: usize> = SMatrix<f64, N, N>;
+pub type Vector<const N: usize> = SVector<f64, N>;
+
+/// Taylor degree on the scaled matrix.
+const DEGREE: usize = 12;
+/// Largest `||A t||_1` of the scaled matrix.
+const SCALED_NORM: f64 = 0.25;
+/// Terms of the vector series `e^{At} z = sum (At)^k z / k!` (used for `||A t|| <= 1`):
+/// `1/21! < 2e-20`.
+pub const SERIES_TERMS: usize = 22;
+
+/// `||A||_1`, the largest column sum.
+pub fn norm1<const N: usize>(a: &Mat<N>) -> f64 {
+    (0..N)
+        .map(|j| a.column(j).iter().map(|v| v.abs()).sum::<f64>())
+        .fold(0.0, f64::max)
+}
+
+/// `s` and `t 2^-s` with `||A t 2^-s||_1 <= 1/4`.
+fn scaling<const N: usize>(a: &Mat<N>, t: f64) -> (u32, f64) {
+    let nrm = norm1(a) * t.abs();
+    let s = if nrm <= SCALED_NORM {
+        0
+    } else {
+        (nrm / SCALED_NORM).log2().ceil() as u32
+    };
+    (s, t / 2f64.powi(s as i32))
+}
+
+/// Taylor polynomial of `e^{A d}` by Horner's rule.
+fn taylor<const N: usize>(a: &Mat<N>, d: f64) -> Mat<N> {
+    let ad = a * d;
+    let mut e = Mat::<N>::identity();
+    for k in (1..=DEGREE).rev() {
+        e = Mat::<N>::identity() + (ad * e) / k as f64;
+    }
+    e
+}
+
+/// `e^{A t}`.
+pub fn expm<const N: usize>(a: &Mat<N>, t: f64) -> Mat<N> {
+    let (s, d) = scaling(a, t);
+    let mut e = taylor(a, d);
+    for _ in 0..s {
+        e = e * e;
+    }
+    e
+}
+
+/// Exact integrals over one step of length `h` for two measured components `rows` of `z`
+/// (`z(t) = e^{At} z0`): `lin[m] . z0 = int_0^h z_r(t) dt` and
+/// `z0^T quad[m] z0 = int_0^h z_r(t)^2 dt`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepIntegrals<const N: usize> {
+    pub lin: [Vector<N>; 2],
+    pub quad: [Mat<N>; 2],
+}
+
+impl<const N: usize> StepIntegrals<N> {
+    /// `[int z_r, int z_r^2]` for both components from the start state `z0`.
+    #[inline]
+    pub fn apply(&self, z0: &Vector<N>) -> [[f64; 2]; 2] {
+        let f = |m: usize| [self.lin[m].dot(z0), z0.dot(&(self.quad[m] * z0))];
+        [f(0), f(1)]
+    }
+}
+
+/// `e^{A h}` and the [`StepIntegrals`] of components `rows` (Van Loan, by doubling).
+pub fn expm_with_integrals<const N: usize>(
+    a: &Mat<N>,
+    h: f64,
+    rows: [usize; 2],
+) -> (Mat<N>, StepIntegrals<N>) {
+    let (s, d) = scaling(a, h);
+    let mut e = taylor(a, d);
+    let mut out = StepIntegrals {
+        lin: [Vector::<N>::zeros(); 2],
+        quad: [Mat::<N>::zeros(); 2],
+    };
+    for (m, &r) in rows.iter().enumerate() {
+        // r(t) = e^{A^T t} e_r = sum_k q_k t^k with q_k = (A^T)^k e_r / k!
+        let mut q = [Vector::<N>::zeros(); DEGREE + 1];
+        q[0][r] = 1.0;
+        for k in 1..=DEGREE {
+            q[k] = a.tr_mul(&q[k - 1]) / k as f64;
+        }
+        let mut lin = Vector::<N>::zeros();
+        let mut quad = Mat::<N>::zeros();
+        for k in 0..=DEGREE {
+            lin += q[k] * (d.powi(k as i32 + 1) / (k + 1) as f64);
+            for l in 0..=DEGREE {
+                let w = d.powi((k + l) as i32 + 1) / (k + l + 1) as f64;
+                quad += q[k] * q[l].transpose() * w;
+            }
+        }
+        out.lin[m] = lin;
+        out.quad[m] = quad;
+    }
+    for _ in 0..s {
+        for m in 0..2 {
+            out.lin[m] += e.tr_mul(&out.lin[m]);
+            out.quad[m] += e.tr_mul(&(out.quad[m] * e));
+        }
+        e = e * e;
+    }
+    (e, out)
+}
+
+/// The Taylor terms `v_k = (A t)^k z / k!`-generating vectors `A^k z / k!` of the solution from
+/// `z`, so that `z(t) = sum_k v_k t^k` for `|t| ||A|| <= 1` (truncation below 1e-19 relative).
+#[derive(Debug, Clone, Copy)]
+pub struct Series<const N: usize> {
+    pub v: [Vector<N>; SERIES_TERMS],
+}
+
+impl<const N: usize> Series<N> {
+    pub fn new(a: &Mat<N>, z: &Vector<N>) -> Self {
+        let mut v = [Vector::<N>::zeros(); SERIES_TERMS];
+        v[0] = *z;
+        for k in 1..SERIES_TERMS {
+            v[k] = (a * v[k - 1]) / k as f64;
+        }
+        Series { v }
+    }
+
+    /// `z(t)` by Horner's rule.
+    #[inline]
+    pub fn at(&self, t: f64) -> Vector<N> {
+        let mut z = self.v[SERIES_TERMS - 1];
+        for k in (0..SERIES_TERMS - 1).rev() {
+            z = z * t + self.v[k];
+        }
+        z
+    }
+
+    /// Coefficients `c_k = w . v_k` of the scalar `w . z(t) = sum c_k t^k`.
+    #[inline]
+    pub fn project(&self, w: &Vector<N>) -> Poly {
+        Poly(std::array::from_fn(|k| w.dot(&self.v[k])))
+    }
+
+    /// `[int_0^t z_r, int_0^t z_r^2]` for both components `rows`, from the polynomial.
+    pub fn integrals(&self, t: f64, rows: [usize; 2]) -> [[f64; 2]; 2] {
+        rows.map(|r| {
+            let b: [f64; SERIES_TERMS] = std::array::from_fn(|k| self.v[k][r] * t.powi(k as i32));
+            let lin = t * b
+                .iter()
+                .enumerate()
+                .map(|(k, bk)| bk / (k + 1) as f64)
+                .sum::<f64>();
+            let mut sq = 0.0;
+            for k in 0..SERIES_TERMS {
+                for l in 0..SERIES_TERMS {
+                    sq += b[k] * b[l] / (k + l + 1) as f64;
+                }
+            }
+            [lin, t * sq]
+        })
+    }
+}
+
+/// A truncated power series in `t`.
+#[derive(Debug, Clone, Copy)]
+pub struct Poly(pub [f64; SERIES_TERMS]);
+
+impl Poly {
+    /// Value and first two derivatives at `t`.
+    #[inline]
+    pub fn eval(&self, t: f64) -> (f64, f64, f64) {
+        let c = &self.0;
+        let (mut p, mut dp, mut ddp) = (c[SERIES_TERMS - 1], 0.0, 0.0);
+        for k in (0..SERIES_TERMS - 1).rev() {
+            ddp = ddp * t + 2.0 * dp;
+            dp = dp * t + p;
+            p = p * t + c[k];
+        }
+        (p, dp, ddp)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn oscillator() -> Mat<3> {
+        // x'' = -w^2 x - 2 z w x' + f, augmented with the constant 1
+        let (w, z, f) = (1.7, 0.05, 0.8);
+        Mat::<3>::new(0.0, 1.0, 0.0, -w * w, -2.0 * z * w, f, 0.0, 0.0, 0.0)
+    }
+
+    #[test]
+    fn expm_matches_nalgebra_exp() {
+        let a = oscillator();
+        for t in [1e-3, 0.3, 2.0, 17.0] {
+            let e = expm(&a, t);
+            let r = (a * t).exp();
+            assert!((e - r).norm() < 1e-12 * r.norm(), "t {t}");
+        }
+    }
+
+    #[test]
+    fn series_matches_expm_inside_its_range() {
+        let a = oscillator();
+        let z = Vector::<3>::new(0.3, -0.2, 1.0);
+        let s = Series::new(&a, &z);
+        let t = 1.0 / norm1(&a);
+        assert!((s.at(t) - expm(&a, t) * z).norm() < 1e-15);
+        let (p, dp, _) = s.project(&Vector::<3>::new(1.0, 0.0, 0.0)).eval(t);
+        let ze = expm(&a, t) * z;
+        assert!((p - ze[0]).abs() < 1e-15 && (dp - ze[1]).abs() < 1e-14);
+    }
+
+    #[test]
+    fn van_loan_integrals_match_fine_quadrature() {
+        let a = oscillator();
+        let z = Vector::<3>::new(0.3, -0.2, 1.0);
+        let h = 2.5;
+        let (e, ints) = expm_with_integrals(&a, h, [0, 1]);
+        assert!((e - (a * h).exp()).norm() < 1e-12);
+        let got = ints.apply(&z);
+        // composite Simpson on 20000 intervals of the exact solution
+        let n = 20000;
+        let mut acc = [[0.0; 2]; 2];
+        for i in 0..=n {
+            let t = h * i as f64 / n as f64;
+            let w = if i == 0 || i == n {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            } * h
+                / (3.0 * n as f64);
+            let zt = expm(&a, t) * z;
+            for (m, r) in [0, 1].into_iter().enumerate() {
+                acc[m][0] += w * zt[r];
+                acc[m][1] += w * zt[r] * zt[r];
+            }
+        }
+        for m in 0..2 {
+            for q in 0..2 {
+                assert!(
+                    (got[m][q] - acc[m][q]).abs() < 1e-11 * acc[m][q].abs().max(1.0),
+                    "{m} {q}: {} vs {}",
+                    got[m][q],
+                    acc[m][q]
+                );
+            }
+        }
+        // the series integrals agree on a short step
+        let hs = 0.3;
+        let (_, short) = expm_with_integrals(&a, hs, [0, 1]);
+        let poly = Series::new(&a, &z).integrals(hs, [0, 1]);
+        let exact = short.apply(&z);
+        for m in 0..2 {
+            for q in 0..2 {
+                assert!((poly[m][q] - exact[m][q]).abs() < 1e-15);
+            }
+        }
+    }
+}

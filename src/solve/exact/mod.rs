@@ -1,0 +1,421 @@
+//! The fast engine: exact piecewise-linear propagation (MODEL.md section 5).
+//!
+//! Between events the dimensionless system is LTI, `z' = A_s z` in augmented homogeneous form
+//! ([`system`]), one `A_s` per stiffness level x contact region (36). Each schedule piece is cut
+//! into `n` equal substeps of `h <= 1 / ||A||` (under one radian of the fastest mode) so that a
+//! crossing cannot hide inside a step ([`crossing`]); the substep exponentials `e^{A_s h}` recur
+//! every system period and are cached per (substep length, state), built on first use by
+//! scaling and squaring ([`expm`]). After a crossing, the offset to the next substep edge is
+//! bridged by the exact power series, so no exponential of an arbitrary length is ever formed
+//! in the loop. Nothing is allocated once the caches are warm.
+//!
+//! Static transmission error: handled exactly by two oscillator states per stage (N = 11),
+//! not by a fallback.
+
+pub mod crossing;
+pub mod expm;
+mod segment;
+pub mod system;
+
+use std::cell::Cell;
+
+use self::crossing::{Ends, MAX_EVENTS_PER_STEP, boundaries, first_exit};
+use self::expm::{Mat, Series, StepIntegrals, Vector, expm, expm_with_integrals};
+pub use self::segment::ExactSegment;
+use self::system::{Lti, PLAIN, STATES, WITH_TE, physical, state_index};
+use super::observer::{Observer, SegmentIntegrals};
+use super::schedule::MeshSchedule;
+use super::{Propagator, RmsMethod, SimState, SolveSettings, check_finite};
+use crate::error::Result;
+use crate::model::{Contact, Model};
+
+/// Rows of `u1'` and `u3'` in the augmented state.
+const RMS_ROWS: [usize; 2] = [3, 5];
+/// Empty cache slot.
+const EMPTY: u32 = u32::MAX;
+
+/// How one schedule piece is cut into substeps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PiecePlan {
+    levels: [usize; 2],
+    substeps: u32,
+    /// Substep length in tau.
+    h: f64,
+    /// Index of `h` among the distinct substep lengths.
+    class: usize,
+}
+
+/// Counters of the work done (for the benchmark's events-per-cycle figures).
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct ExactStats {
+    /// Cached substeps taken.
+    pub substeps: u64,
+    /// Steps bridged by the power series (offsets after crossings, ends of runs).
+    pub series_steps: u64,
+    /// Backlash boundary crossings located.
+    pub crossings: u64,
+    /// Suspected steps whose exact check found no crossing (grazes and near misses).
+    pub checks: u64,
+    /// Exponentials built (cache fills).
+    pub exponentials: u64,
+}
+
+/// The exact engine with augmented dimension `N` (7, or 11 with transmission error).
+pub struct ExactEngine<'m, const N: usize> {
+    model: &'m Model,
+    sched: MeshSchedule,
+    lti: Lti<N>,
+    dtau_dc: f64,
+    plan: Vec<PiecePlan>,
+    step_slot: Vec<u32>,
+    steps: Vec<Mat<N>>,
+    ints_slot: Vec<u32>,
+    ints: Vec<StepIntegrals<N>>,
+    /// Recorder sample spacing in tau and `e^{A_s d}` per state.
+    sample_dt: f64,
+    sample: Vec<Option<Mat<N>>>,
+    exact_rms: bool,
+    pub stats: ExactStats,
+}
+
+/// The open segment being accumulated.
+struct Open<const N: usize> {
+    c: f64,
+    z: Vector<N>,
+    acc: [[f64; 2]; 2],
+}
+
+/// Build the exact engine for `model` at `(omega, phase)` (7 states, or 11 with transmission error).
+pub fn exact_engine<'m>(
+    model: &'m Model,
+    omega: f64,
+    phase: f64,
+    settings: &SolveSettings,
+) -> Box<dyn Propagator + 'm> {
+    if model.te == [0.0, 0.0] {
+        Box::new(ExactEngine::<PLAIN>::new(model, omega, phase, settings))
+    } else {
+        Box::new(ExactEngine::<WITH_TE>::new(model, omega, phase, settings))
+    }
+}
+
+impl<'m, const N: usize> ExactEngine<'m, N> {
+    pub fn new(model: &'m Model, omega: f64, phase: f64, settings: &SolveSettings) -> Self {
+        let sched = MeshSchedule::new(model, phase);
+        let dtau_dc = 2.0 * std::f64::consts::PI / omega;
+        let lti = Lti::<N>::new(model, omega);
+        let h_max = 1.0 / lti.rho;
+        let mut lengths: Vec<f64> = Vec::new();
+        let plan = sched
+            .pieces
+            .iter()
+            .map(|p| {
+                let len = (p.end - p.start) * dtau_dc;
+                let substeps = (len / h_max).ceil().max(1.0) as u32;
+                let h = len / substeps as f64;
+                let class = match lengths.iter().position(|&l| (l - h).abs() <= 1e-13 * h) {
+                    Some(i) => i,
+                    None => {
+                        lengths.push(h);
+                        lengths.len() - 1
+                    }
+                };
+                let levels = [0, 1].map(|j| (p.pairs[j] - model.waves[j].min_pairs()) as usize);
+                PiecePlan {
+                    levels,
+                    substeps,
+                    h,
+                    class,
+                }
+            })
+            .collect();
+        let slots = lengths.len() * STATES;
+        ExactEngine {
+            model,
+            sched,
+            lti,
+            dtau_dc,
+            plan,
+            step_slot: vec![EMPTY; slots],
+            steps: Vec::new(),
+            ints_slot: vec![EMPTY; slots],
+            ints: Vec::new(),
+            sample_dt: dtau_dc / settings.samples_per_cycle as f64,
+            sample: vec![None; STATES],
+            exact_rms: settings.rms == RmsMethod::Exact,
+            stats: ExactStats::default(),
+        }
+    }
+
+    /// Slot of the substep exponential of `class` in state `s`, built on first use.
+    fn step_slot(&mut self, class: usize, s: usize, h: f64) -> usize {
+        let k = class * STATES + s;
+        if self.step_slot[k] == EMPTY {
+            self.step_slot[k] = self.steps.len() as u32;
+            self.steps.push(expm(&self.lti.a[s], h));
+            self.stats.exponentials += 1;
+        }
+        self.step_slot[k] as usize
+    }
+
+    /// Slot of the substep integrals of `class` in state `s`, built on first use.
+    fn ints_slot(&mut self, class: usize, s: usize, h: f64) -> usize {
+        let k = class * STATES + s;
+        if self.ints_slot[k] == EMPTY {
+            self.ints_slot[k] = self.ints.len() as u32;
+            self.ints
+                .push(expm_with_integrals(&self.lti.a[s], h, RMS_ROWS).1);
+            self.stats.exponentials += 1;
+        }
+        self.ints_slot[k] as usize
+    }
+
+    fn ensure_sample(&mut self, s: usize) {
+        if self.sample[s].is_none() {
+            self.sample[s] = Some(expm(&self.lti.a[s], self.sample_dt));
+            self.stats.exponentials += 1;
+        }
+    }
+
+    /// The augmented state of `(c, y)`.
+    fn augment(&self, c: f64, y: &[f64; 6]) -> Vector<N> {
+        self.lti.augment(y, self.sched.mesh_states(c))
+    }
+
+    /// Hand the segment from `open` to `(c1, z1)` to the observer.
+    fn emit(
+        &mut self,
+        obs: &mut Option<&mut dyn Observer>,
+        open: &Open<N>,
+        c1: f64,
+        s: usize,
+        contact: [Contact; 2],
+        kappa: [f64; 2],
+    ) {
+        let Some(o) = obs.as_deref_mut() else {
+            return;
+        };
+        self.ensure_sample(s);
+        let integrals = self.exact_rms.then(|| SegmentIntegrals {
+            duration: c1 - open.c,
+            sum: [0, 1].map(|m| open.acc[m][0] / self.dtau_dc),
+            sumsq: [0, 1].map(|m| open.acc[m][1] / self.dtau_dc),
+        });
+        let seg = ExactSegment {
+            c0: open.c,
+            c1,
+            z0: open.z,
+            contact,
+            kappa,
+            a: &self.lti.a[s],
+            sample: self.sample[s].as_ref().expect("sample exponential cached"),
+            sample_dt: self.sample_dt,
+            dtau_dc: self.dtau_dc,
+            integrals,
+            memo: Cell::new((open.c, open.z)),
+        };
+        o.segment(&seg);
+    }
+
+    /// Advance from `state` (inside piece `i` of the period starting at `base`) to `seg_end`,
+    /// at most the piece end.
+    fn advance_piece(
+        &mut self,
+        i: usize,
+        base: f64,
+        state: &mut SimState,
+        z: &mut Vector<N>,
+        seg_end: f64,
+        obs: &mut Option<&mut dyn Observer>,
+    ) {
+        let plan = self.plan[i];
+        let piece = self.sched.pieces[i];
+        let t0 = base + piece.start;
+        let piece_end = base + piece.end;
+        let hc = plan.h / self.dtau_dc;
+        let integrate = obs.is_some() && self.exact_rms;
+        let mut open = Open {
+            c: state.c,
+            z: *z,
+            acc: [[0.0; 2]; 2],
+        };
+        let mut events = 0u32;
+        while state.c < seg_end {
+            let pos = (state.c - t0) / hc;
+            let k = pos.round();
+            let aligned = (pos - k).abs() <= 1e-9;
+            let next = if aligned { k + 1.0 } else { pos.ceil() };
+            let grid_c = if next >= plan.substeps as f64 {
+                piece_end
+            } else {
+                t0 + next * hc
+            };
+            let target = grid_c.min(seg_end);
+            let full = aligned && target == grid_c;
+            let len = if full {
+                plan.h
+            } else {
+                (target - state.c) * self.dtau_dc
+            };
+            let s = state_index(plan.levels, state.contact);
+            let step = full.then(|| self.step_slot(plan.class, s, plan.h));
+            let ints = (full && integrate).then(|| self.ints_slot(plan.class, s, plan.h));
+            let a = &self.lti.a[s];
+            let mut series = None;
+            let zb = match step {
+                Some(k) => self.steps[k] * *z,
+                None => {
+                    let sr = Series::new(a, z);
+                    let zb = sr.at(len);
+                    series = Some(sr);
+                    zb
+                }
+            };
+            // earliest exit through a boundary of the current regions
+            let mut hit: Option<(f64, usize, Contact)> = None;
+            let mut checks = 0;
+            if events < MAX_EVENTS_PER_STEP {
+                for j in 0..2 {
+                    let w = &self.lti.gap[j];
+                    let r = &self.lti.rate[s][j];
+                    let (da, db) = (w.dot(z), w.dot(&zb));
+                    let (va, vb) = (r.dot(z), r.dot(&zb));
+                    let (bs, nb) = boundaries(state.contact[j], self.model.beta[j]);
+                    for b in &bs[..nb] {
+                        let ends = Ends {
+                            ha: b.sign * (da - b.edge),
+                            dha: b.sign * va,
+                            hb: b.sign * (db - b.edge),
+                            dhb: b.sign * vb,
+                            len,
+                        };
+                        if !ends.suspect() {
+                            continue;
+                        }
+                        let sr = series.get_or_insert_with(|| Series::new(a, z));
+                        let mut p = sr.project(w);
+                        p.0[0] -= b.edge;
+                        for c in p.0.iter_mut() {
+                            *c *= b.sign;
+                        }
+                        match first_exit(&p, &ends) {
+                            Some(t) if hit.is_none_or(|(tb, _, _)| t < tb) => {
+                                hit = Some((t, j, b.next))
+                            }
+                            Some(_) => {}
+                            None => checks += 1,
+                        }
+                    }
+                }
+            }
+            self.stats.checks += checks;
+            match hit {
+                None => {
+                    if integrate {
+                        let add = match ints {
+                            Some(k) => self.ints[k].apply(z),
+                            None => series
+                                .get_or_insert_with(|| Series::new(a, z))
+                                .integrals(len, RMS_ROWS),
+                        };
+                        accumulate(&mut open.acc, add);
+                    }
+                    if full {
+                        self.stats.substeps += 1;
+                    } else {
+                        self.stats.series_steps += 1;
+                    }
+                    *z = zb;
+                    state.c = target;
+                    if target == grid_c {
+                        events = 0;
+                    }
+                }
+                Some((t, j, next)) => {
+                    let sr = series.expect("the series of a step with a crossing");
+                    let zs = sr.at(t);
+                    if integrate && t > 0.0 {
+                        accumulate(&mut open.acc, sr.integrals(t, RMS_ROWS));
+                    }
+                    let cs = (state.c + t / self.dtau_dc).min(target);
+                    *z = zs;
+                    state.c = cs;
+                    self.emit(obs, &open, cs, s, state.contact, piece.kappa);
+                    state.contact[j] = next;
+                    open = Open {
+                        c: cs,
+                        z: zs,
+                        acc: [[0.0; 2]; 2],
+                    };
+                    events += 1;
+                    self.stats.crossings += 1;
+                }
+            }
+        }
+        let s = state_index(plan.levels, state.contact);
+        self.emit(obs, &open, state.c, s, state.contact, piece.kappa);
+    }
+}
+
+fn accumulate(acc: &mut [[f64; 2]; 2], add: [[f64; 2]; 2]) {
+    for m in 0..2 {
+        acc[m][0] += add[m][0];
+        acc[m][1] += add[m][1];
+    }
+}
+
+impl<const N: usize> Propagator for ExactEngine<'_, N> {
+    fn schedule(&self) -> &MeshSchedule {
+        &self.sched
+    }
+
+    fn run(
+        &mut self,
+        state: &mut SimState,
+        c_end: f64,
+        mut obs: Option<&mut dyn Observer>,
+    ) -> Result<()> {
+        if state.c >= c_end {
+            return Ok(());
+        }
+        let period = self.sched.period;
+        let mut p = (state.c / period).floor();
+        let mut i = self.sched.piece_index(state.c - p * period);
+        let mut z = self.augment(state.c, &state.y);
+        loop {
+            let piece = self.sched.pieces[i];
+            let base = p * period;
+            let piece_end = base + piece.end;
+            let seg_end = if piece_end >= c_end - 1e-12 {
+                c_end
+            } else {
+                piece_end
+            };
+            if seg_end > state.c {
+                self.advance_piece(i, base, state, &mut z, seg_end, &mut obs);
+            }
+            state.c = seg_end;
+            state.y = physical(&z);
+            check_finite(&state.y, state.c, self.dtau_dc)?;
+            if seg_end == c_end {
+                return Ok(());
+            }
+            i += 1;
+            if i == self.sched.pieces.len() {
+                i = 0;
+                p += 1.0;
+            }
+            if N == WITH_TE {
+                // re-phase the oscillators from the clock, so they never drift
+                z = self.augment(state.c, &state.y);
+            }
+        }
+    }
+}
+
+impl<const N: usize> ExactEngine<'_, N> {
+    /// Substeps per stage-I cycle of the plan (for the benchmark).
+    pub fn substeps_per_cycle(&self) -> f64 {
+        self.plan.iter().map(|p| p.substeps as f64).sum::<f64>() / self.sched.period
+    }
+}

@@ -1,0 +1,78 @@
+//! Dense output of the exact engine: `z(c) = e^{A (c - c0)} z0` on one segment.
+
+use std::cell::Cell;
+
+use super::expm::{Mat, Series, Vector};
+use super::system::physical;
+use crate::model::Contact;
+use crate::solve::observer::{Segment, SegmentIntegrals};
+
+/// A segment with constant stiffness and contact. Uniform samples (the recorder's grid) are
+/// chained with the cached one-sample exponential `E_d = e^{A d}`; an offset off that grid is
+/// bridged by the power series (exact to round-off, `|A t| <= 1`).
+pub struct ExactSegment<'a, const N: usize> {
+    pub c0: f64,
+    pub c1: f64,
+    pub z0: Vector<N>,
+    pub contact: [Contact; 2],
+    pub kappa: [f64; 2],
+    pub a: &'a Mat<N>,
+    /// `e^{A d}` with `d = sample_dt` (tau).
+    pub sample: &'a Mat<N>,
+    pub sample_dt: f64,
+    pub dtau_dc: f64,
+    pub integrals: Option<SegmentIntegrals>,
+    /// Last point evaluated, to chain the next sample from it.
+    pub memo: Cell<(f64, Vector<N>)>,
+}
+
+impl<const N: usize> ExactSegment<'_, N> {
+    fn z_at(&self, c: f64) -> Vector<N> {
+        let c = c.clamp(self.c0, self.c1);
+        let (cm, zm) = self.memo.get();
+        let (cb, mut z) = if cm <= c {
+            (cm, zm)
+        } else {
+            (self.c0, self.z0)
+        };
+        let dt = (c - cb) * self.dtau_dc;
+        let m = (dt / self.sample_dt + 1e-9).floor().max(0.0);
+        for _ in 0..m as u64 {
+            z = self.sample * z;
+        }
+        let r = dt - m * self.sample_dt;
+        // below 1e-12 of a sample the offset is the round-off of the sample times themselves
+        if r.abs() > 1e-12 * self.sample_dt {
+            // |A r| <= |A| d: split so that each series step stays within its range
+            let norm = super::expm::norm1(self.a);
+            let pieces = (norm * r.abs()).ceil().max(1.0);
+            let h = r / pieces;
+            for _ in 0..pieces as u64 {
+                z = Series::new(self.a, &z).at(h);
+            }
+        }
+        self.memo.set((c, z));
+        z
+    }
+}
+
+impl<const N: usize> Segment for ExactSegment<'_, N> {
+    fn start(&self) -> f64 {
+        self.c0
+    }
+    fn end(&self) -> f64 {
+        self.c1
+    }
+    fn contact(&self) -> [Contact; 2] {
+        self.contact
+    }
+    fn kappa(&self) -> [f64; 2] {
+        self.kappa
+    }
+    fn state_at(&self, c: f64) -> [f64; 6] {
+        physical(&self.z_at(c))
+    }
+    fn integrals(&self) -> Option<SegmentIntegrals> {
+        self.integrals
+    }
+}

@@ -1,0 +1,203 @@
+//! The 36 linear time-invariant systems between events, in augmented homogeneous form.
+//!
+//! With stiffness levels and contact regions frozen, `u'' = p - K D (u - e(t) - o) - C u'`
+//! (model/mod.rs) with `D = diag(kappa1 [contact1], 1, kappa2 [contact2])` and offsets
+//! `o_j = +beta_j` (drive side), `-beta_j` (back side). The state is augmented to
+//! `z = [u, u', (sin th1, cos th1, sin th2, cos th2,) 1]` so that `z' = A z` carries the constant
+//! forcing `p + K D o` in its last column and, when the static transmission error
+//! `e_j = te_j sin th_j` is on (N = 11), the two mesh-frequency oscillators
+//! `th1' = Omega`, `th2' = (z3/z2) Omega` exactly: still LTI, no approximation.
+
+use super::expm::{Mat, Vector};
+use crate::model::{Contact, Model};
+
+/// Stiffness levels (2 per stage) x contact regions (3 per stage).
+pub const STATES: usize = 36;
+
+/// Index of the state with stiffness `levels` (0 = fewer pairs) and `contact`.
+#[inline]
+pub fn state_index(levels: [usize; 2], contact: [Contact; 2]) -> usize {
+    ((levels[0] * 2 + levels[1]) * 3 + contact[0].index()) * 3 + contact[1].index()
+}
+
+/// Augmented dimension without (7) and with (11) the transmission-error oscillators.
+pub const PLAIN: usize = 7;
+pub const WITH_TE: usize = 11;
+
+pub struct Lti<const N: usize> {
+    /// `A` per state.
+    pub a: Vec<Mat<N>>,
+    /// Gap `d_j = u_j - e_j = gap[j] . z` per stage.
+    pub gap: [Vector<N>; 2],
+    /// `A^T gap[j]` per state: `d_j' = rate[s][j] . z`.
+    pub rate: Vec<[Vector<N>; 2]>,
+    /// Largest infinity norm of the dynamic block (all but the constant row and column).
+    pub rho: f64,
+    /// Angular frequencies of the transmission-error oscillators in `tau`.
+    pub te_omega: [f64; 2],
+}
+
+impl<const N: usize> Lti<N> {
+    /// The systems of `model` at `Omega` (`d tau / d c = 2 pi / Omega`).
+    pub fn new(model: &Model, omega: f64) -> Self {
+        assert!(N == PLAIN || N == WITH_TE, "augmented dimension 7 or 11");
+        let te = N == WITH_TE;
+        let te_omega = [omega, model.mesh_ratio() * omega];
+        let mut a = Vec::with_capacity(STATES);
+        let mut rate = Vec::with_capacity(STATES);
+        let mut gap = [Vector::<N>::zeros(); 2];
+        gap[0][0] = 1.0;
+        gap[1][2] = 1.0;
+        if te {
+            gap[0][6] = -model.te[0];
+            gap[1][8] = -model.te[1];
+        }
+        let mut rho: f64 = 0.0;
+        for l0 in 0..2 {
+            for l1 in 0..2 {
+                for c0 in Contact::ALL {
+                    for c1 in Contact::ALL {
+                        let levels = [l0, l1];
+                        let contact = [c0, c1];
+                        debug_assert_eq!(state_index(levels, contact), a.len());
+                        let m = Self::matrix(model, levels, contact, te, te_omega);
+                        let dyn_norm = (0..N - 1)
+                            .map(|i| (0..N - 1).map(|j| m[(i, j)].abs()).sum::<f64>())
+                            .fold(0.0, f64::max);
+                        rho = rho.max(dyn_norm);
+                        rate.push([m.tr_mul(&gap[0]), m.tr_mul(&gap[1])]);
+                        a.push(m);
+                    }
+                }
+            }
+        }
+        Lti {
+            a,
+            gap,
+            rate,
+            rho,
+            te_omega,
+        }
+    }
+
+    fn matrix(
+        model: &Model,
+        levels: [usize; 2],
+        contact: [Contact; 2],
+        te: bool,
+        te_omega: [f64; 2],
+    ) -> Mat<N> {
+        let kappa = [0, 1].map(|j| {
+            let w = model.waves[j];
+            w.relative(w.min_pairs() + levels[j] as u32)
+        });
+        let on = |c: Contact| if c == Contact::Separated { 0.0 } else { 1.0 };
+        let d = [kappa[0] * on(contact[0]), 1.0, kappa[1] * on(contact[1])];
+        let offset = |c: Contact, beta: f64| match c {
+            Contact::Drive => beta,
+            Contact::Separated => 0.0,
+            Contact::Back => -beta,
+        };
+        let o = [
+            offset(contact[0], model.beta[0]),
+            0.0,
+            offset(contact[1], model.beta[1]),
+        ];
+        let mut m = Mat::<N>::zeros();
+        for i in 0..3 {
+            m[(i, 3 + i)] = 1.0;
+            let mut f = model.p[i];
+            for j in 0..3 {
+                m[(3 + i, j)] = -model.k[i][j] * d[j];
+                m[(3 + i, 3 + j)] = -model.c[i][j];
+                f += model.k[i][j] * d[j] * o[j];
+            }
+            m[(3 + i, N - 1)] = f;
+            if te {
+                m[(3 + i, 6)] = model.k[i][0] * d[0] * model.te[0];
+                m[(3 + i, 8)] = model.k[i][2] * d[2] * model.te[1];
+            }
+        }
+        if te {
+            for (j, w) in te_omega.iter().enumerate() {
+                m[(6 + 2 * j, 7 + 2 * j)] = *w;
+                m[(7 + 2 * j, 6 + 2 * j)] = -*w;
+            }
+        }
+        m
+    }
+
+    /// Augment `y` at mesh states `s` (stage-I and stage-II cycles).
+    pub fn augment(&self, y: &[f64; 6], s: [f64; 2]) -> Vector<N> {
+        let mut z = Vector::<N>::zeros();
+        for i in 0..6 {
+            z[i] = y[i];
+        }
+        if N == WITH_TE {
+            for j in 0..2 {
+                let th = 2.0 * std::f64::consts::PI * s[j];
+                z[6 + 2 * j] = th.sin();
+                z[7 + 2 * j] = th.cos();
+            }
+        }
+        z[N - 1] = 1.0;
+        z
+    }
+}
+
+/// The physical state `[u1, u2, u3, u1', u2', u3']` of an augmented one.
+#[inline]
+pub fn physical<const N: usize>(z: &Vector<N>) -> [f64; 6] {
+    std::array::from_fn(|i| z[i])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::GearTrainParams;
+
+    /// `A z` reproduces `Model::acceleration` in every state, with and without transmission error.
+    #[test]
+    fn matrices_reproduce_model_acceleration() {
+        let mut params = GearTrainParams::default();
+        params.te_amplitude_mm = [0.01, 0.02];
+        let model = Model::new(&params).unwrap();
+        let lti = Lti::<WITH_TE>::new(&model, 0.8);
+        let y = [1.3, -0.4, 0.7, 0.2, -0.1, 0.3];
+        let s = [0.17, 0.61];
+        let z = lti.augment(&y, s);
+        let e = model.transmission_error(s);
+        for l0 in 0..2 {
+            for l1 in 0..2 {
+                for c0 in Contact::ALL {
+                    for c1 in Contact::ALL {
+                        let idx = state_index([l0, l1], [c0, c1]);
+                        let kappa = [0, 1].map(|j| {
+                            let w = model.waves[j];
+                            w.relative(w.min_pairs() + [l0, l1][j] as u32)
+                        });
+                        let acc = model.acceleration(
+                            [y[0], y[1], y[2]],
+                            [y[3], y[4], y[5]],
+                            kappa,
+                            [c0, c1],
+                            e,
+                        );
+                        let dz = lti.a[idx] * z;
+                        for i in 0..3 {
+                            assert!((dz[i] - y[3 + i]).abs() < 1e-14);
+                            assert!((dz[3 + i] - acc[i]).abs() < 1e-12 * (1.0 + acc[i].abs()));
+                        }
+                        // the gap rate is the relative velocity minus e'
+                        let de1 = model.te[0]
+                            * 2.0
+                            * std::f64::consts::PI
+                            * (2.0 * std::f64::consts::PI * s[0]).cos()
+                            * (0.8 / (2.0 * std::f64::consts::PI));
+                        assert!((lti.rate[idx][0].dot(&z) - (y[3] - de1)).abs() < 1e-12);
+                    }
+                }
+            }
+        }
+    }
+}
