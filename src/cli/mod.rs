@@ -1,6 +1,7 @@
 //! The command line: subcommands named for what they do, data to stdout, messages to stderr.
 
 mod args;
+mod bench;
 mod phase_sweep;
 mod simulate;
 mod theory;
@@ -25,6 +26,8 @@ pub enum Command {
     Simulate(simulate::SimulateArgs),
     /// RMS versus phase at one Omega over the complete phasing range, with the optimal phases
     PhaseSweep(phase_sweep::PhaseSweepArgs),
+    /// Time the exact engine against the Runge-Kutta reference (single run, phase curve, map)
+    Bench(bench::BenchArgs),
 }
 
 /// Run the parsed command line.
@@ -33,6 +36,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Theory(a)) => theory::run(a),
         Some(Command::Simulate(a)) => simulate::run(a),
         Some(Command::PhaseSweep(a)) => phase_sweep::run(a),
+        Some(Command::Bench(a)) => bench::run(a),
         None => {
             let a = simulate::SimulateArgs::default_summary();
             simulate::run(a)

@@ -246,12 +246,17 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             let aligned = (pos - k).abs() <= 1e-9;
             let next = if aligned { k + 1.0 } else { pos.ceil() };
             let grid_c = if next >= plan.substeps as f64 {
-                piece_end
+                // a run may end up to 1e-12 past the piece end (see `run`): end there
+                piece_end.max(seg_end)
             } else {
                 t0 + next * hc
             };
             let target = grid_c.min(seg_end);
-            let full = aligned && target == grid_c;
+            if target <= state.c {
+                // nothing left in this piece (guards against a stall on round-off)
+                break;
+            }
+            let full = aligned && next <= plan.substeps as f64 && target == grid_c;
             let len = if full {
                 plan.h
             } else {

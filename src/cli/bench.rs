@@ -1,0 +1,420 @@
+//! `gearphase bench`: wall-clock figures of the exact engine against the Runge-Kutta reference.
+//!
+//! For each preset: (a) one steady state at Omega 0.8, (b) a phase curve at Omega 0.8, (c) an
+//! (Omega x phi) map over Omega 0.1..2.5 and the full phasing range; each timed for RK and exact
+//! (best of `--repeat` runs), with the ratio, stage-I mesh cycles per second per core and the
+//! largest relative RMS difference between the engines. RK runs at the step per cycle it needs
+//! for 1e-4 at the single point (found by doubling from 16) and, for (a), also at the default.
+
+use std::sync::atomic::AtomicBool;
+use std::time::Instant;
+
+use clap::Args;
+use serde::Serialize;
+
+use gearphase::solve::exact::ExactStats;
+use gearphase::solve::exact::system::{PLAIN, WITH_TE};
+use gearphase::solve::{Engine, ExactEngine, Propagator, RmsMethod, Simulation};
+use gearphase::sweep::{GridCell, run_grid};
+use gearphase::{GearTrainParams, Model, OperatingPoint, SolveSettings, steady_state};
+
+use super::print_json;
+
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    /// Presets to benchmark (names or TOML paths), comma-separated
+    #[arg(long, value_delimiter = ',', default_value = "ratio1,ratio2")]
+    pub presets: Vec<String>,
+    /// Small curve and map and one repetition, so the whole bench takes seconds
+    #[arg(long)]
+    pub quick: bool,
+    /// Repetitions of each timing (the best is reported)
+    #[arg(long, value_name = "N")]
+    pub repeat: Option<u32>,
+    /// Runge-Kutta steps per cycle for the curve and map (default: the step needed for 1e-4)
+    #[arg(long, value_name = "N")]
+    pub rk_steps: Option<u32>,
+    /// RMS measurement of the exact engine in the timings
+    #[arg(long, value_name = "sampled|exact", default_value = "exact")]
+    pub rms: RmsMethod,
+    /// Print JSON instead of the table
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// One timed task for both engines.
+#[derive(Debug, Serialize)]
+struct Timing {
+    task: String,
+    points: usize,
+    /// Stage-I mesh cycles simulated per point.
+    cycles_per_point: u64,
+    rk_steps_per_cycle: u32,
+    rk_seconds: f64,
+    exact_seconds: f64,
+    /// `rk_seconds / exact_seconds`.
+    speedup: f64,
+    threads: usize,
+    rk_cycles_per_second_per_core: f64,
+    exact_cycles_per_second_per_core: f64,
+    /// Largest relative RMS difference between the engines over the periodic points.
+    max_rms_rel_diff: f64,
+    /// Points not periodic in either engine (excluded from the difference).
+    non_periodic: usize,
+}
+
+/// Work of the exact engine per stage-I cycle at the single point.
+#[derive(Debug, Serialize)]
+struct Events {
+    substeps_per_cycle: f64,
+    crossings_per_cycle: f64,
+    series_steps_per_cycle: f64,
+    exact_checks_per_cycle: f64,
+    exponentials_built: u64,
+    /// Wall time per (substep + series step + crossing) over the propagation, no observer [ns].
+    ns_per_event: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct PresetBench {
+    preset: String,
+    teeth: [u32; 4],
+    system_period_cycles: u32,
+    rk_steps_for_1e_4: u32,
+    timings: Vec<Timing>,
+    exact_events: Events,
+}
+
+#[derive(Debug, Serialize)]
+struct Report {
+    threads: usize,
+    quick: bool,
+    exact_rms: RmsMethod,
+    presets: Vec<PresetBench>,
+}
+
+/// Best wall time of `repeat` runs of `f`, and its last result.
+fn best<T>(repeat: u32, mut f: impl FnMut() -> anyhow::Result<T>) -> anyhow::Result<(f64, T)> {
+    let mut best = f64::INFINITY;
+    let mut out = None;
+    for _ in 0..repeat.max(1) {
+        let t = Instant::now();
+        let r = f()?;
+        best = best.min(t.elapsed().as_secs_f64());
+        out = Some(r);
+    }
+    Ok((best, out.expect("at least one run")))
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs().max(1e-12)
+}
+
+/// Largest relative difference over cells periodic in both, and the count of the others.
+fn compare(rk: &[GridCell], ex: &[GridCell]) -> (f64, usize) {
+    let mut worst: f64 = 0.0;
+    let mut skipped = 0;
+    for (a, b) in rk.iter().zip(ex) {
+        if a.periodic && b.periodic {
+            worst = worst.max(rel(b.rms[0], a.rms[0])).max(rel(b.rms[1], a.rms[1]));
+        } else {
+            skipped += 1;
+        }
+    }
+    (worst, skipped)
+}
+
+fn grid_timing(
+    task: &str,
+    model: &Model,
+    points: &[OperatingPoint],
+    rk: &SolveSettings,
+    ex: &SolveSettings,
+    repeat: u32,
+) -> anyhow::Result<Timing> {
+    let cancel = AtomicBool::new(false);
+    let none = |_: &GridCell, _: usize, _: usize| {};
+    let (t_rk, c_rk) = best(repeat, || Ok(run_grid(model, points, rk, &cancel, &none)?))?;
+    let (t_ex, c_ex) = best(repeat, || Ok(run_grid(model, points, ex, &cancel, &none)?))?;
+    let (worst, skipped) = compare(&c_rk, &c_ex);
+    let period = model.phasing.system_period_cycles();
+    let (tr, rec) = ex.window(period);
+    let threads = rayon::current_num_threads().min(points.len()).max(1);
+    Ok(timing(
+        task,
+        points.len(),
+        tr + rec,
+        rk.steps_per_cycle,
+        t_rk,
+        t_ex,
+        threads,
+        worst,
+        skipped,
+    ))
+}
+
+#[allow(clippy::too_many_arguments)]
+fn timing(
+    task: &str,
+    points: usize,
+    cycles: u64,
+    rk_steps: u32,
+    t_rk: f64,
+    t_ex: f64,
+    threads: usize,
+    worst: f64,
+    skipped: usize,
+) -> Timing {
+    let total = (points as u64 * cycles) as f64;
+    Timing {
+        task: task.to_string(),
+        points,
+        cycles_per_point: cycles,
+        rk_steps_per_cycle: rk_steps,
+        rk_seconds: t_rk,
+        exact_seconds: t_ex,
+        speedup: t_rk / t_ex,
+        threads,
+        rk_cycles_per_second_per_core: total / (t_rk * threads as f64),
+        exact_cycles_per_second_per_core: total / (t_ex * threads as f64),
+        max_rms_rel_diff: worst,
+        non_periodic: skipped,
+    }
+}
+
+/// Work counters of the exact engine over a steady-state run without observer, and its time.
+fn exact_events(model: &Model, op: OperatingPoint, settings: &SolveSettings) -> Events {
+    fn run<const N: usize>(
+        model: &Model,
+        op: OperatingPoint,
+        settings: &SolveSettings,
+        cycles: f64,
+    ) -> (ExactStats, f64, f64) {
+        let mut best = f64::INFINITY;
+        let mut stats = ExactStats::default();
+        let mut spc = 0.0;
+        for _ in 0..5 {
+            let mut sim = Simulation::new(model, op, settings).expect("validated settings");
+            let mut e = ExactEngine::<N>::new(model, op.omega, op.phase, settings);
+            let t = Instant::now();
+            // a failed run only ends the measurement early
+            let _ = e.run(&mut sim.state, cycles, None);
+            best = best.min(t.elapsed().as_secs_f64());
+            stats = e.stats;
+            spc = e.substeps_per_cycle();
+        }
+        (stats, best, spc)
+    }
+    let (tr, rec) = settings.window(model.phasing.system_period_cycles());
+    let cycles = (tr + rec) as f64;
+    let (s, t, spc) = if model.te == [0.0, 0.0] {
+        run::<PLAIN>(model, op, settings, cycles)
+    } else {
+        run::<WITH_TE>(model, op, settings, cycles)
+    };
+    let events = (s.substeps + s.series_steps + s.crossings) as f64;
+    Events {
+        substeps_per_cycle: spc,
+        crossings_per_cycle: s.crossings as f64 / cycles,
+        series_steps_per_cycle: s.series_steps as f64 / cycles,
+        exact_checks_per_cycle: s.checks as f64 / cycles,
+        exponentials_built: s.exponentials,
+        ns_per_event: t * 1e9 / events,
+    }
+}
+
+/// RK steps per cycle (16, 32, ...) needed to match the exact RMS to 1e-4 at `op`.
+fn rk_steps_needed(model: &Model, op: OperatingPoint, exact: [f64; 2]) -> anyhow::Result<u32> {
+    let mut steps = 16;
+    loop {
+        let s = steady_state(
+            model,
+            op,
+            &SolveSettings {
+                engine: Engine::Rk,
+                steps_per_cycle: steps,
+                ..SolveSettings::default()
+            },
+        )?;
+        if (0..2).all(|j| rel(s.rms[j], exact[j]) < 1e-4) || steps >= 4096 {
+            return Ok(steps);
+        }
+        steps *= 2;
+    }
+}
+
+fn bench_preset(a: &BenchArgs, preset: &str, repeat: u32) -> anyhow::Result<PresetBench> {
+    let params = GearTrainParams::load(preset)?;
+    let model = Model::new(&params)?;
+    let op = OperatingPoint::new(0.8, 0.0);
+    let exact = SolveSettings {
+        engine: Engine::Exact,
+        rms: a.rms,
+        ..SolveSettings::default()
+    };
+    let rk_default = SolveSettings {
+        engine: Engine::Rk,
+        ..SolveSettings::default()
+    };
+    let period = model.phasing.system_period_cycles();
+    let (tr, rec) = exact.window(period);
+    let cycles = tr + rec;
+
+    // (a) one steady state
+    let (t_ex, s_ex) = best(repeat, || Ok(steady_state(&model, op, &exact)?))?;
+    let sampled = SolveSettings {
+        rms: RmsMethod::Sampled,
+        ..exact.clone()
+    };
+    let (t_ex_sampled, s_sampled) = best(repeat, || Ok(steady_state(&model, op, &sampled)?))?;
+    let needed = rk_steps_needed(&model, op, s_ex.rms)?;
+    let rk_steps = a.rk_steps.unwrap_or(needed);
+    let rk = SolveSettings {
+        steps_per_cycle: rk_steps,
+        ..rk_default.clone()
+    };
+    let mut timings = Vec::new();
+    let mut rk_reference = s_ex.rms;
+    for (label, rk_set) in [
+        (format!("single steady state, RK at {rk_steps} steps/cycle"), &rk),
+        (
+            format!(
+                "single steady state, RK at {} steps/cycle (default)",
+                rk_default.steps_per_cycle
+            ),
+            &rk_default,
+        ),
+    ] {
+        let (t_rk, s_rk) = best(repeat, || Ok(steady_state(&model, op, rk_set)?))?;
+        let d = rel(s_ex.rms[0], s_rk.rms[0]).max(rel(s_ex.rms[1], s_rk.rms[1]));
+        rk_reference = s_rk.rms;
+        timings.push(timing(
+            &label,
+            1,
+            cycles,
+            rk_set.steps_per_cycle,
+            t_rk,
+            t_ex,
+            1,
+            d,
+            0,
+        ));
+    }
+    let d = rel(s_sampled.rms[0], rk_reference[0]).max(rel(s_sampled.rms[1], rk_reference[1]));
+    timings.push(timing(
+        "single steady state, exact engine with sampled RMS (512/cycle)",
+        1,
+        cycles,
+        rk_default.steps_per_cycle,
+        timings[1].rk_seconds,
+        t_ex_sampled,
+        1,
+        d,
+        0,
+    ));
+
+    // (b) the phase curve and (c) the map
+    let (n_curve, n_omega, n_phi) = if a.quick { (9, 13, 4) } else { (41, 121, 26) };
+    let curve: Vec<OperatingPoint> = model
+        .phasing
+        .grid(n_curve)
+        .into_iter()
+        .map(|p| OperatingPoint::new(0.8, p))
+        .collect();
+    timings.push(grid_timing(
+        &format!("{n_curve}-point phase curve at Omega 0.8"),
+        &model,
+        &curve,
+        &rk,
+        &exact,
+        repeat,
+    )?);
+    let phis = model.phasing.grid(n_phi);
+    let mut map = Vec::with_capacity(n_omega * n_phi);
+    for i in 0..n_omega {
+        let omega = 0.1 + 2.4 * i as f64 / (n_omega - 1) as f64;
+        for &p in &phis {
+            map.push(OperatingPoint::new(omega, p));
+        }
+    }
+    timings.push(grid_timing(
+        &format!("{n_omega} x {n_phi} (Omega 0.1..2.5 x phi) map"),
+        &model,
+        &map,
+        &rk,
+        &exact,
+        1,
+    )?);
+    Ok(PresetBench {
+        preset: preset.to_string(),
+        teeth: model.teeth,
+        system_period_cycles: period,
+        rk_steps_for_1e_4: needed,
+        timings,
+        exact_events: exact_events(&model, op, &exact),
+    })
+}
+
+pub fn run(a: BenchArgs) -> anyhow::Result<()> {
+    let repeat = a.repeat.unwrap_or(if a.quick { 1 } else { 3 });
+    let mut presets = Vec::new();
+    for p in &a.presets {
+        eprintln!("benchmarking {p} ...");
+        presets.push(bench_preset(&a, p, repeat)?);
+    }
+    let report = Report {
+        threads: rayon::current_num_threads(),
+        quick: a.quick,
+        exact_rms: a.rms,
+        presets,
+    };
+    if a.json {
+        return print_json(&report);
+    }
+    println!(
+        "gearphase bench: {} rayon threads; exact engine RMS {:?}; best of {repeat}{}",
+        report.threads,
+        a.rms,
+        if a.quick { " (quick)" } else { "" }
+    );
+    for p in &report.presets {
+        let z = p.teeth;
+        println!(
+            "\n{} (z = {}/{}/{}/{}, system period {} cycles): RK needs {} steps/cycle for 1e-4 at Omega 0.8",
+            p.preset, z[0], z[1], z[2], z[3], p.system_period_cycles, p.rk_steps_for_1e_4
+        );
+        println!(
+            "  {:<62} {:>10} {:>10} {:>8} {:>12} {:>12} {:>9}",
+            "task", "RK [s]", "exact [s]", "ratio", "RK cyc/s/c", "ex cyc/s/c", "max diff"
+        );
+        for t in &p.timings {
+            println!(
+                "  {:<62} {:>10.4} {:>10.5} {:>8.1} {:>12.3e} {:>12.3e} {:>9.1e}{}",
+                t.task,
+                t.rk_seconds,
+                t.exact_seconds,
+                t.speedup,
+                t.rk_cycles_per_second_per_core,
+                t.exact_cycles_per_second_per_core,
+                t.max_rms_rel_diff,
+                if t.non_periodic > 0 {
+                    format!("  ({} non-periodic points excluded)", t.non_periodic)
+                } else {
+                    String::new()
+                }
+            );
+        }
+        let e = &p.exact_events;
+        println!(
+            "  exact engine per cycle: {:.1} substeps, {:.2} crossings, {:.2} series steps, {:.2} exact checks; \
+             {} exponentials built; {:.0} ns per event",
+            e.substeps_per_cycle,
+            e.crossings_per_cycle,
+            e.series_steps_per_cycle,
+            e.exact_checks_per_cycle,
+            e.exponentials_built,
+            e.ns_per_event
+        );
+    }
+    Ok(())
+}

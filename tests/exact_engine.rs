@@ -1,0 +1,284 @@
+//! The exact engine against its controls: the Runge-Kutta reference (checked converged by
+//! halving its step), the independent oracle, its own exact RMS integrals, and grazing.
+
+use gearphase::measure::Impact;
+use gearphase::solve::exact::system::PLAIN;
+use gearphase::solve::{
+    Engine, ExactEngine, Propagator, RmsMethod, SimState, Simulation,
+};
+use gearphase::{GearTrainParams, Model, OperatingPoint, SolveSettings, steady_state};
+use serde::Deserialize;
+
+fn model(preset: &str, edit: impl FnOnce(&mut GearTrainParams)) -> Model {
+    let mut p = GearTrainParams::load(preset).unwrap();
+    edit(&mut p);
+    Model::new(&p).unwrap()
+}
+
+fn settings(engine: Engine, steps: u32) -> SolveSettings {
+    SolveSettings {
+        engine,
+        steps_per_cycle: steps,
+        ..SolveSettings::default()
+    }
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs().max(1e-12)
+}
+
+/// Exact vs RK on points with no impact, single-sided and double-sided (back-side) impact, and
+/// with a static transmission error. RK counts as converged where halving its step changes the
+/// RMS by less than 1e-6; there the engines must agree to 1e-4 (they agree far better).
+#[test]
+fn exact_matches_converged_rk_across_impact_regimes() {
+    let cases: Vec<(&str, Model, f64, f64, Option<[Impact; 2]>)> = vec![
+        (
+            "ratio2 light damping, no impact",
+            model("ratio2", |p| p.zeta_m = 0.02),
+            1.6,
+            0.0,
+            Some([Impact::None, Impact::None]),
+        ),
+        (
+            "ratio1 default, single-sided",
+            model("ratio1", |_| {}),
+            0.8,
+            0.0,
+            Some([Impact::SingleSided, Impact::SingleSided]),
+        ),
+        (
+            "ratio1 zeta 0.03, Omega 1.6",
+            model("ratio1", |p| p.zeta_m = 0.03),
+            1.6,
+            0.1,
+            None,
+        ),
+        (
+            "ratio1 2000 N m, double-sided",
+            model("ratio1", |p| p.torque_out_nm = 2000.0),
+            0.8,
+            0.0,
+            Some([Impact::DoubleSided, Impact::DoubleSided]),
+        ),
+        (
+            "ratio1 transmission error 5 um",
+            model("ratio1", |p| p.te_amplitude_mm = [0.005, 0.003]),
+            0.8,
+            0.2,
+            None,
+        ),
+    ];
+    let mut seen = Vec::new();
+    for (name, m, omega, phase, impact) in cases {
+        let op = OperatingPoint::new(omega, phase);
+        let rk = steady_state(&m, op, &settings(Engine::Rk, 256)).unwrap();
+        let rk2 = steady_state(&m, op, &settings(Engine::Rk, 512)).unwrap();
+        let ex = steady_state(&m, op, &settings(Engine::Exact, 512)).unwrap();
+        for j in 0..2 {
+            let conv = rel(rk.rms[j], rk2.rms[j]);
+            let diff = rel(ex.rms[j], rk2.rms[j]);
+            eprintln!(
+                "{name} stage {}: rk256 {:.10} rk512 {:.10} exact {:.10} (rk halving {conv:.1e}, exact-rk {diff:.1e})",
+                j + 1,
+                rk.rms[j],
+                rk2.rms[j],
+                ex.rms[j]
+            );
+            assert!(conv < 1e-6, "{name}: RK not converged ({conv:.1e})");
+            assert!(diff < 1e-4, "{name}: exact vs RK {diff:.1e}");
+            // RK's error shrinks 16x per halving: the exact engine sits at its limit
+            assert!(diff < 4.0 * conv + 1e-9, "{name}: exact off the RK limit");
+        }
+        assert_eq!(ex.impact, rk2.impact, "{name}");
+        if let Some(expected) = impact {
+            assert_eq!(ex.impact, expected, "{name}");
+        }
+        assert!(ex.periodic, "{name}");
+        seen.extend(ex.impact);
+    }
+    for regime in [Impact::None, Impact::SingleSided, Impact::DoubleSided] {
+        assert!(seen.contains(&regime), "the grid lacks {regime}");
+    }
+}
+
+#[derive(Deserialize)]
+struct Oracle {
+    sets: Vec<OracleSet>,
+}
+#[derive(Deserialize)]
+struct OracleSet {
+    teeth: Vec<u32>,
+    points: Vec<OraclePoint>,
+}
+#[derive(Deserialize)]
+struct OraclePoint {
+    omega: f64,
+    phase: f64,
+    rms_u1_dot: f64,
+    rms_u3_dot: f64,
+    impact: [Impact; 2],
+}
+
+#[test]
+fn exact_engine_matches_independent_oracle_to_1e6() {
+    let oracle: Oracle = serde_json::from_str(include_str!("data/oracle-points.json")).unwrap();
+    let mut worst: f64 = 0.0;
+    for set in oracle.sets {
+        let params = GearTrainParams {
+            teeth: set.teeth.clone(),
+            ..GearTrainParams::default()
+        };
+        let m = Model::new(&params).unwrap();
+        for p in set.points {
+            let s = steady_state(
+                &m,
+                OperatingPoint::new(p.omega, p.phase),
+                &SolveSettings::default(),
+            )
+            .unwrap();
+            let e = rel(s.rms[0], p.rms_u1_dot).max(rel(s.rms[1], p.rms_u3_dot));
+            assert_eq!(s.impact, p.impact, "{:?} {} {}", set.teeth, p.omega, p.phase);
+            worst = worst.max(e);
+        }
+    }
+    eprintln!("exact engine vs oracle: worst relative difference {worst:.2e}");
+    assert!(worst < 1e-6, "worst relative difference {worst:.2e}");
+}
+
+/// The closed-form (Van Loan) RMS equals the 512-per-cycle sampled one to ~1e-5 relative, on
+/// smooth (no impact) and impacting responses, with and without transmission error.
+#[test]
+fn exact_rms_integrals_agree_with_uniform_samples() {
+    let cases = [
+        (model("ratio1", |_| {}), 0.8),
+        (model("ratio1", |p| p.torque_out_nm = 2000.0), 0.8),
+        (model("ratio2", |p| p.zeta_m = 0.02), 1.6),
+        (model("ratio1", |p| p.te_amplitude_mm = [0.005, 0.0]), 0.5),
+    ];
+    for (m, omega) in cases {
+        let op = OperatingPoint::new(omega, 0.0);
+        let sampled = steady_state(&m, op, &SolveSettings::default()).unwrap();
+        let exact = steady_state(
+            &m,
+            op,
+            &SolveSettings {
+                rms: RmsMethod::Exact,
+                ..SolveSettings::default()
+            },
+        )
+        .unwrap();
+        let fine = steady_state(
+            &m,
+            op,
+            &SolveSettings {
+                samples_per_cycle: 2048,
+                ..SolveSettings::default()
+            },
+        )
+        .unwrap();
+        for j in 0..2 {
+            let d = rel(exact.rms[j], sampled.rms[j]);
+            let d_fine = rel(exact.rms[j], fine.rms[j]);
+            eprintln!(
+                "{:?} omega {omega} stage {}: exact {:.10} sampled {:.10} ({d:.1e}; at 2048/cycle {d_fine:.1e})",
+                m.teeth,
+                j + 1,
+                exact.rms[j],
+                sampled.rms[j]
+            );
+            assert!(d < 1e-5, "{d:.1e}");
+            // the sampling error is O(1/n^2) (kinks of u' at impacts and stiffness jumps):
+            // 4x more samples, >= 8x closer to the exact integral
+            assert!(d_fine < d / 8.0 + 1e-9, "{d_fine:.1e} vs {d:.1e}");
+        }
+        assert_eq!(exact.impact, sampled.impact);
+        assert_eq!(exact.poincare.len(), sampled.poincare.len());
+        assert!(exact.periodic);
+    }
+}
+
+/// The Omega at which stage I of ratio1 just starts to lose contact (between 0.5, contact loss,
+/// and 0.7, permanent contact): there the gap grazes the boundary once per mesh cycle. The
+/// engine must neither chatter (a bounded number of events per cycle) nor lose accuracy
+/// against RK.
+#[test]
+fn grazing_contact_does_not_chatter() {
+    let m = model("ratio1", |_| {});
+    let impact_at = |omega: f64| {
+        steady_state(&m, OperatingPoint::new(omega, 0.0), &short())
+            .unwrap()
+            .impact[0]
+    };
+    let (mut lo, mut hi) = (0.5, 0.7);
+    assert_ne!(impact_at(lo), Impact::None);
+    assert_eq!(impact_at(hi), Impact::None);
+    for _ in 0..40 {
+        let mid = 0.5 * (lo + hi);
+        if impact_at(mid) == Impact::None {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    for omega in [lo, hi] {
+        let st = short();
+        let mut sim = Simulation::new(&m, OperatingPoint::new(omega, 0.0), &st).unwrap();
+        let mut eng = ExactEngine::<PLAIN>::new(&m, omega, 0.0, &st);
+        let cycles = 200.0;
+        eng.run(&mut sim.state, cycles, None).unwrap();
+        let per_cycle = eng.stats.crossings as f64 / cycles;
+        eprintln!(
+            "Omega {omega:.12}: {per_cycle:.3} crossings and {:.3} exact checks per cycle",
+            eng.stats.checks as f64 / cycles
+        );
+        assert!(per_cycle <= 4.0, "chattering: {per_cycle} crossings per cycle");
+        let ex = steady_state(&m, OperatingPoint::new(omega, 0.0), &st).unwrap();
+        let rk = steady_state(
+            &m,
+            OperatingPoint::new(omega, 0.0),
+            &SolveSettings {
+                engine: Engine::Rk,
+                ..st.clone()
+            },
+        )
+        .unwrap();
+        for j in 0..2 {
+            assert!(rel(ex.rms[j], rk.rms[j]) < 1e-6, "{} vs {}", ex.rms[j], rk.rms[j]);
+        }
+    }
+}
+
+fn short() -> SolveSettings {
+    SolveSettings {
+        transient_cycles: 150,
+        record_cycles: 20,
+        ..SolveSettings::default()
+    }
+}
+
+/// Streaming in arbitrary chunks (as the dashboard does) gives the same state as one run.
+#[test]
+fn running_in_chunks_equals_one_run() {
+    let m = model("ratio2", |_| {});
+    let st = SolveSettings::default();
+    let op = OperatingPoint::new(0.8, 0.013);
+    let mut one = Simulation::new(&m, op, &st).unwrap();
+    one.advance_to(60.0, None).unwrap();
+    let mut chunks = Simulation::new(&m, op, &st).unwrap();
+    let mut c: f64 = 0.0;
+    let mut k = 0;
+    while c < 60.0 {
+        // uneven chunks, ending anywhere (mid-substep, near piece ends, after round-off sums)
+        c = (c + [0.37, 0.1, 0.1, 0.5][k % 4]).min(60.0);
+        chunks.advance_to(c, None).unwrap();
+        k += 1;
+    }
+    let s: SimState = chunks.state;
+    let diff = (0..6)
+        .map(|i| (s.y[i] - one.state.y[i]).abs())
+        .fold(0.0, f64::max);
+    eprintln!("chunks vs one run: {diff:.2e} {:?} {:?}", s.y, one.state.y);
+    assert!(diff < 1e-9, "{diff:.2e}");
+    assert_eq!(s.contact, one.state.contact);
+}

@@ -1,0 +1,90 @@
+//! No heap allocation inside the exact engine's propagation loop once its caches are warm:
+//! a counting global allocator around a steady-state stretch, with and without an observer.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use gearphase::solve::exact::system::{PLAIN, WITH_TE};
+use gearphase::solve::{ExactEngine, Observer, Propagator, RmsMethod, Segment, Simulation};
+use gearphase::{GearTrainParams, Model, OperatingPoint, SolveSettings};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Samples every segment densely and sums its integrals, without allocating.
+#[derive(Default)]
+struct Probe {
+    segments: usize,
+    sum: f64,
+}
+
+impl Observer for Probe {
+    fn segment(&mut self, seg: &dyn Segment) {
+        self.segments += 1;
+        let (a, b) = (seg.start(), seg.end());
+        for k in 0..8 {
+            self.sum += seg.state_at(a + (b - a) * k as f64 / 8.0)[3];
+        }
+        if let Some(i) = seg.integrals() {
+            self.sum += i.sumsq[0];
+        }
+    }
+}
+
+fn check<const N: usize>(params: GearTrainParams, omega: f64) {
+    let model = Model::new(&params).unwrap();
+    let settings = SolveSettings {
+        rms: RmsMethod::Exact,
+        ..SolveSettings::default()
+    };
+    let op = OperatingPoint::new(omega, 0.01);
+    let mut sim = Simulation::new(&model, op, &settings).unwrap();
+    let mut engine = ExactEngine::<N>::new(&model, omega, op.phase, &settings);
+    let period = engine.schedule().period;
+    // warm up: transient and one observed pass fill every cache the steady state uses
+    let mut probe = Probe::default();
+    engine.run(&mut sim.state, 300.0, None).unwrap();
+    let warm = 300.0 + 4.0 * period;
+    engine.run(&mut sim.state, warm, Some(&mut probe)).unwrap();
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    engine.run(&mut sim.state, warm + 100.0, None).unwrap();
+    engine
+        .run(&mut sim.state, warm + 200.0, Some(&mut probe))
+        .unwrap();
+    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    assert!(probe.segments > 100 && probe.sum.is_finite());
+    assert_eq!(
+        after - before,
+        0,
+        "{} allocations in 200 steady-state cycles ({:?}, Omega {omega})",
+        after - before,
+        model.teeth
+    );
+}
+
+#[test]
+fn steady_state_propagation_does_not_allocate() {
+    check::<PLAIN>(GearTrainParams::load("ratio1").unwrap(), 0.8);
+    check::<PLAIN>(GearTrainParams::load("ratio2").unwrap(), 0.8);
+    let mut te = GearTrainParams::load("ratio1").unwrap();
+    te.te_amplitude_mm = [0.005, 0.003];
+    check::<WITH_TE>(te, 0.8);
+}
