@@ -69,13 +69,16 @@ fn propagation(c: &mut Criterion) {
         eng.run(&mut sim.state, 300.0, None).unwrap();
         let mut state = sim.state;
         let start = state;
-        c.bench_function(&format!("{preset}: 10 steady-state cycles, no observer"), |b| {
-            b.iter(|| {
-                state = start;
-                eng.run(&mut state, start.c + 10.0, None).unwrap();
-                black_box(state.y)
-            })
-        });
+        c.bench_function(
+            &format!("{preset}: 10 steady-state cycles, no observer"),
+            |b| {
+                b.iter(|| {
+                    state = start;
+                    eng.run(&mut state, start.c + 10.0, None).unwrap();
+                    black_box(state.y)
+                })
+            },
+        );
     }
 }
 

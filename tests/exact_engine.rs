@@ -2,10 +2,8 @@
 //! halving its step), the independent oracle, its own exact RMS integrals, and grazing.
 
 use gearphase::measure::Impact;
-use gearphase::solve::exact::system::PLAIN;
-use gearphase::solve::{
-    Engine, ExactEngine, Propagator, RmsMethod, SimState, Simulation,
-};
+use gearphase::solve::exact::system::WITH_TE;
+use gearphase::solve::{Engine, ExactEngine, Propagator, RmsMethod, SimState, Simulation};
 use gearphase::{GearTrainParams, Model, OperatingPoint, SolveSettings, steady_state};
 use serde::Deserialize;
 
@@ -138,7 +136,11 @@ fn exact_engine_matches_independent_oracle_to_1e6() {
             )
             .unwrap();
             let e = rel(s.rms[0], p.rms_u1_dot).max(rel(s.rms[1], p.rms_u3_dot));
-            assert_eq!(s.impact, p.impact, "{:?} {} {}", set.teeth, p.omega, p.phase);
+            assert_eq!(
+                s.impact, p.impact,
+                "{:?} {} {}",
+                set.teeth, p.omega, p.phase
+            );
             worst = worst.max(e);
         }
     }
@@ -198,42 +200,51 @@ fn exact_rms_integrals_agree_with_uniform_samples() {
     }
 }
 
-/// The Omega at which stage I of ratio1 just starts to lose contact (between 0.5, contact loss,
-/// and 0.7, permanent contact): there the gap grazes the boundary once per mesh cycle. The
-/// engine must neither chatter (a bounded number of events per cycle) nor lose accuracy
-/// against RK.
+/// A periodic orbit that just grazes the backlash boundary: at Omega 0.7 stage I of ratio1
+/// keeps contact without transmission error and loses it with a large one; bisecting the
+/// stage-I error amplitude finds the orbit that just touches the boundary once per mesh cycle. The engine must
+/// neither chatter (a bounded number of events per cycle) nor lose accuracy against RK there.
 #[test]
 fn grazing_contact_does_not_chatter() {
-    let m = model("ratio1", |_| {});
-    let impact_at = |omega: f64| {
-        steady_state(&m, OperatingPoint::new(omega, 0.0), &short())
-            .unwrap()
-            .impact[0]
+    let omega = 0.7;
+    let at = |te_mm: f64| model("ratio1", |p| p.te_amplitude_mm = [te_mm, 0.0]);
+    let impact_at = |torque: f64| {
+        let s = steady_state(&at(torque), OperatingPoint::new(omega, 0.0), &short()).unwrap();
+        s.impact[0]
     };
-    let (mut lo, mut hi) = (0.5, 0.7);
-    assert_ne!(impact_at(lo), Impact::None);
-    assert_eq!(impact_at(hi), Impact::None);
-    for _ in 0..40 {
+    let (mut lo, mut hi) = (1e-6, 0.05);
+    assert_eq!(impact_at(lo), Impact::None);
+    assert_ne!(impact_at(hi), Impact::None);
+    for _ in 0..30 {
         let mid = 0.5 * (lo + hi);
         if impact_at(mid) == Impact::None {
-            hi = mid;
-        } else {
             lo = mid;
+        } else {
+            hi = mid;
         }
     }
-    for omega in [lo, hi] {
+    for torque in [lo, hi] {
+        let m = at(torque);
         let st = short();
         let mut sim = Simulation::new(&m, OperatingPoint::new(omega, 0.0), &st).unwrap();
-        let mut eng = ExactEngine::<PLAIN>::new(&m, omega, 0.0, &st);
+        let mut eng = ExactEngine::<WITH_TE>::new(&m, omega, 0.0, &st);
         let cycles = 200.0;
         eng.run(&mut sim.state, cycles, None).unwrap();
         let per_cycle = eng.stats.crossings as f64 / cycles;
         eprintln!(
-            "Omega {omega:.12}: {per_cycle:.3} crossings and {:.3} exact checks per cycle",
+            "stage-I error {torque:.9} mm: {per_cycle:.3} crossings and {:.3} exact checks per cycle",
             eng.stats.checks as f64 / cycles
         );
-        assert!(per_cycle <= 4.0, "chattering: {per_cycle} crossings per cycle");
+        assert!(
+            per_cycle <= 4.0,
+            "chattering: {per_cycle} crossings per cycle"
+        );
         let ex = steady_state(&m, OperatingPoint::new(omega, 0.0), &st).unwrap();
+        eprintln!(
+            "  exact {:?} {:?} periodic {} ({:.1e})",
+            ex.rms, ex.impact, ex.periodic, ex.halves_difference
+        );
+        assert!(ex.periodic);
         let rk = steady_state(
             &m,
             OperatingPoint::new(omega, 0.0),
@@ -244,7 +255,12 @@ fn grazing_contact_does_not_chatter() {
         )
         .unwrap();
         for j in 0..2 {
-            assert!(rel(ex.rms[j], rk.rms[j]) < 1e-6, "{} vs {}", ex.rms[j], rk.rms[j]);
+            assert!(
+                rel(ex.rms[j], rk.rms[j]) < 1e-6,
+                "{} vs {}",
+                ex.rms[j],
+                rk.rms[j]
+            );
         }
     }
 }

@@ -42,7 +42,10 @@ fn rk_reference_matches_independent_oracle() {
             let s = steady_state(
                 &model,
                 OperatingPoint::new(p.omega, p.phase),
-                &SolveSettings::default(),
+                &SolveSettings {
+                    engine: gearphase::solve::Engine::Rk,
+                    ..SolveSettings::default()
+                },
             )
             .unwrap();
             let e1 = (s.rms[0] - p.rms_u1_dot).abs() / p.rms_u1_dot;

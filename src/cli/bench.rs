@@ -116,7 +116,9 @@ fn compare(rk: &[GridCell], ex: &[GridCell]) -> (f64, usize) {
     let mut skipped = 0;
     for (a, b) in rk.iter().zip(ex) {
         if a.periodic && b.periodic {
-            worst = worst.max(rel(b.rms[0], a.rms[0])).max(rel(b.rms[1], a.rms[1]));
+            worst = worst
+                .max(rel(b.rms[0], a.rms[0]))
+                .max(rel(b.rms[1], a.rms[1]));
         } else {
             skipped += 1;
         }
@@ -276,7 +278,10 @@ fn bench_preset(a: &BenchArgs, preset: &str, repeat: u32) -> anyhow::Result<Pres
     let mut timings = Vec::new();
     let mut rk_reference = s_ex.rms;
     for (label, rk_set) in [
-        (format!("single steady state, RK at {rk_steps} steps/cycle"), &rk),
+        (
+            format!("single steady state, RK at {rk_steps} steps/cycle"),
+            &rk,
+        ),
         (
             format!(
                 "single steady state, RK at {} steps/cycle (default)",
