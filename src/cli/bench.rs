@@ -155,6 +155,48 @@ fn grid_timing(
     ))
 }
 
+/// The map: RK row by row at `rk.steps_per_cycle * 0.8 / Omega` steps per cycle (the same step
+/// in tau, so the same accuracy, as at Omega 0.8), the exact engine over the whole grid.
+fn map_timing(
+    task: &str,
+    model: &Model,
+    points: &[OperatingPoint],
+    row: usize,
+    rk: &SolveSettings,
+    ex: &SolveSettings,
+) -> anyhow::Result<Timing> {
+    let cancel = AtomicBool::new(false);
+    let none = |_: &GridCell, _: usize, _: usize| {};
+    let t = Instant::now();
+    let mut c_rk = Vec::with_capacity(points.len());
+    for chunk in points.chunks(row) {
+        let steps = (rk.steps_per_cycle as f64 * 0.8 / chunk[0].omega).ceil() as u32;
+        let settings = SolveSettings {
+            steps_per_cycle: steps.clamp(16, 1_000_000),
+            ..rk.clone()
+        };
+        c_rk.extend(run_grid(model, chunk, &settings, &cancel, &none)?);
+    }
+    let t_rk = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let c_ex = run_grid(model, points, ex, &cancel, &none)?;
+    let t_ex = t.elapsed().as_secs_f64();
+    let (worst, skipped) = compare(&c_rk, &c_ex);
+    let (tr, rec) = ex.window(model.phasing.system_period_cycles());
+    let threads = rayon::current_num_threads().min(points.len()).max(1);
+    Ok(timing(
+        task,
+        points.len(),
+        tr + rec,
+        rk.steps_per_cycle,
+        t_rk,
+        t_ex,
+        threads,
+        worst,
+        skipped,
+    ))
+}
+
 #[allow(clippy::too_many_arguments)]
 fn timing(
     task: &str,
@@ -342,13 +384,13 @@ fn bench_preset(a: &BenchArgs, preset: &str, repeat: u32) -> anyhow::Result<Pres
             map.push(OperatingPoint::new(omega, p));
         }
     }
-    timings.push(grid_timing(
-        &format!("{n_omega} x {n_phi} (Omega 0.1..2.5 x phi) map"),
+    timings.push(map_timing(
+        &format!("{n_omega} x {n_phi} (Omega 0.1..2.5 x phi) map, RK step scaled by 0.8/Omega"),
         &model,
         &map,
+        n_phi,
         &rk,
         &exact,
-        1,
     )?);
     Ok(PresetBench {
         preset: preset.to_string(),

@@ -128,8 +128,12 @@ impl Ends {
         if self.hb < 0.0 || (self.ha <= ON_BOUNDARY && self.dha < 0.0) {
             return true;
         }
-        let margin =
-            0.02 * (self.ha.abs() + self.hb.abs() + self.len * (self.dha.abs() + self.dhb.abs()));
+        let slopes = self.len * (self.dha.abs() + self.dhb.abs());
+        let margin = 0.02 * (self.ha.abs() + self.hb.abs() + slopes);
+        // the Hermite basis bounds the cubic below by min(ha, hb) - (4/27) len (|dha| + |dhb|)
+        if self.ha.min(self.hb) - 0.15 * slopes > margin {
+            return false;
+        }
         self.cubic_extremum(true).is_some_and(|(_, v)| v < margin)
     }
 }

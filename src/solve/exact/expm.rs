@@ -25,9 +25,15 @@ pub const SERIES_TERMS: usize = 22;
 
 /// `||A||_1`, the largest column sum.
 pub fn norm1<const N: usize>(a: &Mat<N>) -> f64 {
-    (0..N)
-        .map(|j| a.column(j).iter().map(|v| v.abs()).sum::<f64>())
-        .fold(0.0, f64::max)
+    let mut best: f64 = 0.0;
+    for j in 0..N {
+        let mut col = 0.0;
+        for i in 0..N {
+            col += a[(i, j)].abs();
+        }
+        best = best.max(col);
+    }
+    best
 }
 
 /// `s` and `t 2^-s` with `||A t 2^-s||_1 <= 1/4`.
@@ -125,23 +131,40 @@ pub fn expm_with_integrals<const N: usize>(
 #[derive(Debug, Clone, Copy)]
 pub struct Series<const N: usize> {
     pub v: [Vector<N>; SERIES_TERMS],
+    /// Terms in use (the rest are zero).
+    pub n: usize,
 }
 
 impl<const N: usize> Series<N> {
+    /// All [`SERIES_TERMS`] terms.
     pub fn new(a: &Mat<N>, z: &Vector<N>) -> Self {
+        Self::within(a, z, f64::INFINITY)
+    }
+
+    /// Terms up to the first one below `1e-18 max|z|` at `|t| = len` (the tail of a series with
+    /// `|A t| <= 1` is smaller than its last term): fewer for short steps.
+    pub fn within(a: &Mat<N>, z: &Vector<N>, len: f64) -> Self {
         let mut v = [Vector::<N>::zeros(); SERIES_TERMS];
         v[0] = *z;
+        let tol = 1e-18 * z.amax().max(1e-300);
+        let mut scale = 1.0;
+        let mut n = SERIES_TERMS;
         for k in 1..SERIES_TERMS {
             v[k] = (a * v[k - 1]) / k as f64;
+            scale *= len;
+            if len.is_finite() && v[k].amax() * scale <= tol {
+                n = k + 1;
+                break;
+            }
         }
-        Series { v }
+        Series { v, n }
     }
 
     /// `z(t)` by Horner's rule.
     #[inline]
     pub fn at(&self, t: f64) -> Vector<N> {
-        let mut z = self.v[SERIES_TERMS - 1];
-        for k in (0..SERIES_TERMS - 1).rev() {
+        let mut z = self.v[self.n - 1];
+        for k in (0..self.n - 1).rev() {
             z = z * t + self.v[k];
         }
         z
@@ -150,28 +173,50 @@ impl<const N: usize> Series<N> {
     /// Coefficients `c_k = w . v_k` of the scalar `w . z(t) = sum c_k t^k`.
     #[inline]
     pub fn project(&self, w: &Vector<N>) -> Poly {
-        Poly(std::array::from_fn(|k| w.dot(&self.v[k])))
+        let mut c = [0.0; SERIES_TERMS];
+        for (k, ck) in c.iter_mut().enumerate().take(self.n) {
+            *ck = w.dot(&self.v[k]);
+        }
+        Poly(c)
     }
 
-    /// `[int_0^t z_r, int_0^t z_r^2]` for both components `rows`, from the polynomial.
+    /// `[int_0^t z_r, int_0^t z_r^2]` for both components `rows`, from the polynomial
+    /// `z_r(s) = sum b_k (s/t)^k`: `t sum b_k / (k+1)` and `t sum_{k,l} b_k b_l / (k+l+1)`.
     pub fn integrals(&self, t: f64, rows: [usize; 2]) -> [[f64; 2]; 2] {
+        let n = self.n;
         rows.map(|r| {
-            let b: [f64; SERIES_TERMS] = std::array::from_fn(|k| self.v[k][r] * t.powi(k as i32));
-            let lin = t * b
-                .iter()
-                .enumerate()
-                .map(|(k, bk)| bk / (k + 1) as f64)
-                .sum::<f64>();
-            let mut sq = 0.0;
-            for k in 0..SERIES_TERMS {
-                for l in 0..SERIES_TERMS {
-                    sq += b[k] * b[l] / (k + l + 1) as f64;
-                }
+            let mut b = [0.0; SERIES_TERMS];
+            let mut tk = 1.0;
+            for k in 0..n {
+                b[k] = self.v[k][r] * tk;
+                tk *= t;
             }
-            [lin, t * sq]
+            let mut lin = 0.0;
+            let mut sq = 0.0;
+            for k in 0..n {
+                lin += b[k] * INV[k];
+                // symmetric double sum: diagonal once, off-diagonal twice
+                let mut row = 0.5 * b[k] * INV[2 * k];
+                for l in k + 1..n {
+                    row += b[l] * INV[k + l];
+                }
+                sq += 2.0 * b[k] * row;
+            }
+            [t * lin, t * sq]
         })
     }
 }
+
+/// `1 / (j + 1)`.
+const INV: [f64; 2 * SERIES_TERMS] = {
+    let mut t = [0.0; 2 * SERIES_TERMS];
+    let mut j = 0;
+    while j < 2 * SERIES_TERMS {
+        t[j] = 1.0 / (j + 1) as f64;
+        j += 1;
+    }
+    t
+};
 
 /// A truncated power series in `t`.
 #[derive(Debug, Clone, Copy)]

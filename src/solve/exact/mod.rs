@@ -270,7 +270,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             let zb = match step {
                 Some(k) => self.steps[k] * *z,
                 None => {
-                    let sr = Series::new(a, z);
+                    let sr = Series::within(a, z, len);
                     let zb = sr.at(len);
                     series = Some(sr);
                     zb
@@ -297,7 +297,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                         if !ends.suspect() {
                             continue;
                         }
-                        let sr = series.get_or_insert_with(|| Series::new(a, z));
+                        let sr = series.get_or_insert_with(|| Series::within(a, z, len));
                         let mut p = sr.project(w);
                         p.0[0] -= b.edge;
                         for c in p.0.iter_mut() {
@@ -320,7 +320,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                         let add = match ints {
                             Some(k) => self.ints[k].apply(z),
                             None => series
-                                .get_or_insert_with(|| Series::new(a, z))
+                                .get_or_insert_with(|| Series::within(a, z, len))
                                 .integrals(len, RMS_ROWS),
                         };
                         accumulate(&mut open.acc, add);

@@ -48,7 +48,7 @@ impl<const N: usize> ExactSegment<'_, N> {
             let pieces = (norm * r.abs()).ceil().max(1.0);
             let h = r / pieces;
             for _ in 0..pieces as u64 {
-                z = Series::new(self.a, &z).at(h);
+                z = Series::within(self.a, &z, h.abs()).at(h);
             }
         }
         self.memo.set((c, z));
