@@ -25,12 +25,15 @@ fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs().max(1e-12)
 }
 
+/// Name, model, Omega, phase, expected impact regime (when pinned).
+type Case = (&'static str, Model, f64, f64, Option<[Impact; 2]>);
+
 /// Exact vs RK on points with no impact, single-sided and double-sided (back-side) impact, and
 /// with a static transmission error. RK counts as converged where halving its step changes the
 /// RMS by less than 1e-6; there the engines must agree to 1e-4 (they agree far better).
 #[test]
 fn exact_matches_converged_rk_across_impact_regimes() {
-    let cases: Vec<(&str, Model, f64, f64, Option<[Impact; 2]>)> = vec![
+    let cases: Vec<Case> = vec![
         (
             "ratio2 light damping, no impact",
             model("ratio2", |p| p.zeta_m = 0.02),

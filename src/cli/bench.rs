@@ -61,6 +61,8 @@ struct Timing {
     max_rms_rel_diff: f64,
     /// Points not periodic in either engine (excluded from the difference).
     non_periodic: usize,
+    /// `[Omega, phi]` of the largest difference.
+    worst_point: [f64; 2],
 }
 
 /// Work of the exact engine per stage-I cycle at the single point.
@@ -111,19 +113,22 @@ fn rel(a: f64, b: f64) -> f64 {
 }
 
 /// Largest relative difference over cells periodic in both, and the count of the others.
-fn compare(rk: &[GridCell], ex: &[GridCell]) -> (f64, usize) {
+fn compare(rk: &[GridCell], ex: &[GridCell]) -> (f64, usize, [f64; 2]) {
     let mut worst: f64 = 0.0;
+    let mut at = [f64::NAN; 2];
     let mut skipped = 0;
     for (a, b) in rk.iter().zip(ex) {
         if a.periodic && b.periodic {
-            worst = worst
-                .max(rel(b.rms[0], a.rms[0]))
-                .max(rel(b.rms[1], a.rms[1]));
+            let d = rel(b.rms[0], a.rms[0]).max(rel(b.rms[1], a.rms[1]));
+            if d > worst {
+                worst = d;
+                at = [a.omega, a.phase];
+            }
         } else {
             skipped += 1;
         }
     }
-    (worst, skipped)
+    (worst, skipped, at)
 }
 
 fn grid_timing(
@@ -138,11 +143,11 @@ fn grid_timing(
     let none = |_: &GridCell, _: usize, _: usize| {};
     let (t_rk, c_rk) = best(repeat, || Ok(run_grid(model, points, rk, &cancel, &none)?))?;
     let (t_ex, c_ex) = best(repeat, || Ok(run_grid(model, points, ex, &cancel, &none)?))?;
-    let (worst, skipped) = compare(&c_rk, &c_ex);
+    let (worst, skipped, at) = compare(&c_rk, &c_ex);
     let period = model.phasing.system_period_cycles();
     let (tr, rec) = ex.window(period);
     let threads = rayon::current_num_threads().min(points.len()).max(1);
-    Ok(timing(
+    let mut t = timing(
         task,
         points.len(),
         tr + rec,
@@ -152,7 +157,9 @@ fn grid_timing(
         threads,
         worst,
         skipped,
-    ))
+    );
+    t.worst_point = at;
+    Ok(t)
 }
 
 /// The map: RK row by row at `rk.steps_per_cycle * 0.8 / Omega` steps per cycle (the same step
@@ -181,10 +188,10 @@ fn map_timing(
     let t = Instant::now();
     let c_ex = run_grid(model, points, ex, &cancel, &none)?;
     let t_ex = t.elapsed().as_secs_f64();
-    let (worst, skipped) = compare(&c_rk, &c_ex);
+    let (worst, skipped, at) = compare(&c_rk, &c_ex);
     let (tr, rec) = ex.window(model.phasing.system_period_cycles());
     let threads = rayon::current_num_threads().min(points.len()).max(1);
-    Ok(timing(
+    let mut t = timing(
         task,
         points.len(),
         tr + rec,
@@ -194,7 +201,9 @@ fn map_timing(
         threads,
         worst,
         skipped,
-    ))
+    );
+    t.worst_point = at;
+    Ok(t)
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -223,6 +232,7 @@ fn timing(
         exact_cycles_per_second_per_core: total / (t_ex * threads as f64),
         max_rms_rel_diff: worst,
         non_periodic: skipped,
+        worst_point: [0.8, 0.0],
     }
 }
 
@@ -445,7 +455,10 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
                 t.exact_cycles_per_second_per_core,
                 t.max_rms_rel_diff,
                 if t.non_periodic > 0 {
-                    format!("  ({} non-periodic points excluded)", t.non_periodic)
+                    format!(
+                        "  (at Omega {:.3}, phi {:.4}; {} non-periodic points excluded)",
+                        t.worst_point[0], t.worst_point[1], t.non_periodic
+                    )
                 } else {
                     String::new()
                 }

@@ -182,6 +182,7 @@ impl<const N: usize> Series<N> {
 
     /// `[int_0^t z_r, int_0^t z_r^2]` for both components `rows`, from the polynomial
     /// `z_r(s) = sum b_k (s/t)^k`: `t sum b_k / (k+1)` and `t sum_{k,l} b_k b_l / (k+l+1)`.
+    #[allow(clippy::needless_range_loop)]
     pub fn integrals(&self, t: f64, rows: [usize; 2]) -> [[f64; 2]; 2] {
         let n = self.n;
         rows.map(|r| {

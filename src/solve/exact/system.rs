@@ -159,8 +159,10 @@ mod tests {
     /// `A z` reproduces `Model::acceleration` in every state, with and without transmission error.
     #[test]
     fn matrices_reproduce_model_acceleration() {
-        let mut params = GearTrainParams::default();
-        params.te_amplitude_mm = [0.01, 0.02];
+        let params = GearTrainParams {
+            te_amplitude_mm: [0.01, 0.02],
+            ..GearTrainParams::default()
+        };
         let model = Model::new(&params).unwrap();
         let lti = Lti::<WITH_TE>::new(&model, 0.8);
         let y = [1.3, -0.4, 0.7, 0.2, -0.1, 0.3];
