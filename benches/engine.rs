@@ -44,7 +44,7 @@ fn pieces(c: &mut Criterion) {
     };
     let sr = Series::new(&a, &zc);
     let mut p = sr.project(&lti.gap[0]);
-    p.0[0] -= m.beta[0];
+    p.c[0] -= m.beta[0];
     let (ha, dha, _) = p.eval(0.0);
     let (hb, dhb, _) = p.eval(h);
     let ends = Ends {

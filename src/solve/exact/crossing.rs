@@ -205,8 +205,8 @@ fn newton_stationary(p: &Poly, mut t: f64, lo: f64, hi: f64) -> f64 {
 /// bisection, to machine precision. Returns a point with `p <= 0` (on the far side).
 pub fn root(p: &Poly, lo: f64, hi: f64) -> f64 {
     let (mut a, mut b) = (lo, hi);
-    let (fa, _, _) = p.eval(a);
-    let (fb, _, _) = p.eval(b);
+    let (fa, _) = p.value_slope(a);
+    let (fb, _) = p.value_slope(b);
     if fb > 0.0 {
         return b;
     }
@@ -222,7 +222,7 @@ pub fn root(p: &Poly, lo: f64, hi: f64) -> f64 {
         if !(t > a && t < b) {
             t = 0.5 * (a + b);
         }
-        let (f, d, _) = p.eval(t);
+        let (f, d) = p.value_slope(t);
         if f > 0.0 {
             a = t;
         } else {
@@ -239,7 +239,7 @@ pub fn root(p: &Poly, lo: f64, hi: f64) -> f64 {
             } else {
                 t - 2.0 * f64::EPSILON * scale
             };
-            if probe > a && probe < b && p.eval(probe).0 <= 0.0 {
+            if probe > a && probe < b && p.value_slope(probe).0 <= 0.0 {
                 b = probe;
             }
             break;
@@ -252,12 +252,9 @@ pub fn root(p: &Poly, lo: f64, hi: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::solve::exact::expm::SERIES_TERMS;
 
     fn poly(c: &[f64]) -> Poly {
-        let mut q = [0.0; SERIES_TERMS];
-        q[..c.len()].copy_from_slice(c);
-        Poly(q)
+        Poly::from_coefficients(c)
     }
 
     fn ends(p: &Poly, len: f64) -> Ends {

@@ -177,7 +177,7 @@ impl<const N: usize> Series<N> {
         for (k, ck) in c.iter_mut().enumerate().take(self.n) {
             *ck = w.dot(&self.v[k]);
         }
-        Poly(c)
+        Poly { c, n: self.n }
     }
 
     /// `[int_0^t z_r, int_0^t z_r^2]` for both components `rows`, from the polynomial
@@ -219,22 +219,47 @@ const INV: [f64; 2 * SERIES_TERMS] = {
     t
 };
 
-/// A truncated power series in `t`.
+/// A truncated power series in `t`: `sum_{k < n} c_k t^k`.
 #[derive(Debug, Clone, Copy)]
-pub struct Poly(pub [f64; SERIES_TERMS]);
+pub struct Poly {
+    pub c: [f64; SERIES_TERMS],
+    pub n: usize,
+}
 
 impl Poly {
+    /// From coefficients (the rest zero).
+    pub fn from_coefficients(c: &[f64]) -> Self {
+        let mut q = [0.0; SERIES_TERMS];
+        q[..c.len()].copy_from_slice(c);
+        Poly {
+            c: q,
+            n: c.len().max(1),
+        }
+    }
+
     /// Value and first two derivatives at `t`.
     #[inline]
     pub fn eval(&self, t: f64) -> (f64, f64, f64) {
-        let c = &self.0;
-        let (mut p, mut dp, mut ddp) = (c[SERIES_TERMS - 1], 0.0, 0.0);
-        for k in (0..SERIES_TERMS - 1).rev() {
+        let c = &self.c;
+        let (mut p, mut dp, mut ddp) = (c[self.n - 1], 0.0, 0.0);
+        for k in (0..self.n - 1).rev() {
             ddp = ddp * t + 2.0 * dp;
             dp = dp * t + p;
             p = p * t + c[k];
         }
         (p, dp, ddp)
+    }
+
+    /// Value and slope at `t`.
+    #[inline]
+    pub fn value_slope(&self, t: f64) -> (f64, f64) {
+        let c = &self.c;
+        let (mut p, mut dp) = (c[self.n - 1], 0.0);
+        for k in (0..self.n - 1).rev() {
+            dp = dp * t + p;
+            p = p * t + c[k];
+        }
+        (p, dp)
     }
 }
 

@@ -299,8 +299,8 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                         }
                         let sr = series.get_or_insert_with(|| Series::within(a, z, len));
                         let mut p = sr.project(w);
-                        p.0[0] -= b.edge;
-                        for c in p.0.iter_mut() {
+                        p.c[0] -= b.edge;
+                        for c in p.c.iter_mut() {
                             *c *= b.sign;
                         }
                         match first_exit(&p, &ends) {
