@@ -1,7 +1,7 @@
 //! The solver against closed forms, conservation laws and its own convergence rate.
 
 use gearphase::model::Contact;
-use gearphase::solve::{Observer, Segment, Simulation};
+use gearphase::solve::{Engine, Observer, Segment, Simulation};
 use gearphase::stiffness::RectangularWave;
 use gearphase::{Error, GearTrainParams, Model, OperatingPoint, SolveSettings, steady_state};
 use nalgebra::{Complex, Matrix3, Vector3};
@@ -17,12 +17,17 @@ fn constant_stiffness(mut m: Model) -> Model {
     m
 }
 
+/// Runge-Kutta reference settings with `spc` steps per stage-I cycle.
 fn settings(spc: u32) -> SolveSettings {
     SolveSettings {
+        engine: Engine::Rk,
         steps_per_cycle: spc,
         ..SolveSettings::default()
     }
 }
+
+/// Both engines, for the checks that hold for any correct engine.
+const ENGINES: [Engine; 2] = [Engine::Rk, Engine::Exact];
 
 /// Records which contact regions were visited.
 #[derive(Default)]
@@ -43,12 +48,17 @@ fn constant_stiffness_te_response_matches_closed_form() {
     };
     let model = constant_stiffness(Model::new(&params).unwrap());
     let (omega, phi) = (0.6, 0.01);
-    let s = steady_state(
-        &model,
-        OperatingPoint::new(omega, phi),
-        &SolveSettings::default(),
-    )
-    .unwrap();
+    for engine in ENGINES {
+        let settings = SolveSettings {
+            engine,
+            ..SolveSettings::default()
+        };
+        let s = steady_state(&model, OperatingPoint::new(omega, phi), &settings).unwrap();
+        check_closed_form(&model, omega, &s);
+    }
+}
+
+fn check_closed_form(model: &Model, omega: f64, s: &gearphase::measure::SteadyState) {
     assert_eq!(
         s.impact,
         [gearphase::measure::Impact::None; 2],
@@ -163,13 +173,22 @@ fn static_state_stays_static_under_constant_stiffness() {
     let model =
         constant_stiffness(Model::new(&GearTrainParams::preset("ratio2").unwrap()).unwrap());
     let y0 = model.static_state();
-    let (y, regions) = final_state(&model, OperatingPoint::new(0.9, 0.01), 64, 50.0);
-    assert!(regions.iter().all(|r| *r == [Contact::Drive; 2]));
-    assert!(
-        distance(&y, &y0) < 1e-10 * distance(&y0, &[0.0; 6]),
-        "drift {}",
-        distance(&y, &y0)
-    );
+    for engine in ENGINES {
+        let s = SolveSettings {
+            engine,
+            steps_per_cycle: 64,
+            ..SolveSettings::default()
+        };
+        let mut sim = Simulation::new(&model, OperatingPoint::new(0.9, 0.01), &s).unwrap();
+        let mut regions = Regions::default();
+        sim.advance_to(50.0, Some(&mut regions)).unwrap();
+        assert!(regions.0.iter().all(|r| *r == [Contact::Drive; 2]));
+        let drift = distance(&sim.state.y, &y0);
+        assert!(
+            drift < 1e-10 * distance(&y0, &[0.0; 6]),
+            "{engine:?}: drift {drift}"
+        );
+    }
 }
 
 #[test]
@@ -204,25 +223,25 @@ fn undamped_unforced_linear_system_keeps_its_energy() {
         let (x, v) = to_x(y);
         0.5 * (v.transpose() * ginv * v)[0] + 0.5 * (x.transpose() * kx * x)[0]
     };
-    let s = SolveSettings {
-        initial: Some(y0),
-        steps_per_cycle: 256,
-        ..SolveSettings::default()
-    };
-    let mut sim = Simulation::new(&model, OperatingPoint::new(1.3, 0.0), &s).unwrap();
-    let mut regions = Regions::default();
-    sim.advance_to(100.0, Some(&mut regions)).unwrap();
-    assert!(
-        regions.0.iter().all(|r| *r == [Contact::Drive; 2]),
-        "the linear case keeps contact"
-    );
-    let (e0, e1) = (energy(&y0), energy(&sim.state.y));
-    assert!(e0 > 0.0);
-    assert!(
-        (e1 - e0).abs() / e0 < 1e-7,
-        "energy drift {:.2e}",
-        (e1 - e0).abs() / e0
-    );
+    for engine in ENGINES {
+        let s = SolveSettings {
+            engine,
+            initial: Some(y0),
+            steps_per_cycle: 256,
+            ..SolveSettings::default()
+        };
+        let mut sim = Simulation::new(&model, OperatingPoint::new(1.3, 0.0), &s).unwrap();
+        let mut regions = Regions::default();
+        sim.advance_to(100.0, Some(&mut regions)).unwrap();
+        assert!(
+            regions.0.iter().all(|r| *r == [Contact::Drive; 2]),
+            "the linear case keeps contact"
+        );
+        let (e0, e1) = (energy(&y0), energy(&sim.state.y));
+        assert!(e0 > 0.0);
+        let drift = (e1 - e0).abs() / e0;
+        assert!(drift < 1e-7, "{engine:?}: energy drift {drift:.2e}");
+    }
 }
 
 #[test]

@@ -177,14 +177,18 @@ fn no_temporaries(d: &Path) {
 fn interrupted_sweep_leaves_no_partial_output_and_resume_completes_it_identically() {
     let d = dir("resume");
     let (full, cut) = (d.join("full.csv"), d.join("cut.csv"));
+    // the RK reference (slower than the default exact engine) so the run is still going
+    // when the interrupt arrives
     let grid = [
         "sweep",
         "--omega",
-        "0.8:1.6:40",
+        "0.8:1.6:60",
         "--phase",
         "0:0.2:3",
         "--continuation",
         "up",
+        "--engine",
+        "rk",
     ];
     let with = |out: &Path, extra: &[&str]| {
         let mut a: Vec<String> = grid.iter().map(|s| s.to_string()).collect();
@@ -385,6 +389,8 @@ fn interrupted_compare_leaves_only_complete_files() {
             "0.3:1.5:40",
             "--phase",
             "full:8",
+            "--engine",
+            "rk",
         ])
         .args(["--out", d.to_str().unwrap()])
         .stderr(std::process::Stdio::piped())

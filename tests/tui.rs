@@ -505,14 +505,10 @@ fn help_overlay_lists_every_key() {
 
 #[test]
 fn readme_lists_every_key_of_the_help_overlay() {
-    let docs =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let docs = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
     for (keys, what) in KEY_HELP {
         let row = format!("| {keys} | ");
-        assert!(
-            docs.contains(&row),
-            "README.md lacks the key row {row}"
-        );
+        assert!(docs.contains(&row), "README.md lacks the key row {row}");
         let _ = what;
     }
 }

@@ -1,6 +1,7 @@
 //! The command line: subcommands named for what they do, data to stdout, messages to stderr.
 
 mod args;
+mod bench;
 mod compare;
 mod grid;
 mod optimal;
@@ -54,6 +55,8 @@ pub enum Command {
     #[cfg(feature = "tui")]
     #[command(allow_negative_numbers = true)]
     Tui(tui::TuiArgs),
+    /// Time the exact engine against the Runge-Kutta reference (single run, phase curve, map)
+    Bench(bench::BenchArgs),
 }
 
 /// Run the parsed command line.
@@ -73,6 +76,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         None => tui::run(tui::TuiArgs::default_start()),
         #[cfg(not(feature = "tui"))]
         None => simulate::run(simulate::SimulateArgs::default_summary()),
+        Some(Command::Bench(a)) => bench::run(a),
     }
 }
 
