@@ -104,14 +104,23 @@ pub fn expm_with_integrals<const N: usize>(
         for k in 1..=DEGREE {
             q[k] = a.tr_mul(&q[k - 1]) / k as f64;
         }
+        // weights w_j = d^(j+1) / (j+1) of int_0^d t^j dt
+        let mut w = [0.0; 2 * DEGREE + 1];
+        let mut dp = d;
+        for (j, wj) in w.iter_mut().enumerate() {
+            *wj = dp / (j + 1) as f64;
+            dp *= d;
+        }
         let mut lin = Vector::<N>::zeros();
         let mut quad = Mat::<N>::zeros();
         for k in 0..=DEGREE {
-            lin += q[k] * (d.powi(k as i32 + 1) / (k + 1) as f64);
+            lin += q[k] * w[k];
+            // sum_l w_{k+l} q_k q_l^T = q_k (sum_l w_{k+l} q_l)^T: one rank-1 update per k
+            let mut r = Vector::<N>::zeros();
             for l in 0..=DEGREE {
-                let w = d.powi((k + l) as i32 + 1) / (k + l + 1) as f64;
-                quad += q[k] * q[l].transpose() * w;
+                r += q[l] * w[k + l];
             }
+            quad.ger(1.0, &q[k], &r, 1.0);
         }
         out.lin[m] = lin;
         out.quad[m] = quad;
