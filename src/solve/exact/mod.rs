@@ -147,13 +147,19 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         }
     }
 
-    /// Slot of the substep exponential of `class` in state `s`, built on first use.
+    /// Slot of the substep exponential of `class` in state `s`, built on first use. With exact
+    /// RMS the integrals are built with it: Van Loan's doubling forms the same `e^{A h}` (the
+    /// same operations as [`expm`], so the same bits) on the way.
     fn step_slot(&mut self, class: usize, s: usize, h: f64) -> usize {
         let k = class * STATES + s;
         if self.step_slot[k] == EMPTY {
-            self.step_slot[k] = self.steps.len() as u32;
-            self.steps.push(expm(&self.lti.a[s], h));
-            self.stats.exponentials += 1;
+            if self.exact_rms {
+                self.fill_both(k, s, h);
+            } else {
+                self.step_slot[k] = self.steps.len() as u32;
+                self.steps.push(expm(&self.lti.a[s], h));
+                self.stats.exponentials += 1;
+            }
         }
         self.step_slot[k] as usize
     }
@@ -162,12 +168,23 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
     fn ints_slot(&mut self, class: usize, s: usize, h: f64) -> usize {
         let k = class * STATES + s;
         if self.ints_slot[k] == EMPTY {
-            self.ints_slot[k] = self.ints.len() as u32;
-            self.ints
-                .push(expm_with_integrals(&self.lti.a[s], h, RMS_ROWS).1);
-            self.stats.exponentials += 1;
+            self.fill_both(k, s, h);
         }
         self.ints_slot[k] as usize
+    }
+
+    /// Build `e^{A_s h}` and its integrals into the empty ones of slot `k`.
+    fn fill_both(&mut self, k: usize, s: usize, h: f64) {
+        let (e, ints) = expm_with_integrals(&self.lti.a[s], h, RMS_ROWS);
+        if self.step_slot[k] == EMPTY {
+            self.step_slot[k] = self.steps.len() as u32;
+            self.steps.push(e);
+        }
+        if self.ints_slot[k] == EMPTY {
+            self.ints_slot[k] = self.ints.len() as u32;
+            self.ints.push(ints);
+        }
+        self.stats.exponentials += 1;
     }
 
     fn ensure_sample(&mut self, s: usize) {
