@@ -227,42 +227,23 @@ impl Propagator for RkEngine<'_> {
         c_end: f64,
         mut obs: Option<&mut dyn Observer>,
     ) -> Result<()> {
-        if state.c >= c_end {
-            return Ok(());
-        }
-        let period = self.sched.period;
-        let mut p = (state.c / period).floor();
-        let mut i = self.sched.piece_index(state.c - p * period);
-        loop {
-            let piece = self.sched.pieces[i];
-            let piece_end = p * period + piece.end;
-            let seg_end = if piece_end >= c_end - 1e-12 {
-                c_end
-            } else {
-                piece_end
-            };
-            let len = seg_end - state.c;
+        let mut cursor = self.sched.cursor(state.c, c_end);
+        while let Some(stretch) = cursor.next(&self.sched) {
+            let len = stretch.end - state.c;
             if len > 0.0 {
                 let n = (len * self.steps_per_cycle - 1e-9).ceil().max(1.0) as usize;
                 let c0 = state.c;
                 for k in 1..=n {
                     let target = if k == n {
-                        seg_end
+                        stretch.end
                     } else {
                         c0 + len * k as f64 / n as f64
                     };
-                    self.step_to(state, target, piece.kappa, &mut obs)?;
+                    self.step_to(state, target, stretch.piece.kappa, &mut obs)?;
                 }
             }
-            if seg_end == c_end {
-                return Ok(());
-            }
-            i += 1;
-            if i == self.sched.pieces.len() {
-                i = 0;
-                p += 1.0;
-            }
         }
+        Ok(())
     }
 }
 

@@ -101,3 +101,99 @@ impl MeshSchedule {
         i.min(self.pieces.len() - 1)
     }
 }
+
+/// One stretch of a run: the part of piece `index` (of the period starting at `period_start`)
+/// that the run crosses, ending at `end` (absolute stage-I cycles); `last` on the run's end.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stretch {
+    pub index: usize,
+    pub piece: Piece,
+    pub period_start: f64,
+    pub end: f64,
+    pub last: bool,
+}
+
+/// Walks the schedule piece by piece from a start time to `c_end`, cutting the last piece at
+/// `c_end` (ends within 1e-12 cycles of `c_end` snap to it). It holds no borrow, so an engine
+/// can mutate itself between steps: call [`PieceCursor::next`] with the schedule.
+#[derive(Debug, Clone, Copy)]
+pub struct PieceCursor {
+    period_index: f64,
+    index: usize,
+    c_end: f64,
+    done: bool,
+}
+
+impl MeshSchedule {
+    /// A cursor over the pieces between `c_start` and `c_end` (empty when `c_start >= c_end`).
+    pub fn cursor(&self, c_start: f64, c_end: f64) -> PieceCursor {
+        let p = (c_start / self.period).floor();
+        PieceCursor {
+            period_index: p,
+            index: self.piece_index(c_start - p * self.period),
+            c_end,
+            done: c_start >= c_end,
+        }
+    }
+}
+
+impl PieceCursor {
+    /// The next stretch, or `None` after the one ending at `c_end`.
+    pub fn next(&mut self, sched: &MeshSchedule) -> Option<Stretch> {
+        if self.done {
+            return None;
+        }
+        let piece = sched.pieces[self.index];
+        let period_start = self.period_index * sched.period;
+        let piece_end = period_start + piece.end;
+        let end = if piece_end >= self.c_end - 1e-12 {
+            self.c_end
+        } else {
+            piece_end
+        };
+        let stretch = Stretch {
+            index: self.index,
+            piece,
+            period_start,
+            end,
+            last: end == self.c_end,
+        };
+        self.done = stretch.last;
+        self.index += 1;
+        if self.index == sched.pieces.len() {
+            self.index = 0;
+            self.period_index += 1.0;
+        }
+        Some(stretch)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::GearTrainParams;
+
+    #[test]
+    fn cursor_tiles_the_run_with_consecutive_pieces() {
+        let model = Model::new(&GearTrainParams::preset("ratio2").unwrap()).unwrap();
+        let s = MeshSchedule::new(&model, 0.013);
+        let (c0, c1) = (3.3, 61.7); // crosses two period boundaries (period 25)
+        let mut cursor = s.cursor(c0, c1);
+        let mut at = c0;
+        let mut count = 0;
+        while let Some(st) = cursor.next(&s) {
+            let piece_start = st.period_start + st.piece.start;
+            assert!(
+                piece_start <= at + 1e-12 && at < st.end,
+                "gap or overlap at {at}"
+            );
+            assert!(st.end <= st.period_start + st.piece.end + 1e-12);
+            at = st.end;
+            count += 1;
+            assert_eq!(st.last, at == c1);
+        }
+        assert_eq!(at, c1);
+        assert!(count > 2 * s.pieces.len());
+        assert!(s.cursor(5.0, 5.0).next(&s).is_none());
+    }
+}

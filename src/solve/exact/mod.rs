@@ -397,41 +397,28 @@ impl<const N: usize> Propagator for ExactEngine<'_, N> {
         c_end: f64,
         mut obs: Option<&mut dyn Observer>,
     ) -> Result<()> {
-        if state.c >= c_end {
-            return Ok(());
-        }
-        let period = self.sched.period;
-        let mut p = (state.c / period).floor();
-        let mut i = self.sched.piece_index(state.c - p * period);
         let mut z = self.augment(state.c, &state.y);
-        loop {
-            let piece = self.sched.pieces[i];
-            let base = p * period;
-            let piece_end = base + piece.end;
-            let seg_end = if piece_end >= c_end - 1e-12 {
-                c_end
-            } else {
-                piece_end
-            };
-            if seg_end > state.c {
-                self.advance_piece(i, base, state, &mut z, seg_end, &mut obs);
+        let mut cursor = self.sched.cursor(state.c, c_end);
+        while let Some(stretch) = cursor.next(&self.sched) {
+            if stretch.end > state.c {
+                self.advance_piece(
+                    stretch.index,
+                    stretch.period_start,
+                    state,
+                    &mut z,
+                    stretch.end,
+                    &mut obs,
+                );
             }
-            state.c = seg_end;
+            state.c = stretch.end;
             state.y = physical(&z);
             check_finite(&state.y, state.c, self.dtau_dc)?;
-            if seg_end == c_end {
-                return Ok(());
-            }
-            i += 1;
-            if i == self.sched.pieces.len() {
-                i = 0;
-                p += 1.0;
-            }
-            if N == WITH_TE {
+            if N == WITH_TE && !stretch.last {
                 // re-phase the oscillators from the clock, so they never drift
                 z = self.augment(state.c, &state.y);
             }
         }
+        Ok(())
     }
 }
 
