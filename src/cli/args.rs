@@ -3,7 +3,7 @@
 use clap::Args;
 
 use gearphase::params::{ContactRatioMode, GearTrainParams};
-use gearphase::solve::{Engine, RmsMethod, SolveSettings};
+use gearphase::solve::{Engine, OperatingPoint, RmsMethod, SolveSettings};
 use gearphase::stiffness::StiffnessMethod;
 
 /// Tooth counts as given on the command line.
@@ -236,5 +236,23 @@ impl SolveArgs {
         };
         s.validate()?;
         Ok(s)
+    }
+}
+
+/// The operating point: where `simulate` runs and where the dashboard starts.
+#[derive(Args, Debug, Clone)]
+#[command(next_help_heading = "Operating point")]
+pub struct PointArgs {
+    /// Dimensionless mesh frequency Omega = 2 pi f_m1 / omega_n
+    #[arg(long, default_value_t = 0.8)]
+    pub omega: f64,
+    /// Phase phi of stage II against stage I [stage-II mesh cycles]; reduced to [0, g/z2)
+    #[arg(long, default_value_t = 0.0)]
+    pub phase: f64,
+}
+
+impl PointArgs {
+    pub fn point(&self) -> OperatingPoint {
+        OperatingPoint::new(self.omega, self.phase)
     }
 }

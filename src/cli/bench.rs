@@ -143,23 +143,14 @@ fn grid_timing(
     let none = |_: &GridCell, _: usize, _: usize| {};
     let (t_rk, c_rk) = best(repeat, || Ok(run_grid(model, points, rk, &cancel, &none)?))?;
     let (t_ex, c_ex) = best(repeat, || Ok(run_grid(model, points, ex, &cancel, &none)?))?;
-    let (worst, skipped, at) = compare(&c_rk, &c_ex);
-    let period = model.phasing.system_period_cycles();
-    let (tr, rec) = ex.window(period);
-    let threads = rayon::current_num_threads().min(points.len()).max(1);
-    let mut t = timing(
+    Ok(timing_of_cells(
         task,
-        points.len(),
-        tr + rec,
-        rk.steps_per_cycle,
-        t_rk,
-        t_ex,
-        threads,
-        worst,
-        skipped,
-    );
-    t.worst_point = at;
-    Ok(t)
+        model,
+        rk,
+        ex,
+        (t_rk, &c_rk),
+        (t_ex, &c_ex),
+    ))
 }
 
 /// The map: RK row by row at `rk.steps_per_cycle * 0.8 / Omega` steps per cycle (the same step
@@ -188,12 +179,31 @@ fn map_timing(
     let t = Instant::now();
     let c_ex = run_grid(model, points, ex, &cancel, &none)?;
     let t_ex = t.elapsed().as_secs_f64();
-    let (worst, skipped, at) = compare(&c_rk, &c_ex);
+    Ok(timing_of_cells(
+        task,
+        model,
+        rk,
+        ex,
+        (t_rk, &c_rk),
+        (t_ex, &c_ex),
+    ))
+}
+
+/// The timing record of a grid task from both engines' cells and wall times.
+fn timing_of_cells(
+    task: &str,
+    model: &Model,
+    rk: &SolveSettings,
+    ex: &SolveSettings,
+    (t_rk, c_rk): (f64, &[GridCell]),
+    (t_ex, c_ex): (f64, &[GridCell]),
+) -> Timing {
+    let (worst, skipped, at) = compare(c_rk, c_ex);
     let (tr, rec) = ex.window(model.phasing.system_period_cycles());
-    let threads = rayon::current_num_threads().min(points.len()).max(1);
+    let threads = rayon::current_num_threads().min(c_ex.len()).max(1);
     let mut t = timing(
         task,
-        points.len(),
+        c_ex.len(),
         tr + rec,
         rk.steps_per_cycle,
         t_rk,
@@ -203,7 +213,7 @@ fn map_timing(
         skipped,
     );
     t.worst_point = at;
-    Ok(t)
+    t
 }
 
 #[allow(clippy::too_many_arguments)]

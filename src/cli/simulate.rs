@@ -9,9 +9,9 @@ use gearphase::measure::{Impact, SpectrumAnalyzer, poincare_period};
 
 /// Relative tolerance for repeated points of the Poincare section.
 const POINCARE_TOLERANCE: f64 = 1e-5;
-use gearphase::{Model, OperatingPoint, steady_state};
+use gearphase::{Model, steady_state};
 
-use super::{ParamArgs, SolveArgs, print_json, print_warnings};
+use super::{ParamArgs, PointArgs, SolveArgs, print_json, print_warnings};
 
 #[derive(Args, Debug)]
 pub struct SimulateArgs {
@@ -19,17 +19,13 @@ pub struct SimulateArgs {
     pub params: ParamArgs,
     #[command(flatten)]
     pub solve: SolveArgs,
-    /// Dimensionless mesh frequency Omega = 2 pi f_m1 / omega_n
-    #[arg(long, default_value_t = 0.8)]
-    pub omega: f64,
-    /// Phase phi of stage II against stage I [stage-II mesh cycles]; reduced to [0, g/z2)
-    #[arg(long, default_value_t = 0.0)]
-    pub phase: f64,
+    #[command(flatten)]
+    pub point: PointArgs,
     /// Print JSON instead of the readable summary
-    #[arg(long)]
+    #[arg(long, help_heading = "Output")]
     pub json: bool,
     /// Write the steady-state time series (tau, u1, u1', u2, u2', u3, u3', k1, k2) to this CSV file
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", help_heading = "Output")]
     pub csv: Option<PathBuf>,
 }
 
@@ -76,7 +72,7 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     let model = Model::new(&a.params.params()?)?;
     let mut settings = a.solve.settings()?;
     settings.keep_series = true;
-    let op = OperatingPoint::new(a.omega, a.phase);
+    let op = a.point.point();
     let s = steady_state(&model, op, &settings)?;
     let series = s.series.as_ref().expect("series kept");
     if let Some(path) = &a.csv {

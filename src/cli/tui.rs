@@ -4,10 +4,9 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use gearphase::OperatingPoint;
 use gearphase::tui::{App, Options};
 
-use super::{ParamArgs, SolveArgs};
+use super::{ParamArgs, PointArgs, SolveArgs};
 
 #[derive(Args, Debug)]
 pub struct TuiArgs {
@@ -15,14 +14,10 @@ pub struct TuiArgs {
     pub params: ParamArgs,
     #[command(flatten)]
     pub solve: SolveArgs,
-    /// Starting dimensionless mesh frequency Omega = 2 pi f_m1 / omega_n
-    #[arg(long, default_value_t = 0.8)]
-    pub omega: f64,
-    /// Starting phase phi of stage II against stage I [stage-II mesh cycles]; reduced to [0, g/z2)
-    #[arg(long, default_value_t = 0.0)]
-    pub phase: f64,
+    #[command(flatten)]
+    pub point: PointArgs,
     /// Folder the `e` key writes its CSV files to
-    #[arg(long, value_name = "DIR", default_value = ".")]
+    #[arg(long, value_name = "DIR", default_value = ".", help_heading = "Output")]
     pub export_dir: PathBuf,
 }
 
@@ -48,7 +43,7 @@ pub fn run(a: TuiArgs) -> anyhow::Result<()> {
              for plain output use `gearphase simulate`, `gearphase phase-sweep` or `gearphase theory`"
         );
     }
-    let app = App::new(params, OperatingPoint::new(a.omega, a.phase), settings)?;
+    let app = App::new(params, a.point.point(), settings)?;
     gearphase::tui::run(
         app,
         Options {
