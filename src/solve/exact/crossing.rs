@@ -1,7 +1,8 @@
 //! Backlash boundary crossings located on the exact solution of one step.
 //!
 //! Per boundary of the current contact region, `h(t) = sign (d_j(t) - edge)` is positive inside.
-//! Steps are short (`||A|| h <= 1`, under one radian of the fastest mode), so the endpoint values
+//! Steps are short (`rho h <= 1` with `rho` a scaled norm that bounds every eigenvalue, so under
+//! one radian of the fastest mode), so the endpoint values
 //! and slopes (a Hermite cubic) tell whether the step can leave the region: by a sign change, or
 //! by a dip between two inside endpoints (a graze). Only then is the exact power series of `h`
 //! formed (`Series::project`); its first root is bracketed and refined by safeguarded Newton

@@ -2,7 +2,8 @@
 //!
 //! Between events the dimensionless system is LTI, `z' = A_s z` in augmented homogeneous form
 //! ([`system`]), one `A_s` per stiffness level x contact region (36). Each schedule piece is cut
-//! into `n` equal substeps of `h <= 1 / ||A||` (under one radian of the fastest mode) so that a
+//! into `n` equal substeps of `h <= 1 / rho` (`rho` a diagonally scaled norm of `A` that bounds
+//! its spectral radius, [`system::scaled_norm`]: under one radian of the fastest mode) so that a
 //! crossing cannot hide inside a step ([`crossing`]); the substep exponentials `e^{A_s h}` recur
 //! every system period and are cached per (substep length, state), built on first use by
 //! scaling and squaring ([`expm`]). After a crossing, the offset to the next substep edge is

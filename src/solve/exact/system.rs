@@ -31,7 +31,8 @@ pub struct Lti<const N: usize> {
     pub gap: [Vector<N>; 2],
     /// `A^T gap[j]` per state: `d_j' = rate[s][j] . z`.
     pub rate: Vec<[Vector<N>; 2]>,
-    /// Largest infinity norm of the dynamic block (all but the constant row and column).
+    /// Bound on the spectral radius of every dynamic block (all but the constant row and
+    /// column): the largest diagonally scaled infinity norm, see [`scaled_norm`].
     pub rho: f64,
     /// Angular frequencies of the transmission-error oscillators in `tau`.
     pub te_omega: [f64; 2],
@@ -61,10 +62,7 @@ impl<const N: usize> Lti<N> {
                         let contact = [c0, c1];
                         debug_assert_eq!(state_index(levels, contact), a.len());
                         let m = Self::matrix(model, levels, contact, te, te_omega);
-                        let dyn_norm = (0..N - 1)
-                            .map(|i| (0..N - 1).map(|j| m[(i, j)].abs()).sum::<f64>())
-                            .fold(0.0, f64::max);
-                        rho = rho.max(dyn_norm);
+                        rho = rho.max(scaled_norm(&m));
                         rate.push([m.tr_mul(&gap[0]), m.tr_mul(&gap[1])]);
                         a.push(m);
                     }
@@ -143,6 +141,37 @@ impl<const N: usize> Lti<N> {
         z[N - 1] = 1.0;
         z
     }
+}
+
+/// `||S^-1 A S||_inf` of the dynamic block of `a` with `S = diag(1, 1, 1, s, s, s, 1, ...)`:
+/// velocities scaled by `s`. Every such norm bounds the spectral radius; the unscaled one
+/// overstates it by the stiffness row sums (about 2.6x here). With the row sums of the
+/// displacement (and oscillator) columns `a_i` and of the velocity columns `c_i` of row `3 + i`,
+/// the norm is `max(s, max_i a_i / s + c_i, |oscillator rows|)`, smallest at
+/// `s = max_i (c_i + sqrt(c_i^2 + 4 a_i)) / 2`.
+pub fn scaled_norm<const N: usize>(a: &Mat<N>) -> f64 {
+    let row = |i: usize, cols: &mut dyn Iterator<Item = usize>| -> f64 {
+        cols.map(|j| a[(i, j)].abs()).sum::<f64>()
+    };
+    let mut s: f64 = 0.0;
+    let mut rows = [(0.0, 0.0); 3];
+    for (i, r) in rows.iter_mut().enumerate() {
+        let disp = row(3 + i, &mut (0..3).chain(6..N - 1));
+        let vel = row(3 + i, &mut (3..6));
+        *r = (disp, vel);
+        s = s.max(0.5 * (vel + (vel * vel + 4.0 * disp).sqrt()));
+    }
+    let s = s.max(1e-300);
+    let mut norm = (0..3)
+        .map(|i| row(i, &mut (0..N - 1)) * s)
+        .fold(0.0, f64::max);
+    for (disp, vel) in rows {
+        norm = norm.max(disp / s + vel);
+    }
+    for i in 6..N - 1 {
+        norm = norm.max(row(i, &mut (0..N - 1)));
+    }
+    norm
 }
 
 /// The physical state `[u1, u2, u3, u1', u2', u3']` of an augmented one.
