@@ -336,3 +336,39 @@ fn running_in_chunks_equals_one_run() {
     assert!(diff < 1e-9, "{diff:.2e}");
     assert_eq!(s.contact, one.state.contact);
 }
+
+/// The sampled RMS summed in closed form per segment (the default path) equals the one taken
+/// sample by sample from the dense output (the path used when the series is kept), on smooth and
+/// impacting responses, with and without transmission error.
+#[test]
+fn closed_form_sample_sums_equal_sample_by_sample() {
+    let cases = [
+        (model("ratio1", |_| {}), 0.8),
+        (model("ratio2", |_| {}), 1.3),
+        (model("ratio1", |p| p.torque_out_nm = 2000.0), 0.5),
+        (model("ratio3", |p| p.te_amplitude_mm = [0.005, 0.003]), 0.7),
+    ];
+    for (m, omega) in &cases {
+        let op = OperatingPoint::new(*omega, 0.1);
+        let settings = SolveSettings {
+            transient_cycles: 60,
+            record_cycles: 40,
+            ..SolveSettings::default()
+        };
+        let summed = steady_state(m, op, &settings).unwrap();
+        let kept = SolveSettings {
+            keep_series: true,
+            ..settings.clone()
+        };
+        let sampled = steady_state(m, op, &kept).unwrap();
+        for j in 0..2 {
+            let e = rel(summed.rms[j], sampled.rms[j]);
+            assert!(e < 1e-11, "Omega {omega} stage {j}: {e:.1e}");
+            for h in 0..2 {
+                assert!(rel(summed.rms_halves[h][j], sampled.rms_halves[h][j]) < 1e-11);
+            }
+        }
+        assert_eq!(summed.poincare.len(), sampled.poincare.len());
+        assert_eq!(summed.impact, sampled.impact);
+    }
+}

@@ -80,10 +80,11 @@ struct Moments {
 }
 
 impl Moments {
-    fn add(&mut self, x: f64) {
-        self.n += 1.0;
-        self.sum += x;
-        self.sumsq += x * x;
+    /// Add `n` samples by their sums.
+    fn add_sums(&mut self, n: u64, sum: f64, sumsq: f64) {
+        self.n += n as f64;
+        self.sum += sum;
+        self.sumsq += sumsq;
     }
     /// Add a continuous stretch: its length, `int x` and `int x^2` over it.
     fn add_integral(&mut self, len: f64, sum: f64, sumsq: f64) {
@@ -194,6 +195,32 @@ impl Recorder {
         self.start + k as f64 / self.spc as f64
     }
 
+    /// The first sample index in `k..=stop` whose time is not before `end` (or `stop`).
+    fn samples_before(&self, end: f64, k: u64, stop: u64) -> u64 {
+        let guess = ((end - self.start) * self.spc as f64).ceil();
+        let mut i = (guess.max(k as f64) as u64).min(stop);
+        while i > k && self.sample_time(i - 1) >= end {
+            i -= 1;
+        }
+        while i < stop && self.sample_time(i) < end {
+            i += 1;
+        }
+        i
+    }
+
+    /// Add `n` samples of period `period_index` by their sums `[sum v, sum v^2]` per stage.
+    fn add_sums(&mut self, period_index: u64, n: u64, sums: [[f64; 2]; 2]) {
+        let half = self.periods / 2;
+        for (j, [s, ss]) in sums.into_iter().enumerate() {
+            self.all[j].add_sums(n, s, ss);
+            if period_index < half {
+                self.halves[0][j].add_sums(n, s, ss);
+            } else if period_index >= self.periods - half {
+                self.halves[1][j].add_sums(n, s, ss);
+            }
+        }
+    }
+
     /// Close the record: RMS, halves test, impact regime.
     pub fn finish(self, last: SimState, transient: u64) -> SteadyState {
         let rms = [self.all[0].rms(), self.all[1].rms()];
@@ -272,20 +299,24 @@ impl Observer for Recorder {
             if c >= end {
                 break;
             }
+            if integrals.is_none() && self.series.is_none() && k % self.per_period != 0 {
+                // the rest of this period's samples inside the segment, summed by the engine
+                let stop = (k / self.per_period + 1) * self.per_period;
+                let n = self.samples_before(end, k, stop.min(self.total)) - k;
+                if let Some(sums) = seg.sample_sums(c, n) {
+                    self.add_sums(k / self.per_period, n, sums);
+                    self.next += n;
+                    continue;
+                }
+            }
             let y = seg.state_at(c);
             let period_index = k / self.per_period;
             if k % self.per_period == 0 {
                 self.poincare.push(y);
             }
             if integrals.is_none() {
-                for (j, v) in [y[3], y[5]].into_iter().enumerate() {
-                    self.all[j].add(v);
-                    if period_index < half {
-                        self.halves[0][j].add(v);
-                    } else if period_index >= self.periods - half {
-                        self.halves[1][j].add(v);
-                    }
-                }
+                let sums = [y[3], y[5]].map(|v| [v, v * v]);
+                self.add_sums(period_index, 1, sums);
             }
             if let Some(s) = self.series.as_mut() {
                 s.samples.push(Sample {

@@ -25,6 +25,13 @@ pub trait Segment {
     fn integrals(&self) -> Option<SegmentIntegrals> {
         None
     }
+    /// `[sum v, sum v^2]` for `u1'` and `u3'` over `n` uniform samples from `c_first`, the
+    /// engine's sample spacing apart (`SolveSettings::samples_per_cycle`), all inside the
+    /// segment, when the engine sums them in closed form; otherwise the caller samples
+    /// [`Segment::state_at`].
+    fn sample_sums(&self, _c_first: f64, _n: u64) -> Option<[[f64; 2]; 2]> {
+        None
+    }
 }
 
 /// Receives the solution segment by segment.

@@ -67,6 +67,28 @@ pub fn expm<const N: usize>(a: &Mat<N>, t: f64) -> Mat<N> {
     e
 }
 
+/// A linear map applied to vectors: a matrix, or a matrix applied through its known structure
+/// ([`super::system::Structured`]), with what the power series needs to know of its size.
+pub trait Operator<const N: usize> {
+    fn apply(&self, v: &Vector<N>) -> Vector<N>;
+    /// `(rho, g)` with `|A^k v|_inf <= g rho^k |v|_inf` for every `k` and every `v` whose
+    /// constant (last) component is zero.
+    fn bound(&self) -> (f64, f64);
+}
+
+impl<const N: usize> Operator<N> for Mat<N> {
+    #[inline]
+    fn apply(&self, v: &Vector<N>) -> Vector<N> {
+        self * v
+    }
+    fn bound(&self) -> (f64, f64) {
+        let rho = (0..N)
+            .map(|i| (0..N).map(|j| self[(i, j)].abs()).sum::<f64>())
+            .fold(0.0, f64::max);
+        (rho, 1.0)
+    }
+}
+
 /// Exact integrals over one step of length `h` for two measured components `rows` of `z`
 /// (`z(t) = e^{At} z0`): `lin[m] . z0 = int_0^h z_r(t) dt` and
 /// `z0^T quad[m] z0 = int_0^h z_r(t)^2 dt`.
@@ -146,25 +168,35 @@ pub struct Series<const N: usize> {
 
 impl<const N: usize> Series<N> {
     /// All [`SERIES_TERMS`] terms.
-    pub fn new(a: &Mat<N>, z: &Vector<N>) -> Self {
+    pub fn new(a: &impl Operator<N>, z: &Vector<N>) -> Self {
         Self::within(a, z, f64::INFINITY)
     }
 
-    /// Terms up to the first one below `1e-18 max|z|` at `|t| = len` (the tail of a series with
-    /// `|A t| <= 1` is smaller than its last term): fewer for short steps.
-    pub fn within(a: &Mat<N>, z: &Vector<N>, len: f64) -> Self {
+    /// Enough terms for `1e-18 max|z|` at `|t| <= len`, counted before they are formed. The
+    /// terms after the first are `v_k = A^(k-1) v_1 / k!` and `v_1` has a zero constant
+    /// component, so (Operator::bound) `|v_k| len^k <= g |v_1| len x^(k-1) / k!` with
+    /// `x = rho len`, and once `x <= (k+1) / 2` the tail after `k` is at most that bound again.
+    pub fn within(a: &impl Operator<N>, z: &Vector<N>, len: f64) -> Self {
         let mut v = [Vector::<N>::zeros(); SERIES_TERMS];
         v[0] = *z;
-        let tol = 1e-18 * z.amax().max(1e-300);
-        let mut scale = 1.0;
-        let mut n = SERIES_TERMS;
-        for k in 1..SERIES_TERMS {
-            v[k] = (a * v[k - 1]) / k as f64;
-            scale *= len;
-            if len.is_finite() && v[k].amax() * scale <= tol {
-                n = k + 1;
-                break;
+        v[1] = a.apply(z);
+        let n = if len.is_finite() {
+            let (rho, g) = a.bound();
+            let x = rho * len.abs();
+            let tol = 0.5e-18 * z.amax();
+            let mut b = g * v[1].amax() * len.abs();
+            let mut k = 1;
+            // b = the bound on |v_k| len^k
+            while k + 1 < SERIES_TERMS && (b > tol || 2.0 * x > (k + 1) as f64) {
+                k += 1;
+                b *= x * INV[k - 1];
             }
+            k + 1
+        } else {
+            SERIES_TERMS
+        };
+        for k in 2..n {
+            v[k] = a.apply(&v[k - 1]) * INV[k - 1];
         }
         Series { v, n }
     }

@@ -15,6 +15,7 @@
 
 pub mod crossing;
 pub mod expm;
+pub mod sampling;
 mod segment;
 pub mod system;
 
@@ -22,6 +23,7 @@ use std::cell::Cell;
 
 use self::crossing::{Ends, MAX_EVENTS_PER_STEP, boundaries, first_exit};
 use self::expm::{Mat, Series, StepIntegrals, Vector, expm, expm_with_integrals};
+use self::sampling::SampleTable;
 pub use self::segment::ExactSegment;
 use self::system::{Lti, PLAIN, STATES, WITH_TE, physical, state_index};
 use super::observer::{Observer, SegmentIntegrals};
@@ -72,9 +74,9 @@ pub struct ExactEngine<'m, const N: usize> {
     steps: Vec<Mat<N>>,
     ints_slot: Vec<u32>,
     ints: Vec<StepIntegrals<N>>,
-    /// Recorder sample spacing in tau and `e^{A_s d}` per state.
+    /// Recorder sample spacing in tau and its tables per state (`e^{A_s d}` and prefix sums).
     sample_dt: f64,
-    sample: Vec<Option<Mat<N>>>,
+    sample: Vec<Option<SampleTable<N>>>,
     exact_rms: bool,
     pub stats: ExactStats,
 }
@@ -142,7 +144,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             ints_slot: vec![EMPTY; slots],
             ints: Vec::new(),
             sample_dt: dtau_dc / settings.samples_per_cycle as f64,
-            sample: vec![None; STATES],
+            sample: (0..STATES).map(|_| None).collect(),
             exact_rms: settings.rms == RmsMethod::Exact,
             stats: ExactStats::default(),
         }
@@ -190,7 +192,12 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
 
     fn ensure_sample(&mut self, s: usize) {
         if self.sample[s].is_none() {
-            self.sample[s] = Some(expm(&self.lti.a[s], self.sample_dt));
+            let a = &self.lti.a[s];
+            self.sample[s] = Some(if self.exact_rms {
+                SampleTable::step_only(a, self.sample_dt)
+            } else {
+                SampleTable::new(a, self.sample_dt, RMS_ROWS)
+            });
             self.stats.exponentials += 1;
         }
     }
@@ -283,7 +290,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             let s = state_index(plan.levels, state.contact);
             let step = full.then(|| self.step_slot(plan.class, s, plan.h));
             let ints = (full && integrate).then(|| self.ints_slot(plan.class, s, plan.h));
-            let a = &self.lti.a[s];
+            let a = &self.lti.fast[s];
             let mut series = None;
             let zb = match step {
                 Some(k) => self.steps[k] * *z,

@@ -3,13 +3,15 @@
 use std::cell::Cell;
 
 use super::expm::{Mat, Series, Vector};
+use super::sampling::SampleTable;
 use super::system::physical;
 use crate::model::Contact;
 use crate::solve::observer::{Segment, SegmentIntegrals};
 
 /// A segment with constant stiffness and contact. Uniform samples (the recorder's grid) are
-/// chained with the cached one-sample exponential `E_d = e^{A d}`; an offset off that grid is
-/// bridged by the power series (exact to round-off, `|A t| <= 1`).
+/// chained with the cached one-sample exponential `E_d = e^{A d}`, or summed in closed form
+/// ([`SampleTable`]); an offset off that grid is bridged by the power series (exact to
+/// round-off, `|A t| <= 1`).
 pub struct ExactSegment<'a, const N: usize> {
     pub c0: f64,
     pub c1: f64,
@@ -17,8 +19,8 @@ pub struct ExactSegment<'a, const N: usize> {
     pub contact: [Contact; 2],
     pub kappa: [f64; 2],
     pub a: &'a Mat<N>,
-    /// `e^{A d}` with `d = sample_dt` (tau).
-    pub sample: &'a Mat<N>,
+    /// `e^{A d}` with `d = sample_dt` (tau), and the sample sums.
+    pub sample: &'a SampleTable<N>,
     pub sample_dt: f64,
     pub dtau_dc: f64,
     pub integrals: Option<SegmentIntegrals>,
@@ -38,7 +40,7 @@ impl<const N: usize> ExactSegment<'_, N> {
         let dt = (c - cb) * self.dtau_dc;
         let m = (dt / self.sample_dt + 1e-9).floor().max(0.0);
         for _ in 0..m as u64 {
-            z = self.sample * z;
+            z = self.sample.step * z;
         }
         let r = dt - m * self.sample_dt;
         // below 1e-12 of a sample the offset is the round-off of the sample times themselves
@@ -74,5 +76,10 @@ impl<const N: usize> Segment for ExactSegment<'_, N> {
     }
     fn integrals(&self) -> Option<SegmentIntegrals> {
         self.integrals
+    }
+    fn sample_sums(&self, c_first: f64, n: u64) -> Option<[[f64; 2]; 2]> {
+        self.sample
+            .has_sums()
+            .then(|| self.sample.sums(&self.z_at(c_first), n))
     }
 }

@@ -8,7 +8,7 @@
 //! `e_j = te_j sin th_j` is on (N = 11), the two mesh-frequency oscillators
 //! `th1' = Omega`, `th2' = (z3/z2) Omega` exactly: still LTI, no approximation.
 
-use super::expm::{Mat, Vector};
+use super::expm::{Mat, Operator, Vector};
 use crate::model::{Contact, Model};
 
 /// Stiffness levels (2 per stage) x contact regions (3 per stage).
@@ -29,6 +29,8 @@ pub struct Lti<const N: usize> {
     pub a: Vec<Mat<N>>,
     /// Gap `d_j = u_j - e_j = gap[j] . z` per stage.
     pub gap: [Vector<N>; 2],
+    /// `A` per state applied through its structure (the power series' operator).
+    pub fast: Vec<Structured<N>>,
     /// `A^T gap[j]` per state: `d_j' = rate[s][j] . z`.
     pub rate: Vec<[Vector<N>; 2]>,
     /// Bound on the spectral radius of every dynamic block (all but the constant row and
@@ -46,6 +48,7 @@ impl<const N: usize> Lti<N> {
         let te_omega = [omega, model.mesh_ratio() * omega];
         let mut a = Vec::with_capacity(STATES);
         let mut rate = Vec::with_capacity(STATES);
+        let mut fast = Vec::with_capacity(STATES);
         let mut gap = [Vector::<N>::zeros(); 2];
         gap[0][0] = 1.0;
         gap[1][2] = 1.0;
@@ -62,8 +65,9 @@ impl<const N: usize> Lti<N> {
                         let contact = [c0, c1];
                         debug_assert_eq!(state_index(levels, contact), a.len());
                         let m = Self::matrix(model, levels, contact, te, te_omega);
-                        rho = rho.max(scaled_norm(&m));
+                        rho = rho.max(scaled_norm(&m).0);
                         rate.push([m.tr_mul(&gap[0]), m.tr_mul(&gap[1])]);
+                        fast.push(Structured::new(&m, te_omega));
                         a.push(m);
                     }
                 }
@@ -71,6 +75,7 @@ impl<const N: usize> Lti<N> {
         }
         Lti {
             a,
+            fast,
             gap,
             rate,
             rho,
@@ -143,13 +148,67 @@ impl<const N: usize> Lti<N> {
     }
 }
 
+/// An augmented `A` applied through its structure: rows 0-2 pick the velocities, rows 3-5 are
+/// dense (the equations of motion), the oscillator rows rotate their pair, the constant row is
+/// zero: 21 products instead of 49 (N = 7).
+#[derive(Debug, Clone, Copy)]
+pub struct Structured<const N: usize> {
+    rows: [[f64; N]; 3],
+    te_omega: [f64; 2],
+    /// [`scaled_norm`] and its factor (`Operator::bound`).
+    bound: (f64, f64),
+}
+
+impl<const N: usize> Structured<N> {
+    fn new(a: &Mat<N>, te_omega: [f64; 2]) -> Self {
+        Structured {
+            rows: std::array::from_fn(|i| std::array::from_fn(|j| a[(3 + i, j)])),
+            te_omega,
+            bound: scaled_norm(a),
+        }
+    }
+}
+
+impl<const N: usize> Operator<N> for Structured<N> {
+    #[inline]
+    fn apply(&self, v: &Vector<N>) -> Vector<N> {
+        let mut out = Vector::<N>::zeros();
+        for i in 0..3 {
+            out[i] = v[3 + i];
+            // two partial sums halve the dependency chain
+            let r = &self.rows[i];
+            let (mut even, mut odd) = (0.0, 0.0);
+            for j in (0..N - 1).step_by(2) {
+                even += r[j] * v[j];
+                odd += r[j + 1] * v[j + 1];
+            }
+            out[3 + i] = even + odd + r[N - 1] * v[N - 1];
+        }
+        if N == WITH_TE {
+            for j in 0..2 {
+                let w = self.te_omega[j];
+                out[6 + 2 * j] = w * v[7 + 2 * j];
+                out[7 + 2 * j] = -w * v[6 + 2 * j];
+            }
+        }
+        out
+    }
+
+    fn bound(&self) -> (f64, f64) {
+        self.bound
+    }
+}
+
 /// `||S^-1 A S||_inf` of the dynamic block of `a` with `S = diag(1, 1, 1, s, s, s, 1, ...)`:
 /// velocities scaled by `s`. Every such norm bounds the spectral radius; the unscaled one
 /// overstates it by the stiffness row sums (about 2.6x here). With the row sums of the
 /// displacement (and oscillator) columns `a_i` and of the velocity columns `c_i` of row `3 + i`,
 /// the norm is `max(s, max_i a_i / s + c_i, |oscillator rows|)`, smallest at
 /// `s = max_i (c_i + sqrt(c_i^2 + 4 a_i)) / 2`.
-pub fn scaled_norm<const N: usize>(a: &Mat<N>) -> f64 {
+///
+/// Returns the norm and `max(s, 1/s)^2`, the factor that carries a bound in the scaled norm
+/// back to the plain one (`Operator::bound`).
+pub fn scaled_norm<const N: usize>(a: &Mat<N>) -> (f64, f64) {
     let row = |i: usize, cols: &mut dyn Iterator<Item = usize>| -> f64 {
         cols.map(|j| a[(i, j)].abs()).sum::<f64>()
     };
@@ -171,7 +230,7 @@ pub fn scaled_norm<const N: usize>(a: &Mat<N>) -> f64 {
     for i in 6..N - 1 {
         norm = norm.max(row(i, &mut (0..N - 1)));
     }
-    norm
+    (norm, s.max(1.0 / s).powi(2))
 }
 
 /// The physical state `[u1, u2, u3, u1', u2', u3']` of an augmented one.
@@ -184,6 +243,37 @@ pub fn physical<const N: usize>(z: &Vector<N>) -> [f64; 6] {
 mod tests {
     use super::*;
     use crate::GearTrainParams;
+
+    /// The structured product equals the dense one in every state (with transmission error), and
+    /// the scaled norm bounds every eigenvalue while staying below the plain norm.
+    #[test]
+    fn structured_product_and_scaled_norm() {
+        let params = GearTrainParams {
+            te_amplitude_mm: [0.01, 0.02],
+            ..GearTrainParams::default()
+        };
+        let model = Model::new(&params).unwrap();
+        let lti = Lti::<WITH_TE>::new(&model, 0.8);
+        let z = Vector::<WITH_TE>::from_fn(|i, _| 0.3 + 0.17 * i as f64 - 0.05 * (i * i) as f64);
+        for (a, f) in lti.a.iter().zip(&lti.fast) {
+            let d = (f.apply(&z) - a * z).amax();
+            assert!(d <= 1e-15 * (a * z).amax(), "{d:e}");
+            let dynamic = a.fixed_view::<10, 10>(0, 0).into_owned();
+            let radius = dynamic
+                .complex_eigenvalues()
+                .iter()
+                .map(|e| e.norm())
+                .fold(0.0, f64::max);
+            let plain = (0..10)
+                .map(|i| (0..10).map(|j| a[(i, j)].abs()).sum::<f64>())
+                .fold(0.0, f64::max);
+            let scaled = scaled_norm(a).0;
+            assert!(
+                radius <= scaled && scaled < plain,
+                "{radius} {scaled} {plain}"
+            );
+        }
+    }
 
     /// `A z` reproduces `Model::acceleration` in every state, with and without transmission error.
     #[test]
