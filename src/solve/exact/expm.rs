@@ -89,6 +89,18 @@ impl<const N: usize> Operator<N> for Mat<N> {
     }
 }
 
+/// A row vector `w` for scalar outputs `w . z` (dense, or [`super::system::Sparse`]).
+pub trait Row<const N: usize> {
+    fn dot(&self, z: &Vector<N>) -> f64;
+}
+
+impl<const N: usize> Row<N> for Vector<N> {
+    #[inline]
+    fn dot(&self, z: &Vector<N>) -> f64 {
+        self.dot(z)
+    }
+}
+
 /// Exact integrals over one step of length `h` for two measured components `rows` of `z`
 /// (`z(t) = e^{At} z0`): `lin[m] . z0 = int_0^h z_r(t) dt` and
 /// `z0^T quad[m] z0 = int_0^h z_r(t)^2 dt`.
@@ -177,7 +189,22 @@ impl<const N: usize> Series<N> {
     /// component, so (Operator::bound) `|v_k| len^k <= g |v_1| len x^(k-1) / k!` with
     /// `x = rho len`, and once `x <= (k+1) / 2` the tail after `k` is at most that bound again.
     pub fn within(a: &impl Operator<N>, z: &Vector<N>, len: f64) -> Self {
-        let mut v = [Vector::<N>::zeros(); SERIES_TERMS];
+        let mut s = Self::empty();
+        s.fill(a, z, len);
+        s
+    }
+
+    /// The series of the zero state (a buffer for [`Series::fill`]).
+    pub fn empty() -> Self {
+        Series {
+            v: [Vector::<N>::zeros(); SERIES_TERMS],
+            n: 1,
+        }
+    }
+
+    /// [`Series::within`] in place (terms past `n` are left as they were, unused).
+    pub fn fill(&mut self, a: &impl Operator<N>, z: &Vector<N>, len: f64) {
+        let v = &mut self.v;
         v[0] = *z;
         v[1] = a.apply(z);
         let n = if len.is_finite() {
@@ -198,7 +225,7 @@ impl<const N: usize> Series<N> {
         for k in 2..n {
             v[k] = a.apply(&v[k - 1]) * INV[k - 1];
         }
-        Series { v, n }
+        self.n = n;
     }
 
     /// `z(t)` by Horner's rule.
@@ -213,10 +240,10 @@ impl<const N: usize> Series<N> {
 
     /// Coefficients `c_k = w . v_k` of the scalar `w . z(t) = sum c_k t^k`.
     #[inline]
-    pub fn project(&self, w: &Vector<N>) -> Poly {
+    pub fn project(&self, w: &impl Row<N>) -> Poly {
         let mut c = [0.0; SERIES_TERMS];
         for (k, ck) in c.iter_mut().enumerate().take(self.n) {
-            *ck = w.dot(&self.v[k]);
+            *ck = Row::dot(w, &self.v[k]);
         }
         Poly { c, n: self.n }
     }

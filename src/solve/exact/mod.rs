@@ -21,8 +21,8 @@ pub mod system;
 
 use std::cell::Cell;
 
-use self::crossing::{Ends, MAX_EVENTS_PER_STEP, boundaries, first_exit};
-use self::expm::{Mat, Series, StepIntegrals, Vector, expm, expm_with_integrals};
+use self::crossing::{Boundary, Ends, MAX_EVENTS_PER_STEP, boundaries, first_exit};
+use self::expm::{Mat, Row, Series, StepIntegrals, Vector, expm, expm_with_integrals};
 use self::sampling::SampleTable;
 pub use self::segment::ExactSegment;
 use self::system::{Lti, PLAIN, STATES, WITH_TE, physical, state_index};
@@ -65,7 +65,9 @@ pub struct ExactStats {
 
 /// The exact engine with augmented dimension `N` (7, or 11 with transmission error).
 pub struct ExactEngine<'m, const N: usize> {
-    model: &'m Model,
+    /// The engine borrows nothing from the model after construction; the lifetime stays so
+    /// that the type can grow borrowed caches.
+    _model: std::marker::PhantomData<&'m Model>,
     sched: MeshSchedule,
     lti: Lti<N>,
     dtau_dc: f64,
@@ -78,6 +80,10 @@ pub struct ExactEngine<'m, const N: usize> {
     sample_dt: f64,
     sample: Vec<Option<SampleTable<N>>>,
     exact_rms: bool,
+    /// The boundaries of each contact region, per stage (`crossing::boundaries`).
+    bounds: [[([Boundary; 2], usize); 3]; 2],
+    /// Power-series buffer, reused (taken out while a piece is advanced).
+    series: Option<Box<Series<N>>>,
     pub stats: ExactStats,
 }
 
@@ -134,7 +140,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             .collect();
         let slots = lengths.len() * STATES;
         ExactEngine {
-            model,
+            _model: std::marker::PhantomData,
             sched,
             lti,
             dtau_dc,
@@ -146,6 +152,8 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             sample_dt: dtau_dc / settings.samples_per_cycle as f64,
             sample: (0..STATES).map(|_| None).collect(),
             exact_rms: settings.rms == RmsMethod::Exact,
+            bounds: [0, 1].map(|j| Contact::ALL.map(|c| boundaries(c, model.beta[j]))),
+            series: Some(Box::new(Series::empty())),
             stats: ExactStats::default(),
         }
     }
@@ -265,11 +273,18 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             acc: [[0.0; 2]; 2],
         };
         let mut events = 0u32;
+        let mut sr = self.series.take().expect("series buffer");
         while state.c < seg_end {
             let pos = (state.c - t0) / hc;
-            let k = pos.round();
+            // round and ceil by truncation (pos >= -0.5): no libm call on baseline x86-64
+            let k = (pos + 0.5) as i64 as f64;
             let aligned = (pos - k).abs() <= 1e-9;
-            let next = if aligned { k + 1.0 } else { pos.ceil() };
+            let next = if aligned {
+                k + 1.0
+            } else {
+                let t = pos as i64 as f64;
+                if t < pos { t + 1.0 } else { t }
+            };
             let grid_c = if next >= plan.substeps as f64 {
                 // a run may end up to 1e-12 past the piece end (see `run`): end there
                 piece_end.max(seg_end)
@@ -291,14 +306,14 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             let step = full.then(|| self.step_slot(plan.class, s, plan.h));
             let ints = (full && integrate).then(|| self.ints_slot(plan.class, s, plan.h));
             let a = &self.lti.fast[s];
-            let mut series = None;
+            // whether `sr` holds the series of this step
+            let mut have = false;
             let zb = match step {
                 Some(k) => self.steps[k] * *z,
                 None => {
-                    let sr = Series::within(a, z, len);
-                    let zb = sr.at(len);
-                    series = Some(sr);
-                    zb
+                    sr.fill(a, z, len);
+                    have = true;
+                    sr.at(len)
                 }
             };
             // earliest exit through a boundary of the current regions
@@ -310,8 +325,8 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                     let r = &self.lti.rate[s][j];
                     let (da, db) = (w.dot(z), w.dot(&zb));
                     let (va, vb) = (r.dot(z), r.dot(&zb));
-                    let (bs, nb) = boundaries(state.contact[j], self.model.beta[j]);
-                    for b in &bs[..nb] {
+                    let (bs, nb) = &self.bounds[j][state.contact[j].index()];
+                    for b in &bs[..*nb] {
                         let ends = Ends {
                             ha: b.sign * (da - b.edge),
                             dha: b.sign * va,
@@ -322,7 +337,10 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                         if !ends.suspect() {
                             continue;
                         }
-                        let sr = series.get_or_insert_with(|| Series::within(a, z, len));
+                        if !have {
+                            sr.fill(a, z, len);
+                            have = true;
+                        }
                         let mut p = sr.project(w);
                         p.c[0] -= b.edge;
                         for c in p.c.iter_mut() {
@@ -344,9 +362,12 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                     if integrate {
                         let add = match ints {
                             Some(k) => self.ints[k].apply(z),
-                            None => series
-                                .get_or_insert_with(|| Series::within(a, z, len))
-                                .integrals(len, RMS_ROWS),
+                            None => {
+                                if !have {
+                                    sr.fill(a, z, len);
+                                }
+                                sr.integrals(len, RMS_ROWS)
+                            }
                         };
                         accumulate(&mut open.acc, add);
                     }
@@ -362,7 +383,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                     }
                 }
                 Some((t, j, next)) => {
-                    let sr = series.expect("the series of a step with a crossing");
+                    debug_assert!(have, "the series of a step with a crossing");
                     let zs = sr.at(t);
                     if integrate && t > 0.0 {
                         accumulate(&mut open.acc, sr.integrals(t, RMS_ROWS));
@@ -382,6 +403,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                 }
             }
         }
+        self.series = Some(sr);
         let s = state_index(plan.levels, state.contact);
         self.emit(obs, &open, state.c, s, state.contact, piece.kappa);
     }

@@ -8,7 +8,7 @@
 //! `e_j = te_j sin th_j` is on (N = 11), the two mesh-frequency oscillators
 //! `th1' = Omega`, `th2' = (z3/z2) Omega` exactly: still LTI, no approximation.
 
-use super::expm::{Mat, Operator, Vector};
+use super::expm::{Mat, Operator, Row, Vector};
 use crate::model::{Contact, Model};
 
 /// Stiffness levels (2 per stage) x contact regions (3 per stage).
@@ -28,11 +28,11 @@ pub struct Lti<const N: usize> {
     /// `A` per state.
     pub a: Vec<Mat<N>>,
     /// Gap `d_j = u_j - e_j = gap[j] . z` per stage.
-    pub gap: [Vector<N>; 2],
+    pub gap: [Sparse<N>; 2],
     /// `A` per state applied through its structure (the power series' operator).
     pub fast: Vec<Structured<N>>,
     /// `A^T gap[j]` per state: `d_j' = rate[s][j] . z`.
-    pub rate: Vec<[Vector<N>; 2]>,
+    pub rate: Vec<[Sparse<N>; 2]>,
     /// Bound on the spectral radius of every dynamic block (all but the constant row and
     /// column): the largest diagonally scaled infinity norm, see [`scaled_norm`].
     pub rho: f64,
@@ -66,7 +66,7 @@ impl<const N: usize> Lti<N> {
                         debug_assert_eq!(state_index(levels, contact), a.len());
                         let m = Self::matrix(model, levels, contact, te, te_omega);
                         rho = rho.max(scaled_norm(&m).0);
-                        rate.push([m.tr_mul(&gap[0]), m.tr_mul(&gap[1])]);
+                        rate.push(gap.map(|g| Sparse::new(&m.tr_mul(&g))));
                         fast.push(Structured::new(&m, te_omega));
                         a.push(m);
                     }
@@ -76,7 +76,7 @@ impl<const N: usize> Lti<N> {
         Lti {
             a,
             fast,
-            gap,
+            gap: gap.map(|g| Sparse::new(&g)),
             rate,
             rho,
             te_omega,
@@ -145,6 +145,44 @@ impl<const N: usize> Lti<N> {
         }
         z[N - 1] = 1.0;
         z
+    }
+}
+
+/// A row vector by its nonzeros: the gaps and gap rates have one (two with transmission error),
+/// so `w . z` is one or two products instead of N.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sparse<const N: usize> {
+    idx: [usize; N],
+    val: [f64; N],
+    n: usize,
+}
+
+impl<const N: usize> Sparse<N> {
+    pub fn new(v: &Vector<N>) -> Self {
+        let mut out = Sparse {
+            idx: [0; N],
+            val: [0.0; N],
+            n: 0,
+        };
+        for (i, &x) in v.iter().enumerate() {
+            if x != 0.0 {
+                out.idx[out.n] = i;
+                out.val[out.n] = x;
+                out.n += 1;
+            }
+        }
+        out
+    }
+}
+
+impl<const N: usize> Row<N> for Sparse<N> {
+    #[inline]
+    fn dot(&self, z: &Vector<N>) -> f64 {
+        let mut acc = 0.0;
+        for k in 0..self.n {
+            acc += self.val[k] * z[self.idx[k]];
+        }
+        acc
     }
 }
 
@@ -315,7 +353,7 @@ mod tests {
                             * std::f64::consts::PI
                             * (2.0 * std::f64::consts::PI * s[0]).cos()
                             * (0.8 / (2.0 * std::f64::consts::PI));
-                        assert!((lti.rate[idx][0].dot(&z) - (y[3] - de1)).abs() < 1e-12);
+                        assert!((Row::dot(&lti.rate[idx][0], &z) - (y[3] - de1)).abs() < 1e-12);
                     }
                 }
             }
