@@ -124,6 +124,27 @@ impl Ends {
         best.map(|s| (s * self.len, val(s)))
     }
 
+    /// The root of the cubic between an inside start and an outside end (`ha > 0 > hb`), by a
+    /// few Newton steps from the secant: a starting point within the cubic's error of the exact
+    /// root, so that Newton on the exact series converges in two steps.
+    fn cubic_root(&self) -> Option<f64> {
+        if !(self.ha > 0.0 && self.hb < 0.0) {
+            return None;
+        }
+        let [a, b, c, d] = self.cubic();
+        let mut s = self.ha / (self.ha - self.hb);
+        for _ in 0..4 {
+            let f = ((a * s + b) * s + c) * s + d;
+            let df = (3.0 * a * s + 2.0 * b) * s + c;
+            if df >= 0.0 {
+                // not monotone here: keep the last point
+                break;
+            }
+            s = (s - f / df).clamp(0.0, 1.0);
+        }
+        Some(s * self.len)
+    }
+
     /// Whether the step may leave the region: cheap test on the endpoint data.
     pub fn suspect(&self) -> bool {
         if self.hb < 0.0 || (self.ha <= ON_BOUNDARY && self.dha < 0.0) {
@@ -144,7 +165,7 @@ pub fn first_exit(p: &Poly, e: &Ends) -> Option<f64> {
     let on = e.ha <= ON_BOUNDARY;
     if e.hb < 0.0 {
         if !on {
-            return Some(root(p, 0.0, e.len));
+            return Some(root_near(p, 0.0, e.len, e.cubic_root()));
         }
         // starts on the boundary: exit after the excursion inside, or at once if it never enters
         return match extremum(p, e, false) {
@@ -205,8 +226,13 @@ fn newton_stationary(p: &Poly, mut t: f64, lo: f64, hi: f64) -> f64 {
 /// Root of `p` in `[lo, hi]` with `p(lo) > 0 >= p(hi)` (assumed), by Newton safeguarded with
 /// bisection, to machine precision. Returns a point with `p <= 0` (on the far side).
 pub fn root(p: &Poly, lo: f64, hi: f64) -> f64 {
+    root_near(p, lo, hi, None)
+}
+
+/// [`root`] starting from `guess` (when inside the bracket) instead of the secant.
+pub fn root_near(p: &Poly, lo: f64, hi: f64, guess: Option<f64>) -> f64 {
     let (mut a, mut b) = (lo, hi);
-    let (fa, _) = p.value_slope(a);
+    let fa = if lo == 0.0 { p.c[0] } else { p.value_slope(a).0 };
     let (fb, _) = p.value_slope(b);
     if fb > 0.0 {
         return b;
@@ -215,7 +241,9 @@ pub fn root(p: &Poly, lo: f64, hi: f64) -> f64 {
         return a;
     }
     let scale = hi.abs().max(1e-300);
-    let mut t = a + (b - a) * fa / (fa - fb);
+    let mut t = guess
+        .filter(|&g| g > a && g < b)
+        .unwrap_or(a + (b - a) * fa / (fa - fb));
     for _ in 0..100 {
         if b - a <= 4.0 * f64::EPSILON * scale {
             break;

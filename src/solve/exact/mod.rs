@@ -266,6 +266,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         let t0 = base + piece.start;
         let piece_end = base + piece.end;
         let hc = plan.h / self.dtau_dc;
+        let inv_hc = self.dtau_dc / plan.h;
         let integrate = obs.is_some() && self.exact_rms;
         let mut open = Open {
             c: state.c,
@@ -275,7 +276,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         let mut events = 0u32;
         let mut sr = self.series.take().expect("series buffer");
         while state.c < seg_end {
-            let pos = (state.c - t0) / hc;
+            let pos = (state.c - t0) * inv_hc;
             // round and ceil by truncation (pos >= -0.5): no libm call on baseline x86-64
             let k = (pos + 0.5) as i64 as f64;
             let aligned = (pos - k).abs() <= 1e-9;
