@@ -337,9 +337,9 @@ fn running_in_chunks_equals_one_run() {
     assert_eq!(s.contact, one.state.contact);
 }
 
-/// The sampled RMS summed in closed form per segment (the default path) equals the one taken
-/// sample by sample from the dense output (the path used when the series is kept), on smooth and
-/// impacting responses, with and without transmission error.
+/// The sampled RMS summed in closed form per segment (what the recorder uses with the exact
+/// engine) equals the RMS taken here sample by sample from the dense output (the kept series),
+/// on smooth and impacting responses, with and without transmission error.
 #[test]
 fn closed_form_sample_sums_equal_sample_by_sample() {
     let cases = [
@@ -353,22 +353,37 @@ fn closed_form_sample_sums_equal_sample_by_sample() {
         let settings = SolveSettings {
             transient_cycles: 60,
             record_cycles: 40,
+            keep_series: true,
             ..SolveSettings::default()
         };
-        let summed = steady_state(m, op, &settings).unwrap();
-        let kept = SolveSettings {
-            keep_series: true,
-            ..settings.clone()
-        };
-        let sampled = steady_state(m, op, &kept).unwrap();
-        for j in 0..2 {
-            let e = rel(summed.rms[j], sampled.rms[j]);
+        let s = steady_state(m, op, &settings).unwrap();
+        let samples = &s.series.as_ref().unwrap().samples;
+        assert_eq!(
+            samples.len() as u64,
+            s.record_cycles * settings.samples_per_cycle as u64
+        );
+        for (j, col) in [3, 5].into_iter().enumerate() {
+            let n = samples.len() as f64;
+            let mean = samples.iter().map(|x| x.y[col]).sum::<f64>() / n;
+            let var = samples
+                .iter()
+                .map(|x| (x.y[col] - mean).powi(2))
+                .sum::<f64>()
+                / n;
+            let e = rel(s.rms[j], var.sqrt());
             assert!(e < 1e-11, "Omega {omega} stage {j}: {e:.1e}");
-            for h in 0..2 {
-                assert!(rel(summed.rms_halves[h][j], sampled.rms_halves[h][j]) < 1e-11);
+            // the halves: whole system periods from each end
+            let per = (s.system_period_cycles * settings.samples_per_cycle) as usize;
+            let half = samples.len() / per / 2 * per;
+            for (h, part) in [&samples[..half], &samples[samples.len() - half..]]
+                .into_iter()
+                .enumerate()
+            {
+                let n = part.len() as f64;
+                let mean = part.iter().map(|x| x.y[col]).sum::<f64>() / n;
+                let var = part.iter().map(|x| (x.y[col] - mean).powi(2)).sum::<f64>() / n;
+                assert!(rel(s.rms_halves[h][j], var.sqrt()) < 1e-11, "half {h}");
             }
         }
-        assert_eq!(summed.poincare.len(), sampled.poincare.len());
-        assert_eq!(summed.impact, sampled.impact);
     }
 }

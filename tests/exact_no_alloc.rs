@@ -41,10 +41,12 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-/// Samples every segment densely and sums its integrals, without allocating.
+/// Samples every segment densely and sums its integrals, or its uniform samples in closed form
+/// (512 per cycle, as the recorder does), without allocating.
 #[derive(Default)]
 struct Probe {
     segments: usize,
+    sampled: usize,
     sum: f64,
 }
 
@@ -58,13 +60,20 @@ impl Observer for Probe {
         if let Some(i) = seg.integrals() {
             self.sum += i.sumsq[0];
         }
+        let n = ((b - a) * 512.0).floor() as u64;
+        if n > 0
+            && let Some(s) = seg.sample_sums(a, n)
+        {
+            self.sum += s[0][1];
+            self.sampled += 1;
+        }
     }
 }
 
-fn check<const N: usize>(params: GearTrainParams, omega: f64) {
+fn check<const N: usize>(params: GearTrainParams, omega: f64, rms: RmsMethod) {
     let model = Model::new(&params).unwrap();
     let settings = SolveSettings {
-        rms: RmsMethod::Exact,
+        rms,
         ..SolveSettings::default()
     };
     let op = OperatingPoint::new(omega, 0.01);
@@ -85,6 +94,8 @@ fn check<const N: usize>(params: GearTrainParams, omega: f64) {
     MEASURING.with(|m| m.set(false));
     let after = ALLOCATIONS.load(Ordering::SeqCst);
     assert!(probe.segments > 100 && probe.sum.is_finite());
+    // the closed-form sample sums are what the sampled RMS uses
+    assert_eq!(probe.sampled > 0, rms == RmsMethod::Sampled);
     assert_eq!(
         after - before,
         0,
@@ -96,9 +107,11 @@ fn check<const N: usize>(params: GearTrainParams, omega: f64) {
 
 #[test]
 fn steady_state_propagation_does_not_allocate() {
-    check::<PLAIN>(GearTrainParams::load("ratio1").unwrap(), 0.8);
-    check::<PLAIN>(GearTrainParams::load("ratio2").unwrap(), 0.8);
-    let mut te = GearTrainParams::load("ratio1").unwrap();
-    te.te_amplitude_mm = [0.005, 0.003];
-    check::<WITH_TE>(te, 0.8);
+    for rms in [RmsMethod::Exact, RmsMethod::Sampled] {
+        check::<PLAIN>(GearTrainParams::load("ratio1").unwrap(), 0.8, rms);
+        check::<PLAIN>(GearTrainParams::load("ratio2").unwrap(), 0.8, rms);
+        let mut te = GearTrainParams::load("ratio1").unwrap();
+        te.te_amplitude_mm = [0.005, 0.003];
+        check::<WITH_TE>(te, 0.8, rms);
+    }
 }

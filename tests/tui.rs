@@ -107,6 +107,7 @@ fn cell(index: usize) -> GridCell {
         rms: [0.5, 0.3],
         impact: [gearphase::measure::Impact::None; 2],
         periodic: true,
+        settled: true,
     }
 }
 

@@ -57,10 +57,11 @@ struct Timing {
     threads: usize,
     rk_cycles_per_second_per_core: f64,
     exact_cycles_per_second_per_core: f64,
-    /// Largest relative RMS difference between the engines over the periodic points.
+    /// Largest relative RMS difference between the engines over the settled points.
     max_rms_rel_diff: f64,
-    /// Points not periodic in either engine (excluded from the difference).
-    non_periodic: usize,
+    /// Points not periodic, or without a repeating Poincare section, in either engine (excluded
+    /// from the difference).
+    unsettled: usize,
     /// `[Omega, phi]` of the largest difference.
     worst_point: [f64; 2],
 }
@@ -112,13 +113,15 @@ fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs().max(1e-12)
 }
 
-/// Largest relative difference over cells periodic in both, and the count of the others.
+/// Largest relative difference over cells periodic and settled (repeating Poincare section) in
+/// both, and the count of the others: where the response is quasi-periodic or chaotic the
+/// 500-cycle RMS depends on round-off and step size in either engine, so nothing is compared.
 fn compare(rk: &[GridCell], ex: &[GridCell]) -> (f64, usize, [f64; 2]) {
     let mut worst: f64 = 0.0;
     let mut at = [f64::NAN; 2];
     let mut skipped = 0;
     for (a, b) in rk.iter().zip(ex) {
-        if a.periodic && b.periodic {
+        if a.periodic && b.periodic && a.settled && b.settled {
             let d = rel(b.rms[0], a.rms[0]).max(rel(b.rms[1], a.rms[1]));
             if d > worst {
                 worst = d;
@@ -241,7 +244,7 @@ fn timing(
         rk_cycles_per_second_per_core: total / (t_rk * threads as f64),
         exact_cycles_per_second_per_core: total / (t_ex * threads as f64),
         max_rms_rel_diff: worst,
-        non_periodic: skipped,
+        unsettled: skipped,
         worst_point: [0.8, 0.0],
     }
 }
@@ -464,10 +467,10 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
                 t.rk_cycles_per_second_per_core,
                 t.exact_cycles_per_second_per_core,
                 t.max_rms_rel_diff,
-                if t.non_periodic > 0 {
+                if t.unsettled > 0 {
                     format!(
-                        "  (at Omega {:.3}, phi {:.4}; {} non-periodic points excluded)",
-                        t.worst_point[0], t.worst_point[1], t.non_periodic
+                        "  (at Omega {:.3}, phi {:.4}; {} unsettled points excluded)",
+                        t.worst_point[0], t.worst_point[1], t.unsettled
                     )
                 } else {
                     String::new()

@@ -5,10 +5,9 @@ use std::path::PathBuf;
 use clap::Args;
 use serde::Serialize;
 
-use gearphase::measure::{Impact, SpectrumAnalyzer, poincare_period};
+use gearphase::measure::{Impact, POINCARE_TOLERANCE, SpectrumAnalyzer, poincare_period};
 
 /// Relative tolerance for repeated points of the Poincare section.
-const POINCARE_TOLERANCE: f64 = 1e-5;
 use gearphase::{Model, steady_state};
 
 use super::{ParamArgs, PointArgs, SolveArgs, print_json, print_warnings};

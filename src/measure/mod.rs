@@ -7,7 +7,7 @@ mod record;
 mod spectrum;
 
 pub use optimal::{OptimalPhase, PhaseVerdict, find_optimal_phases};
-pub use poincare::poincare_period;
+pub use poincare::{POINCARE_TOLERANCE, poincare_period};
 pub use record::{Impact, Recorder, Sample, SteadyState, TimeSeries};
 pub use spectrum::{Spectrum, SpectrumAnalyzer, mesh_harmonics};
 

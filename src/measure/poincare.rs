@@ -1,5 +1,8 @@
 //! The Poincare section (the state once per system period) as a periodicity diagnostic.
 
+/// Default tolerance of [`poincare_period`] (relative to the section's spread).
+pub const POINCARE_TOLERANCE: f64 = 1e-5;
+
 /// Smallest `p >= 1` such that the section repeats with period `p` (every point within `tol`
 /// of the point `p` periods later, in the max norm relative to the section's spread), or `None`
 /// when no period up to half the section length fits: quasi-periodic or chaotic, or not settled.

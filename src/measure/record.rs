@@ -288,45 +288,61 @@ impl Observer for Recorder {
                 }
             }
         }
+        let keep = self.series.is_some();
         while self.next < self.total {
             let k = self.next;
-            if integrals.is_some() && self.series.is_none() && k % self.per_period != 0 {
-                // only the Poincare samples are needed: skip to the next period start
-                self.next = (k / self.per_period + 1) * self.per_period;
-                continue;
-            }
             let c = self.sample_time(k);
             if c >= end {
                 break;
             }
-            if integrals.is_none() && self.series.is_none() && k % self.per_period != 0 {
-                // the rest of this period's samples inside the segment, summed by the engine
-                let stop = (k / self.per_period + 1) * self.per_period;
-                let n = self.samples_before(end, k, stop.min(self.total)) - k;
-                if let Some(sums) = seg.sample_sums(c, n) {
-                    self.add_sums(k / self.per_period, n, sums);
-                    self.next += n;
-                    continue;
+            let period_index = k / self.per_period;
+            let period_end = ((period_index + 1) * self.per_period).min(self.total);
+            let period_start = k % self.per_period == 0;
+            if integrals.is_some() && !keep {
+                // only the Poincare samples are needed: skip to the next period start
+                if period_start {
+                    self.poincare.push(seg.state_at(c));
+                }
+                self.next = period_end;
+                continue;
+            }
+            // this period's samples inside the segment, k..stop; their RMS sums from the engine
+            // in closed form when it has them, so the RMS does not depend on what else is kept
+            let stop = self.samples_before(end, k, period_end);
+            let sums = match integrals {
+                None => seg.sample_sums(c, stop - k),
+                Some(_) => None,
+            };
+            if let Some(sums) = sums {
+                self.add_sums(period_index, stop - k, sums);
+            }
+            let per_sample = integrals.is_none() && sums.is_none();
+            if !keep && !per_sample {
+                if period_start {
+                    self.poincare.push(seg.state_at(c));
+                }
+                self.next = stop;
+                continue;
+            }
+            for i in k..stop {
+                let ci = self.sample_time(i);
+                let y = seg.state_at(ci);
+                if i % self.per_period == 0 {
+                    self.poincare.push(y);
+                }
+                if per_sample {
+                    self.add_sums(period_index, 1, [y[3], y[5]].map(|v| [v, v * v]));
+                }
+                if let Some(s) = self.series.as_mut() {
+                    s.samples.push(Sample {
+                        cycles: ci,
+                        tau: ci * self.dtau_dc,
+                        y,
+                        kappa: seg.kappa(),
+                    });
                 }
             }
-            let y = seg.state_at(c);
-            let period_index = k / self.per_period;
-            if k % self.per_period == 0 {
-                self.poincare.push(y);
-            }
-            if integrals.is_none() {
-                let sums = [y[3], y[5]].map(|v| [v, v * v]);
-                self.add_sums(period_index, 1, sums);
-            }
-            if let Some(s) = self.series.as_mut() {
-                s.samples.push(Sample {
-                    cycles: c,
-                    tau: c * self.dtau_dc,
-                    y,
-                    kappa: seg.kappa(),
-                });
-            }
-            self.next += 1;
+            self.next = stop;
         }
     }
 }

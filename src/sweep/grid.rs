@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::error::{Error, Result};
-use crate::measure::{Impact, SteadyState};
+use crate::measure::{Impact, POINCARE_TOLERANCE, SteadyState, poincare_period};
 use crate::model::Model;
 use crate::solve::{OperatingPoint, SolveSettings, steady_state};
 
@@ -21,6 +21,9 @@ pub struct GridCell {
     pub rms: [f64; 2],
     pub impact: [Impact; 2],
     pub periodic: bool,
+    /// Whether the Poincare section of the record repeats (`poincare_period` finds a period):
+    /// false for quasi-periodic, chaotic or unsettled responses, which can pass the halves test.
+    pub settled: bool,
 }
 
 impl GridCell {
@@ -32,6 +35,7 @@ impl GridCell {
             rms: s.rms,
             impact: s.impact,
             periodic: s.periodic,
+            settled: poincare_period(&s.poincare, POINCARE_TOLERANCE).is_some(),
         }
     }
 }

@@ -232,7 +232,11 @@ pub fn root(p: &Poly, lo: f64, hi: f64) -> f64 {
 /// [`root`] starting from `guess` (when inside the bracket) instead of the secant.
 pub fn root_near(p: &Poly, lo: f64, hi: f64, guess: Option<f64>) -> f64 {
     let (mut a, mut b) = (lo, hi);
-    let fa = if lo == 0.0 { p.c[0] } else { p.value_slope(a).0 };
+    let fa = if lo == 0.0 {
+        p.c[0]
+    } else {
+        p.value_slope(a).0
+    };
     let (fb, _) = p.value_slope(b);
     if fb > 0.0 {
         return b;
