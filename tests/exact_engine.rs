@@ -121,18 +121,12 @@ struct OraclePoint {
     impact: [Impact; 2],
 }
 
-/// Against the independent oracle: 1e-6 relative wherever the 300-cycle RMS is well conditioned
-/// (a 1e-13 relative change of the initial state moves it by less than 1e-7), and MODEL.md's
-/// 1e-4 where it is not. At an ill-conditioned point the transient amplifies round-off: at
-/// 17/41/19/37, Omega 0.5, phi 1/82 a 1e-15 change of `u1(0)` moves the RMS by 3.3e-6, so any
-/// change of round-off (a different substep length, say) does the same, and a 1e-6 comparison
-/// there measures the trajectory's sensitivity, not the engine.
+/// Against the independent oracle (an exact propagator cross-checked against DOP853; its own
+/// numerical error is 1e-11 to 7e-11): 1e-9 relative at every point, far inside MODEL.md's 1e-4.
 #[test]
-fn exact_engine_matches_independent_oracle_to_1e6() {
+fn exact_engine_matches_independent_oracle_to_1e9() {
     let oracle: Oracle = serde_json::from_str(include_str!("data/oracle-points.json")).unwrap();
     let mut worst: f64 = 0.0;
-    let mut worst_unsettled: f64 = 0.0;
-    let (mut settled, mut total) = (0, 0);
     for set in oracle.sets {
         let params = GearTrainParams {
             teeth: set.teeth.clone(),
@@ -142,48 +136,51 @@ fn exact_engine_matches_independent_oracle_to_1e6() {
         for p in set.points {
             let op = OperatingPoint::new(p.omega, p.phase);
             let s = steady_state(&m, op, &SolveSettings::default()).unwrap();
-            let mut y0 = m.static_state();
-            y0[0] *= 1.0 + 1e-13;
-            let nudged = SolveSettings {
-                initial: Some(y0),
-                ..SolveSettings::default()
-            };
-            let l = steady_state(&m, op, &nudged).unwrap();
-            let drift = rel(s.rms[0], l.rms[0]).max(rel(s.rms[1], l.rms[1]));
             let e = rel(s.rms[0], p.rms_u1_dot).max(rel(s.rms[1], p.rms_u3_dot));
             assert_eq!(
                 s.impact, p.impact,
                 "{:?} {} {}",
                 set.teeth, p.omega, p.phase
             );
-            total += 1;
-            if drift < 1e-7 {
-                settled += 1;
-                worst = worst.max(e);
-            } else {
-                eprintln!(
-                    "{:?} Omega {} phi {}: ill-conditioned (a 1e-13 nudge moves it {drift:.1e}), \
-                     difference {e:.2e}",
-                    set.teeth, p.omega, p.phase
-                );
-                worst_unsettled = worst_unsettled.max(e);
-            }
+            assert!(
+                e < 1e-9,
+                "{:?} Omega {} phi {}: {e:.2e}",
+                set.teeth,
+                p.omega,
+                p.phase
+            );
+            worst = worst.max(e);
         }
     }
-    eprintln!(
-        "exact engine vs oracle: worst relative difference {worst:.2e} on {settled} well-conditioned \
-         points, {worst_unsettled:.2e} on {} ill-conditioned",
-        total - settled
-    );
-    assert!(
-        settled * 2 >= total,
-        "only {settled} of {total} well conditioned"
-    );
-    assert!(worst < 1e-6, "worst relative difference {worst:.2e}");
-    assert!(
-        worst_unsettled < 1e-4,
-        "ill-conditioned: {worst_unsettled:.2e}"
-    );
+    eprintln!("exact engine vs oracle: worst relative difference {worst:.2e}");
+}
+
+/// A round-off change of the initial state moves the steady state by round-off only: at
+/// 17/41/19/37, Omega 0.5, phi 1/82 (an oracle point with a single-sided impact in each stage) a
+/// 1e-15 relative change of `u1(0)` once moved the RMS by 3.3e-6. The crossing root could return
+/// the stale far end of its bracket (Newton converging from one side, the closing probe still
+/// on that side), placing a crossing late by up to a tenth of a step, and round-off decided when
+/// that happened (`crossing::tests` has the polynomial). Now the change is below 1e-12.
+#[test]
+fn round_off_in_the_initial_state_stays_round_off() {
+    let m = Model::new(&GearTrainParams {
+        teeth: vec![17, 41, 19, 37],
+        ..GearTrainParams::default()
+    })
+    .unwrap();
+    let op = OperatingPoint::new(0.5, 1.0 / 82.0);
+    let base = steady_state(&m, op, &SolveSettings::default()).unwrap();
+    for eps in [1e-15, 1e-13, 1e-11] {
+        let mut y = m.static_state();
+        y[0] *= 1.0 + eps;
+        let settings = SolveSettings {
+            initial: Some(y),
+            ..SolveSettings::default()
+        };
+        let s = steady_state(&m, op, &settings).unwrap();
+        let d = rel(s.rms[0], base.rms[0]).max(rel(s.rms[1], base.rms[1]));
+        assert!(d < 1e-12, "nudge {eps:e}: {d:.1e}");
+    }
 }
 
 /// The closed-form (Van Loan) RMS equals the 512-per-cycle sampled one to ~1e-5 relative, on

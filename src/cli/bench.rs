@@ -34,8 +34,8 @@ pub struct BenchArgs {
     /// Runge-Kutta steps per cycle for the curve and map (default: the step needed for 1e-4)
     #[arg(long, value_name = "N")]
     pub rk_steps: Option<u32>,
-    /// RMS measurement of the exact engine in the timings
-    #[arg(long, value_name = "sampled|exact", default_value = "exact")]
+    /// RMS measurement of the exact engine in the timings (the other one gets a row of its own)
+    #[arg(long, value_name = "sampled|exact", default_value = "sampled")]
     pub rms: RmsMethod,
     /// Print JSON instead of the table
     #[arg(long)]
@@ -329,11 +329,21 @@ fn bench_preset(a: &BenchArgs, preset: &str, repeat: u32) -> anyhow::Result<Pres
 
     // (a) one steady state
     let (t_ex, s_ex) = best(repeat, || Ok(steady_state(&model, op, &exact)?))?;
-    let sampled = SolveSettings {
-        rms: RmsMethod::Sampled,
+    let (other_rms, other_label) = match exact.rms {
+        RmsMethod::Sampled => (
+            RmsMethod::Exact,
+            "single steady state, exact engine with exact RMS (closed form)",
+        ),
+        RmsMethod::Exact => (
+            RmsMethod::Sampled,
+            "single steady state, exact engine with sampled RMS (512/cycle)",
+        ),
+    };
+    let other = SolveSettings {
+        rms: other_rms,
         ..exact.clone()
     };
-    let (t_ex_sampled, s_sampled) = best(repeat, || Ok(steady_state(&model, op, &sampled)?))?;
+    let (t_ex_other, s_other) = best(repeat, || Ok(steady_state(&model, op, &other)?))?;
     let needed = rk_steps_needed(&model, op, s_ex.rms)?;
     let rk_steps = a.rk_steps.unwrap_or(needed);
     let rk = SolveSettings {
@@ -370,14 +380,14 @@ fn bench_preset(a: &BenchArgs, preset: &str, repeat: u32) -> anyhow::Result<Pres
             0,
         ));
     }
-    let d = rel(s_sampled.rms[0], rk_reference[0]).max(rel(s_sampled.rms[1], rk_reference[1]));
+    let d = rel(s_other.rms[0], rk_reference[0]).max(rel(s_other.rms[1], rk_reference[1]));
     timings.push(timing(
-        "single steady state, exact engine with sampled RMS (512/cycle)",
+        other_label,
         1,
         cycles,
         rk_default.steps_per_cycle,
         timings[1].rk_seconds,
-        t_ex_sampled,
+        t_ex_other,
         1,
         d,
         0,

@@ -229,7 +229,10 @@ pub fn root(p: &Poly, lo: f64, hi: f64) -> f64 {
     root_near(p, lo, hi, None)
 }
 
-/// [`root`] starting from `guess` (when inside the bracket) instead of the secant.
+/// [`root`] starting from `guess` (when inside the bracket) instead of the secant. With a guess
+/// the caller vouches for `p(hi) <= 0` (it has the exact value there), which saves an
+/// evaluation. Newton converges quadratically from a good guess, so once its step is below
+/// `1e-7 hi` the next iterate is taken as converged and only its side is checked.
 pub fn root_near(p: &Poly, lo: f64, hi: f64, guess: Option<f64>) -> f64 {
     let (mut a, mut b) = (lo, hi);
     let fa = if lo == 0.0 {
@@ -237,19 +240,25 @@ pub fn root_near(p: &Poly, lo: f64, hi: f64, guess: Option<f64>) -> f64 {
     } else {
         p.value_slope(a).0
     };
-    let (fb, _) = p.value_slope(b);
-    if fb > 0.0 {
-        return b;
-    }
     if fa <= 0.0 {
         return a;
     }
+    let guess = guess.filter(|&g| g > a && g < b);
+    let fb = match guess {
+        Some(_) => None,
+        None => Some(p.value_slope(b).0),
+    };
+    if fb.is_some_and(|f| f > 0.0) {
+        return b;
+    }
     let scale = hi.abs().max(1e-300);
-    let mut t = guess
-        .filter(|&g| g > a && g < b)
-        .unwrap_or(a + (b - a) * fa / (fa - fb));
+    let eps = 2.0 * f64::EPSILON * scale;
+    let mut t = guess.unwrap_or_else(|| {
+        let fb = fb.expect("evaluated without a guess");
+        a + (b - a) * fa / (fa - fb)
+    });
     for _ in 0..100 {
-        if b - a <= 4.0 * f64::EPSILON * scale {
+        if b - a <= 2.0 * eps {
             break;
         }
         if !(t > a && t < b) {
@@ -265,16 +274,28 @@ pub fn root_near(p: &Poly, lo: f64, hi: f64, guess: Option<f64>) -> f64 {
             }
         }
         let tn = if d != 0.0 { t - f / d } else { 0.5 * (a + b) };
-        if (tn - t).abs() <= 2.0 * f64::EPSILON * scale {
+        let step = (tn - t).abs();
+        if step <= eps {
             // converged: close the bracket from the side Newton did not reach
-            let probe = if f > 0.0 {
-                t + 2.0 * f64::EPSILON * scale
+            if f > 0.0 {
+                b = far_side(p, a, b, eps);
             } else {
-                t - 2.0 * f64::EPSILON * scale
-            };
-            if probe > a && probe < b && p.value_slope(probe).0 <= 0.0 {
-                b = probe;
+                let probe = t - eps;
+                if probe > a && p.value_slope(probe).0 <= 0.0 {
+                    b = probe;
+                }
             }
+            break;
+        }
+        if step <= 1e-7 * scale && tn > a && tn < b {
+            // quadratic convergence: tn is within a few ulps of the root; find its side
+            let f = p.value_slope(tn).0;
+            if f <= 0.0 {
+                b = tn;
+                break;
+            }
+            a = tn;
+            b = far_side(p, a, b, eps);
             break;
         }
         t = tn;
@@ -282,9 +303,95 @@ pub fn root_near(p: &Poly, lo: f64, hi: f64, guess: Option<f64>) -> f64 {
     b
 }
 
+/// With `p(a) > 0` at a converged Newton iterate `a` (the root a few ulps to the right) and
+/// `p(b) <= 0`: the sign change right of `a` to within `eps`, found by steps that double from
+/// `eps` and then bisection. Newton approaching from one side (a convex falling `p`) never moves
+/// `b`, so `b` itself may be far from the root and must not be returned.
+fn far_side(p: &Poly, mut a: f64, mut b: f64, eps: f64) -> f64 {
+    let mut dt = eps;
+    while a + dt < b {
+        let probe = a + dt;
+        if p.value_slope(probe).0 <= 0.0 {
+            b = probe;
+            break;
+        }
+        a = probe;
+        dt *= 2.0;
+    }
+    while b - a > eps {
+        let m = 0.5 * (a + b);
+        if p.value_slope(m).0 <= 0.0 {
+            b = m;
+        } else {
+            a = m;
+        }
+    }
+    b
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A gap polynomial from the engine (17/41/19/37, Omega 0.5): Newton overshoots once, then
+    /// approaches from the left, converging where `p` is +7e-17; one probe 2 ulps right was
+    /// still positive, and the old iteration returned the stale far end 0.2934 (the gap already
+    /// 7.8e-3 past the boundary) instead of the root 0.26592.
+    #[test]
+    fn converging_from_the_left_does_not_return_the_stale_far_end() {
+        let p = poly(&[
+            0.08284888484761055,
+            -0.3299987546980425,
+            0.052473628721006804,
+            0.06581462705346577,
+            -0.007524968905078836,
+            -0.003907918407444862,
+            0.0003836810320821711,
+            0.00010966532333452235,
+            -9.94126601610172e-6,
+            -1.7779809762188354e-6,
+            1.5533950383527982e-7,
+            1.8646485785779312e-8,
+            -1.6189231125781342e-9,
+            -1.3594225611128767e-10,
+            1.2028422060256708e-11,
+            7.236173953815947e-13,
+            -6.68130403140654e-14,
+            -2.9104252022524873e-15,
+            2.875175930246244e-16,
+        ]);
+        let len = 5.534243136027089e-1;
+        let e = ends(&p, len);
+        for guess in [None, e.cubic_root()] {
+            let t = root_near(&p, 0.0, len, guess);
+            assert!(p.eval(t).0 <= 0.0);
+            assert!((t - 0.265923860277721).abs() < 1e-14, "{guess:?}: {t}");
+        }
+    }
+
+    /// Newton from the left on a convex falling polynomial stays left of the root, so the far
+    /// end of the bracket never moves; the root returned must still be the root (it once was
+    /// the stale far end: a crossing placed late by up to a tenth of a step).
+    #[test]
+    fn one_sided_newton_returns_the_root_not_the_far_end() {
+        for i in 0..200 {
+            let r = 0.1 + 0.8 * (i as f64 * 0.618_033_988_749_895).fract();
+            for k in [0.5, 3.0, 20.0] {
+                // p(t) = (r - t) + k (r - t)^2, falling up to its vertex at r + 1/(2k)
+                let p = poly(&[r + k * r * r, -1.0 - 2.0 * k * r, k]);
+                let hi = (r + 0.5 / k).min(1.0);
+                for guess in [None, Some(0.5 * r), Some(r - 1e-9)] {
+                    let t = root_near(&p, 0.0, hi, guess);
+                    assert!(p.eval(t).0 <= 0.0, "r {r} k {k}: p({t}) > 0");
+                    // the root to the evaluation's round-off (sum |c_j| r^j / |p'(r)| ulps, and
+                    // |p'| >= 1 here) plus the iteration's resolution (2 ulps of the bracket)
+                    let cond = p.c[0].abs() + p.c[1].abs() * r + p.c[2].abs() * r * r;
+                    let tol = f64::EPSILON * (8.0 * cond + 4.0 * hi);
+                    assert!((t - r).abs() <= tol, "r {r} k {k} {guess:?}: {t} vs {r}");
+                }
+            }
+        }
+    }
 
     fn poly(c: &[f64]) -> Poly {
         Poly::from_coefficients(c)
