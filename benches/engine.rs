@@ -35,6 +35,17 @@ fn pieces(c: &mut Criterion) {
     c.bench_function("power series from z (22 terms) and evaluation", |b| {
         b.iter(|| Series::new(black_box(&a), black_box(&z)).at(black_box(0.5 * h)))
     });
+    let fast = &lti.fast[state_index([1, 0], [Contact::Drive, Contact::Drive])];
+    let mut buf = Series::empty();
+    c.bench_function(
+        "structured power series over one substep (as after a crossing)",
+        |b| {
+            b.iter(|| {
+                buf.fill(black_box(fast), black_box(&z), black_box(h));
+                buf.at(black_box(h))
+            })
+        },
+    );
     // a crossing: separation from drive contact on a step where the gap falls through b1
     let zc = {
         let mut w = z;
