@@ -65,8 +65,8 @@ pub struct ExactStats {
 
 /// The exact engine with augmented dimension `N` (7, or 11 with transmission error).
 pub struct ExactEngine<'m, const N: usize> {
-    /// The engine borrows nothing from the model after construction; the lifetime stays so
-    /// that the type can grow borrowed caches.
+    /// Built for one model and not to outlive it (`exact_engine` returns a `Propagator + 'm`),
+    /// though nothing of it is borrowed after construction.
     _model: std::marker::PhantomData<&'m Model>,
     sched: MeshSchedule,
     lti: Lti<N>,
