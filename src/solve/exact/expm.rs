@@ -208,17 +208,7 @@ impl<const N: usize> Series<N> {
         v[0] = *z;
         v[1] = a.apply(z);
         let n = if len.is_finite() {
-            let (rho, g) = a.bound();
-            let x = rho * len.abs();
-            let tol = 0.5e-18 * z.amax();
-            let mut b = g * v[1].amax() * len.abs();
-            let mut k = 1;
-            // b = the bound on |v_k| len^k
-            while k + 1 < SERIES_TERMS && (b > tol || 2.0 * x > (k + 1) as f64) {
-                k += 1;
-                b *= x * INV[k - 1];
-            }
-            k + 1
+            terms(a, z, &v[1], len)
         } else {
             SERIES_TERMS
         };
@@ -226,6 +216,20 @@ impl<const N: usize> Series<N> {
             v[k] = a.apply(&v[k - 1]) * INV[k - 1];
         }
         self.n = n;
+    }
+
+    /// `e^{A t} z` without keeping the terms: the series summed as it is formed, with the same
+    /// term count as [`Series::within`] for `len = |t|`.
+    pub fn advance(a: &impl Operator<N>, z: &Vector<N>, t: f64) -> Vector<N> {
+        let mut term = a.apply(z);
+        let n = terms(a, z, &term, t);
+        term *= t;
+        let mut sum = *z + term;
+        for k in 2..n {
+            term = a.apply(&term) * (t * INV[k - 1]);
+            sum += term;
+        }
+        sum
     }
 
     /// `z(t)` by Horner's rule.
@@ -274,6 +278,22 @@ impl<const N: usize> Series<N> {
             [t * lin, t * sq]
         })
     }
+}
+
+/// The number of terms for `1e-18 max|z|` at `|t| <= len` (see [`Series::within`]), given
+/// `v1 = A z`.
+fn terms<const N: usize>(a: &impl Operator<N>, z: &Vector<N>, v1: &Vector<N>, len: f64) -> usize {
+    let (rho, g) = a.bound();
+    let x = rho * len.abs();
+    let tol = 0.5e-18 * z.amax();
+    let mut b = g * v1.amax() * len.abs();
+    let mut k = 1;
+    // b = the bound on |v_k| len^k
+    while k + 1 < SERIES_TERMS && (b > tol || 2.0 * x > (k + 1) as f64) {
+        k += 1;
+        b *= x * INV[k - 1];
+    }
+    k + 1
 }
 
 /// `1 / (j + 1)`.
@@ -358,6 +378,10 @@ mod tests {
         let s = Series::new(&a, &z);
         let t = 1.0 / norm1(&a);
         assert!((s.at(t) - expm(&a, t) * z).norm() < 1e-15);
+        // summed as formed, forwards and backwards
+        for t in [t, -t, 0.01 * t] {
+            assert!((Series::advance(&a, &z, t) - expm(&a, t) * z).norm() < 1e-15);
+        }
         let (p, dp, _) = s.project(&Vector::<3>::new(1.0, 0.0, 0.0)).eval(t);
         let ze = expm(&a, t) * z;
         assert!((p - ze[0]).abs() < 1e-15 && (dp - ze[1]).abs() < 1e-14);

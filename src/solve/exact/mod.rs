@@ -240,7 +240,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             z0: open.z,
             contact,
             kappa,
-            a: &self.lti.a[s],
+            a: &self.lti.fast[s],
             sample: self.sample[s].as_ref().expect("sample exponential cached"),
             sample_dt: self.sample_dt,
             dtau_dc: self.dtau_dc,

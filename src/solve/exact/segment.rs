@@ -2,8 +2,9 @@
 
 use std::cell::Cell;
 
-use super::expm::{Mat, Series, Vector};
+use super::expm::{Operator, Series, Vector};
 use super::sampling::SampleTable;
+use super::system::Structured;
 use super::system::physical;
 use crate::model::Contact;
 use crate::solve::observer::{Segment, SegmentIntegrals};
@@ -18,7 +19,8 @@ pub struct ExactSegment<'a, const N: usize> {
     pub z0: Vector<N>,
     pub contact: [Contact; 2],
     pub kappa: [f64; 2],
-    pub a: &'a Mat<N>,
+    /// `A` of the segment's state, applied through its structure (for the series).
+    pub a: &'a Structured<N>,
     /// `e^{A d}` with `d = sample_dt` (tau), and the sample sums.
     pub sample: &'a SampleTable<N>,
     pub sample_dt: f64,
@@ -38,19 +40,20 @@ impl<const N: usize> ExactSegment<'_, N> {
             (self.c0, self.z0)
         };
         let dt = (c - cb) * self.dtau_dc;
-        let m = (dt / self.sample_dt + 1e-9).floor().max(0.0);
+        // floor by truncation (no libm call on baseline x86-64); dt >= 0
+        let m = (dt / self.sample_dt + 1e-9).max(0.0) as u64 as f64;
         for _ in 0..m as u64 {
             z = self.sample.step * z;
         }
         let r = dt - m * self.sample_dt;
         // below 1e-12 of a sample the offset is the round-off of the sample times themselves
         if r.abs() > 1e-12 * self.sample_dt {
-            // |A r| <= |A| d: split so that each series step stays within its range
-            let norm = super::expm::norm1(self.a);
-            let pieces = (norm * r.abs()).ceil().max(1.0);
+            // r < d: one series step unless rho d > 1 (a very coarse sample grid), then split
+            // so that each stays within one radian of the fastest mode
+            let pieces = (self.a.bound().0 * r.abs()).ceil().max(1.0);
             let h = r / pieces;
             for _ in 0..pieces as u64 {
-                z = Series::within(self.a, &z, h.abs()).at(h);
+                z = Series::advance(self.a, &z, h);
             }
         }
         self.memo.set((c, z));
