@@ -2,7 +2,7 @@
 //!
 //! For each preset: (a) one steady state at Omega 0.8, (b) a phase curve at Omega 0.8, (c) an
 //! (Omega x phi) map over Omega 0.1..2.5 and the full phasing range; each timed for RK and exact
-//! (best of `--repeat` runs), with the ratio, stage-I mesh cycles per second per core and the
+//! (best of `--repeat` runs, five times as many for the single steady state), with the ratio, stage-I mesh cycles per second per core and the
 //! largest relative RMS difference between the engines. RK runs at the step per cycle it needs
 //! for 1e-4 at the single point (found by doubling from 16) and, for (a), also at the default.
 
@@ -28,7 +28,7 @@ pub struct BenchArgs {
     /// Small curve and map and one repetition, so the whole bench takes seconds
     #[arg(long)]
     pub quick: bool,
-    /// Repetitions of each timing (the best is reported)
+    /// Repetitions of each timing, the best reported (single steady states: five times as many)
     #[arg(long, value_name = "N")]
     pub repeat: Option<u32>,
     /// Runge-Kutta steps per cycle for the curve and map (default: the step needed for 1e-4)
@@ -95,6 +95,9 @@ struct Report {
     exact_rms: RmsMethod,
     presets: Vec<PresetBench>,
 }
+
+/// Repetitions of a single steady state per `--repeat`.
+const SINGLE_RUNS_PER_REPEAT: u32 = 5;
 
 /// Best wall time of `repeat` runs of `f`, and its last result.
 fn best<T>(repeat: u32, mut f: impl FnMut() -> anyhow::Result<T>) -> anyhow::Result<(f64, T)> {
@@ -328,7 +331,9 @@ fn bench_preset(a: &BenchArgs, preset: &str, repeat: u32) -> anyhow::Result<Pres
     let cycles = tr + rec;
 
     // (a) one steady state
-    let (t_ex, s_ex) = best(repeat, || Ok(steady_state(&model, op, &exact)?))?;
+    // single runs take milliseconds, so the machine's noise needs more of them to average out
+    let single = repeat * SINGLE_RUNS_PER_REPEAT;
+    let (t_ex, s_ex) = best(single, || Ok(steady_state(&model, op, &exact)?))?;
     let (other_rms, other_label) = match exact.rms {
         RmsMethod::Sampled => (
             RmsMethod::Exact,
@@ -343,7 +348,7 @@ fn bench_preset(a: &BenchArgs, preset: &str, repeat: u32) -> anyhow::Result<Pres
         rms: other_rms,
         ..exact.clone()
     };
-    let (t_ex_other, s_other) = best(repeat, || Ok(steady_state(&model, op, &other)?))?;
+    let (t_ex_other, s_other) = best(single, || Ok(steady_state(&model, op, &other)?))?;
     let needed = rk_steps_needed(&model, op, s_ex.rms)?;
     let rk_steps = a.rk_steps.unwrap_or(needed);
     let rk = SolveSettings {
@@ -365,7 +370,7 @@ fn bench_preset(a: &BenchArgs, preset: &str, repeat: u32) -> anyhow::Result<Pres
             &rk_default,
         ),
     ] {
-        let (t_rk, s_rk) = best(repeat, || Ok(steady_state(&model, op, rk_set)?))?;
+        let (t_rk, s_rk) = best(single, || Ok(steady_state(&model, op, rk_set)?))?;
         let d = rel(s_ex.rms[0], s_rk.rms[0]).max(rel(s_ex.rms[1], s_rk.rms[1]));
         rk_reference = s_rk.rms;
         timings.push(timing(
@@ -452,9 +457,11 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         return print_json(&report);
     }
     println!(
-        "gearphase bench: {} rayon threads; exact engine RMS {:?}; best of {repeat}{}",
+        "gearphase bench: {} rayon threads; exact engine RMS {:?}; best of {repeat} ({} for single \
+         runs){}",
         report.threads,
         a.rms,
+        repeat * SINGLE_RUNS_PER_REPEAT,
         if a.quick { " (quick)" } else { "" }
     );
     for p in &report.presets {
