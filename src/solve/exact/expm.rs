@@ -218,6 +218,11 @@ impl<const N: usize> Series<N> {
         self.n = n;
     }
 
+    /// The number of terms [`Series::within`] takes for `z` over `len`.
+    pub fn terms_for(a: &impl Operator<N>, z: &Vector<N>, len: f64) -> usize {
+        terms(a, z, &a.apply(z), len)
+    }
+
     /// `e^{A t} z` without keeping the terms: the series summed as it is formed, with the same
     /// term count as [`Series::within`] for `len = |t|`.
     pub fn advance(a: &impl Operator<N>, z: &Vector<N>, t: f64) -> Vector<N> {
@@ -240,6 +245,17 @@ impl<const N: usize> Series<N> {
             z = z * t + self.v[k];
         }
         z
+    }
+
+    /// The gap rows `(A^T)^k w / k!` for every term: `w . z(t) = sum_k (rows[k] . z) t^k`, so
+    /// a scalar's series costs one dot per term instead of a state series.
+    pub fn rows(a: &Mat<N>, w: &Vector<N>) -> [Vector<N>; SERIES_TERMS] {
+        let mut rows = [Vector::<N>::zeros(); SERIES_TERMS];
+        rows[0] = *w;
+        for k in 1..SERIES_TERMS {
+            rows[k] = a.tr_mul(&rows[k - 1]) * INV[k - 1];
+        }
+        rows
     }
 
     /// Coefficients `c_k = w . v_k` of the scalar `w . z(t) = sum c_k t^k`.
@@ -315,6 +331,20 @@ pub struct Poly {
 }
 
 impl Poly {
+    /// The first `n` coefficients of `w . z(t)` from the rows of [`Series::rows`].
+    #[inline]
+    pub fn from_rows<const N: usize>(
+        rows: &[Vector<N>; SERIES_TERMS],
+        z: &Vector<N>,
+        n: usize,
+    ) -> Self {
+        let mut c = [0.0; SERIES_TERMS];
+        for (ck, r) in c.iter_mut().zip(rows).take(n) {
+            *ck = r.dot(z);
+        }
+        Poly { c, n }
+    }
+
     /// From coefficients (the rest zero).
     pub fn from_coefficients(c: &[f64]) -> Self {
         let mut q = [0.0; SERIES_TERMS];

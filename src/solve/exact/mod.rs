@@ -22,7 +22,9 @@ pub mod system;
 use std::cell::Cell;
 
 use self::crossing::{Boundary, Ends, MAX_EVENTS_PER_STEP, boundaries, first_exit};
-use self::expm::{Mat, Row, Series, StepIntegrals, Vector, expm, expm_with_integrals};
+use self::expm::{
+    Mat, Poly, Row, SERIES_TERMS, Series, StepIntegrals, Vector, expm, expm_with_integrals,
+};
 use self::sampling::SampleTable;
 pub use self::segment::ExactSegment;
 use self::system::{Lti, PLAIN, STATES, WITH_TE, physical, state_index};
@@ -84,6 +86,8 @@ pub struct ExactEngine<'m, const N: usize> {
     bounds: [[([Boundary; 2], usize); 3]; 2],
     /// Power-series buffer, reused (taken out while a piece is advanced).
     series: Option<Box<Series<N>>>,
+    /// Gap rows per state and stage (`Series::rows`), built on first use.
+    gap_rows: Vec<Option<Box<[[Vector<N>; SERIES_TERMS]; 2]>>>,
     pub stats: ExactStats,
 }
 
@@ -154,6 +158,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             exact_rms: settings.rms == RmsMethod::Exact,
             bounds: [0, 1].map(|j| Contact::ALL.map(|c| boundaries(c, model.beta[j]))),
             series: Some(Box::new(Series::empty())),
+            gap_rows: (0..STATES).map(|_| None).collect(),
             stats: ExactStats::default(),
         }
     }
@@ -307,16 +312,20 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             let step = full.then(|| self.step_slot(plan.class, s, plan.h));
             let ints = (full && integrate).then(|| self.ints_slot(plan.class, s, plan.h));
             let a = &self.lti.fast[s];
-            // whether `sr` holds the series of this step
+            // Whether `sr` holds the series of this step. It is needed only for the closed-form
+            // RMS (its integrals); otherwise a partial step is summed as it is formed, the gap's
+            // series comes from the gap rows and the state at a crossing from the nearer end.
             let mut have = false;
             let zb = match step {
                 Some(k) => self.steps[k] * *z,
-                None => {
+                None if integrate => {
                     sr.fill(a, z, len);
                     have = true;
                     sr.at(len)
                 }
+                None => Series::advance(a, z, len),
             };
+            let mut terms = None;
             // earliest exit through a boundary of the current regions
             let mut hit: Option<(f64, usize, Contact)> = None;
             let mut checks = 0;
@@ -338,13 +347,22 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                         if !ends.suspect() {
                             continue;
                         }
-                        if !have {
-                            sr.fill(a, z, len);
-                            have = true;
-                        }
-                        let mut p = sr.project(w);
+                        let mut p = if integrate {
+                            if !have {
+                                sr.fill(a, z, len);
+                                have = true;
+                            }
+                            sr.project(w)
+                        } else {
+                            let n = *terms.get_or_insert_with(|| Series::terms_for(a, z, len));
+                            let (lti, rows) = (&self.lti, &mut self.gap_rows[s]);
+                            let rows = rows.get_or_insert_with(|| {
+                                Box::new(lti.gap_dense.map(|g| Series::rows(&lti.a[s], &g)))
+                            });
+                            Poly::from_rows(&rows[j], z, n)
+                        };
                         p.c[0] -= b.edge;
-                        for c in p.c.iter_mut() {
+                        for c in p.c[..p.n].iter_mut() {
                             *c *= b.sign;
                         }
                         match first_exit(&p, &ends) {
@@ -384,8 +402,13 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                     }
                 }
                 Some((t, j, next)) => {
-                    debug_assert!(have, "the series of a step with a crossing");
-                    let zs = sr.at(t);
+                    let zs = if have {
+                        sr.at(t)
+                    } else if t <= 0.5 * len {
+                        Series::advance(&self.lti.fast[s], z, t)
+                    } else {
+                        Series::advance(&self.lti.fast[s], &zb, t - len)
+                    };
                     if integrate && t > 0.0 {
                         accumulate(&mut open.acc, sr.integrals(t, RMS_ROWS));
                     }

@@ -27,8 +27,9 @@ pub const WITH_TE: usize = 11;
 pub struct Lti<const N: usize> {
     /// `A` per state.
     pub a: Vec<Mat<N>>,
-    /// Gap `d_j = u_j - e_j = gap[j] . z` per stage.
+    /// Gap `d_j = u_j - e_j = gap[j] . z` per stage, sparse and dense.
     pub gap: [Sparse<N>; 2],
+    pub gap_dense: [Vector<N>; 2],
     /// `A` per state applied through its structure (the power series' operator).
     pub fast: Vec<Structured<N>>,
     /// `A^T gap[j]` per state: `d_j' = rate[s][j] . z`.
@@ -77,6 +78,7 @@ impl<const N: usize> Lti<N> {
             a,
             fast,
             gap: gap.map(|g| Sparse::new(&g)),
+            gap_dense: gap,
             rate,
             rho,
             te_omega,
