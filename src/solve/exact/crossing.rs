@@ -15,7 +15,7 @@
 //! there and such a sliver changes nothing but the event count. A step also accepts at most
 //! `MAX_EVENTS_PER_STEP` events.
 
-use super::expm::Poly;
+use super::expm::{Operator, Poly, Row, Series, Vector};
 use crate::model::Contact;
 
 /// `|h|` below which a state is on the boundary (round-off of a located crossing).
@@ -158,6 +158,56 @@ impl Ends {
         }
         self.cubic_extremum(true).is_some_and(|(_, v)| v < margin)
     }
+}
+
+/// Newton iterations of [`exit_on_state`] before it gives the step to the polynomial.
+const STATE_NEWTON_ITERATIONS: usize = 8;
+
+/// The exit of a step that starts inside (`ha > ON_BOUNDARY`) and ends outside (`hb < 0`), by
+/// Newton's method on the exact solution itself rather than on a polynomial of `h`: from the
+/// Hermite cubic's root `t0`, the state `z(t0)` is advanced from the nearer end of the step, and
+/// each iterate moves it by the Newton correction `-h / h'` (`h = sign (gap . z - edge)`,
+/// `h' = sign (rate . z)`, both exact for the state in hand). The corrections shrink
+/// quadratically, so after the first they are short series of a few terms; once one is below
+/// `1e-8 len` the next would be at round-off, and the iteration stops.
+///
+/// Returns `(t, z(t))`, or `None` (the caller then uses [`first_exit`]) if an iterate leaves the
+/// step, `h'` is not negative (no clean exit there), or it has not converged in
+/// [`STATE_NEWTON_ITERATIONS`].
+#[allow(clippy::too_many_arguments)]
+pub fn exit_on_state<const N: usize>(
+    a: &impl Operator<N>,
+    z: &Vector<N>,
+    zb: &Vector<N>,
+    e: &Ends,
+    gap: &impl Row<N>,
+    rate: &impl Row<N>,
+    b: &Boundary,
+) -> Option<(f64, Vector<N>)> {
+    let mut t = e.cubic_root()?;
+    let mut zt = if t <= 0.5 * e.len {
+        Series::advance(a, z, t)
+    } else {
+        Series::advance(a, zb, t - e.len)
+    };
+    for _ in 0..STATE_NEWTON_ITERATIONS {
+        let h = b.sign * (gap.dot(&zt) - b.edge);
+        let dh = b.sign * rate.dot(&zt);
+        if dh.is_nan() || dh >= 0.0 {
+            return None;
+        }
+        let d = -h / dh;
+        let tn = t + d;
+        if !(0.0..=e.len).contains(&tn) {
+            return None;
+        }
+        zt = Series::advance(a, &zt, d);
+        t = tn;
+        if d.abs() <= 1e-8 * e.len {
+            return Some((t, zt));
+        }
+    }
+    None
 }
 
 /// `h(t) = p(t)` exactly: the first exit time in `[0, len]`, if any.
@@ -391,6 +441,52 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// Newton on the state finds the exit that bisection on the matrix exponential (`expm`,
+    /// another code path) finds, to round-off, and returns the state there.
+    #[test]
+    fn exit_on_state_matches_bisection_on_the_exponential() {
+        use crate::solve::exact::expm::{Mat, expm};
+        // x'' = -w^2 x - 2 z w x' + f, augmented; the gap is x, the region x < edge (a drive
+        // contact left through the edge 0.2, as `boundaries(Drive, 0.2)` has it)
+        let (w, zeta, f) = (1.7, 0.05, 0.8);
+        let a = Mat::<3>::new(0.0, 1.0, 0.0, -w * w, -2.0 * zeta * w, f, 0.0, 0.0, 0.0);
+        let gap = Vector::<3>::new(1.0, 0.0, 0.0);
+        let rate = a.transpose() * gap;
+        let b = boundaries(Contact::Separated, 0.2).0[0];
+        let len = 0.5;
+        let mut found = 0;
+        for i in 0..40 {
+            let z0 = Vector::<3>::new(0.1 + 0.002 * i as f64, 0.3, 1.0);
+            let zb = expm(&a, len) * z0;
+            let h = |z: &Vector<3>| b.sign * (gap.dot(z) - b.edge);
+            let ends = Ends {
+                ha: h(&z0),
+                dha: b.sign * rate.dot(&z0),
+                hb: h(&zb),
+                dhb: b.sign * rate.dot(&zb),
+                len,
+            };
+            if !(ends.ha > ON_BOUNDARY && ends.hb < 0.0) {
+                continue;
+            }
+            let (t, zt) = exit_on_state(&a, &z0, &zb, &ends, &gap, &rate, &b).expect("clean exit");
+            let (mut lo, mut hi) = (0.0, len);
+            while hi - lo > 1e-16 {
+                let m = 0.5 * (lo + hi);
+                if h(&(expm(&a, m) * z0)) > 0.0 {
+                    lo = m
+                } else {
+                    hi = m
+                }
+            }
+            assert!((t - lo).abs() < 1e-14, "z0 {z0:?}: {t} vs {lo}");
+            assert!((zt - expm(&a, t) * z0).amax() < 1e-15);
+            assert!(h(&zt).abs() < 1e-15);
+            found += 1;
+        }
+        assert!(found > 10, "only {found} exits in the sample");
     }
 
     fn poly(c: &[f64]) -> Poly {

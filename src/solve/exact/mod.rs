@@ -21,7 +21,9 @@ pub mod system;
 
 use std::cell::Cell;
 
-use self::crossing::{Boundary, Ends, MAX_EVENTS_PER_STEP, boundaries, first_exit};
+use self::crossing::{
+    Boundary, Ends, MAX_EVENTS_PER_STEP, ON_BOUNDARY, boundaries, exit_on_state, first_exit,
+};
 use self::expm::{
     Mat, Poly, Row, SERIES_TERMS, Series, StepIntegrals, Vector, expm, expm_with_integrals,
 };
@@ -327,7 +329,8 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             };
             let mut terms = None;
             // earliest exit through a boundary of the current regions
-            let mut hit: Option<(f64, usize, Contact)> = None;
+            // (time, stage, region entered, the state there if already known)
+            let mut hit: Option<(f64, usize, Contact, Option<Vector<N>>)> = None;
             let mut checks = 0;
             if events < MAX_EVENTS_PER_STEP {
                 for j in 0..2 {
@@ -346,6 +349,15 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                         };
                         if !ends.suspect() {
                             continue;
+                        }
+                        if !integrate && ends.ha > ON_BOUNDARY && ends.hb < 0.0 {
+                            // a clean exit: Newton on the state itself, no polynomial
+                            if let Some((t, zt)) = exit_on_state(a, z, &zb, &ends, w, r, b) {
+                                if hit.is_none_or(|(tb, ..)| t < tb) {
+                                    hit = Some((t, j, b.next, Some(zt)));
+                                }
+                                continue;
+                            }
                         }
                         let mut p = if integrate {
                             if !have {
@@ -366,8 +378,8 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                             *c *= b.sign;
                         }
                         match first_exit(&p, &ends) {
-                            Some(t) if hit.is_none_or(|(tb, _, _)| t < tb) => {
-                                hit = Some((t, j, b.next))
+                            Some(t) if hit.is_none_or(|(tb, ..)| t < tb) => {
+                                hit = Some((t, j, b.next, None))
                             }
                             Some(_) => {}
                             None => checks += 1,
@@ -401,8 +413,10 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                         events = 0;
                     }
                 }
-                Some((t, j, next)) => {
-                    let zs = if have {
+                Some((t, j, next, known)) => {
+                    let zs = if let Some(zt) = known {
+                        zt
+                    } else if have {
                         sr.at(t)
                     } else if t <= 0.5 * len {
                         Series::advance(&self.lti.fast[s], z, t)
