@@ -301,8 +301,8 @@ impl<const N: usize> Series<N> {
 fn terms<const N: usize>(a: &impl Operator<N>, z: &Vector<N>, v1: &Vector<N>, len: f64) -> usize {
     let (rho, g) = a.bound();
     let x = rho * len.abs();
-    let tol = 0.5e-18 * z.amax();
-    let mut b = g * v1.amax() * len.abs();
+    let tol = 0.5e-18 * amax(z);
+    let mut b = g * amax(v1) * len.abs();
     let mut k = 1;
     // b = the bound on |v_k| len^k
     while k + 1 < SERIES_TERMS && (b > tol || 2.0 * x > (k + 1) as f64) {
@@ -310,6 +310,20 @@ fn terms<const N: usize>(a: &impl Operator<N>, z: &Vector<N>, v1: &Vector<N>, le
         b *= x * INV[k - 1];
     }
     k + 1
+}
+
+/// `max_i |v_i|`, in plain code: nalgebra's generic `amax` goes through simba's SIMD traits
+/// and costs several times more here (a NaN is skipped; the engine's finiteness check sees it).
+#[inline]
+fn amax<const N: usize>(v: &Vector<N>) -> f64 {
+    let mut m = 0.0;
+    for x in v.iter() {
+        let a = x.abs();
+        if a > m {
+            m = a;
+        }
+    }
+    m
 }
 
 /// `1 / (j + 1)`.

@@ -281,6 +281,8 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             acc: [[0.0; 2]; 2],
         };
         let mut events = 0u32;
+        // the end of the next whole substep, when `glide` stopped at it as suspect
+        let mut pending: Option<Vector<N>> = None;
         let mut sr = self.series.take().expect("series buffer");
         while state.c < seg_end {
             let pos = (state.c - t0) * inv_hc;
@@ -293,6 +295,14 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                 let t = pos as i64 as f64;
                 if t < pos { t + 1.0 } else { t }
             };
+            let glide = aligned && !integrate && events == 0 && pending.is_none();
+            if glide && next < plan.substeps as f64 {
+                let (taken, zb) = self.glide(&plan, t0, hc, next, seg_end, state, z);
+                pending = zb;
+                if taken > 0 {
+                    continue;
+                }
+            }
             let grid_c = if next >= plan.substeps as f64 {
                 // a run may end up to 1e-12 past the piece end (see `run`): end there
                 piece_end.max(seg_end)
@@ -319,7 +329,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             // series comes from the gap rows and the state at a crossing from the nearer end.
             let mut have = false;
             let zb = match step {
-                Some(k) => self.steps[k] * *z,
+                Some(k) => pending.take().unwrap_or_else(|| self.steps[k] * *z),
                 None if integrate => {
                     sr.fill(a, z, len);
                     have = true;
@@ -327,6 +337,8 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                 }
                 None => Series::advance(a, z, len),
             };
+            // only ever for this step
+            pending = None;
             let mut terms = None;
             // earliest exit through a boundary of the current regions
             // (time, stage, region entered, the state there if already known)
@@ -444,6 +456,67 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         self.series = Some(sr);
         let s = state_index(plan.levels, state.contact);
         self.emit(obs, &open, state.c, s, state.contact, piece.kappa);
+    }
+}
+
+impl<const N: usize> ExactEngine<'_, N> {
+    /// The common case in short: whole cached substeps from grid point `next - 1`, before the
+    /// piece's last, while no boundary is suspect (`Ends::suspect`). The same operations as the
+    /// general loop in [`ExactEngine::advance_piece`] (so the same bits), with the gaps and
+    /// rates at the start carried over from the previous end, and the first suspect step left
+    /// to the general loop. Returns the substeps taken and, if it stopped at a suspect one,
+    /// that substep's end (for the general loop, which would form the same product).
+    #[allow(clippy::too_many_arguments)]
+    fn glide(
+        &mut self,
+        plan: &PiecePlan,
+        t0: f64,
+        hc: f64,
+        mut next: f64,
+        seg_end: f64,
+        state: &mut SimState,
+        z: &mut Vector<N>,
+    ) -> (u64, Option<Vector<N>>) {
+        let s = state_index(plan.levels, state.contact);
+        let k = self.step_slot(plan.class, s, plan.h);
+        let (e, gap, rate) = (&self.steps[k], &self.lti.gap, &self.lti.rate[s]);
+        let bounds = [0, 1].map(|j| &self.bounds[j][state.contact[j].index()]);
+        let mut at = [0, 1].map(|j| (gap[j].dot(z), rate[j].dot(z)));
+        let mut taken = 0;
+        let mut suspect = None;
+        while next < plan.substeps as f64 {
+            let c = t0 + next * hc;
+            if c > seg_end {
+                break;
+            }
+            let zb = e * *z;
+            let end = [0, 1].map(|j| (gap[j].dot(&zb), rate[j].dot(&zb)));
+            let clear = (0..2).all(|j| {
+                let ((da, va), (db, vb)) = (at[j], end[j]);
+                let (bs, nb) = bounds[j];
+                bs[..*nb].iter().all(|b| {
+                    !Ends {
+                        ha: b.sign * (da - b.edge),
+                        dha: b.sign * va,
+                        hb: b.sign * (db - b.edge),
+                        dhb: b.sign * vb,
+                        len: plan.h,
+                    }
+                    .suspect()
+                })
+            });
+            if !clear {
+                suspect = Some(zb);
+                break;
+            }
+            *z = zb;
+            state.c = c;
+            at = end;
+            next += 1.0;
+            taken += 1;
+        }
+        self.stats.substeps += taken;
+        (taken, suspect)
     }
 }
 

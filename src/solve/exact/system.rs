@@ -150,27 +150,31 @@ impl<const N: usize> Lti<N> {
     }
 }
 
-/// A row vector by its nonzeros: the gaps and gap rates have one (two with transmission error),
-/// so `w . z` is one or two products instead of N.
+/// A row vector by its nonzeros, at most two: a gap is one coordinate (`u1` or `u3`), less
+/// `te_j` times an oscillator state with transmission error, and its rate `A^T gap` is the
+/// matching velocity and the other oscillator state. So `w . z` is two products, branch-free
+/// (an unused slot has weight zero), instead of N.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sparse<const N: usize> {
-    idx: [usize; N],
-    val: [f64; N],
-    n: usize,
+    idx: [usize; 2],
+    val: [f64; 2],
 }
 
 impl<const N: usize> Sparse<N> {
+    /// # Panics
+    /// If `v` has more than two nonzeros (the gap rows and rates never do).
     pub fn new(v: &Vector<N>) -> Self {
         let mut out = Sparse {
-            idx: [0; N],
-            val: [0.0; N],
-            n: 0,
+            idx: [0; 2],
+            val: [0.0; 2],
         };
+        let mut n = 0;
         for (i, &x) in v.iter().enumerate() {
             if x != 0.0 {
-                out.idx[out.n] = i;
-                out.val[out.n] = x;
-                out.n += 1;
+                assert!(n < 2, "a gap row or rate with more than two nonzeros");
+                out.idx[n] = i;
+                out.val[n] = x;
+                n += 1;
             }
         }
         out
@@ -180,11 +184,7 @@ impl<const N: usize> Sparse<N> {
 impl<const N: usize> Row<N> for Sparse<N> {
     #[inline]
     fn dot(&self, z: &Vector<N>) -> f64 {
-        let mut acc = 0.0;
-        for k in 0..self.n {
-            acc += self.val[k] * z[self.idx[k]];
-        }
-        acc
+        self.val[0] * z[self.idx[0]] + self.val[1] * z[self.idx[1]]
     }
 }
 
