@@ -293,10 +293,11 @@ fn exact_events(model: &Model, op: OperatingPoint, settings: &SolveSettings) -> 
     }
 }
 
-/// RK steps per cycle (16, 32, ...) needed to match the exact RMS to 1e-4 at `op`.
+/// RK steps per cycle needed to match the exact RMS to 1e-4 at `op`: the first power of two
+/// from 16 that does, then the first multiple of 4 above half of it that does (checked upwards,
+/// each one run), so that RK is timed at the step it needs and not up to twice as fine.
 fn rk_steps_needed(model: &Model, op: OperatingPoint, exact: [f64; 2]) -> anyhow::Result<u32> {
-    let mut steps = 16;
-    loop {
+    let passes = |steps: u32| -> anyhow::Result<bool> {
         let s = steady_state(
             model,
             op,
@@ -306,11 +307,26 @@ fn rk_steps_needed(model: &Model, op: OperatingPoint, exact: [f64; 2]) -> anyhow
                 ..SolveSettings::default()
             },
         )?;
-        if (0..2).all(|j| rel(s.rms[j], exact[j]) < 1e-4) || steps >= 4096 {
+        Ok((0..2).all(|j| rel(s.rms[j], exact[j]) < 1e-4))
+    };
+    let mut steps = 16;
+    while !passes(steps)? {
+        if steps >= 4096 {
             return Ok(steps);
         }
         steps *= 2;
     }
+    if steps == 16 {
+        return Ok(steps);
+    }
+    let mut s = steps / 2 + 4;
+    while s < steps {
+        if passes(s)? {
+            return Ok(s);
+        }
+        s += 4;
+    }
+    Ok(steps)
 }
 
 fn bench_preset(a: &BenchArgs, preset: &str, repeat: u32) -> anyhow::Result<PresetBench> {

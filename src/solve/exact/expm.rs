@@ -17,6 +17,8 @@ pub type Vector<const N: usize> = SVector<f64, N>;
 
 /// Taylor degree on the scaled matrix.
 const DEGREE: usize = 12;
+// `taylor` splits the degree as 3 x 4
+const _: () = assert!(DEGREE == 12);
 /// Largest `||A t||_1` of the scaled matrix.
 const SCALED_NORM: f64 = 0.25;
 /// Terms of the vector series `e^{At} z = sum (At)^k z / k!` (used for `||A t|| <= 1`):
@@ -47,14 +49,28 @@ fn scaling<const N: usize>(a: &Mat<N>, t: f64) -> (u32, f64) {
     (s, t / 2f64.powi(s as i32))
 }
 
-/// Taylor polynomial of `e^{A d}` by Horner's rule.
+/// Taylor polynomial of `e^{A d}` (degree [`DEGREE`] = 12) by the Paterson-Stockmeyer scheme
+/// (M. Paterson & L. Stockmeyer, SIAM J. Comput. 2, 1973): with `X = A d`,
+/// `p = B0 + X^4 (B1 + X^4 (B2 + X^4 B3))`, `B_i = sum_{j<4} X^j / (4i + j)!` (`B3 = I / 12!`):
+/// six matrix products (`X^2`, `X^3`, `X^4` and three in the outer Horner) instead of twelve.
 fn taylor<const N: usize>(a: &Mat<N>, d: f64) -> Mat<N> {
-    let ad = a * d;
-    let mut e = Mat::<N>::identity();
-    for k in (1..=DEGREE).rev() {
-        e = Mat::<N>::identity() + (ad * e) / k as f64;
+    let x1 = a * d;
+    let x2 = x1 * x1;
+    let x3 = x2 * x1;
+    let x4 = x2 * x2;
+    let id = Mat::<N>::identity();
+    // 1 / k! for k <= DEGREE
+    let mut f = [1.0; DEGREE + 1];
+    for k in 1..=DEGREE {
+        f[k] = f[k - 1] / k as f64;
     }
-    e
+    let block =
+        |i: usize| id * f[4 * i] + x1 * f[4 * i + 1] + x2 * f[4 * i + 2] + x3 * f[4 * i + 3];
+    let mut p = id * f[DEGREE];
+    for i in (0..3).rev() {
+        p = x4 * p + block(i);
+    }
+    p
 }
 
 /// `e^{A t}`.
