@@ -480,8 +480,18 @@ impl<const N: usize> ExactEngine<'_, N> {
         let s = state_index(plan.levels, state.contact);
         let k = self.step_slot(plan.class, s, plan.h);
         let (e, gap, rate) = (&self.steps[k], &self.lti.gap, &self.lti.rate[s]);
-        let bounds = [0, 1].map(|j| &self.bounds[j][state.contact[j].index()]);
-        let mut at = [0, 1].map(|j| (gap[j].dot(z), rate[j].dot(z)));
+        // explicit pairs, not `[0, 1].map`: array `map` was 7 % of the bare engine's instructions
+        let bounds = [
+            &self.bounds[0][state.contact[0].index()],
+            &self.bounds[1][state.contact[1].index()],
+        ];
+        let ends_of = |z: &Vector<N>| {
+            [
+                (gap[0].dot(z), rate[0].dot(z)),
+                (gap[1].dot(z), rate[1].dot(z)),
+            ]
+        };
+        let mut at = ends_of(z);
         let mut taken = 0;
         let mut suspect = None;
         while next < plan.substeps as f64 {
@@ -490,7 +500,7 @@ impl<const N: usize> ExactEngine<'_, N> {
                 break;
             }
             let zb = e * *z;
-            let end = [0, 1].map(|j| (gap[j].dot(&zb), rate[j].dot(&zb)));
+            let end = ends_of(&zb);
             let clear = (0..2).all(|j| {
                 let ((da, va), (db, vb)) = (at[j], end[j]);
                 let (bs, nb) = bounds[j];
