@@ -296,8 +296,8 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                 if t < pos { t + 1.0 } else { t }
             };
             let glide = aligned && !integrate && events == 0 && pending.is_none();
-            if glide && next < plan.substeps as f64 {
-                let (taken, zb) = self.glide(&plan, t0, hc, next, seg_end, state, z);
+            if glide && next <= plan.substeps as f64 {
+                let (taken, zb) = self.glide(&plan, [t0, piece_end], hc, next, seg_end, state, z);
                 pending = zb;
                 if taken > 0 {
                     continue;
@@ -460,8 +460,8 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
 }
 
 impl<const N: usize> ExactEngine<'_, N> {
-    /// The common case in short: whole cached substeps from grid point `next - 1`, before the
-    /// piece's last, while no boundary is suspect (`Ends::suspect`). The same operations as the
+    /// The common case in short: whole cached substeps from grid point `next - 1`, the piece's
+    /// last included, while no boundary is suspect (`Ends::suspect`). The same operations as the
     /// general loop in [`ExactEngine::advance_piece`] (so the same bits), with the gaps and
     /// rates at the start carried over from the previous end, and the first suspect step left
     /// to the general loop. Returns the substeps taken and, if it stopped at a suspect one,
@@ -470,7 +470,7 @@ impl<const N: usize> ExactEngine<'_, N> {
     fn glide(
         &mut self,
         plan: &PiecePlan,
-        t0: f64,
+        [t0, piece_end]: [f64; 2],
         hc: f64,
         mut next: f64,
         seg_end: f64,
@@ -494,8 +494,13 @@ impl<const N: usize> ExactEngine<'_, N> {
         let mut at = ends_of(z);
         let mut taken = 0;
         let mut suspect = None;
-        while next < plan.substeps as f64 {
-            let c = t0 + next * hc;
+        while next <= plan.substeps as f64 {
+            // the grid point the general loop would step to (the piece's last is its end)
+            let c = if next >= plan.substeps as f64 {
+                piece_end.max(seg_end)
+            } else {
+                t0 + next * hc
+            };
             if c > seg_end {
                 break;
             }
