@@ -339,17 +339,25 @@ fn running_in_chunks_equals_one_run() {
 /// on smooth and impacting responses, with and without transmission error.
 #[test]
 fn closed_form_sample_sums_equal_sample_by_sample() {
+    // 40 cycles; and 120, enough system periods of ratio1 (2 cycles) for the engine to defer
+    // the sums of recurring segments and resolve them from their moments
     let cases = [
-        (model("ratio1", |_| {}), 0.8),
-        (model("ratio2", |_| {}), 1.3),
-        (model("ratio1", |p| p.torque_out_nm = 2000.0), 0.5),
-        (model("ratio3", |p| p.te_amplitude_mm = [0.005, 0.003]), 0.7),
+        (model("ratio1", |_| {}), 0.8, 40),
+        (model("ratio1", |_| {}), 0.8, 120),
+        (model("ratio2", |_| {}), 1.3, 40),
+        (model("ratio1", |p| p.torque_out_nm = 2000.0), 0.5, 40),
+        (model("ratio1", |p| p.torque_out_nm = 2000.0), 0.5, 120),
+        (
+            model("ratio3", |p| p.te_amplitude_mm = [0.005, 0.003]),
+            0.7,
+            40,
+        ),
     ];
-    for (m, omega) in &cases {
+    for (m, omega, record) in &cases {
         let op = OperatingPoint::new(*omega, 0.1);
         let settings = SolveSettings {
             transient_cycles: 60,
-            record_cycles: 40,
+            record_cycles: *record,
             keep_series: true,
             ..SolveSettings::default()
         };

@@ -5,7 +5,9 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use gearphase::solve::exact::system::{PLAIN, WITH_TE};
-use gearphase::solve::{ExactEngine, Observer, Propagator, RmsMethod, Segment, Simulation};
+use gearphase::solve::{
+    ExactEngine, Observer, Propagator, RmsMethod, SampleSums, Segment, Simulation,
+};
 use gearphase::{GearTrainParams, Model, OperatingPoint, SolveSettings};
 
 struct Counting;
@@ -61,12 +63,19 @@ impl Observer for Probe {
             self.sum += i.sumsq[0];
         }
         let n = ((b - a) * 512.0).floor() as u64;
-        if n > 0
-            && let Some(s) = seg.sample_sums(a, n)
-        {
-            self.sum += s[0][1];
-            self.sampled += 1;
+        match seg.sample_sums(a, n, 0) {
+            _ if n == 0 => {}
+            Some(SampleSums::Now(s)) => {
+                self.sum += s[0][1];
+                self.sampled += 1;
+            }
+            Some(SampleSums::Deferred) => self.sampled += 1,
+            None => {}
         }
+    }
+
+    fn deferred_sums(&mut self, _tag: u8, _samples: u64, sums: [[f64; 2]; 2]) {
+        self.sum += sums[0][1];
     }
 }
 
@@ -80,10 +89,12 @@ fn check<const N: usize>(params: GearTrainParams, omega: f64, rms: RmsMethod) {
     let mut sim = Simulation::new(&model, op, &settings).unwrap();
     let mut engine = ExactEngine::<N>::new(&model, omega, op.phase, &settings);
     let period = engine.schedule().period;
-    // warm up: transient and one observed pass fill every cache the steady state uses
+    // warm up: transient and one observed pass fill every cache the steady state uses; the pass
+    // spans enough system periods for the engine to defer recurring sample sums, as the measured
+    // one does (its ledger takes its memory on first use)
     let mut probe = Probe::default();
     engine.run(&mut sim.state, 300.0, None).unwrap();
-    let warm = 300.0 + 4.0 * period;
+    let warm = 300.0 + 45.0 * period;
     engine.run(&mut sim.state, warm, Some(&mut probe)).unwrap();
     let before = ALLOCATIONS.load(Ordering::SeqCst);
     MEASURING.with(|m| m.set(true));

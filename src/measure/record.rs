@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::model::{Contact, Model};
-use crate::solve::{Observer, OperatingPoint, Segment, SimState, SolveSettings};
+use crate::solve::{Observer, OperatingPoint, SampleSums, Segment, SimState, SolveSettings};
 
 /// Impact regime of one stage over the record (MODEL.md section 5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -209,14 +209,24 @@ impl Recorder {
     }
 
     /// Add `n` samples of period `period_index` by their sums `[sum v, sum v^2]` per stage.
-    fn add_sums(&mut self, period_index: u64, n: u64, sums: [[f64; 2]; 2]) {
+    /// Which half a period belongs to: 0 the first, 1 the last, 2 neither (the middle period of
+    /// an odd count). The tag of the engine's deferred sample sums.
+    fn half_of(&self, period_index: u64) -> u8 {
         let half = self.periods / 2;
+        if period_index < half {
+            0
+        } else if period_index >= self.periods - half {
+            1
+        } else {
+            2
+        }
+    }
+
+    fn add_sums(&mut self, class: u8, n: u64, sums: [[f64; 2]; 2]) {
         for (j, [s, ss]) in sums.into_iter().enumerate() {
             self.all[j].add_sums(n, s, ss);
-            if period_index < half {
-                self.halves[0][j].add_sums(n, s, ss);
-            } else if period_index >= self.periods - half {
-                self.halves[1][j].add_sums(n, s, ss);
+            if class < 2 {
+                self.halves[class as usize][j].add_sums(n, s, ss);
             }
         }
     }
@@ -260,6 +270,10 @@ impl Recorder {
 }
 
 impl Observer for Recorder {
+    fn deferred_sums(&mut self, tag: u8, samples: u64, sums: [[f64; 2]; 2]) {
+        self.add_sums(tag, samples, sums);
+    }
+
     fn segment(&mut self, seg: &dyn Segment) {
         let contact = seg.contact();
         for (visited, c) in self.visited.iter_mut().zip(contact) {
@@ -309,12 +323,13 @@ impl Observer for Recorder {
             // this period's samples inside the segment, k..stop; their RMS sums from the engine
             // in closed form when it has them, so the RMS does not depend on what else is kept
             let stop = self.samples_before(end, k, period_end);
+            let class = self.half_of(period_index);
             let sums = match integrals {
-                None => seg.sample_sums(c, stop - k),
+                None => seg.sample_sums(c, stop - k, class),
                 Some(_) => None,
             };
-            if let Some(sums) = sums {
-                self.add_sums(period_index, stop - k, sums);
+            if let Some(SampleSums::Now(sums)) = sums {
+                self.add_sums(class, stop - k, sums);
             }
             let per_sample = integrals.is_none() && sums.is_none();
             if !keep && !per_sample {
@@ -331,7 +346,7 @@ impl Observer for Recorder {
                     self.poincare.push(y);
                 }
                 if per_sample {
-                    self.add_sums(period_index, 1, [y[3], y[5]].map(|v| [v, v * v]));
+                    self.add_sums(class, 1, [y[3], y[5]].map(|v| [v, v * v]));
                 }
                 if let Some(s) = self.series.as_mut() {
                     s.samples.push(Sample {

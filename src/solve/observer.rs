@@ -28,13 +28,24 @@ pub trait Segment {
     /// `[sum v, sum v^2]` for `u1'` and `u3'` over `n` uniform samples from `c_first`, the
     /// engine's sample spacing apart (`SolveSettings::samples_per_cycle`), all inside the
     /// segment, when the engine sums them in closed form; otherwise the caller samples
-    /// [`Segment::state_at`].
-    fn sample_sums(&self, _c_first: f64, _n: u64) -> Option<[[f64; 2]; 2]> {
+    /// [`Segment::state_at`]. The engine may defer them ([`SampleSums::Deferred`]): it then
+    /// hands them, added up with others of the same `tag`, to [`Observer::deferred_sums`]
+    /// before its `run` returns.
+    fn sample_sums(&self, _c_first: f64, _n: u64, _tag: u8) -> Option<SampleSums> {
         None
     }
+}
+
+/// Closed-form sample sums, now or at the end of the run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SampleSums {
+    Now([[f64; 2]; 2]),
+    Deferred,
 }
 
 /// Receives the solution segment by segment.
 pub trait Observer {
     fn segment(&mut self, seg: &dyn Segment);
+    /// Deferred [`Segment::sample_sums`] of `tag`: `samples` samples in all, and their sums.
+    fn deferred_sums(&mut self, _tag: u8, _samples: u64, _sums: [[f64; 2]; 2]) {}
 }

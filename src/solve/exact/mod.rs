@@ -19,7 +19,7 @@ pub mod sampling;
 mod segment;
 pub mod system;
 
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 
 use self::crossing::{
     Boundary, Ends, MAX_EVENTS_PER_STEP, ON_BOUNDARY, boundaries, exit_on_state, first_exit,
@@ -27,7 +27,7 @@ use self::crossing::{
 use self::expm::{
     Mat, Poly, Row, SERIES_TERMS, Series, StepIntegrals, Vector, expm, expm_with_integrals,
 };
-use self::sampling::SampleTable;
+use self::sampling::{SampleTable, SumLedger};
 pub use self::segment::ExactSegment;
 use self::system::{Lti, PLAIN, STATES, WITH_TE, physical, state_index};
 use super::observer::{Observer, SegmentIntegrals};
@@ -40,6 +40,10 @@ use crate::model::{Contact, Model};
 const RMS_ROWS: [usize; 2] = [3, 5];
 /// Empty cache slot.
 const EMPTY: u32 = u32::MAX;
+/// System periods a run must span for its sample sums to be deferred (`sampling::SumLedger`):
+/// a key is summed one by one for its first `DEFER_AFTER` (5) recurrences, and a deferred key
+/// costs about five runs' worth when it is resolved.
+const DEFER_PERIODS: f64 = 40.0;
 
 /// How one schedule piece is cut into substeps.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -83,6 +87,11 @@ pub struct ExactEngine<'m, const N: usize> {
     /// Recorder sample spacing in tau and its tables per state (`e^{A_s d}` and prefix sums).
     sample_dt: f64,
     sample: Vec<Option<SampleTable<N>>>,
+    /// The sample sums deferred during a run (`sampling::SumLedger`), drained at its end, and
+    /// whether this run defers: only when it spans at least [`DEFER_PERIODS`] system periods,
+    /// so that a periodic response's segments recur often enough to pay for it.
+    ledger: RefCell<SumLedger<N>>,
+    defer: bool,
     exact_rms: bool,
     /// The boundaries of each contact region, per stage (`crossing::boundaries`).
     bounds: [[([Boundary; 2], usize); 3]; 2],
@@ -157,6 +166,8 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             ints: Vec::new(),
             sample_dt: dtau_dc / settings.samples_per_cycle as f64,
             sample: (0..STATES).map(|_| None).collect(),
+            ledger: RefCell::new(SumLedger::default()),
+            defer: false,
             exact_rms: settings.rms == RmsMethod::Exact,
             bounds: [0, 1].map(|j| Contact::ALL.map(|c| boundaries(c, model.beta[j]))),
             series: Some(Box::new(Series::empty())),
@@ -249,6 +260,8 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             kappa,
             a: &self.lti.fast[s],
             sample: self.sample[s].as_ref().expect("sample exponential cached"),
+            state: s,
+            ledger: self.defer.then_some(&self.ledger),
             sample_dt: self.sample_dt,
             dtau_dc: self.dtau_dc,
             integrals,
@@ -553,6 +566,26 @@ impl<const N: usize> Propagator for ExactEngine<'_, N> {
         c_end: f64,
         mut obs: Option<&mut dyn Observer>,
     ) -> Result<()> {
+        self.defer = (c_end - state.c) / self.sched.period >= DEFER_PERIODS;
+        let done = self.propagate(state, c_end, &mut obs);
+        // the deferred sample sums belong to this run's observer, whatever the outcome
+        if let Some(o) = obs {
+            let (ledger, tables) = (&self.ledger, &self.sample);
+            ledger.borrow_mut().drain(tables, |tag, samples, sums| {
+                o.deferred_sums(tag, samples, sums)
+            });
+        }
+        done
+    }
+}
+
+impl<const N: usize> ExactEngine<'_, N> {
+    fn propagate(
+        &mut self,
+        state: &mut SimState,
+        c_end: f64,
+        obs: &mut Option<&mut dyn Observer>,
+    ) -> Result<()> {
         let mut z = self.augment(state.c, &state.y);
         let mut cursor = self.sched.cursor(state.c, c_end);
         while let Some(stretch) = cursor.next(&self.sched) {
@@ -563,7 +596,7 @@ impl<const N: usize> Propagator for ExactEngine<'_, N> {
                     state,
                     &mut z,
                     stretch.end,
-                    &mut obs,
+                    obs,
                 );
             }
             state.c = stretch.end;

@@ -8,8 +8,16 @@
 //! (`S_2n = S_n + (E^n)^T S_n E^n`); a run of `n` samples is taken as blocks of its binary
 //! digits, `z_0` advanced by `E^(2^i)` between blocks. The sums are the sample-by-sample ones
 //! regrouped (to round-off); a table is about 9 KB per state.
+//!
+//! A periodic response repeats its segments exactly: the same state and the same number of
+//! samples, period after period. [`SumLedger`] therefore defers the repeats of a key
+//! `(state, n, tag)` after its first [`DEFER_AFTER`]: their sums are
+//! `sum z0^T S_n z0 = tr(S_n M)` and `L_n . v` with `M = sum z0 z0^T` and `v = sum z0`, so one
+//! walk of the blocks on `(M, v)` (with `M` carried by the congruence `P M P^T`,
+//! [`SampleTable::sums_of_moments`]) does for all of them.
 
 use super::expm::{Mat, Vector, expm};
+use super::system::STATES;
 
 /// Block sizes `1, 2, 4, ..., 2^(LEVELS-1)`.
 const LEVELS: usize = 7;
@@ -97,9 +105,218 @@ impl<const N: usize> SampleTable<N> {
     }
 }
 
+impl<const N: usize> SampleTable<N> {
+    /// [`SampleTable::sums`] summed over several runs of `n` samples from their first states,
+    /// given only `m = sum z0 z0^T` and `v = sum z0` over the runs.
+    pub fn sums_of_moments(&self, m: &Mat<N>, v: &Vector<N>, n: u64) -> [[f64; 2]; 2] {
+        let blocks = self.blocks.as_ref().expect("sample sums built");
+        let (mut m, mut v) = (*m, *v);
+        let mut left = n;
+        let mut acc = [[0.0; 2]; 2];
+        while left > 0 {
+            let i = (63 - left.leading_zeros() as usize).min(LEVELS - 1);
+            let b = &blocks[i];
+            for (r, a) in acc.iter_mut().enumerate() {
+                a[0] += b.lin[r].dot(&v);
+                // tr(Q M) for symmetric Q and M
+                a[1] += b.quad[r].dot(&m);
+            }
+            left -= 1 << i;
+            if left > 0 {
+                v = b.pow * v;
+                m = b.pow * m * b.pow.transpose();
+            }
+        }
+        acc
+    }
+}
+
+/// Occurrences of a key summed one by one before later ones are deferred: a deferred key costs
+/// one walk of the blocks with matrix products (about five runs' worth) when it is resolved.
+pub const DEFER_AFTER: u32 = 5;
+/// Keys tracked per state, and keys deferring at once, at most (beyond them, sums are immediate).
+const KEYS_PER_STATE: usize = 12;
+const BUCKETS: usize = 64;
+
+#[derive(Clone, Copy)]
+struct Entry {
+    n: u64,
+    tag: u8,
+    seen: u32,
+    /// Index of its bucket, once it defers.
+    bucket: Option<u16>,
+}
+
+struct Bucket<const N: usize> {
+    state: usize,
+    n: u64,
+    tag: u8,
+    runs: u64,
+    m: Mat<N>,
+    v: Vector<N>,
+}
+
+/// What [`SumLedger::offer`] did with a run of samples.
+pub enum Offer {
+    /// Sum it now.
+    Now,
+    /// Taken into a bucket, summed at [`SumLedger::drain`].
+    Deferred,
+}
+
+/// The deferred sample sums of one engine (see the module notes). Its memory is taken on first
+/// use and never grows after.
+#[derive(Default)]
+pub struct SumLedger<const N: usize> {
+    keys: Vec<([Entry; KEYS_PER_STATE], usize)>,
+    buckets: Vec<Bucket<N>>,
+}
+
+impl<const N: usize> SumLedger<N> {
+    /// Offer the run of `n` samples from `z0` in `state`, tagged `tag` by the caller.
+    pub fn offer(&mut self, state: usize, n: u64, tag: u8, z0: &Vector<N>) -> Offer {
+        if self.keys.is_empty() {
+            let empty = Entry {
+                n: 0,
+                tag: 0,
+                seen: 0,
+                bucket: None,
+            };
+            self.keys = vec![([empty; KEYS_PER_STATE], 0); STATES];
+            self.buckets = Vec::with_capacity(BUCKETS);
+        }
+        let (entries, used) = &mut self.keys[state];
+        let mut found = None;
+        for (i, e) in entries[..*used].iter().enumerate() {
+            if e.n == n && e.tag == tag {
+                found = Some(i);
+                break;
+            }
+        }
+        let Some(i) = found else {
+            if *used < KEYS_PER_STATE {
+                entries[*used] = Entry {
+                    n,
+                    tag,
+                    seen: 1,
+                    bucket: None,
+                };
+                *used += 1;
+            }
+            return Offer::Now;
+        };
+        let e = &mut entries[i];
+        e.seen = e.seen.saturating_add(1);
+        if e.seen <= DEFER_AFTER {
+            return Offer::Now;
+        }
+        let b = match e.bucket {
+            Some(b) => b as usize,
+            None if self.buckets.len() < BUCKETS => {
+                e.bucket = Some(self.buckets.len() as u16);
+                self.buckets.push(Bucket {
+                    state,
+                    n,
+                    tag,
+                    runs: 0,
+                    m: Mat::<N>::zeros(),
+                    v: Vector::<N>::zeros(),
+                });
+                self.buckets.len() - 1
+            }
+            None => return Offer::Now,
+        };
+        let bucket = &mut self.buckets[b];
+        bucket.runs += 1;
+        bucket.m.ger(1.0, z0, z0, 1.0);
+        bucket.v += z0;
+        Offer::Deferred
+    }
+
+    /// Hand every bucket's sums to `out(tag, samples, sums)`, from the tables per state, and
+    /// empty the buckets (the keys and their counts stay).
+    pub fn drain(
+        &mut self,
+        tables: &[Option<SampleTable<N>>],
+        mut out: impl FnMut(u8, u64, [[f64; 2]; 2]),
+    ) {
+        for b in self.buckets.iter_mut().filter(|b| b.runs > 0) {
+            let table = tables[b.state].as_ref().expect("table of a deferred state");
+            out(b.tag, b.runs * b.n, table.sums_of_moments(&b.m, &b.v, b.n));
+            b.runs = 0;
+            b.m.fill(0.0);
+            b.v.fill(0.0);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The sums of several runs from their moments equal the runs' sums one by one.
+    #[test]
+    fn sums_of_moments_equal_the_runs_summed() {
+        let a = Mat::<3>::new(0.0, 1.0, 0.0, -2.9, -0.1, 0.8, 0.0, 0.0, 0.0);
+        let t = SampleTable::new(&a, 0.013, [0, 1]);
+        let starts = [
+            Vector::<3>::new(0.4, -0.3, 1.0),
+            Vector::<3>::new(-0.1, 0.7, 1.0),
+            Vector::<3>::new(0.25, 0.05, 1.0),
+        ];
+        for n in [1u64, 3, 64, 77, 200] {
+            let mut want = [[0.0; 2]; 2];
+            let (mut m, mut v) = (Mat::<3>::zeros(), Vector::<3>::zeros());
+            for z in &starts {
+                let s = t.sums(z, n);
+                for r in 0..2 {
+                    want[r][0] += s[r][0];
+                    want[r][1] += s[r][1];
+                }
+                m += z * z.transpose();
+                v += z;
+            }
+            let got = t.sums_of_moments(&m, &v, n);
+            for r in 0..2 {
+                for q in 0..2 {
+                    let err = (got[r][q] - want[r][q]).abs();
+                    assert!(err <= 1e-12 * want[r][q].abs().max(1.0), "n {n}: {err:e}");
+                }
+            }
+        }
+    }
+
+    /// A key is summed now for its first `DEFER_AFTER` runs, then deferred; draining gives the
+    /// deferred runs' sums, under their tag and sample count.
+    #[test]
+    fn ledger_defers_repeats_and_drains_them() {
+        let a = Mat::<3>::new(0.0, 1.0, 0.0, -2.9, -0.1, 0.8, 0.0, 0.0, 0.0);
+        let mut tables: Vec<Option<SampleTable<3>>> = (0..STATES).map(|_| None).collect();
+        tables[5] = Some(SampleTable::new(&a, 0.013, [0, 1]));
+        let mut ledger = SumLedger::<3>::default();
+        let z = Vector::<3>::new(0.4, -0.3, 1.0);
+        let mut deferred = 0;
+        for _ in 0..12 {
+            if let Offer::Deferred = ledger.offer(5, 40, 1, &z) {
+                deferred += 1;
+            }
+        }
+        assert_eq!(deferred, 12 - DEFER_AFTER as u64);
+        let one = tables[5].as_ref().unwrap().sums(&z, 40);
+        let mut got = Vec::new();
+        ledger.drain(&tables, |tag, count, sums| got.push((tag, count, sums)));
+        assert_eq!(got.len(), 1);
+        let (tag, count, sums) = got[0];
+        assert_eq!((tag, count), (1, 40 * deferred));
+        for r in 0..2 {
+            for q in 0..2 {
+                let want = one[r][q] * deferred as f64;
+                assert!((sums[r][q] - want).abs() <= 1e-12 * want.abs().max(1.0));
+            }
+        }
+        // drained: nothing more to hand out
+        ledger.drain(&tables, |_, _, _| panic!("drained twice"));
+    }
 
     #[test]
     fn table_sums_equal_sample_by_sample_sums() {

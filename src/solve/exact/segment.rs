@@ -1,13 +1,13 @@
 //! Dense output of the exact engine: `z(c) = e^{A (c - c0)} z0` on one segment.
 
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 
 use super::expm::{Operator, Series, Vector};
-use super::sampling::SampleTable;
+use super::sampling::{Offer, SampleTable, SumLedger};
 use super::system::Structured;
 use super::system::physical;
 use crate::model::Contact;
-use crate::solve::observer::{Segment, SegmentIntegrals};
+use crate::solve::observer::{SampleSums, Segment, SegmentIntegrals};
 
 /// A segment with constant stiffness and contact. Uniform samples (the recorder's grid) are
 /// chained with the cached one-sample exponential `E_d = e^{A d}`, or summed in closed form
@@ -23,6 +23,9 @@ pub struct ExactSegment<'a, const N: usize> {
     pub a: &'a Structured<N>,
     /// `e^{A d}` with `d = sample_dt` (tau), and the sample sums.
     pub sample: &'a SampleTable<N>,
+    /// The state's index, and the engine's ledger of deferred sample sums (when it defers).
+    pub state: usize,
+    pub ledger: Option<&'a RefCell<SumLedger<N>>>,
     pub sample_dt: f64,
     pub dtau_dc: f64,
     pub integrals: Option<SegmentIntegrals>,
@@ -80,9 +83,18 @@ impl<const N: usize> Segment for ExactSegment<'_, N> {
     fn integrals(&self) -> Option<SegmentIntegrals> {
         self.integrals
     }
-    fn sample_sums(&self, c_first: f64, n: u64) -> Option<[[f64; 2]; 2]> {
-        self.sample
-            .has_sums()
-            .then(|| self.sample.sums(&self.z_at(c_first), n))
+    fn sample_sums(&self, c_first: f64, n: u64, tag: u8) -> Option<SampleSums> {
+        if !self.sample.has_sums() {
+            return None;
+        }
+        let z = self.z_at(c_first);
+        let offer = match self.ledger {
+            Some(l) => l.borrow_mut().offer(self.state, n, tag, &z),
+            None => Offer::Now,
+        };
+        Some(match offer {
+            Offer::Now => SampleSums::Now(self.sample.sums(&z, n)),
+            Offer::Deferred => SampleSums::Deferred,
+        })
     }
 }
