@@ -392,3 +392,36 @@ fn closed_form_sample_sums_equal_sample_by_sample() {
         }
     }
 }
+
+/// The grid runner shares the exact engine's Omega-only parts (systems, sample tables) between
+/// the points of one Omega; each point's result is still the one of its own run, to the bit.
+#[test]
+fn shared_omega_parts_leave_every_point_as_it_was() {
+    use gearphase::sweep::{GridCell, run_grid};
+    use std::sync::atomic::AtomicBool;
+    for m in [
+        model("ratio2", |_| {}),
+        model("ratio3", |p| p.te_amplitude_mm = [0.005, 0.003]),
+    ] {
+        let settings = SolveSettings {
+            transient_cycles: 60,
+            record_cycles: 40,
+            ..SolveSettings::default()
+        };
+        let points: Vec<OperatingPoint> = [0.7, 1.1]
+            .into_iter()
+            .flat_map(|omega| {
+                m.phasing
+                    .grid(5)
+                    .into_iter()
+                    .map(move |p| OperatingPoint::new(omega, p))
+            })
+            .collect();
+        let none = |_: &GridCell, _: usize, _: usize| {};
+        let cells = run_grid(&m, &points, &settings, &AtomicBool::new(false), &none).unwrap();
+        for (cell, op) in cells.iter().zip(&points) {
+            let alone = steady_state(&m, *op, &settings).unwrap();
+            assert_eq!(cell.rms, alone.rms, "{op:?}");
+        }
+    }
+}

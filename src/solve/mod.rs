@@ -6,7 +6,7 @@ mod rk;
 mod schedule;
 mod stiffness_trace;
 
-pub use exact::{ExactEngine, exact_engine};
+pub use exact::{ExactEngine, OmegaCache, exact_engine};
 pub use observer::{Observer, SampleSums, Segment, SegmentIntegrals};
 pub use rk::RkEngine;
 pub use schedule::{MeshSchedule, Piece};
@@ -216,6 +216,7 @@ pub fn engine<'m>(
     model: &'m Model,
     op: OperatingPoint,
     settings: &SolveSettings,
+    cache: Option<&OmegaCache>,
 ) -> Box<dyn Propagator + 'm> {
     match settings.engine {
         Engine::Rk => Box::new(RkEngine::new(
@@ -224,7 +225,7 @@ pub fn engine<'m>(
             op.phase,
             settings.steps_per_cycle,
         )),
-        Engine::Exact => exact_engine(model, op.omega, op.phase, settings),
+        Engine::Exact => exact_engine(model, op.omega, op.phase, settings, cache),
     }
 }
 
@@ -237,6 +238,16 @@ pub struct Simulation<'m> {
 impl<'m> Simulation<'m> {
     /// Start at `c = 0` from `settings.initial` or the static equilibrium.
     pub fn new(model: &'m Model, op: OperatingPoint, settings: &SolveSettings) -> Result<Self> {
+        Self::new_in(model, op, settings, None)
+    }
+
+    /// [`Simulation::new`] with the exact engine's Omega-only parts from `cache` (a grid's).
+    pub fn new_in(
+        model: &'m Model,
+        op: OperatingPoint,
+        settings: &SolveSettings,
+        cache: Option<&OmegaCache>,
+    ) -> Result<Self> {
         op.validate()?;
         settings.validate()?;
         let y = settings.initial.unwrap_or_else(|| model.static_state());
@@ -245,7 +256,7 @@ impl<'m> Simulation<'m> {
             Contact::of(y[2], model.beta[1]),
         ];
         Ok(Simulation {
-            engine: engine(model, op, settings),
+            engine: engine(model, op, settings, cache),
             state: SimState { c: 0.0, y, contact },
         })
     }
@@ -268,7 +279,18 @@ pub fn steady_state(
     op: OperatingPoint,
     settings: &SolveSettings,
 ) -> Result<SteadyState> {
-    let mut sim = Simulation::new(model, op, settings)?;
+    steady_state_in(model, op, settings, None)
+}
+
+/// [`steady_state`] with the exact engine's Omega-only parts from `cache`: the grid runner
+/// shares them between the points of one Omega (the same results, to the bit).
+pub fn steady_state_in(
+    model: &Model,
+    op: OperatingPoint,
+    settings: &SolveSettings,
+    cache: Option<&OmegaCache>,
+) -> Result<SteadyState> {
+    let mut sim = Simulation::new_in(model, op, settings, cache)?;
     let period = sim.period();
     let (transient, record) = settings.window(period);
     sim.advance_to(transient as f64, None)?;

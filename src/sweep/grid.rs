@@ -9,7 +9,7 @@ use serde::Serialize;
 use crate::error::{Error, Result};
 use crate::measure::{Impact, POINCARE_TOLERANCE, SteadyState, poincare_period};
 use crate::model::Model;
-use crate::solve::{OperatingPoint, SolveSettings, steady_state};
+use crate::solve::{OmegaCache, OperatingPoint, SolveSettings, steady_state_in};
 
 /// The result at one grid point (without the time series).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -69,6 +69,8 @@ pub fn run_grid(
     settings.keep_series = false;
     let done = AtomicUsize::new(0);
     let total = points.len();
+    // the exact engine's Omega-only parts (systems, sample tables), built once per Omega
+    let cache = OmegaCache::default();
     points
         .par_iter()
         .enumerate()
@@ -76,7 +78,7 @@ pub fn run_grid(
             if cancel.load(Ordering::Relaxed) {
                 return Err(Error::Cancelled);
             }
-            let s = steady_state(model, *op, &settings)?;
+            let s = steady_state_in(model, *op, &settings, Some(&cache))?;
             let cell = GridCell::from_state(i, &s);
             let d = done.fetch_add(1, Ordering::Relaxed) + 1;
             progress.cell_done(&cell, d, total);

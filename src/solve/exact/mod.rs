@@ -17,9 +17,11 @@ pub mod crossing;
 pub mod expm;
 pub mod sampling;
 mod segment;
+pub mod shared;
 pub mod system;
 
 use std::cell::{Cell, RefCell};
+use std::sync::Arc;
 
 use self::crossing::{
     Boundary, Ends, MAX_EVENTS_PER_STEP, ON_BOUNDARY, boundaries, exit_on_state, first_exit,
@@ -27,17 +29,17 @@ use self::crossing::{
 use self::expm::{
     Mat, Poly, Row, SERIES_TERMS, Series, StepIntegrals, Vector, expm, expm_with_integrals,
 };
-use self::sampling::{SampleTable, SumLedger};
+use self::sampling::SumLedger;
 pub use self::segment::ExactSegment;
-use self::system::{Lti, PLAIN, STATES, WITH_TE, physical, state_index};
+use self::shared::RMS_ROWS;
+pub use self::shared::{OmegaCache, Shared};
+use self::system::{PLAIN, STATES, WITH_TE, physical, state_index};
 use super::observer::{Observer, SegmentIntegrals};
 use super::schedule::MeshSchedule;
-use super::{Propagator, RmsMethod, SimState, SolveSettings, check_finite};
+use super::{Propagator, SimState, SolveSettings, check_finite};
 use crate::error::Result;
 use crate::model::{Contact, Model};
 
-/// Rows of `u1'` and `u3'` in the augmented state.
-const RMS_ROWS: [usize; 2] = [3, 5];
 /// Empty cache slot.
 const EMPTY: u32 = u32::MAX;
 /// System periods a run must span for its sample sums to be deferred (`sampling::SumLedger`):
@@ -77,16 +79,17 @@ pub struct ExactEngine<'m, const N: usize> {
     /// though nothing of it is borrowed after construction.
     _model: std::marker::PhantomData<&'m Model>,
     sched: MeshSchedule,
-    lti: Lti<N>,
+    /// The Omega-only parts: the 36 systems and the sample tables (shared by the engines of
+    /// one Omega in a grid, `shared::OmegaCache`).
+    shared: Arc<Shared<N>>,
     dtau_dc: f64,
     plan: Vec<PiecePlan>,
     step_slot: Vec<u32>,
     steps: Vec<Mat<N>>,
     ints_slot: Vec<u32>,
     ints: Vec<StepIntegrals<N>>,
-    /// Recorder sample spacing in tau and its tables per state (`e^{A_s d}` and prefix sums).
+    /// Recorder sample spacing in tau (the shared tables' spacing).
     sample_dt: f64,
-    sample: Vec<Option<SampleTable<N>>>,
     /// The sample sums deferred during a run (`sampling::SumLedger`), drained at its end, and
     /// whether this run defers: only when it spans at least [`DEFER_PERIODS`] system periods,
     /// so that a periodic response's segments recur often enough to pay for it.
@@ -109,26 +112,47 @@ struct Open<const N: usize> {
     acc: [[f64; 2]; 2],
 }
 
-/// Build the exact engine for `model` at `(omega, phase)` (7 states, or 11 with transmission error).
+/// Build the exact engine for `model` at `(omega, phase)` (7 states, or 11 with transmission
+/// error), on the Omega-only parts from `cache` when given (shared with the other engines of
+/// that Omega), else on its own.
 pub fn exact_engine<'m>(
     model: &'m Model,
     omega: f64,
     phase: f64,
     settings: &SolveSettings,
+    cache: Option<&OmegaCache>,
 ) -> Box<dyn Propagator + 'm> {
+    fn build<'m, const N: usize>(
+        model: &'m Model,
+        omega: f64,
+        phase: f64,
+        settings: &SolveSettings,
+        cache: Option<&OmegaCache>,
+    ) -> Box<dyn Propagator + 'm> {
+        let shared = match cache {
+            Some(c) => c.get::<N>(model, omega, settings),
+            None => Arc::new(Shared::new(model, omega, settings)),
+        };
+        Box::new(ExactEngine::<N>::with_shared(model, phase, shared))
+    }
     if model.te == [0.0, 0.0] {
-        Box::new(ExactEngine::<PLAIN>::new(model, omega, phase, settings))
+        build::<PLAIN>(model, omega, phase, settings, cache)
     } else {
-        Box::new(ExactEngine::<WITH_TE>::new(model, omega, phase, settings))
+        build::<WITH_TE>(model, omega, phase, settings, cache)
     }
 }
 
 impl<'m, const N: usize> ExactEngine<'m, N> {
     pub fn new(model: &'m Model, omega: f64, phase: f64, settings: &SolveSettings) -> Self {
+        Self::with_shared(model, phase, Arc::new(Shared::new(model, omega, settings)))
+    }
+
+    /// The engine at `phase` on the Omega-only parts `shared` (built for this model, Omega and
+    /// settings, and perhaps used by other engines of the same Omega).
+    pub fn with_shared(model: &'m Model, phase: f64, shared: Arc<Shared<N>>) -> Self {
         let sched = MeshSchedule::new(model, phase);
-        let dtau_dc = 2.0 * std::f64::consts::PI / omega;
-        let lti = Lti::<N>::new(model, omega);
-        let h_max = 1.0 / lti.rho;
+        let dtau_dc = shared.dtau_dc;
+        let h_max = 1.0 / shared.lti.rho;
         let mut lengths: Vec<f64> = Vec::new();
         let plan = sched
             .pieces
@@ -157,18 +181,17 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         ExactEngine {
             _model: std::marker::PhantomData,
             sched,
-            lti,
             dtau_dc,
             plan,
             step_slot: vec![EMPTY; slots],
             steps: Vec::new(),
             ints_slot: vec![EMPTY; slots],
             ints: Vec::new(),
-            sample_dt: dtau_dc / settings.samples_per_cycle as f64,
-            sample: (0..STATES).map(|_| None).collect(),
+            sample_dt: shared.sample_dt,
             ledger: RefCell::new(SumLedger::default()),
             defer: false,
-            exact_rms: settings.rms == RmsMethod::Exact,
+            exact_rms: shared.exact_rms,
+            shared,
             bounds: [0, 1].map(|j| Contact::ALL.map(|c| boundaries(c, model.beta[j]))),
             series: Some(Box::new(Series::empty())),
             gap_rows: (0..STATES).map(|_| None).collect(),
@@ -186,7 +209,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                 self.fill_both(k, s, h);
             } else {
                 self.step_slot[k] = self.steps.len() as u32;
-                self.steps.push(expm(&self.lti.a[s], h));
+                self.steps.push(expm(&self.shared.lti.a[s], h));
                 self.stats.exponentials += 1;
             }
         }
@@ -204,7 +227,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
 
     /// Build `e^{A_s h}` and its integrals into the empty ones of slot `k`.
     fn fill_both(&mut self, k: usize, s: usize, h: f64) {
-        let (e, ints) = expm_with_integrals(&self.lti.a[s], h, RMS_ROWS);
+        let (e, ints) = expm_with_integrals(&self.shared.lti.a[s], h, RMS_ROWS);
         if self.step_slot[k] == EMPTY {
             self.step_slot[k] = self.steps.len() as u32;
             self.steps.push(e);
@@ -216,21 +239,9 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         self.stats.exponentials += 1;
     }
 
-    fn ensure_sample(&mut self, s: usize) {
-        if self.sample[s].is_none() {
-            let a = &self.lti.a[s];
-            self.sample[s] = Some(if self.exact_rms {
-                SampleTable::step_only(a, self.sample_dt)
-            } else {
-                SampleTable::new(a, self.sample_dt, RMS_ROWS)
-            });
-            self.stats.exponentials += 1;
-        }
-    }
-
     /// The augmented state of `(c, y)`.
     fn augment(&self, c: f64, y: &[f64; 6]) -> Vector<N> {
-        self.lti.augment(y, self.sched.mesh_states(c))
+        self.shared.lti.augment(y, self.sched.mesh_states(c))
     }
 
     /// Hand the segment from `open` to `(c1, z1)` to the observer.
@@ -246,7 +257,8 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         let Some(o) = obs.as_deref_mut() else {
             return;
         };
-        self.ensure_sample(s);
+        let (sample, built) = self.shared.sample(s);
+        self.stats.exponentials += built as u64;
         let integrals = self.exact_rms.then(|| SegmentIntegrals {
             duration: c1 - open.c,
             sum: [0, 1].map(|m| open.acc[m][0] / self.dtau_dc),
@@ -258,8 +270,8 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             z0: open.z,
             contact,
             kappa,
-            a: &self.lti.fast[s],
-            sample: self.sample[s].as_ref().expect("sample exponential cached"),
+            a: &self.shared.lti.fast[s],
+            sample,
             state: s,
             ledger: self.defer.then_some(&self.ledger),
             sample_dt: self.sample_dt,
@@ -336,7 +348,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             let s = state_index(plan.levels, state.contact);
             let step = full.then(|| self.step_slot(plan.class, s, plan.h));
             let ints = (full && integrate).then(|| self.ints_slot(plan.class, s, plan.h));
-            let a = &self.lti.fast[s];
+            let a = &self.shared.lti.fast[s];
             // Whether `sr` holds the series of this step. It is needed only for the closed-form
             // RMS (its integrals); otherwise a partial step is summed as it is formed, the gap's
             // series comes from the gap rows and the state at a crossing from the nearer end.
@@ -359,8 +371,8 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             let mut checks = 0;
             if events < MAX_EVENTS_PER_STEP {
                 for j in 0..2 {
-                    let w = &self.lti.gap[j];
-                    let r = &self.lti.rate[s][j];
+                    let w = &self.shared.lti.gap[j];
+                    let r = &self.shared.lti.rate[s][j];
                     let (da, db) = (w.dot(z), w.dot(&zb));
                     let (va, vb) = (r.dot(z), r.dot(&zb));
                     let (bs, nb) = &self.bounds[j][state.contact[j].index()];
@@ -392,7 +404,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                             sr.project(w)
                         } else {
                             let n = *terms.get_or_insert_with(|| Series::terms_for(a, z, len));
-                            let (lti, rows) = (&self.lti, &mut self.gap_rows[s]);
+                            let (lti, rows) = (&self.shared.lti, &mut self.gap_rows[s]);
                             let rows = rows.get_or_insert_with(|| {
                                 Box::new(lti.gap_dense.map(|g| Series::rows(&lti.a[s], &g)))
                             });
@@ -444,9 +456,9 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                     } else if have {
                         sr.at(t)
                     } else if t <= 0.5 * len {
-                        Series::advance(&self.lti.fast[s], z, t)
+                        Series::advance(&self.shared.lti.fast[s], z, t)
                     } else {
-                        Series::advance(&self.lti.fast[s], &zb, t - len)
+                        Series::advance(&self.shared.lti.fast[s], &zb, t - len)
                     };
                     if integrate && t > 0.0 {
                         accumulate(&mut open.acc, sr.integrals(t, RMS_ROWS));
@@ -492,7 +504,11 @@ impl<const N: usize> ExactEngine<'_, N> {
     ) -> (u64, Option<Vector<N>>) {
         let s = state_index(plan.levels, state.contact);
         let k = self.step_slot(plan.class, s, plan.h);
-        let (e, gap, rate) = (&self.steps[k], &self.lti.gap, &self.lti.rate[s]);
+        let (e, gap, rate) = (
+            &self.steps[k],
+            &self.shared.lti.gap,
+            &self.shared.lti.rate[s],
+        );
         // explicit pairs, not `[0, 1].map`: array `map` was 7 % of the bare engine's instructions
         let bounds = [
             &self.bounds[0][state.contact[0].index()],
@@ -570,10 +586,11 @@ impl<const N: usize> Propagator for ExactEngine<'_, N> {
         let done = self.propagate(state, c_end, &mut obs);
         // the deferred sample sums belong to this run's observer, whatever the outcome
         if let Some(o) = obs {
-            let (ledger, tables) = (&self.ledger, &self.sample);
-            ledger.borrow_mut().drain(tables, |tag, samples, sums| {
-                o.deferred_sums(tag, samples, sums)
-            });
+            let shared = &self.shared;
+            self.ledger.borrow_mut().drain(
+                |s| shared.sample_built(s),
+                |tag, samples, sums| o.deferred_sums(tag, samples, sums),
+            );
         }
         done
     }

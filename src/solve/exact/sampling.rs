@@ -235,13 +235,13 @@ impl<const N: usize> SumLedger<N> {
 
     /// Hand every bucket's sums to `out(tag, samples, sums)`, from the tables per state, and
     /// empty the buckets (the keys and their counts stay).
-    pub fn drain(
+    pub fn drain<'t>(
         &mut self,
-        tables: &[Option<SampleTable<N>>],
+        tables: impl Fn(usize) -> Option<&'t SampleTable<N>>,
         mut out: impl FnMut(u8, u64, [[f64; 2]; 2]),
     ) {
         for b in self.buckets.iter_mut().filter(|b| b.runs > 0) {
-            let table = tables[b.state].as_ref().expect("table of a deferred state");
+            let table = tables(b.state).expect("table of a deferred state");
             out(b.tag, b.runs * b.n, table.sums_of_moments(&b.m, &b.v, b.n));
             b.runs = 0;
             b.m.fill(0.0);
@@ -304,7 +304,10 @@ mod tests {
         assert_eq!(deferred, 12 - DEFER_AFTER as u64);
         let one = tables[5].as_ref().unwrap().sums(&z, 40);
         let mut got = Vec::new();
-        ledger.drain(&tables, |tag, count, sums| got.push((tag, count, sums)));
+        ledger.drain(
+            |s| tables[s].as_ref(),
+            |tag, count, sums| got.push((tag, count, sums)),
+        );
         assert_eq!(got.len(), 1);
         let (tag, count, sums) = got[0];
         assert_eq!((tag, count), (1, 40 * deferred));
@@ -315,7 +318,7 @@ mod tests {
             }
         }
         // drained: nothing more to hand out
-        ledger.drain(&tables, |_, _, _| panic!("drained twice"));
+        ledger.drain(|s| tables[s].as_ref(), |_, _, _| panic!("drained twice"));
     }
 
     #[test]

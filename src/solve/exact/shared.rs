@@ -1,0 +1,101 @@
+//! The parts of the exact engine that depend on Omega and not on the phase: the 36 systems
+//! ([`Lti`]) and the recorder's sample tables ([`SampleTable`], built per state on first use).
+//! The engines of one Omega (a phase curve's points, a map's row) share them through an
+//! [`OmegaCache`], so that each table is built once per Omega instead of once per point. What
+//! depends on the phase (the schedule, its substep lengths and their exponentials) stays with
+//! each engine.
+
+use std::any::Any;
+use std::sync::{Arc, Mutex, OnceLock};
+
+use super::expm::Mat;
+use super::sampling::SampleTable;
+use super::system::{Lti, STATES};
+use crate::model::Model;
+use crate::solve::{RmsMethod, SolveSettings};
+
+/// Rows of `u1'` and `u3'` in the augmented state.
+pub const RMS_ROWS: [usize; 2] = [3, 5];
+
+/// The Omega-only parts of the exact engine with augmented dimension `N`.
+pub struct Shared<const N: usize> {
+    pub lti: Lti<N>,
+    /// `d tau / d c = 2 pi / Omega`.
+    pub dtau_dc: f64,
+    /// Recorder sample spacing in tau.
+    pub sample_dt: f64,
+    /// Closed-form RMS (its tables need only `e^{A d}`), else the sampled RMS's block sums.
+    pub exact_rms: bool,
+    sample: Vec<OnceLock<SampleTable<N>>>,
+}
+
+impl<const N: usize> Shared<N> {
+    pub fn new(model: &Model, omega: f64, settings: &SolveSettings) -> Self {
+        let dtau_dc = 2.0 * std::f64::consts::PI / omega;
+        Shared {
+            lti: Lti::new(model, omega),
+            dtau_dc,
+            sample_dt: dtau_dc / settings.samples_per_cycle as f64,
+            exact_rms: settings.rms == RmsMethod::Exact,
+            sample: (0..STATES).map(|_| OnceLock::new()).collect(),
+        }
+    }
+
+    /// The sample table of state `s`, and whether this call built it.
+    pub fn sample(&self, s: usize) -> (&SampleTable<N>, bool) {
+        let mut built = false;
+        let table = self.sample[s].get_or_init(|| {
+            built = true;
+            let a: &Mat<N> = &self.lti.a[s];
+            if self.exact_rms {
+                SampleTable::step_only(a, self.sample_dt)
+            } else {
+                SampleTable::new(a, self.sample_dt, RMS_ROWS)
+            }
+        });
+        (table, built)
+    }
+
+    /// The sample table of state `s` if it is built.
+    pub fn sample_built(&self, s: usize) -> Option<&SampleTable<N>> {
+        self.sample[s].get()
+    }
+}
+
+/// Omegas kept at once (grids run Omega by Omega, a thread at a time on each); the oldest goes
+/// first, and lives on in the engines that still hold it.
+const KEPT: usize = 16;
+
+/// One Omega's shared parts: `(Omega's bits, N, Shared<N>)`.
+type Entry = (u64, usize, Arc<dyn Any + Send + Sync>);
+
+/// The [`Shared`] parts per Omega for a batch of runs with one model and one set of settings
+/// (the grid runner makes one per grid), each built on first use of its Omega.
+#[derive(Default)]
+pub struct OmegaCache {
+    entries: Mutex<Vec<Entry>>,
+}
+
+impl OmegaCache {
+    /// The shared parts for `omega` (with augmented dimension `N`).
+    pub fn get<const N: usize>(
+        &self,
+        model: &Model,
+        omega: f64,
+        settings: &SolveSettings,
+    ) -> Arc<Shared<N>> {
+        let key = omega.to_bits();
+        let mut entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((_, _, any)) = entries.iter().find(|(k, n, _)| *k == key && *n == N)
+            && let Ok(shared) = Arc::clone(any).downcast::<Shared<N>>()
+        {
+            return shared;
+        }
+        let shared = Arc::new(Shared::<N>::new(model, omega, settings));
+        if entries.len() >= KEPT {
+            entries.remove(0);
+        }
+        entries.push((key, N, shared.clone()));
+        shared
+    }
+}
