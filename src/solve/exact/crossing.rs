@@ -145,6 +145,31 @@ impl Ends {
         Some(s * self.len)
     }
 
+    /// The root of the quintic Hermite interpolant, which also matches the second derivatives
+    /// `dd0`, `dd1` at the ends: within `len^6 max|h^(6)| / 46080` of `h`, so its root is
+    /// within about `1e-6 len` of the exit for `rho len <= 1`. Newton from the cubic's root.
+    pub fn quintic_root(&self, dd0: f64, dd1: f64) -> Option<f64> {
+        let s0 = self.cubic_root()? / self.len;
+        let l2 = self.len * self.len;
+        let (c0, c1, c2) = (self.ha, self.dha * self.len, 0.5 * dd0 * l2);
+        let a = self.hb - c0 - c1 - c2;
+        let b = self.dhb * self.len - c1 - 2.0 * c2;
+        let c = dd1 * l2 - 2.0 * c2;
+        let c3 = 10.0 * a - 4.0 * b + 0.5 * c;
+        let c4 = -15.0 * a + 7.0 * b - c;
+        let c5 = 6.0 * a - 3.0 * b + 0.5 * c;
+        let mut s = s0;
+        for _ in 0..4 {
+            let f = ((((c5 * s + c4) * s + c3) * s + c2) * s + c1) * s + c0;
+            let df = (((5.0 * c5 * s + 4.0 * c4) * s + 3.0 * c3) * s + 2.0 * c2) * s + c1;
+            if df >= 0.0 {
+                break;
+            }
+            s = (s - f / df).clamp(0.0, 1.0);
+        }
+        Some(s * self.len)
+    }
+
     /// Whether the step may leave the region: cheap test on the endpoint data.
     pub fn suspect(&self) -> bool {
         if self.hb < 0.0 || (self.ha <= ON_BOUNDARY && self.dha < 0.0) {
@@ -164,12 +189,14 @@ impl Ends {
 const STATE_NEWTON_ITERATIONS: usize = 8;
 
 /// The exit of a step that starts inside (`ha > ON_BOUNDARY`) and ends outside (`hb < 0`), by
-/// Newton's method on the exact solution itself rather than on a polynomial of `h`: from the
-/// Hermite cubic's root `t0`, the state `z(t0)` is advanced from the nearer end of the step, and
-/// each iterate moves it by the Newton correction `-h / h'` (`h = sign (gap . z - edge)`,
-/// `h' = sign (rate . z)`, both exact for the state in hand). The corrections shrink
-/// quadratically, so after the first they are short series of a few terms; once one is below
-/// `1e-8 len` the next would be at round-off, and the iteration stops.
+/// Halley's method on the exact solution itself rather than on a polynomial of `h`. From the
+/// root of the quintic Hermite interpolant (values, slopes and curvatures at both ends), the
+/// state there is advanced from the nearer end of the step. Each iterate then moves it by the
+/// Halley correction `-(h / h') / (1 + (h'' / 2 h') (-h / h'))`, with
+/// `h = sign (gap . z - edge)`, `h' = sign (rate . z)` and `h'' = sign (accel . z)` exact for
+/// the state in hand. The quintic's root is within about `1e-6 len`, so the corrections are
+/// short series of a few terms; the convergence is cubic, so once a correction is below
+/// `1e-6 len` the next would be at round-off, and the iteration stops.
 ///
 /// Returns `(t, z(t))`, or `None` (the caller then uses [`first_exit`]) if an iterate leaves the
 /// step, `h'` is not negative (no clean exit there), or it has not converged in
@@ -182,9 +209,10 @@ pub fn exit_on_state<const N: usize>(
     e: &Ends,
     gap: &impl Row<N>,
     rate: &impl Row<N>,
+    accel: &Vector<N>,
     b: &Boundary,
 ) -> Option<(f64, Vector<N>)> {
-    let mut t = e.cubic_root()?;
+    let mut t = e.quintic_root(b.sign * accel.dot(z), b.sign * accel.dot(zb))?;
     let mut zt = if t <= 0.5 * e.len {
         Series::advance(a, z, t)
     } else {
@@ -196,14 +224,21 @@ pub fn exit_on_state<const N: usize>(
         if dh.is_nan() || dh >= 0.0 {
             return None;
         }
-        let d = -h / dh;
+        // Halley: the Newton step corrected for the curvature (cubic convergence)
+        let newton = -h / dh;
+        let bend = 0.5 * newton * b.sign * accel.dot(&zt) / dh;
+        let d = if bend.abs() < 0.5 {
+            newton / (1.0 + bend)
+        } else {
+            newton
+        };
         let tn = t + d;
         if !(0.0..=e.len).contains(&tn) {
             return None;
         }
         zt = Series::advance(a, &zt, d);
         t = tn;
-        if d.abs() <= 1e-8 * e.len {
+        if d.abs() <= 1e-6 * e.len {
             return Some((t, zt));
         }
     }
@@ -471,7 +506,9 @@ mod tests {
             if !(ends.ha > ON_BOUNDARY && ends.hb < 0.0) {
                 continue;
             }
-            let (t, zt) = exit_on_state(&a, &z0, &zb, &ends, &gap, &rate, &b).expect("clean exit");
+            let accel = a.transpose() * rate;
+            let (t, zt) =
+                exit_on_state(&a, &z0, &zb, &ends, &gap, &rate, &accel, &b).expect("clean exit");
             let (mut lo, mut hi) = (0.0, len);
             while hi - lo > 1e-16 {
                 let m = 0.5 * (lo + hi);

@@ -389,7 +389,16 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                         }
                         if !integrate && ends.ha > ON_BOUNDARY && ends.hb < 0.0 {
                             // a clean exit: Newton on the state itself, no polynomial
-                            if let Some((t, zt)) = exit_on_state(a, z, &zb, &ends, w, r, b) {
+                            if let Some((t, zt)) = exit_on_state(
+                                a,
+                                z,
+                                &zb,
+                                &ends,
+                                w,
+                                r,
+                                &self.shared.lti.accel[s][j],
+                                b,
+                            ) {
                                 if hit.is_none_or(|(tb, ..)| t < tb) {
                                     hit = Some((t, j, b.next, Some(zt)));
                                 }

@@ -34,6 +34,8 @@ pub struct Lti<const N: usize> {
     pub fast: Vec<Structured<N>>,
     /// `A^T gap[j]` per state: `d_j' = rate[s][j] . z`.
     pub rate: Vec<[Sparse<N>; 2]>,
+    /// `(A^T)^2 gap[j]` per state: `d_j'' = accel[s][j] . z`.
+    pub accel: Vec<[Vector<N>; 2]>,
     /// Bound on the spectral radius of every dynamic block (all but the constant row and
     /// column): the largest diagonally scaled infinity norm, see [`scaled_norm`].
     pub rho: f64,
@@ -49,6 +51,7 @@ impl<const N: usize> Lti<N> {
         let te_omega = [omega, model.mesh_ratio() * omega];
         let mut a = Vec::with_capacity(STATES);
         let mut rate = Vec::with_capacity(STATES);
+        let mut accel = Vec::with_capacity(STATES);
         let mut fast = Vec::with_capacity(STATES);
         let mut gap = [Vector::<N>::zeros(); 2];
         gap[0][0] = 1.0;
@@ -68,6 +71,7 @@ impl<const N: usize> Lti<N> {
                         let m = Self::matrix(model, levels, contact, te, te_omega);
                         rho = rho.max(scaled_norm(&m).0);
                         rate.push(gap.map(|g| Sparse::new(&m.tr_mul(&g))));
+                        accel.push(gap.map(|g| m.tr_mul(&m.tr_mul(&g))));
                         fast.push(Structured::new(&m, te_omega));
                         a.push(m);
                     }
@@ -80,6 +84,7 @@ impl<const N: usize> Lti<N> {
             gap: gap.map(|g| Sparse::new(&g)),
             gap_dense: gap,
             rate,
+            accel,
             rho,
             te_omega,
         }
