@@ -192,7 +192,9 @@ impl Recorder {
     }
 
     fn sample_time(&self, k: u64) -> f64 {
-        self.start + k as f64 / self.spc as f64
+        // through i64: the one-instruction conversion (u64 -> f64 is a branchy sequence on
+        // baseline x86-64), exact for any sample index (< 2^53)
+        self.start + k as i64 as f64 / self.spc as f64
     }
 
     /// The first sample index in `k..=stop` whose time is not before `end` (or `stop`).
