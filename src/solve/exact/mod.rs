@@ -105,6 +105,16 @@ pub struct ExactEngine<'m, const N: usize> {
     pub stats: ExactStats,
 }
 
+/// A clean exit located by `glide` in the step it stopped at: the time into the step, the
+/// stage and region entered, the state there, and the step's end (the grid point).
+struct GlideExit<const N: usize> {
+    t: f64,
+    stage: usize,
+    next: Contact,
+    z: Vector<N>,
+    target: f64,
+}
+
 /// The open segment being accumulated.
 struct Open<const N: usize> {
     c: f64,
@@ -308,6 +318,8 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         let mut events = 0u32;
         // the end of the next whole substep, when `glide` stopped at it as suspect
         let mut pending: Option<Vector<N>> = None;
+        // the end of the next partial step (to that grid point), formed and found suspect
+        let mut partial: Option<(f64, Vector<N>)> = None;
         let mut sr = self.series.take().expect("series buffer");
         while state.c < seg_end {
             let pos = (state.c - t0) * inv_hc;
@@ -322,7 +334,43 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             };
             let glide = aligned && !integrate && events == 0 && pending.is_none();
             if glide && next <= plan.substeps as f64 {
-                let (taken, zb) = self.glide(&plan, [t0, piece_end], hc, next, seg_end, state, z);
+                let (taken, zb, exit) =
+                    self.glide(&plan, [t0, piece_end], hc, next, seg_end, state, z);
+                if let Some(x) = exit {
+                    // the crossing, taken as the general loop takes it
+                    let s = state_index(plan.levels, state.contact);
+                    let cs = (state.c + x.t / self.dtau_dc).min(x.target);
+                    *z = x.z;
+                    state.c = cs;
+                    self.emit(obs, &open, cs, s, state.contact, piece.kappa);
+                    state.contact[x.stage] = x.next;
+                    open = Open {
+                        c: cs,
+                        z: x.z,
+                        acc: [[0.0; 2]; 2],
+                    };
+                    events += 1;
+                    self.stats.crossings += 1;
+                    // and the rest of the step to its grid point in the new region, when that
+                    // leaves no boundary suspect (else the general loop takes it from here)
+                    let len = (x.target - state.c) * self.dtau_dc;
+                    // (a crossing within 1e-9 of a grid point counts as on it, as in the loop)
+                    let pos = (state.c - t0) * inv_hc;
+                    let on_grid = (pos - (pos + 0.5) as i64 as f64).abs() <= 1e-9;
+                    if len > 0.0 && !on_grid {
+                        let s = state_index(plan.levels, state.contact);
+                        let zb = Series::advance(&self.shared.lti.fast[s], z, len);
+                        if !self.any_suspect(s, state.contact, z, &zb, len) {
+                            *z = zb;
+                            state.c = x.target;
+                            events = 0;
+                            self.stats.series_steps += 1;
+                        } else {
+                            partial = Some((x.target, zb));
+                        }
+                    }
+                    continue;
+                }
                 pending = zb;
                 if taken > 0 {
                     continue;
@@ -360,10 +408,14 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                     have = true;
                     sr.at(len)
                 }
-                None => Series::advance(a, z, len),
+                None => match partial.take() {
+                    Some((c, zb)) if c == target => zb,
+                    _ => Series::advance(a, z, len),
+                },
             };
             // only ever for this step
             pending = None;
+            partial = None;
             let mut terms = None;
             // earliest exit through a boundary of the current regions
             // (time, stage, region entered, the state there if already known)
@@ -494,6 +546,36 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
 }
 
 impl<const N: usize> ExactEngine<'_, N> {
+    /// Whether a step from `z` to `zb` (length `len`) in state `s` may leave any boundary of
+    /// the regions `contact` (`Ends::suspect`, as the general loop tests it).
+    fn any_suspect(
+        &self,
+        s: usize,
+        contact: [Contact; 2],
+        z: &Vector<N>,
+        zb: &Vector<N>,
+        len: f64,
+    ) -> bool {
+        let lti = &self.shared.lti;
+        (0..2).any(|j| {
+            let (w, r) = (&lti.gap[j], &lti.rate[s][j]);
+            let (da, db, va, vb) = (w.dot(z), w.dot(zb), r.dot(z), r.dot(zb));
+            let (bs, nb) = &self.bounds[j][contact[j].index()];
+            bs[..*nb].iter().any(|b| {
+                Ends {
+                    ha: b.sign * (da - b.edge),
+                    dha: b.sign * va,
+                    hb: b.sign * (db - b.edge),
+                    dhb: b.sign * vb,
+                    len,
+                }
+                .suspect()
+            })
+        })
+    }
+}
+
+impl<const N: usize> ExactEngine<'_, N> {
     /// The common case in short: whole cached substeps from grid point `next - 1`, the piece's
     /// last included, while no boundary is suspect (`Ends::suspect`). The same operations as the
     /// general loop in [`ExactEngine::advance_piece`] (so the same bits), with the gaps and
@@ -510,7 +592,7 @@ impl<const N: usize> ExactEngine<'_, N> {
         seg_end: f64,
         state: &mut SimState,
         z: &mut Vector<N>,
-    ) -> (u64, Option<Vector<N>>) {
+    ) -> (u64, Option<Vector<N>>, Option<GlideExit<N>>) {
         let s = state_index(plan.levels, state.contact);
         let k = self.step_slot(plan.class, s, plan.h);
         let (e, gap, rate) = (
@@ -532,6 +614,7 @@ impl<const N: usize> ExactEngine<'_, N> {
         let mut at = ends_of(z);
         let mut taken = 0;
         let mut suspect = None;
+        let mut exit = None;
         while next <= plan.substeps as f64 {
             // the grid point the general loop would step to (the piece's last is its end)
             let c = if next >= plan.substeps as f64 {
@@ -559,6 +642,42 @@ impl<const N: usize> ExactEngine<'_, N> {
                 })
             });
             if !clear {
+                // a single clean exit is located here, as the general loop would; the rest is its
+                let mut only = None;
+                let mut count = 0;
+                for j in 0..2 {
+                    let ((da, va), (db, vb)) = (at[j], end[j]);
+                    let (bs, nb) = bounds[j];
+                    for b in &bs[..*nb] {
+                        let ends = Ends {
+                            ha: b.sign * (da - b.edge),
+                            dha: b.sign * va,
+                            hb: b.sign * (db - b.edge),
+                            dhb: b.sign * vb,
+                            len: plan.h,
+                        };
+                        if ends.suspect() {
+                            count += 1;
+                            only = Some((j, *b, ends));
+                        }
+                    }
+                }
+                if let (1, Some((j, b, ends))) = (count, only)
+                    && ends.ha > ON_BOUNDARY
+                    && ends.hb < 0.0
+                {
+                    let lti = &self.shared.lti;
+                    let (a, accel) = (&lti.fast[s], &lti.accel[s][j]);
+                    exit = exit_on_state(a, z, &zb, &ends, &gap[j], &rate[j], accel, &b).map(
+                        |(t, zs)| GlideExit {
+                            t,
+                            stage: j,
+                            next: b.next,
+                            z: zs,
+                            target: c,
+                        },
+                    );
+                }
                 suspect = Some(zb);
                 break;
             }
@@ -569,7 +688,10 @@ impl<const N: usize> ExactEngine<'_, N> {
             taken += 1;
         }
         self.stats.substeps += taken;
-        (taken, suspect)
+        if exit.is_some() {
+            suspect = None;
+        }
+        (taken, suspect, exit)
     }
 }
 
