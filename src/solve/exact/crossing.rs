@@ -147,9 +147,13 @@ impl Ends {
 
     /// The root of the quintic Hermite interpolant, which also matches the second derivatives
     /// `dd0`, `dd1` at the ends: within `len^6 max|h^(6)| / 46080` of `h`, so its root is
-    /// within about `1e-6 len` of the exit for `rho len <= 1`. Newton from the cubic's root.
+    /// within about `1e-6 len` of the exit for `rho len <= 1`. Newton from the secant, to
+    /// `1e-9 len` (the state's Halley steps do the rest).
     pub fn quintic_root(&self, dd0: f64, dd1: f64) -> Option<f64> {
-        let s0 = self.cubic_root()? / self.len;
+        if !(self.ha > 0.0 && self.hb < 0.0) {
+            return None;
+        }
+        let s0 = self.ha / (self.ha - self.hb);
         let l2 = self.len * self.len;
         let (c0, c1, c2) = (self.ha, self.dha * self.len, 0.5 * dd0 * l2);
         let a = self.hb - c0 - c1 - c2;
@@ -159,13 +163,18 @@ impl Ends {
         let c4 = -15.0 * a + 7.0 * b - c;
         let c5 = 6.0 * a - 3.0 * b + 0.5 * c;
         let mut s = s0;
-        for _ in 0..4 {
+        for _ in 0..6 {
             let f = ((((c5 * s + c4) * s + c3) * s + c2) * s + c1) * s + c0;
             let df = (((5.0 * c5 * s + 4.0 * c4) * s + 3.0 * c3) * s + 2.0 * c2) * s + c1;
             if df >= 0.0 {
                 break;
             }
-            s = (s - f / df).clamp(0.0, 1.0);
+            let sn = (s - f / df).clamp(0.0, 1.0);
+            let done = (sn - s).abs() <= 1e-9;
+            s = sn;
+            if done {
+                break;
+            }
         }
         Some(s * self.len)
     }

@@ -35,7 +35,8 @@ struct Block<const N: usize> {
 pub struct SampleTable<const N: usize> {
     /// `E = e^{A d}`, one sample spacing.
     pub step: Mat<N>,
-    blocks: Option<Box<[Block<N>; LEVELS]>>,
+    /// `LEVELS` blocks.
+    blocks: Option<Box<[Block<N>]>>,
 }
 
 impl<const N: usize> SampleTable<N> {
@@ -61,22 +62,23 @@ impl<const N: usize> SampleTable<N> {
             e
         });
         let quad = lin.map(|e| e * e.transpose());
-        let mut b = Block {
+        let b = Block {
             lin,
             quad,
             pow: step,
         };
-        let blocks = Box::new(std::array::from_fn(|i| {
-            if i > 0 {
-                let p = b.pow;
-                for m in 0..2 {
-                    b.lin[m] += p.tr_mul(&b.lin[m]);
-                    b.quad[m] += p.tr_mul(&(b.quad[m] * p));
-                }
-                b.pow = p * p;
+        // built in place on the heap (a block is 1.3 KB: moving them was 1 % of a run)
+        let mut blocks = vec![b; LEVELS].into_boxed_slice();
+        for i in 1..LEVELS {
+            let (done, rest) = blocks.split_at_mut(i);
+            let (prev, cur) = (&done[i - 1], &mut rest[0]);
+            let p = prev.pow;
+            for m in 0..2 {
+                cur.lin[m] = prev.lin[m] + p.tr_mul(&prev.lin[m]);
+                cur.quad[m] = prev.quad[m] + p.tr_mul(&(prev.quad[m] * p));
             }
-            b
-        }));
+            cur.pow = p * p;
+        }
         SampleTable {
             step,
             blocks: Some(blocks),
