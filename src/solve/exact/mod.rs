@@ -10,6 +10,12 @@
 //! bridged by the exact power series, so no exponential of an arbitrary length is ever formed
 //! in the loop. Nothing is allocated once the caches are warm.
 //!
+//! Runs of whole substeps with no suspect boundary, and a single clean crossing with its bridge,
+//! go through a short path (`glide`); everything else (grazes, several events in a step, the
+//! closed-form RMS's integrals) through the general loop, with the same operations. The
+//! Omega-only parts (the systems, the recorder's sample tables) may be shared between the
+//! engines of one Omega ([`shared`]).
+//!
 //! Static transmission error: handled exactly by two oscillator states per stage (N = 11),
 //! not by a fallback.
 
