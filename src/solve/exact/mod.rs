@@ -49,8 +49,8 @@ use crate::model::{Contact, Model};
 /// Empty cache slot.
 const EMPTY: u32 = u32::MAX;
 /// System periods a run must span for its sample sums to be deferred (`sampling::SumLedger`):
-/// a key is summed one by one for its first `DEFER_AFTER` (5) recurrences, and a deferred key
-/// costs about five runs' worth when it is resolved.
+/// a key is summed one by one for its first `DEFER_AFTER` (2) recurrences, and a deferred key
+/// costs about nine runs' worth when it is resolved.
 const DEFER_PERIODS: f64 = 40.0;
 
 /// How one schedule piece is cut into substeps.

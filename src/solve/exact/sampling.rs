@@ -134,8 +134,10 @@ impl<const N: usize> SampleTable<N> {
 }
 
 /// Occurrences of a key summed one by one before later ones are deferred: a deferred key costs
-/// one walk of the blocks with matrix products (about five runs' worth) when it is resolved.
-pub const DEFER_AFTER: u32 = 5;
+/// one walk of the blocks with matrix products (about nine runs' worth) when it is resolved, and
+/// keys recur many times in the runs that defer (2 is measured best: 1.4 % fewer instructions
+/// than 5 per ratio1 steady state, 0.6 % on a 13 x 4 map).
+pub const DEFER_AFTER: u32 = 2;
 /// Keys tracked per state, and keys deferring at once, at most (beyond them, sums are immediate).
 const KEYS_PER_STATE: usize = 12;
 const BUCKETS: usize = 64;
