@@ -44,8 +44,8 @@ impl<const N: usize> ExactSegment<'_, N> {
         };
         let dt = (c - cb) * self.dtau_dc;
         // floor by truncation (no libm call on baseline x86-64); dt >= 0
-        let m = (dt / self.sample_dt + 1e-9).max(0.0) as u64 as f64;
-        for _ in 0..m as u64 {
+        let m = (dt / self.sample_dt + 1e-9).max(0.0) as i64 as f64;
+        for _ in 0..m as i64 {
             z = self.sample.step * z;
         }
         let r = dt - m * self.sample_dt;
@@ -53,9 +53,12 @@ impl<const N: usize> ExactSegment<'_, N> {
         if r.abs() > 1e-12 * self.sample_dt {
             // r < d: one series step unless rho d > 1 (a very coarse sample grid), then split
             // so that each stays within one radian of the fastest mode
-            let pieces = (self.a.bound().0 * r.abs()).ceil().max(1.0);
+            // ceil by truncation (no libm call on baseline x86-64)
+            let x = self.a.bound().0 * r.abs();
+            let t = x as i64 as f64;
+            let pieces = if t < x { t + 1.0 } else { t }.max(1.0);
             let h = r / pieces;
-            for _ in 0..pieces as u64 {
+            for _ in 0..pieces as i64 {
                 z = Series::advance(self.a, &z, h);
             }
         }
