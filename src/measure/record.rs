@@ -213,7 +213,6 @@ impl Recorder {
         i
     }
 
-    /// Add `n` samples of period `period_index` by their sums `[sum v, sum v^2]` per stage.
     /// Which half a period belongs to: 0 the first, 1 the last, 2 neither (the middle period of
     /// an odd count). The tag of the engine's deferred sample sums.
     fn half_of(&self, period_index: u64) -> u8 {
@@ -227,6 +226,7 @@ impl Recorder {
         }
     }
 
+    /// Add `n` samples of half `class` (`half_of`) by their sums `[sum v, sum v^2]` per stage.
     fn add_sums(&mut self, class: u8, n: u64, sums: [[f64; 2]; 2]) {
         for (j, [s, ss]) in sums.into_iter().enumerate() {
             self.all[j].add_sums(n, s, ss);
@@ -285,7 +285,6 @@ impl Observer for Recorder {
             visited[c.index()] = true;
         }
         let end = seg.end();
-        let half = self.periods / 2;
         let integrals = if self.exact_rms {
             seg.integrals()
         } else {
@@ -296,13 +295,12 @@ impl Observer for Recorder {
             let mid = 0.5 * (seg.start() + end) - self.start;
             let period_index = (mid / self.period.max(1) as f64).floor().max(0.0) as u64;
             if period_index < self.periods {
+                let class = self.half_of(period_index) as usize;
                 for j in 0..2 {
                     let (len, s, ss) = (ints.duration, ints.sum[j], ints.sumsq[j]);
                     self.all[j].add_integral(len, s, ss);
-                    if period_index < half {
-                        self.halves[0][j].add_integral(len, s, ss);
-                    } else if period_index >= self.periods - half {
-                        self.halves[1][j].add_integral(len, s, ss);
+                    if class < 2 {
+                        self.halves[class][j].add_integral(len, s, ss);
                     }
                 }
             }

@@ -84,6 +84,19 @@ pub struct Ends {
 }
 
 impl Ends {
+    /// The endpoint data of boundary `b` from the gap and its rate `(d, d')` at both ends of
+    /// a step of length `len`.
+    #[inline]
+    pub fn across(b: &Boundary, (da, va): (f64, f64), (db, vb): (f64, f64), len: f64) -> Self {
+        Ends {
+            ha: b.sign * (da - b.edge),
+            dha: b.sign * va,
+            hb: b.sign * (db - b.edge),
+            dhb: b.sign * vb,
+            len,
+        }
+    }
+
     /// Hermite cubic `a s^3 + b s^2 + c s + d` on `s = t / len in [0, 1]`.
     fn cubic(&self) -> [f64; 4] {
         let (h0, h1, d0, d1) = (self.ha, self.hb, self.dha * self.len, self.dhb * self.len);

@@ -88,20 +88,16 @@ pub struct ExactEngine<'m, const N: usize> {
     /// The Omega-only parts: the 36 systems and the sample tables (shared by the engines of
     /// one Omega in a grid, `shared::OmegaCache`).
     shared: Arc<Shared<N>>,
-    dtau_dc: f64,
     plan: Vec<PiecePlan>,
     step_slot: Vec<u32>,
     steps: Vec<Mat<N>>,
     ints_slot: Vec<u32>,
     ints: Vec<StepIntegrals<N>>,
-    /// Recorder sample spacing in tau (the shared tables' spacing).
-    sample_dt: f64,
     /// The sample sums deferred during a run (`sampling::SumLedger`), drained at its end, and
     /// whether this run defers: only when it spans at least [`DEFER_PERIODS`] system periods,
     /// so that a periodic response's segments recur often enough to pay for it.
     ledger: RefCell<SumLedger<N>>,
     defer: bool,
-    exact_rms: bool,
     /// The boundaries of each contact region, per stage (`crossing::boundaries`).
     bounds: [[([Boundary; 2], usize); 3]; 2],
     /// Power-series buffer, reused (taken out while a piece is advanced).
@@ -111,9 +107,9 @@ pub struct ExactEngine<'m, const N: usize> {
     pub stats: ExactStats,
 }
 
-/// A clean exit located by `glide` in the step it stopped at: the time into the step, the
-/// stage and region entered, the state there, and the step's end (the grid point).
-struct GlideExit<const N: usize> {
+/// A located crossing: the time into the current step (tau), the stage and the region it
+/// enters, the state there, and where the step ends.
+struct Crossing<const N: usize> {
     t: f64,
     stage: usize,
     next: Contact,
@@ -138,23 +134,12 @@ pub fn exact_engine<'m>(
     settings: &SolveSettings,
     cache: Option<&OmegaCache>,
 ) -> Box<dyn Propagator + 'm> {
-    fn build<'m, const N: usize>(
-        model: &'m Model,
-        omega: f64,
-        phase: f64,
-        settings: &SolveSettings,
-        cache: Option<&OmegaCache>,
-    ) -> Box<dyn Propagator + 'm> {
-        let shared = match cache {
-            Some(c) => c.get::<N>(model, omega, settings),
-            None => Arc::new(Shared::new(model, omega, settings)),
-        };
-        Box::new(ExactEngine::<N>::with_shared(model, phase, shared))
-    }
     if model.te == [0.0, 0.0] {
-        build::<PLAIN>(model, omega, phase, settings, cache)
+        let shared = Shared::<PLAIN>::from_cache(cache, model, omega, settings);
+        Box::new(ExactEngine::with_shared(model, phase, shared))
     } else {
-        build::<WITH_TE>(model, omega, phase, settings, cache)
+        let shared = Shared::<WITH_TE>::from_cache(cache, model, omega, settings);
+        Box::new(ExactEngine::with_shared(model, phase, shared))
     }
 }
 
@@ -197,16 +182,13 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         ExactEngine {
             _model: std::marker::PhantomData,
             sched,
-            dtau_dc,
             plan,
             step_slot: vec![EMPTY; slots],
             steps: Vec::new(),
             ints_slot: vec![EMPTY; slots],
             ints: Vec::new(),
-            sample_dt: shared.sample_dt,
             ledger: RefCell::new(SumLedger::default()),
             defer: false,
-            exact_rms: shared.exact_rms,
             shared,
             bounds: [0, 1].map(|j| Contact::ALL.map(|c| boundaries(c, model.beta[j]))),
             series: Some(Box::new(Series::empty())),
@@ -221,7 +203,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
     fn step_slot(&mut self, class: usize, s: usize, h: f64) -> usize {
         let k = class * STATES + s;
         if self.step_slot[k] == EMPTY {
-            if self.exact_rms {
+            if self.shared.exact_rms {
                 self.fill_both(k, s, h);
             } else {
                 self.step_slot[k] = self.steps.len() as u32;
@@ -275,10 +257,10 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         };
         let (sample, built) = self.shared.sample(s);
         self.stats.exponentials += built as u64;
-        let integrals = self.exact_rms.then(|| SegmentIntegrals {
+        let integrals = self.shared.exact_rms.then(|| SegmentIntegrals {
             duration: c1 - open.c,
-            sum: [0, 1].map(|m| open.acc[m][0] / self.dtau_dc),
-            sumsq: [0, 1].map(|m| open.acc[m][1] / self.dtau_dc),
+            sum: [0, 1].map(|m| open.acc[m][0] / self.shared.dtau_dc),
+            sumsq: [0, 1].map(|m| open.acc[m][1] / self.shared.dtau_dc),
         });
         let seg = ExactSegment {
             c0: open.c,
@@ -290,8 +272,8 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             sample,
             state: s,
             ledger: self.defer.then_some(&self.ledger),
-            sample_dt: self.sample_dt,
-            dtau_dc: self.dtau_dc,
+            sample_dt: self.shared.sample_dt,
+            dtau_dc: self.shared.dtau_dc,
             integrals,
             memo: Cell::new((open.c, open.z)),
         };
@@ -313,9 +295,9 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         let piece = self.sched.pieces[i];
         let t0 = base + piece.start;
         let piece_end = base + piece.end;
-        let hc = plan.h / self.dtau_dc;
-        let inv_hc = self.dtau_dc / plan.h;
-        let integrate = obs.is_some() && self.exact_rms;
+        let hc = plan.h / self.shared.dtau_dc;
+        let inv_hc = self.shared.dtau_dc / plan.h;
+        let integrate = obs.is_some() && self.shared.exact_rms;
         let mut open = Open {
             c: state.c,
             z: *z,
@@ -343,23 +325,12 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                 let (taken, zb, exit) =
                     self.glide(&plan, [t0, piece_end], hc, next, seg_end, state, z);
                 if let Some(x) = exit {
-                    // the crossing, taken as the general loop takes it
-                    let s = state_index(plan.levels, state.contact);
-                    let cs = (state.c + x.t / self.dtau_dc).min(x.target);
-                    *z = x.z;
-                    state.c = cs;
-                    self.emit(obs, &open, cs, s, state.contact, piece.kappa);
-                    state.contact[x.stage] = x.next;
-                    open = Open {
-                        c: cs,
-                        z: x.z,
-                        acc: [[0.0; 2]; 2],
-                    };
+                    let target = x.target;
+                    self.cross(obs, &mut open, state, z, piece.kappa, plan.levels, x);
                     events += 1;
-                    self.stats.crossings += 1;
                     // and the rest of the step to its grid point in the new region, when that
                     // leaves no boundary suspect (else the general loop takes it from here)
-                    let len = (x.target - state.c) * self.dtau_dc;
+                    let len = (target - state.c) * self.shared.dtau_dc;
                     // (a crossing within 1e-9 of a grid point counts as on it, as in the loop)
                     let pos = (state.c - t0) * inv_hc;
                     let on_grid = (pos - (pos + 0.5) as i64 as f64).abs() <= 1e-9;
@@ -368,11 +339,11 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                         let zb = Series::advance(&self.shared.lti.fast[s], z, len);
                         if !self.any_suspect(s, state.contact, z, &zb, len) {
                             *z = zb;
-                            state.c = x.target;
+                            state.c = target;
                             events = 0;
                             self.stats.series_steps += 1;
                         } else {
-                            partial = Some((x.target, zb));
+                            partial = Some((target, zb));
                         }
                     }
                     continue;
@@ -397,7 +368,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             let len = if full {
                 plan.h
             } else {
-                (target - state.c) * self.dtau_dc
+                (target - state.c) * self.shared.dtau_dc
             };
             let s = state_index(plan.levels, state.contact);
             let step = full.then(|| self.step_slot(plan.class, s, plan.h));
@@ -431,17 +402,10 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                 for j in 0..2 {
                     let w = &self.shared.lti.gap[j];
                     let r = &self.shared.lti.rate[s][j];
-                    let (da, db) = (w.dot(z), w.dot(&zb));
-                    let (va, vb) = (r.dot(z), r.dot(&zb));
+                    let (from, to) = ((w.dot(z), r.dot(z)), (w.dot(&zb), r.dot(&zb)));
                     let (bs, nb) = &self.bounds[j][state.contact[j].index()];
                     for b in &bs[..*nb] {
-                        let ends = Ends {
-                            ha: b.sign * (da - b.edge),
-                            dha: b.sign * va,
-                            hb: b.sign * (db - b.edge),
-                            dhb: b.sign * vb,
-                            len,
-                        };
+                        let ends = Ends::across(b, from, to, len);
                         if !ends.suspect() {
                             continue;
                         }
@@ -530,18 +494,15 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                     if integrate && t > 0.0 {
                         accumulate(&mut open.acc, sr.integrals(t, RMS_ROWS));
                     }
-                    let cs = (state.c + t / self.dtau_dc).min(target);
-                    *z = zs;
-                    state.c = cs;
-                    self.emit(obs, &open, cs, s, state.contact, piece.kappa);
-                    state.contact[j] = next;
-                    open = Open {
-                        c: cs,
+                    let x = Crossing {
+                        t,
+                        stage: j,
+                        next,
                         z: zs,
-                        acc: [[0.0; 2]; 2],
+                        target,
                     };
+                    self.cross(obs, &mut open, state, z, piece.kappa, plan.levels, x);
                     events += 1;
-                    self.stats.crossings += 1;
                 }
             }
         }
@@ -552,6 +513,33 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
 }
 
 impl<const N: usize> ExactEngine<'_, N> {
+    /// Take crossing `x`: the state moves to it, the open segment up to it goes to the
+    /// observer, the stage enters its new region and a new segment opens there.
+    #[allow(clippy::too_many_arguments)]
+    fn cross(
+        &mut self,
+        obs: &mut Option<&mut dyn Observer>,
+        open: &mut Open<N>,
+        state: &mut SimState,
+        z: &mut Vector<N>,
+        kappa: [f64; 2],
+        levels: [usize; 2],
+        x: Crossing<N>,
+    ) {
+        let cs = (state.c + x.t / self.shared.dtau_dc).min(x.target);
+        *z = x.z;
+        state.c = cs;
+        let s = state_index(levels, state.contact);
+        self.emit(obs, open, cs, s, state.contact, kappa);
+        state.contact[x.stage] = x.next;
+        *open = Open {
+            c: cs,
+            z: x.z,
+            acc: [[0.0; 2]; 2],
+        };
+        self.stats.crossings += 1;
+    }
+
     /// Whether a step from `z` to `zb` (length `len`) in state `s` may leave any boundary of
     /// the regions `contact` (`Ends::suspect`, as the general loop tests it).
     fn any_suspect(
@@ -565,23 +553,14 @@ impl<const N: usize> ExactEngine<'_, N> {
         let lti = &self.shared.lti;
         (0..2).any(|j| {
             let (w, r) = (&lti.gap[j], &lti.rate[s][j]);
-            let (da, db, va, vb) = (w.dot(z), w.dot(zb), r.dot(z), r.dot(zb));
+            let (from, to) = ((w.dot(z), r.dot(z)), (w.dot(zb), r.dot(zb)));
             let (bs, nb) = &self.bounds[j][contact[j].index()];
-            bs[..*nb].iter().any(|b| {
-                Ends {
-                    ha: b.sign * (da - b.edge),
-                    dha: b.sign * va,
-                    hb: b.sign * (db - b.edge),
-                    dhb: b.sign * vb,
-                    len,
-                }
-                .suspect()
-            })
+            bs[..*nb]
+                .iter()
+                .any(|b| Ends::across(b, from, to, len).suspect())
         })
     }
-}
 
-impl<const N: usize> ExactEngine<'_, N> {
     /// The common case in short: whole cached substeps from grid point `next - 1`, the piece's
     /// last included, while no boundary is suspect (`Ends::suspect`). The same operations as the
     /// general loop in [`ExactEngine::advance_piece`] (so the same bits), with the gaps and
@@ -598,7 +577,7 @@ impl<const N: usize> ExactEngine<'_, N> {
         seg_end: f64,
         state: &mut SimState,
         z: &mut Vector<N>,
-    ) -> (u64, Option<Vector<N>>, Option<GlideExit<N>>) {
+    ) -> (u64, Option<Vector<N>>, Option<Crossing<N>>) {
         let s = state_index(plan.levels, state.contact);
         let k = self.step_slot(plan.class, s, plan.h);
         let (e, gap, rate) = (
@@ -634,34 +613,19 @@ impl<const N: usize> ExactEngine<'_, N> {
             let zb = e * *z;
             let end = ends_of(&zb);
             let clear = (0..2).all(|j| {
-                let ((da, va), (db, vb)) = (at[j], end[j]);
                 let (bs, nb) = bounds[j];
-                bs[..*nb].iter().all(|b| {
-                    !Ends {
-                        ha: b.sign * (da - b.edge),
-                        dha: b.sign * va,
-                        hb: b.sign * (db - b.edge),
-                        dhb: b.sign * vb,
-                        len: plan.h,
-                    }
-                    .suspect()
-                })
+                bs[..*nb]
+                    .iter()
+                    .all(|b| !Ends::across(b, at[j], end[j], plan.h).suspect())
             });
             if !clear {
                 // a single clean exit is located here, as the general loop would; the rest is its
                 let mut only = None;
                 let mut count = 0;
                 for j in 0..2 {
-                    let ((da, va), (db, vb)) = (at[j], end[j]);
                     let (bs, nb) = bounds[j];
                     for b in &bs[..*nb] {
-                        let ends = Ends {
-                            ha: b.sign * (da - b.edge),
-                            dha: b.sign * va,
-                            hb: b.sign * (db - b.edge),
-                            dhb: b.sign * vb,
-                            len: plan.h,
-                        };
+                        let ends = Ends::across(b, at[j], end[j], plan.h);
                         if ends.suspect() {
                             count += 1;
                             only = Some((j, *b, ends));
@@ -675,7 +639,7 @@ impl<const N: usize> ExactEngine<'_, N> {
                     let lti = &self.shared.lti;
                     let (a, accel) = (&lti.fast[s], &lti.accel[s][j]);
                     exit = exit_on_state(a, z, &zb, &ends, &gap[j], &rate[j], accel, &b).map(
-                        |(t, zs)| GlideExit {
+                        |(t, zs)| Crossing {
                             t,
                             stage: j,
                             next: b.next,
@@ -684,7 +648,9 @@ impl<const N: usize> ExactEngine<'_, N> {
                         },
                     );
                 }
-                suspect = Some(zb);
+                if exit.is_none() {
+                    suspect = Some(zb);
+                }
                 break;
             }
             *z = zb;
@@ -694,9 +660,6 @@ impl<const N: usize> ExactEngine<'_, N> {
             taken += 1;
         }
         self.stats.substeps += taken;
-        if exit.is_some() {
-            suspect = None;
-        }
         (taken, suspect, exit)
     }
 }
@@ -755,7 +718,7 @@ impl<const N: usize> ExactEngine<'_, N> {
             }
             state.c = stretch.end;
             state.y = physical(&z);
-            check_finite(&state.y, state.c, self.dtau_dc)?;
+            check_finite(&state.y, state.c, self.shared.dtau_dc)?;
             if N == WITH_TE && !stretch.last {
                 // re-phase the oscillators from the clock, so they never drift
                 z = self.augment(state.c, &state.y);

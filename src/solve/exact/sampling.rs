@@ -85,46 +85,49 @@ impl<const N: usize> SampleTable<N> {
         }
     }
 
+    /// The blocks a run of `n` samples is taken as (its binary digits from the largest, the
+    /// largest block repeated past `2^LEVELS`), each with whether more follow (needs the sums
+    /// built).
+    fn walk(&self, n: u64) -> impl Iterator<Item = (&Block<N>, bool)> {
+        let blocks = self.blocks.as_deref().expect("sample sums built");
+        let mut left = n;
+        std::iter::from_fn(move || {
+            (left > 0).then(|| {
+                let i = (63 - left.leading_zeros() as usize).min(LEVELS - 1);
+                left -= 1 << i;
+                (&blocks[i], left > 0)
+            })
+        })
+    }
+
     /// `[sum z_k[r], sum z_k[r]^2]` per row over `n` samples from `z0` (needs the sums built).
     pub fn sums(&self, z0: &Vector<N>, n: u64) -> [[f64; 2]; 2] {
-        let blocks = self.blocks.as_ref().expect("sample sums built");
         let mut z = *z0;
-        let mut left = n;
         let mut acc = [[0.0; 2]; 2];
-        while left > 0 {
-            let i = (63 - left.leading_zeros() as usize).min(LEVELS - 1);
-            let b = &blocks[i];
+        for (b, more) in self.walk(n) {
             for (m, a) in acc.iter_mut().enumerate() {
                 a[0] += b.lin[m].dot(&z);
                 a[1] += z.dot(&(b.quad[m] * z));
             }
-            left -= 1 << i;
-            if left > 0 {
+            if more {
                 z = b.pow * z;
             }
         }
         acc
     }
-}
 
-impl<const N: usize> SampleTable<N> {
     /// [`SampleTable::sums`] summed over several runs of `n` samples from their first states,
     /// given only `m = sum z0 z0^T` and `v = sum z0` over the runs.
     pub fn sums_of_moments(&self, m: &Mat<N>, v: &Vector<N>, n: u64) -> [[f64; 2]; 2] {
-        let blocks = self.blocks.as_ref().expect("sample sums built");
         let (mut m, mut v) = (*m, *v);
-        let mut left = n;
         let mut acc = [[0.0; 2]; 2];
-        while left > 0 {
-            let i = (63 - left.leading_zeros() as usize).min(LEVELS - 1);
-            let b = &blocks[i];
+        for (b, more) in self.walk(n) {
             for (r, a) in acc.iter_mut().enumerate() {
                 a[0] += b.lin[r].dot(&v);
                 // tr(Q M) for symmetric Q and M
                 a[1] += b.quad[r].dot(&m);
             }
-            left -= 1 << i;
-            if left > 0 {
+            if more {
                 v = b.pow * v;
                 m = b.pow * m * b.pow.transpose();
             }

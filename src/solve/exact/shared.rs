@@ -41,6 +41,20 @@ impl<const N: usize> Shared<N> {
         }
     }
 
+    /// The parts for `omega` from `cache` (shared with the other engines of that Omega), or
+    /// built for one engine alone.
+    pub fn from_cache(
+        cache: Option<&OmegaCache>,
+        model: &Model,
+        omega: f64,
+        settings: &SolveSettings,
+    ) -> Arc<Self> {
+        match cache {
+            Some(c) => c.get::<N>(model, omega, settings),
+            None => Arc::new(Shared::new(model, omega, settings)),
+        }
+    }
+
     /// The sample table of state `s`, and whether this call built it.
     pub fn sample(&self, s: usize) -> (&SampleTable<N>, bool) {
         let mut built = false;
