@@ -207,8 +207,8 @@ impl Ends {
     }
 }
 
-/// Newton iterations of [`exit_on_state`] before it gives the step to the polynomial.
-const STATE_NEWTON_ITERATIONS: usize = 8;
+/// Halley iterations of [`exit_on_state`] before it gives the step to the polynomial.
+const STATE_ITERATIONS: usize = 8;
 
 /// The exit of a step that starts inside (`ha > ON_BOUNDARY`) and ends outside (`hb < 0`), by
 /// Halley's method on the exact solution itself rather than on a polynomial of `h`. From the
@@ -222,7 +222,7 @@ const STATE_NEWTON_ITERATIONS: usize = 8;
 ///
 /// Returns `(t, z(t))`, or `None` (the caller then uses [`first_exit`]) if an iterate leaves the
 /// step, `h'` is not negative (no clean exit there), or it has not converged in
-/// [`STATE_NEWTON_ITERATIONS`].
+/// [`STATE_ITERATIONS`].
 #[allow(clippy::too_many_arguments)]
 pub fn exit_on_state<const N: usize>(
     a: &impl Operator<N>,
@@ -240,7 +240,7 @@ pub fn exit_on_state<const N: usize>(
     } else {
         Series::advance(a, zb, t - e.len)
     };
-    for _ in 0..STATE_NEWTON_ITERATIONS {
+    for _ in 0..STATE_ITERATIONS {
         let h = b.sign * (gap.dot(&zt) - b.edge);
         let dh = b.sign * rate.dot(&zt);
         if dh.is_nan() || dh >= 0.0 {
