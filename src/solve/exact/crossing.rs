@@ -16,6 +16,7 @@
 //! `MAX_EVENTS_PER_STEP` events.
 
 use super::expm::{Operator, Poly, Row, Series, Vector};
+use super::ladder::Ladder;
 use crate::model::Contact;
 
 /// `|h|` below which a state is on the boundary (round-off of a located crossing).
@@ -226,6 +227,7 @@ const STATE_ITERATIONS: usize = 8;
 #[allow(clippy::too_many_arguments)]
 pub fn exit_on_state<const N: usize>(
     a: &impl Operator<N>,
+    ladder: Option<&Ladder<N>>,
     z: &Vector<N>,
     zb: &Vector<N>,
     e: &Ends,
@@ -235,10 +237,11 @@ pub fn exit_on_state<const N: usize>(
     b: &Boundary,
 ) -> Option<(f64, Vector<N>)> {
     let mut t = e.quintic_root(b.sign * accel.dot(z), b.sign * accel.dot(zb))?;
-    let mut zt = if t <= 0.5 * e.len {
-        Series::advance(a, z, t)
-    } else {
-        Series::advance(a, zb, t - e.len)
+    let mut zt = match ladder {
+        Some(l) => l.advance(a, z, t),
+        // the series from the nearer end is the shorter
+        None if t <= 0.5 * e.len => Series::advance(a, z, t),
+        None => Series::advance(a, zb, t - e.len),
     };
     for _ in 0..STATE_ITERATIONS {
         let h = b.sign * (gap.dot(&zt) - b.edge);
@@ -513,6 +516,7 @@ mod tests {
         let rate = a.transpose() * gap;
         let b = boundaries(Contact::Separated, 0.2).0[0];
         let len = 0.5;
+        let ladder = Ladder::new(&a, len);
         let mut found = 0;
         for i in 0..40 {
             let z0 = Vector::<3>::new(0.1 + 0.002 * i as f64, 0.3, 1.0);
@@ -529,8 +533,6 @@ mod tests {
                 continue;
             }
             let accel = a.transpose() * rate;
-            let (t, zt) =
-                exit_on_state(&a, &z0, &zb, &ends, &gap, &rate, &accel, &b).expect("clean exit");
             let (mut lo, mut hi) = (0.0, len);
             while hi - lo > 1e-16 {
                 let m = 0.5 * (lo + hi);
@@ -540,9 +542,14 @@ mod tests {
                     hi = m
                 }
             }
-            assert!((t - lo).abs() < 1e-14, "z0 {z0:?}: {t} vs {lo}");
-            assert!((zt - expm(&a, t) * z0).amax() < 1e-15);
-            assert!(h(&zt).abs() < 1e-15);
+            // by the series from the nearer end, and from the start by the ladder's rungs
+            for ladder in [None, Some(&ladder)] {
+                let (t, zt) = exit_on_state(&a, ladder, &z0, &zb, &ends, &gap, &rate, &accel, &b)
+                    .expect("clean exit");
+                assert!((t - lo).abs() < 1e-14, "z0 {z0:?}: {t} vs {lo}");
+                assert!((zt - expm(&a, t) * z0).amax() < 1e-15);
+                assert!(h(&zt).abs() < 1e-15);
+            }
             found += 1;
         }
         assert!(found > 10, "only {found} exits in the sample");

@@ -21,6 +21,7 @@
 
 pub mod crossing;
 pub mod expm;
+pub mod ladder;
 pub mod sampling;
 mod segment;
 pub mod shared;
@@ -35,6 +36,7 @@ use self::crossing::{
 use self::expm::{
     Mat, Poly, Row, SERIES_TERMS, Series, StepIntegrals, Vector, expm, expm_with_integrals,
 };
+use self::ladder::Ladder;
 use self::sampling::SumLedger;
 pub use self::segment::ExactSegment;
 use self::shared::RMS_ROWS;
@@ -52,6 +54,9 @@ const EMPTY: u32 = u32::MAX;
 /// a key is summed one by one for its first `DEFER_AFTER` (2) recurrences, and a deferred key
 /// costs about nine runs' worth when it is resolved.
 const DEFER_PERIODS: f64 = 40.0;
+/// Advances of arbitrary length a state takes by the series alone before its ladder is built
+/// ([`ladder::Ladder`], about 50 series' worth): most runs visit a few states only in passing.
+const LADDER_AFTER: u32 = 8;
 
 /// How one schedule piece is cut into substeps.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -104,6 +109,8 @@ pub struct ExactEngine<'m, const N: usize> {
     series: Option<Box<Series<N>>>,
     /// Gap rows per state and stage (`Series::rows`), built on first use.
     gap_rows: Vec<Option<Box<[[Vector<N>; SERIES_TERMS]; 2]>>>,
+    /// Advances of arbitrary length per state, until its ladder is built ([`LADDER_AFTER`]).
+    series_uses: [Cell<u32>; STATES],
     pub stats: ExactStats,
 }
 
@@ -193,6 +200,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             bounds: [0, 1].map(|j| Contact::ALL.map(|c| boundaries(c, model.beta[j]))),
             series: Some(Box::new(Series::empty())),
             gap_rows: (0..STATES).map(|_| None).collect(),
+            series_uses: std::array::from_fn(|_| Cell::new(0)),
             stats: ExactStats::default(),
         }
     }
@@ -235,6 +243,28 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             self.ints.push(ints);
         }
         self.stats.exponentials += 1;
+    }
+
+    /// The ladder of state `s` for an advance of arbitrary length, from this engine's
+    /// [`LADDER_AFTER`]th advance in the state on. Counted per engine even when another engine
+    /// of the Omega has built it, so that a point's result does not depend on which others ran
+    /// before it (the same bits in a grid as alone).
+    fn ladder(&self, s: usize) -> Option<&Ladder<N>> {
+        let n = self.series_uses[s].get();
+        if n >= LADDER_AFTER {
+            return Some(self.shared.ladder(s));
+        }
+        self.series_uses[s].set(n + 1);
+        None
+    }
+
+    /// `e^{A_s t} z` for `0 <= t <= h` (a substep or less), by the ladder when there is one.
+    fn reach(&self, s: usize, z: &Vector<N>, t: f64) -> Vector<N> {
+        let a = &self.shared.lti.fast[s];
+        match self.ladder(s) {
+            Some(l) => l.advance(a, z, t),
+            None => Series::advance(a, z, t),
+        }
     }
 
     /// The augmented state of `(c, y)`.
@@ -336,7 +366,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                     let on_grid = (pos - (pos + 0.5) as i64 as f64).abs() <= 1e-9;
                     if len > 0.0 && !on_grid {
                         let s = state_index(plan.levels, state.contact);
-                        let zb = Series::advance(&self.shared.lti.fast[s], z, len);
+                        let zb = self.reach(s, z, len);
                         if !self.any_suspect(s, state.contact, z, &zb, len) {
                             *z = zb;
                             state.c = target;
@@ -387,7 +417,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                 }
                 None => match partial.take() {
                     Some((c, zb)) if c == target => zb,
-                    _ => Series::advance(a, z, len),
+                    _ => self.reach(s, z, len),
                 },
             };
             // only ever for this step
@@ -413,6 +443,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                             // a clean exit: Newton on the state itself, no polynomial
                             if let Some((t, zt)) = exit_on_state(
                                 a,
+                                self.ladder(s),
                                 z,
                                 &zb,
                                 &ends,
@@ -486,10 +517,15 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                         zt
                     } else if have {
                         sr.at(t)
-                    } else if t <= 0.5 * len {
-                        Series::advance(&self.shared.lti.fast[s], z, t)
                     } else {
-                        Series::advance(&self.shared.lti.fast[s], &zb, t - len)
+                        match self.ladder(s) {
+                            Some(l) => l.advance(&self.shared.lti.fast[s], z, t),
+                            // the series from the nearer end is the shorter
+                            None if t <= 0.5 * len => {
+                                Series::advance(&self.shared.lti.fast[s], z, t)
+                            }
+                            None => Series::advance(&self.shared.lti.fast[s], &zb, t - len),
+                        }
                     };
                     if integrate && t > 0.0 {
                         accumulate(&mut open.acc, sr.integrals(t, RMS_ROWS));
@@ -638,15 +674,15 @@ impl<const N: usize> ExactEngine<'_, N> {
                 {
                     let lti = &self.shared.lti;
                     let (a, accel) = (&lti.fast[s], &lti.accel[s][j]);
-                    exit = exit_on_state(a, z, &zb, &ends, &gap[j], &rate[j], accel, &b).map(
-                        |(t, zs)| Crossing {
+                    let ladder = self.ladder(s);
+                    exit = exit_on_state(a, ladder, z, &zb, &ends, &gap[j], &rate[j], accel, &b)
+                        .map(|(t, zs)| Crossing {
                             t,
                             stage: j,
                             next: b.next,
                             z: zs,
                             target: c,
-                        },
-                    );
+                        });
                 }
                 if exit.is_none() {
                     suspect = Some(zb);

@@ -9,6 +9,7 @@ use std::any::Any;
 use std::sync::{Arc, Mutex, OnceLock};
 
 use super::expm::Mat;
+use super::ladder::Ladder;
 use super::sampling::SampleTable;
 use super::system::{Lti, STATES};
 use crate::model::Model;
@@ -27,6 +28,7 @@ pub struct Shared<const N: usize> {
     /// Closed-form RMS (its tables need only `e^{A d}`), else the sampled RMS's block sums.
     pub exact_rms: bool,
     sample: Vec<OnceLock<SampleTable<N>>>,
+    ladder: Vec<OnceLock<Ladder<N>>>,
 }
 
 impl<const N: usize> Shared<N> {
@@ -38,6 +40,7 @@ impl<const N: usize> Shared<N> {
             sample_dt: dtau_dc / settings.samples_per_cycle as f64,
             exact_rms: settings.rms == RmsMethod::Exact,
             sample: (0..STATES).map(|_| OnceLock::new()).collect(),
+            ladder: (0..STATES).map(|_| OnceLock::new()).collect(),
         }
     }
 
@@ -68,6 +71,11 @@ impl<const N: usize> Shared<N> {
             }
         });
         (table, built)
+    }
+
+    /// The ladder of state `s` up to the longest substep (`1 / rho`), built on first use.
+    pub fn ladder(&self, s: usize) -> &Ladder<N> {
+        self.ladder[s].get_or_init(|| Ladder::new(&self.lti.a[s], 1.0 / self.lti.rho))
     }
 
     /// The sample table of state `s` if it is built.
