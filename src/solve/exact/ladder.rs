@@ -2,15 +2,17 @@
 //! (`h` the longest substep): an advance of any length `t <= h` is then one product with the
 //! nearest rung and a short power series over the rest, `|t - j d| <= d / 2`.
 //!
-//! The series alone needs 13-20 terms over a substep (to 1e-18 relative, `rho t` up to one
-//! radian); over half a rung (`rho t <= 1 / (2 RUNGS)`) it needs about 9. The crossings' two
-//! advances of arbitrary length (to the crossing, and from it to the next grid point) take
-//! most of the engine's time, so this is where it pays.
+//! The series alone needs 14-21 terms over a substep (to 1e-18 relative, `rho t` up to one
+//! radian; ratio1 at Omega 0.8); over half a rung (`rho t <= 1 / (2 RUNGS)`) at most 11. The
+//! crossings' two advances of arbitrary length (to the crossing, and from it to the next grid
+//! point) are most of the engine's work, so this is where it pays. 8 rungs measured best: 16
+//! and 32 take fewer instructions in the advances but more to build (a product per rung) and
+//! more memory, and ran slower on ratio2 (1.26 and 1.31 ms per steady state against 1.19).
 
 use super::expm::{Mat, Operator, Series, Vector, expm};
 
 /// Rungs per longest substep.
-pub const RUNGS: usize = 16;
+pub const RUNGS: usize = 8;
 
 pub struct Ladder<const N: usize> {
     d: f64,

@@ -6,9 +6,10 @@
 //! its spectral radius, [`system::scaled_norm`]: under one radian of the fastest mode) so that a
 //! crossing cannot hide inside a step ([`crossing`]); the substep exponentials `e^{A_s h}` recur
 //! every system period and are cached per (substep length, state), built on first use by
-//! scaling and squaring ([`expm`]). After a crossing, the offset to the next substep edge is
-//! bridged by the exact power series, so no exponential of an arbitrary length is ever formed
-//! in the loop. Nothing is allocated once the caches are warm.
+//! scaling and squaring ([`expm`]). The advances of arbitrary length (to a crossing, and from
+//! it to the next substep edge) take the nearest rung of a per-state ladder `e^{A j h / 8}`
+//! ([`ladder`]) and the exact power series over the rest, so no exponential of an arbitrary
+//! length is ever formed in the loop. Nothing is allocated once the caches are warm.
 //!
 //! Runs of whole substeps with no suspect boundary, and a single clean crossing with its bridge,
 //! go through a short path (`glide`); everything else (grazes, several events in a step, the
@@ -55,7 +56,10 @@ const EMPTY: u32 = u32::MAX;
 /// costs about nine runs' worth when it is resolved.
 const DEFER_PERIODS: f64 = 40.0;
 /// Advances of arbitrary length a state takes by the series alone before its ladder is built
-/// ([`ladder::Ladder`], about 50 series' worth): most runs visit a few states only in passing.
+/// ([`ladder::Ladder`]: about 14 000 instructions, what some 40 advances save by it). Most
+/// runs visit a few states only in passing (ratio1 at the bench point: 8 of its 18 states
+/// take 1-7 advances, the others 127-489), so 8 builds none for those and costs the others
+/// little (1 % fewer instructions per steady state than building on first use).
 const LADDER_AFTER: u32 = 8;
 
 /// How one schedule piece is cut into substeps.
