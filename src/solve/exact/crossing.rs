@@ -162,7 +162,7 @@ impl Ends {
     /// The root of the quintic Hermite interpolant, which also matches the second derivatives
     /// `dd0`, `dd1` at the ends: within `len^6 max|h^(6)| / 46080` of `h`, so its root is
     /// within about `1e-6 len` of the exit for `rho len <= 1`. Newton from the secant, to
-    /// `1e-9 len` (the state's Halley steps do the rest).
+    /// `1e-7 len` (the state's Halley steps do the rest: tighter took longer, for nothing).
     pub fn quintic_root(&self, dd0: f64, dd1: f64) -> Option<f64> {
         if !(self.ha > 0.0 && self.hb < 0.0) {
             return None;
@@ -184,7 +184,7 @@ impl Ends {
                 break;
             }
             let sn = (s - f / df).clamp(0.0, 1.0);
-            let done = (sn - s).abs() <= 1e-9;
+            let done = (sn - s).abs() <= 1e-7;
             s = sn;
             if done {
                 break;
@@ -249,13 +249,14 @@ pub fn exit_on_state<const N: usize>(
         if dh.is_nan() || dh >= 0.0 {
             return None;
         }
-        // Halley: the Newton step corrected for the curvature (cubic convergence)
-        let newton = -h / dh;
-        let bend = 0.5 * newton * b.sign * accel.dot(&zt) / dh;
-        let d = if bend.abs() < 0.5 {
-            newton / (1.0 + bend)
+        // Halley, the Newton step `-h / h'` corrected for the curvature (cubic convergence):
+        // `-2 h h' / (2 h'^2 - h h'')`, one division (the iteration is latency bound); plain
+        // Newton where the correction would be large (`|h h''| >= h'^2`)
+        let hdd = h * b.sign * accel.dot(&zt);
+        let d = if hdd.abs() < dh * dh {
+            -2.0 * h * dh / (2.0 * dh * dh - hdd)
         } else {
-            newton
+            -h / dh
         };
         let tn = t + d;
         if !(0.0..=e.len).contains(&tn) {
