@@ -242,13 +242,16 @@ impl<const N: usize> Series<N> {
     /// `e^{A t} z` without keeping the terms: the series summed as it is formed, with the same
     /// term count as [`Series::within`] for `len = |t|`.
     pub fn advance(a: &impl Operator<N>, z: &Vector<N>, t: f64) -> Vector<N> {
-        let mut term = a.apply(z);
-        let n = terms(a, z, &term, t);
-        term *= t;
-        let mut sum = *z + term;
+        // the powers `A^k z` unscaled, and their coefficients `t^k / k!` in a scalar chain of
+        // their own: the vector chain, which bounds the time, is then the products alone
+        let mut power = a.apply(z);
+        let n = terms(a, z, &power, t);
+        let mut c = t;
+        let mut sum = *z + power * c;
         for k in 2..n {
-            term = a.apply(&term) * (t * INV[k - 1]);
-            sum += term;
+            power = a.apply(&power);
+            c *= t * INV[k - 1];
+            sum += power * c;
         }
         sum
     }
