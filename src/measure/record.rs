@@ -139,10 +139,16 @@ pub struct Recorder {
     start: f64,
     exact_rms: bool,
     spc: u32,
+    /// `1 / spc`: a sample's time is a product, not a division (latency).
+    cycles_per_sample: f64,
     total: u64,
     per_period: u64,
     periods: u64,
     next: u64,
+    /// The period of sample `next` and its first sample, kept as `next` moves on (no integer
+    /// division per segment).
+    period_index: u64,
+    period_first: u64,
     dtau_dc: f64,
     halves: [[Moments; 2]; 2],
     all: [Moments; 2],
@@ -171,10 +177,13 @@ impl Recorder {
             start,
             exact_rms: settings.rms == crate::solve::RmsMethod::Exact,
             spc,
+            cycles_per_sample: 1.0 / spc as f64,
             total,
             per_period: period as u64 * spc as u64,
             periods: record / period.max(1) as u64,
             next: 0,
+            period_index: 0,
+            period_first: 0,
             dtau_dc: 2.0 * std::f64::consts::PI / op.omega,
             halves: Default::default(),
             all: Default::default(),
@@ -194,7 +203,7 @@ impl Recorder {
     fn sample_time(&self, k: u64) -> f64 {
         // through i64: the one-instruction conversion (u64 -> f64 is a branchy sequence on
         // baseline x86-64), exact for any sample index (< 2^53)
-        self.start + k as i64 as f64 / self.spc as f64
+        self.start + k as i64 as f64 * self.cycles_per_sample
     }
 
     /// The first sample index in `k..=stop` whose time is not before `end` (or `stop`).
@@ -312,9 +321,13 @@ impl Observer for Recorder {
             if c >= end {
                 break;
             }
-            let period_index = k / self.per_period;
-            let period_end = ((period_index + 1) * self.per_period).min(self.total);
-            let period_start = k % self.per_period == 0;
+            while k >= self.period_first + self.per_period {
+                self.period_first += self.per_period;
+                self.period_index += 1;
+            }
+            let period_index = self.period_index;
+            let period_end = (self.period_first + self.per_period).min(self.total);
+            let period_start = k == self.period_first;
             if integrals.is_some() && !keep {
                 // only the Poincare samples are needed: skip to the next period start
                 if period_start {
@@ -345,7 +358,7 @@ impl Observer for Recorder {
             for i in k..stop {
                 let ci = self.sample_time(i);
                 let y = seg.state_at(ci);
-                if i % self.per_period == 0 {
+                if i == self.period_first {
                     self.poincare.push(y);
                 }
                 if per_sample {
