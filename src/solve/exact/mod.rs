@@ -67,8 +67,10 @@ const LADDER_AFTER: u32 = 8;
 struct PiecePlan {
     levels: [usize; 2],
     substeps: u32,
-    /// Substep length in tau.
+    /// Substep length in tau, in cycles, and the inverse of that (no division per piece).
     h: f64,
+    hc: f64,
+    inv_hc: f64,
     /// Index of `h` among the distinct substep lengths.
     class: usize,
 }
@@ -185,6 +187,8 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                     levels,
                     substeps,
                     h,
+                    hc: h / dtau_dc,
+                    inv_hc: dtau_dc / h,
                     class,
                 }
             })
@@ -307,6 +311,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             state: s,
             ledger: self.defer.then_some(&self.ledger),
             sample_dt: self.shared.sample_dt,
+            per_sample: self.shared.per_sample,
             dtau_dc: self.shared.dtau_dc,
             integrals,
             memo: Cell::new((open.c, open.z)),
@@ -329,8 +334,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         let piece = self.sched.pieces[i];
         let t0 = base + piece.start;
         let piece_end = base + piece.end;
-        let hc = plan.h / self.shared.dtau_dc;
-        let inv_hc = self.shared.dtau_dc / plan.h;
+        let (hc, inv_hc) = (plan.hc, plan.inv_hc);
         let integrate = obs.is_some() && self.shared.exact_rms;
         let mut open = Open {
             c: state.c,
@@ -566,7 +570,7 @@ impl<const N: usize> ExactEngine<'_, N> {
         levels: [usize; 2],
         x: Crossing<N>,
     ) {
-        let cs = (state.c + x.t / self.shared.dtau_dc).min(x.target);
+        let cs = (state.c + x.t * self.shared.dc_dtau).min(x.target);
         *z = x.z;
         state.c = cs;
         let s = state_index(levels, state.contact);

@@ -27,6 +27,8 @@ pub struct ExactSegment<'a, const N: usize> {
     pub state: usize,
     pub ledger: Option<&'a RefCell<SumLedger<N>>>,
     pub sample_dt: f64,
+    /// `1 / sample_dt`.
+    pub per_sample: f64,
     pub dtau_dc: f64,
     pub integrals: Option<SegmentIntegrals>,
     /// Last point evaluated, to chain the next sample from it.
@@ -44,7 +46,7 @@ impl<const N: usize> ExactSegment<'_, N> {
         };
         let dt = (c - cb) * self.dtau_dc;
         // floor by truncation (no libm call on baseline x86-64); dt >= 0
-        let m = (dt / self.sample_dt + 1e-9).max(0.0) as i64 as f64;
+        let m = (dt * self.per_sample + 1e-9).max(0.0) as i64 as f64;
         for _ in 0..m as i64 {
             z = self.sample.step * z;
         }

@@ -21,10 +21,12 @@ pub const RMS_ROWS: [usize; 2] = [3, 5];
 /// The Omega-only parts of the exact engine with augmented dimension `N`.
 pub struct Shared<const N: usize> {
     pub lti: Lti<N>,
-    /// `d tau / d c = 2 pi / Omega`.
+    /// `d tau / d c = 2 pi / Omega`, and its inverse (products in the loop, not divisions).
     pub dtau_dc: f64,
-    /// Recorder sample spacing in tau.
+    pub dc_dtau: f64,
+    /// Recorder sample spacing in tau, and its inverse.
     pub sample_dt: f64,
+    pub per_sample: f64,
     /// Closed-form RMS (its tables need only `e^{A d}`), else the sampled RMS's block sums.
     pub exact_rms: bool,
     sample: Vec<OnceLock<SampleTable<N>>>,
@@ -34,10 +36,13 @@ pub struct Shared<const N: usize> {
 impl<const N: usize> Shared<N> {
     pub fn new(model: &Model, omega: f64, settings: &SolveSettings) -> Self {
         let dtau_dc = 2.0 * std::f64::consts::PI / omega;
+        let sample_dt = dtau_dc / settings.samples_per_cycle as f64;
         Shared {
             lti: Lti::new(model, omega),
             dtau_dc,
-            sample_dt: dtau_dc / settings.samples_per_cycle as f64,
+            dc_dtau: 1.0 / dtau_dc,
+            sample_dt,
+            per_sample: 1.0 / sample_dt,
             exact_rms: settings.rms == RmsMethod::Exact,
             sample: (0..STATES).map(|_| OnceLock::new()).collect(),
             ladder: (0..STATES).map(|_| OnceLock::new()).collect(),
