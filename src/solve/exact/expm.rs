@@ -243,12 +243,19 @@ impl<const N: usize> Series<N> {
     /// term count as [`Series::within`] for `len = |t|`.
     pub fn advance(a: &impl Operator<N>, z: &Vector<N>, t: f64) -> Vector<N> {
         // the powers `A^k z` unscaled, and their coefficients `t^k / k!` in a scalar chain of
-        // their own: the vector chain, which bounds the time, is then the products alone
+        // their own: the vector chain, which bounds the time, is then the products alone; the
+        // term count's bound (as in `terms`, so the same count) runs alongside in a third
         let mut power = a.apply(z);
-        let n = terms(a, z, &power, t);
+        let (rho, g) = a.bound();
+        let x = rho * t.abs();
+        let tol = 0.5e-18 * amax(z);
+        let mut bound = g * amax(&power) * t.abs();
         let mut c = t;
         let mut sum = *z + power * c;
-        for k in 2..n {
+        let mut k = 1;
+        while k + 1 < SERIES_TERMS && (bound > tol || 2.0 * x > (k + 1) as f64) {
+            k += 1;
+            bound *= x * INV[k - 1];
             power = a.apply(&power);
             c *= t * INV[k - 1];
             sum += power * c;
