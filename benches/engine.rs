@@ -1,5 +1,6 @@
 //! Inner pieces of the exact engine: the substep exponential, one period of propagation, the
-//! power series used after a crossing, and the location of a crossing. `cargo bench`.
+//! power series used after a crossing, an advance by the ladder, and the location of a crossing.
+//! `cargo bench`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -7,6 +8,7 @@ use std::hint::black_box;
 use gearphase::model::Contact;
 use gearphase::solve::exact::crossing::{Ends, first_exit};
 use gearphase::solve::exact::expm::{Series, expm, expm_with_integrals};
+use gearphase::solve::exact::ladder::Ladder;
 use gearphase::solve::exact::system::{Lti, PLAIN, state_index};
 use gearphase::solve::{ExactEngine, Propagator, Simulation};
 use gearphase::{GearTrainParams, Model, OperatingPoint, SolveSettings};
@@ -46,6 +48,15 @@ fn pieces(c: &mut Criterion) {
             })
         },
     );
+    // an advance of arbitrary length, as to a crossing or from it: the series alone, and the
+    // nearest rung of the state's ladder with the series over the rest (0.37 h: mid-rung)
+    c.bench_function("advance 0.37 h, series alone", |b| {
+        b.iter(|| Series::advance(black_box(fast), black_box(&z), black_box(0.37 * h)))
+    });
+    let ladder = Ladder::new(&a, 1.0 / lti.rho);
+    c.bench_function("advance 0.37 h, ladder rung and series", |b| {
+        b.iter(|| ladder.advance(black_box(fast), black_box(&z), black_box(0.37 * h)))
+    });
     // a crossing: separation from drive contact on a step where the gap falls through b1
     let zc = {
         let mut w = z;
