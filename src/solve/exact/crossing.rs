@@ -217,8 +217,9 @@ const STATE_ITERATIONS: usize = 8;
 /// The exit of a step that starts inside (`ha > ON_BOUNDARY`) and ends outside (`hb < 0`), by
 /// Halley's method on the exact solution itself rather than on a polynomial of `h`. From the
 /// root of the quintic Hermite interpolant (values, slopes and curvatures at both ends), the
-/// state there is advanced from the nearer end of the step. Each iterate then moves it by the
-/// Halley correction `-(h / h') / (1 + (h'' / 2 h') (-h / h'))`, with
+/// state there is advanced from the start of the step by `ladder` when there is one (a rung and
+/// a short series), else by the series from the nearer end. Each iterate then moves it by the
+/// Halley correction `-2 h h' / (2 h'^2 - h h'')`, with
 /// `h = sign (gap . z - edge)`, `h' = sign (rate . z)` and `h'' = sign (accel . z)` exact for
 /// the state in hand. The quintic's root is within about `1e-6 len`, so the corrections are
 /// short series of a few terms; the convergence is cubic, so once a correction is below
