@@ -21,6 +21,10 @@ use super::system::STATES;
 
 /// Block sizes `1, 2, 4, ..., 2^(LEVELS-1)`.
 const LEVELS: usize = 7;
+/// A run's last `n mod TAIL` samples are summed one by one, from the measured rows of `E^k`,
+/// `k < TAIL`: two dots a sample, where the blocks 1, 2 and 4 took two quadratic forms and a
+/// mat-vec each (about a quarter of a run's sums, 3 % of a ratio2 steady state's time).
+const TAIL: usize = 8;
 
 /// One block size `2^i`.
 #[derive(Clone, Copy)]
@@ -37,6 +41,8 @@ pub struct SampleTable<const N: usize> {
     pub step: Mat<N>,
     /// `LEVELS` blocks.
     blocks: Option<Box<[Block<N>]>>,
+    /// Rows `rows[m]` of `E^k` for `k < TAIL`, as columns: `tail[k][m] . z = (E^k z)[rows[m]]`.
+    tail: Option<Box<[[Vector<N>; 2]; TAIL]>>,
 }
 
 impl<const N: usize> SampleTable<N> {
@@ -45,6 +51,7 @@ impl<const N: usize> SampleTable<N> {
         SampleTable {
             step: expm(a, d),
             blocks: None,
+            tail: None,
         }
     }
 
@@ -79,9 +86,14 @@ impl<const N: usize> SampleTable<N> {
             }
             cur.pow = p * p;
         }
+        let mut tail = Box::new([lin; TAIL]);
+        for k in 1..TAIL {
+            tail[k] = tail[k - 1].map(|q| step.tr_mul(&q));
+        }
         SampleTable {
             step,
             blocks: Some(blocks),
+            tail: Some(tail),
         }
     }
 
@@ -100,17 +112,27 @@ impl<const N: usize> SampleTable<N> {
         })
     }
 
-    /// `[sum z_k[r], sum z_k[r]^2]` per row over `n` samples from `z0` (needs the sums built).
+    /// `[sum z_k[r], sum z_k[r]^2]` per row over `n` samples from `z0` (needs the sums built):
+    /// blocks of 8 or more, then the last `n mod 8` samples one by one.
     pub fn sums(&self, z0: &Vector<N>, n: u64) -> [[f64; 2]; 2] {
+        let last = (n % TAIL as u64) as usize;
         let mut z = *z0;
         let mut acc = [[0.0; 2]; 2];
-        for (b, more) in self.walk(n) {
+        for (b, more) in self.walk(n - last as u64) {
             for (m, a) in acc.iter_mut().enumerate() {
                 a[0] += b.lin[m].dot(&z);
                 a[1] += z.dot(&(b.quad[m] * z));
             }
-            if more {
+            if more || last > 0 {
                 z = b.pow * z;
+            }
+        }
+        let tail = self.tail.as_deref().expect("sample sums built");
+        for rows in &tail[..last] {
+            for (m, a) in acc.iter_mut().enumerate() {
+                let v = rows[m].dot(&z);
+                a[0] += v;
+                a[1] += v * v;
             }
         }
         acc
