@@ -16,7 +16,7 @@
 //! `MAX_EVENTS_PER_STEP` events.
 
 use super::expm::{Operator, Poly, Row, Series, Vector};
-use super::ladder::Ladder;
+use super::ladder::{Ladder, within_step};
 use crate::model::Contact;
 
 /// `|h|` below which a state is on the boundary (round-off of a located crossing).
@@ -241,12 +241,7 @@ pub fn exit_on_state<const N: usize>(
     b: &Boundary,
 ) -> Option<(f64, Vector<N>)> {
     let mut t = e.quintic_root(b.sign * accel.dot(z), b.sign * accel.dot(zb))?;
-    let mut zt = match ladder {
-        Some(l) => l.advance(a, z, t),
-        // the series from the nearer end is the shorter
-        None if t <= 0.5 * e.len => Series::advance(a, z, t),
-        None => Series::advance(a, zb, t - e.len),
-    };
+    let mut zt = within_step(ladder, a, [z, zb], e.len, t);
     for _ in 0..STATE_ITERATIONS {
         let h = b.sign * (gap.dot(&zt) - b.edge);
         let dh = b.sign * rate.dot(&zt);

@@ -244,18 +244,15 @@ impl<const N: usize> Series<N> {
     pub fn advance(a: &impl Operator<N>, z: &Vector<N>, t: f64) -> Vector<N> {
         // the powers `A^k z` unscaled, and their coefficients `t^k / k!` in a scalar chain of
         // their own: the vector chain, which bounds the time, is then the products alone; the
-        // term count's bound (as in `terms`, so the same count) runs alongside in a third
+        // term count's bound (`Truncation`, as in `terms`) runs alongside in a third
         let mut power = a.apply(z);
-        let (rho, g) = a.bound();
-        let x = rho * t.abs();
-        let tol = 0.5e-18 * amax(z);
-        let mut bound = g * amax(&power) * t.abs();
+        let mut bound = Truncation::new(a, z, &power, t);
         let mut c = t;
         let mut sum = *z + power * c;
         let mut k = 1;
-        while k + 1 < SERIES_TERMS && (bound > tol || 2.0 * x > (k + 1) as f64) {
+        while bound.more(k) {
             k += 1;
-            bound *= x * INV[k - 1];
+            bound.next(k);
             power = a.apply(&power);
             c *= t * INV[k - 1];
             sum += power * c;
@@ -325,17 +322,47 @@ impl<const N: usize> Series<N> {
 /// The number of terms for `1e-18 max|z|` at `|t| <= len` (see [`Series::within`]), given
 /// `v1 = A z`.
 fn terms<const N: usize>(a: &impl Operator<N>, z: &Vector<N>, v1: &Vector<N>, len: f64) -> usize {
-    let (rho, g) = a.bound();
-    let x = rho * len.abs();
-    let tol = 0.5e-18 * amax(z);
-    let mut b = g * amax(v1) * len.abs();
+    let mut bound = Truncation::new(a, z, v1, len);
     let mut k = 1;
-    // b = the bound on |v_k| len^k
-    while k + 1 < SERIES_TERMS && (b > tol || 2.0 * x > (k + 1) as f64) {
+    while bound.more(k) {
         k += 1;
-        b *= x * INV[k - 1];
+        bound.next(k);
     }
     k + 1
+}
+
+/// The bound `b_k >= |A^k z| len^k / k!` (`g rho^k`, [`Operator::bound`]) against the series'
+/// tolerance `0.5e-18 max|z|`: the one term count of [`terms`] and [`Series::advance`].
+struct Truncation {
+    x: f64,
+    tol: f64,
+    b: f64,
+}
+
+impl Truncation {
+    /// `b_1` from `v1 = A z`.
+    #[inline]
+    fn new<const N: usize>(a: &impl Operator<N>, z: &Vector<N>, v1: &Vector<N>, len: f64) -> Self {
+        let (rho, g) = a.bound();
+        Truncation {
+            x: rho * len.abs(),
+            tol: 0.5e-18 * amax(z),
+            b: g * amax(v1) * len.abs(),
+        }
+    }
+
+    /// Whether a term past the first `k` is needed: its bound is above the tolerance, or the
+    /// terms have not yet passed their peak (`k + 1 < 2 x`).
+    #[inline]
+    fn more(&self, k: usize) -> bool {
+        k + 1 < SERIES_TERMS && (self.b > self.tol || 2.0 * self.x > (k + 1) as f64)
+    }
+
+    /// `b_k` from `b_(k-1)`.
+    #[inline]
+    fn next(&mut self, k: usize) {
+        self.b *= self.x * INV[k - 1];
+    }
 }
 
 /// `max_i |v_i|`, in plain code: nalgebra's generic `amax` goes through simba's SIMD traits

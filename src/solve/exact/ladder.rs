@@ -64,6 +64,23 @@ impl<const N: usize> Ladder<N> {
     }
 }
 
+/// `z(t)` on a step from `z` (at 0) to `zb` (at `len`), `0 <= t <= len`: from `z` by the ladder
+/// when there is one, else by the series from the nearer end (the shorter series).
+#[inline]
+pub fn within_step<const N: usize>(
+    ladder: Option<&Ladder<N>>,
+    a: &impl Operator<N>,
+    [z, zb]: [&Vector<N>; 2],
+    len: f64,
+    t: f64,
+) -> Vector<N> {
+    match ladder {
+        Some(l) => l.advance(a, z, t),
+        None if t <= 0.5 * len => Series::advance(a, z, t),
+        None => Series::advance(a, zb, t - len),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -37,7 +37,7 @@ use self::crossing::{
 use self::expm::{
     Mat, Poly, Row, SERIES_TERMS, Series, StepIntegrals, Vector, expm, expm_with_integrals,
 };
-use self::ladder::Ladder;
+use self::ladder::{Ladder, within_step};
 use self::sampling::SumLedger;
 pub use self::segment::ExactSegment;
 use self::shared::RMS_ROWS;
@@ -526,14 +526,8 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                     } else if have {
                         sr.at(t)
                     } else {
-                        match self.ladder(s) {
-                            Some(l) => l.advance(&self.shared.lti.fast[s], z, t),
-                            // the series from the nearer end is the shorter
-                            None if t <= 0.5 * len => {
-                                Series::advance(&self.shared.lti.fast[s], z, t)
-                            }
-                            None => Series::advance(&self.shared.lti.fast[s], &zb, t - len),
-                        }
+                        let a = &self.shared.lti.fast[s];
+                        within_step(self.ladder(s), a, [z, &zb], len, t)
                     };
                     if integrate && t > 0.0 {
                         accumulate(&mut open.acc, sr.integrals(t, RMS_ROWS));
