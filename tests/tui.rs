@@ -517,6 +517,57 @@ fn compact_theory_pane_says_what_it_shows_and_scrolls_when_focused() {
     assert_eq!(a.hits.theory_hidden, 0);
 }
 
+/// The status bar fits 80 columns: pieces go short in a fixed order (engine speed, the map,
+/// the sweep's and simulation's words, the impact words) so the impact regime and the RMS stay
+/// on screen, and the key hints fall back to the short set (? lists the rest). At 120 columns
+/// the long words are back. The theory pane's shaft angle fits either width.
+#[test]
+fn status_bar_shortens_to_fit_80_columns_and_keeps_the_rms() {
+    let mut a = app("ratio1");
+    let (tx, rx) = crossbeam_channel::bounded(16);
+    let (ftx, frx) = crossbeam_channel::bounded(2);
+    let handle = sim::spawn(rx, ftx);
+    tx.send(SimCommand::Start(a.sim_job())).unwrap();
+    let f = recv_measured(&frx);
+    tx.send(SimCommand::Quit).unwrap();
+    handle.join().unwrap();
+    let rms = f.measured.as_ref().expect("measured").state.rms;
+    assert!(a.on_frame(f));
+    let want = format!("RMS {:.3}/{:.3}", rms[0], rms[1]);
+
+    let s = screen(&mut a, 80, 24);
+    let lines: Vec<&str> = s.lines().collect();
+    let (status, hints) = (lines[22], lines[23]);
+    assert!(status.contains(&want), "{status}");
+    assert!(status.contains("impact I "), "{status}");
+    assert!(
+        !status.contains("cyc/s") && !status.contains("-sided"),
+        "{status}"
+    );
+    assert!(
+        hints.contains("Tab pane") && !hints.contains("H/L coarse"),
+        "{hints}"
+    );
+    assert!(s.contains("15.000 deg shaft"), "{s}");
+
+    let s = screen(&mut a, 120, 40);
+    let lines: Vec<&str> = s.lines().collect();
+    let (status, hints) = (lines[38], lines[39]);
+    assert!(
+        status.contains(&want) && status.contains("sim steady"),
+        "{status}"
+    );
+    assert!(
+        status.contains("-sided") || status.contains("no impact"),
+        "{status}"
+    );
+    assert!(
+        hints.contains("H/L coarse") && hints.contains("o optimal"),
+        "{hints}"
+    );
+    assert!(s.contains("15.000 deg gear 3 vs 2"), "{s}");
+}
+
 #[test]
 fn tiny_terminal_says_it_is_too_small() {
     let mut a = app("ratio1");

@@ -98,6 +98,10 @@ struct Report {
 
 /// Repetitions of a single steady state per `--repeat`.
 const SINGLE_RUNS_PER_REPEAT: u32 = 5;
+/// Single steady states are also repeated until this much time has passed: a run takes about a
+/// millisecond, and on a shared machine a burst of load can cover fifteen of them. Both engines
+/// get the same rule, so the ratio is not biased.
+const SINGLE_SECONDS: f64 = 0.25;
 
 /// Best wall time of `repeat` runs of `f`, and its last result.
 fn best<T>(repeat: u32, mut f: impl FnMut() -> anyhow::Result<T>) -> anyhow::Result<(f64, T)> {
@@ -110,6 +114,18 @@ fn best<T>(repeat: u32, mut f: impl FnMut() -> anyhow::Result<T>) -> anyhow::Res
         out = Some(r);
     }
     Ok((best, out.expect("at least one run")))
+}
+
+/// [`best`] of at least `runs` runs and as many more as fit in [`SINGLE_SECONDS`].
+fn best_single<T>(runs: u32, mut f: impl FnMut() -> anyhow::Result<T>) -> anyhow::Result<(f64, T)> {
+    let start = Instant::now();
+    let (mut best_t, mut out) = best(runs, &mut f)?;
+    while start.elapsed().as_secs_f64() < SINGLE_SECONDS {
+        let (t, r) = best(1, &mut f)?;
+        best_t = best_t.min(t);
+        out = r;
+    }
+    Ok((best_t, out))
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -349,7 +365,7 @@ fn bench_preset(a: &BenchArgs, preset: &str, repeat: u32) -> anyhow::Result<Pres
     // (a) one steady state
     // single runs take milliseconds, so the machine's noise needs more of them to average out
     let single = repeat * SINGLE_RUNS_PER_REPEAT;
-    let (t_ex, s_ex) = best(single, || Ok(steady_state(&model, op, &exact)?))?;
+    let (t_ex, s_ex) = best_single(single, || Ok(steady_state(&model, op, &exact)?))?;
     let (other_rms, other_label) = match exact.rms {
         RmsMethod::Sampled => (
             RmsMethod::Exact,
@@ -364,7 +380,7 @@ fn bench_preset(a: &BenchArgs, preset: &str, repeat: u32) -> anyhow::Result<Pres
         rms: other_rms,
         ..exact.clone()
     };
-    let (t_ex_other, s_other) = best(single, || Ok(steady_state(&model, op, &other)?))?;
+    let (t_ex_other, s_other) = best_single(single, || Ok(steady_state(&model, op, &other)?))?;
     let needed = rk_steps_needed(&model, op, s_ex.rms)?;
     let rk_steps = a.rk_steps.unwrap_or(needed);
     let rk = SolveSettings {
@@ -386,7 +402,7 @@ fn bench_preset(a: &BenchArgs, preset: &str, repeat: u32) -> anyhow::Result<Pres
             &rk_default,
         ),
     ] {
-        let (t_rk, s_rk) = best(single, || Ok(steady_state(&model, op, rk_set)?))?;
+        let (t_rk, s_rk) = best_single(single, || Ok(steady_state(&model, op, rk_set)?))?;
         let d = rel(s_ex.rms[0], s_rk.rms[0]).max(rel(s_ex.rms[1], s_rk.rms[1]));
         rk_reference = s_rk.rms;
         timings.push(timing(
@@ -473,8 +489,8 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         return print_json(&report);
     }
     println!(
-        "gearphase bench: {} rayon threads; exact engine RMS {:?}; best of {repeat} ({} for single \
-         runs){}",
+        "gearphase bench: {} rayon threads; exact engine RMS {:?}; best of {repeat} (single runs: \
+         of at least {} and {SINGLE_SECONDS} s){}",
         report.threads,
         a.rms,
         repeat * SINGLE_RUNS_PER_REPEAT,

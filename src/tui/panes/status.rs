@@ -6,83 +6,187 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Paragraph;
 
+use crate::measure::Impact;
 use crate::tui::app::App;
 
 pub const KEY_HINTS: &str = "? help  q quit  p pause  e export  1/2/3 presets  ↑↓ select  ←→ adjust (H/L coarse)  Enter type  Tab pane  o optimal";
+/// The hints where the full ones do not fit (80 columns); `?` lists every key.
+pub const KEY_HINTS_SHORT: &str =
+    "? help  q quit  e export  ↑↓ select  ←→ adjust  Enter type  Tab pane";
+
+/// A piece of the first line, in its full form and the shorter one used when the line does not
+/// fit (empty: left out).
+struct Piece<'a> {
+    full: Vec<Span<'a>>,
+    short: Vec<Span<'a>>,
+}
+
+impl<'a> Piece<'a> {
+    fn fixed(spans: Vec<Span<'a>>) -> Self {
+        Piece {
+            short: spans.clone(),
+            full: spans,
+        }
+    }
+}
+
+/// Which pieces go short first when the line is too wide: engine speed, then the map (left out
+/// when done, a percentage while running), then the sweep's wording, then the simulation's
+/// (left out when steady), then the impact words.
+const SHORTEN_ORDER: [usize; 5] = [3, 1, 0, 2, 4];
 
 pub fn render(f: &mut Frame, area: Rect, app: &App) {
     let th = &app.theme;
-    let mut spans: Vec<Span> = Vec::new();
-    if app.paused {
-        spans.push(Span::styled(" PAUSED", th.error()));
+    let lead = if app.paused {
+        Span::styled(" PAUSED", th.error())
     } else {
-        spans.push(Span::styled(" live", th.good()));
-    }
+        Span::styled(" live", th.good())
+    };
     let sw = &app.sweep;
     let sweep = if sw.complete {
         match app.sweep_took {
-            Some(t) => format!(" · sweep done {:.1}s", t.as_secs_f64()),
-            None => " · sweep done".to_string(),
+            Some(t) => Piece {
+                full: vec![Span::styled(
+                    format!(" · sweep done {:.1}s", t.as_secs_f64()),
+                    th.dim(),
+                )],
+                short: vec![Span::styled(
+                    format!(" · sweep {:.1}s", t.as_secs_f64()),
+                    th.dim(),
+                )],
+            },
+            None => Piece::fixed(vec![Span::styled(" · sweep done", th.dim())]),
         }
     } else {
-        format!(" · sweep {}/{}", sw.partial.len(), sw.points.max(1))
+        Piece::fixed(vec![Span::styled(
+            format!(" · sweep {}/{}", sw.partial.len(), sw.points.max(1)),
+            th.dim(),
+        )])
     };
-    spans.push(Span::styled(sweep, th.dim()));
     let map = if app.map.complete {
-        " · map done".to_string()
+        Piece {
+            full: vec![Span::styled(" · map done", th.dim())],
+            short: Vec::new(),
+        }
     } else {
-        format!(" · map {}/{}", app.map.done, app.map.cells.len())
-    };
-    spans.push(Span::styled(map, th.dim()));
-    match &app.live {
-        None => spans.push(Span::raw(" · sim starting")),
-        Some(l) if l.error.is_some() => spans.push(Span::styled(
-            " · sim stopped (see Time response)",
-            th.error(),
-        )),
-        Some(l) => {
-            let what = if l.cycles < l.transient as f64 {
-                format!(" · sim transient {:.0}/{}", l.cycles, l.transient)
-            } else if l.measured.is_none() {
-                format!(
-                    " sim: recording {:.0}/{}",
-                    l.cycles - l.transient as f64,
-                    l.record
-                )
-            } else {
-                " · sim steady".to_string()
-            };
-            spans.push(Span::raw(what));
-            spans.push(Span::styled(
-                format!(" · {:.0} cyc/s", l.cycles_per_second),
+        let n = app.map.cells.len().max(1);
+        Piece {
+            full: vec![Span::styled(
+                format!(" · map {}/{}", app.map.done, app.map.cells.len()),
                 th.dim(),
-            ));
+            )],
+            short: vec![Span::styled(
+                format!(" · map {}%", 100 * app.map.done / n),
+                th.dim(),
+            )],
+        }
+    };
+    // [sweep, map, sim, speed, impact, rms]
+    let mut pieces = vec![sweep, map];
+    match &app.live {
+        None => pieces.push(Piece::fixed(vec![Span::raw(" · sim starting")])),
+        Some(l) if l.error.is_some() => pieces.push(Piece {
+            full: vec![Span::styled(
+                " · sim stopped (see Time response)",
+                th.error(),
+            )],
+            short: vec![Span::styled(" · sim stopped", th.error())],
+        }),
+        Some(l) => {
+            let (full, short) = if l.cycles < l.transient as f64 {
+                let n = format!("{:.0}/{}", l.cycles, l.transient);
+                (format!(" · sim transient {n}"), format!(" · transient {n}"))
+            } else if l.measured.is_none() {
+                let n = format!("{:.0}/{}", l.cycles - l.transient as f64, l.record);
+                (format!(" · sim recording {n}"), format!(" · recording {n}"))
+            } else {
+                // (short: the RMS that follows says so)
+                (" · sim steady".to_string(), String::new())
+            };
+            pieces.push(Piece {
+                full: vec![Span::raw(full)],
+                short: vec![Span::raw(short)],
+            });
+            pieces.push(Piece {
+                full: vec![Span::styled(
+                    format!(" · {:.0} cyc/s", l.cycles_per_second),
+                    th.dim(),
+                )],
+                short: Vec::new(),
+            });
             if let Some(m) = &l.measured {
                 let s = &m.state;
-                spans.push(Span::raw(" · impact "));
-                spans.push(Span::styled("I ", th.stage1()));
-                spans.push(Span::raw(impact_word(s.impact[0])));
-                spans.push(Span::styled(" II ", th.stage2()));
-                spans.push(Span::raw(impact_word(s.impact[1])));
-                spans.push(Span::raw(format!(" · RMS {:.3}/{:.3}", s.rms[0], s.rms[1])));
+                let stages = |word: fn(Impact) -> &'static str| {
+                    vec![
+                        Span::raw(" · impact "),
+                        Span::styled("I ", th.stage1()),
+                        Span::raw(word(s.impact[0])),
+                        Span::styled(" II ", th.stage2()),
+                        Span::raw(word(s.impact[1])),
+                    ]
+                };
+                pieces.push(Piece {
+                    full: stages(impact_word),
+                    short: stages(impact_short),
+                });
+                let mut rms = vec![Span::raw(format!(" · RMS {:.3}/{:.3}", s.rms[0], s.rms[1]))];
                 if !s.periodic {
-                    spans.push(Span::styled(" NOT periodic", th.error()));
+                    rms.push(Span::styled(" NOT periodic", th.error()));
                 }
+                pieces.push(Piece::fixed(rms));
             }
         }
     }
+    let first = fit(lead, pieces, area.width as usize);
+    let hints = if KEY_HINTS.chars().count() < area.width as usize {
+        KEY_HINTS
+    } else {
+        KEY_HINTS_SHORT
+    };
     let second = match &app.message {
         Some(m) if m.error => Line::from(Span::styled(format!(" refused: {}", m.text), th.error())),
         Some(m) => Line::from(Span::styled(format!(" {}", m.text), th.good())),
-        None => Line::from(Span::styled(format!(" {KEY_HINTS}"), th.dim())),
+        None => Line::from(Span::styled(format!(" {hints}"), th.dim())),
     };
-    f.render_widget(Paragraph::new(vec![Line::from(spans), second]), area);
+    f.render_widget(Paragraph::new(vec![first, second]), area);
+}
+
+/// The first line with pieces shortened in [`SHORTEN_ORDER`] until it fits in `width` columns
+/// (or all are short: the rest is cut at the edge).
+fn fit<'a>(lead: Span<'a>, mut pieces: Vec<Piece<'a>>, width: usize) -> Line<'a> {
+    let line_width = |p: &[Piece]| -> usize {
+        lead.width()
+            + p.iter()
+                .flat_map(|x| &x.full)
+                .map(Span::width)
+                .sum::<usize>()
+    };
+    for &i in &SHORTEN_ORDER {
+        if line_width(&pieces) <= width {
+            break;
+        }
+        if let Some(p) = pieces.get_mut(i) {
+            p.full = std::mem::take(&mut p.short);
+        }
+    }
+    let mut spans = vec![lead];
+    spans.extend(pieces.into_iter().flat_map(|p| p.full));
+    Line::from(spans)
 }
 
 /// "no impact", "single-sided", "double-sided" (short enough for the status bar).
-fn impact_word(i: crate::measure::Impact) -> &'static str {
+fn impact_word(i: Impact) -> &'static str {
     match i {
-        crate::measure::Impact::None => "no impact",
+        Impact::None => "no impact",
         other => other.name(),
+    }
+}
+
+/// "none", "single", "double": for a narrow status bar.
+fn impact_short(i: Impact) -> &'static str {
+    match i {
+        Impact::None => "none",
+        Impact::SingleSided => "single",
+        Impact::DoubleSided => "double",
     }
 }

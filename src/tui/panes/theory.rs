@@ -48,10 +48,7 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) -> u16 {
             ),
         ),
         row("phasing range", format!("g/z2 = {:.4}", t.phase_range)),
-        row(
-            "",
-            format!("{:.3} deg gear 3 vs 2", t.phase_range_shaft_deg),
-        ),
+        row("", shaft_angle(t.phase_range_shaft_deg, area.width)),
         row(
             "system period",
             format!("{} stage-I cycles", t.system_period_mesh_cycles),
@@ -90,4 +87,15 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) -> u16 {
         area,
     );
     hidden
+}
+
+/// The phasing range as a shaft angle, in the words that fit a pane `width` wide (the label
+/// column is 14; the compact layout's pane has 32 columns inside).
+fn shaft_angle(deg: f64, width: u16) -> String {
+    let long = format!("{deg:.3} deg gear 3 vs 2");
+    if 14 + long.chars().count() <= width.saturating_sub(2) as usize {
+        long
+    } else {
+        format!("{deg:.3} deg shaft")
+    }
 }
