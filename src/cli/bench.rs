@@ -28,7 +28,8 @@ pub struct BenchArgs {
     /// Small curve and map and one repetition, so the whole bench takes seconds
     #[arg(long)]
     pub quick: bool,
-    /// Repetitions of each timing, the best reported (single steady states: five times as many)
+    /// Repetitions of each timing, the best reported (single steady states: five times as many,
+    /// and as many more as fit in 0.25 s)
     #[arg(long, value_name = "N")]
     pub repeat: Option<u32>,
     /// Runge-Kutta steps per cycle for the curve and map (default: the step needed for 1e-4)
