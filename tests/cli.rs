@@ -265,3 +265,43 @@ fn every_shipped_preset_loads() {
     ]);
     assert_eq!(v["teeth"], serde_json::json!([12, 25, 13, 24]));
 }
+
+/// Small Omega with the RK engine: a step outside RK4's stability region is refused with the
+/// steps it needs; a stable but coarse one runs with one warning on stderr.
+#[test]
+fn rk_steps_too_coarse_for_small_omega_are_refused_or_warned() {
+    refused(
+        &["simulate", "--engine", "rk", "--omega", "0.003"],
+        "invalid steps_per_cycle = 512",
+    );
+    refused(
+        &[
+            "sweep",
+            "--engine",
+            "rk",
+            "--omega",
+            "0.002:0.8:3",
+            "--phase",
+            "0",
+        ],
+        "stability region",
+    );
+    let mut args = vec!["simulate", "--engine", "rk", "--omega", "0.01"];
+    args.extend(QUICK);
+    let out = gearphase(&args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert_eq!(
+        err.matches("warning: at Omega = 0.01 a Runge-Kutta step")
+            .count(),
+        1,
+        "{err}"
+    );
+    // the exact engine has no such limit, and RK at Omega 0.8 no warning
+    let mut args = vec!["simulate", "--omega", "0.003"];
+    args.extend(QUICK);
+    assert!(gearphase(&args).status.success());
+    let mut args = vec!["simulate", "--engine", "rk", "--omega", "0.8"];
+    args.extend(QUICK);
+    assert!(!String::from_utf8_lossy(&gearphase(&args).stderr).contains("Runge-Kutta step"));
+}

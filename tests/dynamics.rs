@@ -302,3 +302,110 @@ fn sampled_series_is_consistent_with_rms() {
         r.record_cycles / r.system_period_cycles as u64
     );
 }
+
+/// `Model::fastest_rate` (the 6x6 state matrices' eigenvalues) against the undamped 3x3
+/// problem: with no damping the fastest rate is the largest natural frequency at both stages'
+/// higher stiffness level, `sqrt(max eig(K diag(kappa_1, 1, kappa_2)))`.
+#[test]
+fn fastest_rate_is_the_highest_natural_frequency_when_undamped() {
+    for preset in ["ratio1", "ratio2", "ratio3"] {
+        let params = GearTrainParams {
+            zeta_m: 0.0,
+            zeta_s: 0.0,
+            ..GearTrainParams::preset(preset).unwrap()
+        };
+        let m = Model::new(&params).unwrap();
+        let kappa = m.waves.map(|w| w.relative(w.min_pairs() + 1));
+        let d = [kappa[0], 1.0, kappa[1]];
+        let kd = Matrix3::from_fn(|i, j| m.k[i][j] * d[j]);
+        let w2 = kd
+            .complex_eigenvalues()
+            .iter()
+            .map(|l: &Complex<f64>| l.re)
+            .fold(0.0, f64::max);
+        let rate = m.fastest_rate();
+        assert!(
+            (rate - w2.sqrt()).abs() < 1e-9 * rate,
+            "{preset}: {rate} against {}",
+            w2.sqrt()
+        );
+    }
+}
+
+/// RK4's stability function `R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24` keeps `|R| <= 1` on the
+/// left half-disc of radius `RK4_STABILITY_RADIUS`, and the radius is tight: at 120 degrees
+/// `|R| > 1` just beyond it.
+#[test]
+fn rk4_stability_radius_lies_inside_its_stability_region() {
+    use gearphase::solve::rk::RK4_STABILITY_RADIUS;
+    let r =
+        |z: Complex<f64>| (1.0 + z + z * z / 2.0 + z * z * z / 6.0 + z * z * z * z / 24.0).norm();
+    for k in 0..=1800 {
+        let th = (90.0 + 0.1 * k as f64).to_radians();
+        for s in [0.25, 0.5, 0.75, 1.0] {
+            let z = Complex::from_polar(s * RK4_STABILITY_RADIUS, th);
+            assert!(r(z) <= 1.0 + 1e-12, "|R| = {} at {z}", r(z));
+        }
+    }
+    let beyond = Complex::from_polar(RK4_STABILITY_RADIUS + 0.05, 120f64.to_radians());
+    assert!(r(beyond) > 1.0);
+}
+
+/// A Runge-Kutta step outside RK4's stability region is refused with the parameter named and
+/// the steps it needs (small Omega: a cycle is `2 pi / Omega` time units). Those steps run, and
+/// at the steps for `|lambda| h <= 0.5` the RMS matches the exact engine (independent of RK).
+#[test]
+fn rk_refuses_unstable_steps_and_the_steps_it_names_converge() {
+    use gearphase::solve::rk::{RK4_RESOLVED, RK4_STABILITY_RADIUS, steps_for};
+    let m = Model::new(&GearTrainParams::preset("ratio1").unwrap()).unwrap();
+    let rk = |steps: u32| SolveSettings {
+        engine: Engine::Rk,
+        steps_per_cycle: steps,
+        transient_cycles: 100,
+        record_cycles: 20,
+        ..SolveSettings::default()
+    };
+    let op = OperatingPoint::new(0.003, 0.0);
+    match Simulation::new(&m, op, &rk(512)) {
+        Err(Error::InvalidParameter { param, allowed, .. }) => {
+            assert_eq!(param, "steps_per_cycle");
+            let need = steps_for(&m, 0.003, RK4_STABILITY_RADIUS);
+            assert!(
+                allowed.contains(&format!("at least {need} steps")),
+                "{allowed}"
+            );
+        }
+        Err(e) => panic!("wrong error: {e}"),
+        Ok(_) => panic!("an unstable step was accepted"),
+    }
+    let need = steps_for(&m, 0.003, RK4_STABILITY_RADIUS) as u32;
+    assert!(Simulation::new(&m, op, &rk(need)).is_ok());
+    assert!(Simulation::new(&m, op, &rk(need - 1)).is_err());
+    // the grid runner refuses before any work
+    let cancel = std::sync::atomic::AtomicBool::new(false);
+    let r = gearphase::sweep::run_grid(
+        &m,
+        &[OperatingPoint::new(0.8, 0.0), op],
+        &rk(512),
+        &cancel,
+        &|_: &gearphase::sweep::GridCell, _: usize, _: usize| {},
+    );
+    assert!(matches!(r, Err(Error::InvalidParameter { .. })));
+    // resolved steps at Omega 0.01 agree with the exact engine
+    let op = OperatingPoint::new(0.01, 0.0);
+    let steps = steps_for(&m, 0.01, RK4_RESOLVED) as u32;
+    let a = steady_state(&m, op, &rk(steps)).unwrap();
+    let b = steady_state(
+        &m,
+        op,
+        &SolveSettings {
+            engine: Engine::Exact,
+            ..rk(steps)
+        },
+    )
+    .unwrap();
+    for j in 0..2 {
+        let rel = (a.rms[j] - b.rms[j]).abs() / b.rms[j];
+        assert!(rel < 1e-3, "stage {}: {rel:.2e} at {steps} steps", j + 1);
+    }
+}

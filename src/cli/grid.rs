@@ -12,8 +12,11 @@ use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
+use gearphase::solve::Engine;
 use gearphase::sweep::{Axis, Budget, Mode, SweepPlan, SweepRow, human_duration, run_sweep};
 use gearphase::{Model, SolveSettings};
+
+use super::warn_coarse_rk;
 
 /// The (Omega, phi) grid.
 #[derive(Args, Debug, Clone)]
@@ -61,11 +64,18 @@ pub fn check_budget(
     let threads = rayon::current_num_threads();
     let mut total: Option<Budget> = None;
     for (model, plan) in plans {
+        if settings.engine == Engine::Rk
+            && let Some(&slowest) = plan.omegas.first()
+        {
+            // the plan's Omegas increase: the first has the longest step
+            warn_coarse_rk(model, slowest, settings.steps_per_cycle);
+        }
         let b = Budget::estimate(
             plan,
             settings,
             model.phasing.system_period_cycles(),
             threads,
+            model.fastest_rate(),
         );
         total = Some(match total {
             None => b,

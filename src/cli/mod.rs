@@ -16,6 +16,8 @@ mod tui;
 pub use args::{ParamArgs, PointArgs, SolveArgs};
 
 use clap::{Parser, Subcommand};
+use gearphase::Model;
+use gearphase::solve::rk;
 
 /// Dynamics and phase configuration of two-stage spur gear trains.
 #[derive(Parser, Debug)]
@@ -84,6 +86,22 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
 pub fn print_warnings(warnings: &[gearphase::model::GeometryWarning]) {
     for w in warnings {
         eprintln!("warning: {}", w.message);
+    }
+}
+
+/// Warn on stderr when a Runge-Kutta step at `omega` resolves the fastest mode coarsely
+/// (`|lambda| h` above [`rk::RK4_RESOLVED`]); steps outside RK4's stability region are refused
+/// by the library itself ([`rk::check_step`]).
+pub fn warn_coarse_rk(model: &Model, omega: f64, steps: u32) {
+    let z = rk::step_rate(model, omega, steps);
+    if z > rk::RK4_RESOLVED && z <= rk::RK4_STABILITY_RADIUS {
+        eprintln!(
+            "warning: at Omega = {omega} a Runge-Kutta step spans |lambda| h = {z:.2} of the fastest \
+             mode (above {}): the RMS may be off (for ratio1 0.5 % at 1, 12 % at 2.1); use \
+             --steps-per-cycle {} or more, or the exact engine",
+            rk::RK4_RESOLVED,
+            rk::steps_for(model, omega, rk::RK4_RESOLVED)
+        );
     }
 }
 

@@ -11,7 +11,8 @@ use gearphase::Model;
 use gearphase::measure::{OptimalPhase, PhaseVerdict};
 use gearphase::sweep::{GridCell, phase_sweep};
 
-use super::{ParamArgs, SolveArgs, print_json, print_warnings};
+use super::{ParamArgs, SolveArgs, print_json, print_warnings, warn_coarse_rk};
+use gearphase::solve::Engine;
 
 #[derive(Args, Debug)]
 pub struct PhaseSweepArgs {
@@ -57,6 +58,9 @@ struct Output<'a> {
 pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
     let model = Model::new(&a.params.params()?)?;
     let settings = a.solve.settings()?;
+    if settings.engine == Engine::Rk {
+        warn_coarse_rk(&model, a.omega, settings.steps_per_cycle);
+    }
     let bar = ProgressBar::new(a.points as u64);
     bar.set_style(ProgressStyle::with_template(
         "{msg} {bar:30} {pos}/{len} [{elapsed} < {eta}]",

@@ -11,7 +11,8 @@ use gearphase::measure::{Spectrum, SpectrumAnalyzer, SteadyState, mesh_harmonics
 use gearphase::{Model, OperatingPoint, steady_state};
 
 use super::grid::{check_writable_dir, interrupt_flag};
-use super::{ParamArgs, SolveArgs, print_warnings};
+use super::{ParamArgs, SolveArgs, print_warnings, warn_coarse_rk};
+use gearphase::solve::Engine;
 
 /// The operating point(s) and where to write.
 #[derive(Args, Debug, Clone)]
@@ -68,6 +69,9 @@ fn solve_all(
     }
     check_writable_dir(&point.out)?;
     print_warnings(&model.warnings);
+    if settings.engine == Engine::Rk {
+        warn_coarse_rk(&model, point.omega, settings.steps_per_cycle);
+    }
     // Ctrl-C while solving ends the command before anything is written; while writing, the
     // files are completed first (a second Ctrl-C exits at once)
     let cancel = interrupt_flag()?;

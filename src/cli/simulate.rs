@@ -10,7 +10,8 @@ use gearphase::measure::{Impact, POINCARE_TOLERANCE, SpectrumAnalyzer, poincare_
 /// Relative tolerance for repeated points of the Poincare section.
 use gearphase::{Model, steady_state};
 
-use super::{ParamArgs, PointArgs, SolveArgs, print_json, print_warnings};
+use super::{ParamArgs, PointArgs, SolveArgs, print_json, print_warnings, warn_coarse_rk};
+use gearphase::solve::Engine;
 
 #[derive(Args, Debug)]
 pub struct SimulateArgs {
@@ -72,6 +73,9 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     let mut settings = a.solve.settings()?;
     settings.keep_series = true;
     let op = a.point.point();
+    if settings.engine == Engine::Rk {
+        warn_coarse_rk(&model, op.omega, settings.steps_per_cycle);
+    }
     let s = steady_state(&model, op, &settings)?;
     let series = s.series.as_ref().expect("series kept");
     if let Some(path) = &a.csv {

@@ -266,6 +266,37 @@ impl Model {
         self.waves.map(|w| w.mean())
     }
 
+    /// The largest eigenvalue modulus `|lambda|` (per unit tau) of the linear system over every
+    /// stiffness level and contact state: the fastest rate an explicit integrator's step must
+    /// resolve. Per state `y' = [[0, I], [-K D, -C]] y` with `D = diag(kappa_1 on_1, 1,
+    /// kappa_2 on_2)` (`on_j = 0` while stage j is separated; back-side contact has the same
+    /// matrix as drive-side). 16 eigenvalue problems of size 6 (nalgebra's Schur form).
+    pub fn fastest_rate(&self) -> f64 {
+        let mut rate: f64 = 0.0;
+        for l0 in 0..2 {
+            for l1 in 0..2 {
+                for on in [[1.0, 1.0], [0.0, 1.0], [1.0, 0.0], [0.0, 0.0]] {
+                    let kappa = [l0, l1]
+                        .iter()
+                        .zip(&self.waves)
+                        .map(|(&l, w)| w.relative(w.min_pairs() + l))
+                        .collect::<Vec<_>>();
+                    let d = [kappa[0] * on[0], 1.0, kappa[1] * on[1]];
+                    let a = nalgebra::Matrix6::from_fn(|i, j| match (i < 3, j < 3) {
+                        (true, true) => 0.0,
+                        (true, false) => f64::from(u8::from(j - 3 == i)),
+                        (false, true) => -self.k[i - 3][j] * d[j],
+                        (false, false) => -self.c[i - 3][j - 3],
+                    });
+                    for l in a.complex_eigenvalues().iter() {
+                        rate = rate.max(l.norm());
+                    }
+                }
+            }
+        }
+        rate
+    }
+
     /// `f_m2 / f_m1 = z3 / z2`.
     pub fn mesh_ratio(&self) -> f64 {
         self.phasing.mesh_ratio()

@@ -2,7 +2,7 @@
 
 pub mod exact;
 mod observer;
-mod rk;
+pub mod rk;
 mod schedule;
 mod stiffness_trace;
 
@@ -261,6 +261,9 @@ impl<'m> Simulation<'m> {
     ) -> Result<Self> {
         op.validate()?;
         settings.validate()?;
+        if settings.engine == Engine::Rk {
+            rk::check_step(model, op.omega, settings.steps_per_cycle)?;
+        }
         let y = settings.initial.unwrap_or_else(|| model.static_state());
         let contact = [
             Contact::of(y[0], model.beta[0]),

@@ -6,11 +6,58 @@
 use super::observer::{Observer, Segment};
 use super::schedule::MeshSchedule;
 use super::{Propagator, SimState, check_finite};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::model::{Contact, Model};
 
 /// Crossings located in one step before the step is accepted as it is (grazing guard).
 const MAX_EVENTS_PER_STEP: usize = 16;
+
+/// `|lambda| h` above which a step is refused: the smallest radius of RK4's stability region in
+/// the left half-plane, where `|1 + z + z^2/2 + z^3/6 + z^4/24| = 1` (2.62, at 120 degrees;
+/// 2.83 on the imaginary axis, 2.79 on the real one). Beyond it the fastest mode grows, and the
+/// run diverges or returns a bounded but meaningless response.
+pub const RK4_STABILITY_RADIUS: f64 = 2.6;
+
+/// `|lambda| h` above which a step is coarse: measured for ratio1 at Omega 0.01 against the
+/// exact engine, the RMS of `u1'` is off by 7e-5 at `|lambda| h = 0.52`, by 0.5 % at 1.05 and
+/// by 12 % at 2.1 (RK4's error in a lightly damped mode goes as `(|lambda| h)^4` per radian).
+pub const RK4_RESOLVED: f64 = 0.5;
+
+/// `|lambda|_max h` for RK at `omega` with `steps` per stage-I cycle: the longest step (steps
+/// are also split at the switching instants) against the fastest mode of any state
+/// ([`Model::fastest_rate`]).
+pub fn step_rate(model: &Model, omega: f64, steps: u32) -> f64 {
+    model.fastest_rate() * 2.0 * std::f64::consts::PI / omega / steps as f64
+}
+
+/// Steps per stage-I cycle at `omega` for `|lambda|_max h <= target`.
+pub fn steps_for(model: &Model, omega: f64, target: f64) -> u64 {
+    (model.fastest_rate() * 2.0 * std::f64::consts::PI / omega / target).ceil() as u64
+}
+
+/// Refuse a step outside RK4's stability region ([`RK4_STABILITY_RADIUS`]), naming the steps per
+/// cycle it would need. Small Omega is where this bites: a stage-I cycle is `2 pi / Omega` in
+/// tau, so a fixed number of steps per cycle grows with it.
+pub fn check_step(model: &Model, omega: f64, steps: u32) -> Result<()> {
+    let z = step_rate(model, omega, steps);
+    if z <= RK4_STABILITY_RADIUS {
+        return Ok(());
+    }
+    Err(Error::invalid(
+        "steps_per_cycle",
+        steps,
+        &format!(
+            "at Omega = {omega} a Runge-Kutta step is {:.3} time units, and the fastest mode \
+             (|lambda| = {:.3}) needs |lambda| h <= {RK4_STABILITY_RADIUS} to stay inside RK4's \
+             stability region: use at least {} steps per cycle (--steps-per-cycle; {} for an \
+             accurate RMS), or the exact engine",
+            2.0 * std::f64::consts::PI / omega / steps as f64,
+            model.fastest_rate(),
+            steps_for(model, omega, RK4_STABILITY_RADIUS),
+            steps_for(model, omega, RK4_RESOLVED),
+        ),
+    ))
+}
 
 pub struct RkEngine<'m> {
     model: &'m Model,

@@ -4,7 +4,7 @@ use serde::Serialize;
 
 use super::plan::SweepPlan;
 use crate::error::{Error, Result};
-use crate::solve::SolveSettings;
+use crate::solve::{Engine, SolveSettings};
 
 /// Seconds per Runge-Kutta step of the reference engine on one core (measured with
 /// `gearphase sweep` on this project's 2-core build machine: ~30 ms per 500-cycle x 512-step
@@ -32,18 +32,36 @@ pub struct Budget {
 }
 
 impl Budget {
-    /// Estimate for `plan` at system period `period` (stage-I cycles) on `threads` workers.
+    /// Estimate for `plan` at system period `period` (stage-I cycles) on `threads` workers, for a
+    /// model whose fastest mode is `fastest_rate` ([`crate::Model::fastest_rate`]).
+    ///
+    /// A solve is counted as `cycles x steps` reference steps: Runge-Kutta's `steps_per_cycle`, or
+    /// for the exact engine the larger of that and its substeps, about one per radian of the
+    /// fastest mode (`2 pi / Omega x fastest_rate` per cycle), which outnumber the steps setting
+    /// at small Omega (below about 0.02 for the presets at 512).
     pub fn estimate(
         plan: &SweepPlan,
         settings: &SolveSettings,
         period: u32,
         threads: usize,
+        fastest_rate: f64,
     ) -> Self {
         let (transient, record) = settings.window(period);
         let cycles = transient + record;
         let solves = plan.solves();
-        let cpu =
-            solves as f64 * cycles as f64 * settings.steps_per_cycle as f64 * SECONDS_PER_RK_STEP;
+        let per_omega = solves as f64 / plan.omegas.len().max(1) as f64;
+        let steps = |omega: f64| {
+            let fixed = settings.steps_per_cycle as f64;
+            match settings.engine {
+                Engine::Rk => fixed,
+                Engine::Exact => fixed.max(2.0 * std::f64::consts::PI / omega * fastest_rate),
+            }
+        };
+        let cpu = plan
+            .omegas
+            .iter()
+            .map(|&w| per_omega * cycles as f64 * steps(w) * SECONDS_PER_RK_STEP)
+            .sum::<f64>();
         // rows: one per solve at most (several starts may each find a state)
         let memory = solves.saturating_mul(BYTES_PER_ROW);
         Budget {
@@ -91,5 +109,53 @@ pub fn human_duration(seconds: f64) -> String {
         format!("{:.1} h", seconds / 3600.0)
     } else {
         format!("{:.1} days", seconds / 86400.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sweep::Mode;
+
+    fn plan(omegas: Vec<f64>) -> SweepPlan {
+        SweepPlan {
+            omegas,
+            phases: vec![0.0, 0.25],
+            mode: Mode::Independent,
+        }
+    }
+
+    /// RK's cost does not depend on Omega (a fixed count per cycle); the exact engine's grows
+    /// as its substeps, `2 pi / Omega x rate` per cycle, once they outnumber the steps setting.
+    #[test]
+    fn exact_engine_budget_counts_its_substeps_at_small_omega() {
+        let rate = 1.7;
+        let settings = |engine| SolveSettings {
+            engine,
+            ..SolveSettings::default()
+        };
+        let cost = |engine, w: f64| {
+            Budget::estimate(&plan(vec![w]), &settings(engine), 2, 1, rate).cpu_seconds
+        };
+        let (s, c) = (512.0, 500.0);
+        for w in [0.001, 0.01, 0.8] {
+            assert_eq!(cost(Engine::Rk, w), 2.0 * c * s * SECONDS_PER_RK_STEP);
+            let sub = (2.0 * std::f64::consts::PI / w * rate).max(s);
+            let want = 2.0 * c * sub * SECONDS_PER_RK_STEP;
+            assert!(
+                (cost(Engine::Exact, w) - want).abs() < 1e-12 * want,
+                "Omega {w}"
+            );
+        }
+        // a grid sums its Omegas
+        let both = Budget::estimate(
+            &plan(vec![0.001, 0.8]),
+            &settings(Engine::Exact),
+            2,
+            1,
+            rate,
+        );
+        let sum = cost(Engine::Exact, 0.001) + cost(Engine::Exact, 0.8);
+        assert!((both.cpu_seconds - sum).abs() < 1e-12 * sum);
     }
 }

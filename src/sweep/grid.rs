@@ -9,7 +9,7 @@ use serde::Serialize;
 use crate::error::{Error, Result};
 use crate::measure::{Impact, POINCARE_TOLERANCE, SteadyState, poincare_period};
 use crate::model::Model;
-use crate::solve::{OmegaCache, OperatingPoint, SolveSettings, steady_state_in};
+use crate::solve::{Engine, OmegaCache, OperatingPoint, SolveSettings, rk, steady_state_in};
 
 /// The result at one grid point (without the time series).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -65,6 +65,12 @@ pub fn run_grid(
         p.validate()?;
     }
     settings.validate()?;
+    if settings.engine == Engine::Rk
+        && let Some(slowest) = points.iter().map(|p| p.omega).min_by(f64::total_cmp)
+    {
+        // refused before any work (each solve would refuse it too)
+        rk::check_step(model, slowest, settings.steps_per_cycle)?;
+    }
     let mut settings = settings.clone();
     settings.keep_series = false;
     let done = AtomicUsize::new(0);
