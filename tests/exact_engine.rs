@@ -425,3 +425,97 @@ fn shared_omega_parts_leave_every_point_as_it_was() {
         }
     }
 }
+
+/// The drift solution the sample sums are centred on (`system::drift`) is a solution: the
+/// matrix exponential carries it into itself in contact, and along `z_a + t [v, 0, 0]` with a
+/// stage separated (the velocity rows constant). Without damping a separated gear accelerates
+/// and there is none.
+#[test]
+fn drift_solution_is_carried_by_the_exponential() {
+    use gearphase::model::Contact;
+    use gearphase::solve::exact::expm::expm;
+    use gearphase::solve::exact::system::{Lti, PLAIN, drift, state_index};
+    let m = model("ratio1", |_| {});
+    let lti = Lti::<PLAIN>::new(&m, 0.8);
+    let h = 0.7;
+    let mut separated = 0;
+    for l in [[0, 0], [1, 0], [0, 1], [1, 1]] {
+        for c0 in Contact::ALL {
+            for c1 in Contact::ALL {
+                let a = lti.a[state_index(l, [c0, c1])];
+                let za = drift(&a).expect("a drift solution with damping");
+                let mut want = za;
+                for j in 0..3 {
+                    want[j] += h * za[3 + j];
+                }
+                let got = expm(&a, h) * za;
+                let err = (got - want).amax();
+                assert!(err < 1e-13 * za.amax(), "{l:?} {c0:?} {c1:?}: {err:e}");
+                let open = [c0, c1].map(|c| c == Contact::Separated);
+                assert_eq!(za[3] != 0.0, open[0], "{l:?} {c0:?} {c1:?}: v1 = {}", za[3]);
+                assert_eq!(za[5] != 0.0, open[1], "{l:?} {c0:?} {c1:?}: v3 = {}", za[5]);
+                separated += usize::from(open[0] || open[1]);
+            }
+        }
+    }
+    assert_eq!(separated, 4 * 5);
+    let undamped = model("ratio1", |p| {
+        p.zeta_m = 0.0;
+        p.zeta_s = 0.0;
+    });
+    let lti = Lti::<PLAIN>::new(&undamped, 0.8);
+    let s = state_index([0, 0], [Contact::Separated, Contact::Drive]);
+    assert!(drift(&lti.a[s]).is_none());
+    let s = state_index([0, 0], [Contact::Drive, Contact::Drive]);
+    assert!(drift(&lti.a[s]).is_some());
+}
+
+/// A vibration a billion times smaller than the half clearance (torque 1e-6 N m) keeps its
+/// digits. Before the sums were centred on the drift solution, the closed-form sums of squares
+/// of `u'` (quadratic forms of a state holding displacements near 1 and the constant 1) lost
+/// them: u1' came out 7.48e-9, u3' 0, and the record "NOT periodic". The check is against the
+/// engine's own sample series (chained sample by sample, a different computation) and
+/// against RK.
+#[test]
+fn a_tiny_vibration_keeps_its_rms_digits() {
+    let m = model("ratio1", |p| p.torque_out_nm = 1e-6);
+    let op = OperatingPoint::new(0.8, 0.0);
+    let exact = SolveSettings {
+        keep_series: true,
+        ..settings(Engine::Exact, 512)
+    };
+    let s = steady_state(&m, op, &exact).unwrap();
+    let series = s.series.as_ref().unwrap();
+    for (j, col) in [(0, 3), (1, 5)] {
+        let v = series.column(col);
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        let sd = (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / v.len() as f64).sqrt();
+        assert!(sd > 1e-10 && sd < 1e-8, "stage {j}: {sd:e}");
+        assert!(rel(s.rms[j], sd) < 1e-6, "stage {j}: {} vs {sd}", s.rms[j]);
+    }
+    assert!(s.periodic, "halves differ by {:e}", s.halves_difference);
+    let rk = steady_state(&m, op, &settings(Engine::Rk, 512)).unwrap();
+    let closed = steady_state(
+        &m,
+        op,
+        &SolveSettings {
+            rms: RmsMethod::Exact,
+            ..settings(Engine::Exact, 512)
+        },
+    )
+    .unwrap();
+    for j in 0..2 {
+        assert!(
+            rel(s.rms[j], rk.rms[j]) < 1e-5,
+            "stage {j}: {} vs RK {}",
+            s.rms[j],
+            rk.rms[j]
+        );
+        assert!(
+            rel(closed.rms[j], s.rms[j]) < 1e-4,
+            "stage {j}: {} vs {}",
+            closed.rms[j],
+            s.rms[j]
+        );
+    }
+}

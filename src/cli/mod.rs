@@ -105,8 +105,40 @@ pub fn warn_coarse_rk(model: &Model, omega: f64, steps: u32) {
     }
 }
 
+/// `x` with six significant digits for the readable summaries: fixed point from 1e-3 to 1e6
+/// (`0.524885`, `13629.2`), exponent outside (`1.23457e-7`), so a small RMS is not printed as
+/// `0.000000`. JSON and CSV carry full precision.
+pub fn sig(x: f64) -> String {
+    let a = x.abs();
+    if a == 0.0 || !a.is_finite() {
+        return format!("{x}");
+    }
+    if (1e-3..1e6).contains(&a) {
+        let decimals = (5 - a.log10().floor() as i32).max(0) as usize;
+        format!("{x:.decimals$}")
+    } else {
+        format!("{x:.5e}")
+    }
+}
+
 /// Print a JSON value to stdout.
 pub fn print_json(value: &impl serde::Serialize) -> anyhow::Result<()> {
     println!("{}", serde_json::to_string_pretty(value)?);
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sig;
+
+    #[test]
+    fn sig_keeps_six_significant_digits() {
+        assert_eq!(sig(0.5248851261701785), "0.524885");
+        assert_eq!(sig(13629.244232), "13629.2");
+        assert_eq!(sig(7.480506122391968e-9), "7.48051e-9");
+        assert_eq!(sig(2.5e6), "2.50000e6");
+        assert_eq!(sig(0.001), "0.00100000");
+        assert_eq!(sig(-0.25), "-0.250000");
+        assert_eq!(sig(0.0), "0");
+    }
 }

@@ -11,7 +11,7 @@ use gearphase::Model;
 use gearphase::measure::{OptimalPhase, PhaseVerdict};
 use gearphase::sweep::{GridCell, phase_sweep};
 
-use super::{ParamArgs, SolveArgs, print_json, print_warnings, warn_coarse_rk};
+use super::{ParamArgs, SolveArgs, print_json, print_warnings, sig, warn_coarse_rk};
 use gearphase::solve::Engine;
 
 #[derive(Args, Debug)]
@@ -150,7 +150,7 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
             let list: Vec<String> = v
                 .optimal
                 .iter()
-                .map(|o| format!("{:.6} (RMS {:.6})", o.phase, o.rms))
+                .map(|o| format!("{:.6} (RMS {})", o.phase, sig(o.rms)))
                 .collect();
             println!("{name}: optimal phases {}", list.join(", "));
         }

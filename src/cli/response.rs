@@ -11,7 +11,7 @@ use gearphase::measure::{Spectrum, SpectrumAnalyzer, SteadyState, mesh_harmonics
 use gearphase::{Model, OperatingPoint, steady_state};
 
 use super::grid::{check_writable_dir, interrupt_flag};
-use super::{ParamArgs, SolveArgs, print_warnings, warn_coarse_rk};
+use super::{ParamArgs, SolveArgs, print_warnings, sig, warn_coarse_rk};
 use gearphase::solve::Engine;
 
 /// The operating point(s) and where to write.
@@ -133,9 +133,9 @@ pub fn run_spectrum(a: SpectrumArgs) -> anyhow::Result<()> {
             .map(|(o, amp)| format!("{o:.3} ({amp:.4})"))
             .collect();
         println!(
-            "phi = {:<8} RMS u1' {:.5}  largest lines of u1': {}",
+            "phi = {:<8} RMS u1' {}  largest lines of u1': {}",
             s.phase,
-            s.rms[0],
+            sig(s.rms[0]),
             list.join(", ")
         );
     }
@@ -240,10 +240,10 @@ pub fn run_response(a: ResponseArgs) -> anyhow::Result<()> {
     println!("time response at Omega = {}", a.point.omega);
     for s in &states {
         println!(
-            "phi = {:<8} RMS u1' {:.5}  RMS u3' {:.5}  impact {} / {}{}",
+            "phi = {:<8} RMS u1' {}  RMS u3' {}  impact {} / {}{}",
             s.phase,
-            s.rms[0],
-            s.rms[1],
+            sig(s.rms[0]),
+            sig(s.rms[1]),
             s.impact[0],
             s.impact[1],
             if s.periodic { "" } else { "  (not periodic)" }

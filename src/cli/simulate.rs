@@ -10,7 +10,7 @@ use gearphase::measure::{Impact, POINCARE_TOLERANCE, SpectrumAnalyzer, poincare_
 /// Relative tolerance for repeated points of the Poincare section.
 use gearphase::{Model, steady_state};
 
-use super::{ParamArgs, PointArgs, SolveArgs, print_json, print_warnings, warn_coarse_rk};
+use super::{ParamArgs, PointArgs, SolveArgs, print_json, print_warnings, sig, warn_coarse_rk};
 use gearphase::solve::Engine;
 
 #[derive(Args, Debug)]
@@ -134,13 +134,13 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         out.transient_cycles, out.record_cycles, out.system_period_mesh_cycles
     );
     println!(
-        "RMS u1' (stage I)  {:.6}   impact: {}",
-        out.rms_u1_dot,
+        "RMS u1' (stage I)  {}   impact: {}",
+        sig(out.rms_u1_dot),
         out.impact[0].describe()
     );
     println!(
-        "RMS u3' (stage II) {:.6}   impact: {}",
-        out.rms_u3_dot,
+        "RMS u3' (stage II) {}   impact: {}",
+        sig(out.rms_u3_dot),
         out.impact[1].describe()
     );
     if out.periodic {

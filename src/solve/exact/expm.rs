@@ -146,14 +146,41 @@ impl<const N: usize> Row<N> for Vector<N> {
 pub struct StepIntegrals<const N: usize> {
     pub lin: [Vector<N>; 2],
     pub quad: [Mat<N>; 2],
+    /// The state's solution with constant velocities `z_a` (`system::drift`), the rows' values
+    /// `v_r` along it, and the step `h`: the forms are applied to `z0 - z_a`, and
+    /// `int (v_r + d) = v_r h + int d`, `int (v_r + d)^2 = v_r^2 h + 2 v_r int d + int d^2`
+    /// (as the sample sums, `sampling::SampleTable`: a small vibration keeps its digits).
+    pub center: Option<(Vector<N>, [f64; 2], f64)>,
 }
 
 impl<const N: usize> StepIntegrals<N> {
-    /// `[int z_r, int z_r^2]` for both components from the start state `z0`.
-    #[inline]
+    /// `[int z_r, int z_r^2]` for both components from the start state `z0`. (Not inlined:
+    /// only the closed-form RMS calls it, and inlined it moved the compiler's choices in the
+    /// propagation loop, 3 % more instructions with the sampled RMS.)
+    #[inline(never)]
     pub fn apply(&self, z0: &Vector<N>) -> [[f64; 2]; 2] {
-        let f = |m: usize| [self.lin[m].dot(z0), z0.dot(&(self.quad[m] * z0))];
-        [f(0), f(1)]
+        let d = match &self.center {
+            Some((za, _, _)) => z0 - za,
+            None => *z0,
+        };
+        let f = |m: usize| [self.lin[m].dot(&d), d.dot(&(self.quad[m] * d))];
+        let mut out = [f(0), f(1)];
+        if let Some((_, v, h)) = &self.center {
+            for (a, &v) in out.iter_mut().zip(v) {
+                a[1] += v * (h * v + 2.0 * a[0]);
+                a[0] += h * v;
+            }
+        }
+        out
+    }
+
+    /// Centred on `za` (see [`StepIntegrals::center`]) when there is one and `rows` are
+    /// velocities (constant along it); `h` the step these integrals span.
+    pub fn centered(mut self, za: Option<Vector<N>>, rows: [usize; 2], h: f64) -> Self {
+        self.center = za
+            .filter(|_| rows.iter().all(|r| (3..6).contains(r)))
+            .map(|za| (za, rows.map(|r| za[r]), h));
+        self
     }
 }
 
@@ -168,6 +195,7 @@ pub fn expm_with_integrals<const N: usize>(
     let mut out = StepIntegrals {
         lin: [Vector::<N>::zeros(); 2],
         quad: [Mat::<N>::zeros(); 2],
+        center: None,
     };
     for (m, &r) in rows.iter().enumerate() {
         // r(t) = e^{A^T t} e_r = sum_k q_k t^k with q_k = (A^T)^k e_r / k!

@@ -19,7 +19,7 @@
 //! [`SampleTable::sums_of_moments`]) does for all of them.
 
 use super::expm::{Mat, Vector, expm};
-use super::system::STATES;
+use super::system::{STATES, drift};
 
 /// Block sizes `TAIL 2^i`, `i < LEVELS`: 8 to 64.
 const LEVELS: usize = 4;
@@ -47,6 +47,11 @@ pub struct SampleTable<const N: usize> {
     blocks: Option<Box<[Block<N>]>>,
     /// Rows `rows[m]` of `E^k` for `k < TAIL`, as columns: `tail[k][m] . z = (E^k z)[rows[m]]`.
     tail: Option<Box<[[Vector<N>; 2]; TAIL]>>,
+    /// The solution with constant velocities `z_a + t [v, 0, 0]` ([`drift`]) and its measured
+    /// rows `v_r`: the sums are formed on `z - z_a` (as small as the vibration) and `v_r` added
+    /// back, so they keep their digits however small the vibration is against the
+    /// displacements and the constant in `z`.
+    center: Option<(Vector<N>, [f64; 2])>,
 }
 
 impl<const N: usize> SampleTable<N> {
@@ -56,6 +61,7 @@ impl<const N: usize> SampleTable<N> {
             step: expm(a, d),
             blocks: None,
             tail: None,
+            center: None,
         }
     }
 
@@ -103,11 +109,39 @@ impl<const N: usize> SampleTable<N> {
             }
             cur.pow = p * p;
         }
+        // rows of constant value along the drift: velocities (3..6) only
+        let center = drift(a)
+            .filter(|_| rows.iter().all(|r| (3..6).contains(r)))
+            .map(|za| (za, rows.map(|r| za[r])));
         SampleTable {
             step,
             blocks: Some(blocks),
             tail: Some(tail),
+            center,
         }
+    }
+
+    /// `z - z_a`, the state the sums are formed on (`z` itself without a drift solution).
+    #[inline]
+    pub fn center(&self, z: &Vector<N>) -> Vector<N> {
+        match &self.center {
+            Some((za, _)) => z - za,
+            None => *z,
+        }
+    }
+
+    /// Sums of `samples` samples of `v_r + d_k` from the sums of `d_k`:
+    /// `sum = samples v_r + sum d`, `sum sq = samples v_r^2 + 2 v_r sum d + sum d^2`.
+    #[inline]
+    fn uncenter(&self, mut raw: [[f64; 2]; 2], samples: u64) -> [[f64; 2]; 2] {
+        if let Some((_, v)) = &self.center {
+            let n = samples as f64;
+            for (a, &v) in raw.iter_mut().zip(v) {
+                a[1] += v * (n * v + 2.0 * a[0]);
+                a[0] += n * v;
+            }
+        }
+        raw
     }
 
     /// The blocks a run of `n` samples (a multiple of `TAIL`) is taken as (the binary digits of
@@ -126,9 +160,15 @@ impl<const N: usize> SampleTable<N> {
         })
     }
 
-    /// `[sum z_k[r], sum z_k[r]^2]` per row over `n` samples from `z0` (needs the sums built):
-    /// blocks of 8 or more, then the last `n mod 8` samples one by one.
+    /// `[sum z_k[r], sum z_k[r]^2]` per row over `n` samples from `z0` (needs the sums built).
     pub fn sums(&self, z0: &Vector<N>, n: u64) -> [[f64; 2]; 2] {
+        self.sums_centered(&self.center(z0), n)
+    }
+
+    /// [`SampleTable::sums`] from `d = center(z0)`: blocks of 8 or more, then the last
+    /// `n mod 8` samples one by one, on `d`; then the drift's rows added back.
+    pub fn sums_centered(&self, d: &Vector<N>, n: u64) -> [[f64; 2]; 2] {
+        let z0 = d;
         let last = (n % TAIL as u64) as usize;
         let mut z = *z0;
         let mut acc = [[0.0; 2]; 2];
@@ -149,12 +189,13 @@ impl<const N: usize> SampleTable<N> {
                 a[1] += v * v;
             }
         }
-        acc
+        self.uncenter(acc, n)
     }
 
-    /// [`SampleTable::sums`] summed over several runs of `n` samples from their first states,
-    /// given only `m = sum z0 z0^T` and `v = sum z0` over the runs.
-    pub fn sums_of_moments(&self, m: &Mat<N>, v: &Vector<N>, n: u64) -> [[f64; 2]; 2] {
+    /// [`SampleTable::sums`] summed over `runs` runs of `n` samples from their first states,
+    /// given only `m = sum d d^T` and `v = sum d` over the runs of their centred states
+    /// `d = center(z0)`.
+    pub fn sums_of_moments(&self, m: &Mat<N>, v: &Vector<N>, n: u64, runs: u64) -> [[f64; 2]; 2] {
         let last = (n % TAIL as u64) as usize;
         let (mut m, mut v) = (*m, *v);
         let mut acc = [[0.0; 2]; 2];
@@ -177,7 +218,7 @@ impl<const N: usize> SampleTable<N> {
                 a[1] += rows[r].dot(&(m * rows[r]));
             }
         }
-        acc
+        self.uncenter(acc, runs * n)
     }
 }
 
@@ -294,7 +335,11 @@ impl<const N: usize> SumLedger<N> {
     ) {
         for b in self.buckets.iter_mut().filter(|b| b.runs > 0) {
             let table = tables(b.state).expect("table of a deferred state");
-            out(b.tag, b.runs * b.n, table.sums_of_moments(&b.m, &b.v, b.n));
+            out(
+                b.tag,
+                b.runs * b.n,
+                table.sums_of_moments(&b.m, &b.v, b.n, b.runs),
+            );
             b.runs = 0;
             b.m.fill(0.0);
             b.v.fill(0.0);
@@ -328,7 +373,7 @@ mod tests {
                 m += z * z.transpose();
                 v += z;
             }
-            let got = t.sums_of_moments(&m, &v, n);
+            let got = t.sums_of_moments(&m, &v, n, starts.len() as u64);
             for r in 0..2 {
                 for q in 0..2 {
                     let err = (got[r][q] - want[r][q]).abs();

@@ -92,13 +92,14 @@ impl<const N: usize> Segment for ExactSegment<'_, N> {
         if !self.sample.has_sums() {
             return None;
         }
-        let z = self.z_at(c_first);
+        // centred on the state's drift solution: the ledger's moments too
+        let d = self.sample.center(&self.z_at(c_first));
         let offer = match self.ledger {
-            Some(l) => l.borrow_mut().offer(self.state, n, tag, &z),
+            Some(l) => l.borrow_mut().offer(self.state, n, tag, &d),
             None => Offer::Now,
         };
         Some(match offer {
-            Offer::Now => SampleSums::Now(self.sample.sums(&z, n)),
+            Offer::Now => SampleSums::Now(self.sample.sums_centered(&d, n)),
             Offer::Deferred => SampleSums::Deferred,
         })
     }

@@ -300,6 +300,52 @@ pub fn scaled_norm<const N: usize>(a: &Mat<N>) -> (f64, f64) {
     (norm, s.max(1.0 / s).powi(2))
 }
 
+/// The solution of `z' = A z` (augmented, without transmission error: `N = PLAIN`) whose
+/// velocities are constant, `z_p(t) = z_a + t [v, 0, 0]`, as `z_a` (last component 1): in
+/// contact the static equilibrium (`v = 0`); with a stage separated its gear drifts at the
+/// velocity where the (always acting) mesh damping balances the load. It needs
+/// `-K D u - C v + f = 0` with `K D v = 0` (a separated stage's position is free: 0 here), and
+/// is kept only if it holds to round-off (it does not without damping, where a separated gear
+/// accelerates).
+///
+/// The recorder's sample sums are taken about it ([`super::sampling::SampleTable`]): the
+/// velocity of `z` is that of `z - z_a` plus `v`, and `z - z_a` is as small as the vibration,
+/// where `z` holds displacements near the half clearance and the constant 1 (a vibration
+/// below about 1e-5 of them lost its digits to cancellation in the quadratic forms).
+pub fn drift<const N: usize>(a: &Mat<N>) -> Option<Vector<N>> {
+    if N != PLAIN {
+        return None;
+    }
+    // rows 3..6 of A are [-K D, -C, f]. A separated stage j has a zero column j in -K D (the
+    // other columns are independent: K is positive definite), so K D v = 0 puts v on the
+    // separated coordinates, and the accelerations vanish for the 3 unknowns
+    // (u_j in contact, v_j separated): the columns of -K D or of -C, one 3x3 solve.
+    let separated: [bool; 3] = std::array::from_fn(|j| (0..3).all(|i| a[(3 + i, j)] == 0.0));
+    let m = nalgebra::Matrix3::from_fn(|i, j| {
+        let col = if separated[j] { 3 + j } else { j };
+        a[(3 + i, col)]
+    });
+    let f = nalgebra::Vector3::from_fn(|i, _| -a[(3 + i, N - 1)]);
+    let x = m.lu().solve(&f)?;
+    let mut z = Vector::<N>::zeros();
+    for j in 0..3 {
+        if separated[j] {
+            z[3 + j] = x[j];
+        } else {
+            z[j] = x[j];
+        }
+    }
+    z[N - 1] = 1.0;
+    // the accelerations there, to round-off (not without damping: a separated gear accelerates)
+    let residual = (0..3)
+        .map(|i| (a.row(3 + i) * z)[0].abs())
+        .fold(0.0, f64::max);
+    let scale = (0..3)
+        .map(|i| (0..N).map(|k| (a[(3 + i, k)] * z[k]).abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    (x.iter().all(|v| v.is_finite()) && residual <= 1e-12 * scale.max(1e-300)).then_some(z)
+}
+
 /// The physical state `[u1, u2, u3, u1', u2', u3']` of an augmented one.
 #[inline]
 pub fn physical<const N: usize>(z: &Vector<N>) -> [f64; 6] {
