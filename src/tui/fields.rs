@@ -78,12 +78,12 @@ impl Field {
     pub fn show(self, p: &GearTrainParams, op: OperatingPoint) -> String {
         match self {
             Field::Teeth(i) => p.teeth[i].to_string(),
-            Field::Phase => format!("{:.4}", op.phase),
-            Field::Omega => format!("{:.3}", op.omega),
-            Field::ZetaMesh => format!("{:.3}", p.zeta_m),
-            Field::ZetaShaft => format!("{:.3}", p.zeta_s),
-            Field::Backlash => format!("{:.3}", p.backlash_mm[0]),
-            Field::Torque => format!("{:.0}", p.torque_out_nm),
+            Field::Phase => fixed(op.phase, 4),
+            Field::Omega => fixed(op.omega, 3),
+            Field::ZetaMesh => fixed(p.zeta_m, 3),
+            Field::ZetaShaft => fixed(p.zeta_s, 3),
+            Field::Backlash => fixed(p.backlash_mm[0], 3),
+            Field::Torque => fixed(p.torque_out_nm, 0),
             Field::Stiffness => {
                 if p.kt.is_some() {
                     "direct k_t".into()
@@ -237,4 +237,33 @@ impl Field {
 fn check_params(q: GearTrainParams) -> Result<Edit, String> {
     Model::new(&q).map_err(|e| e.to_string())?;
     Ok(Edit::Params(Box::new(q)))
+}
+
+/// `x` with `decimals` decimals, or up to three more, or in exponent form, whichever first
+/// shows it to 0.5 % (a load of 12.7 N m is not shown as `13`, an Omega of 0.0005 not as
+/// `0.001`, a load of 1e-6 N m not as `0`).
+fn fixed(x: f64, decimals: usize) -> String {
+    for d in decimals..=decimals + 3 {
+        let text = format!("{x:.d$}");
+        let shown: f64 = text.parse().unwrap_or(x);
+        if x == 0.0 || ((shown - x) / x).abs() <= 5e-3 {
+            return text;
+        }
+    }
+    format!("{x:.3e}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fixed;
+
+    #[test]
+    fn fixed_shows_the_value_to_half_a_percent() {
+        assert_eq!(fixed(0.8, 3), "0.800");
+        assert_eq!(fixed(400.0, 0), "400");
+        assert_eq!(fixed(12.7, 0), "12.7");
+        assert_eq!(fixed(0.0005, 3), "0.0005");
+        assert_eq!(fixed(1e-6, 0), "1.000e-6");
+        assert_eq!(fixed(0.0, 4), "0.0000");
+    }
 }

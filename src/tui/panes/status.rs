@@ -129,7 +129,11 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
                     full: stages(impact_word),
                     short: stages(impact_short),
                 });
-                let mut rms = vec![Span::raw(format!(" · RMS {:.3}/{:.3}", s.rms[0], s.rms[1]))];
+                let mut rms = vec![Span::raw(format!(
+                    " · RMS {}/{}",
+                    rms_text(s.rms[0]),
+                    rms_text(s.rms[1])
+                ))];
                 if !s.periodic {
                     rms.push(Span::styled(" NOT periodic", th.error()));
                 }
@@ -188,5 +192,14 @@ fn impact_short(i: Impact) -> &'static str {
         Impact::None => "none",
         Impact::SingleSided => "single",
         Impact::DoubleSided => "double",
+    }
+}
+
+/// Three decimals, or three significant digits below 0.01 (a tiny RMS is not `0.000`).
+fn rms_text(x: f64) -> String {
+    if x != 0.0 && x.abs() < 0.01 {
+        format!("{x:.2e}")
+    } else {
+        format!("{x:.3}")
     }
 }
