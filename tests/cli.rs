@@ -206,6 +206,10 @@ fn bad_values_are_refused_with_the_parameter_named() {
     refused(&["simulate", "--record-cycles", "0"], "record_cycles");
     refused(&["simulate", "--initial-state", "1,2,3"], "--initial-state");
     refused(
+        &["simulate", "--initial-state", "1e9,0,0,0,0,0"],
+        "invalid initial state",
+    );
+    refused(
         &["phase-sweep", "--omega", "0.8", "--points", "2"],
         "points",
     );

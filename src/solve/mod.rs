@@ -171,12 +171,16 @@ impl SolveSettings {
             ));
         }
         if let Some(y) = self.initial
-            && y.iter().any(|v| !v.is_finite())
+            && y.iter().any(|v| !(v.abs() <= DIVERGENCE_LIMIT))
         {
             return Err(Error::invalid(
                 "initial state",
                 format!("{y:?}"),
-                "all six values must be finite",
+                &format!(
+                    "all six values must be finite and within +-{DIVERGENCE_LIMIT:e} \
+                     (dimensionless: half clearances, or per tau; beyond it a state counts \
+                     as diverged)"
+                ),
             ));
         }
         Ok(())
