@@ -309,3 +309,16 @@ fn rk_steps_too_coarse_for_small_omega_are_refused_or_warned() {
     args.extend(QUICK);
     assert!(!String::from_utf8_lossy(&gearphase(&args).stderr).contains("Runge-Kutta step"));
 }
+
+/// A missing preset file is named once with the reason once (the I/O error's source is not
+/// repeated after it).
+#[test]
+fn a_missing_preset_file_is_reported_once() {
+    let path = std::env::temp_dir().join("gearphase-no-such-preset.toml");
+    let out = gearphase(&["simulate", "--preset", path.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("gearphase-no-such-preset.toml"), "{err}");
+    assert_eq!(err.matches("os error 2").count(), 1, "{err}");
+}
