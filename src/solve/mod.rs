@@ -171,7 +171,8 @@ impl SolveSettings {
             ));
         }
         if let Some(y) = self.initial
-            && y.iter().any(|v| !(v.abs() <= DIVERGENCE_LIMIT))
+            && y.iter()
+                .any(|v| !v.is_finite() || v.abs() > DIVERGENCE_LIMIT)
         {
             return Err(Error::invalid(
                 "initial state",
