@@ -25,6 +25,19 @@ fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs().max(1e-12)
 }
 
+/// Both stages' RMS `a` within `tol` (relative) of `b`.
+fn assert_close(a: [f64; 2], b: [f64; 2], tol: f64, what: &str) {
+    for j in 0..2 {
+        assert!(
+            rel(a[j], b[j]) < tol,
+            "{what}, stage {}: {} vs {}",
+            j + 1,
+            a[j],
+            b[j]
+        );
+    }
+}
+
 /// Name, model, Omega, phase, expected impact regime (when pinned).
 type Case = (&'static str, Model, f64, f64, Option<[Impact; 2]>);
 
@@ -289,14 +302,7 @@ fn grazing_contact_does_not_chatter() {
             },
         )
         .unwrap();
-        for j in 0..2 {
-            assert!(
-                rel(ex.rms[j], rk.rms[j]) < 1e-6,
-                "{} vs {}",
-                ex.rms[j],
-                rk.rms[j]
-            );
-        }
+        assert_close(ex.rms, rk.rms, 1e-6, "exact vs RK");
     }
 }
 
@@ -504,18 +510,6 @@ fn a_tiny_vibration_keeps_its_rms_digits() {
         },
     )
     .unwrap();
-    for j in 0..2 {
-        assert!(
-            rel(s.rms[j], rk.rms[j]) < 1e-5,
-            "stage {j}: {} vs RK {}",
-            s.rms[j],
-            rk.rms[j]
-        );
-        assert!(
-            rel(closed.rms[j], s.rms[j]) < 1e-4,
-            "stage {j}: {} vs {}",
-            closed.rms[j],
-            s.rms[j]
-        );
-    }
+    assert_close(s.rms, rk.rms, 1e-5, "sampled vs RK");
+    assert_close(closed.rms, s.rms, 1e-4, "integrated vs sampled");
 }
