@@ -12,7 +12,10 @@ T() { tmux -L "$SOCK" "$@"; }
 cleanup() { T kill-server 2>/dev/null || true; rm -rf "$WORK"; }
 trap cleanup EXIT
 
-screen() { T capture-pane -p -t e2e; }
+# the current run's session (each run gets a new one; see start)
+SESSION=none
+RUNS=0
+screen() { T capture-pane -p -t "$SESSION"; }
 fail() {
     echo "FAIL: $*" >&2
     echo "----- screen -----" >&2
@@ -36,7 +39,7 @@ wait_gone() {
     done
     fail "'$text' still on screen"
 }
-keys() { T send-keys -t e2e "$@"; }
+keys() { T send-keys -t "$SESSION" "$@"; }
 # after the program: its exit code and the terminal modes as the shell sees them
 AFTER='echo GEARPHASE_EXIT=$?; echo MODES $(stty -a | tr " ;" "\n\n" | grep -E "^-?(icanon|echo)$" | tr "\n" " "); sleep 120'
 
@@ -45,8 +48,13 @@ AFTER='echo GEARPHASE_EXIT=$?; echo MODES $(stty -a | tr " ;" "\n\n" | grep -E "
 start() {
     local cmd="'$BIN'"
     [ $# -gt 0 ] && cmd="'$BIN' tui $*"
-    T kill-session -t e2e 2>/dev/null || true
-    T new-session -d -s e2e -x 120 -y 40 -c "$WORK" "cd '$WORK' && TERM=xterm-256color $cmd; $AFTER"
+    # the new session first, then the old one closed: killing the only session ends the tmux
+    # server, and a new-session right after it could reach the server while it exited
+    local old=$SESSION
+    RUNS=$((RUNS + 1))
+    SESSION="e2e$RUNS"
+    T new-session -d -s "$SESSION" -x 120 -y 40 -c "$WORK" "cd '$WORK' && TERM=xterm-256color $cmd; $AFTER"
+    [ "$old" = none ] || T kill-session -t "$old" 2>/dev/null || true
     wait_for "Parameters" 30
 }
 
@@ -57,9 +65,9 @@ check_restored() {
     screen | grep -qE "MODES .*(^| )icanon( |$)" || screen | grep -q "MODES icanon" ||
         fail "raw mode still on (icanon off)"
     screen | grep -q "MODES.* echo" || fail "echo still off"
-    [ "$(T display -p -t e2e '#{alternate_on}')" = 0 ] || fail "alternate screen not left"
-    [ "$(T display -p -t e2e '#{mouse_any_flag}')" = 0 ] || fail "mouse capture not released"
-    [ "$(T display -p -t e2e '#{cursor_flag}')" = 1 ] || fail "cursor still hidden"
+    [ "$(T display -p -t "$SESSION" '#{alternate_on}')" = 0 ] || fail "alternate screen not left"
+    [ "$(T display -p -t "$SESSION" '#{mouse_any_flag}')" = 0 ] || fail "mouse capture not released"
+    [ "$(T display -p -t "$SESSION" '#{cursor_flag}')" = 1 ] || fail "cursor still hidden"
     screen | grep -qF "Parameters" && fail "dashboard text left on the normal screen"
     return 0
 }
@@ -73,7 +81,7 @@ wait_for "I 1.511  II 1.511"
 for pane in "Time response" "Phasing diagram" "Spectrum" "RMS vs phase" "Map RMS"; do
     wait_for "$pane"
 done
-[ "$(T display -p -t e2e '#{alternate_on}')" = 1 ] || fail "not on the alternate screen"
+[ "$(T display -p -t "$SESSION" '#{alternate_on}')" = 1 ] || fail "not on the alternate screen"
 
 keys 2
 wait_for "12/25/13/24"
@@ -120,7 +128,7 @@ echo "run 1 (keys, help, export, quit): ok"
 # ---- run 2: SIGTERM restores the terminal too
 start --preset ratio3 --omega 0.9
 wait_for "11/24/12/23"
-shell_pid=$(T display -p -t e2e '#{pane_pid}')
+shell_pid=$(T display -p -t "$SESSION" '#{pane_pid}')
 app_pid=$(pgrep -P "$shell_pid" -x gearphase || true)
 [ -n "$app_pid" ] || fail "cannot find the gearphase process"
 kill -TERM "$app_pid"
