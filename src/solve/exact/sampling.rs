@@ -17,6 +17,11 @@
 //! `sum z0^T S_n z0 = tr(S_n M)` and `L_n . v` with `M = sum z0 z0^T` and `v = sum z0`, so one
 //! walk of the blocks on `(M, v)` (with `M` carried by the congruence `P M P^T`,
 //! [`SampleTable::sums_of_moments`]) does for all of them.
+//!
+//! All of it is formed on `z - z_a`, with `z_a + t [v, 0, 0]` the state's solution of constant
+//! velocity (`system::drift`), and `v_r` added back: the sums of squares are quadratic forms,
+//! and on `z` itself (displacements near the half clearance, the constant 1) their round-off
+//! swamped a vibration below about 1e-5 of them.
 
 use super::expm::{Mat, Vector, expm};
 use super::system::{STATES, drift};
@@ -168,9 +173,8 @@ impl<const N: usize> SampleTable<N> {
     /// [`SampleTable::sums`] from `d = center(z0)`: blocks of 8 or more, then the last
     /// `n mod 8` samples one by one, on `d`; then the drift's rows added back.
     pub fn sums_centered(&self, d: &Vector<N>, n: u64) -> [[f64; 2]; 2] {
-        let z0 = d;
         let last = (n % TAIL as u64) as usize;
-        let mut z = *z0;
+        let mut z = *d;
         let mut acc = [[0.0; 2]; 2];
         for (b, more) in self.walk(n - last as u64) {
             for (m, a) in acc.iter_mut().enumerate() {
