@@ -54,6 +54,9 @@ fn malformed_ranges_are_refused_with_one_message() {
         let o = gearphase(&["sweep", flag, value]);
         assert_one_error(&o, needle);
     }
+    // several gear sets in one --preset: the message says how to give them
+    let o = gearphase(&["compare", "--preset", "ratio1,ratio2", "--out", "/tmp"]);
+    assert_one_error(&o, "--preset ratio1 --preset ratio2");
 }
 
 #[test]

@@ -91,6 +91,13 @@ fn journal_path(dir: &Path, name: &str) -> PathBuf {
 fn gear_sets(a: &CompareArgs) -> anyhow::Result<Vec<GearSet>> {
     let mut sets = Vec::new();
     for p in &a.presets {
+        if p.contains(',') && !Path::new(p).exists() {
+            anyhow::bail!(
+                "invalid --preset {p}: one gear set per --preset (allowed: repeat it, e.g. \
+                 --preset {})",
+                p.split(',').collect::<Vec<_>>().join(" --preset ")
+            );
+        }
         let params = ParamArgs {
             preset: p.clone(),
             ..Default::default()
