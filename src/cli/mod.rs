@@ -89,6 +89,51 @@ pub fn print_warnings(warnings: &[gearphase::model::GeometryWarning]) {
     }
 }
 
+/// Seconds above which a single steady state's estimated time is announced on stderr.
+const LONG_RUN_SECONDS: f64 = 10.0;
+
+/// Announce on stderr a single steady state at `omega` that may take long (see
+/// [`long_run_note`]).
+pub fn note_long_run(model: &Model, settings: &gearphase::SolveSettings, omega: f64, runs: usize) {
+    if let Some(note) = long_run_note(model, settings, omega, runs) {
+        eprintln!("{note}");
+    }
+}
+
+/// The note for `runs` steady states at `omega` whose estimated time, the sweep budget's upper
+/// bound ([`gearphase::sweep::Budget`]), exceeds [`LONG_RUN_SECONDS`]. The exact engine's cost
+/// grows as `1/Omega` (its substeps follow the fastest mode), so a small Omega can take minutes
+/// with no other output.
+fn long_run_note(
+    model: &Model,
+    settings: &gearphase::SolveSettings,
+    omega: f64,
+    runs: usize,
+) -> Option<String> {
+    use gearphase::sweep::{Budget, Mode, SweepPlan, human_duration};
+    let plan = SweepPlan {
+        omegas: vec![omega],
+        phases: vec![0.0; runs.max(1)],
+        mode: Mode::Independent,
+    };
+    let b = Budget::estimate(
+        &plan,
+        settings,
+        model.phasing.system_period_cycles(),
+        1,
+        model.fastest_rate(),
+    );
+    (b.wall_seconds > LONG_RUN_SECONDS).then(|| {
+        format!(
+            "note: at Omega = {omega} this may take up to {} ({} mesh cycles of {:.3e} time \
+             units each)",
+            human_duration(b.wall_seconds),
+            b.cycles_per_solve,
+            2.0 * std::f64::consts::PI / omega
+        )
+    })
+}
+
 /// Warn on stderr when a Runge-Kutta step at `omega` resolves the fastest mode coarsely
 /// (`|lambda| h` above [`rk::RK4_RESOLVED`]); steps outside RK4's stability region are refused
 /// by the library itself ([`rk::check_step`]).
@@ -129,7 +174,22 @@ pub fn print_json(value: &impl serde::Serialize) -> anyhow::Result<()> {
 
 #[cfg(test)]
 mod tests {
-    use super::sig;
+    use super::{long_run_note, sig};
+
+    /// A small Omega is announced with its estimate (the exact engine's substeps grow as
+    /// 1/Omega); the bench point is not.
+    #[test]
+    fn long_runs_at_small_omega_are_announced() {
+        let m = gearphase::Model::new(&gearphase::GearTrainParams::default()).unwrap();
+        let st = gearphase::SolveSettings::default();
+        let note = long_run_note(&m, &st, 1e-6, 1).expect("announced");
+        assert!(
+            note.contains("Omega = 0.000001") && note.contains("min"),
+            "{note}"
+        );
+        assert!(long_run_note(&m, &st, 0.8, 1).is_none());
+        assert!(long_run_note(&m, &st, 0.01, 1).is_none());
+    }
 
     #[test]
     fn sig_keeps_six_significant_digits() {

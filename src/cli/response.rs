@@ -11,7 +11,7 @@ use gearphase::measure::{Spectrum, SpectrumAnalyzer, SteadyState, mesh_harmonics
 use gearphase::{Model, OperatingPoint, steady_state};
 
 use super::grid::{check_writable_dir, interrupt_flag};
-use super::{ParamArgs, SolveArgs, print_warnings, sig, warn_coarse_rk};
+use super::{ParamArgs, SolveArgs, note_long_run, print_warnings, sig, warn_coarse_rk};
 use gearphase::solve::Engine;
 
 /// The operating point(s) and where to write.
@@ -72,6 +72,7 @@ fn solve_all(
     if settings.engine == Engine::Rk {
         warn_coarse_rk(&model, point.omega, settings.steps_per_cycle);
     }
+    note_long_run(&model, &settings, point.omega, point.phase.len());
     // Ctrl-C while solving ends the command before anything is written; while writing, the
     // files are completed first (a second Ctrl-C exits at once)
     let cancel = interrupt_flag()?;

@@ -10,7 +10,9 @@ use gearphase::measure::{Impact, POINCARE_TOLERANCE, SpectrumAnalyzer, poincare_
 /// Relative tolerance for repeated points of the Poincare section.
 use gearphase::{Model, steady_state};
 
-use super::{ParamArgs, PointArgs, SolveArgs, print_json, print_warnings, sig, warn_coarse_rk};
+use super::{
+    ParamArgs, PointArgs, SolveArgs, note_long_run, print_json, print_warnings, sig, warn_coarse_rk,
+};
 use gearphase::solve::Engine;
 
 #[derive(Args, Debug)]
@@ -76,6 +78,7 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     if settings.engine == Engine::Rk {
         warn_coarse_rk(&model, op.omega, settings.steps_per_cycle);
     }
+    note_long_run(&model, &settings, op.omega, 1);
     let s = steady_state(&model, op, &settings)?;
     let series = s.series.as_ref().expect("series kept");
     if let Some(path) = &a.csv {
