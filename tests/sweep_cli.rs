@@ -55,7 +55,14 @@ fn malformed_ranges_are_refused_with_one_message() {
         assert_one_error(&o, needle);
     }
     // several gear sets in one --preset: the message says how to give them
-    let o = gearphase(&["compare", "--preset", "ratio1,ratio2", "--out", "/tmp"]);
+    let out = std::env::temp_dir();
+    let o = gearphase(&[
+        "compare",
+        "--preset",
+        "ratio1,ratio2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_one_error(&o, "--preset ratio1 --preset ratio2");
 }
 

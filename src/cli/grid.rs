@@ -12,7 +12,6 @@ use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use gearphase::solve::Engine;
 use gearphase::sweep::{Axis, Budget, Mode, SweepPlan, SweepRow, human_duration, run_sweep};
 use gearphase::{Model, SolveSettings};
 
@@ -64,11 +63,9 @@ pub fn check_budget(
     let threads = rayon::current_num_threads();
     let mut total: Option<Budget> = None;
     for (model, plan) in plans {
-        if settings.engine == Engine::Rk
-            && let Some(&slowest) = plan.omegas.first()
-        {
-            // the plan's Omegas increase: the first has the longest step
-            warn_coarse_rk(model, slowest, settings.steps_per_cycle);
+        // the plan's Omegas increase: the first has the longest step
+        if let Some(&slowest) = plan.omegas.first() {
+            warn_coarse_rk(model, settings, slowest);
         }
         let b = Budget::estimate(
             plan,

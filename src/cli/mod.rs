@@ -134,10 +134,14 @@ fn long_run_note(
     })
 }
 
-/// Warn on stderr when a Runge-Kutta step at `omega` resolves the fastest mode coarsely
-/// (`|lambda| h` above [`rk::RK4_RESOLVED`]); steps outside RK4's stability region are refused
-/// by the library itself ([`rk::check_step`]).
-pub fn warn_coarse_rk(model: &Model, omega: f64, steps: u32) {
+/// Warn on stderr when `settings` run the Runge-Kutta engine with a step at `omega` that
+/// resolves the fastest mode coarsely (`|lambda| h` above [`rk::RK4_RESOLVED`]); steps outside
+/// RK4's stability region are refused by the library itself ([`rk::check_step`]).
+pub fn warn_coarse_rk(model: &Model, settings: &gearphase::SolveSettings, omega: f64) {
+    if settings.engine != gearphase::solve::Engine::Rk {
+        return;
+    }
+    let steps = settings.steps_per_cycle;
     let z = rk::step_rate(model, omega, steps);
     if z > rk::RK4_RESOLVED && z <= rk::RK4_STABILITY_RADIUS {
         eprintln!(

@@ -12,7 +12,6 @@ use gearphase::measure::{OptimalPhase, PhaseVerdict};
 use gearphase::sweep::{GridCell, phase_sweep};
 
 use super::{ParamArgs, SolveArgs, print_json, print_warnings, sig, warn_coarse_rk};
-use gearphase::solve::Engine;
 
 #[derive(Args, Debug)]
 pub struct PhaseSweepArgs {
@@ -58,9 +57,7 @@ struct Output<'a> {
 pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
     let model = Model::new(&a.params.params()?)?;
     let settings = a.solve.settings()?;
-    if settings.engine == Engine::Rk {
-        warn_coarse_rk(&model, a.omega, settings.steps_per_cycle);
-    }
+    warn_coarse_rk(&model, &settings, a.omega);
     let bar = ProgressBar::new(a.points as u64);
     bar.set_style(ProgressStyle::with_template(
         "{msg} {bar:30} {pos}/{len} [{elapsed} < {eta}]",

@@ -12,7 +12,6 @@ use gearphase::{Model, OperatingPoint, steady_state};
 
 use super::grid::{check_writable_dir, interrupt_flag};
 use super::{ParamArgs, SolveArgs, note_long_run, print_warnings, sig, warn_coarse_rk};
-use gearphase::solve::Engine;
 
 /// The operating point(s) and where to write.
 #[derive(Args, Debug, Clone)]
@@ -69,9 +68,7 @@ fn solve_all(
     }
     check_writable_dir(&point.out)?;
     print_warnings(&model.warnings);
-    if settings.engine == Engine::Rk {
-        warn_coarse_rk(&model, point.omega, settings.steps_per_cycle);
-    }
+    warn_coarse_rk(&model, &settings, point.omega);
     note_long_run(&model, &settings, point.omega, point.phase.len());
     // Ctrl-C while solving ends the command before anything is written; while writing, the
     // files are completed first (a second Ctrl-C exits at once)

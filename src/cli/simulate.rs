@@ -13,7 +13,6 @@ use gearphase::{Model, steady_state};
 use super::{
     ParamArgs, PointArgs, SolveArgs, note_long_run, print_json, print_warnings, sig, warn_coarse_rk,
 };
-use gearphase::solve::Engine;
 
 #[derive(Args, Debug)]
 pub struct SimulateArgs {
@@ -75,9 +74,7 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     let mut settings = a.solve.settings()?;
     settings.keep_series = true;
     let op = a.point.point();
-    if settings.engine == Engine::Rk {
-        warn_coarse_rk(&model, op.omega, settings.steps_per_cycle);
-    }
+    warn_coarse_rk(&model, &settings, op.omega);
     note_long_run(&model, &settings, op.omega, 1);
     let s = steady_state(&model, op, &settings)?;
     let series = s.series.as_ref().expect("series kept");

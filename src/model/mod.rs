@@ -17,6 +17,7 @@ use crate::gear::{Gear, MeshGeometry, undercut_limit};
 use crate::params::{ContactRatioMode, GearTrainParams};
 use crate::phase::TwoStagePhasing;
 use crate::stiffness::RectangularWave;
+use nalgebra::Matrix6;
 
 /// Contact state of one mesh: where `d = u - e` sits relative to the half clearance `beta`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -266,28 +267,43 @@ impl Model {
         self.waves.map(|w| w.mean())
     }
 
-    /// The largest eigenvalue modulus `|lambda|` (per unit tau) of the linear system over every
-    /// stiffness level and contact state: the fastest rate an explicit integrator's step must
-    /// resolve. Per state `y' = [[0, I], [-K D, -C]] y` with `D = diag(kappa_1 on_1, 1,
-    /// kappa_2 on_2)` (`on_j = 0` while stage j is separated; back-side contact has the same
-    /// matrix as drive-side). 16 eigenvalue problems of size 6 (nalgebra's Schur form).
+    /// The stiffness factors `D = diag(kappa_1 on_1, 1, kappa_2 on_2)` of the columns of `K`
+    /// (mesh I, shaft, mesh II) at stiffness `levels` (pairs above the minimum) and `contact`:
+    /// `kappa_j` the wave's level relative to its mean, `on_j = 0` while stage j is separated.
+    pub fn stiffness_factors(&self, levels: [usize; 2], contact: [Contact; 2]) -> [f64; 3] {
+        let kappa = [0, 1].map(|j| {
+            let w = self.waves[j];
+            w.relative(w.min_pairs() + levels[j] as u32)
+        });
+        let on = |c: Contact| if c == Contact::Separated { 0.0 } else { 1.0 };
+        [kappa[0] * on(contact[0]), 1.0, kappa[1] * on(contact[1])]
+    }
+
+    /// The linear part of the dimensionless system in one state, `y' = [[0, I], [-K D, -C]] y`
+    /// for `y = [u, u']` (D from [`Model::stiffness_factors`]; the constant forcing is apart).
+    pub fn dynamic_matrix(&self, levels: [usize; 2], contact: [Contact; 2]) -> Matrix6<f64> {
+        let d = self.stiffness_factors(levels, contact);
+        let mut m = Matrix6::zeros();
+        for i in 0..3 {
+            m[(i, 3 + i)] = 1.0;
+            for j in 0..3 {
+                m[(3 + i, j)] = -self.k[i][j] * d[j];
+                m[(3 + i, 3 + j)] = -self.c[i][j];
+            }
+        }
+        m
+    }
+
+    /// The largest eigenvalue modulus `|lambda|` (per unit tau) of [`Model::dynamic_matrix`] over
+    /// every stiffness level and contact state (back-side contact has the drive side's matrix):
+    /// the fastest rate an explicit integrator's step must resolve. 16 eigenvalue problems of
+    /// size 6 (nalgebra's Schur form).
     pub fn fastest_rate(&self) -> f64 {
         let mut rate: f64 = 0.0;
-        for l0 in 0..2 {
-            for l1 in 0..2 {
-                for on in [[1.0, 1.0], [0.0, 1.0], [1.0, 0.0], [0.0, 0.0]] {
-                    let kappa = [l0, l1]
-                        .iter()
-                        .zip(&self.waves)
-                        .map(|(&l, w)| w.relative(w.min_pairs() + l))
-                        .collect::<Vec<_>>();
-                    let d = [kappa[0] * on[0], 1.0, kappa[1] * on[1]];
-                    let a = nalgebra::Matrix6::from_fn(|i, j| match (i < 3, j < 3) {
-                        (true, true) => 0.0,
-                        (true, false) => f64::from(u8::from(j - 3 == i)),
-                        (false, true) => -self.k[i - 3][j] * d[j],
-                        (false, false) => -self.c[i - 3][j - 3],
-                    });
+        for levels in [[0, 0], [1, 0], [0, 1], [1, 1]] {
+            for c0 in [Contact::Drive, Contact::Separated] {
+                for c1 in [Contact::Drive, Contact::Separated] {
+                    let a = self.dynamic_matrix(levels, [c0, c1]);
                     for l in a.complex_eigenvalues().iter() {
                         rate = rate.max(l.norm());
                     }

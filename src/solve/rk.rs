@@ -27,20 +27,31 @@ pub const RK4_RESOLVED: f64 = 0.5;
 /// are also split at the switching instants) against the fastest mode of any state
 /// ([`Model::fastest_rate`]).
 pub fn step_rate(model: &Model, omega: f64, steps: u32) -> f64 {
-    model.fastest_rate() * 2.0 * std::f64::consts::PI / omega / steps as f64
+    model.fastest_rate() * step_tau(omega, steps as f64)
 }
 
 /// Steps per stage-I cycle at `omega` for `|lambda|_max h <= target`.
 pub fn steps_for(model: &Model, omega: f64, target: f64) -> u64 {
-    (model.fastest_rate() * 2.0 * std::f64::consts::PI / omega / target).ceil() as u64
+    steps_at(model.fastest_rate(), omega, target)
+}
+
+/// A stage-I cycle of `2 pi / Omega` in `steps` steps: the step in tau.
+fn step_tau(omega: f64, steps: f64) -> f64 {
+    2.0 * std::f64::consts::PI / omega / steps
+}
+
+/// [`steps_for`] with the fastest rate known.
+fn steps_at(rate: f64, omega: f64, target: f64) -> u64 {
+    (rate * step_tau(omega, target)).ceil() as u64
 }
 
 /// Refuse a step outside RK4's stability region ([`RK4_STABILITY_RADIUS`]), naming the steps per
 /// cycle it would need. Small Omega is where this bites: a stage-I cycle is `2 pi / Omega` in
 /// tau, so a fixed number of steps per cycle grows with it.
 pub fn check_step(model: &Model, omega: f64, steps: u32) -> Result<()> {
-    let z = step_rate(model, omega, steps);
-    if z <= RK4_STABILITY_RADIUS {
+    let rate = model.fastest_rate();
+    let h = step_tau(omega, steps as f64);
+    if rate * h <= RK4_STABILITY_RADIUS {
         return Ok(());
     }
     Err(Error::invalid(
@@ -51,10 +62,10 @@ pub fn check_step(model: &Model, omega: f64, steps: u32) -> Result<()> {
              (|lambda| = {:.3}) needs |lambda| h <= {RK4_STABILITY_RADIUS} to stay inside RK4's \
              stability region: use at least {} steps per cycle (--steps-per-cycle; {} for an \
              accurate RMS), or the exact engine",
-            2.0 * std::f64::consts::PI / omega / steps as f64,
-            model.fastest_rate(),
-            steps_for(model, omega, RK4_STABILITY_RADIUS),
-            steps_for(model, omega, RK4_RESOLVED),
+            h,
+            rate,
+            steps_at(rate, omega, RK4_STABILITY_RADIUS),
+            steps_at(rate, omega, RK4_RESOLVED),
         ),
     ))
 }

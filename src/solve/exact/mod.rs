@@ -241,9 +241,9 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
 
     /// Build `e^{A_s h}` and its integrals into the empty ones of slot `k`.
     fn fill_both(&mut self, k: usize, s: usize, h: f64) {
-        let a = &self.shared.lti.a[s];
-        let (e, ints) = expm_with_integrals(a, h, RMS_ROWS);
-        let ints = ints.centered(system::drift(a), RMS_ROWS, h);
+        let lti = &self.shared.lti;
+        let (e, ints) = expm_with_integrals(&lti.a[s], h, RMS_ROWS);
+        let ints = ints.centered(lti.drift[s], RMS_ROWS, h);
         if self.step_slot[k] == EMPTY {
             self.step_slot[k] = self.steps.len() as u32;
             self.steps.push(e);

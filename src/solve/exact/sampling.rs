@@ -19,12 +19,12 @@
 //! [`SampleTable::sums_of_moments`]) does for all of them.
 //!
 //! All of it is formed on `z - z_a`, with `z_a + t [v, 0, 0]` the state's solution of constant
-//! velocity (`system::drift`), and `v_r` added back: the sums of squares are quadratic forms,
+//! velocity (`system::drift`, kept per state in `Lti::drift`), and `v_r` added back: the sums of squares are quadratic forms,
 //! and on `z` itself (displacements near the half clearance, the constant 1) their round-off
 //! swamped a vibration below about 1e-5 of them.
 
 use super::expm::{Mat, Vector, expm};
-use super::system::{STATES, drift};
+use super::system::STATES;
 
 /// Block sizes `TAIL 2^i`, `i < LEVELS`: 8 to 64.
 const LEVELS: usize = 4;
@@ -75,8 +75,9 @@ impl<const N: usize> SampleTable<N> {
         self.blocks.is_some()
     }
 
-    /// Tables for `a` with sample spacing `d` (tau) and measured `rows`.
-    pub fn new(a: &Mat<N>, d: f64, rows: [usize; 2]) -> Self {
+    /// Tables for `a` with sample spacing `d` (tau) and measured `rows`, the sums centred on
+    /// `drift` (the state's solution of constant velocity, [`super::system::drift`]) when given.
+    pub fn new(a: &Mat<N>, d: f64, rows: [usize; 2], drift: Option<Vector<N>>) -> Self {
         let step = expm(a, d);
         let lin = rows.map(|r| {
             let mut e = Vector::<N>::zeros();
@@ -115,7 +116,7 @@ impl<const N: usize> SampleTable<N> {
             cur.pow = p * p;
         }
         // rows of constant value along the drift: velocities (3..6) only
-        let center = drift(a)
+        let center = drift
             .filter(|_| rows.iter().all(|r| (3..6).contains(r)))
             .map(|za| (za, rows.map(|r| za[r])));
         SampleTable {
@@ -359,7 +360,7 @@ mod tests {
     #[test]
     fn sums_of_moments_equal_the_runs_summed() {
         let a = Mat::<3>::new(0.0, 1.0, 0.0, -2.9, -0.1, 0.8, 0.0, 0.0, 0.0);
-        let t = SampleTable::new(&a, 0.013, [0, 1]);
+        let t = SampleTable::new(&a, 0.013, [0, 1], None);
         let starts = [
             Vector::<3>::new(0.4, -0.3, 1.0),
             Vector::<3>::new(-0.1, 0.7, 1.0),
@@ -393,7 +394,7 @@ mod tests {
     fn ledger_defers_repeats_and_drains_them() {
         let a = Mat::<3>::new(0.0, 1.0, 0.0, -2.9, -0.1, 0.8, 0.0, 0.0, 0.0);
         let mut tables: Vec<Option<SampleTable<3>>> = (0..STATES).map(|_| None).collect();
-        tables[5] = Some(SampleTable::new(&a, 0.013, [0, 1]));
+        tables[5] = Some(SampleTable::new(&a, 0.013, [0, 1], None));
         let mut ledger = SumLedger::<3>::default();
         let z = Vector::<3>::new(0.4, -0.3, 1.0);
         let mut deferred = 0;
@@ -427,7 +428,7 @@ mod tests {
         // a damped oscillator with a constant force, augmented
         let a = Mat::<3>::new(0.0, 1.0, 0.0, -2.9, -0.1, 0.8, 0.0, 0.0, 0.0);
         let d = 0.013;
-        let t = SampleTable::new(&a, d, [0, 1]);
+        let t = SampleTable::new(&a, d, [0, 1], None);
         let z0 = Vector::<3>::new(0.4, -0.3, 1.0);
         for n in [1u64, 2, 3, 63, 64, 65, 127, 128, 200, 1000] {
             let mut want = [[0.0; 2]; 2];

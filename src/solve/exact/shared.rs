@@ -72,7 +72,7 @@ impl<const N: usize> Shared<N> {
             if self.exact_rms {
                 SampleTable::step_only(a, self.sample_dt)
             } else {
-                SampleTable::new(a, self.sample_dt, RMS_ROWS)
+                SampleTable::new(a, self.sample_dt, RMS_ROWS, self.lti.drift[s])
             }
         });
         (table, built)

@@ -41,6 +41,9 @@ pub struct Lti<const N: usize> {
     pub rho: f64,
     /// Angular frequencies of the transmission-error oscillators in `tau`.
     pub te_omega: [f64; 2],
+    /// The solution of constant velocity per state ([`drift`]), which the closed-form RMS sums
+    /// are centred on.
+    pub drift: Vec<Option<Vector<N>>>,
 }
 
 impl<const N: usize> Lti<N> {
@@ -61,6 +64,7 @@ impl<const N: usize> Lti<N> {
             gap[1][8] = -model.te[1];
         }
         let mut rho: f64 = 0.0;
+        let mut drifts = Vec::with_capacity(STATES);
         for l0 in 0..2 {
             for l1 in 0..2 {
                 for c0 in Contact::ALL {
@@ -73,6 +77,7 @@ impl<const N: usize> Lti<N> {
                         rate.push(gap.map(|g| Sparse::new(&m.tr_mul(&g))));
                         accel.push(gap.map(|g| m.tr_mul(&m.tr_mul(&g))));
                         fast.push(Structured::new(&m, te_omega));
+                        drifts.push(drift(&m));
                         a.push(m);
                     }
                 }
@@ -87,6 +92,7 @@ impl<const N: usize> Lti<N> {
             accel,
             rho,
             te_omega,
+            drift: drifts,
         }
     }
 
@@ -97,12 +103,7 @@ impl<const N: usize> Lti<N> {
         te: bool,
         te_omega: [f64; 2],
     ) -> Mat<N> {
-        let kappa = [0, 1].map(|j| {
-            let w = model.waves[j];
-            w.relative(w.min_pairs() + levels[j] as u32)
-        });
-        let on = |c: Contact| if c == Contact::Separated { 0.0 } else { 1.0 };
-        let d = [kappa[0] * on(contact[0]), 1.0, kappa[1] * on(contact[1])];
+        let d = model.stiffness_factors(levels, contact);
         let offset = |c: Contact, beta: f64| match c {
             Contact::Drive => beta,
             Contact::Separated => 0.0,
@@ -113,13 +114,13 @@ impl<const N: usize> Lti<N> {
             0.0,
             offset(contact[1], model.beta[1]),
         ];
+        // the dynamic block from the model, then the forcing (and oscillator) columns
         let mut m = Mat::<N>::zeros();
+        m.fixed_view_mut::<6, 6>(0, 0)
+            .copy_from(&model.dynamic_matrix(levels, contact));
         for i in 0..3 {
-            m[(i, 3 + i)] = 1.0;
             let mut f = model.p[i];
             for j in 0..3 {
-                m[(3 + i, j)] = -model.k[i][j] * d[j];
-                m[(3 + i, 3 + j)] = -model.c[i][j];
                 f += model.k[i][j] * d[j] * o[j];
             }
             m[(3 + i, N - 1)] = f;
