@@ -1,0 +1,46 @@
+//! The phase sweep at one speed: the RMS of both stages' mesh velocity over the whole phasing
+//! range, and the optimal phases the rule of docs/model.md section 5 finds in it.
+//!
+//! `cargo run --release --example phase_sweep`
+
+use std::sync::atomic::AtomicBool;
+
+use gearphase::sweep::{GridCell, phase_sweep};
+use gearphase::{GearTrainParams, Model, SolveSettings};
+
+fn main() -> gearphase::Result<()> {
+    let model = Model::new(&GearTrainParams::preset("ratio1")?)?;
+    let cancel = AtomicBool::new(false);
+    let quiet = |_: &GridCell, _: usize, _: usize| {};
+    let omega = 0.6;
+    let sweep = phase_sweep(
+        &model,
+        omega,
+        41,
+        0.01,
+        &SolveSettings::default(),
+        &cancel,
+        &quiet,
+    )?;
+
+    println!(
+        "Omega {omega}: phase range [0, {}) stage-II mesh cycles",
+        sweep.phase_range
+    );
+    for (name, verdict) in [("u1'", &sweep.verdict_u1), ("u3'", &sweep.verdict_u3)] {
+        println!(
+            "{name}: RMS {:.4} .. {:.4} over phi",
+            verdict.min, verdict.max
+        );
+        if verdict.no_effect {
+            println!("  the phase has no effect (max - min below the tolerance)");
+        }
+        for opt in &verdict.optimal {
+            println!(
+                "  optimal phi {:.4}: RMS {:.4} (depth {:.4})",
+                opt.phase, opt.rms, opt.depth
+            );
+        }
+    }
+    Ok(())
+}
