@@ -16,7 +16,7 @@ use gearphase::tui::keys::{KEY_HELP, on_key, on_mouse};
 use gearphase::tui::theme::{ColorMode, Theme};
 use gearphase::tui::worker::Cancel;
 use gearphase::tui::worker::map::MapMsg;
-use gearphase::tui::worker::sim::{self, LiveFrame, SimCommand};
+use gearphase::tui::worker::sim::{self, LiveFrame, SimCommand, SimJob};
 use gearphase::tui::worker::sweep::{self, SweepMsg};
 use gearphase::{Model, OperatingPoint, SolveSettings, steady_state};
 use ratatui::Terminal;
@@ -331,6 +331,52 @@ fn live_worker_first_measurement_is_the_libraries_steady_state() {
         frx.recv_timeout(Duration::from_millis(400)).is_err(),
         "a paused worker is silent"
     );
+    tx.send(SimCommand::Quit).unwrap();
+    handle.join().unwrap();
+}
+
+/// Only the newest parameter set is worked on: starts queued together count as the last one,
+/// a pause holds the job until a resume, a start while a job runs replaces it at once (no frame
+/// of the old job follows the new one's first), and a quit ends the thread.
+#[test]
+fn live_worker_runs_only_the_newest_start_and_obeys_pause_resume_and_quit() {
+    let a = app("ratio1");
+    let job = |generation| {
+        SimCommand::Start(SimJob {
+            generation,
+            ..a.sim_job()
+        })
+    };
+    let (tx, rx) = crossbeam_channel::bounded(16);
+    let (ftx, frx) = crossbeam_channel::bounded(2);
+    // queued before the worker looks at its channel: it sees them all at once
+    tx.send(SimCommand::Pause).unwrap();
+    for g in [1, 2, 3] {
+        tx.send(job(g)).unwrap();
+    }
+    let handle = sim::spawn(rx, ftx);
+    assert!(
+        frx.recv_timeout(Duration::from_millis(400)).is_err(),
+        "paused: the job waits"
+    );
+    tx.send(SimCommand::Resume).unwrap();
+    let f = frx.recv_timeout(Duration::from_secs(60)).expect("resumed");
+    assert_eq!(f.generation, 3, "the stale starts 1 and 2 never ran");
+    tx.send(job(4)).unwrap();
+    tx.send(job(5)).unwrap();
+    let mut seen_5 = false;
+    loop {
+        let f = frx.recv_timeout(Duration::from_secs(60)).expect("frames");
+        seen_5 |= f.generation == 5;
+        if seen_5 {
+            assert_eq!(f.generation, 5, "an old job after the newest started");
+            if f.measured.is_some() {
+                break;
+            }
+        } else {
+            assert!(f.generation == 3 || f.generation == 4, "{}", f.generation);
+        }
+    }
     tx.send(SimCommand::Quit).unwrap();
     handle.join().unwrap();
 }

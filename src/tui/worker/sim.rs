@@ -13,7 +13,7 @@ use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use crossbeam_channel::{Receiver, RecvTimeoutError, Sender, TrySendError};
+use crossbeam_channel::{Receiver, RecvTimeoutError, Sender, TryRecvError, TrySendError};
 
 use crate::measure::{Recorder, Spectrum, SpectrumAnalyzer, SteadyState, TimeSeries};
 use crate::solve::{Observer, Segment, Simulation};
@@ -37,8 +37,6 @@ pub enum SimCommand {
     Start(SimJob),
     Pause,
     Resume,
-    /// Restart the current job from the static equilibrium.
-    Reset,
     Quit,
 }
 
@@ -99,35 +97,59 @@ pub fn spawn(cmds: Receiver<SimCommand>, frames: Sender<LiveFrame>) -> JoinHandl
         .expect("spawn the simulation thread")
 }
 
+/// What the commands received mean for the job in progress.
 enum Next {
+    /// Start this job (it replaces the one in progress).
     Job(SimJob),
+    /// Go on with the job in progress (or keep waiting for one).
+    Continue,
     Quit,
 }
 
 fn worker(cmds: Receiver<SimCommand>, frames: Sender<LiveFrame>) {
     let mut paused = false;
-    let mut job: Option<SimJob> = None;
+    let mut next = Next::Continue;
     loop {
-        let current = match job.take() {
-            Some(j) => j,
-            None => match cmds.recv() {
-                Ok(SimCommand::Start(j)) => j,
-                Ok(SimCommand::Pause) => {
-                    paused = true;
-                    continue;
-                }
-                Ok(SimCommand::Resume) => {
-                    paused = false;
-                    continue;
-                }
-                Ok(SimCommand::Reset) => continue,
-                Ok(SimCommand::Quit) | Err(_) => return,
-            },
-        };
-        match run(&current, &cmds, &frames, &mut paused) {
-            Next::Job(j) => job = Some(j),
+        next = match next {
+            Next::Job(job) => run(&job, &cmds, &frames, &mut paused),
+            Next::Continue => receive(&cmds, None, &mut paused),
             Next::Quit => return,
+        };
+    }
+}
+
+/// Wait up to `wait` (`None`: until one arrives) for a command, take every command queued
+/// behind it, and say what they mean for the job in progress: only the newest start counts
+/// (the older ones are stale work), pause and resume set `paused`, and a quit or a closed
+/// channel (the UI has gone) ends the worker.
+fn receive(cmds: &Receiver<SimCommand>, wait: Option<Duration>, paused: &mut bool) -> Next {
+    let first = match wait {
+        None => cmds.recv().ok(),
+        Some(d) if d.is_zero() => match cmds.try_recv() {
+            Err(TryRecvError::Empty) => return Next::Continue,
+            got => got.ok(),
+        },
+        Some(d) => match cmds.recv_timeout(d) {
+            Err(RecvTimeoutError::Timeout) => return Next::Continue,
+            got => got.ok(),
+        },
+    };
+    let Some(mut cmd) = first else {
+        return Next::Quit;
+    };
+    let mut next = Next::Continue;
+    loop {
+        match cmd {
+            SimCommand::Start(job) => next = Next::Job(job),
+            SimCommand::Pause => *paused = true,
+            SimCommand::Resume => *paused = false,
+            SimCommand::Quit => return Next::Quit,
         }
+        cmd = match cmds.try_recv() {
+            Ok(cmd) => cmd,
+            Err(TryRecvError::Empty) => return next,
+            Err(TryRecvError::Disconnected) => return Next::Quit,
+        };
     }
 }
 
@@ -182,36 +204,6 @@ impl Observer for Tee<'_> {
     }
 }
 
-/// Handle a command; `Some` ends the job.
-fn on_command(cmd: SimCommand, cmds: &Receiver<SimCommand>, paused: &mut bool) -> Option<Next> {
-    match cmd {
-        SimCommand::Start(j) => {
-            // skip to the newest start if several are queued
-            let mut newest = j;
-            while let Ok(c) = cmds.try_recv() {
-                match c {
-                    SimCommand::Start(j) => newest = j,
-                    SimCommand::Pause => *paused = true,
-                    SimCommand::Resume => *paused = false,
-                    SimCommand::Reset => {}
-                    SimCommand::Quit => return Some(Next::Quit),
-                }
-            }
-            Some(Next::Job(newest))
-        }
-        SimCommand::Pause => {
-            *paused = true;
-            None
-        }
-        SimCommand::Resume => {
-            *paused = false;
-            None
-        }
-        SimCommand::Reset => None,
-        SimCommand::Quit => Some(Next::Quit),
-    }
-}
-
 fn run(
     job: &SimJob,
     cmds: &Receiver<SimCommand>,
@@ -232,7 +224,7 @@ fn run(
     };
     let mut sim = match Simulation::new(model, job.op, &job.settings) {
         Ok(s) => s,
-        Err(e) => return fail(frame, e.to_string(), cmds, frames, paused, job),
+        Err(e) => return fail(frame, e.to_string(), frames),
     };
     let period = sim.period();
     let (transient, record) = job.settings.window(period);
@@ -246,29 +238,20 @@ fn run(
     let (mut busy, mut simulated) = (Duration::ZERO, 0.0);
     let mut last_frame: Option<Instant> = None;
     loop {
-        // commands first: a new job or reset ends this one at once
-        while let Ok(cmd) = cmds.try_recv() {
-            if matches!(cmd, SimCommand::Reset) {
-                return Next::Job(job.clone());
-            }
-            if let Some(next) = on_command(cmd, cmds, paused) {
-                return next;
-            }
-        }
-        if *paused {
-            match cmds.recv() {
-                Ok(SimCommand::Reset) => return Next::Job(job.clone()),
-                Ok(cmd) => {
-                    if let Some(next) = on_command(cmd, cmds, paused) {
-                        return next;
-                    }
-                    continue;
-                }
-                Err(_) => return Next::Quit,
-            }
+        let computing = frame.measured.is_none();
+        // paused: block until a command comes; computing: only look; playing back: wait one
+        // frame interval, then advance
+        let wait = match (*paused, computing) {
+            (true, _) => None,
+            (false, true) => Some(Duration::ZERO),
+            (false, false) => Some(FRAME_INTERVAL),
+        };
+        match receive(cmds, wait, paused) {
+            Next::Continue if *paused => continue,
+            Next::Continue => {}
+            next => return next,
         }
         let c = sim.state.c;
-        let computing = frame.measured.is_none();
         let target = if computing {
             // whole cycles, stopping on the record boundaries
             let next_boundary = if c < transient as f64 {
@@ -278,18 +261,6 @@ fn run(
             };
             (c.floor() + CHUNK_CYCLES).min(next_boundary)
         } else {
-            // playback: wait one frame interval (still answering commands), then advance
-            match cmds.recv_timeout(FRAME_INTERVAL) {
-                Ok(SimCommand::Reset) => return Next::Job(job.clone()),
-                Ok(cmd) => {
-                    if let Some(next) = on_command(cmd, cmds, paused) {
-                        return next;
-                    }
-                    continue;
-                }
-                Err(RecvTimeoutError::Disconnected) => return Next::Quit,
-                Err(RecvTimeoutError::Timeout) => {}
-            }
             c + PLAYBACK_RATE * FRAME_INTERVAL.as_secs_f64()
         };
         // a record window runs from every boundary transient + k record
@@ -322,7 +293,7 @@ fn run(
         if let Err(e) = result {
             frame.cycles = sim.state.c;
             frame.history = Arc::new(sampler.history.iter().copied().collect());
-            return fail(frame, e.to_string(), cmds, frames, paused, job);
+            return fail(frame, e.to_string(), frames);
         }
         if let Some((start, _)) = &recorder
             && sim.state.c >= (start + record) as f64 - 1e-9
@@ -369,27 +340,10 @@ fn spectra(series: &TimeSeries, analyzer: &mut Option<SpectrumAnalyzer>) -> [Spe
     [3, 5].map(|i| a.analyze(&series.column(i), spc))
 }
 
-/// Report an error (e.g. the simulation diverged) and wait for the next job.
-fn fail(
-    mut frame: LiveFrame,
-    message: String,
-    cmds: &Receiver<SimCommand>,
-    frames: &Sender<LiveFrame>,
-    paused: &mut bool,
-    job: &SimJob,
-) -> Next {
+/// Report an error (e.g. the simulation diverged); the worker then waits for the next job.
+fn fail(mut frame: LiveFrame, message: String, frames: &Sender<LiveFrame>) -> Next {
     frame.error = Some(message);
     frame.computing = false;
     let _ = frames.send_timeout(frame, Duration::from_millis(200));
-    loop {
-        match cmds.recv() {
-            Ok(SimCommand::Reset) => return Next::Job(job.clone()),
-            Ok(cmd) => {
-                if let Some(next) = on_command(cmd, cmds, paused) {
-                    return next;
-                }
-            }
-            Err(_) => return Next::Quit,
-        }
-    }
+    Next::Continue
 }
