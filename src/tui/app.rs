@@ -92,7 +92,6 @@ pub struct Requests {
     pub sweep: bool,
     pub map: bool,
     pub pause: Option<bool>,
-    pub reset: bool,
     pub export: bool,
     pub quit: bool,
 }
@@ -235,11 +234,6 @@ impl App {
     /// What the runtime must do now (cleared).
     pub fn take_requests(&mut self) -> Requests {
         std::mem::take(&mut self.requests)
-    }
-
-    /// Pending requests (for tests).
-    pub fn requests(&self) -> Requests {
-        self.requests
     }
 
     pub fn info(&mut self, text: impl Into<String>) {
@@ -392,6 +386,8 @@ impl App {
         self.requests.pause = Some(self.paused);
     }
 
+    /// Restart the live simulation from the static equilibrium (a new generation: the worker
+    /// takes it as a new job and drops the old one).
     pub fn reset(&mut self) {
         self.generation.sim += 1;
         self.live = None;
