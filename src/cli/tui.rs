@@ -37,12 +37,6 @@ impl TuiArgs {
 pub fn run(a: TuiArgs) -> anyhow::Result<()> {
     let params = a.params.params()?;
     let settings = a.solve.settings()?;
-    if !gearphase::tui::has_terminal() {
-        anyhow::bail!(
-            "the dashboard needs a terminal (stdin and stdout must be a tty); \
-             for plain output use `gearphase simulate`, `gearphase phase-sweep` or `gearphase theory`"
-        );
-    }
     let app = App::new(params, a.point.point(), settings)?;
     gearphase::tui::run(
         app,

@@ -39,18 +39,14 @@ pub struct Options {
     pub export_dir: PathBuf,
 }
 
-/// True when both stdin and stdout are terminals.
-pub fn has_terminal() -> bool {
-    io::stdin().is_terminal() && io::stdout().is_terminal()
-}
-
 /// Run the dashboard until the user quits or a signal arrives; the terminal is restored on
-/// every path out.
+/// every path out. Refused (before the terminal is touched) unless stdin and stdout are both
+/// terminals.
 pub fn run(mut app: App, options: Options) -> io::Result<()> {
-    if !has_terminal() {
+    if !(io::stdin().is_terminal() && io::stdout().is_terminal()) {
         return Err(io::Error::other(
-            "the dashboard needs a terminal: stdin and stdout must be a tty \
-             (use `gearphase simulate` or `gearphase phase-sweep` for plain output)",
+            "the dashboard needs a terminal (stdin and stdout must be a tty); for plain output \
+             use `gearphase simulate`, `gearphase phase-sweep` or `gearphase theory`",
         ));
     }
     let signals = terminal::signals()?;
