@@ -203,6 +203,54 @@ fn an_omega_change_restarts_the_sweep_but_keeps_the_map() {
     assert!(r.sim && r.sweep && !r.map);
 }
 
+/// The map's optimal-phase ridge is worked out when a cell arrives, not when it is drawn: a
+/// column is marked once complete, at its minimum (a V with one deep minimum, found here by
+/// brute force), and the colour scale spans the cells so far.
+#[test]
+fn a_complete_map_column_marks_its_minimum_on_the_ridge() {
+    let mut a = app("ratio1");
+    let g = a.generation.map;
+    let np = a.map.phases.len();
+    // column 2: RMS u1' = 1 + |ip - 5| / 10 round the circle of phases
+    let rms: Vec<f64> = (0..np)
+        .map(|ip| 1.0 + (ip as f64 - 5.0).abs() / 10.0)
+        .collect();
+    let lowest = (0..np).min_by(|&i, &j| rms[i].total_cmp(&rms[j])).unwrap();
+    let first = 2 * np;
+    for (ip, &v) in rms.iter().enumerate() {
+        assert!(
+            a.map.ridge.iter().all(|r| !r),
+            "no ridge before the column is complete"
+        );
+        let mut c = cell(first + ip);
+        c.rms = [v, 0.3];
+        assert!(a.on_map(MapMsg::Cell {
+            generation: g,
+            cell: c
+        }));
+    }
+    let marked: Vec<usize> = (0..a.map.ridge.len()).filter(|&i| a.map.ridge[i]).collect();
+    assert_eq!(marked, vec![first + lowest]);
+    let (lo, hi) = rms
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+            (l.min(v), h.max(v))
+        });
+    assert_eq!(a.map.rms_range, Some([lo, hi]));
+    // the map view draws it in the heat map
+    a.focus_pane(Pane::Map);
+    let s = screen(&mut a, 80, 24);
+    let heat = a.hits.map_plot.expect("map drawn");
+    let ridge_cells = s
+        .lines()
+        .skip(heat.y as usize)
+        .take(heat.height as usize)
+        .flat_map(|l| l.chars().skip(heat.x as usize).take(heat.width as usize))
+        .filter(|&c| c == '•')
+        .count();
+    assert!(ridge_cells >= 1, "{s}");
+}
+
 #[test]
 fn typed_values_apply_and_phase_is_reduced_to_its_canonical_range() {
     let mut a = app("ratio1");

@@ -9,6 +9,7 @@
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
+use crate::measure::find_optimal_phases;
 use crate::params::GearTrainParams;
 use crate::report::Theory;
 use crate::sweep::{GridCell, PhaseSweep};
@@ -115,12 +116,58 @@ pub struct SweepView {
 pub struct MapView {
     pub omegas: Vec<f64>,
     pub phases: Vec<f64>,
+    /// The phasing range the phases cover.
+    pub phase_range: f64,
     /// RMS of `u1'` and `u3'` per cell, Omega-major.
     pub cells: Vec<Option<[f64; 2]>>,
+    /// Cells at an optimal phase of RMS `u1'` in their Omega column (the library's rule, known
+    /// once the column is complete): the optimal-phase ridge.
+    pub ridge: Vec<bool>,
+    /// Smallest and largest RMS `u1'` of the cells so far (the colour scale).
+    pub rms_range: Option<[f64; 2]>,
     pub done: usize,
     pub started: bool,
     pub complete: bool,
     pub error: Option<String>,
+}
+
+impl MapView {
+    /// An empty map over `omegas` x `phases` (a grid of the phasing range `phase_range`).
+    fn new(omegas: Vec<f64>, phases: Vec<f64>, phase_range: f64) -> Self {
+        let n = omegas.len() * phases.len();
+        MapView {
+            omegas,
+            phases,
+            phase_range,
+            cells: vec![None; n],
+            ridge: vec![false; n],
+            ..MapView::default()
+        }
+    }
+
+    /// Store a finished cell (once); when its Omega column is complete, mark the column's
+    /// optimal phases on the ridge.
+    fn insert(&mut self, index: usize, rms: [f64; 2]) {
+        match self.cells.get_mut(index) {
+            Some(slot @ None) => *slot = Some(rms),
+            _ => return,
+        }
+        self.done += 1;
+        let [lo, hi] = self.rms_range.unwrap_or([rms[0]; 2]);
+        self.rms_range = Some([lo.min(rms[0]), hi.max(rms[0])]);
+        let np = self.phases.len();
+        let first = index / np * np;
+        let column: Option<Vec<f64>> = self.cells[first..first + np]
+            .iter()
+            .map(|c| c.map(|c| c[0]))
+            .collect();
+        if let Some(column) = column {
+            let verdict = find_optimal_phases(&column, self.phase_range, SWEEP_TOLERANCE);
+            for o in verdict.optimal {
+                self.ridge[first + o.index] = true;
+            }
+        }
+    }
 }
 
 /// Where things were drawn (for the mouse).
@@ -316,12 +363,7 @@ impl App {
             .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
             .collect();
         let phases = self.model.phasing.grid(MAP_PHASES);
-        self.map = MapView {
-            cells: vec![None; omegas.len() * phases.len()],
-            omegas,
-            phases,
-            ..MapView::default()
-        };
+        self.map = MapView::new(omegas, phases, self.model.phasing.phase_range());
     }
 
     /// Step the selected parameter.
@@ -497,12 +539,7 @@ impl App {
                 if generation != self.generation.map {
                     return false;
                 }
-                if let Some(slot) = self.map.cells.get_mut(cell.index)
-                    && slot.is_none()
-                {
-                    *slot = Some(cell.rms);
-                    self.map.done += 1;
-                }
+                self.map.insert(cell.index, cell.rms);
             }
             MapMsg::Done { generation } => {
                 if generation != self.generation.map {

@@ -1,16 +1,16 @@
 //! The (Omega, phi) map of RMS `u1'`: half-block heat map (two cells per character), legend,
-//! the optimal-phase ridge of every finished Omega column (the library's optimal-phase rule),
-//! the current operating point as a cursor and the linear resonances marked on the Omega axis.
+//! the optimal-phase ridge of every finished Omega column (kept in [`MapView`]), the current
+//! operating point as a cursor and the linear resonances marked on the Omega axis.
+//!
+//! [`MapView`]: crate::tui::app::MapView
 
 use ratatui::Frame;
 use ratatui::layout::Rect;
 use ratatui::style::{Color, Style};
 use ratatui::text::{Line, Span};
 
-use crate::measure::find_optimal_phases;
-
 use super::{fmt_axis, inner, pane_block};
-use crate::tui::app::{App, MAP_OMEGA, SWEEP_TOLERANCE};
+use crate::tui::app::{App, MAP_OMEGA};
 use crate::tui::theme::Theme;
 
 /// Columns left of the heat map for the phi labels.
@@ -49,22 +49,8 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
     };
     let (no, np) = (map.omegas.len(), map.phases.len());
     let range = app.model.phasing.phase_range();
-    let done: Vec<f64> = map.cells.iter().flatten().map(|c| c[0]).collect();
-    let lo = done.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = done.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let [lo, hi] = map.rms_range.unwrap_or([f64::INFINITY, f64::NEG_INFINITY]);
     let norm = |v: f64| if hi > lo { (v - lo) / (hi - lo) } else { 0.5 };
-    // ridge: optimal phases of every complete Omega column
-    let mut ridge = vec![false; no * np];
-    for io in 0..no {
-        let col: Option<Vec<f64>> = (0..np)
-            .map(|ip| map.cells[io * np + ip].map(|c| c[0]))
-            .collect();
-        if let Some(col) = col {
-            for o in find_optimal_phases(&col, range, SWEEP_TOLERANCE).optimal {
-                ridge[io * np + o.index] = true;
-            }
-        }
-    }
     let (olo, ohi, _) = MAP_OMEGA;
     let col_of = |omega: f64| -> Option<u16> {
         let t = (omega - olo) / (ohi - olo);
@@ -121,7 +107,7 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
                     cell.set_char(ch);
                 }
             }
-            if ridge[a] || ridge[b] {
+            if map.ridge[a] || map.ridge[b] {
                 let cell = &mut buf[pos];
                 cell.set_char('•');
                 if th.colored() {
