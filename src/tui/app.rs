@@ -12,6 +12,7 @@ use std::time::{Duration, Instant};
 use crate::measure::find_optimal_phases;
 use crate::params::GearTrainParams;
 use crate::report::Theory;
+use crate::solve::MeshSchedule;
 use crate::sweep::{GridCell, PhaseSweep};
 use crate::{Model, OperatingPoint, SolveSettings};
 use ratatui::layout::Rect;
@@ -196,6 +197,8 @@ pub struct App {
     pub theory: Theory,
     /// Current operating point, phase in its canonical range.
     pub op: OperatingPoint,
+    /// The meshes' stiffness schedule at the current phase (the phasing diagram).
+    pub schedule: MeshSchedule,
     pub settings: SolveSettings,
     pub selected: usize,
     pub focus: Pane,
@@ -237,11 +240,13 @@ impl App {
         settings.validate()?;
         let op = OperatingPoint::new(op.omega, model.phasing.canonical(op.phase));
         let theory = Theory::new(&model);
+        let schedule = MeshSchedule::new(&model, op.phase);
         let mut app = App {
             params,
             model: Arc::new(model),
             theory,
             op,
+            schedule,
             settings,
             selected: 0,
             focus: Pane::Params,
@@ -313,6 +318,7 @@ impl App {
         };
         self.theory = Theory::new(&model);
         self.op.phase = model.phasing.canonical(self.op.phase);
+        self.schedule = MeshSchedule::new(&model, self.op.phase);
         self.model = Arc::new(model);
         self.params = params;
         self.generation.sim += 1;
@@ -339,6 +345,9 @@ impl App {
             self.generation.sweep += 1;
             self.sweep = SweepView::default();
             self.requests.sweep = true;
+        }
+        if op.phase != self.op.phase {
+            self.schedule = MeshSchedule::new(&self.model, op.phase);
         }
         self.op = op;
         self.generation.sim += 1;

@@ -8,8 +8,6 @@ use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Paragraph};
 
-use crate::solve::MeshSchedule;
-
 use super::{fmt_axis, inner, pane_block};
 use crate::tui::app::App;
 
@@ -44,7 +42,7 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
         Constraint::Length(1),
     ])
     .areas(body);
-    let sched = MeshSchedule::new(&app.model, app.op.phase);
+    let sched = &app.schedule;
     let n_min = app.model.waves.map(|w| w.min_pairs());
     let width = chart_area.width.saturating_sub(6).max(1) as usize;
     // two braille dots per cell: enough samples to place every switch within half a dot
