@@ -1,7 +1,7 @@
 //! The dashboard without a terminal: app-state tests (keys, refusals, presets, generations),
 //! the workers against the library functions they wrap, rendering on ratatui's `TestBackend`
-//! at 120x40, 80x24 and 40x12 (asserting what a person reads), and a property test of random
-//! keys, clicks and resizes.
+//! at 120x40, 80x24, the smallest size drawn and below it (asserting what a person reads), and
+//! a property test of random keys, clicks and resizes.
 #![cfg(feature = "tui")]
 
 use std::sync::Arc;
@@ -13,6 +13,7 @@ use gearphase::sweep::{GridCell, phase_sweep};
 use gearphase::tui::App;
 use gearphase::tui::app::{Pane, SWEEP_TOLERANCE};
 use gearphase::tui::keys::{KEY_HELP, on_key, on_mouse};
+use gearphase::tui::layout::COMPACT_MIN;
 use gearphase::tui::theme::{ColorMode, Theme};
 use gearphase::tui::worker::Cancel;
 use gearphase::tui::worker::map::MapMsg;
@@ -491,6 +492,24 @@ fn full_layout_at_120x40_shows_every_pane_and_the_ratio1_theory() {
     assert!(s.contains("? help"), "key hints: {s}");
 }
 
+/// The numbers after `label` on a screen line, up to the pane's right border.
+fn listed_after(line: &str, label: &str) -> Vec<f64> {
+    let rest = &line[line.find(label).expect("label on the line") + label.len()..];
+    let rest = rest.split(['│', '║']).next().unwrap_or("");
+    rest.split_whitespace()
+        .map(|t| t.parse().unwrap_or_else(|_| panic!("{t:?} in {line}")))
+        .collect()
+}
+
+/// Distance of two phases on the circle of circumference `range`.
+fn circular_distance(a: f64, b: f64, range: f64) -> f64 {
+    let d = (a - b).rem_euclid(range);
+    d.min(range - d)
+}
+
+/// The RMS pane lists the optimal phases of the sweep: checked against the sweep's own RMS
+/// values by brute force here, every phase listed is within half a grid step (the parabola
+/// refinement) of a circular local minimum of the grid, and the lowest grid point is listed.
 #[test]
 fn the_rms_pane_lists_the_optimal_phases_of_the_sweep() {
     let mut a = app("ratio1");
@@ -499,29 +518,23 @@ fn the_rms_pane_lists_the_optimal_phases_of_the_sweep() {
         record_cycles: 4,
         ..quick()
     };
+    let n = 12;
     let sweep = phase_sweep(
         &a.model,
         0.8,
-        12,
+        n,
         SWEEP_TOLERANCE,
         &settings,
         &AtomicBool::new(false),
         &|_: &GridCell, _: usize, _: usize| {},
     )
     .unwrap();
-    let expected: Vec<String> = sweep
-        .verdict_u1
-        .optimal
-        .iter()
-        .map(|o| format!("{:.4}", o.phase))
-        .collect();
-    let expected3: Vec<String> = sweep
-        .verdict_u3
-        .optimal
-        .iter()
-        .map(|o| format!("{:.4}", o.phase))
-        .collect();
-    assert!(!expected.is_empty() || sweep.verdict_u1.no_effect);
+    let range = a.model.phasing.phase_range();
+    let step = range / n as f64;
+    let curves = [
+        ("u1'", sweep.rms_u1_dot.clone()),
+        ("u3'", sweep.rms_u3_dot.clone()),
+    ];
     let g = a.generation.sweep;
     a.on_sweep(SweepMsg::Done {
         generation: g,
@@ -530,17 +543,34 @@ fn the_rms_pane_lists_the_optimal_phases_of_the_sweep() {
         sweep: Arc::new(sweep),
     });
     let s = screen(&mut a, 120, 40);
-    let line = s
-        .lines()
-        .find(|l| l.contains("optimal u1'"))
-        .unwrap_or_else(|| panic!("{s}"));
-    assert!(line.contains(&expected.join(" ")), "{line} vs {expected:?}");
-    let line3 = s.lines().find(|l| l.contains("optimal u3'")).unwrap();
-    assert!(
-        line3.contains(&expected3.join(" ")),
-        "{line3} vs {expected3:?}"
-    );
-    assert!(s.contains("12 points"));
+    assert!(s.contains("12 points"), "{s}");
+    for (name, rms) in curves {
+        let label = format!("optimal {name}: ");
+        let line = s
+            .lines()
+            .find(|l| l.contains(&label))
+            .unwrap_or_else(|| panic!("no {label}(phase matters for ratio1 at 0.8):\n{s}"));
+        let listed = listed_after(line, &label);
+        assert!(!listed.is_empty(), "{line}");
+        let phase = |i: usize| i as f64 * step;
+        let local_minima: Vec<usize> = (0..n)
+            .filter(|&i| rms[i] <= rms[(i + n - 1) % n] && rms[i] <= rms[(i + 1) % n])
+            .collect();
+        // listed to 4 decimals: allow the rounding
+        let near = |p: f64, i: usize| circular_distance(p, phase(i), range) <= 0.5 * step + 1e-4;
+        for &p in &listed {
+            assert!(
+                local_minima.iter().any(|&i| near(p, i)),
+                "{name}: {p} is not at a grid minimum {local_minima:?} of {rms:?}"
+            );
+        }
+        let lowest = (0..n).min_by(|&i, &j| rms[i].total_cmp(&rms[j])).unwrap();
+        assert!(
+            listed.iter().any(|&p| near(p, lowest)),
+            "{name}: the lowest point phi = {} is not listed in {listed:?}",
+            phase(lowest)
+        );
+    }
 }
 
 #[test]
@@ -662,14 +692,36 @@ fn status_bar_shortens_to_fit_80_columns_and_keeps_the_rms() {
     assert!(s.contains("15.000 deg gear 3 vs 2"), "{s}");
 }
 
+/// Below the compact layout's minimum (in either direction) the screen says the terminal is
+/// too small, its size and the size needed, help open or not; at the minimum the compact
+/// layout is drawn.
 #[test]
 fn tiny_terminal_says_it_is_too_small() {
+    let (w, h) = COMPACT_MIN;
+    let need = format!("Need at least {w}x{h}");
     let mut a = app("ratio1");
-    let s = screen(&mut a, 40, 12);
-    assert!(s.contains("terminal too small"), "{s}");
-    assert!(s.contains("40x12"));
-    press(&mut a, KeyCode::Char('?'));
-    let _ = screen(&mut a, 40, 12);
+    for (tw, th) in [(w - 1, h), (w, h - 1), (40, 12)] {
+        for help in [false, true] {
+            a.help = help;
+            // the message wraps at word boundaries: read it with the line breaks as spaces
+            let s = screen(&mut a, tw, th);
+            let text = s.split_whitespace().collect::<Vec<_>>().join(" ");
+            assert!(
+                text.contains(&format!("terminal too small: {tw}x{th}.")),
+                "{s}"
+            );
+            assert!(text.contains(&need), "{s}");
+            assert!(!s.contains("Parameters"), "{s}");
+        }
+    }
+    a.help = false;
+    let s = screen(&mut a, w, h);
+    assert!(!s.contains("too small"), "{s}");
+    for title in ["Parameters", "Theory", "Time response"] {
+        assert!(s.contains(title), "{title} at {w}x{h}:\n{s}");
+    }
+    assert!(s.contains("? help"), "key hints at {w}x{h}:\n{s}");
+    // far too small for the message: still no panic
     let _ = screen(&mut a, 1, 1);
 }
 
