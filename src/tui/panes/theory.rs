@@ -8,6 +8,9 @@ use ratatui::widgets::Paragraph;
 use super::pane_block;
 use crate::tui::app::App;
 
+/// Columns of the labels left of the values.
+const LABEL_WIDTH: usize = 14;
+
 /// Draw the read-out; returns how many of its lines did not fit (the largest scroll). Where
 /// the pane is too short (the compact layout), its title says which lines are shown, and Up/Down
 /// scroll it while it has the focus.
@@ -17,7 +20,7 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) -> u16 {
     let z = t.teeth;
     let row = |k: &str, v: String| {
         Line::from(vec![
-            Span::styled(format!("{k:<14}"), th.dim()),
+            Span::styled(format!("{k:<LABEL_WIDTH$}"), th.dim()),
             Span::raw(v),
         ])
     };
@@ -89,11 +92,11 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) -> u16 {
     hidden
 }
 
-/// The phasing range as a shaft angle, in the words that fit a pane `width` wide (the label
-/// column is 14; the compact layout's pane has 32 columns inside).
+/// The phasing range as a shaft angle, in the words that fit a pane `width` wide (the
+/// compact layout's narrow pane gets the short form).
 fn shaft_angle(deg: f64, width: u16) -> String {
     let long = format!("{deg:.3} deg gear 3 vs 2");
-    if 14 + long.chars().count() <= width.saturating_sub(2) as usize {
+    if LABEL_WIDTH + long.chars().count() <= width.saturating_sub(2) as usize {
         long
     } else {
         format!("{deg:.3} deg shaft")
