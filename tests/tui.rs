@@ -1,7 +1,7 @@
 //! The dashboard without a terminal: app-state tests (keys, refusals, presets, generations),
 //! the workers against the library functions they wrap, rendering on ratatui's `TestBackend`
-//! at 120x40, 80x24 and 40x12 (asserting what a person reads), and a property test of random
-//! keys, clicks and resizes.
+//! at 120x40, 80x24, the smallest size drawn and below it (asserting what a person reads), and
+//! a property test of random keys, clicks and resizes.
 #![cfg(feature = "tui")]
 
 use std::sync::Arc;
@@ -13,10 +13,11 @@ use gearphase::sweep::{GridCell, phase_sweep};
 use gearphase::tui::App;
 use gearphase::tui::app::{Pane, SWEEP_TOLERANCE};
 use gearphase::tui::keys::{KEY_HELP, on_key, on_mouse};
+use gearphase::tui::layout::COMPACT_MIN;
 use gearphase::tui::theme::{ColorMode, Theme};
 use gearphase::tui::worker::Cancel;
 use gearphase::tui::worker::map::MapMsg;
-use gearphase::tui::worker::sim::{self, LiveFrame, SimCommand};
+use gearphase::tui::worker::sim::{self, LiveFrame, SimCommand, SimJob};
 use gearphase::tui::worker::sweep::{self, SweepMsg};
 use gearphase::{Model, OperatingPoint, SolveSettings, steady_state};
 use ratatui::Terminal;
@@ -203,6 +204,54 @@ fn an_omega_change_restarts_the_sweep_but_keeps_the_map() {
     assert!(r.sim && r.sweep && !r.map);
 }
 
+/// The map's optimal-phase ridge is worked out when a cell arrives, not when it is drawn: a
+/// column is marked once complete, at its minimum (a V with one deep minimum, found here by
+/// brute force), and the colour scale spans the cells so far.
+#[test]
+fn a_complete_map_column_marks_its_minimum_on_the_ridge() {
+    let mut a = app("ratio1");
+    let g = a.generation.map;
+    let np = a.map.phases.len();
+    // column 2: RMS u1' = 1 + |ip - 5| / 10 round the circle of phases
+    let rms: Vec<f64> = (0..np)
+        .map(|ip| 1.0 + (ip as f64 - 5.0).abs() / 10.0)
+        .collect();
+    let lowest = (0..np).min_by(|&i, &j| rms[i].total_cmp(&rms[j])).unwrap();
+    let first = 2 * np;
+    for (ip, &v) in rms.iter().enumerate() {
+        assert!(
+            a.map.ridge.iter().all(|r| !r),
+            "no ridge before the column is complete"
+        );
+        let mut c = cell(first + ip);
+        c.rms = [v, 0.3];
+        assert!(a.on_map(MapMsg::Cell {
+            generation: g,
+            cell: c
+        }));
+    }
+    let marked: Vec<usize> = (0..a.map.ridge.len()).filter(|&i| a.map.ridge[i]).collect();
+    assert_eq!(marked, vec![first + lowest]);
+    let (lo, hi) = rms
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+            (l.min(v), h.max(v))
+        });
+    assert_eq!(a.map.rms_range, Some([lo, hi]));
+    // the map view draws it in the heat map
+    a.focus_pane(Pane::Map);
+    let s = screen(&mut a, 80, 24);
+    let heat = a.hits.map_plot.expect("map drawn");
+    let ridge_cells = s
+        .lines()
+        .skip(heat.y as usize)
+        .take(heat.height as usize)
+        .flat_map(|l| l.chars().skip(heat.x as usize).take(heat.width as usize))
+        .filter(|&c| c == '•')
+        .count();
+    assert!(ridge_cells >= 1, "{s}");
+}
+
 #[test]
 fn typed_values_apply_and_phase_is_reduced_to_its_canonical_range() {
     let mut a = app("ratio1");
@@ -335,6 +384,52 @@ fn live_worker_first_measurement_is_the_libraries_steady_state() {
     handle.join().unwrap();
 }
 
+/// Only the newest parameter set is worked on: starts queued together count as the last one,
+/// a pause holds the job until a resume, a start while a job runs replaces it at once (no frame
+/// of the old job follows the new one's first), and a quit ends the thread.
+#[test]
+fn live_worker_runs_only_the_newest_start_and_obeys_pause_resume_and_quit() {
+    let a = app("ratio1");
+    let job = |generation| {
+        SimCommand::Start(SimJob {
+            generation,
+            ..a.sim_job()
+        })
+    };
+    let (tx, rx) = crossbeam_channel::bounded(16);
+    let (ftx, frx) = crossbeam_channel::bounded(2);
+    // queued before the worker looks at its channel: it sees them all at once
+    tx.send(SimCommand::Pause).unwrap();
+    for g in [1, 2, 3] {
+        tx.send(job(g)).unwrap();
+    }
+    let handle = sim::spawn(rx, ftx);
+    assert!(
+        frx.recv_timeout(Duration::from_millis(400)).is_err(),
+        "paused: the job waits"
+    );
+    tx.send(SimCommand::Resume).unwrap();
+    let f = frx.recv_timeout(Duration::from_secs(60)).expect("resumed");
+    assert_eq!(f.generation, 3, "the stale starts 1 and 2 never ran");
+    tx.send(job(4)).unwrap();
+    tx.send(job(5)).unwrap();
+    let mut seen_5 = false;
+    loop {
+        let f = frx.recv_timeout(Duration::from_secs(60)).expect("frames");
+        seen_5 |= f.generation == 5;
+        if seen_5 {
+            assert_eq!(f.generation, 5, "an old job after the newest started");
+            if f.measured.is_some() {
+                break;
+            }
+        } else {
+            assert!(f.generation == 3 || f.generation == 4, "{}", f.generation);
+        }
+    }
+    tx.send(SimCommand::Quit).unwrap();
+    handle.join().unwrap();
+}
+
 /// The phase-sweep worker reports exactly what `phase_sweep` computes, coarse pass first.
 #[test]
 fn sweep_worker_reports_the_library_phase_sweep_pass_by_pass() {
@@ -397,6 +492,24 @@ fn full_layout_at_120x40_shows_every_pane_and_the_ratio1_theory() {
     assert!(s.contains("? help"), "key hints: {s}");
 }
 
+/// The numbers after `label` on a screen line, up to the pane's right border.
+fn listed_after(line: &str, label: &str) -> Vec<f64> {
+    let rest = &line[line.find(label).expect("label on the line") + label.len()..];
+    let rest = rest.split(['│', '║']).next().unwrap_or("");
+    rest.split_whitespace()
+        .map(|t| t.parse().unwrap_or_else(|_| panic!("{t:?} in {line}")))
+        .collect()
+}
+
+/// Distance of two phases on the circle of circumference `range`.
+fn circular_distance(a: f64, b: f64, range: f64) -> f64 {
+    let d = (a - b).rem_euclid(range);
+    d.min(range - d)
+}
+
+/// The RMS pane lists the optimal phases of the sweep: checked against the sweep's own RMS
+/// values by brute force here, every phase listed is within half a grid step (the parabola
+/// refinement) of a circular local minimum of the grid, and the lowest grid point is listed.
 #[test]
 fn the_rms_pane_lists_the_optimal_phases_of_the_sweep() {
     let mut a = app("ratio1");
@@ -405,29 +518,23 @@ fn the_rms_pane_lists_the_optimal_phases_of_the_sweep() {
         record_cycles: 4,
         ..quick()
     };
+    let n = 12;
     let sweep = phase_sweep(
         &a.model,
         0.8,
-        12,
+        n,
         SWEEP_TOLERANCE,
         &settings,
         &AtomicBool::new(false),
         &|_: &GridCell, _: usize, _: usize| {},
     )
     .unwrap();
-    let expected: Vec<String> = sweep
-        .verdict_u1
-        .optimal
-        .iter()
-        .map(|o| format!("{:.4}", o.phase))
-        .collect();
-    let expected3: Vec<String> = sweep
-        .verdict_u3
-        .optimal
-        .iter()
-        .map(|o| format!("{:.4}", o.phase))
-        .collect();
-    assert!(!expected.is_empty() || sweep.verdict_u1.no_effect);
+    let range = a.model.phasing.phase_range();
+    let step = range / n as f64;
+    let curves = [
+        ("u1'", sweep.rms_u1_dot.clone()),
+        ("u3'", sweep.rms_u3_dot.clone()),
+    ];
     let g = a.generation.sweep;
     a.on_sweep(SweepMsg::Done {
         generation: g,
@@ -436,17 +543,34 @@ fn the_rms_pane_lists_the_optimal_phases_of_the_sweep() {
         sweep: Arc::new(sweep),
     });
     let s = screen(&mut a, 120, 40);
-    let line = s
-        .lines()
-        .find(|l| l.contains("optimal u1'"))
-        .unwrap_or_else(|| panic!("{s}"));
-    assert!(line.contains(&expected.join(" ")), "{line} vs {expected:?}");
-    let line3 = s.lines().find(|l| l.contains("optimal u3'")).unwrap();
-    assert!(
-        line3.contains(&expected3.join(" ")),
-        "{line3} vs {expected3:?}"
-    );
-    assert!(s.contains("12 points"));
+    assert!(s.contains("12 points"), "{s}");
+    for (name, rms) in curves {
+        let label = format!("optimal {name}: ");
+        let line = s
+            .lines()
+            .find(|l| l.contains(&label))
+            .unwrap_or_else(|| panic!("no {label}(phase matters for ratio1 at 0.8):\n{s}"));
+        let listed = listed_after(line, &label);
+        assert!(!listed.is_empty(), "{line}");
+        let phase = |i: usize| i as f64 * step;
+        let local_minima: Vec<usize> = (0..n)
+            .filter(|&i| rms[i] <= rms[(i + n - 1) % n] && rms[i] <= rms[(i + 1) % n])
+            .collect();
+        // listed to 4 decimals: allow the rounding
+        let near = |p: f64, i: usize| circular_distance(p, phase(i), range) <= 0.5 * step + 1e-4;
+        for &p in &listed {
+            assert!(
+                local_minima.iter().any(|&i| near(p, i)),
+                "{name}: {p} is not at a grid minimum {local_minima:?} of {rms:?}"
+            );
+        }
+        let lowest = (0..n).min_by(|&i, &j| rms[i].total_cmp(&rms[j])).unwrap();
+        assert!(
+            listed.iter().any(|&p| near(p, lowest)),
+            "{name}: the lowest point phi = {} is not listed in {listed:?}",
+            phase(lowest)
+        );
+    }
 }
 
 #[test]
@@ -568,14 +692,36 @@ fn status_bar_shortens_to_fit_80_columns_and_keeps_the_rms() {
     assert!(s.contains("15.000 deg gear 3 vs 2"), "{s}");
 }
 
+/// Below the compact layout's minimum (in either direction) the screen says the terminal is
+/// too small, its size and the size needed, help open or not; at the minimum the compact
+/// layout is drawn.
 #[test]
 fn tiny_terminal_says_it_is_too_small() {
+    let (w, h) = COMPACT_MIN;
+    let need = format!("Need at least {w}x{h}");
     let mut a = app("ratio1");
-    let s = screen(&mut a, 40, 12);
-    assert!(s.contains("terminal too small"), "{s}");
-    assert!(s.contains("40x12"));
-    press(&mut a, KeyCode::Char('?'));
-    let _ = screen(&mut a, 40, 12);
+    for (tw, th) in [(w - 1, h), (w, h - 1), (40, 12)] {
+        for help in [false, true] {
+            a.help = help;
+            // the message wraps at word boundaries: read it with the line breaks as spaces
+            let s = screen(&mut a, tw, th);
+            let text = s.split_whitespace().collect::<Vec<_>>().join(" ");
+            assert!(
+                text.contains(&format!("terminal too small: {tw}x{th}.")),
+                "{s}"
+            );
+            assert!(text.contains(&need), "{s}");
+            assert!(!s.contains("Parameters"), "{s}");
+        }
+    }
+    a.help = false;
+    let s = screen(&mut a, w, h);
+    assert!(!s.contains("too small"), "{s}");
+    for title in ["Parameters", "Theory", "Time response"] {
+        assert!(s.contains(title), "{title} at {w}x{h}:\n{s}");
+    }
+    assert!(s.contains("? help"), "key hints at {w}x{h}:\n{s}");
+    // far too small for the message: still no panic
     let _ = screen(&mut a, 1, 1);
 }
 

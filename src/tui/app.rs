@@ -9,8 +9,10 @@
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
+use crate::measure::find_optimal_phases;
 use crate::params::GearTrainParams;
 use crate::report::Theory;
+use crate::solve::MeshSchedule;
 use crate::sweep::{GridCell, PhaseSweep};
 use crate::{Model, OperatingPoint, SolveSettings};
 use ratatui::layout::Rect;
@@ -92,7 +94,6 @@ pub struct Requests {
     pub sweep: bool,
     pub map: bool,
     pub pause: Option<bool>,
-    pub reset: bool,
     pub export: bool,
     pub quit: bool,
 }
@@ -116,12 +117,58 @@ pub struct SweepView {
 pub struct MapView {
     pub omegas: Vec<f64>,
     pub phases: Vec<f64>,
+    /// The phasing range the phases cover.
+    pub phase_range: f64,
     /// RMS of `u1'` and `u3'` per cell, Omega-major.
     pub cells: Vec<Option<[f64; 2]>>,
+    /// Cells at an optimal phase of RMS `u1'` in their Omega column (the library's rule, known
+    /// once the column is complete): the optimal-phase ridge.
+    pub ridge: Vec<bool>,
+    /// Smallest and largest RMS `u1'` of the cells so far (the colour scale).
+    pub rms_range: Option<[f64; 2]>,
     pub done: usize,
     pub started: bool,
     pub complete: bool,
     pub error: Option<String>,
+}
+
+impl MapView {
+    /// An empty map over `omegas` x `phases` (a grid of the phasing range `phase_range`).
+    fn new(omegas: Vec<f64>, phases: Vec<f64>, phase_range: f64) -> Self {
+        let n = omegas.len() * phases.len();
+        MapView {
+            omegas,
+            phases,
+            phase_range,
+            cells: vec![None; n],
+            ridge: vec![false; n],
+            ..MapView::default()
+        }
+    }
+
+    /// Store a finished cell (once); when its Omega column is complete, mark the column's
+    /// optimal phases on the ridge.
+    fn insert(&mut self, index: usize, rms: [f64; 2]) {
+        match self.cells.get_mut(index) {
+            Some(slot @ None) => *slot = Some(rms),
+            _ => return,
+        }
+        self.done += 1;
+        let [lo, hi] = self.rms_range.unwrap_or([rms[0]; 2]);
+        self.rms_range = Some([lo.min(rms[0]), hi.max(rms[0])]);
+        let np = self.phases.len();
+        let first = index / np * np;
+        let column: Option<Vec<f64>> = self.cells[first..first + np]
+            .iter()
+            .map(|c| c.map(|c| c[0]))
+            .collect();
+        if let Some(column) = column {
+            let verdict = find_optimal_phases(&column, self.phase_range, SWEEP_TOLERANCE);
+            for o in verdict.optimal {
+                self.ridge[first + o.index] = true;
+            }
+        }
+    }
 }
 
 /// Where things were drawn (for the mouse).
@@ -150,6 +197,8 @@ pub struct App {
     pub theory: Theory,
     /// Current operating point, phase in its canonical range.
     pub op: OperatingPoint,
+    /// The meshes' stiffness schedule at the current phase (the phasing diagram).
+    pub schedule: MeshSchedule,
     pub settings: SolveSettings,
     pub selected: usize,
     pub focus: Pane,
@@ -191,11 +240,13 @@ impl App {
         settings.validate()?;
         let op = OperatingPoint::new(op.omega, model.phasing.canonical(op.phase));
         let theory = Theory::new(&model);
+        let schedule = MeshSchedule::new(&model, op.phase);
         let mut app = App {
             params,
             model: Arc::new(model),
             theory,
             op,
+            schedule,
             settings,
             selected: 0,
             focus: Pane::Params,
@@ -237,11 +288,6 @@ impl App {
         std::mem::take(&mut self.requests)
     }
 
-    /// Pending requests (for tests).
-    pub fn requests(&self) -> Requests {
-        self.requests
-    }
-
     pub fn info(&mut self, text: impl Into<String>) {
         self.message = Some(Message {
             text: text.into(),
@@ -272,6 +318,7 @@ impl App {
         };
         self.theory = Theory::new(&model);
         self.op.phase = model.phasing.canonical(self.op.phase);
+        self.schedule = MeshSchedule::new(&model, self.op.phase);
         self.model = Arc::new(model);
         self.params = params;
         self.generation.sim += 1;
@@ -299,6 +346,9 @@ impl App {
             self.sweep = SweepView::default();
             self.requests.sweep = true;
         }
+        if op.phase != self.op.phase {
+            self.schedule = MeshSchedule::new(&self.model, op.phase);
+        }
         self.op = op;
         self.generation.sim += 1;
         self.live = None;
@@ -322,12 +372,7 @@ impl App {
             .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
             .collect();
         let phases = self.model.phasing.grid(MAP_PHASES);
-        self.map = MapView {
-            cells: vec![None; omegas.len() * phases.len()],
-            omegas,
-            phases,
-            ..MapView::default()
-        };
+        self.map = MapView::new(omegas, phases, self.model.phasing.phase_range());
     }
 
     /// Step the selected parameter.
@@ -392,6 +437,8 @@ impl App {
         self.requests.pause = Some(self.paused);
     }
 
+    /// Restart the live simulation from the static equilibrium (a new generation: the worker
+    /// takes it as a new job and drops the old one).
     pub fn reset(&mut self) {
         self.generation.sim += 1;
         self.live = None;
@@ -501,12 +548,7 @@ impl App {
                 if generation != self.generation.map {
                     return false;
                 }
-                if let Some(slot) = self.map.cells.get_mut(cell.index)
-                    && slot.is_none()
-                {
-                    *slot = Some(cell.rms);
-                    self.map.done += 1;
-                }
+                self.map.insert(cell.index, cell.rms);
             }
             MapMsg::Done { generation } => {
                 if generation != self.generation.map {
