@@ -9,6 +9,7 @@ pub mod gear;
 pub mod io;
 pub mod measure;
 pub mod model;
+pub mod orbit;
 pub mod params;
 pub mod phase;
 #[cfg(feature = "plot")]

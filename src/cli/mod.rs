@@ -5,6 +5,7 @@ mod bench;
 mod compare;
 mod grid;
 mod optimal;
+mod orbit;
 mod phase_sweep;
 mod response;
 mod simulate;
@@ -57,6 +58,9 @@ pub enum Command {
     #[cfg(feature = "tui")]
     #[command(allow_negative_numbers = true)]
     Tui(tui::TuiArgs),
+    /// The periodic orbit at one operating point by shooting: Floquet multipliers and stability
+    #[command(allow_negative_numbers = true)]
+    Orbit(orbit::OrbitArgs),
     /// Time the exact engine against the Runge-Kutta reference (single run, phase curve, map)
     Bench(bench::BenchArgs),
 }
@@ -69,6 +73,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::PhaseSweep(a)) => phase_sweep::run(a),
         Some(Command::Sweep(a)) => sweep::run(a),
         Some(Command::Optimal(a)) => optimal::run(a),
+        Some(Command::Orbit(a)) => orbit::run(a),
         Some(Command::Compare(a)) => compare::run(a),
         Some(Command::Spectrum(a)) => response::run_spectrum(a),
         Some(Command::Response(a)) => response::run_response(a),

@@ -1,0 +1,190 @@
+//! `gearphase orbit`: the periodic orbit at one operating point by shooting, with its Floquet
+//! multipliers and stability.
+
+use anyhow::Context;
+use clap::{Args, ValueEnum};
+use serde::Serialize;
+
+use gearphase::measure::Impact;
+use gearphase::orbit::{OrbitSettings, PeriodMap, measure, shoot_on};
+use gearphase::{Model, steady_state};
+
+use super::{ParamArgs, PointArgs, SolveArgs, note_long_run, print_json, print_warnings, sig};
+
+/// Where Newton starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Start {
+    /// The state `simulate` reaches after its transient (at the start of its record)
+    March,
+    /// The static equilibrium (or --initial-state)
+    Static,
+}
+
+#[derive(Args, Debug)]
+pub struct OrbitArgs {
+    #[command(flatten)]
+    pub params: ParamArgs,
+    #[command(flatten)]
+    pub solve: SolveArgs,
+    #[command(flatten)]
+    pub point: PointArgs,
+    /// System periods per orbit: 1, or 2, 4, ... for period-doubled orbits
+    #[arg(long, value_name = "K", default_value_t = 1, help_heading = "Orbit")]
+    pub period_multiple: u32,
+    /// Start Newton from the marched state or from the static state
+    #[arg(long, value_enum, default_value = "march", help_heading = "Orbit")]
+    pub from: Start,
+    /// Print JSON instead of the readable summary
+    #[arg(long, help_heading = "Output")]
+    pub json: bool,
+}
+
+#[derive(Serialize)]
+struct OrbitOutput {
+    omega: f64,
+    phase_canonical: f64,
+    period_multiple: u32,
+    from: &'static str,
+    converged: bool,
+    residual: f64,
+    newton_iterations: u32,
+    state: [f64; 6],
+    period_mesh_cycles: u32,
+    rms_u1_dot: f64,
+    rms_u3_dot: f64,
+    impact: [Impact; 2],
+    /// `[re, im]`, largest modulus first.
+    multipliers: Vec<[f64; 2]>,
+    max_multiplier: f64,
+    stable: bool,
+    critical: &'static str,
+    /// RMS of u1' of `simulate`'s marched record (null if marching diverged from --from static).
+    marched_rms_u1_dot: Option<f64>,
+    /// The slowest backlash-boundary crossing speed on the orbit (null without crossings).
+    slowest_crossing_velocity: Option<f64>,
+}
+
+pub fn run(a: OrbitArgs) -> anyhow::Result<()> {
+    let model = Model::new(&a.params.params()?)?;
+    let solve = a.solve.settings()?;
+    let op = a.point.point();
+    let settings = OrbitSettings {
+        period_multiple: a.period_multiple,
+        ..OrbitSettings::default()
+    };
+    settings.validate()?;
+    note_long_run(&model, &solve, op.omega, 1);
+    let marched = steady_state(&model, op, &solve);
+    let start = match a.from {
+        Start::Static => solve.initial.unwrap_or_else(|| model.static_state()),
+        Start::March => {
+            let s = marched
+                .as_ref()
+                .map_err(|e| anyhow::anyhow!("{e}"))
+                .context("marching to the start state (--from march)")?;
+            s.poincare[0]
+        }
+    };
+    let from = match a.from {
+        Start::March => "march",
+        Start::Static => "static",
+    };
+    let mut map = PeriodMap::new(&model, op, a.period_multiple, &solve)?;
+    let orbit = shoot_on(&mut map, start, &settings)
+        .with_context(|| format!("shooting from the {from} state (--from {from})"))?;
+    let record = measure(&mut map, orbit.state)?;
+    let f = &orbit.floquet;
+    let out = OrbitOutput {
+        omega: op.omega,
+        phase_canonical: record.phase_canonical,
+        period_multiple: orbit.period_multiple,
+        from,
+        converged: true,
+        residual: orbit.residual,
+        newton_iterations: orbit.newton_iterations,
+        state: orbit.state,
+        period_mesh_cycles: orbit.period_cycles,
+        rms_u1_dot: record.rms[0],
+        rms_u3_dot: record.rms[1],
+        impact: record.impact,
+        multipliers: f.multipliers.iter().map(|m| [m.re, m.im]).collect(),
+        max_multiplier: f.max_modulus(),
+        stable: f.stable,
+        critical: f.critical.name(),
+        marched_rms_u1_dot: marched.as_ref().ok().map(|s| s.rms[0]),
+        slowest_crossing_velocity: orbit.slowest_crossing.map(|g| g.relative_velocity),
+    };
+    if a.json {
+        return print_json(&out);
+    }
+    print_warnings(&model.warnings);
+    print_summary(&model, &out, &solve);
+    Ok(())
+}
+
+fn print_summary(model: &Model, out: &OrbitOutput, solve: &gearphase::SolveSettings) {
+    let z = model.teeth;
+    println!(
+        "gear set {} : z = {}/{}/{}/{}",
+        model.params.name, z[0], z[1], z[2], z[3]
+    );
+    println!(
+        "operating point   Omega = {}   phi = {:.6}",
+        out.omega, out.phase_canonical
+    );
+    println!(
+        "orbit             period {} stage-I mesh cycles ({} system period{}), Newton from the {} state",
+        out.period_mesh_cycles,
+        out.period_multiple,
+        if out.period_multiple == 1 { "" } else { "s" },
+        out.from
+    );
+    println!(
+        "Newton            converged in {} iterations, scaled residual {:.2e}",
+        out.newton_iterations, out.residual
+    );
+    let s = out.state.map(sig);
+    println!(
+        "state             u = [{}, {}, {}]   u' = [{}, {}, {}]",
+        s[0], s[1], s[2], s[3], s[4], s[5]
+    );
+    println!(
+        "RMS u1' (stage I)  {}   impact: {}",
+        sig(out.rms_u1_dot),
+        out.impact[0].describe()
+    );
+    println!(
+        "RMS u3' (stage II) {}   impact: {}",
+        sig(out.rms_u3_dot),
+        out.impact[1].describe()
+    );
+    if let Some(m) = out.marched_rms_u1_dot {
+        println!(
+            "marching          RMS u1' {} (transient {} + record {} cycles, as simulate)",
+            sig(m),
+            solve.transient_cycles,
+            solve.record_cycles
+        );
+    }
+    println!("Floquet multipliers (largest modulus first):");
+    for [re, im] in &out.multipliers {
+        println!(
+            "  {:>14} {:>+14}i   |m| = {}",
+            sig(*re),
+            sig(*im),
+            sig(re.hypot(*im))
+        );
+    }
+    if out.stable {
+        println!(
+            "stability         stable (largest |m| = {})",
+            sig(out.max_multiplier)
+        );
+    } else {
+        println!(
+            "stability         UNSTABLE: {} (largest |m| = {})",
+            out.critical,
+            sig(out.max_multiplier)
+        );
+    }
+}

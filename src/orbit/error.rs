@@ -1,0 +1,50 @@
+//! Why a periodic orbit was not found: each failure says what was met and where.
+
+use crate::error::Error;
+
+/// The typed failure of [`super::shoot`].
+#[derive(Debug, thiserror::Error)]
+pub enum OrbitError {
+    /// A parameter of the shooting itself or of the model is out of range.
+    #[error(transparent)]
+    Invalid(Error),
+    /// Newton stopped without reaching the tolerance.
+    #[error(
+        "Newton did not converge: scaled residual {residual:.3e} after {iterations} iterations \
+         (tolerance {tolerance:.1e}); {reason}; try --from march with a longer \
+         --transient-cycles, or another --period-multiple"
+    )]
+    NotConverged {
+        iterations: u32,
+        residual: f64,
+        tolerance: f64,
+        reason: String,
+        /// The last iterate.
+        state: [f64; 6],
+    },
+    /// The orbit crosses a backlash boundary tangentially: the period map is not smooth there.
+    #[error(
+        "the orbit grazes the backlash boundary of stage {stage} at mesh cycle {cycles:.6} \
+         (relative velocity {relative_velocity:.2e}, tangential below {tolerance:.0e}): \
+         its monodromy and Floquet multipliers are one-sided there; move Omega or the phase"
+    )]
+    Grazing {
+        stage: usize,
+        cycles: f64,
+        relative_velocity: f64,
+        tolerance: f64,
+    },
+    /// The propagation from an iterate blew up.
+    #[error("Newton iteration {iteration}: {source}")]
+    Diverged {
+        iteration: u32,
+        #[source]
+        source: Error,
+    },
+}
+
+impl From<Error> for OrbitError {
+    fn from(e: Error) -> Self {
+        OrbitError::Invalid(e)
+    }
+}

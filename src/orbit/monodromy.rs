@@ -1,0 +1,149 @@
+//! The exact monodromy of the piecewise-linear flow, accumulated segment by segment.
+//!
+//! Between events the physical state obeys `y' = A_s y + forcing` with `A_s` the model's
+//! [`Model::dynamic_matrix`] of the segment, so its derivative with respect to the initial
+//! state is `e^{A_s dtau}`. At a backlash boundary `|x - e| = b` the vector field is continuous
+//! (the force `f(x; b)` is), so the saltation matrix `I + (f+ - f-) n^T / (n^T f-)` is the
+//! identity for a transversal crossing; stiffness switches happen at fixed times, with no
+//! correction either. The monodromy is therefore the ordered product of the segments'
+//! exponentials. A tangential crossing (`n^T f- = 0`) is not covered: it is recorded as the
+//! smallest crossing speed met ([`Graze`]).
+
+use std::collections::HashMap;
+
+use nalgebra::Matrix6;
+
+use crate::model::{Contact, Model};
+use crate::solve::{Observer, Segment};
+
+/// The slowest boundary crossing seen: where and how fast the teeth met or parted.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Graze {
+    /// Stage 1 or 2.
+    pub stage: usize,
+    /// Stage-I mesh cycles from the start of the map.
+    pub cycles: f64,
+    /// `d(x - e)/dtau` at the crossing (dimensionless: half clearances per tau).
+    pub relative_velocity: f64,
+}
+
+/// The transmission-error clock, to form the relative velocity `d(u - e)/dtau`.
+#[derive(Debug, Clone, Copy)]
+pub struct TeClock {
+    /// `e_j = te_j sin(2 pi s_j)` with `s_1 = c`, `s_2 = ratio c + phase`.
+    pub te: [f64; 2],
+    pub ratio: f64,
+    pub phase: f64,
+    pub dtau_dc: f64,
+}
+
+impl TeClock {
+    /// `de_j/dtau` at `c` stage-I cycles.
+    fn rate(&self, j: usize, c: f64) -> f64 {
+        use std::f64::consts::TAU;
+        let (s, ds_dc) = if j == 0 {
+            (c, 1.0)
+        } else {
+            (self.ratio * c + self.phase, self.ratio)
+        };
+        self.te[j] * TAU * (TAU * s).cos() * ds_dc / self.dtau_dc
+    }
+}
+
+/// Accumulates `dP/dy0` over one run and the slowest boundary crossing.
+pub struct MonodromyObserver<'a> {
+    model: &'a Model,
+    clock: TeClock,
+    /// Origin of the map in absolute stage-I cycles.
+    origin: f64,
+    product: Matrix6<f64>,
+    last_contact: Option<[Contact; 2]>,
+    slowest: Option<Graze>,
+    /// `e^{A dtau}` per (levels, contact, dtau bits): the whole pieces recur every period and
+    /// every Newton iteration.
+    cache: &'a mut HashMap<([usize; 2], [Contact; 2], u64), Matrix6<f64>>,
+}
+
+impl<'a> MonodromyObserver<'a> {
+    pub fn new(
+        model: &'a Model,
+        clock: TeClock,
+        origin: f64,
+        cache: &'a mut HashMap<([usize; 2], [Contact; 2], u64), Matrix6<f64>>,
+    ) -> Self {
+        MonodromyObserver {
+            model,
+            clock,
+            origin,
+            product: Matrix6::identity(),
+            last_contact: None,
+            slowest: None,
+            cache,
+        }
+    }
+
+    /// The monodromy and the slowest crossing (none when no boundary was crossed).
+    pub fn finish(self) -> (Matrix6<f64>, Option<Graze>) {
+        (self.product, self.slowest)
+    }
+
+    /// The stiffness levels (pairs above the minimum) whose relative stiffness is `kappa`.
+    fn levels(&self, kappa: [f64; 2]) -> [usize; 2] {
+        [0, 1].map(|j| {
+            let w = self.model.waves[j];
+            (0..4usize)
+                .min_by(|&a, &b| {
+                    let da = (w.relative(w.min_pairs() + a as u32) - kappa[j]).abs();
+                    let db = (w.relative(w.min_pairs() + b as u32) - kappa[j]).abs();
+                    da.total_cmp(&db)
+                })
+                .unwrap_or(0)
+        })
+    }
+
+    fn note_crossings(&mut self, seg: &dyn Segment) {
+        let contact = seg.contact();
+        if let Some(prev) = self.last_contact {
+            for j in 0..2 {
+                if prev[j] != contact[j] {
+                    let c = seg.start();
+                    let y = seg.state_at(c);
+                    let v = y[3 + 2 * j] - self.clock.rate(j, c);
+                    let slower = self
+                        .slowest
+                        .is_none_or(|g| v.abs() < g.relative_velocity.abs());
+                    if slower {
+                        self.slowest = Some(Graze {
+                            stage: j + 1,
+                            cycles: c - self.origin,
+                            relative_velocity: v,
+                        });
+                    }
+                }
+            }
+        }
+        self.last_contact = Some(contact);
+    }
+}
+
+impl Observer for MonodromyObserver<'_> {
+    fn segment(&mut self, seg: &dyn Segment) {
+        self.note_crossings(seg);
+        let dtau = (seg.end() - seg.start()) * self.clock.dtau_dc;
+        if dtau <= 0.0 {
+            return;
+        }
+        let levels = self.levels(seg.kappa());
+        // back-side contact has the drive side's matrix
+        let contact = seg.contact().map(|c| match c {
+            Contact::Back => Contact::Drive,
+            c => c,
+        });
+        let model = self.model;
+        let e = *self
+            .cache
+            .entry((levels, contact, dtau.to_bits()))
+            .or_insert_with(|| (model.dynamic_matrix(levels, contact) * dtau).exp());
+        self.product = e * self.product;
+    }
+}

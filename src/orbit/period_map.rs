@@ -1,0 +1,166 @@
+//! The period map `P`: the state at the start of a system period carried over `k` system
+//! periods by the exact engine, with its exact derivative when asked.
+
+use std::collections::HashMap;
+
+use nalgebra::Matrix6;
+
+use super::monodromy::{Graze, MonodromyObserver, TeClock};
+use crate::error::{Error, Result};
+use crate::model::{Contact, Model};
+use crate::solve::{
+    DIVERGENCE_LIMIT, Engine, Observer, OperatingPoint, SimState, Simulation, SolveSettings,
+};
+
+/// `P(y0)` and, from [`PeriodMap::with_monodromy`], `dP/dy0` and the slowest crossing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MapImage {
+    pub y: [f64; 6],
+    pub monodromy: Option<Matrix6<f64>>,
+    pub slowest_crossing: Option<Graze>,
+}
+
+/// The map over `k` system periods at one operating point, reusing one exact engine.
+pub struct PeriodMap<'m> {
+    model: &'m Model,
+    op: OperatingPoint,
+    settings: SolveSettings,
+    sim: Simulation<'m>,
+    clock: TeClock,
+    cycles: f64,
+    cache: HashMap<([usize; 2], [Contact; 2], u64), Matrix6<f64>>,
+}
+
+impl<'m> PeriodMap<'m> {
+    /// The map over `period_multiple` system periods of `model` at `op`.
+    /// `settings` give the sample grid of [`PeriodMap::observe`]'s observers (the engine is
+    /// always the exact one, the initial state is the map's argument).
+    pub fn new(
+        model: &'m Model,
+        op: OperatingPoint,
+        period_multiple: u32,
+        settings: &SolveSettings,
+    ) -> Result<Self> {
+        if period_multiple == 0 {
+            return Err(Error::invalid(
+                "period_multiple",
+                0,
+                "must be a whole number >= 1 (system periods per orbit)",
+            ));
+        }
+        let settings = SolveSettings {
+            engine: Engine::Exact,
+            initial: None,
+            ..settings.clone()
+        };
+        let sim = Simulation::new(model, op, &settings)?;
+        let sched = sim.engine.schedule();
+        let clock = TeClock {
+            te: model.te,
+            ratio: sched.ratio,
+            phase: sched.phase,
+            dtau_dc: 2.0 * std::f64::consts::PI / op.omega,
+        };
+        let cycles = sched.period * period_multiple as f64;
+        Ok(PeriodMap {
+            model,
+            op,
+            settings,
+            sim,
+            clock,
+            cycles,
+            cache: HashMap::new(),
+        })
+    }
+
+    pub fn model(&self) -> &'m Model {
+        self.model
+    }
+
+    pub fn operating_point(&self) -> OperatingPoint {
+        self.op
+    }
+
+    /// The settings the engine was built with (the exact engine, no initial state).
+    pub fn settings(&self) -> &SolveSettings {
+        &self.settings
+    }
+
+    /// The system period in stage-I mesh cycles.
+    pub fn system_period(&self) -> u32 {
+        self.sim.period()
+    }
+
+    /// Length of the map in stage-I mesh cycles (`k` system periods).
+    pub fn cycles(&self) -> f64 {
+        self.cycles
+    }
+
+    /// `P(y0)`.
+    pub fn map(&mut self, y0: [f64; 6]) -> Result<[f64; 6]> {
+        self.run(y0, false).map(|im| im.y)
+    }
+
+    /// `P(y0)` with the exact monodromy `dP/dy0`.
+    pub fn with_monodromy(&mut self, y0: [f64; 6]) -> Result<MapImage> {
+        self.run(y0, true)
+    }
+
+    /// Run the map from `y0` with `obs` watching; the state it ends in.
+    pub fn observe(&mut self, y0: [f64; 6], obs: &mut dyn Observer) -> Result<SimState> {
+        self.restart(y0)?;
+        self.sim.advance_to(self.cycles, Some(obs))?;
+        Ok(self.sim.state)
+    }
+
+    /// Put the engine at `c = 0` in state `y0`: the schedule is periodic, so every map starts
+    /// there.
+    fn restart(&mut self, y0: [f64; 6]) -> Result<()> {
+        check_state(&y0)?;
+        let e = self
+            .model
+            .transmission_error(self.sim.engine.schedule().mesh_states(0.0));
+        let contact = [
+            Contact::of(y0[0] - e[0], self.model.beta[0]),
+            Contact::of(y0[2] - e[1], self.model.beta[1]),
+        ];
+        self.sim.state = SimState {
+            c: 0.0,
+            y: y0,
+            contact,
+        };
+        Ok(())
+    }
+
+    fn run(&mut self, y0: [f64; 6], monodromy: bool) -> Result<MapImage> {
+        self.restart(y0)?;
+        if !monodromy {
+            self.sim.advance_to(self.cycles, None)?;
+            return Ok(MapImage {
+                y: self.sim.state.y,
+                monodromy: None,
+                slowest_crossing: None,
+            });
+        }
+        let mut obs = MonodromyObserver::new(self.model, self.clock, 0.0, &mut self.cache);
+        self.sim.advance_to(self.cycles, Some(&mut obs))?;
+        let (m, slowest) = obs.finish();
+        Ok(MapImage {
+            y: self.sim.state.y,
+            monodromy: Some(m),
+            slowest_crossing: slowest,
+        })
+    }
+}
+
+/// A state the engine accepts: finite and within the divergence limit.
+fn check_state(y: &[f64; 6]) -> Result<()> {
+    if y.iter().all(|v| v.abs() <= DIVERGENCE_LIMIT) {
+        return Ok(());
+    }
+    Err(Error::invalid(
+        "orbit start state",
+        format!("{y:?}"),
+        &format!("all six values must be finite and within +-{DIVERGENCE_LIMIT:e}"),
+    ))
+}
