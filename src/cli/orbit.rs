@@ -89,9 +89,13 @@ pub fn run(a: OrbitArgs) -> anyhow::Result<()> {
         Start::March => "march",
         Start::Static => "static",
     };
+    let origin = match (a.from, solve.initial) {
+        (Start::Static, Some(_)) => "the given --initial-state".to_string(),
+        _ => format!("the {from} state (--from {from})"),
+    };
     let mut map = PeriodMap::new(&model, op, a.period_multiple, &solve)?;
-    let orbit = shoot_on(&mut map, start, &settings)
-        .with_context(|| format!("shooting from the {from} state (--from {from})"))?;
+    let orbit =
+        shoot_on(&mut map, start, &settings).with_context(|| format!("shooting from {origin}"))?;
     let record = measure(&mut map, orbit.state)?;
     let f = &orbit.floquet;
     let out = OrbitOutput {

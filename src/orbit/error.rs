@@ -35,7 +35,7 @@ pub enum OrbitError {
         tolerance: f64,
     },
     /// The propagation from an iterate blew up.
-    #[error("Newton iteration {iteration}: {source}")]
+    #[error("the period map from {}: {source}", iterate(*iteration))]
     Diverged {
         iteration: u32,
         #[source]
@@ -46,5 +46,13 @@ pub enum OrbitError {
 impl From<Error> for OrbitError {
     fn from(e: Error) -> Self {
         OrbitError::Invalid(e)
+    }
+}
+
+/// How an iterate is named in messages: the 0th is the start state.
+fn iterate(iteration: u32) -> String {
+    match iteration {
+        0 => "the start state".to_string(),
+        n => format!("Newton iterate {n}"),
     }
 }

@@ -16,6 +16,10 @@ use nalgebra::Matrix6;
 use crate::model::{Contact, Model};
 use crate::solve::{Observer, Segment};
 
+/// `e^{A dtau}` per (stiffness levels, contact, dtau bits): the whole pieces recur every
+/// period and every Newton iteration.
+pub type ExpCache = HashMap<([usize; 2], [Contact; 2], u64), Matrix6<f64>>;
+
 /// The slowest boundary crossing seen: where and how fast the teeth met or parted.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Graze {
@@ -59,18 +63,11 @@ pub struct MonodromyObserver<'a> {
     product: Matrix6<f64>,
     last_contact: Option<[Contact; 2]>,
     slowest: Option<Graze>,
-    /// `e^{A dtau}` per (levels, contact, dtau bits): the whole pieces recur every period and
-    /// every Newton iteration.
-    cache: &'a mut HashMap<([usize; 2], [Contact; 2], u64), Matrix6<f64>>,
+    cache: &'a mut ExpCache,
 }
 
 impl<'a> MonodromyObserver<'a> {
-    pub fn new(
-        model: &'a Model,
-        clock: TeClock,
-        origin: f64,
-        cache: &'a mut HashMap<([usize; 2], [Contact; 2], u64), Matrix6<f64>>,
-    ) -> Self {
+    pub fn new(model: &'a Model, clock: TeClock, origin: f64, cache: &'a mut ExpCache) -> Self {
         MonodromyObserver {
             model,
             clock,

@@ -1,11 +1,9 @@
 //! The period map `P`: the state at the start of a system period carried over `k` system
 //! periods by the exact engine, with its exact derivative when asked.
 
-use std::collections::HashMap;
-
 use nalgebra::Matrix6;
 
-use super::monodromy::{Graze, MonodromyObserver, TeClock};
+use super::monodromy::{ExpCache, Graze, MonodromyObserver, TeClock};
 use crate::error::{Error, Result};
 use crate::model::{Contact, Model};
 use crate::solve::{
@@ -28,7 +26,7 @@ pub struct PeriodMap<'m> {
     sim: Simulation<'m>,
     clock: TeClock,
     cycles: f64,
-    cache: HashMap<([usize; 2], [Contact; 2], u64), Matrix6<f64>>,
+    cache: ExpCache,
 }
 
 impl<'m> PeriodMap<'m> {
@@ -69,7 +67,7 @@ impl<'m> PeriodMap<'m> {
             sim,
             clock,
             cycles,
-            cache: HashMap::new(),
+            cache: ExpCache::new(),
         })
     }
 
