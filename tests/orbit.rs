@@ -55,16 +55,24 @@ fn central_differences(map: &mut PeriodMap, y: [f64; 6], h: f64) -> Matrix6<f64>
     fd
 }
 
-/// Where the teeth separate (ratio1 at Omega 0.8 and 0.5, single-sided impact), the product of
-/// the segments' exponentials is the derivative of the period map: central differences
-/// (h = 1e-5: truncation ~h^2, round-off ~1e-14/h) agree to 1e-6 of the largest entry.
+/// Where the teeth separate (ratio1 at Omega 0.8 and 0.5, single-sided impact; and with static
+/// transmission error at a non-zero phase), the product of the segments' exponentials is the
+/// derivative of the period map: central differences (h = 1e-5: truncation ~h^2, round-off
+/// ~1e-14/h) agree to 1e-6 of the largest entry.
 #[test]
 fn monodromy_is_the_derivative_of_the_period_map_with_contact_loss() {
-    let model = ratio1();
-    for omega in [0.8, 0.5] {
-        let op = OperatingPoint::new(omega, 0.0);
-        let y = marched_start(&model, op);
-        let mut map = PeriodMap::new(&model, op, 1, &SolveSettings::default()).unwrap();
+    let mut with_te = GearTrainParams::load("ratio1").unwrap();
+    with_te.te_amplitude_mm = [0.01, 0.01];
+    let with_te = Model::new(&with_te).unwrap();
+    let plain = ratio1();
+    for (model, omega, phase) in [
+        (&plain, 0.8, 0.0),
+        (&plain, 0.5, 0.0),
+        (&with_te, 0.8, 0.03),
+    ] {
+        let op = OperatingPoint::new(omega, phase);
+        let y = marched_start(model, op);
+        let mut map = PeriodMap::new(model, op, 1, &SolveSettings::default()).unwrap();
         let image = map.with_monodromy(y).unwrap();
         let crossing = image
             .slowest_crossing
@@ -73,7 +81,10 @@ fn monodromy_is_the_derivative_of_the_period_map_with_contact_loss() {
         let m = image.monodromy.unwrap();
         let fd = central_differences(&mut map, y, 1e-5);
         let err = max_abs(&(m - fd)) / max_abs(&m);
-        assert!(err <= 1e-6, "Omega {omega}: relative difference {err:e}");
+        assert!(
+            err <= 1e-6,
+            "Omega {omega} phi {phase}: relative difference {err:e}"
+        );
     }
 }
 

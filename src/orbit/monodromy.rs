@@ -144,3 +144,38 @@ impl Observer for MonodromyObserver<'_> {
         self.product = e * self.product;
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `de/dtau` against central differences of the model's transmission error.
+    #[test]
+    fn te_rate_is_the_derivative_of_the_transmission_error() {
+        let params = crate::GearTrainParams {
+            te_amplitude_mm: [0.01, 0.02],
+            ..Default::default()
+        };
+        let model = Model::new(&params).unwrap();
+        let (omega, phase) = (0.8, 0.3);
+        let sched = crate::solve::MeshSchedule::new(&model, phase);
+        let clock = TeClock {
+            te: model.te,
+            ratio: sched.ratio,
+            phase: sched.phase,
+            dtau_dc: 2.0 * std::f64::consts::PI / omega,
+        };
+        let e = |c: f64| model.transmission_error(sched.mesh_states(c));
+        for c in [0.1, 0.77, 1.4] {
+            let h = 1e-6;
+            for j in 0..2 {
+                let fd = (e(c + h)[j] - e(c - h)[j]) / (2.0 * h) / clock.dtau_dc;
+                let rate = clock.rate(j, c);
+                assert!(
+                    (rate - fd).abs() <= 1e-8 * rate.abs().max(1e-3),
+                    "{rate} vs {fd}"
+                );
+            }
+        }
+    }
+}
