@@ -343,3 +343,40 @@ fn cli_orbit_refuses_bad_input_by_name() {
     refused(&args, "did not converge");
     refused(&args, "--from static");
 }
+
+/// ratio1 loses contact (stage I) below Omega ~1.2281: bisecting on Omega between a point with
+/// crossings (1.2) and one without (1.25) closes in on the grazing orbit, which is refused with
+/// its stage; the largest multiplier is continuous through it (the map is C1 there).
+#[test]
+fn the_onset_of_contact_loss_is_a_reported_graze() {
+    let model = ratio1();
+    let (mut lo, mut hi) = (1.2, 1.25);
+    let mut moduli = (0.0, 0.0);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        let op = OperatingPoint::new(mid, 0.0);
+        let mut map = PeriodMap::new(&model, op, 1, &SolveSettings::default()).unwrap();
+        match shoot_on(
+            &mut map,
+            marched_start(&model, op),
+            &OrbitSettings::default(),
+        ) {
+            Ok(o) if o.slowest_crossing.is_some() => {
+                (lo, moduli.0) = (mid, o.floquet.max_modulus())
+            }
+            Ok(o) => (hi, moduli.1) = (mid, o.floquet.max_modulus()),
+            Err(OrbitError::Grazing {
+                stage,
+                relative_velocity,
+                ..
+            }) => {
+                assert_eq!(stage, 1);
+                assert!(relative_velocity.abs() < 1e-6);
+                assert!((moduli.0 - moduli.1).abs() < 1e-6, "{moduli:?}");
+                return;
+            }
+            Err(e) => panic!("Omega {mid}: {e}"),
+        }
+    }
+    panic!("no graze met between {lo} and {hi}");
+}
