@@ -380,3 +380,39 @@ fn the_onset_of_contact_loss_is_a_reported_graze() {
     }
     panic!("no graze met between {lo} and {hi}");
 }
+
+/// The period-2 orbit from the command line is stable, closes after 4 mesh cycles and has
+/// the marched RMS; the readable summary names the period-1 orbit's instability.
+#[test]
+fn cli_orbit_period_two_and_text() {
+    let out = gearphase(&[
+        "orbit",
+        "--omega",
+        "0.8",
+        "--period-multiple",
+        "2",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["period_mesh_cycles"], 4);
+    assert_eq!(v["stable"], true);
+    assert_eq!(v["critical"], "none");
+    let (rms, marched) = (
+        v["rms_u1_dot"].as_f64().unwrap(),
+        v["marched_rms_u1_dot"].as_f64().unwrap(),
+    );
+    assert!(
+        (rms - marched).abs() <= 1e-8 * marched,
+        "{rms} vs {marched}"
+    );
+    let out = gearphase(&["orbit", "--omega", "0.8"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success());
+    assert!(text.contains("UNSTABLE: period-doubling"), "{text}");
+    assert!(text.contains("Floquet multipliers"), "{text}");
+}
