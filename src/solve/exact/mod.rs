@@ -35,7 +35,8 @@ use self::crossing::{
     Boundary, Ends, MAX_EVENTS_PER_STEP, ON_BOUNDARY, boundaries, exit_on_state, first_exit,
 };
 use self::expm::{
-    Mat, Poly, Row, SERIES_TERMS, Series, StepIntegrals, Vector, expm, expm_with_integrals,
+    Mat, Operator, Poly, Row, SERIES_TERMS, Series, StepIntegrals, Vector, expm,
+    expm_with_integrals,
 };
 use self::ladder::{Ladder, within_step};
 use self::sampling::SumLedger;
@@ -135,6 +136,149 @@ struct Open<const N: usize> {
     c: f64,
     z: Vector<N>,
     acc: [[f64; 2]; 2],
+}
+
+impl<const N: usize> Open<N> {
+    /// A segment opening at `(c, z)`, with nothing accumulated yet.
+    fn at(c: f64, z: Vector<N>) -> Self {
+        Open {
+            c,
+            z,
+            acc: [[0.0; 2]; 2],
+        }
+    }
+}
+
+/// The piece being advanced: its plan, its substep grid in absolute cycles (from `t0` to
+/// `end`), where this advance stops, its stiffness, and whether the closed-form RMS's
+/// integrals are accumulated (an observer and `RmsMethod::Exact`).
+struct PieceRun {
+    plan: PiecePlan,
+    t0: f64,
+    end: f64,
+    seg_end: f64,
+    kappa: [f64; 2],
+    integrate: bool,
+}
+
+impl PieceRun {
+    /// The position of `c` on the grid, in substeps from the piece start.
+    #[inline(always)]
+    fn pos(&self, c: f64) -> f64 {
+        (c - self.t0) * self.plan.inv_hc
+    }
+
+    /// Grid point `next` in cycles. The piece's last is its end, or the advance's end when that
+    /// is later: a run may end up to 1e-12 past the piece end (see `run`), and ends there.
+    #[inline(always)]
+    fn grid_point(&self, next: f64) -> f64 {
+        if next >= self.plan.substeps as f64 {
+            self.end.max(self.seg_end)
+        } else {
+            self.t0 + next * self.plan.hc
+        }
+    }
+
+    /// Whether grid point `next` is a whole substep of the piece (its last included).
+    #[inline(always)]
+    fn within(&self, next: f64) -> bool {
+        next <= self.plan.substeps as f64
+    }
+}
+
+/// Where a time stands on the substep grid: on a grid point (to 1e-9 of a substep), and the
+/// index of the next grid point after it.
+#[derive(Clone, Copy)]
+struct GridCursor {
+    aligned: bool,
+    next: f64,
+}
+
+impl GridCursor {
+    /// The cursor at grid position `pos` (`pos >= -0.5`).
+    #[inline(always)]
+    fn at(pos: f64) -> Self {
+        let k = (pos + 0.5) as i64 as f64;
+        let aligned = (pos - k).abs() <= 1e-9;
+        let next = if aligned {
+            k + 1.0
+        } else {
+            let t = pos as i64 as f64;
+            if t < pos { t + 1.0 } else { t }
+        };
+        GridCursor { aligned, next }
+    }
+}
+
+/// What the stepping loop carries from one step to the next within a piece: the state (its
+/// time, regions and augmented vector `z`) and the open segment.
+struct Walk<'s, const N: usize> {
+    state: &'s mut SimState,
+    z: &'s mut Vector<N>,
+    open: Open<N>,
+    /// Crossings taken since the last grid point reached.
+    events: u32,
+    /// The end of the next whole substep, when `glide` stopped at it as suspect.
+    pending: Option<Vector<N>>,
+    /// The end of the next partial step, formed and found suspect.
+    partial: Option<Partial<N>>,
+}
+
+/// A partial step formed ahead: its end `c` (a grid point) and the state there.
+struct Partial<const N: usize> {
+    c: f64,
+    zb: Vector<N>,
+}
+
+/// The step the general loop takes: to `target` (grid point `grid_c`, or the advance's end
+/// before it), `len` tau, a whole cached substep or not, in state `s`; the slot of its cached
+/// integrals (a whole substep under the closed-form RMS), and the state at its end.
+struct Step<const N: usize> {
+    grid_c: f64,
+    target: f64,
+    full: bool,
+    len: f64,
+    s: usize,
+    ints: Option<usize>,
+    zb: Vector<N>,
+}
+
+/// The power-series buffer, and whether it holds the current step's series. The series is
+/// needed only for the closed-form RMS (its integrals); otherwise a partial step is summed as
+/// it is formed, the gap's series comes from the gap rows and the state at a crossing from the
+/// nearer end.
+struct StepSeries<const N: usize> {
+    sr: Box<Series<N>>,
+    have: bool,
+}
+
+impl<const N: usize> StepSeries<N> {
+    /// The series of the step from `z` over `len`, formed unless it is held.
+    #[inline(always)]
+    fn of(&mut self, a: &impl Operator<N>, z: &Vector<N>, len: f64) -> &Series<N> {
+        if !self.have {
+            self.sr.fill(a, z, len);
+            self.have = true;
+        }
+        &self.sr
+    }
+}
+
+/// The earliest exit found in a step: the time into it (tau), the stage, the region it enters,
+/// and the state there when already known.
+struct Exit<const N: usize> {
+    t: f64,
+    stage: usize,
+    next: Contact,
+    z: Option<Vector<N>>,
+}
+
+/// What `glide` did: the substeps taken; the end of the substep it stopped at as suspect, or
+/// the single clean exit it located there.
+struct Glide<const N: usize> {
+    taken: u64,
+    suspect: Option<Vector<N>>,
+    exit: Option<Crossing<N>>,
 }
 
 /// Build the exact engine for `model` at `(omega, phase)` (7 states, or 11 with transmission
@@ -282,19 +426,19 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         self.shared.lti.augment(y, self.sched.mesh_states(c))
     }
 
-    /// Hand the segment from `open` to `(c1, z1)` to the observer.
+    /// Hand the segment from `open` to `c1`, in regions `contact`, to the observer.
     fn emit(
         &mut self,
         obs: &mut Option<&mut dyn Observer>,
+        run: &PieceRun,
         open: &Open<N>,
         c1: f64,
-        s: usize,
         contact: [Contact; 2],
-        kappa: [f64; 2],
     ) {
         let Some(o) = obs.as_deref_mut() else {
             return;
         };
+        let s = state_index(run.plan.levels, contact);
         let (sample, built) = self.shared.sample(s);
         self.stats.exponentials += built as u64;
         let integrals = self.shared.exact_rms.then(|| SegmentIntegrals {
@@ -307,7 +451,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             c1,
             z0: open.z,
             contact,
-            kappa,
+            kappa: run.kappa,
             a: &self.shared.lti.fast[s],
             sample,
             state: s,
@@ -322,7 +466,8 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
     }
 
     /// Advance from `state` (inside piece `i` of the period starting at `base`) to `seg_end`,
-    /// at most the piece end.
+    /// at most the piece end: whole substeps by `glide` while it can, else one step at a time
+    /// to the next grid point, crossing the earliest exit on the way.
     fn advance_piece(
         &mut self,
         i: usize,
@@ -332,251 +477,302 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         seg_end: f64,
         obs: &mut Option<&mut dyn Observer>,
     ) {
-        let plan = self.plan[i];
         let piece = self.sched.pieces[i];
-        let t0 = base + piece.start;
-        let piece_end = base + piece.end;
-        let (hc, inv_hc) = (plan.hc, plan.inv_hc);
-        let integrate = obs.is_some() && self.shared.exact_rms;
-        let mut open = Open {
-            c: state.c,
-            z: *z,
-            acc: [[0.0; 2]; 2],
+        let run = PieceRun {
+            plan: self.plan[i],
+            t0: base + piece.start,
+            end: base + piece.end,
+            seg_end,
+            kappa: piece.kappa,
+            integrate: obs.is_some() && self.shared.exact_rms,
         };
-        let mut events = 0u32;
-        // the end of the next whole substep, when `glide` stopped at it as suspect
-        let mut pending: Option<Vector<N>> = None;
-        // the end of the next partial step (to that grid point), formed and found suspect
-        let mut partial: Option<(f64, Vector<N>)> = None;
-        let mut sr = self.series.take().expect("series buffer");
-        while state.c < seg_end {
-            let pos = (state.c - t0) * inv_hc;
-            // round and ceil by truncation (pos >= -0.5): no libm call on baseline x86-64
-            let k = (pos + 0.5) as i64 as f64;
-            let aligned = (pos - k).abs() <= 1e-9;
-            let next = if aligned {
-                k + 1.0
-            } else {
-                let t = pos as i64 as f64;
-                if t < pos { t + 1.0 } else { t }
-            };
-            let glide = aligned && !integrate && events == 0 && pending.is_none();
-            if glide && next <= plan.substeps as f64 {
-                let (taken, zb, exit) =
-                    self.glide(&plan, [t0, piece_end], hc, next, seg_end, state, z);
-                if let Some(x) = exit {
-                    let target = x.target;
-                    self.cross(obs, &mut open, state, z, piece.kappa, plan.levels, x);
-                    events += 1;
-                    // and the rest of the step to its grid point in the new region, when that
-                    // leaves no boundary suspect (else the general loop takes it from here)
-                    let len = (target - state.c) * self.shared.dtau_dc;
-                    // (a crossing within 1e-9 of a grid point counts as on it, as in the loop)
-                    let pos = (state.c - t0) * inv_hc;
-                    let on_grid = (pos - (pos + 0.5) as i64 as f64).abs() <= 1e-9;
-                    if len > 0.0 && !on_grid {
-                        let s = state_index(plan.levels, state.contact);
-                        let zb = self.reach(s, z, len);
-                        if !self.any_suspect(s, state.contact, z, &zb, len) {
-                            *z = zb;
-                            state.c = target;
-                            events = 0;
-                            self.stats.series_steps += 1;
-                        } else {
-                            partial = Some((target, zb));
-                        }
-                    }
-                    continue;
-                }
-                pending = zb;
-                if taken > 0 {
-                    continue;
-                }
+        let mut walk = Walk {
+            open: Open::at(state.c, *z),
+            state,
+            z,
+            events: 0,
+            pending: None,
+            partial: None,
+        };
+        let mut ser = StepSeries {
+            sr: self.series.take().expect("series buffer"),
+            have: false,
+        };
+        while walk.state.c < seg_end {
+            let at = GridCursor::at(run.pos(walk.state.c));
+            let glide = at.aligned && !run.integrate && walk.events == 0 && walk.pending.is_none();
+            if glide && run.within(at.next) && !self.glide_on(obs, &run, at.next, &mut walk) {
+                continue;
             }
-            let grid_c = if next >= plan.substeps as f64 {
-                // a run may end up to 1e-12 past the piece end (see `run`): end there
-                piece_end.max(seg_end)
-            } else {
-                t0 + next * hc
-            };
-            let target = grid_c.min(seg_end);
-            if target <= state.c {
+            let Some(step) = self.step(&run, at, &mut walk, &mut ser) else {
                 // nothing left in this piece (guards against a stall on round-off)
                 break;
-            }
-            let full = aligned && next <= plan.substeps as f64 && target == grid_c;
-            let len = if full {
-                plan.h
+            };
+            let exit = if walk.events < MAX_EVENTS_PER_STEP {
+                self.earliest_exit(&run, &step, &walk, &mut ser)
             } else {
-                (target - state.c) * self.shared.dtau_dc
+                None
             };
-            let s = state_index(plan.levels, state.contact);
-            let step = full.then(|| self.step_slot(plan.class, s, plan.h));
-            let ints = (full && integrate).then(|| self.ints_slot(plan.class, s, plan.h));
-            let a = &self.shared.lti.fast[s];
-            // Whether `sr` holds the series of this step. It is needed only for the closed-form
-            // RMS (its integrals); otherwise a partial step is summed as it is formed, the gap's
-            // series comes from the gap rows and the state at a crossing from the nearer end.
-            let mut have = false;
-            let zb = match step {
-                Some(k) => pending.take().unwrap_or_else(|| self.steps[k] * *z),
-                None if integrate => {
-                    sr.fill(a, z, len);
-                    have = true;
-                    sr.at(len)
-                }
-                None => match partial.take() {
-                    Some((c, zb)) if c == target => zb,
-                    _ => self.reach(s, z, len),
-                },
-            };
-            // only ever for this step
-            pending = None;
-            partial = None;
-            let mut terms = None;
-            // earliest exit through a boundary of the current regions
-            // (time, stage, region entered, the state there if already known)
-            let mut hit: Option<(f64, usize, Contact, Option<Vector<N>>)> = None;
-            let mut checks = 0;
-            if events < MAX_EVENTS_PER_STEP {
-                for j in 0..2 {
-                    let w = &self.shared.lti.gap[j];
-                    let r = &self.shared.lti.rate[s][j];
-                    let (from, to) = ((w.dot(z), r.dot(z)), (w.dot(&zb), r.dot(&zb)));
-                    let (bs, nb) = &self.bounds[j][state.contact[j].index()];
-                    for b in &bs[..*nb] {
-                        let ends = Ends::across(b, from, to, len);
-                        if !ends.suspect() {
-                            continue;
-                        }
-                        if !integrate && ends.ha > ON_BOUNDARY && ends.hb < 0.0 {
-                            // a clean exit: Newton on the state itself, no polynomial
-                            if let Some((t, zt)) = exit_on_state(
-                                a,
-                                self.ladder(s),
-                                z,
-                                &zb,
-                                &ends,
-                                w,
-                                r,
-                                &self.shared.lti.accel[s][j],
-                                b,
-                            ) {
-                                if hit.is_none_or(|(tb, ..)| t < tb) {
-                                    hit = Some((t, j, b.next, Some(zt)));
-                                }
-                                continue;
-                            }
-                        }
-                        let mut p = if integrate {
-                            if !have {
-                                sr.fill(a, z, len);
-                                have = true;
-                            }
-                            sr.project(w)
-                        } else {
-                            let n = *terms.get_or_insert_with(|| Series::terms_for(a, z, len));
-                            let (lti, rows) = (&self.shared.lti, &mut self.gap_rows[s]);
-                            let rows = rows.get_or_insert_with(|| {
-                                Box::new(lti.gap_dense.map(|g| Series::rows(&lti.a[s], &g)))
-                            });
-                            Poly::from_rows(&rows[j], z, n)
-                        };
-                        p.c[0] -= b.edge;
-                        for c in p.c[..p.n].iter_mut() {
-                            *c *= b.sign;
-                        }
-                        match first_exit(&p, &ends) {
-                            Some(t) if hit.is_none_or(|(tb, ..)| t < tb) => {
-                                hit = Some((t, j, b.next, None))
-                            }
-                            Some(_) => {}
-                            None => checks += 1,
-                        }
-                    }
-                }
+            match exit {
+                None => self.take_step(&run, &step, &mut walk, &mut ser),
+                Some(x) => self.cross_in_step(obs, &run, &step, &mut walk, &mut ser, x),
             }
-            self.stats.checks += checks;
-            match hit {
-                None => {
-                    if integrate {
-                        let add = match ints {
-                            Some(k) => self.ints[k].apply(z),
-                            None => {
-                                if !have {
-                                    sr.fill(a, z, len);
-                                }
-                                sr.integrals(len, RMS_ROWS)
-                            }
-                        };
-                        accumulate(&mut open.acc, add);
-                    }
-                    if full {
-                        self.stats.substeps += 1;
-                    } else {
-                        self.stats.series_steps += 1;
-                    }
-                    *z = zb;
-                    state.c = target;
-                    if target == grid_c {
-                        events = 0;
+        }
+        self.series = Some(ser.sr);
+        self.emit(obs, &run, &walk.open, walk.state.c, walk.state.contact);
+    }
+
+    /// From grid point `next - 1`: whole substeps by `glide`, and a clean exit it located
+    /// crossed, with the rest of that step to its grid point in the new region when that leaves
+    /// no boundary suspect (else the general loop takes it from there). Returns whether the
+    /// general loop is to take the step from here (`glide` stopped before taking any).
+    #[inline(always)]
+    fn glide_on(
+        &mut self,
+        obs: &mut Option<&mut dyn Observer>,
+        run: &PieceRun,
+        next: f64,
+        walk: &mut Walk<'_, N>,
+    ) -> bool {
+        let g = self.glide(run, next, walk);
+        let Some(x) = g.exit else {
+            walk.pending = g.suspect;
+            return g.taken == 0;
+        };
+        let target = x.target;
+        self.cross(obs, run, walk, x);
+        let (state, z) = (&mut *walk.state, &mut *walk.z);
+        let len = (target - state.c) * self.shared.dtau_dc;
+        // (a crossing within 1e-9 of a grid point counts as on it, as in the loop)
+        if len > 0.0 && !GridCursor::at(run.pos(state.c)).aligned {
+            let s = state_index(run.plan.levels, state.contact);
+            let zb = self.reach(s, z, len);
+            if !self.any_suspect(s, state.contact, z, &zb, len) {
+                *z = zb;
+                state.c = target;
+                walk.events = 0;
+                self.stats.series_steps += 1;
+            } else {
+                walk.partial = Some(Partial { c: target, zb });
+            }
+        }
+        false
+    }
+
+    /// The step from here to the next grid point (or the advance's end) and the state at its
+    /// end: the cached substep for a whole one (or the end `glide` formed), else the series
+    /// (the partial step formed ahead when it is this one). `None` when nothing is left of the
+    /// piece.
+    #[inline(always)]
+    fn step(
+        &mut self,
+        run: &PieceRun,
+        at: GridCursor,
+        walk: &mut Walk<'_, N>,
+        ser: &mut StepSeries<N>,
+    ) -> Option<Step<N>> {
+        let (plan, c, z) = (&run.plan, walk.state.c, &*walk.z);
+        let grid_c = run.grid_point(at.next);
+        let target = grid_c.min(run.seg_end);
+        if target <= c {
+            return None;
+        }
+        let full = at.aligned && run.within(at.next) && target == grid_c;
+        let len = if full {
+            plan.h
+        } else {
+            (target - c) * self.shared.dtau_dc
+        };
+        let s = state_index(plan.levels, walk.state.contact);
+        let slot = full.then(|| self.step_slot(plan.class, s, plan.h));
+        let ints = (full && run.integrate).then(|| self.ints_slot(plan.class, s, plan.h));
+        let a = &self.shared.lti.fast[s];
+        ser.have = false;
+        let zb = match slot {
+            Some(k) => walk.pending.take().unwrap_or_else(|| self.steps[k] * *z),
+            None if run.integrate => ser.of(a, z, len).at(len),
+            None => match walk.partial.take() {
+                Some(p) if p.c == target => p.zb,
+                _ => self.reach(s, z, len),
+            },
+        };
+        // only ever for this step
+        walk.pending = None;
+        walk.partial = None;
+        Some(Step {
+            grid_c,
+            target,
+            full,
+            len,
+            s,
+            ints,
+            zb,
+        })
+    }
+
+    /// The earliest exit through a boundary of the current regions in `step`: a clean exit by
+    /// Newton on the state itself, else the first root of the gap's exact series.
+    #[inline(always)]
+    fn earliest_exit(
+        &mut self,
+        run: &PieceRun,
+        step: &Step<N>,
+        walk: &Walk<'_, N>,
+        ser: &mut StepSeries<N>,
+    ) -> Option<Exit<N>> {
+        let (s, len, z, zb) = (step.s, step.len, &*walk.z, &step.zb);
+        let a = &self.shared.lti.fast[s];
+        let mut terms = None;
+        let mut hit: Option<Exit<N>> = None;
+        let mut checks = 0;
+        for j in 0..2 {
+            let w = &self.shared.lti.gap[j];
+            let r = &self.shared.lti.rate[s][j];
+            let (from, to) = ((w.dot(z), r.dot(z)), (w.dot(zb), r.dot(zb)));
+            let (bs, nb) = &self.bounds[j][walk.state.contact[j].index()];
+            for b in &bs[..*nb] {
+                let ends = Ends::across(b, from, to, len);
+                if !ends.suspect() {
+                    continue;
+                }
+                if !run.integrate && ends.ha > ON_BOUNDARY && ends.hb < 0.0 {
+                    // a clean exit: Newton on the state itself, no polynomial
+                    if let Some((t, zt)) = exit_on_state(
+                        a,
+                        self.ladder(s),
+                        z,
+                        zb,
+                        &ends,
+                        w,
+                        r,
+                        &self.shared.lti.accel[s][j],
+                        b,
+                    ) {
+                        if hit.as_ref().is_none_or(|h| t < h.t) {
+                            hit = Some(Exit {
+                                t,
+                                stage: j,
+                                next: b.next,
+                                z: Some(zt),
+                            });
+                        }
+                        continue;
                     }
                 }
-                Some((t, j, next, known)) => {
-                    let zs = if let Some(zt) = known {
-                        zt
-                    } else if have {
-                        sr.at(t)
-                    } else {
-                        let a = &self.shared.lti.fast[s];
-                        within_step(self.ladder(s), a, [z, &zb], len, t)
-                    };
-                    if integrate && t > 0.0 {
-                        accumulate(&mut open.acc, sr.integrals(t, RMS_ROWS));
+                let mut p = if run.integrate {
+                    ser.of(a, z, len).project(w)
+                } else {
+                    let n = *terms.get_or_insert_with(|| Series::terms_for(a, z, len));
+                    let (lti, rows) = (&self.shared.lti, &mut self.gap_rows[s]);
+                    let rows = rows.get_or_insert_with(|| {
+                        Box::new(lti.gap_dense.map(|g| Series::rows(&lti.a[s], &g)))
+                    });
+                    Poly::from_rows(&rows[j], z, n)
+                };
+                p.c[0] -= b.edge;
+                for c in p.c[..p.n].iter_mut() {
+                    *c *= b.sign;
+                }
+                match first_exit(&p, &ends) {
+                    Some(t) if hit.as_ref().is_none_or(|h| t < h.t) => {
+                        hit = Some(Exit {
+                            t,
+                            stage: j,
+                            next: b.next,
+                            z: None,
+                        })
                     }
-                    let x = Crossing {
-                        t,
-                        stage: j,
-                        next,
-                        z: zs,
-                        target,
-                    };
-                    self.cross(obs, &mut open, state, z, piece.kappa, plan.levels, x);
-                    events += 1;
+                    Some(_) => {}
+                    None => checks += 1,
                 }
             }
         }
-        self.series = Some(sr);
-        let s = state_index(plan.levels, state.contact);
-        self.emit(obs, &open, state.c, s, state.contact, piece.kappa);
+        self.stats.checks += checks;
+        hit
+    }
+
+    /// Take the whole step: its integrals into the open segment (closed-form RMS) and the
+    /// state to its end; at a grid point the events start again from none.
+    #[inline(always)]
+    fn take_step(
+        &mut self,
+        run: &PieceRun,
+        step: &Step<N>,
+        walk: &mut Walk<'_, N>,
+        ser: &mut StepSeries<N>,
+    ) {
+        if run.integrate {
+            let add = match step.ints {
+                Some(k) => self.ints[k].apply(walk.z),
+                None => {
+                    let a = &self.shared.lti.fast[step.s];
+                    ser.of(a, walk.z, step.len).integrals(step.len, RMS_ROWS)
+                }
+            };
+            accumulate(&mut walk.open.acc, add);
+        }
+        if step.full {
+            self.stats.substeps += 1;
+        } else {
+            self.stats.series_steps += 1;
+        }
+        *walk.z = step.zb;
+        walk.state.c = step.target;
+        if step.target == step.grid_c {
+            walk.events = 0;
+        }
+    }
+
+    /// Take the step up to its exit `x`, and cross there.
+    #[inline(always)]
+    fn cross_in_step(
+        &mut self,
+        obs: &mut Option<&mut dyn Observer>,
+        run: &PieceRun,
+        step: &Step<N>,
+        walk: &mut Walk<'_, N>,
+        ser: &mut StepSeries<N>,
+        x: Exit<N>,
+    ) {
+        let zs = if let Some(zt) = x.z {
+            zt
+        } else if ser.have {
+            ser.sr.at(x.t)
+        } else {
+            let a = &self.shared.lti.fast[step.s];
+            within_step(self.ladder(step.s), a, [walk.z, &step.zb], step.len, x.t)
+        };
+        if run.integrate && x.t > 0.0 {
+            accumulate(&mut walk.open.acc, ser.sr.integrals(x.t, RMS_ROWS));
+        }
+        let x = Crossing {
+            t: x.t,
+            stage: x.stage,
+            next: x.next,
+            z: zs,
+            target: step.target,
+        };
+        self.cross(obs, run, walk, x);
     }
 }
 
 impl<const N: usize> ExactEngine<'_, N> {
     /// Take crossing `x`: the state moves to it, the open segment up to it goes to the
     /// observer, the stage enters its new region and a new segment opens there.
-    #[allow(clippy::too_many_arguments)]
     fn cross(
         &mut self,
         obs: &mut Option<&mut dyn Observer>,
-        open: &mut Open<N>,
-        state: &mut SimState,
-        z: &mut Vector<N>,
-        kappa: [f64; 2],
-        levels: [usize; 2],
+        run: &PieceRun,
+        walk: &mut Walk<'_, N>,
         x: Crossing<N>,
     ) {
-        let cs = (state.c + x.t * self.shared.dc_dtau).min(x.target);
-        *z = x.z;
-        state.c = cs;
-        let s = state_index(levels, state.contact);
-        self.emit(obs, open, cs, s, state.contact, kappa);
-        state.contact[x.stage] = x.next;
-        *open = Open {
-            c: cs,
-            z: x.z,
-            acc: [[0.0; 2]; 2],
-        };
+        let cs = (walk.state.c + x.t * self.shared.dc_dtau).min(x.target);
+        *walk.z = x.z;
+        walk.state.c = cs;
+        self.emit(obs, run, &walk.open, cs, walk.state.contact);
+        walk.state.contact[x.stage] = x.next;
+        walk.open = Open::at(cs, x.z);
+        walk.events += 1;
         self.stats.crossings += 1;
     }
 
@@ -605,19 +801,9 @@ impl<const N: usize> ExactEngine<'_, N> {
     /// last included, while no boundary is suspect (`Ends::suspect`). The same operations as the
     /// general loop in [`ExactEngine::advance_piece`] (so the same bits), with the gaps and
     /// rates at the start carried over from the previous end, and the first suspect step left
-    /// to the general loop. Returns the substeps taken and, if it stopped at a suspect one,
-    /// that substep's end (for the general loop, which would form the same product).
-    #[allow(clippy::too_many_arguments)]
-    fn glide(
-        &mut self,
-        plan: &PiecePlan,
-        [t0, piece_end]: [f64; 2],
-        hc: f64,
-        mut next: f64,
-        seg_end: f64,
-        state: &mut SimState,
-        z: &mut Vector<N>,
-    ) -> (u64, Option<Vector<N>>, Option<Crossing<N>>) {
+    /// to the general loop, or its exit located here when it is a single clean one.
+    fn glide(&mut self, run: &PieceRun, mut next: f64, walk: &mut Walk<'_, N>) -> Glide<N> {
+        let (plan, state, z) = (&run.plan, &mut *walk.state, &mut *walk.z);
         let s = state_index(plan.levels, state.contact);
         let k = self.step_slot(plan.class, s, plan.h);
         let (e, gap, rate) = (
@@ -640,14 +826,10 @@ impl<const N: usize> ExactEngine<'_, N> {
         let mut taken = 0;
         let mut suspect = None;
         let mut exit = None;
-        while next <= plan.substeps as f64 {
-            // the grid point the general loop would step to (the piece's last is its end)
-            let c = if next >= plan.substeps as f64 {
-                piece_end.max(seg_end)
-            } else {
-                t0 + next * hc
-            };
-            if c > seg_end {
+        while run.within(next) {
+            // the grid point the general loop would step to
+            let c = run.grid_point(next);
+            if c > run.seg_end {
                 break;
             }
             let zb = e * *z;
@@ -702,7 +884,11 @@ impl<const N: usize> ExactEngine<'_, N> {
             taken += 1;
         }
         self.stats.substeps += taken;
-        (taken, suspect, exit)
+        Glide {
+            taken,
+            suspect,
+            exit,
+        }
     }
 }
 
