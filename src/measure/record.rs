@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::model::{Contact, Model};
+use crate::solve::round;
 use crate::solve::{Observer, OperatingPoint, SampleSums, Segment, SimState, SolveSettings};
 
 /// Impact regime of one stage over the record (MODEL.md section 5).
@@ -208,10 +209,7 @@ impl Recorder {
 
     /// The first sample index in `k..=stop` whose time is not before `end` (or `stop`).
     fn samples_before(&self, end: f64, k: u64, stop: u64) -> u64 {
-        // ceil by truncation (no libm call on baseline x86-64)
-        let x = (end - self.start) * self.spc as f64;
-        let t = x as i64 as f64;
-        let guess = if t < x { t + 1.0 } else { t };
+        let guess = round::ceil((end - self.start) * self.spc as f64);
         let mut i = (guess.max(k as f64) as u64).min(stop);
         while i > k && self.sample_time(i - 1) >= end {
             i -= 1;

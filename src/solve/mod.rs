@@ -3,6 +3,7 @@
 pub mod exact;
 mod observer;
 pub mod rk;
+pub(crate) mod round;
 mod schedule;
 mod stiffness_trace;
 

@@ -214,14 +214,31 @@ impl Ends {
     }
 }
 
+/// A step of one state from `z` to `zb`, and what moves a state along it: the state's operator
+/// `a` and its ladder, once built.
+pub struct StepStates<'a, A, const N: usize> {
+    pub a: &'a A,
+    pub ladder: Option<&'a Ladder<N>>,
+    pub z: &'a Vector<N>,
+    pub zb: &'a Vector<N>,
+}
+
+/// The rows of one stage's gap on the state, which give a boundary's `h = sign (gap . z -
+/// edge)`, `h' = sign (rate . z)` and `h'' = sign (accel . z)`.
+pub struct GapRows<'a, G, R, const N: usize> {
+    pub gap: &'a G,
+    pub rate: &'a R,
+    pub accel: &'a Vector<N>,
+}
+
 /// Halley iterations of [`exit_on_state`] before it gives the step to the polynomial.
 const STATE_ITERATIONS: usize = 8;
 
 /// The exit of a step that starts inside (`ha > ON_BOUNDARY`) and ends outside (`hb < 0`), by
 /// Halley's method on the exact solution itself rather than on a polynomial of `h`. From the
 /// root of the quintic Hermite interpolant (values, slopes and curvatures at both ends), the
-/// state there is advanced from the start of the step by `ladder` when there is one (a rung and
-/// a short series), else by the series from the nearer end. Each iterate then moves it by the
+/// state there is advanced from the start of the step by the ladder when there is one (a rung
+/// and a short series), else by the series from the nearer end. Each iterate then moves it by the
 /// Halley correction `-2 h h' / (2 h'^2 - h h'')`, with
 /// `h = sign (gap . z - edge)`, `h' = sign (rate . z)` and `h'' = sign (accel . z)` exact for
 /// the state in hand. The quintic's root is within about `1e-6 len`, so the corrections are
@@ -231,18 +248,14 @@ const STATE_ITERATIONS: usize = 8;
 /// Returns `(t, z(t))`, or `None` (the caller then uses [`first_exit`]) if an iterate leaves the
 /// step, `h'` is not negative (no clean exit there), or it has not converged in
 /// [`STATE_ITERATIONS`].
-#[allow(clippy::too_many_arguments)]
 pub fn exit_on_state<const N: usize>(
-    a: &impl Operator<N>,
-    ladder: Option<&Ladder<N>>,
-    z: &Vector<N>,
-    zb: &Vector<N>,
+    step: &StepStates<'_, impl Operator<N>, N>,
+    rows: &GapRows<'_, impl Row<N>, impl Row<N>, N>,
     e: &Ends,
-    gap: &impl Row<N>,
-    rate: &impl Row<N>,
-    accel: &Vector<N>,
     b: &Boundary,
 ) -> Option<(f64, Vector<N>)> {
+    let StepStates { a, ladder, z, zb } = *step;
+    let GapRows { gap, rate, accel } = *rows;
     let mut t = e.quintic_root(b.sign * accel.dot(z), b.sign * accel.dot(zb))?;
     let mut zt = within_step(ladder, a, [z, zb], e.len, t);
     for _ in 0..STATE_ITERATIONS {
@@ -547,8 +560,18 @@ mod tests {
             }
             // by the series from the nearer end, and from the start by the ladder's rungs
             for ladder in [None, Some(&ladder)] {
-                let (t, zt) = exit_on_state(&a, ladder, &z0, &zb, &ends, &gap, &rate, &accel, &b)
-                    .expect("clean exit");
+                let step = StepStates {
+                    a: &a,
+                    ladder,
+                    z: &z0,
+                    zb: &zb,
+                };
+                let rows = GapRows {
+                    gap: &gap,
+                    rate: &rate,
+                    accel: &accel,
+                };
+                let (t, zt) = exit_on_state(&step, &rows, &ends, &b).expect("clean exit");
                 assert!((t - lo).abs() < 1e-14, "z0 {z0:?}: {t} vs {lo}");
                 assert!((zt - expm(&a, t) * z0).amax() < 1e-15);
                 assert!(h(&zt).abs() < 1e-15);

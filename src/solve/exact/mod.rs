@@ -32,7 +32,8 @@ use std::cell::{Cell, RefCell};
 use std::sync::Arc;
 
 use self::crossing::{
-    Boundary, Ends, MAX_EVENTS_PER_STEP, ON_BOUNDARY, boundaries, exit_on_state, first_exit,
+    Boundary, Ends, GapRows, MAX_EVENTS_PER_STEP, ON_BOUNDARY, StepStates, boundaries,
+    exit_on_state, first_exit,
 };
 use self::expm::{
     Mat, Operator, Poly, Row, SERIES_TERMS, Series, StepIntegrals, Vector, expm,
@@ -45,6 +46,7 @@ use self::shared::RMS_ROWS;
 pub use self::shared::{OmegaCache, Shared};
 use self::system::{PLAIN, STATES, WITH_TE, physical, state_index};
 use super::observer::{Observer, SegmentIntegrals};
+use super::round;
 use super::schedule::MeshSchedule;
 use super::{Propagator, SimState, SolveSettings, check_finite};
 use crate::error::Result;
@@ -198,14 +200,9 @@ impl GridCursor {
     /// The cursor at grid position `pos` (`pos >= -0.5`).
     #[inline(always)]
     fn at(pos: f64) -> Self {
-        let k = (pos + 0.5) as i64 as f64;
+        let k = round::nearest(pos);
         let aligned = (pos - k).abs() <= 1e-9;
-        let next = if aligned {
-            k + 1.0
-        } else {
-            let t = pos as i64 as f64;
-            if t < pos { t + 1.0 } else { t }
-        };
+        let next = if aligned { k + 1.0 } else { round::ceil(pos) };
         GridCursor { aligned, next }
     }
 }
@@ -637,17 +634,18 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                 }
                 if !run.integrate && ends.ha > ON_BOUNDARY && ends.hb < 0.0 {
                     // a clean exit: Newton on the state itself, no polynomial
-                    if let Some((t, zt)) = exit_on_state(
+                    let step = StepStates {
                         a,
-                        self.ladder(s),
+                        ladder: self.ladder(s),
                         z,
                         zb,
-                        &ends,
-                        w,
-                        r,
-                        &self.shared.lti.accel[s][j],
-                        b,
-                    ) {
+                    };
+                    let rows = GapRows {
+                        gap: w,
+                        rate: r,
+                        accel: &self.shared.lti.accel[s][j],
+                    };
+                    if let Some((t, zt)) = exit_on_state(&step, &rows, &ends, b) {
                         if hit.as_ref().is_none_or(|h| t < h.t) {
                             hit = Some(Exit {
                                 t,
@@ -861,16 +859,24 @@ impl<const N: usize> ExactEngine<'_, N> {
                     && ends.hb < 0.0
                 {
                     let lti = &self.shared.lti;
-                    let (a, accel) = (&lti.fast[s], &lti.accel[s][j]);
-                    let ladder = self.ladder(s);
-                    exit = exit_on_state(a, ladder, z, &zb, &ends, &gap[j], &rate[j], accel, &b)
-                        .map(|(t, zs)| Crossing {
-                            t,
-                            stage: j,
-                            next: b.next,
-                            z: zs,
-                            target: c,
-                        });
+                    let step = StepStates {
+                        a: &lti.fast[s],
+                        ladder: self.ladder(s),
+                        z,
+                        zb: &zb,
+                    };
+                    let rows = GapRows {
+                        gap: &gap[j],
+                        rate: &rate[j],
+                        accel: &lti.accel[s][j],
+                    };
+                    exit = exit_on_state(&step, &rows, &ends, &b).map(|(t, zs)| Crossing {
+                        t,
+                        stage: j,
+                        next: b.next,
+                        z: zs,
+                        target: c,
+                    });
                 }
                 if exit.is_none() {
                     suspect = Some(zb);

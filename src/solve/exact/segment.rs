@@ -8,6 +8,7 @@ use super::system::Structured;
 use super::system::physical;
 use crate::model::Contact;
 use crate::solve::observer::{SampleSums, Segment, SegmentIntegrals};
+use crate::solve::round;
 
 /// A segment with constant stiffness and contact. Uniform samples (the recorder's grid) are
 /// chained with the cached one-sample exponential `E_d = e^{A d}`, or summed in closed form
@@ -45,8 +46,8 @@ impl<const N: usize> ExactSegment<'_, N> {
             (self.c0, self.z0)
         };
         let dt = (c - cb) * self.dtau_dc;
-        // floor by truncation (no libm call on baseline x86-64); dt >= 0
-        let m = (dt * self.per_sample + 1e-9).max(0.0) as i64 as f64;
+        // floor (dt >= 0)
+        let m = round::trunc((dt * self.per_sample + 1e-9).max(0.0));
         for _ in 0..m as i64 {
             z = self.sample.step * z;
         }
@@ -55,10 +56,7 @@ impl<const N: usize> ExactSegment<'_, N> {
         if r.abs() > 1e-12 * self.sample_dt {
             // r < d: one series step unless rho d > 1 (a very coarse sample grid), then split
             // so that each stays within one radian of the fastest mode
-            // ceil by truncation (no libm call on baseline x86-64)
-            let x = self.a.bound().0 * r.abs();
-            let t = x as i64 as f64;
-            let pieces = if t < x { t + 1.0 } else { t }.max(1.0);
+            let pieces = round::ceil(self.a.bound().0 * r.abs()).max(1.0);
             let h = r / pieces;
             for _ in 0..pieces as i64 {
                 z = Series::advance(self.a, &z, h);
