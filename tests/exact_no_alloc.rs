@@ -5,9 +5,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use gearphase::solve::exact::system::{PLAIN, WITH_TE};
-use gearphase::solve::{
-    ExactEngine, Observer, Propagator, RmsMethod, SampleSums, Segment, Simulation,
-};
+use gearphase::solve::{ExactEngine, Half, Observer, Propagator, RmsMethod, Segment, Simulation};
 use gearphase::{GearTrainParams, Model, OperatingPoint, SolveSettings};
 
 struct Counting;
@@ -63,18 +61,12 @@ impl Observer for Probe {
             self.sum += i.sumsq[0];
         }
         let n = ((b - a) * 512.0).floor() as u64;
-        match seg.sample_sums(a, n, 0) {
-            _ if n == 0 => {}
-            Some(SampleSums::Now(s)) => {
-                self.sum += s[0][1];
-                self.sampled += 1;
-            }
-            Some(SampleSums::Deferred) => self.sampled += 1,
-            None => {}
+        if n > 0 && seg.request_sample_sums(a, n, Half::First) {
+            self.sampled += 1;
         }
     }
 
-    fn deferred_sums(&mut self, _tag: u8, _samples: u64, sums: [[f64; 2]; 2]) {
+    fn sample_sums(&mut self, _half: Half, _samples: u64, sums: [[f64; 2]; 2]) {
         self.sum += sums[0][1];
     }
 }

@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::model::{Contact, Model};
 use crate::solve::round;
-use crate::solve::{Observer, OperatingPoint, SampleSums, Segment, SimState, SolveSettings};
+use crate::solve::{Half, Observer, OperatingPoint, Segment, SimState, SolveSettings};
 
 /// Impact regime of one stage over the record (MODEL.md section 5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -220,25 +220,24 @@ impl Recorder {
         i
     }
 
-    /// Which half a period belongs to: 0 the first, 1 the last, 2 neither (the middle period of
-    /// an odd count). The tag of the engine's deferred sample sums.
-    fn half_of(&self, period_index: u64) -> u8 {
+    /// Which half of the record a period belongs to (the middle one of an odd count: neither).
+    fn half_of(&self, period_index: u64) -> Half {
         let half = self.periods / 2;
         if period_index < half {
-            0
+            Half::First
         } else if period_index >= self.periods - half {
-            1
+            Half::Last
         } else {
-            2
+            Half::Middle
         }
     }
 
-    /// Add `n` samples of half `class` (`half_of`) by their sums `[sum v, sum v^2]` per stage.
-    fn add_sums(&mut self, class: u8, n: u64, sums: [[f64; 2]; 2]) {
+    /// Add `n` samples of `half` by their sums `[sum v, sum v^2]` per stage.
+    fn add_sums(&mut self, half: Half, n: u64, sums: [[f64; 2]; 2]) {
         for (j, [s, ss]) in sums.into_iter().enumerate() {
             self.all[j].add_sums(n, s, ss);
-            if class < 2 {
-                self.halves[class as usize][j].add_sums(n, s, ss);
+            if let Some(h) = slot(half) {
+                self.halves[h][j].add_sums(n, s, ss);
             }
         }
     }
@@ -281,9 +280,18 @@ impl Recorder {
     }
 }
 
+/// The index of `half` in `Recorder::halves` (the middle period has none).
+fn slot(half: Half) -> Option<usize> {
+    match half {
+        Half::First => Some(0),
+        Half::Last => Some(1),
+        Half::Middle => None,
+    }
+}
+
 impl Observer for Recorder {
-    fn deferred_sums(&mut self, tag: u8, samples: u64, sums: [[f64; 2]; 2]) {
-        self.add_sums(tag, samples, sums);
+    fn sample_sums(&mut self, half: Half, samples: u64, sums: [[f64; 2]; 2]) {
+        self.add_sums(half, samples, sums);
     }
 
     fn segment(&mut self, seg: &dyn Segment) {
@@ -302,12 +310,12 @@ impl Observer for Recorder {
             let mid = 0.5 * (seg.start() + end) - self.start;
             let period_index = (mid / self.period.max(1) as f64).floor().max(0.0) as u64;
             if period_index < self.periods {
-                let class = self.half_of(period_index) as usize;
+                let half = slot(self.half_of(period_index));
                 for j in 0..2 {
                     let (len, s, ss) = (ints.duration, ints.sum[j], ints.sumsq[j]);
                     self.all[j].add_integral(len, s, ss);
-                    if class < 2 {
-                        self.halves[class][j].add_integral(len, s, ss);
+                    if let Some(h) = half {
+                        self.halves[h][j].add_integral(len, s, ss);
                     }
                 }
             }
@@ -335,17 +343,12 @@ impl Observer for Recorder {
                 continue;
             }
             // this period's samples inside the segment, k..stop; their RMS sums from the engine
-            // in closed form when it has them, so the RMS does not depend on what else is kept
+            // in closed form when it has them (handed to `sample_sums`), so the RMS does not
+            // depend on what else is kept
             let stop = self.samples_before(end, k, period_end);
-            let class = self.half_of(period_index);
-            let sums = match integrals {
-                None => seg.sample_sums(c, stop - k, class),
-                Some(_) => None,
-            };
-            if let Some(SampleSums::Now(sums)) = sums {
-                self.add_sums(class, stop - k, sums);
-            }
-            let per_sample = integrals.is_none() && sums.is_none();
+            let half = self.half_of(period_index);
+            let summed = integrals.is_none() && seg.request_sample_sums(c, stop - k, half);
+            let per_sample = integrals.is_none() && !summed;
             if !keep && !per_sample {
                 if period_start {
                     self.poincare.push(seg.state_at(c));
@@ -360,7 +363,7 @@ impl Observer for Recorder {
                     self.poincare.push(y);
                 }
                 if per_sample {
-                    self.add_sums(class, 1, [y[3], y[5]].map(|v| [v, v * v]));
+                    self.add_sums(half, 1, [y[3], y[5]].map(|v| [v, v * v]));
                 }
                 if let Some(s) = self.series.as_mut() {
                     s.samples.push(Sample {

@@ -8,7 +8,7 @@ mod schedule;
 mod stiffness_trace;
 
 pub use exact::{ExactEngine, OmegaCache, exact_engine};
-pub use observer::{Observer, SampleSums, Segment, SegmentIntegrals};
+pub use observer::{Half, Observer, Segment, SegmentIntegrals};
 pub use rk::RkEngine;
 pub use schedule::{MeshSchedule, Piece};
 pub use stiffness_trace::StiffnessSample;

@@ -11,6 +11,15 @@ pub struct SegmentIntegrals {
     pub sumsq: [f64; 2],
 }
 
+/// The part of a record a sample belongs to, for the periodicity test: the first or the last
+/// half of its whole system periods, or the middle period of an odd count (in neither half).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Half {
+    First,
+    Last,
+    Middle,
+}
+
 /// A stretch of the solution on which contact regions and stiffness are constant, with dense
 /// output. Times in absolute stage-I mesh cycles.
 pub trait Segment {
@@ -25,27 +34,23 @@ pub trait Segment {
     fn integrals(&self) -> Option<SegmentIntegrals> {
         None
     }
-    /// `[sum v, sum v^2]` for `u1'` and `u3'` over `n` uniform samples from `c_first`, the
-    /// engine's sample spacing apart (`SolveSettings::samples_per_cycle`), all inside the
-    /// segment, when the engine sums them in closed form; otherwise the caller samples
-    /// [`Segment::state_at`]. The engine may defer them ([`SampleSums::Deferred`]): it then
-    /// hands them, added up with others of the same `tag`, to [`Observer::deferred_sums`]
-    /// before its `run` returns.
-    fn sample_sums(&self, _c_first: f64, _n: u64, _tag: u8) -> Option<SampleSums> {
-        None
+    /// Ask for `[sum v, sum v^2]` of `u1'` and `u3'` over `n` uniform samples from `c_first`,
+    /// the engine's sample spacing apart (`SolveSettings::samples_per_cycle`), all inside the
+    /// segment and all in `half` of the record. Returns whether the engine sums them in closed
+    /// form: it then hands them to [`Observer::sample_sums`] by the end of its `run`; otherwise
+    /// the caller samples [`Segment::state_at`].
+    fn request_sample_sums(&self, _c_first: f64, _n: u64, _half: Half) -> bool {
+        false
     }
-}
-
-/// Closed-form sample sums, now or at the end of the run.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum SampleSums {
-    Now([[f64; 2]; 2]),
-    Deferred,
 }
 
 /// Receives the solution segment by segment.
 pub trait Observer {
     fn segment(&mut self, seg: &dyn Segment);
-    /// Deferred [`Segment::sample_sums`] of `tag`: `samples` samples in all, and their sums.
-    fn deferred_sums(&mut self, _tag: u8, _samples: u64, _sums: [[f64; 2]; 2]) {}
+    /// Sample sums asked for with [`Segment::request_sample_sums`]: `samples` samples of `half`
+    /// in all (one request's, or several added up) and their `[sum v, sum v^2]` per stage. They
+    /// come after the segment they were asked on, or at the latest before the engine's `run`
+    /// returns (whatever its outcome). An observer that hands segments on to others hands these
+    /// on too.
+    fn sample_sums(&mut self, _half: Half, _samples: u64, _sums: [[f64; 2]; 2]) {}
 }

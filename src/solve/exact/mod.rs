@@ -453,6 +453,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             sample,
             state: s,
             ledger: self.defer.then_some(&self.ledger),
+            due: Cell::new(None),
             sample_dt: self.shared.sample_dt,
             per_sample: self.shared.per_sample,
             dtau_dc: self.shared.dtau_dc,
@@ -460,6 +461,9 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             memo: Cell::new((open.c, open.z)),
         };
         o.segment(&seg);
+        if let Some(d) = seg.due.take() {
+            o.sample_sums(d.half, d.samples, d.sums);
+        }
     }
 
     /// Advance from `state` (inside piece `i` of the period starting at `base`) to `seg_end`,
@@ -923,7 +927,7 @@ impl<const N: usize> Propagator for ExactEngine<'_, N> {
             let shared = &self.shared;
             self.ledger.borrow_mut().drain(
                 |s| shared.sample_built(s),
-                |tag, samples, sums| o.deferred_sums(tag, samples, sums),
+                |d| o.sample_sums(d.half, d.samples, d.sums),
             );
         }
         done

@@ -13,7 +13,7 @@
 //!
 //! A periodic response repeats its segments exactly: the same state and the same number of
 //! samples, period after period. [`SumLedger`] therefore defers the repeats of a key
-//! `(state, n, tag)` after its first [`DEFER_AFTER`]: their sums are
+//! `(state, n, half)` after its first [`DEFER_AFTER`]: their sums are
 //! `sum z0^T S_n z0 = tr(S_n M)` and `L_n . v` with `M = sum z0 z0^T` and `v = sum z0`, so one
 //! walk of the blocks on `(M, v)` (with `M` carried by the congruence `P M P^T`,
 //! [`SampleTable::sums_of_moments`]) does for all of them.
@@ -25,6 +25,7 @@
 
 use super::expm::{Mat, Vector, expm};
 use super::system::STATES;
+use crate::solve::observer::Half;
 
 /// Block sizes `TAIL 2^i`, `i < LEVELS`: 8 to 64.
 const LEVELS: usize = 4;
@@ -239,7 +240,7 @@ const BUCKETS: usize = 64;
 #[derive(Clone, Copy)]
 struct Entry {
     n: u64,
-    tag: u8,
+    half: Half,
     seen: u32,
     /// Index of its bucket, once it defers.
     bucket: Option<u16>,
@@ -248,10 +249,19 @@ struct Entry {
 struct Bucket<const N: usize> {
     state: usize,
     n: u64,
-    tag: u8,
+    half: Half,
     runs: u64,
     m: Mat<N>,
     v: Vector<N>,
+}
+
+/// Sample sums owed to the observer: `samples` samples of `half`, and their
+/// `[sum v, sum v^2]` per measured row.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DueSums {
+    pub half: Half,
+    pub samples: u64,
+    pub sums: [[f64; 2]; 2],
 }
 
 /// What [`SumLedger::offer`] did with a run of samples.
@@ -271,12 +281,12 @@ pub struct SumLedger<const N: usize> {
 }
 
 impl<const N: usize> SumLedger<N> {
-    /// Offer the run of `n` samples from `z0` in `state`, tagged `tag` by the caller.
-    pub fn offer(&mut self, state: usize, n: u64, tag: u8, z0: &Vector<N>) -> Offer {
+    /// Offer the run of `n` samples from `z0` in `state`, in `half` of the record.
+    pub fn offer(&mut self, state: usize, n: u64, half: Half, z0: &Vector<N>) -> Offer {
         if self.keys.is_empty() {
             let empty = Entry {
                 n: 0,
-                tag: 0,
+                half: Half::First,
                 seen: 0,
                 bucket: None,
             };
@@ -286,7 +296,7 @@ impl<const N: usize> SumLedger<N> {
         let (entries, used) = &mut self.keys[state];
         let mut found = None;
         for (i, e) in entries[..*used].iter().enumerate() {
-            if e.n == n && e.tag == tag {
+            if e.n == n && e.half == half {
                 found = Some(i);
                 break;
             }
@@ -295,7 +305,7 @@ impl<const N: usize> SumLedger<N> {
             if *used < KEYS_PER_STATE {
                 entries[*used] = Entry {
                     n,
-                    tag,
+                    half,
                     seen: 1,
                     bucket: None,
                 };
@@ -315,7 +325,7 @@ impl<const N: usize> SumLedger<N> {
                 self.buckets.push(Bucket {
                     state,
                     n,
-                    tag,
+                    half,
                     runs: 0,
                     m: Mat::<N>::zeros(),
                     v: Vector::<N>::zeros(),
@@ -331,20 +341,20 @@ impl<const N: usize> SumLedger<N> {
         Offer::Deferred
     }
 
-    /// Hand every bucket's sums to `out(tag, samples, sums)`, from the tables per state, and
-    /// empty the buckets (the keys and their counts stay).
+    /// Hand every bucket's sums to `out`, from the tables per state, and empty the buckets
+    /// (the keys and their counts stay).
     pub fn drain<'t>(
         &mut self,
         tables: impl Fn(usize) -> Option<&'t SampleTable<N>>,
-        mut out: impl FnMut(u8, u64, [[f64; 2]; 2]),
+        mut out: impl FnMut(DueSums),
     ) {
         for b in self.buckets.iter_mut().filter(|b| b.runs > 0) {
             let table = tables(b.state).expect("table of a deferred state");
-            out(
-                b.tag,
-                b.runs * b.n,
-                table.sums_of_moments(&b.m, &b.v, b.n, b.runs),
-            );
+            out(DueSums {
+                half: b.half,
+                samples: b.runs * b.n,
+                sums: table.sums_of_moments(&b.m, &b.v, b.n, b.runs),
+            });
             b.runs = 0;
             b.m.fill(0.0);
             b.v.fill(0.0);
@@ -389,7 +399,7 @@ mod tests {
     }
 
     /// A key is summed now for its first `DEFER_AFTER` runs, then deferred; draining gives the
-    /// deferred runs' sums, under their tag and sample count.
+    /// deferred runs' sums, under their half and sample count.
     #[test]
     fn ledger_defers_repeats_and_drains_them() {
         let a = Mat::<3>::new(0.0, 1.0, 0.0, -2.9, -0.1, 0.8, 0.0, 0.0, 0.0);
@@ -399,20 +409,21 @@ mod tests {
         let z = Vector::<3>::new(0.4, -0.3, 1.0);
         let mut deferred = 0;
         for _ in 0..12 {
-            if let Offer::Deferred = ledger.offer(5, 40, 1, &z) {
+            if let Offer::Deferred = ledger.offer(5, 40, Half::Last, &z) {
                 deferred += 1;
             }
         }
         assert_eq!(deferred, 12 - DEFER_AFTER as u64);
         let one = tables[5].as_ref().unwrap().sums(&z, 40);
         let mut got = Vec::new();
-        ledger.drain(
-            |s| tables[s].as_ref(),
-            |tag, count, sums| got.push((tag, count, sums)),
-        );
+        ledger.drain(|s| tables[s].as_ref(), |due| got.push(due));
         assert_eq!(got.len(), 1);
-        let (tag, count, sums) = got[0];
-        assert_eq!((tag, count), (1, 40 * deferred));
+        let DueSums {
+            half,
+            samples,
+            sums,
+        } = got[0];
+        assert_eq!((half, samples), (Half::Last, 40 * deferred));
         for r in 0..2 {
             for q in 0..2 {
                 let want = one[r][q] * deferred as f64;
@@ -420,7 +431,7 @@ mod tests {
             }
         }
         // drained: nothing more to hand out
-        ledger.drain(|s| tables[s].as_ref(), |_, _, _| panic!("drained twice"));
+        ledger.drain(|s| tables[s].as_ref(), |_| panic!("drained twice"));
     }
 
     #[test]

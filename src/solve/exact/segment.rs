@@ -3,11 +3,11 @@
 use std::cell::{Cell, RefCell};
 
 use super::expm::{Operator, Series, Vector};
-use super::sampling::{Offer, SampleTable, SumLedger};
+use super::sampling::{DueSums, Offer, SampleTable, SumLedger};
 use super::system::Structured;
 use super::system::physical;
 use crate::model::Contact;
-use crate::solve::observer::{SampleSums, Segment, SegmentIntegrals};
+use crate::solve::observer::{Half, Segment, SegmentIntegrals};
 use crate::solve::round;
 
 /// A segment with constant stiffness and contact. Uniform samples (the recorder's grid) are
@@ -27,6 +27,9 @@ pub struct ExactSegment<'a, const N: usize> {
     /// The state's index, and the engine's ledger of deferred sample sums (when it defers).
     pub state: usize,
     pub ledger: Option<&'a RefCell<SumLedger<N>>>,
+    /// The sample sums summed at once, for the engine to hand to the observer after the
+    /// segment (one request a segment: the recorder's never straddle a period).
+    pub due: Cell<Option<DueSums>>,
     pub sample_dt: f64,
     /// `1 / sample_dt`.
     pub per_sample: f64,
@@ -86,19 +89,25 @@ impl<const N: usize> Segment for ExactSegment<'_, N> {
     fn integrals(&self) -> Option<SegmentIntegrals> {
         self.integrals
     }
-    fn sample_sums(&self, c_first: f64, n: u64, tag: u8) -> Option<SampleSums> {
-        if !self.sample.has_sums() {
-            return None;
+    /// Summed at once, or deferred to the end of the run when the ledger takes them. A second
+    /// request on the segment is declined (the caller then samples).
+    fn request_sample_sums(&self, c_first: f64, n: u64, half: Half) -> bool {
+        if !self.sample.has_sums() || self.due.get().is_some() {
+            return false;
         }
         // centred on the state's drift solution: the ledger's moments too
         let d = self.sample.center(&self.z_at(c_first));
         let offer = match self.ledger {
-            Some(l) => l.borrow_mut().offer(self.state, n, tag, &d),
+            Some(l) => l.borrow_mut().offer(self.state, n, half, &d),
             None => Offer::Now,
         };
-        Some(match offer {
-            Offer::Now => SampleSums::Now(self.sample.sums_centered(&d, n)),
-            Offer::Deferred => SampleSums::Deferred,
-        })
+        if let Offer::Now = offer {
+            self.due.set(Some(DueSums {
+                half,
+                samples: n,
+                sums: self.sample.sums_centered(&d, n),
+            }));
+        }
+        true
     }
 }

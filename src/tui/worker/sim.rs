@@ -16,7 +16,7 @@ use std::time::{Duration, Instant};
 use crossbeam_channel::{Receiver, RecvTimeoutError, Sender, TrySendError};
 
 use crate::measure::{Recorder, Spectrum, SpectrumAnalyzer, SteadyState, TimeSeries};
-use crate::solve::{Observer, Segment, Simulation};
+use crate::solve::{Half, Observer, Segment, Simulation};
 use crate::{Model, OperatingPoint, SolveSettings};
 
 /// Samples per stage-I cycle kept for the time-response view.
@@ -172,13 +172,17 @@ impl Observer for LiveSampler {
     }
 }
 
-/// Hands every segment to two observers.
+/// Hands every segment, and the sample sums asked for on them, to two observers.
 struct Tee<'a>(&'a mut dyn Observer, &'a mut dyn Observer);
 
 impl Observer for Tee<'_> {
     fn segment(&mut self, seg: &dyn Segment) {
         self.0.segment(seg);
         self.1.segment(seg);
+    }
+    fn sample_sums(&mut self, half: Half, samples: u64, sums: [[f64; 2]; 2]) {
+        self.0.sample_sums(half, samples, sums);
+        self.1.sample_sums(half, samples, sums);
     }
 }
 
