@@ -18,9 +18,9 @@ const MAX_EVENTS_PER_STEP: usize = 16;
 /// run diverges or returns a bounded but meaningless response.
 pub const RK4_STABILITY_RADIUS: f64 = 2.6;
 
-/// `|lambda| h` above which a step is coarse: measured for ratio1 at Omega 0.01 against the
-/// exact engine, the RMS of `u1'` is off by 7e-5 at `|lambda| h = 0.52`, by 0.5 % at 1.05 and
-/// by 12 % at 2.1 (RK4's error in a lightly damped mode goes as `(|lambda| h)^4` per radian).
+/// `|lambda| h` above which a step is coarse: RK4's error in a lightly damped mode goes as
+/// `(|lambda| h)^4` per radian, and below this the RMS stays within 1e-4 of the exact
+/// engine's (measured at a small Omega: `docs/engine-perf.md`, numbers behind the constants).
 pub const RK4_RESOLVED: f64 = 0.5;
 
 /// `|lambda|_max h` for RK at `omega` with `steps` per stage-I cycle: the longest step (steps

@@ -163,9 +163,9 @@ impl Ends {
     /// `dd0`, `dd1` at the ends: within `len^6 max|h^(6)| / 46080` of `h`, so its root is
     /// within about `1e-6 len` of the exit for `rho len <= 1`. Newton from the secant, until a
     /// step is below `1e-4 len`: the error after it is of the order of its square, under the
-    /// quintic's own, and the state's Halley steps do the rest. (Most roots take 2 steps; to
-    /// `1e-9 len` they took 3, which is 2 % of a steady state's time: the root is latency
-    /// bound, hence also Estrin's scheme for the polynomials.)
+    /// quintic's own, and the state's Halley steps do the rest. (A tighter stop takes a step
+    /// more for most roots, and the root is latency bound: hence also Estrin's scheme for the
+    /// polynomials.)
     pub fn quintic_root(&self, dd0: f64, dd1: f64) -> Option<f64> {
         if !(self.ha > 0.0 && self.hb < 0.0) {
             return None;

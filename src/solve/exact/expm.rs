@@ -155,8 +155,8 @@ pub struct StepIntegrals<const N: usize> {
 
 impl<const N: usize> StepIntegrals<N> {
     /// `[int z_r, int z_r^2]` for both components from the start state `z0`. (Not inlined:
-    /// only the closed-form RMS calls it, and inlined it moved the compiler's choices in the
-    /// propagation loop, 3 % more instructions with the sampled RMS.)
+    /// only the closed-form RMS calls it, and inlined it made the compiler's choices in the
+    /// propagation loop worse for the sampled RMS too.)
     #[inline(never)]
     pub fn apply(&self, z0: &Vector<N>) -> [[f64; 2]; 2] {
         let d = match &self.center {
@@ -383,9 +383,7 @@ fn terms<const N: usize>(a: &impl Operator<N>, z: &Vector<N>, v1: &Vector<N>, le
 
 /// Truncation tolerance of the vector series, relative to `max|z|`: half the unit round-off
 /// (`2^-53 = 1.1e-16`), the criterion of Al-Mohy & Higham's `expmv` (SIAM J. Sci. Comput. 33,
-/// 2011), so the terms left out are below the rounding of the sum itself. (0.5e-18 before
-/// pass 6 of `docs/engine-perf.md`: the same RMS to all 17 digits at the bench points, and 2 %
-/// more instructions per steady state.)
+/// 2011), so the terms left out are below the rounding of the sum itself.
 pub const SERIES_TOL: f64 = 0.5e-16;
 
 /// The bound `b_k >= |A^k z| len^k / k!` (`g rho^k`, [`Operator::bound`]) against the series'

@@ -2,13 +2,12 @@
 //! (`h` the longest substep): an advance of any length `t <= h` is then one product with the
 //! nearest rung and a short power series over the rest, `|t - j d| <= d / 2`.
 //!
-//! The series alone needs 14-21 terms over a substep (to 1e-18 relative, `rho t` up to one
-//! radian; ratio1 at Omega 0.8); over half a rung (`rho t <= 1 / (2 RUNGS)`) at most 11 (both
-//! measured at the tolerance of pass 5; at half the unit round-off, pass 6, one or two fewer). The
-//! crossings' two advances of arbitrary length (to the crossing, and from it to the next grid
-//! point) are most of the engine's work, so this is where it pays. 8 rungs measured best: 16
-//! and 32 take fewer instructions in the advances but more to build (a product per rung) and
-//! more memory, and ran slower on ratio2 (1.26 and 1.31 ms per steady state against 1.19).
+//! Over half a rung (`rho t <= 1 / (2 RUNGS)`) the series needs about half the terms it needs
+//! over a whole substep (`rho t` up to one radian). The crossings' two advances of arbitrary
+//! length (to the crossing, and from it to the next grid point) are most of the engine's
+//! work, so this is where it pays. More rungs take fewer instructions in the advances but more
+//! to build (a product per rung) and more memory; [`RUNGS`] is the count that ran fastest (the
+//! figures: `docs/engine-perf.md`, numbers behind the constants).
 
 use super::expm::{Mat, Operator, Series, Vector, expm};
 

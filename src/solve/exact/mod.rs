@@ -55,14 +55,14 @@ use crate::model::{Contact, Model};
 /// Empty cache slot.
 const EMPTY: u32 = u32::MAX;
 /// System periods a run must span for its sample sums to be deferred (`sampling::SumLedger`):
-/// a key is summed one by one for its first `DEFER_AFTER` (2) recurrences, and a deferred key
-/// costs about nine runs' worth when it is resolved.
+/// a key is summed one by one for its first [`sampling::DEFER_AFTER`] recurrences, and a
+/// deferred key costs several runs' worth when it is resolved, so it must recur often enough
+/// after that to pay (the figures: `docs/engine-perf.md`, numbers behind the constants).
 const DEFER_PERIODS: f64 = 40.0;
 /// Advances of arbitrary length a state takes by the series alone before its ladder is built
-/// ([`ladder::Ladder`]: about 14 000 instructions, what some 40 advances save by it). Most
-/// runs visit a few states only in passing (ratio1 at the bench point: 8 of its 18 states
-/// take 1-7 advances, the others 127-489), so 8 builds none for those and costs the others
-/// little (1 % fewer instructions per steady state than building on first use).
+/// ([`ladder::Ladder`]: a build costs what some tens of advances save by it). Most runs visit
+/// a few states only in passing and the others many times, so a short wait builds none for
+/// the first and costs the others little (the figures: `docs/engine-perf.md`).
 const LADDER_AFTER: u32 = 8;
 
 /// How one schedule piece is cut into substeps.
@@ -813,7 +813,7 @@ impl<const N: usize> ExactEngine<'_, N> {
             &self.shared.lti.gap,
             &self.shared.lti.rate[s],
         );
-        // explicit pairs, not `[0, 1].map`: array `map` was 7 % of the bare engine's instructions
+        // explicit pairs, not `[0, 1].map`: array `map` compiles to an array drain here
         let bounds = [
             &self.bounds[0][state.contact[0].index()],
             &self.bounds[1][state.contact[1].index()],
@@ -844,8 +844,8 @@ impl<const N: usize> ExactEngine<'_, N> {
             });
             if !clear {
                 // a single clean exit is located here, as the general loop would; the rest is its.
-                // (The tests are taken again here, counting: one counting pass for every substep
-                // instead of the short-circuit `all` above was 4 % more instructions per run.)
+                // (The tests are taken again here, counting, for the suspect substep only: the
+                // short-circuit `all` above is cheaper on the clear ones, which are most.)
                 let mut only = None;
                 let mut count = 0;
                 for j in 0..2 {

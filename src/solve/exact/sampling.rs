@@ -30,10 +30,9 @@ use crate::solve::observer::Half;
 /// Block sizes `TAIL 2^i`, `i < LEVELS`: 8 to 64.
 const LEVELS: usize = 4;
 /// A run's last `n mod TAIL` samples are summed one by one, from the measured rows of `E^k`,
-/// `k < TAIL`: two dots a sample, where blocks 1, 2 and 4 took two quadratic forms and a
-/// mat-vec each (about a quarter of a run's sums, 3 % of a ratio2 steady state's time). The
-/// same rows give the first block, `S_8 = sum q_k q_k^T`, by rank-one updates: three doublings
-/// (15 matrix products) fewer per table.
+/// `k < TAIL`: two dots a sample, where blocks of 1, 2 and 4 would take two quadratic forms
+/// and a mat-vec each. The same rows give the first block, `S_8 = sum q_k q_k^T`, by rank-one
+/// updates: three doublings (15 matrix products) fewer per table.
 const TAIL: usize = 8;
 
 /// One block size `TAIL 2^i`.
@@ -104,7 +103,7 @@ impl<const N: usize> SampleTable<N> {
         for _ in 0..TAIL.trailing_zeros() {
             first.pow = first.pow * first.pow;
         }
-        // built in place on the heap (a block is 1.3 KB: moving them was 1 % of a run)
+        // built in place on the heap (a block is 1.3 KB, costly to move)
         let mut blocks = vec![first; LEVELS].into_boxed_slice();
         for i in 1..LEVELS {
             let (done, rest) = blocks.split_at_mut(i);
@@ -229,9 +228,9 @@ impl<const N: usize> SampleTable<N> {
 }
 
 /// Occurrences of a key summed one by one before later ones are deferred: a deferred key costs
-/// one walk of the blocks with matrix products (about nine runs' worth) when it is resolved, and
-/// keys recur many times in the runs that defer (2 is measured best: 1.4 % fewer instructions
-/// than 5 per ratio1 steady state, 0.6 % on a 13 x 4 map).
+/// one walk of the blocks with matrix products (several runs' worth) when it is resolved, and
+/// keys recur many times in the runs that defer, so an early start pays (the value measured
+/// best: `docs/engine-perf.md`, numbers behind the constants).
 pub const DEFER_AFTER: u32 = 2;
 /// Keys tracked per state, and keys deferring at once, at most (beyond them, sums are immediate).
 const KEYS_PER_STATE: usize = 12;

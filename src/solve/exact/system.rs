@@ -269,9 +269,9 @@ impl<const N: usize> Operator<N> for Structured<N> {
 
 /// `||S^-1 A S||_inf` of the dynamic block of `a` with `S = diag(1, 1, 1, s, s, s, 1, ...)`:
 /// velocities scaled by `s`. Every such norm bounds the spectral radius; the unscaled one
-/// overstates it by the stiffness row sums (about 2.6x here). With the row sums of the
-/// displacement (and oscillator) columns `a_i` and of the velocity columns `c_i` of row `3 + i`,
-/// the norm is `max(s, max_i a_i / s + c_i, |oscillator rows|)`, smallest at
+/// overstates it by the stiffness row sums (several times for the presets). With the row sums
+/// of the displacement (and oscillator) columns `a_i` and of the velocity columns `c_i` of
+/// row `3 + i`, the norm is `max(s, max_i a_i / s + c_i, |oscillator rows|)`, smallest at
 /// `s = max_i (c_i + sqrt(c_i^2 + 4 a_i)) / 2`.
 ///
 /// Returns the norm and `max(s, 1/s)^2`, the factor that carries a bound in the scaled norm
