@@ -535,7 +535,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         next: f64,
         walk: &mut Walk<'_, N>,
     ) -> bool {
-        let g = self.glide(run, next, walk);
+        let g = self.glide(run, next, walk.state, walk.z);
         let Some(x) = g.exit else {
             walk.pending = g.suspect;
             return g.taken == 0;
@@ -760,7 +760,9 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
 
 impl<const N: usize> ExactEngine<'_, N> {
     /// Take crossing `x`: the state moves to it, the open segment up to it goes to the
-    /// observer, the stage enters its new region and a new segment opens there.
+    /// observer, the stage enters its new region and a new segment opens there. (Inlined, so
+    /// that the `Walk` stays in registers.)
+    #[inline(always)]
     fn cross(
         &mut self,
         obs: &mut Option<&mut dyn Observer>,
@@ -804,8 +806,17 @@ impl<const N: usize> ExactEngine<'_, N> {
     /// general loop in [`ExactEngine::advance_piece`] (so the same bits), with the gaps and
     /// rates at the start carried over from the previous end, and the first suspect step left
     /// to the general loop, or its exit located here when it is a single clean one.
-    fn glide(&mut self, run: &PieceRun, mut next: f64, walk: &mut Walk<'_, N>) -> Glide<N> {
-        let (plan, state, z) = (&run.plan, &mut *walk.state, &mut *walk.z);
+    ///
+    /// (It takes the state and `z`, not the `Walk`: handing the walk to this out-of-line
+    /// function would keep the loop's carried state in memory.)
+    fn glide(
+        &mut self,
+        run: &PieceRun,
+        mut next: f64,
+        state: &mut SimState,
+        z: &mut Vector<N>,
+    ) -> Glide<N> {
+        let plan = &run.plan;
         let s = state_index(plan.levels, state.contact);
         let k = self.step_slot(plan.class, s, plan.h);
         let (e, gap, rate) = (
