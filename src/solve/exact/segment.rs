@@ -3,11 +3,12 @@
 use std::cell::{Cell, RefCell};
 
 use super::expm::{Operator, Series, Vector};
-use super::sampling::{Offer, SampleTable, SumLedger};
+use super::sampling::{DueSums, Offer, SampleTable, SumLedger};
 use super::system::Structured;
 use super::system::physical;
 use crate::model::Contact;
-use crate::solve::observer::{SampleSums, Segment, SegmentIntegrals};
+use crate::solve::observer::{Half, Segment, SegmentIntegrals};
+use crate::solve::round;
 
 /// A segment with constant stiffness and contact. Uniform samples (the recorder's grid) are
 /// chained with the cached one-sample exponential `E_d = e^{A d}`, or summed in closed form
@@ -26,6 +27,9 @@ pub struct ExactSegment<'a, const N: usize> {
     /// The state's index, and the engine's ledger of deferred sample sums (when it defers).
     pub state: usize,
     pub ledger: Option<&'a RefCell<SumLedger<N>>>,
+    /// The sample sums summed at once, for the engine to hand to the observer after the
+    /// segment (one request a segment: the recorder's never straddle a period).
+    pub due: Cell<Option<DueSums>>,
     pub sample_dt: f64,
     /// `1 / sample_dt`.
     pub per_sample: f64,
@@ -45,8 +49,8 @@ impl<const N: usize> ExactSegment<'_, N> {
             (self.c0, self.z0)
         };
         let dt = (c - cb) * self.dtau_dc;
-        // floor by truncation (no libm call on baseline x86-64); dt >= 0
-        let m = (dt * self.per_sample + 1e-9).max(0.0) as i64 as f64;
+        // floor (dt >= 0)
+        let m = round::trunc((dt * self.per_sample + 1e-9).max(0.0));
         for _ in 0..m as i64 {
             z = self.sample.step * z;
         }
@@ -55,10 +59,7 @@ impl<const N: usize> ExactSegment<'_, N> {
         if r.abs() > 1e-12 * self.sample_dt {
             // r < d: one series step unless rho d > 1 (a very coarse sample grid), then split
             // so that each stays within one radian of the fastest mode
-            // ceil by truncation (no libm call on baseline x86-64)
-            let x = self.a.bound().0 * r.abs();
-            let t = x as i64 as f64;
-            let pieces = if t < x { t + 1.0 } else { t }.max(1.0);
+            let pieces = round::ceil(self.a.bound().0 * r.abs()).max(1.0);
             let h = r / pieces;
             for _ in 0..pieces as i64 {
                 z = Series::advance(self.a, &z, h);
@@ -88,19 +89,25 @@ impl<const N: usize> Segment for ExactSegment<'_, N> {
     fn integrals(&self) -> Option<SegmentIntegrals> {
         self.integrals
     }
-    fn sample_sums(&self, c_first: f64, n: u64, tag: u8) -> Option<SampleSums> {
-        if !self.sample.has_sums() {
-            return None;
+    /// Summed at once, or deferred to the end of the run when the ledger takes them. A second
+    /// request on the segment is declined (the caller then samples).
+    fn request_sample_sums(&self, c_first: f64, n: u64, half: Half) -> bool {
+        if !self.sample.has_sums() || self.due.get().is_some() {
+            return false;
         }
         // centred on the state's drift solution: the ledger's moments too
         let d = self.sample.center(&self.z_at(c_first));
         let offer = match self.ledger {
-            Some(l) => l.borrow_mut().offer(self.state, n, tag, &d),
+            Some(l) => l.borrow_mut().offer(self.state, n, half, &d),
             None => Offer::Now,
         };
-        Some(match offer {
-            Offer::Now => SampleSums::Now(self.sample.sums_centered(&d, n)),
-            Offer::Deferred => SampleSums::Deferred,
-        })
+        if let Offer::Now = offer {
+            self.due.set(Some(DueSums {
+                half,
+                samples: n,
+                sums: self.sample.sums_centered(&d, n),
+            }));
+        }
+        true
     }
 }
