@@ -2,7 +2,7 @@
 //!
 //! Data flows one way: [`params`] -> [`gear`], [`phase`], [`stiffness`] -> [`model`] ->
 //! [`solve`] -> [`measure`] -> [`sweep`]; the command line and the dashboard are views on top.
-//! The physics is specified in MODEL.md (kept beside the project) and cited in each module.
+//! The physics is specified in docs/model.md and cited by section in each module.
 
 pub mod error;
 pub mod gear;

@@ -1,4 +1,5 @@
-//! Physical parameters of a two-stage train, presets and validation (MODEL.md sections 1 and 4).
+//! Physical parameters of a two-stage train, presets and validation (docs/model.md sections 1
+//! and 4).
 //!
 //! Units follow the TOML keys: lengths in mm where the key says `_mm`, SI otherwise.
 

@@ -1,4 +1,4 @@
-//! Phase-configuration theory (MODEL.md section 2).
+//! Phase-configuration theory (docs/model.md section 2).
 //!
 //! Mesh state of stage `j`: `s_j(c) = frac(r_j c + phi_j)` with `c` the elapsed stage-I mesh
 //! cycles and `r_j = f_mj / f_m1`. Shifting `c` by one stage-I cycle maps `phi` to `phi + r`,

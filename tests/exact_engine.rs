@@ -135,7 +135,8 @@ struct OraclePoint {
 }
 
 /// Against the independent oracle (an exact propagator cross-checked against DOP853; its own
-/// numerical error is 1e-11 to 7e-11): 1e-9 relative at every point, far inside MODEL.md's 1e-4.
+/// numerical error is 1e-11 to 7e-11): 1e-9 relative at every point, far inside the 1e-4 of
+/// docs/model.md section 9.
 #[test]
 fn exact_engine_matches_independent_oracle_to_1e9() {
     let oracle: Oracle = serde_json::from_str(include_str!("data/oracle-points.json")).unwrap();

@@ -1,6 +1,6 @@
 //! External check: steady-state RMS and impact regimes from an independent implementation of
-//! MODEL.md (`../shared/oracle-points.json`, an exact propagator cross-checked to ~1e-9).
-//! A copy of the file is kept in `tests/data/` so the test runs from a lone checkout.
+//! the model (docs/model.md section 9; an exact propagator cross-checked to ~1e-9), kept in
+//! `tests/data/oracle-points.json` as the project received it.
 
 use gearphase::measure::Impact;
 use gearphase::{GearTrainParams, Model, OperatingPoint, SolveSettings, steady_state};

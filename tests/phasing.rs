@@ -38,7 +38,7 @@ fn canonical_phase_reduces_into_the_range() {
     assert_eq!(p.canonical(0.5), 0.0);
 }
 
-/// Pair counts of both stages at stage-I time `c` straight from MODEL.md:
+/// Pair counts of both stages at stage-I time `c` straight from docs/model.md section 2.1:
 /// `s1 = frac(c)`, `s2 = frac((z3/z2) c + phi)`.
 fn pairs(waves: &[RectangularWave; 2], z2: u32, z3: u32, phi: f64, c: f64) -> [u32; 2] {
     [

@@ -540,7 +540,7 @@ fn report_md(
         "Grid: {} values of Omega from {} to {}, {} phases over each set's complete phasing range; \
          engine {:?}, transient {} + record {} stage-I mesh cycles (at least; whole system periods); \
          optimal phases are minima deeper than {} of the mean RMS over phi. Computed in {}. \
-         All values dimensionless (MODEL.md); phases in stage-II mesh cycles.\n",
+         All values dimensionless (docs/model.md section 4.6); phases in stage-II mesh cycles.\n",
         p0.omegas.len(),
         p0.omegas[0],
         p0.omegas[p0.omegas.len() - 1],

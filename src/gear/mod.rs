@@ -1,4 +1,4 @@
-//! Gear geometry (MODEL.md section 1).
+//! Gear geometry (docs/model.md section 1).
 
 mod geometry;
 

@@ -1,4 +1,4 @@
-//! Measurements on the steady-state response (MODEL.md section 5): RMS, impact regime,
+//! Measurements on the steady-state response (docs/model.md sections 6 and 7): RMS, impact regime,
 //! periodicity, spectrum and the optimal-phase rule.
 
 mod optimal;

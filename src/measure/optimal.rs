@@ -1,4 +1,4 @@
-//! The optimal-phase rule (MODEL.md section 5) on a periodic RMS-versus-phase curve.
+//! The optimal-phase rule (docs/model.md section 7) on a periodic RMS-versus-phase curve.
 
 use serde::Serialize;
 
@@ -34,7 +34,8 @@ pub struct PhaseVerdict {
 /// maximum on each side, going round the circle) exceeds `tolerance_fraction * mean(rms)`.
 /// Wiggles smaller than the tolerance are first merged away (a minimum-maximum pair whose
 /// difference is below the tolerance is removed, smallest first), so a numerical bump beside
-/// a deep minimum cannot hide it; without such wiggles this is exactly the rule of MODEL.md.
+/// a deep minimum cannot hide it; without such wiggles this is exactly the depth rule of
+/// docs/model.md section 7.
 /// If `max - min < tolerance` the phase has no effect and there is no optimal phase.
 pub fn find_optimal_phases(rms: &[f64], range: f64, tolerance_fraction: f64) -> PhaseVerdict {
     let n = rms.len();

@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 use crate::model::{Contact, Model};
 use crate::solve::{Observer, OperatingPoint, SampleSums, Segment, SimState, SolveSettings};
 
-/// Impact regime of one stage over the record (MODEL.md section 5).
+/// Impact regime of one stage over the record (docs/model.md section 6.4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Impact {
     /// Always in drive-side contact.

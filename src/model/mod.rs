@@ -1,4 +1,4 @@
-//! The dimensionless 3-DOF backlash model (MODEL.md section 4).
+//! The dimensionless 3-DOF backlash model (docs/model.md section 4).
 //!
 //! Coordinates `x1 = rb1 th1 - rb2 th2`, `x2 = th2 - th3`, `x3 = rb3 th3 - rb4 th4`;
 //! `x'' = -G [F1, Ts, F2]^T + g` with `G` the inverse mass matrix in these coordinates.

@@ -1,4 +1,4 @@
-//! Solving the model: engines, the steady-state driver and its settings (MODEL.md section 5).
+//! Solving the model: engines, the steady-state driver and its settings (docs/model.md section 5).
 
 pub mod exact;
 mod observer;
@@ -29,7 +29,7 @@ pub enum Engine {
     Rk,
 }
 
-/// How the RMS over the record is measured (MODEL.md section 5).
+/// How the RMS over the record is measured (docs/model.md section 6.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum RmsMethod {

@@ -1,5 +1,5 @@
 //! The two rectangular stiffness waves over one system period, sampled for views such as the
-//! dashboard's phasing diagram (MODEL.md sections 2 and 3).
+//! dashboard's phasing diagram (docs/model.md sections 2 and 3).
 
 use super::schedule::MeshSchedule;
 

@@ -1,4 +1,4 @@
-//! Mesh stiffness (MODEL.md section 3): the single-pair stiffness `k_t` by a selectable method
+//! Mesh stiffness (docs/model.md section 3): the single-pair stiffness `k_t` by a selectable method
 //! and the rectangular mesh-stiffness wave built on it.
 
 mod iso6336;

@@ -1,4 +1,4 @@
-//! Maps over (Omega, phi) reduced along phi (MODEL.md section 5, the paper's Figs. 12-14): the
+//! Maps over (Omega, phi) reduced along phi (docs/model.md section 8, the paper's Figs. 12-14): the
 //! optimal-phase distribution over Omega, the critical Omega above which the phase has no
 //! effect, max/min RMS over phi versus Omega, and the resonance peaks of the max curve.
 
@@ -69,8 +69,8 @@ pub fn periodic_phase_grid(phases: &[f64], range: f64) -> Result<Vec<usize>> {
 }
 
 /// The optimal-phase distribution of `stage` from the rows of one `direction` (the default start
-/// when several were used), on the periodic phase grid. `tolerance_fraction` is MODEL.md's
-/// "calculation error" (default 0.01 of the mean RMS over phi).
+/// when several were used), on the periodic phase grid. `tolerance_fraction` is the
+/// "calculation error" of docs/model.md section 7 (default 0.01 of the mean RMS over phi).
 pub fn optimal_distribution(
     rows: &[SweepRow],
     omegas: &[f64],

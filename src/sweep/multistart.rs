@@ -1,4 +1,4 @@
-//! Several initial states per point ("search the initial conditions map", MODEL.md section 5):
+//! Several initial states per point ("search the initial conditions map", docs/model.md section 8):
 //! spread starts and the test for distinct steady states.
 
 use crate::measure::SteadyState;

@@ -26,7 +26,7 @@ pub struct PhaseSweep {
 }
 
 /// Sweep `points` phases at `omega`; `tolerance_fraction` of the mean RMS is the depth an
-/// optimal phase must exceed (MODEL.md section 5, default 0.01).
+/// optimal phase must exceed (docs/model.md section 7, default 0.01).
 pub fn phase_sweep(
     model: &Model,
     omega: f64,

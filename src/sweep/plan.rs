@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Error, Result};
 use crate::measure::Impact;
 
-/// How a row's steady state was started (MODEL.md section 5, "frequency sweeps").
+/// How a row's steady state was started (docs/model.md section 8).
 #[derive(
     Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, Default,
 )]

@@ -1,6 +1,6 @@
 //! Grid axes from the command line: `START:END:N` (N evenly spaced values, both ends included),
 //! a single value, or `full:N` (N phases over the complete phasing range `[0, g/z2)`, end
-//! excluded because it is the same system as 0; MODEL.md section 2).
+//! excluded because it is the same system as 0; docs/model.md section 2.2).
 
 use std::str::FromStr;
 

@@ -1,8 +1,8 @@
 //! The sweep's tidy CSV (one row per steady state) and the journal an interrupted sweep leaves
 //! for `--resume` (the same rows plus final states, under a fingerprint of the run).
 //!
-//! Units: `_nd` columns are dimensionless as in MODEL.md (Omega = 2 pi f_m1 / wn, velocities
-//! du/dtau in backlash units); `phi_cycles` is in stage-II mesh cycles.
+//! Units: `_nd` columns are dimensionless as in docs/model.md section 4.6 (Omega = 2 pi f_m1 /
+//! wn, velocities du/dtau in backlash units); `phi_cycles` is in stage-II mesh cycles.
 
 use std::io::Write;
 use std::path::Path;

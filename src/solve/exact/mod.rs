@@ -1,4 +1,4 @@
-//! The fast engine: exact piecewise-linear propagation (MODEL.md section 5).
+//! The fast engine: exact piecewise-linear propagation (docs/model.md section 5.1).
 //!
 //! Between events the dimensionless system is LTI, `z' = A_s z` in augmented homogeneous form
 //! ([`system`]), one `A_s` per stiffness level x contact region (36). Each schedule piece is cut
