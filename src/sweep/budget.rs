@@ -6,9 +6,9 @@ use super::plan::SweepPlan;
 use crate::error::{Error, Result};
 use crate::solve::{Engine, SolveSettings};
 
-/// Seconds per Runge-Kutta step of the reference engine on one core (measured with
-/// `gearphase sweep` on this project's 2-core build machine: ~30 ms per 500-cycle x 512-step
-/// steady state, rounded up). Used for every engine, so faster engines get a safe upper bound.
+/// Seconds per Runge-Kutta step of the reference engine on one core, measured and rounded up
+/// (docs/engine-perf.md, "Calibrated constants"). Used for every engine, so faster engines get a
+/// safe upper bound.
 pub const SECONDS_PER_RK_STEP: f64 = 2.5e-7;
 
 /// Bytes kept per result row (row, journal and output buffers), rounded up.
