@@ -2,6 +2,7 @@
 //! and the refusal to draw without a terminal.
 #![cfg(feature = "tui")]
 
+use std::io::Write;
 use std::process::{Command, Stdio};
 
 const BIN: &str = env!("CARGO_BIN_EXE_gearphase");
@@ -9,9 +10,7 @@ const BIN: &str = env!("CARGO_BIN_EXE_gearphase");
 #[test]
 fn dashboard_in_tmux_presets_omega_help_export_quit_and_sigterm() {
     if Command::new("tmux").arg("-V").output().is_err() {
-        eprintln!(
-            "SKIPPED: tmux is not installed (apt-get install tmux); the end-to-end dashboard test did not run"
-        );
+        skip_without_tmux();
         return;
     }
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/e2e_tmux.sh");
@@ -31,6 +30,17 @@ fn dashboard_in_tmux_presets_omega_help_export_quit_and_sigterm() {
         "{text}"
     );
     assert!(text.contains("run 2 (SIGTERM): ok"), "{text}");
+}
+
+/// Without tmux the end-to-end test cannot run. Say so where the test output shows it (libtest
+/// captures `eprintln!` of a passing test, not a write to the stderr handle), and fail when `CI`
+/// is set, since CI installs tmux (`.ci/run`) and a skipped check there is a missing check.
+fn skip_without_tmux() {
+    let msg = "skipped: tmux not installed (apt-get install tmux); \
+               the end-to-end dashboard test did not run";
+    let ci = std::env::var("CI").is_ok_and(|v| !matches!(v.as_str(), "" | "0" | "false"));
+    assert!(!ci, "{msg}, and CI is set: CI must run it");
+    let _ = writeln!(std::io::stderr(), "{msg}");
 }
 
 #[test]
