@@ -7,6 +7,7 @@
 //! Data flows one way: [`params`] -> [`gear`], [`phase`], [`stiffness`] -> [`model`] ->
 //! [`solve`] -> [`measure`] -> [`sweep`]; the command line and the dashboard are views on top
 //! (features `cli`, `tui`, `plot`; with `default-features = false` this is the physics alone).
+//! The physics is specified in docs/model.md and cited by section in each module.
 //!
 //! ```
 //! use gearphase::{GearTrainParams, Model, OperatingPoint, SolveSettings, steady_state};
