@@ -26,19 +26,25 @@
 
 pub mod error;
 pub mod gear;
+// Output helpers of the binary (atomic files, CSV series); not part of the API.
+#[doc(hidden)]
 pub mod io;
 pub mod measure;
 pub mod model;
 pub mod orbit;
 pub mod params;
 pub mod phase;
+// The binary's figures; not part of the API.
 #[cfg(feature = "plot")]
+#[doc(hidden)]
 pub mod plot;
 pub mod report;
 pub mod solve;
 pub mod stiffness;
 pub mod sweep;
+// The dashboard, public for the binary and its tests; not part of the API.
 #[cfg(feature = "tui")]
+#[doc(hidden)]
 pub mod tui;
 
 pub use error::{Error, Result};

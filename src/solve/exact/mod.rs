@@ -20,12 +20,17 @@
 //! Static transmission error: handled exactly by two oscillator states per stage (N = 11),
 //! not by a fallback.
 
+// Public only for the project's benchmarks and `gearphase bench`; not part of the API.
+#[doc(hidden)]
 pub mod crossing;
+#[doc(hidden)]
 pub mod expm;
+#[doc(hidden)]
 pub mod ladder;
-pub mod sampling;
+mod sampling;
 mod segment;
-pub mod shared;
+mod shared;
+#[doc(hidden)]
 pub mod system;
 
 use std::cell::{Cell, RefCell};
