@@ -15,6 +15,7 @@ pub mod phase;
 pub mod plot;
 pub mod report;
 pub mod solve;
+mod spelling;
 pub mod stiffness;
 pub mod sweep;
 #[cfg(feature = "tui")]

@@ -7,11 +7,25 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result, require_non_negative, require_positive};
+use crate::spelling::spelled;
 use crate::stiffness::StiffnessMethod;
 
 /// Which contact ratio drives the stiffness wave.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Serialize,
+    Deserialize,
+    Default,
+    strum::Display,
+    strum::IntoStaticStr,
+    strum::VariantArray,
+)]
+#[serde(into = "&'static str", try_from = "String")]
+#[strum(serialize_all = "lowercase")]
 pub enum ContactRatioMode {
     /// The paper's formula (reproduces its Tables 2-3).
     #[default]
@@ -19,19 +33,7 @@ pub enum ContactRatioMode {
     /// Contact capped at the interference points.
     Capped,
 }
-
-impl std::str::FromStr for ContactRatioMode {
-    type Err = String;
-    fn from_str(s: &str) -> std::result::Result<Self, Self::Err> {
-        match s {
-            "paper" => Ok(ContactRatioMode::Paper),
-            "capped" => Ok(ContactRatioMode::Capped),
-            _ => Err(format!(
-                "unknown contact-ratio mode '{s}' (allowed: paper, capped)"
-            )),
-        }
-    }
-}
+spelled!(ContactRatioMode, "contact-ratio mode");
 
 /// Every physical input of the model. Defaults are the paper's Table 1.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

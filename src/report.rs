@@ -88,7 +88,7 @@ impl Theory {
             stiffness_method: if model.params.kt.is_some() {
                 "direct".into()
             } else {
-                model.params.stiffness.name().into()
+                model.params.stiffness.to_string()
             },
             k_shaft: model.ks,
             shaft_coupling_ratio: coupling,

@@ -1,10 +1,46 @@
 //! Command-line arguments shared by the subcommands: gear-set parameters and solver settings.
 
-use clap::Args;
+use std::ffi::OsStr;
+use std::marker::PhantomData;
+use std::str::FromStr;
+
+use clap::builder::{PossibleValue, StringValueParser, TypedValueParser};
+use clap::{Arg, Args, Command};
+use strum::VariantArray;
 
 use gearphase::params::{ContactRatioMode, GearTrainParams};
 use gearphase::solve::{Engine, OperatingPoint, RmsMethod, SolveSettings};
 use gearphase::stiffness::StiffnessMethod;
+
+/// Parses a value of one of the library's enums by its one spelling (the library's `FromStr`,
+/// whose error names the allowed values) and lists the spellings in --help.
+#[derive(Clone)]
+pub struct Choice<T>(PhantomData<T>);
+
+impl<T> Choice<T> {
+    pub fn new() -> Self {
+        Choice(PhantomData)
+    }
+}
+
+impl<T> TypedValueParser for Choice<T>
+where
+    T: VariantArray + Copy + Into<&'static str> + FromStr<Err = String> + Send + Sync + 'static,
+{
+    type Value = T;
+
+    fn parse_ref(&self, cmd: &Command, arg: Option<&Arg>, value: &OsStr) -> Result<T, clap::Error> {
+        StringValueParser::new()
+            .try_map(|s| s.parse::<T>())
+            .parse_ref(cmd, arg, value)
+    }
+
+    fn possible_values(&self) -> Option<Box<dyn Iterator<Item = PossibleValue> + '_>> {
+        Some(Box::new(
+            T::VARIANTS.iter().map(|&v| PossibleValue::new(v.into())),
+        ))
+    }
+}
 
 /// Tooth counts as given on the command line.
 #[derive(Debug, Clone, PartialEq)]
@@ -112,7 +148,7 @@ pub struct ParamArgs {
     #[arg(long, value_name = "N_PER_M[,N_PER_M]", value_parser = parse_list)]
     pub kt: Option<List>,
     /// Single-pair stiffness method
-    #[arg(long, value_name = "METHOD")]
+    #[arg(long, value_name = "METHOD", value_parser = Choice::<StiffnessMethod>::new())]
     pub stiffness: Option<StiffnessMethod>,
     /// Gear inertias [kg m^2] (default: solid discs at the pitch radius)
     #[arg(long, value_name = "I1,I2,I3,I4", value_parser = parse_list)]
@@ -121,7 +157,7 @@ pub struct ParamArgs {
     #[arg(long, value_name = "MM[,MM]", value_parser = parse_list)]
     pub te_amplitude_mm: Option<List>,
     /// Contact ratio used for the stiffness wave: the paper's formula or capped at interference
-    #[arg(long, value_name = "paper|capped")]
+    #[arg(long, value_parser = Choice::<ContactRatioMode>::new())]
     pub contact_ratio: Option<ContactRatioMode>,
     /// Young's modulus [Pa]
     #[arg(long, value_name = "PA")]
@@ -192,10 +228,10 @@ impl ParamArgs {
 #[command(next_help_heading = "Solver")]
 pub struct SolveArgs {
     /// Integration engine: exact (matrix exponentials, fast) or rk (Runge-Kutta reference)
-    #[arg(long, value_name = "exact|rk", default_value = "exact")]
+    #[arg(long, default_value_t = SolveSettings::default().engine, value_parser = Choice::<Engine>::new())]
     pub engine: Engine,
     /// RMS measurement: sampled (uniform samples) or exact (integrated per segment; exact engine)
-    #[arg(long, value_name = "sampled|exact", default_value = "sampled")]
+    #[arg(long, default_value_t = SolveSettings::default().rms, value_parser = Choice::<RmsMethod>::new())]
     pub rms: RmsMethod,
     /// Transient discarded, at least this many stage-I mesh cycles (rounded up to whole system periods)
     #[arg(long, value_name = "CYCLES", default_value_t = 300)]

@@ -18,7 +18,7 @@ use gearphase::solve::{Engine, ExactEngine, Propagator, RmsMethod, Simulation};
 use gearphase::sweep::{GridCell, run_grid};
 use gearphase::{GearTrainParams, Model, OperatingPoint, SolveSettings, steady_state};
 
-use super::print_json;
+use super::{Choice, print_json};
 
 #[derive(Args, Debug)]
 pub struct BenchArgs {
@@ -36,7 +36,7 @@ pub struct BenchArgs {
     #[arg(long, value_name = "N")]
     pub rk_steps: Option<u32>,
     /// RMS measurement of the exact engine in the timings (the other one gets a row of its own)
-    #[arg(long, value_name = "sampled|exact", default_value = "sampled")]
+    #[arg(long, default_value_t = RmsMethod::default(), value_parser = Choice::<RmsMethod>::new())]
     pub rms: RmsMethod,
     /// Print JSON instead of the table
     #[arg(long)]

@@ -538,7 +538,7 @@ fn report_md(
     let _ = writeln!(
         r,
         "Grid: {} values of Omega from {} to {}, {} phases over each set's complete phasing range; \
-         engine {:?}, transient {} + record {} stage-I mesh cycles (at least; whole system periods); \
+         engine {}, transient {} + record {} stage-I mesh cycles (at least; whole system periods); \
          optimal phases are minima deeper than {} of the mean RMS over phi. Computed in {}. \
          All values dimensionless (MODEL.md); phases in stage-II mesh cycles.\n",
         p0.omegas.len(),

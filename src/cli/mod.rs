@@ -13,7 +13,7 @@ mod theory;
 #[cfg(feature = "tui")]
 mod tui;
 
-pub use args::{ParamArgs, PointArgs, SolveArgs};
+pub use args::{Choice, ParamArgs, PointArgs, SolveArgs};
 
 use clap::{Parser, Subcommand};
 use gearphase::Model;

@@ -107,7 +107,7 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         dominant_order_u1_dot: spectrum.peak().map(|p| p.0),
         poincare_period: poincare_period(&s.poincare, POINCARE_TOLERANCE),
         poincare_points: s.poincare.len(),
-        engine: format!("{:?}", settings.engine).to_lowercase(),
+        engine: settings.engine.to_string(),
         warnings: model.warnings.iter().map(|w| w.message.clone()).collect(),
     };
     if a.json {

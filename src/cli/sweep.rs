@@ -15,7 +15,7 @@ use super::grid::{
     GridArgs, RunIdentity, Unfinished, check_budget, check_writable_file, interrupt_flag,
     run_with_progress,
 };
-use super::{ParamArgs, SolveArgs, print_json, print_warnings};
+use super::{Choice, ParamArgs, SolveArgs, print_json, print_warnings};
 
 #[derive(Args, Debug)]
 pub struct SweepArgs {
@@ -26,7 +26,7 @@ pub struct SweepArgs {
     #[command(flatten)]
     pub grid: GridArgs,
     /// Carry the final state from one Omega to the next: up, down or both (exposes jumps)
-    #[arg(long, value_name = "up|down|both", help_heading = "Sweep")]
+    #[arg(long, value_parser = Choice::<Continuation>::new(), help_heading = "Sweep")]
     pub continuation: Option<Continuation>,
     /// Start every point from K spread initial states and report every distinct steady state
     #[arg(long, value_name = "K", help_heading = "Sweep")]
@@ -157,7 +157,7 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
             teeth: model.teeth,
             phase_range: model.phasing.phase_range(),
             mode: &plan.mode,
-            engine: format!("{:?}", settings.engine).to_lowercase(),
+            engine: settings.engine.to_string(),
             points: &rows,
         });
     }

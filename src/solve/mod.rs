@@ -17,10 +17,24 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Error, Result};
 use crate::measure::{Recorder, SteadyState};
 use crate::model::{Contact, Model};
+use crate::spelling::spelled;
 
 /// Which engine integrates the equations of motion.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Serialize,
+    Deserialize,
+    Default,
+    strum::Display,
+    strum::IntoStaticStr,
+    strum::VariantArray,
+)]
+#[serde(into = "&'static str", try_from = "String")]
+#[strum(serialize_all = "lowercase")]
 pub enum Engine {
     /// Exact piecewise-linear propagation (matrix exponentials), the fast default.
     #[default]
@@ -28,10 +42,24 @@ pub enum Engine {
     /// Classical Runge-Kutta, the reference.
     Rk,
 }
+spelled!(Engine, "engine");
 
 /// How the RMS over the record is measured (MODEL.md section 5).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Serialize,
+    Deserialize,
+    Default,
+    strum::Display,
+    strum::IntoStaticStr,
+    strum::VariantArray,
+)]
+#[serde(into = "&'static str", try_from = "String")]
+#[strum(serialize_all = "lowercase")]
 pub enum RmsMethod {
     /// Uniform samples (`samples_per_cycle` per stage-I cycle from the window start).
     #[default]
@@ -39,30 +67,7 @@ pub enum RmsMethod {
     /// Integrated exactly per segment (exact engine only; the RK engine samples).
     Exact,
 }
-
-impl std::str::FromStr for RmsMethod {
-    type Err = String;
-    fn from_str(s: &str) -> std::result::Result<Self, Self::Err> {
-        match s {
-            "sampled" => Ok(RmsMethod::Sampled),
-            "exact" => Ok(RmsMethod::Exact),
-            _ => Err(format!(
-                "unknown RMS method '{s}' (allowed: sampled, exact)"
-            )),
-        }
-    }
-}
-
-impl std::str::FromStr for Engine {
-    type Err = String;
-    fn from_str(s: &str) -> std::result::Result<Self, Self::Err> {
-        match s {
-            "exact" => Ok(Engine::Exact),
-            "rk" => Ok(Engine::Rk),
-            _ => Err(format!("unknown engine '{s}' (allowed: exact, rk)")),
-        }
-    }
-}
+spelled!(RmsMethod, "RMS method");
 
 /// The dynamic state and where it is: absolute stage-I mesh cycles `c`,
 /// `y = [u1, u2, u3, u1', u2', u3']` (velocities in `d/dtau`), contact region per stage.

@@ -9,23 +9,35 @@ pub use wave::RectangularWave;
 
 use serde::{Deserialize, Serialize};
 
-/// How the single-pair stiffness `k_t` of a stage is obtained.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
+use crate::spelling::spelled;
+
+/// How the single-pair stiffness `k_t` of a stage is obtained (a value in N/m is given as
+/// `kt`, which overrides the method).
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Serialize,
+    Deserialize,
+    Default,
+    strum::Display,
+    strum::IntoStaticStr,
+    strum::VariantArray,
+)]
+#[serde(into = "&'static str", try_from = "String")]
+#[strum(serialize_all = "lowercase")]
 pub enum StiffnessMethod {
     /// ISO 6336-1 method B single stiffness (default).
     #[default]
     Iso6336,
 }
+spelled!(StiffnessMethod, "stiffness method");
 
 impl StiffnessMethod {
-    pub const ALL: [StiffnessMethod; 1] = [StiffnessMethod::Iso6336];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            StiffnessMethod::Iso6336 => "iso6336",
-        }
-    }
+    /// Every method, in the order the dashboard cycles through them.
+    pub const ALL: &'static [StiffnessMethod] = <Self as strum::VariantArray>::VARIANTS;
 
     /// Single-pair stiffness [N/m] of a spur pair with teeth `za`, `zb`, face width [m]
     /// and pressure angle [rad].
@@ -33,15 +45,5 @@ impl StiffnessMethod {
         match self {
             StiffnessMethod::Iso6336 => iso6336_single_stiffness(za, zb, face_width, alpha0),
         }
-    }
-}
-
-impl std::str::FromStr for StiffnessMethod {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        StiffnessMethod::ALL
-            .into_iter()
-            .find(|m| m.name() == s)
-            .ok_or_else(|| format!("unknown stiffness method '{s}' (allowed: iso6336)"))
     }
 }

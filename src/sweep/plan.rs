@@ -4,12 +4,27 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::measure::Impact;
+use crate::spelling::spelled;
 
 /// How a row's steady state was started (MODEL.md section 5, "frequency sweeps").
 #[derive(
-    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, Default,
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Hash,
+    PartialOrd,
+    Ord,
+    Serialize,
+    Deserialize,
+    Default,
+    strum::Display,
+    strum::IntoStaticStr,
+    strum::VariantArray,
 )]
-#[serde(rename_all = "lowercase")]
+#[serde(into = "&'static str", try_from = "String")]
+#[strum(serialize_all = "lowercase")]
 pub enum Direction {
     /// From the static equilibrium (or the given initial state) at every point.
     #[default]
@@ -19,39 +34,29 @@ pub enum Direction {
     /// From the final state of the next higher Omega.
     Down,
 }
-
-impl Direction {
-    pub fn name(self) -> &'static str {
-        match self {
-            Direction::Independent => "independent",
-            Direction::Up => "up",
-            Direction::Down => "down",
-        }
-    }
-}
-
-impl std::str::FromStr for Direction {
-    type Err = String;
-    fn from_str(s: &str) -> std::result::Result<Self, Self::Err> {
-        match s {
-            "independent" => Ok(Direction::Independent),
-            "up" => Ok(Direction::Up),
-            "down" => Ok(Direction::Down),
-            _ => Err(format!(
-                "unknown direction '{s}' (allowed: independent, up, down)"
-            )),
-        }
-    }
-}
+spelled!(Direction, "direction");
 
 /// Continuation along Omega: which passes to run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Serialize,
+    Deserialize,
+    strum::Display,
+    strum::IntoStaticStr,
+    strum::VariantArray,
+)]
+#[serde(into = "&'static str", try_from = "String")]
+#[strum(serialize_all = "lowercase")]
 pub enum Continuation {
     Up,
     Down,
     Both,
 }
+spelled!(Continuation, "continuation");
 
 impl Continuation {
     pub fn directions(self) -> &'static [Direction] {
@@ -59,20 +64,6 @@ impl Continuation {
             Continuation::Up => &[Direction::Up],
             Continuation::Down => &[Direction::Down],
             Continuation::Both => &[Direction::Up, Direction::Down],
-        }
-    }
-}
-
-impl std::str::FromStr for Continuation {
-    type Err = String;
-    fn from_str(s: &str) -> std::result::Result<Self, Self::Err> {
-        match s {
-            "up" => Ok(Continuation::Up),
-            "down" => Ok(Continuation::Down),
-            "both" => Ok(Continuation::Both),
-            _ => Err(format!(
-                "unknown continuation '{s}' (allowed: up, down, both)"
-            )),
         }
     }
 }

@@ -89,7 +89,7 @@ fn index_rows(plan: &SweepPlan, mut rows: Vec<SweepRow>) -> Result<Vec<SweepRow>
             .get(&r.phi.to_bits())
             .ok_or_else(|| mismatch(format!("phi {}", r.phi)))?;
         if !dirs.contains(&r.direction) {
-            return Err(mismatch(format!("direction {}", r.direction.name())));
+            return Err(mismatch(format!("direction {}", r.direction)));
         }
     }
     Ok(rows)
@@ -200,7 +200,7 @@ impl Ctx<'_> {
                     if r.i_omega != order[k] || r.final_state.is_none() {
                         return Err(Error::invalid(
                             "resume",
-                            format!("{} chain at phi {}", dir.name(), self.plan.phases[*ip]),
+                            format!("{} chain at phi {}", dir, self.plan.phases[*ip]),
                             "a continuation chain must resume from its first rows with their final states",
                         ));
                     }

@@ -34,7 +34,7 @@ fn write_row(w: &mut dyn Write, r: &SweepRow, journal: bool) -> std::io::Result<
         r.rms_u3_dot,
         r.impact[0],
         r.impact[1],
-        r.direction.name(),
+        r.direction,
         r.start,
         r.found_by,
         r.periodic

@@ -88,7 +88,7 @@ impl Field {
                 if p.kt.is_some() {
                     "direct k_t".into()
                 } else {
-                    p.stiffness.name().into()
+                    p.stiffness.to_string()
                 }
             }
         }
