@@ -234,16 +234,16 @@ pub struct SolveArgs {
     #[arg(long, default_value_t = SolveSettings::default().rms, value_parser = Choice::<RmsMethod>::new())]
     pub rms: RmsMethod,
     /// Transient discarded, at least this many stage-I mesh cycles (rounded up to whole system periods)
-    #[arg(long, value_name = "CYCLES", default_value_t = 300)]
+    #[arg(long, value_name = "CYCLES", default_value_t = SolveSettings::default().transient_cycles)]
     pub transient_cycles: u32,
     /// Recorded window, at least this many stage-I mesh cycles (rounded up to whole system periods, at least 2)
-    #[arg(long, value_name = "CYCLES", default_value_t = 200)]
+    #[arg(long, value_name = "CYCLES", default_value_t = SolveSettings::default().record_cycles)]
     pub record_cycles: u32,
     /// Uniform samples per stage-I mesh cycle for RMS, time series and spectra
-    #[arg(long, value_name = "N", default_value_t = 512)]
+    #[arg(long, value_name = "N", default_value_t = SolveSettings::default().samples_per_cycle)]
     pub samples_per_cycle: u32,
     /// Runge-Kutta steps per stage-I mesh cycle (steps are also split at every stiffness switch)
-    #[arg(long, value_name = "N", default_value_t = 512)]
+    #[arg(long, value_name = "N", default_value_t = SolveSettings::default().steps_per_cycle)]
     pub steps_per_cycle: u32,
     /// Initial state u1,u2,u3,u1',u2',u3' (default: static equilibrium with mean stiffness)
     #[arg(long, value_name = "Y1,..,Y6", value_parser = parse_list)]
@@ -266,21 +266,24 @@ impl SolveArgs {
             record_cycles: self.record_cycles,
             samples_per_cycle: self.samples_per_cycle,
             steps_per_cycle: self.steps_per_cycle,
-            keep_series: false,
             initial,
             rms: self.rms,
+            ..SolveSettings::default()
         };
         s.validate()?;
         Ok(s)
     }
 }
 
+/// Omega where `simulate`, `response` and the dashboard start: between the paper's resonances.
+pub const DEFAULT_OMEGA: f64 = 0.8;
+
 /// The operating point: where `simulate` runs and where the dashboard starts.
 #[derive(Args, Debug, Clone)]
 #[command(next_help_heading = "Operating point")]
 pub struct PointArgs {
     /// Dimensionless mesh frequency Omega = 2 pi f_m1 / omega_n
-    #[arg(long, default_value_t = 0.8)]
+    #[arg(long, default_value_t = DEFAULT_OMEGA)]
     pub omega: f64,
     /// Phase phi of stage II against stage I [stage-II mesh cycles]; reduced to [0, g/z2)
     #[arg(long, default_value_t = 0.0)]

@@ -9,8 +9,9 @@ use clap::{ArgAction, Args};
 
 use gearphase::Model;
 use gearphase::sweep::{
-    Direction, Mode, OptimalDistribution, SweepPlan, SweepRow, optimal_distribution,
-    periodic_phase_grid, read_journal, resonance_peaks, write_csv, write_journal,
+    DEFAULT_TOLERANCE_FRACTION, Direction, Mode, OptimalDistribution, SweepPlan, SweepRow,
+    optimal_distribution, periodic_phase_grid, read_journal, resonance_peaks, write_csv,
+    write_journal,
 };
 
 use super::grid::{
@@ -41,7 +42,7 @@ pub struct CompareArgs {
     #[command(flatten)]
     pub grid: GridArgs,
     /// Depth an optimal phase must exceed, as a fraction of the mean RMS over phi ("calculation error")
-    #[arg(long, default_value_t = 0.01, help_heading = "Optimal phase")]
+    #[arg(long, default_value_t = DEFAULT_TOLERANCE_FRACTION, help_heading = "Optimal phase")]
     pub tolerance: f64,
     /// Output directory (created if needed)
     #[arg(long, value_name = "DIR", help_heading = "Output")]

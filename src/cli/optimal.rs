@@ -8,7 +8,9 @@ use clap::Args;
 use serde::Serialize;
 
 use gearphase::Model;
-use gearphase::sweep::{Direction, Mode, OptimalDistribution, optimal_distribution};
+use gearphase::sweep::{
+    DEFAULT_TOLERANCE_FRACTION, Direction, Mode, OptimalDistribution, optimal_distribution,
+};
 
 use super::grid::{
     GridArgs, Unfinished, check_budget, check_writable_file, interrupt_flag, run_with_progress,
@@ -24,7 +26,7 @@ pub struct OptimalArgs {
     #[command(flatten)]
     pub grid: GridArgs,
     /// Depth an optimal phase must exceed, as a fraction of the mean RMS over phi ("calculation error")
-    #[arg(long, default_value_t = 0.01, help_heading = "Optimal phase")]
+    #[arg(long, default_value_t = DEFAULT_TOLERANCE_FRACTION, help_heading = "Optimal phase")]
     pub tolerance: f64,
     /// Stage whose RMS is judged: 1 (u1', the paper's choice) or 2 (u3')
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(1..=2), help_heading = "Optimal phase")]

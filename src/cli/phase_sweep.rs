@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use gearphase::Model;
 use gearphase::measure::{OptimalPhase, PhaseVerdict};
-use gearphase::sweep::{GridCell, phase_sweep};
+use gearphase::sweep::{DEFAULT_TOLERANCE_FRACTION, GridCell, phase_sweep};
 
 use super::{ParamArgs, SolveArgs, print_json, print_warnings, sig, warn_coarse_rk};
 
@@ -26,7 +26,7 @@ pub struct PhaseSweepArgs {
     #[arg(long, default_value_t = 41)]
     pub points: usize,
     /// Depth an optimal phase must exceed, as a fraction of the mean RMS ("calculation error")
-    #[arg(long, default_value_t = 0.01)]
+    #[arg(long, default_value_t = DEFAULT_TOLERANCE_FRACTION)]
     pub tolerance: f64,
     /// Print JSON instead of the readable table
     #[arg(long)]

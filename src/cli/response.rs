@@ -10,6 +10,7 @@ use rayon::prelude::*;
 use gearphase::measure::{Spectrum, SpectrumAnalyzer, SteadyState, mesh_harmonics};
 use gearphase::{Model, OperatingPoint, steady_state};
 
+use super::args::DEFAULT_OMEGA;
 use super::grid::{check_writable_dir, interrupt_flag};
 use super::{ParamArgs, SolveArgs, note_long_run, print_warnings, sig, warn_coarse_rk};
 
@@ -18,7 +19,7 @@ use super::{ParamArgs, SolveArgs, note_long_run, print_warnings, sig, warn_coars
 #[command(next_help_heading = "Operating point")]
 pub struct PointArgs {
     /// Dimensionless mesh frequency Omega
-    #[arg(long, default_value_t = 0.8)]
+    #[arg(long, default_value_t = DEFAULT_OMEGA)]
     pub omega: f64,
     /// Phase phi [stage-II mesh cycles]; repeat to overlay several phases
     #[arg(long, action = ArgAction::Append, default_values_t = [0.0], allow_hyphen_values = true)]

@@ -68,9 +68,13 @@ pub fn periodic_phase_grid(phases: &[f64], range: f64) -> Result<Vec<usize>> {
     Ok((0..n).collect())
 }
 
+/// MODEL.md's default "calculation error": the depth an optimal phase must exceed, as a fraction
+/// of the mean RMS over phi.
+pub const DEFAULT_TOLERANCE_FRACTION: f64 = 0.01;
+
 /// The optimal-phase distribution of `stage` from the rows of one `direction` (the default start
 /// when several were used), on the periodic phase grid. `tolerance_fraction` is MODEL.md's
-/// "calculation error" (default 0.01 of the mean RMS over phi).
+/// "calculation error" (default [`DEFAULT_TOLERANCE_FRACTION`]).
 pub fn optimal_distribution(
     rows: &[SweepRow],
     omegas: &[f64],

@@ -14,8 +14,8 @@ mod table;
 pub use budget::{Budget, human_duration};
 pub use grid::{GridCell, Progress, run_grid};
 pub use maps::{
-    BranchDifference, OptimalDistribution, PhaseStats, branch_differences, optimal_distribution,
-    periodic_phase_grid, resonance_peaks,
+    BranchDifference, DEFAULT_TOLERANCE_FRACTION, OptimalDistribution, PhaseStats,
+    branch_differences, optimal_distribution, periodic_phase_grid, resonance_peaks,
 };
 pub use multistart::{
     distinct_states, poincare_distance, same_steady_state, spread_initial_states,

@@ -26,7 +26,8 @@ pub struct PhaseSweep {
 }
 
 /// Sweep `points` phases at `omega`; `tolerance_fraction` of the mean RMS is the depth an
-/// optimal phase must exceed (MODEL.md section 5, default 0.01).
+/// optimal phase must exceed (MODEL.md section 5, default
+/// [`DEFAULT_TOLERANCE_FRACTION`](super::DEFAULT_TOLERANCE_FRACTION)).
 pub fn phase_sweep(
     model: &Model,
     omega: f64,
