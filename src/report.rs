@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use crate::model::{GeometryWarning, Model, Resonance};
+use crate::model::{GeometryWarning, Model, Resonance, WarningKind};
 
 /// Shaft-to-mesh torsional stiffness ratio below which the stages count as decoupled.
 pub const DECOUPLED_RATIO: f64 = 0.05;
@@ -58,7 +58,7 @@ impl Theory {
         let mut warnings = model.warnings.clone();
         if coupling < DECOUPLED_RATIO {
             warnings.push(GeometryWarning {
-                kind: "soft-shaft".into(),
+                kind: WarningKind::SoftShaft,
                 stage: 0,
                 gear: 0,
                 overshoot_mm: None,

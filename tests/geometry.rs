@@ -1,6 +1,7 @@
 //! Geometry, stiffness and model quantities against the paper's tables and hand calculations.
 
 use gearphase::gear::{Gear, MeshGeometry};
+use gearphase::model::WarningKind;
 use gearphase::stiffness::iso6336_single_stiffness;
 use gearphase::{GearTrainParams, Model};
 
@@ -94,7 +95,7 @@ fn interference_overshoot_by_hand_for_12_24() {
     let w = m
         .warnings
         .iter()
-        .find(|w| w.kind == "interference" && w.stage == 1)
+        .find(|w| w.kind == WarningKind::Interference && w.stage == 1)
         .unwrap();
     assert!(
         (w.overshoot_mm.unwrap() - hand).abs() < 1e-9,

@@ -63,11 +63,26 @@ impl Contact {
     }
 }
 
+/// What a [`GeometryWarning`] is about; serialized as `"undercut"`, `"interference"` or
+/// `"soft-shaft"`.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, strum::Display, strum::IntoStaticStr,
+)]
+#[serde(into = "&'static str")]
+#[strum(serialize_all = "kebab-case")]
+pub enum WarningKind {
+    /// A gear has fewer teeth than a standard rack generates without undercut.
+    Undercut,
+    /// Contact starts before the interference point of a gear.
+    Interference,
+    /// The intermediate shaft is so soft that the stages are nearly decoupled.
+    SoftShaft,
+}
+
 /// A warning about the gear set that does not stop the simulation.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct GeometryWarning {
-    /// `"undercut"` or `"interference"`.
-    pub kind: String,
+    pub kind: WarningKind,
     pub stage: usize,
     /// Gear index 1..4 concerned.
     pub gear: usize,
@@ -390,7 +405,7 @@ fn geometry_warnings(
     for (i, &z) in teeth.iter().enumerate() {
         if z < zmin {
             warnings.push(GeometryWarning {
-                kind: "undercut".into(),
+                kind: WarningKind::Undercut,
                 stage: i / 2 + 1,
                 gear: i + 1,
                 overshoot_mm: None,
@@ -408,7 +423,7 @@ fn geometry_warnings(
                 let gear = 2 * j + side + 1;
                 let capped = mesh.capped_contact_ratio();
                 warnings.push(GeometryWarning {
-                    kind: "interference".into(),
+                    kind: WarningKind::Interference,
                     stage: j + 1,
                     gear,
                     overshoot_mm: Some(over * 1e3),
