@@ -293,16 +293,88 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The numbers the report states, formatted once so the report and the CSV say the same.
+/// The numbers the report states, kept as numbers; [`Findings::cells`] and [`Peak::cells`]
+/// format them, so the report and the CSV say the same.
 struct Findings {
-    critical: String,
-    mean_reduction: String,
-    max_reduction: String,
-    max_reduction_omega: String,
-    mean_rms_max: String,
-    mean_rms_min: String,
-    mean_count: String,
-    peaks: Vec<[String; 6]>,
+    /// Omega above which the phase has no effect; `None` when it still has one at the top.
+    critical: Option<f64>,
+    /// Reductions (max - min)/max over phi as fractions: the mean over Omega, the largest and
+    /// the Omega of the largest.
+    mean_reduction: f64,
+    max_reduction: f64,
+    max_reduction_omega: f64,
+    /// Means over Omega of the max and min RMS over phi and of the number of optimal phases.
+    mean_rms_max: f64,
+    mean_rms_min: f64,
+    mean_count: f64,
+    peaks: Vec<Peak>,
+}
+
+/// A resonance peak of the max-over-phi curve.
+struct Peak {
+    omega: f64,
+    max: f64,
+    min: f64,
+    /// (max - min)/max as a fraction.
+    reduction: f64,
+    best_phase: f64,
+    nearest: Option<gearphase::model::Resonance>,
+}
+
+fn omega_text(w: f64) -> String {
+    format!("{w:.4}")
+}
+
+fn rms_text(v: f64) -> String {
+    format!("{v:.5}")
+}
+
+fn percent_text(fraction: f64) -> String {
+    format!("{:.1}", 100.0 * fraction)
+}
+
+impl Findings {
+    /// critical Omega, mean and max reduction [%], Omega of the max, mean max and min RMS, mean
+    /// optimal count: the summary's columns after the gear set's own.
+    fn cells(&self) -> [String; 7] {
+        [
+            self.critical
+                .map_or_else(|| "not reached".into(), omega_text),
+            percent_text(self.mean_reduction),
+            percent_text(self.max_reduction),
+            omega_text(self.max_reduction_omega),
+            rms_text(self.mean_rms_max),
+            rms_text(self.mean_rms_min),
+            format!("{:.2}", self.mean_count),
+        ]
+    }
+}
+
+impl Peak {
+    /// Omega, max and min RMS, reduction [%], best phase, nearest linear resonance.
+    fn cells(&self) -> [String; 6] {
+        let nearest = self
+            .nearest
+            .as_ref()
+            .map(|res| {
+                format!(
+                    "mode {} by stage {} harmonic {} (linear {:.4})",
+                    res.mode,
+                    ["I", "II"][res.stage - 1],
+                    res.harmonic,
+                    res.omega
+                )
+            })
+            .unwrap_or_default();
+        [
+            omega_text(self.omega),
+            rms_text(self.max),
+            rms_text(self.min),
+            percent_text(self.reduction),
+            format!("{:.5}", self.best_phase),
+            nearest,
+        ]
+    }
 }
 
 fn findings(s: &GearSet, r: &SetResult) -> Findings {
@@ -318,45 +390,32 @@ fn findings(s: &GearSet, r: &SetResult) -> Findings {
         .into_iter()
         .map(|i| {
             let p = &st[i];
-            let near = resonances
+            let nearest = resonances
                 .iter()
                 .min_by(|a, b| {
                     (a.omega - p.omega)
                         .abs()
                         .total_cmp(&(b.omega - p.omega).abs())
                 })
-                .map(|res| {
-                    format!(
-                        "mode {} by stage {} harmonic {} (linear {:.4})",
-                        res.mode,
-                        ["I", "II"][res.stage - 1],
-                        res.harmonic,
-                        res.omega
-                    )
-                })
-                .unwrap_or_default();
-            [
-                format!("{:.4}", p.omega),
-                format!("{:.5}", p.max),
-                format!("{:.5}", p.min),
-                format!("{:.1}", 100.0 * p.reduction),
-                format!("{:.5}", p.best_phase),
-                near,
-            ]
+                .copied();
+            Peak {
+                omega: p.omega,
+                max: p.max,
+                min: p.min,
+                reduction: p.reduction,
+                best_phase: p.best_phase,
+                nearest,
+            }
         })
         .collect();
     Findings {
-        critical: r
-            .dist
-            .critical_omega
-            .map(|w| format!("{w:.4}"))
-            .unwrap_or_else(|| "not reached".into()),
-        mean_reduction: format!("{:.1}", 100.0 * mean(&|p| p.reduction)),
-        max_reduction: format!("{:.1}", 100.0 * best.reduction),
-        max_reduction_omega: format!("{:.4}", best.omega),
-        mean_rms_max: format!("{:.5}", mean(&|p| p.max)),
-        mean_rms_min: format!("{:.5}", mean(&|p| p.min)),
-        mean_count: format!("{:.2}", mean(&|p| p.count as f64)),
+        critical: r.dist.critical_omega,
+        mean_reduction: mean(&|p| p.reduction),
+        max_reduction: best.reduction,
+        max_reduction_omega: best.omega,
+        mean_rms_max: mean(&|p| p.max),
+        mean_rms_min: mean(&|p| p.min),
+        mean_count: mean(&|p| p.count as f64),
         peaks,
     }
 }
@@ -442,11 +501,7 @@ fn write_tables(
         )?;
         for (s, f) in sets.iter().zip(&all) {
             for p in &f.peaks {
-                writeln!(
-                    w,
-                    "{},{},{},{},{},{},{}",
-                    s.name, p[0], p[1], p[2], p[3], p[4], p[5]
-                )?;
+                writeln!(w, "{},{}", s.name, p.cells().join(","))?;
             }
         }
         Ok(())
@@ -459,17 +514,11 @@ fn write_tables(
         for (s, f) in sets.iter().zip(&all) {
             writeln!(
                 w,
-                "{},{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{}",
                 s.name,
                 s.model.phasing.phase_range(),
                 s.model.phasing.system_period_cycles(),
-                f.critical,
-                f.mean_reduction,
-                f.max_reduction,
-                f.max_reduction_omega,
-                f.mean_rms_max,
-                f.mean_rms_min,
-                f.mean_count
+                f.cells().join(",")
             )?;
         }
         Ok(())
@@ -577,33 +626,29 @@ fn report_md(
     for (s, f) in sets.iter().zip(&all) {
         let _ = writeln!(
             r,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} |",
             s.name,
             s.model.phasing.phase_range(),
-            f.critical,
-            f.mean_reduction,
-            f.max_reduction,
-            f.max_reduction_omega,
-            f.mean_rms_max,
-            f.mean_rms_min,
-            f.mean_count
+            f.cells().join(" | ")
         );
     }
     let _ = writeln!(r);
     for (s, f) in sets.iter().zip(&all) {
         let _ = writeln!(r, "### {}\n", s.name);
-        let crit = if f.critical == "not reached" {
-            "the phase still has an effect at the top of the band".to_string()
-        } else {
-            format!(
+        let crit = match f.critical {
+            None => "the phase still has an effect at the top of the band".to_string(),
+            Some(w) => format!(
                 "above Omega = {} the phase has no effect (max - min below the tolerance)",
-                f.critical
-            )
+                omega_text(w)
+            ),
         };
         let _ = writeln!(
             r,
             "The best phase lowers RMS u1' by {} % on average over the band and by up to {} % (at Omega = {}); {}.\n",
-            f.mean_reduction, f.max_reduction, f.max_reduction_omega, crit
+            percent_text(f.mean_reduction),
+            percent_text(f.max_reduction),
+            omega_text(f.max_reduction_omega),
+            crit
         );
         if f.peaks.is_empty() {
             let _ = writeln!(
@@ -622,11 +667,7 @@ fn report_md(
             );
             let _ = writeln!(r, "|---|---|---|---|---|---|");
             for p in &f.peaks {
-                let _ = writeln!(
-                    r,
-                    "| {} | {} | {} | {} | {} | {} |",
-                    p[0], p[1], p[2], p[3], p[4], p[5]
-                );
+                let _ = writeln!(r, "| {} |", p.cells().join(" | "));
             }
             let _ = writeln!(r);
         }
