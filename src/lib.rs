@@ -40,6 +40,7 @@ pub mod phase;
 pub mod plot;
 pub mod report;
 pub mod solve;
+mod spelling;
 pub mod stiffness;
 pub mod sweep;
 // The dashboard, public for the binary and its tests; not part of the API.
