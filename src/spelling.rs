@@ -56,6 +56,8 @@ mod tests {
     use serde::de::DeserializeOwned;
     use strum::VariantArray;
 
+    use crate::measure::Impact;
+    use crate::orbit::Critical;
     use crate::params::ContactRatioMode;
     use crate::solve::{Engine, RmsMethod};
     use crate::stiffness::StiffnessMethod;
@@ -96,6 +98,8 @@ mod tests {
         round_trips::<Direction>(&["independent", "up", "down"]);
         round_trips::<Continuation>(&["up", "down", "both"]);
         round_trips::<StiffnessMethod>(&["iso6336"]);
+        round_trips::<Impact>(&["none", "single-sided", "double-sided"]);
+        round_trips::<Critical>(&["none", "fold", "period-doubling", "neimark-sacker"]);
     }
 
     #[test]

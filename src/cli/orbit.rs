@@ -114,7 +114,7 @@ pub fn run(a: OrbitArgs) -> anyhow::Result<()> {
         multipliers: f.multipliers.iter().map(|m| [m.re, m.im]).collect(),
         max_multiplier: f.max_modulus(),
         stable: f.stable,
-        critical: f.critical.name(),
+        critical: f.critical.into(),
         marched_rms_u1_dot: marched.as_ref().ok().map(|s| s.rms[0]),
         slowest_crossing_velocity: orbit.slowest_crossing.map(|g| g.relative_velocity),
     };

@@ -7,28 +7,31 @@ use crate::solve::round;
 use crate::solve::{Half, Observer, OperatingPoint, Segment, SimState, SolveSettings};
 
 /// Impact regime of one stage over the record (docs/model.md section 6.4).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Serialize,
+    Deserialize,
+    strum::Display,
+    strum::IntoStaticStr,
+    strum::VariantArray,
+)]
+#[serde(into = "&'static str", try_from = "String")]
+#[strum(serialize_all = "kebab-case")]
 pub enum Impact {
     /// Always in drive-side contact.
-    #[serde(rename = "none")]
     None,
     /// Contact lost (`|x - e| <= b` reached), never back-side.
-    #[serde(rename = "single-sided")]
     SingleSided,
     /// Back-side contact (`x - e < -b`) reached.
-    #[serde(rename = "double-sided")]
     DoubleSided,
 }
+crate::spelling::spelled!(Impact, "impact");
 
 impl Impact {
-    pub fn name(self) -> &'static str {
-        match self {
-            Impact::None => "none",
-            Impact::SingleSided => "single-sided",
-            Impact::DoubleSided => "double-sided",
-        }
-    }
-
     /// Human wording: "no impact", "single-sided impact", "double-sided impact".
     pub fn describe(self) -> &'static str {
         match self {
@@ -36,12 +39,6 @@ impl Impact {
             Impact::SingleSided => "single-sided impact",
             Impact::DoubleSided => "double-sided impact",
         }
-    }
-}
-
-impl std::fmt::Display for Impact {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
     }
 }
 

@@ -1,44 +1,37 @@
 //! Floquet multipliers of a periodic orbit: the eigenvalues of its monodromy matrix.
 
 use nalgebra::{Complex, Matrix6};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Imaginary part, relative to the modulus, below which a multiplier counts as real.
 const REAL_TOLERANCE: f64 = 1e-8;
 
 /// How an unstable orbit loses stability: where its largest multiplier left the unit circle.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Serialize,
+    Deserialize,
+    strum::Display,
+    strum::IntoStaticStr,
+    strum::VariantArray,
+)]
+#[serde(into = "&'static str", try_from = "String")]
+#[strum(serialize_all = "kebab-case")]
 pub enum Critical {
     /// Stable: every multiplier inside the unit circle.
-    #[serde(rename = "none")]
     None,
     /// A real multiplier through +1 (saddle-node of orbits, jump).
-    #[serde(rename = "fold")]
     Fold,
     /// A real multiplier through -1 (period doubling).
-    #[serde(rename = "period-doubling")]
     PeriodDoubling,
     /// A complex pair across the unit circle (torus, quasi-periodic response).
-    #[serde(rename = "neimark-sacker")]
     NeimarkSacker,
 }
-
-impl Critical {
-    pub fn name(self) -> &'static str {
-        match self {
-            Critical::None => "none",
-            Critical::Fold => "fold",
-            Critical::PeriodDoubling => "period-doubling",
-            Critical::NeimarkSacker => "neimark-sacker",
-        }
-    }
-}
-
-impl std::fmt::Display for Critical {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
+crate::spelling::spelled!(Critical, "critical multiplier");
 
 /// The multipliers, largest modulus first, and what they say about stability.
 #[derive(Debug, Clone, PartialEq)]

@@ -71,15 +71,6 @@ pub fn write_journal(
     Ok(())
 }
 
-fn parse_impact(s: &str) -> Option<Impact> {
-    match s {
-        "none" => Some(Impact::None),
-        "single-sided" => Some(Impact::SingleSided),
-        "double-sided" => Some(Impact::DoubleSided),
-        _ => None,
-    }
-}
-
 /// Parse sweep CSV text (the output, or a journal's body) back into rows.
 pub fn parse_csv(text: &str, source: &Path) -> Result<Vec<SweepRow>> {
     let bad = |line: usize, why: String| Error::Config {
@@ -115,9 +106,7 @@ pub fn parse_csv(text: &str, source: &Path) -> Result<Vec<SweepRow>> {
             f[k].parse::<usize>()
                 .map_err(|_| bad(i + 1, format!("'{}' is not a whole number", f[k])))
         };
-        let impact = |k: usize| {
-            parse_impact(f[k]).ok_or_else(|| bad(i + 1, format!("unknown impact '{}'", f[k])))
-        };
+        let impact = |k: usize| f[k].parse::<Impact>().map_err(|e| bad(i + 1, e));
         let direction: Direction = f[6].parse().map_err(|e: String| bad(i + 1, e))?;
         let final_state = if journal && !f[10].is_empty() {
             let mut y = [0.0; 6];

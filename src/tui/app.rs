@@ -28,8 +28,8 @@ use super::worker::sweep::{SweepJob, SweepMsg};
 pub const PRESET_KEYS: [&str; 3] = ["ratio1", "ratio2", "ratio3"];
 /// Points of the phase sweep's passes: a quick coarse curve, then the full one.
 pub const SWEEP_PASSES: [usize; 2] = [12, 48];
-/// Optimal-phase depth tolerance, fraction of the mean RMS (docs/model.md section 7 default).
-pub const SWEEP_TOLERANCE: f64 = 0.01;
+/// Optimal-phase depth tolerance, fraction of the mean RMS: the library's default.
+pub const SWEEP_TOLERANCE: f64 = crate::sweep::DEFAULT_TOLERANCE_FRACTION;
 /// The map's grid: Omega from `MAP_OMEGA.0` to `MAP_OMEGA.1` in `MAP_OMEGA.2` points, and
 /// `MAP_PHASES` phases over the complete range.
 pub const MAP_OMEGA: (f64, f64, usize) = (0.3, 1.8, 48);

@@ -182,7 +182,7 @@ fn fit<'a>(lead: Span<'a>, mut pieces: Vec<Piece<'a>>, width: usize) -> Line<'a>
 fn impact_word(i: Impact) -> &'static str {
     match i {
         Impact::None => "no impact",
-        other => other.name(),
+        other => other.into(),
     }
 }
 
