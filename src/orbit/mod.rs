@@ -1,18 +1,18 @@
 //! Periodic orbits by shooting, and their Floquet stability (issue 14).
 //!
 //! A steady state is a fixed point of the period map `P` over `k` system periods: Newton on
-//! `P(y0) - y0 = 0` ([`newton`]) with the exact monodromy `dP/dy0` as Jacobian
-//! ([`monodromy`]: the ordered product of the segments' exponentials, the saltation matrices
+//! `P(y0) - y0 = 0` (`newton`) with the exact monodromy `dP/dy0` as Jacobian
+//! (`monodromy`: the ordered product of the segments' exponentials, the saltation matrices
 //! being the identity for this continuous force law), propagated by the exact engine
-//! ([`period_map`]). The monodromy's eigenvalues are the Floquet multipliers ([`floquet`]).
+//! (`period_map`). The monodromy's eigenvalues are the Floquet multipliers (`floquet`).
 //! The method and the checks are in docs/orbits.md.
 
 mod error;
-pub mod floquet;
+mod floquet;
 mod measure;
-pub mod monodromy;
-pub mod newton;
-pub mod period_map;
+mod monodromy;
+mod newton;
+mod period_map;
 
 pub use error::OrbitError;
 pub use floquet::{Critical, Floquet};
