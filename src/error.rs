@@ -65,7 +65,7 @@ impl Error {
 }
 
 /// Check that `value` is finite and strictly positive.
-pub fn require_positive(param: &str, value: f64) -> Result<()> {
+pub(crate) fn require_positive(param: &str, value: f64) -> Result<()> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
@@ -74,7 +74,7 @@ pub fn require_positive(param: &str, value: f64) -> Result<()> {
 }
 
 /// Check that `value` is finite and non-negative.
-pub fn require_non_negative(param: &str, value: f64) -> Result<()> {
+pub(crate) fn require_non_negative(param: &str, value: f64) -> Result<()> {
     if value.is_finite() && value >= 0.0 {
         Ok(())
     } else {

@@ -51,14 +51,14 @@ pub struct GearTrainParams {
     pub addendum_coeff: f64,
     /// Clearance coefficient `c*`.
     pub clearance_coeff: f64,
-    /// Young's modulus [Pa].
+    /// Young's modulus \[Pa\].
     pub youngs_modulus_pa: f64,
     pub poisson: f64,
     /// Density [kg/m^3].
     pub density: f64,
     /// Load torque on gear 4 [N m]; the input torque follows from static balance.
     pub torque_out_nm: f64,
-    /// Half backlash `b` of stage I and stage II [mm].
+    /// Half backlash `b` of stage I and stage II \[mm\].
     pub backlash_mm: [f64; 2],
     pub shaft_diameter_mm: f64,
     pub shaft_length_mm: f64,
@@ -73,7 +73,7 @@ pub struct GearTrainParams {
     pub kt: Option<[f64; 2]>,
     /// Gear inertias [kg m^2]; solid discs at the pitch radius when absent.
     pub inertia: Option<[f64; 4]>,
-    /// Amplitude of the static transmission error `e_aj sin(2 pi s_j)` per stage [mm].
+    /// Amplitude of the static transmission error `e_aj sin(2 pi s_j)` per stage \[mm\].
     pub te_amplitude_mm: [f64; 2],
     pub contact_ratio: ContactRatioMode,
 }

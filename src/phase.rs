@@ -66,12 +66,12 @@ impl TwoStagePhasing {
         self.z3 / self.gcd()
     }
 
-    /// The distinct range of the relative angle of gear 3 against gear 2, `2 pi / lcm(z2, z3)` [rad].
+    /// The distinct range of the relative angle of gear 3 against gear 2, `2 pi / lcm(z2, z3)` \[rad\].
     pub fn shaft_angle_range(&self) -> f64 {
         2.0 * std::f64::consts::PI / lcm(self.z2 as u64, self.z3 as u64) as f64
     }
 
-    /// Phase change produced by turning gear 3 by `theta` [rad] against gear 2: `z3 theta / (2 pi)`.
+    /// Phase change produced by turning gear 3 by `theta` \[rad\] against gear 2: `z3 theta / (2 pi)`.
     pub fn phase_of_shaft_angle(&self, theta: f64) -> f64 {
         self.z3 as f64 * theta / (2.0 * std::f64::consts::PI)
     }

@@ -21,7 +21,7 @@ pub struct Theory {
     pub coprime: bool,
     /// Complete phasing range `g/z2` (stage-II mesh cycles).
     pub phase_range: f64,
-    /// The same range as a relative angle of gear 3 against gear 2 [deg], `360 / lcm(z2, z3)`.
+    /// The same range as a relative angle of gear 3 against gear 2 \[deg\], `360 / lcm(z2, z3)`.
     pub phase_range_shaft_deg: f64,
     /// System period in stage-I mesh cycles `z2/g` (and stage-II cycles `z3/g`).
     pub system_period_mesh_cycles: u32,

@@ -19,7 +19,7 @@ pub struct Gear {
 }
 
 impl Gear {
-    /// Geometry of a gear with `teeth` teeth, module `m` [m], pressure angle `alpha0` [rad],
+    /// Geometry of a gear with `teeth` teeth, module `m` \[m\], pressure angle `alpha0` \[rad\],
     /// addendum coefficient `ha` and clearance coefficient `cc`.
     pub fn new(teeth: u32, m: f64, alpha0: f64, ha: f64, cc: f64) -> Self {
         let r = m * teeth as f64 / 2.0;
@@ -59,7 +59,7 @@ pub fn undercut_limit(alpha0: f64, ha: f64) -> u32 {
 pub struct MeshGeometry {
     pub a: Gear,
     pub b: Gear,
-    /// Operating pressure angle (= alpha0 at the standard centre distance) [rad].
+    /// Operating pressure angle (= alpha0 at the standard centre distance) \[rad\].
     pub alpha0: f64,
     /// Centre distance `a = r_a + r_b`.
     pub centre_distance: f64,
@@ -92,7 +92,7 @@ impl MeshGeometry {
             / (2.0 * PI)
     }
 
-    /// Overshoot [m] of the contact path beyond the interference point of gear a (where the
+    /// Overshoot \[m\] of the contact path beyond the interference point of gear a (where the
     /// line of action touches a's base circle): `sqrt(ra_b^2 - rb_b^2) - a sin(alpha0)`,
     /// positive when b's tip cuts into a's non-involute flank. Index 0 = gear a, 1 = gear b.
     pub fn interference_overshoot(&self) -> [f64; 2] {

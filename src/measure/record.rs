@@ -115,7 +115,7 @@ pub struct SteadyState {
     pub rms_halves: [[f64; 2]; 2],
     /// Largest relative difference between the halves.
     pub halves_difference: f64,
-    /// True when the halves agree within [`PERIODICITY_TOLERANCE`].
+    /// True when the halves agree within `PERIODICITY_TOLERANCE`.
     pub periodic: bool,
     pub impact: [Impact; 2],
     /// Transient and record lengths in stage-I cycles; system period.

@@ -86,7 +86,7 @@ pub struct GeometryWarning {
     pub stage: usize,
     /// Gear index 1..4 concerned.
     pub gear: usize,
-    /// Interference overshoot along the line of action [mm] (interference only).
+    /// Interference overshoot along the line of action \[mm\] (interference only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub overshoot_mm: Option<f64>,
     /// Contact ratio with contact capped at the interference point (interference only).
@@ -114,7 +114,7 @@ pub struct Model {
     pub cs: f64,
     /// Mesh damping per stage [N s/m].
     pub c_mesh: [f64; 2],
-    /// Equivalent mass of each stage `m_e = 1/(rb_a^2/I_a + rb_b^2/I_b)` [kg].
+    /// Equivalent mass of each stage `m_e = 1/(rb_a^2/I_a + rb_b^2/I_b)` \[kg\].
     pub m_e: [f64; 2],
     /// Input torque [N m] from static balance `Tin = Tout z1 z3 / (z2 z4)`.
     pub torque_in: f64,
@@ -383,7 +383,7 @@ impl Model {
         ]
     }
 
-    /// Dimensionless mesh frequency `Omega = 2 pi f_m1 / wn` of an input speed [rpm].
+    /// Dimensionless mesh frequency `Omega = 2 pi f_m1 / wn` of an input speed \[rpm\].
     pub fn omega_of_input_rpm(&self, rpm: f64) -> f64 {
         2.0 * PI * rpm / 60.0 * self.teeth[0] as f64 / self.wn
     }

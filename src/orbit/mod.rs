@@ -1,4 +1,4 @@
-//! Periodic orbits by shooting, and their Floquet stability (issue 14).
+//! Periodic orbits by shooting, and their Floquet stability.
 //!
 //! A steady state is a fixed point of the period map `P` over `k` system periods: Newton on
 //! `P(y0) - y0 = 0` (`newton`) with the exact monodromy `dP/dy0` as Jacobian

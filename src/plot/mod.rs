@@ -16,7 +16,7 @@ use plotters::prelude::*;
 
 use crate::error::{Error, Result};
 
-/// Size of every figure [px].
+/// Size of every figure \[px\].
 pub const FIGURE_SIZE: (u32, u32) = (1000, 700);
 
 /// Font family name the figures use.

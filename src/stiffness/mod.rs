@@ -39,8 +39,8 @@ impl StiffnessMethod {
     /// Every method, in the order the dashboard cycles through them.
     pub const ALL: &'static [StiffnessMethod] = <Self as strum::VariantArray>::VARIANTS;
 
-    /// Single-pair stiffness [N/m] of a spur pair with teeth `za`, `zb`, face width [m]
-    /// and pressure angle [rad].
+    /// Single-pair stiffness [N/m] of a spur pair with teeth `za`, `zb`, face width \[m\]
+    /// and pressure angle \[rad\].
     pub fn single_pair_stiffness(self, za: u32, zb: u32, face_width: f64, alpha0: f64) -> f64 {
         match self {
             StiffnessMethod::Iso6336 => iso6336_single_stiffness(za, zb, face_width, alpha0),

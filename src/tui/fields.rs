@@ -17,7 +17,7 @@ pub enum Field {
     Omega,
     ZetaMesh,
     ZetaShaft,
-    /// Half backlash of both stages [mm].
+    /// Half backlash of both stages \[mm\].
     Backlash,
     /// Load torque on gear 4 [N m].
     Torque,

@@ -247,7 +247,7 @@ const STATE_ITERATIONS: usize = 8;
 ///
 /// Returns `(t, z(t))`, or `None` (the caller then uses [`first_exit`]) if an iterate leaves the
 /// step, `h'` is not negative (no clean exit there), or it has not converged in
-/// [`STATE_ITERATIONS`].
+/// `STATE_ITERATIONS`.
 pub fn exit_on_state<const N: usize>(
     step: &StepStates<'_, impl Operator<N>, N>,
     rows: &GapRows<'_, impl Row<N>, impl Row<N>, N>,

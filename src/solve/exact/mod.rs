@@ -6,7 +6,7 @@
 //! its spectral radius, [`system::scaled_norm`]: under one radian of the fastest mode) so that a
 //! crossing cannot hide inside a step ([`crossing`]); the substep exponentials `e^{A_s h}` recur
 //! every system period and are cached per (substep length, state), built on first use by
-//! scaling and squaring ([`expm`]). The advances of arbitrary length (to a crossing, and from
+//! scaling and squaring (`expm`). The advances of arbitrary length (to a crossing, and from
 //! it to the next substep edge) take the nearest rung of a per-state ladder `e^{A j h / 8}`
 //! ([`ladder`]) and the exact power series over the rest, so no exponential of an arbitrary
 //! length is ever formed in the loop. Nothing is allocated once the caches are warm.
@@ -15,7 +15,7 @@
 //! go through a short path (`glide`); everything else (grazes, several events in a step, the
 //! closed-form RMS's integrals) through the general loop, with the same operations. The
 //! Omega-only parts (the systems, the recorder's sample tables) may be shared between the
-//! engines of one Omega ([`shared`]).
+//! engines of one Omega (`shared`).
 //!
 //! Static transmission error: handled exactly by two oscillator states per stage (N = 11),
 //! not by a fallback.
@@ -46,7 +46,7 @@ use self::expm::{
 };
 use self::ladder::{Ladder, within_step};
 use self::sampling::SumLedger;
-pub use self::segment::ExactSegment;
+pub(crate) use self::segment::ExactSegment;
 use self::shared::RMS_ROWS;
 pub use self::shared::{OmegaCache, Shared};
 use self::system::{PLAIN, STATES, WITH_TE, physical, state_index};

@@ -12,7 +12,7 @@ use crate::solve::round;
 
 /// A segment with constant stiffness and contact. Uniform samples (the recorder's grid) are
 /// chained with the cached one-sample exponential `E_d = e^{A d}`, or summed in closed form
-/// ([`SampleTable`]); an offset off that grid is bridged by the power series (exact to
+/// (`SampleTable`); an offset off that grid is bridged by the power series (exact to
 /// round-off, `|A t| <= 1`).
 pub struct ExactSegment<'a, const N: usize> {
     pub c0: f64,

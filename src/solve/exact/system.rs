@@ -309,7 +309,7 @@ pub fn scaled_norm<const N: usize>(a: &Mat<N>) -> (f64, f64) {
 /// is kept only if it holds to round-off (it does not without damping, where a separated gear
 /// accelerates).
 ///
-/// The recorder's sample sums are taken about it ([`super::sampling::SampleTable`]): the
+/// The recorder's sample sums are taken about it (`super::sampling::SampleTable`): the
 /// velocity of `z` is that of `z - z_a` plus `v`, and `z - z_a` is as small as the vibration,
 /// where `z` holds displacements near the half clearance and the constant 1 (a vibration
 /// below about 1e-5 of them lost its digits to cancellation in the quadratic forms).
