@@ -2,6 +2,9 @@
 
 mod args;
 mod bench;
+mod branch;
+#[cfg(feature = "plot")]
+mod branch_plot;
 mod compare;
 mod grid;
 mod optimal;
@@ -61,6 +64,9 @@ pub enum Command {
     /// The periodic orbit at one operating point by shooting: Floquet multipliers and stability
     #[command(allow_negative_numbers = true)]
     Orbit(orbit::OrbitArgs),
+    /// A branch of periodic orbits over Omega (or phi) by continuation, with its bifurcations
+    #[command(allow_negative_numbers = true)]
+    Branch(branch::BranchArgs),
     /// Time the exact engine against the Runge-Kutta reference (single run, phase curve, map)
     Bench(bench::BenchArgs),
 }
@@ -74,6 +80,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Sweep(a)) => sweep::run(a),
         Some(Command::Optimal(a)) => optimal::run(a),
         Some(Command::Orbit(a)) => orbit::run(a),
+        Some(Command::Branch(a)) => branch::run(a),
         Some(Command::Compare(a)) => compare::run(a),
         Some(Command::Spectrum(a)) => response::run_spectrum(a),
         Some(Command::Response(a)) => response::run_response(a),

@@ -13,6 +13,7 @@ mod measure;
 pub mod monodromy;
 pub mod newton;
 pub mod period_map;
+pub mod continuation;
 
 pub use error::OrbitError;
 pub use floquet::{Critical, Floquet};

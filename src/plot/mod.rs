@@ -2,9 +2,11 @@
 //! DejaVu Sans font shipped in `assets/fonts/` (registered with ab_glyph, so no system font
 //! library is needed at run time). Files are written to a temporary sibling and renamed.
 
+mod branch;
 mod heatmap;
 mod lines;
 
+pub use branch::{BranchCurve, BranchPlot, Dots, Mark, save_as};
 pub use heatmap::HeatMap;
 pub use lines::{LinePlot, Series, SeriesStyle};
 

@@ -1,0 +1,163 @@
+//! Locating a bifurcation between two branch points by bisection along the branch: each
+//! midpoint of the chord is corrected back onto the branch (on the hyperplane normal to the
+//! chord, so a fold between the points is no obstacle) and replaces the end it agrees with.
+
+use nalgebra::Complex;
+
+use super::point::BranchPoint;
+use super::step::{correct, tangent};
+use super::system::{System, Vector7};
+use super::{Bifurcation, BifurcationKind, BranchSettings};
+use crate::orbit::OrbitError;
+
+/// Bisections at most (a step of 0.1 halves to 1e-7 in 20).
+const MAX_BISECTIONS: u32 = 40;
+/// Imaginary part, relative to the modulus, above which the critical multiplier is a pair.
+const COMPLEX_TOLERANCE: f64 = 1e-6;
+/// A stability change whose nearest multiplier stays farther than this from the unit circle
+/// is not a smooth crossing but a jump of the monodromy: the orbit grazed a backlash boundary.
+const SMOOTH_CROSSING: f64 = 1e-2;
+
+/// A branch point with its position in `(y, p)` and its unit tangent.
+#[derive(Clone)]
+pub struct Node {
+    pub point: BranchPoint,
+    pub x: Vector7,
+    pub tangent: Vector7,
+}
+
+/// What changes between the ends of a bracket.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Watch {
+    /// The count of multipliers outside the unit circle.
+    Stability,
+    /// The impact regime of either stage.
+    Impact,
+}
+
+impl Watch {
+    fn same(self, a: &BranchPoint, b: &BranchPoint) -> bool {
+        match self {
+            Watch::Stability => a.unstable_count() == b.unstable_count(),
+            Watch::Impact => a.impact == b.impact,
+        }
+    }
+
+    /// Whether the bracket `a`, `b` changes.
+    pub fn changes(self, a: &BranchPoint, b: &BranchPoint) -> bool {
+        !self.same(a, b)
+    }
+}
+
+/// The bifurcation between `a` and `b` (where `watch` changes), located to
+/// `settings.locate_tolerance` in `(y, p)`. `after` is the index of `a` on its branch.
+pub fn locate(
+    sys: &System,
+    a: &Node,
+    b: &Node,
+    watch: Watch,
+    settings: &BranchSettings,
+    after: usize,
+) -> Bifurcation {
+    let (mut lo, mut hi) = (a.clone(), b.clone());
+    for _ in 0..MAX_BISECTIONS {
+        let gap = hi.x - lo.x;
+        if gap.norm() <= settings.locate_tolerance {
+            break;
+        }
+        let mid = (lo.x + hi.x) / 2.0;
+        let chord = gap.normalize();
+        let Ok(node) = on_branch(sys, &mid, &chord, &chord, settings) else {
+            break;
+        };
+        if watch.same(&node.point, &a.point) {
+            lo = node;
+        } else {
+            hi = node;
+        }
+    }
+    let turns = a.tangent[6] * b.tangent[6] < 0.0;
+    let (point, multiplier) = nearest_crossing(&lo.point, &hi.point);
+    let kind = match watch {
+        Watch::Impact => BifurcationKind::Grazing,
+        Watch::Stability => classify(multiplier),
+    };
+    Bifurcation {
+        kind,
+        point,
+        multiplier,
+        bracket: [a.point.parameter, b.point.parameter],
+        after,
+        parameter_turns: turns,
+    }
+}
+
+/// The branch point through `predicted` on the hyperplane normal to `normal`, measured, with
+/// its tangent oriented like `hint`.
+pub fn on_branch(
+    sys: &System,
+    predicted: &Vector7,
+    normal: &Vector7,
+    hint: &Vector7,
+    settings: &BranchSettings,
+) -> Result<Node, OrbitError> {
+    let c = correct(
+        sys,
+        predicted,
+        normal,
+        settings.orbit.tolerance,
+        settings.corrector_iterations,
+    )?;
+    let mut lin = c.lin;
+    let point = BranchPoint::of(&mut lin, sys.period_multiple, c.iterations)?;
+    let tangent = tangent(&lin.jacobian, hint).ok_or_else(|| OrbitError::NotConverged {
+        iterations: c.iterations,
+        residual: lin.residual,
+        tolerance: settings.orbit.tolerance,
+        reason: "the branch has no unique tangent here (a branch point)".to_string(),
+        state: point.orbit.state,
+    })?;
+    Ok(Node {
+        point,
+        x: lin.x,
+        tangent,
+    })
+}
+
+/// Of the bracket's ends, the one whose multiplier is nearest the unit circle, and that one.
+fn nearest_crossing(lo: &BranchPoint, hi: &BranchPoint) -> (BranchPoint, Complex<f64>) {
+    let off = |m: Complex<f64>| (m.norm() - 1.0).abs();
+    let (ml, mh) = (lo.nearest_unit(), hi.nearest_unit());
+    if off(ml) <= off(mh) {
+        (lo.clone(), ml)
+    } else {
+        (hi.clone(), mh)
+    }
+}
+
+/// The kind of a smooth crossing by where the multiplier leaves the unit circle.
+fn classify(m: Complex<f64>) -> BifurcationKind {
+    if (m.norm() - 1.0).abs() > SMOOTH_CROSSING {
+        BifurcationKind::Grazing
+    } else if m.im.abs() > COMPLEX_TOLERANCE * m.norm() {
+        BifurcationKind::NeimarkSacker
+    } else if m.re > 0.0 {
+        BifurcationKind::Fold
+    } else {
+        BifurcationKind::PeriodDoubling
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn classifies_by_where_the_multiplier_crosses() {
+        let c = |re, im| Complex::new(re, im);
+        assert_eq!(classify(c(1.0001, 0.0)), BifurcationKind::Fold);
+        assert_eq!(classify(c(-0.9999, 0.0)), BifurcationKind::PeriodDoubling);
+        assert_eq!(classify(c(0.6, 0.8)), BifurcationKind::NeimarkSacker);
+        assert_eq!(classify(c(-1.3, 0.0)), BifurcationKind::Grazing);
+    }
+}

@@ -1,0 +1,103 @@
+//! The extended system of pseudo-arclength continuation in `x = (y, p)`: the period map's
+//! residual `P(y, p) - y` and its 6 x 7 Jacobian `[M - I | dP/dp]`.
+//!
+//! `M = dP/dy` is the exact monodromy ([`PeriodMap::with_monodromy`]); `dP/dp` is a central
+//! finite difference in the parameter (step [`fd_step`]): the map's dependence on Omega goes
+//! through the engine's whole schedule, and a difference of two exact maps is accurate to
+//! about `1e-10` here, ample for a Newton Jacobian (see docs/branches.md).
+
+use nalgebra::{SMatrix, SVector, Vector6};
+
+use super::Parameter;
+use crate::error::Result;
+use crate::model::Model;
+use crate::orbit::{MapImage, PeriodMap, scaled_residual};
+use crate::solve::{OperatingPoint, SolveSettings};
+
+pub type Vector7 = SVector<f64, 7>;
+pub type Jacobian = SMatrix<f64, 6, 7>;
+
+/// Relative step of the central difference `dP/dp`: near the cube root of machine epsilon
+/// times the parameter's scale, balancing truncation (`d^2`) against rounding (`eps / d`).
+pub fn fd_step(p: f64) -> f64 {
+    1e-6 * p.abs().max(1.0)
+}
+
+/// The orbits of one model over one parameter: period `k` system periods, all else fixed.
+pub struct System<'m> {
+    pub model: &'m Model,
+    /// The operating point whose other coordinate stays fixed.
+    pub base: OperatingPoint,
+    pub parameter: Parameter,
+    pub period_multiple: u32,
+    pub solve: SolveSettings,
+}
+
+/// The extended system linearised at `x`: the map built there, its image and Jacobian.
+pub struct Linearised<'m> {
+    pub x: Vector7,
+    pub map: PeriodMap<'m>,
+    pub image: MapImage,
+    pub jacobian: Jacobian,
+    /// `scaled_residual(y, P(y))`.
+    pub residual: f64,
+}
+
+/// `(y, p)` as one vector.
+pub fn join(y: &[f64; 6], p: f64) -> Vector7 {
+    Vector7::from_fn(|i, _| if i < 6 { y[i] } else { p })
+}
+
+/// The state part of `x`.
+pub fn state(x: &Vector7) -> [f64; 6] {
+    std::array::from_fn(|i| x[i])
+}
+
+impl<'m> System<'m> {
+    pub fn point(&self, p: f64) -> OperatingPoint {
+        self.parameter.point(self.base, p)
+    }
+
+    /// The period map at parameter `p`.
+    pub fn map_at(&self, p: f64) -> Result<PeriodMap<'m>> {
+        PeriodMap::new(
+            self.model,
+            self.point(p),
+            self.period_multiple,
+            &self.solve,
+        )
+    }
+
+    /// `P(y, p) - y` and `[M - I | dP/dp]` at `x = (y, p)`.
+    pub fn linearise(&self, x: &Vector7) -> Result<Linearised<'m>> {
+        let (y, p) = (state(x), x[6]);
+        let mut map = self.map_at(p)?;
+        let image = map.with_monodromy(y)?;
+        let d = fd_step(p);
+        let plus = self.map_at(p + d)?.map(y)?;
+        let minus = self.map_at(p - d)?.map(y)?;
+        let m = image.monodromy.expect("mapped with the monodromy");
+        let mut jacobian = Jacobian::zeros();
+        for i in 0..6 {
+            for j in 0..6 {
+                jacobian[(i, j)] = m[(i, j)] - if i == j { 1.0 } else { 0.0 };
+            }
+            jacobian[(i, 6)] = (plus[i] - minus[i]) / (2.0 * d);
+        }
+        let residual = scaled_residual(&y, &image.y);
+        Ok(Linearised {
+            x: *x,
+            map,
+            image,
+            jacobian,
+            residual,
+        })
+    }
+}
+
+impl Linearised<'_> {
+    /// `P(y) - y`.
+    pub fn defect(&self) -> Vector6<f64> {
+        Vector6::from_fn(|i, _| self.image.y[i] - self.x[i])
+    }
+}

@@ -1,0 +1,165 @@
+//! The bifurcation diagram of a branch: RMS against the parameter, stable parts solid,
+//! unstable parts dashed, bifurcations as labelled symbols, and marching sweeps as dots.
+
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::{FIGURE_SIZE, FONT, Figure, PALETTE, extent, msg, register_font};
+use crate::error::{Error, Result};
+
+/// One branch as runs of equal stability: `(stable, points)`.
+pub struct BranchCurve {
+    pub name: String,
+    pub runs: Vec<(bool, Vec<(f64, f64)>)>,
+}
+
+/// A labelled point (a bifurcation).
+pub struct Mark {
+    pub x: f64,
+    pub y: f64,
+    pub label: String,
+}
+
+/// Dots of a marching sweep.
+pub struct Dots {
+    pub name: String,
+    pub points: Vec<(f64, f64)>,
+}
+
+pub struct BranchPlot {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub curves: Vec<BranchCurve>,
+    pub marks: Vec<Mark>,
+    pub dots: Vec<Dots>,
+}
+
+impl Figure for BranchPlot {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> std::result::Result<(), String> {
+        root.fill(&WHITE).map_err(msg)?;
+        let curve_points = self
+            .curves
+            .iter()
+            .flat_map(|c| c.runs.iter().flat_map(|r| r.1.iter()));
+        let all: Vec<(f64, f64)> = curve_points
+            .chain(self.dots.iter().flat_map(|d| d.points.iter()))
+            .copied()
+            .collect();
+        let (xlo, xhi) = extent(all.iter().map(|p| p.0));
+        let (lo, hi) = extent(all.iter().map(|p| p.1));
+        let pad = 0.05 * (hi - lo);
+        let mut chart = ChartBuilder::on(root)
+            .caption(&self.title, (FONT, 24))
+            .margin(15)
+            .x_label_area_size(55)
+            .y_label_area_size(80)
+            .build_cartesian_2d(xlo..xhi, (lo - pad)..(hi + pad))
+            .map_err(msg)?;
+        chart
+            .configure_mesh()
+            .x_desc(&self.x_label)
+            .y_desc(&self.y_label)
+            .label_style((FONT, 16))
+            .axis_desc_style((FONT, 18))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()
+            .map_err(msg)?;
+        for (k, d) in self.dots.iter().enumerate() {
+            let c = PALETTE[(k + 3) % PALETTE.len()];
+            chart
+                .draw_series(d.points.iter().map(|&p| Circle::new(p, 3, c.filled())))
+                .map_err(msg)?
+                .label(d.name.as_str())
+                .legend(move |(x, y)| Circle::new((x + 10, y), 4, c.filled()));
+        }
+        for (k, curve) in self.curves.iter().enumerate() {
+            let c = PALETTE[k % PALETTE.len()];
+            for (i, (stable, pts)) in curve.runs.iter().enumerate() {
+                let style = c.stroke_width(2);
+                let drawn = if *stable {
+                    chart.draw_series(LineSeries::new(pts.iter().copied(), style))
+                } else {
+                    chart.draw_series(DashedLineSeries::new(pts.iter().copied(), 8, 5, style))
+                }
+                .map_err(msg)?;
+                if i == 0 {
+                    drawn.label(curve.name.as_str()).legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                    });
+                }
+            }
+        }
+        let black = RGBColor(0, 0, 0);
+        for m in &self.marks {
+            chart
+                .draw_series(std::iter::once(
+                    EmptyElement::at((m.x, m.y))
+                        + TriangleMarker::new((0, 0), 6, black.filled())
+                        + Text::new(m.label.clone(), (6, -18), (FONT, 14)),
+                ))
+                .map_err(msg)?;
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font((FONT, 16))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(msg)?;
+        Ok(())
+    }
+}
+
+/// Draw `fig` into `path`, PNG or SVG by its extension (atomically).
+pub fn save_as(path: &Path, fig: &impl Figure) -> Result<()> {
+    register_font();
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+    let fail = |m: String| Error::Io {
+        path: path.to_path_buf(),
+        source: std::io::Error::other(m),
+    };
+    match ext {
+        "svg" => {
+            let mut text = String::new();
+            {
+                let root = SVGBackend::with_string(&mut text, FIGURE_SIZE).into_drawing_area();
+                fig.draw(&root).map_err(fail)?;
+                root.present().map_err(|e| fail(msg(e)))?;
+            }
+            crate::io::write_atomic(path, |w| w.write_all(text.as_bytes()))
+        }
+        "png" => {
+            let mut tmp_name = path.file_stem().unwrap_or_default().to_os_string();
+            tmp_name.push(format!(".{}.tmp.png", std::process::id()));
+            let tmp = path.with_file_name(tmp_name);
+            let drawn = (|| {
+                let root = BitMapBackend::new(&tmp, FIGURE_SIZE).into_drawing_area();
+                fig.draw(&root)?;
+                root.present().map_err(msg)
+            })();
+            if let Err(e) = drawn {
+                let _ = std::fs::remove_file(&tmp);
+                return Err(fail(e));
+            }
+            std::fs::rename(&tmp, path).map_err(|source| {
+                let _ = std::fs::remove_file(&tmp);
+                Error::Io {
+                    path: path.to_path_buf(),
+                    source,
+                }
+            })
+        }
+        _ => Err(Error::invalid(
+            "plot",
+            path.display(),
+            "the file name must end in .png or .svg",
+        )),
+    }
+}
