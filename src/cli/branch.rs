@@ -9,10 +9,10 @@ use serde::Serialize;
 
 use gearphase::measure::Impact;
 use gearphase::orbit::continuation::{
-    Bifurcation, BifurcationKind, Branch, BranchEnd, BranchPoint, BranchSettings, Parameter, continue_branch,
-    switch_at_period_doubling,
+    Bifurcation, BifurcationKind, Branch, BranchEnd, BranchPoint, BranchSettings, Parameter,
+    continue_branch, switch_at_period_doubling,
 };
-use gearphase::orbit::{OrbitSettings, OrbitError};
+use gearphase::orbit::{OrbitError, OrbitSettings};
 use gearphase::solve::OperatingPoint;
 use gearphase::{Model, steady_state};
 
@@ -42,7 +42,15 @@ pub struct BranchArgs {
     /// Largest continuation step (arclength in state and parameter)
     #[arg(long, value_name = "H", default_value_t = 0.1, help_heading = "Branch")]
     pub max_step: f64,
-    /// Do not switch to the period-2k branches at the period doublings found
+    /// Points per branch at most
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 1000,
+        help_heading = "Branch"
+    )]
+    pub max_points: usize,
+    /// Do not switch to the period-2k branches at the period doublings of stable orbits
     #[arg(long, help_heading = "Branch")]
     pub no_switch: bool,
     /// Print JSON instead of the readable summary
@@ -55,12 +63,7 @@ pub struct BranchArgs {
     #[arg(long, value_name = "FILE", help_heading = "Output")]
     pub plot: Option<PathBuf>,
     /// Omega values of the up and down marching sweeps drawn with --plot (0: none)
-    #[arg(
-        long,
-        value_name = "N",
-        default_value_t = 60,
-        help_heading = "Output"
-    )]
+    #[arg(long, value_name = "N", default_value_t = 60, help_heading = "Output")]
     pub sweep_points: usize,
 }
 
@@ -88,7 +91,10 @@ fn parse_value(name: &str, text: &str) -> anyhow::Result<Value> {
 
 /// The continuation parameter, its range and the fixed coordinate.
 fn parameter(a: &BranchArgs) -> anyhow::Result<(Parameter, [f64; 2], OperatingPoint)> {
-    match (parse_value("omega", &a.omega)?, parse_value("phase", &a.phase)?) {
+    match (
+        parse_value("omega", &a.omega)?,
+        parse_value("phase", &a.phase)?,
+    ) {
         (Value::Range(r), Value::One(phi)) => {
             Ok((Parameter::Omega, r, OperatingPoint::new(r[0], phi)))
         }
@@ -177,7 +183,8 @@ fn end_text(e: &BranchEnd) -> String {
     match e {
         BranchEnd::RangeEnd => "range end".into(),
         BranchEnd::StepTooSmall(why) => format!("step below the minimum: {why}"),
-        BranchEnd::PointLimit => "point limit".into(),
+        BranchEnd::PointLimit => "point limit (--max-points)".into(),
+        BranchEnd::StateLimit => "the amplitude grew 100-fold".into(),
         BranchEnd::Rejoined => "rejoined the period-k branch".into(),
     }
 }
@@ -202,6 +209,7 @@ pub fn run(a: BranchArgs) -> anyhow::Result<()> {
             ..OrbitSettings::default()
         },
         max_step: a.max_step,
+        max_points: a.max_points,
         initial_step: BranchSettings::default().initial_step.min(a.max_step),
         ..BranchSettings::default()
     };
@@ -239,7 +247,7 @@ pub fn run(a: BranchArgs) -> anyhow::Result<()> {
         for pd in main
             .bifurcations
             .iter()
-            .filter(|b| b.kind == BifurcationKind::PeriodDoubling)
+            .filter(|b| b.kind == BifurcationKind::PeriodDoubling && loses_stability(&main, b))
         {
             match switch_at_period_doubling(
                 &model, start_op, parameter, range, pd, &settings, &solve,
@@ -281,6 +289,12 @@ pub fn run(a: BranchArgs) -> anyhow::Result<()> {
     print_warnings(&model.warnings);
     print_summary(&model, &main, &switched);
     Ok(())
+}
+
+/// Whether the orbit is stable on one side of `b`: the doublings that marching meets.
+fn loses_stability(branch: &Branch, b: &Bifurcation) -> bool {
+    let side = |i: usize| branch.points.get(i).is_some_and(|p| p.stable());
+    side(b.after) || side(b.after + 1)
 }
 
 /// The failure of the first point, naming where it was.

@@ -31,7 +31,10 @@ pub fn draw(
     let mut marks = Vec::new();
     for b in std::iter::once(main).chain(switched) {
         curves.push(BranchCurve {
-            name: format!("period {} (solid stable, dashed unstable)", b.period_multiple),
+            name: format!(
+                "period {} (solid stable, dashed unstable)",
+                b.period_multiple
+            ),
             runs: runs(b, req.parameter),
         });
         marks.extend(b.bifurcations.iter().map(|f| Mark {
@@ -54,7 +57,10 @@ pub fn draw(
         Parameter::Phase => format!("Omega = {}", req.base.omega),
     };
     let fig = BranchPlot {
-        title: format!("{}: branches of periodic orbits at {fixed}", model.params.name),
+        title: format!(
+            "{}: branches of periodic orbits at {fixed}",
+            model.params.name
+        ),
         x_label: x_label.into(),
         y_label: "RMS u1' (stage I)".into(),
         curves,
@@ -86,7 +92,10 @@ fn runs(b: &Branch, parameter: Parameter) -> Vec<(bool, Vec<(f64, f64)>)> {
 
 /// The marching sweeps up and down over the range (library continuation sweeps).
 fn sweeps(req: &PlotRequest, model: &Model, solve: &SolveSettings) -> anyhow::Result<Vec<Dots>> {
-    let (lo, hi) = (req.range[0].min(req.range[1]), req.range[0].max(req.range[1]));
+    let (lo, hi) = (
+        req.range[0].min(req.range[1]),
+        req.range[0].max(req.range[1]),
+    );
     let n = req.sweep_points.max(2);
     let plan = SweepPlan {
         omegas: (0..n)
@@ -96,9 +105,14 @@ fn sweeps(req: &PlotRequest, model: &Model, solve: &SolveSettings) -> anyhow::Re
         mode: Mode::Continuation(Continuation::Both),
     };
     let cancel = AtomicBool::new(false);
-    let rows = run_sweep(model, &plan, solve, Vec::new(), &cancel, &|_: &[SweepRow],
-                                                                        _: u64,
-                                                                        _: u64| {})?;
+    let rows = run_sweep(
+        model,
+        &plan,
+        solve,
+        Vec::new(),
+        &cancel,
+        &|_: &[SweepRow], _: u64, _: u64| {},
+    )?;
     let dots = |d: Direction, name: &str| Dots {
         name: name.to_string(),
         points: rows

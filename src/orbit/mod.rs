@@ -7,13 +7,13 @@
 //! ([`period_map`]). The monodromy's eigenvalues are the Floquet multipliers ([`floquet`]).
 //! The method and the checks are in docs/orbits.md.
 
+pub mod continuation;
 mod error;
 pub mod floquet;
 mod measure;
 pub mod monodromy;
 pub mod newton;
 pub mod period_map;
-pub mod continuation;
 
 pub use error::OrbitError;
 pub use floquet::{Critical, Floquet};

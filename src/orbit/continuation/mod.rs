@@ -63,7 +63,7 @@ impl Parameter {
 }
 
 /// Settings of the continuation. Steps are arclengths in `(y, p)` (state in half clearances
-/// and per tau, the parameter as is).
+/// and per tau, the parameter as is) relative to the state's scale `max(1, |y|_inf)`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BranchSettings {
     /// Period multiple, tolerance (of the corrector too) and grazing speed of each orbit.
@@ -84,6 +84,9 @@ pub struct BranchSettings {
     /// How far, as a fraction of the range's width, the branch may go beyond the start of
     /// its range (where a fold may turn it back) before it stops.
     pub overshoot: f64,
+    /// The branch stops when the state's scale `max(1, |y|_inf)` exceeds this many times the
+    /// first point's (an amplitude growing without bound).
+    pub max_state_growth: f64,
 }
 
 impl Default for BranchSettings {
@@ -100,6 +103,7 @@ impl Default for BranchSettings {
             max_points: 2000,
             locate_tolerance: 1e-7,
             overshoot: 0.5,
+            max_state_growth: 100.0,
         }
     }
 }
@@ -118,6 +122,14 @@ impl BranchSettings {
         positive("min step", self.min_step)?;
         positive("max step", self.max_step)?;
         positive("locate tolerance", self.locate_tolerance)?;
+        positive("max state growth", self.max_state_growth)?;
+        if self.max_points < 2 {
+            return Err(Error::invalid(
+                "max points",
+                self.max_points,
+                "must be at least 2",
+            ));
+        }
         if !(self.overshoot.is_finite() && self.overshoot >= 0.0) {
             return Err(Error::invalid(
                 "overshoot",
@@ -197,6 +209,8 @@ pub enum BranchEnd {
     StepTooSmall(String),
     /// [`BranchSettings::max_points`] reached.
     PointLimit,
+    /// The state grew beyond [`BranchSettings::max_state_growth`] times the first point's.
+    StateLimit,
     /// A switched period-2k branch closed back onto the period-k branch.
     Rejoined,
 }
@@ -216,7 +230,11 @@ fn check_range(parameter: Parameter, range: [f64; 2]) -> Result<(), Error> {
     let [a, b] = range;
     let name = parameter.name();
     if !(a.is_finite() && b.is_finite()) {
-        return Err(Error::invalid(name, format!("{a}:{b}"), "ends must be finite"));
+        return Err(Error::invalid(
+            name,
+            format!("{a}:{b}"),
+            "ends must be finite",
+        ));
     }
     if a == b {
         return Err(Error::invalid(

@@ -6,9 +6,9 @@
 
 use nalgebra::{Matrix6, Vector6};
 
+use super::locate::on_branch;
 use super::system::{System, join};
 use super::trace::{period_k_distance, trace};
-use super::locate::on_branch;
 use super::{Bifurcation, BifurcationKind, Branch, BranchSettings, Parameter};
 use crate::error::Error;
 use crate::model::Model;

@@ -60,12 +60,7 @@ impl<'m> System<'m> {
 
     /// The period map at parameter `p`.
     pub fn map_at(&self, p: f64) -> Result<PeriodMap<'m>> {
-        PeriodMap::new(
-            self.model,
-            self.point(p),
-            self.period_multiple,
-            &self.solve,
-        )
+        PeriodMap::new(self.model, self.point(p), self.period_multiple, &self.solve)
     }
 
     /// `P(y, p) - y` and `[M - I | dP/dp]` at `x = (y, p)`.
@@ -73,16 +68,14 @@ impl<'m> System<'m> {
         let (y, p) = (state(x), x[6]);
         let mut map = self.map_at(p)?;
         let image = map.with_monodromy(y)?;
-        let d = fd_step(p);
-        let plus = self.map_at(p + d)?.map(y)?;
-        let minus = self.map_at(p - d)?.map(y)?;
+        let dp = self.parameter_derivative(&y, p, &image.y)?;
         let m = image.monodromy.expect("mapped with the monodromy");
         let mut jacobian = Jacobian::zeros();
         for i in 0..6 {
             for j in 0..6 {
                 jacobian[(i, j)] = m[(i, j)] - if i == j { 1.0 } else { 0.0 };
             }
-            jacobian[(i, 6)] = (plus[i] - minus[i]) / (2.0 * d);
+            jacobian[(i, 6)] = dp[i];
         }
         let residual = scaled_residual(&y, &image.y);
         Ok(Linearised {
@@ -92,6 +85,30 @@ impl<'m> System<'m> {
             jacobian,
             residual,
         })
+    }
+}
+
+impl System<'_> {
+    /// `dP/dp` at `(y, p)`, `py = P(y, p)`: a central difference, one-sided where a
+    /// neighbour would cross the phase's canonical cell `[0, g/z2)` (the schedule reduces the
+    /// phase there, which shifts its frame: the map is not continuous across).
+    fn parameter_derivative(&self, y: &[f64; 6], p: f64, py: &[f64; 6]) -> Result<[f64; 6]> {
+        let d = fd_step(p);
+        let (back, ahead) = match self.parameter {
+            Parameter::Omega => (true, true),
+            Parameter::Phase => {
+                let cell = |q: f64| self.model.phasing.canonical(q);
+                let c = cell(p);
+                (cell(p - d) < c, cell(p + d) > c)
+            }
+        };
+        let image = |q: f64| self.map_at(q).and_then(|mut m| m.map(*y));
+        let (hi, lo, span) = match (back, ahead) {
+            (true, true) => (image(p + d)?, image(p - d)?, 2.0 * d),
+            (false, _) => (image(p + d)?, *py, d),
+            (true, false) => (*py, image(p - d)?, d),
+        };
+        Ok(std::array::from_fn(|i| (hi[i] - lo[i]) / span))
     }
 }
 

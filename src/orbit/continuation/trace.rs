@@ -50,16 +50,20 @@ pub fn trace(
     let start_split = rejoin.map(|k| period_k_distance(sys, k, &first));
     let mut nodes = vec![first];
     let mut bifurcations = Vec::new();
+    let bound = settings.max_state_growth * scale(&nodes[0].x);
     let mut h = settings.initial_step;
     let end = loop {
         if nodes.len() >= settings.max_points {
             break BranchEnd::PointLimit;
         }
         let last = nodes.last().expect("the first node").clone();
+        if scale(&last.x) > bound {
+            break BranchEnd::StateLimit;
+        }
         let t = last.tangent;
-        let predicted = last.x + t * h;
+        let predicted = last.x + t * (h * scale(&last.x));
         let node = match on_branch(sys, &predicted, &t, &t, settings) {
-            Ok(n) if accepted(&n, &last, &predicted, h) => n,
+            Ok(n) if accepted(&n, &last, &predicted, h * scale(&last.x)) => n,
             failed => {
                 h *= settings.shrink;
                 if h < settings.min_step {
@@ -87,7 +91,14 @@ pub fn trace(
         {
             break BranchEnd::Rejoined;
         }
-        events(sys, &last, &node, settings, nodes.len() - 1, &mut bifurcations);
+        events(
+            sys,
+            &last,
+            &node,
+            settings,
+            nodes.len() - 1,
+            &mut bifurcations,
+        );
         h = next_step(h, node.point.orbit.newton_iterations, settings);
         nodes.push(node);
     };
@@ -110,6 +121,12 @@ fn window(sys: &System, range: [f64; 2], overshoot: f64) -> [f64; 2] {
         near = near.max(0.5 * a);
     }
     [near.min(b), near.max(b)]
+}
+
+/// The state's scale `max(1, |y|_inf)`: steps are relative to it, as the residual is
+/// ([`crate::orbit::scaled_residual`]), so a large-amplitude branch is not crawled along.
+fn scale(x: &Vector7) -> f64 {
+    state(x).iter().fold(1.0, |m, v| m.max(v.abs()))
 }
 
 /// A corrected point is kept when it stayed near its prediction (no jump to another branch)
