@@ -16,6 +16,10 @@ use nalgebra::Matrix6;
 use crate::model::{Contact, Model};
 use crate::solve::{Observer, Segment};
 
+/// `e^{A dtau}` per (stiffness levels, contact, dtau bits): the whole pieces recur every
+/// period and every Newton iteration.
+pub type ExpCache = HashMap<([usize; 2], [Contact; 2], u64), Matrix6<f64>>;
+
 /// The slowest boundary crossing seen: where and how fast the teeth met or parted.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Graze {
@@ -59,18 +63,11 @@ pub struct MonodromyObserver<'a> {
     product: Matrix6<f64>,
     last_contact: Option<[Contact; 2]>,
     slowest: Option<Graze>,
-    /// `e^{A dtau}` per (levels, contact, dtau bits): the whole pieces recur every period and
-    /// every Newton iteration.
-    cache: &'a mut HashMap<([usize; 2], [Contact; 2], u64), Matrix6<f64>>,
+    cache: &'a mut ExpCache,
 }
 
 impl<'a> MonodromyObserver<'a> {
-    pub fn new(
-        model: &'a Model,
-        clock: TeClock,
-        origin: f64,
-        cache: &'a mut HashMap<([usize; 2], [Contact; 2], u64), Matrix6<f64>>,
-    ) -> Self {
+    pub fn new(model: &'a Model, clock: TeClock, origin: f64, cache: &'a mut ExpCache) -> Self {
         MonodromyObserver {
             model,
             clock,
@@ -145,5 +142,40 @@ impl Observer for MonodromyObserver<'_> {
             .entry((levels, contact, dtau.to_bits()))
             .or_insert_with(|| (model.dynamic_matrix(levels, contact) * dtau).exp());
         self.product = e * self.product;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `de/dtau` against central differences of the model's transmission error.
+    #[test]
+    fn te_rate_is_the_derivative_of_the_transmission_error() {
+        let params = crate::GearTrainParams {
+            te_amplitude_mm: [0.01, 0.02],
+            ..Default::default()
+        };
+        let model = Model::new(&params).unwrap();
+        let (omega, phase) = (0.8, 0.3);
+        let sched = crate::solve::MeshSchedule::new(&model, phase);
+        let clock = TeClock {
+            te: model.te,
+            ratio: sched.ratio,
+            phase: sched.phase,
+            dtau_dc: 2.0 * std::f64::consts::PI / omega,
+        };
+        let e = |c: f64| model.transmission_error(sched.mesh_states(c));
+        for c in [0.1, 0.77, 1.4] {
+            let h = 1e-6;
+            for j in 0..2 {
+                let fd = (e(c + h)[j] - e(c - h)[j]) / (2.0 * h) / clock.dtau_dc;
+                let rate = clock.rate(j, c);
+                assert!(
+                    (rate - fd).abs() <= 1e-8 * rate.abs().max(1e-3),
+                    "{rate} vs {fd}"
+                );
+            }
+        }
     }
 }
