@@ -14,6 +14,8 @@ use crate::orbit::OrbitError;
 const MAX_BISECTIONS: u32 = 40;
 /// Imaginary part, relative to the modulus, above which the critical multiplier is a pair.
 const COMPLEX_TOLERANCE: f64 = 1e-6;
+/// False position stops when the crossing modulus is this close to one.
+const CROSSING_TOLERANCE: f64 = 1e-9;
 /// A stability change whose nearest multiplier stays farther than this from the unit circle
 /// is not a smooth crossing but a jump of the monodromy: the orbit grazed a backlash boundary.
 const SMOOTH_CROSSING: f64 = 1e-2;
@@ -59,21 +61,40 @@ pub fn locate(
     settings: &BranchSettings,
     after: usize,
 ) -> Bifurcation {
+    let crossing = Crossing::between(&a.point, &b.point, watch);
     let (mut lo, mut hi) = (a.clone(), b.clone());
+    let (mut g_lo, mut g_hi) = (crossing.g(&lo.point), crossing.g(&hi.point));
+    let mut kept = 0i32;
     for _ in 0..MAX_BISECTIONS {
         let gap = hi.x - lo.x;
         if gap.norm() <= settings.locate_tolerance {
             break;
         }
-        let mid = (lo.x + hi.x) / 2.0;
+        let s = crossing.next_fraction(g_lo, g_hi);
+        let predicted = lo.x + gap * s;
         let chord = gap.normalize();
-        let Ok(node) = on_branch(sys, &mid, &chord, &chord, settings) else {
+        let Ok(node) = on_branch(sys, &predicted, &chord, &chord, settings) else {
             break;
         };
-        if watch.same(&node.point, &a.point) {
-            lo = node;
+        let g = crossing.g(&node.point);
+        if g.is_some_and(|g| g.abs() <= CROSSING_TOLERANCE) {
+            (lo, hi) = (node.clone(), node);
+            break;
+        }
+        // Illinois: an end kept twice running has its value halved, so false position
+        // does not stall on one side
+        if crossing.same_side(&node.point, &a.point, g, g_lo) {
+            (lo, g_lo) = (node, g);
+            kept = if kept < 0 { kept - 1 } else { -1 };
+            if kept <= -2 {
+                g_hi = g_hi.map(|v| v / 2.0);
+            }
         } else {
-            hi = node;
+            (hi, g_hi) = (node, g);
+            kept = if kept > 0 { kept + 1 } else { 1 };
+            if kept >= 2 {
+                g_lo = g_lo.map(|v| v / 2.0);
+            }
         }
     }
     let turns = a.tangent[6] * b.tangent[6] < 0.0;
@@ -89,6 +110,54 @@ pub fn locate(
         bracket: [a.point.parameter, b.point.parameter],
         after,
         parameter_turns: turns,
+    }
+}
+
+/// A multiplier modulus crossing one between the ends of a stability bracket: the
+/// `j`-th largest, `j` the smaller end's count of multipliers outside the circle, so
+/// `g = |m_j| - 1` is continuous along the branch and changes sign in the bracket. Without
+/// one (an impact bracket, or ends of the same sign) the bracket is bisected.
+struct Crossing {
+    watch: Watch,
+    index: Option<usize>,
+}
+
+impl Crossing {
+    fn between(a: &BranchPoint, b: &BranchPoint, watch: Watch) -> Self {
+        let j = a.unstable_count().min(b.unstable_count());
+        let g = |p: &BranchPoint| p.orbit.floquet.multipliers[j].norm() - 1.0;
+        let usable = watch == Watch::Stability && j < 6 && g(a) * g(b) < 0.0;
+        Crossing {
+            watch,
+            index: usable.then_some(j),
+        }
+    }
+
+    fn g(&self, p: &BranchPoint) -> Option<f64> {
+        self.index
+            .map(|j| p.orbit.floquet.multipliers[j].norm() - 1.0)
+    }
+
+    /// Where along the chord to try next: false position on `g`, else the midpoint.
+    fn next_fraction(&self, g_lo: Option<f64>, g_hi: Option<f64>) -> f64 {
+        match (g_lo, g_hi) {
+            (Some(l), Some(h)) if l != h => (l / (l - h)).clamp(0.05, 0.95),
+            _ => 0.5,
+        }
+    }
+
+    /// Whether `p` (with `g`) lies on the side of the bracket's start `a` (with `g_a`).
+    fn same_side(
+        &self,
+        p: &BranchPoint,
+        a: &BranchPoint,
+        g: Option<f64>,
+        g_a: Option<f64>,
+    ) -> bool {
+        match (g, g_a) {
+            (Some(g), Some(ga)) => g * ga > 0.0,
+            _ => self.watch.same(p, a),
+        }
     }
 }
 

@@ -1,10 +1,11 @@
 //! The extended system of pseudo-arclength continuation in `x = (y, p)`: the period map's
 //! residual `P(y, p) - y` and its 6 x 7 Jacobian `[M - I | dP/dp]`.
 //!
-//! `M = dP/dy` is the exact monodromy ([`PeriodMap::with_monodromy`]); `dP/dp` is a central
+//! `M = dP/dy` is the exact monodromy ([`PeriodMap::with_monodromy`]); `dP/dp` is a forward
 //! finite difference in the parameter (step [`fd_step`]): the map's dependence on Omega goes
-//! through the engine's whole schedule, and a difference of two exact maps is accurate to
-//! about `1e-10` here, ample for a Newton Jacobian (see docs/branches.md).
+//! through the engine's whole schedule; the difference's error, about `1e-6` relative, only
+//! slows Newton's convergence from quadratic to a rate near `1e-6` per iteration, and the
+//! converged point does not depend on it (see docs/branches.md).
 
 use nalgebra::{SMatrix, SVector, Vector6};
 
@@ -17,10 +18,10 @@ use crate::solve::{OperatingPoint, SolveSettings};
 pub type Vector7 = SVector<f64, 7>;
 pub type Jacobian = SMatrix<f64, 6, 7>;
 
-/// Relative step of the central difference `dP/dp`: near the cube root of machine epsilon
-/// times the parameter's scale, balancing truncation (`d^2`) against rounding (`eps / d`).
+/// Step of the difference `dP/dp`: near the square root of machine epsilon times the
+/// parameter's scale, balancing truncation (`d`) against rounding (`eps / d`).
 pub fn fd_step(p: f64) -> f64 {
-    1e-6 * p.abs().max(1.0)
+    1e-7 * p.abs().max(1.0)
 }
 
 /// The orbits of one model over one parameter: period `k` system periods, all else fixed.
@@ -89,26 +90,20 @@ impl<'m> System<'m> {
 }
 
 impl System<'_> {
-    /// `dP/dp` at `(y, p)`, `py = P(y, p)`: a central difference, one-sided where a
-    /// neighbour would cross the phase's canonical cell `[0, g/z2)` (the schedule reduces the
-    /// phase there, which shifts its frame: the map is not continuous across).
+    /// `dP/dp` at `(y, p)`, `py = P(y, p)`: a forward difference (one map more than the
+    /// point's own), backward where the forward neighbour would leave the phase's canonical
+    /// cell `[0, g/z2)` (the schedule reduces the phase there, which shifts its frame: the
+    /// map is not continuous across).
     fn parameter_derivative(&self, y: &[f64; 6], p: f64, py: &[f64; 6]) -> Result<[f64; 6]> {
-        let d = fd_step(p);
-        let (back, ahead) = match self.parameter {
-            Parameter::Omega => (true, true),
-            Parameter::Phase => {
-                let cell = |q: f64| self.model.phasing.canonical(q);
-                let c = cell(p);
-                (cell(p - d) < c, cell(p + d) > c)
+        let mut d = fd_step(p);
+        if self.parameter == Parameter::Phase {
+            let cell = |q: f64| self.model.phasing.canonical(q);
+            if cell(p + d) < cell(p) {
+                d = -d;
             }
-        };
-        let image = |q: f64| self.map_at(q).and_then(|mut m| m.map(*y));
-        let (hi, lo, span) = match (back, ahead) {
-            (true, true) => (image(p + d)?, image(p - d)?, 2.0 * d),
-            (false, _) => (image(p + d)?, *py, d),
-            (true, false) => (*py, image(p - d)?, d),
-        };
-        Ok(std::array::from_fn(|i| (hi[i] - lo[i]) / span))
+        }
+        let near = self.map_at(p + d)?.map(*y)?;
+        Ok(std::array::from_fn(|i| (near[i] - py[i]) / d))
     }
 }
 
