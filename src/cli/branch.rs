@@ -10,7 +10,7 @@ use serde::Serialize;
 use gearphase::measure::Impact;
 use gearphase::orbit::continuation::{
     Bifurcation, BifurcationKind, Branch, BranchEnd, BranchPoint, BranchSettings, Parameter,
-    continue_branch, switch_at_period_doubling,
+    continue_branch, step_failure, switch_at_period_doubling,
 };
 use gearphase::orbit::{OrbitError, OrbitSettings};
 use gearphase::solve::OperatingPoint;
@@ -254,10 +254,11 @@ pub fn run(a: BranchArgs) -> anyhow::Result<()> {
             ) {
                 Ok(b) => switched.push(b),
                 Err(e) => eprintln!(
-                    "note: no period-{} branch from the period doubling at {} = {}: {e}",
+                    "note: no period-{} branch from the period doubling at {} = {}: {}",
                     2 * main.period_multiple,
                     parameter.name(),
-                    pd.point.parameter
+                    pd.point.parameter,
+                    step_failure(&e)
                 ),
             }
         }

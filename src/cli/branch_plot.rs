@@ -4,8 +4,8 @@
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
-use gearphase::orbit::continuation::{Branch, Parameter};
-use gearphase::plot::{BranchCurve, BranchPlot, Dots, Mark, save_as};
+use gearphase::orbit::continuation::{BifurcationKind, Branch, Parameter};
+use gearphase::plot::{BranchCurve, BranchPlot, Dots, Marks, save_as};
 use gearphase::solve::OperatingPoint;
 use gearphase::sweep::{Continuation, Direction, Mode, SweepPlan, SweepRow, run_sweep};
 use gearphase::{Model, SolveSettings};
@@ -28,21 +28,43 @@ pub fn draw(
     switched: &[Branch],
 ) -> anyhow::Result<()> {
     let mut curves = Vec::new();
-    let mut marks = Vec::new();
+    let mut named = Vec::new();
     for b in std::iter::once(main).chain(switched) {
+        let first = !named.contains(&b.period_multiple);
+        named.push(b.period_multiple);
         curves.push(BranchCurve {
-            name: format!(
-                "period {} (solid stable, dashed unstable)",
-                b.period_multiple
-            ),
+            name: if first {
+                format!(
+                    "period {} (solid stable, dashed unstable)",
+                    b.period_multiple
+                )
+            } else {
+                String::new()
+            },
             runs: runs(b, req.parameter),
         });
-        marks.extend(b.bifurcations.iter().map(|f| Mark {
-            x: req.parameter.value(f.point.point),
-            y: f.point.rms[0],
-            label: f.kind.name().to_string(),
-        }));
     }
+    let kinds = [
+        BifurcationKind::Fold,
+        BifurcationKind::PeriodDoubling,
+        BifurcationKind::NeimarkSacker,
+        BifurcationKind::Grazing,
+    ];
+    let marks = kinds
+        .iter()
+        .enumerate()
+        .map(|(symbol, &kind)| Marks {
+            label: kind.name().to_string(),
+            symbol,
+            points: std::iter::once(main)
+                .chain(switched)
+                .flat_map(|b| b.bifurcations.iter())
+                .filter(|f| f.kind == kind)
+                .map(|f| (req.parameter.value(f.point.point), f.point.rms[0]))
+                .collect(),
+        })
+        .filter(|m| !m.points.is_empty())
+        .collect();
     let dots = if req.parameter == Parameter::Omega && req.sweep_points > 0 {
         sweeps(req, model, solve)?
     } else {
@@ -63,6 +85,7 @@ pub fn draw(
         ),
         x_label: x_label.into(),
         y_label: "RMS u1' (stage I)".into(),
+        y_max: y_max(&dots, main),
         curves,
         marks,
         dots,
@@ -70,6 +93,18 @@ pub fn draw(
     save_as(req.path, &fig)?;
     eprintln!("wrote {}", req.path.display());
     Ok(())
+}
+
+/// The y axis ends at twice the largest RMS marching found (or the main branch's start): a
+/// branch climbing towards an instability would flatten everything else.
+fn y_max(dots: &[Dots], main: &Branch) -> Option<f64> {
+    let marched = dots
+        .iter()
+        .flat_map(|d| d.points.iter().map(|p| p.1))
+        .fold(0.0, f64::max);
+    let start = main.points.first().map_or(0.0, |p| p.rms[0]);
+    let top = 2.0 * marched.max(start);
+    (top > 0.0).then_some(top)
 }
 
 /// The branch as runs of equal stability, each run sharing its end point with the next so

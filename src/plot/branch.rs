@@ -15,11 +15,12 @@ pub struct BranchCurve {
     pub runs: Vec<(bool, Vec<(f64, f64)>)>,
 }
 
-/// A labelled point (a bifurcation).
-pub struct Mark {
-    pub x: f64,
-    pub y: f64,
+/// Points of one kind of bifurcation, drawn with one symbol named in the legend.
+pub struct Marks {
     pub label: String,
+    /// 0 filled triangle, 1 ring, 2 cross, 3 dot.
+    pub symbol: usize,
+    pub points: Vec<(f64, f64)>,
 }
 
 /// Dots of a marching sweep.
@@ -32,9 +33,12 @@ pub struct BranchPlot {
     pub title: String,
     pub x_label: String,
     pub y_label: String,
+    /// Curves; an empty name shares the legend entry of an earlier curve.
     pub curves: Vec<BranchCurve>,
-    pub marks: Vec<Mark>,
+    pub marks: Vec<Marks>,
     pub dots: Vec<Dots>,
+    /// Fixed upper end of the y axis (else the data's extent).
+    pub y_max: Option<f64>,
 }
 
 impl Figure for BranchPlot {
@@ -53,6 +57,7 @@ impl Figure for BranchPlot {
             .collect();
         let (xlo, xhi) = extent(all.iter().map(|p| p.0));
         let (lo, hi) = extent(all.iter().map(|p| p.1));
+        let hi = self.y_max.map_or(hi, |m| m.min(hi));
         let pad = 0.05 * (hi - lo);
         let mut chart = ChartBuilder::on(root)
             .caption(&self.title, (FONT, 24))
@@ -78,8 +83,12 @@ impl Figure for BranchPlot {
                 .label(d.name.as_str())
                 .legend(move |(x, y)| Circle::new((x + 10, y), 4, c.filled()));
         }
-        for (k, curve) in self.curves.iter().enumerate() {
-            let c = PALETTE[k % PALETTE.len()];
+        let mut colour = 0;
+        for curve in &self.curves {
+            if !curve.name.is_empty() {
+                colour += 1;
+            }
+            let c = PALETTE[(colour + PALETTE.len() - 1) % PALETTE.len()];
             for (i, (stable, pts)) in curve.runs.iter().enumerate() {
                 let style = c.stroke_width(2);
                 let drawn = if *stable {
@@ -88,7 +97,7 @@ impl Figure for BranchPlot {
                     chart.draw_series(DashedLineSeries::new(pts.iter().copied(), 8, 5, style))
                 }
                 .map_err(msg)?;
-                if i == 0 {
+                if i == 0 && !curve.name.is_empty() {
                     drawn.label(curve.name.as_str()).legend(move |(x, y)| {
                         PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
                     });
@@ -97,13 +106,35 @@ impl Figure for BranchPlot {
         }
         let black = RGBColor(0, 0, 0);
         for m in &self.marks {
-            chart
-                .draw_series(std::iter::once(
-                    EmptyElement::at((m.x, m.y))
-                        + TriangleMarker::new((0, 0), 6, black.filled())
-                        + Text::new(m.label.clone(), (6, -18), (FONT, 14)),
-                ))
-                .map_err(msg)?;
+            let k = m.symbol;
+            let drawn = match k % 4 {
+                0 => chart.draw_series(
+                    m.points
+                        .iter()
+                        .map(|&p| TriangleMarker::new(p, 7, black.filled())),
+                ),
+                1 => chart.draw_series(
+                    m.points
+                        .iter()
+                        .map(|&p| Circle::new(p, 6, black.stroke_width(2))),
+                ),
+                2 => chart.draw_series(
+                    m.points
+                        .iter()
+                        .map(|&p| Cross::new(p, 6, black.stroke_width(2))),
+                ),
+                _ => chart.draw_series(m.points.iter().map(|&p| Circle::new(p, 3, black.filled()))),
+            }
+            .map_err(msg)?;
+            drawn.label(m.label.as_str()).legend(move |(x, y)| {
+                let at = (x + 10, y);
+                match k % 4 {
+                    0 => TriangleMarker::new(at, 7, black.filled()).into_dyn(),
+                    1 => Circle::new(at, 6, black.stroke_width(2)).into_dyn(),
+                    2 => Cross::new(at, 6, black.stroke_width(2)).into_dyn(),
+                    _ => Circle::new(at, 3, black.filled()).into_dyn(),
+                }
+            });
         }
         chart
             .configure_series_labels()

@@ -6,7 +6,7 @@ mod branch;
 mod heatmap;
 mod lines;
 
-pub use branch::{BranchCurve, BranchPlot, Dots, Mark, save_as};
+pub use branch::{BranchCurve, BranchPlot, Dots, Marks, save_as};
 pub use heatmap::HeatMap;
 pub use lines::{LinePlot, Series, SeriesStyle};
 

@@ -57,8 +57,8 @@ pub fn switch_at_period_doubling(
             iterations: first.point.orbit.newton_iterations,
             residual: split,
             tolerance: 0.1 * settings.initial_step,
-            reason: "the corrector fell back onto the period-k orbit: no period-2k branch \
-                     leaves this period doubling"
+            reason: "it fell back onto the period-k orbit (scaled |P_k(y) - y| given as the \
+                     residual): no period-2k branch leaves this period doubling"
                 .to_string(),
             state: first.point.orbit.state,
         });
