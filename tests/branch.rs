@@ -230,3 +230,27 @@ fn cli_json_has_points_bifurcations_and_switched() {
     assert!(v["bifurcations"].is_array() && v["switched"].is_array());
     assert_eq!(p["omega"].as_f64(), Some(1.0));
 }
+
+/// A start far from any orbit is refused with the shooting's error, not a branch of one point.
+#[test]
+fn a_start_that_diverges_is_an_error() {
+    let m = ratio1();
+    let s = SolveSettings::default();
+    let op = OperatingPoint::new(1.0, 0.0);
+    let settings = BranchSettings::default();
+    let far = [9e5, -9e5, 9e5, 9e5, -9e5, 9e5];
+    let e = continue_branch(&m, op, Parameter::Omega, [1.0, 1.1], far, &settings, &s)
+        .expect_err("no orbit from there");
+    eprintln!("{e}");
+    assert!(
+        matches!(
+            e,
+            gearphase::orbit::OrbitError::Diverged { .. }
+                | gearphase::orbit::OrbitError::NotConverged { .. }
+        ),
+        "{e:?}"
+    );
+    let empty = continue_branch(&m, op, Parameter::Omega, [1.0, 1.0], far, &settings, &s)
+        .expect_err("empty range");
+    assert!(empty.to_string().contains("empty"), "{empty}");
+}
