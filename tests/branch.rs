@@ -194,6 +194,14 @@ fn cli_refuses_bad_input_with_one_error_line() {
     );
     fails_with(&["branch", "--omega", "1:x"], &["--omega", "'x'"]);
     fails_with(
+        &["branch", "--omega", "1:1.1", "--plot", "b.pdf"],
+        &["--plot", ".png or .svg"],
+    );
+    fails_with(
+        &["branch", "--omega", "1:1.1", "--phase", "0:0.1"],
+        &["only one of them"],
+    );
+    fails_with(
         &[
             "branch",
             "--omega",

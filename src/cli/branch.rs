@@ -222,6 +222,15 @@ pub fn run(a: BranchArgs) -> anyhow::Result<()> {
             range[1]
         );
     }
+    if let Some(path) = &a.plot {
+        let ext = path.extension().and_then(|e| e.to_str());
+        if !matches!(ext, Some("png" | "svg")) {
+            anyhow::bail!(
+                "invalid --plot '{}': the file name must end in .png or .svg",
+                path.display()
+            );
+        }
+    }
     note_long_run(&model, &solve, start_op.omega, 1);
     let marched = steady_state(&model, start_op, &solve)
         .map_err(|e| anyhow::anyhow!("{e}"))
