@@ -262,3 +262,25 @@ fn a_start_that_diverges_is_an_error() {
         .expect_err("empty range");
     assert!(empty.to_string().contains("empty"), "{empty}");
 }
+
+/// The same continuation in phi (ratio1, Omega 1.1, phi 0.1 to 0.3): the branch ends at 0.3 on
+/// the orbit marching finds there.
+#[test]
+fn continuation_in_phase_ends_on_the_marched_orbit() {
+    let m = ratio1();
+    let s = SolveSettings::default();
+    let op = OperatingPoint::new(1.1, 0.1);
+    let start = steady_state(&m, op, &s).unwrap().poincare[0];
+    let settings = BranchSettings::default();
+    let b = continue_branch(&m, op, Parameter::Phase, [0.1, 0.3], start, &settings, &s).unwrap();
+    assert_eq!(b.end, BranchEnd::RangeEnd);
+    let last = b.points.last().unwrap();
+    assert!((last.point.phase - 0.3).abs() < 1e-12 && last.point.omega == 1.1);
+    let marched = steady_state(&m, OperatingPoint::new(1.1, 0.3), &s).unwrap();
+    assert!(
+        (last.rms[0] - marched.rms[0]).abs() < 1e-6 * marched.rms[0],
+        "branch {} marching {}",
+        last.rms[0],
+        marched.rms[0]
+    );
+}

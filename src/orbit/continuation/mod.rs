@@ -298,3 +298,30 @@ pub fn continue_branch(
     let first = trace::first_node(&sys, &join(&start, range[0]), &along, settings)?;
     Ok(trace::trace(&sys, first, range, settings, None))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_must_have_two_finite_ends_and_positive_omega() {
+        assert!(check_range(Parameter::Omega, [1.0, 2.0]).is_ok());
+        assert!(check_range(Parameter::Omega, [2.0, 1.0]).is_ok());
+        assert!(check_range(Parameter::Phase, [-0.1, 0.2]).is_ok());
+        let msg = |p, r| check_range(p, r).unwrap_err().to_string();
+        assert!(msg(Parameter::Omega, [1.0, 1.0]).contains("empty"));
+        assert!(msg(Parameter::Omega, [0.0, 1.0]).contains("> 0"));
+        assert!(msg(Parameter::Phase, [f64::NAN, 1.0]).contains("finite"));
+        assert!(BranchSettings::default().validate().is_ok());
+        let bad = BranchSettings {
+            initial_step: 1.0,
+            ..BranchSettings::default()
+        };
+        assert!(
+            bad.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("initial step")
+        );
+    }
+}

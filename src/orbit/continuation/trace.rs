@@ -199,3 +199,18 @@ pub fn period_k_distance(sys: &System, k: u32, node: &Node) -> f64 {
         .and_then(|mut m| m.map(y));
     image.map_or(f64::INFINITY, |py| crate::orbit::scaled_residual(&y, &py))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_step_grows_when_easy_and_shrinks_when_slow_within_its_bounds() {
+        let s = BranchSettings::default();
+        assert_eq!(next_step(0.02, 2, &s), 0.02 * s.grow);
+        assert_eq!(next_step(s.max_step, 1, &s), s.max_step);
+        assert_eq!(next_step(0.02, 4, &s), 0.02);
+        assert_eq!(next_step(0.02, 7, &s), 0.02 * s.shrink);
+        assert_eq!(next_step(s.min_step, 9, &s), s.min_step);
+    }
+}
