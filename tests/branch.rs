@@ -125,7 +125,7 @@ fn every_point_is_a_fixed_point_of_the_period_map() {
 }
 
 /// ratio1 at Omega 0.8 is period-doubled by marching (Poincare period 2) and period 1 at
-/// 0.76: the branch has a period doubling between, with a multiplier within 1e-3 of -1, and
+/// 0.78: the branch from 0.76 has a period doubling between, with a multiplier within 1e-3 of -1, and
 /// the switched period-2 branch carries marching's RMS at 0.8.
 #[test]
 fn period_doubling_where_marching_doubles_its_period() {
@@ -135,7 +135,7 @@ fn period_doubling_where_marching_doubles_its_period() {
         let st = steady_state(&m, OperatingPoint::new(w, 0.0), &s).unwrap();
         (poincare_period(&st.poincare, POINCARE_TOLERANCE), st.rms[0])
     };
-    let (p_lo, _) = period(0.76);
+    let (p_lo, _) = period(0.78);
     let (p_hi, rms_hi) = period(0.8);
     assert_eq!((p_lo, p_hi), (Some(1), Some(2)));
     let b = branch(&m, [0.76, 0.8], &s);
@@ -150,7 +150,7 @@ fn period_doubling_where_marching_doubles_its_period() {
         pd.multiplier
     );
     let w = pd.point.point.omega;
-    assert!(w > 0.76 && w < 0.8, "{w}");
+    assert!(w > 0.78 && w < 0.8, "{w}");
     let settings = BranchSettings::default();
     let op = OperatingPoint::new(0.76, 0.0);
     let two = switch_at_period_doubling(&m, op, Parameter::Omega, [0.76, 0.8], pd, &settings, &s)
