@@ -7,6 +7,7 @@
 //! (`period_map`). The monodromy's eigenvalues are the Floquet multipliers (`floquet`).
 //! The method and the checks are in docs/orbits.md.
 
+pub mod continuation;
 mod error;
 mod floquet;
 mod measure;
