@@ -333,8 +333,8 @@ fn write_csv(path: &std::path::Path, main: &Branch, switched: &[Branch]) -> anyh
                 p.rms[1],
                 p.stable(),
                 p.max_multiplier(),
-                p.impact[0].name(),
-                p.impact[1].name(),
+                p.impact[0],
+                p.impact[1],
                 p.orbit.period_cycles
             ));
         }
@@ -387,8 +387,8 @@ fn print_table(b: &Branch) {
             sig(p.rms[1]),
             if p.stable() { "yes" } else { "no" },
             sig(p.max_multiplier()),
-            p.impact[0].name(),
-            p.impact[1].name()
+            p.impact[0],
+            p.impact[1]
         );
     }
 }
