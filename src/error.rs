@@ -38,6 +38,13 @@ pub enum Error {
         place: String,
         what: String,
     },
+    /// `--steady shoot` found no periodic orbit (the orbit module's message).
+    #[error("steady state by shooting at Omega {omega}, phi {phase}: {message}")]
+    Shooting {
+        omega: f64,
+        phase: f64,
+        message: String,
+    },
     /// A long computation was cancelled by its caller.
     #[error("cancelled")]
     Cancelled,

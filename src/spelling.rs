@@ -56,8 +56,9 @@ mod tests {
     use serde::de::DeserializeOwned;
     use strum::VariantArray;
 
+    use crate::orbit::SteadyPath;
     use crate::params::ContactRatioMode;
-    use crate::solve::{Engine, RmsMethod};
+    use crate::solve::{Engine, RmsMethod, Steady};
     use crate::stiffness::StiffnessMethod;
     use crate::sweep::{Continuation, Direction};
 
@@ -96,6 +97,8 @@ mod tests {
         round_trips::<Direction>(&["independent", "up", "down"]);
         round_trips::<Continuation>(&["up", "down", "both"]);
         round_trips::<StiffnessMethod>(&["iso6336"]);
+        round_trips::<Steady>(&["march", "shoot", "auto"]);
+        round_trips::<SteadyPath>(&["march", "shoot", "auto-shoot", "auto-march"]);
     }
 
     #[test]

@@ -109,6 +109,7 @@ fn cell(index: usize) -> GridCell {
         impact: [gearphase::measure::Impact::None; 2],
         periodic: true,
         settled: true,
+        steady: gearphase::orbit::SteadyPath::March,
     }
 }
 

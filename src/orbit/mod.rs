@@ -13,6 +13,7 @@ mod measure;
 pub mod monodromy;
 pub mod newton;
 pub mod period_map;
+mod steady;
 
 pub use error::OrbitError;
 pub use floquet::{Critical, Floquet};
@@ -20,6 +21,10 @@ pub use measure::measure;
 pub use monodromy::Graze;
 pub use newton::scaled_residual;
 pub use period_map::{MapImage, PeriodMap};
+pub use steady::{
+    CLOSE_DISTANCE, MAX_PERIOD_MULTIPLE, SHORT_TRANSIENT_CYCLES, STEADY_NEWTON_ITERATIONS,
+    ShotOrbit, SteadyOutcome, SteadyPath, steady_state_with, steady_state_with_in,
+};
 
 use nalgebra::Matrix6;
 

@@ -7,7 +7,8 @@ use super::monodromy::{ExpCache, Graze, MonodromyObserver, TeClock};
 use crate::error::{Error, Result};
 use crate::model::{Contact, Model};
 use crate::solve::{
-    DIVERGENCE_LIMIT, Engine, Observer, OperatingPoint, SimState, Simulation, SolveSettings,
+    DIVERGENCE_LIMIT, Engine, Observer, OmegaCache, OperatingPoint, SimState, Simulation,
+    SolveSettings, Steady,
 };
 
 /// `P(y0)` and, from [`PeriodMap::with_monodromy`], `dP/dy0` and the slowest crossing.
@@ -39,6 +40,17 @@ impl<'m> PeriodMap<'m> {
         period_multiple: u32,
         settings: &SolveSettings,
     ) -> Result<Self> {
+        Self::new_in(model, op, period_multiple, settings, None)
+    }
+
+    /// [`PeriodMap::new`] with the exact engine's Omega-only parts from `cache` (a grid's).
+    pub fn new_in(
+        model: &'m Model,
+        op: OperatingPoint,
+        period_multiple: u32,
+        settings: &SolveSettings,
+        cache: Option<&OmegaCache>,
+    ) -> Result<Self> {
         if period_multiple == 0 {
             return Err(Error::invalid(
                 "period_multiple",
@@ -49,9 +61,10 @@ impl<'m> PeriodMap<'m> {
         let settings = SolveSettings {
             engine: Engine::Exact,
             initial: None,
+            steady: Steady::March,
             ..settings.clone()
         };
-        let sim = Simulation::new(model, op, &settings)?;
+        let sim = Simulation::new_in(model, op, &settings, cache)?;
         let sched = sim.engine.schedule();
         let clock = TeClock {
             te: model.te,

@@ -70,6 +70,40 @@ pub enum RmsMethod {
 }
 spelled!(RmsMethod, "RMS method");
 
+/// How a steady state is found (docs/orbits.md, "Steady states by shooting").
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Serialize,
+    Deserialize,
+    Default,
+    strum::Display,
+    strum::IntoStaticStr,
+    strum::VariantArray,
+)]
+#[serde(into = "&'static str", try_from = "String")]
+#[strum(serialize_all = "lowercase")]
+pub enum Steady {
+    /// March through the whole transient and record ([`steady_state`]).
+    #[default]
+    March,
+    /// March a short transient, then shoot the periodic orbit; fail if shooting fails.
+    Shoot,
+    /// Shoot, and keep the orbit only when it is stable and the marched state is close to it;
+    /// otherwise march.
+    Auto,
+}
+spelled!(Steady, "steady-state mode");
+
+impl Steady {
+    pub fn is_march(&self) -> bool {
+        *self == Steady::March
+    }
+}
+
 /// The dynamic state and where it is: absolute stage-I mesh cycles `c`,
 /// `y = [u1, u2, u3, u1', u2', u3']` (velocities in `d/dtau`), contact region per stage.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -140,6 +174,10 @@ pub struct SolveSettings {
     /// RMS sampled uniformly or integrated exactly.
     #[serde(default)]
     pub rms: RmsMethod,
+    /// Marching, shooting or automatic; left out of the JSON form when marching, so the
+    /// fingerprints of marched runs (sweep journals) stay as they were.
+    #[serde(default, skip_serializing_if = "Steady::is_march")]
+    pub steady: Steady,
 }
 
 impl Default for SolveSettings {
@@ -153,6 +191,7 @@ impl Default for SolveSettings {
             keep_series: false,
             initial: None,
             rms: RmsMethod::Sampled,
+            steady: Steady::March,
         }
     }
 }
@@ -174,6 +213,14 @@ impl SolveSettings {
                 "steps_per_cycle",
                 self.steps_per_cycle,
                 "must lie in 4..=1000000",
+            ));
+        }
+        if self.engine == Engine::Rk && !self.steady.is_march() {
+            return Err(Error::invalid(
+                "steady-state mode",
+                self.steady,
+                "shoot and auto use the exact engine's period map: use --engine exact, or \
+                 --steady march with --engine rk",
             ));
         }
         if let Some(y) = self.initial

@@ -9,7 +9,8 @@ use serde::Serialize;
 use crate::error::{Error, Result};
 use crate::measure::{Impact, POINCARE_TOLERANCE, SteadyState, poincare_period};
 use crate::model::Model;
-use crate::solve::{Engine, OmegaCache, OperatingPoint, SolveSettings, rk, steady_state_in};
+use crate::orbit::{SteadyPath, steady_state_with_in};
+use crate::solve::{Engine, OmegaCache, OperatingPoint, SolveSettings, rk};
 
 /// The result at one grid point (without the time series).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -24,10 +25,12 @@ pub struct GridCell {
     /// Whether the Poincare section of the record repeats (`poincare_period` finds a period):
     /// false for quasi-periodic, chaotic or unsettled responses, which can pass the halves test.
     pub settled: bool,
+    /// How the steady state was found (`march`, `shoot`, `auto-shoot`, `auto-march`).
+    pub steady: SteadyPath,
 }
 
 impl GridCell {
-    fn from_state(index: usize, s: &SteadyState) -> Self {
+    fn from_state(index: usize, s: &SteadyState, steady: SteadyPath) -> Self {
         GridCell {
             index,
             omega: s.omega,
@@ -36,6 +39,7 @@ impl GridCell {
             impact: s.impact,
             periodic: s.periodic,
             settled: poincare_period(&s.poincare, POINCARE_TOLERANCE).is_some(),
+            steady,
         }
     }
 }
@@ -84,8 +88,8 @@ pub fn run_grid(
             if cancel.load(Ordering::Relaxed) {
                 return Err(Error::Cancelled);
             }
-            let s = steady_state_in(model, *op, &settings, Some(&cache))?;
-            let cell = GridCell::from_state(i, &s);
+            let s = steady_state_with_in(model, *op, &settings, Some(&cache))?;
+            let cell = GridCell::from_state(i, &s.state, s.path);
             let d = done.fetch_add(1, Ordering::Relaxed) + 1;
             progress.cell_done(&cell, d, total);
             Ok(cell)

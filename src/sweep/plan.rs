@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::measure::Impact;
+use crate::orbit::SteadyPath;
 use crate::spelling::spelled;
 
 /// How a row's steady state was started (MODEL.md section 5, "frequency sweeps").
@@ -197,6 +198,8 @@ pub struct SweepRow {
     /// How many of the initial states reached it.
     pub found_by: usize,
     pub periodic: bool,
+    /// How the steady state was found (`march`, `shoot`, `auto-shoot`, `auto-march`).
+    pub steady: SteadyPath,
     /// State at the end of the record, for continuation and resuming (not part of the output).
     #[serde(skip)]
     pub final_state: Option<[f64; 6]>,

@@ -13,7 +13,8 @@ use super::plan::{Direction, Distinctness, Mode, SweepPlan, SweepRow};
 use crate::error::{Error, Result};
 use crate::measure::SteadyState;
 use crate::model::Model;
-use crate::solve::{OperatingPoint, SolveSettings, steady_state};
+use crate::orbit::{SteadyPath, steady_state_with};
+use crate::solve::{OperatingPoint, SolveSettings};
 
 /// Receives the rows of each finished grid point (from worker threads), with the steady-state
 /// solves done so far and in all.
@@ -111,7 +112,14 @@ impl Ctx<'_> {
         self.sink.rows_done(rows, d, self.total);
     }
 
-    fn row(&self, s: &SteadyState, dir: Direction, io: usize, ip: usize) -> SweepRow {
+    fn row(
+        &self,
+        s: &SteadyState,
+        steady: SteadyPath,
+        dir: Direction,
+        io: usize,
+        ip: usize,
+    ) -> SweepRow {
         SweepRow {
             omega: self.plan.omegas[io],
             phi: self.plan.phases[ip],
@@ -122,6 +130,7 @@ impl Ctx<'_> {
             start: 0,
             found_by: 1,
             periodic: s.periodic,
+            steady,
             final_state: Some(s.final_state),
             i_omega: io,
             i_phi: ip,
@@ -156,6 +165,7 @@ impl Ctx<'_> {
                 start: 0,
                 found_by: 1,
                 periodic: c.periodic,
+                steady: c.steady,
                 final_state: None,
                 i_omega: io,
                 i_phi: ip,
@@ -217,10 +227,10 @@ impl Ctx<'_> {
                     let mut s = self.settings.clone();
                     s.initial = initial;
                     let op = OperatingPoint::new(self.plan.omegas[io], self.plan.phases[*ip]);
-                    let st = steady_state(self.model, op, &s)?;
-                    let row = self.row(&st, *dir, io, *ip);
+                    let st = steady_state_with(self.model, op, &s)?;
+                    let row = self.row(&st.state, st.path, *dir, io, *ip);
                     self.report(std::slice::from_ref(&row), 1);
-                    initial = Some(st.final_state);
+                    initial = Some(st.state.final_state);
                     rows.push(row);
                 }
                 Ok(rows)
@@ -277,21 +287,23 @@ impl Ctx<'_> {
                     return Err(Error::Cancelled);
                 }
                 let op = OperatingPoint::new(self.plan.omegas[io], self.plan.phases[ip]);
-                let states: Vec<SteadyState> =
+                let (states, paths): (Vec<SteadyState>, Vec<SteadyPath>) =
                     spread_initial_states(self.model, base, op.omega, starts)
                         .into_iter()
                         .map(|y0| {
                             let mut s = self.settings.clone();
                             s.initial = Some(y0);
-                            steady_state(self.model, op, &s)
+                            steady_state_with(self.model, op, &s).map(|o| (o.state, o.path))
                         })
-                        .collect::<Result<_>>()?;
+                        .collect::<Result<Vec<_>>>()?
+                        .into_iter()
+                        .unzip();
                 let rows: Vec<SweepRow> = distinct_states(&states, tol)
                     .into_iter()
                     .map(|(first, count)| SweepRow {
                         start: first,
                         found_by: count,
-                        ..self.row(&states[first], Direction::Independent, io, ip)
+                        ..self.row(&states[first], paths[first], Direction::Independent, io, ip)
                     })
                     .collect();
                 self.report(&rows, starts as u64);

@@ -12,9 +12,13 @@ use serde::Serialize;
 use super::plan::{Direction, SweepRow};
 use crate::error::{Error, Result};
 use crate::measure::Impact;
+use crate::orbit::SteadyPath;
 
 /// Header of the sweep CSV.
-pub const SWEEP_HEADER: &str = "omega_nd,phi_cycles,rms_u1_dot_nd,rms_u3_dot_nd,impact_stage1,impact_stage2,direction,start,found_by,periodic";
+pub const SWEEP_HEADER: &str = "omega_nd,phi_cycles,rms_u1_dot_nd,rms_u3_dot_nd,impact_stage1,impact_stage2,direction,start,found_by,periodic,steady";
+
+/// The header before the `steady` column was added: such tables and journals read as marched.
+const MARCHED_HEADER: &str = "omega_nd,phi_cycles,rms_u1_dot_nd,rms_u3_dot_nd,impact_stage1,impact_stage2,direction,start,found_by,periodic";
 
 /// Extra journal columns: the final state `[u1, u2, u3, u1', u2', u3']`.
 const JOURNAL_EXTRA: &str =
@@ -27,7 +31,7 @@ const JOURNAL_MAGIC: &str = "# gearphase sweep journal v1 fingerprint=";
 fn write_row(w: &mut dyn Write, r: &SweepRow, journal: bool) -> std::io::Result<()> {
     write!(
         w,
-        "{},{},{},{},{},{},{},{},{},{}",
+        "{},{},{},{},{},{},{},{},{},{},{}",
         r.omega,
         r.phi,
         r.rms_u1_dot,
@@ -37,7 +41,8 @@ fn write_row(w: &mut dyn Write, r: &SweepRow, journal: bool) -> std::io::Result<
         r.direction,
         r.start,
         r.found_by,
-        r.periodic
+        r.periodic,
+        r.steady
     )?;
     if journal {
         match r.final_state {
@@ -93,17 +98,29 @@ pub fn parse_csv(text: &str, source: &Path) -> Result<Vec<SweepRow>> {
     let Some((hl, header)) = lines.next() else {
         return Err(bad(1, "empty file, expected the sweep header".into()));
     };
-    let journal = header == format!("{SWEEP_HEADER},{JOURNAL_EXTRA}");
-    if !journal && header != SWEEP_HEADER {
-        return Err(bad(
-            hl + 1,
-            format!("unexpected header, expected '{SWEEP_HEADER}'"),
-        ));
-    }
+    let (columns, journal) = [SWEEP_HEADER, MARCHED_HEADER]
+        .iter()
+        .find_map(|h| {
+            let n = h.split(',').count();
+            if header == *h {
+                Some((n, false))
+            } else if header == format!("{h},{JOURNAL_EXTRA}") {
+                Some((n, true))
+            } else {
+                None
+            }
+        })
+        .ok_or_else(|| {
+            bad(
+                hl + 1,
+                format!("unexpected header, expected '{SWEEP_HEADER}'"),
+            )
+        })?;
+    let has_steady = columns == SWEEP_HEADER.split(',').count();
     let mut rows = Vec::new();
     for (i, line) in lines {
         let f: Vec<&str> = line.split(',').collect();
-        let want = if journal { 16 } else { 10 };
+        let want = if journal { columns + 6 } else { columns };
         if f.len() != want {
             return Err(bad(i + 1, format!("{} fields, expected {want}", f.len())));
         }
@@ -119,10 +136,15 @@ pub fn parse_csv(text: &str, source: &Path) -> Result<Vec<SweepRow>> {
             parse_impact(f[k]).ok_or_else(|| bad(i + 1, format!("unknown impact '{}'", f[k])))
         };
         let direction: Direction = f[6].parse().map_err(|e: String| bad(i + 1, e))?;
-        let final_state = if journal && !f[10].is_empty() {
+        let steady = if has_steady {
+            f[10].parse().map_err(|e: String| bad(i + 1, e))?
+        } else {
+            SteadyPath::March
+        };
+        let final_state = if journal && !f[columns].is_empty() {
             let mut y = [0.0; 6];
             for (k, v) in y.iter_mut().enumerate() {
-                *v = num(10 + k)?;
+                *v = num(columns + k)?;
             }
             Some(y)
         } else {
@@ -142,6 +164,7 @@ pub fn parse_csv(text: &str, source: &Path) -> Result<Vec<SweepRow>> {
                 "false" => false,
                 v => return Err(bad(i + 1, format!("'{v}' is not true/false"))),
             },
+            steady,
             final_state,
             i_omega: 0,
             i_phi: 0,

@@ -1,0 +1,290 @@
+//! The steady state by marching, by shooting, or by shooting checked against marching: the one
+//! function every front end calls ([`steady_state_with`]). The rules are in docs/orbits.md,
+//! "Steady states by shooting".
+
+use serde::{Deserialize, Serialize};
+
+use super::{Critical, OrbitError, OrbitSettings, PeriodMap, measure, scaled_residual, shoot_on};
+use crate::error::{Error, Result};
+use crate::measure::SteadyState;
+use crate::model::Model;
+use crate::solve::{
+    OmegaCache, OperatingPoint, Simulation, SolveSettings, Steady, steady_state_in,
+};
+
+/// Stage-I cycles marched before shooting, rounded up to whole system periods (fewer if
+/// `transient_cycles` asks for less).
+pub const SHORT_TRANSIENT_CYCLES: u64 = 50;
+/// Newton iterations allowed when shooting a steady state: from a marched start a periodic
+/// orbit converges in a few; a start that needs more is far from any, and marching decides.
+pub const STEADY_NEWTON_ITERATIONS: u32 = 10;
+/// Largest period multiple tried: 1, then 2 and 4 while the orbit loses stability through -1.
+pub const MAX_PERIOD_MULTIPLE: u32 = 4;
+/// `auto` keeps a stable shot orbit only when marching from the usual start comes within this
+/// scaled distance ([`scaled_residual`]'s norm: displacements in half clearances, velocities
+/// per tau, relative to `max(1, |y*|)`) of the orbit state `y*` at an orbit period's end,
+/// within the transient marching would discard.
+pub const CLOSE_DISTANCE: f64 = 1e-2;
+
+/// Which way a steady state was found; the JSON and CSV key is `steady`.
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Serialize,
+    Deserialize,
+    Default,
+    strum::Display,
+    strum::IntoStaticStr,
+    strum::VariantArray,
+)]
+#[serde(into = "&'static str", try_from = "String")]
+#[strum(serialize_all = "kebab-case")]
+pub enum SteadyPath {
+    /// Marched (`--steady march`).
+    #[default]
+    March,
+    /// Shot (`--steady shoot`).
+    Shoot,
+    /// `--steady auto` kept the shot orbit.
+    AutoShoot,
+    /// `--steady auto` fell back to marching.
+    AutoMarch,
+}
+crate::spelling::spelled!(SteadyPath, "steady path");
+
+impl SteadyPath {
+    /// Whether the measured record is a shot orbit's.
+    pub fn shot(self) -> bool {
+        matches!(self, SteadyPath::Shoot | SteadyPath::AutoShoot)
+    }
+}
+
+/// What the shooting found, for the report.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ShotOrbit {
+    pub period_multiple: u32,
+    /// The orbit's period in stage-I mesh cycles.
+    pub period_cycles: u32,
+    pub max_multiplier: f64,
+    pub stable: bool,
+    pub critical: Critical,
+    pub newton_iterations: u32,
+    pub residual: f64,
+    /// Scaled distance of the marched state from the orbit state: after the short transient
+    /// (`shoot`), or where `auto` stopped marching towards the orbit.
+    pub marched_distance: f64,
+    /// Stage-I cycles marched from the start before the state came within [`CLOSE_DISTANCE`]
+    /// of the orbit (`auto`; null when it did not within the transient, or with `shoot`).
+    pub approached_in: Option<u64>,
+}
+
+/// A steady state and how it was found.
+#[derive(Debug, Clone)]
+pub struct SteadyOutcome {
+    pub state: SteadyState,
+    pub path: SteadyPath,
+    /// The orbit shot (also the rejected one behind `auto-march`, when shooting converged).
+    pub orbit: Option<ShotOrbit>,
+    /// Why `auto` fell back to marching.
+    pub fallback: Option<String>,
+}
+
+/// The steady state of `model` at `op` the way `settings.steady` says.
+pub fn steady_state_with(
+    model: &Model,
+    op: OperatingPoint,
+    settings: &SolveSettings,
+) -> Result<SteadyOutcome> {
+    steady_state_with_in(model, op, settings, None)
+}
+
+/// [`steady_state_with`] with the exact engine's Omega-only parts from `cache` (a grid's).
+pub fn steady_state_with_in(
+    model: &Model,
+    op: OperatingPoint,
+    settings: &SolveSettings,
+    cache: Option<&OmegaCache>,
+) -> Result<SteadyOutcome> {
+    settings.validate()?;
+    let march = || steady_state_in(model, op, settings, cache);
+    match settings.steady {
+        Steady::March => Ok(SteadyOutcome {
+            state: march()?,
+            path: SteadyPath::March,
+            orbit: None,
+            fallback: None,
+        }),
+        Steady::Shoot => {
+            let start = short_transient(model, op, settings, cache)?;
+            let shot = shoot_doubling(model, op, start, None, settings, cache).map_err(|e| {
+                Error::Shooting {
+                    omega: op.omega,
+                    phase: op.phase,
+                    message: e.to_string(),
+                }
+            })?;
+            Ok(SteadyOutcome {
+                state: shot.state,
+                path: SteadyPath::Shoot,
+                orbit: Some(shot.orbit),
+                fallback: None,
+            })
+        }
+        Steady::Auto => {
+            let start = short_transient(model, op, settings, cache)?;
+            let budget = Some(settings.window(start.2).0);
+            let (orbit, why) = match shoot_doubling(model, op, start, budget, settings, cache) {
+                Err(e) => (None, format!("no orbit: {e}")),
+                Ok(shot) => match rejection(&shot.orbit) {
+                    None => {
+                        return Ok(SteadyOutcome {
+                            state: shot.state,
+                            path: SteadyPath::AutoShoot,
+                            orbit: Some(shot.orbit),
+                            fallback: None,
+                        });
+                    }
+                    Some(why) => (Some(shot.orbit), why),
+                },
+            };
+            Ok(SteadyOutcome {
+                state: march()?,
+                path: SteadyPath::AutoMarch,
+                orbit,
+                fallback: Some(why),
+            })
+        }
+    }
+}
+
+/// Why `auto` does not keep `orbit`, or `None` when it does.
+fn rejection(orbit: &ShotOrbit) -> Option<String> {
+    if !orbit.stable {
+        return Some(format!(
+            "the orbit is unstable ({}, largest multiplier {:.4})",
+            orbit.critical, orbit.max_multiplier
+        ));
+    }
+    if orbit.approached_in.is_none() {
+        return Some(format!(
+            "marching did not come close to the orbit within the transient \
+             (scaled distance {:.2e} > {CLOSE_DISTANCE:.0e}): another attractor or a slow approach",
+            orbit.marched_distance
+        ));
+    }
+    None
+}
+
+/// The state at the end of the short transient (a whole number of system periods), its
+/// length in cycles and the system period.
+fn short_transient(
+    model: &Model,
+    op: OperatingPoint,
+    settings: &SolveSettings,
+    cache: Option<&OmegaCache>,
+) -> Result<([f64; 6], u64, u32)> {
+    let mut sim = Simulation::new_in(model, op, settings, cache)?;
+    let period = sim.period() as u64;
+    let (full, _) = settings.window(period as u32);
+    let cycles = SHORT_TRANSIENT_CYCLES.div_ceil(period).max(1) * period;
+    let cycles = cycles.min(full);
+    sim.advance_to(cycles as f64, None)?;
+    Ok((sim.state.y, cycles, period as u32))
+}
+
+/// A shot orbit and what was measured on it.
+struct Shot {
+    state: SteadyState,
+    orbit: ShotOrbit,
+}
+
+/// Shoot from `start` with `k = 1`, then `2` and `4` while the orbit is unstable through -1;
+/// the last orbit found, measured over two of its periods (the halves test sees two whole
+/// orbit periods), with `transient` cycles marched before it. With an `approach` budget
+/// (cycles from the start), a stable orbit is also approached by marching from `start`.
+fn shoot_doubling(
+    model: &Model,
+    op: OperatingPoint,
+    (start, transient, _): ([f64; 6], u64, u32),
+    approach: Option<u64>,
+    settings: &SolveSettings,
+    cache: Option<&OmegaCache>,
+) -> std::result::Result<Shot, OrbitError> {
+    let mut k = 1;
+    loop {
+        let orbit_settings = OrbitSettings {
+            period_multiple: k,
+            max_iterations: STEADY_NEWTON_ITERATIONS,
+            ..OrbitSettings::default()
+        };
+        let mut map = PeriodMap::new_in(model, op, k, settings, cache)?;
+        let orbit = shoot_on(&mut map, start, &orbit_settings)?;
+        let doubling = orbit.floquet.critical == Critical::PeriodDoubling;
+        if doubling && k < MAX_PERIOD_MULTIPLE {
+            k *= 2;
+            continue;
+        }
+        let mut twice = PeriodMap::new_in(model, op, 2 * k, settings, cache)?;
+        let mut state = measure(&mut twice, orbit.state)?;
+        state.transient_cycles = transient;
+        // the orbit's points on the section: one per system period
+        let section = &state.poincare[..k as usize];
+        let mut marched_distance = nearest(section, &start);
+        let mut approached_in = None;
+        if let Some(budget) = approach.filter(|_| orbit.floquet.stable) {
+            let mut one = PeriodMap::new_in(model, op, 1, settings, cache)?;
+            (marched_distance, approached_in) =
+                approach_orbit(&mut one, start, transient, budget, section)?;
+        }
+        let f = &orbit.floquet;
+        return Ok(Shot {
+            state,
+            orbit: ShotOrbit {
+                period_multiple: k,
+                period_cycles: orbit.period_cycles,
+                max_multiplier: f.max_modulus(),
+                stable: f.stable,
+                critical: f.critical,
+                newton_iterations: orbit.newton_iterations,
+                residual: orbit.residual,
+                marched_distance,
+                approached_in,
+            },
+        });
+    }
+}
+
+/// March from `y` (at `cycles` from the start) one system period at a time (`map`) until it
+/// is within [`CLOSE_DISTANCE`] of a point of the orbit's `section` or `budget` cycles are
+/// spent: the last distance, and the cycles marched when it came close.
+fn approach_orbit(
+    map: &mut PeriodMap,
+    mut y: [f64; 6],
+    mut cycles: u64,
+    budget: u64,
+    section: &[[f64; 6]],
+) -> Result<(f64, Option<u64>)> {
+    let step = map.cycles() as u64;
+    loop {
+        let d = nearest(section, &y);
+        if d <= CLOSE_DISTANCE {
+            return Ok((d, Some(cycles)));
+        }
+        if cycles + step > budget {
+            return Ok((d, None));
+        }
+        y = map.map(y)?;
+        cycles += step;
+    }
+}
+
+/// The scaled distance from `y` to the nearest point of `section`.
+fn nearest(section: &[[f64; 6]], y: &[f64; 6]) -> f64 {
+    section
+        .iter()
+        .map(|p| scaled_residual(p, y))
+        .fold(f64::INFINITY, f64::min)
+}
