@@ -9,7 +9,7 @@ use clap::{Arg, Args, Command};
 use strum::VariantArray;
 
 use gearphase::params::{ContactRatioMode, GearTrainParams};
-use gearphase::solve::{Engine, OperatingPoint, RmsMethod, SolveSettings};
+use gearphase::solve::{Engine, OperatingPoint, RmsMethod, SolveSettings, Steady};
 use gearphase::stiffness::StiffnessMethod;
 
 /// Parses a value of one of the library's enums by its one spelling (the library's `FromStr`,
@@ -248,6 +248,10 @@ pub struct SolveArgs {
     /// Initial state u1,u2,u3,u1',u2',u3' (default: static equilibrium with mean stiffness)
     #[arg(long, value_name = "Y1,..,Y6", value_parser = parse_list)]
     pub initial_state: Option<List>,
+    /// Steady state: march (transient + record), shoot (short transient, then the periodic
+    /// orbit by Newton), or auto (the shot orbit only if stable and reached by marching, else march)
+    #[arg(long, default_value_t = SolveSettings::default().steady, value_parser = Choice::<Steady>::new())]
+    pub steady: Steady,
 }
 
 impl SolveArgs {
@@ -268,6 +272,7 @@ impl SolveArgs {
             steps_per_cycle: self.steps_per_cycle,
             initial,
             rms: self.rms,
+            steady: self.steady,
             ..SolveSettings::default()
         };
         s.validate()?;

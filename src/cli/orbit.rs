@@ -67,6 +67,12 @@ struct OrbitOutput {
 pub fn run(a: OrbitArgs) -> anyhow::Result<()> {
     let model = Model::new(&a.params.params()?)?;
     let solve = a.solve.settings()?;
+    if !solve.steady.is_march() {
+        anyhow::bail!(
+            "invalid --steady {}: orbit always shoots, from the marched state (allowed: march)",
+            solve.steady
+        );
+    }
     let op = a.point.point();
     let settings = OrbitSettings {
         period_multiple: a.period_multiple,

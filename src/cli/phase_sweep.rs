@@ -9,6 +9,7 @@ use serde::Serialize;
 
 use gearphase::Model;
 use gearphase::measure::{OptimalPhase, PhaseVerdict};
+use gearphase::orbit::SteadyPath;
 use gearphase::sweep::{DEFAULT_TOLERANCE_FRACTION, GridCell, phase_sweep};
 
 use super::{ParamArgs, SolveArgs, print_json, print_warnings, sig, warn_coarse_rk};
@@ -46,6 +47,8 @@ struct Output<'a> {
     rms_u1_dot: &'a [f64],
     rms_u3_dot: &'a [f64],
     periodic: &'a [bool],
+    /// How each point's steady state was found (march, shoot, auto-shoot, auto-march).
+    steady: Vec<SteadyPath>,
     no_effect: bool,
     optimal_phases: Vec<f64>,
     optimal: &'a [OptimalPhase],
@@ -78,13 +81,13 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
         gearphase::io::write_atomic(path, |w| {
             writeln!(
                 w,
-                "phase,rms_u1_dot,rms_u3_dot,impact_stage1,impact_stage2,periodic"
+                "phase,rms_u1_dot,rms_u3_dot,impact_stage1,impact_stage2,periodic,steady"
             )?;
             for c in &sweep.cells {
                 writeln!(
                     w,
-                    "{},{},{},{},{},{}",
-                    c.phase, c.rms[0], c.rms[1], c.impact[0], c.impact[1], c.periodic
+                    "{},{},{},{},{},{},{}",
+                    c.phase, c.rms[0], c.rms[1], c.impact[0], c.impact[1], c.periodic, c.steady
                 )?;
             }
             Ok(())
@@ -102,6 +105,7 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
             rms_u1_dot: &sweep.rms_u1_dot,
             rms_u3_dot: &sweep.rms_u3_dot,
             periodic: &sweep.periodic,
+            steady: sweep.cells.iter().map(|c| c.steady).collect(),
             no_effect: sweep.verdict_u1.no_effect,
             optimal_phases: phases(&sweep.verdict_u1),
             optimal: &sweep.verdict_u1.optimal,

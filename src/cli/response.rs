@@ -8,7 +8,8 @@ use clap::{ArgAction, Args};
 use rayon::prelude::*;
 
 use gearphase::measure::{Spectrum, SpectrumAnalyzer, SteadyState, mesh_harmonics};
-use gearphase::{Model, OperatingPoint, steady_state};
+use gearphase::orbit::steady_state_with;
+use gearphase::{Model, OperatingPoint};
 
 use super::args::DEFAULT_OMEGA;
 use super::grid::{check_writable_dir, interrupt_flag};
@@ -77,7 +78,10 @@ fn solve_all(
     let states = point
         .phase
         .par_iter()
-        .map(|&p| steady_state(&model, OperatingPoint::new(point.omega, p), &settings))
+        .map(|&p| {
+            steady_state_with(&model, OperatingPoint::new(point.omega, p), &settings)
+                .map(|o| o.state)
+        })
         .collect::<Result<Vec<_>, _>>()?;
     if cancel.load(std::sync::atomic::Ordering::Relaxed) {
         anyhow::bail!("interrupted (nothing written)");

@@ -8,7 +8,8 @@ use serde::Serialize;
 use gearphase::measure::{Impact, POINCARE_TOLERANCE, SpectrumAnalyzer, poincare_period};
 
 /// Relative tolerance for repeated points of the Poincare section.
-use gearphase::{Model, steady_state};
+use gearphase::Model;
+use gearphase::orbit::{ShotOrbit, SteadyPath, steady_state_with};
 
 use super::{
     ParamArgs, PointArgs, SolveArgs, note_long_run, print_json, print_warnings, sig, warn_coarse_rk,
@@ -66,6 +67,13 @@ struct SimulateOutput {
     poincare_period: Option<usize>,
     poincare_points: usize,
     engine: String,
+    /// How the steady state was found: march, shoot, auto-shoot or auto-march.
+    steady: SteadyPath,
+    /// The shot orbit (period in mesh cycles, largest multiplier); also the orbit `auto`
+    /// rejected; null when marching or when shooting found none.
+    orbit: Option<ShotOrbit>,
+    /// Why `auto` marched instead (null otherwise).
+    fallback: Option<String>,
     warnings: Vec<String>,
 }
 
@@ -76,7 +84,8 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     let op = a.point.point();
     warn_coarse_rk(&model, &settings, op.omega);
     note_long_run(&model, &settings, op.omega, 1);
-    let s = steady_state(&model, op, &settings)?;
+    let found = steady_state_with(&model, op, &settings)?;
+    let s = &found.state;
     let series = s.series.as_ref().expect("series kept");
     if let Some(path) = &a.csv {
         gearphase::io::write_series_csv(path, series)?;
@@ -108,6 +117,9 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         poincare_period: poincare_period(&s.poincare, POINCARE_TOLERANCE),
         poincare_points: s.poincare.len(),
         engine: settings.engine.to_string(),
+        steady: found.path,
+        orbit: found.orbit.clone(),
+        fallback: found.fallback.clone(),
         warnings: model.warnings.iter().map(|w| w.message.clone()).collect(),
     };
     if a.json {
@@ -143,7 +155,10 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         sig(out.rms_u3_dot),
         out.impact[1].describe()
     );
-    if out.periodic {
+    print_steady(&out);
+    if found.path.shot() {
+        // periodic by construction: the halves are whole orbit periods
+    } else if out.periodic {
         println!(
             "steady state      periodic (halves differ by {:.1e})",
             out.halves_difference
@@ -173,4 +188,34 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         println!("spectrum of u1'   dominant order {o:.3} of the stage-I mesh frequency");
     }
     Ok(())
+}
+
+/// How the steady state was found (`--steady`).
+fn print_steady(out: &SimulateOutput) {
+    let orbit = |o: &ShotOrbit| {
+        format!(
+            "period {} mesh cycles ({} system period{}), largest multiplier {} ({})",
+            o.period_cycles,
+            o.period_multiple,
+            if o.period_multiple == 1 { "" } else { "s" },
+            sig(o.max_multiplier),
+            if o.stable { "stable" } else { "UNSTABLE" }
+        )
+    };
+    match (out.steady, &out.orbit) {
+        (SteadyPath::March, _) => {}
+        (path, Some(o)) if path.shot() => println!(
+            "steady state      {path}: periodic orbit by shooting, {}",
+            orbit(o)
+        ),
+        (path, o) => {
+            println!(
+                "steady state      {path}: marched ({})",
+                out.fallback.as_deref().unwrap_or("")
+            );
+            if let Some(o) = o {
+                println!("rejected orbit    {}", orbit(o));
+            }
+        }
+    }
 }

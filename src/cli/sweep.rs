@@ -170,6 +170,20 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
 
 /// Findings on stderr: non-periodic points, branches that differ, several states per point.
 fn summarize(plan: &SweepPlan, rows: &[SweepRow]) {
+    let fell_back = rows
+        .iter()
+        .filter(|r| r.steady == gearphase::orbit::SteadyPath::AutoMarch)
+        .count();
+    if rows
+        .iter()
+        .any(|r| r.steady != gearphase::orbit::SteadyPath::March)
+    {
+        let shot = rows.iter().filter(|r| r.steady.shot()).count();
+        eprintln!(
+            "steady: {shot} of {} rows shot, {fell_back} marched by auto's fallback",
+            rows.len()
+        );
+    }
     let np = rows.iter().filter(|r| !r.periodic).count();
     if np > 0 {
         eprintln!(
