@@ -355,6 +355,34 @@ impl App {
         self.requests.sim = true;
     }
 
+    /// The next steady-state mode (march, shoot, auto) for the phase sweep and the map, which
+    /// restart; the live simulation always marches.
+    pub fn cycle_steady(&mut self) {
+        use strum::VariantArray;
+        let all = crate::solve::Steady::VARIANTS;
+        let i = all
+            .iter()
+            .position(|&v| v == self.settings.steady)
+            .unwrap_or(0);
+        let next = SolveSettings {
+            steady: all[(i + 1) % all.len()],
+            ..self.settings.clone()
+        };
+        if let Err(e) = next.validate() {
+            return self.refuse(e.to_string());
+        }
+        self.settings = next;
+        self.generation.sweep += 1;
+        self.generation.map += 1;
+        self.sweep = SweepView::default();
+        self.reset_map_view();
+        self.requests.sweep = true;
+        self.info(format!(
+            "steady states of the sweep and map: {}",
+            self.settings.steady
+        ));
+    }
+
     /// Load a shipped preset, keeping Omega and phi (reduced to the new range).
     pub fn load_preset(&mut self, name: &str) {
         match GearTrainParams::preset(name) {

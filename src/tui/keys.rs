@@ -10,7 +10,7 @@ use crate::OperatingPoint;
 use super::app::{App, MAP_OMEGA, PRESET_KEYS, Pane};
 
 /// Every key, as listed in the help overlay and the docs: (keys, what they do).
-pub const KEY_HELP: [(&str, &str); 19] = [
+pub const KEY_HELP: [(&str, &str); 20] = [
     (
         "Up/Down, k/j",
         "select a parameter (or scroll Theory when focused)",
@@ -38,6 +38,10 @@ pub const KEY_HELP: [(&str, &str); 19] = [
         "show fewer / more mesh cycles in the time response",
     ),
     ("u", "also plot the displacements u1, u3"),
+    (
+        "s",
+        "steady states of the sweep and map: march, shoot, auto (in turn)",
+    ),
     ("p", "pause / resume the live simulation"),
     ("r", "restart the live simulation from static equilibrium"),
     ("e", "export time series, spectrum and RMS curve to CSV"),
@@ -108,6 +112,7 @@ pub fn on_key(app: &mut App, key: KeyEvent) {
         KeyCode::Char('[') => app.set_window(false),
         KeyCode::Char(']') => app.set_window(true),
         KeyCode::Char('u') => app.show_displacement = !app.show_displacement,
+        KeyCode::Char('s') => app.cycle_steady(),
         KeyCode::Char('p') => app.toggle_pause(),
         KeyCode::Char('r') => app.reset(),
         KeyCode::Char('e') => app.request_export(),

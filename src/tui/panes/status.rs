@@ -43,7 +43,7 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
         Span::styled(" live", th.good())
     };
     let sw = &app.sweep;
-    let sweep = if sw.complete {
+    let mut sweep = if sw.complete {
         match app.sweep_took {
             Some(t) => Piece {
                 full: vec![Span::styled(
@@ -63,6 +63,11 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
             th.dim(),
         )])
     };
+    // the phase sweep and the map find their steady states this way (key s)
+    sweep.full.insert(
+        0,
+        Span::styled(format!(" · steady {}", app.settings.steady), th.dim()),
+    );
     let map = if app.map.complete {
         Piece {
             full: vec![Span::styled(" · map done", th.dim())],
