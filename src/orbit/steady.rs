@@ -17,7 +17,7 @@ use crate::solve::{
 pub const SHORT_TRANSIENT_CYCLES: u64 = 50;
 /// Newton iterations allowed when shooting a steady state: from a marched start a periodic
 /// orbit converges in a few; a start that needs more is far from any, and marching decides.
-pub const STEADY_NEWTON_ITERATIONS: u32 = 10;
+pub const STEADY_NEWTON_ITERATIONS: u32 = 5;
 /// Largest period multiple tried: 1, then 2 and 4 while the orbit loses stability through -1.
 pub const MAX_PERIOD_MULTIPLE: u32 = 4;
 /// `auto` keeps a stable shot orbit only when marching from the usual start comes within this
