@@ -1,0 +1,228 @@
+//! Steady states by shooting (`--steady shoot|auto`) against marching, which the shooting does
+//! not use beyond its short transient: the same RMS where marching settles on a periodic orbit,
+//! marching's own result where `auto` falls back, and the flag through every front end.
+
+use std::process::{Command, Output};
+
+use gearphase::model::Model;
+use gearphase::orbit::{SteadyOutcome, SteadyPath, steady_state_with};
+use gearphase::solve::{Engine, Steady};
+use gearphase::sweep::{Direction, SWEEP_HEADER, SweepRow, parse_csv, write_csv};
+use gearphase::{GearTrainParams, OperatingPoint, SolveSettings, steady_state};
+
+fn ratio1() -> Model {
+    Model::new(&GearTrainParams::load("ratio1").unwrap()).unwrap()
+}
+
+fn with(model: &Model, omega: f64, steady: Steady) -> SteadyOutcome {
+    let settings = SolveSettings {
+        steady,
+        ..SolveSettings::default()
+    };
+    steady_state_with(model, OperatingPoint::new(omega, 0.0), &settings).unwrap()
+}
+
+fn marched(model: &Model, omega: f64) -> gearphase::measure::SteadyState {
+    steady_state(
+        model,
+        OperatingPoint::new(omega, 0.0),
+        &SolveSettings::default(),
+    )
+    .unwrap()
+}
+
+fn assert_same_rms(a: [f64; 2], b: [f64; 2], tol: f64) {
+    for j in 0..2 {
+        let rel = (a[j] - b[j]).abs() / b[j].abs();
+        assert!(
+            rel < tol,
+            "stage {j}: RMS {} vs {} (rel {rel:e})",
+            a[j],
+            b[j]
+        );
+    }
+}
+
+/// Where marching settles on a stable period-1 orbit (Poincare period 1), shooting and `auto`
+/// find the same orbit: RMS to 1e-6 (the rest is marching's transient remainder, 4e-8 at 0.5).
+#[test]
+fn shoot_and_auto_equal_marching_on_settled_period_one_orbits() {
+    let model = ratio1();
+    for omega in [0.5, 1.3] {
+        let march = marched(&model, omega);
+        for (mode, path) in [
+            (Steady::Shoot, SteadyPath::Shoot),
+            (Steady::Auto, SteadyPath::AutoShoot),
+        ] {
+            let got = with(&model, omega, mode);
+            assert_eq!(got.path, path, "Omega {omega} {mode}: {:?}", got.fallback);
+            let orbit = got.orbit.as_ref().unwrap();
+            assert_eq!(orbit.period_multiple, 1);
+            assert_eq!(orbit.period_cycles, march.system_period_cycles);
+            assert!(orbit.stable && orbit.max_multiplier < 1.0);
+            assert!(got.state.periodic);
+            assert_same_rms(got.state.rms, march.rms, 1e-6);
+            assert_eq!(got.state.impact, march.impact);
+        }
+    }
+}
+
+/// ratio1 at Omega 0.8: marching settles on a period-2 orbit. The period-1 orbit is unstable
+/// through -1, so shooting doubles the period and finds the stable period-2 orbit marching
+/// reached.
+#[test]
+fn shooting_doubles_the_period_where_marching_finds_period_two() {
+    let model = ratio1();
+    let march = marched(&model, 0.8);
+    for (mode, path) in [
+        (Steady::Shoot, SteadyPath::Shoot),
+        (Steady::Auto, SteadyPath::AutoShoot),
+    ] {
+        let got = with(&model, 0.8, mode);
+        assert_eq!(got.path, path, "{mode}: {:?}", got.fallback);
+        let orbit = got.orbit.as_ref().unwrap();
+        assert_eq!(orbit.period_multiple, 2);
+        assert_eq!(orbit.period_cycles, 2 * march.system_period_cycles);
+        assert!(orbit.stable);
+        assert_same_rms(got.state.rms, march.rms, 1e-6);
+    }
+}
+
+/// ratio1 at Omega 2.0: marching is not periodic (record halves differ) and the period-1 orbit
+/// is unstable (Neimark-Sacker). `auto` says so and returns marching's result unchanged;
+/// `shoot` reports the unstable orbit as unstable.
+#[test]
+fn auto_falls_back_to_marching_where_the_orbit_is_unstable() {
+    let model = ratio1();
+    let march = marched(&model, 2.0);
+    assert!(!march.periodic, "the case needs a non-periodic march");
+    let auto = with(&model, 2.0, Steady::Auto);
+    assert_eq!(auto.path, SteadyPath::AutoMarch);
+    assert!(!auto.state.periodic);
+    assert_eq!(auto.state.rms, march.rms);
+    assert_eq!(auto.state.halves_difference, march.halves_difference);
+    let why = auto.fallback.unwrap();
+    assert!(why.contains("unstable"), "{why}");
+    let orbit = auto.orbit.unwrap();
+    assert!(!orbit.stable && orbit.max_multiplier > 1.0);
+    let shot = with(&model, 2.0, Steady::Shoot);
+    assert_eq!(shot.path, SteadyPath::Shoot);
+    assert!(!shot.orbit.unwrap().stable);
+}
+
+#[test]
+fn marching_is_the_default_and_its_result_is_unchanged() {
+    let model = ratio1();
+    assert_eq!(SolveSettings::default().steady, Steady::March);
+    let got = with(&model, 0.5, Steady::March);
+    assert_eq!(got.path, SteadyPath::March);
+    assert!(got.orbit.is_none() && got.fallback.is_none());
+    assert_eq!(got.state.rms, marched(&model, 0.5).rms);
+}
+
+#[test]
+fn shooting_needs_the_exact_engine() {
+    let settings = SolveSettings {
+        engine: Engine::Rk,
+        steady: Steady::Auto,
+        ..SolveSettings::default()
+    };
+    let err = settings.validate().unwrap_err().to_string();
+    assert!(err.contains("steady-state mode = auto"), "{err}");
+    assert!(err.contains("--engine exact"), "{err}");
+}
+
+#[test]
+fn sweep_tables_carry_the_path_and_read_old_tables_as_marched() {
+    let row = SweepRow {
+        omega: 0.5,
+        phi: 0.25,
+        rms_u1_dot: 0.2,
+        rms_u3_dot: 0.1,
+        impact: [gearphase::measure::Impact::None; 2],
+        direction: Direction::Independent,
+        start: 0,
+        found_by: 1,
+        periodic: true,
+        steady: SteadyPath::AutoShoot,
+        final_state: None,
+        i_omega: 0,
+        i_phi: 0,
+    };
+    let mut buf = Vec::new();
+    write_csv(&mut buf, std::slice::from_ref(&row)).unwrap();
+    let text = String::from_utf8(buf).unwrap();
+    assert!(text.starts_with(SWEEP_HEADER) && SWEEP_HEADER.ends_with(",periodic,steady"));
+    let back = parse_csv(&text, "t.csv".as_ref()).unwrap();
+    assert_eq!(back, vec![row.clone()]);
+    let old = "omega_nd,phi_cycles,rms_u1_dot_nd,rms_u3_dot_nd,impact_stage1,impact_stage2,\
+               direction,start,found_by,periodic\n0.5,0.25,0.2,0.1,none,none,independent,0,1,true\n";
+    let back = parse_csv(old, "old.csv".as_ref()).unwrap();
+    assert_eq!(back[0].steady, SteadyPath::March);
+}
+
+// ---------------------------------------------------------------- the CLI
+
+fn gearphase(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gearphase"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = gearphase(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+#[test]
+fn every_command_takes_the_flag_and_reports_the_path() {
+    let v = json(&["simulate", "--omega", "0.5", "--steady", "auto", "--json"]);
+    assert_eq!(v["steady"], "auto-shoot");
+    assert_eq!(v["orbit"]["period_cycles"], 2);
+    assert!(v["orbit"]["max_multiplier"].as_f64().unwrap() < 1.0);
+    let v = json(&["simulate", "--omega", "0.5", "--json"]);
+    assert_eq!(v["steady"], "march");
+    assert!(v["orbit"].is_null());
+    let v = json(&[
+        "phase-sweep",
+        "--omega",
+        "2.0",
+        "--points",
+        "3",
+        "--steady",
+        "auto",
+        "--json",
+    ]);
+    assert_eq!(v["steady"].as_array().unwrap().len(), 3);
+    assert!(
+        v["steady"]
+            .as_array()
+            .unwrap()
+            .contains(&"auto-march".into())
+    );
+    let v = json(&[
+        "sweep", "--omega", "0.5", "--phase", "full:2", "--steady", "shoot", "--json",
+    ]);
+    for p in v["points"].as_array().unwrap() {
+        assert_eq!(p["steady"], "shoot");
+    }
+}
+
+#[test]
+fn a_bad_mode_is_refused_with_the_allowed_ones() {
+    for cmd in ["simulate", "phase-sweep", "sweep"] {
+        let out = gearphase(&[cmd, "--omega", "0.5", "--steady", "newton"]);
+        assert!(!out.status.success());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("unknown steady-state mode 'newton' (allowed: march, shoot, auto)"),
+            "{cmd}: {err}"
+        );
+    }
+}
