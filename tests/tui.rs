@@ -874,3 +874,19 @@ mod fuzz {
         }
     }
 }
+
+#[test]
+fn key_s_cycles_the_steady_state_mode_of_sweep_and_map() {
+    use gearphase::solve::Steady;
+    let mut a = app("ratio1");
+    assert_eq!(a.settings.steady, Steady::March);
+    assert!(screen(&mut a, 120, 40).contains("steady march"));
+    press(&mut a, KeyCode::Char('s'));
+    assert_eq!(a.settings.steady, Steady::Shoot);
+    press(&mut a, KeyCode::Char('s'));
+    assert_eq!(a.settings.steady, Steady::Auto);
+    let s = screen(&mut a, 120, 40);
+    assert!(s.contains("steady auto"), "{s}");
+    press(&mut a, KeyCode::Char('s'));
+    assert_eq!(a.settings.steady, Steady::March);
+}

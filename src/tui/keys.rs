@@ -38,10 +38,7 @@ pub const KEY_HELP: [(&str, &str); 20] = [
         "show fewer / more mesh cycles in the time response",
     ),
     ("u", "also plot the displacements u1, u3"),
-    (
-        "s",
-        "steady states of the sweep and map: march, shoot, auto (in turn)",
-    ),
+    ("s", "steady states of sweep and map: march/shoot/auto"),
     ("p", "pause / resume the live simulation"),
     ("r", "restart the live simulation from static equilibrium"),
     ("e", "export time series, spectrum and RMS curve to CSV"),
