@@ -12,6 +12,10 @@ use crate::solve::{
     OmegaCache, OperatingPoint, Simulation, SolveSettings, Steady, steady_state_in,
 };
 
+/// `auto` shoots with period multiple `k` only from a marched start whose scaled residual
+/// `|P_k(y) - y|` is at most this: a start farther from every orbit of period 1, 2, 4 mostly
+/// makes Newton fail, at many times the cost of marching.
+pub const START_RESIDUAL: f64 = 0.1;
 /// Stage-I cycles marched before shooting, rounded up to whole system periods (fewer if
 /// `transient_cycles` asks for less).
 pub const SHORT_TRANSIENT_CYCLES: u64 = 50;
@@ -221,6 +225,25 @@ fn shoot_doubling(
             ..OrbitSettings::default()
         };
         let mut map = PeriodMap::new_in(model, op, k, settings, cache)?;
+        if approach.is_some() {
+            let r0 = scaled_residual(&start, &map.map(start)?);
+            if r0 > START_RESIDUAL {
+                if k < MAX_PERIOD_MULTIPLE {
+                    k *= 2;
+                    continue;
+                }
+                return Err(OrbitError::NotConverged {
+                    iterations: 0,
+                    residual: r0,
+                    tolerance: orbit_settings.tolerance,
+                    reason: format!(
+                        "not tried: the marched start is not near an orbit of period 1, 2 or 4 \
+                         (scaled residual above {START_RESIDUAL:.0e})"
+                    ),
+                    state: start,
+                });
+            }
+        }
         let orbit = shoot_on(&mut map, start, &orbit_settings)?;
         let doubling = orbit.floquet.critical == Critical::PeriodDoubling;
         if doubling && k < MAX_PERIOD_MULTIPLE {
