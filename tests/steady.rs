@@ -226,3 +226,24 @@ fn a_bad_mode_is_refused_with_the_allowed_ones() {
         );
     }
 }
+
+/// A sweep journal's fingerprint serialises the settings: marching leaves the mode out (old
+/// journals resume), another mode changes it (its journal is not resumed by a marched run).
+#[test]
+fn the_mode_is_in_the_fingerprint_only_when_not_marching() {
+    let march = SolveSettings::default();
+    let auto = SolveSettings {
+        steady: Steady::Auto,
+        ..SolveSettings::default()
+    };
+    assert!(!serde_json::to_string(&march).unwrap().contains("steady"));
+    assert!(
+        serde_json::to_string(&auto)
+            .unwrap()
+            .contains("\"steady\":\"auto\"")
+    );
+    assert_ne!(
+        gearphase::sweep::fingerprint(&march),
+        gearphase::sweep::fingerprint(&auto)
+    );
+}
