@@ -39,7 +39,10 @@ pub enum Error {
         what: String,
     },
     /// `--steady shoot` found no periodic orbit (the orbit module's message).
-    #[error("steady state by shooting at Omega {omega}, phi {phase}: {message}")]
+    #[error(
+        "steady state by shooting at Omega {omega}, phi {phase}: {message}; \
+         --steady auto marches where shooting fails"
+    )]
     Shooting {
         omega: f64,
         phase: f64,

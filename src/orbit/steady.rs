@@ -12,15 +12,16 @@ use crate::solve::{
     OmegaCache, OperatingPoint, Simulation, SolveSettings, Steady, steady_state_in,
 };
 
-/// `auto` shoots with period multiple `k` only from a marched start whose scaled residual
-/// `|P_k(y) - y|` is at most this: a start farther from every orbit of period 1, 2, 4 mostly
-/// makes Newton fail, at many times the cost of marching.
+/// Shooting starts with the first period multiple `k` (1, 2, 4) whose scaled residual
+/// `|P_k(y) - y|` at the marched start is at most this: Newton from farther mostly fails, at
+/// many times the cost of marching. When none passes, `auto` marches and `shoot` tries `k = 1`.
 pub const START_RESIDUAL: f64 = 0.1;
 /// Stage-I cycles marched before shooting, rounded up to whole system periods (fewer if
 /// `transient_cycles` asks for less).
 pub const SHORT_TRANSIENT_CYCLES: u64 = 50;
-/// Newton iterations allowed when shooting a steady state: from a marched start a periodic
-/// orbit converges in a few; a start that needs more is far from any, and marching decides.
+/// Newton iterations `auto` allows: from a marched start a periodic orbit converges in a few;
+/// a start that needs more is far from any, and marching decides (`shoot` allows the
+/// `orbit` command's 40).
 pub const STEADY_NEWTON_ITERATIONS: u32 = 5;
 /// Largest period multiple tried: 1, then 2 and 4 while the orbit loses stability through -1.
 pub const MAX_PERIOD_MULTIPLE: u32 = 4;
@@ -127,7 +128,7 @@ pub fn steady_state_with_in(
                 Error::Shooting {
                     omega: op.omega,
                     phase: op.phase,
-                    message: e.to_string(),
+                    message: failure(&e),
                 }
             })?;
             Ok(SteadyOutcome {
@@ -141,7 +142,7 @@ pub fn steady_state_with_in(
             let start = short_transient(model, op, settings, cache)?;
             let budget = Some(settings.window(start.2).0);
             let (orbit, why) = match shoot_doubling(model, op, start, budget, settings, cache) {
-                Err(e) => (None, format!("no orbit: {e}")),
+                Err(e) => (None, format!("no orbit: {}", failure(&e))),
                 Ok(shot) => match rejection(&shot.orbit) {
                     None => {
                         return Ok(SteadyOutcome {
@@ -161,6 +162,22 @@ pub fn steady_state_with_in(
                 fallback: Some(why),
             })
         }
+    }
+}
+
+/// The shooting's failure without the `orbit` command's hints (its flags are not this one's).
+fn failure(e: &OrbitError) -> String {
+    match e {
+        OrbitError::NotConverged {
+            iterations,
+            residual,
+            reason,
+            ..
+        } => format!(
+            "Newton did not converge: scaled residual {residual:.3e} after {iterations} \
+             iterations ({reason})"
+        ),
+        e => e.to_string(),
     }
 }
 
@@ -205,7 +222,8 @@ struct Shot {
     orbit: ShotOrbit,
 }
 
-/// Shoot from `start` with `k = 1`, then `2` and `4` while the orbit is unstable through -1;
+/// Shoot from `start` with the first `k` of 1, 2, 4 that passes [`START_RESIDUAL`], doubling
+/// it while the orbit is unstable through -1;
 /// the last orbit found, measured over two of its periods (the halves test sees two whole
 /// orbit periods), with `transient` cycles marched before it. With an `approach` budget
 /// (cycles from the start), a stable orbit is also approached by marching from `start`.
@@ -218,18 +236,28 @@ fn shoot_doubling(
     cache: Option<&OmegaCache>,
 ) -> std::result::Result<Shot, OrbitError> {
     let mut k = 1;
+    let mut screened = true;
     loop {
         let orbit_settings = OrbitSettings {
             period_multiple: k,
-            max_iterations: STEADY_NEWTON_ITERATIONS,
+            // auto gives up early (marching decides); shoot is asked for, and tries as `orbit`
+            max_iterations: match approach {
+                Some(_) => STEADY_NEWTON_ITERATIONS,
+                None => OrbitSettings::default().max_iterations,
+            },
             ..OrbitSettings::default()
         };
         let mut map = PeriodMap::new_in(model, op, k, settings, cache)?;
-        if approach.is_some() {
+        if screened {
             let r0 = scaled_residual(&start, &map.map(start)?);
             if r0 > START_RESIDUAL {
                 if k < MAX_PERIOD_MULTIPLE {
                     k *= 2;
+                    continue;
+                }
+                if approach.is_none() {
+                    // shoot: no start passes, so Newton tries k = 1 anyway and says why it fails
+                    (k, screened) = (1, false);
                     continue;
                 }
                 return Err(OrbitError::NotConverged {
