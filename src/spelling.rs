@@ -58,8 +58,9 @@ mod tests {
 
     use crate::measure::Impact;
     use crate::orbit::Critical;
+    use crate::orbit::SteadyPath;
     use crate::params::ContactRatioMode;
-    use crate::solve::{Engine, RmsMethod};
+    use crate::solve::{Engine, RmsMethod, Steady};
     use crate::stiffness::StiffnessMethod;
     use crate::sweep::{Continuation, Direction};
 
@@ -100,6 +101,8 @@ mod tests {
         round_trips::<StiffnessMethod>(&["iso6336"]);
         round_trips::<Impact>(&["none", "single-sided", "double-sided"]);
         round_trips::<Critical>(&["none", "fold", "period-doubling", "neimark-sacker"]);
+        round_trips::<Steady>(&["march", "shoot", "auto"]);
+        round_trips::<SteadyPath>(&["march", "shoot", "auto-shoot", "auto-march"]);
     }
 
     #[test]
