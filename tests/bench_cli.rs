@@ -1,5 +1,6 @@
-//! `gearphase bench --quick --json` runs in seconds and reports both engines' figures (no
-//! assertion on wall-clock time: only that the figures exist and the engines agree).
+//! `gearphase bench --quick --json` runs in seconds and reports both engines' figures and the
+//! shooting rows (no assertion on wall-clock time: only that the figures exist and the engines
+//! agree).
 
 use std::process::Command;
 
@@ -37,6 +38,40 @@ fn quick_bench_reports_both_engines() {
             .unwrap()
             > 0.0
     );
+    shooting_rows_have_finite_figures(&v["shooting"]);
+}
+
+/// The shooting rows: two steady states and one branch, every figure finite (no timing
+/// targets asserted: the machine's load decides those).
+fn shooting_rows_have_finite_figures(s: &serde_json::Value) {
+    let finite = |v: &serde_json::Value, key: &str| {
+        let x = v[key].as_f64().unwrap_or(f64::NAN);
+        assert!(x.is_finite() && x >= 0.0, "{key} in {v}");
+        x
+    };
+    let states = s["steady_states"].as_array().unwrap();
+    assert_eq!(states.len(), 2);
+    for t in states {
+        for key in [
+            "shoot_seconds",
+            "marching_seconds",
+            "speedup",
+            "target_shoot_seconds",
+            "target_speedup",
+            "max_rms_rel_diff",
+        ] {
+            finite(t, key);
+        }
+        assert!(t["met"].is_boolean(), "{t}");
+    }
+    let b = &s["branch"];
+    for key in ["seconds", "target_seconds", "max_rms_rel_diff"] {
+        finite(b, key);
+    }
+    assert!(b["points"].as_u64().unwrap() > 10, "{b}");
+    assert!(b["compared"].as_u64().unwrap() > 0, "{b}");
+    assert!(b["met"].is_boolean() && b["rms_agrees"].is_boolean(), "{b}");
+    assert!(b["folds_omega"].as_array().is_some(), "{b}");
 }
 
 #[test]

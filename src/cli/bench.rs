@@ -5,6 +5,7 @@
 //! (best of `--repeat` runs, five times as many for the single steady state), with the ratio, stage-I mesh cycles per second per core and the
 //! largest relative RMS difference between the engines. RK runs at the step per cycle it needs
 //! for 1e-4 at the single point (found by doubling from 16) and, for (a), also at the default.
+//! Then the shooting rows of `bench_orbit` (ratio1 whatever the presets).
 
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
@@ -18,6 +19,7 @@ use gearphase::solve::{Engine, ExactEngine, Propagator, RmsMethod, Simulation};
 use gearphase::sweep::{GridCell, run_grid};
 use gearphase::{GearTrainParams, Model, OperatingPoint, SolveSettings, steady_state};
 
+use super::bench_orbit::{ShootingBench, bench_shooting, print_shooting};
 use super::{Choice, print_json};
 
 #[derive(Args, Debug)]
@@ -95,6 +97,8 @@ struct Report {
     quick: bool,
     exact_rms: RmsMethod,
     presets: Vec<PresetBench>,
+    /// Shooting and continuation (always ratio1, phi 0).
+    shooting: ShootingBench,
 }
 
 /// Repetitions of a single steady state per `--repeat`.
@@ -105,7 +109,10 @@ const SINGLE_RUNS_PER_REPEAT: u32 = 5;
 const SINGLE_SECONDS: f64 = 0.25;
 
 /// Best wall time of `repeat` runs of `f`, and its last result.
-fn best<T>(repeat: u32, mut f: impl FnMut() -> anyhow::Result<T>) -> anyhow::Result<(f64, T)> {
+pub(super) fn best<T>(
+    repeat: u32,
+    mut f: impl FnMut() -> anyhow::Result<T>,
+) -> anyhow::Result<(f64, T)> {
     let mut best = f64::INFINITY;
     let mut out = None;
     for _ in 0..repeat.max(1) {
@@ -118,7 +125,10 @@ fn best<T>(repeat: u32, mut f: impl FnMut() -> anyhow::Result<T>) -> anyhow::Res
 }
 
 /// [`best`] of at least `runs` runs and as many more as fit in [`SINGLE_SECONDS`].
-fn best_single<T>(runs: u32, mut f: impl FnMut() -> anyhow::Result<T>) -> anyhow::Result<(f64, T)> {
+pub(super) fn best_single<T>(
+    runs: u32,
+    mut f: impl FnMut() -> anyhow::Result<T>,
+) -> anyhow::Result<(f64, T)> {
     let start = Instant::now();
     let (mut best_t, mut out) = best(runs, &mut f)?;
     while start.elapsed().as_secs_f64() < SINGLE_SECONDS {
@@ -129,7 +139,7 @@ fn best_single<T>(runs: u32, mut f: impl FnMut() -> anyhow::Result<T>) -> anyhow
     Ok((best_t, out))
 }
 
-fn rel(a: f64, b: f64) -> f64 {
+pub(super) fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs().max(1e-12)
 }
 
@@ -480,11 +490,14 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         eprintln!("benchmarking {p} ...");
         presets.push(bench_preset(&a, p, repeat)?);
     }
+    eprintln!("benchmarking shooting and continuation (ratio1) ...");
+    let shooting = bench_shooting(a.rms, repeat * SINGLE_RUNS_PER_REPEAT, repeat, a.quick)?;
     let report = Report {
         threads: rayon::current_num_threads(),
         quick: a.quick,
         exact_rms: a.rms,
         presets,
+        shooting,
     };
     if a.json {
         return print_json(&report);
@@ -539,5 +552,6 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
             e.ns_per_event
         );
     }
+    print_shooting(&report.shooting);
     Ok(())
 }

@@ -2,6 +2,7 @@
 
 mod args;
 mod bench;
+mod bench_orbit;
 mod branch;
 #[cfg(feature = "plot")]
 mod branch_plot;
