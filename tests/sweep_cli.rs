@@ -339,6 +339,77 @@ fn compare_writes_tables_plots_and_a_report_whose_numbers_are_the_csvs() {
     }
 }
 
+/// The report's table of folds of the phi = 0 branch says what `gearphase branch` finds over
+/// the same Omega range (ratio1 folds at Omega 1.6916 between 1.6 and 1.8), and the branch
+/// figure of each set is a PNG that decodes.
+#[test]
+fn compare_reports_the_folds_of_the_phi_0_branch_and_draws_it() {
+    let d = dir("compare-branch");
+    let mut args = vec![
+        "compare",
+        "--preset",
+        "ratio1",
+        "--omega",
+        "1.6:1.8:3",
+        "--phase",
+        "full:3",
+        "--out",
+        d.to_str().unwrap(),
+    ];
+    args.extend(SHORT);
+    let o = gearphase(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut args = vec![
+        "branch",
+        "--preset",
+        "ratio1",
+        "--omega",
+        "1.6:1.8",
+        "--phase",
+        "0",
+        "--no-switch",
+        "--json",
+    ];
+    args.extend(SHORT);
+    let o = gearphase(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let folds: Vec<String> = v["bifurcations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|b| b["kind"] == "fold")
+        .map(|b| format!("{:.4}", b["omega"].as_f64().unwrap()))
+        .collect();
+    assert!(!folds.is_empty(), "no fold in 1.6-1.8: {v}");
+    let points = v["points"].as_array().unwrap().len();
+    let report = std::fs::read_to_string(d.join("report.md")).unwrap();
+    let row = format!(
+        "| ratio1 | 1.6-1.8 | {points} | range end | {} |",
+        folds.join(", ")
+    );
+    assert!(
+        report.contains("folds of the phi = 0 branch: Omega"),
+        "{report}"
+    );
+    assert!(report.contains(&row), "{row} not in {report}");
+    if cfg!(feature = "plot") {
+        assert!(report.contains("](branch_ratio1.png)"), "{report}");
+        let file = std::fs::File::open(d.join("branch_ratio1.png")).unwrap();
+        let mut reader = png::Decoder::new(file).read_info().unwrap();
+        let mut buf = vec![0; reader.output_buffer_size()];
+        let info = reader.next_frame(&mut buf).unwrap();
+        assert!(info.width >= 400 && info.height >= 300, "{info:?}");
+        // more than a blank canvas: curve, marks and legend colours
+        let px = info.color_type.samples();
+        let mut colours: Vec<&[u8]> = buf[..info.buffer_size()].chunks(px).collect();
+        colours.sort();
+        colours.dedup();
+        assert!(colours.len() > 10, "{} colours", colours.len());
+    }
+    no_temporaries(&d);
+}
+
 #[test]
 fn spectrum_and_response_write_csv_and_plots() {
     let d = dir("spectrum");

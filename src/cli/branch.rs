@@ -179,7 +179,7 @@ fn bifurcation_out(b: &Bifurcation) -> BifurcationOut {
     }
 }
 
-fn end_text(e: &BranchEnd) -> String {
+pub(super) fn end_text(e: &BranchEnd) -> String {
     match e {
         BranchEnd::RangeEnd => "range end".into(),
         BranchEnd::StepTooSmall(why) => format!("step below the minimum: {why}"),

@@ -1,6 +1,8 @@
 //! `gearphase compare`: the paper's study for several gear sets side by side: the phase-parameter
 //! table (Tables 2-3), RMS maps (Figs. 6, 9, 10), optimal-phase distributions (Fig. 12), max/min
 //! RMS over phi (Figs. 13-14), plots and a report whose numbers are the CSV's.
+//! Each set's branch of periodic orbits at phi = 0 (its folds and `branch_SET.png`) is added
+//! by `compare_branch`.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -14,6 +16,7 @@ use gearphase::sweep::{
     write_journal,
 };
 
+use super::compare_branch::{PHASE as PHI0, Phi0Branch, phi0_branch};
 use super::grid::{
     GridArgs, RunIdentity, Unfinished, check_budget, check_writable_dir, interrupt_flag,
     run_with_progress,
@@ -273,15 +276,35 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
         results.push(SetResult { plan, rows, dist });
     }
     let elapsed = started.elapsed().as_secs_f64();
+    let branches: Vec<Phi0Branch> = sets
+        .iter()
+        .zip(&results)
+        .map(|(s, r)| phi0_branch(&s.model, &settings, &r.plan.omegas))
+        .collect();
     files.extend(write_tables(&a.out, &sets, &results)?);
     #[cfg(feature = "plot")]
-    files.extend(plots::write_all(&a.out, &sets, &results)?);
+    {
+        files.extend(plots::write_all(&a.out, &sets, &results)?);
+        for ((s, r), b) in sets.iter().zip(&results).zip(&branches) {
+            let sweep = r.plan.omegas.len();
+            files.extend(super::compare_branch::draw(
+                &a.out, &s.name, &s.model, &settings, b, sweep,
+            )?);
+        }
+    }
     let report = a.out.join("report.md");
     let mut computed = gearphase::sweep::human_duration(elapsed);
     if resumed_rows > 0 {
         computed += &format!(" (this run, after resuming {resumed_rows} finished rows)");
     }
-    let text = report_md(&sets, &results, &settings, &computed, a.tolerance);
+    let text = report_md(
+        &sets,
+        &results,
+        &branches,
+        &settings,
+        &computed,
+        a.tolerance,
+    );
     gearphase::io::write_atomic(&report, |w| w.write_all(text.as_bytes()))?;
     files.push(report);
     for j in journals.iter().filter(|j| j.exists()) {
@@ -577,6 +600,7 @@ fn phase_table_md(sets: &[GearSet]) -> String {
 fn report_md(
     sets: &[GearSet],
     results: &[SetResult],
+    branches: &[Phi0Branch],
     settings: &gearphase::SolveSettings,
     computed: &str,
     tol: f64,
@@ -633,7 +657,8 @@ fn report_md(
         );
     }
     let _ = writeln!(r);
-    for (s, f) in sets.iter().zip(&all) {
+    branch_table_md(&mut r, sets, branches);
+    for ((s, f), b) in sets.iter().zip(&all).zip(branches) {
         let _ = writeln!(r, "### {}\n", s.name);
         let crit = match f.critical {
             None => "the phase still has an effect at the top of the band".to_string(),
@@ -681,6 +706,12 @@ fn report_md(
                 String::new()
             }
         );
+        if cfg!(feature = "plot") && b.branch.is_ok() {
+            let _ = writeln!(
+                r,
+                "Branch of periodic orbits at phi = {PHI0}, over marching sweeps up and down: ![branch {n}](branch_{n}.png)\n"
+            );
+        }
         let np = results
             .iter()
             .zip(sets)
@@ -713,6 +744,35 @@ fn report_md(
         }
     }
     r
+}
+
+/// The folds of each set's phi = 0 branch: where the response jumps as Omega moves.
+fn branch_table_md(r: &mut String, sets: &[GearSet], branches: &[Phi0Branch]) {
+    let _ = writeln!(
+        r,
+        "Folds of the phi = {PHI0} branch of periodic orbits (shooting and continuation over the \
+         grid's Omega range, as `gearphase branch --phase 0 --no-switch`; docs/branches.md): \
+         where the branch turns back and the response jumps.\n"
+    );
+    let _ = writeln!(
+        r,
+        "| gear set | Omega range | branch points | ended | folds of the phi = {PHI0} branch: Omega |"
+    );
+    let _ = writeln!(r, "|---|---|---|---|---|");
+    for (s, b) in sets.iter().zip(branches) {
+        let (points, end) = b.branch.as_ref().map_or((0, String::new()), |x| {
+            (x.points.len(), super::branch::end_text(&x.end))
+        });
+        let _ = writeln!(
+            r,
+            "| {} | {}-{} | {points} | {end} | {} |",
+            s.name,
+            b.range[0],
+            b.range[1],
+            b.folds_text()
+        );
+    }
+    let _ = writeln!(r);
 }
 
 #[cfg(feature = "plot")]

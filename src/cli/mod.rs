@@ -7,6 +7,7 @@ mod branch;
 #[cfg(feature = "plot")]
 mod branch_plot;
 mod compare;
+mod compare_branch;
 mod grid;
 mod optimal;
 mod orbit;

@@ -1,0 +1,110 @@
+//! The branch of periodic orbits at phi = 0 for each gear set of `compare`: continued over the
+//! compare grid's Omega range as `gearphase branch --phase 0 --no-switch` does, its folds for
+//! the report and its figure `branch_SET.png`. Recomputed on every run (it takes a fraction of
+//! a second), so it is not journalled.
+
+use gearphase::orbit::continuation::{
+    Branch, BranchSettings, Parameter, continue_branch, step_failure,
+};
+use gearphase::solve::OperatingPoint;
+use gearphase::{Model, SolveSettings, steady_state};
+
+use super::bench_orbit::folds_omega;
+
+pub const PHASE: f64 = 0.0;
+
+/// The phi = 0 branch over `[lo, hi]`, or why there is none (in words, for the report).
+pub struct Phi0Branch {
+    pub range: [f64; 2],
+    pub branch: Result<Branch, String>,
+}
+
+impl Phi0Branch {
+    /// Omega of the folds (empty without a branch).
+    pub fn folds(&self) -> Vec<f64> {
+        self.branch.as_ref().map(folds_omega).unwrap_or_default()
+    }
+
+    /// "Omega 0.71234, 1.2" / "none" / "no branch: why", for the report.
+    pub fn folds_text(&self) -> String {
+        match &self.branch {
+            Err(why) => format!("no branch: {why}"),
+            Ok(_) => {
+                let f = self.folds();
+                if f.is_empty() {
+                    "none".into()
+                } else {
+                    f.iter()
+                        .map(|w| format!("{w:.4}"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                }
+            }
+        }
+    }
+}
+
+/// The branch from the orbit marching reaches at the lowest Omega of `omegas`, continued to
+/// the highest.
+pub fn phi0_branch(model: &Model, solve: &SolveSettings, omegas: &[f64]) -> Phi0Branch {
+    let lo = omegas.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = omegas.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let range = [lo, hi];
+    let branch = if lo < hi {
+        continued(model, solve, range)
+    } else {
+        Err("the compare grid has one value of Omega".into())
+    };
+    Phi0Branch { range, branch }
+}
+
+fn continued(model: &Model, solve: &SolveSettings, range: [f64; 2]) -> Result<Branch, String> {
+    let start = OperatingPoint::new(range[0], PHASE);
+    let marched = steady_state(model, start, solve)
+        .map_err(|e| format!("marching to the start orbit at Omega {}: {e}", range[0]))?;
+    let settings = BranchSettings {
+        max_points: 1000,
+        ..BranchSettings::default()
+    };
+    continue_branch(
+        model,
+        start,
+        Parameter::Omega,
+        range,
+        marched.poincare[0],
+        &settings,
+        solve,
+    )
+    .map_err(|e| {
+        format!(
+            "no periodic orbit at the start Omega {}: {}",
+            range[0],
+            step_failure(&e)
+        )
+    })
+}
+
+/// `branch_SET.png`: the branch over marching sweeps up and down at the grid's Omega values.
+#[cfg(feature = "plot")]
+pub fn draw(
+    out: &std::path::Path,
+    name: &str,
+    model: &Model,
+    solve: &SolveSettings,
+    b: &Phi0Branch,
+    sweep_points: usize,
+) -> anyhow::Result<Option<std::path::PathBuf>> {
+    let Ok(branch) = &b.branch else {
+        return Ok(None);
+    };
+    let path = out.join(format!("branch_{name}.png"));
+    let req = super::branch_plot::PlotRequest {
+        path: &path,
+        parameter: Parameter::Omega,
+        base: OperatingPoint::new(b.range[0], PHASE),
+        range: b.range,
+        sweep_points,
+    };
+    super::branch_plot::draw(&req, model, solve, branch, &[])?;
+    Ok(Some(path))
+}
