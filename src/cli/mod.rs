@@ -2,10 +2,12 @@
 
 mod args;
 mod bench;
+mod bench_orbit;
 mod branch;
 #[cfg(feature = "plot")]
 mod branch_plot;
 mod compare;
+mod compare_branch;
 mod grid;
 mod optimal;
 mod orbit;
