@@ -4,10 +4,11 @@
 //! a property test of random keys, clicks and resizes.
 #![cfg(feature = "tui")]
 
-use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
+use std::sync::{Arc, OnceLock};
 use std::time::Duration;
 
+use gearphase::orbit::continuation::{BifurcationKind, BranchSettings, Parameter, continue_branch};
 use gearphase::params::GearTrainParams;
 use gearphase::sweep::{GridCell, phase_sweep};
 use gearphase::tui::App;
@@ -16,6 +17,7 @@ use gearphase::tui::keys::{KEY_HELP, on_key, on_mouse};
 use gearphase::tui::layout::COMPACT_MIN;
 use gearphase::tui::theme::{ColorMode, Theme};
 use gearphase::tui::worker::Cancel;
+use gearphase::tui::worker::branch::{self, BranchMsg};
 use gearphase::tui::worker::map::MapMsg;
 use gearphase::tui::worker::sim::{self, LiveFrame, SimCommand, SimJob};
 use gearphase::tui::worker::sweep::{self, SweepMsg};
@@ -677,8 +679,9 @@ fn status_bar_shortens_to_fit_80_columns_and_keeps_the_rms() {
     let s = screen(&mut a, 120, 40);
     let lines: Vec<&str> = s.lines().collect();
     let (status, hints) = (lines[38], lines[39]);
+    // the orbit's verdict goes before the simulation's words
     assert!(
-        status.contains(&want) && status.contains("sim steady"),
+        status.contains(&want) && status.contains("orbit: computing"),
         "{status}"
     );
     assert!(
@@ -871,5 +874,207 @@ mod fuzz {
                 prop_assert_eq!(a.model.teeth.to_vec(), a.params.teeth.clone());
             }
         }
+    }
+}
+
+// ---------------------------------------------------------------- branch view
+
+/// Omega range of the branch tests: down from 0.8 past the period doubling at 0.789 (where
+/// marching doubles) and the fold near 0.775.
+const BRANCH_RANGE: [f64; 2] = [0.8, 0.75];
+
+/// The branch worker's messages for ratio1 at phi 0 over [`BRANCH_RANGE`], computed once.
+fn branch_messages() -> &'static [BranchMsg] {
+    static MSGS: OnceLock<Vec<BranchMsg>> = OnceLock::new();
+    MSGS.get_or_init(|| {
+        let mut a = app("ratio1");
+        a.branch.range = BRANCH_RANGE;
+        let job = a.branch_job(Cancel::new());
+        let (tx, rx) = crossbeam_channel::bounded(64);
+        branch::run(&job, &tx);
+        drop(tx);
+        rx.iter().collect()
+    })
+}
+
+/// An app showing the branch view with the worker's branches delivered (at Omega 0.8).
+fn app_with_branch() -> App {
+    let mut a = app("ratio1");
+    a.branch.range = BRANCH_RANGE;
+    a.branch_job(Cancel::new());
+    for m in branch_messages() {
+        assert!(a.on_branch(m.clone()));
+    }
+    press(&mut a, KeyCode::Char('b'));
+    a
+}
+
+#[test]
+fn branch_worker_delivers_the_library_branch_and_the_switched_period_2() {
+    let msgs = branch_messages();
+    let branches: Vec<&Arc<gearphase::orbit::continuation::Branch>> = msgs
+        .iter()
+        .filter_map(|m| match m {
+            BranchMsg::Branch { branch, .. } => Some(branch),
+            _ => None,
+        })
+        .collect();
+    assert!(
+        matches!(msgs.last(), Some(BranchMsg::Done { .. })),
+        "{msgs:?}"
+    );
+    // the main branch is the library's, from the same marched start
+    let model = Model::new(&GearTrainParams::preset("ratio1").unwrap()).unwrap();
+    let start = OperatingPoint::new(BRANCH_RANGE[0], 0.0);
+    let marched = steady_state(&model, start, &quick()).unwrap();
+    let library = continue_branch(
+        &model,
+        start,
+        Parameter::Omega,
+        BRANCH_RANGE,
+        marched.poincare[0],
+        &BranchSettings::default(),
+        &quick(),
+    )
+    .unwrap();
+    assert_eq!(*branches[0].as_ref(), library);
+    let pd = library
+        .bifurcations
+        .iter()
+        .find(|b| b.kind == BifurcationKind::PeriodDoubling)
+        .expect("a period doubling");
+    assert!(
+        (pd.point.point.omega - 0.789).abs() < 0.002,
+        "{}",
+        pd.point.point.omega
+    );
+    assert!(
+        branches.iter().skip(1).any(|b| b.period_multiple == 2),
+        "no switched period-2 branch"
+    );
+}
+
+#[test]
+fn branch_view_draws_the_curves_marks_legend_and_current_omega() {
+    let mut a = app_with_branch();
+    let s = screen(&mut a, 120, 40);
+    assert!(s.contains("Branch RMS u1' vs Omega · phi 0.000"), "{s}");
+    assert!(!s.contains("Map RMS"), "{s}");
+    for glyph in ["▲", "◆", "·", "┊"] {
+        assert!(s.contains(glyph), "no {glyph}:\n{s}");
+    }
+    for label in [
+        "stable",
+        "unstable",
+        "fold",
+        "PD",
+        "NS",
+        "grazing",
+        "Omega 0.800",
+    ] {
+        assert!(s.contains(label), "legend lacks {label}:\n{s}");
+    }
+    // the stable parts are braille lines
+    assert!(
+        s.chars().any(|c| ('\u{2801}'..='\u{28ff}').contains(&c)),
+        "{s}"
+    );
+    // compact layout: the map's tab becomes the branch view
+    let s = screen(&mut a, 80, 24);
+    assert!(s.contains("│Branch") && s.contains("Branch RMS"), "{s}");
+    // b again: the map is back
+    press(&mut a, KeyCode::Char('b'));
+    let s = screen(&mut a, 120, 40);
+    assert!(s.contains("Map RMS") && !s.contains("Branch RMS"), "{s}");
+}
+
+#[test]
+fn status_bar_names_the_orbit_at_the_current_omega() {
+    let mut a = app_with_branch();
+    // 0.8: the period-1 orbit is unstable, the period-2 branch switched to is stable
+    let s = screen(&mut a, 120, 40);
+    let status = s.lines().nth(38).unwrap();
+    assert!(status.contains("period-2 after PD at 0.789"), "{status}");
+    // 0.77: the stable period-1 orbit below the doubling
+    select(&mut a, "Omega");
+    type_value(&mut a, "0.77");
+    assert_eq!(a.branch.branches.len(), branch_messages().len() - 1);
+    let s = screen(&mut a, 120, 40);
+    let status = s.lines().nth(38).unwrap();
+    assert!(status.contains("period-1 stable |mu| 0."), "{status}");
+    let s = screen(&mut a, 80, 24);
+    let status = s.lines().nth(22).unwrap();
+    assert!(status.contains("period-1 stable"), "{status}");
+    assert!(status.chars().count() <= 80);
+}
+
+#[test]
+fn branch_view_says_it_is_computing_and_a_new_phase_replaces_the_branch() {
+    let mut a = app("ratio1");
+    press(&mut a, KeyCode::Char('b'));
+    let s = screen(&mut a, 120, 40);
+    assert!(s.contains("computed once the phase sweep is done"), "{s}");
+    a.sweep.complete = true;
+    a.branch_job(Cancel::new());
+    let s = screen(&mut a, 120, 40);
+    assert!(s.contains("computing the branch"), "{s}");
+    assert!(
+        s.lines().nth(38).unwrap().contains("orbit: computing"),
+        "{s}"
+    );
+
+    let mut a = app_with_branch();
+    a.sweep.complete = true;
+    let old = a.generation.branch;
+    select(&mut a, "phase phi");
+    press(&mut a, KeyCode::Right);
+    assert_eq!(a.generation.branch, old + 1);
+    assert!(a.branch.branches.is_empty() && !a.branch.started);
+    assert!(
+        a.take_requests().branch,
+        "a new phase asks for a new branch"
+    );
+    // the old generation's branches are dropped
+    for m in branch_messages() {
+        assert!(!a.on_branch(m.clone()));
+    }
+    let job = a.branch_job(Cancel::new());
+    assert_eq!(job.generation, old + 1);
+    assert_eq!(job.phase, a.op.phase);
+}
+
+#[test]
+fn branch_worker_skips_a_cancelled_job_and_runs_the_newest() {
+    let (jtx, jrx) = crossbeam_channel::bounded(4);
+    let (tx, rx) = crossbeam_channel::bounded(64);
+    let handle = branch::spawn(jrx, tx);
+    let mut a = app("ratio1");
+    a.branch.range = BRANCH_RANGE;
+    let stale = Cancel::new();
+    let old = a.branch_job(stale.clone());
+    stale.cancel();
+    jtx.send(old).unwrap();
+    a.generation.branch += 1;
+    jtx.send(a.branch_job(Cancel::new())).unwrap();
+    let mut got = Vec::new();
+    loop {
+        let m = rx
+            .recv_timeout(Duration::from_secs(120))
+            .expect("a message");
+        let done = matches!(m, BranchMsg::Done { .. } | BranchMsg::Failed { .. });
+        got.push(m);
+        if done {
+            break;
+        }
+    }
+    drop(jtx);
+    handle.join().unwrap();
+    for m in &got {
+        let g = match m {
+            BranchMsg::Branch { generation, .. }
+            | BranchMsg::Done { generation }
+            | BranchMsg::Failed { generation, .. } => *generation,
+        };
+        assert_eq!(g, a.generation.branch, "{got:?}");
     }
 }

@@ -10,6 +10,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use crate::measure::find_optimal_phases;
+use crate::orbit::continuation::Branch;
 use crate::params::GearTrainParams;
 use crate::report::Theory;
 use crate::solve::MeshSchedule;
@@ -18,8 +19,10 @@ use crate::{Model, OperatingPoint, SolveSettings};
 use ratatui::layout::Rect;
 
 use super::fields::{Edit, FIELDS, Field};
+use super::response::{Response, response};
 use super::theme::{ColorMode, Theme};
 use super::worker::Cancel;
+use super::worker::branch::{BranchJob, BranchMsg};
 use super::worker::map::{MapJob, MapMsg};
 use super::worker::sim::{LiveFrame, SimJob};
 use super::worker::sweep::{SweepJob, SweepMsg};
@@ -93,6 +96,7 @@ pub struct Requests {
     pub sim: bool,
     pub sweep: bool,
     pub map: bool,
+    pub branch: bool,
     pub pause: Option<bool>,
     pub export: bool,
     pub quit: bool,
@@ -171,6 +175,25 @@ impl MapView {
     }
 }
 
+/// The branch of periodic orbits over Omega at the current phase, as its parts arrive.
+#[derive(Debug, Clone, Default)]
+pub struct BranchView {
+    /// Omega from `range[0]` (the marched start) to `range[1]`, at phase `phase`.
+    pub range: [f64; 2],
+    pub phase: f64,
+    /// The main branch first, then the period-2 branches switched to.
+    pub branches: Vec<Arc<Branch>>,
+    pub started: bool,
+    pub complete: bool,
+    pub error: Option<String>,
+}
+
+/// The Omega range of the branch view: the map's, widened to hold `omega` (by 10% beyond it).
+pub fn branch_range(omega: f64) -> [f64; 2] {
+    let (lo, hi, _) = MAP_OMEGA;
+    [lo.min(0.9 * omega), hi.max(1.1 * omega)]
+}
+
 /// Where things were drawn (for the mouse).
 #[derive(Debug, Clone, Default)]
 pub struct HitAreas {
@@ -189,6 +212,7 @@ pub struct Generations {
     pub sim: u64,
     pub sweep: u64,
     pub map: u64,
+    pub branch: u64,
 }
 
 pub struct App {
@@ -220,6 +244,9 @@ pub struct App {
     pub live: Option<LiveFrame>,
     pub sweep: SweepView,
     pub map: MapView,
+    pub branch: BranchView,
+    /// The map's place shows the branch view instead (key `b`).
+    pub branch_shown: bool,
     pub hits: HitAreas,
     pub theme: Theme,
     /// When the current phase sweep was asked for, and how long it took to complete.
@@ -263,6 +290,8 @@ impl App {
             live: None,
             sweep: SweepView::default(),
             map: MapView::default(),
+            branch: BranchView::default(),
+            branch_shown: false,
             hits: HitAreas::default(),
             theme: Theme::new(ColorMode::detect()),
             sweep_started: None,
@@ -270,6 +299,7 @@ impl App {
             requests: Requests::default(),
         };
         app.reset_map_view();
+        app.reset_branch_view();
         // the map starts when the first phase sweep is complete (the sweep has priority)
         app.requests = Requests {
             sim: true,
@@ -327,6 +357,7 @@ impl App {
         self.live = None;
         self.sweep = SweepView::default();
         self.reset_map_view();
+        self.reset_branch_view();
         self.requests.sim = true;
         self.requests.sweep = true;
     }
@@ -349,7 +380,15 @@ impl App {
         if op.phase != self.op.phase {
             self.schedule = MeshSchedule::new(&self.model, op.phase);
         }
+        let [lo, hi] = self.branch.range;
+        let covered = (lo.min(hi)..=lo.max(hi)).contains(&op.omega);
+        let branch_moved = op.phase != self.branch.phase || !covered;
         self.op = op;
+        if branch_moved {
+            self.reset_branch_view();
+            // it starts once the phase sweep is done (the sweep has priority)
+            self.requests.branch = self.sweep.complete;
+        }
         self.generation.sim += 1;
         self.live = None;
         self.requests.sim = true;
@@ -373,6 +412,36 @@ impl App {
             .collect();
         let phases = self.model.phasing.grid(MAP_PHASES);
         self.map = MapView::new(omegas, phases, self.model.phasing.phase_range());
+    }
+
+    /// A new generation of the branch view for the current phase and Omega range.
+    fn reset_branch_view(&mut self) {
+        self.generation.branch += 1;
+        self.branch = BranchView {
+            range: branch_range(self.op.omega),
+            phase: self.op.phase,
+            ..BranchView::default()
+        };
+    }
+
+    /// Show the branch view in the map's place, or the map again; focuses it.
+    pub fn toggle_branch(&mut self) {
+        self.branch_shown = !self.branch_shown;
+        self.focus_pane(Pane::Map);
+    }
+
+    /// What the response at the current Omega is, from the branches computed so far.
+    pub fn response(&self) -> Response {
+        if self.branch.error.is_some() {
+            return Response::NotFound;
+        }
+        let live = self.live.as_ref().and_then(|l| l.measured.as_ref());
+        response(
+            &self.branch.branches,
+            self.op.omega,
+            live.map(|m| m.state.rms[0]),
+            self.branch.complete,
+        )
     }
 
     /// Step the selected parameter.
@@ -527,6 +596,9 @@ impl App {
                 if last && !self.map.started {
                     self.requests.map = true;
                 }
+                if last && !self.branch.started {
+                    self.requests.branch = true;
+                }
             }
             SweepMsg::Failed { generation, error } => {
                 if generation != self.generation.sweep {
@@ -536,6 +608,9 @@ impl App {
                 self.sweep.complete = true;
                 if !self.map.started {
                     self.requests.map = true;
+                }
+                if !self.branch.started {
+                    self.requests.branch = true;
                 }
             }
         }
@@ -565,6 +640,45 @@ impl App {
             }
         }
         true
+    }
+
+    pub fn on_branch(&mut self, msg: BranchMsg) -> bool {
+        match msg {
+            BranchMsg::Branch { generation, branch } => {
+                if generation != self.generation.branch {
+                    return false;
+                }
+                self.branch.branches.push(branch);
+            }
+            BranchMsg::Done { generation } => {
+                if generation != self.generation.branch {
+                    return false;
+                }
+                self.branch.complete = true;
+            }
+            BranchMsg::Failed { generation, error } => {
+                if generation != self.generation.branch {
+                    return false;
+                }
+                self.branch.error = Some(error);
+                self.branch.complete = true;
+            }
+        }
+        true
+    }
+
+    /// The branch job; marks the branch view as started.
+    pub fn branch_job(&mut self, cancel: Cancel) -> BranchJob {
+        self.branch.started = true;
+        BranchJob {
+            generation: self.generation.branch,
+            model: self.model.clone(),
+            phase: self.branch.phase,
+            range: self.branch.range,
+            settings: self.settings.clone(),
+            switch: true,
+            cancel,
+        }
     }
 
     /// The live simulation job for the current state.

@@ -10,7 +10,7 @@ use crate::OperatingPoint;
 use super::app::{App, MAP_OMEGA, PRESET_KEYS, Pane};
 
 /// Every key, as listed in the help overlay and the docs: (keys, what they do).
-pub const KEY_HELP: [(&str, &str); 19] = [
+pub const KEY_HELP: [(&str, &str); 20] = [
     (
         "Up/Down, k/j",
         "select a parameter (or scroll Theory when focused)",
@@ -37,6 +37,7 @@ pub const KEY_HELP: [(&str, &str); 19] = [
         "[ / ]",
         "show fewer / more mesh cycles in the time response",
     ),
+    ("b", "branch of periodic orbits vs Omega in the map's place"),
     ("u", "also plot the displacements u1, u3"),
     ("p", "pause / resume the live simulation"),
     ("r", "restart the live simulation from static equilibrium"),
@@ -107,6 +108,7 @@ pub fn on_key(app: &mut App, key: KeyEvent) {
         KeyCode::BackTab => app.cycle_focus(-1),
         KeyCode::Char('[') => app.set_window(false),
         KeyCode::Char(']') => app.set_window(true),
+        KeyCode::Char('b') => app.toggle_branch(),
         KeyCode::Char('u') => app.show_displacement = !app.show_displacement,
         KeyCode::Char('p') => app.toggle_pause(),
         KeyCode::Char('r') => app.reset(),

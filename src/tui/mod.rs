@@ -1,8 +1,9 @@
 //! The interactive dashboard (`gearphase` with no subcommand, or `gearphase tui`).
 //!
 //! Threads: the UI thread owns the terminal and the [`App`] state and never simulates; an
-//! input thread reads terminal events; three workers ([`worker`]) run the live simulation,
-//! the phase sweep and the (Omega, phi) map with the library's own functions. Everything meets
+//! input thread reads terminal events; four workers ([`worker`]) run the live simulation,
+//! the phase sweep, the (Omega, phi) map and the branch of periodic orbits with the library's
+//! own functions. Everything meets
 //! in one `crossbeam_channel::select!`: the redraw timer is `never()` when nothing changed, so
 //! an idle (paused, finished) dashboard sleeps. Frames are drawn at most every
 //! [`FRAME_INTERVAL`] (about 30 per second), inside synchronized-output brackets.
@@ -13,6 +14,7 @@ pub mod fields;
 pub mod keys;
 pub mod layout;
 pub mod panes;
+pub mod response;
 pub mod terminal;
 pub mod theme;
 pub mod ui;
@@ -59,12 +61,16 @@ pub fn run(mut app: App, options: Options) -> io::Result<()> {
     let (sweep_tx, sweep_rx) = bounded(256);
     let (map_job_tx, map_job_rx) = bounded(4);
     let (map_tx, map_rx) = bounded(256);
+    let (branch_job_tx, branch_job_rx) = bounded(4);
+    let (branch_tx, branch_rx) = bounded(16);
     let sim_thread = worker::sim::spawn(sim_rx, frame_tx);
     let busy = worker::SweepBusy::default();
     worker::sweep::spawn(sweep_job_rx, sweep_tx, busy.clone());
     worker::map::spawn(map_job_rx, map_tx, busy);
+    worker::branch::spawn(branch_job_rx, branch_tx);
     let mut sweep_cancel = Cancel::new();
     let mut map_cancel = Cancel::new();
+    let mut branch_cancel = Cancel::new();
 
     let mut dirty = true;
     let mut last_draw: Option<Instant> = None;
@@ -95,6 +101,11 @@ pub fn run(mut app: App, options: Options) -> io::Result<()> {
             map_cancel.cancel();
             map_cancel = Cancel::new();
             let _ = map_job_tx.send(app.map_job(map_cancel.clone()));
+        }
+        if reqs.branch {
+            branch_cancel.cancel();
+            branch_cancel = Cancel::new();
+            let _ = branch_job_tx.send(app.branch_job(branch_cancel.clone()));
         }
         if reqs.export {
             match export::export(&app, &options.export_dir) {
@@ -140,12 +151,17 @@ pub fn run(mut app: App, options: Options) -> io::Result<()> {
                 Ok(m) => dirty |= app.on_map(m),
                 Err(_) => break Err(worker_died("map")),
             },
+            recv(branch_rx) -> m => match m {
+                Ok(m) => dirty |= app.on_branch(m),
+                Err(_) => break Err(worker_died("branch")),
+            },
             recv(signals) -> _ => app.request_quit(),
             recv(tick) -> _ => {},
         }
     };
     sweep_cancel.cancel();
     map_cancel.cancel();
+    branch_cancel.cancel();
     let _ = sim_tx.send(SimCommand::Quit);
     drop(sim_tx);
     let _ = sim_thread.join();

@@ -56,13 +56,15 @@ fn draw_pane(f: &mut Frame, pane: Pane, area: Rect, app: &mut App) {
         Pane::Phasing => panes::phasing::render(f, area, app, focused),
         Pane::Spectrum => panes::spectrum::render(f, area, app, focused),
         Pane::Rms => panes::rms::render(f, area, app, focused),
+        Pane::Map if app.branch_shown => panes::branch::render(f, area, app, focused),
         Pane::Map => panes::map::render(f, area, app, focused),
     }
 }
 
 /// Short tab names for the compact layout.
-fn tab_name(p: Pane) -> &'static str {
+fn tab_name(p: Pane, branch_shown: bool) -> &'static str {
     match p {
+        Pane::Map if branch_shown => "Branch",
         Pane::Time => "Time",
         Pane::Phasing => "Phasing",
         Pane::Spectrum => "Spectrum",
@@ -77,8 +79,18 @@ fn draw_tabs(f: &mut Frame, area: Rect, app: &mut App) {
     let th = app.theme;
     let mut x = area.x;
     let mut spans = Vec::new();
+    // names padded where they all fit (the branch view's name is the longer one)
+    let padded: usize = Pane::VIEWS
+        .iter()
+        .map(|p| tab_name(*p, app.branch_shown).chars().count() + 3)
+        .sum();
+    let pad = if padded <= area.width as usize {
+        " "
+    } else {
+        ""
+    };
     for p in Pane::VIEWS {
-        let name = format!(" {} ", tab_name(p));
+        let name = format!("{pad}{}{pad}", tab_name(p, app.branch_shown));
         let w = name.chars().count() as u16;
         if x + w > area.x + area.width {
             break;

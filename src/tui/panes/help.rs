@@ -9,11 +9,15 @@ use super::pane_block;
 use crate::tui::app::App;
 use crate::tui::keys::KEY_HELP;
 
+/// What the branch view shows, below the keys.
+pub const BRANCH_NOTE: [&str; 1] =
+    ["branch view: stable solid, unstable ·, ◆ fold ▲ PD ○ NS × grazing, ┊ Omega"];
+
 pub fn render(f: &mut Frame, app: &App) {
     let th = &app.theme;
     let area = f.area();
     let w = 78.min(area.width);
-    let h = (KEY_HELP.len() as u16 + 4).min(area.height);
+    let h = (KEY_HELP.len() as u16 + 4 + BRANCH_NOTE.len() as u16).min(area.height);
     let popup = Rect {
         x: area.x + (area.width - w) / 2,
         y: area.y + (area.height - h) / 2,
@@ -29,6 +33,7 @@ pub fn render(f: &mut Frame, app: &App) {
             ])
         })
         .collect();
+    lines.extend(BRANCH_NOTE.iter().map(|t| Line::from(format!(" {t}"))));
     lines.push(Line::from(Span::styled(
         " any key closes this help",
         th.dim(),

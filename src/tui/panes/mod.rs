@@ -1,5 +1,6 @@
 //! One widget per pane, each drawn from the app state only.
 
+pub mod branch;
 pub mod help;
 pub mod map;
 pub mod params;

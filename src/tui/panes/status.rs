@@ -32,7 +32,7 @@ impl<'a> Piece<'a> {
 
 /// Which pieces go short first when the line is too wide: engine speed, then the map (left out
 /// when done, a percentage while running), then the sweep's wording, then the simulation's
-/// (left out when steady), then the impact words.
+/// (left out when steady), then the orbit's verdict (the last piece), then the impact words.
 const SHORTEN_ORDER: [usize; 5] = [3, 1, 0, 2, 4];
 
 pub fn render(f: &mut Frame, area: Rect, app: &App) {
@@ -141,6 +141,11 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
             }
         }
     }
+    let (full, short) = app.response().text();
+    pieces.push(Piece {
+        full: vec![Span::raw(format!(" · {full}"))],
+        short: vec![Span::raw(format!(" · {short}"))],
+    });
     let first = fit(lead, pieces, area.width as usize);
     let hints = if KEY_HINTS.chars().count() < area.width as usize {
         KEY_HINTS
@@ -165,7 +170,9 @@ fn fit<'a>(lead: Span<'a>, mut pieces: Vec<Piece<'a>>, width: usize) -> Line<'a>
                 .map(Span::width)
                 .sum::<usize>()
     };
-    for &i in &SHORTEN_ORDER {
+    let orbit = pieces.len() - 1;
+    let order = SHORTEN_ORDER.iter().filter(|&&i| i < orbit);
+    for &i in order.clone().take(4).chain([&orbit]).chain(order.skip(4)) {
         if line_width(&pieces) <= width {
             break;
         }

@@ -1,10 +1,12 @@
-//! Background workers: the live simulation, the phase sweep and the (Omega, phi) map.
+//! Background workers: the live simulation, the phase sweep, the (Omega, phi) map and the
+//! branch of periodic orbits.
 //!
 //! Each runs on its own thread, takes jobs over a bounded `crossbeam-channel` and answers over
 //! another bounded channel. Every job carries the generation it was made for; the UI drops any
 //! answer whose generation is not current, and a new job cancels the running one through an
 //! [`AtomicBool`] so stale work stops at once (the grid runner checks it before every cell).
 
+pub mod branch;
 pub mod map;
 pub mod sim;
 pub mod sweep;

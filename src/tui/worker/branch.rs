@@ -1,0 +1,143 @@
+//! The branch worker: the branch of periodic orbits over an Omega range at the current phase,
+//! by the library's `orbit::continuation::continue_branch` from a marched start at the range's
+//! first end (as `gearphase branch` does), then the period-2 branches switched to at the
+//! period doublings marching meets. The main branch is sent as soon as it is done, each
+//! switched branch after it. The library's calls are not interruptible: a cancelled job stops
+//! between them (after the march, the main branch, each switch).
+
+use std::sync::Arc;
+use std::thread::JoinHandle;
+
+use crossbeam_channel::{Receiver, Sender};
+
+use crate::orbit::continuation::{
+    Bifurcation, BifurcationKind, Branch, BranchSettings, Parameter, continue_branch,
+    switch_at_period_doubling,
+};
+use crate::{Model, OperatingPoint, SolveSettings, steady_state};
+
+use super::{Cancel, deliver, latest};
+
+/// One branch computation.
+#[derive(Debug, Clone)]
+pub struct BranchJob {
+    pub generation: u64,
+    pub model: Arc<Model>,
+    pub phase: f64,
+    /// Omega from `range[0]` (the marched start) towards `range[1]`.
+    pub range: [f64; 2],
+    pub settings: SolveSettings,
+    /// Also switch to the period-2 branches at the period doublings.
+    pub switch: bool,
+    pub cancel: Cancel,
+}
+
+#[derive(Debug, Clone)]
+pub enum BranchMsg {
+    /// A finished branch: the main one first, then the switched ones.
+    Branch {
+        generation: u64,
+        branch: Arc<Branch>,
+    },
+    Done {
+        generation: u64,
+    },
+    Failed {
+        generation: u64,
+        error: String,
+    },
+}
+
+pub fn spawn(jobs: Receiver<BranchJob>, out: Sender<BranchMsg>) -> JoinHandle<()> {
+    std::thread::Builder::new()
+        .name("gearphase-branch".into())
+        .spawn(move || {
+            while let Ok(job) = jobs.recv() {
+                let job = latest(&jobs, job);
+                if !job.cancel.is_cancelled() {
+                    run(&job, &out);
+                }
+            }
+        })
+        .expect("spawn the branch thread")
+}
+
+/// Compute the job's branches and send them (nothing more once it is cancelled).
+pub fn run(job: &BranchJob, out: &Sender<BranchMsg>) {
+    let generation = job.generation;
+    let failed = |error: String| BranchMsg::Failed { generation, error };
+    let start = OperatingPoint::new(job.range[0], job.phase);
+    let marched = match steady_state(&job.model, start, &job.settings) {
+        Ok(m) => m,
+        Err(e) => {
+            let msg = failed(format!("march to Omega {}: {e}", job.range[0]));
+            deliver(out, msg, &job.cancel);
+            return;
+        }
+    };
+    if job.cancel.is_cancelled() {
+        return;
+    }
+    let settings = BranchSettings::default();
+    let main = match continue_branch(
+        &job.model,
+        start,
+        Parameter::Omega,
+        job.range,
+        marched.poincare[0],
+        &settings,
+        &job.settings,
+    ) {
+        Ok(b) => Arc::new(b),
+        Err(e) => {
+            let msg = failed(format!("no orbit at Omega {}: {e}", job.range[0]));
+            deliver(out, msg, &job.cancel);
+            return;
+        }
+    };
+    let msg = BranchMsg::Branch {
+        generation,
+        branch: main.clone(),
+    };
+    if !deliver(out, msg, &job.cancel) {
+        return;
+    }
+    if job.switch {
+        for pd in main
+            .bifurcations
+            .iter()
+            .filter(|b| b.kind == BifurcationKind::PeriodDoubling && loses_stability(&main, b))
+        {
+            if job.cancel.is_cancelled() {
+                return;
+            }
+            let switched = switch_at_period_doubling(
+                &job.model,
+                start,
+                Parameter::Omega,
+                job.range,
+                pd,
+                &settings,
+                &job.settings,
+            );
+            // a doubling that cannot be switched at leaves the main branch as it is
+            if let Ok(b) = switched {
+                let msg = BranchMsg::Branch {
+                    generation,
+                    branch: Arc::new(b),
+                };
+                if !deliver(out, msg, &job.cancel) {
+                    return;
+                }
+            }
+        }
+    }
+    deliver(out, BranchMsg::Done { generation }, &job.cancel);
+}
+
+/// Whether the orbit is stable on one side of `b`: the doublings that marching meets (the
+/// rule of `gearphase branch`).
+fn loses_stability(branch: &Branch, b: &Bifurcation) -> bool {
+    let side = |i: usize| branch.points.get(i).is_some_and(|p| p.stable());
+    side(b.after) || side(b.after + 1)
+}
