@@ -51,9 +51,17 @@ pub fn response(
         stable
     };
     let distance = |h: &&Hit| live_rms.map_or(0.0, |r| (h.rms - r).abs());
+    let best = pool
+        .iter()
+        .min_by(|a, b| distance(a).total_cmp(&distance(b)));
+    // the same orbit on two switched branches (one from each end of a period-2 loop; RMS
+    // equal to within the interpolation between points): the one whose doubling is nearer
+    let born = |h: &&Hit| (doubled_at(branches, h).unwrap_or(omega) - omega).abs();
+    let same = |h: &&&Hit| best.is_some_and(|b| (h.rms - b.rms).abs() <= 1e-3 * b.rms.abs());
     let Some(hit) = pool
-        .into_iter()
-        .min_by(|a, b| distance(a).total_cmp(&distance(b)))
+        .iter()
+        .filter(same)
+        .min_by(|a, b| born(a).total_cmp(&born(b)))
     else {
         return if complete {
             Response::NotFound
@@ -79,10 +87,16 @@ pub fn response(
         period: branch.period_multiple,
         stable: point.stable(),
         max_multiplier: point.max_multiplier(),
-        doubled_at: (hit.branch > 0)
-            .then(|| branch.points.first().map(|p| p.point.omega))
-            .flatten(),
+        doubled_at: doubled_at(branches, hit),
     }
+}
+
+/// Where a switched branch left its period doubling (its first point); none for the main one.
+fn doubled_at(branches: &[Arc<Branch>], h: &Hit) -> Option<f64> {
+    let first = branches[h.branch].points.first();
+    (h.branch > 0)
+        .then(|| first.map(|p| p.point.omega))
+        .flatten()
 }
 
 /// Every segment of every branch whose Omega interval holds `omega`, with its RMS u1' there.

@@ -208,5 +208,6 @@ fn rms_bounds(branches: &[std::sync::Arc<Branch>], map: Option<[f64; 2]>) -> [f6
     let rms = branches
         .iter()
         .flat_map(|b| b.points.iter().map(|p| p.rms[0]));
-    padded_range(rms.map(|v| v.min(cap)))
+    let [lo, hi] = padded_range(rms.map(|v| v.min(cap)));
+    [lo.max(0.0), hi]
 }
