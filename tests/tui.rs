@@ -737,6 +737,9 @@ fn help_overlay_lists_every_key() {
     for (keys, _) in KEY_HELP {
         assert!(s.contains(keys), "help lacks {keys}:\n{s}");
     }
+    // the branch view's legend, and the last line survives the wrapped ones above it
+    assert!(s.contains("branch view: stable solid"), "{s}");
+    assert!(s.contains("any key closes this help"), "{s}");
 }
 
 #[test]

@@ -17,13 +17,6 @@ pub fn render(f: &mut Frame, app: &App) {
     let th = &app.theme;
     let area = f.area();
     let w = 78.min(area.width);
-    let h = (KEY_HELP.len() as u16 + 4 + BRANCH_NOTE.len() as u16).min(area.height);
-    let popup = Rect {
-        x: area.x + (area.width - w) / 2,
-        y: area.y + (area.height - h) / 2,
-        width: w,
-        height: h,
-    };
     let mut lines: Vec<Line> = KEY_HELP
         .iter()
         .map(|(k, what)| {
@@ -38,6 +31,19 @@ pub fn render(f: &mut Frame, app: &App) {
         " any key closes this help",
         th.dim(),
     )));
+    // the rows the lines take once wrapped (at least one each), and the border
+    let inside = w.saturating_sub(2).max(1) as usize;
+    let rows: usize = lines
+        .iter()
+        .map(|l| l.width().div_ceil(inside).max(1))
+        .sum();
+    let h = (rows as u16 + 2).min(area.height);
+    let popup = Rect {
+        x: area.x + (area.width - w) / 2,
+        y: area.y + (area.height - h) / 2,
+        width: w,
+        height: h,
+    };
     f.render_widget(Clear, popup);
     f.render_widget(
         Paragraph::new(lines)
