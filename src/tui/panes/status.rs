@@ -50,10 +50,8 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
                     format!(" · sweep done {:.1}s", t.as_secs_f64()),
                     th.dim(),
                 )],
-                short: vec![Span::styled(
-                    format!(" · sweep {:.1}s", t.as_secs_f64()),
-                    th.dim(),
-                )],
+                // the time goes before the word: "sweep 0.1s" would read as a sweep running
+                short: vec![Span::styled(" · sweep done", th.dim())],
             },
             None => Piece::fixed(vec![Span::styled(" · sweep done", th.dim())]),
         }
