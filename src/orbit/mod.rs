@@ -22,11 +22,7 @@ pub use measure::measure;
 pub use monodromy::Graze;
 pub use newton::scaled_residual;
 pub use period_map::{MapImage, PeriodMap};
-pub use steady::{
-    CLOSE_DISTANCE, MAX_PERIOD_MULTIPLE, SHORT_TRANSIENT_CYCLES, START_RESIDUAL,
-    STEADY_NEWTON_ITERATIONS, ShotOrbit, SteadyOutcome, SteadyPath, steady_state_with,
-    steady_state_with_in,
-};
+pub use steady::{ShotOrbit, SteadyOutcome, SteadyPath, steady_state_with, steady_state_with_in};
 
 use nalgebra::Matrix6;
 

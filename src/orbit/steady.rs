@@ -81,7 +81,7 @@ pub struct ShotOrbit {
     /// Scaled distance of the marched state from the orbit state: after the short transient
     /// (`shoot`), or where `auto` stopped marching towards the orbit.
     pub marched_distance: f64,
-    /// Stage-I cycles marched from the start before the state came within [`CLOSE_DISTANCE`]
+    /// Stage-I cycles marched from the start before the state came within `CLOSE_DISTANCE`
     /// of the orbit (`auto`; null when it did not within the transient, or with `shoot`).
     pub approached_in: Option<u64>,
 }

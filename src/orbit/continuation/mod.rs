@@ -1,18 +1,18 @@
 //! Branches of periodic orbits by pseudo-arclength continuation in Omega or phi, with their
-//! bifurcations located and the period-doubled branches switched to (issue 14).
+//! bifurcations located and the period-doubled branches switched to.
 //!
 //! A branch is a curve of fixed points of the period map in `x = (y, p)`. Each step predicts
-//! along the unit tangent ([`step::tangent`]) and corrects with Newton on the extended system
-//! ([`step::correct`], Jacobian from [`system`]), so the branch is followed through folds.
+//! along the unit tangent (`step::tangent`) and corrects with Newton on the extended system
+//! (`step::correct`, Jacobian from `system`), so the branch is followed through folds.
 //! Between consecutive points a change in the count of Floquet multipliers outside the unit
-//! circle, or in the impact regime, is located by bisection ([`locate`]). The method is in
+//! circle, or in the impact regime, is located by bisection (`locate`). The method is in
 //! docs/branches.md.
 
 mod locate;
 mod point;
-pub mod step;
+mod step;
 mod switch;
-pub mod system;
+mod system;
 mod trace;
 
 pub use point::BranchPoint;
