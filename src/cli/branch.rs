@@ -9,8 +9,8 @@ use serde::Serialize;
 
 use gearphase::measure::Impact;
 use gearphase::orbit::continuation::{
-    Bifurcation, BifurcationKind, Branch, BranchEnd, BranchPoint, BranchSettings, Parameter,
-    continue_branch, step_failure, switch_at_period_doubling,
+    Bifurcation, Branch, BranchEnd, BranchPoint, BranchSettings, Parameter, continue_branch,
+    step_failure, switch_at_period_doubling,
 };
 use gearphase::orbit::{OrbitError, OrbitSettings};
 use gearphase::solve::OperatingPoint;
@@ -253,11 +253,7 @@ pub fn run(a: BranchArgs) -> anyhow::Result<()> {
     .map_err(|e| start_error(e, parameter, range[0]))?;
     let mut switched = Vec::new();
     if !a.no_switch {
-        for pd in main
-            .bifurcations
-            .iter()
-            .filter(|b| b.kind == BifurcationKind::PeriodDoubling && loses_stability(&main, b))
-        {
+        for pd in main.switchable_doublings() {
             match switch_at_period_doubling(
                 &model, start_op, parameter, range, pd, &settings, &solve,
             ) {
@@ -299,12 +295,6 @@ pub fn run(a: BranchArgs) -> anyhow::Result<()> {
     print_warnings(&model.warnings);
     print_summary(&model, &main, &switched);
     Ok(())
-}
-
-/// Whether the orbit is stable on one side of `b`: the doublings that marching meets.
-fn loses_stability(branch: &Branch, b: &Bifurcation) -> bool {
-    let side = |i: usize| branch.points.get(i).is_some_and(|p| p.stable());
-    side(b.after) || side(b.after + 1)
 }
 
 /// The failure of the first point, naming where it was.

@@ -225,6 +225,17 @@ pub struct Branch {
     pub end: BranchEnd,
 }
 
+impl Branch {
+    /// The period doublings with a stable orbit on one side: those marching meets, where
+    /// [`switch_at_period_doubling`] starts the branch of twice the period.
+    pub fn switchable_doublings(&self) -> impl Iterator<Item = &Bifurcation> {
+        let stable = |i: usize| self.points.get(i).is_some_and(|p| p.stable());
+        self.bifurcations.iter().filter(move |b| {
+            b.kind == BifurcationKind::PeriodDoubling && (stable(b.after) || stable(b.after + 1))
+        })
+    }
+}
+
 /// A failure of a continuation step in words, without the advice [`OrbitError`]'s message
 /// gives for a single shot (`--from march`, which means nothing here).
 pub fn step_failure(e: &OrbitError) -> String {

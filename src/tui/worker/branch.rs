@@ -11,8 +11,7 @@ use std::thread::JoinHandle;
 use crossbeam_channel::{Receiver, Sender};
 
 use crate::orbit::continuation::{
-    Bifurcation, BifurcationKind, Branch, BranchSettings, Parameter, continue_branch,
-    switch_at_period_doubling,
+    Branch, BranchSettings, Parameter, continue_branch, switch_at_period_doubling,
 };
 use crate::{Model, OperatingPoint, SolveSettings, steady_state};
 
@@ -103,11 +102,7 @@ pub fn run(job: &BranchJob, out: &Sender<BranchMsg>) {
         return;
     }
     if job.switch {
-        for pd in main
-            .bifurcations
-            .iter()
-            .filter(|b| b.kind == BifurcationKind::PeriodDoubling && loses_stability(&main, b))
-        {
+        for pd in main.switchable_doublings() {
             if job.cancel.is_cancelled() {
                 return;
             }
@@ -133,11 +128,4 @@ pub fn run(job: &BranchJob, out: &Sender<BranchMsg>) {
         }
     }
     deliver(out, BranchMsg::Done { generation }, &job.cancel);
-}
-
-/// Whether the orbit is stable on one side of `b`: the doublings that marching meets (the
-/// rule of `gearphase branch`).
-fn loses_stability(branch: &Branch, b: &Bifurcation) -> bool {
-    let side = |i: usize| branch.points.get(i).is_some_and(|p| p.stable());
-    side(b.after) || side(b.after + 1)
 }
