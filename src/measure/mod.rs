@@ -6,7 +6,7 @@ mod poincare;
 mod record;
 mod spectrum;
 
-pub use optimal::{OptimalPhase, PhaseVerdict, find_optimal_phases};
+pub use optimal::{OptimalPhase, PhaseVerdict, PhaseWorth, find_optimal_phases, phase_worth};
 pub use poincare::{POINCARE_TOLERANCE, poincare_period};
 pub use record::{Impact, Recorder, Sample, SteadyState, TimeSeries};
 pub use spectrum::{Spectrum, SpectrumAnalyzer, mesh_harmonics};

@@ -147,3 +147,63 @@ fn circular_extrema(y: &[f64]) -> Vec<(usize, bool)> {
     ext.dedup_by_key(|e| e.0);
     ext
 }
+
+/// What choosing the phase is worth on one RMS-versus-phase curve: the best and worst grid
+/// phases, the RMS there, and the reduction `100 (max - min) / max` the best phase brings
+/// against the worst.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PhaseWorth {
+    pub best_phase: f64,
+    pub worst_phase: f64,
+    pub rms_min: f64,
+    pub rms_max: f64,
+    /// `100 (rms_max - rms_min) / rms_max` [%]; 0 when `rms_max` is 0.
+    pub reduction_percent: f64,
+}
+
+/// The worth of the phase on the curve `rms[i]` at `phase[i]`; `None` when the curve is empty
+/// or holds a value that is not finite.
+pub fn phase_worth(phase: &[f64], rms: &[f64]) -> Option<PhaseWorth> {
+    let n = phase.len().min(rms.len());
+    if n == 0 || rms[..n].iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let (mut lo, mut hi) = (0, 0);
+    for i in 1..n {
+        if rms[i] < rms[lo] {
+            lo = i;
+        }
+        if rms[i] > rms[hi] {
+            hi = i;
+        }
+    }
+    let (rms_min, rms_max) = (rms[lo], rms[hi]);
+    Some(PhaseWorth {
+        best_phase: phase[lo],
+        worst_phase: phase[hi],
+        rms_min,
+        rms_max,
+        reduction_percent: if rms_max > 0.0 {
+            100.0 * (rms_max - rms_min) / rms_max
+        } else {
+            0.0
+        },
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::phase_worth;
+
+    #[test]
+    fn worth_is_the_spread_against_the_worst_phase() {
+        // by hand: max 0.5 at phi 0.1, min 0.4 at phi 0.3, (0.5 - 0.4) / 0.5 = 20 %
+        let w = phase_worth(&[0.0, 0.1, 0.2, 0.3], &[0.45, 0.5, 0.42, 0.4]).unwrap();
+        assert_eq!((w.worst_phase, w.best_phase), (0.1, 0.3));
+        assert_eq!((w.rms_max, w.rms_min), (0.5, 0.4));
+        assert!((w.reduction_percent - 20.0).abs() < 1e-12);
+        assert_eq!(phase_worth(&[0.0], &[0.0]).unwrap().reduction_percent, 0.0);
+        assert!(phase_worth(&[], &[]).is_none());
+        assert!(phase_worth(&[0.0, 0.1], &[0.3, f64::NAN]).is_none());
+    }
+}
