@@ -498,7 +498,7 @@ fn full_layout_at_120x40_shows_every_pane_and_the_ratio1_theory() {
 /// The numbers after `label` on a screen line, up to the pane's right border.
 fn listed_after(line: &str, label: &str) -> Vec<f64> {
     let rest = &line[line.find(label).expect("label on the line") + label.len()..];
-    let rest = rest.split(['│', '║']).next().unwrap_or("");
+    let rest = rest.split(['│', '║', '(']).next().unwrap_or("");
     rest.split_whitespace()
         .map(|t| t.parse().unwrap_or_else(|_| panic!("{t:?} in {line}")))
         .collect()
@@ -535,8 +535,8 @@ fn the_rms_pane_lists_the_optimal_phases_of_the_sweep() {
     let range = a.model.phasing.phase_range();
     let step = range / n as f64;
     let curves = [
-        ("u1'", sweep.rms_u1_dot.clone()),
-        ("u3'", sweep.rms_u3_dot.clone()),
+        (a.theme.stage_label(0), sweep.rms_u1_dot.clone()),
+        (a.theme.stage_label(1), sweep.rms_u3_dot.clone()),
     ];
     let g = a.generation.sweep;
     a.on_sweep(SweepMsg::Done {
@@ -729,27 +729,94 @@ fn tiny_terminal_says_it_is_too_small() {
     let _ = screen(&mut a, 1, 1);
 }
 
+/// Every help page fits 80x24 unscrolled (its last line and the footer on screen), and the
+/// pages together list every key.
 #[test]
-fn help_overlay_lists_every_key() {
+fn help_pages_fit_80x24_and_list_every_key() {
+    use gearphase::tui::panes::help::{page_lines, pages};
     let mut a = app("ratio1");
     press(&mut a, KeyCode::Char('?'));
-    let s = screen(&mut a, 120, 40);
-    assert!(s.contains("Help: keys"));
-    for (keys, _) in KEY_HELP {
-        assert!(s.contains(keys), "help lacks {keys}:\n{s}");
+    let mut all = String::new();
+    for (i, page) in pages().iter().enumerate() {
+        assert_eq!(a.help_page, i);
+        let s = screen(&mut a, 80, 24);
+        assert!(s.contains(&format!("Help: {}", page.title())), "{s}");
+        assert!(
+            s.contains(&format!("page {}/{}", i + 1, pages().len())),
+            "{s}"
+        );
+        assert!(
+            !s.contains("Up/Down 1/"),
+            "page {i} needs scrolling at 80x24:\n{s}"
+        );
+        let lines = page_lines(*page, &a);
+        // the end of the last line (a long one wraps)
+        let last = lines.last().unwrap().to_string();
+        let words: Vec<&str> = last.split_whitespace().collect();
+        let end = words[words.len().saturating_sub(3)..].join(" ");
+        assert!(s.contains(&end), "last line of page {i} cut off:\n{s}");
+        all.push_str(&s);
+        press(&mut a, KeyCode::Right);
     }
-    // the branch view's legend, and the last line survives the wrapped ones above it
-    assert!(s.contains("branch view: stable solid"), "{s}");
-    assert!(s.contains("any key closes this help"), "{s}");
+    assert_eq!(a.help_page, 0, "Right wraps to the first page");
+    for (keys, _) in KEY_HELP {
+        assert!(all.contains(keys), "help lacks {keys}");
+    }
+    assert!(
+        all.contains("Help: Branch view") && all.contains("▲ PD"),
+        "{all}"
+    );
+    press(&mut a, KeyCode::Char('x'));
+    assert!(!a.help, "other keys close it");
+}
+
+/// `?` opens the page of the focused pane; `w` the warnings, which a set with warnings lists.
+#[test]
+fn help_opens_on_the_focused_pane_and_w_shows_the_warnings() {
+    let mut a = app("ratio1");
+    a.focus_pane(Pane::Phasing);
+    press(&mut a, KeyCode::Char('?'));
+    let s = screen(&mut a, 80, 24);
+    assert!(s.contains("Help: Phasing diagram"), "{s}");
+    assert!(s.contains("II+0.200") || s.contains("cyc ahead"), "{s}");
+    assert!(s.contains("▀ stage I high only"), "{s}");
+    press(&mut a, KeyCode::Esc);
+    press(&mut a, KeyCode::Char('w'));
+    let s = screen(&mut a, 80, 24);
+    assert!(s.contains("Help: Warnings of this gear set"), "{s}");
+    let n = a.theory.warnings.len();
+    if n > 0 {
+        assert!(s.contains(&format!("{n} warnings")), "{s}");
+        let first: String = a.theory.warnings[0].message.chars().take(30).collect();
+        assert!(s.contains(&first), "{first}:\n{s}");
+    } else {
+        assert!(s.contains("No warnings"), "{s}");
+    }
 }
 
 #[test]
-fn readme_lists_every_key_of_the_help_overlay() {
-    let docs = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
-    for (keys, what) in KEY_HELP {
+fn help_text_lines_fit_the_popup_at_80_columns() {
+    use gearphase::tui::panes::help_text::*;
+    for page in [
+        PARAMS, THEORY, TIME, PHASING, SPECTRUM, RMS, MAP, BRANCH, STATUS,
+    ] {
+        assert!(page.len() <= 21, "{} lines: {page:?}", page.len());
+        for line in page {
+            assert!(line.chars().count() <= 76, "too wide: {line}");
+        }
+    }
+}
+
+#[test]
+fn dashboard_doc_lists_every_key_of_the_help() {
+    let docs =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/dashboard.md")).unwrap();
+    for (keys, _) in KEY_HELP {
         let row = format!("| {keys} | ");
-        assert!(docs.contains(&row), "README.md lacks the key row {row}");
-        let _ = what;
+        assert!(
+            docs.contains(&row),
+            "docs/dashboard.md lacks the key row {row}"
+        );
     }
 }
 

@@ -19,9 +19,16 @@ impl MeshSchedule {
     /// `N` stage-I cycles (cell centres, so a sample never sits on a switching instant
     /// unless a switch falls exactly there).
     pub fn sample_waves(&self, n: usize) -> Vec<StiffnessSample> {
+        self.sample_waves_over(self.period, n)
+    }
+
+    /// The waves at `n` cell centres `c_i = (i + 1/2) span / n` of the first `span` stage-I
+    /// cycles (`span` at most the system period: a zoomed view of a long period).
+    pub fn sample_waves_over(&self, span: f64, n: usize) -> Vec<StiffnessSample> {
+        let span = span.min(self.period);
         (0..n)
             .map(|i| {
-                let c = (i as f64 + 0.5) * self.period / n as f64;
+                let c = (i as f64 + 0.5) * span / n as f64;
                 let p = &self.pieces[self.piece_index(c)];
                 StiffnessSample {
                     cycles: c,

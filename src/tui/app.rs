@@ -37,6 +37,10 @@ pub const SWEEP_TOLERANCE: f64 = crate::sweep::DEFAULT_TOLERANCE_FRACTION;
 /// `MAP_PHASES` phases over the complete range.
 pub const MAP_OMEGA: (f64, f64, usize) = (0.3, 1.8, 48);
 pub const MAP_PHASES: usize = 16;
+/// Stage-I cycles the phasing diagram shows at first (all of a shorter system period).
+pub const PHASING_CYCLES: u32 = 4;
+/// The names of the two measured quantities, stage I and stage II.
+pub const QUANTITY: [&str; 2] = ["u1'", "u3'"];
 
 /// The panes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -126,10 +130,13 @@ pub struct MapView {
     /// RMS of `u1'` and `u3'` per cell, Omega-major.
     pub cells: Vec<Option<[f64; 2]>>,
     /// Cells at an optimal phase of RMS `u1'` in their Omega column (the library's rule, known
-    /// once the column is complete): the optimal-phase ridge.
+    /// once the column is complete): the optimal-phase ridge; `ridge_u3` the same for `u3'`.
     pub ridge: Vec<bool>,
-    /// Smallest and largest RMS `u1'` of the cells so far (the colour scale).
+    pub ridge_u3: Vec<bool>,
+    /// Smallest and largest RMS `u1'` of the cells so far (the colour scale); `rms_range_u3`
+    /// the same for `u3'`.
     pub rms_range: Option<[f64; 2]>,
+    pub rms_range_u3: Option<[f64; 2]>,
     pub done: usize,
     pub started: bool,
     pub complete: bool,
@@ -146,30 +153,55 @@ impl MapView {
             phase_range,
             cells: vec![None; n],
             ridge: vec![false; n],
+            ridge_u3: vec![false; n],
             ..MapView::default()
         }
     }
 
+    /// The ridge and the colour scale of quantity `j` (0: `u1'`, 1: `u3'`).
+    pub fn ridge_of(&self, j: usize) -> &[bool] {
+        if j == 0 { &self.ridge } else { &self.ridge_u3 }
+    }
+
+    pub fn range_of(&self, j: usize) -> Option<[f64; 2]> {
+        if j == 0 {
+            self.rms_range
+        } else {
+            self.rms_range_u3
+        }
+    }
+
     /// Store a finished cell (once); when its Omega column is complete, mark the column's
-    /// optimal phases on the ridge.
+    /// optimal phases of both quantities on their ridges.
     fn insert(&mut self, index: usize, rms: [f64; 2]) {
         match self.cells.get_mut(index) {
             Some(slot @ None) => *slot = Some(rms),
             _ => return,
         }
         self.done += 1;
-        let [lo, hi] = self.rms_range.unwrap_or([rms[0]; 2]);
-        self.rms_range = Some([lo.min(rms[0]), hi.max(rms[0])]);
+        let widen = |r: Option<[f64; 2]>, v: f64| {
+            let [lo, hi] = r.unwrap_or([v; 2]);
+            Some([lo.min(v), hi.max(v)])
+        };
+        self.rms_range = widen(self.rms_range, rms[0]);
+        self.rms_range_u3 = widen(self.rms_range_u3, rms[1]);
         let np = self.phases.len();
         let first = index / np * np;
-        let column: Option<Vec<f64>> = self.cells[first..first + np]
-            .iter()
-            .map(|c| c.map(|c| c[0]))
-            .collect();
-        if let Some(column) = column {
-            let verdict = find_optimal_phases(&column, self.phase_range, SWEEP_TOLERANCE);
-            for o in verdict.optimal {
-                self.ridge[first + o.index] = true;
+        for j in 0..2 {
+            let column: Option<Vec<f64>> = self.cells[first..first + np]
+                .iter()
+                .map(|c| c.map(|c| c[j]))
+                .collect();
+            if let Some(column) = column {
+                let verdict = find_optimal_phases(&column, self.phase_range, SWEEP_TOLERANCE);
+                let ridge = if j == 0 {
+                    &mut self.ridge
+                } else {
+                    &mut self.ridge_u3
+                };
+                for o in verdict.optimal {
+                    ridge[first + o.index] = true;
+                }
             }
         }
     }
@@ -232,9 +264,20 @@ pub struct App {
     pub theory_scroll: u16,
     /// Text being typed for the selected parameter.
     pub input: Option<String>,
+    /// The typed text was refused: the next character typed replaces it.
+    pub input_refused: bool,
     pub message: Option<Message>,
     pub paused: bool,
     pub help: bool,
+    /// The help page shown (an index into [`help_pages`](super::panes::help::pages)) and its
+    /// first line.
+    pub help_page: usize,
+    pub help_scroll: u16,
+    /// The quantity the optimum jump `o` and the map follow: 0 for `u1'`, 1 for `u3'` (key `v`).
+    pub quantity: usize,
+    /// Stage-I mesh cycles the phasing diagram shows from 0 (keys `+`/`-`), at most the system
+    /// period.
+    pub phasing_cycles: u32,
     pub quit: bool,
     /// Show displacements u1, u3 beside the velocities.
     pub show_displacement: bool,
@@ -280,9 +323,14 @@ impl App {
             view: Pane::Time,
             theory_scroll: 0,
             input: None,
+            input_refused: false,
             message: None,
             paused: false,
             help: false,
+            help_page: 0,
+            help_scroll: 0,
+            quantity: 0,
+            phasing_cycles: PHASING_CYCLES,
             quit: false,
             show_displacement: false,
             window_cycles: 8,
@@ -336,8 +384,34 @@ impl App {
     pub fn apply(&mut self, edit: Edit) {
         match edit {
             Edit::Params(p) => self.set_params(*p),
-            Edit::Operating(op) => self.set_operating_point(op),
+            Edit::Operating(op) => {
+                let note = self.operating_note(op);
+                self.set_operating_point(op);
+                if let Some(note) = note {
+                    self.info(note);
+                }
+            }
         }
+    }
+
+    /// What a user should be told about a new operating point before it is applied: a phase
+    /// reduced to its canonical range, an Omega off the map.
+    pub fn operating_note(&self, op: OperatingPoint) -> Option<String> {
+        let range = self.model.phasing.phase_range();
+        let canonical = self.model.phasing.canonical(op.phase);
+        if (canonical - op.phase).abs() > 1e-12 * range.max(1.0) {
+            return Some(format!(
+                "phi {} is the same system as {canonical:.4}: phases repeat every g/z2 = {range:.4}",
+                trim_number(op.phase)
+            ));
+        }
+        off_map(op.omega).map(|side| {
+            let (lo, hi, _) = MAP_OMEGA;
+            format!(
+                "Omega {} is {side} the map's range {lo}-{hi}: no marker on the map",
+                trim_number(op.omega)
+            )
+        })
     }
 
     /// A new gear set (validated by `Model::new` before): everything restarts.
@@ -487,7 +561,17 @@ impl App {
         }
     }
 
-    /// Apply the typed text to the selected parameter; on refusal the text stays for fixing.
+    /// Open the edit box on the selected parameter.
+    pub fn start_input(&mut self) {
+        self.focus_pane(Pane::Params);
+        self.input = Some(String::new());
+        self.input_refused = false;
+        self.message = None;
+    }
+
+    /// Apply the typed text to the selected parameter. On refusal the box stays open on the
+    /// same field with the text for fixing (Backspace edits it; a typed character replaces
+    /// it), so the next value cannot land in another field.
     pub fn commit_input(&mut self) {
         let Some(text) = self.input.clone() else {
             return;
@@ -495,14 +579,58 @@ impl App {
         match self.field().set_text(&self.params, self.op, &text) {
             Ok(edit) => {
                 self.input = None;
+                self.input_refused = false;
                 self.message = None;
                 self.apply(edit);
             }
-            Err(e) => self.refuse(e),
+            Err(e) => {
+                self.input_refused = true;
+                self.refuse(format!(
+                    "{e} (still editing {}: type a new value, Esc cancels)",
+                    self.field().label()
+                ));
+            }
         }
     }
 
+    /// A typed character in the edit box: after a refusal it starts a new value.
+    pub fn type_char(&mut self, c: char) {
+        let refused = std::mem::take(&mut self.input_refused);
+        if let Some(buf) = self.input.as_mut() {
+            if refused {
+                buf.clear();
+            }
+            if buf.len() < 32 {
+                buf.push(c);
+            }
+        }
+    }
+
+    /// Backspace in the edit box: fixes the kept text.
+    pub fn erase_char(&mut self) {
+        self.input_refused = false;
+        if let Some(buf) = self.input.as_mut() {
+            buf.pop();
+        }
+    }
+
+    /// Close the edit box without applying it.
+    pub fn cancel_input(&mut self) {
+        self.input = None;
+        self.input_refused = false;
+        self.message = None;
+    }
+
+    /// A key or click that would leave the edit box: refused, the box stays on its field.
+    pub fn refuse_while_typing(&mut self) {
+        let label = self.field().label();
+        self.refuse(format!("still editing {label}: Enter applies, Esc cancels"));
+    }
+
     pub fn select(&mut self, delta: i32) {
+        if self.input.is_some() {
+            return self.refuse_while_typing();
+        }
         let n = FIELDS.len() as i32;
         self.selected = (self.selected as i32 + delta).rem_euclid(n) as usize;
     }
@@ -551,22 +679,70 @@ impl App {
         self.requests.quit = true;
     }
 
-    /// Jump to the next optimal phase of the current sweep (stage I), if any.
+    /// Jump to the next optimal phase of the selected quantity in the current sweep, if any;
+    /// says which of how many it is.
     pub fn next_optimal(&mut self) {
+        let name = QUANTITY[self.quantity];
         let Some(sweep) = &self.sweep.result else {
             return self.refuse("no phase sweep yet at this Omega");
         };
-        let v = &sweep.verdict_u1;
+        let v = if self.quantity == 0 {
+            &sweep.verdict_u1
+        } else {
+            &sweep.verdict_u3
+        };
         if v.no_effect || v.optimal.is_empty() {
-            return self.info("phase has no effect at this Omega: no optimal phase");
+            return self.info(format!(
+                "{name}: the phase has no effect at this Omega: no optimal phase (v switches u1'/u3')"
+            ));
         }
-        let next = v
+        let k = v
             .optimal
             .iter()
-            .find(|o| o.phase > self.op.phase + 1e-9)
-            .unwrap_or(&v.optimal[0])
-            .phase;
+            .position(|o| o.phase > self.op.phase + 1e-9)
+            .unwrap_or(0);
+        let (next, count) = (v.optimal[k].phase, v.optimal.len());
         self.set_operating_point(OperatingPoint::new(self.op.omega, next));
+        self.info(format!(
+            "optimal phase {} of {count} for {name}: phi {next:.4}",
+            k + 1
+        ));
+    }
+
+    /// Switch the quantity `o` and the map follow between `u1'` and `u3'`.
+    pub fn toggle_quantity(&mut self) {
+        self.quantity = 1 - self.quantity;
+        let stage = ["stage I", "stage II"][self.quantity];
+        self.info(format!(
+            "o and the map now follow {} ({stage})",
+            QUANTITY[self.quantity]
+        ));
+    }
+
+    /// Show fewer (`zoom_in`) or more stage-I cycles in the phasing diagram, within one system
+    /// period.
+    pub fn zoom_phasing(&mut self, zoom_in: bool) {
+        let period = self.model.phasing.system_period_cycles().max(1);
+        let now = self.phasing_cycles.min(period);
+        self.phasing_cycles = if zoom_in {
+            (now / 2).max(1)
+        } else {
+            (now * 2).min(period)
+        };
+    }
+
+    /// Open the help at the page of the focused pane.
+    pub fn open_help(&mut self) {
+        self.help = true;
+        self.help_page = super::panes::help::page_of(self.focus, self.branch_shown);
+        self.help_scroll = 0;
+    }
+
+    /// Open the help at `page`.
+    pub fn open_help_at(&mut self, page: super::panes::help::Page) {
+        self.help = true;
+        self.help_page = super::panes::help::index_of(page);
+        self.help_scroll = 0;
     }
 
     pub fn set_window(&mut self, longer: bool) {
@@ -746,4 +922,23 @@ impl App {
             cancel,
         }
     }
+}
+
+/// Which side of the map's Omega range `omega` lies, if outside.
+pub fn off_map(omega: f64) -> Option<&'static str> {
+    let (lo, hi, _) = MAP_OMEGA;
+    if omega < lo {
+        Some("below")
+    } else if omega > hi {
+        Some("above")
+    } else {
+        None
+    }
+}
+
+/// A typed number as short as it reads (`7.3`, not `7.300000`).
+fn trim_number(x: f64) -> String {
+    let t = format!("{x:.6}");
+    let t = t.trim_end_matches('0').trim_end_matches('.');
+    t.to_string()
 }

@@ -15,14 +15,15 @@ pub enum ColorMode {
 }
 
 impl ColorMode {
-    /// From the environment: `NO_COLOR` (non-empty) wins, then `COLORTERM`, then `TERM`.
+    /// From the environment: `NO_COLOR` (non-empty) or `TERM=dumb` give no colour; then
+    /// `COLORTERM`, then `TERM`.
     pub fn detect() -> Self {
         let var = |k: &str| std::env::var(k).unwrap_or_default();
         Self::from_env(&var("NO_COLOR"), &var("COLORTERM"), &var("TERM"))
     }
 
     pub fn from_env(no_color: &str, colorterm: &str, term: &str) -> Self {
-        if !no_color.is_empty() {
+        if !no_color.is_empty() || term == "dumb" {
             ColorMode::Mono
         } else if colorterm.contains("truecolor") || colorterm.contains("24bit") {
             ColorMode::TrueColor
@@ -116,6 +117,33 @@ impl Theme {
             self.dim()
         }
     }
+    /// The style of stage `j`'s curves (0: `u1'`, 1: `u3'`).
+    pub fn stage(&self, j: usize) -> Style {
+        if j == 0 { self.stage1() } else { self.stage2() }
+    }
+
+    /// The marker of stage `j`'s curves: braille for both in colour; without colour stage II
+    /// gets bold dots, so the two curves differ in shape.
+    pub fn stage_marker(&self, j: usize) -> ratatui::symbols::Marker {
+        use ratatui::symbols::Marker;
+        if j == 1 && !self.colored() {
+            Marker::Dot
+        } else {
+            Marker::Braille
+        }
+    }
+
+    /// The name of stage `j`'s quantity as a legend: with its glyph where colour cannot tell
+    /// the curves apart (`u1'⠒`, `u3'•`).
+    pub fn stage_label(&self, j: usize) -> String {
+        let name = ["u1'", "u3'"][j.min(1)];
+        if self.colored() {
+            name.to_string()
+        } else {
+            format!("{name}{}", ["⠒", "•"][j.min(1)])
+        }
+    }
+
     pub fn selected(&self) -> Style {
         Style::new().add_modifier(Modifier::REVERSED)
     }
@@ -186,6 +214,10 @@ mod tests {
             ColorMode::Indexed256
         );
         assert_eq!(ColorMode::from_env("", "", "linux"), ColorMode::Ansi16);
+        assert_eq!(
+            ColorMode::from_env("", "truecolor", "dumb"),
+            ColorMode::Mono
+        );
     }
 
     #[test]

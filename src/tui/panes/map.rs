@@ -1,6 +1,6 @@
 //! The (Omega, phi) map of RMS `u1'`: half-block heat map (two cells per character), legend,
 //! the optimal-phase ridge of every finished Omega column (kept in [`MapView`]), the current
-//! operating point as a cursor and the linear resonances marked on the Omega axis.
+//! operating point as a cursor `X` and the linear resonances marked on the Omega axis.
 //!
 //! [`MapView`]: crate::tui::app::MapView
 
@@ -10,9 +10,11 @@ use ratatui::style::{Color, Style};
 use ratatui::text::{Line, Span};
 
 use super::{fmt_axis, inner, pane_block};
-use crate::tui::app::{App, MAP_OMEGA};
+use crate::tui::app::{App, MAP_OMEGA, off_map};
 use crate::tui::theme::Theme;
 
+/// The operating point on the map: a letter the ASCII ramp does not use.
+pub const CURSOR: char = 'X';
 /// Columns left of the heat map for the phi labels.
 const LABEL_WIDTH: u16 = 5;
 
@@ -29,12 +31,20 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
     } else {
         format!("{}/{} cells", map.done, total)
     };
-    let title = Line::from(vec![
+    let j = app.quantity;
+    let mut title = vec![
         Span::raw("Map RMS "),
-        Span::styled("u1'", th.stage1()),
+        Span::styled(crate::tui::app::QUANTITY[j], th.stage(j)),
         Span::raw(" over (Omega, phi)"),
         Span::styled(format!(" · {state}"), th.dim()),
-    ]);
+    ];
+    if let Some(side) = off_map(app.op.omega) {
+        title.push(Span::styled(
+            format!(" · you: Omega {:.3} {side} the map", app.op.omega),
+            th.error(),
+        ));
+    }
+    let title = Line::from(title);
     f.render_widget(pane_block(title, focused, &th), area);
     let body = inner(area);
     if body.width <= LABEL_WIDTH + 4 || body.height < 5 {
@@ -49,7 +59,10 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
     };
     let (no, np) = (map.omegas.len(), map.phases.len());
     let range = app.model.phasing.phase_range();
-    let [lo, hi] = map.rms_range.unwrap_or([f64::INFINITY, f64::NEG_INFINITY]);
+    let [lo, hi] = map
+        .range_of(j)
+        .unwrap_or([f64::INFINITY, f64::NEG_INFINITY]);
+    let ridge = map.ridge_of(j);
     let norm = |v: f64| if hi > lo { (v - lo) / (hi - lo) } else { 0.5 };
     let (olo, ohi, _) = MAP_OMEGA;
     let col_of = |omega: f64| -> Option<u16> {
@@ -79,8 +92,8 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
                 cell_at(x, 2 * row as usize + 1),
             );
             let (va, vb) = (
-                map.cells[a].map(|c| norm(c[0])),
-                map.cells[b].map(|c| norm(c[0])),
+                map.cells[a].map(|c| norm(c[j])),
+                map.cells[b].map(|c| norm(c[j])),
             );
             let pos = (heat.x + x, heat.y + row);
             let cell = &mut buf[pos];
@@ -107,7 +120,7 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
                     cell.set_char(ch);
                 }
             }
-            if map.ridge[a] || map.ridge[b] {
+            if ridge[a] || ridge[b] {
                 let cell = &mut buf[pos];
                 cell.set_char('•');
                 if th.colored() {
@@ -118,7 +131,7 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
     }
     if let (Some(cx), cy) = cursor {
         let cell = &mut buf[(heat.x + cx, heat.y + cy)];
-        cell.set_char('+');
+        cell.set_char(CURSOR);
         if th.colored() {
             cell.set_fg(Color::White).set_bg(Color::Black);
         }
@@ -179,7 +192,7 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
         },
         th.dim(),
     ));
-    spans.push(Span::styled("  • optimal  + you  ^ resonance", th.dim()));
+    spans.push(Span::styled(" • optimum X you ^ resonance", th.dim()));
     buf.set_line(body.x, legend_y, &Line::from(spans), body.width);
     app.hits.map_plot = Some(heat);
 }

@@ -2,6 +2,7 @@
 
 pub mod branch;
 pub mod help;
+pub mod help_text;
 pub mod map;
 pub mod params;
 pub mod phasing;

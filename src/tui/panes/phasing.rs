@@ -1,5 +1,7 @@
-//! The phasing diagram: the rectangular stiffness waves of both stages over one system period
-//! at the current phase, and the coupled state (pairs in contact in both meshes) as a strip.
+//! The phasing diagram: the rectangular stiffness waves of both stages over the first cycles of
+//! the system period at the current phase (keys `+`/`-`; a coprime set's long period is
+//! otherwise a smear), and the coupled state (pairs in contact in both meshes) as a strip whose
+//! glyphs say which stage is high without colour: the top half is stage I, the bottom stage II.
 
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
@@ -8,17 +10,18 @@ use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Paragraph};
 
-use super::{fmt_axis, inner, pane_block};
+use super::{inner, pane_block};
 use crate::tui::app::App;
 
-/// Colours (or characters) of the coupled states, indexed by `(pairs1 > n1, pairs2 > n2)`.
+/// Glyph and colour of the coupled state, indexed by `(pairs1 > n1, pairs2 > n2)`: the top
+/// half of the cell is stage I, the bottom half stage II.
 fn state_style(app: &App, double: [bool; 2]) -> (char, Style) {
     let th = &app.theme;
     match double {
-        [true, true] => ('#', th.fg(Color::Green)),
-        [true, false] => ('1', th.stage1()),
-        [false, true] => ('2', th.stage2()),
-        [false, false] => ('.', th.dim()),
+        [true, true] => ('█', th.fg(Color::Green)),
+        [true, false] => ('▀', th.stage1()),
+        [false, true] => ('▄', th.stage2()),
+        [false, false] => ('·', th.dim()),
     }
 }
 
@@ -26,11 +29,21 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
     let th = &app.theme;
     let ph = app.model.phasing;
     let range = ph.phase_range();
+    // a positive phi advances stage II: its wave runs phi / (z3/z2) stage-I cycles ahead
     let shift = app.op.phase / ph.mesh_ratio();
-    let title = format!(
-        "Phasing diagram phi {:.4}/{:.4} II{:+.3} cyc",
-        app.op.phase, range, shift
+    let (phi, ahead) = (
+        format!("phi {:.4}/{:.4}", app.op.phase, range),
+        format!("{shift:.3} cyc ahead"),
     );
+    // where the title cannot hold the shift, the legend line does
+    let (title, shift_in_legend) = if area.width >= 64 {
+        (format!("Phasing diagram {phi}: stage II {ahead}"), false)
+    } else if area.width >= 48 {
+        (format!("Phasing diagram {phi}"), true)
+    } else {
+        // the compact layout's tab already says Phasing
+        (format!("{phi}: stage II {ahead}"), false)
+    };
     f.render_widget(pane_block(title, focused, th), area);
     let body = inner(area);
     if body.height < 4 || body.width < 20 {
@@ -46,7 +59,9 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
     let n_min = app.model.waves.map(|w| w.min_pairs());
     let width = chart_area.width.saturating_sub(6).max(1) as usize;
     // two braille dots per cell: enough samples to place every switch within half a dot
-    let samples = sched.sample_waves(width * 4);
+    let period = sched.period;
+    let span = (app.phasing_cycles as f64).min(period);
+    let samples = sched.sample_waves_over(span, width * 4);
     let level = |j: usize, pairs: u32| -> f64 {
         let base = if j == 0 { 2.2 } else { 0.2 };
         base + if pairs > n_min[j] { 1.0 } else { 0.0 }
@@ -67,7 +82,6 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
         pts
     };
     let (k1, k2) = (trace(0), trace(1));
-    let period = sched.period;
     let datasets = vec![
         Dataset::default()
             .name("k1")
@@ -84,11 +98,8 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
     ];
     let x_axis = Axis::default()
         .style(th.dim())
-        .bounds([0.0, period])
-        .labels([
-            "0".to_string(),
-            format!("{} stage-I cycles", fmt_axis(period)),
-        ]);
+        .bounds([0.0, span])
+        .labels(["0".to_string(), window_label(span, period)]);
     let y_axis = Axis::default()
         .style(th.dim())
         .bounds([0.0, 3.4])
@@ -103,25 +114,34 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
     // the coupled state strip, aligned with the plot area
     let off = 3u16;
     let strip_w = strip_area.width.saturating_sub(off) as usize;
-    let strip = sched.sample_waves(strip_w.max(1));
+    let strip = sched.sample_waves_over(span, strip_w.max(1));
     let mut spans = vec![Span::styled("   ", th.dim())];
     for s in &strip {
         let (ch, style) = state_style(app, [s.pairs[0] > n_min[0], s.pairs[1] > n_min[1]]);
-        let ch = if th.colored() { '█' } else { ch };
         spans.push(Span::styled(ch.to_string(), style));
     }
     f.render_widget(Paragraph::new(Line::from(spans)), strip_area);
-    let mut legend = vec![Span::styled("pairs I+II: ", th.dim())];
-    for (double, text) in [
-        ([true, true], "2+2"),
-        ([true, false], "2+1"),
-        ([false, true], "1+2"),
-        ([false, false], "1+1"),
-    ] {
+    let mut legend = vec![Span::styled("I+II: ", th.dim())];
+    let hi = n_min.map(|n| n + 1);
+    for double in [[true, true], [true, false], [false, true], [false, false]] {
         let (ch, style) = state_style(app, double);
-        let ch = if th.colored() { '█' } else { ch };
+        let count = |j: usize| if double[j] { hi[j] } else { n_min[j] };
         legend.push(Span::styled(ch.to_string(), style));
-        legend.push(Span::raw(format!(" {text} ")));
+        legend.push(Span::raw(format!("{}+{} ", count(0), count(1))));
+    }
+    if shift_in_legend {
+        legend.push(Span::styled(format!("· II {ahead}"), th.dim()));
     }
     f.render_widget(Paragraph::new(Line::from(legend)), legend_area);
+}
+
+/// The x axis's end: `"25 stage-I cycles"` for a whole period, else the window and the
+/// period, `"4 of 25 cyc (+/-)"`.
+fn window_label(span: f64, period: f64) -> String {
+    // both are whole numbers of stage-I cycles
+    if span >= period {
+        format!("{period:.0} stage-I cycles")
+    } else {
+        format!("{span:.0} of {period:.0} cyc (+/-)")
+    }
 }

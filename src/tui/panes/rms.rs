@@ -1,5 +1,8 @@
-//! RMS versus phase at the current Omega over the complete phasing range: the curve as it
-//! fills in, the current phi, the optimal phases marked and listed, or "phase has no effect".
+//! RMS versus phase at the current Omega over the complete phasing range: both curves as they
+//! fill in, each on its own scale (its minimum at the bottom, its maximum at the top, so a
+//! 1 % variation of one is not drawn flat beside the other), the current phi, the optimal
+//! phases marked and listed, and what the phase is worth (worst phase, max -> min, the
+//! reduction) from the library's [`phase_worth`].
 
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
@@ -7,15 +10,17 @@ use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Paragraph, Wrap};
 
-use crate::measure::PhaseVerdict;
+use crate::measure::{PhaseVerdict, PhaseWorth, phase_worth};
+use crate::sweep::PhaseSweep;
 
-use super::{fmt_axis, inner, note, padded_range, pane_block};
-use crate::tui::app::App;
+use super::{fmt_axis, inner, note, pane_block};
+use crate::tui::app::{App, SWEEP_TOLERANCE};
+use crate::tui::theme::Theme;
 
-/// Points, style and kind of one plotted curve.
-type Curve = (Vec<(f64, f64)>, ratatui::style::Style, GraphType);
+/// Points, stage and kind of one plotted curve.
+type Curve = (Vec<(f64, f64)>, usize, GraphType);
 
-/// Width reserved left of the plot for the y labels (matches [`fmt_axis`] output).
+/// Width reserved left of the plot for the y labels (`" max"` and the axis).
 const Y_LABEL_WIDTH: u16 = 5;
 
 pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
@@ -35,9 +40,9 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
     };
     let title = Line::from(vec![
         Span::raw(format!("RMS vs phase at Omega {:.3} ", app.op.omega)),
-        Span::styled("u1'", th.stage1()),
+        Span::styled(th.stage_label(0), th.stage1()),
         Span::raw(" "),
-        Span::styled("u3'", th.stage2()),
+        Span::styled(th.stage_label(1), th.stage2()),
         Span::styled(format!(" · {progress}"), th.dim()),
     ]);
     let block = pane_block(title, focused, &th);
@@ -53,7 +58,9 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
         return;
     }
     let range = app.model.phasing.phase_range();
-    let list_height = if body.height > 6 { 2 } else { 1 };
+    // two lines per quantity where there is room (the list, then the worth), else one
+    let two_lines = body.height >= 10;
+    let list_height = if two_lines { 4 } else { 2 };
     let [plot, list] =
         Layout::vertical([Constraint::Fill(1), Constraint::Length(list_height)]).areas(body);
     let mut curves: Vec<Curve> = Vec::new();
@@ -66,34 +73,64 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
             }
             p
         };
-        curves.push((close(&r.rms_u1_dot), th.stage1(), GraphType::Line));
-        curves.push((close(&r.rms_u3_dot), th.stage2(), GraphType::Line));
+        curves.push((close(&r.rms_u1_dot), 0, GraphType::Line));
+        curves.push((close(&r.rms_u3_dot), 1, GraphType::Line));
     }
     if !sw.partial.is_empty() {
-        curves.push((
-            sw.partial.iter().map(|c| (c.phase, c.rms[0])).collect(),
-            th.stage1(),
-            GraphType::Scatter,
-        ));
-        curves.push((
-            sw.partial.iter().map(|c| (c.phase, c.rms[1])).collect(),
-            th.stage2(),
-            GraphType::Scatter,
-        ));
+        for j in 0..2 {
+            curves.push((
+                sw.partial.iter().map(|c| (c.phase, c.rms[j])).collect(),
+                j,
+                GraphType::Scatter,
+            ));
+        }
     }
     if curves.is_empty() {
         app.hits.rms_plot = None;
         f.render_widget(note("computing the first points...", &th), plot);
         return;
     }
-    let y = padded_range(curves.iter().flat_map(|(p, _, _)| p.iter().map(|q| q.1)));
-    let cursor = vec![(app.op.phase, y[0]), (app.op.phase, y[1])];
+    // each stage's own scale, from all its points (the finished curve and the pass running),
+    // at least the optimal-phase tolerance tall: a curve the phase does not change stays flat
+    // instead of blowing its numerical noise up to the pane's height
+    let scale: [[f64; 2]; 2] = [0, 1].map(|j| {
+        let values: Vec<f64> = curves
+            .iter()
+            .filter(|c| c.1 == j)
+            .flat_map(|c| c.0.iter().map(|p| p.1))
+            .collect();
+        let mean = values.iter().sum::<f64>() / values.len().max(1) as f64;
+        own_range(values.into_iter(), SWEEP_TOLERANCE * mean.abs())
+    });
+    let norm = |j: usize, v: f64| {
+        let [lo, hi] = scale[j];
+        if hi > lo { (v - lo) / (hi - lo) } else { 0.5 }
+    };
+    let normalised: Vec<Curve> = curves
+        .iter()
+        .map(|(p, j, kind)| {
+            (
+                p.iter().map(|&(x, y)| (x, norm(*j, y))).collect(),
+                *j,
+                *kind,
+            )
+        })
+        .collect();
+    let cursor = vec![(app.op.phase, -0.05), (app.op.phase, 1.05)];
     let optimal: Vec<(f64, f64)> = sw
         .result
         .as_ref()
         .map(|r| {
-            let v1 = r.verdict_u1.optimal.iter().map(|o| (o.phase, o.rms));
-            let v3 = r.verdict_u3.optimal.iter().map(|o| (o.phase, o.rms));
+            let v1 = r
+                .verdict_u1
+                .optimal
+                .iter()
+                .map(|o| (o.phase, norm(0, o.rms)));
+            let v3 = r
+                .verdict_u3
+                .optimal
+                .iter()
+                .map(|o| (o.phase, norm(1, o.rms)));
             v1.chain(v3).collect()
         })
         .unwrap_or_default();
@@ -104,17 +141,17 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
             .style(th.dim())
             .data(&cursor),
     ];
-    for (p, style, kind) in &curves {
+    for (p, j, kind) in &normalised {
         let marker = if *kind == GraphType::Scatter {
             Marker::Dot
         } else {
-            Marker::Braille
+            th.stage_marker(*j)
         };
         datasets.push(
             Dataset::default()
                 .marker(marker)
                 .graph_type(*kind)
-                .style(*style)
+                .style(th.stage(*j))
                 .data(p),
         );
     }
@@ -131,8 +168,8 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
         .labels(["0".to_string(), format!("phi  {}", fmt_axis(range))]);
     let y_axis = Axis::default()
         .style(th.dim())
-        .bounds(y)
-        .labels([fmt_axis(y[0]), fmt_axis(y[1])]);
+        .bounds([-0.05, 1.05])
+        .labels([" min", " max"]);
     f.render_widget(
         Chart::new(datasets)
             .x_axis(x_axis)
@@ -151,41 +188,108 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
             "optimal phases after the first pass",
             th.dim(),
         ))],
-        Some(r) => vec![
-            verdict_line("u1'", &r.verdict_u1, th.stage1(), &th),
-            verdict_line("u3'", &r.verdict_u3, th.stage2(), &th),
-        ],
+        Some(r) => (0..2)
+            .flat_map(|j| quantity_lines(r, j, app.quantity == j, two_lines, &th))
+            .collect(),
     };
     f.render_widget(Paragraph::new(lines), list);
 }
 
-/// "optimal u1': 0.1234 0.3750" or "u1': phase has no effect".
-fn verdict_line<'a>(
-    name: &'a str,
-    v: &PhaseVerdict,
-    style: ratatui::style::Style,
-    th: &crate::tui::theme::Theme,
-) -> Line<'a> {
+/// Smallest and largest finite value, widened about its middle to at least `min_span`;
+/// `[0, 1]` when there is none.
+fn own_range(values: impl Iterator<Item = f64>, min_span: f64) -> [f64; 2] {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values.filter(|v| v.is_finite()) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() {
+        return [0.0, 1.0];
+    }
+    let grow = 0.5 * (min_span - (hi - lo)).max(0.0);
+    [lo - grow, hi + grow]
+}
+
+/// The lines of stage `j`: its optimal phases (`>` when `o` follows it), and what the phase is
+/// worth: `worst 0.0104: 0.4201 -> 0.4143 (-1.4 %)`. One line: the list and the reduction.
+fn quantity_lines(
+    r: &PhaseSweep,
+    j: usize,
+    selected: bool,
+    two_lines: bool,
+    th: &Theme,
+) -> Vec<Line<'static>> {
+    let (v, rms) = if j == 0 {
+        (&r.verdict_u1, &r.rms_u1_dot)
+    } else {
+        (&r.verdict_u3, &r.rms_u3_dot)
+    };
+    let worth = phase_worth(&r.phase, rms);
+    let mark = Span::styled(if selected { ">" } else { " " }, th.marker());
+    let name = Span::styled(th.stage_label(j), th.stage(j));
+    let mut first = vec![mark];
     if v.no_effect {
-        return Line::from(vec![
-            Span::styled(name, style),
-            Span::raw(": phase has no effect"),
+        first.extend([name, Span::raw(": phase has no effect")]);
+    } else {
+        first.extend([
+            Span::styled("optimal ", th.marker()),
+            name,
+            Span::raw(format!(": {}", optimal_list(v))),
         ]);
     }
+    let Some(w) = worth else {
+        return vec![Line::from(first)];
+    };
+    if !two_lines {
+        first.push(Span::styled(
+            format!(" (-{})", percent(w.reduction_percent)),
+            th.dim(),
+        ));
+        return vec![Line::from(first)];
+    }
+    vec![Line::from(first), Line::from(worth_text(&w))]
+}
+
+/// `"0.1234 0.3750"`, or `"none"`.
+fn optimal_list(v: &PhaseVerdict) -> String {
     let list = v
         .optimal
         .iter()
         .map(|o| format!("{:.4}", o.phase))
         .collect::<Vec<_>>()
         .join(" ");
-    let list = if list.is_empty() {
-        "none".to_string()
+    if list.is_empty() { "none".into() } else { list }
+}
+
+/// `"  worst 0.0104: 0.4201 -> 0.4143 (-1.4 %)"`.
+pub fn worth_text(w: &PhaseWorth) -> String {
+    format!(
+        "  worst {:.4}: {} -> {} (-{})",
+        w.worst_phase,
+        rms_number(w.rms_max),
+        rms_number(w.rms_min),
+        percent(w.reduction_percent)
+    )
+}
+
+/// A reduction in percent to two significant digits (`1.4 %`, `23 %`, `0.052 %`).
+pub fn percent(p: f64) -> String {
+    if p >= 10.0 {
+        format!("{p:.0} %")
+    } else if p >= 1.0 {
+        format!("{p:.1} %")
+    } else if p >= 0.1 {
+        format!("{p:.2} %")
     } else {
-        list
-    };
-    Line::from(vec![
-        Span::styled("optimal ", th.marker()),
-        Span::styled(name, style),
-        Span::raw(format!(": {list}")),
-    ])
+        format!("{p:.1e} %")
+    }
+}
+
+/// Four decimals, or three significant digits below 0.01.
+fn rms_number(x: f64) -> String {
+    if x != 0.0 && x.abs() < 0.01 {
+        format!("{x:.2e}")
+    } else {
+        format!("{x:.4}")
+    }
 }

@@ -21,9 +21,9 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
     let th = &app.theme;
     let title = Line::from(vec![
         Span::raw("Spectrum "),
-        Span::styled("u1'", th.stage1()),
+        Span::styled(th.stage_label(0), th.stage1()),
         Span::raw(" "),
-        Span::styled("u3'", th.stage2()),
+        Span::styled(th.stage_label(1), th.stage2()),
         Span::styled(" · marks: ", th.dim()),
         Span::styled("| stage I", th.marker()),
         Span::raw(" "),
@@ -99,12 +99,12 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
                 .data(line),
         );
     }
-    for (curve, style) in curves.iter().zip([th.stage1(), th.stage2()]) {
+    for (j, curve) in curves.iter().enumerate() {
         datasets.push(
             Dataset::default()
-                .marker(Marker::Braille)
+                .marker(th.stage_marker(j))
                 .graph_type(GraphType::Line)
-                .style(style)
+                .style(th.stage(j))
                 .data(curve),
         );
     }

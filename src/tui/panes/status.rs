@@ -6,8 +6,9 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Paragraph;
 
-use crate::measure::Impact;
+use crate::measure::{Impact, phase_worth};
 use crate::tui::app::App;
+use crate::tui::panes::rms::percent;
 
 pub const KEY_HINTS: &str = "? help  q quit  p pause  e export  1/2/3 presets  ↑↓ select  ←→ adjust (H/L coarse)  Enter type  Tab pane  o optimal";
 /// The hints where the full ones do not fit (80 columns); `?` lists every key.
@@ -15,25 +16,35 @@ pub const KEY_HINTS_SHORT: &str =
     "? help  q quit  e export  ↑↓ select  ←→ adjust  Enter type  Tab pane";
 
 /// A piece of the first line, in its full form and the shorter one used when the line does not
-/// fit (empty: left out).
+/// fit (empty: left out); pieces go short in the order of `rank`, lowest first.
 struct Piece<'a> {
     full: Vec<Span<'a>>,
     short: Vec<Span<'a>>,
+    rank: u8,
 }
 
 impl<'a> Piece<'a> {
+    fn new(full: Vec<Span<'a>>, short: Vec<Span<'a>>, rank: u8) -> Self {
+        Piece { full, short, rank }
+    }
+
     fn fixed(spans: Vec<Span<'a>>) -> Self {
-        Piece {
-            short: spans.clone(),
-            full: spans,
-        }
+        Piece::new(spans.clone(), spans, NEVER)
     }
 }
 
 /// Which pieces go short first when the line is too wide: engine speed, then the map (left out
 /// when done, a percentage while running), then the sweep's wording, then the simulation's
-/// (left out when steady), then the orbit's verdict (the last piece), then the impact words.
-const SHORTEN_ORDER: [usize; 5] = [3, 1, 0, 2, 4];
+/// (left out when steady), then the orbit's verdict, then the phase's worth, then the impact
+/// words.
+const SPEED: u8 = 0;
+const MAP: u8 = 1;
+const SWEEP: u8 = 2;
+const SIM: u8 = 3;
+const ORBIT: u8 = 4;
+const WORTH: u8 = 5;
+const IMPACT: u8 = 6;
+const NEVER: u8 = u8::MAX;
 
 pub fn render(f: &mut Frame, area: Rect, app: &App) {
     let th = &app.theme;
@@ -45,21 +56,26 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
     let sw = &app.sweep;
     let mut sweep = if sw.complete {
         match app.sweep_took {
-            Some(t) => Piece {
-                full: vec![Span::styled(
+            Some(t) => Piece::new(
+                vec![Span::styled(
                     format!(" · sweep done {:.1}s", t.as_secs_f64()),
                     th.dim(),
                 )],
                 // the time goes before the word: "sweep 0.1s" would read as a sweep running
-                short: vec![Span::styled(" · sweep done", th.dim())],
-            },
-            None => Piece::fixed(vec![Span::styled(" · sweep done", th.dim())]),
+                vec![Span::styled(" · sweep done", th.dim())],
+                SWEEP,
+            ),
+            None => {
+                let done = vec![Span::styled(" · sweep done", th.dim())];
+                Piece::new(done.clone(), done, SWEEP)
+            }
         }
     } else {
-        Piece::fixed(vec![Span::styled(
+        let n = vec![Span::styled(
             format!(" · sweep {}/{}", sw.partial.len(), sw.points.max(1)),
             th.dim(),
-        )])
+        )];
+        Piece::new(n.clone(), n, SWEEP)
     };
     // the phase sweep and the map find their steady states this way (key s)
     sweep.full.insert(
@@ -67,34 +83,32 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
         Span::styled(format!(" · steady {}", app.settings.steady), th.dim()),
     );
     let map = if app.map.complete {
-        Piece {
-            full: vec![Span::styled(" · map done", th.dim())],
-            short: Vec::new(),
-        }
+        Piece::new(vec![Span::styled(" · map done", th.dim())], Vec::new(), MAP)
     } else {
         let n = app.map.cells.len().max(1);
-        Piece {
-            full: vec![Span::styled(
+        Piece::new(
+            vec![Span::styled(
                 format!(" · map {}/{}", app.map.done, app.map.cells.len()),
                 th.dim(),
             )],
-            short: vec![Span::styled(
+            vec![Span::styled(
                 format!(" · map {}%", 100 * app.map.done / n),
                 th.dim(),
             )],
-        }
+            MAP,
+        )
     };
-    // [sweep, map, sim, speed, impact, rms]
     let mut pieces = vec![sweep, map];
     match &app.live {
         None => pieces.push(Piece::fixed(vec![Span::raw(" · sim starting")])),
-        Some(l) if l.error.is_some() => pieces.push(Piece {
-            full: vec![Span::styled(
+        Some(l) if l.error.is_some() => pieces.push(Piece::new(
+            vec![Span::styled(
                 " · sim stopped (see Time response)",
                 th.error(),
             )],
-            short: vec![Span::styled(" · sim stopped", th.error())],
-        }),
+            vec![Span::styled(" · sim stopped", th.error())],
+            SIM,
+        )),
         Some(l) => {
             let (full, short) = if l.cycles < l.transient as f64 {
                 let n = format!("{:.0}/{}", l.cycles, l.transient);
@@ -106,17 +120,19 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
                 // (short: the RMS that follows says so)
                 (" · sim steady".to_string(), String::new())
             };
-            pieces.push(Piece {
-                full: vec![Span::raw(full)],
-                short: vec![Span::raw(short)],
-            });
-            pieces.push(Piece {
-                full: vec![Span::styled(
+            pieces.push(Piece::new(
+                vec![Span::raw(full)],
+                vec![Span::raw(short)],
+                SIM,
+            ));
+            pieces.push(Piece::new(
+                vec![Span::styled(
                     format!(" · {:.0} cyc/s", l.cycles_per_second),
                     th.dim(),
                 )],
-                short: Vec::new(),
-            });
+                Vec::new(),
+                SPEED,
+            ));
             if let Some(m) = &l.measured {
                 let s = &m.state;
                 let stages = |word: fn(Impact) -> &'static str| {
@@ -128,10 +144,11 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
                         Span::raw(word(s.impact[1])),
                     ]
                 };
-                pieces.push(Piece {
-                    full: stages(impact_word),
-                    short: stages(impact_short),
-                });
+                pieces.push(Piece::new(
+                    stages(impact_word),
+                    stages(impact_short),
+                    IMPACT,
+                ));
                 let mut rms = vec![Span::raw(format!(
                     " · RMS {}/{}",
                     rms_text(s.rms[0]),
@@ -144,11 +161,15 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
             }
         }
     }
+    if let Some(p) = worth_piece(app) {
+        pieces.push(p);
+    }
     let (full, short) = app.response().text();
-    pieces.push(Piece {
-        full: vec![Span::raw(format!(" · {full}"))],
-        short: vec![Span::raw(format!(" · {short}"))],
-    });
+    pieces.push(Piece::new(
+        vec![Span::raw(format!(" · {full}"))],
+        vec![Span::raw(format!(" · {short}"))],
+        ORBIT,
+    ));
     let first = fit(lead, pieces, area.width as usize);
     let hints = if KEY_HINTS.chars().count() < area.width as usize {
         KEY_HINTS
@@ -163,8 +184,8 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
     f.render_widget(Paragraph::new(vec![first, second]), area);
 }
 
-/// The first line with pieces shortened in [`SHORTEN_ORDER`] until it fits in `width` columns
-/// (or all are short: the rest is cut at the edge).
+/// The first line with pieces shortened in the order of their rank until it fits in `width`
+/// columns (or all are short: the rest is cut at the edge).
 fn fit<'a>(lead: Span<'a>, mut pieces: Vec<Piece<'a>>, width: usize) -> Line<'a> {
     let line_width = |p: &[Piece]| -> usize {
         lead.width()
@@ -173,19 +194,61 @@ fn fit<'a>(lead: Span<'a>, mut pieces: Vec<Piece<'a>>, width: usize) -> Line<'a>
                 .map(Span::width)
                 .sum::<usize>()
     };
-    let orbit = pieces.len() - 1;
-    let order = SHORTEN_ORDER.iter().filter(|&&i| i < orbit);
-    for &i in order.clone().take(4).chain([&orbit]).chain(order.skip(4)) {
+    let mut order: Vec<usize> = (0..pieces.len())
+        .filter(|&i| pieces[i].rank != NEVER)
+        .collect();
+    order.sort_by_key(|&i| pieces[i].rank);
+    for i in order {
         if line_width(&pieces) <= width {
             break;
         }
-        if let Some(p) = pieces.get_mut(i) {
-            p.full = std::mem::take(&mut p.short);
-        }
+        let p = &mut pieces[i];
+        p.full = std::mem::take(&mut p.short);
     }
     let mut spans = vec![lead];
     spans.extend(pieces.into_iter().flat_map(|p| p.full));
     Line::from(spans)
+}
+
+/// What the phase is worth at this Omega for the quantity `v` selects, once the sweep has a
+/// pass: `best phi 0.2356: u1' -1.4 %` (short: `u1' -1.4 %`), or that it has no effect.
+fn worth_piece(app: &App) -> Option<Piece<'static>> {
+    let th = &app.theme;
+    let r = app.sweep.result.as_ref()?;
+    let j = app.quantity;
+    let (v, rms) = if j == 0 {
+        (&r.verdict_u1, &r.rms_u1_dot)
+    } else {
+        (&r.verdict_u3, &r.rms_u3_dot)
+    };
+    let w = phase_worth(&r.phase, rms)?;
+    let name = crate::tui::app::QUANTITY[j].to_string();
+    let cut = percent(w.reduction_percent);
+    if v.no_effect {
+        return Some(Piece::new(
+            vec![Span::raw(format!(" · {name} phase no effect (-{cut})"))],
+            vec![Span::raw(format!(" · {name} no effect"))],
+            WORTH,
+        ));
+    }
+    let best = v
+        .optimal
+        .iter()
+        .min_by(|a, b| a.rms.total_cmp(&b.rms))
+        .map_or(w.best_phase, |o| o.phase);
+    Some(Piece::new(
+        vec![
+            Span::raw(format!(" · best phi {best:.4}: ")),
+            Span::styled(name.clone(), th.stage(j)),
+            Span::raw(format!(" -{cut}")),
+        ],
+        vec![
+            Span::raw(" · "),
+            Span::styled(name, th.stage(j)),
+            Span::raw(format!(" -{cut}")),
+        ],
+        WORTH,
+    ))
 }
 
 /// "no impact", "single-sided", "double-sided" (short enough for the status bar).

@@ -69,8 +69,8 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) -> u16 {
     lines.push(Line::from(Span::styled(verdict.to_string(), th.good())));
     if !t.warnings.is_empty() {
         lines.push(Line::from(Span::styled(
-            format!("{} warnings: gearphase theory", t.warnings.len()),
-            th.dim(),
+            format!("{} warnings: key w shows them", t.warnings.len()),
+            th.error(),
         )));
     }
     let total = lines.len() as u16;

@@ -27,9 +27,9 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
     };
     let mut title = vec![
         Span::raw("Time response "),
-        Span::styled("u1'", th.stage1()),
+        Span::styled(th.stage_label(0), th.stage1()),
         Span::raw(" "),
-        Span::styled("u3'", th.stage2()),
+        Span::styled(th.stage_label(1), th.stage2()),
     ];
     if app.show_displacement {
         title.push(Span::raw(" "));
@@ -63,17 +63,20 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
             .map(|s| (s.cycles, s.u[i]))
             .collect()
     };
-    let mut series = vec![(pts(2), th.stage1()), (pts(3), th.stage2())];
+    let mut series = vec![
+        (pts(2), th.stage1(), th.stage_marker(0)),
+        (pts(3), th.stage2(), th.stage_marker(1)),
+    ];
     if app.show_displacement {
-        series.push((pts(0), th.fg(Color::LightBlue)));
-        series.push((pts(1), th.fg(Color::LightRed)));
+        series.push((pts(0), th.fg(Color::LightBlue), Marker::Braille));
+        series.push((pts(1), th.fg(Color::LightRed), Marker::Braille));
     }
-    let y = padded_range(series.iter().flat_map(|(p, _)| p.iter().map(|q| q.1)));
+    let y = padded_range(series.iter().flat_map(|(p, _, _)| p.iter().map(|q| q.1)));
     let datasets = series
         .iter()
-        .map(|(p, style)| {
+        .map(|(p, style, marker)| {
             Dataset::default()
-                .marker(Marker::Braille)
+                .marker(*marker)
                 .graph_type(GraphType::Line)
                 .style(*style)
                 .data(p)
