@@ -47,6 +47,7 @@ pub mod sweep;
 #[cfg(feature = "tui")]
 #[doc(hidden)]
 pub mod tui;
+pub mod units;
 
 pub use error::{Error, Result};
 pub use model::Model;

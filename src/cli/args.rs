@@ -8,9 +8,11 @@ use clap::builder::{PossibleValue, StringValueParser, TypedValueParser};
 use clap::{Arg, Args, Command};
 use strum::VariantArray;
 
+use gearphase::Model;
 use gearphase::params::{ContactRatioMode, GearTrainParams};
 use gearphase::solve::{Engine, OperatingPoint, RmsMethod, SolveSettings, Steady};
 use gearphase::stiffness::StiffnessMethod;
+use gearphase::units::{Speed, Units};
 
 /// Parses a value of one of the library's enums by its one spelling (the library's `FromStr`,
 /// whose error names the allowed values) and lists the spellings in --help.
@@ -283,20 +285,67 @@ impl SolveArgs {
 /// Omega where `simulate`, `response` and the dashboard start: between the paper's resonances.
 pub const DEFAULT_OMEGA: f64 = 0.8;
 
+/// One speed in any of three units (at most one of them; docs/units.md).
+#[derive(Args, Debug, Clone, Default)]
+#[group(multiple = false)]
+pub struct SpeedArgs {
+    /// Dimensionless mesh frequency Omega = 2 pi f_m1 / omega_n (simulate, response and the
+    /// dashboard start at 0.8 when no speed is given)
+    #[arg(long)]
+    pub omega: Option<f64>,
+    /// Input-shaft speed [rpm] instead of --omega (Omega = 2 pi (rpm z1/60) / omega_n)
+    #[arg(long, value_name = "RPM")]
+    pub rpm: Option<f64>,
+    /// Stage-I mesh frequency [Hz] instead of --omega (Omega = 2 pi f_m1 / omega_n)
+    #[arg(long, value_name = "HZ")]
+    pub mesh_hz: Option<f64>,
+}
+
+impl SpeedArgs {
+    /// The speed given, or Omega `default`; an error names the option when none is given and
+    /// there is no default, or the value is not a finite number > 0.
+    pub fn speed(&self, default: Option<f64>) -> anyhow::Result<Speed> {
+        let (name, speed) = match (self.omega, self.rpm, self.mesh_hz) {
+            (Some(v), _, _) => ("omega", Speed::omega(v)),
+            (_, Some(v), _) => ("rpm", Speed::rpm(v)),
+            (_, _, Some(v)) => ("mesh-hz", Speed::mesh_hz(v)),
+            _ => match default {
+                Some(v) => ("omega", Speed::omega(v)),
+                None => anyhow::bail!("give the speed: one of --omega, --rpm or --mesh-hz"),
+            },
+        };
+        if !(speed.value.is_finite() && speed.value > 0.0) {
+            anyhow::bail!(
+                "invalid --{name} {}: the speed must be a finite number > 0",
+                speed.value
+            );
+        }
+        Ok(speed)
+    }
+
+    /// The Omega of the speed given (or of `default`) for `model`.
+    pub fn omega(&self, model: &Model, default: Option<f64>) -> anyhow::Result<f64> {
+        Ok(Units::of(model).omega(self.speed(default)?))
+    }
+}
+
 /// The operating point: where `simulate` runs and where the dashboard starts.
 #[derive(Args, Debug, Clone)]
 #[command(next_help_heading = "Operating point")]
 pub struct PointArgs {
-    /// Dimensionless mesh frequency Omega = 2 pi f_m1 / omega_n
-    #[arg(long, default_value_t = DEFAULT_OMEGA)]
-    pub omega: f64,
+    #[command(flatten)]
+    pub speed: SpeedArgs,
     /// Phase phi of stage II against stage I [stage-II mesh cycles]; reduced to [0, g/z2)
     #[arg(long, default_value_t = 0.0)]
     pub phase: f64,
 }
 
 impl PointArgs {
-    pub fn point(&self) -> OperatingPoint {
-        OperatingPoint::new(self.omega, self.phase)
+    /// The operating point for `model` (its natural frequency converts rpm and Hz).
+    pub fn point(&self, model: &Model) -> anyhow::Result<OperatingPoint> {
+        Ok(OperatingPoint::new(
+            self.speed.omega(model, Some(DEFAULT_OMEGA))?,
+            self.phase,
+        ))
     }
 }

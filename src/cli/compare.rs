@@ -170,6 +170,12 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
         );
     }
     let sets = gear_sets(&a)?;
+    if a.grid.physical_speed() && sets.len() > 1 {
+        anyhow::bail!(
+            "invalid --rpm/--mesh-hz: compare puts several gear sets on one Omega axis, and their \
+             natural frequencies differ (allowed: --omega, or one gear set)"
+        );
+    }
     let settings = a.solve.settings()?;
     let mut plans = Vec::new();
     for s in &sets {

@@ -13,6 +13,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use gearphase::sweep::{Axis, Budget, Mode, SweepPlan, SweepRow, human_duration, run_sweep};
+use gearphase::units::{Speed, SpeedUnit, Units};
 use gearphase::{Model, SolveSettings};
 
 use super::warn_coarse_rk;
@@ -24,6 +25,12 @@ pub struct GridArgs {
     /// Omega axis: START:END:N (N values, both ends included) or one value
     #[arg(long, value_name = "START:END:N", default_value = "0.1:2.5:121")]
     pub omega: String,
+    /// Input-shaft speed axis [rpm] instead of --omega: START:END:N or one value
+    #[arg(long, value_name = "START:END:N", conflicts_with_all = ["omega", "mesh_hz"])]
+    pub rpm: Option<String>,
+    /// Stage-I mesh frequency axis [Hz] instead of --omega: START:END:N or one value
+    #[arg(long, value_name = "START:END:N", conflicts_with = "omega")]
+    pub mesh_hz: Option<String>,
     /// Phase axis [stage-II mesh cycles]: full:N (N phases over [0, g/z2)), START:END:N, or one value
     #[arg(long, value_name = "full:N|START:END:N", default_value = "full:25")]
     pub phase: String,
@@ -33,19 +40,32 @@ pub struct GridArgs {
 }
 
 impl GridArgs {
-    /// Parse both axes (errors name the option and the allowed forms).
-    pub fn axes(&self) -> anyhow::Result<(Axis, Axis)> {
-        Ok((
-            Axis::parse_omega(&self.omega)?,
-            Axis::parse_phase(&self.phase)?,
-        ))
+    /// The speed axis as given, in its unit.
+    fn speed_axis(&self) -> anyhow::Result<(Axis, SpeedUnit)> {
+        Ok(match (&self.rpm, &self.mesh_hz) {
+            (Some(t), _) => (Axis::parse_speed("rpm", t)?, SpeedUnit::Rpm),
+            (_, Some(t)) => (Axis::parse_speed("mesh-hz", t)?, SpeedUnit::MeshHz),
+            _ => (Axis::parse_omega(&self.omega)?, SpeedUnit::Omega),
+        })
     }
 
-    /// The plan for `model` (phases `full:N` span its phasing range).
+    /// Whether the speed axis is in physical units (which convert differently per gear set).
+    pub fn physical_speed(&self) -> bool {
+        self.rpm.is_some() || self.mesh_hz.is_some()
+    }
+
+    /// The plan for `model` (rpm and Hz converted with its natural frequency; phases `full:N`
+    /// span its phasing range).
     pub fn plan(&self, model: &Model, mode: Mode) -> anyhow::Result<SweepPlan> {
-        let (om, ph) = self.axes()?;
+        let (speed, unit) = self.speed_axis()?;
+        let ph = Axis::parse_phase(&self.phase)?;
+        let units = Units::of(model);
         let plan = SweepPlan {
-            omegas: om.values(0.0),
+            omegas: speed
+                .values(0.0)
+                .into_iter()
+                .map(|value| units.omega(Speed { value, unit }))
+                .collect(),
             phases: ph.values(model.phasing.phase_range()),
             mode,
         };

@@ -73,7 +73,7 @@ pub fn run(a: OrbitArgs) -> anyhow::Result<()> {
             solve.steady
         );
     }
-    let op = a.point.point();
+    let op = a.point.point(&model)?;
     let settings = OrbitSettings {
         period_multiple: a.period_multiple,
         ..OrbitSettings::default()

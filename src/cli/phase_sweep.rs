@@ -11,7 +11,9 @@ use gearphase::Model;
 use gearphase::measure::{OptimalPhase, PhaseVerdict};
 use gearphase::orbit::SteadyPath;
 use gearphase::sweep::{DEFAULT_TOLERANCE_FRACTION, GridCell, phase_sweep};
+use gearphase::units::Units;
 
+use super::args::SpeedArgs;
 use super::{ParamArgs, SolveArgs, print_json, print_warnings, sig, warn_coarse_rk};
 
 #[derive(Args, Debug)]
@@ -20,9 +22,8 @@ pub struct PhaseSweepArgs {
     pub params: ParamArgs,
     #[command(flatten)]
     pub solve: SolveArgs,
-    /// Dimensionless mesh frequency Omega
-    #[arg(long)]
-    pub omega: f64,
+    #[command(flatten)]
+    pub speed: SpeedArgs,
     /// Phases over the complete range [0, g/z2), endpoint excluded
     #[arg(long, default_value_t = 41)]
     pub points: usize,
@@ -41,6 +42,11 @@ pub struct PhaseSweepArgs {
 struct Output<'a> {
     teeth: [u32; 4],
     omega: f64,
+    /// Stage-I mesh frequency [Hz] and input-shaft speed [rpm] of Omega (docs/units.md).
+    mesh_hz: f64,
+    input_rpm: f64,
+    /// Multiply a dimensionless RMS by this for the DTE velocity in m/s (`b1 wn`).
+    velocity_scale_m_per_s: f64,
     phase_range: f64,
     tolerance: f64,
     phase: &'a [f64],
@@ -60,16 +66,18 @@ struct Output<'a> {
 pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
     let model = Model::new(&a.params.params()?)?;
     let settings = a.solve.settings()?;
-    warn_coarse_rk(&model, &settings, a.omega);
+    let omega = a.speed.omega(&model, None)?;
+    let units = Units::of(&model);
+    warn_coarse_rk(&model, &settings, omega);
     let bar = ProgressBar::new(a.points as u64);
     bar.set_style(ProgressStyle::with_template(
         "{msg} {bar:30} {pos}/{len} [{elapsed} < {eta}]",
     )?);
-    bar.set_message(format!("phase sweep at Omega {}", a.omega));
+    bar.set_message(format!("phase sweep at Omega {}", omega));
     let progress = |_: &GridCell, done: usize, _: usize| bar.set_position(done as u64);
     let sweep = phase_sweep(
         &model,
-        a.omega,
+        omega,
         a.points,
         a.tolerance,
         &settings,
@@ -98,7 +106,10 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
     if a.json {
         return print_json(&Output {
             teeth: model.teeth,
-            omega: a.omega,
+            omega,
+            mesh_hz: units.mesh_hz(omega),
+            input_rpm: units.input_rpm(omega),
+            velocity_scale_m_per_s: units.velocity_m_per_s(1.0),
             phase_range: sweep.phase_range,
             tolerance: a.tolerance,
             phase: &sweep.phase,
@@ -118,7 +129,13 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
     let z = model.teeth;
     println!(
         "phase sweep  z = {}/{}/{}/{}  Omega = {}  {} phases over [0, {:.6})",
-        z[0], z[1], z[2], z[3], a.omega, a.points, sweep.phase_range
+        z[0], z[1], z[2], z[3], omega, a.points, sweep.phase_range
+    );
+    println!(
+        "             stage-I mesh {:.1} Hz, input shaft {:.0} rpm; RMS 1 = {} m/s DTE velocity",
+        units.mesh_hz(omega),
+        units.input_rpm(omega),
+        sig(units.velocity_m_per_s(1.0))
     );
     println!(
         "{:>10} {:>12} {:>12}  impact I / II",

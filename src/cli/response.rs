@@ -11,7 +11,7 @@ use gearphase::measure::{Spectrum, SpectrumAnalyzer, SteadyState, mesh_harmonics
 use gearphase::orbit::steady_state_with;
 use gearphase::{Model, OperatingPoint};
 
-use super::args::DEFAULT_OMEGA;
+use super::args::{DEFAULT_OMEGA, SpeedArgs};
 use super::grid::{check_writable_dir, interrupt_flag};
 use super::{ParamArgs, SolveArgs, note_long_run, print_warnings, sig, warn_coarse_rk};
 
@@ -19,9 +19,8 @@ use super::{ParamArgs, SolveArgs, note_long_run, print_warnings, sig, warn_coars
 #[derive(Args, Debug, Clone)]
 #[command(next_help_heading = "Operating point")]
 pub struct PointArgs {
-    /// Dimensionless mesh frequency Omega
-    #[arg(long, default_value_t = DEFAULT_OMEGA)]
-    pub omega: f64,
+    #[command(flatten)]
+    pub speed: SpeedArgs,
     /// Phase phi [stage-II mesh cycles]; repeat to overlay several phases
     #[arg(long, action = ArgAction::Append, default_values_t = [0.0], allow_hyphen_values = true)]
     pub phase: Vec<f64>,
@@ -61,17 +60,18 @@ fn solve_all(
     params: &ParamArgs,
     solve: &SolveArgs,
     point: &PointArgs,
-) -> anyhow::Result<(Model, u32, Vec<SteadyState>)> {
+) -> anyhow::Result<(Model, u32, f64, Vec<SteadyState>)> {
     let model = Model::new(&params.params()?)?;
+    let omega = point.speed.omega(&model, Some(DEFAULT_OMEGA))?;
     let mut settings = solve.settings()?;
     settings.keep_series = true;
     for &p in &point.phase {
-        OperatingPoint::new(point.omega, p).validate()?;
+        OperatingPoint::new(omega, p).validate()?;
     }
     check_writable_dir(&point.out)?;
     print_warnings(&model.warnings);
-    warn_coarse_rk(&model, &settings, point.omega);
-    note_long_run(&model, &settings, point.omega, point.phase.len());
+    warn_coarse_rk(&model, &settings, omega);
+    note_long_run(&model, &settings, omega, point.phase.len());
     // Ctrl-C while solving ends the command before anything is written; while writing, the
     // files are completed first (a second Ctrl-C exits at once)
     let cancel = interrupt_flag()?;
@@ -79,21 +79,20 @@ fn solve_all(
         .phase
         .par_iter()
         .map(|&p| {
-            steady_state_with(&model, OperatingPoint::new(point.omega, p), &settings)
-                .map(|o| o.state)
+            steady_state_with(&model, OperatingPoint::new(omega, p), &settings).map(|o| o.state)
         })
         .collect::<Result<Vec<_>, _>>()?;
     if cancel.load(std::sync::atomic::Ordering::Relaxed) {
         anyhow::bail!("interrupted (nothing written)");
     }
-    Ok((model, settings.samples_per_cycle, states))
+    Ok((model, settings.samples_per_cycle, omega, states))
 }
 
 pub fn run_spectrum(a: SpectrumArgs) -> anyhow::Result<()> {
     if !(a.max_order.is_finite() && a.max_order > 0.0) {
         anyhow::bail!("invalid --max-order {}: must be a number > 0", a.max_order);
     }
-    let (model, spc, states) = solve_all(&a.params, &a.solve, &a.point)?;
+    let (model, spc, omega, states) = solve_all(&a.params, &a.solve, &a.point)?;
     let spectra: Vec<[Spectrum; 2]> = states
         .iter()
         .map(|s| {
@@ -126,7 +125,7 @@ pub fn run_spectrum(a: SpectrumArgs) -> anyhow::Result<()> {
     let mut files = vec![csv];
     println!(
         "spectrum at Omega = {}  (orders of the stage-I mesh frequency; stage II meshes at order {:.4})",
-        a.point.omega,
+        omega,
         model.mesh_ratio()
     );
     for (s, sp) in states.iter().zip(&spectra) {
@@ -175,7 +174,7 @@ pub fn run_spectrum(a: SpectrumArgs) -> anyhow::Result<()> {
                 &LinePlot {
                     title: format!(
                         "Hann-windowed spectrum of {sig}' at Omega = {} (grey: mesh harmonics of stages I and II)",
-                        a.point.omega
+                        omega
                     ),
                     x_label: "order of the stage-I mesh frequency".into(),
                     y_label: format!("amplitude of {sig}'"),
@@ -215,7 +214,7 @@ pub fn run_response(a: ResponseArgs) -> anyhow::Result<()> {
             a.solve.record_cycles
         );
     }
-    let (_model, spc, states) = solve_all(&a.params, &a.solve, &a.point)?;
+    let (_model, spc, omega, states) = solve_all(&a.params, &a.solve, &a.point)?;
     let keep = (a.cycles * spc) as usize;
     let tail = |s: &SteadyState| {
         let v = &s.series.as_ref().expect("series kept").samples;
@@ -240,7 +239,7 @@ pub fn run_response(a: ResponseArgs) -> anyhow::Result<()> {
     })?;
     #[cfg_attr(not(feature = "plot"), allow(unused_mut))]
     let mut files = vec![csv];
-    println!("time response at Omega = {}", a.point.omega);
+    println!("time response at Omega = {}", omega);
     for s in &states {
         println!(
             "phi = {:<8} RMS u1' {}  RMS u3' {}  impact {} / {}{}",
@@ -269,7 +268,7 @@ pub fn run_response(a: ResponseArgs) -> anyhow::Result<()> {
             files.extend(save(
                 &a.point.out.join(format!("response_{sig}_dot")),
                 &LinePlot {
-                    title: format!("Steady-state {sig}' at Omega = {}", a.point.omega),
+                    title: format!("Steady-state {sig}' at Omega = {}", omega),
                     x_label: "stage-I mesh cycles".into(),
                     y_label: format!("{sig}' (dimensionless velocity)"),
                     series,

@@ -10,6 +10,7 @@ use gearphase::measure::{Impact, POINCARE_TOLERANCE, SpectrumAnalyzer, poincare_
 /// Relative tolerance for repeated points of the Poincare section.
 use gearphase::Model;
 use gearphase::orbit::{ShotOrbit, SteadyPath, steady_state_with};
+use gearphase::units::Units;
 
 use super::{
     ParamArgs, PointArgs, SolveArgs, note_long_run, print_json, print_warnings, sig, warn_coarse_rk,
@@ -49,12 +50,18 @@ impl SimulateArgs {
 struct SimulateOutput {
     teeth: [u32; 4],
     omega: f64,
+    /// Stage-I mesh frequency [Hz] and input-shaft speed [rpm] of Omega (docs/units.md).
+    mesh_hz: f64,
+    input_rpm: f64,
     phase: f64,
     phase_canonical: f64,
     phase_reduced: bool,
     phase_range: f64,
     rms_u1_dot: f64,
     rms_u3_dot: f64,
+    /// The RMS as DTE velocities `b1 wn u'` [m/s].
+    rms_u1_dot_m_per_s: f64,
+    rms_u3_dot_m_per_s: f64,
     impact: [Impact; 2],
     periodic: bool,
     halves_difference: f64,
@@ -81,7 +88,7 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     let model = Model::new(&a.params.params()?)?;
     let mut settings = a.solve.settings()?;
     settings.keep_series = true;
-    let op = a.point.point();
+    let op = a.point.point(&model)?;
     warn_coarse_rk(&model, &settings, op.omega);
     note_long_run(&model, &settings, op.omega, 1);
     let found = steady_state_with(&model, op, &settings)?;
@@ -95,18 +102,23 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
             path.display()
         );
     }
+    let units = Units::of(&model);
     let u1dot = series.column(3);
     let spectrum =
         SpectrumAnalyzer::new(u1dot.len()).analyze(&u1dot, settings.samples_per_cycle as f64);
     let out = SimulateOutput {
         teeth: model.teeth,
         omega: s.omega,
+        mesh_hz: units.mesh_hz(s.omega),
+        input_rpm: units.input_rpm(s.omega),
         phase: s.phase,
         phase_canonical: s.phase_canonical,
         phase_reduced: (s.phase - s.phase_canonical).abs() > 1e-12,
         phase_range: model.phasing.phase_range(),
         rms_u1_dot: s.rms[0],
         rms_u3_dot: s.rms[1],
+        rms_u1_dot_m_per_s: units.velocity_m_per_s(s.rms[0]),
+        rms_u3_dot_m_per_s: units.velocity_m_per_s(s.rms[1]),
         impact: s.impact,
         periodic: s.periodic,
         halves_difference: s.halves_difference,
@@ -135,6 +147,10 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         "operating point   Omega = {}   phi = {:.6}",
         out.omega, out.phase_canonical
     );
+    println!(
+        "                  stage-I mesh {:.1} Hz, input shaft {:.0} rpm",
+        out.mesh_hz, out.input_rpm
+    );
     if out.phase_reduced {
         println!(
             "                  (phi = {} reduced to its canonical value in [0, {:.6}): the same system)",
@@ -146,13 +162,15 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         out.transient_cycles, out.record_cycles, out.system_period_mesh_cycles
     );
     println!(
-        "RMS u1' (stage I)  {}   impact: {}",
+        "RMS u1' (stage I)  {} ({} m/s DTE velocity)   impact: {}",
         sig(out.rms_u1_dot),
+        sig(out.rms_u1_dot_m_per_s),
         out.impact[0].describe()
     );
     println!(
-        "RMS u3' (stage II) {}   impact: {}",
+        "RMS u3' (stage II) {} ({} m/s DTE velocity)   impact: {}",
         sig(out.rms_u3_dot),
+        sig(out.rms_u3_dot_m_per_s),
         out.impact[1].describe()
     );
     print_steady(&out);

@@ -4,6 +4,8 @@ use clap::Args;
 
 use gearphase::Model;
 use gearphase::report::Theory;
+use gearphase::units::Units;
+use serde::Serialize;
 
 use super::{ParamArgs, print_json, print_warnings};
 
@@ -16,19 +18,50 @@ pub struct TheoryArgs {
     pub json: bool,
 }
 
+/// The theory with its speeds in physical units.
+#[derive(Serialize)]
+struct TheoryOutput<'a> {
+    #[serde(flatten)]
+    theory: &'a Theory,
+    /// The scales: `wn` [rad/s], `z1`, `b1` [m] (docs/units.md).
+    units: Units,
+    /// The expected resonances (same order as `resonances`) in mesh Hz and input rpm.
+    resonances_physical: Vec<PhysicalSpeed>,
+}
+
+#[derive(Serialize)]
+struct PhysicalSpeed {
+    omega: f64,
+    mesh_hz: f64,
+    input_rpm: f64,
+}
+
 pub fn run(a: TheoryArgs) -> anyhow::Result<()> {
     let model = Model::new(&a.params.params()?)?;
     let t = Theory::new(&model);
+    let units = Units::of(&model);
     if a.json {
-        return print_json(&t);
+        return print_json(&TheoryOutput {
+            theory: &t,
+            units,
+            resonances_physical: t
+                .resonances
+                .iter()
+                .map(|r| PhysicalSpeed {
+                    omega: r.omega,
+                    mesh_hz: units.mesh_hz(r.omega),
+                    input_rpm: units.input_rpm(r.omega),
+                })
+                .collect(),
+        });
     }
     print_warnings(&t.warnings);
-    print!("{}", render(&t));
+    print!("{}", render(&t, &units));
     Ok(())
 }
 
 /// The readable summary.
-pub fn render(t: &Theory) -> String {
+pub fn render(t: &Theory, units: &Units) -> String {
     use std::fmt::Write;
     let mut s = String::new();
     let z = t.teeth;
@@ -93,6 +126,13 @@ pub fn render(t: &Theory) -> String {
     );
     let _ = writeln!(s, "\nlinear modes (contact closed, mean stiffness)");
     let _ = writeln!(s, "  omega_n = sqrt(kbar1/m_e1) = {:.1} rad/s", t.omega_n);
+    let _ = writeln!(
+        s,
+        "  units: Omega 1 = {:.1} Hz stage-I mesh = {:.0} rpm input; u' 1 = {} m/s (b1 omega_n)",
+        units.mesh_hz(1.0),
+        units.input_rpm(1.0),
+        super::sig(units.velocity_m_per_s(1.0))
+    );
     let nf: Vec<String> = t
         .natural_frequencies
         .iter()
@@ -106,8 +146,10 @@ pub fn render(t: &Theory) -> String {
     for r in t.resonances.iter().filter(|r| r.omega <= 3.0) {
         let _ = writeln!(
             s,
-            "    Omega {:7.4}  mode {} by stage {} harmonic {}",
+            "    Omega {:7.4}  {:8.1} Hz mesh  {:7.0} rpm input  mode {} by stage {} harmonic {}",
             r.omega,
+            units.mesh_hz(r.omega),
+            units.input_rpm(r.omega),
             r.mode,
             ["I", "II"][r.stage - 1],
             r.harmonic

@@ -37,7 +37,8 @@ impl TuiArgs {
 pub fn run(a: TuiArgs) -> anyhow::Result<()> {
     let params = a.params.params()?;
     let settings = a.solve.settings()?;
-    let app = App::new(params, a.point.point(), settings)?;
+    let point = a.point.point(&gearphase::Model::new(&params)?)?;
+    let app = App::new(params, point, settings)?;
     gearphase::tui::run(
         app,
         Options {

@@ -58,14 +58,20 @@ impl Axis {
 
     /// Parse an Omega axis: like [`parse_axis`], and every value must be > 0; `full:N` is refused.
     pub fn parse_omega(text: &str) -> Result<Axis> {
-        let axis = parse_axis("omega", text, false)?;
-        if let Axis::Linear { start, .. } = axis
-            && start <= 0.0
+        Axis::parse_speed("omega", text)
+    }
+
+    /// Parse a speed axis for the option `name` (`omega`, `rpm`, `mesh-hz`): like
+    /// [`parse_axis`], every value > 0, `full:N` refused.
+    pub fn parse_speed(name: &str, text: &str) -> Result<Axis> {
+        let axis = parse_axis(name, text, false)?;
+        if let Axis::Linear { start, end, .. } = axis
+            && (start <= 0.0 || end <= 0.0)
         {
             return Err(Error::invalid(
-                "omega",
+                name,
                 format!("'{text}'"),
-                "the dimensionless mesh frequency must be > 0 everywhere (e.g. 0.1:2.5:121)",
+                "the speed must be > 0 everywhere (e.g. --omega 0.1:2.5:121)",
             ));
         }
         Ok(axis)
