@@ -145,6 +145,8 @@ fn sweep_tables_carry_the_path_and_read_old_tables_as_marched() {
         found_by: 1,
         periodic: true,
         steady: SteadyPath::AutoShoot,
+        verdict: gearphase::measure::Verdict::Periodic,
+        period_mesh_cycles: Some(4),
         final_state: None,
         i_omega: 0,
         i_phi: 0,
@@ -152,13 +154,17 @@ fn sweep_tables_carry_the_path_and_read_old_tables_as_marched() {
     let mut buf = Vec::new();
     write_csv(&mut buf, std::slice::from_ref(&row)).unwrap();
     let text = String::from_utf8(buf).unwrap();
-    assert!(text.starts_with(SWEEP_HEADER) && SWEEP_HEADER.ends_with(",periodic,steady"));
+    assert!(
+        text.starts_with(SWEEP_HEADER)
+            && SWEEP_HEADER.ends_with(",periodic,steady,verdict,period_mesh_cycles")
+    );
     let back = parse_csv(&text, "t.csv".as_ref()).unwrap();
     assert_eq!(back, vec![row.clone()]);
     let old = "omega_nd,phi_cycles,rms_u1_dot_nd,rms_u3_dot_nd,impact_stage1,impact_stage2,\
                direction,start,found_by,periodic\n0.5,0.25,0.2,0.1,none,none,independent,0,1,true\n";
     let back = parse_csv(old, "old.csv".as_ref()).unwrap();
     assert_eq!(back[0].steady, SteadyPath::March);
+    assert_eq!(back[0].verdict, gearphase::measure::Verdict::Periodic);
 }
 
 // ---------------------------------------------------------------- the CLI

@@ -111,6 +111,8 @@ fn cell(index: usize) -> GridCell {
         impact: [gearphase::measure::Impact::None; 2],
         periodic: true,
         settled: true,
+        verdict: gearphase::measure::Verdict::Periodic,
+        period_mesh_cycles: Some(2),
         steady: gearphase::orbit::SteadyPath::March,
     }
 }

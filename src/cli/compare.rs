@@ -718,16 +718,17 @@ fn report_md(
                 "Branch of periodic orbits at phi = {PHI0}, over marching sweeps up and down: ![branch {n}](branch_{n}.png)\n"
             );
         }
-        let np = results
+        let unjudged = results
             .iter()
             .zip(sets)
             .find(|(_, x)| x.name == *n)
-            .map(|(res, _)| res.rows.iter().filter(|row| !row.periodic).count())
-            .unwrap_or(0);
-        if np > 0 {
+            .and_then(|(res, _)| {
+                gearphase::measure::verdict_summary(res.rows.iter().map(|row| row.verdict))
+            });
+        if let Some(line) = unjudged {
             let _ = writeln!(
                 r,
-                "{np} grid points are not periodic (quasi-periodic or chaotic, or not yet settled): their RMS is a window average.\n"
+                "Steady-state verdict (docs/verdict.md) {line}; the `verdict` column of the sweep CSV marks them.\n"
             );
         }
     }

@@ -8,8 +8,10 @@ use clap::Args;
 use serde::Serialize;
 
 use gearphase::Model;
+use gearphase::measure::verdict_summary;
 use gearphase::sweep::{
-    DEFAULT_TOLERANCE_FRACTION, Direction, Mode, OptimalDistribution, optimal_distribution,
+    DEFAULT_TOLERANCE_FRACTION, Direction, Mode, OptimalDistribution, PhaseStats,
+    optimal_distribution,
 };
 
 use super::grid::{
@@ -40,7 +42,7 @@ pub struct OptimalArgs {
 }
 
 /// Header of the distribution CSV.
-pub const OPTIMAL_HEADER: &str = "omega_nd,optimal_count,optimal_phases_cycles,no_effect,rms_max_nd,rms_min_nd,rms_mean_nd,best_phase_cycles,worst_phase_cycles,reduction_percent";
+pub const OPTIMAL_HEADER: &str = "omega_nd,optimal_count,optimal_phases_cycles,no_effect,rms_max_nd,rms_min_nd,rms_mean_nd,best_phase_cycles,worst_phase_cycles,reduction_percent,not_settled_points,not_periodic_points";
 
 /// Write a distribution as CSV (optimal phases `;`-separated in one column).
 pub fn write_distribution(w: &mut dyn Write, d: &OptimalDistribution) -> std::io::Result<()> {
@@ -49,7 +51,7 @@ pub fn write_distribution(w: &mut dyn Write, d: &OptimalDistribution) -> std::io
         let phases: Vec<String> = s.optimal.iter().map(|o| o.phase.to_string()).collect();
         writeln!(
             w,
-            "{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{}",
             s.omega,
             s.count,
             phases.join(";"),
@@ -59,10 +61,24 @@ pub fn write_distribution(w: &mut dyn Write, d: &OptimalDistribution) -> std::io
             s.mean,
             s.best_phase,
             s.worst_phase,
-            100.0 * s.reduction
+            100.0 * s.reduction,
+            s.not_settled,
+            s.not_periodic
         )?;
     }
     Ok(())
+}
+
+/// The mark of an Omega whose curve has points not settled (`*`) or not periodic (`~`).
+fn unjudged(s: &PhaseStats) -> String {
+    let mut m = String::new();
+    if s.not_settled > 0 {
+        m += &format!("  * {} not settled", s.not_settled);
+    }
+    if s.not_periodic > 0 {
+        m += &format!("  ~ {} not periodic", s.not_periodic);
+    }
+    m
 }
 
 #[derive(Serialize)]
@@ -145,13 +161,17 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
                 .join(" ")
         };
         println!(
-            "{:>8.4} {:>5} {:>10.5} {:>10.5} {:>8.1}%  {list}",
+            "{:>8.4} {:>5} {:>10.5} {:>10.5} {:>8.1}%  {list}{}",
             s.omega,
             s.count,
             s.max,
             s.min,
-            100.0 * s.reduction
+            100.0 * s.reduction,
+            unjudged(s)
         );
+    }
+    if let Some(line) = verdict_summary(rows.iter().map(|r| r.verdict)) {
+        println!("verdict {line}; such Omegas are marked");
     }
     match d.critical_omega {
         Some(w) => {

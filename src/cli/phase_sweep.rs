@@ -8,7 +8,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 
 use gearphase::Model;
-use gearphase::measure::{OptimalPhase, PhaseVerdict};
+use gearphase::measure::{OptimalPhase, PhaseVerdict, Verdict, verdict_summary};
 use gearphase::orbit::SteadyPath;
 use gearphase::sweep::{DEFAULT_TOLERANCE_FRACTION, GridCell, phase_sweep};
 use gearphase::units::Units;
@@ -53,6 +53,9 @@ struct Output<'a> {
     rms_u1_dot: &'a [f64],
     rms_u3_dot: &'a [f64],
     periodic: &'a [bool],
+    /// The steady-state verdict per point (docs/verdict.md) and the period in mesh cycles.
+    verdict: Vec<Verdict>,
+    period_mesh_cycles: Vec<Option<u32>>,
     /// How each point's steady state was found (march, shoot, auto-shoot, auto-march).
     steady: Vec<SteadyPath>,
     no_effect: bool,
@@ -89,13 +92,22 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
         gearphase::io::write_atomic(path, |w| {
             writeln!(
                 w,
-                "phase,rms_u1_dot,rms_u3_dot,impact_stage1,impact_stage2,periodic,steady"
+                "phase,rms_u1_dot,rms_u3_dot,impact_stage1,impact_stage2,periodic,steady,verdict,period_mesh_cycles"
             )?;
             for c in &sweep.cells {
                 writeln!(
                     w,
-                    "{},{},{},{},{},{},{}",
-                    c.phase, c.rms[0], c.rms[1], c.impact[0], c.impact[1], c.periodic, c.steady
+                    "{},{},{},{},{},{},{},{},{}",
+                    c.phase,
+                    c.rms[0],
+                    c.rms[1],
+                    c.impact[0],
+                    c.impact[1],
+                    c.periodic,
+                    c.steady,
+                    c.verdict,
+                    c.period_mesh_cycles
+                        .map_or(String::new(), |p| p.to_string())
                 )?;
             }
             Ok(())
@@ -116,6 +128,8 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
             rms_u1_dot: &sweep.rms_u1_dot,
             rms_u3_dot: &sweep.rms_u3_dot,
             periodic: &sweep.periodic,
+            verdict: sweep.cells.iter().map(|c| c.verdict).collect(),
+            period_mesh_cycles: sweep.cells.iter().map(|c| c.period_mesh_cycles).collect(),
             steady: sweep.cells.iter().map(|c| c.steady).collect(),
             no_effect: sweep.verdict_u1.no_effect,
             optimal_phases: phases(&sweep.verdict_u1),
@@ -149,7 +163,11 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
             c.rms[1],
             c.impact[0],
             c.impact[1],
-            if c.periodic { "" } else { "  (not periodic)" }
+            match c.verdict {
+                Verdict::Periodic => "",
+                Verdict::NotSettled => "  (not settled)",
+                Verdict::NotPeriodic => "  (not periodic)",
+            }
         );
     }
     for (name, v) in [("u1'", &sweep.verdict_u1), ("u3'", &sweep.verdict_u3)] {
@@ -173,10 +191,8 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
             println!("{name}: optimal phases {}", list.join(", "));
         }
     }
-    if sweep.periodic.iter().any(|p| !p) {
-        println!(
-            "note: some points are not periodic (halves differ by > 1e-3); their RMS is a window average"
-        );
+    if let Some(line) = verdict_summary(sweep.cells.iter().map(|c| c.verdict)) {
+        println!("verdict {line}");
     }
     Ok(())
 }

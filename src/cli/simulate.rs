@@ -5,10 +5,11 @@ use std::path::PathBuf;
 use clap::Args;
 use serde::Serialize;
 
-use gearphase::measure::{Impact, POINCARE_TOLERANCE, SpectrumAnalyzer, poincare_period};
-
-/// Relative tolerance for repeated points of the Poincare section.
 use gearphase::Model;
+use gearphase::measure::{
+    Impact, POINCARE_TOLERANCE, SpectrumAnalyzer, SteadyVerdict, Verdict, poincare_period,
+    steady_verdict,
+};
 use gearphase::orbit::{ShotOrbit, SteadyPath, steady_state_with};
 use gearphase::units::Units;
 
@@ -63,7 +64,18 @@ struct SimulateOutput {
     rms_u1_dot_m_per_s: f64,
     rms_u3_dot_m_per_s: f64,
     impact: [Impact; 2],
+    /// The steady-state verdict (docs/verdict.md): periodic, not-settled or not-periodic.
+    verdict: Verdict,
+    /// The response's period in stage-I mesh cycles; null unless periodic.
+    period_mesh_cycles: Option<u32>,
+    /// What fixes a verdict other than periodic (null when periodic).
+    verdict_hint: Option<String>,
+    /// The Poincare mismatch the verdict rests on, and the transient it suggests.
+    poincare_mismatch: f64,
+    suggested_transient_cycles: Option<u64>,
+    /// Same as `verdict == "periodic"`.
     periodic: bool,
+    /// Largest relative difference of the record halves' RMS (a diagnostic).
     halves_difference: f64,
     transient_cycles: u64,
     record_cycles: u64,
@@ -103,6 +115,7 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         );
     }
     let units = Units::of(&model);
+    let verdict = steady_verdict(s);
     let u1dot = series.column(3);
     let spectrum =
         SpectrumAnalyzer::new(u1dot.len()).analyze(&u1dot, settings.samples_per_cycle as f64);
@@ -120,7 +133,12 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         rms_u1_dot_m_per_s: units.velocity_m_per_s(s.rms[0]),
         rms_u3_dot_m_per_s: units.velocity_m_per_s(s.rms[1]),
         impact: s.impact,
-        periodic: s.periodic,
+        verdict: verdict.verdict,
+        period_mesh_cycles: verdict.period_mesh_cycles,
+        verdict_hint: verdict.hint(),
+        poincare_mismatch: verdict.mismatch,
+        suggested_transient_cycles: verdict.suggested_transient_cycles,
+        periodic: verdict.is_periodic(),
         halves_difference: s.halves_difference,
         transient_cycles: s.transient_cycles,
         record_cycles: s.record_cycles,
@@ -174,38 +192,38 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         out.impact[1].describe()
     );
     print_steady(&out);
-    if found.path.shot() {
-        // periodic by construction: the halves are whole orbit periods
-    } else if out.periodic {
-        println!(
-            "steady state      periodic (halves differ by {:.1e})",
-            out.halves_difference
-        );
-    } else {
-        println!(
-            "steady state      NOT periodic: the two halves of the record differ by {:.2e} (> 1e-3); the response is \
-             quasi-periodic or chaotic, or needs a longer --transient-cycles; RMS values are window averages",
-            out.halves_difference
-        );
-    }
-    match out.poincare_period {
-        Some(1) => println!(
-            "Poincare section  {} points, one fixed point: period = system period",
-            out.poincare_points
-        ),
-        Some(p) => println!(
-            "Poincare section  {} points repeating every {p} system periods (subharmonic)",
-            out.poincare_points
-        ),
-        None => println!(
-            "Poincare section  {} points, no repetition: quasi-periodic, chaotic or not settled",
-            out.poincare_points
-        ),
-    }
+    print_verdict(&out, &verdict);
     if let Some(o) = out.dominant_order_u1_dot {
         println!("spectrum of u1'   dominant order {o:.3} of the stage-I mesh frequency");
     }
     Ok(())
+}
+
+/// The one steady-state verdict, what it rests on, and its hint.
+fn print_verdict(out: &SimulateOutput, v: &SteadyVerdict) {
+    let period = match v.period_mesh_cycles {
+        Some(c) => format!(
+            "; {} system period{}",
+            c / out.system_period_mesh_cycles,
+            if c == out.system_period_mesh_cycles {
+                ""
+            } else {
+                "s"
+            }
+        ),
+        None => String::new(),
+    };
+    println!(
+        "steady state      {}  (Poincare section of {} points, mismatch {:.1e}{period}; record \
+         halves differ by {:.1e})",
+        v.describe(),
+        out.poincare_points,
+        v.mismatch,
+        out.halves_difference
+    );
+    if let Some(h) = v.hint() {
+        println!("hint              {h}");
+    }
 }
 
 /// How the steady state was found (`--steady`).

@@ -184,12 +184,8 @@ fn summarize(plan: &SweepPlan, rows: &[SweepRow]) {
             rows.len()
         );
     }
-    let np = rows.iter().filter(|r| !r.periodic).count();
-    if np > 0 {
-        eprintln!(
-            "note: {np} of {} rows are not periodic (record halves differ by > 1e-3)",
-            rows.len()
-        );
+    if let Some(line) = gearphase::measure::verdict_summary(rows.iter().map(|r| r.verdict)) {
+        eprintln!("verdict {line}; see the verdict column");
     }
     if let Mode::Continuation(Continuation::Both) = plan.mode {
         let diffs = gearphase::sweep::branch_differences(rows, 0.01);

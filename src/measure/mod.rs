@@ -5,11 +5,15 @@ mod optimal;
 mod poincare;
 mod record;
 mod spectrum;
+mod verdict;
 
 pub use optimal::{OptimalPhase, PhaseVerdict, find_optimal_phases};
-pub use poincare::{POINCARE_TOLERANCE, poincare_period};
+pub use poincare::{POINCARE_TOLERANCE, poincare_period, section_mismatch};
 pub use record::{Impact, Recorder, Sample, SteadyState, TimeSeries};
 pub use spectrum::{Spectrum, SpectrumAnalyzer, mesh_harmonics};
+pub use verdict::{
+    MAX_SETTLING_PERIOD, SETTLING_RATIO, SteadyVerdict, Verdict, steady_verdict, verdict_summary,
+};
 
 /// Root mean square about the mean, `sqrt(mean((x - mean x)^2))`.
 pub fn rms_about_mean(x: &[f64]) -> f64 {

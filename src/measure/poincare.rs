@@ -11,7 +11,31 @@ pub fn poincare_period(points: &[[f64; 6]], tol: f64) -> Option<usize> {
     if points.len() < 2 {
         return None;
     }
-    let scale = (0..6)
+    (1..=points.len() / 2).find(|&p| section_mismatch(points, p).iter().all(|&m| m <= tol))
+}
+
+/// The mismatch `|x_(i+p) - x_i|` of each section point with the point `p` periods later, in the
+/// max norm relative to the section's spread (each coordinate's range, or its largest
+/// magnitude when that is larger); empty when `p` is not shorter than the section.
+pub fn section_mismatch(points: &[[f64; 6]], p: usize) -> Vec<f64> {
+    if p == 0 || p >= points.len() {
+        return Vec::new();
+    }
+    let scale = section_scale(points);
+    (0..points.len() - p)
+        .map(|i| {
+            points[i]
+                .iter()
+                .zip(&points[i + p])
+                .map(|(x, y)| (x - y).abs() / scale)
+                .fold(0.0, f64::max)
+        })
+        .collect()
+}
+
+/// The scale of [`section_mismatch`].
+fn section_scale(points: &[[f64; 6]]) -> f64 {
+    (0..6)
         .map(|k| {
             let (lo, hi) = points
                 .iter()
@@ -21,11 +45,7 @@ pub fn poincare_period(points: &[[f64; 6]], tol: f64) -> Option<usize> {
             (hi - lo).max(points.iter().map(|p| p[k].abs()).fold(0.0, f64::max))
         })
         .fold(0.0, f64::max)
-        .max(f64::MIN_POSITIVE);
-    let close =
-        |a: &[f64; 6], b: &[f64; 6]| a.iter().zip(b).all(|(x, y)| (x - y).abs() <= tol * scale);
-    (1..=points.len() / 2)
-        .find(|&p| (0..points.len() - p).all(|i| close(&points[i], &points[i + p])))
+        .max(f64::MIN_POSITIVE)
 }
 
 #[cfg(test)]

@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::error::{Error, Result};
-use crate::measure::{Impact, POINCARE_TOLERANCE, SteadyState, poincare_period};
+use crate::measure::{Impact, SteadyState, Verdict, steady_verdict};
 use crate::model::Model;
 use crate::orbit::{SteadyPath, steady_state_with_in};
 use crate::solve::{Engine, OmegaCache, OperatingPoint, SolveSettings, rk};
@@ -22,15 +22,19 @@ pub struct GridCell {
     pub rms: [f64; 2],
     pub impact: [Impact; 2],
     pub periodic: bool,
-    /// Whether the Poincare section of the record repeats (`poincare_period` finds a period):
-    /// false for quasi-periodic, chaotic or unsettled responses, which can pass the halves test.
+    /// Whether the steady-state verdict is `periodic` (docs/verdict.md): false for
+    /// quasi-periodic, chaotic or unsettled responses, which can pass the halves test.
     pub settled: bool,
+    /// The steady-state verdict and the response's period in stage-I mesh cycles.
+    pub verdict: Verdict,
+    pub period_mesh_cycles: Option<u32>,
     /// How the steady state was found (`march`, `shoot`, `auto-shoot`, `auto-march`).
     pub steady: SteadyPath,
 }
 
 impl GridCell {
     fn from_state(index: usize, s: &SteadyState, steady: SteadyPath) -> Self {
+        let v = steady_verdict(s);
         GridCell {
             index,
             omega: s.omega,
@@ -38,7 +42,9 @@ impl GridCell {
             rms: s.rms,
             impact: s.impact,
             periodic: s.periodic,
-            settled: poincare_period(&s.poincare, POINCARE_TOLERANCE).is_some(),
+            settled: v.is_periodic(),
+            verdict: v.verdict,
+            period_mesh_cycles: v.period_mesh_cycles,
             steady,
         }
     }

@@ -6,7 +6,7 @@ use serde::Serialize;
 
 use super::plan::{Direction, SweepRow};
 use crate::error::{Error, Result};
-use crate::measure::{OptimalPhase, find_optimal_phases};
+use crate::measure::{OptimalPhase, Verdict, find_optimal_phases};
 
 /// RMS versus phi at one Omega, reduced: the optimal phases and the spread over phi.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -25,6 +25,9 @@ pub struct PhaseStats {
     pub best_phase: f64,
     /// `(max - min) / max`: the share of the RMS the best phase removes against the worst.
     pub reduction: f64,
+    /// Points of the curve whose verdict is `not-settled` / `not-periodic` (docs/verdict.md).
+    pub not_settled: usize,
+    pub not_periodic: usize,
 }
 
 /// The optimal-phase distribution of one stage over Omega.
@@ -87,11 +90,13 @@ pub fn optimal_distribution(
     let grid = periodic_phase_grid(phases, phase_range)?;
     let np = phases.len();
     let mut curve = vec![f64::NAN; omegas.len() * np];
+    let mut verdict = vec![Verdict::Periodic; omegas.len() * np];
     for r in rows
         .iter()
         .filter(|r| r.direction == direction && r.start == 0)
     {
         curve[r.i_omega * np + r.i_phi] = r.rms()[stage];
+        verdict[r.i_omega * np + r.i_phi] = r.verdict;
     }
     let mut per_omega = Vec::with_capacity(omegas.len());
     for (io, &omega) in omegas.iter().enumerate() {
@@ -104,6 +109,11 @@ pub fn optimal_distribution(
             ));
         }
         let v = find_optimal_phases(&y, phase_range, tolerance_fraction);
+        let count = |which| {
+            grid.iter()
+                .filter(|&&ip| verdict[io * np + ip] == which)
+                .count()
+        };
         let argext = |better: fn(f64, f64) -> bool| {
             let mut k = 0;
             for i in 1..y.len() {
@@ -128,6 +138,8 @@ pub fn optimal_distribution(
                 0.0
             },
             optimal: v.optimal,
+            not_settled: count(Verdict::NotSettled),
+            not_periodic: count(Verdict::NotPeriodic),
         });
     }
     let critical_omega = {
@@ -240,6 +252,8 @@ mod tests {
                 worst_phase: 0.0,
                 best_phase: 0.0,
                 reduction: 0.0,
+                not_settled: 0,
+                not_periodic: 0,
             })
             .collect()
     }

@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::measure::Impact;
+use crate::measure::{Impact, Verdict};
 use crate::orbit::SteadyPath;
 use crate::spelling::spelled;
 
@@ -200,6 +200,9 @@ pub struct SweepRow {
     pub periodic: bool,
     /// How the steady state was found (`march`, `shoot`, `auto-shoot`, `auto-march`).
     pub steady: SteadyPath,
+    /// The steady-state verdict (docs/verdict.md) and the period in stage-I mesh cycles.
+    pub verdict: Verdict,
+    pub period_mesh_cycles: Option<u32>,
     /// State at the end of the record, for continuation and resuming (not part of the output).
     #[serde(skip)]
     pub final_state: Option<[f64; 6]>,

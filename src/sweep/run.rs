@@ -11,7 +11,7 @@ use super::grid::{GridCell, run_grid};
 use super::multistart::{distinct_states, spread_initial_states};
 use super::plan::{Direction, Distinctness, Mode, SweepPlan, SweepRow};
 use crate::error::{Error, Result};
-use crate::measure::SteadyState;
+use crate::measure::{SteadyState, steady_verdict};
 use crate::model::Model;
 use crate::orbit::{SteadyPath, steady_state_with};
 use crate::solve::{OperatingPoint, SolveSettings};
@@ -120,6 +120,7 @@ impl Ctx<'_> {
         io: usize,
         ip: usize,
     ) -> SweepRow {
+        let verdict = steady_verdict(s);
         SweepRow {
             omega: self.plan.omegas[io],
             phi: self.plan.phases[ip],
@@ -131,6 +132,8 @@ impl Ctx<'_> {
             found_by: 1,
             periodic: s.periodic,
             steady,
+            verdict: verdict.verdict,
+            period_mesh_cycles: verdict.period_mesh_cycles,
             final_state: Some(s.final_state),
             i_omega: io,
             i_phi: ip,
@@ -166,6 +169,8 @@ impl Ctx<'_> {
                 found_by: 1,
                 periodic: c.periodic,
                 steady: c.steady,
+                verdict: c.verdict,
+                period_mesh_cycles: c.period_mesh_cycles,
                 final_state: None,
                 i_omega: io,
                 i_phi: ip,

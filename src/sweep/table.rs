@@ -11,11 +11,16 @@ use serde::Serialize;
 
 use super::plan::{Direction, SweepRow};
 use crate::error::{Error, Result};
-use crate::measure::Impact;
+use crate::measure::{Impact, Verdict};
 use crate::orbit::SteadyPath;
 
-/// Header of the sweep CSV.
-pub const SWEEP_HEADER: &str = "omega_nd,phi_cycles,rms_u1_dot_nd,rms_u3_dot_nd,impact_stage1,impact_stage2,direction,start,found_by,periodic,steady";
+/// Header of the sweep CSV; `verdict` is docs/verdict.md's (`periodic`, `not-settled`,
+/// `not-periodic`), `period_mesh_cycles` empty unless periodic.
+pub const SWEEP_HEADER: &str = "omega_nd,phi_cycles,rms_u1_dot_nd,rms_u3_dot_nd,impact_stage1,impact_stage2,direction,start,found_by,periodic,steady,verdict,period_mesh_cycles";
+
+/// The header before the verdict columns were added: such rows read with the halves test's
+/// word (`periodic` or `not-periodic`) and no period.
+const UNJUDGED_HEADER: &str = "omega_nd,phi_cycles,rms_u1_dot_nd,rms_u3_dot_nd,impact_stage1,impact_stage2,direction,start,found_by,periodic,steady";
 
 /// The header before the `steady` column was added: such tables and journals read as marched.
 const MARCHED_HEADER: &str = "omega_nd,phi_cycles,rms_u1_dot_nd,rms_u3_dot_nd,impact_stage1,impact_stage2,direction,start,found_by,periodic";
@@ -31,7 +36,7 @@ const JOURNAL_MAGIC: &str = "# gearphase sweep journal v1 fingerprint=";
 fn write_row(w: &mut dyn Write, r: &SweepRow, journal: bool) -> std::io::Result<()> {
     write!(
         w,
-        "{},{},{},{},{},{},{},{},{},{},{}",
+        "{},{},{},{},{},{},{},{},{},{},{},{},{}",
         r.omega,
         r.phi,
         r.rms_u1_dot,
@@ -42,7 +47,10 @@ fn write_row(w: &mut dyn Write, r: &SweepRow, journal: bool) -> std::io::Result<
         r.start,
         r.found_by,
         r.periodic,
-        r.steady
+        r.steady,
+        r.verdict,
+        r.period_mesh_cycles
+            .map_or(String::new(), |c| c.to_string())
     )?;
     if journal {
         match r.final_state {
@@ -89,7 +97,7 @@ pub fn parse_csv(text: &str, source: &Path) -> Result<Vec<SweepRow>> {
     let Some((hl, header)) = lines.next() else {
         return Err(bad(1, "empty file, expected the sweep header".into()));
     };
-    let (columns, journal) = [SWEEP_HEADER, MARCHED_HEADER]
+    let (columns, journal) = [SWEEP_HEADER, UNJUDGED_HEADER, MARCHED_HEADER]
         .iter()
         .find_map(|h| {
             let n = h.split(',').count();
@@ -107,7 +115,8 @@ pub fn parse_csv(text: &str, source: &Path) -> Result<Vec<SweepRow>> {
                 format!("unexpected header, expected '{SWEEP_HEADER}'"),
             )
         })?;
-    let has_steady = columns == SWEEP_HEADER.split(',').count();
+    let has_steady = columns > MARCHED_HEADER.split(',').count();
+    let has_verdict = columns == SWEEP_HEADER.split(',').count();
     let mut rows = Vec::new();
     for (i, line) in lines {
         let f: Vec<&str> = line.split(',').collect();
@@ -130,6 +139,27 @@ pub fn parse_csv(text: &str, source: &Path) -> Result<Vec<SweepRow>> {
         } else {
             SteadyPath::March
         };
+        let periodic = match f[9] {
+            "true" => true,
+            "false" => false,
+            v => return Err(bad(i + 1, format!("'{v}' is not true/false"))),
+        };
+        let (verdict, period_mesh_cycles) = if has_verdict {
+            let period = match f[12] {
+                "" => None,
+                c => Some(c.parse::<u32>().map_err(|_| {
+                    bad(
+                        i + 1,
+                        format!("period '{c}' is not a whole number of cycles"),
+                    )
+                })?),
+            };
+            (f[11].parse().map_err(|e: String| bad(i + 1, e))?, period)
+        } else if periodic {
+            (Verdict::Periodic, None)
+        } else {
+            (Verdict::NotPeriodic, None)
+        };
         let final_state = if journal && !f[columns].is_empty() {
             let mut y = [0.0; 6];
             for (k, v) in y.iter_mut().enumerate() {
@@ -148,12 +178,10 @@ pub fn parse_csv(text: &str, source: &Path) -> Result<Vec<SweepRow>> {
             direction,
             start: int(7)?,
             found_by: int(8)?,
-            periodic: match f[9] {
-                "true" => true,
-                "false" => false,
-                v => return Err(bad(i + 1, format!("'{v}' is not true/false"))),
-            },
+            periodic,
             steady,
+            verdict,
+            period_mesh_cycles,
             final_state,
             i_omega: 0,
             i_phi: 0,

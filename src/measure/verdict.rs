@@ -1,0 +1,292 @@
+//! One steady-state verdict for every front end (docs/verdict.md): periodic with a period in
+//! stage-I mesh cycles, not settled (the transient was too short), or not periodic.
+
+use serde::{Deserialize, Serialize};
+
+use super::SteadyState;
+use super::poincare::{POINCARE_TOLERANCE, poincare_period, section_mismatch};
+
+/// Largest period, in system periods, tried when telling a settling response from a
+/// non-periodic one (period doublings 1, 2, 4, 8 and everything between).
+pub const MAX_SETTLING_PERIOD: usize = 8;
+/// A response is still settling when the section's largest mismatch falls from each quarter of
+/// the record to the next and the last quarter's is below this fraction of the first's: it
+/// decays, so a longer transient will find the period. A quasi-periodic or chaotic response
+/// keeps its mismatch from window to window. (A slow decay, e.g. ratio1 at Omega 2.0, phi
+/// 0.4, loses only a third per half record.)
+pub const SETTLING_RATIO: f64 = 0.8;
+/// Fewest Poincare points for the quarter-by-quarter comparison (four mismatches at `p = 1`).
+pub const MIN_SECTION_POINTS: usize = 5;
+/// Factor on the extra transient the decay rate asks for (see `suggest_transient`).
+pub const SUGGESTION_MARGIN: f64 = 1.5;
+/// Largest transient the hint suggests [stage-I cycles]; slower decays say "at least" this.
+pub const MAX_SUGGESTED_TRANSIENT: u64 = 100_000;
+
+/// What the record is (JSON/CSV key `verdict`).
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Serialize,
+    Deserialize,
+    strum::Display,
+    strum::IntoStaticStr,
+    strum::VariantArray,
+)]
+#[serde(into = "&'static str", try_from = "String")]
+#[strum(serialize_all = "kebab-case")]
+pub enum Verdict {
+    /// The Poincare section repeats: a periodic steady state.
+    Periodic,
+    /// No repetition yet, but the mismatch decays: the transient was too short.
+    NotSettled,
+    /// No repetition and no decay: quasi-periodic or chaotic (the RMS is a window average).
+    NotPeriodic,
+}
+crate::spelling::spelled!(Verdict, "verdict");
+
+/// The verdict on one steady-state record, with what it rests on.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SteadyVerdict {
+    pub verdict: Verdict,
+    /// The response's period in stage-I mesh cycles (a multiple of the system period), or
+    /// `None` when it is not periodic.
+    pub period_mesh_cycles: Option<u32>,
+    /// Largest relative mismatch of the section with itself one period later over the record's
+    /// second half, at the best period tried (0 when periodic to rounding).
+    pub mismatch: f64,
+    /// For `not-settled`: a transient [stage-I cycles] after which the section should repeat,
+    /// from the mismatch's decay rate.
+    pub suggested_transient_cycles: Option<u64>,
+}
+
+/// The verdict on `state` (docs/verdict.md). The mismatch of period `p` is the section
+/// against itself `p` system periods later ([`section_mismatch`]); it *decays* when its largest
+/// value falls from each quarter of the record to the next and ends below [`SETTLING_RATIO`]
+/// of the first quarter's.
+/// 1. The section repeats with a smallest period `p` ([`poincare_period`] at
+///    [`POINCARE_TOLERANCE`]): `periodic` with period `p` system periods, unless the mismatch of
+///    a shorter period still decays (a transient converging to it with a negative or complex
+///    multiplier can repeat at `p` first): then `not-settled`.
+/// 2. No repetition: `not-settled` when the mismatch of the period `p <= MAX_SETTLING_PERIOD`
+///    least over the last quarter decays (or the record has too few points to tell), else
+///    `not-periodic`.
+pub fn steady_verdict(state: &SteadyState) -> SteadyVerdict {
+    let points = &state.poincare;
+    let found = poincare_period(points, POINCARE_TOLERANCE);
+    let not_settled = |mismatch: f64, suggested| SteadyVerdict {
+        verdict: Verdict::NotSettled,
+        period_mesh_cycles: None,
+        mismatch,
+        suggested_transient_cycles: suggested,
+    };
+    let periodic = |p: usize| SteadyVerdict {
+        verdict: Verdict::Periodic,
+        period_mesh_cycles: Some(p as u32 * state.system_period_cycles),
+        mismatch: section_mismatch(points, p)
+            .iter()
+            .copied()
+            .fold(0.0, f64::max),
+        suggested_transient_cycles: None,
+    };
+    if points.len() < MIN_SECTION_POINTS {
+        return match found {
+            Some(p) => periodic(p),
+            None => not_settled(
+                section_mismatch(points, 1)
+                    .iter()
+                    .copied()
+                    .fold(0.0, f64::max),
+                None,
+            ),
+        };
+    }
+    let max_p = MAX_SETTLING_PERIOD.min(points.len() - 4).max(1);
+    let quarters_of = |p: usize| quarters(&section_mismatch(points, p));
+    let settling = |q: [f64; 4]| not_settled(q[3], Some(suggest_transient(state, q[0], q[3])));
+    if let Some(p) = found {
+        return match (1..p.min(max_p + 1)).map(quarters_of).find(decays) {
+            Some(q) => settling(q),
+            None => periodic(p),
+        };
+    }
+    let q = (1..=max_p)
+        .map(quarters_of)
+        .min_by(|a, b| a[3].total_cmp(&b[3]))
+        .expect("at least one period tried");
+    if decays(&q) {
+        return settling(q);
+    }
+    SteadyVerdict {
+        verdict: Verdict::NotPeriodic,
+        period_mesh_cycles: None,
+        mismatch: q[3],
+        suggested_transient_cycles: None,
+    }
+}
+
+/// Whether quarter maxima `q` fall quarter by quarter to below [`SETTLING_RATIO`] of the first.
+fn decays(q: &[f64; 4]) -> bool {
+    q.windows(2).all(|w| w[1] < w[0]) && q[3] < SETTLING_RATIO * q[0]
+}
+
+/// Largest mismatch over each quarter of the record (at least one mismatch each).
+fn quarters(mismatch: &[f64]) -> [f64; 4] {
+    let n = mismatch.len();
+    let max = |s: &[f64]| s.iter().copied().fold(0.0, f64::max);
+    [0, 1, 2, 3].map(|k| max(&mismatch[k * n / 4..(k + 1) * n / 4]))
+}
+
+/// The transient after which the mismatch, decaying geometrically from `first` (the record's
+/// first quarter) to `last` (its last quarter, three quarters of a record later), falls to a
+/// tenth of [`POINCARE_TOLERANCE`] at the record's start; rounded up to 100 cycles, at most
+/// [`MAX_SUGGESTED_TRANSIENT`]. The decay is rarely smooth (multipliers of different moduli), so
+/// the extra transient is taken [`SUGGESTION_MARGIN`] times longer than the estimate.
+fn suggest_transient(state: &SteadyState, first: f64, last: f64) -> u64 {
+    let apart = 0.75 * state.poincare.len() as f64;
+    let rate = (last.max(f64::MIN_POSITIVE) / first).ln() / apart;
+    let periods = ((0.1 * POINCARE_TOLERANCE) / first).ln() / rate;
+    let cycles = state.transient_cycles as f64
+        + SUGGESTION_MARGIN * periods.max(1.0) * state.system_period_cycles as f64;
+    let rounded = (cycles / 100.0).ceil() * 100.0;
+    if rounded.is_finite() {
+        (rounded as u64).min(MAX_SUGGESTED_TRANSIENT)
+    } else {
+        MAX_SUGGESTED_TRANSIENT
+    }
+}
+
+impl SteadyVerdict {
+    /// "periodic, period 4 mesh cycles", "NOT SETTLED", "NOT PERIODIC" and the like.
+    pub fn describe(&self) -> String {
+        match (self.verdict, self.period_mesh_cycles) {
+            (Verdict::Periodic, Some(c)) => format!("periodic, period {c} stage-I mesh cycles"),
+            (Verdict::Periodic, None) => "periodic".into(),
+            (Verdict::NotSettled, _) => "NOT SETTLED: the transient was too short".into(),
+            (Verdict::NotPeriodic, _) => "NOT PERIODIC: quasi-periodic or chaotic".into(),
+        }
+    }
+
+    /// What fixes a verdict other than `periodic`, or `None`.
+    pub fn hint(&self) -> Option<String> {
+        match self.verdict {
+            Verdict::Periodic => None,
+            Verdict::NotSettled => Some(match self.suggested_transient_cycles {
+                Some(n) if n >= MAX_SUGGESTED_TRANSIENT => format!(
+                    "raise --transient-cycles to at least {n} (it settles slowly), or try --steady auto"
+                ),
+                Some(n) => format!("raise --transient-cycles to about {n}, or try --steady auto"),
+                None => "the record holds too few system periods to tell: raise --record-cycles \
+                         and --transient-cycles"
+                    .into(),
+            }),
+            Verdict::NotPeriodic => Some(
+                "the RMS is an average over the record; a longer --record-cycles steadies it"
+                    .into(),
+            ),
+        }
+    }
+
+    /// Whether the response is periodic.
+    pub fn is_periodic(&self) -> bool {
+        self.verdict == Verdict::Periodic
+    }
+}
+
+/// One line on how many of `verdicts` are not periodic, with what fixes them, e.g. "of 41
+/// points: 3 not settled (raise --transient-cycles), 2 not periodic (quasi-periodic or
+/// chaotic: their RMS is a window average)"; `None` when every one is periodic.
+pub fn verdict_summary(verdicts: impl IntoIterator<Item = Verdict>) -> Option<String> {
+    let (mut total, mut unsettled, mut aperiodic) = (0usize, 0usize, 0usize);
+    for v in verdicts {
+        total += 1;
+        match v {
+            Verdict::Periodic => {}
+            Verdict::NotSettled => unsettled += 1,
+            Verdict::NotPeriodic => aperiodic += 1,
+        }
+    }
+    let mut parts = Vec::new();
+    if unsettled > 0 {
+        parts.push(format!(
+            "{unsettled} not settled (raise --transient-cycles)"
+        ));
+    }
+    if aperiodic > 0 {
+        parts.push(format!(
+            "{aperiodic} not periodic (quasi-periodic or chaotic: their RMS is a window average)"
+        ));
+    }
+    (!parts.is_empty()).then(|| format!("of {total} points: {}", parts.join(", ")))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn state(poincare: Vec<[f64; 6]>) -> SteadyState {
+        SteadyState {
+            omega: 1.0,
+            phase: 0.0,
+            phase_canonical: 0.0,
+            rms: [1.0, 1.0],
+            rms_halves: [[1.0; 2]; 2],
+            halves_difference: 0.0,
+            periodic: true,
+            impact: [crate::measure::Impact::None; 2],
+            transient_cycles: 300,
+            record_cycles: 2 * poincare.len() as u64,
+            system_period_cycles: 2,
+            poincare,
+            final_state: [0.0; 6],
+            series: None,
+        }
+    }
+
+    fn pt(x: f64) -> [f64; 6] {
+        [1.0 + x, 0.0, 1.0, 0.0, 0.0, 0.0]
+    }
+
+    #[test]
+    fn a_repeating_section_is_periodic_with_its_period_in_mesh_cycles() {
+        let two: Vec<_> = (0..40).map(|i| pt(0.5 * (i % 2) as f64)).collect();
+        let v = steady_verdict(&state(two));
+        assert_eq!(v.verdict, Verdict::Periodic);
+        assert_eq!(v.period_mesh_cycles, Some(4));
+        assert_eq!(v.hint(), None);
+    }
+
+    /// x_i = 1e-3 (-0.9)^i converges to a fixed point, alternating: it repeats at period 2
+    /// within the tolerance before period 1, and must not be called period-2.
+    #[test]
+    fn a_decaying_section_is_not_settled_with_a_longer_transient_suggested() {
+        let decaying: Vec<_> = (0..100).map(|i| pt(1e-3 * (-0.9f64).powi(i))).collect();
+        let v = steady_verdict(&state(decaying));
+        assert_eq!(v.verdict, Verdict::NotSettled, "{v:?}");
+        let n = v.suggested_transient_cycles.unwrap();
+        // 1e-3 (0.9)^k reaches 1e-6 (a tenth of the tolerance) after k = 66 periods = 131
+        // cycles; with the margin 1.5 and rounding: 300 + 197 -> 500
+        assert_eq!(n, 500);
+    }
+
+    #[test]
+    fn an_irrational_rotation_is_not_periodic() {
+        let quasi: Vec<_> = (0..100)
+            .map(|i| pt(0.1 * (i as f64 * 2f64.sqrt() * std::f64::consts::TAU).sin()))
+            .collect();
+        let v = steady_verdict(&state(quasi));
+        assert_eq!(v.verdict, Verdict::NotPeriodic, "{v:?}");
+        assert!(v.hint().unwrap().contains("--record-cycles"));
+    }
+
+    #[test]
+    fn the_summary_counts_what_is_not_periodic() {
+        use Verdict::*;
+        assert_eq!(verdict_summary([Periodic, Periodic]), None);
+        let line = verdict_summary([Periodic, NotSettled, NotPeriodic, NotSettled]).unwrap();
+        assert!(line.starts_with("of 4 points: 2 not settled"), "{line}");
+        assert!(line.contains("1 not periodic"), "{line}");
+    }
+}
