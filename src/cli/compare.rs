@@ -170,6 +170,12 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
         );
     }
     let sets = gear_sets(&a)?;
+    if a.grid.physical_speed() && sets.len() > 1 {
+        anyhow::bail!(
+            "invalid --rpm/--mesh-hz: compare puts several gear sets on one Omega axis, and their \
+             natural frequencies differ (allowed: --omega, or one gear set)"
+        );
+    }
     let settings = a.solve.settings()?;
     let mut plans = Vec::new();
     for s in &sets {
@@ -712,16 +718,17 @@ fn report_md(
                 "Branch of periodic orbits at phi = {PHI0}, over marching sweeps up and down: ![branch {n}](branch_{n}.png)\n"
             );
         }
-        let np = results
+        let unjudged = results
             .iter()
             .zip(sets)
             .find(|(_, x)| x.name == *n)
-            .map(|(res, _)| res.rows.iter().filter(|row| !row.periodic).count())
-            .unwrap_or(0);
-        if np > 0 {
+            .and_then(|(res, _)| {
+                gearphase::measure::verdict_summary(res.rows.iter().map(|row| row.verdict))
+            });
+        if let Some(line) = unjudged {
             let _ = writeln!(
                 r,
-                "{np} grid points are not periodic (quasi-periodic or chaotic, or not yet settled): their RMS is a window average.\n"
+                "Steady-state verdict (docs/verdict.md) {line}; the `verdict` column of the sweep CSV marks them.\n"
             );
         }
     }

@@ -8,10 +8,12 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 
 use gearphase::Model;
-use gearphase::measure::{OptimalPhase, PhaseVerdict};
+use gearphase::measure::{OptimalPhase, PhaseVerdict, Verdict, verdict_summary};
 use gearphase::orbit::SteadyPath;
 use gearphase::sweep::{DEFAULT_TOLERANCE_FRACTION, GridCell, phase_sweep};
+use gearphase::units::Units;
 
+use super::args::SpeedArgs;
 use super::{ParamArgs, SolveArgs, print_json, print_warnings, sig, warn_coarse_rk};
 
 #[derive(Args, Debug)]
@@ -20,9 +22,8 @@ pub struct PhaseSweepArgs {
     pub params: ParamArgs,
     #[command(flatten)]
     pub solve: SolveArgs,
-    /// Dimensionless mesh frequency Omega
-    #[arg(long)]
-    pub omega: f64,
+    #[command(flatten)]
+    pub speed: SpeedArgs,
     /// Phases over the complete range [0, g/z2), endpoint excluded
     #[arg(long, default_value_t = 41)]
     pub points: usize,
@@ -41,12 +42,20 @@ pub struct PhaseSweepArgs {
 struct Output<'a> {
     teeth: [u32; 4],
     omega: f64,
+    /// Stage-I mesh frequency [Hz] and input-shaft speed [rpm] of Omega (docs/units.md).
+    mesh_hz: f64,
+    input_rpm: f64,
+    /// Multiply a dimensionless RMS by this for the DTE velocity in m/s (`b1 wn`).
+    velocity_scale_m_per_s: f64,
     phase_range: f64,
     tolerance: f64,
     phase: &'a [f64],
     rms_u1_dot: &'a [f64],
     rms_u3_dot: &'a [f64],
     periodic: &'a [bool],
+    /// The steady-state verdict per point (docs/verdict.md) and the period in mesh cycles.
+    verdict: Vec<Verdict>,
+    period_mesh_cycles: Vec<Option<u32>>,
     /// How each point's steady state was found (march, shoot, auto-shoot, auto-march).
     steady: Vec<SteadyPath>,
     no_effect: bool,
@@ -60,16 +69,18 @@ struct Output<'a> {
 pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
     let model = Model::new(&a.params.params()?)?;
     let settings = a.solve.settings()?;
-    warn_coarse_rk(&model, &settings, a.omega);
+    let omega = a.speed.omega(&model, None)?;
+    let units = Units::of(&model);
+    warn_coarse_rk(&model, &settings, omega);
     let bar = ProgressBar::new(a.points as u64);
     bar.set_style(ProgressStyle::with_template(
         "{msg} {bar:30} {pos}/{len} [{elapsed} < {eta}]",
     )?);
-    bar.set_message(format!("phase sweep at Omega {}", a.omega));
+    bar.set_message(format!("phase sweep at Omega {}", omega));
     let progress = |_: &GridCell, done: usize, _: usize| bar.set_position(done as u64);
     let sweep = phase_sweep(
         &model,
-        a.omega,
+        omega,
         a.points,
         a.tolerance,
         &settings,
@@ -81,13 +92,22 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
         gearphase::io::write_atomic(path, |w| {
             writeln!(
                 w,
-                "phase,rms_u1_dot,rms_u3_dot,impact_stage1,impact_stage2,periodic,steady"
+                "phase,rms_u1_dot,rms_u3_dot,impact_stage1,impact_stage2,periodic,steady,verdict,period_mesh_cycles"
             )?;
             for c in &sweep.cells {
                 writeln!(
                     w,
-                    "{},{},{},{},{},{},{}",
-                    c.phase, c.rms[0], c.rms[1], c.impact[0], c.impact[1], c.periodic, c.steady
+                    "{},{},{},{},{},{},{},{},{}",
+                    c.phase,
+                    c.rms[0],
+                    c.rms[1],
+                    c.impact[0],
+                    c.impact[1],
+                    c.periodic,
+                    c.steady,
+                    c.verdict,
+                    c.period_mesh_cycles
+                        .map_or(String::new(), |p| p.to_string())
                 )?;
             }
             Ok(())
@@ -98,13 +118,18 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
     if a.json {
         return print_json(&Output {
             teeth: model.teeth,
-            omega: a.omega,
+            omega,
+            mesh_hz: units.mesh_hz(omega),
+            input_rpm: units.input_rpm(omega),
+            velocity_scale_m_per_s: units.velocity_m_per_s(1.0),
             phase_range: sweep.phase_range,
             tolerance: a.tolerance,
             phase: &sweep.phase,
             rms_u1_dot: &sweep.rms_u1_dot,
             rms_u3_dot: &sweep.rms_u3_dot,
             periodic: &sweep.periodic,
+            verdict: sweep.cells.iter().map(|c| c.verdict).collect(),
+            period_mesh_cycles: sweep.cells.iter().map(|c| c.period_mesh_cycles).collect(),
             steady: sweep.cells.iter().map(|c| c.steady).collect(),
             no_effect: sweep.verdict_u1.no_effect,
             optimal_phases: phases(&sweep.verdict_u1),
@@ -118,7 +143,13 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
     let z = model.teeth;
     println!(
         "phase sweep  z = {}/{}/{}/{}  Omega = {}  {} phases over [0, {:.6})",
-        z[0], z[1], z[2], z[3], a.omega, a.points, sweep.phase_range
+        z[0], z[1], z[2], z[3], omega, a.points, sweep.phase_range
+    );
+    println!(
+        "             stage-I mesh {:.1} Hz, input shaft {:.0} rpm; RMS 1 = {} m/s DTE velocity",
+        units.mesh_hz(omega),
+        units.input_rpm(omega),
+        sig(units.velocity_m_per_s(1.0))
     );
     println!(
         "{:>10} {:>12} {:>12}  impact I / II",
@@ -132,7 +163,11 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
             c.rms[1],
             c.impact[0],
             c.impact[1],
-            if c.periodic { "" } else { "  (not periodic)" }
+            match c.verdict {
+                Verdict::Periodic => "",
+                Verdict::NotSettled => "  (not settled)",
+                Verdict::NotPeriodic => "  (not periodic)",
+            }
         );
     }
     for (name, v) in [("u1'", &sweep.verdict_u1), ("u3'", &sweep.verdict_u3)] {
@@ -156,10 +191,8 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
             println!("{name}: optimal phases {}", list.join(", "));
         }
     }
-    if sweep.periodic.iter().any(|p| !p) {
-        println!(
-            "note: some points are not periodic (halves differ by > 1e-3); their RMS is a window average"
-        );
+    if let Some(line) = verdict_summary(sweep.cells.iter().map(|c| c.verdict)) {
+        println!("verdict {line}");
     }
     Ok(())
 }
