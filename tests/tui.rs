@@ -299,13 +299,7 @@ fn invalid_values_are_refused_in_place_with_the_library_message() {
     );
     press(&mut a, KeyCode::Esc);
     type_value(&mut a, "fast");
-    assert!(
-        a.message
-            .as_ref()
-            .unwrap()
-            .text
-            .contains("'fast' is not a number")
-    );
+    assert!(a.message.as_ref().unwrap().text.contains("'fast'"));
     press(&mut a, KeyCode::Esc);
     select(&mut a, "zeta mesh");
     for _ in 0..3 {
@@ -614,12 +608,12 @@ fn compact_layout_at_80x24_uses_tabs_and_never_garbles() {
 #[test]
 fn compact_theory_pane_says_what_it_shows_and_scrolls_when_focused() {
     let mut a = app("ratio1");
-    // 80x24: the theory pane has 7 rows for its 12 lines
+    // 80x24: the theory pane has 6 rows for its 12 lines
     let s = screen(&mut a, 80, 24);
-    assert!(s.contains("Theory 1-7/12 Up/Down"), "{s}");
+    assert!(s.contains("Theory 1-6/12 Up/Down"), "{s}");
     assert!(s.contains("teeth"), "{s}");
     assert!(!s.contains("phase matters"), "{s}");
-    assert_eq!(a.hits.theory_hidden, 5);
+    assert_eq!(a.hits.theory_hidden, 6);
     // Down scrolls only while the pane has the focus; the parameter selection stays
     let selected = a.selected;
     press(&mut a, KeyCode::Tab);
@@ -628,14 +622,14 @@ fn compact_theory_pane_says_what_it_shows_and_scrolls_when_focused() {
         press(&mut a, KeyCode::Down);
     }
     assert_eq!(a.selected, selected);
-    assert_eq!(a.theory_scroll, 5, "clamped to the hidden lines");
+    assert_eq!(a.theory_scroll, 6, "clamped to the hidden lines");
     let s = screen(&mut a, 80, 24);
-    assert!(s.contains("Theory 6-12/12 Up/Down"), "{s}");
+    assert!(s.contains("Theory 7-12/12 Up/Down"), "{s}");
     assert!(s.contains("phase matters"), "{s}");
     assert!(!s.contains("g/z2 = 0.5000"), "{s}");
     press(&mut a, KeyCode::Char('k'));
     let s = screen(&mut a, 80, 24);
-    assert!(s.contains("Theory 5-11/12 Up/Down"), "{s}");
+    assert!(s.contains("Theory 6-11/12 Up/Down"), "{s}");
     // the full layout shows every line, untitled by a range
     let s = screen(&mut a, 120, 40);
     assert!(
@@ -682,15 +676,12 @@ fn status_bar_shortens_to_fit_80_columns_and_keeps_the_rms() {
     let s = screen(&mut a, 120, 40);
     let lines: Vec<&str> = s.lines().collect();
     let (status, hints) = (lines[38], lines[39]);
-    // the orbit's verdict goes before the simulation's words
+    // the orbit (short or long) and the impact regime stay beside the steady-state verdict
     assert!(
-        status.contains(&want) && status.contains("orbit: computing"),
+        status.contains(&want) && status.contains("orbit"),
         "{status}"
     );
-    assert!(
-        status.contains("-sided") || status.contains("no impact"),
-        "{status}"
-    );
+    assert!(status.contains("impact I "), "{status}");
     assert!(
         hints.contains("H/L coarse") && hints.contains("o optimal"),
         "{hints}"

@@ -9,7 +9,7 @@
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use crate::measure::find_optimal_phases;
+use crate::measure::{SteadyVerdict, find_optimal_phases, steady_verdict};
 use crate::orbit::continuation::Branch;
 use crate::params::GearTrainParams;
 use crate::report::Theory;
@@ -24,7 +24,7 @@ use super::theme::{ColorMode, Theme};
 use super::worker::Cancel;
 use super::worker::branch::{BranchJob, BranchMsg};
 use super::worker::map::{MapJob, MapMsg};
-use super::worker::sim::{LiveFrame, SimJob};
+use super::worker::sim::{LiveFrame, Measured, SimJob};
 use super::worker::sweep::{SweepJob, SweepMsg};
 
 /// Presets on keys 1, 2, 3.
@@ -285,6 +285,9 @@ pub struct App {
     pub window_cycles: u32,
     pub generation: Generations,
     pub live: Option<LiveFrame>,
+    /// The library's steady-state verdict on the live simulation's record (once measured).
+    pub verdict: Option<SteadyVerdict>,
+    verdict_for: Option<Arc<Measured>>,
     pub sweep: SweepView,
     pub map: MapView,
     pub branch: BranchView,
@@ -336,6 +339,8 @@ impl App {
             window_cycles: 8,
             generation: Generations::default(),
             live: None,
+            verdict: None,
+            verdict_for: None,
             sweep: SweepView::default(),
             map: MapView::default(),
             branch: BranchView::default(),
@@ -576,7 +581,8 @@ impl App {
         let Some(text) = self.input.clone() else {
             return;
         };
-        match self.field().set_text(&self.params, self.op, &text) {
+        let units = crate::units::Units::of(&self.model);
+        match self.field().set_text(&self.params, self.op, &units, &text) {
             Ok(edit) => {
                 self.input = None;
                 self.input_refused = false;
@@ -758,6 +764,16 @@ impl App {
     pub fn on_frame(&mut self, frame: LiveFrame) -> bool {
         if frame.generation != self.generation.sim {
             return false;
+        }
+        // once per record, not per drawn frame
+        let same = match (&self.verdict_for, &frame.measured) {
+            (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+            (None, None) => true,
+            _ => false,
+        };
+        if !same {
+            self.verdict = frame.measured.as_ref().map(|m| steady_verdict(&m.state));
+            self.verdict_for = frame.measured.clone();
         }
         self.live = Some(frame);
         true

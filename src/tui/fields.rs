@@ -1,11 +1,13 @@
 //! The editable parameters of the Parameters pane: how each is shown, stepped and typed.
 //!
+//! Omega is typed in any unit [`Speed`] reads (Omega, input rpm, mesh Hz).
 //! Every change goes through the library's own validation ([`Model::new`] for the gear set,
 //! [`OperatingPoint::validate`] for Omega and phi): a refused value leaves the last valid one
 //! running and the library's message is shown in place.
 
 use crate::params::GearTrainParams;
 use crate::stiffness::StiffnessMethod;
+use crate::units::{Speed, Units};
 use crate::{Model, OperatingPoint};
 
 /// One row of the Parameters pane.
@@ -171,15 +173,28 @@ impl Field {
         }
     }
 
-    /// Parse typed text and apply it.
+    /// Parse typed text and apply it; Omega also takes input rpm and mesh Hz (`43000rpm`,
+    /// `8.6kHz`), converted with the gear set's `units`.
     pub fn set_text(
         self,
         p: &GearTrainParams,
         op: OperatingPoint,
+        units: &Units,
         text: &str,
     ) -> Result<Edit, String> {
         let t = text.trim();
         match self {
+            Field::Omega => {
+                // a plain number is Omega, checked by the operating point's own rule
+                let omega = match t.parse::<f64>() {
+                    Ok(v) => v,
+                    Err(_) => {
+                        let speed: Speed = t.parse().map_err(|e: crate::Error| e.to_string())?;
+                        units.omega(speed)
+                    }
+                };
+                self.set_number(p, op, omega)
+            }
             Field::Stiffness => {
                 let m: StiffnessMethod = t.parse()?;
                 let mut q = p.clone();

@@ -66,8 +66,9 @@ pub fn screen(area: Rect) -> Screen {
     let [left, right] =
         Layout::horizontal([Constraint::Length(34), Constraint::Fill(1)]).areas(body);
     let [params, theory] = Layout::vertical([
-        // 11 rows and the border: messages also go to the status bar
-        Constraint::Length(13.min(left.height.saturating_sub(3))),
+        // 11 rows, Omega's line in physical units and the border: messages also go to the
+        // status bar
+        Constraint::Length(14.min(left.height.saturating_sub(3))),
         Constraint::Fill(1),
     ])
     .areas(left);

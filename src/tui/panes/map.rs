@@ -35,15 +35,16 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
     let mut title = vec![
         Span::raw("Map RMS "),
         Span::styled(crate::tui::app::QUANTITY[j], th.stage(j)),
-        Span::raw(" over (Omega, phi)"),
-        Span::styled(format!(" · {state}"), th.dim()),
     ];
-    if let Some(side) = off_map(app.op.omega) {
-        title.push(Span::styled(
+    // off the map, the note takes the place of the axes' names
+    match off_map(app.op.omega) {
+        Some(side) => title.push(Span::styled(
             format!(" · you: Omega {:.3} {side} the map", app.op.omega),
             th.error(),
-        ));
+        )),
+        None => title.push(Span::raw(" over (Omega, phi)")),
     }
+    title.push(Span::styled(format!(" · {state}"), th.dim()));
     let title = Line::from(title);
     f.render_widget(pane_block(title, focused, &th), area);
     let body = inner(area);

@@ -7,7 +7,8 @@ use ratatui::widgets::{Paragraph, Wrap};
 
 use super::pane_block;
 use crate::tui::app::App;
-use crate::tui::fields::FIELDS;
+use crate::tui::fields::{FIELDS, Field};
+use crate::units::Units;
 
 pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
     let th = &app.theme;
@@ -25,6 +26,9 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
             ratatui::style::Style::new()
         };
         lines.push(Line::from(Span::styled(text, style)));
+        if *field == Field::Omega {
+            lines.push(Line::from(Span::styled(speed_line(app), th.dim())));
+        }
     }
     if let Some(m) = &app.message {
         let style = if m.error { th.error() } else { th.good() };
@@ -46,4 +50,17 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
             .block(pane_block(title, focused, th)),
         area,
     );
+}
+
+/// Omega in physical units, under the Omega row: `  = 43134 rpm, 8.63 kHz mesh` (input
+/// shaft speed and stage-I mesh frequency).
+fn speed_line(app: &App) -> String {
+    let u = Units::of(&app.model);
+    let (rpm, hz) = (u.input_rpm(app.op.omega), u.mesh_hz(app.op.omega));
+    let hz = if hz >= 1e3 {
+        format!("{:.2} kHz", hz / 1e3)
+    } else {
+        format!("{hz:.1} Hz")
+    };
+    format!("  = {rpm:.0} rpm, {hz} mesh")
 }

@@ -6,7 +6,7 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Paragraph;
 
-use crate::measure::{Impact, phase_worth};
+use crate::measure::{Impact, SteadyVerdict, Verdict, phase_worth};
 use crate::tui::app::App;
 use crate::tui::panes::rms::percent;
 
@@ -43,6 +43,8 @@ const SWEEP: u8 = 2;
 const SIM: u8 = 3;
 const ORBIT: u8 = 4;
 const WORTH: u8 = 5;
+/// The verdict's long words go with the sweep's; its short form always stays.
+const VERDICT: u8 = 2;
 const IMPACT: u8 = 6;
 const NEVER: u8 = u8::MAX;
 
@@ -149,15 +151,15 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
                     stages(impact_short),
                     IMPACT,
                 ));
-                let mut rms = vec![Span::raw(format!(
+                let rms = vec![Span::raw(format!(
                     " · RMS {}/{}",
                     rms_text(s.rms[0]),
                     rms_text(s.rms[1])
                 ))];
-                if !s.periodic {
-                    rms.push(Span::styled(" NOT periodic", th.error()));
-                }
                 pieces.push(Piece::fixed(rms));
+                if let Some(v) = &app.verdict {
+                    pieces.push(verdict_piece(v, app));
+                }
             }
         }
     }
@@ -208,6 +210,46 @@ fn fit<'a>(lead: Span<'a>, mut pieces: Vec<Piece<'a>>, width: usize) -> Line<'a>
     let mut spans = vec![lead];
     spans.extend(pieces.into_iter().flat_map(|p| p.full));
     Line::from(spans)
+}
+
+/// The library's one steady-state verdict on the live record: `periodic, period-1 (2 cyc)`,
+/// `NOT SETTLED: raise --transient-cycles to ~900`, `NOT PERIODIC`.
+fn verdict_piece(v: &SteadyVerdict, app: &App) -> Piece<'static> {
+    let th = &app.theme;
+    let period = app.model.phasing.system_period_cycles().max(1);
+    match (v.verdict, v.period_mesh_cycles) {
+        (Verdict::Periodic, Some(c)) => Piece::new(
+            vec![Span::styled(
+                format!(" · period-{} ({c} cyc)", c / period),
+                th.good(),
+            )],
+            vec![Span::styled(format!(" · period-{}", c / period), th.good())],
+            VERDICT,
+        ),
+        (Verdict::Periodic, None) => {
+            let p = vec![Span::styled(" · periodic", th.good())];
+            Piece::new(p.clone(), p, VERDICT)
+        }
+        (Verdict::NotSettled, _) => Piece::new(
+            vec![Span::styled(
+                match v.suggested_transient_cycles {
+                    Some(n) => format!(" · NOT SETTLED: raise --transient-cycles to ~{n}"),
+                    None => " · NOT SETTLED: raise --transient-cycles".into(),
+                },
+                th.error(),
+            )],
+            vec![Span::styled(" · not settled: raise transient", th.error())],
+            VERDICT,
+        ),
+        (Verdict::NotPeriodic, _) => Piece::new(
+            vec![Span::styled(
+                " · NOT PERIODIC (quasi-periodic/chaotic)",
+                th.error(),
+            )],
+            vec![Span::styled(" · not periodic", th.error())],
+            VERDICT,
+        ),
+    }
 }
 
 /// What the phase is worth at this Omega for the quantity `v` selects, once the sweep has a
