@@ -70,3 +70,27 @@ fn bad_start_values_are_refused_before_drawing() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("zeta_m"));
 }
+
+/// The dashboard at 80x24 without colour (NO_COLOR, then TERM=dumb): help pages fit and page,
+/// legends carry glyphs, no colour codes reach the screen (tests/e2e_tmux_mono.sh).
+#[test]
+fn dashboard_in_tmux_at_80x24_without_colour() {
+    if Command::new("tmux").arg("-V").output().is_err() {
+        skip_without_tmux();
+        return;
+    }
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/e2e_tmux_mono.sh");
+    let out = Command::new("bash")
+        .arg(script)
+        .arg(BIN)
+        .output()
+        .expect("run bash");
+    let text = format!(
+        "{}\n{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.status.success(), "e2e_tmux_mono.sh failed:\n{text}");
+    assert!(text.contains("mono run (NO_COLOR=1"), "{text}");
+    assert!(text.contains("mono run (TERM=dumb): ok"), "{text}");
+}

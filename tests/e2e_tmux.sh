@@ -104,21 +104,22 @@ keys Escape
 wait_for "Omega           1.100"
 
 keys '?'
-wait_for "Help: keys"
-wait_for "pause / resume the live simulation"
+wait_for "Help: Keys (1/2)"
+wait_for "select a parameter"
 keys x
-wait_gone "Help: keys"
+wait_gone "Help: Keys"
 
 # the steady state, the phase sweep (optimal phases or no effect) and the status bar
-wait_for "sim steady" 60
+wait_for "steady state" 60
 wait_for "sweep done" 120
 screen | grep -qE "optimal u1'|u1': phase has no effect" || fail "no optimal-phase verdict"
 keys e
 wait_for "exported"
-for f in gearphase-series.csv gearphase-spectrum.csv gearphase-rms-vs-phase.csv; do
-    [ -s "$WORK/$f" ] || fail "export did not write $f"
+# named after the gear set and the time (docs/dashboard.md), parameters in # lines first
+for k in series spectrum rms-vs-phase; do
+    ls "$WORK"/gearphase-ratio2-12-25-13-24-*-"$k".csv >/dev/null 2>&1 || fail "export did not write the $k CSV"
 done
-head -1 "$WORK/gearphase-rms-vs-phase.csv" | grep -q "^phase,rms_u1_dot,rms_u3_dot" || fail "bad RMS CSV header"
+grep -v '^#' "$WORK"/gearphase-ratio2-*-rms-vs-phase.csv | head -1 | grep -q "^phase,rms_u1_dot,rms_u3_dot" || fail "bad RMS CSV header"
 
 screen > "$WORK/screen.txt"
 keys q

@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# The real dashboard at 80x24 without colour, in a detached tmux session: once with NO_COLOR=1,
+# once with TERM=dumb. Checks the help pages fit and page, the legends carry glyphs (u1'⠒ u3'•,
+# the strip's █▀▄·), no colour escape codes reach the screen, and q restores the terminal.
+# Usage: tests/e2e_tmux_mono.sh PATH/TO/gearphase   (tests/e2e_tmux.rs runs it)
+set -euo pipefail
+
+BIN=${1:?usage: e2e_tmux_mono.sh PATH/TO/gearphase}
+SOCK="gearphase-e2e-mono-$$"
+WORK=$(mktemp -d)
+T() { tmux -L "$SOCK" "$@"; }
+cleanup() { T kill-server 2>/dev/null || true; rm -rf "$WORK"; }
+trap cleanup EXIT
+
+SESSION=none
+RUNS=0
+screen() { T capture-pane -p -t "$SESSION"; }
+fail() {
+    echo "FAIL ($SESSION): $*" >&2
+    echo "----- screen -----" >&2
+    screen >&2 || true
+    exit 1
+}
+wait_for() {
+    local text=$1 limit=${2:-30} i
+    for ((i = 0; i < limit * 10; i++)); do
+        if screen | grep -qF -- "$text"; then return 0; fi
+        sleep 0.1
+    done
+    fail "did not see '$text' within ${limit}s"
+}
+keys() { T send-keys -t "$SESSION" "$@"; }
+
+# start ENV: the dashboard on ratio2 under the environment ENV (e.g. NO_COLOR=1 TERM=xterm)
+start() {
+    local old=$SESSION
+    RUNS=$((RUNS + 1))
+    SESSION="mono$RUNS"
+    T new-session -d -s "$SESSION" -x 80 -y 24 -c "$WORK" \
+        "env $1 '$BIN' tui --preset ratio2; echo GEARPHASE_EXIT=\$?; sleep 120"
+    [ "$old" = none ] || T kill-session -t "$old" 2>/dev/null || true
+    wait_for "Parameters" 30
+}
+
+# no SGR colour parameter (30-38, 40-48, 90-97, 100-107) in what tmux holds for the screen;
+# 39 and 49 (default colours) are how tmux writes a reset
+no_colour() {
+    local bad
+    bad=$(T capture-pane -e -p -t "$SESSION" | grep -oP '\e\[[0-9;]*m' | tr -d '\033[m' |
+        tr ';' '\n' | grep -E '^(3[0-8]|4[0-8]|9[0-7]|10[0-7])$' | sort -u | tr '\n' ' ' || true)
+    [ -z "$bad" ] || fail "colour codes on screen: $bad"
+}
+
+run() {
+    start "$1"
+    wait_for "u1'⠒ u3'•"
+    wait_for "steady state" 60
+    no_colour
+    # the help: the keys page fits 80x24 with its footer, and pages on
+    keys '?'
+    wait_for "Help: Keys (1/2)"
+    wait_for "page 1/12"
+    keys Right
+    wait_for "Help: Keys (2/2)"
+    keys Right
+    wait_for "Help: Parameters"
+    wait_for "Backspace fixes it, Esc cancels."
+    keys x
+    # the phasing view: a window of the 25-cycle period, the strip's legend in glyphs
+    keys Tab Tab Tab
+    wait_for "4 of 25 cyc (+/-)"
+    wait_for "█2+2 ▀2+1 ▄1+2 ·1+1"
+    keys '?'
+    wait_for "Help: Phasing diagram"
+    wait_for "+ / -  show fewer / more cycles"
+    keys x
+    no_colour
+    keys q
+    wait_for "GEARPHASE_EXIT=0" 15
+    echo "mono run ($1): ok"
+}
+
+run "NO_COLOR=1 TERM=xterm-256color"
+run "TERM=dumb"
