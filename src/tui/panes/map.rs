@@ -1,6 +1,7 @@
-//! The (Omega, phi) map of RMS `u1'`: half-block heat map (two cells per character), legend,
-//! the optimal-phase ridge of every finished Omega column (kept in [`MapView`]), the current
-//! operating point as a cursor `X` and the linear resonances marked on the Omega axis.
+//! The (Omega, phi) map of RMS `u1'` or `u3'` (key `v`): half-block heat map (two cells per
+//! character), legend, the optimal-phase ridge of every finished Omega column (kept in
+//! [`MapView`]), the current operating point as a cursor `X` and the linear resonances marked
+//! on the Omega axis.
 //!
 //! [`MapView`]: crate::tui::app::MapView
 
