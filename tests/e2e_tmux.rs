@@ -8,7 +8,7 @@ use std::process::{Command, Stdio};
 const BIN: &str = env!("CARGO_BIN_EXE_gearphase");
 
 #[test]
-fn dashboard_in_tmux_presets_omega_help_export_quit_and_sigterm() {
+fn dashboard_in_tmux_presets_omega_help_export_quit_sigterm_and_quit_while_slow() {
     if Command::new("tmux").arg("-V").output().is_err() {
         skip_without_tmux();
         return;
@@ -30,6 +30,16 @@ fn dashboard_in_tmux_presets_omega_help_export_quit_and_sigterm() {
         "{text}"
     );
     assert!(text.contains("run 2 (SIGTERM): ok"), "{text}");
+    assert!(
+        text.contains("run 3 (slow Omega, back and again, q): ok")
+            || text.contains("run 3 (slow Omega refused in place): ok"),
+        "{text}"
+    );
+    assert!(text.contains("run 4 (Omega 1e-7"), "{text}");
+    assert!(
+        text.contains("run 5 (SIGHUP at a slow Omega): ok"),
+        "{text}"
+    );
 }
 
 /// Without tmux the end-to-end test cannot run. Say so where the test output shows it (libtest

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end run of the real dashboard in a detached tmux session at 120x40: preset 2, change
-# Omega, help, export, quit; then a second run ended by SIGTERM. Checks what is on the screen
+# Omega, help, export, quit; then a second run ended by SIGTERM; then quits (q, SIGHUP) while
+# a slow Omega computes, which must take under a second. Checks what is on the screen
 # and that the terminal was restored (raw mode off, alternate screen left, mouse off).
 # Usage: tests/e2e_tmux.sh PATH/TO/gearphase   (tests/e2e_tmux.rs runs it)
 set -euo pipefail
@@ -134,6 +135,87 @@ app_pid=$(pgrep -P "$shell_pid" -x gearphase || true)
 kill -TERM "$app_pid"
 check_restored 0
 echo "run 2 (SIGTERM): ok"
+
+# quit_within_a_second: press q and wait for the shell's exit line, at most 1 s
+quit_within_a_second() {
+    local t0 t1 i
+    t0=$(date +%s%N)
+    keys q
+    for ((i = 0; i < 40; i++)); do
+        if screen | grep -qF "GEARPHASE_EXIT="; then break; fi
+        sleep 0.025
+    done
+    t1=$(date +%s%N)
+    screen | grep -qF "GEARPHASE_EXIT=" || fail "q did not quit within 1 s"
+    echo "quit took $(((t1 - t0) / 1000000)) ms"
+}
+
+# type_omega VALUE: select Omega (the 6th row of a freshly started dashboard) and type VALUE
+type_omega() {
+    keys Down Down Down Down Down
+    keys Enter
+    keys -l "$1"
+    keys Enter
+}
+
+# ---- run 3: a slow Omega (about 10 s per chunk of 4 mesh cycles, half an hour per steady
+# state): setting Omega back recovers, and q quits within a second while a chunk computes.
+# (An Omega refused in place is as good: nothing then computes.)
+start
+type_omega 0.000001
+sleep 1.5
+if screen | grep -qF "refused"; then
+    echo "run 3 (slow Omega refused in place): ok"
+else
+    keys Enter
+    keys -l 0.8
+    keys Enter
+    wait_for "Omega           0.800"
+    wait_for "sim steady" 60
+    keys Enter
+    keys -l 0.000001
+    keys Enter
+    sleep 1.5
+    quit_within_a_second
+    check_restored 0
+    echo "run 3 (slow Omega, back and again, q): ok"
+fi
+
+# ---- run 4: an extreme Omega: q within a second; refused before drawing is as good
+RUNS=$((RUNS + 1))
+old=$SESSION
+SESSION="e2e$RUNS"
+T new-session -d -s "$SESSION" -x 120 -y 40 -c "$WORK" "cd '$WORK' && TERM=xterm-256color '$BIN' tui --omega 1e-7; $AFTER"
+T kill-session -t "$old" 2>/dev/null || true
+for ((i = 0; i < 300; i++)); do
+    if screen | grep -qF -e "Parameters" -e "GEARPHASE_EXIT="; then break; fi
+    sleep 0.1
+done
+if screen | grep -qF "GEARPHASE_EXIT="; then
+    screen | grep -q "error:.*omega" || fail "Omega 1e-7 ended without a message"
+    echo "run 4 (Omega 1e-7): refused before drawing: ok"
+else
+    sleep 2
+    quit_within_a_second
+    check_restored 0
+    echo "run 4 (Omega 1e-7, q): ok"
+fi
+
+# ---- run 5: SIGHUP while a slow Omega computes restores the terminal within a second
+start
+type_omega 0.000001
+sleep 2
+shell_pid=$(T display -p -t "$SESSION" '#{pane_pid}')
+app_pid=$(pgrep -P "$shell_pid" -x gearphase || true)
+[ -n "$app_pid" ] || fail "cannot find the gearphase process"
+kill -HUP "$app_pid"
+for ((i = 0; i < 40; i++)); do
+    if screen | grep -qF "GEARPHASE_EXIT="; then break; fi
+    sleep 0.025
+done
+screen | grep -qF "GEARPHASE_EXIT=" || fail "SIGHUP did not end the dashboard within 1 s"
+check_restored 0
+echo "run 5 (SIGHUP at a slow Omega): ok"
 
 echo "----- screen at quit (run 1) -----"
 cat "$WORK/screen.txt"

@@ -1,5 +1,6 @@
 //! Solving the model: engines, the steady-state driver and its settings (docs/model.md section 5).
 
+pub mod cancel;
 pub mod exact;
 mod observer;
 pub mod rk;

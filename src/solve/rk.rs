@@ -5,7 +5,7 @@
 
 use super::observer::{Observer, Segment};
 use super::schedule::MeshSchedule;
-use super::{Propagator, SimState, check_finite};
+use super::{Propagator, SimState, cancel, check_finite};
 use crate::error::{Error, Result};
 use crate::model::{Contact, Model};
 
@@ -292,6 +292,9 @@ impl Propagator for RkEngine<'_> {
                 let n = (len * self.steps_per_cycle - 1e-9).ceil().max(1.0) as usize;
                 let c0 = state.c;
                 for k in 1..=n {
+                    if k % cancel::POLL_EVERY as usize == 0 && cancel::requested() {
+                        return Err(Error::Cancelled);
+                    }
                     let target = if k == n {
                         stretch.end
                     } else {

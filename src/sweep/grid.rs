@@ -10,6 +10,7 @@ use crate::error::{Error, Result};
 use crate::measure::{Impact, POINCARE_TOLERANCE, SteadyState, poincare_period};
 use crate::model::Model;
 use crate::orbit::{SteadyPath, steady_state_with_in};
+use crate::solve::cancel::watching;
 use crate::solve::{Engine, OmegaCache, OperatingPoint, SolveSettings, rk};
 
 /// The result at one grid point (without the time series).
@@ -56,8 +57,8 @@ impl<F: Fn(&GridCell, usize, usize) + Sync> Progress for F {
 }
 
 /// Steady states at every point of `points`, in parallel. Returns the cells in input order, or
-/// [`Error::Cancelled`] as soon as `cancel` is set (cells still running finish; no new ones start),
-/// or the first simulation error.
+/// [`Error::Cancelled`] as soon as `cancel` is set (cells still running stop within a few
+/// thousand substeps, [`watching`]; no new ones start), or the first simulation error.
 pub fn run_grid(
     model: &Model,
     points: &[OperatingPoint],
@@ -88,7 +89,10 @@ pub fn run_grid(
             if cancel.load(Ordering::Relaxed) {
                 return Err(Error::Cancelled);
             }
-            let s = steady_state_with_in(model, *op, &settings, Some(&cache))?;
+            // the engine stops within the cell too (a small Omega can take hours)
+            let s = watching(cancel, || {
+                steady_state_with_in(model, *op, &settings, Some(&cache))
+            })?;
             let cell = GridCell::from_state(i, &s.state, s.path);
             let d = done.fetch_add(1, Ordering::Relaxed) + 1;
             progress.cell_done(&cell, d, total);

@@ -14,6 +14,7 @@ use crate::error::{Error, Result};
 use crate::measure::SteadyState;
 use crate::model::Model;
 use crate::orbit::{SteadyPath, steady_state_with};
+use crate::solve::cancel::watching;
 use crate::solve::{OperatingPoint, SolveSettings};
 
 /// Receives the rows of each finished grid point (from worker threads), with the steady-state
@@ -227,7 +228,7 @@ impl Ctx<'_> {
                     let mut s = self.settings.clone();
                     s.initial = initial;
                     let op = OperatingPoint::new(self.plan.omegas[io], self.plan.phases[*ip]);
-                    let st = steady_state_with(self.model, op, &s)?;
+                    let st = watching(self.cancel, || steady_state_with(self.model, op, &s))?;
                     let row = self.row(&st.state, st.path, *dir, io, *ip);
                     self.report(std::slice::from_ref(&row), 1);
                     initial = Some(st.state.final_state);
@@ -293,7 +294,8 @@ impl Ctx<'_> {
                         .map(|y0| {
                             let mut s = self.settings.clone();
                             s.initial = Some(y0);
-                            steady_state_with(self.model, op, &s).map(|o| (o.state, o.path))
+                            watching(self.cancel, || steady_state_with(self.model, op, &s))
+                                .map(|o| (o.state, o.path))
                         })
                         .collect::<Result<Vec<_>>>()?
                         .into_iter()

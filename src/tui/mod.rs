@@ -164,7 +164,7 @@ pub fn run(mut app: App, options: Options) -> io::Result<()> {
     branch_cancel.cancel();
     let _ = sim_tx.send(SimCommand::Quit);
     drop(sim_tx);
-    let _ = sim_thread.join();
+    worker::join_within(sim_thread, QUIT_WAIT);
     drop(guard);
     let secs = started.elapsed().as_secs_f64();
     eprintln!(
@@ -173,6 +173,10 @@ pub fn run(mut app: App, options: Options) -> io::Result<()> {
     );
     result
 }
+
+/// Longest wait for the simulation worker on quit: it stops within a few thousand substeps
+/// of its job's cancellation (`solve::cancel`); past this the process ends without it.
+const QUIT_WAIT: Duration = Duration::from_millis(500);
 
 fn worker_died(name: &str) -> io::Error {
     io::Error::other(format!(

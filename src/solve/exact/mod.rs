@@ -53,8 +53,8 @@ use self::system::{PLAIN, STATES, WITH_TE, physical, state_index};
 use super::observer::{Observer, SegmentIntegrals};
 use super::round;
 use super::schedule::MeshSchedule;
-use super::{Propagator, SimState, SolveSettings, check_finite};
-use crate::error::Result;
+use super::{Propagator, SimState, SolveSettings, cancel, check_finite};
+use crate::error::{Error, Result};
 use crate::model::{Contact, Model};
 
 /// Empty cache slot.
@@ -505,6 +505,10 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             have: false,
         };
         while walk.state.c < seg_end {
+            // a cancelled run stops here; `propagate` reports it
+            if cancel::requested() {
+                break;
+            }
             let at = GridCursor::at(run.pos(walk.state.c));
             let glide = at.aligned && !run.integrate && walk.events == 0 && walk.pending.is_none();
             if glide && run.within(at.next) && !self.glide_on(obs, &run, at.next, &mut walk) {
@@ -845,6 +849,9 @@ impl<const N: usize> ExactEngine<'_, N> {
         let mut suspect = None;
         let mut exit = None;
         while run.within(next) {
+            if (taken + 1) % cancel::POLL_EVERY as u64 == 0 && cancel::requested() {
+                break;
+            }
             // the grid point the general loop would step to
             let c = run.grid_point(next);
             if c > run.seg_end {
@@ -969,6 +976,9 @@ impl<const N: usize> ExactEngine<'_, N> {
                     stretch.end,
                     obs,
                 );
+                if cancel::requested() {
+                    return Err(Error::Cancelled);
+                }
             }
             state.c = stretch.end;
             state.y = physical(&z);

@@ -2,8 +2,8 @@
 //! by the library's `orbit::continuation::continue_branch` from a marched start at the range's
 //! first end (as `gearphase branch` does), then the period-2 branches switched to at the
 //! period doublings marching meets. The main branch is sent as soon as it is done, each
-//! switched branch after it. The library's calls are not interruptible: a cancelled job stops
-//! between them (after the march, the main branch, each switch).
+//! switched branch after it. A cancelled job stops within the engine's step in progress (the job
+//! watches its flag, `solve::cancel`) and sends nothing more.
 
 use std::sync::Arc;
 use std::thread::JoinHandle;
@@ -54,7 +54,7 @@ pub fn spawn(jobs: Receiver<BranchJob>, out: Sender<BranchMsg>) -> JoinHandle<()
             while let Ok(job) = jobs.recv() {
                 let job = latest(&jobs, job);
                 if !job.cancel.is_cancelled() {
-                    run(&job, &out);
+                    crate::solve::cancel::watching(job.cancel.flag(), || run(&job, &out));
                 }
             }
         })

@@ -4,7 +4,8 @@
 //! Each runs on its own thread, takes jobs over a bounded `crossbeam-channel` and answers over
 //! another bounded channel. Every job carries the generation it was made for; the UI drops any
 //! answer whose generation is not current, and a new job cancels the running one through an
-//! [`AtomicBool`] so stale work stops at once (the grid runner checks it before every cell).
+//! [`AtomicBool`] so stale work stops at once: the engines look at it every few thousand
+//! substeps while a job watches it (`solve::cancel::watching`).
 
 pub mod branch;
 pub mod map;
@@ -13,7 +14,8 @@ pub mod sweep;
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::Duration;
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
 
 use crossbeam_channel::{Receiver, SendTimeoutError, Sender};
 
@@ -74,4 +76,15 @@ pub(crate) fn latest<T>(rx: &Receiver<T>, first: T) -> T {
         job = next;
     }
     job
+}
+
+/// Join `thread` if it ends within `limit`; otherwise leave it (it ends with the process).
+pub fn join_within(thread: JoinHandle<()>, limit: Duration) {
+    let start = Instant::now();
+    while !thread.is_finished() && start.elapsed() < limit {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    if thread.is_finished() {
+        let _ = thread.join();
+    }
 }

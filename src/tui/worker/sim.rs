@@ -15,7 +15,10 @@ use std::time::{Duration, Instant};
 
 use crossbeam_channel::{Receiver, RecvTimeoutError, Sender, TryRecvError, TrySendError};
 
+use super::Cancel;
+use crate::error::Error;
 use crate::measure::{Recorder, Spectrum, SpectrumAnalyzer, SteadyState, TimeSeries};
+use crate::solve::cancel::watching;
 use crate::solve::{Half, Observer, Segment, Simulation};
 use crate::{Model, OperatingPoint, SolveSettings};
 
@@ -89,29 +92,72 @@ pub struct LiveFrame {
     pub error: Option<String>,
 }
 
-/// Start the worker thread.
+/// Start the worker thread (and the relay that interrupts it, see [`relay`]); the handle is
+/// the worker's.
 pub fn spawn(cmds: Receiver<SimCommand>, frames: Sender<LiveFrame>) -> JoinHandle<()> {
+    let (tx, rx) = crossbeam_channel::unbounded();
+    std::thread::Builder::new()
+        .name("gearphase-sim-relay".into())
+        .spawn(move || relay(cmds, tx))
+        .expect("spawn the simulation relay thread");
     std::thread::Builder::new()
         .name("gearphase-sim".into())
-        .spawn(move || worker(cmds, frames))
+        .spawn(move || worker(rx, frames))
         .expect("spawn the simulation thread")
+}
+
+/// A command as the worker gets it: a job comes with its own cancellation token.
+enum Command {
+    Start(SimJob, Cancel),
+    Pause,
+    Resume,
+    Quit,
+}
+
+/// Hand the UI's commands on to the worker, cancelling the job in progress when a new one
+/// starts, on quit and when the UI has gone: the worker may be deep in one chunk (at a small
+/// Omega a mesh cycle takes minutes) and sees a command only between chunks, while the engine
+/// looks at the job's token every few thousand substeps (`solve::cancel`). Pause and resume
+/// wait for the chunk's end (a chunk cut short cannot be continued).
+fn relay(cmds: Receiver<SimCommand>, to: Sender<Command>) {
+    let mut current = Cancel::new();
+    for cmd in cmds.iter() {
+        let cmd = match cmd {
+            SimCommand::Start(job) => {
+                current.cancel();
+                current = Cancel::new();
+                Command::Start(job, current.clone())
+            }
+            SimCommand::Pause => Command::Pause,
+            SimCommand::Resume => Command::Resume,
+            SimCommand::Quit => {
+                current.cancel();
+                let _ = to.send(Command::Quit);
+                return;
+            }
+        };
+        if to.send(cmd).is_err() {
+            break;
+        }
+    }
+    current.cancel();
 }
 
 /// What the commands received mean for the job in progress.
 enum Next {
     /// Start this job (it replaces the one in progress).
-    Job(SimJob),
+    Job(SimJob, Cancel),
     /// Go on with the job in progress (or keep waiting for one).
     Continue,
     Quit,
 }
 
-fn worker(cmds: Receiver<SimCommand>, frames: Sender<LiveFrame>) {
+fn worker(cmds: Receiver<Command>, frames: Sender<LiveFrame>) {
     let mut paused = false;
     let mut next = Next::Continue;
     loop {
         next = match next {
-            Next::Job(job) => run(&job, &cmds, &frames, &mut paused),
+            Next::Job(job, cancel) => run(&job, &cancel, &cmds, &frames, &mut paused),
             Next::Continue => receive(&cmds, None, &mut paused),
             Next::Quit => return,
         };
@@ -122,7 +168,7 @@ fn worker(cmds: Receiver<SimCommand>, frames: Sender<LiveFrame>) {
 /// behind it, and say what they mean for the job in progress: only the newest start counts
 /// (the older ones are stale work), pause and resume set `paused`, and a quit or a closed
 /// channel (the UI has gone) ends the worker.
-fn receive(cmds: &Receiver<SimCommand>, wait: Option<Duration>, paused: &mut bool) -> Next {
+fn receive(cmds: &Receiver<Command>, wait: Option<Duration>, paused: &mut bool) -> Next {
     let first = match wait {
         None => cmds.recv().ok(),
         Some(d) if d.is_zero() => match cmds.try_recv() {
@@ -140,10 +186,10 @@ fn receive(cmds: &Receiver<SimCommand>, wait: Option<Duration>, paused: &mut boo
     let mut next = Next::Continue;
     loop {
         match cmd {
-            SimCommand::Start(job) => next = Next::Job(job),
-            SimCommand::Pause => *paused = true,
-            SimCommand::Resume => *paused = false,
-            SimCommand::Quit => return Next::Quit,
+            Command::Start(job, cancel) => next = Next::Job(job, cancel),
+            Command::Pause => *paused = true,
+            Command::Resume => *paused = false,
+            Command::Quit => return Next::Quit,
         }
         cmd = match cmds.try_recv() {
             Ok(cmd) => cmd,
@@ -210,7 +256,8 @@ impl Observer for Tee<'_> {
 
 fn run(
     job: &SimJob,
-    cmds: &Receiver<SimCommand>,
+    cancel: &Cancel,
+    cmds: &Receiver<Command>,
     frames: &Sender<LiveFrame>,
     paused: &mut bool,
 ) -> Next {
@@ -288,12 +335,16 @@ fn run(
             }
         };
         let t0 = Instant::now();
-        let result = match recorder.as_mut() {
+        let result = watching(cancel.flag(), || match recorder.as_mut() {
             Some((_, rec)) => sim.advance_to(target, Some(&mut Tee(&mut sampler, rec))),
             None => sim.advance_to(target, Some(&mut sampler)),
-        };
+        });
         busy += t0.elapsed();
         simulated += target - c;
+        if let Err(Error::Cancelled) = result {
+            // a newer job or a quit cancelled this one, and the relay sends it right after
+            return receive(cmds, None, paused);
+        }
         if let Err(e) = result {
             frame.cycles = sim.state.c;
             frame.history = Arc::new(sampler.history.iter().copied().collect());
