@@ -2,19 +2,42 @@
 
 mod cli;
 
+use std::io::Write;
 use std::process::ExitCode;
 
 use clap::Parser;
 
 fn main() -> ExitCode {
     let cli = cli::Cli::parse();
-    match cli::run(cli) {
+    let result = cli::run(cli);
+    // stdout's failure first: an error that followed it (a progress line) is its echo
+    let result = match cli::out::finish() {
+        Err(e) => Err(e.into()),
+        Ok(()) => result,
+    };
+    match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e) if closed_pipe(&e) => end_as_unix_tools_do(),
         Err(e) => {
-            eprintln!("error: {}", message(&e));
+            // not eprintln!: it panics when stderr is a full disk
+            let _ = writeln!(std::io::stderr(), "error: {}", message(&e));
             ExitCode::FAILURE
         }
     }
+}
+
+/// Whether `e` is stdout's reader having gone (`gearphase sweep --json | head -1`).
+fn closed_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<cli::out::StdoutError>()
+            .is_some_and(|s| s.is_closed_pipe())
+    })
+}
+
+/// End as a Unix tool whose reader went away ends: by SIGPIPE, quietly (a shell reports 141).
+fn end_as_unix_tools_do() -> ExitCode {
+    let _ = signal_hook::low_level::emulate_default_handler(signal_hook::consts::SIGPIPE);
+    ExitCode::from(141)
 }
 
 /// The error and its causes, `outer: inner`, leaving out a cause whose text the message

@@ -502,7 +502,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     if a.json {
         return print_json(&report);
     }
-    println!(
+    outln!(
         "gearphase bench: {} rayon threads; exact engine RMS {:?}; best of {repeat} (single runs: \
          of at least {} and {SINGLE_SECONDS} s){}",
         report.threads,
@@ -512,16 +512,28 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     );
     for p in &report.presets {
         let z = p.teeth;
-        println!(
+        outln!(
             "\n{} (z = {}/{}/{}/{}, system period {} cycles): RK needs {} steps/cycle for 1e-4 at Omega 0.8",
-            p.preset, z[0], z[1], z[2], z[3], p.system_period_cycles, p.rk_steps_for_1e_4
+            p.preset,
+            z[0],
+            z[1],
+            z[2],
+            z[3],
+            p.system_period_cycles,
+            p.rk_steps_for_1e_4
         );
-        println!(
+        outln!(
             "  {:<62} {:>10} {:>10} {:>8} {:>12} {:>12} {:>9}",
-            "task", "RK [s]", "exact [s]", "ratio", "RK cyc/s/c", "ex cyc/s/c", "max diff"
+            "task",
+            "RK [s]",
+            "exact [s]",
+            "ratio",
+            "RK cyc/s/c",
+            "ex cyc/s/c",
+            "max diff"
         );
         for t in &p.timings {
-            println!(
+            outln!(
                 "  {:<62} {:>10.4} {:>10.5} {:>8.1} {:>12.3e} {:>12.3e} {:>9.1e}{}",
                 t.task,
                 t.rk_seconds,
@@ -541,7 +553,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
             );
         }
         let e = &p.exact_events;
-        println!(
+        outln!(
             "  exact engine per cycle: {:.1} substeps, {:.2} crossings, {:.2} series steps, {:.2} exact checks; \
              {} exponentials built; {:.0} ns per event",
             e.substeps_per_cycle,

@@ -267,17 +267,23 @@ fn yes_no(met: bool) -> &'static str {
 
 /// The table of the shooting rows.
 pub fn print_shooting(s: &ShootingBench) {
-    println!(
+    outln!(
         "\nshooting, {} phi {PHASE} (targets: <= {} ms and >= {TARGET_SPEEDUP}x marching per steady state, <= {TARGET_BRANCH_SECONDS} s per branch)",
         s.preset,
         TARGET_SHOOT_SECONDS * 1e3
     );
-    println!(
+    outln!(
         "  {:<8} {:>6} {:>12} {:>13} {:>8} {:>9}  {:<8}",
-        "Omega", "Newton", "shoot [ms]", "marching [ms]", "ratio", "max diff", "target"
+        "Omega",
+        "Newton",
+        "shoot [ms]",
+        "marching [ms]",
+        "ratio",
+        "max diff",
+        "target"
     );
     for t in &s.steady_states {
-        println!(
+        outln!(
             "  {:<8} {:>6} {:>12.4} {:>13.4} {:>8.1} {:>9.1e}  {:<8}{}",
             t.omega,
             t.newton_iterations,
@@ -297,7 +303,7 @@ pub fn print_shooting(s: &ShootingBench) {
     let at = b
         .worst_point
         .map_or(String::new(), |p| format!(" at Omega {:.4}", p[0]));
-    println!(
+    outln!(
         "  {}:\n    {} points, {} folds, in {:.4} s: target {}\n    max_rms_rel_diff {:.1e}{at} \
          over {} points where marching settles on the orbit ({} not compared): {} to {RMS_TOLERANCE:e}",
         b.task,

@@ -338,14 +338,18 @@ const TABLE_ROWS: usize = 25;
 
 fn print_summary(model: &Model, main: &Branch, switched: &[Branch]) {
     let z = model.teeth;
-    println!(
+    outln!(
         "gear set {} : z = {}/{}/{}/{}",
-        model.params.name, z[0], z[1], z[2], z[3]
+        model.params.name,
+        z[0],
+        z[1],
+        z[2],
+        z[3]
     );
     for (i, b) in std::iter::once(main).chain(switched).enumerate() {
-        println!();
+        outln!();
         let what = if i == 0 { "branch" } else { "switched branch" };
-        println!(
+        outln!(
             "{what}: period {} system period{} in {}, {} points, ended: {}",
             b.period_multiple,
             if b.period_multiple == 1 { "" } else { "s" },
@@ -359,9 +363,14 @@ fn print_summary(model: &Model, main: &Branch, switched: &[Branch]) {
 }
 
 fn print_table(b: &Branch) {
-    println!(
+    outln!(
         "  {:>10} {:>10} {:>12} {:>12} {:>9} {:>10}  impact I / II",
-        "omega", "phase", "RMS u1'", "RMS u3'", "stable", "max |m|"
+        "omega",
+        "phase",
+        "RMS u1'",
+        "RMS u3'",
+        "stable",
+        "max |m|"
     );
     let every = b.points.len().div_ceil(TABLE_ROWS).max(1);
     let last = b.points.len().saturating_sub(1);
@@ -369,7 +378,7 @@ fn print_table(b: &Branch) {
         if i % every != 0 && i != last {
             continue;
         }
-        println!(
+        outln!(
             "  {:>10} {:>10} {:>12} {:>12} {:>9} {:>10}  {} / {}",
             sig(p.point.omega),
             sig(p.point.phase),
@@ -385,13 +394,13 @@ fn print_table(b: &Branch) {
 
 fn print_bifurcations(b: &Branch) {
     if b.bifurcations.is_empty() {
-        println!("  no bifurcations");
+        outln!("  no bifurcations");
         return;
     }
-    println!("  bifurcations:");
+    outln!("  bifurcations:");
     for f in &b.bifurcations {
         let m = f.multiplier;
-        println!(
+        outln!(
             "  {:<16} omega {:>10}  phase {:>10}  RMS u1' {:>10}  multiplier {} {:+}i{}",
             f.kind.name(),
             sig(f.point.point.omega),

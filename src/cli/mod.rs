@@ -1,5 +1,7 @@
 //! The command line: subcommands named for what they do, data to stdout, messages to stderr.
 
+#[macro_use]
+pub mod out;
 mod args;
 mod bench;
 mod bench_orbit;
@@ -186,7 +188,8 @@ pub fn sig(x: f64) -> String {
 
 /// Print a JSON value to stdout.
 pub fn print_json(value: &impl serde::Serialize) -> anyhow::Result<()> {
-    println!("{}", serde_json::to_string_pretty(value)?);
+    let text = serde_json::to_string_pretty(value)?;
+    outln!("{text}");
     Ok(())
 }
 

@@ -134,51 +134,62 @@ pub fn run(a: OrbitArgs) -> anyhow::Result<()> {
 
 fn print_summary(model: &Model, out: &OrbitOutput, solve: &gearphase::SolveSettings) {
     let z = model.teeth;
-    println!(
+    outln!(
         "gear set {} : z = {}/{}/{}/{}",
-        model.params.name, z[0], z[1], z[2], z[3]
+        model.params.name,
+        z[0],
+        z[1],
+        z[2],
+        z[3]
     );
-    println!(
+    outln!(
         "operating point   Omega = {}   phi = {:.6}",
-        out.omega, out.phase_canonical
+        out.omega,
+        out.phase_canonical
     );
-    println!(
+    outln!(
         "orbit             period {} stage-I mesh cycles ({} system period{}), Newton from the {} state",
         out.period_mesh_cycles,
         out.period_multiple,
         if out.period_multiple == 1 { "" } else { "s" },
         out.from
     );
-    println!(
+    outln!(
         "Newton            converged in {} iterations, scaled residual {:.2e}",
-        out.newton_iterations, out.residual
+        out.newton_iterations,
+        out.residual
     );
     let s = out.state.map(sig);
-    println!(
+    outln!(
         "state             u = [{}, {}, {}]   u' = [{}, {}, {}]",
-        s[0], s[1], s[2], s[3], s[4], s[5]
+        s[0],
+        s[1],
+        s[2],
+        s[3],
+        s[4],
+        s[5]
     );
-    println!(
+    outln!(
         "RMS u1' (stage I)  {}   impact: {}",
         sig(out.rms_u1_dot),
         out.impact[0].describe()
     );
-    println!(
+    outln!(
         "RMS u3' (stage II) {}   impact: {}",
         sig(out.rms_u3_dot),
         out.impact[1].describe()
     );
     if let Some(m) = out.marched_rms_u1_dot {
-        println!(
+        outln!(
             "marching          RMS u1' {} (transient {} + record {} cycles, as simulate)",
             sig(m),
             solve.transient_cycles,
             solve.record_cycles
         );
     }
-    println!("Floquet multipliers (largest modulus first):");
+    outln!("Floquet multipliers (largest modulus first):");
     for [re, im] in &out.multipliers {
-        println!(
+        outln!(
             "  {:>14} {:>+14}i   |m| = {}",
             sig(*re),
             sig(*im),
@@ -186,12 +197,12 @@ fn print_summary(model: &Model, out: &OrbitOutput, solve: &gearphase::SolveSetti
         );
     }
     if out.stable {
-        println!(
+        outln!(
             "stability         stable (largest |m| = {})",
             sig(out.max_multiplier)
         );
     } else {
-        println!(
+        outln!(
             "stability         UNSTABLE: {} (largest |m| = {})",
             out.critical,
             sig(out.max_multiplier)

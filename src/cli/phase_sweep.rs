@@ -116,16 +116,24 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
     }
     print_warnings(&model.warnings);
     let z = model.teeth;
-    println!(
+    outln!(
         "phase sweep  z = {}/{}/{}/{}  Omega = {}  {} phases over [0, {:.6})",
-        z[0], z[1], z[2], z[3], a.omega, a.points, sweep.phase_range
+        z[0],
+        z[1],
+        z[2],
+        z[3],
+        a.omega,
+        a.points,
+        sweep.phase_range
     );
-    println!(
+    outln!(
         "{:>10} {:>12} {:>12}  impact I / II",
-        "phi", "RMS u1'", "RMS u3'"
+        "phi",
+        "RMS u1'",
+        "RMS u3'"
     );
     for c in &sweep.cells {
-        println!(
+        outln!(
             "{:>10.6} {:>12.6} {:>12.6}  {} / {}{}",
             c.phase,
             c.rms[0],
@@ -137,13 +145,13 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
     }
     for (name, v) in [("u1'", &sweep.verdict_u1), ("u3'", &sweep.verdict_u3)] {
         if v.no_effect {
-            println!(
+            outln!(
                 "{name}: phase has no effect (max - min = {:.2e} < tolerance {:.2e})",
                 v.max - v.min,
                 v.tolerance
             );
         } else if v.optimal.is_empty() {
-            println!(
+            outln!(
                 "{name}: no minimum deeper than the tolerance {:.2e}",
                 v.tolerance
             );
@@ -153,11 +161,11 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
                 .iter()
                 .map(|o| format!("{:.6} (RMS {})", o.phase, sig(o.rms)))
                 .collect();
-            println!("{name}: optimal phases {}", list.join(", "));
+            outln!("{name}: optimal phases {}", list.join(", "));
         }
     }
     if sweep.periodic.iter().any(|p| !p) {
-        println!(
+        outln!(
             "note: some points are not periodic (halves differ by > 1e-3); their RMS is a window average"
         );
     }

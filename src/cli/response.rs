@@ -124,7 +124,7 @@ pub fn run_spectrum(a: SpectrumArgs) -> anyhow::Result<()> {
     })?;
     #[cfg_attr(not(feature = "plot"), allow(unused_mut))]
     let mut files = vec![csv];
-    println!(
+    outln!(
         "spectrum at Omega = {}  (orders of the stage-I mesh frequency; stage II meshes at order {:.4})",
         a.point.omega,
         model.mesh_ratio()
@@ -135,7 +135,7 @@ pub fn run_spectrum(a: SpectrumArgs) -> anyhow::Result<()> {
             .iter()
             .map(|(o, amp)| format!("{o:.3} ({amp:.4})"))
             .collect();
-        println!(
+        outln!(
             "phi = {:<8} RMS u1' {}  largest lines of u1': {}",
             s.phase,
             sig(s.rms[0]),
@@ -240,9 +240,9 @@ pub fn run_response(a: ResponseArgs) -> anyhow::Result<()> {
     })?;
     #[cfg_attr(not(feature = "plot"), allow(unused_mut))]
     let mut files = vec![csv];
-    println!("time response at Omega = {}", a.point.omega);
+    outln!("time response at Omega = {}", a.point.omega);
     for s in &states {
-        println!(
+        outln!(
             "phi = {:<8} RMS u1' {}  RMS u3' {}  impact {} / {}{}",
             s.phase,
             sig(s.rms[0]),

@@ -127,30 +127,39 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     }
     print_warnings(&model.warnings);
     let z = out.teeth;
-    println!(
+    outln!(
         "gear set {} : z = {}/{}/{}/{}   engine {}",
-        model.params.name, z[0], z[1], z[2], z[3], out.engine
+        model.params.name,
+        z[0],
+        z[1],
+        z[2],
+        z[3],
+        out.engine
     );
-    println!(
+    outln!(
         "operating point   Omega = {}   phi = {:.6}",
-        out.omega, out.phase_canonical
+        out.omega,
+        out.phase_canonical
     );
     if out.phase_reduced {
-        println!(
+        outln!(
             "                  (phi = {} reduced to its canonical value in [0, {:.6}): the same system)",
-            out.phase, out.phase_range
+            out.phase,
+            out.phase_range
         );
     }
-    println!(
+    outln!(
         "window            transient {} + record {} stage-I mesh cycles (system period {})",
-        out.transient_cycles, out.record_cycles, out.system_period_mesh_cycles
+        out.transient_cycles,
+        out.record_cycles,
+        out.system_period_mesh_cycles
     );
-    println!(
+    outln!(
         "RMS u1' (stage I)  {}   impact: {}",
         sig(out.rms_u1_dot),
         out.impact[0].describe()
     );
-    println!(
+    outln!(
         "RMS u3' (stage II) {}   impact: {}",
         sig(out.rms_u3_dot),
         out.impact[1].describe()
@@ -159,33 +168,33 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     if found.path.shot() {
         // periodic by construction: the halves are whole orbit periods
     } else if out.periodic {
-        println!(
+        outln!(
             "steady state      periodic (halves differ by {:.1e})",
             out.halves_difference
         );
     } else {
-        println!(
+        outln!(
             "steady state      NOT periodic: the two halves of the record differ by {:.2e} (> 1e-3); the response is \
              quasi-periodic or chaotic, or needs a longer --transient-cycles; RMS values are window averages",
             out.halves_difference
         );
     }
     match out.poincare_period {
-        Some(1) => println!(
+        Some(1) => outln!(
             "Poincare section  {} points, one fixed point: period = system period",
             out.poincare_points
         ),
-        Some(p) => println!(
+        Some(p) => outln!(
             "Poincare section  {} points repeating every {p} system periods (subharmonic)",
             out.poincare_points
         ),
-        None => println!(
+        None => outln!(
             "Poincare section  {} points, no repetition: quasi-periodic, chaotic or not settled",
             out.poincare_points
         ),
     }
     if let Some(o) = out.dominant_order_u1_dot {
-        println!("spectrum of u1'   dominant order {o:.3} of the stage-I mesh frequency");
+        outln!("spectrum of u1'   dominant order {o:.3} of the stage-I mesh frequency");
     }
     Ok(())
 }
@@ -204,17 +213,17 @@ fn print_steady(out: &SimulateOutput) {
     };
     match (out.steady, &out.orbit) {
         (SteadyPath::March, _) => {}
-        (path, Some(o)) if path.shot() => println!(
+        (path, Some(o)) if path.shot() => outln!(
             "steady state      {path}: periodic orbit by shooting, {}",
             orbit(o)
         ),
         (path, o) => {
-            println!(
+            outln!(
                 "steady state      {path}: marched ({})",
                 out.fallback.as_deref().unwrap_or("")
             );
             if let Some(o) = o {
-                println!("rejected orbit    {}", orbit(o));
+                outln!("rejected orbit    {}", orbit(o));
             }
         }
     }

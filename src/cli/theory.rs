@@ -23,7 +23,7 @@ pub fn run(a: TheoryArgs) -> anyhow::Result<()> {
         return print_json(&t);
     }
     print_warnings(&t.warnings);
-    print!("{}", render(&t));
+    out!("{}", render(&t));
     Ok(())
 }
 

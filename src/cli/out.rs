@@ -1,0 +1,76 @@
+//! The one way to stdout: data and summaries are written through [`line`] (the `outln!` and
+//! `out!` macros) or [`with_stdout`], never `outln!`, which panics when stdout is a closed
+//! pipe or a full disk. The first failure is kept and the rest of the output dropped; `main`
+//! reports it ([`finish`]): one `error:` line and exit 1, or for a closed pipe a quiet end, as
+//! Unix tools end (`gearphase sweep --json | head -1`).
+
+use std::fmt;
+use std::io::{self, Write};
+use std::sync::Mutex;
+
+/// The first write to stdout that failed.
+static FAILED: Mutex<Option<io::Error>> = Mutex::new(None);
+
+/// `outln!` that does not panic: see the module doc.
+macro_rules! outln {
+    () => {
+        $crate::cli::out::line(format_args!(""))
+    };
+    ($($arg:tt)*) => {
+        $crate::cli::out::line(format_args!($($arg)*))
+    };
+}
+
+/// `print!` that does not panic: see the module doc.
+macro_rules! out {
+    ($($arg:tt)*) => {
+        $crate::cli::out::text(format_args!($($arg)*))
+    };
+}
+
+/// Write `args` and a newline to stdout (nothing once a write has failed).
+pub fn line(args: fmt::Arguments) {
+    with_stdout(|w| {
+        w.write_fmt(args)?;
+        w.write_all(b"\n")
+    });
+}
+
+/// Write `args` to stdout (nothing once a write has failed).
+pub fn text(args: fmt::Arguments) {
+    with_stdout(|w| w.write_fmt(args));
+}
+
+/// Run `fill` on the locked stdout unless an earlier write failed; keep its failure.
+pub fn with_stdout(fill: impl FnOnce(&mut dyn Write) -> io::Result<()>) {
+    let mut failed = FAILED.lock().unwrap_or_else(|e| e.into_inner());
+    if failed.is_some() {
+        return;
+    }
+    let mut out = io::stdout().lock();
+    if let Err(e) = fill(&mut out) {
+        *failed = Some(e);
+    }
+}
+
+/// Why stdout could not be written, for `main`.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot write the output to stdout: {0}")]
+pub struct StdoutError(#[source] pub io::Error);
+
+impl StdoutError {
+    /// The reader has gone (a closed pipe): not worth a message.
+    pub fn is_closed_pipe(&self) -> bool {
+        self.0.kind() == io::ErrorKind::BrokenPipe
+    }
+}
+
+/// Flush stdout and return the first write that failed, if any.
+pub fn finish() -> Result<(), StdoutError> {
+    with_stdout(|w| w.flush());
+    let mut failed = FAILED.lock().unwrap_or_else(|e| e.into_inner());
+    match failed.take() {
+        Some(e) => Err(StdoutError(e)),
+        None => Ok(()),
+    }
+}
