@@ -12,6 +12,7 @@ use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
+use gearphase::io::Destination;
 use gearphase::sweep::{Axis, Budget, Mode, SweepPlan, SweepRow, human_duration, run_sweep};
 use gearphase::{Model, SolveSettings};
 
@@ -109,8 +110,16 @@ pub fn check_writable_dir(dir: &Path) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Check that `file` can be written (its directory exists and is writable).
+/// Check that `file` can be written (its directory exists and is writable). A symlink is
+/// checked at its target; a FIFO or a device is written through and not checked here.
 pub fn check_writable_file(file: &Path) -> anyhow::Result<()> {
+    let named = file;
+    let file = match Destination::of(file) {
+        Ok(Destination::File(target)) => target,
+        Ok(Destination::Through(_)) => return Ok(()),
+        Err(e) => anyhow::bail!("cannot write {}: {e}", named.display()),
+    };
+    let file = file.as_path();
     let dir = match file.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),

@@ -1,13 +1,21 @@
-//! Output files: written to a temporary sibling and renamed, so an interrupt never leaves half a file.
+//! Output files: a regular file is written to a temporary sibling and renamed, so an interrupt
+//! never leaves half a file; a symlink is followed to its target; a FIFO or a device is written
+//! through ([`destination`]).
 
+mod destination;
+
+use std::fs::{File, OpenOptions};
 use std::io::{BufWriter, Write};
 use std::path::Path;
+
+pub use destination::{Destination, temporary_beside};
 
 use crate::error::{Error, Result};
 use crate::measure::TimeSeries;
 
-/// Write `path` atomically: `fill` writes into `path.tmp`, which is renamed over `path` on success
-/// and removed on failure.
+/// Write `path` atomically: `fill` writes into a temporary sibling of the file `path` names
+/// (its symlinks followed), which is renamed over it on success and removed on failure. A FIFO
+/// or a device is opened and written through instead (opening a FIFO waits for its reader).
 pub fn write_atomic(
     path: &Path,
     fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
@@ -16,24 +24,75 @@ pub fn write_atomic(
         path: path.to_path_buf(),
         source,
     };
-    let mut tmp_name = path
-        .file_name()
-        .map(|n| n.to_os_string())
-        .unwrap_or_default();
-    tmp_name.push(format!(".{}.tmp", std::process::id()));
-    let tmp = path.with_file_name(tmp_name);
+    match Destination::of(path).map_err(io_err)? {
+        Destination::Through(p) => write_through(&p, fill).map_err(io_err),
+        Destination::File(p) => replace(&p, fill).map_err(io_err),
+    }
+}
+
+/// [`write_atomic`] for an encoder that writes a named file itself (a PNG): `draw` fills the
+/// temporary file it is given (its name ends in `suffix`), which then takes `path`'s place, or
+/// for a FIFO or a device is copied into it.
+pub fn write_atomic_by_name(
+    path: &Path,
+    suffix: &str,
+    draw: impl FnOnce(&Path) -> Result<()>,
+) -> Result<()> {
+    let io_err = |source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let (tmp, dest) = match Destination::of(path).map_err(io_err)? {
+        Destination::File(p) => (temporary_beside(&p, suffix), Destination::File(p)),
+        // the device's directory (/dev) is not for our files
+        Destination::Through(p) => {
+            let name = std::path::PathBuf::from(p.file_name().unwrap_or_default());
+            let tmp = temporary_beside(&std::env::temp_dir().join(name), suffix);
+            (tmp, Destination::Through(p))
+        }
+    };
+    let placed = draw(&tmp).and_then(|()| {
+        match &dest {
+            Destination::File(p) => std::fs::rename(&tmp, p),
+            Destination::Through(p) => {
+                write_through(p, |w| std::io::copy(&mut File::open(&tmp)?, w).map(|_| ()))
+            }
+        }
+        .map_err(io_err)
+    });
+    if placed.is_err() || matches!(dest, Destination::Through(_)) {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    placed
+}
+
+/// The temporary sibling, filled, synced and renamed over `file`.
+fn replace(
+    file: &Path,
+    fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> std::io::Result<()> {
+    let tmp = temporary_beside(file, "");
     let result = (|| {
-        let file = std::fs::File::create(&tmp)?;
-        let mut w = BufWriter::new(file);
+        let mut w = BufWriter::new(File::create(&tmp)?);
         fill(&mut w)?;
         w.flush()?;
         w.into_inner().map_err(|e| e.into_error())?.sync_all()?;
-        std::fs::rename(&tmp, path)
+        std::fs::rename(&tmp, file)
     })();
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }
-    result.map_err(io_err)
+    result
+}
+
+/// Open a FIFO or device as it is (not created, not truncated) and write `fill` into it.
+fn write_through(
+    file: &Path,
+    fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> std::io::Result<()> {
+    let mut w = BufWriter::new(OpenOptions::new().write(true).open(file)?);
+    fill(&mut w)?;
+    w.flush()
 }
 
 /// CSV header of a steady-state time series (dimensionless; `k1`, `k2` relative to the mean).

@@ -82,7 +82,7 @@ impl SpectrumAnalyzer {
         let order = (0..bins).map(|k| k as f64 / record_cycles).collect();
         let amplitude = (0..bins)
             .map(|k| {
-                let scale = if k == 0 || (self.len % 2 == 0 && k == self.len / 2) {
+                let scale = if k == 0 || (self.len.is_multiple_of(2) && k == self.len / 2) {
                     1.0
                 } else {
                     2.0

@@ -166,27 +166,12 @@ pub fn save_as(path: &Path, fig: &impl Figure) -> Result<()> {
             }
             crate::io::write_atomic(path, |w| w.write_all(text.as_bytes()))
         }
-        "png" => {
-            let mut tmp_name = path.file_stem().unwrap_or_default().to_os_string();
-            tmp_name.push(format!(".{}.tmp.png", std::process::id()));
-            let tmp = path.with_file_name(tmp_name);
-            let drawn = (|| {
-                let root = BitMapBackend::new(&tmp, FIGURE_SIZE).into_drawing_area();
-                fig.draw(&root)?;
-                root.present().map_err(msg)
-            })();
-            if let Err(e) = drawn {
-                let _ = std::fs::remove_file(&tmp);
-                return Err(fail(e));
-            }
-            std::fs::rename(&tmp, path).map_err(|source| {
-                let _ = std::fs::remove_file(&tmp);
-                Error::Io {
-                    path: path.to_path_buf(),
-                    source,
-                }
-            })
-        }
+        "png" => crate::io::write_atomic_by_name(path, ".png", |tmp| {
+            let root = BitMapBackend::new(tmp, FIGURE_SIZE).into_drawing_area();
+            fig.draw(&root)
+                .and_then(|()| root.present().map_err(msg))
+                .map_err(fail)
+        }),
         _ => Err(Error::invalid(
             "plot",
             path.display(),

@@ -61,24 +61,11 @@ pub fn save(stem: &Path, fig: &impl Figure) -> Result<Vec<PathBuf>> {
     let png = stem.with_extension("png");
     let svg = stem.with_extension("svg");
     // PNG: the encoder picks the format from the extension, so the temporary keeps ".png"
-    let mut tmp_name = png.file_stem().unwrap_or_default().to_os_string();
-    tmp_name.push(format!(".{}.tmp.png", std::process::id()));
-    let tmp = png.with_file_name(tmp_name);
-    let drawn = (|| {
-        let root = BitMapBackend::new(&tmp, FIGURE_SIZE).into_drawing_area();
-        fig.draw(&root)?;
-        root.present().map_err(msg)
-    })();
-    if let Err(e) = drawn {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(plot_err(&png, e));
-    }
-    std::fs::rename(&tmp, &png).map_err(|source| {
-        let _ = std::fs::remove_file(&tmp);
-        Error::Io {
-            path: png.clone(),
-            source,
-        }
+    crate::io::write_atomic_by_name(&png, ".png", |tmp| {
+        let root = BitMapBackend::new(tmp, FIGURE_SIZE).into_drawing_area();
+        fig.draw(&root)
+            .and_then(|()| root.present().map_err(msg))
+            .map_err(|e| plot_err(&png, e))
     })?;
     let mut text = String::new();
     {

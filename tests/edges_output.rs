@@ -1,0 +1,199 @@
+//! Output at the edges, through the real binary: a closed pipe or a full disk on stdout, and
+//! `--csv` naming a symlink, a FIFO or a device (docs/files-and-interrupts.md).
+#![cfg(unix)]
+
+use std::os::unix::fs::FileTypeExt;
+use std::os::unix::process::ExitStatusExt;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+const BIN: &str = env!("CARGO_BIN_EXE_gearphase");
+
+/// A small grid: a fraction of a second.
+const GRID: [&str; 4] = ["--omega", "0.5:0.7:3", "--phase", "full:2"];
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("gearphase-edges-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn sweep(extra: &[&str]) -> Command {
+    let mut c = Command::new(BIN);
+    c.arg("sweep").args(GRID).args(extra);
+    c
+}
+
+/// Commands that print data to stdout, each cheap.
+fn printing_commands() -> Vec<Vec<&'static str>> {
+    let mut grid = vec!["sweep"];
+    grid.extend(GRID);
+    let mut json = grid.clone();
+    json.push("--json");
+    vec![
+        vec!["theory"],
+        vec!["simulate", "--omega", "0.8"],
+        vec!["simulate", "--omega", "0.8", "--json"],
+        vec!["phase-sweep", "--omega", "0.8", "--points", "4"],
+        grid,
+        json,
+        vec!["optimal", "--omega", "0.5:0.7:3", "--phase", "full:4"],
+    ]
+}
+
+#[test]
+fn a_closed_pipe_ends_quietly_as_unix_tools_do() {
+    for args in printing_commands() {
+        // the reader has gone before the command starts
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let out = Command::new(BIN)
+            .args(&args)
+            .stdout(writer)
+            .stderr(Stdio::piped())
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert!(
+            !err.contains("error:"),
+            "{args:?}: a closed pipe is no error: {err}"
+        );
+        assert_eq!(
+            out.status.signal(),
+            Some(13),
+            "{args:?}: ends by SIGPIPE: {:?}",
+            out.status
+        );
+    }
+}
+
+#[test]
+fn a_full_disk_on_stdout_is_one_error_line_and_exit_1() {
+    for args in printing_commands() {
+        let full = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap();
+        let out = Command::new(BIN).args(&args).stdout(full).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        let errors: Vec<&str> = err.lines().filter(|l| l.starts_with("error:")).collect();
+        assert_eq!(errors.len(), 1, "{args:?}: {err}");
+        assert!(
+            errors[0].contains("stdout") && errors[0].contains("No space left"),
+            "{err}"
+        );
+    }
+}
+
+fn header_of(text: &str) -> &str {
+    text.lines().next().unwrap_or("")
+}
+
+#[test]
+fn a_symlink_is_followed_and_stays_a_symlink() {
+    let dir = scratch("symlink");
+    let target = dir.join("target.csv");
+    let link = dir.join("link.csv");
+    std::os::unix::fs::symlink("target.csv", &link).unwrap();
+    let out = sweep(&["--csv", link.to_str().unwrap()]).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    let text = std::fs::read_to_string(&target).unwrap();
+    assert!(
+        header_of(&text).starts_with("omega_nd,phi_cycles"),
+        "{text}"
+    );
+    assert_eq!(text.lines().count(), 1 + 6);
+    // nothing else left beside it (no temporary, no journal, no lock)
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["link.csv", "target.csv"]);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_fifo_is_written_through_to_its_reader() {
+    let dir = scratch("fifo");
+    let fifo = dir.join("rows.csv");
+    assert!(
+        Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap()
+            .success()
+    );
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
+    };
+    let out = sweep(&["--csv", fifo.to_str().unwrap()]).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = reader.join().unwrap();
+    assert!(
+        header_of(&text).starts_with("omega_nd,phi_cycles"),
+        "{text}"
+    );
+    assert_eq!(text.lines().count(), 1 + 6);
+    assert!(
+        std::fs::symlink_metadata(&fifo)
+            .unwrap()
+            .file_type()
+            .is_fifo()
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn dev_null_stays_a_device() {
+    for args in [
+        vec![
+            "sweep",
+            "--omega",
+            "0.5:0.7:3",
+            "--phase",
+            "full:2",
+            "--csv",
+            "/dev/null",
+        ],
+        vec![
+            "phase-sweep",
+            "--omega",
+            "0.8",
+            "--points",
+            "4",
+            "--csv",
+            "/dev/null",
+        ],
+    ] {
+        let out = Command::new(BIN).args(&args).output().unwrap();
+        assert!(
+            out.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let kind = std::fs::symlink_metadata(Path::new("/dev/null"))
+            .unwrap()
+            .file_type();
+        assert!(kind.is_char_device(), "{args:?} replaced /dev/null");
+    }
+}
