@@ -11,9 +11,8 @@ use clap::{ArgAction, Args};
 
 use gearphase::Model;
 use gearphase::sweep::{
-    DEFAULT_TOLERANCE_FRACTION, Direction, Mode, OptimalDistribution, SweepPlan, SweepRow,
+    DEFAULT_TOLERANCE_FRACTION, Direction, Journal, Mode, OptimalDistribution, SweepPlan, SweepRow,
     optimal_distribution, periodic_phase_grid, read_journal, resonance_peaks, write_csv,
-    write_journal,
 };
 
 use super::compare_branch::{PHASE as PHI0, Phi0Branch, phi0_branch};
@@ -22,6 +21,7 @@ use super::grid::{
     run_with_progress,
 };
 use super::optimal::write_distribution;
+use super::sweep::journal_has_rows;
 use super::{ParamArgs, SolveArgs, print_warnings};
 
 #[derive(Args, Debug)]
@@ -215,7 +215,7 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
                 );
             }
         }
-    } else if let Some(j) = journals.iter().find(|j| j.exists()) {
+    } else if let Some(j) = journals.iter().find(|j| journal_has_rows(j)) {
         anyhow::bail!(
             "{} holds the rows of an interrupted compare: add --resume to complete it, or delete it to start afresh",
             j.display()
@@ -235,13 +235,22 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     for (i, (s, plan)) in sets.iter().zip(plans).enumerate() {
         print_warnings(&s.model.warnings);
         let resume = std::mem::take(&mut resumed[i]);
-        let rows = match run_with_progress(&s.model, &plan, &settings, resume, &cancel, &s.name) {
+        let journal = Journal::start(&journals[i], &ids[i], &resume)?;
+        let run = run_with_progress(
+            &s.model,
+            &plan,
+            &settings,
+            resume,
+            &cancel,
+            &s.name,
+            Some(&journal),
+        );
+        drop(journal);
+        let rows = match run {
             Ok(rows) => rows,
             Err(Unfinished { error, rows }) => {
-                if !rows.is_empty() {
-                    gearphase::io::write_atomic(&journals[i], |w| {
-                        write_journal(w, &ids[i], &rows)
-                    })?;
+                if rows.is_empty() {
+                    let _ = std::fs::remove_file(&journals[i]);
                 }
                 let kept = journals.iter().any(|j| j.exists());
                 let hint = if kept {
@@ -258,7 +267,6 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
                 });
             }
         };
-        gearphase::io::write_atomic(&journals[i], |w| write_journal(w, &ids[i], &rows))?;
         let dist = optimal_distribution(
             &rows,
             &plan.omegas,
@@ -310,8 +318,9 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     for j in journals.iter().filter(|j| j.exists()) {
         std::fs::remove_file(j)?;
     }
+
     for f in &files {
-        println!("{}", f.display());
+        outln!("{}", f.display());
     }
     Ok(())
 }

@@ -5,7 +5,7 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::Mutex;
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use anyhow::Context;
@@ -13,7 +13,9 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use gearphase::io::Destination;
-use gearphase::sweep::{Axis, Budget, Mode, SweepPlan, SweepRow, human_duration, run_sweep};
+use gearphase::sweep::{
+    Axis, Budget, Journal, Mode, SweepPlan, SweepRow, human_duration, run_sweep,
+};
 use gearphase::{Model, SolveSettings};
 
 use super::warn_coarse_rk;
@@ -137,11 +139,12 @@ pub fn check_writable_file(file: &Path) -> anyhow::Result<()> {
     check_writable_dir(&dir).with_context(|| format!("cannot write {}", file.display()))
 }
 
-/// Ctrl-C (SIGINT) and SIGTERM set the returned flag; a second one ends the process at once.
+/// Ctrl-C (SIGINT), SIGTERM and SIGHUP set the returned flag; a second one ends the process
+/// at once (the journal keeps every finished row either way).
 pub fn interrupt_flag() -> anyhow::Result<Arc<AtomicBool>> {
-    use signal_hook::consts::{SIGINT, SIGTERM};
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
     let flag = Arc::new(AtomicBool::new(false));
-    for sig in [SIGINT, SIGTERM] {
+    for sig in [SIGINT, SIGTERM, SIGHUP] {
         // order matters: the conditional shutdown sees the flag before this signal sets it
         signal_hook::flag::register_conditional_shutdown(sig, 130, Arc::clone(&flag))?;
         signal_hook::flag::register(sig, Arc::clone(&flag))?;
@@ -189,7 +192,9 @@ pub struct Unfinished {
     pub rows: Vec<SweepRow>,
 }
 
-/// Run `plan` with a progress bar and the interrupt flag; on failure keep the finished rows.
+/// Run `plan` with a progress bar and the interrupt flag, appending each finished row to
+/// `journal`; on failure keep the finished rows. A journal that cannot be written (a full
+/// disk) stops the run with its error.
 pub fn run_with_progress(
     model: &Model,
     plan: &SweepPlan,
@@ -197,11 +202,17 @@ pub fn run_with_progress(
     resume: Vec<SweepRow>,
     cancel: &AtomicBool,
     label: &str,
+    journal: Option<&Journal>,
 ) -> Result<Vec<SweepRow>, Unfinished> {
     let bar = progress_bar(plan.solves(), label);
     let start = Instant::now();
     let finished = Mutex::new(resume.clone());
     let sink = |rows: &[SweepRow], done: u64, _total: u64| {
+        if let Some(j) = journal
+            && !j.append(rows)
+        {
+            cancel.store(true, Ordering::Relaxed);
+        }
         finished
             .lock()
             .expect("no panics while holding the row lock")
@@ -210,6 +221,10 @@ pub fn run_with_progress(
     };
     let result = run_sweep(model, plan, settings, resume, cancel, &sink);
     bar.finish_and_clear();
+    let result = match journal.and_then(Journal::failure) {
+        Some(e) => Err(e),
+        None => result,
+    };
     match result {
         Ok(rows) => {
             eprintln!(

@@ -99,6 +99,7 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
         Vec::new(),
         &cancel,
         &format!("optimal {}", params.name),
+        None,
     )
     .map_err(|Unfinished { error, .. }| match error {
         gearphase::Error::Cancelled => anyhow::anyhow!("interrupted (nothing written)"),
@@ -126,13 +127,22 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
     }
     let z = model.teeth;
     let sig = ["u1'", "u3'"][d.stage];
-    println!(
+    outln!(
         "optimal phases of RMS {sig}  z = {}/{}/{}/{}  {} phases over [0, {range:.6})  tolerance {} of the mean",
-        z[0], z[1], z[2], z[3], d.phase_points, a.tolerance
+        z[0],
+        z[1],
+        z[2],
+        z[3],
+        d.phase_points,
+        a.tolerance
     );
-    println!(
+    outln!(
         "{:>8} {:>5} {:>10} {:>10} {:>9}  optimal phases",
-        "Omega", "count", "max RMS", "min RMS", "reduction"
+        "Omega",
+        "count",
+        "max RMS",
+        "min RMS",
+        "reduction"
     );
     for s in &d.per_omega {
         let list = if s.no_effect {
@@ -144,7 +154,7 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
                 .collect::<Vec<_>>()
                 .join(" ")
         };
-        println!(
+        outln!(
             "{:>8.4} {:>5} {:>10.5} {:>10.5} {:>8.1}%  {list}",
             s.omega,
             s.count,
@@ -155,9 +165,9 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
     }
     match d.critical_omega {
         Some(w) => {
-            println!("critical Omega: above {w} the phase has no effect (up to the band's top)")
+            outln!("critical Omega: above {w} the phase has no effect (up to the band's top)")
         }
-        None => println!(
+        None => outln!(
             "critical Omega: not reached (the phase still has an effect at Omega {})",
             plan.omegas[plan.omegas.len() - 1]
         ),

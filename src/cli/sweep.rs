@@ -7,8 +7,9 @@ use clap::Args;
 use serde::Serialize;
 
 use gearphase::Model;
+use gearphase::io::Destination;
 use gearphase::sweep::{
-    Continuation, Distinctness, Mode, SweepPlan, SweepRow, read_journal, write_csv, write_journal,
+    Continuation, Distinctness, Journal, Mode, SweepPlan, SweepRow, read_journal, write_csv,
 };
 
 use super::grid::{
@@ -65,6 +66,16 @@ pub fn journal_path(csv: &Path) -> PathBuf {
     csv.with_file_name(name)
 }
 
+/// Whether `journal` holds any row (a journal stopped before its first row does not count).
+pub fn journal_has_rows(journal: &Path) -> bool {
+    std::fs::read_to_string(journal).is_ok_and(|t| {
+        t.lines()
+            .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+            .count()
+            > 1
+    })
+}
+
 pub fn run(a: SweepArgs) -> anyhow::Result<()> {
     let params = a.params.params()?;
     let model = Model::new(&params)?;
@@ -91,10 +102,22 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         plan: &plan,
     }
     .fingerprint();
-    let journal = a.csv.as_deref().map(journal_path);
-    let mut resume = Vec::new();
-    if let (Some(csv), Some(journal)) = (a.csv.as_deref(), journal.as_deref()) {
+    if let Some(csv) = a.csv.as_deref() {
         check_writable_file(csv)?;
+    }
+    // the journal lives beside the file the CSV names (a FIFO or a device has no
+    // place beside it: such a run keeps no journal)
+    let target = match a.csv.as_deref() {
+        Some(csv) => match Destination::of(csv) {
+            Ok(Destination::File(p)) => Some(p),
+            Ok(Destination::Through(_)) => None,
+            Err(e) => anyhow::bail!("cannot write {}: {e}", csv.display()),
+        },
+        None => None,
+    };
+    let journal = target.as_deref().map(journal_path);
+    let mut resume = Vec::new();
+    if let Some(journal) = journal.as_deref() {
         if a.resume {
             if !journal.exists() {
                 anyhow::bail!(
@@ -104,12 +127,14 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
             }
             resume = read_journal(journal, &id)?;
             eprintln!("resuming: {} rows from {}", resume.len(), journal.display());
-        } else if journal.exists() {
+        } else if journal_has_rows(journal) {
             anyhow::bail!(
                 "{} holds the rows of an interrupted run: add --resume to complete it, or delete it to start afresh",
                 journal.display()
             );
         }
+    } else if a.resume {
+        anyhow::bail!("nothing to resume: --csv names a FIFO or a device, which keeps no journal");
     }
     print_warnings(&model.warnings);
     eprintln!(
@@ -119,20 +144,32 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
     );
     let cancel = interrupt_flag()?;
     let label = format!("sweep {}", params.name);
-    let rows = match run_with_progress(&model, &plan, &settings, resume, &cancel, &label) {
+    let journal = match journal.as_deref() {
+        Some(j) => Some(Journal::start(j, &id, &resume)?),
+        None => None,
+    };
+    let run = run_with_progress(
+        &model,
+        &plan,
+        &settings,
+        resume,
+        &cancel,
+        &label,
+        journal.as_ref(),
+    );
+    let rows = match run {
         Ok(rows) => rows,
         Err(Unfinished { error, rows }) => {
             let total = plan.solves();
-            match journal.as_deref() {
-                Some(j) if !rows.is_empty() => {
-                    gearphase::io::write_atomic(j, |w| write_journal(w, &id, &rows))?;
-                    eprintln!(
-                        "kept {} finished rows in {}; rerun the same command with --resume to complete the {total} steady states",
-                        rows.len(),
-                        j.display()
-                    );
+            match &journal {
+                Some(j) if !rows.is_empty() => eprintln!(
+                    "kept {} finished rows in {}; rerun the same command with --resume to complete the {total} steady states",
+                    rows.len(),
+                    j.path().display()
+                ),
+                Some(j) => {
+                    let _ = std::fs::remove_file(j.path());
                 }
-                Some(_) => {}
                 None => eprintln!("no --csv FILE given: the finished rows are not kept"),
             }
             return Err(match error {
@@ -143,10 +180,8 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
     };
     if let Some(csv) = &a.csv {
         gearphase::io::write_atomic(csv, |w| write_csv(w, &rows))?;
-        if let Some(j) = &journal
-            && j.exists()
-        {
-            std::fs::remove_file(j)?;
+        if let Some(j) = &journal {
+            std::fs::remove_file(j.path())?;
         }
         eprintln!("wrote {} rows to {}", rows.len(), csv.display());
     }
@@ -162,8 +197,7 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         });
     }
     if a.csv.is_none() {
-        let mut out = std::io::stdout().lock();
-        write_csv(&mut out, &rows)?;
+        super::out::with_stdout(|w| write_csv(w, &rows));
     }
     Ok(())
 }

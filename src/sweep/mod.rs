@@ -3,6 +3,7 @@
 
 mod budget;
 mod grid;
+mod journal;
 mod maps;
 mod multistart;
 mod phase;
@@ -13,6 +14,7 @@ mod table;
 
 pub use budget::{Budget, human_duration};
 pub use grid::{GridCell, Progress, run_grid};
+pub use journal::Journal;
 pub use maps::{
     BranchDifference, DEFAULT_TOLERANCE_FRACTION, OptimalDistribution, PhaseStats,
     branch_differences, optimal_distribution, periodic_phase_grid, resonance_peaks,

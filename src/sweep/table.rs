@@ -70,6 +70,11 @@ pub fn write_journal(
 ) -> std::io::Result<()> {
     writeln!(w, "{JOURNAL_MAGIC}{fingerprint}")?;
     writeln!(w, "{SWEEP_HEADER},{JOURNAL_EXTRA}")?;
+    write_journal_rows(w, rows)
+}
+
+/// Journal rows without the header (what a run in progress appends).
+pub(super) fn write_journal_rows(w: &mut dyn Write, rows: &[SweepRow]) -> std::io::Result<()> {
     for r in rows {
         write_row(w, r, true)?;
     }
@@ -78,6 +83,14 @@ pub fn write_journal(
 
 /// Parse sweep CSV text (the output, or a journal's body) back into rows.
 pub fn parse_csv(text: &str, source: &Path) -> Result<Vec<SweepRow>> {
+    Ok(parse_numbered(text, source)?
+        .into_iter()
+        .map(|(_, r)| r)
+        .collect())
+}
+
+/// [`parse_csv`] with each row's line number (from 1).
+fn parse_numbered(text: &str, source: &Path) -> Result<Vec<(usize, SweepRow)>> {
     let bad = |line: usize, why: String| Error::Config {
         path: source.into(),
         message: format!("line {line}: {why}"),
@@ -139,25 +152,28 @@ pub fn parse_csv(text: &str, source: &Path) -> Result<Vec<SweepRow>> {
         } else {
             None
         };
-        rows.push(SweepRow {
-            omega: num(0)?,
-            phi: num(1)?,
-            rms_u1_dot: num(2)?,
-            rms_u3_dot: num(3)?,
-            impact: [impact(4)?, impact(5)?],
-            direction,
-            start: int(7)?,
-            found_by: int(8)?,
-            periodic: match f[9] {
-                "true" => true,
-                "false" => false,
-                v => return Err(bad(i + 1, format!("'{v}' is not true/false"))),
+        rows.push((
+            i + 1,
+            SweepRow {
+                omega: num(0)?,
+                phi: num(1)?,
+                rms_u1_dot: num(2)?,
+                rms_u3_dot: num(3)?,
+                impact: [impact(4)?, impact(5)?],
+                direction,
+                start: int(7)?,
+                found_by: int(8)?,
+                periodic: match f[9] {
+                    "true" => true,
+                    "false" => false,
+                    v => return Err(bad(i + 1, format!("'{v}' is not true/false"))),
+                },
+                steady,
+                final_state,
+                i_omega: 0,
+                i_phi: 0,
             },
-            steady,
-            final_state,
-            i_omega: 0,
-            i_phi: 0,
-        });
+        ));
     }
     Ok(rows)
 }
@@ -183,7 +199,69 @@ pub fn read_journal(path: &Path, fingerprint: &str) -> Result<Vec<SweepRow>> {
                 .into(),
         });
     }
-    parse_csv(&text, path)
+    // a run stopped while appending leaves a torn last line: it is not one of the rows
+    let whole = match text.rfind('\n') {
+        Some(end) => &text[..=end],
+        None => "",
+    };
+    let rows = parse_numbered(whole, path)?;
+    check_rows(&rows, path)?;
+    Ok(rows.into_iter().map(|(_, r)| r).collect())
+}
+
+/// Refuse a journal row that no run writes (a value not finite or out of range) or a point
+/// given twice, naming the line.
+fn check_rows(rows: &[(usize, SweepRow)], path: &Path) -> Result<()> {
+    let bad = |line: usize, why: String| Error::Config {
+        path: path.into(),
+        message: format!(
+            "line {line}: {why}; the journal was edited or damaged: fix or delete the line, \
+             or delete the journal to start afresh"
+        ),
+    };
+    let mut seen = std::collections::HashMap::new();
+    for (line, r) in rows {
+        let values = [
+            ("omega_nd", r.omega, r.omega > 0.0),
+            ("phi_cycles", r.phi, true),
+            ("rms_u1_dot_nd", r.rms_u1_dot, r.rms_u1_dot >= 0.0),
+            ("rms_u3_dot_nd", r.rms_u3_dot, r.rms_u3_dot >= 0.0),
+        ];
+        for (name, v, in_range) in values {
+            if !(v.is_finite() && in_range) {
+                return Err(bad(
+                    *line,
+                    format!("{name} = {v} is not a finite value in range"),
+                ));
+            }
+        }
+        if let Some(y) = r.final_state
+            && y.iter()
+                .any(|v| !v.is_finite() || v.abs() > crate::solve::DIVERGENCE_LIMIT)
+        {
+            return Err(bad(
+                *line,
+                format!("final state {y:?} is not finite and bounded"),
+            ));
+        }
+        if r.found_by == 0 {
+            return Err(bad(
+                *line,
+                "found_by = 0 (at least the start itself)".into(),
+            ));
+        }
+        let key = (r.direction, r.omega.to_bits(), r.phi.to_bits(), r.start);
+        if let Some(first) = seen.insert(key, *line) {
+            return Err(bad(
+                *line,
+                format!(
+                    "the point Omega {}, phi {} ({}, start {}) is already on line {first}",
+                    r.omega, r.phi, r.direction, r.start
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// A short stable fingerprint (64-bit FNV-1a, hex) of the JSON form of `value`.

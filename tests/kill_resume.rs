@@ -1,0 +1,199 @@
+//! Work survives a hard stop: a sweep killed by SIGKILL at seeded random moments resumes to a
+//! CSV identical to an uninterrupted run's, byte for byte; a journal with a non-finite or a
+//! duplicated row is refused naming its line (docs/files-and-interrupts.md).
+#![cfg(unix)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+const BIN: &str = env!("CARGO_BIN_EXE_gearphase");
+
+/// 300 steady states, about half a second on two cores: long enough to be killed in the middle.
+const INDEPENDENT: [&str; 4] = ["--omega", "0.3:2.5:60", "--phase", "full:5"];
+/// Continuation chains carry final states in the journal.
+const CHAINS: [&str; 6] = [
+    "--omega",
+    "0.3:2.5:60",
+    "--phase",
+    "full:4",
+    "--continuation",
+    "up",
+];
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("gearphase-kill-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn sweep(grid: &[&str], csv: &Path, resume: bool) -> Command {
+    let mut c = Command::new(BIN);
+    c.arg("sweep").args(grid).arg("--csv").arg(csv);
+    if resume {
+        c.arg("--resume");
+    }
+    c.stdout(Stdio::null()).stderr(Stdio::piped());
+    c
+}
+
+fn finished(out: Output) -> Output {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+fn journal(csv: &Path) -> PathBuf {
+    let mut name = csv.file_name().unwrap().to_os_string();
+    name.push(".partial");
+    csv.with_file_name(name)
+}
+
+/// Rows (lines after the two header lines) in a journal.
+fn journal_rows(csv: &Path) -> usize {
+    std::fs::read_to_string(journal(csv)).map_or(0, |t| t.lines().count().saturating_sub(2))
+}
+
+/// A small deterministic generator (splitmix64) for the kill moments.
+fn next(seed: &mut u64) -> u64 {
+    *seed = seed.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    let mut z = *seed;
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+fn kill(mut child: Child) {
+    child.kill().unwrap();
+    child.wait().unwrap();
+}
+
+/// Kill the run at `kills` seeded moments within `span`, resuming each time, then let it end.
+/// Returns the CSV and the most rows a resume started from.
+fn killed_and_resumed(grid: &[&str], dir: &Path, seed: u64, span: Duration) -> (Vec<u8>, usize) {
+    let csv = dir.join(format!("killed-{seed}.csv"));
+    let mut s = seed;
+    let mut most = 0;
+    for _ in 0..3 {
+        let resume = journal(&csv).exists();
+        most = most.max(journal_rows(&csv));
+        let child = sweep(grid, &csv, resume).spawn().unwrap();
+        let wait = Duration::from_micros(next(&mut s) % span.as_micros() as u64);
+        std::thread::sleep(wait);
+        kill(child);
+    }
+    let resume = journal(&csv).exists();
+    most = most.max(journal_rows(&csv));
+    finished(sweep(grid, &csv, resume).output().unwrap());
+    assert!(
+        !journal(&csv).exists(),
+        "the journal is removed once the CSV is written"
+    );
+    (std::fs::read(&csv).unwrap(), most)
+}
+
+fn check_kills(grid: &[&str], name: &str) {
+    let dir = scratch(name);
+    let reference = dir.join("reference.csv");
+    let t0 = Instant::now();
+    finished(sweep(grid, &reference, false).output().unwrap());
+    let span = t0.elapsed();
+    let want = std::fs::read(&reference).unwrap();
+    let mut resumed = 0;
+    for seed in 1..=4 {
+        let (got, rows) = killed_and_resumed(grid, &dir, seed, span);
+        assert!(
+            got == want,
+            "seed {seed}: the resumed CSV differs from the uninterrupted one"
+        );
+        resumed = resumed.max(rows);
+    }
+    // the kills landed inside the runs, not only before or after them
+    assert!(resumed > 0, "no kill left a journal with rows");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn sigkill_at_random_moments_then_resume_gives_the_same_bytes() {
+    check_kills(&INDEPENDENT, "independent");
+}
+
+#[test]
+fn sigkill_of_continuation_chains_then_resume_gives_the_same_bytes() {
+    check_kills(&CHAINS, "chains");
+}
+
+/// Start a run and kill it once its journal holds at least one row.
+fn journal_with_rows(csv: &Path) {
+    let child = sweep(&INDEPENDENT, csv, false).spawn().unwrap();
+    let t0 = Instant::now();
+    while journal_rows(csv) < 2 {
+        assert!(t0.elapsed() < Duration::from_secs(60), "no journal rows");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    kill(child);
+}
+
+#[test]
+fn sighup_keeps_the_finished_rows() {
+    let dir = scratch("sighup");
+    let csv = dir.join("rows.csv");
+    let child = sweep(&INDEPENDENT, &csv, false).spawn().unwrap();
+    let t0 = Instant::now();
+    while journal_rows(&csv) < 2 {
+        assert!(t0.elapsed() < Duration::from_secs(60), "no journal rows");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let status = Command::new("kill")
+        .args(["-HUP", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let out = child.wait_with_output().unwrap();
+    assert!(!out.status.success());
+    assert!(journal_rows(&csv) >= 2);
+    finished(sweep(&INDEPENDENT, &csv, true).output().unwrap());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_journal_with_a_nan_or_a_duplicated_row_is_refused_naming_the_line() {
+    let dir = scratch("bad-journal");
+    let csv = dir.join("rows.csv");
+    journal_with_rows(&csv);
+    let text = std::fs::read_to_string(journal(&csv)).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let row = lines[2];
+    // the third field is rms_u1_dot_nd
+    let mut f: Vec<&str> = row.split(',').collect();
+    f[2] = "NaN";
+    let nan = f.join(",");
+    for (edited, why) in [
+        (
+            format!("{}\n{}\n{nan}\n", lines[0], lines[1]),
+            "rms_u1_dot_nd = NaN",
+        ),
+        (
+            format!("{}\n{}\n{row}\n{row}\n", lines[0], lines[1]),
+            "already on line 3",
+        ),
+    ] {
+        std::fs::write(journal(&csv), edited).unwrap();
+        let out = sweep(&INDEPENDENT, &csv, true).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert!(err.contains(why), "{why}: {err}");
+        let line = if why.contains("NaN") {
+            "line 3"
+        } else {
+            "line 4"
+        };
+        assert!(err.contains(line), "{line}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
