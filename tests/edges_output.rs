@@ -197,3 +197,58 @@ fn dev_null_stays_a_device() {
         assert!(kind.is_char_device(), "{args:?} replaced /dev/null");
     }
 }
+
+fn compare(dir: &Path, sets: [&str; 2]) -> std::process::Output {
+    Command::new(BIN)
+        .args(["compare", "--preset", sets[0], "--preset", sets[1]])
+        .args(["--omega", "0.5:0.7:3", "--phase", "full:4", "--out"])
+        .arg(dir)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn a_second_compare_into_one_directory_leaves_no_stale_files() {
+    let dir = scratch("stale");
+    let out = compare(&dir, ["ratio1", "ratio2"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(dir.join("map_ratio2.csv").exists());
+    let out = compare(&dir, ["ratio1", "ratio3"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    for stale in ["map_ratio2.csv", "optimal_ratio2.csv", "map_ratio2.png"] {
+        assert!(
+            !dir.join(stale).exists(),
+            "{stale} left beside the new results"
+        );
+        assert!(
+            err.contains(&format!("removed {}", dir.join(stale).display())),
+            "{err}"
+        );
+    }
+    assert!(dir.join("map_ratio3.csv").exists() && dir.join("map_ratio1.csv").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_compare_into_a_directory_in_use_is_refused_naming_the_other_run() {
+    let dir = scratch("busy");
+    let lock = dir.join(".gearphase.lock");
+    let held = std::fs::File::create(&lock).unwrap();
+    std::fs::write(&lock, "pid 4242: gearphase compare (the other run)\n").unwrap();
+    held.try_lock().unwrap();
+    let out = compare(&dir, ["ratio1", "ratio2"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("is in use by another gearphase run (pid 4242: gearphase compare"),
+        "{err}"
+    );
+    assert!(!dir.join("map_ratio1.csv").exists(), "nothing written");
+    drop(held);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

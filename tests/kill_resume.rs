@@ -1,6 +1,7 @@
 //! Work survives a hard stop: a sweep killed by SIGKILL at seeded random moments resumes to a
 //! CSV identical to an uninterrupted run's, byte for byte; a journal with a non-finite or a
-//! duplicated row is refused naming its line (docs/files-and-interrupts.md).
+//! duplicated row is refused naming its line; a second run on the same output is refused while
+//! the first holds it (docs/files-and-interrupts.md).
 #![cfg(unix)]
 
 use std::path::{Path, PathBuf};
@@ -195,5 +196,27 @@ fn a_journal_with_a_nan_or_a_duplicated_row_is_refused_naming_the_line() {
         assert!(err.contains(line), "{line}: {err}");
         assert!(!err.contains("panicked"), "{err}");
     }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_second_run_on_the_same_output_is_refused_naming_the_first() {
+    let dir = scratch("lock");
+    let csv = dir.join("rows.csv");
+    let first = sweep(&INDEPENDENT, &csv, false).spawn().unwrap();
+    let t0 = Instant::now();
+    while !journal(&csv).exists() {
+        assert!(t0.elapsed() < Duration::from_secs(60), "no journal");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let out = sweep(&INDEPENDENT, &csv, false).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("in use by another gearphase run")
+            && err.contains(&format!("pid {}", first.id())),
+        "{err}"
+    );
+    kill(first);
     std::fs::remove_dir_all(&dir).unwrap();
 }

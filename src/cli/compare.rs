@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 use clap::{ArgAction, Args};
 
 use gearphase::Model;
+use gearphase::io::OutputLock;
 use gearphase::sweep::{
     DEFAULT_TOLERANCE_FRACTION, Direction, Journal, Mode, OptimalDistribution, SweepPlan, SweepRow,
     optimal_distribution, periodic_phase_grid, read_journal, resonance_peaks, write_csv,
@@ -84,6 +85,43 @@ fn file_name(name: &str) -> String {
             }
         })
         .collect()
+}
+
+/// The lock file in the output directory (kept: removing it would race a run that opened it).
+const LOCK_FILE: &str = ".gearphase.lock";
+
+/// The list of the files the last complete compare wrote into its directory.
+const MANIFEST: &str = ".gearphase-files";
+
+/// Record the files this compare wrote in DIR and remove those a previous compare wrote that
+/// this one did not (another grid or other gear sets), so old and new never sit side by side.
+/// Only files named in the previous list are removed.
+fn clear_stale(dir: &Path, written: &[PathBuf]) -> anyhow::Result<()> {
+    let manifest = dir.join(MANIFEST);
+    let names: Vec<String> = written
+        .iter()
+        .filter_map(|f| f.file_name())
+        .map(|n| n.to_string_lossy().into_owned())
+        .collect();
+    let previous = std::fs::read_to_string(&manifest).unwrap_or_default();
+    for old in previous.lines().filter(|l| !l.is_empty()) {
+        let plain = !old.contains('/') && !old.starts_with('.');
+        if plain && !names.iter().any(|n| n == old) {
+            let stale = dir.join(old);
+            match std::fs::remove_file(&stale) {
+                Ok(()) => eprintln!("removed {} (from a previous compare)", stale.display()),
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+                Err(e) => eprintln!(
+                    "warning: {} is left from a previous compare: {e}",
+                    stale.display()
+                ),
+            }
+        }
+    }
+    gearphase::io::write_atomic(&manifest, |w| {
+        names.iter().try_for_each(|n| writeln!(w, "{n}"))
+    })?;
+    Ok(())
 }
 
 /// The journal of set `name`'s finished rows in the output directory.
@@ -181,6 +219,12 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     let pairs: Vec<(&Model, &SweepPlan)> = sets.iter().map(|s| &s.model).zip(&plans).collect();
     let budget = check_budget(&pairs, &settings, a.grid.force)?;
     check_writable_dir(&a.out)?;
+    // one compare at a time in DIR: a second one would interleave its files with this one's
+    let _lock = OutputLock::acquire(
+        &a.out.join(LOCK_FILE),
+        &format!("output directory {}", a.out.display()),
+        false,
+    )?;
     // each set's finished rows are kept in a journal in DIR until the whole comparison is
     // written, so an interrupted compare resumes without solving a finished point again
     let ids: Vec<String> = sets
@@ -318,7 +362,7 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     for j in journals.iter().filter(|j| j.exists()) {
         std::fs::remove_file(j)?;
     }
-
+    clear_stale(&a.out, &files)?;
     for f in &files {
         outln!("{}", f.display());
     }

@@ -7,7 +7,7 @@ use clap::Args;
 use serde::Serialize;
 
 use gearphase::Model;
-use gearphase::io::Destination;
+use gearphase::io::{Destination, OutputLock};
 use gearphase::sweep::{
     Continuation, Distinctness, Journal, Mode, SweepPlan, SweepRow, read_journal, write_csv,
 };
@@ -66,6 +66,14 @@ pub fn journal_path(csv: &Path) -> PathBuf {
     csv.with_file_name(name)
 }
 
+/// The lock beside the output file: one run at a time writes it and its journal.
+fn lock_path(csv: &Path) -> PathBuf {
+    let mut name = std::ffi::OsString::from(".");
+    name.push(csv.file_name().unwrap_or_default());
+    name.push(".lock");
+    csv.with_file_name(name)
+}
+
 /// Whether `journal` holds any row (a journal stopped before its first row does not count).
 pub fn journal_has_rows(journal: &Path) -> bool {
     std::fs::read_to_string(journal).is_ok_and(|t| {
@@ -105,7 +113,7 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
     if let Some(csv) = a.csv.as_deref() {
         check_writable_file(csv)?;
     }
-    // the journal lives beside the file the CSV names (a FIFO or a device has no
+    // the journal and the lock live beside the file the CSV names (a FIFO or a device has no
     // place beside it: such a run keeps no journal)
     let target = match a.csv.as_deref() {
         Some(csv) => match Destination::of(csv) {
@@ -116,6 +124,14 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         None => None,
     };
     let journal = target.as_deref().map(journal_path);
+    let _lock = match &target {
+        Some(t) => Some(OutputLock::acquire(
+            &lock_path(t),
+            &t.display().to_string(),
+            true,
+        )?),
+        None => None,
+    };
     let mut resume = Vec::new();
     if let Some(journal) = journal.as_deref() {
         if a.resume {

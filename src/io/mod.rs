@@ -3,12 +3,14 @@
 //! through ([`destination`]).
 
 mod destination;
+mod lock;
 
 use std::fs::{File, OpenOptions};
 use std::io::{BufWriter, Write};
 use std::path::Path;
 
 pub use destination::{Destination, temporary_beside};
+pub use lock::OutputLock;
 
 use crate::error::{Error, Result};
 use crate::measure::TimeSeries;
