@@ -1,6 +1,8 @@
 #!/bin/sh
-# Regenerate the figures of docs/branches.md from the release binary.
+# Regenerate every computed figure and table kept in docs/ from the release binary:
+# docs/figures/ (the branches of docs/branches.md) and docs/paper-compare/ (the paper's study).
 # Run from the repository root: sh docs/figures/make.sh
+# tests/docs_figures.rs recomputes a slice of docs/paper-compare/ and fails when it is stale.
 set -eu
 cargo build --release --quiet
 bin=target/release/gearphase
@@ -10,3 +12,14 @@ $bin branch --preset ratio1 --phase 0 --omega 0.8:0.68 --plot "$dir/branch_ratio
 # the whole branch of docs/branches.md's timing, period-2 branches switched to
 $bin branch --preset ratio1 --phase 0 --omega 0.3:2.0 --sweep-points 80 \
     --plot "$dir/branch_ratio1_wide.png" >/dev/null
+
+# the paper's study on the default grid; only the files listed in docs/paper-compare/README.md
+# are kept (the full maps and the SVGs are large and are rewritten by the same command)
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+$bin compare --preset ratio1 --preset ratio2 --preset ratio3 --out "$out" 2>/dev/null
+for f in report.md phase_table.md phase_table.csv summary.csv resonances.csv maxmin.csv \
+    optimal_ratio1.csv optimal_ratio2.csv optimal_ratio3.csv \
+    map_ratio1.png map_ratio2.png rms_max.png rms_min.png optimal_distribution.png; do
+    cp "$out/$f" docs/paper-compare/
+done
