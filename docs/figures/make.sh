@@ -17,7 +17,7 @@ $bin branch --preset ratio1 --phase 0 --omega 0.3:2.0 --sweep-points 80 \
 # are kept (the full maps and the SVGs are large and are rewritten by the same command)
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-$bin compare --preset ratio1 --preset ratio2 --preset ratio3 --out "$out" 2>/dev/null
+$bin compare --preset ratio1 --preset ratio2 --preset ratio3 --out "$out" >/dev/null
 for f in report.md phase_table.md phase_table.csv summary.csv resonances.csv maxmin.csv \
     optimal_ratio1.csv optimal_ratio2.csv optimal_ratio3.csv \
     map_ratio1.png map_ratio2.png rms_max.png rms_min.png optimal_distribution.png; do
