@@ -744,11 +744,19 @@ fn help_overlay_lists_every_key() {
 }
 
 #[test]
-fn readme_lists_every_key_of_the_help_overlay() {
-    let docs = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+fn the_docs_list_every_key_of_the_help_overlay() {
+    // the key table lives in one of the docs (docs/commands.md today), not in the README
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut docs = std::fs::read_to_string(root.join("README.md")).unwrap();
+    for entry in std::fs::read_dir(root.join("docs")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "md") {
+            docs += &std::fs::read_to_string(path).unwrap();
+        }
+    }
     for (keys, what) in KEY_HELP {
         let row = format!("| {keys} | ");
-        assert!(docs.contains(&row), "README.md lacks the key row {row}");
+        assert!(docs.contains(&row), "no doc has the key row {row}");
         let _ = what;
     }
 }
