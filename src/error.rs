@@ -2,6 +2,8 @@
 
 use std::path::PathBuf;
 
+use crate::numfmt::{num, tidy};
+
 /// The library's error type.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
@@ -31,7 +33,8 @@ pub enum Error {
     Config { path: PathBuf, message: String },
     /// The state blew up or turned non-finite.
     #[error(
-        "simulation diverged at tau = {tau:.4} in {place}: {what}; the response is unbounded for these parameters (more damping or a smaller load may help)"
+        "simulation diverged at tau = {} in {place}: {what}; the response is unbounded for these parameters (more damping or a smaller load may help)",
+        num(*.tau)
     )]
     Diverged {
         tau: f64,
@@ -40,8 +43,10 @@ pub enum Error {
     },
     /// `--steady shoot` found no periodic orbit (the orbit module's message).
     #[error(
-        "steady state by shooting at Omega {omega}, phi {phase}: {message}; \
-         --steady auto marches where shooting fails"
+        "steady state by shooting at Omega {}, phi {}: {message}; \
+         --steady auto marches where shooting fails",
+        num(*.omega),
+        num(*.phase)
     )]
     Shooting {
         omega: f64,
@@ -68,7 +73,7 @@ impl Error {
     pub fn invalid(param: &str, value: impl std::fmt::Display, allowed: &str) -> Self {
         Error::InvalidParameter {
             param: param.to_string(),
-            value: value.to_string(),
+            value: tidy(&value.to_string()),
             allowed: allowed.to_string(),
         }
     }

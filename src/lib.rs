@@ -31,6 +31,7 @@ pub mod gear;
 pub mod io;
 pub mod measure;
 pub mod model;
+pub mod numfmt;
 pub mod orbit;
 pub mod params;
 pub mod phase;

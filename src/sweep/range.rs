@@ -144,7 +144,9 @@ pub fn parse_axis(name: &str, text: &str, allow_full: bool) -> Result<Axis> {
             }
             if points > 1 && end <= start {
                 return Err(bad(&format!(
-                    "the end {end} must be greater than the start {start} (the sweep direction is chosen with --continuation, not by the range)"
+                    "the end {} must be greater than the start {} (the sweep direction is chosen with --continuation, not by the range)",
+                    crate::numfmt::num(end),
+                    crate::numfmt::num(start)
                 )));
             }
             Ok(Axis::Linear { start, end, points })
