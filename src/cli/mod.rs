@@ -125,6 +125,10 @@ fn long_run_note(
     runs: usize,
 ) -> Option<String> {
     use gearphase::sweep::{Budget, Mode, SweepPlan, human_duration};
+    let op = gearphase::OperatingPoint::new(omega, 0.0);
+    if op.validate().is_err() || gearphase::solve::cost::check_run(model, op, settings).is_err() {
+        return None; // the run is refused with its own message: no estimate before it
+    }
     let plan = SweepPlan {
         omegas: vec![omega],
         phases: vec![0.0; runs.max(1)],
@@ -139,8 +143,9 @@ fn long_run_note(
     );
     (b.wall_seconds > LONG_RUN_SECONDS).then(|| {
         format!(
-            "note: at Omega = {omega} this may take up to {} ({} mesh cycles of {:.3e} time \
+            "note: at Omega = {} this may take up to {} ({} mesh cycles of {:.3e} time \
              units each)",
+            gearphase::numfmt::num(omega),
             human_duration(b.wall_seconds),
             b.cycles_per_solve,
             2.0 * std::f64::consts::PI / omega
@@ -159,9 +164,10 @@ pub fn warn_coarse_rk(model: &Model, settings: &gearphase::SolveSettings, omega:
     let z = rk::step_rate(model, omega, steps);
     if z > rk::RK4_RESOLVED && z <= rk::RK4_STABILITY_RADIUS {
         eprintln!(
-            "warning: at Omega = {omega} a Runge-Kutta step spans |lambda| h = {z:.2} of the fastest \
+            "warning: at Omega = {} a Runge-Kutta step spans |lambda| h = {z:.2} of the fastest \
              mode (above {}): the RMS may be off (for ratio1 0.5 % at 1, 12 % at 2.1); use \
              --steps-per-cycle {} or more, or the exact engine",
+            gearphase::numfmt::num(omega),
             rk::RK4_RESOLVED,
             rk::steps_for(model, omega, rk::RK4_RESOLVED)
         );
@@ -202,7 +208,7 @@ mod tests {
         let st = gearphase::SolveSettings::default();
         let note = long_run_note(&m, &st, 1e-6, 1).expect("announced");
         assert!(
-            note.contains("Omega = 0.000001") && note.contains("min"),
+            note.contains("Omega = 1e-6") && note.contains("min"),
             "{note}"
         );
         assert!(long_run_note(&m, &st, 0.8, 1).is_none());

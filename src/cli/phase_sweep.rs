@@ -7,10 +7,10 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 
-use gearphase::Model;
 use gearphase::measure::{OptimalPhase, PhaseVerdict};
 use gearphase::orbit::SteadyPath;
-use gearphase::sweep::{DEFAULT_TOLERANCE_FRACTION, GridCell, phase_sweep};
+use gearphase::sweep::{Budget, DEFAULT_TOLERANCE_FRACTION, GridCell, phase_sweep};
+use gearphase::{Model, OperatingPoint};
 
 use super::{ParamArgs, SolveArgs, print_json, print_warnings, sig, warn_coarse_rk};
 
@@ -35,6 +35,9 @@ pub struct PhaseSweepArgs {
     /// Also write the curve to this CSV file
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
+    /// Run even when the estimated time or memory exceeds the limits (12 h, 2 GiB)
+    #[arg(long)]
+    pub force: bool,
 }
 
 #[derive(Serialize)]
@@ -61,6 +64,18 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
     let model = Model::new(&a.params.params()?)?;
     let settings = a.solve.settings()?;
     warn_coarse_rk(&model, &settings, a.omega);
+    let one = OperatingPoint::new(a.omega, 0.0);
+    one.validate()?;
+    gearphase::solve::cost::check_run(&model, one, &settings)?;
+    Budget::of_points(
+        &[a.omega],
+        a.points as f64,
+        &settings,
+        model.phasing.system_period_cycles(),
+        rayon::current_num_threads(),
+        model.fastest_rate(),
+    )
+    .check(a.force)?;
     let bar = ProgressBar::new(a.points as u64);
     bar.set_style(ProgressStyle::with_template(
         "{msg} {bar:30} {pos}/{len} [{elapsed} < {eta}]",

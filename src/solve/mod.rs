@@ -1,5 +1,6 @@
 //! Solving the model: engines, the steady-state driver and its settings (docs/model.md section 5).
 
+pub mod cost;
 pub mod exact;
 mod observer;
 pub mod rk;
@@ -249,6 +250,10 @@ impl SolveSettings {
     }
 }
 
+/// Largest dimensionless mesh frequency `Omega` accepted: the top of
+/// [`crate::model::NATURAL_FREQUENCY_RANGE`], above which the mesh excites no mode.
+pub const MAX_OMEGA: f64 = 1e3;
+
 /// An operating point: dimensionless mesh frequency `Omega` and phase `phi` (stage-II cycles).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct OperatingPoint {
@@ -262,11 +267,12 @@ impl OperatingPoint {
     }
 
     pub fn validate(&self) -> Result<()> {
-        if !(self.omega.is_finite() && self.omega > 0.0) {
+        if !(self.omega.is_finite() && self.omega > 0.0 && self.omega <= MAX_OMEGA) {
             return Err(Error::invalid(
                 "omega",
                 self.omega,
-                "dimensionless mesh frequency must be a finite number > 0",
+                "dimensionless mesh frequency must be a finite number > 0 and <= 1000 (the \
+                 highest natural frequency a model may have, docs/limits.md)",
             ));
         }
         if !self.phase.is_finite() {
@@ -319,6 +325,7 @@ impl<'m> Simulation<'m> {
     ) -> Result<Self> {
         op.validate()?;
         settings.validate()?;
+        cost::check_run(model, op, settings)?;
         if settings.engine == Engine::Rk {
             rk::check_step(model, op.omega, settings.steps_per_cycle)?;
         }

@@ -4,12 +4,11 @@ use serde::Serialize;
 
 use super::plan::SweepPlan;
 use crate::error::{Error, Result};
-use crate::solve::{Engine, SolveSettings};
+use crate::solve::SolveSettings;
+use crate::solve::cost::{record_memory_bytes, steps_per_cycle};
 
-/// Seconds per Runge-Kutta step of the reference engine on one core, measured and rounded up
-/// (docs/engine-perf.md, "Calibrated constants"). Used for every engine, so faster engines get a
-/// safe upper bound.
-pub const SECONDS_PER_RK_STEP: f64 = 2.5e-7;
+pub use crate::numfmt::human_duration;
+pub use crate::solve::cost::SECONDS_PER_RK_STEP;
 
 /// Bytes kept per result row (row, journal and output buffers), rounded up.
 pub const BYTES_PER_ROW: u64 = 512;
@@ -35,10 +34,9 @@ impl Budget {
     /// Estimate for `plan` at system period `period` (stage-I cycles) on `threads` workers, for a
     /// model whose fastest mode is `fastest_rate` ([`crate::Model::fastest_rate`]).
     ///
-    /// A solve is counted as `cycles x steps` reference steps: Runge-Kutta's `steps_per_cycle`, or
-    /// for the exact engine the larger of that and its substeps, about one per radian of the
-    /// fastest mode (`2 pi / Omega x fastest_rate` per cycle), which outnumber the steps setting
-    /// at small Omega (below about 0.02 for the presets at 512).
+    /// A solve is counted as `cycles x steps` reference steps ([`steps_per_cycle`]): for the
+    /// exact engine its substeps outnumber the steps setting at small Omega (below about 0.02
+    /// for the presets at 512).
     pub fn estimate(
         plan: &SweepPlan,
         settings: &SolveSettings,
@@ -46,24 +44,46 @@ impl Budget {
         threads: usize,
         fastest_rate: f64,
     ) -> Self {
+        let per_omega = plan.solves() as f64 / plan.omegas.len().max(1) as f64;
+        Self::of_points(
+            &plan.omegas,
+            per_omega,
+            settings,
+            period,
+            threads,
+            fastest_rate,
+        )
+    }
+
+    /// [`Budget::estimate`] from counts: `per_omega` solves at each of `omegas`, without a plan
+    /// (so a request for billions of points is priced before anything is allocated for it).
+    pub fn of_points(
+        omegas: &[f64],
+        per_omega: f64,
+        settings: &SolveSettings,
+        period: u32,
+        threads: usize,
+        fastest_rate: f64,
+    ) -> Self {
         let (transient, record) = settings.window(period);
         let cycles = transient + record;
-        let solves = plan.solves();
-        let per_omega = solves as f64 / plan.omegas.len().max(1) as f64;
-        let steps = |omega: f64| {
-            let fixed = settings.steps_per_cycle as f64;
-            match settings.engine {
-                Engine::Rk => fixed,
-                Engine::Exact => fixed.max(2.0 * std::f64::consts::PI / omega * fastest_rate),
-            }
-        };
-        let cpu = plan
-            .omegas
+        let solves = (per_omega * omegas.len() as f64).min(u64::MAX as f64) as u64;
+        let cpu = omegas
             .iter()
-            .map(|&w| per_omega * cycles as f64 * steps(w) * SECONDS_PER_RK_STEP)
+            .map(|&w| {
+                per_omega
+                    * cycles as f64
+                    * steps_per_cycle(settings, w, fastest_rate)
+                    * SECONDS_PER_RK_STEP
+            })
             .sum::<f64>();
-        // rows: one per solve at most (several starts may each find a state)
-        let memory = solves.saturating_mul(BYTES_PER_ROW);
+        // rows: one per solve at most (several starts may each find a state); and the records of
+        // the solves running at once
+        let in_flight =
+            (threads.max(1) as u64).saturating_mul(record_memory_bytes(settings, record, period));
+        let memory = solves
+            .saturating_mul(BYTES_PER_ROW)
+            .saturating_add(in_flight);
         Budget {
             solves,
             cycles_per_solve: cycles,
@@ -89,7 +109,8 @@ impl Budget {
                     self.memory_bytes as f64 / (1u64 << 30) as f64
                 ),
                 &format!(
-                    "too large: the limit is {} and {} GiB; use fewer points, shorter --transient-cycles/--record-cycles, or --force to run it anyway",
+                    "too large: the limit is {} and {} GiB; use fewer points, shorter \
+                     --transient-cycles/--record-cycles, or --force to run it anyway",
                     human_duration(MAX_WALL_SECONDS),
                     MAX_MEMORY_BYTES >> 30
                 ),
@@ -99,22 +120,10 @@ impl Budget {
     }
 }
 
-/// `90 s`, `12.5 min`, `3.2 h`, `4.1 days`.
-pub fn human_duration(seconds: f64) -> String {
-    if seconds < 120.0 {
-        format!("{seconds:.0} s")
-    } else if seconds < 7200.0 {
-        format!("{:.1} min", seconds / 60.0)
-    } else if seconds < 2.0 * 86400.0 {
-        format!("{:.1} h", seconds / 3600.0)
-    } else {
-        format!("{:.1} days", seconds / 86400.0)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::solve::Engine;
     use crate::sweep::Mode;
 
     fn plan(omegas: Vec<f64>) -> SweepPlan {

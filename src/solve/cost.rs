@@ -1,0 +1,180 @@
+//! What one run costs, checked before it starts: the integration steps and the memory an
+//! operating point and the settings imply. A run beyond the limits is refused with the option
+//! to change, instead of spinning for years or aborting on a failed allocation (docs/limits.md).
+
+use super::{Engine, OperatingPoint, SolveSettings};
+use crate::error::{Error, Result};
+use crate::measure::Sample;
+use crate::model::Model;
+use crate::numfmt::{human_duration, num};
+
+/// Seconds per Runge-Kutta step of the reference engine on one core, measured and rounded up
+/// (docs/engine-perf.md, "Calibrated constants"). Used for every engine, so faster engines get a
+/// safe upper bound.
+pub const SECONDS_PER_RK_STEP: f64 = 2.5e-7;
+
+/// Estimated time above which a run is refused [s] (12 hours).
+pub const MAX_RUN_SECONDS: f64 = 12.0 * 3600.0;
+
+/// Integration steps per stage-I mesh cycle above which a run is refused (25 s a cycle at
+/// [`SECONDS_PER_RK_STEP`]; the exact engine counts its substeps in 32 bits).
+pub const MAX_STEPS_PER_CYCLE: f64 = 1e8;
+
+/// Memory one run may hold [bytes] (2 GiB) unless the environment raises it.
+pub const MAX_RUN_MEMORY_BYTES: u64 = 2 << 30;
+
+/// The environment variable that raises [`MAX_RUN_MEMORY_BYTES`], in GiB.
+pub const MEMORY_LIMIT_VAR: &str = "GEARPHASE_MEMORY_LIMIT_GIB";
+
+/// The memory limit of one run: [`MEMORY_LIMIT_VAR`] GiB when set to a number > 0, else
+/// [`MAX_RUN_MEMORY_BYTES`].
+pub fn memory_limit() -> u64 {
+    std::env::var(MEMORY_LIMIT_VAR)
+        .ok()
+        .and_then(|v| v.trim().parse::<f64>().ok())
+        .filter(|g| g.is_finite() && *g > 0.0)
+        .map(|g| (g * (1u64 << 30) as f64).min(u64::MAX as f64) as u64)
+        .unwrap_or(MAX_RUN_MEMORY_BYTES)
+}
+
+/// Integration steps per stage-I cycle at `omega`: Runge-Kutta's `steps_per_cycle`, or for the
+/// exact engine the larger of that and its substeps, about one per radian of the fastest mode
+/// (`2 pi / Omega x fastest_rate`, [`Model::fastest_rate`]).
+pub fn steps_per_cycle(settings: &SolveSettings, omega: f64, fastest_rate: f64) -> f64 {
+    // (Runge-Kutta's count does not depend on the rate: its coarse steps are rk::check_step's)
+    let fixed = settings.steps_per_cycle as f64;
+    match settings.engine {
+        Engine::Rk => fixed,
+        Engine::Exact => fixed.max(2.0 * std::f64::consts::PI / omega * fastest_rate),
+    }
+}
+
+/// Bytes a run holds for its record of `record` cycles at system period `period`: the
+/// Poincare points (one state a period) and, when kept, the sampled series.
+pub fn record_memory_bytes(settings: &SolveSettings, record: u64, period: u32) -> u64 {
+    let state = std::mem::size_of::<[f64; 6]>() as u64;
+    let poincare = (record / period.max(1) as u64).saturating_mul(state);
+    let series = if settings.keep_series {
+        record
+            .saturating_mul(settings.samples_per_cycle as u64)
+            .saturating_mul(std::mem::size_of::<Sample>() as u64)
+    } else {
+        0
+    };
+    poincare.saturating_add(series)
+}
+
+/// An upper bound of [`Model::fastest_rate`] in a few flops: the largest row sum of
+/// `|[[0, I], [-K D, -C]]|` with every stiffness factor at its highest level, which bounds the
+/// spectral radius of every state's dynamic matrix.
+pub fn fastest_rate_bound(model: &Model) -> f64 {
+    let high = model.waves.map(|w| w.relative(w.min_pairs() + 1));
+    let d = [high[0], 1.0, high[1]];
+    (0..3)
+        .map(|i| {
+            (0..3)
+                .map(|j| (model.k[i][j] * d[j]).abs() + model.c[i][j].abs())
+                .sum::<f64>()
+        })
+        .fold(1.0, f64::max)
+}
+
+/// Refuse a run of `model` at `op` whose steps per cycle, estimated time or memory exceed the
+/// limits. `settings` and `op` are assumed valid. The eigenvalues behind the exact engine's
+/// step count are computed only when the cheap bound of them does not already pass.
+pub fn check_run(model: &Model, op: OperatingPoint, settings: &SolveSettings) -> Result<()> {
+    if check_steps(model, op, settings, fastest_rate_bound(model)).is_err() {
+        check_steps(model, op, settings, model.fastest_rate())?;
+    }
+    check_memory(model, settings)
+}
+
+/// The steps and time limits for a model whose fastest rate is `rate`.
+fn check_steps(
+    model: &Model,
+    op: OperatingPoint,
+    settings: &SolveSettings,
+    rate: f64,
+) -> Result<()> {
+    let period = model.phasing.system_period_cycles();
+    let steps = steps_per_cycle(settings, op.omega, rate);
+    if !(steps.is_finite() && steps <= MAX_STEPS_PER_CYCLE) {
+        return Err(Error::invalid(
+            "omega",
+            num(op.omega),
+            &format!(
+                "too small for this gear set: it needs {} integration steps per mesh cycle \
+                 (allowed: at most {}); use a larger Omega",
+                num(steps.round()),
+                num(MAX_STEPS_PER_CYCLE)
+            ),
+        ));
+    }
+    let (transient, record) = settings.window(period);
+    let seconds = (transient + record) as f64 * steps * SECONDS_PER_RK_STEP;
+    if seconds > MAX_RUN_SECONDS {
+        return Err(Error::invalid(
+            "run length",
+            format!(
+                "{} mesh cycles at Omega {} (estimated {})",
+                transient + record,
+                num(op.omega),
+                human_duration(seconds)
+            ),
+            &format!(
+                "too long: the limit is {}; use fewer --transient-cycles/--record-cycles or a \
+                 larger Omega",
+                human_duration(MAX_RUN_SECONDS)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// The memory limit of the record.
+fn check_memory(model: &Model, settings: &SolveSettings) -> Result<()> {
+    let period = model.phasing.system_period_cycles();
+    let (_, record) = settings.window(period);
+    let bytes = record_memory_bytes(settings, record, period);
+    let limit = memory_limit();
+    if bytes > limit {
+        return Err(Error::invalid(
+            "record",
+            format!(
+                "{record} mesh cycles x {} samples ({})",
+                settings.samples_per_cycle,
+                gib(bytes)
+            ),
+            &format!(
+                "too large: the limit is {}; use fewer --record-cycles or --samples-per-cycle, \
+                 or raise the limit with {MEMORY_LIMIT_VAR}=GIB",
+                gib(limit)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// `3.4 GiB`.
+pub fn gib(bytes: u64) -> String {
+    format!("{:.1} GiB", bytes as f64 / (1u64 << 30) as f64)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::GearTrainParams;
+
+    /// The cheap bound holds above the eigenvalues it stands in for, and not absurdly so.
+    #[test]
+    fn the_rate_bound_is_above_the_fastest_rate() {
+        for name in ["ratio1", "ratio2", "ratio3"] {
+            let m = Model::new(&GearTrainParams::preset(name).unwrap()).unwrap();
+            let (bound, rate) = (fastest_rate_bound(&m), m.fastest_rate());
+            assert!(
+                bound >= rate && bound < 10.0 * rate,
+                "{name}: {bound} vs {rate}"
+            );
+        }
+    }
+}
