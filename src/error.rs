@@ -79,6 +79,23 @@ impl Error {
     }
 }
 
+/// Check that `value` is finite and lies in `[lo, hi]` (`unit` names what it is measured in).
+pub(crate) fn require_range(param: &str, value: f64, lo: f64, hi: f64, unit: &str) -> Result<()> {
+    if value.is_finite() && (lo..=hi).contains(&value) {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            param,
+            value,
+            &format!(
+                "must lie in [{}, {}]{unit} (docs/limits.md)",
+                num(lo),
+                num(hi)
+            ),
+        ))
+    }
+}
+
 /// Check that `value` is finite and strictly positive.
 pub(crate) fn require_positive(param: &str, value: f64) -> Result<()> {
     if value.is_finite() && value > 0.0 {

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, Result, require_non_negative, require_positive};
+use crate::error::{Error, Result, require_range};
 use crate::spelling::spelled;
 use crate::stiffness::StiffnessMethod;
 
@@ -183,7 +183,7 @@ impl GearTrainParams {
                 ));
             }
         }
-        require_positive("module_mm", self.module_mm)?;
+        require_range("module_mm", self.module_mm, 0.01, 1000.0, " mm")?;
         if !(self.pressure_angle_deg.is_finite()
             && self.pressure_angle_deg > 5.0
             && self.pressure_angle_deg < 45.0)
@@ -194,10 +194,16 @@ impl GearTrainParams {
                 "must lie between 5 and 45 degrees",
             ));
         }
-        require_positive("face_width_mm", self.face_width_mm)?;
-        require_positive("addendum_coeff", self.addendum_coeff)?;
-        require_non_negative("clearance_coeff", self.clearance_coeff)?;
-        require_positive("youngs_modulus_pa", self.youngs_modulus_pa)?;
+        require_range("face_width_mm", self.face_width_mm, 0.01, 1e4, " mm")?;
+        require_range("addendum_coeff", self.addendum_coeff, 0.01, 2.0, "")?;
+        require_range("clearance_coeff", self.clearance_coeff, 0.0, 1.0, "")?;
+        require_range(
+            "youngs_modulus_pa",
+            self.youngs_modulus_pa,
+            1e6,
+            1e13,
+            " Pa",
+        )?;
         if !(self.poisson.is_finite() && self.poisson > -1.0 && self.poisson < 0.5) {
             return Err(Error::invalid(
                 "poisson",
@@ -205,14 +211,32 @@ impl GearTrainParams {
                 "must lie in (-1, 0.5)",
             ));
         }
-        require_positive("density", self.density)?;
-        require_positive("torque_out_nm", self.torque_out_nm)?;
-        require_positive("backlash_mm (stage I)", self.backlash_mm[0])?;
-        require_non_negative("backlash_mm (stage II)", self.backlash_mm[1])?;
-        require_positive("shaft_diameter_mm", self.shaft_diameter_mm)?;
-        require_positive("shaft_length_mm", self.shaft_length_mm)?;
+        require_range("density", self.density, 1.0, 1e5, " kg/m^3")?;
+        require_range("torque_out_nm", self.torque_out_nm, 1e-9, 1e10, " N m")?;
+        require_range(
+            "backlash_mm (stage I)",
+            self.backlash_mm[0],
+            1e-6,
+            100.0,
+            " mm",
+        )?;
+        require_range(
+            "backlash_mm (stage II)",
+            self.backlash_mm[1],
+            0.0,
+            100.0,
+            " mm",
+        )?;
+        require_range(
+            "shaft_diameter_mm",
+            self.shaft_diameter_mm,
+            0.01,
+            1e4,
+            " mm",
+        )?;
+        require_range("shaft_length_mm", self.shaft_length_mm, 0.01, 1e5, " mm")?;
         if let Some(ks) = self.shaft_stiffness {
-            require_positive("shaft_stiffness", ks)?;
+            require_range("shaft_stiffness", ks, 1e-6, 1e15, " N m/rad")?;
         }
         for (name, z) in [("zeta_m", self.zeta_m), ("zeta_s", self.zeta_s)] {
             if !(z.is_finite() && (0.0..1.0).contains(&z)) {
@@ -220,16 +244,28 @@ impl GearTrainParams {
             }
         }
         if let Some(kt) = self.kt {
-            require_positive("kt (stage I)", kt[0])?;
-            require_positive("kt (stage II)", kt[1])?;
+            require_range("kt (stage I)", kt[0], 1e3, 1e13, " N/m")?;
+            require_range("kt (stage II)", kt[1], 1e3, 1e13, " N/m")?;
         }
         if let Some(inertia) = self.inertia {
             for (i, v) in inertia.iter().enumerate() {
-                require_positive(&format!("inertia I{}", i + 1), *v)?;
+                require_range(&format!("inertia I{}", i + 1), *v, 1e-20, 1e12, " kg m^2")?;
             }
         }
-        require_non_negative("te_amplitude_mm (stage I)", self.te_amplitude_mm[0])?;
-        require_non_negative("te_amplitude_mm (stage II)", self.te_amplitude_mm[1])?;
+        require_range(
+            "te_amplitude_mm (stage I)",
+            self.te_amplitude_mm[0],
+            0.0,
+            100.0,
+            " mm",
+        )?;
+        require_range(
+            "te_amplitude_mm (stage II)",
+            self.te_amplitude_mm[1],
+            0.0,
+            100.0,
+            " mm",
+        )?;
         Ok(())
     }
 }

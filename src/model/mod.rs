@@ -6,8 +6,10 @@
 //! `u'' = p - K diag(kappa1, 1, kappa2) n(u) - C u'` with `kappa_j = k_j(t)/kbar_j` and
 //! `n = [f(u1 - e1; 1), u2, f(u3 - e2; beta2)]`, `f` the backlash function.
 
+mod checks;
 mod modes;
 
+pub use checks::{MAX_STATIC_DEFLECTION, NATURAL_FREQUENCY_RANGE};
 pub use modes::{LinearModes, Resonance};
 
 use std::f64::consts::PI;
@@ -135,7 +137,8 @@ pub struct Model {
 }
 
 impl Model {
-    /// Build and check the model. Rejects invalid parameters and stages with contact ratio <= 1.
+    /// Build and check the model. Rejects invalid parameters, stages with contact ratio <= 1,
+    /// and derived quantities that are not finite or not well conditioned (docs/limits.md).
     pub fn new(params: &GearTrainParams) -> Result<Self> {
         params.validate()?;
         let teeth = params.teeth4();
@@ -251,7 +254,7 @@ impl Model {
             params.te_amplitude_mm[1] * 1e-3 / b1,
         ];
 
-        Ok(Model {
+        let model = Model {
             params: params.clone(),
             teeth,
             gears,
@@ -274,7 +277,9 @@ impl Model {
             te,
             phasing: TwoStagePhasing::new(teeth),
             warnings,
-        })
+        };
+        checks::check_derived(&model)?;
+        Ok(model)
     }
 
     /// Mean mesh stiffness `kbar_j = eps_j k_t` [N/m] per stage.
@@ -372,7 +377,7 @@ impl Model {
         let w = km
             .lu()
             .solve(&nalgebra::Vector3::new(self.p[0], self.p[1], self.p[2]))
-            .expect("the stiffness matrix G diag(kbar1, ks, kbar2) is positive definite");
+            .expect("K is invertible: Model::new refuses natural frequencies below 1e-3");
         [
             w[0] + self.beta[0],
             w[1],
