@@ -11,6 +11,10 @@ use crate::error::{Error, Result, require_range};
 use crate::spelling::spelled;
 use crate::stiffness::StiffnessMethod;
 
+mod file;
+
+pub use file::MAX_PRESET_BYTES;
+
 /// Which contact ratio drives the stiffness wave.
 #[derive(
     Debug,
@@ -59,6 +63,7 @@ pub struct GearTrainParams {
     /// Load torque on gear 4 [N m]; the input torque follows from static balance.
     pub torque_out_nm: f64,
     /// Half backlash `b` of stage I and stage II \[mm\].
+    #[serde(deserialize_with = "file::exact")]
     pub backlash_mm: [f64; 2],
     pub shaft_diameter_mm: f64,
     pub shaft_length_mm: f64,
@@ -70,10 +75,13 @@ pub struct GearTrainParams {
     pub zeta_s: f64,
     pub stiffness: StiffnessMethod,
     /// Single-pair stiffness per stage [N/m]; overrides `stiffness` when given.
+    #[serde(deserialize_with = "file::exact_opt")]
     pub kt: Option<[f64; 2]>,
     /// Gear inertias [kg m^2]; solid discs at the pitch radius when absent.
+    #[serde(deserialize_with = "file::exact_opt")]
     pub inertia: Option<[f64; 4]>,
     /// Amplitude of the static transmission error `e_aj sin(2 pi s_j)` per stage \[mm\].
+    #[serde(deserialize_with = "file::exact")]
     pub te_amplitude_mm: [f64; 2],
     pub contact_ratio: ContactRatioMode,
 }
@@ -133,22 +141,24 @@ impl GearTrainParams {
         Self::from_toml(text, Path::new(&format!("assets/presets/{name}.toml")))
     }
 
-    /// A preset name, or a path to a TOML file (anything containing '/' or ending in `.toml`).
+    /// A preset name, or a path to a TOML file (anything containing '/' or ending in `.toml`):
+    /// a regular file of at most [`MAX_PRESET_BYTES`], checked before it is opened.
     pub fn load(name_or_path: &str) -> Result<Self> {
         if name_or_path.contains('/') || name_or_path.ends_with(".toml") {
             let path = Path::new(name_or_path);
-            let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-                path: path.into(),
-                source,
-            })?;
-            Self::from_toml(&text, path)
+            Self::from_toml(&file::read_preset(path)?, path)
         } else {
             Self::preset(name_or_path)
         }
     }
 
-    /// Parse TOML (unknown keys rejected, errors with line and column) and validate.
+    /// Parse TOML (unknown keys rejected, arrays of exactly one item per stage or gear, at
+    /// least one key, errors with line and column) and validate.
     pub fn from_toml(text: &str, path: &Path) -> Result<Self> {
+        file::require_settings(text).map_err(|message| Error::Config {
+            path: path.into(),
+            message: message.trim_end().to_string(),
+        })?;
         let params: GearTrainParams = toml::from_str(text).map_err(|e| Error::Config {
             path: path.into(),
             message: e.to_string().trim_end().to_string(),

@@ -1,0 +1,80 @@
+//! Reading a preset file: a regular file of bounded size holding at least one setting, and
+//! arrays of exactly as many items as the stages or gears they describe.
+
+use std::io::Read;
+use std::path::Path;
+
+use serde::de::{Deserialize, Deserializer, Error as _};
+
+use crate::error::{Error, Result};
+
+/// Largest preset file read [bytes]; the shipped ones are under 2 KiB.
+pub const MAX_PRESET_BYTES: u64 = 1 << 20;
+
+/// The text of the preset at `path`. The file type is checked before the file is opened, so a
+/// FIFO or a device is refused without blocking or reading it.
+pub(super) fn read_preset(path: &Path) -> Result<String> {
+    let io = |source| Error::Io {
+        path: path.into(),
+        source,
+    };
+    let refuse = |message: String| Error::Config {
+        path: path.into(),
+        message,
+    };
+    let meta = std::fs::metadata(path).map_err(io)?;
+    if !meta.is_file() {
+        let what = if meta.is_dir() {
+            "a directory"
+        } else {
+            "a special file (FIFO, device or socket)"
+        };
+        return Err(refuse(format!("is {what} (allowed: a regular TOML file)")));
+    }
+    if meta.len() > MAX_PRESET_BYTES {
+        return Err(refuse(format!(
+            "is {} bytes (allowed: a preset of at most {MAX_PRESET_BYTES} bytes)",
+            meta.len()
+        )));
+    }
+    let mut text = String::new();
+    std::fs::File::open(path)
+        .map_err(io)?
+        .take(MAX_PRESET_BYTES + 1)
+        .read_to_string(&mut text)
+        .map_err(io)?;
+    Ok(text)
+}
+
+/// Refuse a preset with no settings (an empty file, or comments only): it would silently be
+/// the defaults.
+pub(super) fn require_settings(text: &str) -> std::result::Result<(), String> {
+    let table: toml::Table = text.parse().map_err(|e: toml::de::Error| e.to_string())?;
+    if table.is_empty() {
+        return Err(
+            "holds no settings (allowed: a TOML preset with at least one key, \
+                    e.g. teeth = [12, 24, 12, 24]; see assets/presets/defaults.toml)"
+                .into(),
+        );
+    }
+    Ok(())
+}
+
+/// An array of exactly `N` numbers (serde's fixed arrays ignore extra items).
+pub(super) fn exact<'de, D: Deserializer<'de>, const N: usize>(
+    d: D,
+) -> std::result::Result<[f64; N], D::Error> {
+    let items = Vec::<f64>::deserialize(d)?;
+    let n = items.len();
+    let want = format!("exactly {N} numbers");
+    items
+        .try_into()
+        .map_err(|_| D::Error::invalid_length(n, &want.as_str()))
+}
+
+/// [`exact`] for an optional key.
+pub(super) fn exact_opt<'de, D: Deserializer<'de>, const N: usize>(
+    d: D,
+) -> std::result::Result<Option<[f64; N]>, D::Error> {
+    exact::<D, N>(d).map(Some)
+}
