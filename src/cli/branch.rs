@@ -199,7 +199,17 @@ fn branch_out(b: &Branch) -> BranchOut {
     }
 }
 
+/// Most Omega values of the plot's marching sweeps: more than a figure's pixel columns.
+const MAX_SWEEP_POINTS: usize = 10_000;
+
 pub fn run(a: BranchArgs) -> anyhow::Result<()> {
+    if a.sweep_points > MAX_SWEEP_POINTS {
+        anyhow::bail!(
+            "invalid --sweep-points {}: must be at most {MAX_SWEEP_POINTS} (more Omega values \
+             than the plot has pixel columns)",
+            a.sweep_points
+        );
+    }
     let model = Model::new(&a.params.params()?)?;
     let solve = a.solve.settings()?;
     let (parameter, range, start_op) = parameter(&a)?;

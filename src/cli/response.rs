@@ -90,8 +90,14 @@ fn solve_all(
 }
 
 pub fn run_spectrum(a: SpectrumArgs) -> anyhow::Result<()> {
-    if !(a.max_order.is_finite() && a.max_order > 0.0) {
-        anyhow::bail!("invalid --max-order {}: must be a number > 0", a.max_order);
+    // orders above the Nyquist order (half the samples per cycle) carry no spectrum
+    let nyquist = a.solve.samples_per_cycle as f64 / 2.0;
+    if !(a.max_order.is_finite() && a.max_order > 0.0 && a.max_order <= nyquist) {
+        anyhow::bail!(
+            "invalid --max-order {}: must be a number > 0 and at most the Nyquist order {nyquist} \
+             (half of --samples-per-cycle)",
+            gearphase::numfmt::num(a.max_order)
+        );
     }
     let (model, spc, states) = solve_all(&a.params, &a.solve, &a.point)?;
     let spectra: Vec<[Spectrum; 2]> = states

@@ -56,11 +56,13 @@ impl Default for OrbitSettings {
 
 impl OrbitSettings {
     pub fn validate(&self) -> Result<(), Error> {
-        if self.period_multiple == 0 {
+        // beyond 1024 periods a period-doubling cascade has long turned chaotic, and each
+        // Newton step would integrate the monodromy over as many periods
+        if !(1..=1024).contains(&self.period_multiple) {
             return Err(Error::invalid(
                 "period_multiple",
-                0,
-                "must be a whole number >= 1 (system periods per orbit)",
+                self.period_multiple,
+                "must be a whole number >= 1 and <= 1024 (system periods per orbit)",
             ));
         }
         if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
