@@ -127,7 +127,7 @@ pub struct ParamArgs {
     #[arg(long, value_name = "NM")]
     pub torque: Option<f64>,
     /// Half backlash b [mm], one value for both stages or B1,B2
-    #[arg(long, value_name = "MM[,MM]", value_parser = parse_list)]
+    #[arg(long, value_name = "MM[,MM]", value_parser = parse_list, allow_hyphen_values = true)]
     pub backlash_mm: Option<List>,
     /// Mesh damping ratio
     #[arg(long, value_name = "RATIO")]
@@ -145,16 +145,16 @@ pub struct ParamArgs {
     #[arg(long, value_name = "NM_PER_RAD")]
     pub ks: Option<f64>,
     /// Single-pair mesh stiffness [N/m], one value or KT1,KT2 (overrides --stiffness)
-    #[arg(long, value_name = "N_PER_M[,N_PER_M]", value_parser = parse_list)]
+    #[arg(long, value_name = "N_PER_M[,N_PER_M]", value_parser = parse_list, allow_hyphen_values = true)]
     pub kt: Option<List>,
     /// Single-pair stiffness method
     #[arg(long, value_name = "METHOD", value_parser = Choice::<StiffnessMethod>::new())]
     pub stiffness: Option<StiffnessMethod>,
     /// Gear inertias [kg m^2] (default: solid discs at the pitch radius)
-    #[arg(long, value_name = "I1,I2,I3,I4", value_parser = parse_list)]
+    #[arg(long, value_name = "I1,I2,I3,I4", value_parser = parse_list, allow_hyphen_values = true)]
     pub inertia: Option<List>,
     /// Static transmission error amplitude e_a sin(2 pi s) [mm], one value or E1,E2
-    #[arg(long, value_name = "MM[,MM]", value_parser = parse_list)]
+    #[arg(long, value_name = "MM[,MM]", value_parser = parse_list, allow_hyphen_values = true)]
     pub te_amplitude_mm: Option<List>,
     /// Contact ratio used for the stiffness wave: the paper's formula or capped at interference
     #[arg(long, value_parser = Choice::<ContactRatioMode>::new())]
@@ -246,7 +246,7 @@ pub struct SolveArgs {
     #[arg(long, value_name = "N", default_value_t = SolveSettings::default().steps_per_cycle)]
     pub steps_per_cycle: u32,
     /// Initial state u1,u2,u3,u1',u2',u3' (default: static equilibrium with mean stiffness)
-    #[arg(long, value_name = "Y1,..,Y6", value_parser = parse_list)]
+    #[arg(long, value_name = "Y1,..,Y6", value_parser = parse_list, allow_hyphen_values = true)]
     pub initial_state: Option<List>,
     /// Steady state: march (transient + record), shoot (short transient, then the periodic
     /// orbit by Newton), or auto (the shot orbit only if stable and reached by marching, else march)
