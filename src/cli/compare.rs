@@ -332,6 +332,8 @@ struct Findings {
     mean_reduction: f64,
     max_reduction: f64,
     max_reduction_omega: f64,
+    /// The best and worst grid phases at the largest reduction.
+    max_reduction_phases: [f64; 2],
     /// Means over Omega of the max and min RMS over phi and of the number of optimal phases.
     mean_rms_max: f64,
     mean_rms_min: f64,
@@ -347,6 +349,7 @@ struct Peak {
     /// (max - min)/max as a fraction.
     reduction: f64,
     best_phase: f64,
+    worst_phase: f64,
     nearest: Option<gearphase::model::Resonance>,
 }
 
@@ -380,8 +383,8 @@ impl Findings {
 }
 
 impl Peak {
-    /// Omega, max and min RMS, reduction [%], best phase, nearest linear resonance.
-    fn cells(&self) -> [String; 6] {
+    /// Omega, max and min RMS, reduction [%], best and worst phase, nearest linear resonance.
+    fn cells(&self) -> [String; 7] {
         let nearest = self
             .nearest
             .as_ref()
@@ -401,6 +404,7 @@ impl Peak {
             rms_text(self.min),
             percent_text(self.reduction),
             format!("{:.5}", self.best_phase),
+            format!("{:.5}", self.worst_phase),
             nearest,
         ]
     }
@@ -433,6 +437,7 @@ fn findings(s: &GearSet, r: &SetResult) -> Findings {
                 min: p.min,
                 reduction: p.reduction,
                 best_phase: p.best_phase,
+                worst_phase: p.worst_phase,
                 nearest,
             }
         })
@@ -442,6 +447,7 @@ fn findings(s: &GearSet, r: &SetResult) -> Findings {
         mean_reduction: mean(&|p| p.reduction),
         max_reduction: best.reduction,
         max_reduction_omega: best.omega,
+        max_reduction_phases: [best.best_phase, best.worst_phase],
         mean_rms_max: mean(&|p| p.max),
         mean_rms_min: mean(&|p| p.min),
         mean_count: mean(&|p| p.count as f64),
@@ -526,7 +532,7 @@ fn write_tables(
     gearphase::io::write_atomic(&res, |w| {
         writeln!(
             w,
-            "gear_set,omega_nd,rms_max_nd,rms_min_nd,reduction_percent,best_phase_cycles,nearest_linear_resonance"
+            "gear_set,omega_nd,rms_max_nd,rms_min_nd,reduction_percent,best_phase_cycles,worst_phase_cycles,nearest_linear_resonance"
         )?;
         for (s, f) in sets.iter().zip(&all) {
             for p in &f.peaks {
@@ -675,10 +681,12 @@ fn report_md(
         };
         let _ = writeln!(
             r,
-            "The best phase lowers RMS u1' by {} % on average over the band and by up to {} % (at Omega = {}); {}.\n",
+            "The best phase lowers RMS u1' by {} % on average over the band and by up to {} % (at Omega = {}: best phase {:.5}, worst {:.5}); {}.\n",
             percent_text(f.mean_reduction),
             percent_text(f.max_reduction),
             omega_text(f.max_reduction_omega),
+            f.max_reduction_phases[0],
+            f.max_reduction_phases[1],
             crit
         );
         if f.peaks.is_empty() {
@@ -694,9 +702,9 @@ fn report_md(
             );
             let _ = writeln!(
                 r,
-                "| Omega | max RMS u1' | min RMS u1' | reduction [%] | best phase | nearest linear resonance |"
+                "| Omega | max RMS u1' | min RMS u1' | reduction [%] | best phase | worst phase | nearest linear resonance |"
             );
-            let _ = writeln!(r, "|---|---|---|---|---|---|");
+            let _ = writeln!(r, "|---|---|---|---|---|---|---|");
             for p in &f.peaks {
                 let _ = writeln!(r, "| {} |", p.cells().join(" | "));
             }

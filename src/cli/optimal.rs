@@ -16,6 +16,7 @@ use gearphase::sweep::{
 
 use super::grid::{
     GridArgs, Unfinished, check_budget, check_writable_file, interrupt_flag, run_with_progress,
+    worth_line,
 };
 use super::{ParamArgs, SolveArgs, print_json, print_warnings};
 
@@ -147,8 +148,8 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
         z[0], z[1], z[2], z[3], d.phase_points, a.tolerance
     );
     println!(
-        "{:>8} {:>5} {:>10} {:>10} {:>9}  optimal phases",
-        "Omega", "count", "max RMS", "min RMS", "reduction"
+        "{:>8} {:>5} {:>10} {:>10} {:>9} {:>9} {:>9}  optimal phases",
+        "Omega", "count", "max RMS", "min RMS", "reduction", "best phi", "worst phi"
     );
     for s in &d.per_omega {
         let list = if s.no_effect {
@@ -161,14 +162,19 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
                 .join(" ")
         };
         println!(
-            "{:>8.4} {:>5} {:>10.5} {:>10.5} {:>8.1}%  {list}{}",
+            "{:>8.4} {:>5} {:>10.5} {:>10.5} {:>8.1}% {:>9.5} {:>9.5}  {list}{}",
             s.omega,
             s.count,
             s.max,
             s.min,
             100.0 * s.reduction,
+            s.best_phase,
+            s.worst_phase,
             unjudged(s)
         );
+    }
+    if let Some(line) = worth_line(&d) {
+        println!("{line}");
     }
     if let Some(line) = verdict_summary(rows.iter().map(|r| r.verdict)) {
         println!("verdict {line}; such Omegas are marked");

@@ -58,6 +58,23 @@ struct Output<'a> {
     period_mesh_cycles: Vec<Option<u32>>,
     /// How each point's steady state was found (march, shoot, auto-shoot, auto-march).
     steady: Vec<SteadyPath>,
+    /// The worth of the phase for u1' (grid values): worst and best phase, max and min RMS,
+    /// `100 (max - min) / max`; the same with `_u3` for u3'.
+    worst_phase: f64,
+    best_phase: f64,
+    rms_max: f64,
+    rms_min: f64,
+    reduction_percent: f64,
+    worst_phase_u3: f64,
+    best_phase_u3: f64,
+    rms_max_u3: f64,
+    rms_min_u3: f64,
+    reduction_percent_u3: f64,
+    /// The same extremes as DTE velocities [m/s].
+    rms_max_m_per_s: f64,
+    rms_min_m_per_s: f64,
+    rms_max_u3_m_per_s: f64,
+    rms_min_u3_m_per_s: f64,
     no_effect: bool,
     optimal_phases: Vec<f64>,
     optimal: &'a [OptimalPhase],
@@ -114,6 +131,7 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
         })?;
         eprintln!("wrote {}", path.display());
     }
+    let (w1, w3) = (sweep.worth_u1, sweep.worth_u3);
     let phases = |v: &PhaseVerdict| v.optimal.iter().map(|o| o.phase).collect::<Vec<_>>();
     if a.json {
         return print_json(&Output {
@@ -131,6 +149,20 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
             verdict: sweep.cells.iter().map(|c| c.verdict).collect(),
             period_mesh_cycles: sweep.cells.iter().map(|c| c.period_mesh_cycles).collect(),
             steady: sweep.cells.iter().map(|c| c.steady).collect(),
+            worst_phase: w1.worst_phase,
+            best_phase: w1.best_phase,
+            rms_max: w1.rms_max,
+            rms_min: w1.rms_min,
+            reduction_percent: w1.reduction_percent,
+            worst_phase_u3: w3.worst_phase,
+            best_phase_u3: w3.best_phase,
+            rms_max_u3: w3.rms_max,
+            rms_min_u3: w3.rms_min,
+            reduction_percent_u3: w3.reduction_percent,
+            rms_max_m_per_s: units.velocity_m_per_s(w1.rms_max),
+            rms_min_m_per_s: units.velocity_m_per_s(w1.rms_min),
+            rms_max_u3_m_per_s: units.velocity_m_per_s(w3.rms_max),
+            rms_min_u3_m_per_s: units.velocity_m_per_s(w3.rms_min),
             no_effect: sweep.verdict_u1.no_effect,
             optimal_phases: phases(&sweep.verdict_u1),
             optimal: &sweep.verdict_u1.optimal,
@@ -170,7 +202,21 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
             }
         );
     }
-    for (name, v) in [("u1'", &sweep.verdict_u1), ("u3'", &sweep.verdict_u3)] {
+    for (name, v, w) in [
+        ("u1'", &sweep.verdict_u1, w1),
+        ("u3'", &sweep.verdict_u3, w3),
+    ] {
+        println!(
+            "{name}: best phase {:.6} (RMS {}, {} m/s), worst {:.6} (RMS {}, {} m/s): the best phase \
+             lowers the RMS by {:.1} %",
+            w.best_phase,
+            sig(w.rms_min),
+            sig(units.velocity_m_per_s(w.rms_min)),
+            w.worst_phase,
+            sig(w.rms_max),
+            sig(units.velocity_m_per_s(w.rms_max)),
+            w.reduction_percent
+        );
         if v.no_effect {
             println!(
                 "{name}: phase has no effect (max - min = {:.2e} < tolerance {:.2e})",

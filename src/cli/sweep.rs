@@ -13,7 +13,7 @@ use gearphase::sweep::{
 
 use super::grid::{
     GridArgs, RunIdentity, Unfinished, check_budget, check_writable_file, interrupt_flag,
-    run_with_progress,
+    run_with_progress, worth_line,
 };
 use super::{Choice, ParamArgs, SolveArgs, print_json, print_warnings};
 
@@ -151,6 +151,7 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         eprintln!("wrote {} rows to {}", rows.len(), csv.display());
     }
     summarize(&plan, &rows);
+    summarize_worth(&plan, &rows, model.phasing.phase_range());
     if a.json {
         return print_json(&Output {
             gear_set: &params.name,
@@ -166,6 +167,27 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         write_csv(&mut out, &rows)?;
     }
     Ok(())
+}
+
+/// The worth of the phase on stderr, when the phases cover the complete range evenly.
+fn summarize_worth(plan: &SweepPlan, rows: &[SweepRow], range: f64) {
+    let Some(direction) = rows.first().map(|r| r.direction) else {
+        return;
+    };
+    for stage in 0..2 {
+        let d = gearphase::sweep::optimal_distribution(
+            rows,
+            &plan.omegas,
+            &plan.phases,
+            range,
+            direction,
+            stage,
+            gearphase::sweep::DEFAULT_TOLERANCE_FRACTION,
+        );
+        if let Some(line) = d.ok().as_ref().and_then(worth_line) {
+            eprintln!("{line}");
+        }
+    }
 }
 
 /// Findings on stderr: non-periodic points, branches that differ, several states per point.

@@ -7,7 +7,7 @@ mod record;
 mod spectrum;
 mod verdict;
 
-pub use optimal::{OptimalPhase, PhaseVerdict, find_optimal_phases};
+pub use optimal::{OptimalPhase, PhaseVerdict, PhaseWorth, find_optimal_phases, phase_worth};
 pub use poincare::{POINCARE_TOLERANCE, poincare_period, section_mismatch};
 pub use record::{Impact, Recorder, Sample, SteadyState, TimeSeries};
 pub use spectrum::{Spectrum, SpectrumAnalyzer, mesh_harmonics};

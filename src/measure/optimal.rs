@@ -147,3 +147,36 @@ fn circular_extrema(y: &[f64]) -> Vec<(usize, bool)> {
     ext.dedup_by_key(|e| e.0);
     ext
 }
+
+/// What choosing the phase is worth on an RMS-versus-phase curve: the grid phases of the
+/// smallest and largest RMS and the share of the worst RMS the best phase removes.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct PhaseWorth {
+    pub best_phase: f64,
+    pub worst_phase: f64,
+    pub rms_min: f64,
+    pub rms_max: f64,
+    /// `100 (max - min) / max` [%] (0 when the curve is 0).
+    pub reduction_percent: f64,
+}
+
+/// [`PhaseWorth`] of the grid `rms[i]` at `phase[i]` (the grid values, not the parabola
+/// refinement of the optimal phases; the first of equal extremes). `None` for an empty curve.
+pub fn phase_worth(phase: &[f64], rms: &[f64]) -> Option<PhaseWorth> {
+    let pick = |better: fn(f64, f64) -> bool| {
+        (0..rms.len().min(phase.len())).reduce(|k, i| if better(rms[i], rms[k]) { i } else { k })
+    };
+    let (lo, hi) = (pick(|a, b| a < b)?, pick(|a, b| a > b)?);
+    let (rms_min, rms_max) = (rms[lo], rms[hi]);
+    Some(PhaseWorth {
+        best_phase: phase[lo],
+        worst_phase: phase[hi],
+        rms_min,
+        rms_max,
+        reduction_percent: if rms_max > 0.0 {
+            100.0 * (rms_max - rms_min) / rms_max
+        } else {
+            0.0
+        },
+    })
+}

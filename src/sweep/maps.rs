@@ -6,7 +6,7 @@ use serde::Serialize;
 
 use super::plan::{Direction, SweepRow};
 use crate::error::{Error, Result};
-use crate::measure::{OptimalPhase, Verdict, find_optimal_phases};
+use crate::measure::{OptimalPhase, Verdict, find_optimal_phases, phase_worth};
 
 /// RMS versus phi at one Omega, reduced: the optimal phases and the spread over phi.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -114,15 +114,8 @@ pub fn optimal_distribution(
                 .filter(|&&ip| verdict[io * np + ip] == which)
                 .count()
         };
-        let argext = |better: fn(f64, f64) -> bool| {
-            let mut k = 0;
-            for i in 1..y.len() {
-                if better(y[i], y[k]) {
-                    k = i;
-                }
-            }
-            phases[grid[k]]
-        };
+        let grid_phases: Vec<f64> = grid.iter().map(|&ip| phases[ip]).collect();
+        let worth = phase_worth(&grid_phases, &y).expect("at least 3 phases");
         per_omega.push(PhaseStats {
             omega,
             count: v.optimal.len(),
@@ -130,13 +123,9 @@ pub fn optimal_distribution(
             max: v.max,
             min: v.min,
             mean: v.mean,
-            worst_phase: argext(|a, b| a > b),
-            best_phase: argext(|a, b| a < b),
-            reduction: if v.max > 0.0 {
-                (v.max - v.min) / v.max
-            } else {
-                0.0
-            },
+            worst_phase: worth.worst_phase,
+            best_phase: worth.best_phase,
+            reduction: worth.reduction_percent / 100.0,
             optimal: v.optimal,
             not_settled: count(Verdict::NotSettled),
             not_periodic: count(Verdict::NotPeriodic),

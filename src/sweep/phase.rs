@@ -6,7 +6,7 @@ use serde::Serialize;
 
 use super::grid::{GridCell, Progress, run_grid};
 use crate::error::Result;
-use crate::measure::{PhaseVerdict, find_optimal_phases};
+use crate::measure::{PhaseVerdict, PhaseWorth, find_optimal_phases, phase_worth};
 use crate::model::Model;
 use crate::solve::{OperatingPoint, SolveSettings};
 
@@ -23,6 +23,10 @@ pub struct PhaseSweep {
     /// Verdicts on `u1'` and `u3'`.
     pub verdict_u1: PhaseVerdict,
     pub verdict_u3: PhaseVerdict,
+    /// What the phase is worth for `u1'` and `u3'`: best and worst grid phase, min, max and
+    /// the reduction.
+    pub worth_u1: PhaseWorth,
+    pub worth_u3: PhaseWorth,
 }
 
 /// Sweep `points` phases at `omega`; `tolerance_fraction` of the mean RMS is the depth an
@@ -81,6 +85,8 @@ pub fn sweep_from_cells(
         omega,
         phase_range: range,
         periodic: cells.iter().map(|c| c.periodic).collect(),
+        worth_u1: phase_worth(&phase, &rms_u1_dot).unwrap_or_default(),
+        worth_u3: phase_worth(&phase, &rms_u3_dot).unwrap_or_default(),
         verdict_u1: find_optimal_phases(&rms_u1_dot, range, tol),
         verdict_u3: find_optimal_phases(&rms_u3_dot, range, tol),
         phase,
