@@ -11,7 +11,18 @@ pub fn poincare_period(points: &[[f64; 6]], tol: f64) -> Option<usize> {
     if points.len() < 2 {
         return None;
     }
-    (1..=points.len() / 2).find(|&p| section_mismatch(points, p).iter().all(|&m| m <= tol))
+    let limit = tol * section_scale(points);
+    // stops at the first point that does not repeat, so a long section costs little per p
+    (1..=points.len() / 2)
+        .find(|&p| (0..points.len() - p).all(|i| distance(&points[i], &points[i + p]) <= limit))
+}
+
+/// Max-norm distance of two states.
+fn distance(a: &[f64; 6], b: &[f64; 6]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
 }
 
 /// The mismatch `|x_(i+p) - x_i|` of each section point with the point `p` periods later, in the
@@ -23,13 +34,7 @@ pub fn section_mismatch(points: &[[f64; 6]], p: usize) -> Vec<f64> {
     }
     let scale = section_scale(points);
     (0..points.len() - p)
-        .map(|i| {
-            points[i]
-                .iter()
-                .zip(&points[i + p])
-                .map(|(x, y)| (x - y).abs() / scale)
-                .fold(0.0, f64::max)
-        })
+        .map(|i| distance(&points[i], &points[i + p]) / scale)
         .collect()
 }
 
