@@ -162,6 +162,10 @@ fn gear_sets(a: &CompareArgs) -> anyhow::Result<Vec<GearSet>> {
     Ok(out)
 }
 
+/// Seconds per gear set beyond its grid: the branch at phi = 0 by continuation and the plots
+/// (measured, docs/estimates.md).
+const BRANCH_AND_PLOTS_SECONDS: f64 = 2.5;
+
 pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     if !(a.tolerance.is_finite() && a.tolerance >= 0.0) {
         anyhow::bail!(
@@ -228,10 +232,13 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
         );
     }
     eprintln!(
-        "compare: {} gear sets, {} steady states (estimated {} on an idle machine)",
+        "compare: {} gear sets, {} steady states (estimated {} on an idle machine, with the \
+         branches and plots)",
         sets.len(),
         budget.solves,
-        gearphase::sweep::human_duration(budget.wall_seconds)
+        gearphase::sweep::human_duration(
+            budget.wall_seconds + sets.len() as f64 * BRANCH_AND_PLOTS_SECONDS
+        )
     );
     let resumed_rows: usize = resumed.iter().map(Vec::len).sum();
     let cancel = interrupt_flag()?;

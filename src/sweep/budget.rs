@@ -6,10 +6,16 @@ use super::plan::SweepPlan;
 use crate::error::{Error, Result};
 use crate::solve::{Engine, SolveSettings};
 
-/// Seconds per Runge-Kutta step of the reference engine on one core, measured and rounded up
-/// (docs/engine-perf.md, "Calibrated constants"). Used for every engine, so faster engines get a
-/// safe upper bound.
-pub const SECONDS_PER_RK_STEP: f64 = 2.5e-7;
+/// CPU seconds per Runge-Kutta step of the reference engine, measured on the development
+/// machine and rounded up (docs/estimates.md).
+pub const SECONDS_PER_RK_STEP: f64 = 1.0e-7;
+/// CPU seconds per stage-I mesh cycle of the exact engine besides its substeps: the stiffness
+/// switches and contact crossings of the cycle (docs/estimates.md).
+pub const EXACT_SECONDS_PER_CYCLE: f64 = 0.8e-6;
+/// CPU seconds per substep of the exact engine (about one per radian of the fastest mode).
+pub const EXACT_SECONDS_PER_SUBSTEP: f64 = 2.0e-8;
+/// CPU seconds per sample of the recorded window (`samples_per_cycle` per record cycle).
+pub const SECONDS_PER_SAMPLE: f64 = 2.0e-9;
 
 /// Bytes kept per result row (row, journal and output buffers), rounded up.
 pub const BYTES_PER_ROW: u64 = 512;
@@ -35,10 +41,12 @@ impl Budget {
     /// Estimate for `plan` at system period `period` (stage-I cycles) on `threads` workers, for a
     /// model whose fastest mode is `fastest_rate` ([`crate::Model::fastest_rate`]).
     ///
-    /// A solve is counted as `cycles x steps` reference steps: Runge-Kutta's `steps_per_cycle`, or
-    /// for the exact engine the larger of that and its substeps, about one per radian of the
-    /// fastest mode (`2 pi / Omega x fastest_rate` per cycle), which outnumber the steps setting
-    /// at small Omega (below about 0.02 for the presets at 512).
+    /// A solve costs, per stage-I cycle of transient and record: Runge-Kutta's `steps_per_cycle`
+    /// steps, or the exact engine's fixed cost per cycle plus its substeps, about one per radian
+    /// of the fastest mode (`2 pi / Omega x fastest_rate` per cycle), which dominate at small
+    /// Omega; and per record cycle its `samples_per_cycle` samples. The constants are measured
+    /// CPU times (docs/estimates.md); the wall time assumes the threads have the cores to
+    /// themselves.
     pub fn estimate(
         plan: &SweepPlan,
         settings: &SolveSettings,
@@ -50,17 +58,18 @@ impl Budget {
         let cycles = transient + record;
         let solves = plan.solves();
         let per_omega = solves as f64 / plan.omegas.len().max(1) as f64;
-        let steps = |omega: f64| {
-            let fixed = settings.steps_per_cycle as f64;
-            match settings.engine {
-                Engine::Rk => fixed,
-                Engine::Exact => fixed.max(2.0 * std::f64::consts::PI / omega * fastest_rate),
+        let per_cycle = |omega: f64| match settings.engine {
+            Engine::Rk => settings.steps_per_cycle as f64 * SECONDS_PER_RK_STEP,
+            Engine::Exact => {
+                let substeps = 2.0 * std::f64::consts::PI / omega * fastest_rate;
+                EXACT_SECONDS_PER_CYCLE + substeps * EXACT_SECONDS_PER_SUBSTEP
             }
         };
+        let sampling = record as f64 * settings.samples_per_cycle as f64 * SECONDS_PER_SAMPLE;
         let cpu = plan
             .omegas
             .iter()
-            .map(|&w| per_omega * cycles as f64 * steps(w) * SECONDS_PER_RK_STEP)
+            .map(|&w| per_omega * (cycles as f64 * per_cycle(w) + sampling))
             .sum::<f64>();
         // rows: one per solve at most (several starts may each find a state)
         let memory = solves.saturating_mul(BYTES_PER_ROW);
@@ -99,9 +108,11 @@ impl Budget {
     }
 }
 
-/// `90 s`, `12.5 min`, `3.2 h`, `4.1 days`.
+/// `0.4 s`, `90 s`, `12.5 min`, `3.2 h`, `4.1 days`.
 pub fn human_duration(seconds: f64) -> String {
-    if seconds < 120.0 {
+    if seconds < 10.0 {
+        format!("{seconds:.1} s")
+    } else if seconds < 120.0 {
         format!("{seconds:.0} s")
     } else if seconds < 7200.0 {
         format!("{:.1} min", seconds / 60.0)
@@ -126,7 +137,7 @@ mod tests {
     }
 
     /// RK's cost does not depend on Omega (a fixed count per cycle); the exact engine's grows
-    /// as its substeps, `2 pi / Omega x rate` per cycle, once they outnumber the steps setting.
+    /// as its substeps, `2 pi / Omega x rate` per cycle; both pay for the record's samples.
     #[test]
     fn exact_engine_budget_counts_its_substeps_at_small_omega() {
         let rate = 1.7;
@@ -137,16 +148,21 @@ mod tests {
         let cost = |engine, w: f64| {
             Budget::estimate(&plan(vec![w]), &settings(engine), 2, 1, rate).cpu_seconds
         };
-        let (s, c) = (512.0, 500.0);
+        // default window: 300 + 200 cycles, 512 samples (and RK steps) per cycle
+        let (c, record, s) = (500.0, 200.0, 512.0);
+        let sampling = record * s * SECONDS_PER_SAMPLE;
         for w in [0.001, 0.01, 0.8] {
-            assert_eq!(cost(Engine::Rk, w), 2.0 * c * s * SECONDS_PER_RK_STEP);
-            let sub = (2.0 * std::f64::consts::PI / w * rate).max(s);
-            let want = 2.0 * c * sub * SECONDS_PER_RK_STEP;
+            let rk = 2.0 * (c * s * SECONDS_PER_RK_STEP + sampling);
+            assert!((cost(Engine::Rk, w) - rk).abs() < 1e-12 * rk);
+            let sub = 2.0 * std::f64::consts::PI / w * rate;
+            let want =
+                2.0 * (c * (EXACT_SECONDS_PER_CYCLE + sub * EXACT_SECONDS_PER_SUBSTEP) + sampling);
             assert!(
                 (cost(Engine::Exact, w) - want).abs() < 1e-12 * want,
                 "Omega {w}"
             );
         }
+        assert!(cost(Engine::Exact, 0.001) > 50.0 * cost(Engine::Exact, 0.8));
         // a grid sums its Omegas
         let both = Budget::estimate(
             &plan(vec![0.001, 0.8]),
