@@ -31,7 +31,14 @@ use gearphase::solve::rk;
 pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
+    /// Do not print the gear set's geometry warnings (undercut, interference) on stderr; JSON
+    /// outputs still list them
+    #[arg(long, short, global = true)]
+    pub quiet: bool,
 }
+
+/// Set once from `--quiet` before the command runs; read by [`print_warnings`].
+static QUIET: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
@@ -75,6 +82,7 @@ pub enum Command {
 
 /// Run the parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
+    QUIET.store(cli.quiet, std::sync::atomic::Ordering::Relaxed);
     match cli.command {
         Some(Command::Theory(a)) => theory::run(a),
         Some(Command::Simulate(a)) => simulate::run(a),
@@ -96,8 +104,11 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
     }
 }
 
-/// Print geometry warnings to stderr (data stays on stdout).
+/// Print geometry warnings to stderr (data stays on stdout), unless `--quiet`.
 pub fn print_warnings(warnings: &[gearphase::model::GeometryWarning]) {
+    if QUIET.load(std::sync::atomic::Ordering::Relaxed) {
+        return;
+    }
     for w in warnings {
         eprintln!("warning: {}", w.message);
     }
@@ -114,8 +125,8 @@ pub fn note_long_run(model: &Model, settings: &gearphase::SolveSettings, omega: 
     }
 }
 
-/// The note for `runs` steady states at `omega` whose estimated time, the sweep budget's upper
-/// bound ([`gearphase::sweep::Budget`]), exceeds [`LONG_RUN_SECONDS`]. The exact engine's cost
+/// The note for `runs` steady states at `omega` whose estimated time, the sweep budget's
+/// ([`gearphase::sweep::Budget`]), exceeds [`LONG_RUN_SECONDS`]. The exact engine's cost
 /// grows as `1/Omega` (its substeps follow the fastest mode), so a small Omega can take minutes
 /// with no other output.
 fn long_run_note(
@@ -139,7 +150,7 @@ fn long_run_note(
     );
     (b.wall_seconds > LONG_RUN_SECONDS).then(|| {
         format!(
-            "note: at Omega = {omega} this may take up to {} ({} mesh cycles of {:.3e} time \
+            "note: at Omega = {omega} this may take about {} ({} mesh cycles of {:.3e} time \
              units each)",
             human_duration(b.wall_seconds),
             b.cycles_per_solve,
@@ -202,9 +213,12 @@ mod tests {
         let st = gearphase::SolveSettings::default();
         let note = long_run_note(&m, &st, 1e-6, 1).expect("announced");
         assert!(
-            note.contains("Omega = 0.000001") && note.contains("min"),
+            note.contains("Omega = 0.000001") && note.contains("about"),
             "{note}"
         );
+        // 1e-7 takes ten times as long: minutes
+        let note = long_run_note(&m, &st, 1e-7, 1).expect("announced");
+        assert!(note.contains("min"), "{note}");
         assert!(long_run_note(&m, &st, 0.8, 1).is_none());
         assert!(long_run_note(&m, &st, 0.01, 1).is_none());
     }
