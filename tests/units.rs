@@ -112,3 +112,29 @@ fn speed_options_exclude_each_other() {
         assert!(String::from_utf8_lossy(&out.stderr).contains("cannot be used with"));
     }
 }
+
+#[test]
+fn quiet_leaves_the_geometry_warnings_out() {
+    let run = |args: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_gearphase"))
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(out.status.success());
+        String::from_utf8(out.stderr).unwrap()
+    };
+    let base = ["theory", "--preset", "ratio1"];
+    assert_eq!(run(&base).matches("warning:").count(), 4);
+    assert_eq!(
+        run(&[&base[..], &["--quiet"]].concat())
+            .matches("warning:")
+            .count(),
+        0
+    );
+    assert_eq!(
+        run(&[&["-q"][..], &base[..]].concat())
+            .matches("warning:")
+            .count(),
+        0
+    );
+}
