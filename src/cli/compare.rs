@@ -200,6 +200,10 @@ fn gear_sets(a: &CompareArgs) -> anyhow::Result<Vec<GearSet>> {
     Ok(out)
 }
 
+/// Seconds per gear set beyond its grid: the branch at phi = 0 by continuation and the plots
+/// (measured, docs/estimates.md).
+const BRANCH_AND_PLOTS_SECONDS: f64 = 2.5;
+
 pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     if !(a.tolerance.is_finite() && a.tolerance >= 0.0) {
         anyhow::bail!(
@@ -208,6 +212,12 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
         );
     }
     let sets = gear_sets(&a)?;
+    if a.grid.physical_speed() && sets.len() > 1 {
+        anyhow::bail!(
+            "invalid --rpm/--mesh-hz: compare puts several gear sets on one Omega axis, and their \
+             natural frequencies differ (allowed: --omega, or one gear set)"
+        );
+    }
     let settings = a.solve.settings()?;
     let mut plans = Vec::new();
     for s in &sets {
@@ -266,10 +276,13 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
         );
     }
     eprintln!(
-        "compare: {} gear sets, {} steady states (estimated {} on an idle machine)",
+        "compare: {} gear sets, {} steady states (estimated {} on an idle machine, with the \
+         branches and plots)",
         sets.len(),
         budget.solves,
-        gearphase::sweep::human_duration(budget.wall_seconds)
+        gearphase::sweep::human_duration(
+            budget.wall_seconds + sets.len() as f64 * BRANCH_AND_PLOTS_SECONDS
+        )
     );
     let resumed_rows: usize = resumed.iter().map(Vec::len).sum();
     let cancel = interrupt_flag()?;
@@ -379,6 +392,8 @@ struct Findings {
     mean_reduction: f64,
     max_reduction: f64,
     max_reduction_omega: f64,
+    /// The best and worst grid phases at the largest reduction.
+    max_reduction_phases: [f64; 2],
     /// Means over Omega of the max and min RMS over phi and of the number of optimal phases.
     mean_rms_max: f64,
     mean_rms_min: f64,
@@ -394,6 +409,7 @@ struct Peak {
     /// (max - min)/max as a fraction.
     reduction: f64,
     best_phase: f64,
+    worst_phase: f64,
     nearest: Option<gearphase::model::Resonance>,
 }
 
@@ -427,8 +443,8 @@ impl Findings {
 }
 
 impl Peak {
-    /// Omega, max and min RMS, reduction [%], best phase, nearest linear resonance.
-    fn cells(&self) -> [String; 6] {
+    /// Omega, max and min RMS, reduction [%], best and worst phase, nearest linear resonance.
+    fn cells(&self) -> [String; 7] {
         let nearest = self
             .nearest
             .as_ref()
@@ -448,6 +464,7 @@ impl Peak {
             rms_text(self.min),
             percent_text(self.reduction),
             format!("{:.5}", self.best_phase),
+            format!("{:.5}", self.worst_phase),
             nearest,
         ]
     }
@@ -480,6 +497,7 @@ fn findings(s: &GearSet, r: &SetResult) -> Findings {
                 min: p.min,
                 reduction: p.reduction,
                 best_phase: p.best_phase,
+                worst_phase: p.worst_phase,
                 nearest,
             }
         })
@@ -489,6 +507,7 @@ fn findings(s: &GearSet, r: &SetResult) -> Findings {
         mean_reduction: mean(&|p| p.reduction),
         max_reduction: best.reduction,
         max_reduction_omega: best.omega,
+        max_reduction_phases: [best.best_phase, best.worst_phase],
         mean_rms_max: mean(&|p| p.max),
         mean_rms_min: mean(&|p| p.min),
         mean_count: mean(&|p| p.count as f64),
@@ -573,7 +592,7 @@ fn write_tables(
     gearphase::io::write_atomic(&res, |w| {
         writeln!(
             w,
-            "gear_set,omega_nd,rms_max_nd,rms_min_nd,reduction_percent,best_phase_cycles,nearest_linear_resonance"
+            "gear_set,omega_nd,rms_max_nd,rms_min_nd,reduction_percent,best_phase_cycles,worst_phase_cycles,nearest_linear_resonance"
         )?;
         for (s, f) in sets.iter().zip(&all) {
             for p in &f.peaks {
@@ -722,10 +741,12 @@ fn report_md(
         };
         let _ = writeln!(
             r,
-            "The best phase lowers RMS u1' by {} % on average over the band and by up to {} % (at Omega = {}); {}.\n",
+            "The best phase lowers RMS u1' by {} % on average over the band and by up to {} % (at Omega = {}: best phase {:.5}, worst {:.5}); {}.\n",
             percent_text(f.mean_reduction),
             percent_text(f.max_reduction),
             omega_text(f.max_reduction_omega),
+            f.max_reduction_phases[0],
+            f.max_reduction_phases[1],
             crit
         );
         if f.peaks.is_empty() {
@@ -741,9 +762,9 @@ fn report_md(
             );
             let _ = writeln!(
                 r,
-                "| Omega | max RMS u1' | min RMS u1' | reduction [%] | best phase | nearest linear resonance |"
+                "| Omega | max RMS u1' | min RMS u1' | reduction [%] | best phase | worst phase | nearest linear resonance |"
             );
-            let _ = writeln!(r, "|---|---|---|---|---|---|");
+            let _ = writeln!(r, "|---|---|---|---|---|---|---|");
             for p in &f.peaks {
                 let _ = writeln!(r, "| {} |", p.cells().join(" | "));
             }
@@ -765,16 +786,17 @@ fn report_md(
                 "Branch of periodic orbits at phi = {PHI0}, over marching sweeps up and down: ![branch {n}](branch_{n}.png)\n"
             );
         }
-        let np = results
+        let unjudged = results
             .iter()
             .zip(sets)
             .find(|(_, x)| x.name == *n)
-            .map(|(res, _)| res.rows.iter().filter(|row| !row.periodic).count())
-            .unwrap_or(0);
-        if np > 0 {
+            .and_then(|(res, _)| {
+                gearphase::measure::verdict_summary(res.rows.iter().map(|row| row.verdict))
+            });
+        if let Some(line) = unjudged {
             let _ = writeln!(
                 r,
-                "{np} grid points are not periodic (quasi-periodic or chaotic, or not yet settled): their RMS is a window average.\n"
+                "Steady-state verdict (docs/verdict.md) {line}; the `verdict` column of the sweep CSV marks them.\n"
             );
         }
     }

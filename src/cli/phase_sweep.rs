@@ -7,11 +7,13 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 
-use gearphase::measure::{OptimalPhase, PhaseVerdict};
+use gearphase::measure::{OptimalPhase, PhaseVerdict, Verdict, verdict_summary};
 use gearphase::orbit::SteadyPath;
 use gearphase::sweep::{Budget, DEFAULT_TOLERANCE_FRACTION, GridCell, phase_sweep};
+use gearphase::units::Units;
 use gearphase::{Model, OperatingPoint};
 
+use super::args::SpeedArgs;
 use super::{ParamArgs, SolveArgs, print_json, print_warnings, sig, warn_coarse_rk};
 
 #[derive(Args, Debug)]
@@ -20,9 +22,8 @@ pub struct PhaseSweepArgs {
     pub params: ParamArgs,
     #[command(flatten)]
     pub solve: SolveArgs,
-    /// Dimensionless mesh frequency Omega
-    #[arg(long)]
-    pub omega: f64,
+    #[command(flatten)]
+    pub speed: SpeedArgs,
     /// Phases over the complete range [0, g/z2), endpoint excluded
     #[arg(long, default_value_t = 41)]
     pub points: usize,
@@ -44,14 +45,39 @@ pub struct PhaseSweepArgs {
 struct Output<'a> {
     teeth: [u32; 4],
     omega: f64,
+    /// Stage-I mesh frequency [Hz] and input-shaft speed [rpm] of Omega (docs/units.md).
+    mesh_hz: f64,
+    input_rpm: f64,
+    /// Multiply a dimensionless RMS by this for the DTE velocity in m/s (`b1 wn`).
+    velocity_scale_m_per_s: f64,
     phase_range: f64,
     tolerance: f64,
     phase: &'a [f64],
     rms_u1_dot: &'a [f64],
     rms_u3_dot: &'a [f64],
     periodic: &'a [bool],
+    /// The steady-state verdict per point (docs/verdict.md) and the period in mesh cycles.
+    verdict: Vec<Verdict>,
+    period_mesh_cycles: Vec<Option<u32>>,
     /// How each point's steady state was found (march, shoot, auto-shoot, auto-march).
     steady: Vec<SteadyPath>,
+    /// The worth of the phase for u1' (grid values): worst and best phase, max and min RMS,
+    /// `100 (max - min) / max`; the same with `_u3` for u3'.
+    worst_phase: f64,
+    best_phase: f64,
+    rms_max: f64,
+    rms_min: f64,
+    reduction_percent: f64,
+    worst_phase_u3: f64,
+    best_phase_u3: f64,
+    rms_max_u3: f64,
+    rms_min_u3: f64,
+    reduction_percent_u3: f64,
+    /// The same extremes as DTE velocities [m/s].
+    rms_max_m_per_s: f64,
+    rms_min_m_per_s: f64,
+    rms_max_u3_m_per_s: f64,
+    rms_min_u3_m_per_s: f64,
     no_effect: bool,
     optimal_phases: Vec<f64>,
     optimal: &'a [OptimalPhase],
@@ -63,12 +89,14 @@ struct Output<'a> {
 pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
     let model = Model::new(&a.params.params()?)?;
     let settings = a.solve.settings()?;
-    warn_coarse_rk(&model, &settings, a.omega);
-    let one = OperatingPoint::new(a.omega, 0.0);
+    let omega = a.speed.omega(&model, None)?;
+    let units = Units::of(&model);
+    warn_coarse_rk(&model, &settings, omega);
+    let one = OperatingPoint::new(omega, 0.0);
     one.validate()?;
     gearphase::solve::cost::check_run(&model, one, &settings)?;
     Budget::of_points(
-        &[a.omega],
+        &[omega],
         a.points as f64,
         &settings,
         model.phasing.system_period_cycles(),
@@ -80,11 +108,11 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
     bar.set_style(ProgressStyle::with_template(
         "{msg} {bar:30} {pos}/{len} [{elapsed} < {eta}]",
     )?);
-    bar.set_message(format!("phase sweep at Omega {}", a.omega));
+    bar.set_message(format!("phase sweep at Omega {}", omega));
     let progress = |_: &GridCell, done: usize, _: usize| bar.set_position(done as u64);
     let sweep = phase_sweep(
         &model,
-        a.omega,
+        omega,
         a.points,
         a.tolerance,
         &settings,
@@ -96,31 +124,60 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
         gearphase::io::write_atomic(path, |w| {
             writeln!(
                 w,
-                "phase,rms_u1_dot,rms_u3_dot,impact_stage1,impact_stage2,periodic,steady"
+                "phase,rms_u1_dot,rms_u3_dot,impact_stage1,impact_stage2,periodic,steady,verdict,period_mesh_cycles"
             )?;
             for c in &sweep.cells {
                 writeln!(
                     w,
-                    "{},{},{},{},{},{},{}",
-                    c.phase, c.rms[0], c.rms[1], c.impact[0], c.impact[1], c.periodic, c.steady
+                    "{},{},{},{},{},{},{},{},{}",
+                    c.phase,
+                    c.rms[0],
+                    c.rms[1],
+                    c.impact[0],
+                    c.impact[1],
+                    c.periodic,
+                    c.steady,
+                    c.verdict,
+                    c.period_mesh_cycles
+                        .map_or(String::new(), |p| p.to_string())
                 )?;
             }
             Ok(())
         })?;
         eprintln!("wrote {}", path.display());
     }
+    let (w1, w3) = (sweep.worth_u1, sweep.worth_u3);
     let phases = |v: &PhaseVerdict| v.optimal.iter().map(|o| o.phase).collect::<Vec<_>>();
     if a.json {
         return print_json(&Output {
             teeth: model.teeth,
-            omega: a.omega,
+            omega,
+            mesh_hz: units.mesh_hz(omega),
+            input_rpm: units.input_rpm(omega),
+            velocity_scale_m_per_s: units.velocity_m_per_s(1.0),
             phase_range: sweep.phase_range,
             tolerance: a.tolerance,
             phase: &sweep.phase,
             rms_u1_dot: &sweep.rms_u1_dot,
             rms_u3_dot: &sweep.rms_u3_dot,
             periodic: &sweep.periodic,
+            verdict: sweep.cells.iter().map(|c| c.verdict).collect(),
+            period_mesh_cycles: sweep.cells.iter().map(|c| c.period_mesh_cycles).collect(),
             steady: sweep.cells.iter().map(|c| c.steady).collect(),
+            worst_phase: w1.worst_phase,
+            best_phase: w1.best_phase,
+            rms_max: w1.rms_max,
+            rms_min: w1.rms_min,
+            reduction_percent: w1.reduction_percent,
+            worst_phase_u3: w3.worst_phase,
+            best_phase_u3: w3.best_phase,
+            rms_max_u3: w3.rms_max,
+            rms_min_u3: w3.rms_min,
+            reduction_percent_u3: w3.reduction_percent,
+            rms_max_m_per_s: units.velocity_m_per_s(w1.rms_max),
+            rms_min_m_per_s: units.velocity_m_per_s(w1.rms_min),
+            rms_max_u3_m_per_s: units.velocity_m_per_s(w3.rms_max),
+            rms_min_u3_m_per_s: units.velocity_m_per_s(w3.rms_min),
             no_effect: sweep.verdict_u1.no_effect,
             optimal_phases: phases(&sweep.verdict_u1),
             optimal: &sweep.verdict_u1.optimal,
@@ -137,9 +194,15 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
         z[1],
         z[2],
         z[3],
-        a.omega,
+        omega,
         a.points,
         sweep.phase_range
+    );
+    outln!(
+        "             stage-I mesh {:.1} Hz, input shaft {:.0} rpm; RMS 1 = {} m/s DTE velocity",
+        units.mesh_hz(omega),
+        units.input_rpm(omega),
+        sig(units.velocity_m_per_s(1.0))
     );
     outln!(
         "{:>10} {:>12} {:>12}  impact I / II",
@@ -155,10 +218,28 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
             c.rms[1],
             c.impact[0],
             c.impact[1],
-            if c.periodic { "" } else { "  (not periodic)" }
+            match c.verdict {
+                Verdict::Periodic => "",
+                Verdict::NotSettled => "  (not settled)",
+                Verdict::NotPeriodic => "  (not periodic)",
+            }
         );
     }
-    for (name, v) in [("u1'", &sweep.verdict_u1), ("u3'", &sweep.verdict_u3)] {
+    for (name, v, w) in [
+        ("u1'", &sweep.verdict_u1, w1),
+        ("u3'", &sweep.verdict_u3, w3),
+    ] {
+        outln!(
+            "{name}: best phase {:.6} (RMS {}, {} m/s), worst {:.6} (RMS {}, {} m/s): the best phase \
+             lowers the RMS by {:.1} %",
+            w.best_phase,
+            sig(w.rms_min),
+            sig(units.velocity_m_per_s(w.rms_min)),
+            w.worst_phase,
+            sig(w.rms_max),
+            sig(units.velocity_m_per_s(w.rms_max)),
+            w.reduction_percent
+        );
         if v.no_effect {
             outln!(
                 "{name}: phase has no effect (max - min = {:.2e} < tolerance {:.2e})",
@@ -179,10 +260,8 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
             outln!("{name}: optimal phases {}", list.join(", "));
         }
     }
-    if sweep.periodic.iter().any(|p| !p) {
-        outln!(
-            "note: some points are not periodic (halves differ by > 1e-3); their RMS is a window average"
-        );
+    if let Some(line) = verdict_summary(sweep.cells.iter().map(|c| c.verdict)) {
+        outln!("verdict {line}");
     }
     Ok(())
 }

@@ -5,11 +5,13 @@ use std::path::PathBuf;
 use clap::Args;
 use serde::Serialize;
 
-use gearphase::measure::{Impact, POINCARE_TOLERANCE, SpectrumAnalyzer, poincare_period};
-
-/// Relative tolerance for repeated points of the Poincare section.
 use gearphase::Model;
+use gearphase::measure::{
+    Impact, POINCARE_TOLERANCE, SpectrumAnalyzer, SteadyVerdict, Verdict, poincare_period,
+    steady_verdict,
+};
 use gearphase::orbit::{ShotOrbit, SteadyPath, steady_state_with};
+use gearphase::units::Units;
 
 use super::{
     ParamArgs, PointArgs, SolveArgs, note_long_run, print_json, print_warnings, sig, warn_coarse_rk,
@@ -49,14 +51,31 @@ impl SimulateArgs {
 struct SimulateOutput {
     teeth: [u32; 4],
     omega: f64,
+    /// Stage-I mesh frequency [Hz] and input-shaft speed [rpm] of Omega (docs/units.md).
+    mesh_hz: f64,
+    input_rpm: f64,
     phase: f64,
     phase_canonical: f64,
     phase_reduced: bool,
     phase_range: f64,
     rms_u1_dot: f64,
     rms_u3_dot: f64,
+    /// The RMS as DTE velocities `b1 wn u'` [m/s].
+    rms_u1_dot_m_per_s: f64,
+    rms_u3_dot_m_per_s: f64,
     impact: [Impact; 2],
+    /// The steady-state verdict (docs/verdict.md): periodic, not-settled or not-periodic.
+    verdict: Verdict,
+    /// The response's period in stage-I mesh cycles; null unless periodic.
+    period_mesh_cycles: Option<u32>,
+    /// What fixes a verdict other than periodic (null when periodic).
+    verdict_hint: Option<String>,
+    /// The Poincare mismatch the verdict rests on, and the transient it suggests.
+    poincare_mismatch: f64,
+    suggested_transient_cycles: Option<u64>,
+    /// Same as `verdict == "periodic"`.
     periodic: bool,
+    /// Largest relative difference of the record halves' RMS (a diagnostic).
     halves_difference: f64,
     transient_cycles: u64,
     record_cycles: u64,
@@ -81,7 +100,7 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     let model = Model::new(&a.params.params()?)?;
     let mut settings = a.solve.settings()?;
     settings.keep_series = true;
-    let op = a.point.point();
+    let op = a.point.point(&model)?;
     warn_coarse_rk(&model, &settings, op.omega);
     note_long_run(&model, &settings, op.omega, 1);
     let found = steady_state_with(&model, op, &settings)?;
@@ -95,20 +114,31 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
             path.display()
         );
     }
+    let units = Units::of(&model);
+    let verdict = steady_verdict(s);
     let u1dot = series.column(3);
     let spectrum =
         SpectrumAnalyzer::new(u1dot.len()).analyze(&u1dot, settings.samples_per_cycle as f64);
     let out = SimulateOutput {
         teeth: model.teeth,
         omega: s.omega,
+        mesh_hz: units.mesh_hz(s.omega),
+        input_rpm: units.input_rpm(s.omega),
         phase: s.phase,
         phase_canonical: s.phase_canonical,
         phase_reduced: (s.phase - s.phase_canonical).abs() > 1e-12,
         phase_range: model.phasing.phase_range(),
         rms_u1_dot: s.rms[0],
         rms_u3_dot: s.rms[1],
+        rms_u1_dot_m_per_s: units.velocity_m_per_s(s.rms[0]),
+        rms_u3_dot_m_per_s: units.velocity_m_per_s(s.rms[1]),
         impact: s.impact,
-        periodic: s.periodic,
+        verdict: verdict.verdict,
+        period_mesh_cycles: verdict.period_mesh_cycles,
+        verdict_hint: verdict.hint(),
+        poincare_mismatch: verdict.mismatch,
+        suggested_transient_cycles: verdict.suggested_transient_cycles,
+        periodic: verdict.is_periodic(),
         halves_difference: s.halves_difference,
         transient_cycles: s.transient_cycles,
         record_cycles: s.record_cycles,
@@ -141,6 +171,11 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         out.omega,
         out.phase_canonical
     );
+    outln!(
+        "                  stage-I mesh {:.1} Hz, input shaft {:.0} rpm",
+        out.mesh_hz,
+        out.input_rpm
+    );
     if out.phase_reduced {
         outln!(
             "                  (phi = {} reduced to its canonical value in [0, {:.6}): the same system)",
@@ -155,48 +190,50 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         out.system_period_mesh_cycles
     );
     outln!(
-        "RMS u1' (stage I)  {}   impact: {}",
+        "RMS u1' (stage I)  {} ({} m/s DTE velocity)   impact: {}",
         sig(out.rms_u1_dot),
+        sig(out.rms_u1_dot_m_per_s),
         out.impact[0].describe()
     );
     outln!(
-        "RMS u3' (stage II) {}   impact: {}",
+        "RMS u3' (stage II) {} ({} m/s DTE velocity)   impact: {}",
         sig(out.rms_u3_dot),
+        sig(out.rms_u3_dot_m_per_s),
         out.impact[1].describe()
     );
     print_steady(&out);
-    if found.path.shot() {
-        // periodic by construction: the halves are whole orbit periods
-    } else if out.periodic {
-        outln!(
-            "steady state      periodic (halves differ by {:.1e})",
-            out.halves_difference
-        );
-    } else {
-        outln!(
-            "steady state      NOT periodic: the two halves of the record differ by {:.2e} (> 1e-3); the response is \
-             quasi-periodic or chaotic, or needs a longer --transient-cycles; RMS values are window averages",
-            out.halves_difference
-        );
-    }
-    match out.poincare_period {
-        Some(1) => outln!(
-            "Poincare section  {} points, one fixed point: period = system period",
-            out.poincare_points
-        ),
-        Some(p) => outln!(
-            "Poincare section  {} points repeating every {p} system periods (subharmonic)",
-            out.poincare_points
-        ),
-        None => outln!(
-            "Poincare section  {} points, no repetition: quasi-periodic, chaotic or not settled",
-            out.poincare_points
-        ),
-    }
+    print_verdict(&out, &verdict);
     if let Some(o) = out.dominant_order_u1_dot {
         outln!("spectrum of u1'   dominant order {o:.3} of the stage-I mesh frequency");
     }
     Ok(())
+}
+
+/// The one steady-state verdict, what it rests on, and its hint.
+fn print_verdict(out: &SimulateOutput, v: &SteadyVerdict) {
+    let period = match v.period_mesh_cycles {
+        Some(c) => format!(
+            "; {} system period{}",
+            c / out.system_period_mesh_cycles,
+            if c == out.system_period_mesh_cycles {
+                ""
+            } else {
+                "s"
+            }
+        ),
+        None => String::new(),
+    };
+    outln!(
+        "steady state      {}  (Poincare section of {} points, mismatch {:.1e}{period}; record \
+         halves differ by {:.1e})",
+        v.describe(),
+        out.poincare_points,
+        v.mismatch,
+        out.halves_difference
+    );
+    if let Some(h) = v.hint() {
+        outln!("hint              {h}");
+    }
 }
 
 /// How the steady state was found (`--steady`).

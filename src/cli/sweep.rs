@@ -14,7 +14,7 @@ use gearphase::sweep::{
 
 use super::grid::{
     GridArgs, RunIdentity, Unfinished, check_budget, check_writable_file, interrupt_flag,
-    run_with_progress,
+    run_with_progress, worth_line,
 };
 use super::{Choice, ParamArgs, SolveArgs, print_json, print_warnings};
 
@@ -202,6 +202,7 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         eprintln!("wrote {} rows to {}", rows.len(), csv.display());
     }
     summarize(&plan, &rows);
+    summarize_worth(&plan, &rows, model.phasing.phase_range());
     if a.json {
         return print_json(&Output {
             gear_set: &params.name,
@@ -216,6 +217,27 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         super::out::with_stdout(|w| write_csv(w, &rows));
     }
     Ok(())
+}
+
+/// The worth of the phase on stderr, when the phases cover the complete range evenly.
+fn summarize_worth(plan: &SweepPlan, rows: &[SweepRow], range: f64) {
+    let Some(direction) = rows.first().map(|r| r.direction) else {
+        return;
+    };
+    for stage in 0..2 {
+        let d = gearphase::sweep::optimal_distribution(
+            rows,
+            &plan.omegas,
+            &plan.phases,
+            range,
+            direction,
+            stage,
+            gearphase::sweep::DEFAULT_TOLERANCE_FRACTION,
+        );
+        if let Some(line) = d.ok().as_ref().and_then(worth_line) {
+            eprintln!("{line}");
+        }
+    }
 }
 
 /// Findings on stderr: non-periodic points, branches that differ, several states per point.
@@ -234,12 +256,8 @@ fn summarize(plan: &SweepPlan, rows: &[SweepRow]) {
             rows.len()
         );
     }
-    let np = rows.iter().filter(|r| !r.periodic).count();
-    if np > 0 {
-        eprintln!(
-            "note: {np} of {} rows are not periodic (record halves differ by > 1e-3)",
-            rows.len()
-        );
+    if let Some(line) = gearphase::measure::verdict_summary(rows.iter().map(|r| r.verdict)) {
+        eprintln!("verdict {line}; see the verdict column");
     }
     if let Mode::Continuation(Continuation::Both) = plan.mode {
         let diffs = gearphase::sweep::branch_differences(rows, 0.01);

@@ -4,11 +4,21 @@ use serde::Serialize;
 
 use super::plan::SweepPlan;
 use crate::error::{Error, Result};
-use crate::solve::SolveSettings;
-use crate::solve::cost::{record_memory_bytes, steps_per_cycle};
+use crate::solve::{Engine, SolveSettings};
+use crate::solve::cost::record_memory_bytes;
 
 pub use crate::numfmt::human_duration;
-pub use crate::solve::cost::SECONDS_PER_RK_STEP;
+
+/// CPU seconds per Runge-Kutta step of the reference engine, measured on the development
+/// machine and rounded up (docs/estimates.md).
+pub const SECONDS_PER_RK_STEP: f64 = 1.0e-7;
+/// CPU seconds per stage-I mesh cycle of the exact engine besides its substeps: the stiffness
+/// switches and contact crossings of the cycle (docs/estimates.md).
+pub const EXACT_SECONDS_PER_CYCLE: f64 = 0.8e-6;
+/// CPU seconds per substep of the exact engine (about one per radian of the fastest mode).
+pub const EXACT_SECONDS_PER_SUBSTEP: f64 = 2.0e-8;
+/// CPU seconds per sample of the recorded window (`samples_per_cycle` per record cycle).
+pub const SECONDS_PER_SAMPLE: f64 = 2.0e-9;
 
 /// Bytes kept per result row (row, journal and output buffers), rounded up.
 pub const BYTES_PER_ROW: u64 = 512;
@@ -34,9 +44,12 @@ impl Budget {
     /// Estimate for `plan` at system period `period` (stage-I cycles) on `threads` workers, for a
     /// model whose fastest mode is `fastest_rate` ([`crate::Model::fastest_rate`]).
     ///
-    /// A solve is counted as `cycles x steps` reference steps ([`steps_per_cycle`]): for the
-    /// exact engine its substeps outnumber the steps setting at small Omega (below about 0.02
-    /// for the presets at 512).
+    /// A solve costs, per stage-I cycle of transient and record: Runge-Kutta's `steps_per_cycle`
+    /// steps, or the exact engine's fixed cost per cycle plus its substeps, about one per radian
+    /// of the fastest mode (`2 pi / Omega x fastest_rate` per cycle), which dominate at small
+    /// Omega; and per record cycle its `samples_per_cycle` samples. The constants are measured
+    /// CPU times (docs/estimates.md); the wall time assumes the threads have the cores to
+    /// themselves.
     pub fn estimate(
         plan: &SweepPlan,
         settings: &SolveSettings,
@@ -68,14 +81,17 @@ impl Budget {
         let (transient, record) = settings.window(period);
         let cycles = transient + record;
         let solves = (per_omega * omegas.len() as f64).min(u64::MAX as f64) as u64;
+        let per_cycle = |omega: f64| match settings.engine {
+            Engine::Rk => settings.steps_per_cycle as f64 * SECONDS_PER_RK_STEP,
+            Engine::Exact => {
+                let substeps = 2.0 * std::f64::consts::PI / omega * fastest_rate;
+                EXACT_SECONDS_PER_CYCLE + substeps * EXACT_SECONDS_PER_SUBSTEP
+            }
+        };
+        let sampling = record as f64 * settings.samples_per_cycle as f64 * SECONDS_PER_SAMPLE;
         let cpu = omegas
             .iter()
-            .map(|&w| {
-                per_omega
-                    * cycles as f64
-                    * steps_per_cycle(settings, w, fastest_rate)
-                    * SECONDS_PER_RK_STEP
-            })
+            .map(|&w| per_omega * (cycles as f64 * per_cycle(w) + sampling))
             .sum::<f64>();
         // rows: one per solve at most (several starts may each find a state); and the records of
         // the solves running at once
@@ -135,7 +151,7 @@ mod tests {
     }
 
     /// RK's cost does not depend on Omega (a fixed count per cycle); the exact engine's grows
-    /// as its substeps, `2 pi / Omega x rate` per cycle, once they outnumber the steps setting.
+    /// as its substeps, `2 pi / Omega x rate` per cycle; both pay for the record's samples.
     #[test]
     fn exact_engine_budget_counts_its_substeps_at_small_omega() {
         let rate = 1.7;
@@ -146,16 +162,21 @@ mod tests {
         let cost = |engine, w: f64| {
             Budget::estimate(&plan(vec![w]), &settings(engine), 2, 1, rate).cpu_seconds
         };
-        let (s, c) = (512.0, 500.0);
+        // default window: 300 + 200 cycles, 512 samples (and RK steps) per cycle
+        let (c, record, s) = (500.0, 200.0, 512.0);
+        let sampling = record * s * SECONDS_PER_SAMPLE;
         for w in [0.001, 0.01, 0.8] {
-            assert_eq!(cost(Engine::Rk, w), 2.0 * c * s * SECONDS_PER_RK_STEP);
-            let sub = (2.0 * std::f64::consts::PI / w * rate).max(s);
-            let want = 2.0 * c * sub * SECONDS_PER_RK_STEP;
+            let rk = 2.0 * (c * s * SECONDS_PER_RK_STEP + sampling);
+            assert!((cost(Engine::Rk, w) - rk).abs() < 1e-12 * rk);
+            let sub = 2.0 * std::f64::consts::PI / w * rate;
+            let want =
+                2.0 * (c * (EXACT_SECONDS_PER_CYCLE + sub * EXACT_SECONDS_PER_SUBSTEP) + sampling);
             assert!(
                 (cost(Engine::Exact, w) - want).abs() < 1e-12 * want,
                 "Omega {w}"
             );
         }
+        assert!(cost(Engine::Exact, 0.001) > 50.0 * cost(Engine::Exact, 0.8));
         // a grid sums its Omegas
         let both = Budget::estimate(
             &plan(vec![0.001, 0.8]),
