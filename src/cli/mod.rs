@@ -225,8 +225,8 @@ mod tests {
             note.contains("Omega = 1e-6") && note.contains("about"),
             "{note}"
         );
-        // 1e-7 takes ten times as long: minutes
-        let note = long_run_note(&m, &st, 1e-7, 1).expect("announced");
+        // 2e-7 takes five times as long: minutes (1e-7 is past the steps limit and refused)
+        let note = long_run_note(&m, &st, 2e-7, 1).expect("announced");
         assert!(note.contains("min"), "{note}");
         assert!(long_run_note(&m, &st, 0.8, 1).is_none());
         assert!(long_run_note(&m, &st, 0.01, 1).is_none());
