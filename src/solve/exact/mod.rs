@@ -441,8 +441,6 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             return;
         };
         let s = state_index(run.plan.levels, contact);
-        let (sample, built) = self.shared.sample(s);
-        self.stats.exponentials += built as u64;
         let integrals = self.shared.exact_rms.then(|| SegmentIntegrals {
             duration: c1 - open.c,
             sum: [0, 1].map(|m| open.acc[m][0] / self.shared.dtau_dc),
@@ -455,7 +453,8 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             contact,
             kappa: run.kappa,
             a: &self.shared.lti.fast[s],
-            sample,
+            shared: &self.shared,
+            built: Cell::new(false),
             state: s,
             ledger: self.defer.then_some(&self.ledger),
             due: Cell::new(None),
@@ -469,6 +468,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         if let Some(d) = seg.due.take() {
             o.sample_sums(d.half, d.samples, d.sums);
         }
+        self.stats.exponentials += seg.built.get() as u64;
     }
 
     /// Advance from `state` (inside piece `i` of the period starting at `base`) to `seg_end`,

@@ -4,6 +4,7 @@ use std::cell::{Cell, RefCell};
 
 use super::expm::{Operator, Series, Vector};
 use super::sampling::{DueSums, Offer, SampleTable, SumLedger};
+use super::shared::Shared;
 use super::system::Structured;
 use super::system::physical;
 use crate::model::Contact;
@@ -22,8 +23,12 @@ pub struct ExactSegment<'a, const N: usize> {
     pub kappa: [f64; 2],
     /// `A` of the segment's state, applied through its structure (for the series).
     pub a: &'a Structured<N>,
-    /// `e^{A d}` with `d = sample_dt` (tau), and the sample sums.
-    pub sample: &'a SampleTable<N>,
+    /// The Omega's parts, whose sample table of this state (`e^{A d}` with `d = sample_dt`,
+    /// and the sample sums) is built only when the observer samples: the monodromy's observer
+    /// never does.
+    pub shared: &'a Shared<N>,
+    /// Whether this segment built that table (for the engine's count of exponentials).
+    pub built: Cell<bool>,
     /// The state's index, and the engine's ledger of deferred sample sums (when it defers).
     pub state: usize,
     pub ledger: Option<&'a RefCell<SumLedger<N>>>,
@@ -40,6 +45,14 @@ pub struct ExactSegment<'a, const N: usize> {
 }
 
 impl<const N: usize> ExactSegment<'_, N> {
+    fn sample(&self) -> &SampleTable<N> {
+        let (table, built) = self.shared.sample(self.state);
+        if built {
+            self.built.set(true);
+        }
+        table
+    }
+
     fn z_at(&self, c: f64) -> Vector<N> {
         let c = c.clamp(self.c0, self.c1);
         let (cm, zm) = self.memo.get();
@@ -51,8 +64,11 @@ impl<const N: usize> ExactSegment<'_, N> {
         let dt = (c - cb) * self.dtau_dc;
         // floor (dt >= 0)
         let m = round::trunc((dt * self.per_sample + 1e-9).max(0.0));
-        for _ in 0..m as i64 {
-            z = self.sample.step * z;
+        if m > 0.0 {
+            let step = self.sample().step;
+            for _ in 0..m as i64 {
+                z = step * z;
+            }
         }
         let r = dt - m * self.sample_dt;
         // below 1e-12 of a sample the offset is the round-off of the sample times themselves
@@ -92,11 +108,12 @@ impl<const N: usize> Segment for ExactSegment<'_, N> {
     /// Summed at once, or deferred to the end of the run when the ledger takes them. A second
     /// request on the segment is declined (the caller then samples).
     fn request_sample_sums(&self, c_first: f64, n: u64, half: Half) -> bool {
-        if !self.sample.has_sums() || self.due.get().is_some() {
+        let sample = self.sample();
+        if !sample.has_sums() || self.due.get().is_some() {
             return false;
         }
         // centred on the state's drift solution: the ledger's moments too
-        let d = self.sample.center(&self.z_at(c_first));
+        let d = sample.center(&self.z_at(c_first));
         let offer = match self.ledger {
             Some(l) => l.borrow_mut().offer(self.state, n, half, &d),
             None => Offer::Now,
@@ -105,7 +122,7 @@ impl<const N: usize> Segment for ExactSegment<'_, N> {
             self.due.set(Some(DueSums {
                 half,
                 samples: n,
-                sums: self.sample.sums_centered(&d, n),
+                sums: sample.sums_centered(&d, n),
             }));
         }
         true
