@@ -284,3 +284,47 @@ fn continuation_in_phase_ends_on_the_marched_orbit() {
         marched.rms[0]
     );
 }
+
+/// The exact `dP/dOmega` of the continuation's Jacobian against central differences of the
+/// period map in Omega (h = 1e-6: truncation ~h^2, round-off ~1e-15/h), at fixed state, where
+/// the teeth separate (ratio1 Omega 0.8 and 0.5) and where they do not (1.3): 1e-6 of the
+/// largest entry. With static transmission error it is not formed (the difference is used).
+#[test]
+fn omega_derivative_is_the_derivative_of_the_period_map() {
+    let m = ratio1();
+    let s = SolveSettings::default();
+    for omega in [0.8, 0.5, 1.3] {
+        let op = OperatingPoint::new(omega, 0.0);
+        let y = steady_state(&m, op, &s).unwrap().poincare[0];
+        let image = PeriodMap::new(&m, op, 1, &s)
+            .unwrap()
+            .with_monodromy(y)
+            .unwrap();
+        let exact = image.omega_derivative.expect("no transmission error");
+        let h = 1e-6;
+        let at = |w: f64| {
+            PeriodMap::new(&m, OperatingPoint::new(w, 0.0), 1, &s)
+                .unwrap()
+                .map(y)
+                .unwrap()
+        };
+        let (up, down) = (at(omega + h), at(omega - h));
+        let scale = exact.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let worst = (0..6)
+            .map(|i| ((up[i] - down[i]) / (2.0 * h) - exact[i]).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            worst <= 1e-6 * scale,
+            "Omega {omega}: {worst:e} of {scale:e}"
+        );
+    }
+    let mut with_te = GearTrainParams::preset("ratio1").unwrap();
+    with_te.te_amplitude_mm = [0.01, 0.01];
+    let with_te = Model::new(&with_te).unwrap();
+    let op = OperatingPoint::new(0.8, 0.0);
+    let image = PeriodMap::new(&with_te, op, 1, &s)
+        .unwrap()
+        .with_monodromy(with_te.static_state())
+        .unwrap();
+    assert_eq!(image.omega_derivative, None);
+}

@@ -10,15 +10,45 @@
 //! smallest crossing speed met ([`Graze`]).
 
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 
 use nalgebra::Matrix6;
 
 use crate::model::{Contact, Model};
+use crate::solve::exact::expm::expm;
 use crate::solve::{Observer, Segment};
 
 /// `e^{A dtau}` per (stiffness levels, contact, dtau bits): the whole pieces recur every
-/// period and every Newton iteration.
-pub type ExpCache = HashMap<([usize; 2], [Contact; 2], u64), Matrix6<f64>>;
+/// period and every Newton iteration. Formed by the exact engine's scaling and squaring
+/// (`solve::exact::expm`: a degree-12 Taylor polynomial in five products, then the
+/// squarings), several times cheaper than nalgebra's Pade `exp` with its norm estimates.
+/// Keyed by a cheap multiplicative hash: most lengths (those ending on a crossing) are met
+/// once, so the map's time is mostly inserting and growing.
+pub type ExpCache =
+    HashMap<([usize; 2], [Contact; 2], u64), Matrix6<f64>, BuildHasherDefault<KeyHasher>>;
+
+/// A multiply-rotate hash of the key's words (the keys are not chosen by an adversary).
+#[derive(Default)]
+pub struct KeyHasher(u64);
+
+impl Hasher for KeyHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut word = [0u8; 8];
+            word[..chunk.len()].copy_from_slice(chunk);
+            self.write_u64(u64::from_le_bytes(word));
+        }
+    }
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+    fn write_usize(&mut self, x: usize) {
+        self.write_u64(x as u64);
+    }
+}
 
 /// The slowest boundary crossing seen: where and how fast the teeth met or parted.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -61,27 +91,84 @@ pub struct MonodromyObserver<'a> {
     /// Origin of the map in absolute stage-I cycles.
     origin: f64,
     product: Matrix6<f64>,
+    /// `dP/dOmega` so far, when it is formed (see [`OmegaDerivative`]).
+    omega: Option<OmegaDerivative>,
     last_contact: Option<[Contact; 2]>,
     slowest: Option<Graze>,
     cache: &'a mut ExpCache,
 }
 
+/// `dy/dOmega` accumulated along the run, at fixed `y0` and fixed length in mesh cycles.
+///
+/// In mesh cycles `c` the flow is `dy/dc = (2 pi / Omega) F(y, c)`, and without static
+/// transmission error `F = A_s y + g_s` has no other dependence on Omega (the stiffness
+/// switches are at fixed `c`). So `s = dy/dOmega` obeys `ds/dc = (2 pi / Omega) A_s s - (1 /
+/// Omega) dy/dc`; on a segment `e^{A_s (tau - t)} dy/dtau (t)` is `dy/dtau` at the segment's end
+/// for every `t` (the derivative solves the homogeneous equation), so the segment adds
+/// `-(dtau / Omega) dy/dtau (end)`: `s <- e^{A_s dtau} s - (dtau / Omega) F(y_end)`. A
+/// transversal crossing needs no correction (the field is continuous there, as for the
+/// monodromy). With transmission error the forcing's oscillators make the integral another
+/// one; it is not formed then.
+struct OmegaDerivative {
+    omega: f64,
+    s: [f64; 6],
+    /// The previous segment's `dtau`, stiffness and contact: its term needs the state at its
+    /// end, which is the next segment's start (or the run's end state).
+    pending: Option<(f64, [f64; 2], [Contact; 2])>,
+}
+
+impl OmegaDerivative {
+    /// Add the pending segment's term with `y_end` the state at its end.
+    fn settle(&mut self, model: &Model, y_end: &[f64; 6]) {
+        let Some((dtau, kappa, contact)) = self.pending.take() else {
+            return;
+        };
+        let u = [y_end[0], y_end[1], y_end[2]];
+        let v = [y_end[3], y_end[4], y_end[5]];
+        let acc = model.acceleration(u, v, kappa, contact, [0.0; 2]);
+        let w = dtau / self.omega;
+        for i in 0..3 {
+            self.s[i] -= w * v[i];
+            self.s[3 + i] -= w * acc[i];
+        }
+    }
+}
+
 impl<'a> MonodromyObserver<'a> {
-    pub fn new(model: &'a Model, clock: TeClock, origin: f64, cache: &'a mut ExpCache) -> Self {
+    /// With `omega`, `dP/dOmega` is formed too (only without static transmission error).
+    pub fn new(
+        model: &'a Model,
+        clock: TeClock,
+        origin: f64,
+        cache: &'a mut ExpCache,
+        omega: Option<f64>,
+    ) -> Self {
+        let omega = omega.filter(|_| model.te == [0.0; 2]);
         MonodromyObserver {
             model,
             clock,
             origin,
             product: Matrix6::identity(),
+            omega: omega.map(|omega| OmegaDerivative {
+                omega,
+                s: [0.0; 6],
+                pending: None,
+            }),
             last_contact: None,
             slowest: None,
             cache,
         }
     }
 
-    /// The monodromy and the slowest crossing (none when no boundary was crossed).
-    pub fn finish(self) -> (Matrix6<f64>, Option<Graze>) {
-        (self.product, self.slowest)
+    /// The monodromy, `dP/dOmega` when formed (`y_end` the state the run ended in), and the
+    /// slowest crossing (none when no boundary was crossed).
+    pub fn finish(self, y_end: &[f64; 6]) -> (Matrix6<f64>, Option<[f64; 6]>, Option<Graze>) {
+        let model = self.model;
+        let omega = self.omega.map(|mut d| {
+            d.settle(model, y_end);
+            d.s
+        });
+        (self.product, omega, self.slowest)
     }
 
     /// The stiffness levels (pairs above the minimum) whose relative stiffness is `kappa`.
@@ -98,13 +185,12 @@ impl<'a> MonodromyObserver<'a> {
         })
     }
 
-    fn note_crossings(&mut self, seg: &dyn Segment) {
+    fn note_crossings(&mut self, seg: &dyn Segment, y: &[f64; 6]) {
         let contact = seg.contact();
         if let Some(prev) = self.last_contact {
             for j in 0..2 {
                 if prev[j] != contact[j] {
                     let c = seg.start();
-                    let y = seg.state_at(c);
                     let v = y[3 + 2 * j] - self.clock.rate(j, c);
                     let slower = self
                         .slowest
@@ -125,10 +211,15 @@ impl<'a> MonodromyObserver<'a> {
 
 impl Observer for MonodromyObserver<'_> {
     fn segment(&mut self, seg: &dyn Segment) {
-        self.note_crossings(seg);
+        let y = seg.state_at(seg.start());
+        self.note_crossings(seg, &y);
         let dtau = (seg.end() - seg.start()) * self.clock.dtau_dc;
         if dtau <= 0.0 {
             return;
+        }
+        let model = self.model;
+        if let Some(d) = &mut self.omega {
+            d.settle(model, &y);
         }
         let levels = self.levels(seg.kappa());
         // back-side contact has the drive side's matrix
@@ -136,12 +227,16 @@ impl Observer for MonodromyObserver<'_> {
             Contact::Back => Contact::Drive,
             c => c,
         });
-        let model = self.model;
         let e = *self
             .cache
             .entry((levels, contact, dtau.to_bits()))
-            .or_insert_with(|| (model.dynamic_matrix(levels, contact) * dtau).exp());
+            .or_insert_with(|| expm(&model.dynamic_matrix(levels, contact), dtau));
         self.product = e * self.product;
+        if let Some(d) = &mut self.omega {
+            let s = e * nalgebra::Vector6::from(d.s);
+            d.s = s.into();
+            d.pending = Some((dtau, seg.kappa(), seg.contact()));
+        }
     }
 }
 

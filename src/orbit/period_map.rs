@@ -11,11 +11,15 @@ use crate::solve::{
     SolveSettings, Steady,
 };
 
-/// `P(y0)` and, from [`PeriodMap::with_monodromy`], `dP/dy0` and the slowest crossing.
+/// `P(y0)` and, from [`PeriodMap::with_monodromy`], `dP/dy0`, `dP/dOmega` (without static
+/// transmission error) and the slowest crossing.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MapImage {
     pub y: [f64; 6],
     pub monodromy: Option<Matrix6<f64>>,
+    /// `dP/dOmega` at fixed `y0`, exact (see `monodromy::OmegaDerivative`); `None` with
+    /// static transmission error.
+    pub omega_derivative: Option<[f64; 6]>,
     pub slowest_crossing: Option<Graze>,
 }
 
@@ -80,7 +84,7 @@ impl<'m> PeriodMap<'m> {
             sim,
             clock,
             cycles,
-            cache: ExpCache::new(),
+            cache: ExpCache::default(),
         })
     }
 
@@ -150,15 +154,18 @@ impl<'m> PeriodMap<'m> {
             return Ok(MapImage {
                 y: self.sim.state.y,
                 monodromy: None,
+                omega_derivative: None,
                 slowest_crossing: None,
             });
         }
-        let mut obs = MonodromyObserver::new(self.model, self.clock, 0.0, &mut self.cache);
+        let omega = Some(self.op.omega);
+        let mut obs = MonodromyObserver::new(self.model, self.clock, 0.0, &mut self.cache, omega);
         self.sim.advance_to(self.cycles, Some(&mut obs))?;
-        let (m, slowest) = obs.finish();
+        let (m, omega_derivative, slowest) = obs.finish(&self.sim.state.y);
         Ok(MapImage {
             y: self.sim.state.y,
             monodromy: Some(m),
+            omega_derivative,
             slowest_crossing: slowest,
         })
     }

@@ -1,11 +1,12 @@
 //! The extended system of pseudo-arclength continuation in `x = (y, p)`: the period map's
 //! residual `P(y, p) - y` and its 6 x 7 Jacobian `[M - I | dP/dp]`.
 //!
-//! `M = dP/dy` is the exact monodromy ([`PeriodMap::with_monodromy`]); `dP/dp` is a forward
-//! finite difference in the parameter (step [`fd_step`]): the map's dependence on Omega goes
-//! through the engine's whole schedule; the difference's error, about `1e-6` relative, only
-//! slows Newton's convergence from quadratic to a rate near `1e-6` per iteration, and the
-//! converged point does not depend on it (see docs/branches.md).
+//! `M = dP/dy` is the exact monodromy ([`PeriodMap::with_monodromy`]); so is `dP/dOmega`
+//! without static transmission error (`MapImage::omega_derivative`). Otherwise (`dP/dphi`, and
+//! `dP/dOmega` with transmission error) `dP/dp` is a forward finite difference in the
+//! parameter (step [`fd_step`]): the difference's error, about `1e-6` relative, only slows
+//! Newton's convergence from quadratic to a rate near `1e-6` per iteration, and the converged
+//! point does not depend on it (see docs/branches.md).
 
 use nalgebra::{SMatrix, SVector, Vector6};
 
@@ -69,7 +70,10 @@ impl<'m> System<'m> {
         let (y, p) = (state(x), x[6]);
         let mut map = self.map_at(p)?;
         let image = map.with_monodromy(y)?;
-        let dp = self.parameter_derivative(&y, p, &image.y)?;
+        let dp = match (self.parameter, image.omega_derivative) {
+            (Parameter::Omega, Some(d)) => d,
+            _ => self.parameter_derivative(&y, p, &image.y)?,
+        };
         let m = image.monodromy.expect("mapped with the monodromy");
         let mut jacobian = Jacobian::zeros();
         for i in 0..6 {
