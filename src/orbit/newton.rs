@@ -102,7 +102,9 @@ fn newton_step(m: &Matrix6<f64>, y: &[f64; 6], py: &[f64; 6]) -> Option<Vector6<
 }
 
 /// Halve the step from 1 until the scaled residual decreases enough; a trial whose propagation
-/// diverges counts as too long a step.
+/// diverges counts as too long a step. The full step, mostly taken, is mapped with the
+/// monodromy; the halvings without it (a map costs about 0.6 of one with the monodromy), and
+/// the one accepted is mapped again with it.
 fn backtrack(
     map: &mut PeriodMap,
     y: &[f64; 6],
@@ -110,11 +112,26 @@ fn backtrack(
     residual: f64,
 ) -> Option<([f64; 6], MapImage, f64)> {
     let mut lambda = 1.0;
-    for _ in 0..=MAX_HALVINGS {
+    for halving in 0..=MAX_HALVINGS {
         let yt: [f64; 6] = std::array::from_fn(|i| y[i] + lambda * step[i]);
-        if let Ok(image) = map.with_monodromy(yt) {
+        let image = if halving == 0 {
+            map.with_monodromy(yt)
+        } else {
+            map.map(yt).map(|py| MapImage {
+                y: py,
+                monodromy: None,
+                omega_derivative: None,
+                slowest_crossing: None,
+            })
+        };
+        if let Ok(image) = image {
             let rt = scaled_residual(&yt, &image.y);
             if rt <= (1.0 - ARMIJO * lambda) * residual {
+                if image.monodromy.is_some() {
+                    return Some((yt, image, rt));
+                }
+                let image = map.with_monodromy(yt).ok()?;
+                let rt = scaled_residual(&yt, &image.y);
                 return Some((yt, image, rt));
             }
         }
