@@ -6,6 +6,7 @@
 //! a change bumps it and clears the old results, and a message of another generation is
 //! dropped, so results for old parameters are never shown as current.
 
+use std::cell::RefCell;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -253,6 +254,21 @@ pub struct App {
     pub sweep_started: Option<Instant>,
     pub sweep_took: Option<Duration>,
     requests: Requests,
+    /// The status bar's verdict and what it was derived from: drawn every frame, derived
+    /// again only when a branch arrives or Omega or the live RMS changes.
+    verdict: RefCell<Option<(VerdictInputs, Response)>>,
+}
+
+/// What [`App::response`] depends on: the branch view's generation and progress, Omega and
+/// the live RMS (bits).
+#[derive(Clone, Copy, PartialEq)]
+struct VerdictInputs {
+    generation: u64,
+    branches: usize,
+    complete: bool,
+    failed: bool,
+    omega: u64,
+    live_rms: Option<u64>,
 }
 
 impl App {
@@ -297,6 +313,7 @@ impl App {
             sweep_started: None,
             sweep_took: None,
             requests: Requests::default(),
+            verdict: RefCell::new(None),
         };
         app.reset_map_view();
         app.reset_branch_view();
@@ -460,16 +477,34 @@ impl App {
 
     /// What the response at the current Omega is, from the branches computed so far.
     pub fn response(&self) -> Response {
-        if self.branch.error.is_some() {
-            return Response::NotFound;
-        }
         let live = self.live.as_ref().and_then(|l| l.measured.as_ref());
-        response(
-            &self.branch.branches,
-            self.op.omega,
-            live.map(|m| m.state.rms[0]),
-            self.branch.complete,
-        )
+        let live_rms = live.map(|m| m.state.rms[0]);
+        let inputs = VerdictInputs {
+            generation: self.generation.branch,
+            branches: self.branch.branches.len(),
+            complete: self.branch.complete,
+            failed: self.branch.error.is_some(),
+            omega: self.op.omega.to_bits(),
+            live_rms: live_rms.map(f64::to_bits),
+        };
+        let mut memo = self.verdict.borrow_mut();
+        if let Some((seen, verdict)) = memo.as_ref()
+            && *seen == inputs
+        {
+            return verdict.clone();
+        }
+        let verdict = if inputs.failed {
+            Response::NotFound
+        } else {
+            response(
+                &self.branch.branches,
+                self.op.omega,
+                live_rms,
+                self.branch.complete,
+            )
+        };
+        *memo = Some((inputs, verdict.clone()));
+        verdict
     }
 
     /// Step the selected parameter.
