@@ -110,6 +110,36 @@ fn auto_falls_back_to_marching_where_the_orbit_is_unstable() {
     assert!(!shot.orbit.unwrap().stable);
 }
 
+/// `auto`'s fallback marches on from where the short transient (or the approach to a rejected
+/// orbit) stopped instead of starting over; the engine's runs stop at whole system periods, so
+/// the result is `march`'s to the bit: RMS, the Poincare section, the record halves. One cell
+/// of each reason (no orbit near the start, an unstable orbit, marching not close to the
+/// orbit within the transient), cells of ratio1's 121 x 26 map.
+#[test]
+fn auto_fallback_continues_marchings_own_trajectory() {
+    let model = ratio1();
+    for (omega, phase, reason) in [
+        (0.2, 0.09615384615384616, "no orbit"),
+        (1.68, 0.15384615384615385, "unstable"),
+        (0.2, 0.25, "did not come close"),
+    ] {
+        let op = OperatingPoint::new(omega, phase);
+        let march = steady_state(&model, op, &SolveSettings::default()).unwrap();
+        let settings = SolveSettings {
+            steady: Steady::Auto,
+            ..SolveSettings::default()
+        };
+        let auto = steady_state_with(&model, op, &settings).unwrap();
+        assert_eq!(auto.path, SteadyPath::AutoMarch, "Omega {omega}");
+        let why = auto.fallback.unwrap();
+        assert!(why.contains(reason), "Omega {omega}: {why}");
+        assert_eq!(auto.state.rms, march.rms, "Omega {omega}");
+        assert_eq!(auto.state.poincare, march.poincare, "Omega {omega}");
+        assert_eq!(auto.state.halves_difference, march.halves_difference);
+        assert_eq!(auto.state.transient_cycles, march.transient_cycles);
+    }
+}
+
 #[test]
 fn marching_is_the_default_and_its_result_is_unchanged() {
     let model = ratio1();

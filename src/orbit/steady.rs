@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{Critical, OrbitError, OrbitSettings, PeriodMap, measure, scaled_residual, shoot_on};
 use crate::error::{Error, Result};
-use crate::measure::SteadyState;
+use crate::measure::{Recorder, SteadyState};
 use crate::model::Model;
 use crate::solve::{
     OmegaCache, OperatingPoint, Simulation, SolveSettings, Steady, steady_state_in,
@@ -138,31 +138,62 @@ pub fn steady_state_with_in(
                 fallback: None,
             })
         }
-        Steady::Auto => {
-            let start = short_transient(model, op, settings, cache)?;
-            let budget = Some(settings.window(start.2).0);
-            let (orbit, why) = match shoot_doubling(model, op, start, budget, settings, cache) {
-                Err(e) => (None, format!("no orbit: {}", failure(&e))),
-                Ok(shot) => match rejection(&shot.orbit) {
-                    None => {
-                        return Ok(SteadyOutcome {
-                            state: shot.state,
-                            path: SteadyPath::AutoShoot,
-                            orbit: Some(shot.orbit),
-                            fallback: None,
-                        });
-                    }
-                    Some(why) => (Some(shot.orbit), why),
-                },
-            };
-            Ok(SteadyOutcome {
-                state: march()?,
-                path: SteadyPath::AutoMarch,
-                orbit,
-                fallback: Some(why),
-            })
-        }
+        Steady::Auto => auto(model, op, settings, cache),
     }
+}
+
+/// `auto`: the short transient, the shooting, and marching on from where the short
+/// transient (or the approach to the orbit) stopped when the orbit is not kept. Continuing the
+/// one simulation is `march`'s trajectory to the bit: the engine's runs stop at whole system
+/// periods, where its pieces end anyway (tests/steady.rs checks it).
+fn auto(
+    model: &Model,
+    op: OperatingPoint,
+    settings: &SolveSettings,
+    cache: Option<&OmegaCache>,
+) -> Result<SteadyOutcome> {
+    let mut sim = Simulation::new_in(model, op, settings, cache)?;
+    let start = short_transient_on(&mut sim, settings)?;
+    let budget = settings.window(start.2).0;
+    let (orbit, why) = match shoot_doubling(model, op, start, Some(&mut sim), settings, cache) {
+        Err(e) => (None, format!("no orbit: {}", failure(&e))),
+        Ok(shot) => match rejection(&shot.orbit) {
+            None => {
+                return Ok(SteadyOutcome {
+                    state: shot.state,
+                    path: SteadyPath::AutoShoot,
+                    orbit: Some(shot.orbit),
+                    fallback: None,
+                });
+            }
+            Some(why) => (Some(shot.orbit), why),
+        },
+    };
+    debug_assert!(sim.state.c <= budget as f64);
+    Ok(SteadyOutcome {
+        state: march_on(model, op, sim, settings)?,
+        path: SteadyPath::AutoMarch,
+        orbit,
+        fallback: Some(why),
+    })
+}
+
+/// The rest of `march`'s run from `sim` (at most at the transient's end): the transient's
+/// remainder, then the record, as `steady_state` does.
+fn march_on(
+    model: &Model,
+    op: OperatingPoint,
+    mut sim: Simulation,
+    settings: &SolveSettings,
+) -> Result<SteadyState> {
+    let period = sim.period();
+    let (transient, record) = settings.window(period);
+    if sim.state.c < transient as f64 {
+        sim.advance_to(transient as f64, None)?;
+    }
+    let mut rec = Recorder::new(model, op, transient as f64, record, period, settings);
+    sim.advance_to((transient + record) as f64, Some(&mut rec))?;
+    Ok(rec.finish(sim.state, transient))
 }
 
 /// The shooting's failure without the `orbit` command's hints (its flags are not this one's).
@@ -207,7 +238,17 @@ fn short_transient(
     settings: &SolveSettings,
     cache: Option<&OmegaCache>,
 ) -> Result<([f64; 6], u64, u32)> {
-    let mut sim = Simulation::new_in(model, op, settings, cache)?;
+    short_transient_on(
+        &mut Simulation::new_in(model, op, settings, cache)?,
+        settings,
+    )
+}
+
+/// [`short_transient`] on `sim`, which is left at its end.
+fn short_transient_on(
+    sim: &mut Simulation,
+    settings: &SolveSettings,
+) -> Result<([f64; 6], u64, u32)> {
     let period = sim.period() as u64;
     let (full, _) = settings.window(period as u32);
     let cycles = SHORT_TRANSIENT_CYCLES.div_ceil(period).max(1) * period;
@@ -225,13 +266,13 @@ struct Shot {
 /// Shoot from `start` with the first `k` of 1, 2, 4 that passes [`START_RESIDUAL`], doubling
 /// it while the orbit is unstable through -1;
 /// the last orbit found, measured over two of its periods (the halves test sees two whole
-/// orbit periods), with `transient` cycles marched before it. With an `approach` budget
-/// (cycles from the start), a stable orbit is also approached by marching from `start`.
+/// orbit periods), with `transient` cycles marched before it. With the `approach` simulation
+/// (at `start`), a stable orbit is also approached by marching it on within the transient.
 fn shoot_doubling(
     model: &Model,
     op: OperatingPoint,
     (start, transient, _): ([f64; 6], u64, u32),
-    approach: Option<u64>,
+    mut approach: Option<&mut Simulation>,
     settings: &SolveSettings,
     cache: Option<&OmegaCache>,
 ) -> std::result::Result<Shot, OrbitError> {
@@ -241,7 +282,7 @@ fn shoot_doubling(
         let orbit_settings = OrbitSettings {
             period_multiple: k,
             // auto gives up early (marching decides); shoot is asked for, and tries as `orbit`
-            max_iterations: match approach {
+            max_iterations: match approach.as_ref() {
                 Some(_) => STEADY_NEWTON_ITERATIONS,
                 None => OrbitSettings::default().max_iterations,
             },
@@ -285,10 +326,8 @@ fn shoot_doubling(
         let section = &state.poincare[..k as usize];
         let mut marched_distance = nearest(section, &start);
         let mut approached_in = None;
-        if let Some(budget) = approach.filter(|_| orbit.floquet.stable) {
-            let mut one = PeriodMap::new_in(model, op, 1, settings, cache)?;
-            (marched_distance, approached_in) =
-                approach_orbit(&mut one, start, transient, budget, section)?;
+        if let Some(sim) = approach.take().filter(|_| orbit.floquet.stable) {
+            (marched_distance, approached_in) = approach_orbit(sim, settings, section)?;
         }
         let f = &orbit.floquet;
         return Ok(Shot {
@@ -308,27 +347,27 @@ fn shoot_doubling(
     }
 }
 
-/// March from `y` (at `cycles` from the start) one system period at a time (`map`) until it
-/// is within [`CLOSE_DISTANCE`] of a point of the orbit's `section` or `budget` cycles are
-/// spent: the last distance, and the cycles marched when it came close.
+/// March `sim` on one system period at a time until its state is within [`CLOSE_DISTANCE`]
+/// of a point of the orbit's `section` or the transient `march` discards is spent: the last
+/// distance, and the cycles marched when it came close.
 fn approach_orbit(
-    map: &mut PeriodMap,
-    mut y: [f64; 6],
-    mut cycles: u64,
-    budget: u64,
+    sim: &mut Simulation,
+    settings: &SolveSettings,
     section: &[[f64; 6]],
 ) -> Result<(f64, Option<u64>)> {
-    let step = map.cycles() as u64;
+    let step = sim.period() as u64;
+    let budget = settings.window(step as u32).0;
+    let mut cycles = sim.state.c as u64;
     loop {
-        let d = nearest(section, &y);
+        let d = nearest(section, &sim.state.y);
         if d <= CLOSE_DISTANCE {
             return Ok((d, Some(cycles)));
         }
         if cycles + step > budget {
             return Ok((d, None));
         }
-        y = map.map(y)?;
         cycles += step;
+        sim.advance_to(cycles as f64, None)?;
     }
 }
 
