@@ -65,7 +65,12 @@ fn shooting_rows_have_finite_figures(s: &serde_json::Value) {
         assert!(t["met"].is_boolean(), "{t}");
     }
     let b = &s["branch"];
-    for key in ["seconds", "target_seconds", "max_rms_rel_diff"] {
+    for key in [
+        "seconds",
+        "cpu_seconds",
+        "target_seconds",
+        "max_rms_rel_diff",
+    ] {
         finite(b, key);
     }
     assert!(b["points"].as_u64().unwrap() > 10, "{b}");

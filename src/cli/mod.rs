@@ -2,6 +2,7 @@
 
 mod args;
 mod bench;
+mod bench_cpu;
 mod bench_orbit;
 mod branch;
 #[cfg(feature = "plot")]
