@@ -73,10 +73,12 @@ impl<const N: usize> Lti<N> {
                         let contact = [c0, c1];
                         debug_assert_eq!(state_index(levels, contact), a.len());
                         let m = Self::matrix(model, levels, contact, te, te_omega);
-                        rho = rho.max(scaled_norm(&m).0);
-                        rate.push(gap.map(|g| Sparse::new(&m.tr_mul(&g))));
-                        accel.push(gap.map(|g| m.tr_mul(&m.tr_mul(&g))));
-                        fast.push(Structured::new(&m, te_omega));
+                        let bound = scaled_norm(&m);
+                        rho = rho.max(bound.0);
+                        let rates = gap.map(|g| m.tr_mul(&g));
+                        rate.push(rates.map(|r| Sparse::new(&r)));
+                        accel.push(rates.map(|r| m.tr_mul(&r)));
+                        fast.push(Structured::new(&m, te_omega, bound));
                         drifts.push(drift(&m));
                         a.push(m);
                     }
@@ -209,11 +211,12 @@ pub struct Structured<const N: usize> {
 }
 
 impl<const N: usize> Structured<N> {
-    fn new(a: &Mat<N>, te_omega: [f64; 2]) -> Self {
+    /// `bound` is `scaled_norm(a)`, formed once for `rho` too.
+    fn new(a: &Mat<N>, te_omega: [f64; 2], bound: (f64, f64)) -> Self {
         Structured {
             rows: std::array::from_fn(|i| std::array::from_fn(|j| a[(3 + i, j)])),
             te_omega,
-            bound: scaled_norm(a),
+            bound,
         }
     }
 }
