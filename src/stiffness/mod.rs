@@ -1,14 +1,23 @@
-//! Mesh stiffness (docs/model.md section 3): the single-pair stiffness `k_t` by a selectable method
-//! and the rectangular mesh-stiffness wave built on it.
+//! Mesh stiffness (docs/model.md section 3, docs/stiffness.md): the single-pair stiffness
+//! `k_t` by a selectable method, the mesh stiffness curve over a cycle, and the rectangular
+//! mesh-stiffness wave built on it.
 
+mod curve;
+pub mod energy;
+pub mod ishikawa;
 mod iso6336;
+mod quadrature;
+pub mod tooth;
 mod wave;
 
+pub use curve::{StiffnessCurve, single_pair_mean};
 pub use iso6336::iso6336_single_stiffness;
+pub use tooth::PairSpec;
 pub use wave::RectangularWave;
 
 use serde::{Deserialize, Serialize};
 
+use crate::error::Result;
 use crate::spelling::spelled;
 
 /// How the single-pair stiffness `k_t` of a stage is obtained (a value in N/m is given as
@@ -32,6 +41,10 @@ pub enum StiffnessMethod {
     /// ISO 6336-1 method B single stiffness (default).
     #[default]
     Iso6336,
+    /// The paper's equivalent tooth profile (Ishikawa) method.
+    Ishikawa,
+    /// The potential-energy method with Sainsot's fillet foundation.
+    Energy,
 }
 spelled!(StiffnessMethod, "stiffness method");
 
@@ -39,11 +52,39 @@ impl StiffnessMethod {
     /// Every method, in the order the dashboard cycles through them.
     pub const ALL: &'static [StiffnessMethod] = <Self as strum::VariantArray>::VARIANTS;
 
-    /// Single-pair stiffness [N/m] of a spur pair with teeth `za`, `zb`, face width \[m\]
-    /// and pressure angle \[rad\].
-    pub fn single_pair_stiffness(self, za: u32, zb: u32, face_width: f64, alpha0: f64) -> f64 {
+    /// Single-pair stiffness `k_t` [N/m] of the pair: ISO 6336-1's `c' b`, or for the
+    /// geometric methods the mean of the single-pair curve over its contact (so that the
+    /// rectangular wave has the mesh curve's mean).
+    pub fn single_pair_stiffness(self, spec: &PairSpec) -> f64 {
+        single_pair_mean(self, spec)
+    }
+
+    /// Warnings about the method's validity for this pair (the energy method's fillet term
+    /// outside Sainsot's fitted range).
+    pub fn warnings(self, spec: &PairSpec) -> Vec<String> {
         match self {
-            StiffnessMethod::Iso6336 => iso6336_single_stiffness(za, zb, face_width, alpha0),
+            StiffnessMethod::Energy => spec
+                .teeth_geometry()
+                .iter()
+                .filter_map(energy::sainsot_range_warning)
+                .collect(),
+            _ => Vec::new(),
         }
     }
+}
+
+/// Default hub bore diameter of a gear \[m\] when none is given: the root radius, so that
+/// Sainsot's ratio `r_f / r_int = 2` lies inside the range of his fit.
+pub fn default_bore_diameter(root_radius: f64) -> f64 {
+    root_radius
+}
+
+/// Check a pair for a geometric method and build its curve.
+pub fn stiffness_curve(
+    method: StiffnessMethod,
+    spec: &PairSpec,
+    first: usize,
+) -> Result<StiffnessCurve> {
+    spec.check(first)?;
+    Ok(StiffnessCurve::new(method, spec))
 }
