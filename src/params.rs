@@ -71,6 +71,9 @@ pub struct GearTrainParams {
     pub stiffness: StiffnessMethod,
     /// Single-pair stiffness per stage [N/m]; overrides `stiffness` when given.
     pub kt: Option<[f64; 2]>,
+    /// Hub bore diameter of gears 1-4 \[mm\] (the energy method's fillet foundation);
+    /// half the root diameter when absent.
+    pub bore_mm: Option<[f64; 4]>,
     /// Gear inertias [kg m^2]; solid discs at the pitch radius when absent.
     pub inertia: Option<[f64; 4]>,
     /// Amplitude of the static transmission error `e_aj sin(2 pi s_j)` per stage \[mm\].
@@ -100,6 +103,7 @@ impl Default for GearTrainParams {
             zeta_s: 0.02,
             stiffness: StiffnessMethod::Iso6336,
             kt: None,
+            bore_mm: None,
             inertia: None,
             te_amplitude_mm: [0.0, 0.0],
             contact_ratio: ContactRatioMode::Paper,
@@ -222,6 +226,11 @@ impl GearTrainParams {
         if let Some(kt) = self.kt {
             require_positive("kt (stage I)", kt[0])?;
             require_positive("kt (stage II)", kt[1])?;
+        }
+        if let Some(bore) = self.bore_mm {
+            for (i, d) in bore.iter().enumerate() {
+                require_positive(&format!("bore_mm (gear {})", i + 1), *d)?;
+            }
         }
         if let Some(inertia) = self.inertia {
             for (i, v) in inertia.iter().enumerate() {

@@ -98,7 +98,7 @@ mod tests {
         round_trips::<ContactRatioMode>(&["paper", "capped"]);
         round_trips::<Direction>(&["independent", "up", "down"]);
         round_trips::<Continuation>(&["up", "down", "both"]);
-        round_trips::<StiffnessMethod>(&["iso6336"]);
+        round_trips::<StiffnessMethod>(&["iso6336", "ishikawa", "energy"]);
         round_trips::<Impact>(&["none", "single-sided", "double-sided"]);
         round_trips::<Critical>(&["none", "fold", "period-doubling", "neimark-sacker"]);
         round_trips::<Steady>(&["march", "shoot", "auto"]);

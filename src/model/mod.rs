@@ -16,7 +16,7 @@ use crate::error::{Error, Result};
 use crate::gear::{Gear, MeshGeometry, undercut_limit};
 use crate::params::{ContactRatioMode, GearTrainParams};
 use crate::phase::TwoStagePhasing;
-use crate::stiffness::RectangularWave;
+use crate::stiffness::{PairSpec, RectangularWave, default_bore_diameter};
 use nalgebra::Matrix6;
 
 /// Contact state of one mesh: where `d = u - e` sits relative to the half clearance `beta`.
@@ -77,6 +77,8 @@ pub enum WarningKind {
     Interference,
     /// The intermediate shaft is so soft that the stages are nearly decoupled.
     SoftShaft,
+    /// A stiffness method used outside the range its coefficients were fitted on.
+    StiffnessRange,
 }
 
 /// A warning about the gear set that does not stop the simulation.
@@ -175,13 +177,28 @@ impl Model {
         let warnings = geometry_warnings(&teeth, &meshes, alpha0, ha);
 
         let b = params.face_width_mm * 1e-3;
+        let mut warnings = warnings;
+        let specs = [0, 1].map(|j| pair_spec(params, &gears, j, eps[j]));
+        for (j, spec) in specs.iter().enumerate() {
+            if params.bore_mm.is_some() {
+                spec.check(2 * j + 1)?;
+            }
+            if params.kt.is_none() {
+                warnings.extend(params.stiffness.warnings(spec).into_iter().map(|message| {
+                    GeometryWarning {
+                        kind: WarningKind::StiffnessRange,
+                        stage: j + 1,
+                        gear: 2 * j + 1,
+                        overshoot_mm: None,
+                        capped_contact_ratio: None,
+                        message: format!("stage {}: {message}", j + 1),
+                    }
+                }));
+            }
+        }
         let kt = match params.kt {
             Some(kt) => kt,
-            None => [0, 1].map(|j| {
-                params
-                    .stiffness
-                    .single_pair_stiffness(teeth[2 * j], teeth[2 * j + 1], b, alpha0)
-            }),
+            None => specs.map(|spec| params.stiffness.single_pair_stiffness(&spec)),
         };
         let waves = [
             RectangularWave::new(eps[0], kt[0]),
@@ -391,6 +408,26 @@ impl Model {
     /// Linearised modes and resonance predictions.
     pub fn linear_modes(&self) -> LinearModes {
         LinearModes::new(self)
+    }
+}
+
+/// The stiffness methods' description of stage `j` (gears `2j+1`, `2j+2`).
+fn pair_spec(params: &GearTrainParams, gears: &[Gear; 4], j: usize, eps: f64) -> PairSpec {
+    let bore = |i: usize| match params.bore_mm {
+        Some(d) => d[i] * 1e-3,
+        None => default_bore_diameter(gears[i].root_radius),
+    };
+    PairSpec {
+        teeth: [gears[2 * j].teeth, gears[2 * j + 1].teeth],
+        module: params.module_mm * 1e-3,
+        alpha0: params.pressure_angle_deg.to_radians(),
+        addendum_coeff: params.addendum_coeff,
+        clearance_coeff: params.clearance_coeff,
+        face_width: params.face_width_mm * 1e-3,
+        youngs_modulus: params.youngs_modulus_pa,
+        poisson: params.poisson,
+        bore_diameter: [bore(2 * j), bore(2 * j + 1)],
+        contact_ratio: eps,
     }
 }
 
