@@ -87,6 +87,34 @@ pub fn parse_list(s: &str) -> Result<List, String> {
         .map(List)
 }
 
+/// `--stiffness`: a method by its one spelling, or a single-pair stiffness in N/m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StiffnessArg {
+    Method(StiffnessMethod),
+    Value(f64),
+}
+
+/// Parse `--stiffness`: a method name, else a positive number of N/m.
+pub fn parse_stiffness(s: &str) -> Result<StiffnessArg, String> {
+    match s.parse::<StiffnessMethod>() {
+        Ok(m) => Ok(StiffnessArg::Method(m)),
+        Err(e) => match s.trim().parse::<f64>() {
+            Ok(v) if v.is_finite() && v > 0.0 => Ok(StiffnessArg::Value(v)),
+            Ok(v) => Err(format!("{v} N/m is not a positive stiffness")),
+            Err(_) => Err(format!("{e}, or a positive stiffness in N/m")),
+        },
+    }
+}
+
+/// One value for all four gears, or one per gear.
+fn per_gear(name: &str, v: &[f64]) -> anyhow::Result<[f64; 4]> {
+    match v {
+        [a] => Ok([*a; 4]),
+        [a, b, c, d] => Ok([*a, *b, *c, *d]),
+        _ => anyhow::bail!("invalid --{name}: give one value for all gears or four (D1,D2,D3,D4)"),
+    }
+}
+
 /// One value for both stages, or one per stage.
 fn per_stage(name: &str, v: &[f64]) -> anyhow::Result<[f64; 2]> {
     match v {
@@ -147,9 +175,14 @@ pub struct ParamArgs {
     /// Single-pair mesh stiffness [N/m], one value or KT1,KT2 (overrides --stiffness)
     #[arg(long, value_name = "N_PER_M[,N_PER_M]", value_parser = parse_list)]
     pub kt: Option<List>,
-    /// Single-pair stiffness method
-    #[arg(long, value_name = "METHOD", value_parser = Choice::<StiffnessMethod>::new())]
-    pub stiffness: Option<StiffnessMethod>,
+    /// Single-pair stiffness: a method (iso6336, ishikawa, energy) or a value in N/m for both
+    /// stages
+    #[arg(long, value_name = "METHOD|N_PER_M", value_parser = parse_stiffness)]
+    pub stiffness: Option<StiffnessArg>,
+    /// Hub bore diameter [mm] for the energy method's fillet foundation: one value for all
+    /// gears or D1,D2,D3,D4 (default: half the root diameter)
+    #[arg(long, value_name = "MM[,MM,MM,MM]", value_parser = parse_list)]
+    pub bore_mm: Option<List>,
     /// Gear inertias [kg m^2] (default: solid discs at the pitch radius)
     #[arg(long, value_name = "I1,I2,I3,I4", value_parser = parse_list)]
     pub inertia: Option<List>,
@@ -195,7 +228,6 @@ impl ParamArgs {
         set!(zeta_s, zeta_s);
         set!(shaft_diameter_mm, shaft_diameter_mm);
         set!(shaft_length_mm, shaft_length_mm);
-        set!(stiffness, stiffness);
         set!(contact_ratio, contact_ratio);
         set!(youngs_modulus_pa, youngs_modulus_pa);
         set!(poisson, poisson);
@@ -206,8 +238,19 @@ impl ParamArgs {
         if let Some(b) = &self.backlash_mm {
             p.backlash_mm = per_stage("backlash-mm", &b.0)?;
         }
+        match self.stiffness {
+            Some(StiffnessArg::Method(m)) => {
+                p.stiffness = m;
+                p.kt = None;
+            }
+            Some(StiffnessArg::Value(v)) => p.kt = Some([v, v]),
+            None => {}
+        }
         if let Some(kt) = &self.kt {
             p.kt = Some(per_stage("kt", &kt.0)?);
+        }
+        if let Some(d) = &self.bore_mm {
+            p.bore_mm = Some(per_gear("bore-mm", &d.0)?);
         }
         if let Some(e) = &self.te_amplitude_mm {
             p.te_amplitude_mm = per_stage("te-amplitude-mm", &e.0)?;

@@ -14,6 +14,7 @@ mod orbit;
 mod phase_sweep;
 mod response;
 mod simulate;
+mod stiffness;
 mod sweep;
 mod theory;
 #[cfg(feature = "tui")]
@@ -38,6 +39,8 @@ pub enum Command {
     /// Phase-configuration theory, geometry, stiffness and linear modes of a gear set
     #[command(allow_negative_numbers = true)]
     Theory(theory::TheoryArgs),
+    /// Mesh stiffness of a gear set's stages or of a bare pair: single-pair and mesh curves
+    Stiffness(stiffness::StiffnessArgs),
     /// Steady-state response at one operating point (Omega, phi)
     #[command(allow_negative_numbers = true)]
     Simulate(simulate::SimulateArgs),
@@ -78,6 +81,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Some(Command::Theory(a)) => theory::run(a),
         Some(Command::Simulate(a)) => simulate::run(a),
+        Some(Command::Stiffness(a)) => stiffness::run(a),
         Some(Command::PhaseSweep(a)) => phase_sweep::run(a),
         Some(Command::Sweep(a)) => sweep::run(a),
         Some(Command::Optimal(a)) => optimal::run(a),

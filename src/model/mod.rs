@@ -294,6 +294,11 @@ impl Model {
         })
     }
 
+    /// Stage `j`'s pair (0 or 1) as the stiffness methods see it, with the contact ratio used.
+    pub fn pair_spec(&self, j: usize) -> PairSpec {
+        pair_spec(&self.params, &self.gears, j, self.waves[j].contact_ratio)
+    }
+
     /// Mean mesh stiffness `kbar_j = eps_j k_t` [N/m] per stage.
     pub fn mean_stiffness(&self) -> [f64; 2] {
         self.waves.map(|w| w.mean())

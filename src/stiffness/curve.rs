@@ -70,20 +70,33 @@ pub struct StiffnessCurve {
 }
 
 impl StiffnessCurve {
+    /// The curves of `method` for the pair.
     pub fn new(method: StiffnessMethod, spec: &PairSpec) -> Self {
+        Self::from_pair(spec, single_pair_mean(method, spec), |u| {
+            pair_at(method, spec, u)
+        })
+    }
+
+    /// The curves of a pair whose single-pair stiffness is given, constant along the path.
+    pub fn given(k_t: f64, spec: &PairSpec) -> Self {
+        Self::from_pair(spec, k_t, |_| k_t)
+    }
+
+    fn from_pair(spec: &PairSpec, k_single_mean: f64, pair: impl Fn(f64) -> f64) -> Self {
         let eps = spec.contact_ratio;
         let n = eps.floor();
         let single: Vec<[f64; 2]> = (0..=SAMPLES)
             .map(|i| {
                 let u = eps * i as f64 / SAMPLES as f64;
-                [u, pair_at(method, spec, u)]
+                [u, pair(u)]
             })
             .collect();
+        // pairs of ages s, s + 1, ... still in contact; `closed` counts the one leaving at s
         let mesh_at = |s: f64, closed: bool| -> f64 {
             (0..)
                 .map(|k| s + k as f64)
                 .take_while(|&u| u < eps || (closed && u <= eps))
-                .map(|u| pair_at(method, spec, u))
+                .map(&pair)
                 .sum()
         };
         let switch = eps - n;
@@ -99,7 +112,6 @@ impl StiffnessCurve {
         let ks = curve.iter().map(|p| p[1]);
         let k_mesh_max = ks.clone().fold(f64::MIN, f64::max);
         let k_mesh_min = ks.fold(f64::MAX, f64::min);
-        let k_single_mean = single_pair_mean(method, spec);
         let clamped =
             (0..=SAMPLES).any(|i| contact_point(spec, eps * i as f64 / SAMPLES as f64).clamped);
         StiffnessCurve {
