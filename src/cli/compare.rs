@@ -40,6 +40,13 @@ pub struct CompareArgs {
         help_heading = "Gear sets"
     )]
     pub base: String,
+    /// Single-pair stiffness of every set: a method (iso6336, ishikawa, energy) or N/m
+    /// (default: each preset's own)
+    #[arg(long, value_name = "METHOD|N_PER_M", value_parser = super::args::parse_stiffness, help_heading = "Gear sets")]
+    pub stiffness: Option<super::args::StiffnessArg>,
+    /// Hub bore diameter [mm] of every set's gears: one value or D1,D2,D3,D4
+    #[arg(long, value_name = "MM[,MM,MM,MM]", value_parser = super::args::parse_list, help_heading = "Gear sets")]
+    pub bore_mm: Option<super::args::List>,
     #[command(flatten)]
     pub solve: SolveArgs,
     #[command(flatten)]
@@ -104,6 +111,8 @@ fn gear_sets(a: &CompareArgs) -> anyhow::Result<Vec<GearSet>> {
         }
         let params = ParamArgs {
             preset: p.clone(),
+            stiffness: a.stiffness,
+            bore_mm: a.bore_mm.clone(),
             ..Default::default()
         }
         .params()?;
@@ -123,6 +132,8 @@ fn gear_sets(a: &CompareArgs) -> anyhow::Result<Vec<GearSet>> {
         let params = ParamArgs {
             preset: a.base.clone(),
             teeth: Some(teeth.clone()),
+            stiffness: a.stiffness,
+            bore_mm: a.bore_mm.clone(),
             ..Default::default()
         }
         .params()?;
@@ -597,6 +608,34 @@ fn phase_table_md(sets: &[GearSet]) -> String {
     t
 }
 
+/// Per gear set the stiffness method and each stage's rectangular-wave levels and mean
+/// (docs/stiffness.md).
+fn stiffness_table_md(sets: &[GearSet]) -> String {
+    let mut t = String::from(
+        "| gear set | method | stage I levels [N/m] | stage I mean [N/m] | stage II levels [N/m] | stage II mean [N/m] |\n|---|---|---|---|---|---|\n",
+    );
+    for s in sets {
+        let method = if s.params.kt.is_some() {
+            "given".to_string()
+        } else {
+            s.params.stiffness.to_string()
+        };
+        let _ = write!(t, "| {} | {method} |", s.name);
+        for w in s.model.waves {
+            let n = w.min_pairs() as f64;
+            let _ = write!(
+                t,
+                " {:.4e} / {:.4e} | {:.4e} |",
+                n * w.k_t,
+                (n + 1.0) * w.k_t,
+                w.mean()
+            );
+        }
+        t.push('\n');
+    }
+    t
+}
+
 fn report_md(
     sets: &[GearSet],
     results: &[SetResult],
@@ -631,6 +670,8 @@ fn report_md(
         r,
         "Files: [phase_table.md](phase_table.md), [phase_table.csv](phase_table.csv).\n"
     );
+    let _ = writeln!(r, "## Mesh stiffness\n");
+    let _ = writeln!(r, "{}", stiffness_table_md(sets));
     let _ = writeln!(r, "## Findings\n");
     let _ = writeln!(
         r,
