@@ -10,6 +10,7 @@ use gearphase::measure::{Impact, POINCARE_TOLERANCE, SpectrumAnalyzer, poincare_
 /// Relative tolerance for repeated points of the Poincare section.
 use gearphase::Model;
 use gearphase::orbit::{ShotOrbit, SteadyPath, steady_state_with};
+use gearphase::stiffness::dynamic_factor::{self, DynamicFactor};
 
 use super::{
     ParamArgs, PointArgs, SolveArgs, note_long_run, print_json, print_warnings, sig, warn_coarse_rk,
@@ -74,6 +75,10 @@ struct SimulateOutput {
     orbit: Option<ShotOrbit>,
     /// Why `auto` marched instead (null otherwise).
     fallback: Option<String>,
+    /// Largest simulated mesh force over the static one, per stage.
+    mesh_force_ratio: [f64; 2],
+    /// ISO 6336-1 method B `K_v` per stage at this Omega, for comparison.
+    dynamic_factor: [DynamicFactor; 2],
     warnings: Vec<String>,
 }
 
@@ -120,6 +125,8 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         steady: found.path,
         orbit: found.orbit.clone(),
         fallback: found.fallback.clone(),
+        mesh_force_ratio: dynamic_factor::simulated_force_ratio(&model, series, s.phase),
+        dynamic_factor: dynamic_factor::dynamic_factors(&model, s.omega),
         warnings: model.warnings.iter().map(|w| w.message.clone()).collect(),
     };
     if a.json {
@@ -155,6 +162,17 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         sig(out.rms_u3_dot),
         out.impact[1].describe()
     );
+    for j in 0..2 {
+        let kv = out.dynamic_factor[j];
+        println!(
+            "mesh force {}     max/static {}   ISO 6336-1 K_v {} (method B, N = {:.4}, {})",
+            ["I ", "II"][j],
+            sig(out.mesh_force_ratio[j]),
+            sig(kv.k_v),
+            kv.resonance_ratio,
+            kv.range
+        );
+    }
     print_steady(&out);
     if found.path.shot() {
         // periodic by construction: the halves are whole orbit periods

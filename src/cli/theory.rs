@@ -2,8 +2,11 @@
 
 use clap::Args;
 
+use serde::Serialize;
+
 use gearphase::Model;
 use gearphase::report::Theory;
+use gearphase::stiffness::dynamic_factor;
 
 use super::{ParamArgs, print_json, print_warnings};
 
@@ -19,12 +22,87 @@ pub struct TheoryArgs {
 pub fn run(a: TheoryArgs) -> anyhow::Result<()> {
     let model = Model::new(&a.params.params()?)?;
     let t = Theory::new(&model);
+    let kv = DynamicFactorTheory::new(&model);
     if a.json {
-        return print_json(&t);
+        return print_json(&TheoryJson {
+            theory: &t,
+            dynamic_factor: kv,
+        });
     }
     print_warnings(&t.warnings);
     print!("{}", render(&t));
+    print!("{}", render_kv(&kv));
     Ok(())
+}
+
+/// The theory read-out with ISO 6336-1's dynamic factor beside it.
+#[derive(Serialize)]
+struct TheoryJson<'a> {
+    #[serde(flatten)]
+    theory: &'a Theory,
+    dynamic_factor: [DynamicFactorTheory; 2],
+}
+
+/// ISO 6336-1 method B for one stage: where its resonance lies and `K_v` in each range.
+#[derive(Debug, Clone, Copy, Serialize)]
+struct DynamicFactorTheory {
+    /// Omega at which the stage's resonance ratio N is 1.
+    omega_resonance: f64,
+    /// Speed of the stage's driving gear at N = 1 [rpm].
+    resonance_rpm: f64,
+    n_s: f64,
+    k_v_at_n_s: f64,
+    k_v_main_resonance: f64,
+    k_v_supercritical: f64,
+    /// Effective pitch and profile deviation used [um] (peak-to-peak static TE).
+    deviation_um: f64,
+}
+
+impl DynamicFactorTheory {
+    fn new(model: &Model) -> [Self; 2] {
+        [0, 1].map(|j| {
+            let input = dynamic_factor::method_b_input(model, j);
+            let omega_resonance = 1.0 / dynamic_factor::resonance_ratio(model, j, 1.0);
+            let at = |n: f64| dynamic_factor::method_b(n, &input);
+            let n_s = at(0.0).n_s;
+            let w_e = (model.mean_stiffness()[j] / model.m_e[j]).sqrt();
+            DynamicFactorTheory {
+                omega_resonance,
+                resonance_rpm: 60.0 * w_e
+                    / (2.0 * std::f64::consts::PI * model.teeth[2 * j] as f64),
+                n_s,
+                k_v_at_n_s: at(n_s).k_v,
+                k_v_main_resonance: at(1.0).k_v,
+                k_v_supercritical: at(1.5).k_v,
+                deviation_um: input.f_pb_eff,
+            }
+        })
+    }
+}
+
+/// The dynamic-factor lines of the summary.
+fn render_kv(kv: &[DynamicFactorTheory; 2]) -> String {
+    use std::fmt::Write;
+    let mut s = String::from(
+        "\ndynamic factor K_v (ISO 6336-1 method B, K_A = 1, f_pb,eff = f_f,eff = 2 e_a, no tip relief)\n",
+    );
+    for (j, k) in kv.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "  stage {}   N = 1 at Omega {:.4} (gear {} at {:.0} rpm), deviation {:.1} um: \
+             K_v {:.3} at N_S = {:.3}, {:.3} in the main resonance, {:.3} supercritical",
+            ["I ", "II"][j],
+            k.omega_resonance,
+            2 * j + 1,
+            k.resonance_rpm,
+            k.deviation_um,
+            k.k_v_at_n_s,
+            k.n_s,
+            k.k_v_main_resonance,
+            k.k_v_supercritical
+        );
+    }
+    s
 }
 
 /// The readable summary.

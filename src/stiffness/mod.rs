@@ -3,6 +3,7 @@
 //! mesh-stiffness wave built on it.
 
 mod curve;
+pub mod dynamic_factor;
 pub mod energy;
 pub mod ishikawa;
 mod iso6336;
