@@ -457,3 +457,44 @@ fn a_stiffness_value_sets_k_t_for_both_stages() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["k_t"], serde_json::json!([3e8, 3e8]));
 }
+
+/// ISO 6336-1 method B by hand for ratio1 (eps = 1.5111, no deviations, no tip relief, so
+/// B_p = B_f = 0, B_k = 1, and F_t/b > 100 N/mm, so N_S = 0.85): subcritical
+/// `1 + N C_v3` with C_v3 = 0.23, main resonance `1 + C_v4` = 1.9, supercritical
+/// `C_v7 = 0.125 sin(pi (eps - 2)) + 0.875`, the intermediate range linear between.
+#[test]
+fn dynamic_factor_matches_iso_6336_by_hand() {
+    use gearphase::stiffness::dynamic_factor::{SpeedRange, dynamic_factors, method_b};
+    let model = Model::new(&GearTrainParams::preset("ratio1").unwrap()).unwrap();
+    let eps = model.waves[0].contact_ratio;
+    let cv7 = 0.125 * (PI * (eps - 2.0)).sin() + 0.875;
+    for (omega, range, k_v) in [
+        (0.5, SpeedRange::Subcritical, 1.0 + 0.5 * 0.23),
+        (1.0, SpeedRange::MainResonance, 1.9),
+        (1.325, SpeedRange::Intermediate, (1.9 + cv7) / 2.0),
+        (2.0, SpeedRange::Supercritical, cv7),
+    ] {
+        let kv = dynamic_factors(&model, omega)[0];
+        assert_eq!(kv.range, range, "Omega {omega}");
+        assert!(
+            (kv.k_v - k_v).abs() < 1e-12,
+            "Omega {omega}: {} vs {k_v}",
+            kv.k_v
+        );
+        assert_eq!(kv.resonance_ratio, omega);
+    }
+    // a light load moves N_S down: 0.5 + 0.35 sqrt(50/100)
+    let input = gearphase::stiffness::dynamic_factor::MethodBInput {
+        contact_ratio: 1.6,
+        c_single: 14.0,
+        c_mesh: 20.0,
+        load_per_width: 50.0,
+        f_pb_eff: 10.0,
+        f_f_eff: 5.0,
+        tip_relief: 0.0,
+    };
+    let kv = method_b(0.5, &input);
+    assert!((kv.n_s - (0.5 + 0.35 * 0.5f64.sqrt())).abs() < 1e-15);
+    // B_p = 14 * 10 / 50 = 2.8, B_f = 1.4: 1 + 0.5 (0.32 * 2.8 + 0.34 * 1.4 + 0.23)
+    assert!((kv.k_v - (1.0 + 0.5 * (0.32 * 2.8 + 0.34 * 1.4 + 0.23))).abs() < 1e-12);
+}
