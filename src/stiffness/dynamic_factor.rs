@@ -1,4 +1,4 @@
-//! ISO 6336-1:2006 dynamic factor `K_v` by method B (clause 6.5.9, Table 8) for spur gears,
+//! ISO 6336-1:2006 dynamic factor `K_v` by method B (its C_v table for spur gears),
 //! and the simulated dynamic-to-static mesh force ratio a designer compares it with.
 
 use serde::Serialize;
@@ -49,7 +49,7 @@ pub struct MethodBInput {
     pub tip_relief: f64,
 }
 
-/// `C_v1..C_v7` of ISO 6336-1 Table 8 for spur gears (`eps_gamma = eps_alpha`).
+/// `C_v1..C_v7` of ISO 6336-1 method B for spur gears (`eps_gamma = eps_alpha`).
 fn cv(eps: f64) -> [f64; 7] {
     let (cv2, cv3, cv4, cv6) = if eps <= 2.0 {
         (0.34, 0.23, 0.90, 0.47)
