@@ -498,3 +498,24 @@ fn dynamic_factor_matches_iso_6336_by_hand() {
     // B_p = 14 * 10 / 50 = 2.8, B_f = 1.4: 1 + 0.5 (0.32 * 2.8 + 0.34 * 1.4 + 0.23)
     assert!((kv.k_v - (1.0 + 0.5 * (0.32 * 2.8 + 0.34 * 1.4 + 0.23))).abs() < 1e-12);
 }
+
+#[test]
+fn stiffness_csv_has_units_in_its_header_and_both_curves() {
+    let out = gearphase(&["stiffness", "--preset", "ratio2", "--stage", "2", "--csv"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("pair,curve,position_cycles,k_n_per_m"));
+    let rows: Vec<&str> = lines.collect();
+    assert!(
+        rows.iter().all(|r| r.starts_with("13/24,")),
+        "stage II of ratio2 is 13/24"
+    );
+    assert!(
+        rows.iter().any(|r| r.contains(",mesh,")) && rows.iter().any(|r| r.contains(",single,"))
+    );
+}
