@@ -9,7 +9,7 @@ use gearphase::model::Contact;
 use gearphase::solve::exact::crossing::{Ends, first_exit};
 use gearphase::solve::exact::expm::{Series, expm, expm_with_integrals};
 use gearphase::solve::exact::ladder::Ladder;
-use gearphase::solve::exact::system::{Lti, PLAIN, state_index};
+use gearphase::solve::exact::system::{Lti, PLAIN, level_index, state_index};
 use gearphase::solve::{ExactEngine, Propagator, Simulation};
 use gearphase::{GearTrainParams, Model, OperatingPoint, SolveSettings};
 
@@ -20,7 +20,7 @@ fn model(preset: &str) -> Model {
 fn pieces(c: &mut Criterion) {
     let m = model("ratio1");
     let lti = Lti::<PLAIN>::new(&m, 0.8);
-    let a = lti.a[state_index([1, 0], [Contact::Drive, Contact::Drive])];
+    let a = lti.a[state_index(level_index([1, 0], 2), [Contact::Drive, Contact::Drive])];
     let h = 0.9 / lti.rho;
     c.bench_function("expm 7x7 (substep cache fill)", |b| {
         b.iter(|| expm(black_box(&a), black_box(h)))
@@ -37,7 +37,7 @@ fn pieces(c: &mut Criterion) {
     c.bench_function("power series from z (22 terms) and evaluation", |b| {
         b.iter(|| Series::new(black_box(&a), black_box(&z)).at(black_box(0.5 * h)))
     });
-    let fast = &lti.fast[state_index([1, 0], [Contact::Drive, Contact::Drive])];
+    let fast = &lti.fast[state_index(level_index([1, 0], 2), [Contact::Drive, Contact::Drive])];
     let mut buf = Series::empty();
     c.bench_function(
         "structured power series over one substep (as after a crossing)",

@@ -24,7 +24,7 @@ use nalgebra::{Complex, Matrix6, Vector6};
 use std::hint::black_box;
 
 use gearphase::model::Contact;
-use gearphase::solve::exact::system::{Lti, PLAIN, state_index};
+use gearphase::solve::exact::system::{Lti, PLAIN, level_index, state_index};
 use gearphase::{GearTrainParams, Model};
 
 type C = Complex<f64>;
@@ -45,7 +45,7 @@ struct Modal {
 impl Modal {
     fn new(model: &Model) -> (Self, f64) {
         let lti = Lti::<PLAIN>::new(model, 0.8);
-        let a = lti.a[state_index([1, 0], [Contact::Drive, Contact::Drive])];
+        let a = lti.a[state_index(level_index([1, 0], 2), [Contact::Drive, Contact::Drive])];
         let a6: Matrix6<f64> = a.fixed_view::<6, 6>(0, 0).into_owned();
         let mut up: Vec<C> = a6
             .complex_eigenvalues()

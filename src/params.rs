@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result, require_non_negative, require_positive};
 use crate::spelling::spelled;
-use crate::stiffness::StiffnessMethod;
+use crate::stiffness::{StiffnessMethod, Tvms};
 
 /// Which contact ratio drives the stiffness wave.
 #[derive(
@@ -74,6 +74,10 @@ pub struct GearTrainParams {
     /// Hub bore diameter of gears 1-4 \[mm\] (the energy method's fillet foundation);
     /// half the root diameter when absent.
     pub bore_mm: Option<[f64; 4]>,
+    /// Stiffness in the dynamics: the rectangular wave or the method's mesh curve.
+    pub tvms: Tvms,
+    /// Staircase levels per mesh cycle for `tvms = "curve"` in the exact engine.
+    pub tvms_levels: u32,
     /// Gear inertias [kg m^2]; solid discs at the pitch radius when absent.
     pub inertia: Option<[f64; 4]>,
     /// Amplitude of the static transmission error `e_aj sin(2 pi s_j)` per stage \[mm\].
@@ -104,6 +108,8 @@ impl Default for GearTrainParams {
             stiffness: StiffnessMethod::Iso6336,
             kt: None,
             bore_mm: None,
+            tvms: Tvms::Rect,
+            tvms_levels: 16,
             inertia: None,
             te_amplitude_mm: [0.0, 0.0],
             contact_ratio: ContactRatioMode::Paper,
@@ -232,6 +238,7 @@ impl GearTrainParams {
                 require_positive(&format!("bore_mm (gear {})", i + 1), *d)?;
             }
         }
+        crate::stiffness::check_levels(self.tvms_levels)?;
         if let Some(inertia) = self.inertia {
             for (i, v) in inertia.iter().enumerate() {
                 require_positive(&format!("inertia I{}", i + 1), *v)?;

@@ -2,7 +2,7 @@
 
 use gearphase::model::Contact;
 use gearphase::solve::{Engine, Observer, Segment, Simulation};
-use gearphase::stiffness::RectangularWave;
+use gearphase::stiffness::{RectangularWave, Staircase};
 use gearphase::{Error, GearTrainParams, Model, OperatingPoint, SolveSettings, steady_state};
 use nalgebra::{Complex, Matrix3, Vector3};
 
@@ -14,6 +14,7 @@ fn constant_stiffness(mut m: Model) -> Model {
         RectangularWave::new(2.0, kbar[0] / 2.0),
         RectangularWave::new(2.0, kbar[1] / 2.0),
     ];
+    m.stairs = m.waves.map(|w| Staircase::rect(&w));
     m
 }
 

@@ -441,7 +441,7 @@ fn shared_omega_parts_leave_every_point_as_it_was() {
 fn drift_solution_is_carried_by_the_exponential() {
     use gearphase::model::Contact;
     use gearphase::solve::exact::expm::expm;
-    use gearphase::solve::exact::system::{Lti, PLAIN, drift, state_index};
+    use gearphase::solve::exact::system::{Lti, PLAIN, drift, level_index, state_index};
     let m = model("ratio1", |_| {});
     let lti = Lti::<PLAIN>::new(&m, 0.8);
     let h = 0.7;
@@ -449,7 +449,7 @@ fn drift_solution_is_carried_by_the_exponential() {
     for l in [[0, 0], [1, 0], [0, 1], [1, 1]] {
         for c0 in Contact::ALL {
             for c1 in Contact::ALL {
-                let a = lti.a[state_index(l, [c0, c1])];
+                let a = lti.a[state_index(level_index(l, 2), [c0, c1])];
                 let za = drift(&a).expect("a drift solution with damping");
                 let mut want = za;
                 for j in 0..3 {
@@ -471,9 +471,9 @@ fn drift_solution_is_carried_by_the_exponential() {
         p.zeta_s = 0.0;
     });
     let lti = Lti::<PLAIN>::new(&undamped, 0.8);
-    let s = state_index([0, 0], [Contact::Separated, Contact::Drive]);
+    let s = state_index(0, [Contact::Separated, Contact::Drive]);
     assert!(drift(&lti.a[s]).is_none());
-    let s = state_index([0, 0], [Contact::Drive, Contact::Drive]);
+    let s = state_index(0, [Contact::Drive, Contact::Drive]);
     assert!(drift(&lti.a[s]).is_some());
 }
 

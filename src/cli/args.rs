@@ -10,7 +10,7 @@ use strum::VariantArray;
 
 use gearphase::params::{ContactRatioMode, GearTrainParams};
 use gearphase::solve::{Engine, OperatingPoint, RmsMethod, SolveSettings, Steady};
-use gearphase::stiffness::StiffnessMethod;
+use gearphase::stiffness::{StiffnessMethod, Tvms};
 
 /// Parses a value of one of the library's enums by its one spelling (the library's `FromStr`,
 /// whose error names the allowed values) and lists the spellings in --help.
@@ -189,6 +189,13 @@ pub struct ParamArgs {
     /// Static transmission error amplitude e_a sin(2 pi s) [mm], one value or E1,E2
     #[arg(long, value_name = "MM[,MM]", value_parser = parse_list)]
     pub te_amplitude_mm: Option<List>,
+    /// Stiffness in the dynamics: the rectangular wave (rect, the paper's) or the method's mesh
+    /// curve (curve: a staircase of --tvms-levels levels per cycle in the exact engine)
+    #[arg(long, value_parser = Choice::<Tvms>::new())]
+    pub tvms: Option<Tvms>,
+    /// Staircase levels per mesh cycle for --tvms curve in the exact engine (2 to 64)
+    #[arg(long, value_name = "N")]
+    pub tvms_levels: Option<u32>,
     /// Contact ratio used for the stiffness wave: the paper's formula or capped at interference
     #[arg(long, value_parser = Choice::<ContactRatioMode>::new())]
     pub contact_ratio: Option<ContactRatioMode>,
@@ -229,6 +236,8 @@ impl ParamArgs {
         set!(shaft_diameter_mm, shaft_diameter_mm);
         set!(shaft_length_mm, shaft_length_mm);
         set!(contact_ratio, contact_ratio);
+        set!(tvms, tvms);
+        set!(tvms_levels, tvms_levels);
         set!(youngs_modulus_pa, youngs_modulus_pa);
         set!(poisson, poisson);
         set!(density, density);

@@ -16,7 +16,9 @@ use crate::error::{Error, Result};
 use crate::gear::{Gear, MeshGeometry, undercut_limit};
 use crate::params::{ContactRatioMode, GearTrainParams};
 use crate::phase::TwoStagePhasing;
-use crate::stiffness::{PairSpec, RectangularWave, default_bore_diameter};
+use crate::stiffness::{
+    MeshCurve, PairSpec, RectangularWave, Staircase, Tvms, default_bore_diameter,
+};
 use nalgebra::Matrix6;
 
 /// Contact state of one mesh: where `d = u - e` sits relative to the half clearance `beta`.
@@ -109,6 +111,10 @@ pub struct Model {
     pub contact_ratio_capped: [f64; 2],
     /// The stiffness waves actually used (contact ratio per `params.contact_ratio`).
     pub waves: [RectangularWave; 2],
+    /// The stiffness levels of the dynamics per stage (the wave's two, or the curve's
+    /// staircase), and the curve itself under `tvms = "curve"`.
+    pub stairs: [Staircase; 2],
+    pub curve: Option<[MeshCurve; 2]>,
     /// Gear inertias [kg m^2].
     pub inertia: [f64; 4],
     /// Shaft torsional stiffness [N m/rad] and damping [N m s/rad].
@@ -204,6 +210,17 @@ impl Model {
             RectangularWave::new(eps[0], kt[0]),
             RectangularWave::new(eps[1], kt[1]),
         ];
+        let (stairs, curve) = match params.tvms {
+            Tvms::Rect => (waves.map(|w| Staircase::rect(&w)), None),
+            Tvms::Curve => {
+                let curve = [0, 1].map(|j| match params.kt {
+                    Some(kt) => MeshCurve::new(waves[j], |_| kt[j]),
+                    None => MeshCurve::new(waves[j], |u| params.stiffness.pair_at(&specs[j], u)),
+                });
+                let stairs = [0, 1].map(|j| Staircase::of_curve(&curve[j], params.tvms_levels));
+                (stairs, Some(curve))
+            }
+        };
         let kbar = waves.map(|w| w.mean());
         let inertia = params
             .inertia
@@ -276,6 +293,8 @@ impl Model {
             contact_ratio_paper,
             contact_ratio_capped,
             waves,
+            stairs,
+            curve,
             inertia,
             ks,
             cs,
@@ -305,13 +324,11 @@ impl Model {
     }
 
     /// The stiffness factors `D = diag(kappa_1 on_1, 1, kappa_2 on_2)` of the columns of `K`
-    /// (mesh I, shaft, mesh II) at stiffness `levels` (pairs above the minimum) and `contact`:
-    /// `kappa_j` the wave's level relative to its mean, `on_j = 0` while stage j is separated.
+    /// (mesh I, shaft, mesh II) at stiffness `levels` (of [`Model::stairs`]; for the wave the
+    /// pairs above the minimum) and `contact`: `kappa_j` the level relative to the mean,
+    /// `on_j = 0` while stage j is separated.
     pub fn stiffness_factors(&self, levels: [usize; 2], contact: [Contact; 2]) -> [f64; 3] {
-        let kappa = [0, 1].map(|j| {
-            let w = self.waves[j];
-            w.relative(w.min_pairs() + levels[j] as u32)
-        });
+        let kappa = [0, 1].map(|j| self.stairs[j].kappa[levels[j]]);
         let on = |c: Contact| if c == Contact::Separated { 0.0 } else { 1.0 };
         [kappa[0] * on(contact[0]), 1.0, kappa[1] * on(contact[1])]
     }
@@ -334,10 +351,11 @@ impl Model {
     /// The largest eigenvalue modulus `|lambda|` (per unit tau) of [`Model::dynamic_matrix`] over
     /// every stiffness level and contact state (back-side contact has the drive side's matrix):
     /// the fastest rate an explicit integrator's step must resolve. 16 eigenvalue problems of
-    /// size 6 (nalgebra's Schur form).
+    /// size 6 (nalgebra's Schur form) for the wave, `4 levels^2` for a staircase.
     pub fn fastest_rate(&self) -> f64 {
         let mut rate: f64 = 0.0;
-        for levels in [[0, 0], [1, 0], [0, 1], [1, 1]] {
+        let (n0, n1) = (self.stairs[0].count(), self.stairs[1].count());
+        for levels in (0..n1).flat_map(|l1| (0..n0).map(move |l0| [l0, l1])) {
             for c0 in [Contact::Drive, Contact::Separated] {
                 for c1 in [Contact::Drive, Contact::Separated] {
                     let a = self.dynamic_matrix(levels, [c0, c1]);

@@ -84,14 +84,14 @@ impl<'a> MonodromyObserver<'a> {
         (self.product, self.slowest)
     }
 
-    /// The stiffness levels (pairs above the minimum) whose relative stiffness is `kappa`.
+    /// The stiffness levels (of `Model::stairs`) whose relative stiffness is nearest `kappa`.
     fn levels(&self, kappa: [f64; 2]) -> [usize; 2] {
         [0, 1].map(|j| {
-            let w = self.model.waves[j];
-            (0..4usize)
+            let levels = &self.model.stairs[j].kappa;
+            (0..levels.len())
                 .min_by(|&a, &b| {
-                    let da = (w.relative(w.min_pairs() + a as u32) - kappa[j]).abs();
-                    let db = (w.relative(w.min_pairs() + b as u32) - kappa[j]).abs();
+                    let da = (levels[a] - kappa[j]).abs();
+                    let db = (levels[b] - kappa[j]).abs();
                     da.total_cmp(&db)
                 })
                 .unwrap_or(0)

@@ -4,7 +4,7 @@
 //! crossing instant is found by the Illinois method on the RK4 step length).
 
 use super::observer::{Observer, Segment};
-use super::schedule::MeshSchedule;
+use super::schedule::{MeshSchedule, Stretch};
 use super::{Propagator, SimState, check_finite};
 use crate::error::{Error, Result};
 use crate::model::{Contact, Model};
@@ -70,6 +70,18 @@ pub fn check_step(model: &Model, omega: f64, steps: u32) -> Result<()> {
     ))
 }
 
+/// The stiffness over one piece: its level, or the mesh curve (`tvms = "curve"`) with the
+/// piece's pair counts and the start of its mesh cycle per stage.
+#[derive(Debug, Clone, Copy)]
+enum Stiff {
+    Level([f64; 2]),
+    Curve {
+        level: [f64; 2],
+        pairs: [u32; 2],
+        base: [f64; 2],
+    },
+}
+
 pub struct RkEngine<'m> {
     model: &'m Model,
     sched: MeshSchedule,
@@ -133,14 +145,31 @@ impl<'m> RkEngine<'m> {
         }
     }
 
-    /// `dy/dtau` with frozen contact and stiffness.
+    /// `dy/dtau` with frozen contact and the piece's stiffness.
     #[inline]
-    fn deriv(&self, y: &[f64; 6], c: f64, kappa: [f64; 2], contact: [Contact; 2]) -> [f64; 6] {
+    fn deriv(&self, y: &[f64; 6], c: f64, kappa: Stiff, contact: [Contact; 2]) -> [f64; 6] {
         let e = self.te_at(c);
+        let kappa = self.kappa_at(kappa, c);
         let a = self
             .model
             .acceleration([y[0], y[1], y[2]], [y[3], y[4], y[5]], kappa, contact, e);
         [y[3], y[4], y[5], a[0], a[1], a[2]]
+    }
+
+    /// `kappa` at `c`: the piece's level, or the mesh curve at the piece's own side of its
+    /// switches (the cycle position unwrapped from the piece's cycle, its pair count fixed).
+    #[inline]
+    fn kappa_at(&self, k: Stiff, c: f64) -> [f64; 2] {
+        match (k, &self.model.curve) {
+            (Stiff::Curve { pairs, base, .. }, Some(curve)) => {
+                let s = [
+                    c - base[0],
+                    self.sched.ratio * c + self.sched.phase - base[1],
+                ];
+                [0, 1].map(|j| curve[j].kappa(s[j], pairs[j]))
+            }
+            (Stiff::Level(k), _) | (Stiff::Curve { level: k, .. }, None) => k,
+        }
     }
 
     #[inline]
@@ -160,7 +189,7 @@ impl<'m> RkEngine<'m> {
         k1: &[f64; 6],
         c: f64,
         h: f64,
-        kappa: [f64; 2],
+        kappa: Stiff,
         contact: [Contact; 2],
     ) -> [f64; 6] {
         let ht = h * self.dtau_dc;
@@ -194,7 +223,7 @@ impl<'m> RkEngine<'m> {
         &self,
         state: &mut SimState,
         c_end: f64,
-        kappa: [f64; 2],
+        kappa: Stiff,
         obs: &mut Option<&mut dyn Observer>,
     ) -> Result<()> {
         let mut events = 0;
@@ -254,7 +283,7 @@ impl<'m> RkEngine<'m> {
         k1: &[f64; 6],
         c1: f64,
         y1: [f64; 6],
-        kappa: [f64; 2],
+        kappa: Stiff,
     ) {
         if let Some(o) = obs.as_deref_mut() {
             let seg = RkSegment {
@@ -266,10 +295,30 @@ impl<'m> RkEngine<'m> {
                 f1: self.deriv(&y1, c1, kappa, state.contact),
                 dtau_dc: self.dtau_dc,
                 contact: state.contact,
-                kappa,
+                // the curve's value at the segment's middle
+                kappa: self.kappa_at(kappa, 0.5 * (state.c + c1)),
                 _m: std::marker::PhantomData,
             };
             o.segment(&seg);
+        }
+    }
+}
+
+impl RkEngine<'_> {
+    fn piece_stiffness(&self, stretch: &Stretch) -> Stiff {
+        let p = &stretch.piece;
+        if self.model.curve.is_none() {
+            return Stiff::Level(p.kappa);
+        }
+        let mid = stretch.period_start + 0.5 * (p.start + p.end);
+        let base = [
+            mid.floor(),
+            (self.sched.ratio * mid + self.sched.phase).floor(),
+        ];
+        Stiff::Curve {
+            level: p.kappa,
+            pairs: p.pairs,
+            base,
         }
     }
 }
@@ -291,13 +340,14 @@ impl Propagator for RkEngine<'_> {
             if len > 0.0 {
                 let n = (len * self.steps_per_cycle - 1e-9).ceil().max(1.0) as usize;
                 let c0 = state.c;
+                let kappa = self.piece_stiffness(&stretch);
                 for k in 1..=n {
                     let target = if k == n {
                         stretch.end
                     } else {
                         c0 + len * k as f64 / n as f64
                     };
-                    self.step_to(state, target, stretch.piece.kappa, &mut obs)?;
+                    self.step_to(state, target, kappa, &mut obs)?;
                 }
             }
         }

@@ -11,13 +11,15 @@ pub struct Piece {
     pub start: f64,
     pub end: f64,
     pub pairs: [u32; 2],
+    /// Stiffness level per stage (of `Model::stairs`).
+    pub levels: [usize; 2],
     /// `k_j / kbar_j` on this piece.
     pub kappa: [f64; 2],
 }
 
-/// Switching instants of both rectangular waves over one system period `N = z2/g` stage-I
-/// cycles. Stage I switches at `c in Z + {0, eps1 - n1}`; stage II where
-/// `(z3/z2) c + phi in Z + {0, eps2 - n2}`.
+/// Switching instants of both stiffness staircases over one system period `N = z2/g` stage-I
+/// cycles. Stage I switches at `c in Z + starts1`; stage II where
+/// `(z3/z2) c + phi in Z + starts2` (for the rectangular wave `starts = {0, eps - n}`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct MeshSchedule {
     /// System period in stage-I mesh cycles.
@@ -39,19 +41,15 @@ impl MeshSchedule {
         let n = phasing.system_period_cycles() as i64;
         let m2 = phasing.system_period_stage2_cycles() as i64;
         let ratio = phasing.mesh_ratio();
-        let sp = model.waves.map(|w| w.switch_point());
+        let starts = [&model.stairs[0].starts, &model.stairs[1].starts];
         let mut cuts: Vec<f64> = Vec::with_capacity((2 * (n + m2) + 4) as usize);
         for k in 0..n {
-            cuts.push(k as f64);
-            if sp[0] > 0.0 {
-                cuts.push(k as f64 + sp[0]);
+            for &b in starts[0] {
+                cuts.push(k as f64 + b);
             }
         }
         for m in -1..=m2 {
-            for off in [0.0, sp[1]] {
-                if off == 0.0 && sp[1] == 0.0 && m > m2 {
-                    continue;
-                }
+            for &off in starts[1] {
                 let c = (m as f64 + off - phase) / ratio;
                 if c > 0.0 && c < n as f64 {
                     cuts.push(c);
@@ -70,14 +68,13 @@ impl MeshSchedule {
                 let mid = 0.5 * (w[0] + w[1]);
                 let s = [wrap(mid, 1.0), wrap(ratio * mid + phase, 1.0)];
                 let pairs = [model.waves[0].pairs(s[0]), model.waves[1].pairs(s[1])];
+                let levels = [0, 1].map(|j| model.stairs[j].level_at(s[j]));
                 Piece {
                     start: w[0],
                     end: w[1],
                     pairs,
-                    kappa: [
-                        model.waves[0].relative(pairs[0]),
-                        model.waves[1].relative(pairs[1]),
-                    ],
+                    levels,
+                    kappa: [0, 1].map(|j| model.stairs[j].kappa[levels[j]]),
                 }
             })
             .collect();

@@ -15,7 +15,7 @@ const MEAN_NODES: usize = 4;
 
 /// Stiffness of the pair in contact at age `u` (base pitches since it entered, `0..eps`)
 /// [N/m]; ISO 6336's single stiffness does not vary along the path.
-fn pair_at(method: StiffnessMethod, spec: &PairSpec, u: f64) -> f64 {
+pub(crate) fn pair_at(method: StiffnessMethod, spec: &PairSpec, u: f64) -> f64 {
     let radius = || contact_point(spec, u).radius;
     match method {
         StiffnessMethod::Iso6336 => super::iso6336_single_stiffness(

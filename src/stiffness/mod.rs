@@ -8,11 +8,13 @@ pub mod energy;
 pub mod ishikawa;
 mod iso6336;
 mod quadrature;
+mod staircase;
 pub mod tooth;
 mod wave;
 
 pub use curve::{StiffnessCurve, single_pair_mean};
 pub use iso6336::iso6336_single_stiffness;
+pub use staircase::{MAX_LEVELS, MIN_LEVELS, MeshCurve, Staircase, Tvms, check_levels};
 pub use tooth::PairSpec;
 pub use wave::RectangularWave;
 
@@ -58,6 +60,11 @@ impl StiffnessMethod {
     /// rectangular wave has the mesh curve's mean).
     pub fn single_pair_stiffness(self, spec: &PairSpec) -> f64 {
         single_pair_mean(self, spec)
+    }
+
+    /// Stiffness [N/m] of the pair at contact age `u` (base pitches since it entered).
+    pub fn pair_at(self, spec: &PairSpec, u: f64) -> f64 {
+        curve::pair_at(self, spec, u)
     }
 
     /// Warnings about the method's validity for this pair (the energy method's fillet term

@@ -49,7 +49,7 @@ use self::sampling::SumLedger;
 pub(crate) use self::segment::ExactSegment;
 use self::shared::RMS_ROWS;
 pub use self::shared::{OmegaCache, Shared};
-use self::system::{PLAIN, STATES, WITH_TE, physical, state_index};
+use self::system::{CONTACTS, PLAIN, WITH_TE, level_index, physical, state_count, state_index};
 use super::observer::{Observer, SegmentIntegrals};
 use super::round;
 use super::schedule::MeshSchedule;
@@ -73,13 +73,14 @@ const LADDER_AFTER: u32 = 8;
 /// How one schedule piece is cut into substeps.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct PiecePlan {
-    levels: [usize; 2],
+    /// Combined stiffness level ([`level_index`]).
+    level: usize,
     substeps: u32,
     /// Substep length in tau, in cycles, and the inverse of that (no division per piece).
     h: f64,
     hc: f64,
     inv_hc: f64,
-    /// Index of `h` among the distinct substep lengths.
+    /// Index of `(h, level)` among the distinct substep lengths and levels.
     class: usize,
 }
 
@@ -124,7 +125,7 @@ pub struct ExactEngine<'m, const N: usize> {
     /// Gap rows per state and stage (`Series::rows`), built on first use.
     gap_rows: Vec<Option<Box<[[Vector<N>; SERIES_TERMS]; 2]>>>,
     /// Advances of arbitrary length per state, until its ladder is built ([`LADDER_AFTER`]).
-    series_uses: [Cell<u32>; STATES],
+    series_uses: Vec<Cell<u32>>,
     pub stats: ExactStats,
 }
 
@@ -313,7 +314,8 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         let sched = MeshSchedule::new(model, phase);
         let dtau_dc = shared.dtau_dc;
         let h_max = 1.0 / shared.lti.rho;
-        let mut lengths: Vec<f64> = Vec::new();
+        let n1 = model.stairs[1].count();
+        let mut lengths: Vec<(f64, usize)> = Vec::new();
         let plan = sched
             .pieces
             .iter()
@@ -321,16 +323,17 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                 let len = (p.end - p.start) * dtau_dc;
                 let substeps = (len / h_max).ceil().max(1.0) as u32;
                 let h = len / substeps as f64;
-                let class = match lengths.iter().position(|&l| (l - h).abs() <= 1e-13 * h) {
+                let level = level_index(p.levels, n1);
+                let same = |&(l, v): &(f64, usize)| v == level && (l - h).abs() <= 1e-13 * h;
+                let class = match lengths.iter().position(same) {
                     Some(i) => i,
                     None => {
-                        lengths.push(h);
+                        lengths.push((h, level));
                         lengths.len() - 1
                     }
                 };
-                let levels = [0, 1].map(|j| (p.pairs[j] - model.waves[j].min_pairs()) as usize);
                 PiecePlan {
-                    levels,
+                    level,
                     substeps,
                     h,
                     hc: h / dtau_dc,
@@ -339,7 +342,8 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                 }
             })
             .collect();
-        let slots = lengths.len() * STATES;
+        let slots = lengths.len() * CONTACTS;
+        let states = state_count(model);
         ExactEngine {
             _model: std::marker::PhantomData,
             sched,
@@ -353,8 +357,8 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             shared,
             bounds: [0, 1].map(|j| Contact::ALL.map(|c| boundaries(c, model.beta[j]))),
             series: Some(Box::new(Series::empty())),
-            gap_rows: (0..STATES).map(|_| None).collect(),
-            series_uses: std::array::from_fn(|_| Cell::new(0)),
+            gap_rows: (0..states).map(|_| None).collect(),
+            series_uses: (0..states).map(|_| Cell::new(0)).collect(),
             stats: ExactStats::default(),
         }
     }
@@ -363,7 +367,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
     /// RMS the integrals are built with it: Van Loan's doubling forms the same `e^{A h}` (the
     /// same operations as [`expm`], so the same bits) on the way.
     fn step_slot(&mut self, class: usize, s: usize, h: f64) -> usize {
-        let k = class * STATES + s;
+        let k = class * CONTACTS + s % CONTACTS;
         if self.step_slot[k] == EMPTY {
             if self.shared.exact_rms {
                 self.fill_both(k, s, h);
@@ -378,7 +382,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
 
     /// Slot of the substep integrals of `class` in state `s`, built on first use.
     fn ints_slot(&mut self, class: usize, s: usize, h: f64) -> usize {
-        let k = class * STATES + s;
+        let k = class * CONTACTS + s % CONTACTS;
         if self.ints_slot[k] == EMPTY {
             self.fill_both(k, s, h);
         }
@@ -440,7 +444,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         let Some(o) = obs.as_deref_mut() else {
             return;
         };
-        let s = state_index(run.plan.levels, contact);
+        let s = state_index(run.plan.level, contact);
         let (sample, built) = self.shared.sample(s);
         self.stats.exponentials += built as u64;
         let integrals = self.shared.exact_rms.then(|| SegmentIntegrals {
@@ -551,7 +555,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         let len = (target - state.c) * self.shared.dtau_dc;
         // (a crossing within 1e-9 of a grid point counts as on it, as in the loop)
         if len > 0.0 && !GridCursor::at(run.pos(state.c)).aligned {
-            let s = state_index(run.plan.levels, state.contact);
+            let s = state_index(run.plan.level, state.contact);
             let zb = self.reach(s, z, len);
             if !self.any_suspect(s, state.contact, z, &zb, len) {
                 *z = zb;
@@ -589,7 +593,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         } else {
             (target - c) * self.shared.dtau_dc
         };
-        let s = state_index(plan.levels, walk.state.contact);
+        let s = state_index(plan.level, walk.state.contact);
         let slot = full.then(|| self.step_slot(plan.class, s, plan.h));
         let ints = (full && run.integrate).then(|| self.ints_slot(plan.class, s, plan.h));
         let a = &self.shared.lti.fast[s];
@@ -822,7 +826,7 @@ impl<const N: usize> ExactEngine<'_, N> {
         z: &mut Vector<N>,
     ) -> Glide<N> {
         let plan = &run.plan;
-        let s = state_index(plan.levels, state.contact);
+        let s = state_index(plan.level, state.contact);
         let k = self.step_slot(plan.class, s, plan.h);
         let (e, gap, rate) = (
             &self.steps[k],

@@ -24,7 +24,6 @@
 //! swamped a vibration below about 1e-5 of them.
 
 use super::expm::{Mat, Vector, expm};
-use super::system::STATES;
 use crate::solve::observer::Half;
 
 /// Block sizes `TAIL 2^i`, `i < LEVELS`: 8 to 64.
@@ -283,14 +282,16 @@ impl<const N: usize> SumLedger<N> {
     /// Offer the run of `n` samples from `z0` in `state`, in `half` of the record.
     pub fn offer(&mut self, state: usize, n: u64, half: Half, z0: &Vector<N>) -> Offer {
         if self.keys.is_empty() {
+            self.buckets = Vec::with_capacity(BUCKETS);
+        }
+        if state >= self.keys.len() {
             let empty = Entry {
                 n: 0,
                 half: Half::First,
                 seen: 0,
                 bucket: None,
             };
-            self.keys = vec![([empty; KEYS_PER_STATE], 0); STATES];
-            self.buckets = Vec::with_capacity(BUCKETS);
+            self.keys.resize(state + 1, ([empty; KEYS_PER_STATE], 0));
         }
         let (entries, used) = &mut self.keys[state];
         let mut found = None;
@@ -402,7 +403,7 @@ mod tests {
     #[test]
     fn ledger_defers_repeats_and_drains_them() {
         let a = Mat::<3>::new(0.0, 1.0, 0.0, -2.9, -0.1, 0.8, 0.0, 0.0, 0.0);
-        let mut tables: Vec<Option<SampleTable<3>>> = (0..STATES).map(|_| None).collect();
+        let mut tables: Vec<Option<SampleTable<3>>> = (0..36).map(|_| None).collect();
         tables[5] = Some(SampleTable::new(&a, 0.013, [0, 1], None));
         let mut ledger = SumLedger::<3>::default();
         let z = Vector::<3>::new(0.4, -0.3, 1.0);

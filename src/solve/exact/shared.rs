@@ -11,7 +11,7 @@ use std::sync::{Arc, Mutex, OnceLock};
 use super::expm::Mat;
 use super::ladder::Ladder;
 use super::sampling::SampleTable;
-use super::system::{Lti, STATES};
+use super::system::{Lti, state_count};
 use crate::model::Model;
 use crate::solve::{RmsMethod, SolveSettings};
 
@@ -44,8 +44,8 @@ impl<const N: usize> Shared<N> {
             sample_dt,
             per_sample: 1.0 / sample_dt,
             exact_rms: settings.rms == RmsMethod::Exact,
-            sample: (0..STATES).map(|_| OnceLock::new()).collect(),
-            ladder: (0..STATES).map(|_| OnceLock::new()).collect(),
+            sample: (0..state_count(model)).map(|_| OnceLock::new()).collect(),
+            ladder: (0..state_count(model)).map(|_| OnceLock::new()).collect(),
         }
     }
 

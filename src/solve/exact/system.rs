@@ -11,13 +11,25 @@
 use super::expm::{Mat, Operator, Row, Vector};
 use crate::model::{Contact, Model};
 
-/// Stiffness levels (2 per stage) x contact regions (3 per stage).
-pub const STATES: usize = 36;
+/// Contact regions of both stages (3 per stage).
+pub const CONTACTS: usize = 9;
 
-/// Index of the state with stiffness `levels` (0 = fewer pairs) and `contact`.
+/// Systems of `model`: stiffness levels of both stages (`Model::stairs`; 2 each for the
+/// rectangular wave, 36 systems) x contact regions.
+pub fn state_count(model: &Model) -> usize {
+    model.stairs[0].count() * model.stairs[1].count() * CONTACTS
+}
+
+/// The combined stiffness level of `levels` (stage II's count `n1`).
 #[inline]
-pub fn state_index(levels: [usize; 2], contact: [Contact; 2]) -> usize {
-    ((levels[0] * 2 + levels[1]) * 3 + contact[0].index()) * 3 + contact[1].index()
+pub fn level_index(levels: [usize; 2], n1: usize) -> usize {
+    levels[0] * n1 + levels[1]
+}
+
+/// Index of the state with combined stiffness `level` ([`level_index`]) and `contact`.
+#[inline]
+pub fn state_index(level: usize, contact: [Contact; 2]) -> usize {
+    (level * 3 + contact[0].index()) * 3 + contact[1].index()
 }
 
 /// Augmented dimension without (7) and with (11) the transmission-error oscillators.
@@ -52,10 +64,12 @@ impl<const N: usize> Lti<N> {
         assert!(N == PLAIN || N == WITH_TE, "augmented dimension 7 or 11");
         let te = N == WITH_TE;
         let te_omega = [omega, model.mesh_ratio() * omega];
-        let mut a = Vec::with_capacity(STATES);
-        let mut rate = Vec::with_capacity(STATES);
-        let mut accel = Vec::with_capacity(STATES);
-        let mut fast = Vec::with_capacity(STATES);
+        let states = state_count(model);
+        let n1 = model.stairs[1].count();
+        let mut a = Vec::with_capacity(states);
+        let mut rate = Vec::with_capacity(states);
+        let mut accel = Vec::with_capacity(states);
+        let mut fast = Vec::with_capacity(states);
         let mut gap = [Vector::<N>::zeros(); 2];
         gap[0][0] = 1.0;
         gap[1][2] = 1.0;
@@ -64,14 +78,14 @@ impl<const N: usize> Lti<N> {
             gap[1][8] = -model.te[1];
         }
         let mut rho: f64 = 0.0;
-        let mut drifts = Vec::with_capacity(STATES);
-        for l0 in 0..2 {
-            for l1 in 0..2 {
+        let mut drifts = Vec::with_capacity(states);
+        for l0 in 0..model.stairs[0].count() {
+            for l1 in 0..n1 {
                 for c0 in Contact::ALL {
                     for c1 in Contact::ALL {
                         let levels = [l0, l1];
                         let contact = [c0, c1];
-                        debug_assert_eq!(state_index(levels, contact), a.len());
+                        debug_assert_eq!(state_index(level_index(levels, n1), contact), a.len());
                         let m = Self::matrix(model, levels, contact, te, te_omega);
                         rho = rho.max(scaled_norm(&m).0);
                         rate.push(gap.map(|g| Sparse::new(&m.tr_mul(&g))));
@@ -406,7 +420,7 @@ mod tests {
             for l1 in 0..2 {
                 for c0 in Contact::ALL {
                     for c1 in Contact::ALL {
-                        let idx = state_index([l0, l1], [c0, c1]);
+                        let idx = state_index(level_index([l0, l1], 2), [c0, c1]);
                         let kappa = [0, 1].map(|j| {
                             let w = model.waves[j];
                             w.relative(w.min_pairs() + [l0, l1][j] as u32)
