@@ -1,0 +1,159 @@
+//! `--tvms`: the rectangular wave unchanged, and the mesh curve in both engines (the exact
+//! engine's staircase against the Runge-Kutta reference, which integrates the curve itself).
+
+use std::process::Command;
+
+fn gearphase(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_gearphase"))
+        .args(args)
+        .output()
+        .expect("run gearphase")
+}
+
+/// `[rms u1', rms u3']` of `simulate --json` with `args`.
+fn rms(args: &[&str]) -> [f64; 2] {
+    let mut all = vec!["simulate", "--json"];
+    all.extend_from_slice(args);
+    let out = gearphase(&all);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // read the decimals as printed (serde_json's default float parsing can miss by an ulp)
+    let text = String::from_utf8(out.stdout).expect("UTF-8");
+    ["rms_u1_dot", "rms_u3_dot"].map(|k| {
+        let key = format!("\"{k}\": ");
+        let at = text.find(&key).expect(k) + key.len();
+        let end = at + text[at..].find([',', '\n']).expect("end of number");
+        text[at..end].parse().expect("a number")
+    })
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+/// The RMS values the code printed before `--tvms` existed (the rectangular wave only), for
+/// both engines, both RMS methods, the transmission error and another stiffness method:
+/// `--tvms rect` and the default reproduce them bit for bit (JSON prints the shortest
+/// round-trip decimal, so equal decimals are equal doubles).
+#[test]
+fn rect_reproduces_the_numbers_from_before_bit_for_bit() {
+    let cases: [(&[&str], [f64; 2]); 6] = [
+        (
+            &["--preset", "ratio1"],
+            [0.5248851261701826, 0.2957116989606492],
+        ),
+        (
+            &["--preset", "ratio2", "--phase", "0.013", "--omega", "1.3"],
+            [0.17530730197960903, 0.12563259208744504],
+        ),
+        (
+            &["--preset", "ratio3", "--omega", "0.55", "--rms", "exact"],
+            [0.17303773429666683, 0.18926565831713638],
+        ),
+        (
+            &[
+                "--preset",
+                "ratio2",
+                "--omega",
+                "0.9",
+                "--te-amplitude-mm",
+                "0.01",
+            ],
+            [0.17094448455205663, 0.3704410327313616],
+        ),
+        (
+            &["--preset", "ratio1", "--engine", "rk"],
+            [0.5248851264968192, 0.2957116976562688],
+        ),
+        (
+            &[
+                "--preset",
+                "ratio2",
+                "--stiffness",
+                "energy",
+                "--omega",
+                "1.1",
+            ],
+            [0.35087208401199077, 0.14452713209291837],
+        ),
+    ];
+    for (args, want) in cases {
+        assert_eq!(rms(args), want, "{args:?}");
+        let mut explicit = args.to_vec();
+        explicit.extend_from_slice(&["--tvms", "rect"]);
+        if !args.contains(&"--stiffness") {
+            explicit.extend_from_slice(&["--stiffness", "iso6336"]);
+        }
+        assert_eq!(rms(&explicit), want, "{explicit:?}");
+    }
+}
+
+/// ISO 6336's single stiffness is constant along the path, so its curve is the rectangular
+/// wave and a staircase of two levels (one per contact zone) is that wave again: the same
+/// RMS to round-off.
+#[test]
+fn two_level_staircase_of_a_constant_pair_is_the_wave() {
+    let wave = rms(&["--preset", "ratio2", "--omega", "1.3"]);
+    let stairs = rms(&[
+        "--preset",
+        "ratio2",
+        "--omega",
+        "1.3",
+        "--tvms",
+        "curve",
+        "--tvms-levels",
+        "2",
+    ]);
+    for j in 0..2 {
+        assert!(rel(stairs[j], wave[j]) < 1e-10, "{stairs:?} vs {wave:?}");
+    }
+}
+
+/// The energy method's curve on ratio1 at Omega = 0.8: the exact engine's staircase approaches
+/// the Runge-Kutta integration of the curve as the levels grow (the table in
+/// docs/stiffness.md), within 1e-3 relative at 64 levels.
+#[test]
+fn staircase_converges_to_the_curve_and_agrees_with_rk_at_64_levels() {
+    let base = [
+        "--preset",
+        "ratio1",
+        "--stiffness",
+        "energy",
+        "--omega",
+        "0.8",
+        "--tvms",
+        "curve",
+    ];
+    let with = |extra: &[&str]| rms(&[&base[..], extra].concat());
+    let rk = with(&["--engine", "rk", "--steps-per-cycle", "1024"]);
+    let errors: Vec<[f64; 2]> = ["16", "32", "64"]
+        .iter()
+        .map(|n| {
+            let s = with(&["--tvms-levels", n]);
+            [rel(s[0], rk[0]), rel(s[1], rk[1])]
+        })
+        .collect();
+    eprintln!("relative RMS differences at 16, 32, 64 levels: {errors:?}");
+    for j in 0..2 {
+        assert!(errors[2][j] < 1e-3, "64 levels: {errors:?}");
+        assert!(
+            errors[2][j] < errors[1][j] && errors[1][j] < errors[0][j],
+            "not converging: {errors:?}"
+        );
+    }
+}
+
+#[test]
+fn too_many_levels_are_refused_with_the_parameter_named() {
+    for n in ["1", "65"] {
+        let out = gearphase(&["simulate", "--tvms", "curve", "--tvms-levels", n]);
+        assert!(!out.status.success());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("tvms_levels") && err.contains("64"), "{err}");
+    }
+    let out = gearphase(&["simulate", "--tvms", "wavy"]);
+    assert!(!out.status.success());
+}
