@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result, require_range};
 use crate::spelling::spelled;
-use crate::stiffness::StiffnessMethod;
+use crate::stiffness::{StiffnessMethod, Tvms};
 
 mod file;
 
@@ -77,6 +77,13 @@ pub struct GearTrainParams {
     /// Single-pair stiffness per stage [N/m]; overrides `stiffness` when given.
     #[serde(deserialize_with = "file::exact_opt")]
     pub kt: Option<[f64; 2]>,
+    /// Hub bore diameter of gears 1-4 \[mm\] (the energy method's fillet foundation);
+    /// half the root diameter when absent.
+    pub bore_mm: Option<[f64; 4]>,
+    /// Stiffness in the dynamics: the rectangular wave or the method's mesh curve.
+    pub tvms: Tvms,
+    /// Staircase levels per mesh cycle for `tvms = "curve"` in the exact engine.
+    pub tvms_levels: u32,
     /// Gear inertias [kg m^2]; solid discs at the pitch radius when absent.
     #[serde(deserialize_with = "file::exact_opt")]
     pub inertia: Option<[f64; 4]>,
@@ -108,6 +115,9 @@ impl Default for GearTrainParams {
             zeta_s: 0.02,
             stiffness: StiffnessMethod::Iso6336,
             kt: None,
+            bore_mm: None,
+            tvms: Tvms::Rect,
+            tvms_levels: 16,
             inertia: None,
             te_amplitude_mm: [0.0, 0.0],
             contact_ratio: ContactRatioMode::Paper,
@@ -257,6 +267,12 @@ impl GearTrainParams {
             require_range("kt (stage I)", kt[0], 1e3, 1e13, " N/m")?;
             require_range("kt (stage II)", kt[1], 1e3, 1e13, " N/m")?;
         }
+        if let Some(bore) = self.bore_mm {
+            for (i, d) in bore.iter().enumerate() {
+                require_range(&format!("bore_mm (gear {})", i + 1), *d, 0.01, 1e4, " mm")?;
+            }
+        }
+        crate::stiffness::check_levels(self.tvms_levels)?;
         if let Some(inertia) = self.inertia {
             for (i, v) in inertia.iter().enumerate() {
                 require_range(&format!("inertia I{}", i + 1), *v, 1e-20, 1e12, " kg m^2")?;

@@ -11,6 +11,7 @@ use gearphase::measure::{
     steady_verdict,
 };
 use gearphase::orbit::{ShotOrbit, SteadyPath, steady_state_with};
+use gearphase::stiffness::dynamic_factor::{self, DynamicFactor};
 use gearphase::units::Units;
 
 use super::{
@@ -93,6 +94,10 @@ struct SimulateOutput {
     orbit: Option<ShotOrbit>,
     /// Why `auto` marched instead (null otherwise).
     fallback: Option<String>,
+    /// Largest simulated mesh force over the static one, per stage.
+    mesh_force_ratio: [f64; 2],
+    /// ISO 6336-1 method B `K_v` per stage at this Omega, for comparison.
+    dynamic_factor: [DynamicFactor; 2],
     warnings: Vec<String>,
 }
 
@@ -150,6 +155,8 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         steady: found.path,
         orbit: found.orbit.clone(),
         fallback: found.fallback.clone(),
+        mesh_force_ratio: dynamic_factor::simulated_force_ratio(&model, series, s.phase),
+        dynamic_factor: dynamic_factor::dynamic_factors(&model, s.omega),
         warnings: model.warnings.iter().map(|w| w.message.clone()).collect(),
     };
     if a.json {
@@ -201,6 +208,17 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         sig(out.rms_u3_dot_m_per_s),
         out.impact[1].describe()
     );
+    for j in 0..2 {
+        let kv = out.dynamic_factor[j];
+        outln!(
+            "mesh force {}     max/static {}   ISO 6336-1 K_v {} (method B, N = {:.4}, {})",
+            ["I ", "II"][j],
+            sig(out.mesh_force_ratio[j]),
+            sig(kv.k_v),
+            kv.resonance_ratio,
+            kv.range
+        );
+    }
     print_steady(&out);
     print_verdict(&out, &verdict);
     if let Some(o) = out.dominant_order_u1_dot {

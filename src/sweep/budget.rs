@@ -4,8 +4,8 @@ use serde::Serialize;
 
 use super::plan::SweepPlan;
 use crate::error::{Error, Result};
-use crate::solve::{Engine, SolveSettings};
 use crate::solve::cost::record_memory_bytes;
+use crate::solve::{Engine, SolveSettings};
 
 pub use crate::numfmt::human_duration;
 
