@@ -7,9 +7,13 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, Result, require_non_negative, require_positive};
+use crate::error::{Error, Result, require_range};
 use crate::spelling::spelled;
-use crate::stiffness::StiffnessMethod;
+use crate::stiffness::{StiffnessMethod, Tvms};
+
+mod file;
+
+pub use file::MAX_PRESET_BYTES;
 
 /// Which contact ratio drives the stiffness wave.
 #[derive(
@@ -59,6 +63,7 @@ pub struct GearTrainParams {
     /// Load torque on gear 4 [N m]; the input torque follows from static balance.
     pub torque_out_nm: f64,
     /// Half backlash `b` of stage I and stage II \[mm\].
+    #[serde(deserialize_with = "file::exact")]
     pub backlash_mm: [f64; 2],
     pub shaft_diameter_mm: f64,
     pub shaft_length_mm: f64,
@@ -70,10 +75,20 @@ pub struct GearTrainParams {
     pub zeta_s: f64,
     pub stiffness: StiffnessMethod,
     /// Single-pair stiffness per stage [N/m]; overrides `stiffness` when given.
+    #[serde(deserialize_with = "file::exact_opt")]
     pub kt: Option<[f64; 2]>,
+    /// Hub bore diameter of gears 1-4 \[mm\] (the energy method's fillet foundation);
+    /// half the root diameter when absent.
+    pub bore_mm: Option<[f64; 4]>,
+    /// Stiffness in the dynamics: the rectangular wave or the method's mesh curve.
+    pub tvms: Tvms,
+    /// Staircase levels per mesh cycle for `tvms = "curve"` in the exact engine.
+    pub tvms_levels: u32,
     /// Gear inertias [kg m^2]; solid discs at the pitch radius when absent.
+    #[serde(deserialize_with = "file::exact_opt")]
     pub inertia: Option<[f64; 4]>,
     /// Amplitude of the static transmission error `e_aj sin(2 pi s_j)` per stage \[mm\].
+    #[serde(deserialize_with = "file::exact")]
     pub te_amplitude_mm: [f64; 2],
     pub contact_ratio: ContactRatioMode,
 }
@@ -100,6 +115,9 @@ impl Default for GearTrainParams {
             zeta_s: 0.02,
             stiffness: StiffnessMethod::Iso6336,
             kt: None,
+            bore_mm: None,
+            tvms: Tvms::Rect,
+            tvms_levels: 16,
             inertia: None,
             te_amplitude_mm: [0.0, 0.0],
             contact_ratio: ContactRatioMode::Paper,
@@ -133,22 +151,24 @@ impl GearTrainParams {
         Self::from_toml(text, Path::new(&format!("assets/presets/{name}.toml")))
     }
 
-    /// A preset name, or a path to a TOML file (anything containing '/' or ending in `.toml`).
+    /// A preset name, or a path to a TOML file (anything containing '/' or ending in `.toml`):
+    /// a regular file of at most [`MAX_PRESET_BYTES`], checked before it is opened.
     pub fn load(name_or_path: &str) -> Result<Self> {
         if name_or_path.contains('/') || name_or_path.ends_with(".toml") {
             let path = Path::new(name_or_path);
-            let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-                path: path.into(),
-                source,
-            })?;
-            Self::from_toml(&text, path)
+            Self::from_toml(&file::read_preset(path)?, path)
         } else {
             Self::preset(name_or_path)
         }
     }
 
-    /// Parse TOML (unknown keys rejected, errors with line and column) and validate.
+    /// Parse TOML (unknown keys rejected, arrays of exactly one item per stage or gear, at
+    /// least one key, errors with line and column) and validate.
     pub fn from_toml(text: &str, path: &Path) -> Result<Self> {
+        file::require_settings(text).map_err(|message| Error::Config {
+            path: path.into(),
+            message: message.trim_end().to_string(),
+        })?;
         let params: GearTrainParams = toml::from_str(text).map_err(|e| Error::Config {
             path: path.into(),
             message: e.to_string().trim_end().to_string(),
@@ -183,7 +203,7 @@ impl GearTrainParams {
                 ));
             }
         }
-        require_positive("module_mm", self.module_mm)?;
+        require_range("module_mm", self.module_mm, 0.01, 1000.0, " mm")?;
         if !(self.pressure_angle_deg.is_finite()
             && self.pressure_angle_deg > 5.0
             && self.pressure_angle_deg < 45.0)
@@ -194,10 +214,16 @@ impl GearTrainParams {
                 "must lie between 5 and 45 degrees",
             ));
         }
-        require_positive("face_width_mm", self.face_width_mm)?;
-        require_positive("addendum_coeff", self.addendum_coeff)?;
-        require_non_negative("clearance_coeff", self.clearance_coeff)?;
-        require_positive("youngs_modulus_pa", self.youngs_modulus_pa)?;
+        require_range("face_width_mm", self.face_width_mm, 0.01, 1e4, " mm")?;
+        require_range("addendum_coeff", self.addendum_coeff, 0.01, 2.0, "")?;
+        require_range("clearance_coeff", self.clearance_coeff, 0.0, 1.0, "")?;
+        require_range(
+            "youngs_modulus_pa",
+            self.youngs_modulus_pa,
+            1e6,
+            1e13,
+            " Pa",
+        )?;
         if !(self.poisson.is_finite() && self.poisson > -1.0 && self.poisson < 0.5) {
             return Err(Error::invalid(
                 "poisson",
@@ -205,14 +231,32 @@ impl GearTrainParams {
                 "must lie in (-1, 0.5)",
             ));
         }
-        require_positive("density", self.density)?;
-        require_positive("torque_out_nm", self.torque_out_nm)?;
-        require_positive("backlash_mm (stage I)", self.backlash_mm[0])?;
-        require_non_negative("backlash_mm (stage II)", self.backlash_mm[1])?;
-        require_positive("shaft_diameter_mm", self.shaft_diameter_mm)?;
-        require_positive("shaft_length_mm", self.shaft_length_mm)?;
+        require_range("density", self.density, 1.0, 1e5, " kg/m^3")?;
+        require_range("torque_out_nm", self.torque_out_nm, 1e-9, 1e10, " N m")?;
+        require_range(
+            "backlash_mm (stage I)",
+            self.backlash_mm[0],
+            1e-6,
+            100.0,
+            " mm",
+        )?;
+        require_range(
+            "backlash_mm (stage II)",
+            self.backlash_mm[1],
+            0.0,
+            100.0,
+            " mm",
+        )?;
+        require_range(
+            "shaft_diameter_mm",
+            self.shaft_diameter_mm,
+            0.01,
+            1e4,
+            " mm",
+        )?;
+        require_range("shaft_length_mm", self.shaft_length_mm, 0.01, 1e5, " mm")?;
         if let Some(ks) = self.shaft_stiffness {
-            require_positive("shaft_stiffness", ks)?;
+            require_range("shaft_stiffness", ks, 1e-6, 1e15, " N m/rad")?;
         }
         for (name, z) in [("zeta_m", self.zeta_m), ("zeta_s", self.zeta_s)] {
             if !(z.is_finite() && (0.0..1.0).contains(&z)) {
@@ -220,16 +264,34 @@ impl GearTrainParams {
             }
         }
         if let Some(kt) = self.kt {
-            require_positive("kt (stage I)", kt[0])?;
-            require_positive("kt (stage II)", kt[1])?;
+            require_range("kt (stage I)", kt[0], 1e3, 1e13, " N/m")?;
+            require_range("kt (stage II)", kt[1], 1e3, 1e13, " N/m")?;
         }
-        if let Some(inertia) = self.inertia {
-            for (i, v) in inertia.iter().enumerate() {
-                require_positive(&format!("inertia I{}", i + 1), *v)?;
+        if let Some(bore) = self.bore_mm {
+            for (i, d) in bore.iter().enumerate() {
+                require_range(&format!("bore_mm (gear {})", i + 1), *d, 0.01, 1e4, " mm")?;
             }
         }
-        require_non_negative("te_amplitude_mm (stage I)", self.te_amplitude_mm[0])?;
-        require_non_negative("te_amplitude_mm (stage II)", self.te_amplitude_mm[1])?;
+        crate::stiffness::check_levels(self.tvms_levels)?;
+        if let Some(inertia) = self.inertia {
+            for (i, v) in inertia.iter().enumerate() {
+                require_range(&format!("inertia I{}", i + 1), *v, 1e-20, 1e12, " kg m^2")?;
+            }
+        }
+        require_range(
+            "te_amplitude_mm (stage I)",
+            self.te_amplitude_mm[0],
+            0.0,
+            100.0,
+            " mm",
+        )?;
+        require_range(
+            "te_amplitude_mm (stage II)",
+            self.te_amplitude_mm[1],
+            0.0,
+            100.0,
+            " mm",
+        )?;
         Ok(())
     }
 }

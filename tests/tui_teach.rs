@@ -7,7 +7,7 @@
 use std::sync::Arc;
 use std::time::Duration;
 
-use gearphase::measure::{Verdict, find_optimal_phases, steady_verdict};
+use gearphase::measure::{Verdict, find_optimal_phases, phase_worth, steady_verdict};
 use gearphase::params::GearTrainParams;
 use gearphase::sweep::PhaseSweep;
 use gearphase::tui::App;
@@ -90,6 +90,10 @@ fn sweep_with_a_flat_u1(a: &mut App) -> PhaseSweep {
     let t = |i: usize| std::f64::consts::TAU * i as f64 / n as f64;
     let u1: Vec<f64> = (0..n).map(|i| 0.4172 + 0.0029 * t(i).cos()).collect();
     let u3: Vec<f64> = (0..n).map(|i| 0.30 + 0.045 * (2.0 * t(i)).cos()).collect();
+    let (worth_u1, worth_u3) = (
+        phase_worth(&phase, &u1).unwrap(),
+        phase_worth(&phase, &u3).unwrap(),
+    );
     let sweep = PhaseSweep {
         omega: a.op.omega,
         phase_range: range,
@@ -100,6 +104,8 @@ fn sweep_with_a_flat_u1(a: &mut App) -> PhaseSweep {
         rms_u3_dot: u3,
         periodic: vec![true; n],
         cells: Vec::new(),
+        worth_u1,
+        worth_u3,
     };
     let g = a.generation.sweep;
     a.on_sweep(SweepMsg::Done {

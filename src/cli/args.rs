@@ -11,7 +11,7 @@ use strum::VariantArray;
 use gearphase::Model;
 use gearphase::params::{ContactRatioMode, GearTrainParams};
 use gearphase::solve::{Engine, OperatingPoint, RmsMethod, SolveSettings, Steady};
-use gearphase::stiffness::StiffnessMethod;
+use gearphase::stiffness::{StiffnessMethod, Tvms};
 use gearphase::units::{Speed, Units};
 
 /// Parses a value of one of the library's enums by its one spelling (the library's `FromStr`,
@@ -89,6 +89,34 @@ pub fn parse_list(s: &str) -> Result<List, String> {
         .map(List)
 }
 
+/// `--stiffness`: a method by its one spelling, or a single-pair stiffness in N/m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StiffnessArg {
+    Method(StiffnessMethod),
+    Value(f64),
+}
+
+/// Parse `--stiffness`: a method name, else a positive number of N/m.
+pub fn parse_stiffness(s: &str) -> Result<StiffnessArg, String> {
+    match s.parse::<StiffnessMethod>() {
+        Ok(m) => Ok(StiffnessArg::Method(m)),
+        Err(e) => match s.trim().parse::<f64>() {
+            Ok(v) if v.is_finite() && v > 0.0 => Ok(StiffnessArg::Value(v)),
+            Ok(v) => Err(format!("{v} N/m is not a positive stiffness")),
+            Err(_) => Err(format!("{e}, or a positive stiffness in N/m")),
+        },
+    }
+}
+
+/// One value for all four gears, or one per gear.
+fn per_gear(name: &str, v: &[f64]) -> anyhow::Result<[f64; 4]> {
+    match v {
+        [a] => Ok([*a; 4]),
+        [a, b, c, d] => Ok([*a, *b, *c, *d]),
+        _ => anyhow::bail!("invalid --{name}: give one value for all gears or four (D1,D2,D3,D4)"),
+    }
+}
+
 /// One value for both stages, or one per stage.
 fn per_stage(name: &str, v: &[f64]) -> anyhow::Result<[f64; 2]> {
     match v {
@@ -129,7 +157,7 @@ pub struct ParamArgs {
     #[arg(long, value_name = "NM")]
     pub torque: Option<f64>,
     /// Half backlash b [mm], one value for both stages or B1,B2
-    #[arg(long, value_name = "MM[,MM]", value_parser = parse_list)]
+    #[arg(long, value_name = "MM[,MM]", value_parser = parse_list, allow_hyphen_values = true)]
     pub backlash_mm: Option<List>,
     /// Mesh damping ratio
     #[arg(long, value_name = "RATIO")]
@@ -147,17 +175,29 @@ pub struct ParamArgs {
     #[arg(long, value_name = "NM_PER_RAD")]
     pub ks: Option<f64>,
     /// Single-pair mesh stiffness [N/m], one value or KT1,KT2 (overrides --stiffness)
-    #[arg(long, value_name = "N_PER_M[,N_PER_M]", value_parser = parse_list)]
+    #[arg(long, value_name = "N_PER_M[,N_PER_M]", value_parser = parse_list, allow_hyphen_values = true)]
     pub kt: Option<List>,
-    /// Single-pair stiffness method
-    #[arg(long, value_name = "METHOD", value_parser = Choice::<StiffnessMethod>::new())]
-    pub stiffness: Option<StiffnessMethod>,
+    /// Single-pair stiffness: a method (iso6336, ishikawa, energy) or a value in N/m for both
+    /// stages
+    #[arg(long, value_name = "METHOD|N_PER_M", value_parser = parse_stiffness)]
+    pub stiffness: Option<StiffnessArg>,
+    /// Hub bore diameter [mm] for the energy method's fillet foundation: one value for all
+    /// gears or D1,D2,D3,D4 (default: half the root diameter)
+    #[arg(long, value_name = "MM[,MM,MM,MM]", value_parser = parse_list)]
+    pub bore_mm: Option<List>,
     /// Gear inertias [kg m^2] (default: solid discs at the pitch radius)
-    #[arg(long, value_name = "I1,I2,I3,I4", value_parser = parse_list)]
+    #[arg(long, value_name = "I1,I2,I3,I4", value_parser = parse_list, allow_hyphen_values = true)]
     pub inertia: Option<List>,
     /// Static transmission error amplitude e_a sin(2 pi s) [mm], one value or E1,E2
-    #[arg(long, value_name = "MM[,MM]", value_parser = parse_list)]
+    #[arg(long, value_name = "MM[,MM]", value_parser = parse_list, allow_hyphen_values = true)]
     pub te_amplitude_mm: Option<List>,
+    /// Stiffness in the dynamics: the rectangular wave (rect, the paper's) or the method's mesh
+    /// curve (curve: a staircase of --tvms-levels levels per cycle in the exact engine)
+    #[arg(long, value_parser = Choice::<Tvms>::new())]
+    pub tvms: Option<Tvms>,
+    /// Staircase levels per mesh cycle for --tvms curve in the exact engine (2 to 64)
+    #[arg(long, value_name = "N")]
+    pub tvms_levels: Option<u32>,
     /// Contact ratio used for the stiffness wave: the paper's formula or capped at interference
     #[arg(long, value_parser = Choice::<ContactRatioMode>::new())]
     pub contact_ratio: Option<ContactRatioMode>,
@@ -197,8 +237,9 @@ impl ParamArgs {
         set!(zeta_s, zeta_s);
         set!(shaft_diameter_mm, shaft_diameter_mm);
         set!(shaft_length_mm, shaft_length_mm);
-        set!(stiffness, stiffness);
         set!(contact_ratio, contact_ratio);
+        set!(tvms, tvms);
+        set!(tvms_levels, tvms_levels);
         set!(youngs_modulus_pa, youngs_modulus_pa);
         set!(poisson, poisson);
         set!(density, density);
@@ -208,8 +249,19 @@ impl ParamArgs {
         if let Some(b) = &self.backlash_mm {
             p.backlash_mm = per_stage("backlash-mm", &b.0)?;
         }
+        match self.stiffness {
+            Some(StiffnessArg::Method(m)) => {
+                p.stiffness = m;
+                p.kt = None;
+            }
+            Some(StiffnessArg::Value(v)) => p.kt = Some([v, v]),
+            None => {}
+        }
         if let Some(kt) = &self.kt {
             p.kt = Some(per_stage("kt", &kt.0)?);
+        }
+        if let Some(d) = &self.bore_mm {
+            p.bore_mm = Some(per_gear("bore-mm", &d.0)?);
         }
         if let Some(e) = &self.te_amplitude_mm {
             p.te_amplitude_mm = per_stage("te-amplitude-mm", &e.0)?;
@@ -248,7 +300,7 @@ pub struct SolveArgs {
     #[arg(long, value_name = "N", default_value_t = SolveSettings::default().steps_per_cycle)]
     pub steps_per_cycle: u32,
     /// Initial state u1,u2,u3,u1',u2',u3' (default: static equilibrium with mean stiffness)
-    #[arg(long, value_name = "Y1,..,Y6", value_parser = parse_list)]
+    #[arg(long, value_name = "Y1,..,Y6", value_parser = parse_list, allow_hyphen_values = true)]
     pub initial_state: Option<List>,
     /// Steady state: march (transient + record), shoot (short transient, then the periodic
     /// orbit by Newton), or auto (the shot orbit only if stable and reached by marching, else march)

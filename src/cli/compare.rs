@@ -10,10 +10,10 @@ use std::path::{Path, PathBuf};
 use clap::{ArgAction, Args};
 
 use gearphase::Model;
+use gearphase::io::OutputLock;
 use gearphase::sweep::{
-    DEFAULT_TOLERANCE_FRACTION, Direction, Mode, OptimalDistribution, SweepPlan, SweepRow,
+    DEFAULT_TOLERANCE_FRACTION, Direction, Journal, Mode, OptimalDistribution, SweepPlan, SweepRow,
     optimal_distribution, periodic_phase_grid, read_journal, resonance_peaks, write_csv,
-    write_journal,
 };
 
 use super::compare_branch::{PHASE as PHI0, Phi0Branch, phi0_branch};
@@ -22,6 +22,7 @@ use super::grid::{
     run_with_progress,
 };
 use super::optimal::write_distribution;
+use super::sweep::journal_has_rows;
 use super::{ParamArgs, SolveArgs, print_warnings};
 
 #[derive(Args, Debug)]
@@ -40,6 +41,13 @@ pub struct CompareArgs {
         help_heading = "Gear sets"
     )]
     pub base: String,
+    /// Single-pair stiffness of every set: a method (iso6336, ishikawa, energy) or N/m
+    /// (default: each preset's own)
+    #[arg(long, value_name = "METHOD|N_PER_M", value_parser = super::args::parse_stiffness, help_heading = "Gear sets")]
+    pub stiffness: Option<super::args::StiffnessArg>,
+    /// Hub bore diameter [mm] of every set's gears: one value or D1,D2,D3,D4
+    #[arg(long, value_name = "MM[,MM,MM,MM]", value_parser = super::args::parse_list, help_heading = "Gear sets")]
+    pub bore_mm: Option<super::args::List>,
     #[command(flatten)]
     pub solve: SolveArgs,
     #[command(flatten)]
@@ -86,6 +94,43 @@ fn file_name(name: &str) -> String {
         .collect()
 }
 
+/// The lock file in the output directory (kept: removing it would race a run that opened it).
+const LOCK_FILE: &str = ".gearphase.lock";
+
+/// The list of the files the last complete compare wrote into its directory.
+const MANIFEST: &str = ".gearphase-files";
+
+/// Record the files this compare wrote in DIR and remove those a previous compare wrote that
+/// this one did not (another grid or other gear sets), so old and new never sit side by side.
+/// Only files named in the previous list are removed.
+fn clear_stale(dir: &Path, written: &[PathBuf]) -> anyhow::Result<()> {
+    let manifest = dir.join(MANIFEST);
+    let names: Vec<String> = written
+        .iter()
+        .filter_map(|f| f.file_name())
+        .map(|n| n.to_string_lossy().into_owned())
+        .collect();
+    let previous = std::fs::read_to_string(&manifest).unwrap_or_default();
+    for old in previous.lines().filter(|l| !l.is_empty()) {
+        let plain = !old.contains('/') && !old.starts_with('.');
+        if plain && !names.iter().any(|n| n == old) {
+            let stale = dir.join(old);
+            match std::fs::remove_file(&stale) {
+                Ok(()) => eprintln!("removed {} (from a previous compare)", stale.display()),
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+                Err(e) => eprintln!(
+                    "warning: {} is left from a previous compare: {e}",
+                    stale.display()
+                ),
+            }
+        }
+    }
+    gearphase::io::write_atomic(&manifest, |w| {
+        names.iter().try_for_each(|n| writeln!(w, "{n}"))
+    })?;
+    Ok(())
+}
+
 /// The journal of set `name`'s finished rows in the output directory.
 fn journal_path(dir: &Path, name: &str) -> PathBuf {
     dir.join(format!("compare_{name}.partial"))
@@ -104,6 +149,8 @@ fn gear_sets(a: &CompareArgs) -> anyhow::Result<Vec<GearSet>> {
         }
         let params = ParamArgs {
             preset: p.clone(),
+            stiffness: a.stiffness,
+            bore_mm: a.bore_mm.clone(),
             ..Default::default()
         }
         .params()?;
@@ -123,6 +170,8 @@ fn gear_sets(a: &CompareArgs) -> anyhow::Result<Vec<GearSet>> {
         let params = ParamArgs {
             preset: a.base.clone(),
             teeth: Some(teeth.clone()),
+            stiffness: a.stiffness,
+            bore_mm: a.bore_mm.clone(),
             ..Default::default()
         }
         .params()?;
@@ -162,6 +211,10 @@ fn gear_sets(a: &CompareArgs) -> anyhow::Result<Vec<GearSet>> {
     Ok(out)
 }
 
+/// Seconds per gear set beyond its grid: the branch at phi = 0 by continuation and the plots
+/// (measured, docs/estimates.md).
+const BRANCH_AND_PLOTS_SECONDS: f64 = 2.5;
+
 pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     if !(a.tolerance.is_finite() && a.tolerance >= 0.0) {
         anyhow::bail!(
@@ -187,6 +240,12 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     let pairs: Vec<(&Model, &SweepPlan)> = sets.iter().map(|s| &s.model).zip(&plans).collect();
     let budget = check_budget(&pairs, &settings, a.grid.force)?;
     check_writable_dir(&a.out)?;
+    // one compare at a time in DIR: a second one would interleave its files with this one's
+    let _lock = OutputLock::acquire(
+        &a.out.join(LOCK_FILE),
+        &format!("output directory {}", a.out.display()),
+        false,
+    )?;
     // each set's finished rows are kept in a journal in DIR until the whole comparison is
     // written, so an interrupted compare resumes without solving a finished point again
     let ids: Vec<String> = sets
@@ -221,17 +280,20 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
                 );
             }
         }
-    } else if let Some(j) = journals.iter().find(|j| j.exists()) {
+    } else if let Some(j) = journals.iter().find(|j| journal_has_rows(j)) {
         anyhow::bail!(
             "{} holds the rows of an interrupted compare: add --resume to complete it, or delete it to start afresh",
             j.display()
         );
     }
     eprintln!(
-        "compare: {} gear sets, {} steady states (estimated {} on an idle machine)",
+        "compare: {} gear sets, {} steady states (estimated {} on an idle machine, with the \
+         branches and plots)",
         sets.len(),
         budget.solves,
-        gearphase::sweep::human_duration(budget.wall_seconds)
+        gearphase::sweep::human_duration(
+            budget.wall_seconds + sets.len() as f64 * BRANCH_AND_PLOTS_SECONDS
+        )
     );
     let resumed_rows: usize = resumed.iter().map(Vec::len).sum();
     let cancel = interrupt_flag()?;
@@ -241,13 +303,22 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     for (i, (s, plan)) in sets.iter().zip(plans).enumerate() {
         print_warnings(&s.model.warnings);
         let resume = std::mem::take(&mut resumed[i]);
-        let rows = match run_with_progress(&s.model, &plan, &settings, resume, &cancel, &s.name) {
+        let journal = Journal::start(&journals[i], &ids[i], &resume)?;
+        let run = run_with_progress(
+            &s.model,
+            &plan,
+            &settings,
+            resume,
+            &cancel,
+            &s.name,
+            Some(&journal),
+        );
+        drop(journal);
+        let rows = match run {
             Ok(rows) => rows,
             Err(Unfinished { error, rows }) => {
-                if !rows.is_empty() {
-                    gearphase::io::write_atomic(&journals[i], |w| {
-                        write_journal(w, &ids[i], &rows)
-                    })?;
+                if rows.is_empty() {
+                    let _ = std::fs::remove_file(&journals[i]);
                 }
                 let kept = journals.iter().any(|j| j.exists());
                 let hint = if kept {
@@ -264,7 +335,6 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
                 });
             }
         };
-        gearphase::io::write_atomic(&journals[i], |w| write_journal(w, &ids[i], &rows))?;
         let dist = optimal_distribution(
             &rows,
             &plan.omegas,
@@ -316,8 +386,9 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     for j in journals.iter().filter(|j| j.exists()) {
         std::fs::remove_file(j)?;
     }
+    clear_stale(&a.out, &files)?;
     for f in &files {
-        println!("{}", f.display());
+        outln!("{}", f.display());
     }
     Ok(())
 }
@@ -332,6 +403,8 @@ struct Findings {
     mean_reduction: f64,
     max_reduction: f64,
     max_reduction_omega: f64,
+    /// The best and worst grid phases at the largest reduction.
+    max_reduction_phases: [f64; 2],
     /// Means over Omega of the max and min RMS over phi and of the number of optimal phases.
     mean_rms_max: f64,
     mean_rms_min: f64,
@@ -347,6 +420,7 @@ struct Peak {
     /// (max - min)/max as a fraction.
     reduction: f64,
     best_phase: f64,
+    worst_phase: f64,
     nearest: Option<gearphase::model::Resonance>,
 }
 
@@ -380,8 +454,8 @@ impl Findings {
 }
 
 impl Peak {
-    /// Omega, max and min RMS, reduction [%], best phase, nearest linear resonance.
-    fn cells(&self) -> [String; 6] {
+    /// Omega, max and min RMS, reduction [%], best and worst phase, nearest linear resonance.
+    fn cells(&self) -> [String; 7] {
         let nearest = self
             .nearest
             .as_ref()
@@ -401,6 +475,7 @@ impl Peak {
             rms_text(self.min),
             percent_text(self.reduction),
             format!("{:.5}", self.best_phase),
+            format!("{:.5}", self.worst_phase),
             nearest,
         ]
     }
@@ -433,6 +508,7 @@ fn findings(s: &GearSet, r: &SetResult) -> Findings {
                 min: p.min,
                 reduction: p.reduction,
                 best_phase: p.best_phase,
+                worst_phase: p.worst_phase,
                 nearest,
             }
         })
@@ -442,6 +518,7 @@ fn findings(s: &GearSet, r: &SetResult) -> Findings {
         mean_reduction: mean(&|p| p.reduction),
         max_reduction: best.reduction,
         max_reduction_omega: best.omega,
+        max_reduction_phases: [best.best_phase, best.worst_phase],
         mean_rms_max: mean(&|p| p.max),
         mean_rms_min: mean(&|p| p.min),
         mean_count: mean(&|p| p.count as f64),
@@ -526,7 +603,7 @@ fn write_tables(
     gearphase::io::write_atomic(&res, |w| {
         writeln!(
             w,
-            "gear_set,omega_nd,rms_max_nd,rms_min_nd,reduction_percent,best_phase_cycles,nearest_linear_resonance"
+            "gear_set,omega_nd,rms_max_nd,rms_min_nd,reduction_percent,best_phase_cycles,worst_phase_cycles,nearest_linear_resonance"
         )?;
         for (s, f) in sets.iter().zip(&all) {
             for p in &f.peaks {
@@ -603,6 +680,34 @@ fn phase_table_md(sets: &[GearSet]) -> String {
     t
 }
 
+/// Per gear set the stiffness method and each stage's rectangular-wave levels and mean
+/// (docs/stiffness.md).
+fn stiffness_table_md(sets: &[GearSet]) -> String {
+    let mut t = String::from(
+        "| gear set | method | stage I levels [N/m] | stage I mean [N/m] | stage II levels [N/m] | stage II mean [N/m] |\n|---|---|---|---|---|---|\n",
+    );
+    for s in sets {
+        let method = if s.params.kt.is_some() {
+            "given".to_string()
+        } else {
+            s.params.stiffness.to_string()
+        };
+        let _ = write!(t, "| {} | {method} |", s.name);
+        for w in s.model.waves {
+            let n = w.min_pairs() as f64;
+            let _ = write!(
+                t,
+                " {:.4e} / {:.4e} | {:.4e} |",
+                n * w.k_t,
+                (n + 1.0) * w.k_t,
+                w.mean()
+            );
+        }
+        t.push('\n');
+    }
+    t
+}
+
 fn report_md(
     sets: &[GearSet],
     results: &[SetResult],
@@ -637,6 +742,8 @@ fn report_md(
         r,
         "Files: [phase_table.md](phase_table.md), [phase_table.csv](phase_table.csv).\n"
     );
+    let _ = writeln!(r, "## Mesh stiffness\n");
+    let _ = writeln!(r, "{}", stiffness_table_md(sets));
     let _ = writeln!(r, "## Findings\n");
     let _ = writeln!(
         r,
@@ -675,10 +782,12 @@ fn report_md(
         };
         let _ = writeln!(
             r,
-            "The best phase lowers RMS u1' by {} % on average over the band and by up to {} % (at Omega = {}); {}.\n",
+            "The best phase lowers RMS u1' by {} % on average over the band and by up to {} % (at Omega = {}: best phase {:.5}, worst {:.5}); {}.\n",
             percent_text(f.mean_reduction),
             percent_text(f.max_reduction),
             omega_text(f.max_reduction_omega),
+            f.max_reduction_phases[0],
+            f.max_reduction_phases[1],
             crit
         );
         if f.peaks.is_empty() {
@@ -694,9 +803,9 @@ fn report_md(
             );
             let _ = writeln!(
                 r,
-                "| Omega | max RMS u1' | min RMS u1' | reduction [%] | best phase | nearest linear resonance |"
+                "| Omega | max RMS u1' | min RMS u1' | reduction [%] | best phase | worst phase | nearest linear resonance |"
             );
-            let _ = writeln!(r, "|---|---|---|---|---|---|");
+            let _ = writeln!(r, "|---|---|---|---|---|---|---|");
             for p in &f.peaks {
                 let _ = writeln!(r, "| {} |", p.cells().join(" | "));
             }

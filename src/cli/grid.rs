@@ -5,14 +5,17 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::Mutex;
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use gearphase::sweep::{Axis, Budget, Mode, SweepPlan, SweepRow, human_duration, run_sweep};
+use gearphase::io::Destination;
+use gearphase::sweep::{
+    Axis, Budget, Journal, Mode, SweepPlan, SweepRow, human_duration, run_sweep,
+};
 use gearphase::units::{Speed, SpeedUnit, Units};
 use gearphase::{Model, SolveSettings};
 
@@ -129,8 +132,16 @@ pub fn check_writable_dir(dir: &Path) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Check that `file` can be written (its directory exists and is writable).
+/// Check that `file` can be written (its directory exists and is writable). A symlink is
+/// checked at its target; a FIFO or a device is written through and not checked here.
 pub fn check_writable_file(file: &Path) -> anyhow::Result<()> {
+    let named = file;
+    let file = match Destination::of(file) {
+        Ok(Destination::File(target)) => target,
+        Ok(Destination::Through(_)) => return Ok(()),
+        Err(e) => anyhow::bail!("cannot write {}: {e}", named.display()),
+    };
+    let file = file.as_path();
     let dir = match file.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
@@ -148,11 +159,12 @@ pub fn check_writable_file(file: &Path) -> anyhow::Result<()> {
     check_writable_dir(&dir).with_context(|| format!("cannot write {}", file.display()))
 }
 
-/// Ctrl-C (SIGINT) and SIGTERM set the returned flag; a second one ends the process at once.
+/// Ctrl-C (SIGINT), SIGTERM and SIGHUP set the returned flag; a second one ends the process
+/// at once (the journal keeps every finished row either way).
 pub fn interrupt_flag() -> anyhow::Result<Arc<AtomicBool>> {
-    use signal_hook::consts::{SIGINT, SIGTERM};
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
     let flag = Arc::new(AtomicBool::new(false));
-    for sig in [SIGINT, SIGTERM] {
+    for sig in [SIGINT, SIGTERM, SIGHUP] {
         // order matters: the conditional shutdown sees the flag before this signal sets it
         signal_hook::flag::register_conditional_shutdown(sig, 130, Arc::clone(&flag))?;
         signal_hook::flag::register(sig, Arc::clone(&flag))?;
@@ -200,7 +212,9 @@ pub struct Unfinished {
     pub rows: Vec<SweepRow>,
 }
 
-/// Run `plan` with a progress bar and the interrupt flag; on failure keep the finished rows.
+/// Run `plan` with a progress bar and the interrupt flag, appending each finished row to
+/// `journal`; on failure keep the finished rows. A journal that cannot be written (a full
+/// disk) stops the run with its error.
 pub fn run_with_progress(
     model: &Model,
     plan: &SweepPlan,
@@ -208,11 +222,17 @@ pub fn run_with_progress(
     resume: Vec<SweepRow>,
     cancel: &AtomicBool,
     label: &str,
+    journal: Option<&Journal>,
 ) -> Result<Vec<SweepRow>, Unfinished> {
     let bar = progress_bar(plan.solves(), label);
     let start = Instant::now();
     let finished = Mutex::new(resume.clone());
     let sink = |rows: &[SweepRow], done: u64, _total: u64| {
+        if let Some(j) = journal
+            && !j.append(rows)
+        {
+            cancel.store(true, Ordering::Relaxed);
+        }
         finished
             .lock()
             .expect("no panics while holding the row lock")
@@ -221,6 +241,10 @@ pub fn run_with_progress(
     };
     let result = run_sweep(model, plan, settings, resume, cancel, &sink);
     bar.finish_and_clear();
+    let result = match journal.and_then(Journal::failure) {
+        Some(e) => Err(e),
+        None => result,
+    };
     match result {
         Ok(rows) => {
             eprintln!(
@@ -236,4 +260,26 @@ pub fn run_with_progress(
             Err(Unfinished { error, rows })
         }
     }
+}
+
+/// One line on what the phase is worth over the band: the largest reduction, where, with its
+/// best and worst phases, and the mean over Omega.
+pub fn worth_line(d: &gearphase::sweep::OptimalDistribution) -> Option<String> {
+    let top = d
+        .per_omega
+        .iter()
+        .max_by(|a, b| a.reduction.total_cmp(&b.reduction))?;
+    let mean = d.per_omega.iter().map(|s| s.reduction).sum::<f64>() / d.per_omega.len() as f64;
+    Some(format!(
+        "worth of the phase for RMS {}: the best phase lowers it by up to {:.1} % (at Omega {}: \
+         best phi {:.6}, worst phi {:.6}, RMS {} against {}), {:.1} % on average over Omega",
+        ["u1'", "u3'"][d.stage],
+        100.0 * top.reduction,
+        top.omega,
+        top.best_phase,
+        top.worst_phase,
+        super::sig(top.min),
+        super::sig(top.max),
+        100.0 * mean
+    ))
 }

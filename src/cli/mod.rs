@@ -1,7 +1,10 @@
 //! The command line: subcommands named for what they do, data to stdout, messages to stderr.
 
+#[macro_use]
+pub mod out;
 mod args;
 mod bench;
+mod bench_cpu;
 mod bench_orbit;
 mod branch;
 #[cfg(feature = "plot")]
@@ -14,6 +17,7 @@ mod orbit;
 mod phase_sweep;
 mod response;
 mod simulate;
+mod stiffness;
 mod sweep;
 mod theory;
 #[cfg(feature = "tui")]
@@ -31,13 +35,22 @@ use gearphase::solve::rk;
 pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
+    /// Do not print the gear set's geometry warnings (undercut, interference) on stderr; JSON
+    /// outputs still list them
+    #[arg(long, short, global = true)]
+    pub quiet: bool,
 }
+
+/// Set once from `--quiet` before the command runs; read by [`print_warnings`].
+static QUIET: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Phase-configuration theory, geometry, stiffness and linear modes of a gear set
     #[command(allow_negative_numbers = true)]
     Theory(theory::TheoryArgs),
+    /// Mesh stiffness of a gear set's stages or of a bare pair: single-pair and mesh curves
+    Stiffness(stiffness::StiffnessArgs),
     /// Steady-state response at one operating point (Omega, phi)
     #[command(allow_negative_numbers = true)]
     Simulate(simulate::SimulateArgs),
@@ -75,9 +88,11 @@ pub enum Command {
 
 /// Run the parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
+    QUIET.store(cli.quiet, std::sync::atomic::Ordering::Relaxed);
     match cli.command {
         Some(Command::Theory(a)) => theory::run(a),
         Some(Command::Simulate(a)) => simulate::run(a),
+        Some(Command::Stiffness(a)) => stiffness::run(a),
         Some(Command::PhaseSweep(a)) => phase_sweep::run(a),
         Some(Command::Sweep(a)) => sweep::run(a),
         Some(Command::Optimal(a)) => optimal::run(a),
@@ -96,8 +111,11 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
     }
 }
 
-/// Print geometry warnings to stderr (data stays on stdout).
+/// Print geometry warnings to stderr (data stays on stdout), unless `--quiet`.
 pub fn print_warnings(warnings: &[gearphase::model::GeometryWarning]) {
+    if QUIET.load(std::sync::atomic::Ordering::Relaxed) {
+        return;
+    }
     for w in warnings {
         eprintln!("warning: {}", w.message);
     }
@@ -114,8 +132,8 @@ pub fn note_long_run(model: &Model, settings: &gearphase::SolveSettings, omega: 
     }
 }
 
-/// The note for `runs` steady states at `omega` whose estimated time, the sweep budget's upper
-/// bound ([`gearphase::sweep::Budget`]), exceeds [`LONG_RUN_SECONDS`]. The exact engine's cost
+/// The note for `runs` steady states at `omega` whose estimated time, the sweep budget's
+/// ([`gearphase::sweep::Budget`]), exceeds [`LONG_RUN_SECONDS`]. The exact engine's cost
 /// grows as `1/Omega` (its substeps follow the fastest mode), so a small Omega can take minutes
 /// with no other output.
 fn long_run_note(
@@ -125,6 +143,10 @@ fn long_run_note(
     runs: usize,
 ) -> Option<String> {
     use gearphase::sweep::{Budget, Mode, SweepPlan, human_duration};
+    let op = gearphase::OperatingPoint::new(omega, 0.0);
+    if op.validate().is_err() || gearphase::solve::cost::check_run(model, op, settings).is_err() {
+        return None; // the run is refused with its own message: no estimate before it
+    }
     let plan = SweepPlan {
         omegas: vec![omega],
         phases: vec![0.0; runs.max(1)],
@@ -139,8 +161,9 @@ fn long_run_note(
     );
     (b.wall_seconds > LONG_RUN_SECONDS).then(|| {
         format!(
-            "note: at Omega = {omega} this may take up to {} ({} mesh cycles of {:.3e} time \
+            "note: at Omega = {} this may take about {} ({} mesh cycles of {:.3e} time \
              units each)",
+            gearphase::numfmt::num(omega),
             human_duration(b.wall_seconds),
             b.cycles_per_solve,
             2.0 * std::f64::consts::PI / omega
@@ -159,9 +182,10 @@ pub fn warn_coarse_rk(model: &Model, settings: &gearphase::SolveSettings, omega:
     let z = rk::step_rate(model, omega, steps);
     if z > rk::RK4_RESOLVED && z <= rk::RK4_STABILITY_RADIUS {
         eprintln!(
-            "warning: at Omega = {omega} a Runge-Kutta step spans |lambda| h = {z:.2} of the fastest \
+            "warning: at Omega = {} a Runge-Kutta step spans |lambda| h = {z:.2} of the fastest \
              mode (above {}): the RMS may be off (for ratio1 0.5 % at 1, 12 % at 2.1); use \
              --steps-per-cycle {} or more, or the exact engine",
+            gearphase::numfmt::num(omega),
             rk::RK4_RESOLVED,
             rk::steps_for(model, omega, rk::RK4_RESOLVED)
         );
@@ -186,7 +210,8 @@ pub fn sig(x: f64) -> String {
 
 /// Print a JSON value to stdout.
 pub fn print_json(value: &impl serde::Serialize) -> anyhow::Result<()> {
-    println!("{}", serde_json::to_string_pretty(value)?);
+    let text = serde_json::to_string_pretty(value)?;
+    outln!("{text}");
     Ok(())
 }
 
@@ -202,9 +227,12 @@ mod tests {
         let st = gearphase::SolveSettings::default();
         let note = long_run_note(&m, &st, 1e-6, 1).expect("announced");
         assert!(
-            note.contains("Omega = 0.000001") && note.contains("min"),
+            note.contains("Omega = 1e-6") && note.contains("about"),
             "{note}"
         );
+        // 2e-7 takes five times as long: minutes (1e-7 is past the steps limit and refused)
+        let note = long_run_note(&m, &st, 2e-7, 1).expect("announced");
+        assert!(note.contains("min"), "{note}");
         assert!(long_run_note(&m, &st, 0.8, 1).is_none());
         assert!(long_run_note(&m, &st, 0.01, 1).is_none());
     }

@@ -16,6 +16,7 @@ use gearphase::sweep::{
 
 use super::grid::{
     GridArgs, Unfinished, check_budget, check_writable_file, interrupt_flag, run_with_progress,
+    worth_line,
 };
 use super::{ParamArgs, SolveArgs, print_json, print_warnings};
 
@@ -115,6 +116,7 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
         Vec::new(),
         &cancel,
         &format!("optimal {}", params.name),
+        None,
     )
     .map_err(|Unfinished { error, .. }| match error {
         gearphase::Error::Cancelled => anyhow::anyhow!("interrupted (nothing written)"),
@@ -142,13 +144,24 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
     }
     let z = model.teeth;
     let sig = ["u1'", "u3'"][d.stage];
-    println!(
+    outln!(
         "optimal phases of RMS {sig}  z = {}/{}/{}/{}  {} phases over [0, {range:.6})  tolerance {} of the mean",
-        z[0], z[1], z[2], z[3], d.phase_points, a.tolerance
+        z[0],
+        z[1],
+        z[2],
+        z[3],
+        d.phase_points,
+        a.tolerance
     );
-    println!(
-        "{:>8} {:>5} {:>10} {:>10} {:>9}  optimal phases",
-        "Omega", "count", "max RMS", "min RMS", "reduction"
+    outln!(
+        "{:>8} {:>5} {:>10} {:>10} {:>9} {:>9} {:>9}  optimal phases",
+        "Omega",
+        "count",
+        "max RMS",
+        "min RMS",
+        "reduction",
+        "best phi",
+        "worst phi"
     );
     for s in &d.per_omega {
         let list = if s.no_effect {
@@ -160,24 +173,29 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
                 .collect::<Vec<_>>()
                 .join(" ")
         };
-        println!(
-            "{:>8.4} {:>5} {:>10.5} {:>10.5} {:>8.1}%  {list}{}",
+        outln!(
+            "{:>8.4} {:>5} {:>10.5} {:>10.5} {:>8.1}% {:>9.5} {:>9.5}  {list}{}",
             s.omega,
             s.count,
             s.max,
             s.min,
             100.0 * s.reduction,
+            s.best_phase,
+            s.worst_phase,
             unjudged(s)
         );
     }
+    if let Some(line) = worth_line(&d) {
+        outln!("{line}");
+    }
     if let Some(line) = verdict_summary(rows.iter().map(|r| r.verdict)) {
-        println!("verdict {line}; such Omegas are marked");
+        outln!("verdict {line}; such Omegas are marked");
     }
     match d.critical_omega {
         Some(w) => {
-            println!("critical Omega: above {w} the phase has no effect (up to the band's top)")
+            outln!("critical Omega: above {w} the phase has no effect (up to the band's top)")
         }
-        None => println!(
+        None => outln!(
             "critical Omega: not reached (the phase still has an effect at Omega {})",
             plan.omegas[plan.omegas.len() - 1]
         ),

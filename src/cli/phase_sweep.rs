@@ -7,11 +7,11 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 
-use gearphase::Model;
 use gearphase::measure::{OptimalPhase, PhaseVerdict, Verdict, verdict_summary};
 use gearphase::orbit::SteadyPath;
-use gearphase::sweep::{DEFAULT_TOLERANCE_FRACTION, GridCell, phase_sweep};
+use gearphase::sweep::{Budget, DEFAULT_TOLERANCE_FRACTION, GridCell, phase_sweep};
 use gearphase::units::Units;
+use gearphase::{Model, OperatingPoint};
 
 use super::args::SpeedArgs;
 use super::{ParamArgs, SolveArgs, print_json, print_warnings, sig, warn_coarse_rk};
@@ -36,6 +36,9 @@ pub struct PhaseSweepArgs {
     /// Also write the curve to this CSV file
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
+    /// Run even when the estimated time or memory exceeds the limits (12 h, 2 GiB)
+    #[arg(long)]
+    pub force: bool,
 }
 
 #[derive(Serialize)]
@@ -58,6 +61,23 @@ struct Output<'a> {
     period_mesh_cycles: Vec<Option<u32>>,
     /// How each point's steady state was found (march, shoot, auto-shoot, auto-march).
     steady: Vec<SteadyPath>,
+    /// The worth of the phase for u1' (grid values): worst and best phase, max and min RMS,
+    /// `100 (max - min) / max`; the same with `_u3` for u3'.
+    worst_phase: f64,
+    best_phase: f64,
+    rms_max: f64,
+    rms_min: f64,
+    reduction_percent: f64,
+    worst_phase_u3: f64,
+    best_phase_u3: f64,
+    rms_max_u3: f64,
+    rms_min_u3: f64,
+    reduction_percent_u3: f64,
+    /// The same extremes as DTE velocities [m/s].
+    rms_max_m_per_s: f64,
+    rms_min_m_per_s: f64,
+    rms_max_u3_m_per_s: f64,
+    rms_min_u3_m_per_s: f64,
     no_effect: bool,
     optimal_phases: Vec<f64>,
     optimal: &'a [OptimalPhase],
@@ -72,6 +92,18 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
     let omega = a.speed.omega(&model, None)?;
     let units = Units::of(&model);
     warn_coarse_rk(&model, &settings, omega);
+    let one = OperatingPoint::new(omega, 0.0);
+    one.validate()?;
+    gearphase::solve::cost::check_run(&model, one, &settings)?;
+    Budget::of_points(
+        &[omega],
+        a.points as f64,
+        &settings,
+        model.phasing.system_period_cycles(),
+        rayon::current_num_threads(),
+        model.fastest_rate(),
+    )
+    .check(a.force)?;
     let bar = ProgressBar::new(a.points as u64);
     bar.set_style(ProgressStyle::with_template(
         "{msg} {bar:30} {pos}/{len} [{elapsed} < {eta}]",
@@ -114,6 +146,7 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
         })?;
         eprintln!("wrote {}", path.display());
     }
+    let (w1, w3) = (sweep.worth_u1, sweep.worth_u3);
     let phases = |v: &PhaseVerdict| v.optimal.iter().map(|o| o.phase).collect::<Vec<_>>();
     if a.json {
         return print_json(&Output {
@@ -131,6 +164,20 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
             verdict: sweep.cells.iter().map(|c| c.verdict).collect(),
             period_mesh_cycles: sweep.cells.iter().map(|c| c.period_mesh_cycles).collect(),
             steady: sweep.cells.iter().map(|c| c.steady).collect(),
+            worst_phase: w1.worst_phase,
+            best_phase: w1.best_phase,
+            rms_max: w1.rms_max,
+            rms_min: w1.rms_min,
+            reduction_percent: w1.reduction_percent,
+            worst_phase_u3: w3.worst_phase,
+            best_phase_u3: w3.best_phase,
+            rms_max_u3: w3.rms_max,
+            rms_min_u3: w3.rms_min,
+            reduction_percent_u3: w3.reduction_percent,
+            rms_max_m_per_s: units.velocity_m_per_s(w1.rms_max),
+            rms_min_m_per_s: units.velocity_m_per_s(w1.rms_min),
+            rms_max_u3_m_per_s: units.velocity_m_per_s(w3.rms_max),
+            rms_min_u3_m_per_s: units.velocity_m_per_s(w3.rms_min),
             no_effect: sweep.verdict_u1.no_effect,
             optimal_phases: phases(&sweep.verdict_u1),
             optimal: &sweep.verdict_u1.optimal,
@@ -141,22 +188,30 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
     }
     print_warnings(&model.warnings);
     let z = model.teeth;
-    println!(
+    outln!(
         "phase sweep  z = {}/{}/{}/{}  Omega = {}  {} phases over [0, {:.6})",
-        z[0], z[1], z[2], z[3], omega, a.points, sweep.phase_range
+        z[0],
+        z[1],
+        z[2],
+        z[3],
+        omega,
+        a.points,
+        sweep.phase_range
     );
-    println!(
+    outln!(
         "             stage-I mesh {:.1} Hz, input shaft {:.0} rpm; RMS 1 = {} m/s DTE velocity",
         units.mesh_hz(omega),
         units.input_rpm(omega),
         sig(units.velocity_m_per_s(1.0))
     );
-    println!(
+    outln!(
         "{:>10} {:>12} {:>12}  impact I / II",
-        "phi", "RMS u1'", "RMS u3'"
+        "phi",
+        "RMS u1'",
+        "RMS u3'"
     );
     for c in &sweep.cells {
-        println!(
+        outln!(
             "{:>10.6} {:>12.6} {:>12.6}  {} / {}{}",
             c.phase,
             c.rms[0],
@@ -170,15 +225,29 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
             }
         );
     }
-    for (name, v) in [("u1'", &sweep.verdict_u1), ("u3'", &sweep.verdict_u3)] {
+    for (name, v, w) in [
+        ("u1'", &sweep.verdict_u1, w1),
+        ("u3'", &sweep.verdict_u3, w3),
+    ] {
+        outln!(
+            "{name}: best phase {:.6} (RMS {}, {} m/s), worst {:.6} (RMS {}, {} m/s): the best phase \
+             lowers the RMS by {:.1} %",
+            w.best_phase,
+            sig(w.rms_min),
+            sig(units.velocity_m_per_s(w.rms_min)),
+            w.worst_phase,
+            sig(w.rms_max),
+            sig(units.velocity_m_per_s(w.rms_max)),
+            w.reduction_percent
+        );
         if v.no_effect {
-            println!(
+            outln!(
                 "{name}: phase has no effect (max - min = {:.2e} < tolerance {:.2e})",
                 v.max - v.min,
                 v.tolerance
             );
         } else if v.optimal.is_empty() {
-            println!(
+            outln!(
                 "{name}: no minimum deeper than the tolerance {:.2e}",
                 v.tolerance
             );
@@ -188,11 +257,11 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
                 .iter()
                 .map(|o| format!("{:.6} (RMS {})", o.phase, sig(o.rms)))
                 .collect();
-            println!("{name}: optimal phases {}", list.join(", "));
+            outln!("{name}: optimal phases {}", list.join(", "));
         }
     }
     if let Some(line) = verdict_summary(sweep.cells.iter().map(|c| c.verdict)) {
-        println!("verdict {line}");
+        outln!("verdict {line}");
     }
     Ok(())
 }

@@ -89,8 +89,14 @@ fn solve_all(
 }
 
 pub fn run_spectrum(a: SpectrumArgs) -> anyhow::Result<()> {
-    if !(a.max_order.is_finite() && a.max_order > 0.0) {
-        anyhow::bail!("invalid --max-order {}: must be a number > 0", a.max_order);
+    // orders above the Nyquist order (half the samples per cycle) carry no spectrum
+    let nyquist = a.solve.samples_per_cycle as f64 / 2.0;
+    if !(a.max_order.is_finite() && a.max_order > 0.0 && a.max_order <= nyquist) {
+        anyhow::bail!(
+            "invalid --max-order {}: must be a number > 0 and at most the Nyquist order {nyquist} \
+             (half of --samples-per-cycle)",
+            gearphase::numfmt::num(a.max_order)
+        );
     }
     let (model, spc, omega, states) = solve_all(&a.params, &a.solve, &a.point)?;
     let spectra: Vec<[Spectrum; 2]> = states
@@ -123,7 +129,7 @@ pub fn run_spectrum(a: SpectrumArgs) -> anyhow::Result<()> {
     })?;
     #[cfg_attr(not(feature = "plot"), allow(unused_mut))]
     let mut files = vec![csv];
-    println!(
+    outln!(
         "spectrum at Omega = {}  (orders of the stage-I mesh frequency; stage II meshes at order {:.4})",
         omega,
         model.mesh_ratio()
@@ -134,7 +140,7 @@ pub fn run_spectrum(a: SpectrumArgs) -> anyhow::Result<()> {
             .iter()
             .map(|(o, amp)| format!("{o:.3} ({amp:.4})"))
             .collect();
-        println!(
+        outln!(
             "phi = {:<8} RMS u1' {}  largest lines of u1': {}",
             s.phase,
             sig(s.rms[0]),
@@ -239,9 +245,9 @@ pub fn run_response(a: ResponseArgs) -> anyhow::Result<()> {
     })?;
     #[cfg_attr(not(feature = "plot"), allow(unused_mut))]
     let mut files = vec![csv];
-    println!("time response at Omega = {}", omega);
+    outln!("time response at Omega = {}", omega);
     for s in &states {
-        println!(
+        outln!(
             "phi = {:<8} RMS u1' {}  RMS u3' {}  impact {} / {}{}",
             s.phase,
             sig(s.rms[0]),

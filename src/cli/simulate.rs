@@ -11,6 +11,7 @@ use gearphase::measure::{
     steady_verdict,
 };
 use gearphase::orbit::{ShotOrbit, SteadyPath, steady_state_with};
+use gearphase::stiffness::dynamic_factor::{self, DynamicFactor};
 use gearphase::units::Units;
 
 use super::{
@@ -93,6 +94,10 @@ struct SimulateOutput {
     orbit: Option<ShotOrbit>,
     /// Why `auto` marched instead (null otherwise).
     fallback: Option<String>,
+    /// Largest simulated mesh force over the static one, per stage.
+    mesh_force_ratio: [f64; 2],
+    /// ISO 6336-1 method B `K_v` per stage at this Omega, for comparison.
+    dynamic_factor: [DynamicFactor; 2],
     warnings: Vec<String>,
 }
 
@@ -150,6 +155,8 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         steady: found.path,
         orbit: found.orbit.clone(),
         fallback: found.fallback.clone(),
+        mesh_force_ratio: dynamic_factor::simulated_force_ratio(&model, series, s.phase),
+        dynamic_factor: dynamic_factor::dynamic_factors(&model, s.omega),
         warnings: model.warnings.iter().map(|w| w.message.clone()).collect(),
     };
     if a.json {
@@ -157,44 +164,65 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     }
     print_warnings(&model.warnings);
     let z = out.teeth;
-    println!(
+    outln!(
         "gear set {} : z = {}/{}/{}/{}   engine {}",
-        model.params.name, z[0], z[1], z[2], z[3], out.engine
+        model.params.name,
+        z[0],
+        z[1],
+        z[2],
+        z[3],
+        out.engine
     );
-    println!(
+    outln!(
         "operating point   Omega = {}   phi = {:.6}",
-        out.omega, out.phase_canonical
+        out.omega,
+        out.phase_canonical
     );
-    println!(
+    outln!(
         "                  stage-I mesh {:.1} Hz, input shaft {:.0} rpm",
-        out.mesh_hz, out.input_rpm
+        out.mesh_hz,
+        out.input_rpm
     );
     if out.phase_reduced {
-        println!(
+        outln!(
             "                  (phi = {} reduced to its canonical value in [0, {:.6}): the same system)",
-            out.phase, out.phase_range
+            out.phase,
+            out.phase_range
         );
     }
-    println!(
+    outln!(
         "window            transient {} + record {} stage-I mesh cycles (system period {})",
-        out.transient_cycles, out.record_cycles, out.system_period_mesh_cycles
+        out.transient_cycles,
+        out.record_cycles,
+        out.system_period_mesh_cycles
     );
-    println!(
+    outln!(
         "RMS u1' (stage I)  {} ({} m/s DTE velocity)   impact: {}",
         sig(out.rms_u1_dot),
         sig(out.rms_u1_dot_m_per_s),
         out.impact[0].describe()
     );
-    println!(
+    outln!(
         "RMS u3' (stage II) {} ({} m/s DTE velocity)   impact: {}",
         sig(out.rms_u3_dot),
         sig(out.rms_u3_dot_m_per_s),
         out.impact[1].describe()
     );
+    for j in 0..2 {
+        let kv = out.dynamic_factor[j];
+        outln!(
+            "mesh force {}     max/static {}   ISO 6336-1 K_v {} (method B, N = {:.4}, {})",
+            ["I ", "II"][j],
+            sig(out.mesh_force_ratio[j]),
+            sig(kv.k_v),
+            kv.resonance_ratio,
+            kv.range
+        );
+    }
     print_steady(&out);
     print_verdict(&out, &verdict);
     if let Some(o) = out.dominant_order_u1_dot {
-        println!("spectrum of u1'   dominant order {o:.3} of the stage-I mesh frequency");
+        outln!("spectrum of u1'   dominant order {o:.3} of the stage-I mesh frequency");
     }
     Ok(())
 }
@@ -213,7 +241,7 @@ fn print_verdict(out: &SimulateOutput, v: &SteadyVerdict) {
         ),
         None => String::new(),
     };
-    println!(
+    outln!(
         "steady state      {}  (Poincare section of {} points, mismatch {:.1e}{period}; record \
          halves differ by {:.1e})",
         v.describe(),
@@ -222,7 +250,7 @@ fn print_verdict(out: &SimulateOutput, v: &SteadyVerdict) {
         out.halves_difference
     );
     if let Some(h) = v.hint() {
-        println!("hint              {h}");
+        outln!("hint              {h}");
     }
 }
 
@@ -240,17 +268,17 @@ fn print_steady(out: &SimulateOutput) {
     };
     match (out.steady, &out.orbit) {
         (SteadyPath::March, _) => {}
-        (path, Some(o)) if path.shot() => println!(
+        (path, Some(o)) if path.shot() => outln!(
             "steady state      {path}: periodic orbit by shooting, {}",
             orbit(o)
         ),
         (path, o) => {
-            println!(
+            outln!(
                 "steady state      {path}: marched ({})",
                 out.fallback.as_deref().unwrap_or("")
             );
             if let Some(o) = o {
-                println!("rejected orbit    {}", orbit(o));
+                outln!("rejected orbit    {}", orbit(o));
             }
         }
     }

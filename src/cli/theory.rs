@@ -2,10 +2,12 @@
 
 use clap::Args;
 
+use serde::Serialize;
+
 use gearphase::Model;
 use gearphase::report::Theory;
+use gearphase::stiffness::dynamic_factor;
 use gearphase::units::Units;
-use serde::Serialize;
 
 use super::{ParamArgs, print_json, print_warnings};
 
@@ -27,6 +29,8 @@ struct TheoryOutput<'a> {
     units: Units,
     /// The expected resonances (same order as `resonances`) in mesh Hz and input rpm.
     resonances_physical: Vec<PhysicalSpeed>,
+    /// ISO 6336-1 method B per stage (docs/stiffness.md).
+    dynamic_factor: [DynamicFactorTheory; 2],
 }
 
 #[derive(Serialize)]
@@ -40,6 +44,7 @@ pub fn run(a: TheoryArgs) -> anyhow::Result<()> {
     let model = Model::new(&a.params.params()?)?;
     let t = Theory::new(&model);
     let units = Units::of(&model);
+    let kv = DynamicFactorTheory::new(&model);
     if a.json {
         return print_json(&TheoryOutput {
             theory: &t,
@@ -53,11 +58,75 @@ pub fn run(a: TheoryArgs) -> anyhow::Result<()> {
                     input_rpm: units.input_rpm(r.omega),
                 })
                 .collect(),
+            dynamic_factor: kv,
         });
     }
     print_warnings(&t.warnings);
-    print!("{}", render(&t, &units));
+    out!("{}", render(&t, &units));
+    out!("{}", render_kv(&kv));
     Ok(())
+}
+
+/// ISO 6336-1 method B for one stage: where its resonance lies and `K_v` in each range.
+#[derive(Debug, Clone, Copy, Serialize)]
+struct DynamicFactorTheory {
+    /// Omega at which the stage's resonance ratio N is 1.
+    omega_resonance: f64,
+    /// Speed of the stage's driving gear at N = 1 [rpm].
+    resonance_rpm: f64,
+    n_s: f64,
+    k_v_at_n_s: f64,
+    k_v_main_resonance: f64,
+    k_v_supercritical: f64,
+    /// Effective pitch and profile deviation used [um] (peak-to-peak static TE).
+    deviation_um: f64,
+}
+
+impl DynamicFactorTheory {
+    fn new(model: &Model) -> [Self; 2] {
+        [0, 1].map(|j| {
+            let input = dynamic_factor::method_b_input(model, j);
+            let omega_resonance = 1.0 / dynamic_factor::resonance_ratio(model, j, 1.0);
+            let at = |n: f64| dynamic_factor::method_b(n, &input);
+            let n_s = at(0.0).n_s;
+            let w_e = (model.mean_stiffness()[j] / model.m_e[j]).sqrt();
+            DynamicFactorTheory {
+                omega_resonance,
+                resonance_rpm: 60.0 * w_e
+                    / (2.0 * std::f64::consts::PI * model.teeth[2 * j] as f64),
+                n_s,
+                k_v_at_n_s: at(n_s).k_v,
+                k_v_main_resonance: at(1.0).k_v,
+                k_v_supercritical: at(1.5).k_v,
+                deviation_um: input.f_pb_eff,
+            }
+        })
+    }
+}
+
+/// The dynamic-factor lines of the summary.
+fn render_kv(kv: &[DynamicFactorTheory; 2]) -> String {
+    use std::fmt::Write;
+    let mut s = String::from(
+        "\ndynamic factor K_v (ISO 6336-1 method B, K_A = 1, f_pb,eff = f_f,eff = 2 e_a, no tip relief)\n",
+    );
+    for (j, k) in kv.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "  stage {}   N = 1 at Omega {:.4} (gear {} at {:.0} rpm), deviation {:.1} um: \
+             K_v {:.3} at N_S = {:.3}, {:.3} in the main resonance, {:.3} supercritical",
+            ["I ", "II"][j],
+            k.omega_resonance,
+            2 * j + 1,
+            k.resonance_rpm,
+            k.deviation_um,
+            k.k_v_at_n_s,
+            k.n_s,
+            k.k_v_main_resonance,
+            k.k_v_supercritical
+        );
+    }
+    s
 }
 
 /// The readable summary.

@@ -148,35 +148,25 @@ fn circular_extrema(y: &[f64]) -> Vec<(usize, bool)> {
     ext
 }
 
-/// What choosing the phase is worth on one RMS-versus-phase curve: the best and worst grid
-/// phases, the RMS there, and the reduction `100 (max - min) / max` the best phase brings
-/// against the worst.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// What choosing the phase is worth on an RMS-versus-phase curve: the grid phases of the
+/// smallest and largest RMS and the share of the worst RMS the best phase removes.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 pub struct PhaseWorth {
     pub best_phase: f64,
     pub worst_phase: f64,
     pub rms_min: f64,
     pub rms_max: f64,
-    /// `100 (rms_max - rms_min) / rms_max` [%]; 0 when `rms_max` is 0.
+    /// `100 (max - min) / max` [%] (0 when the curve is 0).
     pub reduction_percent: f64,
 }
 
-/// The worth of the phase on the curve `rms[i]` at `phase[i]`; `None` when the curve is empty
-/// or holds a value that is not finite.
+/// [`PhaseWorth`] of the grid `rms[i]` at `phase[i]` (the grid values, not the parabola
+/// refinement of the optimal phases; the first of equal extremes). `None` for an empty curve.
 pub fn phase_worth(phase: &[f64], rms: &[f64]) -> Option<PhaseWorth> {
-    let n = phase.len().min(rms.len());
-    if n == 0 || rms[..n].iter().any(|v| !v.is_finite()) {
-        return None;
-    }
-    let (mut lo, mut hi) = (0, 0);
-    for i in 1..n {
-        if rms[i] < rms[lo] {
-            lo = i;
-        }
-        if rms[i] > rms[hi] {
-            hi = i;
-        }
-    }
+    let pick = |better: fn(f64, f64) -> bool| {
+        (0..rms.len().min(phase.len())).reduce(|k, i| if better(rms[i], rms[k]) { i } else { k })
+    };
+    let (lo, hi) = (pick(|a, b| a < b)?, pick(|a, b| a > b)?);
     let (rms_min, rms_max) = (rms[lo], rms[hi]);
     Some(PhaseWorth {
         best_phase: phase[lo],
@@ -204,6 +194,5 @@ mod tests {
         assert!((w.reduction_percent - 20.0).abs() < 1e-12);
         assert_eq!(phase_worth(&[0.0], &[0.0]).unwrap().reduction_percent, 0.0);
         assert!(phase_worth(&[], &[]).is_none());
-        assert!(phase_worth(&[0.0, 0.1], &[0.3, f64::NAN]).is_none());
     }
 }

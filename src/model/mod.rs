@@ -6,8 +6,10 @@
 //! `u'' = p - K diag(kappa1, 1, kappa2) n(u) - C u'` with `kappa_j = k_j(t)/kbar_j` and
 //! `n = [f(u1 - e1; 1), u2, f(u3 - e2; beta2)]`, `f` the backlash function.
 
+mod checks;
 mod modes;
 
+pub use checks::{MAX_STATIC_DEFLECTION, NATURAL_FREQUENCY_RANGE};
 pub use modes::{LinearModes, Resonance};
 
 use std::f64::consts::PI;
@@ -16,7 +18,9 @@ use crate::error::{Error, Result};
 use crate::gear::{Gear, MeshGeometry, undercut_limit};
 use crate::params::{ContactRatioMode, GearTrainParams};
 use crate::phase::TwoStagePhasing;
-use crate::stiffness::RectangularWave;
+use crate::stiffness::{
+    MeshCurve, PairSpec, RectangularWave, Staircase, Tvms, default_bore_diameter,
+};
 use nalgebra::Matrix6;
 
 /// Contact state of one mesh: where `d = u - e` sits relative to the half clearance `beta`.
@@ -77,6 +81,8 @@ pub enum WarningKind {
     Interference,
     /// The intermediate shaft is so soft that the stages are nearly decoupled.
     SoftShaft,
+    /// A stiffness method used outside the range its coefficients were fitted on.
+    StiffnessRange,
 }
 
 /// A warning about the gear set that does not stop the simulation.
@@ -107,6 +113,10 @@ pub struct Model {
     pub contact_ratio_capped: [f64; 2],
     /// The stiffness waves actually used (contact ratio per `params.contact_ratio`).
     pub waves: [RectangularWave; 2],
+    /// The stiffness levels of the dynamics per stage (the wave's two, or the curve's
+    /// staircase), and the curve itself under `tvms = "curve"`.
+    pub stairs: [Staircase; 2],
+    pub curve: Option<[MeshCurve; 2]>,
     /// Gear inertias [kg m^2].
     pub inertia: [f64; 4],
     /// Shaft torsional stiffness [N m/rad] and damping [N m s/rad].
@@ -135,7 +145,8 @@ pub struct Model {
 }
 
 impl Model {
-    /// Build and check the model. Rejects invalid parameters and stages with contact ratio <= 1.
+    /// Build and check the model. Rejects invalid parameters, stages with contact ratio <= 1,
+    /// and derived quantities that are not finite or not well conditioned (docs/limits.md).
     pub fn new(params: &GearTrainParams) -> Result<Self> {
         params.validate()?;
         let teeth = params.teeth4();
@@ -175,18 +186,44 @@ impl Model {
         let warnings = geometry_warnings(&teeth, &meshes, alpha0, ha);
 
         let b = params.face_width_mm * 1e-3;
+        let mut warnings = warnings;
+        let specs = [0, 1].map(|j| pair_spec(params, &gears, j, eps[j]));
+        for (j, spec) in specs.iter().enumerate() {
+            if params.bore_mm.is_some() {
+                spec.check(2 * j + 1)?;
+            }
+            if params.kt.is_none() {
+                warnings.extend(params.stiffness.warnings(spec).into_iter().map(|message| {
+                    GeometryWarning {
+                        kind: WarningKind::StiffnessRange,
+                        stage: j + 1,
+                        gear: 2 * j + 1,
+                        overshoot_mm: None,
+                        capped_contact_ratio: None,
+                        message: format!("stage {}: {message}", j + 1),
+                    }
+                }));
+            }
+        }
         let kt = match params.kt {
             Some(kt) => kt,
-            None => [0, 1].map(|j| {
-                params
-                    .stiffness
-                    .single_pair_stiffness(teeth[2 * j], teeth[2 * j + 1], b, alpha0)
-            }),
+            None => specs.map(|spec| params.stiffness.single_pair_stiffness(&spec)),
         };
         let waves = [
             RectangularWave::new(eps[0], kt[0]),
             RectangularWave::new(eps[1], kt[1]),
         ];
+        let (stairs, curve) = match params.tvms {
+            Tvms::Rect => (waves.map(|w| Staircase::rect(&w)), None),
+            Tvms::Curve => {
+                let curve = [0, 1].map(|j| match params.kt {
+                    Some(kt) => MeshCurve::new(waves[j], |_| kt[j]),
+                    None => MeshCurve::new(waves[j], |u| params.stiffness.pair_at(&specs[j], u)),
+                });
+                let stairs = [0, 1].map(|j| Staircase::of_curve(&curve[j], params.tvms_levels));
+                (stairs, Some(curve))
+            }
+        };
         let kbar = waves.map(|w| w.mean());
         let inertia = params
             .inertia
@@ -251,7 +288,7 @@ impl Model {
             params.te_amplitude_mm[1] * 1e-3 / b1,
         ];
 
-        Ok(Model {
+        let model = Model {
             params: params.clone(),
             teeth,
             gears,
@@ -259,6 +296,8 @@ impl Model {
             contact_ratio_paper,
             contact_ratio_capped,
             waves,
+            stairs,
+            curve,
             inertia,
             ks,
             cs,
@@ -274,7 +313,14 @@ impl Model {
             te,
             phasing: TwoStagePhasing::new(teeth),
             warnings,
-        })
+        };
+        checks::check_derived(&model)?;
+        Ok(model)
+    }
+
+    /// Stage `j`'s pair (0 or 1) as the stiffness methods see it, with the contact ratio used.
+    pub fn pair_spec(&self, j: usize) -> PairSpec {
+        pair_spec(&self.params, &self.gears, j, self.waves[j].contact_ratio)
     }
 
     /// Mean mesh stiffness `kbar_j = eps_j k_t` [N/m] per stage.
@@ -283,13 +329,11 @@ impl Model {
     }
 
     /// The stiffness factors `D = diag(kappa_1 on_1, 1, kappa_2 on_2)` of the columns of `K`
-    /// (mesh I, shaft, mesh II) at stiffness `levels` (pairs above the minimum) and `contact`:
-    /// `kappa_j` the wave's level relative to its mean, `on_j = 0` while stage j is separated.
+    /// (mesh I, shaft, mesh II) at stiffness `levels` (of [`Model::stairs`]; for the wave the
+    /// pairs above the minimum) and `contact`: `kappa_j` the level relative to the mean,
+    /// `on_j = 0` while stage j is separated.
     pub fn stiffness_factors(&self, levels: [usize; 2], contact: [Contact; 2]) -> [f64; 3] {
-        let kappa = [0, 1].map(|j| {
-            let w = self.waves[j];
-            w.relative(w.min_pairs() + levels[j] as u32)
-        });
+        let kappa = [0, 1].map(|j| self.stairs[j].kappa[levels[j]]);
         let on = |c: Contact| if c == Contact::Separated { 0.0 } else { 1.0 };
         [kappa[0] * on(contact[0]), 1.0, kappa[1] * on(contact[1])]
     }
@@ -312,10 +356,11 @@ impl Model {
     /// The largest eigenvalue modulus `|lambda|` (per unit tau) of [`Model::dynamic_matrix`] over
     /// every stiffness level and contact state (back-side contact has the drive side's matrix):
     /// the fastest rate an explicit integrator's step must resolve. 16 eigenvalue problems of
-    /// size 6 (nalgebra's Schur form).
+    /// size 6 (nalgebra's Schur form) for the wave, `4 levels^2` for a staircase.
     pub fn fastest_rate(&self) -> f64 {
         let mut rate: f64 = 0.0;
-        for levels in [[0, 0], [1, 0], [0, 1], [1, 1]] {
+        let (n0, n1) = (self.stairs[0].count(), self.stairs[1].count());
+        for levels in (0..n1).flat_map(|l1| (0..n0).map(move |l0| [l0, l1])) {
             for c0 in [Contact::Drive, Contact::Separated] {
                 for c1 in [Contact::Drive, Contact::Separated] {
                     let a = self.dynamic_matrix(levels, [c0, c1]);
@@ -372,7 +417,7 @@ impl Model {
         let w = km
             .lu()
             .solve(&nalgebra::Vector3::new(self.p[0], self.p[1], self.p[2]))
-            .expect("the stiffness matrix G diag(kbar1, ks, kbar2) is positive definite");
+            .expect("K is invertible: Model::new refuses natural frequencies below 1e-3");
         [
             w[0] + self.beta[0],
             w[1],
@@ -391,6 +436,26 @@ impl Model {
     /// Linearised modes and resonance predictions.
     pub fn linear_modes(&self) -> LinearModes {
         LinearModes::new(self)
+    }
+}
+
+/// The stiffness methods' description of stage `j` (gears `2j+1`, `2j+2`).
+fn pair_spec(params: &GearTrainParams, gears: &[Gear; 4], j: usize, eps: f64) -> PairSpec {
+    let bore = |i: usize| match params.bore_mm {
+        Some(d) => d[i] * 1e-3,
+        None => default_bore_diameter(gears[i].root_radius),
+    };
+    PairSpec {
+        teeth: [gears[2 * j].teeth, gears[2 * j + 1].teeth],
+        module: params.module_mm * 1e-3,
+        alpha0: params.pressure_angle_deg.to_radians(),
+        addendum_coeff: params.addendum_coeff,
+        clearance_coeff: params.clearance_coeff,
+        face_width: params.face_width_mm * 1e-3,
+        youngs_modulus: params.youngs_modulus_pa,
+        poisson: params.poisson,
+        bore_diameter: [bore(2 * j), bore(2 * j + 1)],
+        contact_ratio: eps,
     }
 }
 
