@@ -89,6 +89,29 @@ fn a_full_disk_on_stdout_is_one_error_line_and_exit_1() {
     }
 }
 
+/// Warnings and progress go to stderr: a full stderr loses them but neither panics nor
+/// changes the result (the run's exit status and its stdout stay what they would be).
+#[test]
+fn a_full_disk_on_stderr_loses_the_messages_not_the_run() {
+    let full = || {
+        std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap()
+    };
+    // the presets' geometry warnings go to stderr before the sweep's table on stdout
+    let out = sweep(&[]).stderr(full()).output().unwrap();
+    assert_eq!(out.status.code(), Some(0), "{:?}", out.status);
+    assert!(!out.stdout.is_empty());
+    // and a refused input still exits 1, its message lost
+    let out = Command::new(BIN)
+        .args(["simulate", "--module-mm", "1e300"])
+        .stderr(full())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1), "{:?}", out.status);
+}
+
 fn header_of(text: &str) -> &str {
     text.lines().next().unwrap_or("")
 }

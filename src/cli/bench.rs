@@ -487,10 +487,10 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     let repeat = a.repeat.unwrap_or(if a.quick { 1 } else { 3 });
     let mut presets = Vec::new();
     for p in &a.presets {
-        eprintln!("benchmarking {p} ...");
+        errln!("benchmarking {p} ...");
         presets.push(bench_preset(&a, p, repeat)?);
     }
-    eprintln!("benchmarking shooting and continuation (ratio1) ...");
+    errln!("benchmarking shooting and continuation (ratio1) ...");
     let shooting = bench_shooting(a.rms, repeat * SINGLE_RUNS_PER_REPEAT, repeat, a.quick)?;
     let report = Report {
         threads: rayon::current_num_threads(),

@@ -268,7 +268,7 @@ pub fn run(a: BranchArgs) -> anyhow::Result<()> {
                 &model, start_op, parameter, range, pd, &settings, &solve,
             ) {
                 Ok(b) => switched.push(b),
-                Err(e) => eprintln!(
+                Err(e) => errln!(
                     "note: no period-{} branch from the period doubling at {} = {}: {}",
                     2 * main.period_multiple,
                     parameter.name(),

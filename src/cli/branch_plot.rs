@@ -91,7 +91,7 @@ pub fn draw(
         dots,
     };
     save_as(req.path, &fig)?;
-    eprintln!("wrote {}", req.path.display());
+    errln!("wrote {}", req.path.display());
     Ok(())
 }
 

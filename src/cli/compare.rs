@@ -116,9 +116,9 @@ fn clear_stale(dir: &Path, written: &[PathBuf]) -> anyhow::Result<()> {
         if plain && !names.iter().any(|n| n == old) {
             let stale = dir.join(old);
             match std::fs::remove_file(&stale) {
-                Ok(()) => eprintln!("removed {} (from a previous compare)", stale.display()),
+                Ok(()) => errln!("removed {} (from a previous compare)", stale.display()),
                 Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-                Err(e) => eprintln!(
+                Err(e) => errln!(
                     "warning: {} is left from a previous compare: {e}",
                     stale.display()
                 ),
@@ -272,7 +272,7 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
         for ((rows, j), (id, s)) in resumed.iter_mut().zip(&journals).zip(ids.iter().zip(&sets)) {
             if j.exists() {
                 *rows = read_journal(j, id)?;
-                eprintln!(
+                errln!(
                     "resuming {}: {} rows from {}",
                     s.name,
                     rows.len(),
@@ -286,7 +286,7 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
             j.display()
         );
     }
-    eprintln!(
+    errln!(
         "compare: {} gear sets, {} steady states (estimated {} on an idle machine, with the \
          branches and plots)",
         sets.len(),

@@ -247,7 +247,7 @@ pub fn run_with_progress(
     };
     match result {
         Ok(rows) => {
-            eprintln!(
+            errln!(
                 "{label}: {} steady states in {}",
                 plan.solves(),
                 human_duration(start.elapsed().as_secs_f64())

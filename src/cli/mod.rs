@@ -117,7 +117,7 @@ pub fn print_warnings(warnings: &[gearphase::model::GeometryWarning]) {
         return;
     }
     for w in warnings {
-        eprintln!("warning: {}", w.message);
+        errln!("warning: {}", w.message);
     }
 }
 
@@ -128,7 +128,7 @@ const LONG_RUN_SECONDS: f64 = 10.0;
 /// [`long_run_note`]).
 pub fn note_long_run(model: &Model, settings: &gearphase::SolveSettings, omega: f64, runs: usize) {
     if let Some(note) = long_run_note(model, settings, omega, runs) {
-        eprintln!("{note}");
+        errln!("{note}");
     }
 }
 
@@ -181,7 +181,7 @@ pub fn warn_coarse_rk(model: &Model, settings: &gearphase::SolveSettings, omega:
     let steps = settings.steps_per_cycle;
     let z = rk::step_rate(model, omega, steps);
     if z > rk::RK4_RESOLVED && z <= rk::RK4_STABILITY_RADIUS {
-        eprintln!(
+        errln!(
             "warning: at Omega = {} a Runge-Kutta step spans |lambda| h = {z:.2} of the fastest \
              mode (above {}): the RMS may be off (for ratio1 0.5 % at 1, 12 % at 2.1); use \
              --steps-per-cycle {} or more, or the exact engine",

@@ -133,7 +133,7 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
     )?;
     if let Some(csv) = &a.csv {
         gearphase::io::write_atomic(csv, |w| write_distribution(w, &d))?;
-        eprintln!("wrote {}", csv.display());
+        errln!("wrote {}", csv.display());
     }
     if a.json {
         return print_json(&Output {

@@ -1,5 +1,5 @@
 //! The one way to stdout: data and summaries are written through [`line`] (the `outln!` and
-//! `out!` macros) or [`with_stdout`], never `outln!`, which panics when stdout is a closed
+//! `out!` macros) or [`with_stdout`], never `println!`, which panics when stdout is a closed
 //! pipe or a full disk. The first failure is kept and the rest of the output dropped; `main`
 //! reports it ([`finish`]): one `error:` line and exit 1, or for a closed pipe a quiet end, as
 //! Unix tools end (`gearphase sweep --json | head -1`).
@@ -26,6 +26,20 @@ macro_rules! out {
     ($($arg:tt)*) => {
         $crate::cli::out::text(format_args!($($arg)*))
     };
+}
+
+/// `eprintln!` that does not panic when stderr is a closed pipe or a full disk: a message
+/// that cannot be written is dropped (there is nowhere left to report it).
+macro_rules! errln {
+    ($($arg:tt)*) => {
+        $crate::cli::out::error_line(format_args!($($arg)*))
+    };
+}
+
+/// Write `args` and a newline to stderr, ignoring a failure (see [`errln!`]).
+pub fn error_line(args: fmt::Arguments) {
+    let mut err = io::stderr().lock();
+    let _ = err.write_fmt(args).and_then(|()| err.write_all(b"\n"));
 }
 
 /// Write `args` and a newline to stdout (nothing once a write has failed).

@@ -144,7 +144,7 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
             }
             Ok(())
         })?;
-        eprintln!("wrote {}", path.display());
+        errln!("wrote {}", path.display());
     }
     let (w1, w3) = (sweep.worth_u1, sweep.worth_u3);
     let phases = |v: &PhaseVerdict| v.optimal.iter().map(|o| o.phase).collect::<Vec<_>>();

@@ -290,6 +290,6 @@ pub fn run_response(a: ResponseArgs) -> anyhow::Result<()> {
 
 fn report_files(files: &[PathBuf]) {
     for f in files {
-        eprintln!("wrote {}", Path::new(f).display());
+        errln!("wrote {}", Path::new(f).display());
     }
 }

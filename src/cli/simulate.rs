@@ -113,7 +113,7 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     let series = s.series.as_ref().expect("series kept");
     if let Some(path) = &a.csv {
         gearphase::io::write_series_csv(path, series)?;
-        eprintln!(
+        errln!(
             "wrote {} samples to {}",
             series.samples.len(),
             path.display()

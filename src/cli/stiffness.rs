@@ -83,7 +83,7 @@ pub fn run(a: StiffnessArgs) -> anyhow::Result<()> {
         }
     };
     for w in &warnings {
-        eprintln!("warning: {w}");
+        errln!("warning: {w}");
     }
     let stages: Vec<StiffnessCurve> = specs
         .iter()
@@ -94,10 +94,11 @@ pub fn run(a: StiffnessArgs) -> anyhow::Result<()> {
         })
         .collect();
     for c in stages.iter().filter(|c| c.clamped) {
-        eprintln!(
+        errln!(
             "warning: z = {}/{}: part of the path of contact lies off the valid involute \
              (interference); the contact is held at the involute's end there",
-            c.teeth[0], c.teeth[1]
+            c.teeth[0],
+            c.teeth[1]
         );
     }
     let method = if given.is_empty() {
@@ -108,7 +109,7 @@ pub fn run(a: StiffnessArgs) -> anyhow::Result<()> {
     #[cfg(feature = "plot")]
     if let Some(path) = &a.plot {
         gearphase::plot::save_as(path, &figure(&method, &stages))?;
-        eprintln!("wrote {}", path.display());
+        errln!("wrote {}", path.display());
     }
     #[cfg(not(feature = "plot"))]
     if a.plot.is_some() {

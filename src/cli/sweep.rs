@@ -142,7 +142,7 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
                 );
             }
             resume = read_journal(journal, &id)?;
-            eprintln!("resuming: {} rows from {}", resume.len(), journal.display());
+            errln!("resuming: {} rows from {}", resume.len(), journal.display());
         } else if journal_has_rows(journal) {
             anyhow::bail!(
                 "{} holds the rows of an interrupted run: add --resume to complete it, or delete it to start afresh",
@@ -153,7 +153,7 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         anyhow::bail!("nothing to resume: --csv names a FIFO or a device, which keeps no journal");
     }
     print_warnings(&model.warnings);
-    eprintln!(
+    errln!(
         "sweep: {} steady states (estimated {} on an idle machine)",
         budget.solves,
         gearphase::sweep::human_duration(budget.wall_seconds)
@@ -178,7 +178,7 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         Err(Unfinished { error, rows }) => {
             let total = plan.solves();
             match &journal {
-                Some(j) if !rows.is_empty() => eprintln!(
+                Some(j) if !rows.is_empty() => errln!(
                     "kept {} finished rows in {}; rerun the same command with --resume to complete the {total} steady states",
                     rows.len(),
                     j.path().display()
@@ -186,7 +186,7 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
                 Some(j) => {
                     let _ = std::fs::remove_file(j.path());
                 }
-                None => eprintln!("no --csv FILE given: the finished rows are not kept"),
+                None => errln!("no --csv FILE given: the finished rows are not kept"),
             }
             return Err(match error {
                 gearphase::Error::Cancelled => anyhow::anyhow!("interrupted"),
@@ -199,7 +199,7 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         if let Some(j) = &journal {
             std::fs::remove_file(j.path())?;
         }
-        eprintln!("wrote {} rows to {}", rows.len(), csv.display());
+        errln!("wrote {} rows to {}", rows.len(), csv.display());
     }
     summarize(&plan, &rows);
     summarize_worth(&plan, &rows, model.phasing.phase_range());
@@ -235,7 +235,7 @@ fn summarize_worth(plan: &SweepPlan, rows: &[SweepRow], range: f64) {
             gearphase::sweep::DEFAULT_TOLERANCE_FRACTION,
         );
         if let Some(line) = d.ok().as_ref().and_then(worth_line) {
-            eprintln!("{line}");
+            errln!("{line}");
         }
     }
 }
@@ -251,22 +251,22 @@ fn summarize(plan: &SweepPlan, rows: &[SweepRow]) {
         .any(|r| r.steady != gearphase::orbit::SteadyPath::March)
     {
         let shot = rows.iter().filter(|r| r.steady.shot()).count();
-        eprintln!(
+        errln!(
             "steady: {shot} of {} rows shot, {fell_back} marched by auto's fallback",
             rows.len()
         );
     }
     if let Some(line) = gearphase::measure::verdict_summary(rows.iter().map(|r| r.verdict)) {
-        eprintln!("verdict {line}; see the verdict column");
+        errln!("verdict {line}; see the verdict column");
     }
     if let Mode::Continuation(Continuation::Both) = plan.mode {
         let diffs = gearphase::sweep::branch_differences(rows, 0.01);
         if diffs.is_empty() {
-            eprintln!("up and down continuation agree within 1% at every point");
+            errln!("up and down continuation agree within 1% at every point");
         } else {
             let lo = diffs.iter().map(|d| d.omega).fold(f64::INFINITY, f64::min);
             let hi = diffs.iter().map(|d| d.omega).fold(0.0, f64::max);
-            eprintln!(
+            errln!(
                 "up and down continuation differ by > 1% at {} points, Omega {lo} to {hi} (jumps / coexisting solutions)",
                 diffs.len()
             );
@@ -274,6 +274,6 @@ fn summarize(plan: &SweepPlan, rows: &[SweepRow]) {
     }
     if let Mode::MultiStart { starts, .. } = plan.mode {
         let multi = rows.iter().filter(|r| r.start > 0).count();
-        eprintln!("{starts} initial states per point: {multi} extra distinct steady states found");
+        errln!("{starts} initial states per point: {multi} extra distinct steady states found");
     }
 }
