@@ -9,22 +9,9 @@ const BIN: &str = env!("CARGO_BIN_EXE_gearphase");
 
 #[test]
 fn dashboard_in_tmux_presets_omega_help_export_quit_sigterm_and_quit_while_slow() {
-    if Command::new("tmux").arg("-V").output().is_err() {
-        skip_without_tmux();
+    let Some(text) = run_script("e2e_tmux.sh") else {
         return;
-    }
-    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/e2e_tmux.sh");
-    let out = Command::new("bash")
-        .arg(script)
-        .arg(BIN)
-        .output()
-        .expect("run bash");
-    let text = format!(
-        "{}\n{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert!(out.status.success(), "e2e_tmux.sh failed:\n{text}");
+    };
     assert!(
         text.contains("run 1 (keys, help, export, quit): ok"),
         "{text}"
@@ -40,6 +27,28 @@ fn dashboard_in_tmux_presets_omega_help_export_quit_sigterm_and_quit_while_slow(
         text.contains("run 5 (SIGHUP at a slow Omega): ok"),
         "{text}"
     );
+}
+
+/// Run `tests/SCRIPT` on the binary and return its output once it passed; `None` (a visible
+/// skip) without tmux.
+fn run_script(script: &str) -> Option<String> {
+    if Command::new("tmux").arg("-V").output().is_err() {
+        skip_without_tmux();
+        return None;
+    }
+    let path = format!("{}/tests/{script}", env!("CARGO_MANIFEST_DIR"));
+    let out = Command::new("bash")
+        .arg(path)
+        .arg(BIN)
+        .output()
+        .expect("run bash");
+    let text = format!(
+        "{}\n{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.status.success(), "{script} failed:\n{text}");
+    Some(text)
 }
 
 /// Without tmux the end-to-end test cannot run. Say so where the test output shows it (libtest
@@ -85,22 +94,9 @@ fn bad_start_values_are_refused_before_drawing() {
 /// legends carry glyphs, no colour codes reach the screen (tests/e2e_tmux_mono.sh).
 #[test]
 fn dashboard_in_tmux_at_80x24_without_colour() {
-    if Command::new("tmux").arg("-V").output().is_err() {
-        skip_without_tmux();
+    let Some(text) = run_script("e2e_tmux_mono.sh") else {
         return;
-    }
-    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/e2e_tmux_mono.sh");
-    let out = Command::new("bash")
-        .arg(script)
-        .arg(BIN)
-        .output()
-        .expect("run bash");
-    let text = format!(
-        "{}\n{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert!(out.status.success(), "e2e_tmux_mono.sh failed:\n{text}");
+    };
     assert!(text.contains("mono run (NO_COLOR=1"), "{text}");
     assert!(text.contains("mono run (TERM=dumb): ok"), "{text}");
 }

@@ -8,30 +8,9 @@ set -euo pipefail
 
 BIN=${1:?usage: e2e_tmux.sh PATH/TO/gearphase}
 SOCK="gearphase-e2e-$$"
-WORK=$(mktemp -d)
-T() { tmux -L "$SOCK" "$@"; }
-cleanup() { T kill-server 2>/dev/null || true; rm -rf "$WORK"; }
-trap cleanup EXIT
+# shellcheck source=tests/e2e_tmux_common.sh
+source "$(dirname "$0")/e2e_tmux_common.sh"
 
-# the current run's session (each run gets a new one; see start)
-SESSION=none
-RUNS=0
-screen() { T capture-pane -p -t "$SESSION"; }
-fail() {
-    echo "FAIL: $*" >&2
-    echo "----- screen -----" >&2
-    screen >&2 || true
-    exit 1
-}
-# wait_for TEXT [SECONDS]: poll the screen until TEXT appears
-wait_for() {
-    local text=$1 limit=${2:-30} i
-    for ((i = 0; i < limit * 10; i++)); do
-        if screen | grep -qF -- "$text"; then return 0; fi
-        sleep 0.1
-    done
-    fail "did not see '$text' within ${limit}s"
-}
 wait_gone() {
     local text=$1 i
     for ((i = 0; i < 100; i++)); do
@@ -40,7 +19,6 @@ wait_gone() {
     done
     fail "'$text' still on screen"
 }
-keys() { T send-keys -t "$SESSION" "$@"; }
 # after the program: its exit code and the terminal modes as the shell sees them
 AFTER='echo GEARPHASE_EXIT=$?; echo MODES $(stty -a | tr " ;" "\n\n" | grep -E "^-?(icanon|echo)$" | tr "\n" " "); sleep 120'
 
@@ -172,7 +150,7 @@ else
     keys -l 0.8
     keys Enter
     wait_for "Omega           0.800"
-    wait_for "sim steady" 60
+    wait_for " · RMS " 60
     keys Enter
     keys -l 0.000001
     keys Enter

@@ -7,29 +7,8 @@ set -euo pipefail
 
 BIN=${1:?usage: e2e_tmux_mono.sh PATH/TO/gearphase}
 SOCK="gearphase-e2e-mono-$$"
-WORK=$(mktemp -d)
-T() { tmux -L "$SOCK" "$@"; }
-cleanup() { T kill-server 2>/dev/null || true; rm -rf "$WORK"; }
-trap cleanup EXIT
-
-SESSION=none
-RUNS=0
-screen() { T capture-pane -p -t "$SESSION"; }
-fail() {
-    echo "FAIL ($SESSION): $*" >&2
-    echo "----- screen -----" >&2
-    screen >&2 || true
-    exit 1
-}
-wait_for() {
-    local text=$1 limit=${2:-30} i
-    for ((i = 0; i < limit * 10; i++)); do
-        if screen | grep -qF -- "$text"; then return 0; fi
-        sleep 0.1
-    done
-    fail "did not see '$text' within ${limit}s"
-}
-keys() { T send-keys -t "$SESSION" "$@"; }
+# shellcheck source=tests/e2e_tmux_common.sh
+source "$(dirname "$0")/e2e_tmux_common.sh"
 
 # start ENV: the dashboard on ratio2 under the environment ENV (e.g. NO_COLOR=1 TERM=xterm)
 start() {
