@@ -13,7 +13,7 @@ pub use exact::{ExactEngine, OmegaCache, exact_engine};
 pub use observer::{Half, Observer, Segment, SegmentIntegrals};
 pub use rk::RkEngine;
 pub use schedule::{MeshSchedule, Piece};
-pub use stiffness_trace::StiffnessSample;
+pub use stiffness_trace::{MeshStiffnessSample, StiffnessSample};
 
 use serde::{Deserialize, Serialize};
 

@@ -2,6 +2,7 @@
 //! dashboard's phasing diagram (docs/model.md sections 2 and 3).
 
 use super::schedule::MeshSchedule;
+use crate::model::Model;
 
 /// Mesh stiffness of both stages at one instant of the system period.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -34,6 +35,57 @@ impl MeshSchedule {
                     cycles: c,
                     pairs: p.pairs,
                     kappa: p.kappa,
+                }
+            })
+            .collect()
+    }
+}
+
+/// Mesh stiffness of both stages in N/m at one instant: the method's curve `k(s)` and the
+/// rectangular wave of the same mean (docs/stiffness.md).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeshStiffnessSample {
+    /// Stage-I mesh cycles from the period start.
+    pub cycles: f64,
+    /// The mesh curve `k_j(s_j)` [N/m] per stage.
+    pub curve: [f64; 2],
+    /// The rectangular wave `pairs k_t` [N/m] per stage.
+    pub rect: [f64; 2],
+}
+
+impl MeshSchedule {
+    /// The mesh curves and rectangular waves of `model` (the model this schedule was built
+    /// from) at `n` uniform instants `c_i = i span / (n - 1)` of the first `span` stage-I
+    /// cycles, both ends included.
+    pub fn sample_stiffness_over(
+        &self,
+        model: &Model,
+        span: f64,
+        n: usize,
+    ) -> Vec<MeshStiffnessSample> {
+        let span = span.min(self.period);
+        let last = n.saturating_sub(1).max(1) as f64;
+        let specs = [0, 1].map(|j| model.pair_spec(j));
+        (0..n)
+            .map(|i| {
+                let c = i as f64 * span / last;
+                let s = self.mesh_states(c);
+                let stage = |j: usize| {
+                    let wave = &model.waves[j];
+                    let pairs = wave.pairs(s[j]);
+                    let curve = match model.params.kt {
+                        Some(kt) => pairs as f64 * kt[j],
+                        None => (0..pairs)
+                            .map(|k| model.params.stiffness.pair_at(&specs[j], s[j] + k as f64))
+                            .sum(),
+                    };
+                    (curve, wave.stiffness(s[j]))
+                };
+                let (a, b) = (stage(0), stage(1));
+                MeshStiffnessSample {
+                    cycles: c,
+                    curve: [a.0, b.0],
+                    rect: [a.1, b.1],
                 }
             })
             .collect()
@@ -82,5 +134,36 @@ mod tests {
             a.iter().map(|x| x.pairs).collect::<Vec<_>>(),
             b.iter().map(|x| x.pairs).collect::<Vec<_>>()
         );
+    }
+
+    /// The energy method's curve and the wave share the mean `eps k_t` (docs/stiffness.md), so
+    /// over a system period sampled finely their means agree; the wave is the library's own.
+    #[test]
+    fn sampled_mesh_curve_has_the_wave_mean() {
+        let mut params = GearTrainParams::preset("ratio1").unwrap();
+        params.stiffness = crate::stiffness::StiffnessMethod::Energy;
+        let model = Model::new(&params).unwrap();
+        let sched = MeshSchedule::new(&model, 0.0);
+        let s = sched.sample_stiffness_over(&model, sched.period, 4001);
+        for j in 0..2 {
+            let mean = |f: &dyn Fn(&MeshStiffnessSample) -> f64| {
+                s.iter().map(f).sum::<f64>() / s.len() as f64
+            };
+            let curve = mean(&|x| x.curve[j]);
+            let rect = mean(&|x| x.rect[j]);
+            let kbar = model.waves[j].mean();
+            assert!(
+                (rect / kbar - 1.0).abs() < 2e-3,
+                "stage {j}: wave {rect} vs {kbar}"
+            );
+            assert!(
+                (curve / kbar - 1.0).abs() < 2e-3,
+                "stage {j}: curve {curve} vs {kbar}"
+            );
+            assert!(
+                s.iter()
+                    .any(|x| (x.curve[j] - x.rect[j]).abs() > 1e-3 * kbar)
+            );
+        }
     }
 }
