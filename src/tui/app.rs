@@ -294,6 +294,8 @@ pub struct App {
     pub branch: BranchView,
     /// The map's place shows the branch view instead (key `b`).
     pub branch_shown: bool,
+    /// The phasing diagram's place shows the stiffness view instead (key `K`).
+    pub stiffness_shown: bool,
     pub hits: HitAreas,
     pub theme: Theme,
     /// When the current phase sweep was asked for, and how long it took to complete.
@@ -361,6 +363,7 @@ impl App {
             map: MapView::default(),
             branch: BranchView::default(),
             branch_shown: false,
+            stiffness_shown: false,
             hits: HitAreas::default(),
             theme: Theme::new(ColorMode::detect()),
             sweep_started: None,
@@ -552,6 +555,12 @@ impl App {
     pub fn toggle_branch(&mut self) {
         self.branch_shown = !self.branch_shown;
         self.focus_pane(Pane::Map);
+    }
+
+    /// Show the stiffness view in the phasing diagram's place, or the diagram again; focuses it.
+    pub fn toggle_stiffness(&mut self) {
+        self.stiffness_shown = !self.stiffness_shown;
+        self.focus_pane(Pane::Phasing);
     }
 
     /// What the response at the current Omega is, from the branches computed so far.
@@ -775,7 +784,8 @@ impl App {
     /// Open the help at the page of the focused pane.
     pub fn open_help(&mut self) {
         self.help = true;
-        self.help_page = super::panes::help::page_of(self.focus, self.branch_shown);
+        self.help_page =
+            super::panes::help::page_of(self.focus, self.branch_shown, self.stiffness_shown);
         self.help_scroll = 0;
     }
 

@@ -10,7 +10,7 @@ use crate::OperatingPoint;
 use super::app::{App, MAP_OMEGA, PRESET_KEYS, Pane};
 
 /// Every key, as listed in the help overlay and the docs: (keys, what they do).
-pub const KEY_HELP: [(&str, &str); 25] = [
+pub const KEY_HELP: [(&str, &str); 26] = [
     (
         "Up/Down, k/j",
         "select a parameter (or scroll Theory when focused)",
@@ -40,6 +40,7 @@ pub const KEY_HELP: [(&str, &str); 25] = [
     ),
     ("+ / -", "show fewer / more cycles in the phasing diagram"),
     ("b", "branch of periodic orbits vs Omega in the map's place"),
+    ("K", "mesh stiffness curves in the phasing diagram's place"),
     ("u", "also plot the displacements u1, u3"),
     ("s", "steady states of sweep and map: march/shoot/auto"),
     ("p", "pause / resume the live simulation"),
@@ -111,6 +112,7 @@ pub fn on_key(app: &mut App, key: KeyEvent) {
         KeyCode::Char('[') => app.set_window(false),
         KeyCode::Char(']') => app.set_window(true),
         KeyCode::Char('b') => app.toggle_branch(),
+        KeyCode::Char('K') => app.toggle_stiffness(),
         KeyCode::Char('u') => app.show_displacement = !app.show_displacement,
         KeyCode::Char('s') => app.cycle_steady(),
         KeyCode::Char('p') => app.toggle_pause(),

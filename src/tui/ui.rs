@@ -53,6 +53,7 @@ fn draw_pane(f: &mut Frame, pane: Pane, area: Rect, app: &mut App) {
             app.theory_scroll = app.theory_scroll.min(hidden);
         }
         Pane::Time => panes::time::render(f, area, app, focused),
+        Pane::Phasing if app.stiffness_shown => panes::stiffness::render(f, area, app, focused),
         Pane::Phasing => panes::phasing::render(f, area, app, focused),
         Pane::Spectrum => panes::spectrum::render(f, area, app, focused),
         Pane::Rms => panes::rms::render(f, area, app, focused),
@@ -62,9 +63,10 @@ fn draw_pane(f: &mut Frame, pane: Pane, area: Rect, app: &mut App) {
 }
 
 /// Short tab names for the compact layout.
-fn tab_name(p: Pane, branch_shown: bool) -> &'static str {
+fn tab_name(p: Pane, app: &App) -> &'static str {
     match p {
-        Pane::Map if branch_shown => "Branch",
+        Pane::Map if app.branch_shown => "Branch",
+        Pane::Phasing if app.stiffness_shown => "Stiffness",
         Pane::Time => "Time",
         Pane::Phasing => "Phasing",
         Pane::Spectrum => "Spectrum",
@@ -82,7 +84,7 @@ fn draw_tabs(f: &mut Frame, area: Rect, app: &mut App) {
     // names padded where they all fit (the branch view's name is the longer one)
     let padded: usize = Pane::VIEWS
         .iter()
-        .map(|p| tab_name(*p, app.branch_shown).chars().count() + 3)
+        .map(|p| tab_name(*p, app).chars().count() + 3)
         .sum();
     let pad = if padded <= area.width as usize {
         " "
@@ -90,7 +92,7 @@ fn draw_tabs(f: &mut Frame, area: Rect, app: &mut App) {
         ""
     };
     for p in Pane::VIEWS {
-        let name = format!("{pad}{}{pad}", tab_name(p, app.branch_shown));
+        let name = format!("{pad}{}{pad}", tab_name(p, app));
         let w = name.chars().count() as u16;
         if x + w > area.x + area.width {
             break;

@@ -19,6 +19,7 @@ pub enum Page {
     Keys(usize),
     Pane(Pane),
     Branch,
+    Stiffness,
     Warnings,
     Status,
 }
@@ -26,7 +27,7 @@ pub enum Page {
 /// Keys on the first keys page.
 const KEYS_FIRST_PAGE: usize = 13;
 
-const PAGES: [Page; 12] = [
+const PAGES: [Page; 13] = [
     Page::Keys(0),
     Page::Keys(1),
     Page::Pane(Pane::Params),
@@ -34,6 +35,7 @@ const PAGES: [Page; 12] = [
     Page::Warnings,
     Page::Pane(Pane::Time),
     Page::Pane(Pane::Phasing),
+    Page::Stiffness,
     Page::Pane(Pane::Spectrum),
     Page::Pane(Pane::Rms),
     Page::Pane(Pane::Map),
@@ -46,10 +48,11 @@ pub fn pages() -> &'static [Page] {
 }
 
 /// The page `?` opens on a focused pane (the keys from the Parameters pane, where one starts).
-pub fn page_of(pane: Pane, branch_shown: bool) -> usize {
+pub fn page_of(pane: Pane, branch_shown: bool, stiffness_shown: bool) -> usize {
     let page = match pane {
         Pane::Params => Page::Keys(0),
         Pane::Map if branch_shown => Page::Branch,
+        Pane::Phasing if stiffness_shown => Page::Stiffness,
         p => Page::Pane(p),
     };
     index_of(page)
@@ -65,6 +68,7 @@ impl Page {
             Page::Keys(k) => format!("Keys ({}/2)", k + 1),
             Page::Pane(p) => p.title().to_string(),
             Page::Branch => "Branch view (key b)".into(),
+            Page::Stiffness => "Stiffness view (key K)".into(),
             Page::Warnings => "Warnings of this gear set".into(),
             Page::Status => "Status bar".into(),
         }
@@ -99,6 +103,7 @@ pub fn page_lines(page: Page, app: &App) -> Vec<Line<'static>> {
         Page::Pane(Pane::Rms) => text(help_text::RMS),
         Page::Pane(Pane::Map) => text(help_text::MAP),
         Page::Branch => text(help_text::BRANCH),
+        Page::Stiffness => text(help_text::STIFFNESS),
         Page::Status => text(help_text::STATUS),
         Page::Warnings => warnings(app),
     }

@@ -63,6 +63,20 @@ pub const TIME: &[&str] = &[
     "Without colour u1' is drawn with braille dots, u3' with bold dots.",
 ];
 
+pub const STIFFNESS: &[&str] = &[
+    "Key K shows it in the phasing diagram's place (K again: the diagram).",
+    "The mesh stiffness of stage I (top) and stage II (below) in N/m against",
+    "time in stage-I mesh cycles, over the diagram's window (+ / -) at phi.",
+    " ⣀⣀ curve   k(s) of the method in the title (Parameters: stiffness): the",
+    "            sum of the single-pair stiffness of the pairs in contact; it",
+    "            steps where a pair enters or leaves and bends in between as",
+    "            the contact moves along the teeth (iso6336: no bend).",
+    " • • wave   the rectangular wave n k_t / (n+1) k_t that the dynamics",
+    "            use by default (--tvms rect), k_t the curve's single-pair",
+    "            mean, so wave and curve have the same mean eps k_t.",
+    "With --tvms curve (a preset's tvms key) the dynamics use the curve.",
+];
+
 pub const PHASING: &[&str] = &[
     "The mesh stiffness of both stages against time in stage-I mesh cycles.",
     " k1 (top)     stage I: high while n+1 tooth pairs are in contact (the",

@@ -9,6 +9,7 @@ pub mod phasing;
 pub mod rms;
 pub mod spectrum;
 pub mod status;
+pub mod stiffness;
 pub mod theory;
 pub mod time;
 

@@ -137,7 +137,7 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
 
 /// The x axis's end: `"25 stage-I cycles"` for a whole period, else the window and the
 /// period, `"4 of 25 cyc (+/-)"`.
-fn window_label(span: f64, period: f64) -> String {
+pub(super) fn window_label(span: f64, period: f64) -> String {
     // both are whole numbers of stage-I cycles
     if span >= period {
         format!("{period:.0} stage-I cycles")
