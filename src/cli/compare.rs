@@ -48,6 +48,13 @@ pub struct CompareArgs {
     /// Hub bore diameter [mm] of every set's gears: one value or D1,D2,D3,D4
     #[arg(long, value_name = "MM[,MM,MM,MM]", value_parser = super::args::parse_list, help_heading = "Gear sets")]
     pub bore_mm: Option<super::args::List>,
+    /// Stiffness in the dynamics of every set: the rectangular wave (rect) or the method's mesh
+    /// curve (curve: a staircase of --tvms-levels levels per cycle in the exact engine)
+    #[arg(long, value_parser = super::args::Choice::<gearphase::stiffness::Tvms>::new(), help_heading = "Gear sets")]
+    pub tvms: Option<gearphase::stiffness::Tvms>,
+    /// Staircase levels per mesh cycle for --tvms curve in the exact engine (2 to 64)
+    #[arg(long, value_name = "N", help_heading = "Gear sets")]
+    pub tvms_levels: Option<u32>,
     #[command(flatten)]
     pub solve: SolveArgs,
     #[command(flatten)]
@@ -151,6 +158,8 @@ fn gear_sets(a: &CompareArgs) -> anyhow::Result<Vec<GearSet>> {
             preset: p.clone(),
             stiffness: a.stiffness,
             bore_mm: a.bore_mm.clone(),
+            tvms: a.tvms,
+            tvms_levels: a.tvms_levels,
             ..Default::default()
         }
         .params()?;
@@ -172,6 +181,8 @@ fn gear_sets(a: &CompareArgs) -> anyhow::Result<Vec<GearSet>> {
             teeth: Some(teeth.clone()),
             stiffness: a.stiffness,
             bore_mm: a.bore_mm.clone(),
+            tvms: a.tvms,
+            tvms_levels: a.tvms_levels,
             ..Default::default()
         }
         .params()?;
