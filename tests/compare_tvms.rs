@@ -1,7 +1,7 @@
 //! `compare --tvms/--tvms-levels` (issue 17): every gear set's dynamics use the mode asked for,
 //! the same numbers `simulate` gives with it, and a bad level count is refused by name.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 const BIN: &str = env!("CARGO_BIN_EXE_gearphase");
@@ -13,7 +13,7 @@ fn scratch(name: &str) -> PathBuf {
 }
 
 /// A one-Omega, three-phase compare of ratio1 with the energy method.
-fn compare(dir: &PathBuf, extra: &[&str]) -> Output {
+fn compare(dir: &Path, extra: &[&str]) -> Output {
     Command::new(BIN)
         .args(["compare", "--preset", "ratio1", "--stiffness", "energy"])
         .args(["--omega", "0.8:0.8:1", "--phase", "full:3"])
@@ -25,7 +25,7 @@ fn compare(dir: &PathBuf, extra: &[&str]) -> Output {
 }
 
 /// RMS u1' and u3' of the map's row at phi = 0.
-fn map_at_phase_zero(dir: &PathBuf) -> [f64; 2] {
+fn map_at_phase_zero(dir: &Path) -> [f64; 2] {
     let csv = std::fs::read_to_string(dir.join("map_ratio1.csv")).unwrap();
     let row: Vec<&str> = csv
         .lines()
