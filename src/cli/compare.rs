@@ -910,8 +910,11 @@ mod plots {
         for (s, r) in sets.iter().zip(results) {
             let (no, np) = (r.plan.omegas.len(), r.plan.phases.len());
             let mut z = vec![f64::NAN; no * np];
+            let mut unsteady = vec![false; no * np];
             for row in r.rows.iter().filter(|x| x.start == 0) {
                 z[row.i_omega * np + row.i_phi] = row.rms_u1_dot;
+                unsteady[row.i_omega * np + row.i_phi] =
+                    row.verdict != gearphase::measure::Verdict::Periodic;
             }
             let zt = s.model.teeth;
             files.extend(save(
@@ -927,6 +930,7 @@ mod plots {
                     x: &r.plan.omegas,
                     y: &r.plan.phases,
                     z: &z,
+                    unsteady: &unsteady,
                 },
             )?);
         }

@@ -14,7 +14,17 @@ pub struct HeatMap<'a> {
     pub x: &'a [f64],
     pub y: &'a [f64],
     pub z: &'a [f64],
+    /// Cells (indexed as `z`) whose steady-state verdict is not `periodic` (not settled or not
+    /// periodic, docs/verdict.md): each gets a red dot, and the figure a legend line saying so.
+    /// Empty: none marked.
+    pub unsteady: &'a [bool],
 }
+
+/// The mark on a cell whose steady state is not periodic: a colour outside the viridis ramp.
+pub const UNSTEADY_MARK: RGBColor = RGBColor(230, 20, 20);
+/// The legend line beside a dot of the mark.
+pub const UNSTEADY_LEGEND: &str =
+    "steady state not periodic: not settled or not periodic (see the verdict column of the CSV)";
 
 /// Cell edges of grid values `v` (halfway between neighbours, half a step beyond the ends).
 fn edges(v: &[f64]) -> Vec<f64> {
@@ -37,6 +47,11 @@ impl Figure for HeatMap<'_> {
         root.fill(&WHITE).map_err(msg)?;
         let (w, _) = root.dim_in_pixel();
         let (main, bar) = root.split_horizontally(w.saturating_sub(140));
+        let marked = |k: usize| self.unsteady.get(k).copied().unwrap_or(false);
+        let any_marked = (0..self.z.len()).any(marked);
+        // a strip below the map for the mark's legend
+        let (_, h) = main.dim_in_pixel();
+        let (main, legend) = main.split_vertically(if any_marked { h - 24 } else { h });
         let (zlo, zhi) = extent(self.z.iter().copied());
         let (xe, ye) = (edges(self.x), edges(self.y));
         let mut chart = ChartBuilder::on(&main)
@@ -68,6 +83,25 @@ impl Figure for HeatMap<'_> {
                 })
             }))
             .map_err(msg)?;
+        if any_marked {
+            chart
+                .draw_series((0..self.z.len()).filter(|&k| marked(k)).map(|k| {
+                    let (ix, iy) = (k / ny, k % ny);
+                    let centre = (self.x[ix], self.y[iy]);
+                    Circle::new(centre, 4, UNSTEADY_MARK.filled())
+                }))
+                .map_err(msg)?;
+            legend
+                .draw(&Circle::new((96, 8), 4, UNSTEADY_MARK.filled()))
+                .map_err(msg)?;
+            legend
+                .draw_text(
+                    UNSTEADY_LEGEND,
+                    &TextStyle::from((FONT, 15).into_font()).color(&BLACK),
+                    (104, 0),
+                )
+                .map_err(msg)?;
+        }
         // colour bar
         let mut cb = ChartBuilder::on(&bar)
             .margin_top(60)

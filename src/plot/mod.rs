@@ -7,7 +7,7 @@ mod heatmap;
 mod lines;
 
 pub use branch::{BranchCurve, BranchPlot, Dots, Marks, save_as};
-pub use heatmap::HeatMap;
+pub use heatmap::{HeatMap, UNSTEADY_LEGEND, UNSTEADY_MARK};
 pub use lines::{LinePlot, Series, SeriesStyle};
 
 use std::path::{Path, PathBuf};
