@@ -257,6 +257,53 @@ fn a_complete_map_column_marks_its_minimum_on_the_ridge() {
     assert!(ridge_cells >= 1, "{s}");
 }
 
+/// A map cell whose steady-state verdict is not periodic carries `?` in the heat map, in
+/// colour and under NO_COLOR, and the legend says what `?` means; a map without one has
+/// neither.
+#[test]
+fn a_map_cell_that_is_not_settled_is_marked_with_a_legend() {
+    for mode in [ColorMode::Mono, ColorMode::TrueColor] {
+        let mut a = app("ratio1");
+        a.theme = Theme::new(mode);
+        a.focus_pane(Pane::Map);
+        let g = a.generation.map;
+        let heat_marks = |a: &mut App, w, h| {
+            let s = screen(a, w, h);
+            let heat = a.hits.map_plot.expect("map drawn");
+            let marks = s
+                .lines()
+                .skip(heat.y as usize)
+                .take(heat.height as usize)
+                .flat_map(|l| l.chars().skip(heat.x as usize).take(heat.width as usize))
+                .filter(|&c| c == '?')
+                .count();
+            (s, marks)
+        };
+        assert!(a.on_map(MapMsg::Cell {
+            generation: g,
+            cell: cell(1)
+        }));
+        let (s, marks) = heat_marks(&mut a, 120, 40);
+        assert_eq!(marks, 0, "{s}");
+        assert!(!s.contains("verdict not periodic"), "{s}");
+        let mut c = cell(0);
+        c.verdict = gearphase::measure::Verdict::NotSettled;
+        c.settled = false;
+        assert!(a.on_map(MapMsg::Cell {
+            generation: g,
+            cell: c
+        }));
+        for (w, h) in [(80, 24), (120, 40)] {
+            let (s, marks) = heat_marks(&mut a, w, h);
+            assert!(marks >= 1, "{mode:?} {w}x{h}: no mark\n{s}");
+            assert!(
+                s.contains("? verdict not periodic"),
+                "{mode:?} {w}x{h}\n{s}"
+            );
+        }
+    }
+}
+
 #[test]
 fn typed_values_apply_and_phase_is_reduced_to_its_canonical_range() {
     let mut a = app("ratio1");

@@ -134,6 +134,9 @@ pub struct MapView {
     /// once the column is complete): the optimal-phase ridge; `ridge_u3` the same for `u3'`.
     pub ridge: Vec<bool>,
     pub ridge_u3: Vec<bool>,
+    /// Cells whose steady-state verdict (the library's, docs/verdict.md) is not `periodic`:
+    /// not settled or not periodic, so their RMS is a window average.
+    pub unsteady: Vec<bool>,
     /// Smallest and largest RMS `u1'` of the cells so far (the colour scale); `rms_range_u3`
     /// the same for `u3'`.
     pub rms_range: Option<[f64; 2]>,
@@ -155,6 +158,7 @@ impl MapView {
             cells: vec![None; n],
             ridge: vec![false; n],
             ridge_u3: vec![false; n],
+            unsteady: vec![false; n],
             ..MapView::default()
         }
     }
@@ -172,13 +176,15 @@ impl MapView {
         }
     }
 
-    /// Store a finished cell (once); when its Omega column is complete, mark the column's
-    /// optimal phases of both quantities on their ridges.
-    fn insert(&mut self, index: usize, rms: [f64; 2]) {
+    /// Store a finished cell (once) and whether its steady state is not periodic; when its
+    /// Omega column is complete, mark the column's optimal phases of both quantities on their
+    /// ridges.
+    fn insert(&mut self, index: usize, rms: [f64; 2], unsteady: bool) {
         match self.cells.get_mut(index) {
             Some(slot @ None) => *slot = Some(rms),
             _ => return,
         }
+        self.unsteady[index] = unsteady;
         self.done += 1;
         let widen = |r: Option<[f64; 2]>, v: f64| {
             let [lo, hi] = r.unwrap_or([v; 2]);
@@ -878,7 +884,8 @@ impl App {
                 if generation != self.generation.map {
                     return false;
                 }
-                self.map.insert(cell.index, cell.rms);
+                let unsteady = cell.verdict != crate::measure::Verdict::Periodic;
+                self.map.insert(cell.index, cell.rms, unsteady);
             }
             MapMsg::Done { generation } => {
                 if generation != self.generation.map {

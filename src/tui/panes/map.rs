@@ -1,6 +1,6 @@
 //! The (Omega, phi) map of RMS `u1'` or `u3'` (key `v`): half-block heat map (two cells per
 //! character), legend, the optimal-phase ridge of every finished Omega column (kept in
-//! [`MapView`]), the current operating point as a cursor `X` and the linear resonances marked
+//! [`MapView`]), a `?` on cells whose steady state is not periodic, the current operating point as a cursor `X` and the linear resonances marked
 //! on the Omega axis.
 //!
 //! [`MapView`]: crate::tui::app::MapView
@@ -16,8 +16,19 @@ use crate::tui::theme::Theme;
 
 /// The operating point on the map: a letter the ASCII ramp does not use.
 pub const CURSOR: char = 'X';
+/// A cell whose steady state is not periodic (not settled or not periodic): its RMS is a
+/// window average. Not in the ASCII ramp, so it reads under NO_COLOR too.
+pub const UNSTEADY: char = '?';
+/// What [`UNSTEADY`] means, in the legend while any cell carries it.
+pub const UNSTEADY_LEGEND: &str = " ? verdict not periodic";
 /// Columns left of the heat map for the phi labels.
 const LABEL_WIDTH: u16 = 5;
+
+/// The indices of `n` grid cells that screen cell `i` of `screen` covers (at least one).
+fn covered(i: usize, screen: usize, n: usize) -> std::ops::Range<usize> {
+    let lo = (i * n / screen).min(n - 1);
+    lo..((i + 1) * n / screen).clamp(lo + 1, n)
+}
 
 pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
     let th = app.theme;
@@ -80,6 +91,13 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
         let ip = np - 1 - (py * np / pixel_rows).min(np - 1);
         io * np + ip
     };
+    // every grid cell under a character, not just the one drawn: a caveat is never sampled away
+    let unsteady_under = |x: u16, row: u16| -> bool {
+        let io = covered(x as usize, heat.width as usize, no);
+        let kp = covered(row as usize, heat.height as usize, np);
+        io.flat_map(|io| kp.clone().map(move |k| io * np + np - 1 - k))
+            .any(|i| map.unsteady[i])
+    };
     let cursor = (
         col_of(app.op.omega),
         ((1.0 - app.op.phase / range) * heat.height as f64)
@@ -127,6 +145,14 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
                 cell.set_char('•');
                 if th.colored() {
                     cell.set_fg(Color::White);
+                }
+            }
+            // over the ridge: an optimum of a window average is in doubt
+            if unsteady_under(x, row) {
+                let cell = &mut buf[pos];
+                cell.set_char(UNSTEADY);
+                if th.colored() {
+                    cell.set_fg(Color::Red);
                 }
             }
         }
@@ -194,6 +220,10 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
         },
         th.dim(),
     ));
+    // the caveat first: it is cut last at the pane's edge
+    if map.unsteady.iter().any(|&u| u) {
+        spans.push(Span::styled(UNSTEADY_LEGEND, th.error()));
+    }
     spans.push(Span::styled(" • optimum X you ^ resonance", th.dim()));
     buf.set_line(body.x, legend_y, &Line::from(spans), body.width);
     app.hits.map_plot = Some(heat);
