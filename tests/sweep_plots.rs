@@ -147,7 +147,7 @@ fn heat_map_marks_a_cell_whose_steady_state_is_not_periodic() {
     // the bright cell: viridis' top is yellow (red and green high, blue low)
     let cell = bbox(w, &rgb, |c| c[0] > 200 && c[1] > 200 && c[2] < 80).expect("bright cell");
     let legend_row = cell[3] + 60;
-    let dot = bbox(w, &rgb, |c| red(c)).expect("a red mark");
+    let dot = bbox(w, &rgb, red).expect("a red mark");
     // the mark is in that cell (the legend's dot lies below the map: left out)
     let in_cell = bbox(w, &rgb[..(legend_row * w) as usize], red).expect("mark in the map");
     assert!(
