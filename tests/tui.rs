@@ -687,10 +687,11 @@ fn compact_theory_pane_says_what_it_shows_and_scrolls_when_focused() {
     assert_eq!(a.hits.theory_hidden, 0);
 }
 
-/// The status bar fits 80 columns: pieces go short in a fixed order (engine speed, the map,
-/// the sweep's and simulation's words, the impact words) so the impact regime and the RMS stay
-/// on screen, and the key hints fall back to the short set (? lists the rest). At 120 columns
-/// the long words are back. The theory pane's shaft angle fits either width.
+/// The status bar fits 80 columns: pieces go short, then are left out, in a fixed order
+/// (engine speed, the map, the sweep's and simulation's words, the orbit, the impact words) so
+/// the steady-state verdict stands first and the impact regime and the RMS stay on screen, no
+/// piece cut at the edge; the key hints fall back to the short set (? lists the rest). At 120
+/// columns the long words are back. The theory pane's shaft angle fits either width.
 #[test]
 fn status_bar_shortens_to_fit_80_columns_and_keeps_the_rms() {
     let mut a = app("ratio1");
@@ -704,10 +705,26 @@ fn status_bar_shortens_to_fit_80_columns_and_keeps_the_rms() {
     let rms = f.measured.as_ref().expect("measured").state.rms;
     assert!(a.on_frame(f));
     let want = format!("RMS {:.3}/{:.3}", rms[0], rms[1]);
+    let verdict = a.verdict.expect("a verdict on the measured record");
+    // the verdict right after the lead, whole, and nothing reaching the edge (a cut piece would)
+    let strict = |status: &str, w: usize| {
+        let words = status.split(" · ").nth(1).unwrap_or_default();
+        let ok = match verdict.verdict {
+            gearphase::measure::Verdict::Periodic => words.starts_with("period"),
+            _ => words.to_lowercase().starts_with("not "),
+        };
+        assert!(ok, "verdict not first: {status}");
+        assert!(
+            status.trim_end().chars().count() < w,
+            "cut at the edge: {status}"
+        );
+        assert!(!status.trim_end().ends_with('·'), "{status}");
+    };
 
     let s = screen(&mut a, 80, 24);
     let lines: Vec<&str> = s.lines().collect();
     let (status, hints) = (lines[22], lines[23]);
+    strict(status, 80);
     assert!(status.contains(&want), "{status}");
     assert!(status.contains("impact I "), "{status}");
     assert!(
@@ -723,6 +740,7 @@ fn status_bar_shortens_to_fit_80_columns_and_keeps_the_rms() {
     let s = screen(&mut a, 120, 40);
     let lines: Vec<&str> = s.lines().collect();
     let (status, hints) = (lines[38], lines[39]);
+    strict(status, 120);
     // the orbit (short or long) and the impact regime stay beside the steady-state verdict
     assert!(
         status.contains(&want) && status.contains("orbit"),

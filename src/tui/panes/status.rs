@@ -16,36 +16,54 @@ pub const KEY_HINTS_SHORT: &str =
     "? help  q quit  e export  ↑↓ select  ←→ adjust  Enter type  Tab pane";
 
 /// A piece of the first line, in its full form and the shorter one used when the line does not
-/// fit (empty: left out); pieces go short in the order of `rank`, lowest first.
+/// fit (empty: left out); pieces go short in the order of `rank`, lowest first. Pieces stand in
+/// the order of `keep`, highest first, and if the line is still too wide once all are short
+/// they are left out in the order of `keep`, lowest first (never: `NEVER`).
 struct Piece<'a> {
     full: Vec<Span<'a>>,
     short: Vec<Span<'a>>,
     rank: u8,
+    keep: u8,
 }
 
 impl<'a> Piece<'a> {
+    /// A piece kept as long as it goes short: `keep` = `rank`.
     fn new(full: Vec<Span<'a>>, short: Vec<Span<'a>>, rank: u8) -> Self {
-        Piece { full, short, rank }
+        Piece {
+            full,
+            short,
+            rank,
+            keep: rank,
+        }
     }
 
-    fn fixed(spans: Vec<Span<'a>>) -> Self {
-        Piece::new(spans.clone(), spans, NEVER)
+    fn fixed(spans: Vec<Span<'a>>, keep: u8) -> Self {
+        Piece {
+            keep,
+            ..Piece::new(spans.clone(), spans, NEVER)
+        }
+    }
+
+    fn keep(self, keep: u8) -> Self {
+        Piece { keep, ..self }
     }
 }
 
 /// Which pieces go short first when the line is too wide: engine speed, then the map (left out
 /// when done, a percentage while running), then the sweep's wording, then the simulation's
 /// (left out when steady), then the orbit's verdict, then the phase's worth, then the impact
-/// words.
+/// words. Still too wide, they are left out in the same order, the RMS after the orbit; what
+/// matters most stands first: the steady-state verdict, the impact regime, the phase's worth.
 const SPEED: u8 = 0;
 const MAP: u8 = 1;
 const SWEEP: u8 = 2;
 const SIM: u8 = 3;
 const ORBIT: u8 = 4;
-const WORTH: u8 = 5;
+const RMS: u8 = 5;
+const WORTH: u8 = 6;
 /// The verdict's long words go with the sweep's; its short form always stays.
 const VERDICT: u8 = 2;
-const IMPACT: u8 = 6;
+const IMPACT: u8 = 7;
 const NEVER: u8 = u8::MAX;
 
 pub fn render(f: &mut Frame, area: Rect, app: &App) {
@@ -102,7 +120,7 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
     };
     let mut pieces = vec![sweep, map];
     match &app.live {
-        None => pieces.push(Piece::fixed(vec![Span::raw(" · sim starting")])),
+        None => pieces.push(Piece::fixed(vec![Span::raw(" · sim starting")], SIM)),
         Some(l) if l.error.is_some() => pieces.push(Piece::new(
             vec![Span::styled(
                 " · sim stopped (see Time response)",
@@ -156,9 +174,9 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
                     rms_text(s.rms[0]),
                     rms_text(s.rms[1])
                 ))];
-                pieces.push(Piece::fixed(rms));
+                pieces.push(Piece::fixed(rms, RMS));
                 if let Some(v) = &app.verdict {
-                    pieces.push(verdict_piece(v, app));
+                    pieces.push(verdict_piece(v, app).keep(NEVER));
                 }
             }
         }
@@ -186,9 +204,11 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
     f.render_widget(Paragraph::new(vec![first, second]), area);
 }
 
-/// The first line with pieces shortened in the order of their rank until it fits in `width`
-/// columns (or all are short: the rest is cut at the edge).
+/// The first line: pieces in the order of `keep` (highest first), shortened in the order of
+/// their rank until it fits in `width` columns, then left out in the order of `keep` (so no
+/// word is cut at the edge unless the pieces never left out are too wide themselves).
 fn fit<'a>(lead: Span<'a>, mut pieces: Vec<Piece<'a>>, width: usize) -> Line<'a> {
+    pieces.sort_by_key(|p| std::cmp::Reverse(p.keep));
     let line_width = |p: &[Piece]| -> usize {
         lead.width()
             + p.iter()
@@ -206,6 +226,16 @@ fn fit<'a>(lead: Span<'a>, mut pieces: Vec<Piece<'a>>, width: usize) -> Line<'a>
         }
         let p = &mut pieces[i];
         p.full = std::mem::take(&mut p.short);
+    }
+    let mut order: Vec<usize> = (0..pieces.len())
+        .filter(|&i| pieces[i].keep != NEVER)
+        .collect();
+    order.sort_by_key(|&i| pieces[i].keep);
+    for i in order {
+        if line_width(&pieces) <= width {
+            break;
+        }
+        pieces[i].full.clear();
     }
     let mut spans = vec![lead];
     spans.extend(pieces.into_iter().flat_map(|p| p.full));
@@ -238,7 +268,7 @@ fn verdict_piece(v: &SteadyVerdict, app: &App) -> Piece<'static> {
                 },
                 th.error(),
             )],
-            vec![Span::styled(" · not settled: raise transient", th.error())],
+            vec![Span::styled(" · NOT SETTLED", th.error())],
             VERDICT,
         ),
         (Verdict::NotPeriodic, _) => Piece::new(
@@ -246,7 +276,7 @@ fn verdict_piece(v: &SteadyVerdict, app: &App) -> Piece<'static> {
                 " · NOT PERIODIC (quasi-periodic/chaotic)",
                 th.error(),
             )],
-            vec![Span::styled(" · not periodic", th.error())],
+            vec![Span::styled(" · NOT PERIODIC", th.error())],
             VERDICT,
         ),
     }
