@@ -196,10 +196,15 @@ fn the_status_bar_shows_the_librarys_steady_state_verdict() {
     let s = screen(&mut a, 120, 40);
     let status = s.lines().nth(38).unwrap();
     let period = a.model.phasing.system_period_cycles();
-    // the full or the short form, whichever fits
+    // the full or the short form, whichever fits; first after the lead
+    assert!(
+        status.to_lowercase().starts_with(" live · period")
+            || status.to_lowercase().starts_with(" live · not "),
+        "{status}"
+    );
     let want = match v.verdict {
         Verdict::Periodic => format!("period-{}", v.period_mesh_cycles.unwrap() / period),
-        Verdict::NotSettled => "not settled: raise".into(),
+        Verdict::NotSettled => "not settled".into(),
         Verdict::NotPeriodic => "not periodic".into(),
     };
     assert!(status.to_lowercase().contains(&want), "{want} in {status}");
