@@ -138,6 +138,8 @@ pub const MAP: &[&str] = &[
     " •  an optimal phase of its Omega column: the ridge of optima",
     " X  your operating point; the title says when Omega is off the map",
     " ^  a linear primary resonance (Theory) on the Omega axis",
+    " ?  a steady state that is not periodic (not settled, or quasi-periodic):",
+    "    its RMS is an average over the record window, not an orbit's",
     "Without colour the ramp is ' .:-=+*#@', low to high.",
     "Click a cell to go to that (Omega, phi); b shows the branch view here.",
 ];
