@@ -4,6 +4,9 @@
 //! a property test of random keys, clicks and resizes.
 #![cfg(feature = "tui")]
 
+mod tui_support;
+use tui_support::{press, screen, select};
+
 use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, OnceLock};
 use std::time::Duration;
@@ -22,8 +25,6 @@ use gearphase::tui::worker::map::MapMsg;
 use gearphase::tui::worker::sim::{self, LiveFrame, SimCommand, SimJob};
 use gearphase::tui::worker::sweep::{self, SweepMsg};
 use gearphase::{Model, OperatingPoint, SolveSettings, steady_state};
-use ratatui::Terminal;
-use ratatui::backend::TestBackend;
 use ratatui::crossterm::event::{
     KeyCode, KeyEvent, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
 };
@@ -51,10 +52,6 @@ fn app(preset: &str) -> App {
     a
 }
 
-fn press(a: &mut App, code: KeyCode) {
-    on_key(a, KeyEvent::new(code, KeyModifiers::NONE));
-}
-
 fn press_shift(a: &mut App, code: KeyCode) {
     on_key(a, KeyEvent::new(code, KeyModifiers::SHIFT));
 }
@@ -65,27 +62,6 @@ fn type_value(a: &mut App, text: &str) {
         press(a, KeyCode::Char(c));
     }
     press(a, KeyCode::Enter);
-}
-
-/// Select the parameter row with this label.
-fn select(a: &mut App, label: &str) {
-    for _ in 0..gearphase::tui::fields::FIELDS.len() {
-        if a.field().label() == label {
-            return;
-        }
-        press(a, KeyCode::Down);
-    }
-    panic!("no parameter {label}");
-}
-
-fn screen(a: &mut App, w: u16, h: u16) -> String {
-    let mut term = Terminal::new(TestBackend::new(w, h)).unwrap();
-    term.draw(|f| gearphase::tui::ui::draw(f, a)).unwrap();
-    let buf = term.backend().buffer().clone();
-    (0..h)
-        .map(|y| (0..w).map(|x| buf[(x, y)].symbol()).collect::<String>())
-        .collect::<Vec<_>>()
-        .join("\n")
 }
 
 fn frame(generation: u64) -> LiveFrame {

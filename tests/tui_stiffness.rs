@@ -3,16 +3,16 @@
 //! place, and cycling the method changes the model the dashboard shows.
 #![cfg(feature = "tui")]
 
+mod tui_support;
+use tui_support::{press, screen, select};
+
 use gearphase::params::GearTrainParams;
 use gearphase::stiffness::StiffnessMethod;
 use gearphase::tui::App;
 use gearphase::tui::app::Pane;
-use gearphase::tui::keys::on_key;
 use gearphase::tui::theme::{ColorMode, Theme};
 use gearphase::{Model, OperatingPoint, SolveSettings};
-use ratatui::Terminal;
-use ratatui::backend::TestBackend;
-use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use ratatui::crossterm::event::KeyCode;
 
 fn app(preset: &str) -> App {
     let mut a = App::new(
@@ -24,30 +24,6 @@ fn app(preset: &str) -> App {
     a.theme = Theme::new(ColorMode::Mono);
     a.take_requests();
     a
-}
-
-fn press(a: &mut App, code: KeyCode) {
-    on_key(a, KeyEvent::new(code, KeyModifiers::NONE));
-}
-
-fn screen(a: &mut App, w: u16, h: u16) -> String {
-    let mut term = Terminal::new(TestBackend::new(w, h)).unwrap();
-    term.draw(|f| gearphase::tui::ui::draw(f, a)).unwrap();
-    let buf = term.backend().buffer().clone();
-    (0..h)
-        .map(|y| (0..w).map(|x| buf[(x, y)].symbol()).collect::<String>())
-        .collect::<Vec<_>>()
-        .join("\n")
-}
-
-fn select(a: &mut App, label: &str) {
-    for _ in 0..gearphase::tui::fields::FIELDS.len() {
-        if a.field().label() == label {
-            return;
-        }
-        press(a, KeyCode::Down);
-    }
-    panic!("no parameter {label}");
 }
 
 #[test]

@@ -4,6 +4,9 @@
 //! glyphs without colour, the phasing window and exports that do not overwrite each other.
 #![cfg(feature = "tui")]
 
+mod tui_support;
+use tui_support::{press, screen, select};
+
 use std::sync::Arc;
 use std::time::Duration;
 
@@ -12,15 +15,13 @@ use gearphase::params::GearTrainParams;
 use gearphase::sweep::PhaseSweep;
 use gearphase::tui::App;
 use gearphase::tui::app::{Pane, SWEEP_TOLERANCE};
-use gearphase::tui::keys::{on_key, on_mouse};
+use gearphase::tui::keys::on_mouse;
 use gearphase::tui::theme::{ColorMode, Theme};
 use gearphase::tui::worker::sim::{self, LiveFrame, SimCommand};
 use gearphase::tui::worker::sweep::SweepMsg;
 use gearphase::units::Units;
 use gearphase::{OperatingPoint, SolveSettings};
-use ratatui::Terminal;
-use ratatui::backend::TestBackend;
-use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers, MouseEvent, MouseEventKind};
+use ratatui::crossterm::event::{KeyCode, KeyModifiers, MouseEvent, MouseEventKind};
 
 fn quick() -> SolveSettings {
     SolveSettings {
@@ -44,34 +45,10 @@ fn app(preset: &str, mode: ColorMode) -> App {
     a
 }
 
-fn press(a: &mut App, code: KeyCode) {
-    on_key(a, KeyEvent::new(code, KeyModifiers::NONE));
-}
-
 fn type_text(a: &mut App, text: &str) {
     for c in text.chars() {
         press(a, KeyCode::Char(c));
     }
-}
-
-fn select(a: &mut App, label: &str) {
-    for _ in 0..gearphase::tui::fields::FIELDS.len() {
-        if a.field().label() == label {
-            return;
-        }
-        press(a, KeyCode::Down);
-    }
-    panic!("no parameter {label}");
-}
-
-fn screen(a: &mut App, w: u16, h: u16) -> String {
-    let mut term = Terminal::new(TestBackend::new(w, h)).unwrap();
-    term.draw(|f| gearphase::tui::ui::draw(f, a)).unwrap();
-    let buf = term.backend().buffer().clone();
-    (0..h)
-        .map(|y| (0..w).map(|x| buf[(x, y)].symbol()).collect::<String>())
-        .collect::<Vec<_>>()
-        .join("\n")
 }
 
 fn message(a: &App) -> String {

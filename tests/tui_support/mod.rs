@@ -1,0 +1,36 @@
+//! Driving the dashboard's `App` in TestBackend tests: keys, the parameter rows and the screen
+//! as text (shared by tests/tui.rs, tests/tui_teach.rs and tests/tui_stiffness.rs).
+
+#![allow(dead_code)]
+
+use gearphase::tui::App;
+use gearphase::tui::keys::on_key;
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+
+pub fn press(a: &mut App, code: KeyCode) {
+    on_key(a, KeyEvent::new(code, KeyModifiers::NONE));
+}
+
+/// Select the parameter row with this label.
+pub fn select(a: &mut App, label: &str) {
+    for _ in 0..gearphase::tui::fields::FIELDS.len() {
+        if a.field().label() == label {
+            return;
+        }
+        press(a, KeyCode::Down);
+    }
+    panic!("no parameter {label}");
+}
+
+/// The whole screen drawn at `w` x `h`, one line per row.
+pub fn screen(a: &mut App, w: u16, h: u16) -> String {
+    let mut term = Terminal::new(TestBackend::new(w, h)).unwrap();
+    term.draw(|f| gearphase::tui::ui::draw(f, a)).unwrap();
+    let buf = term.backend().buffer().clone();
+    (0..h)
+        .map(|y| (0..w).map(|x| buf[(x, y)].symbol()).collect::<String>())
+        .collect::<Vec<_>>()
+        .join("\n")
+}
