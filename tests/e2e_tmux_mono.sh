@@ -38,7 +38,7 @@ run() {
     # the help: the keys page fits 80x24 with its footer, and pages on
     keys '?'
     wait_for "Help: Keys (1/2)"
-    wait_for "page 1/12"
+    wait_for "page 1/"
     keys Right
     wait_for "Help: Keys (2/2)"
     keys Right

@@ -40,7 +40,7 @@ fn rel(a: f64, b: f64) -> f64 {
 /// round-trip decimal, so equal decimals are equal doubles).
 #[test]
 fn rect_reproduces_the_numbers_from_before_bit_for_bit() {
-    let cases: [(&[&str], [f64; 2]); 6] = [
+    let cases: [(&[&str], [f64; 2]); 5] = [
         (
             &["--preset", "ratio1"],
             [0.5248851261701826, 0.2957116989606492],
@@ -68,17 +68,6 @@ fn rect_reproduces_the_numbers_from_before_bit_for_bit() {
             &["--preset", "ratio1", "--engine", "rk"],
             [0.5248851264968192, 0.2957116976562688],
         ),
-        (
-            &[
-                "--preset",
-                "ratio2",
-                "--stiffness",
-                "energy",
-                "--omega",
-                "1.1",
-            ],
-            [0.35087208401199077, 0.14452713209291837],
-        ),
     ];
     for (args, want) in cases {
         assert_eq!(rms(args), want, "{args:?}");
@@ -89,6 +78,85 @@ fn rect_reproduces_the_numbers_from_before_bit_for_bit() {
         }
         assert_eq!(rms(&explicit), want, "{explicit:?}");
     }
+}
+
+/// A geometric method's rectangular wave takes its levels from the mesh curve: the means of
+/// its single- and double-contact zones, checked here against a trapezoid average of the
+/// curve `gearphase stiffness` samples; the wave keeps the curve's mean. The dynamics under
+/// `rect` is then the two-level staircase of the curve.
+#[test]
+fn a_geometric_methods_wave_has_the_curves_zone_means() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_gearphase"))
+        .args([
+            "stiffness",
+            "--preset",
+            "ratio1",
+            "--method",
+            "energy",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let stage = &v["stages"][0];
+    let eps = stage["contact_ratio"].as_f64().unwrap();
+    let switch = eps - eps.floor();
+    let pts: Vec<[f64; 2]> = stage["curve"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| [p[0].as_f64().unwrap(), p[1].as_f64().unwrap()])
+        .collect();
+    // trapezoid mean of the sampled curve over [a, b] (the samples repeat s at the step)
+    let mean = |a: f64, b: f64| {
+        let (mut area, mut len) = (0.0, 0.0);
+        for w in pts.windows(2) {
+            let (s0, s1) = (w[0][0].max(a), w[1][0].min(b));
+            if s1 > s0 && w[1][0] > w[0][0] {
+                area += 0.5 * (w[0][1] + w[1][1]) * (s1 - s0);
+                len += s1 - s0;
+            }
+        }
+        area / len
+    };
+    let (double, single) = (mean(0.0, switch), mean(switch, 1.0));
+    let levels = &stage["rect_levels"];
+    let (lo, hi) = (levels[0].as_f64().unwrap(), levels[1].as_f64().unwrap());
+    assert!((lo / single - 1.0).abs() < 2e-3, "{lo} against {single}");
+    assert!((hi / double - 1.0).abs() < 2e-3, "{hi} against {double}");
+    // not the constant-pair wave n k_t, (n + 1) k_t: the curve is stiffer mid-path
+    let k_t = stage["k_single_mean"].as_f64().unwrap();
+    assert!(lo > 1.01 * k_t && hi < 0.99 * 2.0 * k_t, "{lo} {hi} {k_t}");
+    let wave_mean = lo * (1.0 - switch) + hi * switch;
+    let k_mean = stage["k_mesh_mean"].as_f64().unwrap();
+    // (to the staircase's reading of the curve from a 2000-node table, against k_t's
+    // quadrature: 1.7e-5 here)
+    assert!(
+        (wave_mean / k_mean - 1.0).abs() < 1e-4,
+        "{wave_mean} {k_mean}"
+    );
+    let rect = rms(&[
+        "--preset",
+        "ratio2",
+        "--stiffness",
+        "energy",
+        "--omega",
+        "1.1",
+    ]);
+    let two = rms(&[
+        "--preset",
+        "ratio2",
+        "--stiffness",
+        "energy",
+        "--omega",
+        "1.1",
+        "--tvms",
+        "curve",
+        "--tvms-levels",
+        "2",
+    ]);
+    assert_eq!(rect, two);
 }
 
 /// ISO 6336's single stiffness is constant along the path, so its curve is the rectangular

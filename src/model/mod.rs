@@ -19,7 +19,7 @@ use crate::gear::{Gear, MeshGeometry, undercut_limit};
 use crate::params::{ContactRatioMode, GearTrainParams};
 use crate::phase::TwoStagePhasing;
 use crate::stiffness::{
-    MeshCurve, PairSpec, RectangularWave, Staircase, Tvms, default_bore_diameter,
+    MeshCurve, PairSpec, RectangularWave, Staircase, StiffnessMethod, Tvms, default_bore_diameter,
 };
 use nalgebra::Matrix6;
 
@@ -213,13 +213,19 @@ impl Model {
             RectangularWave::new(eps[0], kt[0]),
             RectangularWave::new(eps[1], kt[1]),
         ];
+        let mesh_curve = |j: usize| match params.kt {
+            Some(kt) => MeshCurve::new(waves[j], |_| kt[j]),
+            None => MeshCurve::new(waves[j], |u| params.stiffness.pair_at(&specs[j], u)),
+        };
+        // A constant pair stiffness (ISO 6336, or k_t given) has the wave itself; a geometric
+        // method's wave takes its two levels from the curve, the means of its double- and
+        // single-contact zones (a two-level staircase), so the wave keeps the curve's mean.
+        let constant_pair = params.kt.is_some() || params.stiffness == StiffnessMethod::Iso6336;
         let (stairs, curve) = match params.tvms {
-            Tvms::Rect => (waves.map(|w| Staircase::rect(&w)), None),
+            Tvms::Rect if constant_pair => (waves.map(|w| Staircase::rect(&w)), None),
+            Tvms::Rect => ([0, 1].map(|j| Staircase::of_curve(&mesh_curve(j), 2)), None),
             Tvms::Curve => {
-                let curve = [0, 1].map(|j| match params.kt {
-                    Some(kt) => MeshCurve::new(waves[j], |_| kt[j]),
-                    None => MeshCurve::new(waves[j], |u| params.stiffness.pair_at(&specs[j], u)),
-                });
+                let curve = [0, 1].map(mesh_curve);
                 let stairs = [0, 1].map(|j| Staircase::of_curve(&curve[j], params.tvms_levels));
                 (stairs, Some(curve))
             }

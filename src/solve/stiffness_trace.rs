@@ -3,6 +3,7 @@
 
 use super::schedule::MeshSchedule;
 use crate::model::Model;
+use crate::stiffness::Staircase;
 
 /// Mesh stiffness of both stages at one instant of the system period.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -66,6 +67,12 @@ impl MeshSchedule {
         let span = span.min(self.period);
         let last = n.saturating_sub(1).max(1) as f64;
         let specs = [0, 1].map(|j| model.pair_spec(j));
+        // the wave the dynamics uses under rect: the model's two-level staircase (under curve,
+        // the same two levels taken from the curve)
+        let rect = [0, 1].map(|j| match &model.curve {
+            Some(curve) => Staircase::of_curve(&curve[j], 2),
+            None => model.stairs[j].clone(),
+        });
         (0..n)
             .map(|i| {
                 let c = i as f64 * span / last;
@@ -79,7 +86,8 @@ impl MeshSchedule {
                             .map(|k| model.params.stiffness.pair_at(&specs[j], s[j] + k as f64))
                             .sum(),
                     };
-                    (curve, wave.stiffness(s[j]))
+                    let rect = rect[j].kappa[rect[j].level_at(s[j].rem_euclid(1.0))] * wave.mean();
+                    (curve, rect)
                 };
                 let (a, b) = (stage(0), stage(1));
                 MeshStiffnessSample {

@@ -4,7 +4,9 @@
 use serde::Serialize;
 
 use super::quadrature::gauss_legendre;
+use super::staircase::{MeshCurve, Staircase};
 use super::tooth::{PairSpec, contact_point};
+use super::wave::RectangularWave;
 use super::{StiffnessMethod, energy, ishikawa};
 
 /// Samples of the single-pair curve over its contact and of the mesh curve over one cycle.
@@ -69,12 +71,28 @@ pub struct StiffnessCurve {
     pub clamped: bool,
 }
 
+/// The rectangular wave's levels of a geometric method, `[n-pair, (n + 1)-pair]` [N/m]: the
+/// mesh curve's means over its single- and double-contact zones, as the model's wave takes
+/// them (a two-level staircase of the curve), so the wave keeps the curve's mean.
+fn zone_means(eps: f64, k_t: f64, pair: impl Fn(f64) -> f64) -> [f64; 2] {
+    let wave = RectangularWave::new(eps, k_t);
+    if wave.switch_point() == 0.0 {
+        return [wave.mean(), wave.mean()];
+    }
+    let st = Staircase::of_curve(&MeshCurve::new(wave, pair), 2);
+    // of_curve puts the double-contact zone first
+    [st.kappa[1] * wave.mean(), st.kappa[0] * wave.mean()]
+}
+
 impl StiffnessCurve {
     /// The curves of `method` for the pair.
     pub fn new(method: StiffnessMethod, spec: &PairSpec) -> Self {
-        Self::from_pair(spec, single_pair_mean(method, spec), |u| {
-            pair_at(method, spec, u)
-        })
+        let k_t = single_pair_mean(method, spec);
+        let mut c = Self::from_pair(spec, k_t, |u| pair_at(method, spec, u));
+        if method != StiffnessMethod::Iso6336 {
+            c.rect_levels = zone_means(spec.contact_ratio, k_t, |u| pair_at(method, spec, u));
+        }
+        c
     }
 
     /// The curves of a pair whose single-pair stiffness is given, constant along the path.
