@@ -89,10 +89,10 @@ fn shooting_doubles_the_period_where_marching_finds_period_two() {
 }
 
 /// ratio1 at Omega 2.0: marching is not periodic (record halves differ) and the period-1 orbit
-/// is unstable (Neimark-Sacker). `auto` says so and returns marching's result unchanged;
-/// `shoot` reports the unstable orbit as unstable.
+/// is unstable (Neimark-Sacker). The marched states never repeat, so `auto` does not shoot and
+/// returns marching's result unchanged; `shoot` reports the unstable orbit as unstable.
 #[test]
-fn auto_falls_back_to_marching_where_the_orbit_is_unstable() {
+fn auto_falls_back_to_marching_where_marching_is_not_periodic() {
     let model = ratio1();
     let march = marched(&model, 2.0);
     assert!(!march.periodic, "the case needs a non-periodic march");
@@ -102,26 +102,29 @@ fn auto_falls_back_to_marching_where_the_orbit_is_unstable() {
     assert_eq!(auto.state.rms, march.rms);
     assert_eq!(auto.state.halves_difference, march.halves_difference);
     let why = auto.fallback.unwrap();
-    assert!(why.contains("unstable"), "{why}");
-    let orbit = auto.orbit.unwrap();
-    assert!(!orbit.stable && orbit.max_multiplier > 1.0);
+    assert!(why.contains("not tried"), "{why}");
+    assert!(auto.orbit.is_none());
     let shot = with(&model, 2.0, Steady::Shoot);
     assert_eq!(shot.path, SteadyPath::Shoot);
-    assert!(!shot.orbit.unwrap().stable);
+    let orbit = shot.orbit.unwrap();
+    assert!(!orbit.stable && orbit.max_multiplier > 1.0);
+    assert_eq!(orbit.critical, gearphase::orbit::Critical::NeimarkSacker);
 }
 
-/// `auto`'s fallback marches on from where the short transient (or the approach to a rejected
-/// orbit) stopped instead of starting over; the engine's runs stop at whole system periods, so
-/// the result is `march`'s to the bit: RMS, the Poincare section, the record halves. One cell
-/// of each reason (no orbit near the start, an unstable orbit, marching not close to the
-/// orbit within the transient), cells of ratio1's 121 x 26 map.
+/// `auto`'s fallback marches on from where it stopped (where it shot, or where the approach to a
+/// rejected orbit ended) instead of starting over; the engine's runs stop at whole system
+/// periods, so the result is `march`'s to the bit: RMS, the Poincare section, the record
+/// halves. One cell of each reason (marched states that never repeat, Newton failing, an
+/// unstable orbit, marching not close to the orbit within the transient), cells of ratio1's
+/// 121 x 26 map.
 #[test]
 fn auto_fallback_continues_marchings_own_trajectory() {
     let model = ratio1();
     for (omega, phase, reason) in [
-        (0.2, 0.09615384615384616, "no orbit"),
-        (1.68, 0.15384615384615385, "unstable"),
-        (0.2, 0.25, "did not come close"),
+        (0.2, 0.09615384615384616, "did not repeat"),
+        (0.52, 0.0, "Newton did not converge"),
+        (1.6, 0.4423076923076923, "unstable"),
+        (0.64, 0.11538461538461539, "did not come close"),
     ] {
         let op = OperatingPoint::new(omega, phase);
         let march = steady_state(&model, op, &SolveSettings::default()).unwrap();
@@ -138,6 +141,47 @@ fn auto_fallback_continues_marchings_own_trajectory() {
         assert_eq!(auto.state.halves_difference, march.halves_difference);
         assert_eq!(auto.state.transient_cycles, march.transient_cycles);
     }
+}
+
+/// Against marching with a 20 000-cycle transient (settled far beyond `march`'s 300 cycles, and
+/// run by the engine alone, without the shooting): every cell `auto` shoots in two rows of
+/// ratio1's map has the long march's RMS to 1e-6 and its period. The rows hold period-1,
+/// period-2 and period-4 orbits and orbits approached with a multiplier near -1, whose marched
+/// states repeat with period 2 before period 1 (the period reported must be the least one).
+#[test]
+fn auto_shot_cells_are_the_attractor_a_long_march_settles_on() {
+    let model = ratio1();
+    let auto = SolveSettings {
+        steady: Steady::Auto,
+        ..SolveSettings::default()
+    };
+    let long = SolveSettings {
+        transient_cycles: 20_000,
+        ..SolveSettings::default()
+    };
+    let mut shot = 0;
+    for omega in [0.12, 1.68] {
+        for j in 0..8 {
+            let op = OperatingPoint::new(omega, j as f64 / 16.0);
+            let got = steady_state_with(&model, op, &auto).unwrap();
+            if got.path != SteadyPath::AutoShoot {
+                continue;
+            }
+            shot += 1;
+            let reference = steady_state(&model, op, &long).unwrap();
+            assert_same_rms(got.state.rms, reference.rms, 1e-6);
+            let period = gearphase::measure::poincare_period(&reference.poincare, 1e-5).unwrap();
+            let orbit = got.orbit.unwrap();
+            assert_eq!(
+                orbit.period_cycles as usize,
+                period * reference.system_period_cycles as usize,
+                "Omega {omega} phi {}",
+                op.phase
+            );
+        }
+    }
+    // 11 of the 16 are shot; the others are tori or beyond period 4 (fallbacks)
+    assert!(shot >= 10, "only {shot} of 16 cells shot");
 }
 
 #[test]

@@ -9,8 +9,13 @@ use crate::measure::{Recorder, SteadyState};
 /// grid of the map's settings (the grid of a marched record, which starts on a system period
 /// too).
 pub fn measure(map: &mut PeriodMap, state: [f64; 6]) -> Result<SteadyState> {
+    measure_over(map, state, 1)
+}
+
+/// [`measure`] over `maps` orbit periods (two: the record halves compare whole periods).
+pub fn measure_over(map: &mut PeriodMap, state: [f64; 6], maps: u32) -> Result<SteadyState> {
     let settings = map.settings().clone();
-    let record = map.cycles() as u64;
+    let record = map.cycles() as u64 * maps as u64;
     let mut rec = Recorder::new(
         map.model(),
         map.operating_point(),
@@ -19,6 +24,6 @@ pub fn measure(map: &mut PeriodMap, state: [f64; 6]) -> Result<SteadyState> {
         map.system_period(),
         &settings,
     );
-    let last = map.observe(state, &mut rec)?;
+    let last = map.observe_over(state, maps, &mut rec)?;
     Ok(rec.finish(last, 0))
 }

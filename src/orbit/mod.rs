@@ -18,7 +18,7 @@ mod steady;
 
 pub use error::OrbitError;
 pub use floquet::{Critical, Floquet};
-pub use measure::measure;
+pub use measure::{measure, measure_over};
 pub use monodromy::Graze;
 pub use newton::scaled_residual;
 pub use period_map::{MapImage, PeriodMap};

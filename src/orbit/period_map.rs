@@ -123,8 +123,18 @@ impl<'m> PeriodMap<'m> {
 
     /// Run the map from `y0` with `obs` watching; the state it ends in.
     pub fn observe(&mut self, y0: [f64; 6], obs: &mut dyn Observer) -> Result<SimState> {
+        self.observe_over(y0, 1, obs)
+    }
+
+    /// [`PeriodMap::observe`] over `maps` applications of the map.
+    pub fn observe_over(
+        &mut self,
+        y0: [f64; 6],
+        maps: u32,
+        obs: &mut dyn Observer,
+    ) -> Result<SimState> {
         self.restart(y0)?;
-        self.sim.advance_to(self.cycles, Some(obs))?;
+        self.sim.advance_to(self.cycles * maps as f64, Some(obs))?;
         Ok(self.sim.state)
     }
 

@@ -4,7 +4,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{Critical, OrbitError, OrbitSettings, PeriodMap, measure, scaled_residual, shoot_on};
+use super::{
+    Critical, OrbitError, OrbitSettings, PeriodMap, measure_over, scaled_residual, shoot_on,
+};
 use crate::error::{Error, Result};
 use crate::measure::{Recorder, SteadyState};
 use crate::model::Model;
@@ -76,6 +78,7 @@ pub struct ShotOrbit {
     pub max_multiplier: f64,
     pub stable: bool,
     pub critical: Critical,
+    /// Newton iterations of every multiple tried, summed.
     pub newton_iterations: u32,
     pub residual: f64,
     /// Scaled distance of the marched state from the orbit state: after the short transient
@@ -124,7 +127,8 @@ pub fn steady_state_with_in(
         }),
         Steady::Shoot => {
             let start = short_transient(model, op, settings, cache)?;
-            let shot = shoot_doubling(model, op, start, None, settings, cache).map_err(|e| {
+            let k = screen(model, op, start.0, settings, cache)?;
+            let shot = shoot_doubling(model, op, start, k, None, settings, cache).map_err(|e| {
                 Error::Shooting {
                     omega: op.omega,
                     phase: op.phase,
@@ -142,10 +146,11 @@ pub fn steady_state_with_in(
     }
 }
 
-/// `auto`: the short transient, the shooting, and marching on from where the short
-/// transient (or the approach to the orbit) stopped when the orbit is not kept. Continuing the
-/// one simulation is `march`'s trajectory to the bit: the engine's runs stop at whole system
-/// periods, where its pieces end anyway (tests/steady.rs checks it).
+/// `auto`: march one system period at a time and shoot as soon as the marched states repeat
+/// with some period multiple (the start screen for free: marching has already mapped them),
+/// keep a stable orbit that marching reaches, and otherwise march on to `march`'s result.
+/// Continuing the one simulation is `march`'s trajectory to the bit: the engine's runs stop at
+/// whole system periods, where its pieces end anyway (tests/steady.rs checks it).
 fn auto(
     model: &Model,
     op: OperatingPoint,
@@ -153,23 +158,39 @@ fn auto(
     cache: Option<&OmegaCache>,
 ) -> Result<SteadyOutcome> {
     let mut sim = Simulation::new_in(model, op, settings, cache)?;
-    let start = short_transient_on(&mut sim, settings)?;
-    let budget = settings.window(start.2).0;
-    let (orbit, why) = match shoot_doubling(model, op, start, Some(&mut sim), settings, cache) {
-        Err(e) => (None, format!("no orbit: {}", failure(&e))),
-        Ok(shot) => match rejection(&shot.orbit) {
-            None => {
-                return Ok(SteadyOutcome {
-                    state: shot.state,
-                    path: SteadyPath::AutoShoot,
-                    orbit: Some(shot.orbit),
-                    fallback: None,
-                });
+    let period = sim.period() as u64;
+    let budget = settings.window(period as u32).0;
+    let mut recent = Recent::new(sim.state.y);
+    let mut tries = Tries::default();
+    loop {
+        if let Some((k, residual)) = recent.repeating()
+            && tries.worth(residual)
+        {
+            let start = (sim.state.y, sim.state.c as u64, period as u32);
+            match shoot_doubling(model, op, start, k, Some(&mut sim), settings, cache) {
+                Err(e) => tries.failed(None, format!("no orbit: {}", failure(&e))),
+                Ok(shot) => match rejection(&shot.orbit) {
+                    None => {
+                        return Ok(SteadyOutcome {
+                            state: shot.state,
+                            path: SteadyPath::AutoShoot,
+                            orbit: Some(shot.orbit),
+                            fallback: None,
+                        });
+                    }
+                    Some(why) => tries.failed(Some(shot.orbit), why),
+                },
             }
-            Some(why) => (Some(shot.orbit), why),
-        },
-    };
+        }
+        let next = sim.state.c as u64 + period;
+        if next > budget {
+            break;
+        }
+        sim.advance_to(next as f64, None)?;
+        recent.push(sim.state.y);
+    }
     debug_assert!(sim.state.c <= budget as f64);
+    let (orbit, why) = tries.last.unwrap_or_else(|| (None, never_repeating()));
     Ok(SteadyOutcome {
         state: march_on(model, op, sim, settings)?,
         path: SteadyPath::AutoMarch,
@@ -177,6 +198,95 @@ fn auto(
         fallback: Some(why),
     })
 }
+
+/// Shooting attempts `auto` makes while marching the transient.
+pub const MAX_ATTEMPTS: u32 = 3;
+/// After a failed attempt, `auto` tries again only once the marched states repeat this many
+/// times more closely: marching has moved on towards another orbit (a period-4 one after an
+/// unstable period-2 one, say), not just wandered on a torus or a chaotic set.
+pub const RETRY_DROP: f64 = 0.1;
+
+/// `auto`'s attempts so far and the last one's reason for not keeping an orbit.
+#[derive(Default)]
+struct Tries {
+    count: u32,
+    residual: Option<f64>,
+    last: Option<(Option<ShotOrbit>, String)>,
+}
+
+impl Tries {
+    /// Whether to shoot at marched states repeating to `residual`.
+    fn worth(&mut self, residual: f64) -> bool {
+        let closer = self.residual.is_none_or(|r| residual <= RETRY_DROP * r);
+        if self.count >= MAX_ATTEMPTS || !closer {
+            return false;
+        }
+        self.count += 1;
+        self.residual = Some(residual);
+        true
+    }
+
+    fn failed(&mut self, orbit: Option<ShotOrbit>, why: String) {
+        self.last = Some((orbit, why));
+    }
+}
+
+fn never_repeating() -> String {
+    format!(
+        "no orbit: not tried, the marched states did not repeat with period 1, 2 or 4 within \
+         the transient (scaled residual above {AUTO_START_RESIDUAL:.0e})"
+    )
+}
+
+/// The last marched states on the section (one per system period, newest last), enough to
+/// see a repetition with any period multiple up to [`MAX_PERIOD_MULTIPLE`].
+struct Recent {
+    states: std::collections::VecDeque<[f64; 6]>,
+}
+
+impl Recent {
+    fn new(y: [f64; 6]) -> Self {
+        let mut states =
+            std::collections::VecDeque::with_capacity(MAX_PERIOD_MULTIPLE as usize + 1);
+        states.push_back(y);
+        Recent { states }
+    }
+
+    fn push(&mut self, y: [f64; 6]) {
+        if self.states.len() > MAX_PERIOD_MULTIPLE as usize {
+            self.states.pop_front();
+        }
+        self.states.push_back(y);
+    }
+
+    /// The period multiple to shoot with and the smallest residual, once the scaled residual
+    /// `|P_k(y) - y|` (the state `k` periods back against the newest) of some `k` of 1, 2, 4 is
+    /// at most [`AUTO_START_RESIDUAL`]: the smallest `k` whose residual is at most
+    /// [`START_RESIDUAL`]. A period-1 orbit approached with a multiplier near -1 repeats with
+    /// period 2 long before it does with period 1; Newton on `k = 1` from there still converges,
+    /// at half the cost of `k = 2` (whose fixed point would then be halved again).
+    fn repeating(&self) -> Option<(u32, f64)> {
+        let newest = self.states.back()?;
+        let n = self.states.len();
+        let residuals: Vec<(u32, f64)> = std::iter::successors(Some(1u32), |k| Some(k * 2))
+            .take_while(|&k| k <= MAX_PERIOD_MULTIPLE && (k as usize) < n)
+            .map(|k| (k, scaled_residual(&self.states[n - 1 - k as usize], newest)))
+            .collect();
+        let best = residuals.iter().map(|r| r.1).fold(f64::INFINITY, f64::min);
+        if best > AUTO_START_RESIDUAL {
+            return None;
+        }
+        // some k has r <= AUTO_START_RESIDUAL < START_RESIDUAL
+        let (k, _) = residuals.into_iter().find(|&(_, r)| r <= START_RESIDUAL)?;
+        Some((k, best))
+    }
+}
+
+/// `auto` shoots once the marched states repeat to this scaled residual. It keeps an orbit
+/// only when marching comes within [`CLOSE_DISTANCE`] of it, and there the residual
+/// `|P(y) - y| <= |P(y) - y*| + |y* - y|` is at most about `(1 + |mu|)` times the distance:
+/// shooting earlier would mostly find orbits marching has yet to reach, or never reaches.
+pub const AUTO_START_RESIDUAL: f64 = 2.0 * CLOSE_DISTANCE;
 
 /// The rest of `march`'s run from `sim` (at most at the transient's end): the transient's
 /// remainder, then the record, as `steady_state` does.
@@ -263,22 +373,45 @@ struct Shot {
     orbit: ShotOrbit,
 }
 
-/// Shoot from `start` with the first `k` of 1, 2, 4 that passes [`START_RESIDUAL`], doubling
-/// it while the orbit is unstable through -1;
-/// the last orbit found, measured over two of its periods (the halves test sees two whole
-/// orbit periods), with `transient` cycles marched before it. With the `approach` simulation
-/// (at `start`), a stable orbit is also approached by marching it on within the transient.
+/// `shoot`'s period multiple: the first `k` of 1, 2, 4 whose scaled residual
+/// `|P_k(y) - y|` at the marched `start` is at most [`START_RESIDUAL`], or 1 when none is (Newton
+/// tries it anyway and says why it fails).
+fn screen(
+    model: &Model,
+    op: OperatingPoint,
+    start: [f64; 6],
+    settings: &SolveSettings,
+    cache: Option<&OmegaCache>,
+) -> Result<u32> {
+    let mut k = 1;
+    while k <= MAX_PERIOD_MULTIPLE {
+        let mut map = PeriodMap::new_in(model, op, k, settings, cache)?;
+        if scaled_residual(&start, &map.map(start)?) <= START_RESIDUAL {
+            return Ok(k);
+        }
+        k *= 2;
+    }
+    Ok(1)
+}
+
+/// Shoot from `start` with period multiple `k`, doubling it while the orbit is unstable
+/// through -1; the last orbit found, measured over two of its periods (the halves test sees
+/// two whole orbit periods), with `transient` cycles marched before it. With the `approach`
+/// simulation (at `start`), a stable orbit is also approached by marching it on within the
+/// transient.
 fn shoot_doubling(
     model: &Model,
     op: OperatingPoint,
     (start, transient, _): ([f64; 6], u64, u32),
+    mut k: u32,
     mut approach: Option<&mut Simulation>,
     settings: &SolveSettings,
     cache: Option<&OmegaCache>,
 ) -> std::result::Result<Shot, OrbitError> {
-    let mut k = 1;
-    let mut screened = true;
-    loop {
+    let mut from = start;
+    let mut halved = false;
+    let mut iterations = 0;
+    let (orbit, mut map) = loop {
         let orbit_settings = OrbitSettings {
             period_multiple: k,
             // auto gives up early (marching decides); shoot is asked for, and tries as `orbit`
@@ -289,62 +422,62 @@ fn shoot_doubling(
             ..OrbitSettings::default()
         };
         let mut map = PeriodMap::new_in(model, op, k, settings, cache)?;
-        if screened {
-            let r0 = scaled_residual(&start, &map.map(start)?);
-            if r0 > START_RESIDUAL {
-                if k < MAX_PERIOD_MULTIPLE {
-                    k *= 2;
-                    continue;
-                }
-                if approach.is_none() {
-                    // shoot: no start passes, so Newton tries k = 1 anyway and says why it fails
-                    (k, screened) = (1, false);
-                    continue;
-                }
-                return Err(OrbitError::NotConverged {
-                    iterations: 0,
-                    residual: r0,
-                    tolerance: orbit_settings.tolerance,
-                    reason: format!(
-                        "not tried: the marched start is not near an orbit of period 1, 2 or 4 \
-                         (scaled residual above {START_RESIDUAL:.0e})"
-                    ),
-                    state: start,
-                });
-            }
-        }
-        let orbit = shoot_on(&mut map, start, &orbit_settings)?;
-        let doubling = orbit.floquet.critical == Critical::PeriodDoubling;
-        if doubling && k < MAX_PERIOD_MULTIPLE {
-            k *= 2;
+        let orbit = shoot_on(&mut map, from, &orbit_settings);
+        let orbit = orbit?;
+        iterations += orbit.newton_iterations;
+        if k > 1 && repeats_in_half(model, op, &orbit.state, k, settings, cache)? {
+            // a fixed point of P_k that is one of P_{k/2}: marching's transient alternated
+            (k, from, halved) = (k / 2, orbit.state, true);
             continue;
         }
-        let mut twice = PeriodMap::new_in(model, op, 2 * k, settings, cache)?;
-        let mut state = measure(&mut twice, orbit.state)?;
-        state.transient_cycles = transient;
-        // the orbit's points on the section: one per system period
-        let section = &state.poincare[..k as usize];
-        let mut marched_distance = nearest(section, &start);
-        let mut approached_in = None;
-        if let Some(sim) = approach.take().filter(|_| orbit.floquet.stable) {
-            (marched_distance, approached_in) = approach_orbit(sim, settings, section)?;
+        let doubling = orbit.floquet.critical == Critical::PeriodDoubling;
+        if doubling && k < MAX_PERIOD_MULTIPLE && !halved {
+            (k, from) = (k * 2, start);
+            continue;
         }
-        let f = &orbit.floquet;
-        return Ok(Shot {
-            state,
-            orbit: ShotOrbit {
-                period_multiple: k,
-                period_cycles: orbit.period_cycles,
-                max_multiplier: f.max_modulus(),
-                stable: f.stable,
-                critical: f.critical,
-                newton_iterations: orbit.newton_iterations,
-                residual: orbit.residual,
-                marched_distance,
-                approached_in,
-            },
-        });
+        break (orbit, map);
+    };
+    let mut state = measure_over(&mut map, orbit.state, 2)?;
+    state.transient_cycles = transient;
+    // the orbit's points on the section: one per system period
+    let section = &state.poincare[..k as usize];
+    let mut marched_distance = nearest(section, &start);
+    let mut approached_in = None;
+    if let Some(sim) = approach.take().filter(|_| orbit.floquet.stable) {
+        (marched_distance, approached_in) = approach_orbit(sim, settings, section)?;
     }
+    let f = &orbit.floquet;
+    Ok(Shot {
+        state,
+        orbit: ShotOrbit {
+            period_multiple: k,
+            period_cycles: orbit.period_cycles,
+            max_multiplier: f.max_modulus(),
+            stable: f.stable,
+            critical: f.critical,
+            newton_iterations: iterations,
+            residual: orbit.residual,
+            marched_distance,
+            approached_in,
+        },
+    })
+}
+
+/// Scaled residual below which an orbit of `P_k` counts as one of `P_{k/2}`: Newton's
+/// tolerance with room for the two maps' rounding.
+const SAME_STATE: f64 = 1e-8;
+
+/// Whether the fixed point `y` of `P_k` is also one of `P_{k/2}` (an orbit of half the period).
+fn repeats_in_half(
+    model: &Model,
+    op: OperatingPoint,
+    y: &[f64; 6],
+    k: u32,
+    settings: &SolveSettings,
+    cache: Option<&OmegaCache>,
+) -> Result<bool> {
+    let mut half = PeriodMap::new_in(model, op, k / 2, settings, cache)?;
+    Ok(scaled_residual(y, &half.map(*y)?) <= SAME_STATE)
 }
 
 /// March `sim` on one system period at a time until its state is within [`CLOSE_DISTANCE`]
