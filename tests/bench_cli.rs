@@ -39,6 +39,24 @@ fn quick_bench_reports_both_engines() {
             > 0.0
     );
     shooting_rows_have_finite_figures(&v["shooting"]);
+    auto_map_row_counts_every_cell(&v["auto_maps"]);
+}
+
+/// The auto map row: one per preset, its cells all counted, shot or marched; the quick map
+/// is not the target's, so it is not judged.
+fn auto_map_row_counts_every_cell(rows: &serde_json::Value) {
+    let rows = rows.as_array().unwrap();
+    assert_eq!(rows.len(), 1);
+    let t = &rows[0];
+    assert_eq!(t["points"], 52, "{t}");
+    let shot = t["shot"].as_u64().unwrap();
+    let same = t["same_as_march"].as_u64().unwrap();
+    assert!(shot > 0 && shot <= 52 && same <= 52, "{t}");
+    for key in ["auto_seconds", "march_seconds", "speedup", "target_seconds"] {
+        let x = t[key].as_f64().unwrap_or(f64::NAN);
+        assert!(x.is_finite() && x > 0.0, "{key} in {t}");
+    }
+    assert!(t["met"].is_null(), "{t}");
 }
 
 /// The shooting rows: two steady states and one branch, every figure finite (no timing

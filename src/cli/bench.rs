@@ -19,6 +19,7 @@ use gearphase::solve::{Engine, ExactEngine, Propagator, RmsMethod, Simulation};
 use gearphase::sweep::{GridCell, run_grid};
 use gearphase::{GearTrainParams, Model, OperatingPoint, SolveSettings, steady_state};
 
+use super::bench_auto::{AutoMapTiming, bench_auto_map, map_points, print_auto_map};
 use super::bench_orbit::{ShootingBench, bench_shooting, print_shooting};
 use super::{Choice, print_json};
 
@@ -99,6 +100,8 @@ struct Report {
     presets: Vec<PresetBench>,
     /// Shooting and continuation (always ratio1, phi 0).
     shooting: ShootingBench,
+    /// The map with `--steady auto` against marching, per preset.
+    auto_maps: Vec<AutoMapTiming>,
 }
 
 /// Repetitions of a single steady state per `--repeat`.
@@ -442,7 +445,8 @@ fn bench_preset(a: &BenchArgs, preset: &str, repeat: u32) -> anyhow::Result<Pres
     ));
 
     // (b) the phase curve and (c) the map
-    let (n_curve, n_omega, n_phi) = if a.quick { (9, 13, 4) } else { (41, 121, 26) };
+    let n_curve = if a.quick { 9 } else { 41 };
+    let (n_omega, n_phi) = map_size(a.quick);
     let curve: Vec<OperatingPoint> = model
         .phasing
         .grid(n_curve)
@@ -457,14 +461,7 @@ fn bench_preset(a: &BenchArgs, preset: &str, repeat: u32) -> anyhow::Result<Pres
         &exact,
         repeat,
     )?);
-    let phis = model.phasing.grid(n_phi);
-    let mut map = Vec::with_capacity(n_omega * n_phi);
-    for i in 0..n_omega {
-        let omega = 0.1 + 2.4 * i as f64 / (n_omega - 1) as f64;
-        for &p in &phis {
-            map.push(OperatingPoint::new(omega, p));
-        }
-    }
+    let map = map_points(&model, n_omega, n_phi);
     timings.push(map_timing(
         &format!("{n_omega} x {n_phi} (Omega 0.1..2.5 x phi) map, RK step scaled by 0.8/Omega"),
         &model,
@@ -492,12 +489,18 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     }
     errln!("benchmarking shooting and continuation (ratio1) ...");
     let shooting = bench_shooting(a.rms, repeat * SINGLE_RUNS_PER_REPEAT, repeat, a.quick)?;
+    let mut auto_maps = Vec::new();
+    for p in &a.presets {
+        errln!("benchmarking the --steady auto map ({p}) ...");
+        auto_maps.push(bench_auto_map(p, a.rms, map_size(a.quick), repeat)?);
+    }
     let report = Report {
         threads: rayon::current_num_threads(),
         quick: a.quick,
         exact_rms: a.rms,
         presets,
         shooting,
+        auto_maps,
     };
     if a.json {
         return print_json(&report);
@@ -565,5 +568,14 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         );
     }
     print_shooting(&report.shooting);
+    outln!("\nsteady states by auto (shoot where marching comes to an orbit) against marching");
+    for t in &report.auto_maps {
+        print_auto_map(t);
+    }
     Ok(())
+}
+
+/// `(Omega points, phi points)` of the map rows.
+fn map_size(quick: bool) -> (usize, usize) {
+    if quick { (13, 4) } else { (121, 26) }
 }

@@ -12,6 +12,28 @@ pub fn thread_cpu_seconds() -> Option<f64> {
     Some(ns as f64 * 1e-9)
 }
 
+/// CPU time of every thread of this process so far, in seconds: the sum of the first fields of
+/// `/proc/self/task/*/schedstat`. Threads that have ended are not counted; the grid's rayon
+/// workers live as long as the process. `None` where unreadable (another system).
+pub fn process_cpu_seconds() -> Option<f64> {
+    let mut ns: u64 = 0;
+    for task in std::fs::read_dir("/proc/self/task").ok()? {
+        let text = std::fs::read_to_string(task.ok()?.path().join("schedstat")).ok()?;
+        ns += text.split_whitespace().next()?.parse::<u64>().ok()?;
+    }
+    Some(ns as f64 * 1e-9)
+}
+
+/// Wall and process CPU seconds (every thread's) of one run of `f`.
+pub fn timed_process<T>(f: impl FnOnce() -> T) -> (f64, Option<f64>, T) {
+    let cpu0 = process_cpu_seconds();
+    let t = Instant::now();
+    let out = f();
+    let wall = t.elapsed().as_secs_f64();
+    let cpu = cpu0.zip(process_cpu_seconds()).map(|(a, b)| b - a);
+    (wall, cpu, out)
+}
+
 /// Wall and CPU seconds of one run of `f` on this thread (CPU `None` where unmeasurable).
 pub fn timed<T>(f: impl FnOnce() -> T) -> (f64, Option<f64>, T) {
     let cpu0 = thread_cpu_seconds();

@@ -4,6 +4,7 @@
 pub mod out;
 mod args;
 mod bench;
+mod bench_auto;
 mod bench_cpu;
 mod bench_orbit;
 mod branch;
