@@ -1,6 +1,7 @@
 //! The dashboard's stiffness view (key `K`) and stiffness field on ratatui's `TestBackend`:
 //! the view draws both stages' mesh curves with the method named, in the phasing diagram's
-//! place, and cycling the method changes the model the dashboard shows.
+//! place, cycling the method changes the model the dashboard shows, and the view's samples
+//! are taken once and again only when the model, the phase or the window changes.
 #![cfg(feature = "tui")]
 
 mod tui_support;
@@ -10,9 +11,10 @@ use gearphase::params::GearTrainParams;
 use gearphase::stiffness::StiffnessMethod;
 use gearphase::tui::App;
 use gearphase::tui::app::Pane;
+use gearphase::tui::keys::on_key;
 use gearphase::tui::theme::{ColorMode, Theme};
 use gearphase::{Model, OperatingPoint, SolveSettings};
-use ratatui::crossterm::event::KeyCode;
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
 fn app(preset: &str) -> App {
     let mut a = App::new(
@@ -105,4 +107,118 @@ fn the_help_on_the_stiffness_view_explains_it() {
     let s = screen(&mut a, 80, 24);
     assert!(s.contains("Stiffness view (key K)"), "{s}");
     assert!(s.contains("rectangular wave"), "{s}");
+}
+
+/// An app on `preset` with the `method` of stiffness, showing the stiffness view at phase `phi`.
+fn stiffness_app(preset: &str, method: StiffnessMethod, phi: f64) -> App {
+    let mut params = GearTrainParams::preset(preset).unwrap();
+    params.stiffness = method;
+    let mut a = App::new(
+        params,
+        OperatingPoint::new(0.8, phi),
+        SolveSettings::default(),
+    )
+    .unwrap();
+    a.theme = Theme::new(ColorMode::Mono);
+    a.take_requests();
+    press(&mut a, KeyCode::Char('K'));
+    a
+}
+
+/// The stiffness view's rows as drawn at `w` x `h` (the phasing diagram's place).
+fn view(a: &mut App, w: u16, h: u16) -> String {
+    let s = screen(a, w, h);
+    let (_, r) = a
+        .hits
+        .panes
+        .iter()
+        .find(|(p, _)| *p == Pane::Phasing)
+        .unwrap();
+    let (x, width) = (r.x as usize, r.width as usize);
+    s.lines()
+        .skip(r.y as usize)
+        .take(r.height as usize)
+        .map(|l| l.chars().skip(x).take(width).collect::<String>())
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// Redrawing reuses the samples (one sampling for many frames) and draws exactly what it drew;
+/// after each change of what the curves depend on (phase, stiffness method, gear set, zoom,
+/// terminal width) the view is sampled once more and draws what a dashboard started in that
+/// state draws, so a reused sample never shows stale curves.
+#[test]
+fn the_stiffness_view_samples_again_only_when_what_it_shows_changes() {
+    let mut a = stiffness_app("ratio1", StiffnessMethod::Energy, 0.0);
+    let first = view(&mut a, 120, 40);
+    assert_eq!(a.stiffness_curves.refreshes(), 1);
+    for _ in 0..3 {
+        assert_eq!(view(&mut a, 120, 40), first);
+    }
+    assert_eq!(
+        a.stiffness_curves.refreshes(),
+        1,
+        "redraws reuse the samples"
+    );
+    assert_eq!(
+        view(&mut a, 120, 40),
+        view(
+            &mut stiffness_app("ratio1", StiffnessMethod::Energy, 0.0),
+            120,
+            40
+        )
+    );
+
+    let mut refreshes = 1;
+    let mut check = |a: &mut App, what: &str, fresh: &mut App, before: &str| {
+        let now = view(a, 120, 40);
+        refreshes += 1;
+        assert_eq!(
+            a.stiffness_curves.refreshes(),
+            refreshes,
+            "{what}: sampled again"
+        );
+        assert_ne!(now, before, "{what}: the view changed");
+        assert_eq!(
+            now,
+            view(fresh, 120, 40),
+            "{what}: as a fresh dashboard draws it"
+        );
+        assert_eq!(view(a, 120, 40), now);
+        assert_eq!(a.stiffness_curves.refreshes(), refreshes, "{what}: once");
+        now
+    };
+    let phi = 0.1;
+    a.set_operating_point(OperatingPoint::new(a.op.omega, phi));
+    let fresh = &mut stiffness_app("ratio1", StiffnessMethod::Energy, phi);
+    let now = check(&mut a, "phase", fresh, &first);
+
+    let mut params = a.params.clone();
+    params.stiffness = StiffnessMethod::Ishikawa;
+    a.set_params(params);
+    let fresh = &mut stiffness_app("ratio1", StiffnessMethod::Ishikawa, phi);
+    let now = check(&mut a, "method", fresh, &now);
+
+    a.load_preset("ratio2");
+    a.message = None;
+    let fresh = &mut stiffness_app("ratio2", StiffnessMethod::Iso6336, a.op.phase);
+    let now = check(&mut a, "gear set", fresh, &now);
+
+    let cycles = a.phasing_cycles;
+    on_key(
+        &mut a,
+        KeyEvent::new(KeyCode::Char('+'), KeyModifiers::NONE),
+    );
+    assert_ne!(a.phasing_cycles, cycles);
+    fresh.zoom_phasing(true);
+    check(&mut a, "zoom", fresh, &now);
+
+    // another width: other sample instants
+    let before = a.stiffness_curves.refreshes();
+    view(&mut a, 80, 24);
+    assert_eq!(a.stiffness_curves.refreshes(), before + 1, "width");
+    // the phasing diagram shown instead: nothing sampled
+    press(&mut a, KeyCode::Char('K'));
+    screen(&mut a, 80, 24);
+    assert_eq!(a.stiffness_curves.refreshes(), before + 1);
 }

@@ -21,6 +21,7 @@ use ratatui::layout::Rect;
 
 use super::fields::{Edit, FIELDS, Field};
 use super::response::{Response, response};
+use super::stiffness_cache::StiffnessCurves;
 use super::theme::{ColorMode, Theme};
 use super::worker::Cancel;
 use super::worker::branch::{BranchJob, BranchMsg};
@@ -302,6 +303,8 @@ pub struct App {
     pub branch_shown: bool,
     /// The phasing diagram's place shows the stiffness view instead (key `K`).
     pub stiffness_shown: bool,
+    /// The stiffness view's samples, taken again only when what they show changed.
+    pub stiffness_curves: StiffnessCurves,
     pub hits: HitAreas,
     pub theme: Theme,
     /// When the current phase sweep was asked for, and how long it took to complete.
@@ -370,6 +373,7 @@ impl App {
             branch: BranchView::default(),
             branch_shown: false,
             stiffness_shown: false,
+            stiffness_curves: StiffnessCurves::default(),
             hits: HitAreas::default(),
             theme: Theme::new(ColorMode::detect()),
             sweep_started: None,

@@ -15,6 +15,7 @@ pub mod keys;
 pub mod layout;
 pub mod panes;
 pub mod response;
+pub mod stiffness_cache;
 pub mod terminal;
 pub mod theme;
 pub mod ui;

@@ -38,7 +38,9 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
     let span = (app.phasing_cycles as f64).min(sched.period);
     let width = body.width.saturating_sub(10).max(2) as usize;
     // two braille dots per cell for the curve
-    let samples = sched.sample_stiffness_over(&app.model, span, 2 * width + 1);
+    let samples = app
+        .stiffness_curves
+        .samples(&app.model, sched, span, 2 * width + 1);
     let x_label = window_label(span, sched.period);
     for (j, chart_area) in [(0, top), (1, bottom)] {
         let style = if j == 0 { th.stage1() } else { th.stage2() };
