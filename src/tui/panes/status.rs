@@ -15,56 +15,98 @@ pub const KEY_HINTS: &str = "? help  q quit  p pause  e export  1/2/3 presets  �
 pub const KEY_HINTS_SHORT: &str =
     "? help  q quit  e export  ↑↓ select  ←→ adjust  Enter type  Tab pane";
 
-/// A piece of the first line, in its full form and the shorter one used when the line does not
-/// fit (empty: left out); pieces go short in the order of `rank`, lowest first. Pieces stand in
-/// the order of `keep`, highest first, and if the line is still too wide once all are short
-/// they are left out in the order of `keep`, lowest first (never: `NEVER`).
+/// The parts of the first line, in the order they stand: what matters most first (the
+/// steady-state verdict, the impact regime, the phase's worth).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Part {
+    Verdict,
+    Impact,
+    Worth,
+    Rms,
+    Orbit,
+    Sim,
+    Sweep,
+    Map,
+    Speed,
+}
+
+/// One step of making the first line fit: a part goes short, or is left out.
+#[derive(Debug, Clone, Copy)]
+enum Step {
+    Short(Part),
+    Out(Part),
+}
+
+/// The steps taken in turn until the first line fits. The other parts go short before any is
+/// left out, the least important first: engine speed, the map (left out when done, a
+/// percentage while running), the sweep's words, the simulation's (left out when steady),
+/// the orbit, the phase's worth, the impact words. Then parts are left out in the same order,
+/// the RMS after the orbit; the steady-state verdict keeps its long words (a record that has
+/// not settled says how to fix it) until the orbit and everything less important is out, and
+/// is never left out itself.
+const FIT: [Step; 16] = {
+    use Part::*;
+    use Step::{Out, Short};
+    [
+        Short(Speed),
+        Short(Map),
+        Short(Sweep),
+        Short(Sim),
+        Short(Orbit),
+        Short(Worth),
+        Short(Impact),
+        Out(Speed),
+        Out(Map),
+        Out(Sweep),
+        Out(Sim),
+        Out(Orbit),
+        Short(Verdict),
+        Out(Rms),
+        Out(Worth),
+        Out(Impact),
+    ]
+};
+
+/// How a piece is shown.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Form {
+    Full,
+    Short,
+    Out,
+}
+
+/// A part of the first line in its full form and the shorter one used when the line does not
+/// fit (empty: nothing shown).
 struct Piece<'a> {
+    part: Part,
     full: Vec<Span<'a>>,
     short: Vec<Span<'a>>,
-    rank: u8,
-    keep: u8,
+    form: Form,
 }
 
 impl<'a> Piece<'a> {
-    /// A piece kept as long as it goes short: `keep` = `rank`.
-    fn new(full: Vec<Span<'a>>, short: Vec<Span<'a>>, rank: u8) -> Self {
+    fn new(full: Vec<Span<'a>>, short: Vec<Span<'a>>, part: Part) -> Self {
         Piece {
+            part,
             full,
             short,
-            rank,
-            keep: rank,
+            form: Form::Full,
         }
     }
 
-    fn fixed(spans: Vec<Span<'a>>, keep: u8) -> Self {
-        Piece {
-            keep,
-            ..Piece::new(spans.clone(), spans, NEVER)
-        }
+    /// A piece with no shorter form.
+    fn fixed(spans: Vec<Span<'a>>, part: Part) -> Self {
+        Piece::new(spans.clone(), spans, part)
     }
 
-    fn keep(self, keep: u8) -> Self {
-        Piece { keep, ..self }
+    fn shown(&self) -> &[Span<'a>] {
+        match self.form {
+            Form::Full => &self.full,
+            Form::Short => &self.short,
+            Form::Out => &[],
+        }
     }
 }
-
-/// Which pieces go short first when the line is too wide: engine speed, then the map (left out
-/// when done, a percentage while running), then the sweep's wording, then the simulation's
-/// (left out when steady), then the orbit's verdict, then the phase's worth, then the impact
-/// words. Still too wide, they are left out in the same order, the RMS after the orbit; what
-/// matters most stands first: the steady-state verdict, the impact regime, the phase's worth.
-const SPEED: u8 = 0;
-const MAP: u8 = 1;
-const SWEEP: u8 = 2;
-const SIM: u8 = 3;
-const ORBIT: u8 = 4;
-const RMS: u8 = 5;
-const WORTH: u8 = 6;
-/// The verdict's long words go with the sweep's; its short form always stays.
-const VERDICT: u8 = 2;
-const IMPACT: u8 = 7;
-const NEVER: u8 = u8::MAX;
 
 pub fn render(f: &mut Frame, area: Rect, app: &App) {
     let th = &app.theme;
@@ -83,11 +125,11 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
                 )],
                 // the time goes before the word: "sweep 0.1s" would read as a sweep running
                 vec![Span::styled(" · sweep done", th.dim())],
-                SWEEP,
+                Part::Sweep,
             ),
             None => {
                 let done = vec![Span::styled(" · sweep done", th.dim())];
-                Piece::new(done.clone(), done, SWEEP)
+                Piece::new(done.clone(), done, Part::Sweep)
             }
         }
     } else {
@@ -95,7 +137,7 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
             format!(" · sweep {}/{}", sw.partial.len(), sw.points.max(1)),
             th.dim(),
         )];
-        Piece::new(n.clone(), n, SWEEP)
+        Piece::new(n.clone(), n, Part::Sweep)
     };
     // the phase sweep and the map find their steady states this way (key s)
     sweep.full.insert(
@@ -103,7 +145,11 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
         Span::styled(format!(" · steady {}", app.settings.steady), th.dim()),
     );
     let map = if app.map.complete {
-        Piece::new(vec![Span::styled(" · map done", th.dim())], Vec::new(), MAP)
+        Piece::new(
+            vec![Span::styled(" · map done", th.dim())],
+            Vec::new(),
+            Part::Map,
+        )
     } else {
         let n = app.map.cells.len().max(1);
         Piece::new(
@@ -115,19 +161,19 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
                 format!(" · map {}%", 100 * app.map.done / n),
                 th.dim(),
             )],
-            MAP,
+            Part::Map,
         )
     };
     let mut pieces = vec![sweep, map];
     match &app.live {
-        None => pieces.push(Piece::fixed(vec![Span::raw(" · sim starting")], SIM)),
+        None => pieces.push(Piece::fixed(vec![Span::raw(" · sim starting")], Part::Sim)),
         Some(l) if l.error.is_some() => pieces.push(Piece::new(
             vec![Span::styled(
                 " · sim stopped (see Time response)",
                 th.error(),
             )],
             vec![Span::styled(" · sim stopped", th.error())],
-            SIM,
+            Part::Sim,
         )),
         Some(l) => {
             let (full, short) = if l.cycles < l.transient as f64 {
@@ -143,7 +189,7 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
             pieces.push(Piece::new(
                 vec![Span::raw(full)],
                 vec![Span::raw(short)],
-                SIM,
+                Part::Sim,
             ));
             pieces.push(Piece::new(
                 vec![Span::styled(
@@ -151,7 +197,7 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
                     th.dim(),
                 )],
                 Vec::new(),
-                SPEED,
+                Part::Speed,
             ));
             if let Some(m) = &l.measured {
                 let s = &m.state;
@@ -167,16 +213,16 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
                 pieces.push(Piece::new(
                     stages(impact_word),
                     stages(impact_short),
-                    IMPACT,
+                    Part::Impact,
                 ));
                 let rms = vec![Span::raw(format!(
                     " · RMS {}/{}",
                     rms_text(s.rms[0]),
                     rms_text(s.rms[1])
                 ))];
-                pieces.push(Piece::fixed(rms, RMS));
+                pieces.push(Piece::fixed(rms, Part::Rms));
                 if let Some(v) = &app.verdict {
-                    pieces.push(verdict_piece(v, app).keep(NEVER));
+                    pieces.push(verdict_piece(v, app));
                 }
             }
         }
@@ -188,7 +234,7 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
     pieces.push(Piece::new(
         vec![Span::raw(format!(" · {full}"))],
         vec![Span::raw(format!(" · {short}"))],
-        ORBIT,
+        Part::Orbit,
     ));
     let first = fit(lead, pieces, area.width as usize);
     let hints = if KEY_HINTS.chars().count() < area.width as usize {
@@ -204,41 +250,50 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
     f.render_widget(Paragraph::new(vec![first, second]), area);
 }
 
-/// The first line: pieces in the order of `keep` (highest first), shortened in the order of
-/// their rank until it fits in `width` columns, then left out in the order of `keep` (so no
-/// word is cut at the edge unless the pieces never left out are too wide themselves).
+/// The first line: the pieces in the order of their parts, the steps of [`FIT`] taken until it
+/// fits in `width` columns (so no word is cut at the edge unless the pieces never left out are
+/// too wide themselves). A piece left out before a later step made room comes back in its short
+/// form where it fits, the most important first.
 fn fit<'a>(lead: Span<'a>, mut pieces: Vec<Piece<'a>>, width: usize) -> Line<'a> {
-    pieces.sort_by_key(|p| std::cmp::Reverse(p.keep));
-    let line_width = |p: &[Piece]| -> usize {
+    pieces.sort_by_key(|p| p.part);
+    let fits = |p: &[Piece]| {
         lead.width()
             + p.iter()
-                .flat_map(|x| &x.full)
+                .flat_map(Piece::shown)
                 .map(Span::width)
                 .sum::<usize>()
+            <= width
     };
-    let mut order: Vec<usize> = (0..pieces.len())
-        .filter(|&i| pieces[i].rank != NEVER)
-        .collect();
-    order.sort_by_key(|&i| pieces[i].rank);
-    for i in order {
-        if line_width(&pieces) <= width {
+    let mut left_out = Vec::new();
+    for step in FIT {
+        if fits(&pieces) {
             break;
         }
-        let p = &mut pieces[i];
-        p.full = std::mem::take(&mut p.short);
+        for (i, p) in pieces.iter_mut().enumerate() {
+            match step {
+                Step::Short(part) if p.part == part => p.form = Form::Short,
+                Step::Out(part) if p.part == part => {
+                    p.form = Form::Out;
+                    left_out.push(i);
+                }
+                _ => {}
+            }
+        }
     }
-    let mut order: Vec<usize> = (0..pieces.len())
-        .filter(|&i| pieces[i].keep != NEVER)
-        .collect();
-    order.sort_by_key(|&i| pieces[i].keep);
-    for i in order {
-        if line_width(&pieces) <= width {
-            break;
+    for i in left_out.into_iter().rev() {
+        pieces[i].form = Form::Short;
+        if !fits(&pieces) {
+            pieces[i].form = Form::Out;
         }
-        pieces[i].full.clear();
     }
     let mut spans = vec![lead];
-    spans.extend(pieces.into_iter().flat_map(|p| p.full));
+    for p in &mut pieces {
+        spans.append(match p.form {
+            Form::Full => &mut p.full,
+            Form::Short => &mut p.short,
+            Form::Out => continue,
+        });
+    }
     Line::from(spans)
 }
 
@@ -254,11 +309,11 @@ fn verdict_piece(v: &SteadyVerdict, app: &App) -> Piece<'static> {
                 th.good(),
             )],
             vec![Span::styled(format!(" · period-{}", c / period), th.good())],
-            VERDICT,
+            Part::Verdict,
         ),
         (Verdict::Periodic, None) => {
             let p = vec![Span::styled(" · periodic", th.good())];
-            Piece::new(p.clone(), p, VERDICT)
+            Piece::new(p.clone(), p, Part::Verdict)
         }
         (Verdict::NotSettled, _) => Piece::new(
             vec![Span::styled(
@@ -269,7 +324,7 @@ fn verdict_piece(v: &SteadyVerdict, app: &App) -> Piece<'static> {
                 th.error(),
             )],
             vec![Span::styled(" · NOT SETTLED", th.error())],
-            VERDICT,
+            Part::Verdict,
         ),
         (Verdict::NotPeriodic, _) => Piece::new(
             vec![Span::styled(
@@ -277,7 +332,7 @@ fn verdict_piece(v: &SteadyVerdict, app: &App) -> Piece<'static> {
                 th.error(),
             )],
             vec![Span::styled(" · NOT PERIODIC", th.error())],
-            VERDICT,
+            Part::Verdict,
         ),
     }
 }
@@ -300,7 +355,7 @@ fn worth_piece(app: &App) -> Option<Piece<'static>> {
         return Some(Piece::new(
             vec![Span::raw(format!(" · {name} phase no effect (-{cut})"))],
             vec![Span::raw(format!(" · {name} no effect"))],
-            WORTH,
+            Part::Worth,
         ));
     }
     let best = v
@@ -319,7 +374,7 @@ fn worth_piece(app: &App) -> Option<Piece<'static>> {
             Span::styled(name, th.stage(j)),
             Span::raw(format!(" -{cut}")),
         ],
-        WORTH,
+        Part::Worth,
     ))
 }
 
