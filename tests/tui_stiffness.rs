@@ -60,11 +60,14 @@ fn the_stiffness_view_draws_the_levels_of_the_wave_in_n_per_m() {
     let mut a = app("ratio1");
     press(&mut a, KeyCode::Char('K'));
     let s = screen(&mut a, 120, 40);
-    // iso6336: the curve is the wave, levels k_t and 2 k_t; the axis spans them padded by 5 %
-    let k_t = a.theory.k_t[0];
-    let (lo, hi) = (k_t - 0.05 * k_t, 2.0 * k_t + 0.05 * k_t);
-    for label in [format!("{lo:.2e}"), format!("{hi:.2e}")] {
-        assert!(s.contains(&label), "{label} missing:\n{s}");
+    // iso6336: the curve is the wave, levels k_t and 2 k_t; each stage's axis spans them
+    // padded by 5 %, its lower end named after the stage
+    for (j, stage) in ["I ", "II"].into_iter().enumerate() {
+        let k_t = a.theory.k_t[j];
+        let (lo, hi) = (k_t - 0.05 * k_t, 2.0 * k_t + 0.05 * k_t);
+        for label in [format!("{stage} {lo:.2e}"), format!("   {hi:.2e}")] {
+            assert!(s.contains(&label), "{label} missing:\n{s}");
+        }
     }
 }
 

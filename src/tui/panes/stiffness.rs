@@ -92,7 +92,7 @@ fn stage_chart<'a>(
     style: Style,
     dim: Style,
 ) -> Chart<'a> {
-    let name = if j == 0 { "I " } else { "II" };
+    let name = if j == 0 { "I" } else { "II" };
     let datasets = vec![
         Dataset::default()
             .marker(Marker::Braille)
@@ -116,7 +116,7 @@ fn stage_chart<'a>(
     let y_axis = Axis::default()
         .style(dim)
         .bounds([lo, hi])
-        .labels(vec![format!("{name}{lo:.2e}"), format!("  {hi:.2e}")]);
+        .labels(vec![format!("{name:<2} {lo:.2e}"), format!("   {hi:.2e}")]);
     Chart::new(datasets)
         .x_axis(x_axis)
         .y_axis(y_axis)
