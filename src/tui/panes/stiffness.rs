@@ -38,7 +38,9 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
     let span = (app.phasing_cycles as f64).min(sched.period);
     let width = body.width.saturating_sub(10).max(2) as usize;
     // two braille dots per cell for the curve
-    let samples = sched.sample_stiffness_over(&app.model, span, 2 * width + 1);
+    let samples = app
+        .stiffness_curves
+        .samples(&app.model, sched, span, 2 * width + 1);
     let x_label = window_label(span, sched.period);
     for (j, chart_area) in [(0, top), (1, bottom)] {
         let style = if j == 0 { th.stage1() } else { th.stage2() };
@@ -90,7 +92,7 @@ fn stage_chart<'a>(
     style: Style,
     dim: Style,
 ) -> Chart<'a> {
-    let name = if j == 0 { "I " } else { "II" };
+    let name = if j == 0 { "I" } else { "II" };
     let datasets = vec![
         Dataset::default()
             .marker(Marker::Braille)
@@ -114,7 +116,7 @@ fn stage_chart<'a>(
     let y_axis = Axis::default()
         .style(dim)
         .bounds([lo, hi])
-        .labels(vec![format!("{name}{lo:.2e}"), format!("  {hi:.2e}")]);
+        .labels(vec![format!("{name:<2} {lo:.2e}"), format!("   {hi:.2e}")]);
     Chart::new(datasets)
         .x_axis(x_axis)
         .y_axis(y_axis)
