@@ -10,7 +10,8 @@ use crate::orbit::continuation::{BifurcationKind, Branch};
 #[derive(Debug, Clone, PartialEq)]
 pub enum Response {
     Computing,
-    /// The branches do not reach this Omega (or could not be computed).
+    /// The branches do not reach this Omega (or could not be computed); `gearphase orbit` may
+    /// still find an orbit here.
     NotFound,
     /// An orbit of `period` system periods; `doubled_at`: the Omega of the period doubling
     /// its branch was switched at.
@@ -148,7 +149,9 @@ impl Response {
     pub fn text(&self) -> (String, String) {
         match self {
             Response::Computing => ("orbit: computing".into(), "orbit…".into()),
-            Response::NotFound => ("orbit: not found".into(), "no orbit".into()),
+            // the branches start at the view's lowest Omega and may turn back at a fold before
+            // this one: that says nothing of whether an orbit exists here
+            Response::NotFound => ("orbit: off the branches".into(), "off branch".into()),
             Response::Periodic {
                 period,
                 stable,
