@@ -6,7 +6,8 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{FIGURE_SIZE, FONT, Figure, PALETTE, extent, msg, register_font};
+use super::frame::{Chart, Labels, SeriesStyle, draw_curve, frame, legend_box, name_in_legend};
+use super::{FIGURE_SIZE, Figure, PALETTE, extent, msg, register_font};
 use crate::error::{Error, Result};
 
 /// One branch as runs of equal stability: `(stable, points)`.
@@ -46,7 +47,6 @@ impl Figure for BranchPlot {
         &self,
         root: &DrawingArea<DB, Shift>,
     ) -> std::result::Result<(), String> {
-        root.fill(&WHITE).map_err(msg)?;
         let curve_points = self
             .curves
             .iter()
@@ -59,29 +59,16 @@ impl Figure for BranchPlot {
         let (lo, hi) = extent(all.iter().map(|p| p.1));
         let hi = self.y_max.map_or(hi, |m| m.min(hi));
         let pad = 0.05 * (hi - lo);
-        let mut chart = ChartBuilder::on(root)
-            .caption(&self.title, (FONT, 24))
-            .margin(15)
-            .x_label_area_size(55)
-            .y_label_area_size(80)
-            .build_cartesian_2d(xlo..xhi, (lo - pad)..(hi + pad))
-            .map_err(msg)?;
-        chart
-            .configure_mesh()
-            .x_desc(&self.x_label)
-            .y_desc(&self.y_label)
-            .label_style((FONT, 16))
-            .axis_desc_style((FONT, 18))
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()
-            .map_err(msg)?;
+        let labels = Labels {
+            title: &self.title,
+            x: &self.x_label,
+            y: &self.y_label,
+        };
+        let mut chart = frame(root, &labels, xlo..xhi, (lo - pad)..(hi + pad))?;
         for (k, d) in self.dots.iter().enumerate() {
             let c = PALETTE[(k + 3) % PALETTE.len()];
-            chart
-                .draw_series(d.points.iter().map(|&p| Circle::new(p, 3, c.filled())))
-                .map_err(msg)?
-                .label(d.name.as_str())
-                .legend(move |(x, y)| Circle::new((x + 10, y), 4, c.filled()));
+            let drawn = draw_curve(&mut chart, &d.points, SeriesStyle::Points, c)?;
+            name_in_legend(drawn, &d.name, SeriesStyle::Points, c);
         }
         let mut colour = 0;
         for curve in &self.curves {
@@ -90,62 +77,60 @@ impl Figure for BranchPlot {
             }
             let c = PALETTE[(colour + PALETTE.len() - 1) % PALETTE.len()];
             for (i, (stable, pts)) in curve.runs.iter().enumerate() {
-                let style = c.stroke_width(2);
-                let drawn = if *stable {
-                    chart.draw_series(LineSeries::new(pts.iter().copied(), style))
+                let style = if *stable {
+                    SeriesStyle::Line
                 } else {
-                    chart.draw_series(DashedLineSeries::new(pts.iter().copied(), 8, 5, style))
-                }
-                .map_err(msg)?;
+                    SeriesStyle::Dashed
+                };
+                let drawn = draw_curve(&mut chart, pts, style, c)?;
                 if i == 0 && !curve.name.is_empty() {
-                    drawn.label(curve.name.as_str()).legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
-                    });
+                    name_in_legend(drawn, &curve.name, style, c);
                 }
             }
         }
-        let black = RGBColor(0, 0, 0);
-        for m in &self.marks {
-            let k = m.symbol;
-            let drawn = match k % 4 {
-                0 => chart.draw_series(
-                    m.points
-                        .iter()
-                        .map(|&p| TriangleMarker::new(p, 7, black.filled())),
-                ),
-                1 => chart.draw_series(
-                    m.points
-                        .iter()
-                        .map(|&p| Circle::new(p, 6, black.stroke_width(2))),
-                ),
-                2 => chart.draw_series(
-                    m.points
-                        .iter()
-                        .map(|&p| Cross::new(p, 6, black.stroke_width(2))),
-                ),
-                _ => chart.draw_series(m.points.iter().map(|&p| Circle::new(p, 3, black.filled()))),
-            }
-            .map_err(msg)?;
-            drawn.label(m.label.as_str()).legend(move |(x, y)| {
-                let at = (x + 10, y);
-                match k % 4 {
-                    0 => TriangleMarker::new(at, 7, black.filled()).into_dyn(),
-                    1 => Circle::new(at, 6, black.stroke_width(2)).into_dyn(),
-                    2 => Cross::new(at, 6, black.stroke_width(2)).into_dyn(),
-                    _ => Circle::new(at, 3, black.filled()).into_dyn(),
-                }
-            });
-        }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font((FONT, 16))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(msg)?;
-        Ok(())
+        draw_marks(&mut chart, &self.marks)?;
+        legend_box(&mut chart)
     }
+}
+
+/// Each kind of bifurcation in black with its symbol, named in the legend.
+fn draw_marks<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    marks: &[Marks],
+) -> std::result::Result<(), String> {
+    let black = RGBColor(0, 0, 0);
+    for m in marks {
+        let k = m.symbol;
+        let drawn = match k % 4 {
+            0 => chart.draw_series(
+                m.points
+                    .iter()
+                    .map(|&p| TriangleMarker::new(p, 7, black.filled())),
+            ),
+            1 => chart.draw_series(
+                m.points
+                    .iter()
+                    .map(|&p| Circle::new(p, 6, black.stroke_width(2))),
+            ),
+            2 => chart.draw_series(
+                m.points
+                    .iter()
+                    .map(|&p| Cross::new(p, 6, black.stroke_width(2))),
+            ),
+            _ => chart.draw_series(m.points.iter().map(|&p| Circle::new(p, 3, black.filled()))),
+        }
+        .map_err(msg)?;
+        drawn.label(m.label.as_str()).legend(move |(x, y)| {
+            let at = (x + 10, y);
+            match k % 4 {
+                0 => TriangleMarker::new(at, 7, black.filled()).into_dyn(),
+                1 => Circle::new(at, 6, black.stroke_width(2)).into_dyn(),
+                2 => Cross::new(at, 6, black.stroke_width(2)).into_dyn(),
+                _ => Circle::new(at, 3, black.filled()).into_dyn(),
+            }
+        });
+    }
+    Ok(())
 }
 
 /// Draw `fig` into `path`, PNG or SVG by its extension (atomically).

@@ -3,15 +3,8 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{FONT, Figure, PALETTE, extent, msg};
-
-/// How a series is drawn.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SeriesStyle {
-    Line,
-    Dashed,
-    Points,
-}
+use super::frame::{Labels, SeriesStyle, draw_curve, frame, legend_box, name_in_legend};
+use super::{Figure, PALETTE, extent, msg};
 
 /// One named curve.
 pub struct Series {
@@ -36,7 +29,6 @@ pub struct LinePlot {
 
 impl Figure for LinePlot {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
-        root.fill(&WHITE).map_err(msg)?;
         let all = || self.series.iter().flat_map(|s| s.points.iter());
         let (xlo, xhi) = extent(all().map(|p| p.0));
         let (ylo, yhi) = self.y_range.unwrap_or_else(|| {
@@ -44,22 +36,12 @@ impl Figure for LinePlot {
             let pad = 0.05 * (hi - lo);
             (lo - pad, hi + pad)
         });
-        let mut chart = ChartBuilder::on(root)
-            .caption(&self.title, (FONT, 24))
-            .margin(15)
-            .x_label_area_size(55)
-            .y_label_area_size(80)
-            .build_cartesian_2d(xlo..xhi, ylo..yhi)
-            .map_err(msg)?;
-        chart
-            .configure_mesh()
-            .x_desc(&self.x_label)
-            .y_desc(&self.y_label)
-            .label_style((FONT, 16))
-            .axis_desc_style((FONT, 18))
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()
-            .map_err(msg)?;
+        let labels = Labels {
+            title: &self.title,
+            x: &self.x_label,
+            y: &self.y_label,
+        };
+        let mut chart = frame(root, &labels, xlo..xhi, ylo..yhi)?;
         let grey = RGBColor(150, 150, 150);
         for (x, _) in self.markers.iter().filter(|m| m.0 >= xlo && m.0 <= xhi) {
             chart
@@ -71,42 +53,11 @@ impl Figure for LinePlot {
         }
         for s in &self.series {
             let c = PALETTE[s.colour % PALETTE.len()];
-            let legend = match s.style {
-                SeriesStyle::Line => chart
-                    .draw_series(LineSeries::new(s.points.iter().copied(), c.stroke_width(2)))
-                    .map_err(msg)?,
-                SeriesStyle::Dashed => chart
-                    .draw_series(DashedLineSeries::new(
-                        s.points.iter().copied(),
-                        8,
-                        5,
-                        c.stroke_width(2),
-                    ))
-                    .map_err(msg)?,
-                SeriesStyle::Points => chart
-                    .draw_series(s.points.iter().map(|&p| Circle::new(p, 3, c.filled())))
-                    .map_err(msg)?,
-            };
-            let name = s.name.as_str();
-            if s.style == SeriesStyle::Points {
-                legend
-                    .label(name)
-                    .legend(move |(x, y)| Circle::new((x + 10, y), 4, c.filled()));
-            } else {
-                legend.label(name).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
-                });
-            }
+            let drawn = draw_curve(&mut chart, &s.points, s.style, c)?;
+            name_in_legend(drawn, &s.name, s.style, c);
         }
         if self.series.iter().any(|s| !s.name.is_empty()) {
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .label_font((FONT, 16))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .draw()
-                .map_err(msg)?;
+            legend_box(&mut chart)?;
         }
         Ok(())
     }

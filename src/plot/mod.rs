@@ -3,12 +3,14 @@
 //! library is needed at run time). Files are written to a temporary sibling and renamed.
 
 mod branch;
+mod frame;
 mod heatmap;
 mod lines;
 
 pub use branch::{BranchCurve, BranchPlot, Dots, Marks, save_as};
+pub use frame::SeriesStyle;
 pub use heatmap::{HeatMap, UNSTEADY_LEGEND, UNSTEADY_MARK};
-pub use lines::{LinePlot, Series, SeriesStyle};
+pub use lines::{LinePlot, Series};
 
 use std::path::{Path, PathBuf};
 use std::sync::Once;
