@@ -1,14 +1,11 @@
 //! The bifurcation diagram of a branch: RMS against the parameter, stable parts solid,
 //! unstable parts dashed, bifurcations as labelled symbols, and marching sweeps as dots.
 
-use std::path::Path;
-
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::frame::{Chart, Labels, SeriesStyle, draw_curve, frame, legend_box, name_in_legend};
-use super::{FIGURE_SIZE, Figure, PALETTE, extent, msg, register_font};
-use crate::error::{Error, Result};
+use super::{Figure, PALETTE, extent, msg};
 
 /// One branch as runs of equal stability: `(stable, points)`.
 pub struct BranchCurve {
@@ -131,36 +128,4 @@ fn draw_marks<'a, DB: DrawingBackend + 'a>(
         });
     }
     Ok(())
-}
-
-/// Draw `fig` into `path`, PNG or SVG by its extension (atomically).
-pub fn save_as(path: &Path, fig: &impl Figure) -> Result<()> {
-    register_font();
-    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
-    let fail = |m: String| Error::Io {
-        path: path.to_path_buf(),
-        source: std::io::Error::other(m),
-    };
-    match ext {
-        "svg" => {
-            let mut text = String::new();
-            {
-                let root = SVGBackend::with_string(&mut text, FIGURE_SIZE).into_drawing_area();
-                fig.draw(&root).map_err(fail)?;
-                root.present().map_err(|e| fail(msg(e)))?;
-            }
-            crate::io::write_atomic(path, |w| w.write_all(text.as_bytes()))
-        }
-        "png" => crate::io::write_atomic_by_name(path, ".png", |tmp| {
-            let root = BitMapBackend::new(tmp, FIGURE_SIZE).into_drawing_area();
-            fig.draw(&root)
-                .and_then(|()| root.present().map_err(msg))
-                .map_err(fail)
-        }),
-        _ => Err(Error::invalid(
-            "plot",
-            path.display(),
-            "the file name must end in .png or .svg",
-        )),
-    }
 }

@@ -7,7 +7,7 @@ mod frame;
 mod heatmap;
 mod lines;
 
-pub use branch::{BranchCurve, BranchPlot, Dots, Marks, save_as};
+pub use branch::{BranchCurve, BranchPlot, Dots, Marks};
 pub use frame::SeriesStyle;
 pub use heatmap::{HeatMap, UNSTEADY_LEGEND, UNSTEADY_MARK};
 pub use lines::{LinePlot, Series};
@@ -62,21 +62,43 @@ pub fn save(stem: &Path, fig: &impl Figure) -> Result<Vec<PathBuf>> {
     register_font();
     let png = stem.with_extension("png");
     let svg = stem.with_extension("svg");
-    // PNG: the encoder picks the format from the extension, so the temporary keeps ".png"
-    crate::io::write_atomic_by_name(&png, ".png", |tmp| {
+    write_png(&png, fig)?;
+    write_svg(&svg, fig)?;
+    Ok(vec![png, svg])
+}
+
+/// Draw `fig` into `path`, PNG or SVG by its extension (atomically).
+pub fn save_as(path: &Path, fig: &impl Figure) -> Result<()> {
+    register_font();
+    match path.extension().and_then(|e| e.to_str()).unwrap_or("") {
+        "svg" => write_svg(path, fig),
+        "png" => write_png(path, fig),
+        _ => Err(Error::invalid(
+            "plot",
+            path.display(),
+            "the file name must end in .png or .svg",
+        )),
+    }
+}
+
+fn write_png(path: &Path, fig: &impl Figure) -> Result<()> {
+    // the encoder picks the format from the extension, so the temporary keeps ".png"
+    crate::io::write_atomic_by_name(path, ".png", |tmp| {
         let root = BitMapBackend::new(tmp, FIGURE_SIZE).into_drawing_area();
         fig.draw(&root)
             .and_then(|()| root.present().map_err(msg))
-            .map_err(|e| plot_err(&png, e))
-    })?;
+            .map_err(|e| plot_err(path, e))
+    })
+}
+
+fn write_svg(path: &Path, fig: &impl Figure) -> Result<()> {
     let mut text = String::new();
     {
         let root = SVGBackend::with_string(&mut text, FIGURE_SIZE).into_drawing_area();
-        fig.draw(&root).map_err(|e| plot_err(&svg, e))?;
-        root.present().map_err(|e| plot_err(&svg, msg(e)))?;
+        fig.draw(&root).map_err(|e| plot_err(path, e))?;
+        root.present().map_err(|e| plot_err(path, msg(e)))?;
     }
-    crate::io::write_atomic(&svg, |w| w.write_all(text.as_bytes()))?;
-    Ok(vec![png, svg])
+    crate::io::write_atomic(path, |w| w.write_all(text.as_bytes()))
 }
 
 /// A perceptually ordered colour ramp (viridis, 9 stops, linear between them) at `t` in [0, 1].
