@@ -15,30 +15,18 @@ mod file;
 
 pub use file::MAX_PRESET_BYTES;
 
-/// Which contact ratio drives the stiffness wave.
-#[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    Serialize,
-    Deserialize,
-    Default,
-    strum::Display,
-    strum::IntoStaticStr,
-    strum::VariantArray,
-)]
-#[serde(into = "&'static str", try_from = "String")]
-#[strum(serialize_all = "lowercase")]
-pub enum ContactRatioMode {
-    /// The paper's formula (reproduces its Tables 2-3).
-    #[default]
-    Paper,
-    /// Contact capped at the interference points.
-    Capped,
+spelled! {
+    /// Which contact ratio drives the stiffness wave.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+    #[strum(serialize_all = "lowercase")]
+    pub enum ContactRatioMode for "contact-ratio mode" {
+        /// The paper's formula (reproduces its Tables 2-3).
+        #[default]
+        Paper,
+        /// Contact capped at the interference points.
+        Capped,
+    }
 }
-spelled!(ContactRatioMode, "contact-ratio mode");
 
 /// Every physical input of the model. Defaults are the paper's Table 1.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -26,9 +26,46 @@ where
         .ok_or_else(|| format!("unknown {what} '{s}' (allowed: {})", allowed::<T>()))
 }
 
-/// `FromStr` and `TryFrom<String>` (for `#[serde(try_from = "String")]`) from strum's names;
-/// `$what` names the parameter in the error.
+/// An enum whose values are spelled by their strum names everywhere.
+///
+/// ```ignore
+/// spelled! {
+///     /// Which way a sweep goes.
+///     #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+///     #[strum(serialize_all = "lowercase")]
+///     pub enum Way for "way" {
+///         Up,
+///         Down,
+///     }
+/// }
+/// ```
+///
+/// defines the enum as written, deriving besides strum's `Display`, `IntoStaticStr` and
+/// `VariantArray` and serde's `Serialize` and `Deserialize` (through the names:
+/// `#[serde(into = "&'static str", try_from = "String")]`), and implements `FromStr` and
+/// `TryFrom<String>` by [`parse`]: `"way"` names the parameter in the error, as in
+/// "unknown way 'left' (allowed: up, down)".
+///
+/// `spelled!(Type, "what")` implements only `FromStr` and `TryFrom<String>`, for an enum that
+/// derives the rest itself.
 macro_rules! spelled {
+    (
+        $(#[$attr:meta])*
+        $vis:vis enum $t:ident for $what:literal { $($variants:tt)* }
+    ) => {
+        #[derive(
+            ::serde::Serialize,
+            ::serde::Deserialize,
+            ::strum::Display,
+            ::strum::IntoStaticStr,
+            ::strum::VariantArray,
+        )]
+        #[serde(into = "&'static str", try_from = "String")]
+        $(#[$attr])*
+        $vis enum $t { $($variants)* }
+
+        $crate::spelling::spelled!($t, $what);
+    };
     ($t:ty, $what:literal) => {
         impl std::str::FromStr for $t {
             type Err = String;
@@ -56,12 +93,12 @@ mod tests {
     use serde::de::DeserializeOwned;
     use strum::VariantArray;
 
-    use crate::measure::Impact;
+    use crate::measure::{Impact, Verdict};
     use crate::orbit::Critical;
     use crate::orbit::SteadyPath;
     use crate::params::ContactRatioMode;
     use crate::solve::{Engine, RmsMethod, Steady};
-    use crate::stiffness::StiffnessMethod;
+    use crate::stiffness::{StiffnessMethod, Tvms};
     use crate::sweep::{Continuation, Direction};
 
     /// Every value reads back from its name, in text, JSON and TOML alike.
@@ -99,7 +136,9 @@ mod tests {
         round_trips::<Direction>(&["independent", "up", "down"]);
         round_trips::<Continuation>(&["up", "down", "both"]);
         round_trips::<StiffnessMethod>(&["iso6336", "ishikawa", "energy"]);
+        round_trips::<Tvms>(&["rect", "curve"]);
         round_trips::<Impact>(&["none", "single-sided", "double-sided"]);
+        round_trips::<Verdict>(&["periodic", "not-settled", "not-periodic"]);
         round_trips::<Critical>(&["none", "fold", "period-doubling", "neimark-sacker"]);
         round_trips::<Steady>(&["march", "shoot", "auto"]);
         round_trips::<SteadyPath>(&["march", "shoot", "auto-shoot", "auto-march"]);

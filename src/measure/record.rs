@@ -1,35 +1,24 @@
 //! The recorder: samples the steady-state window uniformly and accumulates what is measured.
 
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 use crate::model::{Contact, Model};
 use crate::solve::round;
 use crate::solve::{Half, Observer, OperatingPoint, Segment, SimState, SolveSettings};
 
-/// Impact regime of one stage over the record (docs/model.md section 6.4).
-#[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    Serialize,
-    Deserialize,
-    strum::Display,
-    strum::IntoStaticStr,
-    strum::VariantArray,
-)]
-#[serde(into = "&'static str", try_from = "String")]
-#[strum(serialize_all = "kebab-case")]
-pub enum Impact {
-    /// Always in drive-side contact.
-    None,
-    /// Contact lost (`|x - e| <= b` reached), never back-side.
-    SingleSided,
-    /// Back-side contact (`x - e < -b`) reached.
-    DoubleSided,
+crate::spelling::spelled! {
+    /// Impact regime of one stage over the record (docs/model.md section 6.4).
+    #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+    #[strum(serialize_all = "kebab-case")]
+    pub enum Impact for "impact" {
+        /// Always in drive-side contact.
+        None,
+        /// Contact lost (`|x - e| <= b` reached), never back-side.
+        SingleSided,
+        /// Back-side contact (`x - e < -b`) reached.
+        DoubleSided,
+    }
 }
-crate::spelling::spelled!(Impact, "impact");
 
 impl Impact {
     /// Human wording: "no impact", "single-sided impact", "double-sided impact".

@@ -1,7 +1,7 @@
 //! One steady-state verdict for every front end (docs/verdict.md): periodic with a period in
 //! stage-I mesh cycles, not settled (the transient was too short), or not periodic.
 
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 use super::SteadyState;
 use super::poincare::{POINCARE_TOLERANCE, poincare_period, section_mismatch};
@@ -22,30 +22,19 @@ pub const SUGGESTION_MARGIN: f64 = 1.5;
 /// Largest transient the hint suggests [stage-I cycles]; slower decays say "at least" this.
 pub const MAX_SUGGESTED_TRANSIENT: u64 = 100_000;
 
-/// What the record is (JSON/CSV key `verdict`).
-#[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    Serialize,
-    Deserialize,
-    strum::Display,
-    strum::IntoStaticStr,
-    strum::VariantArray,
-)]
-#[serde(into = "&'static str", try_from = "String")]
-#[strum(serialize_all = "kebab-case")]
-pub enum Verdict {
-    /// The Poincare section repeats: a periodic steady state.
-    Periodic,
-    /// No repetition yet, but the mismatch decays: the transient was too short.
-    NotSettled,
-    /// No repetition and no decay: quasi-periodic or chaotic (the RMS is a window average).
-    NotPeriodic,
+crate::spelling::spelled! {
+    /// What the record is (JSON/CSV key `verdict`).
+    #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+    #[strum(serialize_all = "kebab-case")]
+    pub enum Verdict for "verdict" {
+        /// The Poincare section repeats: a periodic steady state.
+        Periodic,
+        /// No repetition yet, but the mismatch decays: the transient was too short.
+        NotSettled,
+        /// No repetition and no decay: quasi-periodic or chaotic (the RMS is a window average).
+        NotPeriodic,
+    }
 }
-crate::spelling::spelled!(Verdict, "verdict");
 
 /// The verdict on one steady-state record, with what it rests on.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

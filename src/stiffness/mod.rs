@@ -18,38 +18,24 @@ pub use staircase::{MAX_LEVELS, MIN_LEVELS, MeshCurve, Staircase, Tvms, check_le
 pub use tooth::PairSpec;
 pub use wave::RectangularWave;
 
-use serde::{Deserialize, Serialize};
-
 use crate::error::Result;
 use crate::spelling::spelled;
 
-/// How the single-pair stiffness `k_t` of a stage is obtained (a value in N/m is given as
-/// `kt`, which overrides the method).
-#[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    Serialize,
-    Deserialize,
-    Default,
-    strum::Display,
-    strum::IntoStaticStr,
-    strum::VariantArray,
-)]
-#[serde(into = "&'static str", try_from = "String")]
-#[strum(serialize_all = "lowercase")]
-pub enum StiffnessMethod {
-    /// ISO 6336-1 method B single stiffness (default).
-    #[default]
-    Iso6336,
-    /// The paper's equivalent tooth profile (Ishikawa) method.
-    Ishikawa,
-    /// The potential-energy method with Sainsot's fillet foundation.
-    Energy,
+spelled! {
+    /// How the single-pair stiffness `k_t` of a stage is obtained (a value in N/m is given as
+    /// `kt`, which overrides the method).
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+    #[strum(serialize_all = "lowercase")]
+    pub enum StiffnessMethod for "stiffness method" {
+        /// ISO 6336-1 method B single stiffness (default).
+        #[default]
+        Iso6336,
+        /// The paper's equivalent tooth profile (Ishikawa) method.
+        Ishikawa,
+        /// The potential-energy method with Sainsot's fillet foundation.
+        Energy,
+    }
 }
-spelled!(StiffnessMethod, "stiffness method");
 
 impl StiffnessMethod {
     /// Every method, in the order the dashboard cycles through them.

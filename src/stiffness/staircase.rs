@@ -7,30 +7,18 @@ use super::wave::RectangularWave;
 use crate::error::{Error, Result};
 use crate::spelling::spelled;
 
-/// Which stiffness drives the dynamics.
-#[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    serde::Serialize,
-    serde::Deserialize,
-    Default,
-    strum::Display,
-    strum::IntoStaticStr,
-    strum::VariantArray,
-)]
-#[serde(into = "&'static str", try_from = "String")]
-#[strum(serialize_all = "lowercase")]
-pub enum Tvms {
-    /// The paper's rectangular wave, its levels `n k_t, (n + 1) k_t` from the method's mean.
-    #[default]
-    Rect,
-    /// The method's mesh curve `k(s)` (a staircase of cell means in the exact engine).
-    Curve,
+spelled! {
+    /// Which stiffness drives the dynamics.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+    #[strum(serialize_all = "lowercase")]
+    pub enum Tvms for "stiffness mode (tvms)" {
+        /// The paper's rectangular wave, its levels `n k_t, (n + 1) k_t` from the method's mean.
+        #[default]
+        Rect,
+        /// The method's mesh curve `k(s)` (a staircase of cell means in the exact engine).
+        Curve,
+    }
 }
-spelled!(Tvms, "stiffness mode (tvms)");
 
 /// Fewest and most staircase levels per mesh cycle: the exact engine keeps one system per
 /// level of each stage and contact region, `levels^2 x 9` of them.

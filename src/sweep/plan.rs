@@ -7,57 +7,31 @@ use crate::measure::{Impact, Verdict};
 use crate::orbit::SteadyPath;
 use crate::spelling::spelled;
 
-/// How a row's steady state was started (docs/model.md section 8).
-#[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    Hash,
-    PartialOrd,
-    Ord,
-    Serialize,
-    Deserialize,
-    Default,
-    strum::Display,
-    strum::IntoStaticStr,
-    strum::VariantArray,
-)]
-#[serde(into = "&'static str", try_from = "String")]
-#[strum(serialize_all = "lowercase")]
-pub enum Direction {
-    /// From the static equilibrium (or the given initial state) at every point.
-    #[default]
-    Independent,
-    /// From the final state of the next lower Omega.
-    Up,
-    /// From the final state of the next higher Omega.
-    Down,
+spelled! {
+    /// How a row's steady state was started (docs/model.md section 8).
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]
+    #[strum(serialize_all = "lowercase")]
+    pub enum Direction for "direction" {
+        /// From the static equilibrium (or the given initial state) at every point.
+        #[default]
+        Independent,
+        /// From the final state of the next lower Omega.
+        Up,
+        /// From the final state of the next higher Omega.
+        Down,
+    }
 }
-spelled!(Direction, "direction");
 
-/// Continuation along Omega: which passes to run.
-#[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    Serialize,
-    Deserialize,
-    strum::Display,
-    strum::IntoStaticStr,
-    strum::VariantArray,
-)]
-#[serde(into = "&'static str", try_from = "String")]
-#[strum(serialize_all = "lowercase")]
-pub enum Continuation {
-    Up,
-    Down,
-    Both,
+spelled! {
+    /// Continuation along Omega: which passes to run.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+    #[strum(serialize_all = "lowercase")]
+    pub enum Continuation for "continuation" {
+        Up,
+        Down,
+        Both,
+    }
 }
-spelled!(Continuation, "continuation");
 
 impl Continuation {
     pub fn directions(self) -> &'static [Direction] {
