@@ -28,7 +28,7 @@ where
 
 /// An enum whose values are spelled by their strum names everywhere.
 ///
-/// ```ignore
+/// ```text
 /// spelled! {
 ///     /// Which way a sweep goes.
 ///     #[derive(Debug, Clone, Copy, PartialEq, Eq)]
