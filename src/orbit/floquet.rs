@@ -1,37 +1,25 @@
 //! Floquet multipliers of a periodic orbit: the eigenvalues of its monodromy matrix.
 
 use nalgebra::{Complex, Matrix6};
-use serde::{Deserialize, Serialize};
 
 /// Imaginary part, relative to the modulus, below which a multiplier counts as real.
 const REAL_TOLERANCE: f64 = 1e-8;
 
-/// How an unstable orbit loses stability: where its largest multiplier left the unit circle.
-#[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    Serialize,
-    Deserialize,
-    strum::Display,
-    strum::IntoStaticStr,
-    strum::VariantArray,
-)]
-#[serde(into = "&'static str", try_from = "String")]
-#[strum(serialize_all = "kebab-case")]
-pub enum Critical {
-    /// Stable: every multiplier inside the unit circle.
-    None,
-    /// A real multiplier through +1 (saddle-node of orbits, jump).
-    Fold,
-    /// A real multiplier through -1 (period doubling).
-    PeriodDoubling,
-    /// A complex pair across the unit circle (torus, quasi-periodic response).
-    NeimarkSacker,
+crate::spelling::spelled! {
+    /// How an unstable orbit loses stability: where its largest multiplier left the unit circle.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+    #[strum(serialize_all = "kebab-case")]
+    pub enum Critical for "critical multiplier" {
+        /// Stable: every multiplier inside the unit circle.
+        None,
+        /// A real multiplier through +1 (saddle-node of orbits, jump).
+        Fold,
+        /// A real multiplier through -1 (period doubling).
+        PeriodDoubling,
+        /// A complex pair across the unit circle (torus, quasi-periodic response).
+        NeimarkSacker,
+    }
 }
-crate::spelling::spelled!(Critical, "critical multiplier");
 
 /// The multipliers, largest modulus first, and what they say about stability.
 #[derive(Debug, Clone, PartialEq)]

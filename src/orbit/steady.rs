@@ -2,7 +2,7 @@
 //! function every front end calls ([`steady_state_with`]). The rules are in docs/orbits.md,
 //! "Steady states by shooting".
 
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 use super::{
     Critical, OrbitError, OrbitSettings, PeriodMap, measure_over, scaled_residual, shoot_on,
@@ -33,34 +33,22 @@ pub const MAX_PERIOD_MULTIPLE: u32 = 4;
 /// within the transient marching would discard.
 pub const CLOSE_DISTANCE: f64 = 1e-2;
 
-/// Which way a steady state was found; the JSON and CSV key is `steady`.
-#[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    Serialize,
-    Deserialize,
-    Default,
-    strum::Display,
-    strum::IntoStaticStr,
-    strum::VariantArray,
-)]
-#[serde(into = "&'static str", try_from = "String")]
-#[strum(serialize_all = "kebab-case")]
-pub enum SteadyPath {
-    /// Marched (`--steady march`).
-    #[default]
-    March,
-    /// Shot (`--steady shoot`).
-    Shoot,
-    /// `--steady auto` kept the shot orbit.
-    AutoShoot,
-    /// `--steady auto` fell back to marching.
-    AutoMarch,
+crate::spelling::spelled! {
+    /// Which way a steady state was found; the JSON and CSV key is `steady`.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+    #[strum(serialize_all = "kebab-case")]
+    pub enum SteadyPath for "steady path" {
+        /// Marched (`--steady march`).
+        #[default]
+        March,
+        /// Shot (`--steady shoot`).
+        Shoot,
+        /// `--steady auto` kept the shot orbit.
+        AutoShoot,
+        /// `--steady auto` fell back to marching.
+        AutoMarch,
+    }
 }
-crate::spelling::spelled!(SteadyPath, "steady path");
 
 impl SteadyPath {
     /// Whether the measured record is a shot orbit's.

@@ -20,85 +20,48 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Error, Result};
 use crate::measure::{Recorder, SteadyState};
 use crate::model::{Contact, Model};
-use crate::spelling::spelled;
 
-/// Which engine integrates the equations of motion.
-#[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    Serialize,
-    Deserialize,
-    Default,
-    strum::Display,
-    strum::IntoStaticStr,
-    strum::VariantArray,
-)]
-#[serde(into = "&'static str", try_from = "String")]
-#[strum(serialize_all = "lowercase")]
-pub enum Engine {
-    /// Exact piecewise-linear propagation (matrix exponentials), the fast default.
-    #[default]
-    Exact,
-    /// Classical Runge-Kutta, the reference.
-    Rk,
+crate::spelling::spelled! {
+    /// Which engine integrates the equations of motion.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+    #[strum(serialize_all = "lowercase")]
+    pub enum Engine for "engine" {
+        /// Exact piecewise-linear propagation (matrix exponentials), the fast default.
+        #[default]
+        Exact,
+        /// Classical Runge-Kutta, the reference.
+        Rk,
+    }
 }
-spelled!(Engine, "engine");
 
-/// How the RMS over the record is measured (docs/model.md section 6.1).
-#[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    Serialize,
-    Deserialize,
-    Default,
-    strum::Display,
-    strum::IntoStaticStr,
-    strum::VariantArray,
-)]
-#[serde(into = "&'static str", try_from = "String")]
-#[strum(serialize_all = "lowercase")]
-pub enum RmsMethod {
-    /// Uniform samples (`samples_per_cycle` per stage-I cycle from the window start).
-    #[default]
-    Sampled,
-    /// Integrated exactly per segment (exact engine only; the RK engine samples).
-    Exact,
+crate::spelling::spelled! {
+    /// How the RMS over the record is measured (docs/model.md section 6.1).
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+    #[strum(serialize_all = "lowercase")]
+    pub enum RmsMethod for "RMS method" {
+        /// Uniform samples (`samples_per_cycle` per stage-I cycle from the window start).
+        #[default]
+        Sampled,
+        /// Integrated exactly per segment (exact engine only; the RK engine samples).
+        Exact,
+    }
 }
-spelled!(RmsMethod, "RMS method");
 
-/// How a steady state is found (docs/orbits.md, "Steady states by shooting").
-#[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    Serialize,
-    Deserialize,
-    Default,
-    strum::Display,
-    strum::IntoStaticStr,
-    strum::VariantArray,
-)]
-#[serde(into = "&'static str", try_from = "String")]
-#[strum(serialize_all = "lowercase")]
-pub enum Steady {
-    /// March through the whole transient and record ([`steady_state`]).
-    #[default]
-    March,
-    /// March a short transient, then shoot the periodic orbit; fail if shooting fails.
-    Shoot,
-    /// Shoot, and keep the orbit only when it is stable and the marched state is close to it;
-    /// otherwise march.
-    Auto,
+crate::spelling::spelled! {
+    /// How a steady state is found (docs/orbits.md, "Steady states by shooting").
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+    #[strum(serialize_all = "lowercase")]
+    pub enum Steady for "steady-state mode" {
+        /// March through the whole transient and record ([`steady_state`]).
+        #[default]
+        March,
+        /// March a short transient, then shoot the periodic orbit; fail if shooting fails.
+        Shoot,
+        /// March, shooting once the marched states repeat; keep the orbit only when it is stable
+        /// and marching reaches it, otherwise march on.
+        Auto,
+    }
 }
-spelled!(Steady, "steady-state mode");
 
 impl Steady {
     pub fn is_march(&self) -> bool {
