@@ -5,7 +5,7 @@
 #![cfg(feature = "tui")]
 
 mod tui_support;
-use tui_support::{press, screen, select};
+use tui_support::{press, quick, screen, select};
 
 use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, OnceLock};
@@ -28,17 +28,6 @@ use gearphase::{Model, OperatingPoint, SolveSettings, steady_state};
 use ratatui::crossterm::event::{
     KeyCode, KeyEvent, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
 };
-
-/// Short windows so the workers finish quickly at opt-level 2.
-fn quick() -> SolveSettings {
-    SolveSettings {
-        transient_cycles: 40,
-        record_cycles: 8,
-        samples_per_cycle: 64,
-        steps_per_cycle: 128,
-        ..SolveSettings::default()
-    }
-}
 
 fn app(preset: &str) -> App {
     let mut a = App::new(

@@ -6,11 +6,12 @@
 #![cfg(feature = "tui")]
 
 mod tui_support;
-use tui_support::screen;
+use tui_support::{quick, screen};
 
 use std::sync::Arc;
 use std::time::Duration;
 
+use gearphase::OperatingPoint;
 use gearphase::measure::{Impact, SteadyVerdict, Verdict, find_optimal_phases, phase_worth};
 use gearphase::params::GearTrainParams;
 use gearphase::sweep::PhaseSweep;
@@ -19,18 +20,6 @@ use gearphase::tui::app::SWEEP_TOLERANCE;
 use gearphase::tui::theme::{ColorMode, Theme};
 use gearphase::tui::worker::sim::{self, LiveFrame, SimCommand};
 use gearphase::tui::worker::sweep::SweepMsg;
-use gearphase::{OperatingPoint, SolveSettings};
-
-/// Short windows so the simulation worker measures quickly.
-fn quick() -> SolveSettings {
-    SolveSettings {
-        transient_cycles: 40,
-        record_cycles: 8,
-        samples_per_cycle: 64,
-        steps_per_cycle: 128,
-        ..SolveSettings::default()
-    }
-}
 
 /// The simulation worker's first measured frame for `a`, with impacts on both flanks of both
 /// stages (the impact words at their longest).

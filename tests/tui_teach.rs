@@ -5,11 +5,12 @@
 #![cfg(feature = "tui")]
 
 mod tui_support;
-use tui_support::{press, screen, select};
+use tui_support::{press, quick, screen, select};
 
 use std::sync::Arc;
 use std::time::Duration;
 
+use gearphase::OperatingPoint;
 use gearphase::measure::{Verdict, find_optimal_phases, phase_worth, steady_verdict};
 use gearphase::params::GearTrainParams;
 use gearphase::sweep::PhaseSweep;
@@ -20,18 +21,7 @@ use gearphase::tui::theme::{ColorMode, Theme};
 use gearphase::tui::worker::sim::{self, LiveFrame, SimCommand};
 use gearphase::tui::worker::sweep::SweepMsg;
 use gearphase::units::Units;
-use gearphase::{OperatingPoint, SolveSettings};
 use ratatui::crossterm::event::{KeyCode, KeyModifiers, MouseEvent, MouseEventKind};
-
-fn quick() -> SolveSettings {
-    SolveSettings {
-        transient_cycles: 40,
-        record_cycles: 8,
-        samples_per_cycle: 64,
-        steps_per_cycle: 128,
-        ..SolveSettings::default()
-    }
-}
 
 fn app(preset: &str, mode: ColorMode) -> App {
     let mut a = App::new(

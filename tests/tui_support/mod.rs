@@ -1,13 +1,25 @@
 //! Driving the dashboard's `App` in TestBackend tests: keys, the parameter rows and the screen
-//! as text (shared by tests/tui.rs, tests/tui_teach.rs and tests/tui_stiffness.rs).
+//! as text, and short solver windows (shared by the tests/tui*.rs files).
 
 #![allow(dead_code)]
 
+use gearphase::SolveSettings;
 use gearphase::tui::App;
 use gearphase::tui::keys::on_key;
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+
+/// Short windows so the workers measure quickly.
+pub fn quick() -> SolveSettings {
+    SolveSettings {
+        transient_cycles: 40,
+        record_cycles: 8,
+        samples_per_cycle: 64,
+        steps_per_cycle: 128,
+        ..SolveSettings::default()
+    }
+}
 
 pub fn press(a: &mut App, code: KeyCode) {
     on_key(a, KeyEvent::new(code, KeyModifiers::NONE));
