@@ -399,7 +399,7 @@ fn shoot_doubling(
     let mut from = start;
     let mut halved = false;
     let mut iterations = 0;
-    let (orbit, mut map) = loop {
+    let (orbit, mut state) = loop {
         let orbit_settings = OrbitSettings {
             period_multiple: k,
             // auto gives up early (marching decides); shoot is asked for, and tries as `orbit`
@@ -410,22 +410,21 @@ fn shoot_doubling(
             ..OrbitSettings::default()
         };
         let mut map = PeriodMap::new_in(model, op, k, settings, cache)?;
-        let orbit = shoot_on(&mut map, from, &orbit_settings);
-        let orbit = orbit?;
+        let orbit = shoot_on(&mut map, from, &orbit_settings)?;
         iterations += orbit.newton_iterations;
-        if k > 1 && repeats_in_half(model, op, &orbit.state, k, settings, cache)? {
-            // a fixed point of P_k that is one of P_{k/2}: marching's transient alternated
-            (k, from, halved) = (k / 2, orbit.state, true);
-            continue;
-        }
         let doubling = orbit.floquet.critical == Critical::PeriodDoubling;
         if doubling && k < MAX_PERIOD_MULTIPLE && !halved {
             (k, from) = (k * 2, start);
             continue;
         }
-        break (orbit, map);
+        let state = measure_over(&mut map, orbit.state, 2)?;
+        if k > 1 && repeats_in_half(&state.poincare, k) {
+            // a fixed point of P_k that is one of P_{k/2}: marching's transient alternated
+            (k, from, halved) = (k / 2, orbit.state, true);
+            continue;
+        }
+        break (orbit, state);
     };
-    let mut state = measure_over(&mut map, orbit.state, 2)?;
     state.transient_cycles = transient;
     // the orbit's points on the section: one per system period
     let section = &state.poincare[..k as usize];
@@ -455,17 +454,12 @@ fn shoot_doubling(
 /// tolerance with room for the two maps' rounding.
 const SAME_STATE: f64 = 1e-8;
 
-/// Whether the fixed point `y` of `P_k` is also one of `P_{k/2}` (an orbit of half the period).
-fn repeats_in_half(
-    model: &Model,
-    op: OperatingPoint,
-    y: &[f64; 6],
-    k: u32,
-    settings: &SolveSettings,
-    cache: Option<&OmegaCache>,
-) -> Result<bool> {
-    let mut half = PeriodMap::new_in(model, op, k / 2, settings, cache)?;
-    Ok(scaled_residual(y, &half.map(*y)?) <= SAME_STATE)
+/// Whether an orbit of `k` system periods, with `section` its points on the section over
+/// two periods, is one of half the period.
+fn repeats_in_half(section: &[[f64; 6]], k: u32) -> bool {
+    let half = (k / 2) as usize;
+    (0..section.len() - half)
+        .all(|i| scaled_residual(&section[i], &section[i + half]) <= SAME_STATE)
 }
 
 /// March `sim` on one system period at a time until its state is within [`CLOSE_DISTANCE`]
