@@ -265,6 +265,23 @@ fn a_map_cell_that_is_not_settled_is_marked_with_a_legend() {
                 s.contains("? verdict not periodic"),
                 "{mode:?} {w}x{h}\n{s}"
             );
+            // the marks' keys follow whole, or not at all: none is cut at the pane's edge
+            let line = s
+                .lines()
+                .find(|l| l.contains("verdict not periodic"))
+                .unwrap();
+            let rest = line.split("verdict not periodic").nth(1).unwrap();
+            let rest = rest.split(['│', '║']).next().unwrap().trim_end();
+            let whole = [
+                "",
+                " • optimum",
+                " • optimum X you",
+                " • optimum X you ^ resonance",
+            ];
+            assert!(
+                whole.contains(&rest),
+                "{w}x{h}: legend ends '{rest}'\n{line}"
+            );
         }
     }
 }

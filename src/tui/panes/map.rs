@@ -224,7 +224,16 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
     if map.unsteady.iter().any(|&u| u) {
         spans.push(Span::styled(UNSTEADY_LEGEND, th.error()));
     }
-    spans.push(Span::styled(" • optimum X you ^ resonance", th.dim()));
+    // the marks' keys, each only when it fits whole
+    let mut used: usize = spans.iter().map(|s| s.width()).sum();
+    for key in [" • optimum", " X you", " ^ resonance"] {
+        let w = Span::raw(key).width();
+        if used + w > body.width as usize {
+            break;
+        }
+        used += w;
+        spans.push(Span::styled(key, th.dim()));
+    }
     buf.set_line(body.x, legend_y, &Line::from(spans), body.width);
     app.hits.map_plot = Some(heat);
 }
