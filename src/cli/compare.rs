@@ -13,16 +13,16 @@ use gearphase::Model;
 use gearphase::io::OutputLock;
 use gearphase::sweep::{
     DEFAULT_TOLERANCE_FRACTION, Direction, Journal, Mode, OptimalDistribution, SweepPlan, SweepRow,
-    optimal_distribution, periodic_phase_grid, read_journal, resonance_peaks, write_csv,
+    optimal_distribution, periodic_phase_grid, resonance_peaks, write_csv,
 };
 
 use super::compare_branch::{PHASE as PHI0, Phi0Branch, phi0_branch};
+use super::csv_journal::journal_has_rows;
 use super::grid::{
     GridArgs, RunIdentity, Unfinished, check_budget, check_writable_dir, interrupt_flag,
-    run_with_progress,
+    read_run_journal, run_with_progress,
 };
 use super::optimal::write_distribution;
-use super::sweep::journal_has_rows;
 use super::{ParamArgs, SolveArgs, print_warnings};
 
 #[derive(Args, Debug)]
@@ -264,6 +264,7 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
         .zip(&plans)
         .map(|(s, plan)| {
             RunIdentity {
+                command: "compare",
                 params: &s.params,
                 settings: &settings,
                 plan,
@@ -282,7 +283,7 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
         }
         for ((rows, j), (id, s)) in resumed.iter_mut().zip(&journals).zip(ids.iter().zip(&sets)) {
             if j.exists() {
-                *rows = read_journal(j, id)?;
+                *rows = read_run_journal(j, id)?;
                 errln!(
                     "resuming {}: {} rows from {}",
                     s.name,

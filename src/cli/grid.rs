@@ -192,18 +192,89 @@ pub fn progress_bar(total: u64, label: &str) -> ProgressBar {
 }
 
 /// Everything that identifies a grid run, for its journal's fingerprint: an interrupted run is
-/// resumed only with the same parameters, settings and grid.
-#[derive(serde::Serialize)]
+/// resumed only by the same command with the same parameters, settings and grid.
 pub struct RunIdentity<'a> {
+    /// The command that writes the journal (`sweep`, `optimal`, `compare`).
+    pub command: &'a str,
     pub params: &'a gearphase::GearTrainParams,
     pub settings: &'a gearphase::SolveSettings,
     pub plan: &'a SweepPlan,
 }
 
+/// The parts of a fingerprint, each with the options a user changes it by.
+const PARTS: [(&str, &str); 3] = [
+    (
+        "params",
+        "other gear-set parameters (--preset and its file, --teeth and the other gear-set options)",
+    ),
+    (
+        "settings",
+        "other solver settings (--engine, --steady, --rms, --transient-cycles, --record-cycles, \
+         --steps-per-cycle, --samples-per-cycle, --initial-state)",
+    ),
+    (
+        "grid",
+        "another grid (--omega, --rpm, --mesh-hz, --phase; for sweep also --continuation, \
+         --initial-states, --distinct-rms, --distinct-poincare)",
+    ),
+];
+
 impl RunIdentity<'_> {
+    /// One hash per part (`command-NAME.params-HASH.settings-HASH.grid-HASH`), so a journal
+    /// of another run is refused naming what differs.
     pub fn fingerprint(&self) -> String {
-        gearphase::sweep::fingerprint(self)
+        use gearphase::sweep::fingerprint;
+        let hashes = [
+            fingerprint(self.params),
+            fingerprint(self.settings),
+            fingerprint(self.plan),
+        ];
+        let mut id = format!("command-{}", self.command);
+        for ((part, _), hash) in PARTS.iter().zip(hashes) {
+            id += &format!(".{part}-{hash}");
+        }
+        id
     }
+}
+
+/// Read the journal at `path` for the run `id` (a [`RunIdentity::fingerprint`]), refusing
+/// one of another run with the options that differ.
+pub fn read_run_journal(path: &Path, id: &str) -> anyhow::Result<Vec<SweepRow>> {
+    let found = gearphase::sweep::journal_fingerprint(path)?;
+    if found != id {
+        anyhow::bail!(
+            "{}: this journal was written by a run with {}; rerun with the options of the \
+             interrupted run, or delete the journal to start afresh",
+            path.display(),
+            differences(&found, id)
+        );
+    }
+    Ok(gearphase::sweep::read_journal(path, id)?)
+}
+
+/// What differs between the fingerprints `found` and `want`, in words.
+fn differences(found: &str, want: &str) -> String {
+    let part = |id: &str, name: &str| -> Option<String> {
+        id.split('.')
+            .find_map(|p| p.strip_prefix(name)?.strip_prefix('-'))
+            .map(str::to_string)
+    };
+    if let (Some(theirs), Some(ours)) = (part(found, "command"), part(want, "command"))
+        && theirs != ours
+    {
+        return format!(
+            "another command (it is the journal of `gearphase {theirs}`, not `{ours}`)"
+        );
+    }
+    let differ: Vec<&str> = PARTS
+        .iter()
+        .filter(|(name, _)| part(found, name) != part(want, name))
+        .map(|(_, options)| *options)
+        .collect();
+    if differ.is_empty() {
+        return "other options".into();
+    }
+    differ.join(" and ")
 }
 
 /// A sweep that ended early: the error and every row finished (resumed ones included).

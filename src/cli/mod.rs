@@ -12,6 +12,7 @@ mod branch;
 mod branch_plot;
 mod compare;
 mod compare_branch;
+mod csv_journal;
 mod grid;
 mod optimal;
 mod orbit;

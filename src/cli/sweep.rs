@@ -1,20 +1,17 @@
 //! `gearphase sweep`: RMS over an (Omega, phi) grid, independent, by continuation or from
 //! several initial states; tidy CSV or JSON; interruptible and resumable.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use clap::Args;
 use serde::Serialize;
 
 use gearphase::Model;
-use gearphase::io::{Destination, OutputLock};
-use gearphase::sweep::{
-    Continuation, Distinctness, Journal, Mode, SweepPlan, SweepRow, read_journal, write_csv,
-};
+use gearphase::sweep::{Continuation, Distinctness, Mode, SweepPlan, SweepRow, write_csv};
 
+use super::csv_journal::{CsvJournal, finish, report_unfinished};
 use super::grid::{
-    GridArgs, RunIdentity, Unfinished, check_budget, check_writable_file, interrupt_flag,
-    run_with_progress, worth_line,
+    GridArgs, RunIdentity, Unfinished, check_budget, interrupt_flag, run_with_progress, worth_line,
 };
 use super::{Choice, ParamArgs, SolveArgs, print_json, print_warnings};
 
@@ -59,31 +56,6 @@ struct Output<'a> {
     points: &'a [SweepRow],
 }
 
-/// The journal beside the output file.
-pub fn journal_path(csv: &Path) -> PathBuf {
-    let mut name = csv.file_name().unwrap_or_default().to_os_string();
-    name.push(".partial");
-    csv.with_file_name(name)
-}
-
-/// The lock beside the output file: one run at a time writes it and its journal.
-fn lock_path(csv: &Path) -> PathBuf {
-    let mut name = std::ffi::OsString::from(".");
-    name.push(csv.file_name().unwrap_or_default());
-    name.push(".lock");
-    csv.with_file_name(name)
-}
-
-/// Whether `journal` holds any row (a journal stopped before its first row does not count).
-pub fn journal_has_rows(journal: &Path) -> bool {
-    std::fs::read_to_string(journal).is_ok_and(|t| {
-        t.lines()
-            .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
-            .count()
-            > 1
-    })
-}
-
 pub fn run(a: SweepArgs) -> anyhow::Result<()> {
     let params = a.params.params()?;
     let model = Model::new(&params)?;
@@ -105,53 +77,13 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
     let plan = a.grid.plan(&model, mode)?;
     let budget = check_budget(&[(&model, &plan)], &settings, a.grid.force)?;
     let id = RunIdentity {
+        command: "sweep",
         params: &params,
         settings: &settings,
         plan: &plan,
     }
     .fingerprint();
-    if let Some(csv) = a.csv.as_deref() {
-        check_writable_file(csv)?;
-    }
-    // the journal and the lock live beside the file the CSV names (a FIFO or a device has no
-    // place beside it: such a run keeps no journal)
-    let target = match a.csv.as_deref() {
-        Some(csv) => match Destination::of(csv) {
-            Ok(Destination::File(p)) => Some(p),
-            Ok(Destination::Through(_)) => None,
-            Err(e) => anyhow::bail!("cannot write {}: {e}", csv.display()),
-        },
-        None => None,
-    };
-    let journal = target.as_deref().map(journal_path);
-    let _lock = match &target {
-        Some(t) => Some(OutputLock::acquire(
-            &lock_path(t),
-            &t.display().to_string(),
-            true,
-        )?),
-        None => None,
-    };
-    let mut resume = Vec::new();
-    if let Some(journal) = journal.as_deref() {
-        if a.resume {
-            if !journal.exists() {
-                anyhow::bail!(
-                    "nothing to resume: {} does not exist (run without --resume to start afresh)",
-                    journal.display()
-                );
-            }
-            resume = read_journal(journal, &id)?;
-            errln!("resuming: {} rows from {}", resume.len(), journal.display());
-        } else if journal_has_rows(journal) {
-            anyhow::bail!(
-                "{} holds the rows of an interrupted run: add --resume to complete it, or delete it to start afresh",
-                journal.display()
-            );
-        }
-    } else if a.resume {
-        anyhow::bail!("nothing to resume: --csv names a FIFO or a device, which keeps no journal");
-    }
+    let (place, resume) = CsvJournal::open(a.csv.as_deref(), id, a.resume)?;
     print_warnings(&model.warnings);
     errln!(
         "sweep: {} steady states (estimated {} on an idle machine)",
@@ -160,10 +92,7 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
     );
     let cancel = interrupt_flag()?;
     let label = format!("sweep {}", params.name);
-    let journal = match journal.as_deref() {
-        Some(j) => Some(Journal::start(j, &id, &resume)?),
-        None => None,
-    };
+    let journal = place.start(&resume)?;
     let run = run_with_progress(
         &model,
         &plan,
@@ -176,18 +105,7 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
     let rows = match run {
         Ok(rows) => rows,
         Err(Unfinished { error, rows }) => {
-            let total = plan.solves();
-            match &journal {
-                Some(j) if !rows.is_empty() => errln!(
-                    "kept {} finished rows in {}; rerun the same command with --resume to complete the {total} steady states",
-                    rows.len(),
-                    j.path().display()
-                ),
-                Some(j) => {
-                    let _ = std::fs::remove_file(j.path());
-                }
-                None => errln!("no --csv FILE given: the finished rows are not kept"),
-            }
+            report_unfinished(journal.as_ref(), rows.len(), plan.solves());
             return Err(match error {
                 gearphase::Error::Cancelled => anyhow::anyhow!("interrupted"),
                 e => e.into(),
@@ -195,10 +113,7 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         }
     };
     if let Some(csv) = &a.csv {
-        gearphase::io::write_atomic(csv, |w| write_csv(w, &rows))?;
-        if let Some(j) = &journal {
-            std::fs::remove_file(j.path())?;
-        }
+        finish(csv, journal.as_ref(), |w| write_csv(w, &rows))?;
         errln!("wrote {} rows to {}", rows.len(), csv.display());
     }
     summarize(&plan, &rows);

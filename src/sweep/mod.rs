@@ -26,4 +26,7 @@ pub use phase::{PhaseSweep, phase_sweep};
 pub use plan::{Continuation, Direction, Distinctness, Mode, SweepPlan, SweepRow};
 pub use range::{Axis, parse_axis};
 pub use run::{RowSink, run_sweep};
-pub use table::{SWEEP_HEADER, fingerprint, parse_csv, read_journal, write_csv, write_journal};
+pub use table::{
+    SWEEP_HEADER, fingerprint, journal_fingerprint, parse_csv, read_journal, write_csv,
+    write_journal,
+};

@@ -206,19 +206,33 @@ fn parse_numbered(text: &str, source: &Path) -> Result<Vec<(usize, SweepRow)>> {
     Ok(rows)
 }
 
-/// Read a journal, refusing one written by a different run (fingerprint mismatch).
-pub fn read_journal(path: &Path, fingerprint: &str) -> Result<Vec<SweepRow>> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+/// The fingerprint a journal's first line carries (the run that wrote it).
+pub fn journal_fingerprint(path: &Path) -> Result<String> {
+    let text = read_text(path)?;
+    fingerprint_of(&text, path).map(str::to_string)
+}
+
+fn read_text(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|source| Error::Io {
         path: path.into(),
         source,
-    })?;
+    })
+}
+
+fn fingerprint_of<'t>(text: &'t str, path: &Path) -> Result<&'t str> {
     let first = text.lines().next().unwrap_or("");
-    let Some(found) = first.strip_prefix(JOURNAL_MAGIC) else {
-        return Err(Error::Config {
+    first
+        .strip_prefix(JOURNAL_MAGIC)
+        .ok_or_else(|| Error::Config {
             path: path.into(),
             message: "not a gearphase sweep journal".into(),
-        });
-    };
+        })
+}
+
+/// Read a journal, refusing one written by a different run (fingerprint mismatch).
+pub fn read_journal(path: &Path, fingerprint: &str) -> Result<Vec<SweepRow>> {
+    let text = read_text(path)?;
+    let found = fingerprint_of(&text, path)?;
     if found != fingerprint {
         return Err(Error::Config {
             path: path.into(),
