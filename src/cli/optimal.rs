@@ -14,9 +14,9 @@ use gearphase::sweep::{
     optimal_distribution,
 };
 
+use super::csv_journal::{CsvJournal, finish, report_unfinished};
 use super::grid::{
-    GridArgs, Unfinished, check_budget, check_writable_file, interrupt_flag, run_with_progress,
-    worth_line,
+    GridArgs, RunIdentity, Unfinished, check_budget, interrupt_flag, run_with_progress, worth_line,
 };
 use super::{ParamArgs, SolveArgs, print_json, print_warnings};
 
@@ -34,12 +34,17 @@ pub struct OptimalArgs {
     /// Stage whose RMS is judged: 1 (u1', the paper's choice) or 2 (u3')
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(1..=2), help_heading = "Optimal phase")]
     pub stage: u8,
-    /// Write the distribution (one row per Omega) to this CSV file
+    /// Write the distribution (one row per Omega) to this CSV file (atomically); an interrupted
+    /// run keeps its finished grid rows in FILE.partial
     #[arg(long, value_name = "FILE", help_heading = "Output")]
     pub csv: Option<PathBuf>,
     /// Print JSON instead of the readable table
     #[arg(long, help_heading = "Output")]
     pub json: bool,
+    /// Complete an interrupted run from FILE.partial (same parameters, settings and grid as the
+    /// interrupted run)
+    #[arg(long, requires = "csv", help_heading = "Output")]
+    pub resume: bool,
 }
 
 /// Header of the distribution CSV.
@@ -104,23 +109,33 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
     let range = model.phasing.phase_range();
     gearphase::sweep::periodic_phase_grid(&plan.phases, range)?;
     check_budget(&[(&model, &plan)], &settings, a.grid.force)?;
-    if let Some(csv) = &a.csv {
-        check_writable_file(csv)?;
+    // --tolerance and --stage only judge the finished rows: they are not part of the run
+    let id = RunIdentity {
+        command: "optimal",
+        params: &params,
+        settings: &settings,
+        plan: &plan,
     }
+    .fingerprint();
+    let (place, resume) = CsvJournal::open(a.csv.as_deref(), id, a.resume)?;
     print_warnings(&model.warnings);
     let cancel = interrupt_flag()?;
+    let journal = place.start(&resume)?;
     let rows = run_with_progress(
         &model,
         &plan,
         &settings,
-        Vec::new(),
+        resume,
         &cancel,
         &format!("optimal {}", params.name),
-        None,
+        journal.as_ref(),
     )
-    .map_err(|Unfinished { error, .. }| match error {
-        gearphase::Error::Cancelled => anyhow::anyhow!("interrupted (nothing written)"),
-        e => e.into(),
+    .map_err(|Unfinished { error, rows }| {
+        report_unfinished(journal.as_ref(), rows.len(), plan.solves());
+        match error {
+            gearphase::Error::Cancelled => anyhow::anyhow!("interrupted"),
+            e => e.into(),
+        }
     })?;
     let d = optimal_distribution(
         &rows,
@@ -132,7 +147,7 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
         a.tolerance,
     )?;
     if let Some(csv) = &a.csv {
-        gearphase::io::write_atomic(csv, |w| write_distribution(w, &d))?;
+        finish(csv, journal.as_ref(), |w| write_distribution(w, &d))?;
         errln!("wrote {}", csv.display());
     }
     if a.json {
