@@ -160,22 +160,27 @@ fn journal_with_rows(csv: &Path) {
     kill(child);
 }
 
+/// Send `signal` to `child` once its journal next to `csv` holds two rows; its output.
+fn signal_after_rows(child: Child, csv: &Path, signal: &str) -> Output {
+    let t0 = Instant::now();
+    while journal_rows(csv) < 2 {
+        assert!(t0.elapsed() < Duration::from_secs(60), "no journal rows");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let status = Command::new("kill")
+        .args([signal, &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    child.wait_with_output().unwrap()
+}
+
 #[test]
 fn sighup_keeps_the_finished_rows() {
     let dir = scratch("sighup");
     let csv = dir.join("rows.csv");
     let child = sweep(&INDEPENDENT, &csv, false).spawn().unwrap();
-    let t0 = Instant::now();
-    while journal_rows(&csv) < 2 {
-        assert!(t0.elapsed() < Duration::from_secs(60), "no journal rows");
-        std::thread::sleep(Duration::from_millis(5));
-    }
-    let status = Command::new("kill")
-        .args(["-HUP", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
-    let out = child.wait_with_output().unwrap();
+    let out = signal_after_rows(child, &csv, "-HUP");
     assert!(!out.status.success());
     assert!(journal_rows(&csv) >= 2);
     finished(sweep(&INDEPENDENT, &csv, true).output().unwrap());
@@ -268,17 +273,7 @@ fn an_interrupted_optimal_resumes_only_with_its_own_options() {
     refused(&out, &["nothing to resume", "optimal.csv.partial"]);
     // Ctrl-C keeps the finished rows and says how to go on
     let child = optimal(&LONGER, false).spawn().unwrap();
-    let t0 = Instant::now();
-    while journal_rows(&csv) < 2 {
-        assert!(t0.elapsed() < Duration::from_secs(60), "no journal rows");
-        std::thread::sleep(Duration::from_millis(5));
-    }
-    let status = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
-    let out = child.wait_with_output().unwrap();
+    let out = signal_after_rows(child, &csv, "-INT");
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(err.contains("kept") && err.contains("--resume"), "{err}");

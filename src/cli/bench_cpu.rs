@@ -1,5 +1,6 @@
-//! The CPU time of the calling thread, for bench rows judged by CPU time: on a shared machine
-//! the wall clock of a run that lasts a fraction of a second is mostly other processes' time.
+//! The CPU time of the calling thread (or the whole process), for bench rows judged by CPU
+//! time: on a shared machine the wall clock of a run that lasts a fraction of a second is mostly
+//! other processes' time.
 
 use std::time::Instant;
 
@@ -26,21 +27,21 @@ pub fn process_cpu_seconds() -> Option<f64> {
 
 /// Wall and process CPU seconds (every thread's) of one run of `f`.
 pub fn timed_process<T>(f: impl FnOnce() -> T) -> (f64, Option<f64>, T) {
-    let cpu0 = process_cpu_seconds();
-    let t = Instant::now();
-    let out = f();
-    let wall = t.elapsed().as_secs_f64();
-    let cpu = cpu0.zip(process_cpu_seconds()).map(|(a, b)| b - a);
-    (wall, cpu, out)
+    timed_by(process_cpu_seconds, f)
 }
 
 /// Wall and CPU seconds of one run of `f` on this thread (CPU `None` where unmeasurable).
 pub fn timed<T>(f: impl FnOnce() -> T) -> (f64, Option<f64>, T) {
-    let cpu0 = thread_cpu_seconds();
+    timed_by(thread_cpu_seconds, f)
+}
+
+/// Wall seconds of one run of `f` and the CPU seconds `clock` counts over it.
+fn timed_by<T>(clock: fn() -> Option<f64>, f: impl FnOnce() -> T) -> (f64, Option<f64>, T) {
+    let cpu0 = clock();
     let t = Instant::now();
     let out = f();
     let wall = t.elapsed().as_secs_f64();
-    let cpu = cpu0.zip(thread_cpu_seconds()).map(|(a, b)| b - a);
+    let cpu = cpu0.zip(clock()).map(|(a, b)| b - a);
     (wall, cpu, out)
 }
 
