@@ -16,10 +16,11 @@ use crate::solve::{
 
 /// Shooting starts with the first period multiple `k` (1, 2, 4) whose scaled residual
 /// `|P_k(y) - y|` at the marched start is at most this: Newton from farther mostly fails, at
-/// many times the cost of marching. When none passes, `auto` marches and `shoot` tries `k = 1`.
+/// many times the cost of marching. When none passes, `shoot` tries `k = 1`; `auto` shoots
+/// only once one passes [`AUTO_START_RESIDUAL`].
 pub const START_RESIDUAL: f64 = 0.1;
-/// Stage-I cycles marched before shooting, rounded up to whole system periods (fewer if
-/// `transient_cycles` asks for less).
+/// Stage-I cycles `shoot` marches before shooting, rounded up to whole system periods (fewer
+/// if `transient_cycles` asks for less).
 pub const SHORT_TRANSIENT_CYCLES: u64 = 50;
 /// Newton iterations `auto` allows: from a marched start a periodic orbit converges in a few;
 /// a start that needs more is far from any, and marching decides (`shoot` allows the
