@@ -8,16 +8,20 @@ use crate::measure::Sample;
 use crate::model::Model;
 use crate::numfmt::{human_duration, num};
 
-/// Seconds per Runge-Kutta step of the reference engine on one core, measured and rounded up
-/// (docs/engine-perf.md, "Calibrated constants"). Used for every engine, so faster engines get a
-/// safe upper bound.
-pub const SECONDS_PER_RK_STEP: f64 = 2.5e-7;
+/// CPU seconds per Runge-Kutta step of the reference engine on one core, measured and rounded
+/// up (docs/estimates.md): the estimates' figure (`sweep::budget`).
+pub const SECONDS_PER_RK_STEP: f64 = 1.0e-7;
+
+/// Seconds per integration step that the refusal of one run assumes, for every engine: the
+/// reference step with room for a machine 2.5 times slower, so that no run a user can finish
+/// is refused, while years-long ones still are.
+pub const BOUND_SECONDS_PER_STEP: f64 = 2.5 * SECONDS_PER_RK_STEP;
 
 /// Estimated time above which a run is refused [s] (12 hours).
 pub const MAX_RUN_SECONDS: f64 = 12.0 * 3600.0;
 
 /// Integration steps per stage-I mesh cycle above which a run is refused (25 s a cycle at
-/// [`SECONDS_PER_RK_STEP`]; the exact engine counts its substeps in 32 bits).
+/// [`BOUND_SECONDS_PER_STEP`]; the exact engine counts its substeps in 32 bits).
 pub const MAX_STEPS_PER_CYCLE: f64 = 1e8;
 
 /// Memory one run may hold [bytes] (2 GiB) unless the environment raises it.
@@ -111,7 +115,7 @@ fn check_steps(
         ));
     }
     let (transient, record) = settings.window(period);
-    let seconds = (transient + record) as f64 * steps * SECONDS_PER_RK_STEP;
+    let seconds = (transient + record) as f64 * steps * BOUND_SECONDS_PER_STEP;
     if seconds > MAX_RUN_SECONDS {
         return Err(Error::invalid(
             "run length",

@@ -4,14 +4,11 @@ use serde::Serialize;
 
 use super::plan::SweepPlan;
 use crate::error::{Error, Result};
-use crate::solve::cost::record_memory_bytes;
+use crate::solve::cost::{SECONDS_PER_RK_STEP, record_memory_bytes};
 use crate::solve::{Engine, SolveSettings};
 
 pub use crate::numfmt::human_duration;
 
-/// CPU seconds per Runge-Kutta step of the reference engine, measured on the development
-/// machine and rounded up (docs/estimates.md).
-pub const SECONDS_PER_RK_STEP: f64 = 1.0e-7;
 /// CPU seconds per stage-I mesh cycle of the exact engine besides its substeps: the stiffness
 /// switches and contact crossings of the cycle (docs/estimates.md).
 pub const EXACT_SECONDS_PER_CYCLE: f64 = 0.8e-6;
