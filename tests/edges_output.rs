@@ -257,6 +257,45 @@ fn a_second_compare_into_one_directory_leaves_no_stale_files() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// `response` and `spectrum --out DIR` take the directory's lock too: a run into a directory
+/// another run holds is refused naming it, and writes nothing.
+#[test]
+fn response_and_spectrum_into_a_directory_in_use_are_refused() {
+    let dir = scratch("busy-response");
+    let lock = dir.join(".gearphase.lock");
+    let held = std::fs::File::create(&lock).unwrap();
+    std::fs::write(&lock, "pid 4242: gearphase compare (the other run)\n").unwrap();
+    held.try_lock().unwrap();
+    for cmd in ["response", "spectrum"] {
+        let out = Command::new(BIN)
+            .args([cmd, "--omega", "0.8", "--out"])
+            .arg(&dir)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{cmd}: {err}");
+        assert!(
+            err.contains("is in use by another gearphase run (pid 4242"),
+            "{cmd}: {err}"
+        );
+    }
+    let written: Vec<_> = std::fs::read_dir(&dir).unwrap().flatten().collect();
+    assert_eq!(written.len(), 1, "only the lock file: {written:?}");
+    drop(held);
+    let out = Command::new(BIN)
+        .args(["response", "--omega", "0.8", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(dir.join("response.csv").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 #[test]
 fn a_compare_into_a_directory_in_use_is_refused_naming_the_other_run() {
     let dir = scratch("busy");

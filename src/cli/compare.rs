@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use clap::{ArgAction, Args};
 
 use gearphase::Model;
-use gearphase::io::OutputLock;
+use gearphase::io::{DIR_LOCK_FILE, OutputLock};
 use gearphase::sweep::{
     DEFAULT_TOLERANCE_FRACTION, Direction, Journal, Mode, OptimalDistribution, SweepPlan, SweepRow,
     optimal_distribution, periodic_phase_grid, resonance_peaks, write_csv,
@@ -100,9 +100,6 @@ fn file_name(name: &str) -> String {
         })
         .collect()
 }
-
-/// The lock file in the output directory (kept: removing it would race a run that opened it).
-const LOCK_FILE: &str = ".gearphase.lock";
 
 /// The list of the files the last complete compare wrote into its directory.
 const MANIFEST: &str = ".gearphase-files";
@@ -253,7 +250,7 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     check_writable_dir(&a.out)?;
     // one compare at a time in DIR: a second one would interleave its files with this one's
     let _lock = OutputLock::acquire(
-        &a.out.join(LOCK_FILE),
+        &a.out.join(DIR_LOCK_FILE),
         &format!("output directory {}", a.out.display()),
         false,
     )?;

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use clap::{ArgAction, Args};
 use rayon::prelude::*;
 
+use gearphase::io::{DIR_LOCK_FILE, OutputLock};
 use gearphase::measure::{Spectrum, SpectrumAnalyzer, SteadyState, mesh_harmonics};
 use gearphase::orbit::steady_state_with;
 use gearphase::{Model, OperatingPoint};
@@ -55,12 +56,13 @@ pub struct ResponseArgs {
     pub cycles: u32,
 }
 
-/// Steady states with their time series at every phase, in parallel.
-fn solve_all(
-    params: &ParamArgs,
-    solve: &SolveArgs,
-    point: &PointArgs,
-) -> anyhow::Result<(Model, u32, f64, Vec<SteadyState>)> {
+/// What [`solve_all`] hands on: the model, samples per cycle, Omega, the steady states, and
+/// the lock on the output directory, held until the files are written.
+type Solved = (Model, u32, f64, Vec<SteadyState>, OutputLock);
+
+/// Steady states with their time series at every phase, in parallel, once the output
+/// directory is this run's alone.
+fn solve_all(params: &ParamArgs, solve: &SolveArgs, point: &PointArgs) -> anyhow::Result<Solved> {
     let model = Model::new(&params.params()?)?;
     let omega = point.speed.omega(&model, Some(DEFAULT_OMEGA))?;
     let mut settings = solve.settings()?;
@@ -69,6 +71,12 @@ fn solve_all(
         OperatingPoint::new(omega, p).validate()?;
     }
     check_writable_dir(&point.out)?;
+    // one run at a time in DIR, whichever command: a second would interleave its files
+    let lock = OutputLock::acquire(
+        &point.out.join(DIR_LOCK_FILE),
+        &format!("output directory {}", point.out.display()),
+        false,
+    )?;
     print_warnings(&model.warnings);
     warn_coarse_rk(&model, &settings, omega);
     note_long_run(&model, &settings, omega, point.phase.len());
@@ -85,7 +93,7 @@ fn solve_all(
     if cancel.load(std::sync::atomic::Ordering::Relaxed) {
         anyhow::bail!("interrupted (nothing written)");
     }
-    Ok((model, settings.samples_per_cycle, omega, states))
+    Ok((model, settings.samples_per_cycle, omega, states, lock))
 }
 
 pub fn run_spectrum(a: SpectrumArgs) -> anyhow::Result<()> {
@@ -98,7 +106,7 @@ pub fn run_spectrum(a: SpectrumArgs) -> anyhow::Result<()> {
             gearphase::numfmt::num(a.max_order)
         );
     }
-    let (model, spc, omega, states) = solve_all(&a.params, &a.solve, &a.point)?;
+    let (model, spc, omega, states, _lock) = solve_all(&a.params, &a.solve, &a.point)?;
     let spectra: Vec<[Spectrum; 2]> = states
         .iter()
         .map(|s| {
@@ -220,7 +228,7 @@ pub fn run_response(a: ResponseArgs) -> anyhow::Result<()> {
             a.solve.record_cycles
         );
     }
-    let (_model, spc, omega, states) = solve_all(&a.params, &a.solve, &a.point)?;
+    let (_model, spc, omega, states, _lock) = solve_all(&a.params, &a.solve, &a.point)?;
     let keep = (a.cycles * spc) as usize;
     let tail = |s: &SteadyState| {
         let v = &s.series.as_ref().expect("series kept").samples;

@@ -8,6 +8,10 @@ use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
 
+/// The lock file of an output directory (`compare --out`, `response`/`spectrum --out`): one
+/// run at a time writes into a directory, whichever command it is.
+pub const DIR_LOCK_FILE: &str = ".gearphase.lock";
+
 /// A held lock; released (and its file removed, if asked) when dropped.
 #[derive(Debug)]
 pub struct OutputLock {

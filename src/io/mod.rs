@@ -10,7 +10,7 @@ use std::io::{BufWriter, Write};
 use std::path::Path;
 
 pub use destination::{Destination, temporary_beside};
-pub use lock::OutputLock;
+pub use lock::{DIR_LOCK_FILE, OutputLock};
 
 use crate::error::{Error, Result};
 use crate::measure::TimeSeries;
