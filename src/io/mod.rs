@@ -102,16 +102,19 @@ pub const SERIES_HEADER: &str = "tau,u1,u1_dot,u2,u2_dot,u3,u3_dot,k1_rel,k2_rel
 
 /// Write a time series as CSV: `tau, u1, u1', u2, u2', u3, u3', k1/kbar1, k2/kbar2`.
 pub fn write_series_csv(path: &Path, series: &TimeSeries) -> Result<()> {
-    write_atomic(path, |w| {
-        writeln!(w, "{SERIES_HEADER}")?;
-        for s in &series.samples {
-            let y = s.y;
-            writeln!(
-                w,
-                "{},{},{},{},{},{},{},{},{}",
-                s.tau, y[0], y[3], y[1], y[4], y[2], y[5], s.kappa[0], s.kappa[1]
-            )?;
-        }
-        Ok(())
-    })
+    write_atomic(path, |w| write_series(w, series))
+}
+
+/// The CSV of [`write_series_csv`] (header and rows) on `w`.
+pub fn write_series(w: &mut dyn Write, series: &TimeSeries) -> std::io::Result<()> {
+    writeln!(w, "{SERIES_HEADER}")?;
+    for s in &series.samples {
+        let y = s.y;
+        writeln!(
+            w,
+            "{},{},{},{},{},{},{},{},{}",
+            s.tau, y[0], y[3], y[1], y[4], y[2], y[5], s.kappa[0], s.kappa[1]
+        )?;
+    }
+    Ok(())
 }

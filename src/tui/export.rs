@@ -7,7 +7,7 @@ use std::io::Write;
 use std::path::Path;
 use std::time::{SystemTime, UNIX_EPOCH};
 
-use crate::io::{SERIES_HEADER, write_atomic};
+use crate::io::{write_atomic, write_series};
 
 use super::app::App;
 
@@ -31,18 +31,7 @@ pub fn export(app: &App, dir: &Path) -> Result<String, String> {
     let measured = app.live.as_ref().and_then(|l| l.measured.clone());
     match &measured {
         Some(m) => {
-            write("series", &|w| {
-                writeln!(w, "{SERIES_HEADER}")?;
-                for s in &m.series.samples {
-                    let y = s.y;
-                    writeln!(
-                        w,
-                        "{},{},{},{},{},{},{},{},{}",
-                        s.tau, y[0], y[3], y[1], y[4], y[2], y[5], s.kappa[0], s.kappa[1]
-                    )?;
-                }
-                Ok(())
-            })?;
+            write("series", &|w| write_series(w, &m.series))?;
             write("spectrum", &|w| {
                 writeln!(w, "order,amplitude_u1_dot,amplitude_u3_dot")?;
                 let [a, b] = &m.spectrum;
