@@ -144,18 +144,8 @@ fn bare_pair(
             "invalid --pair: give two whole tooth counts ZA,ZB from 5 to 10000 (gear A drives)"
         ),
     };
-    let mut spec = PairSpec {
-        teeth,
-        module: p.module_mm * 1e-3,
-        alpha0: p.pressure_angle_deg.to_radians(),
-        addendum_coeff: p.addendum_coeff,
-        clearance_coeff: p.clearance_coeff,
-        face_width: p.face_width_mm * 1e-3,
-        youngs_modulus: p.youngs_modulus_pa,
-        poisson: p.poisson,
-        bore_diameter: [0.0; 2],
-        contact_ratio: 0.0,
-    };
+    // bores and contact ratio follow from the gears
+    let mut spec = gearphase::model::pair_of(p, teeth, [0.0; 2], 0.0);
     let gears = spec.gears();
     spec.bore_diameter = match a.params.bore_mm.as_ref().map(|l| l.0.as_slice()) {
         None => gears.map(|g| default_bore_diameter(g.root_radius)),

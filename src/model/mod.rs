@@ -451,8 +451,20 @@ fn pair_spec(params: &GearTrainParams, gears: &[Gear; 4], j: usize, eps: f64) ->
         Some(d) => d[i] * 1e-3,
         None => default_bore_diameter(gears[i].root_radius),
     };
+    let teeth = [gears[2 * j].teeth, gears[2 * j + 1].teeth];
+    pair_of(params, teeth, [bore(2 * j), bore(2 * j + 1)], eps)
+}
+
+/// A pair of `teeth` with the tooth form, width and material of `params` (in SI units), the hub
+/// bores `bore_diameter` [m] and the contact ratio `contact_ratio`.
+pub fn pair_of(
+    params: &GearTrainParams,
+    teeth: [u32; 2],
+    bore_diameter: [f64; 2],
+    contact_ratio: f64,
+) -> PairSpec {
     PairSpec {
-        teeth: [gears[2 * j].teeth, gears[2 * j + 1].teeth],
+        teeth,
         module: params.module_mm * 1e-3,
         alpha0: params.pressure_angle_deg.to_radians(),
         addendum_coeff: params.addendum_coeff,
@@ -460,8 +472,8 @@ fn pair_spec(params: &GearTrainParams, gears: &[Gear; 4], j: usize, eps: f64) ->
         face_width: params.face_width_mm * 1e-3,
         youngs_modulus: params.youngs_modulus_pa,
         poisson: params.poisson,
-        bore_diameter: [bore(2 * j), bore(2 * j + 1)],
-        contact_ratio: eps,
+        bore_diameter,
+        contact_ratio,
     }
 }
 
