@@ -58,16 +58,18 @@ pub fn fmt_axis(v: f64) -> String {
     }
 }
 
+/// Smallest and largest finite value, `None` when there is none.
+pub fn finite_bounds(values: impl Iterator<Item = f64>) -> Option<[f64; 2]> {
+    values.filter(|v| v.is_finite()).fold(None, |b, v| {
+        Some(b.map_or([v, v], |[lo, hi]: [f64; 2]| [lo.min(v), hi.max(v)]))
+    })
+}
+
 /// Range of finite values with a margin, never empty.
 pub fn padded_range(values: impl Iterator<Item = f64>) -> [f64; 2] {
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for v in values.filter(|v| v.is_finite()) {
-        lo = lo.min(v);
-        hi = hi.max(v);
-    }
-    if !lo.is_finite() {
+    let Some([lo, hi]) = finite_bounds(values) else {
         return [0.0, 1.0];
-    }
+    };
     let span = (hi - lo).max(1e-9 * hi.abs().max(1.0));
     [lo - 0.05 * span, hi + 0.05 * span]
 }

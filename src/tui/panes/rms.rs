@@ -198,14 +198,9 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
 /// Smallest and largest finite value, widened about its middle to at least `min_span`;
 /// `[0, 1]` when there is none.
 fn own_range(values: impl Iterator<Item = f64>, min_span: f64) -> [f64; 2] {
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for v in values.filter(|v| v.is_finite()) {
-        lo = lo.min(v);
-        hi = hi.max(v);
-    }
-    if !lo.is_finite() {
+    let Some([lo, hi]) = super::finite_bounds(values) else {
         return [0.0, 1.0];
-    }
+    };
     let grow = 0.5 * (min_span - (hi - lo)).max(0.0);
     [lo - grow, hi + grow]
 }
