@@ -108,11 +108,9 @@ pub fn tooth_flexibility(tooth: &Tooth, r: f64, e: f64, nu: f64) -> ToothFlexibi
     }
 }
 
-/// Contact flexibility of the pair per unit width, `4 (1 - nu^2) / (pi E)` (the paper's
-/// `lambda_pv`; the same line-contact term as Yang & Sun 1985).
-pub fn contact_flexibility(e: f64, nu: f64) -> f64 {
-    4.0 * (1.0 - nu * nu) / (PI * e)
-}
+/// Contact flexibility of the pair per unit width, `4 (1 - nu^2) / (pi E)`: the paper's
+/// `lambda_pv` is the same line-contact term as the energy method's (Yang & Sun 1985).
+pub use super::energy::hertz_compliance as contact_flexibility;
 
 /// Stiffness [N/m] of one tooth pair touching at `radius` (on gears a and b).
 pub fn pair_stiffness(spec: &PairSpec, radius: [f64; 2]) -> f64 {
