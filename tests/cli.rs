@@ -1,23 +1,7 @@
 //! The command line as a user runs it: JSON fields, CSV output, and every bad input.
 
-use std::process::{Command, Output};
-
-fn gearphase(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gearphase"))
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = gearphase(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("stdout is JSON")
-}
+mod cli_support;
+use cli_support::{gearphase, json};
 
 /// Runs `args`, expects failure with a message naming `needle` and no panic.
 fn refused(args: &[&str], needle: &str) {

@@ -2,7 +2,8 @@
 //! not use beyond its short transient: the same RMS where marching settles on a periodic orbit,
 //! marching's own result where `auto` falls back, and the flag through every front end.
 
-use std::process::{Command, Output};
+mod cli_support;
+use cli_support::{gearphase, json};
 
 use gearphase::model::Model;
 use gearphase::orbit::{SteadyOutcome, SteadyPath, steady_state_with};
@@ -242,23 +243,6 @@ fn sweep_tables_carry_the_path_and_read_old_tables_as_marched() {
 }
 
 // ---------------------------------------------------------------- the CLI
-
-fn gearphase(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gearphase"))
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = gearphase(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
 
 #[test]
 fn every_command_takes_the_flag_and_reports_the_path() {

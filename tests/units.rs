@@ -1,7 +1,8 @@
 //! Physical units: Omega <-> stage-I mesh Hz <-> input rpm, and the DTE velocity scale.
 
 use std::f64::consts::PI;
-use std::process::Command;
+mod cli_support;
+use cli_support::{gearphase, json};
 
 use gearphase::units::{Speed, Units};
 use gearphase::{GearTrainParams, Model};
@@ -58,19 +59,6 @@ fn ratio1_matches_the_hand_calculation() {
     assert!(close(u.velocity_m_per_s(1.0), 3.3877));
 }
 
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = Command::new(env!("CARGO_BIN_EXE_gearphase"))
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
-
 #[test]
 fn simulate_takes_rpm_and_mesh_hz_for_omega() {
     let by_rpm = json(&[
@@ -104,10 +92,7 @@ fn speed_options_exclude_each_other() {
         &["simulate", "--omega", "0.8", "--rpm", "43000"][..],
         &["sweep", "--rpm", "1000:2000:3", "--mesh-hz", "100"][..],
     ] {
-        let out = Command::new(env!("CARGO_BIN_EXE_gearphase"))
-            .args(args)
-            .output()
-            .unwrap();
+        let out = gearphase(args);
         assert!(!out.status.success());
         assert!(String::from_utf8_lossy(&out.stderr).contains("cannot be used with"));
     }
@@ -116,10 +101,7 @@ fn speed_options_exclude_each_other() {
 #[test]
 fn quiet_leaves_the_geometry_warnings_out() {
     let run = |args: &[&str]| {
-        let out = Command::new(env!("CARGO_BIN_EXE_gearphase"))
-            .args(args)
-            .output()
-            .unwrap();
+        let out = gearphase(args);
         assert!(out.status.success());
         String::from_utf8(out.stderr).unwrap()
     };

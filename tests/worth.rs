@@ -1,27 +1,24 @@
 //! The worth of an optimal phase (worst phase, max, min, reduction) in `phase-sweep --json`,
 //! checked against a brute-force pass over the sweep's own rows.
 
-use std::process::Command;
+mod cli_support;
+use cli_support::json;
 
 fn phase_sweep(args: &[&str]) -> serde_json::Value {
-    let out = Command::new(env!("CARGO_BIN_EXE_gearphase"))
-        .arg("phase-sweep")
-        .args(args)
-        .args([
-            "--json",
-            "--transient-cycles",
-            "60",
-            "--record-cycles",
-            "20",
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
+    let short = [
+        "--json",
+        "--transient-cycles",
+        "60",
+        "--record-cycles",
+        "20",
+    ];
+    let args: Vec<&str> = ["phase-sweep"]
+        .iter()
+        .chain(args)
+        .chain(&short)
+        .copied()
+        .collect();
+    json(&args)
 }
 
 fn floats(v: &serde_json::Value) -> Vec<f64> {

@@ -1,0 +1,24 @@
+//! Running the `gearphase` binary in the command-line tests (shared by several tests/*.rs).
+
+#![allow(dead_code)]
+
+use std::process::{Command, Output};
+
+/// The binary's output for `args`.
+pub fn gearphase(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gearphase"))
+        .args(args)
+        .output()
+        .expect("binary runs")
+}
+
+/// The JSON `args` print, asserting that the run succeeded (its stderr otherwise).
+pub fn json(args: &[&str]) -> serde_json::Value {
+    let out = gearphase(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("stdout is JSON")
+}
