@@ -18,6 +18,7 @@ use crate::error::{Error, Result};
 use crate::gear::{Gear, MeshGeometry, undercut_limit};
 use crate::params::{ContactRatioMode, GearTrainParams};
 use crate::phase::TwoStagePhasing;
+use crate::solve::exact::SystemsCache;
 use crate::stiffness::{
     MeshCurve, PairSpec, RectangularWave, Staircase, StiffnessMethod, Tvms, default_bore_diameter,
 };
@@ -142,6 +143,8 @@ pub struct Model {
     pub te: [f64; 2],
     pub phasing: TwoStagePhasing,
     pub warnings: Vec<GeometryWarning>,
+    /// The exact engine's systems, built on first use and shared by its engines of every Omega.
+    pub(crate) systems: SystemsCache,
 }
 
 impl Model {
@@ -319,6 +322,7 @@ impl Model {
             te,
             phasing: TwoStagePhasing::new(teeth),
             warnings,
+            systems: SystemsCache::default(),
         };
         checks::check_derived(&model)?;
         Ok(model)

@@ -32,6 +32,7 @@ mod segment;
 mod shared;
 #[doc(hidden)]
 pub mod system;
+mod systems_cache;
 
 use std::cell::{Cell, RefCell};
 use std::sync::Arc;
@@ -50,6 +51,7 @@ pub(crate) use self::segment::ExactSegment;
 use self::shared::RMS_ROWS;
 pub use self::shared::{OmegaCache, Shared};
 use self::system::{CONTACTS, PLAIN, WITH_TE, level_index, physical, state_count, state_index};
+pub(crate) use self::systems_cache::SystemsCache;
 use super::observer::{Observer, SegmentIntegrals};
 use super::round;
 use super::schedule::MeshSchedule;

@@ -11,7 +11,7 @@ use std::sync::{Arc, Mutex, OnceLock};
 use super::expm::Mat;
 use super::ladder::Ladder;
 use super::sampling::SampleTable;
-use super::system::{Lti, state_count};
+use super::system::{Lti, PLAIN, state_count};
 use crate::model::Model;
 use crate::solve::{RmsMethod, SolveSettings};
 
@@ -20,7 +20,8 @@ pub const RMS_ROWS: [usize; 2] = [3, 5];
 
 /// The Omega-only parts of the exact engine with augmented dimension `N`.
 pub struct Shared<const N: usize> {
-    pub lti: Lti<N>,
+    /// The model's systems (shared by all its engines without transmission error).
+    pub lti: Arc<Lti<N>>,
     /// `d tau / d c = 2 pi / Omega`, and its inverse (products in the loop, not divisions).
     pub dtau_dc: f64,
     pub dc_dtau: f64,
@@ -38,7 +39,7 @@ impl<const N: usize> Shared<N> {
         let dtau_dc = 2.0 * std::f64::consts::PI / omega;
         let sample_dt = dtau_dc / settings.samples_per_cycle as f64;
         Shared {
-            lti: Lti::new(model, omega),
+            lti: systems(model, omega),
             dtau_dc,
             dc_dtau: 1.0 / dtau_dc,
             sample_dt,
@@ -87,6 +88,18 @@ impl<const N: usize> Shared<N> {
     pub fn sample_built(&self, s: usize) -> Option<&SampleTable<N>> {
         self.sample[s].get()
     }
+}
+
+/// The systems of `model` at `omega`: the model's own without transmission error (they carry
+/// no Omega, `systems_cache`), else built for this Omega.
+fn systems<const N: usize>(model: &Model, omega: f64) -> Arc<Lti<N>> {
+    if N == PLAIN {
+        let plain: Arc<dyn Any + Send + Sync> = model.systems.plain(model);
+        if let Ok(lti) = plain.downcast::<Lti<N>>() {
+            return lti;
+        }
+    }
+    Arc::new(Lti::new(model, omega))
 }
 
 /// Omegas kept at once (grids run Omega by Omega, a thread at a time on each); the oldest goes
