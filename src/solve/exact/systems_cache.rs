@@ -36,7 +36,14 @@ impl Key {
 
 /// The model's systems without transmission error, once built (see the module notes).
 #[derive(Default)]
-pub struct SystemsCache(Mutex<Option<Arc<(Key, Arc<Lti<PLAIN>>)>>>);
+pub struct SystemsCache(Mutex<Option<Kept>>);
+
+/// The systems and the numbers they were built from.
+#[derive(Clone)]
+struct Kept {
+    key: Key,
+    lti: Arc<Lti<PLAIN>>,
+}
 
 impl SystemsCache {
     /// The systems of `model` (which holds this cache), built now if the model changed since.
@@ -44,13 +51,16 @@ impl SystemsCache {
         let key = Key::of(model);
         let mut slot = self.0.lock().unwrap_or_else(|e| e.into_inner());
         if let Some(kept) = slot.as_ref()
-            && kept.0 == key
+            && kept.key == key
         {
-            return Arc::clone(&kept.1);
+            return Arc::clone(&kept.lti);
         }
         // the oscillators' frequencies enter only their rows, which N = 7 does not have
         let lti = Arc::new(Lti::<PLAIN>::new(model, 0.0));
-        *slot = Some(Arc::new((key, Arc::clone(&lti))));
+        *slot = Some(Kept {
+            key,
+            lti: Arc::clone(&lti),
+        });
         lti
     }
 }
