@@ -7,11 +7,12 @@ use std::process::{Command, Output};
 use nalgebra::{Complex, Matrix6};
 
 use gearphase::measure::Impact;
+use gearphase::model::Contact;
 use gearphase::model::Model;
 use gearphase::orbit::{
     Critical, Orbit, OrbitError, OrbitSettings, PeriodMap, measure, scaled_residual, shoot_on,
 };
-use gearphase::solve::MeshSchedule;
+use gearphase::solve::{MeshSchedule, Observer, Segment, Simulation};
 use gearphase::{GearTrainParams, OperatingPoint, SolveSettings, steady_state};
 
 fn ratio1() -> Model {
@@ -124,6 +125,62 @@ fn linear_monodromy(model: &Model, omega: f64, phase: f64, k: u32) -> Matrix6<f6
         }
     }
     m
+}
+
+/// A flow the exact engine handed with a segment: `(flow, kappa, contact, cycles)`.
+type Flow = (Matrix6<f64>, [f64; 2], [Contact; 2], f64);
+
+/// The flows handed, and the count of all segments.
+#[derive(Default)]
+struct Flows(Vec<Flow>, usize);
+
+impl Observer for Flows {
+    fn segment(&mut self, seg: &dyn Segment) {
+        self.1 += 1;
+        if let Some(flow) = seg.flow() {
+            let len = seg.end() - seg.start();
+            self.0.push((flow, seg.kappa(), seg.contact(), len));
+        }
+    }
+}
+
+/// A whole schedule piece the exact engine takes in its cached substeps hands their power as
+/// its flow: equal to `e^{A t}` by the Taylor series, `A` built from `K`, `C` and the piece's
+/// stiffness and contact, to 1e-12; with contact lost (Omega 0.8) and kept (1.3), and with the
+/// transmission error's oscillators in the state.
+#[test]
+fn whole_pieces_hand_the_power_of_their_substeps_as_flow() {
+    let mut with_te = GearTrainParams::load("ratio1").unwrap();
+    with_te.te_amplitude_mm = [0.01, 0.01];
+    let with_te = Model::new(&with_te).unwrap();
+    let plain = ratio1();
+    for (model, omega) in [(&plain, 0.8), (&plain, 1.3), (&with_te, 0.8)] {
+        let op = OperatingPoint::new(omega, 0.0);
+        let mut sim = Simulation::new(model, op, &SolveSettings::default()).unwrap();
+        let mut flows = Flows::default();
+        sim.advance_to(40.0, Some(&mut flows)).unwrap();
+        // at 1.3 contact is kept after the first periods: nearly every piece is whole
+        let (whole, all) = (flows.0.len(), flows.1);
+        let least = if omega == 1.3 { all * 9 / 10 } else { 10 };
+        assert!(
+            whole >= least,
+            "Omega {omega}: {whole} flows of {all} segments"
+        );
+        let dtau_dc = 2.0 * std::f64::consts::PI / omega;
+        for (flow, kappa, contact, len) in &flows.0 {
+            let on = |c: Contact| f64::from(u8::from(c != Contact::Separated));
+            let d = [kappa[0] * on(contact[0]), 1.0, kappa[1] * on(contact[1])];
+            let a = Matrix6::from_fn(|r, c| match (r < 3, c < 3) {
+                (true, true) => 0.0,
+                (true, false) => f64::from(u8::from(c - 3 == r)),
+                (false, true) => -model.k[r - 3][c] * d[c],
+                (false, false) => -model.c[r - 3][c - 3],
+            });
+            let want = taylor_exp(&a, len * dtau_dc);
+            let err = max_abs(&(flow - want)) / max_abs(&want);
+            assert!(err <= 1e-12, "Omega {omega}: {err:e}");
+        }
+    }
 }
 
 fn sorted_eigenvalues(m: &Matrix6<f64>) -> Vec<Complex<f64>> {

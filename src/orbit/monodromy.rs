@@ -19,7 +19,9 @@ use crate::solve::exact::expm::expm;
 use crate::solve::{Observer, Segment};
 
 /// `e^{A dtau}` per (stiffness levels, contact, dtau bits): the whole pieces recur every
-/// period and every Newton iteration. Formed by the exact engine's scaling and squaring
+/// period and every Newton iteration. A whole piece hands its flow ([`Segment::flow`]: the
+/// power of the engine's substep exponential, a few products); the rest (segments ending on a
+/// crossing) are formed by the exact engine's scaling and squaring
 /// (`solve::exact::expm`: a degree-12 Taylor polynomial in five products, then the
 /// squarings), several times cheaper than nalgebra's Pade `exp` with its norm estimates.
 /// Keyed by a cheap multiplicative hash: most lengths (those ending on a crossing) are met
@@ -230,7 +232,10 @@ impl Observer for MonodromyObserver<'_> {
         let e = *self
             .cache
             .entry((levels, contact, dtau.to_bits()))
-            .or_insert_with(|| expm(&model.dynamic_matrix(levels, contact), dtau));
+            .or_insert_with(|| {
+                seg.flow()
+                    .unwrap_or_else(|| expm(&model.dynamic_matrix(levels, contact), dtau))
+            });
         self.product = e * self.product;
         if let Some(d) = &mut self.omega {
             let s = e * nalgebra::Vector6::from(d.s);

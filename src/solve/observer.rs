@@ -42,6 +42,12 @@ pub trait Segment {
     fn request_sample_sums(&self, _c_first: f64, _n: u64, _half: Half) -> bool {
         false
     }
+    /// The flow of the physical state over the whole segment, `d y(end) / d y(start)`, when the
+    /// engine formed the segment from its own cached exponentials (the exact engine's whole
+    /// substeps); `None` otherwise, and the caller forms `e^{A dtau}` itself.
+    fn flow(&self) -> Option<nalgebra::Matrix6<f64>> {
+        None
+    }
 }
 
 /// Receives the solution segment by segment.

@@ -452,10 +452,15 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             sum: [0, 1].map(|m| open.acc[m][0] / self.shared.dtau_dc),
             sumsq: [0, 1].map(|m| open.acc[m][1] / self.shared.dtau_dc),
         });
+        // the whole piece in whole cached substeps: its flow is their power
+        let slot = self.step_slot[run.plan.class * CONTACTS + s % CONTACTS];
+        let whole =
+            open.c == run.t0 && c1 == run.grid_point(run.plan.substeps as f64) && slot != EMPTY;
         let seg = ExactSegment {
             c0: open.c,
             c1,
             z0: open.z,
+            substeps: whole.then(|| (&self.steps[slot as usize], run.plan.substeps)),
             contact,
             kappa: run.kappa,
             a: &self.shared.lti.fast[s],

@@ -2,7 +2,9 @@
 
 use std::cell::{Cell, RefCell};
 
-use super::expm::{Operator, Series, Vector};
+use nalgebra::Matrix6;
+
+use super::expm::{Mat, Operator, Series, Vector};
 use super::sampling::{DueSums, Offer, SampleTable, SumLedger};
 use super::shared::Shared;
 use super::system::Structured;
@@ -19,6 +21,9 @@ pub struct ExactSegment<'a, const N: usize> {
     pub c0: f64,
     pub c1: f64,
     pub z0: Vector<N>,
+    /// When the segment is its whole piece taken in the piece's `m` whole substeps: the
+    /// substep exponential `e^{A h}` and `m` (the segment's flow is its power).
+    pub substeps: Option<(&'a Mat<N>, u32)>,
     pub contact: [Contact; 2],
     pub kappa: [f64; 2],
     /// `A` of the segment's state, applied through its structure (for the series).
@@ -107,6 +112,16 @@ impl<const N: usize> Segment for ExactSegment<'_, N> {
     }
     /// Summed at once, or deferred to the end of the run when the ledger takes them. A second
     /// request on the segment is declined (the caller then samples).
+    /// `(e^{A h})^m` restricted to the physical state: `A` is block upper triangular (the
+    /// oscillators and the constant do not depend on `y`), so that block of the power is the
+    /// power of the block. The same products as the engine's state took, so it is the
+    /// derivative of the flow as computed.
+    fn flow(&self) -> Option<Matrix6<f64>> {
+        let (e, m) = self.substeps?;
+        let block: Matrix6<f64> = e.fixed_view::<6, 6>(0, 0).into_owned();
+        Some(power(block, m))
+    }
+
     fn request_sample_sums(&self, c_first: f64, n: u64, half: Half) -> bool {
         let sample = self.sample();
         if !sample.has_sums() || self.due.get().is_some() {
@@ -126,5 +141,23 @@ impl<const N: usize> Segment for ExactSegment<'_, N> {
             }));
         }
         true
+    }
+}
+
+/// `b^m` (`m >= 1`) by repeated squaring.
+fn power(mut b: Matrix6<f64>, mut m: u32) -> Matrix6<f64> {
+    let mut out: Option<Matrix6<f64>> = None;
+    loop {
+        if m & 1 == 1 {
+            out = Some(match out {
+                Some(o) => o * b,
+                None => b,
+            });
+        }
+        m >>= 1;
+        if m == 0 {
+            return out.unwrap_or_else(Matrix6::identity);
+        }
+        b = b * b;
     }
 }
