@@ -107,6 +107,9 @@ pub fn steady_state_with_in(
 ) -> Result<SteadyOutcome> {
     settings.validate()?;
     let march = || steady_state_in(model, op, settings, cache);
+    // the march and the period maps of one point share the Omega's parts, a grid's or their own
+    let own = OmegaCache::default();
+    let shared = Some(cache.unwrap_or(&own));
     match settings.steady {
         Steady::March => Ok(SteadyOutcome {
             state: march()?,
@@ -115,15 +118,16 @@ pub fn steady_state_with_in(
             fallback: None,
         }),
         Steady::Shoot => {
-            let start = short_transient(model, op, settings, cache)?;
-            let k = screen(model, op, start.0, settings, cache)?;
-            let shot = shoot_doubling(model, op, start, k, None, settings, cache).map_err(|e| {
-                Error::Shooting {
-                    omega: op.omega,
-                    phase: op.phase,
-                    message: failure(&e),
-                }
-            })?;
+            let start = short_transient(model, op, settings, shared)?;
+            let k = screen(model, op, start.0, settings, shared)?;
+            let shot =
+                shoot_doubling(model, op, start, k, None, settings, shared).map_err(|e| {
+                    Error::Shooting {
+                        omega: op.omega,
+                        phase: op.phase,
+                        message: failure(&e),
+                    }
+                })?;
             Ok(SteadyOutcome {
                 state: shot.state,
                 path: SteadyPath::Shoot,
@@ -131,7 +135,7 @@ pub fn steady_state_with_in(
                 fallback: None,
             })
         }
-        Steady::Auto => auto(model, op, settings, cache),
+        Steady::Auto => auto(model, op, settings, shared),
     }
 }
 

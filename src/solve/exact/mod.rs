@@ -42,8 +42,7 @@ use self::crossing::{
     exit_on_state, first_exit,
 };
 use self::expm::{
-    Mat, Operator, Poly, Row, SERIES_TERMS, Series, StepIntegrals, Vector, expm,
-    expm_with_integrals,
+    Mat, Operator, Poly, Row, SERIES_TERMS, Series, StepIntegrals, Vector, expm_with_integrals,
 };
 use self::ladder::{Ladder, within_step};
 use self::sampling::SumLedger;
@@ -374,9 +373,10 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             if self.shared.exact_rms {
                 self.fill_both(k, s, h);
             } else {
+                let (e, formed) = self.shared.step(s, h);
                 self.step_slot[k] = self.steps.len() as u32;
-                self.steps.push(expm(&self.shared.lti.a[s], h));
-                self.stats.exponentials += 1;
+                self.steps.push(e);
+                self.stats.exponentials += formed as u64;
             }
         }
         self.step_slot[k] as usize

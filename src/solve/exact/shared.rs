@@ -6,9 +6,10 @@
 //! each engine.
 
 use std::any::Any;
+use std::collections::HashMap;
 use std::sync::{Arc, Mutex, OnceLock};
 
-use super::expm::Mat;
+use super::expm::{Mat, expm};
 use super::ladder::Ladder;
 use super::sampling::SampleTable;
 use super::system::{Lti, PLAIN, state_count};
@@ -32,6 +33,9 @@ pub struct Shared<const N: usize> {
     pub exact_rms: bool,
     sample: Vec<OnceLock<SampleTable<N>>>,
     ladder: Vec<OnceLock<Ladder<N>>>,
+    /// Substep exponentials `e^{A_s h}` per `(h bits, s)`: the engines of one operating point
+    /// (an `auto` point's march and its period maps) take the same substeps.
+    steps: Mutex<HashMap<(u64, usize), Mat<N>>>,
 }
 
 impl<const N: usize> Shared<N> {
@@ -47,6 +51,7 @@ impl<const N: usize> Shared<N> {
             exact_rms: settings.rms == RmsMethod::Exact,
             sample: (0..state_count(model)).map(|_| OnceLock::new()).collect(),
             ladder: (0..state_count(model)).map(|_| OnceLock::new()).collect(),
+            steps: Mutex::new(HashMap::new()),
         }
     }
 
@@ -82,6 +87,20 @@ impl<const N: usize> Shared<N> {
     /// The ladder of state `s` up to the longest substep (`1 / rho`), built on first use.
     pub fn ladder(&self, s: usize) -> &Ladder<N> {
         self.ladder[s].get_or_init(|| Ladder::new(&self.lti.a[s], 1.0 / self.lti.rho))
+    }
+
+    /// `e^{A_s h}`, and whether this call formed it. The same bits whoever forms it, so a
+    /// point's result does not depend on which engines ran before it.
+    pub fn step(&self, s: usize, h: f64) -> (Mat<N>, bool) {
+        let key = (h.to_bits(), s);
+        let lock = || self.steps.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(e) = lock().get(&key) {
+            return (*e, false);
+        }
+        // formed outside the lock: another thread may form it too, to the same bits
+        let e = expm(&self.lti.a[s], h);
+        lock().insert(key, e);
+        (e, true)
     }
 
     /// The sample table of state `s` if it is built.
