@@ -9,7 +9,9 @@
 //! (`S_2n = S_n + (E^n)^T S_n E^n`). A run of `n` samples is taken as blocks of the binary
 //! digits of `n - n mod 8`, `z_0` advanced by `E^(8 2^i)` between blocks, and its last
 //! `n mod 8` samples one by one from those rows. The sums are the sample-by-sample ones
-//! regrouped (to round-off); a table is about 7 KB per state.
+//! regrouped (to round-off); a table is about 7 KB per state. Centred on the drift solution
+//! (no transmission error), the constant coordinate of `z - z_a` is zero and stays zero, so the
+//! tables are formed on the six physical coordinates alone ([`Tables::Physical`]).
 //!
 //! A periodic response repeats its segments exactly: the same state and the same number of
 //! samples, period after period. [`SumLedger`] therefore defers the repeats of a key
@@ -24,6 +26,7 @@
 //! swamped a vibration below about 1e-5 of them.
 
 use super::expm::{Mat, Vector, expm};
+use super::system::PLAIN;
 use crate::solve::observer::Half;
 
 /// Block sizes `TAIL 2^i`, `i < LEVELS`: 8 to 64.
@@ -34,23 +37,37 @@ const LEVELS: usize = 4;
 /// updates: three doublings (15 matrix products) fewer per table.
 const TAIL: usize = 8;
 
-/// One block size `TAIL 2^i`.
+/// One block size `TAIL 2^i`, on states of dimension `M`.
 #[derive(Clone, Copy)]
-struct Block<const N: usize> {
-    lin: [Vector<N>; 2],
-    quad: [Mat<N>; 2],
+struct Block<const M: usize> {
+    lin: [Vector<M>; 2],
+    quad: [Mat<M>; 2],
     /// `E^(2^i)`.
-    pow: Mat<N>,
+    pow: Mat<M>,
+}
+
+/// The block sums and tail rows of one state, on states of dimension `M`.
+struct Sums<const M: usize> {
+    /// `LEVELS` blocks.
+    blocks: Box<[Block<M>]>,
+    /// Rows `rows[m]` of `E^k` for `k < TAIL`, as columns: `tail[k][m] . z = (E^k z)[rows[m]]`.
+    tail: Box<[[Vector<M>; 2]; TAIL]>,
+}
+
+/// The sums on the whole augmented state, or, centred on the drift solution without
+/// transmission error, on its first six coordinates: `z - z_a` has a zero constant coordinate,
+/// which `E = [[E_6, f], [0, 1]]` keeps zero, so only `E_6` acts on it (products of 6 x 6
+/// matrices instead of 7 x 7 in the tables and the walks).
+enum Tables<const N: usize> {
+    Whole(Sums<N>),
+    Physical(Sums<6>),
 }
 
 /// `E` and the block sums of one state.
 pub struct SampleTable<const N: usize> {
     /// `E = e^{A d}`, one sample spacing.
     pub step: Mat<N>,
-    /// `LEVELS` blocks.
-    blocks: Option<Box<[Block<N>]>>,
-    /// Rows `rows[m]` of `E^k` for `k < TAIL`, as columns: `tail[k][m] . z = (E^k z)[rows[m]]`.
-    tail: Option<Box<[[Vector<N>; 2]; TAIL]>>,
+    sums: Option<Tables<N>>,
     /// The solution with constant velocities `z_a + t [v, 0, 0]` ([`drift`]) and its measured
     /// rows `v_r`: the sums are formed on `z - z_a` (as small as the vibration) and `v_r` added
     /// back, so they keep their digits however small the vibration is against the
@@ -63,65 +80,32 @@ impl<const N: usize> SampleTable<N> {
     pub fn step_only(a: &Mat<N>, d: f64) -> Self {
         SampleTable {
             step: expm(a, d),
-            blocks: None,
-            tail: None,
+            sums: None,
             center: None,
         }
     }
 
     /// Whether the block sums are built.
     pub fn has_sums(&self) -> bool {
-        self.blocks.is_some()
+        self.sums.is_some()
     }
 
     /// Tables for `a` with sample spacing `d` (tau) and measured `rows`, the sums centred on
     /// `drift` (the state's solution of constant velocity, [`super::system::drift`]) when given.
     pub fn new(a: &Mat<N>, d: f64, rows: [usize; 2], drift: Option<Vector<N>>) -> Self {
         let step = expm(a, d);
-        let lin = rows.map(|r| {
-            let mut e = Vector::<N>::zeros();
-            e[r] = 1.0;
-            e
-        });
-        let mut tail = Box::new([lin; TAIL]);
-        for k in 1..TAIL {
-            tail[k] = tail[k - 1].map(|q| step.tr_mul(&q));
-        }
-        // the first block from the rows: L_8 = sum q_k, S_8 = sum q_k q_k^T, E^8 by squaring
-        let mut first = Block {
-            lin: [Vector::<N>::zeros(); 2],
-            quad: [Mat::<N>::zeros(); 2],
-            pow: step,
-        };
-        for rows in tail.iter() {
-            for ((lin, quad), q) in first.lin.iter_mut().zip(&mut first.quad).zip(rows) {
-                *lin += q;
-                quad.ger(1.0, q, q, 1.0);
-            }
-        }
-        for _ in 0..TAIL.trailing_zeros() {
-            first.pow = first.pow * first.pow;
-        }
-        // built in place on the heap (a block is 1.3 KB, costly to move)
-        let mut blocks = vec![first; LEVELS].into_boxed_slice();
-        for i in 1..LEVELS {
-            let (done, rest) = blocks.split_at_mut(i);
-            let (prev, cur) = (&done[i - 1], &mut rest[0]);
-            let p = prev.pow;
-            for m in 0..2 {
-                cur.lin[m] = prev.lin[m] + p.tr_mul(&prev.lin[m]);
-                cur.quad[m] = prev.quad[m] + p.tr_mul(&(prev.quad[m] * p));
-            }
-            cur.pow = p * p;
-        }
         // rows of constant value along the drift: velocities (3..6) only
         let center = drift
             .filter(|_| rows.iter().all(|r| (3..6).contains(r)))
             .map(|za| (za, rows.map(|r| za[r])));
+        let sums = if center.is_some() && N == PLAIN {
+            Tables::Physical(Sums::new(&step.fixed_view::<6, 6>(0, 0).into_owned(), rows))
+        } else {
+            Tables::Whole(Sums::new(&step, rows))
+        };
         SampleTable {
             step,
-            blocks: Some(blocks),
-            tail: Some(tail),
+            sums: Some(sums),
             center,
         }
     }
@@ -149,20 +133,8 @@ impl<const N: usize> SampleTable<N> {
         raw
     }
 
-    /// The blocks a run of `n` samples (a multiple of `TAIL`) is taken as (the binary digits of
-    /// `n / TAIL` from the largest, the largest block repeated past it), each with whether more
-    /// follow (needs the sums built).
-    fn walk(&self, n: u64) -> impl Iterator<Item = (&Block<N>, bool)> {
-        debug_assert_eq!(n % TAIL as u64, 0);
-        let blocks = self.blocks.as_deref().expect("sample sums built");
-        let mut left = n / TAIL as u64;
-        std::iter::from_fn(move || {
-            (left > 0).then(|| {
-                let i = (63 - left.leading_zeros() as usize).min(LEVELS - 1);
-                left -= 1 << i;
-                (&blocks[i], left > 0)
-            })
-        })
+    fn tables(&self) -> &Tables<N> {
+        self.sums.as_ref().expect("sample sums built")
     }
 
     /// `[sum z_k[r], sum z_k[r]^2]` per row over `n` samples from `z0` (needs the sums built).
@@ -173,6 +145,95 @@ impl<const N: usize> SampleTable<N> {
     /// [`SampleTable::sums`] from `d = center(z0)`: blocks of 8 or more, then the last
     /// `n mod 8` samples one by one, on `d`; then the drift's rows added back.
     pub fn sums_centered(&self, d: &Vector<N>, n: u64) -> [[f64; 2]; 2] {
+        let raw = match self.tables() {
+            Tables::Whole(t) => t.sums(d, n),
+            Tables::Physical(t) => t.sums(&physical_part(d), n),
+        };
+        self.uncenter(raw, n)
+    }
+
+    /// [`SampleTable::sums`] summed over `runs` runs of `n` samples from their first states,
+    /// given only `m = sum d d^T` and `v = sum d` over the runs of their centred states
+    /// `d = center(z0)`.
+    pub fn sums_of_moments(&self, m: &Mat<N>, v: &Vector<N>, n: u64, runs: u64) -> [[f64; 2]; 2] {
+        let raw = match self.tables() {
+            Tables::Whole(t) => t.sums_of_moments(m, v, n),
+            Tables::Physical(t) => {
+                let m6 = m.fixed_view::<6, 6>(0, 0).into_owned();
+                t.sums_of_moments(&m6, &physical_part(v), n)
+            }
+        };
+        self.uncenter(raw, runs * n)
+    }
+}
+
+/// The first six coordinates of an augmented state.
+#[inline]
+fn physical_part<const N: usize>(z: &Vector<N>) -> Vector<6> {
+    Vector::<6>::from_fn(|i, _| z[i])
+}
+
+impl<const M: usize> Sums<M> {
+    /// The blocks and tail rows of `step` (`E`) for the measured `rows`.
+    fn new(step: &Mat<M>, rows: [usize; 2]) -> Self {
+        let lin = rows.map(|r| {
+            let mut e = Vector::<M>::zeros();
+            e[r] = 1.0;
+            e
+        });
+        let mut tail = Box::new([lin; TAIL]);
+        for k in 1..TAIL {
+            tail[k] = tail[k - 1].map(|q| step.tr_mul(&q));
+        }
+        // the first block from the rows: L_8 = sum q_k, S_8 = sum q_k q_k^T, E^8 by squaring
+        let mut first = Block {
+            lin: [Vector::<M>::zeros(); 2],
+            quad: [Mat::<M>::zeros(); 2],
+            pow: *step,
+        };
+        for rows in tail.iter() {
+            for ((lin, quad), q) in first.lin.iter_mut().zip(&mut first.quad).zip(rows) {
+                *lin += q;
+                quad.ger(1.0, q, q, 1.0);
+            }
+        }
+        for _ in 0..TAIL.trailing_zeros() {
+            first.pow = first.pow * first.pow;
+        }
+        // built in place on the heap (a block is 1-2 KB, costly to move)
+        let mut blocks = vec![first; LEVELS].into_boxed_slice();
+        for i in 1..LEVELS {
+            let (done, rest) = blocks.split_at_mut(i);
+            let (prev, cur) = (&done[i - 1], &mut rest[0]);
+            let p = prev.pow;
+            for m in 0..2 {
+                cur.lin[m] = prev.lin[m] + p.tr_mul(&prev.lin[m]);
+                cur.quad[m] = prev.quad[m] + p.tr_mul(&(prev.quad[m] * p));
+            }
+            cur.pow = p * p;
+        }
+        Sums { blocks, tail }
+    }
+
+    /// The blocks a run of `n` samples (a multiple of `TAIL`) is taken as (the binary digits of
+    /// `n / TAIL` from the largest, the largest block repeated past it), each with whether more
+    /// follow.
+    fn walk(&self, n: u64) -> impl Iterator<Item = (&Block<M>, bool)> {
+        debug_assert_eq!(n % TAIL as u64, 0);
+        let blocks = &self.blocks;
+        let mut left = n / TAIL as u64;
+        std::iter::from_fn(move || {
+            (left > 0).then(|| {
+                let i = (63 - left.leading_zeros() as usize).min(LEVELS - 1);
+                left -= 1 << i;
+                (&blocks[i], left > 0)
+            })
+        })
+    }
+
+    /// The raw sums over `n` samples from `d`: blocks of 8 or more, then the last `n mod 8`
+    /// samples one by one.
+    fn sums(&self, d: &Vector<M>, n: u64) -> [[f64; 2]; 2] {
         let last = (n % TAIL as u64) as usize;
         let mut z = *d;
         let mut acc = [[0.0; 2]; 2];
@@ -185,21 +246,18 @@ impl<const N: usize> SampleTable<N> {
                 z = b.pow * z;
             }
         }
-        let tail = self.tail.as_deref().expect("sample sums built");
-        for rows in &tail[..last] {
+        for rows in &self.tail[..last] {
             for (m, a) in acc.iter_mut().enumerate() {
                 let v = rows[m].dot(&z);
                 a[0] += v;
                 a[1] += v * v;
             }
         }
-        self.uncenter(acc, n)
+        acc
     }
 
-    /// [`SampleTable::sums`] summed over `runs` runs of `n` samples from their first states,
-    /// given only `m = sum d d^T` and `v = sum d` over the runs of their centred states
-    /// `d = center(z0)`.
-    pub fn sums_of_moments(&self, m: &Mat<N>, v: &Vector<N>, n: u64, runs: u64) -> [[f64; 2]; 2] {
+    /// The raw sums over runs of `n` samples from their moments `m = sum d d^T`, `v = sum d`.
+    fn sums_of_moments(&self, m: &Mat<M>, v: &Vector<M>, n: u64) -> [[f64; 2]; 2] {
         let last = (n % TAIL as u64) as usize;
         let (mut m, mut v) = (*m, *v);
         let mut acc = [[0.0; 2]; 2];
@@ -214,15 +272,14 @@ impl<const N: usize> SampleTable<N> {
                 m = b.pow * m * b.pow.transpose();
             }
         }
-        let tail = self.tail.as_deref().expect("sample sums built");
-        for rows in &tail[..last] {
+        for rows in &self.tail[..last] {
             for (r, a) in acc.iter_mut().enumerate() {
                 a[0] += rows[r].dot(&v);
                 // sum over the runs of (q . z0)^2 = q^T M q
                 a[1] += rows[r].dot(&(m * rows[r]));
             }
         }
-        self.uncenter(acc, runs * n)
+        acc
     }
 }
 
@@ -432,6 +489,70 @@ mod tests {
         }
         // drained: nothing more to hand out
         ledger.drain(|s| tables[s].as_ref(), |_| panic!("drained twice"));
+    }
+
+    /// Centred on the drift solution, a state of the exact engine's systems is summed on its
+    /// six physical coordinates: the sums, single and from moments, equal those of the whole
+    /// 7 x 7 tables and those of the samples chained one by one with `E` (about the drift
+    /// too), to 1e-13 of their scale.
+    #[test]
+    fn physical_tables_equal_the_whole_state_ones() {
+        use super::super::shared::RMS_ROWS;
+        use super::super::system::Lti;
+        let model = crate::Model::new(&crate::GearTrainParams::load("ratio1").unwrap()).unwrap();
+        let lti = Lti::<PLAIN>::new(&model, 0.0);
+        let d = 2.0 * std::f64::consts::PI / 0.9 / 512.0;
+        let mut checked = 0;
+        for s in [0, 4, 13, 35] {
+            let Some(za) = lti.drift[s] else { continue };
+            let t = SampleTable::new(&lti.a[s], d, RMS_ROWS, Some(za));
+            assert!(matches!(t.tables(), Tables::Physical(_)));
+            let whole = Sums::<PLAIN>::new(&t.step, RMS_ROWS);
+            let mut z0 = za;
+            z0[0] += 0.03;
+            z0[3] -= 0.02;
+            z0[5] += 0.01;
+            let z1 = t.step * t.step * z0;
+            let (c0, c1) = (t.center(&z0), t.center(&z1));
+            let m = c0 * c0.transpose() + c1 * c1.transpose();
+            for n in [1u64, 7, 8, 64, 65, 200, 513] {
+                let mut chained = [[0.0; 2]; 2];
+                // chained about the drift too (its velocity rows are constant along it)
+                for start in [c0, c1] {
+                    let mut d = start;
+                    for _ in 0..n {
+                        for (w, &r) in chained.iter_mut().zip(&RMS_ROWS) {
+                            let v = za[r] + d[r];
+                            w[0] += v;
+                            w[1] += v * v;
+                        }
+                        d = t.step * d;
+                    }
+                }
+                let pair = |a: [[f64; 2]; 2], b: [[f64; 2]; 2]| {
+                    [0, 1].map(|r| [0, 1].map(|q| a[r][q] + b[r][q]))
+                };
+                let one = pair(t.sums(&z0, n), t.sums(&z1, n));
+                let moments = t.sums_of_moments(&m, &(c0 + c1), n, 2);
+                let reference = pair(
+                    t.uncenter(whole.sums(&c0, n), n),
+                    t.uncenter(whole.sums(&c1, n), n),
+                );
+                for r in 0..2 {
+                    // a sum's scale: sum |v| <= sqrt(samples sum v^2), and sum v^2 itself
+                    let sq = reference[r][1];
+                    let scale = [(2.0 * n as f64 * sq).sqrt(), sq];
+                    for q in 0..2 {
+                        let (want, tol) = (reference[r][q], scale[q]);
+                        assert!((one[r][q] - want).abs() <= 1e-13 * tol, "s {s} n {n}");
+                        assert!((moments[r][q] - want).abs() <= 1e-13 * tol, "s {s} n {n}");
+                        assert!((chained[r][q] - want).abs() <= 1e-13 * tol, "s {s} n {n}");
+                    }
+                }
+            }
+            checked += 1;
+        }
+        assert!(checked >= 3, "states with a drift solution: {checked}");
     }
 
     #[test]
