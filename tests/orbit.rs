@@ -89,6 +89,35 @@ fn monodromy_is_the_derivative_of_the_period_map_with_contact_loss() {
     }
 }
 
+/// Newton maps the period again and again from nearby states: the exponentials of segments
+/// ending on a crossing are then updated from the last run's (`e^{A t'} = e^{A t} e^{A dt}`).
+/// The monodromy so formed equals the one a fresh map forms by scaling and squaring, to 1e-12
+/// of its largest entry, step after step (ratio1 at Omega 0.8 and 0.5: contact lost and
+/// regained every period).
+#[test]
+fn monodromy_updated_run_to_run_equals_one_formed_afresh() {
+    let model = ratio1();
+    for omega in [0.8, 0.5] {
+        let op = OperatingPoint::new(omega, 0.0);
+        let y = marched_start(&model, op);
+        let mut map = PeriodMap::new(&model, op, 1, &SolveSettings::default()).unwrap();
+        map.with_monodromy(y).unwrap();
+        for step in 1..=10 {
+            let h = 1e-5 * step as f64;
+            let yt: [f64; 6] = std::array::from_fn(|i| y[i] + h * (i as f64 - 2.5));
+            let updated = map.with_monodromy(yt).unwrap().monodromy.unwrap();
+            let fresh = PeriodMap::new(&model, op, 1, &SolveSettings::default())
+                .unwrap()
+                .with_monodromy(yt)
+                .unwrap()
+                .monodromy
+                .unwrap();
+            let err = max_abs(&(updated - fresh)) / max_abs(&fresh);
+            assert!(err <= 1e-12, "Omega {omega} step {step}: {err:e}");
+        }
+    }
+}
+
 /// `e^{A t}` by a Taylor series with scaling and squaring (not the library's route).
 fn taylor_exp(a: &Matrix6<f64>, t: f64) -> Matrix6<f64> {
     let x = a * t;

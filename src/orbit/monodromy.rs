@@ -18,16 +18,108 @@ use crate::model::{Contact, Model};
 use crate::solve::exact::expm::expm;
 use crate::solve::{Observer, Segment};
 
-/// `e^{A dtau}` per (stiffness levels, contact, dtau bits): the whole pieces recur every
-/// period and every Newton iteration. A whole piece hands its flow ([`Segment::flow`]: the
-/// power of the engine's substep exponential, a few products); the rest (segments ending on a
-/// crossing) are formed by the exact engine's scaling and squaring
-/// (`solve::exact::expm`: a degree-12 Taylor polynomial in five products, then the
-/// squarings), several times cheaper than nalgebra's Pade `exp` with its norm estimates.
-/// Keyed by a cheap multiplicative hash: most lengths (those ending on a crossing) are met
-/// once, so the map's time is mostly inserting and growing.
-pub type ExpCache =
-    HashMap<([usize; 2], [Contact; 2], u64), Matrix6<f64>, BuildHasherDefault<KeyHasher>>;
+/// The segments' exponentials `e^{A dtau}`, kept by the map from run to run (every Newton
+/// iteration maps the same period again).
+///
+/// - A whole piece recurs exactly, every period and every iteration: kept per (stiffness
+///   levels, contact, dtau bits), from its flow ([`Segment::flow`]: the power of the engine's
+///   substep exponential, a few products).
+/// - A segment ending on a crossing has a new length each iteration, but near the last run's
+///   segment of the same place: `e^{A t'} = e^{A t} e^{A (t' - t)}`, the short factor by its
+///   Taylor series (a few terms as Newton converges) instead of a new scaling and squaring.
+///   Chains of such updates are cut after [`MAX_CHAIN`] so round-off cannot build up.
+/// - Otherwise it is formed by the exact engine's scaling and squaring (`solve::exact::expm`: a
+///   degree-12 Taylor polynomial in five products, then the squarings).
+#[derive(Default)]
+pub struct Exponentials {
+    whole: HashMap<(Class, u64), Matrix6<f64>, BuildHasherDefault<KeyHasher>>,
+    /// The last run's segments in their order: its state matrix, length and exponential, and
+    /// the updates chained since one was formed afresh.
+    last_run: Vec<Option<Near>>,
+}
+
+/// A state matrix's stiffness levels and contact (the back side as the drive side).
+type Class = ([usize; 2], [Contact; 2]);
+
+#[derive(Clone, Copy)]
+struct Near {
+    class: Class,
+    dtau: f64,
+    e: Matrix6<f64>,
+    chain: u32,
+}
+
+/// Largest `||A (t' - t)||_1` updated from the last run's exponential: the series' terms fall
+/// below 1e-17 by the seventh.
+const NEAR: f64 = 1e-2;
+/// Updates chained from one exponential formed afresh, at most.
+const MAX_CHAIN: u32 = 8;
+
+impl Exponentials {
+    /// `e^{A dtau}` of the `index`-th segment of a run, in `class` (levels, contact with the
+    /// back side as the drive side), `whole` its flow when the engine has it.
+    fn of(
+        &mut self,
+        model: &Model,
+        index: usize,
+        class: Class,
+        dtau: f64,
+        whole: impl FnOnce() -> Option<Matrix6<f64>>,
+    ) -> Matrix6<f64> {
+        let key = (class, dtau.to_bits());
+        if let Some(e) = self.whole.get(&key) {
+            return *e;
+        }
+        if let Some(e) = whole() {
+            self.whole.insert(key, e);
+            return e;
+        }
+        let a = model.dynamic_matrix(class.0, class.1);
+        let near = self.last_run.get(index).copied().flatten();
+        let (e, chain) = match near {
+            Some(n) if n.class == class && n.chain < MAX_CHAIN => {
+                let x = a * (dtau - n.dtau);
+                if norm1(&x) <= NEAR {
+                    (n.e * short_exp(&x), n.chain + 1)
+                } else {
+                    (expm(&a, dtau), 0)
+                }
+            }
+            _ => (expm(&a, dtau), 0),
+        };
+        if self.last_run.len() <= index {
+            self.last_run.resize(index + 1, None);
+        }
+        self.last_run[index] = Some(Near {
+            class,
+            dtau,
+            e,
+            chain,
+        });
+        e
+    }
+}
+
+/// `e^x` for `||x||_1 <= NEAR` by its Taylor series, to terms below 1e-17.
+fn short_exp(x: &Matrix6<f64>) -> Matrix6<f64> {
+    let mut sum = Matrix6::identity() + x;
+    let mut term = *x;
+    for k in 2..=12 {
+        term = term * x / k as f64;
+        sum += term;
+        if norm1(&term) <= 1e-17 {
+            break;
+        }
+    }
+    sum
+}
+
+/// The largest column sum.
+fn norm1(m: &Matrix6<f64>) -> f64 {
+    m.column_iter()
+        .map(|c| c.iter().map(|v| v.abs()).sum::<f64>())
+        .fold(0.0, f64::max)
+}
 
 /// A multiply-rotate hash of the key's words (the keys are not chosen by an adversary).
 #[derive(Default)]
@@ -97,7 +189,9 @@ pub struct MonodromyObserver<'a> {
     omega: Option<OmegaDerivative>,
     last_contact: Option<[Contact; 2]>,
     slowest: Option<Graze>,
-    cache: &'a mut ExpCache,
+    exps: &'a mut Exponentials,
+    /// Segments seen so far in this run.
+    segments: usize,
 }
 
 /// `dy/dOmega` accumulated along the run, at fixed `y0` and fixed length in mesh cycles.
@@ -142,7 +236,7 @@ impl<'a> MonodromyObserver<'a> {
         model: &'a Model,
         clock: TeClock,
         origin: f64,
-        cache: &'a mut ExpCache,
+        exps: &'a mut Exponentials,
         omega: Option<f64>,
     ) -> Self {
         let omega = omega.filter(|_| model.te == [0.0; 2]);
@@ -158,7 +252,8 @@ impl<'a> MonodromyObserver<'a> {
             }),
             last_contact: None,
             slowest: None,
-            cache,
+            exps,
+            segments: 0,
         }
     }
 
@@ -229,13 +324,11 @@ impl Observer for MonodromyObserver<'_> {
             Contact::Back => Contact::Drive,
             c => c,
         });
-        let e = *self
-            .cache
-            .entry((levels, contact, dtau.to_bits()))
-            .or_insert_with(|| {
-                seg.flow()
-                    .unwrap_or_else(|| expm(&model.dynamic_matrix(levels, contact), dtau))
-            });
+        let index = self.segments;
+        self.segments += 1;
+        let e = self
+            .exps
+            .of(model, index, (levels, contact), dtau, || seg.flow());
         self.product = e * self.product;
         if let Some(d) = &mut self.omega {
             let s = e * nalgebra::Vector6::from(d.s);
@@ -248,6 +341,34 @@ impl Observer for MonodromyObserver<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A length near the last run's at the same place is updated from its exponential (and
+    /// equals scaling and squaring to 1e-13); a chain of updates is cut after `MAX_CHAIN`, a
+    /// far length or another state starts afresh.
+    #[test]
+    fn near_lengths_are_updated_from_the_last_run() {
+        let model = Model::new(&crate::GearTrainParams::load("ratio1").unwrap()).unwrap();
+        let class = ([0, 1], [Contact::Drive, Contact::Drive]);
+        let a = model.dynamic_matrix(class.0, class.1);
+        let mut exps = Exponentials::default();
+        let chain = |e: &Exponentials| e.last_run[0].unwrap().chain;
+        let mut t = 1.3;
+        exps.of(&model, 0, class, t, || None);
+        assert_eq!(chain(&exps), 0);
+        for k in 1..=MAX_CHAIN + 1 {
+            t += 1e-4;
+            let e = exps.of(&model, 0, class, t, || None);
+            let want = expm(&a, t);
+            let err = (e - want).abs().max() / want.abs().max();
+            assert!(err <= 1e-13, "update {k}: {err:e}");
+            assert_eq!(chain(&exps), k % (MAX_CHAIN + 1));
+        }
+        exps.of(&model, 0, class, t + 0.5, || None);
+        assert_eq!(chain(&exps), 0, "a far length");
+        let other = ([1, 1], class.1);
+        exps.of(&model, 0, other, t + 0.5 + 1e-4, || None);
+        assert_eq!(chain(&exps), 0, "another state");
+    }
 
     /// `de/dtau` against central differences of the model's transmission error.
     #[test]

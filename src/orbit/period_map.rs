@@ -3,7 +3,7 @@
 
 use nalgebra::Matrix6;
 
-use super::monodromy::{ExpCache, Graze, MonodromyObserver, TeClock};
+use super::monodromy::{Exponentials, Graze, MonodromyObserver, TeClock};
 use crate::error::{Error, Result};
 use crate::model::{Contact, Model};
 use crate::solve::{
@@ -31,7 +31,7 @@ pub struct PeriodMap<'m> {
     sim: Simulation<'m>,
     clock: TeClock,
     cycles: f64,
-    cache: ExpCache,
+    exps: Exponentials,
 }
 
 impl<'m> PeriodMap<'m> {
@@ -84,7 +84,7 @@ impl<'m> PeriodMap<'m> {
             sim,
             clock,
             cycles,
-            cache: ExpCache::default(),
+            exps: Exponentials::default(),
         })
     }
 
@@ -169,7 +169,7 @@ impl<'m> PeriodMap<'m> {
             });
         }
         let omega = Some(self.op.omega);
-        let mut obs = MonodromyObserver::new(self.model, self.clock, 0.0, &mut self.cache, omega);
+        let mut obs = MonodromyObserver::new(self.model, self.clock, 0.0, &mut self.exps, omega);
         self.sim.advance_to(self.cycles, Some(&mut obs))?;
         let (m, omega_derivative, slowest) = obs.finish(&self.sim.state.y);
         Ok(MapImage {
