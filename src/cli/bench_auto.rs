@@ -20,6 +20,10 @@ const TARGET_SECONDS: f64 = 0.3;
 const TARGET_MAP: (usize, usize) = (121, 26);
 /// The cores the target is stated for.
 const TARGET_THREADS: usize = 2;
+/// The gear set the target is judged on: issue 14 states its bench rows for ratio1 (the single
+/// steady states by name, the branch and the map after them); the other presets' maps are
+/// reported beside it.
+const TARGET_PRESET: &str = "ratio1";
 /// A cell agrees with marching when both RMS are equal to this (relative).
 const SAME_RMS: f64 = 1e-6;
 
@@ -45,7 +49,7 @@ pub struct AutoMapTiming {
     target_seconds: f64,
     target_threads: usize,
     /// The wall time is within the target, on the target's map and threads (null for another
-    /// map: `--quick`).
+    /// map, `--quick`, or another gear set than the target's).
     met: Option<bool>,
 }
 
@@ -97,9 +101,14 @@ pub fn bench_auto_map(
         same_as_march: auto.iter().zip(&march).filter(|(a, m)| same(a, m)).count(),
         target_seconds: TARGET_SECONDS,
         target_threads: TARGET_THREADS,
-        met: ((n_omega, n_phi) == TARGET_MAP)
+        met: judged(preset, (n_omega, n_phi))
             .then_some(auto_seconds <= TARGET_SECONDS && threads == TARGET_THREADS),
     })
+}
+
+/// Whether the map of `preset` is the one the target is stated for.
+fn judged(preset: &str, map: (usize, usize)) -> bool {
+    preset == TARGET_PRESET && map == TARGET_MAP
 }
 
 fn same(a: &GridCell, m: &GridCell) -> bool {
@@ -148,7 +157,22 @@ pub fn print_auto_map(t: &AutoMapTiming) {
         match t.met {
             Some(true) => "met",
             Some(false) => "NOT met",
+            None if t.points == TARGET_MAP.0 * TARGET_MAP.1 => {
+                "not judged (the target is stated for ratio1)"
+            }
             None => "not judged (the target is for the 121 x 26 map)",
         }
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_the_targets_gear_set_and_map_are_judged() {
+        assert!(judged("ratio1", (121, 26)));
+        assert!(!judged("ratio2", (121, 26)));
+        assert!(!judged("ratio1", (13, 4)));
+    }
 }
