@@ -19,6 +19,23 @@ fn ratio1() -> Model {
     Model::new(&GearTrainParams::load("ratio1").unwrap()).unwrap()
 }
 
+/// ratio1 with static transmission error (the engine's oscillator states in the flow).
+fn ratio1_with_te() -> Model {
+    let mut p = GearTrainParams::load("ratio1").unwrap();
+    p.te_amplitude_mm = [0.01, 0.01];
+    Model::new(&p).unwrap()
+}
+
+/// `[[0, I], [-K D, -C]]` with `D = diag(d)`, built from the model's `K` and `C`.
+fn linear_matrix(model: &Model, d: [f64; 3]) -> Matrix6<f64> {
+    Matrix6::from_fn(|r, c| match (r < 3, c < 3) {
+        (true, true) => 0.0,
+        (true, false) => f64::from(u8::from(c - 3 == r)),
+        (false, true) => -model.k[r - 3][c] * d[c],
+        (false, false) => -model.c[r - 3][c - 3],
+    })
+}
+
 /// The state at the start of the marched record (where `gearphase orbit` starts by default).
 fn marched_start(model: &Model, op: OperatingPoint) -> [f64; 6] {
     steady_state(model, op, &SolveSettings::default())
@@ -62,9 +79,7 @@ fn central_differences(map: &mut PeriodMap, y: [f64; 6], h: f64) -> Matrix6<f64>
 /// ~1e-14/h) agree to 1e-6 of the largest entry.
 #[test]
 fn monodromy_is_the_derivative_of_the_period_map_with_contact_loss() {
-    let mut with_te = GearTrainParams::load("ratio1").unwrap();
-    with_te.te_amplitude_mm = [0.01, 0.01];
-    let with_te = Model::new(&with_te).unwrap();
+    let with_te = ratio1_with_te();
     let plain = ratio1();
     for (model, omega, phase) in [
         (&plain, 0.8, 0.0),
@@ -143,13 +158,7 @@ fn linear_monodromy(model: &Model, omega: f64, phase: f64, k: u32) -> Matrix6<f6
     let mut m = Matrix6::identity();
     for _ in 0..k {
         for p in &sched.pieces {
-            let d = [p.kappa[0], 1.0, p.kappa[1]];
-            let a = Matrix6::from_fn(|r, c| match (r < 3, c < 3) {
-                (true, true) => 0.0,
-                (true, false) => f64::from(u8::from(c - 3 == r)),
-                (false, true) => -model.k[r - 3][c] * d[c],
-                (false, false) => -model.c[r - 3][c - 3],
-            });
+            let a = linear_matrix(model, [p.kappa[0], 1.0, p.kappa[1]]);
             m = taylor_exp(&a, (p.end - p.start) * dtau_dc) * m;
         }
     }
@@ -179,9 +188,7 @@ impl Observer for Flows {
 /// transmission error's oscillators in the state.
 #[test]
 fn whole_pieces_hand_the_power_of_their_substeps_as_flow() {
-    let mut with_te = GearTrainParams::load("ratio1").unwrap();
-    with_te.te_amplitude_mm = [0.01, 0.01];
-    let with_te = Model::new(&with_te).unwrap();
+    let with_te = ratio1_with_te();
     let plain = ratio1();
     for (model, omega) in [(&plain, 0.8), (&plain, 1.3), (&with_te, 0.8)] {
         let op = OperatingPoint::new(omega, 0.0);
@@ -199,12 +206,7 @@ fn whole_pieces_hand_the_power_of_their_substeps_as_flow() {
         for (flow, kappa, contact, len) in &flows.0 {
             let on = |c: Contact| f64::from(u8::from(c != Contact::Separated));
             let d = [kappa[0] * on(contact[0]), 1.0, kappa[1] * on(contact[1])];
-            let a = Matrix6::from_fn(|r, c| match (r < 3, c < 3) {
-                (true, true) => 0.0,
-                (true, false) => f64::from(u8::from(c - 3 == r)),
-                (false, true) => -model.k[r - 3][c] * d[c],
-                (false, false) => -model.c[r - 3][c - 3],
-            });
+            let a = linear_matrix(model, d);
             let want = taylor_exp(&a, len * dtau_dc);
             let err = max_abs(&(flow - want)) / max_abs(&want);
             assert!(err <= 1e-12, "Omega {omega}: {err:e}");
