@@ -2,6 +2,9 @@
 //! shooting rows (no assertion on wall-clock time: only that the figures exist and the engines
 //! agree).
 
+mod cli_support;
+use cli_support::assert_ok;
+
 use std::process::Command;
 
 #[test]
@@ -10,11 +13,7 @@ fn quick_bench_reports_both_engines() {
         .args(["bench", "--quick", "--json", "--presets", "ratio1"])
         .output()
         .expect("run gearphase bench");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_ok(&out);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
     let preset = &v["presets"][0];
     assert_eq!(preset["preset"], "ratio1");

@@ -1,6 +1,9 @@
 //! Branches of periodic orbits by continuation, against independent evidence: the jumps of
 //! marching sweeps up and down, the period marching finds, the period map's own residual.
 
+mod cli_support;
+use cli_support::assert_ok;
+
 use std::process::Command;
 use std::sync::atomic::AtomicBool;
 
@@ -216,11 +219,7 @@ fn cli_refuses_bad_input_with_one_error_line() {
 #[test]
 fn cli_json_has_points_bifurcations_and_switched() {
     let out = gearphase(&["branch", "--omega", "1.0:1.05", "--json"]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_ok(&out);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let p = &v["points"][0];
     for key in [

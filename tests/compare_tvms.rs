@@ -1,6 +1,9 @@
 //! `compare --tvms/--tvms-levels` (issue 17): every gear set's dynamics use the mode asked for,
 //! the same numbers `simulate` gives with it, and a bad level count is refused by name.
 
+mod cli_support;
+use cli_support::assert_ok;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -44,11 +47,7 @@ fn simulate(extra: &[&str]) -> [f64; 2] {
         .args(extra)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_ok(&out);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     ["rms_u1_dot", "rms_u3_dot"].map(|k| v[k].as_f64().unwrap())
 }
@@ -58,17 +57,9 @@ fn compare_takes_tvms_and_its_levels_for_every_set() {
     let curve = ["--tvms", "curve", "--tvms-levels", "8"];
     let (dc, dr) = (scratch("curve"), scratch("rect"));
     let out = compare(&dc, &curve);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_ok(&out);
     let out = compare(&dr, &["--tvms", "rect"]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_ok(&out);
     // the map's point is simulate's at the same mode, bit for bit (one engine)
     assert_eq!(map_at_phase_zero(&dc), simulate(&curve));
     assert_eq!(map_at_phase_zero(&dr), simulate(&[]));

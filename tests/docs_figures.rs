@@ -2,6 +2,9 @@
 //! the default grid and holds the kept rows to it. When it fails, the engine's output has
 //! moved; `sh docs/figures/make.sh` regenerates the files.
 
+mod cli_support;
+use cli_support::assert_ok;
+
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -80,11 +83,7 @@ fn paper_compare_outputs_are_what_compare_writes() {
         .args(&args)
         .output()
         .expect("the binary runs");
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    assert_ok(&run);
 
     let mut stale = Vec::new();
     check("maxmin.csv", &out, 2, &mut stale);

@@ -1,6 +1,10 @@
 //! Output at the edges, through the real binary: a closed pipe or a full disk on stdout, and
 //! `--csv` naming a symlink, a FIFO or a device (docs/files-and-interrupts.md).
+
 #![cfg(unix)]
+
+mod cli_support;
+use cli_support::assert_ok;
 
 use std::os::unix::fs::FileTypeExt;
 use std::os::unix::process::ExitStatusExt;
@@ -123,11 +127,7 @@ fn a_symlink_is_followed_and_stays_a_symlink() {
     let link = dir.join("link.csv");
     std::os::unix::fs::symlink("target.csv", &link).unwrap();
     let out = sweep(&["--csv", link.to_str().unwrap()]).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_ok(&out);
     assert!(
         std::fs::symlink_metadata(&link)
             .unwrap()
@@ -166,11 +166,7 @@ fn a_fifo_is_written_through_to_its_reader() {
         std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
     };
     let out = sweep(&["--csv", fifo.to_str().unwrap()]).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_ok(&out);
     let text = reader.join().unwrap();
     assert!(
         header_of(&text).starts_with("omega_nd,phi_cycles"),
@@ -234,11 +230,7 @@ fn compare(dir: &Path, sets: [&str; 2]) -> std::process::Output {
 fn a_second_compare_into_one_directory_leaves_no_stale_files() {
     let dir = scratch("stale");
     let out = compare(&dir, ["ratio1", "ratio2"]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_ok(&out);
     assert!(dir.join("map_ratio2.csv").exists());
     let out = compare(&dir, ["ratio1", "ratio3"]);
     let err = String::from_utf8_lossy(&out.stderr);
@@ -257,15 +249,21 @@ fn a_second_compare_into_one_directory_leaves_no_stale_files() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// `dir`'s lock held as another run would hold it (the lock is released when it is dropped).
+fn hold_lock(dir: &Path) -> std::fs::File {
+    let lock = dir.join(".gearphase.lock");
+    let held = std::fs::File::create(&lock).unwrap();
+    std::fs::write(&lock, "pid 4242: gearphase compare (the other run)\n").unwrap();
+    held.try_lock().unwrap();
+    held
+}
+
 /// `response` and `spectrum --out DIR` take the directory's lock too: a run into a directory
 /// another run holds is refused naming it, and writes nothing.
 #[test]
 fn response_and_spectrum_into_a_directory_in_use_are_refused() {
     let dir = scratch("busy-response");
-    let lock = dir.join(".gearphase.lock");
-    let held = std::fs::File::create(&lock).unwrap();
-    std::fs::write(&lock, "pid 4242: gearphase compare (the other run)\n").unwrap();
-    held.try_lock().unwrap();
+    let held = hold_lock(&dir);
     for cmd in ["response", "spectrum"] {
         let out = Command::new(BIN)
             .args([cmd, "--omega", "0.8", "--out"])
@@ -287,11 +285,7 @@ fn response_and_spectrum_into_a_directory_in_use_are_refused() {
         .arg(&dir)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_ok(&out);
     assert!(dir.join("response.csv").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -299,10 +293,7 @@ fn response_and_spectrum_into_a_directory_in_use_are_refused() {
 #[test]
 fn a_compare_into_a_directory_in_use_is_refused_naming_the_other_run() {
     let dir = scratch("busy");
-    let lock = dir.join(".gearphase.lock");
-    let held = std::fs::File::create(&lock).unwrap();
-    std::fs::write(&lock, "pid 4242: gearphase compare (the other run)\n").unwrap();
-    held.try_lock().unwrap();
+    let held = hold_lock(&dir);
     let out = compare(&dir, ["ratio1", "ratio2"]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");

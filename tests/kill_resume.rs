@@ -3,7 +3,11 @@
 //! non-finite or a duplicated row, or one of another run, is refused naming its line or the
 //! options that differ; a second run on the same output is refused while the first holds it
 //! (docs/files-and-interrupts.md).
+
 #![cfg(unix)]
+
+mod cli_support;
+use cli_support::assert_ok;
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
@@ -46,11 +50,7 @@ fn grid_command(command: &str, grid: &[&str], csv: &Path, resume: bool) -> Comma
 }
 
 fn finished(out: Output) -> Output {
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_ok(&out);
     out
 }
 

@@ -2,6 +2,9 @@
 //! differences of the period map, Floquet theory of the linear system by another route,
 //! marching, and the square of a period-1 monodromy.
 
+mod cli_support;
+use cli_support::assert_ok;
+
 use std::process::{Command, Output};
 
 use nalgebra::{Complex, Matrix6};
@@ -380,11 +383,7 @@ fn cli_orbit_json_has_the_documented_fields() {
     let out = gearphase(&[
         "orbit", "--preset", "ratio1", "--omega", "0.8", "--phase", "0", "--json",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_ok(&out);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["converged"], true);
     assert!(v["residual"].as_f64().unwrap() <= 1e-10);
@@ -481,11 +480,7 @@ fn cli_orbit_period_two_and_text() {
         "2",
         "--json",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_ok(&out);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["period_mesh_cycles"], 4);
     assert_eq!(v["stable"], true);

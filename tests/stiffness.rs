@@ -2,6 +2,9 @@
 //! linearity, the mesh curve's steps, each flexibility term against an independent
 //! calculation, the energy method against an independent implementation, and bad input.
 
+mod cli_support;
+use cli_support::assert_ok;
+
 use std::f64::consts::PI;
 use std::process::Command;
 
@@ -419,11 +422,7 @@ fn stiffness_json_has_the_issue_keys() {
         "energy",
         "--json",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_ok(&out);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let keys = |o: &serde_json::Value| {
         let mut k: Vec<String> = o.as_object().unwrap().keys().cloned().collect();
@@ -502,11 +501,7 @@ fn dynamic_factor_matches_iso_6336_by_hand() {
 #[test]
 fn stiffness_csv_has_units_in_its_header_and_both_curves() {
     let out = gearphase(&["stiffness", "--preset", "ratio2", "--stage", "2", "--csv"]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_ok(&out);
     let text = String::from_utf8(out.stdout).unwrap();
     let mut lines = text.lines();
     assert_eq!(lines.next(), Some("pair,curve,position_cycles,k_n_per_m"));

@@ -12,6 +12,15 @@ pub fn gearphase(args: &[&str]) -> Output {
         .expect("binary runs")
 }
 
+/// Assert that a run succeeded, showing its stderr otherwise.
+pub fn assert_ok(out: &Output) {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 /// The JSON `args` print, asserting that the run succeeded (its stderr otherwise).
 pub fn json(args: &[&str]) -> serde_json::Value {
     let out = gearphase(args);
