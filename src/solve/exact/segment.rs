@@ -110,8 +110,6 @@ impl<const N: usize> Segment for ExactSegment<'_, N> {
     fn integrals(&self) -> Option<SegmentIntegrals> {
         self.integrals
     }
-    /// Summed at once, or deferred to the end of the run when the ledger takes them. A second
-    /// request on the segment is declined (the caller then samples).
     /// `(e^{A h})^m` restricted to the physical state: `A` is block upper triangular (the
     /// oscillators and the constant do not depend on `y`), so that block of the power is the
     /// power of the block. The same products as the engine's state took, so it is the
@@ -122,6 +120,8 @@ impl<const N: usize> Segment for ExactSegment<'_, N> {
         Some(power(block, m))
     }
 
+    /// Summed at once, or deferred to the end of the run when the ledger takes them. A second
+    /// request on the segment is declined (the caller then samples).
     fn request_sample_sums(&self, c_first: f64, n: u64, half: Half) -> bool {
         let sample = self.sample();
         if !sample.has_sums() || self.due.get().is_some() {
@@ -144,20 +144,17 @@ impl<const N: usize> Segment for ExactSegment<'_, N> {
     }
 }
 
-/// `b^m` (`m >= 1`) by repeated squaring.
+/// `b^m` by repeated squaring (the first factor taken as it is, not multiplied into `I`).
 fn power(mut b: Matrix6<f64>, mut m: u32) -> Matrix6<f64> {
     let mut out: Option<Matrix6<f64>> = None;
-    loop {
+    while m > 0 {
         if m & 1 == 1 {
-            out = Some(match out {
-                Some(o) => o * b,
-                None => b,
-            });
+            out = Some(out.map_or(b, |o| o * b));
         }
         m >>= 1;
-        if m == 0 {
-            return out.unwrap_or_else(Matrix6::identity);
+        if m > 0 {
+            b = b * b;
         }
-        b = b * b;
     }
+    out.unwrap_or_else(Matrix6::identity)
 }
