@@ -71,6 +71,13 @@ run sweep-up sweep --preset ratio2 --omega 0.6:1.0:4 --phase full:3 --continuati
 cp sweep-up.csv "$out/sweep-up.csv"
 run sweep-starts sweep --preset ratio2 --omega 0.7 --phase 0 --initial-states 4 --csv starts.csv
 cp starts.csv "$out/sweep-starts.csv"
+run sweep-json sweep --preset ratio3 --omega 0.8:1.2:3 --phase full:3 --json
+run sweep-multi-json sweep --preset ratio1 --omega 1.0 --phase 0.1 --initial-states 3 --json
+run spectrum spectrum --preset ratio1 --omega 0.9 --phase 0 --phase 0.2 --out spec
+run response response --preset ratio2 --omega 0.7 --phase 0.01 --out resp
+for f in spec/*.csv spec/*.svg resp/*.csv resp/*.svg; do
+  [ -e "$f" ] && cp "$f" "$out/$(dirname "$f")-$(basename "$f")"
+done
 run optimal-csv optimal --preset ratio1 --omega 0.5:1.5:5 --phase full:9 --csv optimal.csv
 cp optimal.csv "$out/optimal.csv"
 run optimal-json optimal --preset ratio3 --omega 0.6:1.2:3 --phase full:9 --stage 2 --json
