@@ -3,12 +3,14 @@
 //!
 //! `cargo run --release --example custom_gear_set`
 
+use gearphase::stage::{Pair, Stage};
 use gearphase::{GearTrainParams, Model, OperatingPoint, SolveSettings, steady_state};
 
 fn main() -> gearphase::Result<()> {
     let params = GearTrainParams {
         name: "14/28/21/42".into(),
-        teeth: vec![14, 28, 21, 42],
+        // stage I: gear 1 (14 teeth) drives gear 2 (28); stage II: 21 drives 42
+        teeth: [Pair::new(14, 28), Pair::new(21, 42)].into(),
         module_mm: 2.5,
         face_width_mm: 15.0,
         torque_out_nm: 250.0,
@@ -26,9 +28,9 @@ fn main() -> gearphase::Result<()> {
         let ss = steady_state(&model, OperatingPoint::new(omega, 0.0), &settings)?;
         println!(
             "{omega:<7} {:<9.5} {:<9.5} {:<24} {}",
-            ss.rms[0],
-            ss.rms[1],
-            format!("{} / {}", ss.impact[0], ss.impact[1]),
+            ss.rms[Stage::I],
+            ss.rms[Stage::II],
+            format!("{} / {}", ss.impact[Stage::I], ss.impact[Stage::II]),
             ss.periodic
         );
     }

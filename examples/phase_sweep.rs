@@ -27,15 +27,15 @@ fn main() -> gearphase::Result<()> {
         "Omega {omega}: phase range [0, {}) stage-II mesh cycles",
         sweep.phase_range
     );
-    for (name, verdict) in [("u1'", &sweep.verdict_u1), ("u3'", &sweep.verdict_u3)] {
+    for (stage, worth) in sweep.worth.enumerate() {
         println!(
-            "{name}: RMS {:.4} .. {:.4} over phi",
-            verdict.min, verdict.max
+            "stage {stage}: RMS {:.4} .. {:.4} over phi; the best phase {:.4} lowers it by {:.1} %",
+            worth.rms_min, worth.rms_max, worth.best_phase, worth.reduction_percent
         );
-        if verdict.no_effect {
+        if worth.no_effect {
             println!("  the phase has no effect (max - min below the tolerance)");
         }
-        for opt in &verdict.optimal {
+        for opt in &worth.optimal {
             println!(
                 "  optimal phi {:.4}: RMS {:.4} (depth {:.4})",
                 opt.phase, opt.rms, opt.depth

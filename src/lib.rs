@@ -10,20 +10,23 @@
 //! The physics is specified in docs/model.md and cited by section in each module.
 //!
 //! ```
+//! use gearphase::stage::Stage;
 //! use gearphase::{GearTrainParams, Model, OperatingPoint, SolveSettings, steady_state};
 //!
 //! // the paper's gear ratio 1 (12/24/12/24 teeth, module 3 mm, 400 N m)
 //! let model = Model::new(&GearTrainParams::preset("ratio1")?)?;
 //! // dimensionless mesh frequency Omega = 2 pi f_m1 / wn, phase in stage-II mesh cycles
 //! let ss = steady_state(&model, OperatingPoint::new(0.6, 0.0), &SolveSettings::default())?;
-//! let [u1, u3] = ss.rms; // RMS of the dimensionless mesh velocities u1' and u3'
+//! // RMS of each stage's dimensionless mesh velocity, u1' and u3'
+//! let (u1, u3) = (ss.rms[Stage::I], ss.rms[Stage::II]);
 //! assert!(ss.periodic && u1 > 0.0 && u3 > 0.0);
-//! println!("RMS u1' {u1:.4}, u3' {u3:.4}, stage I {}", ss.impact[0]);
+//! println!("RMS u1' {u1:.4}, u3' {u3:.4}, stage I {}", ss.impact[Stage::I]);
 //! # Ok::<(), gearphase::Error>(())
 //! ```
 //!
 //! `examples/` holds a phase sweep, a custom gear set and an observer of one's own.
 
+mod choices;
 pub mod error;
 pub mod gear;
 // Output helpers of the binary (atomic files, CSV series); not part of the API.
@@ -42,6 +45,7 @@ pub mod plot;
 pub mod report;
 pub mod solve;
 mod spelling;
+pub mod stage;
 pub mod stiffness;
 pub mod sweep;
 // The dashboard, public for the binary and its tests; not part of the API.

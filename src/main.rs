@@ -41,11 +41,18 @@ fn end_as_unix_tools_do() -> ExitCode {
 }
 
 /// The error and its causes, `outer: inner`, leaving out a cause whose text the message
-/// already holds (the library's I/O errors print their source themselves).
+/// already holds (the library's I/O errors print their source themselves); the library's
+/// hints said as flags.
 fn message(e: &anyhow::Error) -> String {
     let mut text = String::new();
     for cause in e.chain() {
-        let part = cause.to_string();
+        let part = if let Some(e) = cause.downcast_ref::<gearphase::Error>() {
+            cli::error_text(e)
+        } else if let Some(e) = cause.downcast_ref::<gearphase::orbit::OrbitError>() {
+            cli::orbit_error_text(e)
+        } else {
+            cause.to_string()
+        };
         if text.contains(&part) {
             continue;
         }

@@ -1,32 +1,26 @@
-//! Physical parameters of a two-stage train, presets and validation (docs/model.md sections 1
-//! and 4).
+//! Physical parameters of a train, presets and validation (docs/model.md sections 1 and 4).
 //!
-//! Units follow the TOML keys: lengths in mm where the key says `_mm`, SI otherwise.
+//! Units follow the TOML keys: lengths in mm where the key says `_mm`, SI otherwise. What each
+//! stage or gear has is a [`PerStage`] list (gear lists as a driver-driven [`Pair`] per stage),
+//! written in TOML as a plain list in stage (gear) order. The model simulates two stages
+//! ([`SIMULATED_STAGES`]); the parameters hold any count up to [`MAX_STAGES`].
 
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result, require_range};
-use crate::spelling::spelled;
+use crate::stage::{MAX_STAGES, Pair, PerStage, Stage, gear_order};
 use crate::stiffness::{StiffnessMethod, Tvms};
 
 mod file;
 
+pub use crate::choices::ContactRatioMode;
 pub use file::MAX_PRESET_BYTES;
 
-spelled! {
-    /// Which contact ratio drives the stiffness wave.
-    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-    #[strum(serialize_all = "lowercase")]
-    pub enum ContactRatioMode for "contact-ratio mode" {
-        /// The paper's formula (reproduces its Tables 2-3).
-        #[default]
-        Paper,
-        /// Contact capped at the interference points.
-        Capped,
-    }
-}
+/// Stages the model and the engines simulate (a train of other counts is refused by
+/// [`GearTrainParams::validate`]).
+pub const SIMULATED_STAGES: usize = 2;
 
 /// Every physical input of the model. Defaults are the paper's Table 1.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -34,8 +28,10 @@ spelled! {
 pub struct GearTrainParams {
     /// Preset name (informational).
     pub name: String,
-    /// Teeth `[z1, z2, z3, z4]`; gears 2 and 3 share the intermediate shaft.
-    pub teeth: Vec<u32>,
+    /// Teeth of each stage's driver and driven gear; TOML `teeth = [z1, z2, z3, z4]` in gear
+    /// order (gears 2 and 3 share the intermediate shaft).
+    #[serde(with = "gear_order")]
+    pub teeth: PerStage<Pair<u32>>,
     pub module_mm: f64,
     pub pressure_angle_deg: f64,
     pub face_width_mm: f64,
@@ -50,9 +46,8 @@ pub struct GearTrainParams {
     pub density: f64,
     /// Load torque on gear 4 [N m]; the input torque follows from static balance.
     pub torque_out_nm: f64,
-    /// Half backlash `b` of stage I and stage II \[mm\].
-    #[serde(deserialize_with = "file::exact")]
-    pub backlash_mm: [f64; 2],
+    /// Half backlash `b` per stage \[mm\].
+    pub backlash_mm: PerStage<f64>,
     pub shaft_diameter_mm: f64,
     pub shaft_length_mm: f64,
     /// Shaft torsional stiffness [N m/rad]; overrides diameter and length when given.
@@ -63,21 +58,20 @@ pub struct GearTrainParams {
     pub zeta_s: f64,
     pub stiffness: StiffnessMethod,
     /// Single-pair stiffness per stage [N/m]; overrides `stiffness` when given.
-    #[serde(deserialize_with = "file::exact_opt")]
-    pub kt: Option<[f64; 2]>,
-    /// Hub bore diameter of gears 1-4 \[mm\] (the energy method's fillet foundation);
-    /// half the root diameter when absent.
-    pub bore_mm: Option<[f64; 4]>,
+    pub kt: Option<PerStage<f64>>,
+    /// Hub bore diameter of each gear \[mm\] (the energy method's fillet foundation), TOML in
+    /// gear order; half the root diameter when absent.
+    #[serde(with = "gear_order::option")]
+    pub bore_mm: Option<PerStage<Pair<f64>>>,
     /// Stiffness in the dynamics: the rectangular wave or the method's mesh curve.
     pub tvms: Tvms,
     /// Staircase levels per mesh cycle for `tvms = "curve"` in the exact engine.
     pub tvms_levels: u32,
-    /// Gear inertias [kg m^2]; solid discs at the pitch radius when absent.
-    #[serde(deserialize_with = "file::exact_opt")]
-    pub inertia: Option<[f64; 4]>,
+    /// Gear inertias [kg m^2], TOML in gear order; solid discs at the pitch radius when absent.
+    #[serde(with = "gear_order::option")]
+    pub inertia: Option<PerStage<Pair<f64>>>,
     /// Amplitude of the static transmission error `e_aj sin(2 pi s_j)` per stage \[mm\].
-    #[serde(deserialize_with = "file::exact")]
-    pub te_amplitude_mm: [f64; 2],
+    pub te_amplitude_mm: PerStage<f64>,
     pub contact_ratio: ContactRatioMode,
 }
 
@@ -85,7 +79,7 @@ impl Default for GearTrainParams {
     fn default() -> Self {
         GearTrainParams {
             name: "custom".into(),
-            teeth: vec![12, 24, 12, 24],
+            teeth: PerStage::from([Pair::new(12, 24), Pair::new(12, 24)]),
             module_mm: 3.0,
             pressure_angle_deg: 20.0,
             face_width_mm: 20.0,
@@ -95,7 +89,7 @@ impl Default for GearTrainParams {
             poisson: 0.3,
             density: 7850.0,
             torque_out_nm: 400.0,
-            backlash_mm: [0.05, 0.05],
+            backlash_mm: PerStage::from([0.05, 0.05]),
             shaft_diameter_mm: 40.0,
             shaft_length_mm: 100.0,
             shaft_stiffness: None,
@@ -107,7 +101,7 @@ impl Default for GearTrainParams {
             tvms: Tvms::Rect,
             tvms_levels: 16,
             inertia: None,
-            te_amplitude_mm: [0.0, 0.0],
+            te_amplitude_mm: PerStage::from([0.0, 0.0]),
             contact_ratio: ContactRatioMode::Paper,
         }
     }
@@ -168,21 +162,21 @@ impl GearTrainParams {
         Ok(params)
     }
 
-    /// Teeth as a fixed array (validated to four entries).
-    pub fn teeth4(&self) -> [u32; 4] {
-        [self.teeth[0], self.teeth[1], self.teeth[2], self.teeth[3]]
+    /// Number of stages (the tooth list's).
+    pub fn stages(&self) -> usize {
+        self.teeth.len()
     }
 
     /// Check every value against its allowed range (geometry checks live in the model).
     pub fn validate(&self) -> Result<()> {
-        if self.teeth.len() != 4 {
+        if self.stages() != SIMULATED_STAGES {
             return Err(Error::invalid(
                 "teeth",
-                format!("{:?}", self.teeth),
+                format!("{:?}", self.teeth.gears().collect::<Vec<_>>()),
                 "need exactly four tooth counts z1,z2,z3,z4 (two stages)",
             ));
         }
-        for (i, &z) in self.teeth.iter().enumerate() {
+        for (i, &z) in self.teeth.gears().enumerate() {
             if !(5..=10_000).contains(&z) {
                 return Err(Error::invalid(
                     &format!("teeth z{}", i + 1),
@@ -190,6 +184,17 @@ impl GearTrainParams {
                     "must be a whole number from 5 to 10000",
                 ));
             }
+        }
+        self.require_per_stage("backlash_mm", self.backlash_mm.len())?;
+        self.require_per_stage("te_amplitude_mm", self.te_amplitude_mm.len())?;
+        if let Some(kt) = &self.kt {
+            self.require_per_stage("kt", kt.len())?;
+        }
+        if let Some(bore) = &self.bore_mm {
+            self.require_per_stage("bore_mm", bore.len())?;
+        }
+        if let Some(inertia) = &self.inertia {
+            self.require_per_stage("inertia", inertia.len())?;
         }
         require_range("module_mm", self.module_mm, 0.01, 1000.0, " mm")?;
         if !(self.pressure_angle_deg.is_finite()
@@ -221,20 +226,17 @@ impl GearTrainParams {
         }
         require_range("density", self.density, 1.0, 1e5, " kg/m^3")?;
         require_range("torque_out_nm", self.torque_out_nm, 1e-9, 1e10, " N m")?;
-        require_range(
-            "backlash_mm (stage I)",
-            self.backlash_mm[0],
-            1e-6,
-            100.0,
-            " mm",
-        )?;
-        require_range(
-            "backlash_mm (stage II)",
-            self.backlash_mm[1],
-            0.0,
-            100.0,
-            " mm",
-        )?;
+        for (stage, &b) in self.backlash_mm.enumerate() {
+            // stage I's backlash is the length scale; the others may be zero
+            let least = if stage == Stage::I { 1e-6 } else { 0.0 };
+            require_range(
+                &format!("backlash_mm (stage {stage})"),
+                b,
+                least,
+                100.0,
+                " mm",
+            )?;
+        }
         require_range(
             "shaft_diameter_mm",
             self.shaft_diameter_mm,
@@ -251,35 +253,47 @@ impl GearTrainParams {
                 return Err(Error::invalid(name, z, "damping ratio must lie in [0, 1)"));
             }
         }
-        if let Some(kt) = self.kt {
-            require_range("kt (stage I)", kt[0], 1e3, 1e13, " N/m")?;
-            require_range("kt (stage II)", kt[1], 1e3, 1e13, " N/m")?;
+        if let Some(kt) = &self.kt {
+            for (stage, &k) in kt.enumerate() {
+                require_range(&format!("kt (stage {stage})"), k, 1e3, 1e13, " N/m")?;
+            }
         }
-        if let Some(bore) = self.bore_mm {
-            for (i, d) in bore.iter().enumerate() {
+        if let Some(bore) = &self.bore_mm {
+            for (i, d) in bore.gears().enumerate() {
                 require_range(&format!("bore_mm (gear {})", i + 1), *d, 0.01, 1e4, " mm")?;
             }
         }
         crate::stiffness::check_levels(self.tvms_levels)?;
-        if let Some(inertia) = self.inertia {
-            for (i, v) in inertia.iter().enumerate() {
+        if let Some(inertia) = &self.inertia {
+            for (i, v) in inertia.gears().enumerate() {
                 require_range(&format!("inertia I{}", i + 1), *v, 1e-20, 1e12, " kg m^2")?;
             }
         }
-        require_range(
-            "te_amplitude_mm (stage I)",
-            self.te_amplitude_mm[0],
-            0.0,
-            100.0,
-            " mm",
-        )?;
-        require_range(
-            "te_amplitude_mm (stage II)",
-            self.te_amplitude_mm[1],
-            0.0,
-            100.0,
-            " mm",
-        )?;
+        for (stage, &e) in self.te_amplitude_mm.enumerate() {
+            require_range(
+                &format!("te_amplitude_mm (stage {stage})"),
+                e,
+                0.0,
+                100.0,
+                " mm",
+            )?;
+        }
         Ok(())
+    }
+
+    /// Refuse a per-stage list of `len` items that is not one per stage.
+    fn require_per_stage(&self, key: &str, len: usize) -> Result<()> {
+        if len == self.stages() {
+            return Ok(());
+        }
+        Err(Error::invalid(
+            key,
+            format!("{len} item{}", if len == 1 { "" } else { "s" }),
+            &format!(
+                "need one value per stage ({} for {} stages; at most {MAX_STAGES})",
+                self.stages(),
+                self.stages()
+            ),
+        ))
     }
 }

@@ -13,6 +13,7 @@ use serde::Serialize;
 
 use crate::error::{Error, Result};
 use crate::model::Model;
+use crate::stage::Stage;
 
 /// The scales that turn the model's dimensionless quantities into physical ones.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -30,8 +31,8 @@ impl Units {
     pub fn of(model: &Model) -> Self {
         Units {
             wn: model.wn,
-            z1: model.teeth[0],
-            b1: model.params.backlash_mm[0] * 1e-3,
+            z1: model.teeth[Stage::I].driver,
+            b1: model.params.backlash_mm[Stage::I] * 1e-3,
         }
     }
 

@@ -33,7 +33,7 @@ fn jump(rows: &[SweepRow], d: Direction) -> [f64; 2] {
     r.sort_by(|a, b| a.omega.total_cmp(&b.omega));
     let (i, _) = r
         .windows(2)
-        .map(|w| (w[1].rms_u1_dot - w[0].rms_u1_dot).abs())
+        .map(|w| (w[1].rms[0] - w[0].rms[0]).abs())
         .enumerate()
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .unwrap();
@@ -103,10 +103,10 @@ fn folds_bracket_the_jumps_of_the_marching_sweeps() {
         .find(|r| r.direction == Direction::Up && r.omega == lo)
         .unwrap();
     assert!(
-        (last.rms[0] - marched.rms_u1_dot).abs() < 1e-3 * marched.rms_u1_dot,
+        (last.rms[0] - marched.rms[0]).abs() < 1e-3 * marched.rms[0],
         "branch end RMS {} against marching {}",
         last.rms[0],
-        marched.rms_u1_dot
+        marched.rms[0]
     );
 }
 
@@ -318,7 +318,7 @@ fn omega_derivative_is_the_derivative_of_the_period_map() {
         );
     }
     let mut with_te = GearTrainParams::preset("ratio1").unwrap();
-    with_te.te_amplitude_mm = [0.01, 0.01];
+    with_te.te_amplitude_mm = [0.01, 0.01].into();
     let with_te = Model::new(&with_te).unwrap();
     let op = OperatingPoint::new(0.8, 0.0);
     let image = PeriodMap::new(&with_te, op, 1, &s)

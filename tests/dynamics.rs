@@ -10,11 +10,8 @@ use nalgebra::{Complex, Matrix3, Vector3};
 /// always two pairs, `k/kbar = 1`).
 fn constant_stiffness(mut m: Model) -> Model {
     let kbar = m.mean_stiffness();
-    m.waves = [
-        RectangularWave::new(2.0, kbar[0] / 2.0),
-        RectangularWave::new(2.0, kbar[1] / 2.0),
-    ];
-    m.stairs = m.waves.map(|w| Staircase::rect(&w));
+    m.waves = kbar.map(|&k| RectangularWave::new(2.0, k / 2.0));
+    m.stairs = m.waves.map(Staircase::rect);
     m
 }
 
@@ -43,8 +40,8 @@ impl Observer for Regions {
 fn constant_stiffness_te_response_matches_closed_form() {
     // SI equations: x'' + G Cx x' + G Kx x = G Kx e + const, e = [a1 sin(w1 t), 0, a2 sin(w2 t + 2 pi phi)]
     let params = GearTrainParams {
-        teeth: vec![17, 41, 19, 37],
-        te_amplitude_mm: [0.001, 0.0007],
+        teeth: gearphase::stage::PerStage::from_gears(vec![17, 41, 19, 37]).unwrap(),
+        te_amplitude_mm: [0.001, 0.0007].into(),
         ..Default::default()
     };
     let model = constant_stiffness(Model::new(&params).unwrap());
@@ -69,10 +66,20 @@ fn check_closed_form(model: &Model, omega: f64, s: &gearphase::measure::SteadySt
     let kbar = model.mean_stiffness();
     let g = Matrix3::from_fn(|i, j| Complex::new(model.g[i][j], 0.0));
     let kx = Matrix3::from_diagonal(
-        &Vector3::new(kbar[0], model.ks, kbar[1]).map(|v| Complex::new(v, 0.0)),
+        &Vector3::new(
+            kbar[0],
+            model.shafts[gearphase::stage::Shaft::FIRST].stiffness,
+            kbar[1],
+        )
+        .map(|v| Complex::new(v, 0.0)),
     );
     let cx = Matrix3::from_diagonal(
-        &Vector3::new(model.c_mesh[0], model.cs, model.c_mesh[1]).map(|v| Complex::new(v, 0.0)),
+        &Vector3::new(
+            model.c_mesh[0],
+            model.shafts[gearphase::stage::Shaft::FIRST].damping,
+            model.c_mesh[1],
+        )
+        .map(|v| Complex::new(v, 0.0)),
     );
     let w1 = omega * model.wn;
     let r = 19.0 / 41.0;
@@ -129,7 +136,7 @@ fn distance(a: &[f64; 6], b: &[f64; 6]) -> f64 {
 fn rk_error_falls_sixteenfold_when_the_step_halves() {
     // smooth case: rectangular waves (step edges on every switch) at an Omega where contact is never lost
     let params = GearTrainParams {
-        teeth: vec![17, 41, 19, 37],
+        teeth: gearphase::stage::PerStage::from_gears(vec![17, 41, 19, 37]).unwrap(),
         ..Default::default()
     };
     let model = Model::new(&params).unwrap();
@@ -207,7 +214,7 @@ fn undamped_unforced_linear_system_keeps_its_energy() {
     y0[0] += 0.05;
     y0[5] -= 0.03;
     let b1 = 0.05e-3;
-    let rb2 = model.gears[1].base_radius;
+    let rb2 = model.gears[gearphase::stage::Stage::I].driven.base_radius;
     let to_x = |y: &[f64; 6]| {
         let d = [y[0] - ys[0], y[1] - ys[1], y[2] - ys[2]];
         let scale = [b1, b1 / rb2, b1];
@@ -216,7 +223,11 @@ fn undamped_unforced_linear_system_keeps_its_energy() {
         (x, v)
     };
     let kbar = model.mean_stiffness();
-    let kx = Matrix3::from_diagonal(&Vector3::new(kbar[0], model.ks, kbar[1]));
+    let kx = Matrix3::from_diagonal(&Vector3::new(
+        kbar[0],
+        model.shafts[gearphase::stage::Shaft::FIRST].stiffness,
+        kbar[1],
+    ));
     let ginv = Matrix3::from_fn(|i, j| model.g[i][j])
         .try_inverse()
         .unwrap();
@@ -294,7 +305,7 @@ fn sampled_series_is_consistent_with_rms() {
     let r = steady_state(&model, OperatingPoint::new(0.5, 0.0), &s).unwrap();
     let series = r.series.as_ref().unwrap();
     assert_eq!(series.samples.len() as u64, r.record_cycles * 512);
-    let rms = gearphase::measure::rms_about_mean(&series.column(3));
+    let rms = gearphase::measure::rms_about_mean(&series.mesh_velocity(gearphase::stage::Stage::I));
     assert!((rms - r.rms[0]).abs() < 1e-12 * rms.max(1.0));
     // samples are uniform from the window start
     assert_eq!(series.samples[0].cycles, r.transient_cycles as f64);

@@ -4,6 +4,7 @@
 use gearphase::measure::Impact;
 use gearphase::solve::exact::system::WITH_TE;
 use gearphase::solve::{Engine, ExactEngine, Propagator, RmsMethod, SimState, Simulation};
+use gearphase::stage::{PerStage, Stage};
 use gearphase::{GearTrainParams, Model, OperatingPoint, SolveSettings, steady_state};
 use serde::Deserialize;
 
@@ -26,8 +27,8 @@ fn rel(a: f64, b: f64) -> f64 {
 }
 
 /// Both stages' RMS `a` within `tol` (relative) of `b`.
-fn assert_close(a: [f64; 2], b: [f64; 2], tol: f64, what: &str) {
-    for j in 0..2 {
+fn assert_close(a: &PerStage<f64>, b: &PerStage<f64>, tol: f64, what: &str) {
+    for j in 0..a.len() {
         assert!(
             rel(a[j], b[j]) < tol,
             "{what}, stage {}: {} vs {}",
@@ -77,7 +78,7 @@ fn exact_matches_converged_rk_across_impact_regimes() {
         ),
         (
             "ratio1 transmission error 5 um",
-            model("ratio1", |p| p.te_amplitude_mm = [0.005, 0.003]),
+            model("ratio1", |p| p.te_amplitude_mm = [0.005, 0.003].into()),
             0.8,
             0.2,
             None,
@@ -143,7 +144,7 @@ fn exact_engine_matches_independent_oracle_to_1e9() {
     let mut worst: f64 = 0.0;
     for set in oracle.sets {
         let params = GearTrainParams {
-            teeth: set.teeth.clone(),
+            teeth: PerStage::from_gears(set.teeth.clone()).unwrap(),
             ..GearTrainParams::default()
         };
         let m = Model::new(&params).unwrap();
@@ -178,7 +179,7 @@ fn exact_engine_matches_independent_oracle_to_1e9() {
 #[test]
 fn round_off_in_the_initial_state_stays_round_off() {
     let m = Model::new(&GearTrainParams {
-        teeth: vec![17, 41, 19, 37],
+        teeth: gearphase::stage::PerStage::from_gears(vec![17, 41, 19, 37]).unwrap(),
         ..GearTrainParams::default()
     })
     .unwrap();
@@ -205,7 +206,10 @@ fn exact_rms_integrals_agree_with_uniform_samples() {
         (model("ratio1", |_| {}), 0.8),
         (model("ratio1", |p| p.torque_out_nm = 2000.0), 0.8),
         (model("ratio2", |p| p.zeta_m = 0.02), 1.6),
-        (model("ratio1", |p| p.te_amplitude_mm = [0.005, 0.0]), 0.5),
+        (
+            model("ratio1", |p| p.te_amplitude_mm = [0.005, 0.0].into()),
+            0.5,
+        ),
     ];
     for (m, omega) in cases {
         let op = OperatingPoint::new(omega, 0.0);
@@ -256,7 +260,7 @@ fn exact_rms_integrals_agree_with_uniform_samples() {
 #[test]
 fn grazing_contact_does_not_chatter() {
     let omega = 0.7;
-    let at = |te_mm: f64| model("ratio1", |p| p.te_amplitude_mm = [te_mm, 0.0]);
+    let at = |te_mm: f64| model("ratio1", |p| p.te_amplitude_mm = [te_mm, 0.0].into());
     let impact_at = |torque: f64| {
         let s = steady_state(&at(torque), OperatingPoint::new(omega, 0.0), &short()).unwrap();
         s.impact[0]
@@ -303,7 +307,7 @@ fn grazing_contact_does_not_chatter() {
             },
         )
         .unwrap();
-        assert_close(ex.rms, rk.rms, 1e-6, "exact vs RK");
+        assert_close(&ex.rms, &rk.rms, 1e-6, "exact vs RK");
     }
 }
 
@@ -355,7 +359,7 @@ fn closed_form_sample_sums_equal_sample_by_sample() {
         (model("ratio1", |p| p.torque_out_nm = 2000.0), 0.5, 40),
         (model("ratio1", |p| p.torque_out_nm = 2000.0), 0.5, 120),
         (
-            model("ratio3", |p| p.te_amplitude_mm = [0.005, 0.003]),
+            model("ratio3", |p| p.te_amplitude_mm = [0.005, 0.003].into()),
             0.7,
             40,
         ),
@@ -408,7 +412,7 @@ fn shared_omega_parts_leave_every_point_as_it_was() {
     use std::sync::atomic::AtomicBool;
     for m in [
         model("ratio2", |_| {}),
-        model("ratio3", |p| p.te_amplitude_mm = [0.005, 0.003]),
+        model("ratio3", |p| p.te_amplitude_mm = [0.005, 0.003].into()),
     ] {
         let settings = SolveSettings {
             transient_cycles: 60,
@@ -493,8 +497,8 @@ fn a_tiny_vibration_keeps_its_rms_digits() {
     };
     let s = steady_state(&m, op, &exact).unwrap();
     let series = s.series.as_ref().unwrap();
-    for (j, col) in [(0, 3), (1, 5)] {
-        let v = series.column(col);
+    for (j, stage) in [Stage::I, Stage::II].into_iter().enumerate() {
+        let v = series.mesh_velocity(stage);
         let mean = v.iter().sum::<f64>() / v.len() as f64;
         let sd = (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / v.len() as f64).sqrt();
         assert!(sd > 1e-10 && sd < 1e-8, "stage {j}: {sd:e}");
@@ -511,6 +515,6 @@ fn a_tiny_vibration_keeps_its_rms_digits() {
         },
     )
     .unwrap();
-    assert_close(s.rms, rk.rms, 1e-5, "sampled vs RK");
-    assert_close(closed.rms, s.rms, 1e-4, "integrated vs sampled");
+    assert_close(&s.rms, &rk.rms, 1e-5, "sampled vs RK");
+    assert_close(&closed.rms, &s.rms, 1e-4, "integrated vs sampled");
 }

@@ -114,7 +114,7 @@ fn steady_state_propagation_does_not_allocate() {
         check::<PLAIN>(GearTrainParams::load("ratio1").unwrap(), 0.8, rms);
         check::<PLAIN>(GearTrainParams::load("ratio2").unwrap(), 0.8, rms);
         let mut te = GearTrainParams::load("ratio1").unwrap();
-        te.te_amplitude_mm = [0.005, 0.003];
+        te.te_amplitude_mm = [0.005, 0.003].into();
         check::<WITH_TE>(te, 0.8, rms);
     }
 }

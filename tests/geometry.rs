@@ -95,7 +95,9 @@ fn interference_overshoot_by_hand_for_12_24() {
     let w = m
         .warnings
         .iter()
-        .find(|w| w.kind == WarningKind::Interference && w.stage == 1)
+        .find(|w| {
+            w.kind == WarningKind::Interference && w.stage == Some(gearphase::stage::Stage::I)
+        })
         .unwrap();
     assert!(
         (w.overshoot_mm.unwrap() - hand).abs() < 1e-9,
@@ -107,7 +109,7 @@ fn interference_overshoot_by_hand_for_12_24() {
 #[test]
 fn no_interference_or_undercut_warning_for_large_gears() {
     let p = GearTrainParams {
-        teeth: vec![30, 60, 30, 60],
+        teeth: gearphase::stage::PerStage::from_gears(vec![30, 60, 30, 60]).unwrap(),
         ..GearTrainParams::default()
     };
     let m = Model::new(&p).unwrap();
@@ -130,16 +132,17 @@ fn inertia_shaft_and_reference_frequency_by_hand() {
     let m = model("ratio1");
     let r1: f64 = 0.018;
     let i1 = 7850.0 * std::f64::consts::PI * 0.02 * r1.powi(4) / 2.0;
-    assert!((m.inertia[0] - i1).abs() / i1 < 1e-12);
+    assert!((m.inertia[0].driver - i1).abs() / i1 < 1e-12);
     // ks = G pi d^4 / (32 L), G = E / 2(1 + nu)
     let ks = 206e9 / 2.6 * std::f64::consts::PI * 0.04f64.powi(4) / (32.0 * 0.1);
-    assert!((m.ks - ks).abs() / ks < 1e-12);
-    assert!((1.9e5..2.1e5).contains(&m.ks));
+    assert!((m.shafts[gearphase::stage::Shaft::FIRST].stiffness - ks).abs() / ks < 1e-12);
+    assert!((1.9e5..2.1e5).contains(&m.shafts[gearphase::stage::Shaft::FIRST].stiffness));
     // static balance Tin = Tout z1 z3 / (z2 z4)
     assert!((m.torque_in - 100.0).abs() < 1e-9);
     // wn^2 = kbar1 (rb1^2/I1 + rb2^2/I2)
-    let rb = m.gears.map(|g| g.base_radius);
-    let wn2 = m.mean_stiffness()[0] * (rb[0].powi(2) / m.inertia[0] + rb[1].powi(2) / m.inertia[1]);
+    let (rb, inertia) = (m.gears[0].map(|g| g.base_radius), m.inertia[0]);
+    let wn2 = m.mean_stiffness()[0]
+        * (rb.driver.powi(2) / inertia.driver + rb.driven.powi(2) / inertia.driven);
     assert!((m.wn * m.wn - wn2).abs() / wn2 < 1e-12);
 }
 
@@ -147,7 +150,11 @@ fn inertia_shaft_and_reference_frequency_by_hand() {
 fn natural_frequencies_are_eigenvalues_of_g_times_stiffness() {
     let m = model("ratio2");
     let modes = m.linear_modes();
-    let kd = [m.mean_stiffness()[0], m.ks, m.mean_stiffness()[1]];
+    let kd = [
+        m.mean_stiffness()[0],
+        m.shafts[gearphase::stage::Shaft::FIRST].stiffness,
+        m.mean_stiffness()[1],
+    ];
     // det(G K - w^2 wn^2 I) = 0 for each natural frequency
     for w in &modes.natural_frequencies {
         let lam = w * w * m.wn * m.wn;
@@ -164,7 +171,7 @@ fn natural_frequencies_are_eigenvalues_of_g_times_stiffness() {
     let res = modes
         .resonances
         .iter()
-        .find(|r| r.mode == 2 && r.stage == 2 && r.harmonic == 3)
+        .find(|r| r.mode == 2 && r.stage == gearphase::stage::Stage::II && r.harmonic == 3)
         .unwrap();
     assert!((res.omega - modes.natural_frequencies[1] / (3.0 * r2)).abs() < 1e-12);
 }

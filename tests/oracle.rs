@@ -34,7 +34,7 @@ fn rk_reference_matches_independent_oracle() {
     let mut worst: f64 = 0.0;
     for set in oracle().sets {
         let params = GearTrainParams {
-            teeth: set.teeth.clone(),
+            teeth: gearphase::stage::PerStage::from_gears(set.teeth.clone()).unwrap(),
             ..GearTrainParams::default()
         };
         let model = Model::new(&params).unwrap();

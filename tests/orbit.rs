@@ -25,7 +25,7 @@ fn ratio1() -> Model {
 /// ratio1 with static transmission error (the engine's oscillator states in the flow).
 fn ratio1_with_te() -> Model {
     let mut p = GearTrainParams::load("ratio1").unwrap();
-    p.te_amplitude_mm = [0.01, 0.01];
+    p.te_amplitude_mm = [0.01, 0.01].into();
     Model::new(&p).unwrap()
 }
 

@@ -40,7 +40,7 @@ fn canonical_phase_reduces_into_the_range() {
 
 /// Pair counts of both stages at stage-I time `c` straight from docs/model.md section 2.1:
 /// `s1 = frac(c)`, `s2 = frac((z3/z2) c + phi)`.
-fn pairs(waves: &[RectangularWave; 2], z2: u32, z3: u32, phi: f64, c: f64) -> [u32; 2] {
+fn pairs(waves: &[RectangularWave], z2: u32, z3: u32, phi: f64, c: f64) -> [u32; 2] {
     [
         waves[0].pairs(c),
         waves[1].pairs(z3 as f64 / z2 as f64 * c + phi),
@@ -140,7 +140,7 @@ fn mesh_schedule_agrees_with_the_rectangular_waves() {
     for (preset, phi) in [("ratio1", 0.13), ("ratio2", 0.021), ("ratio3", 0.4)] {
         let model = Model::new(&GearTrainParams::preset(preset).unwrap()).unwrap();
         let s = MeshSchedule::new(&model, phi);
-        let z = model.teeth;
+        let z: Vec<u32> = model.teeth.gears().copied().collect();
         assert_eq!(s.period, model.phasing.system_period_cycles() as f64);
         assert_eq!(s.pieces.first().unwrap().start, 0.0);
         assert_eq!(s.pieces.last().unwrap().end, s.period);
@@ -149,7 +149,7 @@ fn mesh_schedule_agrees_with_the_rectangular_waves() {
             let c = 0.5 * (p.start + p.end);
             assert_eq!(
                 p.pairs,
-                pairs(&model.waves, z[1], z[2], phi, c),
+                pairs(model.waves.as_slice(), z[1], z[2], phi, c),
                 "{preset} at c = {c}"
             );
         }

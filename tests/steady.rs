@@ -4,11 +4,12 @@
 
 mod cli_support;
 use cli_support::{gearphase, json};
+use gearphase::stage::PerStage;
 
 use gearphase::model::Model;
 use gearphase::orbit::{SteadyOutcome, SteadyPath, steady_state_with};
 use gearphase::solve::{Engine, Steady};
-use gearphase::sweep::{Direction, SWEEP_HEADER, SweepRow, parse_csv, write_csv};
+use gearphase::sweep::{Direction, SweepRow, parse_csv, sweep_header, write_csv};
 use gearphase::{GearTrainParams, OperatingPoint, SolveSettings, steady_state};
 
 fn ratio1() -> Model {
@@ -32,14 +33,14 @@ fn marched(model: &Model, omega: f64) -> gearphase::measure::SteadyState {
     .unwrap()
 }
 
-fn assert_same_rms(a: [f64; 2], b: [f64; 2], tol: f64) {
-    for j in 0..2 {
-        let rel = (a[j] - b[j]).abs() / b[j].abs();
+fn assert_same_rms(a: &PerStage<f64>, b: &PerStage<f64>, tol: f64) {
+    for stage in a.stages() {
+        let rel = (a[stage] - b[stage]).abs() / b[stage].abs();
         assert!(
             rel < tol,
-            "stage {j}: RMS {} vs {} (rel {rel:e})",
-            a[j],
-            b[j]
+            "stage {stage}: RMS {} vs {} (rel {rel:e})",
+            a[stage],
+            b[stage]
         );
     }
 }
@@ -62,7 +63,7 @@ fn shoot_and_auto_equal_marching_on_settled_period_one_orbits() {
             assert_eq!(orbit.period_cycles, march.system_period_cycles);
             assert!(orbit.stable && orbit.max_multiplier < 1.0);
             assert!(got.state.periodic);
-            assert_same_rms(got.state.rms, march.rms, 1e-6);
+            assert_same_rms(&got.state.rms, &march.rms, 1e-6);
             assert_eq!(got.state.impact, march.impact);
         }
     }
@@ -85,7 +86,7 @@ fn shooting_doubles_the_period_where_marching_finds_period_two() {
         assert_eq!(orbit.period_multiple, 2);
         assert_eq!(orbit.period_cycles, 2 * march.system_period_cycles);
         assert!(orbit.stable);
-        assert_same_rms(got.state.rms, march.rms, 1e-6);
+        assert_same_rms(&got.state.rms, &march.rms, 1e-6);
     }
 }
 
@@ -170,7 +171,7 @@ fn auto_shot_cells_are_the_attractor_a_long_march_settles_on() {
             }
             shot += 1;
             let reference = steady_state(&model, op, &long).unwrap();
-            assert_same_rms(got.state.rms, reference.rms, 1e-6);
+            assert_same_rms(&got.state.rms, &reference.rms, 1e-6);
             let period = gearphase::measure::poincare_period(&reference.poincare, 1e-5).unwrap();
             let orbit = got.orbit.unwrap();
             assert_eq!(
@@ -212,9 +213,8 @@ fn sweep_tables_carry_the_path_and_read_old_tables_as_marched() {
     let row = SweepRow {
         omega: 0.5,
         phi: 0.25,
-        rms_u1_dot: 0.2,
-        rms_u3_dot: 0.1,
-        impact: [gearphase::measure::Impact::None; 2],
+        rms: [0.2, 0.1].into(),
+        impact: [gearphase::measure::Impact::None; 2].into(),
         direction: Direction::Independent,
         start: 0,
         found_by: 1,
@@ -230,8 +230,8 @@ fn sweep_tables_carry_the_path_and_read_old_tables_as_marched() {
     write_csv(&mut buf, std::slice::from_ref(&row)).unwrap();
     let text = String::from_utf8(buf).unwrap();
     assert!(
-        text.starts_with(SWEEP_HEADER)
-            && SWEEP_HEADER.ends_with(",periodic,steady,verdict,period_mesh_cycles")
+        text.starts_with(&sweep_header(2))
+            && sweep_header(2).ends_with(",periodic,steady,verdict,period_mesh_cycles")
     );
     let back = parse_csv(&text, "t.csv".as_ref()).unwrap();
     assert_eq!(back, vec![row.clone()]);

@@ -46,14 +46,14 @@ fn iso6336_is_unchanged_in_the_model() {
     let q = 0.04723 + 0.15551 / 12.0 + 0.25791 / 24.0;
     let hand = 0.8 * 0.975 / q * 20.0 * 1e6;
     let model = Model::new(&GearTrainParams::preset("ratio1").unwrap()).unwrap();
-    for w in model.waves {
+    for w in model.waves.iter() {
         assert!(rel(w.k_t, hand) < 1e-12, "{} vs {hand}", w.k_t);
         assert_eq!(
             w.k_t,
             iso6336_single_stiffness(12, 24, 0.02, 20f64.to_radians())
         );
     }
-    let spec = model.pair_spec(0);
+    let spec = model.pair_spec(gearphase::stage::Stage::I);
     assert_eq!(
         StiffnessMethod::Iso6336.single_pair_stiffness(&spec),
         model.waves[0].k_t
@@ -463,7 +463,8 @@ fn a_stiffness_value_sets_k_t_for_both_stages() {
 /// `C_v7 = 0.125 sin(pi (eps - 2)) + 0.875`, the intermediate range linear between.
 #[test]
 fn dynamic_factor_matches_iso_6336_by_hand() {
-    use gearphase::stiffness::dynamic_factor::{SpeedRange, dynamic_factors, method_b};
+    use gearphase::model::dynamic_factor::dynamic_factors;
+    use gearphase::stiffness::dynamic_factor::{SpeedRange, method_b};
     let model = Model::new(&GearTrainParams::preset("ratio1").unwrap()).unwrap();
     let eps = model.waves[0].contact_ratio;
     let cv7 = 0.125 * (PI * (eps - 2.0)).sin() + 0.875;

@@ -146,7 +146,7 @@ fn sweep_csv_and_json_hold_every_point_once_and_match_simulate() {
         .next()
         .unwrap()
         .to_string();
-    assert_eq!(header, gearphase::sweep::SWEEP_HEADER);
+    assert_eq!(header, gearphase::sweep::sweep_header(2));
     let table = rows(&csv);
     assert_eq!(table.len(), 9);
     let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();

@@ -47,8 +47,8 @@ fn independent_rows_equal_single_steady_state_calls_and_cover_the_grid_once() {
                 .collect();
             assert_eq!(hits.len(), 1, "point ({w}, {p}) must appear once");
             let single = steady_state(&m, OperatingPoint::new(*w, *p), &s).unwrap();
-            assert_eq!(hits[0].rms_u1_dot.to_bits(), single.rms[0].to_bits());
-            assert_eq!(hits[0].rms_u3_dot.to_bits(), single.rms[1].to_bits());
+            assert_eq!(hits[0].rms[0].to_bits(), single.rms[0].to_bits());
+            assert_eq!(hits[0].rms[1].to_bits(), single.rms[1].to_bits());
             assert_eq!(hits[0].impact, single.impact);
             assert_eq!(hits[0].periodic, single.periodic);
         }
@@ -61,11 +61,11 @@ fn independent_rows_equal_single_steady_state_calls_and_cover_the_grid_once() {
     for (a, b) in rows.iter().zip(&back) {
         assert_eq!(a.omega.to_bits(), b.omega.to_bits());
         assert_eq!(a.phi.to_bits(), b.phi.to_bits());
-        assert_eq!(a.rms_u1_dot.to_bits(), b.rms_u1_dot.to_bits());
-        assert_eq!(a.rms_u3_dot.to_bits(), b.rms_u3_dot.to_bits());
+        assert_eq!(a.rms[0].to_bits(), b.rms[0].to_bits());
+        assert_eq!(a.rms[1].to_bits(), b.rms[1].to_bits());
         assert_eq!(
-            (a.impact, a.direction, a.periodic),
-            (b.impact, b.direction, b.periodic)
+            (a.impact.clone(), a.direction, a.periodic),
+            (b.impact.clone(), b.direction, b.periodic)
         );
     }
 }
@@ -94,7 +94,7 @@ fn continuation_starts_each_omega_from_the_previous_final_state() {
         .unwrap();
         let row = rows.iter().find(|r| r.omega == w).unwrap();
         assert_eq!(row.direction, Direction::Down);
-        assert_eq!(row.rms_u1_dot.to_bits(), st.rms[0].to_bits());
+        assert_eq!(row.rms[0].to_bits(), st.rms[0].to_bits());
         initial = Some(st.final_state);
     }
 }
@@ -116,7 +116,7 @@ fn up_and_down_branches_agree_off_the_jump_differ_on_it_and_several_starts_find_
         rows.iter()
             .find(|r| r.direction == dir && (r.omega - w).abs() < 1e-9)
             .unwrap()
-            .rms_u1_dot
+            .rms[0]
     };
     // above the jump (Omega >= 0.76) both branches are the same steady state
     for w in [0.76, 0.78, 0.8] {
@@ -148,7 +148,7 @@ fn up_and_down_branches_agree_off_the_jump_differ_on_it_and_several_starts_find_
         assert!(
             found
                 .iter()
-                .any(|r| (r.rms_u1_dot - branch).abs() < 1e-3 * branch),
+                .any(|r| (r.rms[0] - branch).abs() < 1e-3 * branch),
             "branch RMS {branch} not among the states found: {found:?}"
         );
     }
@@ -219,8 +219,8 @@ fn cancelled_sweeps_resume_to_the_uninterrupted_result() {
                 (a.omega, a.phi, a.direction, a.start, a.found_by),
                 (b.omega, b.phi, b.direction, b.start, b.found_by)
             );
-            assert_eq!(a.rms_u1_dot.to_bits(), b.rms_u1_dot.to_bits(), "{mode:?}");
-            assert_eq!(a.rms_u3_dot.to_bits(), b.rms_u3_dot.to_bits(), "{mode:?}");
+            assert_eq!(a.rms[0].to_bits(), b.rms[0].to_bits(), "{mode:?}");
+            assert_eq!(a.rms[1].to_bits(), b.rms[1].to_bits(), "{mode:?}");
         }
     }
 }

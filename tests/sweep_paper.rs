@@ -44,13 +44,13 @@ fn phase_effect(name: &str) -> f64 {
         &plan.phases,
         m.phasing.phase_range(),
         Direction::Independent,
-        0,
+        gearphase::stage::Stage::I,
         0.01,
     )
     .unwrap();
     d.per_omega
         .iter()
-        .map(|p| (p.max - p.min) / p.mean)
+        .map(|p| (p.worth.rms_max - p.worth.rms_min) / p.worth.rms_mean)
         .sum::<f64>()
         / d.per_omega.len() as f64
 }

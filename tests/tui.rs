@@ -72,8 +72,8 @@ fn cell(index: usize) -> GridCell {
         index,
         omega: 0.8,
         phase: 0.0,
-        rms: [0.5, 0.3],
-        impact: [gearphase::measure::Impact::None; 2],
+        rms: [0.5, 0.3].into(),
+        impact: [gearphase::measure::Impact::None; 2].into(),
         periodic: true,
         settled: true,
         verdict: gearphase::measure::Verdict::Periodic,
@@ -109,7 +109,7 @@ fn j_k_select_rows_and_wrap_around() {
     press(&mut a, KeyCode::Char('j'));
     assert_eq!(a.field().label(), "z2");
     press(&mut a, KeyCode::Right);
-    assert_eq!(a.params.teeth, vec![12, 25, 12, 24]);
+    assert_eq!(teeth(&a.params), [12, 25, 12, 24]);
     // 12/25 are coprime: the phasing range becomes g/z2 = 1/25
     assert!((a.theory.phase_range - 0.04).abs() < 1e-15);
 }
@@ -194,7 +194,7 @@ fn a_complete_map_column_marks_its_minimum_on_the_ridge() {
             "no ridge before the column is complete"
         );
         let mut c = cell(first + ip);
-        c.rms = [v, 0.3];
+        c.rms = [v, 0.3].into();
         assert!(a.on_map(MapMsg::Cell {
             generation: g,
             cell: c
@@ -344,13 +344,13 @@ fn invalid_values_are_refused_in_place_with_the_library_message() {
 fn presets_load_on_keys_1_2_3() {
     let mut a = app("ratio1");
     press(&mut a, KeyCode::Char('2'));
-    assert_eq!(a.params.teeth, vec![12, 25, 13, 24]);
+    assert_eq!(teeth(&a.params), [12, 25, 13, 24]);
     assert_eq!(a.theory.gcd, 1);
     assert!(a.take_requests().sim);
     press(&mut a, KeyCode::Char('3'));
-    assert_eq!(a.params.teeth, vec![11, 24, 12, 23]);
+    assert_eq!(teeth(&a.params), [11, 24, 12, 23]);
     press(&mut a, KeyCode::Char('1'));
-    assert_eq!(a.params.teeth, vec![12, 24, 12, 24]);
+    assert_eq!(teeth(&a.params), [12, 24, 12, 24]);
     assert!(a.message.as_ref().unwrap().text.contains("ratio1"));
 }
 
@@ -490,8 +490,8 @@ fn sweep_worker_reports_the_library_phase_sweep_pass_by_pass() {
         &|_: &GridCell, _: usize, _: usize| {},
     )
     .unwrap();
-    assert_eq!(done[1].0.rms_u1_dot, reference.rms_u1_dot);
-    assert_eq!(done[1].0.verdict_u1, reference.verdict_u1);
+    assert_eq!(done[1].0.rms, reference.rms);
+    assert_eq!(done[1].0.worth, reference.worth);
 }
 
 // ---------------------------------------------------------------- rendering
@@ -560,8 +560,8 @@ fn the_rms_pane_lists_the_optimal_phases_of_the_sweep() {
     let range = a.model.phasing.phase_range();
     let step = range / n as f64;
     let curves = [
-        (a.theme.stage_label(0), sweep.rms_u1_dot.clone()),
-        (a.theme.stage_label(1), sweep.rms_u3_dot.clone()),
+        (a.theme.stage_label(0), sweep.rms[0].clone()),
+        (a.theme.stage_label(1), sweep.rms[1].clone()),
     ];
     let g = a.generation.sweep;
     a.on_sweep(SweepMsg::Done {
@@ -684,7 +684,7 @@ fn status_bar_shortens_to_fit_80_columns_and_keeps_the_rms() {
     let f = recv_measured(&frx);
     tx.send(SimCommand::Quit).unwrap();
     handle.join().unwrap();
-    let rms = f.measured.as_ref().expect("measured").state.rms;
+    let rms = f.measured.as_ref().expect("measured").state.rms.clone();
     assert!(a.on_frame(f));
     let want = format!("RMS {:.3}/{:.3}", rms[0], rms[1]);
     let verdict = a.verdict.expect("a verdict on the measured record");
@@ -982,7 +982,7 @@ mod fuzz {
                 prop_assert!(a.op.validate().is_ok());
                 let range = a.model.phasing.phase_range();
                 prop_assert!(a.op.phase >= 0.0 && a.op.phase < range);
-                prop_assert_eq!(a.model.teeth.to_vec(), a.params.teeth.clone());
+                prop_assert_eq!(&a.model.teeth, &a.params.teeth);
             }
         }
     }
@@ -1204,4 +1204,9 @@ fn branch_worker_skips_a_cancelled_job_and_runs_the_newest() {
         };
         assert_eq!(g, a.generation.branch, "{got:?}");
     }
+}
+
+/// The gear set's teeth in gear order.
+fn teeth(p: &gearphase::GearTrainParams) -> Vec<u32> {
+    p.teeth.gears().copied().collect()
 }

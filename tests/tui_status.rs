@@ -12,8 +12,9 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use gearphase::OperatingPoint;
-use gearphase::measure::{Impact, SteadyVerdict, Verdict, find_optimal_phases, phase_worth};
+use gearphase::measure::{Impact, PhaseWorth, SteadyVerdict, Verdict};
 use gearphase::params::GearTrainParams;
+use gearphase::stage::PerStage;
 use gearphase::sweep::PhaseSweep;
 use gearphase::tui::App;
 use gearphase::tui::app::SWEEP_TOLERANCE;
@@ -40,7 +41,7 @@ fn measured_frame(a: &App) -> LiveFrame {
     tx.send(SimCommand::Quit).unwrap();
     handle.join().unwrap();
     let mut m = (*f.measured.take().unwrap()).clone();
-    m.state.impact = [Impact::DoubleSided; 2];
+    m.state.impact = [Impact::DoubleSided; 2].into();
     f.measured = Some(Arc::new(m));
     f
 }
@@ -53,16 +54,13 @@ fn sweep_done(a: &mut App) {
     let t = |i: usize| std::f64::consts::TAU * i as f64 / n as f64;
     let u1: Vec<f64> = (0..n).map(|i| 0.40 + 0.07 * t(i).cos()).collect();
     let u3 = u1.clone();
+    let rms = PerStage::from([u1, u3]);
     let sweep = PhaseSweep {
         omega: a.op.omega,
         phase_range: range,
-        verdict_u1: find_optimal_phases(&u1, range, SWEEP_TOLERANCE),
-        verdict_u3: find_optimal_phases(&u3, range, SWEEP_TOLERANCE),
-        worth_u1: phase_worth(&phase, &u1).unwrap(),
-        worth_u3: phase_worth(&phase, &u3).unwrap(),
+        worth: rms.map(|curve| PhaseWorth::of_curve(&phase, curve, range, SWEEP_TOLERANCE)),
         phase,
-        rms_u1_dot: u1,
-        rms_u3_dot: u3,
+        rms,
         periodic: vec![true; n],
         cells: Vec::new(),
     };

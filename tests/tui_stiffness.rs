@@ -84,7 +84,8 @@ fn the_stiffness_field_cycles_the_methods_and_the_model_follows() {
         // the theory's k_t is the library's single-pair mean of the new method
         let model = Model::new(&a.params).unwrap();
         for j in 0..2 {
-            let want = method.single_pair_stiffness(&model.pair_spec(j));
+            let want =
+                method.single_pair_stiffness(&model.pair_spec(gearphase::stage::Stage::at(j)));
             assert_eq!(a.theory.k_t[j], want, "{method} stage {j}");
         }
         assert_eq!(a.theory.stiffness_method, method.to_string());

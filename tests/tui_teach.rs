@@ -11,8 +11,9 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use gearphase::OperatingPoint;
-use gearphase::measure::{Verdict, find_optimal_phases, phase_worth, steady_verdict};
+use gearphase::measure::{PhaseWorth, Verdict, steady_verdict};
 use gearphase::params::GearTrainParams;
+use gearphase::stage::{PerStage, Stage};
 use gearphase::sweep::PhaseSweep;
 use gearphase::tui::App;
 use gearphase::tui::app::{Pane, SWEEP_TOLERANCE};
@@ -57,22 +58,15 @@ fn sweep_with_a_flat_u1(a: &mut App) -> PhaseSweep {
     let t = |i: usize| std::f64::consts::TAU * i as f64 / n as f64;
     let u1: Vec<f64> = (0..n).map(|i| 0.4172 + 0.0029 * t(i).cos()).collect();
     let u3: Vec<f64> = (0..n).map(|i| 0.30 + 0.045 * (2.0 * t(i)).cos()).collect();
-    let (worth_u1, worth_u3) = (
-        phase_worth(&phase, &u1).unwrap(),
-        phase_worth(&phase, &u3).unwrap(),
-    );
+    let rms = PerStage::from([u1, u3]);
     let sweep = PhaseSweep {
         omega: a.op.omega,
         phase_range: range,
-        verdict_u1: find_optimal_phases(&u1, range, SWEEP_TOLERANCE),
-        verdict_u3: find_optimal_phases(&u3, range, SWEEP_TOLERANCE),
+        worth: rms.map(|curve| PhaseWorth::of_curve(&phase, curve, range, SWEEP_TOLERANCE)),
         phase,
-        rms_u1_dot: u1,
-        rms_u3_dot: u3,
+        rms,
         periodic: vec![true; n],
         cells: Vec::new(),
-        worth_u1,
-        worth_u3,
     };
     let g = a.generation.sweep;
     a.on_sweep(SweepMsg::Done {
@@ -117,7 +111,7 @@ fn v_switches_the_quantity_and_o_cycles_through_its_optima() {
     let mut a = app("ratio1", ColorMode::Mono);
     let sweep = sweep_with_a_flat_u1(&mut a);
     press(&mut a, KeyCode::Char('o'));
-    let u1 = &sweep.verdict_u1.optimal;
+    let u1 = &sweep.worth[Stage::I].optimal;
     assert_eq!(u1.len(), 1);
     assert!((a.op.phase - u1[0].phase).abs() < 1e-12);
     assert!(
@@ -127,7 +121,11 @@ fn v_switches_the_quantity_and_o_cycles_through_its_optima() {
     );
     press(&mut a, KeyCode::Char('v'));
     assert_eq!(a.quantity, 1);
-    let u3: Vec<f64> = sweep.verdict_u3.optimal.iter().map(|o| o.phase).collect();
+    let u3: Vec<f64> = sweep.worth[Stage::II]
+        .optimal
+        .iter()
+        .map(|o| o.phase)
+        .collect();
     assert_eq!(u3.len(), 2, "{u3:?}");
     let mut visited = Vec::new();
     for _ in 0..3 {

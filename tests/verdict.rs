@@ -19,7 +19,7 @@ fn run(omega: f64, phase: f64, transient: u32, keep_series: bool) -> SteadyState
 /// Largest |u1'(t + lag) - u1'(t)| over the record, relative to the largest |u1'|.
 fn series_mismatch(s: &SteadyState, lag_cycles: usize) -> f64 {
     let series = s.series.as_ref().unwrap();
-    let u1dot = series.column(3);
+    let u1dot = series.mesh_velocity(gearphase::stage::Stage::I);
     let lag = lag_cycles * series.samples_per_cycle as usize;
     let scale = u1dot.iter().map(|v| v.abs()).fold(0.0, f64::max);
     (0..u1dot.len() - lag)
@@ -40,7 +40,14 @@ fn a_short_transient_is_named_not_settled_and_its_hint_settles_it() {
     assert_eq!(v.period_mesh_cycles, None);
     let suggested = v.suggested_transient_cycles.expect("a suggestion");
     assert!(suggested > 300 && suggested <= 3000, "{suggested}");
-    assert!(v.hint().unwrap().contains("--transient-cycles"));
+    assert!(
+        v.hints().contains(&gearphase::error::Hint::Transient {
+            cycles: suggested,
+            at_least: false
+        }),
+        "{:?}",
+        v.hints()
+    );
 
     let long = steady_verdict(&run(0.8, 0.1, 3000, false));
     assert_eq!(long.verdict, Verdict::Periodic);
@@ -77,7 +84,8 @@ fn a_response_without_period_is_named_not_periodic() {
     for v in [short, long] {
         assert_eq!(v.verdict, Verdict::NotPeriodic, "{v:?}");
         assert_eq!(v.period_mesh_cycles, None);
-        assert!(v.hint().unwrap().contains("average"));
+        assert!(v.caveat().unwrap().contains("average"));
+        assert_eq!(v.hints(), [gearphase::error::Hint::LongerRecord]);
     }
     assert!(
         long.mismatch > 0.5 * short.mismatch,

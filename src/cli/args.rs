@@ -11,6 +11,7 @@ use strum::VariantArray;
 use gearphase::Model;
 use gearphase::params::{ContactRatioMode, GearTrainParams};
 use gearphase::solve::{Engine, OperatingPoint, RmsMethod, SolveSettings, Steady};
+use gearphase::stage::{Pair, PerStage};
 use gearphase::stiffness::{StiffnessMethod, Tvms};
 use gearphase::units::{Speed, Units};
 
@@ -108,23 +109,56 @@ pub fn parse_stiffness(s: &str) -> Result<StiffnessArg, String> {
     }
 }
 
-/// One value for all four gears, or one per gear.
-fn per_gear(name: &str, v: &[f64]) -> anyhow::Result<[f64; 4]> {
-    match v {
-        [a] => Ok([*a; 4]),
-        [a, b, c, d] => Ok([*a, *b, *c, *d]),
-        _ => anyhow::bail!("invalid --{name}: give one value for all gears or four (D1,D2,D3,D4)"),
+/// `n` in words, as the messages count values.
+fn count_word(n: usize) -> String {
+    match n {
+        1 => "one".into(),
+        2 => "two".into(),
+        3 => "three".into(),
+        4 => "four".into(),
+        n => n.to_string(),
     }
 }
 
-/// One value for both stages, or one per stage.
-fn per_stage(name: &str, v: &[f64]) -> anyhow::Result<[f64; 2]> {
+/// One value for every gear, or one per gear in gear order, of a train of `stages`.
+fn per_gear(name: &str, v: &[f64], stages: usize) -> anyhow::Result<PerStage<Pair<f64>>> {
+    let gears = 2 * stages;
+    let all = match v {
+        [a] => vec![*a; gears],
+        v if v.len() == gears => v.to_vec(),
+        _ => {
+            let list: Vec<String> = (1..=gears).map(|i| format!("D{i}")).collect();
+            anyhow::bail!(
+                "invalid --{name}: give one value for all gears or {} ({})",
+                count_word(gears),
+                list.join(",")
+            )
+        }
+    };
+    Ok(PerStage::from_gears(all)?)
+}
+
+/// One value for every stage, or one per stage, of a train of `stages`.
+fn per_stage(name: &str, v: &[f64], stages: usize) -> anyhow::Result<PerStage<f64>> {
     match v {
-        [a] => Ok([*a, *a]),
-        [a, b] => Ok([*a, *b]),
-        _ => anyhow::bail!(
-            "invalid --{name}: give one value for both stages or two values (stage I,stage II)"
-        ),
+        [a] => Ok(PerStage::splat(stages, *a)),
+        v if v.len() == stages => Ok(PerStage::try_from(v.to_vec())?),
+        _ => {
+            let all = if stages == 2 {
+                "both stages".to_string()
+            } else {
+                format!("all {stages} stages")
+            };
+            let list: Vec<String> = PerStage::splat(stages, ())
+                .stages()
+                .map(|s| format!("stage {s}"))
+                .collect();
+            anyhow::bail!(
+                "invalid --{name}: give one value for {all} or {} values ({})",
+                count_word(stages),
+                list.join(",")
+            )
+        }
     }
 }
 
@@ -217,9 +251,10 @@ impl ParamArgs {
     pub fn params(&self) -> anyhow::Result<GearTrainParams> {
         let mut p = GearTrainParams::load(&self.preset)?;
         if let Some(t) = &self.teeth {
-            p.teeth = t.0.clone();
+            p.teeth = PerStage::from_gears(t.0.clone())?;
             p.name = "custom".into();
         }
+        let stages = p.stages();
         macro_rules! set {
             ($field:ident, $target:ident) => {
                 if let Some(v) = self.$field {
@@ -247,30 +282,38 @@ impl ParamArgs {
             p.shaft_stiffness = Some(ks);
         }
         if let Some(b) = &self.backlash_mm {
-            p.backlash_mm = per_stage("backlash-mm", &b.0)?;
+            p.backlash_mm = per_stage("backlash-mm", &b.0, stages)?;
         }
         match self.stiffness {
             Some(StiffnessArg::Method(m)) => {
                 p.stiffness = m;
                 p.kt = None;
             }
-            Some(StiffnessArg::Value(v)) => p.kt = Some([v, v]),
+            Some(StiffnessArg::Value(v)) => p.kt = Some(PerStage::splat(stages, v)),
             None => {}
         }
         if let Some(kt) = &self.kt {
-            p.kt = Some(per_stage("kt", &kt.0)?);
+            p.kt = Some(per_stage("kt", &kt.0, stages)?);
         }
         if let Some(d) = &self.bore_mm {
-            p.bore_mm = Some(per_gear("bore-mm", &d.0)?);
+            p.bore_mm = Some(per_gear("bore-mm", &d.0, stages)?);
         }
         if let Some(e) = &self.te_amplitude_mm {
-            p.te_amplitude_mm = per_stage("te-amplitude-mm", &e.0)?;
+            p.te_amplitude_mm = per_stage("te-amplitude-mm", &e.0, stages)?;
         }
         if let Some(i) = &self.inertia {
-            let arr: [f64; 4] = i.0.as_slice().try_into().map_err(|_| {
-                anyhow::anyhow!("invalid --inertia: give four values I1,I2,I3,I4 [kg m^2]")
-            })?;
-            p.inertia = Some(arr);
+            let gears = PerStage::from_gears(i.0.clone())
+                .ok()
+                .filter(|g| g.len() == stages)
+                .ok_or_else(|| {
+                    let list: Vec<String> = (1..=2 * stages).map(|k| format!("I{k}")).collect();
+                    anyhow::anyhow!(
+                        "invalid --inertia: give {} values {} [kg m^2]",
+                        count_word(2 * stages),
+                        list.join(",")
+                    )
+                })?;
+            p.inertia = Some(gears);
         }
         p.validate()?;
         Ok(p)

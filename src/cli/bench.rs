@@ -16,6 +16,7 @@ use serde::Serialize;
 use gearphase::solve::exact::ExactStats;
 use gearphase::solve::exact::system::{PLAIN, WITH_TE};
 use gearphase::solve::{Engine, ExactEngine, Propagator, RmsMethod, Simulation};
+use gearphase::stage::{Pair, PerStage, gear_order};
 use gearphase::sweep::{GridCell, run_grid};
 use gearphase::{GearTrainParams, Model, OperatingPoint, SolveSettings, steady_state};
 
@@ -85,7 +86,8 @@ struct Events {
 #[derive(Debug, Serialize)]
 struct PresetBench {
     preset: String,
-    teeth: [u32; 4],
+    #[serde(with = "gear_order")]
+    teeth: PerStage<Pair<u32>>,
     system_period_cycles: u32,
     rk_steps_for_1e_4: u32,
     timings: Vec<Timing>,
@@ -144,6 +146,14 @@ pub(super) fn best_single<T>(
 
 pub(super) fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs().max(1e-12)
+}
+
+/// The largest [`rel`] over the stages.
+fn worst_rel(a: &PerStage<f64>, b: &PerStage<f64>) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(&x, &y)| rel(x, y))
+        .fold(f64::NEG_INFINITY, f64::max)
 }
 
 /// Largest relative difference over cells periodic and settled (repeating Poincare section) in
@@ -326,7 +336,11 @@ fn exact_events(model: &Model, op: OperatingPoint, settings: &SolveSettings) -> 
 /// RK steps per cycle needed to match the exact RMS to 1e-4 at `op`: the first power of two
 /// from 16 that does, then the first multiple of 4 above half of it that does (checked upwards,
 /// each one run), so that RK is timed at the step it needs and not up to twice as fine.
-fn rk_steps_needed(model: &Model, op: OperatingPoint, exact: [f64; 2]) -> anyhow::Result<u32> {
+fn rk_steps_needed(
+    model: &Model,
+    op: OperatingPoint,
+    exact: &PerStage<f64>,
+) -> anyhow::Result<u32> {
     let passes = |steps: u32| -> anyhow::Result<bool> {
         let s = steady_state(
             model,
@@ -337,7 +351,7 @@ fn rk_steps_needed(model: &Model, op: OperatingPoint, exact: [f64; 2]) -> anyhow
                 ..SolveSettings::default()
             },
         )?;
-        Ok((0..2).all(|j| rel(s.rms[j], exact[j]) < 1e-4))
+        Ok(s.rms.iter().zip(exact).all(|(&a, &b)| rel(a, b) < 1e-4))
     };
     let mut steps = 16;
     while !passes(steps)? {
@@ -395,14 +409,14 @@ fn bench_preset(a: &BenchArgs, preset: &str, repeat: u32) -> anyhow::Result<Pres
         ..exact.clone()
     };
     let (t_ex_other, s_other) = best_single(single, || Ok(steady_state(&model, op, &other)?))?;
-    let needed = rk_steps_needed(&model, op, s_ex.rms)?;
+    let needed = rk_steps_needed(&model, op, &s_ex.rms)?;
     let rk_steps = a.rk_steps.unwrap_or(needed);
     let rk = SolveSettings {
         steps_per_cycle: rk_steps,
         ..rk_default.clone()
     };
     let mut timings = Vec::new();
-    let mut rk_reference = s_ex.rms;
+    let mut rk_reference = s_ex.rms.clone();
     for (label, rk_set) in [
         (
             format!("single steady state, RK at {rk_steps} steps/cycle"),
@@ -417,7 +431,7 @@ fn bench_preset(a: &BenchArgs, preset: &str, repeat: u32) -> anyhow::Result<Pres
         ),
     ] {
         let (t_rk, s_rk) = best_single(single, || Ok(steady_state(&model, op, rk_set)?))?;
-        let d = rel(s_ex.rms[0], s_rk.rms[0]).max(rel(s_ex.rms[1], s_rk.rms[1]));
+        let d = worst_rel(&s_ex.rms, &s_rk.rms);
         rk_reference = s_rk.rms;
         timings.push(timing(
             &label,
@@ -431,7 +445,7 @@ fn bench_preset(a: &BenchArgs, preset: &str, repeat: u32) -> anyhow::Result<Pres
             0,
         ));
     }
-    let d = rel(s_other.rms[0], rk_reference[0]).max(rel(s_other.rms[1], rk_reference[1]));
+    let d = worst_rel(&s_other.rms, &rk_reference);
     timings.push(timing(
         other_label,
         1,
@@ -472,7 +486,7 @@ fn bench_preset(a: &BenchArgs, preset: &str, repeat: u32) -> anyhow::Result<Pres
     )?);
     Ok(PresetBench {
         preset: preset.to_string(),
-        teeth: model.teeth,
+        teeth: model.teeth.clone(),
         system_period_cycles: period,
         rk_steps_for_1e_4: needed,
         timings,
@@ -514,14 +528,10 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         if a.quick { " (quick)" } else { "" }
     );
     for p in &report.presets {
-        let z = p.teeth;
         outln!(
-            "\n{} (z = {}/{}/{}/{}, system period {} cycles): RK needs {} steps/cycle for 1e-4 at Omega 0.8",
+            "\n{} (z = {}, system period {} cycles): RK needs {} steps/cycle for 1e-4 at Omega 0.8",
             p.preset,
-            z[0],
-            z[1],
-            z[2],
-            z[3],
+            super::teeth_text(&p.teeth),
             p.system_period_cycles,
             p.rk_steps_for_1e_4
         );

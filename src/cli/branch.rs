@@ -10,7 +10,7 @@ use serde::Serialize;
 use gearphase::measure::Impact;
 use gearphase::orbit::continuation::{
     Bifurcation, Branch, BranchEnd, BranchPoint, BranchSettings, Parameter, continue_branch,
-    step_failure, switch_at_period_doubling,
+    switch_at_period_doubling,
 };
 use gearphase::orbit::{OrbitError, OrbitSettings};
 use gearphase::solve::OperatingPoint;
@@ -161,7 +161,7 @@ fn point_out(p: &BranchPoint) -> PointOut {
         rms_u3_dot: p.rms[1],
         stable: p.stable(),
         max_multiplier: p.max_multiplier(),
-        impact: p.impact,
+        impact: p.impact.to_array().expect("two stages"),
         period_mesh_cycles: p.orbit.period_cycles,
         residual: p.orbit.residual,
     }
@@ -273,7 +273,7 @@ pub fn run(a: BranchArgs) -> anyhow::Result<()> {
                     2 * main.period_multiple,
                     parameter.name(),
                     pd.point.parameter,
-                    step_failure(&e)
+                    e
                 ),
             }
         }
@@ -347,14 +347,10 @@ fn write_csv(path: &std::path::Path, main: &Branch, switched: &[Branch]) -> anyh
 const TABLE_ROWS: usize = 25;
 
 fn print_summary(model: &Model, main: &Branch, switched: &[Branch]) {
-    let z = model.teeth;
     outln!(
-        "gear set {} : z = {}/{}/{}/{}",
+        "gear set {} : z = {}",
         model.params.name,
-        z[0],
-        z[1],
-        z[2],
-        z[3]
+        super::teeth_text(&model.teeth)
     );
     for (i, b) in std::iter::once(main).chain(switched).enumerate() {
         outln!();

@@ -153,7 +153,7 @@ fn sweeps(req: &PlotRequest, model: &Model, solve: &SolveSettings) -> anyhow::Re
         points: rows
             .iter()
             .filter(|r| r.direction == d)
-            .map(|r| (r.omega, r.rms_u1_dot))
+            .map(|r| (r.omega, r.rms[gearphase::stage::Stage::I]))
             .collect(),
     };
     Ok(vec![

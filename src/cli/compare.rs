@@ -11,9 +11,11 @@ use clap::{ArgAction, Args};
 
 use gearphase::Model;
 use gearphase::io::{DIR_LOCK_FILE, OutputLock};
+use gearphase::stage::Stage;
 use gearphase::sweep::{
-    DEFAULT_TOLERANCE_FRACTION, Direction, Journal, Mode, OptimalDistribution, SweepPlan, SweepRow,
-    optimal_distribution, periodic_phase_grid, resonance_peaks, write_csv,
+    DEFAULT_TOLERANCE_FRACTION, Direction, Findings, Journal, Mode, OptimalDistribution,
+    PEAK_PROMINENCE, Peak, SweepPlan, SweepRow, optimal_distribution, periodic_phase_grid,
+    write_csv,
 };
 
 use super::compare_branch::{PHASE as PHI0, Phi0Branch, phi0_branch};
@@ -70,9 +72,6 @@ pub struct CompareArgs {
     #[arg(long, help_heading = "Output")]
     pub resume: bool,
 }
-
-/// Smallest prominence of a resonance peak of the max-over-phi curve, as a fraction of the peak.
-const PEAK_PROMINENCE: f64 = 0.1;
 
 /// One gear set of the comparison.
 struct GearSet {
@@ -340,7 +339,7 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
                         "interrupted: the files already in {} are complete; nothing is half-written{hint}",
                         a.out.display()
                     ),
-                    e => anyhow::anyhow!("{e}{hint}"),
+                    e => anyhow::anyhow!("{}{hint}", super::error_text(&e)),
                 });
             }
         };
@@ -350,7 +349,7 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
             &plan.phases,
             s.model.phasing.phase_range(),
             Direction::Independent,
-            0,
+            Stage::I,
             a.tolerance,
         )?;
         let map = a.out.join(format!("map_{}.csv", s.name));
@@ -402,37 +401,6 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The numbers the report states, kept as numbers; [`Findings::cells`] and [`Peak::cells`]
-/// format them, so the report and the CSV say the same.
-struct Findings {
-    /// Omega above which the phase has no effect; `None` when it still has one at the top.
-    critical: Option<f64>,
-    /// Reductions (max - min)/max over phi as fractions: the mean over Omega, the largest and
-    /// the Omega of the largest.
-    mean_reduction: f64,
-    max_reduction: f64,
-    max_reduction_omega: f64,
-    /// The best and worst grid phases at the largest reduction.
-    max_reduction_phases: [f64; 2],
-    /// Means over Omega of the max and min RMS over phi and of the number of optimal phases.
-    mean_rms_max: f64,
-    mean_rms_min: f64,
-    mean_count: f64,
-    peaks: Vec<Peak>,
-}
-
-/// A resonance peak of the max-over-phi curve.
-struct Peak {
-    omega: f64,
-    max: f64,
-    min: f64,
-    /// (max - min)/max as a fraction.
-    reduction: f64,
-    best_phase: f64,
-    worst_phase: f64,
-    nearest: Option<gearphase::model::Resonance>,
-}
-
 fn omega_text(w: f64) -> String {
     format!("{w:.4}")
 }
@@ -445,94 +413,50 @@ fn percent_text(fraction: f64) -> String {
     format!("{:.1}", 100.0 * fraction)
 }
 
-impl Findings {
-    /// critical Omega, mean and max reduction [%], Omega of the max, mean max and min RMS, mean
-    /// optimal count: the summary's columns after the gear set's own.
-    fn cells(&self) -> [String; 7] {
-        [
-            self.critical
-                .map_or_else(|| "not reached".into(), omega_text),
-            percent_text(self.mean_reduction),
-            percent_text(self.max_reduction),
-            omega_text(self.max_reduction_omega),
-            rms_text(self.mean_rms_max),
-            rms_text(self.mean_rms_min),
-            format!("{:.2}", self.mean_count),
-        ]
-    }
+/// The findings as the summary's columns after the gear set's own: critical Omega, mean and max
+/// reduction [%], Omega of the max, mean max and min RMS, mean optimal count (so the report
+/// and the CSV say the same).
+fn findings_cells(f: &Findings) -> [String; 7] {
+    [
+        f.critical_omega
+            .map_or_else(|| "not reached".into(), omega_text),
+        percent_text(f.mean_reduction),
+        percent_text(f.most.worth.reduction()),
+        omega_text(f.most.omega),
+        rms_text(f.mean_rms_max),
+        rms_text(f.mean_rms_min),
+        format!("{:.2}", f.mean_optimal_count),
+    ]
 }
 
-impl Peak {
-    /// Omega, max and min RMS, reduction [%], best and worst phase, nearest linear resonance.
-    fn cells(&self) -> [String; 7] {
-        let nearest = self
-            .nearest
-            .as_ref()
-            .map(|res| {
-                format!(
-                    "mode {} by stage {} harmonic {} (linear {:.4})",
-                    res.mode,
-                    ["I", "II"][res.stage - 1],
-                    res.harmonic,
-                    res.omega
-                )
-            })
-            .unwrap_or_default();
-        [
-            omega_text(self.omega),
-            rms_text(self.max),
-            rms_text(self.min),
-            percent_text(self.reduction),
-            format!("{:.5}", self.best_phase),
-            format!("{:.5}", self.worst_phase),
-            nearest,
-        ]
-    }
-}
-
-fn findings(s: &GearSet, r: &SetResult) -> Findings {
-    let st = &r.dist.per_omega;
-    let n = st.len() as f64;
-    let mean = |f: &dyn Fn(&gearphase::sweep::PhaseStats) -> f64| st.iter().map(f).sum::<f64>() / n;
-    let best = st
-        .iter()
-        .max_by(|a, b| a.reduction.total_cmp(&b.reduction))
-        .expect("at least one Omega");
-    let resonances = s.model.linear_modes().resonances;
-    let peaks = resonance_peaks(st, PEAK_PROMINENCE)
-        .into_iter()
-        .map(|i| {
-            let p = &st[i];
-            let nearest = resonances
-                .iter()
-                .min_by(|a, b| {
-                    (a.omega - p.omega)
-                        .abs()
-                        .total_cmp(&(b.omega - p.omega).abs())
-                })
-                .copied();
-            Peak {
-                omega: p.omega,
-                max: p.max,
-                min: p.min,
-                reduction: p.reduction,
-                best_phase: p.best_phase,
-                worst_phase: p.worst_phase,
-                nearest,
-            }
+/// A peak's columns: Omega, max and min RMS, reduction [%], best and worst phase, nearest
+/// linear resonance.
+fn peak_cells(p: &Peak) -> [String; 7] {
+    let nearest = p
+        .nearest
+        .as_ref()
+        .map(|res| {
+            format!(
+                "mode {} by stage {} harmonic {} (linear {:.4})",
+                res.mode, res.stage, res.harmonic, res.omega
+            )
         })
-        .collect();
-    Findings {
-        critical: r.dist.critical_omega,
-        mean_reduction: mean(&|p| p.reduction),
-        max_reduction: best.reduction,
-        max_reduction_omega: best.omega,
-        max_reduction_phases: [best.best_phase, best.worst_phase],
-        mean_rms_max: mean(&|p| p.max),
-        mean_rms_min: mean(&|p| p.min),
-        mean_count: mean(&|p| p.count as f64),
-        peaks,
-    }
+        .unwrap_or_default();
+    let w = &p.stats.worth;
+    [
+        omega_text(p.stats.omega),
+        rms_text(w.rms_max),
+        rms_text(w.rms_min),
+        percent_text(w.reduction()),
+        format!("{:.5}", w.best_phase),
+        format!("{:.5}", w.worst_phase),
+        nearest,
+    ]
+}
+
+/// The findings of one set's distribution, its peaks matched to its linear resonances.
+fn findings(s: &GearSet, r: &SetResult) -> Findings {
+    Findings::of(&r.dist, &s.model.linear_modes().resonances).expect("at least one Omega")
 }
 
 /// Phase-parameter table (Markdown and CSV), max/min curves, resonances and summary CSVs.
@@ -550,23 +474,26 @@ fn write_tables(
             "gear_set,z1,z2,z3,z4,gcd_z2_z3,coprime,phase_range_cycles,shaft_angle_range_deg,system_period_stage1_cycles,system_period_stage2_cycles,contact_ratio_stage1,contact_ratio_stage2"
         )?;
         for s in sets {
-            let (z, ph) = (s.model.teeth, s.model.phasing);
+            let ph = s.model.phasing;
+            let z: Vec<String> = s.model.teeth.gears().map(u32::to_string).collect();
+            let eps: Vec<String> = s
+                .model
+                .contact_ratio_paper
+                .iter()
+                .map(|e| format!("{e:.4}"))
+                .collect();
             writeln!(
                 w,
-                "{},{},{},{},{},{},{},{},{:.6},{},{},{:.4},{:.4}",
+                "{},{},{},{},{},{:.6},{},{},{}",
                 s.name,
-                z[0],
-                z[1],
-                z[2],
-                z[3],
+                z.join(","),
                 ph.gcd(),
                 ph.coprime(),
                 ph.phase_range(),
                 ph.shaft_angle_range().to_degrees(),
                 ph.system_period_cycles(),
                 ph.system_period_stage2_cycles(),
-                s.model.contact_ratio_paper[0],
-                s.model.contact_ratio_paper[1]
+                eps.join(",")
             )?;
         }
         Ok(())
@@ -590,12 +517,12 @@ fn write_tables(
                     "{},{},{},{},{},{},{},{}",
                     s.name,
                     p.omega,
-                    p.max,
-                    p.min,
-                    p.mean,
-                    100.0 * p.reduction,
-                    p.count,
-                    p.no_effect
+                    p.worth.rms_max,
+                    p.worth.rms_min,
+                    p.worth.rms_mean,
+                    100.0 * p.worth.reduction(),
+                    p.worth.optimal.len(),
+                    p.worth.no_effect
                 )?;
             }
         }
@@ -616,7 +543,7 @@ fn write_tables(
         )?;
         for (s, f) in sets.iter().zip(&all) {
             for p in &f.peaks {
-                writeln!(w, "{},{}", s.name, p.cells().join(","))?;
+                writeln!(w, "{},{}", s.name, peak_cells(p).join(","))?;
             }
         }
         Ok(())
@@ -633,7 +560,7 @@ fn write_tables(
                 s.name,
                 s.model.phasing.phase_range(),
                 s.model.phasing.system_period_cycles(),
-                f.cells().join(",")
+                findings_cells(f).join(",")
             )?;
         }
         Ok(())
@@ -659,8 +586,8 @@ fn phase_table_md(sets: &[GearSet]) -> String {
         }
     };
     row(&mut t, "teeth z1; z2; z3; z4", &|s| {
-        let z = s.model.teeth;
-        format!("{}; {}; {}; {}", z[0], z[1], z[2], z[3])
+        let z: Vec<String> = s.model.teeth.gears().map(u32::to_string).collect();
+        z.join("; ")
     });
     row(&mut t, "gcd(z2, z3)", &|s| {
         s.model.phasing.gcd().to_string()
@@ -680,10 +607,13 @@ fn phase_table_md(sets: &[GearSet]) -> String {
         )
     });
     row(&mut t, "contact ratio eps1, eps2", &|s| {
-        format!(
-            "{:.4}, {:.4}",
-            s.model.contact_ratio_paper[0], s.model.contact_ratio_paper[1]
-        )
+        let eps: Vec<String> = s
+            .model
+            .contact_ratio_paper
+            .iter()
+            .map(|e| format!("{e:.4}"))
+            .collect();
+        eps.join(", ")
     });
     t.push('\n');
     t
@@ -702,7 +632,7 @@ fn stiffness_table_md(sets: &[GearSet]) -> String {
             s.params.stiffness.to_string()
         };
         let _ = write!(t, "| {} | {method} |", s.name);
-        for w in s.model.waves {
+        for w in s.model.waves.iter() {
             let n = w.min_pairs() as f64;
             let _ = write!(
                 t,
@@ -775,14 +705,14 @@ fn report_md(
             "| {} | {} | {} |",
             s.name,
             s.model.phasing.phase_range(),
-            f.cells().join(" | ")
+            findings_cells(f).join(" | ")
         );
     }
     let _ = writeln!(r);
     branch_table_md(&mut r, sets, branches);
     for ((s, f), b) in sets.iter().zip(&all).zip(branches) {
         let _ = writeln!(r, "### {}\n", s.name);
-        let crit = match f.critical {
+        let crit = match f.critical_omega {
             None => "the phase still has an effect at the top of the band".to_string(),
             Some(w) => format!(
                 "above Omega = {} the phase has no effect (max - min below the tolerance)",
@@ -793,10 +723,10 @@ fn report_md(
             r,
             "The best phase lowers RMS u1' by {} % on average over the band and by up to {} % (at Omega = {}: best phase {:.5}, worst {:.5}); {}.\n",
             percent_text(f.mean_reduction),
-            percent_text(f.max_reduction),
-            omega_text(f.max_reduction_omega),
-            f.max_reduction_phases[0],
-            f.max_reduction_phases[1],
+            percent_text(f.most.worth.reduction()),
+            omega_text(f.most.omega),
+            f.most.worth.best_phase,
+            f.most.worth.worst_phase,
             crit
         );
         if f.peaks.is_empty() {
@@ -816,7 +746,7 @@ fn report_md(
             );
             let _ = writeln!(r, "|---|---|---|---|---|---|---|");
             for p in &f.peaks {
-                let _ = writeln!(r, "| {} |", p.cells().join(" | "));
+                let _ = writeln!(r, "| {} |", peak_cells(p).join(" | "));
             }
             let _ = writeln!(r);
         }
@@ -841,7 +771,9 @@ fn report_md(
             .zip(sets)
             .find(|(_, x)| x.name == *n)
             .and_then(|(res, _)| {
-                gearphase::measure::verdict_summary(res.rows.iter().map(|row| row.verdict))
+                super::verdict_counts_text(&gearphase::measure::VerdictCounts::of(
+                    res.rows.iter().map(|row| row.verdict),
+                ))
             });
         if let Some(line) = unjudged {
             let _ = writeln!(
@@ -921,17 +853,17 @@ mod plots {
             let mut z = vec![f64::NAN; no * np];
             let mut unsteady = vec![false; no * np];
             for row in r.rows.iter().filter(|x| x.start == 0) {
-                z[row.i_omega * np + row.i_phi] = row.rms_u1_dot;
+                z[row.i_omega * np + row.i_phi] = row.rms[gearphase::stage::Stage::I];
                 unsteady[row.i_omega * np + row.i_phi] =
                     row.verdict != gearphase::measure::Verdict::Periodic;
             }
-            let zt = s.model.teeth;
             files.extend(save(
                 &out.join(format!("map_{}", s.name)),
                 &HeatMap {
                     title: format!(
-                        "RMS of u1' - {} (z = {}/{}/{}/{})",
-                        s.name, zt[0], zt[1], zt[2], zt[3]
+                        "RMS of u1' - {} (z = {})",
+                        s.name,
+                        super::super::teeth_text(&s.model.teeth)
                     ),
                     x_label: "dimensionless mesh frequency Omega".into(),
                     y_label: "phase phi [stage-II mesh cycles]".into(),
@@ -960,10 +892,12 @@ mod plots {
             (
                 "rms_max",
                 "Maximum RMS of u1' over phi",
-                (|p: &gearphase::sweep::PhaseStats| p.max)
+                (|p: &gearphase::sweep::PhaseStats| p.worth.rms_max)
                     as fn(&gearphase::sweep::PhaseStats) -> f64,
             ),
-            ("rms_min", "Minimum RMS of u1' over phi", |p| p.min),
+            ("rms_min", "Minimum RMS of u1' over phi", |p| {
+                p.worth.rms_min
+            }),
         ] {
             files.extend(save(
                 &out.join(stem),
@@ -983,7 +917,7 @@ mod plots {
                 title: "Number of optimal phases".into(),
                 x_label: omega.clone(),
                 y_label: "optimal phases".into(),
-                series: curve(&|p| p.count as f64, SeriesStyle::Line),
+                series: curve(&|p| p.worth.optimal.len() as f64, SeriesStyle::Line),
                 markers: vec![],
                 y_range: None,
             },
@@ -999,7 +933,8 @@ mod plots {
                     .per_omega
                     .iter()
                     .flat_map(|p| {
-                        p.optimal
+                        p.worth
+                            .optimal
                             .iter()
                             .map(move |o| (p.omega, o.phase / r.dist.phase_range))
                     })

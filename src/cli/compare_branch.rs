@@ -3,9 +3,7 @@
 //! the report and its figure `branch_SET.png`. Recomputed on every run (it takes a fraction of
 //! a second), so it is not journalled.
 
-use gearphase::orbit::continuation::{
-    Branch, BranchSettings, Parameter, continue_branch, step_failure,
-};
+use gearphase::orbit::continuation::{Branch, BranchSettings, Parameter, continue_branch};
 use gearphase::solve::OperatingPoint;
 use gearphase::{Model, SolveSettings, steady_state};
 
@@ -75,13 +73,7 @@ fn continued(model: &Model, solve: &SolveSettings, range: [f64; 2]) -> Result<Br
         &settings,
         solve,
     )
-    .map_err(|e| {
-        format!(
-            "no periodic orbit at the start Omega {}: {}",
-            range[0],
-            step_failure(&e)
-        )
-    })
+    .map_err(|e| format!("no periodic orbit at the start Omega {}: {}", range[0], e))
 }
 
 /// `branch_SET.png`: the branch over marching sweeps up and down at the grid's Omega values.

@@ -336,21 +336,18 @@ pub fn run_with_progress(
 /// One line on what the phase is worth over the band: the largest reduction, where, with its
 /// best and worst phases, and the mean over Omega.
 pub fn worth_line(d: &gearphase::sweep::OptimalDistribution) -> Option<String> {
-    let top = d
-        .per_omega
-        .iter()
-        .max_by(|a, b| a.reduction.total_cmp(&b.reduction))?;
-    let mean = d.per_omega.iter().map(|s| s.reduction).sum::<f64>() / d.per_omega.len() as f64;
+    let f = gearphase::sweep::Findings::of(d, &[])?;
+    let top = &f.most.worth;
     Some(format!(
-        "worth of the phase for RMS {}: the best phase lowers it by up to {:.1} % (at Omega {}: \
+        "worth of the phase for RMS u{}': the best phase lowers it by up to {:.1} % (at Omega {}: \
          best phi {:.6}, worst phi {:.6}, RMS {} against {}), {:.1} % on average over Omega",
-        ["u1'", "u3'"][d.stage],
-        100.0 * top.reduction,
-        top.omega,
+        d.stage.mesh_coordinate(),
+        100.0 * top.reduction(),
+        f.most.omega,
         top.best_phase,
         top.worst_phase,
-        super::sig(top.min),
-        super::sig(top.max),
-        100.0 * mean
+        super::sig(top.rms_min),
+        super::sig(top.rms_max),
+        100.0 * f.mean_reduction
     ))
 }

@@ -14,6 +14,7 @@ mod compare;
 mod compare_branch;
 mod csv_journal;
 mod grid;
+mod hints;
 mod optimal;
 mod orbit;
 mod phase_sweep;
@@ -26,6 +27,7 @@ mod theory;
 mod tui;
 
 pub use args::{Choice, ParamArgs, PointArgs, SolveArgs};
+pub use hints::{error_text, orbit_error_text, verdict_counts_text, verdict_hint, warning_text};
 
 use clap::{Parser, Subcommand};
 use gearphase::Model;
@@ -119,8 +121,17 @@ pub fn print_warnings(warnings: &[gearphase::model::GeometryWarning]) {
         return;
     }
     for w in warnings {
-        errln!("warning: {}", w.message);
+        errln!("warning: {}", warning_text(w));
     }
+}
+
+/// Tooth counts in gear order, `12/24/12/24`.
+pub fn teeth_text(teeth: &gearphase::stage::PerStage<gearphase::stage::Pair<u32>>) -> String {
+    teeth
+        .gears()
+        .map(u32::to_string)
+        .collect::<Vec<_>>()
+        .join("/")
 }
 
 /// Seconds above which a single steady state's estimated time is announced on stderr.

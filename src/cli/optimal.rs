@@ -8,7 +8,7 @@ use clap::Args;
 use serde::Serialize;
 
 use gearphase::Model;
-use gearphase::measure::verdict_summary;
+use gearphase::stage::{Pair, PerStage, Stage, gear_order};
 use gearphase::sweep::{
     DEFAULT_TOLERANCE_FRACTION, Direction, Mode, OptimalDistribution, PhaseStats,
     optimal_distribution,
@@ -54,20 +54,21 @@ pub const OPTIMAL_HEADER: &str = "omega_nd,optimal_count,optimal_phases_cycles,n
 pub fn write_distribution(w: &mut dyn Write, d: &OptimalDistribution) -> std::io::Result<()> {
     writeln!(w, "{OPTIMAL_HEADER}")?;
     for s in &d.per_omega {
-        let phases: Vec<String> = s.optimal.iter().map(|o| o.phase.to_string()).collect();
+        let v = &s.worth;
+        let phases: Vec<String> = v.optimal.iter().map(|o| o.phase.to_string()).collect();
         writeln!(
             w,
             "{},{},{},{},{},{},{},{},{},{},{},{}",
             s.omega,
-            s.count,
+            v.optimal.len(),
             phases.join(";"),
-            s.no_effect,
-            s.max,
-            s.min,
-            s.mean,
-            s.best_phase,
-            s.worst_phase,
-            100.0 * s.reduction,
+            v.no_effect,
+            v.rms_max,
+            v.rms_min,
+            v.rms_mean,
+            v.best_phase,
+            v.worst_phase,
+            100.0 * v.reduction(),
             s.not_settled,
             s.not_periodic
         )?;
@@ -90,7 +91,8 @@ fn unjudged(s: &PhaseStats) -> String {
 #[derive(Serialize)]
 struct Output<'a> {
     gear_set: &'a str,
-    teeth: [u32; 4],
+    #[serde(with = "gear_order")]
+    teeth: PerStage<Pair<u32>>,
     #[serde(flatten)]
     distribution: &'a OptimalDistribution,
 }
@@ -143,7 +145,7 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
         &plan.phases,
         range,
         Direction::Independent,
-        a.stage as usize - 1,
+        Stage::numbered(a.stage as usize).expect("--stage is 1 or 2"),
         a.tolerance,
     )?;
     if let Some(csv) = &a.csv {
@@ -153,18 +155,14 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
     if a.json {
         return print_json(&Output {
             gear_set: &params.name,
-            teeth: model.teeth,
+            teeth: model.teeth.clone(),
             distribution: &d,
         });
     }
-    let z = model.teeth;
-    let sig = ["u1'", "u3'"][d.stage];
+    let sig = d.stage.mesh_key("", "'");
     outln!(
-        "optimal phases of RMS {sig}  z = {}/{}/{}/{}  {} phases over [0, {range:.6})  tolerance {} of the mean",
-        z[0],
-        z[1],
-        z[2],
-        z[3],
+        "optimal phases of RMS {sig}  z = {}  {} phases over [0, {range:.6})  tolerance {} of the mean",
+        super::teeth_text(&model.teeth),
         d.phase_points,
         a.tolerance
     );
@@ -179,10 +177,11 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
         "worst phi"
     );
     for s in &d.per_omega {
-        let list = if s.no_effect {
+        let v = &s.worth;
+        let list = if v.no_effect {
             "(phase has no effect)".to_string()
         } else {
-            s.optimal
+            v.optimal
                 .iter()
                 .map(|o| format!("{:.4}", o.phase))
                 .collect::<Vec<_>>()
@@ -191,19 +190,21 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
         outln!(
             "{:>8.4} {:>5} {:>10.5} {:>10.5} {:>8.1}% {:>9.5} {:>9.5}  {list}{}",
             s.omega,
-            s.count,
-            s.max,
-            s.min,
-            100.0 * s.reduction,
-            s.best_phase,
-            s.worst_phase,
+            v.optimal.len(),
+            v.rms_max,
+            v.rms_min,
+            100.0 * v.reduction(),
+            v.best_phase,
+            v.worst_phase,
             unjudged(s)
         );
     }
     if let Some(line) = worth_line(&d) {
         outln!("{line}");
     }
-    if let Some(line) = verdict_summary(rows.iter().map(|r| r.verdict)) {
+    if let Some(line) = super::verdict_counts_text(&gearphase::measure::VerdictCounts::of(
+        rows.iter().map(|r| r.verdict),
+    )) {
         outln!("verdict {line}; such Omegas are marked");
     }
     match d.critical_omega {

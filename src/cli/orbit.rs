@@ -3,13 +3,19 @@
 
 use anyhow::Context;
 use clap::{Args, ValueEnum};
-use serde::Serialize;
+use serde::{Serialize, Serializer};
 
 use gearphase::measure::Impact;
 use gearphase::orbit::{OrbitSettings, PeriodMap, measure, shoot_on};
+use gearphase::stage::{Keyed, PerStage, Stage};
 use gearphase::{Model, steady_state};
 
 use super::{ParamArgs, PointArgs, SolveArgs, note_long_run, print_json, print_warnings, sig};
+
+/// `rms_u1_dot`, `rms_u3_dot`, ...
+fn rms_keys<S: Serializer>(v: &PerStage<f64>, s: S) -> Result<S::Ok, S::Error> {
+    Keyed::new(v, |stage| stage.mesh_key("rms_", "_dot")).serialize(s)
+}
 
 /// Where Newton starts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -50,9 +56,9 @@ struct OrbitOutput {
     newton_iterations: u32,
     state: [f64; 6],
     period_mesh_cycles: u32,
-    rms_u1_dot: f64,
-    rms_u3_dot: f64,
-    impact: [Impact; 2],
+    #[serde(flatten, serialize_with = "rms_keys")]
+    rms: PerStage<f64>,
+    impact: PerStage<Impact>,
     /// `[re, im]`, largest modulus first.
     multipliers: Vec<[f64; 2]>,
     max_multiplier: f64,
@@ -86,7 +92,7 @@ pub fn run(a: OrbitArgs) -> anyhow::Result<()> {
         Start::March => {
             let s = marched
                 .as_ref()
-                .map_err(|e| anyhow::anyhow!("{e}"))
+                .map_err(|e| anyhow::anyhow!(super::error_text(e)))
                 .context("marching to the start state (--from march)")?;
             s.poincare[0]
         }
@@ -114,14 +120,13 @@ pub fn run(a: OrbitArgs) -> anyhow::Result<()> {
         newton_iterations: orbit.newton_iterations,
         state: orbit.state,
         period_mesh_cycles: orbit.period_cycles,
-        rms_u1_dot: record.rms[0],
-        rms_u3_dot: record.rms[1],
-        impact: record.impact,
+        rms: record.rms.clone(),
+        impact: record.impact.clone(),
         multipliers: f.multipliers.iter().map(|m| [m.re, m.im]).collect(),
         max_multiplier: f.max_modulus(),
         stable: f.stable,
         critical: f.critical.into(),
-        marched_rms_u1_dot: marched.as_ref().ok().map(|s| s.rms[0]),
+        marched_rms_u1_dot: marched.as_ref().ok().map(|s| s.rms[Stage::I]),
         slowest_crossing_velocity: orbit.slowest_crossing.map(|g| g.relative_velocity),
     };
     if a.json {
@@ -133,14 +138,10 @@ pub fn run(a: OrbitArgs) -> anyhow::Result<()> {
 }
 
 fn print_summary(model: &Model, out: &OrbitOutput, solve: &gearphase::SolveSettings) {
-    let z = model.teeth;
     outln!(
-        "gear set {} : z = {}/{}/{}/{}",
+        "gear set {} : z = {}",
         model.params.name,
-        z[0],
-        z[1],
-        z[2],
-        z[3]
+        super::teeth_text(&model.teeth)
     );
     outln!(
         "operating point   Omega = {}   phi = {:.6}",
@@ -169,16 +170,14 @@ fn print_summary(model: &Model, out: &OrbitOutput, solve: &gearphase::SolveSetti
         s[4],
         s[5]
     );
-    outln!(
-        "RMS u1' (stage I)  {}   impact: {}",
-        sig(out.rms_u1_dot),
-        out.impact[0].describe()
-    );
-    outln!(
-        "RMS u3' (stage II) {}   impact: {}",
-        sig(out.rms_u3_dot),
-        out.impact[1].describe()
-    );
+    for stage in out.rms.stages() {
+        let label = format!("RMS u{}' (stage {stage})", stage.mesh_coordinate());
+        outln!(
+            "{label:<18} {}   impact: {}",
+            sig(out.rms[stage]),
+            out.impact[stage].describe()
+        );
+    }
     if let Some(m) = out.marched_rms_u1_dot {
         outln!(
             "marching          RMS u1' {} (transient {} + record {} cycles, as simulate)",

@@ -5,11 +5,12 @@ use std::sync::atomic::AtomicBool;
 
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use serde::Serialize;
+use serde::ser::SerializeMap;
+use serde::{Serialize, Serializer};
 
-use gearphase::measure::{OptimalPhase, PhaseVerdict, Verdict, verdict_summary};
-use gearphase::orbit::SteadyPath;
-use gearphase::sweep::{Budget, DEFAULT_TOLERANCE_FRACTION, GridCell, phase_sweep};
+use gearphase::measure::{Verdict, VerdictCounts};
+use gearphase::stage::Stage;
+use gearphase::sweep::{Budget, DEFAULT_TOLERANCE_FRACTION, GridCell, PhaseSweep, phase_sweep};
 use gearphase::units::Units;
 use gearphase::{Model, OperatingPoint};
 
@@ -41,49 +42,79 @@ pub struct PhaseSweepArgs {
     pub force: bool,
 }
 
-#[derive(Serialize)]
+/// The JSON output: the gear set, the curve per stage (`rms_u1_dot`, `rms_u3_dot`), each
+/// point's verdict, period and steady-state path, then per stage what the phase is worth (grid
+/// values: `worst_phase`, `best_phase`, `rms_max`, `rms_min`, `reduction_percent`; stage II's
+/// keys end in `_u3`), the extremes in m/s, and the optimal phases.
 struct Output<'a> {
-    teeth: [u32; 4],
-    omega: f64,
-    /// Stage-I mesh frequency [Hz] and input-shaft speed [rpm] of Omega (docs/units.md).
-    mesh_hz: f64,
-    input_rpm: f64,
-    /// Multiply a dimensionless RMS by this for the DTE velocity in m/s (`b1 wn`).
-    velocity_scale_m_per_s: f64,
-    phase_range: f64,
+    model: &'a Model,
+    units: Units,
     tolerance: f64,
-    phase: &'a [f64],
-    rms_u1_dot: &'a [f64],
-    rms_u3_dot: &'a [f64],
-    periodic: &'a [bool],
-    /// The steady-state verdict per point (docs/verdict.md) and the period in mesh cycles.
-    verdict: Vec<Verdict>,
-    period_mesh_cycles: Vec<Option<u32>>,
-    /// How each point's steady state was found (march, shoot, auto-shoot, auto-march).
-    steady: Vec<SteadyPath>,
-    /// The worth of the phase for u1' (grid values): worst and best phase, max and min RMS,
-    /// `100 (max - min) / max`; the same with `_u3` for u3'.
-    worst_phase: f64,
-    best_phase: f64,
-    rms_max: f64,
-    rms_min: f64,
-    reduction_percent: f64,
-    worst_phase_u3: f64,
-    best_phase_u3: f64,
-    rms_max_u3: f64,
-    rms_min_u3: f64,
-    reduction_percent_u3: f64,
-    /// The same extremes as DTE velocities [m/s].
-    rms_max_m_per_s: f64,
-    rms_min_m_per_s: f64,
-    rms_max_u3_m_per_s: f64,
-    rms_min_u3_m_per_s: f64,
-    no_effect: bool,
-    optimal_phases: Vec<f64>,
-    optimal: &'a [OptimalPhase],
-    no_effect_u3: bool,
-    optimal_phases_u3: Vec<f64>,
-    optimal_u3: &'a [OptimalPhase],
+    sweep: &'a PhaseSweep,
+}
+
+/// The key suffix of `stage`'s worth: none for stage I, `_u3` for stage II (`_u{k}`).
+fn suffix(stage: Stage) -> String {
+    if stage == Stage::I {
+        String::new()
+    } else {
+        stage.mesh_key("_", "")
+    }
+}
+
+impl Serialize for Output<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let (sweep, units) = (self.sweep, self.units);
+        let omega = sweep.omega;
+        let mut m = s.serialize_map(None)?;
+        let teeth: Vec<u32> = self.model.teeth.gears().copied().collect();
+        m.serialize_entry("teeth", &teeth)?;
+        m.serialize_entry("omega", &omega)?;
+        m.serialize_entry("mesh_hz", &units.mesh_hz(omega))?;
+        m.serialize_entry("input_rpm", &units.input_rpm(omega))?;
+        m.serialize_entry("velocity_scale_m_per_s", &units.velocity_m_per_s(1.0))?;
+        m.serialize_entry("phase_range", &sweep.phase_range)?;
+        m.serialize_entry("tolerance", &self.tolerance)?;
+        m.serialize_entry("phase", &sweep.phase)?;
+        for (stage, curve) in sweep.rms.enumerate() {
+            m.serialize_entry(&stage.mesh_key("rms_", "_dot"), curve)?;
+        }
+        m.serialize_entry("periodic", &sweep.periodic)?;
+        let cells = &sweep.cells;
+        m.serialize_entry(
+            "verdict",
+            &cells.iter().map(|c| c.verdict).collect::<Vec<_>>(),
+        )?;
+        let periods: Vec<Option<u32>> = cells.iter().map(|c| c.period_mesh_cycles).collect();
+        m.serialize_entry("period_mesh_cycles", &periods)?;
+        m.serialize_entry(
+            "steady",
+            &cells.iter().map(|c| c.steady).collect::<Vec<_>>(),
+        )?;
+        for (stage, w) in sweep.worth.enumerate() {
+            let x = suffix(stage);
+            m.serialize_entry(&format!("worst_phase{x}"), &w.worst_phase)?;
+            m.serialize_entry(&format!("best_phase{x}"), &w.best_phase)?;
+            m.serialize_entry(&format!("rms_max{x}"), &w.rms_max)?;
+            m.serialize_entry(&format!("rms_min{x}"), &w.rms_min)?;
+            m.serialize_entry(&format!("reduction_percent{x}"), &w.reduction_percent)?;
+        }
+        for (stage, w) in sweep.worth.enumerate() {
+            let x = suffix(stage);
+            let max = units.velocity_m_per_s(w.rms_max);
+            m.serialize_entry(&format!("rms_max{x}_m_per_s"), &max)?;
+            let min = units.velocity_m_per_s(w.rms_min);
+            m.serialize_entry(&format!("rms_min{x}_m_per_s"), &min)?;
+        }
+        for (stage, w) in sweep.worth.enumerate() {
+            let x = suffix(stage);
+            let phases: Vec<f64> = w.optimal.iter().map(|o| o.phase).collect();
+            m.serialize_entry(&format!("no_effect{x}"), &w.no_effect)?;
+            m.serialize_entry(&format!("optimal_phases{x}"), &phases)?;
+            m.serialize_entry(&format!("optimal{x}"), &w.optimal)?;
+        }
+        m.end()
+    }
 }
 
 pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
@@ -121,79 +152,21 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
     )?;
     bar.finish_and_clear();
     if let Some(path) = &a.csv {
-        gearphase::io::write_atomic(path, |w| {
-            writeln!(
-                w,
-                "phase,rms_u1_dot,rms_u3_dot,impact_stage1,impact_stage2,periodic,steady,verdict,period_mesh_cycles"
-            )?;
-            for c in &sweep.cells {
-                writeln!(
-                    w,
-                    "{},{},{},{},{},{},{},{},{}",
-                    c.phase,
-                    c.rms[0],
-                    c.rms[1],
-                    c.impact[0],
-                    c.impact[1],
-                    c.periodic,
-                    c.steady,
-                    c.verdict,
-                    c.period_mesh_cycles
-                        .map_or(String::new(), |p| p.to_string())
-                )?;
-            }
-            Ok(())
-        })?;
+        gearphase::io::write_atomic(path, |w| write_curve(w, &sweep))?;
         errln!("wrote {}", path.display());
     }
-    let (w1, w3) = (sweep.worth_u1, sweep.worth_u3);
-    let phases = |v: &PhaseVerdict| v.optimal.iter().map(|o| o.phase).collect::<Vec<_>>();
     if a.json {
         return print_json(&Output {
-            teeth: model.teeth,
-            omega,
-            mesh_hz: units.mesh_hz(omega),
-            input_rpm: units.input_rpm(omega),
-            velocity_scale_m_per_s: units.velocity_m_per_s(1.0),
-            phase_range: sweep.phase_range,
+            model: &model,
+            units,
             tolerance: a.tolerance,
-            phase: &sweep.phase,
-            rms_u1_dot: &sweep.rms_u1_dot,
-            rms_u3_dot: &sweep.rms_u3_dot,
-            periodic: &sweep.periodic,
-            verdict: sweep.cells.iter().map(|c| c.verdict).collect(),
-            period_mesh_cycles: sweep.cells.iter().map(|c| c.period_mesh_cycles).collect(),
-            steady: sweep.cells.iter().map(|c| c.steady).collect(),
-            worst_phase: w1.worst_phase,
-            best_phase: w1.best_phase,
-            rms_max: w1.rms_max,
-            rms_min: w1.rms_min,
-            reduction_percent: w1.reduction_percent,
-            worst_phase_u3: w3.worst_phase,
-            best_phase_u3: w3.best_phase,
-            rms_max_u3: w3.rms_max,
-            rms_min_u3: w3.rms_min,
-            reduction_percent_u3: w3.reduction_percent,
-            rms_max_m_per_s: units.velocity_m_per_s(w1.rms_max),
-            rms_min_m_per_s: units.velocity_m_per_s(w1.rms_min),
-            rms_max_u3_m_per_s: units.velocity_m_per_s(w3.rms_max),
-            rms_min_u3_m_per_s: units.velocity_m_per_s(w3.rms_min),
-            no_effect: sweep.verdict_u1.no_effect,
-            optimal_phases: phases(&sweep.verdict_u1),
-            optimal: &sweep.verdict_u1.optimal,
-            no_effect_u3: sweep.verdict_u3.no_effect,
-            optimal_phases_u3: phases(&sweep.verdict_u3),
-            optimal_u3: &sweep.verdict_u3.optimal,
+            sweep: &sweep,
         });
     }
     print_warnings(&model.warnings);
-    let z = model.teeth;
     outln!(
-        "phase sweep  z = {}/{}/{}/{}  Omega = {}  {} phases over [0, {:.6})",
-        z[0],
-        z[1],
-        z[2],
-        z[3],
+        "phase sweep  z = {}  Omega = {}  {} phases over [0, {:.6})",
+        super::teeth_text(&model.teeth),
         omega,
         a.points,
         sweep.phase_range
@@ -204,20 +177,25 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
         units.input_rpm(omega),
         sig(units.velocity_m_per_s(1.0))
     );
-    outln!(
-        "{:>10} {:>12} {:>12}  impact I / II",
-        "phi",
-        "RMS u1'",
-        "RMS u3'"
-    );
+    let stages = sweep.worth.stages();
+    let names: Vec<String> = stages
+        .map(|s| format!("RMS u{}'", s.mesh_coordinate()))
+        .collect();
+    let romans: Vec<&str> = sweep.worth.stages().map(Stage::roman).collect();
+    let mut head = format!("{:>10}", "phi");
+    for n in &names {
+        head += &format!(" {n:>12}");
+    }
+    outln!("{head}  impact {}", romans.join(" / "));
     for c in &sweep.cells {
+        let mut line = format!("{:>10.6}", c.phase);
+        for v in &c.rms {
+            line += &format!(" {v:>12.6}");
+        }
+        let impacts: Vec<String> = c.impact.iter().map(|i| i.to_string()).collect();
         outln!(
-            "{:>10.6} {:>12.6} {:>12.6}  {} / {}{}",
-            c.phase,
-            c.rms[0],
-            c.rms[1],
-            c.impact[0],
-            c.impact[1],
+            "{line}  {}{}",
+            impacts.join(" / "),
             match c.verdict {
                 Verdict::Periodic => "",
                 Verdict::NotSettled => "  (not settled)",
@@ -225,10 +203,8 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
             }
         );
     }
-    for (name, v, w) in [
-        ("u1'", &sweep.verdict_u1, w1),
-        ("u3'", &sweep.verdict_u3, w3),
-    ] {
+    for (stage, w) in sweep.worth.enumerate() {
+        let name = format!("u{}'", stage.mesh_coordinate());
         outln!(
             "{name}: best phase {:.6} (RMS {}, {} m/s), worst {:.6} (RMS {}, {} m/s): the best phase \
              lowers the RMS by {:.1} %",
@@ -240,19 +216,19 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
             sig(units.velocity_m_per_s(w.rms_max)),
             w.reduction_percent
         );
-        if v.no_effect {
+        if w.no_effect {
             outln!(
                 "{name}: phase has no effect (max - min = {:.2e} < tolerance {:.2e})",
-                v.max - v.min,
-                v.tolerance
+                w.rms_max - w.rms_min,
+                w.tolerance
             );
-        } else if v.optimal.is_empty() {
+        } else if w.optimal.is_empty() {
             outln!(
                 "{name}: no minimum deeper than the tolerance {:.2e}",
-                v.tolerance
+                w.tolerance
             );
         } else {
-            let list: Vec<String> = v
+            let list: Vec<String> = w
                 .optimal
                 .iter()
                 .map(|o| format!("{:.6} (RMS {})", o.phase, sig(o.rms)))
@@ -260,8 +236,40 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
             outln!("{name}: optimal phases {}", list.join(", "));
         }
     }
-    if let Some(line) = verdict_summary(sweep.cells.iter().map(|c| c.verdict)) {
+    if let Some(line) =
+        super::verdict_counts_text(&VerdictCounts::of(sweep.cells.iter().map(|c| c.verdict)))
+    {
         outln!("verdict {line}");
+    }
+    Ok(())
+}
+
+/// The curve as CSV: `phase`, each stage's `rms_u{k}_dot` and `impact_stage{i}`, `periodic`,
+/// `steady`, `verdict`, `period_mesh_cycles`.
+fn write_curve(w: &mut dyn std::io::Write, sweep: &PhaseSweep) -> std::io::Result<()> {
+    let stages: Vec<Stage> = sweep.worth.stages().collect();
+    let mut header = vec!["phase".to_string()];
+    header.extend(stages.iter().map(|s| s.mesh_key("rms_", "_dot")));
+    header.extend(stages.iter().map(|s| format!("impact_stage{}", s.number())));
+    header.extend(["periodic", "steady", "verdict", "period_mesh_cycles"].map(String::from));
+    writeln!(w, "{}", header.join(","))?;
+    for c in &sweep.cells {
+        write!(w, "{}", c.phase)?;
+        for v in &c.rms {
+            write!(w, ",{v}")?;
+        }
+        for i in &c.impact {
+            write!(w, ",{i}")?;
+        }
+        writeln!(
+            w,
+            ",{},{},{},{}",
+            c.periodic,
+            c.steady,
+            c.verdict,
+            c.period_mesh_cycles
+                .map_or(String::new(), |p| p.to_string())
+        )?;
     }
     Ok(())
 }

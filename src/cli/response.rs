@@ -10,6 +10,7 @@ use rayon::prelude::*;
 use gearphase::io::{DIR_LOCK_FILE, OutputLock};
 use gearphase::measure::{Spectrum, SpectrumAnalyzer, SteadyState, mesh_harmonics};
 use gearphase::orbit::steady_state_with;
+use gearphase::stage::{PerStage, Stage};
 use gearphase::{Model, OperatingPoint};
 
 use super::args::{DEFAULT_OMEGA, SpeedArgs};
@@ -107,30 +108,31 @@ pub fn run_spectrum(a: SpectrumArgs) -> anyhow::Result<()> {
         );
     }
     let (model, spc, omega, states, _lock) = solve_all(&a.params, &a.solve, &a.point)?;
-    let spectra: Vec<[Spectrum; 2]> = states
+    // each phase's spectrum of each stage's mesh velocity
+    let spectra: Vec<PerStage<Spectrum>> = states
         .iter()
         .map(|s| {
             let series = s.series.as_ref().expect("series kept");
             let mut an = SpectrumAnalyzer::new(series.samples.len());
-            [
-                an.analyze(&series.column(3), spc as f64),
-                an.analyze(&series.column(5), spc as f64),
-            ]
+            s.rms
+                .map_stages(|stage, _| an.analyze(&series.mesh_velocity(stage), spc as f64))
         })
         .collect();
     let csv = a.point.out.join("spectrum.csv");
     gearphase::io::write_atomic(&csv, |w| {
-        writeln!(
-            w,
-            "phi_cycles,order_stage1_mesh,amplitude_u1_dot_nd,amplitude_u3_dot_nd"
-        )?;
+        let stages: Vec<Stage> = model.teeth.stages().collect();
+        let keys: Vec<String> = stages
+            .iter()
+            .map(|s| s.mesh_key("amplitude_", "_dot_nd"))
+            .collect();
+        writeln!(w, "phi_cycles,order_stage1_mesh,{}", keys.join(","))?;
         for (s, sp) in states.iter().zip(&spectra) {
-            for k in 0..sp[0].order.len() {
-                writeln!(
-                    w,
-                    "{},{},{},{}",
-                    s.phase, sp[0].order[k], sp[0].amplitude[k], sp[1].amplitude[k]
-                )?;
+            for k in 0..sp[Stage::I].order.len() {
+                write!(w, "{},{}", s.phase, sp[Stage::I].order[k])?;
+                for spectrum in sp {
+                    write!(w, ",{}", spectrum.amplitude[k])?;
+                }
+                writeln!(w)?;
             }
         }
         Ok(())
@@ -143,7 +145,7 @@ pub fn run_spectrum(a: SpectrumArgs) -> anyhow::Result<()> {
         model.mesh_ratio()
     );
     for (s, sp) in states.iter().zip(&spectra) {
-        let top = top_peaks(&sp[0], 4);
+        let top = top_peaks(&sp[Stage::I], 4);
         let list: Vec<String> = top
             .iter()
             .map(|(o, amp)| format!("{o:.3} ({amp:.4})"))
@@ -151,30 +153,33 @@ pub fn run_spectrum(a: SpectrumArgs) -> anyhow::Result<()> {
         outln!(
             "phi = {:<8} RMS u1' {}  largest lines of u1': {}",
             s.phase,
-            sig(s.rms[0]),
+            sig(s.rms[Stage::I]),
             list.join(", ")
         );
     }
     #[cfg(feature = "plot")]
     {
         use gearphase::plot::{LinePlot, Series, SeriesStyle, save};
-        let [h1, h2] = mesh_harmonics(model.mesh_ratio(), a.max_order.ceil() as u32 + 1);
-        let markers: Vec<(f64, String)> = h1
-            .iter()
-            .map(|&o| (o, "I".to_string()))
-            .chain(h2.iter().map(|&o| (o, "II".to_string())))
+        let harmonics = mesh_harmonics(
+            &model.mesh_frequency_ratios(),
+            a.max_order.ceil() as u32 + 1,
+        );
+        let markers: Vec<(f64, String)> = harmonics
+            .enumerate()
+            .flat_map(|(stage, h)| h.iter().map(move |&o| (o, stage.roman().to_string())))
             .collect();
-        for (j, sig) in [(0usize, "u1"), (1, "u3")] {
+        for stage in model.teeth.stages() {
+            let sig = stage.mesh_key("", "");
             let series = states
                 .iter()
                 .zip(&spectra)
                 .enumerate()
                 .map(|(k, (s, sp))| Series {
                     name: format!("phi = {}", s.phase),
-                    points: sp[j]
+                    points: sp[stage]
                         .order
                         .iter()
-                        .zip(&sp[j].amplitude)
+                        .zip(&sp[stage].amplitude)
                         .skip(1)
                         .filter(|(o, _)| **o <= a.max_order)
                         .map(|(o, v)| (*o, *v))
@@ -228,7 +233,7 @@ pub fn run_response(a: ResponseArgs) -> anyhow::Result<()> {
             a.solve.record_cycles
         );
     }
-    let (_model, spc, omega, states, _lock) = solve_all(&a.params, &a.solve, &a.point)?;
+    let (model, spc, omega, states, _lock) = solve_all(&a.params, &a.solve, &a.point)?;
     let keep = (a.cycles * spc) as usize;
     let tail = |s: &SteadyState| {
         let v = &s.series.as_ref().expect("series kept").samples;
@@ -236,17 +241,27 @@ pub fn run_response(a: ResponseArgs) -> anyhow::Result<()> {
     };
     let csv = a.point.out.join("response.csv");
     gearphase::io::write_atomic(&csv, |w| {
-        writeln!(
-            w,
-            "phi_cycles,mesh_cycles,tau,u1_nd,u1_dot_nd,u3_nd,u3_dot_nd"
-        )?;
+        let stages: Vec<Stage> = model.teeth.stages().collect();
+        let mut header = ["phi_cycles", "mesh_cycles", "tau"]
+            .map(String::from)
+            .to_vec();
+        for s in &stages {
+            header.push(s.mesh_key("", "_nd"));
+            header.push(s.mesh_key("", "_dot_nd"));
+        }
+        writeln!(w, "{}", header.join(","))?;
         for s in &states {
             for x in tail(s) {
-                writeln!(
-                    w,
-                    "{},{},{},{},{},{},{}",
-                    s.phase, x.cycles, x.tau, x.y[0], x.y[3], x.y[2], x.y[5]
-                )?;
+                write!(w, "{},{},{}", s.phase, x.cycles, x.tau)?;
+                for &stage in &stages {
+                    write!(
+                        w,
+                        ",{},{}",
+                        x.mesh_displacement(stage),
+                        x.mesh_velocity(stage)
+                    )?;
+                }
+                writeln!(w)?;
             }
         }
         Ok(())
@@ -255,26 +270,34 @@ pub fn run_response(a: ResponseArgs) -> anyhow::Result<()> {
     let mut files = vec![csv];
     outln!("time response at Omega = {}", omega);
     for s in &states {
+        let rms: Vec<String> = s
+            .rms
+            .enumerate()
+            .map(|(stage, &v)| format!("RMS u{}' {}", stage.mesh_coordinate(), sig(v)))
+            .collect();
+        let impact: Vec<String> = s.impact.iter().map(|i| i.to_string()).collect();
         outln!(
-            "phi = {:<8} RMS u1' {}  RMS u3' {}  impact {} / {}{}",
+            "phi = {:<8} {}  impact {}{}",
             s.phase,
-            sig(s.rms[0]),
-            sig(s.rms[1]),
-            s.impact[0],
-            s.impact[1],
+            rms.join("  "),
+            impact.join(" / "),
             if s.periodic { "" } else { "  (not periodic)" }
         );
     }
     #[cfg(feature = "plot")]
     {
         use gearphase::plot::{LinePlot, Series, SeriesStyle, save};
-        for (col, sig) in [(3usize, "u1"), (5, "u3")] {
+        for stage in model.teeth.stages() {
+            let sig = stage.mesh_key("", "");
             let series = states
                 .iter()
                 .enumerate()
                 .map(|(k, s)| Series {
                     name: format!("phi = {}", s.phase),
-                    points: tail(s).iter().map(|x| (x.cycles, x.y[col])).collect(),
+                    points: tail(s)
+                        .iter()
+                        .map(|x| (x.cycles, x.mesh_velocity(stage)))
+                        .collect(),
                     style: SeriesStyle::Line,
                     colour: k,
                 })

@@ -3,15 +3,18 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use serde::Serialize;
+use serde::{Serialize, Serializer};
 
 use gearphase::Model;
+use gearphase::measure::mesh_force_ratio;
 use gearphase::measure::{
     Impact, POINCARE_TOLERANCE, SpectrumAnalyzer, SteadyVerdict, Verdict, poincare_period,
     steady_verdict,
 };
+use gearphase::model::dynamic_factor::dynamic_factors;
 use gearphase::orbit::{ShotOrbit, SteadyPath, steady_state_with};
-use gearphase::stiffness::dynamic_factor::{self, DynamicFactor};
+use gearphase::stage::{Keyed, Pair, PerStage, Stage, gear_order};
+use gearphase::stiffness::dynamic_factor::DynamicFactor;
 use gearphase::units::Units;
 
 use super::{
@@ -50,7 +53,8 @@ impl SimulateArgs {
 
 #[derive(Serialize)]
 struct SimulateOutput {
-    teeth: [u32; 4],
+    #[serde(with = "gear_order")]
+    teeth: PerStage<Pair<u32>>,
     omega: f64,
     /// Stage-I mesh frequency [Hz] and input-shaft speed [rpm] of Omega (docs/units.md).
     mesh_hz: f64,
@@ -59,12 +63,13 @@ struct SimulateOutput {
     phase_canonical: f64,
     phase_reduced: bool,
     phase_range: f64,
-    rms_u1_dot: f64,
-    rms_u3_dot: f64,
-    /// The RMS as DTE velocities `b1 wn u'` [m/s].
-    rms_u1_dot_m_per_s: f64,
-    rms_u3_dot_m_per_s: f64,
-    impact: [Impact; 2],
+    /// Each stage's RMS mesh velocity (`rms_u1_dot`, `rms_u3_dot`, ...).
+    #[serde(flatten, serialize_with = "rms_keys")]
+    rms: PerStage<f64>,
+    /// The RMS as DTE velocities `b1 wn u'` [m/s] (`rms_u1_dot_m_per_s`, ...).
+    #[serde(flatten, serialize_with = "rms_m_per_s_keys")]
+    rms_m_per_s: PerStage<f64>,
+    impact: PerStage<Impact>,
     /// The steady-state verdict (docs/verdict.md): periodic, not-settled or not-periodic.
     verdict: Verdict,
     /// The response's period in stage-I mesh cycles; null unless periodic.
@@ -95,10 +100,18 @@ struct SimulateOutput {
     /// Why `auto` marched instead (null otherwise).
     fallback: Option<String>,
     /// Largest simulated mesh force over the static one, per stage.
-    mesh_force_ratio: [f64; 2],
+    mesh_force_ratio: PerStage<f64>,
     /// ISO 6336-1 method B `K_v` per stage at this Omega, for comparison.
-    dynamic_factor: [DynamicFactor; 2],
+    dynamic_factor: PerStage<DynamicFactor>,
     warnings: Vec<String>,
+}
+
+fn rms_keys<S: Serializer>(v: &PerStage<f64>, s: S) -> Result<S::Ok, S::Error> {
+    Keyed::new(v, |stage| stage.mesh_key("rms_", "_dot")).serialize(s)
+}
+
+fn rms_m_per_s_keys<S: Serializer>(v: &PerStage<f64>, s: S) -> Result<S::Ok, S::Error> {
+    Keyed::new(v, |stage| stage.mesh_key("rms_", "_dot_m_per_s")).serialize(s)
 }
 
 pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
@@ -112,7 +125,7 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     let s = &found.state;
     let series = s.series.as_ref().expect("series kept");
     if let Some(path) = &a.csv {
-        gearphase::io::write_series_csv(path, series)?;
+        gearphase::io::write_atomic(path, |w| series.write_csv(w))?;
         errln!(
             "wrote {} samples to {}",
             series.samples.len(),
@@ -121,11 +134,11 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     }
     let units = Units::of(&model);
     let verdict = steady_verdict(s);
-    let u1dot = series.column(3);
+    let u1dot = series.mesh_velocity(Stage::I);
     let spectrum =
         SpectrumAnalyzer::new(u1dot.len()).analyze(&u1dot, settings.samples_per_cycle as f64);
     let out = SimulateOutput {
-        teeth: model.teeth,
+        teeth: model.teeth.clone(),
         omega: s.omega,
         mesh_hz: units.mesh_hz(s.omega),
         input_rpm: units.input_rpm(s.omega),
@@ -133,14 +146,12 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         phase_canonical: s.phase_canonical,
         phase_reduced: (s.phase - s.phase_canonical).abs() > 1e-12,
         phase_range: model.phasing.phase_range(),
-        rms_u1_dot: s.rms[0],
-        rms_u3_dot: s.rms[1],
-        rms_u1_dot_m_per_s: units.velocity_m_per_s(s.rms[0]),
-        rms_u3_dot_m_per_s: units.velocity_m_per_s(s.rms[1]),
-        impact: s.impact,
+        rms: s.rms.clone(),
+        rms_m_per_s: s.rms.map(|&v| units.velocity_m_per_s(v)),
+        impact: s.impact.clone(),
         verdict: verdict.verdict,
         period_mesh_cycles: verdict.period_mesh_cycles,
-        verdict_hint: verdict.hint(),
+        verdict_hint: super::verdict_hint(&verdict),
         poincare_mismatch: verdict.mismatch,
         suggested_transient_cycles: verdict.suggested_transient_cycles,
         periodic: verdict.is_periodic(),
@@ -155,22 +166,18 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         steady: found.path,
         orbit: found.orbit.clone(),
         fallback: found.fallback.clone(),
-        mesh_force_ratio: dynamic_factor::simulated_force_ratio(&model, series, s.phase),
-        dynamic_factor: dynamic_factor::dynamic_factors(&model, s.omega),
-        warnings: model.warnings.iter().map(|w| w.message.clone()).collect(),
+        mesh_force_ratio: mesh_force_ratio(&model, series, s.phase),
+        dynamic_factor: dynamic_factors(&model, s.omega),
+        warnings: model.warnings.iter().map(super::warning_text).collect(),
     };
     if a.json {
         return print_json(&out);
     }
     print_warnings(&model.warnings);
-    let z = out.teeth;
     outln!(
-        "gear set {} : z = {}/{}/{}/{}   engine {}",
+        "gear set {} : z = {}   engine {}",
         model.params.name,
-        z[0],
-        z[1],
-        z[2],
-        z[3],
+        super::teeth_text(&out.teeth),
         out.engine
     );
     outln!(
@@ -196,24 +203,21 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         out.record_cycles,
         out.system_period_mesh_cycles
     );
-    outln!(
-        "RMS u1' (stage I)  {} ({} m/s DTE velocity)   impact: {}",
-        sig(out.rms_u1_dot),
-        sig(out.rms_u1_dot_m_per_s),
-        out.impact[0].describe()
-    );
-    outln!(
-        "RMS u3' (stage II) {} ({} m/s DTE velocity)   impact: {}",
-        sig(out.rms_u3_dot),
-        sig(out.rms_u3_dot_m_per_s),
-        out.impact[1].describe()
-    );
-    for j in 0..2 {
-        let kv = out.dynamic_factor[j];
+    for stage in out.rms.stages() {
+        let label = format!("RMS u{}' (stage {stage})", stage.mesh_coordinate());
         outln!(
-            "mesh force {}     max/static {}   ISO 6336-1 K_v {} (method B, N = {:.4}, {})",
-            ["I ", "II"][j],
-            sig(out.mesh_force_ratio[j]),
+            "{label:<18} {} ({} m/s DTE velocity)   impact: {}",
+            sig(out.rms[stage]),
+            sig(out.rms_m_per_s[stage]),
+            out.impact[stage].describe()
+        );
+    }
+    for stage in out.rms.stages() {
+        let kv = out.dynamic_factor[stage];
+        outln!(
+            "mesh force {:<2}     max/static {}   ISO 6336-1 K_v {} (method B, N = {:.4}, {})",
+            stage.roman(),
+            sig(out.mesh_force_ratio[stage]),
             sig(kv.k_v),
             kv.resonance_ratio,
             kv.range
@@ -249,7 +253,7 @@ fn print_verdict(out: &SimulateOutput, v: &SteadyVerdict) {
         v.mismatch,
         out.halves_difference
     );
-    if let Some(h) = v.hint() {
+    if let Some(h) = super::verdict_hint(v) {
         outln!("hint              {h}");
     }
 }

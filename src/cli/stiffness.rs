@@ -10,6 +10,7 @@ use serde::Serialize;
 use gearphase::Model;
 use gearphase::gear::MeshGeometry;
 use gearphase::params::ContactRatioMode;
+use gearphase::stage::Stage;
 use gearphase::stiffness::{
     PairSpec, StiffnessCurve, StiffnessMethod, default_bore_diameter, iso6336_single_stiffness,
 };
@@ -65,19 +66,20 @@ pub fn run(a: StiffnessArgs) -> anyhow::Result<()> {
         Some(pair) => {
             let spec = bare_pair(&a, &params, &pair.0)?;
             let w = method.warnings(&spec);
-            (vec![spec], params.kt.map(|k| k[0]).into_iter().collect(), w)
+            let given = params.kt.as_ref().map(|k| *k.first()).into_iter().collect();
+            (vec![spec], given, w)
         }
         None => {
             let model = Model::new(&params)?;
             print_warnings(&model.warnings);
-            let stages: Vec<usize> = match a.stage {
-                Some(s) => vec![s as usize - 1],
-                None => vec![0, 1],
+            let stages: Vec<Stage> = match a.stage {
+                Some(s) => Stage::numbered(s as usize).into_iter().collect(),
+                None => model.teeth.stages().collect(),
             };
-            let specs = stages.iter().map(|&j| model.pair_spec(j)).collect();
+            let specs = stages.iter().map(|&s| model.pair_spec(s)).collect();
             let given: Vec<f64> = params
                 .kt
-                .map(|k| stages.iter().map(|&j| k[j]).collect())
+                .map(|k| stages.iter().map(|&s| k[s]).collect())
                 .unwrap_or_default();
             (specs, given, Vec::new())
         }

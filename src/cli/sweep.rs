@@ -7,6 +7,7 @@ use clap::Args;
 use serde::Serialize;
 
 use gearphase::Model;
+use gearphase::stage::{Pair, PerStage, gear_order};
 use gearphase::sweep::{Continuation, Distinctness, Mode, SweepPlan, SweepRow, write_csv};
 
 use super::csv_journal::{CsvJournal, finish, report_unfinished};
@@ -49,7 +50,8 @@ pub struct SweepArgs {
 #[derive(Serialize)]
 struct Output<'a> {
     gear_set: &'a str,
-    teeth: [u32; 4],
+    #[serde(with = "gear_order")]
+    teeth: PerStage<Pair<u32>>,
     phase_range: f64,
     mode: &'a Mode,
     engine: String,
@@ -121,7 +123,7 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
     if a.json {
         return print_json(&Output {
             gear_set: &params.name,
-            teeth: model.teeth,
+            teeth: model.teeth.clone(),
             phase_range: model.phasing.phase_range(),
             mode: &plan.mode,
             engine: settings.engine.to_string(),
@@ -139,7 +141,7 @@ fn summarize_worth(plan: &SweepPlan, rows: &[SweepRow], range: f64) {
     let Some(direction) = rows.first().map(|r| r.direction) else {
         return;
     };
-    for stage in 0..2 {
+    for stage in rows[0].rms.stages() {
         let d = gearphase::sweep::optimal_distribution(
             rows,
             &plan.omegas,
@@ -171,7 +173,9 @@ fn summarize(plan: &SweepPlan, rows: &[SweepRow]) {
             rows.len()
         );
     }
-    if let Some(line) = gearphase::measure::verdict_summary(rows.iter().map(|r| r.verdict)) {
+    if let Some(line) = super::verdict_counts_text(&gearphase::measure::VerdictCounts::of(
+        rows.iter().map(|r| r.verdict),
+    )) {
         errln!("verdict {line}; see the verdict column");
     }
     if let Mode::Continuation(Continuation::Both) = plan.mode {

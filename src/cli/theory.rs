@@ -5,8 +5,10 @@ use clap::Args;
 use serde::Serialize;
 
 use gearphase::Model;
+use gearphase::model::dynamic_factor::{method_b_input, resonance_ratio};
 use gearphase::report::Theory;
-use gearphase::stiffness::dynamic_factor;
+use gearphase::stage::PerStage;
+use gearphase::stiffness::dynamic_factor::method_b;
 use gearphase::units::Units;
 
 use super::{ParamArgs, print_json, print_warnings};
@@ -30,7 +32,7 @@ struct TheoryOutput<'a> {
     /// The expected resonances (same order as `resonances`) in mesh Hz and input rpm.
     resonances_physical: Vec<PhysicalSpeed>,
     /// ISO 6336-1 method B per stage (docs/stiffness.md).
-    dynamic_factor: [DynamicFactorTheory; 2],
+    dynamic_factor: PerStage<DynamicFactorTheory>,
 }
 
 #[derive(Serialize)]
@@ -46,8 +48,13 @@ pub fn run(a: TheoryArgs) -> anyhow::Result<()> {
     let units = Units::of(&model);
     let kv = DynamicFactorTheory::new(&model);
     if a.json {
+        // the warnings as the command line says them (their hints as flags)
+        let mut shown = t.clone();
+        for w in &mut shown.warnings {
+            w.message = super::warning_text(w);
+        }
         return print_json(&TheoryOutput {
-            theory: &t,
+            theory: &shown,
             units,
             resonances_physical: t
                 .resonances
@@ -83,17 +90,16 @@ struct DynamicFactorTheory {
 }
 
 impl DynamicFactorTheory {
-    fn new(model: &Model) -> [Self; 2] {
-        [0, 1].map(|j| {
-            let input = dynamic_factor::method_b_input(model, j);
-            let omega_resonance = 1.0 / dynamic_factor::resonance_ratio(model, j, 1.0);
-            let at = |n: f64| dynamic_factor::method_b(n, &input);
+    fn new(model: &Model) -> PerStage<Self> {
+        model.teeth.map_stages(|stage, teeth| {
+            let input = method_b_input(model, stage);
+            let omega_resonance = 1.0 / resonance_ratio(model, stage, 1.0);
+            let at = |n: f64| method_b(n, &input);
             let n_s = at(0.0).n_s;
-            let w_e = (model.mean_stiffness()[j] / model.m_e[j]).sqrt();
+            let w_e = (model.mean_stiffness()[stage] / model.m_e[stage]).sqrt();
             DynamicFactorTheory {
                 omega_resonance,
-                resonance_rpm: 60.0 * w_e
-                    / (2.0 * std::f64::consts::PI * model.teeth[2 * j] as f64),
+                resonance_rpm: 60.0 * w_e / (2.0 * std::f64::consts::PI * teeth.driver as f64),
                 n_s,
                 k_v_at_n_s: at(n_s).k_v,
                 k_v_main_resonance: at(1.0).k_v,
@@ -105,19 +111,19 @@ impl DynamicFactorTheory {
 }
 
 /// The dynamic-factor lines of the summary.
-fn render_kv(kv: &[DynamicFactorTheory; 2]) -> String {
+fn render_kv(kv: &PerStage<DynamicFactorTheory>) -> String {
     use std::fmt::Write;
     let mut s = String::from(
         "\ndynamic factor K_v (ISO 6336-1 method B, K_A = 1, f_pb,eff = f_f,eff = 2 e_a, no tip relief)\n",
     );
-    for (j, k) in kv.iter().enumerate() {
+    for (stage, k) in kv.enumerate() {
         let _ = writeln!(
             s,
-            "  stage {}   N = 1 at Omega {:.4} (gear {} at {:.0} rpm), deviation {:.1} um: \
+            "  stage {:<2}   N = 1 at Omega {:.4} (gear {} at {:.0} rpm), deviation {:.1} um: \
              K_v {:.3} at N_S = {:.3}, {:.3} in the main resonance, {:.3} supercritical",
-            ["I ", "II"][j],
+            stage.roman(),
             k.omega_resonance,
-            2 * j + 1,
+            stage.gears().driver,
             k.resonance_rpm,
             k.deviation_um,
             k.k_v_at_n_s,
@@ -133,11 +139,11 @@ fn render_kv(kv: &[DynamicFactorTheory; 2]) -> String {
 pub fn render(t: &Theory, units: &Units) -> String {
     use std::fmt::Write;
     let mut s = String::new();
-    let z = t.teeth;
     let _ = writeln!(
         s,
-        "gear set {} : z = {}/{}/{}/{}",
-        t.name, z[0], z[1], z[2], z[3]
+        "gear set {} : z = {}",
+        t.name,
+        super::teeth_text(&t.teeth)
     );
     let _ = writeln!(s, "\nphase configuration");
     let _ = writeln!(
@@ -166,15 +172,15 @@ pub fn render(t: &Theory, units: &Units) -> String {
         t.system_period_mesh_cycles, t.system_period_stage2_cycles
     );
     let _ = writeln!(s, "\nmesh stiffness ({})", t.stiffness_method);
-    for j in 0..2 {
+    for stage in t.k_t.stages() {
         let _ = writeln!(
             s,
-            "  stage {}   contact ratio {:.4} (paper) {:.4} (capped)   k_t {:.4e} N/m   k_mean {:.4e} N/m",
-            ["I ", "II"][j],
-            t.contact_ratio_paper[j],
-            t.contact_ratio_capped[j],
-            t.k_t[j],
-            t.k_mean[j]
+            "  stage {:<2}   contact ratio {:.4} (paper) {:.4} (capped)   k_t {:.4e} N/m   k_mean {:.4e} N/m",
+            stage.roman(),
+            t.contact_ratio_paper[stage],
+            t.contact_ratio_capped[stage],
+            t.k_t[stage],
+            t.k_mean[stage]
         );
     }
     let _ = writeln!(
@@ -188,11 +194,8 @@ pub fn render(t: &Theory, units: &Units) -> String {
         "  T_in {:.3} N m, T_out {:.3} N m",
         t.torque_in_nm, t.torque_out_nm
     );
-    let _ = writeln!(
-        s,
-        "  I = {:.4e}, {:.4e}, {:.4e}, {:.4e} kg m^2",
-        t.inertia[0], t.inertia[1], t.inertia[2], t.inertia[3]
-    );
+    let inertia: Vec<String> = t.inertia.gears().map(|i| format!("{i:.4e}")).collect();
+    let _ = writeln!(s, "  I = {} kg m^2", inertia.join(", "));
     let _ = writeln!(s, "\nlinear modes (contact closed, mean stiffness)");
     let _ = writeln!(s, "  omega_n = sqrt(kbar1/m_e1) = {:.1} rad/s", t.omega_n);
     let _ = writeln!(
@@ -220,7 +223,7 @@ pub fn render(t: &Theory, units: &Units) -> String {
             units.mesh_hz(r.omega),
             units.input_rpm(r.omega),
             r.mode,
-            ["I", "II"][r.stage - 1],
+            r.stage,
             r.harmonic
         );
     }

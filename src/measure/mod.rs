@@ -1,18 +1,20 @@
 //! Measurements on the steady-state response (docs/model.md sections 6 and 7): RMS, impact regime,
 //! periodicity, spectrum and the optimal-phase rule.
 
+mod force;
 mod optimal;
 mod poincare;
 mod record;
 mod spectrum;
 mod verdict;
 
-pub use optimal::{OptimalPhase, PhaseVerdict, PhaseWorth, find_optimal_phases, phase_worth};
+pub use force::mesh_force_ratio;
+pub use optimal::{OptimalPhase, PhaseWorth, find_optimal_phases};
 pub use poincare::{POINCARE_TOLERANCE, poincare_period, section_mismatch};
-pub use record::{Impact, Recorder, Sample, SteadyState, TimeSeries};
+pub use record::{DOF, Impact, Recorder, Sample, SteadyState, TimeSeries};
 pub use spectrum::{Spectrum, SpectrumAnalyzer, mesh_harmonics};
 pub use verdict::{
-    MAX_SETTLING_PERIOD, SETTLING_RATIO, SteadyVerdict, Verdict, steady_verdict, verdict_summary,
+    MAX_SETTLING_PERIOD, SETTLING_RATIO, SteadyVerdict, Verdict, VerdictCounts, steady_verdict,
 };
 
 /// Root mean square about the mean, `sqrt(mean((x - mean x)^2))`.

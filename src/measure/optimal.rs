@@ -1,4 +1,5 @@
-//! The optimal-phase rule (docs/model.md section 7) on a periodic RMS-versus-phase curve.
+//! What the phase is worth on a periodic RMS-versus-phase curve: its extremes and the
+//! optimal-phase rule (docs/model.md section 7).
 
 use serde::Serialize;
 
@@ -15,52 +16,106 @@ pub struct OptimalPhase {
     pub index: usize,
 }
 
-/// What a phase sweep says about the phase.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct PhaseVerdict {
-    /// True when `max - min` over phi is below the tolerance: the phase has no effect.
+/// What choosing the phase is worth on one RMS-versus-phase curve over the complete phasing
+/// range: the grid phases of the smallest and largest RMS, the share of the worst RMS the best
+/// phase removes, and the optimal phases by the depth rule (docs/model.md section 7). One type
+/// for a phase sweep's stages, a map's Omegas and a comparison's findings.
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+pub struct PhaseWorth {
+    /// Grid phases of the smallest and the largest RMS (the first of equal extremes; the grid
+    /// values, not the refined optimal phases).
+    pub best_phase: f64,
+    pub worst_phase: f64,
+    pub rms_min: f64,
+    pub rms_max: f64,
+    pub rms_mean: f64,
+    /// `100 (max - min) / max` [%] (0 when the curve is 0); [`PhaseWorth::reduction`] is the
+    /// same as a fraction.
+    pub reduction_percent: f64,
+    /// True when `max - min` over phi is below the tolerance: the phase has no effect (and
+    /// there is no optimal phase).
     pub no_effect: bool,
-    pub optimal: Vec<OptimalPhase>,
-    pub mean: f64,
-    pub min: f64,
-    pub max: f64,
-    /// Absolute tolerance `tolerance_fraction * mean`.
+    /// The depth an optimal phase must exceed, `tolerance_fraction x mean`.
     pub tolerance: f64,
+    /// The optimal phases, by phase.
+    pub optimal: Vec<OptimalPhase>,
 }
 
-/// Optimal phases of the periodic curve `rms[i]` at `phase[i] = i range / n`.
-///
-/// Minima are circular local minima whose depth (the smaller of the rises to the nearest local
-/// maximum on each side, going round the circle) exceeds `tolerance_fraction * mean(rms)`.
-/// Wiggles smaller than the tolerance are first merged away (a minimum-maximum pair whose
-/// difference is below the tolerance is removed, smallest first), so a numerical bump beside
-/// a deep minimum cannot hide it; without such wiggles this is exactly the depth rule of
-/// docs/model.md section 7.
-/// If `max - min < tolerance` the phase has no effect and there is no optimal phase.
-pub fn find_optimal_phases(rms: &[f64], range: f64, tolerance_fraction: f64) -> PhaseVerdict {
+impl PhaseWorth {
+    /// The worth of the periodic curve `rms[i]` at grid phases `phase[i]` (`i range / n`, as
+    /// given, so the best and worst phase are the grid's own values); `tolerance_fraction` of
+    /// the mean RMS is the depth an optimal phase must exceed.
+    ///
+    /// Optimal phases are circular local minima whose depth (the smaller of the rises to the
+    /// nearest local maximum on each side, going round the circle) exceeds the tolerance.
+    /// Wiggles smaller than the tolerance are first merged away (a minimum-maximum pair whose
+    /// difference is below the tolerance is removed, smallest first), so a numerical bump
+    /// beside a deep minimum cannot hide it; without such wiggles this is exactly the depth rule
+    /// of docs/model.md section 7. If `max - min < tolerance` the phase has no effect and there
+    /// is no optimal phase.
+    pub fn of_curve(phase: &[f64], rms: &[f64], range: f64, tolerance_fraction: f64) -> Self {
+        let n = rms.len().min(phase.len());
+        let rms = &rms[..n];
+        let mean = if n == 0 {
+            0.0
+        } else {
+            rms.iter().sum::<f64>() / n as f64
+        };
+        let tolerance = tolerance_fraction * mean;
+        let pick = |better: fn(f64, f64) -> bool| {
+            (0..n).reduce(|k, i| if better(rms[i], rms[k]) { i } else { k })
+        };
+        let (lo, hi) = match (pick(|a, b| a < b), pick(|a, b| a > b)) {
+            (Some(lo), Some(hi)) => (lo, hi),
+            _ => {
+                return PhaseWorth {
+                    no_effect: true,
+                    ..PhaseWorth::default()
+                };
+            }
+        };
+        let (rms_min, rms_max) = (rms[lo], rms[hi]);
+        let (no_effect, optimal) = optimal_phases(rms, range, tolerance);
+        PhaseWorth {
+            best_phase: phase[lo],
+            worst_phase: phase[hi],
+            rms_min,
+            rms_max,
+            rms_mean: mean,
+            reduction_percent: if rms_max > 0.0 {
+                100.0 * (rms_max - rms_min) / rms_max
+            } else {
+                0.0
+            },
+            no_effect,
+            tolerance,
+            optimal,
+        }
+    }
+
+    /// `(max - min) / max` as a fraction (the percent over 100).
+    pub fn reduction(&self) -> f64 {
+        self.reduction_percent / 100.0
+    }
+}
+
+/// [`PhaseWorth::of_curve`] on the periodic grid `phase[i] = range i / n`.
+pub fn find_optimal_phases(rms: &[f64], range: f64, tolerance_fraction: f64) -> PhaseWorth {
     let n = rms.len();
-    let mean = if n == 0 {
-        0.0
-    } else {
-        rms.iter().sum::<f64>() / n as f64
-    };
+    let phase: Vec<f64> = (0..n).map(|i| range * i as f64 / n as f64).collect();
+    PhaseWorth::of_curve(&phase, rms, range, tolerance_fraction)
+}
+
+/// Whether the curve has no phase effect, and its optimal phases (see [`PhaseWorth::of_curve`]).
+fn optimal_phases(rms: &[f64], range: f64, tolerance: f64) -> (bool, Vec<OptimalPhase>) {
+    let n = rms.len();
     let min = rms.iter().copied().fold(f64::INFINITY, f64::min);
     let max = rms.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let tolerance = tolerance_fraction * mean;
-    let mut verdict = PhaseVerdict {
-        no_effect: true,
-        optimal: Vec::new(),
-        mean,
-        min,
-        max,
-        tolerance,
-    };
     let spread = max - min;
     if n < 3 || spread.is_nan() || spread < tolerance || max == min {
-        return verdict;
+        return (true, Vec::new());
     }
-    verdict.no_effect = false;
-
+    let mut optimal = Vec::new();
     let mut ext = circular_extrema(rms);
     // merge sub-tolerance minimum/maximum pairs, smallest difference first
     while ext.len() > 2 {
@@ -97,7 +152,7 @@ pub fn find_optimal_phases(rms: &[f64], range: f64, tolerance_fraction: f64) -> 
             };
             let step = range / n as f64;
             let phase = (i as f64 + delta) * step;
-            verdict.optimal.push(OptimalPhase {
+            optimal.push(OptimalPhase {
                 phase: phase.rem_euclid(range),
                 rms: y0 - 0.25 * (ym - yp) * delta,
                 depth,
@@ -105,8 +160,8 @@ pub fn find_optimal_phases(rms: &[f64], range: f64, tolerance_fraction: f64) -> 
             });
         }
     }
-    verdict.optimal.sort_by(|a, b| a.phase.total_cmp(&b.phase));
-    verdict
+    optimal.sort_by(|a, b| a.phase.total_cmp(&b.phase));
+    (false, optimal)
 }
 
 /// Alternating circular extrema `(index, is_minimum)` of a periodic sequence, plateaus collapsed
@@ -148,51 +203,23 @@ fn circular_extrema(y: &[f64]) -> Vec<(usize, bool)> {
     ext
 }
 
-/// What choosing the phase is worth on an RMS-versus-phase curve: the grid phases of the
-/// smallest and largest RMS and the share of the worst RMS the best phase removes.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
-pub struct PhaseWorth {
-    pub best_phase: f64,
-    pub worst_phase: f64,
-    pub rms_min: f64,
-    pub rms_max: f64,
-    /// `100 (max - min) / max` [%] (0 when the curve is 0).
-    pub reduction_percent: f64,
-}
-
-/// [`PhaseWorth`] of the grid `rms[i]` at `phase[i]` (the grid values, not the parabola
-/// refinement of the optimal phases; the first of equal extremes). `None` for an empty curve.
-pub fn phase_worth(phase: &[f64], rms: &[f64]) -> Option<PhaseWorth> {
-    let pick = |better: fn(f64, f64) -> bool| {
-        (0..rms.len().min(phase.len())).reduce(|k, i| if better(rms[i], rms[k]) { i } else { k })
-    };
-    let (lo, hi) = (pick(|a, b| a < b)?, pick(|a, b| a > b)?);
-    let (rms_min, rms_max) = (rms[lo], rms[hi]);
-    Some(PhaseWorth {
-        best_phase: phase[lo],
-        worst_phase: phase[hi],
-        rms_min,
-        rms_max,
-        reduction_percent: if rms_max > 0.0 {
-            100.0 * (rms_max - rms_min) / rms_max
-        } else {
-            0.0
-        },
-    })
-}
-
 #[cfg(test)]
 mod tests {
-    use super::phase_worth;
+    use super::PhaseWorth;
 
     #[test]
     fn worth_is_the_spread_against_the_worst_phase() {
-        // by hand: max 0.5 at phi 0.1, min 0.4 at phi 0.3, (0.5 - 0.4) / 0.5 = 20 %
-        let w = phase_worth(&[0.0, 0.1, 0.2, 0.3], &[0.45, 0.5, 0.42, 0.4]).unwrap();
+        // by hand: max 0.5 at phi 0.1, min 0.4 at phi 0.3, (0.5 - 0.4) / 0.5 = 20 %, mean 0.4425
+        let w = PhaseWorth::of_curve(&[0.0, 0.1, 0.2, 0.3], &[0.45, 0.5, 0.42, 0.4], 0.4, 0.01);
         assert_eq!((w.worst_phase, w.best_phase), (0.1, 0.3));
         assert_eq!((w.rms_max, w.rms_min), (0.5, 0.4));
         assert!((w.reduction_percent - 20.0).abs() < 1e-12);
-        assert_eq!(phase_worth(&[0.0], &[0.0]).unwrap().reduction_percent, 0.0);
-        assert!(phase_worth(&[], &[]).is_none());
+        assert!((w.reduction() - 0.2).abs() < 1e-15);
+        assert!((w.rms_mean - 0.4425).abs() < 1e-15);
+        assert!(!w.no_effect);
+        let flat = PhaseWorth::of_curve(&[0.0], &[0.0], 0.5, 0.01);
+        assert_eq!(flat.reduction_percent, 0.0);
+        assert!(flat.no_effect);
+        assert!(PhaseWorth::of_curve(&[], &[], 0.5, 0.01).optimal.is_empty());
     }
 }

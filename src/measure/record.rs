@@ -5,6 +5,11 @@ use serde::Serialize;
 use crate::model::{Contact, Model};
 use crate::solve::round;
 use crate::solve::{Half, Observer, OperatingPoint, Segment, SimState, SolveSettings};
+use crate::stage::{PerStage, Shaft, Stage};
+
+/// Degrees of freedom of the state `[u1, u2, u3, u1', u2', u3']` (two stages: two meshes and a
+/// shaft, `2n - 1`); the velocities follow the displacements.
+pub const DOF: usize = 3;
 
 crate::spelling::spelled! {
     /// Impact regime of one stage over the record (docs/model.md section 6.4).
@@ -38,10 +43,37 @@ pub struct Sample {
     pub cycles: f64,
     /// Dimensionless time `tau = wn t`.
     pub tau: f64,
-    /// `[u1, u2, u3, u1', u2', u3']`.
+    /// `[u1, u2, u3, u1', u2', u3']` (the named accessors below read it).
     pub y: [f64; 6],
-    /// `k_j / kbar_j`.
+    /// `k_j / kbar_j` per stage, by position.
     pub kappa: [f64; 2],
+}
+
+impl Sample {
+    /// The mesh displacement of `stage`, `u_{2i-1}` (half clearances).
+    pub fn mesh_displacement(&self, stage: Stage) -> f64 {
+        self.y[stage.mesh_coordinate() - 1]
+    }
+
+    /// The mesh velocity of `stage`, `u_{2i-1}'` (per tau).
+    pub fn mesh_velocity(&self, stage: Stage) -> f64 {
+        self.y[DOF + stage.mesh_coordinate() - 1]
+    }
+
+    /// The twist of `shaft`, `u_{2i}`.
+    pub fn shaft_twist(&self, shaft: Shaft) -> f64 {
+        self.y[shaft.twist_coordinate() - 1]
+    }
+
+    /// The twist rate of `shaft`, `u_{2i}'`.
+    pub fn shaft_twist_rate(&self, shaft: Shaft) -> f64 {
+        self.y[DOF + shaft.twist_coordinate() - 1]
+    }
+
+    /// The relative mesh stiffness `k / kbar` of `stage`.
+    pub fn stiffness(&self, stage: Stage) -> f64 {
+        self.kappa[stage.index()]
+    }
 }
 
 /// The sampled steady-state window.
@@ -52,9 +84,49 @@ pub struct TimeSeries {
 }
 
 impl TimeSeries {
-    /// Column `i` of the state (`0..6`) as a vector.
-    pub fn column(&self, i: usize) -> Vec<f64> {
-        self.samples.iter().map(|s| s.y[i]).collect()
+    /// The mesh velocity of `stage` at every sample.
+    pub fn mesh_velocity(&self, stage: Stage) -> Vec<f64> {
+        self.samples
+            .iter()
+            .map(|s| s.mesh_velocity(stage))
+            .collect()
+    }
+
+    /// The mesh displacement of `stage` at every sample.
+    pub fn mesh_displacement(&self, stage: Stage) -> Vec<f64> {
+        self.samples
+            .iter()
+            .map(|s| s.mesh_displacement(stage))
+            .collect()
+    }
+
+    /// The CSV header of [`TimeSeries::write_csv`]: `tau`, each coordinate and its velocity
+    /// (`u1,u1_dot,u2,...`), each stage's relative stiffness (`k1_rel,...`); dimensionless.
+    pub fn csv_header(stages: usize) -> String {
+        let mut columns = vec!["tau".to_string()];
+        for k in 1..=DOF {
+            columns.push(format!("u{k}"));
+            columns.push(format!("u{k}_dot"));
+        }
+        columns.extend((1..=stages).map(|j| format!("k{j}_rel")));
+        columns.join(",")
+    }
+
+    /// The series as CSV (header and one row per sample), numbers in shortest round-trip form.
+    pub fn write_csv(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        let stages = self.samples.first().map_or(2, |s| s.kappa.len());
+        writeln!(w, "{}", Self::csv_header(stages))?;
+        for s in &self.samples {
+            write!(w, "{}", s.tau)?;
+            for k in 0..DOF {
+                write!(w, ",{},{}", s.y[k], s.y[DOF + k])?;
+            }
+            for kappa in &s.kappa {
+                write!(w, ",{kappa}")?;
+            }
+            writeln!(w)?;
+        }
+        Ok(())
     }
 }
 
@@ -98,15 +170,15 @@ pub struct SteadyState {
     /// The phase asked for and its canonical value in `[0, g/z2)`.
     pub phase: f64,
     pub phase_canonical: f64,
-    /// RMS about the mean of `u1'` and `u3'` over the record.
-    pub rms: [f64; 2],
+    /// RMS about the mean of each stage's mesh velocity (`u1'`, `u3'`) over the record.
+    pub rms: PerStage<f64>,
     /// RMS of the first and last halves (whole system periods each): `[half][stage]`.
-    pub rms_halves: [[f64; 2]; 2],
+    pub rms_halves: [PerStage<f64>; 2],
     /// Largest relative difference between the halves.
     pub halves_difference: f64,
     /// True when the halves agree within `PERIODICITY_TOLERANCE`.
     pub periodic: bool,
-    pub impact: [Impact; 2],
+    pub impact: PerStage<Impact>,
     /// Transient and record lengths in stage-I cycles; system period.
     pub transient_cycles: u64,
     pub record_cycles: u64,
@@ -137,9 +209,13 @@ pub struct Recorder {
     period_index: u64,
     period_first: u64,
     dtau_dc: f64,
-    halves: [[Moments; 2]; 2],
-    all: [Moments; 2],
-    visited: [[bool; 3]; 2],
+    /// Each stage's mesh-velocity moments over the first and last half, and over the record.
+    halves: [PerStage<Moments>; 2],
+    all: PerStage<Moments>,
+    /// The contact regions each stage visited.
+    visited: PerStage<[bool; 3]>,
+    /// Each stage's mesh velocity in the state.
+    velocity: PerStage<usize>,
     poincare: Vec<[f64; 6]>,
     series: Option<TimeSeries>,
     omega: f64,
@@ -160,6 +236,7 @@ impl Recorder {
     ) -> Self {
         let spc = settings.samples_per_cycle;
         let total = record * spc as u64;
+        let stages = model.stages();
         Recorder {
             start,
             exact_rms: settings.rms == crate::solve::RmsMethod::Exact,
@@ -172,9 +249,10 @@ impl Recorder {
             period_index: 0,
             period_first: 0,
             dtau_dc: 2.0 * std::f64::consts::PI / op.omega,
-            halves: Default::default(),
-            all: Default::default(),
-            visited: [[false; 3]; 2],
+            halves: [(); 2].map(|_| PerStage::splat(stages, Moments::default())),
+            all: PerStage::splat(stages, Moments::default()),
+            visited: PerStage::splat(stages, [false; 3]),
+            velocity: PerStage::from_fn(stages, |s| DOF + s.mesh_coordinate() - 1),
             poincare: Vec::new(),
             series: settings.keep_series.then(|| TimeSeries {
                 samples_per_cycle: spc,
@@ -218,8 +296,8 @@ impl Recorder {
         }
     }
 
-    /// Add `n` samples of `half` by their sums `[sum v, sum v^2]` per stage.
-    fn add_sums(&mut self, half: Half, n: u64, sums: [[f64; 2]; 2]) {
+    /// Add `n` samples of `half` by their sums `[sum v, sum v^2]` per stage (by position).
+    fn add_sums(&mut self, half: Half, n: u64, sums: impl IntoIterator<Item = [f64; 2]>) {
         for (j, [s, ss]) in sums.into_iter().enumerate() {
             self.all[j].add_sums(n, s, ss);
             if let Some(h) = slot(half) {
@@ -228,15 +306,22 @@ impl Recorder {
         }
     }
 
+    /// Add one sample `v` of stage `j` (by position) in `half`.
+    fn add_sample(&mut self, half: Half, j: usize, v: f64) {
+        self.all[j].add_sums(1, v, v * v);
+        if let Some(h) = slot(half) {
+            self.halves[h][j].add_sums(1, v, v * v);
+        }
+    }
+
     /// Close the record: RMS, halves test, impact regime.
     pub fn finish(self, last: SimState, transient: u64) -> SteadyState {
-        let rms = [self.all[0].rms(), self.all[1].rms()];
-        let h = [
-            [self.halves[0][0].rms(), self.halves[0][1].rms()],
-            [self.halves[1][0].rms(), self.halves[1][1].rms()],
-        ];
-        let diff = (0..2)
-            .map(|j| (h[0][j] - h[1][j]).abs() / h[0][j].max(h[1][j]).max(1e-12))
+        let rms = self.all.map(|m| m.rms());
+        let h = self.halves.each_ref().map(|half| half.map(|m| m.rms()));
+        let diff = h[0]
+            .zip_with(&h[1], |a, b| (a - b).abs() / a.max(*b).max(1e-12))
+            .iter()
+            .copied()
             .fold(0.0, f64::max);
         let impact = self.visited.map(|v| {
             if v[Contact::Back.index()] {
@@ -282,8 +367,8 @@ impl Observer for Recorder {
 
     fn segment(&mut self, seg: &dyn Segment) {
         let contact = seg.contact();
-        for (visited, c) in self.visited.iter_mut().zip(contact) {
-            visited[c.index()] = true;
+        for (j, c) in contact.into_iter().enumerate() {
+            self.visited[j][c.index()] = true;
         }
         let end = seg.end();
         let integrals = if self.exact_rms {
@@ -297,7 +382,7 @@ impl Observer for Recorder {
             let period_index = (mid / self.period.max(1) as f64).floor().max(0.0) as u64;
             if period_index < self.periods {
                 let half = slot(self.half_of(period_index));
-                for j in 0..2 {
+                for j in 0..self.all.len() {
                     let (len, s, ss) = (ints.duration, ints.sum[j], ints.sumsq[j]);
                     self.all[j].add_integral(len, s, ss);
                     if let Some(h) = half {
@@ -349,7 +434,10 @@ impl Observer for Recorder {
                     self.poincare.push(y);
                 }
                 if per_sample {
-                    self.add_sums(half, 1, [y[3], y[5]].map(|v| [v, v * v]));
+                    for j in 0..self.velocity.len() {
+                        let v = y[self.velocity[j]];
+                        self.add_sample(half, j, v);
+                    }
                 }
                 if let Some(s) = self.series.as_mut() {
                     s.samples.push(Sample {

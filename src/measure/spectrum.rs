@@ -6,6 +6,8 @@ use rustfft::num_complex::Complex;
 use rustfft::{Fft, FftPlanner};
 use serde::Serialize;
 
+use crate::stage::PerStage;
+
 /// One-sided amplitude spectrum. `amplitude[k]` is the amplitude of a sinusoid at `order[k]`
 /// (stage-I mesh orders): `A_k = 2 |X_k| / sum(w)` (`|X_0| / sum(w)` at DC), with the Hann
 /// window `w_n = 0.5 (1 - cos(2 pi n / N))` (periodic form) so a sinusoid on a bin reads its amplitude.
@@ -94,10 +96,9 @@ impl SpectrumAnalyzer {
     }
 }
 
-/// Orders of the first `count` mesh harmonics of each stage: stage I at `h`, stage II at `h z3/z2`.
-pub fn mesh_harmonics(mesh_ratio: f64, count: u32) -> [Vec<f64>; 2] {
-    [
-        (1..=count).map(|h| h as f64).collect(),
-        (1..=count).map(|h| h as f64 * mesh_ratio).collect(),
-    ]
+/// Orders of the first `count` mesh harmonics of each stage, `h r_j` for the stages' mesh
+/// frequencies relative to stage I's `r_j` ([`crate::Model::mesh_frequency_ratios`]: stage I at
+/// `h`, stage II at `h z3/z2`).
+pub fn mesh_harmonics(ratios: &PerStage<f64>, count: u32) -> PerStage<Vec<f64>> {
+    ratios.map(|&r| (1..=count).map(|h| h as f64 * r).collect())
 }

@@ -5,6 +5,8 @@ use serde::Serialize;
 
 use super::SteadyState;
 use super::poincare::{POINCARE_TOLERANCE, poincare_period, section_mismatch};
+use crate::choices::Steady;
+use crate::error::Hint;
 
 /// Largest period, in system periods, tried when telling a settling response from a
 /// non-periodic one (period doublings 1, 2, 4, 8 and everything between).
@@ -158,23 +160,31 @@ impl SteadyVerdict {
         }
     }
 
-    /// What fixes a verdict other than `periodic`, or `None`.
-    pub fn hint(&self) -> Option<String> {
-        match self.verdict {
-            Verdict::Periodic => None,
-            Verdict::NotSettled => Some(match self.suggested_transient_cycles {
-                Some(n) if n >= MAX_SUGGESTED_TRANSIENT => format!(
-                    "raise --transient-cycles to at least {n} (it settles slowly), or try --steady auto"
-                ),
-                Some(n) => format!("raise --transient-cycles to about {n}, or try --steady auto"),
-                None => "the record holds too few system periods to tell: raise --record-cycles \
-                         and --transient-cycles"
-                    .into(),
-            }),
-            Verdict::NotPeriodic => Some(
-                "the RMS is an average over the record; a longer --record-cycles steadies it"
-                    .into(),
-            ),
+    /// What would settle a verdict other than `periodic` (nothing when periodic): a transient
+    /// of the suggested length or the `auto` steady-state mode for a response still settling, a
+    /// longer window when the record is too short to tell, a longer record for a window average.
+    pub fn hints(&self) -> Vec<Hint> {
+        match (self.verdict, self.suggested_transient_cycles) {
+            (Verdict::Periodic, _) => Vec::new(),
+            (Verdict::NotSettled, Some(cycles)) => vec![
+                Hint::Transient {
+                    cycles,
+                    at_least: cycles >= MAX_SUGGESTED_TRANSIENT,
+                },
+                Hint::SteadyMode(Steady::Auto),
+            ],
+            (Verdict::NotSettled, None) => vec![Hint::LongerWindow],
+            (Verdict::NotPeriodic, _) => vec![Hint::LongerRecord],
+        }
+    }
+
+    /// What a verdict other than `periodic` means for the numbers, where the verdict alone
+    /// does not say it.
+    pub fn caveat(&self) -> Option<&'static str> {
+        match (self.verdict, self.suggested_transient_cycles) {
+            (Verdict::NotSettled, None) => Some("the record holds too few system periods to tell"),
+            (Verdict::NotPeriodic, _) => Some("the RMS is an average over the record"),
+            _ => None,
         }
     }
 
@@ -184,31 +194,42 @@ impl SteadyVerdict {
     }
 }
 
-/// One line on how many of `verdicts` are not periodic, with what fixes them, e.g. "of 41
-/// points: 3 not settled (raise --transient-cycles), 2 not periodic (quasi-periodic or
-/// chaotic: their RMS is a window average)"; `None` when every one is periodic.
-pub fn verdict_summary(verdicts: impl IntoIterator<Item = Verdict>) -> Option<String> {
-    let (mut total, mut unsettled, mut aperiodic) = (0usize, 0usize, 0usize);
-    for v in verdicts {
-        total += 1;
-        match v {
-            Verdict::Periodic => {}
-            Verdict::NotSettled => unsettled += 1,
-            Verdict::NotPeriodic => aperiodic += 1,
+/// How many of a curve's or a grid's verdicts are not periodic.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+pub struct VerdictCounts {
+    pub total: usize,
+    pub not_settled: usize,
+    pub not_periodic: usize,
+}
+
+impl VerdictCounts {
+    /// The counts of `verdicts`.
+    pub fn of(verdicts: impl IntoIterator<Item = Verdict>) -> Self {
+        let mut c = VerdictCounts::default();
+        for v in verdicts {
+            c.total += 1;
+            match v {
+                Verdict::Periodic => {}
+                Verdict::NotSettled => c.not_settled += 1,
+                Verdict::NotPeriodic => c.not_periodic += 1,
+            }
+        }
+        c
+    }
+
+    /// Whether every verdict is `periodic`.
+    pub fn all_periodic(&self) -> bool {
+        self.not_settled == 0 && self.not_periodic == 0
+    }
+
+    /// What settles the points not settled: a longer transient.
+    pub fn hints(&self) -> Vec<Hint> {
+        if self.not_settled > 0 {
+            vec![Hint::LongerTransient]
+        } else {
+            Vec::new()
         }
     }
-    let mut parts = Vec::new();
-    if unsettled > 0 {
-        parts.push(format!(
-            "{unsettled} not settled (raise --transient-cycles)"
-        ));
-    }
-    if aperiodic > 0 {
-        parts.push(format!(
-            "{aperiodic} not periodic (quasi-periodic or chaotic: their RMS is a window average)"
-        ));
-    }
-    (!parts.is_empty()).then(|| format!("of {total} points: {}", parts.join(", ")))
 }
 
 #[cfg(test)]
@@ -220,11 +241,11 @@ mod tests {
             omega: 1.0,
             phase: 0.0,
             phase_canonical: 0.0,
-            rms: [1.0, 1.0],
-            rms_halves: [[1.0; 2]; 2],
+            rms: [1.0, 1.0].into(),
+            rms_halves: [(); 2].map(|_| [1.0, 1.0].into()),
             halves_difference: 0.0,
             periodic: true,
-            impact: [crate::measure::Impact::None; 2],
+            impact: [crate::measure::Impact::None; 2].into(),
             transient_cycles: 300,
             record_cycles: 2 * poincare.len() as u64,
             system_period_cycles: 2,
@@ -244,7 +265,7 @@ mod tests {
         let v = steady_verdict(&state(two));
         assert_eq!(v.verdict, Verdict::Periodic);
         assert_eq!(v.period_mesh_cycles, Some(4));
-        assert_eq!(v.hint(), None);
+        assert!(v.hints().is_empty());
     }
 
     /// x_i = 1e-3 (-0.9)^i converges to a fixed point, alternating: it repeats at period 2
@@ -267,15 +288,15 @@ mod tests {
             .collect();
         let v = steady_verdict(&state(quasi));
         assert_eq!(v.verdict, Verdict::NotPeriodic, "{v:?}");
-        assert!(v.hint().unwrap().contains("--record-cycles"));
+        assert_eq!(v.hints(), [Hint::LongerRecord]);
     }
 
     #[test]
-    fn the_summary_counts_what_is_not_periodic() {
+    fn the_counts_count_what_is_not_periodic() {
         use Verdict::*;
-        assert_eq!(verdict_summary([Periodic, Periodic]), None);
-        let line = verdict_summary([Periodic, NotSettled, NotPeriodic, NotSettled]).unwrap();
-        assert!(line.starts_with("of 4 points: 2 not settled"), "{line}");
-        assert!(line.contains("1 not periodic"), "{line}");
+        assert!(VerdictCounts::of([Periodic, Periodic]).all_periodic());
+        let c = VerdictCounts::of([Periodic, NotSettled, NotPeriodic, NotSettled]);
+        assert_eq!((c.total, c.not_settled, c.not_periodic), (4, 2, 1));
+        assert_eq!(c.hints(), [Hint::LongerTransient]);
     }
 }

@@ -4,8 +4,9 @@
 //! radian of the mesh modes); such models are refused here, by name (docs/limits.md).
 
 use super::Model;
-use crate::error::{Error, Result, require_non_negative, require_positive};
+use crate::error::{Error, Hint, Result, require_non_negative, require_positive};
 use crate::numfmt::num;
+use crate::stage::Shaft;
 
 /// Allowed natural frequencies `w_k / wn` of the linear modes: a stiffness ratio of 1e6 either
 /// way between the shaft, the two meshes and the inertias.
@@ -25,21 +26,28 @@ const COORDINATE: [&str; 3] = [
 
 /// Refuse a model with a non-finite, non-positive or ill-conditioned derived quantity.
 pub(super) fn check_derived(m: &Model) -> Result<()> {
-    for (i, g) in m.gears.iter().enumerate() {
+    for (i, g) in m.gears.gears().enumerate() {
         require_positive(&format!("gear {} base radius [m]", i + 1), g.base_radius)?;
     }
-    for (i, v) in m.inertia.iter().enumerate() {
+    for (i, v) in m.inertia.gears().enumerate() {
         require_positive(&format!("inertia I{} [kg m^2]", i + 1), *v)?;
     }
     let kbar = m.mean_stiffness();
-    for j in 0..2 {
-        let stage = ["I", "II"][j];
-        require_positive(&format!("mean mesh stiffness stage {stage} [N/m]"), kbar[j])?;
-        require_positive(&format!("equivalent mass stage {stage} [kg]"), m.m_e[j])?;
-        require_non_negative(&format!("mesh damping stage {stage} [N s/m]"), m.c_mesh[j])?;
+    for stage in m.teeth.stages() {
+        require_positive(
+            &format!("mean mesh stiffness stage {stage} [N/m]"),
+            kbar[stage],
+        )?;
+        require_positive(&format!("equivalent mass stage {stage} [kg]"), m.m_e[stage])?;
+        require_non_negative(
+            &format!("mesh damping stage {stage} [N s/m]"),
+            m.c_mesh[stage],
+        )?;
     }
-    require_positive("shaft stiffness ks [N m/rad]", m.ks)?;
-    require_non_negative("shaft damping [N m s/rad]", m.cs)?;
+    for torsion in m.shafts.iter() {
+        require_positive("shaft stiffness ks [N m/rad]", torsion.stiffness)?;
+        require_non_negative("shaft damping [N m s/rad]", torsion.damping)?;
+    }
     require_positive("omega_n [rad/s]", m.wn)?;
     let dimensionless =
         m.k.iter()
@@ -64,7 +72,7 @@ pub(super) fn check_derived(m: &Model) -> Result<()> {
 fn check_modes(m: &Model) -> Result<()> {
     let modes = m.linear_modes();
     let kbar = m.mean_stiffness();
-    let kd = [kbar[0], m.ks, kbar[1]];
+    let kd = [kbar[0], m.shafts[Shaft::FIRST].stiffness, kbar[1]];
     let (lo, hi) = NATURAL_FREQUENCY_RANGE;
     for (k, (&w, shape)) in modes
         .natural_frequencies
@@ -114,10 +122,11 @@ fn check_static(m: &Model) -> Result<()> {
         num(worst),
         &format!(
             "must be at most {}: the load deflects the teeth by that many stage-I half \
-             backlashes; use a larger --backlash-mm or a smaller --torque (docs/limits.md)",
+             backlashes (docs/limits.md)",
             num(MAX_STATIC_DEFLECTION)
         ),
-    ))
+    )
+    .hinted([Hint::LargerBacklash, Hint::SmallerTorque]))
 }
 
 #[cfg(test)]

@@ -1,4 +1,4 @@
-//! The dimensionless 3-DOF backlash model (docs/model.md section 4).
+//! The dimensionless 3-DOF backlash model of a two-stage train (docs/model.md section 4).
 //!
 //! Coordinates `x1 = rb1 th1 - rb2 th2`, `x2 = th2 - th3`, `x3 = rb3 th3 - rb4 th4`;
 //! `x'' = -G [F1, Ts, F2]^T + g` with `G` the inverse mass matrix in these coordinates.
@@ -7,6 +7,7 @@
 //! `n = [f(u1 - e1; 1), u2, f(u3 - e2; beta2)]`, `f` the backlash function.
 
 mod checks;
+pub mod dynamic_factor;
 mod modes;
 
 pub use checks::{MAX_STATIC_DEFLECTION, NATURAL_FREQUENCY_RANGE};
@@ -14,11 +15,11 @@ pub use modes::{LinearModes, Resonance};
 
 use std::f64::consts::PI;
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Hint, Result};
 use crate::gear::{Gear, MeshGeometry, undercut_limit};
 use crate::params::{ContactRatioMode, GearTrainParams};
 use crate::phase::TwoStagePhasing;
-use crate::solve::exact::SystemsCache;
+use crate::stage::{Pair, PerShaft, PerStage, Shaft, Stage};
 use crate::stiffness::{
     MeshCurve, PairSpec, RectangularWave, Staircase, StiffnessMethod, Tvms, default_bore_diameter,
 };
@@ -90,9 +91,12 @@ pub enum WarningKind {
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct GeometryWarning {
     pub kind: WarningKind,
-    pub stage: usize,
-    /// Gear index 1..4 concerned.
-    pub gear: usize,
+    /// The stage concerned (none for the shaft: the key is left out), serialized by its number.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stage: Option<Stage>,
+    /// Gear number concerned (1-based, gear order; none for the shaft).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gear: Option<usize>,
     /// Interference overshoot along the line of action \[mm\] (interference only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub overshoot_mm: Option<f64>,
@@ -100,34 +104,46 @@ pub struct GeometryWarning {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub capped_contact_ratio: Option<f64>,
     pub message: String,
+    /// What avoids the warned-about condition, for the front end to say in its own words.
+    #[serde(skip)]
+    pub hint: Option<Hint>,
+}
+
+/// The torsion of an intermediate shaft.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Torsion {
+    /// Torsional stiffness [N m/rad].
+    pub stiffness: f64,
+    /// Torsional damping [N m s/rad].
+    pub damping: f64,
 }
 
 /// The model built from physical parameters: SI quantities and the dimensionless system.
 #[derive(Debug, Clone)]
 pub struct Model {
     pub params: GearTrainParams,
-    pub teeth: [u32; 4],
-    pub gears: [Gear; 4],
-    pub meshes: [MeshGeometry; 2],
+    /// Teeth of each stage's driver and driven gear.
+    pub teeth: PerStage<Pair<u32>>,
+    pub gears: PerStage<Pair<Gear>>,
+    pub meshes: PerStage<MeshGeometry>,
     /// Contact ratios by the paper's formula and capped at interference, per stage.
-    pub contact_ratio_paper: [f64; 2],
-    pub contact_ratio_capped: [f64; 2],
+    pub contact_ratio_paper: PerStage<f64>,
+    pub contact_ratio_capped: PerStage<f64>,
     /// The stiffness waves actually used (contact ratio per `params.contact_ratio`).
-    pub waves: [RectangularWave; 2],
+    pub waves: PerStage<RectangularWave>,
     /// The stiffness levels of the dynamics per stage (the wave's two, or the curve's
     /// staircase), and the curve itself under `tvms = "curve"`.
-    pub stairs: [Staircase; 2],
-    pub curve: Option<[MeshCurve; 2]>,
+    pub stairs: PerStage<Staircase>,
+    pub curve: Option<PerStage<MeshCurve>>,
     /// Gear inertias [kg m^2].
-    pub inertia: [f64; 4],
-    /// Shaft torsional stiffness [N m/rad] and damping [N m s/rad].
-    pub ks: f64,
-    pub cs: f64,
+    pub inertia: PerStage<Pair<f64>>,
+    /// The intermediate shafts' torsion.
+    pub shafts: PerShaft<Torsion>,
     /// Mesh damping per stage [N s/m].
-    pub c_mesh: [f64; 2],
+    pub c_mesh: PerStage<f64>,
     /// Equivalent mass of each stage `m_e = 1/(rb_a^2/I_a + rb_b^2/I_b)` \[kg\].
-    pub m_e: [f64; 2],
-    /// Input torque [N m] from static balance `Tin = Tout z1 z3 / (z2 z4)`.
+    pub m_e: PerStage<f64>,
+    /// Input torque [N m] from static balance `Tin = Tout prod(z_driver) / prod(z_driven)`.
     pub torque_in: f64,
     /// Reference frequency `wn = sqrt(kbar_1 / m_e1)` [rad/s].
     pub wn: f64,
@@ -137,14 +153,12 @@ pub struct Model {
     pub k: [[f64; 3]; 3],
     pub c: [[f64; 3]; 3],
     pub p: [f64; 3],
-    /// Dimensionless half clearances `[1, b2/b1]`.
-    pub beta: [f64; 2],
+    /// Dimensionless half clearances `b_j / b1` (stage I's is 1).
+    pub beta: PerStage<f64>,
     /// Dimensionless transmission-error amplitudes `e_aj / b1`.
-    pub te: [f64; 2],
+    pub te: PerStage<f64>,
     pub phasing: TwoStagePhasing,
     pub warnings: Vec<GeometryWarning>,
-    /// The exact engine's systems, built on first use and shared by its engines of every Omega.
-    pub(crate) systems: SystemsCache,
 }
 
 impl Model {
@@ -152,12 +166,12 @@ impl Model {
     /// and derived quantities that are not finite or not well conditioned (docs/limits.md).
     pub fn new(params: &GearTrainParams) -> Result<Self> {
         params.validate()?;
-        let teeth = params.teeth4();
+        let teeth = params.teeth.clone();
         let m = params.module_mm * 1e-3;
         let alpha0 = params.pressure_angle_deg.to_radians();
         let (ha, cc) = (params.addendum_coeff, params.clearance_coeff);
-        let gears = teeth.map(|z| Gear::new(z, m, alpha0, ha, cc));
-        for (i, gear) in gears.iter().enumerate() {
+        let gears = teeth.map(|t| t.map(|z| Gear::new(z, m, alpha0, ha, cc)));
+        for (i, gear) in gears.gears().enumerate() {
             if gear.root_radius <= 0.0 {
                 return Err(Error::invalid(
                     &format!("teeth z{}", i + 1),
@@ -166,119 +180,122 @@ impl Model {
                 ));
             }
         }
-        let meshes = [
-            MeshGeometry::new(gears[0], gears[1], m, alpha0),
-            MeshGeometry::new(gears[2], gears[3], m, alpha0),
-        ];
+        let meshes = gears.map(|g| MeshGeometry::new(g.driver, g.driven, m, alpha0));
         let contact_ratio_paper = meshes.map(|mg| mg.contact_ratio());
         let contact_ratio_capped = meshes.map(|mg| mg.capped_contact_ratio());
         let eps = match params.contact_ratio {
-            ContactRatioMode::Paper => contact_ratio_paper,
-            ContactRatioMode::Capped => contact_ratio_capped,
+            ContactRatioMode::Paper => contact_ratio_paper.clone(),
+            ContactRatioMode::Capped => contact_ratio_capped.clone(),
         };
-        for j in 0..2 {
-            if eps[j].is_nan() || eps[j] <= 1.0 {
+        for (stage, &e) in eps.enumerate() {
+            if e.is_nan() || e <= 1.0 {
                 return Err(Error::ContactRatio {
-                    stage: j + 1,
-                    za: teeth[2 * j],
-                    zb: teeth[2 * j + 1],
-                    eps: eps[j],
+                    stage,
+                    za: teeth[stage].driver,
+                    zb: teeth[stage].driven,
+                    eps: e,
                 });
             }
         }
-        let warnings = geometry_warnings(&teeth, &meshes, alpha0, ha);
+        let mut warnings = geometry_warnings(&teeth, &meshes, alpha0, ha);
 
         let b = params.face_width_mm * 1e-3;
-        let mut warnings = warnings;
-        let specs = [0, 1].map(|j| pair_spec(params, &gears, j, eps[j]));
-        for (j, spec) in specs.iter().enumerate() {
+        let specs = eps.map_stages(|stage, &e| pair_spec(params, &gears, stage, e));
+        for (stage, spec) in specs.enumerate() {
             if params.bore_mm.is_some() {
-                spec.check(2 * j + 1)?;
+                spec.check(stage.gears().driver)?;
             }
             if params.kt.is_none() {
                 warnings.extend(params.stiffness.warnings(spec).into_iter().map(|message| {
                     GeometryWarning {
                         kind: WarningKind::StiffnessRange,
-                        stage: j + 1,
-                        gear: 2 * j + 1,
+                        stage: Some(stage),
+                        gear: Some(stage.gears().driver),
                         overshoot_mm: None,
                         capped_contact_ratio: None,
-                        message: format!("stage {}: {message}", j + 1),
+                        message: format!("stage {}: {message}", stage.number()),
+                        hint: None,
                     }
                 }));
             }
         }
-        let kt = match params.kt {
-            Some(kt) => kt,
-            None => specs.map(|spec| params.stiffness.single_pair_stiffness(&spec)),
+        let kt = match &params.kt {
+            Some(kt) => kt.clone(),
+            None => specs.map(|spec| params.stiffness.single_pair_stiffness(spec)),
         };
-        let waves = [
-            RectangularWave::new(eps[0], kt[0]),
-            RectangularWave::new(eps[1], kt[1]),
-        ];
-        let mesh_curve = |j: usize| match params.kt {
-            Some(kt) => MeshCurve::new(waves[j], |_| kt[j]),
-            None => MeshCurve::new(waves[j], |u| params.stiffness.pair_at(&specs[j], u)),
+        let waves = eps.zip_with(&kt, |&e, &k| RectangularWave::new(e, k));
+        let mesh_curve = |stage: Stage| match &params.kt {
+            Some(kt) => MeshCurve::new(waves[stage], |_| kt[stage]),
+            None => MeshCurve::new(waves[stage], |u| params.stiffness.pair_at(&specs[stage], u)),
         };
         // A constant pair stiffness (ISO 6336, or k_t given) has the wave itself; a geometric
         // method's wave takes its two levels from the curve, the means of its double- and
         // single-contact zones (a two-level staircase), so the wave keeps the curve's mean.
         let constant_pair = params.kt.is_some() || params.stiffness == StiffnessMethod::Iso6336;
         let (stairs, curve) = match params.tvms {
-            Tvms::Rect if constant_pair => (waves.map(|w| Staircase::rect(&w)), None),
-            Tvms::Rect => ([0, 1].map(|j| Staircase::of_curve(&mesh_curve(j), 2)), None),
+            Tvms::Rect if constant_pair => (waves.map(Staircase::rect), None),
+            Tvms::Rect => (
+                waves.map_stages(|s, _| Staircase::of_curve(&mesh_curve(s), 2)),
+                None,
+            ),
             Tvms::Curve => {
-                let curve = [0, 1].map(mesh_curve);
-                let stairs = [0, 1].map(|j| Staircase::of_curve(&curve[j], params.tvms_levels));
+                let curve = waves.map_stages(|s, _| mesh_curve(s));
+                let stairs = curve.map(|c| Staircase::of_curve(c, params.tvms_levels));
                 (stairs, Some(curve))
             }
         };
         let kbar = waves.map(|w| w.mean());
-        let inertia = params
-            .inertia
-            .unwrap_or_else(|| gears.map(|g| g.disc_inertia(params.density, b)));
-        let rb = gears.map(|g| g.base_radius);
-
+        let inertia = match &params.inertia {
+            Some(i) => i.clone(),
+            None => gears.map(|g| g.map(|g| g.disc_inertia(params.density, b))),
+        };
+        let m_e = gears.zip_with(&inertia, |g, i| {
+            1.0 / (g.driver.base_radius.powi(2) / i.driver
+                + g.driven.base_radius.powi(2) / i.driven)
+        });
+        let c_mesh = kbar.zip_with(&m_e, |&k, &me| 2.0 * params.zeta_m * (k * me).sqrt());
         let ks = params.shaft_stiffness.unwrap_or_else(|| {
             let g_mod = params.youngs_modulus_pa / (2.0 * (1.0 + params.poisson));
             let d = params.shaft_diameter_mm * 1e-3;
             g_mod * PI * d.powi(4) / (32.0 * params.shaft_length_mm * 1e-3)
         });
-        let m_e = [
-            1.0 / (rb[0].powi(2) / inertia[0] + rb[1].powi(2) / inertia[1]),
-            1.0 / (rb[2].powi(2) / inertia[2] + rb[3].powi(2) / inertia[3]),
-        ];
-        let c_mesh = [0, 1].map(|j| 2.0 * params.zeta_m * (kbar[j] * m_e[j]).sqrt());
-        let cs =
-            2.0 * params.zeta_s * (ks * inertia[1] * inertia[2] / (inertia[1] + inertia[2])).sqrt();
+        let shafts = inertia.shaft_gears().map(|&(i_in, i_out)| Torsion {
+            stiffness: ks,
+            damping: 2.0 * params.zeta_s * (ks * i_in * i_out / (i_in + i_out)).sqrt(),
+        });
         let torque_out = params.torque_out_nm;
-        let torque_in = torque_out * (teeth[0] * teeth[2]) as f64 / (teeth[1] * teeth[3]) as f64;
+        // the train's ratio as whole numbers (exact), then one division
+        let product = |f: fn(&Pair<u32>) -> u32| teeth.iter().map(|t| f(t) as u64).product::<u64>();
+        let torque_in = torque_out * product(|t| t.driver) as f64 / product(|t| t.driven) as f64;
 
+        // two stages: x = (x1, x2, x3), gears 1..4 (issue 26 generalises G to n stages)
+        let rb: [f64; 4] = gear_order(&gears.map(|g| g.map(|g| g.base_radius)));
+        let inertia4: [f64; 4] = gear_order(&inertia);
         let g = [
             [
-                rb[0].powi(2) / inertia[0] + rb[1].powi(2) / inertia[1],
-                -rb[1] / inertia[1],
+                rb[0].powi(2) / inertia4[0] + rb[1].powi(2) / inertia4[1],
+                -rb[1] / inertia4[1],
                 0.0,
             ],
             [
-                -rb[1] / inertia[1],
-                1.0 / inertia[1] + 1.0 / inertia[2],
-                -rb[2] / inertia[2],
+                -rb[1] / inertia4[1],
+                1.0 / inertia4[1] + 1.0 / inertia4[2],
+                -rb[2] / inertia4[2],
             ],
             [
                 0.0,
-                -rb[2] / inertia[2],
-                rb[2].powi(2) / inertia[2] + rb[3].powi(2) / inertia[3],
+                -rb[2] / inertia4[2],
+                rb[2].powi(2) / inertia4[2] + rb[3].powi(2) / inertia4[3],
             ],
         ];
-        let wn = (kbar[0] / m_e[0]).sqrt();
-        let b1 = params.backlash_mm[0] * 1e-3;
-        let b2 = params.backlash_mm[1] * 1e-3;
+        let wn = (kbar[Stage::I] / m_e[Stage::I]).sqrt();
+        let b1 = params.backlash_mm[Stage::I] * 1e-3;
+        let torsion = shafts[Shaft::FIRST];
         // u = S^-1 x with S = b1 diag(1, 1/rb2, 1); generalised forces [F1, Ts, F2] = b1 (Kx n + Cx u')
         // with Kx = diag(kbar1, ks/rb2, kbar2) and Cx = wn diag(c1, cs/rb2, c2); R = b1 S^-1.
         let r = [1.0, rb[1], 1.0];
-        let kx = [kbar[0], ks / rb[1], kbar[1]];
-        let cx = [c_mesh[0], cs / rb[1], c_mesh[1]];
+        let kx = [kbar[0], torsion.stiffness / rb[1], kbar[1]];
+        let cx = [c_mesh[0], torsion.damping / rb[1], c_mesh[1]];
         let mut k = [[0.0; 3]; 3];
         let mut c = [[0.0; 3]; 3];
         for i in 0..3 {
@@ -288,17 +305,18 @@ impl Model {
             }
         }
         let p = [
-            rb[0] * torque_in / (inertia[0] * b1 * wn * wn),
+            rb[0] * torque_in / (inertia4[0] * b1 * wn * wn),
             0.0,
-            rb[3] * torque_out / (inertia[3] * b1 * wn * wn),
+            rb[3] * torque_out / (inertia4[3] * b1 * wn * wn),
         ];
-        let te = [
-            params.te_amplitude_mm[0] * 1e-3 / b1,
-            params.te_amplitude_mm[1] * 1e-3 / b1,
-        ];
+        let te = params.te_amplitude_mm.map(|e| e * 1e-3 / b1);
+        let beta = params
+            .backlash_mm
+            .map_stages(|s, b| if s == Stage::I { 1.0 } else { b * 1e-3 / b1 });
 
         let model = Model {
             params: params.clone(),
+            phasing: TwoStagePhasing::new(gear_order(&teeth)),
             teeth,
             gears,
             meshes,
@@ -308,8 +326,7 @@ impl Model {
             stairs,
             curve,
             inertia,
-            ks,
-            cs,
+            shafts,
             c_mesh,
             m_e,
             torque_in,
@@ -318,24 +335,52 @@ impl Model {
             k,
             c,
             p,
-            beta: [1.0, b2 / b1],
+            beta,
             te,
-            phasing: TwoStagePhasing::new(teeth),
             warnings,
-            systems: SystemsCache::default(),
         };
         checks::check_derived(&model)?;
         Ok(model)
     }
 
-    /// Stage `j`'s pair (0 or 1) as the stiffness methods see it, with the contact ratio used.
-    pub fn pair_spec(&self, j: usize) -> PairSpec {
-        pair_spec(&self.params, &self.gears, j, self.waves[j].contact_ratio)
+    /// Number of stages.
+    pub fn stages(&self) -> usize {
+        self.teeth.len()
+    }
+
+    /// A stage's pair as the stiffness methods see it, with the contact ratio used.
+    pub fn pair_spec(&self, stage: Stage) -> PairSpec {
+        pair_spec(
+            &self.params,
+            &self.gears,
+            stage,
+            self.waves[stage].contact_ratio,
+        )
     }
 
     /// Mean mesh stiffness `kbar_j = eps_j k_t` [N/m] per stage.
-    pub fn mean_stiffness(&self) -> [f64; 2] {
+    pub fn mean_stiffness(&self) -> PerStage<f64> {
         self.waves.map(|w| w.mean())
+    }
+
+    /// The mesh frequency of each stage relative to stage I's, `f_mj / f_m1` (1, `z3/z2`, ...).
+    pub fn mesh_frequency_ratios(&self) -> PerStage<f64> {
+        self.teeth.map_stages(|s, _| {
+            if s == Stage::I {
+                1.0
+            } else {
+                self.mesh_ratio()
+            }
+        })
+    }
+
+    /// The static torque each stage's driver carries [N m]: the input torque, reduced by the
+    /// ratios of the stages before it (`T_in z2/z1` for stage II).
+    pub fn driver_torque(&self, stage: Stage) -> f64 {
+        self.teeth
+            .iter()
+            .take(stage.index())
+            .fold(self.torque_in, |t, z| t * z.driven as f64 / z.driver as f64)
     }
 
     /// The stiffness factors `D = diag(kappa_1 on_1, 1, kappa_2 on_2)` of the columns of `K`
@@ -440,7 +485,7 @@ impl Model {
 
     /// Dimensionless mesh frequency `Omega = 2 pi f_m1 / wn` of an input speed \[rpm\].
     pub fn omega_of_input_rpm(&self, rpm: f64) -> f64 {
-        2.0 * PI * rpm / 60.0 * self.teeth[0] as f64 / self.wn
+        2.0 * PI * rpm / 60.0 * self.teeth[Stage::I].driver as f64 / self.wn
     }
 
     /// Linearised modes and resonance predictions.
@@ -449,14 +494,35 @@ impl Model {
     }
 }
 
-/// The stiffness methods' description of stage `j` (gears `2j+1`, `2j+2`).
-fn pair_spec(params: &GearTrainParams, gears: &[Gear; 4], j: usize, eps: f64) -> PairSpec {
-    let bore = |i: usize| match params.bore_mm {
-        Some(d) => d[i] * 1e-3,
-        None => default_bore_diameter(gears[i].root_radius),
+/// The stiffness methods' description of `stage`'s pair.
+fn pair_spec(
+    params: &GearTrainParams,
+    gears: &PerStage<Pair<Gear>>,
+    stage: Stage,
+    eps: f64,
+) -> PairSpec {
+    let pair = gears[stage];
+    let bore = |gear: Gear, number: usize| match &params.bore_mm {
+        Some(d) => *gear_order(d).get(number - 1).expect("one bore per gear") * 1e-3,
+        None => default_bore_diameter(gear.root_radius),
     };
-    let teeth = [gears[2 * j].teeth, gears[2 * j + 1].teeth];
-    pair_of(params, teeth, [bore(2 * j), bore(2 * j + 1)], eps)
+    let numbers = stage.gears();
+    let teeth = [pair.driver.teeth, pair.driven.teeth];
+    let bores = [
+        bore(pair.driver, numbers.driver),
+        bore(pair.driven, numbers.driven),
+    ];
+    pair_of(params, teeth, bores, eps)
+}
+
+/// The gears' values of a two-stage train in gear order, `[1, 2, 3, 4]` (the model is written
+/// for two stages; [`GearTrainParams::validate`] refuses other counts).
+fn gear_order<T: Copy + Default>(pairs: &PerStage<Pair<T>>) -> [T; 4] {
+    let mut out = [T::default(); 4];
+    for (slot, v) in out.iter_mut().zip(pairs.gears()) {
+        *slot = *v;
+    }
+    out
 }
 
 /// A pair of `teeth` with the tooth form, width and material of `params` (in SI units), the hub
@@ -482,50 +548,59 @@ pub fn pair_of(
 }
 
 fn geometry_warnings(
-    teeth: &[u32; 4],
-    meshes: &[MeshGeometry; 2],
+    teeth: &PerStage<Pair<u32>>,
+    meshes: &PerStage<MeshGeometry>,
     alpha0: f64,
     ha: f64,
 ) -> Vec<GeometryWarning> {
     let mut warnings = Vec::new();
     let zmin = undercut_limit(alpha0, ha);
-    for (i, &z) in teeth.iter().enumerate() {
-        if z < zmin {
-            warnings.push(GeometryWarning {
-                kind: WarningKind::Undercut,
-                stage: i / 2 + 1,
-                gear: i + 1,
-                overshoot_mm: None,
-                capped_contact_ratio: None,
-                message: format!(
-                    "gear {} has {z} teeth < {zmin}: undercut when generated by a standard rack (no profile shift)",
-                    i + 1
-                ),
-            });
+    for (stage, pair) in teeth.enumerate() {
+        for (gear, z) in [
+            (stage.gears().driver, pair.driver),
+            (stage.gears().driven, pair.driven),
+        ] {
+            if z < zmin {
+                warnings.push(GeometryWarning {
+                    kind: WarningKind::Undercut,
+                    stage: Some(stage),
+                    gear: Some(gear),
+                    overshoot_mm: None,
+                    capped_contact_ratio: None,
+                    message: format!(
+                        "gear {gear} has {z} teeth < {zmin}: undercut when generated by a standard rack (no profile shift)"
+                    ),
+                    hint: None,
+                });
+            }
         }
     }
-    for (j, mesh) in meshes.iter().enumerate() {
-        for (side, over) in mesh.interference_overshoot().iter().enumerate() {
-            if *over > 0.0 {
-                let gear = 2 * j + side + 1;
+    for (stage, mesh) in meshes.enumerate() {
+        let gears = stage.gears().to_array();
+        for (gear, over) in gears.into_iter().zip(mesh.interference_overshoot()) {
+            if over > 0.0 {
                 let capped = mesh.capped_contact_ratio();
+                let (consequence, hint) = if capped > 1.0 {
+                    ("", Some(Hint::ContactRatio(ContactRatioMode::Capped)))
+                } else {
+                    (
+                        ": without the non-involute flank the pair cannot mesh continuously",
+                        None,
+                    )
+                };
                 warnings.push(GeometryWarning {
                     kind: WarningKind::Interference,
-                    stage: j + 1,
-                    gear,
+                    stage: Some(stage),
+                    gear: Some(gear),
                     overshoot_mm: Some(over * 1e3),
                     capped_contact_ratio: Some(capped),
                     message: format!(
                         "stage {}: contact starts {:.3} mm before the interference point of gear {gear} \
-                         (its mate's tip cuts the non-involute flank); contact ratio capped there = {capped:.4}{}",
-                        j + 1,
+                         (its mate's tip cuts the non-involute flank); contact ratio capped there = {capped:.4}{consequence}",
+                        stage.number(),
                         over * 1e3,
-                        if capped > 1.0 {
-                            " (use --contact-ratio capped to simulate with it)"
-                        } else {
-                            ": without the non-involute flank the pair cannot mesh continuously"
-                        }
                     ),
+                    hint,
                 });
             }
         }

@@ -3,6 +3,7 @@
 use serde::Serialize;
 
 use super::Model;
+use crate::stage::{Shaft, Stage};
 
 /// One predicted resonance: mode `k` excited by the `harmonic`-th mesh harmonic of `stage`
 /// at `Omega = (w_k / wn) / (harmonic r_j)` (`r_1 = 1`, `r_2 = z3/z2`). A linear prediction.
@@ -10,7 +11,8 @@ use super::Model;
 pub struct Resonance {
     /// Mode number, 1 = lowest.
     pub mode: usize,
-    pub stage: usize,
+    /// The stage whose mesh harmonic it is (serialized by its number, 1 = stage I).
+    pub stage: Stage,
     pub harmonic: u32,
     pub omega: f64,
 }
@@ -28,7 +30,7 @@ pub struct LinearModes {
 impl LinearModes {
     pub fn new(model: &Model) -> Self {
         let kbar = model.mean_stiffness();
-        let kd = [kbar[0], model.ks, kbar[1]];
+        let kd = [kbar[0], model.shafts[Shaft::FIRST].stiffness, kbar[1]];
         let sq = kd.map(f64::sqrt);
         let sym = nalgebra::Matrix3::from_fn(|i, j| sq[i] * model.g[i][j] * sq[j]);
         let eig = nalgebra::SymmetricEigen::new(sym);
@@ -50,14 +52,14 @@ impl LinearModes {
                 x.map(|v| v / scale)
             })
             .collect();
-        let ratios = [1.0, model.mesh_ratio()];
+        let ratios = model.mesh_frequency_ratios();
         let mut resonances = Vec::new();
         for (k, w) in natural_frequencies.iter().enumerate() {
-            for (j, r) in ratios.iter().enumerate() {
+            for (stage, r) in ratios.enumerate() {
                 for h in 1..=3u32 {
                     resonances.push(Resonance {
                         mode: k + 1,
-                        stage: j + 1,
+                        stage,
                         harmonic: h,
                         omega: w / (h as f64 * r),
                     });

@@ -1,6 +1,6 @@
 //! Why a periodic orbit was not found: each failure says what was met and where.
 
-use crate::error::Error;
+use crate::error::{Error, Hint};
 
 /// The typed failure of [`super::shoot`].
 #[derive(Debug, thiserror::Error)]
@@ -11,8 +11,7 @@ pub enum OrbitError {
     /// Newton stopped without reaching the tolerance.
     #[error(
         "Newton did not converge: scaled residual {residual:.3e} after {iterations} iterations \
-         (tolerance {tolerance:.1e}); {reason}; try --from march with a longer \
-         --transient-cycles, or another --period-multiple"
+         ({reason})"
     )]
     NotConverged {
         iterations: u32,
@@ -41,6 +40,17 @@ pub enum OrbitError {
         #[source]
         source: Error,
     },
+}
+
+impl OrbitError {
+    /// The settings that might find the orbit: a start nearer to it, or another period.
+    pub fn hints(&self) -> Vec<Hint> {
+        match self {
+            OrbitError::Invalid(e) | OrbitError::Diverged { source: e, .. } => e.hints().to_vec(),
+            OrbitError::NotConverged { .. } => vec![Hint::MarchedStart, Hint::PeriodMultiple],
+            OrbitError::Grazing { .. } => Vec::new(),
+        }
+    }
 }
 
 impl From<Error> for OrbitError {

@@ -374,14 +374,14 @@ mod tests {
     #[test]
     fn te_rate_is_the_derivative_of_the_transmission_error() {
         let params = crate::GearTrainParams {
-            te_amplitude_mm: [0.01, 0.02],
+            te_amplitude_mm: [0.01, 0.02].into(),
             ..Default::default()
         };
         let model = Model::new(&params).unwrap();
         let (omega, phase) = (0.8, 0.3);
         let sched = crate::solve::MeshSchedule::new(&model, phase);
         let clock = TeClock {
-            te: model.te,
+            te: model.te.to_array().expect("two stages"),
             ratio: sched.ratio,
             phase: sched.phase,
             dtau_dc: 2.0 * std::f64::consts::PI / omega,

@@ -71,7 +71,10 @@ impl<'m> PeriodMap<'m> {
         let sim = Simulation::new_in(model, op, &settings, cache)?;
         let sched = sim.engine.schedule();
         let clock = TeClock {
-            te: model.te,
+            te: model
+                .te
+                .to_array()
+                .expect("the period map is written for two stages"),
             ratio: sched.ratio,
             phase: sched.phase,
             dtau_dc: 2.0 * std::f64::consts::PI / op.omega,

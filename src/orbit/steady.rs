@@ -125,7 +125,7 @@ pub fn steady_state_with_in(
                     Error::Shooting {
                         omega: op.omega,
                         phase: op.phase,
-                        message: failure(&e),
+                        message: e.to_string(),
                     }
                 })?;
             Ok(SteadyOutcome {
@@ -161,7 +161,7 @@ fn auto(
         {
             let start = (sim.state.y, sim.state.c as u64, period as u32);
             match shoot_doubling(model, op, start, k, Some(&mut sim), settings, cache) {
-                Err(e) => tries.failed(None, format!("no orbit: {}", failure(&e))),
+                Err(e) => tries.failed(None, format!("no orbit: {e}")),
                 Ok(shot) => match rejection(&shot.orbit) {
                     None => {
                         return Ok(SteadyOutcome {
@@ -297,22 +297,6 @@ fn march_on(
     let mut rec = Recorder::new(model, op, transient as f64, record, period, settings);
     sim.advance_to((transient + record) as f64, Some(&mut rec))?;
     Ok(rec.finish(sim.state, transient))
-}
-
-/// The shooting's failure without the `orbit` command's hints (its flags are not this one's).
-fn failure(e: &OrbitError) -> String {
-    match e {
-        OrbitError::NotConverged {
-            iterations,
-            residual,
-            reason,
-            ..
-        } => format!(
-            "Newton did not converge: scaled residual {residual:.3e} after {iterations} \
-             iterations ({reason})"
-        ),
-        e => e.to_string(),
-    }
 }
 
 /// Why `auto` does not keep `orbit`, or `None` when it does.

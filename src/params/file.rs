@@ -1,10 +1,7 @@
-//! Reading a preset file: a regular file of bounded size holding at least one setting, and
-//! arrays of exactly as many items as the stages or gears they describe.
+//! Reading a preset file: a regular file of bounded size holding at least one setting.
 
 use std::io::Read;
 use std::path::Path;
-
-use serde::de::{Deserialize, Deserializer, Error as _};
 
 use crate::error::{Error, Result};
 
@@ -58,23 +55,4 @@ pub(super) fn require_settings(text: &str) -> std::result::Result<(), String> {
         );
     }
     Ok(())
-}
-
-/// An array of exactly `N` numbers (serde's fixed arrays ignore extra items).
-pub(super) fn exact<'de, D: Deserializer<'de>, const N: usize>(
-    d: D,
-) -> std::result::Result<[f64; N], D::Error> {
-    let items = Vec::<f64>::deserialize(d)?;
-    let n = items.len();
-    let want = format!("exactly {N} numbers");
-    items
-        .try_into()
-        .map_err(|_| D::Error::invalid_length(n, &want.as_str()))
-}
-
-/// [`exact`] for an optional key.
-pub(super) fn exact_opt<'de, D: Deserializer<'de>, const N: usize>(
-    d: D,
-) -> std::result::Result<Option<[f64; N]>, D::Error> {
-    exact::<D, N>(d).map(Some)
 }

@@ -21,53 +21,7 @@ use crate::error::{Error, Result};
 use crate::measure::{Recorder, SteadyState};
 use crate::model::{Contact, Model};
 
-crate::spelling::spelled! {
-    /// Which engine integrates the equations of motion.
-    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-    #[strum(serialize_all = "lowercase")]
-    pub enum Engine for "engine" {
-        /// Exact piecewise-linear propagation (matrix exponentials), the fast default.
-        #[default]
-        Exact,
-        /// Classical Runge-Kutta, the reference.
-        Rk,
-    }
-}
-
-crate::spelling::spelled! {
-    /// How the RMS over the record is measured (docs/model.md section 6.1).
-    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-    #[strum(serialize_all = "lowercase")]
-    pub enum RmsMethod for "RMS method" {
-        /// Uniform samples (`samples_per_cycle` per stage-I cycle from the window start).
-        #[default]
-        Sampled,
-        /// Integrated exactly per segment (exact engine only; the RK engine samples).
-        Exact,
-    }
-}
-
-crate::spelling::spelled! {
-    /// How a steady state is found (docs/orbits.md, "Steady states by shooting").
-    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-    #[strum(serialize_all = "lowercase")]
-    pub enum Steady for "steady-state mode" {
-        /// March through the whole transient and record ([`steady_state`]).
-        #[default]
-        March,
-        /// March a short transient, then shoot the periodic orbit; fail if shooting fails.
-        Shoot,
-        /// March, shooting once the marched states repeat; keep the orbit only when it is stable
-        /// and marching reaches it, otherwise march on.
-        Auto,
-    }
-}
-
-impl Steady {
-    pub fn is_march(&self) -> bool {
-        *self == Steady::March
-    }
-}
+pub use crate::choices::{Engine, RmsMethod, Steady};
 
 /// The dynamic state and where it is: absolute stage-I mesh cycles `c`,
 /// `y = [u1, u2, u3, u1', u2', u3']` (velocities in `d/dtau`), contact region per stage.

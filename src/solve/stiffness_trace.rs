@@ -66,7 +66,7 @@ impl MeshSchedule {
     ) -> Vec<MeshStiffnessSample> {
         let span = span.min(self.period);
         let last = n.saturating_sub(1).max(1) as f64;
-        let specs = [0, 1].map(|j| model.pair_spec(j));
+        let specs = model.teeth.map_stages(|stage, _| model.pair_spec(stage));
         // the wave the dynamics uses under rect: the model's two-level staircase (under curve,
         // the same two levels taken from the curve)
         let rect = [0, 1].map(|j| match &model.curve {
@@ -80,7 +80,7 @@ impl MeshSchedule {
                 let stage = |j: usize| {
                     let wave = &model.waves[j];
                     let pairs = wave.pairs(s[j]);
-                    let curve = match model.params.kt {
+                    let curve = match &model.params.kt {
                         Some(kt) => pairs as f64 * kt[j],
                         None => (0..pairs)
                             .map(|k| model.params.stiffness.pair_at(&specs[j], s[j] + k as f64))

@@ -1,11 +1,8 @@
-//! ISO 6336-1:2006 dynamic factor `K_v` by method B (its C_v table for spur gears),
-//! and the simulated dynamic-to-static mesh force ratio a designer compares it with.
+//! ISO 6336-1:2006 dynamic factor `K_v` by method B (its C_v table for spur gears). A
+//! model's inputs to it are `model::dynamic_factor`'s, and the simulated dynamic-to-static
+//! mesh force ratio a designer compares it with is `measure::mesh_force_ratio`.
 
 use serde::Serialize;
-
-use crate::measure::TimeSeries;
-use crate::model::{Contact, Model};
-use crate::solve::MeshSchedule;
 
 /// The speed range of ISO 6336-1 method B that `N` falls in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, strum::Display)]
@@ -111,77 +108,4 @@ pub fn method_b(n: f64, i: &MethodBInput) -> DynamicFactor {
         range,
         k_v,
     }
-}
-
-/// Method B's inputs for stage `j` of the model: `c' = k_t / b`, `c_ga = kbar / b`, the
-/// reference-circle load of the stage's driving gear, and the deviations taken as the
-/// peak-to-peak static transmission error `2 e_a` (the model's only geometric error);
-/// no tip relief.
-pub fn method_b_input(model: &Model, j: usize) -> MethodBInput {
-    let b_mm = model.params.face_width_mm;
-    let per_width = |k: f64| k / (b_mm * 1e6);
-    let wave = model.waves[j];
-    let torque = if j == 0 {
-        model.torque_in
-    } else {
-        model.torque_in * model.teeth[1] as f64 / model.teeth[0] as f64
-    };
-    let f_t = torque / model.gears[2 * j].pitch_radius;
-    let dev = 2.0 * model.params.te_amplitude_mm[j] * 1e3;
-    MethodBInput {
-        contact_ratio: wave.contact_ratio,
-        c_single: per_width(wave.k_t),
-        c_mesh: per_width(wave.mean()),
-        load_per_width: f_t / b_mm,
-        f_pb_eff: dev,
-        f_f_eff: dev,
-        tip_relief: 0.0,
-    }
-}
-
-/// Resonance ratio of stage `j` at `omega`: `N = 2 pi f_mj / omega_Ej` with
-/// `omega_Ej = sqrt(kbar_j / m_ej)` (ISO's `n_E1` from the reduced mass); stage I's equals
-/// `Omega`, stage II's is scaled by `z3/z2` and its own resonance.
-pub fn resonance_ratio(model: &Model, j: usize, omega: f64) -> f64 {
-    let kbar = model.mean_stiffness();
-    let w_e = (kbar[j] / model.m_e[j]).sqrt();
-    let mesh = if j == 0 {
-        1.0
-    } else {
-        model.teeth[2] as f64 / model.teeth[1] as f64
-    };
-    omega * mesh * model.wn / w_e
-}
-
-/// `K_v` of both stages at `omega`.
-pub fn dynamic_factors(model: &Model, omega: f64) -> [DynamicFactor; 2] {
-    [0, 1].map(|j| method_b(resonance_ratio(model, j, omega), &method_b_input(model, j)))
-}
-
-/// The simulated dynamic-to-static mesh force ratio of each stage, the largest mesh force
-/// over the window divided by the static one: dimensionless force
-/// `kappa_j f(u_j - e_j; beta_j)` against the static `F_j / (kbar_j b1)` with
-/// `F_1 = T_in / rb1`, `F_2 = T_in (z2/z1) / rb3`.
-pub fn simulated_force_ratio(model: &Model, series: &TimeSeries, phase: f64) -> [f64; 2] {
-    let sched = MeshSchedule::new(model, phase);
-    let kbar = model.mean_stiffness();
-    let b1 = model.params.backlash_mm[0] * 1e-3;
-    let torque = [
-        model.torque_in,
-        model.torque_in * model.teeth[1] as f64 / model.teeth[0] as f64,
-    ];
-    [0, 1].map(|j| {
-        let f_static = torque[j] / model.gears[2 * j].base_radius / (kbar[j] * b1);
-        let beta = model.beta[j];
-        let max = series
-            .samples
-            .iter()
-            .map(|s| {
-                let e = model.transmission_error(sched.mesh_states(s.cycles))[j];
-                let d = s.y[2 * j] - e;
-                s.kappa[j] * Contact::of(d, beta).force_arg(d, beta)
-            })
-            .fold(f64::MIN, f64::max);
-        max / f_static
-    })
 }

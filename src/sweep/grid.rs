@@ -12,6 +12,7 @@ use crate::model::Model;
 use crate::orbit::{SteadyPath, steady_state_with_in};
 use crate::solve::cancel::watching;
 use crate::solve::{Engine, OmegaCache, OperatingPoint, SolveSettings, rk};
+use crate::stage::PerStage;
 
 /// The result at one grid point (without the time series).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -20,8 +21,9 @@ pub struct GridCell {
     pub index: usize,
     pub omega: f64,
     pub phase: f64,
-    pub rms: [f64; 2],
-    pub impact: [Impact; 2],
+    /// RMS of each stage's mesh velocity.
+    pub rms: PerStage<f64>,
+    pub impact: PerStage<Impact>,
     pub periodic: bool,
     /// Whether the steady-state verdict is `periodic` (docs/verdict.md): false for
     /// quasi-periodic, chaotic or unsettled responses, which can pass the halves test.
@@ -40,8 +42,8 @@ impl GridCell {
             index,
             omega: s.omega,
             phase: s.phase,
-            rms: s.rms,
-            impact: s.impact,
+            rms: s.rms.clone(),
+            impact: s.impact.clone(),
             periodic: s.periodic,
             settled: v.is_periodic(),
             verdict: v.verdict,

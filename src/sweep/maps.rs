@@ -2,39 +2,52 @@
 //! optimal-phase distribution over Omega, the critical Omega above which the phase has no
 //! effect, max/min RMS over phi versus Omega, and the resonance peaks of the max curve.
 
-use serde::Serialize;
+use serde::ser::SerializeStruct;
+use serde::{Serialize, Serializer};
 
 use super::plan::{Direction, SweepRow};
 use crate::error::{Error, Result};
-use crate::measure::{OptimalPhase, Verdict, find_optimal_phases, phase_worth};
+use crate::measure::{PhaseWorth, Verdict};
+use crate::stage::Stage;
 
-/// RMS versus phi at one Omega, reduced: the optimal phases and the spread over phi.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// RMS versus phi at one Omega, reduced: what the phase is worth there, and how many of the
+/// curve's points are not settled or not periodic. JSON keys `omega`, `count` (of optimal
+/// phases), `optimal`, `no_effect`, `max`, `min`, `mean`, `worst_phase`, `best_phase`,
+/// `reduction` (a fraction), `not_settled`, `not_periodic`.
+#[derive(Debug, Clone, PartialEq)]
 pub struct PhaseStats {
     pub omega: f64,
-    /// Number of optimal phases (0 when the phase has no effect).
-    pub count: usize,
-    pub optimal: Vec<OptimalPhase>,
-    /// `max - min` over phi below the tolerance.
-    pub no_effect: bool,
-    pub max: f64,
-    pub min: f64,
-    pub mean: f64,
-    /// Grid phases of the largest and smallest RMS.
-    pub worst_phase: f64,
-    pub best_phase: f64,
-    /// `(max - min) / max`: the share of the RMS the best phase removes against the worst.
-    pub reduction: f64,
+    pub worth: PhaseWorth,
     /// Points of the curve whose verdict is `not-settled` / `not-periodic` (docs/verdict.md).
     pub not_settled: usize,
     pub not_periodic: usize,
 }
 
+impl Serialize for PhaseStats {
+    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        let w = &self.worth;
+        let mut m = s.serialize_struct("PhaseStats", 12)?;
+        m.serialize_field("omega", &self.omega)?;
+        m.serialize_field("count", &w.optimal.len())?;
+        m.serialize_field("optimal", &w.optimal)?;
+        m.serialize_field("no_effect", &w.no_effect)?;
+        m.serialize_field("max", &w.rms_max)?;
+        m.serialize_field("min", &w.rms_min)?;
+        m.serialize_field("mean", &w.rms_mean)?;
+        m.serialize_field("worst_phase", &w.worst_phase)?;
+        m.serialize_field("best_phase", &w.best_phase)?;
+        m.serialize_field("reduction", &w.reduction())?;
+        m.serialize_field("not_settled", &self.not_settled)?;
+        m.serialize_field("not_periodic", &self.not_periodic)?;
+        m.end()
+    }
+}
+
 /// The optimal-phase distribution of one stage over Omega.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct OptimalDistribution {
-    /// 0 for `u1'` (stage I), 1 for `u3'` (stage II).
-    pub stage: usize,
+    /// The stage whose mesh velocity is judged (serialized by its number, 1 for `u1'`).
+    pub stage: Stage,
     pub phase_range: f64,
     /// Phases per curve (the periodic grid `i range / n`).
     pub phase_points: usize,
@@ -84,7 +97,7 @@ pub fn optimal_distribution(
     phases: &[f64],
     phase_range: f64,
     direction: Direction,
-    stage: usize,
+    stage: Stage,
     tolerance_fraction: f64,
 ) -> Result<OptimalDistribution> {
     let grid = periodic_phase_grid(phases, phase_range)?;
@@ -95,7 +108,7 @@ pub fn optimal_distribution(
         .iter()
         .filter(|r| r.direction == direction && r.start == 0)
     {
-        curve[r.i_omega * np + r.i_phi] = r.rms()[stage];
+        curve[r.i_omega * np + r.i_phi] = r.rms[stage];
         verdict[r.i_omega * np + r.i_phi] = r.verdict;
     }
     let mut per_omega = Vec::with_capacity(omegas.len());
@@ -108,32 +121,22 @@ pub fn optimal_distribution(
                 "every grid point needs a result before the distribution is taken",
             ));
         }
-        let v = find_optimal_phases(&y, phase_range, tolerance_fraction);
         let count = |which| {
             grid.iter()
                 .filter(|&&ip| verdict[io * np + ip] == which)
                 .count()
         };
         let grid_phases: Vec<f64> = grid.iter().map(|&ip| phases[ip]).collect();
-        let worth = phase_worth(&grid_phases, &y).expect("at least 3 phases");
         per_omega.push(PhaseStats {
             omega,
-            count: v.optimal.len(),
-            no_effect: v.no_effect,
-            max: v.max,
-            min: v.min,
-            mean: v.mean,
-            worst_phase: worth.worst_phase,
-            best_phase: worth.best_phase,
-            reduction: worth.reduction_percent / 100.0,
-            optimal: v.optimal,
+            worth: PhaseWorth::of_curve(&grid_phases, &y, phase_range, tolerance_fraction),
             not_settled: count(Verdict::NotSettled),
             not_periodic: count(Verdict::NotPeriodic),
         });
     }
     let critical_omega = {
         let mut k = per_omega.len();
-        while k > 0 && per_omega[k - 1].no_effect {
+        while k > 0 && per_omega[k - 1].worth.no_effect {
             k -= 1;
         }
         (k < per_omega.len()).then(|| per_omega[k].omega)
@@ -152,7 +155,7 @@ pub fn optimal_distribution(
 /// to the lowest point on each side before a higher value, the smaller side) is at least
 /// `min_prominence` of the peak value. Indices into `stats`, ascending in Omega.
 pub fn resonance_peaks(stats: &[PhaseStats], min_prominence: f64) -> Vec<usize> {
-    let y: Vec<f64> = stats.iter().map(|s| s.max).collect();
+    let y: Vec<f64> = stats.iter().map(|s| s.worth.rms_max).collect();
     let n = y.len();
     let mut peaks = Vec::new();
     for i in 1..n.saturating_sub(1) {
@@ -200,15 +203,16 @@ pub fn branch_differences(rows: &[SweepRow], relative: f64) -> Vec<BranchDiffere
         .filter(|r| r.direction == Direction::Up)
         .filter_map(|u| {
             let d = down.get(&(u.i_omega, u.i_phi))?;
-            let differs = (0..2).any(|j| {
-                let (a, b) = (u.rms()[j], d.rms()[j]);
-                (a - b).abs() > relative * a.abs().max(b.abs())
-            });
+            let differs = u
+                .rms
+                .iter()
+                .zip(&d.rms)
+                .any(|(&a, &b)| (a - b).abs() > relative * a.abs().max(b.abs()));
             differs.then_some(BranchDifference {
                 omega: u.omega,
                 phi: u.phi,
-                up: u.rms_u1_dot,
-                down: d.rms_u1_dot,
+                up: u.rms[Stage::I],
+                down: d.rms[Stage::I],
             })
         })
         .collect()
@@ -232,15 +236,13 @@ mod tests {
             .enumerate()
             .map(|(i, &m)| PhaseStats {
                 omega: i as f64,
-                count: 0,
-                optimal: vec![],
-                no_effect: true,
-                max: m,
-                min: m,
-                mean: m,
-                worst_phase: 0.0,
-                best_phase: 0.0,
-                reduction: 0.0,
+                worth: PhaseWorth {
+                    rms_max: m,
+                    rms_min: m,
+                    rms_mean: m,
+                    no_effect: true,
+                    ..PhaseWorth::default()
+                },
                 not_settled: 0,
                 not_periodic: 0,
             })

@@ -2,6 +2,7 @@
 //! frequency sweeps (independent, continuation, several starts), their maps and output tables.
 
 mod budget;
+mod findings;
 mod grid;
 mod journal;
 mod maps;
@@ -13,6 +14,7 @@ mod run;
 mod table;
 
 pub use budget::{Budget, human_duration};
+pub use findings::{Findings, PEAK_PROMINENCE, Peak};
 pub use grid::{GridCell, Progress, run_grid};
 pub use journal::Journal;
 pub use maps::{
@@ -27,6 +29,6 @@ pub use plan::{Continuation, Direction, Distinctness, Mode, SweepPlan, SweepRow}
 pub use range::{Axis, parse_axis};
 pub use run::{RowSink, run_sweep};
 pub use table::{
-    SWEEP_HEADER, fingerprint, journal_fingerprint, parse_csv, read_journal, write_csv,
+    fingerprint, journal_fingerprint, parse_csv, read_journal, sweep_header, write_csv,
     write_journal,
 };

@@ -6,9 +6,10 @@ use serde::Serialize;
 
 use super::grid::{GridCell, Progress, run_grid};
 use crate::error::Result;
-use crate::measure::{PhaseVerdict, PhaseWorth, find_optimal_phases, phase_worth};
+use crate::measure::PhaseWorth;
 use crate::model::Model;
 use crate::solve::{OperatingPoint, SolveSettings};
+use crate::stage::PerStage;
 
 /// A phase sweep: `points` phases `i g/z2 / points` (periodic, endpoint excluded).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -16,17 +17,13 @@ pub struct PhaseSweep {
     pub omega: f64,
     pub phase_range: f64,
     pub phase: Vec<f64>,
-    pub rms_u1_dot: Vec<f64>,
-    pub rms_u3_dot: Vec<f64>,
+    /// Each stage's RMS mesh velocity over the phases.
+    pub rms: PerStage<Vec<f64>>,
     pub periodic: Vec<bool>,
     pub cells: Vec<GridCell>,
-    /// Verdicts on `u1'` and `u3'`.
-    pub verdict_u1: PhaseVerdict,
-    pub verdict_u3: PhaseVerdict,
-    /// What the phase is worth for `u1'` and `u3'`: best and worst grid phase, min, max and
-    /// the reduction.
-    pub worth_u1: PhaseWorth,
-    pub worth_u3: PhaseWorth,
+    /// What the phase is worth for each stage: best and worst grid phase, extremes, the
+    /// reduction and the optimal phases.
+    pub worth: PerStage<PhaseWorth>,
 }
 
 /// Sweep `points` phases at `omega`; `tolerance_fraction` of the mean RMS is the depth an
@@ -79,19 +76,16 @@ pub fn sweep_from_cells(
     tol: f64,
 ) -> PhaseSweep {
     let range = model.phasing.phase_range();
-    let rms_u1_dot: Vec<f64> = cells.iter().map(|c| c.rms[0]).collect();
-    let rms_u3_dot: Vec<f64> = cells.iter().map(|c| c.rms[1]).collect();
+    let rms = model
+        .teeth
+        .map_stages(|stage, _| cells.iter().map(|c| c.rms[stage]).collect::<Vec<f64>>());
     PhaseSweep {
         omega,
         phase_range: range,
         periodic: cells.iter().map(|c| c.periodic).collect(),
-        worth_u1: phase_worth(&phase, &rms_u1_dot).unwrap_or_default(),
-        worth_u3: phase_worth(&phase, &rms_u3_dot).unwrap_or_default(),
-        verdict_u1: find_optimal_phases(&rms_u1_dot, range, tol),
-        verdict_u3: find_optimal_phases(&rms_u3_dot, range, tol),
+        worth: rms.map(|curve| PhaseWorth::of_curve(&phase, curve, range, tol)),
         phase,
-        rms_u1_dot,
-        rms_u3_dot,
+        rms,
         cells,
     }
 }

@@ -1,11 +1,12 @@
 //! What a frequency sweep computes: the grid, how each point is started, and one result row.
 
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Serialize, Serializer};
 
 use crate::error::{Error, Result};
 use crate::measure::{Impact, Verdict};
 use crate::orbit::SteadyPath;
 use crate::spelling::spelled;
+use crate::stage::{Keyed, PerStage};
 
 spelled! {
     /// How a row's steady state was started (docs/model.md section 8).
@@ -156,16 +157,19 @@ impl SweepPlan {
     }
 }
 
-/// One result of a sweep: the steady state at (Omega, phi) reached by one start.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// One result of a sweep: the steady state at (Omega, phi) reached by one start. JSON keys
+/// as the CSV's: `omega`, `phi`, `rms_u1_dot`, `rms_u3_dot`, ... (one per stage), `impact`,
+/// `direction`, `start`, `found_by`, `periodic`, `steady`, `verdict`, `period_mesh_cycles`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SweepRow {
     pub omega: f64,
     /// Phase as given (stage-II mesh cycles).
     pub phi: f64,
-    pub rms_u1_dot: f64,
-    pub rms_u3_dot: f64,
-    /// Impact regime of stage I and stage II.
-    pub impact: [Impact; 2],
+    /// RMS of each stage's mesh velocity.
+    #[serde(flatten, serialize_with = "rms_keys")]
+    pub rms: PerStage<f64>,
+    /// Impact regime of each stage.
+    pub impact: PerStage<Impact>,
     pub direction: Direction,
     /// Index of the first initial state that reached this steady state (0 = the default start).
     pub start: usize,
@@ -180,17 +184,19 @@ pub struct SweepRow {
     /// State at the end of the record, for continuation and resuming (not part of the output).
     #[serde(skip)]
     pub final_state: Option<[f64; 6]>,
+    /// Grid indices (not part of the output).
     #[serde(skip)]
     pub i_omega: usize,
     #[serde(skip)]
     pub i_phi: usize,
 }
 
-impl SweepRow {
-    pub fn rms(&self) -> [f64; 2] {
-        [self.rms_u1_dot, self.rms_u3_dot]
-    }
+/// `rms_u1_dot`, `rms_u3_dot`, ...
+fn rms_keys<S: Serializer>(rms: &PerStage<f64>, s: S) -> std::result::Result<S::Ok, S::Error> {
+    Keyed::new(rms, |stage| stage.mesh_key("rms_", "_dot")).serialize(s)
+}
 
+impl SweepRow {
     /// Canonical output order: direction, Omega, phase, start.
     pub fn sort_key(&self) -> (Direction, usize, usize, usize) {
         (self.direction, self.i_omega, self.i_phi, self.start)

@@ -125,9 +125,8 @@ impl Ctx<'_> {
         SweepRow {
             omega: self.plan.omegas[io],
             phi: self.plan.phases[ip],
-            rms_u1_dot: s.rms[0],
-            rms_u3_dot: s.rms[1],
-            impact: s.impact,
+            rms: s.rms.clone(),
+            impact: s.impact.clone(),
             direction: dir,
             start: 0,
             found_by: 1,
@@ -162,9 +161,8 @@ impl Ctx<'_> {
             SweepRow {
                 omega: self.plan.omegas[io],
                 phi: self.plan.phases[ip],
-                rms_u1_dot: c.rms[0],
-                rms_u3_dot: c.rms[1],
-                impact: c.impact,
+                rms: c.rms.clone(),
+                impact: c.impact.clone(),
                 direction: Direction::Independent,
                 start: 0,
                 found_by: 1,

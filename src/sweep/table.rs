@@ -13,17 +13,24 @@ use super::plan::{Direction, SweepRow};
 use crate::error::{Error, Result};
 use crate::measure::{Impact, Verdict};
 use crate::orbit::SteadyPath;
+use crate::params::SIMULATED_STAGES;
+use crate::stage::PerStage;
 
-/// Header of the sweep CSV; `verdict` is docs/verdict.md's (`periodic`, `not-settled`,
-/// `not-periodic`), `period_mesh_cycles` empty unless periodic.
-pub const SWEEP_HEADER: &str = "omega_nd,phi_cycles,rms_u1_dot_nd,rms_u3_dot_nd,impact_stage1,impact_stage2,direction,start,found_by,periodic,steady,verdict,period_mesh_cycles";
+/// The columns after the per-stage ones, in the order the table has them; older tables lack
+/// the last ones (`steady`, then `verdict` and `period_mesh_cycles`: read as marched, with the
+/// halves test's word and no period).
+const TRAILING: [&str; 7] = [
+    "direction",
+    "start",
+    "found_by",
+    "periodic",
+    "steady",
+    "verdict",
+    "period_mesh_cycles",
+];
 
-/// The header before the verdict columns were added: such rows read with the halves test's
-/// word (`periodic` or `not-periodic`) and no period.
-const UNJUDGED_HEADER: &str = "omega_nd,phi_cycles,rms_u1_dot_nd,rms_u3_dot_nd,impact_stage1,impact_stage2,direction,start,found_by,periodic,steady";
-
-/// The header before the `steady` column was added: such tables and journals read as marched.
-const MARCHED_HEADER: &str = "omega_nd,phi_cycles,rms_u1_dot_nd,rms_u3_dot_nd,impact_stage1,impact_stage2,direction,start,found_by,periodic";
+/// How many of [`TRAILING`] the tables of each version have, newest first.
+const VERSIONS: [usize; 3] = [7, 5, 4];
 
 /// Extra journal columns: the final state `[u1, u2, u3, u1', u2', u3']`.
 const JOURNAL_EXTRA: &str =
@@ -32,17 +39,43 @@ const JOURNAL_EXTRA: &str =
 /// First line of a journal; the fingerprint follows.
 const JOURNAL_MAGIC: &str = "# gearphase sweep journal v1 fingerprint=";
 
+/// The stages the sweep tables are written for (the model's).
+const STAGES: usize = SIMULATED_STAGES;
+
+/// The columns of a table with the first `trailing` of [`TRAILING`]: `omega_nd`,
+/// `phi_cycles`, each stage's `rms_u{k}_dot_nd` and `impact_stage{i}`, then the trailing ones.
+fn columns(stages: usize, trailing: usize) -> Vec<String> {
+    let mut c = vec!["omega_nd".to_string(), "phi_cycles".to_string()];
+    let stage_list = PerStage::splat(stages, ());
+    c.extend(stage_list.stages().map(|s| s.mesh_key("rms_", "_dot_nd")));
+    c.extend(
+        stage_list
+            .stages()
+            .map(|s| format!("impact_stage{}", s.number())),
+    );
+    c.extend(TRAILING[..trailing].iter().map(|t| t.to_string()));
+    c
+}
+
+/// Header of the sweep CSV for a train of `stages`; `verdict` is docs/verdict.md's (`periodic`,
+/// `not-settled`, `not-periodic`), `period_mesh_cycles` empty unless periodic. Units: `_nd`
+/// dimensionless, `phi_cycles` in stage-II mesh cycles.
+pub fn sweep_header(stages: usize) -> String {
+    columns(stages, TRAILING.len()).join(",")
+}
+
 /// Write one row (f64 in shortest round-trip form, so reading back gives the same bits).
 fn write_row(w: &mut dyn Write, r: &SweepRow, journal: bool) -> std::io::Result<()> {
+    write!(w, "{},{}", r.omega, r.phi)?;
+    for v in &r.rms {
+        write!(w, ",{v}")?;
+    }
+    for i in &r.impact {
+        write!(w, ",{i}")?;
+    }
     write!(
         w,
-        "{},{},{},{},{},{},{},{},{},{},{},{},{}",
-        r.omega,
-        r.phi,
-        r.rms_u1_dot,
-        r.rms_u3_dot,
-        r.impact[0],
-        r.impact[1],
+        ",{},{},{},{},{},{},{}",
         r.direction,
         r.start,
         r.found_by,
@@ -63,7 +96,7 @@ fn write_row(w: &mut dyn Write, r: &SweepRow, journal: bool) -> std::io::Result<
 
 /// Write `rows` as the sweep CSV.
 pub fn write_csv(w: &mut dyn Write, rows: &[SweepRow]) -> std::io::Result<()> {
-    writeln!(w, "{SWEEP_HEADER}")?;
+    writeln!(w, "{}", sweep_header(STAGES))?;
     for r in rows {
         write_row(w, r, false)?;
     }
@@ -77,7 +110,7 @@ pub fn write_journal(
     rows: &[SweepRow],
 ) -> std::io::Result<()> {
     writeln!(w, "{JOURNAL_MAGIC}{fingerprint}")?;
-    writeln!(w, "{SWEEP_HEADER},{JOURNAL_EXTRA}")?;
+    writeln!(w, "{},{JOURNAL_EXTRA}", sweep_header(STAGES))?;
     write_journal_rows(w, rows)
 }
 
@@ -110,14 +143,15 @@ fn parse_numbered(text: &str, source: &Path) -> Result<Vec<(usize, SweepRow)>> {
     let Some((hl, header)) = lines.next() else {
         return Err(bad(1, "empty file, expected the sweep header".into()));
     };
-    let (columns, journal) = [SWEEP_HEADER, UNJUDGED_HEADER, MARCHED_HEADER]
+    let (names, journal) = VERSIONS
         .iter()
-        .find_map(|h| {
-            let n = h.split(',').count();
-            if header == *h {
-                Some((n, false))
+        .find_map(|&trailing| {
+            let names = columns(STAGES, trailing);
+            let h = names.join(",");
+            if header == h {
+                Some((names, false))
             } else if header == format!("{h},{JOURNAL_EXTRA}") {
-                Some((n, true))
+                Some((names, true))
             } else {
                 None
             }
@@ -125,15 +159,22 @@ fn parse_numbered(text: &str, source: &Path) -> Result<Vec<(usize, SweepRow)>> {
         .ok_or_else(|| {
             bad(
                 hl + 1,
-                format!("unexpected header, expected '{SWEEP_HEADER}'"),
+                format!("unexpected header, expected '{}'", sweep_header(STAGES)),
             )
         })?;
-    let has_steady = columns > MARCHED_HEADER.split(',').count();
-    let has_verdict = columns == SWEEP_HEADER.split(',').count();
+    let at = |name: &str| names.iter().position(|n| n == name);
+    let col = |name: &str| at(name).expect("a column of every version");
+    let stages = PerStage::splat(STAGES, ());
+    let rms_cols = stages.map_stages(|s, _| col(&s.mesh_key("rms_", "_dot_nd")));
+    let impact_cols = stages.map_stages(|s, _| col(&format!("impact_stage{}", s.number())));
     let mut rows = Vec::new();
     for (i, line) in lines {
         let f: Vec<&str> = line.split(',').collect();
-        let want = if journal { columns + 6 } else { columns };
+        let want = if journal {
+            names.len() + 6
+        } else {
+            names.len()
+        };
         if f.len() != want {
             return Err(bad(i + 1, format!("{} fields, expected {want}", f.len())));
         }
@@ -146,53 +187,61 @@ fn parse_numbered(text: &str, source: &Path) -> Result<Vec<(usize, SweepRow)>> {
                 .map_err(|_| bad(i + 1, format!("'{}' is not a whole number", f[k])))
         };
         let impact = |k: usize| f[k].parse::<Impact>().map_err(|e| bad(i + 1, e));
-        let direction: Direction = f[6].parse().map_err(|e: String| bad(i + 1, e))?;
-        let steady = if has_steady {
-            f[10].parse().map_err(|e: String| bad(i + 1, e))?
-        } else {
-            SteadyPath::March
+        let direction: Direction = f[col("direction")]
+            .parse()
+            .map_err(|e: String| bad(i + 1, e))?;
+        let steady = match at("steady") {
+            Some(k) => f[k].parse().map_err(|e: String| bad(i + 1, e))?,
+            None => SteadyPath::March,
         };
-        let periodic = match f[9] {
+        let periodic = match f[col("periodic")] {
             "true" => true,
             "false" => false,
             v => return Err(bad(i + 1, format!("'{v}' is not true/false"))),
         };
-        let (verdict, period_mesh_cycles) = if has_verdict {
-            let period = match f[12] {
-                "" => None,
-                c => Some(c.parse::<u32>().map_err(|_| {
-                    bad(
-                        i + 1,
-                        format!("period '{c}' is not a whole number of cycles"),
-                    )
-                })?),
-            };
-            (f[11].parse().map_err(|e: String| bad(i + 1, e))?, period)
-        } else if periodic {
-            (Verdict::Periodic, None)
-        } else {
-            (Verdict::NotPeriodic, None)
+        let (verdict, period_mesh_cycles) = match (at("verdict"), at("period_mesh_cycles")) {
+            (Some(kv), Some(kp)) => {
+                let period = match f[kp] {
+                    "" => None,
+                    c => Some(c.parse::<u32>().map_err(|_| {
+                        bad(
+                            i + 1,
+                            format!("period '{c}' is not a whole number of cycles"),
+                        )
+                    })?),
+                };
+                (f[kv].parse().map_err(|e: String| bad(i + 1, e))?, period)
+            }
+            _ if periodic => (Verdict::Periodic, None),
+            _ => (Verdict::NotPeriodic, None),
         };
-        let final_state = if journal && !f[columns].is_empty() {
+        let final_state = if journal && !f[names.len()].is_empty() {
             let mut y = [0.0; 6];
             for (k, v) in y.iter_mut().enumerate() {
-                *v = num(columns + k)?;
+                *v = num(names.len() + k)?;
             }
             Some(y)
         } else {
             None
         };
+        let rms = rms_cols
+            .iter()
+            .map(|&k| num(k))
+            .collect::<Result<Vec<_>>>()?;
+        let impacts = impact_cols
+            .iter()
+            .map(|&k| impact(k))
+            .collect::<Result<Vec<_>>>()?;
         rows.push((
             i + 1,
             SweepRow {
-                omega: num(0)?,
-                phi: num(1)?,
-                rms_u1_dot: num(2)?,
-                rms_u3_dot: num(3)?,
-                impact: [impact(4)?, impact(5)?],
+                omega: num(col("omega_nd"))?,
+                phi: num(col("phi_cycles"))?,
+                rms: PerStage::try_from(rms).expect("one per stage"),
+                impact: PerStage::try_from(impacts).expect("one per stage"),
                 direction,
-                start: int(7)?,
-                found_by: int(8)?,
+                start: int(col("start"))?,
+                found_by: int(col("found_by"))?,
                 periodic,
                 steady,
                 verdict,
@@ -263,12 +312,15 @@ fn check_rows(rows: &[(usize, SweepRow)], path: &Path) -> Result<()> {
     };
     let mut seen = std::collections::HashMap::new();
     for (line, r) in rows {
-        let values = [
-            ("omega_nd", r.omega, r.omega > 0.0),
-            ("phi_cycles", r.phi, true),
-            ("rms_u1_dot_nd", r.rms_u1_dot, r.rms_u1_dot >= 0.0),
-            ("rms_u3_dot_nd", r.rms_u3_dot, r.rms_u3_dot >= 0.0),
+        let mut values = vec![
+            ("omega_nd".to_string(), r.omega, r.omega > 0.0),
+            ("phi_cycles".to_string(), r.phi, true),
         ];
+        values.extend(
+            r.rms
+                .enumerate()
+                .map(|(s, &v)| (s.mesh_key("rms_", "_dot_nd"), v, v >= 0.0)),
+        );
         for (name, v, in_range) in values {
             if !(v.is_finite() && in_range) {
                 return Err(bad(

@@ -453,7 +453,7 @@ impl App {
     pub fn set_params(&mut self, params: GearTrainParams) {
         let model = match Model::new(&params) {
             Ok(m) => m,
-            Err(e) => return self.refuse(e.to_string()),
+            Err(e) => return self.refuse(crate::tui::hints::error_text(&e)),
         };
         self.theory = Theory::new(&model);
         self.op.phase = model.phasing.canonical(self.op.phase);
@@ -517,7 +517,7 @@ impl App {
             ..self.settings.clone()
         };
         if let Err(e) = next.validate() {
-            return self.refuse(e.to_string());
+            return self.refuse(crate::tui::hints::error_text(&e));
         }
         self.settings = next;
         self.generation.sweep += 1;
@@ -746,11 +746,7 @@ impl App {
         let Some(sweep) = &self.sweep.result else {
             return self.refuse("no phase sweep yet at this Omega");
         };
-        let v = if self.quantity == 0 {
-            &sweep.verdict_u1
-        } else {
-            &sweep.verdict_u3
-        };
+        let v = &sweep.worth[crate::stage::Stage::at(self.quantity)];
         if v.no_effect || v.optimal.is_empty() {
             return self.info(format!(
                 "{name}: the phase has no effect at this Omega: no optimal phase (v switches u1'/u3')"
@@ -899,7 +895,8 @@ impl App {
                     return false;
                 }
                 let unsteady = cell.verdict != crate::measure::Verdict::Periodic;
-                self.map.insert(cell.index, cell.rms, unsteady);
+                self.map
+                    .insert(cell.index, [cell.rms[0], cell.rms[1]], unsteady);
             }
             MapMsg::Done { generation } => {
                 if generation != self.generation.map {

@@ -45,13 +45,14 @@ pub fn export(app: &App, dir: &Path) -> Result<String, String> {
     }
     match &app.sweep.result {
         Some(r) => write("rms-vs-phase", &|w| {
-            writeln!(w, "phase,rms_u1_dot,rms_u3_dot,periodic")?;
+            let keys: Vec<String> = r.rms.stages().map(|s| s.mesh_key("rms_", "_dot")).collect();
+            writeln!(w, "phase,{},periodic", keys.join(","))?;
             for i in 0..r.phase.len() {
-                writeln!(
-                    w,
-                    "{},{},{},{}",
-                    r.phase[i], r.rms_u1_dot[i], r.rms_u3_dot[i], r.periodic[i]
-                )?;
+                write!(w, "{}", r.phase[i])?;
+                for curve in &r.rms {
+                    write!(w, ",{}", curve[i])?;
+                }
+                writeln!(w, ",{}", r.periodic[i])?;
             }
             Ok(())
         })?,
@@ -78,7 +79,7 @@ pub fn file_stem(app: &App, now: SystemTime) -> String {
     let teeth = app
         .params
         .teeth
-        .iter()
+        .gears()
         .map(u32::to_string)
         .collect::<Vec<_>>()
         .join("-");

@@ -79,7 +79,7 @@ impl Field {
     /// The value as shown.
     pub fn show(self, p: &GearTrainParams, op: OperatingPoint) -> String {
         match self {
-            Field::Teeth(i) => p.teeth[i].to_string(),
+            Field::Teeth(i) => p.teeth.gear(i).to_string(),
             Field::Phase => fixed(op.phase, 4),
             Field::Omega => fixed(op.omega, 3),
             Field::ZetaMesh => fixed(p.zeta_m, 3),
@@ -126,7 +126,7 @@ impl Field {
         let delta = dir as f64 * scale * self.step(phase_range);
         match self {
             Field::Teeth(i) => {
-                let z = p.teeth[i] as i64 + delta as i64;
+                let z = *p.teeth.gear(i) as i64 + delta as i64;
                 let z = u32::try_from(z).map_err(|_| {
                     format!(
                         "invalid teeth z{} = {z}: must be a whole number from 5 to 10000",
@@ -162,7 +162,7 @@ impl Field {
 
     fn number(self, p: &GearTrainParams, op: OperatingPoint) -> f64 {
         match self {
-            Field::Teeth(i) => p.teeth[i] as f64,
+            Field::Teeth(i) => *p.teeth.gear(i) as f64,
             Field::Phase => op.phase,
             Field::Omega => op.omega,
             Field::ZetaMesh => p.zeta_m,
@@ -225,7 +225,7 @@ impl Field {
         let mut q = p.clone();
         match self {
             Field::Teeth(i) => {
-                q.teeth[i] = v as u32;
+                *q.teeth.gear_mut(i) = v as u32;
                 q.name = "custom".into();
             }
             Field::Phase | Field::Omega => {
@@ -240,7 +240,7 @@ impl Field {
             }
             Field::ZetaMesh => q.zeta_m = v,
             Field::ZetaShaft => q.zeta_s = v,
-            Field::Backlash => q.backlash_mm = [v, v],
+            Field::Backlash => q.backlash_mm = [v, v].into(),
             Field::Torque => q.torque_out_nm = v,
             Field::Stiffness => {}
         }
@@ -250,7 +250,7 @@ impl Field {
 
 /// Accept a gear set only if the library builds a model from it.
 fn check_params(q: GearTrainParams) -> Result<Edit, String> {
-    Model::new(&q).map_err(|e| e.to_string())?;
+    Model::new(&q).map_err(|e| crate::tui::hints::error_text(&e))?;
     Ok(Edit::Params(Box::new(q)))
 }
 

@@ -11,6 +11,7 @@
 pub mod app;
 pub mod export;
 pub mod fields;
+pub mod hints;
 pub mod keys;
 pub mod layout;
 pub mod panes;

@@ -7,6 +7,7 @@ use crate::error::Result;
 use crate::measure::Impact;
 use crate::orbit::{Floquet, Graze, Orbit, measure};
 use crate::solve::OperatingPoint;
+use crate::stage::PerStage;
 
 /// One orbit on a branch.
 #[derive(Debug, Clone, PartialEq)]
@@ -15,9 +16,9 @@ pub struct BranchPoint {
     pub parameter: f64,
     pub point: OperatingPoint,
     pub orbit: Orbit,
-    /// RMS about the mean of `u1'` and `u3'` over one orbit period.
-    pub rms: [f64; 2],
-    pub impact: [Impact; 2],
+    /// RMS about the mean of each stage's mesh velocity over one orbit period.
+    pub rms: PerStage<f64>,
+    pub impact: PerStage<Impact>,
 }
 
 impl BranchPoint {

@@ -68,7 +68,7 @@ pub fn trace(
                 h *= settings.shrink;
                 if h < settings.min_step {
                     let why = match failed {
-                        Err(e) => super::step_failure(&e),
+                        Err(e) => e.to_string(),
                         Ok(_) => "the tangent turns too sharply".to_string(),
                     };
                     break BranchEnd::StepTooSmall(why);

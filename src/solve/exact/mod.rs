@@ -50,7 +50,6 @@ pub(crate) use self::segment::ExactSegment;
 use self::shared::RMS_ROWS;
 pub use self::shared::{OmegaCache, Shared};
 use self::system::{CONTACTS, PLAIN, WITH_TE, level_index, physical, state_count, state_index};
-pub(crate) use self::systems_cache::SystemsCache;
 use super::observer::{Observer, SegmentIntegrals};
 use super::round;
 use super::schedule::MeshSchedule;
@@ -306,7 +305,11 @@ pub fn exact_engine<'m>(
 
 impl<'m, const N: usize> ExactEngine<'m, N> {
     pub fn new(model: &'m Model, omega: f64, phase: f64, settings: &SolveSettings) -> Self {
-        Self::with_shared(model, phase, Arc::new(Shared::new(model, omega, settings)))
+        Self::with_shared(
+            model,
+            phase,
+            Arc::new(Shared::new(model, omega, settings, None)),
+        )
     }
 
     /// The engine at `phase` on the Omega-only parts `shared` (built for this model, Omega and

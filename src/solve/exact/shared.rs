@@ -13,6 +13,7 @@ use super::expm::{Mat, expm};
 use super::ladder::Ladder;
 use super::sampling::SampleTable;
 use super::system::{Lti, PLAIN, state_count};
+use super::systems_cache::SystemsCache;
 use crate::model::Model;
 use crate::solve::{RmsMethod, SolveSettings};
 
@@ -39,11 +40,17 @@ pub struct Shared<const N: usize> {
 }
 
 impl<const N: usize> Shared<N> {
-    pub fn new(model: &Model, omega: f64, settings: &SolveSettings) -> Self {
+    /// The parts for `model` at `omega`, on the systems of `systems` when given (a batch's).
+    pub fn new(
+        model: &Model,
+        omega: f64,
+        settings: &SolveSettings,
+        systems: Option<&SystemsCache>,
+    ) -> Self {
         let dtau_dc = 2.0 * std::f64::consts::PI / omega;
         let sample_dt = dtau_dc / settings.samples_per_cycle as f64;
         Shared {
-            lti: systems(model, omega),
+            lti: lti(model, omega, systems),
             dtau_dc,
             dc_dtau: 1.0 / dtau_dc,
             sample_dt,
@@ -65,7 +72,7 @@ impl<const N: usize> Shared<N> {
     ) -> Arc<Self> {
         match cache {
             Some(c) => c.get::<N>(model, omega, settings),
-            None => Arc::new(Shared::new(model, omega, settings)),
+            None => Arc::new(Shared::new(model, omega, settings, None)),
         }
     }
 
@@ -109,11 +116,13 @@ impl<const N: usize> Shared<N> {
     }
 }
 
-/// The systems of `model` at `omega`: the model's own without transmission error (they carry
-/// no Omega, `systems_cache`), else built for this Omega.
-fn systems<const N: usize>(model: &Model, omega: f64) -> Arc<Lti<N>> {
-    if N == PLAIN {
-        let plain: Arc<dyn Any + Send + Sync> = model.systems.plain(model);
+/// The systems of `model` at `omega`: without transmission error those of `systems` when given
+/// (they carry no Omega, `systems_cache`), else built for this Omega.
+fn lti<const N: usize>(model: &Model, omega: f64, systems: Option<&SystemsCache>) -> Arc<Lti<N>> {
+    if N == PLAIN
+        && let Some(systems) = systems
+    {
+        let plain: Arc<dyn Any + Send + Sync> = systems.plain(model);
         if let Ok(lti) = plain.downcast::<Lti<N>>() {
             return lti;
         }
@@ -129,10 +138,12 @@ const KEPT: usize = 16;
 type Entry = (u64, usize, Arc<dyn Any + Send + Sync>);
 
 /// The [`Shared`] parts per Omega for a batch of runs with one model and one set of settings
-/// (the grid runner makes one per grid), each built on first use of its Omega.
+/// (`solve::Batch` keeps one per set of settings), each built on first use of its Omega, and
+/// the model's systems that every Omega's parts share.
 #[derive(Default)]
 pub struct OmegaCache {
     entries: Mutex<Vec<Entry>>,
+    systems: SystemsCache,
 }
 
 impl OmegaCache {
@@ -150,7 +161,12 @@ impl OmegaCache {
         {
             return shared;
         }
-        let shared = Arc::new(Shared::<N>::new(model, omega, settings));
+        let shared = Arc::new(Shared::<N>::new(
+            model,
+            omega,
+            settings,
+            Some(&self.systems),
+        ));
         if entries.len() >= KEPT {
             entries.remove(0);
         }

@@ -380,7 +380,7 @@ mod tests {
     #[test]
     fn structured_product_and_scaled_norm() {
         let params = GearTrainParams {
-            te_amplitude_mm: [0.01, 0.02],
+            te_amplitude_mm: [0.01, 0.02].into(),
             ..GearTrainParams::default()
         };
         let model = Model::new(&params).unwrap();
@@ -410,7 +410,7 @@ mod tests {
     #[test]
     fn matrices_reproduce_model_acceleration() {
         let params = GearTrainParams {
-            te_amplitude_mm: [0.01, 0.02],
+            te_amplitude_mm: [0.01, 0.02].into(),
             ..GearTrainParams::default()
         };
         let model = Model::new(&params).unwrap();

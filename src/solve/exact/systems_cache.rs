@@ -1,16 +1,17 @@
-//! The model's 36 systems without transmission error, kept with the model.
+//! A model's 36 systems without transmission error, kept for a batch of runs (`OmegaCache`).
 //!
 //! Without the transmission-error oscillators (N = 7) the systems `A_s` are in `tau` and carry
 //! no Omega: the schedule's timing (`d tau / d c`) and the sample spacing hold all of it. So
 //! one [`Lti`] serves every engine of every Omega of a gear set, where building it per engine
 //! cost a sixth of a cold shot. It is built on first use and keyed by the model's numbers it is
-//! formed from, so a model changed in place (its fields are public) or cloned and changed gets
+//! formed from, so a model changed in place (its fields are public) or another model gets
 //! its own systems, never stale ones.
 
 use std::sync::{Arc, Mutex};
 
 use super::system::{Lti, PLAIN};
 use crate::model::Model;
+use crate::stage::PerStage;
 
 /// What [`Lti::new`] reads of the model without transmission error.
 #[derive(Debug, Clone, PartialEq)]
@@ -18,8 +19,8 @@ struct Key {
     k: [[f64; 3]; 3],
     c: [[f64; 3]; 3],
     p: [f64; 3],
-    beta: [f64; 2],
-    kappa: [Vec<f64>; 2],
+    beta: PerStage<f64>,
+    kappa: PerStage<Vec<f64>>,
 }
 
 impl Key {
@@ -28,8 +29,8 @@ impl Key {
             k: model.k,
             c: model.c,
             p: model.p,
-            beta: model.beta,
-            kappa: [0, 1].map(|j| model.stairs[j].kappa.clone()),
+            beta: model.beta.clone(),
+            kappa: model.stairs.map(|s| s.kappa.clone()),
         }
     }
 }
@@ -46,7 +47,7 @@ struct Kept {
 }
 
 impl SystemsCache {
-    /// The systems of `model` (which holds this cache), built now if the model changed since.
+    /// The systems of `model`, built now if the model is not the one they were built for.
     pub fn plain(&self, model: &Model) -> Arc<Lti<PLAIN>> {
         let key = Key::of(model);
         let mut slot = self.0.lock().unwrap_or_else(|e| e.into_inner());
@@ -62,13 +63,6 @@ impl SystemsCache {
             lti: Arc::clone(&lti),
         });
         lti
-    }
-}
-
-impl Clone for SystemsCache {
-    fn clone(&self) -> Self {
-        let kept = self.0.lock().unwrap_or_else(|e| e.into_inner()).clone();
-        SystemsCache(Mutex::new(kept))
     }
 }
 
@@ -91,8 +85,9 @@ mod tests {
     #[test]
     fn systems_are_shared_and_never_stale() {
         let mut m = model();
-        let first = m.systems.plain(&m);
-        assert!(Arc::ptr_eq(&first, &m.systems.plain(&m)));
+        let cache = SystemsCache::default();
+        let first = cache.plain(&m);
+        assert!(Arc::ptr_eq(&first, &cache.plain(&m)));
         for omega in [0.3, 1.7] {
             let fresh = Lti::<PLAIN>::new(&m, omega);
             assert_eq!(fresh.a, first.a);
@@ -101,10 +96,10 @@ mod tests {
         }
         let mut changed = m.clone();
         changed.k[0][0] *= 2.0;
-        let theirs = changed.systems.plain(&changed);
+        let theirs = cache.plain(&changed);
         assert_eq!(theirs.a, Lti::<PLAIN>::new(&changed, 1.0).a);
         assert_ne!(theirs.a, first.a);
         m.stairs[0].kappa[0] *= 0.9;
-        assert_eq!(m.systems.plain(&m).a, Lti::<PLAIN>::new(&m, 1.0).a);
+        assert_eq!(cache.plain(&m).a, Lti::<PLAIN>::new(&m, 1.0).a);
     }
 }

@@ -122,7 +122,10 @@ fn warnings(app: &App) -> Vec<Line<'static>> {
         w.len()
     ))];
     for warning in w {
-        lines.push(Line::from(format!("- {}", warning.message)));
+        lines.push(Line::from(format!(
+            "- {}",
+            crate::tui::hints::warning_text(warning)
+        )));
     }
     lines
 }

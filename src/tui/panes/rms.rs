@@ -10,7 +10,8 @@ use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Paragraph, Wrap};
 
-use crate::measure::{PhaseVerdict, PhaseWorth, phase_worth};
+use crate::measure::PhaseWorth;
+use crate::stage::Stage;
 use crate::sweep::PhaseSweep;
 
 use super::{fmt_axis, inner, note, pane_block};
@@ -73,8 +74,9 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
             }
             p
         };
-        curves.push((close(&r.rms_u1_dot), 0, GraphType::Line));
-        curves.push((close(&r.rms_u3_dot), 1, GraphType::Line));
+        for (stage, rms) in r.rms.enumerate() {
+            curves.push((close(rms), stage.index(), GraphType::Line));
+        }
     }
     if !sw.partial.is_empty() {
         for j in 0..2 {
@@ -121,17 +123,14 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
         .result
         .as_ref()
         .map(|r| {
-            let v1 = r
-                .verdict_u1
-                .optimal
-                .iter()
-                .map(|o| (o.phase, norm(0, o.rms)));
-            let v3 = r
-                .verdict_u3
-                .optimal
-                .iter()
-                .map(|o| (o.phase, norm(1, o.rms)));
-            v1.chain(v3).collect()
+            r.worth
+                .enumerate()
+                .flat_map(|(stage, w)| {
+                    w.optimal
+                        .iter()
+                        .map(move |o| (o.phase, norm(stage.index(), o.rms)))
+                })
+                .collect()
         })
         .unwrap_or_default();
     let mut datasets: Vec<Dataset> = vec![
@@ -214,12 +213,8 @@ fn quantity_lines(
     two_lines: bool,
     th: &Theme,
 ) -> Vec<Line<'static>> {
-    let (v, rms) = if j == 0 {
-        (&r.verdict_u1, &r.rms_u1_dot)
-    } else {
-        (&r.verdict_u3, &r.rms_u3_dot)
-    };
-    let worth = phase_worth(&r.phase, rms);
+    let v = &r.worth[Stage::at(j)];
+    let worth = (!r.phase.is_empty()).then_some(v);
     let mark = Span::styled(if selected { ">" } else { " " }, th.marker());
     let name = Span::styled(th.stage_label(j), th.stage(j));
     let mut first = vec![mark];
@@ -242,11 +237,11 @@ fn quantity_lines(
         ));
         return vec![Line::from(first)];
     }
-    vec![Line::from(first), Line::from(worth_text(&w))]
+    vec![Line::from(first), Line::from(worth_text(w))]
 }
 
 /// `"0.1234 0.3750"`, or `"none"`.
-fn optimal_list(v: &PhaseVerdict) -> String {
+fn optimal_list(v: &PhaseWorth) -> String {
     let list = v
         .optimal
         .iter()

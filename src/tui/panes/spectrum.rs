@@ -70,7 +70,9 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
         v.into_iter().map(|(x, y)| (x, y.max(bottom))).collect()
     };
     let curves: Vec<_> = curves.into_iter().map(clamp).collect();
-    let [h1, h2] = mesh_harmonics(app.model.mesh_ratio(), 9);
+    let [h1, h2]: [Vec<f64>; 2] = mesh_harmonics(&app.model.mesh_frequency_ratios(), 9)
+        .to_array()
+        .expect("two stages");
     let marks = |orders: &[f64]| -> Vec<Vec<(f64, f64)>> {
         orders
             .iter()

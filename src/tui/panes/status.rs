@@ -6,7 +6,7 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Paragraph;
 
-use crate::measure::{Impact, SteadyVerdict, Verdict, phase_worth};
+use crate::measure::{Impact, SteadyVerdict, Verdict};
 use crate::tui::app::App;
 use crate::tui::panes::rms::percent;
 
@@ -343,12 +343,11 @@ fn worth_piece(app: &App) -> Option<Piece<'static>> {
     let th = &app.theme;
     let r = app.sweep.result.as_ref()?;
     let j = app.quantity;
-    let (v, rms) = if j == 0 {
-        (&r.verdict_u1, &r.rms_u1_dot)
-    } else {
-        (&r.verdict_u3, &r.rms_u3_dot)
-    };
-    let w = phase_worth(&r.phase, rms)?;
+    let w = &r.worth[crate::stage::Stage::at(j)];
+    if r.phase.is_empty() {
+        return None;
+    }
+    let v = w;
     let name = crate::tui::app::QUANTITY[j].to_string();
     let cut = percent(w.reduction_percent);
     if v.no_effect {

@@ -17,7 +17,7 @@ const LABEL_WIDTH: usize = 14;
 pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) -> u16 {
     let th = &app.theme;
     let t = &app.theory;
-    let z = t.teeth;
+    let z: Vec<u32> = t.teeth.gears().copied().collect();
     let row = |k: &str, v: String| {
         Line::from(vec![
             Span::styled(format!("{k:<LABEL_WIDTH$}"), th.dim()),

@@ -86,7 +86,7 @@ fn run(job: &MapJob, out: &Sender<MapMsg>, busy: &SweepBusy) {
         },
         Err(e) => MapMsg::Failed {
             generation: job.generation,
-            error: e.to_string(),
+            error: crate::tui::hints::error_text(&e),
         },
     };
     deliver(out, msg, &job.cancel);

@@ -20,6 +20,7 @@ use crate::error::Error;
 use crate::measure::{Recorder, Spectrum, SpectrumAnalyzer, SteadyState, TimeSeries};
 use crate::solve::cancel::watching;
 use crate::solve::{Half, Observer, Segment, Simulation};
+use crate::stage::Stage;
 use crate::{Model, OperatingPoint, SolveSettings};
 
 /// Samples per stage-I cycle kept for the time-response view.
@@ -275,7 +276,7 @@ fn run(
     };
     let mut sim = match Simulation::new(model, job.op, &job.settings) {
         Ok(s) => s,
-        Err(e) => return fail(frame, e.to_string(), frames),
+        Err(e) => return fail(frame, crate::tui::hints::error_text(&e), frames),
     };
     let period = sim.period();
     let (transient, record) = job.settings.window(period);
@@ -348,7 +349,7 @@ fn run(
         if let Err(e) = result {
             frame.cycles = sim.state.c;
             frame.history = Arc::new(sampler.history.iter().copied().collect());
-            return fail(frame, e.to_string(), frames);
+            return fail(frame, crate::tui::hints::error_text(&e), frames);
         }
         if let Some((start, _)) = &recorder
             && sim.state.c >= (start + record) as f64 - 1e-9
@@ -392,7 +393,7 @@ fn spectra(series: &TimeSeries, analyzer: &mut Option<SpectrumAnalyzer>) -> [Spe
     }
     let a = analyzer.as_mut().expect("analyzer planned");
     let spc = series.samples_per_cycle as f64;
-    [3, 5].map(|i| a.analyze(&series.column(i), spc))
+    [Stage::I, Stage::II].map(|s| a.analyze(&series.mesh_velocity(s), spc))
 }
 
 /// Report an error (e.g. the simulation diverged); the worker then waits for the next job.

@@ -97,7 +97,7 @@ fn run(job: &SweepJob, out: &Sender<SweepMsg>) {
             },
             Err(e) => SweepMsg::Failed {
                 generation: job.generation,
-                error: e.to_string(),
+                error: crate::tui::hints::error_text(&e),
             },
         };
         let failed = matches!(msg, SweepMsg::Failed { .. });

@@ -1,0 +1,33 @@
+//! The simulated dynamic-to-static mesh force ratio, what a designer compares with the ISO
+//! dynamic factor `K_v` (`stiffness::dynamic_factor`).
+
+use super::TimeSeries;
+use crate::model::{Contact, Model};
+use crate::solve::MeshSchedule;
+use crate::stage::{PerStage, Stage};
+
+/// The largest mesh force of each stage over the window divided by the static one:
+/// dimensionless force `kappa_j f(u_j - e_j; beta_j)` against the static `F_j / (kbar_j b1)`
+/// with `F_j` the stage's driver torque over its base radius (`F_1 = T_in / rb1`,
+/// `F_2 = T_in (z2/z1) / rb3`).
+pub fn mesh_force_ratio(model: &Model, series: &TimeSeries, phase: f64) -> PerStage<f64> {
+    let sched = MeshSchedule::new(model, phase);
+    let kbar = model.mean_stiffness();
+    let b1 = model.params.backlash_mm[Stage::I] * 1e-3;
+    model.teeth.map_stages(|stage, _| {
+        let j = stage.index();
+        let f_static =
+            model.driver_torque(stage) / model.gears[stage].driver.base_radius / (kbar[stage] * b1);
+        let beta = model.beta[stage];
+        let max = series
+            .samples
+            .iter()
+            .map(|s| {
+                let e = model.transmission_error(sched.mesh_states(s.cycles))[j];
+                let d = s.mesh_displacement(stage) - e;
+                s.kappa[j] * Contact::of(d, beta).force_arg(d, beta)
+            })
+            .fold(f64::MIN, f64::max);
+        max / f_static
+    })
+}
