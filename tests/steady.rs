@@ -203,9 +203,15 @@ fn shooting_needs_the_exact_engine() {
         steady: Steady::Auto,
         ..SolveSettings::default()
     };
-    let err = settings.validate().unwrap_err().to_string();
-    assert!(err.contains("steady-state mode = auto"), "{err}");
-    assert!(err.contains("--engine exact"), "{err}");
+    let err = settings.validate().unwrap_err();
+    assert!(err.to_string().contains("steady-state mode = auto"), "{err}");
+    // the library names the setting, the command line its flag
+    assert!(
+        err.hints()
+            .contains(&gearphase::error::Hint::Engine(Engine::Exact)),
+        "{err:?}"
+    );
+    assert!(!err.to_string().contains("--"), "{err}");
 }
 
 #[test]

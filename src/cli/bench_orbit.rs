@@ -2,6 +2,7 @@
 //! shooting from the static state against marching, (b) one whole branch over Omega 0.3-2.0,
 //! each beside the targets of the project's issue 14.
 
+use anyhow::Context;
 use serde::Serialize;
 
 use gearphase::measure::{POINCARE_TOLERANCE, poincare_period};
@@ -128,7 +129,7 @@ fn shoot_timing(
     let (t_shoot, (orbit, record)) = best_single(single, || {
         let mut map = PeriodMap::new(model, op, orbit_settings.period_multiple, solve)?;
         let orbit = shoot_on(&mut map, start, &orbit_settings)
-            .map_err(|e| anyhow::anyhow!("shooting at Omega {}: {e}", op.omega))?;
+            .with_context(|| format!("shooting at Omega {}", op.omega))?;
         let record = measure(&mut map, orbit.state)?;
         Ok((orbit, record))
     })?;
@@ -182,7 +183,7 @@ fn branch_timing(
             &settings,
             solve,
         )
-        .map_err(|e| anyhow::anyhow!("the ratio1 branch from Omega 0.3: {e}"))
+        .context("the ratio1 branch from Omega 0.3")
     })?;
     let check = against_marching(model, solve, &branch, if quick { 4 } else { 1 })?;
     let judged = cpu_seconds.unwrap_or(seconds);

@@ -7,6 +7,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use anyhow::Context;
 use clap::{ArgAction, Args};
 
 use gearphase::Model;
@@ -208,7 +209,7 @@ fn gear_sets(a: &CompareArgs) -> anyhow::Result<Vec<GearSet>> {
             );
         }
         params.name = name.clone();
-        let model = Model::new(&params).map_err(|e| anyhow::anyhow!("gear set {name}: {e}"))?;
+        let model = Model::new(&params).with_context(|| format!("gear set {name}"))?;
         out.push(GearSet {
             name,
             params,
@@ -241,7 +242,7 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     for s in &sets {
         let plan = a.grid.plan(&s.model, Mode::Independent)?;
         periodic_phase_grid(&plan.phases, s.model.phasing.phase_range())
-            .map_err(|e| anyhow::anyhow!("gear set {}: {e}", s.name))?;
+            .with_context(|| format!("gear set {}", s.name))?;
         plans.push(plan);
     }
     let pairs: Vec<(&Model, &SweepPlan)> = sets.iter().map(|s| &s.model).zip(&plans).collect();

@@ -42,12 +42,20 @@ pub fn flag_text(h: &Hint) -> String {
     }
 }
 
-/// Hints as one piece of advice: `a, or b, or c`.
+/// Hints as one piece of advice, `a, or b, or c`; a "use" said once (`use fewer points, or
+/// fewer --record-cycles`).
 pub fn advice(hints: &[Hint]) -> Option<String> {
     (!hints.is_empty()).then(|| {
         hints
             .iter()
-            .map(flag_text)
+            .enumerate()
+            .map(|(i, h)| {
+                let text = flag_text(h);
+                match text.strip_prefix("use ") {
+                    Some(rest) if i > 0 => rest.to_string(),
+                    _ => text,
+                }
+            })
             .collect::<Vec<_>>()
             .join(", or ")
     })

@@ -1,9 +1,10 @@
 //! What one run costs, checked before it starts: the integration steps and the memory an
-//! operating point and the settings imply. A run beyond the limits is refused with the option
-//! to change, instead of spinning for years or aborting on a failed allocation (docs/limits.md).
+//! operating point and the settings imply. A run beyond the limits is refused with the setting
+//! to change (its hints), instead of spinning for years or aborting on a failed allocation
+//! (docs/limits.md).
 
 use super::{Engine, OperatingPoint, SolveSettings};
-use crate::error::{Error, Result};
+use crate::error::{Error, Hint, Result};
 use crate::measure::Sample;
 use crate::model::Model;
 use crate::numfmt::{human_duration, num};
@@ -108,11 +109,12 @@ fn check_steps(
             num(op.omega),
             &format!(
                 "too small for this gear set: it needs {} integration steps per mesh cycle \
-                 (allowed: at most {}); use a larger Omega",
+                 (allowed: at most {})",
                 num(steps.round()),
                 num(MAX_STEPS_PER_CYCLE)
             ),
-        ));
+        )
+        .hinted([Hint::LargerOmega]));
     }
     let (transient, record) = settings.window(period);
     let seconds = (transient + record) as f64 * steps * BOUND_SECONDS_PER_STEP;
@@ -125,12 +127,9 @@ fn check_steps(
                 num(op.omega),
                 human_duration(seconds)
             ),
-            &format!(
-                "too long: the limit is {}; use fewer --transient-cycles/--record-cycles or a \
-                 larger Omega",
-                human_duration(MAX_RUN_SECONDS)
-            ),
-        ));
+            &format!("too long: the limit is {}", human_duration(MAX_RUN_SECONDS)),
+        )
+        .hinted([Hint::ShorterRun, Hint::LargerOmega]));
     }
     Ok(())
 }
@@ -149,12 +148,9 @@ fn check_memory(model: &Model, settings: &SolveSettings) -> Result<()> {
                 settings.samples_per_cycle,
                 gib(bytes)
             ),
-            &format!(
-                "too large: the limit is {}; use fewer --record-cycles or --samples-per-cycle, \
-                 or raise the limit with {MEMORY_LIMIT_VAR}=GIB",
-                gib(limit)
-            ),
-        ));
+            &format!("too large: the limit is {}", gib(limit)),
+        )
+        .hinted([Hint::SmallerRecord, Hint::MemoryLimit]));
     }
     Ok(())
 }

@@ -17,7 +17,7 @@ pub use stiffness_trace::{MeshStiffnessSample, StiffnessSample};
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Hint, Result};
 use crate::measure::{Recorder, SteadyState};
 use crate::model::{Contact, Model};
 
@@ -138,9 +138,9 @@ impl SolveSettings {
             return Err(Error::invalid(
                 "steady-state mode",
                 self.steady,
-                "shoot and auto use the exact engine's period map: use --engine exact, or \
-                 --steady march with --engine rk",
-            ));
+                "shoot and auto use the exact engine's period map",
+            )
+            .hinted([Hint::Engine(Engine::Exact), Hint::SteadyMode(Steady::March)]));
         }
         if let Some(y) = self.initial
             && y.iter()

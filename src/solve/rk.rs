@@ -5,8 +5,8 @@
 
 use super::observer::{Observer, Segment};
 use super::schedule::{MeshSchedule, Stretch};
-use super::{Propagator, SimState, cancel, check_finite};
-use crate::error::{Error, Result};
+use super::{Engine, Propagator, SimState, cancel, check_finite};
+use crate::error::{Error, Hint, Result};
 use crate::model::{Contact, Model};
 
 /// Crossings located in one step before the step is accepted as it is (grazing guard).
@@ -58,16 +58,18 @@ pub fn check_step(model: &Model, omega: f64, steps: u32) -> Result<()> {
         "steps_per_cycle",
         steps,
         &format!(
-            "at Omega = {omega} a Runge-Kutta step is {:.3} time units, and the fastest mode \
-             (|lambda| = {:.3}) needs |lambda| h <= {RK4_STABILITY_RADIUS} to stay inside RK4's \
-             stability region: use at least {} steps per cycle (--steps-per-cycle; {} for an \
-             accurate RMS), or the exact engine",
-            h,
-            rate,
-            steps_at(rate, omega, RK4_STABILITY_RADIUS),
-            steps_at(rate, omega, RK4_RESOLVED),
+            "at Omega = {omega} a Runge-Kutta step is {h:.3} time units, and the fastest mode \
+             (|lambda| = {rate:.3}) needs |lambda| h <= {RK4_STABILITY_RADIUS} to stay inside \
+             RK4's stability region"
         ),
-    ))
+    )
+    .hinted([
+        Hint::StepsPerCycle {
+            min: steps_at(rate, omega, RK4_STABILITY_RADIUS),
+            accurate: steps_at(rate, omega, RK4_RESOLVED),
+        },
+        Hint::Engine(Engine::Exact),
+    ]))
 }
 
 /// The stiffness over one piece: its level, or the mesh curve (`tvms = "curve"`) with the

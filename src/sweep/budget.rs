@@ -3,7 +3,7 @@
 use serde::Serialize;
 
 use super::plan::SweepPlan;
-use crate::error::{Error, Result};
+use crate::error::{Error, Hint, Result};
 use crate::solve::cost::{SECONDS_PER_RK_STEP, record_memory_bytes};
 use crate::solve::{Engine, SolveSettings};
 
@@ -106,7 +106,7 @@ impl Budget {
         }
     }
 
-    /// Refuse the sweep when it exceeds the limits (unless `force`).
+    /// Refuse the sweep when it exceeds the limits (unless `force`, [`Hint::Force`]).
     pub fn check(&self, force: bool) -> Result<()> {
         if force {
             return Ok(());
@@ -122,12 +122,12 @@ impl Budget {
                     self.memory_bytes as f64 / (1u64 << 30) as f64
                 ),
                 &format!(
-                    "too large: the limit is {} and {} GiB; use fewer points, shorter \
-                     --transient-cycles/--record-cycles, or --force to run it anyway",
+                    "too large: the limit is {} and {} GiB",
                     human_duration(MAX_WALL_SECONDS),
                     MAX_MEMORY_BYTES >> 30
                 ),
-            ));
+            )
+            .hinted([Hint::FewerPoints, Hint::ShorterRun, Hint::Force]));
         }
         Ok(())
     }

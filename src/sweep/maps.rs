@@ -6,7 +6,7 @@ use serde::ser::SerializeStruct;
 use serde::{Serialize, Serializer};
 
 use super::plan::{Direction, SweepRow};
-use crate::error::{Error, Result};
+use crate::error::{Error, Hint, Result};
 use crate::measure::{PhaseWorth, Verdict};
 use crate::stage::Stage;
 
@@ -77,9 +77,10 @@ pub fn periodic_phase_grid(phases: &[f64], range: f64) -> Result<Vec<usize>> {
                 phases[phases.len() - 1]
             ),
             &format!(
-                "optimal phases need at least 3 evenly spaced phases over the complete phasing range [0, {range}); use --phase full:N"
+                "optimal phases need at least 3 evenly spaced phases over the complete phasing range [0, {range})"
             ),
-        ));
+        )
+        .hinted([Hint::FullPhaseRange]));
     }
     Ok((0..n).collect())
 }

@@ -71,7 +71,7 @@ impl Axis {
             return Err(Error::invalid(
                 name,
                 format!("'{text}'"),
-                "the speed must be > 0 everywhere (e.g. --omega 0.1:2.5:121)",
+                "the speed must be > 0 everywhere (e.g. 0.1:2.5:121)",
             ));
         }
         Ok(axis)
@@ -150,7 +150,7 @@ pub fn parse_axis(name: &str, text: &str, allow_full: bool) -> Result<Axis> {
             }
             if points > 1 && end <= start {
                 return Err(bad(&format!(
-                    "the end {} must be greater than the start {} (the sweep direction is chosen with --continuation, not by the range)",
+                    "the end {} must be greater than the start {} (the sweep direction is the continuation's, not the range's)",
                     crate::numfmt::num(end),
                     crate::numfmt::num(start)
                 )));

@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use super::grid::{GridCell, run_grid};
 use super::multistart::{distinct_states, spread_initial_states};
 use super::plan::{Direction, Distinctness, Mode, SweepPlan, SweepRow};
-use crate::error::{Error, Result};
+use crate::error::{Error, Hint, Result};
 use crate::measure::{SteadyState, steady_verdict};
 use crate::model::Model;
 use crate::orbit::{SteadyPath, steady_state_with};
@@ -80,8 +80,9 @@ fn index_rows(plan: &SweepPlan, mut rows: Vec<SweepRow>) -> Result<Vec<SweepRow>
         Error::invalid(
             "resume",
             what,
-            "the partial results were written for a different grid or mode; delete them or rerun without --resume",
+            "the partial results were written for a different grid or mode",
         )
+        .hinted([Hint::StartAfresh])
     };
     for r in &mut rows {
         r.i_omega = *om
