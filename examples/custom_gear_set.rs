@@ -25,7 +25,7 @@ fn main() -> gearphase::Result<()> {
     let settings = SolveSettings::default();
     println!("Omega   RMS u1'   RMS u3'   stage I / stage II       periodic");
     for omega in [0.4, 0.6, 0.8, 1.0] {
-        let ss = steady_state(&model, OperatingPoint::new(omega, 0.0), &settings)?;
+        let ss = steady_state(&model, OperatingPoint::new(omega, 0.0), &settings)?.state;
         println!(
             "{omega:<7} {:<9.5} {:<9.5} {:<24} {}",
             ss.rms[Stage::I],

@@ -3,14 +3,14 @@
 //!
 //! `cargo run --release --example phase_sweep`
 
-use std::sync::atomic::AtomicBool;
+use gearphase::solve::Cancel;
 
 use gearphase::sweep::{GridCell, phase_sweep};
 use gearphase::{GearTrainParams, Model, SolveSettings};
 
 fn main() -> gearphase::Result<()> {
     let model = Model::new(&GearTrainParams::preset("ratio1")?)?;
-    let cancel = AtomicBool::new(false);
+    let cancel = Cancel::new();
     let quiet = |_: &GridCell, _: usize, _: usize| {};
     let omega = 0.6;
     let sweep = phase_sweep(

@@ -95,9 +95,9 @@ mod tests {
 
     use crate::measure::{Impact, Verdict};
     use crate::orbit::Critical;
-    use crate::orbit::SteadyPath;
     use crate::params::ContactRatioMode;
     use crate::solve::{Engine, RmsMethod, Steady};
+    use crate::steady::SteadyPath;
     use crate::stiffness::{StiffnessMethod, Tvms};
     use crate::sweep::{Continuation, Direction};
 

@@ -4,8 +4,8 @@
 mod cli_support;
 use cli_support::assert_ok;
 
+use gearphase::solve::Cancel;
 use std::process::Command;
-use std::sync::atomic::AtomicBool;
 
 use gearphase::measure::{POINCARE_TOLERANCE, poincare_period};
 use gearphase::orbit::continuation::{
@@ -22,7 +22,7 @@ fn ratio1() -> Model {
 /// The branch through the marched steady state at `range[0]` (phi = 0).
 fn branch(m: &Model, range: [f64; 2], s: &SolveSettings) -> Branch {
     let op = OperatingPoint::new(range[0], 0.0);
-    let start = steady_state(m, op, s).unwrap().poincare[0];
+    let start = steady_state(m, op, s).unwrap().state.poincare[0];
     let settings = BranchSettings::default();
     continue_branch(m, op, Parameter::Omega, range, start, &settings, s).unwrap()
 }
@@ -52,7 +52,7 @@ fn march(m: &Model, omegas: &[f64], d: Continuation, initial: Option<[f64; 6]>) 
         ..SolveSettings::default()
     };
     let none = |_: &[SweepRow], _: u64, _: u64| {};
-    run_sweep(m, &plan, &s, Vec::new(), &AtomicBool::new(false), &none).unwrap()
+    run_sweep(m, &plan, &s, Vec::new(), &Cancel::new(), &none).unwrap()
 }
 
 /// ratio1, phi 0, Omega 0.8 down to 0.68: the branch through the marched orbit at 0.8 folds
@@ -135,7 +135,9 @@ fn period_doubling_where_marching_doubles_its_period() {
     let m = ratio1();
     let s = SolveSettings::default();
     let period = |w: f64| {
-        let st = steady_state(&m, OperatingPoint::new(w, 0.0), &s).unwrap();
+        let st = steady_state(&m, OperatingPoint::new(w, 0.0), &s)
+            .unwrap()
+            .state;
         (poincare_period(&st.poincare, POINCARE_TOLERANCE), st.rms[0])
     };
     let (p_lo, _) = period(0.78);
@@ -269,13 +271,15 @@ fn continuation_in_phase_ends_on_the_marched_orbit() {
     let m = ratio1();
     let s = SolveSettings::default();
     let op = OperatingPoint::new(1.1, 0.1);
-    let start = steady_state(&m, op, &s).unwrap().poincare[0];
+    let start = steady_state(&m, op, &s).unwrap().state.poincare[0];
     let settings = BranchSettings::default();
     let b = continue_branch(&m, op, Parameter::Phase, [0.1, 0.3], start, &settings, &s).unwrap();
     assert_eq!(b.end, BranchEnd::RangeEnd);
     let last = b.points.last().unwrap();
     assert!((last.point.phase - 0.3).abs() < 1e-12 && last.point.omega == 1.1);
-    let marched = steady_state(&m, OperatingPoint::new(1.1, 0.3), &s).unwrap();
+    let marched = steady_state(&m, OperatingPoint::new(1.1, 0.3), &s)
+        .unwrap()
+        .state;
     assert!(
         (last.rms[0] - marched.rms[0]).abs() < 1e-6 * marched.rms[0],
         "branch {} marching {}",
@@ -294,7 +298,7 @@ fn omega_derivative_is_the_derivative_of_the_period_map() {
     let s = SolveSettings::default();
     for omega in [0.8, 0.5, 1.3] {
         let op = OperatingPoint::new(omega, 0.0);
-        let y = steady_state(&m, op, &s).unwrap().poincare[0];
+        let y = steady_state(&m, op, &s).unwrap().state.poincare[0];
         let image = PeriodMap::new(&m, op, 1, &s)
             .unwrap()
             .with_monodromy(y)

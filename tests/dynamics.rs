@@ -51,7 +51,9 @@ fn constant_stiffness_te_response_matches_closed_form() {
             engine,
             ..SolveSettings::default()
         };
-        let s = steady_state(&model, OperatingPoint::new(omega, phi), &settings).unwrap();
+        let s = steady_state(&model, OperatingPoint::new(omega, phi), &settings)
+            .unwrap()
+            .state;
         check_closed_form(&model, omega, &s);
     }
 }
@@ -163,8 +165,8 @@ fn rk_error_falls_sixteenfold_when_the_step_halves() {
 fn halving_the_step_on_a_backlash_case_changes_rms_little() {
     let model = Model::new(&GearTrainParams::preset("ratio1").unwrap()).unwrap();
     let op = OperatingPoint::new(0.8, 0.1);
-    let a = steady_state(&model, op, &settings(128)).unwrap();
-    let b = steady_state(&model, op, &settings(256)).unwrap();
+    let a = steady_state(&model, op, &settings(128)).unwrap().state;
+    let b = steady_state(&model, op, &settings(256)).unwrap().state;
     assert_ne!(
         a.impact[0],
         gearphase::measure::Impact::None,
@@ -284,13 +286,15 @@ fn phases_a_range_apart_give_the_same_steady_state() {
         OperatingPoint::new(1.2, 0.1),
         &SolveSettings::default(),
     )
-    .unwrap();
+    .unwrap()
+    .state;
     let b = steady_state(
         &model,
         OperatingPoint::new(1.2, 0.6),
         &SolveSettings::default(),
     )
-    .unwrap();
+    .unwrap()
+    .state;
     assert_eq!(a.rms, b.rms);
     assert!((b.phase_canonical - 0.1).abs() < 1e-12);
 }
@@ -302,7 +306,9 @@ fn sampled_series_is_consistent_with_rms() {
         keep_series: true,
         ..SolveSettings::default()
     };
-    let r = steady_state(&model, OperatingPoint::new(0.5, 0.0), &s).unwrap();
+    let r = steady_state(&model, OperatingPoint::new(0.5, 0.0), &s)
+        .unwrap()
+        .state;
     let series = r.series.as_ref().unwrap();
     assert_eq!(series.samples.len() as u64, r.record_cycles * 512);
     let rms = gearphase::measure::rms_about_mean(&series.mesh_velocity(gearphase::stage::Stage::I));
@@ -379,12 +385,16 @@ fn rk_refuses_unstable_steps_and_the_steps_it_names_converge() {
     };
     let op = OperatingPoint::new(0.003, 0.0);
     match Simulation::new(&m, op, &rk(512)) {
-        Err(Error::InvalidParameter { param, allowed, .. }) => {
+        Err(Error::InvalidParameter { param, hints, .. }) => {
             assert_eq!(param, "steps_per_cycle");
             let need = steps_for(&m, 0.003, RK4_STABILITY_RADIUS);
+            // the hint names the steps the stability region needs and those for an accurate RMS
             assert!(
-                allowed.contains(&format!("at least {need} steps")),
-                "{allowed}"
+                hints.iter().any(|h| matches!(
+                    h,
+                    gearphase::error::Hint::StepsPerCycle { min, .. } if *min == need
+                )),
+                "{hints:?}"
             );
         }
         Err(e) => panic!("wrong error: {e}"),
@@ -394,7 +404,7 @@ fn rk_refuses_unstable_steps_and_the_steps_it_names_converge() {
     assert!(Simulation::new(&m, op, &rk(need)).is_ok());
     assert!(Simulation::new(&m, op, &rk(need - 1)).is_err());
     // the grid runner refuses before any work
-    let cancel = std::sync::atomic::AtomicBool::new(false);
+    let cancel = gearphase::solve::Cancel::new();
     let r = gearphase::sweep::run_grid(
         &m,
         &[OperatingPoint::new(0.8, 0.0), op],
@@ -406,7 +416,7 @@ fn rk_refuses_unstable_steps_and_the_steps_it_names_converge() {
     // resolved steps at Omega 0.01 agree with the exact engine
     let op = OperatingPoint::new(0.01, 0.0);
     let steps = steps_for(&m, 0.01, RK4_RESOLVED) as u32;
-    let a = steady_state(&m, op, &rk(steps)).unwrap();
+    let a = steady_state(&m, op, &rk(steps)).unwrap().state;
     let b = steady_state(
         &m,
         op,
@@ -415,7 +425,8 @@ fn rk_refuses_unstable_steps_and_the_steps_it_names_converge() {
             ..rk(steps)
         },
     )
-    .unwrap();
+    .unwrap()
+    .state;
     for j in 0..2 {
         let rel = (a.rms[j] - b.rms[j]).abs() / b.rms[j];
         assert!(rel < 1e-3, "stage {}: {rel:.2e} at {steps} steps", j + 1);

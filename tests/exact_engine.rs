@@ -87,9 +87,15 @@ fn exact_matches_converged_rk_across_impact_regimes() {
     let mut seen = Vec::new();
     for (name, m, omega, phase, impact) in cases {
         let op = OperatingPoint::new(omega, phase);
-        let rk = steady_state(&m, op, &settings(Engine::Rk, 256)).unwrap();
-        let rk2 = steady_state(&m, op, &settings(Engine::Rk, 512)).unwrap();
-        let ex = steady_state(&m, op, &settings(Engine::Exact, 512)).unwrap();
+        let rk = steady_state(&m, op, &settings(Engine::Rk, 256))
+            .unwrap()
+            .state;
+        let rk2 = steady_state(&m, op, &settings(Engine::Rk, 512))
+            .unwrap()
+            .state;
+        let ex = steady_state(&m, op, &settings(Engine::Exact, 512))
+            .unwrap()
+            .state;
         for j in 0..2 {
             let conv = rel(rk.rms[j], rk2.rms[j]);
             let diff = rel(ex.rms[j], rk2.rms[j]);
@@ -150,7 +156,9 @@ fn exact_engine_matches_independent_oracle_to_1e9() {
         let m = Model::new(&params).unwrap();
         for p in set.points {
             let op = OperatingPoint::new(p.omega, p.phase);
-            let s = steady_state(&m, op, &SolveSettings::default()).unwrap();
+            let s = steady_state(&m, op, &SolveSettings::default())
+                .unwrap()
+                .state;
             let e = rel(s.rms[0], p.rms_u1_dot).max(rel(s.rms[1], p.rms_u3_dot));
             assert_eq!(
                 s.impact, p.impact,
@@ -184,7 +192,9 @@ fn round_off_in_the_initial_state_stays_round_off() {
     })
     .unwrap();
     let op = OperatingPoint::new(0.5, 1.0 / 82.0);
-    let base = steady_state(&m, op, &SolveSettings::default()).unwrap();
+    let base = steady_state(&m, op, &SolveSettings::default())
+        .unwrap()
+        .state;
     for eps in [1e-15, 1e-13, 1e-11] {
         let mut y = m.static_state();
         y[0] *= 1.0 + eps;
@@ -192,7 +202,7 @@ fn round_off_in_the_initial_state_stays_round_off() {
             initial: Some(y),
             ..SolveSettings::default()
         };
-        let s = steady_state(&m, op, &settings).unwrap();
+        let s = steady_state(&m, op, &settings).unwrap().state;
         let d = rel(s.rms[0], base.rms[0]).max(rel(s.rms[1], base.rms[1]));
         assert!(d < 1e-12, "nudge {eps:e}: {d:.1e}");
     }
@@ -213,7 +223,9 @@ fn exact_rms_integrals_agree_with_uniform_samples() {
     ];
     for (m, omega) in cases {
         let op = OperatingPoint::new(omega, 0.0);
-        let sampled = steady_state(&m, op, &SolveSettings::default()).unwrap();
+        let sampled = steady_state(&m, op, &SolveSettings::default())
+            .unwrap()
+            .state;
         let exact = steady_state(
             &m,
             op,
@@ -222,7 +234,8 @@ fn exact_rms_integrals_agree_with_uniform_samples() {
                 ..SolveSettings::default()
             },
         )
-        .unwrap();
+        .unwrap()
+        .state;
         let fine = steady_state(
             &m,
             op,
@@ -231,7 +244,8 @@ fn exact_rms_integrals_agree_with_uniform_samples() {
                 ..SolveSettings::default()
             },
         )
-        .unwrap();
+        .unwrap()
+        .state;
         for j in 0..2 {
             let d = rel(exact.rms[j], sampled.rms[j]);
             let d_fine = rel(exact.rms[j], fine.rms[j]);
@@ -262,7 +276,9 @@ fn grazing_contact_does_not_chatter() {
     let omega = 0.7;
     let at = |te_mm: f64| model("ratio1", |p| p.te_amplitude_mm = [te_mm, 0.0].into());
     let impact_at = |torque: f64| {
-        let s = steady_state(&at(torque), OperatingPoint::new(omega, 0.0), &short()).unwrap();
+        let s = steady_state(&at(torque), OperatingPoint::new(omega, 0.0), &short())
+            .unwrap()
+            .state;
         s.impact[0]
     };
     let (mut lo, mut hi) = (1e-6, 0.05);
@@ -292,7 +308,9 @@ fn grazing_contact_does_not_chatter() {
             per_cycle <= 4.0,
             "chattering: {per_cycle} crossings per cycle"
         );
-        let ex = steady_state(&m, OperatingPoint::new(omega, 0.0), &st).unwrap();
+        let ex = steady_state(&m, OperatingPoint::new(omega, 0.0), &st)
+            .unwrap()
+            .state;
         eprintln!(
             "  exact {:?} {:?} periodic {} ({:.1e})",
             ex.rms, ex.impact, ex.periodic, ex.halves_difference
@@ -306,7 +324,8 @@ fn grazing_contact_does_not_chatter() {
                 ..st.clone()
             },
         )
-        .unwrap();
+        .unwrap()
+        .state;
         assert_close(&ex.rms, &rk.rms, 1e-6, "exact vs RK");
     }
 }
@@ -372,7 +391,7 @@ fn closed_form_sample_sums_equal_sample_by_sample() {
             keep_series: true,
             ..SolveSettings::default()
         };
-        let s = steady_state(m, op, &settings).unwrap();
+        let s = steady_state(m, op, &settings).unwrap().state;
         let samples = &s.series.as_ref().unwrap().samples;
         assert_eq!(
             samples.len() as u64,
@@ -408,8 +427,8 @@ fn closed_form_sample_sums_equal_sample_by_sample() {
 /// the points of one Omega; each point's result is still the one of its own run, to the bit.
 #[test]
 fn shared_omega_parts_leave_every_point_as_it_was() {
+    use gearphase::solve::Cancel;
     use gearphase::sweep::{GridCell, run_grid};
-    use std::sync::atomic::AtomicBool;
     for m in [
         model("ratio2", |_| {}),
         model("ratio3", |p| p.te_amplitude_mm = [0.005, 0.003].into()),
@@ -429,9 +448,9 @@ fn shared_omega_parts_leave_every_point_as_it_was() {
             })
             .collect();
         let none = |_: &GridCell, _: usize, _: usize| {};
-        let cells = run_grid(&m, &points, &settings, &AtomicBool::new(false), &none).unwrap();
+        let cells = run_grid(&m, &points, &settings, &Cancel::new(), &none).unwrap();
         for (cell, op) in cells.iter().zip(&points) {
-            let alone = steady_state(&m, *op, &settings).unwrap();
+            let alone = steady_state(&m, *op, &settings).unwrap().state;
             assert_eq!(cell.rms, alone.rms, "{op:?}");
         }
     }
@@ -495,7 +514,7 @@ fn a_tiny_vibration_keeps_its_rms_digits() {
         keep_series: true,
         ..settings(Engine::Exact, 512)
     };
-    let s = steady_state(&m, op, &exact).unwrap();
+    let s = steady_state(&m, op, &exact).unwrap().state;
     let series = s.series.as_ref().unwrap();
     for (j, stage) in [Stage::I, Stage::II].into_iter().enumerate() {
         let v = series.mesh_velocity(stage);
@@ -505,7 +524,9 @@ fn a_tiny_vibration_keeps_its_rms_digits() {
         assert!(rel(s.rms[j], sd) < 1e-6, "stage {j}: {} vs {sd}", s.rms[j]);
     }
     assert!(s.periodic, "halves differ by {:e}", s.halves_difference);
-    let rk = steady_state(&m, op, &settings(Engine::Rk, 512)).unwrap();
+    let rk = steady_state(&m, op, &settings(Engine::Rk, 512))
+        .unwrap()
+        .state;
     let closed = steady_state(
         &m,
         op,
@@ -514,7 +535,8 @@ fn a_tiny_vibration_keeps_its_rms_digits() {
             ..settings(Engine::Exact, 512)
         },
     )
-    .unwrap();
+    .unwrap()
+    .state;
     assert_close(&s.rms, &rk.rms, 1e-5, "sampled vs RK");
     assert_close(&closed.rms, &s.rms, 1e-4, "integrated vs sampled");
 }

@@ -47,7 +47,8 @@ fn rk_reference_matches_independent_oracle() {
                     ..SolveSettings::default()
                 },
             )
-            .unwrap();
+            .unwrap()
+            .state;
             let e1 = (s.rms[0] - p.rms_u1_dot).abs() / p.rms_u1_dot;
             let e3 = (s.rms[1] - p.rms_u3_dot).abs() / p.rms_u3_dot;
             eprintln!(

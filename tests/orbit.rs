@@ -13,7 +13,7 @@ use gearphase::measure::Impact;
 use gearphase::model::Contact;
 use gearphase::model::Model;
 use gearphase::orbit::{
-    Critical, Orbit, OrbitError, OrbitSettings, PeriodMap, measure, scaled_residual, shoot_on,
+    Critical, Orbit, OrbitError, OrbitSettings, PeriodMap, measure, scaled_residual,
 };
 use gearphase::solve::{MeshSchedule, Observer, Segment, Simulation};
 use gearphase::{GearTrainParams, OperatingPoint, SolveSettings, steady_state};
@@ -43,6 +43,7 @@ fn linear_matrix(model: &Model, d: [f64; 3]) -> Matrix6<f64> {
 fn marched_start(model: &Model, op: OperatingPoint) -> [f64; 6] {
     steady_state(model, op, &SolveSettings::default())
         .unwrap()
+        .state
         .poincare[0]
 }
 
@@ -53,7 +54,7 @@ fn orbit_at(model: &Model, omega: f64, k: u32, start: [f64; 6]) -> (Orbit, Perio
         period_multiple: k,
         ..OrbitSettings::default()
     };
-    let orbit = shoot_on(&mut map, start, &settings).unwrap();
+    let orbit = map.shoot(start, &settings).unwrap();
     (orbit, map)
 }
 
@@ -264,7 +265,7 @@ fn a_stable_orbit_is_where_marching_settles() {
         initial: Some(orbit.state),
         ..SolveSettings::default()
     };
-    let marched = steady_state(&model, op, &from_orbit).unwrap();
+    let marched = steady_state(&model, op, &from_orbit).unwrap().state;
     for j in 0..2 {
         let rel = (marched.rms[j] - on_orbit.rms[j]).abs() / on_orbit.rms[j];
         assert!(rel <= 1e-8, "stage {j}: {rel:e}");
@@ -272,7 +273,9 @@ fn a_stable_orbit_is_where_marching_settles() {
     for p in &marched.poincare {
         assert!(scaled_residual(&orbit.state, p) <= 1e-8, "{p:?}");
     }
-    let settled = steady_state(&model, op, &SolveSettings::default()).unwrap();
+    let settled = steady_state(&model, op, &SolveSettings::default())
+        .unwrap()
+        .state;
     for j in 0..2 {
         let rel = (settled.rms[j] - on_orbit.rms[j]).abs() / on_orbit.rms[j];
         assert!(rel <= 1e-6, "stage {j}: marching from static {rel:e}");
@@ -302,7 +305,9 @@ fn period_doubled_ratio1_at_omega_0_8() {
     let mut map1 = PeriodMap::new(&model, op, 1, &SolveSettings::default()).unwrap();
     let half = map1.map(two.state).unwrap();
     assert!(scaled_residual(&two.state, &half) > 1e-3);
-    let marched = steady_state(&model, op, &SolveSettings::default()).unwrap();
+    let marched = steady_state(&model, op, &SolveSettings::default())
+        .unwrap()
+        .state;
     let rec = measure(&mut map2, two.state).unwrap();
     for j in 0..2 {
         let rel = (marched.rms[j] - rec.rms[j]).abs() / rec.rms[j];
@@ -333,7 +338,7 @@ fn grazing_is_reported_with_its_place() {
         grazing_velocity: 1e3,
         ..OrbitSettings::default()
     };
-    match shoot_on(&mut map, model.static_state(), &settings) {
+    match map.shoot(model.static_state(), &settings) {
         Err(OrbitError::Grazing {
             stage,
             cycles,
@@ -356,7 +361,9 @@ fn bad_settings_are_refused() {
     let zero = PeriodMap::new(&model, op, 0, &SolveSettings::default());
     assert!(zero.err().unwrap().to_string().contains("period_multiple"));
     let mut map = PeriodMap::new(&model, op, 1, &SolveSettings::default()).unwrap();
-    let err = shoot_on(&mut map, [f64::NAN; 6], &OrbitSettings::default()).unwrap_err();
+    let err = map
+        .shoot([f64::NAN; 6], &OrbitSettings::default())
+        .unwrap_err();
     assert!(err.to_string().contains("orbit start state"), "{err}");
 }
 
@@ -443,11 +450,7 @@ fn the_onset_of_contact_loss_is_a_reported_graze() {
         let mid = 0.5 * (lo + hi);
         let op = OperatingPoint::new(mid, 0.0);
         let mut map = PeriodMap::new(&model, op, 1, &SolveSettings::default()).unwrap();
-        match shoot_on(
-            &mut map,
-            marched_start(&model, op),
-            &OrbitSettings::default(),
-        ) {
+        match map.shoot(marched_start(&model, op), &OrbitSettings::default()) {
             Ok(o) if o.slowest_crossing.is_some() => {
                 (lo, moduli.0) = (mid, o.floquet.max_modulus())
             }

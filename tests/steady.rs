@@ -7,8 +7,8 @@ use cli_support::{gearphase, json};
 use gearphase::stage::PerStage;
 
 use gearphase::model::Model;
-use gearphase::orbit::{SteadyOutcome, SteadyPath, steady_state_with};
 use gearphase::solve::{Engine, Steady};
+use gearphase::steady::{SteadyOutcome, SteadyPath};
 use gearphase::sweep::{Direction, SweepRow, parse_csv, sweep_header, write_csv};
 use gearphase::{GearTrainParams, OperatingPoint, SolveSettings, steady_state};
 
@@ -21,7 +21,7 @@ fn with(model: &Model, omega: f64, steady: Steady) -> SteadyOutcome {
         steady,
         ..SolveSettings::default()
     };
-    steady_state_with(model, OperatingPoint::new(omega, 0.0), &settings).unwrap()
+    steady_state(model, OperatingPoint::new(omega, 0.0), &settings).unwrap()
 }
 
 fn marched(model: &Model, omega: f64) -> gearphase::measure::SteadyState {
@@ -31,6 +31,7 @@ fn marched(model: &Model, omega: f64) -> gearphase::measure::SteadyState {
         &SolveSettings::default(),
     )
     .unwrap()
+    .state
 }
 
 fn assert_same_rms(a: &PerStage<f64>, b: &PerStage<f64>, tol: f64) {
@@ -129,12 +130,14 @@ fn auto_fallback_continues_marchings_own_trajectory() {
         (0.64, 0.11538461538461539, "did not come close"),
     ] {
         let op = OperatingPoint::new(omega, phase);
-        let march = steady_state(&model, op, &SolveSettings::default()).unwrap();
+        let march = steady_state(&model, op, &SolveSettings::default())
+            .unwrap()
+            .state;
         let settings = SolveSettings {
             steady: Steady::Auto,
             ..SolveSettings::default()
         };
-        let auto = steady_state_with(&model, op, &settings).unwrap();
+        let auto = steady_state(&model, op, &settings).unwrap();
         assert_eq!(auto.path, SteadyPath::AutoMarch, "Omega {omega}");
         let why = auto.fallback.unwrap();
         assert!(why.contains(reason), "Omega {omega}: {why}");
@@ -165,12 +168,12 @@ fn auto_shot_cells_are_the_attractor_a_long_march_settles_on() {
     for omega in [0.12, 1.68] {
         for j in 0..8 {
             let op = OperatingPoint::new(omega, j as f64 / 16.0);
-            let got = steady_state_with(&model, op, &auto).unwrap();
+            let got = steady_state(&model, op, &auto).unwrap();
             if got.path != SteadyPath::AutoShoot {
                 continue;
             }
             shot += 1;
-            let reference = steady_state(&model, op, &long).unwrap();
+            let reference = steady_state(&model, op, &long).unwrap().state;
             assert_same_rms(&got.state.rms, &reference.rms, 1e-6);
             let period = gearphase::measure::poincare_period(&reference.poincare, 1e-5).unwrap();
             let orbit = got.orbit.unwrap();
@@ -204,7 +207,10 @@ fn shooting_needs_the_exact_engine() {
         ..SolveSettings::default()
     };
     let err = settings.validate().unwrap_err();
-    assert!(err.to_string().contains("steady-state mode = auto"), "{err}");
+    assert!(
+        err.to_string().contains("steady-state mode = auto"),
+        "{err}"
+    );
     // the library names the setting, the command line its flag
     assert!(
         err.hints()

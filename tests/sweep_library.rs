@@ -1,6 +1,6 @@
 //! Frequency sweeps against single steady-state calls, continuation branches and several starts.
 
-use std::sync::atomic::AtomicBool;
+use gearphase::solve::Cancel;
 
 use gearphase::sweep::{
     Continuation, Direction, Distinctness, Mode, SweepPlan, SweepRow, parse_csv, run_sweep,
@@ -25,7 +25,7 @@ fn short() -> SolveSettings {
 
 fn run(m: &Model, plan: &SweepPlan, s: &SolveSettings) -> Vec<SweepRow> {
     let none = |_: &[SweepRow], _: u64, _: u64| {};
-    run_sweep(m, plan, s, Vec::new(), &AtomicBool::new(false), &none).unwrap()
+    run_sweep(m, plan, s, Vec::new(), &Cancel::new(), &none).unwrap()
 }
 
 #[test]
@@ -46,7 +46,9 @@ fn independent_rows_equal_single_steady_state_calls_and_cover_the_grid_once() {
                 .filter(|r| r.omega == *w && r.phi == *p)
                 .collect();
             assert_eq!(hits.len(), 1, "point ({w}, {p}) must appear once");
-            let single = steady_state(&m, OperatingPoint::new(*w, *p), &s).unwrap();
+            let single = steady_state(&m, OperatingPoint::new(*w, *p), &s)
+                .unwrap()
+                .state;
             assert_eq!(hits[0].rms[0].to_bits(), single.rms[0].to_bits());
             assert_eq!(hits[0].rms[1].to_bits(), single.rms[1].to_bits());
             assert_eq!(hits[0].impact, single.impact);
@@ -91,7 +93,8 @@ fn continuation_starts_each_omega_from_the_previous_final_state() {
                 ..s.clone()
             },
         )
-        .unwrap();
+        .unwrap()
+        .state;
         let row = rows.iter().find(|r| r.omega == w).unwrap();
         assert_eq!(row.direction, Direction::Down);
         assert_eq!(row.rms[0].to_bits(), st.rms[0].to_bits());
@@ -159,7 +162,9 @@ fn up_and_down_branches_agree_off_the_jump_differ_on_it_and_several_starts_find_
 fn distinct_states_need_a_difference_beyond_the_tolerance() {
     let m = model("ratio1");
     let s = short();
-    let st = steady_state(&m, OperatingPoint::new(1.0, 0.0), &s).unwrap();
+    let st = steady_state(&m, OperatingPoint::new(1.0, 0.0), &s)
+        .unwrap()
+        .state;
     let tol = Distinctness::default();
     assert!(gearphase::sweep::same_steady_state(&st, &st, &tol));
     let mut other = st.clone();
@@ -178,7 +183,6 @@ fn distinct_states_need_a_difference_beyond_the_tolerance() {
 #[test]
 fn cancelled_sweeps_resume_to_the_uninterrupted_result() {
     use std::sync::Mutex;
-    use std::sync::atomic::Ordering;
     let m = model("ratio1");
     let s = short();
     for mode in [
@@ -195,13 +199,13 @@ fn cancelled_sweeps_resume_to_the_uninterrupted_result() {
             mode,
         };
         let full = run(&m, &plan, &s);
-        let cancel = AtomicBool::new(false);
+        let cancel = Cancel::new();
         let kept = Mutex::new(Vec::new());
         let sink = |rows: &[SweepRow], _: u64, _: u64| {
             let mut k = kept.lock().unwrap();
             k.extend_from_slice(rows);
             if k.len() >= 3 {
-                cancel.store(true, Ordering::Relaxed);
+                cancel.cancel();
             }
         };
         let err = run_sweep(&m, &plan, &s, Vec::new(), &cancel, &sink).unwrap_err();
@@ -212,7 +216,7 @@ fn cancelled_sweeps_resume_to_the_uninterrupted_result() {
         let kept = kept.into_inner().unwrap();
         assert!(!kept.is_empty() && kept.len() < full.len(), "{mode:?}");
         let none = |_: &[SweepRow], _: u64, _: u64| {};
-        let resumed = run_sweep(&m, &plan, &s, kept, &AtomicBool::new(false), &none).unwrap();
+        let resumed = run_sweep(&m, &plan, &s, kept, &Cancel::new(), &none).unwrap();
         assert_eq!(resumed.len(), full.len(), "{mode:?}");
         for (a, b) in resumed.iter().zip(&full) {
             assert_eq!(

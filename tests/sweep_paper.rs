@@ -1,6 +1,6 @@
 //! The paper's findings on the three presets, with the optimal-phase machinery.
 
-use std::sync::atomic::AtomicBool;
+use gearphase::solve::Cancel;
 
 use gearphase::sweep::{Direction, Mode, SweepPlan, SweepRow, optimal_distribution, run_sweep};
 use gearphase::{GearTrainParams, Model, SolveSettings};
@@ -37,7 +37,7 @@ fn phase_effect(name: &str) -> f64 {
         mode: Mode::Independent,
     };
     let none = |_: &[SweepRow], _: u64, _: u64| {};
-    let rows = run_sweep(&m, &plan, &s, Vec::new(), &AtomicBool::new(false), &none).unwrap();
+    let rows = run_sweep(&m, &plan, &s, Vec::new(), &Cancel::new(), &none).unwrap();
     let d = optimal_distribution(
         &rows,
         &plan.omegas,

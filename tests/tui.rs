@@ -7,7 +7,6 @@
 mod tui_support;
 use tui_support::{press, quick, screen, select};
 
-use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, OnceLock};
 use std::time::Duration;
 
@@ -78,7 +77,7 @@ fn cell(index: usize) -> GridCell {
         settled: true,
         verdict: gearphase::measure::Verdict::Periodic,
         period_mesh_cycles: Some(2),
-        steady: gearphase::orbit::SteadyPath::March,
+        steady: gearphase::steady::SteadyPath::March,
     }
 }
 
@@ -396,7 +395,7 @@ fn live_worker_first_measurement_is_the_libraries_steady_state() {
     tx.send(SimCommand::Start(a.sim_job())).unwrap();
     let f = recv_measured(&frx);
     let m = f.measured.expect("measured");
-    let reference = steady_state(&a.model, a.op, &a.settings).unwrap();
+    let reference = steady_state(&a.model, a.op, &a.settings).unwrap().state;
     assert_eq!(m.state.rms, reference.rms);
     assert_eq!(m.state.impact, reference.impact);
     assert_eq!(m.window_start, reference.transient_cycles);
@@ -486,7 +485,7 @@ fn sweep_worker_reports_the_library_phase_sweep_pass_by_pass() {
         8,
         SWEEP_TOLERANCE,
         &a.settings,
-        &AtomicBool::new(false),
+        &Cancel::new(),
         &|_: &GridCell, _: usize, _: usize| {},
     )
     .unwrap();
@@ -553,7 +552,7 @@ fn the_rms_pane_lists_the_optimal_phases_of_the_sweep() {
         n,
         SWEEP_TOLERANCE,
         &settings,
-        &AtomicBool::new(false),
+        &Cancel::new(),
         &|_: &GridCell, _: usize, _: usize| {},
     )
     .unwrap();
@@ -880,7 +879,7 @@ fn clicks_on_the_rms_curve_and_the_map_move_the_operating_point() {
         4,
         SWEEP_TOLERANCE,
         &quick(),
-        &AtomicBool::new(false),
+        &Cancel::new(),
         &|_: &GridCell, _: usize, _: usize| {},
     )
     .unwrap();
@@ -1053,7 +1052,7 @@ fn branch_worker_delivers_the_library_branch_and_the_switched_period_2() {
     // the main branch is the library's, from the same marched start
     let model = Model::new(&GearTrainParams::preset("ratio1").unwrap()).unwrap();
     let start = OperatingPoint::new(BRANCH_RANGE[0], 0.0);
-    let marched = steady_state(&model, start, &quick()).unwrap();
+    let marched = steady_state(&model, start, &quick()).unwrap().state;
     let library = continue_branch(
         &model,
         start,

@@ -13,7 +13,9 @@ fn run(omega: f64, phase: f64, transient: u32, keep_series: bool) -> SteadyState
         keep_series,
         ..SolveSettings::default()
     };
-    steady_state(&model, OperatingPoint::new(omega, phase), &settings).unwrap()
+    steady_state(&model, OperatingPoint::new(omega, phase), &settings)
+        .unwrap()
+        .state
 }
 
 /// Largest |u1'(t + lag) - u1'(t)| over the record, relative to the largest |u1'|.

@@ -7,7 +7,6 @@
 //! for 1e-4 at the single point (found by doubling from 16) and, for (a), also at the default.
 //! Then the shooting rows of `bench_orbit` (ratio1 whatever the presets).
 
-use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 use clap::Args;
@@ -185,7 +184,7 @@ fn grid_timing(
     ex: &SolveSettings,
     repeat: u32,
 ) -> anyhow::Result<Timing> {
-    let cancel = AtomicBool::new(false);
+    let cancel = gearphase::solve::Cancel::new();
     let none = |_: &GridCell, _: usize, _: usize| {};
     let (t_rk, c_rk) = best(repeat, || Ok(run_grid(model, points, rk, &cancel, &none)?))?;
     let (t_ex, c_ex) = best(repeat, || Ok(run_grid(model, points, ex, &cancel, &none)?))?;
@@ -209,7 +208,7 @@ fn map_timing(
     rk: &SolveSettings,
     ex: &SolveSettings,
 ) -> anyhow::Result<Timing> {
-    let cancel = AtomicBool::new(false);
+    let cancel = gearphase::solve::Cancel::new();
     let none = |_: &GridCell, _: usize, _: usize| {};
     let t = Instant::now();
     let mut c_rk = Vec::with_capacity(points.len());
@@ -350,7 +349,8 @@ fn rk_steps_needed(
                 steps_per_cycle: steps,
                 ..SolveSettings::default()
             },
-        )?;
+        )?
+        .state;
         Ok(s.rms.iter().zip(exact).all(|(&a, &b)| rel(a, b) < 1e-4))
     };
     let mut steps = 16;
@@ -393,7 +393,7 @@ fn bench_preset(a: &BenchArgs, preset: &str, repeat: u32) -> anyhow::Result<Pres
     // (a) one steady state
     // single runs take milliseconds, so the machine's noise needs more of them to average out
     let single = repeat * SINGLE_RUNS_PER_REPEAT;
-    let (t_ex, s_ex) = best_single(single, || Ok(steady_state(&model, op, &exact)?))?;
+    let (t_ex, s_ex) = best_single(single, || Ok(steady_state(&model, op, &exact)?.state))?;
     let (other_rms, other_label) = match exact.rms {
         RmsMethod::Sampled => (
             RmsMethod::Exact,
@@ -408,7 +408,8 @@ fn bench_preset(a: &BenchArgs, preset: &str, repeat: u32) -> anyhow::Result<Pres
         rms: other_rms,
         ..exact.clone()
     };
-    let (t_ex_other, s_other) = best_single(single, || Ok(steady_state(&model, op, &other)?))?;
+    let (t_ex_other, s_other) =
+        best_single(single, || Ok(steady_state(&model, op, &other)?.state))?;
     let needed = rk_steps_needed(&model, op, &s_ex.rms)?;
     let rk_steps = a.rk_steps.unwrap_or(needed);
     let rk = SolveSettings {
@@ -430,7 +431,7 @@ fn bench_preset(a: &BenchArgs, preset: &str, repeat: u32) -> anyhow::Result<Pres
             &rk_default,
         ),
     ] {
-        let (t_rk, s_rk) = best_single(single, || Ok(steady_state(&model, op, rk_set)?))?;
+        let (t_rk, s_rk) = best_single(single, || Ok(steady_state(&model, op, rk_set)?.state))?;
         let d = worst_rel(&s_ex.rms, &s_rk.rms);
         rk_reference = s_rk.rms;
         timings.push(timing(

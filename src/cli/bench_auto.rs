@@ -2,12 +2,10 @@
 //! phasing range) with `auto` against the same map marched, in the same run and on the same
 //! thread pool, beside issue 14's target.
 
-use std::sync::atomic::AtomicBool;
-
 use serde::Serialize;
 
-use gearphase::orbit::SteadyPath;
 use gearphase::solve::{Engine, RmsMethod, Steady};
+use gearphase::steady::SteadyPath;
 use gearphase::sweep::{GridCell, run_grid};
 use gearphase::{GearTrainParams, Model, OperatingPoint, SolveSettings};
 
@@ -122,7 +120,7 @@ fn best_grid(
     settings: &SolveSettings,
     repeat: u32,
 ) -> anyhow::Result<(f64, Option<f64>, Vec<GridCell>)> {
-    let cancel = AtomicBool::new(false);
+    let cancel = gearphase::solve::Cancel::new();
     let none = |_: &GridCell, _: usize, _: usize| {};
     let mut best: Option<(f64, Option<f64>, Vec<GridCell>)> = None;
     for _ in 0..repeat.max(1) {

@@ -9,7 +9,7 @@ use gearphase::measure::{POINCARE_TOLERANCE, poincare_period};
 use gearphase::orbit::continuation::{
     BifurcationKind, Branch, BranchPoint, BranchSettings, Parameter, continue_branch,
 };
-use gearphase::orbit::{OrbitSettings, PeriodMap, measure, shoot_on};
+use gearphase::orbit::{OrbitSettings, PeriodMap, measure};
 use gearphase::solve::{Engine, RmsMethod};
 use gearphase::{GearTrainParams, Model, OperatingPoint, SolveSettings, steady_state};
 
@@ -128,12 +128,15 @@ fn shoot_timing(
     let start = model.static_state();
     let (t_shoot, (orbit, record)) = best_single(single, || {
         let mut map = PeriodMap::new(model, op, orbit_settings.period_multiple, solve)?;
-        let orbit = shoot_on(&mut map, start, &orbit_settings)
+        let orbit = map
+            .shoot(start, &orbit_settings)
             .with_context(|| format!("shooting at Omega {}", op.omega))?;
         let record = measure(&mut map, orbit.state)?;
         Ok((orbit, record))
     })?;
-    let (t_march, marched) = best_single(single, || Ok(steady_state(model, op, solve)?))?;
+    let (t_march, marched) = best_single(single, || {
+        Ok(steady_state(model, op, &solve.marching())?.state)
+    })?;
     let diff = rel(record.rms[0], marched.rms[0]).max(rel(record.rms[1], marched.rms[1]));
     let speedup = t_march / t_shoot;
     Ok(ShootTiming {
@@ -173,7 +176,7 @@ fn branch_timing(
     };
     let start_op = OperatingPoint::new(BRANCH_RANGE[0], PHASE);
     let (seconds, cpu_seconds, branch) = best_wall_cpu(repeat, || {
-        let marched = steady_state(model, start_op, solve)?;
+        let marched = steady_state(model, start_op, &solve.marching())?.state;
         continue_branch(
             model,
             start_op,
@@ -257,7 +260,7 @@ fn marching_difference(
     solve: &SolveSettings,
     p: &BranchPoint,
 ) -> anyhow::Result<Option<f64>> {
-    let Ok(marched) = steady_state(model, p.point, solve) else {
+    let Ok(marched) = steady_state(model, p.point, &solve.marching()).map(|m| m.state) else {
         return Ok(None);
     };
     if !settled_period_1(&marched.poincare) {

@@ -242,7 +242,8 @@ pub fn run(a: BranchArgs) -> anyhow::Result<()> {
         }
     }
     note_long_run(&model, &solve, start_op.omega, 1);
-    let marched = steady_state(&model, start_op, &solve)
+    let marched = steady_state(&model, start_op, &solve.marching())
+        .map(|m| m.state)
         .map_err(|e| anyhow::anyhow!("{e}"))
         .with_context(|| {
             format!(

@@ -2,7 +2,6 @@
 //! down (the library's continuation sweeps), where the jumps sit at the folds.
 
 use std::path::Path;
-use std::sync::atomic::AtomicBool;
 
 use gearphase::orbit::continuation::{BifurcationKind, Branch, Parameter};
 use gearphase::plot::{BranchCurve, BranchPlot, Dots, Marks, save_as};
@@ -139,7 +138,7 @@ fn sweeps(req: &PlotRequest, model: &Model, solve: &SolveSettings) -> anyhow::Re
         phases: vec![req.base.phase],
         mode: Mode::Continuation(Continuation::Both),
     };
-    let cancel = AtomicBool::new(false);
+    let cancel = gearphase::solve::Cancel::new();
     let rows = run_sweep(
         model,
         &plan,

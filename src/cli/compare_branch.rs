@@ -58,7 +58,8 @@ pub fn phi0_branch(model: &Model, solve: &SolveSettings, omegas: &[f64]) -> Phi0
 
 fn continued(model: &Model, solve: &SolveSettings, range: [f64; 2]) -> Result<Branch, String> {
     let start = OperatingPoint::new(range[0], PHASE);
-    let marched = steady_state(model, start, solve)
+    let marched = steady_state(model, start, &solve.marching())
+        .map(|m| m.state)
         .map_err(|e| format!("marching to the start orbit at Omega {}: {e}", range[0]))?;
     let settings = BranchSettings {
         max_points: 1000,

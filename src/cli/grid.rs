@@ -5,7 +5,7 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::Mutex;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 use anyhow::Context;
@@ -13,6 +13,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use gearphase::io::Destination;
+use gearphase::solve::Cancel;
 use gearphase::sweep::{
     Axis, Budget, Journal, Mode, SweepPlan, SweepRow, human_duration, run_sweep,
 };
@@ -159,9 +160,9 @@ pub fn check_writable_file(file: &Path) -> anyhow::Result<()> {
     check_writable_dir(&dir).with_context(|| format!("cannot write {}", file.display()))
 }
 
-/// Ctrl-C (SIGINT), SIGTERM and SIGHUP set the returned flag; a second one ends the process
-/// at once (the journal keeps every finished row either way).
-pub fn interrupt_flag() -> anyhow::Result<Arc<AtomicBool>> {
+/// Ctrl-C (SIGINT), SIGTERM and SIGHUP cancel the returned token; a second one ends the
+/// process at once (the journal keeps every finished row either way).
+pub fn interrupt_flag() -> anyhow::Result<Cancel> {
     use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
     let flag = Arc::new(AtomicBool::new(false));
     for sig in [SIGINT, SIGTERM, SIGHUP] {
@@ -169,7 +170,7 @@ pub fn interrupt_flag() -> anyhow::Result<Arc<AtomicBool>> {
         signal_hook::flag::register_conditional_shutdown(sig, 130, Arc::clone(&flag))?;
         signal_hook::flag::register(sig, Arc::clone(&flag))?;
     }
-    Ok(flag)
+    Ok(Cancel::from(flag))
 }
 
 /// A progress bar with ETA on stderr, hidden when stderr is not a terminal.
@@ -291,7 +292,7 @@ pub fn run_with_progress(
     plan: &SweepPlan,
     settings: &SolveSettings,
     resume: Vec<SweepRow>,
-    cancel: &AtomicBool,
+    cancel: &Cancel,
     label: &str,
     journal: Option<&Journal>,
 ) -> Result<Vec<SweepRow>, Unfinished> {
@@ -302,7 +303,7 @@ pub fn run_with_progress(
         if let Some(j) = journal
             && !j.append(rows)
         {
-            cancel.store(true, Ordering::Relaxed);
+            cancel.cancel();
         }
         finished
             .lock()

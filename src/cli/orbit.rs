@@ -6,7 +6,7 @@ use clap::{Args, ValueEnum};
 use serde::{Serialize, Serializer};
 
 use gearphase::measure::Impact;
-use gearphase::orbit::{OrbitSettings, PeriodMap, measure, shoot_on};
+use gearphase::orbit::{OrbitSettings, PeriodMap, measure};
 use gearphase::stage::{Keyed, PerStage, Stage};
 use gearphase::{Model, steady_state};
 
@@ -86,7 +86,7 @@ pub fn run(a: OrbitArgs) -> anyhow::Result<()> {
     };
     settings.validate()?;
     note_long_run(&model, &solve, op.omega, 1);
-    let marched = steady_state(&model, op, &solve);
+    let marched = steady_state(&model, op, &solve).map(|m| m.state);
     let start = match a.from {
         Start::Static => solve.initial.unwrap_or_else(|| model.static_state()),
         Start::March => {
@@ -106,8 +106,9 @@ pub fn run(a: OrbitArgs) -> anyhow::Result<()> {
         _ => format!("the {from} state (--from {from})"),
     };
     let mut map = PeriodMap::new(&model, op, a.period_multiple, &solve)?;
-    let orbit =
-        shoot_on(&mut map, start, &settings).with_context(|| format!("shooting from {origin}"))?;
+    let orbit = map
+        .shoot(start, &settings)
+        .with_context(|| format!("shooting from {origin}"))?;
     let record = measure(&mut map, orbit.state)?;
     let f = &orbit.floquet;
     let out = OrbitOutput {

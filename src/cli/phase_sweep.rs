@@ -1,7 +1,6 @@
 //! `gearphase phase-sweep`: RMS versus phase at one Omega and the optimal phases.
 
 use std::path::PathBuf;
-use std::sync::atomic::AtomicBool;
 
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -147,7 +146,7 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
         a.points,
         a.tolerance,
         &settings,
-        &AtomicBool::new(false),
+        &gearphase::solve::Cancel::new(),
         &progress,
     )?;
     bar.finish_and_clear();

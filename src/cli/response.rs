@@ -9,8 +9,8 @@ use rayon::prelude::*;
 
 use gearphase::io::{DIR_LOCK_FILE, OutputLock};
 use gearphase::measure::{Spectrum, SpectrumAnalyzer, SteadyState, mesh_harmonics};
-use gearphase::orbit::steady_state_with;
 use gearphase::stage::{PerStage, Stage};
+use gearphase::steady_state;
 use gearphase::{Model, OperatingPoint};
 
 use super::args::{DEFAULT_OMEGA, SpeedArgs};
@@ -87,11 +87,9 @@ fn solve_all(params: &ParamArgs, solve: &SolveArgs, point: &PointArgs) -> anyhow
     let states = point
         .phase
         .par_iter()
-        .map(|&p| {
-            steady_state_with(&model, OperatingPoint::new(omega, p), &settings).map(|o| o.state)
-        })
+        .map(|&p| steady_state(&model, OperatingPoint::new(omega, p), &settings).map(|o| o.state))
         .collect::<Result<Vec<_>, _>>()?;
-    if cancel.load(std::sync::atomic::Ordering::Relaxed) {
+    if cancel.is_cancelled() {
         anyhow::bail!("interrupted (nothing written)");
     }
     Ok((model, settings.samples_per_cycle, omega, states, lock))

@@ -12,8 +12,8 @@ use gearphase::measure::{
     steady_verdict,
 };
 use gearphase::model::dynamic_factor::dynamic_factors;
-use gearphase::orbit::{ShotOrbit, SteadyPath, steady_state_with};
 use gearphase::stage::{Keyed, Pair, PerStage, Stage, gear_order};
+use gearphase::steady::{ShotOrbit, SteadyPath, steady_state};
 use gearphase::stiffness::dynamic_factor::DynamicFactor;
 use gearphase::units::Units;
 
@@ -121,7 +121,7 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     let op = a.point.point(&model)?;
     warn_coarse_rk(&model, &settings, op.omega);
     note_long_run(&model, &settings, op.omega, 1);
-    let found = steady_state_with(&model, op, &settings)?;
+    let found = steady_state(&model, op, &settings)?;
     let s = &found.state;
     let series = s.series.as_ref().expect("series kept");
     if let Some(path) = &a.csv {

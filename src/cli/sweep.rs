@@ -161,11 +161,11 @@ fn summarize_worth(plan: &SweepPlan, rows: &[SweepRow], range: f64) {
 fn summarize(plan: &SweepPlan, rows: &[SweepRow]) {
     let fell_back = rows
         .iter()
-        .filter(|r| r.steady == gearphase::orbit::SteadyPath::AutoMarch)
+        .filter(|r| r.steady == gearphase::steady::SteadyPath::AutoMarch)
         .count();
     if rows
         .iter()
-        .any(|r| r.steady != gearphase::orbit::SteadyPath::March)
+        .any(|r| r.steady != gearphase::steady::SteadyPath::March)
     {
         let shot = rows.iter().filter(|r| r.steady.shot()).count();
         errln!(

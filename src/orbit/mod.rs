@@ -14,7 +14,6 @@ mod measure;
 mod monodromy;
 mod newton;
 mod period_map;
-mod steady;
 
 pub use error::OrbitError;
 pub use floquet::{Critical, Floquet};
@@ -22,7 +21,6 @@ pub use measure::{measure, measure_over};
 pub use monodromy::Graze;
 pub use newton::scaled_residual;
 pub use period_map::{MapImage, PeriodMap};
-pub use steady::{ShotOrbit, SteadyOutcome, SteadyPath, steady_state_with, steady_state_with_in};
 
 use nalgebra::Matrix6;
 
@@ -111,40 +109,42 @@ pub fn shoot(
     solve: &SolveSettings,
 ) -> Result<Orbit, OrbitError> {
     settings.validate()?;
-    let mut map = PeriodMap::new(model, op, settings.period_multiple, solve)?;
-    shoot_on(&mut map, start, settings)
+    PeriodMap::new(model, op, settings.period_multiple, solve)?.shoot(start, settings)
 }
 
-/// [`shoot`] on an existing period map (to measure the orbit on it afterwards).
-pub fn shoot_on(
-    map: &mut PeriodMap,
-    start: [f64; 6],
-    settings: &OrbitSettings,
-) -> Result<Orbit, OrbitError> {
-    settings.validate()?;
-    let done = newton::solve(map, start, settings.tolerance, settings.max_iterations)?;
-    let monodromy = done
-        .image
-        .monodromy
-        .expect("Newton maps with the monodromy");
-    if let Some(g) = done.image.slowest_crossing
-        && g.relative_velocity.abs() < settings.grazing_velocity
-    {
-        return Err(OrbitError::Grazing {
-            stage: g.stage,
-            cycles: g.cycles,
-            relative_velocity: g.relative_velocity,
-            tolerance: settings.grazing_velocity,
-        });
+impl PeriodMap<'_> {
+    /// [`shoot`] on this map (to measure the orbit on it afterwards).
+    pub fn shoot(
+        &mut self,
+        start: [f64; 6],
+        settings: &OrbitSettings,
+    ) -> Result<Orbit, OrbitError> {
+        settings.validate()?;
+        let map = self;
+        let done = newton::solve(map, start, settings.tolerance, settings.max_iterations)?;
+        let monodromy = done
+            .image
+            .monodromy
+            .expect("Newton maps with the monodromy");
+        if let Some(g) = done.image.slowest_crossing
+            && g.relative_velocity.abs() < settings.grazing_velocity
+        {
+            return Err(OrbitError::Grazing {
+                stage: g.stage,
+                cycles: g.cycles,
+                relative_velocity: g.relative_velocity,
+                tolerance: settings.grazing_velocity,
+            });
+        }
+        Ok(Orbit {
+            state: done.state,
+            period_multiple: settings.period_multiple,
+            period_cycles: map.cycles() as u32,
+            residual: done.residual,
+            newton_iterations: done.iterations,
+            monodromy,
+            floquet: Floquet::of(&monodromy),
+            slowest_crossing: done.image.slowest_crossing,
+        })
     }
-    Ok(Orbit {
-        state: done.state,
-        period_multiple: settings.period_multiple,
-        period_cycles: map.cycles() as u32,
-        residual: done.residual,
-        newton_iterations: done.iterations,
-        monodromy,
-        floquet: Floquet::of(&monodromy),
-        slowest_crossing: done.image.slowest_crossing,
-    })
 }

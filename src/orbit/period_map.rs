@@ -7,8 +7,8 @@ use super::monodromy::{Exponentials, Graze, MonodromyObserver, TeClock};
 use crate::error::{Error, Result};
 use crate::model::{Contact, Model};
 use crate::solve::{
-    DIVERGENCE_LIMIT, Engine, Observer, OmegaCache, OperatingPoint, SimState, Simulation,
-    SolveSettings, Steady,
+    Batch, DIVERGENCE_LIMIT, Engine, Observer, OperatingPoint, SimState, Simulation, SolveSettings,
+    Steady,
 };
 
 /// `P(y0)` and, from [`PeriodMap::with_monodromy`], `dP/dy0`, `dP/dOmega` (without static
@@ -35,7 +35,8 @@ pub struct PeriodMap<'m> {
 }
 
 impl<'m> PeriodMap<'m> {
-    /// The map over `period_multiple` system periods of `model` at `op`.
+    /// The map over `period_multiple` system periods of `model` at `op`, on an exact engine of
+    /// its own ([`Batch::period_map`] shares the engine's parts between runs).
     /// `settings` give the sample grid of [`PeriodMap::observe`]'s observers (the engine is
     /// always the exact one, the initial state is the map's argument).
     pub fn new(
@@ -44,31 +45,19 @@ impl<'m> PeriodMap<'m> {
         period_multiple: u32,
         settings: &SolveSettings,
     ) -> Result<Self> {
-        Self::new_in(model, op, period_multiple, settings, None)
+        let settings = map_settings(period_multiple, settings)?;
+        let sim = Simulation::new(model, op, &settings)?;
+        Ok(Self::on(model, op, period_multiple, settings, sim))
     }
 
-    /// [`PeriodMap::new`] with the exact engine's Omega-only parts from `cache` (a grid's).
-    pub fn new_in(
+    /// The map on the simulation `sim` of `model` at `op`, built with `settings`.
+    fn on(
         model: &'m Model,
         op: OperatingPoint,
         period_multiple: u32,
-        settings: &SolveSettings,
-        cache: Option<&OmegaCache>,
-    ) -> Result<Self> {
-        if period_multiple == 0 {
-            return Err(Error::invalid(
-                "period_multiple",
-                0,
-                "must be a whole number >= 1 (system periods per orbit)",
-            ));
-        }
-        let settings = SolveSettings {
-            engine: Engine::Exact,
-            initial: None,
-            steady: Steady::March,
-            ..settings.clone()
-        };
-        let sim = Simulation::new_in(model, op, &settings, cache)?;
+        settings: SolveSettings,
+        sim: Simulation<'m>,
+    ) -> Self {
         let sched = sim.engine.schedule();
         let clock = TeClock {
             te: model
@@ -80,7 +69,7 @@ impl<'m> PeriodMap<'m> {
             dtau_dc: 2.0 * std::f64::consts::PI / op.omega,
         };
         let cycles = sched.period * period_multiple as f64;
-        Ok(PeriodMap {
+        PeriodMap {
             model,
             op,
             settings,
@@ -88,7 +77,7 @@ impl<'m> PeriodMap<'m> {
             clock,
             cycles,
             exps: Exponentials::default(),
-        })
+        }
     }
 
     pub fn model(&self) -> &'m Model {
@@ -182,6 +171,44 @@ impl<'m> PeriodMap<'m> {
             slowest_crossing: slowest,
         })
     }
+}
+
+impl<'m> Batch<'m> {
+    /// [`PeriodMap::new`] for the batch's model, on the batch's shared engine parts.
+    pub fn period_map(
+        &self,
+        op: OperatingPoint,
+        period_multiple: u32,
+        settings: &SolveSettings,
+    ) -> Result<PeriodMap<'m>> {
+        let settings = map_settings(period_multiple, settings)?;
+        let sim = self.simulation(op, &settings)?;
+        Ok(PeriodMap::on(
+            self.model(),
+            op,
+            period_multiple,
+            settings,
+            sim,
+        ))
+    }
+}
+
+/// The settings of a map's engine: the exact one, no initial state, marching; the rest as
+/// given. Refuses a period multiple of 0.
+fn map_settings(period_multiple: u32, settings: &SolveSettings) -> Result<SolveSettings> {
+    if period_multiple == 0 {
+        return Err(Error::invalid(
+            "period_multiple",
+            0,
+            "must be a whole number >= 1 (system periods per orbit)",
+        ));
+    }
+    Ok(SolveSettings {
+        engine: Engine::Exact,
+        initial: None,
+        steady: Steady::March,
+        ..settings.clone()
+    })
 }
 
 /// A state the engine accepts: finite and within the divergence limit.

@@ -1,5 +1,7 @@
-//! Solving the model: engines, the steady-state driver and its settings (docs/model.md section 5).
+//! Solving the model: the engines, a simulation and its settings (docs/model.md section 5); the
+//! steady state built on them is the `steady` layer's.
 
+mod batch;
 pub mod cancel;
 pub mod cost;
 pub mod exact;
@@ -9,7 +11,9 @@ pub(crate) mod round;
 mod schedule;
 mod stiffness_trace;
 
-pub use exact::{ExactEngine, OmegaCache, exact_engine};
+pub use batch::Batch;
+pub use cancel::Cancel;
+pub use exact::{ExactEngine, exact_engine};
 pub use observer::{Half, Observer, Segment, SegmentIntegrals};
 pub use rk::RkEngine;
 pub use schedule::{MeshSchedule, Piece};
@@ -18,8 +22,8 @@ pub use stiffness_trace::{MeshStiffnessSample, StiffnessSample};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Hint, Result};
-use crate::measure::{Recorder, SteadyState};
 use crate::model::{Contact, Model};
+use exact::OmegaCache;
 
 pub use crate::choices::{Engine, RmsMethod, Steady};
 
@@ -159,6 +163,15 @@ impl SolveSettings {
         Ok(())
     }
 
+    /// These settings with the steady-state mode `march`, for a caller that needs the marched
+    /// state itself (a branch's or an orbit's start).
+    pub fn marching(&self) -> Self {
+        SolveSettings {
+            steady: Steady::March,
+            ..self.clone()
+        }
+    }
+
     /// Transient and record lengths in stage-I cycles for a system period of `period` cycles.
     pub fn window(&self, period: u32) -> (u64, u64) {
         let p = period.max(1) as u64;
@@ -204,8 +217,9 @@ impl OperatingPoint {
     }
 }
 
-/// Build the engine chosen in `settings` for `model` at `op`.
-pub fn engine<'m>(
+/// Build the engine chosen in `settings` for `model` at `op`, on the exact engine's shared
+/// parts of `cache` when given (a batch's).
+fn engine<'m>(
     model: &'m Model,
     op: OperatingPoint,
     settings: &SolveSettings,
@@ -229,33 +243,10 @@ pub struct Simulation<'m> {
 }
 
 impl<'m> Simulation<'m> {
-    /// Start at `c = 0` from `settings.initial` or the static equilibrium.
+    /// Start at `c = 0` from `settings.initial` or the static equilibrium, on engine parts of
+    /// its own ([`Batch::simulation`] shares them between runs).
     pub fn new(model: &'m Model, op: OperatingPoint, settings: &SolveSettings) -> Result<Self> {
-        Self::new_in(model, op, settings, None)
-    }
-
-    /// [`Simulation::new`] with the exact engine's Omega-only parts from `cache` (a grid's).
-    pub fn new_in(
-        model: &'m Model,
-        op: OperatingPoint,
-        settings: &SolveSettings,
-        cache: Option<&OmegaCache>,
-    ) -> Result<Self> {
-        op.validate()?;
-        settings.validate()?;
-        cost::check_run(model, op, settings)?;
-        if settings.engine == Engine::Rk {
-            rk::check_step(model, op.omega, settings.steps_per_cycle)?;
-        }
-        let y = settings.initial.unwrap_or_else(|| model.static_state());
-        let contact = [
-            Contact::of(y[0], model.beta[0]),
-            Contact::of(y[2], model.beta[1]),
-        ];
-        Ok(Simulation {
-            engine: engine(model, op, settings, cache),
-            state: SimState { c: 0.0, y, contact },
-        })
+        batch::start(model, op, settings, None)
     }
 
     /// Advance to absolute time `c_end` stage-I cycles.
@@ -267,31 +258,4 @@ impl<'m> Simulation<'m> {
     pub fn period(&self) -> u32 {
         self.engine.schedule().period as u32
     }
-}
-
-/// Steady-state response at one operating point: discard the transient, record whole system
-/// periods, measure RMS, impact regime and periodicity.
-pub fn steady_state(
-    model: &Model,
-    op: OperatingPoint,
-    settings: &SolveSettings,
-) -> Result<SteadyState> {
-    steady_state_in(model, op, settings, None)
-}
-
-/// [`steady_state`] with the exact engine's Omega-only parts from `cache`: the grid runner
-/// shares them between the points of one Omega (the same results, to the bit).
-pub fn steady_state_in(
-    model: &Model,
-    op: OperatingPoint,
-    settings: &SolveSettings,
-    cache: Option<&OmegaCache>,
-) -> Result<SteadyState> {
-    let mut sim = Simulation::new_in(model, op, settings, cache)?;
-    let period = sim.period();
-    let (transient, record) = settings.window(period);
-    sim.advance_to(transient as f64, None)?;
-    let mut rec = Recorder::new(model, op, transient as f64, record, period, settings);
-    sim.advance_to((transient + record) as f64, Some(&mut rec))?;
-    Ok(rec.finish(sim.state, transient))
 }

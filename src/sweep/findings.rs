@@ -108,7 +108,7 @@ mod tests {
                     start: 0,
                     found_by: 1,
                     periodic: true,
-                    steady: crate::orbit::SteadyPath::March,
+                    steady: crate::steady::SteadyPath::March,
                     verdict: Verdict::Periodic,
                     period_mesh_cycles: None,
                     final_state: None,

@@ -1,18 +1,17 @@
 //! The grid runner: independent steady states over a list of operating points, in parallel,
-//! with a cancellation flag and a progress callback (shared by the CLI, sweeps and dashboard).
+//! with a cancellation token and a progress callback (shared by the CLI, sweeps and dashboard).
 
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::measure::{Impact, SteadyState, Verdict, steady_verdict};
 use crate::model::Model;
-use crate::orbit::{SteadyPath, steady_state_with_in};
-use crate::solve::cancel::watching;
-use crate::solve::{Engine, OmegaCache, OperatingPoint, SolveSettings, rk};
+use crate::solve::{Batch, Cancel, Engine, OperatingPoint, SolveSettings, rk};
 use crate::stage::PerStage;
+use crate::steady::SteadyPath;
 
 /// The result at one grid point (without the time series).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -65,13 +64,14 @@ impl<F: Fn(&GridCell, usize, usize) + Sync> Progress for F {
 }
 
 /// Steady states at every point of `points`, in parallel. Returns the cells in input order, or
-/// [`Error::Cancelled`] as soon as `cancel` is set (cells still running stop within a few
-/// thousand substeps, [`watching`]; no new ones start), or the first simulation error.
+/// [`Error::Cancelled`] as soon as `cancel` is cancelled (cells still running stop within a few
+/// thousand substeps, [`Cancel::watch`]; no new ones start), or the first simulation error.
+/// The cells share one [`Batch`]: the exact engine's parts are built once per Omega.
 pub fn run_grid(
     model: &Model,
     points: &[OperatingPoint],
     settings: &SolveSettings,
-    cancel: &AtomicBool,
+    cancel: &Cancel,
     progress: &dyn Progress,
 ) -> Result<Vec<GridCell>> {
     for p in points {
@@ -88,19 +88,14 @@ pub fn run_grid(
     settings.keep_series = false;
     let done = AtomicUsize::new(0);
     let total = points.len();
-    // the exact engine's Omega-only parts (systems, sample tables), built once per Omega
-    let cache = OmegaCache::default();
+    let batch = Batch::new(model);
     points
         .par_iter()
         .enumerate()
         .map(|(i, op)| {
-            if cancel.load(Ordering::Relaxed) {
-                return Err(Error::Cancelled);
-            }
+            cancel.check()?;
             // the engine stops within the cell too (a small Omega can take hours)
-            let s = watching(cancel, || {
-                steady_state_with_in(model, *op, &settings, Some(&cache))
-            })?;
+            let s = cancel.watch(|| batch.steady_state(*op, &settings))?;
             let cell = GridCell::from_state(i, &s.state, s.path);
             let d = done.fetch_add(1, Ordering::Relaxed) + 1;
             progress.cell_done(&cell, d, total);

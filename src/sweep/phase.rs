@@ -1,14 +1,12 @@
 //! RMS versus phase at one Omega over the complete phasing range, and its optimal phases.
 
-use std::sync::atomic::AtomicBool;
-
 use serde::Serialize;
 
 use super::grid::{GridCell, Progress, run_grid};
 use crate::error::Result;
 use crate::measure::PhaseWorth;
 use crate::model::Model;
-use crate::solve::{OperatingPoint, SolveSettings};
+use crate::solve::{Cancel, OperatingPoint, SolveSettings};
 use crate::stage::PerStage;
 
 /// A phase sweep: `points` phases `i g/z2 / points` (periodic, endpoint excluded).
@@ -35,7 +33,7 @@ pub fn phase_sweep(
     points: usize,
     tolerance_fraction: f64,
     settings: &SolveSettings,
-    cancel: &AtomicBool,
+    cancel: &Cancel,
     progress: &dyn Progress,
 ) -> Result<PhaseSweep> {
     if points < 3 {

@@ -4,9 +4,9 @@ use serde::{Deserialize, Serialize, Serializer};
 
 use crate::error::{Error, Result};
 use crate::measure::{Impact, Verdict};
-use crate::orbit::SteadyPath;
 use crate::spelling::spelled;
 use crate::stage::{Keyed, PerStage};
+use crate::steady::SteadyPath;
 
 spelled! {
     /// How a row's steady state was started (docs/model.md section 8).

@@ -3,7 +3,7 @@
 //! the rows an interrupted run finished.
 
 use std::collections::HashMap;
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use rayon::prelude::*;
 
@@ -13,9 +13,8 @@ use super::plan::{Direction, Distinctness, Mode, SweepPlan, SweepRow};
 use crate::error::{Error, Hint, Result};
 use crate::measure::{SteadyState, steady_verdict};
 use crate::model::Model;
-use crate::orbit::{SteadyPath, steady_state_with};
-use crate::solve::cancel::watching;
-use crate::solve::{OperatingPoint, SolveSettings};
+use crate::solve::{Batch, Cancel, OperatingPoint, SolveSettings};
+use crate::steady::SteadyPath;
 
 /// Receives the rows of each finished grid point (from worker threads), with the steady-state
 /// solves done so far and in all.
@@ -32,13 +31,14 @@ impl<F: Fn(&[SweepRow], u64, u64) + Sync> RowSink for F {
 /// Run `plan`. `resume` holds rows of an earlier, interrupted run of the same plan: their points
 /// are not computed again (continuation chains go on from their last final state), so the result
 /// equals an uninterrupted run. Returns every row in canonical order (direction, Omega, phase,
-/// start), or [`Error::Cancelled`] once `cancel` is set; `sink` has then seen every row finished.
+/// start), or [`Error::Cancelled`] once `cancel` is cancelled; `sink` has then seen every row
+/// finished. The points share one [`Batch`] of engine parts.
 pub fn run_sweep(
     model: &Model,
     plan: &SweepPlan,
     settings: &SolveSettings,
     resume: Vec<SweepRow>,
-    cancel: &AtomicBool,
+    cancel: &Cancel,
     sink: &dyn RowSink,
 ) -> Result<Vec<SweepRow>> {
     plan.validate()?;
@@ -48,6 +48,7 @@ pub fn run_sweep(
     let resume = index_rows(plan, resume)?;
     let ctx = Ctx {
         model,
+        batch: Batch::new(model),
         plan,
         settings: &settings,
         cancel,
@@ -100,9 +101,10 @@ fn index_rows(plan: &SweepPlan, mut rows: Vec<SweepRow>) -> Result<Vec<SweepRow>
 
 struct Ctx<'a> {
     model: &'a Model,
+    batch: Batch<'a>,
     plan: &'a SweepPlan,
     settings: &'a SolveSettings,
-    cancel: &'a AtomicBool,
+    cancel: &'a Cancel,
     sink: &'a dyn RowSink,
     done: AtomicU64,
     total: u64,
@@ -226,13 +228,11 @@ impl Ctx<'_> {
                 };
                 let mut rows = Vec::new();
                 for &io in &order[done.len()..] {
-                    if self.cancel.load(Ordering::Relaxed) {
-                        return Err(Error::Cancelled);
-                    }
+                    self.cancel.check()?;
                     let mut s = self.settings.clone();
                     s.initial = initial;
                     let op = OperatingPoint::new(self.plan.omegas[io], self.plan.phases[*ip]);
-                    let st = watching(self.cancel, || steady_state_with(self.model, op, &s))?;
+                    let st = self.cancel.watch(|| self.batch.steady_state(op, &s))?;
                     let row = self.row(&st.state, st.path, *dir, io, *ip);
                     self.report(std::slice::from_ref(&row), 1);
                     initial = Some(st.state.final_state);
@@ -288,9 +288,7 @@ impl Ctx<'_> {
         let per_point: Vec<Vec<SweepRow>> = points
             .par_iter()
             .map(|&(io, ip)| {
-                if self.cancel.load(Ordering::Relaxed) {
-                    return Err(Error::Cancelled);
-                }
+                self.cancel.check()?;
                 let op = OperatingPoint::new(self.plan.omegas[io], self.plan.phases[ip]);
                 let (states, paths): (Vec<SteadyState>, Vec<SteadyPath>) =
                     spread_initial_states(self.model, base, op.omega, starts)
@@ -298,7 +296,8 @@ impl Ctx<'_> {
                         .map(|y0| {
                             let mut s = self.settings.clone();
                             s.initial = Some(y0);
-                            watching(self.cancel, || steady_state_with(self.model, op, &s))
+                            self.cancel
+                                .watch(|| self.batch.steady_state(op, &s))
                                 .map(|o| (o.state, o.path))
                         })
                         .collect::<Result<Vec<_>>>()?

@@ -12,9 +12,9 @@ use serde::Serialize;
 use super::plan::{Direction, SweepRow};
 use crate::error::{Error, Result};
 use crate::measure::{Impact, Verdict};
-use crate::orbit::SteadyPath;
 use crate::params::SIMULATED_STAGES;
 use crate::stage::PerStage;
+use crate::steady::SteadyPath;
 
 /// The columns after the per-stage ones, in the order the table has them; older tables lack
 /// the last ones (`steady`, then `verdict` and `period_mesh_cycles`: read as marched, with the

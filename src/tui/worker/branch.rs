@@ -54,7 +54,7 @@ pub fn spawn(jobs: Receiver<BranchJob>, out: Sender<BranchMsg>) -> JoinHandle<()
             while let Ok(job) = jobs.recv() {
                 let job = latest(&jobs, job);
                 if !job.cancel.is_cancelled() {
-                    crate::solve::cancel::watching(job.cancel.flag(), || run(&job, &out));
+                    job.cancel.watch(|| run(&job, &out));
                 }
             }
         })
@@ -66,8 +66,8 @@ pub fn run(job: &BranchJob, out: &Sender<BranchMsg>) {
     let generation = job.generation;
     let failed = |error: String| BranchMsg::Failed { generation, error };
     let start = OperatingPoint::new(job.range[0], job.phase);
-    let marched = match steady_state(&job.model, start, &job.settings) {
-        Ok(m) => m,
+    let marched = match steady_state(&job.model, start, &job.settings.marching()) {
+        Ok(m) => m.state,
         Err(e) => {
             let msg = failed(format!("march to Omega {}: {e}", job.range[0]));
             deliver(out, msg, &job.cancel);

@@ -70,13 +70,7 @@ fn run(job: &MapJob, out: &Sender<MapMsg>, busy: &SweepBusy) {
             std::thread::sleep(Duration::from_millis(20));
         }
     };
-    let result = run_grid(
-        &job.model,
-        &points,
-        &job.settings,
-        job.cancel.flag(),
-        &progress,
-    );
+    let result = run_grid(&job.model, &points, &job.settings, &job.cancel, &progress);
     if job.cancel.is_cancelled() {
         return;
     }

@@ -4,8 +4,8 @@
 //! Each runs on its own thread, takes jobs over a bounded `crossbeam-channel` and answers over
 //! another bounded channel. Every job carries the generation it was made for; the UI drops any
 //! answer whose generation is not current, and a new job cancels the running one through an
-//! [`AtomicBool`] so stale work stops at once: the engines look at it every few thousand
-//! substeps while a job watches it (`solve::cancel::watching`).
+//! the library's [`Cancel`] token so stale work stops at once: the engines look at it every few
+//! thousand substeps while a job watches it (`Cancel::watch`).
 
 pub mod branch;
 pub mod map;
@@ -19,24 +19,8 @@ use std::time::{Duration, Instant};
 
 use crossbeam_channel::{Receiver, SendTimeoutError, Sender};
 
-/// A cancellation flag shared between the UI and one job.
-#[derive(Debug, Clone, Default)]
-pub struct Cancel(Arc<AtomicBool>);
-
-impl Cancel {
-    pub fn new() -> Self {
-        Self::default()
-    }
-    pub fn cancel(&self) {
-        self.0.store(true, Ordering::Relaxed);
-    }
-    pub fn is_cancelled(&self) -> bool {
-        self.0.load(Ordering::Relaxed)
-    }
-    pub fn flag(&self) -> &AtomicBool {
-        &self.0
-    }
-}
+/// The cancellation token shared between the UI and one job: the library's.
+pub use crate::solve::Cancel;
 
 /// Set while a phase sweep runs: the map worker waits between cells so the sweep (what the
 /// user is watching) gets the cores.

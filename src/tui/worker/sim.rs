@@ -18,7 +18,6 @@ use crossbeam_channel::{Receiver, RecvTimeoutError, Sender, TryRecvError, TrySen
 use super::Cancel;
 use crate::error::Error;
 use crate::measure::{Recorder, Spectrum, SpectrumAnalyzer, SteadyState, TimeSeries};
-use crate::solve::cancel::watching;
 use crate::solve::{Half, Observer, Segment, Simulation};
 use crate::stage::Stage;
 use crate::{Model, OperatingPoint, SolveSettings};
@@ -336,7 +335,7 @@ fn run(
             }
         };
         let t0 = Instant::now();
-        let result = watching(cancel.flag(), || match recorder.as_mut() {
+        let result = cancel.watch(|| match recorder.as_mut() {
             Some((_, rec)) => sim.advance_to(target, Some(&mut Tee(&mut sampler, rec))),
             None => sim.advance_to(target, Some(&mut sampler)),
         });

@@ -82,7 +82,7 @@ fn run(job: &SweepJob, out: &Sender<SweepMsg>) {
             points,
             job.tolerance,
             &job.settings,
-            job.cancel.flag(),
+            &job.cancel,
             &progress,
         );
         if job.cancel.is_cancelled() {

@@ -1,18 +1,11 @@
-//! The steady state by marching, by shooting, or by shooting checked against marching: the one
-//! function every front end calls ([`steady_state_with`]). The rules are in docs/orbits.md,
-//! "Steady states by shooting".
+//! The steady state by shooting (`shoot`), or by shooting checked against marching (`auto`).
+//! The rules are in docs/orbits.md, "Steady states by shooting".
 
-use serde::Serialize;
-
-use super::{
-    Critical, OrbitError, OrbitSettings, PeriodMap, measure_over, scaled_residual, shoot_on,
-};
+use super::{ShotOrbit, SteadyOutcome, SteadyPath, march_on};
 use crate::error::{Error, Result};
-use crate::measure::{Recorder, SteadyState};
-use crate::model::Model;
-use crate::solve::{
-    OmegaCache, OperatingPoint, Simulation, SolveSettings, Steady, steady_state_in,
-};
+use crate::measure::SteadyState;
+use crate::orbit::{Critical, OrbitError, OrbitSettings, measure_over, scaled_residual};
+use crate::solve::{Batch, OperatingPoint, Simulation, SolveSettings};
 
 /// Shooting starts with the first period multiple `k` (1, 2, 4) whose scaled residual
 /// `|P_k(y) - y|` at the marched start is at most this: Newton from farther mostly fails, at
@@ -34,109 +27,27 @@ pub const MAX_PERIOD_MULTIPLE: u32 = 4;
 /// within the transient marching would discard.
 pub const CLOSE_DISTANCE: f64 = 1e-2;
 
-crate::spelling::spelled! {
-    /// Which way a steady state was found; the JSON and CSV key is `steady`.
-    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-    #[strum(serialize_all = "kebab-case")]
-    pub enum SteadyPath for "steady path" {
-        /// Marched (`--steady march`).
-        #[default]
-        March,
-        /// Shot (`--steady shoot`).
-        Shoot,
-        /// `--steady auto` kept the shot orbit.
-        AutoShoot,
-        /// `--steady auto` fell back to marching.
-        AutoMarch,
-    }
-}
-
-impl SteadyPath {
-    /// Whether the measured record is a shot orbit's.
-    pub fn shot(self) -> bool {
-        matches!(self, SteadyPath::Shoot | SteadyPath::AutoShoot)
-    }
-}
-
-/// What the shooting found, for the report.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ShotOrbit {
-    pub period_multiple: u32,
-    /// The orbit's period in stage-I mesh cycles.
-    pub period_cycles: u32,
-    pub max_multiplier: f64,
-    pub stable: bool,
-    pub critical: Critical,
-    /// Newton iterations of every multiple tried, summed.
-    pub newton_iterations: u32,
-    pub residual: f64,
-    /// Scaled distance of the marched state from the orbit state: after the short transient
-    /// (`shoot`), or where `auto` stopped marching towards the orbit.
-    pub marched_distance: f64,
-    /// Stage-I cycles marched from the start before the state came within `CLOSE_DISTANCE`
-    /// of the orbit (`auto`; null when it did not within the transient, or with `shoot`).
-    pub approached_in: Option<u64>,
-}
-
-/// A steady state and how it was found.
-#[derive(Debug, Clone)]
-pub struct SteadyOutcome {
-    pub state: SteadyState,
-    pub path: SteadyPath,
-    /// The orbit shot (also the rejected one behind `auto-march`, when shooting converged).
-    pub orbit: Option<ShotOrbit>,
-    /// Why `auto` fell back to marching.
-    pub fallback: Option<String>,
-}
-
-/// The steady state of `model` at `op` the way `settings.steady` says.
-pub fn steady_state_with(
-    model: &Model,
+/// `shoot`: march a short transient, screen the period multiple, shoot; a failure is the
+/// run's error.
+pub(super) fn shoot(
+    batch: &Batch,
     op: OperatingPoint,
     settings: &SolveSettings,
 ) -> Result<SteadyOutcome> {
-    steady_state_with_in(model, op, settings, None)
-}
-
-/// [`steady_state_with`] with the exact engine's Omega-only parts from `cache` (a grid's).
-pub fn steady_state_with_in(
-    model: &Model,
-    op: OperatingPoint,
-    settings: &SolveSettings,
-    cache: Option<&OmegaCache>,
-) -> Result<SteadyOutcome> {
-    settings.validate()?;
-    let march = || steady_state_in(model, op, settings, cache);
-    // the march and the period maps of one point share the Omega's parts, a grid's or their own
-    let own = OmegaCache::default();
-    let shared = Some(cache.unwrap_or(&own));
-    match settings.steady {
-        Steady::March => Ok(SteadyOutcome {
-            state: march()?,
-            path: SteadyPath::March,
-            orbit: None,
-            fallback: None,
-        }),
-        Steady::Shoot => {
-            let start = short_transient(model, op, settings, shared)?;
-            let k = screen(model, op, start.0, settings, shared)?;
-            let shot =
-                shoot_doubling(model, op, start, k, None, settings, shared).map_err(|e| {
-                    Error::Shooting {
-                        omega: op.omega,
-                        phase: op.phase,
-                        message: e.to_string(),
-                    }
-                })?;
-            Ok(SteadyOutcome {
-                state: shot.state,
-                path: SteadyPath::Shoot,
-                orbit: Some(shot.orbit),
-                fallback: None,
-            })
-        }
-        Steady::Auto => auto(model, op, settings, shared),
-    }
+    let start = short_transient(batch, op, settings)?;
+    let k = screen(batch, op, start.0, settings)?;
+    let shot =
+        shoot_doubling(batch, op, start, k, None, settings).map_err(|e| Error::Shooting {
+            omega: op.omega,
+            phase: op.phase,
+            message: e.to_string(),
+        })?;
+    Ok(SteadyOutcome {
+        state: shot.state,
+        path: SteadyPath::Shoot,
+        orbit: Some(shot.orbit),
+        fallback: None,
+    })
 }
 
 /// `auto`: march one system period at a time and shoot as soon as the marched states repeat
@@ -144,13 +55,12 @@ pub fn steady_state_with_in(
 /// keep a stable orbit that marching reaches, and otherwise march on to `march`'s result.
 /// Continuing the one simulation is `march`'s trajectory to the bit: the engine's runs stop at
 /// whole system periods, where its pieces end anyway (tests/steady.rs checks it).
-fn auto(
-    model: &Model,
+pub(super) fn auto(
+    batch: &Batch,
     op: OperatingPoint,
     settings: &SolveSettings,
-    cache: Option<&OmegaCache>,
 ) -> Result<SteadyOutcome> {
-    let mut sim = Simulation::new_in(model, op, settings, cache)?;
+    let mut sim = batch.simulation(op, settings)?;
     let period = sim.period() as u64;
     let budget = settings.window(period as u32).0;
     let mut recent = Recent::new(sim.state.y);
@@ -160,7 +70,7 @@ fn auto(
             && tries.worth(residual)
         {
             let start = (sim.state.y, sim.state.c as u64, period as u32);
-            match shoot_doubling(model, op, start, k, Some(&mut sim), settings, cache) {
+            match shoot_doubling(batch, op, start, k, Some(&mut sim), settings) {
                 Err(e) => tries.failed(None, format!("no orbit: {e}")),
                 Ok(shot) => match rejection(&shot.orbit) {
                     None => {
@@ -185,7 +95,7 @@ fn auto(
     debug_assert!(sim.state.c <= budget as f64);
     let (orbit, why) = tries.last.unwrap_or_else(|| (None, never_repeating()));
     Ok(SteadyOutcome {
-        state: march_on(model, op, sim, settings)?,
+        state: march_on(batch.model(), op, sim, settings)?,
         path: SteadyPath::AutoMarch,
         orbit,
         fallback: Some(why),
@@ -281,24 +191,6 @@ impl Recent {
 /// shooting earlier would mostly find orbits marching has yet to reach, or never reaches.
 pub const AUTO_START_RESIDUAL: f64 = 2.0 * CLOSE_DISTANCE;
 
-/// The rest of `march`'s run from `sim` (at most at the transient's end): the transient's
-/// remainder, then the record, as `steady_state` does.
-fn march_on(
-    model: &Model,
-    op: OperatingPoint,
-    mut sim: Simulation,
-    settings: &SolveSettings,
-) -> Result<SteadyState> {
-    let period = sim.period();
-    let (transient, record) = settings.window(period);
-    if sim.state.c < transient as f64 {
-        sim.advance_to(transient as f64, None)?;
-    }
-    let mut rec = Recorder::new(model, op, transient as f64, record, period, settings);
-    sim.advance_to((transient + record) as f64, Some(&mut rec))?;
-    Ok(rec.finish(sim.state, transient))
-}
-
 /// Why `auto` does not keep `orbit`, or `None` when it does.
 fn rejection(orbit: &ShotOrbit) -> Option<String> {
     if !orbit.stable {
@@ -320,15 +212,11 @@ fn rejection(orbit: &ShotOrbit) -> Option<String> {
 /// The state at the end of the short transient (a whole number of system periods), its
 /// length in cycles and the system period.
 fn short_transient(
-    model: &Model,
+    batch: &Batch,
     op: OperatingPoint,
     settings: &SolveSettings,
-    cache: Option<&OmegaCache>,
 ) -> Result<([f64; 6], u64, u32)> {
-    short_transient_on(
-        &mut Simulation::new_in(model, op, settings, cache)?,
-        settings,
-    )
+    short_transient_on(&mut batch.simulation(op, settings)?, settings)
 }
 
 /// [`short_transient`] on `sim`, which is left at its end.
@@ -354,15 +242,14 @@ struct Shot {
 /// `|P_k(y) - y|` at the marched `start` is at most [`START_RESIDUAL`], or 1 when none is (Newton
 /// tries it anyway and says why it fails).
 fn screen(
-    model: &Model,
+    batch: &Batch,
     op: OperatingPoint,
     start: [f64; 6],
     settings: &SolveSettings,
-    cache: Option<&OmegaCache>,
 ) -> Result<u32> {
     let mut k = 1;
     while k <= MAX_PERIOD_MULTIPLE {
-        let mut map = PeriodMap::new_in(model, op, k, settings, cache)?;
+        let mut map = batch.period_map(op, k, settings)?;
         if scaled_residual(&start, &map.map(start)?) <= START_RESIDUAL {
             return Ok(k);
         }
@@ -377,13 +264,12 @@ fn screen(
 /// simulation (at `start`), a stable orbit is also approached by marching it on within the
 /// transient.
 fn shoot_doubling(
-    model: &Model,
+    batch: &Batch,
     op: OperatingPoint,
     (start, transient, _): ([f64; 6], u64, u32),
     mut k: u32,
     mut approach: Option<&mut Simulation>,
     settings: &SolveSettings,
-    cache: Option<&OmegaCache>,
 ) -> std::result::Result<Shot, OrbitError> {
     let mut from = start;
     let mut halved = false;
@@ -398,8 +284,8 @@ fn shoot_doubling(
             },
             ..OrbitSettings::default()
         };
-        let mut map = PeriodMap::new_in(model, op, k, settings, cache)?;
-        let orbit = shoot_on(&mut map, from, &orbit_settings)?;
+        let mut map = batch.period_map(op, k, settings)?;
+        let orbit = map.shoot(from, &orbit_settings)?;
         iterations += orbit.newton_iterations;
         let doubling = orbit.floquet.critical == Critical::PeriodDoubling;
         if doubling && k < MAX_PERIOD_MULTIPLE && !halved {
