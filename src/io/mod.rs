@@ -13,7 +13,6 @@ pub use destination::{Destination, temporary_beside};
 pub use lock::{DIR_LOCK_FILE, OutputLock};
 
 use crate::error::{Error, Result};
-use crate::measure::TimeSeries;
 
 /// Write `path` atomically: `fill` writes into a temporary sibling of the file `path` names
 /// (its symlinks followed), which is renamed over it on success and removed on failure. A FIFO
@@ -95,26 +94,4 @@ fn write_through(
     let mut w = BufWriter::new(OpenOptions::new().write(true).open(file)?);
     fill(&mut w)?;
     w.flush()
-}
-
-/// CSV header of a steady-state time series (dimensionless; `k1`, `k2` relative to the mean).
-pub const SERIES_HEADER: &str = "tau,u1,u1_dot,u2,u2_dot,u3,u3_dot,k1_rel,k2_rel";
-
-/// Write a time series as CSV: `tau, u1, u1', u2, u2', u3, u3', k1/kbar1, k2/kbar2`.
-pub fn write_series_csv(path: &Path, series: &TimeSeries) -> Result<()> {
-    write_atomic(path, |w| write_series(w, series))
-}
-
-/// The CSV of [`write_series_csv`] (header and rows) on `w`.
-pub fn write_series(w: &mut dyn Write, series: &TimeSeries) -> std::io::Result<()> {
-    writeln!(w, "{SERIES_HEADER}")?;
-    for s in &series.samples {
-        let y = s.y;
-        writeln!(
-            w,
-            "{},{},{},{},{},{},{},{},{}",
-            s.tau, y[0], y[3], y[1], y[4], y[2], y[5], s.kappa[0], s.kappa[1]
-        )?;
-    }
-    Ok(())
 }

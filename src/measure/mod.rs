@@ -11,7 +11,7 @@ mod verdict;
 pub use force::mesh_force_ratio;
 pub use optimal::{OptimalPhase, PhaseWorth, find_optimal_phases};
 pub use poincare::{POINCARE_TOLERANCE, poincare_period, section_mismatch};
-pub use record::{DOF, Impact, Recorder, Sample, SteadyState, TimeSeries};
+pub use record::{Impact, Recorder, SteadyState, TimeSeries};
 pub use spectrum::{Spectrum, SpectrumAnalyzer, mesh_harmonics};
 pub use verdict::{
     MAX_SETTLING_PERIOD, SETTLING_RATIO, SteadyVerdict, Verdict, VerdictCounts, steady_verdict,

@@ -3,9 +3,8 @@
 //! to change (its hints), instead of spinning for years or aborting on a failed allocation
 //! (docs/limits.md).
 
-use super::{Engine, OperatingPoint, SolveSettings};
+use super::{Engine, OperatingPoint, Sample, SolveSettings};
 use crate::error::{Error, Hint, Result};
-use crate::measure::Sample;
 use crate::model::Model;
 use crate::numfmt::{human_duration, num};
 

@@ -8,6 +8,7 @@ pub mod exact;
 mod observer;
 pub mod rk;
 pub(crate) mod round;
+mod sample;
 mod schedule;
 mod stiffness_trace;
 
@@ -16,6 +17,7 @@ pub use cancel::Cancel;
 pub use exact::{ExactEngine, exact_engine};
 pub use observer::{Half, Observer, Segment, SegmentIntegrals};
 pub use rk::RkEngine;
+pub use sample::{DOF, Sample};
 pub use schedule::{MeshSchedule, Piece};
 pub use stiffness_trace::{MeshStiffnessSample, StiffnessSample};
 

@@ -7,7 +7,7 @@ use std::io::Write;
 use std::path::Path;
 use std::time::{SystemTime, UNIX_EPOCH};
 
-use crate::io::{write_atomic, write_series};
+use crate::io::write_atomic;
 
 use super::app::App;
 
@@ -31,7 +31,7 @@ pub fn export(app: &App, dir: &Path) -> Result<String, String> {
     let measured = app.live.as_ref().and_then(|l| l.measured.clone());
     match &measured {
         Some(m) => {
-            write("series", &|w| write_series(w, &m.series))?;
+            write("series", &|w| m.series.write_csv(w))?;
             write("spectrum", &|w| {
                 writeln!(w, "order,amplitude_u1_dot,amplitude_u3_dot")?;
                 let [a, b] = &m.spectrum;
