@@ -68,3 +68,8 @@ pub use model::Model;
 pub use params::GearTrainParams;
 pub use solve::{Batch, OperatingPoint, SolveSettings};
 pub use steady::steady_state;
+
+/// docs/design.md's example, compiled and run with the crate's doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../docs/design.md")]
+struct DesignDoc;

@@ -57,9 +57,9 @@ pub fn same_steady_state(a: &SteadyState, b: &SteadyState, tol: &Distinctness) -
         tol.rms_relative
             .max(2.0 * a.halves_difference.max(b.halves_difference))
     };
-    for j in 0..2 {
-        let scale = a.rms[j].abs().max(b.rms[j].abs()).max(1e-12);
-        if (a.rms[j] - b.rms[j]).abs() / scale > rms_tol {
+    for (&x, &y) in a.rms.iter().zip(&b.rms) {
+        let scale = x.abs().max(y.abs()).max(1e-12);
+        if (x - y).abs() / scale > rms_tol {
             return false;
         }
     }
