@@ -345,7 +345,7 @@ fn grazing_is_reported_with_its_place() {
             relative_velocity,
             ..
         }) => {
-            assert_eq!(stage, 1);
+            assert_eq!(stage, gearphase::stage::Stage::I);
             assert!((0.0..2.0).contains(&cycles));
             assert!(relative_velocity.abs() < 1e3 && relative_velocity != 0.0);
         }
@@ -460,7 +460,7 @@ fn the_onset_of_contact_loss_is_a_reported_graze() {
                 relative_velocity,
                 ..
             }) => {
-                assert_eq!(stage, 1);
+                assert_eq!(stage, gearphase::stage::Stage::I);
                 assert!(relative_velocity.abs() < 1e-6);
                 assert!((moduli.0 - moduli.1).abs() < 1e-6, "{moduli:?}");
                 return;

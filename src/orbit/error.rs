@@ -1,6 +1,7 @@
 //! Why a periodic orbit was not found: each failure says what was met and where.
 
 use crate::error::{Error, Hint};
+use crate::stage::Stage;
 
 /// The typed failure of [`super::shoot`].
 #[derive(Debug, thiserror::Error)]
@@ -23,12 +24,13 @@ pub enum OrbitError {
     },
     /// The orbit crosses a backlash boundary tangentially: the period map is not smooth there.
     #[error(
-        "the orbit grazes the backlash boundary of stage {stage} at mesh cycle {cycles:.6} \
+        "the orbit grazes the backlash boundary of stage {} at mesh cycle {cycles:.6} \
          (relative velocity {relative_velocity:.2e}, tangential below {tolerance:.0e}): \
-         its monodromy and Floquet multipliers are one-sided there; move Omega or the phase"
+         its monodromy and Floquet multipliers are one-sided there; move Omega or the phase",
+        .stage.number()
     )]
     Grazing {
-        stage: usize,
+        stage: Stage,
         cycles: f64,
         relative_velocity: f64,
         tolerance: f64,

@@ -147,8 +147,8 @@ impl Hasher for KeyHasher {
 /// The slowest boundary crossing seen: where and how fast the teeth met or parted.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Graze {
-    /// Stage 1 or 2.
-    pub stage: usize,
+    /// The stage whose teeth met or parted.
+    pub stage: crate::stage::Stage,
     /// Stage-I mesh cycles from the start of the map.
     pub cycles: f64,
     /// `d(x - e)/dtau` at the crossing (dimensionless: half clearances per tau).
@@ -294,7 +294,7 @@ impl<'a> MonodromyObserver<'a> {
                         .is_none_or(|g| v.abs() < g.relative_velocity.abs());
                     if slower {
                         self.slowest = Some(Graze {
-                            stage: j + 1,
+                            stage: crate::stage::Stage::at(j),
                             cycles: c - self.origin,
                             relative_velocity: v,
                         });
