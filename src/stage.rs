@@ -241,6 +241,10 @@ impl<T> PerStage<T> {
         self.0.iter()
     }
 
+    pub fn iter_mut(&mut self) -> std::slice::IterMut<'_, T> {
+        self.0.iter_mut()
+    }
+
     /// Each stage with its item.
     pub fn enumerate(&self) -> impl ExactSizeIterator<Item = (Stage, &T)> {
         self.0.iter().enumerate().map(|(i, t)| (Stage(i), t))

@@ -262,11 +262,15 @@ impl Recorder {
         }
     }
 
-    /// Add one sample `v` of stage `j` (by position) in `half`.
-    fn add_sample(&mut self, half: Half, j: usize, v: f64) {
-        self.all[j].add_sums(1, v, v * v);
-        if let Some(h) = slot(half) {
-            self.halves[h][j].add_sums(1, v, v * v);
+    /// Add the mesh velocities of the state `y` as one sample of `half`.
+    fn add_sample(&mut self, half: Half, y: &[f64; 6]) {
+        let h = slot(half);
+        for (j, (all, &row)) in self.all.iter_mut().zip(self.velocity.iter()).enumerate() {
+            let v = y[row];
+            all.add_sums(1, v, v * v);
+            if let Some(h) = h {
+                self.halves[h][j].add_sums(1, v, v * v);
+            }
         }
     }
 
@@ -390,10 +394,7 @@ impl Observer for Recorder {
                     self.poincare.push(y);
                 }
                 if per_sample {
-                    for j in 0..self.velocity.len() {
-                        let v = y[self.velocity[j]];
-                        self.add_sample(half, j, v);
-                    }
+                    self.add_sample(half, &y);
                 }
                 if let Some(s) = self.series.as_mut() {
                     s.samples.push(Sample {

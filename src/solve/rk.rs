@@ -90,6 +90,8 @@ pub struct RkEngine<'m> {
     /// `d tau / d c = 2 pi / Omega`.
     dtau_dc: f64,
     steps_per_cycle: f64,
+    /// Whether the model has a static transmission error (asked at every derivative).
+    has_te: bool,
 }
 
 struct RkSegment<'a> {
@@ -144,6 +146,7 @@ impl<'m> RkEngine<'m> {
             sched: MeshSchedule::new(model, phase),
             dtau_dc: 2.0 * std::f64::consts::PI / omega,
             steps_per_cycle: steps_per_cycle as f64,
+            has_te: model.te.iter().any(|&e| e != 0.0),
         }
     }
 
@@ -176,7 +179,7 @@ impl<'m> RkEngine<'m> {
 
     #[inline]
     fn te_at(&self, c: f64) -> [f64; 2] {
-        if self.model.te == [0.0, 0.0] {
+        if !self.has_te {
             [0.0, 0.0]
         } else {
             self.model.transmission_error(self.sched.mesh_states(c))
