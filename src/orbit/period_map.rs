@@ -138,29 +138,55 @@ impl<'m> PeriodMap<'m> {
         Ok(self.sim.state)
     }
 
+    /// The leg of the map from `from` to `to` stage-I cycles after its start, from `y0` at
+    /// `from` (multiple shooting: the orbit as several legs), with the leg's exact
+    /// monodromy when asked (its slowest crossing's `cycles` counted from the map's start).
+    pub fn leg(&mut self, from: f64, to: f64, y0: [f64; 6], monodromy: bool) -> Result<MapImage> {
+        self.run_over(from, to, y0, monodromy)
+    }
+
+    /// Run the legs `(from, to, y0)` one after the other with `obs` watching (each from its
+    /// own start state); the state the last ends in.
+    pub fn observe_legs(
+        &mut self,
+        legs: &[(f64, f64, [f64; 6])],
+        obs: &mut dyn Observer,
+    ) -> Result<SimState> {
+        for &(from, to, y0) in legs {
+            self.restart_at(from, y0)?;
+            self.sim.advance_to(to, Some(&mut *obs))?;
+        }
+        Ok(self.sim.state)
+    }
+
     /// Put the engine at `c = 0` in state `y0`: the schedule is periodic, so every map starts
     /// there.
     fn restart(&mut self, y0: [f64; 6]) -> Result<()> {
+        self.restart_at(0.0, y0)
+    }
+
+    /// Put the engine at `c` stage-I cycles in state `y0`.
+    fn restart_at(&mut self, c: f64, y0: [f64; 6]) -> Result<()> {
         check_state(&y0)?;
         let e = self
             .model
-            .transmission_error(self.sim.engine.schedule().mesh_states(0.0));
+            .transmission_error(self.sim.engine.schedule().mesh_states(c));
         let contact = [
             Contact::of(y0[0] - e[0], self.model.beta[0]),
             Contact::of(y0[2] - e[1], self.model.beta[1]),
         ];
-        self.sim.state = SimState {
-            c: 0.0,
-            y: y0,
-            contact,
-        };
+        self.sim.state = SimState { c, y: y0, contact };
         Ok(())
     }
 
     fn run(&mut self, y0: [f64; 6], monodromy: bool) -> Result<MapImage> {
-        self.restart(y0)?;
+        self.run_over(0.0, self.cycles, y0, monodromy)
+    }
+
+    fn run_over(&mut self, from: f64, to: f64, y0: [f64; 6], monodromy: bool) -> Result<MapImage> {
+        self.restart_at(from, y0)?;
         if !monodromy {
-            self.sim.advance_to(self.cycles, None)?;
+            self.sim.advance_to(to, None)?;
             return Ok(MapImage {
                 y: self.sim.state.y,
                 monodromy: None,
@@ -170,7 +196,7 @@ impl<'m> PeriodMap<'m> {
         }
         let omega = Some(self.op.omega);
         let mut obs = MonodromyObserver::new(self.model, self.clock, 0.0, &mut self.exps, omega);
-        self.sim.advance_to(self.cycles, Some(&mut obs))?;
+        self.sim.advance_to(to, Some(&mut obs))?;
         let (m, omega_derivative, slowest) = obs.finish(&self.sim.state.y);
         Ok(MapImage {
             y: self.sim.state.y,
