@@ -1,8 +1,11 @@
 //! Locating a bifurcation between two branch points by bisection along the branch: each
-//! midpoint of the chord is corrected back onto the branch (on the hyperplane normal to the
+//! point tried on the chord is corrected back onto the branch (on the hyperplane normal to the
 //! chord, so a fold between the points is no obstacle) and replaces the end it agrees with.
+//! A fold is where the parameter turns (the tangent's parameter component changes sign) with
+//! a multiplier at +1; a turn with no multiplier near +1 is a corner of the piecewise-linear
+//! flow, reported as grazing.
 
-use nalgebra::Complex;
+use nalgebra::{Complex, DVector};
 
 use super::point::BranchPoint;
 use super::step::{correct, tangent};
@@ -20,12 +23,16 @@ const CROSSING_TOLERANCE: f64 = 1e-9;
 /// is not a smooth crossing but a jump of the monodromy: the orbit grazed a backlash boundary.
 const SMOOTH_CROSSING: f64 = 1e-2;
 
-/// A branch point with its position in `(y, p)` and its unit tangent.
+/// A branch point with its position `x = (y_0, p)` and unit tangent there, and the same in
+/// the full unknowns of the multiple shooting (`z`, and the tangent `tz`, whose part in
+/// `(y_0, p)` is `tangent`).
 #[derive(Clone)]
 pub struct Node {
     pub point: BranchPoint,
     pub x: Vector7,
     pub tangent: Vector7,
+    pub z: DVector<f64>,
+    pub tz: DVector<f64>,
 }
 
 /// What changes between the ends of a bracket.
@@ -35,18 +42,21 @@ pub enum Watch {
     Stability,
     /// The impact regime of either stage.
     Impact,
+    /// The sign of the tangent's parameter component (the branch turns in the parameter).
+    Turn,
 }
 
 impl Watch {
-    fn same(self, a: &BranchPoint, b: &BranchPoint) -> bool {
+    fn same(self, a: &Node, b: &Node) -> bool {
         match self {
-            Watch::Stability => a.unstable_count() == b.unstable_count(),
-            Watch::Impact => a.impact == b.impact,
+            Watch::Stability => a.point.unstable_count() == b.point.unstable_count(),
+            Watch::Impact => a.point.impact == b.point.impact,
+            Watch::Turn => a.tangent[6] * b.tangent[6] > 0.0,
         }
     }
 
     /// Whether the bracket `a`, `b` changes.
-    pub fn changes(self, a: &BranchPoint, b: &BranchPoint) -> bool {
+    pub fn changes(self, a: &Node, b: &Node) -> bool {
         !self.same(a, b)
     }
 }
@@ -61,9 +71,9 @@ pub fn locate(
     settings: &BranchSettings,
     after: usize,
 ) -> Bifurcation {
-    let crossing = Crossing::between(&a.point, &b.point, watch);
+    let crossing = Crossing::between(a, b, watch);
     let (mut lo, mut hi) = (a.clone(), b.clone());
-    let (mut g_lo, mut g_hi) = (crossing.g(&lo.point), crossing.g(&hi.point));
+    let (mut g_lo, mut g_hi) = (crossing.g(&lo), crossing.g(&hi));
     let mut kept = 0i32;
     for _ in 0..MAX_BISECTIONS {
         let gap = hi.x - lo.x;
@@ -71,19 +81,20 @@ pub fn locate(
             break;
         }
         let s = crossing.next_fraction(g_lo, g_hi);
-        let predicted = lo.x + gap * s;
+        let predicted = &lo.z + (&hi.z - &lo.z) * s;
         let chord = gap.normalize();
-        let Ok(node) = on_branch(sys, &predicted, &chord, &chord, settings) else {
+        let hint = &hi.z - &lo.z;
+        let Ok(node) = on_branch(sys, &predicted, &chord, &hint, settings) else {
             break;
         };
-        let g = crossing.g(&node.point);
+        let g = crossing.g(&node);
         if g.is_some_and(|g| g.abs() <= CROSSING_TOLERANCE) {
             (lo, hi) = (node.clone(), node);
             break;
         }
         // Illinois: an end kept twice running has its value halved, so false position
         // does not stall on one side
-        if crossing.same_side(&node.point, &a.point, g, g_lo) {
+        if crossing.same_side(&node, a, g, g_lo) {
             (lo, g_lo) = (node, g);
             kept = if kept < 0 { kept - 1 } else { -1 };
             if kept <= -2 {
@@ -97,11 +108,17 @@ pub fn locate(
             }
         }
     }
-    let turns = a.tangent[6] * b.tangent[6] < 0.0;
-    let (point, multiplier) = nearest_crossing(&lo.point, &hi.point);
-    let kind = match watch {
-        Watch::Impact => BifurcationKind::Grazing,
-        Watch::Stability => classify(multiplier),
+    let turns = Watch::Turn.changes(a, b);
+    let (point, multiplier, kind) = match watch {
+        Watch::Impact => {
+            let (p, m) = nearest_crossing(&lo.point, &hi.point);
+            (p, m, BifurcationKind::Grazing)
+        }
+        Watch::Stability => {
+            let (p, m) = nearest_crossing(&lo.point, &hi.point);
+            (p, m, classify(m))
+        }
+        Watch::Turn => turning_point(&lo, &hi),
     };
     Bifurcation {
         kind,
@@ -110,32 +127,64 @@ pub fn locate(
         bracket: [a.point.parameter, b.point.parameter],
         after,
         parameter_turns: turns,
+        stepped_over: false,
     }
 }
 
-/// A multiplier modulus crossing one between the ends of a stability bracket: the
-/// `j`-th largest, `j` the smaller end's count of multipliers outside the circle, so
-/// `g = |m_j| - 1` is continuous along the branch and changes sign in the bracket. Without
-/// one (an impact bracket, or ends of the same sign) the bracket is bisected.
+/// Of a turn's bracket ends, the one nearer the turn (smaller parameter component of the
+/// tangent), its multiplier nearest +1, and the kind: a fold when that multiplier is at +1
+/// (within [`SMOOTH_CROSSING`]), else a corner of the flow (grazing).
+fn turning_point(lo: &Node, hi: &Node) -> (BranchPoint, Complex<f64>, BifurcationKind) {
+    let at = if lo.tangent[6].abs() <= hi.tangent[6].abs() {
+        lo
+    } else {
+        hi
+    };
+    let m = at.point.nearest_plus_one();
+    let kind = if (m - Complex::new(1.0, 0.0)).norm() <= SMOOTH_CROSSING {
+        BifurcationKind::Fold
+    } else {
+        BifurcationKind::Grazing
+    };
+    (at.point.clone(), m, kind)
+}
+
+/// The function whose sign change is located. For a stability bracket a multiplier modulus
+/// crossing one: the `j`-th largest, `j` the smaller end's count of multipliers outside the
+/// circle, so `g = |m_j| - 1` is continuous along the branch and changes sign in the
+/// bracket. For a turn the tangent's parameter component. Without one (an impact bracket, or
+/// ends of the same sign) the bracket is bisected.
 struct Crossing {
     watch: Watch,
-    index: Option<usize>,
+    g: Option<Test>,
+}
+
+#[derive(Clone, Copy)]
+enum Test {
+    Modulus(usize),
+    Slope,
 }
 
 impl Crossing {
-    fn between(a: &BranchPoint, b: &BranchPoint, watch: Watch) -> Self {
-        let j = a.unstable_count().min(b.unstable_count());
-        let g = |p: &BranchPoint| p.orbit.floquet.multipliers[j].norm() - 1.0;
-        let usable = watch == Watch::Stability && j < 6 && g(a) * g(b) < 0.0;
+    fn between(a: &Node, b: &Node, watch: Watch) -> Self {
+        let test = match watch {
+            Watch::Stability => {
+                let j = a.point.unstable_count().min(b.point.unstable_count());
+                (j < 6).then_some(Test::Modulus(j))
+            }
+            Watch::Turn => Some(Test::Slope),
+            Watch::Impact => None,
+        };
+        let g = |n: &Node| test.map(|t| value(t, n));
+        let usable = matches!((g(a), g(b)), (Some(x), Some(y)) if x * y < 0.0);
         Crossing {
             watch,
-            index: usable.then_some(j),
+            g: test.filter(|_| usable),
         }
     }
 
-    fn g(&self, p: &BranchPoint) -> Option<f64> {
-        self.index
-            .map(|j| p.orbit.floquet.multipliers[j].norm() - 1.0)
+    fn g(&self, n: &Node) -> Option<f64> {
+        self.g.map(|t| value(t, n))
     }
 
     /// Where along the chord to try next: false position on `g`, else the midpoint.
@@ -147,13 +196,7 @@ impl Crossing {
     }
 
     /// Whether `p` (with `g`) lies on the side of the bracket's start `a` (with `g_a`).
-    fn same_side(
-        &self,
-        p: &BranchPoint,
-        a: &BranchPoint,
-        g: Option<f64>,
-        g_a: Option<f64>,
-    ) -> bool {
+    fn same_side(&self, p: &Node, a: &Node, g: Option<f64>, g_a: Option<f64>) -> bool {
         match (g, g_a) {
             (Some(g), Some(ga)) => g * ga > 0.0,
             _ => self.watch.same(p, a),
@@ -161,13 +204,20 @@ impl Crossing {
     }
 }
 
-/// The branch point through `predicted` on the hyperplane normal to `normal`, measured, with
-/// its tangent oriented like `hint`.
+fn value(test: Test, n: &Node) -> f64 {
+    match test {
+        Test::Modulus(j) => n.point.orbit.floquet.multipliers[j].norm() - 1.0,
+        Test::Slope => n.tangent[6],
+    }
+}
+
+/// The branch point through `predicted` (full unknowns) on the hyperplane normal to
+/// `normal` (in `(y_0, p)`), measured, with its tangent oriented like `hint` (full unknowns).
 pub fn on_branch(
     sys: &System,
-    predicted: &Vector7,
+    predicted: &DVector<f64>,
     normal: &Vector7,
-    hint: &Vector7,
+    hint: &DVector<f64>,
     settings: &BranchSettings,
 ) -> Result<Node, OrbitError> {
     let c = correct(
@@ -178,8 +228,8 @@ pub fn on_branch(
         settings.corrector_iterations,
     )?;
     let mut lin = c.lin;
-    let point = BranchPoint::of(&mut lin, sys.period_multiple, c.iterations)?;
-    let tangent = tangent(&lin.jacobian, hint).ok_or_else(|| OrbitError::NotConverged {
+    let point = BranchPoint::of(sys, &mut lin, c.iterations)?;
+    let tz = tangent(sys, &lin.jacobian, hint).ok_or_else(|| OrbitError::NotConverged {
         iterations: c.iterations,
         residual: lin.residual,
         tolerance: settings.orbit.tolerance,
@@ -188,8 +238,10 @@ pub fn on_branch(
     })?;
     Ok(Node {
         point,
-        x: lin.x,
-        tangent,
+        x: sys.project(&lin.z),
+        tangent: sys.project(&tz),
+        z: lin.z,
+        tz,
     })
 }
 

@@ -16,7 +16,7 @@ mod system;
 mod trace;
 
 pub use point::BranchPoint;
-pub use switch::switch_at_period_doubling;
+pub use switch::{switch_at_period_doubling, switch_at_period_doubling_watched};
 
 use nalgebra::Complex;
 use serde::Serialize;
@@ -198,21 +198,77 @@ pub struct Bifurcation {
     pub after: usize,
     /// The tangent's parameter component changes sign across the bracket (a fold turns).
     pub parameter_turns: bool,
+    /// A grazing point the continuation could not step through and stepped over instead
+    /// (restarted past it with a longer step).
+    pub stepped_over: bool,
 }
 
-/// Why the continuation stopped.
+/// How far a continuation has come: handed to the caller's watcher after every point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    /// The parameter of the newest point.
+    pub parameter: f64,
+    /// Points of the branch so far.
+    pub points: usize,
+}
+
+/// Why the continuation stopped, and where (`at`: the parameter of the last point).
 #[derive(Debug, Clone, PartialEq)]
 pub enum BranchEnd {
-    /// The branch reached an end of the parameter range (its last point lies on it).
+    /// The branch reached the far end of its range (its last point lies on it).
     RangeEnd,
-    /// The step shrank below the minimum: the last failure's message.
-    StepTooSmall(String),
+    /// A fold turned the branch back beyond the start of its range by more than the
+    /// overshoot ([`BranchSettings::overshoot`]).
+    TurnedBack { at: f64 },
+    /// Every step left would run back over a stretch the branch has passed (`onto`: the
+    /// parameter there), against its direction there; with `closed`, along it (a closed loop).
+    Retraced { at: f64, onto: f64, closed: bool },
+    /// A grazing point that neither small steps nor a step over it could pass: the last
+    /// failure.
+    GrazingNotPassable { at: f64, why: String },
+    /// The step shrank below the minimum away from any grazing point: the last failure.
+    StepTooSmall { at: f64, why: String },
     /// [`BranchSettings::max_points`] reached.
-    PointLimit,
+    PointLimit { at: f64 },
     /// The state grew beyond [`BranchSettings::max_state_growth`] times the first point's.
-    StateLimit,
+    StateLimit { at: f64 },
     /// A switched period-2k branch closed back onto the period-k branch.
-    Rejoined,
+    Rejoined { at: f64 },
+    /// The caller's cancellation flag was set (`solve::cancel`).
+    Cancelled { at: f64 },
+}
+
+impl BranchEnd {
+    /// The cause in a few words: `reached end`, `retraced`, `budget`, ...
+    pub fn cause(&self) -> &'static str {
+        match self {
+            BranchEnd::RangeEnd => "reached end",
+            BranchEnd::TurnedBack { .. } => "turned back past the start",
+            BranchEnd::Retraced { closed: false, .. } => "retraced",
+            BranchEnd::Retraced { closed: true, .. } => "closed loop",
+            BranchEnd::GrazingNotPassable { .. } => "grazing not passable",
+            BranchEnd::StepTooSmall { .. } => "step below minimum",
+            BranchEnd::PointLimit { .. } => "budget",
+            BranchEnd::StateLimit { .. } => "amplitude limit",
+            BranchEnd::Rejoined { .. } => "rejoined",
+            BranchEnd::Cancelled { .. } => "cancelled",
+        }
+    }
+
+    /// The parameter where the branch stopped short of its range's end (`None` at the end).
+    pub fn at(&self) -> Option<f64> {
+        match *self {
+            BranchEnd::RangeEnd => None,
+            BranchEnd::TurnedBack { at }
+            | BranchEnd::Retraced { at, .. }
+            | BranchEnd::GrazingNotPassable { at, .. }
+            | BranchEnd::StepTooSmall { at, .. }
+            | BranchEnd::PointLimit { at }
+            | BranchEnd::StateLimit { at }
+            | BranchEnd::Rejoined { at }
+            | BranchEnd::Cancelled { at } => Some(at),
+        }
+    }
 }
 
 /// A branch of periodic orbits of one period.
@@ -295,19 +351,58 @@ pub fn continue_branch(
     settings: &BranchSettings,
     solve: &SolveSettings,
 ) -> Result<Branch, OrbitError> {
-    settings.validate()?;
-    check_range(parameter, range)?;
-    let sys = System {
+    let task = Task {
         model,
         base,
         parameter,
-        period_multiple: settings.orbit.period_multiple,
-        solve: solve.clone(),
+        range,
+        settings,
+        solve,
     };
+    continue_branch_watched(&task, start, &mut |_| {})
+}
+
+/// What a continuation runs on: the model, the fixed coordinate `base`, the parameter and its
+/// range `range[0] -> range[1]`, the continuation's and the engine's settings.
+#[derive(Debug, Clone, Copy)]
+pub struct Task<'a> {
+    pub model: &'a Model,
+    pub base: OperatingPoint,
+    pub parameter: Parameter,
+    pub range: [f64; 2],
+    pub settings: &'a BranchSettings,
+    pub solve: &'a SolveSettings,
+}
+
+/// [`continue_branch`] with `watch` called after every point (a progress bar). Cancelled
+/// through `solve::cancel` (the branch then ends [`BranchEnd::Cancelled`] with the points so
+/// far).
+pub fn continue_branch_watched(
+    task: &Task,
+    start: [f64; 6],
+    watch: &mut dyn FnMut(&Progress),
+) -> Result<Branch, OrbitError> {
+    let Task {
+        model,
+        base,
+        parameter,
+        range,
+        settings,
+        solve,
+    } = *task;
+    settings.validate()?;
+    check_range(parameter, range)?;
+    let sys = System::new(
+        model,
+        base,
+        parameter,
+        settings.orbit.period_multiple,
+        solve,
+    );
     let mut along = join(&[0.0; 6], 0.0);
     along[6] = (range[1] - range[0]).signum();
     let first = trace::first_node(&sys, &join(&start, range[0]), &along, settings)?;
-    Ok(trace::trace(&sys, first, range, settings, None))
+    Ok(trace::trace(&sys, first, range, settings, None, watch))
 }
 
 #[cfg(test)]

@@ -2,10 +2,10 @@
 
 use nalgebra::Complex;
 
-use super::system::{Linearised, state};
+use super::system::{Linearised, System};
 use crate::error::Result;
-use crate::measure::Impact;
-use crate::orbit::{Floquet, Graze, Orbit, measure};
+use crate::measure::{Impact, Recorder};
+use crate::orbit::{Floquet, Graze, Orbit};
 use crate::solve::OperatingPoint;
 
 /// One orbit on a branch.
@@ -21,23 +21,38 @@ pub struct BranchPoint {
 }
 
 impl BranchPoint {
-    /// The orbit of a converged linearisation, measured over one period.
-    pub fn of(lin: &mut Linearised, period_multiple: u32, iterations: u32) -> Result<Self> {
-        let y = state(&lin.x);
-        let record = measure(&mut lin.map, y)?;
-        let monodromy = lin.image.monodromy.expect("mapped with the monodromy");
+    /// The orbit of a converged linearisation, measured over one period (each leg from its
+    /// own start, as the orbit was shot).
+    pub fn of(sys: &System, lin: &mut Linearised, iterations: u32) -> Result<Self> {
+        let y = sys.leg_state(&lin.z, 0);
+        let legs: Vec<(f64, f64, [f64; 6])> = (0..sys.legs())
+            .map(|i| (sys.bounds[i], sys.bounds[i + 1], sys.leg_state(&lin.z, i)))
+            .collect();
+        let map = &mut lin.map;
+        let settings = map.settings().clone();
+        let mut rec = Recorder::new(
+            map.model(),
+            map.operating_point(),
+            0.0,
+            map.cycles() as u64,
+            map.system_period(),
+            &settings,
+        );
+        let last = map.observe_legs(&legs, &mut rec)?;
+        let record = rec.finish(last, 0);
+        let monodromy = lin.monodromy();
         let orbit = Orbit {
             state: y,
-            period_multiple,
+            period_multiple: sys.period_multiple,
             period_cycles: lin.map.cycles() as u32,
             residual: lin.residual,
             newton_iterations: iterations,
             monodromy,
             floquet: Floquet::of(&monodromy),
-            slowest_crossing: lin.image.slowest_crossing,
+            slowest_crossing: lin.slowest_crossing(),
         };
         Ok(BranchPoint {
-            parameter: lin.x[6],
+            parameter: lin.z[sys.dim() - 1],
             point: lin.map.operating_point(),
             orbit,
             rms: record.rms,
@@ -63,6 +78,18 @@ impl BranchPoint {
             .multipliers
             .iter()
             .min_by(|a, b| (a.norm() - 1.0).abs().total_cmp(&(b.norm() - 1.0).abs()))
+            .expect("six multipliers")
+    }
+
+    /// The multiplier nearest +1 (a fold's).
+    pub fn nearest_plus_one(&self) -> Complex<f64> {
+        let one = Complex::new(1.0, 0.0);
+        *self
+            .orbit
+            .floquet
+            .multipliers
+            .iter()
+            .min_by(|a, b| (*a - one).norm().total_cmp(&(*b - one).norm()))
             .expect("six multipliers")
     }
 

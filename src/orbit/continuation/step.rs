@@ -1,27 +1,29 @@
 //! One continuation step: the tangent of the branch, and Newton's corrector on the extended
-//! system `[P(y, p) - y; t . (x - x_pred)] = 0`, which stays regular through a fold.
+//! system `[residual(z); n . (x - x_pred)] = 0`, which stays regular through a fold. The
+//! hyperplane's normal `n` lies in the branch's geometry `x = (y_0, p)` (the legs' other
+//! starts follow it).
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{DMatrix, DVector};
 
-use super::system::{Jacobian, Linearised, System, Vector7, state};
+use super::system::{Linearised, System, Vector7};
 use crate::orbit::OrbitError;
 
-type Matrix7 = SMatrix<f64, 7, 7>;
-
-/// The bordered matrix `[J; t^T]`.
-fn bordered(j: &Jacobian, t: &Vector7) -> Matrix7 {
-    Matrix7::from_fn(|i, k| if i < 6 { j[(i, k)] } else { t[k] })
+/// The bordered matrix `[J; row^T]`.
+fn bordered(j: &DMatrix<f64>, row: &DVector<f64>) -> DMatrix<f64> {
+    let n = j.ncols();
+    DMatrix::from_fn(n, n, |i, k| if i < n - 1 { j[(i, k)] } else { row[k] })
 }
 
-/// The unit tangent of the branch where the Jacobian is `j`: the null vector of `J`, oriented
-/// like `previous` (`[J; previous^T] t = [0; 1]`, then normalised). `None` when the bordered
-/// matrix is singular (`previous` orthogonal to the branch).
-pub fn tangent(j: &Jacobian, previous: &Vector7) -> Option<Vector7> {
-    let mut rhs = Vector7::zeros();
-    rhs[6] = 1.0;
+/// The tangent of the branch where the Jacobian is `j`: the null vector of `J`, oriented
+/// like `previous` (`[J; previous^T] t = [0; 1]`), scaled so its part in `(y_0, p)` has unit
+/// length. `None` when the bordered matrix is singular (`previous` orthogonal to the branch).
+pub fn tangent(sys: &System, j: &DMatrix<f64>, previous: &DVector<f64>) -> Option<DVector<f64>> {
+    let n = j.ncols();
+    let mut rhs = DVector::zeros(n);
+    rhs[n - 1] = 1.0;
     let t = bordered(j, previous).lu().solve(&rhs)?;
-    let n = t.norm();
-    (n.is_finite() && n > 0.0).then(|| t / n)
+    let len = sys.project(&t).norm();
+    (len.is_finite() && len > 0.0).then(|| t / len)
 }
 
 /// A corrected point and the Newton iterations it took.
@@ -31,24 +33,27 @@ pub struct Corrected<'m> {
 }
 
 /// Newton on the extended system from `predicted`, on the hyperplane through it normal to
-/// `t`, until the scaled residual is at most `tolerance`. A propagation that blows up, a
-/// residual that grows twice running, or `max_iterations` without convergence fail.
+/// `normal` (in `(y_0, p)`), until the scaled residual is at most `tolerance`. A propagation
+/// that blows up, a residual that grows twice running, or `max_iterations` without
+/// convergence fail.
 pub fn correct<'m>(
     sys: &System<'m>,
-    predicted: &Vector7,
-    t: &Vector7,
+    predicted: &DVector<f64>,
+    normal: &Vector7,
     tolerance: f64,
     max_iterations: u32,
 ) -> Result<Corrected<'m>, OrbitError> {
-    let mut x = *predicted;
+    let row = sys.widen(normal);
+    let n = sys.dim();
+    let mut z = predicted.clone();
     let mut growing = 0;
     let mut last = f64::INFINITY;
     for iteration in 0..=max_iterations {
         let lin = sys
-            .linearise(&x)
+            .linearise(&z)
             .map_err(|source| OrbitError::Diverged { iteration, source })?;
-        let arc = t.dot(&(x - predicted));
-        let scale = x.amax().max(1.0);
+        let arc = row.dot(&(&z - predicted));
+        let scale = z.amax().max(1.0);
         if lin.residual <= tolerance && arc.abs() <= tolerance * scale {
             return Ok(Corrected {
                 lin,
@@ -61,7 +66,7 @@ pub fn correct<'m>(
             residual: lin.residual,
             tolerance,
             reason: reason.to_string(),
-            state: state(&x),
+            state: sys.leg_state(&z, 0),
         };
         if growing == 2 {
             return Err(fail("the corrector's residual grew twice running"));
@@ -70,15 +75,15 @@ pub fn correct<'m>(
             return Err(fail("corrector iteration limit reached"));
         }
         last = lin.residual;
-        let d = lin.defect();
-        let rhs = SVector::<f64, 7>::from_fn(|i, _| if i < 6 { -d[i] } else { -arc });
-        let Some(dx) = bordered(&lin.jacobian, t).lu().solve(&rhs) else {
+        let d = lin.defect(sys);
+        let rhs = DVector::from_fn(n, |i, _| if i < n - 1 { -d[i] } else { -arc });
+        let Some(dz) = bordered(&lin.jacobian, &row).lu().solve(&rhs) else {
             return Err(fail("the extended Jacobian is singular"));
         };
-        if !dx.iter().all(|v| v.is_finite()) {
+        if !dz.iter().all(|v| v.is_finite()) {
             return Err(fail("the corrector step is not finite"));
         }
-        x += dx;
+        z += dz;
     }
     unreachable!("the loop returns at max_iterations")
 }
@@ -86,21 +91,28 @@ pub fn correct<'m>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::Model;
+    use crate::orbit::continuation::Parameter;
+    use crate::solve::{OperatingPoint, SolveSettings};
 
     /// On a linear "branch" `J x = 0` with a known null vector, the tangent is that vector,
-    /// oriented like the hint.
+    /// oriented like the hint, with unit length in `(y_0, p)`.
     #[test]
     fn tangent_is_the_oriented_null_vector() {
-        let mut j = Jacobian::zeros();
+        let model = Model::new(&crate::GearTrainParams::load("ratio1").unwrap()).unwrap();
+        let op = OperatingPoint::new(1.0, 0.0);
+        let sys = System::new(&model, op, Parameter::Omega, 1, &SolveSettings::default());
+        assert_eq!(sys.legs(), 1);
+        let mut j = DMatrix::zeros(6, 7);
         for i in 0..6 {
             j[(i, i)] = 1.0 + i as f64;
             j[(i, 6)] = -(1.0 + i as f64) * 0.5; // x_i = 0.5 p on the branch
         }
-        let mut hint = Vector7::zeros();
+        let mut hint = DVector::zeros(7);
         hint[6] = -1.0;
-        let t = tangent(&j, &hint).unwrap();
+        let t = tangent(&sys, &j, &hint).unwrap();
         let expect = Vector7::from_fn(|i, _| if i < 6 { 0.5 } else { 1.0 }).normalize();
-        assert!((t + expect).norm() < 1e-14, "{t}");
-        assert!((j * t).norm() < 1e-14);
+        assert!((sys.project(&t) + expect).norm() < 1e-14, "{t}");
+        assert!((&j * &t).norm() < 1e-14);
     }
 }

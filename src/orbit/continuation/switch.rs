@@ -7,9 +7,9 @@
 use nalgebra::{Matrix6, Vector6};
 
 use super::locate::on_branch;
-use super::system::{System, join};
+use super::system::{System, join, state};
 use super::trace::{period_k_distance, trace};
-use super::{Bifurcation, BifurcationKind, Branch, BranchSettings, Parameter};
+use super::{Bifurcation, BifurcationKind, Branch, BranchSettings, Parameter, Progress, Task};
 use crate::error::Error;
 use crate::model::Model;
 use crate::orbit::OrbitError;
@@ -26,6 +26,31 @@ pub fn switch_at_period_doubling(
     settings: &BranchSettings,
     solve: &SolveSettings,
 ) -> Result<Branch, OrbitError> {
+    let task = Task {
+        model,
+        base,
+        parameter,
+        range,
+        settings,
+        solve,
+    };
+    switch_at_period_doubling_watched(&task, pd, &mut |_| {})
+}
+
+/// [`switch_at_period_doubling`] with `watch` called after every point.
+pub fn switch_at_period_doubling_watched(
+    task: &Task,
+    pd: &Bifurcation,
+    watch: &mut dyn FnMut(&Progress),
+) -> Result<Branch, OrbitError> {
+    let Task {
+        model,
+        base,
+        parameter,
+        range,
+        settings,
+        solve,
+    } = *task;
     if pd.kind != BifurcationKind::PeriodDoubling {
         return Err(Error::invalid(
             "bifurcation",
@@ -38,19 +63,14 @@ pub fn switch_at_period_doubling(
     let mut doubled = settings.clone();
     doubled.orbit.period_multiple = 2 * k;
     doubled.validate()?;
-    let sys = System {
-        model,
-        base,
-        parameter,
-        period_multiple: 2 * k,
-        solve: solve.clone(),
-    };
+    let sys = System::new(model, base, parameter, 2 * k, solve);
     let v = eigenvector(&pd.point.orbit.monodromy, pd.multiplier.re);
     let v: [f64; 6] = std::array::from_fn(|i| v[i]);
     let t0 = join(&v, 0.0);
     let x0 = join(&pd.point.orbit.state, pd.point.parameter);
     let predicted = x0 + t0 * settings.initial_step;
-    let first = on_branch(&sys, &predicted, &t0, &t0, &doubled)?;
+    let z = sys.shot_through(state(&predicted), predicted[6])?;
+    let first = on_branch(&sys, &z, &t0, &sys.widen(&t0), &doubled)?;
     let split = period_k_distance(&sys, k, &first);
     if split < 0.1 * settings.initial_step {
         return Err(OrbitError::NotConverged {
@@ -63,7 +83,7 @@ pub fn switch_at_period_doubling(
             state: first.point.orbit.state,
         });
     }
-    Ok(trace(&sys, first, range, &doubled, Some(k)))
+    Ok(trace(&sys, first, range, &doubled, Some(k), watch))
 }
 
 /// The unit eigenvector of `m` for the real eigenvalue `lambda`: the right singular vector of

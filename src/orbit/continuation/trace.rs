@@ -1,14 +1,35 @@
-//! Following a branch: predict along the tangent, correct, adapt the step, locate what
-//! changes between consecutive points, stop at the range's end.
+//! Following a branch: predict along the tangent, correct, refuse what is not the next
+//! stretch of this branch (a jump to another branch, a sharp turn, a stretch already passed),
+//! adapt the step, step over grazing points, locate what changes between consecutive points,
+//! and stop at the range's end or at a named cause ([`BranchEnd`]).
 
 use super::locate::{Node, Watch, locate, on_branch};
-use super::system::{System, Vector7, join, state};
-use super::{Bifurcation, BifurcationKind, Branch, BranchEnd, BranchSettings};
+use super::system::{System, Vector7, state};
+use super::{Bifurcation, BifurcationKind, Branch, BranchEnd, BranchSettings, Progress};
 use crate::orbit::{OrbitError, shoot};
+use crate::solve::cancel;
 
 /// A step whose tangent turns by more than this (cosine) is retried shorter: the predictor
 /// would cut across a fold.
 const MIN_TANGENT_COSINE: f64 = 0.9;
+/// A corrected point farther from its prediction than this fraction of the step is refused:
+/// the corrector left the branch for another one (the chord would turn by more than 22
+/// degrees from the tangent).
+const MAX_CORRECTION: f64 = 0.4;
+/// A point nearer than this fraction of the step to a stretch of the branch at least
+/// [`RETRACE_BEHIND`] steps of arclength behind, and (anti)parallel to it, retraces it.
+const RETRACE_RADIUS: f64 = 0.5;
+const RETRACE_BEHIND: f64 = 4.0;
+/// Restarts past a corner at fixed parameters `RESTART_FIRST * 4^j * max(1, |p|)` beyond the
+/// last point, `j < RESTART_OFFSETS`, on either side.
+const RESTART_FIRST: f64 = 1e-7;
+const RESTART_OFFSETS: i32 = 6;
+/// A boundary crossing slower than this (half clearances per tau) makes the orbit near
+/// grazing: a point where the steps fail there is a grazing point, not a plain failure.
+const NEAR_GRAZING_VELOCITY: f64 = 0.05;
+/// A largest multiplier beyond this is named in a step failure: the period map's round-off,
+/// amplified by it, can keep the corrector from its tolerance.
+const VERY_UNSTABLE: f64 = 1e3;
 
 /// The unit vector along the parameter.
 fn along_parameter() -> Vector7 {
@@ -32,83 +53,343 @@ pub fn first_node(
         &settings.orbit,
         &sys.solve,
     )?;
-    let x = join(&orbit.state, x0[6]);
-    on_branch(sys, &x, &along_parameter(), along, settings)
+    let z = sys.shot_through(orbit.state, x0[6])?;
+    on_branch(sys, &z, &along_parameter(), &sys.widen(along), settings)
 }
 
 /// Continue from `first` until the parameter leaves `range` through its far end (or its
-/// start end by more than the overshoot, [`window`]). With `rejoin = Some(k)` the
-/// branch is a switched period-2k one: it stops where it closes back onto a k-orbit.
+/// start end by more than the overshoot, [`window`]) or a cause in [`BranchEnd`] stops it.
+/// With `rejoin = Some(k)` the branch is a switched period-2k one: it stops where it closes
+/// back onto a k-orbit. `watch` sees every point.
 pub fn trace(
     sys: &System,
     first: Node,
     range: [f64; 2],
     settings: &BranchSettings,
     rejoin: Option<u32>,
+    watch: &mut dyn FnMut(&Progress),
 ) -> Branch {
-    let [lo, hi] = window(sys, range, settings.overshoot);
-    let start_split = rejoin.map(|k| period_k_distance(sys, k, &first));
-    let mut nodes = vec![first];
-    let mut bifurcations = Vec::new();
-    let bound = settings.max_state_growth * scale(&nodes[0].x);
-    let mut h = settings.initial_step;
-    let end = loop {
-        if nodes.len() >= settings.max_points {
-            break BranchEnd::PointLimit;
-        }
-        let last = nodes.last().expect("the first node").clone();
-        if scale(&last.x) > bound {
-            break BranchEnd::StateLimit;
-        }
-        let t = last.tangent;
-        let predicted = last.x + t * (h * scale(&last.x));
-        let node = match on_branch(sys, &predicted, &t, &t, settings) {
-            Ok(n) if accepted(&n, &last, &predicted, h * scale(&last.x)) => n,
-            failed => {
-                h *= settings.shrink;
-                if h < settings.min_step {
-                    let why = match failed {
-                        Err(e) => super::step_failure(&e),
-                        Ok(_) => "the tangent turns too sharply".to_string(),
-                    };
-                    break BranchEnd::StepTooSmall(why);
-                }
-                continue;
-            }
-        };
-        let p = node.x[6];
-        if p < lo || p > hi {
-            let edge = if p > hi { hi } else { lo };
-            if let Some(n) = at_edge(sys, &last, &node, edge, settings) {
-                events(sys, &last, &n, settings, nodes.len() - 1, &mut bifurcations);
-                nodes.push(n);
-            }
-            break BranchEnd::RangeEnd;
-        }
-        if let (Some(k), Some(d0)) = (rejoin, start_split)
-            && nodes.len() >= 2
-            && period_k_distance(sys, k, &node) < 0.5 * d0
-        {
-            break BranchEnd::Rejoined;
-        }
-        events(
-            sys,
-            &last,
-            &node,
-            settings,
-            nodes.len() - 1,
-            &mut bifurcations,
-        );
-        h = next_step(h, node.point.orbit.newton_iterations, settings);
-        nodes.push(node);
+    let rejoin = rejoin.map(|k| (k, period_k_distance(sys, k, &first)));
+    let mut tracer = Tracer {
+        sys,
+        settings,
+        range,
+        window: window(sys, range, settings.overshoot),
+        rejoin,
+        bound: settings.max_state_growth * scale(&first.x),
+        nodes: vec![first],
+        arc: vec![0.0],
+        bifurcations: Vec::new(),
     };
+    watch(&tracer.progress());
+    let end = tracer.run(watch);
     Branch {
         parameter: sys.parameter,
         period_multiple: sys.period_multiple,
-        points: nodes.into_iter().map(|n| n.point).collect(),
-        bifurcations,
+        points: tracer.nodes.into_iter().map(|n| n.point).collect(),
+        bifurcations: tracer.bifurcations,
         end,
     }
+}
+
+/// Why a trial step was refused.
+enum Refusal {
+    /// The corrector failed: its message.
+    Failed(String),
+    /// The corrected point lies too far from its prediction (another branch).
+    Jump,
+    /// The tangent turned too sharply.
+    Turn,
+    /// The point runs back over the stretch after node `onto` (along it: `closed`).
+    Retrace { onto: usize, closed: bool },
+}
+
+impl Refusal {
+    fn words(&self) -> String {
+        match self {
+            Refusal::Failed(why) => why.clone(),
+            Refusal::Jump => "the corrector leaves the branch (its point lies far from the \
+                              prediction)"
+                .into(),
+            Refusal::Turn => "the tangent turns too sharply".into(),
+            Refusal::Retrace { .. } => "the next point lies on a stretch already passed".into(),
+        }
+    }
+}
+
+struct Tracer<'a, 'm> {
+    sys: &'a System<'m>,
+    settings: &'a BranchSettings,
+    range: [f64; 2],
+    window: [f64; 2],
+    /// The switched branch's `k` and its first point's distance from repeating after `k`.
+    rejoin: Option<(u32, f64)>,
+    bound: f64,
+    nodes: Vec<Node>,
+    /// Arclength (sum of chords in `(y, p)`) from the first node to each node.
+    arc: Vec<f64>,
+    bifurcations: Vec<Bifurcation>,
+}
+
+impl Tracer<'_, '_> {
+    fn last(&self) -> &Node {
+        self.nodes.last().expect("the first node")
+    }
+
+    fn progress(&self) -> Progress {
+        Progress {
+            parameter: self.last().x[6],
+            points: self.nodes.len(),
+        }
+    }
+
+    fn run(&mut self, watch: &mut dyn FnMut(&Progress)) -> BranchEnd {
+        let s = self.settings;
+        let mut h = s.initial_step;
+        // the step at the first refusal of the current run of refusals, and the last refusal
+        let mut refused: Option<(f64, Refusal)> = None;
+        loop {
+            let at = self.last().x[6];
+            if cancel::requested() {
+                return BranchEnd::Cancelled { at };
+            }
+            if self.nodes.len() >= s.max_points {
+                return BranchEnd::PointLimit { at };
+            }
+            if scale(&self.last().x) > self.bound {
+                return BranchEnd::StateLimit { at };
+            }
+            let (node, stepped_over) = match self.attempt(h) {
+                Ok(node) => (node, false),
+                Err(why) => {
+                    if cancel::requested() {
+                        return BranchEnd::Cancelled { at };
+                    }
+                    let first = refused.as_ref().map_or(h, |r| r.0);
+                    refused = Some((first, why));
+                    h *= s.shrink;
+                    if h >= s.min_step {
+                        continue;
+                    }
+                    match self.step_over(first) {
+                        Some((node, h_over)) => {
+                            h = h_over;
+                            (node, true)
+                        }
+                        None => return self.stuck(refused.take().expect("a refusal").1),
+                    }
+                }
+            };
+            refused = None;
+            let iterations = node.point.orbit.newton_iterations;
+            if let Some(end) = self.advance(node, stepped_over) {
+                watch(&self.progress());
+                return end;
+            }
+            watch(&self.progress());
+            h = next_step(h, iterations, s);
+        }
+    }
+
+    /// The corrected point a step `h` ahead along the tangent, or why it is refused.
+    fn attempt(&self, h: f64) -> Result<Node, Refusal> {
+        let last = self.last();
+        let step = h * scale(&last.x);
+        let t = last.tangent;
+        let predicted_x = last.x + t * step;
+        let predicted = &last.z + &last.tz * step;
+        let node = on_branch(self.sys, &predicted, &t, &last.tz, self.settings)
+            .map_err(|e| Refusal::Failed(super::step_failure(&e)))?;
+        if (node.x - predicted_x).norm() > MAX_CORRECTION * step {
+            return Err(Refusal::Jump);
+        }
+        if node.tangent.dot(&t) < MIN_TANGENT_COSINE {
+            return Err(Refusal::Turn);
+        }
+        if let Some((onto, closed)) = self.retraces(&node, step) {
+            return Err(Refusal::Retrace { onto, closed });
+        }
+        Ok(node)
+    }
+
+    /// Whether `node` lies on a stretch of the branch passed well before the last node
+    /// (nearer than [`RETRACE_RADIUS`] steps to its chord, more than [`RETRACE_BEHIND`] steps of
+    /// arclength back) with its tangent along that chord: the stretch's start and whether the
+    /// branch runs along it (a closed loop) rather than back over it.
+    fn retraces(&self, node: &Node, step: f64) -> Option<(usize, bool)> {
+        let here = *self.arc.last().expect("the first node");
+        let behind = self
+            .arc
+            .iter()
+            .take_while(|&&a| here - a >= RETRACE_BEHIND * step)
+            .count();
+        (0..behind.saturating_sub(1)).find_map(|i| {
+            let (a, b) = (&self.nodes[i].x, &self.nodes[i + 1].x);
+            if distance_to_chord(&node.x, a, b) >= RETRACE_RADIUS * step {
+                return None;
+            }
+            let along = (b - a).normalize().dot(&node.tangent);
+            (along.abs() >= MIN_TANGENT_COSINE).then_some((i, along > 0.0))
+        })
+    }
+
+    /// A step over a point the branch cannot pass in small steps (a grazing point, where the
+    /// period map is not smooth and Newton's iterates straddle it): steps of 2, 4, ... times
+    /// `first` (the step at the first refusal), up to the largest step, until one lands past
+    /// it on the branch.
+    fn step_over(&self, first: f64) -> Option<(Node, f64)> {
+        let max = self.settings.max_step;
+        std::iter::successors(Some(2.0 * first), |h| (*h < max).then_some(2.0 * h))
+            .map(|h| h.min(max))
+            .find_map(|h| self.attempt(h).ok().map(|n| (n, h)))
+            .or_else(|| self.restart_past().map(|n| (n, first)))
+    }
+
+    /// A restart past a corner of the branch (a grazing point where the branch bends more
+    /// than a step can follow): the orbit at a parameter a little beyond the last point's, on
+    /// either side, corrected at that fixed parameter from the last point; kept when it does
+    /// not lie on the stretch just passed. Its tangent points away from the last point.
+    fn restart_past(&self) -> Option<Node> {
+        let last = self.last();
+        let p = last.x[6];
+        let ahead = if last.tangent[6] != 0.0 {
+            last.tangent[6].signum()
+        } else {
+            (self.range[1] - self.range[0]).signum()
+        };
+        let unit = along_parameter();
+        let offsets = (0..RESTART_OFFSETS).map(|j| RESTART_FIRST * 4f64.powi(j) * p.abs().max(1.0));
+        offsets.flat_map(|d| [ahead * d, -ahead * d]).find_map(|d| {
+            let mut predicted = last.z.clone();
+            predicted[self.sys.dim() - 1] = p + d;
+            let hint = self.sys.widen(&(unit * d));
+            let mut node = on_branch(self.sys, &predicted, &unit, &hint, self.settings).ok()?;
+            let away = node.x - last.x;
+            if self.behind(&node.x, away.norm()) {
+                return None;
+            }
+            if node.tangent.dot(&away) < 0.0 {
+                node.tangent = -node.tangent;
+                node.tz = -node.tz;
+            }
+            let step = away.norm();
+            (self.retraces(&node, step).is_none()).then_some(node)
+        })
+    }
+
+    /// Whether `x`, at distance `d` from the last node, lies along the stretch of the last
+    /// few nodes (back where the branch came from).
+    fn behind(&self, x: &Vector7, d: f64) -> bool {
+        let n = self.nodes.len();
+        (n.saturating_sub(4)..n.saturating_sub(1)).any(|i| {
+            distance_to_chord(x, &self.nodes[i].x, &self.nodes[i + 1].x) < RETRACE_RADIUS * d
+        })
+    }
+
+    /// The cause when no step passes: a retrace, a grazing point, or a plain failure.
+    fn stuck(&self, why: Refusal) -> BranchEnd {
+        let last = &self.last().point;
+        let at = last.parameter;
+        if let Refusal::Retrace { onto, closed } = why {
+            let onto = self.nodes[onto].x[6];
+            return BranchEnd::Retraced { at, onto, closed };
+        }
+        let mut why = why.words();
+        let mu = last.max_multiplier();
+        if mu > VERY_UNSTABLE {
+            why += &format!(
+                " (the orbit is strongly unstable, largest multiplier {mu:.3e}: the period \
+                 map's round-off, amplified by it, keeps the corrector from its tolerance)"
+            );
+        }
+        let grazing = last
+            .slowest_crossing()
+            .is_some_and(|g| g.relative_velocity.abs() < NEAR_GRAZING_VELOCITY);
+        if grazing {
+            BranchEnd::GrazingNotPassable { at, why }
+        } else {
+            BranchEnd::StepTooSmall { at, why }
+        }
+    }
+
+    /// Add `node` (accepted) to the branch with what changed since the last one; the end
+    /// when the branch leaves its window or rejoins.
+    fn advance(&mut self, node: Node, stepped_over: bool) -> Option<BranchEnd> {
+        let last = self.last().clone();
+        let p = node.x[6];
+        let [lo, hi] = self.window;
+        if p < lo || p > hi {
+            let edge = if p > hi { hi } else { lo };
+            if let Some(n) = at_edge(self.sys, &last, &node, edge, self.settings) {
+                self.push(n, stepped_over);
+            }
+            let far = edge == self.range[1] || self.rejoin.is_some();
+            return Some(if far {
+                BranchEnd::RangeEnd
+            } else {
+                BranchEnd::TurnedBack { at: edge }
+            });
+        }
+        if let Some((k, d0)) = self.rejoin
+            && self.nodes.len() >= 2
+            && period_k_distance(self.sys, k, &node) < 0.5 * d0
+        {
+            return Some(BranchEnd::Rejoined { at: last.x[6] });
+        }
+        self.push(node, stepped_over);
+        None
+    }
+
+    /// Append `node` after locating what changed between the last node and it.
+    fn push(&mut self, node: Node, stepped_over: bool) {
+        let last = self.last().clone();
+        let after = self.nodes.len() - 1;
+        let found = events(self.sys, &last, &node, self.settings, after);
+        let marked = found.iter().any(|b| b.kind == BifurcationKind::Grazing);
+        self.bifurcations.extend(found);
+        if stepped_over {
+            if let Some(b) = self
+                .bifurcations
+                .iter_mut()
+                .rev()
+                .find(|b| b.after == after && b.kind == BifurcationKind::Grazing)
+            {
+                b.stepped_over = true;
+            } else if !marked {
+                self.bifurcations
+                    .push(stepped_over_mark(&last, &node, after));
+            }
+        }
+        let chord = (node.x - last.x).norm();
+        self.arc.push(self.arc[after] + chord);
+        self.nodes.push(node);
+    }
+}
+
+/// The grazing mark of a step over a point where no impact regime change located it: the
+/// point before it, with the bracket of the step.
+fn stepped_over_mark(last: &Node, node: &Node, after: usize) -> Bifurcation {
+    Bifurcation {
+        kind: BifurcationKind::Grazing,
+        point: last.point.clone(),
+        multiplier: last.point.nearest_unit(),
+        bracket: [last.point.parameter, node.point.parameter],
+        after,
+        parameter_turns: Watch::Turn.changes(last, node),
+        stepped_over: true,
+    }
+}
+
+/// The distance from `x` to the chord from `a` to `b`.
+fn distance_to_chord(x: &Vector7, a: &Vector7, b: &Vector7) -> f64 {
+    let ab = b - a;
+    let len2 = ab.norm_squared();
+    let s = if len2 > 0.0 {
+        ((x - a).dot(&ab) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (x - (a + ab * s)).norm()
 }
 
 /// The parameter interval a branch may visit: `range` widened beyond its start by
@@ -127,12 +408,6 @@ fn window(sys: &System, range: [f64; 2], overshoot: f64) -> [f64; 2] {
 /// ([`crate::orbit::scaled_residual`]), so a large-amplitude branch is not crawled along.
 fn scale(x: &Vector7) -> f64 {
     state(x).iter().fold(1.0, |m, v| m.max(v.abs()))
-}
-
-/// A corrected point is kept when it stayed near its prediction (no jump to another branch)
-/// and the tangent turned little.
-fn accepted(node: &Node, last: &Node, predicted: &Vector7, h: f64) -> bool {
-    (node.x - predicted).norm() <= h && node.tangent.dot(&last.tangent) >= MIN_TANGENT_COSINE
 }
 
 /// Grow after an easy correction, shrink after a slow one.
@@ -156,30 +431,40 @@ fn at_edge(
     settings: &BranchSettings,
 ) -> Option<Node> {
     let s = (edge - last.x[6]) / (beyond.x[6] - last.x[6]);
-    let mut predicted = last.x + (beyond.x - last.x) * s;
-    predicted[6] = edge;
-    on_branch(sys, &predicted, &along_parameter(), &last.tangent, settings).ok()
+    let mut predicted = &last.z + (&beyond.z - &last.z) * s;
+    predicted[sys.dim() - 1] = edge;
+    on_branch(sys, &predicted, &along_parameter(), &last.tz, settings).ok()
 }
 
-/// Locate what changes between consecutive nodes `a` (index `after`) and `b`.
+/// What changes between consecutive nodes `a` (index `after`) and `b`: a turn of the
+/// parameter (a fold, or a corner of the flow), a change of stability (the fold's own
+/// multiplier crossing is the turn's), a change of impact regime, an orbit grazing.
 fn events(
     sys: &System,
     a: &Node,
     b: &Node,
     settings: &BranchSettings,
     after: usize,
-    out: &mut Vec<Bifurcation>,
-) {
-    for watch in [Watch::Stability, Watch::Impact] {
-        if watch.changes(&a.point, &b.point) {
-            out.push(locate(sys, a, b, watch, settings, after));
+) -> Vec<Bifurcation> {
+    let mut out = Vec::new();
+    let turns = Watch::Turn.changes(a, b);
+    if turns {
+        out.push(locate(sys, a, b, Watch::Turn, settings, after));
+    }
+    if Watch::Stability.changes(a, b) {
+        let f = locate(sys, a, b, Watch::Stability, settings, after);
+        if !(turns && f.kind == BifurcationKind::Fold) {
+            out.push(f);
         }
+    }
+    if Watch::Impact.changes(a, b) {
+        out.push(locate(sys, a, b, Watch::Impact, settings, after));
     }
     let grazes = b
         .point
         .slowest_crossing()
         .is_some_and(|g| g.relative_velocity.abs() < settings.orbit.grazing_velocity);
-    if grazes && !Watch::Impact.changes(&a.point, &b.point) {
+    if grazes && !Watch::Impact.changes(a, b) {
         out.push(Bifurcation {
             kind: BifurcationKind::Grazing,
             point: b.point.clone(),
@@ -187,8 +472,10 @@ fn events(
             bracket: [a.point.parameter, b.point.parameter],
             after,
             parameter_turns: false,
+            stepped_over: false,
         });
     }
+    out
 }
 
 /// How far the node's orbit is from repeating after `k` system periods (the scaled
@@ -212,5 +499,14 @@ mod tests {
         assert_eq!(next_step(0.02, 4, &s), 0.02);
         assert_eq!(next_step(0.02, 7, &s), 0.02 * s.shrink);
         assert_eq!(next_step(s.min_step, 9, &s), s.min_step);
+    }
+
+    #[test]
+    fn distance_to_a_chord_is_to_its_nearest_point() {
+        let e = |i: usize| Vector7::from_fn(|k, _| if k == i { 1.0 } else { 0.0 });
+        let (a, b) = (Vector7::zeros(), e(0) * 2.0);
+        assert!((distance_to_chord(&(e(0) + e(1) * 0.5), &a, &b) - 0.5).abs() < 1e-15);
+        assert!((distance_to_chord(&(e(0) * 3.0), &a, &b) - 1.0).abs() < 1e-15);
+        assert!((distance_to_chord(&(e(0) * -1.0), &a, &b) - 1.0).abs() < 1e-15);
     }
 }
