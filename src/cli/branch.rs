@@ -1,22 +1,29 @@
 //! `gearphase branch`: a branch of periodic orbits by pseudo-arclength continuation in Omega
 //! (or phi), its bifurcations, and the period-doubled branches switched to.
 
+mod progress;
+mod report;
+
 use std::path::PathBuf;
+use std::time::Instant;
 
 use anyhow::Context;
 use clap::Args;
-use serde::Serialize;
 
-use gearphase::measure::Impact;
 use gearphase::orbit::continuation::{
-    Bifurcation, Branch, BranchEnd, BranchPoint, BranchSettings, Parameter, continue_branch,
-    step_failure, switch_at_period_doubling,
+    Branch, BranchEnd, BranchSettings, Parameter, Task, continue_branch_watched, step_failure,
+    switch_at_period_doubling_watched,
 };
 use gearphase::orbit::{OrbitError, OrbitSettings};
-use gearphase::solve::OperatingPoint;
+use gearphase::solve::{OperatingPoint, cancel};
+use gearphase::units::Units;
 use gearphase::{Model, steady_state};
 
-use super::{ParamArgs, SolveArgs, note_long_run, print_json, print_warnings, sig};
+pub use progress::{BranchBar, Stage};
+pub(super) use report::end_text;
+
+use super::args::SpeedArgs;
+use super::{ParamArgs, SolveArgs, note_long_run, print_warnings};
 
 #[derive(Args, Debug)]
 pub struct BranchArgs {
@@ -24,11 +31,9 @@ pub struct BranchArgs {
     pub params: ParamArgs,
     #[command(flatten)]
     pub solve: SolveArgs,
-    /// Omega: the range A:B to continue over (either direction), or one value when --phase is
-    /// the range
-    #[arg(long, value_name = "A:B|VALUE", help_heading = "Branch")]
-    pub omega: String,
-    /// Phase phi [stage-II mesh cycles]: one value, or the range A:B when --omega is one value
+    #[command(flatten)]
+    pub speed: BranchSpeed,
+    /// Phase phi [stage-II mesh cycles]: one value, or the range A:B when the speed is one value
     #[arg(
         long,
         value_name = "VALUE|A:B",
@@ -42,11 +47,11 @@ pub struct BranchArgs {
     /// Largest continuation step (arclength in state and parameter)
     #[arg(long, value_name = "H", default_value_t = 0.1, help_heading = "Branch")]
     pub max_step: f64,
-    /// Points per branch at most
+    /// Points per branch at most (the branch then ends "budget")
     #[arg(
         long,
         value_name = "N",
-        default_value_t = 1000,
+        default_value_t = MAX_POINTS,
         help_heading = "Branch"
     )]
     pub max_points: usize,
@@ -65,6 +70,27 @@ pub struct BranchArgs {
     /// Omega values of the up and down marching sweeps drawn with --plot (0: none)
     #[arg(long, value_name = "N", default_value_t = 60, help_heading = "Output")]
     pub sweep_points: usize,
+}
+
+/// Points per branch at most, by default: a branch over Omega 0.05-2.5 of the paper's gear sets
+/// takes about 1300 (docs/branches.md).
+pub const MAX_POINTS: usize = 3000;
+
+/// The speed: one of Omega, the input speed or the stage-I mesh frequency, as a range or one
+/// value (docs/units.md).
+#[derive(Args, Debug)]
+#[group(required = true, multiple = false)]
+pub struct BranchSpeed {
+    /// Omega: the range A:B to continue over (either direction), or one value when --phase is
+    /// the range
+    #[arg(long, value_name = "A:B|VALUE", help_heading = "Branch")]
+    pub omega: Option<String>,
+    /// Input-shaft speed [rpm] instead of --omega: the range A:B or one value
+    #[arg(long, value_name = "A:B|VALUE", help_heading = "Branch")]
+    pub rpm: Option<String>,
+    /// Stage-I mesh frequency [Hz] instead of --omega: the range A:B or one value
+    #[arg(long, value_name = "A:B|VALUE", help_heading = "Branch")]
+    pub mesh_hz: Option<String>,
 }
 
 /// `A:B` or one number.
@@ -89,16 +115,58 @@ fn parse_value(name: &str, text: &str) -> anyhow::Result<Value> {
     }
 }
 
+impl BranchSpeed {
+    /// The speed in Omega for `model`: each end read as the one-speed options of the other
+    /// commands read it ([`SpeedArgs`]: the same checks, the same conversion).
+    fn omega(&self, model: &Model) -> anyhow::Result<Value> {
+        let (name, text, given): (&str, &str, fn(f64) -> SpeedArgs) =
+            match (&self.omega, &self.rpm, &self.mesh_hz) {
+                (Some(t), _, _) => ("omega", t, |v| SpeedArgs {
+                    omega: Some(v),
+                    ..SpeedArgs::default()
+                }),
+                (_, Some(t), _) => ("rpm", t, |v| SpeedArgs {
+                    rpm: Some(v),
+                    ..SpeedArgs::default()
+                }),
+                (_, _, Some(t)) => ("mesh-hz", t, |v| SpeedArgs {
+                    mesh_hz: Some(v),
+                    ..SpeedArgs::default()
+                }),
+                _ => anyhow::bail!("give the speed: one of --omega, --rpm or --mesh-hz"),
+            };
+        let omega = |v: f64| given(v).omega(model, None);
+        Ok(match parse_value(name, text)? {
+            Value::One(v) => Value::One(omega(v)?),
+            Value::Range([a, b]) => {
+                if a == b {
+                    anyhow::bail!(
+                        "invalid --{name}: the range {a}:{b} is empty (give two different ends A:B)"
+                    );
+                }
+                Value::Range([omega(a)?, omega(b)?])
+            }
+        })
+    }
+}
+
 /// The continuation parameter, its range and the fixed coordinate.
-fn parameter(a: &BranchArgs) -> anyhow::Result<(Parameter, [f64; 2], OperatingPoint)> {
-    match (
-        parse_value("omega", &a.omega)?,
-        parse_value("phase", &a.phase)?,
-    ) {
+fn parameter(
+    a: &BranchArgs,
+    model: &Model,
+) -> anyhow::Result<(Parameter, [f64; 2], OperatingPoint)> {
+    match (a.speed.omega(model)?, parse_value("phase", &a.phase)?) {
         (Value::Range(r), Value::One(phi)) => {
             Ok((Parameter::Omega, r, OperatingPoint::new(r[0], phi)))
         }
         (Value::One(om), Value::Range(r)) => {
+            if r[0] == r[1] {
+                anyhow::bail!(
+                    "invalid --phase: the range {}:{} is empty (give two different ends A:B)",
+                    r[0],
+                    r[1]
+                );
+            }
             Ok((Parameter::Phase, r, OperatingPoint::new(om, r[0])))
         }
         (Value::Range(_), Value::Range(_)) => anyhow::bail!(
@@ -107,95 +175,6 @@ fn parameter(a: &BranchArgs) -> anyhow::Result<(Parameter, [f64; 2], OperatingPo
         (Value::One(_), Value::One(_)) => anyhow::bail!(
             "invalid --omega: give the range A:B to continue over (or a range for --phase)"
         ),
-    }
-}
-
-#[derive(Serialize)]
-struct PointOut {
-    omega: f64,
-    phase: f64,
-    state: [f64; 6],
-    rms_u1_dot: f64,
-    rms_u3_dot: f64,
-    stable: bool,
-    max_multiplier: f64,
-    impact: [Impact; 2],
-    period_mesh_cycles: u32,
-    residual: f64,
-}
-
-#[derive(Serialize)]
-struct BifurcationOut {
-    kind: &'static str,
-    omega: f64,
-    phase: f64,
-    rms_u1_dot: f64,
-    state: [f64; 6],
-    /// `[re, im]` of the multiplier nearest the unit circle.
-    multiplier: [f64; 2],
-    parameter_turns: bool,
-}
-
-#[derive(Serialize)]
-struct BranchOut {
-    parameter: Parameter,
-    period_multiple: u32,
-    end: String,
-    points: Vec<PointOut>,
-    bifurcations: Vec<BifurcationOut>,
-}
-
-#[derive(Serialize)]
-struct Output {
-    #[serde(flatten)]
-    main: BranchOut,
-    switched: Vec<BranchOut>,
-}
-
-fn point_out(p: &BranchPoint) -> PointOut {
-    PointOut {
-        omega: p.point.omega,
-        phase: p.point.phase,
-        state: p.orbit.state,
-        rms_u1_dot: p.rms[0],
-        rms_u3_dot: p.rms[1],
-        stable: p.stable(),
-        max_multiplier: p.max_multiplier(),
-        impact: p.impact,
-        period_mesh_cycles: p.orbit.period_cycles,
-        residual: p.orbit.residual,
-    }
-}
-
-fn bifurcation_out(b: &Bifurcation) -> BifurcationOut {
-    BifurcationOut {
-        kind: b.kind.name(),
-        omega: b.point.point.omega,
-        phase: b.point.point.phase,
-        rms_u1_dot: b.point.rms[0],
-        state: b.point.orbit.state,
-        multiplier: [b.multiplier.re, b.multiplier.im],
-        parameter_turns: b.parameter_turns,
-    }
-}
-
-pub(super) fn end_text(e: &BranchEnd) -> String {
-    match e {
-        BranchEnd::RangeEnd => "range end".into(),
-        BranchEnd::StepTooSmall(why) => format!("step below the minimum: {why}"),
-        BranchEnd::PointLimit => "point limit (--max-points)".into(),
-        BranchEnd::StateLimit => "the amplitude grew 100-fold".into(),
-        BranchEnd::Rejoined => "rejoined the period-k branch".into(),
-    }
-}
-
-fn branch_out(b: &Branch) -> BranchOut {
-    BranchOut {
-        parameter: b.parameter,
-        period_multiple: b.period_multiple,
-        end: end_text(&b.end),
-        points: b.points.iter().map(point_out).collect(),
-        bifurcations: b.bifurcations.iter().map(bifurcation_out).collect(),
     }
 }
 
@@ -212,7 +191,7 @@ pub fn run(a: BranchArgs) -> anyhow::Result<()> {
     }
     let model = Model::new(&a.params.params()?)?;
     let solve = a.solve.settings()?;
-    let (parameter, range, start_op) = parameter(&a)?;
+    let (parameter, range, start_op) = parameter(&a, &model)?;
     let settings = BranchSettings {
         orbit: OrbitSettings {
             period_multiple: a.period_multiple,
@@ -224,14 +203,6 @@ pub fn run(a: BranchArgs) -> anyhow::Result<()> {
         ..BranchSettings::default()
     };
     settings.validate()?;
-    if range[0] == range[1] {
-        anyhow::bail!(
-            "invalid --{}: the range {}:{} is empty (give two different ends A:B)",
-            parameter.name(),
-            range[0],
-            range[1]
-        );
-    }
     if let Some(path) = &a.plot {
         let ext = path.extension().and_then(|e| e.to_str());
         if !matches!(ext, Some("png" | "svg")) {
@@ -242,44 +213,20 @@ pub fn run(a: BranchArgs) -> anyhow::Result<()> {
         }
     }
     note_long_run(&model, &solve, start_op.omega, 1);
-    let marched = steady_state(&model, start_op, &solve)
-        .map_err(|e| anyhow::anyhow!("{e}"))
-        .with_context(|| {
-            format!(
-                "marching to the start orbit at --{} {}",
-                parameter.name(),
-                range[0]
-            )
-        })?;
-    let main = continue_branch(
-        &model,
-        start_op,
+    let started = Instant::now();
+    let interrupt = super::grid::interrupt_flag()?;
+    let task = Task {
+        model: &model,
+        base: start_op,
         parameter,
         range,
-        marched.poincare[0],
-        &settings,
-        &solve,
-    )
-    .map_err(|e| start_error(e, parameter, range[0]))?;
-    let mut switched = Vec::new();
-    if !a.no_switch {
-        for pd in main.switchable_doublings() {
-            match switch_at_period_doubling(
-                &model, start_op, parameter, range, pd, &settings, &solve,
-            ) {
-                Ok(b) => switched.push(b),
-                Err(e) => errln!(
-                    "note: no period-{} branch from the period doubling at {} = {}: {}",
-                    2 * main.period_multiple,
-                    parameter.name(),
-                    pd.point.parameter,
-                    step_failure(&e)
-                ),
-            }
-        }
-    }
+        settings: &settings,
+        solve: &solve,
+    };
+    let (main, switched) = cancel::watching(&interrupt, || branches(&task, !a.no_switch))?;
     if let Some(path) = &a.csv {
-        write_csv(path, &main, &switched)?;
+        let text = report::csv(&model, &main, &switched);
+        gearphase::io::write_atomic(path, |w| w.write_all(text.as_bytes()))?;
     }
     #[cfg(feature = "plot")]
     if let Some(path) = &a.plot {
@@ -289,6 +236,7 @@ pub fn run(a: BranchArgs) -> anyhow::Result<()> {
             base: start_op,
             range,
             sweep_points: a.sweep_points,
+            interrupt: &interrupt,
         };
         super::branch_plot::draw(&req, &model, &solve, &main, &switched)?;
     }
@@ -297,14 +245,60 @@ pub fn run(a: BranchArgs) -> anyhow::Result<()> {
         anyhow::bail!("--plot needs the `plot` feature (this build has none)");
     }
     if a.json {
-        return print_json(&Output {
-            main: branch_out(&main),
-            switched: switched.iter().map(branch_out).collect(),
-        });
+        report::print_json(&model, &main, &switched)?;
+    } else {
+        print_warnings(&model.warnings);
+        report::print_summary(&model, &main, &switched, started.elapsed().as_secs_f64());
     }
-    print_warnings(&model.warnings);
-    print_summary(&model, &main, &switched);
+    let cancelled = std::iter::once(&main)
+        .chain(&switched)
+        .any(|b| matches!(b.end, BranchEnd::Cancelled { .. }));
+    if cancelled {
+        anyhow::bail!(
+            "interrupted: the branches so far are written, the last ending \"cancelled\""
+        );
+    }
     Ok(())
+}
+
+/// The main branch from the marched start, and the period-2k branches switched to at its
+/// switchable period doublings (unless `switch` is off), each with a progress bar.
+fn branches(task: &Task, switch: bool) -> anyhow::Result<(Branch, Vec<Branch>)> {
+    let name = task.parameter.name();
+    let marched = steady_state(task.model, task.base, task.solve)
+        .map_err(|e| anyhow::anyhow!("{e}"))
+        .with_context(|| {
+            format!(
+                "marching to the start orbit at {name} {}",
+                super::sig(task.range[0])
+            )
+        })?;
+    let units = Units::of(task.model);
+    let mut bar = progress::BranchBar::new("branch", task.parameter, task.range, units);
+    let main = continue_branch_watched(task, marched.poincare[0], &mut |p| bar.watch(p))
+        .map_err(|e| start_error(e, task.parameter, task.range[0]))?;
+    drop(bar);
+    let mut switched = Vec::new();
+    if !switch {
+        return Ok((main, switched));
+    }
+    for pd in main.switchable_doublings() {
+        if cancel::requested() {
+            break;
+        }
+        let label = format!("period-{} branch", 2 * main.period_multiple);
+        let mut bar = progress::BranchBar::new(&label, task.parameter, task.range, units);
+        match switch_at_period_doubling_watched(task, pd, &mut |p| bar.watch(p)) {
+            Ok(b) => switched.push(b),
+            Err(e) => errln!(
+                "note: no period-{} branch from the period doubling at {name} = {}: {}",
+                2 * main.period_multiple,
+                pd.point.parameter,
+                step_failure(&e)
+            ),
+        }
+    }
+    Ok((main, switched))
 }
 
 /// The failure of the first point, naming where it was.
@@ -312,113 +306,10 @@ fn start_error(e: OrbitError, parameter: Parameter, at: f64) -> anyhow::Error {
     match e {
         OrbitError::Invalid(e) => anyhow::Error::new(e),
         e => anyhow::anyhow!(
-            "no periodic orbit at the start --{} {at} (shooting from the marched state): {e}",
-            parameter.name()
+            "no periodic orbit at the start of the range, {} {} (shooting from the marched \
+             state): {e}",
+            parameter.name(),
+            super::sig(at)
         ),
-    }
-}
-
-fn write_csv(path: &std::path::Path, main: &Branch, switched: &[Branch]) -> anyhow::Result<()> {
-    let mut text = String::from(
-        "branch,period_multiple,omega,phase,rms_u1_dot,rms_u3_dot,stable,max_multiplier,impact_1,impact_2,period_mesh_cycles\n",
-    );
-    for (i, b) in std::iter::once(main).chain(switched).enumerate() {
-        for p in &b.points {
-            text.push_str(&format!(
-                "{i},{},{},{},{},{},{},{},{},{},{}\n",
-                b.period_multiple,
-                p.point.omega,
-                p.point.phase,
-                p.rms[0],
-                p.rms[1],
-                p.stable(),
-                p.max_multiplier(),
-                p.impact[0],
-                p.impact[1],
-                p.orbit.period_cycles
-            ));
-        }
-    }
-    gearphase::io::write_atomic(path, |w| w.write_all(text.as_bytes()))?;
-    Ok(())
-}
-
-/// Rows of the readable table at most (every n-th point, and every bifurcation).
-const TABLE_ROWS: usize = 25;
-
-fn print_summary(model: &Model, main: &Branch, switched: &[Branch]) {
-    let z = model.teeth;
-    outln!(
-        "gear set {} : z = {}/{}/{}/{}",
-        model.params.name,
-        z[0],
-        z[1],
-        z[2],
-        z[3]
-    );
-    for (i, b) in std::iter::once(main).chain(switched).enumerate() {
-        outln!();
-        let what = if i == 0 { "branch" } else { "switched branch" };
-        outln!(
-            "{what}: period {} system period{} in {}, {} points, ended: {}",
-            b.period_multiple,
-            if b.period_multiple == 1 { "" } else { "s" },
-            b.parameter.name(),
-            b.points.len(),
-            end_text(&b.end)
-        );
-        print_table(b);
-        print_bifurcations(b);
-    }
-}
-
-fn print_table(b: &Branch) {
-    outln!(
-        "  {:>10} {:>10} {:>12} {:>12} {:>9} {:>10}  impact I / II",
-        "omega",
-        "phase",
-        "RMS u1'",
-        "RMS u3'",
-        "stable",
-        "max |m|"
-    );
-    let every = b.points.len().div_ceil(TABLE_ROWS).max(1);
-    let last = b.points.len().saturating_sub(1);
-    for (i, p) in b.points.iter().enumerate() {
-        if i % every != 0 && i != last {
-            continue;
-        }
-        outln!(
-            "  {:>10} {:>10} {:>12} {:>12} {:>9} {:>10}  {} / {}",
-            sig(p.point.omega),
-            sig(p.point.phase),
-            sig(p.rms[0]),
-            sig(p.rms[1]),
-            if p.stable() { "yes" } else { "no" },
-            sig(p.max_multiplier()),
-            p.impact[0],
-            p.impact[1]
-        );
-    }
-}
-
-fn print_bifurcations(b: &Branch) {
-    if b.bifurcations.is_empty() {
-        outln!("  no bifurcations");
-        return;
-    }
-    outln!("  bifurcations:");
-    for f in &b.bifurcations {
-        let m = f.multiplier;
-        outln!(
-            "  {:<16} omega {:>10}  phase {:>10}  RMS u1' {:>10}  multiplier {} {:+}i{}",
-            f.kind.name(),
-            sig(f.point.point.omega),
-            sig(f.point.point.phase),
-            sig(f.point.rms[0]),
-            sig(m.re),
-            sig(m.im),
-            if f.parameter_turns { "  (turns)" } else { "" }
-        );
     }
 }

@@ -2,6 +2,7 @@
 //! down (the library's continuation sweeps), where the jumps sit at the folds.
 
 use std::path::Path;
+use std::sync::Mutex;
 use std::sync::atomic::AtomicBool;
 
 use gearphase::orbit::continuation::{BifurcationKind, Branch, Parameter};
@@ -18,6 +19,8 @@ pub struct PlotRequest<'a> {
     pub range: [f64; 2],
     /// Omega values of each marching sweep (0: none; Omega branches only).
     pub sweep_points: usize,
+    /// Set to stop the marching sweeps (Ctrl-C).
+    pub interrupt: &'a AtomicBool,
 }
 
 pub fn draw(
@@ -139,14 +142,18 @@ fn sweeps(req: &PlotRequest, model: &Model, solve: &SolveSettings) -> anyhow::Re
         phases: vec![req.base.phase],
         mode: Mode::Continuation(Continuation::Both),
     };
-    let cancel = AtomicBool::new(false);
+    let stage = Mutex::new(super::branch::Stage::new("marching sweeps", plan.solves()));
     let rows = run_sweep(
         model,
         &plan,
         solve,
         Vec::new(),
-        &cancel,
-        &|_: &[SweepRow], _: u64, _: u64| {},
+        req.interrupt,
+        &|_: &[SweepRow], done: u64, total: u64| {
+            if let Ok(mut s) = stage.lock() {
+                s.set(done, format!("{done}/{total} steady states"));
+            }
+        },
     )?;
     let dots = |d: Direction, name: &str| Dots {
         name: name.to_string(),

@@ -364,7 +364,7 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     let branches: Vec<Phi0Branch> = sets
         .iter()
         .zip(&results)
-        .map(|(s, r)| phi0_branch(&s.model, &settings, &r.plan.omegas))
+        .map(|(s, r)| phi0_branch(&s.model, &settings, &r.plan.omegas, &cancel))
         .collect();
     files.extend(write_tables(&a.out, &sets, &results)?);
     #[cfg(feature = "plot")]

@@ -1,12 +1,16 @@
 //! The branch of periodic orbits at phi = 0 for each gear set of `compare`: continued over the
 //! compare grid's Omega range as `gearphase branch --phase 0 --no-switch` does, its folds for
-//! the report and its figure `branch_SET.png`. Recomputed on every run (it takes a fraction of
-//! a second), so it is not journalled.
+//! the report and its figure `branch_SET.png`. Recomputed on every run (a second or a few),
+//! so it is not journalled; a progress bar shows once it takes longer than a second, and the
+//! interrupt flag ends it (`cancelled`, with the points so far).
+
+use std::sync::atomic::AtomicBool;
 
 use gearphase::orbit::continuation::{
-    Branch, BranchSettings, Parameter, continue_branch, step_failure,
+    Branch, BranchSettings, Parameter, Task, continue_branch_watched, step_failure,
 };
-use gearphase::solve::OperatingPoint;
+use gearphase::solve::{OperatingPoint, cancel};
+use gearphase::units::Units;
 use gearphase::{Model, SolveSettings, steady_state};
 
 use super::bench_orbit::folds_omega;
@@ -45,13 +49,18 @@ impl Phi0Branch {
 }
 
 /// The branch from the orbit marching reaches at the lowest Omega of `omegas`, continued to
-/// the highest.
-pub fn phi0_branch(model: &Model, solve: &SolveSettings, omegas: &[f64]) -> Phi0Branch {
+/// the highest; `interrupt` ends it early.
+pub fn phi0_branch(
+    model: &Model,
+    solve: &SolveSettings,
+    omegas: &[f64],
+    interrupt: &AtomicBool,
+) -> Phi0Branch {
     let lo = omegas.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = omegas.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let range = [lo, hi];
     let branch = if lo < hi {
-        continued(model, solve, range)
+        cancel::watching(interrupt, || continued(model, solve, range))
     } else {
         Err("the compare grid has one value of Omega".into())
     };
@@ -63,19 +72,20 @@ fn continued(model: &Model, solve: &SolveSettings, range: [f64; 2]) -> Result<Br
     let marched = steady_state(model, start, solve)
         .map_err(|e| format!("marching to the start orbit at Omega {}: {e}", range[0]))?;
     let settings = BranchSettings {
-        max_points: 1000,
+        max_points: super::branch::MAX_POINTS,
         ..BranchSettings::default()
     };
-    continue_branch(
+    let task = Task {
         model,
-        start,
-        Parameter::Omega,
+        base: start,
+        parameter: Parameter::Omega,
         range,
-        marched.poincare[0],
-        &settings,
+        settings: &settings,
         solve,
-    )
-    .map_err(|e| {
+    };
+    let label = format!("branch {}", model.params.name);
+    let mut bar = super::branch::BranchBar::new(&label, Parameter::Omega, range, Units::of(model));
+    continue_branch_watched(&task, marched.poincare[0], &mut |p| bar.watch(p)).map_err(|e| {
         format!(
             "no periodic orbit at the start Omega {}: {}",
             range[0],
@@ -104,6 +114,7 @@ pub fn draw(
         base: OperatingPoint::new(b.range[0], PHASE),
         range: b.range,
         sweep_points,
+        interrupt: &AtomicBool::new(false),
     };
     super::branch_plot::draw(&req, model, solve, branch, &[])?;
     Ok(Some(path))
