@@ -1,30 +1,360 @@
 //! Branches of periodic orbits by continuation, against independent evidence: the jumps of
-//! marching sweeps up and down, the period marching finds, the period map's own residual.
+//! marching sweeps up and down, the period marching finds, where marching loses contact, the
+//! period map's own residual; and over the whole Omega range, that no branch runs back over
+//! itself and each ends where and why it says.
 
 mod cli_support;
 use cli_support::assert_ok;
 
 use std::process::Command;
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, Ordering};
 
-use gearphase::measure::{POINCARE_TOLERANCE, poincare_period};
+use gearphase::measure::{Impact, POINCARE_TOLERANCE, poincare_period};
 use gearphase::orbit::continuation::{
-    Branch, BranchEnd, BranchSettings, Parameter, continue_branch, switch_at_period_doubling,
+    BifurcationKind, Branch, BranchEnd, BranchSettings, Parameter, Task, continue_branch,
+    continue_branch_watched, switch_at_period_doubling,
 };
 use gearphase::orbit::{PeriodMap, scaled_residual};
+use gearphase::solve::cancel;
 use gearphase::sweep::{Continuation, Direction, Mode, SweepPlan, SweepRow, run_sweep};
 use gearphase::{GearTrainParams, Model, OperatingPoint, SolveSettings, steady_state};
 
 fn ratio1() -> Model {
-    Model::new(&GearTrainParams::preset("ratio1").unwrap()).unwrap()
+    preset("ratio1")
+}
+
+fn preset(name: &str) -> Model {
+    Model::new(&GearTrainParams::preset(name).unwrap()).unwrap()
+}
+
+/// The issue's own gear set: 19/48/17/53 teeth, module 3.2 mm, face width 16 mm.
+fn own_set() -> Model {
+    let mut p = GearTrainParams::preset("ratio1").unwrap();
+    p.teeth = vec![19, 48, 17, 53];
+    p.module_mm = 3.2;
+    p.face_width_mm = 16.0;
+    Model::new(&p).unwrap()
 }
 
 /// The branch through the marched steady state at `range[0]` (phi = 0).
 fn branch(m: &Model, range: [f64; 2], s: &SolveSettings) -> Branch {
+    branch_with(m, range, s, &BranchSettings::default())
+}
+
+fn branch_with(m: &Model, range: [f64; 2], s: &SolveSettings, settings: &BranchSettings) -> Branch {
     let op = OperatingPoint::new(range[0], 0.0);
     let start = steady_state(m, op, s).unwrap().poincare[0];
+    continue_branch(m, op, Parameter::Omega, range, start, settings, s).unwrap()
+}
+
+/// `(y, Omega)` of a point.
+fn at(p: &gearphase::orbit::continuation::BranchPoint) -> [f64; 7] {
+    let y = p.orbit.state;
+    [y[0], y[1], y[2], y[3], y[4], y[5], p.parameter]
+}
+
+fn dist(a: &[f64; 7], b: &[f64; 7]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// The distance from `x` to the chord from `a` to `b`.
+fn to_chord(x: &[f64; 7], a: &[f64; 7], b: &[f64; 7]) -> f64 {
+    let ab: Vec<f64> = (0..7).map(|i| b[i] - a[i]).collect();
+    let len2: f64 = ab.iter().map(|v| v * v).sum();
+    let s = if len2 > 0.0 {
+        ((0..7).map(|i| (x[i] - a[i]) * ab[i]).sum::<f64>() / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let foot: Vec<f64> = (0..7).map(|i| a[i] + s * ab[i]).collect();
+    (0..7).map(|i| (x[i] - foot[i]).powi(2)).sum::<f64>().sqrt()
+}
+
+/// The points of `b` that retrace it: nearer than half their step (the chord from the point
+/// before) to a stretch more than ten steps of arclength back, moving along that stretch
+/// (either way, within 26 degrees). A branch that comes back near itself across (a tight S, a
+/// loop passing by) is not retracing; one that runs back over its own stretch is.
+fn retracing(b: &Branch) -> Vec<(f64, f64)> {
+    let x: Vec<[f64; 7]> = b.points.iter().map(at).collect();
+    let mut arc = vec![0.0];
+    for w in x.windows(2) {
+        arc.push(arc.last().unwrap() + dist(&w[0], &w[1]));
+    }
+    let mut found = Vec::new();
+    for j in 1..x.len() {
+        let step = dist(&x[j], &x[j - 1]);
+        if step == 0.0 {
+            continue;
+        }
+        let hit = (0..j.saturating_sub(1))
+            .take_while(|&i| arc[j] - arc[i + 1] > 10.0 * step)
+            .find(|&i| {
+                let old = dist(&x[i + 1], &x[i]);
+                let cos = (0..7)
+                    .map(|k| (x[j][k] - x[j - 1][k]) * (x[i + 1][k] - x[i][k]))
+                    .sum::<f64>()
+                    / (step * old);
+                old > 0.0 && to_chord(&x[j], &x[i], &x[i + 1]) < 0.5 * step && cos.abs() > 0.9
+            });
+        if let Some(i) = hit {
+            found.push((x[j][6], x[i][6]));
+        }
+    }
+    found
+}
+
+/// The branch of `m` over Omega 0.05-2.5 at phi 0 from the marched orbit at 0.05 (the CLI's
+/// point budget), with what its end says checked: at the range's end its last point lies
+/// there; an amplitude limit has the last point's state 100 times the first's; a grazing
+/// point the branch could not pass has an orbit crossing a boundary slowly there.
+fn whole_range(m: &Model) -> Branch {
+    let s = SolveSettings::default();
+    let settings = BranchSettings {
+        max_points: 3000,
+        ..BranchSettings::default()
+    };
+    let b = branch_with(m, [0.05, 2.5], &s, &settings);
+    let back = retracing(&b);
+    assert!(
+        back.is_empty(),
+        "{}: retraces at (Omega, onto) {back:?}",
+        m.params.name
+    );
+    let size = |p: &gearphase::orbit::continuation::BranchPoint| {
+        p.orbit.state.iter().fold(1.0f64, |a, v| a.max(v.abs()))
+    };
+    let (first, last) = (b.points.first().unwrap(), b.points.last().unwrap());
+    match &b.end {
+        BranchEnd::RangeEnd => assert!((last.parameter - 2.5).abs() < 1e-12),
+        BranchEnd::StateLimit { at } => {
+            assert_eq!(*at, last.parameter);
+            assert!(
+                size(last) > 100.0 * size(first),
+                "{} {}",
+                size(last),
+                size(first)
+            );
+        }
+        BranchEnd::GrazingNotPassable { at, .. } => {
+            assert_eq!(*at, last.parameter);
+            let g = last
+                .slowest_crossing()
+                .expect("a boundary crossing")
+                .relative_velocity;
+            assert!(g.abs() < 0.05, "crossing speed {g}");
+        }
+        e => assert!(e.at().is_some(), "{e:?}"),
+    }
+    b
+}
+
+/// ratio1 and ratio3 over Omega 0.05-2.5: each branch follows every superharmonic resonance
+/// below 0.7 and the main resonance, never runs back over itself, and climbs towards the
+/// parametric instability of the linear mesh near Omega 1.8, where its amplitude grows
+/// 100-fold (about 1300 points, 0.4 s each).
+#[test]
+fn ratio1_and_ratio3_branches_reach_1_8_without_retracing() {
+    for name in ["ratio1", "ratio3"] {
+        let b = whole_range(&preset(name));
+        assert!(
+            matches!(b.end, BranchEnd::StateLimit { .. }),
+            "{name}: {:?}",
+            b.end
+        );
+        let top = b.points.iter().map(|p| p.parameter).fold(0.0, f64::max);
+        assert!(top > 1.75, "{name}: reaches Omega {top}");
+        let folds = b
+            .bifurcations
+            .iter()
+            .filter(|f| f.kind == BifurcationKind::Fold)
+            .count();
+        assert!(folds >= 30, "{name}: {folds} folds");
+    }
+}
+
+/// ratio2 and the gear set over Omega 0.05-2.5: the period-1 branch enters a stretch
+/// of strongly unstable orbits (largest multipliers 1e4 to 1e10) that graze the stage-II
+/// boundary again and again, and ends there at a named cause without retracing.
+#[test]
+#[ignore = "5 and 3 s of CPU: run with --ignored"]
+fn ratio2_and_the_coprime_set_end_at_a_named_cause_without_retracing() {
+    for m in [preset("ratio2"), own_set()] {
+        let b = whole_range(&m);
+        assert!(
+            !matches!(b.end, BranchEnd::PointLimit { .. } | BranchEnd::RangeEnd),
+            "{}: {:?}",
+            m.params.name,
+            b.end
+        );
+    }
+}
+
+/// The palindrome: ratio3 over compare's Omega range 0.1-2.5 listed its folds
+/// forwards and back (0.6900, 0.6228, 0.6279, ... 0.1483) and stopped below 0.72. Now no fold
+/// is met twice and the branch goes on past the main resonance.
+#[test]
+fn the_ratio3_branch_of_compare_meets_each_fold_once() {
+    let m = preset("ratio3");
+    let settings = BranchSettings {
+        max_points: 3000,
+        ..BranchSettings::default()
+    };
+    let b = branch_with(&m, [0.1, 2.5], &SolveSettings::default(), &settings);
+    let folds: Vec<[f64; 2]> = b
+        .bifurcations
+        .iter()
+        .filter(|f| f.kind == BifurcationKind::Fold)
+        .map(|f| [f.point.parameter, f.point.rms[0]])
+        .collect();
+    for (i, f) in folds.iter().enumerate() {
+        for g in &folds[i + 1..] {
+            let same = (f[0] - g[0]).abs() < 1e-6 && (f[1] - g[1]).abs() < 1e-6 * f[1];
+            assert!(!same, "the fold at Omega {} is met twice", f[0]);
+        }
+    }
+    let top = b.points.iter().map(|p| p.parameter).fold(0.0, f64::max);
+    assert!(top > 1.5, "reaches Omega {top}: {:?}", b.end);
+    assert!(retracing(&b).is_empty());
+}
+
+/// Where ratio1 (phi 0) loses stage-I contact near Omega 0.406, found twice: by bisection
+/// on Omega of the impact regime marching measures (from static at each Omega; the orbit is
+/// stable, largest multiplier 0.87), and by the branch's located grazing. They agree to 1e-6.
+#[test]
+fn a_grazing_point_is_where_marching_loses_contact() {
+    let m = ratio1();
+    let s = SolveSettings::default();
+    let regime = |w: f64| {
+        steady_state(&m, OperatingPoint::new(w, 0.0), &s)
+            .unwrap()
+            .impact[0]
+    };
+    let (mut lo, mut hi) = (0.395, 0.42);
+    assert_eq!(
+        (regime(lo), regime(hi)),
+        (Impact::SingleSided, Impact::None)
+    );
+    while hi - lo > 1e-9 {
+        let mid = 0.5 * (lo + hi);
+        if regime(mid) == Impact::SingleSided {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let b = branch(&m, [0.395, 0.42], &s);
+    assert_eq!(b.end, BranchEnd::RangeEnd);
+    let grazing: Vec<f64> = b
+        .bifurcations
+        .iter()
+        .filter(|f| f.kind == BifurcationKind::Grazing)
+        .map(|f| f.point.parameter)
+        .collect();
+    assert_eq!(grazing.len(), 1, "{grazing:?}");
+    assert!(
+        (grazing[0] - lo).abs() < 1e-6,
+        "branch {} marching {lo}",
+        grazing[0]
+    );
+}
+
+/// The gear set from Omega 0.09 (the case that crept 125 points at 0.0939 and called
+/// the creep a fold). Marching up jumps between 0.0935 and 0.094 and marching down does not:
+/// the branch folds there, where the tangent's parameter component changes sign, its
+/// multiplier at +1, and then follows the fold's middle branch (multipliers beyond 1e3) down
+/// to the lower fold. Further on, where the upper branch's orbits graze the stage-II boundary,
+/// small steps fail and the branch steps over the point (marked grazing, stepped over), on an
+/// orbit crossing the boundary slowly, and goes on past it without retracing.
+#[test]
+fn the_own_set_folds_at_the_jump_and_steps_over_a_grazing_point() {
+    let m = own_set();
+    let s = SolveSettings::default();
+    let omegas: Vec<f64> = (0..21).map(|i| 0.09 + 0.0005 * i as f64).collect();
+    let rows = march(&m, &omegas, Continuation::Both, None);
+    let [a, c] = jump(&rows, Direction::Up);
+    assert!(
+        (a - 0.0935).abs() < 1e-9 && (c - 0.094).abs() < 1e-9,
+        "up jump [{a}, {c}]"
+    );
+    let settings = BranchSettings {
+        max_points: 400,
+        ..BranchSettings::default()
+    };
+    let b = branch_with(&m, [0.09, 0.18], &s, &settings);
+    let fold = b
+        .bifurcations
+        .iter()
+        .find(|f| f.kind == BifurcationKind::Fold)
+        .expect("a fold");
+    let w = fold.point.parameter;
+    assert!(w > a && w < c, "fold at {w}, jump in [{a}, {c}]");
+    assert!(fold.parameter_turns);
+    assert!((fold.multiplier - nalgebra::Complex::new(1.0, 0.0)).norm() < 1e-6);
+    let (before, after) = (&b.points[fold.after], &b.points[fold.after + 1]);
+    let up_to = b.points[..=fold.after]
+        .windows(2)
+        .all(|p| p[1].parameter > p[0].parameter);
+    assert!(
+        up_to && before.parameter < w && after.parameter < w,
+        "no turn at {w}"
+    );
+    let middle = b
+        .points
+        .iter()
+        .map(|p| p.max_multiplier())
+        .fold(0.0, f64::max);
+    assert!(middle > 1e3, "largest multiplier {middle}");
+    let over = b
+        .bifurcations
+        .iter()
+        .find(|f| f.stepped_over)
+        .expect("a grazing point stepped over");
+    assert_eq!(over.kind, BifurcationKind::Grazing);
+    let g = over.point.slowest_crossing().unwrap().relative_velocity;
+    assert!(g.abs() < 0.05, "crossing speed {g}");
+    assert!(
+        b.points.len() > over.after + 2,
+        "nothing past the step over"
+    );
+    assert!(retracing(&b).is_empty());
+}
+
+/// A cancelled branch (the flag set by the watcher after 5 points) ends `cancelled` with the
+/// points it had.
+#[test]
+fn a_cancelled_branch_keeps_its_points() {
+    let m = ratio1();
+    let s = SolveSettings::default();
+    let op = OperatingPoint::new(0.3, 0.0);
+    let start = steady_state(&m, op, &s).unwrap().poincare[0];
     let settings = BranchSettings::default();
-    continue_branch(m, op, Parameter::Omega, range, start, &settings, s).unwrap()
+    let task = Task {
+        model: &m,
+        base: op,
+        parameter: Parameter::Omega,
+        range: [0.3, 2.0],
+        settings: &settings,
+        solve: &s,
+    };
+    let flag = AtomicBool::new(false);
+    let b = cancel::watching(&flag, || {
+        continue_branch_watched(&task, start, &mut |p| {
+            if p.points >= 5 {
+                flag.store(true, Ordering::Relaxed);
+            }
+        })
+    })
+    .unwrap();
+    assert!(matches!(b.end, BranchEnd::Cancelled { .. }), "{:?}", b.end);
+    assert!(
+        b.points.len() >= 5 && b.points.len() <= 6,
+        "{}",
+        b.points.len()
+    );
 }
 
 /// The Omega bracket `[w_i, w_i+1]` of the largest RMS step of a marching sweep.
@@ -191,6 +521,10 @@ fn fails_with(args: &[&str], words: &[&str]) {
 #[test]
 fn cli_refuses_bad_input_with_one_error_line() {
     fails_with(&["branch", "--omega", "1:1"], &["--omega", "empty"]);
+    fails_with(&["branch", "--rpm=-5:2000"], &["--rpm", "> 0"]);
+    fails_with(&["branch", "--mesh-hz", "0:400"], &["--mesh-hz", "> 0"]);
+    fails_with(&["branch", "--omega", "1:2", "--rpm", "3000"], &["--rpm"]);
+    fails_with(&["branch"], &["--omega", "--rpm", "--mesh-hz"]);
     fails_with(
         &["branch", "--omega", "1:1.1", "--period-multiple", "0"],
         &["period_multiple", ">= 1"],
@@ -224,6 +558,8 @@ fn cli_json_has_points_bifurcations_and_switched() {
     let p = &v["points"][0];
     for key in [
         "omega",
+        "input_rpm",
+        "mesh_hz",
         "state",
         "rms_u1_dot",
         "rms_u3_dot",
@@ -236,6 +572,53 @@ fn cli_json_has_points_bifurcations_and_switched() {
     }
     assert!(v["bifurcations"].is_array() && v["switched"].is_array());
     assert_eq!(p["omega"].as_f64(), Some(1.0));
+    assert_eq!(v["end_cause"], "reached end", "{}", v["end"]);
+}
+
+/// `--rpm A:B` is the Omega range of those input speeds: the mesh frequency at an input speed
+/// is `rpm z1 / 60` (ratio1: z1 = 12, so 2000 rpm is 400 Hz), and the JSON and CSV carry both.
+#[test]
+fn cli_rpm_range_is_the_range_of_those_speeds() {
+    let csv = std::env::temp_dir().join(format!("branch_rpm_{}.csv", std::process::id()));
+    let out = gearphase(&[
+        "branch",
+        "--rpm",
+        "2000:2400",
+        "--no-switch",
+        "--json",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert_ok(&out);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let points = v["points"].as_array().unwrap();
+    let (first, last) = (&points[0], points.last().unwrap());
+    let close = |x: &serde_json::Value, want: f64| (x.as_f64().unwrap() - want).abs() < 1e-9 * want;
+    assert!(
+        close(&first["input_rpm"], 2000.0) && close(&first["mesh_hz"], 400.0),
+        "{first}"
+    );
+    assert!(
+        close(&last["input_rpm"], 2400.0) && close(&last["mesh_hz"], 480.0),
+        "{last}"
+    );
+    // Omega = 2 pi f / wn with wn = sqrt(kbar1 / m_e1), printed by `theory` as omega_n
+    let wn = v["units"]["wn"].as_f64().unwrap();
+    let omega = first["omega"].as_f64().unwrap();
+    assert!((omega - 2.0 * std::f64::consts::PI * 400.0 / wn).abs() < 1e-12);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let _ = std::fs::remove_file(&csv);
+    let header = text.lines().next().unwrap();
+    for col in ["input_rpm", "mesh_hz", "event", "stepped_over"] {
+        assert!(header.split(',').any(|c| c == col), "{col} not in {header}");
+    }
+    let text = gearphase(&["branch", "--rpm", "2000:2400", "--no-switch"]);
+    assert_ok(&text);
+    let text = String::from_utf8_lossy(&text.stdout);
+    assert!(
+        text.contains("input rpm") && text.contains("2000.00"),
+        "{text}"
+    );
 }
 
 /// A start far from any orbit is refused with the shooting's error, not a branch of one point.

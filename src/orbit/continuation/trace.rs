@@ -13,16 +13,17 @@ use crate::solve::cancel;
 /// would cut across a fold.
 const MIN_TANGENT_COSINE: f64 = 0.9;
 /// A corrected point farther from its prediction than this fraction of the step is refused:
-/// the corrector left the branch for another one (the chord would turn by more than 22
-/// degrees from the tangent).
-const MAX_CORRECTION: f64 = 0.4;
+/// the corrector may have left the branch for a nearby stretch of it (the chord would turn by
+/// more than 14 degrees from the tangent).
+const MAX_CORRECTION: f64 = 0.25;
 /// A point nearer than this fraction of the step to a stretch of the branch at least
 /// [`RETRACE_BEHIND`] steps of arclength behind, and (anti)parallel to it, retraces it.
 const RETRACE_RADIUS: f64 = 0.5;
 const RETRACE_BEHIND: f64 = 4.0;
-/// Restarts past a corner at fixed parameters `RESTART_FIRST * 4^j * max(1, |p|)` beyond the
-/// last point, `j < RESTART_OFFSETS`, on either side.
-const RESTART_FIRST: f64 = 1e-7;
+/// Restarts past a corner at fixed parameters `2^j` times the parameter change of the first
+/// refused step beyond the last point (its tangent's parameter component at least
+/// `RESTART_MIN_SLOPE`), `j < RESTART_OFFSETS`, on either side.
+const RESTART_MIN_SLOPE: f64 = 1e-3;
 const RESTART_OFFSETS: i32 = 6;
 /// A boundary crossing slower than this (half clearances per tau) makes the orbit near
 /// grazing: a point where the steps fail there is a grazing point, not a plain failure.
@@ -171,7 +172,7 @@ impl Tracer<'_, '_> {
                     if h >= s.min_step {
                         continue;
                     }
-                    match self.step_over(first) {
+                    match self.near_grazing().then(|| self.step_over(first)).flatten() {
                         Some((node, h_over)) => {
                             h = h_over;
                             (node, true)
@@ -203,7 +204,11 @@ impl Tracer<'_, '_> {
         if (node.x - predicted_x).norm() > MAX_CORRECTION * step {
             return Err(Refusal::Jump);
         }
-        if node.tangent.dot(&t) < MIN_TANGENT_COSINE {
+        // on a smooth stretch the chord lies between the two tangents
+        let chord = (node.x - last.x).normalize();
+        if node.tangent.dot(&t) < MIN_TANGENT_COSINE
+            || node.tangent.dot(&chord) < MIN_TANGENT_COSINE
+        {
             return Err(Refusal::Turn);
         }
         if let Some((onto, closed)) = self.retraces(&node, step) {
@@ -242,14 +247,24 @@ impl Tracer<'_, '_> {
         std::iter::successors(Some(2.0 * first), |h| (*h < max).then_some(2.0 * h))
             .map(|h| h.min(max))
             .find_map(|h| self.attempt(h).ok().map(|n| (n, h)))
-            .or_else(|| self.restart_past().map(|n| (n, first)))
+            .or_else(|| self.restart_past(first).map(|n| (n, first)))
+    }
+
+    /// Whether the last point's orbit crosses a backlash boundary slowly (slower than
+    /// [`NEAR_GRAZING_VELOCITY`]): a point where the steps fail there is a grazing point.
+    fn near_grazing(&self) -> bool {
+        self.last()
+            .point
+            .slowest_crossing()
+            .is_some_and(|g| g.relative_velocity.abs() < NEAR_GRAZING_VELOCITY)
     }
 
     /// A restart past a corner of the branch (a grazing point where the branch bends more
-    /// than a step can follow): the orbit at a parameter a little beyond the last point's, on
-    /// either side, corrected at that fixed parameter from the last point; kept when it does
-    /// not lie on the stretch just passed. Its tangent points away from the last point.
-    fn restart_past(&self) -> Option<Node> {
+    /// than a step can follow): the orbit at a parameter beyond the last point's, on either
+    /// side, corrected at that fixed parameter from the last point; kept when it lies at least
+    /// half the first refused step `first` away, not on the stretch just passed. Its tangent
+    /// points away from the last point.
+    fn restart_past(&self, first: f64) -> Option<Node> {
         let last = self.last();
         let p = last.x[6];
         let ahead = if last.tangent[6] != 0.0 {
@@ -258,14 +273,16 @@ impl Tracer<'_, '_> {
             (self.range[1] - self.range[0]).signum()
         };
         let unit = along_parameter();
-        let offsets = (0..RESTART_OFFSETS).map(|j| RESTART_FIRST * 4f64.powi(j) * p.abs().max(1.0));
+        let reach = first * scale(&last.x);
+        let slope = last.tangent[6].abs().max(RESTART_MIN_SLOPE);
+        let offsets = (0..RESTART_OFFSETS).map(|j| reach * slope * 2f64.powi(j));
         offsets.flat_map(|d| [ahead * d, -ahead * d]).find_map(|d| {
             let mut predicted = last.z.clone();
             predicted[self.sys.dim() - 1] = p + d;
             let hint = self.sys.widen(&(unit * d));
             let mut node = on_branch(self.sys, &predicted, &unit, &hint, self.settings).ok()?;
             let away = node.x - last.x;
-            if self.behind(&node.x, away.norm()) {
+            if away.norm() < 0.5 * reach || self.behind(&node.x, away.norm()) {
                 return None;
             }
             if node.tangent.dot(&away) < 0.0 {
@@ -302,10 +319,7 @@ impl Tracer<'_, '_> {
                  map's round-off, amplified by it, keeps the corrector from its tolerance)"
             );
         }
-        let grazing = last
-            .slowest_crossing()
-            .is_some_and(|g| g.relative_velocity.abs() < NEAR_GRAZING_VELOCITY);
-        if grazing {
+        if self.near_grazing() {
             BranchEnd::GrazingNotPassable { at, why }
         } else {
             BranchEnd::StepTooSmall { at, why }
