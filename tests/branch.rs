@@ -12,7 +12,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use gearphase::measure::{Impact, POINCARE_TOLERANCE, poincare_period};
 use gearphase::orbit::continuation::{
     BifurcationKind, Branch, BranchEnd, BranchSettings, Parameter, Task, continue_branch,
-    continue_branch_watched, switch_at_period_doubling,
+    continue_branch_watched, cover_range, switch_at_period_doubling,
 };
 use gearphase::orbit::{PeriodMap, scaled_residual};
 use gearphase::solve::cancel;
@@ -321,6 +321,63 @@ fn the_own_set_folds_at_the_jump_and_steps_over_a_grazing_point() {
         "nothing past the step over"
     );
     assert!(retracing(&b).is_empty());
+}
+
+/// ratio1 over Omega 0.05-2.5 covered by branches: the first stops where its amplitude grows
+/// 100-fold near 1.81; the next starts from marching just beyond the furthest point covered
+/// and reaches 2.5. Its first orbit is a fixed point of a fresh period map, the unstable
+/// period-1 orbit (a Neimark-Sacker pair outside the circle) that marching there circles on
+/// a torus (marching's RMS within 2 % of the orbit's).
+#[test]
+fn a_range_is_covered_on_from_marching_past_where_a_branch_stops() {
+    let m = ratio1();
+    let s = SolveSettings::default();
+    let op = OperatingPoint::new(0.05, 0.0);
+    let start = steady_state(&m, op, &s).unwrap().poincare[0];
+    let settings = BranchSettings::default();
+    let task = Task {
+        model: &m,
+        base: op,
+        parameter: Parameter::Omega,
+        range: [0.05, 2.5],
+        settings: &settings,
+        solve: &s,
+    };
+    let c = cover_range(&task, start, &mut |_| {}).unwrap();
+    assert_eq!(c.short, None);
+    assert_eq!(
+        c.branches.len(),
+        2,
+        "{:?}",
+        c.branches.iter().map(|b| &b.end).collect::<Vec<_>>()
+    );
+    let (first, next) = (&c.branches[0], &c.branches[1]);
+    assert!(
+        matches!(first.end, BranchEnd::StateLimit { .. }),
+        "{:?}",
+        first.end
+    );
+    let reached = first.points.iter().map(|p| p.parameter).fold(0.0, f64::max);
+    let q = next.restarted_at.expect("restarted");
+    assert!(
+        q > reached && q < reached + 0.05,
+        "restart at {q}, covered to {reached}"
+    );
+    let p = &next.points[0];
+    let py = PeriodMap::new(&m, p.point, 1, &s)
+        .unwrap()
+        .map(p.orbit.state)
+        .unwrap();
+    assert!(scaled_residual(&p.orbit.state, &py) <= 2e-10);
+    let marched = steady_state(&m, OperatingPoint::new(q, 0.0), &s).unwrap();
+    let rms = p.rms[0];
+    assert!(
+        (rms - marched.rms[0]).abs() < 0.02 * rms,
+        "{rms} vs marching {}",
+        marched.rms[0]
+    );
+    assert_eq!(next.end, BranchEnd::RangeEnd);
+    assert!((next.points.last().unwrap().parameter - 2.5).abs() < 1e-12);
 }
 
 /// A cancelled branch (the flag set by the watcher after 5 points) ends `cancelled` with the

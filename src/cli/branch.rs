@@ -11,8 +11,8 @@ use anyhow::Context;
 use clap::Args;
 
 use gearphase::orbit::continuation::{
-    Branch, BranchEnd, BranchSettings, Parameter, Task, continue_branch_watched, step_failure,
-    switch_at_period_doubling_watched,
+    Branch, BranchEnd, BranchSettings, Covering, Parameter, Short, Task, continue_branch_watched,
+    cover_range, step_failure, switch_at_period_doubling_watched,
 };
 use gearphase::orbit::{OrbitError, OrbitSettings};
 use gearphase::solve::{OperatingPoint, cancel};
@@ -20,7 +20,7 @@ use gearphase::units::Units;
 use gearphase::{Model, steady_state};
 
 pub use progress::{BranchBar, Stage};
-pub(super) use report::end_text;
+pub(super) use report::{end_text, short_text};
 
 use super::args::SpeedArgs;
 use super::{ParamArgs, SolveArgs, note_long_run, print_warnings};
@@ -58,6 +58,10 @@ pub struct BranchArgs {
     /// Do not switch to the period-2k branches at the period doublings of stable orbits
     #[arg(long, help_heading = "Branch")]
     pub no_switch: bool,
+    /// Where a branch stops short of the range's end, do not start another from the orbit
+    /// marching reaches just beyond
+    #[arg(long, help_heading = "Branch")]
+    pub no_restart: bool,
     /// Print JSON instead of the readable summary
     #[arg(long, help_heading = "Output")]
     pub json: bool,
@@ -223,9 +227,13 @@ pub fn run(a: BranchArgs) -> anyhow::Result<()> {
         settings: &settings,
         solve: &solve,
     };
-    let (main, switched) = cancel::watching(&interrupt, || branches(&task, !a.no_switch))?;
+    let how = How {
+        switch: !a.no_switch,
+        restart: !a.no_restart,
+    };
+    let found = cancel::watching(&interrupt, || branches(&task, how))?;
     if let Some(path) = &a.csv {
-        let text = report::csv(&model, &main, &switched);
+        let text = report::csv(&model, &found);
         gearphase::io::write_atomic(path, |w| w.write_all(text.as_bytes()))?;
     }
     #[cfg(feature = "plot")]
@@ -238,20 +246,21 @@ pub fn run(a: BranchArgs) -> anyhow::Result<()> {
             sweep_points: a.sweep_points,
             interrupt: &interrupt,
         };
-        super::branch_plot::draw(&req, &model, &solve, &main, &switched)?;
+        super::branch_plot::draw(&req, &model, &solve, &found.all())?;
     }
     #[cfg(not(feature = "plot"))]
     if a.plot.is_some() {
         anyhow::bail!("--plot needs the `plot` feature (this build has none)");
     }
     if a.json {
-        report::print_json(&model, &main, &switched)?;
+        report::print_json(&model, &found)?;
     } else {
         print_warnings(&model.warnings);
-        report::print_summary(&model, &main, &switched, started.elapsed().as_secs_f64());
+        report::print_summary(&model, &found, started.elapsed().as_secs_f64());
     }
-    let cancelled = std::iter::once(&main)
-        .chain(&switched)
+    let cancelled = found
+        .all()
+        .iter()
         .any(|b| matches!(b.end, BranchEnd::Cancelled { .. }));
     if cancelled {
         anyhow::bail!(
@@ -261,9 +270,35 @@ pub fn run(a: BranchArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The main branch from the marched start, and the period-2k branches switched to at its
-/// switchable period doublings (unless `switch` is off), each with a progress bar.
-fn branches(task: &Task, switch: bool) -> anyhow::Result<(Branch, Vec<Branch>)> {
+/// What else to compute beside the branch from the marched start.
+#[derive(Clone, Copy)]
+struct How {
+    /// The period-2k branches at the switchable period doublings.
+    switch: bool,
+    /// Branches from marching past where one stops short of the range's end.
+    restart: bool,
+}
+
+/// The branches of one command: the one from the marched start, those restarted from marching
+/// past where one stopped, and those switched to at their period doublings.
+pub struct Found {
+    pub covering: Vec<Branch>,
+    /// Why the covering branches stop short of the range's end, if they do.
+    pub short: Option<Short>,
+    pub switched: Vec<Branch>,
+}
+
+impl Found {
+    /// Every branch, covering ones first.
+    pub fn all(&self) -> Vec<&Branch> {
+        self.covering.iter().chain(&self.switched).collect()
+    }
+}
+
+/// The branches over the range from the marched start (and on from marching where one stops
+/// short, with `how.restart`), and the period-2k branches switched to at their switchable
+/// period doublings (with `how.switch`), each with a progress bar.
+fn branches(task: &Task, how: How) -> anyhow::Result<Found> {
     let name = task.parameter.name();
     let marched = steady_state(task.model, task.base, task.solve)
         .map_err(|e| anyhow::anyhow!("{e}"))
@@ -275,30 +310,44 @@ fn branches(task: &Task, switch: bool) -> anyhow::Result<(Branch, Vec<Branch>)> 
         })?;
     let units = Units::of(task.model);
     let mut bar = progress::BranchBar::new("branch", task.parameter, task.range, units);
-    let main = continue_branch_watched(task, marched.poincare[0], &mut |p| bar.watch(p))
-        .map_err(|e| start_error(e, task.parameter, task.range[0]))?;
+    let start = marched.poincare[0];
+    let Covering {
+        branches: covering,
+        short,
+    } = if how.restart {
+        cover_range(task, start, &mut |p| bar.watch(p))
+    } else {
+        continue_branch_watched(task, start, &mut |p| bar.watch(p)).map(|b| Covering {
+            branches: vec![b],
+            short: None,
+        })
+    }
+    .map_err(|e| start_error(e, task.parameter, task.range[0]))?;
     drop(bar);
     let mut switched = Vec::new();
-    if !switch {
-        return Ok((main, switched));
-    }
-    for pd in main.switchable_doublings() {
-        if cancel::requested() {
-            break;
+    for b in covering.iter().filter(|_| how.switch) {
+        for pd in b.switchable_doublings() {
+            if cancel::requested() {
+                break;
+            }
+            let label = format!("period-{} branch", 2 * b.period_multiple);
+            let mut bar = progress::BranchBar::new(&label, task.parameter, task.range, units);
+            match switch_at_period_doubling_watched(task, pd, &mut |p| bar.watch(p)) {
+                Ok(s) => switched.push(s),
+                Err(e) => errln!(
+                    "note: no period-{} branch from the period doubling at {name} = {}: {}",
+                    2 * b.period_multiple,
+                    super::sig(pd.point.parameter),
+                    step_failure(&e)
+                ),
+            }
         }
-        let label = format!("period-{} branch", 2 * main.period_multiple);
-        let mut bar = progress::BranchBar::new(&label, task.parameter, task.range, units);
-        match switch_at_period_doubling_watched(task, pd, &mut |p| bar.watch(p)) {
-            Ok(b) => switched.push(b),
-            Err(e) => errln!(
-                "note: no period-{} branch from the period doubling at {name} = {}: {}",
-                2 * main.period_multiple,
-                pd.point.parameter,
-                step_failure(&e)
-            ),
-        }
     }
-    Ok((main, switched))
+    Ok(Found {
+        covering,
+        short,
+        switched,
+    })
 }
 
 /// The failure of the first point, naming where it was.

@@ -5,7 +5,7 @@ use std::path::Path;
 use std::sync::Mutex;
 use std::sync::atomic::AtomicBool;
 
-use gearphase::orbit::continuation::{BifurcationKind, Branch, Parameter};
+use gearphase::orbit::continuation::{BifurcationKind, Branch, BranchEnd, Parameter};
 use gearphase::plot::{BranchCurve, BranchPlot, Dots, Marks, save_as};
 use gearphase::solve::OperatingPoint;
 use gearphase::sweep::{Continuation, Direction, Mode, SweepPlan, SweepRow, run_sweep};
@@ -27,12 +27,11 @@ pub fn draw(
     req: &PlotRequest,
     model: &Model,
     solve: &SolveSettings,
-    main: &Branch,
-    switched: &[Branch],
+    branches: &[&Branch],
 ) -> anyhow::Result<()> {
     let mut curves = Vec::new();
     let mut named = Vec::new();
-    for b in std::iter::once(main).chain(switched) {
+    for &b in branches {
         let first = !named.contains(&b.period_multiple);
         named.push(b.period_multiple);
         curves.push(BranchCurve {
@@ -59,13 +58,14 @@ pub fn draw(
         .map(|(symbol, &kind)| Marks {
             label: kind.name().to_string(),
             symbol,
-            points: std::iter::once(main)
-                .chain(switched)
+            points: branches
+                .iter()
                 .flat_map(|b| b.bifurcations.iter())
                 .filter(|f| f.kind == kind)
                 .map(|f| (req.parameter.value(f.point.point), f.point.rms[0]))
                 .collect(),
         })
+        .chain(ends(branches, req.parameter))
         .filter(|m| !m.points.is_empty())
         .collect();
     let dots = if req.parameter == Parameter::Omega && req.sweep_points > 0 {
@@ -88,7 +88,7 @@ pub fn draw(
         ),
         x_label: x_label.into(),
         y_label: "RMS u1' (stage I)".into(),
-        y_max: y_max(&dots, main),
+        y_max: y_max(&dots, branches[0]),
         curves,
         marks,
         dots,
@@ -96,6 +96,30 @@ pub fn draw(
     save_as(req.path, &fig)?;
     errln!("wrote {}", req.path.display());
     Ok(())
+}
+
+/// Where branches stopped short of their range, one mark per cause (`end: retraced`, ...).
+fn ends(branches: &[&Branch], parameter: Parameter) -> Vec<Marks> {
+    let mut out: Vec<Marks> = Vec::new();
+    for b in branches {
+        let (Some(_), Some(last)) = (b.end.at(), b.points.last()) else {
+            continue;
+        };
+        if matches!(b.end, BranchEnd::Rejoined { .. }) {
+            continue;
+        }
+        let label = format!("end: {}", b.end.cause());
+        let xy = (parameter.value(last.point), last.rms[0]);
+        match out.iter_mut().find(|m| m.label == label) {
+            Some(m) => m.points.push(xy),
+            None => out.push(Marks {
+                label,
+                symbol: 4,
+                points: vec![xy],
+            }),
+        }
+    }
+    out
 }
 
 /// The y axis ends at twice the largest RMS marching found (or the main branch's start): a

@@ -885,9 +885,7 @@ fn branch_table_md(r: &mut String, sets: &[GearSet], branches: &[Phi0Branch]) {
     );
     let _ = writeln!(r, "|---|---|---|---|---|");
     for (s, b) in sets.iter().zip(branches) {
-        let (points, end) = b.branch.as_ref().map_or((0, String::new()), |x| {
-            (x.points.len(), super::branch::end_text(&x.end))
-        });
+        let (points, end) = b.points_and_ends();
         let _ = writeln!(
             r,
             "| {} | {}-{} | {points} | {end} | {} |",

@@ -7,7 +7,7 @@
 use std::sync::atomic::AtomicBool;
 
 use gearphase::orbit::continuation::{
-    Branch, BranchSettings, Parameter, Task, continue_branch_watched, step_failure,
+    Branch, BranchSettings, Covering, Parameter, Task, cover_range, step_failure,
 };
 use gearphase::solve::{OperatingPoint, cancel};
 use gearphase::units::Units;
@@ -17,16 +17,48 @@ use super::bench_orbit::folds_omega;
 
 pub const PHASE: f64 = 0.0;
 
-/// The phi = 0 branch over `[lo, hi]`, or why there is none (in words, for the report).
+/// Points per branch at most: enough for the paper's sets to cross the grid's range (about
+/// 1100 from Omega 0.1), and a budget on the tangles of folds of ratio2 and coprime sets.
+const MAX_POINTS: usize = 1500;
+/// Points of all the branches covering the range at most (a few seconds for ratio2).
+const MAX_COVERING_POINTS: usize = 3000;
+
+/// The phi = 0 branches over `[lo, hi]` (the one from the marched start, then those from
+/// marching past where one stopped short), or why there is none (in words, for the report).
 pub struct Phi0Branch {
     pub range: [f64; 2],
-    pub branch: Result<Branch, String>,
+    pub branch: Result<Covering, String>,
 }
 
 impl Phi0Branch {
-    /// Omega of the folds (empty without a branch).
+    /// Omega of the folds of every branch (empty without one).
     pub fn folds(&self) -> Vec<f64> {
-        self.branch.as_ref().map(folds_omega).unwrap_or_default()
+        self.branch
+            .as_ref()
+            .map(|c| c.branches.iter().flat_map(folds_omega).collect())
+            .unwrap_or_default()
+    }
+
+    /// The points of every branch, and where and why each ended (`; `-separated, a restart
+    /// named by where it started), for the report.
+    pub fn points_and_ends(&self) -> (usize, String) {
+        let Ok(c) = &self.branch else {
+            return (0, String::new());
+        };
+        let points = c.branches.iter().map(|b| b.points.len()).sum();
+        let mut ends: Vec<String> = c
+            .branches
+            .iter()
+            .map(|b| {
+                let end = super::branch::end_text(&b.end);
+                match b.restarted_at {
+                    Some(q) => format!("restarted from marching at {q:.4}: {end}"),
+                    None => end,
+                }
+            })
+            .collect();
+        ends.extend(c.short.as_ref().map(super::branch::short_text));
+        (points, ends.join("; "))
     }
 
     /// "Omega 0.71234, 1.2" / "none" / "no branch: why", for the report.
@@ -67,12 +99,13 @@ pub fn phi0_branch(
     Phi0Branch { range, branch }
 }
 
-fn continued(model: &Model, solve: &SolveSettings, range: [f64; 2]) -> Result<Branch, String> {
+fn continued(model: &Model, solve: &SolveSettings, range: [f64; 2]) -> Result<Covering, String> {
     let start = OperatingPoint::new(range[0], PHASE);
     let marched = steady_state(model, start, solve)
         .map_err(|e| format!("marching to the start orbit at Omega {}: {e}", range[0]))?;
     let settings = BranchSettings {
-        max_points: super::branch::MAX_POINTS,
+        max_points: MAX_POINTS,
+        max_covering_points: MAX_COVERING_POINTS,
         ..BranchSettings::default()
     };
     let task = Task {
@@ -85,7 +118,7 @@ fn continued(model: &Model, solve: &SolveSettings, range: [f64; 2]) -> Result<Br
     };
     let label = format!("branch {}", model.params.name);
     let mut bar = super::branch::BranchBar::new(&label, Parameter::Omega, range, Units::of(model));
-    continue_branch_watched(&task, marched.poincare[0], &mut |p| bar.watch(p)).map_err(|e| {
+    cover_range(&task, marched.poincare[0], &mut |p| bar.watch(p)).map_err(|e| {
         format!(
             "no periodic orbit at the start Omega {}: {}",
             range[0],
@@ -104,7 +137,7 @@ pub fn draw(
     b: &Phi0Branch,
     sweep_points: usize,
 ) -> anyhow::Result<Option<std::path::PathBuf>> {
-    let Ok(branch) = &b.branch else {
+    let Ok(covering) = &b.branch else {
         return Ok(None);
     };
     let path = out.join(format!("branch_{name}.png"));
@@ -116,6 +149,7 @@ pub fn draw(
         sweep_points,
         interrupt: &AtomicBool::new(false),
     };
-    super::branch_plot::draw(&req, model, solve, branch, &[])?;
+    let branches: Vec<&Branch> = covering.branches.iter().collect();
+    super::branch_plot::draw(&req, model, solve, &branches)?;
     Ok(Some(path))
 }

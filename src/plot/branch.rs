@@ -16,7 +16,7 @@ pub struct BranchCurve {
 /// Points of one kind of bifurcation, drawn with one symbol named in the legend.
 pub struct Marks {
     pub label: String,
-    /// 0 filled triangle, 1 ring, 2 cross, 3 dot.
+    /// 0 filled triangle, 1 ring, 2 cross, 3 dot, 4 open square.
     pub symbol: usize,
     pub points: Vec<(f64, f64)>,
 }
@@ -98,7 +98,10 @@ fn draw_marks<'a, DB: DrawingBackend + 'a>(
     let black = RGBColor(0, 0, 0);
     for m in marks {
         let k = m.symbol;
-        let drawn = match k % 4 {
+        let square = move |(x, y): (i32, i32)| {
+            Rectangle::new([(x - 6, y - 6), (x + 6, y + 6)], black.stroke_width(2))
+        };
+        let drawn = match k % 5 {
             0 => chart.draw_series(
                 m.points
                     .iter()
@@ -114,16 +117,22 @@ fn draw_marks<'a, DB: DrawingBackend + 'a>(
                     .iter()
                     .map(|&p| Cross::new(p, 6, black.stroke_width(2))),
             ),
-            _ => chart.draw_series(m.points.iter().map(|&p| Circle::new(p, 3, black.filled()))),
+            3 => chart.draw_series(m.points.iter().map(|&p| Circle::new(p, 3, black.filled()))),
+            _ => chart.draw_series(
+                m.points
+                    .iter()
+                    .map(|&p| EmptyElement::at(p) + square((0, 0))),
+            ),
         }
         .map_err(msg)?;
         drawn.label(m.label.as_str()).legend(move |(x, y)| {
             let at = (x + 10, y);
-            match k % 4 {
+            match k % 5 {
                 0 => TriangleMarker::new(at, 7, black.filled()).into_dyn(),
                 1 => Circle::new(at, 6, black.stroke_width(2)).into_dyn(),
                 2 => Cross::new(at, 6, black.stroke_width(2)).into_dyn(),
-                _ => Circle::new(at, 3, black.filled()).into_dyn(),
+                3 => Circle::new(at, 3, black.filled()).into_dyn(),
+                _ => square(at).into_dyn(),
             }
         });
     }

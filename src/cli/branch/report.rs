@@ -5,9 +5,12 @@ use serde::Serialize;
 
 use gearphase::Model;
 use gearphase::measure::Impact;
-use gearphase::orbit::continuation::{Bifurcation, Branch, BranchEnd, BranchPoint, Parameter};
+use gearphase::orbit::continuation::{
+    Bifurcation, Branch, BranchEnd, BranchPoint, BranchSettings, Parameter, Short,
+};
 use gearphase::units::Units;
 
+use super::Found;
 use crate::cli::sig;
 
 #[derive(Serialize)]
@@ -45,6 +48,9 @@ struct BifurcationOut {
 struct BranchOut {
     parameter: Parameter,
     period_multiple: u32,
+    /// Where a restarted branch started from marching (absent for the others).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    restarted_at: Option<f64>,
     /// Where and why it stopped, in words.
     end: String,
     /// The cause alone: `reached end`, `retraced`, `grazing not passable`, ...
@@ -60,6 +66,11 @@ struct BranchOut {
 struct Output {
     #[serde(flatten)]
     main: BranchOut,
+    /// The branches from marching past where the one before stopped short of the range's end.
+    restarted: Vec<BranchOut>,
+    /// Why no further branch covers the rest of the range, when the last stops short of it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    uncovered: Option<String>,
     switched: Vec<BranchOut>,
     /// The scales of the physical units (docs/units.md).
     units: Units,
@@ -102,6 +113,7 @@ fn branch_out(b: &Branch, u: &Units) -> BranchOut {
     BranchOut {
         parameter: b.parameter,
         period_multiple: b.period_multiple,
+        restarted_at: b.restarted_at,
         end: end_text(&b.end),
         end_cause: b.end.cause(),
         end_at: b.end.at(),
@@ -114,13 +126,38 @@ fn branch_out(b: &Branch, u: &Units) -> BranchOut {
     }
 }
 
-pub fn print_json(model: &Model, main: &Branch, switched: &[Branch]) -> anyhow::Result<()> {
+pub fn print_json(model: &Model, found: &Found) -> anyhow::Result<()> {
     let u = Units::of(model);
+    let (main, restarted) = found.covering.split_first().expect("the first branch");
     crate::cli::print_json(&Output {
         main: branch_out(main, &u),
-        switched: switched.iter().map(|b| branch_out(b, &u)).collect(),
+        restarted: restarted.iter().map(|b| branch_out(b, &u)).collect(),
+        uncovered: found.short.as_ref().map(short_text),
+        switched: found.switched.iter().map(|b| branch_out(b, &u)).collect(),
         units: u,
     })
+}
+
+/// Why the covering of a range stops short of its end, e.g. `not covered beyond 2.08: 8
+/// branches restarted already`.
+pub fn short_text(s: &Short) -> String {
+    match s {
+        Short::Restarts { from } => format!(
+            "not covered beyond {}: {} branches restarted from marching already",
+            sig(*from),
+            BranchSettings::default().max_restarts
+        ),
+        Short::Points { from } => format!(
+            "not covered beyond {}: the branches' point budget is spent",
+            sig(*from)
+        ),
+        Short::NoOrbit { from, to } => format!(
+            "not covered beyond {}: marching reaches no orbit that shooting and continuation \
+             take up from there to {}",
+            sig(*from),
+            sig(*to)
+        ),
+    }
 }
 
 /// Where and why a branch stopped, e.g. `step below minimum at 0.0939: the corrector ...`.
@@ -142,19 +179,31 @@ pub fn end_text(e: &BranchEnd) -> String {
     format!("{cause} at {}{detail}", sig(at))
 }
 
-/// Every point of every branch (`branch` 0 the main one), each located bifurcation as a row of
-/// its own after the point it follows, named in `event`.
-pub fn csv(model: &Model, main: &Branch, switched: &[Branch]) -> String {
+/// How a branch of `found` came: `start` (the marched start), `restart` (from marching past
+/// where the one before stopped), `switch` (at a period doubling).
+fn origin(found: &Found, i: usize) -> &'static str {
+    match i {
+        0 => "start",
+        i if i < found.covering.len() => "restart",
+        _ => "switch",
+    }
+}
+
+/// Every point of every branch (`branch` 0 the main one, then the restarted ones, then the
+/// switched ones, as `origin` says), each located bifurcation as a row of its own after the
+/// point it follows, named in `event`.
+pub fn csv(model: &Model, found: &Found) -> String {
     let u = Units::of(model);
     let mut text = String::from(
-        "branch,period_multiple,event,stepped_over,omega,input_rpm,mesh_hz,phase,rms_u1_dot,\
-         rms_u3_dot,stable,max_multiplier,impact_1,impact_2,period_mesh_cycles\n",
+        "branch,origin,period_multiple,event,stepped_over,omega,input_rpm,mesh_hz,phase,\
+         rms_u1_dot,rms_u3_dot,stable,max_multiplier,impact_1,impact_2,period_mesh_cycles\n",
     );
     let row =
         |text: &mut String, i: usize, b: &Branch, event: &str, over: bool, p: &BranchPoint| {
             let w = p.point.omega;
             text.push_str(&format!(
-                "{i},{},{event},{over},{w},{},{},{},{},{},{},{},{},{},{}\n",
+                "{i},{},{},{event},{over},{w},{},{},{},{},{},{},{},{},{},{}\n",
+                origin(found, i),
                 b.period_multiple,
                 u.input_rpm(w),
                 u.mesh_hz(w),
@@ -168,7 +217,7 @@ pub fn csv(model: &Model, main: &Branch, switched: &[Branch]) -> String {
                 p.orbit.period_cycles
             ));
         };
-    for (i, b) in std::iter::once(main).chain(switched).enumerate() {
+    for (i, b) in found.all().into_iter().enumerate() {
         for (k, p) in b.points.iter().enumerate() {
             row(&mut text, i, b, "", false, p);
             for f in b.bifurcations.iter().filter(|f| f.after == k) {
@@ -182,7 +231,7 @@ pub fn csv(model: &Model, main: &Branch, switched: &[Branch]) -> String {
 /// Rows of the readable table at most (every n-th point, and every bifurcation).
 const TABLE_ROWS: usize = 25;
 
-pub fn print_summary(model: &Model, main: &Branch, switched: &[Branch], seconds: f64) {
+pub fn print_summary(model: &Model, found: &Found, seconds: f64) {
     let u = Units::of(model);
     let z = model.teeth;
     outln!(
@@ -193,9 +242,13 @@ pub fn print_summary(model: &Model, main: &Branch, switched: &[Branch], seconds:
         z[2],
         z[3]
     );
-    for (i, b) in std::iter::once(main).chain(switched).enumerate() {
+    for (i, b) in found.all().into_iter().enumerate() {
         outln!();
-        let what = if i == 0 { "branch" } else { "switched branch" };
+        let what = match (origin(found, i), b.restarted_at) {
+            ("restart", Some(q)) => format!("branch from marching at {}", at(b.parameter, q, &u)),
+            ("switch", _) => "switched branch".to_string(),
+            _ => "branch".to_string(),
+        };
         outln!(
             "{what}: period {} system period{} in {}, {} points, ended: {}",
             b.period_multiple,
@@ -207,6 +260,10 @@ pub fn print_summary(model: &Model, main: &Branch, switched: &[Branch], seconds:
         print_table(b, &u);
         print_bifurcations(b, &u);
     }
+    if let Some(short) = &found.short {
+        outln!();
+        outln!("range {}", short_text(short));
+    }
     outln!();
     outln!("computed in {seconds:.2} s");
 }
@@ -217,6 +274,14 @@ fn ended(b: &Branch, u: &Units) -> String {
     match (b.parameter, b.end.at()) {
         (Parameter::Omega, Some(w)) => format!("{text} [Omega {}]", speeds(w, u)),
         _ => text,
+    }
+}
+
+/// `Omega 0.8 = 43134 rpm, 8626.7 Hz mesh` or `phi 0.1`.
+fn at(parameter: Parameter, p: f64, u: &Units) -> String {
+    match parameter {
+        Parameter::Omega => format!("Omega {}", speeds(p, u)),
+        Parameter::Phase => format!("phi {}", sig(p)),
     }
 }
 

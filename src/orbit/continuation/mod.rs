@@ -8,6 +8,7 @@
 //! circle, or in the impact regime, is located by bisection (`locate`). The method is in
 //! docs/branches.md.
 
+mod cover;
 mod locate;
 mod point;
 mod step;
@@ -15,6 +16,7 @@ mod switch;
 mod system;
 mod trace;
 
+pub use cover::{Covering, Short, cover_range};
 pub use point::BranchPoint;
 pub use switch::{switch_at_period_doubling, switch_at_period_doubling_watched};
 
@@ -87,6 +89,10 @@ pub struct BranchSettings {
     /// The branch stops when the state's scale `max(1, |y|_inf)` exceeds this many times the
     /// first point's (an amplitude growing without bound).
     pub max_state_growth: f64,
+    /// [`cover_range`]: branches restarted from marching at most, and points of all its
+    /// branches at most (no restart once they are spent).
+    pub max_restarts: usize,
+    pub max_covering_points: usize,
 }
 
 impl Default for BranchSettings {
@@ -104,6 +110,8 @@ impl Default for BranchSettings {
             locate_tolerance: 1e-7,
             overshoot: 0.5,
             max_state_growth: 100.0,
+            max_restarts: 8,
+            max_covering_points: 20_000,
         }
     }
 }
@@ -279,6 +287,9 @@ pub struct Branch {
     pub points: Vec<BranchPoint>,
     pub bifurcations: Vec<Bifurcation>,
     pub end: BranchEnd,
+    /// Where a branch of [`cover_range`] started from marching, past where the one before it
+    /// stopped (`None` for the first).
+    pub restarted_at: Option<f64>,
 }
 
 impl Branch {

@@ -90,6 +90,7 @@ pub fn trace(
         points: tracer.nodes.into_iter().map(|n| n.point).collect(),
         bifurcations: tracer.bifurcations,
         end,
+        restarted_at: None,
     }
 }
 
