@@ -12,14 +12,20 @@ $bin branch --preset ratio1 --phase 0 --omega 0.8:0.68 --plot "$dir/branch_ratio
 # the whole branch of docs/branches.md's timing, period-2 branches switched to
 $bin branch --preset ratio1 --phase 0 --omega 0.3:2.0 --sweep-points 80 \
     --plot "$dir/branch_ratio1_wide.png" >/dev/null
-# the four branches of docs/branches.md over Omega 0.05-2.5 (the paper's sets, then the
-# coprime 19/48/17/53 set of module 3.2 mm), each from the marched orbit at 0.05
+# the four sets of docs/branches.md over Omega 0.05-2.5 (the paper's, then the coprime
+# 19/48/17/53 set of module 3.2 mm): the branch from the marched orbit at 0.05 and those
+# restarted from marching where one stops short; then that set's case of issue 23, 0.09:0.18
+own="--teeth 19,48,17,53 --module-mm 3.2 --face-width-mm 16"
 for set in ratio1 ratio2 ratio3; do
     $bin branch --preset "$set" --phase 0 --omega 0.05:2.5 --no-switch --sweep-points 120 \
         --plot "$dir/branch_${set}_full.png" >/dev/null
 done
-$bin branch --teeth 19,48,17,53 --module-mm 3.2 --face-width-mm 16 --phase 0 --omega 0.05:2.5 \
-    --no-switch --sweep-points 120 --plot "$dir/branch_19-48-17-53_full.png" >/dev/null
+# shellcheck disable=SC2086
+$bin branch $own --phase 0 --omega 0.05:2.5 --no-switch --sweep-points 120 \
+    --plot "$dir/branch_19-48-17-53_full.png" >/dev/null
+# shellcheck disable=SC2086
+$bin branch $own --phase 0 --omega 0.09:0.18 --no-switch --sweep-points 91 \
+    --plot "$dir/branch_19-48-17-53.png" >/dev/null
 
 # the paper's study on the default grid; only the files listed in docs/paper-compare/README.md
 # are kept (the full maps and the SVGs are large and are rewritten by the same command)

@@ -98,28 +98,19 @@ pub fn draw(
     Ok(())
 }
 
-/// Where branches stopped short of their range, one mark per cause (`end: retraced`, ...).
-fn ends(branches: &[&Branch], parameter: Parameter) -> Vec<Marks> {
-    let mut out: Vec<Marks> = Vec::new();
-    for b in branches {
-        let (Some(_), Some(last)) = (b.end.at(), b.points.last()) else {
-            continue;
-        };
-        if matches!(b.end, BranchEnd::Rejoined { .. }) {
-            continue;
-        }
-        let label = format!("end: {}", b.end.cause());
-        let xy = (parameter.value(last.point), last.rms[0]);
-        match out.iter_mut().find(|m| m.label == label) {
-            Some(m) => m.points.push(xy),
-            None => out.push(Marks {
-                label,
-                symbol: 4,
-                points: vec![xy],
-            }),
-        }
-    }
-    out
+/// Where branches stopped short of their range (the cause of each is in the text and JSON).
+fn ends(branches: &[&Branch], parameter: Parameter) -> Option<Marks> {
+    let points: Vec<(f64, f64)> = branches
+        .iter()
+        .filter(|b| b.end.at().is_some() && !matches!(b.end, BranchEnd::Rejoined { .. }))
+        .filter_map(|b| b.points.last())
+        .map(|p| (parameter.value(p.point), p.rms[0]))
+        .collect();
+    Some(Marks {
+        label: "a branch stops short (cause: its end)".into(),
+        symbol: 4,
+        points,
+    })
 }
 
 /// The y axis ends at twice the largest RMS marching found (or the main branch's start): a
