@@ -374,18 +374,34 @@ fn compare_reports_the_folds_of_the_phi_0_branch_and_draws_it() {
     let o = gearphase(&args);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    let folds: Vec<String> = v["bifurcations"]
-        .as_array()
-        .unwrap()
+    // the branch from the start and those restarted from marching where one stops short
+    let restarted = v["restarted"].as_array().unwrap();
+    let branches: Vec<&serde_json::Value> = std::iter::once(&v).chain(restarted).collect();
+    let folds: Vec<String> = branches
         .iter()
+        .flat_map(|b| b["bifurcations"].as_array().unwrap())
         .filter(|b| b["kind"] == "fold")
         .map(|b| format!("{:.4}", b["omega"].as_f64().unwrap()))
         .collect();
     assert!(!folds.is_empty(), "no fold in 1.6-1.8: {v}");
-    let points = v["points"].as_array().unwrap().len();
+    let points: usize = branches
+        .iter()
+        .map(|b| b["points"].as_array().unwrap().len())
+        .sum();
+    let ends: Vec<String> = branches
+        .iter()
+        .map(|b| {
+            let end = b["end"].as_str().unwrap().to_string();
+            match b["restarted_at"].as_f64() {
+                Some(q) => format!("restarted from marching at {q:.4}: {end}"),
+                None => end,
+            }
+        })
+        .collect();
     let report = std::fs::read_to_string(d.join("report.md")).unwrap();
     let row = format!(
-        "| ratio1 | 1.6-1.8 | {points} | range end | {} |",
+        "| ratio1 | 1.6-1.8 | {points} | {} | {} |",
+        ends.join("; "),
         folds.join(", ")
     );
     assert!(
