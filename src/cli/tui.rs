@@ -4,11 +4,16 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use gearphase::tui::{App, Options};
+use gearphase::tui::worker::model::Built;
+use gearphase::tui::{Options, State};
 
 use super::{ParamArgs, PointArgs, SolveArgs};
 
 #[derive(Args, Debug)]
+// the dashboard shows the settled answer by default: the steady state `auto` finds (the shot
+// orbit where it is stable and marching reaches it, else the march); `--steady march` keeps
+// marching
+#[command(mut_arg("steady", |a| a.default_value("auto")))]
 pub struct TuiArgs {
     #[command(flatten)]
     pub params: ParamArgs,
@@ -34,16 +39,23 @@ impl TuiArgs {
     }
 }
 
+/// Run the dashboard; a signal ends the process with the status a shell expects (`128 + N`)
+/// once the terminal is restored.
 pub fn run(a: TuiArgs) -> anyhow::Result<()> {
     let params = a.params.params()?;
     let settings = a.solve.settings()?;
-    let point = a.point.point(&gearphase::Model::new(&params)?)?;
-    let app = App::new(params, point, settings)?;
-    gearphase::tui::run(
-        app,
+    // the one model of the start (a geometric stiffness method takes a good part of a second)
+    let built = Built::new(&params)?;
+    let point = a.point.point(&built.model)?;
+    let state = State::new(built, point, settings)?;
+    let exit = gearphase::tui::run(
+        state,
         Options {
             export_dir: a.export_dir,
         },
     )?;
+    if exit.code() != 0 {
+        std::process::exit(exit.code());
+    }
     Ok(())
 }

@@ -1,21 +1,39 @@
-//! `e`: the current time series, spectrum and RMS curve to CSV files, written atomically,
-//! named after the gear set and the time (`gearphase-ratio1-12-24-12-24-20261217T101500Z-`
-//! then `series.csv`, `spectrum.csv`, `rms-vs-phase.csv`), each opening with `#` lines that
-//! give every parameter, so two exports neither overwrite each other nor get mixed up.
+//! `e`: the current time series, spectrum and RMS curve to CSV files, written atomically on
+//! the export worker, named after the gear set and the time
+//! (`gearphase-ratio1-12-24-12-24-20261217T101500Z-` then `series.csv`, `spectrum.csv`,
+//! `rms-vs-phase.csv`), each opening with `#` lines that give every parameter, so two exports
+//! neither overwrite each other nor get mixed up.
 
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::time::{SystemTime, UNIX_EPOCH};
 
 use crate::io::{write_atomic, write_series};
+use crate::params::GearTrainParams;
+use crate::sweep::PhaseSweep;
+use crate::tui::worker::sim::Measured;
+use crate::{OperatingPoint, SolveSettings};
 
-use super::app::App;
+/// Everything one export writes, taken from the dashboard when `e` is pressed.
+#[derive(Debug, Clone)]
+pub struct ExportJob {
+    pub dir: PathBuf,
+    pub params: GearTrainParams,
+    pub op: OperatingPoint,
+    pub settings: SolveSettings,
+    /// The live record (series and spectrum), once measured.
+    pub measured: Option<Arc<Measured>>,
+    /// The finished phase sweep at this Omega, if any.
+    pub sweep: Option<Arc<PhaseSweep>>,
+    pub time: SystemTime,
+}
 
-/// Write what is available now into `dir`; returns the message to show.
-pub fn export(app: &App, dir: &Path) -> Result<String, String> {
-    let dir = std::path::absolute(dir).unwrap_or_else(|_| dir.to_path_buf());
-    let stem = free_stem(&dir, &file_stem(app, SystemTime::now()));
-    let header = parameter_header(app);
+/// Write what `job` holds into its folder; returns the message to show.
+pub fn write(job: &ExportJob) -> Result<String, String> {
+    let dir = std::path::absolute(&job.dir).unwrap_or_else(|_| job.dir.clone());
+    let stem = free_stem(&dir, &file_stem(&job.params, job.time));
+    let header = parameter_header(job);
     let mut written: Vec<String> = Vec::new();
     let mut missing: Vec<&str> = Vec::new();
     let mut write = |kind: &str, fill: &dyn Fn(&mut dyn Write) -> std::io::Result<()>| {
@@ -28,30 +46,38 @@ pub fn export(app: &App, dir: &Path) -> Result<String, String> {
         written.push(name);
         Ok::<(), String>(())
     };
-    let measured = app.live.as_ref().and_then(|l| l.measured.clone());
-    match &measured {
+    match &job.measured {
         Some(m) => {
             write("series", &|w| write_series(w, &m.series))?;
             write("spectrum", &|w| {
-                writeln!(w, "order,amplitude_u1_dot,amplitude_u3_dot")?;
-                let [a, b] = &m.spectrum;
-                for k in 0..a.order.len() {
-                    writeln!(w, "{},{},{}", a.order[k], a.amplitude[k], b.amplitude[k])?;
+                let names: Vec<String> = (0..m.spectrum.len())
+                    .map(|j| format!("amplitude_{}", crate::tui::stage::column(j)))
+                    .collect();
+                writeln!(w, "order,{}", names.join(","))?;
+                let orders = m.spectrum.first().map_or(&[][..], |s| &s.order[..]);
+                for (k, order) in orders.iter().enumerate() {
+                    let amplitudes: Vec<String> = m
+                        .spectrum
+                        .iter()
+                        .map(|s| s.amplitude[k].to_string())
+                        .collect();
+                    writeln!(w, "{order},{}", amplitudes.join(","))?;
                 }
                 Ok(())
             })?;
         }
         None => missing.push("time series and spectrum (steady state not reached yet)"),
     }
-    match &app.sweep.result {
+    match &job.sweep {
         Some(r) => write("rms-vs-phase", &|w| {
-            writeln!(w, "phase,rms_u1_dot,rms_u3_dot,periodic")?;
+            let curves = crate::tui::stage::sweep_curves(r);
+            let names: Vec<String> = (0..curves.len())
+                .map(|j| format!("rms_{}", crate::tui::stage::column(j)))
+                .collect();
+            writeln!(w, "phase,{},periodic", names.join(","))?;
             for i in 0..r.phase.len() {
-                writeln!(
-                    w,
-                    "{},{},{},{}",
-                    r.phase[i], r.rms_u1_dot[i], r.rms_u3_dot[i], r.periodic[i]
-                )?;
+                let rms: Vec<String> = curves.iter().map(|c| c.rms[i].to_string()).collect();
+                writeln!(w, "{},{},{}", r.phase[i], rms.join(","), r.periodic[i])?;
             }
             Ok(())
         })?,
@@ -67,16 +93,14 @@ pub fn export(app: &App, dir: &Path) -> Result<String, String> {
     Ok(msg)
 }
 
-/// `gearphase-<set name>-<z1>-<z2>-<z3>-<z4>-<UTC time>`.
-pub fn file_stem(app: &App, now: SystemTime) -> String {
-    let name: String = app
-        .params
+/// `gearphase-<set name>-<z1>-<z2>-...-<UTC time>`.
+pub fn file_stem(params: &GearTrainParams, now: SystemTime) -> String {
+    let name: String = params
         .name
         .chars()
         .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
         .collect();
-    let teeth = app
-        .params
+    let teeth = params
         .teeth
         .iter()
         .map(u32::to_string)
@@ -103,7 +127,7 @@ fn free_stem(dir: &Path, stem: &str) -> String {
 
 /// Every parameter of the export as `#` lines: the gear set (its TOML), the operating point
 /// and the solver settings.
-pub fn parameter_header(app: &App) -> String {
+pub fn parameter_header(job: &ExportJob) -> String {
     let mut out = String::from("# gearphase dashboard export\n");
     let mut section = |title: &str, toml: Result<String, toml::ser::Error>| {
         out.push_str(&format!("# [{title}]\n"));
@@ -111,9 +135,9 @@ pub fn parameter_header(app: &App) -> String {
             out.push_str(&format!("# {line}\n"));
         }
     };
-    section("gear set", toml::to_string(&app.params));
-    section("operating point", toml::to_string(&app.op));
-    section("solver", toml::to_string(&app.settings));
+    section("gear set", toml::to_string(&job.params));
+    section("operating point", toml::to_string(&job.op));
+    section("solver", toml::to_string(&job.settings));
     out
 }
 

@@ -1,129 +1,160 @@
-//! The editable parameters of the Parameters pane: how each is shown, stepped and typed.
+//! The editable parameters of the Parameters pane: how each is shown, stepped and typed, and
+//! the library rule that checks it before it is accepted.
 //!
-//! Omega is typed in any unit [`Speed`] reads (Omega, input rpm, mesh Hz).
-//! Every change goes through the library's own validation ([`Model::new`] for the gear set,
-//! [`OperatingPoint::validate`] for Omega and phi): a refused value leaves the last valid one
-//! running and the library's message is shown in place.
+//! Every check here is cheap and the library's own: `GearTrainParams::validate` for the gear
+//! set (its ranges; the geometry and the model's conditioning are checked by `Model::new` on
+//! the model worker, whose refusal comes back to the row), `OperatingPoint::validate` and the
+//! run limits `solve::cost::check_run` for Omega and phi (what every run of the command line
+//! must pass), `SolveSettings::validate` for the steady-state mode. Omega is typed in any
+//! unit [`Speed`] reads (Omega, input rpm, mesh Hz).
+
+use strum::VariantArray;
 
 use crate::params::GearTrainParams;
+use crate::solve::Steady;
 use crate::stiffness::StiffnessMethod;
 use crate::units::{Speed, Units};
-use crate::{Model, OperatingPoint};
+use crate::{OperatingPoint, SolveSettings};
+
+use super::study::{MapRange, Study};
 
 /// One row of the Parameters pane.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Field {
-    /// Teeth of gear 1..4 (index 0..3).
+    /// Teeth of gear `i + 1`.
     Teeth(usize),
     Phase,
     Omega,
+    /// The Omega range of the map.
+    MapOmega,
+    Module,
+    FaceWidth,
+    /// Load torque on the last gear [N m].
+    Torque,
+    /// Half backlash of every stage \[mm\].
+    Backlash,
     ZetaMesh,
     ZetaShaft,
-    /// Half backlash of both stages \[mm\].
-    Backlash,
-    /// Load torque on gear 4 [N m].
-    Torque,
     Stiffness,
+    /// How the sweep, the map and the status bar's steady state are found.
+    Steady,
 }
 
-/// The rows in display order.
-pub const FIELDS: [Field; 11] = [
-    Field::Teeth(0),
-    Field::Teeth(1),
-    Field::Teeth(2),
-    Field::Teeth(3),
-    Field::Phase,
-    Field::Omega,
-    Field::ZetaMesh,
-    Field::ZetaShaft,
-    Field::Backlash,
-    Field::Torque,
-    Field::Stiffness,
-];
+/// The rows in display order for a train of `gears` gears.
+pub fn rows(gears: usize) -> Vec<Field> {
+    let mut rows: Vec<Field> = (0..gears).map(Field::Teeth).collect();
+    rows.extend([
+        Field::Phase,
+        Field::Omega,
+        Field::MapOmega,
+        Field::Module,
+        Field::FaceWidth,
+        Field::Torque,
+        Field::Backlash,
+        Field::ZetaMesh,
+        Field::ZetaShaft,
+        Field::Stiffness,
+        Field::Steady,
+    ]);
+    rows
+}
 
-/// What a valid edit changes.
+/// What an accepted edit changes.
 #[derive(Debug, Clone, PartialEq)]
-pub enum Edit {
-    /// A new gear set (already checked by `Model::new`).
+pub enum Proposal {
+    /// A gear set within the library's ranges (its model is built on the model worker).
     Params(Box<GearTrainParams>),
-    /// A new operating point (already validated).
-    Operating(OperatingPoint),
+    /// An operating point the library would run.
+    Point(OperatingPoint),
+    MapRange(MapRange),
+    Settings(SolveSettings),
 }
 
 impl Field {
-    pub fn label(self) -> &'static str {
+    pub fn label(self) -> String {
         match self {
-            Field::Teeth(0) => "z1",
-            Field::Teeth(1) => "z2",
-            Field::Teeth(2) => "z3",
-            Field::Teeth(_) => "z4",
-            Field::Phase => "phase phi",
-            Field::Omega => "Omega",
-            Field::ZetaMesh => "zeta mesh",
-            Field::ZetaShaft => "zeta shaft",
-            Field::Backlash => "backlash b",
-            Field::Torque => "load Tout",
-            Field::Stiffness => "stiffness",
+            Field::Teeth(i) => format!("z{}", i + 1),
+            Field::Phase => "phase phi".into(),
+            Field::Omega => "Omega".into(),
+            Field::MapOmega => "map Omega".into(),
+            Field::Module => "module".into(),
+            Field::FaceWidth => "face width".into(),
+            Field::Torque => "load Tout".into(),
+            Field::Backlash => "backlash b".into(),
+            Field::ZetaMesh => "zeta mesh".into(),
+            Field::ZetaShaft => "zeta shaft".into(),
+            Field::Stiffness => "stiffness".into(),
+            Field::Steady => "steady".into(),
         }
     }
 
-    pub fn unit(self) -> &'static str {
+    pub fn unit(self, study: &Study) -> &'static str {
         match self {
             Field::Phase => "cyc",
-            Field::Backlash => "mm",
+            Field::Module | Field::FaceWidth | Field::Backlash => "mm",
             Field::Torque => "N m",
+            Field::MapOmega if study.map_range.follows => "auto",
             _ => "",
         }
     }
 
     /// The value as shown.
-    pub fn show(self, p: &GearTrainParams, op: OperatingPoint) -> String {
+    pub fn show(self, study: &Study) -> String {
+        let p = &study.params;
         match self {
-            Field::Teeth(i) => p.teeth[i].to_string(),
-            Field::Phase => fixed(op.phase, 4),
-            Field::Omega => fixed(op.omega, 3),
-            Field::ZetaMesh => fixed(p.zeta_m, 3),
-            Field::ZetaShaft => fixed(p.zeta_s, 3),
-            Field::Backlash => fixed(p.backlash_mm[0], 3),
+            Field::Teeth(i) => p.teeth.get(i).map_or("-".into(), u32::to_string),
+            Field::Phase => fixed(study.op.phase, 4),
+            Field::Omega => fixed(study.op.omega, 3),
+            Field::MapOmega => {
+                let r = study.map_range;
+                format!("{}-{}", short(r.lo), short(r.hi))
+            }
+            Field::Module => fixed(p.module_mm, 2),
+            Field::FaceWidth => fixed(p.face_width_mm, 1),
             Field::Torque => fixed(p.torque_out_nm, 0),
-            Field::Stiffness => {
-                if p.kt.is_some() {
-                    "direct k_t".into()
+            Field::Backlash => {
+                let first = p.backlash_mm[0];
+                if p.backlash_mm.iter().all(|&b| b == first) {
+                    fixed(first, 3)
                 } else {
-                    p.stiffness.to_string()
+                    let all: Vec<String> = p.backlash_mm.iter().map(|&b| fixed(b, 3)).collect();
+                    all.join("/")
                 }
             }
+            Field::ZetaMesh => fixed(p.zeta_m, 3),
+            Field::ZetaShaft => fixed(p.zeta_s, 3),
+            Field::Stiffness => match p.kt {
+                Some(_) => "direct k_t".into(),
+                None => p.stiffness.to_string(),
+            },
+            Field::Steady => study.settings.steady.to_string(),
         }
     }
 
     /// Fine step (coarse is ten times, five teeth for tooth counts).
-    fn step(self, phase_range: f64) -> f64 {
+    fn step(self, study: &Study) -> f64 {
         match self {
-            Field::Teeth(_) => 1.0,
-            Field::Phase => phase_range / 40.0,
+            Field::Teeth(_) | Field::Stiffness | Field::Steady => 1.0,
+            Field::Phase => study.model.phasing.phase_range() / 40.0,
             Field::Omega => 0.01,
-            Field::ZetaMesh | Field::ZetaShaft => 0.005,
-            Field::Backlash => 0.005,
+            Field::MapOmega => 1.0,
+            Field::Module => 0.1,
+            Field::FaceWidth => 1.0,
             Field::Torque => 10.0,
-            Field::Stiffness => 1.0,
+            Field::ZetaMesh | Field::ZetaShaft | Field::Backlash => 0.005,
         }
     }
 
     /// Step the value by `dir` (+1 or -1) fine steps, or coarse steps.
-    pub fn nudge(
-        self,
-        p: &GearTrainParams,
-        op: OperatingPoint,
-        phase_range: f64,
-        dir: i32,
-        coarse: bool,
-    ) -> Result<Edit, String> {
+    pub fn nudge(self, study: &Study, dir: i32, coarse: bool) -> Result<Proposal, String> {
         let scale = match (self, coarse) {
             (_, false) => 1.0,
             (Field::Teeth(_), true) => 5.0,
             (_, true) => 10.0,
         };
-        let delta = dir as f64 * scale * self.step(phase_range);
+        let step = self.step(study);
+        let delta = dir as f64 * scale * step;
+        let p = &study.params;
         match self {
             Field::Teeth(i) => {
                 let z = p.teeth[i] as i64 + delta as i64;
@@ -133,55 +164,53 @@ impl Field {
                         i + 1
                     )
                 })?;
-                self.set_number(p, op, z as f64)
+                self.set_number(study, z as f64)
             }
             Field::Stiffness => {
                 let all = StiffnessMethod::ALL;
-                let k = all.iter().position(|m| *m == p.stiffness).unwrap_or(0) as i64;
-                let next = all[(k + dir as i64).rem_euclid(all.len() as i64) as usize];
-                let mut q = p.clone();
-                q.stiffness = next;
-                q.kt = None;
-                check_params(q)
+                let k = all.iter().position(|m| *m == p.stiffness).unwrap_or(0);
+                with_stiffness(p, all[cycle(k, dir, all.len())])
             }
-            Field::Phase => self.set_number(p, op, op.phase + delta),
-            Field::Omega => {
-                // round to the step grid so repeated steps stay readable
-                let v = ((op.omega + delta) / 0.001).round() * 0.001;
-                self.set_number(p, op, v)
+            Field::Steady => {
+                let all = Steady::VARIANTS;
+                let k = all.iter().position(|&s| s == study.settings.steady);
+                with_steady(study, all[cycle(k.unwrap_or(0), dir, all.len())])
             }
+            Field::MapOmega => {
+                // a fine step moves the window by a tenth of its ratio, a coarse one by all of it
+                let r = study.map_range;
+                let factor = (r.hi / r.lo).powf(if coarse { 1.0 } else { 0.1 } * dir as f64);
+                map_range(study, r.lo * factor, r.hi * factor)
+            }
+            Field::Phase => self.set_number(study, study.op.phase + delta),
             _ => {
-                let current = self.number(p, op);
-                let v = current + delta;
-                let v =
-                    (v / (self.step(phase_range) * 1e-3)).round() * self.step(phase_range) * 1e-3;
-                self.set_number(p, op, v)
+                // round to a thousandth of the step so repeated steps stay readable
+                let v = self.number(study) + delta;
+                let grain = step * 1e-3;
+                self.set_number(study, (v / grain).round() * grain)
             }
         }
     }
 
-    fn number(self, p: &GearTrainParams, op: OperatingPoint) -> f64 {
+    fn number(self, study: &Study) -> f64 {
+        let p = &study.params;
         match self {
             Field::Teeth(i) => p.teeth[i] as f64,
-            Field::Phase => op.phase,
-            Field::Omega => op.omega,
+            Field::Phase => study.op.phase,
+            Field::Omega => study.op.omega,
+            Field::Module => p.module_mm,
+            Field::FaceWidth => p.face_width_mm,
+            Field::Torque => p.torque_out_nm,
+            Field::Backlash => p.backlash_mm[0],
             Field::ZetaMesh => p.zeta_m,
             Field::ZetaShaft => p.zeta_s,
-            Field::Backlash => p.backlash_mm[0],
-            Field::Torque => p.torque_out_nm,
-            Field::Stiffness => 0.0,
+            Field::MapOmega | Field::Stiffness | Field::Steady => 0.0,
         }
     }
 
-    /// Parse typed text and apply it; Omega also takes input rpm and mesh Hz (`43000rpm`,
-    /// `8.6kHz`), converted with the gear set's `units`.
-    pub fn set_text(
-        self,
-        p: &GearTrainParams,
-        op: OperatingPoint,
-        units: &Units,
-        text: &str,
-    ) -> Result<Edit, String> {
+    /// Parse typed text; Omega also takes input rpm and mesh Hz (`43000rpm`, `8.6kHz`),
+    /// converted with the gear set's units; the map's range `lo-hi` or `auto`.
+    pub fn parse(self, study: &Study, text: &str) -> Result<Proposal, String> {
         let t = text.trim();
         match self {
             Field::Omega => {
@@ -190,74 +219,165 @@ impl Field {
                     Ok(v) => v,
                     Err(_) => {
                         let speed: Speed = t.parse().map_err(|e: crate::Error| e.to_string())?;
-                        units.omega(speed)
+                        Units::of(&study.model).omega(speed)
                     }
                 };
-                self.set_number(p, op, omega)
+                self.set_number(study, omega)
             }
-            Field::Stiffness => {
-                let m: StiffnessMethod = t.parse()?;
-                let mut q = p.clone();
-                q.stiffness = m;
-                q.kt = None;
-                check_params(q)
+            Field::MapOmega => parse_map_range(study, t),
+            Field::Stiffness => with_stiffness(&study.params, t.parse()?),
+            Field::Steady => {
+                let steady: Steady = t.parse()?;
+                with_steady(study, steady)
             }
             Field::Teeth(i) => {
                 let z: u32 = t.parse().map_err(|_| {
                     format!(
-                        "'{t}' is not a whole number of teeth for z{} (allowed: whole numbers from 5 to 10000)",
+                        "'{t}' is not a whole number of teeth for z{} (allowed: whole numbers \
+                         from 5 to 10000)",
                         i + 1
                     )
                 })?;
-                self.set_number(p, op, z as f64)
+                self.set_number(study, z as f64)
             }
             _ => {
                 let v: f64 = t
                     .parse()
                     .map_err(|_| format!("'{t}' is not a number for {}", self.label()))?;
-                self.set_number(p, op, v)
+                self.set_number(study, v)
             }
         }
     }
 
-    /// Apply a numeric value, validated by the library.
-    fn set_number(self, p: &GearTrainParams, op: OperatingPoint, v: f64) -> Result<Edit, String> {
-        let mut q = p.clone();
+    /// Apply a numeric value, checked by the library's rules.
+    fn set_number(self, study: &Study, v: f64) -> Result<Proposal, String> {
+        let mut q = study.params.clone();
         match self {
             Field::Teeth(i) => {
                 q.teeth[i] = v as u32;
                 q.name = "custom".into();
             }
             Field::Phase | Field::Omega => {
-                let mut o = op;
+                let mut op = study.op;
                 if self == Field::Phase {
-                    o.phase = v;
+                    op.phase = v;
                 } else {
-                    o.omega = v;
+                    op.omega = v;
                 }
-                o.validate().map_err(|e| e.to_string())?;
-                return Ok(Edit::Operating(o));
+                return check_point(study, op).map(Proposal::Point);
             }
+            Field::Module => q.module_mm = v,
+            Field::FaceWidth => q.face_width_mm = v,
+            Field::Torque => q.torque_out_nm = v,
+            Field::Backlash => q.backlash_mm.iter_mut().for_each(|b| *b = v),
             Field::ZetaMesh => q.zeta_m = v,
             Field::ZetaShaft => q.zeta_s = v,
-            Field::Backlash => q.backlash_mm = [v, v],
-            Field::Torque => q.torque_out_nm = v,
-            Field::Stiffness => {}
+            Field::MapOmega | Field::Stiffness | Field::Steady => {}
         }
         check_params(q)
     }
 }
 
-/// Accept a gear set only if the library builds a model from it.
-fn check_params(q: GearTrainParams) -> Result<Edit, String> {
-    Model::new(&q).map_err(|e| e.to_string())?;
-    Ok(Edit::Params(Box::new(q)))
+/// Index `k` stepped by `dir` round `n` entries.
+fn cycle(k: usize, dir: i32, n: usize) -> usize {
+    (k as i64 + dir as i64).rem_euclid(n as i64) as usize
+}
+
+/// The operating point `op` if the library would run it for the study's model: the operating
+/// point's own rule, then the steps, time and memory limits every run checks before it starts
+/// (`solve::cost::check_run`, as `gearphase simulate` does).
+pub fn check_point(study: &Study, op: OperatingPoint) -> Result<OperatingPoint, String> {
+    op.validate().map_err(|e| e.to_string())?;
+    crate::solve::cost::check_run(&study.model, op, &study.settings).map_err(|e| e.to_string())?;
+    Ok(op)
+}
+
+/// A gear set within the library's ranges; its model is built on the model worker.
+fn check_params(q: GearTrainParams) -> Result<Proposal, String> {
+    q.validate().map_err(|e| e.to_string())?;
+    Ok(Proposal::Params(Box::new(q)))
+}
+
+fn with_stiffness(p: &GearTrainParams, method: StiffnessMethod) -> Result<Proposal, String> {
+    let mut q = p.clone();
+    q.stiffness = method;
+    q.kt = None;
+    check_params(q)
+}
+
+fn with_steady(study: &Study, steady: Steady) -> Result<Proposal, String> {
+    let s = SolveSettings {
+        steady,
+        ..study.settings.clone()
+    };
+    s.validate().map_err(|e| e.to_string())?;
+    Ok(Proposal::Settings(s))
+}
+
+/// `lo-hi` (or `lo:hi`, `lo..hi`), or `auto` for a range that follows the operating point.
+fn parse_map_range(study: &Study, t: &str) -> Result<Proposal, String> {
+    if t.eq_ignore_ascii_case("auto") {
+        let r = MapRange {
+            follows: true,
+            ..study.map_range
+        };
+        return Ok(Proposal::MapRange(r.following(study.op.omega)));
+    }
+    let bad = || format!("'{t}' is not a map range: type lo-hi in Omega (e.g. 0.3-1.8), or auto");
+    let (a, b) = ["..", ":", "-"]
+        .iter()
+        .find_map(|sep| t.split_once(sep))
+        .ok_or_else(bad)?;
+    let lo: f64 = a.trim().parse().map_err(|_| bad())?;
+    let hi: f64 = b.trim().parse().map_err(|_| bad())?;
+    map_range(study, lo, hi)
+}
+
+/// A fixed map range from `lo` to `hi`: both valid operating points, `lo < hi`, and the run
+/// at `lo` (the costliest Omega: the exact engine's substeps grow as `1/Omega`) within the
+/// library's limits.
+fn map_range(study: &Study, lo: f64, hi: f64) -> Result<Proposal, String> {
+    let (lo, hi) = (round_to(lo), round_to(hi));
+    check_point(study, OperatingPoint::new(hi, 0.0))?;
+    check_point(study, OperatingPoint::new(lo, 0.0))?;
+    if lo >= hi {
+        return Err(format!(
+            "invalid map range {}-{}: the lower Omega must be below the upper",
+            short(lo),
+            short(hi)
+        ));
+    }
+    Ok(Proposal::MapRange(MapRange {
+        lo,
+        hi,
+        follows: false,
+    }))
+}
+
+/// `x` to four significant digits (so stepped ranges stay readable).
+fn round_to(x: f64) -> f64 {
+    if !(x.is_finite() && x > 0.0) {
+        return x;
+    }
+    let scale = 10f64.powi(3 - x.log10().floor() as i32);
+    (x * scale).round() / scale
+}
+
+/// A range end as short as it reads: `0.3`, `1.8`, `0.0562`.
+pub fn short(x: f64) -> String {
+    let t = format!("{x:.4}");
+    let t = if t.contains('.') {
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        t
+    };
+    if t == "0" { format!("{x:.1e}") } else { t }
 }
 
 /// `x` with `decimals` decimals, or up to three more, or in exponent form, whichever first
 /// shows it to 0.5 % (a load of 12.7 N m is not shown as `13`, an Omega of 0.0005 not as
 /// `0.001`, a load of 1e-6 N m not as `0`).
-fn fixed(x: f64, decimals: usize) -> String {
+pub fn fixed(x: f64, decimals: usize) -> String {
     for d in decimals..=decimals + 3 {
         let text = format!("{x:.d$}");
         let shown: f64 = text.parse().unwrap_or(x);
@@ -270,7 +390,7 @@ fn fixed(x: f64, decimals: usize) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::fixed;
+    use super::{fixed, short};
 
     #[test]
     fn fixed_shows_the_value_to_half_a_percent() {
@@ -280,5 +400,13 @@ mod tests {
         assert_eq!(fixed(0.0005, 3), "0.0005");
         assert_eq!(fixed(1e-6, 0), "1.000e-6");
         assert_eq!(fixed(0.0, 4), "0.0000");
+    }
+
+    #[test]
+    fn range_ends_read_short() {
+        assert_eq!(short(0.3), "0.3");
+        assert_eq!(short(1.8), "1.8");
+        assert_eq!(short(0.05623), "0.0562");
+        assert_eq!(short(12.0), "12");
     }
 }

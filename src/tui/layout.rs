@@ -1,14 +1,18 @@
 //! Where the panes go: all seven at 110x36 and above, a compact layout (parameters, theory
-//! and one view chosen by tabs) down to 60x18, and a clear message below that.
+//! and one view chosen by tabs) down to 60x18, and a clear message below that. The status
+//! area at the bottom grows to hold a long message whole.
 
 use ratatui::layout::{Constraint, Layout, Rect};
 
-use super::app::Pane;
+use super::view::Pane;
 
 /// Smallest size that shows every pane at once.
 pub const FULL_MIN: (u16, u16) = (110, 36);
 /// Smallest size that shows anything but the "too small" message.
 pub const COMPACT_MIN: (u16, u16) = (60, 18);
+/// Rows of the Parameters pane that show every row of a two-stage train and Omega's line in
+/// physical units, with its border.
+pub const PARAMS_HEIGHT: u16 = 18;
 
 /// The areas of one frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -28,14 +32,18 @@ pub enum Screen {
     TooSmall,
 }
 
-pub fn screen(area: Rect) -> Screen {
+/// The layout of `area` with a status area of `status_rows` rows.
+pub fn screen(area: Rect, status_rows: u16) -> Screen {
     if area.width < COMPACT_MIN.0 || area.height < COMPACT_MIN.1 {
         return Screen::TooSmall;
     }
-    let [body, status] = Layout::vertical([Constraint::Min(1), Constraint::Length(2)]).areas(area);
+    let [body, status] =
+        Layout::vertical([Constraint::Min(1), Constraint::Length(status_rows)]).areas(area);
     if area.width >= FULL_MIN.0 && area.height >= FULL_MIN.1 {
+        // the top row as tall as the Parameters pane needs while the charts below keep 10
+        let top = body.height.saturating_sub(20).clamp(15, PARAMS_HEIGHT);
         let [top, middle, bottom] = Layout::vertical([
-            Constraint::Length(15),
+            Constraint::Length(top),
             Constraint::Fill(1),
             Constraint::Fill(1),
         ])
@@ -65,13 +73,10 @@ pub fn screen(area: Rect) -> Screen {
     }
     let [left, right] =
         Layout::horizontal([Constraint::Length(34), Constraint::Fill(1)]).areas(body);
-    let [params, theory] = Layout::vertical([
-        // 11 rows, Omega's line in physical units and the border: messages also go to the
-        // status bar
-        Constraint::Length(14.min(left.height.saturating_sub(3))),
-        Constraint::Fill(1),
-    ])
-    .areas(left);
+    // the Theory pane keeps 6 rows; the Parameters pane scrolls to its selected row
+    let params = PARAMS_HEIGHT.min(left.height.saturating_sub(8));
+    let [params, theory] =
+        Layout::vertical([Constraint::Length(params), Constraint::Fill(1)]).areas(left);
     let [tabs, view] = Layout::vertical([Constraint::Length(1), Constraint::Fill(1)]).areas(right);
     Screen::Compact {
         panes: vec![(Pane::Params, params), (Pane::Theory, theory)],

@@ -1,24 +1,33 @@
 //! The interactive dashboard (`gearphase` with no subcommand, or `gearphase tui`).
 //!
-//! Threads: the UI thread owns the terminal and the [`App`] state and never simulates; an
-//! input thread reads terminal events; four workers ([`worker`]) run the live simulation,
-//! the phase sweep, the (Omega, phi) map and the branch of periodic orbits with the library's
-//! own functions. Everything meets
-//! in one `crossbeam_channel::select!`: the redraw timer is `never()` when nothing changed, so
-//! an idle (paused, finished) dashboard sleeps. Frames are drawn at most every
-//! [`FRAME_INTERVAL`] (about 30 per second), inside synchronized-output brackets.
+//! The shape of ratatui's templates: the UI thread turns terminal events into [`Action`]s
+//! through the one [`keymap`], applies them to the [`State`] in [`update`](update::update), and
+//! draws the state with [`ui::draw`], which only reads it. Everything that costs more than a
+//! frame (building a model, simulating, sweeping, sampling a stiffness curve, writing a file)
+//! is a job for a worker ([`worker`]) whose answer arrives as a message; the UI thread only
+//! draws and dispatches. Everything meets in one `crossbeam_channel::select!`: the redraw timer
+//! is `never()` when nothing changed, so an idle (paused, finished) dashboard sleeps. Frames are
+//! drawn at most every [`FRAME_INTERVAL`] (about 30 per second), inside synchronized-output
+//! brackets.
 
-pub mod app;
+pub mod action;
+pub mod dispatch;
 pub mod export;
 pub mod fields;
-pub mod keys;
+pub mod keymap;
 pub mod layout;
 pub mod panes;
 pub mod response;
-pub mod stiffness_cache;
+pub mod results;
+pub mod stage;
+pub mod state;
+pub mod study;
 pub mod terminal;
+pub mod text;
 pub mod theme;
 pub mod ui;
+pub mod update;
+pub mod view;
 pub mod worker;
 
 use std::io::{self, IsTerminal, Write};
@@ -30,11 +39,17 @@ use ratatui::crossterm::event::{self, Event};
 use ratatui::crossterm::execute;
 use ratatui::crossterm::terminal::{BeginSynchronizedUpdate, EndSynchronizedUpdate};
 
-pub use app::App;
+pub use action::Action;
+pub use state::State;
+pub use view::Exit;
 pub use worker::sim::FRAME_INTERVAL;
 
-use worker::Cancel;
-use worker::sim::SimCommand;
+use dispatch::Workers;
+use ui::HitAreas;
+use worker::Report;
+
+/// Longest wait on quit for an export still being written: the files a user asked for.
+const EXPORT_WAIT: Duration = Duration::from_secs(60);
 
 /// Where the dashboard writes its exports.
 #[derive(Debug, Clone)]
@@ -42,85 +57,54 @@ pub struct Options {
     pub export_dir: PathBuf,
 }
 
+/// Turn one terminal event into the action it asks for, if any.
+pub fn action_of(s: &State, hits: &HitAreas, ev: &Event) -> Option<Action> {
+    match ev {
+        Event::Key(k) => keymap::key_action(s.mode(), k),
+        Event::Mouse(m) => keymap::mouse_action(s.mode(), hits, m),
+        Event::Resize(w, h) => Some(Action::Resize(*w, *h)),
+        _ => None,
+    }
+}
+
 /// Run the dashboard until the user quits or a signal arrives; the terminal is restored on
 /// every path out. Refused (before the terminal is touched) unless stdin and stdout are both
-/// terminals.
-pub fn run(mut app: App, options: Options) -> io::Result<()> {
+/// terminals. Returns how it ended (a signal's exit status is `128 + N`).
+pub fn run(mut state: State, options: Options) -> io::Result<Exit> {
     if !(io::stdin().is_terminal() && io::stdout().is_terminal()) {
         return Err(io::Error::other(
             "the dashboard needs a terminal (stdin and stdout must be a tty); for plain output \
              use `gearphase simulate`, `gearphase phase-sweep` or `gearphase theory`",
         ));
     }
+    state.export_dir = options.export_dir;
     let signals = terminal::signals()?;
     let mut guard = terminal::TerminalGuard::enter()?;
     let input = spawn_input();
+    let (report_tx, reports) = bounded::<Report>(256);
+    let mut workers = Workers::spawn(report_tx);
+    let size = guard.terminal.size()?;
+    update::update(&mut state, Action::Resize(size.width, size.height));
+    let mut fx = update::start(&mut state);
 
-    let (sim_tx, sim_rx) = bounded::<SimCommand>(16);
-    let (frame_tx, frame_rx) = bounded(2);
-    let (sweep_job_tx, sweep_job_rx) = bounded(4);
-    let (sweep_tx, sweep_rx) = bounded(256);
-    let (map_job_tx, map_job_rx) = bounded(4);
-    let (map_tx, map_rx) = bounded(256);
-    let (branch_job_tx, branch_job_rx) = bounded(4);
-    let (branch_tx, branch_rx) = bounded(16);
-    let sim_thread = worker::sim::spawn(sim_rx, frame_tx);
-    let busy = worker::SweepBusy::default();
-    worker::sweep::spawn(sweep_job_rx, sweep_tx, busy.clone());
-    worker::map::spawn(map_job_rx, map_tx, busy);
-    worker::branch::spawn(branch_job_rx, branch_tx);
-    let mut sweep_cancel = Cancel::new();
-    let mut map_cancel = Cancel::new();
-    let mut branch_cancel = Cancel::new();
-
+    let mut hits = HitAreas::default();
     let mut dirty = true;
     let mut last_draw: Option<Instant> = None;
     let started = Instant::now();
     let mut frames_drawn: u64 = 0;
     let result = loop {
-        let reqs = app.take_requests();
-        if reqs.quit {
-            break Ok(());
-        }
-        if let Some(paused) = reqs.pause {
-            let _ = sim_tx.send(if paused {
-                SimCommand::Pause
-            } else {
-                SimCommand::Resume
-            });
-            dirty = true;
-        }
-        if reqs.sim {
-            let _ = sim_tx.send(SimCommand::Start(app.sim_job()));
-        }
-        if reqs.sweep {
-            sweep_cancel.cancel();
-            sweep_cancel = Cancel::new();
-            let _ = sweep_job_tx.send(app.sweep_job(sweep_cancel.clone()));
-        }
-        if reqs.map {
-            map_cancel.cancel();
-            map_cancel = Cancel::new();
-            let _ = map_job_tx.send(app.map_job(map_cancel.clone()));
-        }
-        if reqs.branch {
-            branch_cancel.cancel();
-            branch_cancel = Cancel::new();
-            let _ = branch_job_tx.send(app.branch_job(branch_cancel.clone()));
-        }
-        if reqs.export {
-            match export::export(&app, &options.export_dir) {
-                Ok(msg) => app.info(msg),
-                Err(e) => app.refuse(e),
-            }
-            dirty = true;
+        workers.dispatch(&state, fx);
+        fx = update::Effects::default();
+        if let Some(exit) = state.view.exit {
+            break Ok(exit);
         }
         let wait = last_draw.map_or(Duration::ZERO, |t| {
             FRAME_INTERVAL.saturating_sub(t.elapsed())
         });
         if dirty && wait.is_zero() {
-            if let Err(e) = draw(&mut guard, &mut app) {
-                break Err(e);
+            match draw(&mut guard, &state) {
+                Ok(h) => hits = h,
+                Err(e) => break Err(e),
             }
             dirty = false;
             frames_drawn += 1;
@@ -131,42 +115,30 @@ pub fn run(mut app: App, options: Options) -> io::Result<()> {
         } else {
             never()
         };
-        select! {
+        let action = select! {
             recv(input) -> ev => match ev {
-                Ok(Event::Key(k)) => { keys::on_key(&mut app, k); dirty = true; }
-                Ok(Event::Mouse(m)) => { keys::on_mouse(&mut app, m); dirty = true; }
-                Ok(Event::Resize(..)) => dirty = true,
-                Ok(_) => {}
+                Ok(ev) => action_of(&state, &hits, &ev),
                 Err(_) => break Err(io::Error::other("the terminal input closed")),
             },
-            // a worker's channel closes only if the worker died (it panicked): stop cleanly
-            recv(frame_rx) -> f => match f {
-                Ok(f) => dirty |= app.on_frame(f),
-                Err(_) => break Err(worker_died("simulation")),
+            // the channel closes only if every worker died (they panicked): stop cleanly
+            recv(reports) -> r => match r {
+                Ok(r) => Some(Action::Report(r)),
+                Err(_) => break Err(io::Error::other("the workers stopped unexpectedly")),
             },
-            recv(sweep_rx) -> m => match m {
-                Ok(m) => dirty |= app.on_sweep(m),
-                Err(_) => break Err(worker_died("phase-sweep")),
-            },
-            recv(map_rx) -> m => match m {
-                Ok(m) => dirty |= app.on_map(m),
-                Err(_) => break Err(worker_died("map")),
-            },
-            recv(branch_rx) -> m => match m {
-                Ok(m) => dirty |= app.on_branch(m),
-                Err(_) => break Err(worker_died("branch")),
-            },
-            recv(signals) -> _ => app.request_quit(),
-            recv(tick) -> _ => {},
+            recv(signals) -> n => Some(Action::Signal(n.unwrap_or(signal_hook::consts::SIGTERM))),
+            recv(tick) -> _ => None,
+        };
+        if let Some(action) = action {
+            fx = update::update(&mut state, action);
+            dirty = true;
         }
     };
-    sweep_cancel.cancel();
-    map_cancel.cancel();
-    branch_cancel.cancel();
-    let _ = sim_tx.send(SimCommand::Quit);
-    drop(sim_tx);
-    worker::join_within(sim_thread, QUIT_WAIT);
+    let exporting = state.results.exporting.is_some();
+    workers.stop();
     drop(guard);
+    if exporting {
+        finish_export(&reports);
+    }
     let secs = started.elapsed().as_secs_f64();
     eprintln!(
         "dashboard: {frames_drawn} frames drawn in {secs:.1} s ({:.1} per second on average)",
@@ -175,36 +147,45 @@ pub fn run(mut app: App, options: Options) -> io::Result<()> {
     result
 }
 
-/// Longest wait for the simulation worker on quit: it stops within a few thousand substeps
-/// of its job's cancellation (`solve::cancel`); past this the process ends without it.
-const QUIT_WAIT: Duration = Duration::from_millis(500);
-
-fn worker_died(name: &str) -> io::Error {
-    io::Error::other(format!(
-        "the {name} worker stopped unexpectedly (see the message above)"
-    ))
+/// Wait (the terminal restored) for the export in progress to be written, and say so.
+fn finish_export(reports: &Receiver<Report>) {
+    eprintln!("dashboard: finishing the export...");
+    let deadline = Instant::now() + EXPORT_WAIT;
+    while let Some(left) = deadline.checked_duration_since(Instant::now()) {
+        match reports.recv_timeout(left) {
+            Ok(Report::Export(m)) => {
+                match m.result {
+                    Ok(text) => eprintln!("dashboard: {text}"),
+                    Err(e) => eprintln!("dashboard: export failed: {e}"),
+                }
+                return;
+            }
+            Ok(_) => {}
+            Err(_) => break,
+        }
+    }
+    eprintln!("dashboard: the export did not finish within {EXPORT_WAIT:?}");
 }
 
-fn draw(guard: &mut terminal::TerminalGuard, app: &mut App) -> io::Result<()> {
+fn draw(guard: &mut terminal::TerminalGuard, state: &State) -> io::Result<HitAreas> {
     let mut out = io::stdout();
     execute!(out, BeginSynchronizedUpdate)?;
-    guard.terminal.draw(|f| ui::draw(f, app))?;
+    let mut hits = HitAreas::default();
+    guard.terminal.draw(|f| hits = ui::draw(f, state))?;
     execute!(out, EndSynchronizedUpdate)?;
-    out.flush()
+    out.flush()?;
+    Ok(hits)
 }
 
 /// Terminal events on a channel (the reader blocks, so it gets its own thread).
 fn spawn_input() -> Receiver<Event> {
     let (tx, rx) = bounded(64);
-    std::thread::Builder::new()
-        .name("gearphase-input".into())
-        .spawn(move || {
-            while let Ok(ev) = event::read() {
-                if tx.send(ev).is_err() {
-                    break;
-                }
+    worker::spawn_named("input", move || {
+        while let Ok(ev) = event::read() {
+            if tx.send(ev).is_err() {
+                break;
             }
-        })
-        .expect("spawn the input thread");
+        }
+    });
     rx
 }

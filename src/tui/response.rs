@@ -7,8 +7,9 @@ use std::sync::Arc;
 use crate::orbit::continuation::{BifurcationKind, Branch};
 
 /// The verdict shown on the status bar.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub enum Response {
+    #[default]
     Computing,
     /// The branches do not reach this Omega (or could not be computed); `gearphase orbit` may
     /// still find an orbit here.
@@ -22,10 +23,7 @@ pub enum Response {
         doubled_at: Option<f64>,
     },
     /// Only unstable orbits here: the bifurcation where the branch lost stability.
-    Unstable {
-        kind: BifurcationKind,
-        at: f64,
-    },
+    Unstable { kind: BifurcationKind, at: f64 },
 }
 
 /// A branch segment that crosses the Omega of interest.

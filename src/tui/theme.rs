@@ -3,6 +3,22 @@
 //! truecolor, 256 colours or 16 colours depending on what the terminal advertises.
 
 use ratatui::style::{Color, Modifier, Style};
+use ratatui::symbols::Marker;
+
+/// The colours of the stages' curves, stage I first.
+const STAGE_COLOURS: [Color; 4] = [
+    Color::Cyan,
+    Color::Yellow,
+    Color::LightGreen,
+    Color::LightMagenta,
+];
+/// Without colour: each stage's marker and the glyph its legend shows.
+const MONO_MARKERS: [(Marker, &str); 4] = [
+    (Marker::Braille, "⠒"),
+    (Marker::Dot, "•"),
+    (Marker::Block, "█"),
+    (Marker::Bar, "▄"),
+];
 
 /// How many colours the terminal can show.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -81,12 +97,6 @@ impl Theme {
         }
     }
 
-    pub fn stage1(&self) -> Style {
-        self.fg(Color::Cyan)
-    }
-    pub fn stage2(&self) -> Style {
-        self.fg(Color::Yellow)
-    }
     pub fn dim(&self) -> Style {
         if self.colored() {
             Style::new().fg(Color::DarkGray)
@@ -117,30 +127,29 @@ impl Theme {
             self.dim()
         }
     }
-    /// The style of stage `j`'s curves (0: `u1'`, 1: `u3'`).
+    /// The style of stage `j`'s curves.
     pub fn stage(&self, j: usize) -> Style {
-        if j == 0 { self.stage1() } else { self.stage2() }
+        self.fg(STAGE_COLOURS[j % STAGE_COLOURS.len()])
     }
 
-    /// The marker of stage `j`'s curves: braille for both in colour; without colour stage II
-    /// gets bold dots, so the two curves differ in shape.
-    pub fn stage_marker(&self, j: usize) -> ratatui::symbols::Marker {
-        use ratatui::symbols::Marker;
-        if j == 1 && !self.colored() {
-            Marker::Dot
-        } else {
+    /// The marker of stage `j`'s curves: braille for every stage in colour; without colour each
+    /// stage gets its own glyph (stage II bold dots), so the curves differ in shape.
+    pub fn stage_marker(&self, j: usize) -> Marker {
+        if self.colored() {
             Marker::Braille
+        } else {
+            MONO_MARKERS[j % MONO_MARKERS.len()].0
         }
     }
 
     /// The name of stage `j`'s quantity as a legend: with its glyph where colour cannot tell
     /// the curves apart (`u1'⠒`, `u3'•`).
     pub fn stage_label(&self, j: usize) -> String {
-        let name = ["u1'", "u3'"][j.min(1)];
+        let name = super::stage::quantity(j);
         if self.colored() {
-            name.to_string()
+            name
         } else {
-            format!("{name}{}", ["⠒", "•"][j.min(1)])
+            format!("{name}{}", MONO_MARKERS[j % MONO_MARKERS.len()].1)
         }
     }
 

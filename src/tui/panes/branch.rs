@@ -10,10 +10,12 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::canvas::{Canvas, Context, Line as Segment};
 use ratatui::widgets::{Paragraph, Wrap};
 
-use super::{fmt_axis, inner, note, padded_range, pane_block};
+use super::{fmt_axis, inner, note, padded_range, pane_block, title_width, waiting_note};
 use crate::orbit::continuation::{BifurcationKind, Branch};
-use crate::tui::app::App;
+use crate::tui::state::State;
+use crate::tui::text::fit_title;
 use crate::tui::theme::Theme;
+use crate::units::Units;
 
 /// Columns left of the plot for the RMS labels.
 const LABEL_WIDTH: u16 = 5;
@@ -30,9 +32,17 @@ pub fn glyph(kind: BifurcationKind) -> &'static str {
     }
 }
 
-pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
-    let th = app.theme;
-    let bv = &app.branch;
+/// The bifurcation kinds in the legend's order, with their short names.
+pub const KINDS: [(BifurcationKind, &str); 4] = [
+    (BifurcationKind::Fold, "fold"),
+    (BifurcationKind::PeriodDoubling, "PD"),
+    (BifurcationKind::NeimarkSacker, "NS"),
+    (BifurcationKind::Grazing, "grazing"),
+];
+
+pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) {
+    let th = s.view.theme;
+    let bv = &s.results.branch;
     let state = if bv.error.is_some() {
         "failed".to_string()
     } else if !bv.started {
@@ -43,14 +53,27 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
         let n = bv.branches.len();
         format!("{n} branch{}", if n == 1 { "" } else { "es" })
     };
-    let title = Line::from(vec![
-        Span::raw("Branch RMS "),
-        Span::styled("u1'", th.stage1()),
-        Span::raw(format!(" vs Omega · phi {:.3}", bv.phase)),
-        Span::styled(format!(" · {state}"), th.dim()),
-    ]);
+    let title = fit_title(
+        vec![
+            (
+                vec![
+                    Span::raw("Branch RMS "),
+                    Span::styled(crate::tui::stage::quantity(0), th.stage(0)),
+                    Span::raw(" vs Omega"),
+                ],
+                0,
+            ),
+            (vec![Span::raw(format!(" · phi {:.3}", bv.phase))], 2),
+            (vec![Span::styled(format!(" · {state}"), th.dim())], 1),
+        ],
+        title_width(area),
+    );
     f.render_widget(pane_block(title, focused, &th), area);
     let body = inner(area);
+    if let Some(w) = waiting_note(s) {
+        f.render_widget(note(w, &th), body);
+        return;
+    }
     if let Some(e) = &bv.error {
         let p = Paragraph::new(e.clone()).style(th.error());
         f.render_widget(p.wrap(Wrap { trim: true }), body);
@@ -77,8 +100,9 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
     let [labels, canvas] =
         Layout::horizontal([Constraint::Length(LABEL_WIDTH), Constraint::Fill(1)]).areas(plot);
     let x = [bv.range[0].min(bv.range[1]), bv.range[0].max(bv.range[1])];
-    let y = rms_bounds(&bv.branches, app.map.rms_range);
-    let omega = app.op.omega;
+    let map_range = s.results.map.layers.first().and_then(|l| l.range);
+    let y = rms_bounds(&bv.branches, map_range);
+    let omega = s.study.op.omega;
     let branches = bv.branches.clone();
     let rows = canvas.height;
     let plot = Canvas::default()
@@ -104,6 +128,7 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
         });
     f.render_widget(plot, canvas);
     f.render_widget(Paragraph::new(fmt_axis(y[1])).style(th.dim()), labels);
+
     let bottom = Rect {
         y: labels.bottom().saturating_sub(1),
         height: 1,
@@ -117,32 +142,34 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
     let side = (axis.width as usize).saturating_sub(middle.len()) / 2;
     let axis_text = format!("{lo:<side$}{middle}{hi:>side$}");
     f.render_widget(Paragraph::new(axis_text).style(th.dim()), axis);
+    let units = Units::of(&s.study.model);
     f.render_widget(
-        Paragraph::new(legend_line(&th)).wrap(Wrap { trim: true }),
+        Paragraph::new(legend_lines(&th, &units)).wrap(Wrap { trim: true }),
         legend,
     );
 }
 
-/// The legend: line styles and the bifurcation glyphs.
-fn legend_line(th: &Theme) -> Line<'static> {
+/// The legend: line styles, the bifurcation glyphs, and the RMS scale in m/s.
+fn legend_lines(th: &Theme, units: &Units) -> Vec<Line<'static>> {
     let mut spans = vec![
         Span::styled("⠤⠤", colour_style(th, 0)),
         Span::raw(" stable  "),
         Span::styled(UNSTABLE.repeat(2), colour_style(th, 0)),
         Span::raw(" unstable  "),
     ];
-    for (kind, name) in [
-        (BifurcationKind::Fold, "fold"),
-        (BifurcationKind::PeriodDoubling, "PD"),
-        (BifurcationKind::NeimarkSacker, "NS"),
-        (BifurcationKind::Grazing, "grazing"),
-    ] {
+    for (kind, name) in KINDS {
         spans.push(Span::styled(glyph(kind), th.marker()));
         spans.push(Span::raw(format!(" {name}  ")));
     }
-    spans.push(Span::styled(CURSOR, th.dim()));
-    spans.push(Span::raw(" Omega"));
-    Line::from(spans)
+    let scale = units.velocity_m_per_s(1.0);
+    vec![
+        Line::from(spans),
+        Line::from(vec![
+            Span::styled(CURSOR, th.dim()),
+            Span::raw(" your Omega   "),
+            Span::styled(format!("RMS 1 = {} m/s", fmt_axis(scale)), th.dim()),
+        ]),
+    ]
 }
 
 /// Period-1 branch in the stage-I colour, switched ones in another (none without colour).

@@ -1,6 +1,7 @@
-//! The `?` help: one page per pane that says what it shows and the concept behind it, two
-//! pages of keys, the gear set's warnings; Left/Right page through them, Up/Down scroll one
-//! that does not fit. The popup is clamped to the frame; every page fits 80x24 unscrolled.
+//! The `?` help: pages of keys written from the keymap, one page per pane that says what it
+//! shows and the concept behind it, the gear set's warnings; Left/Right page through them,
+//! Up/Down scroll one that does not fit. The popup is clamped to the frame; every page fits
+//! 80x24 unscrolled.
 
 use ratatui::Frame;
 use ratatui::layout::Rect;
@@ -9,13 +10,16 @@ use ratatui::widgets::{Clear, Paragraph};
 
 use super::help_text;
 use super::pane_block;
-use crate::tui::app::{App, Pane};
-use crate::tui::keys::KEY_HELP;
+use crate::tui::keymap::{Mode, rows};
+use crate::tui::state::State;
+use crate::tui::text::wrap;
+use crate::tui::theme::Theme;
+use crate::tui::view::Pane;
 
 /// The help pages, in paging order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Page {
-    /// Keys, first and second half.
+    /// Keys, part `k` of [`KEY_PAGES`].
     Keys(usize),
     Pane(Pane),
     Branch,
@@ -24,8 +28,15 @@ pub enum Page {
     Status,
 }
 
-/// Keys on the first keys page.
-const KEYS_FIRST_PAGE: usize = 13;
+/// Width of the popup at most, and of its text inside the border.
+const POPUP_WIDTH: u16 = 78;
+const TEXT_WIDTH: usize = POPUP_WIDTH as usize - 2;
+/// Rows of text a page may take to fit 80x24 with its border and footer.
+const PAGE_ROWS: usize = 21;
+/// Columns of the keys before what they do.
+const KEYS_WIDTH: usize = 23;
+/// The key pages the keymap fills.
+pub const KEY_PAGES: usize = 2;
 
 const PAGES: [Page; 13] = [
     Page::Keys(0),
@@ -65,7 +76,7 @@ pub fn index_of(page: Page) -> usize {
 impl Page {
     pub fn title(self) -> String {
         match self {
-            Page::Keys(k) => format!("Keys ({}/2)", k + 1),
+            Page::Keys(k) => format!("Keys ({}/{KEY_PAGES})", k + 1),
             Page::Pane(p) => p.title().to_string(),
             Page::Branch => "Branch view (key b)".into(),
             Page::Stiffness => "Stiffness view (key K)".into(),
@@ -75,43 +86,69 @@ impl Page {
     }
 }
 
-/// The text of `page` for `app`, unwrapped.
-pub fn page_lines(page: Page, app: &App) -> Vec<Line<'static>> {
-    let th = &app.theme;
-    let text = |t: &[&'static str]| t.iter().map(|l| Line::from(*l)).collect::<Vec<_>>();
-    match page {
-        Page::Keys(k) => {
-            let keys = if k == 0 {
-                &KEY_HELP[..KEYS_FIRST_PAGE]
-            } else {
-                &KEY_HELP[KEYS_FIRST_PAGE..]
-            };
-            keys.iter()
-                .map(|(k, what)| {
-                    Line::from(vec![
-                        Span::styled(format!(" {k:<22}"), th.marker()),
-                        Span::raw(*what),
-                    ])
-                })
-                .collect()
+/// Every row of the keymap as a help line, under the heading of the first mode it works in.
+pub fn key_lines(th: &Theme) -> Vec<Line<'static>> {
+    let mut lines = Vec::new();
+    for mode in [Mode::Normal, Mode::Editing, Mode::Help, Mode::Question] {
+        let mut own = rows(mode).filter(|r| r.modes[0] == mode).peekable();
+        if own.peek().is_some() && !mode.heading().is_empty() {
+            lines.push(Line::from(Span::styled(mode.heading(), th.dim())));
         }
-        Page::Pane(Pane::Params) => text(help_text::PARAMS),
-        Page::Pane(Pane::Theory) => text(help_text::THEORY),
-        Page::Pane(Pane::Time) => text(help_text::TIME),
-        Page::Pane(Pane::Phasing) => text(help_text::PHASING),
-        Page::Pane(Pane::Spectrum) => text(help_text::SPECTRUM),
-        Page::Pane(Pane::Rms) => text(help_text::RMS),
-        Page::Pane(Pane::Map) => text(help_text::MAP),
-        Page::Branch => text(help_text::BRANCH),
-        Page::Stiffness => text(help_text::STIFFNESS),
-        Page::Status => text(help_text::STATUS),
-        Page::Warnings => warnings(app),
+        for row in own {
+            lines.push(Line::from(vec![
+                Span::styled(
+                    format!(" {:<w$}", row.keys, w = KEYS_WIDTH - 1),
+                    th.marker(),
+                ),
+                Span::raw(row.what),
+            ]));
+        }
+    }
+    lines
+}
+
+/// The key lines of key page `k`: the lines split where the first page's rows are full.
+fn key_page(k: usize, th: &Theme) -> Vec<Line<'static>> {
+    let lines = key_lines(th);
+    let mut used = 0;
+    let split = lines
+        .iter()
+        .position(|l| {
+            used += wrap_line(l, TEXT_WIDTH).len();
+            used > PAGE_ROWS
+        })
+        .unwrap_or(lines.len());
+    let (first, rest) = lines.split_at(split);
+    if k == 0 {
+        first.to_vec()
+    } else {
+        rest.to_vec()
+    }
+}
+
+/// The text of `page` for the state, unwrapped.
+pub fn page_lines(page: Page, s: &State) -> Vec<Line<'static>> {
+    let th = &s.view.theme;
+    let text = |t: Vec<String>| t.into_iter().map(Line::from).collect::<Vec<_>>();
+    match page {
+        Page::Keys(k) => key_page(k, th),
+        Page::Pane(Pane::Params) => text(help_text::params()),
+        Page::Pane(Pane::Theory) => text(help_text::THEORY.iter().map(|l| l.to_string()).collect()),
+        Page::Pane(Pane::Time) => text(help_text::time()),
+        Page::Pane(Pane::Phasing) => text(help_text::phasing()),
+        Page::Pane(Pane::Spectrum) => text(help_text::spectrum()),
+        Page::Pane(Pane::Rms) => text(help_text::rms()),
+        Page::Pane(Pane::Map) => text(help_text::map()),
+        Page::Branch => text(help_text::branch()),
+        Page::Stiffness => text(help_text::stiffness()),
+        Page::Status => text(help_text::status()),
+        Page::Warnings => warnings(s),
     }
 }
 
 /// The theory's geometry warnings, one paragraph each.
-fn warnings(app: &App) -> Vec<Line<'static>> {
-    let w = &app.theory.warnings;
+fn warnings(s: &State) -> Vec<Line<'static>> {
+    let w = &s.study.theory.warnings;
     if w.is_empty() {
         return vec![Line::from(
             "No warnings: the geometry checks all pass for this set.",
@@ -127,57 +164,70 @@ fn warnings(app: &App) -> Vec<Line<'static>> {
     lines
 }
 
-/// `line` broken at spaces into rows at most `width` wide (a word longer than the row is cut).
-fn wrap(line: &Line<'static>, width: usize) -> Vec<Line<'static>> {
+/// `line` broken at spaces into rows at most `width` wide: a key line's description under
+/// its column, prose continued two columns in.
+fn wrap_line(line: &Line<'static>, width: usize) -> Vec<Line<'static>> {
     if line.width() <= width {
         return vec![line.clone()];
     }
+    if let [keys, what] = &line.spans[..]
+        && keys.width() == KEYS_WIDTH
+    {
+        let rows = wrap(&what.content, width.saturating_sub(KEYS_WIDTH), 0);
+        return rows
+            .into_iter()
+            .enumerate()
+            .map(|(i, r)| {
+                let lead = if i == 0 {
+                    keys.clone()
+                } else {
+                    Span::raw(" ".repeat(KEYS_WIDTH))
+                };
+                Line::from(vec![lead, Span::styled(r, what.style)])
+            })
+            .collect();
+    }
     let style = line.spans.last().map(|s| s.style).unwrap_or_default();
     let text: String = line.spans.iter().map(|s| s.content.as_ref()).collect();
-    let indent: String = text.chars().take_while(|c| *c == ' ').collect();
-    let mut rows: Vec<String> = Vec::new();
-    let mut row = String::new();
-    for word in text.split_whitespace() {
-        let wlen = row.chars().count() + 1 + word.chars().count();
-        if !row.trim().is_empty() && wlen > width {
-            rows.push(std::mem::take(&mut row));
-        }
-        if row.is_empty() {
-            row.push_str(if rows.is_empty() { &indent } else { "  " });
-        } else {
-            row.push(' ');
-        }
-        row.push_str(word);
-    }
-    rows.push(row);
-    rows.into_iter()
-        .map(|r| {
-            Line::from(Span::styled(
-                r.chars().take(width).collect::<String>(),
-                style,
-            ))
-        })
+    let lead = text.chars().take_while(|c| *c == ' ').count();
+    wrap(text.trim_start(), width.saturating_sub(lead), 2)
+        .into_iter()
+        .map(|r| Line::from(Span::styled(format!("{}{r}", " ".repeat(lead)), style)))
         .collect()
 }
 
-pub fn render(f: &mut Frame, app: &mut App) {
-    let th = app.theme;
-    let area = f.area();
-    let n = PAGES.len();
-    let index = app.help_page.min(n - 1);
-    let page = PAGES[index];
-    let w = 78.min(area.width);
-    let inside = w.saturating_sub(2).max(1) as usize;
-    let lines: Vec<Line> = page_lines(page, app)
+/// The open page's rows as the popup at the state's size shows them, and how many it hides.
+fn shown_rows(s: &State) -> (Vec<Line<'static>>, usize) {
+    let (w, h) = s.view.size;
+    let page = PAGES[s.view.help.map_or(0, |h| h.page).min(PAGES.len() - 1)];
+    let inside = POPUP_WIDTH.min(w).saturating_sub(2).max(1) as usize;
+    let lines: Vec<Line> = page_lines(page, s)
         .iter()
-        .flat_map(|l| wrap(l, inside))
+        .flat_map(|l| wrap_line(l, inside))
         .collect();
     // the border and the footer around the page's rows
+    let rows = (lines.len() as u16 + 3).min(h).saturating_sub(3) as usize;
+    let hidden = lines.len().saturating_sub(rows);
+    (lines, hidden)
+}
+
+/// Rows of the open page that do not fit (the largest scroll).
+pub fn hidden_rows(s: &State) -> u16 {
+    shown_rows(s).1 as u16
+}
+
+pub fn render(f: &mut Frame, s: &State) {
+    let th = s.view.theme;
+    let area = f.area();
+    let n = PAGES.len();
+    let help = s.view.help.unwrap_or_default();
+    let index = help.page.min(n - 1);
+    let page = PAGES[index];
+    let (lines, hidden) = shown_rows(s);
+    let w = POPUP_WIDTH.min(area.width);
     let h = (lines.len() as u16 + 3).min(area.height);
     let rows = h.saturating_sub(3) as usize;
-    let hidden = lines.len().saturating_sub(rows) as u16;
-    app.help_scroll = app.help_scroll.min(hidden);
-    let first = app.help_scroll as usize;
+    let first = (help.scroll as usize).min(hidden);
     let mut shown: Vec<Line> = lines.into_iter().skip(first).take(rows).collect();
     let more = if hidden > 0 {
         format!(" · Up/Down {}/{}", first + 1, hidden + 1)

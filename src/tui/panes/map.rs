@@ -1,18 +1,22 @@
-//! The (Omega, phi) map of RMS `u1'` or `u3'` (key `v`): half-block heat map (two cells per
-//! character), legend, the optimal-phase ridge of every finished Omega column (kept in
-//! [`MapView`]), a `?` on cells whose steady state is not periodic, the current operating point as a cursor `X` and the linear resonances marked
-//! on the Omega axis.
+//! The (Omega, phi) map of the RMS of one stage's quantity (key `v`): half-block heat map (two
+//! cells per character), legend with the scale in m/s, the optimal-phase ridge of every
+//! finished Omega column (kept in [`MapView`]), a `?` on cells whose steady state is not
+//! periodic, the current operating point as a cursor `X` and the linear resonances marked on
+//! the Omega axis.
 //!
-//! [`MapView`]: crate::tui::app::MapView
+//! [`MapView`]: crate::tui::results::MapView
 
 use ratatui::Frame;
 use ratatui::layout::Rect;
 use ratatui::style::{Color, Style};
 use ratatui::text::{Line, Span};
 
-use super::{fmt_axis, inner, pane_block};
-use crate::tui::app::{App, MAP_OMEGA, off_map};
+use super::{fmt_axis, inner, note, pane_block, title_width, waiting_note};
+use crate::tui::stage;
+use crate::tui::state::State;
+use crate::tui::text::fit_title;
 use crate::tui::theme::Theme;
+use crate::units::Units;
 
 /// The operating point on the map: a letter the ASCII ramp does not use.
 pub const CURSOR: char = 'X';
@@ -30,9 +34,14 @@ fn covered(i: usize, screen: usize, n: usize) -> std::ops::Range<usize> {
     lo..((i + 1) * n / screen).clamp(lo + 1, n)
 }
 
-pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
-    let th = app.theme;
-    let map = &app.map;
+/// The marks' keys in the legend, each shown only when it fits whole.
+pub const MARK_KEYS: [&str; 3] = [" • optimum", " X you", " ^ resonance"];
+
+/// Draw the pane; returns the heat map's area (Omega across, phi up).
+pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) -> Option<Rect> {
+    let th = s.view.theme;
+    let map = &s.results.map;
+    let op = s.study.op;
     let total = map.cells.len();
     let state = if let Some(e) = &map.error {
         format!("failed: {e}")
@@ -43,26 +52,35 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
     } else {
         format!("{}/{} cells", map.done, total)
     };
-    let j = app.quantity;
-    let mut title = vec![
-        Span::raw("Map RMS "),
-        Span::styled(crate::tui::app::QUANTITY[j], th.stage(j)),
-    ];
+    let j = s.view.quantity;
+    let mut title = vec![(
+        vec![
+            Span::raw("Map RMS "),
+            Span::styled(stage::quantity(j), th.stage(j)),
+        ],
+        0,
+    )];
     // off the map, the note takes the place of the axes' names
-    match off_map(app.op.omega) {
-        Some(side) => title.push(Span::styled(
-            format!(" · you: Omega {:.3} {side} the map", app.op.omega),
-            th.error(),
+    match s.study.map_range.side(op.omega) {
+        Some(side) => title.push((
+            vec![Span::styled(
+                format!(" · you: Omega {:.3} {side} the map", op.omega),
+                th.error(),
+            )],
+            0,
         )),
-        None => title.push(Span::raw(" over (Omega, phi)")),
+        None => title.push((vec![Span::raw(" over (Omega, phi)")], 2)),
     }
-    title.push(Span::styled(format!(" · {state}"), th.dim()));
-    let title = Line::from(title);
+    title.push((vec![Span::styled(format!(" · {state}"), th.dim())], 1));
+    let title = fit_title(title, title_width(area));
     f.render_widget(pane_block(title, focused, &th), area);
     let body = inner(area);
-    if body.width <= LABEL_WIDTH + 4 || body.height < 5 {
-        app.hits.map_plot = None;
-        return;
+    if let Some(w) = waiting_note(s) {
+        f.render_widget(note(w, &th), body);
+        return None;
+    }
+    if body.width <= LABEL_WIDTH + 4 || body.height < 5 || map.omegas.is_empty() {
+        return None;
     }
     let heat = Rect {
         x: body.x + LABEL_WIDTH,
@@ -71,13 +89,12 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
         height: body.height - 3,
     };
     let (no, np) = (map.omegas.len(), map.phases.len());
-    let range = app.model.phasing.phase_range();
-    let [lo, hi] = map
-        .range_of(j)
-        .unwrap_or([f64::INFINITY, f64::NEG_INFINITY]);
-    let ridge = map.ridge_of(j);
+    let range = s.study.model.phasing.phase_range();
+    let layer = map.layers.get(j)?;
+    let [lo, hi] = layer.range.unwrap_or([f64::INFINITY, f64::NEG_INFINITY]);
+    let ridge = &layer.ridge;
     let norm = |v: f64| if hi > lo { (v - lo) / (hi - lo) } else { 0.5 };
-    let (olo, ohi, _) = MAP_OMEGA;
+    let (olo, ohi) = (map.omegas[0], map.omegas[no - 1]);
     let col_of = |omega: f64| -> Option<u16> {
         let t = (omega - olo) / (ohi - olo);
         (0.0..=1.0)
@@ -99,8 +116,8 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
             .any(|i| map.unsteady[i])
     };
     let cursor = (
-        col_of(app.op.omega),
-        ((1.0 - app.op.phase / range) * heat.height as f64)
+        col_of(op.omega),
+        ((1.0 - op.phase / range) * heat.height as f64)
             .floor()
             .min((heat.height - 1) as f64) as u16,
     );
@@ -171,7 +188,7 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
     // resonance marks (linear, primary) and the cursor column on the Omega axis
     let axis_y = heat.y + heat.height;
     buf.set_string(body.x, axis_y, "res", th.dim());
-    for r in app.theory.resonances.iter().filter(|r| r.harmonic == 1) {
+    for r in s.study.theory.resonances.iter().filter(|r| r.harmonic == 1) {
         if let Some(cx) = col_of(r.omega) {
             buf.set_string(heat.x + cx, axis_y, "^", th.marker());
         }
@@ -224,16 +241,28 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
     if map.unsteady.iter().any(|&u| u) {
         spans.push(Span::styled(UNSTEADY_LEGEND, th.error()));
     }
-    // the marks' keys, each only when it fits whole
+    // the scale in m/s and the marks' keys, each only when it fits whole
     let mut used: usize = spans.iter().map(|s| s.width()).sum();
-    for key in [" • optimum", " X you", " ^ resonance"] {
-        let w = Span::raw(key).width();
-        if used + w > body.width as usize {
+    let units = Units::of(&s.study.model);
+    let speed = (lo.is_finite() && hi.is_finite()).then(|| {
+        format!(
+            " ({}-{} m/s)",
+            fmt_axis(units.velocity_m_per_s(lo)),
+            fmt_axis(units.velocity_m_per_s(hi))
+        )
+    });
+    let fits = |used: usize, key: &str| used + Span::raw(key).width() <= body.width as usize;
+    if let Some(speed) = speed.filter(|k| fits(used, k)) {
+        used += Span::raw(speed.as_str()).width();
+        spans.push(Span::styled(speed, th.dim()));
+    }
+    for key in MARK_KEYS {
+        if !fits(used, key) {
             break;
         }
-        used += w;
+        used += Span::raw(key).width();
         spans.push(Span::styled(key, th.dim()));
     }
     buf.set_line(body.x, legend_y, &Line::from(spans), body.width);
-    app.hits.map_plot = Some(heat);
+    Some(heat)
 }

@@ -1,4 +1,5 @@
-//! One widget per pane, each drawn from the app state only.
+//! One widget per pane, each drawn from the state only (`&State`: nothing is computed or
+//! stored while drawing).
 
 pub mod branch;
 pub mod help;
@@ -17,6 +18,7 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, BorderType, Borders};
 
+use super::state::State;
 use super::theme::Theme;
 
 /// A pane's frame with its title; focused panes get a bright double border.
@@ -33,10 +35,38 @@ pub fn pane_block<'a>(title: impl Into<Line<'a>>, focused: bool, theme: &Theme) 
         .title(title.style(theme.title(focused)))
 }
 
+/// The stage legend of a title: each stage's quantity in its style, `u1' u3'` (with glyphs
+/// without colour).
+pub fn stage_legend(th: &Theme, stages: usize) -> Vec<Span<'static>> {
+    let mut spans = Vec::new();
+    for j in 0..stages {
+        if j > 0 {
+            spans.push(Span::raw(" "));
+        }
+        spans.push(Span::styled(th.stage_label(j), th.stage(j)));
+    }
+    spans
+}
+
+/// What a pane of results says while there are none because a new gear set's model is being
+/// built.
+pub fn waiting_note(s: &State) -> Option<&'static str> {
+    s.study
+        .building
+        .is_some()
+        .then_some("waiting for the model of the new gear set...")
+}
+
 /// A short note centred vertically in `area`.
 pub fn note(text: impl Into<String>, theme: &Theme) -> ratatui::widgets::Paragraph<'static> {
     ratatui::widgets::Paragraph::new(Line::from(Span::styled(text.into(), theme.dim())))
         .wrap(ratatui::widgets::Wrap { trim: true })
+}
+
+/// Columns a pane's title may take: its top border less both corners and one more, so the
+/// border shows after it (a title is fitted whole, never cut by the corner).
+pub fn title_width(area: Rect) -> usize {
+    area.width.saturating_sub(3) as usize
 }
 
 /// `area` minus its border.

@@ -3,6 +3,8 @@
 //! otherwise a smear), and the coupled state (pairs in contact in both meshes) as a strip whose
 //! glyphs say which stage is high without colour: the top half is stage I, the bottom stage II.
 
+use std::sync::Arc;
+
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::{Color, Style};
@@ -10,42 +12,100 @@ use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Paragraph};
 
-use super::{inner, pane_block};
-use crate::tui::app::App;
+use super::{inner, pane_block, title_width};
+use crate::Model;
+use crate::solve::{MeshSchedule, StiffnessSample};
+use crate::tui::state::State;
+use crate::tui::text::fit_title;
+use crate::tui::theme::Theme;
+
+/// Instants the waves are sampled at over the window: finer than any pane's braille dots, so
+/// every switch is placed within half a dot.
+pub const WAVE_SAMPLES: usize = 2048;
+
+/// The waves of both stages over the window at the current phase, sampled when the model,
+/// the phase or the window changes (not when drawn).
+#[derive(Debug, Clone)]
+pub struct PhasingWaves {
+    model: Arc<Model>,
+    phase: u64,
+    pub span: f64,
+    pub period: f64,
+    pub samples: Vec<StiffnessSample>,
+}
+
+impl PhasingWaves {
+    /// The waves of `schedule` (of `model`) over the first `span` stage-I cycles.
+    pub fn new(model: &Arc<Model>, schedule: &MeshSchedule, span: f64) -> Self {
+        let span = span.min(schedule.period);
+        PhasingWaves {
+            model: model.clone(),
+            phase: schedule.phase.to_bits(),
+            span,
+            period: schedule.period,
+            samples: schedule.sample_waves_over(span, WAVE_SAMPLES),
+        }
+    }
+
+    /// Whether these are the waves of `model` at `phase` over `span`.
+    pub fn is_for(&self, model: &Arc<Model>, phase: f64, span: f64) -> bool {
+        Arc::ptr_eq(&self.model, model)
+            && self.phase == phase.to_bits()
+            && self.span == span.min(self.period)
+    }
+
+    /// The sample nearest the centre of cell `i` of `n` across the window.
+    fn at_cell(&self, i: usize, n: usize) -> &StiffnessSample {
+        let k = ((i as f64 + 0.5) / n as f64 * self.samples.len() as f64) as usize;
+        &self.samples[k.min(self.samples.len() - 1)]
+    }
+}
 
 /// Glyph and colour of the coupled state, indexed by `(pairs1 > n1, pairs2 > n2)`: the top
 /// half of the cell is stage I, the bottom half stage II.
-fn state_style(app: &App, double: [bool; 2]) -> (char, Style) {
-    let th = &app.theme;
+pub fn state_style(th: &Theme, double: [bool; 2]) -> (char, Style) {
     match double {
         [true, true] => ('█', th.fg(Color::Green)),
-        [true, false] => ('▀', th.stage1()),
-        [false, true] => ('▄', th.stage2()),
+        [true, false] => ('▀', th.stage(0)),
+        [false, true] => ('▄', th.stage(1)),
         [false, false] => ('·', th.dim()),
     }
 }
 
-pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
-    let th = &app.theme;
-    let ph = app.model.phasing;
-    let range = ph.phase_range();
+/// The title's words: `phi 0.1000/0.5000` (phi out of its range) and `stage II 0.200 cyc ahead`
+/// (the shift `phi z2/z3` of stage II's wave in stage-I cycles).
+pub fn title_words(phase: f64, range: f64, shift: f64) -> (String, String) {
+    (
+        format!("phi {phase:.4}/{range:.4}"),
+        format!("stage II {shift:.3} cyc ahead"),
+    )
+}
+
+pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) {
+    let th = &s.view.theme;
+    let ph = s.study.model.phasing;
+    let op = s.study.op;
     // a positive phi advances stage II: its wave runs phi / (z3/z2) stage-I cycles ahead
-    let shift = app.op.phase / ph.mesh_ratio();
-    let (phi, ahead) = (
-        format!("phi {:.4}/{:.4}", app.op.phase, range),
-        format!("{shift:.3} cyc ahead"),
+    let shift = op.phase / ph.mesh_ratio();
+    let (phi, ahead) = title_words(op.phase, ph.phase_range(), shift);
+    // where the title cannot hold the shift, the legend line does; the compact layout's tab
+    // already says Phasing, so there the name goes first
+    let width = title_width(area);
+    let name_rank = if crate::tui::ui::compact(s) { 3 } else { 1 };
+    let title = fit_title(
+        vec![
+            (vec![Span::raw("Phasing diagram ")], name_rank),
+            (vec![Span::raw(phi)], 0),
+            (vec![Span::raw(format!(": {ahead}"))], 2),
+        ],
+        width,
     );
-    // where the title cannot hold the shift, the legend line does
-    let (title, shift_in_legend) = if area.width >= 64 {
-        (format!("Phasing diagram {phi}: stage II {ahead}"), false)
-    } else if area.width >= 48 {
-        (format!("Phasing diagram {phi}"), true)
-    } else {
-        // the compact layout's tab already says Phasing
-        (format!("{phi}: stage II {ahead}"), false)
-    };
+    let shift_in_legend = !title.to_string().contains("ahead");
     f.render_widget(pane_block(title, focused, th), area);
     let body = inner(area);
+    let Some(waves) = s.results.phasing.as_deref() else {
+        return;
+    };
     if body.height < 4 || body.width < 20 {
         return;
     }
@@ -55,29 +115,26 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
         Constraint::Length(1),
     ])
     .areas(body);
-    let sched = &app.schedule;
-    let n_min = app.model.waves.map(|w| w.min_pairs());
-    let width = chart_area.width.saturating_sub(6).max(1) as usize;
-    // two braille dots per cell: enough samples to place every switch within half a dot
-    let period = sched.period;
-    let span = (app.phasing_cycles as f64).min(period);
-    let samples = sched.sample_waves_over(span, width * 4);
+    let n_min = s.study.model.waves.map(|w| w.min_pairs());
     let level = |j: usize, pairs: u32| -> f64 {
         let base = if j == 0 { 2.2 } else { 0.2 };
         base + if pairs > n_min[j] { 1.0 } else { 0.0 }
     };
     let trace = |j: usize| -> Vec<(f64, f64)> {
-        let mut pts = Vec::with_capacity(samples.len() * 2);
+        let mut pts = Vec::new();
         let mut prev: Option<f64> = None;
-        for s in &samples {
-            let y = level(j, s.pairs[j]);
-            if let Some(p) = prev
-                && p != y
-            {
-                pts.push((s.cycles, p));
+        for x in &waves.samples {
+            let y = level(j, x.pairs[j]);
+            if prev != Some(y) {
+                if let Some(p) = prev {
+                    pts.push((x.cycles, p));
+                }
+                pts.push((x.cycles, y));
             }
-            pts.push((s.cycles, y));
             prev = Some(y);
+        }
+        if let (Some(p), Some(last)) = (prev, waves.samples.last()) {
+            pts.push((last.cycles, p));
         }
         pts
     };
@@ -87,19 +144,19 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
             .name("k1")
             .marker(Marker::Braille)
             .graph_type(GraphType::Line)
-            .style(th.stage1())
+            .style(th.stage(0))
             .data(&k1),
         Dataset::default()
             .name("k2")
             .marker(Marker::Braille)
             .graph_type(GraphType::Line)
-            .style(th.stage2())
+            .style(th.stage(1))
             .data(&k2),
     ];
     let x_axis = Axis::default()
         .style(th.dim())
-        .bounds([0.0, span])
-        .labels(["0".to_string(), window_label(span, period)]);
+        .bounds([0.0, waves.span])
+        .labels(["0".to_string(), window_label(waves.span, waves.period)]);
     let y_axis = Axis::default()
         .style(th.dim())
         .bounds([0.0, 3.4])
@@ -113,24 +170,24 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
     );
     // the coupled state strip, aligned with the plot area
     let off = 3u16;
-    let strip_w = strip_area.width.saturating_sub(off) as usize;
-    let strip = sched.sample_waves_over(span, strip_w.max(1));
+    let strip_w = strip_area.width.saturating_sub(off).max(1) as usize;
     let mut spans = vec![Span::styled("   ", th.dim())];
-    for s in &strip {
-        let (ch, style) = state_style(app, [s.pairs[0] > n_min[0], s.pairs[1] > n_min[1]]);
+    for i in 0..strip_w {
+        let x = waves.at_cell(i, strip_w);
+        let (ch, style) = state_style(th, [x.pairs[0] > n_min[0], x.pairs[1] > n_min[1]]);
         spans.push(Span::styled(ch.to_string(), style));
     }
     f.render_widget(Paragraph::new(Line::from(spans)), strip_area);
     let mut legend = vec![Span::styled("I+II: ", th.dim())];
     let hi = n_min.map(|n| n + 1);
     for double in [[true, true], [true, false], [false, true], [false, false]] {
-        let (ch, style) = state_style(app, double);
+        let (ch, style) = state_style(th, double);
         let count = |j: usize| if double[j] { hi[j] } else { n_min[j] };
         legend.push(Span::styled(ch.to_string(), style));
         legend.push(Span::raw(format!("{}+{} ", count(0), count(1))));
     }
     if shift_in_legend {
-        legend.push(Span::styled(format!("· II {ahead}"), th.dim()));
+        legend.push(Span::styled(format!("· II {shift:.3} cyc ahead"), th.dim()));
     }
     f.render_widget(Paragraph::new(Line::from(legend)), legend_area);
 }

@@ -10,11 +10,13 @@ use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Paragraph, Wrap};
 
-use crate::measure::{PhaseVerdict, PhaseWorth, phase_worth};
-use crate::sweep::PhaseSweep;
+use crate::measure::{PhaseVerdict, PhaseWorth};
+use crate::units::Units;
 
-use super::{fmt_axis, inner, note, pane_block};
-use crate::tui::app::{App, SWEEP_TOLERANCE};
+use super::{fmt_axis, inner, note, pane_block, stage_legend, title_width, waiting_note};
+use crate::tui::stage::{STAGES, SweepCurve, sweep_curves};
+use crate::tui::state::State;
+use crate::tui::text::fit_title;
 use crate::tui::theme::Theme;
 
 /// Points, stage and kind of one plotted curve.
@@ -23,9 +25,10 @@ type Curve = (Vec<(f64, f64)>, usize, GraphType);
 /// Width reserved left of the plot for the y labels (`" max"` and the axis).
 const Y_LABEL_WIDTH: u16 = 5;
 
-pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
-    let th = app.theme;
-    let sw = &app.sweep;
+/// Draw the pane; returns the plot's area (phi across) when a curve is drawn.
+pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) -> Option<Rect> {
+    let th = s.view.theme;
+    let sw = &s.results.sweep;
     let progress = if sw.error.is_some() {
         "failed".to_string()
     } else if sw.complete {
@@ -38,13 +41,18 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
             sw.points.max(1)
         )
     };
-    let title = Line::from(vec![
-        Span::raw(format!("RMS vs phase at Omega {:.3} ", app.op.omega)),
-        Span::styled(th.stage_label(0), th.stage1()),
-        Span::raw(" "),
-        Span::styled(th.stage_label(1), th.stage2()),
-        Span::styled(format!(" · {progress}"), th.dim()),
-    ]);
+    let title = fit_title(
+        vec![
+            (vec![Span::raw("RMS vs phase ")], 3),
+            (
+                vec![Span::raw(format!("at Omega {:.3} ", s.study.op.omega))],
+                0,
+            ),
+            (stage_legend(&th, STAGES), 1),
+            (vec![Span::styled(format!(" · {progress}"), th.dim())], 2),
+        ],
+        title_width(area),
+    );
     let block = pane_block(title, focused, &th);
     let body = inner(area);
     f.render_widget(block, area);
@@ -55,29 +63,28 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
                 .wrap(Wrap { trim: true }),
             body,
         );
-        return;
+        return None;
     }
-    let range = app.model.phasing.phase_range();
+    let range = s.study.model.phasing.phase_range();
     // two lines per quantity where there is room (the list, then the worth), else one
     let two_lines = body.height >= 10;
-    let list_height = if two_lines { 4 } else { 2 };
+    let list_height = if two_lines { 2 * STAGES } else { STAGES } as u16;
     let [plot, list] =
         Layout::vertical([Constraint::Fill(1), Constraint::Length(list_height)]).areas(body);
     let mut curves: Vec<Curve> = Vec::new();
     if let Some(r) = &sw.result {
         // periodic: close the curve at phi = range
-        let close = |v: &[f64]| -> Vec<(f64, f64)> {
-            let mut p: Vec<(f64, f64)> = r.phase.iter().copied().zip(v.iter().copied()).collect();
-            if let Some(first) = v.first() {
+        for (j, c) in sweep_curves(r).iter().enumerate() {
+            let mut p: Vec<(f64, f64)> =
+                r.phase.iter().copied().zip(c.rms.iter().copied()).collect();
+            if let Some(first) = c.rms.first() {
                 p.push((range, *first));
             }
-            p
-        };
-        curves.push((close(&r.rms_u1_dot), 0, GraphType::Line));
-        curves.push((close(&r.rms_u3_dot), 1, GraphType::Line));
+            curves.push((p, j, GraphType::Line));
+        }
     }
     if !sw.partial.is_empty() {
-        for j in 0..2 {
+        for j in 0..STAGES {
             curves.push((
                 sw.partial.iter().map(|c| (c.phase, c.rms[j])).collect(),
                 j,
@@ -85,25 +92,13 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
             ));
         }
     }
-    if curves.is_empty() {
-        app.hits.rms_plot = None;
-        f.render_widget(note("computing the first points...", &th), plot);
-        return;
+    if curves.is_empty() || sw.scales.len() < STAGES {
+        let text = waiting_note(s).unwrap_or("computing the first points...");
+        f.render_widget(note(text, &th), plot);
+        return None;
     }
-    // each stage's own scale, from all its points (the finished curve and the pass running),
-    // at least the optimal-phase tolerance tall: a curve the phase does not change stays flat
-    // instead of blowing its numerical noise up to the pane's height
-    let scale: [[f64; 2]; 2] = [0, 1].map(|j| {
-        let values: Vec<f64> = curves
-            .iter()
-            .filter(|c| c.1 == j)
-            .flat_map(|c| c.0.iter().map(|p| p.1))
-            .collect();
-        let mean = values.iter().sum::<f64>() / values.len().max(1) as f64;
-        own_range(values.into_iter(), SWEEP_TOLERANCE * mean.abs())
-    });
     let norm = |j: usize, v: f64| {
-        let [lo, hi] = scale[j];
+        let [lo, hi] = sw.scales[j];
         if hi > lo { (v - lo) / (hi - lo) } else { 0.5 }
     };
     let normalised: Vec<Curve> = curves
@@ -116,22 +111,21 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
             )
         })
         .collect();
-    let cursor = vec![(app.op.phase, -0.05), (app.op.phase, 1.05)];
+    let cursor = vec![(s.study.op.phase, -0.05), (s.study.op.phase, 1.05)];
     let optimal: Vec<(f64, f64)> = sw
         .result
         .as_ref()
         .map(|r| {
-            let v1 = r
-                .verdict_u1
-                .optimal
+            sweep_curves(r)
                 .iter()
-                .map(|o| (o.phase, norm(0, o.rms)));
-            let v3 = r
-                .verdict_u3
-                .optimal
-                .iter()
-                .map(|o| (o.phase, norm(1, o.rms)));
-            v1.chain(v3).collect()
+                .enumerate()
+                .flat_map(|(j, c)| {
+                    c.verdict
+                        .optimal
+                        .iter()
+                        .map(move |o| (o.phase, norm(j, o.rms)))
+                })
+                .collect()
         })
         .unwrap_or_default();
     let mut datasets: Vec<Dataset> = vec![
@@ -177,64 +171,57 @@ pub fn render(f: &mut Frame, area: Rect, app: &mut App, focused: bool) {
             .legend_position(None),
         plot,
     );
-    app.hits.rms_plot = Some(Rect {
-        x: plot.x + Y_LABEL_WIDTH,
-        y: plot.y,
-        width: plot.width.saturating_sub(Y_LABEL_WIDTH),
-        height: plot.height.saturating_sub(2),
-    });
     let lines = match &sw.result {
         None => vec![Line::from(Span::styled(
             "optimal phases after the first pass",
             th.dim(),
         ))],
-        Some(r) => (0..2)
-            .flat_map(|j| quantity_lines(r, j, app.quantity == j, two_lines, &th))
-            .collect(),
+        Some(r) => {
+            let units = Units::of(&s.study.model);
+            sweep_curves(r)
+                .iter()
+                .enumerate()
+                .flat_map(|(j, c)| {
+                    let selected = s.view.quantity == j;
+                    quantity_lines(c, j, selected, two_lines, list.width, &units, &th)
+                })
+                .collect()
+        }
     };
     f.render_widget(Paragraph::new(lines), list);
-}
-
-/// Smallest and largest finite value, widened about its middle to at least `min_span`;
-/// `[0, 1]` when there is none.
-fn own_range(values: impl Iterator<Item = f64>, min_span: f64) -> [f64; 2] {
-    let Some([lo, hi]) = super::finite_bounds(values) else {
-        return [0.0, 1.0];
-    };
-    let grow = 0.5 * (min_span - (hi - lo)).max(0.0);
-    [lo - grow, hi + grow]
+    Some(Rect {
+        x: plot.x + Y_LABEL_WIDTH,
+        y: plot.y,
+        width: plot.width.saturating_sub(Y_LABEL_WIDTH),
+        height: plot.height.saturating_sub(2),
+    })
 }
 
 /// The lines of stage `j`: its optimal phases (`>` when `o` follows it), and what the phase is
-/// worth: `worst 0.0104: 0.4201 -> 0.4143 (-1.4 %)`. One line: the list and the reduction.
+/// worth: `worst 0.0104: 0.4201 -> 0.4143 (-1.4 %)`, with the RMS in m/s where it fits. One
+/// line: the list and the reduction.
 fn quantity_lines(
-    r: &PhaseSweep,
+    c: &SweepCurve,
     j: usize,
     selected: bool,
     two_lines: bool,
+    width: u16,
+    units: &Units,
     th: &Theme,
 ) -> Vec<Line<'static>> {
-    let (v, rms) = if j == 0 {
-        (&r.verdict_u1, &r.rms_u1_dot)
-    } else {
-        (&r.verdict_u3, &r.rms_u3_dot)
-    };
-    let worth = phase_worth(&r.phase, rms);
+    let w = c.worth;
     let mark = Span::styled(if selected { ">" } else { " " }, th.marker());
     let name = Span::styled(th.stage_label(j), th.stage(j));
     let mut first = vec![mark];
-    if v.no_effect {
+    if c.verdict.no_effect {
         first.extend([name, Span::raw(": phase has no effect")]);
     } else {
         first.extend([
             Span::styled("optimal ", th.marker()),
             name,
-            Span::raw(format!(": {}", optimal_list(v))),
+            Span::raw(format!(": {}", optimal_list(c.verdict))),
         ]);
     }
-    let Some(w) = worth else {
-        return vec![Line::from(first)];
-    };
     if !two_lines {
         first.push(Span::styled(
             format!(" (-{})", percent(w.reduction_percent)),
@@ -242,7 +229,19 @@ fn quantity_lines(
         ));
         return vec![Line::from(first)];
     }
-    vec![Line::from(first), Line::from(worth_text(&w))]
+    let speed = format!(
+        " {} -> {} m/s",
+        rms_number(units.velocity_m_per_s(w.rms_max)),
+        rms_number(units.velocity_m_per_s(w.rms_min))
+    );
+    let second = fit_title(
+        vec![
+            (vec![Span::raw(worth_text(w))], 0),
+            (vec![Span::styled(speed, th.dim())], 1),
+        ],
+        width as usize,
+    );
+    vec![Line::from(first), second]
 }
 
 /// `"0.1234 0.3750"`, or `"none"`.

@@ -4,38 +4,48 @@
 use ratatui::Frame;
 use ratatui::layout::Rect;
 use ratatui::symbols::Marker;
-use ratatui::text::{Line, Span};
+use ratatui::text::Span;
 use ratatui::widgets::{Axis, Chart, Dataset, GraphType};
 
 use crate::measure::mesh_harmonics;
 
-use super::{inner, note, pane_block};
-use crate::tui::app::App;
+use super::{inner, note, pane_block, stage_legend, title_width, waiting_note};
+use crate::tui::stage::STAGES;
+use crate::tui::state::State;
+use crate::tui::text::fit_title;
 
 /// Highest order shown.
 pub const MAX_ORDER: f64 = 4.0;
 /// Decades of amplitude shown below the peak.
 const DECADES: f64 = 4.0;
 
-pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
-    let th = &app.theme;
-    let title = Line::from(vec![
-        Span::raw("Spectrum "),
-        Span::styled(th.stage_label(0), th.stage1()),
-        Span::raw(" "),
-        Span::styled(th.stage_label(1), th.stage2()),
-        Span::styled(" · marks: ", th.dim()),
-        Span::styled("| stage I", th.marker()),
-        Span::raw(" "),
-        Span::styled(": stage II", th.dim()),
-    ]);
+/// The harmonics' marks as the legend writes them: stage I's, stage II's.
+pub const MARKS: [&str; 2] = ["|", ":"];
+
+pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) {
+    let th = &s.view.theme;
+    let title = vec![
+        (vec![Span::raw("Spectrum ")], 0),
+        (stage_legend(th, STAGES), 0),
+        (
+            vec![
+                Span::styled(" · marks: ", th.dim()),
+                Span::styled(format!("{} stage I", MARKS[0]), th.marker()),
+                Span::raw(" "),
+                Span::styled(format!("{} stage II", MARKS[1]), th.dim()),
+            ],
+            1,
+        ),
+    ];
+    let title = fit_title(title, title_width(area));
     let block = pane_block(title, focused, th);
-    let measured = app.live.as_ref().and_then(|l| l.measured.clone());
+    let measured = s.results.live.as_ref().and_then(|l| l.measured.clone());
     let Some(m) = measured else {
         f.render_widget(block, area);
-        let text = match &app.live {
-            Some(l) if l.error.is_none() => format!(
-                "settling: {:.0} of {} cycles (transient {} + record {}), then the steady-state spectrum",
+        let text = match (&s.results.live, waiting_note(s)) {
+            (_, Some(w)) => w.to_string(),
+            (Some(l), _) if l.error.is_none() => format!(
+                "the spectrum of the first record: {:.0} of {} cycles (transient {} + record {})",
                 l.cycles,
                 l.transient + l.record,
                 l.transient,
@@ -70,7 +80,7 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
         v.into_iter().map(|(x, y)| (x, y.max(bottom))).collect()
     };
     let curves: Vec<_> = curves.into_iter().map(clamp).collect();
-    let [h1, h2] = mesh_harmonics(app.model.mesh_ratio(), 9);
+    let [h1, h2] = mesh_harmonics(s.study.model.mesh_ratio(), 9);
     let marks = |orders: &[f64]| -> Vec<Vec<(f64, f64)>> {
         orders
             .iter()

@@ -1,19 +1,20 @@
-//! The status bar: what is computing and how far, engine speed, impact regime per stage, and
-//! the last message or the key hints.
+//! The status bar: the library's steady state at the operating point first (its verdict, the
+//! impact regime, the RMS with m/s), the phase's worth, the orbit, what is computing and how
+//! far; then the last message, wrapped whole, or the key hints of the keymap.
 
 use ratatui::Frame;
 use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Paragraph;
 
-use crate::measure::{Impact, SteadyVerdict, Verdict, phase_worth};
-use crate::tui::app::App;
+use crate::measure::{Impact, SteadyVerdict, Verdict};
+use crate::tui::keymap;
 use crate::tui::panes::rms::percent;
-
-pub const KEY_HINTS: &str = "? help  q quit  p pause  e export  1/2/3 presets  ↑↓ select  ←→ adjust (H/L coarse)  Enter type  Tab pane  o optimal";
-/// The hints where the full ones do not fit (80 columns); `?` lists every key.
-pub const KEY_HINTS_SHORT: &str =
-    "? help  q quit  e export  ↑↓ select  ←→ adjust  Enter type  Tab pane";
+use crate::tui::results::PointView;
+use crate::tui::stage::{self, sweep_curves};
+use crate::tui::state::State;
+use crate::tui::text::wrap;
+use crate::units::Units;
 
 /// The parts of the first line, in the order they stand: what matters most first (the
 /// steady-state verdict, the impact regime, the phase's worth).
@@ -39,12 +40,12 @@ enum Step {
 
 /// The steps taken in turn until the first line fits. The other parts go short before any is
 /// left out, the least important first: engine speed, the map (left out when done, a
-/// percentage while running), the sweep's words, the simulation's (left out when steady),
-/// the orbit, the phase's worth, the impact words. Then parts are left out in the same order,
-/// the RMS after the orbit; the steady-state verdict keeps its long words (a record that has
-/// not settled says how to fix it) until the orbit and everything less important is out, and
-/// is never left out itself.
-const FIT: [Step; 16] = {
+/// percentage while running), the sweep's words, the simulation's, the orbit, the phase's
+/// worth, the impact words. Then parts are left out in the same order, the RMS in m/s going
+/// before the orbit and the RMS after it; the steady-state verdict keeps its long words (a
+/// record that has not settled says how long it needs) until the orbit and everything less
+/// important is out, and is never left out itself.
+const FIT: [Step; 17] = {
     use Part::*;
     use Step::{Out, Short};
     [
@@ -59,6 +60,7 @@ const FIT: [Step; 16] = {
         Out(Map),
         Out(Sweep),
         Out(Sim),
+        Short(Rms),
         Out(Orbit),
         Short(Verdict),
         Out(Rms),
@@ -108,29 +110,95 @@ impl<'a> Piece<'a> {
     }
 }
 
-pub fn render(f: &mut Frame, area: Rect, app: &App) {
-    let th = &app.theme;
-    let lead = if app.paused {
-        Span::styled(" PAUSED", th.error())
-    } else {
-        Span::styled(" live", th.good())
+/// The lead of the first line: the live simulation runs or is paused (`p`).
+pub const LIVE: [&str; 2] = [" live", " PAUSED"];
+/// The verdict while the steady state at the operating point is not known yet.
+pub const SETTLING: &str = "settling...";
+/// Most rows the message takes (a longer one is cut at a word with `…`).
+const MESSAGE_ROWS: usize = 4;
+
+/// Rows of the status area at `width` columns: the first line and the message (wrapped whole)
+/// or the key hints.
+pub fn rows(s: &State, width: u16) -> u16 {
+    1 + message_rows(s, width).len().max(1) as u16
+}
+
+/// The message as the status area shows it: wrapped at spaces, refusals marked.
+fn message_rows(s: &State, width: u16) -> Vec<String> {
+    let Some(m) = &s.view.message else {
+        return Vec::new();
     };
-    let sw = &app.sweep;
+    let prefix = if m.error { "refused: " } else { "" };
+    let text = format!("{prefix}{}", m.text);
+    let mut rows = wrap(&text, width.saturating_sub(1) as usize, 2);
+    if rows.len() > MESSAGE_ROWS {
+        rows.truncate(MESSAGE_ROWS);
+        let last = &mut rows[MESSAGE_ROWS - 1];
+        let keep = width.saturating_sub(2) as usize;
+        if last.chars().count() > keep {
+            let cut: String = last.chars().take(keep).collect();
+            *last = cut.rfind(' ').map_or(cut.clone(), |i| cut[..i].to_string());
+        }
+        last.push('…');
+    }
+    rows
+}
+
+pub fn render(f: &mut Frame, area: Rect, s: &State) {
+    let th = &s.view.theme;
+    let lead = if s.view.paused {
+        Span::styled(LIVE[1], th.error())
+    } else {
+        Span::styled(LIVE[0], th.good())
+    };
+    let mut pieces = vec![sweep_piece(s), map_piece(s)];
+    pieces.extend(live_pieces(s));
+    pieces.extend(point_pieces(s));
+    pieces.extend(worth_piece(s));
+    let (full, short) = s.results.branch.response.text();
+    pieces.push(Piece::new(
+        vec![Span::raw(format!(" · {full}"))],
+        vec![Span::raw(format!(" · {short}"))],
+        Part::Orbit,
+    ));
+    let mut lines = vec![fit(lead, pieces, area.width as usize)];
+    let style = match &s.view.message {
+        Some(m) if m.error => th.error(),
+        Some(_) => th.good(),
+        None => th.dim(),
+    };
+    let message = message_rows(s, area.width);
+    if message.is_empty() {
+        let hints = keymap::hints(s.mode(), area.width.saturating_sub(1) as usize);
+        lines.push(Line::from(Span::styled(format!(" {hints}"), th.dim())));
+    }
+    for row in message {
+        lines.push(Line::from(Span::styled(format!(" {row}"), style)));
+    }
+    f.render_widget(Paragraph::new(lines), area);
+}
+
+/// The steady-state mode and the phase sweep's progress.
+fn sweep_piece(s: &State) -> Piece<'static> {
+    let th = &s.view.theme;
+    let sw = &s.results.sweep;
     let mut sweep = if sw.complete {
-        match app.sweep_took {
-            Some(t) => Piece::new(
+        let done = vec![Span::styled(" · sweep done", th.dim())];
+        match (sw.took, &sw.error) {
+            (_, Some(_)) => {
+                let failed = vec![Span::styled(" · sweep failed", th.error())];
+                Piece::new(failed.clone(), failed, Part::Sweep)
+            }
+            (Some(t), None) => Piece::new(
                 vec![Span::styled(
                     format!(" · sweep done {:.1}s", t.as_secs_f64()),
                     th.dim(),
                 )],
                 // the time goes before the word: "sweep 0.1s" would read as a sweep running
-                vec![Span::styled(" · sweep done", th.dim())],
+                done,
                 Part::Sweep,
             ),
-            None => {
-                let done = vec![Span::styled(" · sweep done", th.dim())];
-                Piece::new(done.clone(), done, Part::Sweep)
-            }
+            (None, None) => Piece::new(done.clone(), done, Part::Sweep),
         }
     } else {
         let n = vec![Span::styled(
@@ -139,115 +207,129 @@ pub fn render(f: &mut Frame, area: Rect, app: &App) {
         )];
         Piece::new(n.clone(), n, Part::Sweep)
     };
-    // the phase sweep and the map find their steady states this way (key s)
+    // the status, the phase sweep and the map find their steady states this way (key s)
     sweep.full.insert(
         0,
-        Span::styled(format!(" · steady {}", app.settings.steady), th.dim()),
+        Span::styled(format!(" · steady {}", s.study.settings.steady), th.dim()),
     );
-    let map = if app.map.complete {
-        Piece::new(
+    sweep
+}
+
+fn map_piece(s: &State) -> Piece<'static> {
+    let th = &s.view.theme;
+    let map = &s.results.map;
+    if map.error.is_some() {
+        let failed = vec![Span::styled(" · map refused", th.error())];
+        return Piece::new(failed, Vec::new(), Part::Map);
+    }
+    if map.complete {
+        return Piece::new(
             vec![Span::styled(" · map done", th.dim())],
             Vec::new(),
             Part::Map,
-        )
-    } else {
-        let n = app.map.cells.len().max(1);
-        Piece::new(
-            vec![Span::styled(
-                format!(" · map {}/{}", app.map.done, app.map.cells.len()),
-                th.dim(),
-            )],
-            vec![Span::styled(
-                format!(" · map {}%", 100 * app.map.done / n),
-                th.dim(),
-            )],
-            Part::Map,
-        )
-    };
-    let mut pieces = vec![sweep, map];
-    match &app.live {
-        None => pieces.push(Piece::fixed(vec![Span::raw(" · sim starting")], Part::Sim)),
-        Some(l) if l.error.is_some() => pieces.push(Piece::new(
+        );
+    }
+    let n = map.cells.len().max(1);
+    Piece::new(
+        vec![Span::styled(
+            format!(" · map {}/{}", map.done, map.cells.len()),
+            th.dim(),
+        )],
+        vec![Span::styled(
+            format!(" · map {}%", 100 * map.done / n),
+            th.dim(),
+        )],
+        Part::Map,
+    )
+}
+
+/// The live simulation: its stage and the engine's speed.
+fn live_pieces(s: &State) -> Vec<Piece<'static>> {
+    let th = &s.view.theme;
+    match &s.results.live {
+        None if s.study.building.is_some() => {
+            vec![Piece::fixed(
+                vec![Span::raw(" · building the model")],
+                Part::Sim,
+            )]
+        }
+        None => vec![Piece::fixed(vec![Span::raw(" · sim starting")], Part::Sim)],
+        Some(l) if l.error.is_some() => vec![Piece::new(
             vec![Span::styled(
                 " · sim stopped (see Time response)",
                 th.error(),
             )],
             vec![Span::styled(" · sim stopped", th.error())],
             Part::Sim,
-        )),
+        )],
         Some(l) => {
-            let (full, short) = if l.cycles < l.transient as f64 {
-                let n = format!("{:.0}/{}", l.cycles, l.transient);
-                (format!(" · sim transient {n}"), format!(" · transient {n}"))
-            } else if l.measured.is_none() {
-                let n = format!("{:.0}/{}", l.cycles - l.transient as f64, l.record);
-                (format!(" · sim recording {n}"), format!(" · recording {n}"))
-            } else {
-                // (short: the RMS that follows says so)
-                (" · sim steady".to_string(), String::new())
-            };
-            pieces.push(Piece::new(
-                vec![Span::raw(full)],
-                vec![Span::raw(short)],
-                Part::Sim,
-            ));
-            pieces.push(Piece::new(
-                vec![Span::styled(
-                    format!(" · {:.0} cyc/s", l.cycles_per_second),
-                    th.dim(),
-                )],
-                Vec::new(),
-                Part::Speed,
-            ));
-            if let Some(m) = &l.measured {
-                let s = &m.state;
-                let stages = |word: fn(Impact) -> &'static str| {
-                    vec![
-                        Span::raw(" · impact "),
-                        Span::styled("I ", th.stage1()),
-                        Span::raw(word(s.impact[0])),
-                        Span::styled(" II ", th.stage2()),
-                        Span::raw(word(s.impact[1])),
-                    ]
-                };
-                pieces.push(Piece::new(
-                    stages(impact_word),
-                    stages(impact_short),
-                    Part::Impact,
-                ));
-                let rms = vec![Span::raw(format!(
-                    " · RMS {}/{}",
-                    rms_text(s.rms[0]),
-                    rms_text(s.rms[1])
-                ))];
-                pieces.push(Piece::fixed(rms, Part::Rms));
-                if let Some(v) = &app.verdict {
-                    pieces.push(verdict_piece(v, app));
-                }
-            }
+            let progress = super::time::progress(Some(l));
+            vec![
+                Piece::new(
+                    vec![Span::raw(format!(" · sim {progress}"))],
+                    vec![Span::raw(format!(" · {progress}"))],
+                    Part::Sim,
+                ),
+                Piece::new(
+                    vec![Span::styled(
+                        format!(" · {:.0} cyc/s", l.cycles_per_second),
+                        th.dim(),
+                    )],
+                    Vec::new(),
+                    Part::Speed,
+                ),
+            ]
         }
     }
-    if let Some(p) = worth_piece(app) {
-        pieces.push(p);
-    }
-    let (full, short) = app.response().text();
-    pieces.push(Piece::new(
-        vec![Span::raw(format!(" · {full}"))],
-        vec![Span::raw(format!(" · {short}"))],
-        Part::Orbit,
-    ));
-    let first = fit(lead, pieces, area.width as usize);
-    let hints = if KEY_HINTS.chars().count() < area.width as usize {
-        KEY_HINTS
-    } else {
-        KEY_HINTS_SHORT
+}
+
+/// The library's steady state at the operating point: the verdict, the impact regime and the
+/// RMS (with m/s); `settling...` until it is known.
+fn point_pieces(s: &State) -> Vec<Piece<'static>> {
+    let th = &s.view.theme;
+    let settled = match &s.results.point {
+        PointView::Settling => {
+            let text = vec![Span::styled(format!(" · {SETTLING}"), th.marker())];
+            return vec![Piece::new(text.clone(), text, Part::Verdict)];
+        }
+        PointView::Failed(_) => {
+            return vec![Piece::new(
+                vec![Span::styled(
+                    " · steady state failed (see Time response)",
+                    th.error(),
+                )],
+                vec![Span::styled(" · steady state failed", th.error())],
+                Part::Verdict,
+            )];
+        }
+        PointView::Settled(settled) => settled,
     };
-    let second = match &app.message {
-        Some(m) if m.error => Line::from(Span::styled(format!(" refused: {}", m.text), th.error())),
-        Some(m) => Line::from(Span::styled(format!(" {}", m.text), th.good())),
-        None => Line::from(Span::styled(format!(" {hints}"), th.dim())),
+    let state = &settled.outcome.state;
+    let stages = |word: fn(Impact) -> &'static str| {
+        let mut spans = vec![Span::raw(" · impact")];
+        for (j, i) in state.impact.iter().enumerate() {
+            spans.push(Span::styled(format!(" {} ", stage::roman(j)), th.stage(j)));
+            spans.push(Span::raw(word(*i)));
+        }
+        spans
     };
-    f.render_widget(Paragraph::new(vec![first, second]), area);
+    let units = Units::of(&s.study.model);
+    let rms: Vec<String> = state.rms.iter().map(|&r| rms_text(r)).collect();
+    let speeds: Vec<String> = state
+        .rms
+        .iter()
+        .map(|&r| rms_text(units.velocity_m_per_s(r)))
+        .collect();
+    let rms_short = format!(" · RMS {}", rms.join("/"));
+    vec![
+        verdict_piece(&settled.verdict, s),
+        Piece::new(stages(impact_word), stages(impact_short), Part::Impact),
+        Piece::new(
+            vec![Span::raw(format!("{rms_short} ({} m/s)", speeds.join("/")))],
+            vec![Span::raw(rms_short)],
+            Part::Rms,
+        ),
+    ]
 }
 
 /// The first line: the pieces in the order of their parts, the steps of [`FIT`] taken until it
@@ -297,11 +379,11 @@ fn fit<'a>(lead: Span<'a>, mut pieces: Vec<Piece<'a>>, width: usize) -> Line<'a>
     Line::from(spans)
 }
 
-/// The library's one steady-state verdict on the live record: `periodic, period-1 (2 cyc)`,
-/// `NOT SETTLED: raise --transient-cycles to ~900`, `NOT PERIODIC`.
-fn verdict_piece(v: &SteadyVerdict, app: &App) -> Piece<'static> {
-    let th = &app.theme;
-    let period = app.model.phasing.system_period_cycles().max(1);
+/// The library's one steady-state verdict at the operating point: `period-1 (2 cyc)`,
+/// `NOT SETTLED (~900 cycles to settle)`, `NOT PERIODIC`.
+fn verdict_piece(v: &SteadyVerdict, s: &State) -> Piece<'static> {
+    let th = &s.view.theme;
+    let period = s.study.model.phasing.system_period_cycles().max(1);
     match (v.verdict, v.period_mesh_cycles) {
         (Verdict::Periodic, Some(c)) => Piece::new(
             vec![Span::styled(
@@ -318,8 +400,8 @@ fn verdict_piece(v: &SteadyVerdict, app: &App) -> Piece<'static> {
         (Verdict::NotSettled, _) => Piece::new(
             vec![Span::styled(
                 match v.suggested_transient_cycles {
-                    Some(n) => format!(" · NOT SETTLED: raise --transient-cycles to ~{n}"),
-                    None => " · NOT SETTLED: raise --transient-cycles".into(),
+                    Some(n) => format!(" · NOT SETTLED (settles in ~{n} cyc)"),
+                    None => " · NOT SETTLED (needs a longer transient)".into(),
                 },
                 th.error(),
             )],
@@ -339,26 +421,24 @@ fn verdict_piece(v: &SteadyVerdict, app: &App) -> Piece<'static> {
 
 /// What the phase is worth at this Omega for the quantity `v` selects, once the sweep has a
 /// pass: `best phi 0.2356: u1' -1.4 %` (short: `u1' -1.4 %`), or that it has no effect.
-fn worth_piece(app: &App) -> Option<Piece<'static>> {
-    let th = &app.theme;
-    let r = app.sweep.result.as_ref()?;
-    let j = app.quantity;
-    let (v, rms) = if j == 0 {
-        (&r.verdict_u1, &r.rms_u1_dot)
-    } else {
-        (&r.verdict_u3, &r.rms_u3_dot)
-    };
-    let w = phase_worth(&r.phase, rms)?;
-    let name = crate::tui::app::QUANTITY[j].to_string();
+fn worth_piece(s: &State) -> Option<Piece<'static>> {
+    let th = &s.view.theme;
+    let r = s.results.sweep.result.as_ref()?;
+    let j = s.view.quantity;
+    let curves = sweep_curves(r);
+    let c = curves.get(j)?;
+    let w = c.worth;
+    let name = stage::quantity(j);
     let cut = percent(w.reduction_percent);
-    if v.no_effect {
+    if c.verdict.no_effect {
         return Some(Piece::new(
             vec![Span::raw(format!(" · {name} phase no effect (-{cut})"))],
             vec![Span::raw(format!(" · {name} no effect"))],
             Part::Worth,
         ));
     }
-    let best = v
+    let best = c
+        .verdict
         .optimal
         .iter()
         .min_by(|a, b| a.rms.total_cmp(&b.rms))

@@ -11,75 +11,90 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Paragraph};
 
 use super::phasing::window_label;
-use super::{inner, pane_block};
-use crate::solve::MeshStiffnessSample;
-use crate::tui::app::App;
+use super::{inner, note, pane_block, title_width};
+use crate::tui::state::State;
+use crate::tui::text::fit_title;
 
-pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
-    let th = &app.theme;
-    let method = method_name(app);
-    let title = if area.width >= 60 {
-        format!("Mesh stiffness [N/m], {method}, phi {:.4}", app.op.phase)
-    } else {
-        format!("k [N/m] {method} phi {:.4}", app.op.phase)
-    };
-    f.render_widget(pane_block(title, focused, th), area);
+/// The legend's glyphs: the curve (braille) and the wave (dots).
+pub const LEGEND: [(&str, &str); 2] = [("⣀⣀", "curve k(s)"), ("• •", "rectangular wave")];
+
+/// Samples the view draws in a pane of `area`: two braille dots per cell of the plot (the
+/// pane minus its border and the y labels), both ends included; `None` where nothing is drawn.
+pub fn samples_for(area: Rect) -> Option<usize> {
     let body = inner(area);
     if body.height < 5 || body.width < 24 {
+        return None;
+    }
+    let width = body.width.saturating_sub(10).max(2) as usize;
+    Some(2 * width + 1)
+}
+
+/// The method, or that the single-pair stiffness is given directly.
+fn method_name(s: &State) -> String {
+    let p = &s.study.model.params;
+    match p.kt {
+        Some(_) => "direct k_t".into(),
+        None => p.stiffness.to_string(),
+    }
+}
+
+pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) {
+    let th = &s.view.theme;
+    let method = method_name(s);
+    let phase = s.study.op.phase;
+    let title = fit_title(
+        vec![
+            (vec![Span::raw("Mesh stiffness ")], 2),
+            (vec![Span::raw(format!("[N/m] {method}"))], 0),
+            (vec![Span::raw(format!(" phi {phase:.4}"))], 1),
+        ],
+        title_width(area),
+    );
+    f.render_widget(pane_block(title, focused, th), area);
+    let body = inner(area);
+    if samples_for(area).is_none() {
         return;
     }
+    // the samples of what is shown now, once the worker has them
+    let wanted = s.stiffness_wanted();
+    let samples = s
+        .results
+        .stiffness
+        .as_ref()
+        .filter(|m| wanted.as_ref() == Some(&m.key));
+    let Some(m) = samples else {
+        let text = super::waiting_note(s).unwrap_or("sampling the mesh stiffness curves...");
+        f.render_widget(note(text, th), body);
+        return;
+    };
     let [top, bottom, legend] = Layout::vertical([
         Constraint::Fill(1),
         Constraint::Fill(1),
         Constraint::Length(1),
     ])
     .areas(body);
-    let sched = &app.schedule;
-    let span = (app.phasing_cycles as f64).min(sched.period);
-    let width = body.width.saturating_sub(10).max(2) as usize;
-    // two braille dots per cell for the curve
-    let samples = app
-        .stiffness_curves
-        .samples(&app.model, sched, span, 2 * width + 1);
-    let x_label = window_label(span, sched.period);
+    let span = m.key.span;
+    let x_label = window_label(span, s.study.schedule.period);
     for (j, chart_area) in [(0, top), (1, bottom)] {
-        let style = if j == 0 { th.stage1() } else { th.stage2() };
-        let curve: Vec<(f64, f64)> = samples.iter().map(|s| (s.cycles, s.curve[j])).collect();
+        let curve: Vec<(f64, f64)> = m.samples.iter().map(|x| (x.cycles, x.curve[j])).collect();
         // every fourth sample: a dotted line that leaves the curve visible between its dots
-        let rect: Vec<(f64, f64)> = samples
+        let rect: Vec<(f64, f64)> = m
+            .samples
             .iter()
             .step_by(4)
-            .map(|s| (s.cycles, s.rect[j]))
+            .map(|x| (x.cycles, x.rect[j]))
             .collect();
-        let bounds = level_bounds(&samples, j);
-        let axes = (span, x_label.as_str(), bounds);
-        let chart = stage_chart(&curve, &rect, j, axes, style, th.dim());
+        let axes = (span, x_label.as_str(), m.bounds[j]);
+        let chart = stage_chart(&curve, &rect, j, axes, th.stage(j), th.dim());
         f.render_widget(chart, chart_area);
     }
     let legend_line = Line::from(vec![
-        Span::styled("⣀⣀ ", th.marker()),
-        Span::raw("curve k(s)  "),
-        Span::styled("• • ", th.marker()),
-        Span::raw("rectangular wave"),
+        Span::styled(format!("{} ", LEGEND[0].0), th.marker()),
+        Span::raw(format!("{}  ", LEGEND[0].1)),
+        Span::styled(format!("{} ", LEGEND[1].0), th.marker()),
+        Span::raw(LEGEND[1].1),
     ]);
     f.render_widget(Paragraph::new(legend_line), legend);
-}
-
-/// The method, or that the single-pair stiffness is given directly.
-fn method_name(app: &App) -> String {
-    match app.model.params.kt {
-        Some(_) => "direct k_t".into(),
-        None => app.model.params.stiffness.to_string(),
-    }
-}
-
-/// Stage `j`'s stiffness range over the samples, padded by 5 % (a constant one by 0.1 %).
-fn level_bounds(samples: &[MeshStiffnessSample], j: usize) -> [f64; 2] {
-    let values = samples.iter().flat_map(|s| [s.curve[j], s.rect[j]]);
-    let lo = values.clone().fold(f64::MAX, f64::min);
-    let hi = values.fold(f64::MIN, f64::max);
-    let pad = 0.05 * (hi - lo).max(1e-3 * hi.abs());
-    [lo - pad, hi + pad]
 }
 
 /// One stage's chart: the curve as a braille line, the wave as dots; the x axis of the
@@ -92,7 +107,7 @@ fn stage_chart<'a>(
     style: Style,
     dim: Style,
 ) -> Chart<'a> {
-    let name = if j == 0 { "I" } else { "II" };
+    let name = crate::tui::stage::roman(j);
     let datasets = vec![
         Dataset::default()
             .marker(Marker::Braille)

@@ -2,22 +2,21 @@
 
 use ratatui::Frame;
 use ratatui::layout::Rect;
+use ratatui::style::Style;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Paragraph;
 
-use super::pane_block;
-use crate::tui::app::App;
+use super::{pane_block, title_width};
+use crate::tui::stage;
+use crate::tui::state::State;
 
 /// Columns of the labels left of the values.
 const LABEL_WIDTH: usize = 14;
 
-/// Draw the read-out; returns how many of its lines did not fit (the largest scroll). Where
-/// the pane is too short (the compact layout), its title says which lines are shown, and Up/Down
-/// scroll it while it has the focus.
-pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) -> u16 {
-    let th = &app.theme;
-    let t = &app.theory;
-    let z = t.teeth;
+/// The read-out's lines for a pane `width` wide.
+pub fn lines(s: &State, width: u16) -> Vec<Line<'static>> {
+    let th = &s.view.theme;
+    let t = &s.study.theory;
     let row = |k: &str, v: String| {
         Line::from(vec![
             Span::styled(format!("{k:<LABEL_WIDTH$}"), th.dim()),
@@ -30,6 +29,14 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) -> u16 {
             .collect::<Vec<_>>()
             .join(" ")
     };
+    let per_stage = |v: &[f64]| {
+        v.iter()
+            .enumerate()
+            .map(|(j, x)| format!("{} {x:.3}", stage::roman(j)))
+            .collect::<Vec<_>>()
+            .join("  ")
+    };
+    let teeth: Vec<String> = t.teeth.iter().map(u32::to_string).collect();
     let primary: Vec<f64> = t
         .resonances
         .iter()
@@ -37,11 +44,8 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) -> u16 {
         .map(|r| r.omega)
         .collect();
     let mut lines = vec![
-        row("teeth", format!("{}/{}/{}/{}", z[0], z[1], z[2], z[3])),
-        row(
-            "contact ratio",
-            format!("I {:.3}  II {:.3}", t.contact_ratio[0], t.contact_ratio[1]),
-        ),
+        row("teeth", teeth.join("/")),
+        row("contact ratio", per_stage(&t.contact_ratio)),
         row(
             "gcd(z2, z3)",
             format!(
@@ -51,7 +55,7 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) -> u16 {
             ),
         ),
         row("phasing range", format!("g/z2 = {:.4}", t.phase_range)),
-        row("", shaft_angle(t.phase_range_shaft_deg, area.width)),
+        row("", shaft_angle(t.phase_range_shaft_deg, width)),
         row(
             "system period",
             format!("{} stage-I cycles", t.system_period_mesh_cycles),
@@ -73,23 +77,47 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) -> u16 {
             th.error(),
         )));
     }
+    lines
+}
+
+/// Lines of the read-out its pane cannot show now (the largest scroll).
+pub fn hidden_rows(s: &State) -> u16 {
+    let Some(area) = crate::tui::ui::pane_area(s, crate::tui::view::Pane::Theory) else {
+        return 0;
+    };
+    let total = lines(s, area.width).len() as u16;
+    total.saturating_sub(area.height.saturating_sub(2))
+}
+
+/// Draw the read-out. Where the pane is too short (the compact layout), its title says which
+/// lines are shown, and Up/Down scroll it while it has the focus. While a new gear set's model
+/// is being built the old read-out is dimmed and its title says so.
+pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) {
+    let th = &s.view.theme;
+    let lines = lines(s, area.width);
     let total = lines.len() as u16;
     let rows = area.height.saturating_sub(2);
     let hidden = total.saturating_sub(rows);
-    let first = app.theory_scroll.min(hidden);
-    // (draw clamps the stored scroll to `hidden` after this frame)
-    let title = if hidden > 0 {
-        format!("Theory {}-{}/{} Up/Down", first + 1, first + rows, total)
+    let first = s.view.theory_scroll.min(hidden);
+    let mut title = vec![(vec![Span::raw("Theory")], 0)];
+    if hidden > 0 {
+        let range = format!(" {}-{}/{} Up/Down", first + 1, first + rows, total);
+        title.push((vec![Span::raw(range)], 1));
+    }
+    let style = if s.study.building.is_some() {
+        title.push((vec![Span::styled(" · previous gear set", th.error())], 0));
+        th.dim()
     } else {
-        "Theory".to_string()
+        Style::new()
     };
+    let title = crate::tui::text::fit_title(title, title_width(area));
     f.render_widget(
         Paragraph::new(lines)
+            .style(style)
             .scroll((first, 0))
             .block(pane_block(title, focused, th)),
         area,
     );
-    hidden
 }
 
 /// The phasing range as a shaft angle, in the words that fit a pane `width` wide (the

@@ -1,18 +1,36 @@
-//! The time response: `u1'` and `u3'` (and optionally `u1`, `u3`) over the last mesh cycles.
+//! The time response: each stage's mesh velocity (and optionally its displacement) over the
+//! last mesh cycles of the live simulation.
 
 use ratatui::Frame;
 use ratatui::layout::Rect;
 use ratatui::style::Color;
 use ratatui::symbols::Marker;
-use ratatui::text::{Line, Span};
-use ratatui::widgets::{Axis, Chart, Dataset, GraphType};
+use ratatui::text::Span;
+use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Paragraph, Wrap};
 
-use super::{fmt_axis, inner, note, padded_range, pane_block};
-use crate::tui::app::App;
+use super::{
+    fmt_axis, inner, note, padded_range, pane_block, stage_legend, title_width, waiting_note,
+};
+use crate::tui::stage::{self, STAGES};
+use crate::tui::state::State;
+use crate::tui::text::fit_title;
+use crate::tui::worker::sim::LiveFrame;
 
-pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
-    let th = &app.theme;
-    let status = match &app.live {
+/// Colours of the displacements, per stage.
+const DISPLACEMENT_COLOURS: [Color; 4] = [
+    Color::LightBlue,
+    Color::LightRed,
+    Color::LightGreen,
+    Color::LightMagenta,
+];
+
+/// One curve: its points, style and marker.
+type Series = (Vec<(f64, f64)>, ratatui::style::Style, Marker);
+
+/// Where the live run stands: `transient n/N`, `recording n/N`, then the cycle count (the
+/// status bar gives the steady state's verdict).
+pub fn progress(live: Option<&LiveFrame>) -> String {
+    match live {
         None => "starting".to_string(),
         Some(l) if l.error.is_some() => "stopped".to_string(),
         Some(l) if l.cycles < l.transient as f64 => {
@@ -23,53 +41,64 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, focused: bool) {
             l.cycles - l.transient as f64,
             l.record
         ),
-        Some(_) => "steady state".to_string(),
-    };
-    let mut title = vec![
-        Span::raw("Time response "),
-        Span::styled(th.stage_label(0), th.stage1()),
-        Span::raw(" "),
-        Span::styled(th.stage_label(1), th.stage2()),
-    ];
-    if app.show_displacement {
-        title.push(Span::raw(" "));
-        title.push(Span::styled("u1", th.fg(Color::LightBlue)));
-        title.push(Span::raw(" "));
-        title.push(Span::styled("u3", th.fg(Color::LightRed)));
+        Some(l) => format!("cycle {:.0}", l.cycles),
     }
-    title.push(Span::styled(format!(" · {status}"), th.dim()));
-    let block = pane_block(Line::from(title), focused, th);
-    let Some(live) = &app.live else {
+}
+
+pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) {
+    let th = &s.view.theme;
+    let live = s.results.live.as_ref();
+    let mut title = vec![(vec![Span::raw("Time response ")], 0)];
+    title.push((stage_legend(th, STAGES), 0));
+    if s.view.show_displacement {
+        let spans = (0..STAGES)
+            .flat_map(|j| {
+                [
+                    Span::raw(" "),
+                    Span::styled(stage::displacement(j), th.fg(DISPLACEMENT_COLOURS[j])),
+                ]
+            })
+            .collect();
+        title.push((spans, 2));
+    }
+    title.push((
+        vec![Span::styled(format!(" · {}", progress(live)), th.dim())],
+        1,
+    ));
+    let title = fit_title(title, title_width(area));
+    let block = pane_block(title, focused, th);
+    let Some(live) = live else {
         f.render_widget(block, area);
-        f.render_widget(note("waiting for the simulation...", th), inner(area));
+        let text = waiting_note(s).unwrap_or("waiting for the simulation...");
+        f.render_widget(note(text, th), inner(area));
         return;
     };
     if let Some(e) = &live.error {
         f.render_widget(block, area);
         f.render_widget(
-            ratatui::widgets::Paragraph::new(e.clone())
+            Paragraph::new(e.clone())
                 .style(th.error())
-                .wrap(ratatui::widgets::Wrap { trim: true }),
+                .wrap(Wrap { trim: true }),
             inner(area),
         );
         return;
     }
     let end = live.cycles;
-    let start = (end - app.window_cycles as f64).max(0.0);
-    let pts = |i: usize| -> Vec<(f64, f64)> {
+    let start = (end - s.view.window_cycles as f64).max(0.0);
+    let pts = |value: &dyn Fn(&crate::tui::worker::sim::LiveSample) -> f64| -> Vec<(f64, f64)> {
         live.history
             .iter()
-            .filter(|s| s.cycles >= start)
-            .map(|s| (s.cycles, s.u[i]))
+            .filter(|x| x.cycles >= start)
+            .map(|x| (x.cycles, value(x)))
             .collect()
     };
-    let mut series = vec![
-        (pts(2), th.stage1(), th.stage_marker(0)),
-        (pts(3), th.stage2(), th.stage_marker(1)),
-    ];
-    if app.show_displacement {
-        series.push((pts(0), th.fg(Color::LightBlue), Marker::Braille));
-        series.push((pts(1), th.fg(Color::LightRed), Marker::Braille));
+    let mut series: Vec<Series> = (0..STAGES)
+        .map(|j| (pts(&|x| x.velocity[j]), th.stage(j), th.stage_marker(j)))
+        .collect();
+    if s.view.show_displacement {
+        for (j, colour) in DISPLACEMENT_COLOURS.iter().enumerate().take(STAGES) {
+            series.push((pts(&|x| x.displacement[j]), th.fg(*colour), Marker::Braille));
+        }
     }
     let y = padded_range(series.iter().flat_map(|(p, _, _)| p.iter().map(|q| q.1)));
     let datasets = series

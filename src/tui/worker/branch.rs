@@ -8,14 +8,14 @@
 use std::sync::Arc;
 use std::thread::JoinHandle;
 
-use crossbeam_channel::{Receiver, Sender};
+use crossbeam_channel::Sender;
 
 use crate::orbit::continuation::{
     Branch, BranchSettings, Parameter, continue_branch, switch_at_period_doubling,
 };
 use crate::{Model, OperatingPoint, SolveSettings, steady_state};
 
-use super::{Cancel, deliver, latest};
+use super::{Cancel, Latest, Report, deliver, spawn_named};
 
 /// One branch computation.
 #[derive(Debug, Clone)]
@@ -47,24 +47,21 @@ pub enum BranchMsg {
     },
 }
 
-pub fn spawn(jobs: Receiver<BranchJob>, out: Sender<BranchMsg>) -> JoinHandle<()> {
-    std::thread::Builder::new()
-        .name("gearphase-branch".into())
-        .spawn(move || {
-            while let Ok(job) = jobs.recv() {
-                let job = latest(&jobs, job);
-                if !job.cancel.is_cancelled() {
-                    crate::solve::cancel::watching(job.cancel.flag(), || run(&job, &out));
-                }
+pub fn spawn(jobs: &Latest<BranchJob>, out: Sender<Report>) -> JoinHandle<()> {
+    let jobs = jobs.jobs();
+    spawn_named("branch", move || {
+        while let Ok(job) = jobs.recv() {
+            if !job.cancel.is_cancelled() {
+                crate::solve::cancel::watching(job.cancel.flag(), || run(&job, &out));
             }
-        })
-        .expect("spawn the branch thread")
+        }
+    })
 }
 
 /// Compute the job's branches and send them (nothing more once it is cancelled).
-pub fn run(job: &BranchJob, out: &Sender<BranchMsg>) {
+pub fn run(job: &BranchJob, out: &Sender<Report>) {
     let generation = job.generation;
-    let failed = |error: String| BranchMsg::Failed { generation, error };
+    let failed = |error: String| Report::Branch(BranchMsg::Failed { generation, error });
     let start = OperatingPoint::new(job.range[0], job.phase);
     let marched = match steady_state(&job.model, start, &job.settings) {
         Ok(m) => m,
@@ -94,10 +91,10 @@ pub fn run(job: &BranchJob, out: &Sender<BranchMsg>) {
             return;
         }
     };
-    let msg = BranchMsg::Branch {
+    let msg = Report::Branch(BranchMsg::Branch {
         generation,
         branch: main.clone(),
-    };
+    });
     if !deliver(out, msg, &job.cancel) {
         return;
     }
@@ -117,15 +114,19 @@ pub fn run(job: &BranchJob, out: &Sender<BranchMsg>) {
             );
             // a doubling that cannot be switched at leaves the main branch as it is
             if let Ok(b) = switched {
-                let msg = BranchMsg::Branch {
+                let msg = Report::Branch(BranchMsg::Branch {
                     generation,
                     branch: Arc::new(b),
-                };
+                });
                 if !deliver(out, msg, &job.cancel) {
                     return;
                 }
             }
         }
     }
-    deliver(out, BranchMsg::Done { generation }, &job.cancel);
+    deliver(
+        out,
+        Report::Branch(BranchMsg::Done { generation }),
+        &job.cancel,
+    );
 }

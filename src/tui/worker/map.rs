@@ -7,12 +7,12 @@ use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::Duration;
 
-use crossbeam_channel::{Receiver, Sender};
+use crossbeam_channel::Sender;
 
-use crate::sweep::{GridCell, run_grid};
+use crate::sweep::{Budget, GridCell, SweepPlan, run_grid};
 use crate::{Model, OperatingPoint, SolveSettings};
 
-use super::{Cancel, SweepBusy, deliver, latest};
+use super::{Cancel, Latest, Report, SweepBusy, deliver, spawn_named};
 
 /// One map: `omegas x phases`, cells in Omega-major order (index = io * phases + ip).
 #[derive(Debug, Clone)]
@@ -32,39 +32,64 @@ pub enum MapMsg {
     Failed { generation: u64, error: String },
 }
 
-pub fn spawn(jobs: Receiver<MapJob>, out: Sender<MapMsg>, busy: SweepBusy) -> JoinHandle<()> {
-    std::thread::Builder::new()
-        .name("gearphase-map".into())
-        .spawn(move || {
-            let threads = rayon::current_num_threads().saturating_sub(1).max(1);
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .thread_name(|i| format!("gearphase-map-{i}"))
-                .build();
-            while let Ok(job) = jobs.recv() {
-                let job = latest(&jobs, job);
-                if !job.cancel.is_cancelled() {
-                    match &pool {
-                        Ok(pool) => pool.install(|| run(&job, &out, &busy)),
-                        Err(_) => run(&job, &out, &busy),
-                    }
-                }
-            }
-        })
-        .expect("spawn the map thread")
+/// Threads of the map's pool: one fewer than the machine has, at least one.
+fn pool_threads() -> usize {
+    rayon::current_num_threads().saturating_sub(1).max(1)
 }
 
-fn run(job: &MapJob, out: &Sender<MapMsg>, busy: &SweepBusy) {
+pub fn spawn(jobs: &Latest<MapJob>, out: Sender<Report>, busy: SweepBusy) -> JoinHandle<()> {
+    let jobs = jobs.jobs();
+    spawn_named("map", move || {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(pool_threads())
+            .thread_name(|i| format!("gearphase-map-{i}"))
+            .build();
+        while let Ok(job) = jobs.recv() {
+            if !job.cancel.is_cancelled() {
+                match &pool {
+                    Ok(pool) => pool.install(|| run(&job, &out, &busy)),
+                    Err(_) => run(&job, &out, &busy),
+                }
+            }
+        }
+    })
+}
+
+/// The library's price of the map before anything is allocated for it, the rule the command
+/// line's sweeps apply (`sweep::Budget`, time and memory): over it, the map is refused and the
+/// pane says why. The one place the map asks; a finer cost model answers here.
+pub fn admit(job: &MapJob) -> crate::Result<()> {
+    let plan = SweepPlan {
+        omegas: job.omegas.clone(),
+        phases: job.phases.clone(),
+        mode: crate::sweep::Mode::Independent,
+    };
+    let period = job.model.phasing.system_period_cycles();
+    let rate = job.model.fastest_rate();
+    Budget::estimate(&plan, &job.settings, period, pool_threads(), rate).check(false)
+}
+
+fn run(job: &MapJob, out: &Sender<Report>, busy: &SweepBusy) {
+    let failed = |error: String| {
+        Report::Map(MapMsg::Failed {
+            generation: job.generation,
+            error,
+        })
+    };
+    if let Err(e) = admit(job) {
+        deliver(out, failed(e.to_string()), &job.cancel);
+        return;
+    }
     let points: Vec<OperatingPoint> = job
         .omegas
         .iter()
         .flat_map(|&o| job.phases.iter().map(move |&p| OperatingPoint::new(o, p)))
         .collect();
     let progress = |cell: &GridCell, _: usize, _: usize| {
-        let msg = MapMsg::Cell {
+        let msg = Report::Map(MapMsg::Cell {
             generation: job.generation,
             cell: cell.clone(),
-        };
+        });
         deliver(out, msg, &job.cancel);
         while busy.get() && !job.cancel.is_cancelled() {
             std::thread::sleep(Duration::from_millis(20));
@@ -81,13 +106,10 @@ fn run(job: &MapJob, out: &Sender<MapMsg>, busy: &SweepBusy) {
         return;
     }
     let msg = match result {
-        Ok(_) => MapMsg::Done {
+        Ok(_) => Report::Map(MapMsg::Done {
             generation: job.generation,
-        },
-        Err(e) => MapMsg::Failed {
-            generation: job.generation,
-            error: e.to_string(),
-        },
+        }),
+        Err(e) => failed(e.to_string()),
     };
     deliver(out, msg, &job.cancel);
 }

@@ -1,15 +1,22 @@
-//! Background workers: the live simulation, the phase sweep, the (Omega, phi) map and the
-//! branch of periodic orbits.
+//! Background workers: the model builder, the live simulation, the steady state at the
+//! operating point, the phase sweep, the (Omega, phi) map, the branch of periodic orbits, the
+//! stiffness view's samples and the exports.
 //!
-//! Each runs on its own thread, takes jobs over a bounded `crossbeam-channel` and answers over
-//! another bounded channel. Every job carries the generation it was made for; the UI drops any
-//! answer whose generation is not current, and a new job cancels the running one through an
-//! [`AtomicBool`] so stale work stops at once: the engines look at it every few thousand
-//! substeps while a job watches it (`solve::cancel::watching`).
+//! Each runs on its own thread and takes jobs from a [`Latest`] mailbox: posting a job never
+//! blocks and replaces the one still waiting (gitui's pattern), so a held key never queues
+//! models or sweeps. Answers come back as [`Report`]s on one channel. Every job carries the
+//! generation it was made for; the UI drops any answer whose generation is not current, and a
+//! new job cancels the running one through a [`Cancel`] flag so stale work stops at once: the
+//! engines look at it every few thousand substeps while a job watches it
+//! (`solve::cancel::watching`).
 
 pub mod branch;
+pub mod export;
 pub mod map;
+pub mod model;
+pub mod point;
 pub mod sim;
+pub mod stiffness;
 pub mod sweep;
 
 use std::sync::Arc;
@@ -17,7 +24,20 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use crossbeam_channel::{Receiver, SendTimeoutError, Sender};
+use crossbeam_channel::{Receiver, SendTimeoutError, Sender, TrySendError, bounded};
+
+/// What a worker sends to the UI.
+#[derive(Debug, Clone)]
+pub enum Report {
+    Model(model::ModelMsg),
+    Frame(sim::LiveFrame),
+    Point(point::PointMsg),
+    Sweep(sweep::SweepMsg),
+    Map(map::MapMsg),
+    Branch(branch::BranchMsg),
+    Stiffness(stiffness::StiffnessMsg),
+    Export(export::ExportMsg),
+}
 
 /// A cancellation flag shared between the UI and one job.
 #[derive(Debug, Clone, Default)]
@@ -52,9 +72,56 @@ impl SweepBusy {
     }
 }
 
+/// A mailbox that holds at most one waiting job: [`Latest::post`] never blocks and drops the
+/// job still waiting, if any, for the new one; the worker takes jobs from [`Latest::jobs`].
+#[derive(Debug, Clone)]
+pub struct Latest<T> {
+    tx: Sender<T>,
+    rx: Receiver<T>,
+}
+
+impl<T> Default for Latest<T> {
+    fn default() -> Self {
+        let (tx, rx) = bounded(1);
+        Latest { tx, rx }
+    }
+}
+
+impl<T> Latest<T> {
+    /// Leave `job` for the worker in place of any job it has not taken yet.
+    pub fn post(&self, job: T) {
+        let mut job = job;
+        loop {
+            match self.tx.try_send(job) {
+                Ok(()) | Err(TrySendError::Disconnected(_)) => return,
+                Err(TrySendError::Full(j)) => {
+                    // the worker may take the waiting job meanwhile: then the slot is free
+                    let _ = self.rx.try_recv();
+                    job = j;
+                }
+            }
+        }
+    }
+
+    /// The worker's end: blocks in `recv` until a job is posted (ends when every poster has
+    /// gone).
+    pub fn jobs(&self) -> Receiver<T> {
+        self.rx.clone()
+    }
+}
+
+/// Spawn a named worker thread (a failure to spawn one is fatal for the dashboard).
+pub(crate) fn spawn_named(name: &str, body: impl FnOnce() + Send + 'static) -> JoinHandle<()> {
+    std::thread::Builder::new()
+        .name(format!("gearphase-{name}"))
+        .spawn(body)
+        .unwrap_or_else(|e| panic!("spawn the {name} thread: {e}"))
+}
+
 /// Send a message that must not be lost (a result) without blocking forever: retry while the
 /// UI is busy, give up when the job is cancelled or the UI has gone.
-pub(crate) fn deliver<T>(tx: &Sender<T>, mut msg: T, cancel: &Cancel) -> bool {
+pub(crate) fn deliver(tx: &Sender<Report>, msg: Report, cancel: &Cancel) -> bool {
+    let mut msg = msg;
     loop {
         match tx.send_timeout(msg, Duration::from_millis(50)) {
             Ok(()) => return true,
@@ -69,15 +136,6 @@ pub(crate) fn deliver<T>(tx: &Sender<T>, mut msg: T, cancel: &Cancel) -> bool {
     }
 }
 
-/// The newest job waiting in `rx`, if any (older ones are stale and skipped).
-pub(crate) fn latest<T>(rx: &Receiver<T>, first: T) -> T {
-    let mut job = first;
-    while let Ok(next) = rx.try_recv() {
-        job = next;
-    }
-    job
-}
-
 /// Join `thread` if it ends within `limit`; otherwise leave it (it ends with the process).
 pub fn join_within(thread: JoinHandle<()>, limit: Duration) {
     let start = Instant::now();
@@ -86,5 +144,23 @@ pub fn join_within(thread: JoinHandle<()>, limit: Duration) {
     }
     if thread.is_finished() {
         let _ = thread.join();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Latest;
+
+    #[test]
+    fn a_posted_job_replaces_the_one_still_waiting() {
+        let mailbox = Latest::default();
+        for job in 1..=5 {
+            mailbox.post(job);
+        }
+        let jobs = mailbox.jobs();
+        assert_eq!(jobs.try_recv(), Ok(5));
+        assert!(jobs.try_recv().is_err());
+        mailbox.post(6);
+        assert_eq!(jobs.try_recv(), Ok(6));
     }
 }

@@ -15,11 +15,12 @@ use std::time::{Duration, Instant};
 
 use crossbeam_channel::{Receiver, RecvTimeoutError, Sender, TryRecvError, TrySendError};
 
-use super::Cancel;
+use super::{Cancel, Report, spawn_named};
 use crate::error::Error;
 use crate::measure::{Recorder, Spectrum, SpectrumAnalyzer, SteadyState, TimeSeries};
 use crate::solve::cancel::watching;
 use crate::solve::{Half, Observer, Segment, Simulation};
+use crate::tui::stage::{self, STAGES};
 use crate::{Model, OperatingPoint, SolveSettings};
 
 /// Samples per stage-I cycle kept for the time-response view.
@@ -38,6 +39,8 @@ const CHUNK_CYCLES: f64 = 4.0;
 pub enum SimCommand {
     /// Simulate this operating point from the static equilibrium (replaces any running job).
     Start(SimJob),
+    /// Stop the running job (its inputs changed and the next job waits for a model).
+    Stop,
     Pause,
     Resume,
     Quit,
@@ -57,16 +60,17 @@ pub struct SimJob {
 pub struct LiveSample {
     /// Stage-I mesh cycles since the start.
     pub cycles: f64,
-    /// `[u1, u3, u1', u3']`.
-    pub u: [f64; 4],
+    /// Mesh displacement `u_{2j+1}` and velocity `u_{2j+1}'` of each stage `j`.
+    pub displacement: [f64; STAGES],
+    pub velocity: [f64; STAGES],
 }
 
 /// The steady state measured over one record window.
 #[derive(Debug, Clone)]
 pub struct Measured {
     pub state: SteadyState,
-    /// Spectra of `u1'` and `u3'`.
-    pub spectrum: [Spectrum; 2],
+    /// Spectrum of each stage's mesh velocity, in stage order.
+    pub spectrum: Vec<Spectrum>,
     /// The sampled record (for export).
     pub series: TimeSeries,
     /// Start of the window [stage-I cycles].
@@ -94,16 +98,10 @@ pub struct LiveFrame {
 
 /// Start the worker thread (and the relay that interrupts it, see [`relay`]); the handle is
 /// the worker's.
-pub fn spawn(cmds: Receiver<SimCommand>, frames: Sender<LiveFrame>) -> JoinHandle<()> {
+pub fn spawn(cmds: Receiver<SimCommand>, frames: Sender<Report>) -> JoinHandle<()> {
     let (tx, rx) = crossbeam_channel::unbounded();
-    std::thread::Builder::new()
-        .name("gearphase-sim-relay".into())
-        .spawn(move || relay(cmds, tx))
-        .expect("spawn the simulation relay thread");
-    std::thread::Builder::new()
-        .name("gearphase-sim".into())
-        .spawn(move || worker(rx, frames))
-        .expect("spawn the simulation thread")
+    spawn_named("sim-relay", move || relay(cmds, tx));
+    spawn_named("sim", move || worker(rx, frames))
 }
 
 /// A command as the worker gets it: a job comes with its own cancellation token.
@@ -127,6 +125,11 @@ fn relay(cmds: Receiver<SimCommand>, to: Sender<Command>) {
                 current.cancel();
                 current = Cancel::new();
                 Command::Start(job, current.clone())
+            }
+            SimCommand::Stop => {
+                current.cancel();
+                current = Cancel::new();
+                continue;
             }
             SimCommand::Pause => Command::Pause,
             SimCommand::Resume => Command::Resume,
@@ -152,7 +155,7 @@ enum Next {
     Quit,
 }
 
-fn worker(cmds: Receiver<Command>, frames: Sender<LiveFrame>) {
+fn worker(cmds: Receiver<Command>, frames: Sender<Report>) {
     let mut paused = false;
     let mut next = Next::Continue;
     loop {
@@ -230,9 +233,12 @@ impl Observer for LiveSampler {
                 if self.history.len() == cap {
                     self.history.pop_front();
                 }
+                let dof = y.len() / 2;
+                let at = |j: usize| stage::state_index(j, dof);
                 self.history.push_back(LiveSample {
                     cycles: c,
-                    u: [y[0], y[2], y[3], y[5]],
+                    displacement: std::array::from_fn(|j| y[at(j).0]),
+                    velocity: std::array::from_fn(|j| y[at(j).1]),
                 });
             }
             self.next += 1;
@@ -258,7 +264,7 @@ fn run(
     job: &SimJob,
     cancel: &Cancel,
     cmds: &Receiver<Command>,
-    frames: &Sender<LiveFrame>,
+    frames: &Sender<Report>,
     paused: &mut bool,
 ) -> Next {
     let model: &Model = &job.model;
@@ -374,7 +380,7 @@ fn run(
         let due = last_frame.is_none_or(|t| t.elapsed() >= FRAME_INTERVAL);
         if due || !computing || frame.computing != computing {
             frame.history = Arc::new(sampler.history.iter().copied().collect());
-            match frames.try_send(frame.clone()) {
+            match frames.try_send(Report::Frame(frame.clone())) {
                 // a full channel means the UI is behind: drop this frame, a newer one follows
                 Ok(()) | Err(TrySendError::Full(_)) => {}
                 Err(TrySendError::Disconnected(_)) => return Next::Quit,
@@ -384,21 +390,25 @@ fn run(
     }
 }
 
-/// Spectra of `u1'` and `u3'` over the record; the plan is made once per record length.
-fn spectra(series: &TimeSeries, analyzer: &mut Option<SpectrumAnalyzer>) -> [Spectrum; 2] {
+/// Spectra of each stage's mesh velocity over the record; the plan is made once per record
+/// length.
+fn spectra(series: &TimeSeries, analyzer: &mut Option<SpectrumAnalyzer>) -> Vec<Spectrum> {
     let len = series.samples.len();
     if analyzer.as_ref().is_none_or(|a| a.len() != len) {
         *analyzer = Some(SpectrumAnalyzer::new(len));
     }
     let a = analyzer.as_mut().expect("analyzer planned");
     let spc = series.samples_per_cycle as f64;
-    [3, 5].map(|i| a.analyze(&series.column(i), spc))
+    let dof = series.samples.first().map_or(0, |s| s.y.len() / 2);
+    (0..STAGES)
+        .map(|j| a.analyze(&series.column(stage::state_index(j, dof).1), spc))
+        .collect()
 }
 
 /// Report an error (e.g. the simulation diverged); the worker then waits for the next job.
-fn fail(mut frame: LiveFrame, message: String, frames: &Sender<LiveFrame>) -> Next {
+fn fail(mut frame: LiveFrame, message: String, frames: &Sender<Report>) -> Next {
     frame.error = Some(message);
     frame.computing = false;
-    let _ = frames.send_timeout(frame, Duration::from_millis(200));
+    let _ = frames.send_timeout(Report::Frame(frame), Duration::from_millis(200));
     Next::Continue
 }

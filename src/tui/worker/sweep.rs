@@ -6,12 +6,12 @@ use std::ops::Not;
 use std::sync::Arc;
 use std::thread::JoinHandle;
 
-use crossbeam_channel::{Receiver, Sender};
+use crossbeam_channel::Sender;
 
-use crate::sweep::{GridCell, PhaseSweep, phase_sweep};
+use crate::sweep::{Budget, GridCell, PhaseSweep, SweepPlan, phase_sweep};
 use crate::{Model, SolveSettings};
 
-use super::{Cancel, SweepBusy, deliver, latest};
+use super::{Cancel, Latest, Report, SweepBusy, deliver, spawn_named};
 
 /// One phase sweep.
 #[derive(Debug, Clone)]
@@ -48,32 +48,60 @@ pub enum SweepMsg {
     },
 }
 
-pub fn spawn(jobs: Receiver<SweepJob>, out: Sender<SweepMsg>, busy: SweepBusy) -> JoinHandle<()> {
-    std::thread::Builder::new()
-        .name("gearphase-sweep".into())
-        .spawn(move || {
-            while let Ok(job) = jobs.recv() {
-                let job = latest(&jobs, job);
-                if !job.cancel.is_cancelled() {
-                    busy.set(true);
-                    run(&job, &out);
-                    busy.set(jobs.is_empty().not());
-                }
+pub fn spawn(jobs: &Latest<SweepJob>, out: Sender<Report>, busy: SweepBusy) -> JoinHandle<()> {
+    let jobs = jobs.jobs();
+    spawn_named("sweep", move || {
+        while let Ok(job) = jobs.recv() {
+            if !job.cancel.is_cancelled() {
+                busy.set(true);
+                run(&job, &out);
+                busy.set(jobs.is_empty().not());
             }
-            busy.set(false);
-        })
-        .expect("spawn the phase-sweep thread")
+        }
+        busy.set(false);
+    })
 }
 
-fn run(job: &SweepJob, out: &Sender<SweepMsg>) {
+/// The library's price of the job's passes, the rule the command line's sweeps apply before
+/// they allocate anything (`sweep::Budget`): over it, the job is refused with its message.
+pub fn admit(job: &SweepJob) -> crate::Result<()> {
+    let plan = SweepPlan {
+        omegas: vec![job.omega],
+        phases: vec![0.0; job.passes.iter().sum::<usize>().max(1)],
+        mode: crate::sweep::Mode::Independent,
+    };
+    let period = job.model.phasing.system_period_cycles();
+    let threads = rayon::current_num_threads();
+    Budget::estimate(
+        &plan,
+        &job.settings,
+        period,
+        threads,
+        job.model.fastest_rate(),
+    )
+    .check(false)
+}
+
+/// Run the job's passes and send every cell and pass (nothing more once it is cancelled).
+pub fn run(job: &SweepJob, out: &Sender<Report>) {
+    let failed = |error: String| {
+        Report::Sweep(SweepMsg::Failed {
+            generation: job.generation,
+            error,
+        })
+    };
+    if let Err(e) = admit(job) {
+        deliver(out, failed(e.to_string()), &job.cancel);
+        return;
+    }
     for (pass, &points) in job.passes.iter().enumerate() {
         let progress = |cell: &GridCell, _: usize, _: usize| {
-            let msg = SweepMsg::Cell {
+            let msg = Report::Sweep(SweepMsg::Cell {
                 generation: job.generation,
                 pass,
                 points,
                 cell: cell.clone(),
-            };
+            });
             deliver(out, msg, &job.cancel);
         };
         let result = phase_sweep(
@@ -88,20 +116,19 @@ fn run(job: &SweepJob, out: &Sender<SweepMsg>) {
         if job.cancel.is_cancelled() {
             return;
         }
-        let msg = match result {
-            Ok(sweep) => SweepMsg::Done {
-                generation: job.generation,
-                pass,
-                last: pass + 1 == job.passes.len(),
-                sweep: Arc::new(sweep),
-            },
-            Err(e) => SweepMsg::Failed {
-                generation: job.generation,
-                error: e.to_string(),
-            },
+        let (msg, stop) = match result {
+            Ok(sweep) => {
+                let done = SweepMsg::Done {
+                    generation: job.generation,
+                    pass,
+                    last: pass + 1 == job.passes.len(),
+                    sweep: Arc::new(sweep),
+                };
+                (Report::Sweep(done), false)
+            }
+            Err(e) => (failed(e.to_string()), true),
         };
-        let failed = matches!(msg, SweepMsg::Failed { .. });
-        if !deliver(out, msg, &job.cancel) || failed {
+        if !deliver(out, msg, &job.cancel) || stop {
             return;
         }
     }

@@ -1,0 +1,192 @@
+//! The study: the gear set and operating point the user explores, the solver settings, and
+//! the model built for them. Only an accepted edit changes it; the model of an edited gear set
+//! arrives from the model worker ([`super::worker::model`]).
+
+use std::sync::Arc;
+
+use crate::params::GearTrainParams;
+use crate::report::Theory;
+use crate::solve::MeshSchedule;
+use crate::{Model, OperatingPoint, SolveSettings};
+
+use super::fields::Field;
+use super::worker::model::Built;
+
+/// The map's Omega range by default: the paper's range around the primary resonances.
+pub const MAP_OMEGA: [f64; 2] = [0.3, 1.8];
+/// Omega points of the map and phases over the complete range.
+pub const MAP_OMEGAS: usize = 48;
+pub const MAP_PHASES: usize = 16;
+
+/// The Omega range of the map: typed, or following the operating point (it moves to keep
+/// the operating point inside, keeping its ratio `hi/lo`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MapRange {
+    pub lo: f64,
+    pub hi: f64,
+    pub follows: bool,
+}
+
+impl Default for MapRange {
+    fn default() -> Self {
+        MapRange {
+            lo: MAP_OMEGA[0],
+            hi: MAP_OMEGA[1],
+            follows: true,
+        }
+    }
+}
+
+impl MapRange {
+    pub fn contains(&self, omega: f64) -> bool {
+        (self.lo..=self.hi).contains(&omega)
+    }
+
+    /// Which side of the range `omega` lies, if outside.
+    pub fn side(&self, omega: f64) -> Option<&'static str> {
+        if omega < self.lo {
+            Some("below")
+        } else if omega > self.hi {
+            Some("above")
+        } else {
+            None
+        }
+    }
+
+    /// The range that holds `omega`: this one, or, when it follows the operating point and
+    /// `omega` is outside, the range of the same ratio centred on it (geometrically).
+    pub fn following(self, omega: f64) -> MapRange {
+        if !self.follows || self.contains(omega) {
+            return self;
+        }
+        let half = (self.hi / self.lo).sqrt();
+        MapRange {
+            lo: round3(omega / half),
+            hi: round3(omega * half),
+            follows: true,
+        }
+    }
+
+    /// The map's Omega grid.
+    pub fn omegas(&self) -> Vec<f64> {
+        let n = MAP_OMEGAS;
+        (0..n)
+            .map(|i| self.lo + (self.hi - self.lo) * i as f64 / (n - 1) as f64)
+            .collect()
+    }
+}
+
+/// `x` to three significant digits (a range that reads well).
+fn round3(x: f64) -> f64 {
+    if !(x.is_finite() && x > 0.0) {
+        return x;
+    }
+    let scale = 10f64.powi(2 - x.log10().floor() as i32);
+    (x * scale).round() / scale
+}
+
+/// A model being built for the edited gear set.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Building {
+    pub id: u64,
+    /// The row whose edit asked for it (none for a preset), and the text typed (to reopen the
+    /// box on a refusal).
+    pub field: Option<Field>,
+    pub typed: Option<String>,
+    /// What to say once the model is there (`preset ratio2 loaded`).
+    pub note: Option<String>,
+}
+
+#[derive(Debug, Clone)]
+pub struct Study {
+    /// The gear set as edited: what the Parameters pane shows. `model.params` unless
+    /// `building` is set.
+    pub params: GearTrainParams,
+    /// The last model built and what is known of it before any simulation.
+    pub model: Arc<Model>,
+    pub theory: Arc<Theory>,
+    /// Current operating point, phase in its canonical range.
+    pub op: OperatingPoint,
+    /// The meshes' stiffness schedule of `model` at the current phase (the phasing diagram).
+    pub schedule: MeshSchedule,
+    pub settings: SolveSettings,
+    pub map_range: MapRange,
+    pub building: Option<Building>,
+    next_id: u64,
+    /// The gear set last exported (or started with): quitting with another one asks first
+    /// (the exports' `#` lines hold it; nothing else keeps an edited gear set).
+    pub saved: GearTrainParams,
+}
+
+impl Study {
+    /// The study of a built model at `op` (reduced to the canonical phase).
+    pub fn new(built: Built, op: OperatingPoint, settings: SolveSettings) -> Self {
+        let op = OperatingPoint::new(op.omega, built.model.phasing.canonical(op.phase));
+        let schedule = MeshSchedule::new(&built.model, op.phase);
+        let params = built.model.params.clone();
+        Study {
+            saved: params.clone(),
+            params,
+            model: built.model,
+            theory: built.theory,
+            op,
+            schedule,
+            settings,
+            map_range: MapRange::default().following(op.omega),
+            building: None,
+            next_id: 0,
+        }
+    }
+
+    /// Ask for a model of `params`, edited as `building` says (its id is set here).
+    pub fn build(&mut self, params: GearTrainParams, building: Building) {
+        self.next_id += 1;
+        self.params = params;
+        self.building = Some(Building {
+            id: self.next_id,
+            ..building
+        });
+    }
+
+    /// Take a built model: the phase is reduced to its new range.
+    pub fn adopt(&mut self, built: Built) {
+        self.op.phase = built.model.phasing.canonical(self.op.phase);
+        self.schedule = MeshSchedule::new(&built.model, self.op.phase);
+        self.params = built.model.params.clone();
+        self.model = built.model;
+        self.theory = built.theory;
+        self.building = None;
+    }
+
+    /// Give up the gear set being built: back to the model's.
+    pub fn revert(&mut self) {
+        self.params = self.model.params.clone();
+        self.building = None;
+    }
+
+    /// Set the operating point (already checked), phase reduced to its canonical range.
+    pub fn set_point(&mut self, op: OperatingPoint) {
+        let op = OperatingPoint::new(op.omega, self.model.phasing.canonical(op.phase));
+        if op.phase != self.op.phase {
+            self.schedule = MeshSchedule::new(&self.model, op.phase);
+        }
+        self.op = op;
+    }
+
+    /// Whether the gear set differs from the one last exported (or started with).
+    pub fn unsaved(&self) -> bool {
+        self.params != self.saved
+    }
+
+    /// The phases of the map's grid.
+    pub fn map_phases(&self) -> Vec<f64> {
+        self.model.phasing.grid(MAP_PHASES)
+    }
+
+    /// The Omega range of the branch view: the map's, widened to hold the operating point (by
+    /// 10 % beyond it).
+    pub fn branch_range(&self) -> [f64; 2] {
+        let r = self.map_range;
+        [r.lo.min(0.9 * self.op.omega), r.hi.max(1.1 * self.op.omega)]
+    }
+}
