@@ -8,7 +8,7 @@ use std::process::{Command, Stdio};
 const BIN: &str = env!("CARGO_BIN_EXE_gearphase");
 
 #[test]
-fn dashboard_in_tmux_presets_omega_help_export_quit_sigterm_and_quit_while_slow() {
+fn dashboard_in_tmux_presets_omega_help_export_quit_signals_and_esc() {
     let Some(text) = run_script("e2e_tmux.sh") else {
         return;
     };
@@ -25,6 +25,10 @@ fn dashboard_in_tmux_presets_omega_help_export_quit_sigterm_and_quit_while_slow(
     assert!(text.contains("run 4 (Omega 1e-7"), "{text}");
     assert!(
         text.contains("run 5 (SIGHUP at a slow Omega): ok"),
+        "{text}"
+    );
+    assert!(
+        text.contains("run 6 (80x24: Esc never quits, q asks, q quits): ok"),
         "{text}"
     );
 }

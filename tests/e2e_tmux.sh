@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # End-to-end run of the real dashboard in a detached tmux session at 120x40: preset 2, change
-# Omega, help, export, quit; then a second run ended by SIGTERM; then quits (q, SIGHUP) while
-# a slow Omega computes, which must take under a second. Checks what is on the screen
-# and that the terminal was restored (raw mode off, alternate screen left, mouse off).
+# Omega, help, export, quit; then a second run ended by SIGTERM (exit status 143); then quits
+# (q, SIGHUP: 129) while a slow Omega computes, which must take under a second; then Esc after
+# an edit (never quits) and q asking before an edited gear set is lost, at 80x24. Checks what
+# is on the screen and that the terminal was restored (raw mode off, alternate screen left,
+# mouse off).
 # Usage: tests/e2e_tmux.sh PATH/TO/gearphase   (tests/e2e_tmux.rs runs it)
 set -euo pipefail
 
@@ -23,7 +25,9 @@ wait_gone() {
 AFTER='echo GEARPHASE_EXIT=$?; echo MODES $(stty -a | tr " ;" "\n\n" | grep -E "^-?(icanon|echo)$" | tr "\n" " "); sleep 120'
 
 # start [ARGS]: no arguments runs plain `gearphase` (the default dashboard, exports to the
-# working directory $WORK); arguments go to `gearphase tui`
+# working directory $WORK); arguments go to `gearphase tui`; the size is $COLS x $ROWS
+COLS=120
+ROWS=40
 start() {
     local cmd="'$BIN'"
     [ $# -gt 0 ] && cmd="'$BIN' tui $*"
@@ -32,7 +36,7 @@ start() {
     local old=$SESSION
     RUNS=$((RUNS + 1))
     SESSION="e2e$RUNS"
-    T new-session -d -s "$SESSION" -x 120 -y 40 -c "$WORK" "cd '$WORK' && TERM=xterm-256color $cmd; $AFTER"
+    T new-session -d -s "$SESSION" -x $COLS -y $ROWS -c "$WORK" "cd '$WORK' && TERM=xterm-256color $cmd; $AFTER"
     [ "$old" = none ] || T kill-session -t "$old" 2>/dev/null || true
     wait_for "Parameters" 30
 }
@@ -88,11 +92,14 @@ wait_for "select a parameter"
 keys x
 wait_gone "Help: Keys"
 
-# the steady state, the phase sweep (optimal phases or no effect) and the status bar
-wait_for "steady state" 60
-wait_for "sweep done" 120
+# the library's steady state on the status bar (settling... until it is known, then its
+# verdict and the RMS in m/s), the phase sweep (optimal phases or no effect)
+wait_match "^ live · (period-|NOT ).* m/s\)" 60
+# (the RMS pane's title gives the points of the finished sweep)
+wait_for "48 points" 120
 screen | grep -qE "optimal u1'|u1': phase has no effect" || fail "no optimal-phase verdict"
 keys e
+wait_for "exporting to CSV"
 wait_for "exported"
 # named after the gear set and the time (docs/dashboard.md), parameters in # lines first
 for k in series spectrum rms-vs-phase; do
@@ -112,7 +119,7 @@ shell_pid=$(T display -p -t "$SESSION" '#{pane_pid}')
 app_pid=$(pgrep -P "$shell_pid" -x gearphase || true)
 [ -n "$app_pid" ] || fail "cannot find the gearphase process"
 kill -TERM "$app_pid"
-check_restored 0
+check_restored 143
 echo "run 2 (SIGTERM): ok"
 
 # quit_within_a_second: press q and wait for the shell's exit line, at most 1 s
@@ -193,8 +200,30 @@ for ((i = 0; i < 40; i++)); do
     sleep 0.025
 done
 screen | grep -qF "GEARPHASE_EXIT=" || fail "SIGHUP did not end the dashboard within 1 s"
-check_restored 0
+check_restored 129
 echo "run 5 (SIGHUP at a slow Omega): ok"
+
+# ---- run 6 (80x24): Esc after an accepted edit never quits; q asks before an edited gear set
+# is lost (Esc keeps running), q again quits
+COLS=80
+ROWS=24
+start
+wait_for "Parameters"
+keys Enter 1 3 Enter
+wait_for "z1                 13"
+keys Escape Escape Escape
+sleep 0.5
+screen | grep -qF "GEARPHASE_EXIT=" && fail "Esc quit the dashboard"
+keys q
+wait_for "quit? gear set 13/24/12/24 was edited"
+keys Escape
+wait_gone "quit? gear set"
+screen | grep -qF "GEARPHASE_EXIT=" && fail "Esc at the question quit"
+keys q
+wait_for "quit? gear set"
+keys q
+check_restored 0
+echo "run 6 (80x24: Esc never quits, q asks, q quits): ok"
 
 echo "----- screen at quit (run 1) -----"
 cat "$WORK/screen.txt"

@@ -25,4 +25,13 @@ wait_for() {
     done
     fail "did not see '$text' within ${limit}s"
 }
+# wait_match REGEX [SECONDS]: poll the screen until a line matches the extended REGEX
+wait_match() {
+    local re=$1 limit=${2:-30} i
+    for ((i = 0; i < limit * 10; i++)); do
+        if screen | grep -qE -- "$re"; then return 0; fi
+        sleep 0.1
+    done
+    fail "did not see /$re/ within ${limit}s"
+}
 keys() { T send-keys -t "$SESSION" "$@"; }

@@ -33,7 +33,8 @@ no_colour() {
 run() {
     start "$1"
     wait_for "u1'⠒ u3'•"
-    wait_for "steady state" 60
+    # the library's steady state first on the status bar once it is known
+    wait_match "^ live · (period-|NOT )" 60
     no_colour
     # the help: the keys page fits 80x24 with its footer, and pages on
     keys '?'
