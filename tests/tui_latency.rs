@@ -124,8 +124,12 @@ fn every_key_is_handled_within_a_frame_while_the_workers_catch_up() {
     let t = Instant::now();
     let built = Built::new(&params).unwrap();
     let build = t.elapsed();
-    let mut s = State::new(built, OperatingPoint::new(0.8, 0.0), SolveSettings::default())
-        .unwrap();
+    let mut s = State::new(
+        built,
+        OperatingPoint::new(0.8, 0.0),
+        SolveSettings::default(),
+    )
+    .unwrap();
     s.view.theme = Theme::new(ColorMode::Mono);
     let (tx, reports) = bounded(256);
     let mut workers = Workers::spawn(tx);
@@ -201,7 +205,11 @@ fn every_key_is_handled_within_a_frame_while_the_workers_catch_up() {
         ms(worst_draw),
         ms(build)
     );
-    assert!(worst_report <= FRAME, "a report took {:.1} ms", ms(worst_report));
+    assert!(
+        worst_report <= FRAME,
+        "a report took {:.1} ms",
+        ms(worst_report)
+    );
     workers.stop();
     spare.stop();
 }

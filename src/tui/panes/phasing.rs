@@ -116,8 +116,11 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) {
     ])
     .areas(body);
     let n_min = s.study.model.waves.map(|w| w.min_pairs());
+    let stages = n_min.len();
+    // stage j's wave on its own band of the y axis, stage I on top: low at the band's foot
+    // plus 0.2, high one above
     let level = |j: usize, pairs: u32| -> f64 {
-        let base = if j == 0 { 2.2 } else { 0.2 };
+        let base = 2.0 * (stages - 1 - j) as f64 + 0.2;
         base + if pairs > n_min[j] { 1.0 } else { 0.0 }
     };
     let trace = |j: usize| -> Vec<(f64, f64)> {
@@ -138,29 +141,35 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) {
         }
         pts
     };
-    let (k1, k2) = (trace(0), trace(1));
-    let datasets = vec![
-        Dataset::default()
-            .name("k1")
-            .marker(Marker::Braille)
-            .graph_type(GraphType::Line)
-            .style(th.stage(0))
-            .data(&k1),
-        Dataset::default()
-            .name("k2")
-            .marker(Marker::Braille)
-            .graph_type(GraphType::Line)
-            .style(th.stage(1))
-            .data(&k2),
-    ];
+    let traces: Vec<Vec<(f64, f64)>> = (0..stages).map(trace).collect();
+    let datasets = traces
+        .iter()
+        .enumerate()
+        .map(|(j, t)| {
+            Dataset::default()
+                .marker(Marker::Braille)
+                .graph_type(GraphType::Line)
+                .style(th.stage(j))
+                .data(t)
+        })
+        .collect();
     let x_axis = Axis::default()
         .style(th.dim())
         .bounds([0.0, waves.span])
         .labels(["0".to_string(), window_label(waves.span, waves.period)]);
+    // the bands' names from the bottom up: k2 at the foot, k1 at the top
+    let names = (0..stages)
+        .rev()
+        .enumerate()
+        .flat_map(|(i, j)| {
+            let gap = (i > 0).then(String::new);
+            gap.into_iter().chain([format!("k{}", j + 1)])
+        })
+        .collect::<Vec<_>>();
     let y_axis = Axis::default()
         .style(th.dim())
-        .bounds([0.0, 3.4])
-        .labels(["k2", "", "k1"].map(String::from).to_vec());
+        .bounds([0.0, 2.0 * stages as f64 - 0.6])
+        .labels(names);
     f.render_widget(
         Chart::new(datasets)
             .x_axis(x_axis)

@@ -80,32 +80,30 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) {
         v.into_iter().map(|(x, y)| (x, y.max(bottom))).collect()
     };
     let curves: Vec<_> = curves.into_iter().map(clamp).collect();
-    let [h1, h2] = mesh_harmonics(s.study.model.mesh_ratio(), 9);
-    let marks = |orders: &[f64]| -> Vec<Vec<(f64, f64)>> {
-        orders
-            .iter()
-            .filter(|o| **o <= MAX_ORDER)
-            .map(|&o| vec![(o, bottom), (o, top)])
-            .collect()
-    };
-    let m1 = marks(&h1);
-    let m2 = marks(&h2);
+    let harmonics = mesh_harmonics(s.study.model.mesh_ratio(), 9);
+    // each stage's harmonics as vertical marks: stage I's solid, the others' dotted
+    let marks: Vec<(usize, Vec<(f64, f64)>)> = harmonics
+        .iter()
+        .enumerate()
+        .flat_map(|(j, orders)| {
+            orders
+                .iter()
+                .filter(|o| **o <= MAX_ORDER)
+                .map(move |&o| (j, vec![(o, bottom), (o, top)]))
+        })
+        .collect();
     let mut datasets: Vec<Dataset> = Vec::new();
-    for line in &m2 {
+    // stage I's marks drawn last, over the others where they meet
+    for (j, line) in marks.iter().rev() {
+        let (marker, style) = match j {
+            0 => (Marker::Braille, th.marker()),
+            _ => (Marker::Dot, th.dim()),
+        };
         datasets.push(
             Dataset::default()
-                .marker(Marker::Dot)
+                .marker(marker)
                 .graph_type(GraphType::Line)
-                .style(th.dim())
-                .data(line),
-        );
-    }
-    for line in &m1 {
-        datasets.push(
-            Dataset::default()
-                .marker(Marker::Braille)
-                .graph_type(GraphType::Line)
-                .style(th.marker())
+                .style(style)
                 .data(line),
         );
     }

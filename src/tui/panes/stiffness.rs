@@ -67,15 +67,15 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) {
         f.render_widget(note(text, th), body);
         return;
     };
-    let [top, bottom, legend] = Layout::vertical([
-        Constraint::Fill(1),
-        Constraint::Fill(1),
-        Constraint::Length(1),
-    ])
-    .areas(body);
+    // one chart per stage, stage I on top, and the legend
+    let stages = m.bounds.len();
+    let mut rows = vec![Constraint::Fill(1); stages];
+    rows.push(Constraint::Length(1));
+    let areas = Layout::vertical(rows).split(body);
+    let legend = areas[stages];
     let span = m.key.span;
     let x_label = window_label(span, s.study.schedule.period);
-    for (j, chart_area) in [(0, top), (1, bottom)] {
+    for (j, &chart_area) in areas.iter().take(stages).enumerate() {
         let curve: Vec<(f64, f64)> = m.samples.iter().map(|x| (x.cycles, x.curve[j])).collect();
         // every fourth sample: a dotted line that leaves the curve visible between its dots
         let rect: Vec<(f64, f64)> = m
@@ -84,7 +84,13 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) {
             .step_by(4)
             .map(|x| (x.cycles, x.rect[j]))
             .collect();
-        let axes = (span, x_label.as_str(), m.bounds[j]);
+        // the x axis's labels under the lowest chart only
+        let x_label = if j + 1 == stages {
+            x_label.as_str()
+        } else {
+            ""
+        };
+        let axes = (span, x_label, m.bounds[j]);
         let chart = stage_chart(&curve, &rect, j, axes, th.stage(j), th.dim());
         f.render_widget(chart, chart_area);
     }
@@ -97,8 +103,8 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) {
     f.render_widget(Paragraph::new(legend_line), legend);
 }
 
-/// One stage's chart: the curve as a braille line, the wave as dots; the x axis of the
-/// window `span` with its label, the y axis `[lo, hi]` in N/m.
+/// Stage `j`'s chart: the curve as a braille line, the wave as dots; the x axis of the
+/// window `span` with its label (an empty one: no labels), the y axis `[lo, hi]` in N/m.
 fn stage_chart<'a>(
     curve: &'a [(f64, f64)],
     rect: &'a [(f64, f64)],
@@ -123,10 +129,10 @@ fn stage_chart<'a>(
     let x_axis = Axis::default()
         .style(dim)
         .bounds([0.0, span])
-        .labels(if j == 1 {
-            vec!["0".to_string(), x_label.to_string()]
-        } else {
+        .labels(if x_label.is_empty() {
             vec![]
+        } else {
+            vec!["0".to_string(), x_label.to_string()]
         });
     let y_axis = Axis::default()
         .style(dim)
