@@ -122,6 +122,9 @@ pub fn run(mut state: State, options: Options) -> io::Result<Exit> {
             },
             // the channel closes only if every worker died (they panicked): stop cleanly
             recv(reports) -> r => match r {
+                Ok(Report::Died(name)) => break Err(io::Error::other(format!(
+                    "the {name} worker stopped unexpectedly (see the message above)"
+                ))),
                 Ok(r) => Some(Action::Report(r)),
                 Err(_) => break Err(io::Error::other("the workers stopped unexpectedly")),
             },

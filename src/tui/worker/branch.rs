@@ -15,7 +15,7 @@ use crate::orbit::continuation::{
 };
 use crate::{Model, OperatingPoint, SolveSettings, steady_state};
 
-use super::{Cancel, Latest, Report, deliver, spawn_named};
+use super::{Cancel, Latest, Report, deliver, spawn_worker};
 
 /// One branch computation.
 #[derive(Debug, Clone)]
@@ -49,7 +49,7 @@ pub enum BranchMsg {
 
 pub fn spawn(jobs: &Latest<BranchJob>, out: Sender<Report>) -> JoinHandle<()> {
     let jobs = jobs.jobs();
-    spawn_named("branch", move || {
+    spawn_worker("branch", out.clone(), move || {
         while let Ok(job) = jobs.recv() {
             if !job.cancel.is_cancelled() {
                 crate::solve::cancel::watching(job.cancel.flag(), || run(&job, &out));

@@ -5,7 +5,7 @@ use std::thread::JoinHandle;
 
 use crossbeam_channel::Sender;
 
-use super::{Cancel, Latest, Report, deliver, spawn_named};
+use super::{Cancel, Latest, Report, deliver, spawn_worker};
 use crate::tui::export::{ExportJob, write};
 
 #[derive(Debug, Clone)]
@@ -17,7 +17,7 @@ pub struct ExportMsg {
 
 pub fn spawn(jobs: &Latest<ExportJob>, out: Sender<Report>) -> JoinHandle<()> {
     let jobs = jobs.jobs();
-    spawn_named("export", move || {
+    spawn_worker("export", out.clone(), move || {
         while let Ok(job) = jobs.recv() {
             let result = write(&job);
             let msg = Report::Export(ExportMsg {

@@ -12,7 +12,7 @@ use crossbeam_channel::Sender;
 use crate::sweep::{Budget, GridCell, SweepPlan, run_grid};
 use crate::{Model, OperatingPoint, SolveSettings};
 
-use super::{Cancel, Latest, Report, SweepBusy, deliver, spawn_named};
+use super::{Cancel, Latest, Report, SweepBusy, deliver, spawn_worker};
 
 /// One map: `omegas x phases`, cells in Omega-major order (index = io * phases + ip).
 #[derive(Debug, Clone)]
@@ -39,7 +39,7 @@ fn pool_threads() -> usize {
 
 pub fn spawn(jobs: &Latest<MapJob>, out: Sender<Report>, busy: SweepBusy) -> JoinHandle<()> {
     let jobs = jobs.jobs();
-    spawn_named("map", move || {
+    spawn_worker("map", out.clone(), move || {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(pool_threads())
             .thread_name(|i| format!("gearphase-map-{i}"))

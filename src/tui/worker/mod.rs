@@ -37,6 +37,8 @@ pub enum Report {
     Branch(branch::BranchMsg),
     Stiffness(stiffness::StiffnessMsg),
     Export(export::ExportMsg),
+    /// A worker panicked (its message is on stderr): the dashboard cannot go on without it.
+    Died(&'static str),
 }
 
 /// A cancellation flag shared between the UI and one job.
@@ -110,7 +112,22 @@ impl<T> Latest<T> {
     }
 }
 
-/// Spawn a named worker thread (a failure to spawn one is fatal for the dashboard).
+/// Spawn the worker `name` running `body`; if it panics, [`Report::Died`] says so on `out`
+/// (the panic hook has restored the terminal and printed the message).
+pub(crate) fn spawn_worker(
+    name: &'static str,
+    out: Sender<Report>,
+    body: impl FnOnce() + Send + 'static,
+) -> JoinHandle<()> {
+    spawn_named(name, move || {
+        let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(body));
+        if result.is_err() {
+            let _ = out.send_timeout(Report::Died(name), Duration::from_secs(1));
+        }
+    })
+}
+
+/// Spawn a named thread (a failure to spawn one is fatal for the dashboard).
 pub(crate) fn spawn_named(name: &str, body: impl FnOnce() + Send + 'static) -> JoinHandle<()> {
     std::thread::Builder::new()
         .name(format!("gearphase-{name}"))

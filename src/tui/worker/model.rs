@@ -9,7 +9,7 @@ use std::thread::JoinHandle;
 
 use crossbeam_channel::Sender;
 
-use super::{Cancel, Latest, Report, deliver, spawn_named};
+use super::{Cancel, Latest, Report, deliver, spawn_worker};
 use crate::params::GearTrainParams;
 use crate::report::Theory;
 use crate::{Model, OperatingPoint, SolveSettings};
@@ -57,7 +57,7 @@ pub struct ModelMsg {
 
 pub fn spawn(jobs: &Latest<ModelJob>, out: Sender<Report>) -> JoinHandle<()> {
     let jobs = jobs.jobs();
-    spawn_named("model", move || {
+    spawn_worker("model", out.clone(), move || {
         while let Ok(job) = jobs.recv() {
             let result = Built::new(&job.params).map_err(|e| e.to_string());
             let msg = Report::Model(ModelMsg { id: job.id, result });

@@ -10,7 +10,7 @@ use std::thread::JoinHandle;
 
 use crossbeam_channel::Sender;
 
-use super::{Cancel, Latest, Report, deliver, spawn_named};
+use super::{Cancel, Latest, Report, deliver, spawn_worker};
 use crate::measure::{SteadyVerdict, steady_verdict};
 use crate::orbit::{SteadyOutcome, steady_state_with};
 use crate::solve::cancel::watching;
@@ -40,7 +40,7 @@ pub struct PointMsg {
 
 pub fn spawn(jobs: &Latest<PointJob>, out: Sender<Report>) -> JoinHandle<()> {
     let jobs = jobs.jobs();
-    spawn_named("point", move || {
+    spawn_worker("steady-state", out.clone(), move || {
         while let Ok(job) = jobs.recv() {
             if job.cancel.is_cancelled() {
                 continue;

@@ -15,7 +15,7 @@ use std::time::{Duration, Instant};
 
 use crossbeam_channel::{Receiver, RecvTimeoutError, Sender, TryRecvError, TrySendError};
 
-use super::{Cancel, Report, spawn_named};
+use super::{Cancel, Report, spawn_named, spawn_worker};
 use crate::error::Error;
 use crate::measure::{Recorder, Spectrum, SpectrumAnalyzer, SteadyState, TimeSeries};
 use crate::solve::cancel::watching;
@@ -101,7 +101,7 @@ pub struct LiveFrame {
 pub fn spawn(cmds: Receiver<SimCommand>, frames: Sender<Report>) -> JoinHandle<()> {
     let (tx, rx) = crossbeam_channel::unbounded();
     spawn_named("sim-relay", move || relay(cmds, tx));
-    spawn_named("sim", move || worker(rx, frames))
+    spawn_worker("simulation", frames.clone(), move || worker(rx, frames))
 }
 
 /// A command as the worker gets it: a job comes with its own cancellation token.

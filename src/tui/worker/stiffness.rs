@@ -9,7 +9,7 @@ use std::thread::JoinHandle;
 
 use crossbeam_channel::Sender;
 
-use super::{Cancel, Latest, Report, deliver, spawn_named};
+use super::{Cancel, Latest, Report, deliver, spawn_worker};
 use crate::Model;
 use crate::solve::{MeshSchedule, MeshStiffnessSample};
 
@@ -72,7 +72,7 @@ pub struct StiffnessMsg(pub Arc<StiffnessSamples>);
 
 pub fn spawn(jobs: &Latest<StiffnessKey>, out: Sender<Report>) -> JoinHandle<()> {
     let jobs = jobs.jobs();
-    spawn_named("stiffness", move || {
+    spawn_worker("stiffness", out.clone(), move || {
         while let Ok(key) = jobs.recv() {
             let msg = Report::Stiffness(StiffnessMsg(Arc::new(StiffnessSamples::of(key))));
             if !deliver(&out, msg, &Cancel::new()) {

@@ -11,7 +11,7 @@ use crossbeam_channel::Sender;
 use crate::sweep::{Budget, GridCell, PhaseSweep, SweepPlan, phase_sweep};
 use crate::{Model, SolveSettings};
 
-use super::{Cancel, Latest, Report, SweepBusy, deliver, spawn_named};
+use super::{Cancel, Latest, Report, SweepBusy, deliver, spawn_worker};
 
 /// One phase sweep.
 #[derive(Debug, Clone)]
@@ -50,7 +50,7 @@ pub enum SweepMsg {
 
 pub fn spawn(jobs: &Latest<SweepJob>, out: Sender<Report>, busy: SweepBusy) -> JoinHandle<()> {
     let jobs = jobs.jobs();
-    spawn_named("sweep", move || {
+    spawn_worker("sweep", out.clone(), move || {
         while let Ok(job) = jobs.recv() {
             if !job.cancel.is_cancelled() {
                 busy.set(true);
