@@ -206,9 +206,27 @@ pub struct BranchView {
     pub error: Option<String>,
     /// The orbit at the current Omega (once every branch has arrived).
     pub response: Response,
+    /// The plot's RMS range (see [`BranchView::rescale`]).
+    pub rms_bounds: [f64; 2],
 }
 
 impl BranchView {
+    /// The plot's RMS range: that of the branches, but no higher than twice the map's largest
+    /// marched RMS `map_high` when the map has any (a branch climbing towards an instability
+    /// would flatten the rest). Worked out when a branch or a map cell arrives.
+    pub fn rescale(&mut self, map_high: Option<f64>) {
+        let cap = match map_high {
+            Some(hi) if hi > 0.0 => 2.0 * hi,
+            _ => f64::INFINITY,
+        };
+        let rms = self
+            .branches
+            .iter()
+            .flat_map(|b| b.points.iter().map(|p| p.rms[0]));
+        let [lo, hi] = super::panes::padded_range(rms.map(|v| v.min(cap)));
+        self.rms_bounds = [lo.max(0.0), hi];
+    }
+
     /// The orbit at `omega` read off the branches, `rms` (the settled RMS of stage I, if
     /// known) picking among several stable ones. Nothing is said until every branch has
     /// arrived: a switched branch arriving later may hold the stable orbit.
@@ -246,6 +264,12 @@ pub struct Results {
 }
 
 impl Results {
+    /// The branch view's scale again (after a branch or a map cell arrived).
+    pub fn rescale_branch(&mut self) {
+        let map_high = self.map.layers.first().and_then(|l| l.range).map(|r| r[1]);
+        self.branch.rescale(map_high);
+    }
+
     /// The settled RMS of stage I at the operating point, once known.
     pub fn settled_rms(&self) -> Option<f64> {
         match &self.point {

@@ -651,7 +651,8 @@ fn receive(s: &mut State, report: Report) -> Effects {
             fx |= sweep_finished(s);
         }
         Report::Map(MapMsg::Cell { generation, cell }) if generation == g.map => {
-            s.results.map.insert(&cell)
+            s.results.map.insert(&cell);
+            s.results.rescale_branch();
         }
         Report::Map(MapMsg::Done { generation }) if generation == g.map => {
             s.results.map.complete = true
@@ -661,7 +662,8 @@ fn receive(s: &mut State, report: Report) -> Effects {
             s.results.map.complete = true;
         }
         Report::Branch(BranchMsg::Branch { generation, branch }) if generation == g.branch => {
-            s.results.branch.branches.push(branch)
+            s.results.branch.branches.push(branch);
+            s.results.rescale_branch();
         }
         Report::Branch(BranchMsg::Done { generation }) if generation == g.branch => {
             s.results.branch.complete = true;

@@ -10,7 +10,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::canvas::{Canvas, Context, Line as Segment};
 use ratatui::widgets::{Paragraph, Wrap};
 
-use super::{fmt_axis, inner, note, padded_range, pane_block, title_width, waiting_note};
+use super::{fmt_axis, inner, note, pane_block, title_width, waiting_note};
 use crate::orbit::continuation::{BifurcationKind, Branch};
 use crate::tui::state::State;
 use crate::tui::text::fit_title;
@@ -100,8 +100,7 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) {
     let [labels, canvas] =
         Layout::horizontal([Constraint::Length(LABEL_WIDTH), Constraint::Fill(1)]).areas(plot);
     let x = [bv.range[0].min(bv.range[1]), bv.range[0].max(bv.range[1])];
-    let map_range = s.results.map.layers.first().and_then(|l| l.range);
-    let y = rms_bounds(&bv.branches, map_range);
+    let y = bv.rms_bounds;
     let omega = s.study.op.omega;
     let branches = bv.branches.clone();
     let rows = canvas.height;
@@ -222,19 +221,4 @@ fn cursor(ctx: &mut Context, omega: f64, y: [f64; 2], rows: u16, th: &Theme) {
         let v = y[1] - (r as f64 + 0.5) / rows.max(1) as f64 * (y[1] - y[0]);
         ctx.print(omega, v, Span::styled(CURSOR, th.dim()));
     }
-}
-
-/// RMS range of the plot: that of the branches, but no higher than twice the map's largest
-/// marched RMS when the map has any (a branch climbing towards an instability would flatten
-/// the rest).
-fn rms_bounds(branches: &[std::sync::Arc<Branch>], map: Option<[f64; 2]>) -> [f64; 2] {
-    let cap = match map {
-        Some([_, hi]) if hi > 0.0 => 2.0 * hi,
-        _ => f64::INFINITY,
-    };
-    let rms = branches
-        .iter()
-        .flat_map(|b| b.points.iter().map(|p| p.rms[0]));
-    let [lo, hi] = padded_range(rms.map(|v| v.min(cap)));
-    [lo.max(0.0), hi]
 }
