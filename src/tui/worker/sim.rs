@@ -3,10 +3,11 @@
 //!
 //! A job starts from the static equilibrium (as `steady_state` does). The transient and the
 //! first record window (`SolveSettings::window`, whole system periods) run at full speed in
-//! chunks of whole mesh cycles, so the first measurement is the one `gearphase simulate` prints
-//! for the same settings. After that the response is played back at [`PLAYBACK_RATE`] cycles
-//! per second (the steady state repeats, so there is nothing new to compute fast), re-measured
-//! each record window, and a paused worker blocks on its command channel (no CPU).
+//! chunks of whole mesh cycles, so the first measurement is the one the marching
+//! `steady_state` returns for the same settings. After that the response is played back at
+//! [`PLAYBACK_RATE`] cycles per second, re-measured each record window (the spectrum), and a
+//! paused worker blocks on its command channel (no CPU). The status bar's verdict is not this
+//! worker's: it is the library's steady state ([`super::point`]).
 
 use std::collections::VecDeque;
 use std::sync::Arc;
