@@ -16,22 +16,16 @@ fail() {
     screen >&2 || true
     exit 1
 }
-# wait_for TEXT [SECONDS]: poll the screen until TEXT appears
-wait_for() {
-    local text=$1 limit=${2:-30} i
+# poll F|E PATTERN SECONDS: poll the screen until grep -F (text) or -E (regex) finds PATTERN
+poll() {
+    local how=$1 pattern=$2 limit=$3 i
     for ((i = 0; i < limit * 10; i++)); do
-        if screen | grep -qF -- "$text"; then return 0; fi
+        if screen | grep -q"$how" -- "$pattern"; then return 0; fi
         sleep 0.1
     done
-    fail "did not see '$text' within ${limit}s"
+    fail "did not see '$pattern' within ${limit}s"
 }
-# wait_match REGEX [SECONDS]: poll the screen until a line matches the extended REGEX
-wait_match() {
-    local re=$1 limit=${2:-30} i
-    for ((i = 0; i < limit * 10; i++)); do
-        if screen | grep -qE -- "$re"; then return 0; fi
-        sleep 0.1
-    done
-    fail "did not see /$re/ within ${limit}s"
-}
+# wait_for TEXT [SECONDS], wait_match REGEX [SECONDS]
+wait_for() { poll F "$1" "${2:-30}"; }
+wait_match() { poll E "$1" "${2:-30}"; }
 keys() { T send-keys -t "$SESSION" "$@"; }

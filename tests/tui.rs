@@ -867,6 +867,20 @@ fn circular_distance(a: f64, b: f64, range: f64) -> f64 {
     d.min(range - d)
 }
 
+/// The library's phase sweep of `n` points at the dashboard's model and Omega 0.8.
+fn library_sweep(a: &Dash, n: usize, settings: &SolveSettings) -> gearphase::sweep::PhaseSweep {
+    phase_sweep(
+        &a.s.study.model,
+        0.8,
+        n,
+        SWEEP_TOLERANCE,
+        settings,
+        &AtomicBool::new(false),
+        &|_: &GridCell, _: usize, _: usize| {},
+    )
+    .unwrap()
+}
+
 fn finished_sweep(a: &mut Dash, sweep: gearphase::sweep::PhaseSweep) {
     let g = a.s.results.generation.sweep;
     a.report(Report::Sweep(SweepMsg::Done {
@@ -889,16 +903,7 @@ fn the_rms_pane_lists_the_optimal_phases_of_the_sweep() {
         ..quick()
     };
     let n = 12;
-    let sweep = phase_sweep(
-        &a.s.study.model,
-        0.8,
-        n,
-        SWEEP_TOLERANCE,
-        &settings,
-        &AtomicBool::new(false),
-        &|_: &GridCell, _: usize, _: usize| {},
-    )
-    .unwrap();
+    let sweep = library_sweep(&a, n, &settings);
     let range = a.s.study.model.phasing.phase_range();
     let step = range / n as f64;
     let th = a.s.view.theme;
@@ -1309,16 +1314,7 @@ fn refusal_is_shown_in_the_status_area_with_the_text_in_its_box() {
 #[test]
 fn clicks_on_the_rms_curve_and_the_map_move_the_operating_point() {
     let mut a = app("ratio1");
-    let sweep = phase_sweep(
-        &a.s.study.model,
-        0.8,
-        4,
-        SWEEP_TOLERANCE,
-        &quick(),
-        &AtomicBool::new(false),
-        &|_: &GridCell, _: usize, _: usize| {},
-    )
-    .unwrap();
+    let sweep = library_sweep(&a, 4, &quick());
     finished_sweep(&mut a, sweep);
     let _ = a.screen(120, 40);
     let r = a.hits.rms_plot.expect("rms plot drawn");
@@ -1605,16 +1601,7 @@ fn branch_view_says_it_is_computing_and_a_new_phase_replaces_the_branch() {
     let s = a.screen(120, 40);
     assert!(s.contains("computed once the phase sweep is done"), "{s}");
     let g = a.s.results.generation.sweep;
-    let sweep = phase_sweep(
-        &a.s.study.model,
-        0.8,
-        4,
-        SWEEP_TOLERANCE,
-        &quick(),
-        &AtomicBool::new(false),
-        &|_: &GridCell, _: usize, _: usize| {},
-    )
-    .unwrap();
+    let sweep = library_sweep(&a, 4, &quick());
     a.report(Report::Sweep(SweepMsg::Done {
         generation: g,
         pass: 1,

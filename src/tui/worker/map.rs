@@ -9,7 +9,7 @@ use std::time::Duration;
 
 use crossbeam_channel::Sender;
 
-use crate::sweep::{Budget, GridCell, SweepPlan, run_grid};
+use crate::sweep::{GridCell, run_grid};
 use crate::{Model, OperatingPoint, SolveSettings};
 
 use super::{Cancel, Latest, Report, SweepBusy, deliver, spawn_worker};
@@ -55,18 +55,11 @@ pub fn spawn(jobs: &Latest<MapJob>, out: Sender<Report>, busy: SweepBusy) -> Joi
     })
 }
 
-/// The library's price of the map before anything is allocated for it, the rule the command
-/// line's sweeps apply (`sweep::Budget`, time and memory): over it, the map is refused and the
-/// pane says why. The one place the map asks; a finer cost model answers here.
+/// The library's price of the map before anything is allocated for it (see
+/// [`super::admit`]): over it, the map is refused and the pane says why.
 pub fn admit(job: &MapJob) -> crate::Result<()> {
-    let plan = SweepPlan {
-        omegas: job.omegas.clone(),
-        phases: job.phases.clone(),
-        mode: crate::sweep::Mode::Independent,
-    };
-    let period = job.model.phasing.system_period_cycles();
-    let rate = job.model.fastest_rate();
-    Budget::estimate(&plan, &job.settings, period, pool_threads(), rate).check(false)
+    let (omegas, phases) = (job.omegas.clone(), job.phases.clone());
+    super::admit(&job.model, omegas, phases, &job.settings, pool_threads())
 }
 
 fn run(job: &MapJob, out: &Sender<Report>, busy: &SweepBusy) {

@@ -135,6 +135,27 @@ pub(crate) fn spawn_named(name: &str, body: impl FnOnce() + Send + 'static) -> J
         .unwrap_or_else(|e| panic!("spawn the {name} thread: {e}"))
 }
 
+/// The library's price of `omegas x phases` steady states of `model` on `threads` workers, the
+/// rule the command line's sweeps apply before they allocate anything (`sweep::Budget`, time
+/// and memory): `Err` with its message when the grid is over it. The one place the sweep and
+/// map workers ask; a finer cost model answers here.
+pub(crate) fn admit(
+    model: &crate::Model,
+    omegas: Vec<f64>,
+    phases: Vec<f64>,
+    settings: &crate::SolveSettings,
+    threads: usize,
+) -> crate::Result<()> {
+    use crate::sweep::{Budget, Mode, SweepPlan};
+    let plan = SweepPlan {
+        omegas,
+        phases,
+        mode: Mode::Independent,
+    };
+    let period = model.phasing.system_period_cycles();
+    Budget::estimate(&plan, settings, period, threads, model.fastest_rate()).check(false)
+}
+
 /// Send a message that must not be lost (a result) without blocking forever: retry while the
 /// UI is busy, give up when the job is cancelled or the UI has gone.
 pub(crate) fn deliver(tx: &Sender<Report>, msg: Report, cancel: &Cancel) -> bool {

@@ -8,7 +8,7 @@ use std::thread::JoinHandle;
 
 use crossbeam_channel::Sender;
 
-use crate::sweep::{Budget, GridCell, PhaseSweep, SweepPlan, phase_sweep};
+use crate::sweep::{GridCell, PhaseSweep, phase_sweep};
 use crate::{Model, SolveSettings};
 
 use super::{Cancel, Latest, Report, SweepBusy, deliver, spawn_worker};
@@ -62,24 +62,11 @@ pub fn spawn(jobs: &Latest<SweepJob>, out: Sender<Report>, busy: SweepBusy) -> J
     })
 }
 
-/// The library's price of the job's passes, the rule the command line's sweeps apply before
-/// they allocate anything (`sweep::Budget`): over it, the job is refused with its message.
+/// The library's price of the job's passes (see [`super::admit`]).
 pub fn admit(job: &SweepJob) -> crate::Result<()> {
-    let plan = SweepPlan {
-        omegas: vec![job.omega],
-        phases: vec![0.0; job.passes.iter().sum::<usize>().max(1)],
-        mode: crate::sweep::Mode::Independent,
-    };
-    let period = job.model.phasing.system_period_cycles();
+    let phases = vec![0.0; job.passes.iter().sum::<usize>().max(1)];
     let threads = rayon::current_num_threads();
-    Budget::estimate(
-        &plan,
-        &job.settings,
-        period,
-        threads,
-        job.model.fastest_rate(),
-    )
-    .check(false)
+    super::admit(&job.model, vec![job.omega], phases, &job.settings, threads)
 }
 
 /// Run the job's passes and send every cell and pass (nothing more once it is cancelled).
