@@ -685,7 +685,8 @@ fn receive(s: &mut State, report: Report) -> Effects {
                     s.study.saved = m.job.params.clone();
                     s.view.info(text);
                 }
-                Err(e) => s.view.refuse(format!("export failed: {e}")),
+                // what was missing, or why a file could not be written
+                Err(e) => s.view.refuse(e),
             }
         }
         // a report of an older generation: its inputs have changed since
