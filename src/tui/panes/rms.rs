@@ -31,6 +31,8 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) -> Option<Rec
     let sw = &s.results.sweep;
     let progress = if sw.error.is_some() {
         "failed".to_string()
+    } else if s.study.building.is_some() {
+        "waits for the model".to_string()
     } else if sw.complete {
         format!("{} points", sw.result.as_ref().map_or(0, |r| r.phase.len()))
     } else {

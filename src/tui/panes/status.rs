@@ -155,12 +155,14 @@ pub fn render(f: &mut Frame, area: Rect, s: &State) {
     pieces.extend(live_pieces(s));
     pieces.extend(point_pieces(s));
     pieces.extend(worth_piece(s));
-    let (full, short) = s.results.branch.response.text();
-    pieces.push(Piece::new(
-        vec![Span::raw(format!(" · {full}"))],
-        vec![Span::raw(format!(" · {short}"))],
-        Part::Orbit,
-    ));
+    if s.study.building.is_none() {
+        let (full, short) = s.results.branch.response.text();
+        pieces.push(Piece::new(
+            vec![Span::raw(format!(" · {full}"))],
+            vec![Span::raw(format!(" · {short}"))],
+            Part::Orbit,
+        ));
+    }
     let mut lines = vec![fit(lead, pieces, area.width as usize)];
     let style = match &s.view.message {
         Some(m) if m.error => th.error(),
@@ -182,7 +184,10 @@ pub fn render(f: &mut Frame, area: Rect, s: &State) {
 fn sweep_piece(s: &State) -> Piece<'static> {
     let th = &s.view.theme;
     let sw = &s.results.sweep;
-    let mut sweep = if sw.complete {
+    let mut sweep = if s.study.building.is_some() {
+        // nothing runs until the new gear set's model is built (the sim piece says so)
+        Piece::new(Vec::new(), Vec::new(), Part::Sweep)
+    } else if sw.complete {
         let done = vec![Span::styled(" · sweep done", th.dim())];
         match (sw.took, &sw.error) {
             (_, Some(_)) => {
@@ -218,6 +223,9 @@ fn sweep_piece(s: &State) -> Piece<'static> {
 fn map_piece(s: &State) -> Piece<'static> {
     let th = &s.view.theme;
     let map = &s.results.map;
+    if s.study.building.is_some() {
+        return Piece::new(Vec::new(), Vec::new(), Part::Map);
+    }
     if map.error.is_some() {
         let failed = vec![Span::styled(" · map refused", th.error())];
         return Piece::new(failed, Vec::new(), Part::Map);
