@@ -17,6 +17,7 @@ use crate::units::{Speed, Units};
 use crate::{OperatingPoint, SolveSettings};
 
 use super::study::{MapRange, Study};
+use super::text::error_text;
 
 /// One row of the Parameters pane.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -218,7 +219,7 @@ impl Field {
                 let omega = match t.parse::<f64>() {
                     Ok(v) => v,
                     Err(_) => {
-                        let speed: Speed = t.parse().map_err(|e: crate::Error| e.to_string())?;
+                        let speed: Speed = t.parse().map_err(|e: crate::Error| error_text(&e))?;
                         Units::of(&study.model).omega(speed)
                     }
                 };
@@ -287,14 +288,14 @@ fn cycle(k: usize, dir: i32, n: usize) -> usize {
 /// point's own rule, then the steps, time and memory limits every run checks before it starts
 /// (`solve::cost::check_run`, as `gearphase simulate` does).
 pub fn check_point(study: &Study, op: OperatingPoint) -> Result<OperatingPoint, String> {
-    op.validate().map_err(|e| e.to_string())?;
-    crate::solve::cost::check_run(&study.model, op, &study.settings).map_err(|e| e.to_string())?;
+    op.validate().map_err(|e| error_text(&e))?;
+    crate::solve::cost::check_run(&study.model, op, &study.settings).map_err(|e| error_text(&e))?;
     Ok(op)
 }
 
 /// A gear set within the library's ranges; its model is built on the model worker.
 fn check_params(q: GearTrainParams) -> Result<Proposal, String> {
-    q.validate().map_err(|e| e.to_string())?;
+    q.validate().map_err(|e| error_text(&e))?;
     Ok(Proposal::Params(Box::new(q)))
 }
 
@@ -310,7 +311,7 @@ fn with_steady(study: &Study, steady: Steady) -> Result<Proposal, String> {
         steady,
         ..study.settings.clone()
     };
-    s.validate().map_err(|e| e.to_string())?;
+    s.validate().map_err(|e| error_text(&e))?;
     Ok(Proposal::Settings(s))
 }
 

@@ -1,7 +1,14 @@
 //! Text that fits: lines broken at spaces, titles shortened by leaving out whole pieces, so no
-//! message or title is ever cut in the middle of a word.
+//! message or title is ever cut in the middle of a word; and the dashboard's words for a
+//! library error.
 
 use ratatui::text::{Line, Span};
+
+/// A library error as the dashboard shows it: the one place its refusals are worded, so the
+/// library's hints can be said in the dashboard's own terms (its rows and keys).
+pub fn error_text(e: &crate::Error) -> String {
+    e.to_string()
+}
 
 /// `text` broken at spaces into rows at most `width` columns wide; later rows are indented
 /// by `indent` spaces. Only a single word longer than a row is broken.

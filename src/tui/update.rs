@@ -551,7 +551,7 @@ fn load_preset(s: &mut State, i: usize) -> Effects {
             rebuild(s, p, building)
         }
         Err(e) => {
-            s.view.refuse(e.to_string());
+            s.view.refuse(super::text::error_text(&e));
             Effects::default()
         }
     }

@@ -16,6 +16,7 @@ use crate::orbit::continuation::{
 use crate::{Model, OperatingPoint, SolveSettings, steady_state};
 
 use super::{Cancel, Latest, Report, deliver, spawn_worker};
+use crate::tui::text::error_text;
 
 /// One branch computation.
 #[derive(Debug, Clone)]
@@ -66,7 +67,11 @@ pub fn run(job: &BranchJob, out: &Sender<Report>) {
     let marched = match steady_state(&job.model, start, &job.settings) {
         Ok(m) => m,
         Err(e) => {
-            let msg = failed(format!("march to Omega {}: {e}", job.range[0]));
+            let msg = failed(format!(
+                "march to Omega {}: {}",
+                job.range[0],
+                error_text(&e)
+            ));
             deliver(out, msg, &job.cancel);
             return;
         }
@@ -86,6 +91,7 @@ pub fn run(job: &BranchJob, out: &Sender<Report>) {
     ) {
         Ok(b) => Arc::new(b),
         Err(e) => {
+            // (an orbit error: its own words)
             let msg = failed(format!("no orbit at Omega {}: {e}", job.range[0]));
             deliver(out, msg, &job.cancel);
             return;

@@ -13,6 +13,7 @@ use crate::sweep::{GridCell, run_grid};
 use crate::{Model, OperatingPoint, SolveSettings};
 
 use super::{Cancel, Latest, Report, SweepBusy, deliver, spawn_worker};
+use crate::tui::text::error_text;
 
 /// One map: `omegas x phases`, cells in Omega-major order (index = io * phases + ip).
 #[derive(Debug, Clone)]
@@ -70,7 +71,7 @@ fn run(job: &MapJob, out: &Sender<Report>, busy: &SweepBusy) {
         })
     };
     if let Err(e) = admit(job) {
-        deliver(out, failed(e.to_string()), &job.cancel);
+        deliver(out, failed(error_text(&e)), &job.cancel);
         return;
     }
     let points: Vec<OperatingPoint> = job
@@ -102,7 +103,7 @@ fn run(job: &MapJob, out: &Sender<Report>, busy: &SweepBusy) {
         Ok(_) => Report::Map(MapMsg::Done {
             generation: job.generation,
         }),
-        Err(e) => failed(e.to_string()),
+        Err(e) => failed(error_text(&e)),
     };
     deliver(out, msg, &job.cancel);
 }

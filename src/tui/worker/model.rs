@@ -12,6 +12,7 @@ use crossbeam_channel::Sender;
 use super::{Cancel, Latest, Report, deliver, spawn_worker};
 use crate::params::GearTrainParams;
 use crate::report::Theory;
+use crate::tui::text::error_text;
 use crate::{Model, OperatingPoint, SolveSettings};
 
 /// One gear set to build, with the request id the UI gave it.
@@ -59,7 +60,7 @@ pub fn spawn(jobs: &Latest<ModelJob>, out: Sender<Report>) -> JoinHandle<()> {
     let jobs = jobs.jobs();
     spawn_worker("model", out.clone(), move || {
         while let Ok(job) = jobs.recv() {
-            let result = Built::new(&job.params).map_err(|e| e.to_string());
+            let result = Built::new(&job.params).map_err(|e| error_text(&e));
             let msg = Report::Model(ModelMsg { id: job.id, result });
             if !deliver(&out, msg, &Cancel::new()) {
                 return;

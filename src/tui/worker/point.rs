@@ -14,6 +14,7 @@ use super::{Cancel, Latest, Report, deliver, spawn_worker};
 use crate::measure::{SteadyVerdict, steady_verdict};
 use crate::orbit::{SteadyOutcome, steady_state_with};
 use crate::solve::cancel::watching;
+use crate::tui::text::error_text;
 use crate::{Model, OperatingPoint, SolveSettings};
 
 #[derive(Debug, Clone)]
@@ -56,7 +57,7 @@ pub fn spawn(jobs: &Latest<PointJob>, out: Sender<Report>) -> JoinHandle<()> {
                     let verdict = steady_verdict(&outcome.state);
                     Arc::new(Settled { outcome, verdict })
                 })
-                .map_err(|e| e.to_string());
+                .map_err(|e| error_text(&e));
             let msg = Report::Point(PointMsg {
                 generation: job.generation,
                 result,

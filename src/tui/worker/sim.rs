@@ -22,6 +22,7 @@ use crate::measure::{Recorder, Spectrum, SpectrumAnalyzer, SteadyState, TimeSeri
 use crate::solve::cancel::watching;
 use crate::solve::{Half, Observer, Segment, Simulation};
 use crate::tui::stage::{self, STAGES};
+use crate::tui::text::error_text;
 use crate::{Model, OperatingPoint, SolveSettings};
 
 /// Samples per stage-I cycle kept for the time-response view.
@@ -282,7 +283,7 @@ fn run(
     };
     let mut sim = match Simulation::new(model, job.op, &job.settings) {
         Ok(s) => s,
-        Err(e) => return fail(frame, e.to_string(), frames),
+        Err(e) => return fail(frame, error_text(&e), frames),
     };
     let period = sim.period();
     let (transient, record) = job.settings.window(period);
@@ -355,7 +356,7 @@ fn run(
         if let Err(e) = result {
             frame.cycles = sim.state.c;
             frame.history = Arc::new(sampler.history.iter().copied().collect());
-            return fail(frame, e.to_string(), frames);
+            return fail(frame, error_text(&e), frames);
         }
         if let Some((start, _)) = &recorder
             && sim.state.c >= (start + record) as f64 - 1e-9

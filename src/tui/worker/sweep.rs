@@ -12,6 +12,7 @@ use crate::sweep::{GridCell, PhaseSweep, phase_sweep};
 use crate::{Model, SolveSettings};
 
 use super::{Cancel, Latest, Report, SweepBusy, deliver, spawn_worker};
+use crate::tui::text::error_text;
 
 /// One phase sweep.
 #[derive(Debug, Clone)]
@@ -78,7 +79,7 @@ pub fn run(job: &SweepJob, out: &Sender<Report>) {
         })
     };
     if let Err(e) = admit(job) {
-        deliver(out, failed(e.to_string()), &job.cancel);
+        deliver(out, failed(error_text(&e)), &job.cancel);
         return;
     }
     for (pass, &points) in job.passes.iter().enumerate() {
@@ -113,7 +114,7 @@ pub fn run(job: &SweepJob, out: &Sender<Report>) {
                 };
                 (Report::Sweep(done), false)
             }
-            Err(e) => (failed(e.to_string()), true),
+            Err(e) => (failed(error_text(&e)), true),
         };
         if !deliver(out, msg, &job.cancel) || stop {
             return;
