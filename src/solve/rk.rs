@@ -90,7 +90,9 @@ pub struct RkEngine<'m> {
     steps_per_cycle: f64,
 }
 
+/// A step's segment, its times from the start of its system period `base` (absolute).
 struct RkSegment<'a> {
+    base: f64,
     c0: f64,
     c1: f64,
     y0: [f64; 6],
@@ -105,10 +107,10 @@ struct RkSegment<'a> {
 
 impl Segment for RkSegment<'_> {
     fn start(&self) -> f64 {
-        self.c0
+        self.base + self.c0
     }
     fn end(&self) -> f64 {
-        self.c1
+        self.base + self.c1
     }
     fn contact(&self) -> [Contact; 2] {
         self.contact
@@ -122,7 +124,7 @@ impl Segment for RkSegment<'_> {
         if h <= 0.0 {
             return self.y1;
         }
-        let t = ((c - self.c0) / h).clamp(0.0, 1.0);
+        let t = ((c - self.base - self.c0) / h).clamp(0.0, 1.0);
         let ht = h * self.dtau_dc;
         let (t2, t3) = (t * t, t * t * t);
         let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
@@ -219,11 +221,13 @@ impl<'m> RkEngine<'m> {
     }
 
     /// Advance `state` to `c_end` (inside one piece, constant `kappa`), locating crossings.
+    /// Times from the start of the period, `base`.
     fn step_to(
         &self,
         state: &mut SimState,
         c_end: f64,
         kappa: Stiff,
+        base: f64,
         obs: &mut Option<&mut dyn Observer>,
     ) -> Result<()> {
         let mut events = 0;
@@ -234,10 +238,10 @@ impl<'m> RkEngine<'m> {
             }
             let k1 = self.deriv(&state.y, state.c, kappa, state.contact);
             let y1 = self.rk4(&state.y, &k1, state.c, h, kappa, state.contact);
-            check_finite(&y1, state.c + h, self.dtau_dc)?;
+            check_finite(&y1, base + c_end, self.dtau_dc)?;
             let end = self.regions(&y1, c_end);
             if end == state.contact || events >= MAX_EVENTS_PER_STEP {
-                self.emit(obs, state, &k1, c_end, y1, kappa);
+                self.emit(obs, state, &k1, (base, c_end), y1, kappa);
                 state.y = y1;
                 state.c = c_end;
                 state.contact = end;
@@ -268,7 +272,7 @@ impl<'m> RkEngine<'m> {
             let (hstar, j, next) = best.expect("a changed region has a crossing");
             let c_star = state.c + hstar;
             let y_star = self.rk4(&state.y, &k1, state.c, hstar, kappa, state.contact);
-            self.emit(obs, state, &k1, c_star, y_star, kappa);
+            self.emit(obs, state, &k1, (base, c_star), y_star, kappa);
             state.y = y_star;
             state.c = c_star;
             state.contact[j] = next;
@@ -276,17 +280,19 @@ impl<'m> RkEngine<'m> {
         }
     }
 
+    /// The step from `state` to `(y1, c1)`, `c1` and the state's time from `base`.
     fn emit(
         &self,
         obs: &mut Option<&mut dyn Observer>,
         state: &SimState,
         k1: &[f64; 6],
-        c1: f64,
+        (base, c1): (f64, f64),
         y1: [f64; 6],
         kappa: Stiff,
     ) {
         if let Some(o) = obs.as_deref_mut() {
             let seg = RkSegment {
+                base,
                 c0: state.c,
                 c1,
                 y0: state.y,
@@ -310,7 +316,8 @@ impl RkEngine<'_> {
         if self.model.curve.is_none() {
             return Stiff::Level(p.kappa);
         }
-        let mid = stretch.period_start + 0.5 * (p.start + p.end);
+        // in the stretch's own time (from its period start), as the steps are taken
+        let mid = 0.5 * (p.start + p.end);
         let base = [
             mid.floor(),
             (self.sched.ratio * mid + self.sched.phase).floor(),
@@ -336,23 +343,33 @@ impl Propagator for RkEngine<'_> {
     ) -> Result<()> {
         let mut cursor = self.sched.cursor(state.c, c_end);
         while let Some(stretch) = cursor.next(&self.sched) {
-            let len = stretch.end - state.c;
+            // stepped in time from the period start, the same arithmetic in every period
+            let mut local = SimState {
+                c: stretch.local_start,
+                ..*state
+            };
+            let len = stretch.local_end - local.c;
             if len > 0.0 {
                 let n = (len * self.steps_per_cycle - 1e-9).ceil().max(1.0) as usize;
-                let c0 = state.c;
+                let c0 = local.c;
                 let kappa = self.piece_stiffness(&stretch);
+                let base = stretch.period_start;
                 for k in 1..=n {
                     if k % cancel::POLL_EVERY as usize == 0 && cancel::requested() {
                         return Err(Error::Cancelled);
                     }
                     let target = if k == n {
-                        stretch.end
+                        stretch.local_end
                     } else {
                         c0 + len * k as f64 / n as f64
                     };
-                    self.step_to(state, target, kappa, &mut obs)?;
+                    self.step_to(&mut local, target, kappa, base, &mut obs)?;
                 }
             }
+            *state = SimState {
+                c: stretch.end,
+                ..local
+            };
         }
         Ok(())
     }

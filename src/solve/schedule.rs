@@ -100,12 +100,20 @@ impl MeshSchedule {
 }
 
 /// One stretch of a run: the part of piece `index` (of the period starting at `period_start`)
-/// that the run crosses, ending at `end` (absolute stage-I cycles); `last` on the run's end.
+/// that the run crosses, from `local_start` to `local_end` in cycles from the period start (exact:
+/// a piece's own bounds, or the run's start or end less the period start), ending at `end`
+/// (absolute stage-I cycles); `last` on the run's end.
+///
+/// The local times keep every system period on the same arithmetic: in absolute cycles a time
+/// carries the round-off of its magnitude (2e-9 cycles at 1e7), and an engine stepping on
+/// absolute times drifts as a run grows (docs/engine.md, "The same answer at any run length").
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Stretch {
     pub index: usize,
     pub piece: Piece,
     pub period_start: f64,
+    pub local_start: f64,
+    pub local_end: f64,
     pub end: f64,
     pub last: bool,
 }
@@ -115,8 +123,11 @@ pub struct Stretch {
 /// can mutate itself between steps: call [`PieceCursor::next`] with the schedule.
 #[derive(Debug, Clone, Copy)]
 pub struct PieceCursor {
+    /// The current period's index (a whole number, exact in `f64`).
     period_index: f64,
     index: usize,
+    /// Where the next stretch starts, in cycles from its period's start.
+    local_start: f64,
     c_end: f64,
     done: bool,
 }
@@ -124,13 +135,28 @@ pub struct PieceCursor {
 impl MeshSchedule {
     /// A cursor over the pieces between `c_start` and `c_end` (empty when `c_start >= c_end`).
     pub fn cursor(&self, c_start: f64, c_end: f64) -> PieceCursor {
-        let p = (c_start / self.period).floor();
+        let (p, local) = self.split(c_start);
         PieceCursor {
             period_index: p,
-            index: self.piece_index(c_start - p * self.period),
+            index: self.piece_index(local),
+            local_start: local,
             c_end,
             done: c_start >= c_end,
         }
+    }
+
+    /// `c` (stage-I cycles) as a whole number of periods `p` and the time into the
+    /// period, `c - p N` in `[0, N)`. The difference is exact (`c` and `p N` are within a
+    /// period of each other), so the time into the period is `c`'s own, however long the run.
+    pub fn split(&self, c: f64) -> (f64, f64) {
+        let mut p = (c / self.period).floor();
+        // the quotient's rounding can put `c` a hair outside the period it names
+        if c - p * self.period < 0.0 {
+            p -= 1.0;
+        } else if c - p * self.period >= self.period {
+            p += 1.0;
+        }
+        (p, c - p * self.period)
     }
 }
 
@@ -142,23 +168,28 @@ impl PieceCursor {
         }
         let piece = sched.pieces[self.index];
         let period_start = self.period_index * sched.period;
-        let piece_end = period_start + piece.end;
-        let end = if piece_end >= self.c_end - 1e-12 {
-            self.c_end
-        } else {
-            piece_end
-        };
+        // exact (`c_end` lies in or after this period)
+        let local_c_end = self.c_end - period_start;
+        let last = piece.end >= local_c_end - 1e-12;
         let stretch = Stretch {
             index: self.index,
             piece,
             period_start,
-            end,
-            last: end == self.c_end,
+            local_start: self.local_start,
+            local_end: if last { local_c_end } else { piece.end },
+            end: if last {
+                self.c_end
+            } else {
+                period_start + piece.end
+            },
+            last,
         };
-        self.done = stretch.last;
+        self.done = last;
         self.index += 1;
+        self.local_start = piece.end;
         if self.index == sched.pieces.len() {
             self.index = 0;
+            self.local_start = 0.0;
             self.period_index += 1.0;
         }
         Some(stretch)

@@ -158,11 +158,12 @@ impl<const N: usize> Open<N> {
     }
 }
 
-/// The piece being advanced: its plan, its substep grid in absolute cycles (from `t0` to
-/// `end`), where this advance stops, its stiffness, and whether the closed-form RMS's
-/// integrals are accumulated (an observer and `RmsMethod::Exact`).
+/// The piece being advanced: its plan, its substep grid in cycles from the start of its period
+/// `base` (from `t0` to `end`), where this advance stops, its stiffness, and whether the
+/// closed-form RMS's integrals are accumulated (an observer and `RmsMethod::Exact`).
 struct PieceRun {
     plan: PiecePlan,
+    base: f64,
     t0: f64,
     end: f64,
     seg_end: f64,
@@ -195,8 +196,8 @@ impl PieceRun {
     }
 }
 
-/// Where a time stands on the substep grid: on a grid point (to 1e-9 of a substep), and the
-/// index of the next grid point after it.
+/// Where a time stands on the substep grid: on a grid point (to 1e-9 of a substep, or set to
+/// one), and the index of the next grid point after it.
 #[derive(Clone, Copy)]
 struct GridCursor {
     aligned: bool,
@@ -204,11 +205,15 @@ struct GridCursor {
 }
 
 impl GridCursor {
-    /// The cursor at grid position `pos` (`pos >= -0.5`).
+    /// The cursor at time `c` of `run` (not before its piece). A time the engine set to a grid
+    /// point is on it even where the round-off of its position exceeds 1e-9 of a substep (a
+    /// substep of a few ulps of the time, at a very small Omega): taken as off the grid, it
+    /// would step to the point it is on, and stall.
     #[inline(always)]
-    fn at(pos: f64) -> Self {
+    fn at(run: &PieceRun, c: f64) -> Self {
+        let pos = run.pos(c);
         let k = round::nearest(pos);
-        let aligned = (pos - k).abs() <= 1e-9;
+        let aligned = (pos - k).abs() <= 1e-9 || c == run.grid_point(k);
         let next = if aligned { k + 1.0 } else { round::ceil(pos) };
         GridCursor { aligned, next }
     }
@@ -429,7 +434,8 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         }
     }
 
-    /// The augmented state of `(c, y)`.
+    /// The augmented state of `(c, y)`, `c` in the system period (or absolute: the same mesh
+    /// states, less exactly).
     fn augment(&self, c: f64, y: &[f64; 6]) -> Vector<N> {
         self.shared.lti.augment(y, self.sched.mesh_states(c))
     }
@@ -457,6 +463,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         let whole =
             open.c == run.t0 && c1 == run.grid_point(run.plan.substeps as f64) && slot != EMPTY;
         let seg = ExactSegment {
+            base: run.base,
             c0: open.c,
             c1,
             z0: open.z,
@@ -482,9 +489,10 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         self.stats.exponentials += seg.built.get() as u64;
     }
 
-    /// Advance from `state` (inside piece `i` of the period starting at `base`) to `seg_end`,
-    /// at most the piece end: whole substeps by `glide` while it can, else one step at a time
-    /// to the next grid point, crossing the earliest exit on the way.
+    /// Advance from `state` (inside piece `i` of the period starting at `base`, its time `c`
+    /// counted from there) to `seg_end` (also from there), at most the piece end: whole
+    /// substeps by `glide` while it can, else one step at a time to the next grid point,
+    /// crossing the earliest exit on the way.
     fn advance_piece(
         &mut self,
         i: usize,
@@ -497,8 +505,9 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         let piece = self.sched.pieces[i];
         let run = PieceRun {
             plan: self.plan[i],
-            t0: base + piece.start,
-            end: base + piece.end,
+            base,
+            t0: piece.start,
+            end: piece.end,
             seg_end,
             kappa: piece.kappa,
             integrate: obs.is_some() && self.shared.exact_rms,
@@ -520,7 +529,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             if cancel::requested() {
                 break;
             }
-            let at = GridCursor::at(run.pos(walk.state.c));
+            let at = GridCursor::at(&run, walk.state.c);
             let glide = at.aligned && !run.integrate && walk.events == 0 && walk.pending.is_none();
             if glide && run.within(at.next) && !self.glide_on(obs, &run, at.next, &mut walk) {
                 continue;
@@ -565,7 +574,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         let (state, z) = (&mut *walk.state, &mut *walk.z);
         let len = (target - state.c) * self.shared.dtau_dc;
         // (a crossing within 1e-9 of a grid point counts as on it, as in the loop)
-        if len > 0.0 && !GridCursor::at(run.pos(state.c)).aligned {
+        if len > 0.0 && !GridCursor::at(run, state.c).aligned {
             let s = state_index(run.plan.level, state.contact);
             let zb = self.reach(s, z, len);
             if !self.any_suspect(s, state.contact, z, &zb, len) {
@@ -975,16 +984,21 @@ impl<const N: usize> ExactEngine<'_, N> {
         c_end: f64,
         obs: &mut Option<&mut dyn Observer>,
     ) -> Result<()> {
-        let mut z = self.augment(state.c, &state.y);
         let mut cursor = self.sched.cursor(state.c, c_end);
+        let mut z = self.augment(self.sched.split(state.c).1, &state.y);
         while let Some(stretch) = cursor.next(&self.sched) {
-            if stretch.end > state.c {
+            // stepped in time from the period start, the same arithmetic in every period
+            let mut local = SimState {
+                c: stretch.local_start,
+                ..*state
+            };
+            if stretch.local_end > local.c {
                 self.advance_piece(
                     stretch.index,
                     stretch.period_start,
-                    state,
+                    &mut local,
                     &mut z,
-                    stretch.end,
+                    stretch.local_end,
                     obs,
                 );
                 if cancel::requested() {
@@ -992,11 +1006,12 @@ impl<const N: usize> ExactEngine<'_, N> {
                 }
             }
             state.c = stretch.end;
+            state.contact = local.contact;
             state.y = physical(&z);
             check_finite(&state.y, state.c, self.shared.dtau_dc)?;
             if N == WITH_TE && !stretch.last {
                 // re-phase the oscillators from the clock, so they never drift
-                z = self.augment(state.c, &state.y);
+                z = self.augment(stretch.local_end, &state.y);
             }
         }
         Ok(())

@@ -1,4 +1,9 @@
 //! Dense output of the exact engine: `z(c) = e^{A (c - c0)} z0` on one segment.
+//!
+//! The segment keeps its times from the start of its system period (`base`), as the engine
+//! steps: an absolute time is taken there exactly (`c - base`, two numbers within a period of
+//! each other), so the offset of a sample from the segment start has the round-off of a time
+//! within one period, however far into the run the period is.
 
 use std::cell::{Cell, RefCell};
 
@@ -18,6 +23,9 @@ use crate::solve::round;
 /// (`SampleTable`); an offset off that grid is bridged by the power series (exact to
 /// round-off, `|A t| <= 1`).
 pub struct ExactSegment<'a, const N: usize> {
+    /// The start of the system period, absolute stage-I cycles (a whole number of periods).
+    pub base: f64,
+    /// Start and end in cycles from `base`.
     pub c0: f64,
     pub c1: f64,
     pub z0: Vector<N>,
@@ -45,7 +53,7 @@ pub struct ExactSegment<'a, const N: usize> {
     pub per_sample: f64,
     pub dtau_dc: f64,
     pub integrals: Option<SegmentIntegrals>,
-    /// Last point evaluated, to chain the next sample from it.
+    /// Last point evaluated (from `base`), to chain the next sample from it.
     pub memo: Cell<(f64, Vector<N>)>,
 }
 
@@ -58,8 +66,9 @@ impl<const N: usize> ExactSegment<'_, N> {
         table
     }
 
+    /// The state at absolute time `c`.
     fn z_at(&self, c: f64) -> Vector<N> {
-        let c = c.clamp(self.c0, self.c1);
+        let c = (c - self.base).clamp(self.c0, self.c1);
         let (cm, zm) = self.memo.get();
         let (cb, mut z) = if cm <= c {
             (cm, zm)
@@ -93,10 +102,10 @@ impl<const N: usize> ExactSegment<'_, N> {
 
 impl<const N: usize> Segment for ExactSegment<'_, N> {
     fn start(&self) -> f64 {
-        self.c0
+        self.base + self.c0
     }
     fn end(&self) -> f64 {
-        self.c1
+        self.base + self.c1
     }
     fn contact(&self) -> [Contact; 2] {
         self.contact
