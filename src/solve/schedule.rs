@@ -224,4 +224,57 @@ mod tests {
         assert!(count > 2 * s.pieces.len());
         assert!(s.cursor(5.0, 5.0).next(&s).is_none());
     }
+
+    /// Each stretch's times from its period start are exact: the run's own start and end less
+    /// the period start, else the piece's bounds, whatever the period's index.
+    #[test]
+    fn stretches_carry_their_times_from_the_period_start_exactly() {
+        let model = Model::new(&GearTrainParams::preset("ratio2").unwrap()).unwrap();
+        let s = MeshSchedule::new(&model, 0.013);
+        let n = s.period;
+        for base in [0.0, 1e7 * n, 2f64.powi(40) * n] {
+            let (c0, c1) = (base + 3.3, base + 61.7);
+            let mut cursor = s.cursor(c0, c1);
+            let mut first = true;
+            while let Some(st) = cursor.next(&s) {
+                let want_start = if first {
+                    c0 - st.period_start
+                } else {
+                    st.piece.start
+                };
+                assert_eq!(st.local_start, want_start);
+                if st.last {
+                    assert_eq!(st.local_end, c1 - st.period_start);
+                    assert_eq!(st.end, c1);
+                } else {
+                    assert_eq!(st.local_end, st.piece.end);
+                }
+                assert_eq!(st.period_start % n, 0.0);
+                first = false;
+            }
+        }
+    }
+
+    /// `split` names the period a time is in, even a hair before a period boundary where the
+    /// quotient rounds up, and the time into it is exact.
+    #[test]
+    fn split_puts_a_time_in_its_period_exactly() {
+        let model = Model::new(&GearTrainParams::preset("ratio2").unwrap()).unwrap();
+        let s = MeshSchedule::new(&model, 0.0);
+        let n = s.period;
+        for k in [1.0, 3.0, 1e7, 123_456_789.0] {
+            let boundary = k * n;
+            for c in [
+                boundary,
+                boundary.next_down(),
+                boundary.next_up(),
+                boundary + 0.5,
+            ] {
+                let (p, local) = s.split(c);
+                assert!((0.0..n).contains(&local), "{c}: {p} {local}");
+                assert_eq!(p * n + local, c);
+                assert_eq!(p.fract(), 0.0);
+            }
+        }
+    }
 }

@@ -1024,3 +1024,44 @@ impl<const N: usize> ExactEngine<'_, N> {
         self.plan.iter().map(|p| p.substeps as f64).sum::<f64>() / self.sched.period
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A piece whose substeps are a few ulps of its time (a very small Omega in a long period):
+    /// a grid point's recomputed position is off by more than 1e-9 of a substep, yet the time
+    /// the engine set there is on the grid and steps to the next point (taken as off it, the
+    /// step would be to the point it is on: nothing left, and the piece's rest skipped).
+    #[test]
+    fn a_time_set_to_a_grid_point_is_on_it_however_small_the_substep() {
+        let hc = 1e-7;
+        let run = PieceRun {
+            plan: PiecePlan {
+                level: 0,
+                substeps: 1000,
+                h: 1.0,
+                hc,
+                inv_hc: 1.0 / hc,
+                class: 0,
+            },
+            base: 0.0,
+            t0: 20.0,
+            end: 20.0 + 1000.0 * hc,
+            seg_end: 20.0 + 1000.0 * hc,
+            kappa: [1.0; 2],
+            integrate: false,
+        };
+        let mut off = 0;
+        for k in 1..1000 {
+            let c = run.grid_point(k as f64);
+            let pos = run.pos(c);
+            off += ((pos - k as f64).abs() > 1e-9) as u32;
+            let at = GridCursor::at(&run, c);
+            assert!(at.aligned, "grid point {k} at position {pos}");
+            assert_eq!(at.next, k as f64 + 1.0);
+        }
+        // the case arises: most points' positions are off by more than the tolerance
+        assert!(off > 500, "{off}");
+    }
+}

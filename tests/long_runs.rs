@@ -1,0 +1,177 @@
+//! The same answer at any run length (docs/engine.md, "The same answer at any run length").
+//!
+//! The mesh schedule repeats every system period, so the flow over a period does not depend on
+//! which period it is: a state carried over `k` periods from the start of period 0 and from
+//! the start of period 10^7 must end the same. That symmetry is the independent truth here;
+//! the engines once broke it by stepping on absolute times, whose round-off grows with the run
+//! (ratio1 at Omega 0.8 drifted to another response past about 6e5 cycles).
+
+use std::time::Instant;
+
+use gearphase::measure::{Recorder, section_mismatch};
+use gearphase::model::Contact;
+use gearphase::solve::{Engine, SimState, Simulation};
+use gearphase::{GearTrainParams, Model, OperatingPoint, SolveSettings, steady_state};
+
+fn model(preset: &str, edit: impl FnOnce(&mut GearTrainParams)) -> Model {
+    let mut p = GearTrainParams::load(preset).unwrap();
+    edit(&mut p);
+    Model::new(&p).unwrap()
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+/// A state on the settled response of `model` at `op` (the start of a system period).
+fn settled(model: &Model, op: OperatingPoint) -> [f64; 6] {
+    let st = SolveSettings {
+        transient_cycles: 3000,
+        ..SolveSettings::default()
+    };
+    steady_state(model, op, &st).unwrap().poincare[0]
+}
+
+/// A simulation in state `y` at the start of system period `start_period`.
+fn at_period<'m>(
+    model: &'m Model,
+    op: OperatingPoint,
+    settings: &SolveSettings,
+    y: [f64; 6],
+    start_period: f64,
+) -> Simulation<'m> {
+    let mut sim = Simulation::new(model, op, settings).unwrap();
+    let e = model.transmission_error(sim.engine.schedule().mesh_states(0.0));
+    sim.state = SimState {
+        c: start_period * sim.period() as f64,
+        y,
+        contact: [
+            Contact::of(y[0] - e[0], model.beta[0]),
+            Contact::of(y[2] - e[1], model.beta[1]),
+        ],
+    };
+    sim
+}
+
+/// The check: ratio1 at Omega 0.8 marched through 2,000,000 transient cycles gives the
+/// 300-cycle answer (RMS 0.524885, period 4). It gave 0.388445 when the engine stepped on
+/// absolute times. (About 6 s of marching in a release build.)
+#[test]
+fn ratio1_after_two_million_transient_cycles_equals_the_300_cycle_answer() {
+    let m = model("ratio1", |_| {});
+    let op = OperatingPoint::new(0.8, 0.0);
+    let short = steady_state(&m, op, &SolveSettings::default()).unwrap();
+    let long_settings = SolveSettings {
+        transient_cycles: 2_000_000,
+        ..SolveSettings::default()
+    };
+    let t = Instant::now();
+    let long = steady_state(&m, op, &long_settings).unwrap();
+    eprintln!(
+        "2e6 cycles in {:.1} s: rms {:?} against {:?}",
+        t.elapsed().as_secs_f64(),
+        long.rms,
+        short.rms
+    );
+    for j in 0..2 {
+        assert!(
+            rel(long.rms[j], short.rms[j]) < 1e-9,
+            "stage {}: {} vs {}",
+            j + 1,
+            long.rms[j],
+            short.rms[j]
+        );
+    }
+    assert!(long.periodic);
+    let mismatch = section_mismatch(&long.poincare, 2);
+    assert!(mismatch.iter().all(|&d| d < 1e-12), "{mismatch:?}");
+}
+
+/// The mechanism: both engines carry a state over `k` system periods to the same bits from
+/// period 0 and from period 10^7 (1.9e-9 cycles of round-off in an absolute time there), with
+/// and without transmission error (the exact engine's oscillators are phased from the clock).
+/// Before, the exact engine's states differed by 0.7 (ratio1) and RK's by 2e-8.
+#[test]
+fn a_state_carried_over_k_periods_does_not_depend_on_where_the_run_is() {
+    let cases = [
+        ("ratio1", model("ratio1", |_| {}), 0.8, 0.0),
+        ("ratio2", model("ratio2", |_| {}), 0.74, 0.013),
+        (
+            "ratio1 with transmission error",
+            model("ratio1", |p| p.te_amplitude_mm = [0.005, 0.003]),
+            0.8,
+            0.0,
+        ),
+    ];
+    for (name, m, omega, phase) in &cases {
+        let op = OperatingPoint::new(*omega, *phase);
+        let y0 = settled(m, op);
+        for engine in [Engine::Exact, Engine::Rk] {
+            let st = SolveSettings {
+                engine,
+                ..SolveSettings::default()
+            };
+            let end = |start: f64| {
+                let mut sim = at_period(m, op, &st, y0, start);
+                let periods = if engine == Engine::Rk { 4.0 } else { 20.0 };
+                let c_end = (start + periods) * sim.period() as f64;
+                sim.advance_to(c_end, None).unwrap();
+                assert_eq!(sim.state.c, c_end);
+                (sim.state.y, sim.state.contact)
+            };
+            let first = end(0.0);
+            for start in [1e3, 1e5, 1e7] {
+                assert_eq!(
+                    end(start),
+                    first,
+                    "{name}, {engine:?}, from period {start:e}"
+                );
+            }
+        }
+    }
+}
+
+/// The dashboard's live stream (`Simulation::advance_to` in chunks of whole cycles, then of
+/// a third of a cycle, with a recorder over whole system periods) 2^24 cycles into a run
+/// records what a run from the start records: the RMS and the Poincare section to round-off.
+/// At that time ratio1's stream diverged before.
+#[test]
+fn the_live_stream_does_not_drift_far_into_a_run() {
+    let m = model("ratio1", |_| {});
+    let op = OperatingPoint::new(0.8, 0.0);
+    let st = SolveSettings::default();
+    let y0 = settled(&m, op);
+    let record = |start_period: f64| {
+        let mut sim = at_period(&m, op, &st, y0, start_period);
+        let n = sim.period();
+        let start = sim.state.c;
+        let cycles = 100 * n as u64;
+        let mut rec = Recorder::new(&m, op, start, cycles, n, &st);
+        let (mut c, mut k) = (start, 0);
+        let end = start + cycles as f64;
+        while c < end {
+            // whole cycles as the dashboard computes, then playback's fractions
+            c = (c + [4.0, 4.0, 1.0 / 3.0, 0.33][k % 4]).min(end);
+            sim.advance_to(c, Some(&mut rec)).unwrap();
+            k += 1;
+        }
+        rec.finish(sim.state, start as u64)
+    };
+    let near = record(0.0);
+    let far = record(2f64.powi(23));
+    for j in 0..2 {
+        assert!(
+            rel(far.rms[j], near.rms[j]) < 1e-12,
+            "stage {}: {} vs {}",
+            j + 1,
+            far.rms[j],
+            near.rms[j]
+        );
+    }
+    assert_eq!(far.poincare.len(), near.poincare.len());
+    for (a, b) in far.poincare.iter().zip(&near.poincare) {
+        for i in 0..6 {
+            assert!((a[i] - b[i]).abs() < 1e-12, "{a:?} vs {b:?}");
+        }
+    }
+}
