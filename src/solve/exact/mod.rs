@@ -81,8 +81,22 @@ struct PiecePlan {
     h: f64,
     hc: f64,
     inv_hc: f64,
+    /// How far from a grid point (in substeps) a time still counts as on it ([`on_grid`]).
+    on_grid: f64,
     /// Index of `(h, level)` among the distinct substep lengths and levels.
     class: usize,
+}
+
+/// How far from a grid point (in substeps of `hc` cycles) a time in a period of `period`
+/// cycles counts as on it: 1e-9 of a substep, or the round-off of a grid point's position
+/// where that is more (a substep of a few ulps of the time, at a very small Omega in a long
+/// period). Below that round-off a grid point the engine stepped to could be taken as
+/// before it: the step would be to the point it is on, nothing would be left, and the rest
+/// of the piece would be skipped.
+fn on_grid(period: f64, hc: f64) -> f64 {
+    // a position `(c - t0) / hc` with `c` and `t0` in the period is off by under 2 ulps of
+    // the period (the sum `t0 + k hc`, its product and the difference), in cycles
+    1e-9f64.max(4.0 * f64::EPSILON * period / hc)
 }
 
 /// Counters of the work done (for the benchmark's events-per-cycle figures).
@@ -196,8 +210,8 @@ impl PieceRun {
     }
 }
 
-/// Where a time stands on the substep grid: on a grid point (to 1e-9 of a substep, or set to
-/// one), and the index of the next grid point after it.
+/// Where a time stands on the substep grid: on a grid point (to [`on_grid`]), and the index of
+/// the next grid point after it.
 #[derive(Clone, Copy)]
 struct GridCursor {
     aligned: bool,
@@ -205,15 +219,12 @@ struct GridCursor {
 }
 
 impl GridCursor {
-    /// The cursor at time `c` of `run` (not before its piece). A time the engine set to a grid
-    /// point is on it even where the round-off of its position exceeds 1e-9 of a substep (a
-    /// substep of a few ulps of the time, at a very small Omega): taken as off the grid, it
-    /// would step to the point it is on, and stall.
+    /// The cursor at time `c` of `run` (not before its piece).
     #[inline(always)]
     fn at(run: &PieceRun, c: f64) -> Self {
         let pos = run.pos(c);
         let k = round::nearest(pos);
-        let aligned = (pos - k).abs() <= 1e-9 || c == run.grid_point(k);
+        let aligned = (pos - k).abs() <= run.plan.on_grid;
         let next = if aligned { k + 1.0 } else { round::ceil(pos) };
         GridCursor { aligned, next }
     }
@@ -344,6 +355,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                     h,
                     hc: h / dtau_dc,
                     inv_hc: dtau_dc / h,
+                    on_grid: on_grid(sched.period, h / dtau_dc),
                     class,
                 }
             })
@@ -573,7 +585,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         self.cross(obs, run, walk, x);
         let (state, z) = (&mut *walk.state, &mut *walk.z);
         let len = (target - state.c) * self.shared.dtau_dc;
-        // (a crossing within 1e-9 of a grid point counts as on it, as in the loop)
+        // (a crossing within `on_grid` of a grid point counts as on it, as in the loop)
         if len > 0.0 && !GridCursor::at(run, state.c).aligned {
             let s = state_index(run.plan.level, state.contact);
             let zb = self.reach(s, z, len);
@@ -988,25 +1000,24 @@ impl<const N: usize> ExactEngine<'_, N> {
         let mut z = self.augment(self.sched.split(state.c).1, &state.y);
         while let Some(stretch) = cursor.next(&self.sched) {
             // stepped in time from the period start, the same arithmetic in every period
-            let mut local = SimState {
-                c: stretch.local_start,
-                ..*state
-            };
-            if stretch.local_end > local.c {
+            state.c = stretch.local_start;
+            if stretch.local_end > state.c {
                 self.advance_piece(
                     stretch.index,
                     stretch.period_start,
-                    &mut local,
+                    state,
                     &mut z,
                     stretch.local_end,
                     obs,
                 );
                 if cancel::requested() {
+                    // where it stopped, in absolute time
+                    state.c += stretch.period_start;
+                    state.y = physical(&z);
                     return Err(Error::Cancelled);
                 }
             }
             state.c = stretch.end;
-            state.contact = local.contact;
             state.y = physical(&z);
             check_finite(&state.y, state.c, self.shared.dtau_dc)?;
             if N == WITH_TE && !stretch.last {
@@ -1035,7 +1046,7 @@ mod tests {
     /// step would be to the point it is on: nothing left, and the piece's rest skipped).
     #[test]
     fn a_time_set_to_a_grid_point_is_on_it_however_small_the_substep() {
-        let hc = 1e-7;
+        let (hc, period) = (1e-7, 25.0);
         let run = PieceRun {
             plan: PiecePlan {
                 level: 0,
@@ -1043,6 +1054,7 @@ mod tests {
                 h: 1.0,
                 hc,
                 inv_hc: 1.0 / hc,
+                on_grid: on_grid(period, hc),
                 class: 0,
             },
             base: 0.0,
