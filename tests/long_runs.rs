@@ -19,8 +19,18 @@ fn model(preset: &str, edit: impl FnOnce(&mut GearTrainParams)) -> Model {
     Model::new(&p).unwrap()
 }
 
-fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs()
+/// Both stages' RMS `a` within `tol` (relative) of `b`.
+fn assert_rms_close(a: [f64; 2], b: [f64; 2], tol: f64) {
+    for j in 0..2 {
+        let rel = (a[j] - b[j]).abs() / b[j].abs();
+        assert!(
+            rel < tol,
+            "stage {}: {} vs {} ({rel:.1e})",
+            j + 1,
+            a[j],
+            b[j]
+        );
+    }
 }
 
 /// A state on the settled response of `model` at `op` (the start of a system period).
@@ -73,15 +83,7 @@ fn ratio1_after_two_million_transient_cycles_equals_the_300_cycle_answer() {
         long.rms,
         short.rms
     );
-    for j in 0..2 {
-        assert!(
-            rel(long.rms[j], short.rms[j]) < 1e-9,
-            "stage {}: {} vs {}",
-            j + 1,
-            long.rms[j],
-            short.rms[j]
-        );
-    }
+    assert_rms_close(long.rms, short.rms, 1e-9);
     assert!(long.periodic);
     let mismatch = section_mismatch(&long.poincare, 2);
     assert!(mismatch.iter().all(|&d| d < 1e-12), "{mismatch:?}");
@@ -159,15 +161,7 @@ fn the_live_stream_does_not_drift_far_into_a_run() {
     };
     let near = record(0.0);
     let far = record(2f64.powi(23));
-    for j in 0..2 {
-        assert!(
-            rel(far.rms[j], near.rms[j]) < 1e-12,
-            "stage {}: {} vs {}",
-            j + 1,
-            far.rms[j],
-            near.rms[j]
-        );
-    }
+    assert_rms_close(far.rms, near.rms, 1e-12);
     assert_eq!(far.poincare.len(), near.poincare.len());
     for (a, b) in far.poincare.iter().zip(&near.poincare) {
         for i in 0..6 {
