@@ -348,28 +348,44 @@ impl Propagator for RkEngine<'_> {
                 c: stretch.local_start,
                 ..*state
             };
-            let len = stretch.local_end - local.c;
-            if len > 0.0 {
-                let n = (len * self.steps_per_cycle - 1e-9).ceil().max(1.0) as usize;
-                let c0 = local.c;
-                let kappa = self.piece_stiffness(&stretch);
-                let base = stretch.period_start;
-                for k in 1..=n {
-                    if k % cancel::POLL_EVERY as usize == 0 && cancel::requested() {
-                        return Err(Error::Cancelled);
-                    }
-                    let target = if k == n {
-                        stretch.local_end
-                    } else {
-                        c0 + len * k as f64 / n as f64
-                    };
-                    self.step_to(&mut local, target, kappa, base, &mut obs)?;
-                }
-            }
-            *state = SimState {
-                c: stretch.end,
-                ..local
+            let done = self.advance_stretch(&mut local, &stretch, &mut obs);
+            // the end, or where a failed run stopped, in absolute time
+            let c = match done {
+                Ok(()) => stretch.end,
+                Err(_) => stretch.period_start + local.c,
             };
+            *state = SimState { c, ..local };
+            done?;
+        }
+        Ok(())
+    }
+}
+
+impl RkEngine<'_> {
+    /// Advance `local` (its time from the period start) over `stretch` in equal steps.
+    fn advance_stretch(
+        &self,
+        local: &mut SimState,
+        stretch: &Stretch,
+        obs: &mut Option<&mut dyn Observer>,
+    ) -> Result<()> {
+        let len = stretch.local_end - local.c;
+        if len <= 0.0 {
+            return Ok(());
+        }
+        let n = (len * self.steps_per_cycle - 1e-9).ceil().max(1.0) as usize;
+        let c0 = local.c;
+        let kappa = self.piece_stiffness(stretch);
+        for k in 1..=n {
+            if k % cancel::POLL_EVERY as usize == 0 && cancel::requested() {
+                return Err(Error::Cancelled);
+            }
+            let target = if k == n {
+                stretch.local_end
+            } else {
+                c0 + len * k as f64 / n as f64
+            };
+            self.step_to(local, target, kappa, stretch.period_start, obs)?;
         }
         Ok(())
     }
