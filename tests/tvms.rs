@@ -37,21 +37,23 @@ fn rel(a: f64, b: f64) -> f64 {
 /// The RMS values the code printed before `--tvms` existed (the rectangular wave only), for
 /// both engines, both RMS methods, the transmission error and another stiffness method:
 /// `--tvms rect` and the default reproduce them bit for bit (JSON prints the shortest
-/// round-trip decimal, so equal decimals are equal doubles).
+/// round-trip decimal, so equal decimals are equal doubles). Taken again when the engines came
+/// to step in time from the period start (docs/engine.md, "The same answer at any run
+/// length"), which moved them by 1.5e-13 relative at most.
 #[test]
 fn rect_reproduces_the_numbers_from_before_bit_for_bit() {
     let cases: [(&[&str], [f64; 2]); 5] = [
         (
             &["--preset", "ratio1"],
-            [0.5248851261701826, 0.2957116989606492],
+            [0.5248851261702031, 0.2957116989606357],
         ),
         (
             &["--preset", "ratio2", "--phase", "0.013", "--omega", "1.3"],
-            [0.17530730197960903, 0.12563259208744504],
+            [0.17530730197960984, 0.12563259208744515],
         ),
         (
             &["--preset", "ratio3", "--omega", "0.55", "--rms", "exact"],
-            [0.17303773429666683, 0.18926565831713638],
+            [0.17303773429669345, 0.1892656583171292],
         ),
         (
             &[
@@ -62,11 +64,11 @@ fn rect_reproduces_the_numbers_from_before_bit_for_bit() {
                 "--te-amplitude-mm",
                 "0.01",
             ],
-            [0.17094448455205663, 0.3704410327313616],
+            [0.1709444845520607, 0.37044103273136847],
         ),
         (
             &["--preset", "ratio1", "--engine", "rk"],
-            [0.5248851264968192, 0.2957116976562688],
+            [0.5248851264968192, 0.29571169765627053],
         ),
     ];
     for (args, want) in cases {
