@@ -90,9 +90,10 @@ fn ratio1_after_two_million_transient_cycles_equals_the_300_cycle_answer() {
 }
 
 /// The mechanism: both engines carry a state over `k` system periods to the same bits from
-/// period 0 and from period 10^7 (1.9e-9 cycles of round-off in an absolute time there), with
-/// and without transmission error (the exact engine's oscillators are phased from the clock).
-/// Before, the exact engine's states differed by 0.7 (ratio1) and RK's by 2e-8.
+/// period 0 and from period 10^7 (where an ulp of the absolute time is 3.7e-9 cycles for
+/// ratio1), with and without transmission error (the exact engine's oscillators are phased
+/// from the clock).
+/// Before, from period 10^7 the exact engine's ratio1 state differed by 2.9 and RK's by 2.4e-8.
 #[test]
 fn a_state_carried_over_k_periods_does_not_depend_on_where_the_run_is() {
     let cases = [
@@ -136,7 +137,7 @@ fn a_state_carried_over_k_periods_does_not_depend_on_where_the_run_is() {
 /// The dashboard's live stream (`Simulation::advance_to` in chunks of whole cycles, then of
 /// a third of a cycle, with a recorder over whole system periods) 2^24 cycles into a run
 /// records what a run from the start records: the RMS and the Poincare section to round-off.
-/// At that time ratio1's stream diverged before.
+/// There ratio1's stream recorded an RMS u1' of 0.411 instead of 0.525 before.
 #[test]
 fn the_live_stream_does_not_drift_far_into_a_run() {
     let m = model("ratio1", |_| {});
