@@ -81,8 +81,22 @@ struct PiecePlan {
     h: f64,
     hc: f64,
     inv_hc: f64,
+    /// How far from a grid point (in substeps) a time still counts as on it ([`on_grid`]).
+    on_grid: f64,
     /// Index of `(h, level)` among the distinct substep lengths and levels.
     class: usize,
+}
+
+/// How far from a grid point (in substeps of `hc` cycles) a time in a period of `period`
+/// cycles counts as on it: 1e-9 of a substep, or the round-off of a grid point's position
+/// where that is more (a substep of a few ulps of the time, at a very small Omega in a long
+/// period). Below that round-off a grid point the engine stepped to could be taken as
+/// before it: the step would be to the point it is on, nothing would be left, and the rest
+/// of the piece would be skipped.
+fn on_grid(period: f64, hc: f64) -> f64 {
+    // a position `(c - t0) / hc` with `c` and `t0` in the period is off by under 2 ulps of
+    // the period (the sum `t0 + k hc`, its product and the difference), in cycles
+    1e-9f64.max(4.0 * f64::EPSILON * period / hc)
 }
 
 /// Counters of the work done (for the benchmark's events-per-cycle figures).
@@ -158,11 +172,12 @@ impl<const N: usize> Open<N> {
     }
 }
 
-/// The piece being advanced: its plan, its substep grid in absolute cycles (from `t0` to
-/// `end`), where this advance stops, its stiffness, and whether the closed-form RMS's
-/// integrals are accumulated (an observer and `RmsMethod::Exact`).
+/// The piece being advanced: its plan, its substep grid in cycles from the start of its period
+/// `base` (from `t0` to `end`), where this advance stops, its stiffness, and whether the
+/// closed-form RMS's integrals are accumulated (an observer and `RmsMethod::Exact`).
 struct PieceRun {
     plan: PiecePlan,
+    base: f64,
     t0: f64,
     end: f64,
     seg_end: f64,
@@ -195,8 +210,8 @@ impl PieceRun {
     }
 }
 
-/// Where a time stands on the substep grid: on a grid point (to 1e-9 of a substep), and the
-/// index of the next grid point after it.
+/// Where a time stands on the substep grid: on a grid point (to [`on_grid`]), and the index of
+/// the next grid point after it.
 #[derive(Clone, Copy)]
 struct GridCursor {
     aligned: bool,
@@ -204,11 +219,12 @@ struct GridCursor {
 }
 
 impl GridCursor {
-    /// The cursor at grid position `pos` (`pos >= -0.5`).
+    /// The cursor at time `c` of `run` (not before its piece).
     #[inline(always)]
-    fn at(pos: f64) -> Self {
+    fn at(run: &PieceRun, c: f64) -> Self {
+        let pos = run.pos(c);
         let k = round::nearest(pos);
-        let aligned = (pos - k).abs() <= 1e-9;
+        let aligned = (pos - k).abs() <= run.plan.on_grid;
         let next = if aligned { k + 1.0 } else { round::ceil(pos) };
         GridCursor { aligned, next }
     }
@@ -339,6 +355,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                     h,
                     hc: h / dtau_dc,
                     inv_hc: dtau_dc / h,
+                    on_grid: on_grid(sched.period, h / dtau_dc),
                     class,
                 }
             })
@@ -429,7 +446,8 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         }
     }
 
-    /// The augmented state of `(c, y)`.
+    /// The augmented state of `(c, y)`, `c` in the system period (or absolute: the same mesh
+    /// states, less exactly).
     fn augment(&self, c: f64, y: &[f64; 6]) -> Vector<N> {
         self.shared.lti.augment(y, self.sched.mesh_states(c))
     }
@@ -457,6 +475,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         let whole =
             open.c == run.t0 && c1 == run.grid_point(run.plan.substeps as f64) && slot != EMPTY;
         let seg = ExactSegment {
+            base: run.base,
             c0: open.c,
             c1,
             z0: open.z,
@@ -482,9 +501,10 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         self.stats.exponentials += seg.built.get() as u64;
     }
 
-    /// Advance from `state` (inside piece `i` of the period starting at `base`) to `seg_end`,
-    /// at most the piece end: whole substeps by `glide` while it can, else one step at a time
-    /// to the next grid point, crossing the earliest exit on the way.
+    /// Advance from `state` (inside piece `i` of the period starting at `base`, its time `c`
+    /// counted from there) to `seg_end` (also from there), at most the piece end: whole
+    /// substeps by `glide` while it can, else one step at a time to the next grid point,
+    /// crossing the earliest exit on the way.
     fn advance_piece(
         &mut self,
         i: usize,
@@ -497,8 +517,9 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         let piece = self.sched.pieces[i];
         let run = PieceRun {
             plan: self.plan[i],
-            t0: base + piece.start,
-            end: base + piece.end,
+            base,
+            t0: piece.start,
+            end: piece.end,
             seg_end,
             kappa: piece.kappa,
             integrate: obs.is_some() && self.shared.exact_rms,
@@ -520,7 +541,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             if cancel::requested() {
                 break;
             }
-            let at = GridCursor::at(run.pos(walk.state.c));
+            let at = GridCursor::at(&run, walk.state.c);
             let glide = at.aligned && !run.integrate && walk.events == 0 && walk.pending.is_none();
             if glide && run.within(at.next) && !self.glide_on(obs, &run, at.next, &mut walk) {
                 continue;
@@ -564,8 +585,8 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         self.cross(obs, run, walk, x);
         let (state, z) = (&mut *walk.state, &mut *walk.z);
         let len = (target - state.c) * self.shared.dtau_dc;
-        // (a crossing within 1e-9 of a grid point counts as on it, as in the loop)
-        if len > 0.0 && !GridCursor::at(run.pos(state.c)).aligned {
+        // (a crossing within `on_grid` of a grid point counts as on it, as in the loop)
+        if len > 0.0 && !GridCursor::at(run, state.c).aligned {
             let s = state_index(run.plan.level, state.contact);
             let zb = self.reach(s, z, len);
             if !self.any_suspect(s, state.contact, z, &zb, len) {
@@ -975,19 +996,24 @@ impl<const N: usize> ExactEngine<'_, N> {
         c_end: f64,
         obs: &mut Option<&mut dyn Observer>,
     ) -> Result<()> {
-        let mut z = self.augment(state.c, &state.y);
         let mut cursor = self.sched.cursor(state.c, c_end);
+        let mut z = self.augment(self.sched.split(state.c).1, &state.y);
         while let Some(stretch) = cursor.next(&self.sched) {
-            if stretch.end > state.c {
+            // stepped in time from the period start, the same arithmetic in every period
+            state.c = stretch.local_start;
+            if stretch.local_end > state.c {
                 self.advance_piece(
                     stretch.index,
                     stretch.period_start,
                     state,
                     &mut z,
-                    stretch.end,
+                    stretch.local_end,
                     obs,
                 );
                 if cancel::requested() {
+                    // where it stopped, in absolute time
+                    state.c += stretch.period_start;
+                    state.y = physical(&z);
                     return Err(Error::Cancelled);
                 }
             }
@@ -996,7 +1022,7 @@ impl<const N: usize> ExactEngine<'_, N> {
             check_finite(&state.y, state.c, self.shared.dtau_dc)?;
             if N == WITH_TE && !stretch.last {
                 // re-phase the oscillators from the clock, so they never drift
-                z = self.augment(state.c, &state.y);
+                z = self.augment(stretch.local_end, &state.y);
             }
         }
         Ok(())
@@ -1007,5 +1033,47 @@ impl<const N: usize> ExactEngine<'_, N> {
     /// Substeps per stage-I cycle of the plan (for the benchmark).
     pub fn substeps_per_cycle(&self) -> f64 {
         self.plan.iter().map(|p| p.substeps as f64).sum::<f64>() / self.sched.period
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A piece whose substeps are a few ulps of its time (a very small Omega in a long period):
+    /// a grid point's recomputed position is off by more than 1e-9 of a substep, yet the time
+    /// the engine set there is on the grid and steps to the next point (taken as off it, the
+    /// step would be to the point it is on: nothing left, and the piece's rest skipped).
+    #[test]
+    fn a_time_set_to_a_grid_point_is_on_it_however_small_the_substep() {
+        let (hc, period) = (1e-7, 25.0);
+        let run = PieceRun {
+            plan: PiecePlan {
+                level: 0,
+                substeps: 1000,
+                h: 1.0,
+                hc,
+                inv_hc: 1.0 / hc,
+                on_grid: on_grid(period, hc),
+                class: 0,
+            },
+            base: 0.0,
+            t0: 20.0,
+            end: 20.0 + 1000.0 * hc,
+            seg_end: 20.0 + 1000.0 * hc,
+            kappa: [1.0; 2],
+            integrate: false,
+        };
+        let mut off = 0;
+        for k in 1..1000 {
+            let c = run.grid_point(k as f64);
+            let pos = run.pos(c);
+            off += ((pos - k as f64).abs() > 1e-9) as u32;
+            let at = GridCursor::at(&run, c);
+            assert!(at.aligned, "grid point {k} at position {pos}");
+            assert_eq!(at.next, k as f64 + 1.0);
+        }
+        // the case arises: most points' positions are off by more than the tolerance
+        assert!(off > 500, "{off}");
     }
 }
