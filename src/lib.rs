@@ -24,6 +24,7 @@
 //!
 //! `examples/` holds a phase sweep, a custom gear set and an observer of one's own.
 
+pub mod design;
 pub mod error;
 pub mod gear;
 // Output helpers of the binary (atomic files, CSV series); not part of the API.

@@ -25,7 +25,16 @@ impl Journal {
     /// Start the journal at `path` for the run `fingerprint` with the `resumed` rows
     /// (written atomically, replacing an older journal), open for appending.
     pub fn start(path: &Path, fingerprint: &str, resumed: &[SweepRow]) -> Result<Journal> {
-        crate::io::write_atomic(path, |w| write_journal(w, fingerprint, resumed))?;
+        Self::start_with(path, |w| write_journal(w, fingerprint, resumed))
+    }
+
+    /// Start a journal whose first lines `header` writes (atomically, replacing an older
+    /// journal), open for appending: for records other than sweep rows.
+    pub fn start_with(
+        path: &Path,
+        header: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+    ) -> Result<Journal> {
+        crate::io::write_atomic(path, header)?;
         let file = OpenOptions::new()
             .append(true)
             .open(path)
@@ -47,11 +56,16 @@ impl Journal {
     pub fn append(&self, rows: &[SweepRow]) -> bool {
         let mut text = Vec::new();
         write_journal_rows(&mut text, rows).expect("writing to memory");
+        self.append_text(&text)
+    }
+
+    /// Append `text` (whole lines) in one write; false once a write has failed.
+    pub fn append_text(&self, text: &[u8]) -> bool {
         let mut slot = self.file.lock().unwrap_or_else(|e| e.into_inner());
         let Ok(file) = slot.as_mut() else {
             return false;
         };
-        match file.write_all(&text) {
+        match file.write_all(text) {
             Ok(()) => true,
             Err(e) => {
                 *slot = Err(Some(e));
