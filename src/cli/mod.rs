@@ -13,6 +13,7 @@ mod branch_plot;
 mod compare;
 mod compare_branch;
 mod csv_journal;
+mod design;
 mod grid;
 mod optimal;
 mod orbit;
@@ -84,6 +85,10 @@ pub enum Command {
     /// A branch of periodic orbits over Omega (or phi) by continuation, with its bifurcations
     #[command(allow_negative_numbers = true)]
     Branch(branch::BranchArgs),
+    /// Search the tooth sets of a total ratio, each at its best assembly phase for a speed band,
+    /// ranked by vibration; in parts for a cluster (--shard K/N, design merge)
+    #[command(allow_negative_numbers = true)]
+    Design(design::DesignArgs),
     /// Time the exact engine against the Runge-Kutta reference (single run, phase curve, map)
     Bench(bench::BenchArgs),
 }
@@ -109,6 +114,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         None => tui::run(tui::TuiArgs::default_start()),
         #[cfg(not(feature = "tui"))]
         None => simulate::run(simulate::SimulateArgs::default_summary()),
+        Some(Command::Design(a)) => design::run(a),
         Some(Command::Bench(a)) => bench::run(a),
     }
 }

@@ -3,19 +3,22 @@
 //! what survives an assembly error, and whether the best phase reaches other responses from
 //! other starts.
 
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, Ordering};
 
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::objective::{
     BandOptimum, BandTable, Objective, PhaseTolerance, band_optimum, objective_by_phase,
     worst_within,
 };
-use crate::error::Result;
-use crate::measure::Verdict;
+use crate::error::{Error, Result};
+use crate::measure::{SteadyState, Verdict};
 use crate::model::Model;
+use crate::orbit::steady_state_with;
+use crate::solve::cancel::watching;
 use crate::solve::{OperatingPoint, SolveSettings};
-use crate::sweep::{Distinctness, GridCell, Mode, SweepPlan, SweepRow, run_grid, run_sweep};
+use crate::sweep::{Distinctness, GridCell, distinct_states, run_grid, spread_initial_states};
 
 /// How every set of a search is evaluated.
 #[derive(Debug, Clone, PartialEq)]
@@ -47,14 +50,20 @@ pub enum Coexisting {
         omegas: usize,
         objective: f64,
     },
+    /// A start at band point `omega` of the best phase diverged (the library's "unbounded for
+    /// these parameters"): the worse response is unbounded and the set ranks last.
+    Unbounded { starts: usize, omega: f64 },
 }
 
-/// The max and min over phi and the value at the best phase of both responses at one band point.
+/// The max and min over phi and the value at the best phase of both responses at one band point
+/// (from the static equilibrium), and the judged response's worst over the responses the spread
+/// starts reached at the best phase (the value at the best phase when not assessed or unbounded).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct BandPoint {
     pub max: [f64; 2],
     pub min: [f64; 2],
     pub at_best: [f64; 2],
+    pub worse_at_best: f64,
 }
 
 /// What one set does over the band (dimensionless RMS; `wn` gives the physical scales).
@@ -69,7 +78,8 @@ pub struct SetEvaluation {
     /// Best and worst grid phase (responses from the static equilibrium, as `sweep` finds them).
     pub optimum: BandOptimum,
     pub coexisting: Coexisting,
-    /// The assembly error in stage-II mesh cycles, and the worst objective within it.
+    /// The assembly error in stage-II mesh cycles, and the worst objective within it (from the
+    /// static equilibrium, the RMS linear in phi between grid phases).
     pub tolerance_cycles: f64,
     pub objective_within_tolerance: f64,
     pub band: Vec<BandPoint>,
@@ -82,20 +92,23 @@ pub struct SetEvaluation {
 
 impl SetEvaluation {
     /// The objective at the best phase that the ranking uses: over the worse response where
-    /// several coexist, else the grid's.
+    /// several coexist (infinite when one is unbounded), else the grid's.
     pub fn objective(&self) -> f64 {
         match self.coexisting {
             Coexisting::Found { objective, .. } => objective.max(self.optimum.best_value),
+            Coexisting::Unbounded { .. } => f64::INFINITY,
             _ => self.optimum.best_value,
         }
     }
 
-    /// `(worst - objective) / worst` at the best phase.
+    /// What the phase is worth, like for like (every phase's responses from the static
+    /// equilibrium, as the grid has them): `(worst - best) / worst`.
     pub fn reduction(&self) -> f64 {
-        super::objective::reduction(self.optimum.worst_value, self.objective())
+        self.optimum.reduction()
     }
 
-    /// The share of the worst phase's objective that an assembly within the tolerance keeps.
+    /// The share of the worst phase's objective an assembly within the tolerance keeps for
+    /// sure (responses from the static equilibrium).
     pub fn reduction_within_tolerance(&self) -> f64 {
         super::objective::reduction(self.optimum.worst_value, self.objective_within_tolerance)
     }
@@ -148,17 +161,29 @@ pub fn evaluate_cells(
     let optimum = band_optimum(&by_phase);
     let range = model.phasing.phase_range();
     let best_phase = model.phasing.grid(np)[optimum.best];
-    let coexisting = coexisting_at(model, omegas, best_phase, judged, optimum.best, rules, cancel)?;
+    let (coexisting, worse) = coexisting_at(
+        model,
+        omegas,
+        best_phase,
+        judged,
+        optimum.best,
+        rules,
+        cancel,
+    )?;
     let tolerance_cycles = rules.phase_tolerance.cycles(&model.phasing);
     let within = worst_within(rules.objective, judged, range, best_phase, tolerance_cycles);
     let band = (0..omegas.len())
         .map(|io| {
             let row = |j: usize| &rms[j][io * np..(io + 1) * np];
-            let fold = |j: usize, f: fn(f64, f64) -> f64, init| row(j).iter().copied().fold(init, f);
+            let fold =
+                |j: usize, f: fn(f64, f64) -> f64, init| row(j).iter().copied().fold(init, f);
             BandPoint {
                 max: [0, 1].map(|j| fold(j, f64::max, f64::NEG_INFINITY)),
                 min: [0, 1].map(|j| fold(j, f64::min, f64::INFINITY)),
                 at_best: [0, 1].map(|j| row(j)[optimum.best]),
+                worse_at_best: worse
+                    .as_ref()
+                    .map_or(row(rules.stage)[optimum.best], |w| w[io]),
             }
         })
         .collect();
@@ -169,7 +194,7 @@ pub fn evaluate_cells(
             .filter(|(i, c)| c.verdict == v && (!best_only || i % np == optimum.best))
             .count()
     };
-    let mut eval = SetEvaluation {
+    Ok(SetEvaluation {
         omegas: omegas.to_vec(),
         wn: model.wn,
         objective_by_phase: by_phase,
@@ -182,15 +207,14 @@ pub fn evaluate_cells(
         not_periodic: count(Verdict::NotPeriodic, false),
         not_settled_at_best: count(Verdict::NotSettled, true),
         not_periodic_at_best: count(Verdict::NotPeriodic, true),
-    };
-    // an assembly within the tolerance can land on the best phase itself
-    eval.objective_within_tolerance = eval.objective_within_tolerance.max(eval.objective());
-    Ok(eval)
+    })
 }
 
-/// Several starts at every band point of the best phase (the sweep's multi-start, the first
-/// start being the static equilibrium as on the grid): the objective over the worst response at
-/// each point when some point reaches more than one.
+/// Several starts at every band point of the best phase, spread as the sweep's multi-start
+/// spreads them (the first being the grid's own start), each to its steady state, grouped into
+/// distinct responses: the objective over the worst response at each point when some point
+/// reaches more than one; unbounded when a start diverges. With it, the judged response's worst
+/// over the responses at each point.
 fn coexisting_at(
     model: &Model,
     omegas: &[f64],
@@ -199,43 +223,71 @@ fn coexisting_at(
     best: usize,
     rules: &EvalRules,
     cancel: &AtomicBool,
-) -> Result<Coexisting> {
+) -> Result<(Coexisting, Option<Vec<f64>>)> {
     let starts = rules.initial_states;
     if starts <= 1 {
-        return Ok(Coexisting::NotAssessed);
+        return Ok((Coexisting::NotAssessed, None));
     }
-    let plan = SweepPlan {
-        omegas: omegas.to_vec(),
-        phases: vec![phase],
-        mode: Mode::MultiStart {
-            starts,
-            distinct: Distinctness::default(),
-        },
-    };
-    let rows = run_sweep(
-        model,
-        &plan,
-        &rules.settings,
-        Vec::new(),
-        cancel,
-        &|_: &[SweepRow], _: u64, _: u64| {},
-    )?;
+    let base = rules
+        .settings
+        .initial
+        .unwrap_or_else(|| model.static_state());
+    let runs: Vec<(usize, [f64; 6])> = omegas
+        .iter()
+        .enumerate()
+        .flat_map(|(io, &w)| {
+            spread_initial_states(model, base, w, starts)
+                .into_iter()
+                .map(move |y0| (io, y0))
+        })
+        .collect();
+    let states: Vec<Result<SteadyState>> = runs
+        .par_iter()
+        .map(|&(io, y0)| {
+            if cancel.load(Ordering::Relaxed) {
+                return Err(Error::Cancelled);
+            }
+            let settings = SolveSettings {
+                initial: Some(y0),
+                ..rules.settings.clone()
+            };
+            let op = OperatingPoint::new(omegas[io], phase);
+            watching(cancel, || steady_state_with(model, op, &settings)).map(|o| o.state)
+        })
+        .collect();
+    let mut per_point: Vec<Vec<SteadyState>> = vec![Vec::new(); omegas.len()];
+    for (&(io, _), s) in runs.iter().zip(states) {
+        match s {
+            Ok(s) => per_point[io].push(s),
+            Err(Error::Diverged { .. }) => {
+                let unbounded = Coexisting::Unbounded {
+                    starts,
+                    omega: omegas[io],
+                };
+                return Ok((unbounded, None));
+            }
+            Err(e) => return Err(e),
+        }
+    }
     let mut worst: Vec<f64> = (0..omegas.len()).map(|io| judged.at(io, best)).collect();
-    let mut several = vec![false; omegas.len()];
-    for r in &rows {
-        worst[r.i_omega] = worst[r.i_omega].max(r.rms()[rules.stage]);
-        several[r.i_omega] |= r.start > 0;
+    let mut several = 0;
+    for (io, states) in per_point.iter().enumerate() {
+        let distinct = distinct_states(states, &Distinctness::default());
+        several += usize::from(distinct.len() > 1);
+        for (first, _) in distinct {
+            worst[io] = worst[io].max(states[first].rms[rules.stage]);
+        }
     }
-    let omegas_with_several = several.iter().filter(|s| **s).count();
-    Ok(if omegas_with_several == 0 {
+    let found = if several == 0 {
         Coexisting::NotFound { starts }
     } else {
         Coexisting::Found {
             starts,
-            omegas: omegas_with_several,
+            omegas: several,
             objective: rules.objective.of(&worst),
         }
-    })
+    };
+    Ok((found, Some(worst)))
 }
 
 /// A set evaluated, or left out because it cannot enter the top of the ranking.
@@ -243,7 +295,10 @@ fn coexisting_at(
 pub enum Screening {
     Evaluated(SetEvaluation),
     /// After `rows` band points the objective's lower bound already exceeds the threshold.
-    Screened { lower_bound: f64, rows: usize },
+    Screened {
+        lower_bound: f64,
+        rows: usize,
+    },
 }
 
 /// [`evaluate`] one band point at a time, nearest a predicted resonance first
@@ -309,6 +364,10 @@ pub fn screening_order(model: &Model, omegas: &[f64]) -> Vec<usize> {
             .fold(f64::INFINITY, f64::min)
     };
     let mut order: Vec<usize> = (0..omegas.len()).collect();
-    order.sort_by(|&a, &b| distance(omegas[a]).total_cmp(&distance(omegas[b])).then(a.cmp(&b)));
+    order.sort_by(|&a, &b| {
+        distance(omegas[a])
+            .total_cmp(&distance(omegas[b]))
+            .then(a.cmp(&b))
+    });
     order
 }

@@ -92,8 +92,7 @@ fn decimal(s: &str) -> Option<Exact> {
     if int.is_empty() && frac.is_empty() {
         return None;
     }
-    if !int.bytes().chain(frac.bytes()).all(|b| b.is_ascii_digit()) || int.len() + frac.len() > 12
-    {
+    if !int.bytes().chain(frac.bytes()).all(|b| b.is_ascii_digit()) || int.len() + frac.len() > 12 {
         return None;
     }
     let digits = format!("{int}{frac}");
@@ -124,7 +123,17 @@ mod tests {
         assert_eq!(p("0.5%"), Exact::new(1, 200));
         assert_eq!(p(".5"), Exact::new(1, 2));
         assert_eq!(Exact::new(79, 20).to_string(), "79/20");
-        for bad in ["", "-4", "1e3", "4/0", "abc", "0", "1234567890123", "1%%", "4 4"] {
+        for bad in [
+            "",
+            "-4",
+            "1e3",
+            "4/0",
+            "abc",
+            "0",
+            "1234567890123",
+            "1%%",
+            "4 4",
+        ] {
             let e = Exact::parse("ratio", bad, true, false).unwrap_err();
             assert!(e.to_string().starts_with("invalid ratio"), "{bad}: {e}");
         }

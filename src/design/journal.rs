@@ -112,7 +112,10 @@ fn parse_records(path: &Path, text: &str, magic: &str, what: &str) -> Result<Rec
     let mut end = None;
     for (i, line) in lines {
         if end.is_some() {
-            return Err(bad(path, format!("line {}: text after the end of the part", i + 1)));
+            return Err(bad(
+                path,
+                format!("line {}: text after the end of the part", i + 1),
+            ));
         }
         if let Some(rest) = line.strip_prefix(END_MAGIC) {
             let count = rest
@@ -171,10 +174,7 @@ fn check_members(
         if let Some(first) = seen.insert(o.index, *line) {
             return Err(bad(
                 path,
-                format!(
-                    "line {line}: set {:?} is already on line {first}",
-                    o.teeth
-                ),
+                format!("line {line}: set {:?} is already on line {first}", o.teeth),
             ));
         }
     }
@@ -229,7 +229,12 @@ pub fn read_journal(
 
 /// Write `search`'s part `shard` atomically: its `outcomes` (every set of the part) in
 /// enumeration order.
-pub fn write_part(path: &Path, search: &Search, shard: Shard, outcomes: &[SetOutcome]) -> Result<()> {
+pub fn write_part(
+    path: &Path,
+    search: &Search,
+    shard: Shard,
+    outcomes: &[SetOutcome],
+) -> Result<()> {
     let mut sorted: Vec<&SetOutcome> = outcomes.iter().collect();
     sorted.sort_by_key(|o| o.index);
     crate::io::write_atomic(path, |w| {
@@ -286,7 +291,11 @@ pub fn merge_parts(
             "give the directories holding the part-K-of-N.jsonl files of one search",
         ));
     };
-    let (fingerprint, spec, count) = (first.fingerprint.clone(), first.spec.clone(), first.shard.count);
+    let (fingerprint, spec, count) = (
+        first.fingerprint.clone(),
+        first.spec.clone(),
+        first.shard.count,
+    );
     let mut by_index: HashMap<usize, &Part> = HashMap::new();
     for p in &parts {
         if p.fingerprint != fingerprint {

@@ -135,7 +135,13 @@ pub fn reduction(worst: f64, value: f64) -> f64 {
 pub fn band_optimum(by_phase: &[f64]) -> BandOptimum {
     let pick = |better: fn(f64, f64) -> bool| {
         (0..by_phase.len())
-            .reduce(|k, i| if better(by_phase[i], by_phase[k]) { i } else { k })
+            .reduce(|k, i| {
+                if better(by_phase[i], by_phase[k]) {
+                    i
+                } else {
+                    k
+                }
+            })
             .expect("at least one phase")
     };
     let (best, worst) = (pick(|a, b| a < b), pick(|a, b| a > b));
@@ -391,7 +397,10 @@ mod tests {
                 // slopes are at most 1/step per unit phase: the sampling misses at most that
                 let missed = (hi - lo) / samples as f64 / step;
                 assert!(brute <= exact + 1e-12, "{objective}: {brute} > {exact}");
-                assert!(exact - brute <= missed + 1e-12, "{objective}: {exact} vs {brute}");
+                assert!(
+                    exact - brute <= missed + 1e-12,
+                    "{objective}: {exact} vs {brute}"
+                );
             }
         }
     }

@@ -87,6 +87,7 @@ pub struct RowResult {
     pub objective_nd: f64,
     pub objective_m_per_s: f64,
     pub objective_from_rest_nd: f64,
+    pub objective_from_rest_m_per_s: f64,
     pub worst_phase_cycles: f64,
     pub objective_worst_nd: f64,
     pub objective_worst_m_per_s: f64,
@@ -103,12 +104,19 @@ pub struct RowResult {
 }
 
 /// The row of `outcome` (ranked `rank`).
-pub fn row(search: &Search, candidate: &Candidate, outcome: &SetOutcome, rank: Option<usize>) -> Row {
+pub fn row(
+    search: &Search,
+    candidate: &Candidate,
+    outcome: &SetOutcome,
+    rank: Option<usize>,
+) -> Row {
     let t = outcome.teeth;
     let phasing = TwoStagePhasing::new(t);
     let target = search.space.ratio.value();
     let ratio = candidate.ratio.value();
-    let result = outcome.evaluation().map(|e| row_result(search, &phasing, outcome, e));
+    let result = outcome
+        .evaluation()
+        .map(|e| row_result(search, &phasing, outcome, e));
     let status = match &outcome.result {
         SetResult::Failed { error } => format!("failed: {error}"),
         SetResult::Screened { .. } => "screened".into(),
@@ -145,6 +153,7 @@ fn row_result(
         objective_nd: e.objective(),
         objective_m_per_s: search.ranked_value(outcome).unwrap_or(f64::NAN),
         objective_from_rest_nd: e.optimum.best_value,
+        objective_from_rest_m_per_s: units.velocity_m_per_s(e.optimum.best_value),
         worst_phase_cycles: grid[e.optimum.worst],
         objective_worst_nd: e.optimum.worst_value,
         objective_worst_m_per_s: units.velocity_m_per_s(e.optimum.worst_value),
@@ -177,16 +186,19 @@ pub fn all_rows(search: &Search, enumeration: &Enumeration, outcomes: &[SetOutco
 }
 
 /// Header of `designs.csv`.
-pub const DESIGNS_HEADER: &str = "rank,z1,z2,z3,z4,ratio,ratio_error_percent,stage1_ratio,stage2_ratio,centre_distance1_mm,centre_distance2_mm,contact_ratio1,contact_ratio2,gcd,phase_range_cycles,system_period_mesh_cycles,best_phase_cycles,gear3_angle_deg,gear3_offset_teeth,objective_nd,objective_m_per_s,objective_from_rest_nd,worst_phase_cycles,objective_worst_nd,objective_worst_m_per_s,reduction_percent,phase_tol_cycles,objective_within_tol_nd,objective_within_tol_m_per_s,reduction_within_tol_percent,coexisting,coexisting_starts,coexisting_points,not_settled_points,not_periodic_points,not_settled_at_best,not_periodic_at_best,status";
+pub const DESIGNS_HEADER: &str = "rank,z1,z2,z3,z4,ratio,ratio_error_percent,stage1_ratio,stage2_ratio,centre_distance1_mm,centre_distance2_mm,contact_ratio1,contact_ratio2,gcd,phase_range_cycles,system_period_mesh_cycles,best_phase_cycles,gear3_angle_deg,gear3_offset_teeth,objective_nd,objective_m_per_s,objective_from_rest_nd,objective_from_rest_m_per_s,worst_phase_cycles,objective_worst_nd,objective_worst_m_per_s,reduction_percent,phase_tol_cycles,objective_within_tol_nd,objective_within_tol_m_per_s,reduction_within_tol_percent,coexisting,coexisting_starts,coexisting_points,not_settled_points,not_periodic_points,not_settled_at_best,not_periodic_at_best,status";
 
-/// `coexisting` column: `found`, `not-found` or `not-assessed`; the starts; the band points with
-/// several responses.
+/// `coexisting` column: `found`, `not-found`, `not-assessed` or `unbounded` (a start diverged);
+/// the starts; the band points with several responses.
 fn coexisting_cells(c: &Coexisting) -> [String; 3] {
     match *c {
         Coexisting::NotAssessed => ["not-assessed".into(), "1".into(), String::new()],
         Coexisting::NotFound { starts } => ["not-found".into(), starts.to_string(), "0".into()],
         Coexisting::Found { starts, omegas, .. } => {
             ["found".into(), starts.to_string(), omegas.to_string()]
+        }
+        Coexisting::Unbounded { starts, .. } => {
+            ["unbounded".into(), starts.to_string(), String::new()]
         }
     }
 }
@@ -237,6 +249,7 @@ pub fn write_designs_csv(
                         x.objective_nd,
                         x.objective_m_per_s,
                         x.objective_from_rest_nd,
+                        x.objective_from_rest_m_per_s,
                         x.worst_phase_cycles,
                         x.objective_worst_nd,
                         x.objective_worst_m_per_s,
@@ -259,7 +272,7 @@ pub fn write_designs_csv(
                     .map(|v| v.to_string()),
                 );
             }
-            None => cells.extend(std::iter::repeat_n(String::new(), 21)),
+            None => cells.extend(std::iter::repeat_n(String::new(), 22)),
         }
         cells.push(field(&r.status));
         writeln!(w, "{}", cells.join(","))?;
@@ -301,12 +314,14 @@ pub fn band_words(search: &Search) -> String {
     }
 }
 
-/// The marks of a row: `c` coexisting responses found at the best phase, `*` points not
-/// settled, `~` not periodic on the best phase's band.
+/// The marks of a row: `c` coexisting responses found at the best phase, `u` one of them
+/// unbounded, `*` points not settled, `~` not periodic on the best phase's band.
 fn marks(x: &RowResult) -> String {
     let mut m = String::new();
-    if matches!(x.coexisting, Coexisting::Found { .. }) {
-        m.push('c');
+    match x.coexisting {
+        Coexisting::Found { .. } => m.push('c'),
+        Coexisting::Unbounded { .. } => m.push('u'),
+        _ => {}
     }
     if x.not_settled_at_best > 0 {
         m.push('*');
@@ -370,7 +385,7 @@ pub fn table(search: &Search, enumeration: &Enumeration, outcomes: &[SetOutcome]
         search.spec.phase_tol
     );
     out += &format!(
-        "{:>4}  {:<13} {:>8} {:>3} {:>9} {:>9} {:>10} {:>11} {:>11} {:>6} {:>11} {:>6}  marks\n",
+        "{:>4}  {:<11} {:>8} {:>3} {:>9} {:>9} {:>9} {:>10} {:>10} {:>10} {:>6} {:>10} {:>6}  marks\n",
         "rank",
         "z1/z2/z3/z4",
         "ratio",
@@ -379,15 +394,20 @@ pub fn table(search: &Search, enumeration: &Enumeration, outcomes: &[SetOutcome]
         "best phi",
         "gear3 deg",
         "obj m/s",
+        "rest m/s",
         "worst m/s",
         "red %",
         "tol m/s",
         "kept %"
     );
-    for r in rows.iter().filter(|r| r.rank.is_some()).take(search.spec.top) {
+    for r in rows
+        .iter()
+        .filter(|r| r.rank.is_some())
+        .take(search.spec.top)
+    {
         let x = r.result.as_ref().expect("ranked rows are evaluated");
         out += &format!(
-            "{:>4}  {:<13} {:>8} {:>3} {:>9} {:>9} {:>10} {:>11} {:>11} {:>6.1} {:>11} {:>6.1}  {}\n",
+            "{:>4}  {:<11} {:>8} {:>3} {:>9} {:>9} {:>9} {:>10} {:>10} {:>10} {:>6.1} {:>10} {:>6.1}  {}\n",
             r.rank.unwrap_or(0),
             teeth_text(r.teeth),
             num(r.ratio),
@@ -396,6 +416,7 @@ pub fn table(search: &Search, enumeration: &Enumeration, outcomes: &[SetOutcome]
             num(x.best_phase_cycles),
             num(x.assembly.gear3_degrees),
             num(x.objective_m_per_s),
+            num(x.objective_from_rest_m_per_s),
             num(x.objective_worst_m_per_s),
             x.reduction_percent,
             num(x.objective_within_tol_m_per_s),
@@ -403,7 +424,8 @@ pub fn table(search: &Search, enumeration: &Enumeration, outcomes: &[SetOutcome]
             marks(x)
         );
     }
-    out += "marks: c coexisting responses at the best phase (the worse is ranked), * points not settled, ~ not periodic on its band\n";
+    out += "obj: at the best phase over the worse response where several coexist (ranked); rest, worst, red, tol, kept: every phase from the static equilibrium\n";
+    out += "marks: c coexisting responses at the best phase, u one of them unbounded, * points not settled, ~ not periodic on its band\n";
     for l in summary_lines(search, &summary(enumeration, outcomes)) {
         out += &l;
         out.push('\n');
@@ -424,7 +446,11 @@ pub struct Json<'a> {
 }
 
 /// [`Json`] of a search.
-pub fn json<'a>(search: &'a Search, enumeration: &Enumeration, outcomes: &[SetOutcome]) -> Json<'a> {
+pub fn json<'a>(
+    search: &'a Search,
+    enumeration: &Enumeration,
+    outcomes: &[SetOutcome],
+) -> Json<'a> {
     let mut designs = all_rows(search, enumeration, outcomes);
     let ranked = designs.iter().filter(|r| r.rank.is_some()).count();
     designs.truncate(ranked.min(search.spec.top));
@@ -480,10 +506,26 @@ pub fn report_md(
     md += "## The search\n\n| input | value |\n|---|---|\n";
     let limit = |v: Option<String>| v.unwrap_or_else(|| "none".into());
     let rows = [
-        ("total ratio z2 z4 / (z1 z3)", format!("{} within {} % (edges included)", spec.ratio, num(100.0 * search.space.tolerance.value()))),
-        ("teeth per gear", format!("{} to {}", spec.teeth_min, spec.teeth_max)),
+        (
+            "total ratio z2 z4 / (z1 z3)",
+            format!(
+                "{} within {} % (edges included)",
+                spec.ratio,
+                num(100.0 * search.space.tolerance.value())
+            ),
+        ),
+        (
+            "teeth per gear",
+            format!("{} to {}", spec.teeth_min, spec.teeth_max),
+        ),
         ("stage-I ratio z2/z1", limit(spec.stage_ratio.clone())),
-        ("largest centre distance", limit(spec.max_centre_distance_mm.map(|c| format!("{} mm", num(c))))),
+        (
+            "largest centre distance",
+            limit(
+                spec.max_centre_distance_mm
+                    .map(|c| format!("{} mm", num(c))),
+            ),
+        ),
         (
             "gear set",
             format!(
@@ -500,13 +542,25 @@ pub fn report_md(
             ),
         ),
         ("band", band_words(search)),
-        ("phases", format!("{} over each set's phasing range g/z2", spec.phase_points)),
+        (
+            "phases",
+            format!("{} over each set's phasing range g/z2", spec.phase_points),
+        ),
         ("objective", objective_words(search)),
-        ("assembly error", format!("{} (the worst objective within it is given)", spec.phase_tol)),
+        (
+            "assembly error",
+            format!(
+                "{} (the worst objective within it is given)",
+                spec.phase_tol
+            ),
+        ),
         (
             "coexisting responses",
             if spec.initial_states > 1 {
-                format!("{} spread starts at every band point of the best phase", spec.initial_states)
+                format!(
+                    "{} spread starts at every band point of the best phase",
+                    spec.initial_states
+                )
             } else {
                 "not assessed (--initial-states 1)".into()
             },
@@ -527,13 +581,17 @@ pub fn report_md(
         md += &format!("- {l}\n");
     }
     let all = all_rows(search, enumeration, outcomes);
-    let top: Vec<&Row> = all.iter().filter(|r| r.rank.is_some()).take(spec.top).collect();
+    let top: Vec<&Row> = all
+        .iter()
+        .filter(|r| r.rank.is_some())
+        .take(spec.top)
+        .collect();
     md += &format!("\n## The ranking (top {})\n\n", top.len());
-    md += "| rank | z1/z2/z3/z4 | ratio | gcd | phasing range | best phi | gear 3 [deg] | objective [m/s] | worst phase [m/s] | reduction | within the tolerance [m/s] | kept | marks |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    md += "| rank | z1/z2/z3/z4 | ratio | gcd | phasing range | best phi | gear 3 [deg] | objective [m/s] | from rest [m/s] | worst phase [m/s] | reduction | within the tolerance [m/s] | kept | marks |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for r in &top {
         let x = r.result.as_ref().expect("ranked rows are evaluated");
         md += &format!(
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.1} % | {} | {:.1} % | {} |\n",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.1} % | {} | {:.1} % | {} |\n",
             r.rank.unwrap_or(0),
             teeth_text(r.teeth),
             num(r.ratio),
@@ -542,6 +600,7 @@ pub fn report_md(
             num(x.best_phase_cycles),
             num(x.assembly.gear3_degrees),
             num(x.objective_m_per_s),
+            num(x.objective_from_rest_m_per_s),
             num(x.objective_worst_m_per_s),
             x.reduction_percent,
             num(x.objective_within_tol_m_per_s),
@@ -549,7 +608,7 @@ pub fn report_md(
             marks(x)
         );
     }
-    md += "\nMarks: `c` coexisting responses at the best phase (the worse is ranked), `*` points not settled, `~` not periodic on the best phase's band.\n";
+    md += "\nThe objective is at the best phase, over the worse response where several coexist (what is ranked); from rest, worst phase, reduction, within the tolerance and kept compare every phase like for like, each response from the static equilibrium. Marks: `c` coexisting responses at the best phase, `u` one of them unbounded, `*` points not settled, `~` not periodic on the best phase's band.\n";
     md += "\n## The top sets\n";
     for r in &top {
         md += &set_section(search, r, figures);
@@ -591,10 +650,10 @@ fn set_section(search: &Search, r: &Row, figures: bool) -> String {
         r.system_period_mesh_cycles
     );
     s += &format!(
-        "- best phase phi = {} stage-II mesh cycles: objective {} ({} m/s); worst phase {}: {}; reduction {:.1} %\n",
+        "- best phase phi = {} stage-II mesh cycles: objective {} ({} m/s) from rest; worst phase {}: {}; reduction {:.1} %\n",
         num(x.best_phase_cycles),
-        num(x.objective_nd),
-        num(x.objective_m_per_s),
+        num(x.objective_from_rest_nd),
+        num(x.objective_from_rest_m_per_s),
         num(x.worst_phase_cycles),
         num(x.objective_worst_nd),
         x.reduction_percent
@@ -605,11 +664,22 @@ fn set_section(search: &Search, r: &Row, figures: bool) -> String {
         num(x.objective_within_tol_nd),
         x.reduction_within_tol_percent
     );
-    s += &format!("- coexisting responses: {}\n", coexisting_words(&x.coexisting));
+    s += &format!(
+        "- coexisting responses: {}\n",
+        coexisting_words(&x.coexisting)
+    );
+    s += &format!(
+        "- ranked objective: {} ({} m/s)\n",
+        num(x.objective_nd),
+        num(x.objective_m_per_s)
+    );
     if x.not_settled_points + x.not_periodic_points > 0 {
         s += &format!(
             "- verdicts: {} of the grid's points not settled, {} not periodic ({} and {} on the best phase's band)\n",
-            x.not_settled_points, x.not_periodic_points, x.not_settled_at_best, x.not_periodic_at_best
+            x.not_settled_points,
+            x.not_periodic_points,
+            x.not_settled_at_best,
+            x.not_periodic_at_best
         );
     }
     s += &format!(
@@ -641,6 +711,10 @@ fn coexisting_words(c: &Coexisting) -> String {
         } => format!(
             "{omegas} band points of the best phase reach several responses from {starts} starts; the objective over the worse is {} (ranked)",
             num(objective)
+        ),
+        Coexisting::Unbounded { starts, omega } => format!(
+            "one of {starts} starts at the best phase diverges at Omega {}: an unbounded response coexists, so the set ranks last",
+            num(omega)
         ),
     }
 }

@@ -28,8 +28,13 @@ pub enum SetResult {
     Evaluated(SetEvaluation),
     /// Its objective's lower bound (dimensionless) after `rows` band points exceeded the
     /// ranking's threshold: it cannot enter the top.
-    Screened { lower_bound: f64, rows: usize },
-    Failed { error: String },
+    Screened {
+        lower_bound: f64,
+        rows: usize,
+    },
+    Failed {
+        error: String,
+    },
 }
 
 impl SetOutcome {
@@ -128,9 +133,7 @@ fn evaluate_set(
     Ok(
         match evaluate_screened(&model, &omegas, rules, &ranked, threshold, cancel)? {
             Screening::Evaluated(e) => SetResult::Evaluated(e),
-            Screening::Screened { lower_bound, rows } => {
-                SetResult::Screened { lower_bound, rows }
-            }
+            Screening::Screened { lower_bound, rows } => SetResult::Screened { lower_bound, rows },
         },
     )
 }

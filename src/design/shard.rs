@@ -58,7 +58,11 @@ impl std::str::FromStr for Shard {
         let (k, n) = text
             .split_once('/')
             .ok_or_else(|| bad("not of the form K/N"))?;
-        let whole = |s: &str| s.trim().parse::<usize>().map_err(|_| bad("K and N must be whole numbers"));
+        let whole = |s: &str| {
+            s.trim()
+                .parse::<usize>()
+                .map_err(|_| bad("K and N must be whole numbers"))
+        };
         let (index, count) = (whole(k)?, whole(n)?);
         if count == 0 || count > MAX_SHARDS {
             return Err(bad("N out of range"));
@@ -98,7 +102,10 @@ mod tests {
 
     #[test]
     fn shard_parse_refuses_zero_and_past_the_end() {
-        assert_eq!("2/3".parse::<Shard>().unwrap(), Shard { index: 2, count: 3 });
+        assert_eq!(
+            "2/3".parse::<Shard>().unwrap(),
+            Shard { index: 2, count: 3 }
+        );
         for bad in ["0/3", "4/3", "1/0", "3", "a/b", "-1/3", "1/3/4"] {
             let e = bad.parse::<Shard>().unwrap_err().to_string();
             assert!(e.starts_with("invalid shard"), "{bad}: {e}");

@@ -100,7 +100,8 @@ pub struct Search {
 impl DesignSpec {
     /// The gear set's TOML for `params` (the form a preset file takes).
     pub fn gear_set_toml(params: &GearTrainParams) -> Result<String> {
-        toml::to_string(params).map_err(|e| Error::invalid("gear set", &params.name, &e.to_string()))
+        toml::to_string(params)
+            .map_err(|e| Error::invalid("gear set", &params.name, &e.to_string()))
     }
 
     /// Parse and check every input.
@@ -126,27 +127,28 @@ impl DesignSpec {
             max_centre_distance_mm: self.max_centre_distance_mm,
         };
         space.validate()?;
-        let params = GearTrainParams::from_toml(&self.gear_set, Path::new("the search's gear set"))?;
+        let params =
+            GearTrainParams::from_toml(&self.gear_set, Path::new("the search's gear set"))?;
         let band = Axis::parse_speed(self.band.unit.into(), &self.band.axis)?;
         if !(3..=MAX_PHASE_POINTS).contains(&self.phase_points) {
             return Err(Error::invalid(
                 "phase-points",
                 self.phase_points,
-                &format!("a band objective needs 3 to {MAX_PHASE_POINTS} phases over the phasing range"),
+                &format!(
+                    "a band objective needs 3 to {MAX_PHASE_POINTS} phases over the phasing range"
+                ),
             ));
         }
         if !(1..=2).contains(&self.stage) {
-            return Err(Error::invalid(
-                "stage",
-                self.stage,
-                "1 (u1') or 2 (u3')",
-            ));
+            return Err(Error::invalid("stage", self.stage, "1 (u1') or 2 (u3')"));
         }
         if !(1..=MAX_INITIAL_STATES).contains(&self.initial_states) {
             return Err(Error::invalid(
                 "initial-states",
                 self.initial_states,
-                &format!("must lie in 1..={MAX_INITIAL_STATES} (1: coexisting responses not assessed)"),
+                &format!(
+                    "must lie in 1..={MAX_INITIAL_STATES} (1: coexisting responses not assessed)"
+                ),
             ));
         }
         if self.top == 0 {

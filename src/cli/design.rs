@@ -1,0 +1,584 @@
+//! `gearphase design`: every tooth set of a total ratio at its best assembly phase for a band,
+//! ranked (docs/design-explorer.md); `--shard K/N` computes one part of it, `design merge` joins
+//! the parts into the same outputs.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+use clap::{Args, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
+
+use gearphase::design::journal::{
+    Part, merge_parts, read_journal, read_part, record, start_journal, write_part,
+};
+use gearphase::design::objective::{DEFAULT_PHASE_TOLERANCE, Objective, PhaseTolerance};
+use gearphase::design::{
+    Band, BandUnit, Coexisting, DesignSpec, Enumeration, Search, SetOutcome, SetResult, Shard,
+    TOOL, check_screening, output, run_search,
+};
+use gearphase::io::{DIR_LOCK_FILE, OutputLock};
+use gearphase::sweep::{Budget, human_duration};
+
+use super::bench_cpu::process_cpu_seconds;
+use super::grid::{check_writable_dir, interrupt_flag};
+use super::{Choice, ParamArgs, SolveArgs, print_json};
+
+/// Estimated wall time above which a search is refused without `--yes` [s] (10 min).
+pub const MAX_DESIGN_SECONDS: f64 = 600.0;
+
+#[derive(Args, Debug)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+pub struct DesignArgs {
+    #[command(subcommand)]
+    pub command: Option<DesignCommand>,
+    #[command(flatten)]
+    pub search: SearchArgs,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum DesignCommand {
+    /// Join the part files of a sharded search (--shard K/N) into the outputs of the unsharded
+    /// search, byte for byte
+    Merge(MergeArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct MergeArgs {
+    /// Directories holding the part-K-of-N.jsonl files (every part exactly once)
+    #[arg(required = true, value_name = "DIR")]
+    pub dirs: Vec<PathBuf>,
+    /// Write designs.csv, report.md and the figures here (default: the first DIR)
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print JSON instead of the ranked table
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The band: one of three units.
+#[derive(Args, Debug, Clone)]
+#[group(required = true, multiple = false)]
+pub struct BandArgs {
+    /// Omega band START:END:N (each set's own dimensionless mesh frequency)
+    #[arg(long, value_name = "START:END:N")]
+    pub omega: Option<String>,
+    /// Input-shaft speed band [rpm] START:END:N, the same speeds for every set
+    #[arg(long, value_name = "START:END:N")]
+    pub rpm: Option<String>,
+    /// Stage-I mesh frequency band [Hz] START:END:N
+    #[arg(long, value_name = "START:END:N")]
+    pub mesh_hz: Option<String>,
+}
+
+#[derive(Args, Debug)]
+#[command(mut_arg("steady", |a| a.default_value("auto")), mut_arg("teeth", |a| a.hide(true)))]
+pub struct SearchArgs {
+    #[command(flatten)]
+    pub params: ParamArgs,
+    #[command(flatten)]
+    pub solve: SolveArgs,
+    /// Total ratio z2 z4 / (z1 z3): a decimal (4, 3.95) or a fraction (51/13)
+    #[arg(long, value_name = "R", required = true, help_heading = "Search")]
+    pub ratio: Option<String>,
+    /// Relative tolerance of the total ratio: 0.01 or 1% (edges included)
+    #[arg(
+        long,
+        value_name = "TOL",
+        default_value = "0.01",
+        help_heading = "Search"
+    )]
+    pub ratio_tol: String,
+    /// Fewest teeth of any gear
+    #[arg(long, value_name = "Z", default_value_t = 14, help_heading = "Search")]
+    pub teeth_min: u32,
+    /// Most teeth of any gear
+    #[arg(long, value_name = "Z", default_value_t = 60, help_heading = "Search")]
+    pub teeth_max: u32,
+    /// Limits A:B of the stage-I ratio z2/z1 (both included)
+    #[arg(long, value_name = "A:B", help_heading = "Search")]
+    pub stage_ratio: Option<String>,
+    /// Largest centre distance of either stage [mm]
+    #[arg(long, value_name = "MM", help_heading = "Search")]
+    pub max_centre_distance_mm: Option<f64>,
+    #[command(flatten, next_help_heading = "Band")]
+    pub band: BandArgs,
+    /// Phases over each set's phasing range g/z2
+    #[arg(long, value_name = "N", default_value_t = 24, help_heading = "Band")]
+    pub phase_points: usize,
+    /// Band objective per phase: max, mean or p95 (nearest rank) of the RMS over the band
+    #[arg(long, default_value_t = Objective::Max, value_parser = Choice::<Objective>::new(), help_heading = "Band")]
+    pub objective: Objective,
+    /// Response judged: 1 (u1', the paper's choice) or 2 (u3')
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(1..=2), help_heading = "Band")]
+    pub stage: u8,
+    /// Assembly error: a share of the phasing range (2%), stage-II mesh cycles (0.001) or an
+    /// angle of gear 3 on the shaft (0.5deg)
+    #[arg(long, value_name = "D", default_value_t = DEFAULT_PHASE_TOLERANCE, help_heading = "Band")]
+    pub phase_tol: PhaseTolerance,
+    /// Spread starts at every band point of the best phase, for coexisting responses (1: not assessed)
+    #[arg(long, value_name = "K", default_value_t = 4, help_heading = "Band")]
+    pub initial_states: usize,
+    /// Sets in the ranked table and the report
+    #[arg(long, value_name = "N", default_value_t = 20, help_heading = "Output")]
+    pub top: usize,
+    /// Evaluate in full only the sets that can enter the top (the top is the same; designs.csv
+    /// then lists the top alone)
+    #[arg(long, help_heading = "Output")]
+    pub screen: bool,
+    /// Print JSON instead of the ranked table
+    #[arg(long, help_heading = "Output")]
+    pub json: bool,
+    /// Write designs.csv, report.md and the figures here, journaling every finished set
+    #[arg(long, value_name = "DIR", help_heading = "Output")]
+    pub out: Option<PathBuf>,
+    /// Continue an interrupted search from its journal in --out DIR (same options)
+    #[arg(long, requires = "out", help_heading = "Output")]
+    pub resume: bool,
+    /// Compute part K of N of the search into --out DIR/part-K-of-N.jsonl (for `design merge`)
+    #[arg(long, value_name = "K/N", requires = "out", help_heading = "Output")]
+    pub shard: Option<Shard>,
+    /// Run even when the estimated time exceeds 10 minutes
+    #[arg(long, help_heading = "Output")]
+    pub yes: bool,
+}
+
+pub fn run(a: DesignArgs) -> anyhow::Result<()> {
+    match a.command {
+        Some(DesignCommand::Merge(m)) => merge(m),
+        None => search(a.search),
+    }
+}
+
+/// The search's inputs from the command line.
+fn spec(a: &SearchArgs) -> anyhow::Result<DesignSpec> {
+    if a.params.teeth.is_some() {
+        anyhow::bail!(
+            "invalid --teeth: design chooses the teeth (allowed: --teeth-min, --teeth-max, --ratio)"
+        );
+    }
+    let params = a.params.params()?;
+    let band = match (&a.band.omega, &a.band.rpm, &a.band.mesh_hz) {
+        (Some(t), _, _) => (BandUnit::Omega, t),
+        (_, Some(t), _) => (BandUnit::Rpm, t),
+        (_, _, Some(t)) => (BandUnit::MeshHz, t),
+        _ => anyhow::bail!("give the band: one of --omega, --rpm or --mesh-hz"),
+    };
+    Ok(DesignSpec {
+        tool: TOOL.into(),
+        ratio: a.ratio.clone().unwrap_or_default(),
+        ratio_tol: a.ratio_tol.clone(),
+        teeth_min: a.teeth_min,
+        teeth_max: a.teeth_max,
+        stage_ratio: a.stage_ratio.clone(),
+        max_centre_distance_mm: a.max_centre_distance_mm,
+        gear_set: DesignSpec::gear_set_toml(&params)?,
+        settings: a.solve.settings()?,
+        band: Band {
+            unit: band.0,
+            axis: band.1.clone(),
+        },
+        phase_points: a.phase_points,
+        objective: a.objective,
+        stage: a.stage as usize,
+        phase_tol: a.phase_tol,
+        initial_states: a.initial_states,
+        top: a.top,
+        screen: a.screen,
+    })
+}
+
+/// Where a search keeps its journal and its lock in `dir`.
+fn journal_path(dir: &Path, shard: Option<Shard>) -> PathBuf {
+    match shard {
+        None => dir.join("design.partial"),
+        Some(s) => dir.join(s.file_name().replace(".jsonl", ".partial")),
+    }
+}
+
+fn search(a: SearchArgs) -> anyhow::Result<()> {
+    let search = spec(&a)?.resolve()?;
+    let enumeration = search.enumerate()?;
+    let summary = output::summary(&enumeration, &[]);
+    for line in output::summary_lines(&search, &summary).iter().take(2) {
+        errln!("design: {line}");
+    }
+    if enumeration.candidates.is_empty() {
+        anyhow::bail!(
+            "no tooth set passes the checks (see the counts above): widen the teeth range or the limits"
+        );
+    }
+    let shard = a.shard.unwrap_or(Shard::WHOLE);
+    let members = shard.members(enumeration.candidates.len());
+    let _lock = match &a.out {
+        Some(dir) => {
+            check_writable_dir(dir)?;
+            Some(match a.shard {
+                None => OutputLock::acquire(
+                    &dir.join(DIR_LOCK_FILE),
+                    &format!("output directory {}", dir.display()),
+                    false,
+                )?,
+                Some(s) => OutputLock::acquire(
+                    &dir.join(format!(".{}.lock", s.file_name())),
+                    &format!("part {s} in {}", dir.display()),
+                    true,
+                )?,
+            })
+        }
+        None => None,
+    };
+    let journal_file = a.out.as_deref().map(|d| journal_path(d, a.shard));
+    let resumed = resumed(&a, &search, &enumeration, shard, journal_file.as_deref())?;
+    let done: std::collections::HashSet<usize> = resumed.iter().map(|o| o.index).collect();
+    let todo: Vec<usize> = members
+        .iter()
+        .copied()
+        .filter(|i| !done.contains(i))
+        .collect();
+    let budget = estimate(&search, &enumeration, &todo)?;
+    errln!(
+        "design: {} sets to evaluate{} ({} steady states), estimated {} on this machine ({} threads)",
+        todo.len(),
+        match a.shard {
+            Some(s) => format!(" in part {s} of {}", members.len()),
+            None => String::new(),
+        },
+        budget.solves,
+        human_duration(budget.wall_seconds),
+        rayon::current_num_threads()
+    );
+    if budget.wall_seconds > MAX_DESIGN_SECONDS && !a.yes {
+        anyhow::bail!(
+            "the search is estimated at {} on this machine (above the limit of {}): add --yes to \
+             run it anyway, or split it with --shard K/N over a cluster (docs/design-explorer.md; \
+             N two-core nodes take about 1/N of the time each)",
+            human_duration(budget.wall_seconds),
+            human_duration(MAX_DESIGN_SECONDS)
+        );
+    }
+    let journal = match &journal_file {
+        Some(p) => Some(start_journal(p, &search, shard, &resumed)?),
+        None => None,
+    };
+    let cancel = interrupt_flag()?;
+    let bar = set_bar(members.len() as u64, resumed.len() as u64);
+    let started = Instant::now();
+    let cpu0 = process_cpu_seconds();
+    let failed_write = AtomicBool::new(false);
+    let sink = |o: &SetOutcome| {
+        if let Some(j) = &journal
+            && !record(j, o)
+        {
+            failed_write.store(true, Ordering::Relaxed);
+            cancel.store(true, Ordering::Relaxed);
+        }
+        bar.inc(1);
+    };
+    let run = run_search(
+        &search,
+        &enumeration.candidates,
+        &todo,
+        &resumed,
+        &cancel,
+        &sink,
+    );
+    bar.finish_and_clear();
+    if let Some(e) = journal.as_ref().and_then(|j| j.failure()) {
+        return Err(e.into());
+    }
+    let new = match run {
+        Ok(new) => new,
+        Err(e) => {
+            match &journal_file {
+                Some(p) => errln!(
+                    "kept every finished set in {}; rerun the same command with --resume to continue",
+                    p.display()
+                ),
+                None => errln!("no --out DIR given: the finished sets are not kept"),
+            }
+            return Err(match e {
+                gearphase::Error::Cancelled => anyhow::anyhow!("interrupted"),
+                e => e.into(),
+            });
+        }
+    };
+    let wall = started.elapsed().as_secs_f64();
+    let cpu = cpu0.zip(process_cpu_seconds()).map(|(a, b)| b - a);
+    errln!(
+        "design: {} sets in {} ({:.2} sets/s{})",
+        new.len(),
+        human_duration(wall),
+        new.len() as f64 / wall.max(1e-9),
+        cpu.map_or(String::new(), |c| format!(", {} CPU", human_duration(c)))
+    );
+    let mut outcomes = resumed;
+    outcomes.extend(new);
+    outcomes.sort_by_key(|o| o.index);
+    match (a.shard, &a.out) {
+        (Some(s), Some(dir)) => {
+            let part = dir.join(s.file_name());
+            write_part(&part, &search, s, &outcomes)?;
+            remove_journal(journal_file.as_deref())?;
+            outln!("{}", part.display());
+            Ok(())
+        }
+        _ => {
+            check_screening(&search, &outcomes)?;
+            if let Some(dir) = &a.out {
+                write_outputs(dir, &search, &enumeration, &outcomes)?;
+                remove_journal(journal_file.as_deref())?;
+            }
+            print_result(&search, &enumeration, &outcomes, a.json)
+        }
+    }
+}
+
+/// The sets an interrupted run finished (with `--resume`), or none; a journal with sets is
+/// not overwritten without `--resume`.
+fn resumed(
+    a: &SearchArgs,
+    search: &Search,
+    enumeration: &Enumeration,
+    shard: Shard,
+    journal: Option<&Path>,
+) -> anyhow::Result<Vec<SetOutcome>> {
+    let Some(path) = journal else {
+        return Ok(Vec::new());
+    };
+    if !a.resume {
+        if journal_has_sets(path) {
+            anyhow::bail!(
+                "{} holds the sets of an interrupted search: add --resume to continue it, or delete it to start afresh",
+                path.display()
+            );
+        }
+        return Ok(Vec::new());
+    }
+    if !path.exists() {
+        anyhow::bail!(
+            "nothing to resume: {} does not exist (run without --resume to start afresh)",
+            path.display()
+        );
+    }
+    let sets = read_journal(path, search, shard, &enumeration.candidates)?;
+    errln!("resuming: {} sets from {}", sets.len(), path.display());
+    Ok(sets)
+}
+
+/// Whether the journal at `path` holds a finished set (beyond its two header lines).
+fn journal_has_sets(path: &Path) -> bool {
+    std::fs::read_to_string(path).is_ok_and(|t| t.lines().count() > 2)
+}
+
+fn remove_journal(journal: Option<&Path>) -> anyhow::Result<()> {
+    if let Some(p) = journal {
+        std::fs::remove_file(p)?;
+    }
+    Ok(())
+}
+
+/// The project's cost model ([`Budget::of_points`]) summed over the sets at `todo`: the grid and
+/// the spread starts at the best phase, at every band point.
+fn estimate(search: &Search, enumeration: &Enumeration, todo: &[usize]) -> anyhow::Result<Budget> {
+    let threads = rayon::current_num_threads();
+    let starts = match search.spec.initial_states {
+        1 => 0,
+        k => k,
+    };
+    let per_omega = (search.spec.phase_points + starts) as f64;
+    let mut total = Budget {
+        solves: 0,
+        cycles_per_solve: 0,
+        cpu_seconds: 0.0,
+        wall_seconds: 0.0,
+        memory_bytes: 0,
+    };
+    for &i in todo {
+        // a set the model refuses fails at once and costs nothing
+        let Ok(model) = search.model(enumeration.candidates[i].teeth) else {
+            continue;
+        };
+        let b = Budget::of_points(
+            &search.band(&model),
+            per_omega,
+            &search.rules.settings,
+            model.phasing.system_period_cycles(),
+            threads,
+            model.fastest_rate(),
+        );
+        total.solves += b.solves;
+        total.cycles_per_solve = total.cycles_per_solve.max(b.cycles_per_solve);
+        total.cpu_seconds += b.cpu_seconds;
+        total.wall_seconds += b.wall_seconds;
+    }
+    Ok(total)
+}
+
+/// A progress bar of sets on stderr (rate and time left), hidden when stderr is not a terminal.
+fn set_bar(total: u64, done: u64) -> ProgressBar {
+    let bar = super::grid::progress_bar(total, "design");
+    if let Ok(style) = ProgressStyle::with_template(
+        "{msg} {bar:30} {pos}/{len} sets, {per_sec} [{elapsed} < {eta}]",
+    ) {
+        bar.set_style(style);
+    }
+    bar.set_position(done);
+    bar
+}
+
+/// `designs.csv`, `report.md` and the top sets' figures in `dir`.
+fn write_outputs(
+    dir: &Path,
+    search: &Search,
+    enumeration: &Enumeration,
+    outcomes: &[SetOutcome],
+) -> anyhow::Result<()> {
+    let csv = dir.join("designs.csv");
+    gearphase::io::write_atomic(&csv, |w| {
+        output::write_designs_csv(w, search, enumeration, outcomes)
+    })?;
+    let figures = write_figures(dir, search, outcomes)?;
+    let report = output::report_md(search, enumeration, outcomes, figures);
+    gearphase::io::write_atomic(&dir.join("report.md"), |w| w.write_all(report.as_bytes()))?;
+    errln!(
+        "wrote {} and {}",
+        csv.display(),
+        dir.join("report.md").display()
+    );
+    Ok(())
+}
+
+/// The top sets' curves over the band (max and min over phi, at the best phase), as PNG and SVG;
+/// false without the `plot` feature.
+#[cfg(feature = "plot")]
+fn write_figures(dir: &Path, search: &Search, outcomes: &[SetOutcome]) -> anyhow::Result<bool> {
+    use gearphase::plot::{LinePlot, Series, SeriesStyle, save};
+    let ranked = gearphase::design::ranking(search, outcomes);
+    for o in ranked.into_iter().take(search.spec.top) {
+        let e = o.evaluation().expect("ranked sets are evaluated");
+        let units = search.units(o.teeth[0], e.wn);
+        let j = search.rules.stage;
+        let (x_label, x) = output::figure_axis(search, e);
+        let series =
+            |name: &str, colour, style, f: &dyn Fn(&gearphase::design::BandPoint) -> f64| Series {
+                name: name.into(),
+                points: x
+                    .iter()
+                    .zip(&e.band)
+                    .map(|(&x, p)| (x, units.velocity_m_per_s(f(p))))
+                    .collect(),
+                style,
+                colour,
+            };
+        let t = o.teeth;
+        let fig = LinePlot {
+            title: format!(
+                "z = {}/{}/{}/{}: RMS {} over the band",
+                t[0],
+                t[1],
+                t[2],
+                t[3],
+                output::response(search)
+            ),
+            x_label: x_label.into(),
+            y_label: format!("RMS {} [m/s]", output::response(search)),
+            series: {
+                let mut v = vec![
+                    series("max over phi", 1, SeriesStyle::Dashed, &|p| p.max[j]),
+                    series("min over phi", 2, SeriesStyle::Dashed, &|p| p.min[j]),
+                    series("at the best phase", 0, SeriesStyle::Line, &|p| p.at_best[j]),
+                ];
+                if matches!(
+                    e.coexisting,
+                    Coexisting::Found { .. } | Coexisting::NotFound { .. }
+                ) {
+                    v.push(series(
+                        "at the best phase, the worst response of the spread starts",
+                        3,
+                        SeriesStyle::Points,
+                        &|p| p.worse_at_best,
+                    ));
+                }
+                v
+            },
+            markers: Vec::new(),
+            y_range: None,
+        };
+        save(&dir.join(output::figure_stem(t)), &fig)?;
+    }
+    Ok(true)
+}
+
+#[cfg(not(feature = "plot"))]
+fn write_figures(_: &Path, _: &Search, _: &[SetOutcome]) -> anyhow::Result<bool> {
+    Ok(false)
+}
+
+/// The ranked table or the JSON form on stdout.
+fn print_result(
+    search: &Search,
+    enumeration: &Enumeration,
+    outcomes: &[SetOutcome],
+    json: bool,
+) -> anyhow::Result<()> {
+    if json {
+        return print_json(&output::json(search, enumeration, outcomes));
+    }
+    out!("{}", output::table(search, enumeration, outcomes));
+    Ok(())
+}
+
+/// The part files in `dirs` (`part-K-of-N.jsonl`).
+fn find_parts(dirs: &[PathBuf]) -> anyhow::Result<Vec<Part>> {
+    let mut parts = Vec::new();
+    for dir in dirs {
+        let entries = std::fs::read_dir(dir)
+            .map_err(|e| anyhow::anyhow!("cannot read directory {}: {e}", dir.display()))?;
+        let mut files: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| {
+                p.file_name()
+                    .and_then(|n| n.to_str())
+                    .is_some_and(|n| n.starts_with("part-") && n.ends_with(".jsonl"))
+            })
+            .collect();
+        files.sort();
+        for f in files {
+            parts.push(read_part(&f)?);
+        }
+    }
+    if parts.is_empty() {
+        anyhow::bail!(
+            "no part files (part-K-of-N.jsonl) in {}",
+            dirs.iter()
+                .map(|d| d.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    Ok(parts)
+}
+
+fn merge(m: MergeArgs) -> anyhow::Result<()> {
+    let parts = find_parts(&m.dirs)?;
+    let (search, enumeration, outcomes) = merge_parts(parts)?;
+    check_screening(&search, &outcomes)?;
+    let failed = outcomes
+        .iter()
+        .filter(|o| matches!(o.result, SetResult::Failed { .. }))
+        .count();
+    errln!(
+        "design merge: {} sets from the parts ({failed} failed)",
+        outcomes.len()
+    );
+    let dir = m.out.unwrap_or_else(|| m.dirs[0].clone());
+    check_writable_dir(&dir)?;
+    let _lock = OutputLock::acquire(
+        &dir.join(DIR_LOCK_FILE),
+        &format!("output directory {}", dir.display()),
+        false,
+    )?;
+    write_outputs(&dir, &search, &enumeration, &outcomes)?;
+    print_result(&search, &enumeration, &outcomes, m.json)
+}
