@@ -315,6 +315,15 @@ fn search(a: SearchArgs) -> anyhow::Result<()> {
     let mut outcomes = resumed;
     outcomes.extend(new);
     outcomes.sort_by_key(|o| o.index);
+    if search.spec.screen {
+        let s = output::summary(&enumeration, &outcomes);
+        errln!(
+            "design: {} sets evaluated in full, {} screened out, {} failed",
+            s.evaluated,
+            s.screened,
+            s.failed
+        );
+    }
     match (a.shard, &a.out) {
         (Some(s), Some(dir)) => {
             let part = dir.join(s.file_name());
