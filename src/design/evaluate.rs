@@ -301,10 +301,59 @@ pub enum Screening {
     },
 }
 
+/// The first band point of [`screening_order`], evaluated at every phase: where screening
+/// starts.
+#[derive(Debug, Clone)]
+pub struct FirstRow {
+    pub band_point: usize,
+    pub cells: Vec<GridCell>,
+}
+
+impl FirstRow {
+    /// Evaluate the first band point of `model`'s screening order.
+    pub fn of(
+        model: &Model,
+        omegas: &[f64],
+        rules: &EvalRules,
+        cancel: &AtomicBool,
+    ) -> Result<FirstRow> {
+        let band_point = screening_order(model, omegas)[0];
+        let cells = band_row(model, omegas, band_point, rules, cancel)?;
+        Ok(FirstRow { band_point, cells })
+    }
+
+    /// The lower bound of the set's objective from this row alone (dimensionless).
+    pub fn lower_bound(&self, rules: &EvalRules, band_points: usize) -> f64 {
+        self.cells
+            .iter()
+            .map(|c| rules.objective.lower_bound(&[c.rms[rules.stage]], band_points))
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// Every phase at band point `io`, on the grid runner.
+fn band_row(
+    model: &Model,
+    omegas: &[f64],
+    io: usize,
+    rules: &EvalRules,
+    cancel: &AtomicBool,
+) -> Result<Vec<GridCell>> {
+    let phases = model.phasing.grid(rules.phase_points);
+    run_grid(
+        model,
+        &grid_points(&omegas[io..=io], &phases),
+        &rules.settings,
+        cancel,
+        &|_: &GridCell, _: usize, _: usize| {},
+    )
+}
+
 /// [`evaluate`] one band point at a time, nearest a predicted resonance first
-/// ([`screening_order`]), stopping as soon as the lower bound of the best phase's objective
-/// ([`Objective::lower_bound`] at every phase, the least of them), in the ranking's units
-/// (`ranked`, increasing), exceeds `threshold`. A set left out has an objective above the threshold whatever the rest of its
+/// ([`screening_order`]; `first`, when given, is that first point already evaluated), stopping
+/// as soon as the lower bound of the best phase's objective ([`Objective::lower_bound`] at
+/// every phase, the least of them), in the ranking's units (`ranked`, increasing), exceeds
+/// `threshold`. A set left out has an objective above the threshold whatever the rest of its
 /// grid holds (the worse response where several coexist only raises it).
 pub fn evaluate_screened(
     model: &Model,
@@ -312,20 +361,17 @@ pub fn evaluate_screened(
     rules: &EvalRules,
     ranked: &dyn Fn(f64) -> f64,
     threshold: f64,
+    first: Option<FirstRow>,
     cancel: &AtomicBool,
 ) -> Result<Screening> {
     let np = rules.phase_points;
-    let phases = model.phasing.grid(np);
     let mut rows: Vec<Option<Vec<GridCell>>> = vec![None; omegas.len()];
+    let mut first = first;
     for (k, io) in screening_order(model, omegas).into_iter().enumerate() {
-        let points = grid_points(&omegas[io..=io], &phases);
-        let cells = run_grid(
-            model,
-            &points,
-            &rules.settings,
-            cancel,
-            &|_: &GridCell, _: usize, _: usize| {},
-        )?;
+        let cells = match first.take() {
+            Some(f) if f.band_point == io => f.cells,
+            _ => band_row(model, omegas, io, rules, cancel)?,
+        };
         rows[io] = Some(cells);
         let known = |ip: usize| -> Vec<f64> {
             rows.iter()

@@ -24,7 +24,7 @@ mod spec;
 pub use assembly::{Assembly, assembly};
 pub use enumerate::{Candidate, Enumeration, Refusals, SearchSpace, enumerate};
 pub use evaluate::{
-    BandPoint, Coexisting, EvalRules, Screening, SetEvaluation, evaluate, evaluate_cells,
+    BandPoint, Coexisting, EvalRules, FirstRow, Screening, SetEvaluation, evaluate, evaluate_cells,
     evaluate_screened, grid_points, screening_order,
 };
 pub use rank::{check_screening, failed, kth_best, ranking};

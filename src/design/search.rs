@@ -6,7 +6,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use serde::{Deserialize, Serialize};
 
 use super::enumerate::Candidate;
-use super::evaluate::{Screening, SetEvaluation, evaluate, evaluate_screened};
+use super::evaluate::{FirstRow, Screening, SetEvaluation, evaluate, evaluate_screened};
 use super::rank::kth_best;
 use super::spec::Search;
 use crate::error::{Error, Result};
@@ -72,8 +72,12 @@ impl<F: Fn(&SetOutcome)> SetSink for F {
 
 /// Evaluate the candidates at `todo` (indices into `candidates`, ascending), after the `resumed`
 /// outcomes of an earlier run. Returns the new outcomes, or [`Error::Cancelled`] once `cancel`
-/// is set (`sink` has then seen every set finished). With screening, a set is left out once its
-/// lower bound exceeds the `top`-th best ranked value among the sets evaluated before it.
+/// is set (`sink` has then seen every set finished).
+///
+/// With screening, the first band point of every set is evaluated first, and the sets are then
+/// taken best first by the lower bound it gives (so the threshold falls early); a set is left
+/// out once its lower bound exceeds the `top`-th best ranked value among the sets evaluated
+/// before it.
 pub fn run_search(
     search: &Search,
     candidates: &[Candidate],
@@ -82,18 +86,65 @@ pub fn run_search(
     cancel: &AtomicBool,
     sink: &dyn SetSink,
 ) -> Result<Vec<SetOutcome>> {
-    let mut ranked: Vec<f64> = resumed
-        .iter()
-        .filter_map(|o| search.ranked_value(o))
-        .collect();
-    let mut out = Vec::with_capacity(todo.len());
-    for &index in todo {
-        if cancel.load(Ordering::Relaxed) {
-            return Err(Error::Cancelled);
+    let mut run = Run {
+        search,
+        cancel,
+        sink,
+        ranked: resumed
+            .iter()
+            .filter_map(|o| search.ranked_value(o))
+            .collect(),
+        out: Vec::with_capacity(todo.len()),
+    };
+    if !search.spec.screen {
+        for &index in todo {
+            let teeth = candidates[index].teeth;
+            let result = search
+                .model(teeth)
+                .and_then(|m| evaluate(&m, &search.band(&m), &search.rules, cancel))
+                .map(SetResult::Evaluated);
+            run.finish(index, teeth, result)?;
         }
+        return Ok(run.out);
+    }
+    let mut firsts = Vec::new();
+    for &index in todo {
         let teeth = candidates[index].teeth;
-        let threshold = kth_best(&ranked, search.spec.top).unwrap_or(f64::INFINITY);
-        let result = match evaluate_set(search, teeth, search.spec.screen, threshold, cancel) {
+        let first = search.model(teeth).and_then(|m| {
+            let omegas = search.band(&m);
+            let row = FirstRow::of(&m, &omegas, &search.rules, cancel)?;
+            let bound = row.lower_bound(&search.rules, omegas.len());
+            Ok((search.units(teeth[0], m.wn).velocity_m_per_s(bound), row))
+        });
+        match first {
+            Ok((bound, row)) => firsts.push((bound, index, row)),
+            Err(e) => run.finish(index, teeth, Err(e))?,
+        }
+    }
+    firsts.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    for (_, index, row) in firsts {
+        let teeth = candidates[index].teeth;
+        let threshold = kth_best(&run.ranked, search.spec.top).unwrap_or(f64::INFINITY);
+        let result = screened(search, teeth, threshold, row, cancel);
+        run.finish(index, teeth, result)?;
+    }
+    Ok(run.out)
+}
+
+/// A search in progress: the ranked values so far and the outcomes.
+struct Run<'a> {
+    search: &'a Search,
+    cancel: &'a AtomicBool,
+    sink: &'a dyn SetSink,
+    ranked: Vec<f64>,
+    out: Vec<SetOutcome>,
+}
+
+impl Run<'_> {
+    /// Record a set's result (an error other than a cancellation is the set's failure); stop
+    /// once cancelled.
+    fn finish(&mut self, index: usize, teeth: [u32; 4], result: Result<SetResult>) -> Result<()> {
+        let result = match result {
             Err(Error::Cancelled) => return Err(Error::Cancelled),
             Err(e) => SetResult::Failed {
                 error: e.to_string(),
@@ -105,35 +156,37 @@ pub fn run_search(
             teeth,
             result,
         };
-        if let Some(v) = search.ranked_value(&outcome) {
-            ranked.push(v);
+        if let Some(v) = self.search.ranked_value(&outcome) {
+            self.ranked.push(v);
         }
-        sink.set_done(&outcome);
-        out.push(outcome);
+        self.sink.set_done(&outcome);
+        self.out.push(outcome);
+        if self.cancel.load(Ordering::Relaxed) {
+            return Err(Error::Cancelled);
+        }
+        Ok(())
     }
-    Ok(out)
 }
 
-/// One set, screened against `threshold` [m/s] when `screen`.
-fn evaluate_set(
+/// One set screened against `threshold` [m/s], from its first band point.
+fn screened(
     search: &Search,
     teeth: [u32; 4],
-    screen: bool,
     threshold: f64,
+    first: FirstRow,
     cancel: &AtomicBool,
 ) -> Result<SetResult> {
     let model = search.model(teeth)?;
     let omegas = search.band(&model);
-    let rules = &search.rules;
-    if !screen {
-        return evaluate(&model, &omegas, rules, cancel).map(SetResult::Evaluated);
-    }
     let units = search.units(teeth[0], model.wn);
     let ranked = |x: f64| units.velocity_m_per_s(x);
+    let rules = &search.rules;
     Ok(
-        match evaluate_screened(&model, &omegas, rules, &ranked, threshold, cancel)? {
+        match evaluate_screened(&model, &omegas, rules, &ranked, threshold, Some(first), cancel)? {
             Screening::Evaluated(e) => SetResult::Evaluated(e),
-            Screening::Screened { lower_bound, rows } => SetResult::Screened { lower_bound, rows },
+            Screening::Screened { lower_bound, rows } => {
+                SetResult::Screened { lower_bound, rows }
+            }
         },
     )
 }
