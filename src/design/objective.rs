@@ -414,9 +414,9 @@ mod tests {
         };
         let by = objective_by_phase(Objective::Max, table);
         assert_eq!(by, vec![0.3, 0.5, 0.6]);
-        for ip in 0..3 {
+        for (ip, &value) in by.iter().enumerate() {
             let phi = ip as f64 * 0.5 / 3.0;
-            assert_eq!(worst_within(Objective::Max, table, 0.5, phi, 0.0), by[ip]);
+            assert_eq!(worst_within(Objective::Max, table, 0.5, phi, 0.0), value);
         }
         assert_eq!(worst_within(Objective::Max, table, 0.5, 0.0, 0.25), 0.6);
     }
