@@ -44,7 +44,8 @@ fn pair(za: u32, zb: u32, m: f64, ha: f64) -> (bool, f64) {
     let reach = |rb: f64, ra: f64| (ra * ra - rb * rb).sqrt();
     let interferes = reach(rba, raa) > line || reach(rbb, rab) > line;
     let tip = |rb: f64, ra: f64| (rb / ra).acos().tan() - a0.tan();
-    let eps = (za as f64 * tip(rba, raa) + zb as f64 * tip(rbb, rab)) / (2.0 * std::f64::consts::PI);
+    let eps =
+        (za as f64 * tip(rba, raa) + zb as f64 * tip(rbb, rab)) / (2.0 * std::f64::consts::PI);
     (interferes, eps)
 }
 
@@ -148,7 +149,11 @@ fn a_contact_ratio_not_above_one_is_refused() {
     let e = enumerate(&space(17, 40), &params).unwrap();
     assert_eq!(e.refused.contact_ratio, [stage1, stage2]);
     assert_eq!(e.candidates.len(), all.len() - stage1 - stage2);
-    assert!(e.candidates.iter().all(|c| c.contact_ratio.iter().all(|&x| x > 1.0)));
+    assert!(
+        e.candidates
+            .iter()
+            .all(|c| c.contact_ratio.iter().all(|&x| x > 1.0))
+    );
 }
 
 /// `--stage-ratio 2:2.1` keeps the sets with 2 <= z2/z1 <= 2.1 (edges included), refusing the
@@ -188,7 +193,11 @@ fn the_centre_distance_limit_is_a_refusal_by_stage() {
         .count();
     assert_eq!(e.refused.centre_distance, [stage1, stage2]);
     assert_eq!(e.candidates.len(), all.len() - stage1 - stage2);
-    assert!(e.candidates.iter().all(|c| c.centre_distance_mm.iter().all(|&a| a <= 80.0)));
+    assert!(
+        e.candidates
+            .iter()
+            .all(|c| c.centre_distance_mm.iter().all(|&a| a <= 80.0))
+    );
 }
 
 #[test]
@@ -197,8 +206,13 @@ fn an_impossible_ratio_or_range_is_refused_by_name() {
         ratio: Exact::new(100, 1),
         ..space(14, 60)
     };
-    let e = enumerate(&far, &GearTrainParams::default()).unwrap_err().to_string();
-    assert!(e.starts_with("invalid ratio = 100") && e.contains("between"), "{e}");
+    let e = enumerate(&far, &GearTrainParams::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("invalid ratio = 100") && e.contains("between"),
+        "{e}"
+    );
     let backwards = space(40, 17);
     let e = enumerate(&backwards, &GearTrainParams::default())
         .unwrap_err()

@@ -48,7 +48,9 @@ fn skip(why: &str) {
 fn on_path(tool: &str) -> bool {
     std::env::var_os("PATH").is_some_and(|p| {
         std::env::split_paths(&p).any(|d| d.join(tool).is_file())
-            || ["/usr/sbin", "/sbin"].iter().any(|d| Path::new(d).join(tool).is_file())
+            || ["/usr/sbin", "/sbin"]
+                .iter()
+                .any(|d| Path::new(d).join(tool).is_file())
     })
 }
 
@@ -77,7 +79,10 @@ fn is_root() -> bool {
 fn free_ports() -> (u16, u16) {
     let a = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
     let b = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
-    (a.local_addr().unwrap().port(), b.local_addr().unwrap().port())
+    (
+        a.local_addr().unwrap().port(),
+        b.local_addr().unwrap().port(),
+    )
 }
 
 /// The daemons this test started and the jobs it submitted: cancelled and stopped on drop,
@@ -126,7 +131,11 @@ impl Cluster {
     }
 
     fn state_of(&self, job: &str) -> String {
-        let out = self.command("scontrol").args(["show", "job", job]).output().unwrap();
+        let out = self
+            .command("scontrol")
+            .args(["show", "job", job])
+            .output()
+            .unwrap();
         let text = String::from_utf8_lossy(&out.stdout);
         text.split_whitespace()
             .find_map(|f| f.strip_prefix("JobState="))
@@ -171,8 +180,11 @@ fn start_cluster(dir: &Path) -> Cluster {
     std::fs::set_permissions(dir, std::fs::Permissions::from_mode(0o711)).unwrap();
     let key = dir.join("munge.key");
     let mut bytes = vec![0u8; 1024];
-    std::io::Read::read_exact(&mut std::fs::File::open("/dev/urandom").unwrap(), &mut bytes)
-        .unwrap();
+    std::io::Read::read_exact(
+        &mut std::fs::File::open("/dev/urandom").unwrap(),
+        &mut bytes,
+    )
+    .unwrap();
     std::fs::write(&key, &bytes).unwrap();
     std::fs::set_permissions(&key, std::fs::Permissions::from_mode(0o600)).unwrap();
     let socket = dir.join("munge.sock");
@@ -213,9 +225,12 @@ fn start_cluster(dir: &Path) -> Cluster {
         .arg(format!("--log-file={d}/munged.log"))
         .arg(format!("--seed-file={d}/munged.seed"));
     cluster.spawn("munged", munged);
-    wait_for(&cluster, "the munge socket", Duration::from_secs(20), || {
-        socket.exists()
-    });
+    wait_for(
+        &cluster,
+        "the munge socket",
+        Duration::from_secs(20),
+        || socket.exists(),
+    );
     let mut c = cluster.command("slurmctld");
     c.args(["-D", "-c", "-f"]).arg(&conf);
     cluster.spawn("slurmctld", c);
@@ -273,10 +288,17 @@ fn assert_ok(out: &Output, what: &str) {
 #[test]
 #[ignore = "starts a Slurm cluster; .ci/run runs it"]
 fn a_search_sharded_on_slurm_merges_to_the_unsharded_outputs() {
-    let missing: Vec<&str> = ["munged", "slurmctld", "slurmd", "sbatch", "scontrol", "sinfo"]
-        .into_iter()
-        .filter(|t| !on_path(t))
-        .collect();
+    let missing: Vec<&str> = [
+        "munged",
+        "slurmctld",
+        "slurmd",
+        "sbatch",
+        "scontrol",
+        "sinfo",
+    ]
+    .into_iter()
+    .filter(|t| !on_path(t))
+    .collect();
     if !missing.is_empty() {
         return skip(&format!(
             "{} not installed (apt-get install slurm-wlm munge)",
@@ -328,7 +350,13 @@ fn a_search_sharded_on_slurm_merges_to_the_unsharded_outputs() {
         if state == "COMPLETED" {
             break;
         }
-        let over = ["FAILED", "CANCELLED", "TIMEOUT", "NODE_FAIL", "OUT_OF_MEMORY"];
+        let over = [
+            "FAILED",
+            "CANCELLED",
+            "TIMEOUT",
+            "NODE_FAIL",
+            "OUT_OF_MEMORY",
+        ];
         let never = cluster
             .command("scontrol")
             .args(["show", "job", &merge])
@@ -353,13 +381,19 @@ fn a_search_sharded_on_slurm_merges_to_the_unsharded_outputs() {
     let (a, b) = (outputs(&whole), outputs(&parts));
     assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
     for (name, bytes) in &a {
-        assert!(bytes == &b[name], "{name} differs between the unsharded and the Slurm run");
+        assert!(
+            bytes == &b[name],
+            "{name} differs between the unsharded and the Slurm run"
+        );
     }
     assert!(a.contains_key("designs.csv") && a.contains_key("report.md"));
     // the merge job's output file holds the ranked table
     let log = cluster.dir.join(format!("gearphase-merge-{merge}.out"));
     let table = std::fs::read_to_string(&log).unwrap_or_default();
-    assert!(table.contains("rank") && table.contains("13 pass every check"), "{table}");
+    assert!(
+        table.contains("rank") && table.contains("13 pass every check"),
+        "{table}"
+    );
     drop(cluster);
     let _ = std::fs::remove_dir_all(&dir);
 }

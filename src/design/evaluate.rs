@@ -326,7 +326,11 @@ impl FirstRow {
     pub fn lower_bound(&self, rules: &EvalRules, band_points: usize) -> f64 {
         self.cells
             .iter()
-            .map(|c| rules.objective.lower_bound(&[c.rms[rules.stage]], band_points))
+            .map(|c| {
+                rules
+                    .objective
+                    .lower_bound(&[c.rms[rules.stage]], band_points)
+            })
             .fold(f64::INFINITY, f64::min)
     }
 }

@@ -182,11 +182,17 @@ fn screened(
     let ranked = |x: f64| units.velocity_m_per_s(x);
     let rules = &search.rules;
     Ok(
-        match evaluate_screened(&model, &omegas, rules, &ranked, threshold, Some(first), cancel)? {
+        match evaluate_screened(
+            &model,
+            &omegas,
+            rules,
+            &ranked,
+            threshold,
+            Some(first),
+            cancel,
+        )? {
             Screening::Evaluated(e) => SetResult::Evaluated(e),
-            Screening::Screened { lower_bound, rows } => {
-                SetResult::Screened { lower_bound, rows }
-            }
+            Screening::Screened { lower_bound, rows } => SetResult::Screened { lower_bound, rows },
         },
     )
 }
