@@ -39,6 +39,9 @@ fn quick_bench_reports_both_engines() {
     );
     shooting_rows_have_finite_figures(&v["shooting"]);
     auto_map_row_counts_every_cell(&v["auto_maps"]);
+    // the quick design search: its 13 sets, all evaluated
+    assert_eq!(v["design"]["sets"], 13, "{}", v["design"]);
+    assert!(v["design"]["sets_per_second"].as_f64().unwrap() > 0.0);
 }
 
 /// The auto map row: one per preset, its cells all counted, shot or marched; the quick map

@@ -102,6 +102,8 @@ struct Report {
     shooting: ShootingBench,
     /// The map with `--steady auto` against marching, per preset.
     auto_maps: Vec<AutoMapTiming>,
+    /// A whole design search (`gearphase design`).
+    design: super::design::DesignBench,
 }
 
 /// Repetitions of a single steady state per `--repeat`.
@@ -494,6 +496,8 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         errln!("benchmarking the --steady auto map ({p}) ...");
         auto_maps.push(bench_auto_map(p, a.rms, map_size(a.quick), repeat)?);
     }
+    errln!("benchmarking a design search ...");
+    let design = super::design::bench_search(a.quick)?;
     let report = Report {
         threads: rayon::current_num_threads(),
         quick: a.quick,
@@ -501,6 +505,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         presets,
         shooting,
         auto_maps,
+        design,
     };
     if a.json {
         return print_json(&report);
@@ -572,6 +577,17 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     for t in &report.auto_maps {
         print_auto_map(t);
     }
+    let d = &report.design;
+    outln!(
+        "\n{}: {} sets in {:.2} s wall ({:.2} sets/s), CPU {} ({} sets per CPU s)",
+        d.task,
+        d.sets,
+        d.wall_seconds,
+        d.sets_per_second,
+        d.cpu_seconds.map_or("n/a".into(), |c| format!("{c:.2} s")),
+        d.sets_per_cpu_second
+            .map_or("n/a".into(), |r| format!("{r:.2}"))
+    );
     Ok(())
 }
 
