@@ -372,6 +372,124 @@ fn an_interrupted_search_resumes_to_identical_outputs() {
     }
 }
 
+/// A part killed once it has finished a set resumes to the same part file as an uninterrupted
+/// one, byte for byte.
+#[test]
+fn an_interrupted_part_resumes_to_the_same_part_file() {
+    let whole = scratch("part-whole");
+    search(&["--shard", "1/2"], &whole);
+    let dir = scratch("part-killed");
+    let mut args: Vec<&str> = SEARCH.to_vec();
+    args.extend_from_slice(&["--shard", "1/2", "--out", dir.to_str().unwrap()]);
+    let mut child = Command::new(BIN)
+        .args(&args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let journal = dir.join("part-1-of-2.partial");
+    let start = Instant::now();
+    while journal_sets(&journal) < 2 && start.elapsed() < Duration::from_secs(120) {
+        if child.try_wait().unwrap().is_some() {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let _ = child.kill();
+    child.wait().unwrap();
+    if journal.exists() {
+        let o = run(&[&args[..], &["--resume"]].concat());
+        assert_ok(&o);
+    }
+    let part = |d: &Path| std::fs::read(d.join("part-1-of-2.jsonl")).unwrap();
+    assert!(part(&whole) == part(&dir), "the resumed part differs");
+}
+
+/// An rpm band is the same input speeds for every set, each converted with its own natural
+/// frequency: the top set's objective is `sweep --rpm`'s on the same grid, to the bit.
+#[test]
+fn an_rpm_band_is_each_sets_own_omegas() {
+    let dir = scratch("rpm");
+    let mut args: Vec<String> = SEARCH.iter().map(|s| s.to_string()).collect();
+    let at = args.iter().position(|a| a == "--omega").unwrap();
+    args[at] = "--rpm".into();
+    args[at + 1] = "20000:30000:3".into();
+    args.extend([
+        "--initial-states".into(),
+        "1".into(),
+        "--out".into(),
+        dir.display().to_string(),
+    ]);
+    let o = Command::new(BIN).args(&args).output().unwrap();
+    assert_ok(&o);
+    let report = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    assert!(
+        report.contains("input speed 20000 to 30000 rpm, 3 points"),
+        "{report}"
+    );
+    let top = &designs(&dir)[0];
+    assert_eq!(top["coexisting"], "not-assessed");
+    let teeth = format!("{},{},{},{}", top["z1"], top["z2"], top["z3"], top["z4"]);
+    let grid = dir.join("grid.csv");
+    let sweep = [
+        "sweep",
+        "--teeth",
+        &teeth,
+        "--rpm",
+        "20000:30000:3",
+        "--phase",
+        "full:8",
+        "--steady",
+        "auto",
+        "-q",
+        "--csv",
+    ];
+    assert_ok(&run(&[&sweep[..], &[grid.to_str().unwrap()]].concat()));
+    let rows = sweep_rows(&grid);
+    let best: f64 = top["best_phase_cycles"].parse().unwrap();
+    let objective = rows
+        .iter()
+        .filter(|r| r.1 == best)
+        .map(|r| r.2)
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert_eq!(
+        top["objective_nd"].parse::<f64>().unwrap().to_bits(),
+        objective.to_bits()
+    );
+}
+
+/// The 17-40 search (118 sets) screened gives the exhaustive top 20, with one start (where
+/// screening leaves sets out). About 100 CPU s: run by hand,
+/// `cargo test --release --test design_cli -- --ignored`.
+#[test]
+#[ignore = "about 100 CPU seconds"]
+fn the_screened_17_40_search_has_the_exhaustive_top_20() {
+    let base = [
+        "design",
+        "--ratio",
+        "4",
+        "--teeth-min",
+        "17",
+        "--teeth-max",
+        "40",
+        "--omega",
+        "0.3:1.5:25",
+        "--initial-states",
+        "1",
+        "-q",
+        "--out",
+    ];
+    let (full, screened) = (scratch("full-17-40"), scratch("screened-17-40"));
+    assert_ok(&run(&[&base[..], &[full.to_str().unwrap()]].concat()));
+    let o = run(&[&base[..], &[screened.to_str().unwrap(), "--screen"]].concat());
+    assert_ok(&o);
+    let all = std::fs::read_to_string(full.join("designs.csv")).unwrap();
+    let top: Vec<&str> = all.lines().take(21).collect();
+    let csv = std::fs::read_to_string(screened.join("designs.csv")).unwrap();
+    assert_eq!(csv, top.join("\n") + "\n");
+    println!("{}", String::from_utf8_lossy(&o.stderr));
+}
+
 /// Screening evaluates in full only the sets that can enter the top: its designs.csv is the
 /// exhaustive one's top rows, byte for byte, and so is that of its parts merged.
 #[test]

@@ -136,7 +136,13 @@ pub struct SearchArgs {
     #[arg(long, requires = "out", help_heading = "Output")]
     pub resume: bool,
     /// Compute part K of N of the search into --out DIR/part-K-of-N.jsonl (for `design merge`)
-    #[arg(long, value_name = "K/N", requires = "out", help_heading = "Output")]
+    #[arg(
+        long,
+        value_name = "K/N",
+        requires = "out",
+        conflicts_with = "json",
+        help_heading = "Output"
+    )]
     pub shard: Option<Shard>,
     /// Run even when the estimated time exceeds 10 minutes
     #[arg(long, help_heading = "Output")]
