@@ -5,7 +5,9 @@
 #![cfg(unix)]
 
 mod cli_support;
+mod design_support;
 use cli_support::assert_ok;
+use design_support::{SEARCH, assert_same_outputs};
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -13,26 +15,6 @@ use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
 const BIN: &str = env!("CARGO_BIN_EXE_gearphase");
-
-/// A small search: 13 sets of ratio 1.5 +- 0.5 %, teeth 17-24, 5 band points x 8 phases.
-const SEARCH: [&str; 16] = [
-    "design",
-    "--ratio",
-    "1.5",
-    "--ratio-tol",
-    "0.005",
-    "--teeth-min",
-    "17",
-    "--teeth-max",
-    "24",
-    "--omega",
-    "0.6:1.0:5",
-    "--phase-points",
-    "8",
-    "--top",
-    "5",
-    "-q",
-];
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("gearphase-design-{}-{name}", std::process::id()));
@@ -54,41 +36,6 @@ fn search(extra: &[&str], out: &Path) -> Output {
     let o = run(&args);
     assert_ok(&o);
     o
-}
-
-/// Every output file in `dir` (no hidden files, part files or journals), by name.
-fn outputs(dir: &Path) -> BTreeMap<String, Vec<u8>> {
-    std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter_map(|p| {
-            let name = p.file_name()?.to_str()?.to_string();
-            let skip =
-                name.starts_with('.') || name.starts_with("part-") || name.ends_with(".partial");
-            (!skip).then(|| (name, std::fs::read(&p).unwrap()))
-        })
-        .collect()
-}
-
-fn assert_same_outputs(a: &Path, b: &Path) {
-    let (x, y) = (outputs(a), outputs(b));
-    assert_eq!(
-        x.keys().collect::<Vec<_>>(),
-        y.keys().collect::<Vec<_>>(),
-        "{} vs {}",
-        a.display(),
-        b.display()
-    );
-    for (name, bytes) in &x {
-        assert!(
-            bytes == &y[name],
-            "{name} differs: {} vs {}",
-            a.display(),
-            b.display()
-        );
-    }
-    assert!(x.contains_key("designs.csv") && x.contains_key("report.md"));
-    assert!(x.keys().any(|k| k.ends_with(".png")) && x.keys().any(|k| k.ends_with(".svg")));
 }
 
 /// `designs.csv` as rows of named fields.
@@ -321,6 +268,27 @@ fn journal_sets(journal: &Path) -> usize {
     std::fs::read_to_string(journal).map_or(0, |t| t.matches('\n').count().saturating_sub(2))
 }
 
+/// Run `args` and kill it (SIGKILL) once `journal` holds `sets` finished sets (or it ended);
+/// whether the journal was left.
+fn kill_after(args: &[&str], journal: &Path, sets: usize) -> bool {
+    let mut child = Command::new(BIN)
+        .args(args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while journal_sets(journal) < sets && start.elapsed() < Duration::from_secs(120) {
+        if child.try_wait().unwrap().is_some() {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let _ = child.kill();
+    child.wait().unwrap();
+    journal.exists()
+}
+
 /// A search killed (SIGKILL) once it has finished some sets resumes with `--resume` to the
 /// outputs of an uninterrupted one, byte for byte; without `--resume` the journal is kept and
 /// the run refused.
@@ -332,23 +300,8 @@ fn an_interrupted_search_resumes_to_identical_outputs() {
         let dir = scratch(&format!("killed-{name}"));
         let mut args: Vec<&str> = SEARCH.to_vec();
         args.extend_from_slice(&["--out", dir.to_str().unwrap()]);
-        let mut child = Command::new(BIN)
-            .args(&args)
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap();
         let journal = dir.join("design.partial");
-        let start = Instant::now();
-        while journal_sets(&journal) < after && start.elapsed() < Duration::from_secs(120) {
-            if child.try_wait().unwrap().is_some() {
-                break;
-            }
-            std::thread::sleep(Duration::from_millis(5));
-        }
-        let _ = child.kill();
-        child.wait().unwrap();
-        if !journal.exists() {
+        if !kill_after(&args, &journal, after) {
             // the search finished before the kill: nothing to resume
             assert_same_outputs(&whole, &dir);
             continue;
@@ -381,23 +334,7 @@ fn an_interrupted_part_resumes_to_the_same_part_file() {
     let dir = scratch("part-killed");
     let mut args: Vec<&str> = SEARCH.to_vec();
     args.extend_from_slice(&["--shard", "1/2", "--out", dir.to_str().unwrap()]);
-    let mut child = Command::new(BIN)
-        .args(&args)
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let journal = dir.join("part-1-of-2.partial");
-    let start = Instant::now();
-    while journal_sets(&journal) < 2 && start.elapsed() < Duration::from_secs(120) {
-        if child.try_wait().unwrap().is_some() {
-            break;
-        }
-        std::thread::sleep(Duration::from_millis(5));
-    }
-    let _ = child.kill();
-    child.wait().unwrap();
-    if journal.exists() {
+    if kill_after(&args, &dir.join("part-1-of-2.partial"), 2) {
         let o = run(&[&args[..], &["--resume"]].concat());
         assert_ok(&o);
     }

@@ -10,31 +10,16 @@
 
 #![cfg(unix)]
 
-use std::collections::BTreeMap;
+mod design_support;
+use design_support::{SEARCH, assert_same_outputs};
+
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
 const BIN: &str = env!("CARGO_BIN_EXE_gearphase");
 
-/// The search: 13 sets of ratio 1.5 +- 0.5 %, teeth 17-24, 5 band points x 8 phases, in 3 parts.
-const SEARCH: [&str; 15] = [
-    "--ratio",
-    "1.5",
-    "--ratio-tol",
-    "0.005",
-    "--teeth-min",
-    "17",
-    "--teeth-max",
-    "24",
-    "--omega",
-    "0.6:1.0:5",
-    "--phase-points",
-    "8",
-    "--top",
-    "5",
-    "-q",
-];
+/// The search (`design_support::SEARCH`) in 3 parts.
 const PARTS: usize = 3;
 
 /// Skip (or fail under `CI`) with `why`.
@@ -260,22 +245,6 @@ fn wait_for(cluster: &Cluster, what: &str, limit: Duration, mut ready: impl FnMu
     }
 }
 
-/// Every output file in `dir` (no hidden files, parts, journals or job logs), by name.
-fn outputs(dir: &Path) -> BTreeMap<String, Vec<u8>> {
-    std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter_map(|p| {
-            let name = p.file_name()?.to_str()?.to_string();
-            let skip = name.starts_with('.')
-                || name.starts_with("part-")
-                || name.ends_with(".partial")
-                || name.ends_with(".out");
-            (!skip).then(|| (name, std::fs::read(&p).unwrap()))
-        })
-        .collect()
-}
-
 fn assert_ok(out: &Output, what: &str) {
     assert!(
         out.status.success(),
@@ -312,10 +281,8 @@ fn a_search_sharded_on_slurm_merges_to_the_unsharded_outputs() {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let whole = dir.join("whole");
-    let mut args = vec!["design"];
-    args.extend(SEARCH);
     let out = Command::new(BIN)
-        .args(&args)
+        .args(SEARCH)
         .arg("--out")
         .arg(&whole)
         .output()
@@ -330,7 +297,7 @@ fn a_search_sharded_on_slurm_merges_to_the_unsharded_outputs() {
         .arg(&submit)
         .arg(PARTS.to_string())
         .arg(&parts)
-        .args(SEARCH)
+        .args(&SEARCH[1..])
         .env("GEARPHASE", BIN)
         .output()
         .unwrap();
@@ -378,15 +345,7 @@ fn a_search_sharded_on_slurm_merges_to_the_unsharded_outputs() {
     for k in 1..=PARTS {
         assert!(parts.join(format!("part-{k}-of-{PARTS}.jsonl")).is_file());
     }
-    let (a, b) = (outputs(&whole), outputs(&parts));
-    assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
-    for (name, bytes) in &a {
-        assert!(
-            bytes == &b[name],
-            "{name} differs between the unsharded and the Slurm run"
-        );
-    }
-    assert!(a.contains_key("designs.csv") && a.contains_key("report.md"));
+    assert_same_outputs(&whole, &parts);
     // the merge job's output file holds the ranked table
     let log = cluster.dir.join(format!("gearphase-merge-{merge}.out"));
     let table = std::fs::read_to_string(&log).unwrap_or_default();

@@ -314,6 +314,29 @@ pub fn band_words(search: &Search) -> String {
     }
 }
 
+/// The cells of a ranked row in the table and the report: rank, teeth, ratio, gcd, phasing
+/// range, best phase, gear 3's angle, the objective, from rest, at the worst phase, the
+/// reduction, within the tolerance, the reduction kept, the marks.
+fn ranked_cells(r: &Row) -> [String; 14] {
+    let x = r.result.as_ref().expect("ranked rows are evaluated");
+    [
+        r.rank.unwrap_or(0).to_string(),
+        teeth_text(r.teeth),
+        num(r.ratio),
+        r.gcd.to_string(),
+        num(r.phase_range_cycles),
+        num(x.best_phase_cycles),
+        num(x.assembly.gear3_degrees),
+        num(x.objective_m_per_s),
+        num(x.objective_from_rest_m_per_s),
+        num(x.objective_worst_m_per_s),
+        format!("{:.1}", x.reduction_percent),
+        num(x.objective_within_tol_m_per_s),
+        format!("{:.1}", x.reduction_within_tol_percent),
+        marks(x),
+    ]
+}
+
 /// The marks of a row: `c` coexisting responses found at the best phase, `u` one of them
 /// unbounded, `*` points not settled, `~` not periodic on the best phase's band.
 fn marks(x: &RowResult) -> String {
@@ -400,29 +423,21 @@ pub fn table(search: &Search, enumeration: &Enumeration, outcomes: &[SetOutcome]
         "tol m/s",
         "kept %"
     );
+    const WIDTHS: [usize; 13] = [4, 11, 8, 3, 9, 9, 9, 10, 10, 10, 6, 10, 6];
     for r in rows
         .iter()
         .filter(|r| r.rank.is_some())
         .take(search.spec.top)
     {
-        let x = r.result.as_ref().expect("ranked rows are evaluated");
-        out += &format!(
-            "{:>4}  {:<11} {:>8} {:>3} {:>9} {:>9} {:>9} {:>10} {:>10} {:>10} {:>6.1} {:>10} {:>6.1}  {}\n",
-            r.rank.unwrap_or(0),
-            teeth_text(r.teeth),
-            num(r.ratio),
-            r.gcd,
-            num(r.phase_range_cycles),
-            num(x.best_phase_cycles),
-            num(x.assembly.gear3_degrees),
-            num(x.objective_m_per_s),
-            num(x.objective_from_rest_m_per_s),
-            num(x.objective_worst_m_per_s),
-            x.reduction_percent,
-            num(x.objective_within_tol_m_per_s),
-            x.reduction_within_tol_percent,
-            marks(x)
-        );
+        let cells = ranked_cells(r);
+        for (k, (c, w)) in cells.iter().zip(WIDTHS).enumerate() {
+            out += &match k {
+                0 => format!("{c:>w$}  "),
+                1 => format!("{c:<w$} "),
+                _ => format!("{c:>w$} "),
+            };
+        }
+        out += &format!(" {}\n", cells[13]);
     }
     out += "obj: at the best phase over the worse response where several coexist (ranked); rest, worst, red, tol, kept: every phase from the static equilibrium\n";
     out += "marks: c coexisting responses at the best phase, u one of them unbounded, * points not settled, ~ not periodic on its band\n";
@@ -587,26 +602,9 @@ pub fn report_md(
         .take(spec.top)
         .collect();
     md += &format!("\n## The ranking (top {})\n\n", top.len());
-    md += "| rank | z1/z2/z3/z4 | ratio | gcd | phasing range | best phi | gear 3 [deg] | objective [m/s] | from rest [m/s] | worst phase [m/s] | reduction | within the tolerance [m/s] | kept | marks |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    md += "| rank | z1/z2/z3/z4 | ratio | gcd | phasing range | best phi | gear 3 [deg] | objective [m/s] | from rest [m/s] | worst phase [m/s] | reduction [%] | within the tolerance [m/s] | kept [%] | marks |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for r in &top {
-        let x = r.result.as_ref().expect("ranked rows are evaluated");
-        md += &format!(
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.1} % | {} | {:.1} % | {} |\n",
-            r.rank.unwrap_or(0),
-            teeth_text(r.teeth),
-            num(r.ratio),
-            r.gcd,
-            num(r.phase_range_cycles),
-            num(x.best_phase_cycles),
-            num(x.assembly.gear3_degrees),
-            num(x.objective_m_per_s),
-            num(x.objective_from_rest_m_per_s),
-            num(x.objective_worst_m_per_s),
-            x.reduction_percent,
-            num(x.objective_within_tol_m_per_s),
-            x.reduction_within_tol_percent,
-            marks(x)
-        );
+        md += &format!("| {} |\n", ranked_cells(r).join(" | "));
     }
     md += "\nThe objective is at the best phase, over the worse response where several coexist (what is ranked); from rest, worst phase, reduction, within the tolerance and kept compare every phase like for like, each response from the static equilibrium. Marks: `c` coexisting responses at the best phase, `u` one of them unbounded, `*` points not settled, `~` not periodic on the best phase's band.\n";
     md += "\n## The top sets\n";
