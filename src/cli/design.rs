@@ -2,12 +2,13 @@
 //! ranked (docs/design-explorer.md); `--shard K/N` computes one part of it, `design merge` joins
 //! the parts into the same outputs.
 
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use clap::{Args, Subcommand};
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use gearphase::design::journal::{
     Part, merge_parts, read_journal, read_part, record, start_journal, write_part,
@@ -215,39 +216,80 @@ fn search(a: SearchArgs) -> anyhow::Result<()> {
         );
     }
     let shard = a.shard.unwrap_or(Shard::WHOLE);
-    let members = shard.members(enumeration.candidates.len());
-    let _lock = match &a.out {
-        Some(dir) => {
-            check_writable_dir(dir)?;
-            Some(match a.shard {
-                None => OutputLock::acquire(
-                    &dir.join(DIR_LOCK_FILE),
-                    &format!("output directory {}", dir.display()),
-                    false,
-                )?,
-                Some(s) => OutputLock::acquire(
-                    &dir.join(format!(".{}.lock", s.file_name())),
-                    &format!("part {s} in {}", dir.display()),
-                    true,
-                )?,
-            })
-        }
-        None => None,
-    };
-    let journal_file = a.out.as_deref().map(|d| journal_path(d, a.shard));
-    let resumed = resumed(&a, &search, &enumeration, shard, journal_file.as_deref())?;
+    let _lock = lock(&a)?;
+    let journal = a.out.as_deref().map(|d| journal_path(d, a.shard));
+    let resumed = resumed(&a, &search, &enumeration, shard, journal.as_deref())?;
     let done: std::collections::HashSet<usize> = resumed.iter().map(|o| o.index).collect();
+    let members = shard.members(enumeration.candidates.len());
     let todo: Vec<usize> = members
         .iter()
         .copied()
         .filter(|i| !done.contains(i))
         .collect();
-    let budget = estimate(&search, &enumeration, &todo)?;
+    check_budget(&a, &search, &enumeration, &todo, members.len())?;
+    let outcomes = run_with_progress(
+        &search,
+        &enumeration,
+        shard,
+        &todo,
+        resumed,
+        journal.as_deref(),
+    )?;
+    match (a.shard, &a.out) {
+        (Some(s), Some(dir)) => {
+            let part = dir.join(s.file_name());
+            write_part(&part, &search, s, &outcomes)?;
+            remove_journal(journal.as_deref())?;
+            outln!("{}", part.display());
+            Ok(())
+        }
+        _ => {
+            check_screening(&search, &outcomes)?;
+            if let Some(dir) = &a.out {
+                write_outputs(dir, &search, &enumeration, &outcomes)?;
+                remove_journal(journal.as_deref())?;
+            }
+            print_result(&search, &enumeration, &outcomes, a.json)
+        }
+    }
+}
+
+/// One run at a time per output: the directory's lock, or a part's own (parts of one search
+/// may share a directory).
+fn lock(a: &SearchArgs) -> anyhow::Result<Option<OutputLock>> {
+    let Some(dir) = &a.out else {
+        return Ok(None);
+    };
+    check_writable_dir(dir)?;
+    Ok(Some(match a.shard {
+        None => OutputLock::acquire(
+            &dir.join(DIR_LOCK_FILE),
+            &format!("output directory {}", dir.display()),
+            false,
+        )?,
+        Some(s) => OutputLock::acquire(
+            &dir.join(format!(".{}.lock", s.file_name())),
+            &format!("part {s} in {}", dir.display()),
+            true,
+        )?,
+    }))
+}
+
+/// Print the estimate of the sets at `todo`, and refuse it above [`MAX_DESIGN_SECONDS`]
+/// unless `--yes`.
+fn check_budget(
+    a: &SearchArgs,
+    search: &Search,
+    enumeration: &Enumeration,
+    todo: &[usize],
+    members: usize,
+) -> anyhow::Result<()> {
+    let budget = estimate(search, enumeration, todo)?;
     errln!(
         "design: {} sets to evaluate{} ({} steady states), estimated {} on this machine ({} threads)",
         todo.len(),
         match a.shard {
-            Some(s) => format!(" in part {s} of {}", members.len()),
+            Some(s) => format!(" in part {s} of {members}"),
             None => String::new(),
         },
         budget.solves,
@@ -263,52 +305,62 @@ fn search(a: SearchArgs) -> anyhow::Result<()> {
             human_duration(MAX_DESIGN_SECONDS)
         );
     }
-    let journal = match &journal_file {
-        Some(p) => Some(start_journal(p, &search, shard, &resumed)?),
+    Ok(())
+}
+
+/// Run the sets at `todo` with a progress bar and the interrupt flag, journaling each finished
+/// set in `journal`; every outcome (the `resumed` ones too) in enumeration order, or the error
+/// after saying what was kept.
+fn run_with_progress(
+    search: &Search,
+    enumeration: &Enumeration,
+    shard: Shard,
+    todo: &[usize],
+    resumed: Vec<SetOutcome>,
+    journal: Option<&Path>,
+) -> anyhow::Result<Vec<SetOutcome>> {
+    let writer = match journal {
+        Some(p) => Some(start_journal(p, search, shard, &resumed)?),
         None => None,
     };
     let cancel = interrupt_flag()?;
-    let bar = set_bar(members.len() as u64, resumed.len() as u64);
+    let bar = set_bar((todo.len() + resumed.len()) as u64, resumed.len() as u64);
     let started = Instant::now();
     let cpu0 = process_cpu_seconds();
-    let failed_write = AtomicBool::new(false);
     let sink = |o: &SetOutcome| {
-        if let Some(j) = &journal
+        // a journal that cannot be written (a full disk) stops the search with its error
+        if let Some(j) = &writer
             && !record(j, o)
         {
-            failed_write.store(true, Ordering::Relaxed);
             cancel.store(true, Ordering::Relaxed);
         }
         bar.inc(1);
     };
     let run = run_search(
-        &search,
+        search,
         &enumeration.candidates,
-        &todo,
+        todo,
         &resumed,
         &cancel,
         &sink,
     );
     bar.finish_and_clear();
-    if let Some(e) = journal.as_ref().and_then(|j| j.failure()) {
+    if let Some(e) = writer.as_ref().and_then(|j| j.failure()) {
         return Err(e.into());
     }
-    let new = match run {
-        Ok(new) => new,
-        Err(e) => {
-            match &journal_file {
-                Some(p) => errln!(
-                    "kept every finished set in {}; rerun the same command with --resume to continue",
-                    p.display()
-                ),
-                None => errln!("no --out DIR given: the finished sets are not kept"),
-            }
-            return Err(match e {
-                gearphase::Error::Cancelled => anyhow::anyhow!("interrupted"),
-                e => e.into(),
-            });
+    let new = run.map_err(|e| {
+        match journal {
+            Some(p) => errln!(
+                "kept every finished set in {}; rerun the same command with --resume to continue",
+                p.display()
+            ),
+            None => errln!("no --out DIR given: the finished sets are not kept"),
         }
-    };
+        match e {
+            gearphase::Error::Cancelled => anyhow::anyhow!("interrupted"),
+            e => e.into(),
+        }
+    })?;
     let wall = started.elapsed().as_secs_f64();
     let cpu = cpu0.zip(process_cpu_seconds()).map(|(a, b)| b - a);
     errln!(
@@ -322,7 +374,7 @@ fn search(a: SearchArgs) -> anyhow::Result<()> {
     outcomes.extend(new);
     outcomes.sort_by_key(|o| o.index);
     if search.spec.screen {
-        let s = output::summary(&enumeration, &outcomes);
+        let s = output::summary(enumeration, &outcomes);
         errln!(
             "design: {} sets evaluated in full, {} screened out, {} failed",
             s.evaluated,
@@ -330,23 +382,7 @@ fn search(a: SearchArgs) -> anyhow::Result<()> {
             s.failed
         );
     }
-    match (a.shard, &a.out) {
-        (Some(s), Some(dir)) => {
-            let part = dir.join(s.file_name());
-            write_part(&part, &search, s, &outcomes)?;
-            remove_journal(journal_file.as_deref())?;
-            outln!("{}", part.display());
-            Ok(())
-        }
-        _ => {
-            check_screening(&search, &outcomes)?;
-            if let Some(dir) = &a.out {
-                write_outputs(dir, &search, &enumeration, &outcomes)?;
-                remove_journal(journal_file.as_deref())?;
-            }
-            print_result(&search, &enumeration, &outcomes, a.json)
-        }
-    }
+    Ok(outcomes)
 }
 
 /// The sets an interrupted run finished (with `--resume`), or none; a journal with sets is
@@ -432,9 +468,14 @@ fn estimate(search: &Search, enumeration: &Enumeration, todo: &[usize]) -> anyho
 
 /// A progress bar of sets on stderr (rate and time left), hidden when stderr is not a terminal.
 fn set_bar(total: u64, done: u64) -> ProgressBar {
-    let bar = super::grid::progress_bar(total, "design");
+    let target = if std::io::stderr().is_terminal() {
+        ProgressDrawTarget::stderr()
+    } else {
+        ProgressDrawTarget::hidden()
+    };
+    let bar = ProgressBar::with_draw_target(Some(total), target);
     if let Ok(style) = ProgressStyle::with_template(
-        "{msg} {bar:30} {pos}/{len} sets, {per_sec} [{elapsed} < {eta}]",
+        "design {bar:30} {pos}/{len} sets, {per_sec} [{elapsed} < {eta}]",
     ) {
         bar.set_style(style);
     }
