@@ -2,7 +2,7 @@
 # Submit a `gearphase design` search to Slurm as an array of N parts and a merge job that runs
 # once all of them have succeeded (docs/design-explorer.md, "On a Slurm cluster").
 #   deploy/slurm/submit.sh N OUT_DIR DESIGN_OPTIONS...
-# e.g. deploy/slurm/submit.sh 16 /shared/ratio4 --ratio 4 --teeth-min 14 --teeth-max 60 \
+# e.g. deploy/slurm/submit.sh 16 /scratch/ratio4 --ratio 4 --teeth-min 14 --teeth-max 60 \
 #        --omega 0.3:1.5:25
 # Prints "array=ID merge=ID". Partition, time limit and account come from Slurm's own input
 # variables (SBATCH_PARTITION, SBATCH_TIMELIMIT, SBATCH_ACCOUNT, ...); GEARPHASE names the binary.
