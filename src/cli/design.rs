@@ -4,22 +4,25 @@
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::Ordering;
 use std::time::Instant;
 
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use gearphase::design::journal::{
-    Part, merge_parts, read_journal, read_part, record, start_journal, write_part,
-};
+use gearphase::design::journal::{read_journal, record, start_journal, write_part};
 use gearphase::design::objective::{DEFAULT_PHASE_TOLERANCE, Objective, PhaseTolerance};
 use gearphase::design::{
-    Band, BandUnit, Coexisting, DesignSpec, Enumeration, Search, SetOutcome, SetResult, Shard,
-    TOOL, check_screening, output, run_search,
+    Band, BandUnit, DesignSpec, Enumeration, Search, SetOutcome, Shard, TOOL, check_screening,
+    output, run_search,
 };
 use gearphase::io::{DIR_LOCK_FILE, OutputLock};
 use gearphase::sweep::{Budget, human_duration};
+
+mod bench;
+mod merge;
+
+pub use bench::{DesignBench, bench_search};
 
 use super::bench_cpu::process_cpu_seconds;
 use super::grid::{check_writable_dir, interrupt_flag};
@@ -152,7 +155,7 @@ pub struct SearchArgs {
 
 pub fn run(a: DesignArgs) -> anyhow::Result<()> {
     match a.command {
-        Some(DesignCommand::Merge(m)) => merge(m),
+        Some(DesignCommand::Merge(m)) => merge::merge(m),
         None => search(a.search),
     }
 }
@@ -509,59 +512,11 @@ fn write_outputs(
 /// false without the `plot` feature.
 #[cfg(feature = "plot")]
 fn write_figures(dir: &Path, search: &Search, outcomes: &[SetOutcome]) -> anyhow::Result<bool> {
-    use gearphase::plot::{LinePlot, Series, SeriesStyle, save};
     let ranked = gearphase::design::ranking(search, outcomes);
     for o in ranked.into_iter().take(search.spec.top) {
         let e = o.evaluation().expect("ranked sets are evaluated");
-        let units = search.units(o.teeth[0], e.wn);
-        let j = search.rules.stage;
-        let (x_label, x) = output::figure_axis(search, e);
-        let series =
-            |name: &str, colour, style, f: &dyn Fn(&gearphase::design::BandPoint) -> f64| Series {
-                name: name.into(),
-                points: x
-                    .iter()
-                    .zip(&e.band)
-                    .map(|(&x, p)| (x, units.velocity_m_per_s(f(p))))
-                    .collect(),
-                style,
-                colour,
-            };
-        let t = o.teeth;
-        let fig = LinePlot {
-            title: format!(
-                "z = {}/{}/{}/{}: RMS {} over the band",
-                t[0],
-                t[1],
-                t[2],
-                t[3],
-                output::response(search)
-            ),
-            x_label: x_label.into(),
-            y_label: format!("RMS {} [m/s]", output::response(search)),
-            series: {
-                let mut v = vec![
-                    series("max over phi", 1, SeriesStyle::Dashed, &|p| p.max[j]),
-                    series("min over phi", 2, SeriesStyle::Dashed, &|p| p.min[j]),
-                    series("at the best phase", 0, SeriesStyle::Line, &|p| p.at_best[j]),
-                ];
-                if matches!(
-                    e.coexisting,
-                    Coexisting::Found { .. } | Coexisting::NotFound { .. }
-                ) {
-                    v.push(series(
-                        "at the best phase, the worst response of the spread starts",
-                        3,
-                        SeriesStyle::Points,
-                        &|p| p.worse_at_best,
-                    ));
-                }
-                v
-            },
-            markers: Vec::new(),
-            y_range: None,
-        };
-        save(&dir.join(output::figure_stem(t)), &fig)?;
+        let fig = gearphase::design::band_figure(search, o, e);
+        gearphase::plot::save(&dir.join(output::figure_stem(o.teeth)), &fig)?;
     }
     Ok(true)
 }
@@ -583,132 +538,4 @@ fn print_result(
     }
     out!("{}", output::table(search, enumeration, outcomes));
     Ok(())
-}
-
-/// The part files in `dirs` (`part-K-of-N.jsonl`).
-fn find_parts(dirs: &[PathBuf]) -> anyhow::Result<Vec<Part>> {
-    let mut parts = Vec::new();
-    for dir in dirs {
-        let entries = std::fs::read_dir(dir)
-            .map_err(|e| anyhow::anyhow!("cannot read directory {}: {e}", dir.display()))?;
-        let mut files: Vec<PathBuf> = entries
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| {
-                p.file_name()
-                    .and_then(|n| n.to_str())
-                    .is_some_and(|n| n.starts_with("part-") && n.ends_with(".jsonl"))
-            })
-            .collect();
-        files.sort();
-        for f in files {
-            parts.push(read_part(&f)?);
-        }
-    }
-    if parts.is_empty() {
-        anyhow::bail!(
-            "no part files (part-K-of-N.jsonl) in {}",
-            dirs.iter()
-                .map(|d| d.display().to_string())
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
-    }
-    Ok(parts)
-}
-
-fn merge(m: MergeArgs) -> anyhow::Result<()> {
-    let parts = find_parts(&m.dirs)?;
-    let (search, enumeration, outcomes) = merge_parts(parts)?;
-    check_screening(&search, &outcomes)?;
-    let failed = outcomes
-        .iter()
-        .filter(|o| matches!(o.result, SetResult::Failed { .. }))
-        .count();
-    errln!(
-        "design merge: {} sets from the parts ({failed} failed)",
-        outcomes.len()
-    );
-    let dir = m.out.unwrap_or_else(|| m.dirs[0].clone());
-    check_writable_dir(&dir)?;
-    let _lock = OutputLock::acquire(
-        &dir.join(DIR_LOCK_FILE),
-        &format!("output directory {}", dir.display()),
-        false,
-    )?;
-    write_outputs(&dir, &search, &enumeration, &outcomes)?;
-    print_result(&search, &enumeration, &outcomes, m.json)
-}
-
-/// A design search timed for `gearphase bench`.
-#[derive(Debug, serde::Serialize)]
-pub struct DesignBench {
-    pub task: String,
-    pub sets: usize,
-    pub wall_seconds: f64,
-    pub cpu_seconds: Option<f64>,
-    pub sets_per_second: f64,
-    pub sets_per_cpu_second: Option<f64>,
-}
-
-/// Time a whole search (no output written): with `quick` the 13 sets of ratio 1.5 +- 0.5 %,
-/// teeth 17-24, 5 band points x 8 phases; else the 118 sets of ratio 4 +- 1 %, teeth 17-40,
-/// Omega 0.3-1.5 x 25, 24 phases (docs/design-explorer.md, "Cost and figures").
-pub fn bench_search(quick: bool) -> anyhow::Result<DesignBench> {
-    let (ratio, tol, teeth, axis, phases) = if quick {
-        ("1.5", "0.005", [17, 24], "0.6:1.0:5", 8)
-    } else {
-        ("4", "0.01", [17, 40], "0.3:1.5:25", 24)
-    };
-    let params = gearphase::GearTrainParams::preset("ratio1")?;
-    let search = DesignSpec {
-        tool: TOOL.into(),
-        ratio: ratio.into(),
-        ratio_tol: tol.into(),
-        teeth_min: teeth[0],
-        teeth_max: teeth[1],
-        stage_ratio: None,
-        max_centre_distance_mm: None,
-        gear_set: DesignSpec::gear_set_toml(&params)?,
-        settings: gearphase::SolveSettings {
-            steady: gearphase::solve::Steady::Auto,
-            ..gearphase::SolveSettings::default()
-        },
-        band: Band {
-            unit: BandUnit::Omega,
-            axis: axis.into(),
-        },
-        phase_points: phases,
-        objective: Objective::Max,
-        stage: 1,
-        phase_tol: DEFAULT_PHASE_TOLERANCE,
-        initial_states: 4,
-        top: 20,
-        screen: false,
-    }
-    .resolve()?;
-    let enumeration = search.enumerate()?;
-    let todo: Vec<usize> = (0..enumeration.candidates.len()).collect();
-    let cancel = AtomicBool::new(false);
-    let (wall, cpu, run) = super::bench_cpu::timed_process(|| {
-        run_search(
-            &search,
-            &enumeration.candidates,
-            &todo,
-            &[],
-            &cancel,
-            &|_: &SetOutcome| {},
-        )
-    });
-    let sets = run?.len();
-    Ok(DesignBench {
-        task: format!(
-            "design search, ratio {ratio} +- {tol}, teeth {}-{}, Omega {axis} x {phases} phases",
-            teeth[0], teeth[1]
-        ),
-        sets,
-        wall_seconds: wall,
-        cpu_seconds: cpu,
-        sets_per_second: sets as f64 / wall,
-        sets_per_cpu_second: cpu.map(|c| sets as f64 / c),
-    })
 }

@@ -13,6 +13,8 @@ mod assembly;
 mod enumerate;
 mod evaluate;
 pub mod exact;
+#[cfg(feature = "plot")]
+mod figure;
 pub mod journal;
 pub mod objective;
 pub mod output;
@@ -27,6 +29,8 @@ pub use evaluate::{
     BandPoint, Coexisting, EvalRules, FirstRow, Screening, SetEvaluation, evaluate, evaluate_cells,
     evaluate_screened, grid_points, screening_order,
 };
+#[cfg(feature = "plot")]
+pub use figure::band_figure;
 pub use rank::{check_screening, failed, kth_best, ranking};
 pub use search::{SetOutcome, SetResult, SetSink, run_search};
 pub use shard::Shard;
