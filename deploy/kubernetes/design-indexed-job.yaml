@@ -20,6 +20,7 @@ spec:
   completionMode: Indexed
   completions: 16
   parallelism: 16
+  # retries per part (Kubernetes 1.29 or newer; on older clusters use backoffLimit)
   backoffLimitPerIndex: 2
   template:
     spec:
