@@ -7,12 +7,13 @@ use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::Duration;
 
-use crossbeam_channel::{Receiver, Sender};
+use crossbeam_channel::Sender;
 
 use crate::sweep::{GridCell, run_grid};
 use crate::{Model, OperatingPoint, SolveSettings};
 
-use super::{Cancel, SweepBusy, deliver, latest};
+use super::{Cancel, Latest, Report, SweepBusy, deliver, spawn_worker};
+use crate::tui::text::error_text;
 
 /// One map: `omegas x phases`, cells in Omega-major order (index = io * phases + ip).
 #[derive(Debug, Clone)]
@@ -32,39 +33,57 @@ pub enum MapMsg {
     Failed { generation: u64, error: String },
 }
 
-pub fn spawn(jobs: Receiver<MapJob>, out: Sender<MapMsg>, busy: SweepBusy) -> JoinHandle<()> {
-    std::thread::Builder::new()
-        .name("gearphase-map".into())
-        .spawn(move || {
-            let threads = rayon::current_num_threads().saturating_sub(1).max(1);
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .thread_name(|i| format!("gearphase-map-{i}"))
-                .build();
-            while let Ok(job) = jobs.recv() {
-                let job = latest(&jobs, job);
-                if !job.cancel.is_cancelled() {
-                    match &pool {
-                        Ok(pool) => pool.install(|| run(&job, &out, &busy)),
-                        Err(_) => run(&job, &out, &busy),
-                    }
-                }
-            }
-        })
-        .expect("spawn the map thread")
+/// Threads of the map's pool: one fewer than the machine has, at least one.
+fn pool_threads() -> usize {
+    rayon::current_num_threads().saturating_sub(1).max(1)
 }
 
-fn run(job: &MapJob, out: &Sender<MapMsg>, busy: &SweepBusy) {
+pub fn spawn(jobs: &Latest<MapJob>, out: Sender<Report>, busy: SweepBusy) -> JoinHandle<()> {
+    let jobs = jobs.jobs();
+    spawn_worker("map", out.clone(), move || {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(pool_threads())
+            .thread_name(|i| format!("gearphase-map-{i}"))
+            .build();
+        while let Ok(job) = jobs.recv() {
+            if !job.cancel.is_cancelled() {
+                match &pool {
+                    Ok(pool) => pool.install(|| run(&job, &out, &busy)),
+                    Err(_) => run(&job, &out, &busy),
+                }
+            }
+        }
+    })
+}
+
+/// The library's price of the map before anything is allocated for it (see
+/// [`super::admit`]): over it, the map is refused and the pane says why.
+pub fn admit(job: &MapJob) -> crate::Result<()> {
+    let (omegas, phases) = (job.omegas.clone(), job.phases.clone());
+    super::admit(&job.model, omegas, phases, &job.settings, pool_threads())
+}
+
+fn run(job: &MapJob, out: &Sender<Report>, busy: &SweepBusy) {
+    let failed = |error: String| {
+        Report::Map(MapMsg::Failed {
+            generation: job.generation,
+            error,
+        })
+    };
+    if let Err(e) = admit(job) {
+        deliver(out, failed(error_text(&e)), &job.cancel);
+        return;
+    }
     let points: Vec<OperatingPoint> = job
         .omegas
         .iter()
         .flat_map(|&o| job.phases.iter().map(move |&p| OperatingPoint::new(o, p)))
         .collect();
     let progress = |cell: &GridCell, _: usize, _: usize| {
-        let msg = MapMsg::Cell {
+        let msg = Report::Map(MapMsg::Cell {
             generation: job.generation,
             cell: cell.clone(),
-        };
+        });
         deliver(out, msg, &job.cancel);
         while busy.get() && !job.cancel.is_cancelled() {
             std::thread::sleep(Duration::from_millis(20));
@@ -81,13 +100,10 @@ fn run(job: &MapJob, out: &Sender<MapMsg>, busy: &SweepBusy) {
         return;
     }
     let msg = match result {
-        Ok(_) => MapMsg::Done {
+        Ok(_) => Report::Map(MapMsg::Done {
             generation: job.generation,
-        },
-        Err(e) => MapMsg::Failed {
-            generation: job.generation,
-            error: e.to_string(),
-        },
+        }),
+        Err(e) => failed(error_text(&e)),
     };
     deliver(out, msg, &job.cancel);
 }
