@@ -2,8 +2,9 @@
 //! down (the library's continuation sweeps), where the jumps sit at the folds.
 
 use std::path::Path;
+use std::sync::Mutex;
 
-use gearphase::orbit::continuation::{BifurcationKind, Branch, Parameter};
+use gearphase::orbit::continuation::{BifurcationKind, Branch, BranchEnd, Parameter};
 use gearphase::plot::{BranchCurve, BranchPlot, Dots, Marks, save_as};
 use gearphase::solve::OperatingPoint;
 use gearphase::sweep::{Continuation, Direction, Mode, SweepPlan, SweepRow, run_sweep};
@@ -17,18 +18,19 @@ pub struct PlotRequest<'a> {
     pub range: [f64; 2],
     /// Omega values of each marching sweep (0: none; Omega branches only).
     pub sweep_points: usize,
+    /// Set to stop the marching sweeps (Ctrl-C).
+    pub interrupt: &'a gearphase::solve::Cancel,
 }
 
 pub fn draw(
     req: &PlotRequest,
     model: &Model,
     solve: &SolveSettings,
-    main: &Branch,
-    switched: &[Branch],
+    branches: &[&Branch],
 ) -> anyhow::Result<()> {
     let mut curves = Vec::new();
     let mut named = Vec::new();
-    for b in std::iter::once(main).chain(switched) {
+    for &b in branches {
         let first = !named.contains(&b.period_multiple);
         named.push(b.period_multiple);
         curves.push(BranchCurve {
@@ -55,13 +57,14 @@ pub fn draw(
         .map(|(symbol, &kind)| Marks {
             label: kind.name().to_string(),
             symbol,
-            points: std::iter::once(main)
-                .chain(switched)
+            points: branches
+                .iter()
                 .flat_map(|b| b.bifurcations.iter())
                 .filter(|f| f.kind == kind)
                 .map(|f| (req.parameter.value(f.point.point), f.point.rms[0]))
                 .collect(),
         })
+        .chain(ends(branches, req.parameter))
         .filter(|m| !m.points.is_empty())
         .collect();
     let dots = if req.parameter == Parameter::Omega && req.sweep_points > 0 {
@@ -84,7 +87,7 @@ pub fn draw(
         ),
         x_label: x_label.into(),
         y_label: "RMS u1' (stage I)".into(),
-        y_max: y_max(&dots, main),
+        y_max: y_max(&dots, branches[0]),
         curves,
         marks,
         dots,
@@ -92,6 +95,21 @@ pub fn draw(
     save_as(req.path, &fig)?;
     errln!("wrote {}", req.path.display());
     Ok(())
+}
+
+/// Where branches stopped short of their range (the cause of each is in the text and JSON).
+fn ends(branches: &[&Branch], parameter: Parameter) -> Option<Marks> {
+    let points: Vec<(f64, f64)> = branches
+        .iter()
+        .filter(|b| b.end.at().is_some() && !matches!(b.end, BranchEnd::Rejoined { .. }))
+        .filter_map(|b| b.points.last())
+        .map(|p| (parameter.value(p.point), p.rms[0]))
+        .collect();
+    Some(Marks {
+        label: "a branch stops short (cause: its end)".into(),
+        symbol: 4,
+        points,
+    })
 }
 
 /// The y axis ends at twice the largest RMS marching found (or the main branch's start): a
@@ -138,14 +156,18 @@ fn sweeps(req: &PlotRequest, model: &Model, solve: &SolveSettings) -> anyhow::Re
         phases: vec![req.base.phase],
         mode: Mode::Continuation(Continuation::Both),
     };
-    let cancel = gearphase::solve::Cancel::new();
+    let stage = Mutex::new(super::branch::Stage::new("marching sweeps", plan.solves()));
     let rows = run_sweep(
         model,
         &plan,
         solve,
         Vec::new(),
-        &cancel,
-        &|_: &[SweepRow], _: u64, _: u64| {},
+        req.interrupt,
+        &|_: &[SweepRow], done: u64, total: u64| {
+            if let Ok(mut s) = stage.lock() {
+                s.set(done, format!("{done}/{total} steady states"));
+            }
+        },
     )?;
     let dots = |d: Direction, name: &str| Dots {
         name: name.to_string(),

@@ -2,6 +2,7 @@
 //! periodicity, spectrum and the optimal-phase rule.
 
 mod force;
+mod march;
 mod optimal;
 mod poincare;
 mod record;
@@ -9,6 +10,7 @@ mod spectrum;
 mod verdict;
 
 pub use force::mesh_force_ratio;
+pub use march::{march, march_on};
 pub use optimal::{OptimalPhase, PhaseWorth, find_optimal_phases};
 pub use poincare::{POINCARE_TOLERANCE, poincare_period, section_mismatch};
 pub use record::{Impact, Recorder, SteadyState, TimeSeries};
