@@ -180,8 +180,9 @@ fn the_documented_layers_hold() {
     );
     below("solve", &["measure", "orbit", "steady", "sweep"]);
     below("measure", &["orbit", "steady", "sweep"]);
-    below("orbit", &["steady", "sweep"]);
-    below("steady", &["sweep"]);
+    below("orbit", &["steady", "sweep", "design"]);
+    below("steady", &["sweep", "design"]);
+    below("sweep", &["design"]);
     below("io", &["measure", "model", "solve", "sweep"]);
 }
 

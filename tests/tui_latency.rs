@@ -63,6 +63,24 @@ fn keys() -> Vec<Event> {
     k
 }
 
+/// A folder of its own for the exports the keys ask for, removed with its files at the end.
+struct ExportDir(std::path::PathBuf);
+
+impl ExportDir {
+    fn new() -> Self {
+        let dir = std::env::temp_dir().join(format!("gearphase-latency-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        ExportDir(dir)
+    }
+}
+
+impl Drop for ExportDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
 /// The time of one UI step: the action applied and its jobs dispatched.
 fn step(s: &mut State, workers: &mut Workers, action: Action) -> (Duration, Effects) {
     let t = Instant::now();
@@ -131,6 +149,9 @@ fn every_key_is_handled_within_a_frame_while_the_workers_catch_up() {
     )
     .unwrap();
     s.view.theme = Theme::new(ColorMode::Mono);
+    // the export the keys ask for goes there, not into the current folder
+    let exports = ExportDir::new();
+    s.export_dir = exports.0.clone();
     let (tx, reports) = bounded(256);
     let mut workers = Workers::spawn(tx);
     // re-measured steps post their jobs here, not to the dashboard's workers
