@@ -356,9 +356,10 @@ fn start_error(e: OrbitError, parameter: Parameter, at: f64) -> anyhow::Error {
         OrbitError::Invalid(e) => anyhow::Error::new(e),
         e => anyhow::anyhow!(
             "no periodic orbit at the start of the range, {} {} (shooting from the marched \
-             state): {e}",
+             state): {}",
             parameter.name(),
-            super::sig(at)
+            super::sig(at),
+            super::orbit_error_text(&e)
         ),
     }
 }

@@ -101,7 +101,13 @@ fn continued(model: &Model, solve: &SolveSettings, range: [f64; 2]) -> Result<Co
     let start = OperatingPoint::new(range[0], PHASE);
     let marched = steady_state(model, start, &solve.marching())
         .map(|m| m.state)
-        .map_err(|e| format!("marching to the start orbit at Omega {}: {e}", range[0]))?;
+        .map_err(|e| {
+            format!(
+                "marching to the start orbit at Omega {}: {}",
+                range[0],
+                super::error_text(&e)
+            )
+        })?;
     let settings = BranchSettings {
         max_points: MAX_POINTS,
         max_covering_points: MAX_COVERING_POINTS,
