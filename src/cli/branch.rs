@@ -12,7 +12,7 @@ use clap::Args;
 
 use gearphase::orbit::continuation::{
     Branch, BranchEnd, BranchSettings, Covering, Parameter, Short, Task, continue_branch_watched,
-    cover_range, switch_at_period_doubling_watched,
+    cover_range, step_failure, switch_at_period_doubling_watched,
 };
 use gearphase::orbit::{OrbitError, OrbitSettings};
 use gearphase::solve::{OperatingPoint, cancel};
@@ -338,7 +338,7 @@ fn branches(task: &Task, how: How) -> anyhow::Result<Found> {
                     "note: no period-{} branch from the period doubling at {name} = {}: {}",
                     2 * b.period_multiple,
                     super::sig(pd.point.parameter),
-                    e
+                    step_failure(&e)
                 ),
             }
         }

@@ -5,7 +5,7 @@
 //! interrupt flag ends it (`cancelled`, with the points so far).
 
 use gearphase::orbit::continuation::{
-    Branch, BranchSettings, Covering, Parameter, Task, cover_range,
+    Branch, BranchSettings, Covering, Parameter, Task, cover_range, step_failure,
 };
 use gearphase::solve::{Cancel, OperatingPoint};
 use gearphase::units::Units;
@@ -123,8 +123,13 @@ fn continued(model: &Model, solve: &SolveSettings, range: [f64; 2]) -> Result<Co
     };
     let label = format!("branch {}", model.params.name);
     let mut bar = super::branch::BranchBar::new(&label, Parameter::Omega, range, Units::of(model));
-    cover_range(&task, marched.poincare[0], &mut |p| bar.watch(p))
-        .map_err(|e| format!("no periodic orbit at the start Omega {}: {}", range[0], e))
+    cover_range(&task, marched.poincare[0], &mut |p| bar.watch(p)).map_err(|e| {
+        format!(
+            "no periodic orbit at the start Omega {}: {}",
+            range[0],
+            step_failure(&e)
+        )
+    })
 }
 
 /// `branch_SET.png`: the branch over marching sweeps up and down at the grid's Omega values.

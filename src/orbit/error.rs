@@ -12,7 +12,7 @@ pub enum OrbitError {
     /// Newton stopped without reaching the tolerance.
     #[error(
         "Newton did not converge: scaled residual {residual:.3e} after {iterations} iterations \
-         ({reason})"
+         (tolerance {tolerance:.1e}); {reason}"
     )]
     NotConverged {
         iterations: u32,

@@ -303,6 +303,23 @@ impl Branch {
     }
 }
 
+/// A failure of a continuation step in words: there Newton is the corrector, and the advice a
+/// single shot's failure carries (its [`OrbitError::hints`]) means nothing.
+pub fn step_failure(e: &OrbitError) -> String {
+    match e {
+        OrbitError::NotConverged {
+            iterations,
+            residual,
+            reason,
+            ..
+        } => format!(
+            "the corrector did not converge: scaled residual {residual:.3e} after {iterations} \
+             iterations; {reason}"
+        ),
+        e => e.to_string(),
+    }
+}
+
 /// The parameter range `a:b`, either direction: finite, distinct ends (Omega > 0).
 fn check_range(parameter: Parameter, range: [f64; 2]) -> Result<(), Error> {
     let [a, b] = range;

@@ -201,7 +201,7 @@ impl Tracer<'_, '_> {
         let predicted_x = last.x + t * step;
         let predicted = &last.z + &last.tz * step;
         let node = on_branch(self.sys, &predicted, &t, &last.tz, self.settings)
-            .map_err(|e| Refusal::Failed(e.to_string()))?;
+            .map_err(|e| Refusal::Failed(super::step_failure(&e)))?;
         if (node.x - predicted_x).norm() > MAX_CORRECTION * step {
             return Err(Refusal::Jump);
         }

@@ -2,7 +2,7 @@
 //! fill in, each on its own scale (its minimum at the bottom, its maximum at the top, so a
 //! 1 % variation of one is not drawn flat beside the other), the current phi, the optimal
 //! phases marked and listed, and what the phase is worth (worst phase, max -> min, the
-//! reduction) from the library's [`phase_worth`].
+//! reduction) from the library's [`PhaseWorth`](crate::measure::PhaseWorth).
 
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
