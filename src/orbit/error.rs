@@ -12,7 +12,7 @@ pub enum OrbitError {
     /// Newton stopped without reaching the tolerance.
     #[error(
         "Newton did not converge: scaled residual {residual:.3e} after {iterations} iterations \
-         (tolerance {tolerance:.1e}); {reason}"
+         ({reason})"
     )]
     NotConverged {
         iterations: u32,
