@@ -13,11 +13,6 @@ pub const STAGES: usize = 2;
 /// Roman numerals of the stages the dashboard can name.
 const ROMAN: [&str; 4] = ["I", "II", "III", "IV"];
 
-/// The number of stages of a train with `gears` gears.
-pub fn count(gears: usize) -> usize {
-    gears / 2
-}
-
 /// `I`, `II`, ...: how the screen names stage `j`.
 pub fn roman(j: usize) -> &'static str {
     ROMAN.get(j).copied().unwrap_or("?")

@@ -71,7 +71,7 @@ impl State {
 
     /// The rows of the Parameters pane.
     pub fn rows(&self) -> Vec<Field> {
-        fields::rows(self.study.params.teeth.len())
+        fields::rows(self.study.params.teeth.gears().count())
     }
 
     /// The selected row.
@@ -82,7 +82,7 @@ impl State {
 
     /// The number of stages of the train shown.
     pub fn stages(&self) -> usize {
-        super::stage::count(self.study.model.teeth.len())
+        self.study.model.teeth.len()
     }
 
     pub fn model_job(&self) -> Option<ModelJob> {
