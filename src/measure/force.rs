@@ -14,20 +14,20 @@ pub fn mesh_force_ratio(model: &Model, series: &TimeSeries, phase: f64) -> PerSt
     let sched = MeshSchedule::new(model, phase);
     let kbar = model.mean_stiffness();
     let b1 = model.params.backlash_mm[Stage::I] * 1e-3;
-    model.teeth.map_stages(|stage, _| {
-        let j = stage.index();
+    // one pass over the samples, each sample's transmission errors computed once for all stages
+    let mut max = PerStage::splat(model.teeth.len(), f64::MIN);
+    for s in &series.samples {
+        let e = model.transmission_error(sched.mesh_states(s.cycles));
+        for (stage, m) in model.teeth.stages().zip(max.iter_mut()) {
+            let j = stage.index();
+            let beta = model.beta[stage];
+            let d = s.mesh_displacement(stage) - e[j];
+            *m = m.max(s.kappa[j] * Contact::of(d, beta).force_arg(d, beta));
+        }
+    }
+    max.map_stages(|stage, &m| {
         let f_static =
             model.driver_torque(stage) / model.gears[stage].driver.base_radius / (kbar[stage] * b1);
-        let beta = model.beta[stage];
-        let max = series
-            .samples
-            .iter()
-            .map(|s| {
-                let e = model.transmission_error(sched.mesh_states(s.cycles))[j];
-                let d = s.mesh_displacement(stage) - e;
-                s.kappa[j] * Contact::of(d, beta).force_arg(d, beta)
-            })
-            .fold(f64::MIN, f64::max);
-        max / f_static
+        m / f_static
     })
 }
