@@ -24,6 +24,10 @@ pub struct TuiArgs {
     /// Folder the `e` key writes its CSV files to
     #[arg(long, value_name = "DIR", default_value = ".", help_heading = "Output")]
     pub export_dir: PathBuf,
+    /// List the ranked tooth sets of a design search (the DIR `gearphase design ... --out DIR`
+    /// wrote) in the design view (key d), open at start
+    #[arg(long, value_name = "DIR", help_heading = "Output")]
+    pub design: Option<PathBuf>,
 }
 
 impl TuiArgs {
@@ -42,6 +46,9 @@ impl TuiArgs {
 /// Run the dashboard; a signal ends the process with the status a shell expects (`128 + N`)
 /// once the terminal is restored.
 pub fn run(a: TuiArgs) -> anyhow::Result<()> {
+    if let Some(dir) = &a.design {
+        check_design_dir(dir)?;
+    }
     let params = a.params.params()?;
     let settings = a.solve.settings()?;
     // the one model of the start (a geometric stiffness method takes a good part of a second)
@@ -52,10 +59,23 @@ pub fn run(a: TuiArgs) -> anyhow::Result<()> {
         state,
         Options {
             export_dir: a.export_dir,
+            design: a.design,
         },
     )?;
     if exit.code() != 0 {
         std::process::exit(exit.code());
     }
     Ok(())
+}
+
+/// `--design DIR` names a search's outputs: a directory holding `designs.csv`, or the file.
+fn check_design_dir(dir: &std::path::Path) -> anyhow::Result<()> {
+    if dir.join("designs.csv").is_file() || dir.is_file() {
+        return Ok(());
+    }
+    anyhow::bail!(
+        "invalid --design {}: no designs.csv there (allowed: the DIR that `gearphase design ... \
+         --out DIR` wrote, or its designs.csv)",
+        dir.display()
+    )
 }

@@ -70,4 +70,17 @@ pub enum Action {
     /// SIGTERM, SIGHUP or SIGINT: quit at once, with the status a shell expects.
     Signal(i32),
     Report(Report),
+    /// The design view (`d`).
+    Design(DesignAction),
+}
+
+/// What a key asks of the design view.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DesignAction {
+    Open,
+    Close,
+    /// Select the previous (`-1`) / next (`1`) set.
+    Select(i32),
+    /// Open the selected set at its best phase in the live study.
+    OpenSet,
 }

@@ -11,6 +11,7 @@ use super::export::ExportJob;
 use super::state::State;
 use super::update::Effects;
 use super::worker::branch::{self, BranchJob};
+use super::worker::design::{self, DesignJob};
 use super::worker::export;
 use super::worker::map::{self, MapJob};
 use super::worker::model::{self, ModelJob};
@@ -61,6 +62,7 @@ pub struct Workers {
     branches: Latest<BranchJob>,
     stiffness: Latest<StiffnessKey>,
     exports: Latest<ExportJob>,
+    designs: Latest<DesignJob>,
     point: Running,
     sweep: Running,
     map: Running,
@@ -83,6 +85,7 @@ impl Workers {
             branches: Latest::default(),
             stiffness: Latest::default(),
             exports: Latest::default(),
+            designs: Latest::default(),
             point: Running::default(),
             sweep: Running::default(),
             map: Running::default(),
@@ -95,6 +98,7 @@ impl Workers {
         map::spawn(&w.maps, reports.clone(), busy);
         branch::spawn(&w.branches, reports.clone());
         stiffness::spawn(&w.stiffness, reports.clone());
+        design::spawn(&w.designs, reports.clone());
         export::spawn(&w.exports, reports);
         w
     }
@@ -145,6 +149,11 @@ impl Workers {
             && let Some(key) = s.results.stiffness_asked.clone()
         {
             self.stiffness.post(key);
+        }
+        if fx.design
+            && let Some(job) = s.design_job()
+        {
+            self.designs.post(job);
         }
         if fx.export {
             self.exports.post(s.export_job(SystemTime::now()));

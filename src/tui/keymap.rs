@@ -8,7 +8,7 @@ use ratatui::crossterm::event::{
 };
 use ratatui::layout::{Position, Rect};
 
-use super::action::Action;
+use super::action::{Action, DesignAction};
 use super::ui::HitAreas;
 use super::view::Pane;
 
@@ -21,6 +21,8 @@ pub enum Mode {
     Help,
     /// `q` asked whether to quit with an edited gear set.
     Question,
+    /// The design view (`d`) is open.
+    Design,
 }
 
 impl Mode {
@@ -31,6 +33,7 @@ impl Mode {
             Mode::Editing => "While typing a value:",
             Mode::Help => "In the help:",
             Mode::Question => "When q asks before quitting:",
+            Mode::Design => "In the design view (d):",
         }
     }
 }
@@ -93,7 +96,14 @@ pub struct Row {
 }
 
 const NORMAL: &[Mode] = &[Mode::Normal];
-const EVERY: &[Mode] = &[Mode::Normal, Mode::Editing, Mode::Help, Mode::Question];
+const EVERY: &[Mode] = &[
+    Mode::Normal,
+    Mode::Editing,
+    Mode::Help,
+    Mode::Question,
+    Mode::Design,
+];
+const DESIGN: &[Mode] = &[Mode::Design];
 
 const fn hint(keys: &'static str, word: &'static str, rank: u8) -> Option<Hint> {
     Some(Hint { keys, word, rank })
@@ -316,7 +326,14 @@ pub const KEYMAP: &[Row] = &[
         inputs: &[(Key(Char('w')), Do(Action::OpenWarnings))],
     },
     Row {
-        modes: &[Mode::Normal, Mode::Help],
+        modes: NORMAL,
+        keys: "d",
+        what: "the design view: a search's ranked tooth sets",
+        hint: hint("d", "designs", 11),
+        inputs: &[(Key(Char('d')), Do(Action::Design(DesignAction::Open)))],
+    },
+    Row {
+        modes: &[Mode::Normal, Mode::Help, Mode::Design],
         keys: "q",
         what: "quit, asking first if the edited gear set is unsaved",
         hint: hint("q", "quit", 1),
@@ -447,6 +464,35 @@ pub const KEYMAP: &[Row] = &[
         inputs: &[
             (Input::Other, Do(Action::CloseHelp)),
             (Click(Target::Anywhere), Do(Action::CloseHelp)),
+        ],
+    },
+    Row {
+        modes: DESIGN,
+        keys: "Up/Down, k/j",
+        what: "select a tooth set",
+        hint: hint("↑↓", "select", 2),
+        inputs: &[
+            (Key(Up), Do(Action::Design(DesignAction::Select(-1)))),
+            (Key(Char('k')), Do(Action::Design(DesignAction::Select(-1)))),
+            (Key(Down), Do(Action::Design(DesignAction::Select(1)))),
+            (Key(Char('j')), Do(Action::Design(DesignAction::Select(1)))),
+        ],
+    },
+    Row {
+        modes: DESIGN,
+        keys: "Enter",
+        what: "open the set at its best phase in the live panes",
+        hint: hint("Enter", "opens at best phase", 0),
+        inputs: &[(Key(Enter), Do(Action::Design(DesignAction::OpenSet)))],
+    },
+    Row {
+        modes: DESIGN,
+        keys: "Esc, d",
+        what: "back to the live panes",
+        hint: hint("Esc", "back", 1),
+        inputs: &[
+            (Key(Esc), Do(Action::Design(DesignAction::Close))),
+            (Key(Char('d')), Do(Action::Design(DesignAction::Close))),
         ],
     },
     Row {

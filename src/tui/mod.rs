@@ -11,6 +11,7 @@
 //! brackets.
 
 pub mod action;
+pub mod design;
 pub mod dispatch;
 pub mod export;
 pub mod fields;
@@ -51,10 +52,11 @@ use worker::Report;
 /// Longest wait on quit for an export still being written: the files a user asked for.
 const EXPORT_WAIT: Duration = Duration::from_secs(60);
 
-/// Where the dashboard writes its exports.
+/// Where the dashboard writes its exports, and the design search it lists (opened at start).
 #[derive(Debug, Clone)]
 pub struct Options {
     pub export_dir: PathBuf,
+    pub design: Option<PathBuf>,
 }
 
 /// Turn one terminal event into the action it asks for, if any.
@@ -77,7 +79,7 @@ pub fn run(mut state: State, options: Options) -> io::Result<Exit> {
              use `gearphase simulate`, `gearphase phase-sweep` or `gearphase theory`",
         ));
     }
-    state.export_dir = options.export_dir;
+    state.export_dir = options.export_dir.clone();
     let signals = terminal::signals()?;
     let mut guard = terminal::TerminalGuard::enter()?;
     let input = spawn_input();
@@ -86,6 +88,10 @@ pub fn run(mut state: State, options: Options) -> io::Result<Exit> {
     let size = guard.terminal.size()?;
     update::update(&mut state, Action::Resize(size.width, size.height));
     let mut fx = update::start(&mut state);
+    if let Some(dir) = options.design {
+        fx |= design::load(&mut state, dir);
+        design::open(&mut state);
+    }
 
     let mut hits = HitAreas::default();
     let mut dirty = true;

@@ -6,6 +6,7 @@
 use std::path::PathBuf;
 use std::time::SystemTime;
 
+use super::design::DesignView;
 use super::export::ExportJob;
 use super::fields::{self, Field};
 use super::keymap::Mode;
@@ -14,6 +15,7 @@ use super::study::Study;
 use super::view::View;
 use super::worker::Cancel;
 use super::worker::branch::BranchJob;
+use super::worker::design::DesignJob;
 use super::worker::map::MapJob;
 use super::worker::model::{Built, ModelJob};
 use super::worker::point::PointJob;
@@ -29,6 +31,8 @@ pub struct State {
     pub view: View,
     /// Where `e` writes its files.
     pub export_dir: PathBuf,
+    /// The design view (`d`) and the search it lists.
+    pub design: DesignView,
 }
 
 impl State {
@@ -53,6 +57,7 @@ impl State {
             results,
             view: View::default(),
             export_dir: PathBuf::from("."),
+            design: DesignView::default(),
         })
     }
 
@@ -64,6 +69,8 @@ impl State {
             Mode::Editing
         } else if self.view.help.is_some() {
             Mode::Help
+        } else if self.design.open {
+            Mode::Design
         } else {
             Mode::Normal
         }
@@ -161,6 +168,14 @@ impl State {
             phase: self.study.op.phase,
             span: (self.view.phasing_cycles as f64).min(period),
             n,
+        })
+    }
+
+    /// The design search to read, if one was given.
+    pub fn design_job(&self) -> Option<DesignJob> {
+        Some(DesignJob {
+            generation: self.design.generation,
+            source: self.design.source.clone()?,
         })
     }
 

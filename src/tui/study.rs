@@ -95,6 +95,8 @@ pub struct Building {
     pub typed: Option<String>,
     /// What to say once the model is there (`preset ratio2 loaded`).
     pub note: Option<String>,
+    /// The phase to take with the model (a design set opened at its best phase).
+    pub phase: Option<f64>,
 }
 
 #[derive(Debug, Clone)]

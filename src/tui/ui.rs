@@ -98,6 +98,13 @@ pub fn draw(f: &mut Frame, s: &State) -> HitAreas {
             panes::status::render(f, status, s);
         }
     }
+    if s.design.open {
+        let panes = Rect {
+            height: size.height.saturating_sub(status_rows),
+            ..size
+        };
+        panes::design::render(f, panes, s);
+    }
     if s.view.help.is_some() {
         panes::help::render(f, s);
     }

@@ -6,7 +6,7 @@
 use std::ops::BitOrAssign;
 use std::time::Instant;
 
-use super::action::Action;
+use super::action::{Action, DesignAction};
 use super::fields::{Field, Proposal, check_point};
 use super::panes::help;
 use super::panes::phasing::PhasingWaves;
@@ -34,6 +34,8 @@ pub struct Effects {
     pub branch: bool,
     pub stiffness: bool,
     pub export: bool,
+    /// Read the design search the design view lists.
+    pub design: bool,
     pub pause: Option<bool>,
 }
 
@@ -47,6 +49,7 @@ impl BitOrAssign for Effects {
         self.branch |= o.branch;
         self.stiffness |= o.stiffness;
         self.export |= o.export;
+        self.design |= o.design;
         self.pause = o.pause.or(self.pause);
     }
 }
@@ -235,6 +238,7 @@ pub fn update(s: &mut State, action: Action) -> Effects {
         }
         Action::Signal(n) => s.view.exit = Some(Exit::Signal(n)),
         Action::Report(r) => fx |= receive(s, r),
+        Action::Design(a) => fx |= design_action(s, a),
     }
     fx |= refresh(s);
     fx
@@ -257,7 +261,7 @@ fn scroll_theory(s: &mut State, delta: i32) {
 }
 
 /// A click picked an operating point: checked by the library's rule like a typed one.
-fn pick(s: &mut State, op: OperatingPoint) -> Effects {
+pub(super) fn pick(s: &mut State, op: OperatingPoint) -> Effects {
     match check_point(&s.study, op) {
         Ok(op) => accept(s, Proposal::Point(op), None, None),
         Err(e) => {
@@ -311,6 +315,7 @@ fn accept(s: &mut State, p: Proposal, field: Option<Field>, typed: Option<String
                 field,
                 typed,
                 note: None,
+                phase: None,
             };
             rebuild(s, *params, building)
         }
@@ -374,7 +379,7 @@ fn only_if_built(s: &State, fx: Effects) -> Effects {
 
 /// Ask the model worker for `params`; every result of the old gear set goes at once (the
 /// panes say they wait for the model).
-fn rebuild(s: &mut State, params: GearTrainParams, building: Building) -> Effects {
+pub(super) fn rebuild(s: &mut State, params: GearTrainParams, building: Building) -> Effects {
     if params == s.study.params && s.study.building.is_none() {
         if let Some(note) = building.note {
             s.view.info(note);
@@ -546,6 +551,7 @@ fn load_preset(s: &mut State, i: usize) -> Effects {
                 field: None,
                 typed: None,
                 note: Some(format!("preset {name} loaded")),
+                phase: None,
             };
             s.view.info(format!("loading preset {name}..."));
             rebuild(s, p, building)
@@ -678,6 +684,7 @@ fn receive(s: &mut State, report: Report) -> Effects {
         Report::Stiffness(m) if s.results.stiffness_asked.as_ref() == Some(&m.0.key) => {
             s.results.stiffness = Some(m.0);
         }
+        Report::Design(m) => super::design::loaded(s, m.generation, m.result),
         Report::Export(m) => {
             s.results.exporting = None;
             match m.result {
@@ -693,6 +700,18 @@ fn receive(s: &mut State, report: Report) -> Effects {
         _ => {}
     }
     fx
+}
+
+/// A key of the design view.
+fn design_action(s: &mut State, a: DesignAction) -> Effects {
+    use super::design;
+    match a {
+        DesignAction::Open => design::open(s),
+        DesignAction::Close => design::close(s),
+        DesignAction::Select(d) => design::select(s, d),
+        DesignAction::OpenSet => return design::open_set(s),
+    }
+    Effects::default()
 }
 
 /// The phase sweep is complete (or failed): the map and the branch start if they wait.
@@ -717,6 +736,9 @@ fn model_arrived(s: &mut State, m: ModelMsg) -> Effects {
     };
     match m.result {
         Ok(built) => {
+            if let Some(phase) = building.phase {
+                s.study.op.phase = phase;
+            }
             s.study.adopt(built);
             s.view.quantity = s.view.quantity.min(s.stages().saturating_sub(1));
             match building.note {

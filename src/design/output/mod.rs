@@ -8,10 +8,12 @@
 //! the worse response where several coexist.
 
 mod csv;
+mod read;
 mod report;
 mod table;
 
 pub use csv::{DESIGNS_HEADER, write_designs_csv};
+pub use read::{DesignRow, Designs, RankedSet, parse_designs, read_designs};
 pub use report::report_md;
 pub use table::{Json, json, table};
 

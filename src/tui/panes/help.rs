@@ -89,7 +89,13 @@ impl Page {
 /// Every row of the keymap as a help line, under the heading of the first mode it works in.
 pub fn key_lines(th: &Theme) -> Vec<Line<'static>> {
     let mut lines = Vec::new();
-    for mode in [Mode::Normal, Mode::Editing, Mode::Help, Mode::Question] {
+    for mode in [
+        Mode::Normal,
+        Mode::Editing,
+        Mode::Help,
+        Mode::Question,
+        Mode::Design,
+    ] {
         let mut own = rows(mode).filter(|r| r.modes[0] == mode).peekable();
         if own.peek().is_some() && !mode.heading().is_empty() {
             lines.push(Line::from(Span::styled(mode.heading(), th.dim())));

@@ -2,6 +2,7 @@
 //! stored while drawing).
 
 pub mod branch;
+pub mod design;
 pub mod help;
 pub mod help_text;
 pub mod map;

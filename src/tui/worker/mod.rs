@@ -11,6 +11,7 @@
 //! (`solve::cancel::watching`).
 
 pub mod branch;
+pub mod design;
 pub mod export;
 pub mod map;
 pub mod model;
@@ -37,6 +38,7 @@ pub enum Report {
     Branch(branch::BranchMsg),
     Stiffness(stiffness::StiffnessMsg),
     Export(export::ExportMsg),
+    Design(design::DesignMsg),
     /// A worker panicked (its message is on stderr): the dashboard cannot go on without it.
     Died(&'static str),
 }

@@ -1,0 +1,278 @@
+//! The design view (`d`): a design search's ranked tooth sets over the live panes, the status
+//! bar left in sight. The columns that do not fit the width are left out, the least telling
+//! first; the selected set's assembly instruction stands under the list.
+
+use ratatui::Frame;
+use ratatui::layout::Rect;
+use ratatui::style::Style;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Clear, Paragraph, Wrap};
+
+use super::pane_block;
+use crate::design::output::{DesignRow, Designs, RankedSet};
+use crate::numfmt::num;
+use crate::tui::design::{DesignList, teeth_text};
+use crate::tui::state::State;
+use crate::tui::theme::Theme;
+
+/// What the marks column says, for the legend.
+pub const MARKS_LEGEND: &str =
+    "marks: c coexisting responses (ranked over the worse), u one unbounded, * not settled, ~ not periodic";
+
+/// A column of the list: its heading, width, and when it goes (the lower the sooner).
+struct Column {
+    head: &'static str,
+    width: usize,
+    keep: u8,
+    cell: fn(&DesignRow, &RankedSet) -> String,
+}
+
+const COLUMNS: [Column; 11] = [
+    Column {
+        head: "rank",
+        width: 4,
+        keep: 9,
+        cell: |r, _| r.rank.map_or("-".into(), |k| k.to_string()),
+    },
+    Column {
+        head: "z1/z2/z3/z4",
+        width: 12,
+        keep: 9,
+        cell: |r, _| teeth_text(r.teeth),
+    },
+    Column {
+        head: "ratio",
+        width: 8,
+        keep: 6,
+        cell: |r, _| num(r.ratio),
+    },
+    Column {
+        head: "gcd",
+        width: 3,
+        keep: 3,
+        cell: |r, _| r.gcd.to_string(),
+    },
+    Column {
+        head: "range",
+        width: 8,
+        keep: 1,
+        cell: |r, _| num(r.phase_range_cycles),
+    },
+    Column {
+        head: "best phi",
+        width: 9,
+        keep: 8,
+        cell: |_, x| num(x.best_phase_cycles),
+    },
+    Column {
+        head: "gear3 deg",
+        width: 9,
+        keep: 2,
+        cell: |_, x| num(x.gear3_angle_deg),
+    },
+    Column {
+        head: "obj m/s",
+        width: 9,
+        keep: 9,
+        cell: |_, x| num(x.objective_m_per_s),
+    },
+    Column {
+        head: "worst m/s",
+        width: 9,
+        keep: 5,
+        cell: |_, x| num(x.objective_worst_m_per_s),
+    },
+    Column {
+        head: "red %",
+        width: 6,
+        keep: 7,
+        cell: |_, x| format!("{:.1}", x.reduction_percent),
+    },
+    Column {
+        head: "kept %",
+        width: 6,
+        keep: 4,
+        cell: |_, x| format!("{:.1}", x.reduction_within_tol_percent),
+    },
+];
+
+/// The marks of a ranked set, as `gearphase design` writes them.
+pub fn marks(x: &RankedSet) -> String {
+    let mut m = String::new();
+    match x.coexisting.as_str() {
+        "found" => m.push('c'),
+        "unbounded" => m.push('u'),
+        _ => {}
+    }
+    if x.not_settled_at_best > 0 {
+        m.push('*');
+    }
+    if x.not_periodic_at_best > 0 {
+        m.push('~');
+    }
+    m
+}
+
+/// The columns shown in `width` cells (the selection marker and the marks column beside them).
+fn columns(width: usize) -> Vec<&'static Column> {
+    let mut shown: Vec<&Column> = COLUMNS.iter().collect();
+    let used = |c: &[&Column]| 2 + c.iter().map(|c| c.width + 1).sum::<usize>() + 5;
+    while used(&shown) > width {
+        let Some(i) = (0..shown.len())
+            .filter(|&i| shown[i].keep < 9)
+            .min_by_key(|&i| shown[i].keep)
+        else {
+            break;
+        };
+        shown.remove(i);
+    }
+    shown
+}
+
+fn right(text: &str, width: usize) -> String {
+    let t: String = text.chars().take(width).collect();
+    format!("{t:>width$}")
+}
+
+fn header_line(cols: &[&Column], th: &Theme) -> Line<'static> {
+    let mut t = String::from("  ");
+    for (i, c) in cols.iter().enumerate() {
+        let sep = if i == 0 { "" } else { " " };
+        match c.head {
+            "z1/z2/z3/z4" => t.push_str(&format!("{sep}{:<w$}", c.head, w = c.width)),
+            _ => t.push_str(&format!("{sep}{}", right(c.head, c.width))),
+        }
+    }
+    t.push_str(" marks");
+    Line::from(Span::styled(t, th.dim()))
+}
+
+fn row_line(
+    row: &DesignRow,
+    cols: &[&Column],
+    selected: bool,
+    width: usize,
+    th: &Theme,
+) -> Line<'static> {
+    let mut t = String::from(if selected { "> " } else { "  " });
+    let mut rest = None;
+    for (i, c) in cols.iter().enumerate() {
+        let sep = if i == 0 { "" } else { " " };
+        let text = match (&row.ranked, c.head) {
+            (_, "z1/z2/z3/z4") => {
+                t.push_str(&format!("{sep}{:<w$}", teeth_text(row.teeth), w = c.width));
+                continue;
+            }
+            (Some(x), _) => (c.cell)(row, x),
+            (None, "rank") => "-".into(),
+            (None, "ratio") => num(row.ratio),
+            (None, "gcd") => row.gcd.to_string(),
+            (None, _) => {
+                rest = Some(format!("{sep}{}", row.status));
+                break;
+            }
+        };
+        t.push_str(&format!("{sep}{}", right(&text, c.width)));
+    }
+    let style = match (&row.ranked, selected) {
+        (_, true) => th.selected(),
+        (None, false) => th.error(),
+        _ => Style::default(),
+    };
+    match (rest, &row.ranked) {
+        (Some(status), _) => t.push_str(&status),
+        (None, Some(x)) => t.push_str(&format!(" {}", marks(x))),
+        (None, None) => {}
+    }
+    let t: String = t.chars().take(width).collect();
+    Line::from(Span::styled(t, style))
+}
+
+/// What the selected set is, in words: its assembly instruction, or why it has none.
+pub fn detail(row: &DesignRow) -> String {
+    let name = teeth_text(row.teeth);
+    match &row.ranked {
+        Some(x) => format!(
+            "{name}: best phase phi {} stage-II mesh cycles = gear 3 turned {} deg forward \
+             against gear 2; objective {} m/s ({} from rest, {} at the worst phase)",
+            num(x.best_phase_cycles),
+            num(x.gear3_angle_deg),
+            num(x.objective_m_per_s),
+            num(x.objective_from_rest_m_per_s),
+            num(x.objective_worst_m_per_s),
+        ),
+        None => format!("{name}: {}", row.status),
+    }
+}
+
+/// The list's lines for `area` (inside the frame), the selected row kept in sight.
+fn list_lines(d: &Designs, selected: usize, area: Rect, th: &Theme) -> Vec<Line<'static>> {
+    let evaluated = d.rows.iter().filter(|r| r.ranked.is_some()).count();
+    let mut lines = vec![Line::from(Span::styled(
+        format!(
+            "{evaluated} sets ranked by the objective at their best phase (m/s), {} failed; \
+             inputs in report.md beside the file",
+            d.rows.len() - evaluated
+        ),
+        th.dim(),
+    ))];
+    if d.rows.is_empty() {
+        lines.push(Line::from("the search holds no set"));
+        return lines;
+    }
+    let cols = columns(area.width as usize);
+    lines.push(header_line(&cols, th));
+    // the info and header lines, then the detail and the legend (each may wrap to two)
+    let room = (area.height as usize).saturating_sub(2 + 4).max(1);
+    let first = (selected + 1).saturating_sub(room);
+    for (i, row) in d.rows.iter().enumerate().skip(first).take(room) {
+        lines.push(row_line(row, &cols, i == selected, area.width as usize, th));
+    }
+    if let Some(row) = d.rows.get(selected) {
+        lines.push(Line::from(detail(row)));
+    }
+    lines.push(Line::from(Span::styled(MARKS_LEGEND, th.dim())));
+    lines
+}
+
+/// The view's title: `Design: PATH (3/13)`.
+fn title(s: &State) -> String {
+    let d = &s.design;
+    let path = d
+        .source
+        .as_ref()
+        .map_or(String::new(), |p| format!(" {}", p.display()));
+    let place = match &d.list {
+        DesignList::Loaded(x) if !x.rows.is_empty() => {
+            format!(" ({}/{})", d.selected + 1, x.rows.len())
+        }
+        _ => String::new(),
+    };
+    format!("Design:{path}{place}")
+}
+
+/// Draw the design view over `area` (the panes' place).
+pub fn render(f: &mut Frame, area: Rect, s: &State) {
+    let th = s.view.theme;
+    let block = pane_block(title(s), true, &th);
+    let inner = block.inner(area);
+    let lines = match &s.design.list {
+        DesignList::NoSource => vec![Line::from(
+            "No design search loaded. Run `gearphase design ... --out DIR`, then start the \
+             dashboard with `gearphase tui --design DIR` to list its ranked tooth sets here.",
+        )],
+        DesignList::Loading => vec![Line::from("reading the design search...")],
+        DesignList::Failed(e) => vec![Line::from(Span::styled(
+            format!("refused: {e}"),
+            th.error(),
+        ))],
+        DesignList::Loaded(d) => list_lines(d, s.design.selected, inner, &th),
+    };
+    f.render_widget(Clear, area);
+    f.render_widget(
+        Paragraph::new(lines)
+            .block(block)
+            .wrap(Wrap { trim: false }),
+        area,
+    );
+}
