@@ -31,6 +31,10 @@ fn dashboard_in_tmux_presets_omega_help_export_quit_signals_and_esc() {
         text.contains("run 6 (80x24: Esc never quits, q asks, q quits): ok"),
         "{text}"
     );
+    assert!(
+        text.contains("run 7 (design view at 120x40 and 80x24: list, open at best phase, back): ok"),
+        "{text}"
+    );
 }
 
 /// Run `tests/SCRIPT` on the binary and return its output once it passed; `None` (a visible
@@ -103,4 +107,8 @@ fn dashboard_in_tmux_at_80x24_without_colour() {
     };
     assert!(text.contains("mono run (NO_COLOR=1"), "{text}");
     assert!(text.contains("mono run (TERM=dumb): ok"), "{text}");
+    assert!(
+        text.contains("mono design run (NO_COLOR=1, 80x24): ok"),
+        "{text}"
+    );
 }

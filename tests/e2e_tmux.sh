@@ -4,7 +4,7 @@
 # (q, SIGHUP: 129) while a slow Omega computes, which must take under a second; then Esc after
 # an edit (never quits) and q asking before an edited gear set is lost, at 80x24. Checks what
 # is on the screen and that the terminal was restored (raw mode off, alternate screen left,
-# mouse off).
+# mouse off). Run 7 opens a design search's ranked sets (key d) at 120x40 and 80x24.
 # Usage: tests/e2e_tmux.sh PATH/TO/gearphase   (tests/e2e_tmux.rs runs it)
 set -euo pipefail
 
@@ -224,6 +224,43 @@ wait_for "quit? gear set"
 keys q
 check_restored 0
 echo "run 6 (80x24: Esc never quits, q asks, q quits): ok"
+
+# ---- run 7 (120x40, then 80x24): the design view of a search's outputs: the ranked sets
+# listed as designs.csv has them, Enter opens the second at its best phase in the live panes,
+# d and Esc go back and forth
+"$BIN" design --ratio 1.5 --ratio-tol 0.005 --teeth-min 17 --teeth-max 24 --omega 0.6:1.0:5 \
+    --phase-points 8 --top 5 --initial-states 1 -q --out "$WORK/search" >/dev/null 2>&1 ||
+    fail "the design search did not run"
+# rank,z1,z2,z3,z4,...,best_phase_cycles (column 17) of the first two ranked rows
+first=$(awk -F, 'NR == 2 { print $2 "/" $3 "/" $4 "/" $5 }' "$WORK/search/designs.csv")
+second=$(awk -F, 'NR == 3 { print $2 "/" $3 "/" $4 "/" $5 }' "$WORK/search/designs.csv")
+phi2=$(awk -F, 'NR == 3 { printf "%.4f", $17 }' "$WORK/search/designs.csv")
+for size in 120x40 80x24; do
+    COLS=${size%x*}
+    ROWS=${size#*x}
+    start --design "$WORK/search"
+    wait_for "Design: $WORK/search (1/13)"
+    wait_for ">    1 $first"
+    wait_for "     2 $second"
+    wait_for "Enter opens at best phase"
+    keys j
+    wait_for ">    2 $second"
+    wait_for "Design: $WORK/search (2/13)"
+    keys Enter
+    wait_for "set $second (rank 2) at its best phase"
+    wait_match "phase phi +$phi2 cyc" 30
+    wait_gone "Design: "
+    screen | grep -qF "Parameters" || fail "the live panes are not back"
+    keys d
+    wait_for "Design: $WORK/search (2/13)"
+    keys Escape
+    wait_gone "Design: "
+    keys q
+    wait_for "quit? gear set $second was edited"
+    keys q
+    check_restored 0
+done
+echo "run 7 (design view at 120x40 and 80x24: list, open at best phase, back): ok"
 
 echo "----- screen at quit (run 1) -----"
 cat "$WORK/screen.txt"

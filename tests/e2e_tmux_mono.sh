@@ -60,5 +60,36 @@ run() {
     echo "mono run ($1): ok"
 }
 
+# the design view without colour: the selected set is marked by a glyph, not a colour
+design_run() {
+    "$BIN" design --ratio 1.5 --ratio-tol 0.005 --teeth-min 17 --teeth-max 24 \
+        --omega 0.6:1.0:5 --phase-points 8 --top 5 --initial-states 1 -q \
+        --out "$WORK/search" >/dev/null 2>&1 || fail "the design search did not run"
+    local first
+    first=$(awk -F, 'NR == 2 { print $2 "/" $3 "/" $4 "/" $5 }' "$WORK/search/designs.csv")
+    local old=$SESSION
+    RUNS=$((RUNS + 1))
+    SESSION="mono$RUNS"
+    T new-session -d -s "$SESSION" -x 80 -y 24 -c "$WORK" \
+        "env NO_COLOR=1 TERM=xterm-256color '$BIN' tui --preset ratio2 --design '$WORK/search'; echo GEARPHASE_EXIT=\$?; sleep 120"
+    T kill-session -t "$old" 2>/dev/null || true
+    wait_for ">    1 $first" 30
+    wait_for "marks: c coexisting"
+    no_colour
+    keys '?'
+    wait_for "Help: Keys (1/2)"
+    keys Right
+    wait_for "In the design view (d):"
+    wait_for "open the set at its best phase in the live panes"
+    keys x
+    keys Enter
+    wait_for "set $first (rank 1) at its best phase"
+    no_colour
+    keys q q
+    wait_for "GEARPHASE_EXIT=0" 15
+    echo "mono design run (NO_COLOR=1, 80x24): ok"
+}
+
 run "NO_COLOR=1 TERM=xterm-256color"
 run "TERM=dumb"
+design_run

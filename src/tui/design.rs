@@ -263,7 +263,8 @@ mod tests {
         assert_eq!(s.design.list, DesignList::Loading);
         loaded(&mut s, old, Err("stale".into()));
         assert_eq!(s.design.list, DesignList::Loading, "an older load is dropped");
-        loaded(&mut s, s.design.generation, Err("refused: no designs.csv".into()));
+        let g = s.design.generation;
+        loaded(&mut s, g, Err("refused: no designs.csv".into()));
         assert_eq!(
             s.design.list,
             DesignList::Failed("refused: no designs.csv".into())

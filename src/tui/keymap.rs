@@ -312,7 +312,7 @@ pub const KEYMAP: &[Row] = &[
         inputs: &[(Key(Char('e')), Do(Action::Export))],
     },
     Row {
-        modes: NORMAL,
+        modes: &[Mode::Normal, Mode::Design],
         keys: "?",
         what: "help on the focused pane (Left/Right: other pages)",
         hint: hint("?", "help", 0),

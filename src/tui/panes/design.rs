@@ -54,7 +54,7 @@ const COLUMNS: [Column; 11] = [
     },
     Column {
         head: "range",
-        width: 8,
+        width: 9,
         keep: 1,
         cell: |r, _| num(r.phase_range_cycles),
     },
@@ -129,9 +129,9 @@ fn columns(width: usize) -> Vec<&'static Column> {
     shown
 }
 
+/// `text` right-aligned in `width` (never cut: a number keeps every digit).
 fn right(text: &str, width: usize) -> String {
-    let t: String = text.chars().take(width).collect();
-    format!("{t:>width$}")
+    format!("{text:>width$}")
 }
 
 fn header_line(cols: &[&Column], th: &Theme) -> Line<'static> {
