@@ -74,7 +74,10 @@ fn designs_csv_reads_back_to_the_rows_written() {
         assert_eq!(r.teeth, w.teeth);
         assert_eq!(r.ratio.to_bits(), w.ratio.to_bits());
         assert_eq!(r.gcd, w.gcd);
-        assert_eq!(r.phase_range_cycles.to_bits(), w.phase_range_cycles.to_bits());
+        assert_eq!(
+            r.phase_range_cycles.to_bits(),
+            w.phase_range_cycles.to_bits()
+        );
         assert_eq!(r.status, w.status);
         match (&r.ranked, &w.result) {
             (None, None) => assert!(r.status.starts_with("failed: ")),
@@ -86,7 +89,10 @@ fn designs_csv_reads_back_to_the_rows_written() {
                     (r.objective_from_rest_m_per_s, w.objective_from_rest_m_per_s),
                     (r.objective_worst_m_per_s, w.objective_worst_m_per_s),
                     (r.reduction_percent, w.reduction_percent),
-                    (r.reduction_within_tol_percent, w.reduction_within_tol_percent),
+                    (
+                        r.reduction_within_tol_percent,
+                        w.reduction_within_tol_percent,
+                    ),
                 ];
                 for (a, b) in bits {
                     assert_eq!(a.to_bits(), b.to_bits());
@@ -110,7 +116,10 @@ fn designs_csv_reads_back_to_the_rows_written() {
         .iter()
         .filter_map(|r| r.ranked.as_ref().map(|x| x.objective_m_per_s))
         .collect();
-    assert!(objectives.windows(2).all(|w| w[0] <= w[1]), "{objectives:?}");
+    assert!(
+        objectives.windows(2).all(|w| w[0] <= w[1]),
+        "{objectives:?}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

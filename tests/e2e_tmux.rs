@@ -32,7 +32,9 @@ fn dashboard_in_tmux_presets_omega_help_export_quit_signals_and_esc() {
         "{text}"
     );
     assert!(
-        text.contains("run 7 (design view at 120x40 and 80x24: list, open at best phase, back): ok"),
+        text.contains(
+            "run 7 (design view at 120x40 and 80x24: list, open at best phase, back): ok"
+        ),
         "{text}"
     );
 }

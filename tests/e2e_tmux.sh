@@ -87,7 +87,7 @@ keys Escape
 wait_for "Omega           1.100"
 
 keys '?'
-wait_for "Help: Keys (1/2)"
+wait_for "Help: Keys (1/3)"
 wait_for "select a parameter"
 keys x
 wait_gone "Help: Keys"

@@ -38,10 +38,12 @@ run() {
     no_colour
     # the help: the keys page fits 80x24 with its footer, and pages on
     keys '?'
-    wait_for "Help: Keys (1/2)"
+    wait_for "Help: Keys (1/3)"
     wait_for "page 1/"
     keys Right
-    wait_for "Help: Keys (2/2)"
+    wait_for "Help: Keys (2/3)"
+    keys Right
+    wait_for "Help: Keys (3/3)"
     keys Right
     wait_for "Help: Parameters"
     wait_for "Backspace fixes it, Esc cancels."
@@ -77,8 +79,8 @@ design_run() {
     wait_for "marks: c coexisting"
     no_colour
     keys '?'
-    wait_for "Help: Keys (1/2)"
-    keys Right
+    wait_for "Help: Keys (1/3)"
+    keys Right Right
     wait_for "In the design view (d):"
     wait_for "open the set at its best phase in the live panes"
     keys x

@@ -112,7 +112,8 @@ pub fn open_set(s: &mut State) -> Effects {
     };
     let name = teeth_text(row.teeth);
     let Some(ranked) = row.ranked else {
-        s.view.refuse(format!("set {name} has no best phase: {}", row.status));
+        s.view
+            .refuse(format!("set {name} has no best phase: {}", row.status));
         return Effects::default();
     };
     if s.study.params.teeth.len() != 4 {
@@ -133,10 +134,8 @@ pub fn open_set(s: &mut State) -> Effects {
     let mut params = s.study.params.clone();
     params.teeth = row.teeth.to_vec();
     if let Err(e) = params.validate() {
-        s.view.refuse(format!(
-            "set {name}: {}",
-            super::text::error_text(&e)
-        ));
+        s.view
+            .refuse(format!("set {name}: {}", super::text::error_text(&e)));
         return Effects::default();
     }
     s.design.open = false;
@@ -174,7 +173,12 @@ mod tests {
 
     fn state() -> State {
         let built = Built::new(&GearTrainParams::preset("ratio1").unwrap()).unwrap();
-        State::new(built, OperatingPoint::new(0.8, 0.0), SolveSettings::default()).unwrap()
+        State::new(
+            built,
+            OperatingPoint::new(0.8, 0.0),
+            SolveSettings::default(),
+        )
+        .unwrap()
     }
 
     fn ranked(teeth: [u32; 4], rank: usize, phi: f64) -> DesignRow {
@@ -262,7 +266,11 @@ mod tests {
         load(&mut s, "b".into());
         assert_eq!(s.design.list, DesignList::Loading);
         loaded(&mut s, old, Err("stale".into()));
-        assert_eq!(s.design.list, DesignList::Loading, "an older load is dropped");
+        assert_eq!(
+            s.design.list,
+            DesignList::Loading,
+            "an older load is dropped"
+        );
         let g = s.design.generation;
         loaded(&mut s, g, Err("refused: no designs.csv".into()));
         assert_eq!(
@@ -331,7 +339,10 @@ mod tests {
         assert_eq!(fx, Effects::default());
         assert!(s.design.open);
         let m = s.view.message.clone().unwrap();
-        assert!(m.error && m.text.contains("unbounded for these parameters"), "{m:?}");
+        assert!(
+            m.error && m.text.contains("unbounded for these parameters"),
+            "{m:?}"
+        );
         assert_eq!(s.study.params.teeth, vec![12, 24, 12, 24]);
     }
 }

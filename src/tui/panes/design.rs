@@ -13,11 +13,12 @@ use crate::design::output::{DesignRow, Designs, RankedSet};
 use crate::numfmt::num;
 use crate::tui::design::{DesignList, teeth_text};
 use crate::tui::state::State;
+use crate::tui::text::wrap;
 use crate::tui::theme::Theme;
 
 /// What the marks column says, for the legend.
-pub const MARKS_LEGEND: &str =
-    "marks: c coexisting responses (ranked over the worse), u one unbounded, * not settled, ~ not periodic";
+pub const MARKS_LEGEND: &str = "marks: c coexisting responses (ranked over the worse), u one \
+    unbounded, * points not settled, ~ not periodic, on the best phase's band";
 
 /// A column of the list: its heading, width, and when it goes (the lower the sooner).
 struct Column {
@@ -208,30 +209,34 @@ pub fn detail(row: &DesignRow) -> String {
 /// The list's lines for `area` (inside the frame), the selected row kept in sight.
 fn list_lines(d: &Designs, selected: usize, area: Rect, th: &Theme) -> Vec<Line<'static>> {
     let evaluated = d.rows.iter().filter(|r| r.ranked.is_some()).count();
-    let mut lines = vec![Line::from(Span::styled(
-        format!(
-            "{evaluated} sets ranked by the objective at their best phase (m/s), {} failed; \
-             inputs in report.md beside the file",
-            d.rows.len() - evaluated
-        ),
-        th.dim(),
-    ))];
+    let info = format!(
+        "{evaluated} sets ranked by the objective at the best phase, {} failed; the search's \
+         inputs are in its report.md",
+        d.rows.len() - evaluated
+    );
     if d.rows.is_empty() {
-        lines.push(Line::from("the search holds no set"));
-        return lines;
+        return vec![Line::from("the search holds no set")];
     }
-    let cols = columns(area.width as usize);
-    lines.push(header_line(&cols, th));
-    // the info and header lines, then the detail and the legend (each may wrap to two)
-    let room = (area.height as usize).saturating_sub(2 + 4).max(1);
+    let width = area.width as usize;
+    let detail = d.rows.get(selected).map(detail).unwrap_or_default();
+    // the list gets what the info, the header, the detail and the legend leave, as wrapped
+    let rows_of = |t: &str| wrap(t, width.max(1), 0).len().max(1);
+    let fixed = rows_of(&info) + 1 + rows_of(&detail) + rows_of(MARKS_LEGEND);
+    let room = (area.height as usize).saturating_sub(fixed).max(1);
     let first = (selected + 1).saturating_sub(room);
+    let cols = columns(width);
+    let wrapped = |t: &str, style: Style| {
+        wrap(t, width.max(1), 0)
+            .into_iter()
+            .map(move |r| Line::from(Span::styled(r, style)))
+    };
+    let mut lines: Vec<Line> = wrapped(&info, th.dim()).collect();
+    lines.push(header_line(&cols, th));
     for (i, row) in d.rows.iter().enumerate().skip(first).take(room) {
-        lines.push(row_line(row, &cols, i == selected, area.width as usize, th));
+        lines.push(row_line(row, &cols, i == selected, width, th));
     }
-    if let Some(row) = d.rows.get(selected) {
-        lines.push(Line::from(detail(row)));
-    }
-    lines.push(Line::from(Span::styled(MARKS_LEGEND, th.dim())));
+    lines.extend(wrapped(&detail, Style::default()));
+    lines.extend(wrapped(MARKS_LEGEND, th.dim()));
     lines
 }
 

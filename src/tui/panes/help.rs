@@ -36,11 +36,12 @@ const PAGE_ROWS: usize = 21;
 /// Columns of the keys before what they do.
 const KEYS_WIDTH: usize = 23;
 /// The key pages the keymap fills.
-pub const KEY_PAGES: usize = 2;
+pub const KEY_PAGES: usize = 3;
 
-const PAGES: [Page; 13] = [
+const PAGES: [Page; 14] = [
     Page::Keys(0),
     Page::Keys(1),
+    Page::Keys(2),
     Page::Pane(Pane::Params),
     Page::Pane(Pane::Theory),
     Page::Warnings,
@@ -113,23 +114,21 @@ pub fn key_lines(th: &Theme) -> Vec<Line<'static>> {
     lines
 }
 
-/// The key lines of key page `k`: the lines split where the first page's rows are full.
+/// The key lines of key page `k`: the lines split into pages of at most [`PAGE_ROWS`] rows as
+/// wrapped (the last page holds the rest).
 fn key_page(k: usize, th: &Theme) -> Vec<Line<'static>> {
-    let lines = key_lines(th);
+    let mut pages: Vec<Vec<Line<'static>>> = vec![Vec::new()];
     let mut used = 0;
-    let split = lines
-        .iter()
-        .position(|l| {
-            used += wrap_line(l, TEXT_WIDTH).len();
-            used > PAGE_ROWS
-        })
-        .unwrap_or(lines.len());
-    let (first, rest) = lines.split_at(split);
-    if k == 0 {
-        first.to_vec()
-    } else {
-        rest.to_vec()
+    for line in key_lines(th) {
+        let rows = wrap_line(&line, TEXT_WIDTH).len();
+        if used + rows > PAGE_ROWS && pages.len() < KEY_PAGES {
+            pages.push(Vec::new());
+            used = 0;
+        }
+        used += rows;
+        pages.last_mut().expect("one page at least").push(line);
     }
+    pages.into_iter().nth(k).unwrap_or_default()
 }
 
 /// The text of `page` for the state, unwrapped.
