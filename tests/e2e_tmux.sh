@@ -38,7 +38,7 @@ start() {
     SESSION="e2e$RUNS"
     T new-session -d -s "$SESSION" -x $COLS -y $ROWS -c "$WORK" "cd '$WORK' && TERM=xterm-256color $cmd; $AFTER"
     [ "$old" = none ] || T kill-session -t "$old" 2>/dev/null || true
-    wait_for "Parameters" 30
+    wait_for "${START_TEXT:-Parameters}" 30
 }
 
 check_restored() {
@@ -238,7 +238,7 @@ phi2=$(awk -F, 'NR == 3 { printf "%.4f", $17 }' "$WORK/search/designs.csv")
 for size in 120x40 80x24; do
     COLS=${size%x*}
     ROWS=${size#*x}
-    start --design "$WORK/search"
+    START_TEXT="Design: " start --design "$WORK/search"
     wait_for "Design: $WORK/search (1/13)"
     wait_for ">    1 $first"
     wait_for "     2 $second"

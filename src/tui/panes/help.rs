@@ -115,13 +115,15 @@ pub fn key_lines(th: &Theme) -> Vec<Line<'static>> {
 }
 
 /// The key lines of key page `k`: the lines split into pages of at most [`PAGE_ROWS`] rows as
-/// wrapped (the last page holds the rest).
+/// wrapped, a mode's heading kept with its first key (the last page holds the rest).
 fn key_page(k: usize, th: &Theme) -> Vec<Line<'static>> {
     let mut pages: Vec<Vec<Line<'static>>> = vec![Vec::new()];
     let mut used = 0;
     for line in key_lines(th) {
         let rows = wrap_line(&line, TEXT_WIDTH).len();
-        if used + rows > PAGE_ROWS && pages.len() < KEY_PAGES {
+        // a heading is one span; a key line is the keys and what they do
+        let heading = usize::from(line.spans.len() == 1);
+        if used + rows + heading > PAGE_ROWS && pages.len() < KEY_PAGES {
             pages.push(Vec::new());
             used = 0;
         }
