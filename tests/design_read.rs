@@ -1,59 +1,15 @@
 //! `design::output::read_designs`: a `designs.csv` written by a library search on a tiny case
 //! reads back to the rows the library wrote, to the bit, a failed set's quoted message included.
 
-use std::sync::atomic::AtomicBool;
+mod design_support;
+use design_support::tiny_search;
 
-use gearphase::design::objective::{DEFAULT_PHASE_TOLERANCE, Objective};
+use gearphase::design::SetResult;
 use gearphase::design::output::{all_rows, read_designs, write_designs_csv};
-use gearphase::design::{Band, BandUnit, DesignSpec, SetOutcome, SetResult, TOOL, run_search};
-
-/// Ratio 1.5 +- 0.5 %, teeth 17-24 (13 sets), 3 band points x 4 phases, one start.
-fn tiny() -> gearphase::design::Search {
-    let params = gearphase::GearTrainParams::preset("ratio1").unwrap();
-    DesignSpec {
-        tool: TOOL.into(),
-        ratio: "1.5".into(),
-        ratio_tol: "0.005".into(),
-        teeth_min: 17,
-        teeth_max: 24,
-        stage_ratio: None,
-        max_centre_distance_mm: None,
-        gear_set: DesignSpec::gear_set_toml(&params).unwrap(),
-        settings: gearphase::SolveSettings {
-            steady: gearphase::solve::Steady::Auto,
-            ..gearphase::SolveSettings::default()
-        },
-        band: Band {
-            unit: BandUnit::Omega,
-            axis: "0.7:0.9:3".into(),
-        },
-        phase_points: 4,
-        objective: Objective::Max,
-        stage: 1,
-        phase_tol: DEFAULT_PHASE_TOLERANCE,
-        initial_states: 1,
-        top: 5,
-        screen: false,
-    }
-    .resolve()
-    .unwrap()
-}
 
 #[test]
 fn designs_csv_reads_back_to_the_rows_written() {
-    let search = tiny();
-    let enumeration = search.enumerate().unwrap();
-    let todo: Vec<usize> = (0..enumeration.candidates.len()).collect();
-    let cancel = AtomicBool::new(false);
-    let mut outcomes: Vec<SetOutcome> = run_search(
-        &search,
-        &enumeration.candidates,
-        &todo,
-        &[],
-        &cancel,
-        &|_: &SetOutcome| {},
-    )
-    .unwrap();
+    let (search, enumeration, mut outcomes) = tiny_search();
     assert_eq!(outcomes.len(), 13);
     // a failed set whose message needs quoting (a comma, a quote, a line break)
     outcomes[3].result = SetResult::Failed {

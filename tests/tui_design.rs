@@ -7,59 +7,19 @@
 mod tui_support;
 use tui_support::{Dash, quick};
 
-use std::sync::atomic::AtomicBool;
+mod design_support;
+use design_support::tiny_search;
 
-use gearphase::design::objective::{DEFAULT_PHASE_TOLERANCE, Objective};
 use gearphase::design::output::{read_designs, write_designs_csv};
-use gearphase::design::{Band, BandUnit, DesignSpec, SetOutcome, TOOL, run_search};
 use gearphase::numfmt::num;
 use gearphase::tui::design::teeth_text;
 use gearphase::tui::worker::Report;
 use gearphase::tui::worker::design::read;
 use ratatui::crossterm::event::KeyCode;
 
-/// `designs.csv` of ratio 1.5 +- 0.5 %, teeth 17-24 (13 sets), 3 band points x 4 phases, in a
-/// fresh directory.
+/// `designs.csv` of the tiny search (13 sets) in a fresh directory.
 fn search_dir(name: &str) -> std::path::PathBuf {
-    let params = gearphase::GearTrainParams::preset("ratio1").unwrap();
-    let search = DesignSpec {
-        tool: TOOL.into(),
-        ratio: "1.5".into(),
-        ratio_tol: "0.005".into(),
-        teeth_min: 17,
-        teeth_max: 24,
-        stage_ratio: None,
-        max_centre_distance_mm: None,
-        gear_set: DesignSpec::gear_set_toml(&params).unwrap(),
-        settings: gearphase::SolveSettings {
-            steady: gearphase::solve::Steady::Auto,
-            ..gearphase::SolveSettings::default()
-        },
-        band: Band {
-            unit: BandUnit::Omega,
-            axis: "0.7:0.9:3".into(),
-        },
-        phase_points: 4,
-        objective: Objective::Max,
-        stage: 1,
-        phase_tol: DEFAULT_PHASE_TOLERANCE,
-        initial_states: 1,
-        top: 5,
-        screen: false,
-    }
-    .resolve()
-    .unwrap();
-    let enumeration = search.enumerate().unwrap();
-    let todo: Vec<usize> = (0..enumeration.candidates.len()).collect();
-    let outcomes = run_search(
-        &search,
-        &enumeration.candidates,
-        &todo,
-        &[],
-        &AtomicBool::new(false),
-        &|_: &SetOutcome| {},
-    )
-    .unwrap();
+    let (search, enumeration, outcomes) = tiny_search();
     let dir = std::env::temp_dir().join(format!(
         "gearphase-tui-design-{}-{name}",
         std::process::id()

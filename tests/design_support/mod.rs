@@ -63,3 +63,54 @@ pub fn assert_same_outputs(a: &Path, b: &Path) {
     assert!(x.contains_key("designs.csv") && x.contains_key("report.md"));
     assert!(x.keys().any(|k| k.ends_with(".png")) && x.keys().any(|k| k.ends_with(".svg")));
 }
+
+/// The library's form of a tiny search: ratio 1.5 +- 0.5 %, teeth 17-24 (13 sets), 3 band
+/// points x 4 phases, one start; run whole, its enumeration and outcomes.
+pub fn tiny_search() -> (
+    gearphase::design::Search,
+    gearphase::design::Enumeration,
+    Vec<gearphase::design::SetOutcome>,
+) {
+    use gearphase::design::objective::{DEFAULT_PHASE_TOLERANCE, Objective};
+    use gearphase::design::{Band, BandUnit, DesignSpec, SetOutcome, TOOL, run_search};
+    let params = gearphase::GearTrainParams::preset("ratio1").unwrap();
+    let search = DesignSpec {
+        tool: TOOL.into(),
+        ratio: "1.5".into(),
+        ratio_tol: "0.005".into(),
+        teeth_min: 17,
+        teeth_max: 24,
+        stage_ratio: None,
+        max_centre_distance_mm: None,
+        gear_set: DesignSpec::gear_set_toml(&params).unwrap(),
+        settings: gearphase::SolveSettings {
+            steady: gearphase::solve::Steady::Auto,
+            ..gearphase::SolveSettings::default()
+        },
+        band: Band {
+            unit: BandUnit::Omega,
+            axis: "0.7:0.9:3".into(),
+        },
+        phase_points: 4,
+        objective: Objective::Max,
+        stage: 1,
+        phase_tol: DEFAULT_PHASE_TOLERANCE,
+        initial_states: 1,
+        top: 5,
+        screen: false,
+    }
+    .resolve()
+    .unwrap();
+    let enumeration = search.enumerate().unwrap();
+    let todo: Vec<usize> = (0..enumeration.candidates.len()).collect();
+    let outcomes = run_search(
+        &search,
+        &enumeration.candidates,
+        &todo,
+        &[],
+        &std::sync::atomic::AtomicBool::new(false),
+        &|_: &SetOutcome| {},
+    )
+    .unwrap();
+    (search, enumeration, outcomes)
+}
