@@ -21,7 +21,8 @@ fn main() -> ExitCode {
         Err(e) => {
             // not eprintln!: it panics when stderr is a full disk
             let _ = writeln!(std::io::stderr(), "error: {}", message(&e));
-            ExitCode::FAILURE
+            // a run a signal stopped ends as a shell expects: 128 + N
+            cli::signals::stopped_by_signal().map_or(ExitCode::FAILURE, ExitCode::from)
         }
     }
 }

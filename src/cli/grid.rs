@@ -160,16 +160,9 @@ pub fn check_writable_file(file: &Path) -> anyhow::Result<()> {
 }
 
 /// Ctrl-C (SIGINT), SIGTERM and SIGHUP set the returned flag; a second one ends the process
-/// at once (the journal keeps every finished row either way).
+/// at once (the journal keeps every finished row either way). See [`super::signals`].
 pub fn interrupt_flag() -> anyhow::Result<Arc<AtomicBool>> {
-    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
-    let flag = Arc::new(AtomicBool::new(false));
-    for sig in [SIGINT, SIGTERM, SIGHUP] {
-        // order matters: the conditional shutdown sees the flag before this signal sets it
-        signal_hook::flag::register_conditional_shutdown(sig, 130, Arc::clone(&flag))?;
-        signal_hook::flag::register(sig, Arc::clone(&flag))?;
-    }
-    Ok(flag)
+    Ok(super::signals::interrupt_flag())
 }
 
 /// A progress bar with ETA on stderr, hidden when stderr is not a terminal.

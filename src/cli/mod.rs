@@ -19,6 +19,7 @@ mod optimal;
 mod orbit;
 mod phase_sweep;
 mod response;
+pub mod signals;
 mod simulate;
 mod stiffness;
 mod sweep;
@@ -96,6 +97,9 @@ pub enum Command {
 /// Run the parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     QUIET.store(cli.quiet, std::sync::atomic::Ordering::Relaxed);
+    if !runs_dashboard(&cli) {
+        signals::listen()?;
+    }
     match cli.command {
         Some(Command::Theory(a)) => theory::run(a),
         Some(Command::Simulate(a)) => simulate::run(a),
@@ -116,6 +120,15 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         None => simulate::run(simulate::SimulateArgs::default_summary()),
         Some(Command::Design(a)) => design::run(a),
         Some(Command::Bench(a)) => bench::run(a),
+    }
+}
+
+/// Whether `cli` starts the dashboard, which handles its own signals.
+fn runs_dashboard(cli: &Cli) -> bool {
+    match cli.command {
+        #[cfg(feature = "tui")]
+        Some(Command::Tui(_)) | None => true,
+        _ => false,
     }
 }
 

@@ -4,6 +4,7 @@
 
 mod destination;
 mod lock;
+mod temporary;
 
 use std::fs::{File, OpenOptions};
 use std::io::{BufWriter, Write};
@@ -11,6 +12,8 @@ use std::path::Path;
 
 pub use destination::{Destination, temporary_beside};
 pub use lock::{DIR_LOCK_FILE, OutputLock};
+use temporary::Temporary;
+pub use temporary::remove_all_and_exit;
 
 use crate::error::{Error, Result};
 use crate::measure::TimeSeries;
@@ -53,19 +56,15 @@ pub fn write_atomic_by_name(
             (tmp, Destination::Through(p))
         }
     };
-    let placed = draw(&tmp).and_then(|()| {
-        match &dest {
-            Destination::File(p) => std::fs::rename(&tmp, p),
-            Destination::Through(p) => {
-                write_through(p, |w| std::io::copy(&mut File::open(&tmp)?, w).map(|_| ()))
-            }
-        }
-        .map_err(io_err)
-    });
-    if placed.is_err() || matches!(dest, Destination::Through(_)) {
-        let _ = std::fs::remove_file(&tmp);
+    let tmp = Temporary::reserve(tmp);
+    draw(tmp.path())?;
+    match &dest {
+        Destination::File(p) => tmp.rename_to(p),
+        Destination::Through(p) => write_through(p, |w| {
+            std::io::copy(&mut File::open(tmp.path())?, w).map(|_| ())
+        }),
     }
-    placed
+    .map_err(io_err)
 }
 
 /// The temporary sibling, filled, synced and renamed over `file`.
@@ -73,18 +72,12 @@ fn replace(
     file: &Path,
     fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
 ) -> std::io::Result<()> {
-    let tmp = temporary_beside(file, "");
-    let result = (|| {
-        let mut w = BufWriter::new(File::create(&tmp)?);
-        fill(&mut w)?;
-        w.flush()?;
-        w.into_inner().map_err(|e| e.into_error())?.sync_all()?;
-        std::fs::rename(&tmp, file)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
+    let (tmp, file_handle) = Temporary::create(temporary_beside(file, ""))?;
+    let mut w = BufWriter::new(file_handle);
+    fill(&mut w)?;
+    w.flush()?;
+    w.into_inner().map_err(|e| e.into_error())?.sync_all()?;
+    tmp.rename_to(file)
 }
 
 /// Open a FIFO or device as it is (not created, not truncated) and write `fill` into it.
