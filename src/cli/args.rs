@@ -2,6 +2,7 @@
 
 use std::ffi::OsStr;
 use std::marker::PhantomData;
+use std::path::Path;
 use std::str::FromStr;
 
 use clap::builder::{PossibleValue, StringValueParser, TypedValueParser};
@@ -213,6 +214,16 @@ pub struct ParamArgs {
 }
 
 impl ParamArgs {
+    /// The preset's file, when `--preset` names one (not a built-in preset).
+    pub fn preset_file(&self) -> Vec<(&'static str, &Path)> {
+        let p = Path::new(&self.preset);
+        if p.is_file() {
+            vec![("--preset", p)]
+        } else {
+            Vec::new()
+        }
+    }
+
     /// The preset with every given flag applied, validated.
     pub fn params(&self) -> anyhow::Result<GearTrainParams> {
         let mut p = GearTrainParams::load(&self.preset)?;

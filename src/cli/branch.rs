@@ -186,6 +186,10 @@ fn parameter(
 const MAX_SWEEP_POINTS: usize = 10_000;
 
 pub fn run(a: BranchArgs) -> anyhow::Result<()> {
+    super::files::check_outputs(
+        &a.params.preset_file(),
+        &super::files::given(&[("--csv", &a.csv), ("--plot", &a.plot)]),
+    )?;
     if a.sweep_points > MAX_SWEEP_POINTS {
         anyhow::bail!(
             "invalid --sweep-points {}: must be at most {MAX_SWEEP_POINTS} (more Omega values \

@@ -14,6 +14,7 @@ mod compare;
 mod compare_branch;
 mod csv_journal;
 mod design;
+mod files;
 mod grid;
 mod optimal;
 mod orbit;

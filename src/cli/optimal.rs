@@ -96,6 +96,10 @@ struct Output<'a> {
 }
 
 pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
+    super::files::check_outputs(
+        &a.params.preset_file(),
+        &super::files::given(&[("--csv", &a.csv)]),
+    )?;
     if !(a.tolerance.is_finite() && a.tolerance >= 0.0) {
         anyhow::bail!(
             "invalid --tolerance {}: must be a finite fraction >= 0",

@@ -87,6 +87,10 @@ struct Output<'a> {
 }
 
 pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
+    super::files::check_outputs(
+        &a.params.preset_file(),
+        &super::files::given(&[("--csv", &a.csv)]),
+    )?;
     let model = Model::new(&a.params.params()?)?;
     let settings = a.solve.settings()?;
     let omega = a.speed.omega(&model, None)?;

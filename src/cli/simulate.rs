@@ -102,6 +102,10 @@ struct SimulateOutput {
 }
 
 pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
+    super::files::check_outputs(
+        &a.params.preset_file(),
+        &super::files::given(&[("--csv", &a.csv)]),
+    )?;
     let model = Model::new(&a.params.params()?)?;
     let mut settings = a.solve.settings()?;
     settings.keep_series = true;

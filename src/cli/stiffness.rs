@@ -50,6 +50,10 @@ struct Readout {
 }
 
 pub fn run(a: StiffnessArgs) -> anyhow::Result<()> {
+    super::files::check_outputs(
+        &a.params.preset_file(),
+        &super::files::given(&[("--plot", &a.plot)]),
+    )?;
     // a bare pair's --bore-mm has one or two values, read by `bare_pair`
     let mut train_args = a.params.clone();
     if a.pair.is_some() {

@@ -57,6 +57,10 @@ struct Output<'a> {
 }
 
 pub fn run(a: SweepArgs) -> anyhow::Result<()> {
+    super::files::check_outputs(
+        &a.params.preset_file(),
+        &super::files::given(&[("--csv", &a.csv)]),
+    )?;
     let params = a.params.params()?;
     let model = Model::new(&params)?;
     let settings = a.solve.settings()?;
