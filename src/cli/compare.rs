@@ -135,6 +135,58 @@ fn clear_stale(dir: &Path, written: &[PathBuf]) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The gear sets of an unfinished compare, kept beside their journals so that `--resume` can
+/// refuse another list (it would mix two comparisons in one directory).
+const SET_LIST: &str = "compare_sets.partial";
+
+/// Refuse a `--resume` whose gear sets are not those of the interrupted run in `dir`.
+fn check_same_sets(dir: &Path, sets: &[GearSet]) -> anyhow::Result<()> {
+    let names: Vec<&str> = sets.iter().map(|s| s.name.as_str()).collect();
+    let list = dir.join(SET_LIST);
+    let before: Vec<String> = match std::fs::read_to_string(&list) {
+        Ok(text) => text.lines().map(str::to_string).collect(),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Vec::new(),
+        Err(e) => return Err(anyhow::anyhow!("cannot read {}: {e}", list.display())),
+    };
+    let journaled = std::fs::read_dir(dir)?
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter_map(|n| {
+            Some(
+                n.strip_prefix("compare_")?
+                    .strip_suffix(".partial")?
+                    .to_string(),
+            )
+        })
+        .filter(|n| n != "sets");
+    let foreign = journaled.into_iter().find(|n| !names.contains(&n.as_str()));
+    let differs = !before.is_empty() && before != names;
+    if differs || foreign.is_some() {
+        let was = if before.is_empty() {
+            format!(
+                "it holds the journal of gear set {}",
+                foreign.unwrap_or_default()
+            )
+        } else {
+            format!("it was run with the gear sets {}", before.join(", "))
+        };
+        anyhow::bail!(
+            "cannot resume the compare in {}: {was}, this run compares {}; rerun with the interrupted run's gear sets, or delete {} and its compare_*.partial files to start afresh",
+            dir.display(),
+            names.join(", "),
+            list.display()
+        );
+    }
+    Ok(())
+}
+
+/// Keep the list of `sets` beside their journals until the compare is written.
+fn write_set_list(dir: &Path, sets: &[GearSet]) -> anyhow::Result<()> {
+    gearphase::io::write_atomic(&dir.join(SET_LIST), |w| {
+        sets.iter().try_for_each(|s| writeln!(w, "{}", s.name))
+    })?;
+    Ok(())
+}
+
 /// The journal of set `name`'s finished rows in the output directory.
 fn journal_path(dir: &Path, name: &str) -> PathBuf {
     dir.join(format!("compare_{name}.partial"))
@@ -278,6 +330,7 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
                 a.out.display()
             );
         }
+        check_same_sets(&a.out, &sets)?;
         for ((rows, j), (id, s)) in resumed.iter_mut().zip(&journals).zip(ids.iter().zip(&sets)) {
             if j.exists() {
                 *rows = read_run_journal(j, id)?;
@@ -305,6 +358,7 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
         )
     );
     let resumed_rows: usize = resumed.iter().map(Vec::len).sum();
+    write_set_list(&a.out, &sets)?;
     let cancel = interrupt_flag()?;
     let started = std::time::Instant::now();
     let mut results = Vec::new();
@@ -330,6 +384,9 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
                     let _ = std::fs::remove_file(&journals[i]);
                 }
                 let kept = journals.iter().any(|j| j.exists());
+                if !kept {
+                    let _ = std::fs::remove_file(a.out.join(SET_LIST));
+                }
                 let hint = if kept {
                     "; rerun the same command with --resume to complete it"
                 } else {
@@ -366,15 +423,29 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
         .zip(&results)
         .map(|(s, r)| phi0_branch(&s.model, &settings, &r.plan.omegas, &cancel))
         .collect();
+    // the first signal stops here as it does in the maps: the journals stay, so --resume
+    // completes the run without solving a map point again
+    let stopped = || -> anyhow::Result<()> {
+        if cancel.load(std::sync::atomic::Ordering::Relaxed) {
+            anyhow::bail!(
+                "interrupted after the maps: the files already in {} are complete; rerun the same command with --resume to complete it",
+                a.out.display()
+            );
+        }
+        Ok(())
+    };
+    stopped()?;
     files.extend(write_tables(&a.out, &sets, &results)?);
     #[cfg(feature = "plot")]
     {
         files.extend(plots::write_all(&a.out, &sets, &results)?);
+        stopped()?;
         for ((s, r), b) in sets.iter().zip(&results).zip(&branches) {
             let sweep = r.plan.omegas.len();
             files.extend(super::compare_branch::draw(
                 &a.out, &s.name, &s.model, &settings, b, sweep,
             )?);
+            stopped()?;
         }
     }
     let report = a.out.join("report.md");
@@ -395,6 +466,7 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     for j in journals.iter().filter(|j| j.exists()) {
         std::fs::remove_file(j)?;
     }
+    std::fs::remove_file(a.out.join(SET_LIST))?;
     clear_stale(&a.out, &files)?;
     for f in &files {
         outln!("{}", f.display());
