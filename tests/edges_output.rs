@@ -7,6 +7,7 @@ mod cli_support;
 use cli_support::assert_ok;
 
 use std::os::unix::fs::FileTypeExt;
+use std::os::unix::fs::MetadataExt;
 use std::os::unix::process::ExitStatusExt;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -304,4 +305,103 @@ fn a_compare_into_a_directory_in_use_is_refused_naming_the_other_run() {
     assert!(!dir.join("map_ratio1.csv").exists(), "nothing written");
     drop(held);
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn an_output_never_replaces_an_input_another_output_or_the_binary() {
+    let dir = scratch("same-file");
+    let preset = dir.join("my.toml");
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/presets/ratio1.toml"),
+    )
+    .unwrap();
+    std::fs::write(&preset, &text).unwrap();
+    let same = dir.join("same.svg");
+    let before = std::fs::metadata(BIN).unwrap();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec![
+                "simulate",
+                "--preset",
+                preset.to_str().unwrap(),
+                "--csv",
+                preset.to_str().unwrap(),
+            ],
+            "--preset",
+        ),
+        (
+            vec![
+                "branch",
+                "--omega",
+                "0.5:0.6",
+                "--csv",
+                same.to_str().unwrap(),
+                "--plot",
+                same.to_str().unwrap(),
+            ],
+            "--csv",
+        ),
+        (vec!["simulate", "--csv", BIN], "the running gearphase"),
+    ];
+    for (args, other) in cases {
+        let out = Command::new(BIN).arg("-q").args(&args).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert!(
+            err.contains("same file as") && err.contains(other),
+            "{args:?}: {err}"
+        );
+    }
+    assert_eq!(
+        std::fs::read_to_string(&preset).unwrap(),
+        text,
+        "preset kept"
+    );
+    assert!(!same.exists(), "nothing written");
+    let after = std::fs::metadata(BIN).unwrap();
+    assert_eq!((before.len(), before.mode()), (after.len(), after.mode()));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Whether `dir` holds a temporary of an unfinished write.
+fn temporary_in(dir: &Path) -> bool {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .flatten()
+        .any(|e| e.file_name().to_string_lossy().contains(".tmp"))
+}
+
+#[test]
+fn a_signal_during_a_long_write_removes_its_temporary_and_exits_128_plus_n() {
+    for (sig, n) in [("INT", 2), ("TERM", 15), ("HUP", 1)] {
+        let dir = scratch(&format!("signal-{sig}"));
+        let csv = dir.join("sig.csv");
+        // the write of a long record lasts long enough to be caught; a longer one if not
+        let caught = [1500, 6000].iter().any(|cycles| {
+            let mut child = Command::new(BIN)
+                .args(["-q", "simulate", "--omega", "0.8", "--record-cycles"])
+                .arg(cycles.to_string())
+                .arg("--csv")
+                .arg(&csv)
+                .spawn()
+                .unwrap();
+            while !temporary_in(&dir) && child.try_wait().unwrap().is_none() {
+                std::thread::sleep(std::time::Duration::from_millis(2));
+            }
+            let _ = Command::new("kill")
+                .args([format!("-{sig}"), child.id().to_string()])
+                .status();
+            let status = child.wait().unwrap();
+            if status.success() {
+                let _ = std::fs::remove_file(&csv);
+                return false;
+            }
+            assert_eq!(status.code(), Some(128 + n), "SIG{sig}: {status:?}");
+            true
+        });
+        assert!(caught, "SIG{sig}: every write finished before the signal");
+        let left: Vec<_> = std::fs::read_dir(&dir).unwrap().flatten().collect();
+        assert!(left.is_empty(), "SIG{sig} left {left:?}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

@@ -523,6 +523,15 @@ fn interrupted_compare_leaves_only_complete_files_and_resume_completes_it_identi
         .output()
         .unwrap();
     assert_one_error(&o, "--resume");
+    // a resume with another list of gear sets would mix two comparisons in one directory
+    let mut other = grid;
+    other[4] = "ratio2";
+    let o = Command::new(BIN)
+        .args(other)
+        .args(["--out", d.to_str().unwrap(), "--resume"])
+        .output()
+        .unwrap();
+    assert_one_error(&o, "gear sets ratio1, ratio3");
     // resume, and compare with an uninterrupted run
     let o = Command::new(BIN)
         .args(grid)
