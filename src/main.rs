@@ -8,7 +8,10 @@ use std::process::ExitCode;
 use clap::Parser;
 
 fn main() -> ExitCode {
-    let cli = cli::Cli::parse();
+    let cli = match cli::Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return usage_or_help(&e),
+    };
     let result = cli::run(cli);
     // stdout's failure first: an error that followed it (a progress line) is its echo
     let result = match cli::out::finish() {
@@ -23,6 +26,19 @@ fn main() -> ExitCode {
             let _ = writeln!(std::io::stderr(), "error: {}", message(&e));
             // a run a signal stopped ends as a shell expects: 128 + N
             cli::signals::stopped_by_signal().map_or(ExitCode::FAILURE, ExitCode::from)
+        }
+    }
+}
+
+/// Print clap's usage error, help or version; a help that cannot be written (`--help >
+/// /dev/full`) is an error, not a silent success.
+fn usage_or_help(e: &clap::Error) -> ExitCode {
+    let printed = e.print().and_then(|()| std::io::stdout().flush());
+    match printed {
+        Ok(()) => ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2)),
+        Err(w) => {
+            let _ = writeln!(std::io::stderr(), "error: cannot write to stdout: {w}");
+            ExitCode::FAILURE
         }
     }
 }

@@ -205,3 +205,54 @@ fn preset_files_are_strict() {
     assert_eq!(r.code, Some(0), "{}", r.stderr);
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// The smaller edges of issue 25: a bounded `--repeat`, a memory limit that is a number, both
+/// ends of the tooth range as usage errors, plot extensions in any case, a help that cannot be
+/// written.
+#[test]
+fn the_smaller_edges_are_refused_or_accepted_by_rule() {
+    for r in ["0", "100000000"] {
+        run(&["bench", "--repeat", r]).assert_refused(&["--repeat", "from 1 to 100"]);
+    }
+    for bad in ["0", "nan", "-1", "lots"] {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_gearphase"))
+            .args(["-q", "simulate", "--omega", "0.8"])
+            .env("GEARPHASE_MEMORY_LIMIT_GIB", bad)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{bad}: {err}");
+        assert!(
+            err.contains("GEARPHASE_MEMORY_LIMIT_GIB") && err.contains("> 0"),
+            "{err}"
+        );
+    }
+    for teeth in ["4,24,12,24", "10001,24,12,24"] {
+        let r = run(&["simulate", "--teeth", teeth]);
+        assert_eq!(
+            r.code,
+            Some(2),
+            "{teeth}: both ends are usage errors: {}",
+            r.stderr
+        );
+        assert!(r.stderr.contains("from 5 to 10000"), "{}", r.stderr);
+    }
+    let dir = scratch("plot-case");
+    let png = dir.join("k.PNG");
+    let r = run(&["-q", "stiffness", "--plot", png.to_str().unwrap()]);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[1..4], b"PNG", "a PNG by its upper-case extension");
+    std::fs::remove_dir_all(&dir).unwrap();
+    let full = std::fs::File::create("/dev/full").unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_gearphase"))
+        .arg("--help")
+        .stdout(full)
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "a help lost to a full disk is an error"
+    );
+}

@@ -181,7 +181,7 @@ fn sighup_keeps_the_finished_rows() {
     let csv = dir.join("rows.csv");
     let child = sweep(&INDEPENDENT, &csv, false).spawn().unwrap();
     let out = signal_after_rows(child, &csv, "-HUP");
-    assert!(!out.status.success());
+    assert_eq!(out.status.code(), Some(128 + 1));
     assert!(journal_rows(&csv) >= 2);
     finished(sweep(&INDEPENDENT, &csv, true).output().unwrap());
     std::fs::remove_dir_all(&dir).unwrap();
@@ -275,7 +275,11 @@ fn an_interrupted_optimal_resumes_only_with_its_own_options() {
     let child = optimal(&LONGER, false).spawn().unwrap();
     let out = signal_after_rows(child, &csv, "-INT");
     let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert_eq!(
+        out.status.code(),
+        Some(128 + 2),
+        "as a shell expects: {err}"
+    );
     assert!(err.contains("kept") && err.contains("--resume"), "{err}");
     assert!(!csv.exists(), "an interrupted run writes no CSV");
     let kept = std::fs::read(journal(&csv)).unwrap();

@@ -60,7 +60,7 @@ pub fn parse_teeth(s: &str) -> Result<Teeth, String> {
         .map(|t| {
             let t = t.trim();
             t.parse::<u32>()
-                .map_err(|_| format!("'{t}' is not a whole number of teeth (allowed: whole numbers >= 5, as Z1,Z2,Z3,Z4)"))
+                .map_err(|_| format!("'{t}' is not a whole number of teeth (allowed: whole numbers from 5 to 10000, as Z1,Z2,Z3,Z4)"))
         })
         .collect();
     let teeth = teeth?;
@@ -70,9 +70,11 @@ pub fn parse_teeth(s: &str) -> Result<Teeth, String> {
             teeth.len()
         ));
     }
-    if let Some(z) = teeth.iter().find(|&&z| z < 5) {
+    // the same bounds as the library's (params.rs), so that both ends are usage errors
+    if let Some(z) = teeth.iter().find(|&&z| !(5..=10_000).contains(&z)) {
+        let what = if *z < 5 { "too few" } else { "too many" };
         return Err(format!(
-            "{z} teeth is too few (allowed: whole numbers >= 5)"
+            "{z} teeth is {what} (allowed: whole numbers from 5 to 10000)"
         ));
     }
     Ok(Teeth(teeth))

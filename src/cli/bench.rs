@@ -482,8 +482,14 @@ fn bench_preset(a: &BenchArgs, preset: &str, repeat: u32) -> anyhow::Result<Pres
     })
 }
 
+/// The most repetitions `--repeat` takes: a full bench repeated more would run for days.
+const MAX_REPEAT: u32 = 100;
+
 pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     let repeat = a.repeat.unwrap_or(if a.quick { 1 } else { 3 });
+    if !(1..=MAX_REPEAT).contains(&repeat) {
+        anyhow::bail!("invalid --repeat {repeat}: must be a whole number from 1 to {MAX_REPEAT}");
+    }
     let mut presets = Vec::new();
     for p in &a.presets {
         errln!("benchmarking {p} ...");

@@ -213,7 +213,7 @@ pub fn run(a: BranchArgs) -> anyhow::Result<()> {
     settings.validate()?;
     if let Some(path) = &a.plot {
         let ext = path.extension().and_then(|e| e.to_str());
-        if !matches!(ext, Some("png" | "svg")) {
+        if !ext.is_some_and(|e| e.eq_ignore_ascii_case("png") || e.eq_ignore_ascii_case("svg")) {
             anyhow::bail!(
                 "invalid --plot '{}': the file name must end in .png or .svg",
                 path.display()

@@ -70,7 +70,8 @@ pub fn save(stem: &Path, fig: &impl Figure) -> Result<Vec<PathBuf>> {
 /// Draw `fig` into `path`, PNG or SVG by its extension (atomically).
 pub fn save_as(path: &Path, fig: &impl Figure) -> Result<()> {
     register_font();
-    match path.extension().and_then(|e| e.to_str()).unwrap_or("") {
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+    match ext.to_ascii_lowercase().as_str() {
         "svg" => write_svg(path, fig),
         "png" => write_png(path, fig),
         _ => Err(Error::invalid(

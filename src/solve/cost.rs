@@ -30,15 +30,23 @@ pub const MAX_RUN_MEMORY_BYTES: u64 = 2 << 30;
 /// The environment variable that raises [`MAX_RUN_MEMORY_BYTES`], in GiB.
 pub const MEMORY_LIMIT_VAR: &str = "GEARPHASE_MEMORY_LIMIT_GIB";
 
-/// The memory limit of one run: [`MEMORY_LIMIT_VAR`] GiB when set to a number > 0, else
-/// [`MAX_RUN_MEMORY_BYTES`].
-pub fn memory_limit() -> u64 {
-    std::env::var(MEMORY_LIMIT_VAR)
-        .ok()
-        .and_then(|v| v.trim().parse::<f64>().ok())
-        .filter(|g| g.is_finite() && *g > 0.0)
-        .map(|g| (g * (1u64 << 30) as f64).min(u64::MAX as f64) as u64)
-        .unwrap_or(MAX_RUN_MEMORY_BYTES)
+/// The memory limit of one run: [`MEMORY_LIMIT_VAR`] GiB when set, else
+/// [`MAX_RUN_MEMORY_BYTES`]. A value that is not a number > 0 is refused (not ignored: a user
+/// who set it expects it to count).
+pub fn memory_limit() -> Result<u64> {
+    let Ok(v) = std::env::var(MEMORY_LIMIT_VAR) else {
+        return Ok(MAX_RUN_MEMORY_BYTES);
+    };
+    match v.trim().parse::<f64>() {
+        Ok(g) if g.is_finite() && g > 0.0 && g <= 1e9 => {
+            Ok((g * (1u64 << 30) as f64).max(1.0) as u64)
+        }
+        _ => Err(Error::invalid(
+            MEMORY_LIMIT_VAR,
+            format!("'{}'", crate::numfmt::tidy(v.trim())),
+            "must be a number of GiB > 0 and <= 1e9 (or unset, for 2 GiB)",
+        )),
+    }
 }
 
 /// Integration steps per stage-I cycle at `omega`: Runge-Kutta's `steps_per_cycle`, or for the
@@ -140,7 +148,7 @@ fn check_memory(model: &Model, settings: &SolveSettings) -> Result<()> {
     let period = model.phasing.system_period_cycles();
     let (_, record) = settings.window(period);
     let bytes = record_memory_bytes(settings, record, period);
-    let limit = memory_limit();
+    let limit = memory_limit()?;
     if bytes > limit {
         return Err(Error::invalid(
             "record",
