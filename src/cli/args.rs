@@ -2,6 +2,7 @@
 
 use std::ffi::OsStr;
 use std::marker::PhantomData;
+use std::path::Path;
 use std::str::FromStr;
 
 use clap::builder::{PossibleValue, StringValueParser, TypedValueParser};
@@ -60,7 +61,7 @@ pub fn parse_teeth(s: &str) -> Result<Teeth, String> {
         .map(|t| {
             let t = t.trim();
             t.parse::<u32>()
-                .map_err(|_| format!("'{t}' is not a whole number of teeth (allowed: whole numbers >= 5, as Z1,Z2,Z3,Z4)"))
+                .map_err(|_| format!("'{t}' is not a whole number of teeth (allowed: whole numbers from 5 to 10000, as Z1,Z2,Z3,Z4)"))
         })
         .collect();
     let teeth = teeth?;
@@ -70,9 +71,11 @@ pub fn parse_teeth(s: &str) -> Result<Teeth, String> {
             teeth.len()
         ));
     }
-    if let Some(z) = teeth.iter().find(|&&z| z < 5) {
+    // the same bounds as the library's (params.rs), so that both ends are usage errors
+    if let Some(z) = teeth.iter().find(|&&z| !(5..=10_000).contains(&z)) {
+        let what = if *z < 5 { "too few" } else { "too many" };
         return Err(format!(
-            "{z} teeth is too few (allowed: whole numbers >= 5)"
+            "{z} teeth is {what} (allowed: whole numbers from 5 to 10000)"
         ));
     }
     Ok(Teeth(teeth))
@@ -247,6 +250,16 @@ pub struct ParamArgs {
 }
 
 impl ParamArgs {
+    /// The preset's file, when `--preset` names one (not a built-in preset).
+    pub fn preset_file(&self) -> Vec<(&'static str, &Path)> {
+        let p = Path::new(&self.preset);
+        if p.is_file() {
+            vec![("--preset", p)]
+        } else {
+            Vec::new()
+        }
+    }
+
     /// The preset with every given flag applied, validated.
     pub fn params(&self) -> anyhow::Result<GearTrainParams> {
         let mut p = GearTrainParams::load(&self.preset)?;

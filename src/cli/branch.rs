@@ -186,6 +186,10 @@ fn parameter(
 const MAX_SWEEP_POINTS: usize = 10_000;
 
 pub fn run(a: BranchArgs) -> anyhow::Result<()> {
+    super::files::check_outputs(
+        &a.params.preset_file(),
+        &super::files::given(&[("--csv", &a.csv), ("--plot", &a.plot)]),
+    )?;
     if a.sweep_points > MAX_SWEEP_POINTS {
         anyhow::bail!(
             "invalid --sweep-points {}: must be at most {MAX_SWEEP_POINTS} (more Omega values \
@@ -209,7 +213,7 @@ pub fn run(a: BranchArgs) -> anyhow::Result<()> {
     settings.validate()?;
     if let Some(path) = &a.plot {
         let ext = path.extension().and_then(|e| e.to_str());
-        if !matches!(ext, Some("png" | "svg")) {
+        if !ext.is_some_and(|e| e.eq_ignore_ascii_case("png") || e.eq_ignore_ascii_case("svg")) {
             anyhow::bail!(
                 "invalid --plot '{}': the file name must end in .png or .svg",
                 path.display()

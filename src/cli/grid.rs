@@ -3,9 +3,7 @@
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 use std::sync::Mutex;
-use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 use anyhow::Context;
@@ -161,16 +159,9 @@ pub fn check_writable_file(file: &Path) -> anyhow::Result<()> {
 }
 
 /// Ctrl-C (SIGINT), SIGTERM and SIGHUP cancel the returned token; a second one ends the
-/// process at once (the journal keeps every finished row either way).
+/// process at once (the journal keeps every finished row either way). See [`super::signals`].
 pub fn interrupt_flag() -> anyhow::Result<Cancel> {
-    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
-    let flag = Arc::new(AtomicBool::new(false));
-    for sig in [SIGINT, SIGTERM, SIGHUP] {
-        // order matters: the conditional shutdown sees the flag before this signal sets it
-        signal_hook::flag::register_conditional_shutdown(sig, 130, Arc::clone(&flag))?;
-        signal_hook::flag::register(sig, Arc::clone(&flag))?;
-    }
-    Ok(Cancel::from(flag))
+    Ok(Cancel::from(super::signals::interrupt_flag()))
 }
 
 /// A progress bar with ETA on stderr, hidden when stderr is not a terminal.

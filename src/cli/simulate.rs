@@ -115,6 +115,10 @@ fn rms_m_per_s_keys<S: Serializer>(v: &PerStage<f64>, s: S) -> Result<S::Ok, S::
 }
 
 pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
+    super::files::check_outputs(
+        &a.params.preset_file(),
+        &super::files::given(&[("--csv", &a.csv)]),
+    )?;
     let model = Model::new(&a.params.params()?)?;
     let mut settings = a.solve.settings()?;
     settings.keep_series = true;

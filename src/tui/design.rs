@@ -116,10 +116,10 @@ pub fn open_set(s: &mut State) -> Effects {
             .refuse(format!("set {name} has no best phase: {}", row.status));
         return Effects::default();
     };
-    if s.study.params.teeth.len() != 4 {
+    if s.study.params.teeth.len() != 2 {
         s.view.refuse(format!(
             "set {name} is a two-stage set; this gear set has {} stages: load a two-stage one (1/2/3)",
-            s.study.params.teeth.len() / 2
+            s.study.params.teeth.len()
         ));
         return Effects::default();
     }
@@ -132,7 +132,8 @@ pub fn open_set(s: &mut State) -> Effects {
         crate::numfmt::num(ranked.gear3_angle_deg),
     );
     let mut params = s.study.params.clone();
-    params.teeth = row.teeth.to_vec();
+    params.teeth = crate::stage::PerStage::from_gears(row.teeth.to_vec())
+        .expect("a design set has two stages");
     if let Err(e) = params.validate() {
         s.view
             .refuse(format!("set {name}: {}", super::text::error_text(&e)));
