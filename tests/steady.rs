@@ -32,6 +32,19 @@ fn marched(model: &Model, omega: f64) -> gearphase::measure::SteadyState {
     .unwrap()
 }
 
+/// Marching with a `transient`-cycle transient, the rest of the settings default.
+fn marched_for(
+    model: &Model,
+    op: OperatingPoint,
+    transient: u64,
+) -> gearphase::measure::SteadyState {
+    let settings = SolveSettings {
+        transient_cycles: transient as u32,
+        ..SolveSettings::default()
+    };
+    steady_state(model, op, &settings).unwrap()
+}
+
 fn assert_same_rms(a: [f64; 2], b: [f64; 2], tol: f64) {
     for j in 0..2 {
         let rel = (a[j] - b[j]).abs() / b[j].abs();
@@ -91,7 +104,8 @@ fn shooting_doubles_the_period_where_marching_finds_period_two() {
 
 /// ratio1 at Omega 2.0: marching is not periodic (record halves differ) and the period-1 orbit
 /// is unstable (Neimark-Sacker). The marched states never repeat, so `auto` does not shoot and
-/// returns marching's result unchanged; `shoot` reports the unstable orbit as unstable.
+/// marches, lengthening the transient tenfold (the record never repeats): its result is
+/// marching's with that transient, to the bit; `shoot` reports the unstable orbit as unstable.
 #[test]
 fn auto_falls_back_to_marching_where_marching_is_not_periodic() {
     let model = ratio1();
@@ -100,10 +114,13 @@ fn auto_falls_back_to_marching_where_marching_is_not_periodic() {
     let auto = with(&model, 2.0, Steady::Auto);
     assert_eq!(auto.path, SteadyPath::AutoMarch);
     assert!(!auto.state.periodic);
-    assert_eq!(auto.state.rms, march.rms);
-    assert_eq!(auto.state.halves_difference, march.halves_difference);
+    assert_eq!(auto.state.transient_cycles, 3000);
+    let long = marched_for(&model, OperatingPoint::new(2.0, 0.0), 3000);
+    assert_eq!(auto.state.rms, long.rms);
+    assert_eq!(auto.state.halves_difference, long.halves_difference);
     let why = auto.fallback.unwrap();
     assert!(why.contains("not tried"), "{why}");
+    assert!(why.contains("lengthened from 300 to 3000"), "{why}");
     assert!(auto.orbit.is_none());
     let shot = with(&model, 2.0, Steady::Shoot);
     assert_eq!(shot.path, SteadyPath::Shoot);
@@ -113,8 +130,9 @@ fn auto_falls_back_to_marching_where_marching_is_not_periodic() {
 }
 
 /// `auto`'s fallback marches on from where it stopped (where it shot, or where the approach to a
-/// rejected orbit ended) instead of starting over; the engine's runs stop at whole system
-/// periods, so the result is `march`'s to the bit: RMS, the Poincare section, the record
+/// rejected orbit ended) instead of starting over, lengthening the transient while the record
+/// has not settled; the engine's runs stop at whole system periods, so the result is `march`'s
+/// with the transient `auto` ended with, to the bit: RMS, the Poincare section, the record
 /// halves. One cell of each reason (marched states that never repeat, Newton failing, an
 /// unstable orbit, marching not close to the orbit within the transient), cells of ratio1's
 /// 121 x 26 map.
@@ -128,12 +146,13 @@ fn auto_fallback_continues_marchings_own_trajectory() {
         (0.64, 0.11538461538461539, "did not come close"),
     ] {
         let op = OperatingPoint::new(omega, phase);
-        let march = steady_state(&model, op, &SolveSettings::default()).unwrap();
         let settings = SolveSettings {
             steady: Steady::Auto,
             ..SolveSettings::default()
         };
         let auto = steady_state_with(&model, op, &settings).unwrap();
+        // the transient `auto` ended with (lengthened while the record had not settled)
+        let march = marched_for(&model, op, auto.state.transient_cycles);
         assert_eq!(auto.path, SteadyPath::AutoMarch, "Omega {omega}");
         let why = auto.fallback.unwrap();
         assert!(why.contains(reason), "Omega {omega}: {why}");
@@ -186,25 +205,43 @@ fn auto_shot_cells_are_the_attractor_a_long_march_settles_on() {
 }
 
 #[test]
-fn marching_is_the_default_and_its_result_is_unchanged() {
+fn auto_is_the_default_and_marching_is_unchanged() {
     let model = ratio1();
-    assert_eq!(SolveSettings::default().steady, Steady::March);
+    assert_eq!(SolveSettings::default().steady, Steady::Auto);
     let got = with(&model, 0.5, Steady::March);
     assert_eq!(got.path, SteadyPath::March);
     assert!(got.orbit.is_none() && got.fallback.is_none());
     assert_eq!(got.state.rms, marched(&model, 0.5).rms);
 }
 
+/// `shoot` needs the exact engine's period map; `auto` (the default) with the Runge-Kutta
+/// engine marches, lengthening the transient as it does with the exact engine.
 #[test]
 fn shooting_needs_the_exact_engine() {
     let settings = SolveSettings {
         engine: Engine::Rk,
-        steady: Steady::Auto,
+        steady: Steady::Shoot,
         ..SolveSettings::default()
     };
     let err = settings.validate().unwrap_err().to_string();
-    assert!(err.contains("steady-state mode = auto"), "{err}");
+    assert!(err.contains("steady-state mode = shoot"), "{err}");
     assert!(err.contains("--engine exact"), "{err}");
+    let rk = SolveSettings {
+        engine: Engine::Rk,
+        ..SolveSettings::default()
+    };
+    let op = OperatingPoint::new(0.5, 0.0);
+    let got = steady_state_with(&ratio1(), op, &rk).unwrap();
+    assert_eq!(got.path, SteadyPath::AutoMarch);
+    assert!(got.fallback.unwrap().contains("Runge-Kutta"));
+    let march = SolveSettings {
+        steady: Steady::March,
+        ..rk
+    };
+    assert_eq!(
+        got.state.rms,
+        steady_state(&ratio1(), op, &march).unwrap().rms
+    );
 }
 
 #[test]
@@ -295,7 +332,10 @@ fn a_bad_mode_is_refused_with_the_allowed_ones() {
 /// journals resume), another mode changes it (its journal is not resumed by a marched run).
 #[test]
 fn the_mode_is_in_the_fingerprint_only_when_not_marching() {
-    let march = SolveSettings::default();
+    let march = SolveSettings {
+        steady: Steady::March,
+        ..SolveSettings::default()
+    };
     let auto = SolveSettings {
         steady: Steady::Auto,
         ..SolveSettings::default()
@@ -310,4 +350,8 @@ fn the_mode_is_in_the_fingerprint_only_when_not_marching() {
         gearphase::sweep::fingerprint(&march),
         gearphase::sweep::fingerprint(&auto)
     );
+    // a settings file that names no mode was written by marching (before auto was the default)
+    let back: SolveSettings =
+        serde_json::from_str(&serde_json::to_string(&march).unwrap()).unwrap();
+    assert_eq!(back.steady, Steady::March);
 }

@@ -21,6 +21,9 @@ pub enum Start {
 }
 
 #[derive(Args, Debug)]
+// orbit shoots from its own start (`--from`): of the steady-state modes only marching's
+// settings apply to it, so its `--steady` is march, the one value it accepts
+#[command(mut_arg("steady", |a| a.default_value("march")))]
 pub struct OrbitArgs {
     #[command(flatten)]
     pub params: ParamArgs,

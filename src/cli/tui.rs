@@ -10,10 +10,6 @@ use gearphase::tui::{Options, State};
 use super::{ParamArgs, PointArgs, SolveArgs};
 
 #[derive(Args, Debug)]
-// the dashboard shows the settled answer by default: the steady state `auto` finds (the shot
-// orbit where it is stable and marching reaches it, else the march); `--steady march` keeps
-// marching
-#[command(mut_arg("steady", |a| a.default_value("auto")))]
 pub struct TuiArgs {
     #[command(flatten)]
     pub params: ParamArgs,

@@ -164,9 +164,13 @@ impl SteadyVerdict {
             Verdict::Periodic => None,
             Verdict::NotSettled => Some(match self.suggested_transient_cycles {
                 Some(n) if n >= MAX_SUGGESTED_TRANSIENT => format!(
-                    "raise --transient-cycles to at least {n} (it settles slowly), or try --steady auto"
+                    "raise --transient-cycles to at least {n} (it settles slowly; --steady auto \
+                     lengthens it up to tenfold by itself)"
                 ),
-                Some(n) => format!("raise --transient-cycles to about {n}, or try --steady auto"),
+                Some(n) => format!(
+                    "raise --transient-cycles to about {n} (--steady auto lengthens it up to \
+                     tenfold by itself)"
+                ),
                 None => "the record holds too few system periods to tell: raise --record-cycles \
                          and --transient-cycles"
                     .into(),

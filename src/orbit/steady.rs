@@ -8,10 +8,11 @@ use super::{
     Critical, OrbitError, OrbitSettings, PeriodMap, measure_over, scaled_residual, shoot_on,
 };
 use crate::error::{Error, Result};
-use crate::measure::{Recorder, SteadyState};
+use crate::measure::{Recorder, SteadyState, SteadyVerdict, steady_verdict};
 use crate::model::Model;
+use crate::solve::cost::check_run;
 use crate::solve::{
-    OmegaCache, OperatingPoint, Simulation, SolveSettings, Steady, steady_state_in,
+    Engine, OmegaCache, OperatingPoint, Simulation, SolveSettings, Steady, steady_state_in,
 };
 
 /// Shooting starts with the first period multiple `k` (1, 2, 4) whose scaled residual
@@ -151,6 +152,10 @@ fn auto(
     cache: Option<&OmegaCache>,
 ) -> Result<SteadyOutcome> {
     let mut sim = Simulation::new_in(model, op, settings, cache)?;
+    if settings.engine == Engine::Rk {
+        let why = "no orbit: not tried, the Runge-Kutta engine has no period map".to_string();
+        return settled(model, op, sim, settings, None, why);
+    }
     let period = sim.period() as u64;
     let budget = settings.window(period as u32).0;
     let mut recent = Recent::new(sim.state.y);
@@ -184,8 +189,30 @@ fn auto(
     }
     debug_assert!(sim.state.c <= budget as f64);
     let (orbit, why) = tries.last.unwrap_or_else(|| (None, never_repeating()));
+    settled(model, op, sim, settings, orbit, why)
+}
+
+/// `auto`'s fallback: the march from `sim` ([`settle_on`]), the reason `why` saying how far
+/// the transient was lengthened.
+fn settled(
+    model: &Model,
+    op: OperatingPoint,
+    sim: Simulation,
+    settings: &SolveSettings,
+    orbit: Option<ShotOrbit>,
+    why: String,
+) -> Result<SteadyOutcome> {
+    let asked = settings.window(sim.period()).0;
+    let state = settle_on(model, op, sim, settings)?;
+    let why = match state.transient_cycles {
+        n if n > asked => format!(
+            "{why}; transient lengthened from {asked} to {n} cycles while the record had not \
+             settled"
+        ),
+        _ => why,
+    };
     Ok(SteadyOutcome {
-        state: march_on(model, op, sim, settings)?,
+        state,
         path: SteadyPath::AutoMarch,
         orbit,
         fallback: Some(why),
@@ -281,22 +308,67 @@ impl Recent {
 /// shooting earlier would mostly find orbits marching has yet to reach, or never reaches.
 pub const AUTO_START_RESIDUAL: f64 = 2.0 * CLOSE_DISTANCE;
 
+/// `auto` lengthens the transient of a record that has not settled up to this many times the
+/// one asked for (docs/verdict.md, "Under auto"): a "not periodic" verdict then rests on a
+/// transient ten times longer, and a slow approach is settled rather than reported.
+pub const SETTLE_FACTOR: u64 = 10;
+
 /// The rest of `march`'s run from `sim` (at most at the transient's end): the transient's
-/// remainder, then the record, as `steady_state` does.
-fn march_on(
+/// remainder, then the record, as `steady_state` does; while the record's verdict is not
+/// `periodic`, marching on to a transient at least twice as long (or the one the decay asks
+/// for) and recording again, up to [`SETTLE_FACTOR`] times the transient asked for and the
+/// run limits. The state is the last record's, with the transient it rests on: a march with
+/// that `--transient-cycles` gives the same record.
+fn settle_on(
     model: &Model,
     op: OperatingPoint,
     mut sim: Simulation,
     settings: &SolveSettings,
 ) -> Result<SteadyState> {
     let period = sim.period();
-    let (transient, record) = settings.window(period);
-    if sim.state.c < transient as f64 {
-        sim.advance_to(transient as f64, None)?;
+    let (mut transient, record) = settings.window(period);
+    let most = SETTLE_FACTOR * transient;
+    loop {
+        if sim.state.c < transient as f64 {
+            sim.advance_to(transient as f64, None)?;
+        }
+        let mut rec = Recorder::new(model, op, transient as f64, record, period, settings);
+        sim.advance_to((transient + record) as f64, Some(&mut rec))?;
+        let state = rec.finish(sim.state, transient);
+        let verdict = steady_verdict(&state);
+        match longer_transient(model, op, settings, &verdict, transient, record, most) {
+            Some(next) => transient = next,
+            None => return Ok(state),
+        }
     }
-    let mut rec = Recorder::new(model, op, transient as f64, record, period, settings);
-    sim.advance_to((transient + record) as f64, Some(&mut rec))?;
-    Ok(rec.finish(sim.state, transient))
+}
+
+/// The next transient after a record from `transient` with `verdict`: none when it is
+/// periodic or the transient has reached `most`; otherwise twice it, or the suggested one when
+/// longer, in whole system periods, at most `most` and within the run limits.
+fn longer_transient(
+    model: &Model,
+    op: OperatingPoint,
+    settings: &SolveSettings,
+    verdict: &SteadyVerdict,
+    transient: u64,
+    record: u64,
+    most: u64,
+) -> Option<u64> {
+    if verdict.is_periodic() || transient >= most {
+        return None;
+    }
+    let period = model.phasing.system_period_cycles().max(1) as u64;
+    let wanted = (2 * transient)
+        .max(verdict.suggested_transient_cycles.unwrap_or(0))
+        .max(transient + record);
+    let next = (wanted.div_ceil(period) * period).min(most);
+    let lengthened = SolveSettings {
+        transient_cycles: u32::try_from(next).ok()?,
+        ..settings.clone()
+    };
+    check_run(model, op, &lengthened).ok()?;
+    Some(next)
 }
 
 /// The shooting's failure without the `orbit` command's hints (its flags are not this one's).

@@ -53,12 +53,13 @@ crate::spelling::spelled! {
     #[strum(serialize_all = "lowercase")]
     pub enum Steady for "steady-state mode" {
         /// March through the whole transient and record ([`steady_state`]).
-        #[default]
         March,
         /// March a short transient, then shoot the periodic orbit; fail if shooting fails.
         Shoot,
         /// March, shooting once the marched states repeat; keep the orbit only when it is stable
-        /// and marching reaches it, otherwise march on.
+        /// and marching reaches it, otherwise march on, the transient lengthened while the
+        /// record has not settled (the default: the settled answer).
+        #[default]
         Auto,
     }
 }
@@ -66,6 +67,12 @@ crate::spelling::spelled! {
 impl Steady {
     pub fn is_march(&self) -> bool {
         *self == Steady::March
+    }
+
+    /// The mode of a settings file that names none: marching, the mode such files were
+    /// written with before `auto` became the default (and the one left out of the JSON form).
+    pub fn absent() -> Steady {
+        Steady::March
     }
 }
 
@@ -141,7 +148,7 @@ pub struct SolveSettings {
     pub rms: RmsMethod,
     /// Marching, shooting or automatic; left out of the JSON form when marching, so the
     /// fingerprints of marched runs (sweep journals) stay as they were.
-    #[serde(default, skip_serializing_if = "Steady::is_march")]
+    #[serde(default = "Steady::absent", skip_serializing_if = "Steady::is_march")]
     pub steady: Steady,
 }
 
@@ -156,7 +163,7 @@ impl Default for SolveSettings {
             keep_series: false,
             initial: None,
             rms: RmsMethod::Sampled,
-            steady: Steady::March,
+            steady: Steady::default(),
         }
     }
 }
@@ -180,12 +187,12 @@ impl SolveSettings {
                 "must lie in 4..=1000000",
             ));
         }
-        if self.engine == Engine::Rk && !self.steady.is_march() {
+        if self.engine == Engine::Rk && self.steady == Steady::Shoot {
             return Err(Error::invalid(
                 "steady-state mode",
                 self.steady,
-                "shoot and auto use the exact engine's period map: use --engine exact, or \
-                 --steady march with --engine rk",
+                "shoot uses the exact engine's period map: use --engine exact, or --steady \
+                 march or auto (which marches with the Runge-Kutta engine) with --engine rk",
             ));
         }
         if let Some(y) = self.initial
