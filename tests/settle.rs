@@ -76,15 +76,20 @@ fn stays_not_periodic(model: &Model, omega: f64, phase: f64) {
     let v = steady_verdict(&got.state);
     assert_eq!(v.verdict, Verdict::NotPeriodic, "Omega {omega} phi {phase}");
     // the default lengthened the transient tenfold before saying so
+    let asked = SolveSettings::default()
+        .window(got.state.system_period_cycles)
+        .0;
     assert_eq!(
-        got.state.transient_cycles, 3000,
+        got.state.transient_cycles,
+        10 * asked,
         "Omega {omega} phi {phase}"
     );
     let longer = marched(model, op, 10 * got.state.transient_cycles);
     let lv = steady_verdict(&longer);
     assert!(
         !lv.is_periodic(),
-        "Omega {omega} phi {phase}: {lv:?} after 30000 cycles"
+        "Omega {omega} phi {phase}: {lv:?} after {} cycles",
+        longer.transient_cycles
     );
 }
 
@@ -96,6 +101,30 @@ fn ratio1_sample() {
     // shot where marching heads for a stable orbit slowly
     settles_as_the_long_march(&m, 1.28, 0.038461538461538464, SteadyPath::AutoShoot);
     stays_not_periodic(&m, 2.0, 0.11538461538461539);
+}
+
+#[test]
+fn ratio2_sample() {
+    let m = preset("ratio2");
+    settles_as_the_long_march(&m, 0.62, 0.03692307692307692, SteadyPath::AutoMarch);
+    settles_as_the_long_march(&m, 1.3, 0.024615384615384615, SteadyPath::AutoShoot);
+    stays_not_periodic(&m, 0.62, 0.0);
+}
+
+#[test]
+fn ratio3_sample() {
+    let m = preset("ratio3");
+    settles_as_the_long_march(&m, 0.66, 0.0, SteadyPath::AutoMarch);
+    settles_as_the_long_march(&m, 1.26, 0.4423076923076923, SteadyPath::AutoShoot);
+    stays_not_periodic(&m, 1.7, 0.0);
+}
+
+#[test]
+fn coprime_set_sample() {
+    let m = coprime();
+    settles_as_the_long_march(&m, 0.32, 0.004807692307692308, SteadyPath::AutoMarch);
+    settles_as_the_long_march(&m, 0.78, 0.0, SteadyPath::AutoShoot);
+    stays_not_periodic(&m, 2.3, 0.008012820512820512);
 }
 
 /// The case: 300 + 200 cycles of marching leave it not periodic-looking; the default

@@ -76,7 +76,7 @@ pub struct BandArgs {
 }
 
 #[derive(Args, Debug)]
-#[command(mut_arg("steady", |a| a.default_value("auto")), mut_arg("teeth", |a| a.hide(true)))]
+#[command(mut_arg("teeth", |a| a.hide(true)))]
 pub struct SearchArgs {
     #[command(flatten)]
     pub params: ParamArgs,
