@@ -64,7 +64,21 @@ def run_json(binary, gear, cell, extra):
 def long_march(binary, gear, cell, cycles):
     d = run_json(binary, gear, cell, ["--steady", "march", "--transient-cycles", str(cycles)])
     return {"rms_u1_dot_nd": d["rms_u1_dot"], "rms_u3_dot_nd": d["rms_u3_dot"],
-            "verdict": d["verdict"]}
+            "verdict": d["verdict"], "period_mesh_cycles": d["period_mesh_cycles"],
+            "record_cycles": d["record_cycles"]}
+
+
+def kind(a, r):
+    """Which kind of disagreement auto's `a` and the long march's `r` are (docs/orbits.md)."""
+    if a["verdict"] == "periodic" and r["verdict"] == "periodic":
+        if int(a["period_mesh_cycles"]) != int(r["period_mesh_cycles"]):
+            return "another attractor (another period)"
+        if int(r["record_cycles"]) % int(r["period_mesh_cycles"]):
+            return "the same period, the record not a whole number of it"
+        return "the same period, RMS apart"
+    if a["verdict"] == "periodic":
+        return "the long march not yet periodic"
+    return "periodic only after more than auto's transient"
 
 
 def counts(rows):
@@ -121,10 +135,17 @@ def main():
                 w.writerow([*k, auto[k]["steady"], auto[k]["verdict"], march[k]["verdict"],
                             r["verdict"], f"{gap(auto[k], r):.2e}", f"{gap(march[k], r):.2e}",
                             y or "none"])
+        kinds = {}
+        for k, r, y in zip(differ, longs, why):
+            if y is None:
+                kinds[kind(auto[k], r)] = kinds.get(kind(auto[k], r), 0) + 1
+        for x, n in sorted(kinds.items()):
+            print(f"    {x}: {n}")
         for k, r, y in zip(differ, longs, why):
             if y is None:
                 print(f"  Omega {k[0]} phi {k[1]}: auto {auto[k]['steady']} "
-                      f"{auto[k]['verdict']}, {a.long}-cycle march {r['verdict']}, "
+                      f"{auto[k]['verdict']} {auto[k]['period_mesh_cycles']}, {a.long}-cycle "
+                      f"march {r['verdict']} {r['period_mesh_cycles']}, "
                       f"RMS apart {gap(auto[k], r):.1e}")
         aperiodic = sorted((k for k in auto if auto[k]["verdict"] == "not-periodic"),
                            key=lambda k: (float(k[0]), float(k[1])))

@@ -124,7 +124,9 @@ fn coprime_set_sample() {
     let m = coprime();
     settles_as_the_long_march(&m, 0.32, 0.004807692307692308, SteadyPath::AutoMarch);
     settles_as_the_long_march(&m, 0.78, 0.0, SteadyPath::AutoShoot);
-    stays_not_periodic(&m, 2.3, 0.008012820512820512);
+    // not every such cell of this set holds (docs/orbits.md: 9 of 20 sampled repeat after ten
+    // times auto's transient: slow approaches its 5-point sections cannot show); this one does
+    stays_not_periodic(&m, 2.32, 0.0);
 }
 
 /// The case: 300 + 200 cycles of marching leave it not periodic-looking; the default
@@ -160,6 +162,25 @@ fn the_coprime_set_at_omega_1_2_is_periodic_with_period_48_by_default() {
 /// from the one default in the library; `orbit` (which always shoots) takes `march` only.
 #[test]
 fn every_command_defaults_to_auto() {
+    let default_of = |cmd: &str| {
+        let out = gearphase(&[cmd, "--help"]);
+        let help = String::from_utf8(out.stdout).unwrap();
+        let lines: Vec<&str> = help.lines().collect();
+        let at = lines.iter().position(|l| l.contains("--steady <")).unwrap();
+        // the option's help, short (one line) or long (the lines up to the next option)
+        let text: String = lines[at..]
+            .iter()
+            .take_while(|l| !l.trim_start().starts_with("--") || l.contains("--steady <"))
+            .copied()
+            .collect();
+        text.split("[default: ")
+            .nth(1)
+            .unwrap()
+            .split(']')
+            .next()
+            .unwrap()
+            .to_string()
+    };
     for cmd in [
         "simulate",
         "phase-sweep",
@@ -169,13 +190,7 @@ fn every_command_defaults_to_auto() {
         "tui",
         "spectrum",
     ] {
-        let out = gearphase(&[cmd, "--help"]);
-        let help = String::from_utf8(out.stdout).unwrap();
-        let line = help.lines().find(|l| l.contains("--steady <")).unwrap();
-        assert!(line.contains("[default: auto]"), "{cmd}: {line}");
+        assert_eq!(default_of(cmd), "auto", "{cmd}");
     }
-    let out = gearphase(&["orbit", "--help"]);
-    let help = String::from_utf8(out.stdout).unwrap();
-    let line = help.lines().find(|l| l.contains("--steady <")).unwrap();
-    assert!(line.contains("[default: march]"), "{line}");
+    assert_eq!(default_of("orbit"), "march");
 }
