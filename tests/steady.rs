@@ -5,6 +5,7 @@
 mod cli_support;
 use cli_support::{gearphase, json};
 
+use gearphase::measure::steady_verdict;
 use gearphase::model::Model;
 use gearphase::orbit::{SteadyOutcome, SteadyPath, steady_state_with};
 use gearphase::solve::{Engine, Steady};
@@ -105,7 +106,9 @@ fn shooting_doubles_the_period_where_marching_finds_period_two() {
 /// ratio1 at Omega 2.0: marching is not periodic (record halves differ) and the period-1 orbit
 /// is unstable (Neimark-Sacker). The marched states never repeat, so `auto` does not shoot and
 /// marches, lengthening the transient tenfold (the record never repeats): its result is
-/// marching's with that transient, to the bit; `shoot` reports the unstable orbit as unstable.
+/// marching's with that transient, to rounding (the lengthened march stops at other whole
+/// periods than one march does: 1e-15 here, on a chaotic response, so the trajectories are
+/// the same); `shoot` reports the unstable orbit as unstable.
 #[test]
 fn auto_falls_back_to_marching_where_marching_is_not_periodic() {
     let model = ratio1();
@@ -116,8 +119,8 @@ fn auto_falls_back_to_marching_where_marching_is_not_periodic() {
     assert!(!auto.state.periodic);
     assert_eq!(auto.state.transient_cycles, 3000);
     let long = marched_for(&model, OperatingPoint::new(2.0, 0.0), 3000);
-    assert_eq!(auto.state.rms, long.rms);
-    assert_eq!(auto.state.halves_difference, long.halves_difference);
+    assert_same_rms(auto.state.rms, long.rms, 1e-12);
+    assert!((auto.state.halves_difference - long.halves_difference).abs() <= 1e-12);
     let why = auto.fallback.unwrap();
     assert!(why.contains("not tried"), "{why}");
     assert!(why.contains("lengthened from 300 to 3000"), "{why}");
@@ -132,8 +135,8 @@ fn auto_falls_back_to_marching_where_marching_is_not_periodic() {
 /// `auto`'s fallback marches on from where it stopped (where it shot, or where the approach to a
 /// rejected orbit ended) instead of starting over, lengthening the transient while the record
 /// has not settled; the engine's runs stop at whole system periods, so the result is `march`'s
-/// with the transient `auto` ended with, to the bit: RMS, the Poincare section, the record
-/// halves. One cell of each reason (marched states that never repeat, Newton failing, an
+/// with the transient `auto` ended with: to the bit where it was not lengthened (RMS, the
+/// Poincare section, the record halves), to rounding where it was. One cell of each reason (marched states that never repeat, Newton failing, an
 /// unstable orbit, marching not close to the orbit within the transient), cells of ratio1's
 /// 121 x 26 map.
 #[test]
@@ -156,9 +159,21 @@ fn auto_fallback_continues_marchings_own_trajectory() {
         assert_eq!(auto.path, SteadyPath::AutoMarch, "Omega {omega}");
         let why = auto.fallback.unwrap();
         assert!(why.contains(reason), "Omega {omega}: {why}");
-        assert_eq!(auto.state.rms, march.rms, "Omega {omega}");
-        assert_eq!(auto.state.poincare, march.poincare, "Omega {omega}");
-        assert_eq!(auto.state.halves_difference, march.halves_difference);
+        if auto.state.transient_cycles == 300 {
+            assert_eq!(auto.state.rms, march.rms, "Omega {omega}");
+            assert_eq!(auto.state.poincare, march.poincare, "Omega {omega}");
+            assert_eq!(auto.state.halves_difference, march.halves_difference);
+        } else if steady_verdict(&march).is_periodic() {
+            // lengthened: the same trajectory to rounding
+            assert_same_rms(auto.state.rms, march.rms, 1e-9);
+        } else {
+            // lengthened on a response that never repeats: the runs stop at other whole
+            // periods than one march does, and the rounding grows; the verdict is the same
+            assert_eq!(
+                steady_verdict(&auto.state).verdict,
+                steady_verdict(&march).verdict
+            );
+        }
         assert_eq!(auto.state.transient_cycles, march.transient_cycles);
     }
 }
@@ -288,6 +303,8 @@ fn every_command_takes_the_flag_and_reports_the_path() {
     assert_eq!(v["orbit"]["period_cycles"], 2);
     assert!(v["orbit"]["max_multiplier"].as_f64().unwrap() < 1.0);
     let v = json(&["simulate", "--omega", "0.5", "--json"]);
+    assert_eq!(v["steady"], "auto-shoot", "auto is the default");
+    let v = json(&["simulate", "--omega", "0.5", "--steady", "march", "--json"]);
     assert_eq!(v["steady"], "march");
     assert!(v["orbit"].is_null());
     let v = json(&[

@@ -318,7 +318,8 @@ pub const SETTLE_FACTOR: u64 = 10;
 /// `periodic`, marching on to a transient at least twice as long (or the one the decay asks
 /// for) and recording again, up to [`SETTLE_FACTOR`] times the transient asked for and the
 /// run limits. The state is the last record's, with the transient it rests on: a march with
-/// that `--transient-cycles` gives the same record.
+/// that `--transient-cycles` gives the same record to rounding (the runs stop at other whole
+/// periods), which a chaotic response amplifies.
 fn settle_on(
     model: &Model,
     op: OperatingPoint,
@@ -332,12 +333,14 @@ fn settle_on(
         if sim.state.c < transient as f64 {
             sim.advance_to(transient as f64, None)?;
         }
+        // marching on goes from the record's start, unobserved, as `march` would
+        let start = sim.state;
         let mut rec = Recorder::new(model, op, transient as f64, record, period, settings);
         sim.advance_to((transient + record) as f64, Some(&mut rec))?;
         let state = rec.finish(sim.state, transient);
         let verdict = steady_verdict(&state);
         match longer_transient(model, op, settings, &verdict, transient, record, most) {
-            Some(next) => transient = next,
+            Some(next) => (transient, sim.state) = (next, start),
             None => return Ok(state),
         }
     }
