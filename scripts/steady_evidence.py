@@ -22,6 +22,8 @@ import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
 
+from compare_steady import gap, read
+
 SETS = {
     "ratio1": ["--preset", "ratio1"],
     "ratio2": ["--preset", "ratio2"],
@@ -29,23 +31,6 @@ SETS = {
     "custom": ["--teeth", "19,48,17,53", "--module-mm", "3.2", "--face-width-mm", "16"],
 }
 GRID = ["--omega", "0.1:2.5:121", "--phase", "full:26"]
-
-
-def read(path):
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(l for l in f if not l.startswith("#")))
-    return {(r["omega_nd"], r["phi_cycles"]): r for r in rows}
-
-
-def rel(a, b):
-    a, b = float(a), float(b)
-    return abs(a - b) / max(abs(a), abs(b), 1e-300)
-
-
-def gap(a, b):
-    """Largest relative RMS difference of two results (both stages)."""
-    return max(rel(a["rms_u1_dot_nd"], b["rms_u1_dot_nd"]),
-               rel(a["rms_u3_dot_nd"], b["rms_u3_dot_nd"]))
 
 
 def sweep(binary, gear, steady, path, extra=()):
