@@ -410,9 +410,11 @@ fn shared_omega_parts_leave_every_point_as_it_was() {
         model("ratio2", |_| {}),
         model("ratio3", |p| p.te_amplitude_mm = [0.005, 0.003]),
     ] {
+        // marching in both: the grid against `steady_state` alone
         let settings = SolveSettings {
             transient_cycles: 60,
             record_cycles: 40,
+            steady: gearphase::solve::Steady::March,
             ..SolveSettings::default()
         };
         let points: Vec<OperatingPoint> = [0.7, 1.1]

@@ -19,6 +19,8 @@ fn short() -> SolveSettings {
         record_cycles: 20,
         steps_per_cycle: 128,
         samples_per_cycle: 64,
+        // the sweep against `steady_state` (marching) point by point
+        steady: gearphase::solve::Steady::March,
         ..SolveSettings::default()
     }
 }

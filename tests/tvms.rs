@@ -12,7 +12,8 @@ fn gearphase(args: &[&str]) -> std::process::Output {
 
 /// `[rms u1', rms u3']` of `simulate --json` with `args`.
 fn rms(args: &[&str]) -> [f64; 2] {
-    let mut all = vec!["simulate", "--json"];
+    // the numbers from before were marched
+    let mut all = vec!["simulate", "--json", "--steady", "march"];
     all.extend_from_slice(args);
     let out = gearphase(&all);
     assert!(

@@ -93,7 +93,10 @@ fn a_response_without_period_is_named_not_periodic() {
 #[test]
 fn simulate_prints_one_verdict_with_its_hint() {
     let bin = env!("CARGO_BIN_EXE_gearphase");
-    let args = ["simulate", "--omega", "0.8", "--phase", "0.1"];
+    // marching: auto, the default, settles this one (it shoots the orbit)
+    let args = [
+        "simulate", "--omega", "0.8", "--phase", "0.1", "--steady", "march",
+    ];
     let text = Command::new(bin).args(args).output().unwrap();
     let text = String::from_utf8(text.stdout).unwrap();
     assert!(text.contains("NOT SETTLED"), "{text}");
