@@ -3,14 +3,14 @@
 //!
 //! `cargo run --release --example phase_sweep`
 
-use std::sync::atomic::AtomicBool;
+use gearphase::solve::Cancel;
 
 use gearphase::sweep::{GridCell, phase_sweep};
 use gearphase::{GearTrainParams, Model, SolveSettings};
 
 fn main() -> gearphase::Result<()> {
     let model = Model::new(&GearTrainParams::preset("ratio1")?)?;
-    let cancel = AtomicBool::new(false);
+    let cancel = Cancel::new();
     let quiet = |_: &GridCell, _: usize, _: usize| {};
     let omega = 0.6;
     let sweep = phase_sweep(
@@ -27,15 +27,15 @@ fn main() -> gearphase::Result<()> {
         "Omega {omega}: phase range [0, {}) stage-II mesh cycles",
         sweep.phase_range
     );
-    for (name, verdict) in [("u1'", &sweep.verdict_u1), ("u3'", &sweep.verdict_u3)] {
+    for (stage, worth) in sweep.worth.enumerate() {
         println!(
-            "{name}: RMS {:.4} .. {:.4} over phi",
-            verdict.min, verdict.max
+            "stage {stage}: RMS {:.4} .. {:.4} over phi; the best phase {:.4} lowers it by {:.1} %",
+            worth.rms_min, worth.rms_max, worth.best_phase, worth.reduction_percent
         );
-        if verdict.no_effect {
+        if worth.no_effect {
             println!("  the phase has no effect (max - min below the tolerance)");
         }
-        for opt in &verdict.optimal {
+        for opt in &worth.optimal {
             println!(
                 "  optimal phi {:.4}: RMS {:.4} (depth {:.4})",
                 opt.phase, opt.rms, opt.depth

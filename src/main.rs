@@ -8,7 +8,10 @@ use std::process::ExitCode;
 use clap::Parser;
 
 fn main() -> ExitCode {
-    let cli = cli::Cli::parse();
+    let cli = match cli::Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return usage_or_help(&e),
+    };
     let result = cli::run(cli);
     // stdout's failure first: an error that followed it (a progress line) is its echo
     let result = match cli::out::finish() {
@@ -21,6 +24,20 @@ fn main() -> ExitCode {
         Err(e) => {
             // not eprintln!: it panics when stderr is a full disk
             let _ = writeln!(std::io::stderr(), "error: {}", message(&e));
+            // a run a signal stopped ends as a shell expects: 128 + N
+            cli::signals::stopped_by_signal().map_or(ExitCode::FAILURE, ExitCode::from)
+        }
+    }
+}
+
+/// Print clap's usage error, help or version; a help that cannot be written (`--help >
+/// /dev/full`) is an error, not a silent success.
+fn usage_or_help(e: &clap::Error) -> ExitCode {
+    let printed = e.print().and_then(|()| std::io::stdout().flush());
+    match printed {
+        Ok(()) => ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2)),
+        Err(w) => {
+            let _ = writeln!(std::io::stderr(), "error: cannot write to stdout: {w}");
             ExitCode::FAILURE
         }
     }
@@ -41,11 +58,18 @@ fn end_as_unix_tools_do() -> ExitCode {
 }
 
 /// The error and its causes, `outer: inner`, leaving out a cause whose text the message
-/// already holds (the library's I/O errors print their source themselves).
+/// already holds (the library's I/O errors print their source themselves); the library's
+/// hints said as flags.
 fn message(e: &anyhow::Error) -> String {
     let mut text = String::new();
     for cause in e.chain() {
-        let part = cause.to_string();
+        let part = if let Some(e) = cause.downcast_ref::<gearphase::Error>() {
+            cli::error_text(e)
+        } else if let Some(e) = cause.downcast_ref::<gearphase::orbit::OrbitError>() {
+            cli::orbit_error_text(e)
+        } else {
+            cause.to_string()
+        };
         if text.contains(&part) {
             continue;
         }

@@ -11,6 +11,7 @@ use std::time::Instant;
 use gearphase::measure::{Recorder, section_mismatch};
 use gearphase::model::Contact;
 use gearphase::solve::{Engine, SimState, Simulation};
+use gearphase::stage::PerStage;
 use gearphase::{GearTrainParams, Model, OperatingPoint, SolveSettings, steady_state};
 
 fn model(preset: &str, edit: impl FnOnce(&mut GearTrainParams)) -> Model {
@@ -20,7 +21,7 @@ fn model(preset: &str, edit: impl FnOnce(&mut GearTrainParams)) -> Model {
 }
 
 /// Both stages' RMS `a` within `tol` (relative) of `b`.
-fn assert_rms_close(a: [f64; 2], b: [f64; 2], tol: f64) {
+fn assert_rms_close(a: &PerStage<f64>, b: &PerStage<f64>, tol: f64) {
     for j in 0..2 {
         let rel = (a[j] - b[j]).abs() / b[j].abs();
         assert!(
@@ -39,7 +40,7 @@ fn settled(model: &Model, op: OperatingPoint) -> [f64; 6] {
         transient_cycles: 3000,
         ..SolveSettings::default()
     };
-    steady_state(model, op, &st).unwrap().poincare[0]
+    steady_state(model, op, &st).unwrap().state.poincare[0]
 }
 
 /// A simulation in state `y` at the start of system period `start_period`.
@@ -70,20 +71,22 @@ fn at_period<'m>(
 fn ratio1_after_two_million_transient_cycles_equals_the_300_cycle_answer() {
     let m = model("ratio1", |_| {});
     let op = OperatingPoint::new(0.8, 0.0);
-    let short = steady_state(&m, op, &SolveSettings::default()).unwrap();
+    let short = steady_state(&m, op, &SolveSettings::default())
+        .unwrap()
+        .state;
     let long_settings = SolveSettings {
         transient_cycles: 2_000_000,
         ..SolveSettings::default()
     };
     let t = Instant::now();
-    let long = steady_state(&m, op, &long_settings).unwrap();
+    let long = steady_state(&m, op, &long_settings).unwrap().state;
     eprintln!(
         "2e6 cycles in {:.1} s: rms {:?} against {:?}",
         t.elapsed().as_secs_f64(),
         long.rms,
         short.rms
     );
-    assert_rms_close(long.rms, short.rms, 1e-9);
+    assert_rms_close(&long.rms, &short.rms, 1e-9);
     assert!(long.periodic);
     let mismatch = section_mismatch(&long.poincare, 2);
     assert!(mismatch.iter().all(|&d| d < 1e-12), "{mismatch:?}");
@@ -101,7 +104,7 @@ fn a_state_carried_over_k_periods_does_not_depend_on_where_the_run_is() {
         ("ratio2", model("ratio2", |_| {}), 0.74, 0.013),
         (
             "ratio1 with transmission error",
-            model("ratio1", |p| p.te_amplitude_mm = [0.005, 0.003]),
+            model("ratio1", |p| p.te_amplitude_mm = [0.005, 0.003].into()),
             0.8,
             0.0,
         ),
@@ -162,7 +165,7 @@ fn the_live_stream_does_not_drift_far_into_a_run() {
     };
     let near = record(0.0);
     let far = record(2f64.powi(23));
-    assert_rms_close(far.rms, near.rms, 1e-12);
+    assert_rms_close(&far.rms, &near.rms, 1e-12);
     assert_eq!(far.poincare.len(), near.poincare.len());
     for (a, b) in far.poincare.iter().zip(&near.poincare) {
         for i in 0..6 {

@@ -7,7 +7,8 @@ use cli_support::{gearphase, json};
 
 use gearphase::measure::{SteadyState, Verdict, steady_verdict};
 use gearphase::model::Model;
-use gearphase::orbit::{SteadyPath, steady_state_with};
+use gearphase::stage::PerStage;
+use gearphase::steady::SteadyPath;
 use gearphase::{GearTrainParams, OperatingPoint, SolveSettings, steady_state};
 
 /// The long march of the evidence [stage-I cycles].
@@ -20,7 +21,7 @@ fn preset(name: &str) -> Model {
 /// The set 19/48/17/53, module 3.2 mm, face width 16 mm, the rest the defaults.
 fn coprime() -> Model {
     let mut p = GearTrainParams::load("defaults").unwrap();
-    p.teeth = vec![19, 48, 17, 53];
+    p.teeth = PerStage::from_gears(vec![19, 48, 17, 53]).unwrap();
     p.module_mm = 3.2;
     p.face_width_mm = 16.0;
     Model::new(&p).unwrap()
@@ -32,11 +33,11 @@ fn marched(model: &Model, op: OperatingPoint, transient: u64) -> SteadyState {
         steady: gearphase::solve::Steady::March,
         ..SolveSettings::default()
     };
-    steady_state(model, op, &settings).unwrap()
+    steady_state(model, op, &settings).unwrap().state
 }
 
-fn rel(a: [f64; 2], b: [f64; 2]) -> f64 {
-    (0..2)
+fn rel(a: &PerStage<f64>, b: &PerStage<f64>) -> f64 {
+    a.stages()
         .map(|j| (a[j] - b[j]).abs() / b[j].abs())
         .fold(0.0, f64::max)
 }
@@ -50,7 +51,7 @@ fn settles_as_the_long_march(model: &Model, omega: f64, phase: f64, path: Steady
         !steady_verdict(&short).is_periodic(),
         "Omega {omega} phi {phase}: the case needs an unsettled march"
     );
-    let got = steady_state_with(model, op, &SolveSettings::default()).unwrap();
+    let got = steady_state(model, op, &SolveSettings::default()).unwrap();
     assert_eq!(
         got.path, path,
         "Omega {omega} phi {phase}: {:?}",
@@ -64,7 +65,7 @@ fn settles_as_the_long_march(model: &Model, omega: f64, phase: f64, path: Steady
         lv.period_mesh_cycles, v.period_mesh_cycles,
         "Omega {omega} phi {phase}"
     );
-    let d = rel(got.state.rms, long.rms);
+    let d = rel(&got.state.rms, &long.rms);
     assert!(d <= 1e-4, "Omega {omega} phi {phase}: RMS apart by {d:e}");
 }
 
@@ -72,7 +73,7 @@ fn settles_as_the_long_march(model: &Model, omega: f64, phase: f64, path: Steady
 /// verdict rests on still does not repeat.
 fn stays_not_periodic(model: &Model, omega: f64, phase: f64) {
     let op = OperatingPoint::new(omega, phase);
-    let got = steady_state_with(model, op, &SolveSettings::default()).unwrap();
+    let got = steady_state(model, op, &SolveSettings::default()).unwrap();
     let v = steady_verdict(&got.state);
     assert_eq!(v.verdict, Verdict::NotPeriodic, "Omega {omega} phi {phase}");
     // the default lengthened the transient tenfold before saying so
@@ -135,13 +136,13 @@ fn coprime_set_sample() {
 fn the_coprime_set_at_omega_1_2_is_periodic_with_period_48_by_default() {
     let m = coprime();
     let op = OperatingPoint::new(1.2, 0.0);
-    let got = steady_state_with(&m, op, &SolveSettings::default()).unwrap();
+    let got = steady_state(&m, op, &SolveSettings::default()).unwrap();
     let v = steady_verdict(&got.state);
     assert_eq!(v.verdict, Verdict::Periodic, "{v:?}");
     assert_eq!(v.period_mesh_cycles, Some(48));
     let long = marched(&m, op, 3000);
     assert_eq!(steady_verdict(&long).period_mesh_cycles, Some(48));
-    assert!(rel(got.state.rms, long.rms) <= 1e-6);
+    assert!(rel(&got.state.rms, &long.rms) <= 1e-6);
     let out = json(&[
         "simulate",
         "--teeth",

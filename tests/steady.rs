@@ -4,12 +4,13 @@
 
 mod cli_support;
 use cli_support::{gearphase, json};
+use gearphase::stage::PerStage;
 
 use gearphase::measure::steady_verdict;
 use gearphase::model::Model;
-use gearphase::orbit::{SteadyOutcome, SteadyPath, steady_state_with};
 use gearphase::solve::{Engine, Steady};
-use gearphase::sweep::{Direction, SWEEP_HEADER, SweepRow, parse_csv, write_csv};
+use gearphase::steady::{SteadyOutcome, SteadyPath};
+use gearphase::sweep::{Direction, SweepRow, parse_csv, sweep_header, write_csv};
 use gearphase::{GearTrainParams, OperatingPoint, SolveSettings, steady_state};
 
 fn ratio1() -> Model {
@@ -21,16 +22,17 @@ fn with(model: &Model, omega: f64, steady: Steady) -> SteadyOutcome {
         steady,
         ..SolveSettings::default()
     };
-    steady_state_with(model, OperatingPoint::new(omega, 0.0), &settings).unwrap()
+    steady_state(model, OperatingPoint::new(omega, 0.0), &settings).unwrap()
 }
 
 fn marched(model: &Model, omega: f64) -> gearphase::measure::SteadyState {
     steady_state(
         model,
         OperatingPoint::new(omega, 0.0),
-        &SolveSettings::default(),
+        &SolveSettings::default().marching(),
     )
     .unwrap()
+    .state
 }
 
 /// Marching with a `transient`-cycle transient, the rest of the settings default.
@@ -41,19 +43,20 @@ fn marched_for(
 ) -> gearphase::measure::SteadyState {
     let settings = SolveSettings {
         transient_cycles: transient as u32,
+        steady: Steady::March,
         ..SolveSettings::default()
     };
-    steady_state(model, op, &settings).unwrap()
+    steady_state(model, op, &settings).unwrap().state
 }
 
-fn assert_same_rms(a: [f64; 2], b: [f64; 2], tol: f64) {
-    for j in 0..2 {
-        let rel = (a[j] - b[j]).abs() / b[j].abs();
+fn assert_same_rms(a: &PerStage<f64>, b: &PerStage<f64>, tol: f64) {
+    for stage in a.stages() {
+        let rel = (a[stage] - b[stage]).abs() / b[stage].abs();
         assert!(
             rel < tol,
-            "stage {j}: RMS {} vs {} (rel {rel:e})",
-            a[j],
-            b[j]
+            "stage {stage}: RMS {} vs {} (rel {rel:e})",
+            a[stage],
+            b[stage]
         );
     }
 }
@@ -76,7 +79,7 @@ fn shoot_and_auto_equal_marching_on_settled_period_one_orbits() {
             assert_eq!(orbit.period_cycles, march.system_period_cycles);
             assert!(orbit.stable && orbit.max_multiplier < 1.0);
             assert!(got.state.periodic);
-            assert_same_rms(got.state.rms, march.rms, 1e-6);
+            assert_same_rms(&got.state.rms, &march.rms, 1e-6);
             assert_eq!(got.state.impact, march.impact);
         }
     }
@@ -99,7 +102,7 @@ fn shooting_doubles_the_period_where_marching_finds_period_two() {
         assert_eq!(orbit.period_multiple, 2);
         assert_eq!(orbit.period_cycles, 2 * march.system_period_cycles);
         assert!(orbit.stable);
-        assert_same_rms(got.state.rms, march.rms, 1e-6);
+        assert_same_rms(&got.state.rms, &march.rms, 1e-6);
     }
 }
 
@@ -119,7 +122,7 @@ fn auto_falls_back_to_marching_where_marching_is_not_periodic() {
     assert!(!auto.state.periodic);
     assert_eq!(auto.state.transient_cycles, 3000);
     let long = marched_for(&model, OperatingPoint::new(2.0, 0.0), 3000);
-    assert_same_rms(auto.state.rms, long.rms, 1e-12);
+    assert_same_rms(&auto.state.rms, &long.rms, 1e-12);
     assert!((auto.state.halves_difference - long.halves_difference).abs() <= 1e-12);
     let why = auto.fallback.unwrap();
     assert!(why.contains("not tried"), "{why}");
@@ -153,7 +156,7 @@ fn auto_fallback_continues_marchings_own_trajectory() {
             steady: Steady::Auto,
             ..SolveSettings::default()
         };
-        let auto = steady_state_with(&model, op, &settings).unwrap();
+        let auto = steady_state(&model, op, &settings).unwrap();
         // the transient `auto` ended with (lengthened while the record had not settled)
         let march = marched_for(&model, op, auto.state.transient_cycles);
         assert_eq!(auto.path, SteadyPath::AutoMarch, "Omega {omega}");
@@ -165,7 +168,7 @@ fn auto_fallback_continues_marchings_own_trajectory() {
             assert_eq!(auto.state.halves_difference, march.halves_difference);
         } else if steady_verdict(&march).is_periodic() {
             // lengthened: the same trajectory to rounding
-            assert_same_rms(auto.state.rms, march.rms, 1e-9);
+            assert_same_rms(&auto.state.rms, &march.rms, 1e-9);
         } else {
             // lengthened on a response that never repeats: the runs stop at other whole
             // periods than one march does, and the rounding grows; the verdict is the same
@@ -192,19 +195,20 @@ fn auto_shot_cells_are_the_attractor_a_long_march_settles_on() {
     };
     let long = SolveSettings {
         transient_cycles: 20_000,
+        steady: Steady::March,
         ..SolveSettings::default()
     };
     let mut shot = 0;
     for omega in [0.12, 1.68] {
         for j in 0..8 {
             let op = OperatingPoint::new(omega, j as f64 / 16.0);
-            let got = steady_state_with(&model, op, &auto).unwrap();
+            let got = steady_state(&model, op, &auto).unwrap();
             if got.path != SteadyPath::AutoShoot {
                 continue;
             }
             shot += 1;
-            let reference = steady_state(&model, op, &long).unwrap();
-            assert_same_rms(got.state.rms, reference.rms, 1e-6);
+            let reference = steady_state(&model, op, &long).unwrap().state;
+            assert_same_rms(&got.state.rms, &reference.rms, 1e-6);
             let period = gearphase::measure::poincare_period(&reference.poincare, 1e-5).unwrap();
             let orbit = got.orbit.unwrap();
             assert_eq!(
@@ -238,15 +242,24 @@ fn shooting_needs_the_exact_engine() {
         steady: Steady::Shoot,
         ..SolveSettings::default()
     };
-    let err = settings.validate().unwrap_err().to_string();
-    assert!(err.contains("steady-state mode = shoot"), "{err}");
-    assert!(err.contains("--engine exact"), "{err}");
+    let err = settings.validate().unwrap_err();
+    assert!(
+        err.to_string().contains("steady-state mode = shoot"),
+        "{err}"
+    );
+    // the library names the setting, the command line its flag
+    assert!(
+        err.hints()
+            .contains(&gearphase::error::Hint::Engine(Engine::Exact)),
+        "{err:?}"
+    );
+    assert!(!err.to_string().contains("--"), "{err}");
     let rk = SolveSettings {
         engine: Engine::Rk,
         ..SolveSettings::default()
     };
     let op = OperatingPoint::new(0.5, 0.0);
-    let got = steady_state_with(&ratio1(), op, &rk).unwrap();
+    let got = steady_state(&ratio1(), op, &rk).unwrap();
     assert_eq!(got.path, SteadyPath::AutoMarch);
     assert!(got.fallback.unwrap().contains("Runge-Kutta"));
     let march = SolveSettings {
@@ -255,7 +268,7 @@ fn shooting_needs_the_exact_engine() {
     };
     assert_eq!(
         got.state.rms,
-        steady_state(&ratio1(), op, &march).unwrap().rms
+        steady_state(&ratio1(), op, &march).unwrap().state.rms
     );
 }
 
@@ -264,9 +277,8 @@ fn sweep_tables_carry_the_path_and_read_old_tables_as_marched() {
     let row = SweepRow {
         omega: 0.5,
         phi: 0.25,
-        rms_u1_dot: 0.2,
-        rms_u3_dot: 0.1,
-        impact: [gearphase::measure::Impact::None; 2],
+        rms: [0.2, 0.1].into(),
+        impact: [gearphase::measure::Impact::None; 2].into(),
         direction: Direction::Independent,
         start: 0,
         found_by: 1,
@@ -282,8 +294,8 @@ fn sweep_tables_carry_the_path_and_read_old_tables_as_marched() {
     write_csv(&mut buf, std::slice::from_ref(&row)).unwrap();
     let text = String::from_utf8(buf).unwrap();
     assert!(
-        text.starts_with(SWEEP_HEADER)
-            && SWEEP_HEADER.ends_with(",periodic,steady,verdict,period_mesh_cycles")
+        text.starts_with(&sweep_header(2))
+            && sweep_header(2).ends_with(",periodic,steady,verdict,period_mesh_cycles")
     );
     let back = parse_csv(&text, "t.csv".as_ref()).unwrap();
     assert_eq!(back, vec![row.clone()]);

@@ -10,8 +10,9 @@ use tui_support::{Dash, quick};
 use std::sync::Arc;
 use std::time::Duration;
 
-use gearphase::measure::{Impact, SteadyVerdict, Verdict, find_optimal_phases, phase_worth};
-use gearphase::orbit::steady_state_with;
+use gearphase::measure::{Impact, PhaseWorth, SteadyVerdict, Verdict};
+use gearphase::stage::PerStage;
+use gearphase::steady_state;
 use gearphase::sweep::PhaseSweep;
 use gearphase::tui::action::Action;
 use gearphase::tui::results::{PointView, SWEEP_TOLERANCE};
@@ -22,9 +23,8 @@ use gearphase::tui::worker::sweep::SweepMsg;
 /// The library's steady state at the dashboard's point, with impacts on both flanks of both
 /// stages (the impact words at their longest), delivered as the steady-state worker does.
 fn settle(a: &mut Dash) {
-    let mut outcome =
-        steady_state_with(&a.s.study.model, a.s.study.op, &a.s.study.settings).unwrap();
-    outcome.state.impact = [Impact::DoubleSided; 2];
+    let mut outcome = steady_state(&a.s.study.model, a.s.study.op, &a.s.study.settings).unwrap();
+    outcome.state.impact = [Impact::DoubleSided; 2].into();
     let verdict = gearphase::measure::steady_verdict(&outcome.state);
     let generation = a.s.results.generation.point;
     a.report(Report::Point(PointMsg {
@@ -41,16 +41,13 @@ fn sweep_done(a: &mut Dash) {
     let t = |i: usize| std::f64::consts::TAU * i as f64 / n as f64;
     let u1: Vec<f64> = (0..n).map(|i| 0.40 + 0.07 * t(i).cos()).collect();
     let u3 = u1.clone();
+    let rms = PerStage::from([u1, u3]);
     let sweep = PhaseSweep {
         omega: a.s.study.op.omega,
         phase_range: range,
-        verdict_u1: find_optimal_phases(&u1, range, SWEEP_TOLERANCE),
-        verdict_u3: find_optimal_phases(&u3, range, SWEEP_TOLERANCE),
-        worth_u1: phase_worth(&phase, &u1).unwrap(),
-        worth_u3: phase_worth(&phase, &u3).unwrap(),
+        worth: rms.map(|curve| PhaseWorth::of_curve(&phase, curve, range, SWEEP_TOLERANCE)),
         phase,
-        rms_u1_dot: u1,
-        rms_u3_dot: u3,
+        rms,
         periodic: vec![true; n],
         cells: Vec::new(),
     };

@@ -3,7 +3,6 @@
 
 use std::path::Path;
 use std::sync::Mutex;
-use std::sync::atomic::AtomicBool;
 
 use gearphase::orbit::continuation::{BifurcationKind, Branch, BranchEnd, Parameter};
 use gearphase::plot::{BranchCurve, BranchPlot, Dots, Marks, save_as};
@@ -20,7 +19,7 @@ pub struct PlotRequest<'a> {
     /// Omega values of each marching sweep (0: none; Omega branches only).
     pub sweep_points: usize,
     /// Set to stop the marching sweeps (Ctrl-C).
-    pub interrupt: &'a AtomicBool,
+    pub interrupt: &'a gearphase::solve::Cancel,
 }
 
 pub fn draw(
@@ -175,7 +174,7 @@ fn sweeps(req: &PlotRequest, model: &Model, solve: &SolveSettings) -> anyhow::Re
         points: rows
             .iter()
             .filter(|r| r.direction == d)
-            .map(|r| (r.omega, r.rms_u1_dot))
+            .map(|r| (r.omega, r.rms[gearphase::stage::Stage::I]))
             .collect(),
     };
     Ok(vec![

@@ -7,13 +7,16 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use anyhow::Context;
 use clap::{ArgAction, Args};
 
 use gearphase::Model;
 use gearphase::io::{DIR_LOCK_FILE, OutputLock};
+use gearphase::stage::Stage;
 use gearphase::sweep::{
-    DEFAULT_TOLERANCE_FRACTION, Direction, Journal, Mode, OptimalDistribution, SweepPlan, SweepRow,
-    optimal_distribution, periodic_phase_grid, resonance_peaks, write_csv,
+    DEFAULT_TOLERANCE_FRACTION, Direction, Findings, Journal, Mode, OptimalDistribution,
+    PEAK_PROMINENCE, Peak, SweepPlan, SweepRow, optimal_distribution, periodic_phase_grid,
+    write_csv,
 };
 
 use super::compare_branch::{PHASE as PHI0, Phi0Branch, phi0_branch};
@@ -70,9 +73,6 @@ pub struct CompareArgs {
     #[arg(long, help_heading = "Output")]
     pub resume: bool,
 }
-
-/// Smallest prominence of a resonance peak of the max-over-phi curve, as a fraction of the peak.
-const PEAK_PROMINENCE: f64 = 0.1;
 
 /// One gear set of the comparison.
 struct GearSet {
@@ -131,6 +131,58 @@ fn clear_stale(dir: &Path, written: &[PathBuf]) -> anyhow::Result<()> {
     }
     gearphase::io::write_atomic(&manifest, |w| {
         names.iter().try_for_each(|n| writeln!(w, "{n}"))
+    })?;
+    Ok(())
+}
+
+/// The gear sets of an unfinished compare, kept beside their journals so that `--resume` can
+/// refuse another list (it would mix two comparisons in one directory).
+const SET_LIST: &str = "compare_sets.partial";
+
+/// Refuse a `--resume` whose gear sets are not those of the interrupted run in `dir`.
+fn check_same_sets(dir: &Path, sets: &[GearSet]) -> anyhow::Result<()> {
+    let names: Vec<&str> = sets.iter().map(|s| s.name.as_str()).collect();
+    let list = dir.join(SET_LIST);
+    let before: Vec<String> = match std::fs::read_to_string(&list) {
+        Ok(text) => text.lines().map(str::to_string).collect(),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Vec::new(),
+        Err(e) => return Err(anyhow::anyhow!("cannot read {}: {e}", list.display())),
+    };
+    let journaled = std::fs::read_dir(dir)?
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter_map(|n| {
+            Some(
+                n.strip_prefix("compare_")?
+                    .strip_suffix(".partial")?
+                    .to_string(),
+            )
+        })
+        .filter(|n| n != "sets");
+    let foreign = journaled.into_iter().find(|n| !names.contains(&n.as_str()));
+    let differs = !before.is_empty() && before != names;
+    if differs || foreign.is_some() {
+        let was = if before.is_empty() {
+            format!(
+                "it holds the journal of gear set {}",
+                foreign.unwrap_or_default()
+            )
+        } else {
+            format!("it was run with the gear sets {}", before.join(", "))
+        };
+        anyhow::bail!(
+            "cannot resume the compare in {}: {was}, this run compares {}; rerun with the interrupted run's gear sets, or delete {} and its compare_*.partial files to start afresh",
+            dir.display(),
+            names.join(", "),
+            list.display()
+        );
+    }
+    Ok(())
+}
+
+/// Keep the list of `sets` beside their journals until the compare is written.
+fn write_set_list(dir: &Path, sets: &[GearSet]) -> anyhow::Result<()> {
+    gearphase::io::write_atomic(&dir.join(SET_LIST), |w| {
+        sets.iter().try_for_each(|s| writeln!(w, "{}", s.name))
     })?;
     Ok(())
 }
@@ -209,7 +261,7 @@ fn gear_sets(a: &CompareArgs) -> anyhow::Result<Vec<GearSet>> {
             );
         }
         params.name = name.clone();
-        let model = Model::new(&params).map_err(|e| anyhow::anyhow!("gear set {name}: {e}"))?;
+        let model = Model::new(&params).with_context(|| format!("gear set {name}"))?;
         out.push(GearSet {
             name,
             params,
@@ -242,7 +294,7 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     for s in &sets {
         let plan = a.grid.plan(&s.model, Mode::Independent)?;
         periodic_phase_grid(&plan.phases, s.model.phasing.phase_range())
-            .map_err(|e| anyhow::anyhow!("gear set {}: {e}", s.name))?;
+            .with_context(|| format!("gear set {}", s.name))?;
         plans.push(plan);
     }
     let pairs: Vec<(&Model, &SweepPlan)> = sets.iter().map(|s| &s.model).zip(&plans).collect();
@@ -278,6 +330,7 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
                 a.out.display()
             );
         }
+        check_same_sets(&a.out, &sets)?;
         for ((rows, j), (id, s)) in resumed.iter_mut().zip(&journals).zip(ids.iter().zip(&sets)) {
             if j.exists() {
                 *rows = read_run_journal(j, id)?;
@@ -305,6 +358,7 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
         )
     );
     let resumed_rows: usize = resumed.iter().map(Vec::len).sum();
+    write_set_list(&a.out, &sets)?;
     let cancel = interrupt_flag()?;
     let started = std::time::Instant::now();
     let mut results = Vec::new();
@@ -330,6 +384,9 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
                     let _ = std::fs::remove_file(&journals[i]);
                 }
                 let kept = journals.iter().any(|j| j.exists());
+                if !kept {
+                    let _ = std::fs::remove_file(a.out.join(SET_LIST));
+                }
                 let hint = if kept {
                     "; rerun the same command with --resume to complete it"
                 } else {
@@ -340,7 +397,7 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
                         "interrupted: the files already in {} are complete; nothing is half-written{hint}",
                         a.out.display()
                     ),
-                    e => anyhow::anyhow!("{e}{hint}"),
+                    e => anyhow::anyhow!("{}{hint}", super::error_text(&e)),
                 });
             }
         };
@@ -350,7 +407,7 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
             &plan.phases,
             s.model.phasing.phase_range(),
             Direction::Independent,
-            0,
+            Stage::I,
             a.tolerance,
         )?;
         let map = a.out.join(format!("map_{}.csv", s.name));
@@ -366,15 +423,29 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
         .zip(&results)
         .map(|(s, r)| phi0_branch(&s.model, &settings, &r.plan.omegas, &cancel))
         .collect();
+    // the first signal stops here as it does in the maps: the journals stay, so --resume
+    // completes the run without solving a map point again
+    let stopped = || -> anyhow::Result<()> {
+        if cancel.is_cancelled() {
+            anyhow::bail!(
+                "interrupted after the maps: the files already in {} are complete; rerun the same command with --resume to complete it",
+                a.out.display()
+            );
+        }
+        Ok(())
+    };
+    stopped()?;
     files.extend(write_tables(&a.out, &sets, &results)?);
     #[cfg(feature = "plot")]
     {
         files.extend(plots::write_all(&a.out, &sets, &results)?);
+        stopped()?;
         for ((s, r), b) in sets.iter().zip(&results).zip(&branches) {
             let sweep = r.plan.omegas.len();
             files.extend(super::compare_branch::draw(
                 &a.out, &s.name, &s.model, &settings, b, sweep,
             )?);
+            stopped()?;
         }
     }
     let report = a.out.join("report.md");
@@ -395,42 +466,12 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     for j in journals.iter().filter(|j| j.exists()) {
         std::fs::remove_file(j)?;
     }
+    std::fs::remove_file(a.out.join(SET_LIST))?;
     clear_stale(&a.out, &files)?;
     for f in &files {
         outln!("{}", f.display());
     }
     Ok(())
-}
-
-/// The numbers the report states, kept as numbers; [`Findings::cells`] and [`Peak::cells`]
-/// format them, so the report and the CSV say the same.
-struct Findings {
-    /// Omega above which the phase has no effect; `None` when it still has one at the top.
-    critical: Option<f64>,
-    /// Reductions (max - min)/max over phi as fractions: the mean over Omega, the largest and
-    /// the Omega of the largest.
-    mean_reduction: f64,
-    max_reduction: f64,
-    max_reduction_omega: f64,
-    /// The best and worst grid phases at the largest reduction.
-    max_reduction_phases: [f64; 2],
-    /// Means over Omega of the max and min RMS over phi and of the number of optimal phases.
-    mean_rms_max: f64,
-    mean_rms_min: f64,
-    mean_count: f64,
-    peaks: Vec<Peak>,
-}
-
-/// A resonance peak of the max-over-phi curve.
-struct Peak {
-    omega: f64,
-    max: f64,
-    min: f64,
-    /// (max - min)/max as a fraction.
-    reduction: f64,
-    best_phase: f64,
-    worst_phase: f64,
-    nearest: Option<gearphase::model::Resonance>,
 }
 
 fn omega_text(w: f64) -> String {
@@ -445,94 +486,50 @@ fn percent_text(fraction: f64) -> String {
     format!("{:.1}", 100.0 * fraction)
 }
 
-impl Findings {
-    /// critical Omega, mean and max reduction [%], Omega of the max, mean max and min RMS, mean
-    /// optimal count: the summary's columns after the gear set's own.
-    fn cells(&self) -> [String; 7] {
-        [
-            self.critical
-                .map_or_else(|| "not reached".into(), omega_text),
-            percent_text(self.mean_reduction),
-            percent_text(self.max_reduction),
-            omega_text(self.max_reduction_omega),
-            rms_text(self.mean_rms_max),
-            rms_text(self.mean_rms_min),
-            format!("{:.2}", self.mean_count),
-        ]
-    }
+/// The findings as the summary's columns after the gear set's own: critical Omega, mean and max
+/// reduction [%], Omega of the max, mean max and min RMS, mean optimal count (so the report
+/// and the CSV say the same).
+fn findings_cells(f: &Findings) -> [String; 7] {
+    [
+        f.critical_omega
+            .map_or_else(|| "not reached".into(), omega_text),
+        percent_text(f.mean_reduction),
+        percent_text(f.most.worth.reduction()),
+        omega_text(f.most.omega),
+        rms_text(f.mean_rms_max),
+        rms_text(f.mean_rms_min),
+        format!("{:.2}", f.mean_optimal_count),
+    ]
 }
 
-impl Peak {
-    /// Omega, max and min RMS, reduction [%], best and worst phase, nearest linear resonance.
-    fn cells(&self) -> [String; 7] {
-        let nearest = self
-            .nearest
-            .as_ref()
-            .map(|res| {
-                format!(
-                    "mode {} by stage {} harmonic {} (linear {:.4})",
-                    res.mode,
-                    ["I", "II"][res.stage - 1],
-                    res.harmonic,
-                    res.omega
-                )
-            })
-            .unwrap_or_default();
-        [
-            omega_text(self.omega),
-            rms_text(self.max),
-            rms_text(self.min),
-            percent_text(self.reduction),
-            format!("{:.5}", self.best_phase),
-            format!("{:.5}", self.worst_phase),
-            nearest,
-        ]
-    }
-}
-
-fn findings(s: &GearSet, r: &SetResult) -> Findings {
-    let st = &r.dist.per_omega;
-    let n = st.len() as f64;
-    let mean = |f: &dyn Fn(&gearphase::sweep::PhaseStats) -> f64| st.iter().map(f).sum::<f64>() / n;
-    let best = st
-        .iter()
-        .max_by(|a, b| a.reduction.total_cmp(&b.reduction))
-        .expect("at least one Omega");
-    let resonances = s.model.linear_modes().resonances;
-    let peaks = resonance_peaks(st, PEAK_PROMINENCE)
-        .into_iter()
-        .map(|i| {
-            let p = &st[i];
-            let nearest = resonances
-                .iter()
-                .min_by(|a, b| {
-                    (a.omega - p.omega)
-                        .abs()
-                        .total_cmp(&(b.omega - p.omega).abs())
-                })
-                .copied();
-            Peak {
-                omega: p.omega,
-                max: p.max,
-                min: p.min,
-                reduction: p.reduction,
-                best_phase: p.best_phase,
-                worst_phase: p.worst_phase,
-                nearest,
-            }
+/// A peak's columns: Omega, max and min RMS, reduction [%], best and worst phase, nearest
+/// linear resonance.
+fn peak_cells(p: &Peak) -> [String; 7] {
+    let nearest = p
+        .nearest
+        .as_ref()
+        .map(|res| {
+            format!(
+                "mode {} by stage {} harmonic {} (linear {:.4})",
+                res.mode, res.stage, res.harmonic, res.omega
+            )
         })
-        .collect();
-    Findings {
-        critical: r.dist.critical_omega,
-        mean_reduction: mean(&|p| p.reduction),
-        max_reduction: best.reduction,
-        max_reduction_omega: best.omega,
-        max_reduction_phases: [best.best_phase, best.worst_phase],
-        mean_rms_max: mean(&|p| p.max),
-        mean_rms_min: mean(&|p| p.min),
-        mean_count: mean(&|p| p.count as f64),
-        peaks,
-    }
+        .unwrap_or_default();
+    let w = &p.stats.worth;
+    [
+        omega_text(p.stats.omega),
+        rms_text(w.rms_max),
+        rms_text(w.rms_min),
+        percent_text(w.reduction()),
+        format!("{:.5}", w.best_phase),
+        format!("{:.5}", w.worst_phase),
+        nearest,
+    ]
+}
+
+/// The findings of one set's distribution, its peaks matched to its linear resonances.
+fn findings(s: &GearSet, r: &SetResult) -> Findings {
+    Findings::of(&r.dist, &s.model.linear_modes().resonances).expect("at least one Omega")
 }
 
 /// Phase-parameter table (Markdown and CSV), max/min curves, resonances and summary CSVs.
@@ -550,23 +547,26 @@ fn write_tables(
             "gear_set,z1,z2,z3,z4,gcd_z2_z3,coprime,phase_range_cycles,shaft_angle_range_deg,system_period_stage1_cycles,system_period_stage2_cycles,contact_ratio_stage1,contact_ratio_stage2"
         )?;
         for s in sets {
-            let (z, ph) = (s.model.teeth, s.model.phasing);
+            let ph = s.model.phasing;
+            let z: Vec<String> = s.model.teeth.gears().map(u32::to_string).collect();
+            let eps: Vec<String> = s
+                .model
+                .contact_ratio_paper
+                .iter()
+                .map(|e| format!("{e:.4}"))
+                .collect();
             writeln!(
                 w,
-                "{},{},{},{},{},{},{},{},{:.6},{},{},{:.4},{:.4}",
+                "{},{},{},{},{},{:.6},{},{},{}",
                 s.name,
-                z[0],
-                z[1],
-                z[2],
-                z[3],
+                z.join(","),
                 ph.gcd(),
                 ph.coprime(),
                 ph.phase_range(),
                 ph.shaft_angle_range().to_degrees(),
                 ph.system_period_cycles(),
                 ph.system_period_stage2_cycles(),
-                s.model.contact_ratio_paper[0],
-                s.model.contact_ratio_paper[1]
+                eps.join(",")
             )?;
         }
         Ok(())
@@ -590,12 +590,12 @@ fn write_tables(
                     "{},{},{},{},{},{},{},{}",
                     s.name,
                     p.omega,
-                    p.max,
-                    p.min,
-                    p.mean,
-                    100.0 * p.reduction,
-                    p.count,
-                    p.no_effect
+                    p.worth.rms_max,
+                    p.worth.rms_min,
+                    p.worth.rms_mean,
+                    100.0 * p.worth.reduction(),
+                    p.worth.optimal.len(),
+                    p.worth.no_effect
                 )?;
             }
         }
@@ -616,7 +616,7 @@ fn write_tables(
         )?;
         for (s, f) in sets.iter().zip(&all) {
             for p in &f.peaks {
-                writeln!(w, "{},{}", s.name, p.cells().join(","))?;
+                writeln!(w, "{},{}", s.name, peak_cells(p).join(","))?;
             }
         }
         Ok(())
@@ -633,7 +633,7 @@ fn write_tables(
                 s.name,
                 s.model.phasing.phase_range(),
                 s.model.phasing.system_period_cycles(),
-                f.cells().join(",")
+                findings_cells(f).join(",")
             )?;
         }
         Ok(())
@@ -659,8 +659,8 @@ fn phase_table_md(sets: &[GearSet]) -> String {
         }
     };
     row(&mut t, "teeth z1; z2; z3; z4", &|s| {
-        let z = s.model.teeth;
-        format!("{}; {}; {}; {}", z[0], z[1], z[2], z[3])
+        let z: Vec<String> = s.model.teeth.gears().map(u32::to_string).collect();
+        z.join("; ")
     });
     row(&mut t, "gcd(z2, z3)", &|s| {
         s.model.phasing.gcd().to_string()
@@ -680,10 +680,13 @@ fn phase_table_md(sets: &[GearSet]) -> String {
         )
     });
     row(&mut t, "contact ratio eps1, eps2", &|s| {
-        format!(
-            "{:.4}, {:.4}",
-            s.model.contact_ratio_paper[0], s.model.contact_ratio_paper[1]
-        )
+        let eps: Vec<String> = s
+            .model
+            .contact_ratio_paper
+            .iter()
+            .map(|e| format!("{e:.4}"))
+            .collect();
+        eps.join(", ")
     });
     t.push('\n');
     t
@@ -702,7 +705,7 @@ fn stiffness_table_md(sets: &[GearSet]) -> String {
             s.params.stiffness.to_string()
         };
         let _ = write!(t, "| {} | {method} |", s.name);
-        for w in s.model.waves {
+        for w in s.model.waves.iter() {
             let n = w.min_pairs() as f64;
             let _ = write!(
                 t,
@@ -775,14 +778,14 @@ fn report_md(
             "| {} | {} | {} |",
             s.name,
             s.model.phasing.phase_range(),
-            f.cells().join(" | ")
+            findings_cells(f).join(" | ")
         );
     }
     let _ = writeln!(r);
     branch_table_md(&mut r, sets, branches);
     for ((s, f), b) in sets.iter().zip(&all).zip(branches) {
         let _ = writeln!(r, "### {}\n", s.name);
-        let crit = match f.critical {
+        let crit = match f.critical_omega {
             None => "the phase still has an effect at the top of the band".to_string(),
             Some(w) => format!(
                 "above Omega = {} the phase has no effect (max - min below the tolerance)",
@@ -793,10 +796,10 @@ fn report_md(
             r,
             "The best phase lowers RMS u1' by {} % on average over the band and by up to {} % (at Omega = {}: best phase {:.5}, worst {:.5}); {}.\n",
             percent_text(f.mean_reduction),
-            percent_text(f.max_reduction),
-            omega_text(f.max_reduction_omega),
-            f.max_reduction_phases[0],
-            f.max_reduction_phases[1],
+            percent_text(f.most.worth.reduction()),
+            omega_text(f.most.omega),
+            f.most.worth.best_phase,
+            f.most.worth.worst_phase,
             crit
         );
         if f.peaks.is_empty() {
@@ -816,7 +819,7 @@ fn report_md(
             );
             let _ = writeln!(r, "|---|---|---|---|---|---|---|");
             for p in &f.peaks {
-                let _ = writeln!(r, "| {} |", p.cells().join(" | "));
+                let _ = writeln!(r, "| {} |", peak_cells(p).join(" | "));
             }
             let _ = writeln!(r);
         }
@@ -841,7 +844,9 @@ fn report_md(
             .zip(sets)
             .find(|(_, x)| x.name == *n)
             .and_then(|(res, _)| {
-                gearphase::measure::verdict_summary(res.rows.iter().map(|row| row.verdict))
+                super::verdict_counts_text(&gearphase::measure::VerdictCounts::of(
+                    res.rows.iter().map(|row| row.verdict),
+                ))
             });
         if let Some(line) = unjudged {
             let _ = writeln!(
@@ -919,17 +924,17 @@ mod plots {
             let mut z = vec![f64::NAN; no * np];
             let mut unsteady = vec![false; no * np];
             for row in r.rows.iter().filter(|x| x.start == 0) {
-                z[row.i_omega * np + row.i_phi] = row.rms_u1_dot;
+                z[row.i_omega * np + row.i_phi] = row.rms[gearphase::stage::Stage::I];
                 unsteady[row.i_omega * np + row.i_phi] =
                     row.verdict != gearphase::measure::Verdict::Periodic;
             }
-            let zt = s.model.teeth;
             files.extend(save(
                 &out.join(format!("map_{}", s.name)),
                 &HeatMap {
                     title: format!(
-                        "RMS of u1' - {} (z = {}/{}/{}/{})",
-                        s.name, zt[0], zt[1], zt[2], zt[3]
+                        "RMS of u1' - {} (z = {})",
+                        s.name,
+                        super::super::teeth_text(&s.model.teeth)
                     ),
                     x_label: "dimensionless mesh frequency Omega".into(),
                     y_label: "phase phi [stage-II mesh cycles]".into(),
@@ -958,10 +963,12 @@ mod plots {
             (
                 "rms_max",
                 "Maximum RMS of u1' over phi",
-                (|p: &gearphase::sweep::PhaseStats| p.max)
+                (|p: &gearphase::sweep::PhaseStats| p.worth.rms_max)
                     as fn(&gearphase::sweep::PhaseStats) -> f64,
             ),
-            ("rms_min", "Minimum RMS of u1' over phi", |p| p.min),
+            ("rms_min", "Minimum RMS of u1' over phi", |p| {
+                p.worth.rms_min
+            }),
         ] {
             files.extend(save(
                 &out.join(stem),
@@ -981,7 +988,7 @@ mod plots {
                 title: "Number of optimal phases".into(),
                 x_label: omega.clone(),
                 y_label: "optimal phases".into(),
-                series: curve(&|p| p.count as f64, SeriesStyle::Line),
+                series: curve(&|p| p.worth.optimal.len() as f64, SeriesStyle::Line),
                 markers: vec![],
                 y_range: None,
             },
@@ -997,7 +1004,8 @@ mod plots {
                     .per_omega
                     .iter()
                     .flat_map(|p| {
-                        p.optimal
+                        p.worth
+                            .optimal
                             .iter()
                             .map(move |o| (p.omega, o.phase / r.dist.phase_range))
                     })

@@ -4,12 +4,10 @@
 //! so it is not journalled; a progress bar shows once it takes longer than a second, and the
 //! interrupt flag ends it (`cancelled`, with the points so far).
 
-use std::sync::atomic::AtomicBool;
-
 use gearphase::orbit::continuation::{
     Branch, BranchSettings, Covering, Parameter, Task, cover_range, step_failure,
 };
-use gearphase::solve::{OperatingPoint, cancel};
+use gearphase::solve::{Cancel, OperatingPoint};
 use gearphase::units::Units;
 use gearphase::{Model, SolveSettings, steady_state};
 
@@ -86,13 +84,13 @@ pub fn phi0_branch(
     model: &Model,
     solve: &SolveSettings,
     omegas: &[f64],
-    interrupt: &AtomicBool,
+    interrupt: &Cancel,
 ) -> Phi0Branch {
     let lo = omegas.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = omegas.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let range = [lo, hi];
     let branch = if lo < hi {
-        cancel::watching(interrupt, || continued(model, solve, range))
+        interrupt.watch(|| continued(model, solve, range))
     } else {
         Err("the compare grid has one value of Omega".into())
     };
@@ -101,8 +99,15 @@ pub fn phi0_branch(
 
 fn continued(model: &Model, solve: &SolveSettings, range: [f64; 2]) -> Result<Covering, String> {
     let start = OperatingPoint::new(range[0], PHASE);
-    let marched = steady_state(model, start, solve)
-        .map_err(|e| format!("marching to the start orbit at Omega {}: {e}", range[0]))?;
+    let marched = steady_state(model, start, &solve.marching())
+        .map(|m| m.state)
+        .map_err(|e| {
+            format!(
+                "marching to the start orbit at Omega {}: {}",
+                range[0],
+                super::error_text(&e)
+            )
+        })?;
     let settings = BranchSettings {
         max_points: MAX_POINTS,
         max_covering_points: MAX_COVERING_POINTS,
@@ -147,7 +152,7 @@ pub fn draw(
         base: OperatingPoint::new(b.range[0], PHASE),
         range: b.range,
         sweep_points,
-        interrupt: &AtomicBool::new(false),
+        interrupt: &Cancel::new(),
     };
     let branches: Vec<&Branch> = covering.branches.iter().collect();
     super::branch_plot::draw(&req, model, solve, &branches)?;

@@ -4,7 +4,6 @@
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::Ordering;
 use std::time::Instant;
 
 use clap::{Args, Subcommand};
@@ -335,7 +334,7 @@ fn run_with_progress(
         if let Some(j) = &writer
             && !record(j, o)
         {
-            cancel.store(true, Ordering::Relaxed);
+            cancel.cancel();
         }
         bar.inc(1);
     };

@@ -14,11 +14,14 @@ mod compare;
 mod compare_branch;
 mod csv_journal;
 mod design;
+mod files;
 mod grid;
+mod hints;
 mod optimal;
 mod orbit;
 mod phase_sweep;
 mod response;
+pub mod signals;
 mod simulate;
 mod stiffness;
 mod sweep;
@@ -27,6 +30,7 @@ mod theory;
 mod tui;
 
 pub use args::{Choice, ParamArgs, PointArgs, SolveArgs};
+pub use hints::{error_text, orbit_error_text, verdict_counts_text, verdict_hint, warning_text};
 
 use clap::{Parser, Subcommand};
 use gearphase::Model;
@@ -96,6 +100,9 @@ pub enum Command {
 /// Run the parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     QUIET.store(cli.quiet, std::sync::atomic::Ordering::Relaxed);
+    if !runs_dashboard(&cli) {
+        signals::listen()?;
+    }
     match cli.command {
         Some(Command::Theory(a)) => theory::run(a),
         Some(Command::Simulate(a)) => simulate::run(a),
@@ -119,14 +126,32 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
     }
 }
 
+/// Whether `cli` starts the dashboard, which handles its own signals.
+fn runs_dashboard(cli: &Cli) -> bool {
+    match cli.command {
+        #[cfg(feature = "tui")]
+        Some(Command::Tui(_)) | None => true,
+        _ => false,
+    }
+}
+
 /// Print geometry warnings to stderr (data stays on stdout), unless `--quiet`.
 pub fn print_warnings(warnings: &[gearphase::model::GeometryWarning]) {
     if QUIET.load(std::sync::atomic::Ordering::Relaxed) {
         return;
     }
     for w in warnings {
-        errln!("warning: {}", w.message);
+        errln!("warning: {}", warning_text(w));
     }
+}
+
+/// Tooth counts in gear order, `12/24/12/24`.
+pub fn teeth_text(teeth: &gearphase::stage::PerStage<gearphase::stage::Pair<u32>>) -> String {
+    teeth
+        .gears()
+        .map(u32::to_string)
+        .collect::<Vec<_>>()
+        .join("/")
 }
 
 /// Seconds above which a single steady state's estimated time is announced on stderr.

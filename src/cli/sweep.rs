@@ -7,6 +7,7 @@ use clap::Args;
 use serde::Serialize;
 
 use gearphase::Model;
+use gearphase::stage::{Pair, PerStage, gear_order};
 use gearphase::sweep::{Continuation, Distinctness, Mode, SweepPlan, SweepRow, write_csv};
 
 use super::csv_journal::{CsvJournal, finish, report_unfinished};
@@ -49,7 +50,8 @@ pub struct SweepArgs {
 #[derive(Serialize)]
 struct Output<'a> {
     gear_set: &'a str,
-    teeth: [u32; 4],
+    #[serde(with = "gear_order")]
+    teeth: PerStage<Pair<u32>>,
     phase_range: f64,
     mode: &'a Mode,
     engine: String,
@@ -57,6 +59,10 @@ struct Output<'a> {
 }
 
 pub fn run(a: SweepArgs) -> anyhow::Result<()> {
+    super::files::check_outputs(
+        &a.params.preset_file(),
+        &super::files::given(&[("--csv", &a.csv)]),
+    )?;
     let params = a.params.params()?;
     let model = Model::new(&params)?;
     let settings = a.solve.settings()?;
@@ -121,7 +127,7 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
     if a.json {
         return print_json(&Output {
             gear_set: &params.name,
-            teeth: model.teeth,
+            teeth: model.teeth.clone(),
             phase_range: model.phasing.phase_range(),
             mode: &plan.mode,
             engine: settings.engine.to_string(),
@@ -139,7 +145,7 @@ fn summarize_worth(plan: &SweepPlan, rows: &[SweepRow], range: f64) {
     let Some(direction) = rows.first().map(|r| r.direction) else {
         return;
     };
-    for stage in 0..2 {
+    for stage in rows[0].rms.stages() {
         let d = gearphase::sweep::optimal_distribution(
             rows,
             &plan.omegas,
@@ -159,11 +165,11 @@ fn summarize_worth(plan: &SweepPlan, rows: &[SweepRow], range: f64) {
 fn summarize(plan: &SweepPlan, rows: &[SweepRow]) {
     let fell_back = rows
         .iter()
-        .filter(|r| r.steady == gearphase::orbit::SteadyPath::AutoMarch)
+        .filter(|r| r.steady == gearphase::steady::SteadyPath::AutoMarch)
         .count();
     if rows
         .iter()
-        .any(|r| r.steady != gearphase::orbit::SteadyPath::March)
+        .any(|r| r.steady != gearphase::steady::SteadyPath::March)
     {
         let shot = rows.iter().filter(|r| r.steady.shot()).count();
         errln!(
@@ -171,7 +177,9 @@ fn summarize(plan: &SweepPlan, rows: &[SweepRow]) {
             rows.len()
         );
     }
-    if let Some(line) = gearphase::measure::verdict_summary(rows.iter().map(|r| r.verdict)) {
+    if let Some(line) = super::verdict_counts_text(&gearphase::measure::VerdictCounts::of(
+        rows.iter().map(|r| r.verdict),
+    )) {
         errln!("verdict {line}; see the verdict column");
     }
     if let Mode::Continuation(Continuation::Both) = plan.mode {

@@ -19,7 +19,7 @@ fn figure_axis(search: &Search, e: &SetEvaluation) -> (&'static str, Vec<f64>) {
 /// The figure of an evaluated `outcome`.
 pub fn band_figure(search: &Search, outcome: &SetOutcome, e: &SetEvaluation) -> LinePlot {
     let units = search.units(outcome.teeth[0], e.wn);
-    let j = search.rules.stage;
+    let j = search.rules.stage.index();
     let (x_label, x) = figure_axis(search, e);
     let series = |name: &str, colour, style, f: &dyn Fn(&BandPoint) -> f64| Series {
         name: name.into(),

@@ -14,6 +14,7 @@ use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::params::GearTrainParams;
 use crate::solve::SolveSettings;
+use crate::stage::{PerStage, Stage};
 use crate::sweep::Axis;
 use crate::units::{Speed, SpeedUnit, Units};
 
@@ -157,7 +158,7 @@ impl DesignSpec {
         self.settings.validate()?;
         let rules = EvalRules {
             objective: self.objective,
-            stage: self.stage - 1,
+            stage: Stage::at(self.stage - 1),
             phase_points: self.phase_points,
             phase_tolerance: self.phase_tol,
             initial_states: self.initial_states,
@@ -205,7 +206,7 @@ impl Search {
     /// The gear set with `teeth`, built and checked.
     pub fn model(&self, teeth: [u32; 4]) -> Result<Model> {
         let params = GearTrainParams {
-            teeth: teeth.to_vec(),
+            teeth: PerStage::from_gears(teeth.to_vec()).expect("four gears are two stages"),
             ..self.params.clone()
         };
         Model::new(&params)

@@ -4,6 +4,7 @@
 
 mod destination;
 mod lock;
+mod temporary;
 
 use std::fs::{File, OpenOptions};
 use std::io::{BufWriter, Write};
@@ -11,9 +12,10 @@ use std::path::Path;
 
 pub use destination::{Destination, temporary_beside};
 pub use lock::{DIR_LOCK_FILE, OutputLock};
+use temporary::Temporary;
+pub use temporary::remove_all_and_exit;
 
 use crate::error::{Error, Result};
-use crate::measure::TimeSeries;
 
 /// Write `path` atomically: `fill` writes into a temporary sibling of the file `path` names
 /// (its symlinks followed), which is renamed over it on success and removed on failure. A FIFO
@@ -53,19 +55,15 @@ pub fn write_atomic_by_name(
             (tmp, Destination::Through(p))
         }
     };
-    let placed = draw(&tmp).and_then(|()| {
-        match &dest {
-            Destination::File(p) => std::fs::rename(&tmp, p),
-            Destination::Through(p) => {
-                write_through(p, |w| std::io::copy(&mut File::open(&tmp)?, w).map(|_| ()))
-            }
-        }
-        .map_err(io_err)
-    });
-    if placed.is_err() || matches!(dest, Destination::Through(_)) {
-        let _ = std::fs::remove_file(&tmp);
+    let tmp = Temporary::reserve(tmp);
+    draw(tmp.path())?;
+    match &dest {
+        Destination::File(p) => tmp.rename_to(p),
+        Destination::Through(p) => write_through(p, |w| {
+            std::io::copy(&mut File::open(tmp.path())?, w).map(|_| ())
+        }),
     }
-    placed
+    .map_err(io_err)
 }
 
 /// The temporary sibling, filled, synced and renamed over `file`.
@@ -73,18 +71,12 @@ fn replace(
     file: &Path,
     fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
 ) -> std::io::Result<()> {
-    let tmp = temporary_beside(file, "");
-    let result = (|| {
-        let mut w = BufWriter::new(File::create(&tmp)?);
-        fill(&mut w)?;
-        w.flush()?;
-        w.into_inner().map_err(|e| e.into_error())?.sync_all()?;
-        std::fs::rename(&tmp, file)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
+    let (tmp, file_handle) = Temporary::create(temporary_beside(file, ""))?;
+    let mut w = BufWriter::new(file_handle);
+    fill(&mut w)?;
+    w.flush()?;
+    w.into_inner().map_err(|e| e.into_error())?.sync_all()?;
+    tmp.rename_to(file)
 }
 
 /// Open a FIFO or device as it is (not created, not truncated) and write `fill` into it.
@@ -95,26 +87,4 @@ fn write_through(
     let mut w = BufWriter::new(OpenOptions::new().write(true).open(file)?);
     fill(&mut w)?;
     w.flush()
-}
-
-/// CSV header of a steady-state time series (dimensionless; `k1`, `k2` relative to the mean).
-pub const SERIES_HEADER: &str = "tau,u1,u1_dot,u2,u2_dot,u3,u3_dot,k1_rel,k2_rel";
-
-/// Write a time series as CSV: `tau, u1, u1', u2, u2', u3, u3', k1/kbar1, k2/kbar2`.
-pub fn write_series_csv(path: &Path, series: &TimeSeries) -> Result<()> {
-    write_atomic(path, |w| write_series(w, series))
-}
-
-/// The CSV of [`write_series_csv`] (header and rows) on `w`.
-pub fn write_series(w: &mut dyn Write, series: &TimeSeries) -> std::io::Result<()> {
-    writeln!(w, "{SERIES_HEADER}")?;
-    for s in &series.samples {
-        let y = s.y;
-        writeln!(
-            w,
-            "{},{},{},{},{},{},{},{},{}",
-            s.tau, y[0], y[3], y[1], y[4], y[2], y[5], s.kappa[0], s.kappa[1]
-        )?;
-    }
-    Ok(())
 }

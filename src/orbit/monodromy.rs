@@ -147,8 +147,8 @@ impl Hasher for KeyHasher {
 /// The slowest boundary crossing seen: where and how fast the teeth met or parted.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Graze {
-    /// Stage 1 or 2.
-    pub stage: usize,
+    /// The stage whose teeth met or parted.
+    pub stage: crate::stage::Stage,
     /// Stage-I mesh cycles from the start of the map.
     pub cycles: f64,
     /// `d(x - e)/dtau` at the crossing (dimensionless: half clearances per tau).
@@ -294,7 +294,7 @@ impl<'a> MonodromyObserver<'a> {
                         .is_none_or(|g| v.abs() < g.relative_velocity.abs());
                     if slower {
                         self.slowest = Some(Graze {
-                            stage: j + 1,
+                            stage: crate::stage::Stage::at(j),
                             cycles: c - self.origin,
                             relative_velocity: v,
                         });
@@ -374,14 +374,14 @@ mod tests {
     #[test]
     fn te_rate_is_the_derivative_of_the_transmission_error() {
         let params = crate::GearTrainParams {
-            te_amplitude_mm: [0.01, 0.02],
+            te_amplitude_mm: [0.01, 0.02].into(),
             ..Default::default()
         };
         let model = Model::new(&params).unwrap();
         let (omega, phase) = (0.8, 0.3);
         let sched = crate::solve::MeshSchedule::new(&model, phase);
         let clock = TeClock {
-            te: model.te,
+            te: model.te.to_array().expect("two stages"),
             ratio: sched.ratio,
             phase: sched.phase,
             dtau_dc: 2.0 * std::f64::consts::PI / omega,

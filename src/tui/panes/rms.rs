@@ -2,7 +2,7 @@
 //! fill in, each on its own scale (its minimum at the bottom, its maximum at the top, so a
 //! 1 % variation of one is not drawn flat beside the other), the current phi, the optimal
 //! phases marked and listed, and what the phase is worth (worst phase, max -> min, the
-//! reduction) from the library's [`phase_worth`].
+//! reduction) from the library's [`PhaseWorth`](crate::measure::PhaseWorth).
 
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
@@ -10,7 +10,7 @@ use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Paragraph, Wrap};
 
-use crate::measure::{PhaseVerdict, PhaseWorth};
+use crate::measure::PhaseWorth;
 use crate::units::Units;
 
 use super::{fmt_axis, inner, note, pane_block, stage_legend, title_width, waiting_note};
@@ -122,7 +122,7 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) -> Option<Rec
                 .iter()
                 .enumerate()
                 .flat_map(|(j, c)| {
-                    c.verdict
+                    c.worth
                         .optimal
                         .iter()
                         .map(move |o| (o.phase, norm(j, o.rms)))
@@ -215,13 +215,13 @@ fn quantity_lines(
     let mark = Span::styled(if selected { ">" } else { " " }, th.marker());
     let name = Span::styled(th.stage_label(j), th.stage(j));
     let mut first = vec![mark];
-    if c.verdict.no_effect {
+    if c.worth.no_effect {
         first.extend([name, Span::raw(": phase has no effect")]);
     } else {
         first.extend([
             Span::styled("optimal ", th.marker()),
             name,
-            Span::raw(format!(": {}", optimal_list(c.verdict))),
+            Span::raw(format!(": {}", optimal_list(c.worth))),
         ]);
     }
     if !two_lines {
@@ -247,7 +247,7 @@ fn quantity_lines(
 }
 
 /// `"0.1234 0.3750"`, or `"none"`.
-fn optimal_list(v: &PhaseVerdict) -> String {
+fn optimal_list(v: &PhaseWorth) -> String {
     let list = v
         .optimal
         .iter()

@@ -12,8 +12,7 @@ use crossbeam_channel::Sender;
 
 use super::{Cancel, Latest, Report, deliver, spawn_worker};
 use crate::measure::{SteadyVerdict, steady_verdict};
-use crate::orbit::{SteadyOutcome, steady_state_with};
-use crate::solve::cancel::watching;
+use crate::steady::{SteadyOutcome, steady_state};
 use crate::tui::text::error_text;
 use crate::{Model, OperatingPoint, SolveSettings};
 
@@ -46,9 +45,9 @@ pub fn spawn(jobs: &Latest<PointJob>, out: Sender<Report>) -> JoinHandle<()> {
             if job.cancel.is_cancelled() {
                 continue;
             }
-            let result = watching(job.cancel.flag(), || {
-                steady_state_with(&job.model, job.op, &job.settings)
-            });
+            let result = job
+                .cancel
+                .watch(|| steady_state(&job.model, job.op, &job.settings));
             if job.cancel.is_cancelled() {
                 continue;
             }

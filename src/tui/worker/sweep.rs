@@ -98,7 +98,7 @@ pub fn run(job: &SweepJob, out: &Sender<Report>) {
             points,
             job.tolerance,
             &job.settings,
-            job.cancel.flag(),
+            &job.cancel,
             &progress,
         );
         if job.cancel.is_cancelled() {
