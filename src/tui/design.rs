@@ -163,6 +163,7 @@ mod tests {
     use super::*;
     use crate::design::output::RankedSet;
     use crate::params::GearTrainParams;
+    use crate::stage::{Pair, PerStage};
     use crate::tui::action::{Action, DesignAction};
     use crate::tui::keymap::{Mode, key_action};
     use crate::tui::update::update;
@@ -237,6 +238,10 @@ mod tests {
 
     fn key(s: &State, code: KeyCode) -> Option<Action> {
         key_action(s.mode(), &KeyEvent::new(code, KeyModifiers::NONE))
+    }
+
+    fn teeth(gears: [u32; 4]) -> PerStage<Pair<u32>> {
+        PerStage::from_gears(gears.to_vec()).unwrap()
     }
 
     #[test]
@@ -316,7 +321,7 @@ mod tests {
         update(&mut s, Action::Design(DesignAction::Select(1)));
         let fx = update(&mut s, Action::Design(DesignAction::OpenSet));
         assert!(fx.model && !fx.sim, "the jobs wait for the model: {fx:?}");
-        assert_eq!(s.study.params.teeth, vec![13, 24, 12, 24]);
+        assert_eq!(s.study.params.teeth, teeth([13, 24, 12, 24]));
         let job = s.model_job().unwrap();
         let built = Built::new(&job.params).map_err(|e| e.to_string());
         let fx = update(
@@ -327,7 +332,7 @@ mod tests {
             })),
         );
         assert!(fx.sim && fx.point && fx.sweep, "{fx:?}");
-        assert_eq!(s.study.model.teeth, [13, 24, 12, 24]);
+        assert_eq!(s.study.model.teeth, teeth([13, 24, 12, 24]));
         assert_eq!(s.study.op, OperatingPoint::new(0.8, 0.03));
         let m = s.view.message.clone().unwrap();
         assert!(m.text.contains("13/24/12/24 (rank 2)"), "{m:?}");
@@ -344,6 +349,6 @@ mod tests {
             m.error && m.text.contains("unbounded for these parameters"),
             "{m:?}"
         );
-        assert_eq!(s.study.params.teeth, vec![12, 24, 12, 24]);
+        assert_eq!(s.study.params.teeth, teeth([12, 24, 12, 24]));
     }
 }
