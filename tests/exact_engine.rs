@@ -18,7 +18,7 @@ fn settings(engine: Engine, steps: u32) -> SolveSettings {
     SolveSettings {
         engine,
         steps_per_cycle: steps,
-        ..SolveSettings::default()
+        ..SolveSettings::default().marching()
     }
 }
 
@@ -156,7 +156,7 @@ fn exact_engine_matches_independent_oracle_to_1e9() {
         let m = Model::new(&params).unwrap();
         for p in set.points {
             let op = OperatingPoint::new(p.omega, p.phase);
-            let s = steady_state(&m, op, &SolveSettings::default())
+            let s = steady_state(&m, op, &SolveSettings::default().marching())
                 .unwrap()
                 .state;
             let e = rel(s.rms[0], p.rms_u1_dot).max(rel(s.rms[1], p.rms_u3_dot));
@@ -192,7 +192,7 @@ fn round_off_in_the_initial_state_stays_round_off() {
     })
     .unwrap();
     let op = OperatingPoint::new(0.5, 1.0 / 82.0);
-    let base = steady_state(&m, op, &SolveSettings::default())
+    let base = steady_state(&m, op, &SolveSettings::default().marching())
         .unwrap()
         .state;
     for eps in [1e-15, 1e-13, 1e-11] {
@@ -200,7 +200,7 @@ fn round_off_in_the_initial_state_stays_round_off() {
         y[0] *= 1.0 + eps;
         let settings = SolveSettings {
             initial: Some(y),
-            ..SolveSettings::default()
+            ..SolveSettings::default().marching()
         };
         let s = steady_state(&m, op, &settings).unwrap().state;
         let d = rel(s.rms[0], base.rms[0]).max(rel(s.rms[1], base.rms[1]));
@@ -223,7 +223,7 @@ fn exact_rms_integrals_agree_with_uniform_samples() {
     ];
     for (m, omega) in cases {
         let op = OperatingPoint::new(omega, 0.0);
-        let sampled = steady_state(&m, op, &SolveSettings::default())
+        let sampled = steady_state(&m, op, &SolveSettings::default().marching())
             .unwrap()
             .state;
         let exact = steady_state(
@@ -231,7 +231,7 @@ fn exact_rms_integrals_agree_with_uniform_samples() {
             op,
             &SolveSettings {
                 rms: RmsMethod::Exact,
-                ..SolveSettings::default()
+                ..SolveSettings::default().marching()
             },
         )
         .unwrap()
@@ -241,7 +241,7 @@ fn exact_rms_integrals_agree_with_uniform_samples() {
             op,
             &SolveSettings {
                 samples_per_cycle: 2048,
-                ..SolveSettings::default()
+                ..SolveSettings::default().marching()
             },
         )
         .unwrap()
@@ -334,7 +334,7 @@ fn short() -> SolveSettings {
     SolveSettings {
         transient_cycles: 150,
         record_cycles: 20,
-        ..SolveSettings::default()
+        ..SolveSettings::default().marching()
     }
 }
 
@@ -342,7 +342,7 @@ fn short() -> SolveSettings {
 #[test]
 fn running_in_chunks_equals_one_run() {
     let m = model("ratio2", |_| {});
-    let st = SolveSettings::default();
+    let st = SolveSettings::default().marching();
     let op = OperatingPoint::new(0.8, 0.013);
     let mut one = Simulation::new(&m, op, &st).unwrap();
     one.advance_to(60.0, None).unwrap();
@@ -389,7 +389,7 @@ fn closed_form_sample_sums_equal_sample_by_sample() {
             transient_cycles: 60,
             record_cycles: *record,
             keep_series: true,
-            ..SolveSettings::default()
+            ..SolveSettings::default().marching()
         };
         let s = steady_state(m, op, &settings).unwrap().state;
         let samples = &s.series.as_ref().unwrap().samples;
@@ -438,7 +438,7 @@ fn shared_omega_parts_leave_every_point_as_it_was() {
             transient_cycles: 60,
             record_cycles: 40,
             steady: gearphase::solve::Steady::March,
-            ..SolveSettings::default()
+            ..SolveSettings::default().marching()
         };
         let points: Vec<OperatingPoint> = [0.7, 1.1]
             .into_iter()

@@ -11,6 +11,8 @@ fn run(omega: f64, phase: f64, transient: u32, keep_series: bool) -> SteadyState
     let settings = SolveSettings {
         transient_cycles: transient,
         keep_series,
+        // the verdict of a march of that transient (auto, the default, lengthens it)
+        steady: gearphase::solve::Steady::March,
         ..SolveSettings::default()
     };
     steady_state(&model, OperatingPoint::new(omega, phase), &settings)
