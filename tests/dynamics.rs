@@ -20,7 +20,7 @@ fn settings(spc: u32) -> SolveSettings {
     SolveSettings {
         engine: Engine::Rk,
         steps_per_cycle: spc,
-        ..SolveSettings::default()
+        ..SolveSettings::default().marching()
     }
 }
 
@@ -49,7 +49,7 @@ fn constant_stiffness_te_response_matches_closed_form() {
     for engine in ENGINES {
         let settings = SolveSettings {
             engine,
-            ..SolveSettings::default()
+            ..SolveSettings::default().marching()
         };
         let s = steady_state(&model, OperatingPoint::new(omega, phi), &settings)
             .unwrap()
@@ -187,7 +187,7 @@ fn static_state_stays_static_under_constant_stiffness() {
         let s = SolveSettings {
             engine,
             steps_per_cycle: 64,
-            ..SolveSettings::default()
+            ..SolveSettings::default().marching()
         };
         let mut sim = Simulation::new(&model, OperatingPoint::new(0.9, 0.01), &s).unwrap();
         let mut regions = Regions::default();
@@ -242,7 +242,7 @@ fn undamped_unforced_linear_system_keeps_its_energy() {
             engine,
             initial: Some(y0),
             steps_per_cycle: 256,
-            ..SolveSettings::default()
+            ..SolveSettings::default().marching()
         };
         let mut sim = Simulation::new(&model, OperatingPoint::new(1.3, 0.0), &s).unwrap();
         let mut regions = Regions::default();
@@ -265,7 +265,7 @@ fn a_blow_up_is_reported_with_its_place_not_printed() {
     let e = steady_state(
         &model,
         OperatingPoint::new(0.8, 0.0),
-        &SolveSettings::default(),
+        &SolveSettings::default().marching(),
     )
     .unwrap_err();
     match &e {
@@ -284,14 +284,14 @@ fn phases_a_range_apart_give_the_same_steady_state() {
     let a = steady_state(
         &model,
         OperatingPoint::new(1.2, 0.1),
-        &SolveSettings::default(),
+        &SolveSettings::default().marching(),
     )
     .unwrap()
     .state;
     let b = steady_state(
         &model,
         OperatingPoint::new(1.2, 0.6),
-        &SolveSettings::default(),
+        &SolveSettings::default().marching(),
     )
     .unwrap()
     .state;
@@ -304,7 +304,7 @@ fn sampled_series_is_consistent_with_rms() {
     let model = Model::new(&GearTrainParams::preset("ratio3").unwrap()).unwrap();
     let s = SolveSettings {
         keep_series: true,
-        ..SolveSettings::default()
+        ..SolveSettings::default().marching()
     };
     let r = steady_state(&model, OperatingPoint::new(0.5, 0.0), &s)
         .unwrap()
@@ -381,7 +381,7 @@ fn rk_refuses_unstable_steps_and_the_steps_it_names_converge() {
         steps_per_cycle: steps,
         transient_cycles: 100,
         record_cycles: 20,
-        ..SolveSettings::default()
+        ..SolveSettings::default().marching()
     };
     let op = OperatingPoint::new(0.003, 0.0);
     match Simulation::new(&m, op, &rk(512)) {

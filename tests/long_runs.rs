@@ -38,7 +38,7 @@ fn assert_rms_close(a: &PerStage<f64>, b: &PerStage<f64>, tol: f64) {
 fn settled(model: &Model, op: OperatingPoint) -> [f64; 6] {
     let st = SolveSettings {
         transient_cycles: 3000,
-        ..SolveSettings::default()
+        ..SolveSettings::default().marching()
     };
     steady_state(model, op, &st).unwrap().state.poincare[0]
 }
@@ -71,12 +71,12 @@ fn at_period<'m>(
 fn ratio1_after_two_million_transient_cycles_equals_the_300_cycle_answer() {
     let m = model("ratio1", |_| {});
     let op = OperatingPoint::new(0.8, 0.0);
-    let short = steady_state(&m, op, &SolveSettings::default())
+    let short = steady_state(&m, op, &SolveSettings::default().marching())
         .unwrap()
         .state;
     let long_settings = SolveSettings {
         transient_cycles: 2_000_000,
-        ..SolveSettings::default()
+        ..SolveSettings::default().marching()
     };
     let t = Instant::now();
     let long = steady_state(&m, op, &long_settings).unwrap().state;
@@ -115,7 +115,7 @@ fn a_state_carried_over_k_periods_does_not_depend_on_where_the_run_is() {
         for engine in [Engine::Exact, Engine::Rk] {
             let st = SolveSettings {
                 engine,
-                ..SolveSettings::default()
+                ..SolveSettings::default().marching()
             };
             let end = |start: f64| {
                 let mut sim = at_period(m, op, &st, y0, start);
@@ -145,7 +145,7 @@ fn a_state_carried_over_k_periods_does_not_depend_on_where_the_run_is() {
 fn the_live_stream_does_not_drift_far_into_a_run() {
     let m = model("ratio1", |_| {});
     let op = OperatingPoint::new(0.8, 0.0);
-    let st = SolveSettings::default();
+    let st = SolveSettings::default().marching();
     let y0 = settled(&m, op);
     let record = |start_period: f64| {
         let mut sim = at_period(&m, op, &st, y0, start_period);

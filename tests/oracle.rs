@@ -44,7 +44,7 @@ fn rk_reference_matches_independent_oracle() {
                 OperatingPoint::new(p.omega, p.phase),
                 &SolveSettings {
                     engine: gearphase::solve::Engine::Rk,
-                    ..SolveSettings::default()
+                    ..SolveSettings::default().marching()
                 },
             )
             .unwrap()
