@@ -35,12 +35,13 @@ crate::spelling::spelled! {
     #[strum(serialize_all = "lowercase")]
     pub enum Steady for "steady-state mode" {
         /// March through the whole transient and record.
-        #[default]
         March,
         /// March a short transient, then shoot the periodic orbit; fail if shooting fails.
         Shoot,
         /// March, shooting once the marched states repeat; keep the orbit only when it is stable
-        /// and marching reaches it, otherwise march on.
+        /// and marching reaches it, otherwise march on, the transient lengthened while the
+        /// record has not settled (the default: the settled answer).
+        #[default]
         Auto,
     }
 }
@@ -48,6 +49,12 @@ crate::spelling::spelled! {
 impl Steady {
     pub fn is_march(&self) -> bool {
         *self == Steady::March
+    }
+
+    /// The mode of a settings file that names none: marching, the mode such files were
+    /// written with before `auto` became the default (and the one left out of the JSON form).
+    pub fn absent() -> Steady {
+        Steady::March
     }
 }
 

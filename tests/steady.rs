@@ -6,6 +6,7 @@ mod cli_support;
 use cli_support::{gearphase, json};
 use gearphase::stage::PerStage;
 
+use gearphase::measure::steady_verdict;
 use gearphase::model::Model;
 use gearphase::solve::{Engine, Steady};
 use gearphase::steady::{SteadyOutcome, SteadyPath};
@@ -28,10 +29,24 @@ fn marched(model: &Model, omega: f64) -> gearphase::measure::SteadyState {
     steady_state(
         model,
         OperatingPoint::new(omega, 0.0),
-        &SolveSettings::default(),
+        &SolveSettings::default().marching(),
     )
     .unwrap()
     .state
+}
+
+/// Marching with a `transient`-cycle transient, the rest of the settings default.
+fn marched_for(
+    model: &Model,
+    op: OperatingPoint,
+    transient: u64,
+) -> gearphase::measure::SteadyState {
+    let settings = SolveSettings {
+        transient_cycles: transient as u32,
+        steady: Steady::March,
+        ..SolveSettings::default()
+    };
+    steady_state(model, op, &settings).unwrap().state
 }
 
 fn assert_same_rms(a: &PerStage<f64>, b: &PerStage<f64>, tol: f64) {
@@ -93,7 +108,10 @@ fn shooting_doubles_the_period_where_marching_finds_period_two() {
 
 /// ratio1 at Omega 2.0: marching is not periodic (record halves differ) and the period-1 orbit
 /// is unstable (Neimark-Sacker). The marched states never repeat, so `auto` does not shoot and
-/// returns marching's result unchanged; `shoot` reports the unstable orbit as unstable.
+/// marches, lengthening the transient tenfold (the record never repeats): its result is
+/// marching's with that transient, to rounding (the lengthened march stops at other whole
+/// periods than one march does: 1e-15 here, on a chaotic response, so the trajectories are
+/// the same); `shoot` reports the unstable orbit as unstable.
 #[test]
 fn auto_falls_back_to_marching_where_marching_is_not_periodic() {
     let model = ratio1();
@@ -102,10 +120,13 @@ fn auto_falls_back_to_marching_where_marching_is_not_periodic() {
     let auto = with(&model, 2.0, Steady::Auto);
     assert_eq!(auto.path, SteadyPath::AutoMarch);
     assert!(!auto.state.periodic);
-    assert_eq!(auto.state.rms, march.rms);
-    assert_eq!(auto.state.halves_difference, march.halves_difference);
+    assert_eq!(auto.state.transient_cycles, 3000);
+    let long = marched_for(&model, OperatingPoint::new(2.0, 0.0), 3000);
+    assert_same_rms(&auto.state.rms, &long.rms, 1e-12);
+    assert!((auto.state.halves_difference - long.halves_difference).abs() <= 1e-12);
     let why = auto.fallback.unwrap();
     assert!(why.contains("not tried"), "{why}");
+    assert!(why.contains("lengthened from 300 to 3000"), "{why}");
     assert!(auto.orbit.is_none());
     let shot = with(&model, 2.0, Steady::Shoot);
     assert_eq!(shot.path, SteadyPath::Shoot);
@@ -115,9 +136,10 @@ fn auto_falls_back_to_marching_where_marching_is_not_periodic() {
 }
 
 /// `auto`'s fallback marches on from where it stopped (where it shot, or where the approach to a
-/// rejected orbit ended) instead of starting over; the engine's runs stop at whole system
-/// periods, so the result is `march`'s to the bit: RMS, the Poincare section, the record
-/// halves. One cell of each reason (marched states that never repeat, Newton failing, an
+/// rejected orbit ended) instead of starting over, lengthening the transient while the record
+/// has not settled; the engine's runs stop at whole system periods, so the result is `march`'s
+/// with the transient `auto` ended with: to the bit where it was not lengthened (RMS, the
+/// Poincare section, the record halves), to rounding where it was. One cell of each reason (marched states that never repeat, Newton failing, an
 /// unstable orbit, marching not close to the orbit within the transient), cells of ratio1's
 /// 121 x 26 map.
 #[test]
@@ -130,20 +152,31 @@ fn auto_fallback_continues_marchings_own_trajectory() {
         (0.64, 0.11538461538461539, "did not come close"),
     ] {
         let op = OperatingPoint::new(omega, phase);
-        let march = steady_state(&model, op, &SolveSettings::default())
-            .unwrap()
-            .state;
         let settings = SolveSettings {
             steady: Steady::Auto,
             ..SolveSettings::default()
         };
         let auto = steady_state(&model, op, &settings).unwrap();
+        // the transient `auto` ended with (lengthened while the record had not settled)
+        let march = marched_for(&model, op, auto.state.transient_cycles);
         assert_eq!(auto.path, SteadyPath::AutoMarch, "Omega {omega}");
         let why = auto.fallback.unwrap();
         assert!(why.contains(reason), "Omega {omega}: {why}");
-        assert_eq!(auto.state.rms, march.rms, "Omega {omega}");
-        assert_eq!(auto.state.poincare, march.poincare, "Omega {omega}");
-        assert_eq!(auto.state.halves_difference, march.halves_difference);
+        if auto.state.transient_cycles == 300 {
+            assert_eq!(auto.state.rms, march.rms, "Omega {omega}");
+            assert_eq!(auto.state.poincare, march.poincare, "Omega {omega}");
+            assert_eq!(auto.state.halves_difference, march.halves_difference);
+        } else if steady_verdict(&march).is_periodic() {
+            // lengthened: the same trajectory to rounding
+            assert_same_rms(&auto.state.rms, &march.rms, 1e-9);
+        } else {
+            // lengthened on a response that never repeats: the runs stop at other whole
+            // periods than one march does, and the rounding grows; the verdict is the same
+            assert_eq!(
+                steady_verdict(&auto.state).verdict,
+                steady_verdict(&march).verdict
+            );
+        }
         assert_eq!(auto.state.transient_cycles, march.transient_cycles);
     }
 }
@@ -162,6 +195,7 @@ fn auto_shot_cells_are_the_attractor_a_long_march_settles_on() {
     };
     let long = SolveSettings {
         transient_cycles: 20_000,
+        steady: Steady::March,
         ..SolveSettings::default()
     };
     let mut shot = 0;
@@ -190,25 +224,27 @@ fn auto_shot_cells_are_the_attractor_a_long_march_settles_on() {
 }
 
 #[test]
-fn marching_is_the_default_and_its_result_is_unchanged() {
+fn auto_is_the_default_and_marching_is_unchanged() {
     let model = ratio1();
-    assert_eq!(SolveSettings::default().steady, Steady::March);
+    assert_eq!(SolveSettings::default().steady, Steady::Auto);
     let got = with(&model, 0.5, Steady::March);
     assert_eq!(got.path, SteadyPath::March);
     assert!(got.orbit.is_none() && got.fallback.is_none());
     assert_eq!(got.state.rms, marched(&model, 0.5).rms);
 }
 
+/// `shoot` needs the exact engine's period map; `auto` (the default) with the Runge-Kutta
+/// engine marches, lengthening the transient as it does with the exact engine.
 #[test]
 fn shooting_needs_the_exact_engine() {
     let settings = SolveSettings {
         engine: Engine::Rk,
-        steady: Steady::Auto,
+        steady: Steady::Shoot,
         ..SolveSettings::default()
     };
     let err = settings.validate().unwrap_err();
     assert!(
-        err.to_string().contains("steady-state mode = auto"),
+        err.to_string().contains("steady-state mode = shoot"),
         "{err}"
     );
     // the library names the setting, the command line its flag
@@ -218,6 +254,22 @@ fn shooting_needs_the_exact_engine() {
         "{err:?}"
     );
     assert!(!err.to_string().contains("--"), "{err}");
+    let rk = SolveSettings {
+        engine: Engine::Rk,
+        ..SolveSettings::default()
+    };
+    let op = OperatingPoint::new(0.5, 0.0);
+    let got = steady_state(&ratio1(), op, &rk).unwrap();
+    assert_eq!(got.path, SteadyPath::AutoMarch);
+    assert!(got.fallback.unwrap().contains("Runge-Kutta"));
+    let march = SolveSettings {
+        steady: Steady::March,
+        ..rk
+    };
+    assert_eq!(
+        got.state.rms,
+        steady_state(&ratio1(), op, &march).unwrap().state.rms
+    );
 }
 
 #[test]
@@ -263,6 +315,8 @@ fn every_command_takes_the_flag_and_reports_the_path() {
     assert_eq!(v["orbit"]["period_cycles"], 2);
     assert!(v["orbit"]["max_multiplier"].as_f64().unwrap() < 1.0);
     let v = json(&["simulate", "--omega", "0.5", "--json"]);
+    assert_eq!(v["steady"], "auto-shoot", "auto is the default");
+    let v = json(&["simulate", "--omega", "0.5", "--steady", "march", "--json"]);
     assert_eq!(v["steady"], "march");
     assert!(v["orbit"].is_null());
     let v = json(&[
@@ -307,7 +361,10 @@ fn a_bad_mode_is_refused_with_the_allowed_ones() {
 /// journals resume), another mode changes it (its journal is not resumed by a marched run).
 #[test]
 fn the_mode_is_in_the_fingerprint_only_when_not_marching() {
-    let march = SolveSettings::default();
+    let march = SolveSettings {
+        steady: Steady::March,
+        ..SolveSettings::default()
+    };
     let auto = SolveSettings {
         steady: Steady::Auto,
         ..SolveSettings::default()
@@ -322,4 +379,8 @@ fn the_mode_is_in_the_fingerprint_only_when_not_marching() {
         gearphase::sweep::fingerprint(&march),
         gearphase::sweep::fingerprint(&auto)
     );
+    // a settings file that names no mode was written by marching (before auto was the default)
+    let back: SolveSettings =
+        serde_json::from_str(&serde_json::to_string(&march).unwrap()).unwrap();
+    assert_eq!(back.steady, Steady::March);
 }

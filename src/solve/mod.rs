@@ -101,7 +101,7 @@ pub struct SolveSettings {
     pub rms: RmsMethod,
     /// Marching, shooting or automatic; left out of the JSON form when marching, so the
     /// fingerprints of marched runs (sweep journals) stay as they were.
-    #[serde(default, skip_serializing_if = "Steady::is_march")]
+    #[serde(default = "Steady::absent", skip_serializing_if = "Steady::is_march")]
     pub steady: Steady,
 }
 
@@ -116,7 +116,7 @@ impl Default for SolveSettings {
             keep_series: false,
             initial: None,
             rms: RmsMethod::Sampled,
-            steady: Steady::March,
+            steady: Steady::default(),
         }
     }
 }
@@ -140,13 +140,17 @@ impl SolveSettings {
                 "must lie in 4..=1000000",
             ));
         }
-        if self.engine == Engine::Rk && !self.steady.is_march() {
+        if self.engine == Engine::Rk && self.steady == Steady::Shoot {
             return Err(Error::invalid(
                 "steady-state mode",
                 self.steady,
-                "shoot and auto use the exact engine's period map",
+                "shoot uses the exact engine's period map",
             )
-            .hinted([Hint::Engine(Engine::Exact), Hint::SteadyMode(Steady::March)]));
+            .hinted([
+                Hint::Engine(Engine::Exact),
+                Hint::SteadyMode(Steady::Auto),
+                Hint::SteadyMode(Steady::March),
+            ]));
         }
         if let Some(y) = self.initial
             && y.iter()

@@ -4,8 +4,10 @@
 //! then record), shooting the periodic orbit, or `auto`, shooting checked against marching
 //! (docs/orbits.md, "Steady states by shooting").
 
+mod settle;
 mod shoot;
 
+pub use settle::SETTLE_FACTOR;
 pub use shoot::{
     AUTO_START_RESIDUAL, CLOSE_DISTANCE, MAX_ATTEMPTS, MAX_PERIOD_MULTIPLE, RETRY_DROP,
     SHORT_TRANSIENT_CYCLES, START_RESIDUAL, STEADY_NEWTON_ITERATIONS,
@@ -14,7 +16,6 @@ pub use shoot::{
 use serde::Serialize;
 
 use crate::error::Result;
-pub(crate) use crate::measure::march_on;
 use crate::measure::{SteadyState, march};
 use crate::model::Model;
 use crate::orbit::Critical;

@@ -1,11 +1,13 @@
 //! The steady state by shooting (`shoot`), or by shooting checked against marching (`auto`).
 //! The rules are in docs/orbits.md, "Steady states by shooting".
 
-use super::{ShotOrbit, SteadyOutcome, SteadyPath, march_on};
+use super::settle::settle_on;
+use super::{ShotOrbit, SteadyOutcome, SteadyPath};
 use crate::error::{Error, Result};
 use crate::measure::SteadyState;
+use crate::model::Model;
 use crate::orbit::{Critical, OrbitError, OrbitSettings, measure_over, scaled_residual};
-use crate::solve::{Batch, OperatingPoint, Simulation, SolveSettings};
+use crate::solve::{Batch, Engine, OperatingPoint, Simulation, SolveSettings};
 
 /// Shooting starts with the first period multiple `k` (1, 2, 4) whose scaled residual
 /// `|P_k(y) - y|` at the marched start is at most this: Newton from farther mostly fails, at
@@ -52,7 +54,8 @@ pub(super) fn shoot(
 
 /// `auto`: march one system period at a time and shoot as soon as the marched states repeat
 /// with some period multiple (the start screen for free: marching has already mapped them),
-/// keep a stable orbit that marching reaches, and otherwise march on to `march`'s result.
+/// keep a stable orbit that marching reaches, and otherwise march on to `march`'s result,
+/// the transient lengthened while the record has not settled ([`settled`]).
 /// Continuing the one simulation is `march`'s trajectory to the bit: the engine's runs stop at
 /// whole system periods, where its pieces end anyway (tests/steady.rs checks it).
 pub(super) fn auto(
@@ -61,6 +64,10 @@ pub(super) fn auto(
     settings: &SolveSettings,
 ) -> Result<SteadyOutcome> {
     let mut sim = batch.simulation(op, settings)?;
+    if settings.engine == Engine::Rk {
+        let why = "no orbit: not tried, the Runge-Kutta engine has no period map".to_string();
+        return settled(batch.model(), op, sim, settings, None, why);
+    }
     let period = sim.period() as u64;
     let budget = settings.window(period as u32).0;
     let mut recent = Recent::new(sim.state.y);
@@ -94,8 +101,30 @@ pub(super) fn auto(
     }
     debug_assert!(sim.state.c <= budget as f64);
     let (orbit, why) = tries.last.unwrap_or_else(|| (None, never_repeating()));
+    settled(batch.model(), op, sim, settings, orbit, why)
+}
+
+/// `auto`'s fallback: the march from `sim` ([`settle_on`]), the reason `why` saying how far
+/// the transient was lengthened.
+fn settled(
+    model: &Model,
+    op: OperatingPoint,
+    sim: Simulation,
+    settings: &SolveSettings,
+    orbit: Option<ShotOrbit>,
+    why: String,
+) -> Result<SteadyOutcome> {
+    let asked = settings.window(sim.period()).0;
+    let state = settle_on(model, op, sim, settings)?;
+    let why = match state.transient_cycles {
+        n if n > asked => format!(
+            "{why}; transient lengthened from {asked} to {n} cycles while the record had not \
+             settled"
+        ),
+        _ => why,
+    };
     Ok(SteadyOutcome {
-        state: march_on(batch.model(), op, sim, settings)?,
+        state,
         path: SteadyPath::AutoMarch,
         orbit,
         fallback: Some(why),
