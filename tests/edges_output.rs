@@ -400,8 +400,8 @@ fn a_signal_during_a_long_write_removes_its_temporary_and_exits_128_plus_n() {
             true
         });
         assert!(caught, "SIG{sig}: every write finished before the signal");
-        let left: Vec<_> = std::fs::read_dir(&dir).unwrap().flatten().collect();
-        assert!(left.is_empty(), "SIG{sig} left {left:?}");
+        // the CSV itself may be there: the signal can land after its rename, which is whole
+        assert!(!temporary_in(&dir), "SIG{sig} left a temporary");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
