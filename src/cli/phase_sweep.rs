@@ -7,9 +7,12 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 
+use gearphase::design::objective::{DEFAULT_PHASE_TOLERANCE, PhaseTolerance};
+use gearphase::design::{Assembly, assembly};
 use gearphase::measure::{OptimalPhase, PhaseVerdict, Verdict, verdict_summary};
 use gearphase::orbit::SteadyPath;
-use gearphase::sweep::{Budget, DEFAULT_TOLERANCE_FRACTION, GridCell, phase_sweep};
+use gearphase::sweep::RobustOptimum;
+use gearphase::sweep::{Budget, DEFAULT_TOLERANCE_FRACTION, GridCell, PhaseSweep, phase_sweep};
 use gearphase::units::Units;
 use gearphase::{Model, OperatingPoint};
 
@@ -30,6 +33,10 @@ pub struct PhaseSweepArgs {
     /// Depth an optimal phase must exceed, as a fraction of the mean RMS ("calculation error")
     #[arg(long, default_value_t = DEFAULT_TOLERANCE_FRACTION)]
     pub tolerance: f64,
+    /// Assembly error for the optimal phases' robustness: a share of the phasing range (2%),
+    /// stage-II mesh cycles (0.001) or an angle of gear 3 on the shaft (0.5deg)
+    #[arg(long, value_name = "D", default_value_t = DEFAULT_PHASE_TOLERANCE)]
+    pub phase_tol: PhaseTolerance,
     /// Print JSON instead of the readable table
     #[arg(long)]
     pub json: bool,
@@ -84,12 +91,38 @@ struct Output<'a> {
     no_effect_u3: bool,
     optimal_phases_u3: Vec<f64>,
     optimal_u3: &'a [OptimalPhase],
+    /// True when two or more responses exist at some phase; the grid phases where they do.
+    coexisting: bool,
+    coexisting_between: &'a [[f64; 2]],
+    /// Which response each sample lies on (an index into `responses`).
+    sample_response: &'a [usize],
+    /// The assembly error [stage-II mesh cycles] the `robust` entries use.
+    phase_tol_cycles: f64,
+    responses: Vec<ResponseOut<'a>>,
+}
+
+/// One response with its optimal phases' assembly instructions and robustness.
+#[derive(Serialize)]
+struct ResponseOut<'a> {
+    #[serde(flatten)]
+    response: &'a gearphase::sweep::Response,
+    robust_u1: Vec<Robust>,
+    robust_u3: Vec<Robust>,
+}
+
+#[derive(Serialize)]
+struct Robust {
+    #[serde(flatten)]
+    robust: RobustOptimum,
+    /// The optimal phase as the angle of gear 3 against gear 2 (docs/assembly.md).
+    assembly: Assembly,
 }
 
 pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
     let model = Model::new(&a.params.params()?)?;
     let settings = a.solve.settings()?;
     let omega = a.speed.omega(&model, None)?;
+    let half_width = a.phase_tol.checked_cycles(&model.phasing)?;
     let units = Units::of(&model);
     warn_coarse_rk(&model, &settings, omega);
     let one = OperatingPoint::new(omega, 0.0);
@@ -184,6 +217,20 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
             no_effect_u3: sweep.verdict_u3.no_effect,
             optimal_phases_u3: phases(&sweep.verdict_u3),
             optimal_u3: &sweep.verdict_u3.optimal,
+            coexisting: sweep.responses.coexisting,
+            coexisting_between: &sweep.responses.coexisting_between,
+            sample_response: &sweep.responses.sample_response,
+            phase_tol_cycles: half_width,
+            responses: sweep
+                .responses
+                .responses
+                .iter()
+                .map(|r| ResponseOut {
+                    response: r,
+                    robust_u1: robust(&model, &sweep, r, 0, half_width),
+                    robust_u3: robust(&model, &sweep, r, 1, half_width),
+                })
+                .collect(),
         });
     }
     print_warnings(&model.warnings);
@@ -225,9 +272,9 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
             }
         );
     }
-    for (name, v, w) in [
-        ("u1'", &sweep.verdict_u1, w1),
-        ("u3'", &sweep.verdict_u3, w3),
+    for (j, name, v, w) in [
+        (0, "u1'", &sweep.verdict_u1, w1),
+        (1, "u3'", &sweep.verdict_u3, w3),
     ] {
         outln!(
             "{name}: best phase {:.6} (RMS {}, {} m/s), worst {:.6} (RMS {}, {} m/s): the best phase \
@@ -240,7 +287,17 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
             sig(units.velocity_m_per_s(w.rms_max)),
             w.reduction_percent
         );
-        if v.no_effect {
+        if sweep.responses.responses.len() > 1 {
+            coexisting_lines(
+                name,
+                j,
+                &sweep,
+                w.reduction_percent,
+                &model,
+                half_width,
+                a.phase_tol,
+            );
+        } else if v.no_effect {
             outln!(
                 "{name}: phase has no effect (max - min = {:.2e} < tolerance {:.2e})",
                 v.max - v.min,
@@ -258,10 +315,127 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
                 .map(|o| format!("{:.6} (RMS {})", o.phase, sig(o.rms)))
                 .collect();
             outln!("{name}: optimal phases {}", list.join(", "));
+            if let Some(r) = sweep.responses.responses.first() {
+                robust_lines(name, &robust(&model, &sweep, r, j, half_width), a.phase_tol);
+            }
         }
     }
     if let Some(line) = verdict_summary(sweep.cells.iter().map(|c| c.verdict)) {
         outln!("verdict {line}");
     }
     Ok(())
+}
+
+/// The robustness and assembly instruction of response `r`'s optimal phases of stage `j`.
+fn robust(
+    model: &Model,
+    sweep: &PhaseSweep,
+    r: &gearphase::sweep::Response,
+    j: usize,
+    half_width: f64,
+) -> Vec<Robust> {
+    let samples = [&sweep.rms_u1_dot, &sweep.rms_u3_dot][j];
+    r.robust(j, samples, half_width, sweep.phase_range)
+        .into_iter()
+        .map(|robust| Robust {
+            assembly: assembly(&model.phasing, robust.phase),
+            robust,
+        })
+        .collect()
+}
+
+/// One line per optimal phase: its assembly instruction and what survives the assembly error.
+fn robust_lines(name: &str, list: &[Robust], tol: PhaseTolerance) {
+    for r in list {
+        let (o, asm) = (&r.robust, &r.assembly);
+        outln!(
+            "{name}:   phi {:.6}: turn gear 3 {} deg against gear 2 ({} teeth of gear 3); within \
+             +-{tol} ({} cycles) the RMS reaches {}, the reduction that survives is {:.1} %{}",
+            o.phase,
+            sig(asm.gear3_degrees),
+            sig(asm.gear3_teeth),
+            sig(o.half_width),
+            sig(o.worst_rms),
+            o.surviving_reduction_percent,
+            if o.leaves_response {
+                " (the error reaches past this response)"
+            } else {
+                ""
+            }
+        );
+    }
+}
+
+/// Where several responses coexist: the jump said as such, then each response's worth.
+fn coexisting_lines(
+    name: &str,
+    j: usize,
+    sweep: &PhaseSweep,
+    overall: f64,
+    model: &Model,
+    half_width: f64,
+    tol: PhaseTolerance,
+) {
+    let rs = &sweep.responses;
+    let between: Vec<String> = rs
+        .coexisting_between
+        .iter()
+        .map(|[a, b]| {
+            if rs.coexisting_between.len() == 1 && rs.responses.iter().all(|r| r.full_range) {
+                "at every phase".to_string()
+            } else {
+                format!("between phi {a:.6} and {b:.6}")
+            }
+        })
+        .collect();
+    let worth = |r: &gearphase::sweep::Response| [r.worth_u1, r.worth_u3][j];
+    let each: Vec<String> = rs
+        .responses
+        .iter()
+        .map(|r| format!("{:.1} %", worth(r).reduction_percent))
+        .collect();
+    if between.is_empty() {
+        outln!(
+            "{name}: {} responses meeting at jumps (none coexists with another at a grid phase); \
+             the {overall:.1} % includes the jumps, the phase effect on each is {}",
+            rs.responses.len(),
+            each.join(" and ")
+        );
+    } else {
+        outln!(
+            "{name}: {} coexisting responses {}; the {overall:.1} % is the jump between them, the \
+             phase effect on each is {}",
+            rs.responses.len(),
+            between.join(", "),
+            each.join(" and ")
+        );
+    }
+    for (k, r) in rs.responses.iter().enumerate() {
+        let w = worth(r);
+        let arc = if r.full_range {
+            "every phase".to_string()
+        } else {
+            format!("phi {:.6} to {:.6}", r.phi_from, r.phi_to)
+        };
+        let optimal = [&r.optimal_u1, &r.optimal_u3][j];
+        let list: Vec<String> = optimal
+            .iter()
+            .map(|o| format!("{:.6} (RMS {})", o.phase, sig(o.rms)))
+            .collect();
+        outln!(
+            "{name}: response {} ({arc}): RMS {} to {}, best phase {:.6} lowers it by {:.1} %; \
+             optimal phases {}",
+            k + 1,
+            sig(w.rms_min),
+            sig(w.rms_max),
+            w.best_phase,
+            w.reduction_percent,
+            if list.is_empty() {
+                "none".to_string()
+            } else {
+                list.join(", ")
+            }
+        );
+        robust_lines(name, &robust(model, sweep, r, j, half_width), tol);
+    }
 }

@@ -261,6 +261,27 @@ impl PhaseTolerance {
     }
 }
 
+impl PhaseTolerance {
+    /// [`cycles`](Self::cycles), refused when it is above half the phasing range (an error
+    /// that large reaches every phase: nothing of an optimum can survive it).
+    pub fn checked_cycles(self, phasing: &TwoStagePhasing) -> Result<f64> {
+        let d = self.cycles(phasing);
+        let half = 0.5 * phasing.phase_range();
+        if !(d.is_finite() && d >= 0.0 && d <= half * (1.0 + 1e-12)) {
+            return Err(Error::invalid(
+                "phase-tol",
+                format!("{self} ({d} stage-II mesh cycles)"),
+                &format!(
+                    "must be from 0 to half the phasing range, {half} stage-II mesh cycles \
+                     ({} deg of gear 3, 50%)",
+                    crate::numfmt::num(phasing.shaft_angle_range().to_degrees() / 2.0)
+                ),
+            ));
+        }
+        Ok(d)
+    }
+}
+
 impl std::fmt::Display for PhaseTolerance {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {

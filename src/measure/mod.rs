@@ -7,7 +7,11 @@ mod record;
 mod spectrum;
 mod verdict;
 
-pub use optimal::{OptimalPhase, PhaseVerdict, PhaseWorth, find_optimal_phases, phase_worth};
+pub(crate) use optimal::optimal_with_tolerance;
+pub use optimal::{
+    OptimalPhase, PhaseVerdict, PhaseWorth, find_optimal_phases, find_optimal_phases_on,
+    phase_worth,
+};
 pub use poincare::{POINCARE_TOLERANCE, poincare_period, section_mismatch};
 pub use record::{Impact, Recorder, Sample, SteadyState, TimeSeries};
 pub use spectrum::{Spectrum, SpectrumAnalyzer, mesh_harmonics};

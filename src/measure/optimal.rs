@@ -5,10 +5,14 @@ use serde::Serialize;
 /// A refined optimal phase.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct OptimalPhase {
-    /// Phase of the minimum, refined by a parabola through the grid minimum and its neighbours.
+    /// Phase of the minimum, refined by a parabola through the grid minimum and its neighbours
+    /// when [`refined`](Self::refined), else the grid phase.
     pub phase: f64,
-    /// Parabola estimate of the RMS there.
+    /// Parabola estimate of the RMS there (the grid value when not refined).
     pub rms: f64,
+    /// Whether the parabola refinement was kept (the refinement rule of docs/model.md
+    /// section 7.1: three samples on one response, a vertex at most the tolerance below them).
+    pub refined: bool,
     /// The smaller of the rises to the neighbouring maxima.
     pub depth: f64,
     /// Index of the grid minimum.
@@ -28,7 +32,20 @@ pub struct PhaseVerdict {
     pub tolerance: f64,
 }
 
-/// Optimal phases of the periodic curve `rms[i]` at `phase[i] = i range / n`.
+/// Optimal phases of the periodic curve `rms[i]` at `phase[i] = i range / n`, every neighbour
+/// on one response ([`find_optimal_phases_on`] with every sample joined).
+pub fn find_optimal_phases(rms: &[f64], range: f64, tolerance_fraction: f64) -> PhaseVerdict {
+    let n = rms.len().max(1);
+    find_optimal_phases_on(
+        rms,
+        range / n as f64,
+        tolerance_fraction,
+        &vec![true; rms.len()],
+    )
+}
+
+/// Optimal phases of the periodic curve `rms[i]` at `phase[i] = i step`, where `joined[i]` says
+/// samples `i` and `i + 1` (mod n) lie on one response.
 ///
 /// Minima are circular local minima whose depth (the smaller of the rises to the nearest local
 /// maximum on each side, going round the circle) exceeds `tolerance_fraction * mean(rms)`.
@@ -37,16 +54,38 @@ pub struct PhaseVerdict {
 /// a deep minimum cannot hide it; without such wiggles this is exactly the depth rule of
 /// docs/model.md section 7.
 /// If `max - min < tolerance` the phase has no effect and there is no optimal phase.
-pub fn find_optimal_phases(rms: &[f64], range: f64, tolerance_fraction: f64) -> PhaseVerdict {
+///
+/// The refinement rule (docs/model.md section 7.1): a minimum is refined by the parabola
+/// through it and its two neighbours only when both neighbours are joined to it (a fit never
+/// crosses a jump), and the refined RMS is kept only when it lies at most the tolerance below
+/// the grid minimum (the samples resolve the minimum to within the calculation error); else
+/// the grid phase and RMS are reported unrefined.
+pub fn find_optimal_phases_on(
+    rms: &[f64],
+    step: f64,
+    tolerance_fraction: f64,
+    joined: &[bool],
+) -> PhaseVerdict {
     let n = rms.len();
     let mean = if n == 0 {
         0.0
     } else {
         rms.iter().sum::<f64>() / n as f64
     };
+    optimal_with_tolerance(rms, step, tolerance_fraction * mean, joined, mean)
+}
+
+/// [`find_optimal_phases_on`] with an absolute `tolerance` (and the `mean` to report).
+pub(crate) fn optimal_with_tolerance(
+    rms: &[f64],
+    step: f64,
+    tolerance: f64,
+    joined: &[bool],
+    mean: f64,
+) -> PhaseVerdict {
+    let n = rms.len();
     let min = rms.iter().copied().fold(f64::INFINITY, f64::min);
     let max = rms.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let tolerance = tolerance_fraction * mean;
     let mut verdict = PhaseVerdict {
         no_effect: true,
         optimal: Vec::new(),
@@ -88,18 +127,13 @@ pub fn find_optimal_phases(rms: &[f64], range: f64, tolerance_fraction: f64) -> 
         let right = rms[ext[(k + 1) % m].0] - rms[i];
         let depth = left.min(right);
         if depth > tolerance {
-            let (ym, y0, yp) = (rms[(i + n - 1) % n], rms[i], rms[(i + 1) % n]);
-            let denom = ym - 2.0 * y0 + yp;
-            let delta = if denom > 0.0 {
-                (0.5 * (ym - yp) / denom).clamp(-0.5, 0.5)
-            } else {
-                0.0
-            };
-            let step = range / n as f64;
+            let fit = refine(rms, i, tolerance, joined);
+            let (delta, value) = fit.unwrap_or((0.0, rms[i]));
             let phase = (i as f64 + delta) * step;
             verdict.optimal.push(OptimalPhase {
-                phase: phase.rem_euclid(range),
-                rms: y0 - 0.25 * (ym - yp) * delta,
+                phase: phase.rem_euclid(step * n as f64),
+                rms: value,
+                refined: fit.is_some(),
                 depth,
                 index: i,
             });
@@ -107,6 +141,21 @@ pub fn find_optimal_phases(rms: &[f64], range: f64, tolerance_fraction: f64) -> 
     }
     verdict.optimal.sort_by(|a, b| a.phase.total_cmp(&b.phase));
     verdict
+}
+
+/// The parabola refinement of the grid minimum `i` by the rule of [`find_optimal_phases_on`]:
+/// the offset in grid steps and the RMS, or `None` when the rule refuses it.
+fn refine(rms: &[f64], i: usize, tolerance: f64, joined: &[bool]) -> Option<(f64, f64)> {
+    let n = rms.len();
+    let (below, above) = ((i + n - 1) % n, (i + 1) % n);
+    let (ym, y0, yp) = (rms[below], rms[i], rms[above]);
+    let denom = ym - 2.0 * y0 + yp;
+    if !(joined[below] && joined[i]) || denom <= 0.0 {
+        return None;
+    }
+    let delta = (0.5 * (ym - yp) / denom).clamp(-0.5, 0.5);
+    let vertex = y0 - 0.25 * (ym - yp) * delta;
+    (y0 - vertex <= tolerance).then_some((delta, vertex))
 }
 
 /// Alternating circular extrema `(index, is_minimum)` of a periodic sequence, plateaus collapsed

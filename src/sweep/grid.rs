@@ -72,6 +72,21 @@ pub fn run_grid(
     cancel: &AtomicBool,
     progress: &dyn Progress,
 ) -> Result<Vec<GridCell>> {
+    let cache = OmegaCache::default();
+    let cells = run_grid_states(model, points, settings, &cache, cancel, progress)?;
+    Ok(cells.into_iter().map(|(c, _)| c).collect())
+}
+
+/// [`run_grid`] keeping each point's steady state (its final state and Poincare section start
+/// a continuation), with the exact engine's Omega-only parts in `cache`.
+pub(crate) fn run_grid_states(
+    model: &Model,
+    points: &[OperatingPoint],
+    settings: &SolveSettings,
+    cache: &OmegaCache,
+    cancel: &AtomicBool,
+    progress: &dyn Progress,
+) -> Result<Vec<(GridCell, SteadyState)>> {
     for p in points {
         p.validate()?;
     }
@@ -86,8 +101,6 @@ pub fn run_grid(
     settings.keep_series = false;
     let done = AtomicUsize::new(0);
     let total = points.len();
-    // the exact engine's Omega-only parts (systems, sample tables), built once per Omega
-    let cache = OmegaCache::default();
     points
         .par_iter()
         .enumerate()
@@ -97,12 +110,12 @@ pub fn run_grid(
             }
             // the engine stops within the cell too (a small Omega can take hours)
             let s = watching(cancel, || {
-                steady_state_with_in(model, *op, &settings, Some(&cache))
+                steady_state_with_in(model, *op, &settings, Some(cache))
             })?;
             let cell = GridCell::from_state(i, &s.state, s.path);
             let d = done.fetch_add(1, Ordering::Relaxed) + 1;
             progress.cell_done(&cell, d, total);
-            Ok(cell)
+            Ok((cell, s.state))
         })
         .collect()
 }

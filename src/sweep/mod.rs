@@ -9,6 +9,7 @@ mod multistart;
 mod phase;
 mod plan;
 mod range;
+mod responses;
 mod run;
 mod table;
 
@@ -25,6 +26,7 @@ pub use multistart::{
 pub use phase::{PhaseSweep, phase_sweep};
 pub use plan::{Continuation, Direction, Distinctness, Mode, SweepPlan, SweepRow};
 pub use range::{Axis, parse_axis};
+pub use responses::{MAX_STATES_PER_PHASE, Response, Responses, RobustOptimum, find_responses};
 pub use run::{RowSink, run_sweep};
 pub use table::{
     SWEEP_HEADER, fingerprint, journal_fingerprint, parse_csv, read_journal, write_csv,

@@ -4,11 +4,12 @@ use std::sync::atomic::AtomicBool;
 
 use serde::Serialize;
 
-use super::grid::{GridCell, Progress, run_grid};
+use super::grid::{GridCell, Progress, run_grid_states};
+use super::responses::{Responses, find_responses};
 use crate::error::Result;
-use crate::measure::{PhaseVerdict, PhaseWorth, find_optimal_phases, phase_worth};
+use crate::measure::{PhaseVerdict, PhaseWorth, find_optimal_phases_on, phase_worth};
 use crate::model::Model;
-use crate::solve::{OperatingPoint, SolveSettings};
+use crate::solve::{OmegaCache, OperatingPoint, SolveSettings};
 
 /// A phase sweep: `points` phases `i g/z2 / points` (periodic, endpoint excluded).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -24,12 +25,17 @@ pub struct PhaseSweep {
     pub verdict_u1: PhaseVerdict,
     pub verdict_u3: PhaseVerdict,
     /// What the phase is worth for `u1'` and `u3'`: best and worst grid phase, min, max and
-    /// the reduction.
+    /// the reduction (over the samples, whichever response each is on).
     pub worth_u1: PhaseWorth,
     pub worth_u3: PhaseWorth,
+    /// The responses the samples lie on, each continued in phi where it exists, and whether
+    /// several coexist (docs/model.md section 7.2).
+    pub responses: Responses,
 }
 
-/// Sweep `points` phases at `omega`; `tolerance_fraction` of the mean RMS is the depth an
+/// Sweep `points` phases at `omega` from the usual start, then continue every state found one
+/// phase each way until the responses are complete ([`find_responses`]: about twice the
+/// sweep's solves per response); `tolerance_fraction` of the mean RMS is the depth an
 /// optimal phase must exceed (docs/model.md section 7, default
 /// [`DEFAULT_TOLERANCE_FRACTION`](super::DEFAULT_TOLERANCE_FRACTION)).
 pub fn phase_sweep(
@@ -60,38 +66,57 @@ pub fn phase_sweep(
         .iter()
         .map(|&p| OperatingPoint::new(omega, p))
         .collect();
-    let cells = run_grid(model, &ops, settings, cancel, progress)?;
-    Ok(sweep_from_cells(
+    let cache = OmegaCache::default();
+    let solved = run_grid_states(model, &ops, settings, &cache, cancel, progress)?;
+    let (cells, states): (Vec<GridCell>, Vec<_>) = solved.into_iter().unzip();
+    let mut settings = settings.clone();
+    settings.keep_series = false;
+    let responses = find_responses(
         model,
+        omega,
+        &phases,
+        states,
+        &settings,
+        tolerance_fraction,
+        &cache,
+        cancel,
+    )?;
+    Ok(sweep_from_cells(
+        model.phasing.phase_range(),
         omega,
         phases,
         cells,
         tolerance_fraction,
+        responses,
     ))
 }
 
-/// Assemble a [`PhaseSweep`] from finished cells (in phase order).
-pub fn sweep_from_cells(
-    model: &Model,
+/// Assemble a [`PhaseSweep`] from finished cells (in phase order) and their responses.
+fn sweep_from_cells(
+    phase_range: f64,
     omega: f64,
     phase: Vec<f64>,
     cells: Vec<GridCell>,
     tol: f64,
+    responses: Responses,
 ) -> PhaseSweep {
-    let range = model.phasing.phase_range();
+    let n = phase.len();
+    let step = phase_range / n as f64;
     let rms_u1_dot: Vec<f64> = cells.iter().map(|c| c.rms[0]).collect();
     let rms_u3_dot: Vec<f64> = cells.iter().map(|c| c.rms[1]).collect();
+    let joined = &responses.joined;
     PhaseSweep {
         omega,
-        phase_range: range,
+        phase_range,
         periodic: cells.iter().map(|c| c.periodic).collect(),
         worth_u1: phase_worth(&phase, &rms_u1_dot).unwrap_or_default(),
         worth_u3: phase_worth(&phase, &rms_u3_dot).unwrap_or_default(),
-        verdict_u1: find_optimal_phases(&rms_u1_dot, range, tol),
-        verdict_u3: find_optimal_phases(&rms_u3_dot, range, tol),
+        verdict_u1: find_optimal_phases_on(&rms_u1_dot, step, tol, joined),
+        verdict_u3: find_optimal_phases_on(&rms_u3_dot, step, tol, joined),
         phase,
         rms_u1_dot,
         rms_u3_dot,
         cells,
+        responses,
     }
 }
