@@ -8,17 +8,19 @@ use clap::Args;
 use serde::Serialize;
 
 use gearphase::Model;
+use gearphase::design::objective::{DEFAULT_PHASE_TOLERANCE, Objective, PhaseTolerance};
+use gearphase::design::{Assembly, assembly};
 use gearphase::measure::verdict_summary;
 use gearphase::sweep::{
-    DEFAULT_TOLERANCE_FRACTION, Direction, Mode, OptimalDistribution, PhaseStats,
-    optimal_distribution,
+    BandPhase, DEFAULT_TOLERANCE_FRACTION, Direction, Mode, OptimalDistribution, PhaseStats,
+    RobustOptimum, band_phase, optimal_distribution, robust_optima,
 };
 
 use super::csv_journal::{CsvJournal, finish, report_unfinished};
 use super::grid::{
     GridArgs, RunIdentity, Unfinished, check_budget, interrupt_flag, run_with_progress, worth_line,
 };
-use super::{ParamArgs, SolveArgs, print_json, print_warnings};
+use super::{Choice, ParamArgs, SolveArgs, print_json, print_warnings, sig};
 
 #[derive(Args, Debug)]
 pub struct OptimalArgs {
@@ -34,6 +36,14 @@ pub struct OptimalArgs {
     /// Stage whose RMS is judged: 1 (u1', the paper's choice) or 2 (u3')
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(1..=2), help_heading = "Optimal phase")]
     pub stage: u8,
+    /// Band objective for the single phase best over the band: max, mean or p95 (nearest rank)
+    /// of the RMS over the band's Omegas
+    #[arg(long, default_value_t = Objective::Max, value_parser = Choice::<Objective>::new(), help_heading = "Optimal phase")]
+    pub objective: Objective,
+    /// Assembly error for the optimal phases' robustness: a share of the phasing range (2%),
+    /// stage-II mesh cycles (0.001) or an angle of gear 3 on the shaft (0.5deg)
+    #[arg(long, value_name = "D", default_value_t = DEFAULT_PHASE_TOLERANCE, help_heading = "Optimal phase")]
+    pub phase_tol: PhaseTolerance,
     /// Write the distribution (one row per Omega) to this CSV file (atomically); an interrupted
     /// run keeps its finished grid rows in FILE.partial
     #[arg(long, value_name = "FILE", help_heading = "Output")]
@@ -93,6 +103,13 @@ struct Output<'a> {
     teeth: [u32; 4],
     #[serde(flatten)]
     distribution: &'a OptimalDistribution,
+    /// Per Omega, each optimal phase under the assembly error and as an angle of gear 3.
+    phase_tol_cycles: f64,
+    robust: &'a [Vec<RobustOptimum>],
+    optimal_assembly: Vec<Vec<Assembly>>,
+    /// The single phase best over the band (null for one Omega), as an angle of gear 3 too.
+    band: Option<&'a BandPhase>,
+    band_assembly: Option<Assembly>,
 }
 
 pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
@@ -104,6 +121,7 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
     }
     let params = a.params.params()?;
     let model = Model::new(&params)?;
+    let half_width = a.phase_tol.checked_cycles(&model.phasing)?;
     let settings = a.solve.settings()?;
     let plan = a.grid.plan(&model, Mode::Independent)?;
     let range = model.phasing.phase_range();
@@ -146,6 +164,23 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
         a.stage as usize - 1,
         a.tolerance,
     )?;
+    let robust = robust_optima(&d, &rows, &plan.omegas, &plan.phases, half_width)?;
+    let band = (plan.omegas.len() > 1)
+        .then(|| {
+            band_phase(
+                &rows,
+                &plan.omegas,
+                &plan.phases,
+                range,
+                d.stage,
+                a.objective,
+                half_width,
+            )
+        })
+        .transpose()?;
+    let band_assembly = band
+        .as_ref()
+        .map(|b| assembly(&model.phasing, b.best_phase));
     if let Some(csv) = &a.csv {
         finish(csv, journal.as_ref(), |w| write_distribution(w, &d))?;
         errln!("wrote {}", csv.display());
@@ -155,6 +190,20 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
             gear_set: &params.name,
             teeth: model.teeth,
             distribution: &d,
+            phase_tol_cycles: half_width,
+            robust: &robust,
+            optimal_assembly: d
+                .per_omega
+                .iter()
+                .map(|s| {
+                    s.optimal
+                        .iter()
+                        .map(|o| assembly(&model.phasing, o.phase))
+                        .collect()
+                })
+                .collect(),
+            band: band.as_ref(),
+            band_assembly,
         });
     }
     let z = model.teeth;
@@ -169,16 +218,27 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
         a.tolerance
     );
     outln!(
-        "{:>8} {:>5} {:>10} {:>10} {:>9} {:>9} {:>9}  optimal phases",
+        "{:>8} {:>5} {:>10} {:>10} {:>9} {:>9} {:>9} {:>9}  optimal phases",
         "Omega",
         "count",
         "max RMS",
         "min RMS",
         "reduction",
+        "kept",
         "best phi",
         "worst phi"
     );
-    for s in &d.per_omega {
+    for (s, robust) in d.per_omega.iter().zip(&robust) {
+        // the reduction the deepest optimum keeps within the assembly error
+        let kept = robust
+            .iter()
+            .map(|r| r.surviving_reduction_percent)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let kept = if kept.is_finite() {
+            format!("{kept:.1}%")
+        } else {
+            "-".to_string()
+        };
         let list = if s.no_effect {
             "(phase has no effect)".to_string()
         } else {
@@ -189,12 +249,13 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
                 .join(" ")
         };
         outln!(
-            "{:>8.4} {:>5} {:>10.5} {:>10.5} {:>8.1}% {:>9.5} {:>9.5}  {list}{}",
+            "{:>8.4} {:>5} {:>10.5} {:>10.5} {:>8.1}% {:>9} {:>9.5} {:>9.5}  {list}{}",
             s.omega,
             s.count,
             s.max,
             s.min,
             100.0 * s.reduction,
+            kept,
             s.best_phase,
             s.worst_phase,
             unjudged(s)
@@ -202,6 +263,14 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
     }
     if let Some(line) = worth_line(&d) {
         outln!("{line}");
+    }
+    outln!(
+        "kept: the reduction the best optimal phase keeps within +-{} ({} stage-II mesh cycles) of it",
+        a.phase_tol,
+        super::sig(half_width)
+    );
+    if let (Some(b), Some(asm)) = (&band, &band_assembly) {
+        band_lines(b, asm, a.phase_tol);
     }
     if let Some(line) = verdict_summary(rows.iter().map(|r| r.verdict)) {
         outln!("verdict {line}; such Omegas are marked");
@@ -216,4 +285,35 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
         ),
     }
     Ok(())
+}
+
+/// The single phase best over the band: where, the objective there and at the worst phase,
+/// against the per-Omega optima, what survives the assembly error, and the assembly angle.
+fn band_lines(b: &BandPhase, asm: &Assembly, tol: PhaseTolerance) {
+    outln!(
+        "band: best single phase {:.6} ({} RMS over the band {}), worst phase {:.6} ({}): the \
+         best lowers it by {:.1} %",
+        b.best_phase,
+        b.objective,
+        sig(b.best_value),
+        b.worst_phase,
+        sig(b.worst_value),
+        b.reduction_percent
+    );
+    outln!(
+        "band: the per-Omega optima (a phase chosen anew at every speed) give {} {}; the one \
+         phase is {:.1} % above that",
+        b.objective,
+        sig(b.per_omega_optima_value),
+        b.above_per_omega_percent
+    );
+    outln!(
+        "band: within +-{tol} of it the {} reaches {}, the reduction that survives is {:.1} %; \
+         assemble gear 3 turned {} deg against gear 2 ({} teeth of gear 3)",
+        b.objective,
+        sig(b.worst_within),
+        b.surviving_reduction_percent,
+        sig(asm.gear3_degrees),
+        sig(asm.gear3_teeth)
+    );
 }

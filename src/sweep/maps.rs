@@ -5,6 +5,10 @@
 use serde::Serialize;
 
 use super::plan::{Direction, SweepRow};
+use super::responses::RobustOptimum;
+use crate::design::objective::{
+    BandTable, Objective, band_optimum, objective_by_phase, reduction, worst_within,
+};
 use crate::error::{Error, Result};
 use crate::measure::{OptimalPhase, Verdict, find_optimal_phases, phase_worth};
 
@@ -146,6 +150,156 @@ pub fn optimal_distribution(
         per_omega,
         critical_omega,
     })
+}
+
+/// The single phase best over a speed band (docs/model.md section 7.4): the band objective of
+/// one stage's RMS at every grid phase, its best and worst phase, what survives an assembly
+/// error, and the same objective over the per-Omega optima (the phase chosen anew at every
+/// speed, which one assembly cannot do).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BandPhase {
+    pub objective: Objective,
+    pub stage: usize,
+    /// The objective at every grid phase.
+    pub by_phase: Vec<f64>,
+    pub best_phase: f64,
+    pub best_value: f64,
+    pub worst_phase: f64,
+    pub worst_value: f64,
+    /// `100 (worst - best) / worst` [%].
+    pub reduction_percent: f64,
+    /// The objective over the per-Omega smallest RMS: no single phase can do better.
+    pub per_omega_optima_value: f64,
+    /// `100 (best_value - per_omega_optima_value) / per_omega_optima_value` [%]: what one
+    /// phase for the whole band costs against changing it with the speed.
+    pub above_per_omega_percent: f64,
+    /// The assembly error [stage-II mesh cycles], the worst objective within it (RMS linear in
+    /// phi between grid phases) and the reduction that survives.
+    pub half_width: f64,
+    pub worst_within: f64,
+    pub surviving_reduction_percent: f64,
+}
+
+/// [`BandPhase`] of `stage` from the independent rows of every Omega of the band, on the
+/// periodic phase grid, with an assembly error of `+- half_width` stage-II mesh cycles.
+#[allow(clippy::too_many_arguments)]
+pub fn band_phase(
+    rows: &[SweepRow],
+    omegas: &[f64],
+    phases: &[f64],
+    phase_range: f64,
+    stage: usize,
+    objective: Objective,
+    half_width: f64,
+) -> Result<BandPhase> {
+    let (grid, values) = band_values(rows, omegas, phases, phase_range, stage)?;
+    let table = BandTable {
+        values: &values,
+        phases: grid.len(),
+    };
+    let by_phase = objective_by_phase(objective, table);
+    let opt = band_optimum(&by_phase);
+    let step = phase_range / grid.len() as f64;
+    let optima: Vec<f64> = (0..omegas.len())
+        .map(|io| {
+            (0..grid.len())
+                .map(|ip| table.at(io, ip))
+                .fold(f64::INFINITY, f64::min)
+        })
+        .collect();
+    let ideal = objective.of(&optima);
+    let best_phase = opt.best as f64 * step;
+    let within = worst_within(objective, table, phase_range, best_phase, half_width);
+    Ok(BandPhase {
+        objective,
+        stage,
+        best_phase,
+        best_value: opt.best_value,
+        worst_phase: opt.worst as f64 * step,
+        worst_value: opt.worst_value,
+        reduction_percent: 100.0 * opt.reduction(),
+        per_omega_optima_value: ideal,
+        above_per_omega_percent: if ideal > 0.0 {
+            100.0 * (opt.best_value - ideal) / ideal
+        } else {
+            0.0
+        },
+        half_width,
+        worst_within: within,
+        surviving_reduction_percent: 100.0 * reduction(opt.worst_value, within),
+        by_phase,
+    })
+}
+
+/// One stage's RMS of the independent rows on the periodic phase grid, band-major (a
+/// [`BandTable`]'s values), with the grid's indices into `phases`.
+fn band_values(
+    rows: &[SweepRow],
+    omegas: &[f64],
+    phases: &[f64],
+    phase_range: f64,
+    stage: usize,
+) -> Result<(Vec<usize>, Vec<f64>)> {
+    let grid = periodic_phase_grid(phases, phase_range)?;
+    let np = phases.len();
+    let mut curve = vec![f64::NAN; omegas.len() * np];
+    for r in rows
+        .iter()
+        .filter(|r| r.direction == Direction::Independent && r.start == 0)
+    {
+        curve[r.i_omega * np + r.i_phi] = r.rms()[stage];
+    }
+    let values: Vec<f64> = (0..omegas.len())
+        .flat_map(|io| grid.iter().map(move |&ip| io * np + ip))
+        .map(|k| curve[k])
+        .collect();
+    if omegas.is_empty() || values.iter().any(|v| v.is_nan()) {
+        return Err(Error::invalid(
+            "sweep rows",
+            format!("{} Omegas", omegas.len()),
+            "every band point needs a result at every grid phase",
+        ));
+    }
+    Ok((grid, values))
+}
+
+/// Each optimal phase of `d` (per Omega) under an assembly error of `+- half_width` stage-II
+/// mesh cycles: the worst RMS within it (linear between grid phases) and the reduction that
+/// survives, against that Omega's largest RMS over phi.
+pub fn robust_optima(
+    d: &OptimalDistribution,
+    rows: &[SweepRow],
+    omegas: &[f64],
+    phases: &[f64],
+    half_width: f64,
+) -> Result<Vec<Vec<RobustOptimum>>> {
+    let (grid, values) = band_values(rows, omegas, phases, d.phase_range, d.stage)?;
+    let n = grid.len();
+    Ok(d.per_omega
+        .iter()
+        .enumerate()
+        .map(|(io, s)| {
+            let table = BandTable {
+                values: &values[io * n..(io + 1) * n],
+                phases: n,
+            };
+            s.optimal
+                .iter()
+                .map(|o| {
+                    let worst =
+                        worst_within(Objective::Max, table, d.phase_range, o.phase, half_width);
+                    RobustOptimum {
+                        phase: o.phase,
+                        rms: o.rms,
+                        half_width,
+                        worst_rms: worst,
+                        surviving_reduction_percent: 100.0 * reduction(s.max, worst),
+                        leaves_response: false,
+                    }
+                })
+                .collect()
+        })
+        .collect())
 }
 
 /// Resonance peaks of the max-over-phi curve: interior local maxima whose prominence (the drop

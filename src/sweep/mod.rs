@@ -17,8 +17,9 @@ pub use budget::{Budget, human_duration};
 pub use grid::{GridCell, Progress, run_grid};
 pub use journal::Journal;
 pub use maps::{
-    BranchDifference, DEFAULT_TOLERANCE_FRACTION, OptimalDistribution, PhaseStats,
-    branch_differences, optimal_distribution, periodic_phase_grid, resonance_peaks,
+    BandPhase, BranchDifference, DEFAULT_TOLERANCE_FRACTION, OptimalDistribution, PhaseStats,
+    band_phase, branch_differences, optimal_distribution, periodic_phase_grid, resonance_peaks,
+    robust_optima,
 };
 pub use multistart::{
     distinct_states, poincare_distance, same_steady_state, spread_initial_states,
