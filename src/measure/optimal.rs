@@ -232,7 +232,32 @@ pub fn phase_worth(phase: &[f64], rms: &[f64]) -> Option<PhaseWorth> {
 
 #[cfg(test)]
 mod tests {
-    use super::phase_worth;
+    use super::{find_optimal_phases_on, phase_worth};
+
+    /// A parabola's vertex is exact for samples of a parabola (a closed form); it is refused
+    /// across a jump and where it would drop more than the tolerance below the samples.
+    #[test]
+    fn refinement_is_exact_on_a_parabola_and_refused_across_a_jump() {
+        // y = 1 + (x - 2.3)^2 / 100 near its minimum, a bump far away to close the circle
+        let y: Vec<f64> = (0..8)
+            .map(|i| 1.0 + ((i as f64 - 2.3) * (i as f64 - 2.3)).min(9.0) / 100.0)
+            .collect();
+        let v = find_optimal_phases_on(&y, 1.0, 0.01, &[true; 8]);
+        assert_eq!(v.optimal.len(), 1);
+        let o = v.optimal[0];
+        assert!(o.refined && (o.phase - 2.3).abs() < 1e-12 && (o.rms - 1.0).abs() < 1e-12);
+        let mut joined = [true; 8];
+        joined[2] = false; // samples 2 and 3 on different responses
+        let o = find_optimal_phases_on(&y, 1.0, 0.01, &joined).optimal[0];
+        assert!(!o.refined && o.phase == 2.0 && o.rms == y[2]);
+        // a minimum beside a step: the vertex would drop 0.049 below 0.2456, tolerance 0.0045
+        let step = [
+            0.2456, 0.2460, 0.2470, 0.2480, 0.6554, 0.6560, 0.6550, 0.6540,
+        ];
+        let v = find_optimal_phases_on(&step, 0.002, 0.01, &[true; 8]);
+        let low = step.iter().copied().fold(f64::INFINITY, f64::min);
+        assert!(v.optimal.iter().all(|o| o.rms >= low - v.tolerance));
+    }
 
     #[test]
     fn worth_is_the_spread_against_the_worst_phase() {
