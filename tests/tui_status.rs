@@ -53,6 +53,7 @@ fn sweep_done(a: &mut Dash) {
         rms_u3_dot: u3,
         periodic: vec![true; n],
         cells: Vec::new(),
+        responses: Default::default(),
     };
     let generation = a.s.results.generation.sweep;
     a.report(Report::Sweep(SweepMsg::Done {

@@ -51,6 +51,7 @@ fn sweep_with_a_flat_u1(a: &mut Dash) -> PhaseSweep {
         cells: Vec::new(),
         worth_u1,
         worth_u3,
+        responses: Default::default(),
     };
     let g = a.s.results.generation.sweep;
     a.report(Report::Sweep(SweepMsg::Done {

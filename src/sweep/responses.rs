@@ -114,8 +114,8 @@ impl Response {
     }
 }
 
-/// The responses of a phase sweep and how its samples sit on them.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// The responses of a phase sweep and how its samples sit on them (the default: none found).
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
 pub struct Responses {
     /// True when two or more responses exist at some grid phase.
     pub coexisting: bool,
