@@ -273,18 +273,15 @@ fn assemble(
     }
     // groups in order of their first node (the samples come first)
     let mut ids: Vec<usize> = Vec::new();
-    let mut of_node = vec![0; m];
-    for k in 0..m {
-        let r = root(&mut group, k);
-        let id = match ids.iter().position(|&x| x == r) {
-            Some(p) => p,
-            None => {
+    let of_node: Vec<usize> = (0..m)
+        .map(|k| {
+            let r = root(&mut group, k);
+            ids.iter().position(|&x| x == r).unwrap_or_else(|| {
                 ids.push(r);
                 ids.len() - 1
-            }
-        };
-        of_node[k] = id;
-    }
+            })
+        })
+        .collect();
     let responses: Vec<Response> = (0..ids.len())
         .map(|id| {
             let nodes: Vec<usize> = (0..m).filter(|&k| of_node[k] == id).collect();
