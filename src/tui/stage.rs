@@ -4,7 +4,7 @@
 //! the functions here, so a train of n stages needs no new branch.
 
 use crate::measure::{PhaseVerdict, PhaseWorth};
-use crate::sweep::PhaseSweep;
+use crate::sweep::{PhaseSweep, Response};
 
 /// Stages of the trains the engines simulate today: the size of the dashboard's per-stage
 /// arrays in data that streams (live samples), where a `Vec` per sample would cost.
@@ -50,6 +50,18 @@ pub struct SweepCurve<'a> {
     pub rms: &'a [f64],
     pub verdict: &'a PhaseVerdict,
     pub worth: &'a PhaseWorth,
+    /// The responses the sweep found (several where they coexist or meet at jumps).
+    pub responses: &'a [Response],
+}
+
+impl SweepCurve<'_> {
+    /// Each response's own reduction [%] for stage `j` (what the phase is worth on it).
+    pub fn response_worths(&self, j: usize) -> Vec<f64> {
+        self.responses
+            .iter()
+            .map(|r| [r.worth_u1, r.worth_u3][j.min(1)].reduction_percent)
+            .collect()
+    }
 }
 
 /// The curves of a phase sweep in stage order (the library keeps one field per stage).
@@ -59,11 +71,13 @@ pub fn sweep_curves(s: &PhaseSweep) -> Vec<SweepCurve<'_>> {
             rms: &s.rms_u1_dot,
             verdict: &s.verdict_u1,
             worth: &s.worth_u1,
+            responses: &s.responses.responses,
         },
         SweepCurve {
             rms: &s.rms_u3_dot,
             verdict: &s.verdict_u3,
             worth: &s.worth_u3,
+            responses: &s.responses.responses,
         },
     ]
 }

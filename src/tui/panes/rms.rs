@@ -224,6 +224,23 @@ fn quantity_lines(
             Span::raw(format!(": {}", optimal_list(c.verdict))),
         ]);
     }
+    let each = c.response_worths(j);
+    if each.len() > 1 {
+        // the samples' spread is the jump between responses, not the phase's effect
+        let list: Vec<String> = each.iter().map(|&p| format!("-{}", percent(p))).collect();
+        first.push(Span::styled(
+            format!(" ({} responses: {})", each.len(), list.join(", ")),
+            th.dim(),
+        ));
+        if !two_lines {
+            return vec![Line::from(first)];
+        }
+        let second = format!(
+            "  the -{} between samples is the jump between responses",
+            percent(w.reduction_percent)
+        );
+        return vec![Line::from(first), Line::from(second)];
+    }
     if !two_lines {
         first.push(Span::styled(
             format!(" (-{})", percent(w.reduction_percent)),

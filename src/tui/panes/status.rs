@@ -438,27 +438,23 @@ fn worth_piece(s: &State) -> Option<Piece<'static>> {
     let w = c.worth;
     let name = stage::quantity(j);
     let cut = percent(w.reduction_percent);
-    let responses = &r.responses.responses;
-    if responses.len() > 1 {
+    let each: Vec<String> = c.response_worths(j).into_iter().map(percent).collect();
+    if each.len() > 1 {
         // the samples' spread is the jump between responses, not the phase's effect
-        let each: Vec<String> = responses
-            .iter()
-            .map(|x| percent([x.worth_u1, x.worth_u3][j.min(1)].reduction_percent))
-            .collect();
         return Some(Piece::new(
             vec![
                 Span::raw(" · "),
                 Span::styled(name.clone(), th.stage(j)),
                 Span::raw(format!(
                     " {} responses: -{} each (jump {cut})",
-                    responses.len(),
+                    each.len(),
                     each.join(", -")
                 )),
             ],
             vec![
                 Span::raw(" · "),
                 Span::styled(name, th.stage(j)),
-                Span::raw(format!(" {} resp -{}", responses.len(), each.join("/-"))),
+                Span::raw(format!(" {} resp -{}", each.len(), each.join("/-"))),
             ],
             Part::Worth,
         ));
