@@ -4,6 +4,7 @@
 use gearphase::measure::Impact;
 use gearphase::solve::exact::system::WITH_TE;
 use gearphase::solve::{Engine, ExactEngine, Propagator, RmsMethod, SimState, Simulation};
+use gearphase::stage::{PerStage, Stage};
 use gearphase::{GearTrainParams, Model, OperatingPoint, SolveSettings, steady_state};
 use serde::Deserialize;
 
@@ -26,8 +27,8 @@ fn rel(a: f64, b: f64) -> f64 {
 }
 
 /// Both stages' RMS `a` within `tol` (relative) of `b`.
-fn assert_close(a: [f64; 2], b: [f64; 2], tol: f64, what: &str) {
-    for j in 0..2 {
+fn assert_close(a: &PerStage<f64>, b: &PerStage<f64>, tol: f64, what: &str) {
+    for j in 0..a.len() {
         assert!(
             rel(a[j], b[j]) < tol,
             "{what}, stage {}: {} vs {}",
@@ -77,7 +78,7 @@ fn exact_matches_converged_rk_across_impact_regimes() {
         ),
         (
             "ratio1 transmission error 5 um",
-            model("ratio1", |p| p.te_amplitude_mm = [0.005, 0.003]),
+            model("ratio1", |p| p.te_amplitude_mm = [0.005, 0.003].into()),
             0.8,
             0.2,
             None,
@@ -86,9 +87,15 @@ fn exact_matches_converged_rk_across_impact_regimes() {
     let mut seen = Vec::new();
     for (name, m, omega, phase, impact) in cases {
         let op = OperatingPoint::new(omega, phase);
-        let rk = steady_state(&m, op, &settings(Engine::Rk, 256)).unwrap();
-        let rk2 = steady_state(&m, op, &settings(Engine::Rk, 512)).unwrap();
-        let ex = steady_state(&m, op, &settings(Engine::Exact, 512)).unwrap();
+        let rk = steady_state(&m, op, &settings(Engine::Rk, 256))
+            .unwrap()
+            .state;
+        let rk2 = steady_state(&m, op, &settings(Engine::Rk, 512))
+            .unwrap()
+            .state;
+        let ex = steady_state(&m, op, &settings(Engine::Exact, 512))
+            .unwrap()
+            .state;
         for j in 0..2 {
             let conv = rel(rk.rms[j], rk2.rms[j]);
             let diff = rel(ex.rms[j], rk2.rms[j]);
@@ -143,13 +150,15 @@ fn exact_engine_matches_independent_oracle_to_1e9() {
     let mut worst: f64 = 0.0;
     for set in oracle.sets {
         let params = GearTrainParams {
-            teeth: set.teeth.clone(),
+            teeth: PerStage::from_gears(set.teeth.clone()).unwrap(),
             ..GearTrainParams::default()
         };
         let m = Model::new(&params).unwrap();
         for p in set.points {
             let op = OperatingPoint::new(p.omega, p.phase);
-            let s = steady_state(&m, op, &SolveSettings::default()).unwrap();
+            let s = steady_state(&m, op, &SolveSettings::default())
+                .unwrap()
+                .state;
             let e = rel(s.rms[0], p.rms_u1_dot).max(rel(s.rms[1], p.rms_u3_dot));
             assert_eq!(
                 s.impact, p.impact,
@@ -178,12 +187,14 @@ fn exact_engine_matches_independent_oracle_to_1e9() {
 #[test]
 fn round_off_in_the_initial_state_stays_round_off() {
     let m = Model::new(&GearTrainParams {
-        teeth: vec![17, 41, 19, 37],
+        teeth: gearphase::stage::PerStage::from_gears(vec![17, 41, 19, 37]).unwrap(),
         ..GearTrainParams::default()
     })
     .unwrap();
     let op = OperatingPoint::new(0.5, 1.0 / 82.0);
-    let base = steady_state(&m, op, &SolveSettings::default()).unwrap();
+    let base = steady_state(&m, op, &SolveSettings::default())
+        .unwrap()
+        .state;
     for eps in [1e-15, 1e-13, 1e-11] {
         let mut y = m.static_state();
         y[0] *= 1.0 + eps;
@@ -191,7 +202,7 @@ fn round_off_in_the_initial_state_stays_round_off() {
             initial: Some(y),
             ..SolveSettings::default()
         };
-        let s = steady_state(&m, op, &settings).unwrap();
+        let s = steady_state(&m, op, &settings).unwrap().state;
         let d = rel(s.rms[0], base.rms[0]).max(rel(s.rms[1], base.rms[1]));
         assert!(d < 1e-12, "nudge {eps:e}: {d:.1e}");
     }
@@ -205,11 +216,16 @@ fn exact_rms_integrals_agree_with_uniform_samples() {
         (model("ratio1", |_| {}), 0.8),
         (model("ratio1", |p| p.torque_out_nm = 2000.0), 0.8),
         (model("ratio2", |p| p.zeta_m = 0.02), 1.6),
-        (model("ratio1", |p| p.te_amplitude_mm = [0.005, 0.0]), 0.5),
+        (
+            model("ratio1", |p| p.te_amplitude_mm = [0.005, 0.0].into()),
+            0.5,
+        ),
     ];
     for (m, omega) in cases {
         let op = OperatingPoint::new(omega, 0.0);
-        let sampled = steady_state(&m, op, &SolveSettings::default()).unwrap();
+        let sampled = steady_state(&m, op, &SolveSettings::default())
+            .unwrap()
+            .state;
         let exact = steady_state(
             &m,
             op,
@@ -218,7 +234,8 @@ fn exact_rms_integrals_agree_with_uniform_samples() {
                 ..SolveSettings::default()
             },
         )
-        .unwrap();
+        .unwrap()
+        .state;
         let fine = steady_state(
             &m,
             op,
@@ -227,7 +244,8 @@ fn exact_rms_integrals_agree_with_uniform_samples() {
                 ..SolveSettings::default()
             },
         )
-        .unwrap();
+        .unwrap()
+        .state;
         for j in 0..2 {
             let d = rel(exact.rms[j], sampled.rms[j]);
             let d_fine = rel(exact.rms[j], fine.rms[j]);
@@ -256,9 +274,11 @@ fn exact_rms_integrals_agree_with_uniform_samples() {
 #[test]
 fn grazing_contact_does_not_chatter() {
     let omega = 0.7;
-    let at = |te_mm: f64| model("ratio1", |p| p.te_amplitude_mm = [te_mm, 0.0]);
+    let at = |te_mm: f64| model("ratio1", |p| p.te_amplitude_mm = [te_mm, 0.0].into());
     let impact_at = |torque: f64| {
-        let s = steady_state(&at(torque), OperatingPoint::new(omega, 0.0), &short()).unwrap();
+        let s = steady_state(&at(torque), OperatingPoint::new(omega, 0.0), &short())
+            .unwrap()
+            .state;
         s.impact[0]
     };
     let (mut lo, mut hi) = (1e-6, 0.05);
@@ -288,7 +308,9 @@ fn grazing_contact_does_not_chatter() {
             per_cycle <= 4.0,
             "chattering: {per_cycle} crossings per cycle"
         );
-        let ex = steady_state(&m, OperatingPoint::new(omega, 0.0), &st).unwrap();
+        let ex = steady_state(&m, OperatingPoint::new(omega, 0.0), &st)
+            .unwrap()
+            .state;
         eprintln!(
             "  exact {:?} {:?} periodic {} ({:.1e})",
             ex.rms, ex.impact, ex.periodic, ex.halves_difference
@@ -302,8 +324,9 @@ fn grazing_contact_does_not_chatter() {
                 ..st.clone()
             },
         )
-        .unwrap();
-        assert_close(ex.rms, rk.rms, 1e-6, "exact vs RK");
+        .unwrap()
+        .state;
+        assert_close(&ex.rms, &rk.rms, 1e-6, "exact vs RK");
     }
 }
 
@@ -355,7 +378,7 @@ fn closed_form_sample_sums_equal_sample_by_sample() {
         (model("ratio1", |p| p.torque_out_nm = 2000.0), 0.5, 40),
         (model("ratio1", |p| p.torque_out_nm = 2000.0), 0.5, 120),
         (
-            model("ratio3", |p| p.te_amplitude_mm = [0.005, 0.003]),
+            model("ratio3", |p| p.te_amplitude_mm = [0.005, 0.003].into()),
             0.7,
             40,
         ),
@@ -368,7 +391,7 @@ fn closed_form_sample_sums_equal_sample_by_sample() {
             keep_series: true,
             ..SolveSettings::default()
         };
-        let s = steady_state(m, op, &settings).unwrap();
+        let s = steady_state(m, op, &settings).unwrap().state;
         let samples = &s.series.as_ref().unwrap().samples;
         assert_eq!(
             samples.len() as u64,
@@ -404,11 +427,11 @@ fn closed_form_sample_sums_equal_sample_by_sample() {
 /// the points of one Omega; each point's result is still the one of its own run, to the bit.
 #[test]
 fn shared_omega_parts_leave_every_point_as_it_was() {
+    use gearphase::solve::Cancel;
     use gearphase::sweep::{GridCell, run_grid};
-    use std::sync::atomic::AtomicBool;
     for m in [
         model("ratio2", |_| {}),
-        model("ratio3", |p| p.te_amplitude_mm = [0.005, 0.003]),
+        model("ratio3", |p| p.te_amplitude_mm = [0.005, 0.003].into()),
     ] {
         let settings = SolveSettings {
             transient_cycles: 60,
@@ -425,9 +448,9 @@ fn shared_omega_parts_leave_every_point_as_it_was() {
             })
             .collect();
         let none = |_: &GridCell, _: usize, _: usize| {};
-        let cells = run_grid(&m, &points, &settings, &AtomicBool::new(false), &none).unwrap();
+        let cells = run_grid(&m, &points, &settings, &Cancel::new(), &none).unwrap();
         for (cell, op) in cells.iter().zip(&points) {
-            let alone = steady_state(&m, *op, &settings).unwrap();
+            let alone = steady_state(&m, *op, &settings).unwrap().state;
             assert_eq!(cell.rms, alone.rms, "{op:?}");
         }
     }
@@ -491,17 +514,19 @@ fn a_tiny_vibration_keeps_its_rms_digits() {
         keep_series: true,
         ..settings(Engine::Exact, 512)
     };
-    let s = steady_state(&m, op, &exact).unwrap();
+    let s = steady_state(&m, op, &exact).unwrap().state;
     let series = s.series.as_ref().unwrap();
-    for (j, col) in [(0, 3), (1, 5)] {
-        let v = series.column(col);
+    for (j, stage) in [Stage::I, Stage::II].into_iter().enumerate() {
+        let v = series.mesh_velocity(stage);
         let mean = v.iter().sum::<f64>() / v.len() as f64;
         let sd = (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / v.len() as f64).sqrt();
         assert!(sd > 1e-10 && sd < 1e-8, "stage {j}: {sd:e}");
         assert!(rel(s.rms[j], sd) < 1e-6, "stage {j}: {} vs {sd}", s.rms[j]);
     }
     assert!(s.periodic, "halves differ by {:e}", s.halves_difference);
-    let rk = steady_state(&m, op, &settings(Engine::Rk, 512)).unwrap();
+    let rk = steady_state(&m, op, &settings(Engine::Rk, 512))
+        .unwrap()
+        .state;
     let closed = steady_state(
         &m,
         op,
@@ -510,7 +535,8 @@ fn a_tiny_vibration_keeps_its_rms_digits() {
             ..settings(Engine::Exact, 512)
         },
     )
-    .unwrap();
-    assert_close(s.rms, rk.rms, 1e-5, "sampled vs RK");
-    assert_close(closed.rms, s.rms, 1e-4, "integrated vs sampled");
+    .unwrap()
+    .state;
+    assert_close(&s.rms, &rk.rms, 1e-5, "sampled vs RK");
+    assert_close(&closed.rms, &s.rms, 1e-4, "integrated vs sampled");
 }

@@ -34,7 +34,7 @@ fn rk_reference_matches_independent_oracle() {
     let mut worst: f64 = 0.0;
     for set in oracle().sets {
         let params = GearTrainParams {
-            teeth: set.teeth.clone(),
+            teeth: gearphase::stage::PerStage::from_gears(set.teeth.clone()).unwrap(),
             ..GearTrainParams::default()
         };
         let model = Model::new(&params).unwrap();
@@ -47,7 +47,8 @@ fn rk_reference_matches_independent_oracle() {
                     ..SolveSettings::default()
                 },
             )
-            .unwrap();
+            .unwrap()
+            .state;
             let e1 = (s.rms[0] - p.rms_u1_dot).abs() / p.rms_u1_dot;
             let e3 = (s.rms[1] - p.rms_u3_dot).abs() / p.rms_u3_dot;
             eprintln!(

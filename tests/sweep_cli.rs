@@ -146,7 +146,7 @@ fn sweep_csv_and_json_hold_every_point_once_and_match_simulate() {
         .next()
         .unwrap()
         .to_string();
-    assert_eq!(header, gearphase::sweep::SWEEP_HEADER);
+    assert_eq!(header, gearphase::sweep::sweep_header(2));
     let table = rows(&csv);
     assert_eq!(table.len(), 9);
     let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
@@ -523,6 +523,15 @@ fn interrupted_compare_leaves_only_complete_files_and_resume_completes_it_identi
         .output()
         .unwrap();
     assert_one_error(&o, "--resume");
+    // a resume with another list of gear sets would mix two comparisons in one directory
+    let mut other = grid;
+    other[4] = "ratio2";
+    let o = Command::new(BIN)
+        .args(other)
+        .args(["--out", d.to_str().unwrap(), "--resume"])
+        .output()
+        .unwrap();
+    assert_one_error(&o, "gear sets ratio1, ratio3");
     // resume, and compare with an uninterrupted run
     let o = Command::new(BIN)
         .args(grid)

@@ -2,6 +2,7 @@
 
 use std::ffi::OsStr;
 use std::marker::PhantomData;
+use std::path::Path;
 use std::str::FromStr;
 
 use clap::builder::{PossibleValue, StringValueParser, TypedValueParser};
@@ -11,6 +12,7 @@ use strum::VariantArray;
 use gearphase::Model;
 use gearphase::params::{ContactRatioMode, GearTrainParams};
 use gearphase::solve::{Engine, OperatingPoint, RmsMethod, SolveSettings, Steady};
+use gearphase::stage::{Pair, PerStage};
 use gearphase::stiffness::{StiffnessMethod, Tvms};
 use gearphase::units::{Speed, Units};
 
@@ -59,7 +61,7 @@ pub fn parse_teeth(s: &str) -> Result<Teeth, String> {
         .map(|t| {
             let t = t.trim();
             t.parse::<u32>()
-                .map_err(|_| format!("'{t}' is not a whole number of teeth (allowed: whole numbers >= 5, as Z1,Z2,Z3,Z4)"))
+                .map_err(|_| format!("'{t}' is not a whole number of teeth (allowed: whole numbers from 5 to 10000, as Z1,Z2,Z3,Z4)"))
         })
         .collect();
     let teeth = teeth?;
@@ -69,9 +71,11 @@ pub fn parse_teeth(s: &str) -> Result<Teeth, String> {
             teeth.len()
         ));
     }
-    if let Some(z) = teeth.iter().find(|&&z| z < 5) {
+    // the same bounds as the library's (params.rs), so that both ends are usage errors
+    if let Some(z) = teeth.iter().find(|&&z| !(5..=10_000).contains(&z)) {
+        let what = if *z < 5 { "too few" } else { "too many" };
         return Err(format!(
-            "{z} teeth is too few (allowed: whole numbers >= 5)"
+            "{z} teeth is {what} (allowed: whole numbers from 5 to 10000)"
         ));
     }
     Ok(Teeth(teeth))
@@ -108,23 +112,56 @@ pub fn parse_stiffness(s: &str) -> Result<StiffnessArg, String> {
     }
 }
 
-/// One value for all four gears, or one per gear.
-fn per_gear(name: &str, v: &[f64]) -> anyhow::Result<[f64; 4]> {
-    match v {
-        [a] => Ok([*a; 4]),
-        [a, b, c, d] => Ok([*a, *b, *c, *d]),
-        _ => anyhow::bail!("invalid --{name}: give one value for all gears or four (D1,D2,D3,D4)"),
+/// `n` in words, as the messages count values.
+fn count_word(n: usize) -> String {
+    match n {
+        1 => "one".into(),
+        2 => "two".into(),
+        3 => "three".into(),
+        4 => "four".into(),
+        n => n.to_string(),
     }
 }
 
-/// One value for both stages, or one per stage.
-fn per_stage(name: &str, v: &[f64]) -> anyhow::Result<[f64; 2]> {
+/// One value for every gear, or one per gear in gear order, of a train of `stages`.
+fn per_gear(name: &str, v: &[f64], stages: usize) -> anyhow::Result<PerStage<Pair<f64>>> {
+    let gears = 2 * stages;
+    let all = match v {
+        [a] => vec![*a; gears],
+        v if v.len() == gears => v.to_vec(),
+        _ => {
+            let list: Vec<String> = (1..=gears).map(|i| format!("D{i}")).collect();
+            anyhow::bail!(
+                "invalid --{name}: give one value for all gears or {} ({})",
+                count_word(gears),
+                list.join(",")
+            )
+        }
+    };
+    Ok(PerStage::from_gears(all)?)
+}
+
+/// One value for every stage, or one per stage, of a train of `stages`.
+fn per_stage(name: &str, v: &[f64], stages: usize) -> anyhow::Result<PerStage<f64>> {
     match v {
-        [a] => Ok([*a, *a]),
-        [a, b] => Ok([*a, *b]),
-        _ => anyhow::bail!(
-            "invalid --{name}: give one value for both stages or two values (stage I,stage II)"
-        ),
+        [a] => Ok(PerStage::splat(stages, *a)),
+        v if v.len() == stages => Ok(PerStage::try_from(v.to_vec())?),
+        _ => {
+            let all = if stages == 2 {
+                "both stages".to_string()
+            } else {
+                format!("all {stages} stages")
+            };
+            let list: Vec<String> = PerStage::splat(stages, ())
+                .stages()
+                .map(|s| format!("stage {s}"))
+                .collect();
+            anyhow::bail!(
+                "invalid --{name}: give one value for {all} or {} values ({})",
+                count_word(stages),
+                list.join(",")
+            )
+        }
     }
 }
 
@@ -213,13 +250,24 @@ pub struct ParamArgs {
 }
 
 impl ParamArgs {
+    /// The preset's file, when `--preset` names one (not a built-in preset).
+    pub fn preset_file(&self) -> Vec<(&'static str, &Path)> {
+        let p = Path::new(&self.preset);
+        if p.is_file() {
+            vec![("--preset", p)]
+        } else {
+            Vec::new()
+        }
+    }
+
     /// The preset with every given flag applied, validated.
     pub fn params(&self) -> anyhow::Result<GearTrainParams> {
         let mut p = GearTrainParams::load(&self.preset)?;
         if let Some(t) = &self.teeth {
-            p.teeth = t.0.clone();
+            p.teeth = PerStage::from_gears(t.0.clone())?;
             p.name = "custom".into();
         }
+        let stages = p.stages();
         macro_rules! set {
             ($field:ident, $target:ident) => {
                 if let Some(v) = self.$field {
@@ -247,30 +295,38 @@ impl ParamArgs {
             p.shaft_stiffness = Some(ks);
         }
         if let Some(b) = &self.backlash_mm {
-            p.backlash_mm = per_stage("backlash-mm", &b.0)?;
+            p.backlash_mm = per_stage("backlash-mm", &b.0, stages)?;
         }
         match self.stiffness {
             Some(StiffnessArg::Method(m)) => {
                 p.stiffness = m;
                 p.kt = None;
             }
-            Some(StiffnessArg::Value(v)) => p.kt = Some([v, v]),
+            Some(StiffnessArg::Value(v)) => p.kt = Some(PerStage::splat(stages, v)),
             None => {}
         }
         if let Some(kt) = &self.kt {
-            p.kt = Some(per_stage("kt", &kt.0)?);
+            p.kt = Some(per_stage("kt", &kt.0, stages)?);
         }
         if let Some(d) = &self.bore_mm {
-            p.bore_mm = Some(per_gear("bore-mm", &d.0)?);
+            p.bore_mm = Some(per_gear("bore-mm", &d.0, stages)?);
         }
         if let Some(e) = &self.te_amplitude_mm {
-            p.te_amplitude_mm = per_stage("te-amplitude-mm", &e.0)?;
+            p.te_amplitude_mm = per_stage("te-amplitude-mm", &e.0, stages)?;
         }
         if let Some(i) = &self.inertia {
-            let arr: [f64; 4] = i.0.as_slice().try_into().map_err(|_| {
-                anyhow::anyhow!("invalid --inertia: give four values I1,I2,I3,I4 [kg m^2]")
-            })?;
-            p.inertia = Some(arr);
+            let gears = PerStage::from_gears(i.0.clone())
+                .ok()
+                .filter(|g| g.len() == stages)
+                .ok_or_else(|| {
+                    let list: Vec<String> = (1..=2 * stages).map(|k| format!("I{k}")).collect();
+                    anyhow::anyhow!(
+                        "invalid --inertia: give {} values {} [kg m^2]",
+                        count_word(2 * stages),
+                        list.join(",")
+                    )
+                })?;
+            p.inertia = Some(gears);
         }
         p.validate()?;
         Ok(p)

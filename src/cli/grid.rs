@@ -3,9 +3,7 @@
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 use std::sync::Mutex;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use anyhow::Context;
@@ -13,6 +11,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use gearphase::io::Destination;
+use gearphase::solve::Cancel;
 use gearphase::sweep::{
     Axis, Budget, Journal, Mode, SweepPlan, SweepRow, human_duration, run_sweep,
 };
@@ -159,17 +158,10 @@ pub fn check_writable_file(file: &Path) -> anyhow::Result<()> {
     check_writable_dir(&dir).with_context(|| format!("cannot write {}", file.display()))
 }
 
-/// Ctrl-C (SIGINT), SIGTERM and SIGHUP set the returned flag; a second one ends the process
-/// at once (the journal keeps every finished row either way).
-pub fn interrupt_flag() -> anyhow::Result<Arc<AtomicBool>> {
-    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
-    let flag = Arc::new(AtomicBool::new(false));
-    for sig in [SIGINT, SIGTERM, SIGHUP] {
-        // order matters: the conditional shutdown sees the flag before this signal sets it
-        signal_hook::flag::register_conditional_shutdown(sig, 130, Arc::clone(&flag))?;
-        signal_hook::flag::register(sig, Arc::clone(&flag))?;
-    }
-    Ok(flag)
+/// Ctrl-C (SIGINT), SIGTERM and SIGHUP cancel the returned token; a second one ends the
+/// process at once (the journal keeps every finished row either way). See [`super::signals`].
+pub fn interrupt_flag() -> anyhow::Result<Cancel> {
+    Ok(Cancel::from(super::signals::interrupt_flag()))
 }
 
 /// A progress bar with ETA on stderr, hidden when stderr is not a terminal.
@@ -291,7 +283,7 @@ pub fn run_with_progress(
     plan: &SweepPlan,
     settings: &SolveSettings,
     resume: Vec<SweepRow>,
-    cancel: &AtomicBool,
+    cancel: &Cancel,
     label: &str,
     journal: Option<&Journal>,
 ) -> Result<Vec<SweepRow>, Unfinished> {
@@ -302,7 +294,7 @@ pub fn run_with_progress(
         if let Some(j) = journal
             && !j.append(rows)
         {
-            cancel.store(true, Ordering::Relaxed);
+            cancel.cancel();
         }
         finished
             .lock()
@@ -336,21 +328,18 @@ pub fn run_with_progress(
 /// One line on what the phase is worth over the band: the largest reduction, where, with its
 /// best and worst phases, and the mean over Omega.
 pub fn worth_line(d: &gearphase::sweep::OptimalDistribution) -> Option<String> {
-    let top = d
-        .per_omega
-        .iter()
-        .max_by(|a, b| a.reduction.total_cmp(&b.reduction))?;
-    let mean = d.per_omega.iter().map(|s| s.reduction).sum::<f64>() / d.per_omega.len() as f64;
+    let f = gearphase::sweep::Findings::of(d, &[])?;
+    let top = &f.most.worth;
     Some(format!(
-        "worth of the phase for RMS {}: the best phase lowers it by up to {:.1} % (at Omega {}: \
+        "worth of the phase for RMS u{}': the best phase lowers it by up to {:.1} % (at Omega {}: \
          best phi {:.6}, worst phi {:.6}, RMS {} against {}), {:.1} % on average over Omega",
-        ["u1'", "u3'"][d.stage],
-        100.0 * top.reduction,
-        top.omega,
+        d.stage.mesh_coordinate(),
+        100.0 * top.reduction(),
+        f.most.omega,
         top.best_phase,
         top.worst_phase,
-        super::sig(top.min),
-        super::sig(top.max),
-        100.0 * mean
+        super::sig(top.rms_min),
+        super::sig(top.rms_max),
+        100.0 * f.mean_reduction
     ))
 }

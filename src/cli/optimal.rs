@@ -10,7 +10,7 @@ use serde::Serialize;
 use gearphase::Model;
 use gearphase::design::objective::{DEFAULT_PHASE_TOLERANCE, Objective, PhaseTolerance};
 use gearphase::design::{Assembly, assembly};
-use gearphase::measure::verdict_summary;
+use gearphase::stage::{Pair, PerStage, Stage, gear_order};
 use gearphase::sweep::{
     BandPhase, DEFAULT_TOLERANCE_FRACTION, Direction, Mode, OptimalDistribution, PhaseStats,
     RobustOptimum, band_phase, optimal_distribution, robust_optima,
@@ -64,20 +64,21 @@ pub const OPTIMAL_HEADER: &str = "omega_nd,optimal_count,optimal_phases_cycles,n
 pub fn write_distribution(w: &mut dyn Write, d: &OptimalDistribution) -> std::io::Result<()> {
     writeln!(w, "{OPTIMAL_HEADER}")?;
     for s in &d.per_omega {
-        let phases: Vec<String> = s.optimal.iter().map(|o| o.phase.to_string()).collect();
+        let v = &s.worth;
+        let phases: Vec<String> = v.optimal.iter().map(|o| o.phase.to_string()).collect();
         writeln!(
             w,
             "{},{},{},{},{},{},{},{},{},{},{},{}",
             s.omega,
-            s.count,
+            v.optimal.len(),
             phases.join(";"),
-            s.no_effect,
-            s.max,
-            s.min,
-            s.mean,
-            s.best_phase,
-            s.worst_phase,
-            100.0 * s.reduction,
+            v.no_effect,
+            v.rms_max,
+            v.rms_min,
+            v.rms_mean,
+            v.best_phase,
+            v.worst_phase,
+            100.0 * v.reduction(),
             s.not_settled,
             s.not_periodic
         )?;
@@ -100,7 +101,8 @@ fn unjudged(s: &PhaseStats) -> String {
 #[derive(Serialize)]
 struct Output<'a> {
     gear_set: &'a str,
-    teeth: [u32; 4],
+    #[serde(with = "gear_order")]
+    teeth: PerStage<Pair<u32>>,
     #[serde(flatten)]
     distribution: &'a OptimalDistribution,
     /// Per Omega, each optimal phase under the assembly error and as an angle of gear 3.
@@ -113,6 +115,10 @@ struct Output<'a> {
 }
 
 pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
+    super::files::check_outputs(
+        &a.params.preset_file(),
+        &super::files::given(&[("--csv", &a.csv)]),
+    )?;
     if !(a.tolerance.is_finite() && a.tolerance >= 0.0) {
         anyhow::bail!(
             "invalid --tolerance {}: must be a finite fraction >= 0",
@@ -161,7 +167,7 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
         &plan.phases,
         range,
         Direction::Independent,
-        a.stage as usize - 1,
+        Stage::numbered(a.stage as usize).expect("--stage is 1 or 2"),
         a.tolerance,
     )?;
     let robust = robust_optima(&d, &rows, &plan.omegas, &plan.phases, half_width)?;
@@ -188,7 +194,7 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
     if a.json {
         return print_json(&Output {
             gear_set: &params.name,
-            teeth: model.teeth,
+            teeth: model.teeth.clone(),
             distribution: &d,
             phase_tol_cycles: half_width,
             robust: &robust,
@@ -196,7 +202,8 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
                 .per_omega
                 .iter()
                 .map(|s| {
-                    s.optimal
+                    s.worth
+                        .optimal
                         .iter()
                         .map(|o| assembly(&model.phasing, o.phase))
                         .collect()
@@ -206,14 +213,10 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
             band_assembly,
         });
     }
-    let z = model.teeth;
-    let sig = ["u1'", "u3'"][d.stage];
+    let sig = d.stage.mesh_key("", "'");
     outln!(
-        "optimal phases of RMS {sig}  z = {}/{}/{}/{}  {} phases over [0, {range:.6})  tolerance {} of the mean",
-        z[0],
-        z[1],
-        z[2],
-        z[3],
+        "optimal phases of RMS {sig}  z = {}  {} phases over [0, {range:.6})  tolerance {} of the mean",
+        super::teeth_text(&model.teeth),
         d.phase_points,
         a.tolerance
     );
@@ -229,6 +232,7 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
         "worst phi"
     );
     for (s, robust) in d.per_omega.iter().zip(&robust) {
+        let v = &s.worth;
         // the reduction the deepest optimum keeps within the assembly error
         let kept = robust
             .iter()
@@ -239,10 +243,10 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
         } else {
             "-".to_string()
         };
-        let list = if s.no_effect {
+        let list = if v.no_effect {
             "(phase has no effect)".to_string()
         } else {
-            s.optimal
+            v.optimal
                 .iter()
                 .map(|o| format!("{:.4}", o.phase))
                 .collect::<Vec<_>>()
@@ -251,13 +255,13 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
         outln!(
             "{:>8.4} {:>5} {:>10.5} {:>10.5} {:>8.1}% {:>9} {:>9.5} {:>9.5}  {list}{}",
             s.omega,
-            s.count,
-            s.max,
-            s.min,
-            100.0 * s.reduction,
+            v.optimal.len(),
+            v.rms_max,
+            v.rms_min,
+            100.0 * v.reduction(),
             kept,
-            s.best_phase,
-            s.worst_phase,
+            v.best_phase,
+            v.worst_phase,
             unjudged(s)
         );
     }
@@ -272,7 +276,9 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
     if let (Some(b), Some(asm)) = (&band, &band_assembly) {
         band_lines(b, asm, a.phase_tol);
     }
-    if let Some(line) = verdict_summary(rows.iter().map(|r| r.verdict)) {
+    if let Some(line) = super::verdict_counts_text(&gearphase::measure::VerdictCounts::of(
+        rows.iter().map(|r| r.verdict),
+    )) {
         outln!("verdict {line}; such Omegas are marked");
     }
     match d.critical_omega {

@@ -3,8 +3,6 @@
 //! what survives an assembly error, and whether the best phase reaches other responses from
 //! other starts.
 
-use std::sync::atomic::{AtomicBool, Ordering};
-
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -15,17 +13,17 @@ use super::objective::{
 use crate::error::{Error, Result};
 use crate::measure::{SteadyState, Verdict};
 use crate::model::Model;
-use crate::orbit::steady_state_with;
-use crate::solve::cancel::watching;
-use crate::solve::{OperatingPoint, SolveSettings};
+use crate::solve::{Cancel, OperatingPoint, SolveSettings};
+use crate::stage::Stage;
+use crate::steady::steady_state;
 use crate::sweep::{Distinctness, GridCell, distinct_states, run_grid, spread_initial_states};
 
 /// How every set of a search is evaluated.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EvalRules {
     pub objective: Objective,
-    /// The response judged: 0 for `u1'` (stage I, the paper's), 1 for `u3'`.
-    pub stage: usize,
+    /// The stage whose response is judged: stage I's `u1'` (the paper's) or stage II's `u3'`.
+    pub stage: Stage,
     /// Phases over the complete phasing range `[0, g/z2)`.
     pub phase_points: usize,
     pub phase_tolerance: PhaseTolerance,
@@ -129,7 +127,7 @@ pub fn evaluate(
     model: &Model,
     omegas: &[f64],
     rules: &EvalRules,
-    cancel: &AtomicBool,
+    cancel: &Cancel,
 ) -> Result<SetEvaluation> {
     let phases = model.phasing.grid(rules.phase_points);
     let cells = run_grid(
@@ -148,7 +146,7 @@ pub fn evaluate_cells(
     omegas: &[f64],
     rules: &EvalRules,
     cells: &[GridCell],
-    cancel: &AtomicBool,
+    cancel: &Cancel,
 ) -> Result<SetEvaluation> {
     let np = rules.phase_points;
     let rms: [Vec<f64>; 2] = [0, 1].map(|j| cells.iter().map(|c| c.rms[j]).collect());
@@ -156,7 +154,7 @@ pub fn evaluate_cells(
         values: &rms[j],
         phases: np,
     };
-    let judged = table(rules.stage);
+    let judged = table(rules.stage.index());
     let by_phase = objective_by_phase(rules.objective, judged);
     let optimum = band_optimum(&by_phase);
     let range = model.phasing.phase_range();
@@ -183,7 +181,7 @@ pub fn evaluate_cells(
                 at_best: [0, 1].map(|j| row(j)[optimum.best]),
                 worse_at_best: worse
                     .as_ref()
-                    .map_or(row(rules.stage)[optimum.best], |w| w[io]),
+                    .map_or(row(rules.stage.index())[optimum.best], |w| w[io]),
             }
         })
         .collect();
@@ -222,7 +220,7 @@ fn coexisting_at(
     judged: BandTable,
     best: usize,
     rules: &EvalRules,
-    cancel: &AtomicBool,
+    cancel: &Cancel,
 ) -> Result<(Coexisting, Option<Vec<f64>>)> {
     let starts = rules.initial_states;
     if starts <= 1 {
@@ -244,7 +242,7 @@ fn coexisting_at(
     let states: Vec<Result<SteadyState>> = runs
         .par_iter()
         .map(|&(io, y0)| {
-            if cancel.load(Ordering::Relaxed) {
+            if cancel.is_cancelled() {
                 return Err(Error::Cancelled);
             }
             let settings = SolveSettings {
@@ -252,7 +250,9 @@ fn coexisting_at(
                 ..rules.settings.clone()
             };
             let op = OperatingPoint::new(omegas[io], phase);
-            watching(cancel, || steady_state_with(model, op, &settings)).map(|o| o.state)
+            cancel
+                .watch(|| steady_state(model, op, &settings))
+                .map(|o| o.state)
         })
         .collect();
     let mut per_point: Vec<Vec<SteadyState>> = vec![Vec::new(); omegas.len()];
@@ -315,7 +315,7 @@ impl FirstRow {
         model: &Model,
         omegas: &[f64],
         rules: &EvalRules,
-        cancel: &AtomicBool,
+        cancel: &Cancel,
     ) -> Result<FirstRow> {
         let band_point = screening_order(model, omegas)[0];
         let cells = band_row(model, omegas, band_point, rules, cancel)?;
@@ -341,7 +341,7 @@ fn band_row(
     omegas: &[f64],
     io: usize,
     rules: &EvalRules,
-    cancel: &AtomicBool,
+    cancel: &Cancel,
 ) -> Result<Vec<GridCell>> {
     let phases = model.phasing.grid(rules.phase_points);
     run_grid(
@@ -366,7 +366,7 @@ pub fn evaluate_screened(
     ranked: &dyn Fn(f64) -> f64,
     threshold: f64,
     first: Option<FirstRow>,
-    cancel: &AtomicBool,
+    cancel: &Cancel,
 ) -> Result<Screening> {
     let np = rules.phase_points;
     let mut rows: Vec<Option<Vec<GridCell>>> = vec![None; omegas.len()];

@@ -1,6 +1,7 @@
 //! Why a periodic orbit was not found: each failure says what was met and where.
 
-use crate::error::Error;
+use crate::error::{Error, Hint};
+use crate::stage::Stage;
 
 /// The typed failure of [`super::shoot`].
 #[derive(Debug, thiserror::Error)]
@@ -11,8 +12,7 @@ pub enum OrbitError {
     /// Newton stopped without reaching the tolerance.
     #[error(
         "Newton did not converge: scaled residual {residual:.3e} after {iterations} iterations \
-         (tolerance {tolerance:.1e}); {reason}; try --from march with a longer \
-         --transient-cycles, or another --period-multiple"
+         ({reason})"
     )]
     NotConverged {
         iterations: u32,
@@ -24,12 +24,13 @@ pub enum OrbitError {
     },
     /// The orbit crosses a backlash boundary tangentially: the period map is not smooth there.
     #[error(
-        "the orbit grazes the backlash boundary of stage {stage} at mesh cycle {cycles:.6} \
+        "the orbit grazes the backlash boundary of stage {} at mesh cycle {cycles:.6} \
          (relative velocity {relative_velocity:.2e}, tangential below {tolerance:.0e}): \
-         its monodromy and Floquet multipliers are one-sided there; move Omega or the phase"
+         its monodromy and Floquet multipliers are one-sided there; move Omega or the phase",
+        .stage.number()
     )]
     Grazing {
-        stage: usize,
+        stage: Stage,
         cycles: f64,
         relative_velocity: f64,
         tolerance: f64,
@@ -41,6 +42,17 @@ pub enum OrbitError {
         #[source]
         source: Error,
     },
+}
+
+impl OrbitError {
+    /// The settings that might find the orbit: a start nearer to it, or another period.
+    pub fn hints(&self) -> Vec<Hint> {
+        match self {
+            OrbitError::Invalid(e) | OrbitError::Diverged { source: e, .. } => e.hints().to_vec(),
+            OrbitError::NotConverged { .. } => vec![Hint::MarchedStart, Hint::PeriodMultiple],
+            OrbitError::Grazing { .. } => Vec::new(),
+        }
+    }
 }
 
 impl From<Error> for OrbitError {

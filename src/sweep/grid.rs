@@ -1,17 +1,17 @@
 //! The grid runner: independent steady states over a list of operating points, in parallel,
-//! with a cancellation flag and a progress callback (shared by the CLI, sweeps and dashboard).
+//! with a cancellation token and a progress callback (shared by the CLI, sweeps and dashboard).
 
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::measure::{Impact, SteadyState, Verdict, steady_verdict};
 use crate::model::Model;
-use crate::orbit::{SteadyPath, steady_state_with_in};
-use crate::solve::cancel::watching;
-use crate::solve::{Engine, OmegaCache, OperatingPoint, SolveSettings, rk};
+use crate::solve::{Batch, Cancel, Engine, OperatingPoint, SolveSettings, rk};
+use crate::stage::PerStage;
+use crate::steady::SteadyPath;
 
 /// The result at one grid point (without the time series).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -20,8 +20,9 @@ pub struct GridCell {
     pub index: usize,
     pub omega: f64,
     pub phase: f64,
-    pub rms: [f64; 2],
-    pub impact: [Impact; 2],
+    /// RMS of each stage's mesh velocity.
+    pub rms: PerStage<f64>,
+    pub impact: PerStage<Impact>,
     pub periodic: bool,
     /// Whether the steady-state verdict is `periodic` (docs/verdict.md): false for
     /// quasi-periodic, chaotic or unsettled responses, which can pass the halves test.
@@ -40,8 +41,8 @@ impl GridCell {
             index,
             omega: s.omega,
             phase: s.phase,
-            rms: s.rms,
-            impact: s.impact,
+            rms: s.rms.clone(),
+            impact: s.impact.clone(),
             periodic: s.periodic,
             settled: v.is_periodic(),
             verdict: v.verdict,
@@ -63,28 +64,28 @@ impl<F: Fn(&GridCell, usize, usize) + Sync> Progress for F {
 }
 
 /// Steady states at every point of `points`, in parallel. Returns the cells in input order, or
-/// [`Error::Cancelled`] as soon as `cancel` is set (cells still running stop within a few
-/// thousand substeps, [`watching`]; no new ones start), or the first simulation error.
+/// [`Error::Cancelled`] as soon as `cancel` is cancelled (cells still running stop within a few
+/// thousand substeps, [`Cancel::watch`]; no new ones start), or the first simulation error.
+/// The cells share one [`Batch`]: the exact engine's parts are built once per Omega.
 pub fn run_grid(
     model: &Model,
     points: &[OperatingPoint],
     settings: &SolveSettings,
-    cancel: &AtomicBool,
+    cancel: &Cancel,
     progress: &dyn Progress,
 ) -> Result<Vec<GridCell>> {
-    let cache = OmegaCache::default();
-    let cells = run_grid_states(model, points, settings, &cache, cancel, progress)?;
+    let batch = Batch::new(model);
+    let cells = run_grid_states(&batch, points, settings, cancel, progress)?;
     Ok(cells.into_iter().map(|(c, _)| c).collect())
 }
 
 /// [`run_grid`] keeping each point's steady state (its final state and Poincare section start
-/// a continuation), with the exact engine's Omega-only parts in `cache`.
+/// a continuation), on the shared parts of `batch`.
 pub(crate) fn run_grid_states(
-    model: &Model,
+    batch: &Batch,
     points: &[OperatingPoint],
     settings: &SolveSettings,
-    cache: &OmegaCache,
-    cancel: &AtomicBool,
+    cancel: &Cancel,
     progress: &dyn Progress,
 ) -> Result<Vec<(GridCell, SteadyState)>> {
     for p in points {
@@ -95,7 +96,7 @@ pub(crate) fn run_grid_states(
         && let Some(slowest) = points.iter().map(|p| p.omega).min_by(f64::total_cmp)
     {
         // refused before any work (each solve would refuse it too)
-        rk::check_step(model, slowest, settings.steps_per_cycle)?;
+        rk::check_step(batch.model(), slowest, settings.steps_per_cycle)?;
     }
     let mut settings = settings.clone();
     settings.keep_series = false;
@@ -105,13 +106,9 @@ pub(crate) fn run_grid_states(
         .par_iter()
         .enumerate()
         .map(|(i, op)| {
-            if cancel.load(Ordering::Relaxed) {
-                return Err(Error::Cancelled);
-            }
+            cancel.check()?;
             // the engine stops within the cell too (a small Omega can take hours)
-            let s = watching(cancel, || {
-                steady_state_with_in(model, *op, &settings, Some(cache))
-            })?;
+            let s = cancel.watch(|| batch.steady_state(*op, &settings))?;
             let cell = GridCell::from_state(i, &s.state, s.path);
             let d = done.fetch_add(1, Ordering::Relaxed) + 1;
             progress.cell_done(&cell, d, total);

@@ -1,15 +1,14 @@
 //! RMS versus phase at one Omega over the complete phasing range, and its optimal phases.
 
-use std::sync::atomic::AtomicBool;
-
 use serde::Serialize;
 
 use super::grid::{GridCell, Progress, run_grid_states};
 use super::responses::{Responses, find_responses};
 use crate::error::Result;
-use crate::measure::{PhaseVerdict, PhaseWorth, find_optimal_phases_on, phase_worth};
+use crate::measure::PhaseWorth;
 use crate::model::Model;
-use crate::solve::{OmegaCache, OperatingPoint, SolveSettings};
+use crate::solve::{Batch, Cancel, OperatingPoint, SolveSettings};
+use crate::stage::PerStage;
 
 /// A phase sweep: `points` phases `i g/z2 / points` (periodic, endpoint excluded).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -17,17 +16,13 @@ pub struct PhaseSweep {
     pub omega: f64,
     pub phase_range: f64,
     pub phase: Vec<f64>,
-    pub rms_u1_dot: Vec<f64>,
-    pub rms_u3_dot: Vec<f64>,
+    /// Each stage's RMS mesh velocity over the phases.
+    pub rms: PerStage<Vec<f64>>,
     pub periodic: Vec<bool>,
     pub cells: Vec<GridCell>,
-    /// Verdicts on `u1'` and `u3'`.
-    pub verdict_u1: PhaseVerdict,
-    pub verdict_u3: PhaseVerdict,
-    /// What the phase is worth for `u1'` and `u3'`: best and worst grid phase, min, max and
-    /// the reduction (over the samples, whichever response each is on).
-    pub worth_u1: PhaseWorth,
-    pub worth_u3: PhaseWorth,
+    /// What the phase is worth for each stage: best and worst grid phase, extremes, the
+    /// reduction (over the samples, whichever response each is on) and the optimal phases.
+    pub worth: PerStage<PhaseWorth>,
     /// The responses the samples lie on, each continued in phi where it exists, and whether
     /// several coexist (docs/model.md section 7.2).
     pub responses: Responses,
@@ -44,7 +39,7 @@ pub fn phase_sweep(
     points: usize,
     tolerance_fraction: f64,
     settings: &SolveSettings,
-    cancel: &AtomicBool,
+    cancel: &Cancel,
     progress: &dyn Progress,
 ) -> Result<PhaseSweep> {
     if points < 3 {
@@ -66,23 +61,22 @@ pub fn phase_sweep(
         .iter()
         .map(|&p| OperatingPoint::new(omega, p))
         .collect();
-    let cache = OmegaCache::default();
-    let solved = run_grid_states(model, &ops, settings, &cache, cancel, progress)?;
+    let batch = Batch::new(model);
+    let solved = run_grid_states(&batch, &ops, settings, cancel, progress)?;
     let (cells, states): (Vec<GridCell>, Vec<_>) = solved.into_iter().unzip();
     let mut settings = settings.clone();
     settings.keep_series = false;
     let responses = find_responses(
-        model,
+        &batch,
         omega,
         &phases,
         states,
         &settings,
         tolerance_fraction,
-        &cache,
         cancel,
     )?;
     Ok(sweep_from_cells(
-        model.phasing.phase_range(),
+        model,
         omega,
         phases,
         cells,
@@ -93,29 +87,25 @@ pub fn phase_sweep(
 
 /// Assemble a [`PhaseSweep`] from finished cells (in phase order) and their responses.
 fn sweep_from_cells(
-    phase_range: f64,
+    model: &Model,
     omega: f64,
     phase: Vec<f64>,
     cells: Vec<GridCell>,
     tol: f64,
     responses: Responses,
 ) -> PhaseSweep {
-    let n = phase.len();
-    let step = phase_range / n as f64;
-    let rms_u1_dot: Vec<f64> = cells.iter().map(|c| c.rms[0]).collect();
-    let rms_u3_dot: Vec<f64> = cells.iter().map(|c| c.rms[1]).collect();
+    let phase_range = model.phasing.phase_range();
+    let rms = model
+        .teeth
+        .map_stages(|stage, _| cells.iter().map(|c| c.rms[stage]).collect::<Vec<f64>>());
     let joined = &responses.joined;
     PhaseSweep {
         omega,
         phase_range,
         periodic: cells.iter().map(|c| c.periodic).collect(),
-        worth_u1: phase_worth(&phase, &rms_u1_dot).unwrap_or_default(),
-        worth_u3: phase_worth(&phase, &rms_u3_dot).unwrap_or_default(),
-        verdict_u1: find_optimal_phases_on(&rms_u1_dot, step, tol, joined),
-        verdict_u3: find_optimal_phases_on(&rms_u3_dot, step, tol, joined),
+        worth: rms.map(|curve| PhaseWorth::of_curve_on(&phase, curve, phase_range, tol, joined)),
         phase,
-        rms_u1_dot,
-        rms_u3_dot,
+        rms,
         cells,
         responses,
     }

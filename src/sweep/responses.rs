@@ -4,20 +4,15 @@
 //! continuation from each reaches the other. A step that continuation crosses from one side
 //! only, or from neither, is a jump between responses.
 
-use std::sync::atomic::{AtomicBool, Ordering};
-
 use rayon::prelude::*;
 use serde::Serialize;
 
 use super::multistart::same_steady_state;
 use super::plan::Distinctness;
 use crate::design::objective::{BandTable, Objective, reduction, worst_within};
-use crate::error::{Error, Result};
-use crate::measure::{OptimalPhase, PhaseWorth, SteadyState, optimal_with_tolerance, phase_worth};
-use crate::model::Model;
-use crate::orbit::steady_state_with_in;
-use crate::solve::cancel::watching;
-use crate::solve::{OmegaCache, OperatingPoint, SolveSettings};
+use crate::error::Result;
+use crate::measure::{OptimalPhase, PhaseWorth, SteadyState, optimal_with_tolerance};
+use crate::solve::{Batch, Cancel, OperatingPoint, SolveSettings};
 
 /// At most this many distinct states per grid phase are continued: a bound on the work where a
 /// sweep finds ever more states (each costs two solves).
@@ -65,6 +60,15 @@ pub struct RobustOptimum {
 }
 
 impl Response {
+    /// What the phase is worth on this response for `stage` (0: `u1'`, else `u3'`).
+    pub fn worth(&self, stage: usize) -> &PhaseWorth {
+        if stage == 0 {
+            &self.worth_u1
+        } else {
+            &self.worth_u3
+        }
+    }
+
     /// Each optimal phase of `stage` (0: `u1'`, 1: `u3'`) under an assembly error of
     /// `+- half_width`; `samples` is the sweep's curve of that stage (the values taken where the
     /// window leaves the response) and `range` the phasing range.
@@ -186,14 +190,13 @@ impl Graph {
 /// in phi both ways and group every state found into responses.
 #[allow(clippy::too_many_arguments)]
 pub fn find_responses(
-    model: &Model,
+    batch: &Batch,
     omega: f64,
     phases: &[f64],
     samples: Vec<SteadyState>,
     settings: &SolveSettings,
     tolerance_fraction: f64,
-    cache: &OmegaCache,
-    cancel: &AtomicBool,
+    cancel: &Cancel,
 ) -> Result<Responses> {
     let n = phases.len();
     let tol = Distinctness::default();
@@ -221,14 +224,11 @@ pub fn find_responses(
         let solved: Vec<SteadyState> = todo
             .par_iter()
             .map(|&(k, d)| {
-                if cancel.load(Ordering::Relaxed) {
-                    return Err(Error::Cancelled);
-                }
+                cancel.check()?;
                 let mut s = settings.clone();
                 s.initial = Some(g.states[k].final_state);
                 let op = OperatingPoint::new(omega, phases[g.neighbour(g.at[k], d)]);
-                watching(cancel, || steady_state_with_in(model, op, &s, Some(cache)))
-                    .map(|o| o.state)
+                cancel.watch(|| batch.steady_state(op, &s)).map(|o| o.state)
             })
             .collect::<Result<_>>()?;
         solves += todo.len();
@@ -354,12 +354,17 @@ fn response(g: &Graph, phases: &[f64], nodes: &[usize], tolerance_fraction: f64)
             })
             .collect::<Vec<_>>()
     };
+    // the grid values on this response; its optimal phases are the arc's own
+    let worth = |y: &[f64]| PhaseWorth {
+        optimal: optimal(y),
+        ..PhaseWorth::of_curve(&phase, y, range, tolerance_fraction)
+    };
     Response {
         phi_from: phase[0],
         phi_to: phase[phase.len() - 1],
         full_range,
-        worth_u1: phase_worth(&phase, &r1).unwrap_or_default(),
-        worth_u3: phase_worth(&phase, &r3).unwrap_or_default(),
+        worth_u1: worth(&r1),
+        worth_u3: worth(&r3),
         optimal_u1: optimal(&r1),
         optimal_u3: optimal(&r3),
         phase,
@@ -381,7 +386,7 @@ fn optimal_on_arc(
     let mean = y.iter().sum::<f64>() / y.len().max(1) as f64;
     let tolerance = tolerance_fraction * mean;
     if closed {
-        return optimal_with_tolerance(y, step, tolerance, &vec![true; y.len()], mean).optimal;
+        return optimal_with_tolerance(y, step, tolerance, &vec![true; y.len()]).1;
     }
     let wall = y.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let mut padded = y.to_vec();
@@ -390,8 +395,8 @@ fn optimal_on_arc(
     let last = padded.len() - 1;
     joined[last - 1] = false;
     joined[last] = false;
-    optimal_with_tolerance(&padded, step, tolerance, &joined, mean)
-        .optimal
+    optimal_with_tolerance(&padded, step, tolerance, &joined)
+        .1
         .into_iter()
         .filter(|o| o.index < y.len())
         .collect()

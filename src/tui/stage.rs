@@ -3,7 +3,7 @@
 //! Everything per stage in the dashboard's state is a container indexed by stage, read through
 //! the functions here, so a train of n stages needs no new branch.
 
-use crate::measure::{PhaseVerdict, PhaseWorth};
+use crate::measure::PhaseWorth;
 use crate::sweep::{PhaseSweep, Response};
 
 /// Stages of the trains the engines simulate today: the size of the dashboard's per-stage
@@ -12,11 +12,6 @@ pub const STAGES: usize = 2;
 
 /// Roman numerals of the stages the dashboard can name.
 const ROMAN: [&str; 4] = ["I", "II", "III", "IV"];
-
-/// The number of stages of a train with `gears` gears.
-pub fn count(gears: usize) -> usize {
-    gears / 2
-}
 
 /// `I`, `II`, ...: how the screen names stage `j`.
 pub fn roman(j: usize) -> &'static str {
@@ -44,11 +39,11 @@ pub fn state_index(j: usize, dof: usize) -> (usize, usize) {
     (2 * j, dof + 2 * j)
 }
 
-/// One stage's curve of a phase sweep: the RMS over phi, the optimal phases and the worth.
+/// One stage's curve of a phase sweep: the RMS over phi and what the phase is worth (the
+/// optimal phases among it).
 #[derive(Debug, Clone, Copy)]
 pub struct SweepCurve<'a> {
     pub rms: &'a [f64],
-    pub verdict: &'a PhaseVerdict,
     pub worth: &'a PhaseWorth,
     /// The responses the sweep found (several where they coexist or meet at jumps).
     pub responses: &'a [Response],
@@ -59,25 +54,20 @@ impl SweepCurve<'_> {
     pub fn response_worths(&self, j: usize) -> Vec<f64> {
         self.responses
             .iter()
-            .map(|r| [r.worth_u1, r.worth_u3][j.min(1)].reduction_percent)
+            .map(|r| r.worth(j).reduction_percent)
             .collect()
     }
 }
 
-/// The curves of a phase sweep in stage order (the library keeps one field per stage).
+/// The curves of a phase sweep in stage order.
 pub fn sweep_curves(s: &PhaseSweep) -> Vec<SweepCurve<'_>> {
-    vec![
-        SweepCurve {
-            rms: &s.rms_u1_dot,
-            verdict: &s.verdict_u1,
-            worth: &s.worth_u1,
+    s.rms
+        .iter()
+        .zip(&s.worth)
+        .map(|(rms, worth)| SweepCurve {
+            rms,
+            worth,
             responses: &s.responses.responses,
-        },
-        SweepCurve {
-            rms: &s.rms_u3_dot,
-            verdict: &s.verdict_u3,
-            worth: &s.worth_u3,
-            responses: &s.responses.responses,
-        },
-    ]
+        })
+        .collect()
 }

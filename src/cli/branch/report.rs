@@ -87,7 +87,7 @@ fn point_out(p: &BranchPoint, u: &Units) -> PointOut {
         rms_u3_dot: p.rms[1],
         stable: p.stable(),
         max_multiplier: p.max_multiplier(),
-        impact: p.impact,
+        impact: p.impact.to_array().expect("two stages"),
         period_mesh_cycles: p.orbit.period_cycles,
         residual: p.orbit.residual,
     }
@@ -233,14 +233,10 @@ const TABLE_ROWS: usize = 25;
 
 pub fn print_summary(model: &Model, found: &Found, seconds: f64) {
     let u = Units::of(model);
-    let z = model.teeth;
     outln!(
-        "gear set {} : z = {}/{}/{}/{}",
+        "gear set {} : z = {}",
         model.params.name,
-        z[0],
-        z[1],
-        z[2],
-        z[3]
+        super::super::teeth_text(&model.teeth)
     );
     for (i, b) in found.all().into_iter().enumerate() {
         outln!();

@@ -8,10 +8,12 @@
 //! the worse response where several coexist.
 
 mod csv;
+mod read;
 mod report;
 mod table;
 
 pub use csv::{DESIGNS_HEADER, write_designs_csv};
+pub use read::{DesignRow, Designs, RankedSet, parse_designs, read_designs};
 pub use report::report_md;
 pub use table::{Json, json, table};
 
@@ -192,8 +194,8 @@ pub fn all_rows(search: &Search, enumeration: &Enumeration, outcomes: &[SetOutco
 }
 
 /// The judged response's name.
-pub fn response(search: &Search) -> &'static str {
-    ["u1'", "u3'"][search.rules.stage]
+pub fn response(search: &Search) -> String {
+    format!("u{}'", search.rules.stage.mesh_coordinate())
 }
 
 /// What the objective is, in words: `max over the band of RMS u1'`.

@@ -5,9 +5,9 @@
 //! orbit than the stopped branch's continuation), named by where it restarted.
 
 use super::{Branch, BranchEnd, Progress, Task, continue_branch_watched};
-use crate::measure::{POINCARE_TOLERANCE, poincare_period};
+use crate::measure::{POINCARE_TOLERANCE, march, poincare_period};
 use crate::orbit::{OrbitError, OrbitSettings};
-use crate::solve::{cancel, steady_state};
+use crate::solve::{Batch, cancel};
 
 /// A restart lies this fraction of the range's width beyond the furthest point covered,
 /// doubled (up to [`RESTART_TRIES`] times) while marching there reaches no periodic orbit
@@ -115,7 +115,7 @@ fn restart(task: &Task, from: f64, watch: &mut dyn FnMut(&Progress)) -> Result<B
             }
             tried = q;
             let op = task.parameter.point(task.base, q);
-            let marched = steady_state(task.model, op, task.solve).ok()?;
+            let marched = march(&Batch::new(task.model), op, task.solve).ok()?;
             let periods = match poincare_period(&marched.poincare, POINCARE_TOLERANCE) {
                 Some(k) if k <= MAX_PERIOD_MULTIPLE => vec![k as u32],
                 _ => vec![1, 2, 4],

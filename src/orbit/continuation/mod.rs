@@ -303,8 +303,8 @@ impl Branch {
     }
 }
 
-/// A failure of a continuation step in words, without the advice [`OrbitError`]'s message
-/// gives for a single shot (`--from march`, which means nothing here).
+/// A failure of a continuation step in words: there Newton is the corrector, and the advice a
+/// single shot's failure carries (its [`OrbitError::hints`]) means nothing.
 pub fn step_failure(e: &OrbitError) -> String {
     match e {
         OrbitError::NotConverged {

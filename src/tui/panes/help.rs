@@ -36,11 +36,12 @@ const PAGE_ROWS: usize = 21;
 /// Columns of the keys before what they do.
 const KEYS_WIDTH: usize = 23;
 /// The key pages the keymap fills.
-pub const KEY_PAGES: usize = 2;
+pub const KEY_PAGES: usize = 3;
 
-const PAGES: [Page; 13] = [
+const PAGES: [Page; 14] = [
     Page::Keys(0),
     Page::Keys(1),
+    Page::Keys(2),
     Page::Pane(Pane::Params),
     Page::Pane(Pane::Theory),
     Page::Warnings,
@@ -89,7 +90,13 @@ impl Page {
 /// Every row of the keymap as a help line, under the heading of the first mode it works in.
 pub fn key_lines(th: &Theme) -> Vec<Line<'static>> {
     let mut lines = Vec::new();
-    for mode in [Mode::Normal, Mode::Editing, Mode::Help, Mode::Question] {
+    for mode in [
+        Mode::Normal,
+        Mode::Editing,
+        Mode::Help,
+        Mode::Question,
+        Mode::Design,
+    ] {
         let mut own = rows(mode).filter(|r| r.modes[0] == mode).peekable();
         if own.peek().is_some() && !mode.heading().is_empty() {
             lines.push(Line::from(Span::styled(mode.heading(), th.dim())));
@@ -107,23 +114,23 @@ pub fn key_lines(th: &Theme) -> Vec<Line<'static>> {
     lines
 }
 
-/// The key lines of key page `k`: the lines split where the first page's rows are full.
+/// The key lines of key page `k`: the lines split into pages of at most [`PAGE_ROWS`] rows as
+/// wrapped, a mode's heading kept with its first key (the last page holds the rest).
 fn key_page(k: usize, th: &Theme) -> Vec<Line<'static>> {
-    let lines = key_lines(th);
+    let mut pages: Vec<Vec<Line<'static>>> = vec![Vec::new()];
     let mut used = 0;
-    let split = lines
-        .iter()
-        .position(|l| {
-            used += wrap_line(l, TEXT_WIDTH).len();
-            used > PAGE_ROWS
-        })
-        .unwrap_or(lines.len());
-    let (first, rest) = lines.split_at(split);
-    if k == 0 {
-        first.to_vec()
-    } else {
-        rest.to_vec()
+    for line in key_lines(th) {
+        let rows = wrap_line(&line, TEXT_WIDTH).len();
+        // a heading is one span; a key line is the keys and what they do
+        let heading = usize::from(line.spans.len() == 1);
+        if used + rows + heading > PAGE_ROWS && pages.len() < KEY_PAGES {
+            pages.push(Vec::new());
+            used = 0;
+        }
+        used += rows;
+        pages.last_mut().expect("one page at least").push(line);
     }
+    pages.into_iter().nth(k).unwrap_or_default()
 }
 
 /// The text of `page` for the state, unwrapped.
@@ -159,7 +166,10 @@ fn warnings(s: &State) -> Vec<Line<'static>> {
         w.len()
     ))];
     for warning in w {
-        lines.push(Line::from(format!("- {}", warning.message)));
+        lines.push(Line::from(format!(
+            "- {}",
+            crate::tui::hints::warning_text(warning)
+        )));
     }
     lines
 }

@@ -163,7 +163,11 @@ pub fn rms() -> Text {
         best_phase: 0.25,
         rms_max: 0.4201,
         rms_min: 0.4143,
+        rms_mean: 0.4172,
         reduction_percent: 100.0 * (0.4201 - 0.4143) / 0.4201,
+        no_effect: false,
+        tolerance: SWEEP_TOLERANCE * 0.4172,
+        optimal: Vec::new(),
     };
     vec![
         format!("The phase sweep: the steady-state RMS of u1' and u3' at {full} phases over"),

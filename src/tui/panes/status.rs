@@ -459,7 +459,7 @@ fn worth_piece(s: &State) -> Option<Piece<'static>> {
             Part::Worth,
         ));
     }
-    if c.verdict.no_effect {
+    if c.worth.no_effect {
         return Some(Piece::new(
             vec![Span::raw(format!(" · {name} phase no effect (-{cut})"))],
             vec![Span::raw(format!(" · {name} no effect"))],
@@ -467,7 +467,7 @@ fn worth_piece(s: &State) -> Option<Piece<'static>> {
         ));
     }
     let best = c
-        .verdict
+        .worth
         .optimal
         .iter()
         .min_by(|a, b| a.rms.total_cmp(&b.rms))

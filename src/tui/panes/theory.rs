@@ -36,7 +36,7 @@ pub fn lines(s: &State, width: u16) -> Vec<Line<'static>> {
             .collect::<Vec<_>>()
             .join("  ")
     };
-    let teeth: Vec<String> = t.teeth.iter().map(u32::to_string).collect();
+    let teeth: Vec<String> = t.teeth.gears().map(u32::to_string).collect();
     let primary: Vec<f64> = t
         .resonances
         .iter()
@@ -45,7 +45,7 @@ pub fn lines(s: &State, width: u16) -> Vec<Line<'static>> {
         .collect();
     let mut lines = vec![
         row("teeth", teeth.join("/")),
-        row("contact ratio", per_stage(&t.contact_ratio)),
+        row("contact ratio", per_stage(t.contact_ratio.as_slice())),
         row(
             "gcd(z2, z3)",
             format!(

@@ -6,11 +6,12 @@
 //! blocks and replaces the one still waiting (gitui's pattern), so a held key never queues
 //! models or sweeps. Answers come back as [`Report`]s on one channel. Every job carries the
 //! generation it was made for; the UI drops any answer whose generation is not current, and a
-//! new job cancels the running one through a [`Cancel`] flag so stale work stops at once: the
-//! engines look at it every few thousand substeps while a job watches it
-//! (`solve::cancel::watching`).
+//! new job cancels the running one through the library's [`Cancel`] token so stale work stops
+//! at once: the engines look at it every few thousand substeps while a job watches it
+//! (`Cancel::watch`).
 
 pub mod branch;
+pub mod design;
 pub mod export;
 pub mod map;
 pub mod model;
@@ -37,28 +38,13 @@ pub enum Report {
     Branch(branch::BranchMsg),
     Stiffness(stiffness::StiffnessMsg),
     Export(export::ExportMsg),
+    Design(design::DesignMsg),
     /// A worker panicked (its message is on stderr): the dashboard cannot go on without it.
     Died(&'static str),
 }
 
-/// A cancellation flag shared between the UI and one job.
-#[derive(Debug, Clone, Default)]
-pub struct Cancel(Arc<AtomicBool>);
-
-impl Cancel {
-    pub fn new() -> Self {
-        Self::default()
-    }
-    pub fn cancel(&self) {
-        self.0.store(true, Ordering::Relaxed);
-    }
-    pub fn is_cancelled(&self) -> bool {
-        self.0.load(Ordering::Relaxed)
-    }
-    pub fn flag(&self) -> &AtomicBool {
-        &self.0
-    }
-}
+/// The cancellation token shared between the UI and one job: the library's.
+pub use crate::solve::Cancel;
 
 /// Set while a phase sweep runs: the map worker waits between cells so the sweep (what the
 /// user is watching) gets the cores.
