@@ -172,6 +172,11 @@ mod tests {
     use crate::{OperatingPoint, SolveSettings};
     use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
+    /// The tooth counts in gear order.
+    fn gears(teeth: &crate::stage::PerStage<crate::stage::Pair<u32>>) -> Vec<u32> {
+        teeth.gears().copied().collect()
+    }
+
     fn state() -> State {
         let built = Built::new(&GearTrainParams::preset("ratio1").unwrap()).unwrap();
         State::new(
@@ -316,7 +321,7 @@ mod tests {
         update(&mut s, Action::Design(DesignAction::Select(1)));
         let fx = update(&mut s, Action::Design(DesignAction::OpenSet));
         assert!(fx.model && !fx.sim, "the jobs wait for the model: {fx:?}");
-        assert_eq!(s.study.params.teeth, vec![13, 24, 12, 24]);
+        assert_eq!(gears(&s.study.params.teeth), [13, 24, 12, 24]);
         let job = s.model_job().unwrap();
         let built = Built::new(&job.params).map_err(|e| e.to_string());
         let fx = update(
@@ -327,7 +332,7 @@ mod tests {
             })),
         );
         assert!(fx.sim && fx.point && fx.sweep, "{fx:?}");
-        assert_eq!(s.study.model.teeth, [13, 24, 12, 24]);
+        assert_eq!(gears(&s.study.model.teeth), [13, 24, 12, 24]);
         assert_eq!(s.study.op, OperatingPoint::new(0.8, 0.03));
         let m = s.view.message.clone().unwrap();
         assert!(m.text.contains("13/24/12/24 (rank 2)"), "{m:?}");
@@ -344,6 +349,6 @@ mod tests {
             m.error && m.text.contains("unbounded for these parameters"),
             "{m:?}"
         );
-        assert_eq!(s.study.params.teeth, vec![12, 24, 12, 24]);
+        assert_eq!(gears(&s.study.params.teeth), [12, 24, 12, 24]);
     }
 }
