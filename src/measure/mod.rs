@@ -3,6 +3,7 @@
 
 mod force;
 mod march;
+pub mod objective;
 mod optimal;
 mod poincare;
 mod record;

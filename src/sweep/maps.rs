@@ -7,10 +7,10 @@ use serde::{Serialize, Serializer};
 
 use super::plan::{Direction, SweepRow};
 use super::responses::RobustOptimum;
-use crate::design::objective::{
+use crate::error::{Error, Hint, Result};
+use crate::measure::objective::{
     BandTable, Objective, band_optimum, objective_by_phase, reduction, worst_within,
 };
-use crate::error::{Error, Hint, Result};
 use crate::measure::{PhaseWorth, Verdict};
 use crate::stage::Stage;
 

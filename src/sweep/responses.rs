@@ -9,8 +9,8 @@ use serde::Serialize;
 
 use super::multistart::same_steady_state;
 use super::plan::Distinctness;
-use crate::design::objective::{BandTable, Objective, reduction, worst_within};
 use crate::error::Result;
+use crate::measure::objective::{BandTable, Objective, reduction, worst_within};
 use crate::measure::{OptimalPhase, PhaseWorth, SteadyState, optimal_with_tolerance};
 use crate::solve::{Batch, Cancel, OperatingPoint, SolveSettings};
 
