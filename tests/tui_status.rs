@@ -50,6 +50,7 @@ fn sweep_done(a: &mut Dash) {
         rms,
         periodic: vec![true; n],
         cells: Vec::new(),
+        responses: Default::default(),
     };
     let generation = a.s.results.generation.sweep;
     a.report(Report::Sweep(SweepMsg::Done {

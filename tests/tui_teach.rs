@@ -45,6 +45,7 @@ fn sweep_with_a_flat_u1(a: &mut Dash) -> PhaseSweep {
         rms,
         periodic: vec![true; n],
         cells: Vec::new(),
+        responses: Default::default(),
     };
     let g = a.s.results.generation.sweep;
     a.report(Report::Sweep(SweepMsg::Done {

@@ -7,8 +7,11 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde::ser::SerializeMap;
 use serde::{Serialize, Serializer};
 
+use gearphase::design::objective::{DEFAULT_PHASE_TOLERANCE, PhaseTolerance};
+use gearphase::design::{Assembly, assembly};
 use gearphase::measure::{Verdict, VerdictCounts};
 use gearphase::stage::Stage;
+use gearphase::sweep::RobustOptimum;
 use gearphase::sweep::{Budget, DEFAULT_TOLERANCE_FRACTION, GridCell, PhaseSweep, phase_sweep};
 use gearphase::units::Units;
 use gearphase::{Model, OperatingPoint};
@@ -30,6 +33,10 @@ pub struct PhaseSweepArgs {
     /// Depth an optimal phase must exceed, as a fraction of the mean RMS ("calculation error")
     #[arg(long, default_value_t = DEFAULT_TOLERANCE_FRACTION)]
     pub tolerance: f64,
+    /// Assembly error for the optimal phases' robustness: a share of the phasing range (2%),
+    /// stage-II mesh cycles (0.001) or an angle of gear 3 on the shaft (0.5deg)
+    #[arg(long, value_name = "D", default_value_t = DEFAULT_PHASE_TOLERANCE)]
+    pub phase_tol: PhaseTolerance,
     /// Print JSON instead of the readable table
     #[arg(long)]
     pub json: bool,
@@ -50,6 +57,26 @@ struct Output<'a> {
     units: Units,
     tolerance: f64,
     sweep: &'a PhaseSweep,
+    /// The assembly error [stage-II mesh cycles] the `robust` entries use.
+    phase_tol_cycles: f64,
+    responses: Vec<ResponseOut<'a>>,
+}
+
+/// One response with its optimal phases' assembly instructions and robustness.
+#[derive(Serialize)]
+struct ResponseOut<'a> {
+    #[serde(flatten)]
+    response: &'a gearphase::sweep::Response,
+    robust_u1: Vec<Robust>,
+    robust_u3: Vec<Robust>,
+}
+
+#[derive(Serialize)]
+struct Robust {
+    #[serde(flatten)]
+    robust: RobustOptimum,
+    /// The optimal phase as the angle of gear 3 against gear 2 (docs/assembly.md).
+    assembly: Assembly,
 }
 
 /// The key suffix of `stage`'s worth: none for stage I, `_u3` for stage II (`_u{k}`).
@@ -112,6 +139,14 @@ impl Serialize for Output<'_> {
             m.serialize_entry(&format!("optimal_phases{x}"), &phases)?;
             m.serialize_entry(&format!("optimal{x}"), &w.optimal)?;
         }
+        // True when two or more responses exist at some phase; the grid phases where they do;
+        // which response each sample lies on (an index into `responses`).
+        let rs = &sweep.responses;
+        m.serialize_entry("coexisting", &rs.coexisting)?;
+        m.serialize_entry("coexisting_between", &rs.coexisting_between)?;
+        m.serialize_entry("sample_response", &rs.sample_response)?;
+        m.serialize_entry("phase_tol_cycles", &self.phase_tol_cycles)?;
+        m.serialize_entry("responses", &self.responses)?;
         m.end()
     }
 }
@@ -124,6 +159,7 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
     let model = Model::new(&a.params.params()?)?;
     let settings = a.solve.settings()?;
     let omega = a.speed.omega(&model, None)?;
+    let half_width = a.phase_tol.checked_cycles(&model.phasing)?;
     let units = Units::of(&model);
     warn_coarse_rk(&model, &settings, omega);
     let one = OperatingPoint::new(omega, 0.0);
@@ -164,6 +200,17 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
             units,
             tolerance: a.tolerance,
             sweep: &sweep,
+            phase_tol_cycles: half_width,
+            responses: sweep
+                .responses
+                .responses
+                .iter()
+                .map(|r| ResponseOut {
+                    response: r,
+                    robust_u1: robust(&model, &sweep, r, 0, half_width),
+                    robust_u3: robust(&model, &sweep, r, 1, half_width),
+                })
+                .collect(),
         });
     }
     print_warnings(&model.warnings);
@@ -207,7 +254,8 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
         );
     }
     for (stage, w) in sweep.worth.enumerate() {
-        let name = format!("u{}'", stage.mesh_coordinate());
+        let name = &format!("u{}'", stage.mesh_coordinate());
+        let j = stage.index();
         outln!(
             "{name}: best phase {:.6} (RMS {}, {} m/s), worst {:.6} (RMS {}, {} m/s): the best phase \
              lowers the RMS by {:.1} %",
@@ -219,7 +267,17 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
             sig(units.velocity_m_per_s(w.rms_max)),
             w.reduction_percent
         );
-        if w.no_effect {
+        if sweep.responses.responses.len() > 1 {
+            coexisting_lines(
+                name,
+                j,
+                &sweep,
+                w.reduction_percent,
+                &model,
+                half_width,
+                a.phase_tol,
+            );
+        } else if w.no_effect {
             outln!(
                 "{name}: phase has no effect (max - min = {:.2e} < tolerance {:.2e})",
                 w.rms_max - w.rms_min,
@@ -237,6 +295,9 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
                 .map(|o| format!("{:.6} (RMS {})", o.phase, sig(o.rms)))
                 .collect();
             outln!("{name}: optimal phases {}", list.join(", "));
+            if let Some(r) = sweep.responses.responses.first() {
+                robust_lines(name, &robust(&model, &sweep, r, j, half_width), a.phase_tol);
+            }
         }
     }
     if let Some(line) =
@@ -245,6 +306,119 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
         outln!("verdict {line}");
     }
     Ok(())
+}
+
+/// The robustness and assembly instruction of response `r`'s optimal phases of stage `j`.
+fn robust(
+    model: &Model,
+    sweep: &PhaseSweep,
+    r: &gearphase::sweep::Response,
+    j: usize,
+    half_width: f64,
+) -> Vec<Robust> {
+    let samples = &sweep.rms[j];
+    r.robust(j, samples, half_width, sweep.phase_range)
+        .into_iter()
+        .map(|robust| Robust {
+            assembly: assembly(&model.phasing, robust.phase),
+            robust,
+        })
+        .collect()
+}
+
+/// One line per optimal phase: its assembly instruction and what survives the assembly error.
+fn robust_lines(name: &str, list: &[Robust], tol: PhaseTolerance) {
+    for r in list {
+        let (o, asm) = (&r.robust, &r.assembly);
+        outln!(
+            "{name}:   phi {:.6}: turn gear 3 {} deg against gear 2 ({} teeth of gear 3); within \
+             +-{tol} ({} cycles) the RMS reaches {}, the reduction that survives is {:.1} %{}",
+            o.phase,
+            sig(asm.gear3_degrees),
+            sig(asm.gear3_teeth),
+            sig(o.half_width),
+            sig(o.worst_rms),
+            o.surviving_reduction_percent,
+            if o.leaves_response {
+                " (the error reaches past this response)"
+            } else {
+                ""
+            }
+        );
+    }
+}
+
+/// Where several responses coexist: the jump said as such, then each response's worth.
+fn coexisting_lines(
+    name: &str,
+    j: usize,
+    sweep: &PhaseSweep,
+    overall: f64,
+    model: &Model,
+    half_width: f64,
+    tol: PhaseTolerance,
+) {
+    let rs = &sweep.responses;
+    let between: Vec<String> = rs
+        .coexisting_between
+        .iter()
+        .map(|[a, b]| {
+            if rs.coexisting_between.len() == 1 && rs.responses.iter().all(|r| r.full_range) {
+                "at every phase".to_string()
+            } else {
+                format!("between phi {a:.6} and {b:.6}")
+            }
+        })
+        .collect();
+    let each: Vec<String> = rs
+        .responses
+        .iter()
+        .map(|r| format!("{:.1} %", r.worth(j).reduction_percent))
+        .collect();
+    if between.is_empty() {
+        outln!(
+            "{name}: {} responses meeting at jumps (none coexists with another at a grid phase); \
+             the {overall:.1} % includes the jumps, the phase effect on each is {}",
+            rs.responses.len(),
+            each.join(" and ")
+        );
+    } else {
+        outln!(
+            "{name}: {} coexisting responses {}; the {overall:.1} % is the jump between them, the \
+             phase effect on each is {}",
+            rs.responses.len(),
+            between.join(", "),
+            each.join(" and ")
+        );
+    }
+    for (k, r) in rs.responses.iter().enumerate() {
+        let w = r.worth(j);
+        let arc = if r.full_range {
+            "every phase".to_string()
+        } else {
+            format!("phi {:.6} to {:.6}", r.phi_from, r.phi_to)
+        };
+        let optimal = [&r.optimal_u1, &r.optimal_u3][j];
+        let list: Vec<String> = optimal
+            .iter()
+            .map(|o| format!("{:.6} (RMS {})", o.phase, sig(o.rms)))
+            .collect();
+        outln!(
+            "{name}: response {} ({arc}): RMS {} to {}, best phase {:.6} lowers it by {:.1} %; \
+             optimal phases {}",
+            k + 1,
+            sig(w.rms_min),
+            sig(w.rms_max),
+            w.best_phase,
+            w.reduction_percent,
+            if list.is_empty() {
+                "none".to_string()
+            } else {
+                list.join(", ")
+            }
+        );
+        robust_lines(name, &robust(model, sweep, r, j, half_width), tol);
+    }
 }
 
 /// The curve as CSV: `phase`, each stage's `rms_u{k}_dot` and `impact_stage{i}`, `periodic`,

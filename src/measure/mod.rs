@@ -3,6 +3,7 @@
 
 mod force;
 mod march;
+pub mod objective;
 mod optimal;
 mod poincare;
 mod record;
@@ -11,7 +12,8 @@ mod verdict;
 
 pub use force::mesh_force_ratio;
 pub use march::{march, march_on};
-pub use optimal::{OptimalPhase, PhaseWorth, find_optimal_phases};
+pub(crate) use optimal::optimal_with_tolerance;
+pub use optimal::{OptimalPhase, PhaseWorth, find_optimal_phases, find_optimal_phases_on};
 pub use poincare::{POINCARE_TOLERANCE, poincare_period, section_mismatch};
 pub use record::{Impact, Recorder, SteadyState, TimeSeries};
 pub use spectrum::{Spectrum, SpectrumAnalyzer, mesh_harmonics};

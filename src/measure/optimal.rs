@@ -6,10 +6,14 @@ use serde::Serialize;
 /// A refined optimal phase.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct OptimalPhase {
-    /// Phase of the minimum, refined by a parabola through the grid minimum and its neighbours.
+    /// Phase of the minimum, refined by a parabola through the grid minimum and its neighbours
+    /// when [`refined`](Self::refined), else the grid phase.
     pub phase: f64,
-    /// Parabola estimate of the RMS there.
+    /// Parabola estimate of the RMS there (the grid value when not refined).
     pub rms: f64,
+    /// Whether the parabola refinement was kept (the refinement rule of docs/model.md
+    /// section 7.1: three samples on one response, a vertex at most the tolerance below them).
+    pub refined: bool,
     /// The smaller of the rises to the neighbouring maxima.
     pub depth: f64,
     /// Index of the grid minimum.
@@ -54,6 +58,30 @@ impl PhaseWorth {
     /// of docs/model.md section 7. If `max - min < tolerance` the phase has no effect and there
     /// is no optimal phase.
     pub fn of_curve(phase: &[f64], rms: &[f64], range: f64, tolerance_fraction: f64) -> Self {
+        Self::of_curve_on(
+            phase,
+            rms,
+            range,
+            tolerance_fraction,
+            &vec![true; rms.len()],
+        )
+    }
+
+    /// [`PhaseWorth::of_curve`] where `joined[i]` says samples `i` and `i + 1` (mod n) lie on
+    /// one response.
+    ///
+    /// The refinement rule (docs/model.md section 7.1): a minimum is refined by the parabola
+    /// through it and its two neighbours only when both neighbours are joined to it (a fit
+    /// never crosses a jump), and the refined RMS is kept only when it lies at most the
+    /// tolerance below the grid minimum (the samples resolve the minimum to within the
+    /// calculation error); else the grid phase and RMS are reported unrefined.
+    pub fn of_curve_on(
+        phase: &[f64],
+        rms: &[f64],
+        range: f64,
+        tolerance_fraction: f64,
+        joined: &[bool],
+    ) -> Self {
         let n = rms.len().min(phase.len());
         let rms = &rms[..n];
         let mean = if n == 0 {
@@ -75,7 +103,8 @@ impl PhaseWorth {
             }
         };
         let (rms_min, rms_max) = (rms[lo], rms[hi]);
-        let (no_effect, optimal) = optimal_phases(rms, range, tolerance);
+        let step = range / n as f64;
+        let (no_effect, optimal) = optimal_with_tolerance(rms, step, tolerance, &joined[..n]);
         PhaseWorth {
             best_phase: phase[lo],
             worst_phase: phase[hi],
@@ -106,8 +135,26 @@ pub fn find_optimal_phases(rms: &[f64], range: f64, tolerance_fraction: f64) -> 
     PhaseWorth::of_curve(&phase, rms, range, tolerance_fraction)
 }
 
-/// Whether the curve has no phase effect, and its optimal phases (see [`PhaseWorth::of_curve`]).
-fn optimal_phases(rms: &[f64], range: f64, tolerance: f64) -> (bool, Vec<OptimalPhase>) {
+/// [`PhaseWorth::of_curve_on`] on the periodic grid `phase[i] = i step`.
+pub fn find_optimal_phases_on(
+    rms: &[f64],
+    step: f64,
+    tolerance_fraction: f64,
+    joined: &[bool],
+) -> PhaseWorth {
+    let n = rms.len();
+    let phase: Vec<f64> = (0..n).map(|i| step * i as f64).collect();
+    PhaseWorth::of_curve_on(&phase, rms, step * n as f64, tolerance_fraction, joined)
+}
+
+/// Whether the curve `rms[i]` at `phase[i] = i step` has no phase effect, and its optimal
+/// phases with an absolute `tolerance` (see [`PhaseWorth::of_curve_on`]).
+pub(crate) fn optimal_with_tolerance(
+    rms: &[f64],
+    step: f64,
+    tolerance: f64,
+    joined: &[bool],
+) -> (bool, Vec<OptimalPhase>) {
     let n = rms.len();
     let min = rms.iter().copied().fold(f64::INFINITY, f64::min);
     let max = rms.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -143,18 +190,13 @@ fn optimal_phases(rms: &[f64], range: f64, tolerance: f64) -> (bool, Vec<Optimal
         let right = rms[ext[(k + 1) % m].0] - rms[i];
         let depth = left.min(right);
         if depth > tolerance {
-            let (ym, y0, yp) = (rms[(i + n - 1) % n], rms[i], rms[(i + 1) % n]);
-            let denom = ym - 2.0 * y0 + yp;
-            let delta = if denom > 0.0 {
-                (0.5 * (ym - yp) / denom).clamp(-0.5, 0.5)
-            } else {
-                0.0
-            };
-            let step = range / n as f64;
+            let fit = refine(rms, i, tolerance, joined);
+            let (delta, value) = fit.unwrap_or((0.0, rms[i]));
             let phase = (i as f64 + delta) * step;
             optimal.push(OptimalPhase {
-                phase: phase.rem_euclid(range),
-                rms: y0 - 0.25 * (ym - yp) * delta,
+                phase: phase.rem_euclid(step * n as f64),
+                rms: value,
+                refined: fit.is_some(),
                 depth,
                 index: i,
             });
@@ -162,6 +204,21 @@ fn optimal_phases(rms: &[f64], range: f64, tolerance: f64) -> (bool, Vec<Optimal
     }
     optimal.sort_by(|a, b| a.phase.total_cmp(&b.phase));
     (false, optimal)
+}
+
+/// The parabola refinement of the grid minimum `i` by the rule of [`PhaseWorth::of_curve_on`]:
+/// the offset in grid steps and the RMS, or `None` when the rule refuses it.
+fn refine(rms: &[f64], i: usize, tolerance: f64, joined: &[bool]) -> Option<(f64, f64)> {
+    let n = rms.len();
+    let (below, above) = ((i + n - 1) % n, (i + 1) % n);
+    let (ym, y0, yp) = (rms[below], rms[i], rms[above]);
+    let denom = ym - 2.0 * y0 + yp;
+    if !(joined[below] && joined[i]) || denom <= 0.0 {
+        return None;
+    }
+    let delta = (0.5 * (ym - yp) / denom).clamp(-0.5, 0.5);
+    let vertex = y0 - 0.25 * (ym - yp) * delta;
+    (y0 - vertex <= tolerance).then_some((delta, vertex))
 }
 
 /// Alternating circular extrema `(index, is_minimum)` of a periodic sequence, plateaus collapsed
@@ -205,7 +262,32 @@ fn circular_extrema(y: &[f64]) -> Vec<(usize, bool)> {
 
 #[cfg(test)]
 mod tests {
-    use super::PhaseWorth;
+    use super::{PhaseWorth, find_optimal_phases_on};
+
+    /// A parabola's vertex is exact for samples of a parabola (a closed form); it is refused
+    /// across a jump and where it would drop more than the tolerance below the samples.
+    #[test]
+    fn refinement_is_exact_on_a_parabola_and_refused_across_a_jump() {
+        // y = 1 + (x - 2.3)^2 / 100 near its minimum, a bump far away to close the circle
+        let y: Vec<f64> = (0..8)
+            .map(|i| 1.0 + ((i as f64 - 2.3) * (i as f64 - 2.3)).min(9.0) / 100.0)
+            .collect();
+        let v = find_optimal_phases_on(&y, 1.0, 0.01, &[true; 8]);
+        assert_eq!(v.optimal.len(), 1);
+        let o = v.optimal[0];
+        assert!(o.refined && (o.phase - 2.3).abs() < 1e-12 && (o.rms - 1.0).abs() < 1e-12);
+        let mut joined = [true; 8];
+        joined[2] = false; // samples 2 and 3 on different responses
+        let o = find_optimal_phases_on(&y, 1.0, 0.01, &joined).optimal[0];
+        assert!(!o.refined && o.phase == 2.0 && o.rms == y[2]);
+        // a minimum beside a step: the vertex would drop 0.049 below 0.2456, tolerance 0.0045
+        let step = [
+            0.2456, 0.2460, 0.2470, 0.2480, 0.6554, 0.6560, 0.6550, 0.6540,
+        ];
+        let v = find_optimal_phases_on(&step, 0.002, 0.01, &[true; 8]);
+        let low = step.iter().copied().fold(f64::INFINITY, f64::min);
+        assert!(v.optimal.iter().all(|o| o.rms >= low - v.tolerance));
+    }
 
     #[test]
     fn worth_is_the_spread_against_the_worst_phase() {

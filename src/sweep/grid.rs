@@ -74,6 +74,20 @@ pub fn run_grid(
     cancel: &Cancel,
     progress: &dyn Progress,
 ) -> Result<Vec<GridCell>> {
+    let batch = Batch::new(model);
+    let cells = run_grid_states(&batch, points, settings, cancel, progress)?;
+    Ok(cells.into_iter().map(|(c, _)| c).collect())
+}
+
+/// [`run_grid`] keeping each point's steady state (its final state and Poincare section start
+/// a continuation), on the shared parts of `batch`.
+pub(crate) fn run_grid_states(
+    batch: &Batch,
+    points: &[OperatingPoint],
+    settings: &SolveSettings,
+    cancel: &Cancel,
+    progress: &dyn Progress,
+) -> Result<Vec<(GridCell, SteadyState)>> {
     for p in points {
         p.validate()?;
     }
@@ -82,13 +96,12 @@ pub fn run_grid(
         && let Some(slowest) = points.iter().map(|p| p.omega).min_by(f64::total_cmp)
     {
         // refused before any work (each solve would refuse it too)
-        rk::check_step(model, slowest, settings.steps_per_cycle)?;
+        rk::check_step(batch.model(), slowest, settings.steps_per_cycle)?;
     }
     let mut settings = settings.clone();
     settings.keep_series = false;
     let done = AtomicUsize::new(0);
     let total = points.len();
-    let batch = Batch::new(model);
     points
         .par_iter()
         .enumerate()
@@ -99,7 +112,7 @@ pub fn run_grid(
             let cell = GridCell::from_state(i, &s.state, s.path);
             let d = done.fetch_add(1, Ordering::Relaxed) + 1;
             progress.cell_done(&cell, d, total);
-            Ok(cell)
+            Ok((cell, s.state))
         })
         .collect()
 }

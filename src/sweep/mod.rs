@@ -10,6 +10,7 @@ mod multistart;
 mod phase;
 mod plan;
 mod range;
+mod responses;
 mod run;
 mod table;
 
@@ -18,8 +19,9 @@ pub use findings::{Findings, PEAK_PROMINENCE, Peak};
 pub use grid::{GridCell, Progress, run_grid};
 pub use journal::Journal;
 pub use maps::{
-    BranchDifference, DEFAULT_TOLERANCE_FRACTION, OptimalDistribution, PhaseStats,
-    branch_differences, optimal_distribution, periodic_phase_grid, resonance_peaks,
+    BandPhase, BranchDifference, DEFAULT_TOLERANCE_FRACTION, OptimalDistribution, PhaseStats,
+    band_phase, branch_differences, optimal_distribution, periodic_phase_grid, resonance_peaks,
+    robust_optima,
 };
 pub use multistart::{
     distinct_states, poincare_distance, same_steady_state, spread_initial_states,
@@ -27,6 +29,7 @@ pub use multistart::{
 pub use phase::{PhaseSweep, phase_sweep};
 pub use plan::{Continuation, Direction, Distinctness, Mode, SweepPlan, SweepRow};
 pub use range::{Axis, parse_axis};
+pub use responses::{MAX_STATES_PER_PHASE, Response, Responses, RobustOptimum, find_responses};
 pub use run::{RowSink, run_sweep};
 pub use table::{
     fingerprint, journal_fingerprint, parse_csv, read_journal, sweep_header, write_csv,

@@ -2,11 +2,12 @@
 
 use serde::Serialize;
 
-use super::grid::{GridCell, Progress, run_grid};
+use super::grid::{GridCell, Progress, run_grid_states};
+use super::responses::{Responses, find_responses};
 use crate::error::Result;
 use crate::measure::PhaseWorth;
 use crate::model::Model;
-use crate::solve::{Cancel, OperatingPoint, SolveSettings};
+use crate::solve::{Batch, Cancel, OperatingPoint, SolveSettings};
 use crate::stage::PerStage;
 
 /// A phase sweep: `points` phases `i g/z2 / points` (periodic, endpoint excluded).
@@ -20,11 +21,16 @@ pub struct PhaseSweep {
     pub periodic: Vec<bool>,
     pub cells: Vec<GridCell>,
     /// What the phase is worth for each stage: best and worst grid phase, extremes, the
-    /// reduction and the optimal phases.
+    /// reduction (over the samples, whichever response each is on) and the optimal phases.
     pub worth: PerStage<PhaseWorth>,
+    /// The responses the samples lie on, each continued in phi where it exists, and whether
+    /// several coexist (docs/model.md section 7.2).
+    pub responses: Responses,
 }
 
-/// Sweep `points` phases at `omega`; `tolerance_fraction` of the mean RMS is the depth an
+/// Sweep `points` phases at `omega` from the usual start, then continue every state found one
+/// phase each way until the responses are complete ([`find_responses`]: about twice the
+/// sweep's solves per response); `tolerance_fraction` of the mean RMS is the depth an
 /// optimal phase must exceed (docs/model.md section 7, default
 /// [`DEFAULT_TOLERANCE_FRACTION`](super::DEFAULT_TOLERANCE_FRACTION)).
 pub fn phase_sweep(
@@ -55,35 +61,52 @@ pub fn phase_sweep(
         .iter()
         .map(|&p| OperatingPoint::new(omega, p))
         .collect();
-    let cells = run_grid(model, &ops, settings, cancel, progress)?;
+    let batch = Batch::new(model);
+    let solved = run_grid_states(&batch, &ops, settings, cancel, progress)?;
+    let (cells, states): (Vec<GridCell>, Vec<_>) = solved.into_iter().unzip();
+    let mut settings = settings.clone();
+    settings.keep_series = false;
+    let responses = find_responses(
+        &batch,
+        omega,
+        &phases,
+        states,
+        &settings,
+        tolerance_fraction,
+        cancel,
+    )?;
     Ok(sweep_from_cells(
         model,
         omega,
         phases,
         cells,
         tolerance_fraction,
+        responses,
     ))
 }
 
-/// Assemble a [`PhaseSweep`] from finished cells (in phase order).
-pub fn sweep_from_cells(
+/// Assemble a [`PhaseSweep`] from finished cells (in phase order) and their responses.
+fn sweep_from_cells(
     model: &Model,
     omega: f64,
     phase: Vec<f64>,
     cells: Vec<GridCell>,
     tol: f64,
+    responses: Responses,
 ) -> PhaseSweep {
-    let range = model.phasing.phase_range();
+    let phase_range = model.phasing.phase_range();
     let rms = model
         .teeth
         .map_stages(|stage, _| cells.iter().map(|c| c.rms[stage]).collect::<Vec<f64>>());
+    let joined = &responses.joined;
     PhaseSweep {
         omega,
-        phase_range: range,
+        phase_range,
         periodic: cells.iter().map(|c| c.periodic).collect(),
-        worth: rms.map(|curve| PhaseWorth::of_curve(&phase, curve, range, tol)),
+        worth: rms.map(|curve| PhaseWorth::of_curve_on(&phase, curve, phase_range, tol, joined)),
         phase,
         rms,
         cells,
+        responses,
     }
 }

@@ -4,7 +4,7 @@
 //! the functions here, so a train of n stages needs no new branch.
 
 use crate::measure::PhaseWorth;
-use crate::sweep::PhaseSweep;
+use crate::sweep::{PhaseSweep, Response};
 
 /// Stages of the trains the engines simulate today: the size of the dashboard's per-stage
 /// arrays in data that streams (live samples), where a `Vec` per sample would cost.
@@ -45,6 +45,18 @@ pub fn state_index(j: usize, dof: usize) -> (usize, usize) {
 pub struct SweepCurve<'a> {
     pub rms: &'a [f64],
     pub worth: &'a PhaseWorth,
+    /// The responses the sweep found (several where they coexist or meet at jumps).
+    pub responses: &'a [Response],
+}
+
+impl SweepCurve<'_> {
+    /// Each response's own reduction [%] for stage `j` (what the phase is worth on it).
+    pub fn response_worths(&self, j: usize) -> Vec<f64> {
+        self.responses
+            .iter()
+            .map(|r| r.worth(j).reduction_percent)
+            .collect()
+    }
 }
 
 /// The curves of a phase sweep in stage order.
@@ -52,6 +64,10 @@ pub fn sweep_curves(s: &PhaseSweep) -> Vec<SweepCurve<'_>> {
     s.rms
         .iter()
         .zip(&s.worth)
-        .map(|(rms, worth)| SweepCurve { rms, worth })
+        .map(|(rms, worth)| SweepCurve {
+            rms,
+            worth,
+            responses: &s.responses.responses,
+        })
         .collect()
 }

@@ -438,6 +438,27 @@ fn worth_piece(s: &State) -> Option<Piece<'static>> {
     let w = c.worth;
     let name = stage::quantity(j);
     let cut = percent(w.reduction_percent);
+    let each: Vec<String> = c.response_worths(j).into_iter().map(percent).collect();
+    if each.len() > 1 {
+        // the samples' spread is the jump between responses, not the phase's effect
+        return Some(Piece::new(
+            vec![
+                Span::raw(" · "),
+                Span::styled(name.clone(), th.stage(j)),
+                Span::raw(format!(
+                    " {} responses: -{} each (jump {cut})",
+                    each.len(),
+                    each.join(", -")
+                )),
+            ],
+            vec![
+                Span::raw(" · "),
+                Span::styled(name, th.stage(j)),
+                Span::raw(format!(" {} resp -{}", each.len(), each.join("/-"))),
+            ],
+            Part::Worth,
+        ));
+    }
     if c.worth.no_effect {
         return Some(Piece::new(
             vec![Span::raw(format!(" · {name} phase no effect (-{cut})"))],
