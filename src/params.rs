@@ -139,12 +139,26 @@ impl GearTrainParams {
         Self::from_toml(text, Path::new(&format!("assets/presets/{name}.toml")))
     }
 
-    /// A preset name, or a path to a TOML file (anything containing '/' or ending in `.toml`):
-    /// a regular file of at most [`MAX_PRESET_BYTES`], checked before it is opened.
+    /// A preset name, or a path (anything containing '/' or ending in `.toml`, `.json` or
+    /// `.csv`) to a regular file of at most [`MAX_PRESET_BYTES`], checked before it is opened:
+    /// a TOML preset, or a JSON or CSV result of gearphase, whose run record holds the gear
+    /// set it was computed with ([`crate::io::provenance`]).
     pub fn load(name_or_path: &str) -> Result<Self> {
-        if name_or_path.contains('/') || name_or_path.ends_with(".toml") {
+        let result = [".json", ".csv"].iter().any(|e| name_or_path.ends_with(e));
+        if name_or_path.contains('/') || name_or_path.ends_with(".toml") || result {
             let path = Path::new(name_or_path);
-            Self::from_toml(&file::read_preset(path)?, path)
+            let limit = if result {
+                file::MAX_RESULT_BYTES
+            } else {
+                MAX_PRESET_BYTES
+            };
+            let text = file::read_preset(path, limit)?;
+            if !result {
+                return Self::from_toml(&text, path);
+            }
+            let toml = crate::io::provenance::preset_of_result(&text)
+                .ok_or_else(|| crate::io::provenance::no_preset(path))?;
+            Self::from_toml(&toml, path)
         } else {
             Self::preset(name_or_path)
         }

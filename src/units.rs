@@ -13,6 +13,7 @@ use serde::Serialize;
 
 use crate::error::{Error, Result};
 use crate::model::Model;
+use crate::numfmt::num;
 
 /// The scales that turn the model's dimensionless quantities into physical ones.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -69,14 +70,35 @@ impl Units {
         }
     }
 
-    /// `omega` in all three units, e.g. `Omega 0.8 = 8626.7 Hz mesh = 43134 rpm input`.
-    pub fn describe(&self, omega: f64) -> String {
+    /// `omega` in `unit` (the inverse of [`Units::omega`]).
+    pub fn in_unit(&self, omega: f64, unit: SpeedUnit) -> f64 {
+        match unit {
+            SpeedUnit::Omega => omega,
+            SpeedUnit::Rpm => self.input_rpm(omega),
+            SpeedUnit::MeshHz => self.mesh_hz(omega),
+        }
+    }
+
+    /// `omega` in all three units to six significant digits, as the text outputs say it:
+    /// `Omega 0.8 (43134.4 rpm input, 8626.73 Hz mesh)`.
+    pub fn speed_text(&self, omega: f64) -> String {
         format!(
-            "Omega {} = {:.1} Hz mesh = {:.0} rpm input",
-            omega,
-            self.mesh_hz(omega),
-            self.input_rpm(omega)
+            "Omega {} ({} rpm input, {} Hz mesh)",
+            num(omega),
+            num(self.input_rpm(omega)),
+            num(self.mesh_hz(omega))
         )
+    }
+}
+
+/// The CSV columns of [`Units::speed_columns`]: input-shaft speed [rpm], stage-I mesh
+/// frequency [Hz].
+pub const SPEED_COLUMNS: &str = "input_rpm,mesh_hz";
+
+impl Units {
+    /// `omega` as the values of [`SPEED_COLUMNS`] (shortest round-trip form).
+    pub fn speed_columns(&self, omega: f64) -> String {
+        format!("{},{}", self.input_rpm(omega), self.mesh_hz(omega))
     }
 }
 
@@ -90,6 +112,17 @@ pub enum SpeedUnit {
     Rpm,
     /// Stage-I mesh frequency [Hz].
     MeshHz,
+}
+
+impl SpeedUnit {
+    /// The name of a speed axis in this unit, for plots.
+    pub fn axis_label(self) -> &'static str {
+        match self {
+            SpeedUnit::Omega => "dimensionless mesh frequency Omega",
+            SpeedUnit::Rpm => "input-shaft speed [rpm]",
+            SpeedUnit::MeshHz => "stage-I mesh frequency [Hz]",
+        }
+    }
 }
 
 /// A speed as a user gave it: Omega, input rpm or stage-I mesh Hz.

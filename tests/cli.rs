@@ -110,10 +110,11 @@ fn simulate_csv_writes_the_steady_state_series() {
     args.extend(QUICK);
     let v = json(&args);
     let text = std::fs::read_to_string(&path).unwrap();
-    let mut lines = text.lines();
+    // the run record's `#` lines, then the header
+    let mut lines = text.lines().skip_while(|l| l.starts_with('#'));
     assert_eq!(
         lines.next().unwrap(),
-        "tau,u1,u1_dot,u2,u2_dot,u3,u3_dot,k1_rel,k2_rel"
+        "tau_nd,u1_nd,u1_dot_nd,u2_nd,u2_dot_nd,u3_nd,u3_dot_nd,k1_rel,k2_rel"
     );
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())

@@ -10,11 +10,12 @@ use std::path::{Path, PathBuf};
 use clap::{ArgAction, Args};
 
 use gearphase::Model;
-use gearphase::io::{DIR_LOCK_FILE, OutputLock};
+use gearphase::io::{DIR_LOCK_FILE, OutputLock, Provenance};
 use gearphase::sweep::{
     DEFAULT_TOLERANCE_FRACTION, Direction, Journal, Mode, OptimalDistribution, SweepPlan, SweepRow,
-    optimal_distribution, periodic_phase_grid, resonance_peaks, write_csv,
+    optimal_distribution, periodic_phase_grid, resonance_peaks, write_result_csv,
 };
+use gearphase::units::{SPEED_COLUMNS, SpeedUnit, Units};
 
 use super::compare_branch::{PHASE as PHI0, Phi0Branch, phi0_branch};
 use super::csv_journal::journal_has_rows;
@@ -231,12 +232,6 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
         );
     }
     let sets = gear_sets(&a)?;
-    if a.grid.physical_speed() && sets.len() > 1 {
-        anyhow::bail!(
-            "invalid --rpm/--mesh-hz: compare puts several gear sets on one Omega axis, and their \
-             natural frequencies differ (allowed: --omega, or one gear set)"
-        );
-    }
     let settings = a.solve.settings()?;
     let mut plans = Vec::new();
     for s in &sets {
@@ -353,10 +348,12 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
             0,
             a.tolerance,
         )?;
+        let units = Units::of(&s.model);
+        let run = Provenance::new(&s.params, &settings);
         let map = a.out.join(format!("map_{}.csv", s.name));
-        gearphase::io::write_atomic(&map, |w| write_csv(w, &rows))?;
+        gearphase::io::write_atomic(&map, |w| write_result_csv(w, &rows, &units, &run))?;
         let opt = a.out.join(format!("optimal_{}.csv", s.name));
-        gearphase::io::write_atomic(&opt, |w| write_distribution(w, &dist))?;
+        gearphase::io::write_atomic(&opt, |w| write_distribution(w, &dist, &units, &run))?;
         files.extend([map, opt]);
         results.push(SetResult { plan, rows, dist });
     }
@@ -369,7 +366,12 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     files.extend(write_tables(&a.out, &sets, &results)?);
     #[cfg(feature = "plot")]
     {
-        files.extend(plots::write_all(&a.out, &sets, &results)?);
+        files.extend(plots::write_all(
+            &a.out,
+            &sets,
+            &results,
+            a.grid.speed_unit(),
+        )?);
         for ((s, r), b) in sets.iter().zip(&results).zip(&branches) {
             let sweep = r.plan.omegas.len();
             files.extend(super::compare_branch::draw(
@@ -389,6 +391,7 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
         &settings,
         &computed,
         a.tolerance,
+        a.grid.speed_unit(),
     );
     gearphase::io::write_atomic(&report, |w| w.write_all(text.as_bytes()))?;
     files.push(report);
@@ -400,6 +403,16 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
         outln!("{}", f.display());
     }
     Ok(())
+}
+
+/// `omega` of `set` in `unit`, for the report: `Omega 0.8`, `43134.4 rpm`, `8626.73 Hz`.
+fn speed_of(set: &GearSet, unit: SpeedUnit, omega: f64) -> String {
+    let v = gearphase::numfmt::num(Units::of(&set.model).in_unit(omega, unit));
+    match unit {
+        SpeedUnit::Omega => format!("Omega {v}"),
+        SpeedUnit::Rpm => format!("{v} rpm input"),
+        SpeedUnit::MeshHz => format!("{v} Hz stage-I mesh"),
+    }
 }
 
 /// The numbers the report states, kept as numbers; [`Findings::cells`] and [`Peak::cells`]
@@ -581,15 +594,17 @@ fn write_tables(
     gearphase::io::write_atomic(&mm, |w| {
         writeln!(
             w,
-            "gear_set,omega_nd,rms_max_nd,rms_min_nd,rms_mean_nd,reduction_percent,optimal_count,no_effect"
+            "gear_set,omega_nd,{SPEED_COLUMNS},rms_max_nd,rms_min_nd,rms_mean_nd,reduction_percent,optimal_count,no_effect"
         )?;
         for (s, r) in sets.iter().zip(results) {
+            let units = Units::of(&s.model);
             for p in &r.dist.per_omega {
                 writeln!(
                     w,
-                    "{},{},{},{},{},{},{},{}",
+                    "{},{},{},{},{},{},{},{},{}",
                     s.name,
                     p.omega,
+                    units.speed_columns(p.omega),
                     p.max,
                     p.min,
                     p.mean,
@@ -724,6 +739,7 @@ fn report_md(
     settings: &gearphase::SolveSettings,
     computed: &str,
     tol: f64,
+    unit: SpeedUnit,
 ) -> String {
     let mut r = String::new();
     let names: Vec<&str> = sets.iter().map(|s| s.name.as_str()).collect();
@@ -731,13 +747,13 @@ fn report_md(
     let p0 = &results[0].plan;
     let _ = writeln!(
         r,
-        "Grid: {} values of Omega from {} to {}, {} phases over each set's complete phasing range; \
+        "Grid: {} speeds from {} to {}, {} phases over each set's complete phasing range; \
          engine {}, transient {} + record {} stage-I mesh cycles (at least; whole system periods); \
          optimal phases are minima deeper than {} of the mean RMS over phi. Computed in {}. \
          All values dimensionless (docs/model.md section 4.6); phases in stage-II mesh cycles.\n",
         p0.omegas.len(),
-        p0.omegas[0],
-        p0.omegas[p0.omegas.len() - 1],
+        speed_of(&sets[0], unit, p0.omegas[0]),
+        speed_of(&sets[0], unit, p0.omegas[p0.omegas.len() - 1]),
         results[0].dist.phase_points,
         settings.engine,
         settings.transient_cycles,
@@ -745,6 +761,23 @@ fn report_md(
         tol,
         computed
     );
+    let _ = writeln!(
+        r,
+        "Speeds of each set (the sets share the grid values of the {}):\n",
+        unit.axis_label()
+    );
+    for (s, res) in sets.iter().zip(results) {
+        let u = Units::of(&s.model);
+        let w = &res.plan.omegas;
+        let _ = writeln!(
+            r,
+            "- {}: {} to {}",
+            s.name,
+            u.speed_text(w[0]),
+            u.speed_text(w[w.len() - 1])
+        );
+    }
+    let _ = writeln!(r);
     let _ = writeln!(r, "## Phase parameters (the paper's Tables 2-3)\n");
     let _ = writeln!(r, "{}", phase_table_md(sets));
     let _ = writeln!(
@@ -906,15 +939,22 @@ mod plots {
 
     use gearphase::plot::{HeatMap, LinePlot, Series, SeriesStyle, save};
 
+    use gearphase::units::{SpeedUnit, Units};
+
     use super::{GearSet, SetResult};
 
+    /// The plots, over the speed in `unit` (the unit of the grid: input rpm puts the sets
+    /// at the speeds they share, each at its own Omega).
     pub fn write_all(
         out: &Path,
         sets: &[GearSet],
         results: &[SetResult],
+        unit: SpeedUnit,
     ) -> anyhow::Result<Vec<PathBuf>> {
         let mut files = Vec::new();
+        let x = |s: &GearSet, omega: f64| Units::of(&s.model).in_unit(omega, unit);
         for (s, r) in sets.iter().zip(results) {
+            let xs: Vec<f64> = r.plan.omegas.iter().map(|&w| x(s, w)).collect();
             let (no, np) = (r.plan.omegas.len(), r.plan.phases.len());
             let mut z = vec![f64::NAN; no * np];
             let mut unsteady = vec![false; no * np];
@@ -931,10 +971,10 @@ mod plots {
                         "RMS of u1' - {} (z = {}/{}/{}/{})",
                         s.name, zt[0], zt[1], zt[2], zt[3]
                     ),
-                    x_label: "dimensionless mesh frequency Omega".into(),
+                    x_label: unit.axis_label().into(),
                     y_label: "phase phi [stage-II mesh cycles]".into(),
                     z_label: "RMS u1'".into(),
-                    x: &r.plan.omegas,
+                    x: &xs,
                     y: &r.plan.phases,
                     z: &z,
                     unsteady: &unsteady,
@@ -947,13 +987,18 @@ mod plots {
                 .enumerate()
                 .map(|(k, (s, r))| Series {
                     name: s.name.clone(),
-                    points: r.dist.per_omega.iter().map(|p| (p.omega, f(p))).collect(),
+                    points: r
+                        .dist
+                        .per_omega
+                        .iter()
+                        .map(|p| (x(s, p.omega), f(p)))
+                        .collect(),
                     style,
                     colour: k,
                 })
                 .collect()
         };
-        let omega = "dimensionless mesh frequency Omega".to_string();
+        let omega = unit.axis_label().to_string();
         for (stem, title, f) in [
             (
                 "rms_max",
@@ -999,7 +1044,7 @@ mod plots {
                     .flat_map(|p| {
                         p.optimal
                             .iter()
-                            .map(move |o| (p.omega, o.phase / r.dist.phase_range))
+                            .map(move |o| (x(s, p.omega), o.phase / r.dist.phase_range))
                     })
                     .collect(),
                 style: SeriesStyle::Points,

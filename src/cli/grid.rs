@@ -52,9 +52,13 @@ impl GridArgs {
         })
     }
 
-    /// Whether the speed axis is in physical units (which convert differently per gear set).
-    pub fn physical_speed(&self) -> bool {
-        self.rpm.is_some() || self.mesh_hz.is_some()
+    /// The unit the speed axis is given in (the sets of `compare` share its values).
+    pub fn speed_unit(&self) -> SpeedUnit {
+        match (&self.rpm, &self.mesh_hz) {
+            (Some(_), _) => SpeedUnit::Rpm,
+            (_, Some(_)) => SpeedUnit::MeshHz,
+            _ => SpeedUnit::Omega,
+        }
     }
 
     /// The plan for `model` (rpm and Hz converted with its natural frequency; phases `full:N`
@@ -346,7 +350,7 @@ pub fn worth_line(d: &gearphase::sweep::OptimalDistribution) -> Option<String> {
          best phi {:.6}, worst phi {:.6}, RMS {} against {}), {:.1} % on average over Omega",
         ["u1'", "u3'"][d.stage],
         100.0 * top.reduction,
-        top.omega,
+        gearphase::numfmt::num(top.omega),
         top.best_phase,
         top.worst_phase,
         super::sig(top.min),

@@ -8,11 +8,14 @@ use clap::Args;
 use serde::Serialize;
 
 use gearphase::Model;
+use gearphase::io::Provenance;
 use gearphase::measure::verdict_summary;
+use gearphase::numfmt::num;
 use gearphase::sweep::{
     DEFAULT_TOLERANCE_FRACTION, Direction, Mode, OptimalDistribution, PhaseStats,
     optimal_distribution,
 };
+use gearphase::units::Units;
 
 use super::csv_journal::{CsvJournal, finish, report_unfinished};
 use super::grid::{
@@ -47,18 +50,26 @@ pub struct OptimalArgs {
     pub resume: bool,
 }
 
-/// Header of the distribution CSV.
-pub const OPTIMAL_HEADER: &str = "omega_nd,optimal_count,optimal_phases_cycles,no_effect,rms_max_nd,rms_min_nd,rms_mean_nd,best_phase_cycles,worst_phase_cycles,reduction_percent,not_settled_points,not_periodic_points";
+/// Header of the distribution CSV (after the run record's `#` lines).
+pub const OPTIMAL_HEADER: &str = "omega_nd,input_rpm,mesh_hz,optimal_count,optimal_phases_cycles,no_effect,rms_max_nd,rms_min_nd,rms_mean_nd,best_phase_cycles,worst_phase_cycles,reduction_percent,not_settled_points,not_periodic_points";
 
-/// Write a distribution as CSV (optimal phases `;`-separated in one column).
-pub fn write_distribution(w: &mut dyn Write, d: &OptimalDistribution) -> std::io::Result<()> {
+/// Write a distribution as CSV (optimal phases `;`-separated in one column), after the run
+/// record.
+pub fn write_distribution(
+    w: &mut dyn Write,
+    d: &OptimalDistribution,
+    units: &Units,
+    run: &Provenance,
+) -> std::io::Result<()> {
+    run.write_csv_comment(w)?;
     writeln!(w, "{OPTIMAL_HEADER}")?;
     for s in &d.per_omega {
         let phases: Vec<String> = s.optimal.iter().map(|o| o.phase.to_string()).collect();
         writeln!(
             w,
-            "{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
             s.omega,
+            units.speed_columns(s.omega),
             s.count,
             phases.join(";"),
             s.no_effect,
@@ -93,6 +104,14 @@ struct Output<'a> {
     teeth: [u32; 4],
     #[serde(flatten)]
     distribution: &'a OptimalDistribution,
+    /// `per_omega`'s speeds as input rpm and stage-I mesh Hz, and the critical Omega's.
+    input_rpm: Vec<f64>,
+    mesh_hz: Vec<f64>,
+    critical_input_rpm: Option<f64>,
+    critical_mesh_hz: Option<f64>,
+    /// What the result was computed from (`--preset` reads the gear set back).
+    run: Provenance,
+    warnings: Vec<String>,
 }
 
 pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
@@ -146,15 +165,26 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
         a.stage as usize - 1,
         a.tolerance,
     )?;
+    let units = Units::of(&model);
+    let run = Provenance::new(&params, &settings);
     if let Some(csv) = &a.csv {
-        finish(csv, journal.as_ref(), |w| write_distribution(w, &d))?;
+        finish(csv, journal.as_ref(), |w| {
+            write_distribution(w, &d, &units, &run)
+        })?;
         errln!("wrote {}", csv.display());
     }
     if a.json {
+        let speeds = || d.per_omega.iter().map(|s| s.omega);
         return print_json(&Output {
             gear_set: &params.name,
             teeth: model.teeth,
             distribution: &d,
+            input_rpm: speeds().map(|w| units.input_rpm(w)).collect(),
+            mesh_hz: speeds().map(|w| units.mesh_hz(w)).collect(),
+            critical_input_rpm: d.critical_omega.map(|w| units.input_rpm(w)),
+            critical_mesh_hz: d.critical_omega.map(|w| units.mesh_hz(w)),
+            run,
+            warnings: model.warnings.iter().map(|w| w.message.clone()).collect(),
         });
     }
     let z = model.teeth;
@@ -169,8 +199,9 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
         a.tolerance
     );
     outln!(
-        "{:>8} {:>5} {:>10} {:>10} {:>9} {:>9} {:>9}  optimal phases",
+        "{:>8} {:>8} {:>5} {:>10} {:>10} {:>9} {:>9} {:>9}  optimal phases",
         "Omega",
+        "rpm",
         "count",
         "max RMS",
         "min RMS",
@@ -189,8 +220,9 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
                 .join(" ")
         };
         outln!(
-            "{:>8.4} {:>5} {:>10.5} {:>10.5} {:>8.1}% {:>9.5} {:>9.5}  {list}{}",
-            s.omega,
+            "{:>8} {:>8} {:>5} {:>10.5} {:>10.5} {:>8.1}% {:>9.5} {:>9.5}  {list}{}",
+            num(s.omega),
+            num(units.input_rpm(s.omega)),
             s.count,
             s.max,
             s.min,
@@ -207,12 +239,13 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
         outln!("verdict {line}; such Omegas are marked");
     }
     match d.critical_omega {
-        Some(w) => {
-            outln!("critical Omega: above {w} the phase has no effect (up to the band's top)")
-        }
+        Some(w) => outln!(
+            "critical speed: above {} the phase has no effect (up to the band's top)",
+            units.speed_text(w)
+        ),
         None => outln!(
-            "critical Omega: not reached (the phase still has an effect at Omega {})",
-            plan.omegas[plan.omegas.len() - 1]
+            "critical speed: not reached (the phase still has an effect at {})",
+            units.speed_text(plan.omegas[plan.omegas.len() - 1])
         ),
     }
     Ok(())

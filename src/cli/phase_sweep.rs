@@ -7,10 +7,11 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 
+use gearphase::io::Provenance;
 use gearphase::measure::{OptimalPhase, PhaseVerdict, Verdict, verdict_summary};
 use gearphase::orbit::SteadyPath;
 use gearphase::sweep::{Budget, DEFAULT_TOLERANCE_FRACTION, GridCell, phase_sweep};
-use gearphase::units::Units;
+use gearphase::units::{SPEED_COLUMNS, Units};
 use gearphase::{Model, OperatingPoint};
 
 use super::args::SpeedArgs;
@@ -84,11 +85,16 @@ struct Output<'a> {
     no_effect_u3: bool,
     optimal_phases_u3: Vec<f64>,
     optimal_u3: &'a [OptimalPhase],
+    warnings: Vec<String>,
+    /// What the result was computed from (`--preset` reads the gear set back).
+    run: Provenance,
 }
 
 pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
-    let model = Model::new(&a.params.params()?)?;
+    let params = a.params.params()?;
+    let model = Model::new(&params)?;
     let settings = a.solve.settings()?;
+    let run = Provenance::new(&params, &settings);
     let omega = a.speed.omega(&model, None)?;
     let units = Units::of(&model);
     warn_coarse_rk(&model, &settings, omega);
@@ -108,7 +114,10 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
     bar.set_style(ProgressStyle::with_template(
         "{msg} {bar:30} {pos}/{len} [{elapsed} < {eta}]",
     )?);
-    bar.set_message(format!("phase sweep at Omega {}", omega));
+    bar.set_message(format!(
+        "phase sweep at Omega {}",
+        gearphase::numfmt::num(omega)
+    ));
     let progress = |_: &GridCell, done: usize, _: usize| bar.set_position(done as u64);
     let sweep = phase_sweep(
         &model,
@@ -122,14 +131,17 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
     bar.finish_and_clear();
     if let Some(path) = &a.csv {
         gearphase::io::write_atomic(path, |w| {
+            run.write_csv_comment(w)?;
             writeln!(
                 w,
-                "phase,rms_u1_dot,rms_u3_dot,impact_stage1,impact_stage2,periodic,steady,verdict,period_mesh_cycles"
+                "omega_nd,{SPEED_COLUMNS},phi_cycles,rms_u1_dot_nd,rms_u3_dot_nd,impact_stage1,impact_stage2,periodic,steady,verdict,period_mesh_cycles"
             )?;
             for c in &sweep.cells {
                 writeln!(
                     w,
-                    "{},{},{},{},{},{},{},{},{}",
+                    "{},{},{},{},{},{},{},{},{},{},{}",
+                    omega,
+                    units.speed_columns(omega),
                     c.phase,
                     c.rms[0],
                     c.rms[1],
@@ -184,6 +196,8 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
             no_effect_u3: sweep.verdict_u3.no_effect,
             optimal_phases_u3: phases(&sweep.verdict_u3),
             optimal_u3: &sweep.verdict_u3.optimal,
+            warnings: model.warnings.iter().map(|w| w.message.clone()).collect(),
+            run,
         });
     }
     print_warnings(&model.warnings);
@@ -194,14 +208,14 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
         z[1],
         z[2],
         z[3],
-        omega,
+        gearphase::numfmt::num(omega),
         a.points,
         sweep.phase_range
     );
     outln!(
-        "             stage-I mesh {:.1} Hz, input shaft {:.0} rpm; RMS 1 = {} m/s DTE velocity",
-        units.mesh_hz(omega),
-        units.input_rpm(omega),
+        "             stage-I mesh {} Hz, input shaft {} rpm; RMS 1 = {} m/s DTE velocity",
+        gearphase::numfmt::num(units.mesh_hz(omega)),
+        gearphase::numfmt::num(units.input_rpm(omega)),
         sig(units.velocity_m_per_s(1.0))
     );
     outln!(

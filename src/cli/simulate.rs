@@ -6,10 +6,12 @@ use clap::Args;
 use serde::Serialize;
 
 use gearphase::Model;
+use gearphase::io::Provenance;
 use gearphase::measure::{
     Impact, POINCARE_TOLERANCE, SpectrumAnalyzer, SteadyVerdict, Verdict, poincare_period,
     steady_verdict,
 };
+use gearphase::numfmt::num;
 use gearphase::orbit::{ShotOrbit, SteadyPath, steady_state_with};
 use gearphase::stiffness::dynamic_factor::{self, DynamicFactor};
 use gearphase::units::Units;
@@ -99,10 +101,13 @@ struct SimulateOutput {
     /// ISO 6336-1 method B `K_v` per stage at this Omega, for comparison.
     dynamic_factor: [DynamicFactor; 2],
     warnings: Vec<String>,
+    /// What the result was computed from (`--preset` reads the gear set back).
+    run: Provenance,
 }
 
 pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
-    let model = Model::new(&a.params.params()?)?;
+    let params = a.params.params()?;
+    let model = Model::new(&params)?;
     let mut settings = a.solve.settings()?;
     settings.keep_series = true;
     let op = a.point.point(&model)?;
@@ -112,7 +117,7 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     let s = &found.state;
     let series = s.series.as_ref().expect("series kept");
     if let Some(path) = &a.csv {
-        gearphase::io::write_series_csv(path, series)?;
+        gearphase::io::write_series_csv(path, series, &Provenance::new(&params, &settings))?;
         errln!(
             "wrote {} samples to {}",
             series.samples.len(),
@@ -158,6 +163,7 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         mesh_force_ratio: dynamic_factor::simulated_force_ratio(&model, series, s.phase),
         dynamic_factor: dynamic_factor::dynamic_factors(&model, s.omega),
         warnings: model.warnings.iter().map(|w| w.message.clone()).collect(),
+        run: Provenance::new(&params, &settings),
     };
     if a.json {
         return print_json(&out);
@@ -175,13 +181,13 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     );
     outln!(
         "operating point   Omega = {}   phi = {:.6}",
-        out.omega,
+        num(out.omega),
         out.phase_canonical
     );
     outln!(
-        "                  stage-I mesh {:.1} Hz, input shaft {:.0} rpm",
-        out.mesh_hz,
-        out.input_rpm
+        "                  stage-I mesh {} Hz, input shaft {} rpm",
+        num(out.mesh_hz),
+        num(out.input_rpm)
     );
     if out.phase_reduced {
         outln!(

@@ -7,7 +7,9 @@ use clap::Args;
 use serde::Serialize;
 
 use gearphase::Model;
-use gearphase::sweep::{Continuation, Distinctness, Mode, SweepPlan, SweepRow, write_csv};
+use gearphase::io::Provenance;
+use gearphase::sweep::{Continuation, Distinctness, Mode, SweepPlan, SweepRow, write_result_csv};
+use gearphase::units::Units;
 
 use super::csv_journal::{CsvJournal, finish, report_unfinished};
 use super::grid::{
@@ -53,7 +55,19 @@ struct Output<'a> {
     phase_range: f64,
     mode: &'a Mode,
     engine: String,
-    points: &'a [SweepRow],
+    points: Vec<Point<'a>>,
+    /// What the result was computed from (`--preset` reads the gear set back).
+    run: Provenance,
+    warnings: Vec<String>,
+}
+
+/// A row with its speed also in physical units.
+#[derive(Serialize)]
+struct Point<'a> {
+    #[serde(flatten)]
+    row: &'a SweepRow,
+    input_rpm: f64,
+    mesh_hz: f64,
 }
 
 pub fn run(a: SweepArgs) -> anyhow::Result<()> {
@@ -112,8 +126,12 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
             });
         }
     };
+    let units = Units::of(&model);
+    let run = Provenance::new(&params, &settings);
     if let Some(csv) = &a.csv {
-        finish(csv, journal.as_ref(), |w| write_csv(w, &rows))?;
+        finish(csv, journal.as_ref(), |w| {
+            write_result_csv(w, &rows, &units, &run)
+        })?;
         errln!("wrote {} rows to {}", rows.len(), csv.display());
     }
     summarize(&plan, &rows);
@@ -125,11 +143,20 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
             phase_range: model.phasing.phase_range(),
             mode: &plan.mode,
             engine: settings.engine.to_string(),
-            points: &rows,
+            points: rows
+                .iter()
+                .map(|row| Point {
+                    row,
+                    input_rpm: units.input_rpm(row.omega),
+                    mesh_hz: units.mesh_hz(row.omega),
+                })
+                .collect(),
+            run,
+            warnings: model.warnings.iter().map(|w| w.message.clone()).collect(),
         });
     }
     if a.csv.is_none() {
-        super::out::with_stdout(|w| write_csv(w, &rows));
+        super::out::with_stdout(|w| write_result_csv(w, &rows, &units, &run));
     }
     Ok(())
 }

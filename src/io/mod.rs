@@ -4,6 +4,7 @@
 
 mod destination;
 mod lock;
+pub mod provenance;
 
 use std::fs::{File, OpenOptions};
 use std::io::{BufWriter, Write};
@@ -11,6 +12,7 @@ use std::path::Path;
 
 pub use destination::{Destination, temporary_beside};
 pub use lock::{DIR_LOCK_FILE, OutputLock};
+pub use provenance::Provenance;
 
 use crate::error::{Error, Result};
 use crate::measure::TimeSeries;
@@ -97,12 +99,18 @@ fn write_through(
     w.flush()
 }
 
-/// CSV header of a steady-state time series (dimensionless; `k1`, `k2` relative to the mean).
-pub const SERIES_HEADER: &str = "tau,u1,u1_dot,u2,u2_dot,u3,u3_dot,k1_rel,k2_rel";
+/// CSV header of a steady-state time series (`_nd`: dimensionless as in docs/model.md section
+/// 4.6; `k1`, `k2` relative to the mean).
+pub const SERIES_HEADER: &str =
+    "tau_nd,u1_nd,u1_dot_nd,u2_nd,u2_dot_nd,u3_nd,u3_dot_nd,k1_rel,k2_rel";
 
-/// Write a time series as CSV: `tau, u1, u1', u2, u2', u3, u3', k1/kbar1, k2/kbar2`.
-pub fn write_series_csv(path: &Path, series: &TimeSeries) -> Result<()> {
-    write_atomic(path, |w| write_series(w, series))
+/// Write a time series as CSV: the run record, then `tau, u1, u1', u2, u2', u3, u3', k1/kbar1,
+/// k2/kbar2`.
+pub fn write_series_csv(path: &Path, series: &TimeSeries, run: &Provenance) -> Result<()> {
+    write_atomic(path, |w| {
+        run.write_csv_comment(w)?;
+        write_series(w, series)
+    })
 }
 
 /// The CSV of [`write_series_csv`] (header and rows) on `w`.

@@ -11,9 +11,12 @@ use crate::error::{Error, Result};
 /// Largest preset file read [bytes]; the shipped ones are under 2 KiB.
 pub const MAX_PRESET_BYTES: u64 = 1 << 20;
 
+/// Largest JSON or CSV result read for its gear set [bytes] (a sweep's JSON of a large map).
+pub const MAX_RESULT_BYTES: u64 = 1 << 28;
+
 /// The text of the preset at `path`. The file type is checked before the file is opened, so a
 /// FIFO or a device is refused without blocking or reading it.
-pub(super) fn read_preset(path: &Path) -> Result<String> {
+pub(super) fn read_preset(path: &Path, max_bytes: u64) -> Result<String> {
     let io = |source| Error::Io {
         path: path.into(),
         source,
@@ -31,16 +34,16 @@ pub(super) fn read_preset(path: &Path) -> Result<String> {
         };
         return Err(refuse(format!("is {what} (allowed: a regular TOML file)")));
     }
-    if meta.len() > MAX_PRESET_BYTES {
+    if meta.len() > max_bytes {
         return Err(refuse(format!(
-            "is {} bytes (allowed: a preset of at most {MAX_PRESET_BYTES} bytes)",
+            "is {} bytes (allowed: a preset of at most {max_bytes} bytes)",
             meta.len()
         )));
     }
     let mut text = String::new();
     std::fs::File::open(path)
         .map_err(io)?
-        .take(MAX_PRESET_BYTES + 1)
+        .take(max_bytes + 1)
         .read_to_string(&mut text)
         .map_err(io)?;
     Ok(text)

@@ -28,5 +28,5 @@ pub use range::{Axis, parse_axis};
 pub use run::{RowSink, run_sweep};
 pub use table::{
     SWEEP_HEADER, fingerprint, journal_fingerprint, parse_csv, read_journal, write_csv,
-    write_journal,
+    write_journal, write_result_csv,
 };

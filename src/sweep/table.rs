@@ -11,8 +11,10 @@ use serde::Serialize;
 
 use super::plan::{Direction, SweepRow};
 use crate::error::{Error, Result};
+use crate::io::Provenance;
 use crate::measure::{Impact, Verdict};
 use crate::orbit::SteadyPath;
+use crate::units::{SPEED_COLUMNS, Units};
 
 /// Header of the sweep CSV; `verdict` is docs/verdict.md's (`periodic`, `not-settled`,
 /// `not-periodic`), `period_mesh_cycles` empty unless periodic.
@@ -32,8 +34,14 @@ const JOURNAL_EXTRA: &str =
 /// First line of a journal; the fingerprint follows.
 const JOURNAL_MAGIC: &str = "# gearphase sweep journal v1 fingerprint=";
 
-/// Write one row (f64 in shortest round-trip form, so reading back gives the same bits).
-fn write_row(w: &mut dyn Write, r: &SweepRow, journal: bool) -> std::io::Result<()> {
+/// Write one row (f64 in shortest round-trip form, so reading back gives the same bits), with
+/// the speed in physical units when `units` is given.
+fn write_row(
+    w: &mut dyn Write,
+    r: &SweepRow,
+    journal: bool,
+    units: Option<&Units>,
+) -> std::io::Result<()> {
     write!(
         w,
         "{},{},{},{},{},{},{},{},{},{},{},{},{}",
@@ -58,6 +66,9 @@ fn write_row(w: &mut dyn Write, r: &SweepRow, journal: bool) -> std::io::Result<
             None => write!(w, ",,,,,,")?,
         }
     }
+    if let Some(u) = units {
+        write!(w, ",{}", u.speed_columns(r.omega))?;
+    }
     writeln!(w)
 }
 
@@ -65,7 +76,23 @@ fn write_row(w: &mut dyn Write, r: &SweepRow, journal: bool) -> std::io::Result<
 pub fn write_csv(w: &mut dyn Write, rows: &[SweepRow]) -> std::io::Result<()> {
     writeln!(w, "{SWEEP_HEADER}")?;
     for r in rows {
-        write_row(w, r, false)?;
+        write_row(w, r, false, None)?;
+    }
+    Ok(())
+}
+
+/// Write `rows` as a result: the run record in `#` lines, then the sweep CSV with the speed
+/// also in input rpm and stage-I mesh Hz ([`SPEED_COLUMNS`]); [`parse_csv`] reads it back.
+pub fn write_result_csv(
+    w: &mut dyn Write,
+    rows: &[SweepRow],
+    units: &Units,
+    run: &Provenance,
+) -> std::io::Result<()> {
+    run.write_csv_comment(w)?;
+    writeln!(w, "{SWEEP_HEADER},{SPEED_COLUMNS}")?;
+    for r in rows {
+        write_row(w, r, false, Some(units))?;
     }
     Ok(())
 }
@@ -84,7 +111,7 @@ pub fn write_journal(
 /// Journal rows without the header (what a run in progress appends).
 pub(super) fn write_journal_rows(w: &mut dyn Write, rows: &[SweepRow]) -> std::io::Result<()> {
     for r in rows {
-        write_row(w, r, true)?;
+        write_row(w, r, true, None)?;
     }
     Ok(())
 }
@@ -110,14 +137,16 @@ fn parse_numbered(text: &str, source: &Path) -> Result<Vec<(usize, SweepRow)>> {
     let Some((hl, header)) = lines.next() else {
         return Err(bad(1, "empty file, expected the sweep header".into()));
     };
-    let (columns, journal) = [SWEEP_HEADER, UNJUDGED_HEADER, MARCHED_HEADER]
+    let (columns, journal, speed_columns) = [SWEEP_HEADER, UNJUDGED_HEADER, MARCHED_HEADER]
         .iter()
         .find_map(|h| {
             let n = h.split(',').count();
             if header == *h {
-                Some((n, false))
+                Some((n, false, 0))
             } else if header == format!("{h},{JOURNAL_EXTRA}") {
-                Some((n, true))
+                Some((n, true, 0))
+            } else if header == format!("{h},{SPEED_COLUMNS}") {
+                Some((n, false, 2))
             } else {
                 None
             }
@@ -133,7 +162,11 @@ fn parse_numbered(text: &str, source: &Path) -> Result<Vec<(usize, SweepRow)>> {
     let mut rows = Vec::new();
     for (i, line) in lines {
         let f: Vec<&str> = line.split(',').collect();
-        let want = if journal { columns + 6 } else { columns };
+        let want = if journal {
+            columns + 6
+        } else {
+            columns + speed_columns
+        };
         if f.len() != want {
             return Err(bad(i + 1, format!("{} fields, expected {want}", f.len())));
         }
