@@ -114,10 +114,12 @@ fn unwritable_outputs_are_refused_before_work() {
     assert_one_error(&o, "cannot be created");
 }
 
+/// The data rows of a CSV result (after its run record's `#` lines and the header).
 fn rows(path: &Path) -> Vec<Vec<String>> {
     std::fs::read_to_string(path)
         .unwrap()
         .lines()
+        .filter(|l| !l.starts_with('#'))
         .skip(1)
         .map(|l| l.split(',').map(str::to_string).collect())
         .collect()
@@ -143,10 +145,17 @@ fn sweep_csv_and_json_hold_every_point_once_and_match_simulate() {
     let header = std::fs::read_to_string(&csv)
         .unwrap()
         .lines()
-        .next()
+        .find(|l| !l.starts_with('#'))
         .unwrap()
         .to_string();
-    assert_eq!(header, gearphase::sweep::SWEEP_HEADER);
+    assert_eq!(
+        header,
+        format!(
+            "{},{}",
+            gearphase::sweep::SWEEP_HEADER,
+            gearphase::units::SPEED_COLUMNS
+        )
+    );
     let table = rows(&csv);
     assert_eq!(table.len(), 9);
     let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
@@ -444,7 +453,13 @@ fn spectrum_and_response_write_csv_and_plots() {
     let o = gearphase(&args);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = std::fs::read_to_string(d.join("spectrum.csv")).unwrap();
-    assert!(text.starts_with("phi_cycles,order_stage1_mesh,"));
+    let data = || text.lines().filter(|l| !l.starts_with('#'));
+    assert!(
+        data()
+            .next()
+            .unwrap()
+            .starts_with("omega_nd,input_rpm,mesh_hz,phi_cycles,order_stage1_mesh,")
+    );
     assert!(text.lines().count() > 100);
     let mut args = vec![
         "response",
@@ -459,7 +474,10 @@ fn spectrum_and_response_write_csv_and_plots() {
     let o = gearphase(&args);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = std::fs::read_to_string(d.join("response.csv")).unwrap();
-    assert_eq!(text.lines().count(), 1 + 5 * 64);
+    assert_eq!(
+        text.lines().filter(|l| !l.starts_with('#')).count(),
+        1 + 5 * 64
+    );
     if cfg!(feature = "plot") {
         for f in [
             "spectrum_u1_dot.png",

@@ -120,3 +120,197 @@ fn quiet_leaves_the_geometry_warnings_out() {
         0
     );
 }
+
+/// The subcommands `gearphase --help` lists (without `help`).
+fn subcommands() -> Vec<String> {
+    let out = gearphase(&["--help"]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    text.lines()
+        .skip_while(|l| !l.starts_with("Commands:"))
+        .skip(1)
+        .take_while(|l| !l.trim().is_empty())
+        .filter_map(|l| l.split_whitespace().next())
+        .filter(|c| *c != "help")
+        .map(str::to_string)
+        .collect()
+}
+
+/// Whether `--help` of `command` lists the option `name`.
+fn takes(help: &str, name: &str) -> bool {
+    help.lines()
+        .any(|l| l.split([' ', ',', '=']).any(|w| w == name))
+}
+
+#[test]
+fn every_command_that_takes_omega_takes_rpm_and_mesh_hz() {
+    let commands = subcommands();
+    assert!(commands.len() >= 10, "{commands:?}");
+    let mut with_omega = Vec::new();
+    for c in &commands {
+        let out = gearphase(&[c, "--help"]);
+        assert!(out.status.success(), "{c} --help");
+        let help = String::from_utf8(out.stdout).unwrap();
+        if takes(&help, "--omega") {
+            with_omega.push(c.as_str());
+            for unit in ["--rpm", "--mesh-hz"] {
+                assert!(takes(&help, unit), "`{c}` takes --omega but not {unit}");
+            }
+        }
+    }
+    for c in [
+        "simulate",
+        "phase-sweep",
+        "sweep",
+        "optimal",
+        "compare",
+        "branch",
+        "orbit",
+    ] {
+        assert!(with_omega.contains(&c), "{c} missing from {with_omega:?}");
+    }
+}
+
+#[test]
+fn a_non_positive_rpm_is_one_clear_error() {
+    let out_dir = std::env::temp_dir().join(format!("gearphase-units-rpm-{}", std::process::id()));
+    let out = out_dir.to_str().unwrap();
+    let cases: [&[&str]; 10] = [
+        &["simulate", "--rpm", "0"],
+        &["simulate", "--rpm", "-3000"],
+        &["phase-sweep", "--rpm", "-1"],
+        &["orbit", "--rpm", "0"],
+        &["response", "--rpm", "-5", "--out", out],
+        &["sweep", "--rpm", "0:3000:3"],
+        &["optimal", "--rpm", "-100:3000:4"],
+        &[
+            "compare", "--preset", "ratio1", "--rpm", "0:10:2", "--out", out,
+        ],
+        &["branch", "--rpm", "-100:2000"],
+        &["sweep", "--mesh-hz", "-600"],
+    ];
+    for args in cases {
+        let o = gearphase(args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{args:?} succeeded");
+        let errors: Vec<&str> = err.lines().filter(|l| l.starts_with("error")).collect();
+        assert_eq!(errors.len(), 1, "{args:?}: {err}");
+        let unit = if args.contains(&"--mesh-hz") {
+            "mesh-hz"
+        } else {
+            "rpm"
+        };
+        assert!(
+            errors[0].contains(unit) && errors[0].contains("> 0"),
+            "{args:?}: {}",
+            errors[0]
+        );
+    }
+    let _ = std::fs::remove_dir_all(&out_dir);
+}
+
+/// Omega of `rpm` on ratio1 by hand (docs/model.md section 4.6, docs/units.md): the input gear
+/// meets z1 = 12 teeth a revolution, so f_m1 = rpm 12 / 60 and Omega = 2 pi f_m1 / wn with
+/// wn = sqrt(kbar1 / m_e1) = 67754.3 rad/s (the hand calculation above).
+fn ratio1_omega_of_rpm(rpm: f64) -> f64 {
+    2.0 * PI * (rpm * 12.0 / 60.0) / 67754.3
+}
+
+#[test]
+fn optimal_over_an_rpm_axis_answers_in_rpm_beside_omega() {
+    let v = json(&[
+        "optimal",
+        "--rpm",
+        "3000:6000:2",
+        "--phase",
+        "full:4",
+        "--transient-cycles",
+        "50",
+        "--record-cycles",
+        "10",
+        "--json",
+    ]);
+    let per = v["per_omega"].as_array().unwrap();
+    let rpm = v["input_rpm"].as_array().unwrap();
+    for (k, want) in [3000.0, 6000.0].into_iter().enumerate() {
+        let omega = per[k]["omega"].as_f64().unwrap();
+        let hand = ratio1_omega_of_rpm(want);
+        assert!((omega - hand).abs() <= 1e-4 * hand, "{omega} vs {hand}");
+        assert!((rpm[k].as_f64().unwrap() - want).abs() <= 1e-9 * want);
+    }
+    let text = gearphase(&[
+        "optimal",
+        "--rpm",
+        "3000:6000:2",
+        "--phase",
+        "full:4",
+        "--transient-cycles",
+        "50",
+        "--record-cycles",
+        "10",
+    ]);
+    let text = String::from_utf8(text.stdout).unwrap();
+    let critical = text.lines().find(|l| l.starts_with("critical")).unwrap();
+    // six significant digits, in all three units
+    assert!(
+        critical.contains("rpm input") && critical.contains("Hz mesh"),
+        "{critical}"
+    );
+    assert!(
+        critical
+            .split(|c: char| !(c.is_ascii_digit() || c == '.'))
+            .all(|n| n.replace('.', "").trim_start_matches('0').len() <= 6),
+        "{critical}"
+    );
+}
+
+#[test]
+fn compare_puts_the_sets_at_the_input_speeds_they_share() {
+    let dir = std::env::temp_dir().join(format!("gearphase-units-compare-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let o = gearphase(&[
+        "compare",
+        "--preset",
+        "ratio1",
+        "--preset",
+        "ratio3",
+        "--rpm",
+        "3000:6000:2",
+        "--phase",
+        "full:4",
+        "--transient-cycles",
+        "50",
+        "--record-cycles",
+        "10",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut omegas = Vec::new();
+    for set in ["ratio1", "ratio3"] {
+        let text = std::fs::read_to_string(dir.join(format!("map_{set}.csv"))).unwrap();
+        let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+        let (w, r) = (col("omega_nd"), col("input_rpm"));
+        let rows: Vec<Vec<f64>> = lines
+            .map(|l| {
+                let f: Vec<&str> = l.split(',').collect();
+                vec![f[w].parse().unwrap(), f[r].parse().unwrap()]
+            })
+            .collect();
+        assert_eq!(rows.len(), 8);
+        for row in &rows {
+            let nearest = if row[1] < 4500.0 { 3000.0 } else { 6000.0 };
+            assert!((row[1] - nearest).abs() <= 1e-9 * nearest, "{set}: {row:?}");
+        }
+        omegas.push(rows[0][0]);
+    }
+    // ratio1 by hand; ratio3 (z1 = 11, another natural frequency) at another Omega for the same speed
+    let hand = ratio1_omega_of_rpm(3000.0);
+    assert!((omegas[0] - hand).abs() <= 1e-4 * hand, "{omegas:?}");
+    assert!(
+        (omegas[1] - omegas[0]).abs() > 1e-3 * omegas[0],
+        "{omegas:?}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -87,13 +87,28 @@ pub const MAX_POINTS: usize = 3000;
 pub struct BranchSpeed {
     /// Omega: the range A:B to continue over (either direction), or one value when --phase is
     /// the range
-    #[arg(long, value_name = "A:B|VALUE", help_heading = "Branch")]
+    #[arg(
+        long,
+        value_name = "A:B|VALUE",
+        allow_hyphen_values = true,
+        help_heading = "Branch"
+    )]
     pub omega: Option<String>,
     /// Input-shaft speed [rpm] instead of --omega: the range A:B or one value
-    #[arg(long, value_name = "A:B|VALUE", help_heading = "Branch")]
+    #[arg(
+        long,
+        value_name = "A:B|VALUE",
+        allow_hyphen_values = true,
+        help_heading = "Branch"
+    )]
     pub rpm: Option<String>,
     /// Stage-I mesh frequency [Hz] instead of --omega: the range A:B or one value
-    #[arg(long, value_name = "A:B|VALUE", help_heading = "Branch")]
+    #[arg(
+        long,
+        value_name = "A:B|VALUE",
+        allow_hyphen_values = true,
+        help_heading = "Branch"
+    )]
     pub mesh_hz: Option<String>,
 }
 
@@ -232,9 +247,13 @@ pub fn run(a: BranchArgs) -> anyhow::Result<()> {
         restart: !a.no_restart,
     };
     let found = cancel::watching(&interrupt, || branches(&task, how))?;
+    let run = gearphase::io::Provenance::new(&model.params, &solve);
     if let Some(path) = &a.csv {
         let text = report::csv(&model, &found);
-        gearphase::io::write_atomic(path, |w| w.write_all(text.as_bytes()))?;
+        gearphase::io::write_atomic(path, |w| {
+            run.write_csv_comment(w)?;
+            w.write_all(text.as_bytes())
+        })?;
     }
     #[cfg(feature = "plot")]
     if let Some(path) = &a.plot {
@@ -253,7 +272,7 @@ pub fn run(a: BranchArgs) -> anyhow::Result<()> {
         anyhow::bail!("--plot needs the `plot` feature (this build has none)");
     }
     if a.json {
-        report::print_json(&model, &found)?;
+        report::print_json(&model, &found, run)?;
     } else {
         print_warnings(&model.warnings);
         report::print_summary(&model, &found, started.elapsed().as_secs_f64());

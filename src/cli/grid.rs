@@ -26,13 +26,23 @@ use super::warn_coarse_rk;
 #[command(next_help_heading = "Grid")]
 pub struct GridArgs {
     /// Omega axis: START:END:N (N values, both ends included) or one value
-    #[arg(long, value_name = "START:END:N", default_value = "0.1:2.5:121")]
+    #[arg(
+        long,
+        value_name = "START:END:N",
+        default_value = "0.1:2.5:121",
+        allow_hyphen_values = true
+    )]
     pub omega: String,
     /// Input-shaft speed axis [rpm] instead of --omega: START:END:N or one value
-    #[arg(long, value_name = "START:END:N", conflicts_with_all = ["omega", "mesh_hz"])]
+    #[arg(long, value_name = "START:END:N", conflicts_with_all = ["omega", "mesh_hz"], allow_hyphen_values = true)]
     pub rpm: Option<String>,
     /// Stage-I mesh frequency axis [Hz] instead of --omega: START:END:N or one value
-    #[arg(long, value_name = "START:END:N", conflicts_with = "omega")]
+    #[arg(
+        long,
+        value_name = "START:END:N",
+        conflicts_with = "omega",
+        allow_hyphen_values = true
+    )]
     pub mesh_hz: Option<String>,
     /// Phase axis [stage-II mesh cycles]: full:N (N phases over [0, g/z2)), START:END:N, or one value
     #[arg(long, value_name = "full:N|START:END:N", default_value = "full:25")]

@@ -199,7 +199,7 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
         a.tolerance
     );
     outln!(
-        "{:>8} {:>8} {:>5} {:>10} {:>10} {:>9} {:>9} {:>9}  optimal phases",
+        "{:>9} {:>8} {:>5} {:>10} {:>10} {:>9} {:>9} {:>9}  optimal phases",
         "Omega",
         "rpm",
         "count",
@@ -220,7 +220,7 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
                 .join(" ")
         };
         outln!(
-            "{:>8} {:>8} {:>5} {:>10.5} {:>10.5} {:>8.1}% {:>9.5} {:>9.5}  {list}{}",
+            "{:>9} {:>8} {:>5} {:>10.5} {:>10.5} {:>8.1}% {:>9.5} {:>9.5}  {list}{}",
             num(s.omega),
             num(units.input_rpm(s.omega)),
             s.count,

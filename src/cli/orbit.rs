@@ -62,6 +62,12 @@ struct OrbitOutput {
     marched_rms_u1_dot: Option<f64>,
     /// The slowest backlash-boundary crossing speed on the orbit (null without crossings).
     slowest_crossing_velocity: Option<f64>,
+    /// Stage-I mesh frequency [Hz] and input-shaft speed [rpm] of Omega (docs/units.md).
+    mesh_hz: f64,
+    input_rpm: f64,
+    warnings: Vec<String>,
+    /// What the result was computed from (`--preset` reads the gear set back).
+    run: gearphase::io::Provenance,
 }
 
 pub fn run(a: OrbitArgs) -> anyhow::Result<()> {
@@ -123,6 +129,10 @@ pub fn run(a: OrbitArgs) -> anyhow::Result<()> {
         critical: f.critical.into(),
         marched_rms_u1_dot: marched.as_ref().ok().map(|s| s.rms[0]),
         slowest_crossing_velocity: orbit.slowest_crossing.map(|g| g.relative_velocity),
+        mesh_hz: gearphase::units::Units::of(&model).mesh_hz(op.omega),
+        input_rpm: gearphase::units::Units::of(&model).input_rpm(op.omega),
+        warnings: model.warnings.iter().map(|w| w.message.clone()).collect(),
+        run: gearphase::io::Provenance::new(&model.params, &solve),
     };
     if a.json {
         return print_json(&out);
@@ -143,8 +153,8 @@ fn print_summary(model: &Model, out: &OrbitOutput, solve: &gearphase::SolveSetti
         z[3]
     );
     outln!(
-        "operating point   Omega = {}   phi = {:.6}",
-        out.omega,
+        "operating point   {}   phi = {:.6}",
+        gearphase::units::Units::of(model).speed_text(out.omega),
         out.phase_canonical
     );
     outln!(

@@ -12,6 +12,10 @@ use gearphase::measure::{Spectrum, SpectrumAnalyzer, SteadyState, mesh_harmonics
 use gearphase::orbit::steady_state_with;
 use gearphase::{Model, OperatingPoint};
 
+use gearphase::io::Provenance;
+use gearphase::numfmt::num;
+use gearphase::units::{SPEED_COLUMNS, Units};
+
 use super::args::{DEFAULT_OMEGA, SpeedArgs};
 use super::grid::{check_writable_dir, interrupt_flag};
 use super::{ParamArgs, SolveArgs, note_long_run, print_warnings, sig, warn_coarse_rk};
@@ -107,6 +111,8 @@ pub fn run_spectrum(a: SpectrumArgs) -> anyhow::Result<()> {
         );
     }
     let (model, spc, omega, states, _lock) = solve_all(&a.params, &a.solve, &a.point)?;
+    let run = Provenance::new(&model.params, &a.solve.settings()?);
+    let units = Units::of(&model);
     let spectra: Vec<[Spectrum; 2]> = states
         .iter()
         .map(|s| {
@@ -120,15 +126,17 @@ pub fn run_spectrum(a: SpectrumArgs) -> anyhow::Result<()> {
         .collect();
     let csv = a.point.out.join("spectrum.csv");
     gearphase::io::write_atomic(&csv, |w| {
+        run.write_csv_comment(w)?;
         writeln!(
             w,
-            "phi_cycles,order_stage1_mesh,amplitude_u1_dot_nd,amplitude_u3_dot_nd"
+            "omega_nd,{SPEED_COLUMNS},phi_cycles,order_stage1_mesh,amplitude_u1_dot_nd,amplitude_u3_dot_nd"
         )?;
+        let speed = format!("{omega},{}", units.speed_columns(omega));
         for (s, sp) in states.iter().zip(&spectra) {
             for k in 0..sp[0].order.len() {
                 writeln!(
                     w,
-                    "{},{},{},{}",
+                    "{speed},{},{},{},{}",
                     s.phase, sp[0].order[k], sp[0].amplitude[k], sp[1].amplitude[k]
                 )?;
             }
@@ -138,8 +146,8 @@ pub fn run_spectrum(a: SpectrumArgs) -> anyhow::Result<()> {
     #[cfg_attr(not(feature = "plot"), allow(unused_mut))]
     let mut files = vec![csv];
     outln!(
-        "spectrum at Omega = {}  (orders of the stage-I mesh frequency; stage II meshes at order {:.4})",
-        omega,
+        "spectrum at {}  (orders of the stage-I mesh frequency; stage II meshes at order {:.4})",
+        units.speed_text(omega),
         model.mesh_ratio()
     );
     for (s, sp) in states.iter().zip(&spectra) {
@@ -188,7 +196,7 @@ pub fn run_spectrum(a: SpectrumArgs) -> anyhow::Result<()> {
                 &LinePlot {
                     title: format!(
                         "Hann-windowed spectrum of {sig}' at Omega = {} (grey: mesh harmonics of stages I and II)",
-                        omega
+                        num(omega)
                     ),
                     x_label: "order of the stage-I mesh frequency".into(),
                     y_label: format!("amplitude of {sig}'"),
@@ -228,7 +236,9 @@ pub fn run_response(a: ResponseArgs) -> anyhow::Result<()> {
             a.solve.record_cycles
         );
     }
-    let (_model, spc, omega, states, _lock) = solve_all(&a.params, &a.solve, &a.point)?;
+    let (model, spc, omega, states, _lock) = solve_all(&a.params, &a.solve, &a.point)?;
+    let run = Provenance::new(&model.params, &a.solve.settings()?);
+    let units = Units::of(&model);
     let keep = (a.cycles * spc) as usize;
     let tail = |s: &SteadyState| {
         let v = &s.series.as_ref().expect("series kept").samples;
@@ -236,15 +246,17 @@ pub fn run_response(a: ResponseArgs) -> anyhow::Result<()> {
     };
     let csv = a.point.out.join("response.csv");
     gearphase::io::write_atomic(&csv, |w| {
+        run.write_csv_comment(w)?;
         writeln!(
             w,
-            "phi_cycles,mesh_cycles,tau,u1_nd,u1_dot_nd,u3_nd,u3_dot_nd"
+            "omega_nd,{SPEED_COLUMNS},phi_cycles,mesh_cycles,tau_nd,u1_nd,u1_dot_nd,u3_nd,u3_dot_nd"
         )?;
+        let speed = format!("{omega},{}", units.speed_columns(omega));
         for s in &states {
             for x in tail(s) {
                 writeln!(
                     w,
-                    "{},{},{},{},{},{},{}",
+                    "{speed},{},{},{},{},{},{},{}",
                     s.phase, x.cycles, x.tau, x.y[0], x.y[3], x.y[2], x.y[5]
                 )?;
             }
@@ -253,7 +265,7 @@ pub fn run_response(a: ResponseArgs) -> anyhow::Result<()> {
     })?;
     #[cfg_attr(not(feature = "plot"), allow(unused_mut))]
     let mut files = vec![csv];
-    outln!("time response at Omega = {}", omega);
+    outln!("time response at {}", units.speed_text(omega));
     for s in &states {
         outln!(
             "phi = {:<8} RMS u1' {}  RMS u3' {}  impact {} / {}{}",
@@ -282,7 +294,7 @@ pub fn run_response(a: ResponseArgs) -> anyhow::Result<()> {
             files.extend(save(
                 &a.point.out.join(format!("response_{sig}_dot")),
                 &LinePlot {
-                    title: format!("Steady-state {sig}' at Omega = {}", omega),
+                    title: format!("Steady-state {sig}' at Omega = {}", num(omega)),
                     x_label: "stage-I mesh cycles".into(),
                     y_label: format!("{sig}' (dimensionless velocity)"),
                     series,

@@ -71,7 +71,11 @@ impl Axis {
             return Err(Error::invalid(
                 name,
                 format!("'{text}'"),
-                "the speed must be > 0 everywhere (e.g. --omega 0.1:2.5:121)",
+                match name {
+                    "rpm" => "the speed must be > 0 everywhere (e.g. --rpm 1000:6000:51)",
+                    "mesh-hz" => "the speed must be > 0 everywhere (e.g. --mesh-hz 200:1200:51)",
+                    _ => "the speed must be > 0 everywhere (e.g. --omega 0.1:2.5:121)",
+                },
             ));
         }
         Ok(axis)

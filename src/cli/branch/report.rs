@@ -3,6 +3,8 @@
 
 use serde::Serialize;
 
+use gearphase::io::Provenance;
+
 use gearphase::Model;
 use gearphase::measure::Impact;
 use gearphase::orbit::continuation::{
@@ -74,6 +76,9 @@ struct Output {
     switched: Vec<BranchOut>,
     /// The scales of the physical units (docs/units.md).
     units: Units,
+    /// What the result was computed from (`--preset` reads the gear set back).
+    run: Provenance,
+    warnings: Vec<String>,
 }
 
 fn point_out(p: &BranchPoint, u: &Units) -> PointOut {
@@ -126,7 +131,7 @@ fn branch_out(b: &Branch, u: &Units) -> BranchOut {
     }
 }
 
-pub fn print_json(model: &Model, found: &Found) -> anyhow::Result<()> {
+pub fn print_json(model: &Model, found: &Found, run: Provenance) -> anyhow::Result<()> {
     let u = Units::of(model);
     let (main, restarted) = found.covering.split_first().expect("the first branch");
     crate::cli::print_json(&Output {
@@ -135,6 +140,8 @@ pub fn print_json(model: &Model, found: &Found) -> anyhow::Result<()> {
         uncovered: found.short.as_ref().map(short_text),
         switched: found.switched.iter().map(|b| branch_out(b, &u)).collect(),
         units: u,
+        run,
+        warnings: model.warnings.iter().map(|w| w.message.clone()).collect(),
     })
 }
 

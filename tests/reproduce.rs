@@ -1,0 +1,145 @@
+//! A result reproduces itself: the gear set and solver settings a JSON or CSV result records
+//! (its run record, docs/units.md) fed back through `--preset` give the same numbers to the bit.
+
+mod cli_support;
+use cli_support::{gearphase, json};
+
+/// A gear set far from the defaults in every key a user is likely to set.
+const OWN: [&str; 14] = [
+    "--teeth",
+    "19,48,17,53",
+    "--module-mm",
+    "3.2",
+    "--face-width-mm",
+    "16",
+    "--torque",
+    "250",
+    "--zeta-m",
+    "0.07",
+    "--backlash-mm",
+    "0.04,0.06",
+    "--te-amplitude-mm",
+    "0.003",
+];
+
+/// Settings other than the defaults, recorded in the result.
+const SETTINGS: [&str; 4] = ["--transient-cycles", "120", "--record-cycles", "48"];
+
+/// Write `text` to a fresh file `name` in the temporary directory.
+fn file(name: &str, text: &[u8]) -> std::path::PathBuf {
+    let path = std::env::temp_dir().join(format!("gearphase-repro-{}-{name}", std::process::id()));
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// The run record names the tool, the settings given and the whole gear set.
+fn assert_recorded(v: &serde_json::Value) {
+    let run = &v["run"];
+    assert!(run["tool"].as_str().unwrap().starts_with("gearphase "));
+    assert_eq!(run["settings"]["transient_cycles"], 120);
+    assert_eq!(run["settings"]["record_cycles"], 48);
+    assert!(run["settings"]["steady"].is_string());
+    let toml = run["preset_toml"].as_str().unwrap();
+    for key in [
+        "teeth = [19, 48, 17, 53]",
+        "module_mm = 3.2",
+        "face_width_mm = 16.0",
+        "torque_out_nm = 250.0",
+        "zeta_m = 0.07",
+        "backlash_mm = [0.04, 0.06]",
+        "youngs_modulus_pa",
+    ] {
+        assert!(toml.contains(key), "{key} missing from\n{toml}");
+    }
+}
+
+#[test]
+fn a_simulate_json_fed_back_as_a_preset_gives_the_same_bits() {
+    let args = |preset: &[&str]| -> Vec<String> {
+        let mut a: Vec<&str> = vec!["simulate", "--rpm", "3000", "--phase", "0.01", "--json"];
+        a.extend(preset);
+        a.extend(SETTINGS);
+        a.into_iter().map(str::to_string).collect()
+    };
+    let first = args(&OWN);
+    let first = json(&first.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_recorded(&first);
+    let saved = file("simulate.json", first.to_string().as_bytes());
+    let again = args(&["--preset", saved.to_str().unwrap()]);
+    let again = json(&again.iter().map(String::as_str).collect::<Vec<_>>());
+    for key in [
+        "omega",
+        "input_rpm",
+        "rms_u1_dot",
+        "rms_u3_dot",
+        "rms_u1_dot_m_per_s",
+        "poincare_mismatch",
+    ] {
+        // serde_json writes f64 in shortest round-trip form: equal text is equal bits
+        assert_eq!(first[key].to_string(), again[key].to_string(), "{key}");
+        assert!(first[key].is_number(), "{key}");
+    }
+    assert_eq!(first["run"], again["run"]);
+    let _ = std::fs::remove_file(saved);
+}
+
+#[test]
+fn a_phase_sweep_json_fed_back_as_a_preset_gives_the_same_bits() {
+    let args = |preset: &[&str]| -> Vec<String> {
+        let mut a: Vec<&str> = vec!["phase-sweep", "--omega", "1.2", "--points", "6", "--json"];
+        a.extend(preset);
+        a.extend(SETTINGS);
+        a.into_iter().map(str::to_string).collect()
+    };
+    let first = args(&OWN);
+    let first = json(&first.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_recorded(&first);
+    // the geometry warnings are listed as in simulate's JSON
+    assert!(first["warnings"].is_array());
+    let saved = file("phase-sweep.json", first.to_string().as_bytes());
+    let again = args(&["--preset", saved.to_str().unwrap()]);
+    let again = json(&again.iter().map(String::as_str).collect::<Vec<_>>());
+    for key in ["phase", "rms_u1_dot", "rms_u3_dot", "mesh_hz", "input_rpm"] {
+        assert_eq!(first[key].to_string(), again[key].to_string(), "{key}");
+    }
+    assert_eq!(first["rms_u1_dot"].as_array().unwrap().len(), 6);
+    let _ = std::fs::remove_file(saved);
+}
+
+#[test]
+fn a_sweep_csv_fed_back_as_a_preset_gives_the_same_rows() {
+    let dir = std::env::temp_dir();
+    let csv = |name: &str| dir.join(format!("gearphase-repro-{}-{name}", std::process::id()));
+    let (a, b) = (csv("a.csv"), csv("b.csv"));
+    let run = |preset: &[&str], out: &std::path::Path| {
+        let mut args: Vec<&str> = vec!["sweep", "--rpm", "2500:3500:2", "--phase", "0", "--csv"];
+        args.push(out.to_str().unwrap());
+        args.extend(preset);
+        args.extend(SETTINGS);
+        let o = gearphase(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        std::fs::read_to_string(out).unwrap()
+    };
+    let first = run(&OWN, &a);
+    assert!(first.starts_with("# gearphase "), "{first}");
+    let again = run(&["--preset", a.to_str().unwrap()], &b);
+    let data = |t: &str| -> Vec<String> {
+        t.lines()
+            .filter(|l| !l.starts_with('#'))
+            .map(str::to_string)
+            .collect()
+    };
+    assert_eq!(data(&first), data(&again));
+    assert_eq!(data(&first).len(), 3);
+    let _ = (std::fs::remove_file(a), std::fs::remove_file(b));
+}
+
+#[test]
+fn a_file_without_a_run_record_is_refused_as_a_preset() {
+    let saved = file("plain.json", b"{\"rms\": 1}");
+    let o = gearphase(&["simulate", "--preset", saved.to_str().unwrap()]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("holds no gear set"), "{err}");
+    let _ = std::fs::remove_file(saved);
+}
