@@ -27,8 +27,10 @@ fn kept(file: &str) -> PathBuf {
 
 fn rows(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
     let text = fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    // a result's run record (`#` lines) names the tool version: not compared
     let mut lines = text
         .lines()
+        .filter(|l| !l.starts_with('#'))
         .map(|l| l.split(',').map(str::to_string).collect());
     let header = lines.next().expect("a header");
     (header, lines.collect())
