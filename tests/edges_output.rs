@@ -116,8 +116,14 @@ fn a_full_disk_on_stderr_loses_the_messages_not_the_run() {
     assert_eq!(out.status.code(), Some(1), "{:?}", out.status);
 }
 
+/// The header of a CSV result (after its run record's `#` lines).
 fn header_of(text: &str) -> &str {
-    text.lines().next().unwrap_or("")
+    text.lines().find(|l| !l.starts_with('#')).unwrap_or("")
+}
+
+/// The header and the rows of a CSV result.
+fn table_lines(text: &str) -> usize {
+    text.lines().filter(|l| !l.starts_with('#')).count()
 }
 
 #[test]
@@ -139,7 +145,7 @@ fn a_symlink_is_followed_and_stays_a_symlink() {
         header_of(&text).starts_with("omega_nd,phi_cycles"),
         "{text}"
     );
-    assert_eq!(text.lines().count(), 1 + 6);
+    assert_eq!(table_lines(&text), 1 + 6);
     // nothing else left beside it (no temporary, no journal, no lock)
     let mut names: Vec<String> = std::fs::read_dir(&dir)
         .unwrap()
@@ -172,7 +178,7 @@ fn a_fifo_is_written_through_to_its_reader() {
         header_of(&text).starts_with("omega_nd,phi_cycles"),
         "{text}"
     );
-    assert_eq!(text.lines().count(), 1 + 6);
+    assert_eq!(table_lines(&text), 1 + 6);
     assert!(
         std::fs::symlink_metadata(&fifo)
             .unwrap()
