@@ -665,7 +665,8 @@ fn cli_rpm_range_is_the_range_of_those_speeds() {
     assert!((omega - 2.0 * std::f64::consts::PI * 400.0 / wn).abs() < 1e-12);
     let text = std::fs::read_to_string(&csv).unwrap();
     let _ = std::fs::remove_file(&csv);
-    let header = text.lines().next().unwrap();
+    // the run record's `#` lines, then the header
+    let header = text.lines().find(|l| !l.starts_with('#')).unwrap();
     for col in ["input_rpm", "mesh_hz", "event", "stepped_over"] {
         assert!(header.split(',').any(|c| c == col), "{col} not in {header}");
     }

@@ -32,6 +32,7 @@ fn map_at_phase_zero(dir: &Path) -> [f64; 2] {
     let csv = std::fs::read_to_string(dir.join("map_ratio1.csv")).unwrap();
     let row: Vec<&str> = csv
         .lines()
+        .filter(|l| !l.starts_with('#'))
         .skip(1)
         .find(|l| l.split(',').nth(1) == Some("0"))
         .expect("a row at phi 0")

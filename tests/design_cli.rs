@@ -59,6 +59,7 @@ fn sweep_rows(csv: &Path) -> Vec<(f64, f64, f64)> {
     std::fs::read_to_string(csv)
         .unwrap()
         .lines()
+        .filter(|l| !l.starts_with('#'))
         .skip(1)
         .map(|l| {
             let f: Vec<f64> = l.split(',').take(3).map(|v| v.parse().unwrap()).collect();
