@@ -53,57 +53,52 @@ fn assert_recorded(v: &serde_json::Value) {
     }
 }
 
+/// The JSON of `command` on [`OWN`], and again on its own JSON fed back as the preset; both
+/// with [`SETTINGS`].
+fn twice(command: &[&str], name: &str) -> (serde_json::Value, serde_json::Value) {
+    let run = |preset: &[&str]| json(&[command, preset, &SETTINGS].concat());
+    let first = run(&OWN);
+    assert_recorded(&first);
+    let saved = file(name, first.to_string().as_bytes());
+    let again = run(&["--preset", saved.to_str().unwrap()]);
+    assert_eq!(first["run"], again["run"]);
+    let _ = std::fs::remove_file(saved);
+    (first, again)
+}
+
+/// The values of `keys` are the same in both (serde_json writes f64 in shortest round-trip
+/// form: equal text is equal bits).
+fn assert_same_bits(first: &serde_json::Value, again: &serde_json::Value, keys: &[&str]) {
+    for key in keys {
+        assert!(!first[key].is_null(), "{key}");
+        assert_eq!(first[key].to_string(), again[key].to_string(), "{key}");
+    }
+}
+
 #[test]
 fn a_simulate_json_fed_back_as_a_preset_gives_the_same_bits() {
-    let args = |preset: &[&str]| -> Vec<String> {
-        let mut a: Vec<&str> = vec!["simulate", "--rpm", "3000", "--phase", "0.01", "--json"];
-        a.extend(preset);
-        a.extend(SETTINGS);
-        a.into_iter().map(str::to_string).collect()
-    };
-    let first = args(&OWN);
-    let first = json(&first.iter().map(String::as_str).collect::<Vec<_>>());
-    assert_recorded(&first);
-    let saved = file("simulate.json", first.to_string().as_bytes());
-    let again = args(&["--preset", saved.to_str().unwrap()]);
-    let again = json(&again.iter().map(String::as_str).collect::<Vec<_>>());
-    for key in [
+    let command = ["simulate", "--rpm", "3000", "--phase", "0.01", "--json"];
+    let (first, again) = twice(&command, "simulate.json");
+    let keys = [
         "omega",
         "input_rpm",
         "rms_u1_dot",
         "rms_u3_dot",
         "rms_u1_dot_m_per_s",
         "poincare_mismatch",
-    ] {
-        // serde_json writes f64 in shortest round-trip form: equal text is equal bits
-        assert_eq!(first[key].to_string(), again[key].to_string(), "{key}");
-        assert!(first[key].is_number(), "{key}");
-    }
-    assert_eq!(first["run"], again["run"]);
-    let _ = std::fs::remove_file(saved);
+    ];
+    assert_same_bits(&first, &again, &keys);
 }
 
 #[test]
 fn a_phase_sweep_json_fed_back_as_a_preset_gives_the_same_bits() {
-    let args = |preset: &[&str]| -> Vec<String> {
-        let mut a: Vec<&str> = vec!["phase-sweep", "--omega", "1.2", "--points", "6", "--json"];
-        a.extend(preset);
-        a.extend(SETTINGS);
-        a.into_iter().map(str::to_string).collect()
-    };
-    let first = args(&OWN);
-    let first = json(&first.iter().map(String::as_str).collect::<Vec<_>>());
-    assert_recorded(&first);
+    let command = ["phase-sweep", "--omega", "1.2", "--points", "6", "--json"];
+    let (first, again) = twice(&command, "phase-sweep.json");
     // the geometry warnings are listed as in simulate's JSON
     assert!(first["warnings"].is_array());
-    let saved = file("phase-sweep.json", first.to_string().as_bytes());
-    let again = args(&["--preset", saved.to_str().unwrap()]);
-    let again = json(&again.iter().map(String::as_str).collect::<Vec<_>>());
-    for key in ["phase", "rms_u1_dot", "rms_u3_dot", "mesh_hz", "input_rpm"] {
-        assert_eq!(first[key].to_string(), again[key].to_string(), "{key}");
-    }
+    let keys = ["phase", "rms_u1_dot", "rms_u3_dot", "mesh_hz", "input_rpm"];
+    assert_same_bits(&first, &again, &keys);
     assert_eq!(first["rms_u1_dot"].as_array().unwrap().len(), 6);
-    let _ = std::fs::remove_file(saved);
 }
 
 #[test]

@@ -215,20 +215,22 @@ fn ratio1_omega_of_rpm(rpm: f64) -> f64 {
     2.0 * PI * (rpm * 12.0 / 60.0) / 67754.3
 }
 
+/// A small grid over two input speeds (3000 and 6000 rpm), four phases, short runs.
+const RPM_GRID: [&str; 9] = [
+    "--rpm",
+    "3000:6000:2",
+    "--phase",
+    "full:4",
+    "--transient-cycles",
+    "50",
+    "--record-cycles",
+    "10",
+    "--quiet",
+];
+
 #[test]
 fn optimal_over_an_rpm_axis_answers_in_rpm_beside_omega() {
-    let v = json(&[
-        "optimal",
-        "--rpm",
-        "3000:6000:2",
-        "--phase",
-        "full:4",
-        "--transient-cycles",
-        "50",
-        "--record-cycles",
-        "10",
-        "--json",
-    ]);
+    let v = json(&[&["optimal", "--json"][..], &RPM_GRID].concat());
     let per = v["per_omega"].as_array().unwrap();
     let rpm = v["input_rpm"].as_array().unwrap();
     for (k, want) in [3000.0, 6000.0].into_iter().enumerate() {
@@ -237,17 +239,7 @@ fn optimal_over_an_rpm_axis_answers_in_rpm_beside_omega() {
         assert!((omega - hand).abs() <= 1e-4 * hand, "{omega} vs {hand}");
         assert!((rpm[k].as_f64().unwrap() - want).abs() <= 1e-9 * want);
     }
-    let text = gearphase(&[
-        "optimal",
-        "--rpm",
-        "3000:6000:2",
-        "--phase",
-        "full:4",
-        "--transient-cycles",
-        "50",
-        "--record-cycles",
-        "10",
-    ]);
+    let text = gearphase(&[&["optimal"][..], &RPM_GRID].concat());
     let text = String::from_utf8(text.stdout).unwrap();
     let critical = text.lines().find(|l| l.starts_with("critical")).unwrap();
     // six significant digits, in all three units
