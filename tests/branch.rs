@@ -7,7 +7,6 @@ mod cli_support;
 use cli_support::assert_ok;
 
 use std::process::Command;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 use gearphase::measure::{Impact, POINCARE_TOLERANCE, poincare_period};
 use gearphase::orbit::continuation::{
@@ -15,7 +14,7 @@ use gearphase::orbit::continuation::{
     continue_branch_watched, cover_range, switch_at_period_doubling,
 };
 use gearphase::orbit::{PeriodMap, scaled_residual};
-use gearphase::solve::cancel;
+use gearphase::solve::Cancel;
 use gearphase::sweep::{Continuation, Direction, Mode, SweepPlan, SweepRow, run_sweep};
 use gearphase::{GearTrainParams, Model, OperatingPoint, SolveSettings, steady_state};
 
@@ -30,7 +29,7 @@ fn preset(name: &str) -> Model {
 /// The issue's own gear set: 19/48/17/53 teeth, module 3.2 mm, face width 16 mm.
 fn own_set() -> Model {
     let mut p = GearTrainParams::preset("ratio1").unwrap();
-    p.teeth = vec![19, 48, 17, 53];
+    p.teeth = gearphase::stage::PerStage::from_gears(vec![19, 48, 17, 53]).unwrap();
     p.module_mm = 3.2;
     p.face_width_mm = 16.0;
     Model::new(&p).unwrap()
@@ -43,7 +42,7 @@ fn branch(m: &Model, range: [f64; 2], s: &SolveSettings) -> Branch {
 
 fn branch_with(m: &Model, range: [f64; 2], s: &SolveSettings, settings: &BranchSettings) -> Branch {
     let op = OperatingPoint::new(range[0], 0.0);
-    let start = steady_state(m, op, s).unwrap().poincare[0];
+    let start = steady_state(m, op, s).unwrap().state.poincare[0];
     continue_branch(m, op, Parameter::Omega, range, start, settings, s).unwrap()
 }
 
@@ -231,6 +230,7 @@ fn a_grazing_point_is_where_marching_loses_contact() {
     let regime = |w: f64| {
         steady_state(&m, OperatingPoint::new(w, 0.0), &s)
             .unwrap()
+            .state
             .impact[0]
     };
     let (mut lo, mut hi) = (0.395, 0.42);
@@ -333,7 +333,7 @@ fn a_range_is_covered_on_from_marching_past_where_a_branch_stops() {
     let m = ratio1();
     let s = SolveSettings::default();
     let op = OperatingPoint::new(0.05, 0.0);
-    let start = steady_state(&m, op, &s).unwrap().poincare[0];
+    let start = steady_state(&m, op, &s).unwrap().state.poincare[0];
     let settings = BranchSettings::default();
     let task = Task {
         model: &m,
@@ -369,7 +369,9 @@ fn a_range_is_covered_on_from_marching_past_where_a_branch_stops() {
         .map(p.orbit.state)
         .unwrap();
     assert!(scaled_residual(&p.orbit.state, &py) <= 2e-10);
-    let marched = steady_state(&m, OperatingPoint::new(q, 0.0), &s).unwrap();
+    let marched = steady_state(&m, OperatingPoint::new(q, 0.0), &s)
+        .unwrap()
+        .state;
     let rms = p.rms[0];
     assert!(
         (rms - marched.rms[0]).abs() < 0.02 * rms,
@@ -387,7 +389,7 @@ fn a_cancelled_branch_keeps_its_points() {
     let m = ratio1();
     let s = SolveSettings::default();
     let op = OperatingPoint::new(0.3, 0.0);
-    let start = steady_state(&m, op, &s).unwrap().poincare[0];
+    let start = steady_state(&m, op, &s).unwrap().state.poincare[0];
     let settings = BranchSettings::default();
     let task = Task {
         model: &m,
@@ -397,15 +399,16 @@ fn a_cancelled_branch_keeps_its_points() {
         settings: &settings,
         solve: &s,
     };
-    let flag = AtomicBool::new(false);
-    let b = cancel::watching(&flag, || {
-        continue_branch_watched(&task, start, &mut |p| {
-            if p.points >= 5 {
-                flag.store(true, Ordering::Relaxed);
-            }
+    let token = Cancel::new();
+    let b = token
+        .watch(|| {
+            continue_branch_watched(&task, start, &mut |p| {
+                if p.points >= 5 {
+                    token.cancel();
+                }
+            })
         })
-    })
-    .unwrap();
+        .unwrap();
     assert!(matches!(b.end, BranchEnd::Cancelled { .. }), "{:?}", b.end);
     assert!(
         b.points.len() >= 5 && b.points.len() <= 6,
@@ -420,7 +423,7 @@ fn jump(rows: &[SweepRow], d: Direction) -> [f64; 2] {
     r.sort_by(|a, b| a.omega.total_cmp(&b.omega));
     let (i, _) = r
         .windows(2)
-        .map(|w| (w[1].rms_u1_dot - w[0].rms_u1_dot).abs())
+        .map(|w| (w[1].rms[0] - w[0].rms[0]).abs())
         .enumerate()
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .unwrap();
@@ -439,7 +442,7 @@ fn march(m: &Model, omegas: &[f64], d: Continuation, initial: Option<[f64; 6]>) 
         ..SolveSettings::default()
     };
     let none = |_: &[SweepRow], _: u64, _: u64| {};
-    run_sweep(m, &plan, &s, Vec::new(), &AtomicBool::new(false), &none).unwrap()
+    run_sweep(m, &plan, &s, Vec::new(), &Cancel::new(), &none).unwrap()
 }
 
 /// ratio1, phi 0, Omega 0.8 down to 0.68: the branch through the marched orbit at 0.8 folds
@@ -490,10 +493,10 @@ fn folds_bracket_the_jumps_of_the_marching_sweeps() {
         .find(|r| r.direction == Direction::Up && r.omega == lo)
         .unwrap();
     assert!(
-        (last.rms[0] - marched.rms_u1_dot).abs() < 1e-3 * marched.rms_u1_dot,
+        (last.rms[0] - marched.rms[0]).abs() < 1e-3 * marched.rms[0],
         "branch end RMS {} against marching {}",
         last.rms[0],
-        marched.rms_u1_dot
+        marched.rms[0]
     );
 }
 
@@ -522,7 +525,9 @@ fn period_doubling_where_marching_doubles_its_period() {
     let m = ratio1();
     let s = SolveSettings::default();
     let period = |w: f64| {
-        let st = steady_state(&m, OperatingPoint::new(w, 0.0), &s).unwrap();
+        let st = steady_state(&m, OperatingPoint::new(w, 0.0), &s)
+            .unwrap()
+            .state;
         (poincare_period(&st.poincare, POINCARE_TOLERANCE), st.rms[0])
     };
     let (p_lo, _) = period(0.78);
@@ -710,13 +715,15 @@ fn continuation_in_phase_ends_on_the_marched_orbit() {
     let m = ratio1();
     let s = SolveSettings::default();
     let op = OperatingPoint::new(1.1, 0.1);
-    let start = steady_state(&m, op, &s).unwrap().poincare[0];
+    let start = steady_state(&m, op, &s).unwrap().state.poincare[0];
     let settings = BranchSettings::default();
     let b = continue_branch(&m, op, Parameter::Phase, [0.1, 0.3], start, &settings, &s).unwrap();
     assert_eq!(b.end, BranchEnd::RangeEnd);
     let last = b.points.last().unwrap();
     assert!((last.point.phase - 0.3).abs() < 1e-12 && last.point.omega == 1.1);
-    let marched = steady_state(&m, OperatingPoint::new(1.1, 0.3), &s).unwrap();
+    let marched = steady_state(&m, OperatingPoint::new(1.1, 0.3), &s)
+        .unwrap()
+        .state;
     assert!(
         (last.rms[0] - marched.rms[0]).abs() < 1e-6 * marched.rms[0],
         "branch {} marching {}",
@@ -735,7 +742,7 @@ fn omega_derivative_is_the_derivative_of_the_period_map() {
     let s = SolveSettings::default();
     for omega in [0.8, 0.5, 1.3] {
         let op = OperatingPoint::new(omega, 0.0);
-        let y = steady_state(&m, op, &s).unwrap().poincare[0];
+        let y = steady_state(&m, op, &s).unwrap().state.poincare[0];
         let image = PeriodMap::new(&m, op, 1, &s)
             .unwrap()
             .with_monodromy(y)
@@ -759,7 +766,7 @@ fn omega_derivative_is_the_derivative_of_the_period_map() {
         );
     }
     let mut with_te = GearTrainParams::preset("ratio1").unwrap();
-    with_te.te_amplitude_mm = [0.01, 0.01];
+    with_te.te_amplitude_mm = [0.01, 0.01].into();
     let with_te = Model::new(&with_te).unwrap();
     let op = OperatingPoint::new(0.8, 0.0);
     let image = PeriodMap::new(&with_te, op, 1, &s)

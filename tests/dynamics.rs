@@ -10,11 +10,8 @@ use nalgebra::{Complex, Matrix3, Vector3};
 /// always two pairs, `k/kbar = 1`).
 fn constant_stiffness(mut m: Model) -> Model {
     let kbar = m.mean_stiffness();
-    m.waves = [
-        RectangularWave::new(2.0, kbar[0] / 2.0),
-        RectangularWave::new(2.0, kbar[1] / 2.0),
-    ];
-    m.stairs = m.waves.map(|w| Staircase::rect(&w));
+    m.waves = kbar.map(|&k| RectangularWave::new(2.0, k / 2.0));
+    m.stairs = m.waves.map(Staircase::rect);
     m
 }
 
@@ -43,8 +40,8 @@ impl Observer for Regions {
 fn constant_stiffness_te_response_matches_closed_form() {
     // SI equations: x'' + G Cx x' + G Kx x = G Kx e + const, e = [a1 sin(w1 t), 0, a2 sin(w2 t + 2 pi phi)]
     let params = GearTrainParams {
-        teeth: vec![17, 41, 19, 37],
-        te_amplitude_mm: [0.001, 0.0007],
+        teeth: gearphase::stage::PerStage::from_gears(vec![17, 41, 19, 37]).unwrap(),
+        te_amplitude_mm: [0.001, 0.0007].into(),
         ..Default::default()
     };
     let model = constant_stiffness(Model::new(&params).unwrap());
@@ -54,7 +51,9 @@ fn constant_stiffness_te_response_matches_closed_form() {
             engine,
             ..SolveSettings::default()
         };
-        let s = steady_state(&model, OperatingPoint::new(omega, phi), &settings).unwrap();
+        let s = steady_state(&model, OperatingPoint::new(omega, phi), &settings)
+            .unwrap()
+            .state;
         check_closed_form(&model, omega, &s);
     }
 }
@@ -69,10 +68,20 @@ fn check_closed_form(model: &Model, omega: f64, s: &gearphase::measure::SteadySt
     let kbar = model.mean_stiffness();
     let g = Matrix3::from_fn(|i, j| Complex::new(model.g[i][j], 0.0));
     let kx = Matrix3::from_diagonal(
-        &Vector3::new(kbar[0], model.ks, kbar[1]).map(|v| Complex::new(v, 0.0)),
+        &Vector3::new(
+            kbar[0],
+            model.shafts[gearphase::stage::Shaft::FIRST].stiffness,
+            kbar[1],
+        )
+        .map(|v| Complex::new(v, 0.0)),
     );
     let cx = Matrix3::from_diagonal(
-        &Vector3::new(model.c_mesh[0], model.cs, model.c_mesh[1]).map(|v| Complex::new(v, 0.0)),
+        &Vector3::new(
+            model.c_mesh[0],
+            model.shafts[gearphase::stage::Shaft::FIRST].damping,
+            model.c_mesh[1],
+        )
+        .map(|v| Complex::new(v, 0.0)),
     );
     let w1 = omega * model.wn;
     let r = 19.0 / 41.0;
@@ -129,7 +138,7 @@ fn distance(a: &[f64; 6], b: &[f64; 6]) -> f64 {
 fn rk_error_falls_sixteenfold_when_the_step_halves() {
     // smooth case: rectangular waves (step edges on every switch) at an Omega where contact is never lost
     let params = GearTrainParams {
-        teeth: vec![17, 41, 19, 37],
+        teeth: gearphase::stage::PerStage::from_gears(vec![17, 41, 19, 37]).unwrap(),
         ..Default::default()
     };
     let model = Model::new(&params).unwrap();
@@ -156,8 +165,8 @@ fn rk_error_falls_sixteenfold_when_the_step_halves() {
 fn halving_the_step_on_a_backlash_case_changes_rms_little() {
     let model = Model::new(&GearTrainParams::preset("ratio1").unwrap()).unwrap();
     let op = OperatingPoint::new(0.8, 0.1);
-    let a = steady_state(&model, op, &settings(128)).unwrap();
-    let b = steady_state(&model, op, &settings(256)).unwrap();
+    let a = steady_state(&model, op, &settings(128)).unwrap().state;
+    let b = steady_state(&model, op, &settings(256)).unwrap().state;
     assert_ne!(
         a.impact[0],
         gearphase::measure::Impact::None,
@@ -207,7 +216,7 @@ fn undamped_unforced_linear_system_keeps_its_energy() {
     y0[0] += 0.05;
     y0[5] -= 0.03;
     let b1 = 0.05e-3;
-    let rb2 = model.gears[1].base_radius;
+    let rb2 = model.gears[gearphase::stage::Stage::I].driven.base_radius;
     let to_x = |y: &[f64; 6]| {
         let d = [y[0] - ys[0], y[1] - ys[1], y[2] - ys[2]];
         let scale = [b1, b1 / rb2, b1];
@@ -216,7 +225,11 @@ fn undamped_unforced_linear_system_keeps_its_energy() {
         (x, v)
     };
     let kbar = model.mean_stiffness();
-    let kx = Matrix3::from_diagonal(&Vector3::new(kbar[0], model.ks, kbar[1]));
+    let kx = Matrix3::from_diagonal(&Vector3::new(
+        kbar[0],
+        model.shafts[gearphase::stage::Shaft::FIRST].stiffness,
+        kbar[1],
+    ));
     let ginv = Matrix3::from_fn(|i, j| model.g[i][j])
         .try_inverse()
         .unwrap();
@@ -273,13 +286,15 @@ fn phases_a_range_apart_give_the_same_steady_state() {
         OperatingPoint::new(1.2, 0.1),
         &SolveSettings::default(),
     )
-    .unwrap();
+    .unwrap()
+    .state;
     let b = steady_state(
         &model,
         OperatingPoint::new(1.2, 0.6),
         &SolveSettings::default(),
     )
-    .unwrap();
+    .unwrap()
+    .state;
     assert_eq!(a.rms, b.rms);
     assert!((b.phase_canonical - 0.1).abs() < 1e-12);
 }
@@ -291,10 +306,12 @@ fn sampled_series_is_consistent_with_rms() {
         keep_series: true,
         ..SolveSettings::default()
     };
-    let r = steady_state(&model, OperatingPoint::new(0.5, 0.0), &s).unwrap();
+    let r = steady_state(&model, OperatingPoint::new(0.5, 0.0), &s)
+        .unwrap()
+        .state;
     let series = r.series.as_ref().unwrap();
     assert_eq!(series.samples.len() as u64, r.record_cycles * 512);
-    let rms = gearphase::measure::rms_about_mean(&series.column(3));
+    let rms = gearphase::measure::rms_about_mean(&series.mesh_velocity(gearphase::stage::Stage::I));
     assert!((rms - r.rms[0]).abs() < 1e-12 * rms.max(1.0));
     // samples are uniform from the window start
     assert_eq!(series.samples[0].cycles, r.transient_cycles as f64);
@@ -368,12 +385,16 @@ fn rk_refuses_unstable_steps_and_the_steps_it_names_converge() {
     };
     let op = OperatingPoint::new(0.003, 0.0);
     match Simulation::new(&m, op, &rk(512)) {
-        Err(Error::InvalidParameter { param, allowed, .. }) => {
+        Err(Error::InvalidParameter { param, hints, .. }) => {
             assert_eq!(param, "steps_per_cycle");
             let need = steps_for(&m, 0.003, RK4_STABILITY_RADIUS);
+            // the hint names the steps the stability region needs and those for an accurate RMS
             assert!(
-                allowed.contains(&format!("at least {need} steps")),
-                "{allowed}"
+                hints.iter().any(|h| matches!(
+                    h,
+                    gearphase::error::Hint::StepsPerCycle { min, .. } if *min == need
+                )),
+                "{hints:?}"
             );
         }
         Err(e) => panic!("wrong error: {e}"),
@@ -383,7 +404,7 @@ fn rk_refuses_unstable_steps_and_the_steps_it_names_converge() {
     assert!(Simulation::new(&m, op, &rk(need)).is_ok());
     assert!(Simulation::new(&m, op, &rk(need - 1)).is_err());
     // the grid runner refuses before any work
-    let cancel = std::sync::atomic::AtomicBool::new(false);
+    let cancel = gearphase::solve::Cancel::new();
     let r = gearphase::sweep::run_grid(
         &m,
         &[OperatingPoint::new(0.8, 0.0), op],
@@ -395,7 +416,7 @@ fn rk_refuses_unstable_steps_and_the_steps_it_names_converge() {
     // resolved steps at Omega 0.01 agree with the exact engine
     let op = OperatingPoint::new(0.01, 0.0);
     let steps = steps_for(&m, 0.01, RK4_RESOLVED) as u32;
-    let a = steady_state(&m, op, &rk(steps)).unwrap();
+    let a = steady_state(&m, op, &rk(steps)).unwrap().state;
     let b = steady_state(
         &m,
         op,
@@ -404,7 +425,8 @@ fn rk_refuses_unstable_steps_and_the_steps_it_names_converge() {
             ..rk(steps)
         },
     )
-    .unwrap();
+    .unwrap()
+    .state;
     for j in 0..2 {
         let rel = (a.rms[j] - b.rms[j]).abs() / b.rms[j];
         assert!(rel < 1e-3, "stage {}: {rel:.2e} at {steps} steps", j + 1);

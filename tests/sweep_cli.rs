@@ -152,7 +152,7 @@ fn sweep_csv_and_json_hold_every_point_once_and_match_simulate() {
         header,
         format!(
             "{},{}",
-            gearphase::sweep::SWEEP_HEADER,
+            gearphase::sweep::sweep_header(2),
             gearphase::units::SPEED_COLUMNS
         )
     );
@@ -543,6 +543,15 @@ fn interrupted_compare_leaves_only_complete_files_and_resume_completes_it_identi
         .output()
         .unwrap();
     assert_one_error(&o, "--resume");
+    // a resume with another list of gear sets would mix two comparisons in one directory
+    let mut other = grid;
+    other[4] = "ratio2";
+    let o = Command::new(BIN)
+        .args(other)
+        .args(["--out", d.to_str().unwrap(), "--resume"])
+        .output()
+        .unwrap();
+    assert_one_error(&o, "gear sets ratio1, ratio3");
     // resume, and compare with an uninterrupted run
     let o = Command::new(BIN)
         .args(grid)

@@ -1,6 +1,6 @@
 //! The paper's findings on the three presets, with the optimal-phase machinery.
 
-use std::sync::atomic::AtomicBool;
+use gearphase::solve::Cancel;
 
 use gearphase::sweep::{Direction, Mode, SweepPlan, SweepRow, optimal_distribution, run_sweep};
 use gearphase::{GearTrainParams, Model, SolveSettings};
@@ -37,20 +37,20 @@ fn phase_effect(name: &str) -> f64 {
         mode: Mode::Independent,
     };
     let none = |_: &[SweepRow], _: u64, _: u64| {};
-    let rows = run_sweep(&m, &plan, &s, Vec::new(), &AtomicBool::new(false), &none).unwrap();
+    let rows = run_sweep(&m, &plan, &s, Vec::new(), &Cancel::new(), &none).unwrap();
     let d = optimal_distribution(
         &rows,
         &plan.omegas,
         &plan.phases,
         m.phasing.phase_range(),
         Direction::Independent,
-        0,
+        gearphase::stage::Stage::I,
         0.01,
     )
     .unwrap();
     d.per_omega
         .iter()
-        .map(|p| (p.max - p.min) / p.mean)
+        .map(|p| (p.worth.rms_max - p.worth.rms_min) / p.worth.rms_mean)
         .sum::<f64>()
         / d.per_omega.len() as f64
 }

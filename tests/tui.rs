@@ -7,7 +7,6 @@
 mod tui_support;
 use tui_support::{Dash, quick};
 
-use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, OnceLock};
 use std::time::Duration;
 
@@ -54,13 +53,13 @@ fn cell(index: usize) -> GridCell {
         index,
         omega: 0.8,
         phase: 0.0,
-        rms: [0.5, 0.3],
-        impact: [gearphase::measure::Impact::None; 2],
+        rms: [0.5, 0.3].into(),
+        impact: [gearphase::measure::Impact::None; 2].into(),
         periodic: true,
         settled: true,
         verdict: gearphase::measure::Verdict::Periodic,
         period_mesh_cycles: Some(2),
-        steady: gearphase::orbit::SteadyPath::March,
+        steady: gearphase::steady::SteadyPath::March,
     }
 }
 
@@ -102,7 +101,7 @@ fn j_k_select_rows_and_wrap_around() {
     a.press(KeyCode::Char('j'));
     assert_eq!(a.field().label(), "z2");
     a.press_built(KeyCode::Right);
-    assert_eq!(a.s.study.params.teeth, vec![12, 25, 12, 24]);
+    assert_eq!(teeth(&a.s.study.params.teeth), [12, 25, 12, 24]);
     // 12/25 are coprime: the phasing range becomes g/z2 = 1/25
     assert!((a.s.study.theory.phase_range - 0.04).abs() < 1e-15);
 }
@@ -126,12 +125,12 @@ fn a_teeth_change_builds_its_model_on_the_worker_then_restarts_everything() {
         "jobs wait: {fx:?}"
     );
     assert_eq!(
-        a.s.study.params.teeth,
-        vec![12, 24, 13, 24],
+        teeth(&a.s.study.params.teeth),
+        [12, 24, 13, 24],
         "shown at once"
     );
     assert_eq!(
-        a.s.study.model.teeth,
+        teeth(&a.s.study.model.teeth),
         [12, 24, 12, 24],
         "the old model until built"
     );
@@ -159,7 +158,7 @@ fn a_teeth_change_builds_its_model_on_the_worker_then_restarts_everything() {
     a.build_model();
     let fx = a.take_effects();
     assert!(fx.sim && fx.sweep && fx.point && !fx.map, "{fx:?}");
-    assert_eq!(a.s.study.model.teeth, [12, 24, 13, 24]);
+    assert_eq!(teeth(&a.s.study.model.teeth), [12, 24, 13, 24]);
     let g2 = a.s.results.generation;
     a.report(Report::Frame(frame(g2.sim)));
     assert!(a.s.results.live.is_some());
@@ -178,17 +177,21 @@ fn a_held_key_keeps_only_the_newest_model() {
         a.press(KeyCode::Right);
         jobs.push(a.s.model_job().unwrap());
     }
-    assert_eq!(a.s.study.params.teeth[0], 17);
+    assert_eq!(*a.s.study.params.teeth.gear(0), 17);
     // the first request's model arrives after the fifth was asked for: dropped
     let built = gearphase::tui::worker::model::Built::new(&jobs[0].params).unwrap();
     a.report(Report::Model(gearphase::tui::worker::model::ModelMsg {
         id: jobs[0].id,
         result: Ok(built),
     }));
-    assert_eq!(a.s.study.model.teeth[0], 12, "a stale model is not taken");
+    assert_eq!(
+        *a.s.study.model.teeth.gear(0),
+        12,
+        "a stale model is not taken"
+    );
     assert!(a.s.study.building.is_some());
     a.build_model();
-    assert_eq!(a.s.study.model.teeth[0], 17);
+    assert_eq!(*a.s.study.model.teeth.gear(0), 17);
     assert!(a.s.study.building.is_none());
 }
 
@@ -200,7 +203,7 @@ fn the_model_worker_builds_only_the_newest_gear_set_waiting() {
     let mailbox: Latest<ModelJob> = Latest::default();
     let mut p = GearTrainParams::preset("ratio1").unwrap();
     for (id, z) in (1..=5).zip(13..) {
-        p.teeth[0] = z;
+        *p.teeth.gear_mut(0) = z;
         mailbox.post(ModelJob {
             id,
             params: p.clone(),
@@ -212,7 +215,7 @@ fn the_model_worker_builds_only_the_newest_gear_set_waiting() {
         panic!("not a model");
     };
     assert_eq!(m.id, 5);
-    assert_eq!(m.result.unwrap().model.teeth[0], 17);
+    assert_eq!(*m.result.unwrap().model.teeth.gear(0), 17);
     assert!(rx.recv_timeout(Duration::from_millis(300)).is_err());
     drop(mailbox);
     handle.join().unwrap();
@@ -225,12 +228,12 @@ fn the_model_worker_builds_only_the_newest_gear_set_waiting() {
 fn a_model_the_library_refuses_is_shown_in_its_field() {
     let mut p = GearTrainParams::preset("ratio1").unwrap();
     p.addendum_coeff = 0.6;
-    p.teeth = vec![13, 32, 24, 48];
+    p.teeth = gear_set(&[13, 32, 24, 48]);
     let mut a = Dash::with(p.clone(), OperatingPoint::new(0.8, 0.0), quick());
     a.select("z1");
     a.type_value("12");
     assert_eq!(a.s.study.params, p, "back to the last valid gear set");
-    assert_eq!(a.s.study.model.teeth, [13, 32, 24, 48]);
+    assert_eq!(teeth(&a.s.study.model.teeth), [13, 32, 24, 48]);
     let edit = a.s.view.edit.clone().expect("the box is open again");
     assert_eq!(edit.text, "12");
     assert!(edit.refused);
@@ -332,7 +335,7 @@ fn a_complete_map_column_marks_its_minimum_on_the_ridge() {
             "no ridge before the column is complete"
         );
         let mut c = cell(first + ip);
-        c.rms = [v, 0.3];
+        c.rms = [v, 0.3].into();
         map_cell(&mut a, g, c);
     }
     let ridge = &a.s.results.map.layers[0].ridge;
@@ -540,13 +543,13 @@ fn omegas_the_command_line_refuses_are_refused_in_the_field() {
 fn presets_load_on_keys_1_2_3() {
     let mut a = app("ratio1");
     a.press_built(KeyCode::Char('2'));
-    assert_eq!(a.s.study.params.teeth, vec![12, 25, 13, 24]);
+    assert_eq!(teeth(&a.s.study.params.teeth), [12, 25, 13, 24]);
     assert_eq!(a.s.study.theory.gcd, 1);
     assert!(a.take_effects().sim);
     a.press_built(KeyCode::Char('3'));
-    assert_eq!(a.s.study.params.teeth, vec![11, 24, 12, 23]);
+    assert_eq!(teeth(&a.s.study.params.teeth), [11, 24, 12, 23]);
     a.press_built(KeyCode::Char('1'));
-    assert_eq!(a.s.study.params.teeth, vec![12, 24, 12, 24]);
+    assert_eq!(teeth(&a.s.study.params.teeth), [12, 24, 12, 24]);
     assert!(a.message().contains("ratio1"), "{}", a.message());
 }
 
@@ -587,7 +590,7 @@ fn esc_never_quits_and_q_asks_before_losing_an_edited_gear_set() {
     assert_eq!(a.s.view.exit, None);
     a.select("z1");
     a.type_value("13");
-    assert_eq!(a.s.study.params.teeth[0], 13);
+    assert_eq!(*a.s.study.params.teeth.gear(0), 13);
     for _ in 0..3 {
         a.press(KeyCode::Esc);
     }
@@ -662,7 +665,13 @@ fn live_worker_first_measurement_is_the_libraries_steady_state() {
     tx.send(SimCommand::Start(a.s.sim_job())).unwrap();
     let f = recv_measured(&frx);
     let m = f.measured.expect("measured");
-    let reference = steady_state(&a.s.study.model, a.s.study.op, &a.s.study.settings).unwrap();
+    let reference = steady_state(
+        &a.s.study.model,
+        a.s.study.op,
+        &a.s.study.settings.marching(),
+    )
+    .unwrap()
+    .state;
     assert_eq!(m.state.rms, reference.rms);
     assert_eq!(m.state.impact, reference.impact);
     assert_eq!(m.window_start, reference.transient_cycles);
@@ -758,12 +767,12 @@ fn sweep_worker_reports_the_library_phase_sweep_pass_by_pass() {
         8,
         SWEEP_TOLERANCE,
         &a.s.study.settings,
-        &AtomicBool::new(false),
+        &Cancel::new(),
         &|_: &GridCell, _: usize, _: usize| {},
     )
     .unwrap();
-    assert_eq!(done[1].0.rms_u1_dot, reference.rms_u1_dot);
-    assert_eq!(done[1].0.verdict_u1, reference.verdict_u1);
+    assert_eq!(done[1].0.rms, reference.rms);
+    assert_eq!(done[1].0.worth, reference.worth);
 }
 
 /// The steady-state worker's answer is the library's one steady state with the dashboard's
@@ -789,8 +798,7 @@ fn the_status_verdict_is_the_librarys_steady_state_and_settles_once() {
         panic!("{:?}", a.s.results.point);
     };
     let library =
-        gearphase::orbit::steady_state_with(&a.s.study.model, a.s.study.op, &a.s.study.settings)
-            .unwrap();
+        gearphase::steady_state(&a.s.study.model, a.s.study.op, &a.s.study.settings).unwrap();
     assert_eq!(settled.outcome.state.rms, library.state.rms);
     assert_eq!(settled.outcome.path, library.path);
     let want = format!(
@@ -875,7 +883,7 @@ fn library_sweep(a: &Dash, n: usize, settings: &SolveSettings) -> gearphase::swe
         n,
         SWEEP_TOLERANCE,
         settings,
-        &AtomicBool::new(false),
+        &Cancel::new(),
         &|_: &GridCell, _: usize, _: usize| {},
     )
     .unwrap()
@@ -908,8 +916,8 @@ fn the_rms_pane_lists_the_optimal_phases_of_the_sweep() {
     let step = range / n as f64;
     let th = a.s.view.theme;
     let curves = [
-        (th.stage_label(0), sweep.rms_u1_dot.clone()),
-        (th.stage_label(1), sweep.rms_u3_dot.clone()),
+        (th.stage_label(0), sweep.rms[0].clone()),
+        (th.stage_label(1), sweep.rms[1].clone()),
     ];
     finished_sweep(&mut a, sweep);
     let s = a.screen(120, 40);
@@ -1019,10 +1027,9 @@ fn status_bar_shortens_to_fit_80_columns_and_keeps_the_rms() {
     use gearphase::tui::worker::point::{PointMsg, Settled};
     let mut a = Dash::preset("ratio1", 0.8, SolveSettings::default());
     let outcome =
-        gearphase::orbit::steady_state_with(&a.s.study.model, a.s.study.op, &a.s.study.settings)
-            .unwrap();
+        gearphase::steady_state(&a.s.study.model, a.s.study.op, &a.s.study.settings).unwrap();
     let verdict = gearphase::measure::steady_verdict(&outcome.state);
-    let rms = outcome.state.rms;
+    let rms = outcome.state.rms.clone();
     let g = a.s.results.generation.point;
     a.report(Report::Point(PointMsg {
         generation: g,
@@ -1411,7 +1418,7 @@ mod fuzz {
                 prop_assert!(a.s.study.op.validate().is_ok());
                 let range = a.s.study.model.phasing.phase_range();
                 prop_assert!(a.s.study.op.phase >= 0.0 && a.s.study.op.phase < range);
-                prop_assert_eq!(a.s.study.model.teeth.to_vec(), a.s.study.params.teeth.clone());
+                prop_assert_eq!(&a.s.study.model.teeth, &a.s.study.params.teeth);
             }
         }
     }
@@ -1499,7 +1506,9 @@ fn branch_worker_delivers_the_library_branch_and_the_switched_period_2() {
     );
     let model = Model::new(&GearTrainParams::preset("ratio1").unwrap()).unwrap();
     let start = OperatingPoint::new(BRANCH_RANGE[0], 0.0);
-    let marched = steady_state(&model, start, &quick()).unwrap();
+    let marched = steady_state(&model, start, &quick().marching())
+        .unwrap()
+        .state;
     let library = continue_branch(
         &model,
         start,
@@ -1674,4 +1683,14 @@ fn branch_worker_skips_a_cancelled_job_and_runs_the_newest() {
         };
         assert_eq!(*generation, a.s.results.generation.branch, "{got:?}");
     }
+}
+
+/// The gear set's teeth in gear order.
+fn teeth(t: &gearphase::stage::PerStage<gearphase::stage::Pair<u32>>) -> Vec<u32> {
+    t.gears().copied().collect()
+}
+
+/// Teeth given in gear order as the per-stage pairs.
+fn gear_set(z: &[u32]) -> gearphase::stage::PerStage<gearphase::stage::Pair<u32>> {
+    gearphase::stage::PerStage::from_gears(z.to_vec()).unwrap()
 }

@@ -201,6 +201,10 @@ fn parameter(
 const MAX_SWEEP_POINTS: usize = 10_000;
 
 pub fn run(a: BranchArgs) -> anyhow::Result<()> {
+    super::files::check_outputs(
+        &a.params.preset_file(),
+        &super::files::given(&[("--csv", &a.csv), ("--plot", &a.plot)]),
+    )?;
     if a.sweep_points > MAX_SWEEP_POINTS {
         anyhow::bail!(
             "invalid --sweep-points {}: must be at most {MAX_SWEEP_POINTS} (more Omega values \
@@ -224,7 +228,7 @@ pub fn run(a: BranchArgs) -> anyhow::Result<()> {
     settings.validate()?;
     if let Some(path) = &a.plot {
         let ext = path.extension().and_then(|e| e.to_str());
-        if !matches!(ext, Some("png" | "svg")) {
+        if !ext.is_some_and(|e| e.eq_ignore_ascii_case("png") || e.eq_ignore_ascii_case("svg")) {
             anyhow::bail!(
                 "invalid --plot '{}': the file name must end in .png or .svg",
                 path.display()
@@ -246,7 +250,7 @@ pub fn run(a: BranchArgs) -> anyhow::Result<()> {
         switch: !a.no_switch,
         restart: !a.no_restart,
     };
-    let found = cancel::watching(&interrupt, || branches(&task, how))?;
+    let found = interrupt.watch(|| branches(&task, how))?;
     let run = gearphase::io::Provenance::new(&model.params, &solve);
     if let Some(path) = &a.csv {
         let text = report::csv(&model, &found);
@@ -319,8 +323,8 @@ impl Found {
 /// period doublings (with `how.switch`), each with a progress bar.
 fn branches(task: &Task, how: How) -> anyhow::Result<Found> {
     let name = task.parameter.name();
-    let marched = steady_state(task.model, task.base, task.solve)
-        .map_err(|e| anyhow::anyhow!("{e}"))
+    let marched = steady_state(task.model, task.base, &task.solve.marching())
+        .map(|m| m.state)
         .with_context(|| {
             format!(
                 "marching to the start orbit at {name} {}",
@@ -375,9 +379,10 @@ fn start_error(e: OrbitError, parameter: Parameter, at: f64) -> anyhow::Error {
         OrbitError::Invalid(e) => anyhow::Error::new(e),
         e => anyhow::anyhow!(
             "no periodic orbit at the start of the range, {} {} (shooting from the marched \
-             state): {e}",
+             state): {}",
             parameter.name(),
-            super::sig(at)
+            super::sig(at),
+            super::orbit_error_text(&e)
         ),
     }
 }

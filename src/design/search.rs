@@ -1,8 +1,6 @@
 //! Running a search: the sets in enumeration order, each set's grid in parallel on the grid
 //! runner, each finished set handed to a sink (the journal, the progress bar) at once.
 
-use std::sync::atomic::{AtomicBool, Ordering};
-
 use serde::{Deserialize, Serialize};
 
 use super::enumerate::Candidate;
@@ -10,6 +8,7 @@ use super::evaluate::{FirstRow, Screening, SetEvaluation, evaluate, evaluate_scr
 use super::rank::kth_best;
 use super::spec::Search;
 use crate::error::{Error, Result};
+use crate::solve::Cancel;
 
 /// What became of one set.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -83,7 +82,7 @@ pub fn run_search(
     candidates: &[Candidate],
     todo: &[usize],
     resumed: &[SetOutcome],
-    cancel: &AtomicBool,
+    cancel: &Cancel,
     sink: &dyn SetSink,
 ) -> Result<Vec<SetOutcome>> {
     let mut run = Run {
@@ -134,7 +133,7 @@ pub fn run_search(
 /// A search in progress: the ranked values so far and the outcomes.
 struct Run<'a> {
     search: &'a Search,
-    cancel: &'a AtomicBool,
+    cancel: &'a Cancel,
     sink: &'a dyn SetSink,
     ranked: Vec<f64>,
     out: Vec<SetOutcome>,
@@ -161,7 +160,7 @@ impl Run<'_> {
         }
         self.sink.set_done(&outcome);
         self.out.push(outcome);
-        if self.cancel.load(Ordering::Relaxed) {
+        if self.cancel.is_cancelled() {
             return Err(Error::Cancelled);
         }
         Ok(())
@@ -174,7 +173,7 @@ fn screened(
     teeth: [u32; 4],
     threshold: f64,
     first: FirstRow,
-    cancel: &AtomicBool,
+    cancel: &Cancel,
 ) -> Result<SetResult> {
     let model = search.model(teeth)?;
     let omegas = search.band(&model);

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{SystemTime, UNIX_EPOCH};
 
-use crate::io::{write_atomic, write_series};
+use crate::io::write_atomic;
 use crate::params::GearTrainParams;
 use crate::sweep::PhaseSweep;
 use crate::tui::worker::sim::Measured;
@@ -48,7 +48,7 @@ pub fn write(job: &ExportJob) -> Result<String, String> {
     };
     match &job.measured {
         Some(m) => {
-            write("series", &|w| write_series(w, &m.series))?;
+            write("series", &|w| m.series.write_csv(w))?;
             write("spectrum", &|w| {
                 let names: Vec<String> = (0..m.spectrum.len())
                     .map(|j| format!("amplitude_{}", crate::tui::stage::column(j)))
@@ -102,7 +102,7 @@ pub fn file_stem(params: &GearTrainParams, now: SystemTime) -> String {
         .collect();
     let teeth = params
         .teeth
-        .iter()
+        .gears()
         .map(u32::to_string)
         .collect::<Vec<_>>()
         .join("-");

@@ -103,7 +103,7 @@ impl Field {
     pub fn show(self, study: &Study) -> String {
         let p = &study.params;
         match self {
-            Field::Teeth(i) => p.teeth.get(i).map_or("-".into(), u32::to_string),
+            Field::Teeth(i) => p.teeth.gears().nth(i).map_or("-".into(), u32::to_string),
             Field::Phase => fixed(study.op.phase, 4),
             Field::Omega => fixed(study.op.omega, 3),
             Field::MapOmega => {
@@ -158,7 +158,7 @@ impl Field {
         let p = &study.params;
         match self {
             Field::Teeth(i) => {
-                let z = p.teeth[i] as i64 + delta as i64;
+                let z = *p.teeth.gear(i) as i64 + delta as i64;
                 let z = u32::try_from(z).map_err(|_| {
                     format!(
                         "invalid teeth z{} = {z}: must be a whole number from 5 to 10000",
@@ -196,7 +196,7 @@ impl Field {
     fn number(self, study: &Study) -> f64 {
         let p = &study.params;
         match self {
-            Field::Teeth(i) => p.teeth[i] as f64,
+            Field::Teeth(i) => *p.teeth.gear(i) as f64,
             Field::Phase => study.op.phase,
             Field::Omega => study.op.omega,
             Field::Module => p.module_mm,
@@ -255,7 +255,7 @@ impl Field {
         let mut q = study.params.clone();
         match self {
             Field::Teeth(i) => {
-                q.teeth[i] = v as u32;
+                *q.teeth.gear_mut(i) = v as u32;
                 q.name = "custom".into();
             }
             Field::Phase | Field::Omega => {

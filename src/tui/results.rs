@@ -168,7 +168,7 @@ impl MapView {
     pub fn insert(&mut self, cell: &GridCell) {
         let index = cell.index;
         match self.cells.get_mut(index) {
-            Some(slot @ None) => *slot = Some(cell.rms),
+            Some(slot @ None) => *slot = Some(std::array::from_fn(|j| cell.rms[j])),
             _ => return,
         }
         self.unsteady[index] = cell.verdict != Verdict::Periodic;
@@ -273,7 +273,7 @@ impl Results {
     /// The settled RMS of stage I at the operating point, once known.
     pub fn settled_rms(&self) -> Option<f64> {
         match &self.point {
-            PointView::Settled(s) => s.outcome.state.rms.first().copied(),
+            PointView::Settled(s) => Some(*s.outcome.state.rms.first()),
             _ => None,
         }
     }

@@ -7,7 +7,7 @@ use ratatui::text::{Line, Span};
 /// A library error as the dashboard shows it: the one place its refusals are worded, so the
 /// library's hints can be said in the dashboard's own terms (its rows and keys).
 pub fn error_text(e: &crate::Error) -> String {
-    e.to_string()
+    super::hints::error_text(e)
 }
 
 /// `text` broken at spaces into rows at most `width` columns wide; later rows are indented

@@ -1,7 +1,5 @@
 //! A whole design search timed for `gearphase bench`.
 
-use std::sync::atomic::AtomicBool;
-
 use gearphase::design::objective::{DEFAULT_PHASE_TOLERANCE, Objective};
 use gearphase::design::{Band, BandUnit, DesignSpec, SetOutcome, TOOL, run_search};
 
@@ -54,7 +52,7 @@ pub fn bench_search(quick: bool) -> anyhow::Result<DesignBench> {
     .resolve()?;
     let enumeration = search.enumerate()?;
     let todo: Vec<usize> = (0..enumeration.candidates.len()).collect();
-    let cancel = AtomicBool::new(false);
+    let cancel = gearphase::solve::Cancel::new();
     let (wall, cpu, run) = super::super::bench_cpu::timed_process(|| {
         run_search(
             &search,

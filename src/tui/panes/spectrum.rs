@@ -80,7 +80,7 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) {
         v.into_iter().map(|(x, y)| (x, y.max(bottom))).collect()
     };
     let curves: Vec<_> = curves.into_iter().map(clamp).collect();
-    let harmonics = mesh_harmonics(s.study.model.mesh_ratio(), 9);
+    let harmonics = mesh_harmonics(&s.study.model.mesh_frequency_ratios(), 9);
     // each stage's harmonics as vertical marks: stage I's solid, the others' dotted
     let marks: Vec<(usize, Vec<(f64, f64)>)> = harmonics
         .iter()

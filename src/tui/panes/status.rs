@@ -438,7 +438,7 @@ fn worth_piece(s: &State) -> Option<Piece<'static>> {
     let w = c.worth;
     let name = stage::quantity(j);
     let cut = percent(w.reduction_percent);
-    if c.verdict.no_effect {
+    if c.worth.no_effect {
         return Some(Piece::new(
             vec![Span::raw(format!(" · {name} phase no effect (-{cut})"))],
             vec![Span::raw(format!(" · {name} no effect"))],
@@ -446,7 +446,7 @@ fn worth_piece(s: &State) -> Option<Piece<'static>> {
         ));
     }
     let best = c
-        .verdict
+        .worth
         .optimal
         .iter()
         .min_by(|a, b| a.rms.total_cmp(&b.rms))

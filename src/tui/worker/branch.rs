@@ -53,7 +53,7 @@ pub fn spawn(jobs: &Latest<BranchJob>, out: Sender<Report>) -> JoinHandle<()> {
     spawn_worker("branch", out.clone(), move || {
         while let Ok(job) = jobs.recv() {
             if !job.cancel.is_cancelled() {
-                crate::solve::cancel::watching(job.cancel.flag(), || run(&job, &out));
+                job.cancel.watch(|| run(&job, &out));
             }
         }
     })
@@ -64,8 +64,8 @@ pub fn run(job: &BranchJob, out: &Sender<Report>) {
     let generation = job.generation;
     let failed = |error: String| Report::Branch(BranchMsg::Failed { generation, error });
     let start = OperatingPoint::new(job.range[0], job.phase);
-    let marched = match steady_state(&job.model, start, &job.settings) {
-        Ok(m) => m,
+    let marched = match steady_state(&job.model, start, &job.settings.marching()) {
+        Ok(m) => m.state,
         Err(e) => {
             let msg = failed(format!(
                 "march to Omega {}: {}",

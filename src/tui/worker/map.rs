@@ -89,13 +89,7 @@ fn run(job: &MapJob, out: &Sender<Report>, busy: &SweepBusy) {
             std::thread::sleep(Duration::from_millis(20));
         }
     };
-    let result = run_grid(
-        &job.model,
-        &points,
-        &job.settings,
-        job.cancel.flag(),
-        &progress,
-    );
+    let result = run_grid(&job.model, &points, &job.settings, &job.cancel, &progress);
     if job.cancel.is_cancelled() {
         return;
     }

@@ -19,7 +19,6 @@ use crossbeam_channel::{Receiver, RecvTimeoutError, Sender, TryRecvError, TrySen
 use super::{Cancel, Report, spawn_named, spawn_worker};
 use crate::error::Error;
 use crate::measure::{Recorder, Spectrum, SpectrumAnalyzer, SteadyState, TimeSeries};
-use crate::solve::cancel::watching;
 use crate::solve::{Half, Observer, Segment, Simulation};
 use crate::tui::stage::{self, STAGES};
 use crate::tui::text::error_text;
@@ -343,7 +342,7 @@ fn run(
             }
         };
         let t0 = Instant::now();
-        let result = watching(cancel.flag(), || match recorder.as_mut() {
+        let result = cancel.watch(|| match recorder.as_mut() {
             Some((_, rec)) => sim.advance_to(target, Some(&mut Tee(&mut sampler, rec))),
             None => sim.advance_to(target, Some(&mut sampler)),
         });
@@ -401,9 +400,8 @@ fn spectra(series: &TimeSeries, analyzer: &mut Option<SpectrumAnalyzer>) -> Vec<
     }
     let a = analyzer.as_mut().expect("analyzer planned");
     let spc = series.samples_per_cycle as f64;
-    let dof = series.samples.first().map_or(0, |s| s.y.len() / 2);
     (0..STAGES)
-        .map(|j| a.analyze(&series.column(stage::state_index(j, dof).1), spc))
+        .map(|j| a.analyze(&series.mesh_velocity(crate::stage::Stage::at(j)), spc))
         .collect()
 }
 
