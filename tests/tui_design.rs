@@ -116,7 +116,10 @@ fn enter_opens_the_selected_set_at_its_best_phase_in_the_live_panes() {
     a.build_model();
     let want = &rows[1];
     let phi = want.ranked.as_ref().unwrap().best_phase_cycles;
-    assert_eq!(a.s.study.model.teeth.to_vec(), want.teeth.to_vec());
+    assert_eq!(
+        a.s.study.model.teeth.gears().copied().collect::<Vec<_>>(),
+        want.teeth.to_vec()
+    );
     assert_eq!(a.s.study.op.phase, phi);
     let s = a.screen(120, 40);
     assert!(!s.contains("Design:"), "the live panes are back:\n{s}");

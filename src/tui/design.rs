@@ -316,7 +316,10 @@ mod tests {
         update(&mut s, Action::Design(DesignAction::Select(1)));
         let fx = update(&mut s, Action::Design(DesignAction::OpenSet));
         assert!(fx.model && !fx.sim, "the jobs wait for the model: {fx:?}");
-        assert_eq!(s.study.params.teeth, vec![13, 24, 12, 24]);
+        assert_eq!(
+            s.study.params.teeth.gears().copied().collect::<Vec<_>>(),
+            [13, 24, 12, 24]
+        );
         let job = s.model_job().unwrap();
         let built = Built::new(&job.params).map_err(|e| e.to_string());
         let fx = update(
@@ -327,7 +330,10 @@ mod tests {
             })),
         );
         assert!(fx.sim && fx.point && fx.sweep, "{fx:?}");
-        assert_eq!(s.study.model.teeth, [13, 24, 12, 24]);
+        assert_eq!(
+            s.study.model.teeth.gears().copied().collect::<Vec<_>>(),
+            [13, 24, 12, 24]
+        );
         assert_eq!(s.study.op, OperatingPoint::new(0.8, 0.03));
         let m = s.view.message.clone().unwrap();
         assert!(m.text.contains("13/24/12/24 (rank 2)"), "{m:?}");
@@ -344,6 +350,9 @@ mod tests {
             m.error && m.text.contains("unbounded for these parameters"),
             "{m:?}"
         );
-        assert_eq!(s.study.params.teeth, vec![12, 24, 12, 24]);
+        assert_eq!(
+            s.study.params.teeth.gears().copied().collect::<Vec<_>>(),
+            [12, 24, 12, 24]
+        );
     }
 }

@@ -108,7 +108,7 @@ pub fn tiny_search() -> (
         &enumeration.candidates,
         &todo,
         &[],
-        &std::sync::atomic::AtomicBool::new(false),
+        &gearphase::solve::Cancel::new(),
         &|_: &SetOutcome| {},
     )
     .unwrap();
