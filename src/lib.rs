@@ -51,6 +51,7 @@ pub mod phase;
 #[cfg(feature = "plot")]
 #[doc(hidden)]
 pub mod plot;
+pub mod provenance;
 pub mod report;
 pub mod solve;
 mod spelling;

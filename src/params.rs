@@ -16,7 +16,7 @@ use crate::stiffness::{StiffnessMethod, Tvms};
 mod file;
 
 pub use crate::choices::ContactRatioMode;
-pub use file::MAX_PRESET_BYTES;
+pub use file::{CSV_PRESET_MARK, MAX_PRESET_BYTES};
 
 /// Stages the model and the engines simulate (a train of other counts is refused by
 /// [`GearTrainParams::validate`]).
@@ -136,7 +136,7 @@ impl GearTrainParams {
     /// A preset name, or a path (anything containing '/' or ending in `.toml`, `.json` or
     /// `.csv`) to a regular file of at most [`MAX_PRESET_BYTES`], checked before it is opened:
     /// a TOML preset, or a JSON or CSV result of gearphase, whose run record holds the gear
-    /// set it was computed with ([`crate::io::provenance`]).
+    /// set it was computed with ([`crate::provenance`]).
     pub fn load(name_or_path: &str) -> Result<Self> {
         let result = [".json", ".csv"].iter().any(|e| name_or_path.ends_with(e));
         if name_or_path.contains('/') || name_or_path.ends_with(".toml") || result {
@@ -150,8 +150,7 @@ impl GearTrainParams {
             if !result {
                 return Self::from_toml(&text, path);
             }
-            let toml = crate::io::provenance::preset_of_result(&text)
-                .ok_or_else(|| crate::io::provenance::no_preset(path))?;
+            let toml = file::preset_of_result(&text).ok_or_else(|| file::no_preset(path))?;
             Self::from_toml(&toml, path)
         } else {
             Self::preset(name_or_path)

@@ -251,7 +251,7 @@ pub fn run(a: BranchArgs) -> anyhow::Result<()> {
         restart: !a.no_restart,
     };
     let found = interrupt.watch(|| branches(&task, how))?;
-    let run = gearphase::io::Provenance::new(&model.params, &solve);
+    let run = gearphase::provenance::Provenance::new(&model.params, &solve);
     if let Some(path) = &a.csv {
         let text = report::csv(&model, &found);
         gearphase::io::write_atomic(path, |w| {

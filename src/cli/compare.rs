@@ -11,7 +11,8 @@ use anyhow::Context;
 use clap::{ArgAction, Args};
 
 use gearphase::Model;
-use gearphase::io::{DIR_LOCK_FILE, OutputLock, Provenance};
+use gearphase::io::{DIR_LOCK_FILE, OutputLock};
+use gearphase::provenance::Provenance;
 use gearphase::stage::Stage;
 use gearphase::sweep::{
     DEFAULT_TOLERANCE_FRACTION, Direction, Findings, Journal, Mode, OptimalDistribution,

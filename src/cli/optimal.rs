@@ -8,8 +8,8 @@ use clap::Args;
 use serde::Serialize;
 
 use gearphase::Model;
-use gearphase::io::Provenance;
 use gearphase::numfmt::num;
+use gearphase::provenance::Provenance;
 use gearphase::stage::{Pair, PerStage, Stage, gear_order};
 use gearphase::sweep::{
     DEFAULT_TOLERANCE_FRACTION, Direction, Mode, OptimalDistribution, PhaseStats,

@@ -73,7 +73,7 @@ struct OrbitOutput {
     input_rpm: f64,
     warnings: Vec<String>,
     /// What the result was computed from (`--preset` reads the gear set back).
-    run: gearphase::io::Provenance,
+    run: gearphase::provenance::Provenance,
 }
 
 pub fn run(a: OrbitArgs) -> anyhow::Result<()> {
@@ -138,7 +138,7 @@ pub fn run(a: OrbitArgs) -> anyhow::Result<()> {
         mesh_hz: gearphase::units::Units::of(&model).mesh_hz(op.omega),
         input_rpm: gearphase::units::Units::of(&model).input_rpm(op.omega),
         warnings: model.warnings.iter().map(|w| w.message.clone()).collect(),
-        run: gearphase::io::Provenance::new(&model.params, &solve),
+        run: gearphase::provenance::Provenance::new(&model.params, &solve),
     };
     if a.json {
         return print_json(&out);

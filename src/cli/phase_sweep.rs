@@ -7,8 +7,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde::ser::SerializeMap;
 use serde::{Serialize, Serializer};
 
-use gearphase::io::Provenance;
 use gearphase::measure::{Verdict, VerdictCounts};
+use gearphase::provenance::Provenance;
 use gearphase::stage::Stage;
 use gearphase::sweep::{Budget, DEFAULT_TOLERANCE_FRACTION, GridCell, PhaseSweep, phase_sweep};
 use gearphase::units::{SPEED_COLUMNS, Units};

@@ -13,8 +13,8 @@ use gearphase::stage::{PerStage, Stage};
 use gearphase::steady_state;
 use gearphase::{Model, OperatingPoint};
 
-use gearphase::io::Provenance;
 use gearphase::numfmt::num;
+use gearphase::provenance::Provenance;
 use gearphase::units::{SPEED_COLUMNS, Units};
 
 use super::args::{DEFAULT_OMEGA, SpeedArgs};

@@ -6,7 +6,6 @@ use clap::Args;
 use serde::{Serialize, Serializer};
 
 use gearphase::Model;
-use gearphase::io::Provenance;
 use gearphase::measure::mesh_force_ratio;
 use gearphase::measure::{
     Impact, POINCARE_TOLERANCE, SpectrumAnalyzer, SteadyVerdict, Verdict, poincare_period,
@@ -14,6 +13,7 @@ use gearphase::measure::{
 };
 use gearphase::model::dynamic_factor::dynamic_factors;
 use gearphase::numfmt::num;
+use gearphase::provenance::Provenance;
 use gearphase::stage::{Keyed, Pair, PerStage, Stage, gear_order};
 use gearphase::steady::{ShotOrbit, SteadyPath, steady_state};
 use gearphase::stiffness::dynamic_factor::DynamicFactor;

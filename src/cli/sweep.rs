@@ -7,7 +7,7 @@ use clap::Args;
 use serde::Serialize;
 
 use gearphase::Model;
-use gearphase::io::Provenance;
+use gearphase::provenance::Provenance;
 use gearphase::stage::{Pair, PerStage, gear_order};
 use gearphase::sweep::{Continuation, Distinctness, Mode, SweepPlan, SweepRow, write_result_csv};
 use gearphase::units::Units;

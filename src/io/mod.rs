@@ -4,7 +4,6 @@
 
 mod destination;
 mod lock;
-pub mod provenance;
 mod temporary;
 
 use std::fs::{File, OpenOptions};
@@ -13,7 +12,6 @@ use std::path::Path;
 
 pub use destination::{Destination, temporary_beside};
 pub use lock::{DIR_LOCK_FILE, OutputLock};
-pub use provenance::Provenance;
 use temporary::Temporary;
 pub use temporary::remove_all_and_exit;
 

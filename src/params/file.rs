@@ -59,3 +59,29 @@ pub(super) fn require_settings(text: &str) -> std::result::Result<(), String> {
     }
     Ok(())
 }
+
+/// The line of a CSV result before its preset TOML (each TOML line follows as `#   LINE`);
+/// written by [`crate::provenance`], read back here.
+pub const CSV_PRESET_MARK: &str = "# preset (TOML):";
+
+/// The preset TOML a result carries: a JSON result's `run.preset_toml`, or the `#   ` lines
+/// after [`CSV_PRESET_MARK`] of a CSV result; `None` when `text` is neither.
+pub(crate) fn preset_of_result(text: &str) -> Option<String> {
+    if let Ok(v) = serde_json::from_str::<serde_json::Value>(text) {
+        return v["run"]["preset_toml"].as_str().map(str::to_string);
+    }
+    let mut lines = text.lines().skip_while(|l| *l != CSV_PRESET_MARK);
+    lines.next()?;
+    let toml: Vec<&str> = lines.map_while(|l| l.strip_prefix("#   ")).collect();
+    Some(toml.join("\n") + "\n")
+}
+
+/// An error for a result file that carries no gear set.
+pub(crate) fn no_preset(path: &std::path::Path) -> Error {
+    Error::Config {
+        path: path.into(),
+        message: "holds no gear set (allowed: a TOML preset, or a JSON or CSV result of \
+                  gearphase that carries its run record)"
+            .into(),
+    }
+}

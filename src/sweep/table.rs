@@ -11,9 +11,9 @@ use serde::Serialize;
 
 use super::plan::{Direction, SweepRow};
 use crate::error::{Error, Result};
-use crate::io::Provenance;
 use crate::measure::{Impact, Verdict};
 use crate::params::SIMULATED_STAGES;
+use crate::provenance::Provenance;
 use crate::stage::PerStage;
 use crate::steady::SteadyPath;
 use crate::units::{SPEED_COLUMNS, Units};

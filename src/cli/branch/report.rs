@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use gearphase::io::Provenance;
+use gearphase::provenance::Provenance;
 
 use gearphase::Model;
 use gearphase::measure::Impact;

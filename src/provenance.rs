@@ -9,15 +9,13 @@ use std::io::Write;
 
 use serde::Serialize;
 
-use crate::error::Error;
 use crate::params::GearTrainParams;
 use crate::solve::SolveSettings;
 
 /// The tool and version that wrote a result.
 pub const TOOL: &str = concat!("gearphase ", env!("CARGO_PKG_VERSION"));
 
-/// The line of a CSV result before its preset TOML (each TOML line follows as `#   LINE`).
-pub const CSV_PRESET_MARK: &str = "# preset (TOML):";
+pub use crate::params::CSV_PRESET_MARK;
 
 /// The record of a run: the `run` object of a JSON result, the `#` lines of a CSV result.
 #[derive(Debug, Clone, Serialize)]
@@ -62,26 +60,4 @@ impl Provenance {
 /// same bits; absent optional keys left out).
 pub fn preset_toml(params: &GearTrainParams) -> String {
     toml::to_string(params).unwrap_or_default()
-}
-
-/// The preset TOML a result carries: a JSON result's `run.preset_toml`, or the `#   ` lines
-/// after [`CSV_PRESET_MARK`] of a CSV result; `None` when `text` is neither.
-pub fn preset_of_result(text: &str) -> Option<String> {
-    if let Ok(v) = serde_json::from_str::<serde_json::Value>(text) {
-        return v["run"]["preset_toml"].as_str().map(str::to_string);
-    }
-    let mut lines = text.lines().skip_while(|l| *l != CSV_PRESET_MARK);
-    lines.next()?;
-    let toml: Vec<&str> = lines.map_while(|l| l.strip_prefix("#   ")).collect();
-    Some(toml.join("\n") + "\n")
-}
-
-/// An error for a result file that carries no gear set.
-pub(crate) fn no_preset(path: &std::path::Path) -> Error {
-    Error::Config {
-        path: path.into(),
-        message: "holds no gear set (allowed: a TOML preset, or a JSON or CSV result of \
-                  gearphase that carries its run record)"
-            .into(),
-    }
 }
