@@ -114,10 +114,12 @@ fn unwritable_outputs_are_refused_before_work() {
     assert_one_error(&o, "cannot be created");
 }
 
+/// The data rows of a CSV result (after its run record's `#` lines and the header).
 fn rows(path: &Path) -> Vec<Vec<String>> {
     std::fs::read_to_string(path)
         .unwrap()
         .lines()
+        .filter(|l| !l.starts_with('#'))
         .skip(1)
         .map(|l| l.split(',').map(str::to_string).collect())
         .collect()
@@ -143,10 +145,17 @@ fn sweep_csv_and_json_hold_every_point_once_and_match_simulate() {
     let header = std::fs::read_to_string(&csv)
         .unwrap()
         .lines()
-        .next()
+        .find(|l| !l.starts_with('#'))
         .unwrap()
         .to_string();
-    assert_eq!(header, gearphase::sweep::sweep_header(2));
+    assert_eq!(
+        header,
+        format!(
+            "{},{}",
+            gearphase::sweep::sweep_header(2),
+            gearphase::units::SPEED_COLUMNS
+        )
+    );
     let table = rows(&csv);
     assert_eq!(table.len(), 9);
     let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
@@ -322,17 +331,19 @@ fn compare_writes_tables_plots_and_a_report_whose_numbers_are_the_csvs() {
         )));
     }
     // and the summary is the max/min CSV reduced: max reduction and mean max RMS per set
+    // (maxmin.csv: gear_set, omega_nd, input_rpm, mesh_hz, rms_max_nd, rms_min_nd,
+    // rms_mean_nd, reduction_percent, ...)
     let mm = rows(&d.join("maxmin.csv"));
     for r in rows(&d.join("summary.csv")) {
         let set: Vec<&Vec<String>> = mm.iter().filter(|m| m[0] == r[0]).collect();
         let red = set
             .iter()
-            .map(|m| m[5].parse::<f64>().unwrap())
+            .map(|m| m[7].parse::<f64>().unwrap())
             .fold(0.0, f64::max);
         assert_eq!(format!("{red:.1}"), r[5]);
         let mean_max = set
             .iter()
-            .map(|m| m[2].parse::<f64>().unwrap())
+            .map(|m| m[4].parse::<f64>().unwrap())
             .sum::<f64>()
             / set.len() as f64;
         assert_eq!(format!("{mean_max:.5}"), r[7]);
@@ -444,7 +455,13 @@ fn spectrum_and_response_write_csv_and_plots() {
     let o = gearphase(&args);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = std::fs::read_to_string(d.join("spectrum.csv")).unwrap();
-    assert!(text.starts_with("phi_cycles,order_stage1_mesh,"));
+    let data = || text.lines().filter(|l| !l.starts_with('#'));
+    assert!(
+        data()
+            .next()
+            .unwrap()
+            .starts_with("omega_nd,input_rpm,mesh_hz,phi_cycles,order_stage1_mesh,")
+    );
     assert!(text.lines().count() > 100);
     let mut args = vec![
         "response",
@@ -459,7 +476,10 @@ fn spectrum_and_response_write_csv_and_plots() {
     let o = gearphase(&args);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = std::fs::read_to_string(d.join("response.csv")).unwrap();
-    assert_eq!(text.lines().count(), 1 + 5 * 64);
+    assert_eq!(
+        text.lines().filter(|l| !l.starts_with('#')).count(),
+        1 + 5 * 64
+    );
     if cfg!(feature = "plot") {
         for f in [
             "spectrum_u1_dot.png",

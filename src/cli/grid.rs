@@ -25,13 +25,23 @@ use super::warn_coarse_rk;
 #[command(next_help_heading = "Grid")]
 pub struct GridArgs {
     /// Omega axis: START:END:N (N values, both ends included) or one value
-    #[arg(long, value_name = "START:END:N", default_value = "0.1:2.5:121")]
+    #[arg(
+        long,
+        value_name = "START:END:N",
+        default_value = "0.1:2.5:121",
+        allow_hyphen_values = true
+    )]
     pub omega: String,
     /// Input-shaft speed axis [rpm] instead of --omega: START:END:N or one value
-    #[arg(long, value_name = "START:END:N", conflicts_with_all = ["omega", "mesh_hz"])]
+    #[arg(long, value_name = "START:END:N", conflicts_with_all = ["omega", "mesh_hz"], allow_hyphen_values = true)]
     pub rpm: Option<String>,
     /// Stage-I mesh frequency axis [Hz] instead of --omega: START:END:N or one value
-    #[arg(long, value_name = "START:END:N", conflicts_with = "omega")]
+    #[arg(
+        long,
+        value_name = "START:END:N",
+        conflicts_with = "omega",
+        allow_hyphen_values = true
+    )]
     pub mesh_hz: Option<String>,
     /// Phase axis [stage-II mesh cycles]: full:N (N phases over [0, g/z2)), START:END:N, or one value
     #[arg(long, value_name = "full:N|START:END:N", default_value = "full:25")]
@@ -51,9 +61,13 @@ impl GridArgs {
         })
     }
 
-    /// Whether the speed axis is in physical units (which convert differently per gear set).
-    pub fn physical_speed(&self) -> bool {
-        self.rpm.is_some() || self.mesh_hz.is_some()
+    /// The unit the speed axis is given in (the sets of `compare` share its values).
+    pub fn speed_unit(&self) -> SpeedUnit {
+        match (&self.rpm, &self.mesh_hz) {
+            (Some(_), _) => SpeedUnit::Rpm,
+            (_, Some(_)) => SpeedUnit::MeshHz,
+            _ => SpeedUnit::Omega,
+        }
     }
 
     /// The plan for `model` (rpm and Hz converted with its natural frequency; phases `full:N`
@@ -335,7 +349,7 @@ pub fn worth_line(d: &gearphase::sweep::OptimalDistribution) -> Option<String> {
          best phi {:.6}, worst phi {:.6}, RMS {} against {}), {:.1} % on average over Omega",
         d.stage.mesh_coordinate(),
         100.0 * top.reduction(),
-        f.most.omega,
+        gearphase::numfmt::num(f.most.omega),
         top.best_phase,
         top.worst_phase,
         super::sig(top.rms_min),

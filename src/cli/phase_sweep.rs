@@ -10,10 +10,11 @@ use serde::{Serialize, Serializer};
 use gearphase::design::objective::{DEFAULT_PHASE_TOLERANCE, PhaseTolerance};
 use gearphase::design::{Assembly, assembly};
 use gearphase::measure::{Verdict, VerdictCounts};
+use gearphase::provenance::Provenance;
 use gearphase::stage::Stage;
 use gearphase::sweep::RobustOptimum;
 use gearphase::sweep::{Budget, DEFAULT_TOLERANCE_FRACTION, GridCell, PhaseSweep, phase_sweep};
-use gearphase::units::Units;
+use gearphase::units::{SPEED_COLUMNS, Units};
 use gearphase::{Model, OperatingPoint};
 
 use super::args::SpeedArgs;
@@ -57,6 +58,9 @@ struct Output<'a> {
     units: Units,
     tolerance: f64,
     sweep: &'a PhaseSweep,
+    warnings: Vec<String>,
+    /// What the result was computed from (`--preset` reads the gear set back).
+    run: Provenance,
     /// The assembly error [stage-II mesh cycles] the `robust` entries use.
     phase_tol_cycles: f64,
     responses: Vec<ResponseOut<'a>>,
@@ -147,6 +151,8 @@ impl Serialize for Output<'_> {
         m.serialize_entry("sample_response", &rs.sample_response)?;
         m.serialize_entry("phase_tol_cycles", &self.phase_tol_cycles)?;
         m.serialize_entry("responses", &self.responses)?;
+        m.serialize_entry("warnings", &self.warnings)?;
+        m.serialize_entry("run", &self.run)?;
         m.end()
     }
 }
@@ -156,8 +162,10 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
         &a.params.preset_file(),
         &super::files::given(&[("--csv", &a.csv)]),
     )?;
-    let model = Model::new(&a.params.params()?)?;
+    let params = a.params.params()?;
+    let model = Model::new(&params)?;
     let settings = a.solve.settings()?;
+    let run = Provenance::new(&params, &settings);
     let omega = a.speed.omega(&model, None)?;
     let half_width = a.phase_tol.checked_cycles(&model.phasing)?;
     let units = Units::of(&model);
@@ -178,7 +186,10 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
     bar.set_style(ProgressStyle::with_template(
         "{msg} {bar:30} {pos}/{len} [{elapsed} < {eta}]",
     )?);
-    bar.set_message(format!("phase sweep at Omega {}", omega));
+    bar.set_message(format!(
+        "phase sweep at Omega {}",
+        gearphase::numfmt::num(omega)
+    ));
     let progress = |_: &GridCell, done: usize, _: usize| bar.set_position(done as u64);
     let sweep = phase_sweep(
         &model,
@@ -191,7 +202,7 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
     )?;
     bar.finish_and_clear();
     if let Some(path) = &a.csv {
-        gearphase::io::write_atomic(path, |w| write_curve(w, &sweep))?;
+        gearphase::io::write_atomic(path, |w| write_curve(w, &sweep, &units, &run))?;
         errln!("wrote {}", path.display());
     }
     if a.json {
@@ -211,20 +222,22 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
                     robust_u3: robust(&model, &sweep, r, 1, half_width),
                 })
                 .collect(),
+            warnings: model.warnings.iter().map(super::warning_text).collect(),
+            run,
         });
     }
     print_warnings(&model.warnings);
     outln!(
         "phase sweep  z = {}  Omega = {}  {} phases over [0, {:.6})",
         super::teeth_text(&model.teeth),
-        omega,
+        gearphase::numfmt::num(omega),
         a.points,
         sweep.phase_range
     );
     outln!(
-        "             stage-I mesh {:.1} Hz, input shaft {:.0} rpm; RMS 1 = {} m/s DTE velocity",
-        units.mesh_hz(omega),
-        units.input_rpm(omega),
+        "             stage-I mesh {} Hz, input shaft {} rpm; RMS 1 = {} m/s DTE velocity",
+        gearphase::numfmt::num(units.mesh_hz(omega)),
+        gearphase::numfmt::num(units.input_rpm(omega)),
         sig(units.velocity_m_per_s(1.0))
     );
     let stages = sweep.worth.stages();
@@ -421,17 +434,25 @@ fn coexisting_lines(
     }
 }
 
-/// The curve as CSV: `phase`, each stage's `rms_u{k}_dot` and `impact_stage{i}`, `periodic`,
-/// `steady`, `verdict`, `period_mesh_cycles`.
-fn write_curve(w: &mut dyn std::io::Write, sweep: &PhaseSweep) -> std::io::Result<()> {
+/// The curve as CSV after the run record: `omega_nd`, `input_rpm`, `mesh_hz`, `phi_cycles`,
+/// each stage's `rms_u{k}_dot_nd` and `impact_stage{i}`, `periodic`, `steady`, `verdict`,
+/// `period_mesh_cycles`.
+fn write_curve(
+    w: &mut dyn std::io::Write,
+    sweep: &PhaseSweep,
+    units: &Units,
+    run: &Provenance,
+) -> std::io::Result<()> {
+    run.write_csv_comment(w)?;
     let stages: Vec<Stage> = sweep.worth.stages().collect();
-    let mut header = vec!["phase".to_string()];
-    header.extend(stages.iter().map(|s| s.mesh_key("rms_", "_dot")));
+    let mut header = vec![format!("omega_nd,{SPEED_COLUMNS},phi_cycles")];
+    header.extend(stages.iter().map(|s| s.mesh_key("rms_", "_dot_nd")));
     header.extend(stages.iter().map(|s| format!("impact_stage{}", s.number())));
     header.extend(["periodic", "steady", "verdict", "period_mesh_cycles"].map(String::from));
     writeln!(w, "{}", header.join(","))?;
+    let speed = format!("{},{}", sweep.omega, units.speed_columns(sweep.omega));
     for c in &sweep.cells {
-        write!(w, "{}", c.phase)?;
+        write!(w, "{speed},{}", c.phase)?;
         for v in &c.rms {
             write!(w, ",{v}")?;
         }

@@ -13,6 +13,10 @@ use gearphase::stage::{PerStage, Stage};
 use gearphase::steady_state;
 use gearphase::{Model, OperatingPoint};
 
+use gearphase::numfmt::num;
+use gearphase::provenance::Provenance;
+use gearphase::units::{SPEED_COLUMNS, Units};
+
 use super::args::{DEFAULT_OMEGA, SpeedArgs};
 use super::grid::{check_writable_dir, interrupt_flag};
 use super::{ParamArgs, SolveArgs, note_long_run, print_warnings, sig, warn_coarse_rk};
@@ -106,6 +110,8 @@ pub fn run_spectrum(a: SpectrumArgs) -> anyhow::Result<()> {
         );
     }
     let (model, spc, omega, states, _lock) = solve_all(&a.params, &a.solve, &a.point)?;
+    let run = Provenance::new(&model.params, &a.solve.settings()?);
+    let units = Units::of(&model);
     // each phase's spectrum of each stage's mesh velocity
     let spectra: Vec<PerStage<Spectrum>> = states
         .iter()
@@ -118,15 +124,21 @@ pub fn run_spectrum(a: SpectrumArgs) -> anyhow::Result<()> {
         .collect();
     let csv = a.point.out.join("spectrum.csv");
     gearphase::io::write_atomic(&csv, |w| {
+        run.write_csv_comment(w)?;
         let stages: Vec<Stage> = model.teeth.stages().collect();
         let keys: Vec<String> = stages
             .iter()
             .map(|s| s.mesh_key("amplitude_", "_dot_nd"))
             .collect();
-        writeln!(w, "phi_cycles,order_stage1_mesh,{}", keys.join(","))?;
+        writeln!(
+            w,
+            "omega_nd,{SPEED_COLUMNS},phi_cycles,order_stage1_mesh,{}",
+            keys.join(",")
+        )?;
+        let speed = format!("{omega},{}", units.speed_columns(omega));
         for (s, sp) in states.iter().zip(&spectra) {
             for k in 0..sp[Stage::I].order.len() {
-                write!(w, "{},{}", s.phase, sp[Stage::I].order[k])?;
+                write!(w, "{speed},{},{}", s.phase, sp[Stage::I].order[k])?;
                 for spectrum in sp {
                     write!(w, ",{}", spectrum.amplitude[k])?;
                 }
@@ -138,8 +150,8 @@ pub fn run_spectrum(a: SpectrumArgs) -> anyhow::Result<()> {
     #[cfg_attr(not(feature = "plot"), allow(unused_mut))]
     let mut files = vec![csv];
     outln!(
-        "spectrum at Omega = {}  (orders of the stage-I mesh frequency; stage II meshes at order {:.4})",
-        omega,
+        "spectrum at {}  (orders of the stage-I mesh frequency; stage II meshes at order {:.4})",
+        units.speed_text(omega),
         model.mesh_ratio()
     );
     for (s, sp) in states.iter().zip(&spectra) {
@@ -191,7 +203,7 @@ pub fn run_spectrum(a: SpectrumArgs) -> anyhow::Result<()> {
                 &LinePlot {
                     title: format!(
                         "Hann-windowed spectrum of {sig}' at Omega = {} (grey: mesh harmonics of stages I and II)",
-                        omega
+                        num(omega)
                     ),
                     x_label: "order of the stage-I mesh frequency".into(),
                     y_label: format!("amplitude of {sig}'"),
@@ -232,6 +244,8 @@ pub fn run_response(a: ResponseArgs) -> anyhow::Result<()> {
         );
     }
     let (model, spc, omega, states, _lock) = solve_all(&a.params, &a.solve, &a.point)?;
+    let run = Provenance::new(&model.params, &a.solve.settings()?);
+    let units = Units::of(&model);
     let keep = (a.cycles * spc) as usize;
     let tail = |s: &SteadyState| {
         let v = &s.series.as_ref().expect("series kept").samples;
@@ -239,18 +253,27 @@ pub fn run_response(a: ResponseArgs) -> anyhow::Result<()> {
     };
     let csv = a.point.out.join("response.csv");
     gearphase::io::write_atomic(&csv, |w| {
+        run.write_csv_comment(w)?;
         let stages: Vec<Stage> = model.teeth.stages().collect();
-        let mut header = ["phi_cycles", "mesh_cycles", "tau"]
-            .map(String::from)
-            .to_vec();
+        let mut header = [
+            "omega_nd",
+            "input_rpm",
+            "mesh_hz",
+            "phi_cycles",
+            "mesh_cycles",
+            "tau_nd",
+        ]
+        .map(String::from)
+        .to_vec();
         for s in &stages {
             header.push(s.mesh_key("", "_nd"));
             header.push(s.mesh_key("", "_dot_nd"));
         }
         writeln!(w, "{}", header.join(","))?;
+        let speed = format!("{omega},{}", units.speed_columns(omega));
         for s in &states {
             for x in tail(s) {
-                write!(w, "{},{},{}", s.phase, x.cycles, x.tau)?;
+                write!(w, "{speed},{},{},{}", s.phase, x.cycles, x.tau)?;
                 for &stage in &stages {
                     write!(
                         w,
@@ -266,7 +289,7 @@ pub fn run_response(a: ResponseArgs) -> anyhow::Result<()> {
     })?;
     #[cfg_attr(not(feature = "plot"), allow(unused_mut))]
     let mut files = vec![csv];
-    outln!("time response at Omega = {}", omega);
+    outln!("time response at {}", units.speed_text(omega));
     for s in &states {
         let rms: Vec<String> = s
             .rms
@@ -303,7 +326,7 @@ pub fn run_response(a: ResponseArgs) -> anyhow::Result<()> {
             files.extend(save(
                 &a.point.out.join(format!("response_{sig}_dot")),
                 &LinePlot {
-                    title: format!("Steady-state {sig}' at Omega = {}", omega),
+                    title: format!("Steady-state {sig}' at Omega = {}", num(omega)),
                     x_label: "stage-I mesh cycles".into(),
                     y_label: format!("{sig}' (dimensionless velocity)"),
                     series,

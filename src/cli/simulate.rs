@@ -12,6 +12,8 @@ use gearphase::measure::{
     steady_verdict,
 };
 use gearphase::model::dynamic_factor::dynamic_factors;
+use gearphase::numfmt::num;
+use gearphase::provenance::Provenance;
 use gearphase::stage::{Keyed, Pair, PerStage, Stage, gear_order};
 use gearphase::steady::{ShotOrbit, SteadyPath, steady_state};
 use gearphase::stiffness::dynamic_factor::DynamicFactor;
@@ -104,6 +106,8 @@ struct SimulateOutput {
     /// ISO 6336-1 method B `K_v` per stage at this Omega, for comparison.
     dynamic_factor: PerStage<DynamicFactor>,
     warnings: Vec<String>,
+    /// What the result was computed from (`--preset` reads the gear set back).
+    run: Provenance,
 }
 
 fn rms_keys<S: Serializer>(v: &PerStage<f64>, s: S) -> Result<S::Ok, S::Error> {
@@ -119,7 +123,8 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         &a.params.preset_file(),
         &super::files::given(&[("--csv", &a.csv)]),
     )?;
-    let model = Model::new(&a.params.params()?)?;
+    let params = a.params.params()?;
+    let model = Model::new(&params)?;
     let mut settings = a.solve.settings()?;
     settings.keep_series = true;
     let op = a.point.point(&model)?;
@@ -129,7 +134,11 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     let s = &found.state;
     let series = s.series.as_ref().expect("series kept");
     if let Some(path) = &a.csv {
-        gearphase::io::write_atomic(path, |w| series.write_csv(w))?;
+        let run = Provenance::new(&params, &settings);
+        gearphase::io::write_atomic(path, |w| {
+            run.write_csv_comment(w)?;
+            series.write_csv(w)
+        })?;
         errln!(
             "wrote {} samples to {}",
             series.samples.len(),
@@ -173,6 +182,7 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         mesh_force_ratio: mesh_force_ratio(&model, series, s.phase),
         dynamic_factor: dynamic_factors(&model, s.omega),
         warnings: model.warnings.iter().map(super::warning_text).collect(),
+        run: Provenance::new(&params, &settings),
     };
     if a.json {
         return print_json(&out);
@@ -186,13 +196,13 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     );
     outln!(
         "operating point   Omega = {}   phi = {:.6}",
-        out.omega,
+        num(out.omega),
         out.phase_canonical
     );
     outln!(
-        "                  stage-I mesh {:.1} Hz, input shaft {:.0} rpm",
-        out.mesh_hz,
-        out.input_rpm
+        "                  stage-I mesh {} Hz, input shaft {} rpm",
+        num(out.mesh_hz),
+        num(out.input_rpm)
     );
     if out.phase_reduced {
         outln!(

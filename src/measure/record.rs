@@ -56,13 +56,14 @@ impl TimeSeries {
             .collect()
     }
 
-    /// The CSV header of [`TimeSeries::write_csv`]: `tau`, each coordinate and its velocity
-    /// (`u1,u1_dot,u2,...`), each stage's relative stiffness (`k1_rel,...`); dimensionless.
+    /// The CSV header of [`TimeSeries::write_csv`]: `tau_nd`, each coordinate and its velocity
+    /// (`u1_nd,u1_dot_nd,u2_nd,...`: `_nd` dimensionless as in docs/model.md section 4.6),
+    /// each stage's stiffness relative to its mean (`k1_rel,...`).
     pub fn csv_header(stages: usize) -> String {
-        let mut columns = vec!["tau".to_string()];
+        let mut columns = vec!["tau_nd".to_string()];
         for k in 1..=DOF {
-            columns.push(format!("u{k}"));
-            columns.push(format!("u{k}_dot"));
+            columns.push(format!("u{k}_nd"));
+            columns.push(format!("u{k}_dot_nd"));
         }
         columns.extend((1..=stages).map(|j| format!("k{j}_rel")));
         columns.join(",")

@@ -33,5 +33,5 @@ pub use responses::{MAX_STATES_PER_PHASE, Response, Responses, RobustOptimum, fi
 pub use run::{RowSink, run_sweep};
 pub use table::{
     fingerprint, journal_fingerprint, parse_csv, read_journal, sweep_header, write_csv,
-    write_journal,
+    write_journal, write_result_csv,
 };

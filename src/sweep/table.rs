@@ -13,8 +13,10 @@ use super::plan::{Direction, SweepRow};
 use crate::error::{Error, Result};
 use crate::measure::{Impact, Verdict};
 use crate::params::SIMULATED_STAGES;
+use crate::provenance::Provenance;
 use crate::stage::PerStage;
 use crate::steady::SteadyPath;
+use crate::units::{SPEED_COLUMNS, Units};
 
 /// The columns after the per-stage ones, in the order the table has them; older tables lack
 /// the last ones (`steady`, then `verdict` and `period_mesh_cycles`: read as marched, with the
@@ -64,8 +66,14 @@ pub fn sweep_header(stages: usize) -> String {
     columns(stages, TRAILING.len()).join(",")
 }
 
-/// Write one row (f64 in shortest round-trip form, so reading back gives the same bits).
-fn write_row(w: &mut dyn Write, r: &SweepRow, journal: bool) -> std::io::Result<()> {
+/// Write one row (f64 in shortest round-trip form, so reading back gives the same bits), with
+/// the speed in physical units when `units` is given.
+fn write_row(
+    w: &mut dyn Write,
+    r: &SweepRow,
+    journal: bool,
+    units: Option<&Units>,
+) -> std::io::Result<()> {
     write!(w, "{},{}", r.omega, r.phi)?;
     for v in &r.rms {
         write!(w, ",{v}")?;
@@ -91,6 +99,9 @@ fn write_row(w: &mut dyn Write, r: &SweepRow, journal: bool) -> std::io::Result<
             None => write!(w, ",,,,,,")?,
         }
     }
+    if let Some(u) = units {
+        write!(w, ",{}", u.speed_columns(r.omega))?;
+    }
     writeln!(w)
 }
 
@@ -98,7 +109,23 @@ fn write_row(w: &mut dyn Write, r: &SweepRow, journal: bool) -> std::io::Result<
 pub fn write_csv(w: &mut dyn Write, rows: &[SweepRow]) -> std::io::Result<()> {
     writeln!(w, "{}", sweep_header(STAGES))?;
     for r in rows {
-        write_row(w, r, false)?;
+        write_row(w, r, false, None)?;
+    }
+    Ok(())
+}
+
+/// Write `rows` as a result: the run record in `#` lines, then the sweep CSV with the speed
+/// also in input rpm and stage-I mesh Hz ([`SPEED_COLUMNS`]); [`parse_csv`] reads it back.
+pub fn write_result_csv(
+    w: &mut dyn Write,
+    rows: &[SweepRow],
+    units: &Units,
+    run: &Provenance,
+) -> std::io::Result<()> {
+    run.write_csv_comment(w)?;
+    writeln!(w, "{},{SPEED_COLUMNS}", sweep_header(STAGES))?;
+    for r in rows {
+        write_row(w, r, false, Some(units))?;
     }
     Ok(())
 }
@@ -117,7 +144,7 @@ pub fn write_journal(
 /// Journal rows without the header (what a run in progress appends).
 pub(super) fn write_journal_rows(w: &mut dyn Write, rows: &[SweepRow]) -> std::io::Result<()> {
     for r in rows {
-        write_row(w, r, true)?;
+        write_row(w, r, true, None)?;
     }
     Ok(())
 }
@@ -143,15 +170,17 @@ fn parse_numbered(text: &str, source: &Path) -> Result<Vec<(usize, SweepRow)>> {
     let Some((hl, header)) = lines.next() else {
         return Err(bad(1, "empty file, expected the sweep header".into()));
     };
-    let (names, journal) = VERSIONS
+    let (names, journal, speed_columns) = VERSIONS
         .iter()
         .find_map(|&trailing| {
             let names = columns(STAGES, trailing);
             let h = names.join(",");
             if header == h {
-                Some((names, false))
+                Some((names, false, 0))
             } else if header == format!("{h},{JOURNAL_EXTRA}") {
-                Some((names, true))
+                Some((names, true, 0))
+            } else if header == format!("{h},{SPEED_COLUMNS}") {
+                Some((names, false, 2))
             } else {
                 None
             }
@@ -173,7 +202,7 @@ fn parse_numbered(text: &str, source: &Path) -> Result<Vec<(usize, SweepRow)>> {
         let want = if journal {
             names.len() + 6
         } else {
-            names.len()
+            names.len() + speed_columns
         };
         if f.len() != want {
             return Err(bad(i + 1, format!("{} fields, expected {want}", f.len())));
