@@ -70,3 +70,23 @@ crate::spelling::spelled! {
         Capped,
     }
 }
+
+crate::spelling::spelled! {
+    /// How the teeth of a mesh touch (docs/model.md section 4).
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+    #[strum(serialize_all = "lowercase")]
+    pub enum ContactLaw for "contact law" {
+        /// The backlash function: teeth separate inside the clearance (the paper's model).
+        #[default]
+        Backlash,
+        /// Contact always kept, `f(d) = d - beta` for every `d`: the linear time-varying
+        /// model, the baseline that shows what contact loss adds.
+        Linear,
+    }
+}
+
+impl ContactLaw {
+    pub fn is_backlash(&self) -> bool {
+        *self == ContactLaw::Backlash
+    }
+}

@@ -15,7 +15,7 @@ use crate::stiffness::{StiffnessMethod, Tvms};
 
 mod file;
 
-pub use crate::choices::ContactRatioMode;
+pub use crate::choices::{ContactLaw, ContactRatioMode};
 pub use file::{CSV_PRESET_MARK, MAX_PRESET_BYTES};
 
 /// Stages the model and the engines simulate (a train of other counts is refused by
@@ -73,6 +73,9 @@ pub struct GearTrainParams {
     /// Amplitude of the static transmission error `e_aj sin(2 pi s_j)` per stage \[mm\].
     pub te_amplitude_mm: PerStage<f64>,
     pub contact_ratio: ContactRatioMode,
+    /// The contact law; written only when not the default, so existing outputs are unchanged.
+    #[serde(skip_serializing_if = "ContactLaw::is_backlash")]
+    pub contact: ContactLaw,
 }
 
 impl Default for GearTrainParams {
@@ -103,6 +106,7 @@ impl Default for GearTrainParams {
             inertia: None,
             te_amplitude_mm: PerStage::from([0.0, 0.0]),
             contact_ratio: ContactRatioMode::Paper,
+            contact: ContactLaw::Backlash,
         }
     }
 }

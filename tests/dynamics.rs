@@ -2,6 +2,7 @@
 
 use gearphase::model::Contact;
 use gearphase::solve::{Engine, Observer, Segment, Simulation};
+use gearphase::stage::Stage;
 use gearphase::stiffness::{RectangularWave, Staircase};
 use gearphase::{Error, GearTrainParams, Model, OperatingPoint, SolveSettings, steady_state};
 use nalgebra::{Complex, Matrix3, Vector3};
@@ -431,4 +432,115 @@ fn rk_refuses_unstable_steps_and_the_steps_it_names_converge() {
         let rel = (a.rms[j] - b.rms[j]).abs() / b.rms[j];
         assert!(rel < 1e-3, "stage {}: {rel:.2e} at {steps} steps", j + 1);
     }
+}
+
+/// The steady mesh velocities `[u1', u3']` at dimensionless time `tau` of the constant-stiffness
+/// model in permanent contact, driven by its harmonic transmission errors: in SI,
+/// `x'' + G Cx x' + G Kx x = G Kx e + const` with `e = [a1 sin(w1 t), 0, a2 sin(w2 t + 2 pi phi)]`,
+/// each harmonic `Im(X e^{iwt})` with `(-w^2 + iw G Cx + G Kx) X = G Kx E`.
+fn closed_form_velocities(model: &Model, omega: f64, phase: f64) -> impl Fn(f64) -> [f64; 2] {
+    let c = |v: f64| Complex::new(v, 0.0);
+    let shaft = model.shafts[gearphase::stage::Shaft::FIRST];
+    let kbar = model.mean_stiffness();
+    let g = Matrix3::from_fn(|i, j| c(model.g[i][j]));
+    let kx = Matrix3::from_diagonal(&Vector3::new(kbar[0], shaft.stiffness, kbar[1]).map(c));
+    let cx = Matrix3::from_diagonal(
+        &Vector3::new(model.c_mesh[0], shaft.damping, model.c_mesh[1]).map(c),
+    );
+    let w1 = omega * model.wn;
+    let w2 = model.phasing.mesh_ratio() * w1;
+    let b1 = model.params.backlash_mm[0] * 1e-3;
+    let a = model.params.te_amplitude_mm.map(|&v| v * 1e-3);
+    let rotate = Complex::from_polar(1.0, 2.0 * std::f64::consts::PI * phase);
+    let harmonics = [
+        (w1, Vector3::new(c(a[0]), c(0.0), c(0.0))),
+        (w2, Vector3::new(c(0.0), c(0.0), rotate * a[1])),
+    ]
+    .map(|(w, e)| {
+        let iw = Complex::new(0.0, w);
+        let lhs = Matrix3::identity().map(|v: f64| c(-w * w * v)) + g * cx * iw + g * kx;
+        let x = lhs.lu().solve(&(g * kx * e)).unwrap();
+        (w, x * iw / c(b1 * model.wn))
+    });
+    move |tau: f64| {
+        let t = tau / model.wn;
+        let at = |row: usize| {
+            harmonics
+                .iter()
+                .map(|(w, v)| (v[row] * Complex::from_polar(1.0, w * t)).im)
+                .sum::<f64>()
+        };
+        [at(0), at(2)]
+    }
+}
+
+#[test]
+fn linear_contact_law_matches_the_closed_form_where_backlash_loses_contact() {
+    // TE amplitudes of twice the half backlash: the backlash model separates, the linear
+    // time-varying model (here with constant stiffness) is a forced linear oscillator
+    let params = GearTrainParams {
+        teeth: gearphase::stage::PerStage::from_gears(vec![17, 41, 19, 37]).unwrap(),
+        te_amplitude_mm: [0.1, 0.07].into(),
+        ..Default::default()
+    };
+    let (omega, phi) = (0.6, 0.01);
+    let linear = GearTrainParams {
+        contact: gearphase::params::ContactLaw::Linear,
+        ..params.clone()
+    };
+    for engine in ENGINES {
+        let settings = SolveSettings {
+            engine,
+            keep_series: true,
+            // the slowest mode decays by ~1e-5 over the default 300 cycles: five times that
+            transient_cycles: 1500,
+            ..SolveSettings::default().marching()
+        };
+        let op = OperatingPoint::new(omega, phi);
+        let backlash = constant_stiffness(Model::new(&params).unwrap());
+        let s = steady_state(&backlash, op, &settings).unwrap().state;
+        assert_ne!(s.impact[0], gearphase::measure::Impact::None, "{engine}");
+
+        let model = constant_stiffness(Model::new(&linear).unwrap());
+        let s = steady_state(&model, op, &settings).unwrap().state;
+        let exact = closed_form_velocities(&model, omega, s.phase_canonical);
+        let series = s.series.as_ref().unwrap();
+        let peak = series
+            .samples
+            .iter()
+            .map(|p| exact(p.tau)[0].abs().max(exact(p.tau)[1].abs()))
+            .fold(0.0, f64::max);
+        // RK4 at its default step is accurate to ~1e-6, the exact engine to round-off
+        let tol = if engine == Engine::Rk { 1e-5 } else { 1e-9 };
+        assert!(peak > 1.0, "a response larger than the clearance: {peak}");
+        for p in &series.samples {
+            let want = exact(p.tau);
+            for (j, stage) in [Stage::I, Stage::II].into_iter().enumerate() {
+                let got = p.mesh_velocity(stage);
+                assert!(
+                    (got - want[j]).abs() < tol * peak,
+                    "{engine} stage {stage} at tau {}: {got} vs closed form {}",
+                    p.tau,
+                    want[j]
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn contact_law_reads_from_toml_and_is_written_only_when_linear() {
+    use gearphase::params::ContactLaw;
+    let path = std::path::Path::new("linear.toml");
+    let p = GearTrainParams::from_toml("contact = \"linear\"\n", path).unwrap();
+    assert_eq!(p.contact, ContactLaw::Linear);
+    assert!(
+        toml::to_string(&p)
+            .unwrap()
+            .contains("contact = \"linear\"")
+    );
+    let text = toml::to_string(&GearTrainParams::default()).unwrap();
+    assert!(!text.contains("contact ="), "{text}");
+    let err = GearTrainParams::from_toml("contact = \"rigid\"\n", path).unwrap_err();
+    assert!(err.to_string().contains("backlash, linear"), "{err}");
 }

@@ -13,6 +13,7 @@ use gearphase::measure::{
 };
 use gearphase::model::dynamic_factor::dynamic_factors;
 use gearphase::numfmt::num;
+use gearphase::params::ContactLaw;
 use gearphase::provenance::Provenance;
 use gearphase::stage::{Keyed, Pair, PerStage, Stage, gear_order};
 use gearphase::steady::{ShotOrbit, SteadyPath, steady_state};
@@ -31,6 +32,10 @@ pub struct SimulateArgs {
     pub solve: SolveArgs,
     #[command(flatten)]
     pub point: PointArgs,
+    /// Keep the teeth in contact (the linear time-varying model, no backlash): the baseline
+    /// that shows what contact loss adds
+    #[arg(long, help_heading = "Model")]
+    pub linear: bool,
     /// Print JSON instead of the readable summary
     #[arg(long, help_heading = "Output")]
     pub json: bool,
@@ -72,6 +77,9 @@ struct SimulateOutput {
     #[serde(flatten, serialize_with = "rms_m_per_s_keys")]
     rms_m_per_s: PerStage<f64>,
     impact: PerStage<Impact>,
+    /// The contact law (left out for the default, backlash).
+    #[serde(skip_serializing_if = "ContactLaw::is_backlash")]
+    contact: ContactLaw,
     /// The steady-state verdict (docs/verdict.md): periodic, not-settled or not-periodic.
     verdict: Verdict,
     /// The response's period in stage-I mesh cycles; null unless periodic.
@@ -123,7 +131,10 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         &a.params.preset_file(),
         &super::files::given(&[("--csv", &a.csv)]),
     )?;
-    let params = a.params.params()?;
+    let mut params = a.params.params()?;
+    if a.linear {
+        params.contact = ContactLaw::Linear;
+    }
     let model = Model::new(&params)?;
     let mut settings = a.solve.settings()?;
     settings.keep_series = true;
@@ -162,6 +173,7 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         rms: s.rms.clone(),
         rms_m_per_s: s.rms.map(|&v| units.velocity_m_per_s(v)),
         impact: s.impact.clone(),
+        contact: params.contact,
         verdict: verdict.verdict,
         period_mesh_cycles: verdict.period_mesh_cycles,
         verdict_hint: super::verdict_hint(&verdict),
@@ -217,13 +229,20 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         out.record_cycles,
         out.system_period_mesh_cycles
     );
+    if !out.contact.is_backlash() {
+        outln!("model             linear time-varying: teeth always in contact, no backlash");
+    }
     for stage in out.rms.stages() {
         let label = format!("RMS u{}' (stage {stage})", stage.mesh_coordinate());
+        let impact = if out.contact.is_backlash() {
+            out.impact[stage].describe()
+        } else {
+            "not modelled (linear)"
+        };
         outln!(
-            "{label:<18} {} ({} m/s DTE velocity)   impact: {}",
+            "{label:<18} {} ({} m/s DTE velocity)   impact: {impact}",
             sig(out.rms[stage]),
             sig(out.rms_m_per_s[stage]),
-            out.impact[stage].describe()
         );
     }
     for stage in out.rms.stages() {

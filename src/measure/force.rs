@@ -2,7 +2,7 @@
 //! dynamic factor `K_v` (`stiffness::dynamic_factor`).
 
 use super::TimeSeries;
-use crate::model::{Contact, Model};
+use crate::model::Model;
 use crate::solve::MeshSchedule;
 use crate::stage::{PerStage, Stage};
 
@@ -22,7 +22,7 @@ pub fn mesh_force_ratio(model: &Model, series: &TimeSeries, phase: f64) -> PerSt
             let j = stage.index();
             let beta = model.beta[stage];
             let d = s.mesh_displacement(stage) - e[j];
-            *m = m.max(s.kappa[j] * Contact::of(d, beta).force_arg(d, beta));
+            *m = m.max(s.kappa[j] * model.contact_of(j, d).force_arg(d, beta));
         }
     }
     max.map_stages(|stage, &m| {

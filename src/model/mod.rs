@@ -17,7 +17,7 @@ use std::f64::consts::PI;
 
 use crate::error::{Error, Hint, Result};
 use crate::gear::{Gear, MeshGeometry, undercut_limit};
-use crate::params::{ContactRatioMode, GearTrainParams};
+use crate::params::{ContactLaw, ContactRatioMode, GearTrainParams};
 use crate::phase::TwoStagePhasing;
 use crate::stage::{Pair, PerShaft, PerStage, Shaft, Stage};
 use crate::stiffness::{
@@ -463,6 +463,16 @@ impl Model {
                 - (self.k[i][0] * n[0] + self.k[i][1] * n[1] + self.k[i][2] * n[2])
                 - (self.c[i][0] * v[0] + self.c[i][1] * v[1] + self.c[i][2] * v[2])
         })
+    }
+
+    /// Contact region of stage `j` at `d = u - e`: by the backlash function, or always drive-side
+    /// contact under `ContactLaw::Linear` (the linear time-varying model).
+    #[inline]
+    pub fn contact_of(&self, j: usize, d: f64) -> Contact {
+        match self.params.contact {
+            ContactLaw::Backlash => Contact::of(d, self.beta[j]),
+            ContactLaw::Linear => Contact::Drive,
+        }
     }
 
     /// Static equilibrium with the mean stiffnesses, drive-side contact, zero velocity:

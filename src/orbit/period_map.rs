@@ -5,7 +5,7 @@ use nalgebra::Matrix6;
 
 use super::monodromy::{Exponentials, Graze, MonodromyObserver, TeClock};
 use crate::error::{Error, Result};
-use crate::model::{Contact, Model};
+use crate::model::Model;
 use crate::solve::{
     Batch, DIVERGENCE_LIMIT, Engine, Observer, OperatingPoint, SimState, Simulation, SolveSettings,
     Steady,
@@ -164,8 +164,8 @@ impl<'m> PeriodMap<'m> {
             .model
             .transmission_error(self.sim.engine.schedule().mesh_states(c));
         let contact = [
-            Contact::of(y0[0] - e[0], self.model.beta[0]),
-            Contact::of(y0[2] - e[1], self.model.beta[1]),
+            self.model.contact_of(0, y0[0] - e[0]),
+            self.model.contact_of(1, y0[2] - e[1]),
         ];
         self.sim.state = SimState { c, y: y0, contact };
         Ok(())

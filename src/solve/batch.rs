@@ -6,7 +6,7 @@ use std::sync::{Arc, Mutex};
 use super::exact::OmegaCache;
 use super::{Engine, OperatingPoint, RmsMethod, SimState, Simulation, SolveSettings, cost, rk};
 use crate::error::Result;
-use crate::model::{Contact, Model};
+use crate::model::Model;
 
 /// The settings the exact engine's shared parts depend on: samples per cycle and RMS method.
 type CacheKey = (u32, RmsMethod);
@@ -73,10 +73,7 @@ pub(super) fn start<'m>(
         rk::check_step(model, op.omega, settings.steps_per_cycle)?;
     }
     let y = settings.initial.unwrap_or_else(|| model.static_state());
-    let contact = [
-        Contact::of(y[0], model.beta[0]),
-        Contact::of(y[2], model.beta[1]),
-    ];
+    let contact = [model.contact_of(0, y[0]), model.contact_of(1, y[2])];
     Ok(Simulation {
         engine: super::engine(model, op, settings, cache),
         state: SimState { c: 0.0, y, contact },

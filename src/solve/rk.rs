@@ -220,8 +220,8 @@ impl<'m> RkEngine<'m> {
     fn regions(&self, y: &[f64; 6], c: f64) -> [Contact; 2] {
         let e = self.te_at(c);
         [
-            Contact::of(y[0] - e[0], self.model.beta[0]),
-            Contact::of(y[2] - e[1], self.model.beta[1]),
+            self.model.contact_of(0, y[0] - e[0]),
+            self.model.contact_of(1, y[2] - e[1]),
         ]
     }
 

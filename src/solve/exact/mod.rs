@@ -376,7 +376,14 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             ledger: RefCell::new(SumLedger::default()),
             defer: false,
             shared,
-            bounds: [0, 1].map(|j| Contact::ALL.map(|c| boundaries(c, model.beta[j]))),
+            bounds: [0, 1].map(|j| {
+                // the linear contact law never leaves drive-side contact: no boundary to cross
+                let crossed = model.params.contact.is_backlash();
+                Contact::ALL.map(|c| {
+                    let (bs, n) = boundaries(c, model.beta[j]);
+                    (bs, if crossed { n } else { 0 })
+                })
+            }),
             series: Some(Box::new(Series::empty())),
             gap_rows: (0..states).map(|_| None).collect(),
             series_uses: (0..states).map(|_| Cell::new(0)).collect(),
