@@ -515,3 +515,126 @@ fn stiffness_csv_has_units_in_its_header_and_both_curves() {
         rows.iter().any(|r| r.contains(",mesh,")) && rows.iter().any(|r| r.contains(",single,"))
     );
 }
+
+/// The stage waves of `preset` as the engines use them (`tvms` rect or curve).
+fn harmonic_model(preset: &str, tvms: gearphase::stiffness::Tvms) -> Model {
+    let params = GearTrainParams {
+        tvms,
+        ..GearTrainParams::preset(preset).unwrap()
+    };
+    Model::new(&params).unwrap()
+}
+
+#[test]
+fn stiffness_harmonics_match_a_direct_fft_of_the_sampled_wave() {
+    use gearphase::stiffness::Tvms;
+    use gearphase::stiffness::harmonics::fourier_coefficient;
+    use rustfft::{FftPlanner, num_complex::Complex64};
+    let n = 1 << 16;
+    let fft = FftPlanner::new().plan_fft_forward(n);
+    for (preset, tvms) in [("ratio1", Tvms::Rect), ("ratio2", Tvms::Curve)] {
+        let model = harmonic_model(preset, tvms);
+        for stairs in model.stairs.iter() {
+            // samples at cell centres: the error of a jump is then O(1/n^2) away from it, O(1/n) in all
+            let mut x: Vec<Complex64> = (0..n)
+                .map(|i| {
+                    let s = (i as f64 + 0.5) / n as f64;
+                    Complex64::new(stairs.kappa[stairs.level_at(s)], 0.0)
+                })
+                .collect();
+            fft.process(&mut x);
+            for h in 0..12u32 {
+                // the sample at the centre of cell i is at s_i = (i + 1/2)/n: undo that shift
+                let shift = Complex64::from_polar(1.0, PI * h as f64 / n as f64);
+                let direct = x[h as usize] * shift / n as f64;
+                let ours = fourier_coefficient(stairs, h);
+                assert!(
+                    (direct - ours).norm() < 2.0 / n as f64,
+                    "{preset} {tvms}: harmonic {h}: {ours} vs FFT {direct}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn shaft_resultant_minima_match_a_brute_force_search_over_the_schedule() {
+    use gearphase::solve::MeshSchedule;
+    use gearphase::stage::Stage;
+    use gearphase::stiffness::Tvms;
+    use gearphase::stiffness::harmonics::ShaftExcitation;
+    for (preset, tvms) in [
+        ("ratio1", Tvms::Rect),
+        ("ratio1", Tvms::Curve),
+        ("ratio2", Tvms::Rect),
+    ] {
+        let model = harmonic_model(preset, tvms);
+        let ex = ShaftExcitation::new(
+            [&model.stairs[0], &model.stairs[1]],
+            model.teeth[Stage::I].driven,
+            model.teeth[Stage::II].driver,
+        );
+        let range = model.phasing.phase_range();
+        let mean = [0, 1]
+            .map(|j| gearphase::stiffness::harmonics::fourier_coefficient(&model.stairs[j], 0).re);
+        // brute force: the shaft torque (kappa_1 - mean_1) - (kappa_2 - mean_2) integrated
+        // exactly over the engines' own schedule of one system period
+        let brute = |phi: f64| {
+            let sched = MeshSchedule::new(&model, phi);
+            let sum: f64 = sched
+                .pieces
+                .iter()
+                .map(|p| (p.end - p.start) * (p.kappa[0] - mean[0] - p.kappa[1] + mean[1]).powi(2))
+                .sum();
+            (sum / sched.period).sqrt()
+        };
+        let grid = 4000;
+        let values: Vec<(f64, f64)> = (0..grid)
+            .map(|i| {
+                let phi = range * i as f64 / grid as f64;
+                (phi, brute(phi))
+            })
+            .collect();
+        for &(phi, b) in values.iter().step_by(97) {
+            let ours = ex.rms(phi);
+            assert!(
+                (ours - b).abs() < 2e-3 * b,
+                "{preset} {tvms} phi {phi}: {ours} vs {b}"
+            );
+        }
+        let (_, optima) = ex.curve(range, 200);
+        let (lo, hi) = values
+            .iter()
+            .fold((f64::MAX, 0.0f64), |(a, b), p| (a.min(p.1), b.max(p.1)));
+        if hi - lo < 1e-3 * hi {
+            // ratio2 is coprime: its waves meet at harmonics 13 and 25 only, nearly flat
+            assert!(
+                preset == "ratio2",
+                "{preset} {tvms}: flat resultant {lo}..{hi}"
+            );
+            continue;
+        }
+        assert!(!optima.is_empty(), "{preset} {tvms}");
+        // every optimum reaches the brute-force least value (to the grid's resolution)
+        for o in &optima {
+            let at = brute(o.phase);
+            assert!(
+                at - lo < 2e-3 * (hi - lo),
+                "{preset} {tvms}: {o:?} gives {at}, least {lo}"
+            );
+        }
+        // and every brute-force phase at the least value lies in a stretch we mark
+        let inside = |phi: f64, o: &gearphase::stiffness::harmonics::Optimum| {
+            let d = |a: f64| (a - o.from).rem_euclid(range);
+            d(phi) <= d(o.to) + 2.0 * range / 200.0 || d(phi) >= range - 2.0 * range / 200.0
+        };
+        for &(phi, b) in &values {
+            if b - lo < 1e-4 * (hi - lo) {
+                assert!(
+                    optima.iter().any(|o| inside(phi, o)),
+                    "{preset} {tvms}: least value at {phi} outside {optima:?}"
+                );
+            }
+        }
+    }
+}

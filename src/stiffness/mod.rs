@@ -5,6 +5,7 @@
 mod curve;
 pub mod dynamic_factor;
 pub mod energy;
+pub mod harmonics;
 pub mod ishikawa;
 mod iso6336;
 mod quadrature;
