@@ -331,3 +331,176 @@ fn exports_are_named_after_the_set_and_time_with_every_parameter() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+// issue 28: the harmonics and gears views and the linear baseline
+
+const LESSON_SIZES: [(u16, u16); 2] = [(120, 40), (80, 24)];
+const LESSON_COLOURS: [ColorMode; 2] = [ColorMode::Ansi16, ColorMode::Mono];
+
+#[test]
+fn harmonics_view_shows_each_stage_the_meeting_and_the_resultant() {
+    use gearphase::stiffness::harmonics::ShaftExcitation;
+    use gearphase::tui::panes::harmonics::phasor_text;
+    for mode in LESSON_COLOURS {
+        for (w, h) in LESSON_SIZES {
+            let mut a = app("ratio1", mode);
+            a.press(KeyCode::Char('f'));
+            assert!(a.s.view.harmonics_shown && a.s.view.focus == Pane::Phasing);
+            let screen = a.screen(w, h);
+            assert!(screen.contains("Harmonics"), "{w}x{h}:\n{screen}");
+            // the numbers from the library's own analysis of the model's staircases
+            let m = &a.s.study.model;
+            let ex = ShaftExcitation::new([&m.stairs[0], &m.stairs[1]], 24, 12);
+            let phi = a.s.study.op.phase;
+            let first = phasor_text(ex.harmonics(0, 1, phi)[0].phasor);
+            assert!(screen.contains(&first), "{w}x{h} {first}:\n{screen}");
+            assert_eq!(ex.meetings(1), vec![(1, 2)], "ratio1: I h1 meets II h2");
+            assert!(screen.contains("meet at order 1"), "{w}x{h}:\n{screen}");
+            assert!(
+                screen.contains(&format!("{:.4}", ex.rms(phi))),
+                "{w}x{h}:\n{screen}"
+            );
+            a.press(KeyCode::Char('f'));
+            assert!(!a.s.view.harmonics_shown);
+            assert!(a.screen(w, h).contains("Phasing"));
+        }
+    }
+}
+
+#[test]
+fn gears_view_turns_gear_3_by_the_theorys_angle() {
+    use gearphase::tui::panes::gears::{angle_text, drawn_angles};
+    for preset in ["ratio1", "ratio2"] {
+        for mode in LESSON_COLOURS {
+            for (w, h) in LESSON_SIZES {
+                let mut a = app(preset, mode);
+                a.press(KeyCode::Char('g'));
+                assert!(a.s.view.gears_shown);
+                let ph = a.s.study.model.phasing;
+                // a value typed as written: 0.35 of ratio1's 0.5, 0.028 of ratio2's 0.04
+                let phi = (0.7 * ph.phase_range() * 1e4).round() / 1e4;
+                a.select("phase phi");
+                a.type_value(&format!("{phi}"));
+                let (g2, g3, at) = drawn_angles(&a.s);
+                assert_eq!((g2.len(), g3.len()), (ph.z2 as usize, ph.z3 as usize));
+                // gear 2 at rest, gear 3 turned: the theory's phase of that shaft angle is phi
+                assert_eq!(g2[0], 0.0);
+                let turned = ph.phase_of_shaft_angle(g3[0] - g2[0]);
+                assert!((turned - phi).abs() < 1e-9, "{preset}: {turned} vs {phi}");
+                // one tooth pitch of gear 3 apart, the marks are the teeth
+                let pitch = g3[1] - g3[0];
+                assert!((ph.phase_of_shaft_angle(pitch) - 1.0).abs() < 1e-12);
+                let screen = a.screen(w, h);
+                for shown in angle_text(&at) {
+                    assert!(
+                        screen.contains(&shown),
+                        "{preset} {w}x{h}: {shown}\n{screen}"
+                    );
+                }
+                assert!(screen.contains("Gears"), "{preset} {w}x{h}:\n{screen}");
+            }
+        }
+    }
+}
+
+#[test]
+fn linear_key_rebuilds_the_model_without_backlash_and_says_so() {
+    use gearphase::params::ContactLaw;
+    for mode in LESSON_COLOURS {
+        for (w, h) in LESSON_SIZES {
+            let mut a = app("ratio1", mode);
+            a.press_built(KeyCode::Char('n'));
+            assert_eq!(a.s.study.model.params.contact, ContactLaw::Linear);
+            assert!(a.message().contains("linear model"), "{}", a.message());
+            let screen = a.screen(w, h);
+            assert!(screen.contains("LINEAR"), "{w}x{h}:\n{screen}");
+            a.press_built(KeyCode::Char('n'));
+            assert_eq!(a.s.study.model.params.contact, ContactLaw::Backlash);
+            assert!(!a.screen(w, h).contains("LINEAR"));
+        }
+    }
+}
+
+/// The steady state at the dashboard's point, computed and delivered as the steady-state
+/// worker does (the library's `steady_state` and verdict).
+fn settle_point(a: &mut Dash) {
+    use gearphase::tui::worker::point::{PointMsg, Settled};
+    let outcome =
+        gearphase::steady_state(&a.s.study.model, a.s.study.op, &a.s.study.settings).unwrap();
+    let verdict = gearphase::measure::steady_verdict(&outcome.state);
+    let generation = a.s.results.generation.point;
+    a.report(Report::Point(PointMsg {
+        generation,
+        result: Ok(Arc::new(Settled { outcome, verdict })),
+    }));
+}
+
+/// `gearphase simulate --json` at a point: each stage's RMS.
+#[cfg(feature = "cli")]
+fn simulated_rms(omega: f64, phase: f64) -> [f64; 2] {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_gearphase"))
+        .args(["simulate", "--preset", "ratio1", "--json"])
+        .args(["--omega", &omega.to_string(), "--phase", &phase.to_string()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    ["rms_u1_dot", "rms_u3_dot"].map(|k| v[k].as_f64().unwrap())
+}
+
+#[cfg(feature = "cli")]
+#[test]
+fn ab_comparison_gives_b_against_a_as_two_simulate_runs_do() {
+    use gearphase::tui::pin::percent;
+    let (a_point, b_point) = ((0.8, 0.0), (0.8, 0.3125));
+    let mut a = Dash::preset("ratio1", a_point.0, gearphase::SolveSettings::default());
+    a.take_effects();
+    a.press(KeyCode::Char('a'));
+    assert!(
+        a.s.pinned.is_none(),
+        "nothing to pin before the steady state"
+    );
+    settle_point(&mut a);
+    a.press(KeyCode::Char('a'));
+    assert!(
+        a.message()
+            .contains("A: Omega 0.800 phi 0.0000 backlash pinned"),
+        "{}",
+        a.message()
+    );
+    a.select("phase phi");
+    a.type_value(&b_point.1.to_string());
+    settle_point(&mut a);
+    let (ra, rb) = (
+        simulated_rms(a_point.0, a_point.1),
+        simulated_rms(b_point.0, b_point.1),
+    );
+    let want: Vec<String> = (0..2)
+        .map(|j| format!("u{}' {:+.1} %", 2 * j + 1, percent(ra[j], rb[j])))
+        .collect();
+    let b = match &a.s.results.point {
+        gearphase::tui::results::PointView::Settled(b) => b.clone(),
+        other => panic!("{other:?}"),
+    };
+    let got = a.s.pinned.as_ref().unwrap().against(&b);
+    for j in 0..2 {
+        assert!(
+            (got[j] - percent(ra[j], rb[j])).abs() < 1e-6,
+            "stage {j}: {got:?}"
+        );
+    }
+    for mode in LESSON_COLOURS {
+        a.s.view.theme = Theme::new(mode);
+        for (w, h) in LESSON_SIZES {
+            let screen = a.screen(w, h);
+            let status = format!("B vs A {}", want.join(" "));
+            assert!(screen.contains(&status), "{w}x{h} {status}:\n{screen}");
+        }
+    }
+    a.press(KeyCode::Char('a'));
+    assert!(a.s.pinned.is_none() && a.message().contains("A unpinned"));
+}

@@ -28,6 +28,13 @@ pub enum Action {
     TimeWindow(bool),
     ToggleBranch,
     ToggleStiffness,
+    /// The harmonics view (`f`) and the gears view (`g`) in the phasing diagram's place.
+    ToggleHarmonics,
+    ToggleGears,
+    /// Backlash or the linear contact law (`n`): the model is rebuilt.
+    ToggleLinear,
+    /// Pin the operating point's results as A, or unpin them (`a`).
+    PinA,
     ToggleDisplacement,
     CycleSteady,
     TogglePause,

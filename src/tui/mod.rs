@@ -19,6 +19,7 @@ pub mod hints;
 pub mod keymap;
 pub mod layout;
 pub mod panes;
+pub mod pin;
 pub mod response;
 pub mod results;
 pub mod stage;

@@ -10,6 +10,7 @@ use super::design::DesignView;
 use super::export::ExportJob;
 use super::fields::{self, Field};
 use super::keymap::Mode;
+use super::pin::Pinned;
 use super::results::{MapView, Results, SWEEP_PASSES, SWEEP_TOLERANCE};
 use super::study::Study;
 use super::view::View;
@@ -33,6 +34,8 @@ pub struct State {
     pub export_dir: PathBuf,
     /// The design view (`d`) and the search it lists.
     pub design: DesignView,
+    /// The operating point pinned as A (`a`), compared with the current one, B.
+    pub pinned: Option<Pinned>,
 }
 
 impl State {
@@ -58,6 +61,7 @@ impl State {
             view: View::default(),
             export_dir: PathBuf::from("."),
             design: DesignView::default(),
+            pinned: None,
         })
     }
 

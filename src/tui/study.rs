@@ -10,6 +10,7 @@ use crate::solve::MeshSchedule;
 use crate::{Model, OperatingPoint, SolveSettings};
 
 use super::fields::Field;
+use super::panes::harmonics::Excitation;
 use super::worker::model::Built;
 
 /// The map's Omega range by default: the paper's range around the primary resonances.
@@ -107,6 +108,7 @@ pub struct Study {
     /// The last model built and what is known of it before any simulation.
     pub model: Arc<Model>,
     pub theory: Arc<Theory>,
+    pub excitation: Arc<Excitation>,
     /// Current operating point, phase in its canonical range.
     pub op: OperatingPoint,
     /// The meshes' stiffness schedule of `model` at the current phase (the phasing diagram).
@@ -131,6 +133,7 @@ impl Study {
             params,
             model: built.model,
             theory: built.theory,
+            excitation: built.excitation,
             op,
             schedule,
             settings,
@@ -157,6 +160,7 @@ impl Study {
         self.params = built.model.params.clone();
         self.model = built.model;
         self.theory = built.theory;
+        self.excitation = built.excitation;
         self.building = None;
     }
 

@@ -118,6 +118,8 @@ fn draw_pane(f: &mut Frame, pane: Pane, area: Rect, s: &State, hits: &mut HitAre
         Pane::Theory => panes::theory::render(f, area, s, focused),
         Pane::Time => panes::time::render(f, area, s, focused),
         Pane::Phasing if s.view.stiffness_shown => panes::stiffness::render(f, area, s, focused),
+        Pane::Phasing if s.view.harmonics_shown => panes::harmonics::render(f, area, s, focused),
+        Pane::Phasing if s.view.gears_shown => panes::gears::render(f, area, s, focused),
         Pane::Phasing => panes::phasing::render(f, area, s, focused),
         Pane::Spectrum => panes::spectrum::render(f, area, s, focused),
         Pane::Rms => hits.rms_plot = panes::rms::render(f, area, s, focused),
@@ -131,6 +133,8 @@ pub fn tab_name(p: Pane, s: &State) -> &'static str {
     match p {
         Pane::Map if s.view.branch_shown => "Branch",
         Pane::Phasing if s.view.stiffness_shown => "Stiffness",
+        Pane::Phasing if s.view.harmonics_shown => "Harmonics",
+        Pane::Phasing if s.view.gears_shown => "Gears",
         Pane::Time => "Time",
         Pane::Phasing => "Phasing",
         Pane::Spectrum => "Spectrum",

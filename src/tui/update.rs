@@ -10,6 +10,7 @@ use super::action::{Action, DesignAction};
 use super::fields::{Field, Proposal, check_point};
 use super::panes::help;
 use super::panes::phasing::PhasingWaves;
+use super::pin::Pinned;
 use super::results::{BranchView, Exporting, MapView, PointView, SweepView};
 use super::stage::{self, sweep_curves};
 use super::state::State;
@@ -18,7 +19,7 @@ use super::view::{EditBox, Exit, HelpView, Pane};
 use super::worker::Report;
 use super::worker::model::ModelMsg;
 use crate::OperatingPoint;
-use crate::params::GearTrainParams;
+use crate::params::{ContactLaw, GearTrainParams};
 
 /// Presets on keys 1, 2, 3.
 pub const PRESET_KEYS: [&str; 3] = ["ratio1", "ratio2", "ratio3"];
@@ -149,10 +150,11 @@ pub fn update(s: &mut State, action: Action) -> Effects {
             s.view.branch_shown = !s.view.branch_shown;
             s.view.focus_pane(Pane::Map);
         }
-        Action::ToggleStiffness => {
-            s.view.stiffness_shown = !s.view.stiffness_shown;
-            s.view.focus_pane(Pane::Phasing);
-        }
+        Action::ToggleStiffness => s.view.toggle_phasing_view(0),
+        Action::ToggleHarmonics => s.view.toggle_phasing_view(1),
+        Action::ToggleGears => s.view.toggle_phasing_view(2),
+        Action::ToggleLinear => fx |= toggle_linear(s),
+        Action::PinA => pin(s),
         Action::ToggleDisplacement => s.view.show_displacement = !s.view.show_displacement,
         Action::CycleSteady => {
             // the library's order after the default auto: march, shoot, auto
@@ -184,7 +186,7 @@ pub fn update(s: &mut State, action: Action) -> Effects {
         }
         Action::Focus(pane) => s.view.focus_pane(pane),
         Action::OpenHelp => {
-            let page = help::page_of(s.view.focus, s.view.branch_shown, s.view.stiffness_shown);
+            let page = help::page_of(s.view.focus, &s.view);
             s.view.help = Some(HelpView { page, scroll: 0 });
         }
         Action::OpenWarnings => {
@@ -361,6 +363,52 @@ fn accept(s: &mut State, p: Proposal, field: Option<Field>, typed: Option<String
             only_if_built(s, fx)
         }
     }
+}
+
+/// Pin the operating point's steady state, record and sweep as A, or unpin them.
+fn pin(s: &mut State) {
+    if s.pinned.take().is_some() {
+        s.view.info("A unpinned");
+        return;
+    }
+    let super::results::PointView::Settled(settled) = &s.results.point else {
+        s.view
+            .refuse("a pins the steady state here once the status bar gives its verdict");
+        return;
+    };
+    let pinned = Pinned {
+        op: s.study.op,
+        contact: s.study.model.params.contact,
+        settled: settled.clone(),
+        measured: s.results.live.as_ref().and_then(|l| l.measured.clone()),
+        sweep: s.results.sweep.result.clone(),
+    };
+    s.view.info(format!(
+        "{} pinned; move to B (a again unpins)",
+        pinned.label()
+    ));
+    s.pinned = Some(pinned);
+}
+
+/// Switch the contact law between backlash and linear: a new model (on the worker).
+fn toggle_linear(s: &mut State) -> Effects {
+    let mut params = s.study.params.clone();
+    let (law, note) = match params.contact {
+        ContactLaw::Backlash => (
+            ContactLaw::Linear,
+            "linear model: teeth always in contact, no backlash (n again: backlash)",
+        ),
+        ContactLaw::Linear => (ContactLaw::Backlash, "backlash model (the paper's)"),
+    };
+    params.contact = law;
+    let building = Building {
+        id: 0,
+        field: None,
+        typed: None,
+        note: Some(note.into()),
+        phase: None,
+    };
+    rebuild(s, params, building)
 }
 
 /// Jobs wait while a model is being built: they start when it arrives.

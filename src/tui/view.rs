@@ -119,6 +119,9 @@ pub struct View {
     /// The map's place shows the branch view (`b`); the phasing diagram's the stiffness (`K`).
     pub branch_shown: bool,
     pub stiffness_shown: bool,
+    /// The phasing diagram's place shows the harmonics (`f`) or the gears (`g`) instead.
+    pub harmonics_shown: bool,
+    pub gears_shown: bool,
     /// `q` with an edited gear set asks first: this is the question being shown.
     pub confirm_quit: bool,
     pub exit: Option<Exit>,
@@ -144,6 +147,8 @@ impl Default for View {
             show_displacement: false,
             branch_shown: false,
             stiffness_shown: false,
+            harmonics_shown: false,
+            gears_shown: false,
             confirm_quit: false,
             exit: None,
             size: (120, 40),
@@ -165,6 +170,17 @@ impl View {
             text: text.into(),
             error: true,
         });
+    }
+
+    /// Show `which` of the phasing diagram's alternatives (0 stiffness, 1 harmonics, 2 gears),
+    /// or the diagram again when it is shown.
+    pub fn toggle_phasing_view(&mut self, which: usize) {
+        let shown = [self.stiffness_shown, self.harmonics_shown, self.gears_shown];
+        let now = !shown[which];
+        self.stiffness_shown = which == 0 && now;
+        self.harmonics_shown = which == 1 && now;
+        self.gears_shown = which == 2 && now;
+        self.focus_pane(Pane::Phasing);
     }
 
     pub fn focus_pane(&mut self, pane: Pane) {

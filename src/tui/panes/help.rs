@@ -14,7 +14,7 @@ use crate::tui::keymap::{Mode, rows};
 use crate::tui::state::State;
 use crate::tui::text::wrap;
 use crate::tui::theme::Theme;
-use crate::tui::view::Pane;
+use crate::tui::view::{Pane, View};
 
 /// The help pages, in paging order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -24,6 +24,8 @@ pub enum Page {
     Pane(Pane),
     Branch,
     Stiffness,
+    Harmonics,
+    Gears,
     Warnings,
     Status,
 }
@@ -38,7 +40,7 @@ const KEYS_WIDTH: usize = 23;
 /// The key pages the keymap fills.
 pub const KEY_PAGES: usize = 3;
 
-const PAGES: [Page; 14] = [
+const PAGES: [Page; 16] = [
     Page::Keys(0),
     Page::Keys(1),
     Page::Keys(2),
@@ -48,6 +50,8 @@ const PAGES: [Page; 14] = [
     Page::Pane(Pane::Time),
     Page::Pane(Pane::Phasing),
     Page::Stiffness,
+    Page::Harmonics,
+    Page::Gears,
     Page::Pane(Pane::Spectrum),
     Page::Pane(Pane::Rms),
     Page::Pane(Pane::Map),
@@ -60,11 +64,13 @@ pub fn pages() -> &'static [Page] {
 }
 
 /// The page `?` opens on a focused pane (the keys from the Parameters pane, where one starts).
-pub fn page_of(pane: Pane, branch_shown: bool, stiffness_shown: bool) -> usize {
+pub fn page_of(pane: Pane, view: &View) -> usize {
     let page = match pane {
         Pane::Params => Page::Keys(0),
-        Pane::Map if branch_shown => Page::Branch,
-        Pane::Phasing if stiffness_shown => Page::Stiffness,
+        Pane::Map if view.branch_shown => Page::Branch,
+        Pane::Phasing if view.stiffness_shown => Page::Stiffness,
+        Pane::Phasing if view.harmonics_shown => Page::Harmonics,
+        Pane::Phasing if view.gears_shown => Page::Gears,
         p => Page::Pane(p),
     };
     index_of(page)
@@ -81,6 +87,8 @@ impl Page {
             Page::Pane(p) => p.title().to_string(),
             Page::Branch => "Branch view (key b)".into(),
             Page::Stiffness => "Stiffness view (key K)".into(),
+            Page::Harmonics => "Harmonics view (key f): why one phase is quieter".into(),
+            Page::Gears => "Gears view (key g)".into(),
             Page::Warnings => "Warnings of this gear set".into(),
             Page::Status => "Status bar".into(),
         }
@@ -148,6 +156,8 @@ pub fn page_lines(page: Page, s: &State) -> Vec<Line<'static>> {
         Page::Pane(Pane::Map) => text(help_text::map()),
         Page::Branch => text(help_text::branch()),
         Page::Stiffness => text(help_text::stiffness()),
+        Page::Harmonics => text(help_text::harmonics()),
+        Page::Gears => text(help_text::gears()),
         Page::Status => text(help_text::status()),
         Page::Warnings => warnings(s),
     }

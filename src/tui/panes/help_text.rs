@@ -105,6 +105,44 @@ pub fn stiffness() -> Text {
     ]
 }
 
+pub fn harmonics() -> Text {
+    vec![
+        "Key f shows it in the phasing diagram's place (f again: the diagram).".into(),
+        "Each stage's stiffness wave k(s)/kbar, s its mesh cycle, is a sum of".into(),
+        "harmonics h: the lines give each one's order (in stage-I mesh orders:".into(),
+        "h for stage I, h z3/z2 for stage II), amplitude and phase; phi turns".into(),
+        "stage II's harmonic h by h x 360 x phi degrees.".into(),
+        "In the linear picture, at the static deflection, the mesh forces".into(),
+        "fluctuate as (kappa_j - 1) F_j, and on the intermediate shaft they act".into(),
+        "against each other: the shaft torque is (kappa_1 - 1) - (kappa_2 - 1) of".into(),
+        "the static torque. Harmonics of equal frequency add as phasors: stage I's".into(),
+        "h meets stage II's m where h z2 = m z3. The circle draws the lowest".into(),
+        "meeting: I from the centre, minus II from its tip, R the resultant. A".into(),
+        "phase that turns II onto I shortens R: the excitations cancel there.".into(),
+        "The chart: the shaft torque's RMS over the phasing range (all meeting".into(),
+        "harmonics) beside the simulated RMS of the followed stage (v), each on".into(),
+        "its own scale, optima marked. Where they differ, the dynamics (modes".into(),
+        "near the mesh orders) or contact loss (n: the linear model) decide.".into(),
+        "Coprime sets meet only at high harmonics: the picture is flat there.".into(),
+        "docs/teaching.md derives it.".into(),
+    ]
+}
+
+pub fn gears() -> Text {
+    vec![
+        "Key g shows it in the phasing diagram's place (g again: the diagram).".into(),
+        "Gears 2 and 3 on the intermediate shaft, seen along it, a mark per".into(),
+        "tooth, the reference tooth long. Gear 3 is turned against gear 2 by".into(),
+        "theta = 360 phi / z3 degrees: phi tooth pitches of gear 3, since one".into(),
+        "stage-II mesh cycle is one tooth of gear 3. The short line above each".into(),
+        "disc is the shaft's reference (0 degrees).".into(),
+        "Turning by 360 / lcm(z2, z3) degrees gives the same system again (the".into(),
+        "line under the discs says it): the phasing range g/z2 in phi.".into(),
+        "It follows phi as you change it (Parameters: phi, o, a click on the".into(),
+        "RMS curve). The same instruction: gearphase design, column gear3_angle.".into(),
+    ]
+}
+
 pub fn phasing() -> Text {
     let (phi, ahead) = phasing::title_words(0.1, 0.5, 0.2);
     let glyph = |d| {

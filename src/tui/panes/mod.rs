@@ -3,6 +3,8 @@
 
 pub mod branch;
 pub mod design;
+pub mod gears;
+pub mod harmonics;
 pub mod help;
 pub mod help_text;
 pub mod map;

@@ -99,10 +99,37 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) -> Option<Rec
         f.render_widget(note(text, &th), plot);
         return None;
     }
+    // A's curves (key a), dimmed and dotted, widen each stage's scale to hold them
+    let pinned: Vec<Vec<(f64, f64)>> = s
+        .pinned
+        .as_ref()
+        .and_then(|a| a.sweep.as_ref())
+        .filter(|a| (a.phase_range - range).abs() < 1e-12)
+        .map(|a| {
+            sweep_curves(a)
+                .iter()
+                .map(|c| a.phase.iter().copied().zip(c.rms.iter().copied()).collect())
+                .collect()
+        })
+        .unwrap_or_default();
+    let scales: Vec<[f64; 2]> = (0..STAGES)
+        .map(|j| {
+            let [lo, hi] = sw.scales[j];
+            pinned.get(j).map_or([lo, hi], |p| {
+                p.iter()
+                    .fold([lo, hi], |[a, b], q| [a.min(q.1), b.max(q.1)])
+            })
+        })
+        .collect();
     let norm = |j: usize, v: f64| {
-        let [lo, hi] = sw.scales[j];
+        let [lo, hi] = scales[j];
         if hi > lo { (v - lo) / (hi - lo) } else { 0.5 }
     };
+    let pinned: Vec<Vec<(f64, f64)>> = pinned
+        .iter()
+        .enumerate()
+        .map(|(j, p)| p.iter().map(|&(x, y)| (x, norm(j, y))).collect())
+        .collect();
     let normalised: Vec<Curve> = curves
         .iter()
         .map(|(p, j, kind)| {
@@ -137,6 +164,15 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) -> Option<Rec
             .style(th.dim())
             .data(&cursor),
     ];
+    for p in &pinned {
+        datasets.push(
+            Dataset::default()
+                .marker(Marker::Dot)
+                .graph_type(GraphType::Scatter)
+                .style(th.dim())
+                .data(p),
+        );
+    }
     for (p, j, kind) in &normalised {
         let marker = if *kind == GraphType::Scatter {
             Marker::Dot

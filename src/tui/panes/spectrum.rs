@@ -80,6 +80,26 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) {
         v.into_iter().map(|(x, y)| (x, y.max(bottom))).collect()
     };
     let curves: Vec<_> = curves.into_iter().map(clamp).collect();
+    // A (key a) dimmed, dotted, on B's decades
+    let pinned: Vec<Vec<(f64, f64)>> = s
+        .pinned
+        .as_ref()
+        .and_then(|a| a.measured.as_ref())
+        .map(|m| {
+            m.spectrum
+                .iter()
+                .map(|sp| {
+                    sp.order
+                        .iter()
+                        .zip(&sp.amplitude)
+                        .skip(1)
+                        .take_while(|(o, _)| **o <= MAX_ORDER)
+                        .map(|(o, a)| (*o, a.max(1e-300).log10().max(bottom)))
+                        .collect()
+                })
+                .collect()
+        })
+        .unwrap_or_default();
     let harmonics = mesh_harmonics(&s.study.model.mesh_frequency_ratios(), 9);
     // each stage's harmonics as vertical marks: stage I's solid, the others' dotted
     let marks: Vec<(usize, Vec<(f64, f64)>)> = harmonics
@@ -105,6 +125,15 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) {
                 .graph_type(GraphType::Line)
                 .style(style)
                 .data(line),
+        );
+    }
+    for curve in &pinned {
+        datasets.push(
+            Dataset::default()
+                .marker(Marker::Dot)
+                .graph_type(GraphType::Scatter)
+                .style(th.dim())
+                .data(curve),
         );
     }
     for (j, curve) in curves.iter().enumerate() {

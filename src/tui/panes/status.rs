@@ -217,6 +217,23 @@ fn sweep_piece(s: &State) -> Piece<'static> {
         0,
         Span::styled(format!(" · steady {}", s.study.settings.steady), th.dim()),
     );
+    if let Some(a) = &s.pinned {
+        let words = match &s.results.point {
+            crate::tui::results::PointView::Settled(b) => {
+                format!(" · B vs A {}", a.against_text(b))
+            }
+            _ => " · A pinned".to_string(),
+        };
+        let ab = Span::styled(words, th.marker());
+        sweep.full.insert(0, ab.clone());
+        sweep.short.insert(0, ab);
+    }
+    if !s.study.model.params.contact.is_backlash() {
+        // which model every pane shows (key n)
+        let linear = Span::styled(" · LINEAR model", th.marker());
+        sweep.full.insert(0, linear.clone());
+        sweep.short.insert(0, linear);
+    }
     sweep
 }
 

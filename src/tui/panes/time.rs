@@ -100,6 +100,13 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) {
             series.push((pts(&|x| x.displacement[j]), th.fg(*colour), Marker::Braille));
         }
     }
+    if let Some(a) = &s.pinned {
+        // A (key a) dimmed, dotted: its record moved to end with this window
+        for j in 0..STAGES {
+            let p = a.time_points(j, end, end - start);
+            series.insert(0, (p, th.dim(), Marker::Dot));
+        }
+    }
     let y = padded_range(series.iter().flat_map(|(p, _, _)| p.iter().map(|q| q.1)));
     let datasets = series
         .iter()

@@ -12,6 +12,7 @@ use crossbeam_channel::Sender;
 use super::{Cancel, Latest, Report, deliver, spawn_worker};
 use crate::params::GearTrainParams;
 use crate::report::Theory;
+use crate::tui::panes::harmonics::Excitation;
 use crate::tui::text::error_text;
 use crate::{Model, OperatingPoint, SolveSettings};
 
@@ -27,6 +28,8 @@ pub struct ModelJob {
 pub struct Built {
     pub model: Arc<Model>,
     pub theory: Arc<Theory>,
+    /// The stiffness waves' harmonics and their shaft resultant (the harmonics view).
+    pub excitation: Arc<Excitation>,
 }
 
 impl Built {
@@ -34,9 +37,11 @@ impl Built {
     pub fn new(params: &GearTrainParams) -> crate::Result<Self> {
         let model = Model::new(params)?;
         let theory = Theory::new(&model);
+        let excitation = Excitation::new(&model);
         Ok(Built {
             model: Arc::new(model),
             theory: Arc::new(theory),
+            excitation: Arc::new(excitation),
         })
     }
 
