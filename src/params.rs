@@ -2,8 +2,8 @@
 //!
 //! Units follow the TOML keys: lengths in mm where the key says `_mm`, SI otherwise. What each
 //! stage or gear has is a [`PerStage`] list (gear lists as a driver-driven [`Pair`] per stage),
-//! written in TOML as a plain list in stage (gear) order. The model simulates two stages
-//! ([`SIMULATED_STAGES`]); the parameters hold any count up to [`MAX_STAGES`].
+//! written in TOML as a plain list in stage (gear) order: a train of 1 to [`MAX_STAGES`] stages
+//! (2 to 8 tooth counts). A per-stage key left out takes its default for every stage.
 
 use std::path::Path;
 
@@ -17,10 +17,6 @@ mod file;
 
 pub use crate::choices::ContactRatioMode;
 pub use file::{CSV_PRESET_MARK, MAX_PRESET_BYTES};
-
-/// Stages the model and the engines simulate (a train of other counts is refused by
-/// [`GearTrainParams::validate`]).
-pub const SIMULATED_STAGES: usize = 2;
 
 /// Every physical input of the model. Defaults are the paper's Table 1.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -108,11 +104,18 @@ impl Default for GearTrainParams {
 }
 
 /// Presets shipped in `assets/presets/`, compiled into the binary.
-pub const PRESETS: [(&str, &str); 4] = [
+pub const PRESETS: [(&str, &str); 8] = [
     ("ratio1", include_str!("../assets/presets/ratio1.toml")),
     ("ratio2", include_str!("../assets/presets/ratio2.toml")),
     ("ratio3", include_str!("../assets/presets/ratio3.toml")),
     ("defaults", include_str!("../assets/presets/defaults.toml")),
+    ("single", include_str!("../assets/presets/single.toml")),
+    ("reducer3", include_str!("../assets/presets/reducer3.toml")),
+    (
+        "reducer3-coprime",
+        include_str!("../assets/presets/reducer3-coprime.toml"),
+    ),
+    ("reducer4", include_str!("../assets/presets/reducer4.toml")),
 ];
 
 impl GearTrainParams {
@@ -164,15 +167,52 @@ impl GearTrainParams {
             path: path.into(),
             message: message.trim_end().to_string(),
         })?;
-        let params: GearTrainParams = toml::from_str(text).map_err(|e| Error::Config {
+        let mut params: GearTrainParams = toml::from_str(text).map_err(|e| Error::Config {
             path: path.into(),
             message: e.to_string().trim_end().to_string(),
         })?;
+        let table: toml::Table = text.parse().map_err(|e: toml::de::Error| Error::Config {
+            path: path.into(),
+            message: e.to_string().trim_end().to_string(),
+        })?;
+        params.spread_defaults(|key| !table.contains_key(key));
         params.validate().map_err(|e| Error::Config {
             path: path.into(),
             message: e.to_string(),
         })?;
         Ok(params)
+    }
+
+    /// Set the tooth counts, and spread every per-stage list that holds one value for all its
+    /// stages (a default, or a value given once) over the new stage count; a list of differing
+    /// values is left for [`GearTrainParams::validate`] to refuse if its length no longer fits.
+    pub fn set_teeth(&mut self, teeth: PerStage<Pair<u32>>) {
+        self.teeth = teeth;
+        self.spread_defaults(|_| true);
+    }
+
+    /// Spread the per-stage lists that `spread(key)` allows and that hold one value for all
+    /// stages over the tooth list's stage count (a three-stage preset that leaves
+    /// `backlash_mm` out gets the default for all three stages).
+    fn spread_defaults(&mut self, spread: impl Fn(&str) -> bool) {
+        let n = self.stages();
+        let uniform = |v: &PerStage<f64>| v.iter().all(|x| *x == *v.first());
+        for (key, list) in [
+            ("backlash_mm", &mut self.backlash_mm),
+            ("te_amplitude_mm", &mut self.te_amplitude_mm),
+        ] {
+            if list.len() != n && (1..=MAX_STAGES).contains(&n) && spread(key) && uniform(list) {
+                *list = PerStage::splat(n, *list.first());
+            }
+        }
+        if let Some(kt) = &mut self.kt
+            && kt.len() != n
+            && (1..=MAX_STAGES).contains(&n)
+            && spread("kt")
+            && uniform(kt)
+        {
+            *kt = PerStage::splat(n, *kt.first());
+        }
     }
 
     /// Number of stages (the tooth list's).
@@ -182,11 +222,15 @@ impl GearTrainParams {
 
     /// Check every value against its allowed range (geometry checks live in the model).
     pub fn validate(&self) -> Result<()> {
-        if self.stages() != SIMULATED_STAGES {
+        if !(1..=MAX_STAGES).contains(&self.stages()) {
             return Err(Error::invalid(
                 "teeth",
                 format!("{:?}", self.teeth.gears().collect::<Vec<_>>()),
-                "need exactly four tooth counts z1,z2,z3,z4 (two stages)",
+                &format!(
+                    "need an even count of 2 to {} tooth counts z1,z2,...: a driver and a \
+                     driven gear per stage, 1 to {MAX_STAGES} stages",
+                    2 * MAX_STAGES
+                ),
             ));
         }
         for (i, &z) in self.teeth.gears().enumerate() {

@@ -537,7 +537,7 @@ pub mod gear_order {
         PerStage::from_gears(items).map_err(|_| {
             serde::de::Error::invalid_length(
                 n,
-                &"one value per gear, driver and driven of each stage (2 to 8)",
+                &"one value per gear, a driver and a driven gear per stage: an even count of 2 to 8",
             )
         })
     }

@@ -720,7 +720,7 @@ fn continuation_in_phase_ends_on_the_marched_orbit() {
     let b = continue_branch(&m, op, Parameter::Phase, [0.1, 0.3], start, &settings, &s).unwrap();
     assert_eq!(b.end, BranchEnd::RangeEnd);
     let last = b.points.last().unwrap();
-    assert!((last.point.phase - 0.3).abs() < 1e-12 && last.point.omega == 1.1);
+    assert!((last.point.phase() - 0.3).abs() < 1e-12 && last.point.omega == 1.1);
     let marched = steady_state(&m, OperatingPoint::new(1.1, 0.3), &s)
         .unwrap()
         .state;

@@ -79,7 +79,7 @@ fn check<const N: usize>(params: GearTrainParams, omega: f64, rms: RmsMethod) {
     };
     let op = OperatingPoint::new(omega, 0.01);
     let mut sim = Simulation::new(&model, op, &settings).unwrap();
-    let mut engine = ExactEngine::<N>::new(&model, omega, op.phase, &settings);
+    let mut engine = ExactEngine::<N>::new(&model, omega, op.phase(), &settings);
     let period = engine.schedule().period;
     // warm up: transient and one observed pass fill every cache the steady state uses; the pass
     // spans enough system periods for the engine to defer recurring sample sums, as the measured

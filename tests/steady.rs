@@ -215,7 +215,7 @@ fn auto_shot_cells_are_the_attractor_a_long_march_settles_on() {
                 orbit.period_cycles as usize,
                 period * reference.system_period_cycles as usize,
                 "Omega {omega} phi {}",
-                op.phase
+                op.phase()
             );
         }
     }

@@ -435,9 +435,9 @@ fn typed_values_apply_and_phase_is_reduced_to_its_canonical_range() {
     a.type_value("0.6");
     // g/z2 = 0.5 for 12/24/12/24: 0.6 is the same system as 0.1
     assert!(
-        (a.s.study.op.phase - 0.1).abs() < 1e-12,
+        (a.s.study.op.phase() - 0.1).abs() < 1e-12,
         "{}",
-        a.s.study.op.phase
+        a.s.study.op.phase()
     );
     a.select("load Tout");
     a.type_value("250");
@@ -1327,9 +1327,9 @@ fn clicks_on_the_rms_curve_and_the_map_move_the_operating_point() {
     let r = a.hits.rms_plot.expect("rms plot drawn");
     a.click(r.x + r.width / 2, r.y + 1);
     assert!(
-        (a.s.study.op.phase - 0.25).abs() < 0.5 / r.width as f64,
+        (a.s.study.op.phase() - 0.25).abs() < 0.5 / r.width as f64,
         "{}",
-        a.s.study.op.phase
+        a.s.study.op.phase()
     );
     assert_eq!(a.s.view.focus, Pane::Rms);
     let _ = a.screen(120, 40);
@@ -1341,9 +1341,9 @@ fn clicks_on_the_rms_curve_and_the_map_move_the_operating_point() {
         a.s.study.op.omega
     );
     assert!(
-        a.s.study.op.phase < 0.5 / m.height as f64,
+        a.s.study.op.phase() < 0.5 / m.height as f64,
         "{}",
-        a.s.study.op.phase
+        a.s.study.op.phase()
     );
     assert_eq!(a.s.view.focus, Pane::Map);
     // the wheel steps the selected row; while typing it is refused
@@ -1417,7 +1417,7 @@ mod fuzz {
                 prop_assert!(Model::new(&a.s.study.params).is_ok());
                 prop_assert!(a.s.study.op.validate().is_ok());
                 let range = a.s.study.model.phasing.phase_range();
-                prop_assert!(a.s.study.op.phase >= 0.0 && a.s.study.op.phase < range);
+                prop_assert!(a.s.study.op.phase() >= 0.0 && a.s.study.op.phase() < range);
                 prop_assert_eq!(&a.s.study.model.teeth, &a.s.study.params.teeth);
             }
         }
@@ -1640,7 +1640,7 @@ fn branch_view_says_it_is_computing_and_a_new_phase_replaces_the_branch() {
     );
     let job = a.s.branch_job(Cancel::new());
     assert_eq!(job.generation, old + 1);
-    assert_eq!(job.phase, a.s.study.op.phase);
+    assert_eq!(job.phase, a.s.study.op.phase());
 }
 
 #[test]

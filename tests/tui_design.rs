@@ -118,7 +118,7 @@ fn enter_opens_the_selected_set_at_its_best_phase_in_the_live_panes() {
     let phi = want.ranked.as_ref().unwrap().best_phase_cycles;
     let got: Vec<u32> = a.s.study.model.teeth.gears().copied().collect();
     assert_eq!(got, want.teeth.to_vec());
-    assert_eq!(a.s.study.op.phase, phi);
+    assert_eq!(a.s.study.op.phase(), phi);
     let s = a.screen(120, 40);
     assert!(!s.contains("Design:"), "the live panes are back:\n{s}");
     assert!(s.contains(&teeth_text(want.teeth)), "{s}");

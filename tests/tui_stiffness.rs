@@ -221,7 +221,7 @@ fn the_stiffness_view_asks_again_only_when_what_it_shows_changes() {
     let now = check(&mut a, "method", fresh, &now);
 
     a.press_built(KeyCode::Char('2'));
-    let fresh = &mut stiffness_app("ratio2", StiffnessMethod::Iso6336, a.s.study.op.phase);
+    let fresh = &mut stiffness_app("ratio2", StiffnessMethod::Iso6336, a.s.study.op.phase());
     let now = check(&mut a, "gear set", fresh, &now);
 
     let cycles = a.s.view.phasing_cycles;

@@ -92,7 +92,7 @@ fn v_switches_the_quantity_and_o_cycles_through_its_optima() {
     a.press(KeyCode::Char('o'));
     let u1 = &sweep.worth[Stage::I].optimal;
     assert_eq!(u1.len(), 1);
-    assert!((a.s.study.op.phase - u1[0].phase).abs() < 1e-12);
+    assert!((a.s.study.op.phase() - u1[0].phase).abs() < 1e-12);
     assert!(
         a.message().contains("optimal phase 1 of 1 for u1'"),
         "{}",
@@ -109,7 +109,7 @@ fn v_switches_the_quantity_and_o_cycles_through_its_optima() {
     let mut visited = Vec::new();
     for _ in 0..3 {
         a.press(KeyCode::Char('o'));
-        visited.push(a.s.study.op.phase);
+        visited.push(a.s.study.op.phase());
         assert!(a.message().contains("of 2 for u3'"), "{}", a.message());
     }
     // from 0.25: the next u3' optimum 0.375, then round to 0.125, then 0.375 again
@@ -169,7 +169,7 @@ fn a_reduced_phase_and_an_omega_off_the_map_are_announced() {
     a.type_text("7.3");
     a.press(KeyCode::Enter);
     // g/z2 = 0.5: 7.3 = 14 x 0.5 + 0.3
-    assert!((a.s.study.op.phase - 0.3).abs() < 1e-12);
+    assert!((a.s.study.op.phase() - 0.3).abs() < 1e-12);
     let m = a.message();
     assert!(
         m.contains("phi 7.3 is the same system as 0.3000") && m.contains("g/z2 = 0.5000"),

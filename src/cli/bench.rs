@@ -306,7 +306,7 @@ fn exact_events(model: &Model, op: OperatingPoint, settings: &SolveSettings) -> 
         let mut spc = 0.0;
         for _ in 0..5 {
             let mut sim = Simulation::new(model, op, settings).expect("validated settings");
-            let mut e = ExactEngine::<N>::new(model, op.omega, op.phase, settings);
+            let mut e = ExactEngine::<N>::new(model, op.omega, op.phase(), settings);
             let t = Instant::now();
             // a failed run only ends the measurement early
             let _ = e.run(&mut sim.state, cycles, None);

@@ -145,7 +145,7 @@ fn shoot_timing(
             op.omega
         ),
         omega: op.omega,
-        phase: op.phase,
+        phase: op.phase(),
         newton_iterations: orbit.newton_iterations,
         shoot_seconds: t_shoot,
         marching_seconds: t_march,
@@ -249,7 +249,7 @@ fn against_marching(
         c.compared += 1;
         if d > c.worst || c.at.is_none() {
             c.worst = d;
-            c.at = Some([p.point.omega, p.point.phase]);
+            c.at = Some([p.point.omega, p.point.phase()]);
         }
     }
     Ok(c)

@@ -77,7 +77,7 @@ pub fn draw(
         Parameter::Phase => "phi (stage-II mesh cycles)",
     };
     let fixed = match req.parameter {
-        Parameter::Omega => format!("phi = {}", req.base.phase),
+        Parameter::Omega => format!("phi = {}", req.base.phase()),
         Parameter::Phase => format!("Omega = {}", req.base.omega),
     };
     let fig = BranchPlot {
@@ -153,7 +153,7 @@ fn sweeps(req: &PlotRequest, model: &Model, solve: &SolveSettings) -> anyhow::Re
         omegas: (0..n)
             .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
             .collect(),
-        phases: vec![req.base.phase],
+        phases: vec![req.base.phase()],
         mode: Mode::Continuation(Continuation::Both),
     };
     let stage = Mutex::new(super::branch::Stage::new("marching sweeps", plan.solves()));

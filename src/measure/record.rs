@@ -216,8 +216,8 @@ impl Recorder {
                 samples: Vec::with_capacity(total as usize),
             }),
             omega: op.omega,
-            phase: op.phase,
-            phase_canonical: model.phasing.canonical(op.phase),
+            phase: op.phase(),
+            phase_canonical: model.phasing.canonical(op.phase()),
             period,
         }
     }

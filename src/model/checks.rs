@@ -6,7 +6,6 @@
 use super::Model;
 use crate::error::{Error, Hint, Result, require_non_negative, require_positive};
 use crate::numfmt::num;
-use crate::stage::Shaft;
 
 /// Allowed natural frequencies `w_k / wn` of the linear modes: a stiffness ratio of 1e6 either
 /// way between the shaft, the two meshes and the inertias.
@@ -17,12 +16,30 @@ pub const NATURAL_FREQUENCY_RANGE: (f64, f64) = (1e-3, 1e3);
 /// as diverged.
 pub const MAX_STATIC_DEFLECTION: f64 = 1e4;
 
-/// What the coordinate `x_i` of a mode is made of, for the messages.
-const COORDINATE: [&str; 3] = [
-    "the stage-I mesh (kt, module, face width, inertias I1, I2)",
-    "the intermediate shaft (ks or shaft diameter and length, inertias I2, I3)",
-    "the stage-II mesh (kt, module, face width, inertias I3, I4)",
-];
+/// What the coordinate `x_i` of a mode is made of, for the messages (`i` 0-based in
+/// `(x_m1, x_s1, x_m2, ...)`, of a train of `stages`).
+fn coordinate(i: usize, stages: usize) -> String {
+    let stage = i / 2 + 1;
+    if i.is_multiple_of(2) {
+        format!(
+            "the stage-{} mesh (kt, module, face width, inertias I{}, I{})",
+            crate::stage::Stage::at(stage - 1).roman(),
+            2 * stage - 1,
+            2 * stage
+        )
+    } else {
+        let which = if stages == 2 {
+            "the intermediate shaft".to_string()
+        } else {
+            format!("intermediate shaft {stage}")
+        };
+        format!(
+            "{which} (ks or shaft diameter and length, inertias I{}, I{})",
+            2 * stage,
+            2 * stage + 1
+        )
+    }
+}
 
 /// Refuse a model with a non-finite, non-positive or ill-conditioned derived quantity.
 pub(super) fn check_derived(m: &Model) -> Result<()> {
@@ -71,8 +88,7 @@ pub(super) fn check_derived(m: &Model) -> Result<()> {
 /// Every natural frequency inside [`NATURAL_FREQUENCY_RANGE`], named by the part it moves most.
 fn check_modes(m: &Model) -> Result<()> {
     let modes = m.linear_modes();
-    let kbar = m.mean_stiffness();
-    let kd = [kbar[0], m.shafts[Shaft::FIRST].stiffness, kbar[1]];
+    let kd = m.coordinate_stiffness();
     let (lo, hi) = NATURAL_FREQUENCY_RANGE;
     for (k, (&w, shape)) in modes
         .natural_frequencies
@@ -84,7 +100,7 @@ fn check_modes(m: &Model) -> Result<()> {
             continue;
         }
         // the part storing most of the mode's strain energy, kd_i x_i^2
-        let part = (0..3)
+        let part = (0..m.dof())
             .max_by(|&a, &b| {
                 let e = |i: usize| kd[i] * shape[i] * shape[i];
                 e(a).total_cmp(&e(b))
@@ -103,7 +119,7 @@ fn check_modes(m: &Model) -> Result<()> {
                  (a stiffness ratio beyond 1e6; docs/limits.md)",
                 num(lo),
                 num(hi),
-                COORDINATE[part]
+                coordinate(part, m.stages())
             ),
         ));
     }
@@ -112,8 +128,8 @@ fn check_modes(m: &Model) -> Result<()> {
 
 /// The static equilibrium finite and within [`MAX_STATIC_DEFLECTION`] half clearances.
 fn check_static(m: &Model) -> Result<()> {
-    let y = m.static_state();
-    let worst = y[..3].iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let y = m.static_displacement();
+    let worst = y.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     if worst.is_finite() && worst <= MAX_STATIC_DEFLECTION {
         return Ok(());
     }

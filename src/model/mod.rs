@@ -8,9 +8,12 @@
 
 mod checks;
 pub mod dynamic_factor;
+mod matrix;
 mod modes;
 
 pub use checks::{MAX_STATIC_DEFLECTION, NATURAL_FREQUENCY_RANGE};
+use matrix::with_dof;
+pub use matrix::{DofMatrix, DofVector, MAX_DOF};
 pub use modes::{LinearModes, Resonance};
 
 use std::f64::consts::PI;
@@ -18,12 +21,11 @@ use std::f64::consts::PI;
 use crate::error::{Error, Hint, Result};
 use crate::gear::{Gear, MeshGeometry, undercut_limit};
 use crate::params::{ContactRatioMode, GearTrainParams};
-use crate::phase::TwoStagePhasing;
-use crate::stage::{Pair, PerShaft, PerStage, Shaft, Stage};
+use crate::phase::{MultiStagePhasing, TwoStagePhasing};
+use crate::stage::{Pair, PerShaft, PerStage, Stage};
 use crate::stiffness::{
     MeshCurve, PairSpec, RectangularWave, Staircase, StiffnessMethod, Tvms, default_bore_diameter,
 };
-use nalgebra::Matrix6;
 
 /// Contact state of one mesh: where `d = u - e` sits relative to the half clearance `beta`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -147,17 +149,22 @@ pub struct Model {
     pub torque_in: f64,
     /// Reference frequency `wn = sqrt(kbar_1 / m_e1)` [rad/s].
     pub wn: f64,
-    /// Inverse mass matrix `G` in `(x1, x2, x3)` coordinates.
-    pub g: [[f64; 3]; 3],
-    /// Dimensionless system: stiffness matrix `K` (columns for n1, u2, n3), damping `C`, force `p`.
-    pub k: [[f64; 3]; 3],
-    pub c: [[f64; 3]; 3],
-    pub p: [f64; 3],
+    /// Inverse mass matrix `G` in `(x_m1, x_s1, x_m2, ..., x_mn)` coordinates.
+    pub g: DofMatrix,
+    /// Dimensionless system: stiffness matrix `K` (columns for `n_1, u_2, n_3, ...`), damping
+    /// `C`, force `p`.
+    pub k: DofMatrix,
+    pub c: DofMatrix,
+    pub p: DofVector,
     /// Dimensionless half clearances `b_j / b1` (stage I's is 1).
     pub beta: PerStage<f64>,
     /// Dimensionless transmission-error amplitudes `e_aj / b1`.
     pub te: PerStage<f64>,
+    /// The first shaft's phasing (gears 2 and 3); a single pair has none and gets the
+    /// trivial one (phase range and system period 1).
     pub phasing: TwoStagePhasing,
+    /// The phase torus of all the shafts: system period, fundamental domain, canonical phases.
+    pub torus: MultiStagePhasing,
     pub warnings: Vec<GeometryWarning>,
 }
 
@@ -268,47 +275,23 @@ impl Model {
         let product = |f: fn(&Pair<u32>) -> u32| teeth.iter().map(|t| f(t) as u64).product::<u64>();
         let torque_in = torque_out * product(|t| t.driver) as f64 / product(|t| t.driven) as f64;
 
-        // two stages: x = (x1, x2, x3), gears 1..4 (issue 26 generalises G to n stages)
-        let rb: [f64; 4] = gear_order(&gears.map(|g| g.map(|g| g.base_radius)));
-        let inertia4: [f64; 4] = gear_order(&inertia);
-        let g = [
-            [
-                rb[0].powi(2) / inertia4[0] + rb[1].powi(2) / inertia4[1],
-                -rb[1] / inertia4[1],
-                0.0,
-            ],
-            [
-                -rb[1] / inertia4[1],
-                1.0 / inertia4[1] + 1.0 / inertia4[2],
-                -rb[2] / inertia4[2],
-            ],
-            [
-                0.0,
-                -rb[2] / inertia4[2],
-                rb[2].powi(2) / inertia4[2] + rb[3].powi(2) / inertia4[3],
-            ],
-        ];
+        // x = (x_m1, x_s1, x_m2, ..., x_mn); gear values in gear order 1..2n
+        let rb: Vec<f64> = gears.gears().map(|g| g.base_radius).collect();
+        let inertia_g: Vec<f64> = inertia.gears().copied().collect();
+        let g = inverse_mass(&rb, &inertia_g);
         let wn = (kbar[Stage::I] / m_e[Stage::I]).sqrt();
         let b1 = params.backlash_mm[Stage::I] * 1e-3;
-        let torsion = shafts[Shaft::FIRST];
-        // u = S^-1 x with S = b1 diag(1, 1/rb2, 1); generalised forces [F1, Ts, F2] = b1 (Kx n + Cx u')
-        // with Kx = diag(kbar1, ks/rb2, kbar2) and Cx = wn diag(c1, cs/rb2, c2); R = b1 S^-1.
-        let r = [1.0, rb[1], 1.0];
-        let kx = [kbar[0], torsion.stiffness / rb[1], kbar[1]];
-        let cx = [c_mesh[0], torsion.damping / rb[1], c_mesh[1]];
-        let mut k = [[0.0; 3]; 3];
-        let mut c = [[0.0; 3]; 3];
-        for i in 0..3 {
-            for j in 0..3 {
-                k[i][j] = r[i] * g[i][j] * kx[j] / (wn * wn);
-                c[i][j] = r[i] * g[i][j] * cx[j] / wn;
-            }
-        }
-        let p = [
-            rb[0] * torque_in / (inertia4[0] * b1 * wn * wn),
-            0.0,
-            rb[3] * torque_out / (inertia4[3] * b1 * wn * wn),
-        ];
+        let (k, c, p) = dimensionless_system(
+            &g,
+            &rb,
+            &inertia_g,
+            &kbar,
+            &c_mesh,
+            &shafts,
+            b1,
+            wn,
+            [torque_in, torque_out],
+        );
         let te = params.te_amplitude_mm.map(|e| e * 1e-3 / b1);
         let beta = params
             .backlash_mm
@@ -316,7 +299,8 @@ impl Model {
 
         let model = Model {
             params: params.clone(),
-            phasing: TwoStagePhasing::new(gear_order(&teeth)),
+            phasing: first_shaft_phasing(&teeth),
+            torus: MultiStagePhasing::new(&teeth.gears().copied().collect::<Vec<_>>()),
             teeth,
             gears,
             meshes,
@@ -363,15 +347,30 @@ impl Model {
         self.waves.map(|w| w.mean())
     }
 
-    /// The mesh frequency of each stage relative to stage I's, `f_mj / f_m1` (1, `z3/z2`, ...).
+    /// The mesh frequency of each stage relative to stage I's, `r_j = f_mj / f_m1 =
+    /// prod_{k<j} z_{2k+1} / z_{2k}` (1, `z3/z2`, `z3 z5/(z2 z4)`, ...), from whole numbers.
     pub fn mesh_frequency_ratios(&self) -> PerStage<f64> {
-        self.teeth.map_stages(|s, _| {
+        let mut num: u64 = 1;
+        let mut den: u64 = 1;
+        self.teeth.map_stages(|s, t| {
             if s == Stage::I {
-                1.0
-            } else {
-                self.mesh_ratio()
+                return 1.0;
             }
+            num *= t.driver as u64;
+            den *= self.teeth[s.index() - 1].driven as u64;
+            num as f64 / den as f64
         })
+    }
+
+    /// Number of coordinates, `2n - 1`.
+    pub fn dof(&self) -> usize {
+        2 * self.stages() - 1
+    }
+
+    /// The system period in stage-I mesh cycles: the group order of the phase torus (`z2/g`
+    /// for two stages, 1 for a single pair).
+    pub fn system_period_cycles(&self) -> u64 {
+        self.torus.group_order()
     }
 
     /// The static torque each stage's driver carries [N m]: the input torque, reduced by the
@@ -383,26 +382,43 @@ impl Model {
             .fold(self.torque_in, |t, z| t * z.driven as f64 / z.driver as f64)
     }
 
-    /// The stiffness factors `D = diag(kappa_1 on_1, 1, kappa_2 on_2)` of the columns of `K`
-    /// (mesh I, shaft, mesh II) at stiffness `levels` (of [`Model::stairs`]; for the wave the
-    /// pairs above the minimum) and `contact`: `kappa_j` the level relative to the mean,
-    /// `on_j = 0` while stage j is separated.
-    pub fn stiffness_factors(&self, levels: [usize; 2], contact: [Contact; 2]) -> [f64; 3] {
-        let kappa = [0, 1].map(|j| self.stairs[j].kappa[levels[j]]);
+    /// The stiffness factors `D = diag(kappa_1 on_1, 1, kappa_2 on_2, ..., kappa_n on_n)` of the
+    /// columns of `K` (meshes and shafts in coordinate order) at stiffness `levels` (of
+    /// [`Model::stairs`]; for the wave the pairs above the minimum) and `contact`, one each per
+    /// stage: `kappa_j` the level relative to the mean, `on_j = 0` while stage j is separated.
+    pub fn stiffness_factors(&self, levels: &[usize], contact: &[Contact]) -> DofVector {
         let on = |c: Contact| if c == Contact::Separated { 0.0 } else { 1.0 };
-        [kappa[0] * on(contact[0]), 1.0, kappa[1] * on(contact[1])]
+        DofVector::from_fn(self.dof(), |i| {
+            if i % 2 == 1 {
+                return 1.0;
+            }
+            let j = i / 2;
+            self.stairs[j].kappa[levels[j]] * on(contact[j])
+        })
     }
 
     /// The linear part of the dimensionless system in one state, `y' = [[0, I], [-K D, -C]] y`
-    /// for `y = [u, u']` (D from [`Model::stiffness_factors`]; the constant forcing is apart).
-    pub fn dynamic_matrix(&self, levels: [usize; 2], contact: [Contact; 2]) -> Matrix6<f64> {
+    /// for `y = [u, u']` (D from [`Model::stiffness_factors`]; the constant forcing is apart),
+    /// as an `M x M` matrix, `M = 2 dof` (6 for two stages).
+    pub fn dynamic_matrix<const M: usize>(
+        &self,
+        levels: &[usize],
+        contact: &[Contact],
+    ) -> nalgebra::SMatrix<f64, M, M> {
+        let dof = self.dof();
+        assert_eq!(
+            M,
+            2 * dof,
+            "the state of a {dof}-coordinate train has {} values",
+            2 * dof
+        );
         let d = self.stiffness_factors(levels, contact);
-        let mut m = Matrix6::zeros();
-        for i in 0..3 {
-            m[(i, 3 + i)] = 1.0;
-            for j in 0..3 {
-                m[(3 + i, j)] = -self.k[i][j] * d[j];
-                m[(3 + i, 3 + j)] = -self.c[i][j];
+        let mut m = nalgebra::SMatrix::<f64, M, M>::zeros();
+        for i in 0..dof {
+            m[(i, dof + i)] = 1.0;
+            for j in 0..dof {
+                m[(dof + i, j)] = -self.k[i][j] * d[j];
+                m[(dof + i, dof + j)] = -self.c[i][j];
             }
         }
         m
@@ -410,77 +426,143 @@ impl Model {
 
     /// The largest eigenvalue modulus `|lambda|` (per unit tau) of [`Model::dynamic_matrix`] over
     /// every stiffness level and contact state (back-side contact has the drive side's matrix):
-    /// the fastest rate an explicit integrator's step must resolve. 16 eigenvalue problems of
-    /// size 6 (nalgebra's Schur form) for the wave, `4 levels^2` for a staircase.
+    /// the fastest rate an explicit integrator's step must resolve. `2^n` contact states times
+    /// every combination of the stages' levels (16 eigenvalue problems of size 6 for two stages
+    /// on the wave); beyond [`MAX_RATE_PROBLEMS`] combinations only each stage's lowest and
+    /// highest level are combined, with [`crate::solve::cost::fastest_rate_bound`] (above every
+    /// eigenvalue) as a floor.
     pub fn fastest_rate(&self) -> f64 {
+        with_dof!(self.dof(), D => {
+            const M: usize = 2 * D;
+            self.fastest_rate_of(|levels, contact| {
+                let a = self.dynamic_matrix::<M>(levels, contact);
+                a.complex_eigenvalues().iter().fold(0.0, |r: f64, l| r.max(l.norm()))
+            })
+        })
+    }
+
+    /// The largest of `rate(levels, contact)` over the combinations [`Model::fastest_rate`]
+    /// searches.
+    fn fastest_rate_of(&self, rate_of: impl Fn(&[usize], &[Contact]) -> f64) -> f64 {
+        let n = self.stages();
+        let counts: Vec<usize> = self.stairs.iter().map(|s| s.count()).collect();
+        let all: usize = counts.iter().product::<usize>() << n;
+        let choices: Vec<Vec<usize>> = if all <= MAX_RATE_PROBLEMS {
+            counts.iter().map(|&c| (0..c).collect()).collect()
+        } else {
+            self.stairs
+                .iter()
+                .map(|s| extreme_levels(&s.kappa))
+                .collect()
+        };
         let mut rate: f64 = 0.0;
-        let (n0, n1) = (self.stairs[0].count(), self.stairs[1].count());
-        for levels in (0..n1).flat_map(|l1| (0..n0).map(move |l0| [l0, l1])) {
-            for c0 in [Contact::Drive, Contact::Separated] {
-                for c1 in [Contact::Drive, Contact::Separated] {
-                    let a = self.dynamic_matrix(levels, [c0, c1]);
-                    for l in a.complex_eigenvalues().iter() {
-                        rate = rate.max(l.norm());
-                    }
-                }
+        let combos: usize = choices.iter().map(Vec::len).product();
+        // stage I's index varies fastest, as the two-stage loops did
+        for combo in 0..combos {
+            let mut rest = combo;
+            let levels: Vec<usize> = choices
+                .iter()
+                .map(|c| {
+                    let l = c[rest % c.len()];
+                    rest /= c.len();
+                    l
+                })
+                .collect();
+            for mask in 0..1usize << n {
+                // stage I's contact varies slowest: Drive before Separated, as before
+                let contact: Vec<Contact> = (0..n)
+                    .map(|j| {
+                        if mask >> (n - 1 - j) & 1 == 0 {
+                            Contact::Drive
+                        } else {
+                            Contact::Separated
+                        }
+                    })
+                    .collect();
+                rate = rate.max(rate_of(&levels, &contact));
             }
+        }
+        if all > MAX_RATE_PROBLEMS {
+            rate = rate.max(crate::solve::cost::fastest_rate_bound(self));
         }
         rate
     }
 
-    /// `f_m2 / f_m1 = z3 / z2`.
+    /// `f_m2 / f_m1 = z3 / z2`: the first shaft's ratio (1 for a single pair).
     pub fn mesh_ratio(&self) -> f64 {
         self.phasing.mesh_ratio()
     }
 
-    /// Dimensionless static transmission errors `e_j / b1` at mesh states `s`.
+    /// Dimensionless static transmission errors `e_j / b1` at mesh states `s` (one per stage).
     #[inline]
-    pub fn transmission_error(&self, s: [f64; 2]) -> [f64; 2] {
-        [
-            self.te[0] * (2.0 * PI * s[0]).sin(),
-            self.te[1] * (2.0 * PI * s[1]).sin(),
-        ]
+    pub fn transmission_error<const S: usize>(&self, s: [f64; S]) -> [f64; S] {
+        std::array::from_fn(|j| self.te[j] * (2.0 * PI * s[j]).sin())
     }
 
-    /// Acceleration `u''` for displacements `u`, velocities `v`, relative stiffnesses `kappa`,
-    /// contact regions (frozen over a step) and transmission errors `e`.
+    /// Acceleration `u''` for displacements `u`, velocities `v` (`D = 2S - 1` coordinates),
+    /// relative stiffnesses `kappa`, contact regions (frozen over a step) and transmission
+    /// errors `e` of the `S` stages.
     #[inline]
-    pub fn acceleration(
+    pub fn acceleration<const D: usize, const S: usize>(
         &self,
-        u: [f64; 3],
-        v: [f64; 3],
-        kappa: [f64; 2],
-        contact: [Contact; 2],
-        e: [f64; 2],
-    ) -> [f64; 3] {
-        let n = [
-            kappa[0] * contact[0].force_arg(u[0] - e[0], self.beta[0]),
-            u[1],
-            kappa[1] * contact[1].force_arg(u[2] - e[1], self.beta[1]),
-        ];
+        u: [f64; D],
+        v: [f64; D],
+        kappa: [f64; S],
+        contact: [Contact; S],
+        e: [f64; S],
+    ) -> [f64; D] {
+        debug_assert_eq!(D, 2 * S - 1);
+        let n: [f64; D] = std::array::from_fn(|i| {
+            if i % 2 == 1 {
+                u[i]
+            } else {
+                let j = i / 2;
+                kappa[j] * contact[j].force_arg(u[i] - e[j], self.beta[j])
+            }
+        });
         std::array::from_fn(|i| {
-            self.p[i]
-                - (self.k[i][0] * n[0] + self.k[i][1] * n[1] + self.k[i][2] * n[2])
-                - (self.c[i][0] * v[0] + self.c[i][1] * v[1] + self.c[i][2] * v[2])
+            let (mut kn, mut cv) = (self.k.at(i, 0) * n[0], self.c.at(i, 0) * v[0]);
+            for j in 1..D {
+                kn += self.k.at(i, j) * n[j];
+                cv += self.c.at(i, j) * v[j];
+            }
+            self.p[i] - kn - cv
         })
     }
 
-    /// Static equilibrium with the mean stiffnesses, drive-side contact, zero velocity:
-    /// solves `K [u1 - 1, u2, u3 - beta2] = p`. State order `[u1, u2, u3, u1', u2', u3']`.
+    /// Static equilibrium displacements with the mean stiffnesses and drive-side contact: solves
+    /// `K [u1 - 1, u2, u3 - beta2, ...] = p` (meshes shifted by their half clearances).
+    pub fn static_displacement(&self) -> DofVector {
+        let w = solve_static(self);
+        DofVector::from_fn(self.dof(), |i| {
+            if i.is_multiple_of(2) {
+                w[i] + self.beta[i / 2]
+            } else {
+                w[i]
+            }
+        })
+    }
+
+    /// The static equilibrium as the two-stage engines' state `[u1, u2, u3, u1', u2', u3']`
+    /// (zero velocity).
     pub fn static_state(&self) -> [f64; 6] {
-        let km = nalgebra::Matrix3::from_fn(|i, j| self.k[i][j]);
-        let w = km
-            .lu()
-            .solve(&nalgebra::Vector3::new(self.p[0], self.p[1], self.p[2]))
-            .expect("K is invertible: Model::new refuses natural frequencies below 1e-3");
-        [
-            w[0] + self.beta[0],
-            w[1],
-            w[2] + self.beta[1],
-            0.0,
-            0.0,
-            0.0,
-        ]
+        let u = self.static_displacement();
+        let mut y = [0.0; 6];
+        y[..u.dof().min(3)].copy_from_slice(&u.as_slice()[..u.dof().min(3)]);
+        y
+    }
+
+    /// Each coordinate's own stiffness in physical units: `kbar_j` [N/m] on a mesh, `ks_i`
+    /// [N m/rad] on a shaft (the diagonal `Kx` of docs/model.md section 4 without the scaling).
+    pub fn coordinate_stiffness(&self) -> DofVector {
+        let kbar = self.mean_stiffness();
+        DofVector::from_fn(self.dof(), |i| {
+            if i.is_multiple_of(2) {
+                kbar[i / 2]
+            } else {
+                self.shafts.as_slice()[i / 2].stiffness
+            }
+        })
     }
 
     /// Dimensionless mesh frequency `Omega = 2 pi f_m1 / wn` of an input speed \[rpm\].
@@ -503,7 +585,7 @@ fn pair_spec(
 ) -> PairSpec {
     let pair = gears[stage];
     let bore = |gear: Gear, number: usize| match &params.bore_mm {
-        Some(d) => *gear_order(d).get(number - 1).expect("one bore per gear") * 1e-3,
+        Some(d) => *d.gear(number - 1) * 1e-3,
         None => default_bore_diameter(gear.root_radius),
     };
     let numbers = stage.gears();
@@ -515,14 +597,109 @@ fn pair_spec(
     pair_of(params, teeth, bores, eps)
 }
 
-/// The gears' values of a two-stage train in gear order, `[1, 2, 3, 4]` (the model is written
-/// for two stages; [`GearTrainParams::validate`] refuses other counts).
-fn gear_order<T: Copy + Default>(pairs: &PerStage<Pair<T>>) -> [T; 4] {
-    let mut out = [T::default(); 4];
-    for (slot, v) in out.iter_mut().zip(pairs.gears()) {
-        *slot = *v;
+/// At most this many stiffness-level combinations (times the `2^n` contact states) are
+/// searched for [`Model::fastest_rate`] (two stages on a 16-level curve: 256).
+pub const MAX_RATE_PROBLEMS: usize = 4096;
+
+/// The lowest and the highest level of a staircase's `kappa` (one when they are the same).
+fn extreme_levels(kappa: &[f64]) -> Vec<usize> {
+    let by = |a: &usize, b: &usize| kappa[*a].total_cmp(&kappa[*b]);
+    let lo = (0..kappa.len()).min_by(by).unwrap_or(0);
+    let hi = (0..kappa.len()).max_by(by).unwrap_or(0);
+    if lo == hi { vec![lo] } else { vec![lo, hi] }
+}
+
+/// `K w = p` (nalgebra's LU with partial pivoting, at the train's fixed size).
+fn solve_static(m: &Model) -> DofVector {
+    with_dof!(m.dof(), D => {
+        let km = nalgebra::SMatrix::<f64, D, D>::from_fn(|i, j| m.k[i][j]);
+        let p = nalgebra::SVector::<f64, D>::from_fn(|i, _| m.p[i]);
+        let w = km
+            .lu()
+            .solve(&p)
+            .expect("K is invertible: Model::new refuses natural frequencies below 1e-3");
+        DofVector::from_fn(D, |i| w[i])
+    })
+}
+
+/// The inverse mass matrix `G` of `x'' = -G [F_1, T_s1, F_2, ..., F_n]^T + ...` in the
+/// coordinates `x_{m,i} = rb_{2i-1} th_{2i-1} - rb_{2i} th_{2i}`, `x_{s,i} = th_{2i} - th_{2i+1}`
+/// (docs/model.md section 4): tridiagonal, from the base radii `rb` and inertias `i` in gear
+/// order. Symmetric positive definite: `G = J M^-1 J^T` with `J` of full row rank.
+fn inverse_mass(rb: &[f64], i: &[f64]) -> DofMatrix {
+    let stages = rb.len() / 2;
+    let mut g = DofMatrix::zeros(2 * stages - 1);
+    for s in 0..stages {
+        let (a, b) = (2 * s, 2 * s + 1); // gears of stage s; mesh coordinate 2s
+        g[a][a] = rb[a].powi(2) / i[a] + rb[b].powi(2) / i[b];
+        if s + 1 < stages {
+            // shaft s carries gear b and the next stage's driver b + 1; coordinate 2s + 1
+            let t = a + 1;
+            g[a][t] = -rb[b] / i[b];
+            g[t][a] = -rb[b] / i[b];
+            g[t][t] = 1.0 / i[b] + 1.0 / i[b + 1];
+            g[t][t + 1] = -rb[b + 1] / i[b + 1];
+            g[t + 1][t] = -rb[b + 1] / i[b + 1];
+        }
     }
-    out
+    g
+}
+
+/// The dimensionless system of docs/model.md section 4: `u = S^-1 x` with `S = b1 diag(1,
+/// 1/rb_2, 1, 1/rb_4, ..., 1)`; the generalised forces are `b1 (Kx n + Cx u')` with
+/// `Kx = diag(kbar_1, ks_1/rb_2, kbar_2, ...)` and `Cx = wn diag(c_1, cs_1/rb_2, c_2, ...)`, so
+/// `K = R G Kx / wn^2` and `C = R G Cx / wn` with `R = b1 S^-1`. The forcing `p` is the input
+/// torque on gear 1 and the load on gear `2n` (both on the one mesh of a single pair).
+#[allow(clippy::too_many_arguments)]
+fn dimensionless_system(
+    g: &DofMatrix,
+    rb: &[f64],
+    inertia: &[f64],
+    kbar: &PerStage<f64>,
+    c_mesh: &PerStage<f64>,
+    shafts: &PerShaft<Torsion>,
+    b1: f64,
+    wn: f64,
+    [torque_in, torque_out]: [f64; 2],
+) -> (DofMatrix, DofMatrix, DofVector) {
+    let dof = g.dof();
+    let shaft = |j: usize| &shafts.as_slice()[j / 2];
+    let r = |j: usize| if j.is_multiple_of(2) { 1.0 } else { rb[j] };
+    let kx = |j: usize| {
+        if j.is_multiple_of(2) {
+            kbar[j / 2]
+        } else {
+            shaft(j).stiffness / rb[j]
+        }
+    };
+    let cx = |j: usize| {
+        if j.is_multiple_of(2) {
+            c_mesh[j / 2]
+        } else {
+            shaft(j).damping / rb[j]
+        }
+    };
+    let k = DofMatrix::from_fn(dof, |i, j| r(i) * g[i][j] * kx(j) / (wn * wn));
+    let c = DofMatrix::from_fn(dof, |i, j| r(i) * g[i][j] * cx(j) / wn);
+    let last = rb.len() - 1;
+    let input = rb[0] * torque_in / (inertia[0] * b1 * wn * wn);
+    let load = rb[last] * torque_out / (inertia[last] * b1 * wn * wn);
+    let mut p = DofVector::zeros(dof);
+    if dof == 1 {
+        p[0] = input + load;
+    } else {
+        p[0] = input;
+        p[dof - 1] = load;
+    }
+    (k, c, p)
+}
+
+/// The phasing of the first shaft, gears 2 and 3 (a single pair: the trivial one of its
+/// driven gear against itself, phase range 1 and period 1).
+fn first_shaft_phasing(teeth: &PerStage<Pair<u32>>) -> TwoStagePhasing {
+    let z2 = teeth[Stage::I].driven;
+    let z3 = teeth.as_slice().get(1).map_or(z2, |t| t.driver);
+    TwoStagePhasing { z2, z3 }
 }
 
 /// A pair of `teeth` with the tooth form, width and material of `params` (in SI units), the hub

@@ -74,7 +74,7 @@ impl Exponentials {
             self.whole.insert(key, e);
             return e;
         }
-        let a = model.dynamic_matrix(class.0, class.1);
+        let a = model.dynamic_matrix(&class.0, &class.1);
         let near = self.last_run.get(index).copied().flatten();
         let (e, chain) = match near {
             Some(n) if n.class == class && n.chain < MAX_CHAIN => {
@@ -349,7 +349,7 @@ mod tests {
     fn near_lengths_are_updated_from_the_last_run() {
         let model = Model::new(&crate::GearTrainParams::load("ratio1").unwrap()).unwrap();
         let class = ([0, 1], [Contact::Drive, Contact::Drive]);
-        let a = model.dynamic_matrix(class.0, class.1);
+        let a = model.dynamic_matrix(&class.0, &class.1);
         let mut exps = Exponentials::default();
         let chain = |e: &Exponentials| e.last_run[0].unwrap().chain;
         let mut t = 1.3;

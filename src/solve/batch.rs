@@ -66,7 +66,8 @@ pub(super) fn start<'m>(
     settings: &SolveSettings,
     cache: Option<&OmegaCache>,
 ) -> Result<Simulation<'m>> {
-    op.validate()?;
+    op.validate_for(model.stages())?;
+    super::require_simulated(model)?;
     settings.validate()?;
     cost::check_run(model, op, settings)?;
     if settings.engine == Engine::Rk {

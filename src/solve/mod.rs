@@ -6,6 +6,7 @@ pub mod cancel;
 pub mod cost;
 pub mod exact;
 mod observer;
+mod point;
 pub mod rk;
 pub(crate) mod round;
 mod sample;
@@ -16,6 +17,7 @@ pub use batch::Batch;
 pub use cancel::Cancel;
 pub use exact::{ExactEngine, exact_engine};
 pub use observer::{Half, Observer, Segment, SegmentIntegrals};
+pub use point::{MAX_OMEGA, OperatingPoint, Phases};
 pub use rk::RkEngine;
 pub use sample::{DOF, Sample};
 pub use schedule::{MeshSchedule, Piece};
@@ -187,40 +189,25 @@ impl SolveSettings {
     }
 }
 
-/// Largest dimensionless mesh frequency `Omega` accepted: the top of
-/// [`crate::model::NATURAL_FREQUENCY_RANGE`], above which the mesh excites no mode.
-pub const MAX_OMEGA: f64 = 1e3;
+/// The stage count the engines simulate today.
+pub const SIMULATED_STAGES: usize = 2;
 
-/// An operating point: dimensionless mesh frequency `Omega` and phase `phi` (stage-II cycles).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct OperatingPoint {
-    pub omega: f64,
-    pub phase: f64,
-}
-
-impl OperatingPoint {
-    pub fn new(omega: f64, phase: f64) -> Self {
-        OperatingPoint { omega, phase }
+/// Refuse a train the engines cannot yet run: the model holds 1 to 4 stages (its matrices,
+/// static state, modes and phasing), the engines two.
+pub fn require_simulated(model: &Model) -> Result<()> {
+    if model.stages() == SIMULATED_STAGES {
+        return Ok(());
     }
-
-    pub fn validate(&self) -> Result<()> {
-        if !(self.omega.is_finite() && self.omega > 0.0 && self.omega <= MAX_OMEGA) {
-            return Err(Error::invalid(
-                "omega",
-                self.omega,
-                "dimensionless mesh frequency must be a finite number > 0 and <= 1000 (the \
-                 highest natural frequency a model may have, docs/limits.md)",
-            ));
-        }
-        if !self.phase.is_finite() {
-            return Err(Error::invalid(
-                "phase",
-                self.phase,
-                "must be a finite number (stage-II mesh cycles)",
-            ));
-        }
-        Ok(())
-    }
+    Err(Error::invalid(
+        "teeth",
+        format!(
+            "{} stage{}",
+            model.stages(),
+            if model.stages() == 1 { "" } else { "s" }
+        ),
+        "the engines simulate two-stage trains (four tooth counts); a train of 1, 3 or 4 \
+         stages is modelled (natural frequencies, static state, phasing) but not yet simulated",
+    ))
 }
 
 /// Build the engine chosen in `settings` for `model` at `op`, on the exact engine's shared
@@ -235,10 +222,10 @@ fn engine<'m>(
         Engine::Rk => Box::new(RkEngine::new(
             model,
             op.omega,
-            op.phase,
+            op.phase(),
             settings.steps_per_cycle,
         )),
-        Engine::Exact => exact_engine(model, op.omega, op.phase, settings, cache),
+        Engine::Exact => exact_engine(model, op.omega, op.phase(), settings, cache),
     }
 }
 

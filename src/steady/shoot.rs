@@ -41,7 +41,7 @@ pub(super) fn shoot(
     let shot =
         shoot_doubling(batch, op, start, k, None, settings).map_err(|e| Error::Shooting {
             omega: op.omega,
-            phase: op.phase,
+            phase: op.phase(),
             message: e.to_string(),
         })?;
     Ok(SteadyOutcome {

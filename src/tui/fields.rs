@@ -104,7 +104,7 @@ impl Field {
         let p = &study.params;
         match self {
             Field::Teeth(i) => p.teeth.gears().nth(i).map_or("-".into(), u32::to_string),
-            Field::Phase => fixed(study.op.phase, 4),
+            Field::Phase => fixed(study.op.phase(), 4),
             Field::Omega => fixed(study.op.omega, 3),
             Field::MapOmega => {
                 let r = study.map_range;
@@ -183,7 +183,7 @@ impl Field {
                 let factor = (r.hi / r.lo).powf(if coarse { 1.0 } else { 0.1 } * dir as f64);
                 map_range(study, r.lo * factor, r.hi * factor)
             }
-            Field::Phase => self.set_number(study, study.op.phase + delta),
+            Field::Phase => self.set_number(study, study.op.phase() + delta),
             _ => {
                 // round to a thousandth of the step so repeated steps stay readable
                 let v = self.number(study) + delta;
@@ -197,7 +197,7 @@ impl Field {
         let p = &study.params;
         match self {
             Field::Teeth(i) => *p.teeth.gear(i) as f64,
-            Field::Phase => study.op.phase,
+            Field::Phase => study.op.phase(),
             Field::Omega => study.op.omega,
             Field::Module => p.module_mm,
             Field::FaceWidth => p.face_width_mm,
@@ -261,7 +261,7 @@ impl Field {
             Field::Phase | Field::Omega => {
                 let mut op = study.op;
                 if self == Field::Phase {
-                    op.phase = v;
+                    op.phases = op.phases.with_first(v);
                 } else {
                     op.omega = v;
                 }

@@ -51,7 +51,7 @@ impl State {
             ..Results::default()
         };
         results.branch.range = study.branch_range();
-        results.branch.phase = study.op.phase;
+        results.branch.phase = study.op.phase();
         Ok(State {
             study,
             results,
@@ -165,7 +165,7 @@ impl State {
         let period = self.study.schedule.period;
         Some(StiffnessKey {
             model: self.study.model.clone(),
-            phase: self.study.op.phase,
+            phase: self.study.op.phase(),
             span: (self.view.phasing_cycles as f64).min(period),
             n,
         })

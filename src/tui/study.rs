@@ -123,8 +123,8 @@ pub struct Study {
 impl Study {
     /// The study of a built model at `op` (reduced to the canonical phase).
     pub fn new(built: Built, op: OperatingPoint, settings: SolveSettings) -> Self {
-        let op = OperatingPoint::new(op.omega, built.model.phasing.canonical(op.phase));
-        let schedule = MeshSchedule::new(&built.model, op.phase);
+        let op = OperatingPoint::new(op.omega, built.model.phasing.canonical(op.phase()));
+        let schedule = MeshSchedule::new(&built.model, op.phase());
         let params = built.model.params.clone();
         Study {
             saved: params.clone(),
@@ -152,8 +152,10 @@ impl Study {
 
     /// Take a built model: the phase is reduced to its new range.
     pub fn adopt(&mut self, built: Built) {
-        self.op.phase = built.model.phasing.canonical(self.op.phase);
-        self.schedule = MeshSchedule::new(&built.model, self.op.phase);
+        self.op = self
+            .op
+            .with_phase(built.model.phasing.canonical(self.op.phase()));
+        self.schedule = MeshSchedule::new(&built.model, self.op.phase());
         self.params = built.model.params.clone();
         self.model = built.model;
         self.theory = built.theory;
@@ -168,9 +170,9 @@ impl Study {
 
     /// Set the operating point (already checked), phase reduced to its canonical range.
     pub fn set_point(&mut self, op: OperatingPoint) {
-        let op = OperatingPoint::new(op.omega, self.model.phasing.canonical(op.phase));
-        if op.phase != self.op.phase {
-            self.schedule = MeshSchedule::new(&self.model, op.phase);
+        let op = OperatingPoint::new(op.omega, self.model.phasing.canonical(op.phase()));
+        if op.phase() != self.op.phase() {
+            self.schedule = MeshSchedule::new(&self.model, op.phase());
         }
         self.op = op;
     }

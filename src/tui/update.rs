@@ -460,13 +460,13 @@ fn reset_branch(s: &mut State, always: bool) -> Effects {
     let b = &s.results.branch;
     let [lo, hi] = [b.range[0].min(b.range[1]), b.range[0].max(b.range[1])];
     let covered = (lo..=hi).contains(&s.study.op.omega);
-    if !always && b.phase == s.study.op.phase && covered {
+    if !always && b.phase == s.study.op.phase() && covered {
         return Effects::default();
     }
     s.results.generation.branch += 1;
     s.results.branch = BranchView {
         range,
-        phase: s.study.op.phase,
+        phase: s.study.op.phase(),
         ..BranchView::default()
     };
     let go = s.results.sweep.complete;
@@ -485,11 +485,11 @@ fn reset_branch(s: &mut State, always: bool) -> Effects {
 fn operating_note(s: &State, op: OperatingPoint) -> Option<String> {
     let ph = &s.study.model.phasing;
     let range = ph.phase_range();
-    let canonical = ph.canonical(op.phase);
-    if (canonical - op.phase).abs() > 1e-12 * range.max(1.0) {
+    let canonical = ph.canonical(op.phase());
+    if (canonical - op.phase()).abs() > 1e-12 * range.max(1.0) {
         return Some(format!(
             "phi {} is the same system as {canonical:.4}: phases repeat every g/z2 = {range:.4}",
-            trim_number(op.phase)
+            trim_number(op.phase())
         ));
     }
     let r = s.study.map_range;
@@ -586,7 +586,7 @@ fn next_optimal(s: &mut State) -> Effects {
     let k = v
         .optimal
         .iter()
-        .position(|o| o.phase > s.study.op.phase + 1e-9)
+        .position(|o| o.phase > s.study.op.phase() + 1e-9)
         .unwrap_or(0);
     let (next, count) = (v.optimal[k].phase, v.optimal.len());
     let fx = pick(s, OperatingPoint::new(s.study.op.omega, next));
@@ -737,7 +737,7 @@ fn model_arrived(s: &mut State, m: ModelMsg) -> Effects {
     match m.result {
         Ok(built) => {
             if let Some(phase) = building.phase {
-                s.study.op.phase = phase;
+                s.study.op = s.study.op.with_phase(phase);
             }
             s.study.adopt(built);
             s.view.quantity = s.view.quantity.min(s.stages().saturating_sub(1));
@@ -772,7 +772,7 @@ fn refresh(s: &mut State) -> Effects {
         .results
         .phasing
         .as_ref()
-        .is_some_and(|w| w.is_for(&study.model, study.op.phase, span));
+        .is_some_and(|w| w.is_for(&study.model, study.op.phase(), span));
     if !fresh {
         let waves = PhasingWaves::new(&study.model, &study.schedule, span);
         s.results.phasing = Some(std::sync::Arc::new(waves));

@@ -51,7 +51,7 @@ impl Parameter {
     /// `base` with this parameter set to `p`.
     pub fn point(self, base: OperatingPoint, p: f64) -> OperatingPoint {
         match self {
-            Parameter::Omega => OperatingPoint::new(p, base.phase),
+            Parameter::Omega => OperatingPoint::new(p, base.phase()),
             Parameter::Phase => OperatingPoint::new(base.omega, p),
         }
     }
@@ -59,7 +59,7 @@ impl Parameter {
     pub fn value(self, op: OperatingPoint) -> f64 {
         match self {
             Parameter::Omega => op.omega,
-            Parameter::Phase => op.phase,
+            Parameter::Phase => op.phase(),
         }
     }
 }

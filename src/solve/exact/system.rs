@@ -119,7 +119,7 @@ impl<const N: usize> Lti<N> {
         te: bool,
         te_omega: [f64; 2],
     ) -> Mat<N> {
-        let d = model.stiffness_factors(levels, contact);
+        let d = model.stiffness_factors(&levels, &contact);
         let offset = |c: Contact, beta: f64| match c {
             Contact::Drive => beta,
             Contact::Separated => 0.0,
@@ -133,7 +133,7 @@ impl<const N: usize> Lti<N> {
         // the dynamic block from the model, then the forcing (and oscillator) columns
         let mut m = Mat::<N>::zeros();
         m.fixed_view_mut::<6, 6>(0, 0)
-            .copy_from(&model.dynamic_matrix(levels, contact));
+            .copy_from(&model.dynamic_matrix(&levels, &contact));
         for i in 0..3 {
             let mut f = model.p[i];
             for j in 0..3 {

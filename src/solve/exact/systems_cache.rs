@@ -10,15 +10,15 @@
 use std::sync::{Arc, Mutex};
 
 use super::system::{Lti, PLAIN};
-use crate::model::Model;
+use crate::model::{DofMatrix, DofVector, Model};
 use crate::stage::PerStage;
 
 /// What [`Lti::new`] reads of the model without transmission error.
 #[derive(Debug, Clone, PartialEq)]
 struct Key {
-    k: [[f64; 3]; 3],
-    c: [[f64; 3]; 3],
-    p: [f64; 3],
+    k: DofMatrix,
+    c: DofMatrix,
+    p: DofVector,
     beta: PerStage<f64>,
     kappa: PerStage<Vec<f64>>,
 }

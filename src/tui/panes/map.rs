@@ -117,7 +117,7 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) -> Option<Rec
     };
     let cursor = (
         col_of(op.omega),
-        ((1.0 - op.phase / range) * heat.height as f64)
+        ((1.0 - op.phase() / range) * heat.height as f64)
             .floor()
             .min((heat.height - 1) as f64) as u16,
     );

@@ -86,8 +86,8 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) {
     let ph = s.study.model.phasing;
     let op = s.study.op;
     // a positive phi advances stage II: its wave runs phi / (z3/z2) stage-I cycles ahead
-    let shift = op.phase / ph.mesh_ratio();
-    let (phi, ahead) = title_words(op.phase, ph.phase_range(), shift);
+    let shift = op.phase() / ph.mesh_ratio();
+    let (phi, ahead) = title_words(op.phase(), ph.phase_range(), shift);
     // where the title cannot hold the shift, the legend line does; the compact layout's tab
     // already says Phasing, so there the name goes first
     let width = title_width(area);

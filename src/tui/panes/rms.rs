@@ -113,7 +113,7 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) -> Option<Rec
             )
         })
         .collect();
-    let cursor = vec![(s.study.op.phase, -0.05), (s.study.op.phase, 1.05)];
+    let cursor = vec![(s.study.op.phase(), -0.05), (s.study.op.phase(), 1.05)];
     let optimal: Vec<(f64, f64)> = sw
         .result
         .as_ref()

@@ -41,7 +41,7 @@ fn method_name(s: &State) -> String {
 pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) {
     let th = &s.view.theme;
     let method = method_name(s);
-    let phase = s.study.op.phase;
+    let phase = s.study.op.phase();
     let title = fit_title(
         vec![
             (vec![Span::raw("Mesh stiffness ")], 2),
