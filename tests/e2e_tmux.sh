@@ -4,7 +4,8 @@
 # (q, SIGHUP: 129) while a slow Omega computes, which must take under a second; then Esc after
 # an edit (never quits) and q asking before an edited gear set is lost, at 80x24. Checks what
 # is on the screen and that the terminal was restored (raw mode off, alternate screen left,
-# mouse off). Run 7 opens a design search's ranked sets (key d) at 120x40 and 80x24.
+# mouse off). Run 7 opens a design search's ranked sets (key d) at 120x40 and 80x24; run 8
+# drives the lesson plan's keys (docs/teaching.md).
 # Usage: tests/e2e_tmux.sh PATH/TO/gearphase   (tests/e2e_tmux.rs runs it)
 set -euo pipefail
 
@@ -261,6 +262,33 @@ for size in 120x40 80x24; do
     check_restored 0
 done
 echo "run 7 (design view at 120x40 and 80x24: list, open at best phase, back): ok"
+
+# ---- run 8 (120x40, then 80x24): the lesson plan's keys (docs/teaching.md): the gears (g)
+# follow phi, the harmonics (f) list the meeting harmonics, the linear model (n) is said on the
+# status bar and n again goes back
+for size in 120x40 80x24; do
+    COLS=${size%x*}
+    ROWS=${size#*x}
+    start --preset ratio1
+    keys g
+    wait_for "gear 3 turned 0.000° = 0.0000 teeth"
+    keys Down Down Down Down
+    wait_for "phase phi"
+    keys Enter 0 . 2 5 Enter
+    wait_for "gear 3 turned 7.500° = 0.2500 teeth"
+    wait_for "against gear 2 · same every 15.000°"
+    keys f
+    wait_for "meet at order 1: I h1 - II h2"
+    wait_for "shaft RMS"
+    keys n
+    wait_for "LINEAR"
+    keys n
+    wait_for "backlash model (the paper's)"
+    wait_gone "LINEAR"
+    keys q
+    check_restored 0
+done
+echo "run 8 (lesson keys at 120x40 and 80x24: g, phi, f, n): ok"
 
 echo "----- screen at quit (run 1) -----"
 cat "$WORK/screen.txt"

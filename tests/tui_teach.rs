@@ -351,7 +351,7 @@ fn harmonics_view_shows_each_stage_the_meeting_and_the_resultant() {
             // the numbers from the library's own analysis of the model's staircases
             let m = &a.s.study.model;
             let ex = ShaftExcitation::new([&m.stairs[0], &m.stairs[1]], 24, 12);
-            let phi = a.s.study.op.phase;
+            let phi = a.s.study.op.phase();
             let first = phasor_text(ex.harmonics(0, 1, phi)[0].phasor);
             assert!(screen.contains(&first), "{w}x{h} {first}:\n{screen}");
             assert_eq!(ex.meetings(1), vec![(1, 2)], "ratio1: I h1 meets II h2");
@@ -497,8 +497,12 @@ fn ab_comparison_gives_b_against_a_as_two_simulate_runs_do() {
         a.s.view.theme = Theme::new(mode);
         for (w, h) in LESSON_SIZES {
             let screen = a.screen(w, h);
-            let status = format!("B vs A {}", want.join(" "));
-            assert!(screen.contains(&status), "{w}x{h} {status}:\n{screen}");
+            // the long form, or the short one where the status line is narrow
+            let [long, short] = ["B vs A", "B/A"].map(|w| format!("{w} {}", want.join(" ")));
+            assert!(
+                screen.contains(&long) || screen.contains(&short),
+                "{w}x{h} {long}:\n{screen}"
+            );
         }
     }
     a.press(KeyCode::Char('a'));

@@ -1,6 +1,7 @@
 #!/bin/sh
 # Regenerate every computed figure and table kept in docs/ from the release binary:
-# docs/figures/ (the branches of docs/branches.md) and docs/paper-compare/ (the paper's study).
+# docs/figures/ (the branches of docs/branches.md, the lesson of docs/teaching.md) and
+# docs/paper-compare/ (the paper's study).
 # Run from the repository root: sh docs/figures/make.sh
 # tests/docs_figures.rs recomputes a slice of docs/paper-compare/ and fails when it is stale.
 set -eu
@@ -26,6 +27,11 @@ $bin branch $own --phase 0 --omega 0.05:2.5 --no-switch --sweep-points 120 \
 # shellcheck disable=SC2086
 $bin branch $own --phase 0 --omega 0.09:0.18 --no-switch --sweep-points 91 \
     --plot "$dir/branch_19-48-17-53.png" >/dev/null
+
+# docs/teaching.md: RMS over phase with backlash and linear beside the shaft torque's
+for set in ratio1 ratio2; do
+    cargo run --release --quiet --example teaching_figures -- "$set" 0.8 "$dir/teaching_$set.png"
+done
 
 # the paper's study on the default grid; only the files listed in docs/paper-compare/README.md
 # are kept (the full maps and the SVGs are large and are rewritten by the same command)

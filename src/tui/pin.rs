@@ -30,7 +30,9 @@ impl Pinned {
     pub fn label(&self) -> String {
         format!(
             "A: Omega {:.3} phi {:.4} {}",
-            self.op.omega, self.op.phase, self.contact
+            self.op.omega,
+            self.op.phase(),
+            self.contact
         )
     }
 

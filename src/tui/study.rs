@@ -108,7 +108,8 @@ pub struct Study {
     /// The last model built and what is known of it before any simulation.
     pub model: Arc<Model>,
     pub theory: Arc<Theory>,
-    pub excitation: Arc<Excitation>,
+    /// The harmonic picture of the first shaft (none for a single pair).
+    pub excitation: Option<Arc<Excitation>>,
     /// Current operating point, phase in its canonical range.
     pub op: OperatingPoint,
     /// The meshes' stiffness schedule of `model` at the current phase (the phasing diagram).

@@ -13,7 +13,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::Paragraph;
 use ratatui::widgets::canvas::{Canvas, Circle, Line as Segment};
 
-use super::{inner, pane_block, title_width};
+use super::{inner, note, pane_block, title_width};
 use crate::design::{Assembly, assembly};
 use crate::tui::state::State;
 use crate::tui::text::fit_title;
@@ -29,7 +29,7 @@ pub fn tooth_angles(teeth: u32, turn_deg: f64) -> Vec<f64> {
 /// The two gears' tooth angles at the current phase: gear 2 at rest, gear 3 turned.
 pub fn drawn_angles(s: &State) -> (Vec<f64>, Vec<f64>, Assembly) {
     let ph = s.study.model.phasing;
-    let a = assembly(&ph, s.study.op.phase);
+    let a = assembly(&ph, s.study.op.phase());
     (
         tooth_angles(ph.z2, 0.0),
         tooth_angles(ph.z3, a.gear3_degrees),
@@ -55,7 +55,7 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) {
     let title = fit_title(
         vec![
             (vec![Span::raw("Gears 2 and 3 ")], 1),
-            (vec![Span::raw(format!("phi {:.4}", s.study.op.phase))], 0),
+            (vec![Span::raw(format!("phi {:.4}", s.study.op.phase()))], 0),
             (
                 vec![Span::styled(
                     format!(" · z2 {} z3 {}", ph.z2, ph.z3),
@@ -68,6 +68,10 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) {
     );
     f.render_widget(pane_block(title, focused, &th), area);
     let body = inner(area);
+    if s.stages() < 2 {
+        f.render_widget(note("a single pair has no intermediate shaft", &th), body);
+        return;
+    }
     if body.height < 5 || body.width < 24 {
         return;
     }

@@ -14,7 +14,7 @@ use ratatui::widgets::canvas::{Canvas, Circle, Line as Segment};
 use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Paragraph};
 use rustfft::num_complex::Complex64;
 
-use super::{fmt_axis, inner, pane_block, title_width};
+use super::{fmt_axis, inner, note, pane_block, scale_labels, title_width};
 use crate::Model;
 use crate::stage::Stage;
 use crate::stiffness::harmonics::{Optimum, ShaftExcitation};
@@ -38,18 +38,22 @@ pub struct Excitation {
 }
 
 impl Excitation {
-    pub fn new(model: &Model) -> Self {
+    /// The first shaft's (stages I and II); none for a single pair.
+    pub fn new(model: &Model) -> Option<Self> {
+        if model.teeth.len() < 2 {
+            return None;
+        }
         let shaft = ShaftExcitation::new(
             [&model.stairs[0], &model.stairs[1]],
             model.teeth[Stage::I].driven,
             model.teeth[Stage::II].driver,
         );
         let (curve, optima) = shaft.curve(model.phasing.phase_range(), CURVE_POINTS);
-        Excitation {
+        Some(Excitation {
             shaft,
             curve,
             optima,
-        }
+        })
     }
 }
 
@@ -62,7 +66,7 @@ pub fn phasor_text(c: Complex64) -> String {
 /// resultant, the shaft torque's RMS now and at its optimum.
 pub fn text_lines(s: &State, ex: &Excitation) -> Vec<Line<'static>> {
     let th = &s.view.theme;
-    let phi = s.study.op.phase;
+    let phi = s.study.op.phase();
     let mut lines = Vec::new();
     for (j, name) in ["I ", "II"].into_iter().enumerate() {
         let mut spans = vec![Span::styled(format!("{name} "), th.stage(j))];
@@ -106,14 +110,17 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) {
     let title = fit_title(
         vec![
             (vec![Span::raw("Harmonics ")], 1),
-            (vec![Span::raw(format!("phi {:.4}", s.study.op.phase))], 0),
+            (vec![Span::raw(format!("phi {:.4}", s.study.op.phase()))], 0),
             (vec![Span::styled(" · linear picture", th.dim())], 2),
         ],
         title_width(area),
     );
     f.render_widget(pane_block(title, focused, &th), area);
     let body = inner(area);
-    let ex = &s.study.excitation;
+    let Some(ex) = s.study.excitation.as_deref() else {
+        f.render_widget(note("a single pair has no shaft to cancel on", &th), body);
+        return;
+    };
     if body.height < 6 || body.width < 30 {
         return;
     }
@@ -134,7 +141,7 @@ fn render_phasors(f: &mut Frame, area: Rect, s: &State, ex: &Excitation) {
     let Some(&(h, m)) = ex.shaft.meetings(1).first() else {
         return;
     };
-    let phi = s.study.op.phase;
+    let phi = s.study.op.phase();
     let a = ex.shaft.harmonics(0, h, phi)[h as usize - 1].phasor * 2.0;
     let b = ex.shaft.harmonics(1, m, phi)[m as usize - 1].phasor * 2.0;
     let r = a - b;
@@ -208,7 +215,7 @@ fn render_curves(f: &mut Frame, area: Rect, s: &State, ex: &Excitation) {
         }
         None => (Vec::new(), Vec::new()),
     };
-    let cursor = vec![(s.study.op.phase, -0.05), (s.study.op.phase, 1.05)];
+    let cursor = vec![(s.study.op.phase(), -0.05), (s.study.op.phase(), 1.05)];
     let datasets = vec![
         Dataset::default()
             .marker(Marker::Braille)
@@ -248,10 +255,11 @@ fn render_curves(f: &mut Frame, area: Rect, s: &State, ex: &Excitation) {
         .style(th.dim())
         .bounds([0.0, range])
         .labels(["0".to_string(), format!("phi {}", fmt_axis(range))]);
+    // numbered in the shaft torque's RMS (of the static torque)
     let y_axis = Axis::default()
         .style(th.dim())
         .bounds([-0.05, 1.05])
-        .labels([" min", " max"]);
+        .labels(scale_labels(rlo, rhi));
     f.render_widget(
         Chart::new(datasets)
             .x_axis(x_axis)

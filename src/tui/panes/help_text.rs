@@ -215,8 +215,8 @@ pub fn rms() -> Text {
             "bottom, its maximum at the top (at least {:.0} % of its mean apart), so a",
             100.0 * SWEEP_TOLERANCE
         ),
-        "change of 1 % shows; the lines below give the values. The vertical line".into(),
-        "is your phi.".into(),
+        "change of 1 % shows; the y axis gives the followed quantity's (v) RMS.".into(),
+        "The vertical line is your phi; a point pinned as A (key a) is dotted.".into(),
         "The optimal-phase rule (docs/model.md section 7): a minimum of the".into(),
         "circular curve is an optimal phase when it lies deeper than the".into(),
         "tolerance, 1 % of the mean RMS over phi, below the maxima on both sides;".into(),

@@ -92,6 +92,27 @@ pub fn fmt_axis(v: f64) -> String {
 }
 
 /// Smallest and largest finite value, `None` when there is none.
+/// The y labels of a curve drawn on its own scale (`[lo, hi]` mapped to `[0, 1]` inside the
+/// bounds `[-0.05, 1.05]`): the values at the bottom, middle and top, with digits enough to
+/// tell them apart, right-aligned with a leading space.
+pub fn scale_labels(lo: f64, hi: f64) -> [String; 3] {
+    let d = (hi - lo).max(1e-300);
+    let at = |t: f64| lo + t * d;
+    let mag = at(1.05).abs().max(at(-0.05).abs()).max(1e-300);
+    // decimals: two significant digits of the span, at most 5
+    let decimals = ((-(0.55 * d).log10()).ceil() + 1.0).clamp(0.0, 5.0) as usize;
+    let text = |v: f64| {
+        if !(1e-3..1e5).contains(&mag) {
+            format!("{v:.2e}")
+        } else {
+            format!("{v:.decimals$}")
+        }
+    };
+    let labels = [at(-0.05), at(0.5), at(1.05)].map(text);
+    let w = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0);
+    labels.map(|l| format!(" {l:>w$}"))
+}
+
 pub fn finite_bounds(values: impl Iterator<Item = f64>) -> Option<[f64; 2]> {
     values.filter(|v| v.is_finite()).fold(None, |b, v| {
         Some(b.map_or([v, v], |[lo, hi]: [f64; 2]| [lo.min(v), hi.max(v)]))

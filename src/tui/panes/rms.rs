@@ -13,7 +13,9 @@ use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Paragraph, Wrap};
 use crate::measure::PhaseWorth;
 use crate::units::Units;
 
-use super::{fmt_axis, inner, note, pane_block, stage_legend, title_width, waiting_note};
+use super::{
+    fmt_axis, inner, note, pane_block, scale_labels, stage_legend, title_width, waiting_note,
+};
 use crate::tui::stage::{STAGES, SweepCurve, sweep_curves};
 use crate::tui::state::State;
 use crate::tui::text::fit_title;
@@ -21,9 +23,6 @@ use crate::tui::theme::Theme;
 
 /// Points, stage and kind of one plotted curve.
 type Curve = (Vec<(f64, f64)>, usize, GraphType);
-
-/// Width reserved left of the plot for the y labels (`" max"` and the axis).
-const Y_LABEL_WIDTH: u16 = 5;
 
 /// Draw the pane; returns the plot's area (phi across) when a curve is drawn.
 pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) -> Option<Rect> {
@@ -198,10 +197,14 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) -> Option<Rec
         .style(th.dim())
         .bounds([0.0, range])
         .labels(["0".to_string(), format!("phi  {}", fmt_axis(range))]);
+    // numbered in the followed quantity's RMS (v); the other curve has its own scale
+    let [lo, hi] = scales[s.view.quantity.min(STAGES - 1)];
+    let labels = scale_labels(lo, hi);
+    let label_width = labels[0].chars().count() as u16;
     let y_axis = Axis::default()
         .style(th.dim())
         .bounds([-0.05, 1.05])
-        .labels([" min", " max"]);
+        .labels(labels);
     f.render_widget(
         Chart::new(datasets)
             .x_axis(x_axis)
@@ -228,9 +231,9 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) -> Option<Rec
     };
     f.render_widget(Paragraph::new(lines), list);
     Some(Rect {
-        x: plot.x + Y_LABEL_WIDTH,
+        x: plot.x + label_width + 1,
         y: plot.y,
-        width: plot.width.saturating_sub(Y_LABEL_WIDTH),
+        width: plot.width.saturating_sub(label_width + 1),
         height: plot.height.saturating_sub(2),
     })
 }

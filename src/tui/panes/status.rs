@@ -21,6 +21,8 @@ use crate::units::Units;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 enum Part {
     Verdict,
+    /// The model shown (linear) and B against a pinned A: never left out.
+    Compare,
     Impact,
     Worth,
     Rms,
@@ -45,7 +47,7 @@ enum Step {
 /// before the orbit and the RMS after it; the steady-state verdict keeps its long words (a
 /// record that has not settled says how long it needs) until the orbit and everything less
 /// important is out, and is never left out itself.
-const FIT: [Step; 17] = {
+const FIT: [Step; 18] = {
     use Part::*;
     use Step::{Out, Short};
     [
@@ -60,6 +62,7 @@ const FIT: [Step; 17] = {
         Out(Map),
         Out(Sweep),
         Out(Sim),
+        Short(Compare),
         Short(Rms),
         Out(Orbit),
         Short(Verdict),
@@ -155,6 +158,7 @@ pub fn render(f: &mut Frame, area: Rect, s: &State) {
     pieces.extend(live_pieces(s));
     pieces.extend(point_pieces(s));
     pieces.extend(worth_piece(s));
+    pieces.extend(compare_piece(s));
     if s.study.building.is_none() {
         let (full, short) = s.results.branch.response.text();
         pieces.push(Piece::new(
@@ -217,24 +221,36 @@ fn sweep_piece(s: &State) -> Piece<'static> {
         0,
         Span::styled(format!(" · steady {}", s.study.settings.steady), th.dim()),
     );
-    if let Some(a) = &s.pinned {
-        let words = match &s.results.point {
-            crate::tui::results::PointView::Settled(b) => {
-                format!(" · B vs A {}", a.against_text(b))
-            }
-            _ => " · A pinned".to_string(),
-        };
-        let ab = Span::styled(words, th.marker());
-        sweep.full.insert(0, ab.clone());
-        sweep.short.insert(0, ab);
-    }
-    if !s.study.model.params.contact.is_backlash() {
-        // which model every pane shows (key n)
-        let linear = Span::styled(" · LINEAR model", th.marker());
-        sweep.full.insert(0, linear.clone());
-        sweep.short.insert(0, linear);
-    }
     sweep
+}
+
+/// Which model the panes show when it is not the paper's (`n`) and B against the point pinned
+/// as A (`a`): `LINEAR model · B vs A u1' -12.3 % u3' +4.1 %`.
+fn compare_piece(s: &State) -> Option<Piece<'static>> {
+    let th = &s.view.theme;
+    let linear = !s.study.model.params.contact.is_backlash();
+    let ab = s.pinned.as_ref().map(|a| match &s.results.point {
+        PointView::Settled(b) => a.against_text(b),
+        _ => "settling...".to_string(),
+    });
+    if !linear && ab.is_none() {
+        return None;
+    }
+    let text = |model: &str, vs: &str| {
+        let mut t = String::new();
+        if linear {
+            t += &format!(" · {model}");
+        }
+        if let Some(ab) = &ab {
+            t += &format!(" · {vs} {ab}");
+        }
+        vec![Span::styled(t, th.marker())]
+    };
+    Some(Piece::new(
+        text("LINEAR model", "B vs A"),
+        text("LINEAR", "B/A"),
+        Part::Compare,
+    ))
 }
 
 fn map_piece(s: &State) -> Piece<'static> {

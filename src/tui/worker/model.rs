@@ -29,7 +29,7 @@ pub struct Built {
     pub model: Arc<Model>,
     pub theory: Arc<Theory>,
     /// The stiffness waves' harmonics and their shaft resultant (the harmonics view).
-    pub excitation: Arc<Excitation>,
+    pub excitation: Option<Arc<Excitation>>,
 }
 
 impl Built {
@@ -37,11 +37,11 @@ impl Built {
     pub fn new(params: &GearTrainParams) -> crate::Result<Self> {
         let model = Model::new(params)?;
         let theory = Theory::new(&model);
-        let excitation = Excitation::new(&model);
+        let excitation = Excitation::new(&model).map(Arc::new);
         Ok(Built {
             model: Arc::new(model),
             theory: Arc::new(theory),
-            excitation: Arc::new(excitation),
+            excitation,
         })
     }
 
