@@ -2,7 +2,7 @@
 # Regenerate every computed figure and table kept in docs/ from the release binary:
 # docs/figures/ (the branches of docs/branches.md) and docs/paper-compare/ (the paper's study).
 # Run from the repository root: sh docs/figures/make.sh
-# tests/docs_figures.rs recomputes a slice of docs/paper-compare/ and fails when it is stale.
+# tests/cli/docs_figures.rs recomputes a slice of docs/paper-compare/ and fails when it is stale.
 set -eu
 cargo build --release --quiet
 bin=target/release/gearphase

@@ -57,7 +57,7 @@ pub(super) fn shoot(
 /// keep a stable orbit that marching reaches, and otherwise march on to `march`'s result,
 /// the transient lengthened while the record has not settled ([`settled`]).
 /// Continuing the one simulation is `march`'s trajectory to the bit: the engine's runs stop at
-/// whole system periods, where its pieces end anyway (tests/steady.rs checks it).
+/// whole system periods, where its pieces end anyway (tests/cli/steady.rs checks it).
 pub(super) fn auto(
     batch: &Batch,
     op: OperatingPoint,

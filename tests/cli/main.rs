@@ -1,0 +1,29 @@
+//! The `gearphase` binary as a user runs it: every command's output, refusals, interrupts
+//! and resuming (the `cli` feature).
+
+#[path = "../support/cli.rs"]
+mod cli_support;
+#[path = "../support/design.rs"]
+mod design_support;
+#[path = "../support/edges.rs"]
+mod edges_support;
+
+mod bench_cli;
+mod branch;
+mod cli;
+mod coexisting;
+mod compare_tvms;
+mod design_cli;
+mod docs_figures;
+mod edges_input;
+mod edges_output;
+mod orbit;
+mod reproduce;
+mod settle;
+mod steady;
+mod stiffness;
+mod sweep_cli;
+mod tvms;
+mod units;
+mod verdict;
+mod worth;
