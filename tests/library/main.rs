@@ -13,6 +13,7 @@ mod exact_no_alloc;
 mod geometry;
 mod long_runs;
 mod measure;
+mod nstage;
 mod oracle;
 mod phasing;
 mod readme;
