@@ -3,7 +3,7 @@
 # docs/figures/ (the branches of docs/branches.md, the lesson of docs/teaching.md) and
 # docs/paper-compare/ (the paper's study).
 # Run from the repository root: sh docs/figures/make.sh
-# tests/docs_figures.rs recomputes a slice of docs/paper-compare/ and fails when it is stale.
+# tests/cli/docs_figures.rs recomputes a slice of docs/paper-compare/ and fails when it is stale.
 set -eu
 cargo build --release --quiet
 bin=target/release/gearphase
