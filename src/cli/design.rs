@@ -325,7 +325,7 @@ fn run_with_progress(
         Some(p) => Some(start_journal(p, search, shard, &resumed)?),
         None => None,
     };
-    let cancel = interrupt_flag()?;
+    let cancel = interrupt_flag();
     let bar = set_bar((todo.len() + resumed.len()) as u64, resumed.len() as u64);
     let started = Instant::now();
     let cpu0 = process_cpu_seconds();
@@ -449,7 +449,7 @@ fn estimate(search: &Search, enumeration: &Enumeration, todo: &[usize]) -> anyho
     };
     for &i in todo {
         // a set the model refuses fails at once and costs nothing
-        let Ok(model) = search.model(enumeration.candidates[i].teeth) else {
+        let Ok(model) = search.model(&enumeration.candidates[i].teeth) else {
             continue;
         };
         let b = Budget::of_points(
@@ -515,7 +515,7 @@ fn write_figures(dir: &Path, search: &Search, outcomes: &[SetOutcome]) -> anyhow
     for o in ranked.into_iter().take(search.spec.top) {
         let e = o.evaluation().expect("ranked sets are evaluated");
         let fig = gearphase::design::band_figure(search, o, e);
-        gearphase::plot::save(&dir.join(output::figure_stem(o.teeth)), &fig)?;
+        gearphase::plot::save(&dir.join(output::figure_stem(&o.teeth)), &fig)?;
     }
     Ok(true)
 }

@@ -11,6 +11,10 @@ use super::exact::Exact;
 use crate::error::{Error, Result};
 use crate::gear::{Gear, MeshGeometry};
 use crate::params::{ContactRatioMode, GearTrainParams};
+use crate::stage::{Pair, PerStage, Stage};
+
+/// Stages of the sets the enumeration walks (the search is two-stage for now).
+pub const STAGES: usize = 2;
 
 /// Most `(z1, z2, z3)` triples the enumeration walks (a teeth range about 460 wide).
 pub const MAX_TRIPLES: u64 = 100_000_000;
@@ -35,21 +39,31 @@ pub struct SearchSpace {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Refusal {
     StageRatio,
-    CentreDistance(usize),
-    Interference(usize),
-    ContactRatio(usize),
+    CentreDistance(Stage),
+    Interference(Stage),
+    ContactRatio(Stage),
 }
 
-/// Refused sets by reason; the per-stage counts are indexed by stage (0 = stage I).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+/// Refused sets by reason, the geometric ones per stage.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Refusals {
     pub stage_ratio: usize,
-    pub centre_distance: [usize; 2],
-    pub interference: [usize; 2],
-    pub contact_ratio: [usize; 2],
+    pub centre_distance: PerStage<usize>,
+    pub interference: PerStage<usize>,
+    pub contact_ratio: PerStage<usize>,
 }
 
 impl Refusals {
+    /// None refused yet, in a train of `stages`.
+    pub fn none(stages: usize) -> Self {
+        Refusals {
+            stage_ratio: 0,
+            centre_distance: PerStage::splat(stages, 0),
+            interference: PerStage::splat(stages, 0),
+            contact_ratio: PerStage::splat(stages, 0),
+        }
+    }
+
     fn count(&mut self, r: Refusal) {
         match r {
             Refusal::StageRatio => self.stage_ratio += 1,
@@ -68,17 +82,18 @@ impl Refusals {
 }
 
 /// A tooth set that passes every check.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Candidate {
-    pub teeth: [u32; 4],
+    #[serde(with = "crate::stage::gear_order")]
+    pub teeth: PerStage<Pair<u32>>,
     /// `z2 z4 / (z1 z3)` in lowest terms.
     pub ratio: Exact,
     /// Per stage: centre distance \[mm\] and the contact ratio the model uses.
-    pub centre_distance_mm: [f64; 2],
-    pub contact_ratio: [f64; 2],
+    pub centre_distance_mm: PerStage<f64>,
+    pub contact_ratio: PerStage<f64>,
 }
 
-/// The sets of a search, in lexicographic order of `[z1, z2, z3, z4]`.
+/// The sets of a search, in lexicographic order of the teeth in gear order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Enumeration {
     /// Sets whose ratio is within the tolerance, refused or not.
@@ -208,7 +223,7 @@ pub fn enumerate(space: &SearchSpace, params: &GearTrainParams) -> Result<Enumer
     let pair = |za: u32, zb: u32| pairs[(za - lo) as usize * width + (zb - lo) as usize];
     let mut out = Enumeration {
         within_ratio: 0,
-        refused: Refusals::default(),
+        refused: Refusals::none(STAGES),
         candidates: Vec::new(),
     };
     for z1 in lo..=hi {
@@ -219,15 +234,15 @@ pub fn enumerate(space: &SearchSpace, params: &GearTrainParams) -> Result<Enumer
                 };
                 for z4 in a..=b {
                     out.within_ratio += 1;
-                    let teeth = [z1, z2, z3, z4];
-                    let stages = [pair(z1, z2), pair(z3, z4)];
-                    match check(space, teeth, &stages) {
+                    let teeth = PerStage::from([Pair::new(z1, z2), Pair::new(z3, z4)]);
+                    let stages = teeth.map(|p| pair(p.driver, p.driven));
+                    match check(space, &teeth, &stages) {
                         Some(r) => out.refused.count(r),
                         None => out.candidates.push(Candidate {
-                            teeth,
-                            ratio: Exact::new(z2 as u64 * z4 as u64, z1 as u64 * z3 as u64),
+                            ratio: total_ratio(&teeth),
                             centre_distance_mm: stages.map(|s| s.centre_distance_mm),
                             contact_ratio: stages.map(|s| s.contact_ratio),
+                            teeth,
                         }),
                     }
                     if out.within_ratio > MAX_SETS {
@@ -262,21 +277,37 @@ pub fn enumerate(space: &SearchSpace, params: &GearTrainParams) -> Result<Enumer
     Ok(out)
 }
 
-/// The first check `teeth` fails, if any.
-fn check(space: &SearchSpace, teeth: [u32; 4], stages: &[PairCheck; 2]) -> Option<Refusal> {
-    if !space.stage_ratio_ok(teeth[0], teeth[1]) {
+/// A set's teeth in gear order as messages name it: `[17, 32, 17, 36]`.
+pub(super) fn gear_list(teeth: &PerStage<Pair<u32>>) -> String {
+    format!("{:?}", teeth.gears().collect::<Vec<_>>())
+}
+
+/// The total ratio, driven teeth over driver teeth: `z2 z4 / (z1 z3)` for two stages.
+fn total_ratio(teeth: &PerStage<Pair<u32>>) -> Exact {
+    let product = |f: fn(&Pair<u32>) -> u32| teeth.iter().map(|p| f(p) as u64).product();
+    Exact::new(product(|p| p.driven), product(|p| p.driver))
+}
+
+/// The first check `teeth` fails, if any (`stages` their pairs' geometry).
+fn check(
+    space: &SearchSpace,
+    teeth: &PerStage<Pair<u32>>,
+    stages: &PerStage<PairCheck>,
+) -> Option<Refusal> {
+    let first = teeth[Stage::I];
+    if !space.stage_ratio_ok(first.driver, first.driven) {
         return Some(Refusal::StageRatio);
     }
+    let failing =
+        |f: &dyn Fn(&PairCheck) -> bool| stages.enumerate().find(|(_, c)| f(c)).map(|(s, _)| s);
     if let Some(limit) = space.max_centre_distance_mm
-        && let Some(j) = (0..2).find(|&j| stages[j].centre_distance_mm > limit)
+        && let Some(s) = failing(&|c| c.centre_distance_mm > limit)
     {
-        return Some(Refusal::CentreDistance(j));
+        return Some(Refusal::CentreDistance(s));
     }
-    if let Some(j) = (0..2).find(|&j| stages[j].interferes) {
-        return Some(Refusal::Interference(j));
+    if let Some(s) = failing(&|c| c.interferes) {
+        return Some(Refusal::Interference(s));
     }
     // the model's rule (Model::new): a contact ratio that is not above one cannot mesh
-    (0..2)
-        .find(|&j| stages[j].contact_ratio.is_nan() || stages[j].contact_ratio <= 1.0)
-        .map(Refusal::ContactRatio)
+    failing(&|c| c.contact_ratio.is_nan() || c.contact_ratio <= 1.0).map(Refusal::ContactRatio)
 }

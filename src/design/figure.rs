@@ -2,7 +2,7 @@
 //! phase, and the worst response the spread starts reached there, in m/s (feature `plot`).
 
 use super::evaluate::{BandPoint, Coexisting, SetEvaluation};
-use super::output::response;
+use super::output::{response, teeth_text};
 use super::search::SetOutcome;
 use super::spec::{BandUnit, Search};
 use crate::plot::{LinePlot, Series, SeriesStyle};
@@ -18,7 +18,7 @@ fn figure_axis(search: &Search, e: &SetEvaluation) -> (&'static str, Vec<f64>) {
 
 /// The figure of an evaluated `outcome`.
 pub fn band_figure(search: &Search, outcome: &SetOutcome, e: &SetEvaluation) -> LinePlot {
-    let units = search.units(outcome.teeth[0], e.wn);
+    let units = search.units(&outcome.teeth, e.wn);
     let j = search.rules.stage.index();
     let (x_label, x) = figure_axis(search, e);
     let series = |name: &str, colour, style, f: &dyn Fn(&BandPoint) -> f64| Series {
@@ -47,14 +47,10 @@ pub fn band_figure(search: &Search, outcome: &SetOutcome, e: &SetEvaluation) -> 
             &|p| p.worse_at_best,
         ));
     }
-    let t = outcome.teeth;
     LinePlot {
         title: format!(
-            "z = {}/{}/{}/{}: RMS {} over the band",
-            t[0],
-            t[1],
-            t[2],
-            t[3],
+            "z = {}: RMS {} over the band",
+            teeth_text(&outcome.teeth),
             response(search)
         ),
         x_label: x_label.into(),

@@ -9,7 +9,7 @@ use std::collections::HashMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use super::enumerate::Candidate;
+use super::enumerate::{Candidate, gear_list};
 use super::search::SetOutcome;
 use super::shard::Shard;
 use super::spec::{DesignSpec, Search};
@@ -161,20 +161,24 @@ fn check_members(
 ) -> Result<()> {
     let mut seen: HashMap<usize, usize> = HashMap::new();
     for (line, o) in outcomes {
-        let known = candidates.get(o.index).map(|c| c.teeth);
-        if !shard.holds(o.index) || known != Some(o.teeth) {
+        let known = candidates.get(o.index).map(|c| &c.teeth);
+        if !shard.holds(o.index) || known != Some(&o.teeth) {
             return Err(bad(
                 path,
                 format!(
-                    "line {line}: set {} ({:?}) is not one of part {shard} of this search",
-                    o.index, o.teeth
+                    "line {line}: set {} ({}) is not one of part {shard} of this search",
+                    o.index,
+                    gear_list(&o.teeth)
                 ),
             ));
         }
         if let Some(first) = seen.insert(o.index, *line) {
             return Err(bad(
                 path,
-                format!("line {line}: set {:?} is already on line {first}", o.teeth),
+                format!(
+                    "line {line}: set {} is already on line {first}",
+                    gear_list(&o.teeth)
+                ),
             ));
         }
     }

@@ -2,6 +2,7 @@
 //! the best phase in m/s), ties in enumeration order; failed sets after them, screened ones left
 //! out.
 
+use super::enumerate::gear_list;
 use super::search::{SetOutcome, SetResult};
 use super::spec::Search;
 use crate::error::{Error, Result};
@@ -47,13 +48,13 @@ pub fn check_screening(search: &Search, outcomes: &[SetOutcome]) -> Result<()> {
     for o in outcomes {
         if let SetResult::Screened { lower_bound, .. } = o.result {
             let bound = search
-                .model(o.teeth)
-                .map(|m| search.units(o.teeth[0], m.wn).velocity_m_per_s(lower_bound));
+                .model(&o.teeth)
+                .map(|m| search.units(&o.teeth, m.wn).velocity_m_per_s(lower_bound));
             let ok = matches!((bound, threshold), (Ok(b), Some(t)) if b > t);
             if !ok {
                 return Err(Error::invalid(
                     "screened set",
-                    format!("{:?}", o.teeth),
+                    gear_list(&o.teeth),
                     "its lower bound does not exceed the top of the ranking: the results are \
                      not those of one screened search",
                 ));

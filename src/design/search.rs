@@ -9,13 +9,15 @@ use super::rank::kth_best;
 use super::spec::Search;
 use crate::error::{Error, Result};
 use crate::solve::Cancel;
+use crate::stage::{Pair, PerStage};
 
 /// What became of one set.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SetOutcome {
     /// Position in the enumeration.
     pub index: usize,
-    pub teeth: [u32; 4],
+    #[serde(with = "crate::stage::gear_order")]
+    pub teeth: PerStage<Pair<u32>>,
     pub result: SetResult,
 }
 
@@ -52,7 +54,7 @@ impl Search {
     pub fn ranked_value(&self, outcome: &SetOutcome) -> Option<f64> {
         let e = outcome.evaluation()?;
         Some(
-            self.units(outcome.teeth[0], e.wn)
+            self.units(&outcome.teeth, e.wn)
                 .velocity_m_per_s(e.objective()),
         )
     }
@@ -97,7 +99,7 @@ pub fn run_search(
     };
     if !search.spec.screen {
         for &index in todo {
-            let teeth = candidates[index].teeth;
+            let teeth = &candidates[index].teeth;
             let result = search
                 .model(teeth)
                 .and_then(|m| evaluate(&m, &search.band(&m), &search.rules, cancel))
@@ -108,12 +110,12 @@ pub fn run_search(
     }
     let mut firsts = Vec::new();
     for &index in todo {
-        let teeth = candidates[index].teeth;
+        let teeth = &candidates[index].teeth;
         let first = search.model(teeth).and_then(|m| {
             let omegas = search.band(&m);
             let row = FirstRow::of(&m, &omegas, &search.rules, cancel)?;
             let bound = row.lower_bound(&search.rules, omegas.len());
-            Ok((search.units(teeth[0], m.wn).velocity_m_per_s(bound), row))
+            Ok((search.units(teeth, m.wn).velocity_m_per_s(bound), row))
         });
         match first {
             Ok((bound, row)) => firsts.push((bound, index, row)),
@@ -122,7 +124,7 @@ pub fn run_search(
     }
     firsts.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     for (_, index, row) in firsts {
-        let teeth = candidates[index].teeth;
+        let teeth = &candidates[index].teeth;
         let threshold = kth_best(&run.ranked, search.spec.top).unwrap_or(f64::INFINITY);
         let result = screened(search, teeth, threshold, row, cancel);
         run.finish(index, teeth, result)?;
@@ -142,7 +144,12 @@ struct Run<'a> {
 impl Run<'_> {
     /// Record a set's result (an error other than a cancellation is the set's failure); stop
     /// once cancelled.
-    fn finish(&mut self, index: usize, teeth: [u32; 4], result: Result<SetResult>) -> Result<()> {
+    fn finish(
+        &mut self,
+        index: usize,
+        teeth: &PerStage<Pair<u32>>,
+        result: Result<SetResult>,
+    ) -> Result<()> {
         let result = match result {
             Err(Error::Cancelled) => return Err(Error::Cancelled),
             Err(e) => SetResult::Failed {
@@ -152,7 +159,7 @@ impl Run<'_> {
         };
         let outcome = SetOutcome {
             index,
-            teeth,
+            teeth: teeth.clone(),
             result,
         };
         if let Some(v) = self.search.ranked_value(&outcome) {
@@ -170,14 +177,14 @@ impl Run<'_> {
 /// One set screened against `threshold` [m/s], from its first band point.
 fn screened(
     search: &Search,
-    teeth: [u32; 4],
+    teeth: &PerStage<Pair<u32>>,
     threshold: f64,
     first: FirstRow,
     cancel: &Cancel,
 ) -> Result<SetResult> {
     let model = search.model(teeth)?;
     let omegas = search.band(&model);
-    let units = search.units(teeth[0], model.wn);
+    let units = search.units(teeth, model.wn);
     let ranked = |x: f64| units.velocity_m_per_s(x);
     let rules = &search.rules;
     Ok(

@@ -14,7 +14,7 @@ use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::params::GearTrainParams;
 use crate::solve::SolveSettings;
-use crate::stage::{PerStage, Stage};
+use crate::stage::{Pair, PerStage, Stage};
 use crate::sweep::Axis;
 use crate::units::{Speed, SpeedUnit, Units};
 
@@ -204,9 +204,9 @@ impl Search {
     }
 
     /// The gear set with `teeth`, built and checked.
-    pub fn model(&self, teeth: [u32; 4]) -> Result<Model> {
+    pub fn model(&self, teeth: &PerStage<Pair<u32>>) -> Result<Model> {
         let params = GearTrainParams {
-            teeth: PerStage::from_gears(teeth.to_vec()).expect("four gears are two stages"),
+            teeth: teeth.clone(),
             ..self.params.clone()
         };
         Model::new(&params)
@@ -237,11 +237,12 @@ impl Search {
         self.band.values(0.0)
     }
 
-    /// The physical scales of a set with input gear `z1` and reference frequency `wn`.
-    pub fn units(&self, z1: u32, wn: f64) -> Units {
+    /// The physical scales of a set with `teeth` (its input gear's) and reference frequency
+    /// `wn`.
+    pub fn units(&self, teeth: &PerStage<Pair<u32>>, wn: f64) -> Units {
         Units {
             wn,
-            z1,
+            z1: teeth[Stage::I].driver,
             b1: self.params.backlash_mm[0] * 1e-3,
         }
     }

@@ -97,10 +97,7 @@ pub fn select(s: &mut State, delta: i32) {
     }
 }
 
-/// The teeth `a/b/c/d`.
-pub fn teeth_text(t: [u32; 4]) -> String {
-    format!("{}/{}/{}/{}", t[0], t[1], t[2], t[3])
-}
+pub use crate::design::output::teeth_text;
 
 /// Open the selected set in the live study at its best phase: its teeth into the gear set (the
 /// model worker builds it; the phase is set when it arrives) or, with the same teeth, the phase
@@ -110,7 +107,7 @@ pub fn open_set(s: &mut State) -> Effects {
         s.view.refuse("no design set to open: the list is empty");
         return Effects::default();
     };
-    let name = teeth_text(row.teeth);
+    let name = teeth_text(&row.teeth);
     let Some(ranked) = row.ranked else {
         s.view
             .refuse(format!("set {name} has no best phase: {}", row.status));
@@ -132,8 +129,7 @@ pub fn open_set(s: &mut State) -> Effects {
         crate::numfmt::num(ranked.gear3_angle_deg),
     );
     let mut params = s.study.params.clone();
-    params.teeth = crate::stage::PerStage::from_gears(row.teeth.to_vec())
-        .expect("a design set has two stages");
+    params.teeth = row.teeth;
     if let Err(e) = params.validate() {
         s.view
             .refuse(format!("set {name}: {}", super::text::error_text(&e)));
@@ -183,16 +179,16 @@ mod tests {
         .unwrap()
     }
 
-    fn ranked(teeth: [u32; 4], rank: usize, phi: f64) -> DesignRow {
+    fn ranked(gears: [u32; 4], rank: usize, phi: f64) -> DesignRow {
         DesignRow {
             rank: Some(rank),
-            teeth,
+            teeth: teeth(gears),
             ratio: 4.0,
             gcd: 12,
             phase_range_cycles: 0.5,
             ranked: Some(RankedSet {
                 best_phase_cycles: phi,
-                gear3_angle_deg: 360.0 * phi / teeth[2] as f64,
+                gear3_angle_deg: 360.0 * phi / gears[2] as f64,
                 objective_m_per_s: 0.5,
                 objective_from_rest_m_per_s: 0.5,
                 objective_worst_m_per_s: 0.7,

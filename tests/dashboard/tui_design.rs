@@ -65,7 +65,7 @@ fn the_view_lists_the_file_best_first_at_both_sizes() {
     for (k, r) in rows.iter().enumerate() {
         let x = r.ranked.as_ref().unwrap();
         let mark = if k == 0 { ">" } else { " " };
-        let lead = format!("{mark}{:>5} {:<12}", k + 1, teeth_text(r.teeth));
+        let lead = format!("{mark}{:>5} {:<12}", k + 1, teeth_text(&r.teeth));
         // 80x24 holds the first 12 rows; the list scrolls to the selection (below)
         let screens = if k < 12 {
             vec![&wide, &narrow]
@@ -99,7 +99,7 @@ fn the_view_lists_the_file_best_first_at_both_sizes() {
     );
     a.press(KeyCode::Up);
     let last = a.screen(80, 24);
-    let lead = format!(">   13 {}", teeth_text(rows[12].teeth));
+    let lead = format!(">   13 {}", teeth_text(&rows[12].teeth));
     assert!(last.contains(&lead) && last.contains("(13/13)"), "{last}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -114,12 +114,11 @@ fn enter_opens_the_selected_set_at_its_best_phase_in_the_live_panes() {
     a.build_model();
     let want = &rows[1];
     let phi = want.ranked.as_ref().unwrap().best_phase_cycles;
-    let got: Vec<u32> = a.s.study.model.teeth.gears().copied().collect();
-    assert_eq!(got, want.teeth.to_vec());
+    assert_eq!(a.s.study.model.teeth, want.teeth);
     assert_eq!(a.s.study.op.phase, phi);
     let s = a.screen(120, 40);
     assert!(!s.contains("Design:"), "the live panes are back:\n{s}");
-    assert!(s.contains(&teeth_text(want.teeth)), "{s}");
+    assert!(s.contains(&teeth_text(&want.teeth)), "{s}");
     assert!(
         a.message().contains("(rank 2) at its best phase"),
         "{}",

@@ -4,7 +4,13 @@
 
 use gearphase::GearTrainParams;
 use gearphase::design::exact::Exact;
-use gearphase::design::{SearchSpace, enumerate};
+use gearphase::design::{Candidate, SearchSpace, enumerate};
+
+/// A candidate's teeth in gear order, `[z1, z2, z3, z4]`.
+fn gears(c: &Candidate) -> [u32; 4] {
+    let z: Vec<u32> = c.teeth.gears().copied().collect();
+    z.try_into().expect("two stages")
+}
 
 /// `|z2 z4 / (z1 z3) - R| <= tol R` for `R = p/q`, `tol = s/t`, in integers.
 fn within(z: [u32; 4], (p, q): (i128, i128), (s, t): (i128, i128)) -> bool {
@@ -68,13 +74,11 @@ fn ratio_4_teeth_17_to_40_has_118_sets_and_no_refusal() {
     let e = enumerate(&space(17, 40), &GearTrainParams::default()).unwrap();
     assert_eq!(e.within_ratio, 118);
     assert_eq!(e.refused.total(), 0);
-    let got: Vec<[u32; 4]> = e.candidates.iter().map(|c| c.teeth).collect();
+    let got: Vec<[u32; 4]> = e.candidates.iter().map(gears).collect();
     assert_eq!(got, want);
     for c in &e.candidates {
-        assert_eq!(
-            c.ratio.value(),
-            (c.teeth[1] * c.teeth[3]) as f64 / (c.teeth[0] * c.teeth[2]) as f64
-        );
+        let z = gears(c);
+        assert_eq!(c.ratio.value(), (z[1] * z[3]) as f64 / (z[0] * z[2]) as f64);
     }
 }
 
@@ -83,7 +87,7 @@ fn ratio_4_teeth_17_to_40_has_118_sets_and_no_refusal() {
 #[test]
 fn the_tolerance_includes_its_edges() {
     let e = enumerate(&space(20, 48), &GearTrainParams::default()).unwrap();
-    assert!(e.candidates.iter().any(|c| c.teeth == [20, 33, 20, 48]));
+    assert!(e.candidates.iter().any(|c| gears(c) == [20, 33, 20, 48]));
     let tight = SearchSpace {
         tolerance: Exact::new(0, 1),
         ..space(20, 48)
@@ -119,7 +123,7 @@ fn ratio_4_teeth_14_to_60_interference_counted_per_stage() {
     assert_eq!(e.refused.interference, [stage1, stage2]);
     assert_eq!(e.refused.contact_ratio, [0, 0]);
     assert_eq!(e.refused.total(), stage1 + stage2);
-    let got: Vec<[u32; 4]> = e.candidates.iter().map(|c| c.teeth).collect();
+    let got: Vec<[u32; 4]> = e.candidates.iter().map(gears).collect();
     assert_eq!(got, pass);
     println!(
         "teeth 14-60: {} within the ratio, interference removes {stage1} (stage I) + {stage2} (stage II), {} remain",
@@ -173,7 +177,7 @@ fn the_stage_ratio_limits_are_refusals() {
     assert!(keep > 0 && keep < all.len());
     assert_eq!(e.candidates.len(), keep);
     assert_eq!(e.refused.stage_ratio, all.len() - keep);
-    assert!(e.candidates.iter().any(|c| c.teeth[1] == 2 * c.teeth[0]));
+    assert!(e.candidates.iter().map(gears).any(|z| z[1] == 2 * z[0]));
 }
 
 /// A centre distance limit of 80 mm at module 3 keeps `3 (za + zb) / 2 <= 80`, i.e. `za + zb <=

@@ -3,13 +3,27 @@
 use std::io::Write;
 
 use super::all_rows;
-use crate::design::enumerate::Enumeration;
+use crate::design::enumerate::{Enumeration, STAGES};
 use crate::design::evaluate::Coexisting;
 use crate::design::search::SetOutcome;
 use crate::design::spec::Search;
 
-/// Header of `designs.csv`.
-pub const DESIGNS_HEADER: &str = "rank,z1,z2,z3,z4,ratio,ratio_error_percent,stage1_ratio,stage2_ratio,centre_distance1_mm,centre_distance2_mm,contact_ratio1,contact_ratio2,gcd,phase_range_cycles,system_period_mesh_cycles,best_phase_cycles,gear3_angle_deg,gear3_offset_teeth,objective_nd,objective_m_per_s,objective_from_rest_nd,objective_from_rest_m_per_s,worst_phase_cycles,objective_worst_nd,objective_worst_m_per_s,reduction_percent,phase_tol_cycles,objective_within_tol_nd,objective_within_tol_m_per_s,reduction_within_tol_percent,coexisting,coexisting_starts,coexisting_points,not_settled_points,not_periodic_points,not_settled_at_best,not_periodic_at_best,status";
+/// The columns of `designs.csv` after the per-stage ones.
+const SET_COLUMNS: &str = "gcd,phase_range_cycles,system_period_mesh_cycles,best_phase_cycles,gear3_angle_deg,gear3_offset_teeth,objective_nd,objective_m_per_s,objective_from_rest_nd,objective_from_rest_m_per_s,worst_phase_cycles,objective_worst_nd,objective_worst_m_per_s,reduction_percent,phase_tol_cycles,objective_within_tol_nd,objective_within_tol_m_per_s,reduction_within_tol_percent,coexisting,coexisting_starts,coexisting_points,not_settled_points,not_periodic_points,not_settled_at_best,not_periodic_at_best,status";
+
+/// Header of `designs.csv` for sets of `stages` stages: rank, the teeth `z1..z{2n}`, the
+/// ratio, per stage its ratio, centre distance and contact ratio, then the set's columns.
+pub fn designs_header(stages: usize) -> String {
+    let each = |name: &dyn Fn(usize) -> String| (1..=stages).map(name).collect::<Vec<_>>();
+    let mut cols = vec!["rank".to_string()];
+    cols.extend((1..=2 * stages).map(|k| format!("z{k}")));
+    cols.extend(["ratio".into(), "ratio_error_percent".into()]);
+    cols.extend(each(&|i| format!("stage{i}_ratio")));
+    cols.extend(each(&|i| format!("centre_distance{i}_mm")));
+    cols.extend(each(&|i| format!("contact_ratio{i}")));
+    cols.push(SET_COLUMNS.into());
+    cols.join(",")
+}
 
 /// `coexisting` column: `found`, `not-found`, `not-assessed` or `unbounded` (a start diverged);
 /// the starts; the band points with several responses.
@@ -42,22 +56,16 @@ pub fn write_designs_csv(
     enumeration: &Enumeration,
     outcomes: &[SetOutcome],
 ) -> std::io::Result<()> {
-    writeln!(w, "{DESIGNS_HEADER}")?;
+    writeln!(w, "{}", designs_header(STAGES))?;
     for r in all_rows(search, enumeration, outcomes) {
         let mut cells: Vec<String> = vec![r.rank.map_or(String::new(), |k| k.to_string())];
-        cells.extend(r.teeth.iter().map(|z| z.to_string()));
+        cells.extend(r.teeth.gears().map(|z| z.to_string()));
+        cells.extend([r.ratio, r.ratio_error_percent].map(|v| v.to_string()));
         cells.extend(
-            [
-                r.ratio,
-                r.ratio_error_percent,
-                r.stage_ratio[0],
-                r.stage_ratio[1],
-                r.centre_distance_mm[0],
-                r.centre_distance_mm[1],
-                r.contact_ratio[0],
-                r.contact_ratio[1],
-            ]
-            .map(|v| v.to_string()),
+            [&r.stage_ratio, &r.centre_distance_mm, &r.contact_ratio]
+                .into_iter()
+                .flatten()
+                .map(|v| v.to_string()),
         );
         cells.push(r.gcd.to_string());
         cells.push(r.phase_range_cycles.to_string());

@@ -12,7 +12,7 @@ mod read;
 mod report;
 mod table;
 
-pub use csv::{DESIGNS_HEADER, write_designs_csv};
+pub use csv::{designs_header, write_designs_csv};
 pub use read::{DesignRow, Designs, RankedSet, parse_designs, read_designs};
 pub use report::report_md;
 pub use table::{Json, json, table};
@@ -27,9 +27,10 @@ use super::search::{SetOutcome, SetResult};
 use super::spec::{BandUnit, Search};
 use crate::numfmt::num;
 use crate::phase::TwoStagePhasing;
+use crate::stage::{Pair, PerStage};
 
 /// How many sets each stage of the search kept.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Summary {
     /// Sets whose total ratio is within the tolerance.
     pub within_ratio: usize,
@@ -46,7 +47,7 @@ pub fn summary(enumeration: &Enumeration, outcomes: &[SetOutcome]) -> Summary {
     let count = |f: fn(&SetResult) -> bool| outcomes.iter().filter(|o| f(&o.result)).count();
     Summary {
         within_ratio: enumeration.within_ratio,
-        refused: enumeration.refused,
+        refused: enumeration.refused.clone(),
         candidates: enumeration.candidates.len(),
         evaluated: count(|r| matches!(r, SetResult::Evaluated(_))),
         failed: count(|r| matches!(r, SetResult::Failed { .. })),
@@ -72,12 +73,14 @@ pub fn rows<'a>(search: &Search, outcomes: &'a [SetOutcome]) -> Vec<&'a SetOutco
 pub struct Row {
     /// From 1; `None` for a failed set.
     pub rank: Option<usize>,
-    pub teeth: [u32; 4],
+    #[serde(with = "crate::stage::gear_order")]
+    pub teeth: PerStage<Pair<u32>>,
     pub ratio: f64,
     pub ratio_error_percent: f64,
-    pub stage_ratio: [f64; 2],
-    pub centre_distance_mm: [f64; 2],
-    pub contact_ratio: [f64; 2],
+    /// Per stage: driven over driver teeth, centre distance, contact ratio.
+    pub stage_ratio: PerStage<f64>,
+    pub centre_distance_mm: PerStage<f64>,
+    pub contact_ratio: PerStage<f64>,
     pub gcd: u32,
     pub phase_range_cycles: f64,
     pub system_period_mesh_cycles: u32,
@@ -118,8 +121,8 @@ pub fn row(
     outcome: &SetOutcome,
     rank: Option<usize>,
 ) -> Row {
-    let t = outcome.teeth;
-    let phasing = TwoStagePhasing::new(t);
+    let t = &outcome.teeth;
+    let phasing = TwoStagePhasing::new(two_stage(t));
     let target = search.space.ratio.value();
     let ratio = candidate.ratio.value();
     let result = outcome
@@ -132,12 +135,12 @@ pub fn row(
     };
     Row {
         rank,
-        teeth: t,
+        teeth: t.clone(),
         ratio,
         ratio_error_percent: 100.0 * (ratio - target) / target,
-        stage_ratio: [t[1] as f64 / t[0] as f64, t[3] as f64 / t[2] as f64],
-        centre_distance_mm: candidate.centre_distance_mm,
-        contact_ratio: candidate.contact_ratio,
+        stage_ratio: t.map(|p| p.driven as f64 / p.driver as f64),
+        centre_distance_mm: candidate.centre_distance_mm.clone(),
+        contact_ratio: candidate.contact_ratio.clone(),
         gcd: phasing.gcd(),
         phase_range_cycles: phasing.phase_range(),
         system_period_mesh_cycles: phasing.system_period_cycles(),
@@ -154,7 +157,7 @@ fn row_result(
 ) -> RowResult {
     let grid = phasing.grid(search.spec.phase_points);
     let best = grid[e.optimum.best];
-    let units = search.units(outcome.teeth[0], e.wn);
+    let units = search.units(&outcome.teeth, e.wn);
     RowResult {
         best_phase_cycles: best,
         assembly: assembly(phasing, best),
@@ -234,7 +237,7 @@ pub(super) fn ranked_cells(r: &Row) -> [String; 14] {
     let x = r.result.as_ref().expect("ranked rows are evaluated");
     [
         r.rank.unwrap_or(0).to_string(),
-        teeth_text(r.teeth),
+        teeth_text(&r.teeth),
         num(r.ratio),
         r.gcd.to_string(),
         num(r.phase_range_cycles),
@@ -268,14 +271,43 @@ fn marks(x: &RowResult) -> String {
     m
 }
 
-pub(super) fn teeth_text(t: [u32; 4]) -> String {
-    format!("{}/{}/{}/{}", t[0], t[1], t[2], t[3])
+/// The teeth in gear order, `17/32/17/36`.
+pub fn teeth_text(t: &PerStage<Pair<u32>>) -> String {
+    gears_joined(t, "/")
+}
+
+fn gears_joined(t: &PerStage<Pair<u32>>, sep: &str) -> String {
+    let gears: Vec<String> = t.gears().map(|z| z.to_string()).collect();
+    gears.join(sep)
+}
+
+/// The teeth as the two-stage phasing rules take them, `[z1, z2, z3, z4]` (the design search
+/// enumerates two-stage sets).
+fn two_stage(t: &PerStage<Pair<u32>>) -> [u32; 4] {
+    let [a, b] = t.to_array().expect("a design set has two stages");
+    [a.driver, a.driven, b.driver, b.driven]
+}
+
+/// Per-stage values in words: `a and b`, `a, b and c`.
+pub(super) fn listed(values: &PerStage<f64>) -> String {
+    let words: Vec<String> = values.iter().map(|&v| num(v)).collect();
+    match words.split_last() {
+        Some((last, [])) => last.clone(),
+        Some((last, rest)) => format!("{} and {last}", rest.join(", ")),
+        None => String::new(),
+    }
 }
 
 /// The summary lines (sets kept and refused) of a search.
 pub fn summary_lines(search: &Search, s: &Summary) -> Vec<String> {
-    let r = s.refused;
-    let stages = |v: [usize; 2]| format!("{} (stage I {}, stage II {})", v[0] + v[1], v[0], v[1]);
+    let r = &s.refused;
+    let stages = |v: &PerStage<usize>| {
+        let each: Vec<String> = v
+            .enumerate()
+            .map(|(s, n)| format!("stage {s} {n}"))
+            .collect();
+        format!("{} ({})", v.iter().sum::<usize>(), each.join(", "))
+    };
     let mut lines = vec![
         format!(
             "{} tooth sets with teeth {}-{} have a total ratio within {} % of {}",
@@ -289,9 +321,9 @@ pub fn summary_lines(search: &Search, s: &Summary) -> Vec<String> {
             "refused {}: stage ratio {}, centre distance {}, interference {}, contact ratio {}",
             r.total(),
             r.stage_ratio,
-            stages(r.centre_distance),
-            stages(r.interference),
-            stages(r.contact_ratio)
+            stages(&r.centre_distance),
+            stages(&r.interference),
+            stages(&r.contact_ratio)
         ),
     ];
     if search.spec.screen {
@@ -309,8 +341,8 @@ pub fn summary_lines(search: &Search, s: &Summary) -> Vec<String> {
 }
 
 /// The stem of a set's figure files, `set_17-32-17-36`.
-pub fn figure_stem(teeth: [u32; 4]) -> String {
-    format!("set_{}-{}-{}-{}", teeth[0], teeth[1], teeth[2], teeth[3])
+pub fn figure_stem(teeth: &PerStage<Pair<u32>>) -> String {
+    format!("set_{}", gears_joined(teeth, "-"))
 }
 
 pub(super) fn coexisting_words(c: &Coexisting) -> String {

@@ -2,16 +2,18 @@
 //! DIR`, or `design merge`), for a front end that lists them (the dashboard's design view).
 //! Columns are found by name, so a file with more columns than these still reads.
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
+use crate::stage::{Pair, PerStage};
 
 /// One row of `designs.csv` as a front end lists it (units as in the column names).
 #[derive(Debug, Clone, PartialEq)]
 pub struct DesignRow {
     /// From 1; `None` for a failed set.
     pub rank: Option<usize>,
-    pub teeth: [u32; 4],
+    pub teeth: PerStage<Pair<u32>>,
     pub ratio: f64,
     pub gcd: u32,
     pub phase_range_cycles: f64,
@@ -83,17 +85,15 @@ pub fn parse_designs(text: &str, source: &Path) -> Result<Vec<DesignRow>> {
 
 /// Where each column read is.
 struct Columns {
-    at: Vec<usize>,
+    rank: usize,
+    /// `z1, z2, ...`, in gear order.
+    teeth: Vec<usize>,
+    at: HashMap<&'static str, usize>,
     width: usize,
 }
 
-/// The columns read, in the order [`Columns::row`] takes them.
-const NAMES: [&str; 19] = [
-    "rank",
-    "z1",
-    "z2",
-    "z3",
-    "z4",
+/// The columns read besides the rank and the teeth.
+const NAMES: [&str; 14] = [
     "ratio",
     "gcd",
     "phase_range_cycles",
@@ -112,15 +112,26 @@ const NAMES: [&str; 19] = [
 
 impl Columns {
     fn of(header: &[String]) -> std::result::Result<Self, String> {
+        let find = |name: &str| {
+            header.iter().position(|h| h == name).ok_or_else(|| {
+                format!("line 1: no column '{name}': not a designs.csv of gearphase design")
+            })
+        };
+        let rank = find("rank")?;
+        // a driver and a driven gear per stage: z1 and z2, then z3 and z4 while there are more
+        let mut teeth = Vec::new();
+        while teeth.is_empty() || header.contains(&format!("z{}", teeth.len() + 1)) {
+            for k in teeth.len() + 1..=teeth.len() + 2 {
+                teeth.push(find(&format!("z{k}"))?);
+            }
+        }
         let at = NAMES
             .iter()
-            .map(|name| {
-                header.iter().position(|h| h == name).ok_or_else(|| {
-                    format!("line 1: no column '{name}': not a designs.csv of gearphase design")
-                })
-            })
-            .collect::<std::result::Result<Vec<_>, _>>()?;
+            .map(|&name| Ok((name, find(name)?)))
+            .collect::<std::result::Result<_, String>>()?;
         Ok(Columns {
+            rank,
+            teeth,
             at,
             width: header.len(),
         })
@@ -130,48 +141,51 @@ impl Columns {
         if f.len() != self.width {
             return Err(format!("{} fields, expected {}", f.len(), self.width));
         }
-        let cell = |k: usize| f[self.at[k]].as_str();
-        let num = |k: usize| -> std::result::Result<f64, String> {
-            cell(k)
+        let cell = |name: &str| f[self.at[name]].as_str();
+        let num = |name: &str| -> std::result::Result<f64, String> {
+            cell(name)
                 .parse::<f64>()
-                .map_err(|_| format!("{} '{}' is not a number", NAMES[k], cell(k)))
+                .map_err(|_| format!("{name} '{}' is not a number", cell(name)))
         };
-        let int = |k: usize| -> std::result::Result<usize, String> {
-            cell(k)
-                .parse::<usize>()
-                .map_err(|_| format!("{} '{}' is not a whole number", NAMES[k], cell(k)))
+        let int = |name: &str, text: &str| -> std::result::Result<usize, String> {
+            text.parse::<usize>()
+                .map_err(|_| format!("{name} '{text}' is not a whole number"))
         };
-        let mut teeth = [0u32; 4];
-        for (i, z) in teeth.iter_mut().enumerate() {
-            *z = int(1 + i)? as u32;
-        }
-        let rank = match cell(0) {
+        let count = |name: &str| int(name, cell(name));
+        let gears = self
+            .teeth
+            .iter()
+            .enumerate()
+            .map(|(i, &at)| int(&format!("z{}", i + 1), &f[at]).map(|z| z as u32))
+            .collect::<std::result::Result<Vec<_>, _>>()?;
+        let teeth = PerStage::from_gears(gears).map_err(|e| format!("teeth: {e}"))?;
+        let rank = match f[self.rank].as_str() {
             "" => None,
-            _ => Some(int(0)?),
+            text => Some(int("rank", text)?),
         };
         let ranked = match rank {
             None => None,
             Some(_) => Some(RankedSet {
-                best_phase_cycles: num(8)?,
-                gear3_angle_deg: num(9)?,
-                objective_m_per_s: num(10)?,
-                objective_from_rest_m_per_s: num(11)?,
-                objective_worst_m_per_s: num(12)?,
-                reduction_percent: num(13)?,
-                reduction_within_tol_percent: num(14)?,
-                coexisting: cell(15).to_string(),
-                not_settled_at_best: int(16)?,
-                not_periodic_at_best: int(17)?,
+                best_phase_cycles: num("best_phase_cycles")?,
+                gear3_angle_deg: num("gear3_angle_deg")?,
+                objective_m_per_s: num("objective_m_per_s")?,
+                objective_from_rest_m_per_s: num("objective_from_rest_m_per_s")?,
+                objective_worst_m_per_s: num("objective_worst_m_per_s")?,
+                reduction_percent: num("reduction_percent")?,
+                reduction_within_tol_percent: num("reduction_within_tol_percent")?,
+                coexisting: cell("coexisting").to_string(),
+                not_settled_at_best: count("not_settled_at_best")?,
+                not_periodic_at_best: count("not_periodic_at_best")?,
             }),
         };
         Ok(DesignRow {
             rank,
             teeth,
-            ratio: num(5)?,
-            gcd: int(6)? as u32,
-            phase_range_cycles: num(7)?,
+            ratio: num("ratio")?,
+            gcd: count("gcd")? as u32,
+            phase_range_cycles: num("phase_range_cycles")?,
             ranked,
-            status: cell(18).to_string(),
+            status: cell("status").to_string(),
         })
     }
 }

@@ -2,8 +2,8 @@
 //! instruction and figure.
 
 use super::{
-    Row, all_rows, band_words, coexisting_words, figure_stem, objective_words, ranked_cells,
-    response, summary, summary_lines, teeth_text,
+    Row, all_rows, band_words, coexisting_words, figure_stem, listed, objective_words,
+    ranked_cells, response, summary, summary_lines, teeth_text,
 };
 use crate::design::enumerate::Enumeration;
 use crate::design::search::SetOutcome;
@@ -134,7 +134,7 @@ pub fn report_md(
     if !failed.is_empty() {
         md += "\n## Sets that failed\n\n";
         for r in failed {
-            md += &format!("- {}: {}\n", teeth_text(r.teeth), r.status);
+            md += &format!("- {}: {}\n", teeth_text(&r.teeth), r.status);
         }
     }
     md
@@ -147,18 +147,15 @@ fn set_section(search: &Search, r: &Row, figures: bool) -> String {
     let mut s = format!(
         "\n### {}. z = {}\n\n",
         r.rank.unwrap_or(0),
-        teeth_text(r.teeth)
+        teeth_text(&r.teeth)
     );
     s += &format!(
-        "- ratio {} ({:+.3} %), stages {} and {}, centre distances {} and {} mm, contact ratios {} and {}\n",
+        "- ratio {} ({:+.3} %), stages {}, centre distances {} mm, contact ratios {}\n",
         num(r.ratio),
         r.ratio_error_percent,
-        num(r.stage_ratio[0]),
-        num(r.stage_ratio[1]),
-        num(r.centre_distance_mm[0]),
-        num(r.centre_distance_mm[1]),
-        num(r.contact_ratio[0]),
-        num(r.contact_ratio[1])
+        listed(&r.stage_ratio),
+        listed(&r.centre_distance_mm),
+        listed(&r.contact_ratio)
     );
     s += &format!(
         "- phasing: gcd(z2, z3) = {}, phasing range g/z2 = {} stage-II mesh cycles, system period {} stage-I mesh cycles\n",
@@ -206,7 +203,7 @@ fn set_section(search: &Search, r: &Row, figures: bool) -> String {
         num(a.repeat_degrees)
     );
     if figures {
-        let stem = figure_stem(r.teeth);
+        let stem = figure_stem(&r.teeth);
         s += &format!(
             "\n![RMS {} over the band: max and min over phi, and at the best phase]({stem}.png)\n([SVG]({stem}.svg))\n",
             response(search)

@@ -62,7 +62,7 @@ pub fn table(search: &Search, enumeration: &Enumeration, outcomes: &[SetOutcome]
         out.push('\n');
     }
     for r in rows.iter().filter(|r| r.rank.is_none()) {
-        out += &format!("failed {}: {}\n", teeth_text(r.teeth), r.status);
+        out += &format!("failed {}: {}\n", teeth_text(&r.teeth), r.status);
     }
     out
 }

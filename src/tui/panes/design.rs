@@ -20,81 +20,52 @@ use crate::tui::theme::Theme;
 pub const MARKS_LEGEND: &str = "marks: c coexisting responses (ranked over the worse), u one \
     unbounded, * points not settled, ~ not periodic, on the best phase's band";
 
-/// A column of the list: its heading, width, and when it goes (the lower the sooner).
+/// A column of the list: its heading, width, when it goes (the lower the sooner), and its
+/// cell; a failed set (no ranked result) has `None` where its status takes the rest of the line.
 struct Column {
     head: &'static str,
     width: usize,
     keep: u8,
-    cell: fn(&DesignRow, &RankedSet) -> String,
+    cell: fn(&DesignRow, Option<&RankedSet>) -> Option<String>,
+}
+
+/// The teeth column: text, left-aligned (the others are numbers, right-aligned).
+const TEETH: &str = "z1/z2/z3/z4";
+
+const fn column(
+    head: &'static str,
+    width: usize,
+    keep: u8,
+    cell: fn(&DesignRow, Option<&RankedSet>) -> Option<String>,
+) -> Column {
+    Column {
+        head,
+        width,
+        keep,
+        cell,
+    }
 }
 
 const COLUMNS: [Column; 11] = [
-    Column {
-        head: "rank",
-        width: 4,
-        keep: 9,
-        cell: |r, _| r.rank.map_or("-".into(), |k| k.to_string()),
-    },
-    Column {
-        head: "z1/z2/z3/z4",
-        width: 12,
-        keep: 9,
-        cell: |r, _| teeth_text(r.teeth),
-    },
-    Column {
-        head: "ratio",
-        width: 8,
-        keep: 6,
-        cell: |r, _| num(r.ratio),
-    },
-    Column {
-        head: "gcd",
-        width: 3,
-        keep: 3,
-        cell: |r, _| r.gcd.to_string(),
-    },
-    Column {
-        head: "range",
-        width: 9,
-        keep: 1,
-        cell: |r, _| num(r.phase_range_cycles),
-    },
-    Column {
-        head: "best phi",
-        width: 9,
-        keep: 8,
-        cell: |_, x| num(x.best_phase_cycles),
-    },
-    Column {
-        head: "gear3 deg",
-        width: 9,
-        keep: 2,
-        cell: |_, x| num(x.gear3_angle_deg),
-    },
-    Column {
-        head: "obj m/s",
-        width: 9,
-        keep: 9,
-        cell: |_, x| num(x.objective_m_per_s),
-    },
-    Column {
-        head: "worst m/s",
-        width: 9,
-        keep: 5,
-        cell: |_, x| num(x.objective_worst_m_per_s),
-    },
-    Column {
-        head: "red %",
-        width: 6,
-        keep: 7,
-        cell: |_, x| format!("{:.1}", x.reduction_percent),
-    },
-    Column {
-        head: "kept %",
-        width: 6,
-        keep: 4,
-        cell: |_, x| format!("{:.1}", x.reduction_within_tol_percent),
-    },
+    column("rank", 4, 9, |r, _| {
+        Some(r.rank.map_or("-".into(), |k| k.to_string()))
+    }),
+    column(TEETH, 12, 9, |r, _| Some(teeth_text(&r.teeth))),
+    column("ratio", 8, 6, |r, _| Some(num(r.ratio))),
+    column("gcd", 3, 3, |r, _| Some(r.gcd.to_string())),
+    column("range", 9, 1, |r, x| x.map(|_| num(r.phase_range_cycles))),
+    column("best phi", 9, 8, |_, x| x.map(|x| num(x.best_phase_cycles))),
+    column("gear3 deg", 9, 2, |_, x| x.map(|x| num(x.gear3_angle_deg))),
+    column("obj m/s", 9, 9, |_, x| x.map(|x| num(x.objective_m_per_s))),
+    column("worst m/s", 9, 5, |_, x| {
+        x.map(|x| num(x.objective_worst_m_per_s))
+    }),
+    column("red %", 6, 7, |_, x| {
+        x.map(|x| format!("{:.1}", x.reduction_percent))
+    }),
+    column("kept %", 6, 4, |_, x| {
+        x.map(|x| format!("{:.1}", x.reduction_within_tol_percent))
+    }),
 ];
 
 /// The marks of a ranked set, as `gearphase design` writes them.
@@ -130,22 +101,21 @@ fn columns(width: usize) -> Vec<&'static Column> {
     shown
 }
 
-/// `text` right-aligned in `width` (never cut: a number keeps every digit).
-fn right(text: &str, width: usize) -> String {
-    format!("{text:>width$}")
+/// `text` in column `c`'s width, the teeth left-aligned, numbers right-aligned (never cut: a
+/// number keeps every digit).
+fn aligned(c: &Column, text: &str) -> String {
+    match c.head {
+        TEETH => format!("{text:<w$}", w = c.width),
+        _ => format!("{text:>w$}", w = c.width),
+    }
 }
 
 fn header_line(cols: &[&Column], th: &Theme) -> Line<'static> {
-    let mut t = String::from("  ");
-    for (i, c) in cols.iter().enumerate() {
-        let sep = if i == 0 { "" } else { " " };
-        match c.head {
-            "z1/z2/z3/z4" => t.push_str(&format!("{sep}{:<w$}", c.head, w = c.width)),
-            _ => t.push_str(&format!("{sep}{}", right(c.head, c.width))),
-        }
-    }
-    t.push_str(" marks");
-    Line::from(Span::styled(t, th.dim()))
+    let heads: Vec<String> = cols.iter().map(|c| aligned(c, c.head)).collect();
+    Line::from(Span::styled(
+        format!("  {} marks", heads.join(" ")),
+        th.dim(),
+    ))
 }
 
 fn row_line(
@@ -159,21 +129,11 @@ fn row_line(
     let mut rest = None;
     for (i, c) in cols.iter().enumerate() {
         let sep = if i == 0 { "" } else { " " };
-        let text = match (&row.ranked, c.head) {
-            (_, "z1/z2/z3/z4") => {
-                t.push_str(&format!("{sep}{:<w$}", teeth_text(row.teeth), w = c.width));
-                continue;
-            }
-            (Some(x), _) => (c.cell)(row, x),
-            (None, "rank") => "-".into(),
-            (None, "ratio") => num(row.ratio),
-            (None, "gcd") => row.gcd.to_string(),
-            (None, _) => {
-                rest = Some(format!("{sep}{}", row.status));
-                break;
-            }
+        let Some(text) = (c.cell)(row, row.ranked.as_ref()) else {
+            rest = Some(format!("{sep}{}", row.status));
+            break;
         };
-        t.push_str(&format!("{sep}{}", right(&text, c.width)));
+        t.push_str(&format!("{sep}{}", aligned(c, &text)));
     }
     let style = match (&row.ranked, selected) {
         (_, true) => th.selected(),
@@ -191,7 +151,7 @@ fn row_line(
 
 /// What the selected set is, in words: its assembly instruction, or why it has none.
 pub fn detail(row: &DesignRow) -> String {
-    let name = teeth_text(row.teeth);
+    let name = teeth_text(&row.teeth);
     match &row.ranked {
         Some(x) => format!(
             "{name}: best phase phi {} stage-II mesh cycles = gear 3 turned {} deg forward \
