@@ -237,7 +237,7 @@ pub fn run(a: BranchArgs) -> anyhow::Result<()> {
     }
     note_long_run(&model, &solve, start_op.omega, 1);
     let started = Instant::now();
-    let interrupt = super::grid::interrupt_flag()?;
+    let interrupt = super::grid::interrupt_flag();
     let task = Task {
         model: &model,
         base: start_op,

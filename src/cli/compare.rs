@@ -355,7 +355,7 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     );
     let resumed_rows: usize = resumed.iter().map(Vec::len).sum();
     write_set_list(&a.out, &sets)?;
-    let cancel = interrupt_flag()?;
+    let cancel = interrupt_flag();
     let started = std::time::Instant::now();
     let mut results = Vec::new();
     let mut files: Vec<PathBuf> = Vec::new();

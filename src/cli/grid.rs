@@ -174,8 +174,8 @@ pub fn check_writable_file(file: &Path) -> anyhow::Result<()> {
 
 /// Ctrl-C (SIGINT), SIGTERM and SIGHUP cancel the returned token; a second one ends the
 /// process at once (the journal keeps every finished row either way). See [`super::signals`].
-pub fn interrupt_flag() -> anyhow::Result<Cancel> {
-    Ok(Cancel::from(super::signals::interrupt_flag()))
+pub fn interrupt_flag() -> Cancel {
+    Cancel::from(super::signals::interrupt_flag())
 }
 
 /// A progress bar with ETA on stderr, hidden when stderr is not a terminal.

@@ -162,7 +162,7 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
     .fingerprint();
     let (place, resume) = CsvJournal::open(a.csv.as_deref(), id, a.resume)?;
     print_warnings(&model.warnings);
-    let cancel = interrupt_flag()?;
+    let cancel = interrupt_flag();
     let journal = place.start(&resume)?;
     let rows = run_with_progress(
         &model,

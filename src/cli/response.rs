@@ -87,7 +87,7 @@ fn solve_all(params: &ParamArgs, solve: &SolveArgs, point: &PointArgs) -> anyhow
     note_long_run(&model, &settings, omega, point.phase.len());
     // Ctrl-C while solving ends the command before anything is written; while writing, the
     // files are completed first (a second Ctrl-C exits at once)
-    let cancel = interrupt_flag()?;
+    let cancel = interrupt_flag();
     let states = point
         .phase
         .par_iter()

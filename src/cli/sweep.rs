@@ -110,7 +110,7 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         budget.solves,
         gearphase::sweep::human_duration(budget.wall_seconds)
     );
-    let cancel = interrupt_flag()?;
+    let cancel = interrupt_flag();
     let label = format!("sweep {}", params.name);
     let journal = place.start(&resume)?;
     let run = run_with_progress(

@@ -1,7 +1,7 @@
 //! What `gearphase branch` writes: the readable summary, the JSON and the CSV, each point and
 //! bifurcation with Omega, the input speed and the mesh frequency.
 
-use serde::Serialize;
+use serde::{Serialize, Serializer};
 
 use gearphase::provenance::Provenance;
 
@@ -10,10 +10,15 @@ use gearphase::measure::Impact;
 use gearphase::orbit::continuation::{
     Bifurcation, Branch, BranchEnd, BranchPoint, BranchSettings, Parameter, Short,
 };
+use gearphase::stage::{Keyed, PerStage, Stage};
 use gearphase::units::Units;
 
 use super::Found;
 use crate::cli::sig;
+
+fn rms_keys<S: Serializer>(v: &PerStage<f64>, s: S) -> Result<S::Ok, S::Error> {
+    Keyed::new(v, |stage| stage.mesh_key("rms_", "_dot")).serialize(s)
+}
 
 #[derive(Serialize)]
 struct PointOut {
@@ -22,8 +27,9 @@ struct PointOut {
     mesh_hz: f64,
     phase: f64,
     state: [f64; 6],
-    rms_u1_dot: f64,
-    rms_u3_dot: f64,
+    /// `rms_u1_dot`, `rms_u3_dot`, ...
+    #[serde(flatten, serialize_with = "rms_keys")]
+    rms: PerStage<f64>,
     stable: bool,
     max_multiplier: f64,
     impact: [Impact; 2],
@@ -88,8 +94,7 @@ fn point_out(p: &BranchPoint, u: &Units) -> PointOut {
         mesh_hz: u.mesh_hz(p.point.omega),
         phase: p.point.phase,
         state: p.orbit.state,
-        rms_u1_dot: p.rms[0],
-        rms_u3_dot: p.rms[1],
+        rms: p.rms.clone(),
         stable: p.stable(),
         max_multiplier: p.max_multiplier(),
         impact: p.impact.to_array().expect("two stages"),
@@ -106,7 +111,7 @@ fn bifurcation_out(b: &Bifurcation, u: &Units) -> BifurcationOut {
         input_rpm: u.input_rpm(omega),
         mesh_hz: u.mesh_hz(omega),
         phase: b.point.point.phase,
-        rms_u1_dot: b.point.rms[0],
+        rms_u1_dot: b.point.rms[Stage::I],
         state: b.point.orbit.state,
         multiplier: [b.multiplier.re, b.multiplier.im],
         parameter_turns: b.parameter_turns,
@@ -201,26 +206,28 @@ fn origin(found: &Found, i: usize) -> &'static str {
 /// point it follows, named in `event`.
 pub fn csv(model: &Model, found: &Found) -> String {
     let u = Units::of(model);
-    let mut text = String::from(
+    let stages: Vec<Stage> = model.teeth.stages().collect();
+    let each = |cell: &dyn Fn(Stage) -> String| stages.iter().map(|&s| cell(s)).collect::<Vec<_>>();
+    let mut text = format!(
         "branch,origin,period_multiple,event,stepped_over,omega,input_rpm,mesh_hz,phase,\
-         rms_u1_dot,rms_u3_dot,stable,max_multiplier,impact_1,impact_2,period_mesh_cycles\n",
+         {},stable,max_multiplier,{},period_mesh_cycles\n",
+        each(&|s| s.mesh_key("rms_", "_dot")).join(","),
+        each(&|s| format!("impact_{}", s.number())).join(",")
     );
     let row =
         |text: &mut String, i: usize, b: &Branch, event: &str, over: bool, p: &BranchPoint| {
             let w = p.point.omega;
             text.push_str(&format!(
-                "{i},{},{},{event},{over},{w},{},{},{},{},{},{},{},{},{},{}\n",
+                "{i},{},{},{event},{over},{w},{},{},{},{},{},{},{},{}\n",
                 origin(found, i),
                 b.period_multiple,
                 u.input_rpm(w),
                 u.mesh_hz(w),
                 p.point.phase,
-                p.rms[0],
-                p.rms[1],
+                each(&|s| p.rms[s].to_string()).join(","),
                 p.stable(),
                 p.max_multiplier(),
-                p.impact[0],
-                p.impact[1],
+                each(&|s| p.impact[s].to_string()).join(","),
                 p.orbit.period_cycles
             ));
         };
@@ -260,7 +267,7 @@ pub fn print_summary(model: &Model, found: &Found, seconds: f64) {
             b.points.len(),
             ended(b, &u)
         );
-        print_table(b, &u);
+        print_table(model, b, &u);
         print_bifurcations(b, &u);
     }
     if let Some(short) = &found.short {
@@ -298,17 +305,30 @@ fn speeds(omega: f64, u: &Units) -> String {
     )
 }
 
-fn print_table(b: &Branch, u: &Units) {
+fn print_table(model: &Model, b: &Branch, u: &Units) {
+    let stages: Vec<Stage> = model.teeth.stages().collect();
+    // one right-aligned RMS column per stage, the impacts of all stages at the end
+    let rms = |cell: &dyn Fn(Stage) -> String| {
+        let cells: Vec<String> = stages
+            .iter()
+            .map(|&s| format!(" {:>11}", cell(s)))
+            .collect();
+        cells.concat()
+    };
+    let impacts = |cell: &dyn Fn(Stage) -> String| {
+        let cells: Vec<String> = stages.iter().map(|&s| cell(s)).collect();
+        cells.join(" / ")
+    };
     outln!(
-        "  {:>10} {:>10} {:>11} {:>9} {:>11} {:>11} {:>6} {:>10}  impact I / II",
+        "  {:>10} {:>10} {:>11} {:>9}{} {:>6} {:>10}  impact {}",
         "omega",
         "input rpm",
         "mesh Hz",
         "phase",
-        "RMS u1'",
-        "RMS u3'",
+        rms(&|s| format!("RMS {}'", s.mesh_key("", ""))),
         "stable",
-        "max |m|"
+        "max |m|",
+        impacts(&|s| s.roman().to_string())
     );
     let every = b.points.len().div_ceil(TABLE_ROWS).max(1);
     let last = b.points.len().saturating_sub(1);
@@ -318,17 +338,15 @@ fn print_table(b: &Branch, u: &Units) {
         }
         let w = p.point.omega;
         outln!(
-            "  {:>10} {:>10} {:>11} {:>9} {:>11} {:>11} {:>6} {:>10}  {} / {}",
+            "  {:>10} {:>10} {:>11} {:>9}{} {:>6} {:>10}  {}",
             sig(w),
             sig(u.input_rpm(w)),
             sig(u.mesh_hz(w)),
             sig(p.point.phase),
-            sig(p.rms[0]),
-            sig(p.rms[1]),
+            rms(&|s| sig(p.rms[s])),
             if p.stable() { "yes" } else { "no" },
             sig(p.max_multiplier()),
-            p.impact[0],
-            p.impact[1]
+            impacts(&|s| p.impact[s].to_string())
         );
     }
 }
@@ -358,7 +376,7 @@ fn print_bifurcations(b: &Branch, u: &Units) {
             sig(u.input_rpm(f.point.point.omega)),
             sig(u.mesh_hz(f.point.point.omega)),
             sig(f.point.point.phase),
-            sig(f.point.rms[0]),
+            sig(f.point.rms[Stage::I]),
             sig(m.re),
             sig(m.im),
             if notes.is_empty() {

@@ -362,14 +362,7 @@ pub fn continue_branch(
     settings: &BranchSettings,
     solve: &SolveSettings,
 ) -> Result<Branch, OrbitError> {
-    let task = Task {
-        model,
-        base,
-        parameter,
-        range,
-        settings,
-        solve,
-    };
+    let task = Task::new(model, base, parameter, range, settings, solve);
     continue_branch_watched(&task, start, &mut |_| {})
 }
 
@@ -385,6 +378,37 @@ pub struct Task<'a> {
     pub solve: &'a SolveSettings,
 }
 
+impl<'a> Task<'a> {
+    pub fn new(
+        model: &'a Model,
+        base: OperatingPoint,
+        parameter: Parameter,
+        range: [f64; 2],
+        settings: &'a BranchSettings,
+        solve: &'a SolveSettings,
+    ) -> Self {
+        Task {
+            model,
+            base,
+            parameter,
+            range,
+            settings,
+            solve,
+        }
+    }
+
+    /// The shooting system of its orbits of `period_multiple` system periods.
+    fn system(&self, period_multiple: u32) -> System<'a> {
+        System::new(
+            self.model,
+            self.base,
+            self.parameter,
+            period_multiple,
+            self.solve,
+        )
+    }
+}
+
 /// [`continue_branch`] with `watch` called after every point (a progress bar). Cancelled
 /// through `solve::cancel` (the branch then ends [`BranchEnd::Cancelled`] with the points so
 /// far).
@@ -393,23 +417,10 @@ pub fn continue_branch_watched(
     start: [f64; 6],
     watch: &mut dyn FnMut(&Progress),
 ) -> Result<Branch, OrbitError> {
-    let Task {
-        model,
-        base,
-        parameter,
-        range,
-        settings,
-        solve,
-    } = *task;
+    let (range, settings) = (task.range, task.settings);
     settings.validate()?;
-    check_range(parameter, range)?;
-    let sys = System::new(
-        model,
-        base,
-        parameter,
-        settings.orbit.period_multiple,
-        solve,
-    );
+    check_range(task.parameter, range)?;
+    let sys = task.system(settings.orbit.period_multiple);
     let mut along = join(&[0.0; 6], 0.0);
     along[6] = (range[1] - range[0]).signum();
     let first = trace::first_node(&sys, &join(&start, range[0]), &along, settings)?;

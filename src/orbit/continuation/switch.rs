@@ -7,7 +7,7 @@
 use nalgebra::{Matrix6, Vector6};
 
 use super::locate::on_branch;
-use super::system::{System, join, state};
+use super::system::{join, state};
 use super::trace::{period_k_distance, trace};
 use super::{Bifurcation, BifurcationKind, Branch, BranchSettings, Parameter, Progress, Task};
 use crate::error::Error;
@@ -26,14 +26,7 @@ pub fn switch_at_period_doubling(
     settings: &BranchSettings,
     solve: &SolveSettings,
 ) -> Result<Branch, OrbitError> {
-    let task = Task {
-        model,
-        base,
-        parameter,
-        range,
-        settings,
-        solve,
-    };
+    let task = Task::new(model, base, parameter, range, settings, solve);
     switch_at_period_doubling_watched(&task, pd, &mut |_| {})
 }
 
@@ -43,14 +36,7 @@ pub fn switch_at_period_doubling_watched(
     pd: &Bifurcation,
     watch: &mut dyn FnMut(&Progress),
 ) -> Result<Branch, OrbitError> {
-    let Task {
-        model,
-        base,
-        parameter,
-        range,
-        settings,
-        solve,
-    } = *task;
+    let settings = task.settings;
     if pd.kind != BifurcationKind::PeriodDoubling {
         return Err(Error::invalid(
             "bifurcation",
@@ -63,7 +49,7 @@ pub fn switch_at_period_doubling_watched(
     let mut doubled = settings.clone();
     doubled.orbit.period_multiple = 2 * k;
     doubled.validate()?;
-    let sys = System::new(model, base, parameter, 2 * k, solve);
+    let sys = task.system(2 * k);
     let v = eigenvector(&pd.point.orbit.monodromy, pd.multiplier.re);
     let v: [f64; 6] = std::array::from_fn(|i| v[i]);
     let t0 = join(&v, 0.0);
@@ -83,7 +69,7 @@ pub fn switch_at_period_doubling_watched(
             state: first.point.orbit.state,
         });
     }
-    Ok(trace(&sys, first, range, &doubled, Some(k), watch))
+    Ok(trace(&sys, first, task.range, &doubled, Some(k), watch))
 }
 
 /// The unit eigenvector of `m` for the real eigenvalue `lambda`: the right singular vector of
