@@ -178,6 +178,15 @@ pub fn interrupt_flag() -> Cancel {
     Cancel::from(super::signals::interrupt_flag())
 }
 
+/// Hidden, for the interrupt tests: with `GEARPHASE_HOLD_AFTER_SOLVES=N` a grid run waits for
+/// a stop request once N steady states are done (their rows journaled), so that a signal sent
+/// then lands in the middle of the run on a fast machine as on a slow one.
+const HOLD_VAR: &str = "GEARPHASE_HOLD_AFTER_SOLVES";
+
+fn hold_after() -> Option<u64> {
+    std::env::var(HOLD_VAR).ok()?.parse().ok()
+}
+
 /// A progress bar with ETA on stderr, hidden when stderr is not a terminal.
 pub fn progress_bar(total: u64, label: &str) -> ProgressBar {
     let bar = ProgressBar::with_draw_target(
@@ -304,6 +313,7 @@ pub fn run_with_progress(
     let bar = progress_bar(plan.solves(), label);
     let start = Instant::now();
     let finished = Mutex::new(resume.clone());
+    let hold = hold_after();
     let sink = |rows: &[SweepRow], done: u64, _total: u64| {
         if let Some(j) = journal
             && !j.append(rows)
@@ -315,6 +325,11 @@ pub fn run_with_progress(
             .expect("no panics while holding the row lock")
             .extend_from_slice(rows);
         bar.set_position(done);
+        if hold.is_some_and(|n| done >= n) {
+            while !cancel.is_cancelled() {
+                std::thread::sleep(std::time::Duration::from_millis(2));
+            }
+        }
     };
     let result = run_sweep(model, plan, settings, resume, cancel, &sink);
     bar.finish_and_clear();

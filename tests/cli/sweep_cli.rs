@@ -185,6 +185,32 @@ fn sweep_csv_and_json_hold_every_point_once_and_match_simulate() {
     }
 }
 
+/// Run `cmd`, which waits for a stop request once `solves` steady states are done (the hidden
+/// `GEARPHASE_HOLD_AFTER_SOLVES`), and send SIGINT once `journal` holds a finished row (after
+/// its two header lines): the interrupt lands in the middle of the run however fast or loaded
+/// the machine is.
+fn interrupt_after(mut cmd: Command, solves: usize, journal: &Path) -> Output {
+    let mut child = cmd
+        .env("GEARPHASE_HOLD_AFTER_SOLVES", solves.to_string())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let lines = || std::fs::read_to_string(journal).map_or(0, |t| t.lines().count());
+    let start = std::time::Instant::now();
+    while lines() < 3 {
+        assert!(child.try_wait().unwrap().is_none(), "ended without a row");
+        assert!(
+            start.elapsed() < Duration::from_secs(300),
+            "no row journaled"
+        );
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    let _ = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status();
+    child.wait_with_output().unwrap()
+}
+
 fn no_temporaries(d: &Path) {
     for e in std::fs::read_dir(d).unwrap() {
         let n = e.unwrap().file_name().to_string_lossy().into_owned();
@@ -196,8 +222,6 @@ fn no_temporaries(d: &Path) {
 fn interrupted_sweep_leaves_no_partial_output_and_resume_completes_it_identically() {
     let d = dir("resume");
     let (full, cut) = (d.join("full.csv"), d.join("cut.csv"));
-    // the RK reference (slower than the default exact engine) so the run is still going
-    // when the interrupt arrives
     let grid = [
         "sweep",
         "--omega",
@@ -206,8 +230,6 @@ fn interrupted_sweep_leaves_no_partial_output_and_resume_completes_it_identicall
         "0:0.2:3",
         "--continuation",
         "up",
-        "--engine",
-        "rk",
     ];
     let with = |out: &Path, extra: &[&str]| {
         let mut a: Vec<String> = grid.iter().map(|s| s.to_string()).collect();
@@ -215,17 +237,11 @@ fn interrupted_sweep_leaves_no_partial_output_and_resume_completes_it_identicall
         a.extend(extra.iter().map(|s| s.to_string()));
         a
     };
-    // interrupted run
-    let child = Command::new(BIN)
-        .args(with(&cut, &[]))
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(Duration::from_millis(900));
-    let _ = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status();
-    let out = child.wait_with_output().unwrap();
+    // interrupted run, held after 30 of its 180 rows
+    let journal = d.join("cut.csv.partial");
+    let mut cmd = Command::new(BIN);
+    cmd.args(with(&cut, &[]));
+    let out = interrupt_after(cmd, 30, &journal);
     let e = String::from_utf8_lossy(&out.stderr).into_owned();
     assert!(
         !out.status.success(),
@@ -236,7 +252,6 @@ fn interrupted_sweep_leaves_no_partial_output_and_resume_completes_it_identicall
         !cut.exists(),
         "an interrupted run must not write its output"
     );
-    let journal = d.join("cut.csv.partial");
     assert!(journal.exists(), "finished rows not kept: {e}");
     no_temporaries(&d);
     let kept = std::fs::read_to_string(&journal).unwrap().lines().count() - 2;
@@ -496,8 +511,6 @@ fn spectrum_and_response_write_csv_and_plots() {
 fn interrupted_compare_leaves_only_complete_files_and_resume_completes_it_identically() {
     let d = dir("compare-int");
     let full = dir("compare-full");
-    // the RK reference (slower than the default exact engine) so the run is still going when the
-    // interrupt arrives
     let grid = [
         "compare",
         "--preset",
@@ -508,20 +521,11 @@ fn interrupted_compare_leaves_only_complete_files_and_resume_completes_it_identi
         "0.3:1.5:30",
         "--phase",
         "full:8",
-        "--engine",
-        "rk",
     ];
-    let child = Command::new(BIN)
-        .args(grid)
-        .args(["--out", d.to_str().unwrap()])
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(Duration::from_millis(1200));
-    let _ = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status();
-    let out = child.wait_with_output().unwrap();
+    // interrupted, held after 40 of ratio1's 240 rows
+    let mut cmd = Command::new(BIN);
+    cmd.args(grid).args(["--out", d.to_str().unwrap()]);
+    let out = interrupt_after(cmd, 40, &d.join("compare_ratio1.partial"));
     let e = String::from_utf8_lossy(&out.stderr).into_owned();
     assert!(!out.status.success(), "finished before the interrupt: {e}");
     assert!(e.contains("interrupted"), "{e}");
