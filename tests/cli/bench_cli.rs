@@ -7,6 +7,7 @@ use crate::cli_support::assert_ok;
 use std::process::Command;
 
 #[test]
+#[ignore = "slow: the benchmark; run with --include-ignored (.ci/run)"]
 fn quick_bench_reports_both_engines() {
     let out = Command::new(env!("CARGO_BIN_EXE_gearphase"))
         .args(["bench", "--quick", "--json", "--presets", "ratio1"])

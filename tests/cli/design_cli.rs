@@ -158,6 +158,7 @@ fn the_top_set_is_what_sweep_gives_on_the_same_grid() {
 /// 1, 2, 3 and 7 parts, each computed alone and merged, give the unsharded search's files byte
 /// for byte, and its stdout.
 #[test]
+#[ignore = "slow: four searches; run with --include-ignored (.ci/run)"]
 fn parts_merge_to_the_unsharded_outputs_byte_for_byte() {
     let whole = scratch("whole");
     let table = search(&[], &whole).stdout;
@@ -292,6 +293,7 @@ fn kill_after(args: &[&str], journal: &Path, sets: usize) -> bool {
 /// outputs of an uninterrupted one, byte for byte; without `--resume` the journal is kept and
 /// the run refused.
 #[test]
+#[ignore = "slow: three searches; run with --include-ignored (.ci/run)"]
 fn an_interrupted_search_resumes_to_identical_outputs() {
     let whole = scratch("uninterrupted");
     search(&[], &whole);
@@ -429,6 +431,7 @@ fn the_screened_17_40_search_has_the_exhaustive_top_20() {
 /// Screening evaluates in full only the sets that can enter the top: its designs.csv is the
 /// exhaustive one's top rows, byte for byte, and so is that of its parts merged.
 #[test]
+#[ignore = "slow: two searches; run with --include-ignored (.ci/run)"]
 fn the_screened_top_is_the_exhaustive_top() {
     let whole = scratch("exhaustive");
     search(&[], &whole);

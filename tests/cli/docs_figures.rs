@@ -72,6 +72,7 @@ fn check(file: &str, fresh_dir: &Path, key_columns: usize, stale: &mut Vec<Strin
 }
 
 #[test]
+#[ignore = "slow: a compare run; run with --include-ignored (.ci/run)"]
 fn paper_compare_outputs_are_what_compare_writes() {
     let out = std::env::temp_dir().join(format!("gearphase-docs-figures-{}", std::process::id()));
     let _ = fs::remove_dir_all(&out);

@@ -233,6 +233,7 @@ fn compare(dir: &Path, sets: [&str; 2]) -> std::process::Output {
 }
 
 #[test]
+#[ignore = "slow: two compare runs; run with --include-ignored (.ci/run)"]
 fn a_second_compare_into_one_directory_leaves_no_stale_files() {
     let dir = scratch("stale");
     let out = compare(&dir, ["ratio1", "ratio2"]);

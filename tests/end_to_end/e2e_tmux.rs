@@ -8,6 +8,7 @@ use std::process::{Command, Stdio};
 const BIN: &str = env!("CARGO_BIN_EXE_gearphase");
 
 #[test]
+#[ignore = "slow end to end: the dashboard in tmux; run with --include-ignored (.ci/run)"]
 fn dashboard_in_tmux_presets_omega_help_export_quit_signals_and_esc() {
     let Some(text) = run_script("e2e_tmux.sh") else {
         return;
@@ -103,6 +104,7 @@ fn bad_start_values_are_refused_before_drawing() {
 /// The dashboard at 80x24 without colour (NO_COLOR, then TERM=dumb): help pages fit and page,
 /// legends carry glyphs, no colour codes reach the screen (tests/end_to_end/e2e_tmux_mono.sh).
 #[test]
+#[ignore = "slow end to end: the dashboard in tmux; run with --include-ignored (.ci/run)"]
 fn dashboard_in_tmux_at_80x24_without_colour() {
     let Some(text) = run_script("e2e_tmux_mono.sh") else {
         return;

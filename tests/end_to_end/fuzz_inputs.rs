@@ -117,6 +117,7 @@ fn runner(cases: u32, seed: u64) -> TestRunner {
 
 /// Gear-set options through `theory` and a short `simulate`.
 #[test]
+#[ignore = "slow end to end: fuzzing through the binary; run with --include-ignored (.ci/run)"]
 fn numeric_gear_set_options_never_panic_hang_or_print_non_finite() {
     let strategy = (prop::sample::select(PARAM_OPTIONS), value(), any::<bool>());
     runner(300, 16)
@@ -133,6 +134,7 @@ fn numeric_gear_set_options_never_panic_hang_or_print_non_finite() {
 
 /// The operating point and the solver's and sweeps' own numeric options.
 #[test]
+#[ignore = "slow end to end: fuzzing through the binary; run with --include-ignored (.ci/run)"]
 fn numeric_run_options_never_panic_hang_or_print_non_finite() {
     let cases: &[(&[&str], &str)] = &[
         (&["simulate"], "--omega"),
@@ -187,6 +189,7 @@ fn numeric_run_options_never_panic_hang_or_print_non_finite() {
 /// Preset text: keys from defaults.toml with values of any type, magnitude and length. A
 /// preset that loads and builds a model has only finite derived quantities.
 #[test]
+#[ignore = "slow end to end: fuzzing through the binary; run with --include-ignored (.ci/run)"]
 fn preset_loader_never_panics_nor_accepts_non_finite() {
     let keys = vec![
         "name",

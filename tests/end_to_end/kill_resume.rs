@@ -134,16 +134,19 @@ fn check_kills(command: &str, grid: &[&str], name: &str) {
 }
 
 #[test]
+#[ignore = "slow end to end: kill and resume; run with --include-ignored (.ci/run)"]
 fn sigkill_at_random_moments_then_resume_gives_the_same_bytes() {
     check_kills("sweep", &INDEPENDENT, "independent");
 }
 
 #[test]
+#[ignore = "slow end to end: kill and resume; run with --include-ignored (.ci/run)"]
 fn sigkill_of_continuation_chains_then_resume_gives_the_same_bytes() {
     check_kills("sweep", &CHAINS, "chains");
 }
 
 #[test]
+#[ignore = "slow end to end: kill and resume; run with --include-ignored (.ci/run)"]
 fn sigkill_of_optimal_at_random_moments_then_resume_gives_the_same_bytes() {
     check_kills("optimal", &INDEPENDENT, "optimal");
 }
