@@ -11,6 +11,9 @@ use crate::error::{Error, Result};
 /// Largest number of values one axis may have.
 pub const MAX_AXIS_POINTS: usize = 1_000_000;
 
+/// The count a message suggests for a range written without one (`A:B`).
+const DEFAULT_HINT_POINTS: usize = 21;
+
 /// One axis of a sweep grid as the user wrote it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub enum Axis {
@@ -161,6 +164,11 @@ pub fn parse_axis(name: &str, text: &str, allow_full: bool) -> Result<Axis> {
             }
             Ok(Axis::Linear { start, end, points })
         }
+        // `A:B` names a range without its count: say exactly what to add rather than guess
+        // a density (every range option takes the same three fields)
+        [a, b] if number(a, "the start").is_ok() && number(b, "the end").is_ok() => Err(bad(
+            &format!("the point count is missing: add ':N', e.g. '{a}:{b}:{DEFAULT_HINT_POINTS}'"),
+        )),
         _ => Err(bad("wrong number of ':'-separated fields")),
     }
 }
@@ -207,6 +215,8 @@ mod tests {
             assert!(e.starts_with("invalid omega"), "{bad}: {e}");
         }
         assert!(Axis::parse_omega("full:10").is_err());
+        let e = Axis::parse_omega("0.6:0.8").unwrap_err().to_string();
+        assert!(e.contains("add ':N', e.g. '0.6:0.8:21'"), "{e}");
         assert!(Axis::parse_omega("0:1:5").is_err());
         assert!(Axis::parse_omega("-1").is_err());
         assert!(Axis::parse_phase("full:0").is_err());
