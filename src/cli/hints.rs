@@ -104,13 +104,24 @@ pub fn verdict_hint(v: &SteadyVerdict) -> Option<String> {
 pub fn verdict_counts_text(c: &VerdictCounts) -> Option<String> {
     let mut parts = Vec::new();
     if c.not_settled > 0 {
-        let fix = advice(&c.hints()).map_or(String::new(), |a| format!(" ({a})"));
+        let only = VerdictCounts {
+            undetermined: 0,
+            ..*c
+        };
+        let fix = advice(&only.hints()).map_or(String::new(), |a| format!(" ({a})"));
         parts.push(format!("{} not settled{fix}", c.not_settled));
     }
     if c.not_periodic > 0 {
         parts.push(format!(
             "{} not periodic (quasi-periodic or chaotic: their RMS is a window average)",
             c.not_periodic
+        ));
+    }
+    if c.undetermined > 0 {
+        parts.push(format!(
+            "{} undetermined (the record holds too few system periods to tell settling from \
+             not periodic: raise --record-cycles)",
+            c.undetermined
         ));
     }
     (!parts.is_empty()).then(|| format!("of {} points: {}", c.total, parts.join(", ")))

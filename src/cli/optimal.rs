@@ -97,7 +97,8 @@ pub fn write_distribution(
     Ok(())
 }
 
-/// The mark of an Omega whose curve has points not settled (`*`) or not periodic (`~`).
+/// The mark of an Omega whose curve has points not settled (`*`), not periodic (`~`) or
+/// undetermined (`?`).
 fn unjudged(s: &PhaseStats) -> String {
     let mut m = String::new();
     if s.not_settled > 0 {
@@ -105,6 +106,9 @@ fn unjudged(s: &PhaseStats) -> String {
     }
     if s.not_periodic > 0 {
         m += &format!("  ~ {} not periodic", s.not_periodic);
+    }
+    if s.undetermined > 0 {
+        m += &format!("  ? {} undetermined", s.undetermined);
     }
     m
 }

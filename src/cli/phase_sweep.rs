@@ -263,6 +263,7 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
                 Verdict::Periodic => "",
                 Verdict::NotSettled => "  (not settled)",
                 Verdict::NotPeriodic => "  (not periodic)",
+                Verdict::Undetermined => "  (undetermined: record too short)",
             }
         );
     }

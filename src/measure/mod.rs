@@ -2,6 +2,7 @@
 //! periodicity, spectrum and the optimal-phase rule.
 
 mod force;
+mod approach;
 mod march;
 pub mod objective;
 mod optimal;
@@ -11,6 +12,7 @@ mod spectrum;
 mod verdict;
 
 pub use force::mesh_force_ratio;
+pub(crate) use march::record_whole;
 pub use march::{march, march_on};
 pub(crate) use optimal::optimal_with_tolerance;
 pub use optimal::{OptimalPhase, PhaseWorth, find_optimal_phases, find_optimal_phases_on};
@@ -18,7 +20,8 @@ pub use poincare::{POINCARE_TOLERANCE, poincare_period, section_mismatch};
 pub use record::{Impact, Recorder, SteadyState, TimeSeries};
 pub use spectrum::{Spectrum, SpectrumAnalyzer, mesh_harmonics};
 pub use verdict::{
-    MAX_SETTLING_PERIOD, SETTLING_RATIO, SteadyVerdict, Verdict, VerdictCounts, steady_verdict,
+    MAX_SETTLING_PERIOD, MIN_VERDICT_POINTS, SETTLING_RATIO, SteadyVerdict, Verdict, VerdictCounts,
+    steady_verdict,
 };
 
 /// Root mean square about the mean, `sqrt(mean((x - mean x)^2))`.

@@ -1,9 +1,11 @@
 //! One steady-state verdict for every front end (docs/verdict.md): periodic with a period in
-//! stage-I mesh cycles, not settled (the transient was too short), or not periodic.
+//! stage-I mesh cycles, not settled (the transient was too short), not periodic, or
+//! undetermined (the record is too short to tell the last two apart).
 
 use serde::Serialize;
 
 use super::SteadyState;
+use super::approach::{Approach, linear_approach};
 use super::poincare::{POINCARE_TOLERANCE, poincare_period, section_mismatch};
 use crate::choices::Steady;
 use crate::error::Hint;
@@ -19,6 +21,13 @@ pub const MAX_SETTLING_PERIOD: usize = 8;
 pub const SETTLING_RATIO: f64 = 0.8;
 /// Fewest Poincare points for the quarter-by-quarter comparison (four mismatches at `p = 1`).
 pub const MIN_SECTION_POINTS: usize = 5;
+/// Fewest Poincare points on which a section that neither repeats nor visibly decays is called
+/// `not-periodic`; a shorter one is `undetermined`. On fewer a slow approach with a complex
+/// multiplier does not fall quarter by quarter: the set 19/48/17/53 at Omega 1.86 (system
+/// period 48 cycles) reads "not periodic" on 5 and 8 points after 3360 cycles and repeats
+/// after 5000 (docs/verdict.md). 8 is the section of a default record of a 25-cycle system
+/// period (ratio2), whose "not periodic" cells hold at ten times their transient.
+pub const MIN_VERDICT_POINTS: usize = 8;
 /// Factor on the extra transient the decay rate asks for (see `suggest_transient`).
 pub const SUGGESTION_MARGIN: f64 = 1.5;
 /// Largest transient the hint suggests [stage-I cycles]; slower decays say "at least" this.
@@ -35,6 +44,9 @@ crate::spelling::spelled! {
         NotSettled,
         /// No repetition and no decay: quasi-periodic or chaotic (the RMS is a window average).
         NotPeriodic,
+        /// No repetition on a section too short to show a decay ([`MIN_VERDICT_POINTS`]): a
+        /// slow approach and a response that never repeats look alike there.
+        Undetermined,
     }
 }
 
@@ -62,8 +74,11 @@ pub struct SteadyVerdict {
 ///    a shorter period still decays (a transient converging to it with a negative or complex
 ///    multiplier can repeat at `p` first): then `not-settled`.
 /// 2. No repetition: `not-settled` when the mismatch of the period `p <= MAX_SETTLING_PERIOD`
-///    least over the last quarter decays (or the record has too few points to tell), else
-///    `not-periodic`.
+///    least over the last quarter decays, or when the section is a linear approach to a fixed
+///    point of some `p`-period map ([`linear_approach`]: a slow spiral whose mismatch rises and
+///    falls within the record), else `not-periodic` on a section of at least
+///    [`MIN_VERDICT_POINTS`] points and `undetermined` on a shorter one (fewer than
+///    [`MIN_SECTION_POINTS`]: `undetermined` without a decay test).
 pub fn steady_verdict(state: &SteadyState) -> SteadyVerdict {
     let points = &state.poincare;
     let found = poincare_period(points, POINCARE_TOLERANCE);
@@ -72,6 +87,16 @@ pub fn steady_verdict(state: &SteadyState) -> SteadyVerdict {
         period_mesh_cycles: None,
         mismatch,
         suggested_transient_cycles: suggested,
+    };
+    let open = |mismatch: f64| SteadyVerdict {
+        verdict: if points.len() < MIN_VERDICT_POINTS {
+            Verdict::Undetermined
+        } else {
+            Verdict::NotPeriodic
+        },
+        period_mesh_cycles: None,
+        mismatch,
+        suggested_transient_cycles: None,
     };
     let periodic = |p: usize| SteadyVerdict {
         verdict: Verdict::Periodic,
@@ -85,12 +110,11 @@ pub fn steady_verdict(state: &SteadyState) -> SteadyVerdict {
     if points.len() < MIN_SECTION_POINTS {
         return match found {
             Some(p) => periodic(p),
-            None => not_settled(
+            None => open(
                 section_mismatch(points, 1)
                     .iter()
                     .copied()
                     .fold(0.0, f64::max),
-                None,
             ),
         };
     }
@@ -103,19 +127,21 @@ pub fn steady_verdict(state: &SteadyState) -> SteadyVerdict {
             None => periodic(p),
         };
     }
-    let q = (1..=max_p)
-        .map(quarters_of)
-        .min_by(|a, b| a[3].total_cmp(&b[3]))
+    let (p, q) = (1..=max_p)
+        .map(|p| (p, quarters_of(p)))
+        .min_by(|a, b| a.1[3].total_cmp(&b.1[3]))
         .expect("at least one period tried");
-    if decays(&q) {
+    // an approach to a fixed point of the p-period map decays at 2p too; a chaotic record's
+    // mismatch at one period can fall over three quarters by chance (19/48/17/53 at Omega 2.4:
+    // at p = 4 of a 16-point section, not at 8)
+    if decays(&q) && (2 * p > max_p || decays(&quarters_of(2 * p))) {
         return settling(q);
     }
-    SteadyVerdict {
-        verdict: Verdict::NotPeriodic,
-        period_mesh_cycles: None,
-        mismatch: q[3],
-        suggested_transient_cycles: None,
+    let fit_p = MAX_SETTLING_PERIOD.min(points.len() / 3);
+    if let Some(a) = (1..=fit_p).find_map(|p| linear_approach(points, p)) {
+        return not_settled(q[3], Some(suggest_from_multiplier(state, q[3], &a)));
     }
+    open(q[3])
 }
 
 /// Whether quarter maxima `q` fall quarter by quarter to below [`SETTLING_RATIO`] of the first.
@@ -149,6 +175,21 @@ fn suggest_transient(state: &SteadyState, first: f64, last: f64) -> u64 {
     }
 }
 
+/// The transient after which a linear approach whose mismatch is `now` at the record's end falls
+/// to a tenth of [`POINCARE_TOLERANCE`] at the governing multiplier's modulus, times
+/// [`SUGGESTION_MARGIN`]; rounded up to 100 cycles, at most [`MAX_SUGGESTED_TRANSIENT`].
+fn suggest_from_multiplier(state: &SteadyState, now: f64, a: &Approach) -> u64 {
+    let periods = a.period as f64 * ((0.1 * POINCARE_TOLERANCE) / now).ln() / a.modulus.ln();
+    let cycles = (state.transient_cycles + state.record_cycles) as f64
+        + SUGGESTION_MARGIN * periods.max(1.0) * state.system_period_cycles as f64;
+    let rounded = (cycles / 100.0).ceil() * 100.0;
+    if rounded.is_finite() {
+        (rounded as u64).min(MAX_SUGGESTED_TRANSIENT)
+    } else {
+        MAX_SUGGESTED_TRANSIENT
+    }
+}
+
 impl SteadyVerdict {
     /// "periodic, period 4 mesh cycles", "NOT SETTLED", "NOT PERIODIC" and the like.
     pub fn describe(&self) -> String {
@@ -157,6 +198,9 @@ impl SteadyVerdict {
             (Verdict::Periodic, None) => "periodic".into(),
             (Verdict::NotSettled, _) => "NOT SETTLED: the transient was too short".into(),
             (Verdict::NotPeriodic, _) => "NOT PERIODIC: quasi-periodic or chaotic".into(),
+            (Verdict::Undetermined, _) => {
+                "UNDETERMINED: the record is too short to tell settling from not periodic".into()
+            }
         }
     }
 
@@ -175,6 +219,7 @@ impl SteadyVerdict {
             ],
             (Verdict::NotSettled, None) => vec![Hint::LongerWindow],
             (Verdict::NotPeriodic, _) => vec![Hint::LongerRecord],
+            (Verdict::Undetermined, _) => vec![Hint::LongerRecord, Hint::SteadyMode(Steady::Auto)],
         }
     }
 
@@ -184,6 +229,9 @@ impl SteadyVerdict {
         match (self.verdict, self.suggested_transient_cycles) {
             (Verdict::NotSettled, None) => Some("the record holds too few system periods to tell"),
             (Verdict::NotPeriodic, _) => Some("the RMS is an average over the record"),
+            (Verdict::Undetermined, _) => Some(
+                "the record holds too few system periods to tell; the RMS is an average over it",
+            ),
             _ => None,
         }
     }
@@ -200,6 +248,13 @@ pub struct VerdictCounts {
     pub total: usize,
     pub not_settled: usize,
     pub not_periodic: usize,
+    /// Records too short to tell (left out of JSON when none, as before the verdict existed).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub undetermined: usize,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 impl VerdictCounts {
@@ -212,6 +267,7 @@ impl VerdictCounts {
                 Verdict::Periodic => {}
                 Verdict::NotSettled => c.not_settled += 1,
                 Verdict::NotPeriodic => c.not_periodic += 1,
+                Verdict::Undetermined => c.undetermined += 1,
             }
         }
         c
@@ -219,16 +275,20 @@ impl VerdictCounts {
 
     /// Whether every verdict is `periodic`.
     pub fn all_periodic(&self) -> bool {
-        self.not_settled == 0 && self.not_periodic == 0
+        self.not_settled == 0 && self.not_periodic == 0 && self.undetermined == 0
     }
 
-    /// What settles the points not settled: a longer transient.
+    /// What settles the points not settled (a longer transient) and tells the undetermined
+    /// ones (a longer record).
     pub fn hints(&self) -> Vec<Hint> {
+        let mut hints = Vec::new();
         if self.not_settled > 0 {
-            vec![Hint::LongerTransient]
-        } else {
-            Vec::new()
+            hints.push(Hint::LongerTransient);
         }
+        if self.undetermined > 0 {
+            hints.push(Hint::LongerRecord);
+        }
+        hints
     }
 }
 

@@ -2,7 +2,9 @@
 //! the record has not settled (docs/verdict.md, "Under auto").
 
 use crate::error::Result;
-use crate::measure::{Recorder, SteadyState, SteadyVerdict, steady_verdict};
+use crate::measure::{
+    MIN_VERDICT_POINTS, SteadyState, SteadyVerdict, Verdict, record_whole, steady_verdict,
+};
 use crate::model::Model;
 use crate::solve::cost::check_run;
 use crate::solve::{OperatingPoint, Simulation, SolveSettings};
@@ -11,6 +13,9 @@ use crate::solve::{OperatingPoint, Simulation, SolveSettings};
 /// one asked for (docs/verdict.md, "Under auto"): a "not periodic" verdict then rests on a
 /// transient ten times longer, and a slow approach is settled rather than reported.
 pub const SETTLE_FACTOR: u64 = 10;
+/// The Poincare points a record is lengthened to when its section is too short to tell
+/// (twice `MIN_VERDICT_POINTS`: enough equations for the approach fit at periods 1 and 2).
+pub const TELLING_POINTS: u64 = 2 * MIN_VERDICT_POINTS as u64;
 
 /// The rest of `march`'s run from `sim` (at most at the transient's end): the transient's
 /// remainder, then the record, as [`march_on`](crate::measure::march_on) does; while the
@@ -18,7 +23,9 @@ pub const SETTLE_FACTOR: u64 = 10;
 /// the one the decay asks for) and recording again, up to [`SETTLE_FACTOR`] times the
 /// transient asked for and the run limits. The state is the last record's, with the transient
 /// it rests on: a march with that `--transient-cycles` gives the same record to rounding (the
-/// runs stop at other whole periods), which a chaotic response amplifies.
+/// runs stop at other whole periods), which a chaotic response amplifies. A record whose
+/// section is too short to tell (`undetermined`) is lengthened to [`TELLING_POINTS`]
+/// system periods for the records that follow (within the run limits).
 pub(super) fn settle_on(
     model: &Model,
     op: OperatingPoint,
@@ -26,7 +33,7 @@ pub(super) fn settle_on(
     settings: &SolveSettings,
 ) -> Result<SteadyState> {
     let period = sim.period();
-    let (mut transient, record) = settings.window(period);
+    let (mut transient, mut record) = settings.window(period);
     let most = SETTLE_FACTOR * transient;
     loop {
         if sim.state.c < transient as f64 {
@@ -34,14 +41,40 @@ pub(super) fn settle_on(
         }
         // marching on goes from the record's start, unobserved, as `march` would
         let start = sim.state;
-        let mut rec = Recorder::new(model, op, transient as f64, record, period, settings);
-        sim.advance_to((transient + record) as f64, Some(&mut rec))?;
-        let state = rec.finish(sim.state, transient);
+        let state = record_whole(model, op, &mut sim, transient, record, settings)?;
         let verdict = steady_verdict(&state);
+        if verdict.verdict == Verdict::Undetermined {
+            let telling = telling_record(model, op, settings, record, period as u64);
+            if telling > record {
+                // the same start again, on a record long enough to tell
+                (record, sim.state) = (telling, start);
+                continue;
+            }
+        }
         match longer_transient(model, op, settings, &verdict, transient, record, most) {
             Some(next) => (transient, sim.state) = (next, start),
             None => return Ok(state),
         }
+    }
+}
+
+/// A record of at least [`TELLING_POINTS`] system periods, when the run limits allow it
+/// (else `record`).
+fn telling_record(
+    model: &Model,
+    op: OperatingPoint,
+    settings: &SolveSettings,
+    record: u64,
+    period: u64,
+) -> u64 {
+    let telling = record.max(TELLING_POINTS * period);
+    let longer = SolveSettings {
+        record_cycles: u32::try_from(telling).unwrap_or(u32::MAX),
+        ..settings.clone()
+    };
+    match check_run(model, op, &longer) {
+        Ok(()) => telling,
+        Err(_) => record,
     }
 }
 

@@ -25,6 +25,8 @@ pub struct PhaseStats {
     /// Points of the curve whose verdict is `not-settled` / `not-periodic` (docs/verdict.md).
     pub not_settled: usize,
     pub not_periodic: usize,
+    /// Points whose record is too short to tell (`undetermined`; JSON key only when any).
+    pub undetermined: usize,
 }
 
 impl Serialize for PhaseStats {
@@ -43,6 +45,9 @@ impl Serialize for PhaseStats {
         m.serialize_field("reduction", &w.reduction())?;
         m.serialize_field("not_settled", &self.not_settled)?;
         m.serialize_field("not_periodic", &self.not_periodic)?;
+        if self.undetermined > 0 {
+            m.serialize_field("undetermined", &self.undetermined)?;
+        }
         m.end()
     }
 }
@@ -137,6 +142,7 @@ pub fn optimal_distribution(
             worth: PhaseWorth::of_curve(&grid_phases, &y, phase_range, tolerance_fraction),
             not_settled: count(Verdict::NotSettled),
             not_periodic: count(Verdict::NotPeriodic),
+            undetermined: count(Verdict::Undetermined),
         });
     }
     let critical_omega = {
@@ -402,6 +408,7 @@ mod tests {
                 },
                 not_settled: 0,
                 not_periodic: 0,
+                undetermined: 0,
             })
             .collect()
     }

@@ -424,6 +424,14 @@ fn verdict_piece(v: &SteadyVerdict, s: &State) -> Piece<'static> {
             vec![Span::styled(" · NOT PERIODIC", th.error())],
             Part::Verdict,
         ),
+        (Verdict::Undetermined, _) => Piece::new(
+            vec![Span::styled(
+                " · UNDETERMINED (record too short to tell)",
+                th.error(),
+            )],
+            vec![Span::styled(" · UNDETERMINED", th.error())],
+            Part::Verdict,
+        ),
     }
 }
 
