@@ -135,3 +135,94 @@ fn simulate_prints_one_verdict_with_its_hint() {
     assert_eq!(v["period_mesh_cycles"], 4);
     assert!(v["verdict_hint"].is_null());
 }
+
+/// The set 19/48/17/53 (module 3.2 mm, face width 16 mm): its system period is 48 stage-I
+/// cycles, so a default record (240 cycles) holds a 5-point Poincare section.
+fn coprime() -> Model {
+    let mut p = GearTrainParams::load("defaults").unwrap();
+    p.teeth = gearphase::stage::PerStage::from_gears(vec![19, 48, 17, 53]).unwrap();
+    p.module_mm = 3.2;
+    p.face_width_mm = 16.0;
+    Model::new(&p).unwrap()
+}
+
+fn coprime_run(
+    omega: f64,
+    phase: f64,
+    transient: u32,
+    record: u32,
+    steady: gearphase::solve::Steady,
+) -> SteadyState {
+    let settings = SolveSettings {
+        transient_cycles: transient,
+        record_cycles: record,
+        steady,
+        ..SolveSettings::default()
+    };
+    steady_state(&coprime(), OperatingPoint::new(omega, phase), &settings)
+        .unwrap()
+        .state
+}
+
+/// Omega 2.3, phi 0: a slow spiral into a stable period-48 orbit (largest multiplier 0.95 per
+/// system period): the mismatch rises and falls within a 16-point section after 3360 cycles,
+/// which the quarter-by-quarter test read as not periodic. A 30 000-cycle march repeats with
+/// period 48, so the verdict must be "not settled", with a transient that gets there.
+#[test]
+fn a_slow_spiral_on_a_short_section_is_not_called_not_periodic() {
+    use gearphase::solve::Steady::March;
+    let v = steady_verdict(&coprime_run(2.3, 0.0, 3360, 768, March));
+    assert_eq!(v.verdict, Verdict::NotSettled, "{v:?}");
+    let suggested = v.suggested_transient_cycles.expect("a suggestion") as u32;
+    let long = steady_verdict(&coprime_run(2.3, 0.0, 30_000, 960, March));
+    assert_eq!(long.verdict, Verdict::Periodic, "{long:?}");
+    assert_eq!(long.period_mesh_cycles, Some(48));
+    let followed = steady_verdict(&coprime_run(2.3, 0.0, suggested, 768, March));
+    assert_eq!(
+        followed.verdict,
+        Verdict::Periodic,
+        "after {suggested}: {followed:?}"
+    );
+}
+
+/// Omega 1.86, phi 0: by default (auto) not "not periodic", which 5000 cycles contradict; a
+/// 5-point section that neither repeats nor decays is "undetermined" when marched.
+#[test]
+fn a_short_section_says_undetermined_and_auto_lengthens_it() {
+    use gearphase::solve::Steady::{Auto, March};
+    let short = coprime_run(1.86, 0.0, 3360, 240, March);
+    assert_eq!(short.poincare.len(), 5);
+    let v = steady_verdict(&short);
+    assert_eq!(v.verdict, Verdict::Undetermined, "{v:?}");
+    assert!(v.caveat().unwrap().contains("too few system periods"));
+    let by_default = steady_verdict(&coprime_run(1.86, 0.0, 300, 200, Auto));
+    assert_ne!(by_default.verdict, Verdict::NotPeriodic, "{by_default:?}");
+    assert_ne!(by_default.verdict, Verdict::Undetermined, "{by_default:?}");
+    let long = steady_verdict(&coprime_run(1.86, 0.0, 5000, 960, March));
+    assert_eq!(long.verdict, Verdict::Periodic, "{long:?}");
+}
+
+/// Omega 1.3, phi 0 repeats with period 96 cycles (two system periods): records asked for 5
+/// and 6 system periods (240, 288 cycles) are both taken over whole periods of the response,
+/// and their RMS equals a 10-period record after a long march (not the partial window's,
+/// which differed by 1.7e-3).
+#[test]
+fn the_record_covers_whole_periods_so_the_rms_does_not_depend_on_its_length() {
+    use gearphase::solve::Steady::March;
+    let reference = coprime_run(1.3, 0.0, 5000, 960, March);
+    assert_eq!(steady_verdict(&reference).period_mesh_cycles, Some(96));
+    for record in [240, 288] {
+        let s = coprime_run(1.3, 0.0, 3000, record, March);
+        let v = steady_verdict(&s);
+        assert_eq!(v.period_mesh_cycles, Some(96), "record {record}");
+        assert_eq!(
+            s.record_cycles % 96,
+            0,
+            "record {record}: {}",
+            s.record_cycles
+        );
+        for (a, b) in s.rms.iter().zip(reference.rms.iter()) {
+            assert!((a - b).abs() <= 1e-9 * b, "record {record}: {a} vs {b}");
+        }
+    }
+}

@@ -115,7 +115,14 @@ mod tests {
             .map(|i| {
                 let (c, s) = ((i as f64 * t).cos(), (i as f64 * t).sin());
                 let a = r.powi(i as i32) * 1e-3;
-                [1.0 + a * c, 0.5 + a * s, 2.0 + a * (c + s), 0.0, a * c, -a * s]
+                [
+                    1.0 + a * c,
+                    0.5 + a * s,
+                    2.0 + a * (c + s),
+                    0.0,
+                    a * c,
+                    -a * s,
+                ]
             })
             .collect()
     }

@@ -1,8 +1,8 @@
 //! Measurements on the steady-state response (docs/model.md sections 6 and 7): RMS, impact regime,
 //! periodicity, spectrum and the optimal-phase rule.
 
-mod force;
 mod approach;
+mod force;
 mod march;
 pub mod objective;
 mod optimal;
