@@ -125,8 +125,7 @@ fn coprime_set_sample() {
     let m = coprime();
     settles_as_the_long_march(&m, 0.32, 0.004807692307692308, SteadyPath::AutoMarch);
     settles_as_the_long_march(&m, 0.78, 0.0, SteadyPath::AutoShoot);
-    // not every such cell of this set holds (docs/orbits.md: 9 of 20 sampled repeat after ten
-    // times auto's transient: slow approaches its 5-point sections cannot show); this one does
+    // short sections are lengthened or undetermined, slow spirals fitted (docs/verdict.md)
     stays_not_periodic(&m, 2.32, 0.0);
 }
 
