@@ -79,7 +79,7 @@ fn fit_two(e: &[[f64; 6]], p: usize) -> Option<Approach> {
     }
     let det = g[0][0] * g[1][1] - g[0][1] * g[0][1];
     // collinear differences: one mode, which `fit_one` judges
-    if !(det > 1e-12 * (g[0][0] + g[1][1]).powi(2)) {
+    if det.is_nan() || det <= 1e-12 * (g[0][0] + g[1][1]).powi(2) {
         return None;
     }
     let a0 = (b[0] * g[1][1] - b[1] * g[0][1]) / det;
