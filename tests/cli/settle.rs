@@ -125,7 +125,17 @@ fn coprime_set_sample() {
     settles_as_the_long_march(&m, 0.32, 0.004807692307692308, SteadyPath::AutoMarch);
     settles_as_the_long_march(&m, 0.78, 0.0, SteadyPath::AutoShoot);
     // short sections are lengthened or undetermined, slow spirals fitted (docs/verdict.md)
-    stays_not_periodic(&m, 2.32, 0.0);
+    // Omega 2.32, phi 0 was called not periodic; it is a slow approach: the default says not
+    // settled, and marching 30 000 and 60 000 cycles the mismatch still falls (1.7e-3, 1.8e-4)
+    let op = OperatingPoint::new(2.32, 0.0);
+    let v = steady_verdict(
+        &steady_state(&m, op, &SolveSettings::default())
+            .unwrap()
+            .state,
+    );
+    assert_eq!(v.verdict, Verdict::NotSettled, "{v:?}");
+    let (a, b) = (marched(&m, op, 30_000), marched(&m, op, 60_000));
+    assert!(steady_verdict(&b).mismatch < 0.5 * steady_verdict(&a).mismatch);
 }
 
 /// The case: 300 + 200 cycles of marching leave it not periodic-looking; the default
