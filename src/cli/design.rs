@@ -445,6 +445,7 @@ fn estimate(search: &Search, enumeration: &Enumeration, todo: &[usize]) -> anyho
         cycles_per_solve: 0,
         cpu_seconds: 0.0,
         wall_seconds: 0.0,
+        wall_seconds_bound: 0.0,
         memory_bytes: 0,
     };
     for &i in todo {
@@ -455,8 +456,8 @@ fn estimate(search: &Search, enumeration: &Enumeration, todo: &[usize]) -> anyho
         let b = Budget::of_points(
             &search.band(&model),
             per_omega,
+            &model,
             &search.rules.settings,
-            model.phasing.system_period_cycles(),
             threads,
             model.fastest_rate(),
         );
@@ -464,6 +465,8 @@ fn estimate(search: &Search, enumeration: &Enumeration, todo: &[usize]) -> anyho
         total.cycles_per_solve = total.cycles_per_solve.max(b.cycles_per_solve);
         total.cpu_seconds += b.cpu_seconds;
         total.wall_seconds += b.wall_seconds;
+        total.wall_seconds_bound += b.wall_seconds_bound;
+        total.memory_bytes = total.memory_bytes.max(b.memory_bytes);
     }
     Ok(total)
 }

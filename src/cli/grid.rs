@@ -103,22 +103,10 @@ pub fn check_budget(
         if let Some(&slowest) = plan.omegas.first() {
             warn_coarse_rk(model, settings, slowest);
         }
-        let b = Budget::estimate(
-            plan,
-            settings,
-            model.phasing.system_period_cycles(),
-            threads,
-            model.fastest_rate(),
-        );
+        let b = Budget::estimate(plan, model, settings, threads, model.fastest_rate());
         total = Some(match total {
             None => b,
-            Some(t) => Budget {
-                solves: t.solves + b.solves,
-                cycles_per_solve: t.cycles_per_solve.max(b.cycles_per_solve),
-                cpu_seconds: t.cpu_seconds + b.cpu_seconds,
-                wall_seconds: t.wall_seconds + b.wall_seconds,
-                memory_bytes: t.memory_bytes.saturating_add(b.memory_bytes),
-            },
+            Some(t) => t.then(b),
         });
     }
     let total = total.expect("at least one plan");

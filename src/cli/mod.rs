@@ -185,13 +185,7 @@ fn long_run_note(
         phases: vec![0.0; runs.max(1)],
         mode: Mode::Independent,
     };
-    let b = Budget::estimate(
-        &plan,
-        settings,
-        model.phasing.system_period_cycles(),
-        1,
-        model.fastest_rate(),
-    );
+    let b = Budget::estimate(&plan, model, settings, 1, model.fastest_rate());
     (b.wall_seconds > LONG_RUN_SECONDS).then(|| {
         format!(
             "note: at Omega = {} this may take about {} ({} mesh cycles of {:.3e} time \

@@ -176,8 +176,8 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
     Budget::of_points(
         &[omega],
         a.points as f64,
+        &model,
         &settings,
-        model.phasing.system_period_cycles(),
         rayon::current_num_threads(),
         model.fastest_rate(),
     )

@@ -106,9 +106,9 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
     let (place, resume) = CsvJournal::open(a.csv.as_deref(), id, a.resume)?;
     print_warnings(&model.warnings);
     errln!(
-        "sweep: {} steady states (estimated {} on an idle machine)",
+        "sweep: {} steady states ({})",
         budget.solves,
-        gearphase::sweep::human_duration(budget.wall_seconds)
+        budget.describe()
     );
     let cancel = interrupt_flag()?;
     let label = format!("sweep {}", params.name);

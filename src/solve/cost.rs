@@ -3,7 +3,7 @@
 //! to change (its hints), instead of spinning for years or aborting on a failed allocation
 //! (docs/limits.md).
 
-use super::{Engine, OperatingPoint, Sample, SolveSettings};
+use super::{Engine, OperatingPoint, Sample, SolveSettings, Steady};
 use crate::error::{Error, Hint, Result};
 use crate::model::Model;
 use crate::numfmt::{human_duration, num};
@@ -62,19 +62,134 @@ pub fn steps_per_cycle(settings: &SolveSettings, omega: f64, fastest_rate: f64) 
 }
 
 /// Bytes a run holds for its record of `record` cycles at system period `period`: the
-/// Poincare points (one state a period) and, when kept, the sampled series.
+/// Poincare points (one state a period) and, when kept, the sampled series with the per-stage
+/// buffers made from it ([`series_bytes_per_sample`]).
 pub fn record_memory_bytes(settings: &SolveSettings, record: u64, period: u32) -> u64 {
     let state = std::mem::size_of::<[f64; 6]>() as u64;
     let poincare = (record / period.max(1) as u64).saturating_mul(state);
     let series = if settings.keep_series {
         record
             .saturating_mul(settings.samples_per_cycle as u64)
-            .saturating_mul(std::mem::size_of::<Sample>() as u64)
+            .saturating_mul(series_bytes_per_sample())
     } else {
         0
     };
     poincare.saturating_add(series)
 }
+
+/// Bytes per sample of a kept series at its peak: the [`Sample`] and, per stage, the mesh
+/// velocity (`f64`) and its spectrum's complex buffer (`2 f64`) read from it. Measured: 130 B
+/// a sample for `simulate` on a 9973-cycle period (docs/limits.md, "Cost model").
+pub fn series_bytes_per_sample() -> u64 {
+    let stages = 2;
+    std::mem::size_of::<Sample>() as u64 + stages * 3 * std::mem::size_of::<f64>() as u64
+}
+
+/// Bytes of the process besides its runs (code, thread stacks, allocator), measured.
+pub const BASE_BYTES: u64 = 8 << 20;
+
+/// Bytes per piece of the mesh schedule ([`schedule_pieces`]) one exact-engine steady state
+/// holds while it runs (its plan and substep exponentials, 7 x 7 doubles each, grown by
+/// doubling): 1 kB for `march`; `shoot` and `auto` build period maps beside it (2.5 kB),
+/// calibrated on the 9973-cycle set (docs/limits.md, "Cost model").
+pub const RUN_BYTES_PER_PIECE: [u64; 2] = [1000, 2500];
+
+/// Bytes per schedule piece a finished steady state leaves in its Omega's shared parts (the
+/// substep exponentials, `exact::OmegaCache`), kept for the last [`KEPT`] Omegas of a grid.
+pub const CACHED_BYTES_PER_PIECE: u64 = 430;
+
+pub use super::exact::KEPT;
+
+/// CPU seconds of one exact engine's set-up per schedule piece (its plan and exponentials),
+/// and per pair of pieces (its search of equal substep lengths, quadratic in the pieces):
+/// fitted on single steady states of 2003-, 4999- and 9973-cycle periods.
+pub const SETUP_SECONDS_PER_PIECE: f64 = 6.75e-6;
+pub const SETUP_SECONDS_PER_PIECE_PAIR: f64 = 1.125e-10;
+
+/// Engine set-ups per steady state: one for `march`, one and a half on average for `shoot`
+/// and `auto` (their period maps share the exponentials but build their plans).
+pub fn setups_per_run(settings: &SolveSettings) -> f64 {
+    match settings.steady {
+        Steady::March => 1.0,
+        Steady::Shoot | Steady::Auto => 1.5,
+    }
+}
+
+/// Pieces of one system period's mesh schedule ([`super::MeshSchedule`]): every switch of
+/// stage I's staircase in its `z2/g` cycles and of stage II's in its `z3/g`, in closed form
+/// (the schedule itself is built per phase; this counts without building it).
+pub fn schedule_pieces(model: &Model) -> u64 {
+    let ph = model.phasing;
+    let one = ph.system_period_cycles() as u64 * model.stairs[0].starts.len() as u64;
+    let two = ph.system_period_stage2_cycles() as u64 * model.stairs[1].starts.len() as u64;
+    (one + two).max(1)
+}
+
+/// What one steady state of `model` costs with `settings`, before any lengthening of the
+/// transient (`sweep::Budget` adds that bound): CPU seconds of its set-up and its cycles, the
+/// bytes it holds while it runs and those it leaves in its Omega's shared parts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunCost {
+    pub setup_seconds: f64,
+    /// CPU seconds per stage-I cycle integrated, and per record cycle for its samples.
+    pub seconds_per_cycle: f64,
+    pub seconds_per_record_cycle: f64,
+    pub run_bytes: u64,
+    pub cached_bytes: u64,
+}
+
+impl RunCost {
+    /// The cost at `omega` for a model whose fastest mode is `fastest_rate`.
+    pub fn of(model: &Model, omega: f64, settings: &SolveSettings, fastest_rate: f64) -> Self {
+        let period = model.phasing.system_period_cycles();
+        let (_, record) = settings.window(period);
+        let pieces = schedule_pieces(model);
+        let p = pieces as f64;
+        let steady = usize::from(settings.steady != Steady::March);
+        let (setup, seconds_per_cycle, run_bytes, cached) = match settings.engine {
+            Engine::Rk => (
+                p * RK_SECONDS_PER_PIECE,
+                settings.steps_per_cycle as f64 * SECONDS_PER_RK_STEP,
+                pieces.saturating_mul(std::mem::size_of::<super::Piece>() as u64),
+                0,
+            ),
+            Engine::Exact => {
+                let substeps = 2.0 * std::f64::consts::PI / omega * fastest_rate;
+                (
+                    setups_per_run(settings)
+                        * (p * SETUP_SECONDS_PER_PIECE + p * p * SETUP_SECONDS_PER_PIECE_PAIR),
+                    EXACT_SECONDS_PER_CYCLE + substeps * EXACT_SECONDS_PER_SUBSTEP,
+                    pieces.saturating_mul(RUN_BYTES_PER_PIECE[steady]),
+                    pieces.saturating_mul(CACHED_BYTES_PER_PIECE),
+                )
+            }
+        };
+        RunCost {
+            setup_seconds: setup,
+            seconds_per_cycle,
+            seconds_per_record_cycle: settings.samples_per_cycle as f64 * SECONDS_PER_SAMPLE,
+            run_bytes: run_bytes.saturating_add(record_memory_bytes(settings, record, period)),
+            cached_bytes: cached,
+        }
+    }
+
+    /// CPU seconds of a run of `transient + record` cycles, `records` of them recorded.
+    pub fn seconds(&self, cycles: u64, recorded: u64) -> f64 {
+        self.setup_seconds
+            + cycles as f64 * self.seconds_per_cycle
+            + recorded as f64 * self.seconds_per_record_cycle
+    }
+}
+
+/// CPU seconds per stage-I mesh cycle of the exact engine besides its substeps: the stiffness
+/// switches and contact crossings of the cycle (docs/estimates.md).
+pub const EXACT_SECONDS_PER_CYCLE: f64 = 0.8e-6;
+/// CPU seconds per substep of the exact engine (about one per radian of the fastest mode).
+pub const EXACT_SECONDS_PER_SUBSTEP: f64 = 2.0e-8;
+/// CPU seconds per sample of the recorded window (`samples_per_cycle` per record cycle).
+pub const SECONDS_PER_SAMPLE: f64 = 2.0e-9;
+/// CPU seconds per schedule piece of the Runge-Kutta engine's set-up (its switching times).
+pub const RK_SECONDS_PER_PIECE: f64 = 1.0e-7;
 
 /// An upper bound of [`Model::fastest_rate`] in a few flops: the largest row sum of
 /// `|[[0, I], [-K D, -C]]|` with every stiffness factor at its highest level, which bounds the
@@ -141,25 +256,44 @@ fn check_steps(
     Ok(())
 }
 
-/// The memory limit of the record.
+/// The memory limit of one run: its record (the series, when kept) and its engine
+/// ([`RunCost`]), with the process's [`BASE_BYTES`].
 fn check_memory(model: &Model, settings: &SolveSettings) -> Result<()> {
     let period = model.phasing.system_period_cycles();
     let (_, record) = settings.window(period);
-    let bytes = record_memory_bytes(settings, record, period);
+    let records = record_memory_bytes(settings, record, period);
+    // (the memory does not depend on Omega or the fastest rate)
+    let cost = RunCost::of(model, 1.0, settings, 1.0);
+    let bytes = BASE_BYTES
+        .saturating_add(cost.run_bytes)
+        .saturating_add(cost.cached_bytes);
     let limit = memory_limit()?;
-    if bytes > limit {
-        return Err(Error::invalid(
+    if bytes <= limit {
+        return Ok(());
+    }
+    let engine = bytes - records;
+    let error = if records >= engine {
+        Error::invalid(
             "record",
             format!(
-                "{record} mesh cycles x {} samples ({})",
+                "{record} mesh cycles x {} samples ({} with the run)",
                 settings.samples_per_cycle,
                 gib(bytes)
             ),
             &format!("too large: the limit is {}", gib(limit)),
         )
-        .hinted([Hint::SmallerRecord, Hint::MemoryLimit]));
-    }
-    Ok(())
+    } else {
+        Error::invalid(
+            "system period",
+            format!(
+                "{period} stage-I mesh cycles ({} stiffness pieces, {} for the engine)",
+                schedule_pieces(model),
+                gib(bytes)
+            ),
+            &format!("too long for one run: the limit is {}", gib(limit)),
+        )
+    };
+    Err(error.hinted([Hint::SmallerRecord, Hint::MemoryLimit]))
 }
 
 /// `3.4 GiB`.

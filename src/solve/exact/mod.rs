@@ -48,7 +48,7 @@ use self::ladder::{Ladder, within_step};
 use self::sampling::SumLedger;
 pub(crate) use self::segment::ExactSegment;
 use self::shared::RMS_ROWS;
-pub use self::shared::{OmegaCache, Shared};
+pub use self::shared::{KEPT, OmegaCache, Shared};
 use self::system::{CONTACTS, PLAIN, WITH_TE, level_index, physical, state_count, state_index};
 use super::observer::{Observer, SegmentIntegrals};
 use super::round;

@@ -132,7 +132,7 @@ fn lti<const N: usize>(model: &Model, omega: f64, systems: Option<&SystemsCache>
 
 /// Omegas kept at once (grids run Omega by Omega, a thread at a time on each); the oldest goes
 /// first, and lives on in the engines that still hold it.
-const KEPT: usize = 16;
+pub const KEPT: usize = 16;
 
 /// One Omega's shared parts: `(Omega's bits, N, Shared<N>)`.
 type Entry = (u64, usize, Arc<dyn Any + Send + Sync>);

@@ -138,8 +138,7 @@ pub(crate) fn admit(
         phases,
         mode: Mode::Independent,
     };
-    let period = model.phasing.system_period_cycles();
-    Budget::estimate(&plan, settings, period, threads, model.fastest_rate()).check(false)
+    Budget::estimate(&plan, model, settings, threads, model.fastest_rate()).check(false)
 }
 
 /// Send a message that must not be lost (a result) without blocking forever: retry while the
