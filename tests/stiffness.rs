@@ -515,3 +515,59 @@ fn stiffness_csv_has_units_in_its_header_and_both_curves() {
         rows.iter().any(|r| r.contains(",mesh,")) && rows.iter().any(|r| r.contains(",single,"))
     );
 }
+
+/// The energy method's edge of meaning from Sainsot's table alone: at `h_f = 2` (the default
+/// bore) `P*(theta) = A/t^2 + (C h + D)/t + (B h^2 + E h + F)` is zero where the quadratic
+/// `k0 t^2 + k1 t + A = 0` has its positive root, 0.00731 rad; `L*` turns at 0.0025 and `M*`
+/// stays positive. A gear's root half-angle (on the involute for z >= 42:
+/// `alpha2 - inv(acos(rb/rf))`) below it is refused, above it accepted, every z from 42 to
+/// 3000; the CLI refuses the 10000-tooth train and warns inside the fitted range.
+#[test]
+fn the_energy_method_is_refused_where_sainsots_coefficients_turn_negative() {
+    let [a, b, c, d, e, f]: [f64; 6] = [-50.952e-5, 185.50e-3, 0.0538e-4, 53.300e-3, 0.2895, 0.9236];
+    let h = 2.0;
+    let (k0, k1) = (b * h * h + e * h + f, c * h + d);
+    let edge = (-k1 + (k1 * k1 - 4.0 * k0 * a).sqrt()) / (2.0 * k0);
+    assert!((edge - 0.00731).abs() < 5e-5, "{edge}");
+    let theta = |z: u32| {
+        let t = PeerTooth::new(z, 3e-3, 0.0);
+        t.a2 - inv((t.rb / t.rf).acos())
+    };
+    let mut first_refused = None;
+    for z in 42..=3000 {
+        let root_d_mm = 3.0 * z as f64 - 2.5 * 3.0;
+        let spec = pair(z, z, 3.0, 20.0, [root_d_mm / 2.0; 2]);
+        let refused = StiffnessMethod::Energy.check_domain(&spec).is_err();
+        assert_eq!(refused, theta(z) < edge, "z = {z}, theta_f {}", theta(z));
+        if refused && first_refused.is_none() {
+            first_refused = Some(z);
+        }
+        assert!(StiffnessMethod::Iso6336.check_domain(&spec).is_ok());
+        assert!(StiffnessMethod::Ishikawa.check_domain(&spec).is_ok());
+    }
+    let z = first_refused.expect("large gears are refused");
+    assert_eq!(z, 336, "first refused at {z}");
+
+    let out = gearphase(&[
+        "simulate",
+        "--teeth",
+        "10000,10000,10000,10000",
+        "--stiffness",
+        "energy",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("invalid stiffness = energy") && err.contains("P*"),
+        "{err}"
+    );
+    let out = gearphase(&["stiffness", "--pair", "1000,1000", "--method", "energy"]);
+    assert_eq!(out.status.code(), Some(1));
+    let out = gearphase(&["stiffness", "--pair", "300,300", "--method", "energy"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(
+        err.contains("warning: energy method: 300 teeth") && err.contains("0.01..0.12"),
+        "{err}"
+    );
+}

@@ -69,6 +69,7 @@ pub fn run(a: StiffnessArgs) -> anyhow::Result<()> {
     let (specs, given, warnings) = match &a.pair {
         Some(pair) => {
             let spec = bare_pair(&a, &params, &pair.0)?;
+            method.check_domain(&spec)?;
             let w = method.warnings(&spec);
             let given = params.kt.as_ref().map(|k| *k.first()).into_iter().collect();
             (vec![spec], given, w)

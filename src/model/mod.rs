@@ -206,6 +206,7 @@ impl Model {
                 spec.check(stage.gears().driver)?;
             }
             if params.kt.is_none() {
+                params.stiffness.check_domain(spec)?;
                 warnings.extend(params.stiffness.warnings(spec).into_iter().map(|message| {
                     GeometryWarning {
                         kind: WarningKind::StiffnessRange,

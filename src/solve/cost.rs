@@ -85,8 +85,9 @@ pub fn series_bytes_per_sample() -> u64 {
     std::mem::size_of::<Sample>() as u64 + stages * 3 * std::mem::size_of::<f64>() as u64
 }
 
-/// Bytes of the process besides its runs (code, thread stacks, allocator), measured.
-pub const BASE_BYTES: u64 = 8 << 20;
+/// Bytes of the process besides its runs (code, thread stacks, allocator arenas): measured
+/// 8 to 20 MiB for small grids on two threads.
+pub const BASE_BYTES: u64 = 12 << 20;
 
 /// Bytes per piece of the mesh schedule ([`schedule_pieces`]) one exact-engine steady state
 /// holds while it runs (its plan and substep exponentials, 7 x 7 doubles each, grown by

@@ -55,6 +55,34 @@ pub fn sainsot_coefficients(h_f: f64, theta_f: f64) -> [f64; 4] {
     })
 }
 
+/// Why the energy method has no meaning for this tooth, if it has none: Sainsot's polynomial
+/// gives a non-positive `L*`, `M*` or `P*`, the coefficients of the fillet compliance's
+/// squared, linear and constant terms, which a compliance (`>= 0` for every load position)
+/// cannot have. Its `A / theta_f^2` terms do this below `theta_f` = 0.0073 rad (`P*` at
+/// `h_f = 2`), under the fitted range's 0.01: from 336 teeth on the standard rack. Beyond, the
+/// method's stiffness falls to 0.2x ISO 6336 at 1000 teeth and 1e-5x at 10000.
+pub fn sainsot_domain_error(tooth: &Tooth) -> Option<String> {
+    let h_f = tooth.gear.root_radius / tooth.bore_radius;
+    let theta_f = tooth.root_angle();
+    let [l, m, p, _] = sainsot_coefficients(h_f, theta_f);
+    (l <= 0.0 || m <= 0.0 || p <= 0.0).then(|| {
+        format!(
+            "gear of {} teeth: root half-angle theta_f {} rad gives Sainsot's fillet \
+             coefficients L* {}, M* {}, P* {}, not all positive (fitted for theta_f {}..{} rad, \
+             h_f {}..{})",
+            tooth.gear.teeth,
+            crate::numfmt::num(theta_f),
+            crate::numfmt::num(l),
+            crate::numfmt::num(m),
+            crate::numfmt::num(p),
+            SAINSOT_THETA_RANGE.0,
+            SAINSOT_THETA_RANGE.1,
+            SAINSOT_HF_RANGE.0,
+            SAINSOT_HF_RANGE.1
+        )
+    })
+}
+
 /// Why the fillet term is extrapolated for this tooth, if it is.
 pub fn sainsot_range_warning(tooth: &Tooth) -> Option<String> {
     let h_f = tooth.gear.root_radius / tooth.bore_radius;

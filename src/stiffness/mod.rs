@@ -53,16 +53,40 @@ impl StiffnessMethod {
         curve::pair_at(self, spec, u)
     }
 
-    /// Warnings about the method's validity for this pair (the energy method's fillet term
-    /// outside Sainsot's fitted range).
+    /// Warnings about the method's validity for this pair, each naming the method, the
+    /// parameter and its range (the energy method's fillet term outside Sainsot's fitted
+    /// range).
     pub fn warnings(self, spec: &PairSpec) -> Vec<String> {
         match self {
             StiffnessMethod::Energy => spec
                 .teeth_geometry()
                 .iter()
                 .filter_map(energy::sainsot_range_warning)
+                .map(|w| format!("energy method: {w}"))
                 .collect(),
             _ => Vec::new(),
+        }
+    }
+
+    /// Refuse a pair outside the method's domain of meaning (docs/stiffness.md, "Where each
+    /// method holds"): the energy method where Sainsot's fillet coefficients are not positive
+    /// ([`energy::sainsot_domain_error`]). ISO 6336 and Ishikawa are defined for every
+    /// involute tooth gearphase builds (no profile shift; Ishikawa's trapezoid apex lies above
+    /// the tip since the tip is narrower than the root).
+    pub fn check_domain(self, spec: &PairSpec) -> Result<()> {
+        if self != StiffnessMethod::Energy {
+            return Ok(());
+        }
+        match spec.teeth_geometry().iter().find_map(energy::sainsot_domain_error) {
+            None => Ok(()),
+            Some(why) => Err(crate::error::Error::invalid(
+                "stiffness",
+                "energy",
+                &format!(
+                    "the energy method has no meaning here: {why} (allowed: iso6336 or \
+                     ishikawa, a value in N/m, or fewer teeth)"
+                ),
+            )),
         }
     }
 }
@@ -80,5 +104,6 @@ pub fn stiffness_curve(
     first: usize,
 ) -> Result<StiffnessCurve> {
     spec.check(first)?;
+    method.check_domain(spec)?;
     Ok(StiffnessCurve::new(method, spec))
 }

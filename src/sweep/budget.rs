@@ -7,7 +7,7 @@ use serde::Serialize;
 use super::plan::SweepPlan;
 use crate::error::{Error, Hint, Result};
 use crate::solve::cost::{BASE_BYTES, KEPT, RunCost, gib, memory_limit};
-use crate::solve::{SolveSettings, Steady};
+use crate::solve::{Engine, SolveSettings, Steady};
 use crate::steady::SETTLE_FACTOR;
 
 pub use crate::numfmt::human_duration;
@@ -32,6 +32,13 @@ pub struct Budget {
     /// Peak memory: the process, the runs in flight, the Omegas' shared parts kept and rows.
     pub memory_bytes: u64,
 }
+
+/// The share of `auto` runs of the Runge-Kutta engine (which marches, never shoots) priced at
+/// their lengthened bound: about 0.4 of the points of the presets' maps do not settle or
+/// repeat within the default window (docs/orbits.md). The exact engine's `auto` is priced at
+/// the nominal window: its shots, which skip most of the transient, pay for the lengthened
+/// marches (measured within 2x, docs/limits.md).
+pub const RK_AUTO_LENGTHENED_SHARE: f64 = 0.4;
 
 /// The stage-I cycles integrated and recorded by one `auto` run whose record never repeats:
 /// the transient lengthened to [`SETTLE_FACTOR`] times the one asked for, each lengthening (at
@@ -95,12 +102,20 @@ impl Budget {
             Steady::Auto => lengthened_cycles(transient, record),
             Steady::March | Steady::Shoot => (cycles, record),
         };
+        let share = match (settings.steady, settings.engine) {
+            (Steady::Auto, Engine::Rk) => RK_AUTO_LENGTHENED_SHARE,
+            _ => 0.0,
+        };
         let solves = (per_omega * omegas.len() as f64).min(u64::MAX as f64) as u64;
         let (mut cpu, mut bound) = (0.0, 0.0);
         for &w in omegas {
             let run = RunCost::of(model, w, settings, fastest_rate);
-            cpu += per_omega * run.seconds(cycles, record);
-            bound += per_omega * run.seconds(lengthened.0, lengthened.1);
+            let (nominal, longest) = (
+                run.seconds(cycles, record),
+                run.seconds(lengthened.0, lengthened.1),
+            );
+            cpu += per_omega * (nominal + share * (longest - nominal));
+            bound += per_omega * longest;
         }
         let run = RunCost::of(model, omegas.first().copied().unwrap_or(1.0), settings, 1.0);
         let threads = threads.max(1);
@@ -190,7 +205,6 @@ mod tests {
     use super::*;
     use crate::GearTrainParams;
     use crate::model::Model;
-    use crate::solve::Engine;
     use crate::solve::cost::{
         EXACT_SECONDS_PER_CYCLE, EXACT_SECONDS_PER_SUBSTEP, SECONDS_PER_RK_STEP, SECONDS_PER_SAMPLE,
         schedule_pieces,
