@@ -307,6 +307,34 @@ mod tests {
     use super::*;
     use crate::GearTrainParams;
 
+    /// The closed-form count of the schedule's pieces is the count of the schedule built, at
+    /// any phase: exactly, but for the stage-II switches that fall on stage I's and merge
+    /// (as many as there are in the presets at phase 0, none in a coprime set).
+    #[test]
+    fn the_piece_count_is_the_schedules() {
+        let mut long = GearTrainParams::preset("ratio1").unwrap();
+        long.teeth = crate::stage::PerStage::from([
+            crate::stage::Pair::new(100, 997),
+            crate::stage::Pair::new(991, 100),
+        ]);
+        long.shaft_stiffness = Some(1e9);
+        let sets = ["ratio1", "ratio2", "ratio3"].map(|n| GearTrainParams::preset(n).unwrap());
+        for params in sets.iter().chain([&long]) {
+            let m = Model::new(params).unwrap();
+            let range = m.phasing.phase_range();
+            for phase in [0.0, 0.3 * range, 0.77 * range] {
+                let built = super::super::MeshSchedule::new(&m, phase).pieces.len() as u64;
+                let counted = schedule_pieces(&m);
+                let coincide = if m.phasing.coprime() { 1 } else { counted / 2 };
+                assert!(
+                    built <= counted && built + coincide >= counted,
+                    "{}: {built} built, {counted} counted",
+                    params.name
+                );
+            }
+        }
+    }
+
     /// The cheap bound holds above the eigenvalues it stands in for, and not absurdly so.
     #[test]
     fn the_rate_bound_is_above_the_fastest_rate() {

@@ -226,10 +226,11 @@ mod tests {
             Budget::of_points(&[w], 2.0, &model, &settings(engine), 1, rate).cpu_seconds
         };
         // ratio1's period is 2 cycles: the default window is 300 + 200 cycles at 512 samples
-        // (and RK steps) per cycle; its schedule has 4 switches a cycle
+        // (and RK steps) per cycle; its schedule has two switches per cycle of each stage
+        // (2 of stage I, 1 of stage II in a period)
         let (c, record, s) = (500.0, 200.0, 512.0);
         let p = schedule_pieces(&model) as f64;
-        assert_eq!(p, 8.0);
+        assert_eq!(p, 6.0);
         let sampling = record * s * SECONDS_PER_SAMPLE;
         for w in [0.001, 0.01, 0.8] {
             let rk = 2.0 * (p * 1e-7 + c * s * SECONDS_PER_RK_STEP + sampling);
