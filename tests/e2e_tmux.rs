@@ -114,3 +114,14 @@ fn dashboard_in_tmux_at_80x24_without_colour() {
         "{text}"
     );
 }
+
+/// The long-period set's phase sweep and map are refused by the cost model in their panes,
+/// with the figures, and never computed (tests/e2e_tmux_budget.sh).
+#[test]
+fn dashboard_in_tmux_refuses_a_map_over_the_memory_budget() {
+    let Some(text) = run_script("e2e_tmux_budget.sh") else {
+        return;
+    };
+    assert!(text.contains("budget run (120x40"), "{text}");
+    assert!(text.contains("budget run (80x24, NO_COLOR=1"), "{text}");
+}

@@ -524,7 +524,8 @@ fn stiffness_csv_has_units_in_its_header_and_both_curves() {
 /// 3000; the CLI refuses the 10000-tooth train and warns inside the fitted range.
 #[test]
 fn the_energy_method_is_refused_where_sainsots_coefficients_turn_negative() {
-    let [a, b, c, d, e, f]: [f64; 6] = [-50.952e-5, 185.50e-3, 0.0538e-4, 53.300e-3, 0.2895, 0.9236];
+    let [a, b, c, d, e, f]: [f64; 6] =
+        [-50.952e-5, 185.50e-3, 0.0538e-4, 53.300e-3, 0.2895, 0.9236];
     let h = 2.0;
     let (k0, k1) = (b * h * h + e * h + f, c * h + d);
     let edge = (-k1 + (k1 * k1 - 4.0 * k0 * a).sqrt()) / (2.0 * k0);

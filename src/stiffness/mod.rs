@@ -77,7 +77,11 @@ impl StiffnessMethod {
         if self != StiffnessMethod::Energy {
             return Ok(());
         }
-        match spec.teeth_geometry().iter().find_map(energy::sainsot_domain_error) {
+        match spec
+            .teeth_geometry()
+            .iter()
+            .find_map(energy::sainsot_domain_error)
+        {
             None => Ok(()),
             Some(why) => Err(crate::error::Error::invalid(
                 "stiffness",

@@ -46,7 +46,10 @@ pub const RK_AUTO_LENGTHENED_SHARE: f64 = 0.4;
 /// its start (`steady::settle`). `(cycles, records)` for a window `(transient, record)`.
 pub fn lengthened_cycles(transient: u64, record: u64) -> (u64, u64) {
     let records = 1 + u64::from(SETTLE_FACTOR.next_power_of_two().trailing_zeros());
-    (SETTLE_FACTOR * transient + records * record, records * record)
+    (
+        SETTLE_FACTOR * transient + records * record,
+        records * record,
+    )
 }
 
 /// `310 MiB` below a GiB, else `3.97 GiB`.
@@ -177,6 +180,13 @@ impl Budget {
         if force {
             return Ok(());
         }
+        self.within_limits()
+            .map_err(|e| e.hinted([Hint::FewerPoints, Hint::ShorterRun, Hint::Force]))
+    }
+
+    /// `Err` naming the grid, its estimate and the limits when it exceeds them (12 h,
+    /// [`memory_limit`]), without hints: each front end adds its own.
+    pub fn within_limits(&self) -> Result<()> {
         let limit = memory_limit()?;
         if self.wall_seconds > MAX_WALL_SECONDS || self.memory_bytes > limit {
             return Err(Error::invalid(
@@ -193,8 +203,7 @@ impl Budget {
                     human_duration(MAX_WALL_SECONDS),
                     gib(limit)
                 ),
-            )
-            .hinted([Hint::FewerPoints, Hint::ShorterRun, Hint::Force]));
+            ));
         }
         Ok(())
     }
@@ -206,8 +215,8 @@ mod tests {
     use crate::GearTrainParams;
     use crate::model::Model;
     use crate::solve::cost::{
-        EXACT_SECONDS_PER_CYCLE, EXACT_SECONDS_PER_SUBSTEP, SECONDS_PER_RK_STEP, SECONDS_PER_SAMPLE,
-        schedule_pieces,
+        EXACT_SECONDS_PER_CYCLE, EXACT_SECONDS_PER_SUBSTEP, SECONDS_PER_RK_STEP,
+        SECONDS_PER_SAMPLE, schedule_pieces,
     };
 
     /// RK's cost does not depend on Omega (a fixed count per cycle); the exact engine's grows
@@ -247,7 +256,14 @@ mod tests {
             );
         }
         assert!(cost(Engine::Exact, 0.001) > 50.0 * cost(Engine::Exact, 0.8));
-        let both = Budget::of_points(&[0.001, 0.8], 2.0, &model, &settings(Engine::Exact), 1, rate);
+        let both = Budget::of_points(
+            &[0.001, 0.8],
+            2.0,
+            &model,
+            &settings(Engine::Exact),
+            1,
+            rate,
+        );
         let sum = cost(Engine::Exact, 0.001) + cost(Engine::Exact, 0.8);
         assert!((both.cpu_seconds - sum).abs() < 1e-12 * sum);
     }

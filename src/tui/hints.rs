@@ -15,6 +15,7 @@ pub fn key_text(h: &Hint) -> String {
         Hint::Transient { cycles, .. } => format!("restart with --transient-cycles {cycles}"),
         Hint::ContactRatio(m) => format!("restart with --contact-ratio {m} to simulate with it"),
         Hint::Engine(e) => format!("restart with --engine {e}"),
+        Hint::MemoryLimit => format!("restart with {}=GIB", crate::solve::cost::MEMORY_LIMIT_VAR),
         ref h => h.to_string(),
     }
 }

@@ -43,8 +43,9 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) -> Option<Rec
     let map = &s.results.map;
     let op = s.study.op;
     let total = map.cells.len();
-    let state = if let Some(e) = &map.error {
-        format!("failed: {e}")
+    // a refusal's figures are read in the body: a title is fitted, and would drop them
+    let state = if map.error.is_some() {
+        "failed".to_string()
     } else if map.complete {
         format!("{total} cells")
     } else if !map.started {
@@ -77,6 +78,10 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) -> Option<Rec
     let body = inner(area);
     if let Some(w) = waiting_note(s) {
         f.render_widget(note(w, &th), body);
+        return None;
+    }
+    if let Some(e) = &map.error {
+        f.render_widget(note(format!("failed: {e}"), &th), body);
         return None;
     }
     if body.width <= LABEL_WIDTH + 4 || body.height < 5 || map.omegas.is_empty() {

@@ -123,8 +123,9 @@ pub(crate) fn spawn_named(name: &str, body: impl FnOnce() + Send + 'static) -> J
 
 /// The library's price of `omegas x phases` steady states of `model` on `threads` workers, the
 /// rule the command line's sweeps apply before they allocate anything (`sweep::Budget`, time
-/// and memory): `Err` with its message when the grid is over it. The one place the sweep and
-/// map workers ask; a finer cost model answers here.
+/// and memory), with the memory the live point holds beside the grid (its run with the kept
+/// series, the sim worker's): `Err` with its figures when the grid is over it. The one place
+/// the sweep and map workers ask.
 pub(crate) fn admit(
     model: &crate::Model,
     omegas: Vec<f64>,
@@ -138,7 +139,23 @@ pub(crate) fn admit(
         phases,
         mode: Mode::Independent,
     };
-    Budget::estimate(&plan, model, settings, threads, model.fastest_rate()).check(false)
+    let mut budget = Budget::estimate(&plan, model, settings, threads, model.fastest_rate());
+    let point = crate::SolveSettings {
+        keep_series: true,
+        ..settings.clone()
+    };
+    let live = crate::solve::cost::RunCost::of(model, 1.0, &point, 1.0);
+    budget.memory_bytes = budget
+        .memory_bytes
+        .saturating_add(live.run_bytes)
+        .saturating_add(live.cached_bytes);
+    budget.within_limits().map_err(|e| {
+        e.hinted([
+            crate::error::Hint::FewerPoints,
+            crate::error::Hint::ShorterRun,
+            crate::error::Hint::MemoryLimit,
+        ])
+    })
 }
 
 /// Send a message that must not be lost (a result) without blocking forever: retry while the
