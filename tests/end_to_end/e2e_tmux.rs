@@ -116,7 +116,7 @@ fn dashboard_in_tmux_at_80x24_without_colour() {
 }
 
 /// The long-period set's phase sweep and map are refused by the cost model in their panes,
-/// with the figures, and never computed (tests/e2e_tmux_budget.sh).
+/// with the figures, and never computed (tests/end_to_end/e2e_tmux_budget.sh).
 #[test]
 fn dashboard_in_tmux_refuses_a_map_over_the_memory_budget() {
     let Some(text) = run_script("e2e_tmux_budget.sh") else {

@@ -4,12 +4,12 @@
 # sweep (60 states) and the map (48 x 16) are each over the 2 GiB limit beside the live
 # point, so each pane says "failed" with the estimate and the limit, no map cell is computed,
 # the process stays under the budget's figure, and q quits with the terminal restored.
-# Usage: tests/e2e_tmux_budget.sh PATH/TO/gearphase   (tests/e2e_tmux.rs runs it)
+# Usage: tests/end_to_end/e2e_tmux_budget.sh PATH/TO/gearphase   (tests/end_to_end/e2e_tmux.rs runs it)
 set -euo pipefail
 
 BIN=${1:?usage: e2e_tmux_budget.sh PATH/TO/gearphase}
 SOCK="gearphase-e2e-budget-$$"
-# shellcheck source=tests/e2e_tmux_common.sh
+# shellcheck source=tests/end_to_end/e2e_tmux_common.sh
 source "$(dirname "$0")/e2e_tmux_common.sh"
 
 AFTER='echo GEARPHASE_EXIT=$?; sleep 120'
