@@ -636,6 +636,8 @@ fn shaft_resultant_minima_match_a_brute_force_search_over_the_schedule() {
             }
         }
     }
+}
+
 /// The energy method's edge of meaning from Sainsot's table alone: at `h_f = 2` (the default
 /// bore) `P*(theta) = A/t^2 + (C h + D)/t + (B h^2 + E h + F)` is zero where the quadratic
 /// `k0 t^2 + k1 t + A = 0` has its positive root, 0.00731 rad; `L*` turns at 0.0025 and `M*`
