@@ -149,16 +149,16 @@ fn static_state_balances_the_torque_through_every_stage() {
 }
 
 /// The system period is the phase torus's group order: `lcm` of the reduced denominators of
-/// the mesh-frequency ratios (54, 2021 and 180 cycles for the shipped presets, by hand).
+/// the mesh-frequency ratios (171, 2021 and 540 cycles for the shipped presets, by hand).
 #[test]
 fn system_periods_of_the_presets() {
     assert_eq!(preset("single").system_period_cycles(), 1);
     assert_eq!(preset("ratio2").system_period_cycles(), 25);
-    assert_eq!(preset("reducer3").system_period_cycles(), 54);
+    assert_eq!(preset("reducer3").system_period_cycles(), 171);
     assert_eq!(preset("reducer3-coprime").system_period_cycles(), 2021);
-    assert_eq!(preset("reducer4").system_period_cycles(), 180);
+    assert_eq!(preset("reducer4").system_period_cycles(), 540);
     let r = preset("reducer3").mesh_frequency_ratios();
-    assert_eq!(r.as_slice(), &[1.0, 16.0 / 54.0, 240.0 / 2592.0]);
+    assert_eq!(r.as_slice(), &[1.0, 18.0 / 57.0, 360.0 / 3078.0]);
 }
 
 fn refusal(text: &str) -> String {

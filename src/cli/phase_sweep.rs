@@ -411,7 +411,7 @@ fn coexisting_lines(
         } else {
             format!("phi {:.6} to {:.6}", r.phi_from, r.phi_to)
         };
-        let optimal = [&r.optimal_u1, &r.optimal_u3][j];
+        let optimal = &r.optimal[j];
         let list: Vec<String> = optimal
             .iter()
             .map(|o| format!("{:.6} (RMS {})", o.phase, sig(o.rms)))

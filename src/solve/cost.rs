@@ -81,11 +81,18 @@ pub fn record_memory_bytes(settings: &SolveSettings, record: u64, period: u32) -
 /// spectral radius of every state's dynamic matrix.
 pub fn fastest_rate_bound(model: &Model) -> f64 {
     let high = model.waves.map(|w| w.relative(w.min_pairs() + 1));
-    let d = [high[0], 1.0, high[1]];
-    (0..3)
+    let dof = model.dof();
+    let d = |j: usize| {
+        if j.is_multiple_of(2) {
+            high[j / 2]
+        } else {
+            1.0
+        }
+    };
+    (0..dof)
         .map(|i| {
-            (0..3)
-                .map(|j| (model.k[i][j] * d[j]).abs() + model.c[i][j].abs())
+            (0..dof)
+                .map(|j| (model.k[i][j] * d(j)).abs() + model.c[i][j].abs())
                 .sum::<f64>()
         })
         .fold(1.0, f64::max)

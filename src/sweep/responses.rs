@@ -13,13 +13,16 @@ use crate::error::Result;
 use crate::measure::objective::{BandTable, Objective, reduction, worst_within};
 use crate::measure::{OptimalPhase, PhaseWorth, SteadyState, optimal_with_tolerance};
 use crate::solve::{Batch, Cancel, OperatingPoint, SolveSettings};
+use crate::stage::{Keyed, PerStage};
 
 /// At most this many distinct states per grid phase are continued: a bound on the work where a
 /// sweep finds ever more states (each costs two solves).
 pub const MAX_STATES_PER_PHASE: usize = 4;
 
 /// One response: a steady state continued in phi over the grid phases where it exists.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// Serialized with one key per stage for each per-stage list (`rms_u1_dot`, `rms_u3_dot`,
+/// `worth_u1`, ..., `optimal_u1`, ...), the keys of [`Stage::mesh_key`].
+#[derive(Debug, Clone, PartialEq)]
 pub struct Response {
     /// Grid phases of the response in order along its arc (rising, wrapping past the range's
     /// end back to 0), its first and last phase, and whether it covers every grid phase.
@@ -28,17 +31,42 @@ pub struct Response {
     pub phi_to: f64,
     pub full_range: bool,
     /// Grid indices of `phase`.
-    #[serde(skip)]
     pub index: Vec<usize>,
-    pub rms_u1_dot: Vec<f64>,
-    pub rms_u3_dot: Vec<f64>,
-    /// What the phase is worth on this response alone (grid values).
-    pub worth_u1: PhaseWorth,
-    pub worth_u3: PhaseWorth,
+    /// Each stage's RMS mesh velocity at the response's phases.
+    pub rms_mesh_dot: PerStage<Vec<f64>>,
+    /// What the phase is worth on this response alone (grid values), per stage.
+    pub worth: PerStage<PhaseWorth>,
     /// Optimal phases on this response (the rule of docs/model.md section 7, refined only
-    /// within the response).
-    pub optimal_u1: Vec<OptimalPhase>,
-    pub optimal_u3: Vec<OptimalPhase>,
+    /// within the response), per stage.
+    pub optimal: PerStage<Vec<OptimalPhase>>,
+}
+
+impl Serialize for Response {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        #[derive(Serialize)]
+        struct Out<'a> {
+            phase: &'a [f64],
+            phi_from: f64,
+            phi_to: f64,
+            full_range: bool,
+            #[serde(flatten)]
+            rms: Keyed<'a, Vec<f64>>,
+            #[serde(flatten)]
+            worth: Keyed<'a, PhaseWorth>,
+            #[serde(flatten)]
+            optimal: Keyed<'a, Vec<OptimalPhase>>,
+        }
+        Out {
+            phase: &self.phase,
+            phi_from: self.phi_from,
+            phi_to: self.phi_to,
+            full_range: self.full_range,
+            rms: Keyed::new(&self.rms_mesh_dot, |st| st.mesh_key("rms_", "_dot")),
+            worth: Keyed::new(&self.worth, |st| st.mesh_key("worth_", "")),
+            optimal: Keyed::new(&self.optimal, |st| st.mesh_key("optimal_", "")),
+        }
+        .serialize(s)
+    }
 }
 
 /// An optimal phase under an assembly error of `+- half_width` (docs/model.md section 7.3).
@@ -60,16 +88,12 @@ pub struct RobustOptimum {
 }
 
 impl Response {
-    /// What the phase is worth on this response for `stage` (0: `u1'`, else `u3'`).
+    /// What the phase is worth on this response for `stage` (0-based position).
     pub fn worth(&self, stage: usize) -> &PhaseWorth {
-        if stage == 0 {
-            &self.worth_u1
-        } else {
-            &self.worth_u3
-        }
+        &self.worth[stage]
     }
 
-    /// Each optimal phase of `stage` (0: `u1'`, 1: `u3'`) under an assembly error of
+    /// Each optimal phase of `stage` (0-based position) under an assembly error of
     /// `+- half_width`; `samples` is the sweep's curve of that stage (the values taken where the
     /// window leaves the response) and `range` the phasing range.
     pub fn robust(
@@ -80,10 +104,11 @@ impl Response {
         range: f64,
     ) -> Vec<RobustOptimum> {
         let n = samples.len();
-        let (own, optimal, worth) = match stage {
-            0 => (&self.rms_u1_dot, &self.optimal_u1, &self.worth_u1),
-            _ => (&self.rms_u3_dot, &self.optimal_u3, &self.worth_u3),
-        };
+        let (own, optimal, worth) = (
+            &self.rms_mesh_dot[stage],
+            &self.optimal[stage],
+            &self.worth[stage],
+        );
         let mut values = samples.to_vec();
         let mut present = vec![false; n];
         for (k, &i) in self.index.iter().enumerate() {
@@ -334,13 +359,13 @@ fn response(g: &Graph, phases: &[f64], nodes: &[usize], tolerance_fraction: f64)
         .map(|o| (start + o) % n)
         .take_while(|&i| present[i])
         .collect();
-    let of = |j: usize| -> Vec<f64> {
+    let stages = g.states.first().map_or(1, |s| s.rms.len());
+    let rms_mesh_dot = PerStage::from_fn(stages, |j| {
         index
             .iter()
             .map(|&i| g.states[node_at[i].expect("present")].rms[j])
-            .collect()
-    };
-    let (r1, r3) = (of(0), of(1));
+            .collect::<Vec<f64>>()
+    });
     let phase: Vec<f64> = index.iter().map(|&i| phases[i]).collect();
     let step = if n > 1 { phases[1] - phases[0] } else { 0.0 };
     let range = step * n as f64;
@@ -363,14 +388,11 @@ fn response(g: &Graph, phases: &[f64], nodes: &[usize], tolerance_fraction: f64)
         phi_from: phase[0],
         phi_to: phase[phase.len() - 1],
         full_range,
-        worth_u1: worth(&r1),
-        worth_u3: worth(&r3),
-        optimal_u1: optimal(&r1),
-        optimal_u3: optimal(&r3),
+        worth: rms_mesh_dot.map(|y| worth(y)),
+        optimal: rms_mesh_dot.map(|y| optimal(y)),
         phase,
         index,
-        rms_u1_dot: r1,
-        rms_u3_dot: r3,
+        rms_mesh_dot,
     }
 }
 
