@@ -127,6 +127,12 @@ impl DofVector {
         self.as_slice().iter()
     }
 
+    /// Entry `i` (below [`MAX_DOF`]; entries past `dof` are 0), for a hot loop of fixed length.
+    #[inline]
+    pub fn at(&self, i: usize) -> f64 {
+        self.v[i]
+    }
+
     /// The vector as a fixed-size array, for an engine written for `D` coordinates.
     pub fn fixed<const D: usize>(&self) -> [f64; D] {
         assert_eq!(

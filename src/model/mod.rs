@@ -526,7 +526,7 @@ impl Model {
                 kn += self.k.at(i, j) * n[j];
                 cv += self.c.at(i, j) * v[j];
             }
-            self.p[i] - kn - cv
+            self.p.at(i) - kn - cv
         })
     }
 
