@@ -20,7 +20,7 @@ use std::f64::consts::PI;
 
 use crate::error::{Error, Hint, Result};
 use crate::gear::{Gear, MeshGeometry, undercut_limit};
-use crate::params::{ContactRatioMode, GearTrainParams};
+use crate::params::{ContactLaw, ContactRatioMode, GearTrainParams};
 use crate::phase::{MultiStagePhasing, TwoStagePhasing};
 use crate::stage::{Pair, PerShaft, PerStage, Stage};
 use crate::stiffness::{
@@ -528,6 +528,16 @@ impl Model {
             }
             self.p.at(i) - kn - cv
         })
+    }
+
+    /// Contact region of stage `j` at `d = u - e`: by the backlash function, or always drive-side
+    /// contact under `ContactLaw::Linear` (the linear time-varying model).
+    #[inline]
+    pub fn contact_of(&self, j: usize, d: f64) -> Contact {
+        match self.params.contact {
+            ContactLaw::Backlash => Contact::of(d, self.beta[j]),
+            ContactLaw::Linear => Contact::Drive,
+        }
     }
 
     /// Static equilibrium displacements with the mean stiffnesses and drive-side contact: solves
