@@ -204,3 +204,43 @@ fn phases_must_match_the_shafts() {
     );
     assert!(Phases::from_slice(&[0.0; 4]).is_err());
 }
+
+/// One stage-I cycle later the train is the same system with every phase advanced by its
+/// stage's mesh-frequency ratio (`phi_i -> phi_i + r_{i+1} mod 1`, docs/model.md 2.1): the
+/// group's generator. Its multiples map every phase set onto one canonical point, inside the
+/// fundamental box.
+#[test]
+fn canonical_phases_are_invariant_under_the_group() {
+    for name in ["reducer3", "reducer3-coprime", "reducer4"] {
+        let m = preset(name);
+        let r = m.mesh_frequency_ratios();
+        let sides = m.torus.fundamental_sides();
+        for start in [[0.0, 0.3, 0.7], [0.123, 0.456, 0.789], [0.9, 0.01, 0.5]] {
+            let phi = Phases::from_slice(&start[..m.stages() - 1]).unwrap();
+            let canon = m.canonical_phases(&phi);
+            for (c, side) in canon.as_slice().iter().zip(&sides) {
+                assert!(
+                    *c >= 0.0 && *c < *side + 1e-12,
+                    "{name}: {c} outside [0, {side})"
+                );
+            }
+            for k in [1.0, 2.0, 7.0, 40.0] {
+                let shifted: Vec<f64> = phi
+                    .as_slice()
+                    .iter()
+                    .enumerate()
+                    .map(|(i, p)| (p + k * r[i + 1]).rem_euclid(1.0))
+                    .collect();
+                let again = m.canonical_phases(&Phases::from_slice(&shifted).unwrap());
+                for (a, b) in again.as_slice().iter().zip(canon.as_slice()) {
+                    // equal on the circle (a representative near a cell edge may wrap)
+                    let d = (a - b).rem_euclid(1.0);
+                    assert!(
+                        d.min(1.0 - d) < 1e-9,
+                        "{name} k={k}: {again:?} vs {canon:?}"
+                    );
+                }
+            }
+        }
+    }
+}

@@ -362,6 +362,19 @@ impl Model {
         })
     }
 
+    /// The canonical representative of `phases` on the phase torus (section 2.3 of
+    /// docs/model.md): the two-stage phase reduced to `[0, g/z2)` as [`TwoStagePhasing`] does,
+    /// more shafts into [`MultiStagePhasing`]'s fundamental box. `phases` holds one phase per
+    /// shaft ([`crate::solve::OperatingPoint::validate_for`]).
+    pub fn canonical_phases(&self, phases: &crate::solve::Phases) -> crate::solve::Phases {
+        match phases.len() {
+            0 => *phases,
+            1 => crate::solve::Phases::one(self.phasing.canonical(phases.first())),
+            _ => crate::solve::Phases::from_slice(&self.torus.canonical(phases.as_slice()))
+                .expect("one phase per shaft"),
+        }
+    }
+
     /// Number of coordinates, `2n - 1`.
     pub fn dof(&self) -> usize {
         2 * self.stages() - 1
