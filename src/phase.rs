@@ -180,14 +180,18 @@ impl MultiStagePhasing {
             // generator step on coordinate j: frac(mult * r_j) = a/d with gcd(a, d) = 1
             let a = ((mult as u128 * r.num as u128) % r.den as u128) as u64 / (r.den / d);
             // choose k in 0..d so that phi_j + k a/d lands in [0, 1/d)
-            let cell = (out[j] * d as f64).floor() as i64;
+            // a value a round-off below a cell's edge counts as on it (the edge is the next
+            // cell's start), so equivalent phase sets land on one representative
+            let cell = (out[j] * d as f64 + EDGE).floor() as i64;
             let inv = if d == 1 { 0 } else { mod_inverse(a % d, d) };
             let k = ((d as i64 - cell.rem_euclid(d as i64)) as u64 % d * inv) % d.max(1);
             let steps = k as f64 * mult as f64; // shift by (k * mult) stage-I cycles
             for (i, o) in out.iter_mut().enumerate().skip(j) {
                 *o = wrap(*o + steps * self.ratios[i].value(), 1.0);
             }
-            out[j] = wrap(out[j], 1.0 / d as f64);
+            let side = 1.0 / d as f64;
+            let v = wrap(out[j], side);
+            out[j] = if side - v < EDGE * side { 0.0 } else { v };
             mult *= d;
         }
         out
@@ -210,6 +214,9 @@ impl MultiStagePhasing {
             .collect()
     }
 }
+
+/// Relative distance from a fundamental cell's edge within which a phase counts as on it.
+const EDGE: f64 = 1e-9;
 
 /// Inverse of `a` modulo `m` (`gcd(a, m) = 1`, `m > 1`).
 fn mod_inverse(a: u64, m: u64) -> u64 {
