@@ -217,7 +217,7 @@ fn canonical_phases_are_invariant_under_the_group() {
         let sides = m.torus.fundamental_sides();
         for start in [[0.0, 0.3, 0.7], [0.123, 0.456, 0.789], [0.9, 0.01, 0.5]] {
             let phi = Phases::from_slice(&start[..m.stages() - 1]).unwrap();
-            let canon = m.canonical_phases(&phi);
+            let canon = OperatingPoint::with_phases(1.0, phi).canonical(&m).phases;
             for (c, side) in canon.as_slice().iter().zip(&sides) {
                 assert!(
                     *c >= 0.0 && *c < *side + 1e-12,
@@ -231,7 +231,9 @@ fn canonical_phases_are_invariant_under_the_group() {
                     .enumerate()
                     .map(|(i, p)| (p + k * r[i + 1]).rem_euclid(1.0))
                     .collect();
-                let again = m.canonical_phases(&Phases::from_slice(&shifted).unwrap());
+                let again = OperatingPoint::with_phases(1.0, Phases::from_slice(&shifted).unwrap())
+                    .canonical(&m)
+                    .phases;
                 for (a, b) in again.as_slice().iter().zip(canon.as_slice()) {
                     // equal on the circle (a representative near a cell edge may wrap)
                     let d = (a - b).rem_euclid(1.0);

@@ -362,19 +362,6 @@ impl Model {
         })
     }
 
-    /// The canonical representative of `phases` on the phase torus (section 2.3 of
-    /// docs/model.md): the two-stage phase reduced to `[0, g/z2)` as [`TwoStagePhasing`] does,
-    /// more shafts into [`MultiStagePhasing`]'s fundamental box. `phases` holds one phase per
-    /// shaft ([`crate::solve::OperatingPoint::validate_for`]).
-    pub fn canonical_phases(&self, phases: &crate::solve::Phases) -> crate::solve::Phases {
-        match phases.len() {
-            0 => *phases,
-            1 => crate::solve::Phases::one(self.phasing.canonical(phases.first())),
-            _ => crate::solve::Phases::from_slice(&self.torus.canonical(phases.as_slice()))
-                .expect("one phase per shaft"),
-        }
-    }
-
     /// Number of coordinates, `2n - 1`.
     pub fn dof(&self) -> usize {
         2 * self.stages() - 1
@@ -442,8 +429,8 @@ impl Model {
     /// the fastest rate an explicit integrator's step must resolve. `2^n` contact states times
     /// every combination of the stages' levels (16 eigenvalue problems of size 6 for two stages
     /// on the wave); beyond [`MAX_RATE_PROBLEMS`] combinations only each stage's lowest and
-    /// highest level are combined, with [`crate::solve::cost::fastest_rate_bound`] (above every
-    /// eigenvalue) as a floor.
+    /// highest level are combined, with [`Model::fastest_rate_bound`] (above every eigenvalue)
+    /// as a floor.
     pub fn fastest_rate(&self) -> f64 {
         with_dof!(self.dof(), D => {
             const M: usize = 2 * D;
@@ -496,9 +483,31 @@ impl Model {
             }
         }
         if all > MAX_RATE_PROBLEMS {
-            rate = rate.max(crate::solve::cost::fastest_rate_bound(self));
+            rate = rate.max(self.fastest_rate_bound());
         }
         rate
+    }
+
+    /// An upper bound of [`Model::fastest_rate`] in a few flops: the largest row sum of
+    /// `|[[0, I], [-K D, -C]]|` with every stiffness factor at its highest level, which bounds
+    /// the spectral radius of every state's dynamic matrix.
+    pub fn fastest_rate_bound(&self) -> f64 {
+        let high = self.waves.map(|w| w.relative(w.min_pairs() + 1));
+        let dof = self.dof();
+        let d = |j: usize| {
+            if j.is_multiple_of(2) {
+                high[j / 2]
+            } else {
+                1.0
+            }
+        };
+        (0..dof)
+            .map(|i| {
+                (0..dof)
+                    .map(|j| (self.k[i][j] * d(j)).abs() + self.c[i][j].abs())
+                    .sum::<f64>()
+            })
+            .fold(1.0, f64::max)
     }
 
     /// `f_m2 / f_m1 = z3 / z2`: the first shaft's ratio (1 for a single pair).

@@ -76,26 +76,9 @@ pub fn record_memory_bytes(settings: &SolveSettings, record: u64, period: u32) -
     poincare.saturating_add(series)
 }
 
-/// An upper bound of [`Model::fastest_rate`] in a few flops: the largest row sum of
-/// `|[[0, I], [-K D, -C]]|` with every stiffness factor at its highest level, which bounds the
-/// spectral radius of every state's dynamic matrix.
+/// An upper bound of [`Model::fastest_rate`] in a few flops ([`Model::fastest_rate_bound`]).
 pub fn fastest_rate_bound(model: &Model) -> f64 {
-    let high = model.waves.map(|w| w.relative(w.min_pairs() + 1));
-    let dof = model.dof();
-    let d = |j: usize| {
-        if j.is_multiple_of(2) {
-            high[j / 2]
-        } else {
-            1.0
-        }
-    };
-    (0..dof)
-        .map(|i| {
-            (0..dof)
-                .map(|j| (model.k[i][j] * d(j)).abs() + model.c[i][j].abs())
-                .sum::<f64>()
-        })
-        .fold(1.0, f64::max)
+    model.fastest_rate_bound()
 }
 
 /// Refuse a run of `model` at `op` whose steps per cycle, estimated time or memory exceed the

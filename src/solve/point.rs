@@ -155,6 +155,20 @@ impl OperatingPoint {
         OperatingPoint { omega, ..self }
     }
 
+    /// This point with its phases at their canonical representative on `model`'s phase torus
+    /// (docs/model.md section 2.3): the two-stage phase reduced to `[0, g/z2)` as
+    /// [`crate::phase::TwoStagePhasing`] does, more shafts into the fundamental box of
+    /// [`crate::phase::MultiStagePhasing`]. The phases are one per shaft ([`Self::validate_for`]).
+    pub fn canonical(&self, model: &crate::model::Model) -> Self {
+        let phases = match self.phases.len() {
+            0 => self.phases,
+            1 => Phases::one(model.phasing.canonical(self.phases.first())),
+            _ => Phases::from_slice(&model.torus.canonical(self.phases.as_slice()))
+                .expect("one phase per shaft"),
+        };
+        OperatingPoint { phases, ..*self }
+    }
+
     /// Refuse a non-finite or out-of-range `Omega` or phase.
     pub fn validate(&self) -> Result<()> {
         if !(self.omega.is_finite() && self.omega > 0.0 && self.omega <= MAX_OMEGA) {
