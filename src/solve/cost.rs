@@ -192,19 +192,9 @@ pub const SECONDS_PER_SAMPLE: f64 = 2.0e-9;
 /// CPU seconds per schedule piece of the Runge-Kutta engine's set-up (its switching times).
 pub const RK_SECONDS_PER_PIECE: f64 = 1.0e-7;
 
-/// An upper bound of [`Model::fastest_rate`] in a few flops: the largest row sum of
-/// `|[[0, I], [-K D, -C]]|` with every stiffness factor at its highest level, which bounds the
-/// spectral radius of every state's dynamic matrix.
+/// An upper bound of [`Model::fastest_rate`] in a few flops ([`Model::fastest_rate_bound`]).
 pub fn fastest_rate_bound(model: &Model) -> f64 {
-    let high = model.waves.map(|w| w.relative(w.min_pairs() + 1));
-    let d = [high[0], 1.0, high[1]];
-    (0..3)
-        .map(|i| {
-            (0..3)
-                .map(|j| (model.k[i][j] * d[j]).abs() + model.c[i][j].abs())
-                .sum::<f64>()
-        })
-        .fold(1.0, f64::max)
+    model.fastest_rate_bound()
 }
 
 /// Refuse a run of `model` at `op` whose steps per cycle, estimated time or memory exceed the

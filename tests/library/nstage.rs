@@ -149,16 +149,16 @@ fn static_state_balances_the_torque_through_every_stage() {
 }
 
 /// The system period is the phase torus's group order: `lcm` of the reduced denominators of
-/// the mesh-frequency ratios (54, 2021 and 180 cycles for the shipped presets, by hand).
+/// the mesh-frequency ratios (171, 2021 and 540 cycles for the shipped presets, by hand).
 #[test]
 fn system_periods_of_the_presets() {
     assert_eq!(preset("single").system_period_cycles(), 1);
     assert_eq!(preset("ratio2").system_period_cycles(), 25);
-    assert_eq!(preset("reducer3").system_period_cycles(), 54);
+    assert_eq!(preset("reducer3").system_period_cycles(), 171);
     assert_eq!(preset("reducer3-coprime").system_period_cycles(), 2021);
-    assert_eq!(preset("reducer4").system_period_cycles(), 180);
+    assert_eq!(preset("reducer4").system_period_cycles(), 540);
     let r = preset("reducer3").mesh_frequency_ratios();
-    assert_eq!(r.as_slice(), &[1.0, 16.0 / 54.0, 240.0 / 2592.0]);
+    assert_eq!(r.as_slice(), &[1.0, 18.0 / 57.0, 360.0 / 3078.0]);
 }
 
 fn refusal(text: &str) -> String {
@@ -203,4 +203,46 @@ fn phases_must_match_the_shafts() {
         "{err}"
     );
     assert!(Phases::from_slice(&[0.0; 4]).is_err());
+}
+
+/// One stage-I cycle later the train is the same system with every phase advanced by its
+/// stage's mesh-frequency ratio (`phi_i -> phi_i + r_{i+1} mod 1`, docs/model.md 2.1): the
+/// group's generator. Its multiples map every phase set onto one canonical point, inside the
+/// fundamental box.
+#[test]
+fn canonical_phases_are_invariant_under_the_group() {
+    for name in ["reducer3", "reducer3-coprime", "reducer4"] {
+        let m = preset(name);
+        let r = m.mesh_frequency_ratios();
+        let sides = m.torus.fundamental_sides();
+        for start in [[0.0, 0.3, 0.7], [0.123, 0.456, 0.789], [0.9, 0.01, 0.5]] {
+            let phi = Phases::from_slice(&start[..m.stages() - 1]).unwrap();
+            let canon = OperatingPoint::with_phases(1.0, phi).canonical(&m).phases;
+            for (c, side) in canon.as_slice().iter().zip(&sides) {
+                assert!(
+                    *c >= 0.0 && *c < *side + 1e-12,
+                    "{name}: {c} outside [0, {side})"
+                );
+            }
+            for k in [1.0, 2.0, 7.0, 40.0] {
+                let shifted: Vec<f64> = phi
+                    .as_slice()
+                    .iter()
+                    .enumerate()
+                    .map(|(i, p)| (p + k * r[i + 1]).rem_euclid(1.0))
+                    .collect();
+                let again = OperatingPoint::with_phases(1.0, Phases::from_slice(&shifted).unwrap())
+                    .canonical(&m)
+                    .phases;
+                for (a, b) in again.as_slice().iter().zip(canon.as_slice()) {
+                    // equal on the circle (a representative near a cell edge may wrap)
+                    let d = (a - b).rem_euclid(1.0);
+                    assert!(
+                        d.min(1.0 - d) < 1e-9,
+                        "{name} k={k}: {again:?} vs {canon:?}"
+                    );
+                }
+            }
+        }
+    }
 }
