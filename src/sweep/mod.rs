@@ -13,6 +13,7 @@ mod range;
 mod responses;
 mod run;
 mod table;
+mod torus;
 
 pub use budget::{Budget, human_duration};
 pub use findings::{Findings, PEAK_PROMINENCE, Peak};
@@ -35,3 +36,4 @@ pub use table::{
     fingerprint, journal_fingerprint, parse_csv, read_journal, sweep_header, write_csv,
     write_journal, write_result_csv,
 };
+pub use torus::{MAX_TORUS_NODES, OptimalSet, TorusGrid, TorusWorth, torus_optima};
