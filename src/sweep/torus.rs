@@ -304,8 +304,9 @@ fn persistent_minima(y: &[f64], adj: &[Vec<usize>], tolerance: f64) -> Vec<(usiz
     order.sort_by(|&a, &b| y[a].total_cmp(&y[b]).then(a.cmp(&b)));
     let mut parent: Vec<usize> = (0..n).collect();
     let mut active = vec![false; n];
-    // per component root: its lowest node; per node as a minimum: its depth once known
-    let mut lowest: Vec<usize> = (0..n).collect();
+    // per component root: its lowest node (the elder root stays the root, so this never
+    // changes); per node as a minimum: its depth once known
+    let lowest: Vec<usize> = (0..n).collect();
     let mut depth: Vec<Option<f64>> = vec![None; n];
     fn root(parent: &mut [usize], mut k: usize) -> usize {
         while parent[k] != k {
@@ -595,7 +596,9 @@ mod tests {
     /// tolerance of the function there.
     #[test]
     fn optimal_sets_of_two_and_three_phases_match_brute_force() {
-        let cases: [(&[u32], &[(&[i64], f64, f64)], usize, usize); 3] = [
+        // teeth, characters (wave vector, amplitude, phase), grid points, brute-force points
+        type Case<'a> = (&'a [u32], &'a [(&'a [i64], f64, f64)], usize, usize);
+        let cases: [Case; 3] = [
             // r = (1/2, 1/4): (2,0), (1,2), (0,4) are characters
             (
                 &[12, 24, 12, 24, 12, 24],
