@@ -11,8 +11,9 @@ use strum::VariantArray;
 
 use gearphase::Model;
 use gearphase::params::{ContactRatioMode, GearTrainParams};
+use gearphase::phase::MAX_PHASE_MAGNITUDE;
 use gearphase::solve::{Engine, OperatingPoint, RmsMethod, SolveSettings, Steady};
-use gearphase::stage::{Pair, PerStage};
+use gearphase::stage::{MAX_STAGES, Pair, PerStage};
 use gearphase::stiffness::{StiffnessMethod, Tvms};
 use gearphase::units::{Speed, Units};
 
@@ -54,21 +55,36 @@ pub struct Teeth(pub Vec<u32>);
 #[derive(Debug, Clone, PartialEq)]
 pub struct List(pub Vec<f64>);
 
-/// Parse `Z1,Z2,Z3,Z4` as whole tooth counts.
+/// The one rule for a number on the command line, whatever the option: written as Rust reads
+/// it, with no spaces around it (clap's own numeric options refuse `' 1'` too).
+pub fn parse_number(t: &str) -> Result<f64, String> {
+    t.parse::<f64>()
+        .map_err(|_| format!("'{t}' is not a number (write numbers without spaces, as 0.05)"))
+}
+
+/// Parse `Z1,Z2,...,Z2n` as whole tooth counts: one driver and one driven gear per stage, 1 to
+/// [`MAX_STAGES`] stages.
 pub fn parse_teeth(s: &str) -> Result<Teeth, String> {
     let teeth: Result<Vec<u32>, String> = s
         .split(',')
         .map(|t| {
-            let t = t.trim();
             t.parse::<u32>()
-                .map_err(|_| format!("'{t}' is not a whole number of teeth (allowed: whole numbers from 5 to 10000, as Z1,Z2,Z3,Z4)"))
+                .map_err(|_| format!("'{t}' is not a whole number of teeth (allowed: whole numbers from 5 to 10000, written without spaces, as Z1,Z2,Z3,Z4)"))
         })
         .collect();
     let teeth = teeth?;
-    if teeth.len() != 4 {
+    let n = teeth.len();
+    if n % 2 == 1 {
         return Err(format!(
-            "need four tooth counts Z1,Z2,Z3,Z4, got {}",
-            teeth.len()
+            "need an even number of tooth counts, one driver and one driven gear per stage              (Z1,Z2 for a single pair up to Z1,...,Z{} for {MAX_STAGES} stages), got {n}",
+            2 * MAX_STAGES
+        ));
+    }
+    if n > 2 * MAX_STAGES {
+        return Err(format!(
+            "{n} tooth counts are {} stages; a train has at most {MAX_STAGES} stages ({} tooth              counts)",
+            n / 2,
+            2 * MAX_STAGES
         ));
     }
     // the same bounds as the library's (params.rs), so that both ends are usage errors
@@ -81,16 +97,36 @@ pub fn parse_teeth(s: &str) -> Result<Teeth, String> {
     Ok(Teeth(teeth))
 }
 
-/// Parse a comma-separated list of numbers.
+/// Parse a comma-separated list of numbers ([`parse_number`] each).
 pub fn parse_list(s: &str) -> Result<List, String> {
     s.split(',')
-        .map(|t| {
-            t.trim()
-                .parse::<f64>()
-                .map_err(|_| format!("'{}' is not a number", t.trim()))
-        })
+        .map(parse_number)
         .collect::<Result<Vec<f64>, String>>()
         .map(List)
+}
+
+/// Parse `--phase`: a comma-separated list of phases, each finite and small enough to keep its
+/// fraction ([`check_phase`]).
+pub fn parse_phases(s: &str) -> Result<List, String> {
+    let list = parse_list(s)?;
+    for &p in &list.0 {
+        check_phase(p).map_err(|e| e.to_string())?;
+    }
+    Ok(list)
+}
+
+/// A phase the command line accepts: finite, of magnitude at most [`MAX_PHASE_MAGNITUDE`].
+pub fn check_phase(p: f64) -> anyhow::Result<f64> {
+    if !(p.is_finite() && p.abs() <= MAX_PHASE_MAGNITUDE) {
+        anyhow::bail!(
+            "the phase {} is not a finite number of magnitude at most {} mesh cycles (a larger \
+             one loses its fraction in double precision; phases are periodic, so give the \
+             phase within one cycle)",
+            gearphase::numfmt::num(p),
+            gearphase::numfmt::num(MAX_PHASE_MAGNITUDE)
+        );
+    }
+    Ok(p)
 }
 
 /// `--stiffness`: a method by its one spelling, or a single-pair stiffness in N/m.
@@ -104,7 +140,7 @@ pub enum StiffnessArg {
 pub fn parse_stiffness(s: &str) -> Result<StiffnessArg, String> {
     match s.parse::<StiffnessMethod>() {
         Ok(m) => Ok(StiffnessArg::Method(m)),
-        Err(e) => match s.trim().parse::<f64>() {
+        Err(e) => match s.parse::<f64>() {
             Ok(v) if v.is_finite() && v > 0.0 => Ok(StiffnessArg::Value(v)),
             Ok(v) => Err(format!("{v} N/m is not a positive stiffness")),
             Err(_) => Err(format!("{e}, or a positive stiffness in N/m")),
@@ -172,8 +208,9 @@ pub struct ParamArgs {
     /// Preset name (ratio1, ratio2, ratio3, defaults) or path to a TOML file
     #[arg(long, value_name = "NAME|PATH", default_value = "ratio1")]
     pub preset: String,
-    /// Teeth of gears 1-4 (gears 2 and 3 share the intermediate shaft)
-    #[arg(long, value_name = "Z1,Z2,Z3,Z4", value_parser = parse_teeth)]
+    /// Teeth of gears 1 to 2n in gear order, 1 to 4 stages: stage i meshes gears 2i-1 and 2i,
+    /// intermediate shaft i carries gears 2i and 2i+1 (Z1,Z2 is a single pair)
+    #[arg(long, value_name = "Z1,Z2,..", value_parser = parse_teeth)]
     pub teeth: Option<Teeth>,
     /// Module [mm]
     #[arg(long, value_name = "MM")]
@@ -443,17 +480,52 @@ impl SpeedArgs {
 pub struct PointArgs {
     #[command(flatten)]
     pub speed: SpeedArgs,
-    /// Phase phi of stage II against stage I [stage-II mesh cycles]; reduced to [0, g/z2)
-    #[arg(long, default_value_t = 0.0)]
-    pub phase: f64,
+    /// Phase of each stage after the first against stage I, one per intermediate shaft
+    /// (phi_2,...,phi_n) [that stage's mesh cycles]; reduced to the fundamental domain of the
+    /// phase torus ([0, g/z2) for two stages). Default 0 for every shaft
+    #[arg(long, value_name = "PHI[,PHI..]", value_parser = parse_phases, allow_hyphen_values = true)]
+    pub phase: Option<List>,
 }
 
 impl PointArgs {
+    /// The phases given (or zeros) for a train of `stages`, one per intermediate shaft.
+    pub fn phases(&self, stages: usize) -> anyhow::Result<Vec<f64>> {
+        phases_for(self.phase.as_ref().map(|l| l.0.as_slice()), stages)
+    }
+
     /// The operating point for `model` (its natural frequency converts rpm and Hz).
     pub fn point(&self, model: &Model) -> anyhow::Result<OperatingPoint> {
+        let phases = self.phases(model.teeth.len())?;
         Ok(OperatingPoint::new(
             self.speed.omega(model, Some(DEFAULT_OMEGA))?,
-            self.phase,
+            phases.first().copied().unwrap_or(0.0),
         ))
+    }
+}
+
+/// `given` phases (zeros when `None`) checked against a train of `stages`: one per intermediate
+/// shaft, or an error naming `--phase` and the count.
+pub fn phases_for(given: Option<&[f64]>, stages: usize) -> anyhow::Result<Vec<f64>> {
+    let shafts = stages.saturating_sub(1);
+    match given {
+        None => Ok(vec![0.0; shafts]),
+        Some(p) if p.len() == shafts => Ok(p.to_vec()),
+        Some(_) if shafts == 0 => anyhow::bail!(
+            "invalid --phase: a single gear pair has no phase (no intermediate shaft); leave \
+             --phase out"
+        ),
+        Some(p) => {
+            let list: Vec<String> = (2..=stages).map(|j| format!("PHI{j}")).collect();
+            anyhow::bail!(
+                "invalid --phase: a train of {stages} stages has {} intermediate shaft{} and \
+                 takes {} phase{} {} (stages II.. against stage I), got {}",
+                count_word(shafts),
+                if shafts == 1 { "" } else { "s" },
+                count_word(shafts),
+                if shafts == 1 { "" } else { "s" },
+                list.join(","),
+                p.len()
+            )
+        }
     }
 }

@@ -17,7 +17,7 @@ use gearphase::numfmt::num;
 use gearphase::provenance::Provenance;
 use gearphase::units::{SPEED_COLUMNS, Units};
 
-use super::args::{DEFAULT_OMEGA, SpeedArgs};
+use super::args::{DEFAULT_OMEGA, List, SpeedArgs, parse_phases, phases_for};
 use super::grid::{check_writable_dir, interrupt_flag};
 use super::{ParamArgs, SolveArgs, note_long_run, print_warnings, sig, warn_coarse_rk};
 
@@ -27,12 +27,27 @@ use super::{ParamArgs, SolveArgs, note_long_run, print_warnings, sig, warn_coars
 pub struct PointArgs {
     #[command(flatten)]
     pub speed: SpeedArgs,
-    /// Phase phi [stage-II mesh cycles]; repeat to overlay several phases
-    #[arg(long, action = ArgAction::Append, default_values_t = [0.0], allow_hyphen_values = true)]
-    pub phase: Vec<f64>,
+    /// Phases phi_2,...,phi_n, one per intermediate shaft [that stage's mesh cycles] (default
+    /// 0 for every shaft); repeat to overlay several phase sets
+    #[arg(long, value_name = "PHI[,PHI..]", action = ArgAction::Append, value_parser = parse_phases, allow_hyphen_values = true)]
+    pub phase: Vec<List>,
     /// Output directory (created if needed)
     #[arg(long, value_name = "DIR", help_heading = "Output")]
     pub out: PathBuf,
+}
+
+impl PointArgs {
+    /// Every phase set given (one of zeros when none is), each checked against a train of
+    /// `stages`.
+    fn phase_sets(&self, stages: usize) -> anyhow::Result<Vec<Vec<f64>>> {
+        if self.phase.is_empty() {
+            return Ok(vec![phases_for(None, stages)?]);
+        }
+        self.phase
+            .iter()
+            .map(|l| phases_for(Some(&l.0), stages))
+            .collect()
+    }
 }
 
 #[derive(Args, Debug)]
@@ -72,7 +87,12 @@ fn solve_all(params: &ParamArgs, solve: &SolveArgs, point: &PointArgs) -> anyhow
     let omega = point.speed.omega(&model, Some(DEFAULT_OMEGA))?;
     let mut settings = solve.settings()?;
     settings.keep_series = true;
-    for &p in &point.phase {
+    let phases: Vec<f64> = point
+        .phase_sets(model.teeth.len())?
+        .iter()
+        .map(|set| set.first().copied().unwrap_or(0.0))
+        .collect();
+    for &p in &phases {
         OperatingPoint::new(omega, p).validate()?;
     }
     check_writable_dir(&point.out)?;
@@ -84,12 +104,11 @@ fn solve_all(params: &ParamArgs, solve: &SolveArgs, point: &PointArgs) -> anyhow
     )?;
     print_warnings(&model.warnings);
     warn_coarse_rk(&model, &settings, omega);
-    note_long_run(&model, &settings, omega, point.phase.len());
+    note_long_run(&model, &settings, omega, phases.len());
     // Ctrl-C while solving ends the command before anything is written; while writing, the
     // files are completed first (a second Ctrl-C exits at once)
     let cancel = interrupt_flag()?;
-    let states = point
-        .phase
+    let states = phases
         .par_iter()
         .map(|&p| steady_state(&model, OperatingPoint::new(omega, p), &settings).map(|o| o.state))
         .collect::<Result<Vec<_>, _>>()?;

@@ -7,6 +7,7 @@ use std::str::FromStr;
 use serde::Serialize;
 
 use crate::error::{Error, Result};
+use crate::phase::MAX_PHASE_MAGNITUDE;
 
 /// Largest number of values one axis may have.
 pub const MAX_AXIS_POINTS: usize = 1_000_000;
@@ -106,13 +107,24 @@ pub fn parse_axis(name: &str, text: &str, allow_full: bool) -> Result<Axis> {
             &format!("{why}; allowed: {shapes}"),
         )
     };
-    let parts: Vec<&str> = text.split(':').map(str::trim).collect();
+    // numbers without spaces, the one rule of every numeric option
+    let parts: Vec<&str> = text.split(':').collect();
     let number = |s: &str, what: &str| -> Result<f64> {
-        let v = f64::from_str(s).map_err(|_| bad(&format!("{what} '{s}' is not a number")))?;
-        if v.is_finite() {
-            Ok(v)
-        } else {
+        let v = f64::from_str(s).map_err(|_| {
+            bad(&format!(
+                "{what} '{s}' is not a number (write numbers without spaces)"
+            ))
+        })?;
+        if !v.is_finite() {
             Err(bad(&format!("{what} '{s}' is not finite")))
+        } else if allow_full && v.abs() > MAX_PHASE_MAGNITUDE {
+            Err(bad(&format!(
+                "{what} {s} is larger than {} mesh cycles and loses its fraction in double \
+                 precision (phases are periodic: give it within one cycle)",
+                crate::numfmt::num(MAX_PHASE_MAGNITUDE)
+            )))
+        } else {
+            Ok(v)
         }
     };
     let count = |s: &str| -> Result<usize> {
