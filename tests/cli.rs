@@ -162,7 +162,25 @@ fn phase_sweep_json_lists_phases_rms_and_optima() {
 fn bad_values_are_refused_with_the_parameter_named() {
     refused(&["simulate", "--teeth", "4,24,12,24"], "--teeth");
     refused(&["simulate", "--teeth", "12.5,24,12,24"], "whole number");
-    refused(&["simulate", "--teeth", "12,24,12"], "four tooth counts");
+    refused(
+        &["simulate", "--teeth", "12,24,12"],
+        "even number of tooth counts",
+    );
+    refused(
+        &["simulate", "--teeth", "12,24,12,24,12,24,12,24,12,24"],
+        "at most 4 stages",
+    );
+    refused(&["simulate", "--teeth", "12, 24"], "without spaces");
+    refused(&["simulate", "--backlash-mm", " 0.05"], "without spaces");
+    refused(
+        &["simulate", "--phase", "1000000000000000.3"],
+        "loses its fraction",
+    );
+    refused(
+        &["sweep", "--omega", "0.8", "--phase", "1e15"],
+        "loses its fraction",
+    );
+    refused(&["simulate", "--phase", "0.1,0.2"], "takes one phase");
     refused(&["simulate", "--addendum-coeff", "0.3"], "contact ratio");
     refused(
         &["theory", "--teeth", "5,5,5,5", "--contact-ratio", "capped"],

@@ -76,13 +76,15 @@ pub fn parse_teeth(s: &str) -> Result<Teeth, String> {
     let n = teeth.len();
     if n % 2 == 1 {
         return Err(format!(
-            "need an even number of tooth counts, one driver and one driven gear per stage              (Z1,Z2 for a single pair up to Z1,...,Z{} for {MAX_STAGES} stages), got {n}",
+            "need an even number of tooth counts, one driver and one driven gear per stage \
+             (Z1,Z2 for a single pair up to Z1,...,Z{} for {MAX_STAGES} stages), got {n}",
             2 * MAX_STAGES
         ));
     }
     if n > 2 * MAX_STAGES {
         return Err(format!(
-            "{n} tooth counts are {} stages; a train has at most {MAX_STAGES} stages ({} tooth              counts)",
+            "{n} tooth counts are {} stages; a train has at most {MAX_STAGES} stages ({} tooth \
+             counts)",
             n / 2,
             2 * MAX_STAGES
         ));

@@ -8,6 +8,7 @@ mod journal;
 mod maps;
 mod multistart;
 mod phase;
+mod phase_map;
 mod plan;
 mod range;
 mod responses;
@@ -28,6 +29,7 @@ pub use multistart::{
     distinct_states, poincare_distance, same_steady_state, spread_initial_states,
 };
 pub use phase::{PhaseSweep, phase_sweep};
+pub use phase_map::{PhaseMap, phase_map};
 pub use plan::{Continuation, Direction, Distinctness, Mode, SweepPlan, SweepRow};
 pub use range::{Axis, parse_axis};
 pub use responses::{MAX_STATES_PER_PHASE, Response, Responses, RobustOptimum, find_responses};

@@ -267,18 +267,16 @@ pub fn torus_optima(
     let hi = (0..n).max_by(|&a, &b| better(a, b)).unwrap_or(0);
     let (rms_min, rms_max) = (rms[lo], rms[hi]);
     let spread = rms_max - rms_min;
-    let no_effect = n < 3 || spread.is_nan() || spread < tolerance || spread == 0.0;
-    let optimal = if no_effect {
+    let no_effect = is_flat(rms, tolerance);
+    let mut optimal: Vec<OptimalSet> = if no_effect {
         Vec::new()
     } else {
-        let adj = grid.adjacency();
-        let mut sets: Vec<OptimalSet> = persistent_minima(rms, &adj, tolerance)
+        persistent_minima(rms, &grid.adjacency(), tolerance)
             .into_iter()
             .map(|(k, depth)| refine(grid, rms, k, depth, tolerance, joined))
-            .collect();
-        sets.sort_by(|a, b| b.depth.total_cmp(&a.depth).then(a.index.cmp(&b.index)));
-        sets
+            .collect()
     };
+    optimal.sort_by(|a, b| b.depth.total_cmp(&a.depth).then(a.index.cmp(&b.index)));
     TorusWorth {
         rms_min,
         rms_max,
@@ -294,6 +292,32 @@ pub fn torus_optima(
         tolerance,
         optimal,
     }
+}
+
+/// Whether the map's spread is below `tolerance` (or it has too few nodes): no phase effect.
+fn is_flat(rms: &[f64], tolerance: f64) -> bool {
+    let min = rms.iter().copied().fold(f64::INFINITY, f64::min);
+    let max = rms.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let spread = max - min;
+    rms.len() < 3 || spread.is_nan() || spread < tolerance || spread == 0.0
+}
+
+/// The grid nodes [`torus_optima`] makes optimal sets of (before any refinement), for a caller
+/// that decides which of their neighbours are joined.
+pub(crate) fn candidate_minima(
+    grid: &TorusGrid,
+    rms: &[f64],
+    tolerance_fraction: f64,
+) -> Vec<usize> {
+    let rms = &rms[..grid.len().min(rms.len())];
+    let tolerance = tolerance_fraction * rms.iter().sum::<f64>() / rms.len().max(1) as f64;
+    if is_flat(rms, tolerance) {
+        return Vec::new();
+    }
+    persistent_minima(rms, &grid.adjacency(), tolerance)
+        .into_iter()
+        .map(|(k, _)| k)
+        .collect()
 }
 
 /// The minima of `y` on the graph `adj` deeper than `tolerance` and their depths, by a
