@@ -12,7 +12,7 @@ use strum::VariantArray;
 use gearphase::Model;
 use gearphase::params::{ContactRatioMode, GearTrainParams};
 use gearphase::phase::MAX_PHASE_MAGNITUDE;
-use gearphase::solve::{Engine, OperatingPoint, RmsMethod, SolveSettings, Steady};
+use gearphase::solve::{Engine, OperatingPoint, Phases, RmsMethod, SolveSettings, Steady};
 use gearphase::stage::{MAX_STAGES, Pair, PerStage};
 use gearphase::stiffness::{StiffnessMethod, Tvms};
 use gearphase::units::{Speed, Units};
@@ -497,10 +497,10 @@ impl PointArgs {
 
     /// The operating point for `model` (its natural frequency converts rpm and Hz).
     pub fn point(&self, model: &Model) -> anyhow::Result<OperatingPoint> {
-        let phases = self.phases(model.teeth.len())?;
-        Ok(OperatingPoint::new(
+        let phases = Phases::from_slice(&self.phases(model.teeth.len())?)?;
+        Ok(OperatingPoint::with_phases(
             self.speed.omega(model, Some(DEFAULT_OMEGA))?,
-            phases.first().copied().unwrap_or(0.0),
+            phases,
         ))
     }
 }

@@ -11,7 +11,7 @@ use super::torus::{TorusGrid, TorusWorth, candidate_minima, torus_optima};
 use crate::error::Result;
 use crate::measure::SteadyState;
 use crate::model::Model;
-use crate::solve::{Batch, Cancel, OperatingPoint, SolveSettings};
+use crate::solve::{Batch, Cancel, OperatingPoint, Phases, SolveSettings};
 use crate::stage::{PerStage, Stage};
 
 /// A phase map: every stage's RMS mesh velocity over `points^(n-1)` phase sets on the
@@ -57,10 +57,7 @@ pub fn phase_map(
             "must be a finite fraction >= 0",
         ));
     }
-    let grid = TorusGrid::new(
-        &crate::phase::MultiStagePhasing::new(&model.teeth.gears().copied().collect::<Vec<u32>>()),
-        points,
-    )?;
+    let grid = TorusGrid::new(&model.torus, points)?;
     let phases = grid.phases();
     let ops: Vec<OperatingPoint> = phases
         .iter()
@@ -120,5 +117,5 @@ pub fn phase_map(
 
 /// The operating point at `omega` and the phase set `phi`.
 fn point(omega: f64, phi: &[f64]) -> Result<OperatingPoint> {
-    Ok(OperatingPoint::new(omega, phi[0]))
+    Ok(OperatingPoint::with_phases(omega, Phases::from_slice(phi)?))
 }
