@@ -56,6 +56,8 @@ fn heat_map_is_a_png_and_svg_of_the_figure_size_with_one_cell_per_point() {
             y: &y,
             z: &z,
             unsteady: &[],
+            marks: &[],
+            marks_legend: "",
         },
     )
     .unwrap();
@@ -136,6 +138,8 @@ fn heat_map_marks_a_cell_whose_steady_state_is_not_periodic() {
                 y: &y,
                 z: &z,
                 unsteady,
+                marks: &[],
+                marks_legend: "",
             },
         )
         .unwrap();

@@ -984,6 +984,8 @@ mod plots {
                     y: &r.plan.phases,
                     z: &z,
                     unsteady: &unsteady,
+                    marks: &[],
+                    marks_legend: "",
                 },
             )?);
         }

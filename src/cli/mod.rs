@@ -19,6 +19,7 @@ mod grid;
 mod hints;
 mod optimal;
 mod orbit;
+mod phase_map;
 mod phase_sweep;
 mod response;
 pub mod signals;
@@ -36,7 +37,7 @@ use clap::{Parser, Subcommand};
 use gearphase::Model;
 use gearphase::solve::rk;
 
-/// Dynamics and phase configuration of two-stage spur gear trains.
+/// Dynamics and phase configuration of multi-stage spur gear trains (1 to 4 stages).
 #[derive(Parser, Debug)]
 #[command(name = "gearphase", version, about, long_about = None)]
 pub struct Cli {
@@ -64,6 +65,10 @@ pub enum Command {
     /// RMS versus phase at one Omega over the complete phasing range, with the optimal phases
     #[command(allow_negative_numbers = true)]
     PhaseSweep(phase_sweep::PhaseSweepArgs),
+    /// RMS over the phase torus at one Omega (a grid on its fundamental domain), with the
+    /// optimal phase sets: the curve for two stages, a heat map for three
+    #[command(allow_negative_numbers = true)]
+    PhaseMap(phase_map::PhaseMapArgs),
     /// RMS over an (Omega, phi) grid: independent, by continuation up/down, or from several starts
     #[command(allow_negative_numbers = true)]
     Sweep(sweep::SweepArgs),
@@ -108,6 +113,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Simulate(a)) => simulate::run(a),
         Some(Command::Stiffness(a)) => stiffness::run(a),
         Some(Command::PhaseSweep(a)) => phase_sweep::run(a),
+        Some(Command::PhaseMap(a)) => phase_map::run(a),
         Some(Command::Sweep(a)) => sweep::run(a),
         Some(Command::Optimal(a)) => optimal::run(a),
         Some(Command::Orbit(a)) => orbit::run(a),

@@ -18,7 +18,14 @@ pub struct HeatMap<'a> {
     /// periodic, docs/verdict.md): each gets a red dot, and the figure a legend line saying so.
     /// Empty: none marked.
     pub unsteady: &'a [bool],
+    /// Points `(x, y)` to mark with a white ring and their legend line (a phase map's optimal
+    /// sets). Empty: none.
+    pub marks: &'a [(f64, f64)],
+    pub marks_legend: &'a str,
 }
+
+/// The ring on a marked point: white on the viridis ramp, with a black edge.
+const MARK_RADIUS: i32 = 7;
 
 /// The mark on a cell whose steady state is not periodic: a colour outside the viridis ramp.
 pub const UNSTEADY_MARK: RGBColor = RGBColor(230, 20, 20);
@@ -101,6 +108,30 @@ impl Figure for HeatMap<'_> {
                     (104, 0),
                 )
                 .map_err(msg)?;
+        }
+        if !self.marks.is_empty() {
+            chart
+                .draw_series(
+                    self.marks
+                        .iter()
+                        .map(|&p| Circle::new(p, MARK_RADIUS, WHITE.stroke_width(3))),
+                )
+                .map_err(msg)?;
+            chart
+                .draw_series(
+                    self.marks
+                        .iter()
+                        .map(|&p| Circle::new(p, MARK_RADIUS + 2, BLACK.stroke_width(1))),
+                )
+                .map_err(msg)?;
+            if !self.marks_legend.is_empty() {
+                main.draw_text(
+                    &format!("o  {}", self.marks_legend),
+                    &TextStyle::from((FONT, 15).into_font()).color(&BLACK),
+                    (96, 40),
+                )
+                .map_err(msg)?;
+            }
         }
         // colour bar
         let mut cb = ChartBuilder::on(&bar)
