@@ -245,8 +245,10 @@ pub struct ShaftPhasing {
     pub phase_range: f64,
     /// The same as an angle of gear `2i + 1` against gear `2i`, `360 / lcm` \[deg\].
     pub phase_range_shaft_deg: f64,
-    /// The side of this shaft's phase in the fundamental box of the whole train's torus (at
-    /// most `phase_range`: the earlier shafts' phases fixed, fewer shifts remain).
+    /// The side of this shaft's phase in the fundamental box of the whole train's torus: its
+    /// period with the earlier shafts' phases fixed. It need not be `phase_range` (shifting the
+    /// time origin by a cycle of one stage moves every other stage too): 18/54/16/48/15/45 has
+    /// range 1/16 on shaft 2 but side 1/2.
     pub fundamental_side: f64,
 }
 

@@ -6,8 +6,9 @@ use serde::Serialize;
 
 use gearphase::Model;
 use gearphase::model::dynamic_factor::{method_b_input, resonance_ratio};
+use gearphase::phase::PhasingTheory;
 use gearphase::report::Theory;
-use gearphase::stage::PerStage;
+use gearphase::stage::{PerStage, Stage};
 use gearphase::stiffness::dynamic_factor::method_b;
 use gearphase::units::Units;
 
@@ -135,17 +136,9 @@ fn render_kv(kv: &PerStage<DynamicFactorTheory>) -> String {
     s
 }
 
-/// The readable summary.
-pub fn render(t: &Theory, units: &Units) -> String {
+/// The phase lines of a two-stage train: its one shaft is the whole torus.
+fn render_two_stage_phasing(s: &mut String, t: &Theory) {
     use std::fmt::Write;
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "gear set {} : z = {}",
-        t.name,
-        super::teeth_text(&t.teeth)
-    );
-    let _ = writeln!(s, "\nphase configuration");
     let _ = writeln!(
         s,
         "  gcd(z2, z3)            {}  ({})",
@@ -171,6 +164,82 @@ pub fn render(t: &Theory, units: &Units) -> String {
         "  system period          {} stage-I = {} stage-II mesh cycles",
         t.system_period_mesh_cycles, t.system_period_stage2_cycles
     );
+}
+
+/// The phase lines of three or more stages: each shaft as if its two stages were alone, then
+/// the torus of all the phases (docs/model.md section 2.3).
+fn render_torus(s: &mut String, p: &PhasingTheory) {
+    use std::fmt::Write;
+    for sh in &p.shafts {
+        let (a, b) = (2 * sh.shaft, 2 * sh.shaft + 1);
+        let next = Stage::at(sh.shaft).roman();
+        let _ = writeln!(
+            s,
+            "  shaft {} (gears {a}, {b})  gcd(z{a}, z{b}) = {} ({}), f_m{}/f_m{} = {:.6}, range \
+             g/z{a} = {:.6} stage-{next} mesh cycles ({:.4} deg of gear {b} against gear {a})",
+            sh.shaft,
+            sh.gcd,
+            if sh.coprime { "coprime" } else { "not coprime" },
+            sh.shaft + 1,
+            sh.shaft,
+            sh.mesh_ratio,
+            sh.phase_range,
+            sh.phase_range_shaft_deg
+        );
+    }
+    let box_sides: Vec<String> = p
+        .torus
+        .fundamental_sides
+        .iter()
+        .map(|x| format!("[0, {x:.6})"))
+        .collect();
+    let names: Vec<String> = (2..=p.shafts.len() + 1)
+        .map(|j| format!("phi_{j}"))
+        .collect();
+    let _ = writeln!(
+        s,
+        "  phase torus            {} phases ({}) modulo a group of order {}: fundamental \
+         domain {}",
+        p.torus.dimension,
+        names.join(", "),
+        p.torus.group_order,
+        box_sides.join(" x ")
+    );
+    let periods: Vec<String> = p
+        .torus
+        .system_period_mesh_cycles
+        .iter()
+        .enumerate()
+        .map(|(i, c)| format!("{c} stage-{}", Stage::at(i).roman()))
+        .collect();
+    let _ = writeln!(
+        s,
+        "  system period          {} mesh cycles",
+        periods.join(" = ")
+    );
+}
+
+/// The readable summary.
+pub fn render(t: &Theory, units: &Units) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "gear set {} : z = {}",
+        t.name,
+        super::teeth_text(&t.teeth)
+    );
+    let _ = writeln!(s, "\nphase configuration");
+    match t.phasing.shafts.len() {
+        0 => {
+            let _ = writeln!(
+                s,
+                "  a single gear pair: no intermediate shaft, no phase; period 1 mesh cycle"
+            );
+        }
+        1 => render_two_stage_phasing(&mut s, t),
+        _ => render_torus(&mut s, &t.phasing),
+    }
     let _ = writeln!(s, "\nmesh stiffness ({})", t.stiffness_method);
     for stage in t.k_t.stages() {
         let _ = writeln!(
@@ -183,11 +252,18 @@ pub fn render(t: &Theory, units: &Units) -> String {
             t.k_mean[stage]
         );
     }
-    let _ = writeln!(
-        s,
-        "  shaft     k_s {:.4e} N m/rad (coupling ratio {:.3})",
-        t.k_shaft, t.shaft_coupling_ratio
-    );
+    for c in &t.shafts {
+        let label = if t.shafts.len() == 1 {
+            "shaft    ".to_string()
+        } else {
+            format!("shaft {:<3}", c.shaft.number())
+        };
+        let _ = writeln!(
+            s,
+            "  {label} k_s {:.4e} N m/rad (coupling ratio {:.3})",
+            c.k_shaft, c.coupling_ratio
+        );
+    }
     let _ = writeln!(s, "\nloads and inertias");
     let _ = writeln!(
         s,
