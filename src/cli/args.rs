@@ -303,7 +303,7 @@ impl ParamArgs {
     pub fn params(&self) -> anyhow::Result<GearTrainParams> {
         let mut p = GearTrainParams::load(&self.preset)?;
         if let Some(t) = &self.teeth {
-            p.teeth = PerStage::from_gears(t.0.clone())?;
+            p.set_teeth(PerStage::from_gears(t.0.clone())?);
             p.name = "custom".into();
         }
         let stages = p.stages();
