@@ -8,11 +8,13 @@ mod journal;
 mod maps;
 mod multistart;
 mod phase;
+mod phase_map;
 mod plan;
 mod range;
 mod responses;
 mod run;
 mod table;
+mod torus;
 
 pub use budget::{Budget, human_duration};
 pub use findings::{Findings, PEAK_PROMINENCE, Peak};
@@ -27,6 +29,7 @@ pub use multistart::{
     distinct_states, poincare_distance, same_steady_state, spread_initial_states,
 };
 pub use phase::{PhaseSweep, phase_sweep};
+pub use phase_map::{PhaseMap, phase_map};
 pub use plan::{Continuation, Direction, Distinctness, Mode, SweepPlan, SweepRow};
 pub use range::{Axis, parse_axis};
 pub use responses::{MAX_STATES_PER_PHASE, Response, Responses, RobustOptimum, find_responses};
@@ -35,3 +38,4 @@ pub use table::{
     fingerprint, journal_fingerprint, parse_csv, read_journal, sweep_header, write_csv,
     write_journal, write_result_csv,
 };
+pub use torus::{MAX_TORUS_NODES, OptimalSet, TorusGrid, TorusWorth, torus_optima};
