@@ -28,8 +28,8 @@ pub const MIN_SECTION_POINTS: usize = 5;
 /// after 5000 (docs/verdict.md). 8 is the section of a default record of a 25-cycle system
 /// period (ratio2), whose "not periodic" cells hold at ten times their transient.
 pub const MIN_VERDICT_POINTS: usize = 8;
-/// Longest section on which a linear-approach fit is believed without the record showing its
-/// decay: on more points the quarter-by-quarter test sees a real approach (docs/verdict.md).
+/// Sections shorter than this on which a linear approach fits are `undetermined`: so few
+/// points fit a slow spiral and a quasi-periodic curve alike (docs/verdict.md).
 pub const MAX_UNCONFIRMED_FIT_POINTS: usize = 32;
 /// Factor on the extra transient the decay rate asks for (see `suggest_transient`).
 pub const SUGGESTION_MARGIN: f64 = 1.5;
@@ -141,30 +141,30 @@ pub fn steady_verdict(state: &SteadyState) -> SteadyVerdict {
         return settling(q);
     }
     let fit_p = MAX_SETTLING_PERIOD.min(points.len() / 3);
-    let shown = |a: &Approach| approach_shown(&quarters_of(a.period), a, points.len());
-    if let Some(a) = (1..=fit_p)
-        .filter_map(|p| linear_approach(points, p))
-        .find(shown)
-    {
-        return not_settled(q[3], Some(suggest_from_multiplier(state, q[3], &a)));
+    let fit = (1..=fit_p).find_map(|p| linear_approach(points, p));
+    match fit {
+        // a few points fit a slow spiral and a quasi-periodic curve alike (ratio2's 8-point
+        // sections: every fitted one checked stays not periodic after 50 000 cycles)
+        Some(_) if points.len() < MAX_UNCONFIRMED_FIT_POINTS => SteadyVerdict {
+            verdict: Verdict::Undetermined,
+            ..open(q[3])
+        },
+        Some(a) if approach_shown(&quarters_of(a.period), &a, points.len()) => {
+            not_settled(q[3], Some(suggest_from_multiplier(state, q[3], &a)))
+        }
+        _ => open(q[3]),
     }
-    open(q[3])
 }
 
-/// Whether the record bears out a fitted approach. Where the multiplier makes the mismatch
-/// fall to below [`SETTLING_RATIO`] over three quarters of the section, the last quarter's must
-/// have fallen at least half as fast (in logarithm); where it predicts less, only a section
-/// shorter than [`MAX_UNCONFIRMED_FIT_POINTS`] takes the fit on trust. A quasi-periodic
-/// response fits a recurrence of modulus just below 1 yet keeps its mismatch: ratio1 at Omega
-/// 1.76, phi 0.34 fits modulus 0.994 per 7 periods, predicted fall 0.53 on 1000 points,
-/// observed 0.997, and reads 1.5e-2 after 20 000 and after 200 000 cycles.
+/// Whether a long record bears out a fitted approach: the last quarter's mismatch must have
+/// fallen at least half as fast (in logarithm) as the multiplier predicts over three quarters
+/// of the section, and by more than [`SETTLING_RATIO`]. A quasi-periodic response fits a
+/// recurrence of modulus just below 1 yet keeps its mismatch: ratio1 at Omega 1.76, phi 0.34
+/// fits modulus 0.994 per 7 periods on 1000 points (predicted fall 0.53, observed 0.997) and
+/// reads 1.5e-2 after 20 000 and after 200 000 cycles.
 fn approach_shown(q: &[f64; 4], a: &Approach, points: usize) -> bool {
     let predicted = a.modulus.powf(0.75 * points as f64 / a.period as f64);
-    if predicted > SETTLING_RATIO {
-        points < MAX_UNCONFIRMED_FIT_POINTS
-    } else {
-        q[3] <= q[0] * predicted.sqrt()
-    }
+    predicted <= SETTLING_RATIO && q[3] <= q[0] * predicted.sqrt()
 }
 
 /// Whether quarter maxima `q` fall quarter by quarter to below [`SETTLING_RATIO`] of the first.

@@ -124,16 +124,17 @@ fn coprime_set_sample() {
     let m = coprime();
     settles_as_the_long_march(&m, 0.32, 0.004807692307692308, SteadyPath::AutoMarch);
     settles_as_the_long_march(&m, 0.78, 0.0, SteadyPath::AutoShoot);
-    // short sections are lengthened or undetermined, slow spirals fitted (docs/verdict.md)
-    // Omega 2.32, phi 0 was called not periodic; it is a slow approach: the default says not
-    // settled, and marching 30 000 and 60 000 cycles the mismatch still falls (1.7e-3, 1.8e-4)
+    // short sections are lengthened or undetermined (docs/verdict.md). Omega 2.32, phi 0 was
+    // called not periodic; it is a slow approach: marching 30 000 and 60 000 cycles the
+    // mismatch still falls (1.7e-3, 1.8e-4). The default's 16-point section fits a spiral,
+    // which so few points cannot tell from a quasi-periodic curve: undetermined
     let op = OperatingPoint::new(2.32, 0.0);
     let v = steady_verdict(
         &steady_state(&m, op, &SolveSettings::default())
             .unwrap()
             .state,
     );
-    assert_eq!(v.verdict, Verdict::NotSettled, "{v:?}");
+    assert_eq!(v.verdict, Verdict::Undetermined, "{v:?}");
     let (a, b) = (marched(&m, op, 30_000), marched(&m, op, 60_000));
     assert!(steady_verdict(&b).mismatch < 0.5 * steady_verdict(&a).mismatch);
 }

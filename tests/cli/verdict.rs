@@ -167,22 +167,16 @@ fn coprime_run(
 /// Omega 2.3, phi 0: a slow spiral into a stable period-48 orbit (largest multiplier 0.95 per
 /// system period): the mismatch rises and falls within a 16-point section after 3360 cycles,
 /// which the quarter-by-quarter test read as not periodic. A 30 000-cycle march repeats with
-/// period 48, so the verdict must be "not settled", with a transient that gets there.
+/// period 48, so the short section must not say "not periodic"; so few points fit a spiral and
+/// a quasi-periodic curve alike, so it says "undetermined".
 #[test]
 fn a_slow_spiral_on_a_short_section_is_not_called_not_periodic() {
     use gearphase::solve::Steady::March;
     let v = steady_verdict(&coprime_run(2.3, 0.0, 3360, 768, March));
-    assert_eq!(v.verdict, Verdict::NotSettled, "{v:?}");
-    let suggested = v.suggested_transient_cycles.expect("a suggestion") as u32;
+    assert_eq!(v.verdict, Verdict::Undetermined, "{v:?}");
     let long = steady_verdict(&coprime_run(2.3, 0.0, 30_000, 960, March));
     assert_eq!(long.verdict, Verdict::Periodic, "{long:?}");
     assert_eq!(long.period_mesh_cycles, Some(48));
-    let followed = steady_verdict(&coprime_run(2.3, 0.0, suggested, 768, March));
-    assert_eq!(
-        followed.verdict,
-        Verdict::Periodic,
-        "after {suggested}: {followed:?}"
-    );
 }
 
 /// Omega 1.86, phi 0: by default (auto) not "not periodic", which 5000 cycles contradict; a
