@@ -40,6 +40,8 @@ pub enum Action {
     TogglePause,
     Restart,
     Export,
+    /// The screen as SVG and the focused pane's data as PNG.
+    Snapshot,
     FocusNext,
     FocusPrev,
     Focus(Pane),

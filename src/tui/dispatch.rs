@@ -8,6 +8,7 @@ use std::time::{Duration, SystemTime};
 use crossbeam_channel::{Sender, bounded};
 
 use super::export::ExportJob;
+use super::snapshot::SnapshotJob;
 use super::state::State;
 use super::update::Effects;
 use super::worker::branch::{self, BranchJob};
@@ -17,6 +18,7 @@ use super::worker::map::{self, MapJob};
 use super::worker::model::{self, ModelJob};
 use super::worker::point::{self, PointJob};
 use super::worker::sim::{self, SimCommand};
+use super::worker::snapshot;
 use super::worker::stiffness::{self, StiffnessKey};
 use super::worker::sweep::{self, SweepJob};
 use super::worker::{Cancel, Latest, Report, SweepBusy, join_within};
@@ -62,6 +64,7 @@ pub struct Workers {
     branches: Latest<BranchJob>,
     stiffness: Latest<StiffnessKey>,
     exports: Latest<ExportJob>,
+    snapshots: Latest<SnapshotJob>,
     designs: Latest<DesignJob>,
     point: Running,
     sweep: Running,
@@ -85,6 +88,7 @@ impl Workers {
             branches: Latest::default(),
             stiffness: Latest::default(),
             exports: Latest::default(),
+            snapshots: Latest::default(),
             designs: Latest::default(),
             point: Running::default(),
             sweep: Running::default(),
@@ -99,6 +103,7 @@ impl Workers {
         branch::spawn(&w.branches, reports.clone());
         stiffness::spawn(&w.stiffness, reports.clone());
         design::spawn(&w.designs, reports.clone());
+        snapshot::spawn(&w.snapshots, reports.clone());
         export::spawn(&w.exports, reports);
         w
     }
@@ -158,6 +163,12 @@ impl Workers {
         if fx.export {
             self.exports.post(s.export_job(SystemTime::now()));
         }
+    }
+
+    /// Write `job` (the screen the runtime last drew, for an update whose effects ask for a
+    /// snapshot) on the snapshot worker.
+    pub fn snapshot(&self, job: SnapshotJob) {
+        self.snapshots.post(job);
     }
 
     /// Stop every job and the simulation worker (waiting for it a moment).

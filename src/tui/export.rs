@@ -142,7 +142,7 @@ pub fn parameter_header(job: &ExportJob) -> String {
 }
 
 /// `YYYYmmddTHHMMSSZ` of `t` in UTC.
-fn utc_stamp(t: SystemTime) -> String {
+pub fn utc_stamp(t: SystemTime) -> String {
     let secs = t.duration_since(UNIX_EPOCH).map_or(0, |d| d.as_secs());
     let (days, rest) = (secs / 86_400, secs % 86_400);
     let (y, m, d) = civil_from_days(days as i64);

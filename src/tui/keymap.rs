@@ -340,6 +340,13 @@ pub const KEYMAP: &[Row] = &[
         inputs: &[(Key(Char('e')), Do(Action::Export))],
     },
     Row {
+        modes: NORMAL,
+        keys: "c",
+        what: "snapshot: the screen as SVG, the focused pane as PNG",
+        hint: None,
+        inputs: &[(Key(Char('c')), Do(Action::Snapshot))],
+    },
+    Row {
         modes: &[Mode::Normal, Mode::Design],
         keys: "?",
         what: "help on the focused pane (Left/Right: other pages)",

@@ -22,6 +22,7 @@ pub mod panes;
 pub mod pin;
 pub mod response;
 pub mod results;
+pub mod snapshot;
 pub mod stage;
 pub mod state;
 pub mod study;
@@ -35,9 +36,10 @@ pub mod worker;
 
 use std::io::{self, IsTerminal, Write};
 use std::path::PathBuf;
-use std::time::{Duration, Instant};
+use std::time::{Duration, Instant, SystemTime};
 
 use crossbeam_channel::{Receiver, bounded, never, select};
+use ratatui::buffer::Buffer;
 use ratatui::crossterm::event::{self, Event};
 use ratatui::crossterm::execute;
 use ratatui::crossterm::terminal::{BeginSynchronizedUpdate, EndSynchronizedUpdate};
@@ -96,11 +98,17 @@ pub fn run(mut state: State, options: Options) -> io::Result<Exit> {
     }
 
     let mut hits = HitAreas::default();
+    // the screen as last drawn: what a snapshot writes
+    let mut screen = Buffer::empty(ratatui::layout::Rect::new(0, 0, size.width, size.height));
     let mut dirty = true;
     let mut last_draw: Option<Instant> = None;
     let started = Instant::now();
     let mut frames_drawn: u64 = 0;
     let result = loop {
+        if fx.snapshot {
+            let job = snapshot::SnapshotJob::of(&state, screen.clone(), SystemTime::now());
+            workers.snapshot(job);
+        }
         workers.dispatch(&state, fx);
         fx = update::Effects::default();
         if let Some(exit) = state.view.exit {
@@ -111,7 +119,7 @@ pub fn run(mut state: State, options: Options) -> io::Result<Exit> {
         });
         if dirty && wait.is_zero() {
             match draw(&mut guard, &state) {
-                Ok(h) => hits = h,
+                Ok((h, b)) => (hits, screen) = (h, b),
                 Err(e) => break Err(e),
             }
             dirty = false;
@@ -145,10 +153,11 @@ pub fn run(mut state: State, options: Options) -> io::Result<Exit> {
         }
     };
     let exporting = state.results.exporting.is_some();
+    let snapshotting = state.results.snapshotting.is_some();
     workers.stop();
     drop(guard);
-    if exporting {
-        finish_export(&reports);
+    if exporting || snapshotting {
+        finish_writing(&reports, exporting, snapshotting);
     }
     let secs = started.elapsed().as_secs_f64();
     eprintln!(
@@ -158,34 +167,55 @@ pub fn run(mut state: State, options: Options) -> io::Result<Exit> {
     result
 }
 
-/// Wait (the terminal restored) for the export in progress to be written, and say so.
-fn finish_export(reports: &Receiver<Report>) {
-    eprintln!("dashboard: finishing the export...");
+/// Wait (the terminal restored) for the export and the snapshot in progress to be written,
+/// and say so.
+fn finish_writing(reports: &Receiver<Report>, mut export: bool, mut snapshot: bool) {
+    if export {
+        eprintln!("dashboard: finishing the export...");
+    }
+    if snapshot {
+        eprintln!("dashboard: finishing the snapshot...");
+    }
     let deadline = Instant::now() + EXPORT_WAIT;
-    while let Some(left) = deadline.checked_duration_since(Instant::now()) {
-        match reports.recv_timeout(left) {
+    while export || snapshot {
+        let Some(left) = deadline.checked_duration_since(Instant::now()) else {
+            break;
+        };
+        let (what, result) = match reports.recv_timeout(left) {
             Ok(Report::Export(m)) => {
-                match m.result {
-                    Ok(text) => eprintln!("dashboard: {text}"),
-                    Err(e) => eprintln!("dashboard: export failed: {e}"),
-                }
-                return;
+                export = false;
+                ("export", m.result)
             }
-            Ok(_) => {}
+            Ok(Report::Snapshot(m)) => {
+                snapshot = false;
+                ("snapshot", m.result)
+            }
+            Ok(_) => continue,
             Err(_) => break,
+        };
+        match result {
+            Ok(text) => eprintln!("dashboard: {text}"),
+            Err(e) => eprintln!("dashboard: {what} failed: {e}"),
         }
     }
-    eprintln!("dashboard: the export did not finish within {EXPORT_WAIT:?}");
+    if export || snapshot {
+        eprintln!("dashboard: the files did not finish within {EXPORT_WAIT:?}");
+    }
 }
 
-fn draw(guard: &mut terminal::TerminalGuard, state: &State) -> io::Result<HitAreas> {
+/// Draw `state`; returns where things went and the screen drawn.
+fn draw(guard: &mut terminal::TerminalGuard, state: &State) -> io::Result<(HitAreas, Buffer)> {
     let mut out = io::stdout();
     execute!(out, BeginSynchronizedUpdate)?;
     let mut hits = HitAreas::default();
-    guard.terminal.draw(|f| hits = ui::draw(f, state))?;
+    let screen = guard
+        .terminal
+        .draw(|f| hits = ui::draw(f, state))?
+        .buffer
+        .clone();
     execute!(out, EndSynchronizedUpdate)?;
     out.flush()?;
-    Ok(hits)
+    Ok((hits, screen))
 }
 
 /// Terminal events on a channel (the reader blocks, so it gets its own thread).

@@ -241,7 +241,7 @@ impl BranchView {
     }
 }
 
-/// A running export, for the notice.
+/// A running export or snapshot, for the notice.
 #[derive(Debug, Clone, Copy)]
 pub struct Exporting {
     pub started: Instant,
@@ -261,6 +261,7 @@ pub struct Results {
     pub stiffness: Option<Arc<StiffnessSamples>>,
     pub stiffness_asked: Option<StiffnessKey>,
     pub exporting: Option<Exporting>,
+    pub snapshotting: Option<Exporting>,
 }
 
 impl Results {

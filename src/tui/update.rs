@@ -35,6 +35,8 @@ pub struct Effects {
     pub branch: bool,
     pub stiffness: bool,
     pub export: bool,
+    /// Write a snapshot of the screen as last drawn (the runtime has it).
+    pub snapshot: bool,
     /// Read the design search the design view lists.
     pub design: bool,
     pub pause: Option<bool>,
@@ -50,6 +52,7 @@ impl BitOrAssign for Effects {
         self.branch |= o.branch;
         self.stiffness |= o.stiffness;
         self.export |= o.export;
+        self.snapshot |= o.snapshot;
         self.design |= o.design;
         self.pause = o.pause.or(self.pause);
     }
@@ -173,6 +176,7 @@ pub fn update(s: &mut State, action: Action) -> Effects {
             fx.sim = s.study.building.is_none();
         }
         Action::Export => fx |= export(s),
+        Action::Snapshot => fx |= snapshot(s),
         Action::FocusNext | Action::FocusPrev => {
             let delta = if matches!(action, Action::FocusNext) {
                 1
@@ -417,6 +421,7 @@ fn only_if_built(s: &State, fx: Effects) -> Effects {
         Effects {
             model: fx.model,
             export: fx.export,
+            snapshot: fx.snapshot,
             pause: fx.pause,
             ..Effects::default()
         }
@@ -664,6 +669,27 @@ fn export(s: &mut State) -> Effects {
     }
 }
 
+/// The snapshot key: the screen as last drawn and the focused pane's data go to the snapshot
+/// worker, one snapshot at a time.
+fn snapshot(s: &mut State) -> Effects {
+    if let Some(e) = s.results.snapshotting {
+        s.view.refuse(format!(
+            "a snapshot is still being written (started {:.0} s ago): wait for its message",
+            e.started.elapsed().as_secs_f64()
+        ));
+        return Effects::default();
+    }
+    s.results.snapshotting = Some(Exporting {
+        started: Instant::now(),
+    });
+    s.view
+        .info("writing the snapshot: the screen as SVG, the focused pane as PNG...");
+    Effects {
+        snapshot: true,
+        ..Effects::default()
+    }
+}
+
 /// A worker's report.
 fn receive(s: &mut State, report: Report) -> Effects {
     use super::worker::branch::BranchMsg;
@@ -742,6 +768,13 @@ fn receive(s: &mut State, report: Report) -> Effects {
                 }
                 // what was missing, or why a file could not be written
                 Err(e) => s.view.refuse(e),
+            }
+        }
+        Report::Snapshot(m) => {
+            s.results.snapshotting = None;
+            match m.result {
+                Ok(text) => s.view.info(text),
+                Err(e) => s.view.refuse(format!("snapshot failed: {e}")),
             }
         }
         // a report of an older generation: its inputs have changed since

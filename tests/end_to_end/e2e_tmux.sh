@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # End-to-end run of the real dashboard in a detached tmux session at 120x40: preset 2, change
-# Omega, help, export, quit; then a second run ended by SIGTERM (exit status 143); then quits
+# Omega, help, export, a snapshot, quit; then a second run ended by SIGTERM (exit status 143); then quits
 # (q, SIGHUP: 129) while a slow Omega computes, which must take under a second; then Esc after
 # an edit (never quits) and q asking before an edited gear set is lost, at 80x24. Checks what
 # is on the screen and that the terminal was restored (raw mode off, alternate screen left,
@@ -107,6 +107,14 @@ for k in series spectrum rms-vs-phase; do
     ls "$WORK"/gearphase-ratio2-12-25-13-24-*-"$k".csv >/dev/null 2>&1 || fail "export did not write the $k CSV"
 done
 grep -v '^#' "$WORK"/gearphase-ratio2-*-rms-vs-phase.csv | head -1 | grep -q "^phase,rms_u1_dot,rms_u3_dot" || fail "bad RMS CSV header"
+# the snapshot key with the RMS curve focused: the screen as SVG, the curve as PNG
+keys Tab Tab Tab Tab Tab
+keys c
+wait_match "snapshot ratio2-[0-9T]*Z\.svg, ratio2-[0-9T]*Z\.png in " 60
+ls "$WORK"/ratio2-*Z.svg >/dev/null 2>&1 || fail "snapshot did not write the SVG"
+ls "$WORK"/ratio2-*Z.png >/dev/null 2>&1 || fail "snapshot did not write the PNG"
+grep -q "Parameters" "$WORK"/ratio2-*Z.svg || fail "the SVG does not hold the screen's text"
+head -c 8 "$WORK"/ratio2-*Z.png | od -An -c | grep -q "P   N   G" || fail "the PNG is not a PNG"
 
 screen > "$WORK/screen.txt"
 keys q

@@ -1,6 +1,6 @@
 //! Background workers: the model builder, the live simulation, the steady state at the
 //! operating point, the phase sweep, the (Omega, phi) map, the branch of periodic orbits, the
-//! stiffness view's samples and the exports.
+//! stiffness view's samples, the exports and the snapshots.
 //!
 //! Each runs on its own thread and takes jobs from a [`Latest`] mailbox: posting a job never
 //! blocks and replaces the one still waiting (gitui's pattern), so a held key never queues
@@ -17,6 +17,7 @@ pub mod map;
 pub mod model;
 pub mod point;
 pub mod sim;
+pub mod snapshot;
 pub mod stiffness;
 pub mod sweep;
 
@@ -38,6 +39,7 @@ pub enum Report {
     Branch(branch::BranchMsg),
     Stiffness(stiffness::StiffnessMsg),
     Export(export::ExportMsg),
+    Snapshot(snapshot::SnapshotMsg),
     Design(design::DesignMsg),
     /// A worker panicked (its message is on stderr): the dashboard cannot go on without it.
     Died(&'static str),
