@@ -6,7 +6,6 @@ use std::path::Path;
 use std::sync::Arc;
 
 use super::super::results::MapView;
-use super::super::stage::{STAGES, displacement, quantity, sweep_curves};
 use super::super::state::State;
 use super::super::view::Pane;
 use super::super::worker::sim::{LiveSample, Measured};
@@ -72,9 +71,11 @@ impl ChartData {
     }
 }
 
-/// Draw `data` into `path` (atomically), titled with the gear set's `name`.
+/// Draw `data` into `path` (atomically), its title starting with `name` (the gear set and the
+/// operating point).
 #[cfg(feature = "plot")]
 pub fn write_png(data: &ChartData, name: &str, path: &Path) -> Result<(), NoChart> {
+    use super::super::stage::{STAGES, displacement, quantity, sweep_curves};
     use crate::plot::{HeatMap, LinePlot, Series, SeriesStyle, save_as};
     let failed = |e: crate::Error| NoChart(format!("writing it failed: {e}"));
     let line = |title: String, x: &str, y: &str, series: Vec<Series>| LinePlot {
@@ -157,7 +158,7 @@ pub fn write_png(data: &ChartData, name: &str, path: &Path) -> Result<(), NoChar
                     )
                 })
                 .collect();
-            let title = format!("{name}: RMS vs phase at Omega {}", r.omega);
+            let title = format!("{name}: RMS vs phase");
             save_as(
                 path,
                 &line(

@@ -21,6 +21,8 @@ pub struct SnapshotJob {
     pub dir: PathBuf,
     /// The gear set's name (the files' names start with it).
     pub name: String,
+    /// What the PNG's title says first: the gear set and the operating point.
+    pub label: String,
     /// The screen as last drawn.
     pub screen: Buffer,
     /// The screen's colours (false under `NO_COLOR`: an SVG without colour).
@@ -36,6 +38,12 @@ impl SnapshotJob {
         SnapshotJob {
             dir: s.export_dir.clone(),
             name: s.study.params.name.clone(),
+            label: format!(
+                "{}, Omega {}, phi {:.4}",
+                s.study.params.name,
+                s.study.op.omega,
+                s.study.op.phase()
+            ),
             screen,
             colour: s.view.theme.colored(),
             chart: ChartData::of(s),
@@ -53,7 +61,7 @@ pub fn write(job: &SnapshotJob) -> Result<String, String> {
     write_atomic(&dir.join(&svg_name), |w| w.write_all(text.as_bytes()))
         .map_err(|e| e.to_string())?;
     let png_name = format!("{stem}.png");
-    let png = match chart::write_png(&job.chart, &job.name, &dir.join(&png_name)) {
+    let png = match chart::write_png(&job.chart, &job.label, &dir.join(&png_name)) {
         Ok(()) => png_name,
         Err(chart::NoChart(why)) => {
             return Ok(format!(
