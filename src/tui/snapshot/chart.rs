@@ -188,6 +188,8 @@ pub fn write_png(data: &ChartData, name: &str, path: &Path) -> Result<(), NoChar
                     y: &map.phases,
                     z: &z,
                     unsteady: &map.unsteady,
+                    marks: &[],
+                    marks_legend: "",
                 },
             )
             .map_err(failed)
