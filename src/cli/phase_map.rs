@@ -2,8 +2,8 @@
 
 use std::path::PathBuf;
 
+use super::grid::progress_bar;
 use clap::Args;
-use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 
 use gearphase::provenance::Provenance;
@@ -105,14 +105,10 @@ pub fn run(a: PhaseMapArgs) -> anyhow::Result<()> {
         model.fastest_rate(),
     )
     .check(a.force)?;
-    let bar = ProgressBar::new(grid.len() as u64);
-    bar.set_style(ProgressStyle::with_template(
-        "{msg} {bar:30} {pos}/{len} [{elapsed} < {eta}]",
-    )?);
-    bar.set_message(format!(
-        "phase map at Omega {}",
-        gearphase::numfmt::num(omega)
-    ));
+    let bar = progress_bar(
+        grid.len() as u64,
+        &format!("phase map at Omega {}", gearphase::numfmt::num(omega)),
+    );
     let progress = |_: &GridCell, done: usize, _: usize| bar.set_position(done as u64);
     let map = phase_map(
         &model,

@@ -2,8 +2,8 @@
 
 use std::path::PathBuf;
 
+use super::grid::progress_bar;
 use clap::Args;
-use indicatif::{ProgressBar, ProgressStyle};
 use serde::ser::SerializeMap;
 use serde::{Serialize, Serializer};
 
@@ -182,14 +182,10 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
         model.fastest_rate(),
     )
     .check(a.force)?;
-    let bar = ProgressBar::new(a.points as u64);
-    bar.set_style(ProgressStyle::with_template(
-        "{msg} {bar:30} {pos}/{len} [{elapsed} < {eta}]",
-    )?);
-    bar.set_message(format!(
-        "phase sweep at Omega {}",
-        gearphase::numfmt::num(omega)
-    ));
+    let bar = progress_bar(
+        a.points as u64,
+        &format!("phase sweep at Omega {}", gearphase::numfmt::num(omega)),
+    );
     let progress = |_: &GridCell, done: usize, _: usize| bar.set_position(done as u64);
     let sweep = phase_sweep(
         &model,
