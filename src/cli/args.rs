@@ -407,11 +407,15 @@ impl SolveArgs {
     pub fn settings(&self) -> anyhow::Result<SolveSettings> {
         let initial = match &self.initial_state {
             None => None,
-            Some(v) => Some(<[f64; 6]>::try_from(v.0.as_slice()).map_err(|_| {
-                anyhow::anyhow!(
-                    "invalid --initial-state: give six values u1,u2,u3,u1',u2',u3' (dimensionless)"
-                )
-            })?),
+            Some(v) => Some(
+                gearphase::solve::StateVector::from_slice(v.0.as_slice()).ok_or_else(|| {
+                    anyhow::anyhow!(
+                        "invalid --initial-state: give the 2 (2n - 1) values of an n-stage train, \
+                         displacements then velocities (six for two stages: u1,u2,u3,u1',u2',u3'; \
+                         dimensionless)"
+                    )
+                })?,
+            ),
         };
         let s = SolveSettings {
             engine: self.engine,

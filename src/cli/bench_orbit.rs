@@ -125,7 +125,7 @@ fn shoot_timing(
     single: u32,
 ) -> anyhow::Result<ShootTiming> {
     let orbit_settings = OrbitSettings::default();
-    let start = model.static_state();
+    let start = model.static_state().fixed::<6>();
     let (t_shoot, (orbit, record)) = best_single(single, || {
         let mut map = PeriodMap::new(model, op, orbit_settings.period_multiple, solve)?;
         let orbit = map
@@ -158,7 +158,7 @@ fn shoot_timing(
     })
 }
 
-fn settled_period_1(poincare: &[[f64; 6]]) -> bool {
+fn settled_period_1(poincare: &[gearphase::solve::StateVector]) -> bool {
     poincare_period(poincare, POINCARE_TOLERANCE) == Some(1)
 }
 
@@ -182,7 +182,7 @@ fn branch_timing(
             start_op,
             Parameter::Omega,
             BRANCH_RANGE,
-            marched.poincare[0],
+            marched.poincare[0].fixed::<6>(),
             &settings,
             solve,
         )
@@ -266,7 +266,8 @@ fn marching_difference(
     if !settled_period_1(&marched.poincare) {
         return Ok(None);
     }
-    let distance = gearphase::orbit::scaled_residual(&p.orbit.state, &marched.poincare[0]);
+    let distance =
+        gearphase::orbit::scaled_residual(&p.orbit.state, &marched.poincare[0].fixed::<6>());
     if distance > SAME_ORBIT {
         return Ok(None);
     }

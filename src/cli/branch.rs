@@ -333,7 +333,7 @@ fn branches(task: &Task, how: How) -> anyhow::Result<Found> {
         })?;
     let units = Units::of(task.model);
     let mut bar = progress::BranchBar::new("branch", task.parameter, task.range, units);
-    let start = marched.poincare[0];
+    let start = marched.poincare[0].fixed::<6>();
     let Covering {
         branches: covering,
         short,

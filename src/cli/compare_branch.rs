@@ -123,7 +123,10 @@ fn continued(model: &Model, solve: &SolveSettings, range: [f64; 2]) -> Result<Co
     };
     let label = format!("branch {}", model.params.name);
     let mut bar = super::branch::BranchBar::new(&label, Parameter::Omega, range, Units::of(model));
-    cover_range(&task, marched.poincare[0], &mut |p| bar.watch(p)).map_err(|e| {
+    cover_range(&task, marched.poincare[0].fixed::<6>(), &mut |p| {
+        bar.watch(p)
+    })
+    .map_err(|e| {
         format!(
             "no periodic orbit at the start Omega {}: {}",
             range[0],

@@ -116,7 +116,7 @@ pub fn run(a: OrbitArgs) -> anyhow::Result<()> {
     };
     let mut map = PeriodMap::new(&model, op, a.period_multiple, &solve)?;
     let orbit = map
-        .shoot(start, &settings)
+        .shoot(start.fixed::<6>(), &settings)
         .with_context(|| format!("shooting from {origin}"))?;
     let record = measure(&mut map, orbit.state)?;
     let f = &orbit.floquet;

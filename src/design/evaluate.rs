@@ -234,7 +234,7 @@ fn coexisting_at(
         .iter()
         .enumerate()
         .flat_map(|(io, &w)| {
-            spread_initial_states(model, base, w, starts)
+            spread_initial_states(model, base.fixed::<6>(), w, starts)
                 .into_iter()
                 .map(move |y0| (io, y0))
         })
@@ -246,7 +246,7 @@ fn coexisting_at(
                 return Err(Error::Cancelled);
             }
             let settings = SolveSettings {
-                initial: Some(y0),
+                initial: Some(y0.into()),
                 ..rules.settings.clone()
             };
             let op = OperatingPoint::new(omegas[io], phase);

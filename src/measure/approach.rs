@@ -9,6 +9,8 @@
 //! `z^2 - a1 z - a0` are the governing multipliers. A quasi-periodic or chaotic section is
 //! either not fitted by such a recurrence or has a root on or outside the unit circle.
 
+use crate::solve::StateVector;
+
 /// Largest relative residual of the recurrence fit for the section to count as a linear approach.
 pub const FIT_TOLERANCE: f64 = 0.05;
 /// Largest governing multiplier modulus counted as an approach: closer to 1 a slow approach and
@@ -30,9 +32,9 @@ pub struct Approach {
 /// The linear approach of `points` to a fixed point of the `p`-period map, when the section is
 /// one: fitted with [`MIN_FIT_EQUATIONS`] or more, residual at most [`FIT_TOLERANCE`], governing
 /// modulus at most [`MAX_APPROACH_MODULUS`].
-pub fn linear_approach(points: &[[f64; 6]], p: usize) -> Option<Approach> {
-    let e: Vec<[f64; 6]> = (0..points.len().checked_sub(p)?)
-        .map(|i| std::array::from_fn(|k| points[i + p][k] - points[i][k]))
+pub fn linear_approach(points: &[StateVector], p: usize) -> Option<Approach> {
+    let e: Vec<StateVector> = (0..points.len().checked_sub(p)?)
+        .map(|i| StateVector::from_fn(points[i].dof(), |k| points[i + p][k] - points[i][k]))
         .collect();
     let equations = e.len().checked_sub(2 * p)?;
     if p == 0 || equations < MIN_FIT_EQUATIONS {
@@ -43,12 +45,12 @@ pub fn linear_approach(points: &[[f64; 6]], p: usize) -> Option<Approach> {
     (fit.residual <= FIT_TOLERANCE && fit.modulus <= MAX_APPROACH_MODULUS).then_some(fit)
 }
 
-fn dot(a: &[f64; 6], b: &[f64; 6]) -> f64 {
+fn dot(a: &StateVector, b: &StateVector) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 /// `e_(i+p) = mu e_i`: one real multiplier.
-fn fit_one(e: &[[f64; 6]], p: usize) -> Option<Approach> {
+fn fit_one(e: &[StateVector], p: usize) -> Option<Approach> {
     let pairs = || (0..e.len() - p).map(|i| (&e[i], &e[i + p]));
     let (num, den) = pairs().fold((0.0, 0.0), |(n, d), (a, b)| (n + dot(a, b), d + dot(a, a)));
     if den <= 0.0 {
@@ -56,7 +58,7 @@ fn fit_one(e: &[[f64; 6]], p: usize) -> Option<Approach> {
     }
     let mu = num / den;
     let (res, norm) = pairs().fold((0.0, 0.0), |(r, n), (a, b)| {
-        let miss: [f64; 6] = std::array::from_fn(|k| b[k] - mu * a[k]);
+        let miss = StateVector::from_fn(a.dof(), |k| b[k] - mu * a[k]);
         (r + dot(&miss, &miss), n + dot(b, b))
     });
     relative(res, norm).map(|residual| Approach {
@@ -67,7 +69,7 @@ fn fit_one(e: &[[f64; 6]], p: usize) -> Option<Approach> {
 }
 
 /// `e_(i+2p) = a0 e_i + a1 e_(i+p)`: a complex pair or two real multipliers.
-fn fit_two(e: &[[f64; 6]], p: usize) -> Option<Approach> {
+fn fit_two(e: &[StateVector], p: usize) -> Option<Approach> {
     let triples = || (0..e.len() - 2 * p).map(|i| (&e[i], &e[i + p], &e[i + 2 * p]));
     let (mut g, mut b) = ([[0.0; 2]; 2], [0.0; 2]);
     for (x0, x1, x2) in triples() {
@@ -85,7 +87,7 @@ fn fit_two(e: &[[f64; 6]], p: usize) -> Option<Approach> {
     let a0 = (b[0] * g[1][1] - b[1] * g[0][1]) / det;
     let a1 = (g[0][0] * b[1] - g[0][1] * b[0]) / det;
     let (res, norm) = triples().fold((0.0, 0.0), |(r, n), (x0, x1, x2)| {
-        let miss: [f64; 6] = std::array::from_fn(|k| x2[k] - a0 * x0[k] - a1 * x1[k]);
+        let miss = StateVector::from_fn(x0.dof(), |k| x2[k] - a0 * x0[k] - a1 * x1[k]);
         (r + dot(&miss, &miss), n + dot(x2, x2))
     });
     let disc = a1 * a1 + 4.0 * a0;
@@ -110,7 +112,7 @@ mod tests {
     use super::*;
 
     /// `x_i = x* + r^i (cos(i t) v + sin(i t) w)`: a complex pair of modulus `r`.
-    fn spiral(r: f64, t: f64, n: usize) -> Vec<[f64; 6]> {
+    fn spiral(r: f64, t: f64, n: usize) -> Vec<StateVector> {
         (0..n)
             .map(|i| {
                 let (c, s) = ((i as f64 * t).cos(), (i as f64 * t).sin());
@@ -123,6 +125,7 @@ mod tests {
                     a * c,
                     -a * s,
                 ]
+                .into()
             })
             .collect()
     }
@@ -141,8 +144,8 @@ mod tests {
 
     #[test]
     fn a_real_decay_is_an_approach_through_one_multiplier() {
-        let pts: Vec<[f64; 6]> = (0..10)
-            .map(|i| [1.0 + 1e-3 * (-0.8f64).powi(i), 0.0, 1.0, 0.0, 0.0, 0.0])
+        let pts: Vec<StateVector> = (0..10)
+            .map(|i| [1.0 + 1e-3 * (-0.8f64).powi(i), 0.0, 1.0, 0.0, 0.0, 0.0].into())
             .collect();
         let f = linear_approach(&pts, 1).expect("an approach");
         assert!((f.modulus - 0.8).abs() < 1e-12, "{f:?}");
@@ -152,10 +155,10 @@ mod tests {
     fn a_chaotic_sequence_is_not_an_approach() {
         // the logistic map at r = 4 in the first coordinate, its square in the second
         let mut x = 0.3;
-        let pts: Vec<[f64; 6]> = (0..40)
+        let pts: Vec<StateVector> = (0..40)
             .map(|_| {
                 x = 4.0 * x * (1.0 - x);
-                [x, x * x, 0.0, 0.0, 0.0, 0.0]
+                [x, x * x, 0.0, 0.0, 0.0, 0.0].into()
             })
             .collect();
         assert_eq!(linear_approach(&pts, 1), None);

@@ -1,5 +1,7 @@
 //! The Poincare section (the state once per system period) as a periodicity diagnostic.
 
+use crate::solve::StateVector;
+
 /// Default tolerance of [`poincare_period`] (relative to the section's spread).
 pub const POINCARE_TOLERANCE: f64 = 1e-5;
 
@@ -7,7 +9,7 @@ pub const POINCARE_TOLERANCE: f64 = 1e-5;
 /// of the point `p` periods later, in the max norm relative to the section's spread), or `None`
 /// when no period up to half the section length fits: quasi-periodic or chaotic, or not settled.
 /// `Some(1)` is a response with the system period, `Some(2)` a period-doubled one, and so on.
-pub fn poincare_period(points: &[[f64; 6]], tol: f64) -> Option<usize> {
+pub fn poincare_period(points: &[StateVector], tol: f64) -> Option<usize> {
     if points.len() < 2 {
         return None;
     }
@@ -18,7 +20,7 @@ pub fn poincare_period(points: &[[f64; 6]], tol: f64) -> Option<usize> {
 }
 
 /// Max-norm distance of two states.
-fn distance(a: &[f64; 6], b: &[f64; 6]) -> f64 {
+fn distance(a: &StateVector, b: &StateVector) -> f64 {
     a.iter()
         .zip(b)
         .map(|(x, y)| (x - y).abs())
@@ -28,7 +30,7 @@ fn distance(a: &[f64; 6], b: &[f64; 6]) -> f64 {
 /// The mismatch `|x_(i+p) - x_i|` of each section point with the point `p` periods later, in the
 /// max norm relative to the section's spread (each coordinate's range, or its largest
 /// magnitude when that is larger); empty when `p` is not shorter than the section.
-pub fn section_mismatch(points: &[[f64; 6]], p: usize) -> Vec<f64> {
+pub fn section_mismatch(points: &[StateVector], p: usize) -> Vec<f64> {
     if p == 0 || p >= points.len() {
         return Vec::new();
     }
@@ -39,8 +41,9 @@ pub fn section_mismatch(points: &[[f64; 6]], p: usize) -> Vec<f64> {
 }
 
 /// The scale of [`section_mismatch`].
-fn section_scale(points: &[[f64; 6]]) -> f64 {
-    (0..6)
+fn section_scale(points: &[StateVector]) -> f64 {
+    let values = points.first().map_or(0, |p| p.len());
+    (0..values)
         .map(|k| {
             let (lo, hi) = points
                 .iter()
@@ -57,8 +60,8 @@ fn section_scale(points: &[[f64; 6]]) -> f64 {
 mod tests {
     use super::*;
 
-    fn pt(x: f64) -> [f64; 6] {
-        [x, 0.0, 1.0, 0.0, 0.0, 0.0]
+    fn pt(x: f64) -> StateVector {
+        [x, 0.0, 1.0, 0.0, 0.0, 0.0].into()
     }
 
     #[test]

@@ -4,7 +4,9 @@ use serde::Serialize;
 
 use crate::model::{Contact, Model};
 use crate::solve::round;
-use crate::solve::{DOF, Half, Observer, OperatingPoint, Sample, Segment, SimState, SolveSettings};
+use crate::solve::{
+    Half, Observer, OperatingPoint, Sample, Segment, SimState, SolveSettings, StateVector,
+};
 use crate::stage::{PerStage, Stage};
 
 crate::spelling::spelled! {
@@ -61,7 +63,7 @@ impl TimeSeries {
     /// each stage's stiffness relative to its mean (`k1_rel,...`).
     pub fn csv_header(stages: usize) -> String {
         let mut columns = vec!["tau_nd".to_string()];
-        for k in 1..=DOF {
+        for k in 1..=2 * stages - 1 {
             columns.push(format!("u{k}_nd"));
             columns.push(format!("u{k}_dot_nd"));
         }
@@ -75,8 +77,8 @@ impl TimeSeries {
         writeln!(w, "{}", Self::csv_header(stages))?;
         for s in &self.samples {
             write!(w, "{}", s.tau)?;
-            for k in 0..DOF {
-                write!(w, ",{},{}", s.y[k], s.y[DOF + k])?;
+            for k in 0..s.y.dof() {
+                write!(w, ",{},{}", s.y.displacement(k), s.y.velocity(k))?;
             }
             for kappa in &s.kappa {
                 write!(w, ",{kappa}")?;
@@ -127,7 +129,7 @@ pub struct SteadyState {
     /// The phase asked for and its canonical value in `[0, g/z2)`.
     pub phase: f64,
     pub phase_canonical: f64,
-    /// RMS about the mean of each stage's mesh velocity (`u1'`, `u3'`) over the record.
+    /// RMS about the mean of each stage's mesh velocity (`u1'`, `u3'`, ...) over the record.
     pub rms: PerStage<f64>,
     /// RMS of the first and last halves (whole system periods each): `[half][stage]`.
     pub rms_halves: [PerStage<f64>; 2],
@@ -141,8 +143,8 @@ pub struct SteadyState {
     pub record_cycles: u64,
     pub system_period_cycles: u32,
     /// State at the start of each system period of the record (Poincare section).
-    pub poincare: Vec<[f64; 6]>,
-    pub final_state: [f64; 6],
+    pub poincare: Vec<StateVector>,
+    pub final_state: StateVector,
     #[serde(skip)]
     pub series: Option<TimeSeries>,
 }
@@ -173,7 +175,7 @@ pub struct Recorder {
     visited: PerStage<[bool; 3]>,
     /// Each stage's mesh velocity in the state.
     velocity: PerStage<usize>,
-    poincare: Vec<[f64; 6]>,
+    poincare: Vec<StateVector>,
     series: Option<TimeSeries>,
     omega: f64,
     phase: f64,
@@ -209,7 +211,7 @@ impl Recorder {
             halves: [(); 2].map(|_| PerStage::splat(stages, Moments::default())),
             all: PerStage::splat(stages, Moments::default()),
             visited: PerStage::splat(stages, [false; 3]),
-            velocity: PerStage::from_fn(stages, |s| DOF + s.mesh_coordinate() - 1),
+            velocity: PerStage::from_fn(stages, |s| model.dof() + s.mesh_coordinate() - 1),
             poincare: Vec::new(),
             series: settings.keep_series.then(|| TimeSeries {
                 samples_per_cycle: spc,
@@ -264,7 +266,7 @@ impl Recorder {
     }
 
     /// Add the mesh velocities of the state `y` as one sample of `half`.
-    fn add_sample(&mut self, half: Half, y: &[f64; 6]) {
+    fn add_sample(&mut self, half: Half, y: &StateVector) {
         let h = slot(half);
         for (j, (all, &row)) in self.all.iter_mut().zip(self.velocity.iter()).enumerate() {
             let v = y[row];
@@ -322,13 +324,13 @@ fn slot(half: Half) -> Option<usize> {
 }
 
 impl Observer for Recorder {
-    fn sample_sums(&mut self, half: Half, samples: u64, sums: [[f64; 2]; 2]) {
-        self.add_sums(half, samples, sums);
+    fn sample_sums(&mut self, half: Half, samples: u64, sums: &[[f64; 2]]) {
+        self.add_sums(half, samples, sums.iter().copied());
     }
 
     fn segment(&mut self, seg: &dyn Segment) {
         let contact = seg.contact();
-        for (j, c) in contact.into_iter().enumerate() {
+        for (j, c) in contact.iter().enumerate() {
             self.visited[j][c.index()] = true;
         }
         let end = seg.end();

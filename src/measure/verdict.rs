@@ -319,7 +319,7 @@ impl VerdictCounts {
 mod tests {
     use super::*;
 
-    fn state(poincare: Vec<[f64; 6]>) -> SteadyState {
+    fn state(poincare: Vec<crate::solve::StateVector>) -> SteadyState {
         SteadyState {
             omega: 1.0,
             phase: 0.0,
@@ -333,13 +333,13 @@ mod tests {
             record_cycles: 2 * poincare.len() as u64,
             system_period_cycles: 2,
             poincare,
-            final_state: [0.0; 6],
+            final_state: [0.0; 6].into(),
             series: None,
         }
     }
 
-    fn pt(x: f64) -> [f64; 6] {
-        [1.0 + x, 0.0, 1.0, 0.0, 0.0, 0.0]
+    fn pt(x: f64) -> crate::solve::StateVector {
+        [1.0 + x, 0.0, 1.0, 0.0, 0.0, 0.0].into()
     }
 
     #[test]

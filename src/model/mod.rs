@@ -576,13 +576,10 @@ impl Model {
         })
     }
 
-    /// The static equilibrium as the two-stage engines' state `[u1, u2, u3, u1', u2', u3']`
-    /// (zero velocity).
-    pub fn static_state(&self) -> [f64; 6] {
+    /// The static equilibrium as the engines' state `[u, u']` (zero velocity).
+    pub fn static_state(&self) -> crate::solve::StateVector {
         let u = self.static_displacement();
-        let mut y = [0.0; 6];
-        y[..u.dof().min(3)].copy_from_slice(&u.as_slice()[..u.dof().min(3)]);
-        y
+        crate::solve::StateVector::from_fn(u.dof(), |i| if i < u.dof() { u[i] } else { 0.0 })
     }
 
     /// Each coordinate's own stiffness in physical units: `kbar_j` [N/m] on a mesh, `ks_i`

@@ -302,13 +302,13 @@ impl<'a> MonodromyObserver<'a> {
                 }
             }
         }
-        self.last_contact = Some(contact);
+        self.last_contact = Some(contact.fixed::<2>());
     }
 }
 
 impl Observer for MonodromyObserver<'_> {
     fn segment(&mut self, seg: &dyn Segment) {
-        let y = seg.state_at(seg.start());
+        let y = seg.state_at(seg.start()).fixed::<6>();
         self.note_crossings(seg, &y);
         let dtau = (seg.end() - seg.start()) * self.clock.dtau_dc;
         if dtau <= 0.0 {
@@ -318,22 +318,23 @@ impl Observer for MonodromyObserver<'_> {
         if let Some(d) = &mut self.omega {
             d.settle(model, &y);
         }
-        let levels = self.levels(seg.kappa());
+        let levels = self.levels(seg.kappa().fixed::<2>());
         // back-side contact has the drive side's matrix
-        let contact = seg.contact().map(|c| match c {
+        let contact = seg.contact().fixed::<2>().map(|c| match c {
             Contact::Back => Contact::Drive,
             c => c,
         });
         let index = self.segments;
         self.segments += 1;
-        let e = self
-            .exps
-            .of(model, index, (levels, contact), dtau, || seg.flow());
+        let e = self.exps.of(model, index, (levels, contact), dtau, || {
+            let mut m = Matrix6::zeros();
+            seg.flow_into(m.as_mut_slice()).then_some(m)
+        });
         self.product = e * self.product;
         if let Some(d) = &mut self.omega {
             let s = e * nalgebra::Vector6::from(d.s);
             d.s = s.into();
-            d.pending = Some((dtau, seg.kappa(), seg.contact()));
+            d.pending = Some((dtau, seg.kappa().fixed::<2>(), seg.contact().fixed::<2>()));
         }
     }
 }

@@ -167,7 +167,11 @@ impl<'m> PeriodMap<'m> {
             self.model.contact_of(0, y0[0] - e[0]),
             self.model.contact_of(1, y0[2] - e[1]),
         ];
-        self.sim.state = SimState { c, y: y0, contact };
+        self.sim.state = SimState {
+            c,
+            y: y0.into(),
+            contact: contact.into(),
+        };
         Ok(())
     }
 
@@ -180,7 +184,7 @@ impl<'m> PeriodMap<'m> {
         if !monodromy {
             self.sim.advance_to(to, None)?;
             return Ok(MapImage {
-                y: self.sim.state.y,
+                y: self.sim.state.y.fixed::<6>(),
                 monodromy: None,
                 omega_derivative: None,
                 slowest_crossing: None,
@@ -189,9 +193,9 @@ impl<'m> PeriodMap<'m> {
         let omega = Some(self.op.omega);
         let mut obs = MonodromyObserver::new(self.model, self.clock, 0.0, &mut self.exps, omega);
         self.sim.advance_to(to, Some(&mut obs))?;
-        let (m, omega_derivative, slowest) = obs.finish(&self.sim.state.y);
+        let (m, omega_derivative, slowest) = obs.finish(&self.sim.state.y.fixed::<6>());
         Ok(MapImage {
-            y: self.sim.state.y,
+            y: self.sim.state.y.fixed::<6>(),
             monodromy: Some(m),
             omega_derivative,
             slowest_crossing: slowest,

@@ -5,7 +5,7 @@ use std::sync::{Arc, Mutex};
 
 use super::exact::OmegaCache;
 use super::{Engine, OperatingPoint, RmsMethod, SimState, Simulation, SolveSettings, cost, rk};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::model::Model;
 
 /// The settings the exact engine's shared parts depend on: samples per cycle and RMS method.
@@ -74,9 +74,20 @@ pub(super) fn start<'m>(
         rk::check_step(model, op.omega, settings.steps_per_cycle)?;
     }
     let y = settings.initial.unwrap_or_else(|| model.static_state());
-    let contact = [model.contact_of(0, y[0]), model.contact_of(1, y[2])];
+    if y.dof() != model.dof() {
+        return Err(Error::invalid(
+            "initial state",
+            format!("{} values", y.len()),
+            &format!(
+                "a train of {} stage(s) has {} state values (2 (2n - 1): displacements, then \
+                 velocities)",
+                model.stages(),
+                2 * model.dof()
+            ),
+        ));
+    }
     Ok(Simulation {
         engine: super::engine(model, op, settings, cache),
-        state: SimState { c: 0.0, y, contact },
+        state: SimState::at(model, 0.0, y),
     })
 }

@@ -64,13 +64,18 @@ pub fn steps_per_cycle(settings: &SolveSettings, omega: f64, fastest_rate: f64) 
 /// Bytes a run holds for its record of `record` cycles at system period `period`: the
 /// Poincare points (one state a period) and, when kept, the sampled series with the per-stage
 /// buffers made from it ([`series_bytes_per_sample`]).
-pub fn record_memory_bytes(settings: &SolveSettings, record: u64, period: u32) -> u64 {
-    let state = std::mem::size_of::<[f64; 6]>() as u64;
+pub fn record_memory_bytes(
+    settings: &SolveSettings,
+    record: u64,
+    period: u32,
+    stages: usize,
+) -> u64 {
+    let state = std::mem::size_of::<super::StateVector>() as u64;
     let poincare = (record / period.max(1) as u64).saturating_mul(state);
     let series = if settings.keep_series {
         record
             .saturating_mul(settings.samples_per_cycle as u64)
-            .saturating_mul(series_bytes_per_sample())
+            .saturating_mul(series_bytes_per_sample(stages))
     } else {
         0
     };
@@ -80,9 +85,8 @@ pub fn record_memory_bytes(settings: &SolveSettings, record: u64, period: u32) -
 /// Bytes per sample of a kept series at its peak: the [`Sample`] and, per stage, the mesh
 /// velocity (`f64`) and its spectrum's complex buffer (`2 f64`) read from it. Measured: 130 B
 /// a sample for `simulate` on a 9973-cycle period (docs/limits.md, "Cost model").
-pub fn series_bytes_per_sample() -> u64 {
-    let stages = 2;
-    std::mem::size_of::<Sample>() as u64 + stages * 3 * std::mem::size_of::<f64>() as u64
+pub fn series_bytes_per_sample(stages: usize) -> u64 {
+    std::mem::size_of::<Sample>() as u64 + stages as u64 * 3 * std::mem::size_of::<f64>() as u64
 }
 
 /// Bytes of the process besides its runs (code, thread stacks, allocator arenas): measured
@@ -117,13 +121,25 @@ pub fn setups_per_run(settings: &SolveSettings) -> f64 {
 }
 
 /// Pieces of one system period's mesh schedule ([`super::MeshSchedule`]): every switch of
-/// stage I's staircase in its `z2/g` cycles and of stage II's in its `z3/g`, in closed form
-/// (the schedule itself is built per phase; this counts without building it).
+/// each stage's staircase in its cycles of the period (`N r_j` of stage `j`, `N` the torus's
+/// group order: `z2/g` and `z3/g` for two stages), in closed form (the schedule itself is built
+/// per phase; this counts without building it).
 pub fn schedule_pieces(model: &Model) -> u64 {
-    let ph = model.phasing;
-    let one = ph.system_period_cycles() as u64 * model.stairs[0].starts.len() as u64;
-    let two = ph.system_period_stage2_cycles() as u64 * model.stairs[1].starts.len() as u64;
-    (one + two).max(1)
+    let n = model.system_period_cycles();
+    let mut pieces = n.saturating_mul(model.stairs[0].starts.len() as u64);
+    for (j, r) in model.torus.ratios.iter().enumerate() {
+        // N r_j = N num / den, a whole number (den divides N)
+        let cycles = (n / r.den).saturating_mul(r.num);
+        pieces =
+            pieces.saturating_add(cycles.saturating_mul(model.stairs[j + 1].starts.len() as u64));
+    }
+    pieces.max(1)
+}
+
+/// The system period in stage-I cycles as the settings' windows take it (the torus's group
+/// order; beyond `u32` the window arithmetic saturates, and the time limits refuse the run).
+fn period_cycles(model: &Model) -> u32 {
+    u32::try_from(model.system_period_cycles()).unwrap_or(u32::MAX)
 }
 
 /// What one steady state of `model` costs with `settings`, before any lengthening of the
@@ -142,7 +158,7 @@ pub struct RunCost {
 impl RunCost {
     /// The cost at `omega` for a model whose fastest mode is `fastest_rate`.
     pub fn of(model: &Model, omega: f64, settings: &SolveSettings, fastest_rate: f64) -> Self {
-        let period = model.phasing.system_period_cycles();
+        let period = period_cycles(model);
         let (_, record) = settings.window(period);
         let pieces = schedule_pieces(model);
         let p = pieces as f64;
@@ -169,7 +185,12 @@ impl RunCost {
             setup_seconds: setup,
             seconds_per_cycle,
             seconds_per_record_cycle: settings.samples_per_cycle as f64 * SECONDS_PER_SAMPLE,
-            run_bytes: run_bytes.saturating_add(record_memory_bytes(settings, record, period)),
+            run_bytes: run_bytes.saturating_add(record_memory_bytes(
+                settings,
+                record,
+                period,
+                model.stages(),
+            )),
             cached_bytes: cached,
         }
     }
@@ -214,7 +235,7 @@ fn check_steps(
     settings: &SolveSettings,
     rate: f64,
 ) -> Result<()> {
-    let period = model.phasing.system_period_cycles();
+    let period = period_cycles(model);
     let steps = steps_per_cycle(settings, op.omega, rate);
     if !(steps.is_finite() && steps <= MAX_STEPS_PER_CYCLE) {
         return Err(Error::invalid(
@@ -250,9 +271,9 @@ fn check_steps(
 /// The memory limit of one run: its record (the series, when kept) and its engine
 /// ([`RunCost`]), with the process's [`BASE_BYTES`].
 fn check_memory(model: &Model, settings: &SolveSettings) -> Result<()> {
-    let period = model.phasing.system_period_cycles();
+    let period = period_cycles(model);
     let (_, record) = settings.window(period);
-    let records = record_memory_bytes(settings, record, period);
+    let records = record_memory_bytes(settings, record, period, model.stages());
     // (the memory does not depend on Omega or the fastest rate)
     let cost = RunCost::of(model, 1.0, settings, 1.0);
     let bytes = BASE_BYTES

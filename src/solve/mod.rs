@@ -11,6 +11,7 @@ pub mod rk;
 pub(crate) mod round;
 mod sample;
 mod schedule;
+mod state;
 mod stiffness_trace;
 
 pub use batch::Batch;
@@ -18,9 +19,10 @@ pub use cancel::Cancel;
 pub use exact::{ExactEngine, exact_engine};
 pub use observer::{Half, Observer, Segment, SegmentIntegrals};
 pub use point::{MAX_OMEGA, OperatingPoint, Phases};
-pub use rk::RkEngine;
-pub use sample::{DOF, Sample};
+pub use rk::{RkEngine, rk_engine};
+pub use sample::Sample;
 pub use schedule::{MeshSchedule, Piece};
+pub use state::{MAX_STATE, Staged, StateVector};
 pub use stiffness_trace::{MeshStiffnessSample, StiffnessSample};
 
 use serde::{Deserialize, Serialize};
@@ -31,13 +33,30 @@ use exact::OmegaCache;
 
 pub use crate::choices::{Engine, RmsMethod, Steady};
 
-/// The dynamic state and where it is: absolute stage-I mesh cycles `c`,
-/// `y = [u1, u2, u3, u1', u2', u3']` (velocities in `d/dtau`), contact region per stage.
+/// The dynamic state and where it is: absolute stage-I mesh cycles `c`, `y = [u, u']`
+/// (velocities in `d/dtau`; `[u1, u2, u3, u1', u2', u3']` for two stages), contact region per
+/// stage.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SimState {
     pub c: f64,
-    pub y: [f64; 6],
-    pub contact: [Contact; 2],
+    pub y: StateVector,
+    pub contact: Staged<Contact>,
+}
+
+impl SimState {
+    /// At `c` in state `y`, each stage's contact region that of `model`'s backlash function.
+    pub fn at(model: &Model, c: f64, y: StateVector) -> Self {
+        let contact = initial_contact(model, &y);
+        SimState { c, y, contact }
+    }
+}
+
+/// The contact regions of `y` at rest positions, without transmission error (the engines take
+/// it from the start time themselves).
+fn initial_contact(model: &Model, y: &StateVector) -> Staged<Contact> {
+    Staged::from_fn(model.stages(), |j| {
+        model.contact_of(j, y.displacement(2 * j))
+    })
 }
 
 /// An engine: advances a state through the mesh schedule to a given time.
@@ -57,7 +76,7 @@ pub const DIVERGENCE_LIMIT: f64 = 1e6;
 
 /// Stop with the place of the blow-up if `y` is non-finite or huge.
 #[inline]
-pub(crate) fn check_finite(y: &[f64; 6], c: f64, dtau_dc: f64) -> Result<()> {
+pub(crate) fn check_finite(y: &[f64], c: f64, dtau_dc: f64) -> Result<()> {
     // the common case in one pass of comparisons (a NaN fails `<=`)
     if y.iter().all(|v| v.abs() <= DIVERGENCE_LIMIT) {
         return Ok(());
@@ -67,11 +86,12 @@ pub(crate) fn check_finite(y: &[f64; 6], c: f64, dtau_dc: f64) -> Result<()> {
 
 /// The error for a state that [`check_finite`] refused.
 #[cold]
-fn diverged(y: &[f64; 6], c: f64, dtau_dc: f64) -> Result<()> {
+fn diverged(y: &[f64], c: f64, dtau_dc: f64) -> Result<()> {
+    let dof = y.len() / 2;
     for (i, v) in y.iter().enumerate() {
         if !v.is_finite() || v.abs() > DIVERGENCE_LIMIT {
-            let place = ["stage I (u1)", "intermediate shaft (u2)", "stage II (u3)"][i % 3];
-            let what = if i < 3 { "displacement" } else { "velocity" };
+            let place = coordinate_name(i % dof, dof);
+            let what = if i < dof { "displacement" } else { "velocity" };
             return Err(Error::Diverged {
                 tau: c * dtau_dc,
                 place: place.to_string(),
@@ -80,6 +100,22 @@ fn diverged(y: &[f64; 6], c: f64, dtau_dc: f64) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// The name of coordinate `k` of a train of `dof` coordinates, for messages: "stage I (u1)",
+/// "intermediate shaft (u2)", ... (two stages: as they always read).
+fn coordinate_name(k: usize, dof: usize) -> String {
+    if k % 2 == 0 {
+        format!(
+            "stage {} (u{})",
+            crate::stage::Stage::at(k / 2).roman(),
+            k + 1
+        )
+    } else if dof == 3 {
+        format!("intermediate shaft (u{})", k + 1)
+    } else {
+        format!("intermediate shaft {} (u{})", k / 2 + 1, k + 1)
+    }
 }
 
 /// Settings of a steady-state run.
@@ -96,8 +132,9 @@ pub struct SolveSettings {
     pub steps_per_cycle: u32,
     /// Keep the sampled time series (for CSV, spectra, views).
     pub keep_series: bool,
-    /// Initial state `[u1, u2, u3, u1', u2', u3']`; static equilibrium when absent.
-    pub initial: Option<[f64; 6]>,
+    /// Initial state `[u, u']` (`[u1, u2, u3, u1', u2', u3']` for two stages); static
+    /// equilibrium when absent.
+    pub initial: Option<StateVector>,
     /// RMS sampled uniformly or integrated exactly.
     #[serde(default)]
     pub rms: RmsMethod,
@@ -162,7 +199,7 @@ impl SolveSettings {
                 "initial state",
                 format!("{y:?}"),
                 &format!(
-                    "all six values must be finite and within +-{DIVERGENCE_LIMIT:e} \
+                    "all values must be finite and within +-{DIVERGENCE_LIMIT:e} \
                      (dimensionless: half clearances, or per tau; beyond it a state counts \
                      as diverged)"
                 ),
@@ -219,12 +256,7 @@ fn engine<'m>(
     cache: Option<&OmegaCache>,
 ) -> Box<dyn Propagator + 'm> {
     match settings.engine {
-        Engine::Rk => Box::new(RkEngine::new(
-            model,
-            op.omega,
-            op.phase(),
-            settings.steps_per_cycle,
-        )),
+        Engine::Rk => rk_engine(model, op.omega, &op.phases, settings.steps_per_cycle),
         Engine::Exact => exact_engine(model, op.omega, op.phase(), settings, cache),
     }
 }

@@ -4,8 +4,10 @@
 //! crossing instant is found by the Illinois method on the RK4 step length).
 
 use super::observer::{Observer, Segment};
+use super::point::Phases;
 use super::schedule::{MeshSchedule, Stretch};
-use super::{Engine, Propagator, SimState, cancel, check_finite};
+use super::state::with_stages;
+use super::{Engine, Propagator, SimState, Staged, StateVector, cancel, check_finite};
 use crate::error::{Error, Hint, Result};
 use crate::model::{Contact, Model};
 
@@ -75,16 +77,29 @@ pub fn check_step(model: &Model, omega: f64, steps: u32) -> Result<()> {
 /// The stiffness over one piece: its level, or the mesh curve (`tvms = "curve"`) with the
 /// piece's pair counts and the start of its mesh cycle per stage.
 #[derive(Debug, Clone, Copy)]
-enum Stiff {
-    Level([f64; 2]),
+enum Stiff<const S: usize> {
+    Level([f64; S]),
     Curve {
-        level: [f64; 2],
-        pairs: [u32; 2],
-        base: [f64; 2],
+        level: [f64; S],
+        pairs: [u32; S],
+        base: [f64; S],
     },
 }
 
-pub struct RkEngine<'m> {
+/// The RK engine of a train of any stage count (1 to 4), by [`RkEngine`] at its sizes.
+pub fn rk_engine<'m>(
+    model: &'m Model,
+    omega: f64,
+    phases: &Phases,
+    steps_per_cycle: u32,
+) -> Box<dyn Propagator + 'm> {
+    with_stages!(model.stages(), S, D, M => {
+        Box::new(RkEngine::<S, D, M>::new(model, omega, phases, steps_per_cycle))
+    })
+}
+
+/// The RK engine for `S` stages, `D = 2S - 1` coordinates and `M = 2D` state values.
+pub struct RkEngine<'m, const S: usize, const D: usize, const M: usize> {
     model: &'m Model,
     sched: MeshSchedule,
     /// `d tau / d c = 2 pi / Omega`.
@@ -94,39 +109,46 @@ pub struct RkEngine<'m> {
     has_te: bool,
 }
 
+/// The engine's own state: its time, `[u, u']` and the regions.
+#[derive(Debug, Clone, Copy)]
+struct Local<const S: usize, const M: usize> {
+    c: f64,
+    y: [f64; M],
+    contact: [Contact; S],
+}
+
 /// A step's segment, its times from the start of its system period `base` (absolute).
-struct RkSegment<'a> {
+struct RkSegment<const S: usize, const M: usize> {
     base: f64,
     c0: f64,
     c1: f64,
-    y0: [f64; 6],
-    y1: [f64; 6],
-    f0: [f64; 6],
-    f1: [f64; 6],
+    y0: [f64; M],
+    y1: [f64; M],
+    f0: [f64; M],
+    f1: [f64; M],
     dtau_dc: f64,
-    contact: [Contact; 2],
-    kappa: [f64; 2],
-    _m: std::marker::PhantomData<&'a ()>,
+    contact: [Contact; S],
+    kappa: [f64; S],
 }
 
-impl Segment for RkSegment<'_> {
+impl<const S: usize, const M: usize> Segment for RkSegment<S, M> {
     fn start(&self) -> f64 {
         self.base + self.c0
     }
     fn end(&self) -> f64 {
         self.base + self.c1
     }
-    fn contact(&self) -> [Contact; 2] {
-        self.contact
+    fn contact(&self) -> Staged<Contact> {
+        Staged::from(self.contact)
     }
-    fn kappa(&self) -> [f64; 2] {
-        self.kappa
+    fn kappa(&self) -> Staged<f64> {
+        Staged::from(self.kappa)
     }
     /// Cubic Hermite interpolation from the end values and slopes (4th-order accurate).
-    fn state_at(&self, c: f64) -> [f64; 6] {
+    fn state_at(&self, c: f64) -> StateVector {
         let h = self.c1 - self.c0;
         if h <= 0.0 {
-            return self.y1;
+            return StateVector::from_fn(M / 2, |i| self.y1[i]);
         }
         let t = ((c - self.base - self.c0) / h).clamp(0.0, 1.0);
         let ht = h * self.dtau_dc;
@@ -135,17 +157,22 @@ impl Segment for RkSegment<'_> {
         let h10 = t3 - 2.0 * t2 + t;
         let h01 = -2.0 * t3 + 3.0 * t2;
         let h11 = t3 - t2;
-        std::array::from_fn(|i| {
+        StateVector::from_fn(M / 2, |i| {
             h00 * self.y0[i] + h10 * ht * self.f0[i] + h01 * self.y1[i] + h11 * ht * self.f1[i]
         })
     }
 }
 
-impl<'m> RkEngine<'m> {
-    pub fn new(model: &'m Model, omega: f64, phase: f64, steps_per_cycle: u32) -> Self {
+impl<'m, const S: usize, const D: usize, const M: usize> RkEngine<'m, S, D, M> {
+    pub fn new(model: &'m Model, omega: f64, phases: &Phases, steps_per_cycle: u32) -> Self {
+        assert!(
+            model.stages() == S && D == 2 * S - 1 && M == 2 * D,
+            "an RK engine of {S} stages on a train of {}",
+            model.stages()
+        );
         RkEngine {
             model,
-            sched: MeshSchedule::new(model, phase),
+            sched: MeshSchedule::of(model, phases),
             dtau_dc: 2.0 * std::f64::consts::PI / omega,
             steps_per_cycle: steps_per_cycle as f64,
             has_te: model.te.iter().any(|&e| e != 0.0),
@@ -154,37 +181,39 @@ impl<'m> RkEngine<'m> {
 
     /// `dy/dtau` with frozen contact and the piece's stiffness.
     #[inline]
-    fn deriv(&self, y: &[f64; 6], c: f64, kappa: Stiff, contact: [Contact; 2]) -> [f64; 6] {
+    fn deriv(&self, y: &[f64; M], c: f64, kappa: Stiff<S>, contact: [Contact; S]) -> [f64; M] {
         let e = self.te_at(c);
         let kappa = self.kappa_at(kappa, c);
-        let a = self
-            .model
-            .acceleration([y[0], y[1], y[2]], [y[3], y[4], y[5]], kappa, contact, e);
-        [y[3], y[4], y[5], a[0], a[1], a[2]]
+        let u: [f64; D] = std::array::from_fn(|i| y[i]);
+        let v: [f64; D] = std::array::from_fn(|i| y[D + i]);
+        let a = self.model.acceleration(u, v, kappa, contact, e);
+        std::array::from_fn(|i| if i < D { y[D + i] } else { a[i - D] })
     }
 
     /// `kappa` at `c`: the piece's level, or the mesh curve at the piece's own side of its
     /// switches (the cycle position unwrapped from the piece's cycle, its pair count fixed).
     #[inline]
-    fn kappa_at(&self, k: Stiff, c: f64) -> [f64; 2] {
+    fn kappa_at(&self, k: Stiff<S>, c: f64) -> [f64; S] {
         match (k, &self.model.curve) {
-            (Stiff::Curve { pairs, base, .. }, Some(curve)) => {
-                let s = [
-                    c - base[0],
-                    self.sched.ratio * c + self.sched.phase - base[1],
-                ];
-                [0, 1].map(|j| curve[j].kappa(s[j], pairs[j]))
-            }
+            (Stiff::Curve { pairs, base, .. }, Some(curve)) => std::array::from_fn(|j| {
+                let s = if j == 0 {
+                    c - base[0]
+                } else {
+                    self.sched.ratios[j] * c + self.sched.phases[j] - base[j]
+                };
+                curve[j].kappa(s, pairs[j])
+            }),
             (Stiff::Level(k), _) | (Stiff::Curve { level: k, .. }, None) => k,
         }
     }
 
     #[inline]
-    fn te_at(&self, c: f64) -> [f64; 2] {
+    fn te_at(&self, c: f64) -> [f64; S] {
         if !self.has_te {
-            [0.0, 0.0]
+            [0.0; S]
         } else {
-            self.model.transmission_error(self.sched.mesh_states(c))
+            self.model
+                .transmission_error(self.sched.mesh_states_of::<S>(c))
         }
     }
 
@@ -192,15 +221,15 @@ impl<'m> RkEngine<'m> {
     #[inline]
     fn rk4(
         &self,
-        y: &[f64; 6],
-        k1: &[f64; 6],
+        y: &[f64; M],
+        k1: &[f64; M],
         c: f64,
         h: f64,
-        kappa: Stiff,
-        contact: [Contact; 2],
-    ) -> [f64; 6] {
+        kappa: Stiff<S>,
+        contact: [Contact; S],
+    ) -> [f64; M] {
         let ht = h * self.dtau_dc;
-        let add = |a: &[f64; 6], k: &[f64; 6], s: f64| -> [f64; 6] {
+        let add = |a: &[f64; M], k: &[f64; M], s: f64| -> [f64; M] {
             std::array::from_fn(|i| a[i] + s * k[i])
         };
         let k2 = self.deriv(&add(y, k1, 0.5 * ht), c + 0.5 * h, kappa, contact);
@@ -211,27 +240,24 @@ impl<'m> RkEngine<'m> {
 
     /// Signed distance of stage `j` from boundary `edge` (+beta or -beta) at `(c, y)`.
     #[inline]
-    fn gap(&self, j: usize, y: &[f64; 6], c: f64, edge: f64) -> f64 {
+    fn gap(&self, j: usize, y: &[f64; M], c: f64, edge: f64) -> f64 {
         y[2 * j] - self.te_at(c)[j] - edge
     }
 
-    /// Regions of both stages at `(c, y)`.
+    /// Regions of every stage at `(c, y)`.
     #[inline]
-    fn regions(&self, y: &[f64; 6], c: f64) -> [Contact; 2] {
+    fn regions(&self, y: &[f64; M], c: f64) -> [Contact; S] {
         let e = self.te_at(c);
-        [
-            self.model.contact_of(0, y[0] - e[0]),
-            self.model.contact_of(1, y[2] - e[1]),
-        ]
+        std::array::from_fn(|j| self.model.contact_of(j, y[2 * j] - e[j]))
     }
 
     /// Advance `state` to `c_end` (inside one piece, constant `kappa`), locating crossings.
     /// Times from the start of the period, `base`.
     fn step_to(
         &self,
-        state: &mut SimState,
+        state: &mut Local<S, M>,
         c_end: f64,
-        kappa: Stiff,
+        kappa: Stiff<S>,
         base: f64,
         obs: &mut Option<&mut dyn Observer>,
     ) -> Result<()> {
@@ -289,11 +315,11 @@ impl<'m> RkEngine<'m> {
     fn emit(
         &self,
         obs: &mut Option<&mut dyn Observer>,
-        state: &SimState,
-        k1: &[f64; 6],
+        state: &Local<S, M>,
+        k1: &[f64; M],
         (base, c1): (f64, f64),
-        y1: [f64; 6],
-        kappa: Stiff,
+        y1: [f64; M],
+        kappa: Stiff<S>,
     ) {
         if let Some(o) = obs.as_deref_mut() {
             let seg = RkSegment {
@@ -308,34 +334,35 @@ impl<'m> RkEngine<'m> {
                 contact: state.contact,
                 // the curve's value at the segment's middle
                 kappa: self.kappa_at(kappa, 0.5 * (state.c + c1)),
-                _m: std::marker::PhantomData,
             };
             o.segment(&seg);
         }
     }
-}
 
-impl RkEngine<'_> {
-    fn piece_stiffness(&self, stretch: &Stretch) -> Stiff {
+    fn piece_stiffness(&self, stretch: &Stretch) -> Stiff<S> {
         let p = &stretch.piece;
+        let level = p.kappa.head::<S>();
         if self.model.curve.is_none() {
-            return Stiff::Level(p.kappa);
+            return Stiff::Level(level);
         }
         // in the stretch's own time (from its period start), as the steps are taken
         let mid = 0.5 * (p.start + p.end);
-        let base = [
-            mid.floor(),
-            (self.sched.ratio * mid + self.sched.phase).floor(),
-        ];
+        let base = std::array::from_fn(|j| {
+            if j == 0 {
+                mid.floor()
+            } else {
+                (self.sched.ratios[j] * mid + self.sched.phases[j]).floor()
+            }
+        });
         Stiff::Curve {
-            level: p.kappa,
-            pairs: p.pairs,
+            level,
+            pairs: p.pairs.head(),
             base,
         }
     }
 }
 
-impl Propagator for RkEngine<'_> {
+impl<const S: usize, const D: usize, const M: usize> Propagator for RkEngine<'_, S, D, M> {
     fn schedule(&self) -> &MeshSchedule {
         &self.sched
     }
@@ -347,30 +374,44 @@ impl Propagator for RkEngine<'_> {
         mut obs: Option<&mut dyn Observer>,
     ) -> Result<()> {
         let mut cursor = self.sched.cursor(state.c, c_end);
+        let mut at = Local {
+            c: state.c,
+            y: state.y.fixed::<M>(),
+            contact: state.contact.fixed::<S>(),
+        };
+        let mut done = Ok(());
         while let Some(stretch) = cursor.next(&self.sched) {
             // stepped in time from the period start, the same arithmetic in every period
-            let mut local = SimState {
+            let mut local = Local {
                 c: stretch.local_start,
-                ..*state
+                ..at
             };
-            let done = self.advance_stretch(&mut local, &stretch, &mut obs);
+            let step = self.advance_stretch(&mut local, &stretch, &mut obs);
             // the end, or where a failed run stopped, in absolute time
-            let c = match done {
+            let c = match step {
                 Ok(()) => stretch.end,
                 Err(_) => stretch.period_start + local.c,
             };
-            *state = SimState { c, ..local };
-            done?;
+            at = Local { c, ..local };
+            if step.is_err() {
+                done = step;
+                break;
+            }
         }
-        Ok(())
+        *state = SimState {
+            c: at.c,
+            y: StateVector::from_fn(D, |i| at.y[i]),
+            contact: Staged::from(at.contact),
+        };
+        done
     }
 }
 
-impl RkEngine<'_> {
+impl<const S: usize, const D: usize, const M: usize> RkEngine<'_, S, D, M> {
     /// Advance `local` (its time from the period start) over `stretch` in equal steps.
     fn advance_stretch(
         &self,
-        local: &mut SimState,
+        local: &mut Local<S, M>,
         stretch: &Stretch,
         obs: &mut Option<&mut dyn Observer>,
     ) -> Result<()> {

@@ -1,32 +1,64 @@
 //! The mesh-stiffness schedule over one system period: the switching instants of both stages,
 //! known in advance, and the stiffness levels between them.
 
+use super::point::Phases;
+use super::state::Staged;
 use crate::model::Model;
 use crate::phase::wrap;
 
-/// A piece of the system period with constant pair counts in both stages.
+/// Each stage's clock: its mesh frequency relative to stage I's and its mesh state at `c = 0`
+/// (the canonical phase of the shaft before it). Two stages: `z3/z2` and the first shaft's
+/// phase reduced to `[0, g/z2)`, as always.
+fn stage_clocks(model: &Model, phases: &Phases) -> (Staged<f64>, Staged<f64>) {
+    let stages = model.stages();
+    let canonical: Vec<f64> = match stages {
+        1 => Vec::new(),
+        2 => vec![model.phasing.canonical(phases.first())],
+        _ => model.torus.canonical(phases.as_slice()),
+    };
+    let ratios = Staged::from_fn(stages, |j| {
+        if j == 0 {
+            1.0
+        } else if stages == 2 {
+            model.phasing.mesh_ratio()
+        } else {
+            model.torus.ratios[j - 1].value()
+        }
+    });
+    let offsets = Staged::from_fn(stages, |j| if j == 0 { 0.0 } else { canonical[j - 1] });
+    (ratios, offsets)
+}
+
+/// A piece of the system period with constant pair counts in every stage.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Piece {
     /// Start and end in stage-I mesh cycles from the period start.
     pub start: f64,
     pub end: f64,
-    pub pairs: [u32; 2],
+    pub pairs: Staged<u32>,
     /// Stiffness level per stage (of `Model::stairs`).
-    pub levels: [usize; 2],
+    pub levels: Staged<usize>,
     /// `k_j / kbar_j` on this piece.
-    pub kappa: [f64; 2],
+    pub kappa: Staged<f64>,
 }
 
-/// Switching instants of both stiffness staircases over one system period `N = z2/g` stage-I
-/// cycles. Stage I switches at `c in Z + starts1`; stage II where
-/// `(z3/z2) c + phi in Z + starts2` (for the rectangular wave `starts = {0, eps - n}`).
+/// Switching instants of every stage's stiffness staircase over one system period of `N`
+/// stage-I cycles (the group order of the phase torus, `z2/g` for two stages). Stage I switches
+/// at `c in Z + starts_1`; stage `j` where `r_j c + phi_(j-1) in Z + starts_j`, `r_j` its mesh
+/// frequency relative to stage I's and `phi_(j-1)` the phase of the shaft before it (for the
+/// rectangular wave `starts = {0, eps - n}`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct MeshSchedule {
     /// System period in stage-I mesh cycles.
     pub period: f64,
-    /// Canonical phase used (stage-II mesh cycles).
+    /// Canonical phase of the first shaft (stage-II mesh cycles; 0 for a single pair).
     pub phase: f64,
+    /// Stage II's mesh frequency relative to stage I's (1 for a single pair).
     pub ratio: f64,
+    /// Per stage: the mesh frequency relative to stage I's, `r_j`, and the mesh state at
+    /// `c = 0`, the canonical phase of the shaft before it (stage I: 1 and 0).
+    pub ratios: Staged<f64>,
+    pub phases: Staged<f64>,
     pub pieces: Vec<Piece>,
 }
 
@@ -34,25 +66,45 @@ pub struct MeshSchedule {
 const MERGE_TOL: f64 = 1e-10;
 
 impl MeshSchedule {
-    /// Schedule of `model` at phase `phase` (reduced to its canonical value).
+    /// Schedule of `model` with the first shaft at phase `phase` and any other shafts at 0
+    /// (reduced to their canonical values).
     pub fn new(model: &Model, phase: f64) -> Self {
-        let phasing = model.phasing;
-        let phase = phasing.canonical(phase);
-        let n = phasing.system_period_cycles() as i64;
-        let m2 = phasing.system_period_stage2_cycles() as i64;
-        let ratio = phasing.mesh_ratio();
-        let starts = [&model.stairs[0].starts, &model.stairs[1].starts];
-        let mut cuts: Vec<f64> = Vec::with_capacity((2 * (n + m2) + 4) as usize);
+        let shafts = model.stages() - 1;
+        let phases = Phases::splat(shafts, 0.0);
+        let phases = if shafts == 0 {
+            phases
+        } else {
+            phases.with_first(phase)
+        };
+        Self::of(model, &phases)
+    }
+
+    /// Schedule of `model` at the shafts' `phases` (one per shaft, reduced to their canonical
+    /// representative on the torus).
+    pub fn of(model: &Model, phases: &Phases) -> Self {
+        let stages = model.stages();
+        let (ratios, phases) = stage_clocks(model, phases);
+        let n = model.system_period_cycles() as i64;
+        let mut total = 0usize;
+        for j in 0..stages {
+            total += 2 * (n as f64 * ratios[j]).round() as usize + 4;
+        }
+        let mut cuts: Vec<f64> = Vec::with_capacity(total);
         for k in 0..n {
-            for &b in starts[0] {
+            for &b in &model.stairs[0].starts {
                 cuts.push(k as f64 + b);
             }
         }
-        for m in -1..=m2 {
-            for &off in starts[1] {
-                let c = (m as f64 + off - phase) / ratio;
-                if c > 0.0 && c < n as f64 {
-                    cuts.push(c);
+        for j in 1..stages {
+            // stage j's cycles in the period (a whole number), one more either side
+            let m = (n as f64 * ratios[j]).round() as i64;
+            let (ratio, phase) = (ratios[j], phases[j]);
+            for m in -1..=m {
+                for &off in &model.stairs[j].starts {
+                    let c = (m as f64 + off - phase) / ratio;
+                    if c > 0.0 && c < n as f64 {
+                        cuts.push(c);
+                    }
                 }
             }
         }
@@ -66,27 +118,56 @@ impl MeshSchedule {
             .windows(2)
             .map(|w| {
                 let mid = 0.5 * (w[0] + w[1]);
-                let s = [wrap(mid, 1.0), wrap(ratio * mid + phase, 1.0)];
-                let pairs = [model.waves[0].pairs(s[0]), model.waves[1].pairs(s[1])];
-                let levels = [0, 1].map(|j| model.stairs[j].level_at(s[j]));
+                let s = |j: usize| {
+                    if j == 0 {
+                        wrap(mid, 1.0)
+                    } else {
+                        wrap(ratios[j] * mid + phases[j], 1.0)
+                    }
+                };
+                let levels = Staged::from_fn(stages, |j| model.stairs[j].level_at(s(j)));
                 Piece {
                     start: w[0],
                     end: w[1],
-                    pairs,
+                    pairs: Staged::from_fn(stages, |j| model.waves[j].pairs(s(j))),
                     levels,
-                    kappa: [0, 1].map(|j| model.stairs[j].kappa[levels[j]]),
+                    kappa: Staged::from_fn(stages, |j| model.stairs[j].kappa[levels[j]]),
                 }
             })
             .collect();
         MeshSchedule {
             period: n as f64,
-            phase,
-            ratio,
+            phase: if stages > 1 { phases[1] } else { 0.0 },
+            ratio: if stages > 1 { ratios[1] } else { 1.0 },
+            ratios,
+            phases,
             pieces,
         }
     }
 
-    /// Mesh states `[s1, s2]` at absolute time `c` (stage-I cycles).
+    /// Number of stages.
+    pub fn stages(&self) -> usize {
+        self.ratios.len()
+    }
+
+    /// Mesh state of stage `j` at absolute time `c` (stage-I cycles).
+    #[inline]
+    pub fn mesh_state(&self, j: usize, c: f64) -> f64 {
+        if j == 0 {
+            wrap(c, 1.0)
+        } else {
+            wrap(self.ratios[j] * c + self.phases[j], 1.0)
+        }
+    }
+
+    /// Mesh states of the `S` stages at absolute time `c`.
+    #[inline]
+    pub fn mesh_states_of<const S: usize>(&self, c: f64) -> [f64; S] {
+        std::array::from_fn(|j| self.mesh_state(j, c))
+    }
+
+    /// Mesh states `[s1, s2]` of the first two stages at absolute time `c` (stage-I cycles;
+    /// a single pair's second is its first shifted by nothing).
     #[inline]
     pub fn mesh_states(&self, c: f64) -> [f64; 2] {
         [wrap(c, 1.0), wrap(self.ratio * c + self.phase, 1.0)]

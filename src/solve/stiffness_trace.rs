@@ -2,6 +2,7 @@
 //! dashboard's phasing diagram (docs/model.md sections 2 and 3).
 
 use super::schedule::MeshSchedule;
+use super::state::Staged;
 use crate::model::Model;
 use crate::stiffness::Staircase;
 
@@ -11,9 +12,9 @@ pub struct StiffnessSample {
     /// Stage-I mesh cycles from the period start.
     pub cycles: f64,
     /// Tooth pairs in contact per stage.
-    pub pairs: [u32; 2],
+    pub pairs: Staged<u32>,
     /// `k_j / kbar_j` per stage.
-    pub kappa: [f64; 2],
+    pub kappa: Staged<f64>,
 }
 
 impl MeshSchedule {

@@ -70,13 +70,13 @@ pub(super) fn auto(
     }
     let period = sim.period() as u64;
     let budget = settings.window(period as u32).0;
-    let mut recent = Recent::new(sim.state.y);
+    let mut recent = Recent::new(sim.state.y.fixed::<6>());
     let mut tries = Tries::default();
     loop {
         if let Some((k, residual)) = recent.repeating()
             && tries.worth(residual)
         {
-            let start = (sim.state.y, sim.state.c as u64, period as u32);
+            let start = (sim.state.y.fixed::<6>(), sim.state.c as u64, period as u32);
             match shoot_doubling(batch, op, start, k, Some(&mut sim), settings) {
                 Err(e) => tries.failed(None, format!("no orbit: {e}")),
                 Ok(shot) => match rejection(&shot.orbit) {
@@ -97,7 +97,7 @@ pub(super) fn auto(
             break;
         }
         sim.advance_to(next as f64, None)?;
-        recent.push(sim.state.y);
+        recent.push(sim.state.y.fixed::<6>());
     }
     debug_assert!(sim.state.c <= budget as f64);
     let (orbit, why) = tries.last.unwrap_or_else(|| (None, never_repeating()));
@@ -258,7 +258,7 @@ fn short_transient_on(
     let cycles = SHORT_TRANSIENT_CYCLES.div_ceil(period).max(1) * period;
     let cycles = cycles.min(full);
     sim.advance_to(cycles as f64, None)?;
-    Ok((sim.state.y, cycles, period as u32))
+    Ok((sim.state.y.fixed::<6>(), cycles, period as u32))
 }
 
 /// A shot orbit and what was measured on it.
@@ -322,7 +322,7 @@ fn shoot_doubling(
             continue;
         }
         let state = measure_over(&mut map, orbit.state, 2)?;
-        if k > 1 && repeats_in_half(&state.poincare, k) {
+        if k > 1 && repeats_in_half(&sixes(&state.poincare), k) {
             // a fixed point of P_k that is one of P_{k/2}: marching's transient alternated
             (k, from, halved) = (k / 2, orbit.state, true);
             continue;
@@ -331,7 +331,7 @@ fn shoot_doubling(
     };
     state.transient_cycles = transient;
     // the orbit's points on the section: one per system period
-    let section = &state.poincare[..k as usize];
+    let section = &sixes(&state.poincare[..k as usize]);
     let mut marched_distance = nearest(section, &start);
     let mut approached_in = None;
     if let Some(sim) = approach.take().filter(|_| orbit.floquet.stable) {
@@ -378,7 +378,7 @@ fn approach_orbit(
     let budget = settings.window(step as u32).0;
     let mut cycles = sim.state.c as u64;
     loop {
-        let d = nearest(section, &sim.state.y);
+        let d = nearest(section, &sim.state.y.fixed::<6>());
         if d <= CLOSE_DISTANCE {
             return Ok((d, Some(cycles)));
         }
@@ -396,4 +396,9 @@ fn nearest(section: &[[f64; 6]], y: &[f64; 6]) -> f64 {
         .iter()
         .map(|p| scaled_residual(p, y))
         .fold(f64::INFINITY, f64::min)
+}
+
+/// Two-stage section points as arrays (the shooting code is written for two stages).
+fn sixes(points: &[crate::solve::StateVector]) -> Vec<[f64; 6]> {
+    points.iter().map(|p| p.fixed::<6>()).collect()
 }

@@ -183,7 +183,7 @@ pub struct SweepRow {
     pub period_mesh_cycles: Option<u32>,
     /// State at the end of the record, for continuation and resuming (not part of the output).
     #[serde(skip)]
-    pub final_state: Option<[f64; 6]>,
+    pub final_state: Option<crate::solve::StateVector>,
     /// Grid indices (not part of the output).
     #[serde(skip)]
     pub i_omega: usize,

@@ -291,11 +291,11 @@ impl Ctx<'_> {
                 self.cancel.check()?;
                 let op = OperatingPoint::new(self.plan.omegas[io], self.plan.phases[ip]);
                 let (states, paths): (Vec<SteadyState>, Vec<SteadyPath>) =
-                    spread_initial_states(self.model, base, op.omega, starts)
+                    spread_initial_states(self.model, base.fixed::<6>(), op.omega, starts)
                         .into_iter()
                         .map(|y0| {
                             let mut s = self.settings.clone();
-                            s.initial = Some(y0);
+                            s.initial = Some(y0.into());
                             self.cancel
                                 .watch(|| self.batch.steady_state(op, &s))
                                 .map(|o| (o.state, o.path))

@@ -249,7 +249,7 @@ fn parse_numbered(text: &str, source: &Path) -> Result<Vec<(usize, SweepRow)>> {
             for (k, v) in y.iter_mut().enumerate() {
                 *v = num(names.len() + k)?;
             }
-            Some(y)
+            Some(y.into())
         } else {
             None
         };

@@ -41,7 +41,7 @@ fn branch(m: &Model, range: [f64; 2], s: &SolveSettings) -> Branch {
 
 fn branch_with(m: &Model, range: [f64; 2], s: &SolveSettings, settings: &BranchSettings) -> Branch {
     let op = OperatingPoint::new(range[0], 0.0);
-    let start = steady_state(m, op, s).unwrap().state.poincare[0];
+    let start = steady_state(m, op, s).unwrap().state.poincare[0].fixed::<6>();
     continue_branch(m, op, Parameter::Omega, range, start, settings, s).unwrap()
 }
 
@@ -332,7 +332,7 @@ fn a_range_is_covered_on_from_marching_past_where_a_branch_stops() {
     let m = ratio1();
     let s = SolveSettings::default();
     let op = OperatingPoint::new(0.05, 0.0);
-    let start = steady_state(&m, op, &s).unwrap().state.poincare[0];
+    let start = steady_state(&m, op, &s).unwrap().state.poincare[0].fixed::<6>();
     let settings = BranchSettings::default();
     let task = Task {
         model: &m,
@@ -388,7 +388,7 @@ fn a_cancelled_branch_keeps_its_points() {
     let m = ratio1();
     let s = SolveSettings::default();
     let op = OperatingPoint::new(0.3, 0.0);
-    let start = steady_state(&m, op, &s).unwrap().state.poincare[0];
+    let start = steady_state(&m, op, &s).unwrap().state.poincare[0].fixed::<6>();
     let settings = BranchSettings::default();
     let task = Task {
         model: &m,
@@ -430,7 +430,12 @@ fn jump(rows: &[SweepRow], d: Direction) -> [f64; 2] {
 }
 
 /// Marching sweeps on a grid of `omegas` (ascending) in `d`, from `initial` at the first.
-fn march(m: &Model, omegas: &[f64], d: Continuation, initial: Option<[f64; 6]>) -> Vec<SweepRow> {
+fn march(
+    m: &Model,
+    omegas: &[f64],
+    d: Continuation,
+    initial: Option<gearphase::solve::StateVector>,
+) -> Vec<SweepRow> {
     let plan = SweepPlan {
         omegas: omegas.to_vec(),
         phases: vec![0.0],
@@ -714,7 +719,7 @@ fn continuation_in_phase_ends_on_the_marched_orbit() {
     let m = ratio1();
     let s = SolveSettings::default();
     let op = OperatingPoint::new(1.1, 0.1);
-    let start = steady_state(&m, op, &s).unwrap().state.poincare[0];
+    let start = steady_state(&m, op, &s).unwrap().state.poincare[0].fixed::<6>();
     let settings = BranchSettings::default();
     let b = continue_branch(&m, op, Parameter::Phase, [0.1, 0.3], start, &settings, &s).unwrap();
     assert_eq!(b.end, BranchEnd::RangeEnd);
@@ -741,7 +746,7 @@ fn omega_derivative_is_the_derivative_of_the_period_map() {
     let s = SolveSettings::default();
     for omega in [0.8, 0.5, 1.3] {
         let op = OperatingPoint::new(omega, 0.0);
-        let y = steady_state(&m, op, &s).unwrap().state.poincare[0];
+        let y = steady_state(&m, op, &s).unwrap().state.poincare[0].fixed::<6>();
         let image = PeriodMap::new(&m, op, 1, &s)
             .unwrap()
             .with_monodromy(y)
@@ -770,7 +775,7 @@ fn omega_derivative_is_the_derivative_of_the_period_map() {
     let op = OperatingPoint::new(0.8, 0.0);
     let image = PeriodMap::new(&with_te, op, 1, &s)
         .unwrap()
-        .with_monodromy(with_te.static_state())
+        .with_monodromy(with_te.static_state().fixed::<6>())
         .unwrap();
     assert_eq!(image.omega_derivative, None);
 }

@@ -44,6 +44,7 @@ fn marched_start(model: &Model, op: OperatingPoint) -> [f64; 6] {
         .unwrap()
         .state
         .poincare[0]
+        .fixed::<6>()
 }
 
 fn orbit_at(model: &Model, omega: f64, k: u32, start: [f64; 6]) -> (Orbit, PeriodMap<'_>) {
@@ -178,9 +179,11 @@ struct Flows(Vec<Flow>, usize);
 impl Observer for Flows {
     fn segment(&mut self, seg: &dyn Segment) {
         self.1 += 1;
-        if let Some(flow) = seg.flow() {
+        let mut flow = Matrix6::zeros();
+        if seg.flow_into(flow.as_mut_slice()) {
             let len = seg.end() - seg.start();
-            self.0.push((flow, seg.kappa(), seg.contact(), len));
+            let (kappa, contact) = (seg.kappa().fixed::<2>(), seg.contact().fixed::<2>());
+            self.0.push((flow, kappa, contact, len));
         }
     }
 }
@@ -230,7 +233,7 @@ fn sorted_eigenvalues(m: &Matrix6<f64>) -> Vec<Complex<f64>> {
 fn multipliers_of_the_linear_model_are_floquet_theory() {
     let model = ratio1();
     let omega = 1.3;
-    let (orbit, mut map) = orbit_at(&model, omega, 1, model.static_state());
+    let (orbit, mut map) = orbit_at(&model, omega, 1, model.static_state().fixed::<6>());
     let record = measure(&mut map, orbit.state).unwrap();
     assert_eq!(record.impact, [Impact::None, Impact::None]);
     assert!(orbit.slowest_crossing.is_none());
@@ -253,7 +256,7 @@ fn multipliers_of_the_linear_model_are_floquet_theory() {
 fn a_stable_orbit_is_where_marching_settles() {
     let model = ratio1();
     let op = OperatingPoint::new(0.5, 0.0);
-    let (orbit, mut map) = orbit_at(&model, op.omega, 1, model.static_state());
+    let (orbit, mut map) = orbit_at(&model, op.omega, 1, model.static_state().fixed::<6>());
     assert!(orbit.floquet.stable, "{:?}", orbit.floquet);
     assert!(orbit.residual <= 1e-10);
     let on_orbit = measure(&mut map, orbit.state).unwrap();
@@ -261,7 +264,7 @@ fn a_stable_orbit_is_where_marching_settles() {
     let from_orbit = SolveSettings {
         transient_cycles: 0,
         record_cycles: 200,
-        initial: Some(orbit.state),
+        initial: Some(orbit.state.into()),
         ..SolveSettings::default()
     };
     let marched = steady_state(&model, op, &from_orbit).unwrap().state;
@@ -270,7 +273,10 @@ fn a_stable_orbit_is_where_marching_settles() {
         assert!(rel <= 1e-8, "stage {j}: {rel:e}");
     }
     for p in &marched.poincare {
-        assert!(scaled_residual(&orbit.state, p) <= 1e-8, "{p:?}");
+        assert!(
+            scaled_residual(&orbit.state, &p.fixed::<6>()) <= 1e-8,
+            "{p:?}"
+        );
     }
     let settled = steady_state(&model, op, &SolveSettings::default())
         .unwrap()
@@ -337,7 +343,7 @@ fn grazing_is_reported_with_its_place() {
         grazing_velocity: 1e3,
         ..OrbitSettings::default()
     };
-    match map.shoot(model.static_state(), &settings) {
+    match map.shoot(model.static_state().fixed::<6>(), &settings) {
         Err(OrbitError::Grazing {
             stage,
             cycles,

@@ -1513,7 +1513,7 @@ fn branch_worker_delivers_the_library_branch_and_the_switched_period_2() {
         start,
         Parameter::Omega,
         BRANCH_RANGE,
-        marched.poincare[0],
+        marched.poincare[0].fixed::<6>(),
         &BranchSettings::default(),
         &quick(),
     )

@@ -33,7 +33,7 @@ const ENGINES: [Engine; 2] = [Engine::Rk, Engine::Exact];
 struct Regions(Vec<[Contact; 2]>);
 impl Observer for Regions {
     fn segment(&mut self, seg: &dyn Segment) {
-        self.0.push(seg.contact());
+        self.0.push(seg.contact().fixed::<2>());
     }
 }
 
@@ -124,7 +124,7 @@ fn final_state(
     let mut sim = Simulation::new(model, op, &settings(spc)).unwrap();
     let mut regions = Regions::default();
     sim.advance_to(cycles, Some(&mut regions)).unwrap();
-    (sim.state.y, regions.0)
+    (sim.state.y.fixed::<6>(), regions.0)
 }
 
 fn distance(a: &[f64; 6], b: &[f64; 6]) -> f64 {
@@ -194,9 +194,9 @@ fn static_state_stays_static_under_constant_stiffness() {
         let mut regions = Regions::default();
         sim.advance_to(50.0, Some(&mut regions)).unwrap();
         assert!(regions.0.iter().all(|r| *r == [Contact::Drive; 2]));
-        let drift = distance(&sim.state.y, &y0);
+        let drift = distance(&sim.state.y.fixed::<6>(), &y0.fixed::<6>());
         assert!(
-            drift < 1e-10 * distance(&y0, &[0.0; 6]),
+            drift < 1e-10 * distance(&y0.fixed::<6>(), &[0.0; 6]),
             "{engine:?}: drift {drift}"
         );
     }
@@ -252,7 +252,7 @@ fn undamped_unforced_linear_system_keeps_its_energy() {
             regions.0.iter().all(|r| *r == [Contact::Drive; 2]),
             "the linear case keeps contact"
         );
-        let (e0, e1) = (energy(&y0), energy(&sim.state.y));
+        let (e0, e1) = (energy(&y0.fixed::<6>()), energy(&sim.state.y.fixed::<6>()));
         assert!(e0 > 0.0);
         let drift = (e1 - e0).abs() / e0;
         assert!(drift < 1e-7, "{engine:?}: energy drift {drift:.2e}");

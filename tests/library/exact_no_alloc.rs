@@ -66,7 +66,7 @@ impl Observer for Probe {
         }
     }
 
-    fn sample_sums(&mut self, _half: Half, _samples: u64, sums: [[f64; 2]; 2]) {
+    fn sample_sums(&mut self, _half: Half, _samples: u64, sums: &[[f64; 2]]) {
         self.sum += sums[0][1];
     }
 }

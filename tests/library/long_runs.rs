@@ -40,7 +40,7 @@ fn settled(model: &Model, op: OperatingPoint) -> [f64; 6] {
         transient_cycles: 3000,
         ..SolveSettings::default().marching()
     };
-    steady_state(model, op, &st).unwrap().state.poincare[0]
+    steady_state(model, op, &st).unwrap().state.poincare[0].fixed::<6>()
 }
 
 /// A simulation in state `y` at the start of system period `start_period`.
@@ -55,11 +55,12 @@ fn at_period<'m>(
     let e = model.transmission_error(sim.engine.schedule().mesh_states(0.0));
     sim.state = SimState {
         c: start_period * sim.period() as f64,
-        y,
+        y: y.into(),
         contact: [
             Contact::of(y[0] - e[0], model.beta[0]),
             Contact::of(y[2] - e[1], model.beta[1]),
-        ],
+        ]
+        .into(),
     };
     sim
 }

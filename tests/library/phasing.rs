@@ -149,7 +149,7 @@ fn mesh_schedule_agrees_with_the_rectangular_waves() {
             let c = 0.5 * (p.start + p.end);
             assert_eq!(
                 p.pairs,
-                pairs(model.waves.as_slice(), z[1], z[2], phi, c),
+                pairs(model.waves.as_slice(), z[1], z[2], phi, c).into(),
                 "{preset} at c = {c}"
             );
         }

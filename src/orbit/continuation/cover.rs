@@ -120,7 +120,7 @@ fn restart(task: &Task, from: f64, watch: &mut dyn FnMut(&Progress)) -> Result<B
                 Some(k) if k <= MAX_PERIOD_MULTIPLE => vec![k as u32],
                 _ => vec![1, 2, 4],
             };
-            let start = *marched.poincare.last()?;
+            let start = marched.poincare.last()?.fixed::<6>();
             periods.into_iter().find_map(|k| {
                 let settings = super::BranchSettings {
                     orbit: OrbitSettings {

@@ -53,9 +53,13 @@ use self::system::{CONTACTS, PLAIN, WITH_TE, level_index, physical, state_count,
 use super::observer::{Observer, SegmentIntegrals};
 use super::round;
 use super::schedule::MeshSchedule;
-use super::{Propagator, SimState, SolveSettings, cancel, check_finite};
+use super::{Propagator, SimState, SolveSettings, Staged, StateVector, cancel, check_finite};
 use crate::error::{Error, Result};
 use crate::model::{Contact, Model};
+use crate::stage::MAX_STAGES;
+
+/// Coordinates of the two-stage train the engine runs.
+const DOF2: usize = 3;
 
 /// Empty cache slot.
 const EMPTY: u32 = u32::MAX;
@@ -343,7 +347,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
                 let len = (p.end - p.start) * dtau_dc;
                 let substeps = (len / h_max).ceil().max(1.0) as u32;
                 let h = len / substeps as f64;
-                let level = level_index(p.levels, n1);
+                let level = level_index(p.levels.head(), n1);
                 let same = |&(l, v): &(f64, usize)| v == level && (l - h).abs() <= 1e-13 * h;
                 let class = match lengths.iter().position(same) {
                     Some(i) => i,
@@ -458,7 +462,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
 
     /// The augmented state of `(c, y)`, `c` in the system period (or absolute: the same mesh
     /// states, less exactly).
-    fn augment(&self, c: f64, y: &[f64; 6]) -> Vector<N> {
+    fn augment(&self, c: f64, y: &StateVector) -> Vector<N> {
         self.shared.lti.augment(y, self.sched.mesh_states(c))
     }
 
@@ -477,8 +481,8 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         let s = state_index(run.plan.level, contact);
         let integrals = self.shared.exact_rms.then(|| SegmentIntegrals {
             duration: c1 - open.c,
-            sum: [0, 1].map(|m| open.acc[m][0] / self.shared.dtau_dc),
-            sumsq: [0, 1].map(|m| open.acc[m][1] / self.shared.dtau_dc),
+            sum: per_stage(|m| open.acc[m][0] / self.shared.dtau_dc),
+            sumsq: per_stage(|m| open.acc[m][1] / self.shared.dtau_dc),
         });
         // the whole piece in whole cached substeps: its flow is their power
         let slot = self.step_slot[run.plan.class * CONTACTS + s % CONTACTS];
@@ -490,8 +494,8 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             c1,
             z0: open.z,
             substeps: whole.then(|| (&self.steps[slot as usize], run.plan.substeps)),
-            contact,
-            kappa: run.kappa,
+            contact: Staged::from(contact),
+            kappa: Staged::from(run.kappa),
             a: &self.shared.lti.fast[s],
             shared: &self.shared,
             built: Cell::new(false),
@@ -506,7 +510,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         };
         o.segment(&seg);
         if let Some(d) = seg.due.take() {
-            o.sample_sums(d.half, d.samples, d.sums);
+            o.sample_sums(d.half, d.samples, &d.sums);
         }
         self.stats.exponentials += seg.built.get() as u64;
     }
@@ -531,7 +535,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             t0: piece.start,
             end: piece.end,
             seg_end,
-            kappa: piece.kappa,
+            kappa: piece.kappa.head(),
             integrate: obs.is_some() && self.shared.exact_rms,
         };
         let mut walk = Walk {
@@ -571,7 +575,13 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
             }
         }
         self.series = Some(ser.sr);
-        self.emit(obs, &run, &walk.open, walk.state.c, walk.state.contact);
+        self.emit(
+            obs,
+            &run,
+            &walk.open,
+            walk.state.c,
+            walk.state.contact.head(),
+        );
     }
 
     /// From grid point `next - 1`: whole substeps by `glide`, and a clean exit it located
@@ -597,9 +607,10 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         let len = (target - state.c) * self.shared.dtau_dc;
         // (a crossing within `on_grid` of a grid point counts as on it, as in the loop)
         if len > 0.0 && !GridCursor::at(run, state.c).aligned {
-            let s = state_index(run.plan.level, state.contact);
+            let contact = state.contact.head();
+            let s = state_index(run.plan.level, contact);
             let zb = self.reach(s, z, len);
-            if !self.any_suspect(s, state.contact, z, &zb, len) {
+            if !self.any_suspect(s, contact, z, &zb, len) {
                 *z = zb;
                 state.c = target;
                 walk.events = 0;
@@ -635,7 +646,7 @@ impl<'m, const N: usize> ExactEngine<'m, N> {
         } else {
             (target - c) * self.shared.dtau_dc
         };
-        let s = state_index(plan.level, walk.state.contact);
+        let s = state_index(plan.level, walk.state.contact.head());
         let slot = full.then(|| self.step_slot(plan.class, s, plan.h));
         let ints = (full && run.integrate).then(|| self.ints_slot(plan.class, s, plan.h));
         let a = &self.shared.lti.fast[s];
@@ -824,7 +835,7 @@ impl<const N: usize> ExactEngine<'_, N> {
         let cs = (walk.state.c + x.t * self.shared.dc_dtau).min(x.target);
         *walk.z = x.z;
         walk.state.c = cs;
-        self.emit(obs, run, &walk.open, cs, walk.state.contact);
+        self.emit(obs, run, &walk.open, cs, walk.state.contact.head());
         walk.state.contact[x.stage] = x.next;
         walk.open = Open::at(cs, x.z);
         walk.events += 1;
@@ -868,7 +879,7 @@ impl<const N: usize> ExactEngine<'_, N> {
         z: &mut Vector<N>,
     ) -> Glide<N> {
         let plan = &run.plan;
-        let s = state_index(plan.level, state.contact);
+        let s = state_index(plan.level, state.contact.head());
         let k = self.step_slot(plan.class, s, plan.h);
         let (e, gap, rate) = (
             &self.steps[k],
@@ -967,6 +978,11 @@ impl<const N: usize> ExactEngine<'_, N> {
     }
 }
 
+/// `f(j)` for the two stages, 0 past them.
+fn per_stage(f: impl Fn(usize) -> f64) -> [f64; MAX_STAGES] {
+    std::array::from_fn(|j| if j < 2 { f(j) } else { 0.0 })
+}
+
 fn accumulate(acc: &mut [[f64; 2]; 2], add: [[f64; 2]; 2]) {
     for m in 0..2 {
         acc[m][0] += add[m][0];
@@ -992,7 +1008,7 @@ impl<const N: usize> Propagator for ExactEngine<'_, N> {
             let shared = &self.shared;
             self.ledger.borrow_mut().drain(
                 |s| shared.sample_built(s),
-                |d| o.sample_sums(d.half, d.samples, d.sums),
+                |d| o.sample_sums(d.half, d.samples, &d.sums),
             );
         }
         done
@@ -1023,13 +1039,13 @@ impl<const N: usize> ExactEngine<'_, N> {
                 if cancel::requested() {
                     // where it stopped, in absolute time
                     state.c += stretch.period_start;
-                    state.y = physical(&z);
+                    state.y = physical(&z, DOF2);
                     return Err(Error::Cancelled);
                 }
             }
             state.c = stretch.end;
-            state.y = physical(&z);
-            check_finite(&state.y, state.c, self.shared.dtau_dc)?;
+            state.y = physical(&z, DOF2);
+            check_finite(state.y.as_slice(), state.c, self.shared.dtau_dc)?;
             if N == WITH_TE && !stretch.last {
                 // re-phase the oscillators from the clock, so they never drift
                 z = self.augment(stretch.local_end, &state.y);

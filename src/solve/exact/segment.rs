@@ -17,6 +17,7 @@ use super::system::physical;
 use crate::model::Contact;
 use crate::solve::observer::{Half, Segment, SegmentIntegrals};
 use crate::solve::round;
+use crate::solve::{Staged, StateVector};
 
 /// A segment with constant stiffness and contact. Uniform samples (the recorder's grid) are
 /// chained with the cached one-sample exponential `E_d = e^{A d}`, or summed in closed form
@@ -32,8 +33,8 @@ pub struct ExactSegment<'a, const N: usize> {
     /// When the segment is its whole piece taken in the piece's `m` whole substeps: the
     /// substep exponential `e^{A h}` and `m` (the segment's flow is its power).
     pub substeps: Option<(&'a Mat<N>, u32)>,
-    pub contact: [Contact; 2],
-    pub kappa: [f64; 2],
+    pub contact: Staged<Contact>,
+    pub kappa: Staged<f64>,
     /// `A` of the segment's state, applied through its structure (for the series).
     pub a: &'a Structured<N>,
     /// The Omega's parts, whose sample table of this state (`e^{A d}` with `d = sample_dt`,
@@ -58,6 +59,11 @@ pub struct ExactSegment<'a, const N: usize> {
 }
 
 impl<const N: usize> ExactSegment<'_, N> {
+    /// Coordinates of the train.
+    fn dof(&self) -> usize {
+        2 * self.contact.len() - 1
+    }
+
     fn sample(&self) -> &SampleTable<N> {
         let (table, built) = self.shared.sample(self.state);
         if built {
@@ -107,14 +113,14 @@ impl<const N: usize> Segment for ExactSegment<'_, N> {
     fn end(&self) -> f64 {
         self.base + self.c1
     }
-    fn contact(&self) -> [Contact; 2] {
+    fn contact(&self) -> Staged<Contact> {
         self.contact
     }
-    fn kappa(&self) -> [f64; 2] {
+    fn kappa(&self) -> Staged<f64> {
         self.kappa
     }
-    fn state_at(&self, c: f64) -> [f64; 6] {
-        physical(&self.z_at(c))
+    fn state_at(&self, c: f64) -> StateVector {
+        physical(&self.z_at(c), self.dof())
     }
     fn integrals(&self) -> Option<SegmentIntegrals> {
         self.integrals
@@ -123,10 +129,13 @@ impl<const N: usize> Segment for ExactSegment<'_, N> {
     /// oscillators and the constant do not depend on `y`), so that block of the power is the
     /// power of the block. The same products as the engine's state took, so it is the
     /// derivative of the flow as computed.
-    fn flow(&self) -> Option<Matrix6<f64>> {
-        let (e, m) = self.substeps?;
+    fn flow_into(&self, out: &mut [f64]) -> bool {
+        let Some((e, m)) = self.substeps else {
+            return false;
+        };
         let block: Matrix6<f64> = e.fixed_view::<6, 6>(0, 0).into_owned();
-        Some(power(block, m))
+        out[..36].copy_from_slice(power(block, m).as_slice());
+        true
     }
 
     /// Summed at once, or deferred to the end of the run when the ledger takes them. A second

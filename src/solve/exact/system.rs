@@ -155,7 +155,7 @@ impl<const N: usize> Lti<N> {
     }
 
     /// Augment `y` at mesh states `s` (stage-I and stage-II cycles).
-    pub fn augment(&self, y: &[f64; 6], s: [f64; 2]) -> Vector<N> {
+    pub fn augment(&self, y: &crate::solve::StateVector, s: [f64; 2]) -> Vector<N> {
         let mut z = Vector::<N>::zeros();
         for i in 0..6 {
             z[i] = y[i];
@@ -364,10 +364,10 @@ pub fn drift<const N: usize>(a: &Mat<N>) -> Option<Vector<N>> {
     (x.iter().all(|v| v.is_finite()) && residual <= 1e-12 * scale.max(1e-300)).then_some(z)
 }
 
-/// The physical state `[u1, u2, u3, u1', u2', u3']` of an augmented one.
+/// The physical state `[u, u']` of `dof` coordinates of an augmented one.
 #[inline]
-pub fn physical<const N: usize>(z: &Vector<N>) -> [f64; 6] {
-    std::array::from_fn(|i| z[i])
+pub fn physical<const N: usize>(z: &Vector<N>, dof: usize) -> crate::solve::StateVector {
+    crate::solve::StateVector::from_fn(dof, |i| z[i])
 }
 
 #[cfg(test)]
@@ -417,7 +417,7 @@ mod tests {
         let lti = Lti::<WITH_TE>::new(&model, 0.8);
         let y = [1.3, -0.4, 0.7, 0.2, -0.1, 0.3];
         let s = [0.17, 0.61];
-        let z = lti.augment(&y, s);
+        let z = lti.augment(&y.into(), s);
         let e = model.transmission_error(s);
         for l0 in 0..2 {
             for l1 in 0..2 {

@@ -85,7 +85,7 @@ pub fn run(job: &BranchJob, out: &Sender<Report>) {
         start,
         Parameter::Omega,
         job.range,
-        marched.poincare[0],
+        marched.poincare[0].fixed::<6>(),
         &settings,
         &job.settings,
     ) {

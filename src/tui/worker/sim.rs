@@ -255,7 +255,7 @@ impl Observer for Tee<'_> {
         self.0.segment(seg);
         self.1.segment(seg);
     }
-    fn sample_sums(&mut self, half: Half, samples: u64, sums: [[f64; 2]; 2]) {
+    fn sample_sums(&mut self, half: Half, samples: u64, sums: &[[f64; 2]]) {
         self.0.sample_sums(half, samples, sums);
         self.1.sample_sums(half, samples, sums);
     }
