@@ -73,6 +73,8 @@ struct SimulateOutput {
     /// Each stage's RMS mesh velocity (`rms_u1_dot`, `rms_u3_dot`, ...).
     #[serde(flatten, serialize_with = "rms_keys")]
     rms: PerStage<f64>,
+    /// The same, as a list in stage order (any stage count).
+    rms_mesh_dot: Vec<f64>,
     /// The RMS as DTE velocities `b1 wn u'` [m/s] (`rms_u1_dot_m_per_s`, ...).
     #[serde(flatten, serialize_with = "rms_m_per_s_keys")]
     rms_m_per_s: PerStage<f64>,
@@ -171,6 +173,7 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         phase_reduced: (s.phase - s.phase_canonical).abs() > 1e-12,
         phase_range: model.phasing.phase_range(),
         rms: s.rms.clone(),
+        rms_mesh_dot: s.rms.as_slice().to_vec(),
         rms_m_per_s: s.rms.map(|&v| units.velocity_m_per_s(v)),
         impact: s.impact.clone(),
         contact: params.contact,
@@ -191,7 +194,7 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         steady: found.path,
         orbit: found.orbit.clone(),
         fallback: found.fallback.clone(),
-        mesh_force_ratio: mesh_force_ratio(&model, series, s.phase),
+        mesh_force_ratio: mesh_force_ratio(&model, series, &op.phases),
         dynamic_factor: dynamic_factors(&model, s.omega),
         warnings: model.warnings.iter().map(super::warning_text).collect(),
         run: Provenance::new(&params, &settings),

@@ -10,11 +10,14 @@ mod checks;
 pub mod dynamic_factor;
 mod matrix;
 mod modes;
+mod state;
 
 pub use checks::{MAX_STATIC_DEFLECTION, NATURAL_FREQUENCY_RANGE};
 use matrix::with_dof;
 pub use matrix::{DofMatrix, DofVector, MAX_DOF};
 pub use modes::{LinearModes, Resonance};
+pub(crate) use state::with_stages;
+pub use state::{MAX_STATE, Staged, StateVector};
 
 use std::f64::consts::PI;
 
@@ -577,9 +580,9 @@ impl Model {
     }
 
     /// The static equilibrium as the engines' state `[u, u']` (zero velocity).
-    pub fn static_state(&self) -> crate::solve::StateVector {
+    pub fn static_state(&self) -> StateVector {
         let u = self.static_displacement();
-        crate::solve::StateVector::from_fn(u.dof(), |i| if i < u.dof() { u[i] } else { 0.0 })
+        StateVector::from_fn(u.dof(), |i| if i < u.dof() { u[i] } else { 0.0 })
     }
 
     /// Each coordinate's own stiffness in physical units: `kbar_j` [N/m] on a mesh, `ks_i`

@@ -67,7 +67,7 @@ pub(super) fn start<'m>(
     cache: Option<&OmegaCache>,
 ) -> Result<Simulation<'m>> {
     op.validate_for(model.stages())?;
-    super::require_simulated(model)?;
+    super::require_simulated(model, settings.engine)?;
     settings.validate()?;
     cost::check_run(model, op, settings)?;
     if settings.engine == Engine::Rk {

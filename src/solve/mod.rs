@@ -11,9 +11,9 @@ pub mod rk;
 pub(crate) mod round;
 mod sample;
 mod schedule;
-mod state;
 mod stiffness_trace;
 
+pub use crate::model::{MAX_STATE, Staged, StateVector};
 pub use batch::Batch;
 pub use cancel::Cancel;
 pub use exact::{ExactEngine, exact_engine};
@@ -22,7 +22,6 @@ pub use point::{MAX_OMEGA, OperatingPoint, Phases};
 pub use rk::{RkEngine, rk_engine};
 pub use sample::Sample;
 pub use schedule::{MeshSchedule, Piece};
-pub use state::{MAX_STATE, Staged, StateVector};
 pub use stiffness_trace::{MeshStiffnessSample, StiffnessSample};
 
 use serde::{Deserialize, Serialize};
@@ -226,25 +225,26 @@ impl SolveSettings {
     }
 }
 
-/// The stage count the engines simulate today.
+/// The stage count the exact engine simulates today (the Runge-Kutta engine runs 1 to 4).
 pub const SIMULATED_STAGES: usize = 2;
 
-/// Refuse a train the engines cannot yet run: the model holds 1 to 4 stages (its matrices,
-/// static state, modes and phasing), the engines two.
-pub fn require_simulated(model: &Model) -> Result<()> {
-    if model.stages() == SIMULATED_STAGES {
+/// Refuse a train the chosen engine cannot yet run: the Runge-Kutta engine runs 1 to 4 stages,
+/// the exact engine two.
+pub fn require_simulated(model: &Model, engine: Engine) -> Result<()> {
+    if engine == Engine::Rk || model.stages() == SIMULATED_STAGES {
         return Ok(());
     }
     Err(Error::invalid(
-        "teeth",
+        "engine",
         format!(
-            "{} stage{}",
+            "exact on {} stage{}",
             model.stages(),
             if model.stages() == 1 { "" } else { "s" }
         ),
-        "the engines simulate two-stage trains (four tooth counts); a train of 1, 3 or 4 \
-         stages is modelled (natural frequencies, static state, phasing) but not yet simulated",
-    ))
+        "the exact engine simulates two-stage trains (four tooth counts); a train of 1, 3 or \
+         4 stages runs on the Runge-Kutta engine",
+    )
+    .hinted([Hint::Engine(Engine::Rk)]))
 }
 
 /// Build the engine chosen in `settings` for `model` at `op`, on the exact engine's shared

@@ -1,7 +1,7 @@
 //! What an engine hands to whoever watches a simulation: one step or segment at a time.
 
-use super::state::{Staged, StateVector};
 use crate::model::Contact;
+use crate::model::{Staged, StateVector};
 use crate::stage::MAX_STAGES;
 
 /// Exact integrals over one segment, in stage-I mesh cycles `c`: its length and, for each

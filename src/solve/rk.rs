@@ -6,9 +6,9 @@
 use super::observer::{Observer, Segment};
 use super::point::Phases;
 use super::schedule::{MeshSchedule, Stretch};
-use super::state::with_stages;
 use super::{Engine, Propagator, SimState, Staged, StateVector, cancel, check_finite};
 use crate::error::{Error, Hint, Result};
+use crate::model::with_stages;
 use crate::model::{Contact, Model};
 
 /// Crossings located in one step before the step is accepted as it is (grazing guard).

@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-use super::state::{Staged, StateVector};
+use crate::model::{Staged, StateVector};
 use crate::stage::{Shaft, Stage};
 
 /// One uniform sample of the steady state.

@@ -2,8 +2,8 @@
 //! known in advance, and the stiffness levels between them.
 
 use super::point::Phases;
-use super::state::Staged;
 use crate::model::Model;
+use crate::model::Staged;
 use crate::phase::wrap;
 
 /// Each stage's clock: its mesh frequency relative to stage I's and its mesh state at `c = 0`

@@ -2,8 +2,8 @@
 //! dashboard's phasing diagram (docs/model.md sections 2 and 3).
 
 use super::schedule::MeshSchedule;
-use super::state::Staged;
 use crate::model::Model;
+use crate::model::Staged;
 use crate::stiffness::Staircase;
 
 /// Mesh stiffness of both stages at one instant of the system period.

@@ -14,6 +14,7 @@ mod geometry;
 mod long_runs;
 mod measure;
 mod nstage;
+mod nstage_dynamics;
 mod oracle;
 mod phasing;
 mod readme;

@@ -6,7 +6,7 @@ use std::ops::{Index, IndexMut};
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-use crate::model::MAX_DOF;
+use super::matrix::MAX_DOF;
 use crate::stage::{MAX_STAGES, Shaft, Stage};
 
 /// The most values a state has: `2 MAX_DOF`.
