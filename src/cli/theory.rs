@@ -120,7 +120,7 @@ fn render_kv(kv: &PerStage<DynamicFactorTheory>) -> String {
     for (stage, k) in kv.enumerate() {
         let _ = writeln!(
             s,
-            "  stage {:<2}   N = 1 at Omega {:.4} (gear {} at {:.0} rpm), deviation {:.1} um: \
+            "  stage {:<3}  N = 1 at Omega {:.4} (gear {} at {:.0} rpm), deviation {:.1} um: \
              K_v {:.3} at N_S = {:.3}, {:.3} in the main resonance, {:.3} supercritical",
             stage.roman(),
             k.omega_resonance,
@@ -244,7 +244,7 @@ pub fn render(t: &Theory, units: &Units) -> String {
     for stage in t.k_t.stages() {
         let _ = writeln!(
             s,
-            "  stage {:<2}   contact ratio {:.4} (paper) {:.4} (capped)   k_t {:.4e} N/m   k_mean {:.4e} N/m",
+            "  stage {:<3}  contact ratio {:.4} (paper) {:.4} (capped)   k_t {:.4e} N/m   k_mean {:.4e} N/m",
             stage.roman(),
             t.contact_ratio_paper[stage],
             t.contact_ratio_capped[stage],
