@@ -10,6 +10,7 @@ use crate::design_support::{SEARCH, assert_same_outputs};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
+use std::sync::{Arc, Mutex, OnceLock};
 use std::time::{Duration, Instant};
 
 const BIN: &str = env!("CARGO_BIN_EXE_gearphase");
@@ -34,6 +35,39 @@ fn search(extra: &[&str], out: &Path) -> Output {
     let o = run(&args);
     assert_ok(&o);
     o
+}
+
+/// A search's output folder and what it printed.
+struct Searched {
+    dir: PathBuf,
+    output: Output,
+}
+
+/// The search with `extra` options, run once per test process however many tests read it
+/// (review finding D5: the tests repeated identical searches). Its folder is only read: a test
+/// that writes files makes its own.
+fn shared(extra: &[&str]) -> Arc<Searched> {
+    type Runs = BTreeMap<Vec<String>, Arc<OnceLock<Arc<Searched>>>>;
+    static RUNS: Mutex<Runs> = Mutex::new(BTreeMap::new());
+    let key: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
+    let cell = RUNS.lock().unwrap().entry(key.clone()).or_default().clone();
+    // the map's lock is released: different searches run in parallel, the same one once
+    cell.get_or_init(|| {
+        let name = format!("shared{}", key.join("_").replace('/', "of"));
+        let dir = scratch(&name);
+        let output = search(extra, &dir);
+        Arc::new(Searched { dir, output })
+    })
+    .clone()
+}
+
+/// The part file `k` of `n` of the shared search with `extra` options, copied into `dir`.
+fn shared_part(extra: &[&str], k: usize, n: usize, dir: &Path) -> Output {
+    let shard = format!("{k}/{n}");
+    let searched = shared(&[extra, &["--shard", &shard]].concat());
+    let name = format!("part-{k}-of-{n}.jsonl");
+    std::fs::copy(searched.dir.join(&name), dir.join(&name)).unwrap();
+    searched.output.clone()
 }
 
 /// `designs.csv` as rows of named fields.
@@ -72,9 +106,9 @@ fn sweep_rows(csv: &Path) -> Vec<(f64, f64, f64)> {
 /// --initial-states 4` finds at that phase.
 #[test]
 fn the_top_set_is_what_sweep_gives_on_the_same_grid() {
+    let whole = shared(&[]);
     let dir = scratch("sweep");
-    search(&[], &dir);
-    let top = &designs(&dir)[0];
+    let top = &designs(&whole.dir)[0];
     assert_eq!(top["rank"], "1");
     let teeth = format!("{},{},{},{}", top["z1"], top["z2"], top["z3"], top["z4"]);
     let grid = dir.join("grid.csv");
@@ -160,12 +194,12 @@ fn the_top_set_is_what_sweep_gives_on_the_same_grid() {
 #[test]
 #[ignore = "slow: four searches; run with --include-ignored (.ci/run)"]
 fn parts_merge_to_the_unsharded_outputs_byte_for_byte() {
-    let whole = scratch("whole");
-    let table = search(&[], &whole).stdout;
+    let whole = shared(&[]);
+    let table = &whole.output.stdout;
     for n in [1, 2, 3, 7] {
         let parts = scratch(&format!("parts{n}"));
         for k in 1..=n {
-            let o = search(&["--shard", &format!("{k}/{n}")], &parts);
+            let o = shared_part(&[], k, n, &parts);
             let path = String::from_utf8_lossy(&o.stdout);
             assert!(
                 path.trim().ends_with(&format!("part-{k}-of-{n}.jsonl")),
@@ -181,8 +215,8 @@ fn parts_merge_to_the_unsharded_outputs_byte_for_byte() {
             merged.to_str().unwrap(),
         ]);
         assert_ok(&o);
-        assert_same_outputs(&whole, &merged);
-        assert_eq!(o.stdout, table, "stdout of the merge of {n} parts");
+        assert_same_outputs(&whole.dir, &merged);
+        assert_eq!(&o.stdout, table, "stdout of the merge of {n} parts");
     }
 }
 
@@ -202,7 +236,7 @@ fn merge_err(dirs: &[&Path]) -> String {
 fn merge_refuses_missing_repeated_foreign_and_cut_parts_by_name() {
     let parts = scratch("three");
     for k in 1..=3 {
-        search(&["--shard", &format!("{k}/3")], &parts);
+        shared_part(&[], k, 3, &parts);
     }
     let part = |k: usize| parts.join(format!("part-{k}-of-3.jsonl"));
     let missing = scratch("missing");
@@ -295,8 +329,7 @@ fn kill_after(args: &[&str], journal: &Path, sets: usize) -> bool {
 #[test]
 #[ignore = "slow: three searches; run with --include-ignored (.ci/run)"]
 fn an_interrupted_search_resumes_to_identical_outputs() {
-    let whole = scratch("uninterrupted");
-    search(&[], &whole);
+    let whole = &shared(&[]).dir;
     for (name, after) in [("early", 1), ("late", 8)] {
         let dir = scratch(&format!("killed-{name}"));
         let mut args: Vec<&str> = SEARCH.to_vec();
@@ -304,7 +337,7 @@ fn an_interrupted_search_resumes_to_identical_outputs() {
         let journal = dir.join("design.partial");
         if !kill_after(&args, &journal, after) {
             // the search finished before the kill: nothing to resume
-            assert_same_outputs(&whole, &dir);
+            assert_same_outputs(whole, &dir);
             continue;
         }
         let kept = journal_sets(&journal);
@@ -322,7 +355,7 @@ fn an_interrupted_search_resumes_to_identical_outputs() {
             String::from_utf8_lossy(&o.stderr)
         );
         assert!(!journal.exists());
-        assert_same_outputs(&whole, &dir);
+        assert_same_outputs(whole, &dir);
     }
 }
 
@@ -331,7 +364,7 @@ fn an_interrupted_search_resumes_to_identical_outputs() {
 #[test]
 fn an_interrupted_part_resumes_to_the_same_part_file() {
     let whole = scratch("part-whole");
-    search(&["--shard", "1/2"], &whole);
+    shared_part(&[], 1, 2, &whole);
     let dir = scratch("part-killed");
     let mut args: Vec<&str> = SEARCH.to_vec();
     args.extend_from_slice(&["--shard", "1/2", "--out", dir.to_str().unwrap()]);
@@ -433,9 +466,8 @@ fn the_screened_17_40_search_has_the_exhaustive_top_20() {
 #[test]
 #[ignore = "slow: two searches; run with --include-ignored (.ci/run)"]
 fn the_screened_top_is_the_exhaustive_top() {
-    let whole = scratch("exhaustive");
-    search(&[], &whole);
-    let full = std::fs::read_to_string(whole.join("designs.csv")).unwrap();
+    let whole = shared(&[]);
+    let full = std::fs::read_to_string(whole.dir.join("designs.csv")).unwrap();
     let top: Vec<&str> = full.lines().take(6).collect();
     let screened = scratch("screened");
     let o = search(&["--screen"], &screened);
@@ -448,7 +480,7 @@ fn the_screened_top_is_the_exhaustive_top() {
         "nothing screened: {note}"
     );
     assert!(note.contains("screened out"), "{note}");
-    let full_table = String::from_utf8_lossy(&run(&SEARCH).stdout).to_string();
+    let full_table = String::from_utf8_lossy(&whole.output.stdout).to_string();
     let ranked = |t: &str| -> Vec<String> {
         t.lines()
             .filter(|l| {
