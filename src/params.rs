@@ -14,9 +14,11 @@ use crate::stage::{MAX_STAGES, Pair, PerStage, Stage, gear_order};
 use crate::stiffness::{StiffnessMethod, Tvms};
 
 mod file;
+mod spread;
 
 pub use crate::choices::{ContactLaw, ContactRatioMode};
 pub use file::{CSV_PRESET_MARK, MAX_PRESET_BYTES};
+pub use spread::{Each, Spread};
 
 /// Every physical input of the model. Defaults are the paper's Table 1.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -44,14 +46,17 @@ pub struct GearTrainParams {
     pub torque_out_nm: f64,
     /// Half backlash `b` per stage \[mm\].
     pub backlash_mm: PerStage<f64>,
-    pub shaft_diameter_mm: f64,
-    pub shaft_length_mm: f64,
-    /// Shaft torsional stiffness [N m/rad]; overrides diameter and length when given.
-    pub shaft_stiffness: Option<f64>,
-    /// Mesh damping ratio.
-    pub zeta_m: f64,
-    /// Shaft damping ratio.
-    pub zeta_s: f64,
+    /// Diameter of each intermediate shaft \[mm\], one value for all or one per shaft.
+    pub shaft_diameter_mm: Spread,
+    /// Length of each intermediate shaft \[mm\], one value for all or one per shaft.
+    pub shaft_length_mm: Spread,
+    /// Torsional stiffness of each intermediate shaft [N m/rad], one value for all or one per
+    /// shaft; overrides diameter and length when given.
+    pub shaft_stiffness: Option<Spread>,
+    /// Mesh damping ratio, one value for all stages or one per stage.
+    pub zeta_m: Spread,
+    /// Shaft damping ratio, one value for all shafts or one per shaft.
+    pub zeta_s: Spread,
     pub stiffness: StiffnessMethod,
     /// Single-pair stiffness per stage [N/m]; overrides `stiffness` when given.
     pub kt: Option<PerStage<f64>>,
@@ -89,11 +94,11 @@ impl Default for GearTrainParams {
             density: 7850.0,
             torque_out_nm: 400.0,
             backlash_mm: PerStage::from([0.05, 0.05]),
-            shaft_diameter_mm: 40.0,
-            shaft_length_mm: 100.0,
+            shaft_diameter_mm: Spread::all(40.0),
+            shaft_length_mm: Spread::all(100.0),
             shaft_stiffness: None,
-            zeta_m: 0.05,
-            zeta_s: 0.02,
+            zeta_m: Spread::all(0.05),
+            zeta_s: Spread::all(0.02),
             stiffness: StiffnessMethod::Iso6336,
             kt: None,
             bore_mm: None,
@@ -257,6 +262,16 @@ impl GearTrainParams {
         if let Some(inertia) = &self.inertia {
             self.require_per_stage("inertia", inertia.len())?;
         }
+        let n = self.stages();
+        self.zeta_m.require_count("zeta_m", Each::Stage, n)?;
+        self.zeta_s.require_count("zeta_s", Each::Shaft, n)?;
+        self.shaft_diameter_mm
+            .require_count("shaft_diameter_mm", Each::Shaft, n)?;
+        self.shaft_length_mm
+            .require_count("shaft_length_mm", Each::Shaft, n)?;
+        if let Some(ks) = &self.shaft_stiffness {
+            ks.require_count("shaft_stiffness", Each::Shaft, n)?;
+        }
         require_range("module_mm", self.module_mm, 0.01, 1000.0, " mm")?;
         if !(self.pressure_angle_deg.is_finite()
             && self.pressure_angle_deg > 5.0
@@ -298,20 +313,21 @@ impl GearTrainParams {
                 " mm",
             )?;
         }
-        require_range(
-            "shaft_diameter_mm",
-            self.shaft_diameter_mm,
-            0.01,
-            1e4,
-            " mm",
-        )?;
-        require_range("shaft_length_mm", self.shaft_length_mm, 0.01, 1e5, " mm")?;
-        if let Some(ks) = self.shaft_stiffness {
-            require_range("shaft_stiffness", ks, 1e-6, 1e15, " N m/rad")?;
+        let shaft = Each::Shaft;
+        self.shaft_diameter_mm
+            .require_range("shaft_diameter_mm", shaft, 0.01, 1e4, " mm")?;
+        self.shaft_length_mm
+            .require_range("shaft_length_mm", shaft, 0.01, 1e5, " mm")?;
+        if let Some(ks) = &self.shaft_stiffness {
+            ks.require_range("shaft_stiffness", shaft, 1e-6, 1e15, " N m/rad")?;
         }
-        for (name, z) in [("zeta_m", self.zeta_m), ("zeta_s", self.zeta_s)] {
+        let ratios = [
+            self.zeta_m.named("zeta_m", Each::Stage),
+            self.zeta_s.named("zeta_s", shaft),
+        ];
+        for (name, z) in ratios.into_iter().flatten() {
             if !(z.is_finite() && (0.0..1.0).contains(&z)) {
-                return Err(Error::invalid(name, z, "damping ratio must lie in [0, 1)"));
+                return Err(Error::invalid(&name, z, "damping ratio must lie in [0, 1)"));
             }
         }
         if let Some(kt) = &self.kt {

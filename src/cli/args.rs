@@ -10,7 +10,7 @@ use clap::{Arg, Args, Command};
 use strum::VariantArray;
 
 use gearphase::Model;
-use gearphase::params::{ContactRatioMode, GearTrainParams};
+use gearphase::params::{ContactRatioMode, Each, GearTrainParams, Spread};
 use gearphase::phase::MAX_PHASE_MAGNITUDE;
 use gearphase::solve::{Engine, OperatingPoint, Phases, RmsMethod, SolveSettings, Steady};
 use gearphase::stage::{MAX_STAGES, Pair, PerStage};
@@ -203,6 +203,31 @@ fn per_stage(name: &str, v: &[f64], stages: usize) -> anyhow::Result<PerStage<f6
     }
 }
 
+/// One value for every stage (or shaft), or one each, of a train of `stages`.
+fn spread(name: &str, v: &[f64], each: Each, stages: usize) -> anyhow::Result<Spread> {
+    let count = each.count(stages);
+    if v.len() != 1 && v.len() != count {
+        let what = match each {
+            Each::Stage => "stage",
+            Each::Shaft => "intermediate shaft",
+        };
+        if count == 0 {
+            anyhow::bail!(
+                "invalid --{name}: a single gear pair has no intermediate shaft; give one value"
+            );
+        }
+        let list: Vec<String> = (0..count).map(|i| each.name(i)).collect();
+        anyhow::bail!(
+            "invalid --{name}: give one value for every {what} or {} values ({}) for {stages} \
+             stages, got {}",
+            count_word(count),
+            list.join(","),
+            v.len()
+        );
+    }
+    Ok(Spread::each(v.to_vec()).expect("a parsed list is never empty"))
+}
+
 /// The gear set: a preset (by name or TOML path) and overrides.
 #[derive(Args, Debug, Clone, Default)]
 #[command(next_help_heading = "Gear set")]
@@ -232,24 +257,25 @@ pub struct ParamArgs {
     /// Load torque on gear 4 [N m] (the input torque follows from static balance)
     #[arg(long, value_name = "NM")]
     pub torque: Option<f64>,
-    /// Half backlash b [mm], one value for both stages or B1,B2
-    #[arg(long, value_name = "MM[,MM]", value_parser = parse_list, allow_hyphen_values = true)]
+    /// Half backlash b [mm], one value for every stage or B1,B2,.. (one per stage)
+    #[arg(long, value_name = "MM[,MM..]", value_parser = parse_list, allow_hyphen_values = true)]
     pub backlash_mm: Option<List>,
-    /// Mesh damping ratio
-    #[arg(long, value_name = "RATIO")]
-    pub zeta_m: Option<f64>,
-    /// Shaft damping ratio
-    #[arg(long, value_name = "RATIO")]
-    pub zeta_s: Option<f64>,
-    /// Intermediate shaft diameter [mm]
-    #[arg(long, value_name = "MM")]
-    pub shaft_diameter_mm: Option<f64>,
-    /// Intermediate shaft length [mm]
-    #[arg(long, value_name = "MM")]
-    pub shaft_length_mm: Option<f64>,
-    /// Shaft torsional stiffness [N m/rad] (overrides diameter and length)
-    #[arg(long, value_name = "NM_PER_RAD")]
-    pub ks: Option<f64>,
+    /// Mesh damping ratio, one value for every stage or one per stage
+    #[arg(long, value_name = "RATIO[,RATIO..]", value_parser = parse_list, allow_hyphen_values = true)]
+    pub zeta_m: Option<List>,
+    /// Shaft damping ratio, one value for every intermediate shaft or one per shaft
+    #[arg(long, value_name = "RATIO[,RATIO..]", value_parser = parse_list, allow_hyphen_values = true)]
+    pub zeta_s: Option<List>,
+    /// Intermediate shaft diameter [mm], one value for every shaft or one per shaft
+    #[arg(long, value_name = "MM[,MM..]", value_parser = parse_list, allow_hyphen_values = true)]
+    pub shaft_diameter_mm: Option<List>,
+    /// Intermediate shaft length [mm], one value for every shaft or one per shaft
+    #[arg(long, value_name = "MM[,MM..]", value_parser = parse_list, allow_hyphen_values = true)]
+    pub shaft_length_mm: Option<List>,
+    /// Shaft torsional stiffness [N m/rad], one value for every shaft or one per shaft
+    /// (overrides diameter and length)
+    #[arg(long, value_name = "NM_PER_RAD[,..]", value_parser = parse_list, allow_hyphen_values = true)]
+    pub ks: Option<List>,
     /// Single-pair mesh stiffness [N/m], one value or KT1,KT2 (overrides --stiffness)
     #[arg(long, value_name = "N_PER_M[,N_PER_M]", value_parser = parse_list, allow_hyphen_values = true)]
     pub kt: Option<List>,
@@ -320,18 +346,28 @@ impl ParamArgs {
         set!(torque, torque_out_nm);
         set!(addendum_coeff, addendum_coeff);
         set!(clearance_coeff, clearance_coeff);
-        set!(zeta_m, zeta_m);
-        set!(zeta_s, zeta_s);
-        set!(shaft_diameter_mm, shaft_diameter_mm);
-        set!(shaft_length_mm, shaft_length_mm);
         set!(contact_ratio, contact_ratio);
         set!(tvms, tvms);
         set!(tvms_levels, tvms_levels);
         set!(youngs_modulus_pa, youngs_modulus_pa);
         set!(poisson, poisson);
         set!(density, density);
-        if let Some(ks) = self.ks {
-            p.shaft_stiffness = Some(ks);
+        let stage = Each::Stage;
+        if let Some(z) = &self.zeta_m {
+            p.zeta_m = spread("zeta-m", &z.0, stage, stages)?;
+        }
+        let shaft = Each::Shaft;
+        if let Some(z) = &self.zeta_s {
+            p.zeta_s = spread("zeta-s", &z.0, shaft, stages)?;
+        }
+        if let Some(d) = &self.shaft_diameter_mm {
+            p.shaft_diameter_mm = spread("shaft-diameter-mm", &d.0, shaft, stages)?;
+        }
+        if let Some(l) = &self.shaft_length_mm {
+            p.shaft_length_mm = spread("shaft-length-mm", &l.0, shaft, stages)?;
+        }
+        if let Some(ks) = &self.ks {
+            p.shaft_stiffness = Some(spread("ks", &ks.0, shaft, stages)?);
         }
         if let Some(b) = &self.backlash_mm {
             p.backlash_mm = per_stage("backlash-mm", &b.0, stages)?;

@@ -120,6 +120,29 @@ pub struct Torsion {
     pub damping: f64,
 }
 
+/// Each intermediate shaft's torsion from its own values: the stiffness given, or a solid round
+/// shaft's `k_s = G pi d^4 / (32 L)` with `G = E / (2 (1 + nu))`; damping `c_s = 2 zeta_s
+/// sqrt(k_s I_in I_out / (I_in + I_out))` from the two gears it carries.
+fn shaft_torsions(params: &GearTrainParams, inertia: &PerStage<Pair<f64>>) -> PerShaft<Torsion> {
+    let gears = inertia.shaft_gears();
+    PerShaft::from_fn(params.stages(), |shaft| {
+        let i = shaft.index();
+        let ks = match &params.shaft_stiffness {
+            Some(ks) => ks.at(i),
+            None => {
+                let g_mod = params.youngs_modulus_pa / (2.0 * (1.0 + params.poisson));
+                let d = params.shaft_diameter_mm.at(i) * 1e-3;
+                g_mod * PI * d.powi(4) / (32.0 * params.shaft_length_mm.at(i) * 1e-3)
+            }
+        };
+        let (&i_in, &i_out) = gears[shaft];
+        Torsion {
+            stiffness: ks,
+            damping: 2.0 * params.zeta_s.at(i) * (ks * i_in * i_out / (i_in + i_out)).sqrt(),
+        }
+    })
+}
+
 /// The model built from physical parameters: SI quantities and the dimensionless system.
 #[derive(Debug, Clone)]
 pub struct Model {
@@ -261,16 +284,10 @@ impl Model {
             1.0 / (g.driver.base_radius.powi(2) / i.driver
                 + g.driven.base_radius.powi(2) / i.driven)
         });
-        let c_mesh = kbar.zip_with(&m_e, |&k, &me| 2.0 * params.zeta_m * (k * me).sqrt());
-        let ks = params.shaft_stiffness.unwrap_or_else(|| {
-            let g_mod = params.youngs_modulus_pa / (2.0 * (1.0 + params.poisson));
-            let d = params.shaft_diameter_mm * 1e-3;
-            g_mod * PI * d.powi(4) / (32.0 * params.shaft_length_mm * 1e-3)
-        });
-        let shafts = inertia.shaft_gears().map(|&(i_in, i_out)| Torsion {
-            stiffness: ks,
-            damping: 2.0 * params.zeta_s * (ks * i_in * i_out / (i_in + i_out)).sqrt(),
-        });
+        let c_mesh = kbar
+            .zip_with(&m_e, |&k, &me| (k * me).sqrt())
+            .map_stages(|s, &root| 2.0 * params.zeta_m.at(s.index()) * root);
+        let shafts = shaft_torsions(params, &inertia);
         let torque_out = params.torque_out_nm;
         // the train's ratio as whole numbers (exact), then one division
         let product = |f: fn(&Pair<u32>) -> u32| teeth.iter().map(|t| f(t) as u64).product::<u64>();

@@ -307,7 +307,7 @@ mod tests {
             crate::stage::Pair::new(100, 997),
             crate::stage::Pair::new(991, 100),
         ]);
-        long.shaft_stiffness = Some(1e9);
+        long.shaft_stiffness = Some(1e9.into());
         let sets = ["ratio1", "ratio2", "ratio3"].map(|n| GearTrainParams::preset(n).unwrap());
         for params in sets.iter().chain([&long]) {
             let m = Model::new(params).unwrap();

@@ -122,8 +122,8 @@ impl Field {
                     all.join("/")
                 }
             }
-            Field::ZetaMesh => fixed(p.zeta_m, 3),
-            Field::ZetaShaft => fixed(p.zeta_s, 3),
+            Field::ZetaMesh => spread(&p.zeta_m),
+            Field::ZetaShaft => spread(&p.zeta_s),
             Field::Stiffness => match p.kt {
                 Some(_) => "direct k_t".into(),
                 None => p.stiffness.to_string(),
@@ -203,8 +203,8 @@ impl Field {
             Field::FaceWidth => p.face_width_mm,
             Field::Torque => p.torque_out_nm,
             Field::Backlash => p.backlash_mm[0],
-            Field::ZetaMesh => p.zeta_m,
-            Field::ZetaShaft => p.zeta_s,
+            Field::ZetaMesh => p.zeta_m.first(),
+            Field::ZetaShaft => p.zeta_s.first(),
             Field::MapOmega | Field::Stiffness | Field::Steady => 0.0,
         }
     }
@@ -271,8 +271,8 @@ impl Field {
             Field::FaceWidth => q.face_width_mm = v,
             Field::Torque => q.torque_out_nm = v,
             Field::Backlash => q.backlash_mm.iter_mut().for_each(|b| *b = v),
-            Field::ZetaMesh => q.zeta_m = v,
-            Field::ZetaShaft => q.zeta_s = v,
+            Field::ZetaMesh => q.zeta_m = v.into(),
+            Field::ZetaShaft => q.zeta_s = v.into(),
             Field::MapOmega | Field::Stiffness | Field::Steady => {}
         }
         check_params(q)
@@ -373,6 +373,12 @@ pub fn short(x: f64) -> String {
         t
     };
     if t == "0" { format!("{x:.1e}") } else { t }
+}
+
+/// A value for every stage or shaft, or the values one each joined by `/` (as backlash shows).
+fn spread(v: &crate::params::Spread) -> String {
+    let all: Vec<String> = v.values().iter().map(|&z| fixed(z, 3)).collect();
+    all.join("/")
 }
 
 /// `x` with `decimals` decimals, or up to three more, or in exponent form, whichever first

@@ -18,6 +18,7 @@ mod docs_figures;
 mod edges_input;
 mod edges_output;
 mod orbit;
+mod per_stage_cli;
 mod phase_map;
 mod reproduce;
 mod settle;

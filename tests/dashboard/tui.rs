@@ -496,7 +496,8 @@ fn invalid_values_are_refused_in_place_with_the_library_message() {
     }
     assert!(a.message().contains("invalid zeta_m"), "{}", a.message());
     assert_eq!(
-        a.s.study.params.zeta_m, 0.0,
+        a.s.study.params.zeta_m.first(),
+        0.0,
         "stopped at the last valid value"
     );
     assert_eq!(a.s.study.op, before.1);

@@ -207,8 +207,8 @@ fn undamped_unforced_linear_system_keeps_its_energy() {
     // zero damping, constant stiffness; deviations from the static state obey the unforced
     // linear equations, whose energy 1/2 x'^T G^-1 x' + 1/2 sum k_i (x_i - xs_i)^2 is conserved.
     let params = GearTrainParams {
-        zeta_m: 0.0,
-        zeta_s: 0.0,
+        zeta_m: 0.0.into(),
+        zeta_s: 0.0.into(),
         ..GearTrainParams::preset("ratio1").unwrap()
     };
     let model = constant_stiffness(Model::new(&params).unwrap());
@@ -329,8 +329,8 @@ fn sampled_series_is_consistent_with_rms() {
 fn fastest_rate_is_the_highest_natural_frequency_when_undamped() {
     for preset in ["ratio1", "ratio2", "ratio3"] {
         let params = GearTrainParams {
-            zeta_m: 0.0,
-            zeta_s: 0.0,
+            zeta_m: 0.0.into(),
+            zeta_s: 0.0.into(),
             ..GearTrainParams::preset(preset).unwrap()
         };
         let m = Model::new(&params).unwrap();

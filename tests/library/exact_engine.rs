@@ -50,7 +50,7 @@ fn exact_matches_converged_rk_across_impact_regimes() {
     let cases: Vec<Case> = vec![
         (
             "ratio2 light damping, no impact",
-            model("ratio2", |p| p.zeta_m = 0.02),
+            model("ratio2", |p| p.zeta_m = 0.02.into()),
             1.6,
             0.0,
             Some([Impact::None, Impact::None]),
@@ -64,7 +64,7 @@ fn exact_matches_converged_rk_across_impact_regimes() {
         ),
         (
             "ratio1 zeta 0.03, Omega 1.6",
-            model("ratio1", |p| p.zeta_m = 0.03),
+            model("ratio1", |p| p.zeta_m = 0.03.into()),
             1.6,
             0.1,
             None,
@@ -215,7 +215,7 @@ fn exact_rms_integrals_agree_with_uniform_samples() {
     let cases = [
         (model("ratio1", |_| {}), 0.8),
         (model("ratio1", |p| p.torque_out_nm = 2000.0), 0.8),
-        (model("ratio2", |p| p.zeta_m = 0.02), 1.6),
+        (model("ratio2", |p| p.zeta_m = 0.02.into()), 1.6),
         (
             model("ratio1", |p| p.te_amplitude_mm = [0.005, 0.0].into()),
             0.5,
@@ -492,8 +492,8 @@ fn drift_solution_is_carried_by_the_exponential() {
     }
     assert_eq!(separated, 4 * 5);
     let undamped = model("ratio1", |p| {
-        p.zeta_m = 0.0;
-        p.zeta_s = 0.0;
+        p.zeta_m = 0.0.into();
+        p.zeta_s = 0.0.into();
     });
     let lti = Lti::<PLAIN>::new(&undamped, 0.8);
     let s = state_index(0, [Contact::Separated, Contact::Drive]);

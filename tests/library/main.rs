@@ -15,6 +15,7 @@ mod long_runs;
 mod measure;
 mod nstage;
 mod oracle;
+mod per_shaft;
 mod phasing;
 mod readme;
 mod structure;

@@ -69,7 +69,12 @@ pub fn report_md(
                 num(p.face_width_mm),
                 num(p.torque_out_nm),
                 num(p.backlash_mm[0]),
-                num(p.zeta_m),
+                p.zeta_m
+                    .values()
+                    .iter()
+                    .map(|&z| num(z))
+                    .collect::<Vec<_>>()
+                    .join("/"),
                 p.stiffness,
                 p.contact_ratio,
                 p.name
