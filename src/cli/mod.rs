@@ -26,6 +26,7 @@ pub mod signals;
 mod simulate;
 mod stiffness;
 mod sweep;
+mod sweep_torus;
 mod theory;
 #[cfg(feature = "tui")]
 mod tui;

@@ -47,6 +47,11 @@ pub struct SweepArgs {
     /// Complete an interrupted run from FILE.partial (same options as the interrupted run)
     #[arg(long, requires = "csv", help_heading = "Output")]
     pub resume: bool,
+    /// Three or more stages: sweep shaft I's phase only (1-based), the others held at the
+    /// values --phase gives them (--phase-axis 2 --phase 0.01,full:21); without it, --phase
+    /// is one axis for every shaft or one per shaft, a grid on the fundamental domain
+    #[arg(long, value_name = "I", help_heading = "Sweep")]
+    pub phase_axis: Option<usize>,
 }
 
 #[derive(Serialize)]
@@ -80,6 +85,19 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
     let params = a.params.params()?;
     let model = Model::new(&params)?;
     let settings = a.solve.settings()?;
+    if model.stages() >= 3 {
+        return super::sweep_torus::run(&a, &params, &model, &settings);
+    }
+    if a.phase_axis.is_some() {
+        anyhow::bail!(
+            "invalid --phase-axis: a train of {} stage{} has {} phase{}; --phase-axis picks one \
+             of the phases of three or more stages (leave it out)",
+            model.stages(),
+            if model.stages() == 1 { "" } else { "s" },
+            if model.stages() == 1 { "no" } else { "one" },
+            if model.stages() == 1 { "s" } else { "" }
+        );
+    }
     let mode = match (a.continuation, a.initial_states) {
         (Some(_), Some(_)) => anyhow::bail!(
             "invalid options: --continuation and --initial-states cannot be combined (allowed: one of them)"

@@ -15,6 +15,7 @@ mod responses;
 mod run;
 mod table;
 mod torus;
+mod torus_sweep;
 
 pub use budget::{Budget, human_duration};
 pub use findings::{Findings, PEAK_PROMINENCE, Peak};
@@ -39,3 +40,4 @@ pub use table::{
     write_journal, write_result_csv,
 };
 pub use torus::{MAX_TORUS_NODES, OptimalSet, TorusGrid, TorusWorth, torus_optima};
+pub use torus_sweep::{TorusRow, torus_phase_sets, torus_sweep, write_torus_csv};

@@ -102,3 +102,27 @@ fn theory_stage_lines_are_aligned_for_four_stages() {
         assert!(at.iter().all(|&c| c == at[0]), "{column} at {at:?}: {text}");
     }
 }
+
+/// A three-stage sweep's phase options: one axis per shaft, a slice's other phases single
+/// values, `--phase-axis` only for three or more stages, and no continuation yet.
+#[test]
+fn three_stage_sweep_phase_options_are_refused_by_name() {
+    let base = ["sweep", "--preset", "reducer3", "--omega", "0.8", "-q"];
+    fn with<'a>(base: &[&'a str], extra: &[&'a str]) -> Vec<&'a str> {
+        [base, extra].concat()
+    }
+    refused(&with(&base, &["--phase", "0,0,0"]), &["--phase", "got 3"]);
+    refused(
+        &with(&base, &["--phase-axis", "2", "--phase", "full:5,full:5"]),
+        &["--phase-axis 2", "0,full:21"],
+    );
+    refused(
+        &with(&base, &["--phase-axis", "3"]),
+        &["--phase-axis 3", "shafts 1 to 2"],
+    );
+    refused(&with(&base, &["--continuation", "up"]), &["--continuation"]);
+    refused(
+        &["sweep", "--preset", "ratio1", "--phase-axis", "1"],
+        &["--phase-axis", "three or more stages"],
+    );
+}

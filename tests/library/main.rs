@@ -22,3 +22,4 @@ mod structure;
 mod sweep_library;
 mod sweep_paper;
 mod sweep_plots;
+mod torus_sweep;
