@@ -4,76 +4,40 @@
 //! message naming the files, and never overwrites.
 #![cfg(feature = "tui")]
 
-use crate::tui_support::{Dash, quick};
+use crate::tui_support::{Dash, app_in, finish_sweep, turn};
 
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 use std::time::{Duration, SystemTime};
 
-use gearphase::measure::PhaseWorth;
-use gearphase::stage::PerStage;
-use gearphase::sweep::PhaseSweep;
-use gearphase::tui::results::SWEEP_TOLERANCE;
 use gearphase::tui::snapshot::chart::{ChartData, write_png};
 use gearphase::tui::snapshot::svg::{CELL_HEIGHT, CELL_WIDTH, svg};
 use gearphase::tui::snapshot::{self, SnapshotJob};
-use gearphase::tui::theme::{ColorMode, Theme};
-use gearphase::tui::ui;
+use gearphase::tui::theme::ColorMode;
 use gearphase::tui::view::Pane;
-use gearphase::tui::worker::sweep::SweepMsg;
-use gearphase::tui::worker::{Latest, Report};
-use ratatui::Terminal;
-use ratatui::backend::TestBackend;
+use gearphase::tui::worker::Latest;
 use ratatui::buffer::Buffer;
 use ratatui::crossterm::event::KeyCode;
 use ratatui::layout::Rect;
 use ratatui::style::{Color, Style};
 
 fn app(mode: ColorMode) -> Dash {
-    let mut a = Dash::preset("ratio1", 0.81, quick());
-    a.s.view.theme = Theme::new(mode);
-    a.take_effects();
-    a
+    app_in("ratio1", mode)
 }
 
 /// A finished sweep of 12 phases (values of a known shape, not a simulation's: the test is of
 /// the files, not of the physics).
 fn give_a_sweep(a: &mut Dash) {
     let n = 12;
-    let range = a.s.study.model.phasing.phase_range();
-    let phase: Vec<f64> = (0..n).map(|i| range * i as f64 / n as f64).collect();
-    let t = |i: usize| std::f64::consts::TAU * i as f64 / n as f64;
-    let u1: Vec<f64> = (0..n).map(|i| 0.42 + 0.03 * t(i).cos()).collect();
-    let u3: Vec<f64> = (0..n).map(|i| 0.30 + 0.045 * (2.0 * t(i)).cos()).collect();
-    let rms = PerStage::from([u1, u3]);
-    let sweep = PhaseSweep {
-        omega: a.s.study.op.omega,
-        phase_range: range,
-        worth: rms.map(|curve| PhaseWorth::of_curve(&phase, curve, range, SWEEP_TOLERANCE)),
-        phase,
-        rms,
-        periodic: vec![true; n],
-        cells: Vec::new(),
-        responses: Default::default(),
-    };
-    let g = a.s.results.generation.sweep;
-    a.report(Report::Sweep(SweepMsg::Done {
-        generation: g,
-        pass: 1,
-        last: true,
-        sweep: Arc::new(sweep),
-    }));
+    let u1 = (0..n).map(|i| 0.42 + 0.03 * turn(i, n).cos()).collect();
+    let u3 = (0..n)
+        .map(|i| 0.30 + 0.045 * (2.0 * turn(i, n)).cos())
+        .collect();
+    finish_sweep(a, u1, u3);
 }
 
 /// The screen of `a` at `w` x `h` as a buffer.
 fn buffer(a: &mut Dash, w: u16, h: u16) -> Buffer {
-    a.screen(w, h);
-    let mut term = Terminal::new(TestBackend::new(w, h)).unwrap();
-    term.draw(|f| {
-        ui::draw(f, &a.s);
-    })
-    .unwrap();
-    term.backend().buffer().clone()
+    a.buffer(w, h)
 }
 
 fn rows_of(buf: &Buffer) -> Vec<String> {

@@ -4,20 +4,17 @@
 //! not-settled record's advice at 120, while less important parts go short or are left out.
 #![cfg(feature = "tui")]
 
-use crate::tui_support::{Dash, quick};
+use crate::tui_support::{Dash, finish_sweep, quick, turn};
 
 use std::sync::Arc;
 use std::time::Duration;
 
-use gearphase::measure::{Impact, PhaseWorth, SteadyVerdict, Verdict};
-use gearphase::stage::PerStage;
+use gearphase::measure::{Impact, SteadyVerdict, Verdict};
 use gearphase::steady_state;
-use gearphase::sweep::PhaseSweep;
 use gearphase::tui::action::Action;
-use gearphase::tui::results::{PointView, SWEEP_TOLERANCE};
+use gearphase::tui::results::PointView;
 use gearphase::tui::worker::Report;
 use gearphase::tui::worker::point::{PointMsg, Settled};
-use gearphase::tui::worker::sweep::SweepMsg;
 
 /// The library's steady state at the dashboard's point, with impacts on both flanks of both
 /// stages (the impact words at their longest), delivered as the steady-state worker does.
@@ -35,29 +32,8 @@ fn settle(a: &mut Dash) {
 /// A finished sweep over the phasing range where the phase is worth 30 % of `u1'`.
 fn sweep_done(a: &mut Dash) {
     let n = 12;
-    let range = a.s.study.model.phasing.phase_range();
-    let phase: Vec<f64> = (0..n).map(|i| range * i as f64 / n as f64).collect();
-    let t = |i: usize| std::f64::consts::TAU * i as f64 / n as f64;
-    let u1: Vec<f64> = (0..n).map(|i| 0.40 + 0.07 * t(i).cos()).collect();
-    let u3 = u1.clone();
-    let rms = PerStage::from([u1, u3]);
-    let sweep = PhaseSweep {
-        omega: a.s.study.op.omega,
-        phase_range: range,
-        worth: rms.map(|curve| PhaseWorth::of_curve(&phase, curve, range, SWEEP_TOLERANCE)),
-        phase,
-        rms,
-        periodic: vec![true; n],
-        cells: Vec::new(),
-        responses: Default::default(),
-    };
-    let generation = a.s.results.generation.sweep;
-    a.report(Report::Sweep(SweepMsg::Done {
-        generation,
-        pass: 1,
-        last: true,
-        sweep: Arc::new(sweep),
-    }));
+    let u1: Vec<f64> = (0..n).map(|i| 0.40 + 0.07 * turn(i, n).cos()).collect();
+    finish_sweep(a, u1.clone(), u1);
     a.s.results.sweep.took = Some(Duration::from_secs_f64(12.3));
 }
 

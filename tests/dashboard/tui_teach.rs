@@ -4,56 +4,27 @@
 //! glyphs without colour, the phasing window and exports that do not overwrite each other.
 #![cfg(feature = "tui")]
 
-use crate::tui_support::{Dash, quick};
+use crate::tui_support::{Dash, app_in as app, finish_sweep, turn};
 
 use std::sync::Arc;
 
-use gearphase::measure::PhaseWorth;
-use gearphase::stage::{PerStage, Stage};
+use gearphase::stage::Stage;
 use gearphase::sweep::PhaseSweep;
-use gearphase::tui::results::SWEEP_TOLERANCE;
 use gearphase::tui::theme::{ColorMode, Theme};
 use gearphase::tui::view::Pane;
 use gearphase::tui::worker::Report;
-use gearphase::tui::worker::sweep::SweepMsg;
 use gearphase::units::Units;
 use ratatui::crossterm::event::{KeyCode, MouseEventKind};
-
-fn app(preset: &str, mode: ColorMode) -> Dash {
-    let mut a = Dash::preset(preset, 0.81, quick());
-    a.s.view.theme = Theme::new(mode);
-    a.take_effects();
-    a
-}
 
 /// A finished sweep of 12 phases over ratio1's range 0.5: `u1'` varies 1.4 % (0.4143 to
 /// 0.4201, one minimum at phi 0.25), `u3'` 30 % with two minima (phi 0.125 and 0.375).
 fn sweep_with_a_flat_u1(a: &mut Dash) -> PhaseSweep {
     let n = 12;
-    let range = a.s.study.model.phasing.phase_range();
-    let phase: Vec<f64> = (0..n).map(|i| range * i as f64 / n as f64).collect();
-    let t = |i: usize| std::f64::consts::TAU * i as f64 / n as f64;
-    let u1: Vec<f64> = (0..n).map(|i| 0.4172 + 0.0029 * t(i).cos()).collect();
-    let u3: Vec<f64> = (0..n).map(|i| 0.30 + 0.045 * (2.0 * t(i)).cos()).collect();
-    let rms = PerStage::from([u1, u3]);
-    let sweep = PhaseSweep {
-        omega: a.s.study.op.omega,
-        phase_range: range,
-        worth: rms.map(|curve| PhaseWorth::of_curve(&phase, curve, range, SWEEP_TOLERANCE)),
-        phase,
-        rms,
-        periodic: vec![true; n],
-        cells: Vec::new(),
-        responses: Default::default(),
-    };
-    let g = a.s.results.generation.sweep;
-    a.report(Report::Sweep(SweepMsg::Done {
-        generation: g,
-        pass: 1,
-        last: true,
-        sweep: Arc::new(sweep.clone()),
-    }));
-    sweep
+    let u1 = (0..n).map(|i| 0.4172 + 0.0029 * turn(i, n).cos()).collect();
+    let u3 = (0..n)
+        .map(|i| 0.30 + 0.045 * (2.0 * turn(i, n)).cos())
+        .collect();
+    finish_sweep(a, u1, u3)
 }
 
 #[test]

@@ -5,22 +5,30 @@
 
 #![allow(dead_code)]
 
+use gearphase::measure::PhaseWorth;
 use gearphase::params::GearTrainParams;
+use gearphase::solve::Phases;
+use gearphase::stage::PerStage;
+use gearphase::sweep::PhaseSweep;
 use gearphase::tui::action::Action;
 use gearphase::tui::fields::Field;
 use gearphase::tui::keymap::{key_action, mouse_action};
+use gearphase::tui::results::SWEEP_TOLERANCE;
 use gearphase::tui::theme::{ColorMode, Theme};
 use gearphase::tui::ui::HitAreas;
 use gearphase::tui::update::{Effects, start, update};
 use gearphase::tui::worker::Report;
 use gearphase::tui::worker::model::{Built, ModelMsg};
+use gearphase::tui::worker::sweep::SweepMsg;
 use gearphase::tui::{State, ui};
 use gearphase::{OperatingPoint, SolveSettings};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
+use ratatui::buffer::Buffer;
 use ratatui::crossterm::event::{
     KeyCode, KeyEvent, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
 };
+use std::sync::Arc;
 
 /// Short windows so the workers measure quickly.
 pub fn quick() -> SolveSettings {
@@ -31,6 +39,53 @@ pub fn quick() -> SolveSettings {
         steps_per_cycle: 128,
         ..SolveSettings::default()
     }
+}
+
+/// A preset's dashboard at Omega 0.81 in colour mode `mode`, its start's effects taken.
+pub fn app_in(preset: &str, mode: ColorMode) -> Dash {
+    let mut a = Dash::preset(preset, 0.81, quick());
+    a.s.view.theme = Theme::new(mode);
+    a.take_effects();
+    a
+}
+
+/// The phases of a sweep of `n` points over the dashboard's phasing range.
+pub fn sweep_phases(a: &Dash, n: usize) -> Vec<f64> {
+    let range = a.s.study.model.phasing.phase_range();
+    (0..n).map(|i| range * i as f64 / n as f64).collect()
+}
+
+/// `2 pi i / n`: the angle of point `i` of `n` round the phasing range.
+pub fn turn(i: usize, n: usize) -> f64 {
+    std::f64::consts::TAU * i as f64 / n as f64
+}
+
+/// A finished phase sweep over the phasing range with the curves `u1` and `u3` (values of a
+/// known shape, not a simulation's), delivered as the sweep worker's last pass with the
+/// library's worth of each curve.
+pub fn finish_sweep(a: &mut Dash, u1: Vec<f64>, u3: Vec<f64>) -> PhaseSweep {
+    let n = u1.len();
+    let range = a.s.study.model.phasing.phase_range();
+    let phase = sweep_phases(a, n);
+    let rms = PerStage::from([u1, u3]);
+    let sweep = PhaseSweep {
+        omega: a.s.study.op.omega,
+        phase_range: range,
+        worth: rms.map(|curve| PhaseWorth::of_curve(&phase, curve, range, SWEEP_TOLERANCE)),
+        phase,
+        rms,
+        periodic: vec![true; n],
+        cells: Vec::new(),
+        responses: Default::default(),
+    };
+    let generation = a.s.results.generation.sweep;
+    a.report(Report::Sweep(SweepMsg::Done {
+        generation,
+        pass: 1,
+        last: true,
+        sweep: Arc::new(sweep.clone()),
+    }));
+    sweep
 }
 
 /// A dashboard without a terminal: its state, the effects asked for since they were last
@@ -57,10 +112,11 @@ impl Dash {
         d
     }
 
-    /// A shipped preset at Omega `omega`, phase 0, with `settings`.
+    /// A shipped preset at Omega `omega`, every shaft's phase 0, with `settings`.
     pub fn preset(name: &str, omega: f64, settings: SolveSettings) -> Dash {
         let params = GearTrainParams::preset(name).unwrap();
-        Dash::with(params, OperatingPoint::new(omega, 0.0), settings)
+        let phases = Phases::splat(params.stages() - 1, 0.0);
+        Dash::with(params, OperatingPoint::with_phases(omega, phases), settings)
     }
 
     pub fn act(&mut self, a: Action) -> Effects {
@@ -164,8 +220,8 @@ impl Dash {
             .unwrap_or_default()
     }
 
-    /// The whole screen drawn at `w` x `h` (the state's size), one line per row.
-    pub fn screen(&mut self, w: u16, h: u16) -> String {
+    /// The screen drawn at `w` x `h` (the state's size) on a `TestBackend`, as a buffer.
+    pub fn buffer(&mut self, w: u16, h: u16) -> Buffer {
         if self.s.view.size != (w, h) {
             self.act(Action::Resize(w, h));
         }
@@ -173,7 +229,12 @@ impl Dash {
         let mut hits = HitAreas::default();
         term.draw(|f| hits = ui::draw(f, &self.s)).unwrap();
         self.hits = hits;
-        let buf = term.backend().buffer().clone();
+        term.backend().buffer().clone()
+    }
+
+    /// The whole screen drawn at `w` x `h` (the state's size), one line per row.
+    pub fn screen(&mut self, w: u16, h: u16) -> String {
+        let buf = self.buffer(w, h);
         (0..h)
             .map(|y| (0..w).map(|x| buf[(x, y)].symbol()).collect::<String>())
             .collect::<Vec<_>>()
