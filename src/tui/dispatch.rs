@@ -21,6 +21,7 @@ use super::worker::sim::{self, SimCommand};
 use super::worker::snapshot;
 use super::worker::stiffness::{self, StiffnessKey};
 use super::worker::sweep::{self, SweepJob};
+use super::worker::torus::{self, TorusJob};
 use super::worker::{Cancel, Latest, Report, SweepBusy, join_within};
 
 /// Longest wait for the simulation worker on quit: it stops within a few thousand substeps
@@ -60,6 +61,7 @@ pub struct Workers {
     sim_generation: Option<u64>,
     points: Latest<PointJob>,
     sweeps: Latest<SweepJob>,
+    tori: Latest<TorusJob>,
     maps: Latest<MapJob>,
     branches: Latest<BranchJob>,
     stiffness: Latest<StiffnessKey>,
@@ -68,6 +70,7 @@ pub struct Workers {
     designs: Latest<DesignJob>,
     point: Running,
     sweep: Running,
+    torus: Running,
     map: Running,
     branch: Running,
 }
@@ -84,6 +87,7 @@ impl Workers {
             sim_generation: None,
             points: Latest::default(),
             sweeps: Latest::default(),
+            tori: Latest::default(),
             maps: Latest::default(),
             branches: Latest::default(),
             stiffness: Latest::default(),
@@ -92,6 +96,7 @@ impl Workers {
             designs: Latest::default(),
             point: Running::default(),
             sweep: Running::default(),
+            torus: Running::default(),
             map: Running::default(),
             branch: Running::default(),
         };
@@ -100,6 +105,7 @@ impl Workers {
         point::spawn(&w.points, reports.clone());
         sweep::spawn(&w.sweeps, reports.clone(), busy.clone());
         map::spawn(&w.maps, reports.clone(), busy);
+        torus::spawn(&w.tori, reports.clone());
         branch::spawn(&w.branches, reports.clone());
         stiffness::spawn(&w.stiffness, reports.clone());
         design::spawn(&w.designs, reports.clone());
@@ -113,6 +119,7 @@ impl Workers {
         let g = s.results.generation;
         self.point.keep_only(g.point);
         self.sweep.keep_only(g.sweep);
+        self.torus.keep_only(g.torus);
         self.map.keep_only(g.map);
         self.branch.keep_only(g.branch);
         if let Some(paused) = fx.pause {
@@ -141,6 +148,10 @@ impl Workers {
         if fx.sweep {
             let cancel = self.sweep.replace(g.sweep);
             self.sweeps.post(s.sweep_job(cancel));
+        }
+        if fx.torus {
+            let cancel = self.torus.replace(g.torus);
+            self.tori.post(s.torus_job(cancel));
         }
         if fx.map {
             let cancel = self.map.replace(g.map);
@@ -173,7 +184,13 @@ impl Workers {
 
     /// Stop every job and the simulation worker (waiting for it a moment).
     pub fn stop(mut self) {
-        for r in [&self.point, &self.sweep, &self.map, &self.branch] {
+        for r in [
+            &self.point,
+            &self.sweep,
+            &self.torus,
+            &self.map,
+            &self.branch,
+        ] {
             r.cancel.cancel();
         }
         let _ = self.sim.send(SimCommand::Quit);

@@ -11,7 +11,8 @@
 use strum::VariantArray;
 
 use crate::params::GearTrainParams;
-use crate::solve::Steady;
+use crate::solve::{Phases, Steady};
+use crate::stage::{MAX_STAGES, PerStage};
 use crate::stiffness::StiffnessMethod;
 use crate::units::{Speed, Units};
 use crate::{OperatingPoint, SolveSettings};
@@ -22,9 +23,12 @@ use super::text::error_text;
 /// One row of the Parameters pane.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Field {
+    /// The number of stages (1 to 4): a stage added repeats the last one's teeth.
+    Stages,
     /// Teeth of gear `i + 1`.
     Teeth(usize),
-    Phase,
+    /// The phase of intermediate shaft `i + 1` of `shafts` (stage-(i+2) mesh cycles).
+    Phase(usize, usize),
     Omega,
     /// The Omega range of the map.
     MapOmega,
@@ -32,7 +36,7 @@ pub enum Field {
     FaceWidth,
     /// Load torque on the last gear [N m].
     Torque,
-    /// Half backlash of every stage \[mm\].
+    /// Half backlash of each stage \[mm\]: one value for all, or typed as a list per stage.
     Backlash,
     ZetaMesh,
     ZetaShaft,
@@ -41,11 +45,14 @@ pub enum Field {
     Steady,
 }
 
-/// The rows in display order for a train of `gears` gears.
-pub fn rows(gears: usize) -> Vec<Field> {
-    let mut rows: Vec<Field> = (0..gears).map(Field::Teeth).collect();
+/// The rows in display order for a train of `stages` stages: its `2 n` tooth counts and its
+/// `n - 1` shaft phases (none for a single pair).
+pub fn rows(stages: usize) -> Vec<Field> {
+    let mut rows = vec![Field::Stages];
+    rows.extend((0..2 * stages).map(Field::Teeth));
+    let shafts = stages.saturating_sub(1);
+    rows.extend((0..shafts).map(|i| Field::Phase(i, shafts)));
     rows.extend([
-        Field::Phase,
         Field::Omega,
         Field::MapOmega,
         Field::Module,
@@ -74,8 +81,11 @@ pub enum Proposal {
 impl Field {
     pub fn label(self) -> String {
         match self {
+            Field::Stages => "stages".into(),
             Field::Teeth(i) => format!("z{}", i + 1),
-            Field::Phase => "phase phi".into(),
+            // a two-stage train has the one phase of the paper
+            Field::Phase(_, 1) => "phase phi".into(),
+            Field::Phase(i, _) => format!("phase phi{}", i + 1),
             Field::Omega => "Omega".into(),
             Field::MapOmega => "map Omega".into(),
             Field::Module => "module".into(),
@@ -91,7 +101,7 @@ impl Field {
 
     pub fn unit(self, study: &Study) -> &'static str {
         match self {
-            Field::Phase => "cyc",
+            Field::Phase(..) => "cyc",
             Field::Module | Field::FaceWidth | Field::Backlash => "mm",
             Field::Torque => "N m",
             Field::MapOmega if study.map_range.follows => "auto",
@@ -103,8 +113,9 @@ impl Field {
     pub fn show(self, study: &Study) -> String {
         let p = &study.params;
         match self {
+            Field::Stages => p.stages().to_string(),
             Field::Teeth(i) => p.teeth.gears().nth(i).map_or("-".into(), u32::to_string),
-            Field::Phase => fixed(study.op.phase(), 4),
+            Field::Phase(i, _) => fixed(phase_of(study, i), 4),
             Field::Omega => fixed(study.op.omega, 3),
             Field::MapOmega => {
                 let r = study.map_range;
@@ -135,8 +146,8 @@ impl Field {
     /// Fine step (coarse is ten times, five teeth for tooth counts).
     fn step(self, study: &Study) -> f64 {
         match self {
-            Field::Teeth(_) | Field::Stiffness | Field::Steady => 1.0,
-            Field::Phase => study.model.phasing.phase_range() / 40.0,
+            Field::Stages | Field::Teeth(_) | Field::Stiffness | Field::Steady => 1.0,
+            Field::Phase(i, _) => phase_side(study, i) / 40.0,
             Field::Omega => 0.01,
             Field::MapOmega => 1.0,
             Field::Module => 0.1,
@@ -151,6 +162,7 @@ impl Field {
         let scale = match (self, coarse) {
             (_, false) => 1.0,
             (Field::Teeth(_), true) => 5.0,
+            (Field::Stages, true) => 1.0,
             (_, true) => 10.0,
         };
         let step = self.step(study);
@@ -183,7 +195,7 @@ impl Field {
                 let factor = (r.hi / r.lo).powf(if coarse { 1.0 } else { 0.1 } * dir as f64);
                 map_range(study, r.lo * factor, r.hi * factor)
             }
-            Field::Phase => self.set_number(study, study.op.phase() + delta),
+            Field::Phase(i, _) => self.set_number(study, phase_of(study, i) + delta),
             _ => {
                 // round to a thousandth of the step so repeated steps stay readable
                 let v = self.number(study) + delta;
@@ -196,8 +208,9 @@ impl Field {
     fn number(self, study: &Study) -> f64 {
         let p = &study.params;
         match self {
+            Field::Stages => p.stages() as f64,
             Field::Teeth(i) => *p.teeth.gear(i) as f64,
-            Field::Phase => study.op.phase(),
+            Field::Phase(i, _) => phase_of(study, i),
             Field::Omega => study.op.omega,
             Field::Module => p.module_mm,
             Field::FaceWidth => p.face_width_mm,
@@ -227,6 +240,18 @@ impl Field {
             }
             Field::MapOmega => parse_map_range(study, t),
             Field::Stiffness => with_stiffness(&study.params, t.parse()?),
+            Field::Stages => {
+                let n: usize = t.parse().map_err(|_| stages_refusal(t))?;
+                self.set_number(study, n as f64)
+            }
+            Field::Backlash if t.contains(',') => {
+                let list: Vec<f64> = t
+                    .split(',')
+                    .map(|v| v.trim().parse::<f64>())
+                    .collect::<Result<_, _>>()
+                    .map_err(|_| format!("'{t}' is not a list of numbers for backlash b"))?;
+                backlash_list(study, list)
+            }
             Field::Steady => {
                 let steady: Steady = t.parse()?;
                 with_steady(study, steady)
@@ -254,19 +279,25 @@ impl Field {
     fn set_number(self, study: &Study, v: f64) -> Result<Proposal, String> {
         let mut q = study.params.clone();
         match self {
+            Field::Stages => return with_stages(&study.params, v),
             Field::Teeth(i) => {
                 *q.teeth.gear_mut(i) = v as u32;
                 q.name = "custom".into();
             }
-            Field::Phase | Field::Omega => {
-                let mut op = study.op;
-                if self == Field::Phase {
-                    op.phases = op.phases.with_first(v);
-                } else {
-                    op.omega = v;
-                }
+            Field::Phase(i, _) => {
+                let mut phases = study.op.phases.as_slice().to_vec();
+                let Some(slot) = phases.get_mut(i) else {
+                    return Err(format!(
+                        "phase phi{} waits for the model of the new gear set",
+                        i + 1
+                    ));
+                };
+                *slot = v;
+                let phases = Phases::from_slice(&phases).map_err(|e| error_text(&e))?;
+                let op = OperatingPoint::with_phases(study.op.omega, phases);
                 return check_point(study, op).map(Proposal::Point);
             }
+            Field::Omega => return check_point(study, study.op.with_omega(v)).map(Proposal::Point),
             Field::Module => q.module_mm = v,
             Field::FaceWidth => q.face_width_mm = v,
             Field::Torque => q.torque_out_nm = v,
@@ -279,6 +310,74 @@ impl Field {
     }
 }
 
+/// The phase of shaft `i` at the operating point.
+fn phase_of(study: &Study, i: usize) -> f64 {
+    study.op.phases.as_slice().get(i).copied().unwrap_or(0.0)
+}
+
+/// The side of the phase torus's fundamental box along shaft `i` (for two stages the phasing
+/// range `g/z2`).
+pub fn phase_side(study: &Study, i: usize) -> f64 {
+    if study.stages() == 2 {
+        return study.model.phasing.phase_range();
+    }
+    study
+        .model
+        .torus
+        .fundamental_sides()
+        .get(i)
+        .copied()
+        .unwrap_or(1.0)
+}
+
+fn stages_refusal(t: &str) -> String {
+    format!("invalid stages {t}: a train has 1 to {MAX_STAGES} stages (a whole number)")
+}
+
+/// The gear set with `n` stages: the last ones dropped, or the last stage's teeth repeated for
+/// each one added; every per-stage list is cut, or extended by its last value.
+fn with_stages(p: &GearTrainParams, n: f64) -> Result<Proposal, String> {
+    if !(n.fract() == 0.0 && (1.0..=MAX_STAGES as f64).contains(&n)) {
+        return Err(stages_refusal(&format!("{n}")));
+    }
+    let n = n as usize;
+    let mut gears: Vec<u32> = p.teeth.gears().copied().collect();
+    while gears.len() < 2 * n {
+        gears.push(gears[gears.len() - 2]);
+    }
+    gears.truncate(2 * n);
+    let mut q = p.clone();
+    q.teeth = PerStage::from_gears(gears).map_err(|e| e.to_string())?;
+    q.backlash_mm = resized(&q.backlash_mm, n);
+    q.te_amplitude_mm = resized(&q.te_amplitude_mm, n);
+    q.kt = q.kt.as_ref().map(|v| resized(v, n));
+    q.bore_mm = q.bore_mm.as_ref().map(|v| resized(v, n));
+    q.inertia = q.inertia.as_ref().map(|v| resized(v, n));
+    q.name = "custom".into();
+    check_params(q)
+}
+
+/// `list` cut to `n` stages, or extended by its last value.
+fn resized<T: Clone>(list: &PerStage<T>, n: usize) -> PerStage<T> {
+    PerStage::from_fn(n, |s| list[s.index().min(list.len() - 1)].clone())
+}
+
+/// The half backlash typed per stage.
+fn backlash_list(study: &Study, list: Vec<f64>) -> Result<Proposal, String> {
+    let n = study.params.stages();
+    if list.len() != n {
+        return Err(format!(
+            "invalid backlash b: {} values for {n} stage{} (type one value for all, or one per \
+             stage, stage I first)",
+            list.len(),
+            if n == 1 { "" } else { "s" }
+        ));
+    }
+    let mut q = study.params.clone();
+    q.backlash_mm = PerStage::from_fn(n, |s| list[s.index()]);
+    check_params(q)
+}
+
 /// Index `k` stepped by `dir` round `n` entries.
 fn cycle(k: usize, dir: i32, n: usize) -> usize {
     (k as i64 + dir as i64).rem_euclid(n as i64) as usize
@@ -288,8 +387,13 @@ fn cycle(k: usize, dir: i32, n: usize) -> usize {
 /// point's own rule, then the steps, time and memory limits every run checks before it starts
 /// (`solve::cost::check_run`, as `gearphase simulate` does).
 pub fn check_point(study: &Study, op: OperatingPoint) -> Result<OperatingPoint, String> {
-    op.validate().map_err(|e| error_text(&e))?;
-    crate::solve::cost::check_run(&study.model, op, &study.settings).map_err(|e| error_text(&e))?;
+    op.validate_for(study.stages())
+        .map_err(|e| error_text(&e))?;
+    // a train the engines do not simulate runs nothing (its workers say why): no run to price
+    if crate::solve::require_simulated(&study.model).is_ok() {
+        crate::solve::cost::check_run(&study.model, op, &study.settings)
+            .map_err(|e| error_text(&e))?;
+    }
     Ok(op)
 }
 
@@ -339,8 +443,8 @@ fn parse_map_range(study: &Study, t: &str) -> Result<Proposal, String> {
 /// library's limits.
 fn map_range(study: &Study, lo: f64, hi: f64) -> Result<Proposal, String> {
     let (lo, hi) = (round_to(lo), round_to(hi));
-    check_point(study, OperatingPoint::new(hi, 0.0))?;
-    check_point(study, OperatingPoint::new(lo, 0.0))?;
+    check_point(study, study.op.with_omega(hi))?;
+    check_point(study, study.op.with_omega(lo))?;
     if lo >= hi {
         return Err(format!(
             "invalid map range {}-{}: the lower Omega must be below the upper",

@@ -118,7 +118,7 @@ pub const KEYMAP: &[Row] = &[
     Row {
         modes: NORMAL,
         keys: "Up/Down, k/j",
-        what: "select a parameter (or scroll Theory when focused)",
+        what: "select a parameter (focused: scroll Theory; phase map cursor in phi2)",
         hint: hint("↑↓", "select", 3),
         inputs: &[
             (Key(Up), Do(Action::Up)),
@@ -130,7 +130,7 @@ pub const KEYMAP: &[Row] = &[
     Row {
         modes: NORMAL,
         keys: "Left/Right, h/l",
-        what: "adjust the selected parameter (fine step)",
+        what: "adjust the selected parameter (fine; focused phase map: cursor in phi1)",
         hint: hint("←→", "adjust", 4),
         inputs: &[
             (

@@ -11,8 +11,8 @@ pub const FULL_MIN: (u16, u16) = (110, 36);
 /// Smallest size that shows anything but the "too small" message.
 pub const COMPACT_MIN: (u16, u16) = (60, 18);
 /// Rows of the Parameters pane that show every row of a two-stage train and Omega's line in
-/// physical units, with its border.
-pub const PARAMS_HEIGHT: u16 = 18;
+/// physical units, with its border (a train of three or four stages scrolls).
+pub const PARAMS_HEIGHT: u16 = 19;
 
 /// The areas of one frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -40,8 +40,8 @@ pub fn screen(area: Rect, status_rows: u16) -> Screen {
     let [body, status] =
         Layout::vertical([Constraint::Min(1), Constraint::Length(status_rows)]).areas(area);
     if area.width >= FULL_MIN.0 && area.height >= FULL_MIN.1 {
-        // the top row as tall as the Parameters pane needs while the charts below keep 10
-        let top = body.height.saturating_sub(20).clamp(15, PARAMS_HEIGHT);
+        // the top row as tall as the Parameters pane needs while the charts below keep 19
+        let top = body.height.saturating_sub(19).clamp(15, PARAMS_HEIGHT);
         let [top, middle, bottom] = Layout::vertical([
             Constraint::Length(top),
             Constraint::Fill(1),

@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 
 use crate::measure::{Verdict, find_optimal_phases};
 use crate::orbit::continuation::Branch;
-use crate::sweep::{GridCell, PhaseSweep};
+use crate::sweep::{GridCell, PhaseMap, PhaseSweep};
 
 use super::panes::phasing::PhasingWaves;
 use super::response::{Response, response};
@@ -32,6 +32,7 @@ pub struct Generations {
     pub sweep: u64,
     pub map: u64,
     pub branch: u64,
+    pub torus: u64,
 }
 
 /// The library's steady state at the operating point, as the status bar shows it.
@@ -99,6 +100,27 @@ impl SweepView {
             self.took = self.started.map(|t| t.elapsed());
         }
         self.rescale();
+    }
+}
+
+/// The phase map of three or four stages at the current Omega (the library's
+/// `sweep::phase_map`) as it is computed.
+#[derive(Debug, Clone, Default)]
+pub struct TorusView {
+    pub map: Option<Arc<PhaseMap>>,
+    /// Grid nodes solved and their number, while it runs.
+    pub done: usize,
+    pub total: usize,
+    pub error: Option<String>,
+    /// When it was asked for, and how long it took.
+    pub started: Option<Instant>,
+    pub took: Option<Duration>,
+}
+
+impl TorusView {
+    /// Whether the map is done (or refused).
+    pub fn complete(&self) -> bool {
+        self.map.is_some() || self.error.is_some()
     }
 }
 
@@ -253,6 +275,8 @@ pub struct Results {
     pub live: Option<LiveFrame>,
     pub point: PointView,
     pub sweep: SweepView,
+    /// The phase map that takes the sweep's place for three or four stages.
+    pub torus: TorusView,
     pub map: MapView,
     pub branch: BranchView,
     /// The phasing diagram's waves over its window at the current phase.

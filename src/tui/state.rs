@@ -23,6 +23,7 @@ use super::worker::point::PointJob;
 use super::worker::sim::SimJob;
 use super::worker::stiffness::StiffnessKey;
 use super::worker::sweep::SweepJob;
+use super::worker::torus::{self, TorusJob};
 use crate::{OperatingPoint, SolveSettings};
 
 #[derive(Debug, Clone)]
@@ -82,7 +83,7 @@ impl State {
 
     /// The rows of the Parameters pane.
     pub fn rows(&self) -> Vec<Field> {
-        fields::rows(self.study.params.teeth.gears().count())
+        fields::rows(self.study.params.stages())
     }
 
     /// The selected row.
@@ -135,6 +136,18 @@ impl State {
         }
     }
 
+    pub fn torus_job(&self, cancel: Cancel) -> TorusJob {
+        TorusJob {
+            generation: self.results.generation.torus,
+            model: self.study.model.clone(),
+            omega: self.study.op.omega,
+            points: torus::points_for(self.stages()),
+            settings: self.study.settings.clone(),
+            tolerance: SWEEP_TOLERANCE,
+            cancel,
+        }
+    }
+
     pub fn map_job(&self, cancel: Cancel) -> MapJob {
         MapJob {
             generation: self.results.generation.map,
@@ -161,12 +174,13 @@ impl State {
     /// The samples the stiffness view needs now, if it is shown (its width follows the
     /// layout of the terminal's size).
     pub fn stiffness_wanted(&self) -> Option<StiffnessKey> {
-        if !self.view.stiffness_shown || self.study.building.is_some() {
+        // the library samples the mesh curves of two-stage schedules (MeshSchedule)
+        if !self.view.stiffness_shown || self.study.building.is_some() || self.stages() != 2 {
             return None;
         }
         let area = super::ui::pane_area(self, super::view::Pane::Phasing)?;
         let n = super::panes::stiffness::samples_for(area)?;
-        let period = self.study.schedule.period;
+        let period = self.study.period();
         Some(StiffnessKey {
             model: self.study.model.clone(),
             phase: self.study.op.phase(),

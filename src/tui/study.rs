@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use crate::params::GearTrainParams;
 use crate::report::Theory;
-use crate::solve::MeshSchedule;
+use crate::solve::Phases;
 use crate::{Model, OperatingPoint, SolveSettings};
 
 use super::fields::Field;
@@ -77,6 +77,16 @@ impl MapRange {
     }
 }
 
+/// `op` with one phase per intermediate shaft of `model` (the first ones kept, a shaft added
+/// by a new stage count at 0), at their canonical representative on its phase torus.
+fn fit_phases(op: OperatingPoint, model: &Model) -> OperatingPoint {
+    let shafts = model.stages().saturating_sub(1);
+    let mut phases = op.phases.as_slice().to_vec();
+    phases.resize(shafts, 0.0);
+    let phases = Phases::from_slice(&phases).unwrap_or(Phases::NONE);
+    OperatingPoint::with_phases(op.omega, phases).canonical(model)
+}
+
 /// `x` to three significant digits (a range that reads well).
 fn round3(x: f64) -> f64 {
     if !(x.is_finite() && x > 0.0) {
@@ -112,8 +122,6 @@ pub struct Study {
     pub excitation: Option<Arc<Excitation>>,
     /// Current operating point, phase in its canonical range.
     pub op: OperatingPoint,
-    /// The meshes' stiffness schedule of `model` at the current phase (the phasing diagram).
-    pub schedule: MeshSchedule,
     pub settings: SolveSettings,
     pub map_range: MapRange,
     pub building: Option<Building>,
@@ -126,8 +134,7 @@ pub struct Study {
 impl Study {
     /// The study of a built model at `op` (reduced to the canonical phase).
     pub fn new(built: Built, op: OperatingPoint, settings: SolveSettings) -> Self {
-        let op = OperatingPoint::new(op.omega, built.model.phasing.canonical(op.phase()));
-        let schedule = MeshSchedule::new(&built.model, op.phase());
+        let op = fit_phases(op, &built.model);
         let params = built.model.params.clone();
         Study {
             saved: params.clone(),
@@ -136,7 +143,6 @@ impl Study {
             theory: built.theory,
             excitation: built.excitation,
             op,
-            schedule,
             settings,
             map_range: MapRange::default().following(op.omega),
             building: None,
@@ -156,10 +162,7 @@ impl Study {
 
     /// Take a built model: the phase is reduced to its new range.
     pub fn adopt(&mut self, built: Built) {
-        self.op = self
-            .op
-            .with_phase(built.model.phasing.canonical(self.op.phase()));
-        self.schedule = MeshSchedule::new(&built.model, self.op.phase());
+        self.op = fit_phases(self.op, &built.model);
         self.params = built.model.params.clone();
         self.model = built.model;
         self.theory = built.theory;
@@ -175,16 +178,22 @@ impl Study {
 
     /// Set the operating point (already checked), phase reduced to its canonical range.
     pub fn set_point(&mut self, op: OperatingPoint) {
-        let op = OperatingPoint::new(op.omega, self.model.phasing.canonical(op.phase()));
-        if op.phase() != self.op.phase() {
-            self.schedule = MeshSchedule::new(&self.model, op.phase());
-        }
-        self.op = op;
+        self.op = fit_phases(op, &self.model);
     }
 
     /// Whether the gear set differs from the one last exported (or started with).
     pub fn unsaved(&self) -> bool {
         self.params != self.saved
+    }
+
+    /// The number of stages of the model.
+    pub fn stages(&self) -> usize {
+        self.model.stages()
+    }
+
+    /// The system period of the model in stage-I mesh cycles (the phase torus's group order).
+    pub fn period(&self) -> f64 {
+        self.model.system_period_cycles() as f64
     }
 
     /// The phases of the map's grid.

@@ -122,10 +122,21 @@ fn draw_pane(f: &mut Frame, pane: Pane, area: Rect, s: &State, hits: &mut HitAre
         Pane::Phasing if s.view.gears_shown => panes::gears::render(f, area, s, focused),
         Pane::Phasing => panes::phasing::render(f, area, s, focused),
         Pane::Spectrum => panes::spectrum::render(f, area, s, focused),
+        Pane::Rms if s.stages() >= 3 => panes::torus::render(f, area, s, focused),
+        Pane::Rms if s.stages() == 1 => no_phase(f, area, s, focused),
         Pane::Rms => hits.rms_plot = panes::rms::render(f, area, s, focused),
         Pane::Map if s.view.branch_shown => panes::branch::render(f, area, s, focused),
         Pane::Map => hits.map_plot = panes::map::render(f, area, s, focused),
     }
+}
+
+/// The RMS-vs-phase pane of a single pair: it has no shaft and so no phase.
+fn no_phase(f: &mut Frame, area: Rect, s: &State, focused: bool) {
+    let th = &s.view.theme;
+    f.render_widget(panes::pane_block("No phase", focused, th), area);
+    let text = "a single gear pair has no intermediate shaft, so no phase to choose: the RMS \
+                over Omega is in the map and the status bar";
+    f.render_widget(panes::note(text, th), panes::inner(area));
 }
 
 /// Short tab names for the compact layout.
@@ -138,6 +149,7 @@ pub fn tab_name(p: Pane, s: &State) -> &'static str {
         Pane::Time => "Time",
         Pane::Phasing => "Phasing",
         Pane::Spectrum => "Spectrum",
+        Pane::Rms if s.stages() >= 3 => "Phase map",
         Pane::Rms => "RMS/phase",
         Pane::Map => "Map",
         Pane::Params => "Parameters",

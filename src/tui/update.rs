@@ -11,7 +11,7 @@ use super::fields::{Field, Proposal, check_point};
 use super::panes::help;
 use super::panes::phasing::PhasingWaves;
 use super::pin::Pinned;
-use super::results::{BranchView, Exporting, MapView, PointView, SweepView};
+use super::results::{BranchView, Exporting, MapView, PointView, SweepView, TorusView};
 use super::stage::{self, sweep_curves};
 use super::state::State;
 use super::study::{Building, MapRange};
@@ -33,6 +33,8 @@ pub struct Effects {
     pub sweep: bool,
     pub map: bool,
     pub branch: bool,
+    /// The phase map of three or four stages (in the sweep's place).
+    pub torus: bool,
     pub stiffness: bool,
     pub export: bool,
     /// Write a snapshot of the screen as last drawn (the runtime has it).
@@ -50,6 +52,7 @@ impl BitOrAssign for Effects {
         self.sweep |= o.sweep;
         self.map |= o.map;
         self.branch |= o.branch;
+        self.torus |= o.torus;
         self.stiffness |= o.stiffness;
         self.export |= o.export;
         self.snapshot |= o.snapshot;
@@ -63,13 +66,20 @@ impl BitOrAssign for Effects {
 pub fn start(s: &mut State) -> Effects {
     let mut fx = restart_all(s);
     fx |= refresh(s);
-    fx
+    unsimulated(s, fx)
 }
 
 /// Apply `action`.
 pub fn update(s: &mut State, action: Action) -> Effects {
     let mut fx = Effects::default();
     match action {
+        Action::Up | Action::Down if on_phase_map(s) => {
+            let dir = if matches!(action, Action::Up) { 1 } else { -1 };
+            fx |= move_cursor(s, 1, dir);
+        }
+        Action::Nudge { dir, coarse } if on_phase_map(s) => {
+            fx |= move_cursor(s, 0, dir * if coarse { 4 } else { 1 });
+        }
         Action::Up | Action::Down => {
             let dir = if matches!(action, Action::Up) { -1 } else { 1 };
             if s.view.focus == Pane::Theory {
@@ -228,7 +238,7 @@ pub fn update(s: &mut State, action: Action) -> Effects {
         Action::PickPhase(fx_) => {
             let range = s.study.model.phasing.phase_range();
             s.view.focus_pane(Pane::Rms);
-            let op = OperatingPoint::new(s.study.op.omega, fx_ * range);
+            let op = s.study.op.with_phase(fx_ * range);
             fx |= pick(s, op);
         }
         Action::PickMapPoint(fx_, fy) => {
@@ -236,7 +246,8 @@ pub fn update(s: &mut State, action: Action) -> Effects {
             let omega = ((lo + fx_ * (hi - lo)) / 0.001).round() * 0.001;
             let range = s.study.model.phasing.phase_range();
             s.view.focus_pane(Pane::Map);
-            fx |= pick(s, OperatingPoint::new(omega, (1.0 - fy) * range));
+            let op = s.study.op.with_omega(omega).with_phase((1.0 - fy) * range);
+            fx |= pick(s, op);
         }
         Action::Resize(w, h) => {
             s.view.size = (w, h);
@@ -247,7 +258,82 @@ pub fn update(s: &mut State, action: Action) -> Effects {
         Action::Design(a) => fx |= design_action(s, a),
     }
     fx |= refresh(s);
-    fx
+    unsimulated(s, fx)
+}
+
+/// Whether the arrow keys move the phase map's cursor: the RMS pane is focused and shows the
+/// phase map of three or four stages.
+fn on_phase_map(s: &State) -> bool {
+    s.view.focus == Pane::Rms && s.stages() >= 3 && s.view.edit.is_none()
+}
+
+/// Move the operating point's phase of shaft `axis + 1` by `steps` nodes of the phase map's
+/// grid (the cursor stays on nodes); the phases are then reduced to the fundamental box as
+/// any typed phase is.
+fn move_cursor(s: &mut State, axis: usize, steps: i32) -> Effects {
+    let points = super::worker::torus::points_for(s.stages()) as f64;
+    let side = super::fields::phase_side(&s.study, axis);
+    let mut phases = s.study.op.phases.as_slice().to_vec();
+    let Some(phi) = phases.get_mut(axis) else {
+        return Effects::default();
+    };
+    // on the node nearest the phase, then `steps` nodes on
+    let node = (*phi / side * points).round() + steps as f64;
+    *phi = node * side / points;
+    match crate::solve::Phases::from_slice(&phases) {
+        Ok(p) => pick(s, OperatingPoint::with_phases(s.study.op.omega, p)),
+        Err(e) => {
+            s.view.refuse(super::text::error_text(&e));
+            Effects::default()
+        }
+    }
+}
+
+/// A train the engines do not simulate yet (`solve::require_simulated`) runs no job: the live
+/// run, the steady state, the sweep or phase map, the map and the branch each say why, in the
+/// library's words, where their results would be.
+fn unsimulated(s: &mut State, fx: Effects) -> Effects {
+    let jobs = fx.sim || fx.point || fx.sweep || fx.torus || fx.map || fx.branch;
+    if !jobs || s.study.building.is_some() {
+        return fx;
+    }
+    let Err(e) = crate::solve::require_simulated(&s.study.model) else {
+        return fx;
+    };
+    let text = super::text::error_text(&e);
+    let r = &mut s.results;
+    if fx.sim {
+        r.live = Some(super::worker::sim::LiveFrame::refused(
+            r.generation.sim,
+            text.clone(),
+        ));
+    }
+    if fx.point {
+        r.point = PointView::Failed(text.clone());
+    }
+    // the map and the branch wait for the sweep (or the phase map): refused with it
+    if fx.sweep || fx.torus || fx.map || fx.branch {
+        r.sweep.error = Some(text.clone());
+        r.sweep.complete = true;
+        if r.torus.map.is_none() {
+            r.torus.error = Some(text.clone());
+        }
+        r.map.error = Some(text.clone());
+        r.map.started = true;
+        r.map.complete = true;
+        r.branch.error = Some(text);
+        r.branch.started = true;
+        r.branch.complete = true;
+    }
+    Effects {
+        sim: false,
+        point: false,
+        sweep: false,
+        torus: false,
+        map: false,
+        branch: false,
+        ..fx
+    }
 }
 
 /// The question `q` asks when the gear set was edited and not exported.
@@ -358,7 +444,6 @@ fn accept(s: &mut State, p: Proposal, field: Option<Field>, typed: Option<String
             r.point = PointView::Settling;
             let mut fx = reset_map(s);
             fx.point = true;
-            fx.sweep = true;
             fx |= start_sweep(s);
             s.view.info(format!(
                 "steady states of status, sweep and map: {}",
@@ -455,10 +540,12 @@ fn clear_results(s: &mut State) {
     g.sweep += 1;
     g.map += 1;
     g.branch += 1;
+    g.torus += 1;
     let r = &mut s.results;
     r.live = None;
     r.point = PointView::Settling;
     r.sweep = SweepView::default();
+    r.torus = TorusView::default();
     r.map = MapView::default();
     r.branch = BranchView::default();
     r.stiffness = None;
@@ -476,12 +563,33 @@ fn restart_all(s: &mut State) -> Effects {
     only_if_built(s, fx)
 }
 
-/// A new phase sweep at the current Omega (its clock starts now).
+/// A new phase sweep at the current Omega (its clock starts now); for three or four stages
+/// the phase map over the torus in its place; a single pair has no phase: the map and the
+/// branch need not wait.
 fn start_sweep(s: &mut State) -> Effects {
-    s.results.sweep.started = Some(Instant::now());
-    Effects {
-        sweep: true,
-        ..Effects::default()
+    match s.stages() {
+        1 => {
+            s.results.sweep.complete = true;
+            sweep_finished(s)
+        }
+        2 => {
+            s.results.sweep.started = Some(Instant::now());
+            Effects {
+                sweep: true,
+                ..Effects::default()
+            }
+        }
+        _ => {
+            s.results.generation.torus += 1;
+            s.results.torus = TorusView {
+                started: Some(Instant::now()),
+                ..TorusView::default()
+            };
+            Effects {
+                torus: true,
+                ..Effects::default()
+            }
+        }
     }
 }
 
@@ -536,10 +644,27 @@ fn reset_branch(s: &mut State, always: bool) -> Effects {
 /// What a user should be told about a new operating point before it is applied: a phase
 /// reduced to its canonical range, an Omega off a fixed map.
 fn operating_note(s: &State, op: OperatingPoint) -> Option<String> {
+    if s.stages() >= 3 {
+        let canonical = op.canonical(&s.study.model);
+        let moved = (canonical.phases.as_slice().iter())
+            .zip(op.phases.as_slice())
+            .any(|(a, b)| (a - b).abs() > 1e-12);
+        if moved {
+            let list = |p: &[f64]| {
+                let t: Vec<String> = p.iter().map(|x| format!("{x:.4}")).collect();
+                t.join(", ")
+            };
+            return Some(format!(
+                "phases ({}) are the same system as ({}) in the phase torus's fundamental box",
+                list(op.phases.as_slice()),
+                list(canonical.phases.as_slice())
+            ));
+        }
+    }
     let ph = &s.study.model.phasing;
     let range = ph.phase_range();
     let canonical = ph.canonical(op.phase());
-    if (canonical - op.phase()).abs() > 1e-12 * range.max(1.0) {
+    if s.stages() == 2 && (canonical - op.phase()).abs() > 1e-12 * range.max(1.0) {
         return Some(format!(
             "phi {} is the same system as {canonical:.4}: phases repeat every g/z2 = {range:.4}",
             trim_number(op.phase())
@@ -642,7 +767,7 @@ fn next_optimal(s: &mut State) -> Effects {
         .position(|o| o.phase > s.study.op.phase() + 1e-9)
         .unwrap_or(0);
     let (next, count) = (v.optimal[k].phase, v.optimal.len());
-    let fx = pick(s, OperatingPoint::new(s.study.op.omega, next));
+    let fx = pick(s, s.study.op.with_phase(next));
     s.view.info(format!(
         "optimal phase {} of {count} for {name}: phi {next:.4}",
         k + 1
@@ -730,6 +855,7 @@ fn receive(s: &mut State, report: Report) -> Effects {
             s.results.sweep.complete = true;
             fx |= sweep_finished(s);
         }
+        Report::Torus(m) => fx |= torus_report(s, m),
         Report::Map(MapMsg::Cell { generation, cell }) if generation == g.map => {
             s.results.map.insert(&cell);
             s.results.rescale_branch();
@@ -781,6 +907,38 @@ fn receive(s: &mut State, report: Report) -> Effects {
         _ => {}
     }
     fx
+}
+
+/// The phase-map worker's report (of the current generation): its progress, its map or its
+/// refusal; once done the map and the branch start if they wait.
+fn torus_report(s: &mut State, m: super::worker::torus::TorusMsg) -> Effects {
+    use super::worker::torus::TorusMsg;
+    let current = s.results.generation.torus;
+    let t = &mut s.results.torus;
+    match m {
+        TorusMsg::Progress {
+            generation,
+            done,
+            total,
+        } if generation == current => {
+            t.done = t.done.max(done);
+            t.total = total;
+            Effects::default()
+        }
+        TorusMsg::Done { generation, map } if generation == current => {
+            t.done = map.phases.len();
+            t.total = map.phases.len();
+            t.map = Some(map);
+            t.error = None;
+            t.took = t.started.map(|i| i.elapsed());
+            sweep_finished(s)
+        }
+        TorusMsg::Failed { generation, error } if generation == current => {
+            t.error = Some(error);
+            sweep_finished(s)
+        }
+        _ => Effects::default(),
+    }
 }
 
 /// A key of the design view.
@@ -853,9 +1011,9 @@ fn refresh(s: &mut State) -> Effects {
         .results
         .phasing
         .as_ref()
-        .is_some_and(|w| w.is_for(&study.model, study.op.phase(), span));
+        .is_some_and(|w| w.is_for(&study.model, study.op.phases.as_slice(), span));
     if !fresh {
-        let waves = PhasingWaves::new(&study.model, &study.schedule, span);
+        let waves = PhasingWaves::new(&study.model, study.op.phases.as_slice(), span);
         s.results.phasing = Some(std::sync::Arc::new(waves));
     }
     let wanted = s.stiffness_wanted();

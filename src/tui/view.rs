@@ -133,7 +133,8 @@ pub struct View {
 impl Default for View {
     fn default() -> Self {
         View {
-            selected: 0,
+            // z1, under the stages row: where a user starts editing a gear set
+            selected: 1,
             focus: Pane::Params,
             tab: Pane::Time,
             theory_scroll: 0,

@@ -9,6 +9,7 @@ mod tui_support;
 mod tui;
 mod tui_design;
 mod tui_latency;
+mod tui_nstage;
 mod tui_snapshot;
 mod tui_status;
 mod tui_stiffness;

@@ -95,7 +95,10 @@ fn j_k_select_rows_and_wrap_around() {
     let mut a = app("ratio1");
     assert_eq!(a.field().label(), "z1");
     a.press(KeyCode::Char('k'));
+    assert_eq!(a.field().label(), "stages");
+    a.press(KeyCode::Char('k'));
     assert_eq!(a.field().label(), "steady");
+    a.press(KeyCode::Char('j'));
     a.press(KeyCode::Char('j'));
     a.press(KeyCode::Char('j'));
     assert_eq!(a.field().label(), "z2");

@@ -16,6 +16,7 @@ pub mod status;
 pub mod stiffness;
 pub mod theory;
 pub mod time;
+pub mod torus;
 
 use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};

@@ -1,7 +1,8 @@
-//! The phasing diagram: the rectangular stiffness waves of both stages over the first cycles of
-//! the system period at the current phase (keys `+`/`-`; a coprime set's long period is
-//! otherwise a smear), and the coupled state (pairs in contact in both meshes) as a strip whose
-//! glyphs say which stage is high without colour: the top half is stage I, the bottom stage II.
+//! The phasing diagram: the rectangular stiffness waves of every stage over the first cycles of
+//! the system period at the current phases (keys `+`/`-`; a coprime set's long period is
+//! otherwise a smear), and the coupled state (pairs in contact in every mesh) as a strip whose
+//! glyphs say which stage is high without colour: for two stages the top half of a cell is
+//! stage I, the bottom stage II; for one, three or four stages a row per stage.
 
 use std::sync::Arc;
 
@@ -14,7 +15,9 @@ use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Paragraph};
 
 use super::{inner, pane_block, title_width};
 use crate::Model;
-use crate::solve::{MeshSchedule, StiffnessSample};
+use crate::phase::wrap;
+use crate::stage::MAX_STAGES;
+use crate::tui::stage::roman;
 use crate::tui::state::State;
 use crate::tui::text::fit_title;
 use crate::tui::theme::Theme;
@@ -23,39 +26,68 @@ use crate::tui::theme::Theme;
 /// every switch is placed within half a dot.
 pub const WAVE_SAMPLES: usize = 2048;
 
-/// The waves of both stages over the window at the current phase, sampled when the model,
-/// the phase or the window changes (not when drawn).
+/// The tooth pairs in contact in every stage at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WaveSample {
+    /// Stage-I mesh cycles from the period start.
+    pub cycles: f64,
+    /// Pairs in contact, stage by stage (the first `stages` entries).
+    pub pairs: [u32; MAX_STAGES],
+}
+
+/// The waves of every stage over the window at the current phases, sampled when the model,
+/// the phases or the window change (not when drawn).
 #[derive(Debug, Clone)]
 pub struct PhasingWaves {
     model: Arc<Model>,
-    phase: u64,
+    phases: Vec<u64>,
     pub span: f64,
     pub period: f64,
-    pub samples: Vec<StiffnessSample>,
+    pub samples: Vec<WaveSample>,
 }
 
 impl PhasingWaves {
-    /// The waves of `schedule` (of `model`) over the first `span` stage-I cycles.
-    pub fn new(model: &Arc<Model>, schedule: &MeshSchedule, span: f64) -> Self {
-        let span = span.min(schedule.period);
+    /// The waves of `model` at the shafts' `phases` over the first `span` stage-I cycles, at
+    /// cell centres `c_i = (i + 1/2) span / n`: stage `j` is in mesh state
+    /// `s_j = frac(r_j c + phi_(j-1))` (`r_j` the model's mesh-frequency ratio, docs/model.md
+    /// section 2), its pairs the model's rectangular wave there.
+    pub fn new(model: &Arc<Model>, phases: &[f64], span: f64) -> Self {
+        let period = model.system_period_cycles() as f64;
+        let span = span.min(period);
+        let ratios = model.mesh_frequency_ratios();
+        let offset = |j: usize| if j == 0 { 0.0 } else { phases[j - 1] };
+        let samples = (0..WAVE_SAMPLES)
+            .map(|i| {
+                let c = (i as f64 + 0.5) * span / WAVE_SAMPLES as f64;
+                let mut pairs = [0; MAX_STAGES];
+                for (j, w) in model.waves.iter().enumerate() {
+                    pairs[j] = w.pairs(wrap(ratios[j] * c + offset(j), 1.0));
+                }
+                WaveSample { cycles: c, pairs }
+            })
+            .collect();
         PhasingWaves {
             model: model.clone(),
-            phase: schedule.phase.to_bits(),
+            phases: phases.iter().map(|p| p.to_bits()).collect(),
             span,
-            period: schedule.period,
-            samples: schedule.sample_waves_over(span, WAVE_SAMPLES),
+            period,
+            samples,
         }
     }
 
-    /// Whether these are the waves of `model` at `phase` over `span`.
-    pub fn is_for(&self, model: &Arc<Model>, phase: f64, span: f64) -> bool {
+    /// Whether these are the waves of `model` at `phases` over `span`.
+    pub fn is_for(&self, model: &Arc<Model>, phases: &[f64], span: f64) -> bool {
         Arc::ptr_eq(&self.model, model)
-            && self.phase == phase.to_bits()
+            && self
+                .phases
+                .iter()
+                .copied()
+                .eq(phases.iter().map(|p| p.to_bits()))
             && self.span == span.min(self.period)
     }
 
     /// The sample nearest the centre of cell `i` of `n` across the window.
-    fn at_cell(&self, i: usize, n: usize) -> &StiffnessSample {
+    fn at_cell(&self, i: usize, n: usize) -> &WaveSample {
         let k = ((i as f64 + 0.5) / n as f64 * self.samples.len() as f64) as usize;
         &self.samples[k.min(self.samples.len() - 1)]
     }
@@ -81,42 +113,67 @@ pub fn title_words(phase: f64, range: f64, shift: f64) -> (String, String) {
     )
 }
 
+/// The title's words for three or four stages: `phi 0.0000, 0.0500` (the shafts' phases) and
+/// `III 0.100 cyc ahead` per later stage (the shift `phi_(j-1) / r_j` of its wave in stage-I
+/// cycles).
+pub fn torus_title_words(phases: &[f64], ratios: &[f64]) -> (String, String) {
+    let phi: Vec<String> = phases.iter().map(|p| format!("{p:.4}")).collect();
+    let ahead: Vec<String> = phases
+        .iter()
+        .enumerate()
+        .map(|(i, p)| format!("{} {:.3}", roman(i + 1), p / ratios[i + 1]))
+        .collect();
+    (
+        format!("phi {}", phi.join(", ")),
+        format!("{} cyc ahead", ahead.join(", ")),
+    )
+}
+
 pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) {
     let th = &s.view.theme;
-    let ph = s.study.model.phasing;
+    let model = &s.study.model;
+    let stages = model.stages();
     let op = s.study.op;
-    // a positive phi advances stage II: its wave runs phi / (z3/z2) stage-I cycles ahead
-    let shift = op.phase() / ph.mesh_ratio();
-    let (phi, ahead) = title_words(op.phase(), ph.phase_range(), shift);
+    let ratios = model.mesh_frequency_ratios();
+    let (phi, ahead) = match stages {
+        1 => (String::new(), String::new()),
+        // a positive phi advances stage II: its wave runs phi / (z3/z2) stage-I cycles ahead
+        2 => title_words(
+            op.phase(),
+            model.phasing.phase_range(),
+            op.phase() / ratios[1],
+        ),
+        _ => torus_title_words(op.phases.as_slice(), ratios.as_slice()),
+    };
     // where the title cannot hold the shift, the legend line does; the compact layout's tab
     // already says Phasing, so there the name goes first
     let width = title_width(area);
     let name_rank = if crate::tui::ui::compact(s) { 3 } else { 1 };
-    let title = fit_title(
-        vec![
-            (vec![Span::raw("Phasing diagram ")], name_rank),
-            (vec![Span::raw(phi)], 0),
-            (vec![Span::raw(format!(": {ahead}"))], 2),
-        ],
-        width,
-    );
-    let shift_in_legend = !title.to_string().contains("ahead");
+    let mut words = vec![(vec![Span::raw("Phasing diagram ")], name_rank)];
+    if stages == 1 {
+        words.push((vec![Span::raw("· a single pair: no phase")], 2));
+    } else {
+        words.push((vec![Span::raw(phi)], 0));
+        words.push((vec![Span::raw(format!(": {ahead}"))], 2));
+    }
+    let title = fit_title(words, width);
+    let shift_in_legend = stages == 2 && !title.to_string().contains("ahead");
     f.render_widget(pane_block(title, focused, th), area);
     let body = inner(area);
     let Some(waves) = s.results.phasing.as_deref() else {
         return;
     };
-    if body.height < 4 || body.width < 20 {
+    let strip_rows = if stages == 2 { 1 } else { stages as u16 };
+    if body.height < 3 + strip_rows || body.width < 20 {
         return;
     }
     let [chart_area, strip_area, legend_area] = Layout::vertical([
         Constraint::Fill(1),
-        Constraint::Length(1),
+        Constraint::Length(strip_rows),
         Constraint::Length(1),
     ])
     .areas(body);
-    let n_min = s.study.model.waves.map(|w| w.min_pairs());
-    let stages = n_min.len();
+    let n_min: Vec<u32> = model.waves.iter().map(|w| w.min_pairs()).collect();
     // stage j's wave on its own band of the y axis, stage I on top: low at the band's foot
     // plus 0.2, high one above
     let level = |j: usize, pairs: u32| -> f64 {
@@ -157,7 +214,7 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) {
         .style(th.dim())
         .bounds([0.0, waves.span])
         .labels(["0".to_string(), window_label(waves.span, waves.period)]);
-    // the bands' names from the bottom up: k2 at the foot, k1 at the top
+    // the bands' names from the bottom up: the last stage's at the foot, k1 at the top
     let names = (0..stages)
         .rev()
         .enumerate()
@@ -177,7 +234,25 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) {
             .legend_position(None),
         chart_area,
     );
-    // the coupled state strip, aligned with the plot area
+    let shift = shift_in_legend.then(|| format!("· II {:.3} cyc ahead", op.phase() / ratios[1]));
+    if stages == 2 {
+        two_stage_strip(f, strip_area, legend_area, waves, th, &n_min, shift);
+    } else {
+        stage_rows_strip(f, strip_area, legend_area, waves, th, &n_min, shift);
+    }
+}
+
+/// The coupled state of two stages, aligned with the plot area: one row, the top half of a
+/// cell stage I, the bottom half stage II.
+fn two_stage_strip(
+    f: &mut Frame,
+    strip_area: Rect,
+    legend_area: Rect,
+    waves: &PhasingWaves,
+    th: &Theme,
+    n_min: &[u32],
+    shift: Option<String>,
+) {
     let off = 3u16;
     let strip_w = strip_area.width.saturating_sub(off).max(1) as usize;
     let mut spans = vec![Span::styled("   ", th.dim())];
@@ -188,15 +263,61 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) {
     }
     f.render_widget(Paragraph::new(Line::from(spans)), strip_area);
     let mut legend = vec![Span::styled("I+II: ", th.dim())];
-    let hi = n_min.map(|n| n + 1);
+    let hi = [n_min[0] + 1, n_min[1] + 1];
     for double in [[true, true], [true, false], [false, true], [false, false]] {
         let (ch, style) = state_style(th, double);
         let count = |j: usize| if double[j] { hi[j] } else { n_min[j] };
         legend.push(Span::styled(ch.to_string(), style));
         legend.push(Span::raw(format!("{}+{} ", count(0), count(1))));
     }
-    if shift_in_legend {
-        legend.push(Span::styled(format!("· II {shift:.3} cyc ahead"), th.dim()));
+    if let Some(shift) = shift {
+        legend.push(Span::styled(shift, th.dim()));
+    }
+    f.render_widget(Paragraph::new(Line::from(legend)), legend_area);
+}
+
+/// The coupled state of one, three or four stages, aligned with the plot area: a row per
+/// stage named by its numeral, `█` where it has its higher pair count, `·` its lower.
+fn stage_rows_strip(
+    f: &mut Frame,
+    strip_area: Rect,
+    legend_area: Rect,
+    waves: &PhasingWaves,
+    th: &Theme,
+    n_min: &[u32],
+    shift: Option<String>,
+) {
+    let off = 3u16;
+    let strip_w = strip_area.width.saturating_sub(off).max(1) as usize;
+    let lines: Vec<Line> = n_min
+        .iter()
+        .enumerate()
+        .map(|(j, &n)| {
+            let mut spans = vec![Span::styled(format!("{:<3}", roman(j)), th.dim())];
+            for i in 0..strip_w {
+                let high = waves.at_cell(i, strip_w).pairs[j] > n;
+                let (ch, style) = if high {
+                    ('█', th.stage(j))
+                } else {
+                    ('·', th.dim())
+                };
+                spans.push(Span::styled(ch.to_string(), style));
+            }
+            Line::from(spans)
+        })
+        .collect();
+    f.render_widget(Paragraph::new(lines), strip_area);
+    let counts: Vec<String> = n_min
+        .iter()
+        .enumerate()
+        .map(|(j, n)| format!("{} {}/{}", roman(j), n + 1, n))
+        .collect();
+    let mut legend = vec![
+        Span::styled("pairs: ", th.dim()),
+        Span::raw(format!("█ high · low  {}", counts.join(" "))),
+    ];
+    if let Some(shift) = shift {
+        legend.push(Span::styled(format!(" {shift}"), th.dim()));
     }
     f.render_widget(Paragraph::new(Line::from(legend)), legend_area);
 }

@@ -188,9 +188,12 @@ pub fn render(f: &mut Frame, area: Rect, s: &State) {
 fn sweep_piece(s: &State) -> Piece<'static> {
     let th = &s.view.theme;
     let sw = &s.results.sweep;
-    let mut sweep = if s.study.building.is_some() {
-        // nothing runs until the new gear set's model is built (the sim piece says so)
+    let mut sweep = if s.study.building.is_some() || s.stages() == 1 {
+        // nothing runs until the new gear set's model is built (the sim piece says so); a
+        // single pair has no phase to sweep
         Piece::new(Vec::new(), Vec::new(), Part::Sweep)
+    } else if s.stages() >= 3 {
+        torus_piece(s)
     } else if sw.complete {
         let done = vec![Span::styled(" · sweep done", th.dim())];
         match (sw.took, &sw.error) {
@@ -222,6 +225,25 @@ fn sweep_piece(s: &State) -> Piece<'static> {
         Span::styled(format!(" · steady {}", s.study.settings.steady), th.dim()),
     );
     sweep
+}
+
+/// The phase map's progress (three or four stages, in the sweep's place).
+fn torus_piece(s: &State) -> Piece<'static> {
+    let th = &s.view.theme;
+    let t = &s.results.torus;
+    let span = match (&t.error, &t.map, t.took) {
+        (Some(_), _, _) => Span::styled(" · phase map failed", th.error()),
+        (None, Some(_), Some(took)) => Span::styled(
+            format!(" · phase map done {:.1}s", took.as_secs_f64()),
+            th.dim(),
+        ),
+        (None, Some(_), None) => Span::styled(" · phase map done", th.dim()),
+        (None, None, _) => Span::styled(
+            format!(" · phase map {}/{}", t.done, t.total.max(1)),
+            th.dim(),
+        ),
+    };
+    Piece::new(vec![span.clone()], vec![span], Part::Sweep)
 }
 
 /// Which model the panes show when it is not the paper's (`n`) and B against the point pinned

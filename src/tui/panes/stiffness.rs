@@ -63,7 +63,11 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) {
         .as_ref()
         .filter(|m| wanted.as_ref() == Some(&m.key));
     let Some(m) = samples else {
-        let text = super::waiting_note(s).unwrap_or("sampling the mesh stiffness curves...");
+        let text = if s.stages() != 2 {
+            "the stiffness view samples two-stage trains today (K again: the phasing diagram)"
+        } else {
+            super::waiting_note(s).unwrap_or("sampling the mesh stiffness curves...")
+        };
         f.render_widget(note(text, th), body);
         return;
     };
@@ -74,7 +78,7 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) {
     let areas = Layout::vertical(rows).split(body);
     let legend = areas[stages];
     let span = m.key.span;
-    let x_label = window_label(span, s.study.schedule.period);
+    let x_label = window_label(span, s.study.period());
     for (j, &chart_area) in areas.iter().take(stages).enumerate() {
         let curve: Vec<(f64, f64)> = m.samples.iter().map(|x| (x.cycles, x.curve[j])).collect();
         // every fourth sample: a dotted line that leaves the curve visible between its dots

@@ -43,6 +43,19 @@ pub fn lines(s: &State, width: u16) -> Vec<Line<'static>> {
         .filter(|r| r.harmonic == 1)
         .map(|r| r.omega)
         .collect();
+    if t.teeth.len() != 2 {
+        let mut lines = vec![
+            row("teeth", teeth.join("/")),
+            row("contact ratio", per_stage(t.contact_ratio.as_slice())),
+        ];
+        lines.extend(torus_lines(s, &row));
+        lines.extend([
+            row("w_k / w_n", join(&t.natural_frequencies)),
+            row("resonances", join(&primary)),
+            Line::from(Span::styled("  (in Omega: linear, primary)", th.dim())),
+        ]);
+        return lines;
+    }
     let mut lines = vec![
         row("teeth", teeth.join("/")),
         row("contact ratio", per_stage(t.contact_ratio.as_slice())),
@@ -77,6 +90,45 @@ pub fn lines(s: &State, width: u16) -> Vec<Line<'static>> {
             th.error(),
         )));
     }
+    lines
+}
+
+/// The phasing theory of one, three or four stages (`phase::PhasingTheory`): each shaft's gcd
+/// and phasing range, the torus's fundamental box and group order (the system period).
+fn torus_lines(s: &State, row: &dyn Fn(&str, String) -> Line<'static>) -> Vec<Line<'static>> {
+    let p = &s.study.theory.phasing;
+    if p.shafts.is_empty() {
+        return vec![
+            row("phase", "none: a single pair has no shaft".into()),
+            row("system period", "1 stage-I cycle".into()),
+        ];
+    }
+    let mut lines: Vec<Line<'static>> = p
+        .shafts
+        .iter()
+        .map(|sh| {
+            let g = if sh.coprime {
+                "coprime".to_string()
+            } else {
+                format!("g {}", sh.gcd)
+            };
+            row(
+                &format!("shaft {} z{}/z{}", sh.shaft, 2 * sh.shaft, 2 * sh.shaft + 1),
+                format!("{g}, range {:.4}", sh.phase_range),
+            )
+        })
+        .collect();
+    let sides: Vec<String> = p
+        .torus
+        .fundamental_sides
+        .iter()
+        .map(|x| format!("{x:.4}"))
+        .collect();
+    lines.push(row("phase box", sides.join(" x ")));
+    lines.push(row(
+        "system period",
+        format!("{} stage-I cycles", p.torus.group_order),
+    ));
     lines
 }
 

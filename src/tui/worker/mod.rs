@@ -1,5 +1,5 @@
 //! Background workers: the model builder, the live simulation, the steady state at the
-//! operating point, the phase sweep, the (Omega, phi) map, the branch of periodic orbits, the
+//! operating point, the phase sweep (or the phase map of three or four stages), the (Omega, phi) map, the branch of periodic orbits, the
 //! stiffness view's samples, the exports and the snapshots.
 //!
 //! Each runs on its own thread and takes jobs from a [`Latest`] mailbox: posting a job never
@@ -20,6 +20,7 @@ pub mod sim;
 pub mod snapshot;
 pub mod stiffness;
 pub mod sweep;
+pub mod torus;
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -35,6 +36,7 @@ pub enum Report {
     Frame(sim::LiveFrame),
     Point(point::PointMsg),
     Sweep(sweep::SweepMsg),
+    Torus(torus::TorusMsg),
     Map(map::MapMsg),
     Branch(branch::BranchMsg),
     Stiffness(stiffness::StiffnessMsg),

@@ -48,9 +48,13 @@ impl Built {
     /// The operating point `op` checked for this model: the rule every run of the library
     /// applies before it starts (`OperatingPoint::validate`, then the steps, time and memory
     /// limits of `solve::cost::check_run`), so the dashboard refuses what the command line
-    /// refuses.
+    /// refuses. A train the engines do not simulate yet runs nothing (the panes say why), so
+    /// it has no run to price.
     pub fn check_point(&self, op: OperatingPoint, settings: &SolveSettings) -> crate::Result<()> {
-        op.validate()?;
+        op.validate_for(self.model.stages())?;
+        if crate::solve::require_simulated(&self.model).is_err() {
+            return Ok(());
+        }
         crate::solve::cost::check_run(&self.model, op, settings)
     }
 }

@@ -97,6 +97,23 @@ pub struct LiveFrame {
     pub error: Option<String>,
 }
 
+impl LiveFrame {
+    /// No live run: the library refused it with `error` (the time pane says so).
+    pub fn refused(generation: u64, error: String) -> Self {
+        LiveFrame {
+            generation,
+            cycles: 0.0,
+            transient: 0,
+            record: 0,
+            history: Arc::new(Vec::new()),
+            measured: None,
+            cycles_per_second: 0.0,
+            computing: false,
+            error: Some(error),
+        }
+    }
+}
+
 /// Start the worker thread (and the relay that interrupts it, see [`relay`]); the handle is
 /// the worker's.
 pub fn spawn(cmds: Receiver<SimCommand>, frames: Sender<Report>) -> JoinHandle<()> {
