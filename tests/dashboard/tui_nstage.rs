@@ -168,10 +168,10 @@ fn the_phasing_strip_has_every_stage_as_its_rectangular_wave_gives_it() {
         let model = a.s.study.model.clone();
         let span = a.s.view.phasing_cycles as f64;
         let numerals = ["I  ", "II ", "III", "IV "];
-        for j in 0..n {
+        for (j, numeral) in numerals.iter().enumerate().take(n) {
             let row = lines
                 .iter()
-                .find(|l| l.starts_with(numerals[j]))
+                .find(|l| l.starts_with(numeral))
                 .unwrap_or_else(|| panic!("no strip row of stage {j}: {lines:?}"));
             let cells: Vec<char> = row.chars().skip(3).collect();
             let r: f64 = (1..=j).map(|k| z[2 * k] / z[2 * k - 1]).product();
@@ -182,7 +182,8 @@ fn the_phasing_strip_has_every_stage_as_its_rectangular_wave_gives_it() {
                 let s = (r * c).rem_euclid(1.0);
                 let high = s < eps - eps.floor();
                 // a cell whose centre lies within a sample of a switch may go either way
-                let near = ((s - (eps - eps.floor())).abs() < 1e-3) || s < 1e-3 || s > 1.0 - 1e-3;
+                let near =
+                    (s - (eps - eps.floor())).abs() < 1e-3 || !(1e-3..=1.0 - 1e-3).contains(&s);
                 if (ch == '█') != high && !near {
                     wrong += 1;
                 }

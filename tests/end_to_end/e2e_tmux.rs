@@ -127,3 +127,25 @@ fn dashboard_in_tmux_refuses_a_map_over_the_memory_budget() {
     assert!(text.contains("budget run (120x40"), "{text}");
     assert!(text.contains("budget run (80x24, NO_COLOR=1"), "{text}");
 }
+
+/// A three-stage reducer and a single pair at 80x24 and 120x40, in colour and without: rows
+/// per stage and shaft, every stage's wave, the phase map (or the engines' refusal), no phase
+/// parts for the single pair (tests/end_to_end/e2e_tmux_nstage.sh).
+#[test]
+#[ignore = "slow end to end: the dashboard in tmux; run with --include-ignored (.ci/run)"]
+fn dashboard_in_tmux_for_three_stages_and_a_single_pair() {
+    let Some(text) = run_script("e2e_tmux_nstage.sh") else {
+        return;
+    };
+    for run in ["reducer3 run", "single run"] {
+        for size in ["80x24", "120x40"] {
+            for env in [
+                "TERM=xterm-256color): ok",
+                "NO_COLOR=1 TERM=xterm-256color): ok",
+            ] {
+                let line = format!("{run} ({size}, {env}");
+                assert!(text.contains(&line), "{line}: {text}");
+            }
+        }
+    }
+}
