@@ -324,6 +324,7 @@ fn unsimulated(s: &mut State, fx: Effects) -> Effects {
         r.branch.error = Some(text);
         r.branch.started = true;
         r.branch.complete = true;
+        r.branch.locate(s.study.op.omega, None);
     }
     Effects {
         sim: false,
