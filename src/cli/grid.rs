@@ -346,9 +346,14 @@ pub fn run_with_progress(
 /// best and worst phases, and the mean over Omega.
 pub fn worth_line(d: &gearphase::sweep::OptimalDistribution) -> Option<String> {
     let f = gearphase::sweep::Findings::of(d, &[])?;
-    let top = &f.most.worth;
+    // where several responses coexist, the phase's effect on one of them, not the jump
+    let top = f.most.effect_worth();
+    let on = match &f.most.responses {
+        Some(r) if r.count > 1 => format!(" on one of {} responses", r.count),
+        _ => String::new(),
+    };
     Some(format!(
-        "worth of the phase for RMS u{}': the best phase lowers it by up to {:.1} % (at Omega {}: \
+        "worth of the phase for RMS u{}': the best phase lowers it by up to {:.1} %{on} (at Omega {}: \
          best phi {:.6}, worst phi {:.6}, RMS {} against {}), {:.1} % on average over Omega",
         d.stage.mesh_coordinate(),
         100.0 * top.reduction(),

@@ -14,8 +14,9 @@ use gearphase::numfmt::num;
 use gearphase::provenance::Provenance;
 use gearphase::stage::{Pair, PerStage, Stage, gear_order};
 use gearphase::sweep::{
-    BandPhase, DEFAULT_TOLERANCE_FRACTION, Direction, Mode, OptimalDistribution, PhaseStats,
-    RobustOptimum, band_phase, optimal_distribution, robust_optima,
+    BandPhase, DEFAULT_TOLERANCE_FRACTION, Direction, MapResponses, Mode, OptimalDistribution,
+    PhaseStats, RobustOptimum, SweepPlan, SweepRow, band_phase, optimal_distribution,
+    responses_budget, robust_optima, screen_sweep_rows,
 };
 use gearphase::units::Units;
 
@@ -61,7 +62,10 @@ pub struct OptimalArgs {
 }
 
 /// Header of the distribution CSV (after the run record's `#` lines).
-pub const OPTIMAL_HEADER: &str = "omega_nd,input_rpm,mesh_hz,optimal_count,optimal_phases_cycles,no_effect,rms_max_nd,rms_min_nd,rms_mean_nd,best_phase_cycles,worst_phase_cycles,reduction_percent,not_settled_points,not_periodic_points";
+/// `reduction_percent` is the curve's (over the samples, whichever response each is on);
+/// `phase_effect_percent` the largest on one response alone where the row was analysed for
+/// responses (`responses_checked`) and several were found (docs/model.md section 7.2).
+pub const OPTIMAL_HEADER: &str = "omega_nd,input_rpm,mesh_hz,optimal_count,optimal_phases_cycles,no_effect,rms_max_nd,rms_min_nd,rms_mean_nd,best_phase_cycles,worst_phase_cycles,reduction_percent,not_settled_points,not_periodic_points,undetermined_points,responses_checked,responses,coexisting_points,phase_effect_percent,response_reduction_percent";
 
 /// Write a distribution as CSV (optimal phases `;`-separated in one column), after the run
 /// record.
@@ -76,9 +80,22 @@ pub fn write_distribution(
     for s in &d.per_omega {
         let v = &s.worth;
         let phases: Vec<String> = v.optimal.iter().map(|o| o.phase.to_string()).collect();
+        let (checked, count, coexisting, each) = match &s.responses {
+            Some(r) => (
+                true,
+                r.count,
+                r.coexisting_points,
+                r.per_response
+                    .iter()
+                    .map(|x| x.worth.reduction_percent.to_string())
+                    .collect::<Vec<_>>()
+                    .join(";"),
+            ),
+            None => (false, 1, 0, (100.0 * v.reduction()).to_string()),
+        };
         writeln!(
             w,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             s.omega,
             units.speed_columns(s.omega),
             v.optimal.len(),
@@ -91,7 +108,13 @@ pub fn write_distribution(
             v.worst_phase,
             100.0 * v.reduction(),
             s.not_settled,
-            s.not_periodic
+            s.not_periodic,
+            s.undetermined,
+            checked,
+            count,
+            coexisting,
+            100.0 * s.phase_effect(),
+            each
         )?;
     }
     Ok(())
@@ -110,7 +133,115 @@ fn unjudged(s: &PhaseStats) -> String {
     if s.undetermined > 0 {
         m += &format!("  ? {} undetermined", s.undetermined);
     }
+    if let Some(r) = s.responses.as_ref().filter(|r| r.count > 1) {
+        let each: Vec<String> = r
+            .per_response
+            .iter()
+            .map(|x| format!("{:.1} %", x.worth.reduction_percent))
+            .collect();
+        m += &format!(
+            "  # {} responses ({} phases coexisting): the reduction is the jump, on each {}",
+            r.count,
+            r.coexisting_points,
+            each.join(" / ")
+        );
+    }
     m
+}
+
+/// The coexisting responses of a map's Omega rows (docs/model.md section 7.2): the rows whose
+/// own cells show a jump or several states ([`screen_sweep_rows`]) are continued in phi, priced
+/// and announced on stderr first (refused over the budget without `--force`). `None` when the
+/// phases are not the periodic grid of the complete range (no circle to continue on).
+#[allow(clippy::too_many_arguments)]
+pub fn map_responses_of(
+    model: &Model,
+    plan: &SweepPlan,
+    rows: &[SweepRow],
+    settings: &gearphase::SolveSettings,
+    tolerance: f64,
+    force: bool,
+    cancel: &gearphase::solve::Cancel,
+    label: &str,
+) -> anyhow::Result<Option<MapResponses>> {
+    let range = model.phasing.phase_range();
+    let Ok(grid) = gearphase::sweep::periodic_phase_grid(&plan.phases, range) else {
+        return Ok(None);
+    };
+    let phases: Vec<f64> = grid.iter().map(|&i| plan.phases[i]).collect();
+    let n = phases.len();
+    let on_grid: Vec<SweepRow> = rows.iter().filter(|r| r.i_phi < n).cloned().collect();
+    let check = screen_sweep_rows(&on_grid, plan.omegas.len(), n);
+    let omegas: Vec<f64> = plan
+        .omegas
+        .iter()
+        .zip(&check)
+        .filter(|(_, c)| **c)
+        .map(|(w, _)| *w)
+        .collect();
+    if !omegas.is_empty() {
+        let b = responses_budget(model, &omegas, n, settings, rayon::current_num_threads());
+        b.check(force)?;
+        errln!(
+            "{label}: {} of {} Omegas show a jump or several states over phi: continuing their \
+             responses in phi (about {} steady states, {})",
+            omegas.len(),
+            plan.omegas.len(),
+            b.solves,
+            b.describe()
+        );
+    }
+    let starts = match plan.mode {
+        Mode::MultiStart { starts, .. } => starts,
+        _ => 1,
+    };
+    let seeds: Vec<(usize, usize, usize)> = on_grid
+        .iter()
+        .filter(|r| r.start > 0)
+        .map(|r| (r.i_omega, r.i_phi, r.start))
+        .collect();
+    let m = gearphase::sweep::map_responses(
+        model,
+        &plan.omegas,
+        &phases,
+        &check,
+        &seeds,
+        starts,
+        settings,
+        tolerance,
+        cancel,
+    )
+    .map_err(|e| match e {
+        gearphase::Error::Cancelled => anyhow::anyhow!("interrupted"),
+        e => e.into(),
+    })?;
+    Ok(Some(m))
+}
+
+/// One line on the responses of a map: where several coexist, in how many cells, and how many
+/// Omegas were analysed.
+pub fn responses_line(m: &MapResponses) -> String {
+    let checked = m.rows.len();
+    let several = m
+        .rows
+        .iter()
+        .filter(|r| r.responses.responses.len() > 1)
+        .count();
+    if several == 0 {
+        return format!(
+            "responses: one per Omega ({checked} of {} Omegas with a jump or several states \
+             checked by continuation in phi, the others show none)",
+            m.rows_total
+        );
+    }
+    format!(
+        "responses: several at {several} of {} Omegas, coexisting at {} Omegas ({} cells); \
+         where several, the worth of the phase is taken on each response alone ({checked} \
+         Omegas checked by continuation in phi, the others show no jump)",
+        m.rows_total,
+        m.coexisting_rows(),
+        m.coexisting_cells()
+    )
 }
 
 #[derive(Serialize)]
@@ -127,6 +258,10 @@ struct Output<'a> {
     /// The single phase best over the band (null for one Omega), as an angle of gear 3 too.
     band: Option<&'a BandPhase>,
     band_assembly: Option<Assembly>,
+    /// Whether two or more responses coexist at some Omega and phase, and the map's responses
+    /// (the Omegas analysed).
+    coexisting: bool,
+    responses: Option<&'a MapResponses>,
     /// `per_omega`'s speeds as input rpm and stage-I mesh Hz, and the critical Omega's.
     input_rpm: Vec<f64>,
     mesh_hz: Vec<f64>,
@@ -193,6 +328,20 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
         Stage::numbered(a.stage as usize).expect("--stage is 1 or 2"),
         a.tolerance,
     )?;
+    let responses = map_responses_of(
+        &model,
+        &plan,
+        &rows,
+        &settings,
+        a.tolerance,
+        a.grid.force,
+        &cancel,
+        "optimal",
+    )?;
+    let d = match &responses {
+        Some(m) => d.with_responses(m),
+        None => d,
+    };
     let robust = robust_optima(&d, &rows, &plan.omegas, &plan.phases, half_width)?;
     let band = (plan.omegas.len() > 1)
         .then(|| {
@@ -239,6 +388,8 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
                 .collect(),
             band: band.as_ref(),
             band_assembly,
+            coexisting: responses.as_ref().is_some_and(|m| m.coexisting_rows() > 0),
+            responses: responses.as_ref(),
             input_rpm: speeds().map(|w| units.input_rpm(w)).collect(),
             mesh_hz: speeds().map(|w| units.mesh_hz(w)).collect(),
             critical_input_rpm: d.critical_omega.map(|w| units.input_rpm(w)),
@@ -316,6 +467,9 @@ pub fn run(a: OptimalArgs) -> anyhow::Result<()> {
         rows.iter().map(|r| r.verdict),
     )) {
         outln!("verdict {line}; such Omegas are marked");
+    }
+    if let Some(m) = &responses {
+        outln!("{}; such Omegas are marked #", responses_line(m));
     }
     match d.critical_omega {
         Some(w) => outln!(

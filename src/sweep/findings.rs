@@ -16,10 +16,12 @@ pub struct Findings {
     /// Lowest Omega from which on, to the band's top, the phase has no effect; `None` when it
     /// still has one at the top.
     pub critical_omega: Option<f64>,
-    /// The reduction `(max - min)/max` over phi as a fraction, averaged over Omega.
+    /// The reduction `(max - min)/max` over phi as a fraction, averaged over Omega; where
+    /// several responses were found at an Omega, the largest on one response alone
+    /// ([`PhaseStats::phase_effect`]: a jump between responses is not the phase's effect).
     pub mean_reduction: f64,
-    /// The Omega where the phase is worth the most, and its worth there (the last of equal
-    /// largest reductions).
+    /// The Omega where the phase is worth the most ([`PhaseStats::phase_effect`]), and its
+    /// worth there (the last of equal largest).
     pub most: PhaseStats,
     /// Means over Omega of the max and min RMS over phi and of the number of optimal phases.
     pub mean_rms_max: f64,
@@ -47,7 +49,7 @@ impl Findings {
         // the last of equal maxima, as `Iterator::max_by` picks it
         let most = st
             .iter()
-            .max_by(|a, b| a.worth.reduction().total_cmp(&b.worth.reduction()))?;
+            .max_by(|a, b| a.phase_effect().total_cmp(&b.phase_effect()))?;
         let peaks = resonance_peaks(st, PEAK_PROMINENCE)
             .into_iter()
             .map(|i| {
@@ -68,7 +70,7 @@ impl Findings {
             .collect();
         Some(Findings {
             critical_omega: dist.critical_omega,
-            mean_reduction: mean(&|p| p.worth.reduction()),
+            mean_reduction: mean(&|p| p.phase_effect()),
             most: most.clone(),
             mean_rms_max: mean(&|p| p.worth.rms_max),
             mean_rms_min: mean(&|p| p.worth.rms_min),

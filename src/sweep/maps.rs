@@ -5,6 +5,7 @@
 use serde::ser::SerializeStruct;
 use serde::{Serialize, Serializer};
 
+use super::map_responses::{MapResponses, several_at};
 use super::plan::{Direction, SweepRow};
 use super::responses::RobustOptimum;
 use crate::error::{Error, Hint, Result};
@@ -27,6 +28,58 @@ pub struct PhaseStats {
     pub not_periodic: usize,
     /// Points whose record is too short to tell (`undetermined`; JSON key only when any).
     pub undetermined: usize,
+    /// The responses of the curve where a map's analysis took this Omega's row (a sign of
+    /// several responses, [`MapResponses`]); `None` where it did not (JSON keys only when
+    /// taken).
+    pub responses: Option<RowWorth>,
+}
+
+/// The responses of one Omega's curve over phi, each continued where it exists: how many,
+/// at how many grid phases two or more coexist, and what the phase is worth on each alone.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RowWorth {
+    pub count: usize,
+    pub coexisting_points: usize,
+    pub per_response: Vec<ResponseWorth>,
+}
+
+/// One response of a curve: its phi interval and the worth of the phase on it alone (the
+/// judged stage).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ResponseWorth {
+    pub phi_from: f64,
+    pub phi_to: f64,
+    pub full_range: bool,
+    pub worth: PhaseWorth,
+}
+
+impl PhaseStats {
+    /// What choosing the phase is worth at this Omega as a fraction: the curve's reduction, or,
+    /// where several responses were found, the largest reduction on one response alone (a
+    /// jump between responses is not the phase's effect).
+    pub fn phase_effect(&self) -> f64 {
+        self.effect_worth().reduction()
+    }
+
+    /// The worth [`PhaseStats::phase_effect`] is taken from: the curve's, or, where several
+    /// responses were found, that of the response the phase lowers the most (the first of
+    /// equal).
+    pub fn effect_worth(&self) -> &PhaseWorth {
+        match &self.responses {
+            Some(r) if r.count > 1 => r
+                .per_response
+                .iter()
+                .map(|x| &x.worth)
+                .reduce(|a, b| if b.reduction() > a.reduction() { b } else { a })
+                .unwrap_or(&self.worth),
+            _ => &self.worth,
+        }
+    }
+
+    /// Several responses were found on this Omega's curve.
+    pub fn several_responses(&self) -> bool {
+        self.responses.as_ref().is_some_and(|r| r.count > 1)
+    }
 }
 
 impl Serialize for PhaseStats {
@@ -48,6 +101,12 @@ impl Serialize for PhaseStats {
         if self.undetermined > 0 {
             m.serialize_field("undetermined", &self.undetermined)?;
         }
+        if let Some(r) = &self.responses {
+            m.serialize_field("responses", &r.count)?;
+            m.serialize_field("coexisting_points", &r.coexisting_points)?;
+            m.serialize_field("per_response", &r.per_response)?;
+            m.serialize_field("phase_effect", &self.phase_effect())?;
+        }
         m.end()
     }
 }
@@ -65,6 +124,36 @@ pub struct OptimalDistribution {
     /// Lowest Omega of the band from which on, up to the band's top, the phase has no effect
     /// (`None` when it has an effect at the top of the band).
     pub critical_omega: Option<f64>,
+}
+
+impl OptimalDistribution {
+    /// Attach the responses a map's analysis found (`m`, on this distribution's grid) to the
+    /// Omegas whose rows it took.
+    pub fn with_responses(mut self, m: &MapResponses) -> Self {
+        let stage = self.stage.index();
+        for r in &m.rows {
+            let Some(s) = self.per_omega.get_mut(r.i_omega) else {
+                continue;
+            };
+            let rs = &r.responses;
+            let n = rs.sample_response.len();
+            s.responses = Some(RowWorth {
+                count: rs.responses.len(),
+                coexisting_points: (0..n).filter(|&ip| several_at(rs, ip)).count(),
+                per_response: rs
+                    .responses
+                    .iter()
+                    .map(|x| ResponseWorth {
+                        phi_from: x.phi_from,
+                        phi_to: x.phi_to,
+                        full_range: x.full_range,
+                        worth: x.worth(stage).clone(),
+                    })
+                    .collect(),
+            });
+        }
+        self
+    }
 }
 
 /// Indices into `phases` of a periodic grid `i range / n` (`i = 0..n`), dropping a last point at
@@ -143,6 +232,7 @@ pub fn optimal_distribution(
             not_settled: count(Verdict::NotSettled),
             not_periodic: count(Verdict::NotPeriodic),
             undetermined: count(Verdict::Undetermined),
+            responses: None,
         });
     }
     let critical_omega = {
@@ -409,6 +499,7 @@ mod tests {
                 not_settled: 0,
                 not_periodic: 0,
                 undetermined: 0,
+                responses: None,
             })
             .collect()
     }

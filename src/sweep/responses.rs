@@ -161,6 +161,10 @@ pub struct Responses {
     pub capped: bool,
     /// Steady-state solves the continuation took (besides the sweep's own).
     pub continuation_solves: usize,
+    /// Which response each seed (a state another start reached, [`find_responses_seeded`])
+    /// lies on, in the seeds' order (`None` past [`MAX_STATES_PER_PHASE`]).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub seed_response: Vec<Option<usize>>,
 }
 
 struct Graph {
@@ -223,6 +227,32 @@ pub fn find_responses(
     tolerance_fraction: f64,
     cancel: &Cancel,
 ) -> Result<Responses> {
+    find_responses_seeded(
+        batch,
+        omega,
+        phases,
+        samples,
+        Vec::new(),
+        settings,
+        tolerance_fraction,
+        cancel,
+    )
+}
+
+/// [`find_responses`] with `seeds` besides the samples: states that other starts reached at
+/// grid phase `seeds[k].0`, each continued as the samples are (a map row swept from several
+/// starts, [`map_responses`](super::map_responses)).
+#[allow(clippy::too_many_arguments)]
+pub fn find_responses_seeded(
+    batch: &Batch,
+    omega: f64,
+    phases: &[f64],
+    samples: Vec<SteadyState>,
+    seeds: Vec<(usize, SteadyState)>,
+    settings: &SolveSettings,
+    tolerance_fraction: f64,
+    cancel: &Cancel,
+) -> Result<Responses> {
     let n = phases.len();
     let tol = Distinctness::default();
     let mut g = Graph {
@@ -237,6 +267,10 @@ pub fn find_responses(
     for (i, s) in samples.into_iter().enumerate() {
         sample_node.push(g.insert(i, s, &tol).expect("first state at its phase"));
     }
+    let seed_node: Vec<Option<usize>> = seeds
+        .into_iter()
+        .map(|(i, s)| g.insert(i, s, &tol))
+        .collect();
     let mut solves = 0;
     loop {
         let todo: Vec<(usize, usize)> = (0..g.states.len())
@@ -266,7 +300,7 @@ pub fn find_responses(
     Ok(assemble(
         &g,
         phases,
-        &sample_node,
+        (&sample_node, &seed_node),
         tolerance_fraction,
         solves,
     ))
@@ -276,7 +310,7 @@ pub fn find_responses(
 fn assemble(
     g: &Graph,
     phases: &[f64],
-    sample_node: &[usize],
+    (sample_node, seed_node): (&[usize], &[Option<usize>]),
     tolerance_fraction: f64,
     solves: usize,
 ) -> Responses {
@@ -335,6 +369,7 @@ fn assemble(
         joined,
         capped: g.capped,
         continuation_solves: solves,
+        seed_response: seed_node.iter().map(|k| k.map(|k| of_node[k])).collect(),
     }
 }
 
