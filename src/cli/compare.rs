@@ -88,6 +88,8 @@ struct SetResult {
     plan: SweepPlan,
     rows: Vec<SweepRow>,
     dist: OptimalDistribution,
+    /// The coexisting responses of its Omega rows (docs/model.md section 7.2).
+    responses: Option<gearphase::sweep::MapResponses>,
 }
 
 /// File-safe name: letters, digits, '-' and '_'.
@@ -406,6 +408,20 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
             Stage::I,
             a.tolerance,
         )?;
+        let responses = super::optimal::map_responses_of(
+            &s.model,
+            &plan,
+            &rows,
+            &settings,
+            a.tolerance,
+            a.grid.force,
+            &cancel,
+            &s.name,
+        )?;
+        let dist = match &responses {
+            Some(m) => dist.with_responses(m),
+            None => dist,
+        };
         let units = Units::of(&s.model);
         let run = Provenance::new(&s.params, &settings);
         let map = a.out.join(format!("map_{}.csv", s.name));
@@ -413,7 +429,12 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
         let opt = a.out.join(format!("optimal_{}.csv", s.name));
         gearphase::io::write_atomic(&opt, |w| write_distribution(w, &dist, &units, &run))?;
         files.extend([map, opt]);
-        results.push(SetResult { plan, rows, dist });
+        results.push(SetResult {
+            plan,
+            rows,
+            dist,
+            responses,
+        });
     }
     let elapsed = started.elapsed().as_secs_f64();
     let branches: Vec<Phi0Branch> = sets
@@ -508,7 +529,7 @@ fn findings_cells(f: &Findings) -> [String; 7] {
         f.critical_omega
             .map_or_else(|| "not reached".into(), omega_text),
         percent_text(f.mean_reduction),
-        percent_text(f.most.worth.reduction()),
+        percent_text(f.most.phase_effect()),
         omega_text(f.most.omega),
         rms_text(f.mean_rms_max),
         rms_text(f.mean_rms_min),
@@ -830,10 +851,10 @@ fn report_md(
             r,
             "The best phase lowers RMS u1' by {} % on average over the band and by up to {} % (at Omega = {}: best phase {:.5}, worst {:.5}); {}.\n",
             percent_text(f.mean_reduction),
-            percent_text(f.most.worth.reduction()),
+            percent_text(f.most.phase_effect()),
             omega_text(f.most.omega),
-            f.most.worth.best_phase,
-            f.most.worth.worst_phase,
+            f.most.effect_worth().best_phase,
+            f.most.effect_worth().worst_phase,
             crit
         );
         if f.peaks.is_empty() {
@@ -886,6 +907,18 @@ fn report_md(
             let _ = writeln!(
                 r,
                 "Steady-state verdict (docs/verdict.md) {line}; the `verdict` column of the sweep CSV marks them.\n"
+            );
+        }
+        if let Some(m) = results
+            .iter()
+            .zip(sets)
+            .find(|(_, x)| x.name == *n)
+            .and_then(|(res, _)| res.responses.as_ref())
+        {
+            let _ = writeln!(
+                r,
+                "Coexisting {} (docs/model.md section 7.2); the `responses` columns of the optimal CSV give each Omega's, and the RMS map rings the cells where several coexist.\n",
+                super::optimal::responses_line(m)
             );
         }
     }
@@ -964,10 +997,16 @@ mod plots {
             let (no, np) = (r.plan.omegas.len(), r.plan.phases.len());
             let mut z = vec![f64::NAN; no * np];
             let mut unsteady = vec![false; no * np];
+            let mut marks = Vec::new();
             for row in r.rows.iter().filter(|x| x.start == 0) {
                 z[row.i_omega * np + row.i_phi] = row.rms[gearphase::stage::Stage::I];
                 unsteady[row.i_omega * np + row.i_phi] =
                     row.verdict != gearphase::measure::Verdict::Periodic;
+                if let Some(m) = &r.responses
+                    && m.cell(row.i_omega, row.i_phi).coexisting
+                {
+                    marks.push((xs[row.i_omega], row.phi));
+                }
             }
             files.extend(save(
                 &out.join(format!("map_{}", s.name)),
@@ -984,8 +1023,8 @@ mod plots {
                     y: &r.plan.phases,
                     z: &z,
                     unsteady: &unsteady,
-                    marks: &[],
-                    marks_legend: "",
+                    marks: &marks,
+                    marks_legend: "ring: two or more responses coexist",
                 },
             )?);
         }

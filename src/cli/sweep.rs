@@ -58,6 +58,10 @@ struct Output<'a> {
     mode: &'a Mode,
     engine: String,
     points: Vec<Point<'a>>,
+    /// Whether two or more responses coexist at some point, and the responses of the Omegas
+    /// analysed (null when the phases are not the complete periodic grid).
+    coexisting: bool,
+    responses: Option<&'a gearphase::sweep::MapResponses>,
     /// What the result was computed from (`--preset` reads the gear set back).
     run: Provenance,
     warnings: Vec<String>,
@@ -70,6 +74,10 @@ struct Point<'a> {
     row: &'a SweepRow,
     input_rpm: f64,
     mesh_hz: f64,
+    /// Two or more responses exist at the point's phase, and which one the row lies on (null
+    /// where its Omega was not analysed: its cells showed no sign of several).
+    coexisting: bool,
+    response: Option<usize>,
 }
 
 pub fn run(a: SweepArgs) -> anyhow::Result<()> {
@@ -141,7 +149,25 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         errln!("wrote {} rows to {}", rows.len(), csv.display());
     }
     summarize(&plan, &rows);
-    summarize_worth(&plan, &rows, model.phasing.phase_range());
+    let responses = super::optimal::map_responses_of(
+        &model,
+        &plan,
+        &rows,
+        &settings,
+        gearphase::sweep::DEFAULT_TOLERANCE_FRACTION,
+        a.grid.force,
+        &cancel,
+        "sweep",
+    )?;
+    if let Some(m) = &responses {
+        errln!("{}", super::optimal::responses_line(m));
+    }
+    summarize_worth(
+        &plan,
+        &rows,
+        model.phasing.phase_range(),
+        responses.as_ref(),
+    );
     if a.json {
         return print_json(&Output {
             gear_set: &params.name,
@@ -151,12 +177,19 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
             engine: settings.engine.to_string(),
             points: rows
                 .iter()
-                .map(|row| Point {
-                    row,
-                    input_rpm: units.input_rpm(row.omega),
-                    mesh_hz: units.mesh_hz(row.omega),
+                .map(|row| {
+                    let (coexisting, response) = cell_response(responses.as_ref(), row);
+                    Point {
+                        row,
+                        input_rpm: units.input_rpm(row.omega),
+                        mesh_hz: units.mesh_hz(row.omega),
+                        coexisting,
+                        response,
+                    }
                 })
                 .collect(),
+            coexisting: responses.as_ref().is_some_and(|m| m.coexisting_rows() > 0),
+            responses: responses.as_ref(),
             run,
             warnings: model.warnings.iter().map(super::warning_text).collect(),
         });
@@ -167,8 +200,33 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Where `row` sits among its Omega's responses: coexisting, and on which (`None` where its
+/// Omega was not analysed).
+fn cell_response(
+    m: Option<&gearphase::sweep::MapResponses>,
+    row: &SweepRow,
+) -> (bool, Option<usize>) {
+    let Some(r) = m.and_then(|m| m.row(row.i_omega)) else {
+        return (false, None);
+    };
+    let rs = &r.responses;
+    let n = rs.sample_response.len().max(1);
+    let ip = row.i_phi % n;
+    let response = if row.start == 0 {
+        rs.sample_response.get(ip).copied()
+    } else {
+        r.seed_response(ip, row.start)
+    };
+    (gearphase::sweep::several_at(rs, ip), response)
+}
+
 /// The worth of the phase on stderr, when the phases cover the complete range evenly.
-fn summarize_worth(plan: &SweepPlan, rows: &[SweepRow], range: f64) {
+fn summarize_worth(
+    plan: &SweepPlan,
+    rows: &[SweepRow],
+    range: f64,
+    responses: Option<&gearphase::sweep::MapResponses>,
+) {
     let Some(direction) = rows.first().map(|r| r.direction) else {
         return;
     };
@@ -181,7 +239,11 @@ fn summarize_worth(plan: &SweepPlan, rows: &[SweepRow], range: f64) {
             direction,
             stage,
             gearphase::sweep::DEFAULT_TOLERANCE_FRACTION,
-        );
+        )
+        .map(|d| match responses {
+            Some(m) => d.with_responses(m),
+            None => d,
+        });
         if let Some(line) = d.ok().as_ref().and_then(worth_line) {
             errln!("{line}");
         }

@@ -86,6 +86,17 @@ pub struct RowResponses {
     pub i_omega: usize,
     #[serde(flatten)]
     pub responses: Responses,
+    /// `(i_phi, start)` of each seed, as `responses.seed_response` lists them.
+    #[serde(skip)]
+    pub seeds: Vec<(usize, usize)>,
+}
+
+impl RowResponses {
+    /// The response the state that start `start` reached at phase `ip` lies on (a seed).
+    pub fn seed_response(&self, ip: usize, start: usize) -> Option<usize> {
+        let k = self.seeds.iter().position(|&s| s == (ip, start))?;
+        self.responses.seed_response.get(k).copied().flatten()
+    }
 }
 
 /// Coexisting responses over a map: the rows screened and their responses.
@@ -117,12 +128,14 @@ impl MapResponses {
         self.rows.iter().find(|r| r.i_omega == io)
     }
 
-    /// Where cell `(io, ip)` sits.
+    /// Where cell `(io, ip)` sits (a phase index past the periodic grid wraps: the closed
+    /// grid's last phase is its first).
     pub fn cell(&self, io: usize, ip: usize) -> CellResponse {
         match self.row(io) {
             None => CellResponse::default(),
             Some(r) => {
                 let rs = &r.responses;
+                let ip = ip % rs.sample_response.len().max(1);
                 CellResponse {
                     checked: true,
                     response: rs.sample_response.get(ip).copied().unwrap_or(0),
@@ -243,10 +256,14 @@ pub fn map_responses(
             .map(|&p| solve(p, None))
             .collect::<Result<_>>()?;
         let spread = spread_initial_states(model, base, omega, starts.max(1));
-        let extra: Vec<(usize, SteadyState)> = seeds
+        let mine: Vec<(usize, usize)> = seeds
+            .iter()
+            .filter(|s| s.0 == io && s.2 > 0 && s.2 < spread.len() && s.1 < phases.len())
+            .map(|&(_, ip, k)| (ip, k))
+            .collect();
+        let extra: Vec<(usize, SteadyState)> = mine
             .par_iter()
-            .filter(|s| s.0 == io && s.2 > 0 && s.2 < spread.len())
-            .map(|&(_, ip, k)| solve(phases[ip], Some(spread[k])).map(|s| (ip, s)))
+            .map(|&(ip, k)| solve(phases[ip], Some(spread[k])).map(|s| (ip, s)))
             .collect::<Result<_>>()?;
         out.solves += phases.len() + extra.len();
         let responses = find_responses_seeded(
@@ -264,6 +281,7 @@ pub fn map_responses(
             omega,
             i_omega: io,
             responses,
+            seeds: mine,
         });
     }
     Ok(out)
