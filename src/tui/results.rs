@@ -136,6 +136,9 @@ pub struct MapView {
     /// Cells whose steady-state verdict (the library's, docs/verdict.md) is not `periodic`:
     /// not settled or not periodic, so their RMS is a window average.
     pub unsteady: Vec<bool>,
+    /// Cells where two or more responses coexist (the map worker's analysis, once the map is
+    /// complete; empty before).
+    pub coexisting: Vec<bool>,
     pub done: usize,
     pub started: bool,
     pub complete: bool,

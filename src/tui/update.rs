@@ -734,6 +734,9 @@ fn receive(s: &mut State, report: Report) -> Effects {
             s.results.map.insert(&cell);
             s.results.rescale_branch();
         }
+        Report::Map(MapMsg::Coexisting { generation, cells }) if generation == g.map => {
+            s.results.map.coexisting = cells
+        }
         Report::Map(MapMsg::Done { generation }) if generation == g.map => {
             s.results.map.complete = true
         }

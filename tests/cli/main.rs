@@ -12,6 +12,7 @@ mod bench_cli;
 mod branch;
 mod cli;
 mod coexisting;
+mod coexisting_maps;
 mod compare_tvms;
 mod design_cli;
 mod docs_figures;

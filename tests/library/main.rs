@@ -12,6 +12,7 @@ mod exact_engine;
 mod exact_no_alloc;
 mod geometry;
 mod long_runs;
+mod map_responses;
 mod measure;
 mod nstage;
 mod oracle;

@@ -1,7 +1,7 @@
 //! The (Omega, phi) map of the RMS of one stage's quantity (key `v`): half-block heat map (two
 //! cells per character), legend with the scale in m/s, the optimal-phase ridge of every
 //! finished Omega column (kept in [`MapView`]), a `?` on cells whose steady state is not
-//! periodic, the current operating point as a cursor `X` and the linear resonances marked on
+//! periodic, a `≈` where two or more responses coexist, the current operating point as a cursor `X` and the linear resonances marked on
 //! the Omega axis.
 //!
 //! [`MapView`]: crate::tui::results::MapView
@@ -25,6 +25,11 @@ pub const CURSOR: char = 'X';
 pub const UNSTEADY: char = '?';
 /// What [`UNSTEADY`] means, in the legend while any cell carries it.
 pub const UNSTEADY_LEGEND: &str = " ? verdict not periodic";
+/// A cell where two or more responses coexist (the library's analysis of the map's rows):
+/// its RMS is one of them. Not in the ASCII ramp.
+pub const COEXISTING: char = '≈';
+/// What [`COEXISTING`] means, in the legend while any cell carries it.
+pub const COEXISTING_LEGEND: &str = " ≈ several responses";
 /// Columns left of the heat map for the phi labels.
 const LABEL_WIDTH: u16 = 5;
 
@@ -120,6 +125,12 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) -> Option<Rec
         io.flat_map(|io| kp.clone().map(move |k| io * np + np - 1 - k))
             .any(|i| map.unsteady[i])
     };
+    let coexisting_under = |x: u16, row: u16| -> bool {
+        let io = covered(x as usize, heat.width as usize, no);
+        let kp = covered(row as usize, heat.height as usize, np);
+        io.flat_map(|io| kp.clone().map(move |k| io * np + np - 1 - k))
+            .any(|i| map.coexisting.get(i).copied().unwrap_or(false))
+    };
     let cursor = (
         col_of(op.omega),
         ((1.0 - op.phase() / range) * heat.height as f64)
@@ -167,6 +178,14 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) -> Option<Rec
                 cell.set_char('•');
                 if th.colored() {
                     cell.set_fg(Color::White);
+                }
+            }
+            // over the ridge: an optimum across a jump between responses is in doubt
+            if coexisting_under(x, row) {
+                let cell = &mut buf[pos];
+                cell.set_char(COEXISTING);
+                if th.colored() {
+                    cell.set_fg(Color::Yellow);
                 }
             }
             // over the ridge: an optimum of a window average is in doubt
@@ -245,6 +264,9 @@ pub fn render(f: &mut Frame, area: Rect, s: &State, focused: bool) -> Option<Rec
     // the caveat first: it is cut last at the pane's edge
     if map.unsteady.iter().any(|&u| u) {
         spans.push(Span::styled(UNSTEADY_LEGEND, th.error()));
+    }
+    if map.coexisting.iter().any(|&c| c) {
+        spans.push(Span::styled(COEXISTING_LEGEND, th.error()));
     }
     // the scale in m/s and the marks' keys, each only when it fits whole
     let mut used: usize = spans.iter().map(|s| s.width()).sum();

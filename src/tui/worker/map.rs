@@ -9,7 +9,7 @@ use std::time::Duration;
 
 use crossbeam_channel::Sender;
 
-use crate::sweep::{GridCell, run_grid};
+use crate::sweep::{GridCell, map_responses, periodic_phase_grid, run_grid, screen_rows};
 use crate::{Model, OperatingPoint, SolveSettings};
 
 use super::{Cancel, Latest, Report, SweepBusy, deliver, spawn_worker};
@@ -28,9 +28,23 @@ pub struct MapJob {
 
 #[derive(Debug, Clone)]
 pub enum MapMsg {
-    Cell { generation: u64, cell: GridCell },
-    Done { generation: u64 },
-    Failed { generation: u64, error: String },
+    Cell {
+        generation: u64,
+        cell: GridCell,
+    },
+    /// Per cell (Omega-major): two or more responses coexist at its phase, from the library's
+    /// analysis of the rows that show a sign of several ([`map_responses`]).
+    Coexisting {
+        generation: u64,
+        cells: Vec<bool>,
+    },
+    Done {
+        generation: u64,
+    },
+    Failed {
+        generation: u64,
+        error: String,
+    },
 }
 
 /// Threads of the map's pool: one fewer than the machine has, at least one.
@@ -93,11 +107,60 @@ fn run(job: &MapJob, out: &Sender<Report>, busy: &SweepBusy) {
     if job.cancel.is_cancelled() {
         return;
     }
-    let msg = match result {
-        Ok(_) => Report::Map(MapMsg::Done {
-            generation: job.generation,
-        }),
+    let msg = match result.and_then(|cells| coexisting(job, &cells)) {
+        Ok(cells) => {
+            if let Some(cells) = cells {
+                let msg = Report::Map(MapMsg::Coexisting {
+                    generation: job.generation,
+                    cells,
+                });
+                deliver(out, msg, &job.cancel);
+            }
+            Report::Map(MapMsg::Done {
+                generation: job.generation,
+            })
+        }
         Err(e) => failed(error_text(&e)),
     };
-    deliver(out, msg, &job.cancel);
+    if !job.cancel.is_cancelled() {
+        deliver(out, msg, &job.cancel);
+    }
+}
+
+/// Which cells sit where two or more responses coexist: the rows whose cells show a jump or
+/// a change of period continued in phi (the library's [`map_responses`], its work bounded by
+/// the rows screened); `None` when no row shows a sign or the phases are not the periodic grid.
+fn coexisting(job: &MapJob, cells: &[GridCell]) -> crate::Result<Option<Vec<bool>>> {
+    let np = job.phases.len();
+    let range = job.model.phasing.phase_range();
+    if np == 0
+        || periodic_phase_grid(&job.phases, range)
+            .map(|g| g.len())
+            .ok()
+            != Some(np)
+    {
+        return Ok(None);
+    }
+    let rms: Vec<_> = cells.iter().map(|c| c.rms.clone()).collect();
+    let periods: Vec<_> = cells.iter().map(|c| c.period_mesh_cycles).collect();
+    let check = screen_rows(&rms, &periods, np, &vec![false; job.omegas.len()]);
+    if !check.iter().any(|&c| c) {
+        return Ok(None);
+    }
+    let m = map_responses(
+        &job.model,
+        &job.omegas,
+        &job.phases,
+        &check,
+        &[],
+        1,
+        &job.settings,
+        crate::sweep::DEFAULT_TOLERANCE_FRACTION,
+        &job.cancel,
+    )?;
+    Ok(Some(
+        (0..cells.len())
+            .map(|i| m.cell(i / np, i % np).coexisting)
+            .collect(),
+    ))
 }
