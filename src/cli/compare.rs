@@ -616,14 +616,14 @@ fn write_tables(
     gearphase::io::write_atomic(&mm, |w| {
         writeln!(
             w,
-            "gear_set,omega_nd,{SPEED_COLUMNS},rms_max_nd,rms_min_nd,rms_mean_nd,reduction_percent,optimal_count,no_effect"
+            "gear_set,omega_nd,{SPEED_COLUMNS},rms_max_nd,rms_min_nd,rms_mean_nd,reduction_percent,optimal_count,no_effect,phase_effect_percent"
         )?;
         for (s, r) in sets.iter().zip(results) {
             let units = Units::of(&s.model);
             for p in &r.dist.per_omega {
                 writeln!(
                     w,
-                    "{},{},{},{},{},{},{},{},{}",
+                    "{},{},{},{},{},{},{},{},{},{}",
                     s.name,
                     p.omega,
                     units.speed_columns(p.omega),
@@ -632,7 +632,8 @@ fn write_tables(
                     p.worth.rms_mean,
                     100.0 * p.worth.reduction(),
                     p.worth.optimal.len(),
-                    p.worth.no_effect
+                    p.worth.no_effect,
+                    100.0 * p.phase_effect()
                 )?;
             }
         }

@@ -183,7 +183,7 @@ pub fn responses_budget(
     threads: usize,
 ) -> Budget {
     const PRICED_RESPONSES: usize = 2;
-    debug_assert!(PRICED_RESPONSES <= MAX_STATES_PER_PHASE);
+    const { assert!(PRICED_RESPONSES <= MAX_STATES_PER_PHASE) };
     let per_row = (1 + 2 * PRICED_RESPONSES) * np;
     Budget::of_points(
         omegas,

@@ -347,13 +347,14 @@ fn compare_writes_tables_plots_and_a_report_whose_numbers_are_the_csvs() {
     }
     // and the summary is the max/min CSV reduced: max reduction and mean max RMS per set
     // (maxmin.csv: gear_set, omega_nd, input_rpm, mesh_hz, rms_max_nd, rms_min_nd,
-    // rms_mean_nd, reduction_percent, ...)
+    // rms_mean_nd, reduction_percent, optimal_count, no_effect, phase_effect_percent: the
+    // reduction on one response where several were found)
     let mm = rows(&d.join("maxmin.csv"));
     for r in rows(&d.join("summary.csv")) {
         let set: Vec<&Vec<String>> = mm.iter().filter(|m| m[0] == r[0]).collect();
         let red = set
             .iter()
-            .map(|m| m[7].parse::<f64>().unwrap())
+            .map(|m| m[10].parse::<f64>().unwrap())
             .fold(0.0, f64::max);
         assert_eq!(format!("{red:.1}"), r[5]);
         let mean_max = set
