@@ -242,7 +242,7 @@ pub fn map_responses(
         ..MapResponses::default()
     };
     for (io, &omega) in omegas.iter().enumerate().filter(|(io, _)| check[*io]) {
-        let solve = |phase: f64, initial: Option<[f64; 6]>| -> Result<SteadyState> {
+        let solve = |phase: f64, initial: Option<crate::solve::StateVector>| -> Result<SteadyState> {
             cancel.check()?;
             let mut s = settings.clone();
             if initial.is_some() {
@@ -255,7 +255,7 @@ pub fn map_responses(
             .par_iter()
             .map(|&p| solve(p, None))
             .collect::<Result<_>>()?;
-        let spread = spread_initial_states(model, base, omega, starts.max(1));
+        let spread = spread_initial_states(model, base.fixed::<6>(), omega, starts.max(1));
         let mine: Vec<(usize, usize)> = seeds
             .iter()
             .filter(|s| s.0 == io && s.2 > 0 && s.2 < spread.len() && s.1 < phases.len())
@@ -263,7 +263,7 @@ pub fn map_responses(
             .collect();
         let extra: Vec<(usize, SteadyState)> = mine
             .par_iter()
-            .map(|&(ip, k)| solve(phases[ip], Some(spread[k])).map(|s| (ip, s)))
+            .map(|&(ip, k)| solve(phases[ip], Some(spread[k].into())).map(|s| (ip, s)))
             .collect::<Result<_>>()?;
         out.solves += phases.len() + extra.len();
         let responses = find_responses_seeded(

@@ -390,7 +390,7 @@ pub fn check_point(study: &Study, op: OperatingPoint) -> Result<OperatingPoint, 
     op.validate_for(study.stages())
         .map_err(|e| error_text(&e))?;
     // a train the engines do not simulate runs nothing (its workers say why): no run to price
-    if crate::solve::require_simulated(&study.model).is_ok() {
+    if super::study::require_simulated(&study.model).is_ok() {
         crate::solve::cost::check_run(&study.model, op, &study.settings)
             .map_err(|e| error_text(&e))?;
     }

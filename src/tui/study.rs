@@ -208,3 +208,17 @@ impl Study {
         [r.lo.min(0.9 * self.op.omega), r.hi.max(1.1 * self.op.omega)]
     }
 }
+
+/// Refuse a train the dashboard cannot simulate yet: its live view, time and spectrum panes
+/// hold two stages, whatever the engine (the command line's Runge-Kutta engine runs 1 to 4).
+pub fn require_simulated(model: &Model) -> crate::Result<()> {
+    if model.stages() == crate::solve::SIMULATED_STAGES {
+        return Ok(());
+    }
+    Err(crate::Error::invalid(
+        "teeth",
+        format!("{} stages", model.stages()),
+        "the dashboard simulates two-stage trains so far; `gearphase simulate --engine rk` \
+         runs a train of 1, 3 or 4 stages",
+    ))
+}

@@ -297,7 +297,7 @@ fn unsimulated(s: &mut State, fx: Effects) -> Effects {
     if !jobs || s.study.building.is_some() {
         return fx;
     }
-    let Err(e) = crate::solve::require_simulated(&s.study.model) else {
+    let Err(e) = crate::tui::study::require_simulated(&s.study.model) else {
         return fx;
     };
     let text = super::text::error_text(&e);

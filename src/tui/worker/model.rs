@@ -52,7 +52,7 @@ impl Built {
     /// it has no run to price.
     pub fn check_point(&self, op: OperatingPoint, settings: &SolveSettings) -> crate::Result<()> {
         op.validate_for(self.model.stages())?;
-        if crate::solve::require_simulated(&self.model).is_err() {
+        if crate::tui::study::require_simulated(&self.model).is_err() {
             return Ok(());
         }
         crate::solve::cost::check_run(&self.model, op, settings)
