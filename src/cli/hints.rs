@@ -106,6 +106,7 @@ pub fn verdict_counts_text(c: &VerdictCounts) -> Option<String> {
     if c.not_settled > 0 {
         let only = VerdictCounts {
             undetermined: 0,
+            diverged: 0,
             ..*c
         };
         let fix = advice(&only.hints()).map_or(String::new(), |a| format!(" ({a})"));
@@ -122,6 +123,13 @@ pub fn verdict_counts_text(c: &VerdictCounts) -> Option<String> {
             "{} undetermined (the record holds too few system periods to tell settling from \
              not periodic: raise --record-cycles)",
             c.undetermined
+        ));
+    }
+    if c.diverged > 0 {
+        parts.push(format!(
+            "{} diverged (the start grew without bound: no RMS; more damping or a smaller load \
+             may help)",
+            c.diverged
         ));
     }
     (!parts.is_empty()).then(|| format!("of {} points: {}", c.total, parts.join(", ")))

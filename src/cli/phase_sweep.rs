@@ -260,6 +260,7 @@ pub fn run(a: PhaseSweepArgs) -> anyhow::Result<()> {
                 Verdict::NotSettled => "  (not settled)",
                 Verdict::NotPeriodic => "  (not periodic)",
                 Verdict::Undetermined => "  (undetermined: record too short)",
+                Verdict::Diverged => "  (diverged)",
             }
         );
     }

@@ -209,6 +209,22 @@ fn summarize(plan: &SweepPlan, rows: &[SweepRow]) {
     )) {
         errln!("verdict {line}; see the verdict column");
     }
+    let unstable: Vec<f64> = rows
+        .iter()
+        .filter(|r| r.stable == Some(false))
+        .filter_map(|r| r.max_multiplier)
+        .collect();
+    if !unstable.is_empty() {
+        let worst = unstable.iter().copied().fold(0.0, f64::max);
+        errln!(
+            "UNSTABLE: {} of {} rows are unstable orbits (largest multiplier up to {}): a \
+             march does not reach them, so they are not the steady state (see the stable \
+             column; --steady auto marches instead)",
+            unstable.len(),
+            rows.len(),
+            gearphase::numfmt::num(worst)
+        );
+    }
     if let Mode::Continuation(Continuation::Both) = plan.mode {
         let diffs = gearphase::sweep::branch_differences(rows, 0.01);
         if diffs.is_empty() {
@@ -223,7 +239,10 @@ fn summarize(plan: &SweepPlan, rows: &[SweepRow]) {
         }
     }
     if let Mode::MultiStart { starts, .. } = plan.mode {
-        let multi = rows.iter().filter(|r| r.start > 0).count();
+        let multi = rows
+            .iter()
+            .filter(|r| r.start > 0 && r.verdict != gearphase::measure::Verdict::Diverged)
+            .count();
         errln!("{starts} initial states per point: {multi} extra distinct steady states found");
     }
 }

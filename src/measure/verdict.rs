@@ -50,6 +50,9 @@ crate::spelling::spelled! {
         /// No repetition on a section too short to show a decay ([`MIN_VERDICT_POINTS`]): a
         /// slow approach and a response that never repeats look alike there.
         Undetermined,
+        /// The start grew without bound (the solver's divergence limit): no steady state and
+        /// no RMS. Set by the grid and sweep runners, never by [`steady_verdict`].
+        Diverged,
     }
 }
 
@@ -224,6 +227,7 @@ impl SteadyVerdict {
             (Verdict::Undetermined, _) => {
                 "UNDETERMINED: the record is too short to tell settling from not periodic".into()
             }
+            (Verdict::Diverged, _) => "DIVERGED: the response is unbounded".into(),
         }
     }
 
@@ -243,6 +247,7 @@ impl SteadyVerdict {
             (Verdict::NotSettled, None) => vec![Hint::LongerWindow],
             (Verdict::NotPeriodic, _) => vec![Hint::LongerRecord],
             (Verdict::Undetermined, _) => vec![Hint::LongerRecord, Hint::SteadyMode(Steady::Auto)],
+            (Verdict::Diverged, _) => Vec::new(),
         }
     }
 
@@ -255,6 +260,7 @@ impl SteadyVerdict {
             (Verdict::Undetermined, _) => Some(
                 "the record holds too few system periods to tell; the RMS is an average over it",
             ),
+            (Verdict::Diverged, _) => Some("the start grew without bound: there is no RMS"),
             _ => None,
         }
     }
@@ -274,6 +280,9 @@ pub struct VerdictCounts {
     /// Records too short to tell (left out of JSON when none, as before the verdict existed).
     #[serde(skip_serializing_if = "is_zero")]
     pub undetermined: usize,
+    /// Starts that grew without bound (left out of JSON when none).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub diverged: usize,
 }
 
 fn is_zero(n: &usize) -> bool {
@@ -291,6 +300,7 @@ impl VerdictCounts {
                 Verdict::NotSettled => c.not_settled += 1,
                 Verdict::NotPeriodic => c.not_periodic += 1,
                 Verdict::Undetermined => c.undetermined += 1,
+                Verdict::Diverged => c.diverged += 1,
             }
         }
         c
@@ -298,7 +308,10 @@ impl VerdictCounts {
 
     /// Whether every verdict is `periodic`.
     pub fn all_periodic(&self) -> bool {
-        self.not_settled == 0 && self.not_periodic == 0 && self.undetermined == 0
+        self.not_settled == 0
+            && self.not_periodic == 0
+            && self.undetermined == 0
+            && self.diverged == 0
     }
 
     /// What settles the points not settled (a longer transient) and tells the undetermined

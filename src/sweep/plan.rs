@@ -159,7 +159,8 @@ impl SweepPlan {
 
 /// One result of a sweep: the steady state at (Omega, phi) reached by one start. JSON keys
 /// as the CSV's: `omega`, `phi`, `rms_u1_dot`, `rms_u3_dot`, ... (one per stage), `impact`,
-/// `direction`, `start`, `found_by`, `periodic`, `steady`, `verdict`, `period_mesh_cycles`.
+/// `direction`, `start`, `found_by`, `periodic`, `steady`, `verdict`, `period_mesh_cycles`,
+/// `stable`, `max_multiplier`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SweepRow {
     pub omega: f64,
@@ -168,8 +169,9 @@ pub struct SweepRow {
     /// RMS of each stage's mesh velocity.
     #[serde(flatten, serialize_with = "rms_keys")]
     pub rms: PerStage<f64>,
-    /// Impact regime of each stage.
-    pub impact: PerStage<Impact>,
+    /// Impact regime of each stage (null for a `diverged` start, whose RMS is NaN: null in
+    /// JSON, empty in the CSV).
+    pub impact: PerStage<Option<Impact>>,
     pub direction: Direction,
     /// Index of the first initial state that reached this steady state (0 = the default start).
     pub start: usize,
@@ -181,6 +183,11 @@ pub struct SweepRow {
     /// The steady-state verdict (docs/verdict.md) and the period in stage-I mesh cycles.
     pub verdict: Verdict,
     pub period_mesh_cycles: Option<u32>,
+    /// For a shot orbit (`steady` `shoot` or `auto-shoot`): whether it is stable and its
+    /// largest Floquet multiplier's modulus (an unstable one is not what marching reaches);
+    /// null for a marched row.
+    pub stable: Option<bool>,
+    pub max_multiplier: Option<f64>,
     /// State at the end of the record, for continuation and resuming (not part of the output).
     #[serde(skip)]
     pub final_state: Option<[f64; 6]>,

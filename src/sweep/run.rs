@@ -7,14 +7,14 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use rayon::prelude::*;
 
-use super::grid::{GridCell, run_grid};
 use super::multistart::{distinct_states, spread_initial_states};
 use super::plan::{Direction, Distinctness, Mode, SweepPlan, SweepRow};
 use crate::error::{Error, Hint, Result};
-use crate::measure::{SteadyState, steady_verdict};
+use crate::measure::{SteadyState, Verdict, steady_verdict};
 use crate::model::Model;
-use crate::solve::{Batch, Cancel, OperatingPoint, SolveSettings};
-use crate::steady::SteadyPath;
+use crate::solve::{Batch, Cancel, Engine, OperatingPoint, SolveSettings, rk};
+use crate::stage::PerStage;
+use crate::steady::{SteadyOutcome, SteadyPath};
 
 /// Receives the rows of each finished grid point (from worker threads), with the steady-state
 /// solves done so far and in all.
@@ -116,20 +116,16 @@ impl Ctx<'_> {
         self.sink.rows_done(rows, d, self.total);
     }
 
-    fn row(
-        &self,
-        s: &SteadyState,
-        steady: SteadyPath,
-        dir: Direction,
-        io: usize,
-        ip: usize,
-    ) -> SweepRow {
+    fn row(&self, o: &SteadyOutcome, dir: Direction, io: usize, ip: usize) -> SweepRow {
+        let (s, steady) = (&o.state, o.path);
         let verdict = steady_verdict(s);
+        // the orbit behind `auto-march` was rejected: the row is the marched state
+        let orbit = o.orbit.as_ref().filter(|_| steady.shot());
         SweepRow {
             omega: self.plan.omegas[io],
             phi: self.plan.phases[ip],
             rms: s.rms.clone(),
-            impact: s.impact.clone(),
+            impact: s.impact.map_stages(|_, &i| Some(i)),
             direction: dir,
             start: 0,
             found_by: 1,
@@ -137,16 +133,66 @@ impl Ctx<'_> {
             steady,
             verdict: verdict.verdict,
             period_mesh_cycles: verdict.period_mesh_cycles,
+            stable: orbit.map(|o| o.stable),
+            max_multiplier: orbit.map(|o| o.max_multiplier),
             final_state: Some(s.final_state),
             i_omega: io,
             i_phi: ip,
         }
     }
 
-    /// Every remaining point from the same start, on the shared grid runner.
+    /// Solve at `op` from `initial` (the settings' start when `None`): `Ok(None)` when the
+    /// start diverged (a verdict of its row, not an error of the run).
+    fn solve(
+        &self,
+        op: OperatingPoint,
+        initial: Option<[f64; 6]>,
+    ) -> Result<Option<SteadyOutcome>> {
+        let mut s = self.settings.clone();
+        if initial.is_some() {
+            s.initial = initial;
+        }
+        match self.cancel.watch(|| self.batch.steady_state(op, &s)) {
+            Ok(o) => Ok(Some(o)),
+            Err(Error::Diverged { .. }) => Ok(None),
+            Err(e) => Err(e),
+        }
+    }
+
+    /// The row of a start that diverged: no RMS (NaN, empty in the CSV, null in JSON), no
+    /// final state.
+    fn diverged_row(&self, dir: Direction, io: usize, ip: usize) -> SweepRow {
+        let stages = self.model.stages();
+        SweepRow {
+            omega: self.plan.omegas[io],
+            phi: self.plan.phases[ip],
+            rms: PerStage::splat(stages, f64::NAN),
+            impact: PerStage::splat(stages, None),
+            direction: dir,
+            start: 0,
+            found_by: 1,
+            periodic: false,
+            steady: SteadyPath::March,
+            verdict: Verdict::Diverged,
+            period_mesh_cycles: None,
+            stable: None,
+            max_multiplier: None,
+            final_state: None,
+            i_omega: io,
+            i_phi: ip,
+        }
+    }
+
+    /// Every remaining point from the same start, in parallel.
     fn independent(&self, resume: &[SweepRow]) -> Result<Vec<SweepRow>> {
         let np = self.plan.phases.len();
         self.done.store(resume.len() as u64, Ordering::Relaxed);
+        if self.settings.engine == Engine::Rk
+            && let Some(&slowest) = self.plan.omegas.iter().min_by(|a, b| a.total_cmp(b))
+        {
+            // refused before any work (each solve would refuse it too)
+            rk::check_step(self.model, slowest, self.settings.steps_per_cycle)?;
+        }
         let mut todo = vec![true; self.plan.omegas.len() * np];
         for r in resume {
             todo[r.i_omega * np + r.i_phi] = false;
@@ -155,32 +201,22 @@ impl Ctx<'_> {
             .filter(|&k| todo[k])
             .map(|k| (k / np, k % np))
             .collect();
-        let ops: Vec<OperatingPoint> = idx
-            .iter()
-            .map(|&(io, ip)| OperatingPoint::new(self.plan.omegas[io], self.plan.phases[ip]))
-            .collect();
-        let to_row = |c: &GridCell| {
-            let (io, ip) = idx[c.index];
-            SweepRow {
-                omega: self.plan.omegas[io],
-                phi: self.plan.phases[ip],
-                rms: c.rms.clone(),
-                impact: c.impact.clone(),
-                direction: Direction::Independent,
-                start: 0,
-                found_by: 1,
-                periodic: c.periodic,
-                steady: c.steady,
-                verdict: c.verdict,
-                period_mesh_cycles: c.period_mesh_cycles,
-                final_state: None,
-                i_omega: io,
-                i_phi: ip,
-            }
-        };
-        let progress = |c: &GridCell, _: usize, _: usize| self.report(&[to_row(c)], 1);
-        let cells = run_grid(self.model, &ops, self.settings, self.cancel, &progress)?;
-        Ok(cells.iter().map(to_row).collect())
+        idx.par_iter()
+            .map(|&(io, ip)| {
+                self.cancel.check()?;
+                let op = OperatingPoint::new(self.plan.omegas[io], self.plan.phases[ip]);
+                let dir = Direction::Independent;
+                let row = match self.solve(op, None)? {
+                    Some(o) => SweepRow {
+                        final_state: None,
+                        ..self.row(&o, dir, io, ip)
+                    },
+                    None => self.diverged_row(dir, io, ip),
+                };
+                self.report(std::slice::from_ref(&row), 1);
+                Ok(row)
+            })
+            .collect()
     }
 
     /// One chain per (direction, phase), sequential along Omega, chains in parallel.
@@ -214,7 +250,8 @@ impl Ctx<'_> {
                 let mut done: Vec<&SweepRow> = done.clone();
                 done.sort_by_key(|r| order.iter().position(|&i| i == r.i_omega));
                 for (k, r) in done.iter().enumerate() {
-                    if r.i_omega != order[k] || r.final_state.is_none() {
+                    let diverged = r.verdict == Verdict::Diverged;
+                    if r.i_omega != order[k] || r.final_state.is_none() != diverged {
                         return Err(Error::invalid(
                             "resume",
                             format!("{} chain at phi {}", dir, self.plan.phases[*ip]),
@@ -222,20 +259,24 @@ impl Ctx<'_> {
                         ));
                     }
                 }
-                let mut initial = match done.last() {
-                    Some(r) => r.final_state,
-                    None => self.settings.initial,
-                };
+                // a diverged point has no final state: the chain goes on from the last one
+                let mut initial = done
+                    .iter()
+                    .rev()
+                    .find_map(|r| r.final_state)
+                    .or(self.settings.initial);
                 let mut rows = Vec::new();
                 for &io in &order[done.len()..] {
                     self.cancel.check()?;
-                    let mut s = self.settings.clone();
-                    s.initial = initial;
                     let op = OperatingPoint::new(self.plan.omegas[io], self.plan.phases[*ip]);
-                    let st = self.cancel.watch(|| self.batch.steady_state(op, &s))?;
-                    let row = self.row(&st.state, st.path, *dir, io, *ip);
+                    let row = match self.solve(op, initial)? {
+                        Some(st) => {
+                            initial = Some(st.state.final_state);
+                            self.row(&st, *dir, io, *ip)
+                        }
+                        None => self.diverged_row(*dir, io, *ip),
+                    };
                     self.report(std::slice::from_ref(&row), 1);
-                    initial = Some(st.state.final_state);
                     rows.push(row);
                 }
                 Ok(rows)
@@ -290,27 +331,37 @@ impl Ctx<'_> {
             .map(|&(io, ip)| {
                 self.cancel.check()?;
                 let op = OperatingPoint::new(self.plan.omegas[io], self.plan.phases[ip]);
-                let (states, paths): (Vec<SteadyState>, Vec<SteadyPath>) =
-                    spread_initial_states(self.model, base, op.omega, starts)
-                        .into_iter()
-                        .map(|y0| {
-                            let mut s = self.settings.clone();
-                            s.initial = Some(y0);
-                            self.cancel
-                                .watch(|| self.batch.steady_state(op, &s))
-                                .map(|o| (o.state, o.path))
-                        })
-                        .collect::<Result<Vec<_>>>()?
-                        .into_iter()
-                        .unzip();
-                let rows: Vec<SweepRow> = distinct_states(&states, tol)
+                let mut states: Vec<SteadyState> = Vec::new();
+                let mut outcomes: Vec<SteadyOutcome> = Vec::new();
+                let mut firsts: Vec<usize> = Vec::new();
+                let mut diverged: Vec<usize> = Vec::new();
+                let spread = spread_initial_states(self.model, base, op.omega, starts);
+                for (k, y0) in spread.into_iter().enumerate() {
+                    match self.solve(op, Some(y0))? {
+                        Some(o) => {
+                            states.push(o.state.clone());
+                            outcomes.push(o);
+                            firsts.push(k);
+                        }
+                        None => diverged.push(k),
+                    }
+                }
+                let mut rows: Vec<SweepRow> = distinct_states(&states, tol)
                     .into_iter()
                     .map(|(first, count)| SweepRow {
-                        start: first,
+                        start: firsts[first],
                         found_by: count,
-                        ..self.row(&states[first], paths[first], Direction::Independent, io, ip)
+                        ..self.row(&outcomes[first], Direction::Independent, io, ip)
                     })
                     .collect();
+                // the starts that diverged: one row, at the first of them
+                if let Some(&first) = diverged.first() {
+                    rows.push(SweepRow {
+                        start: first,
+                        found_by: diverged.len(),
+                        ..self.diverged_row(Direction::Independent, io, ip)
+                    });
+                }
                 self.report(&rows, starts as u64);
                 Ok(rows)
             })

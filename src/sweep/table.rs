@@ -20,8 +20,8 @@ use crate::units::{SPEED_COLUMNS, Units};
 
 /// The columns after the per-stage ones, in the order the table has them; older tables lack
 /// the last ones (`steady`, then `verdict` and `period_mesh_cycles`: read as marched, with the
-/// halves test's word and no period).
-const TRAILING: [&str; 7] = [
+/// halves test's word and no period; then `stable` and `max_multiplier`: read as unknown).
+const TRAILING: [&str; 9] = [
     "direction",
     "start",
     "found_by",
@@ -29,10 +29,12 @@ const TRAILING: [&str; 7] = [
     "steady",
     "verdict",
     "period_mesh_cycles",
+    "stable",
+    "max_multiplier",
 ];
 
 /// How many of [`TRAILING`] the tables of each version have, newest first.
-const VERSIONS: [usize; 3] = [7, 5, 4];
+const VERSIONS: [usize; 4] = [9, 7, 5, 4];
 
 /// Extra journal columns: the final state `[u1, u2, u3, u1', u2', u3']`.
 const JOURNAL_EXTRA: &str =
@@ -60,7 +62,9 @@ fn columns(stages: usize, trailing: usize) -> Vec<String> {
 }
 
 /// Header of the sweep CSV for a train of `stages`; `verdict` is docs/verdict.md's (`periodic`,
-/// `not-settled`, `not-periodic`), `period_mesh_cycles` empty unless periodic. Units: `_nd`
+/// `not-settled`, `not-periodic`, `undetermined`, `diverged`: then the RMS and impact cells are
+/// empty), `period_mesh_cycles` empty unless periodic, `stable` and `max_multiplier` (the
+/// largest Floquet multiplier's modulus) empty unless the row is a shot orbit. Units: `_nd`
 /// dimensionless, `phi_cycles` in stage-II mesh cycles.
 pub fn sweep_header(stages: usize) -> String {
     columns(stages, TRAILING.len()).join(",")
@@ -75,23 +79,33 @@ fn write_row(
     units: Option<&Units>,
 ) -> std::io::Result<()> {
     write!(w, "{},{}", r.omega, r.phi)?;
+    // a diverged start has no RMS and no impact regime: empty cells
+    let diverged = r.verdict == Verdict::Diverged;
     for v in &r.rms {
-        write!(w, ",{v}")?;
+        match diverged {
+            true => write!(w, ",")?,
+            false => write!(w, ",{v}")?,
+        }
     }
     for i in &r.impact {
-        write!(w, ",{i}")?;
+        match i {
+            Some(i) => write!(w, ",{i}")?,
+            None => write!(w, ",")?,
+        }
     }
+    let blank = |v: Option<String>| v.unwrap_or_default();
     write!(
         w,
-        ",{},{},{},{},{},{},{}",
+        ",{},{},{},{},{},{},{},{},{}",
         r.direction,
         r.start,
         r.found_by,
         r.periodic,
         r.steady,
         r.verdict,
-        r.period_mesh_cycles
-            .map_or(String::new(), |c| c.to_string())
+        blank(r.period_mesh_cycles.map(|c| c.to_string())),
+        blank(r.stable.map(|s| s.to_string())),
+        blank(r.max_multiplier.map(|m| m.to_string())),
     )?;
     if journal {
         match r.final_state {
@@ -244,6 +258,16 @@ fn parse_numbered(text: &str, source: &Path) -> Result<Vec<(usize, SweepRow)>> {
             _ if periodic => (Verdict::Periodic, None),
             _ => (Verdict::NotPeriodic, None),
         };
+        let stable = match at("stable").map(|k| f[k]) {
+            None | Some("") => None,
+            Some("true") => Some(true),
+            Some("false") => Some(false),
+            Some(v) => return Err(bad(i + 1, format!("stable '{v}' is not true/false"))),
+        };
+        let max_multiplier = match at("max_multiplier") {
+            Some(k) if !f[k].is_empty() => Some(num(k)?),
+            _ => None,
+        };
         let final_state = if journal && !f[names.len()].is_empty() {
             let mut y = [0.0; 6];
             for (k, v) in y.iter_mut().enumerate() {
@@ -253,13 +277,21 @@ fn parse_numbered(text: &str, source: &Path) -> Result<Vec<(usize, SweepRow)>> {
         } else {
             None
         };
+        // a diverged row's empty cells: NaN RMS, no impact regime
+        let diverged = verdict == Verdict::Diverged;
         let rms = rms_cols
             .iter()
-            .map(|&k| num(k))
+            .map(|&k| match (diverged, f[k]) {
+                (true, "") => Ok(f64::NAN),
+                _ => num(k),
+            })
             .collect::<Result<Vec<_>>>()?;
         let impacts = impact_cols
             .iter()
-            .map(|&k| impact(k))
+            .map(|&k| match (diverged, f[k]) {
+                (true, "") => Ok(None),
+                _ => impact(k).map(Some),
+            })
             .collect::<Result<Vec<_>>>()?;
         rows.push((
             i + 1,
@@ -275,6 +307,8 @@ fn parse_numbered(text: &str, source: &Path) -> Result<Vec<(usize, SweepRow)>> {
                 steady,
                 verdict,
                 period_mesh_cycles,
+                stable,
+                max_multiplier,
                 final_state,
                 i_omega: 0,
                 i_phi: 0,
@@ -345,11 +379,13 @@ fn check_rows(rows: &[(usize, SweepRow)], path: &Path) -> Result<()> {
             ("omega_nd".to_string(), r.omega, r.omega > 0.0),
             ("phi_cycles".to_string(), r.phi, true),
         ];
-        values.extend(
-            r.rms
-                .enumerate()
-                .map(|(s, &v)| (s.mesh_key("rms_", "_dot_nd"), v, v >= 0.0)),
-        );
+        if r.verdict != Verdict::Diverged {
+            values.extend(
+                r.rms
+                    .enumerate()
+                    .map(|(s, &v)| (s.mesh_key("rms_", "_dot_nd"), v, v >= 0.0)),
+            );
+        }
         for (name, v, in_range) in values {
             if !(v.is_finite() && in_range) {
                 return Err(bad(

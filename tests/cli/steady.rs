@@ -277,7 +277,7 @@ fn sweep_tables_carry_the_path_and_read_old_tables_as_marched() {
         omega: 0.5,
         phi: 0.25,
         rms: [0.2, 0.1].into(),
-        impact: [gearphase::measure::Impact::None; 2].into(),
+        impact: [Some(gearphase::measure::Impact::None); 2].into(),
         direction: Direction::Independent,
         start: 0,
         found_by: 1,
@@ -285,6 +285,8 @@ fn sweep_tables_carry_the_path_and_read_old_tables_as_marched() {
         steady: SteadyPath::AutoShoot,
         verdict: gearphase::measure::Verdict::Periodic,
         period_mesh_cycles: Some(4),
+        stable: Some(true),
+        max_multiplier: Some(0.5),
         final_state: None,
         i_omega: 0,
         i_phi: 0,
@@ -294,7 +296,8 @@ fn sweep_tables_carry_the_path_and_read_old_tables_as_marched() {
     let text = String::from_utf8(buf).unwrap();
     assert!(
         text.starts_with(&sweep_header(2))
-            && sweep_header(2).ends_with(",periodic,steady,verdict,period_mesh_cycles")
+            && sweep_header(2)
+                .ends_with(",periodic,steady,verdict,period_mesh_cycles,stable,max_multiplier")
     );
     let back = parse_csv(&text, "t.csv".as_ref()).unwrap();
     assert_eq!(back, vec![row.clone()]);

@@ -465,6 +465,11 @@ fn verdict_piece(v: &SteadyVerdict, s: &State) -> Piece<'static> {
             vec![Span::styled(" · UNDETERMINED", th.error())],
             Part::Verdict,
         ),
+        (Verdict::Diverged, _) => Piece::new(
+            vec![Span::styled(" · DIVERGED (unbounded)", th.error())],
+            vec![Span::styled(" · DIVERGED", th.error())],
+            Part::Verdict,
+        ),
     }
 }
 
