@@ -33,7 +33,11 @@ fn main() -> ExitCode {
 /// Print clap's usage error, help or version; a help that cannot be written (`--help >
 /// /dev/full`) is an error, not a silent success.
 fn usage_or_help(e: &clap::Error) -> ExitCode {
-    let printed = e.print().and_then(|()| std::io::stdout().flush());
+    let printed = if !e.use_stderr() && cli::out::stdout_closed() {
+        Err(cli::out::closed_stdout_error())
+    } else {
+        e.print().and_then(|()| std::io::stdout().flush())
+    };
     match printed {
         Ok(()) => ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2)),
         Err(w) => {

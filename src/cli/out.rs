@@ -55,10 +55,57 @@ pub fn text(args: fmt::Arguments) {
     with_stdout(|w| w.write_fmt(args));
 }
 
+/// Whether the process started with stdout closed (`>&-`). Rust's runtime then opens
+/// `/dev/null` on descriptor 1 before `main`, read-write (a shell's `> /dev/null` opens it
+/// write-only), so every write "succeeds" and the output is lost without a word. Linux only
+/// (`/proc`); elsewhere false.
+pub fn stdout_closed() -> bool {
+    static CLOSED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *CLOSED.get_or_init(|| {
+        let to_null = std::fs::read_link("/proc/self/fd/1")
+            .is_ok_and(|p| p == std::path::Path::new("/dev/null"));
+        let read_write = std::fs::read_to_string("/proc/self/fdinfo/1").is_ok_and(|t| {
+            t.lines()
+                .find_map(|l| l.strip_prefix("flags:"))
+                .and_then(|f| u32::from_str_radix(f.trim(), 8).ok())
+                .is_some_and(|flags| flags & 0o3 == 0o2)
+        });
+        to_null && read_write
+    })
+}
+
+/// The error of a write to a closed stdout.
+pub fn closed_stdout_error() -> io::Error {
+    io::Error::other("stdout is closed (>&-): the output has nowhere to go")
+}
+
+/// Stands in for a closed stdout: every byte written is an error.
+struct ClosedStdout;
+
+impl Write for ClosedStdout {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        match buf.is_empty() {
+            true => Ok(0),
+            false => Err(closed_stdout_error()),
+        }
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        Ok(())
+    }
+}
+
 /// Run `fill` on the locked stdout unless an earlier write failed; keep its failure.
 pub fn with_stdout(fill: impl FnOnce(&mut dyn Write) -> io::Result<()>) {
     let mut failed = FAILED.lock().unwrap_or_else(|e| e.into_inner());
     if failed.is_some() {
+        return;
+    }
+    if stdout_closed() {
+        // only output that would be lost is an error (a run writing files prints nothing here)
+        if let Err(e) = fill(&mut ClosedStdout) {
+            *failed = Some(e);
+        }
         return;
     }
     let mut out = io::stdout().lock();

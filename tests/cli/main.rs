@@ -11,6 +11,7 @@ mod edges_support;
 mod bench_cli;
 mod branch;
 mod cli;
+mod closed_stdout;
 mod coexisting;
 mod compare_tvms;
 mod design_cli;
