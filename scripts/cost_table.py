@@ -58,7 +58,9 @@ MEASURED = re.compile(r"^MEASURED ([0-9.]+) ([0-9.]+) ([0-9]+)$", re.M)
 def measure(gearphase, args, csv):
     cmd = ["/usr/bin/time", "-f", "MEASURED %U %S %M",
            gearphase, "sweep", "-q", *args, "--force", "--csv", csv]
-    out = subprocess.run(cmd, capture_output=True, text=True)
+    # --force lifts the time limit only: the 48 x 16 sweep's 4.3 GiB needs a higher memory limit
+    env = {**os.environ, "GEARPHASE_MEMORY_LIMIT_GIB": "6"}
+    out = subprocess.run(cmd, capture_output=True, text=True, env=env)
     if out.returncode != 0:
         sys.exit(f"{' '.join(cmd)} failed:\n{out.stderr}")
     est = ESTIMATE.search(out.stderr)

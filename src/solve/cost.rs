@@ -31,15 +31,17 @@ pub const MAX_RUN_MEMORY_BYTES: u64 = 2 << 30;
 pub const MEMORY_LIMIT_VAR: &str = "GEARPHASE_MEMORY_LIMIT_GIB";
 
 /// The memory limit of one run: [`MEMORY_LIMIT_VAR`] GiB when set, else
-/// [`MAX_RUN_MEMORY_BYTES`]. A value that is not a number > 0 is refused (not ignored: a user
-/// who set it expects it to count).
+/// [`MAX_RUN_MEMORY_BYTES`]; never above the machine's [`physical_memory`] (a run beyond it
+/// would abort on a failed allocation, or swap for ever). A value that is not a number > 0 is
+/// refused (not ignored: a user who set it expects it to count).
 pub fn memory_limit() -> Result<u64> {
+    let physical = physical_memory().unwrap_or(u64::MAX);
     let Ok(v) = std::env::var(MEMORY_LIMIT_VAR) else {
-        return Ok(MAX_RUN_MEMORY_BYTES);
+        return Ok(MAX_RUN_MEMORY_BYTES.min(physical));
     };
     match v.trim().parse::<f64>() {
         Ok(g) if g.is_finite() && g > 0.0 && g <= 1e9 => {
-            Ok((g * (1u64 << 30) as f64).max(1.0) as u64)
+            Ok(((g * (1u64 << 30) as f64).max(1.0) as u64).min(physical))
         }
         _ => Err(Error::invalid(
             MEMORY_LIMIT_VAR,
@@ -47,6 +49,21 @@ pub fn memory_limit() -> Result<u64> {
             "must be a number of GiB > 0 and <= 1e9 (or unset, for 2 GiB)",
         )),
     }
+}
+
+/// The machine's memory [bytes] (`MemTotal` of `/proc/meminfo`); `None` where it cannot be
+/// read (then only the configured limit holds).
+pub fn physical_memory() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let kib: u64 = text
+        .lines()
+        .find_map(|l| l.strip_prefix("MemTotal:"))?
+        .trim()
+        .strip_suffix("kB")?
+        .trim()
+        .parse()
+        .ok()?;
+    Some(kib.saturating_mul(1024))
 }
 
 /// Integration steps per stage-I cycle at `omega`: Runge-Kutta's `steps_per_cycle`, or for the
@@ -78,11 +95,26 @@ pub fn record_memory_bytes(settings: &SolveSettings, record: u64, period: u32) -
 }
 
 /// Bytes per sample of a kept series at its peak: the [`Sample`] and, per stage, the mesh
-/// velocity (`f64`) and its spectrum's complex buffer (`2 f64`) read from it. Measured: 130 B
-/// a sample for `simulate` on a 9973-cycle period (docs/limits.md, "Cost model").
+/// velocity (`f64`), its spectrum's complex buffer (`2 f64`) and its window and outputs
+/// (`1.5 f64`). Measured: 152 B a sample for `simulate --steady march` (the slope of peak RSS
+/// over `--record-cycles` 10,000 and 20,000 on ratio1, and over 256 and 512 samples a cycle
+/// on 100/9973/9967/100; docs/limits.md, "Cost model").
 pub fn series_bytes_per_sample() -> u64 {
     let stages = 2;
-    std::mem::size_of::<Sample>() as u64 + stages * 3 * std::mem::size_of::<f64>() as u64
+    let f64_bytes = std::mem::size_of::<f64>() as u64;
+    std::mem::size_of::<Sample>() as u64 + stages * (3 * f64_bytes + f64_bytes * 3 / 2)
+}
+
+/// Bytes the dashboard's live view holds for its point beyond one kept run
+/// ([`RunCost::run_bytes`] with `keep_series`): while the last record window is shown with
+/// its spectra, the next one is recorded from the window boundary on, a second series of
+/// `record x samples_per_cycle` samples (the live point of 100/9973/9967/100 peaked at 2.65 GB
+/// against 1.4 GB priced for one window; docs/limits.md).
+pub fn live_view_extra_bytes(model: &Model, settings: &SolveSettings) -> u64 {
+    let (_, record) = settings.window(model.phasing.system_period_cycles());
+    record
+        .saturating_mul(settings.samples_per_cycle as u64)
+        .saturating_mul(std::mem::size_of::<Sample>() as u64)
 }
 
 /// Bytes of the process besides its runs (code, thread stacks, allocator arenas): measured

@@ -6,7 +6,7 @@ use serde::Serialize;
 
 use super::plan::SweepPlan;
 use crate::error::{Error, Hint, Result};
-use crate::solve::cost::{BASE_BYTES, KEPT, RunCost, gib, memory_limit};
+use crate::solve::cost::{BASE_BYTES, KEPT, RunCost, gib, memory_limit, physical_memory};
 use crate::solve::{Engine, SolveSettings, Steady};
 use crate::steady::SETTLE_FACTOR;
 
@@ -175,13 +175,24 @@ impl Budget {
         text
     }
 
-    /// Refuse the sweep when it exceeds the limits (unless `force`, [`Hint::Force`]).
+    /// Refuse the sweep when it exceeds the limits. `force` lifts the time limit only: memory
+    /// beyond [`memory_limit`] (at most the machine's, [`physical_memory`]) would abort the
+    /// run on a failed allocation, so it is refused with or without it.
     pub fn check(&self, force: bool) -> Result<()> {
-        if force {
+        let over_time = self.wall_seconds > MAX_WALL_SECONDS;
+        let over_memory = self.memory_bytes > memory_limit()?;
+        if !over_memory && (force || !over_time) {
             return Ok(());
         }
-        self.within_limits()
-            .map_err(|e| e.hinted([Hint::FewerPoints, Hint::ShorterRun, Hint::Force]))
+        let mut hints = vec![Hint::FewerPoints, Hint::ShorterRun];
+        // (--force is no way out while the memory is over too)
+        if over_time && !force && !over_memory {
+            hints.push(Hint::Force);
+        }
+        if over_memory {
+            hints.push(Hint::MemoryLimit);
+        }
+        self.within_limits().map_err(|e| e.hinted(hints))
     }
 
     /// `Err` naming the grid, its estimate and the limits when it exceeds them (12 h,

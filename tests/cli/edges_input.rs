@@ -73,10 +73,12 @@ fn extreme_finite_inputs_are_refused_by_name() {
 /// limit with the option that raises it.
 #[test]
 fn memory_a_run_would_need_is_refused_up_front() {
+    // over the memory limit, which --force does not lift (the run would abort on allocation)
     let r = run(&["phase-sweep", "--omega", "0.8", "--points", "100000000"]);
-    r.assert_refused(&["too large", "GiB", "--force"]);
+    r.assert_refused(&["too large", "GiB", "GEARPHASE_MEMORY_LIMIT_GIB"]);
     let r = run(&["phase-sweep", "--omega", "0.8", "--points", "4000000000"]);
-    r.assert_refused(&["too large", "--force"]);
+    r.assert_refused(&["too large", "GEARPHASE_MEMORY_LIMIT_GIB"]);
+    assert!(!r.stderr.contains("--force"), "{}", r.stderr);
     let r = run(&["simulate", "--record-cycles", "100000"]);
     r.assert_refused(&["GiB", "--record-cycles", "GEARPHASE_MEMORY_LIMIT_GIB"]);
     let r = run(&["simulate", "--record-cycles", "1000000000"]);

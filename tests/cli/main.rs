@@ -19,6 +19,7 @@ mod diverged;
 mod docs_figures;
 mod edges_input;
 mod edges_output;
+mod memory_force;
 mod orbit;
 mod phase_map;
 mod reproduce;

@@ -68,9 +68,23 @@ fn malformed_ranges_are_refused_with_one_message() {
 
 #[test]
 fn huge_grids_are_refused_before_work_unless_forced() {
-    let o = gearphase(&["sweep", "--omega", "0.1:2.5:100000", "--phase", "full:1000"]);
+    // over the time limit only: --force runs it
+    let o = gearphase(&[
+        "sweep",
+        "--omega",
+        "0.1:2.5:1000",
+        "--phase",
+        "full:100",
+        "--transient-cycles",
+        "2000000",
+    ]);
     assert_one_error(&o, "too large");
     assert!(stderr(&o).contains("--force"));
+    // over the memory limit: --force would abort on allocation, the limit is the way out
+    let o = gearphase(&["sweep", "--omega", "0.1:2.5:100000", "--phase", "full:1000"]);
+    assert_one_error(&o, "too large");
+    assert!(stderr(&o).contains("GEARPHASE_MEMORY_LIMIT_GIB"));
+    assert!(!stderr(&o).contains("--force"));
     let o = gearphase(&[
         "compare",
         "--preset",

@@ -150,7 +150,8 @@ pub(crate) fn admit(
     budget.memory_bytes = budget
         .memory_bytes
         .saturating_add(live.run_bytes)
-        .saturating_add(live.cached_bytes);
+        .saturating_add(live.cached_bytes)
+        .saturating_add(crate::solve::cost::live_view_extra_bytes(model, &point));
     budget.within_limits().map_err(|e| {
         e.hinted([
             crate::error::Hint::FewerPoints,
