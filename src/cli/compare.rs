@@ -296,6 +296,9 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     let pairs: Vec<(&Model, &SweepPlan)> = sets.iter().map(|s| &s.model).zip(&plans).collect();
     let budget = check_budget(&pairs, &settings, a.grid.force)?;
     check_writable_dir(&a.out)?;
+    let inputs: Vec<(&str, &std::path::Path)> =
+        a.presets.iter().map(|p| ("--preset", p.as_ref())).collect();
+    super::files::check_inputs_outside("--out", &a.out, &inputs)?;
     // one compare at a time in DIR: a second one would interleave its files with this one's
     let _lock = OutputLock::acquire(
         &a.out.join(DIR_LOCK_FILE),

@@ -263,6 +263,8 @@ fn lock(a: &SearchArgs) -> anyhow::Result<Option<OutputLock>> {
         return Ok(None);
     };
     check_writable_dir(dir)?;
+    let preset: &std::path::Path = a.params.preset.as_ref();
+    super::files::check_inputs_outside("--out", dir, &[("--preset", preset)])?;
     Ok(Some(match a.shard {
         None => OutputLock::acquire(
             &dir.join(DIR_LOCK_FILE),

@@ -65,6 +65,34 @@ pub fn check_outputs(inputs: &[(&str, &Path)], outputs: &[(&str, &Path)]) -> any
     Ok(())
 }
 
+/// Refuse an input file that lies in the output directory `dir` (option `dir_option`) of a
+/// command that writes many files there (compare, design): any of its names may be one of the
+/// outputs or journals, and nothing is read again once written over.
+pub fn check_inputs_outside(
+    dir_option: &str,
+    dir: &Path,
+    inputs: &[(&str, &Path)],
+) -> anyhow::Result<()> {
+    let Ok(dir_real) = std::fs::canonicalize(dir) else {
+        // not there yet: no input can lie in it
+        return Ok(());
+    };
+    for &(option, path) in inputs {
+        let Ok(real) = std::fs::canonicalize(path) else {
+            continue;
+        };
+        if real.is_file() && real.parent() == Some(dir_real.as_path()) {
+            anyhow::bail!(
+                "invalid {option} '{}': it lies in {dir_option} '{}', where this command writes \
+                 its outputs and journals (allowed: an input outside the output directory)",
+                path.display(),
+                dir.display()
+            );
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

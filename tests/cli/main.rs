@@ -21,6 +21,7 @@ mod edges_input;
 mod edges_output;
 mod memory_force;
 mod orbit;
+mod out_dir_inputs;
 mod phase_map;
 mod reproduce;
 mod settle;
