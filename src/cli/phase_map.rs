@@ -116,9 +116,14 @@ pub fn run(a: PhaseMapArgs) -> anyhow::Result<()> {
         a.points,
         a.tolerance,
         &settings,
-        &gearphase::solve::Cancel::new(),
+        &super::grid::interrupt_flag(),
         &progress,
-    )?;
+    )
+    .map_err(|e| match e {
+        // the signal's graceful end: nothing was written
+        gearphase::Error::Cancelled => anyhow::anyhow!("interrupted: nothing written"),
+        e => e.into(),
+    })?;
     bar.finish_and_clear();
     if let Some((_, path)) = plot {
         draw(&model, &map, path)?;

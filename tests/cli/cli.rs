@@ -1,19 +1,6 @@
 //! The command line as a user runs it: JSON fields, CSV output, and every bad input.
 
-use crate::cli_support::{gearphase, json};
-
-/// Runs `args`, expects failure with a message naming `needle` and no panic.
-fn refused(args: &[&str], needle: &str) {
-    let out = gearphase(args);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success(), "{args:?} should fail");
-    assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
-    assert!(
-        err.contains(needle),
-        "{args:?}: message does not name '{needle}': {err}"
-    );
-    assert!(out.stdout.is_empty() || !String::from_utf8_lossy(&out.stdout).contains("NaN"));
-}
+use crate::cli_support::{gearphase, json, refused};
 
 const QUICK: [&str; 4] = ["--transient-cycles", "60", "--record-cycles", "20"];
 

@@ -1,6 +1,6 @@
 //! `gearphase phase-map` and the n-stage inputs and theory, as a user runs them.
 
-use crate::cli_support::{gearphase, json};
+use crate::cli_support::{json, refused};
 
 const QUICK: [&str; 4] = ["--transient-cycles", "60", "--record-cycles", "20"];
 
@@ -71,16 +71,6 @@ fn three_stage_theory_names_every_shaft_and_the_torus() {
     assert!(t.get("k_shaft").is_none());
 }
 
-/// Runs `args`, expects failure naming `needle`, no panic and no output.
-fn refused(args: &[&str], needle: &str) {
-    let out = gearphase(args);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success(), "{args:?} should fail");
-    assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
-    assert!(err.contains(needle), "{args:?}: '{needle}' not in {err}");
-    assert!(out.stdout.is_empty(), "{args:?} printed output");
-}
-
 #[test]
 fn n_stage_inputs_are_refused_by_name() {
     refused(
@@ -134,4 +124,58 @@ fn n_stage_inputs_are_refused_by_name() {
         "has no plot",
     );
     refused(&["phase-map", "--preset", "ratio1"], "give the speed");
+}
+
+/// SIGINT ends `phase-sweep` and `phase-map` through the graceful cancel: exit 130 with
+/// "interrupted", and their outputs complete or absent, never partial (no temporary left).
+#[cfg(unix)]
+#[test]
+fn a_signal_ends_the_phase_commands_with_no_partial_output() {
+    use std::process::{Command, Stdio};
+    let dir = std::env::temp_dir().join(format!("gearphase-phase-sig-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let (csv, plot) = (dir.join("curve.csv"), dir.join("map.svg"));
+    let runs: [Vec<&str>; 2] = [
+        vec![
+            "phase-sweep",
+            "--omega",
+            "0.8",
+            "--points",
+            "20000",
+            "--csv",
+            csv.to_str().unwrap(),
+        ],
+        vec![
+            "phase-map",
+            "--preset",
+            "ratio1",
+            "--omega",
+            "0.8",
+            "--points",
+            "20000",
+            "--plot",
+            plot.to_str().unwrap(),
+        ],
+    ];
+    for args in runs {
+        let child = Command::new(env!("CARGO_BIN_EXE_gearphase"))
+            .args(&args)
+            .args(["--force"])
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(700));
+        let _ = Command::new("kill")
+            .args(["-INT", &child.id().to_string()])
+            .status();
+        let out = child.wait_with_output().unwrap();
+        let e = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(130), "{args:?}: {e}");
+        assert!(e.contains("interrupted"), "{args:?}: {e}");
+        let left: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
+        assert!(left.is_empty(), "{args:?} left {left:?}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }

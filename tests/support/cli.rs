@@ -12,6 +12,24 @@ pub fn gearphase(args: &[&str]) -> Output {
         .expect("binary runs")
 }
 
+/// Runs `args`, expects failure with a message naming `needle`, no panic and no output on
+/// stdout (a refusal is one error on stderr).
+pub fn refused(args: &[&str], needle: &str) {
+    let out = gearphase(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{args:?} should fail");
+    assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+    assert!(
+        err.contains(needle),
+        "{args:?}: message does not name '{needle}': {err}"
+    );
+    assert!(
+        out.stdout.is_empty(),
+        "{args:?} printed output: {}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+}
+
 /// Assert that a run succeeded, showing its stderr otherwise.
 pub fn assert_ok(out: &Output) {
     assert!(
