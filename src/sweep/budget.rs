@@ -6,7 +6,7 @@ use serde::Serialize;
 
 use super::plan::SweepPlan;
 use crate::error::{Error, Hint, Result};
-use crate::solve::cost::{BASE_BYTES, KEPT, RunCost, gib, memory_limit, physical_memory};
+use crate::solve::cost::{BASE_BYTES, KEPT, RunCost, gib, memory_limit};
 use crate::solve::{Engine, SolveSettings, Steady};
 use crate::steady::SETTLE_FACTOR;
 
@@ -176,7 +176,7 @@ impl Budget {
     }
 
     /// Refuse the sweep when it exceeds the limits. `force` lifts the time limit only: memory
-    /// beyond [`memory_limit`] (at most the machine's, [`physical_memory`]) would abort the
+    /// beyond [`memory_limit`] (at most the machine's, [`crate::solve::cost::physical_memory`]) would abort the
     /// run on a failed allocation, so it is refused with or without it.
     pub fn check(&self, force: bool) -> Result<()> {
         let over_time = self.wall_seconds > MAX_WALL_SECONDS;

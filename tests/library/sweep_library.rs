@@ -53,7 +53,7 @@ fn independent_rows_equal_single_steady_state_calls_and_cover_the_grid_once() {
                 .state;
             assert_eq!(hits[0].rms[0].to_bits(), single.rms[0].to_bits());
             assert_eq!(hits[0].rms[1].to_bits(), single.rms[1].to_bits());
-            assert_eq!(hits[0].impact, single.impact);
+            assert_eq!(hits[0].impact, single.impact.map_stages(|_, &i| Some(i)));
             assert_eq!(hits[0].periodic, single.periodic);
         }
     }
