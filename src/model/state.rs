@@ -297,27 +297,6 @@ impl<T: Copy + Serialize> Serialize for Staged<T> {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_two_stage_state_reads_as_before() {
-        let y = StateVector::from([1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
-        assert_eq!(y.dof(), 3);
-        assert_eq!(y.mesh_velocity(Stage::II), 6.0);
-        assert_eq!(y.shaft_twist(Shaft::FIRST), 2.0);
-        assert_eq!(y.fixed::<6>(), [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
-        let json = serde_json::to_string(&y).unwrap();
-        assert_eq!(
-            json,
-            serde_json::to_string(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]).unwrap()
-        );
-        assert_eq!(serde_json::from_str::<StateVector>(&json).unwrap(), y);
-        assert!(serde_json::from_str::<StateVector>("[1.0, 2.0, 3.0]").is_err());
-    }
-}
-
 /// Run `$body` with `$s` the stage count `$stages` (1 to 4) as a constant, `$d = 2 $s - 1` its
 /// coordinates and `$m = 2 $d` its state values, so that an engine written for fixed sizes is
 /// compiled once per stage count.
@@ -352,3 +331,24 @@ macro_rules! with_stages {
     };
 }
 pub(crate) use with_stages;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_two_stage_state_reads_as_before() {
+        let y = StateVector::from([1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
+        assert_eq!(y.dof(), 3);
+        assert_eq!(y.mesh_velocity(Stage::II), 6.0);
+        assert_eq!(y.shaft_twist(Shaft::FIRST), 2.0);
+        assert_eq!(y.fixed::<6>(), [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
+        let json = serde_json::to_string(&y).unwrap();
+        assert_eq!(
+            json,
+            serde_json::to_string(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]).unwrap()
+        );
+        assert_eq!(serde_json::from_str::<StateVector>(&json).unwrap(), y);
+        assert!(serde_json::from_str::<StateVector>("[1.0, 2.0, 3.0]").is_err());
+    }
+}

@@ -104,7 +104,7 @@ fn diverged(y: &[f64], c: f64, dtau_dc: f64) -> Result<()> {
 /// The name of coordinate `k` of a train of `dof` coordinates, for messages: "stage I (u1)",
 /// "intermediate shaft (u2)", ... (two stages: as they always read).
 fn coordinate_name(k: usize, dof: usize) -> String {
-    if k % 2 == 0 {
+    if k.is_multiple_of(2) {
         format!(
             "stage {} (u{})",
             crate::stage::Stage::at(k / 2).roman(),

@@ -242,15 +242,16 @@ pub fn map_responses(
         ..MapResponses::default()
     };
     for (io, &omega) in omegas.iter().enumerate().filter(|(io, _)| check[*io]) {
-        let solve = |phase: f64, initial: Option<crate::solve::StateVector>| -> Result<SteadyState> {
-            cancel.check()?;
-            let mut s = settings.clone();
-            if initial.is_some() {
-                s.initial = initial;
-            }
-            let op = OperatingPoint::new(omega, phase);
-            cancel.watch(|| batch.steady_state(op, &s)).map(|o| o.state)
-        };
+        let solve =
+            |phase: f64, initial: Option<crate::solve::StateVector>| -> Result<SteadyState> {
+                cancel.check()?;
+                let mut s = settings.clone();
+                if initial.is_some() {
+                    s.initial = initial;
+                }
+                let op = OperatingPoint::new(omega, phase);
+                cancel.watch(|| batch.steady_state(op, &s)).map(|o| o.state)
+            };
         let samples: Vec<SteadyState> = phases
             .par_iter()
             .map(|&p| solve(p, None))

@@ -136,7 +136,7 @@ impl Workers {
         }
         if fx.sim {
             self.sim_generation = Some(g.sim);
-            let _ = self.sim.send(SimCommand::Start(s.sim_job()));
+            let _ = self.sim.send(SimCommand::Start(Box::new(s.sim_job())));
         } else if self.sim_generation.is_some_and(|running| running != g.sim) {
             self.sim_generation = None;
             let _ = self.sim.send(SimCommand::Stop);

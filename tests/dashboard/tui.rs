@@ -665,7 +665,7 @@ fn live_worker_first_measurement_is_the_libraries_steady_state() {
     let (tx, rx) = crossbeam_channel::bounded(16);
     let (ftx, frx) = crossbeam_channel::bounded(2);
     let handle = sim::spawn(rx, ftx);
-    tx.send(SimCommand::Start(a.s.sim_job())).unwrap();
+    tx.send(SimCommand::Start(Box::new(a.s.sim_job()))).unwrap();
     let f = recv_measured(&frx);
     let m = f.measured.expect("measured");
     let reference = steady_state(
@@ -697,10 +697,10 @@ fn live_worker_first_measurement_is_the_libraries_steady_state() {
 fn live_worker_runs_only_the_newest_start_and_obeys_pause_resume_stop_and_quit() {
     let a = app("ratio1");
     let job = |generation| {
-        SimCommand::Start(SimJob {
+        SimCommand::Start(Box::new(SimJob {
             generation,
             ..a.s.sim_job()
-        })
+        }))
     };
     let (tx, rx) = crossbeam_channel::bounded(16);
     let (ftx, frx) = crossbeam_channel::bounded(2);

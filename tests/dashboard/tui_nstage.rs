@@ -400,7 +400,7 @@ fn a_train_the_engines_do_not_simulate_says_so_in_its_panes() {
     for preset in ["single", "reducer3", "reducer4"] {
         let params = GearTrainParams::preset(preset).unwrap();
         let model = gearphase::Model::new(&params).unwrap();
-        let Err(e) = gearphase::solve::require_simulated(&model) else {
+        let Err(e) = gearphase::tui::study::require_simulated(&model) else {
             continue; // simulated: the other tests see its panes
         };
         let mut a = Dash::preset(preset, 0.8, quick());

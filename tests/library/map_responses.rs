@@ -16,11 +16,11 @@ fn ratio2() -> Model {
 fn started(model: &Model, omega: f64, phase: f64) -> Vec<f64> {
     let batch = Batch::new(model);
     let settings = SolveSettings::default();
-    let states: Vec<_> = spread_initial_states(model, model.static_state(), omega, 8)
+    let states: Vec<_> = spread_initial_states(model, model.static_state().fixed::<6>(), omega, 8)
         .into_iter()
         .map(|y0| {
             let s = SolveSettings {
-                initial: Some(y0),
+                initial: Some(y0.into()),
                 ..settings.clone()
             };
             batch

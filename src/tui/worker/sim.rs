@@ -39,7 +39,7 @@ const CHUNK_CYCLES: f64 = 4.0;
 #[derive(Debug, Clone)]
 pub enum SimCommand {
     /// Simulate this operating point from the static equilibrium (replaces any running job).
-    Start(SimJob),
+    Start(Box<SimJob>),
     /// Stop the running job (its inputs changed and the next job waits for a model).
     Stop,
     Pause,
@@ -124,7 +124,7 @@ pub fn spawn(cmds: Receiver<SimCommand>, frames: Sender<Report>) -> JoinHandle<(
 
 /// A command as the worker gets it: a job comes with its own cancellation token.
 enum Command {
-    Start(SimJob, Cancel),
+    Start(Box<SimJob>, Cancel),
     Pause,
     Resume,
     Quit,
@@ -167,7 +167,7 @@ fn relay(cmds: Receiver<SimCommand>, to: Sender<Command>) {
 /// What the commands received mean for the job in progress.
 enum Next {
     /// Start this job (it replaces the one in progress).
-    Job(SimJob, Cancel),
+    Job(Box<SimJob>, Cancel),
     /// Go on with the job in progress (or keep waiting for one).
     Continue,
     Quit,
