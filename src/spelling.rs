@@ -138,7 +138,13 @@ mod tests {
         round_trips::<StiffnessMethod>(&["iso6336", "ishikawa", "energy"]);
         round_trips::<Tvms>(&["rect", "curve"]);
         round_trips::<Impact>(&["none", "single-sided", "double-sided"]);
-        round_trips::<Verdict>(&["periodic", "not-settled", "not-periodic", "undetermined"]);
+        round_trips::<Verdict>(&[
+            "periodic",
+            "not-settled",
+            "not-periodic",
+            "undetermined",
+            "diverged",
+        ]);
         round_trips::<Critical>(&["none", "fold", "period-doubling", "neimark-sacker"]);
         round_trips::<Steady>(&["march", "shoot", "auto"]);
         round_trips::<SteadyPath>(&["march", "shoot", "auto-shoot", "auto-march"]);

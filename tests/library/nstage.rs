@@ -189,7 +189,7 @@ fn bad_stage_counts_are_refused_by_name() {
     Model::new(&q).unwrap();
 }
 
-/// A wrong number of phases, and a train the engines do not run yet, are refused by name.
+/// A wrong number of phases, and a train the exact engine does not run yet, are refused by name.
 #[test]
 fn phases_must_match_the_shafts() {
     let m = preset("reducer3");
@@ -199,7 +199,7 @@ fn phases_must_match_the_shafts() {
     let two = OperatingPoint::with_phases(0.8, Phases::from_slice(&[0.0, 0.1]).unwrap());
     let err = steady_state(&m, two, &settings).unwrap_err().to_string();
     assert!(
-        err.contains("teeth") && err.contains("not yet simulated"),
+        err.contains("engine") && err.contains("exact engine simulates two-stage trains"),
         "{err}"
     );
     assert!(Phases::from_slice(&[0.0; 4]).is_err());
