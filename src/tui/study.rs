@@ -218,7 +218,7 @@ pub fn require_simulated(model: &Model) -> crate::Result<()> {
     Err(crate::Error::invalid(
         "teeth",
         format!("{} stages", model.stages()),
-        "the dashboard simulates two-stage trains so far; `gearphase simulate --engine rk` \
-         runs a train of 1, 3 or 4 stages",
+        "the dashboard simulates two-stage trains; a train of 1, 3 or 4 stages is not yet \
+         simulated here (`gearphase simulate --engine rk` runs it)",
     ))
 }
