@@ -251,7 +251,7 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     for stage in out.rms.stages() {
         let kv = out.dynamic_factor[stage];
         outln!(
-            "mesh force {:<2}     max/static {}   ISO 6336-1 K_v {} (method B, N = {:.4}, {})",
+            "mesh force {:<3}    max/static {}   ISO 6336-1 K_v {} (method B, N = {:.4}, {})",
             stage.roman(),
             sig(out.mesh_force_ratio[stage]),
             sig(kv.k_v),
