@@ -217,7 +217,10 @@ pub fn require_simulated(model: &Model) -> crate::Result<()> {
     }
     Err(crate::Error::invalid(
         "teeth",
-        format!("{} stages", model.stages()),
+        match model.stages() {
+            1 => "1 stage".to_string(),
+            n => format!("{n} stages"),
+        },
         "the dashboard simulates two-stage trains; a train of 1, 3 or 4 stages is not yet \
          simulated here (`gearphase simulate --engine rk` runs it)",
     ))
